@@ -1,0 +1,25 @@
+"""apo_sym: exact planar contact-state analysis by polyhedral convex cones.
+
+The public API is re-exported here from the modules' ``__all__`` lists.
+"""
+
+from __future__ import annotations
+
+from . import classification, cone, contact, errors, rational, states
+from .classification import *  # noqa: F403
+from .cone import *  # noqa: F403
+from .contact import *  # noqa: F403
+from .errors import *  # noqa: F403
+from .rational import *  # noqa: F403
+from .states import *  # noqa: F403
+
+__version__ = "0.1.0"
+
+__all__ = [
+    *classification.__all__,
+    *cone.__all__,
+    *contact.__all__,
+    *errors.__all__,
+    *rational.__all__,
+    *states.__all__,
+]

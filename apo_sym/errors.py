@@ -1,0 +1,51 @@
+"""One exception hierarchy for everything apo_sym raises on purpose.
+
+Every error a user can provoke with bad input is an :class:`ApoSymError`, so
+callers (and the command line) can catch one class.  The subclasses say *what
+kind* of thing went wrong; the message says what was wrong and what was expected.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "ApoSymError",
+    "DegenerateInputError",
+    "InexactInputError",
+    "InvalidContactError",
+    "InvalidGeometryError",
+    "InvalidInputError",
+    "SceneFileError",
+    "VerificationError",
+]
+
+
+class ApoSymError(Exception):
+    """Base class of every error apo_sym raises deliberately."""
+
+
+class InvalidInputError(ApoSymError, ValueError):
+    """An argument has the wrong type, shape or value."""
+
+
+class InvalidContactError(InvalidInputError):
+    """A contact is malformed: wrong shape, a non-number, NaN/inf or a zero normal."""
+
+
+class InexactInputError(InvalidInputError, TypeError):
+    """A float (or other inexact number) was given where exact arithmetic is required."""
+
+
+class DegenerateInputError(InvalidInputError):
+    """Input is well formed but degenerate where it must not be (e.g. a zero-area polygon)."""
+
+
+class InvalidGeometryError(InvalidInputError):
+    """A polygon or pose is invalid: too few vertices, self-intersection, overlap."""
+
+
+class SceneFileError(ApoSymError):
+    """A scene or configuration file cannot be read or does not follow its schema."""
+
+
+class VerificationError(ApoSymError):
+    """A computed result failed its own re-verification (a certificate did not check)."""
