@@ -1,52 +1,48 @@
 """The ``apo-sym`` command line.
 
-Each sub-command is a function ``_cmd_<name>(args) -> int``; any
-:class:`~apo_sym.errors.ApoSymError` is printed as one line on stderr and the
-command exits with status 2.
+Sub-commands live in :mod:`apo_sym.commands`, one module each.  Any
+:class:`~apo_sym.errors.ApoSymError` (and any unreadable file) is printed as one
+line on stderr and the command exits with status 2.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
+import pkgutil
 import sys
 from collections.abc import Sequence
 
+from . import commands
 from .errors import ApoSymError
 
-__all__ = ["main"]
-
-
-def _cmd_states(args: argparse.Namespace) -> int:
-    from .states import STATE_TABLE
-
-    print(f"{'state':<6}{'rank':<6}{'faces A*':<12}{'faces A*∩T':<12}freedom")
-    for state, info in STATE_TABLE.items():
-        faces = ",".join(map(str, info.astar_face_dims))
-        t_faces = ",".join(map(str, info.t_face_dims))
-        print(f"{state.value:<6}{info.rank:<6}{faces:<12}{t_faces:<12}{info.description}")
-    return 0
+__all__ = ["build_parser", "main"]
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every sub-command."""
+    """The argument parser with every sub-command of :mod:`apo_sym.commands`."""
     parser = argparse.ArgumentParser(
         prog="apo-sym",
         description="Exact planar contact-state analysis (Paul & Ikeuchi 1994) and APO planning.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    p = sub.add_parser("states", help="print the table of the 18 contact states")
-    p.set_defaults(func=_cmd_states)
+    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
+        importlib.import_module(f"{commands.__name__}.{info.name}").register(sub)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    args = build_parser().parse_args(argv)
     try:
         return args.func(args)
     except ApoSymError as exc:
         print(f"apo-sym {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(
+            f"apo-sym {args.command}: error: {exc.strerror or exc}: {exc.filename}", file=sys.stderr
+        )
         return 2
     except KeyboardInterrupt:
         print("apo-sym: interrupted", file=sys.stderr)
