@@ -5,21 +5,37 @@ The public API is re-exported here from the modules' ``__all__`` lists.
 
 from __future__ import annotations
 
-from . import classification, cone, contact, errors, rational, states
+from . import (
+    certificates,
+    classification,
+    cone,
+    contact,
+    enumeration,
+    errors,
+    proof_report,
+    rational,
+    states,
+)
+from .certificates import *  # noqa: F403
 from .classification import *  # noqa: F403
 from .cone import *  # noqa: F403
 from .contact import *  # noqa: F403
+from .enumeration import *  # noqa: F403
 from .errors import *  # noqa: F403
+from .proof_report import *  # noqa: F403
 from .rational import *  # noqa: F403
 from .states import *  # noqa: F403
 
 __version__ = "0.1.0"
 
 __all__ = [
+    *certificates.__all__,
     *classification.__all__,
     *cone.__all__,
     *contact.__all__,
+    *enumeration.__all__,
     *errors.__all__,
+    *proof_report.__all__,
     *rational.__all__,
     *states.__all__,
 ]
