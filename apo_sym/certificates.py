@@ -233,7 +233,7 @@ def corroboration_certificate(result: CensusResult) -> Json:
             }
             for c in order
         ],
-        "fewest_contacts": {s.value: result.fewest_contacts[s] for s in State},
+        "fewest_contacts": {s.value: n for s, n in result.fewest_contacts.items()},
     }
 
 
@@ -382,9 +382,14 @@ def verify_corroboration(cert: Json) -> None:
             _check(r["all_rows"] == 0, f"{what}: an impossible candidate was realised")
         if needs_contact_at_infinity(cand) or cand.state is None:
             _check(r["contact_rows"] == 0, f"{what}: realised by contact rows")
+    fewest = cert["fewest_contacts"]
     for state in State:
-        seen = cert["fewest_contacts"][state.value]
-        _check(seen == state_min_contacts(state), f"census: {state.value} seen with {seen} rows")
+        bound = state_min_contacts(state)
+        if bound <= cert["max_rows"]:  # the search grid holds a witness at the bound
+            _check(state.value in fewest, f"census: {state.value} never seen")
+        if state.value in fewest:
+            seen = fewest[state.value]
+            _check(seen == bound, f"census: {state.value} seen with {seen} rows, bound {bound}")
 
 
 def verify_certificates(out_dir: Path) -> list[str]:

@@ -22,7 +22,9 @@ import itertools
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import lru_cache
 from math import comb
+from typing import Any
 
 from .classification import OMEGA_ZERO
 from .cone import Vector, polyhedral_cone
@@ -336,11 +338,16 @@ def type_witnesses(n: int, max_size: int | None = None) -> dict[ConeType, tuple[
     >>> {t.name: len(rows) for t, rows in w.items()}
     {'S': 0, 'A': 1, 'C': 2, 'B': 2, 'D': 3, 'E': 3}
     """
-    size = n + 1 if max_size is None else max_size
+    return dict(_type_witnesses(n, n + 1 if max_size is None else max_size))
+
+
+@lru_cache(maxsize=8)
+def _type_witnesses(n: int, size: int) -> tuple[tuple[ConeType, tuple[Vector, ...]], ...]:
+    # Cached: the search is deterministic, and the command and the tests repeat it.
     found = first_witnesses(
         lambda rows: cone_type_of_rows(rows, n), cone_types(n), search_vectors(n), size
     )
-    return {t: found[t] for t in cone_types(n) if t in found}
+    return tuple((t, found[t]) for t in cone_types(n) if t in found)
 
 
 def _has_contact_normals(rows: Sequence[Vector]) -> bool:
@@ -364,6 +371,13 @@ def pair_witnesses(
     >>> len(rows), len(contacts), len(contacts[State.F])
     (22, 18, 4)
     """
+    by_inv, by_state = _pair_witnesses(max_size)
+    return dict(by_inv), dict(by_state)
+
+
+@lru_cache(maxsize=4)
+def _pair_witnesses(max_size: int) -> tuple[tuple[Any, ...], tuple[Any, ...]]:
+    # Cached: the search is deterministic, and the command and the tests repeat it.
     wanted = {c for c in candidate_invariants() if not impossibility_lemmas(c)}
     states = set(State)
     by_inv: dict[PairInvariants, tuple[Vector, ...]] = {}
@@ -377,8 +391,8 @@ def pair_witnesses(
             by_state.setdefault(inv.state, rows)
     order = {c: i for i, c in enumerate(candidate_invariants())}
     return (
-        dict(sorted(by_inv.items(), key=lambda kv: order.get(kv[0], len(order)))),
-        {s: by_state[s] for s in State if s in by_state},
+        tuple(sorted(by_inv.items(), key=lambda kv: order.get(kv[0], len(order)))),
+        tuple((s, by_state[s]) for s in State if s in by_state),
     )
 
 
@@ -430,6 +444,7 @@ def census(max_rows: int, progress: Progress | None = None) -> CensusResult:
         done += 1
         if progress is not None and (done % 5000 == 0 or done == total):
             progress(done, total)
+    fewest = {s: fewest[s] for s in State if s in fewest}
     return CensusResult(max_rows, done, counts, contact_counts, fewest)
 
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+from .states import State
+
 __all__ = ["render_report"]
 
 Json = Any
@@ -303,7 +305,8 @@ def _corroboration(cert: Json | None) -> list[str]:
         for e in cert["row_sets_per_invariant"]
         if e["all_rows"]
     ]
-    fewest = ", ".join(f"{k} {v}" for k, v in cert["fewest_contacts"].items())
+    seen_states = [s.value for s in State if s.value in cert["fewest_contacts"]]
+    fewest = ", ".join(f"{k} {cert['fewest_contacts'][k]}" for k in seen_states)
     return [
         head,
         text,
