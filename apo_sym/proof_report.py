@@ -102,7 +102,8 @@ by increasing size; each has the fewest rows any cone of its type can have,
 **The translation special cases.**  For pure translations in the plane the rows are the
 contact normals in `R^2`, and any non-zero vector is a normal, so the 6 types of `R^2` are
 exactly the paper's six 2-D translation states S, A, B, C, D, E — the letter of every
-planar state is the type of its `A* ∩ T`.  For a polyhedron translating in space the
+planar state is the type of its `A* ∩ T` (except F, no motion at all, whose translations
+are of type E).  For a polyhedron translating in space the
 rows are its contact normals in `R^3`: the 10 types of `R^3` are the 10 states of 3-D
 translation.  The minimum numbers of contacts are the `min rows` column.
 """
@@ -140,7 +141,8 @@ multiple of `e3`.
 
 *Step 5 (contacts at infinity).*  **Lemma.** If `A*` has a 2-D face `F ⊂ T`, some row is a
 non-zero multiple of `e3`.  *Proof.* Let `I` be the rows vanishing on `F`; the span of a
-face of `{R x ≥ 0}` is `{x : R_I x = 0}`, so `span{r_i : i ∈ I} = T^⊥ = span(e3)`, and `I` is
+face of `{R x ≥ 0}` is `{x : R_I x = 0}` (a point of `F` at which every other row is
+positive has a neighbourhood in that subspace lying in `F`), so `span{r_i : i ∈ I} = T^⊥ = span(e3)`, and `I` is
 not empty because `F` spans `T ≠ R^3`.  Every row in `I` is then a multiple of `e3`.  ∎
 Now if `l_N = 0` (`A* ∩ T` is 2-D) and `l = 1` (`A*` is 2-D), then `span A* = T` and `A*`
 itself is a 2-D face inside `T`; if `l_N = 0`, `r = 1` and `r_N = 0`, every row is a
@@ -176,6 +178,8 @@ outside `L` must span `span K` modulo `L`, which takes at least `r − l` of the
 `m ≥ (l + 1) + (r − l) = r + 1` when `l > 0` and `m ≥ r` when `l = 0`.  ∎
 Each state's witness below (found by a search in a fixed order by increasing size) has
 exactly that many contacts and classifies to its state, so the bound is the minimum.
+(Contacts are counted with repetition; a repeated contact repeats a row, which the bound
+allows for.)
 """
 
 
