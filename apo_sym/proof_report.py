@@ -143,7 +143,8 @@ multiple of `e3`.
 non-zero multiple of `e3`.  *Proof.* Let `I` be the rows vanishing on `F`; the span of a
 face of `{R x ≥ 0}` is `{x : R_I x = 0}` (a point of `F` at which every other row is
 positive has a neighbourhood in that subspace lying in `F`), so
-`span{r_i : i ∈ I} = T^⊥ = span(e3)`, and `I` is not empty because `F` spans `T ≠ R^3`.  Every row in `I` is then a multiple of `e3`.  ∎
+`span{r_i : i ∈ I} = T^⊥ = span(e3)`, and `I` is not empty because `F` spans `T ≠ R^3`.
+Every row in `I` is then a multiple of `e3`.  ∎
 Now if `l_N = 0` (`A* ∩ T` is 2-D) and `l = 1` (`A*` is 2-D), then `span A* = T` and `A*`
 itself is a 2-D face inside `T`; if `l_N = 0`, `r = 1` and `r_N = 0`, every row is a
 multiple of `e3` already (`N = 0`).  These are the 4 "contact at infinity" candidates.  Every
