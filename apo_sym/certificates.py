@@ -105,6 +105,12 @@ def _contacts_json(rows: Sequence[Vector]) -> list[list[str]]:
     return [[rational_str(x) for x in contact_from_row(r).as_list()] for r in rows]
 
 
+def _witness(found: dict[Any, tuple[Vector, ...]], key: Any, what: str) -> tuple[Vector, ...]:
+    if key not in found:
+        raise VerificationError(f"the witness search found no configuration for {what}")
+    return found[key]
+
+
 def theorem_a_certificate() -> Json:
     """Theorem A: every cone type of ``R^2`` and ``R^3`` with a fewest-rows witness.
 
@@ -122,7 +128,7 @@ def theorem_a_certificate() -> Json:
                 "dim": t.dim,
                 "face_dims": list(t.face_dims),
                 "min_rows": t.min_generators,
-                "witness_rows": _rows_json(witnesses[t]),
+                "witness_rows": _rows_json(_witness(witnesses, t, f"cone type {t.name}")),
             }
             for t in cone_types(n)
         ]
@@ -156,14 +162,19 @@ def theorem_b_certificate(
         if lemmas:
             entry["status"] = "impossible"
         else:
-            entry["row_witness"] = _rows_json(row_witnesses[cand])
+            entry["row_witness"] = _rows_json(
+                _witness(row_witnesses, cand, f"candidate {cand.as_list()}")
+            )
             if needs_contact_at_infinity(cand):
                 entry["status"] = "contact at infinity"
             else:
                 entry["status"] = "contact state"
-                entry["state"] = state.value if state is not None else None
-                if state is not None:
-                    entry["contact_witness"] = _contacts_json(contact_witnesses[state])
+                if state is None:
+                    raise VerificationError(f"candidate {cand.as_list()} is in no Table 1 row")
+                entry["state"] = state.value
+                entry["contact_witness"] = _contacts_json(
+                    _witness(contact_witnesses, state, f"state {state.value}")
+                )
         entries.append(entry)
     return {"theorem": "B", "lemmas": LEMMAS, "candidates": entries, "counts": _b_counts(entries)}
 
@@ -192,7 +203,7 @@ def theorem_c_certificate(contact_witnesses: dict[State, tuple[Vector, ...]]) ->
                 "rows_in_lineality": lin + 1 if lin > 0 else 0,
                 "rows_outside_lineality": info.rank - lin,
                 "lower_bound": min_generators(info.rank, lin),
-                "witness": _contacts_json(contact_witnesses[state]),
+                "witness": _contacts_json(_witness(contact_witnesses, state, str(state))),
             }
         )
     return {"theorem": "C", "states": entries}
@@ -213,7 +224,7 @@ def states_certificate(contact_witnesses: dict[State, tuple[Vector, ...]]) -> Js
             "astar_face_dims": list(info.astar_face_dims),
             "t_face_dims": list(info.t_face_dims),
             "min_contacts": state_min_contacts(state),
-            "witness": _contacts_json(contact_witnesses[state]),
+            "witness": _contacts_json(_witness(contact_witnesses, state, str(state))),
         }
         for state, info in STATE_TABLE.items()
     ]

@@ -304,13 +304,10 @@ def first_witnesses(
     wanted: Iterable[object],
     vectors: Sequence[Vector],
     max_size: int,
-    *,
-    accept: Callable[[tuple[Vector, ...]], bool] | None = None,
 ) -> dict[object, tuple[Vector, ...]]:
     """The first subset of *vectors* (by size, then in order) with each wanted key.
 
     Stops as soon as every wanted key has a witness; keys not found are absent.
-    Subsets rejected by *accept* are skipped.
 
     >>> name = lambda rows: cone_type_of_rows(rows, 2).name
     >>> w = first_witnesses(name, "SAB", search_vectors(2), 2)
@@ -322,8 +319,6 @@ def first_witnesses(
     for rows in _subsets(vectors, max_size):
         if not todo:
             break
-        if accept is not None and not accept(rows):
-            continue
         k = key(rows)
         if k in todo:
             found[k] = rows

@@ -251,3 +251,17 @@ def test_proof_script_runs_as_a_program(tmp_path):
         check=True,
     )
     assert "R^2: 6 cone types: S A C B D E" in run.stdout
+
+
+def test_certificates_refuse_a_search_that_found_no_witness():
+    from apo_sym.certificates import states_certificate, theorem_b_certificate
+    from apo_sym.enumeration import pair_witnesses
+
+    by_inv, by_state = pair_witnesses()
+    del by_state[State.F]
+    with pytest.raises(VerificationError, match="found no configuration for F"):
+        states_certificate(by_state)
+    first = next(iter(by_inv))
+    del by_inv[first]
+    with pytest.raises(VerificationError, match=r"no configuration for candidate \[0, 0, 0, 0\]"):
+        theorem_b_certificate(by_inv, pair_witnesses()[1])
