@@ -39,6 +39,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ApoSymError as exc:
         print(f"apo-sym {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # The reader (e.g. `head`) closed the pipe: not an error of ours; silence the flush.
+        sys.stdout = None
+        return 0
     except OSError as exc:
         print(
             f"apo-sym {args.command}: error: {exc.strerror or exc}: {exc.filename}", file=sys.stderr

@@ -20,3 +20,14 @@ def test_module_entry_point_runs():
 def test_unknown_command_exits_non_zero():
     out = subprocess.run([sys.executable, "-m", "apo_sym", "nope"], capture_output=True, text=True)
     assert out.returncode == 2 and "invalid choice" in out.stderr
+
+
+def test_output_into_a_closed_pipe_is_not_an_error():
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "apo_sym", "states"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    proc.stdout.close()  # nobody reads: the first write raises BrokenPipeError
+    _, err = proc.communicate()
+    assert proc.returncode == 0 and b"error" not in err and b"Traceback" not in err
