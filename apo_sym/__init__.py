@@ -5,12 +5,14 @@ The public API is re-exported here from the modules' ``__all__`` lists.
 
 from __future__ import annotations
 
-from . import classification, cone, contact, errors, rational, states
+from . import classification, cone, contact, errors, rational, scene, simulate, states
 from .classification import *  # noqa: F403
 from .cone import *  # noqa: F403
 from .contact import *  # noqa: F403
 from .errors import *  # noqa: F403
 from .rational import *  # noqa: F403
+from .scene import *  # noqa: F403
+from .simulate import *  # noqa: F403
 from .states import *  # noqa: F403
 
 __version__ = "0.1.0"
@@ -21,5 +23,7 @@ __all__ = [
     *contact.__all__,
     *errors.__all__,
     *rational.__all__,
+    *scene.__all__,
+    *simulate.__all__,
     *states.__all__,
 ]
