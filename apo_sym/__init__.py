@@ -5,7 +5,18 @@ The public API is re-exported here from the modules' ``__all__`` lists.
 
 from __future__ import annotations
 
-from . import classification, cone, contact, errors, rational, scene, simulate, states
+from . import (
+    classification,
+    cone,
+    contact,
+    errors,
+    rational,
+    scene,
+    simulate,
+    states,
+    transitions,
+    witness_scenes,
+)
 from .classification import *  # noqa: F403
 from .cone import *  # noqa: F403
 from .contact import *  # noqa: F403
@@ -14,6 +25,8 @@ from .rational import *  # noqa: F403
 from .scene import *  # noqa: F403
 from .simulate import *  # noqa: F403
 from .states import *  # noqa: F403
+from .transitions import *  # noqa: F403
+from .witness_scenes import *  # noqa: F403
 
 __version__ = "0.1.0"
 
@@ -26,4 +39,6 @@ __all__ = [
     *scene.__all__,
     *simulate.__all__,
     *states.__all__,
+    *transitions.__all__,
+    *witness_scenes.__all__,
 ]

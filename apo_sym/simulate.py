@@ -16,9 +16,14 @@ penetration.  :func:`execute` checks the whole **sweep**, not only the end pose:
 * a rotation by θ is sampled at ``N`` equal angle steps, with ``N`` the smallest
   count whose chord error ``r (1 − cos(θ / 2N))`` (``r`` the largest distance of an
   object vertex from the centre) is at most :data:`SWEEP_CHORD_TOL`; the region
-  swept by an edge between consecutive samples is the hull of its two positions.
-  So a penetration is found unless it is shallower than ``SWEEP_CHORD_TOL``
-  everywhere (the hull lies inside the true swept region), and at most
+  swept by an edge between consecutive samples is the hull of its two positions,
+  after splitting the edge at its point nearest the centre (so each piece moves
+  away from the centre monotonically; an edge turning about a point of its own
+  would otherwise sweep a filled bow-tie).  The hull lies inside the true swept
+  region except for a sliver no deeper than ``SWEEP_CHORD_TOL`` at the split
+  point.  So a penetration is found unless it is shallower than
+  ``SWEEP_CHORD_TOL`` everywhere, and a touching contact is mistaken for one only
+  if the environment reaches within ``SWEEP_CHORD_TOL`` of a split point.  At most
   :data:`MAX_SWEEP_SAMPLES` samples are taken (more raises).
 """
 
@@ -55,7 +60,7 @@ __all__ = [
 #: Interior overlap area (scene units²) above which two parts penetrate.
 PENETRATION_AREA_TOL = 1e-9
 #: Largest chord error (scene units) allowed when sampling a rotation's sweep.
-SWEEP_CHORD_TOL = 1e-4
+SWEEP_CHORD_TOL = 1e-5
 #: Upper bound on rotation sweep samples; a motion needing more is refused.
 MAX_SWEEP_SAMPLES = 20000
 
@@ -214,12 +219,38 @@ def _rotation_samples(scene: Scene, motion: Rotation) -> int:
     return n
 
 
+def _split_at_feet(outline: list[tuple[float, float]], centre) -> list[float]:
+    """Edge parameters of the feet of the perpendiculars from *centre* (or -1: none)."""
+    cx, cy = centre
+    feet = []
+    for (ax, ay), (bx, by) in zip(outline, outline[1:] + outline[:1], strict=True):
+        ux, uy = bx - ax, by - ay
+        t = ((cx - ax) * ux + (cy - ay) * uy) / (ux * ux + uy * uy)
+        feet.append(t if 0 < t < 1 else -1.0)
+    return feet
+
+
+def _refined(outline: list[tuple[float, float]], feet: list[float]) -> list[tuple[float, float]]:
+    out = []
+    for (ax, ay), (bx, by), t in zip(outline, outline[1:] + outline[:1], feet, strict=True):
+        out.append((ax, ay))
+        if t > 0:
+            out.append((ax + t * (bx - ax), ay + t * (by - ay)))
+    return out
+
+
 def _swept_region(scene: Scene, motion: Motion) -> Any:
     n = 1 if isinstance(motion, Translation) else _rotation_samples(scene, motion)
     poses = [motion.pose_after(scene.obj.pose, Fraction(k, n) if n > 1 else k) for k in range(n)]
     poses.append(motion.pose_after(scene.obj.pose))
     outlines = [_float_pts(scene.obj.placed(p)) for p in poses]
     pieces = [Polygon(o) for o in outlines]
+    if isinstance(motion, Rotation):
+        # split edges where they pass closest to the centre: each piece then moves
+        # monotonically away from it and the hull of its two positions stays inside
+        # the true sweep (up to the chord error)
+        feet = _split_at_feet(outlines[0], tuple(float(v) for v in motion.centre))
+        outlines = [_refined(o, feet) for o in outlines]
     for before, after in itertools.pairwise(outlines):
         m = len(before)
         for i in range(m):
