@@ -239,8 +239,13 @@ class Part:
         return Polygon([(float(x), float(y)) for x, y in self.world])
 
     def placed(self, pose: Pose) -> Part:
-        """The same polygon at another pose."""
-        return Part(self.name, self.vertices, pose)
+        """The same polygon at another pose (the vertices are not validated again)."""
+        if not isinstance(pose, Pose):
+            raise InvalidGeometryError(f"part {self.name!r}: pose must be a Pose")
+        part = object.__new__(Part)
+        for name, value in (("name", self.name), ("vertices", self.vertices), ("pose", pose)):
+            object.__setattr__(part, name, value)
+        return part
 
 
 def _validated_polygon(name: str, vertices: Any) -> tuple[Point, ...]:

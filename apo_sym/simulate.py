@@ -36,8 +36,9 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+import numpy as np
 import shapely
-from shapely.geometry import MultiPoint, Polygon
+from shapely.geometry import Polygon
 
 from .contact import Contact
 from .errors import InvalidGeometryError, InvalidInputError
@@ -239,11 +240,26 @@ def _refined(outline: list[tuple[float, float]], feet: list[float]) -> list[tupl
     return out
 
 
+def _sample_outlines(scene: Scene, motion: Motion) -> list[list[tuple[float, float]]]:
+    """Float outlines of the object at the sweep samples (start and end included)."""
+    start = _float_pts(scene.obj)
+    end = _float_pts(move(scene, motion).obj)
+    if isinstance(motion, Translation):
+        return [start, end]
+    n = _rotation_samples(scene, motion)
+    cx, cy = (float(v) for v in motion.centre)
+    outlines = [start]
+    for k in range(1, n):
+        a = motion.angle * k / n
+        c, s = math.cos(a), math.sin(a)
+        outlines.append([(cx + c * (x - cx) - s * (y - cy), cy + s * (x - cx) + c * (y - cy))
+                         for x, y in start])  # fmt: skip
+    outlines.append(end)
+    return outlines
+
+
 def _swept_region(scene: Scene, motion: Motion) -> Any:
-    n = 1 if isinstance(motion, Translation) else _rotation_samples(scene, motion)
-    poses = [motion.pose_after(scene.obj.pose, Fraction(k, n) if n > 1 else k) for k in range(n)]
-    poses.append(motion.pose_after(scene.obj.pose))
-    outlines = [_float_pts(scene.obj.placed(p)) for p in poses]
+    outlines = _sample_outlines(scene, motion)
     pieces = [Polygon(o) for o in outlines]
     if isinstance(motion, Rotation):
         # split edges where they pass closest to the centre: each piece then moves
@@ -251,12 +267,12 @@ def _swept_region(scene: Scene, motion: Motion) -> Any:
         # the true sweep (up to the chord error)
         feet = _split_at_feet(outlines[0], tuple(float(v) for v in motion.centre))
         outlines = [_refined(o, feet) for o in outlines]
+    quads = []
     for before, after in itertools.pairwise(outlines):
         m = len(before)
-        for i in range(m):
-            hull = MultiPoint([before[i], before[(i + 1) % m], after[i], after[(i + 1) % m]])
-            pieces.append(hull.convex_hull)
-    return shapely.union_all(pieces)
+        quads += [(before[i], before[(i + 1) % m], after[i], after[(i + 1) % m]) for i in range(m)]
+    hulls = shapely.convex_hull(shapely.multipoints(np.asarray(quads, dtype=float)))
+    return shapely.union_all([*pieces, *hulls])
 
 
 def sweep_penetration_area(scene: Scene, motion: Motion) -> float:

@@ -6,33 +6,7 @@ motions of the model below, and each motion's outcome is classified exactly.
 Edges are stored in the **assembly** direction (the reverse of the motion that
 was executed); the paper names them so ("S-to-A, translate to touch").
 
-Motion model (disassembly direction, the object moves, the environment is fixed)
-------------------------------------------------------------------------------
-M1  *Translations.*  A translation ``d`` in ``A* ∩ T`` keeps the contacts it slides
-    along (``n · d = 0``) and detaches the rest; the target is the state of the
-    kept contacts.  One direction is taken from every face of ``A* ∩ T`` (its
-    generators and their sums).
-M2  *Run-off.*  If every feasible translation is a slide (``A* ∩ T`` a line), the
-    slide goes on until the state changes, which for polygons happens when a
-    sliding contact's vertex runs off the end of its edge.  The slide is carried
-    out on the witness to just past that event and the contacts are detected
-    exactly.  (A hand-over, where the end of an edge-on-edge contact passes from
-    an object vertex to an environment vertex, keeps the state and the slide
-    continues.)
-M3  *Rotations.*  A rotation ``x ∈ A*`` (``ω ≠ 0``) about the centre
-    ``(−vy/ω, vx/ω)`` keeps at most the contact at its centre: a vertex off the
-    centre cannot stay on a straight edge.  Centres are taken at every contact
-    point the cone allows and at the generators of ``A*`` and their sums.  A
-    contact that the rotation keeps closed to first order but that is not at the
-    centre leaves its edge on the side of the centre; the rotation is
-    discarded when that side is inside the other body (exact second-order test,
-    using which body owns the vertex), and when more than one contact sits at
-    the centre (the paper's rule allows one).
-M4  *Gradual decrease.*  Of the outcomes of one state by one kind of motion (T or
-    R), the edges keep those whose target has the largest minimum number of
-    contacts (:data:`MIN_CONTACTS`, the order of Figure 21); outcomes that jump
-    further down are recorded as ``skipped`` and shown on the comparison page.
-    F is excluded (it allows no motion).
+The motion model is stated in :data:`MOTION_MODEL` (rules M1–M5).
 
 Every edge carries the witnesses that produced it: the scene, the exact
 disassembly motion and the contacts before and after.  :func:`validate_graph`
@@ -66,6 +40,7 @@ __all__ = [
     "DETACH_STEP",
     "MAX_SLIDE_EVENTS",
     "MIN_CONTACTS",
+    "MOTION_MODEL",
     "ROTATION_HALF_TAN",
     "RUN_OFF_OVERSHOOT",
     "EdgeStep",
@@ -81,6 +56,38 @@ __all__ = [
     "write_graphml",
     "write_transitions_json",
 ]
+
+#: The motion model the graph is derived from (disassembly direction; the object
+#: moves, the environment is fixed).
+MOTION_MODEL = """\
+M1  *Translations.*  A translation ``d`` in ``A* ∩ T`` keeps the contacts it slides
+    along (``n · d = 0``) and detaches the rest; the target is the state of the
+    kept contacts.  One direction is taken from every face of ``A* ∩ T`` (its
+    generators and their sums).
+M2  *Run-off.*  If every feasible translation is a slide (``A* ∩ T`` a line), the
+    slide goes on until the state changes, which for polygons happens when a
+    sliding contact's vertex runs off the end of its edge.  The slide is carried
+    out on the witness to just past that event and the contacts are detected
+    exactly.  (A hand-over, where the end of an edge-on-edge contact passes from
+    an object vertex to an environment vertex, keeps the state and the slide
+    continues.)
+M3  *Rotations.*  A rotation ``x ∈ A*`` (``ω ≠ 0``) about the centre
+    ``(−vy/ω, vx/ω)`` keeps at most the contact at its centre: a vertex off the
+    centre cannot stay on a straight edge.  Centres are taken at every contact
+    point the cone allows and at the generators of ``A*`` and their sums.  A
+    contact that the rotation keeps closed to first order but that is not at the
+    centre leaves its edge on the side of the centre; the rotation is
+    discarded when that side is inside the other body (exact second-order test,
+    using which body owns the vertex), and when more than one contact sits at
+    the centre (the paper's rule allows one).
+M4  *Gradual decrease.*  Of the outcomes of one state by one kind of motion (T or
+    R), the edges keep those whose target has the largest minimum number of
+    contacts (:data:`MIN_CONTACTS`, the order of Figure 21); outcomes that jump
+    further down are recorded as ``skipped`` and shown on the comparison page.
+    F is excluded (it allows no motion).
+M5  *Blocking.*  A motion whose sweep runs into the environment in the simulator
+    (:func:`~apo_sym.execute`) is no transition; it is recorded as ``blocked``.
+"""
 
 #: Minimum number of contacts realising each state: the levels of Figure 21.
 MIN_CONTACTS: dict[State, int] = {
@@ -155,7 +162,7 @@ def _combinations(rays: Sequence[Vec3], lines: Sequence[Vec3]) -> list[Vec3]:
     for the small cones met here (at most a few generators)."""
     out: list[Vec3] = []
     for ray_mask in itertools.product((0, 1), repeat=len(rays)):
-        for line_signs in itertools.product((-1, 0, 1), repeat=len(lines)):
+        for line_signs in itertools.product((0, 1, -1), repeat=len(lines)):
             v = [Fraction(0)] * 3
             for k, g in zip(ray_mask, rays, strict=True):
                 v = [a + k * b for a, b in zip(v, g, strict=True)]
@@ -576,7 +583,7 @@ def _contacts_json(contacts: Iterable[Contact]) -> list[list[str]]:
 
 def _sorted_edges(graph: nx.MultiDiGraph):
     def key(e):
-        return (e[2], int(graph.edges[e]["macro"][1:]))
+        return (e[2] == "R", int(graph.edges[e]["macro"][1:]))
 
     return sorted(graph.edges(keys=True), key=key)
 

@@ -1,0 +1,241 @@
+"""The derived transition graph: properties, validation by execution, paths, export."""
+
+from __future__ import annotations
+
+import itertools
+import json
+from fractions import Fraction
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from apo_sym import (
+    MIN_CONTACTS,
+    InvalidInputError,
+    State,
+    VerificationError,
+    assembly_path,
+    classify,
+    disassembly_path,
+    merged_nodes,
+    outcomes,
+    parse_rational,
+    to_dot,
+    transition_graph,
+    validate_graph,
+    write_graphml,
+    write_transitions_json,
+)
+from apo_sym.simulate import penetration_area
+from apo_sym.witness_scenes import (
+    WITNESS_SCENES,
+    WitnessScene,
+    place_scene,
+    sampled_witness_scenes,
+)
+
+
+@pytest.fixture(scope="module")
+def graph():
+    return transition_graph(samples=0)
+
+
+def edge_set(g):
+    return {(u, v, k) for u, v, k in g.edges(keys=True)}
+
+
+# --- witness scenes --------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("state", list(WITNESS_SCENES), ids=lambda s: s.value)
+def test_witness_scenes_realise_their_state_minimally_without_penetration(state):
+    for w in WITNESS_SCENES[state]:
+        contacts = w.scene.contacts()
+        assert w.scene.exact and classify(contacts).state is state, w.name
+        assert len(contacts) == MIN_CONTACTS[state], w.name  # Figure 21's minimum
+        assert penetration_area(w.scene) == 0
+
+
+def test_every_state_but_F_has_a_witness_and_F_is_excluded():
+    assert set(WITNESS_SCENES) == set(State) - {State.F}
+
+
+def test_sampled_scenes_are_rigidly_moved_copies():
+    rng = np.random.default_rng(5)
+    samples = sampled_witness_scenes(State.C2, rng, 2)
+    assert len(samples) == 2 * len(WITNESS_SCENES[State.C2])
+    for w in samples:
+        assert w.scene.exact and classify(w.scene.contacts()).state is State.C2
+    with pytest.raises(InvalidInputError, match=r"numpy\.random\.Generator"):
+        sampled_witness_scenes(State.A, 0)
+    with pytest.raises(InvalidInputError, match="no witness scenes for state F"):
+        sampled_witness_scenes(State.F, rng)
+
+
+def test_a_mislabelled_witness_is_refused():
+    w = WITNESS_SCENES[State.A][0]
+    with pytest.raises(VerificationError, match="realises A, not B"):
+        outcomes(WitnessScene("wrong", State.B, w.scene))
+
+
+# --- graph properties -------------------------------------------------------------------
+
+
+def test_nodes_are_the_17_states_with_their_levels(graph):
+    assert set(graph.nodes) == set(State) - {State.F}
+    assert all(graph.nodes[s]["min_contacts"] == MIN_CONTACTS[s] for s in graph.nodes)
+
+
+def test_labels_are_contiguous_and_edges_typed(graph):
+    for motion in ("T", "R"):
+        labels = sorted(
+            int(d["macro"][1:]) for _, _, k, d in graph.edges(keys=True, data=True) if k == motion
+        )
+        assert labels == list(range(1, len(labels) + 1))
+    for _, _, k, d in graph.edges(keys=True, data=True):
+        assert d["motion"] == k and d["witnesses"]
+        assert all(o.motion == k for o in d["witnesses"])
+
+
+def test_known_edges_of_the_paper(graph):
+    assert graph.edges[State.S, State.A, "T"]["macro"] == "T1"
+    assert graph.edges[State.S, State.A, "R"]["macro"] == "R1"
+    assert graph.has_edge(State.S, State.A1, "T")  # the L-shaped part
+    assert graph.has_edge(State.S, State.E, "R")  # part 3
+    assert [s.macro[0] for s in disassembly_path(graph, State.A1, State.S)] == ["T"]
+
+
+def test_assembly_edges_add_contacts_and_rotations_start_from_A_or_S(graph):
+    for u, v, k in graph.edges(keys=True):
+        assert MIN_CONTACTS[u] < MIN_CONTACTS[v]
+        if k == "R":
+            assert u in (State.A, State.S)
+
+
+def test_gradual_rule_keeps_the_highest_level_per_state_and_motion(graph):
+    kept = {}
+    for u, v, k in graph.edges(keys=True):
+        kept.setdefault((v, k), set()).add(MIN_CONTACTS[u])
+    assert all(len(levels) == 1 for levels in kept.values())
+    for o in graph.graph["skipped"]:
+        assert MIN_CONTACTS[o.target] < next(iter(kept[(o.source, o.motion)]))
+
+
+def test_rotation_counts_match_the_paper_after_merging_E_E1_E2(graph):
+    groups = merged_nodes(graph)
+    assert (State.E, State.E1, State.E2) in groups
+    rotations = {(u, v) for u, v, k in graph.edges(keys=True) if k == "R"}
+    merged = {(u, State.E if v in (State.E1, State.E2) else v) for u, v in rotations}
+    assert len(merged) == 12
+    # C1 and D1 have no rotation at all: their A* lies in T
+    assert not any(k == "R" for _, _, k in graph.in_edges([State.C1, State.D1], keys=True))
+
+
+def test_sampled_witnesses_give_the_same_edges():
+    assert edge_set(transition_graph(samples=1)) == edge_set(transition_graph(samples=0))
+
+
+def test_rigid_motion_of_a_witness_keeps_its_outcomes():
+    from apo_sym.scene import Pose
+
+    w = WITNESS_SCENES[State.D][0]
+    pose = Pose(Fraction(3), Fraction(-1, 2), 0, Fraction(5, 13), Fraction(12, 13))
+    moved = WitnessScene("moved", State.D, place_scene(w.scene, pose))
+
+    def summary(ws):
+        return sorted({(o.motion, o.kind, o.target.value) for o in outcomes(ws)})
+
+    assert summary(moved) == summary(w)
+
+
+def test_bad_arguments():
+    with pytest.raises(InvalidInputError, match="non-negative int"):
+        transition_graph(samples=-1)
+
+
+# --- validation by execution -------------------------------------------------------------
+
+
+def test_every_edge_is_validated_by_execution(graph):
+    records = validate_graph(graph)
+    assert {r.edge for r in records} == edge_set(graph)
+    assert all(r.ok for r in records)
+    assert all(r.contacts_after <= 1 for r in records if r.edge[2] == "R")
+
+
+def test_validation_reports_a_wrong_edge(graph):
+    bad = nx.MultiDiGraph(graph)
+    data = dict(bad.edges[State.S, State.A, "T"])
+    bad.add_edge(State.S, State.B, key="T", **data)  # claims S -> B from A's witness
+    with pytest.raises(VerificationError, match="edge executions failed"):
+        validate_graph(bad)
+    records = validate_graph(bad, strict=False)
+    assert [r.edge for r in records if not r.ok] == [(State.S, State.B, "T")] * len(
+        data["witnesses"]
+    )
+
+
+# --- paths ------------------------------------------------------------------------------
+
+
+def test_assembly_path_prefers_translations(graph):
+    (step,) = assembly_path(graph, "S", "A")
+    assert (step.motion, step.macro) == ("T", "T1")
+    path = assembly_path(graph, State.S, State.D1)
+    assert path[0].source is State.S and path[-1].target is State.D1
+    assert all(graph.has_edge(s.source, s.target, s.motion) for s in path)
+    for a, b in itertools.pairwise(path):
+        assert a.target is b.source
+
+
+def test_path_to_a_rotation_only_state(graph):
+    assert [s.macro for s in assembly_path(graph, State.S, State.E)] == [
+        graph.edges[State.S, State.E, "R"]["macro"]
+    ]
+
+
+def test_path_errors(graph):
+    with pytest.raises(InvalidInputError, match="no assembly path from A to S"):
+        assembly_path(graph, State.A, State.S)
+    with pytest.raises(InvalidInputError, match="must be a state name"):
+        assembly_path(graph, "Q", "S")
+    with pytest.raises(InvalidInputError, match="F is not in the transition graph"):
+        assembly_path(graph, State.S, State.F)
+
+
+# --- export -----------------------------------------------------------------------------
+
+
+def test_transitions_json_format(graph, tmp_path):
+    path = write_transitions_json(tmp_path / "out", graph)
+    assert path == tmp_path / "out" / "transitions.json"
+    records = json.loads(path.read_text())
+    assert len(records) == graph.number_of_edges()
+    for r in records:
+        assert {"source", "target", "motion", "macro", "witness"} <= set(r)
+        assert (
+            graph.edges[State(r["source"]), State(r["target"]), r["motion"]]["macro"] == r["macro"]
+        )
+        contacts = [((parse_rational(a), parse_rational(b)), (parse_rational(c), parse_rational(d)))
+                    for a, b, c, d in r["witness"]]  # fmt: skip
+        assert classify(contacts).name == r["target"]
+        after = [
+            ((parse_rational(a), parse_rational(b)), (parse_rational(c), parse_rational(d)))
+            for a, b, c, d in r["witness_after"]
+        ]
+        assert classify(after).name == r["source"]
+    motions = [r["motion"] for r in records]
+    assert motions == sorted(motions, key=lambda m: m == "R")  # T edges first
+    again = write_transitions_json(tmp_path / "again", graph)
+    assert again.read_bytes() == path.read_bytes()
+
+
+def test_graphml_and_dot(graph, tmp_path):
+    back = nx.read_graphml(write_graphml(graph, tmp_path / "g.graphml"))
+    assert back.number_of_edges() == graph.number_of_edges()
+    assert back.number_of_nodes() == 17
+    dot = to_dot(graph)
+    for _, _, d in graph.edges(data=True):
+        assert f'label="{d["macro"]}"' in dot
+    assert dot.count("->") == graph.number_of_edges()
