@@ -10,10 +10,12 @@ from . import (
     cone,
     contact,
     errors,
+    macros,
     rational,
     scene,
     simulate,
     states,
+    transition_page,
     transitions,
     witness_scenes,
 )
@@ -21,10 +23,12 @@ from .classification import *  # noqa: F403
 from .cone import *  # noqa: F403
 from .contact import *  # noqa: F403
 from .errors import *  # noqa: F403
+from .macros import *  # noqa: F403
 from .rational import *  # noqa: F403
 from .scene import *  # noqa: F403
 from .simulate import *  # noqa: F403
 from .states import *  # noqa: F403
+from .transition_page import *  # noqa: F403
 from .transitions import *  # noqa: F403
 from .witness_scenes import *  # noqa: F403
 
@@ -35,10 +39,12 @@ __all__ = [
     *cone.__all__,
     *contact.__all__,
     *errors.__all__,
+    *macros.__all__,
     *rational.__all__,
     *scene.__all__,
     *simulate.__all__,
     *states.__all__,
+    *transition_page.__all__,
     *transitions.__all__,
     *witness_scenes.__all__,
 ]

@@ -46,7 +46,7 @@ __all__ = [
     "TranslationMacro",
     "macro_for_edge",
     "macro_from_outcome",
-    "macros",
+    "macro_table",
     "procedure_graph",
 ]
 
@@ -211,7 +211,7 @@ def _order(m: Macro) -> tuple[str, int]:
     return (m.motion == "R", int(m.label[1:]))
 
 
-def macros(graph: nx.MultiDiGraph) -> list[Macro]:
+def macro_table(graph: nx.MultiDiGraph) -> list[Macro]:
     """Every edge's macro, translations first, in label order."""
     out = [macro_from_outcome(d["macro"], d["witnesses"][0]) for _, _, d in graph.edges(data=True)]
     return sorted(out, key=_order)

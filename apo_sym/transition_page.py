@@ -15,7 +15,7 @@ from collections.abc import Iterable
 
 import networkx as nx
 
-from .macros import RotationMacro, macros
+from .macros import RotationMacro, macro_table
 from .rational import rational_str
 from .states import State
 from .transitions import (
@@ -165,7 +165,7 @@ def _macro_table(graph) -> list[str]:
         "| macro | description | parameters (witness) | force control |",
         "|---|---|---|---|",
     ]
-    for m in macros(graph):
+    for m in macro_table(graph):
         pose = m.final_position
         final = f"final pose ({rational_str(pose.x)}, {rational_str(pose.y)}, θ={pose.theta:.4f})"
         if isinstance(m, RotationMacro):

@@ -9,7 +9,7 @@ from apo_sym.macros import (
     RotationMacro,
     TranslationMacro,
     macro_for_edge,
-    macros,
+    macro_table,
     procedure_graph,
 )
 from apo_sym.simulate import Rotation, Translation, execute, move
@@ -22,7 +22,7 @@ def graph():
 
 
 def test_one_macro_per_edge_with_its_parameters(graph):
-    ms = macros(graph)
+    ms = macro_table(graph)
     assert [m.label for m in ms] == sorted(
         (d["macro"] for _, _, d in graph.edges(data=True)), key=lambda s: (s[0] == "R", int(s[1:]))
     )

@@ -239,3 +239,44 @@ def test_graphml_and_dot(graph, tmp_path):
     for _, _, d in graph.edges(data=True):
         assert f'label="{d["macro"]}"' in dot
     assert dot.count("->") == graph.number_of_edges()
+
+
+# --- the classifier's kinematics on every witness polygon --------------------------------
+
+EPS = Fraction(1, 50)
+
+
+def _small_motion(twist):
+    from apo_sym.simulate import Rotation, Translation
+
+    vx, vy, w = (Fraction(v) for v in twist)
+    if w == 0:
+        return Translation((EPS * vx, EPS * vy))
+    return Rotation((-vy / w, vx / w), EPS * w / 2)
+
+
+@pytest.mark.parametrize("state", list(WITNESS_SCENES), ids=lambda s: s.value)
+def test_feasible_twists_do_not_penetrate_infeasible_ones_do(state):
+    from apo_sym.simulate import execute
+
+    rng = np.random.default_rng(list(State).index(state))
+    w = WITNESS_SCENES[state][0]
+    cls = classify(w.scene.contacts())
+    rows = [c.row for c in cls.contacts]
+    interior = tuple(sum(g[i] for g in cls.astar.rays) for i in range(3))
+    twists = [tuple(-x for x in g) for g in cls.astar.rays]  # outside the cone
+    twists += [interior] + [tuple(int(x) for x in rng.integers(-2, 3, 3)) for _ in range(12)]
+    seen = {"feasible": 0, "infeasible": 0}
+    for twist in twists:
+        if not any(twist):
+            continue
+        values = [sum(r[i] * twist[i] for i in range(3)) for r in rows]
+        if rows and all(v > 0 for v in values):
+            assert not execute(w.scene, _small_motion(twist)).penetrates, twist
+            seen["feasible"] += 1
+        elif any(v < 0 for v in values):
+            assert execute(w.scene, _small_motion(twist)).penetrates, twist
+            seen["infeasible"] += 1
+    assert seen["infeasible"] >= 1 or state is State.S
+    if cls.astar.dim == 3 and rows:  # a solid cone has strictly feasible twists
+        assert seen["feasible"] >= 1
