@@ -181,8 +181,8 @@ def _max_norm_unit(v: Sequence[Fraction]) -> tuple[Fraction, Fraction]:
 # --- M1, M2: translations --------------------------------------------------------------
 
 
-def _leave_time(d: DetectedContact, scene: Scene, direction: Sequence[Fraction]) -> Fraction:
-    """Distance along *direction* at which the contact's vertex leaves its edge."""
+def _leave_time(d: DetectedContact, scene: Scene, direction: Sequence[Fraction]) -> Fraction | None:
+    """Distance along *direction* at which the contact's vertex leaves its edge (None: never)."""
     parts = {p.name: p for p in (scene.obj, *scene.environment)}
     edge_body = parts[d.edge_part].world
     a, b = edge_body[d.edge_index], edge_body[(d.edge_index + 1) % len(edge_body)]
@@ -190,6 +190,8 @@ def _leave_time(d: DetectedContact, scene: Scene, direction: Sequence[Fraction])
     u = (b[0] - a[0], b[1] - a[1])
     t0 = _dot((d.contact.point[0] - a[0], d.contact.point[1] - a[1]), u) / _dot(u, u)
     rate = sign * _dot(direction, u) / _dot(u, u)
+    if rate == 0:  # the edge is not along the slide: the vertex does not move along it
+        return None
     return (1 - t0) / rate if rate > 0 else -t0 / rate
 
 
@@ -197,7 +199,13 @@ def _run_off(scene: Scene, state: State, direction: tuple[Fraction, Fraction]):
     """Slide along *direction* until the state changes: the exact finite slide, or None."""
     position, total = scene, Fraction(0)
     for _ in range(MAX_SLIDE_EVENTS):
-        times = sorted({_leave_time(d, position, direction) for d in position.detected()})
+        times = sorted(
+            {
+                t
+                for d in position.detected()
+                if (t := _leave_time(d, position, direction)) is not None
+            }
+        )
         if not times:
             return None
         first = times[0]
@@ -449,8 +457,6 @@ class Validation:
     def ok(self) -> bool:
         """Sweep clear, target reached, rotations keep at most one contact, reversible."""
         u, v, motion = self.edge
-        from .simulate import PENETRATION_AREA_TOL
-
         return (
             self.penetration <= PENETRATION_AREA_TOL
             and self.state_after is u
