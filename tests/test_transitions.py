@@ -280,3 +280,49 @@ def test_feasible_twists_do_not_penetrate_infeasible_ones_do(state):
     assert seen["infeasible"] >= 1 or state is State.S
     if cls.astar.dim == 3 and rows:  # a solid cone has strictly feasible twists
         assert seen["feasible"] >= 1
+
+
+# --- the motion model's rules, checked against the simulator -----------------------------
+
+
+def test_run_off_continues_through_an_edge_on_edge_hand_over():
+    from apo_sym.scene import Part, Scene
+
+    block = Part("block", [(0, 0), (2, 0), (2, 1), (0, 1)])
+    table = Part("table", [(-1, -1), (3, -1), (3, 0), (-1, 0)])
+    tooth = Part("tooth", [(Fraction(3, 2), 1), (2, 2), (1, 2)])
+    w = WitnessScene("block on a short table under a tooth", State.C1, Scene(block, (table, tooth)))
+    (right,) = [o for o in outcomes(w) if o.kind == "run-off" and o.finite.vector[0] > 0]
+    # at x = 1 the bottom contact hands over from the block's corner to the table's corner
+    # (still C1); the tooth runs off at x = 3/2 and leaves the block flat on the table
+    assert 1 < Fraction(3, 2) < right.finite.vector[0] <= Fraction(3, 2) + 1
+    assert right.target is State.A1 and not right.blocked
+
+
+@pytest.mark.parametrize("state", list(WITNESS_SCENES), ids=lambda s: s.value)
+def test_second_order_rule_agrees_with_execution(state):
+    """M3's exact second-order test predicts whether a rotation about a contact penetrates."""
+    from apo_sym.simulate import Rotation, execute
+    from apo_sym.transitions import ROTATION_HALF_TAN, _second_order_ok
+
+    checked = 0
+    for w in WITNESS_SCENES[state]:
+        detected = w.scene.detected()
+        cls = classify([d.contact for d in detected])
+        rows = [d.contact.row for d in detected]
+        for centre in {d.contact.point for d in detected}:
+            for sense in (1, -1):
+                x = (sense * centre[1], -sense * centre[0], Fraction(sense))
+                if not cls.astar.contains(x):
+                    continue
+                tight = [
+                    d
+                    for d, r in zip(detected, rows, strict=True)
+                    if sum(a * b for a, b in zip(r, x, strict=True)) == 0
+                    and d.contact.point != centre
+                ]
+                predicted_free = all(_second_order_ok(d, centre) for d in tight)
+                run = execute(w.scene, Rotation(centre, sense * ROTATION_HALF_TAN))
+                assert run.penetrates is not predicted_free, (w.name, centre, sense)
+                checked += 1
+    assert checked or state in (State.S, State.C1, State.D1, State.E, State.E1, State.E2)
