@@ -36,6 +36,7 @@ Contact rules (normals point from the environment into the object):
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
 from collections.abc import Iterable, Sequence
@@ -225,7 +226,7 @@ class Part:
         """True when the world coordinates are exact."""
         return self.pose.is_exact and isinstance(self.vertices[0][0], Fraction)
 
-    @property
+    @functools.cached_property
     def world(self) -> tuple[Point, ...]:
         """Vertices in world coordinates, counter-clockwise."""
         pts = [self.pose.apply(v) for v in self.vertices]
@@ -404,7 +405,12 @@ def _vertex_edge_contacts(
         outward = (b[1] - a[1], a[0] - b[0])  # right-hand normal of a CCW edge
         # normal from environment into object; the vertex body lies on sign·normal side
         normal, sign = (outward, 1) if owner == "object" else ((-outward[0], -outward[1]), -1)
+        lo_x, hi_x = min(a[0], b[0]), max(a[0], b[0])
+        lo_y, hi_y = min(a[1], b[1]), max(a[1], b[1])
+        slack = 0 if exact else CONTACT_DISTANCE_TOL
         for i, v in enumerate(vs):
+            if not (lo_x - slack <= v[0] <= hi_x + slack and lo_y - slack <= v[1] <= hi_y + slack):
+                continue  # outside the edge's bounding box: cannot touch it
             if not _touches(v, a, b, exact):
                 continue
             if not _on_side(v, (vs[i - 1], vs[(i + 1) % len(vs)]), normal, sign, exact):

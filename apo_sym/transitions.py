@@ -220,11 +220,14 @@ def _run_off(scene: Scene, state: State, direction: tuple[Fraction, Fraction]):
 
 def _translation_outcomes(w: WitnessScene, contacts, cls) -> list[Outcome]:
     rows = [c.row for c in contacts]
-    out = []
+    out, done = [], set()  # kept sets already reached by an unblocked motion
     for v in _combinations(cls.translations.rays, cls.translations.lines):
         direction = _max_norm_unit(v)
         values = [_dot(r, v) for r in rows]
         kept = [c for c, x in zip(contacts, values, strict=True) if x == 0]
+        key = tuple(x == 0 for x in values) if len(kept) < len(contacts) else direction
+        if key in done:
+            continue
         if len(kept) < len(contacts):
             finite = Translation((DETACH_STEP * direction[0], DETACH_STEP * direction[1]))
             kind = "detach"
@@ -237,6 +240,8 @@ def _translation_outcomes(w: WitnessScene, contacts, cls) -> list[Outcome]:
             continue  # a slide inside a state that also has detaching translations
         result = execute(w.scene, finite)
         target = classify(result.contacts).state
+        if not result.penetrates:
+            done.add(key)
         if target is not cls.state:
             twist = (v[0], v[1], Fraction(0))
             out.append(
@@ -282,12 +287,15 @@ def _rotation_outcomes(w: WitnessScene, detected, contacts, cls) -> list[Outcome
         if not all(_second_order_ok(detected[i], centre) for i in tight if i not in at_centre):
             continue
         sense = 1 if x[2] > 0 else -1
+        key = (tuple(at_centre), sense)  # the model's outcome: what is kept, which way
+        if key in seen:
+            continue
         finite = Rotation(centre, sense * ROTATION_HALF_TAN)
         result = execute(w.scene, finite)
         target = classify(result.contacts).state
-        key = (target, tuple(at_centre), sense)
-        if target is not cls.state and key not in seen:
+        if not result.penetrates:
             seen.add(key)
+        if target is not cls.state:
             out.append(
                 Outcome(
                     w, cls.state, target, "R", "rotate", x, finite, contacts,
@@ -353,7 +361,6 @@ def _label_order(edge: tuple[State, State]) -> tuple[int, int, int, int]:
     return (MIN_CONTACTS[v], _ORDER[v], MIN_CONTACTS[u], _ORDER[u])
 
 
-@functools.lru_cache(maxsize=8)
 def transition_graph(samples: int = 1, seed: int = 0) -> nx.MultiDiGraph:
     """Derive the transition graph (assembly direction) from the witness scenes.
 
@@ -382,8 +389,15 @@ def transition_graph(samples: int = 1, seed: int = 0) -> nx.MultiDiGraph:
     >>> g.edges[State.S, State.A, "T"]["macro"], g.edges[State.S, State.A, "R"]["macro"]
     ('T1', 'R1')
     """
-    if not isinstance(samples, int) or samples < 0:
+    if not isinstance(samples, int) or isinstance(samples, bool) or samples < 0:
         raise InvalidInputError(f"samples must be a non-negative int, got {samples!r}")
+    if not isinstance(seed, int) or isinstance(seed, bool):
+        raise InvalidInputError(f"seed must be an int, got {seed!r}")
+    return _derived_graph(samples, seed)
+
+
+@functools.lru_cache(maxsize=8)
+def _derived_graph(samples: int, seed: int) -> nx.MultiDiGraph:
     found = [o for w in _witness_pool(samples, seed) for o in outcomes(w)]
     blocked = tuple(o for o in found if o.blocked)
     kept, skipped = _gradual([o for o in found if not o.blocked])

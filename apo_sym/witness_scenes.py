@@ -7,7 +7,15 @@ are exact and classify exactly.  :data:`WITNESS_SCENES` holds one or more
 minimal scenes per state (F is left out, as in the transition graph); a state
 gets a second scene where the geometry offers a different way out (which
 contact runs off its edge first, a pair of contacts made by object vertices
-rather than by an environment tooth).  :func:`sampled_witness_scenes` places
+rather than by an environment tooth).  The principle: a state whose feasible
+translations keep two opposed contacts on one normal line (C, D, C2, D2) has a
+scene where that pair is pinched between object vertices and one where an
+environment tooth makes one of them, because a slide keeps such a pair on one
+line only in the first case; and a state whose translations are all slides has
+scenes in which each role of sliding contact (alone on its side, one of two on
+one side, a member of an opposed pair) runs off its edge first wherever that can
+lead to a different state.  Coincident events (two contacts running off at the
+same instant) are avoided.  :func:`sampled_witness_scenes` places
 the catalogue at random exact rigid poses, so everything derived from it can be
 checked for invariance.
 
@@ -81,7 +89,7 @@ def _e_scene(extra: Sequence[Part] = ()) -> Scene:
 
 
 DIAMOND = Part("diamond", [(0, 0), (2, 1), (0, 2), (-2, F(3, 2))])
-CEILING = _box("ceiling", -20, 2, 20, 4)
+CEILING = _box("ceiling", -10, 2, 10, 4)  # shorter than the floor: no coincident run-off
 
 
 def _diamond_e2() -> Scene:
@@ -108,6 +116,15 @@ def _shelf_c2() -> Scene:
 def _pentagon_d2() -> Scene:
     obj = Part("pentagon", [(0, 0), (2, 1), (0, 2), (-2, F(3, 2)), (-2, F(1, 2))])
     return Scene(obj, (FLOOR, CEILING, _box("left wall", -4, F(1, 4), -2, F(7, 4))))
+
+
+def _hexagon_d2() -> Scene:
+    obj = Part(
+        "hexagon",
+        [(0, 0), (2, 1), (1, 2), (-1, 2), (-2, F(3, 2)), (-2, F(1, 2))],
+    )
+    wall = _box("left wall", -4, F(1, 4), -2, F(7, 4))
+    return Scene(obj, (FLOOR, _tooth(0, name="tooth at x=0"), wall))
 
 
 CORNER = Part("corner", [(-2, -2), (20, -2), (20, 0), (0, 0), (0, 20), (-2, 20)])
@@ -166,7 +183,10 @@ def _catalogue() -> dict[State, tuple[WitnessScene, ...]]:
             )
         ],
         State.E2: [("diamond jammed between walls at two heights", _diamond_e2())],
-        State.D2: [("pentagon flat against a wall, floor and ceiling", _pentagon_d2())],
+        State.D2: [
+            ("pentagon flat against a wall, floor and ceiling", _pentagon_d2()),
+            ("hexagon flat against a wall under a tooth", _hexagon_d2()),
+        ],
         State.E3: [("triangle against a wall, a floor and a slope", _e3_scene())],
         State.D3: [
             (

@@ -152,6 +152,8 @@ def test_rigid_motion_of_a_witness_keeps_its_outcomes():
 def test_bad_arguments():
     with pytest.raises(InvalidInputError, match="non-negative int"):
         transition_graph(samples=-1)
+    with pytest.raises(InvalidInputError, match="seed must be an int"):
+        transition_graph(seed=0.5)
 
 
 # --- validation by execution -------------------------------------------------------------
@@ -165,15 +167,15 @@ def test_every_edge_is_validated_by_execution(graph):
 
 
 def test_validation_reports_a_wrong_edge(graph):
-    bad = nx.MultiDiGraph(graph)
-    data = dict(bad.edges[State.S, State.A, "T"])
-    bad.add_edge(State.S, State.B, key="T", **data)  # claims S -> B from A's witness
+    data = dict(graph.edges[State.S, State.A, "T"])
+    bad = nx.MultiDiGraph()
+    bad.add_edge(State.S, State.A, key="T", **data)
+    bad.add_edge(State.S, State.B, key="T", **data)  # claims S -> B from A's witnesses
     with pytest.raises(VerificationError, match="edge executions failed"):
         validate_graph(bad)
     records = validate_graph(bad, strict=False)
-    assert [r.edge for r in records if not r.ok] == [(State.S, State.B, "T")] * len(
-        data["witnesses"]
-    )
+    assert {r.edge for r in records if not r.ok} == {(State.S, State.B, "T")}
+    assert all(r.ok for r in records if r.edge[1] is State.A)
 
 
 # --- paths ------------------------------------------------------------------------------
