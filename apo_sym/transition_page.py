@@ -249,8 +249,8 @@ def _differences(graph, merged) -> list[str]:
         "opposed contacts on one normal line (C) stay on one line while sliding only if both "
         "vertices move with the object (a part pinched between floor and ceiling). When one "
         "of them is an environment vertex (a tooth pressing on the part), the slide moves the "
-        "other contact point away and the pair becomes C3. This is why the tooth scenes of "
-        "D, C2 and C1 slide into C3 while the pinched scenes of D and C2 slide into C.",
+        "other contact point away and the pair becomes C3. This is why, in the edge table, "
+        "the same state reaches C3 from its tooth scene and C from its pinched scene.",
         "* **Merged nodes.** The paper draws (C, C1), (D, D1), (E, E1, E2) as single nodes; "
         "the table above lists each member's derived edges. C1 and D1 allow no rotation "
         "at all (their `A*` lies in `T`), so they cannot share the rotation edges of C and D; "

@@ -128,6 +128,10 @@ def test_rotation_counts_match_the_paper_after_merging_E_E1_E2(graph):
     rotations = {(u, v) for u, v, k in graph.edges(keys=True) if k == "R"}
     merged = {(u, State.E if v in (State.E1, State.E2) else v) for u, v in rotations}
     assert len(merged) == 12
+    # one rotation edge per state reached by rotation, from A where a contact can stay
+    for s in graph.nodes:
+        sources = [u for u, _, k in graph.in_edges(s, keys=True) if k == "R"]
+        assert len(sources) <= 1
     # C1 and D1 have no rotation at all: their A* lies in T
     assert not any(k == "R" for _, _, k in graph.in_edges([State.C1, State.D1], keys=True))
 
