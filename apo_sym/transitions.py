@@ -619,12 +619,21 @@ def write_transitions_json(
     ``witness_after`` (the contacts after it, realising ``source``) and
     ``witness_scene`` (the scene's name).  T edges come first, then R, in label order.
 
+    The graph is validated by execution first (:func:`validate_graph`); nothing is
+    written if any witness fails.
+
     Returns
     -------
     pathlib.Path
         The file written.
+
+    Raises
+    ------
+    VerificationError
+        When a witness execution fails.
     """
     graph = transition_graph() if graph is None else graph
+    validate_graph(graph)
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     records = []
