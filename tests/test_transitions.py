@@ -332,3 +332,11 @@ def test_second_order_rule_agrees_with_execution(state):
                 assert run.penetrates is not predicted_free, (w.name, centre, sense)
                 checked += 1
     assert checked or state in (State.S, State.C1, State.D1, State.E, State.E1, State.E2)
+
+
+def test_transitions_json_refuses_an_unverified_graph(graph, tmp_path):
+    bad = nx.MultiDiGraph()
+    bad.add_edge(State.S, State.B, key="T", **dict(graph.edges[State.S, State.A, "T"]))
+    with pytest.raises(VerificationError, match="edge executions failed"):
+        write_transitions_json(tmp_path, bad)
+    assert not (tmp_path / "transitions.json").exists()
