@@ -12,9 +12,15 @@ from . import (
     contact,
     enumeration,
     errors,
+    macros,
     proof_report,
     rational,
+    scene,
+    simulate,
     states,
+    transition_page,
+    transitions,
+    witness_scenes,
 )
 from .certificates import *  # noqa: F403
 from .classification import *  # noqa: F403
@@ -22,9 +28,15 @@ from .cone import *  # noqa: F403
 from .contact import *  # noqa: F403
 from .enumeration import *  # noqa: F403
 from .errors import *  # noqa: F403
+from .macros import *  # noqa: F403
 from .proof_report import *  # noqa: F403
 from .rational import *  # noqa: F403
+from .scene import *  # noqa: F403
+from .simulate import *  # noqa: F403
 from .states import *  # noqa: F403
+from .transition_page import *  # noqa: F403
+from .transitions import *  # noqa: F403
+from .witness_scenes import *  # noqa: F403
 
 __version__ = "0.1.0"
 
@@ -35,7 +47,13 @@ __all__ = [
     *contact.__all__,
     *enumeration.__all__,
     *errors.__all__,
+    *macros.__all__,
     *proof_report.__all__,
     *rational.__all__,
+    *scene.__all__,
+    *simulate.__all__,
     *states.__all__,
+    *transition_page.__all__,
+    *transitions.__all__,
+    *witness_scenes.__all__,
 ]

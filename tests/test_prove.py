@@ -49,7 +49,7 @@ def _edit(path: Path, change) -> None:
 
 def test_quick_run_writes_every_certificate_and_the_report(quick_dir, capsys):
     names = sorted(p.name for p in quick_dir.iterdir())
-    assert names == sorted([*CERTIFICATE_FILES, "REPORT.md"])
+    assert names == sorted([*CERTIFICATE_FILES, "REPORT.md", "TRANSITIONS.md", "transitions.json"])
     assert "Not run (quick mode)" in (quick_dir / "REPORT.md").read_text(encoding="utf-8")
 
 
@@ -92,6 +92,24 @@ def test_states_json_format(quick_dir):
 def test_checked_in_certificates_equal_a_regeneration(quick_dir, name):
     """Quick and full runs write identical theorem certificates; the full run adds the census."""
     assert (PROOFS / name).read_bytes() == (quick_dir / name).read_bytes()
+
+
+@pytest.mark.parametrize("name", ["transitions.json", "TRANSITIONS.md"])
+def test_checked_in_transitions_equal_a_regeneration(quick_dir, name):
+    assert (PROOFS / name).read_bytes() == (quick_dir / name).read_bytes()
+
+
+def test_transitions_json_format(quick_dir):
+    edges = read_json(quick_dir / "transitions.json")
+    assert edges and {e["motion"] for e in edges} == {"T", "R"}
+    for e in edges:
+        assert {"source", "target", "motion", "macro", "witness"} <= set(e)
+        assert State(e["source"]) is not State.F and State(e["target"]) is not State.F
+        contacts = [
+            ((parse_rational(a), parse_rational(b)), (parse_rational(c), parse_rational(d)))
+            for a, b, c, d in e["witness"]
+        ]
+        assert classify(contacts).name == e["target"]  # the assembly edge's end state
 
 
 def test_checked_in_report_is_rendered_from_the_checked_in_certificates():
@@ -144,7 +162,7 @@ def test_extra_step_runs_in_order(tmp_path, monkeypatch):
     steps = [*prove.STEPS[:-2], prove.Step("extra", extra), *prove.STEPS[-2:]]
     monkeypatch.setattr(prove, "STEPS", steps)
     assert main(["prove", "--out", str(tmp_path), "--quick"]) == 0
-    assert seen == [sorted(CERTIFICATE_FILES)]
+    assert seen == [sorted([*CERTIFICATE_FILES, "TRANSITIONS.md", "transitions.json"])]
 
 
 def test_verification_rejects_a_wrong_witness(tampered):

@@ -129,6 +129,16 @@ def _verify(ctx: ProveContext) -> str:
     return "; ".join(verify_certificates(ctx.out_dir))
 
 
+def _transitions(ctx: ProveContext) -> str:
+    from ..transition_page import comparison_page
+    from ..transitions import transition_graph, write_transitions_json
+
+    graph = transition_graph()
+    write_transitions_json(ctx.out_dir, graph)  # validates every edge by execution first
+    (ctx.out_dir / "TRANSITIONS.md").write_text(comparison_page(graph), encoding="utf-8")
+    return f"{graph.number_of_edges()} edges executed on their witnesses; TRANSITIONS.md"
+
+
 #: The steps of ``apo-sym prove``, in order.
 STEPS: list[Step] = [
     Step("theorem A: cone types", _theorem_a),
@@ -136,6 +146,7 @@ STEPS: list[Step] = [
     Step("theorem C: minimum contacts", _theorem_c),
     Step("states.json", _states),
     Step("corroboration census", _census),
+    Step("transitions.json", _transitions),
     Step("report", _report),
     Step("verify", _verify),
 ]
