@@ -5,11 +5,12 @@ The public API is re-exported here from the modules' ``__all__`` lists.
 
 from __future__ import annotations
 
-from . import classification, cone, contact, errors, rational, states
+from . import classification, cone, contact, errors, freedom, rational, states
 from .classification import *  # noqa: F403
 from .cone import *  # noqa: F403
 from .contact import *  # noqa: F403
 from .errors import *  # noqa: F403
+from .freedom import *  # noqa: F403
 from .rational import *  # noqa: F403
 from .states import *  # noqa: F403
 
@@ -20,6 +21,7 @@ __all__ = [
     *cone.__all__,
     *contact.__all__,
     *errors.__all__,
+    *freedom.__all__,
     *rational.__all__,
     *states.__all__,
 ]
