@@ -40,7 +40,9 @@ from .errors import InvalidGeometryError
 from .poses import PoseTuple
 
 __all__ = [
+    "LOCALISATION_FLOOR",
     "LOCALISATION_MAX_ITERATIONS",
+    "LOCALISATION_STALL_STEPS",
     "LOCALISATION_TOLERANCE",
     "POSE_DENOMINATOR",
     "PointOnLine",
@@ -50,11 +52,15 @@ __all__ = [
     "rational_pose",
 ]
 
-#: Localisation stops when every contact equation holds to this (inch).
-LOCALISATION_TOLERANCE = 1e-11
+#: A localisation is accepted when every contact equation holds to this (inch).
+LOCALISATION_TOLERANCE = 1e-9
+#: Iteration stops early once every equation holds to this (inch), about rounding level.
+LOCALISATION_FLOOR = 1e-14
+#: ... or when this many steps in a row did not improve the worst equation.
+LOCALISATION_STALL_STEPS = 5
 #: Gauss-Newton steps allowed.  Tangential contacts (a rotation that opens every
 #: contact only to second order, as in state E) converge linearly, halving the
-#: error per step, so this leaves a wide margin.
+#: angle per step until rounding noise (angles near 1e-8 rad), so this is ample.
 LOCALISATION_MAX_ITERATIONS = 200
 #: Localised coordinates and ``tan(theta/2)`` become the nearest rationals with at
 #: most this denominator: an error below 1/(2 * POSE_DENOMINATOR) per number, and a
@@ -148,25 +154,29 @@ def localise(
     p0 = np.asarray(pose, dtype=float)
     if not constraints:
         return tuple(float(v) for v in p0)  # type: ignore[return-value]
-    p = p0.copy()
+    p, best, best_error, stalled = p0.copy(), p0.copy(), math.inf, 0
     factor = _metric_factor(p0, vertices)
     inv = np.linalg.inv(factor)
     for _ in range(LOCALISATION_MAX_ITERATIONS):
         rows = [_residual_and_gradient(p, c) for c in constraints]
         g = np.array([r[0] for r in rows])
-        if np.max(np.abs(g)) <= LOCALISATION_TOLERANCE:
+        error = float(np.max(np.abs(g)))
+        if error < best_error:
+            best, best_error, stalled = p.copy(), error, 0
+        else:
+            stalled += 1
+        if error <= LOCALISATION_FLOOR or stalled >= LOCALISATION_STALL_STEPS:
             break
         jac = np.array([r[1] for r in rows])
         u, *_ = np.linalg.lstsq(jac @ inv, -g, rcond=None)
         p = p + inv @ u
-    else:
-        worst = float(np.max(np.abs(contact_residuals(tuple(p), constraints))))
+    if best_error > LOCALISATION_TOLERANCE:
         raise InvalidGeometryError(
             f"the observed pose {tuple(round(float(v), 6) for v in p0)} cannot be corrected to "
             f"make its {len(constraints)} detected contacts exact (a contact is still "
-            f"{worst:.3g} inch off after {LOCALISATION_MAX_ITERATIONS} steps): the contacts "
-            f"contradict each other"
+            f"{best_error:.3g} inch off): the contacts contradict each other"
         )
+    p = best
     moved = np.asarray(vertices, dtype=float)
     before = moved @ _rot(p0[2]).T + p0[:2]
     after = moved @ _rot(p[2]).T + p[:2]

@@ -399,7 +399,7 @@ def parse_scene_text(text: str, fmt: str = "yaml", source: str = "<text>") -> Sc
             raise SceneFileError(f"{source}: malformed JSON: {exc}") from None
     elif fmt == "yaml":
         try:
-            data = yaml.load(text, Loader=_StrictSafeLoader)  # noqa: S506 - a SafeLoader subclass
+            data = yaml.load(text, Loader=_StrictSafeLoader)
         except yaml.YAMLError as exc:
             detail = str(exc).replace("\n", " ")
             raise SceneFileError(f"{source}: malformed YAML: {detail}") from None
@@ -531,8 +531,7 @@ class _Builder:
         if robot.grasp_height >= robot.safe_height:
             raise self.fail(
                 "robot.grasp_height",
-                f"{float(robot.grasp_height)} must be below safe_height "
-                f"{float(robot.safe_height)}",
+                f"{float(robot.grasp_height)} must be below safe_height {float(robot.safe_height)}",
             )
         return robot
 
@@ -551,7 +550,7 @@ class _Builder:
                 self.pose(f, f"observations[{i}].frames[{j}]") for j, f in enumerate(obs["frames"])
             )
             observations.append(Observation(obs["part"], frames))
-        return SceneSpec(
+        spec = SceneSpec(
             robot=self.robot(data["robot"]),
             parts_table=self.table("parts_table", data["tables"]["parts_table"]),
             work_table=self.table("work_table", data["tables"]["work_table"]),
@@ -562,3 +561,17 @@ class _Builder:
             observations=tuple(observations),
             source=self.source,
         )
+        self.names_distinct(spec)
+        return spec
+
+    def names_distinct(self, spec: SceneSpec) -> None:
+        """Parts and fixtures share one name space (contacts name the bodies they touch)."""
+        owners: dict[str, str] = {}
+        for i, p in enumerate(spec.parts):
+            owners[p.name] = f"parts[{i}].name"
+        for table in (spec.parts_table, spec.work_table):
+            for i, f in enumerate(table.fixtures):
+                field = f"tables.{table.name}.fixtures[{i}].name"
+                if f.name in owners:
+                    raise self.fail(field, f"name {f.name!r} is already used by {owners[f.name]}")
+                owners[f.name] = field
