@@ -10,9 +10,15 @@ from . import (
     cone,
     contact,
     errors,
+    execution,
     freedom,
+    localisation,
+    plan,
+    poses,
     rational,
+    robot,
     scene,
+    scenefile,
     simulate,
     states,
     transitions,
@@ -22,9 +28,15 @@ from .classification import *  # noqa: F403
 from .cone import *  # noqa: F403
 from .contact import *  # noqa: F403
 from .errors import *  # noqa: F403
+from .execution import *  # noqa: F403
 from .freedom import *  # noqa: F403
+from .localisation import *  # noqa: F403
+from .plan import *  # noqa: F403
+from .poses import *  # noqa: F403
 from .rational import *  # noqa: F403
+from .robot import *  # noqa: F403
 from .scene import *  # noqa: F403
+from .scenefile import *  # noqa: F403
 from .simulate import *  # noqa: F403
 from .states import *  # noqa: F403
 from .transitions import *  # noqa: F403
@@ -37,9 +49,15 @@ __all__ = [
     *cone.__all__,
     *contact.__all__,
     *errors.__all__,
+    *execution.__all__,
     *freedom.__all__,
+    *localisation.__all__,
+    *plan.__all__,
+    *poses.__all__,
     *rational.__all__,
+    *robot.__all__,
     *scene.__all__,
+    *scenefile.__all__,
     *simulate.__all__,
     *states.__all__,
     *transitions.__all__,

@@ -50,7 +50,7 @@ Examples
 --------
 >>> spec = scene_from_data(EXAMPLE_MINIMAL_SCENE)
 >>> [p.name for p in spec.parts], spec.observations[0].final
-(['block'], Pose(x=Fraction(2, 1), y=Fraction(1, 1), theta=Fraction(0, 1)))
+(['block'], ObservedPose(x=Fraction(2, 1), y=Fraction(1, 1), theta=Fraction(0, 1)))
 """
 
 from __future__ import annotations
@@ -79,7 +79,7 @@ __all__ = [
     "Grasp",
     "Observation",
     "PartSpec",
-    "Pose",
+    "ObservedPose",
     "RobotSpec",
     "SceneSpec",
     "TableSpec",
@@ -211,7 +211,7 @@ Point = tuple[Fraction, Fraction]
 
 
 @dataclass(frozen=True)
-class Pose:
+class ObservedPose:
     """A planar pose: position ``(x, y)`` in inches and angle ``theta`` in degrees (CCW)."""
 
     x: Fraction
@@ -257,7 +257,7 @@ class PartSpec:
     name: str
     polygon: tuple[Point, ...]
     grasps: tuple[Grasp, ...]
-    storage: Pose
+    storage: ObservedPose
 
 
 @dataclass(frozen=True)
@@ -265,10 +265,10 @@ class Observation:
     """The observed key frames of one manipulated part at the work table, in order."""
 
     part: str
-    frames: tuple[Pose, ...]
+    frames: tuple[ObservedPose, ...]
 
     @property
-    def final(self) -> Pose:
+    def final(self) -> ObservedPose:
         """The last key frame: the observed final pose."""
         return self.frames[-1]
 
@@ -466,8 +466,8 @@ class _Builder:
     def point(self, value: Sequence[Any], field: str) -> Point:
         return (self.number(value[0], f"{field}[0]"), self.number(value[1], f"{field}[1]"))
 
-    def pose(self, value: Mapping[str, Any], field: str) -> Pose:
-        return Pose(*(self.number(value[k], f"{field}.{k}") for k in ("x", "y", "theta")))
+    def pose(self, value: Mapping[str, Any], field: str) -> ObservedPose:
+        return ObservedPose(*(self.number(value[k], f"{field}.{k}") for k in ("x", "y", "theta")))
 
     def polygon(self, value: Sequence[Any], field: str) -> tuple[Point, ...]:
         pts = tuple(self.point(p, f"{field}[{i}]") for i, p in enumerate(value))

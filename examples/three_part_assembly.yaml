@@ -12,11 +12,15 @@
 #     comes from the last two observations (the paper's Figure 24 (4) and (5));
 #   * RobotWorld: Cartesian X, Y, Z and a rotation about Z, 0.01 inch steppers.
 # The parts lie flat on the tables; contacts are in the XY plane, and the
-# robot lifts and lowers parts along Z.  Part3 is a rhombus lowered (in Z) into
-# the pocket between part1, part2 and the base plate, then turned 20 degrees
-# CCW about its centre until its four vertices touch the four walls of the
-# pocket at once: two opposite pairs of contacts whose normals meet at the
-# centre, so the only motion left is a rotation about that centre (state E).
+# robot lifts and lowers parts along Z.  At the work table part1 rests on the
+# base plate beside two posts; part2 is a bridge laid across the posts; part3,
+# a rhombus, is lowered (in Z) into the pocket under the bridge between the
+# posts, then turned 20 degrees CCW about its centre until its four vertices
+# touch the four walls of the pocket at once: two opposite pairs of contacts
+# whose normal lines meet at the centre, so the only motion left is a rotation
+# about that centre, both ways (state E).  The pocket's walls come from the
+# fixtures and the bridge's underside, so where parts 1 and 2 slide along their
+# resting edges (their free direction in A1) does not change it.
 # The observed key frames carry small errors (a few thousandths of an inch and
 # a tenth of a degree) that fine localisation removes.
 #
@@ -53,20 +57,24 @@ tables:
     fixtures:
       - name: base           # the base plate the assembly is built on
         polygon: [[0, 0], [12, 0], [12, 1], [0, 1]]
+      - name: left_post
+        polygon: [[4, 1], [4.5, 1], [4.5, 3], [4, 3]]
+      - name: right_post
+        polygon: [[7.5, 1], [8, 1], [8, 3], [7.5, 3]]
 
 parts:
-  - name: part1              # L-shaped: a foot with an upright at its right end
-    polygon: [[-1.5, -0.5], [2, -0.5], [2, 1.5], [1, 1.5], [1, 0.5], [-1.5, 0.5]]
+  - name: part1              # L-shaped: a foot with an upright at its left end
+    polygon: [[-1.5, -0.375], [1.5, -0.375], [1.5, 0.375], [-0.5, 0.375], [-0.5, 2.125],
+              [-1.5, 2.125]]
     grasps:
-      - {x: 0, y: -0.4}      # the fingers would hit the shelf: not usable
-      - {x: 0, y: 0}         # the grasp the planner picks
-    storage: {x: 2.5, y: 1.5, theta: 0}
-  - name: part2              # a mirrored Gamma: a block with a lip over the pocket
-    polygon: [[-1.25, -1.25], [1.25, -1.25], [1.25, 1.25], [-3.25, 1.25], [-3.25, 0.75],
-              [-1.25, 0.75]]
+      - {x: 0, y: -0.3}      # the fingers would hit the shelf: not usable
+      - {x: 0.5, y: 0}       # the grasp the planner picks
+    storage: {x: 2.5, y: 1.375, theta: 0}
+  - name: part2              # the bridge: a plate laid across the two posts
+    polygon: [[-2.25, -0.375], [2.25, -0.375], [2.25, 0.375], [-2.25, 0.375]]
     grasps:
       - {x: 0, y: 0}
-    storage: {x: 7, y: 2.25, theta: -90}   # stored lying on its right side
+    storage: {x: 7, y: 3.25, theta: 90}     # stored standing on its short side
   - name: part3              # a rhombus with half-diagonals 1.5 and 1
     polygon: [[0, -1], [1.5, 0], [0, 1], [-1.5, 0]]
     grasps:
@@ -76,12 +84,12 @@ parts:
 observations:                # assembly order; key frames at the work table
   - part: part1
     frames:
-      - {x: 2.49, y: 2.70, theta: 0.0}      # Figure 24 (1): above the base, in S
-      - {x: 2.503, y: 1.504, theta: 0.1}    # Figure 24 (2): resting on the base (A1)
+      - {x: 1.99, y: 2.40, theta: 0.0}      # Figure 24 (1): above the base, in S
+      - {x: 2.003, y: 1.379, theta: 0.1}    # Figure 24 (2): resting on the base (A1)
   - part: part2
     frames:
-      - {x: 8.76, y: 3.10, theta: 0.0}      # in S
-      - {x: 8.748, y: 2.253, theta: -0.08}  # Figure 24 (3): resting on the base (A1)
+      - {x: 6.01, y: 4.20, theta: 0.0}      # in S, above the posts
+      - {x: 5.996, y: 3.372, theta: -0.08}  # Figure 24 (3): across the posts (A1)
   - part: part3
     frames:
       - {x: 6.004, y: 1.998, theta: -20.0}  # Figure 24 (4): in the pocket, in S

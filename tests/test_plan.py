@@ -1,0 +1,298 @@
+"""Task recognition and instantiation on the paper's three-part example and on bad scenes."""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from shapely.geometry import LineString, Polygon
+
+from apo_sym import InvalidGeometryError, State
+from apo_sym.plan import (
+    DEFAULT_APPROACH_DISTANCE,
+    OBSERVATION_TOLERANCE,
+    contact_candidates,
+    global_path,
+    plan_scene,
+    recognise,
+    table_fixtures,
+)
+from apo_sym.poses import rotate_about
+from apo_sym.scene import Part
+from apo_sym.scenefile import load_scene_file, scene_from_data
+
+EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "three_part_assembly.yaml"
+SPEC = load_scene_file(EXAMPLE)
+RAW = yaml.safe_load(EXAMPLE.read_text())
+
+
+def shape(name: str) -> Part:
+    return Part(name, SPEC.part(name).polygon)
+
+
+def work_scene() -> list:
+    """Recognised final key frames of the three parts, in order."""
+    env = table_fixtures(SPEC.work_table)
+    frames = []
+    for obs in SPEC.observations:
+        frame = recognise(shape(obs.part), obs.final.as_floats(), env)
+        frames.append(frame)
+        env = [*env, frame.part]
+    return frames
+
+
+def test_storage_states_are_a1():
+    env = table_fixtures(SPEC.parts_table)
+    states = [recognise(shape(p.name), p.storage.as_floats(), env).state for p in SPEC.parts]
+    assert states == [State.A1, State.A1, State.A1]
+
+
+def test_final_states_are_a1_a1_e():
+    frames = work_scene()
+    assert [f.state for f in frames] == [State.A1, State.A1, State.E]
+    # part2 lies across both posts: four contacts, all with the same normal
+    assert len(frames[1].contacts) == 4
+    assert {c.normal for c in frames[1].contacts} == {(0, 1)}
+    # fine localisation removed the observation error exactly where the contacts fix the pose
+    e = frames[2].pose
+    assert (e.x, e.y, e.cos, e.sin) == (6, 2, 1, 0)
+    assert all(c.exact for f in frames for c in f.contacts)
+
+
+def test_intermediate_key_frames_are_in_s():
+    env = table_fixtures(SPEC.work_table)
+    first = SPEC.observations[0].frames[0]
+    assert recognise(shape("part1"), first.as_floats(), env).state is State.S
+
+
+def test_candidates_include_both_vertex_owners():
+    # A block corner of the base touching part1's bottom edge shows as an environment vertex.
+    env = table_fixtures(SPEC.work_table)
+    found = contact_candidates(shape("part1"), (2.0, 1.375 + 0.005, 0.0), env, 0.02)
+    assert {c.part_vertex for c in found} == {True}
+    post = [Part("pin", [(0, 0), (0.5, 0), (0.25, 1)])]
+    found = contact_candidates(shape("part1"), (0.5, 1.375 + 0.004, 0.0), post, 0.02)
+    assert [c.part_vertex for c in found] == [False]
+
+
+def test_overlapping_parts_are_refused():
+    env = table_fixtures(SPEC.work_table)
+    with pytest.raises(InvalidGeometryError, match="part1 overlaps base"):
+        recognise(shape("part1"), (2.0, 1.0, 0.0), env, where="frame")
+
+
+def test_contacts_that_cannot_all_hold_are_refused():
+    # part3 slightly too big for a pocket: the four walls cannot all touch it.
+    env = table_fixtures(SPEC.work_table)
+    env = [*env, Part("lid", [(4, 2.99), (8, 2.99), (8, 3.5), (4, 3.5)])]
+    with pytest.raises(InvalidGeometryError, match="contradict each other|overlaps lid"):
+        recognise(shape("part3"), (6.0, 1.995, 0.0), env)
+
+
+def with_final(index: int, **pose) -> dict:
+    data = copy.deepcopy(RAW)
+    data["observations"][index]["frames"][-1] = {"x": 0, "y": 0, "theta": 0} | pose
+    return data
+
+
+def test_a_final_pose_touching_nothing_is_refused():
+    data = with_final(0, x=2, y=5, theta=0)
+    with pytest.raises(
+        InvalidGeometryError,
+        match=r"observations\[0\]: the final pose of part1 "
+        r"touches nothing \(no vertex within 0\.02 inch",
+    ):
+        plan_scene(scene_from_data(data))
+
+
+def test_a_final_pose_inside_another_part_is_refused():
+    data = with_final(1, x=1.5, y=1.6, theta=0)  # part2 through part1
+    with pytest.raises(
+        InvalidGeometryError,
+        match=r"observations\[1\]\.frames\[1\]: part2 "
+        r"overlaps part1",
+    ):
+        plan_scene(scene_from_data(data))
+
+
+def test_overlapping_storage_is_refused():
+    data = copy.deepcopy(RAW)
+    data["parts"][1]["storage"] = {"x": 3.0, "y": 3.25, "theta": 90}  # through part1
+    with pytest.raises(InvalidGeometryError, match=r"parts\[\d\]\.storage: part\d overlaps part\d"):
+        plan_scene(scene_from_data(data))
+
+
+def test_global_path_goes_around_obstacles():
+    wall = Polygon([(4, -3), (6, -3), (6, 3), (4, 3)])
+    path = global_path((0, 0), (10, 0), [wall], 0.5)
+    assert path[-1] == (10.0, 0.0)
+    line = LineString([(0, 0), *path])
+    assert line.distance(wall) >= 0.5 + 0.25 / 2 - 1e-9
+    assert global_path((0, 0), (10, 0), [], 0.5) == ((10.0, 0.0),)
+
+
+def test_global_path_errors():
+    wall = Polygon([(4, -3), (6, -3), (6, 3), (4, 3)])
+    with pytest.raises(InvalidGeometryError, match="the start .* is within"):
+        global_path((4.5, 0), (10, 0), [wall], 0.5)
+    ring = Polygon([(-5, -5), (5, -5), (5, 5), (-5, 5)], [[(-3, -3), (3, -3), (3, 3), (-3, 3)]])
+    with pytest.raises(InvalidGeometryError, match="no collision-free path"):
+        global_path((0, 0), (10, 0), [ring], 0.5)
+
+
+def test_observation_tolerance_is_a_few_hundredths():
+    assert 0 < OBSERVATION_TOLERANCE <= 0.05
+    assert math.isfinite(OBSERVATION_TOLERANCE)
+
+
+# --- the whole example ---------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def model():
+    return plan_scene(SPEC)
+
+
+def summary(m) -> list:
+    """The task model's structure: per part its states, and per step stage, states, label."""
+    return [
+        (
+            t.part.name,
+            t.storage.state,
+            tuple(f.state for f in t.frames),
+            tuple((s.stage, s.source, s.target, s.label, type(s.motion).__name__) for s in t.steps),
+        )
+        for t in m.tasks
+    ]
+
+
+def test_task_model_of_the_example(model):
+    translate = [
+        ("disassembly", State.A1, State.S, "T4", "TranslationMotion"),
+        ("global", State.S, State.S, "move", "GlobalMove"),
+        ("assembly", State.S, State.A1, "T4", "TranslationMotion"),
+    ]
+    rotate = [*translate[:2], ("assembly", State.S, State.E, "R6", "RotationMotion")]
+    assert summary(model) == [
+        ("part1", State.A1, (State.S, State.A1), tuple(translate)),
+        ("part2", State.A1, (State.S, State.A1), tuple(translate)),
+        ("part3", State.A1, (State.S, State.E), tuple(rotate)),
+    ]
+
+
+def test_translations_follow_the_contact_normal(model):
+    detach, _, touch = model.tasks[0].steps
+    assert detach.macro == "translate to detach" and touch.macro == "translate to touch"
+    assert detach.motion.direction == pytest.approx((0, 1)) and detach.motion.distance == 0.5
+    assert touch.motion.direction == pytest.approx((0, -1))
+    # the distance comes from the observed S key frame above the base (y 2.40 -> 1.375)
+    assert touch.motion.distance == pytest.approx(2.40 - 1.375)
+    assert touch.motion.end == pytest.approx((24 + 2.001764, 2 + 1.375, 0), abs=1e-6)
+
+
+def test_rotation_angle_from_the_last_two_observations(model):
+    rotation = model.tasks[2].steps[-1].motion
+    assert rotation.sense == "CCW"
+    assert math.degrees(rotation.angle) == pytest.approx(20.0, abs=1e-4)
+    # state E allows the rotation about one centre only: the observed one (off by the
+    # observation error) is replaced by that feasible centre, in the robot frame
+    assert rotation.centre_source == "feasible-area centre"
+    assert rotation.centre == pytest.approx((24 + 6, 2 + 2))
+    assert rotation.end == pytest.approx((30, 4, 0), abs=1e-7)
+
+
+def test_grasp_that_would_hit_the_shelf_is_skipped(model):
+    assert (model.tasks[0].grasp.x, model.tasks[0].grasp.y) == (0.5, 0)
+    assert model.tasks[1].grasp == SPEC.part("part2").grasps[0]
+
+
+def test_global_move_avoids_the_column(model):
+    column = Polygon([(19.5, 0), (22.5, 0), (22.5, 7), (19.5, 7)])
+    for task in model.tasks:
+        move = task.steps[1].motion
+        assert move.start == task.steps[0].motion.end
+        assert move.end == task.steps[2].motion.start
+        assert LineString([move.start[:2], *move.waypoints]).distance(column) > 1.0
+
+
+def block_scene(first_frame: tuple[float, float, float]) -> dict:
+    """A square block rotated 20 degrees, resting on one corner on the base (state A)."""
+    data = copy.deepcopy(RAW)
+    data["parts"] = [
+        {
+            "name": "block",
+            "polygon": [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]],
+            "grasps": [{"x": 0, "y": 0}],
+            "storage": {"x": 2, "y": 1.5, "theta": 0},
+        }
+    ]
+    final = (10.0, 1.0 + 0.5 * (math.sin(math.radians(20)) + math.cos(math.radians(20))), 20.0)
+    frames = [first_frame, final] if first_frame else [final]
+    data["observations"] = [
+        {"part": "block", "frames": [{"x": x, "y": y, "theta": t} for x, y, t in frames]}
+    ]
+    return data
+
+
+def test_rotation_is_chosen_only_when_observed():
+    final = block_scene(())["observations"][0]["frames"][-1]
+    fx, fy = final["x"], final["y"]
+    # observed: a 10 degree CCW turn about a centre above the block
+    centre = (10.0, fy + 1.0)
+    x, y, t = rotate_about((fx, fy, math.radians(20)), centre, math.radians(-10))
+    rotated = plan_scene(scene_from_data(block_scene((x, y, math.degrees(t)))))
+    step = rotated.tasks[0].steps[-1]
+    assert (step.source, step.target, step.label, step.macro) == (
+        State.S,
+        State.A,
+        "R1",
+        "rotate to touch",
+    )
+    assert step.motion.centre_source == "observed"
+    assert step.motion.centre == pytest.approx((24 + centre[0], 2 + centre[1]), abs=1e-6)
+    assert math.degrees(step.motion.angle) == pytest.approx(10, abs=1e-6)
+    # observed: a straight approach from above -- the same transition by translation
+    lifted = plan_scene(scene_from_data(block_scene((fx, fy + 0.5, 20.0))))
+    step = lifted.tasks[0].steps[-1]
+    assert (step.label, step.macro) == ("T1", "translate to touch")
+    assert step.motion.distance == pytest.approx(0.5)
+    # not observed at all: translation, by the default distance
+    plain = plan_scene(scene_from_data(block_scene(())))
+    assert plain.tasks[0].steps[-1].motion.distance == float(DEFAULT_APPROACH_DISTANCE)
+
+
+def test_a_rotation_without_an_observation_is_refused():
+    data = copy.deepcopy(RAW)
+    data["observations"][2]["frames"] = data["observations"][2]["frames"][-1:]
+    with pytest.raises(
+        InvalidGeometryError,
+        match=r"observations\[2\]: reaching E needs a "
+        r"rotation whose angle only an intermediate observation can give",
+    ):
+        plan_scene(scene_from_data(data))
+
+
+noise = st.floats(min_value=-1, max_value=1, allow_nan=False)
+
+
+@settings(max_examples=12, deadline=None)  # each example plans the whole scene (~0.7 s)
+@given(st.lists(st.tuples(noise, noise, noise), min_size=9, max_size=9))
+def test_small_observation_noise_gives_the_same_task_model(model, jitter):
+    """Up to 0.004 inch and 0.05 degree on every observed and stored pose."""
+    data = copy.deepcopy(RAW)
+    poses = [p["storage"] for p in data["parts"]]
+    poses += [f for o in data["observations"] for f in o["frames"]]
+    for pose, (dx, dy, dt) in zip(poses, jitter, strict=True):
+        pose["x"] += 0.004 * dx
+        pose["y"] += 0.004 * dy
+        pose["theta"] += 0.05 * dt
+    noisy = plan_scene(scene_from_data(data))
+    assert summary(noisy) == summary(model)
+    rotation = noisy.tasks[2].steps[-1].motion
+    assert rotation.centre == pytest.approx((30, 4))
+    assert math.degrees(rotation.angle) == pytest.approx(20.0, abs=0.1)
