@@ -90,7 +90,7 @@ def test_contacts_that_cannot_all_hold_are_refused():
     # part3 slightly too big for a pocket: the four walls cannot all touch it.
     env = table_fixtures(SPEC.work_table)
     env = [*env, Part("lid", [(4, 2.99), (8, 2.99), (8, 3.5), (4, 3.5)])]
-    with pytest.raises(InvalidGeometryError, match="contradict each other|overlaps lid"):
+    with pytest.raises(InvalidGeometryError, match=r"contradict each other"):
         recognise(shape("part3"), (6.0, 1.995, 0.0), env)
 
 
@@ -138,7 +138,7 @@ def test_global_path_goes_around_obstacles():
 
 def test_global_path_errors():
     wall = Polygon([(4, -3), (6, -3), (6, 3), (4, 3)])
-    with pytest.raises(InvalidGeometryError, match="the start .* is within"):
+    with pytest.raises(InvalidGeometryError, match=r"the start .* is within"):
         global_path((4.5, 0), (10, 0), [wall], 0.5)
     ring = Polygon([(-5, -5), (5, -5), (5, 5), (-5, 5)], [[(-3, -3), (3, -3), (3, 3), (-3, 3)]])
     with pytest.raises(InvalidGeometryError, match="no collision-free path"):

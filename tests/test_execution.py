@@ -1,0 +1,102 @@
+"""Execution check: the generated program, run in the simulator, rebuilds the observed scene."""
+
+from __future__ import annotations
+
+import dataclasses
+from decimal import Decimal
+from pathlib import Path
+
+import pytest
+
+from apo_sym import State, VerificationError
+from apo_sym.execution import check_plan, run_program
+from apo_sym.plan import build_program, plan_scene
+from apo_sym.robot import Program, Section, approachs, close, moves, open_, rotates
+from apo_sym.scenefile import load_scene_file
+
+EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "three_part_assembly.yaml"
+
+
+@pytest.fixture(scope="module")
+def model():
+    return plan_scene(load_scene_file(EXAMPLE))
+
+
+@pytest.fixture(scope="module")
+def program(model):
+    return build_program(model)
+
+
+def test_program_has_the_three_groups_per_part(program):
+    titles = [(s.title, s.part) for s in program.sections]
+    groups = [
+        "Disassembly at the parts table",
+        "Global motion to the work table",
+        "Assembly at the work table",
+    ]
+    assert titles == [(g, p) for p in ("part1", "part2", "part3") for g in groups]
+    first = [c.op for c in program.sections[0].commands]
+    assert first[0] == "OPEN" and "CLOSE" in first
+    assert program.sections[-1].commands[-2].op == "OPEN"
+    assert any(
+        c.op == "ROTATES" and c.args[2] == Decimal("1.08") for c in program.sections[-1].commands
+    )
+
+
+def test_the_program_rebuilds_the_observed_scene(model, program):
+    report = check_plan(model, program)
+    assert report.final_states == {"part1": State.A1, "part2": State.A1, "part3": State.E}
+    assert report.motions == 6  # three detaches, two touches, one rotation
+    assert report.worst_penetration <= 0.01
+
+
+def replace_command(program: Program, section: int, index: int, command) -> Program:
+    sections = list(program.sections)
+    cmds = list(sections[section].commands)
+    if command is None:
+        del cmds[index]
+    else:
+        cmds[index] = command
+    sections[section] = dataclasses.replace(sections[section], commands=tuple(cmds))
+    return Program(program.arm, tuple(sections))
+
+
+def test_pushing_into_the_base_is_caught(model, program):
+    touch = program.sections[2].commands[1]  # APPROACHS to touch the base
+    x, y, z, a = (float(v) for v in touch.args)
+    bad = replace_command(program, 2, 1, approachs(1, x, y - 0.1, z, a))
+    with pytest.raises(VerificationError, match=r"part1 penetrates the work_table scene"):
+        run_program(bad, model)
+
+
+def test_stopping_the_rotation_short_misses_the_final_pose(model, program):
+    last = len(program.sections) - 1
+    cmds = program.sections[last].commands
+    i = next(i for i, c in enumerate(cmds) if c.op == "ROTATES")
+    x, y, z, _ = (float(v) for v in cmds[i].args)
+    bad = replace_command(program, last, i, rotates(1, x, y, z, -5))
+    bad = replace_command(bad, last, len(cmds) - 1, approachs(1, x, y, 4, -5))
+    with pytest.raises(VerificationError, match=r"part3 ends .* inch from its observed final"):
+        check_plan(model, bad)
+
+
+def test_hitting_the_column_is_caught(model):
+    bad = Program(1, (Section("s", "p", (open_(1), moves(1, 15, 3, 4), moves(1, 25, 3, 4))),))
+    with pytest.raises(VerificationError, match=r"command 3: the tool or its load hits"):
+        run_program(bad, model)
+
+
+@pytest.mark.parametrize(
+    ("commands", "match"),
+    [
+        ((open_(1), close(1)), "command 2: CLOSE above the grasp height"),
+        ((approachs(1, 0, 0, 1.08, 0), close(1)), "command 2: CLOSE at .* finds no part"),
+        ((moves(1, 0, 0, 2), moves(1, 1, 0, 2)), "command 2: a free move below the safe"),
+        ((moves(1, 1, 1, 2),), "command 1: a move changes height and position at once"),
+        ((approachs(1, 0, 0, 4, 10),), "command 1: APPROACHS must keep the tool angle"),
+        ((moves(1, 5, 3.375, 4), approachs(1, 5, 3.375, 1.08, 0), close(1)), "still holding part1"),
+    ],
+)
+def test_malformed_programs_are_refused(model, commands, match):
+    with pytest.raises(VerificationError, match=match):
+        run_program(Program(1, (Section("s", "p", commands),)), model)
