@@ -217,6 +217,16 @@ def recognise(
     InvalidGeometryError
         The contacts cannot be made exact near the observed pose, or the
         localised part overlaps the environment.
+
+    Examples
+    --------
+    A unit square seen 0.006 inch above a table and tilted 0.1 degree rests on it:
+
+    >>> table = Part("table", [(-5, -1), (5, -1), (5, 0), (-5, 0)])
+    >>> square = Part("square", [(0, 0), (1, 0), (1, 1), (0, 1)])
+    >>> frame = recognise(square, (0.25, 0.006, math.radians(0.1)), [table])
+    >>> frame.state.value, frame.pose.y, frame.pose.sin, len(frame.contacts)
+    ('A1', Fraction(0, 1), Fraction(0, 1), 2)
     """
     candidates = contact_candidates(part, observed, environment, OBSERVATION_TOLERANCE)
     localised = localise(
