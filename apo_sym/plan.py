@@ -54,6 +54,7 @@ from .contact import Contact
 from .errors import InvalidGeometryError, InvalidInputError
 from .freedom import rotation_centre_region
 from .localisation import PointOnLine, RationalPose, localise, rational_pose
+from .macros import macro_for_edge
 from .poses import PoseTuple, apply_pose, compose, is_rotation, rotate_about, rotation_between
 from .robot import Program, Section, approachs, close, moves, open_, rotates
 from .scene import DetectedContact, Part, Pose, detect_contacts
@@ -500,21 +501,21 @@ def table_fixtures(table: TableSpec) -> list[Part]:
 #: catalogue; it derives the same 29 edges as the default graph, in a third of the time).
 GRAPH_SAMPLES = 0
 
-_MACRO_NAMES = {"T": "translate to touch", "R": "rotate to touch"}
-
 
 def transition_options(source: State, target: State) -> list[tuple[str, str, str]]:
     """The assembly-direction edges ``source -> target`` of the transition graph.
 
-    Returns ``(label, macro name, motion)`` triples, translation first, e.g.
+    Returns ``(label, macro name, motion)`` triples, translation first, the name
+    taken from the edge's motion macro (:func:`apo_sym.macros.macro_for_edge`), e.g.
     ``[("T4", "translate to touch", "T")]`` for S -> A1.
     """
     graph = transition_graph(samples=GRAPH_SAMPLES)
-    return [
-        (graph.edges[source, target, m]["macro"], _MACRO_NAMES[m], m)
-        for m in ("T", "R")
-        if graph.has_edge(source, target, m)
-    ]
+    out = []
+    for m in ("T", "R"):
+        if graph.has_edge(source, target, m):
+            macro = macro_for_edge(graph, source, target, m)
+            out.append((macro.label, macro.description.split(", ", 1)[-1], m))
+    return out
 
 
 def _edge(source: State, target: State, rotation: bool, where: str) -> tuple[str, str, bool]:
@@ -622,8 +623,10 @@ def _disassembly_steps(storage: KeyFrame, table: TableSpec, where: str) -> tuple
     start = storage.localised
     end = (start[0] + distance * d[0], start[1] + distance * d[1], start[2])
     motion = _motion_to(TranslationMotion((float(d[0]), float(d[1])), distance, start, end), table)
-    name = _reverse_name(_MACRO_NAMES["T"])
-    return (Step("disassembly", storage.state, State.S, chain[0].macro, name, motion),)
+    name = next(n for _, n, m in transition_options(State.S, storage.state) if m == "T")
+    return (
+        Step("disassembly", storage.state, State.S, chain[0].macro, _reverse_name(name), motion),
+    )
 
 
 def _reverse_name(macro: str) -> str:
