@@ -216,8 +216,8 @@ def recognise(
     Raises
     ------
     InvalidGeometryError
-        The contacts cannot be made exact near the observed pose, or the
-        localised part overlaps the environment.
+        The contacts cannot be made exact near the observed pose, the localised
+        part overlaps the environment, or an environment part is not exact.
 
     Examples
     --------
@@ -229,6 +229,12 @@ def recognise(
     >>> frame.state.value, frame.pose.y, frame.pose.sin, len(frame.contacts)
     ('A1', Fraction(0, 1), Fraction(0, 1), 2)
     """
+    inexact = [e.name for e in environment if not e.exact]
+    if inexact:
+        raise InvalidGeometryError(
+            f"{where}: environment parts must be exact (rational vertices and poses); "
+            f"{', '.join(inexact)} are not"
+        )
     candidates = contact_candidates(part, observed, environment, OBSERVATION_TOLERANCE)
     localised = localise(
         observed,

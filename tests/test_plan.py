@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
@@ -12,10 +14,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString, Polygon
 
-from apo_sym import InvalidGeometryError, State
+from apo_sym import Contact, InvalidGeometryError, State, plan
 from apo_sym.plan import (
     DEFAULT_APPROACH_DISTANCE,
     OBSERVATION_TOLERANCE,
+    KeyFrame,
     contact_candidates,
     global_path,
     plan_scene,
@@ -24,7 +27,7 @@ from apo_sym.plan import (
 )
 from apo_sym.poses import rotate_about
 from apo_sym.scene import Part
-from apo_sym.scenefile import load_scene_file, scene_from_data
+from apo_sym.scenefile import EXAMPLE_MINIMAL_SCENE, load_scene_file, scene_from_data
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "three_part_assembly.yaml"
 SPEC = load_scene_file(EXAMPLE)
@@ -89,7 +92,8 @@ def test_overlapping_parts_are_refused():
 def test_contacts_that_cannot_all_hold_are_refused():
     # part3 slightly too big for a pocket: the four walls cannot all touch it.
     env = table_fixtures(SPEC.work_table)
-    env = [*env, Part("lid", [(4, 2.99), (8, 2.99), (8, 3.5), (4, 3.5)])]
+    lid = [(4, Fraction("2.99")), (8, Fraction("2.99")), (8, Fraction("3.5")), (4, Fraction("3.5"))]
+    env = [*env, Part("lid", lid)]
     with pytest.raises(InvalidGeometryError, match=r"contradict each other"):
         recognise(shape("part3"), (6.0, 1.995, 0.0), env)
 
@@ -296,3 +300,80 @@ def test_small_observation_noise_gives_the_same_task_model(model, jitter):
     rotation = noisy.tasks[2].steps[-1].motion
     assert rotation.centre == pytest.approx((30, 4))
     assert math.degrees(rotation.angle) == pytest.approx(20.0, abs=0.1)
+
+
+# --- error paths of instantiation ----------------------------------------------------------
+
+
+def minimal(**storage_fixtures) -> dict:
+    data = copy.deepcopy(EXAMPLE_MINIMAL_SCENE)
+    data["tables"]["parts_table"]["fixtures"] += [
+        {"name": k, "polygon": v} for k, v in storage_fixtures.items()
+    ]
+    return data
+
+
+def test_storage_that_needs_several_motions_is_refused():
+    data = minimal(
+        wall_a=[[1, 1.5], [2, 1.5], [2, 3], [1, 3]], wall_b=[[4, 1.5], [5, 1.5], [5, 3], [4, 3]]
+    )
+    data["parts"][0]["storage"] = {"x": 3, "y": 2.25, "theta": 0}  # in a slot: state C1
+    with pytest.raises(
+        InvalidGeometryError,
+        match=r"taking the part out of its storage state "
+        r"C1 needs C1->A1 T7, A1->S T4; only a single translation",
+    ):
+        plan_scene(scene_from_data(data))
+
+
+def test_missing_edges_name_the_path():
+    with pytest.raises(
+        InvalidGeometryError,
+        match=r"no edge S -> B1 \(the path goes through "
+        r"S -> A -> B1\)",
+    ):
+        plan._edge(State.S, State.B1, False, "here")
+    with pytest.raises(InvalidGeometryError, match=r"no edge S -> F \(the path does not exist"):
+        plan._edge(State.S, State.F, False, "here")
+
+
+def pinched() -> KeyFrame:
+    """A plate pinched between two pins on one vertical line (state C)."""
+    f = Fraction
+    pins = [
+        Part("pin_a", [(f(5, 2), f(6, 5)), (f(7, 2), f(6, 5)), (3, f(3, 2))]),
+        Part("pin_b", [(3, f(5, 2)), (f(7, 2), f(14, 5)), (f(5, 2), f(14, 5))]),
+    ]
+    plate = Part("plate", [(-1, -0.5), (1, -0.5), (1, 0.5), (-1, 0.5)])
+    return recognise(plate, (3.0, 2.0, 0.0), pins)
+
+
+def test_environment_must_be_exact():
+    with pytest.raises(InvalidGeometryError, match=r"environment parts must be exact.*pin are"):
+        recognise(shape("part1"), (0.0, 0.0, 0.0), [Part("pin", [(0.5, 0), (1, 0), (1, 1)])])
+
+
+def test_opposite_normals_give_no_detaching_translation():
+    frame = pinched()
+    assert frame.state is State.C
+    with pytest.raises(
+        InvalidGeometryError,
+        match="no translation along the contact normals detaches the part from state C",
+    ):
+        plan._detach_direction(frame, "here")
+
+
+def test_an_infeasible_observed_rotation_is_refused():
+    # Contacts on parallel lines with opposite normals allow CW rotations only
+    # (freedom's Figure 10 example): a CW turn into them would need a CCW one to undo it.
+    frame = dataclasses.replace(
+        pinched(),
+        contacts=(Contact((0, 0), (0, 1)), Contact((1, 1), (0, -1))),
+        localised=(0.0, 0.0, 0.0),
+    )
+    before = dataclasses.replace(frame, localised=(0.0, 0.0, 0.2))
+    with pytest.raises(
+        InvalidGeometryError,
+        match="show a CW rotation into state C, but no such rotation is feasible",
+    ):
+        plan._rotation(before, frame, "here")
