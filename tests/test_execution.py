@@ -86,6 +86,15 @@ def test_hitting_the_column_is_caught(model):
         run_program(bad, model)
 
 
+# Pick part1 up from the parts table and lift it.
+PICK = (
+    moves(1, 5, 3.375, 4),
+    approachs(1, 5, 3.375, 1.08, 0),
+    close(1),
+    approachs(1, 5, 3.375, 4, 0),
+)
+
+
 @pytest.mark.parametrize(
     ("commands", "match"),
     [
@@ -95,6 +104,16 @@ def test_hitting_the_column_is_caught(model):
         ((moves(1, 1, 1, 2),), "command 1: a move changes height and position at once"),
         ((approachs(1, 0, 0, 4, 10),), "command 1: APPROACHS must keep the tool angle"),
         ((moves(1, 5, 3.375, 4), approachs(1, 5, 3.375, 1.08, 0), close(1)), "still holding part1"),
+        ((rotates(1, 0, 0, 2, 10),), "command 1: ROTATES must keep the height"),
+        ((rotates(1, 1, 0, 4, 0),), "command 1: ROTATES without a change of angle cannot move"),
+        (
+            (*PICK, moves(1, 9, 5.25, 4), approachs(1, 9, 5.25, 1.08, 0)),
+            "command 6: part1 is lowered onto another object at the parts_table",
+        ),
+        (
+            (*PICK, moves(1, 21, 12, 4), approachs(1, 21, 12, 1.08, 0)),
+            "command 6: part1 lowered off both tables",
+        ),
     ],
 )
 def test_malformed_programs_are_refused(model, commands, match):
