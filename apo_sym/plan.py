@@ -66,7 +66,6 @@ __all__ = [
     "DEFAULT_APPROACH_DISTANCE",
     "DETACH_DISTANCE",
     "GLOBAL_CLEARANCE",
-    "GRAPH_SAMPLES",
     "HOME",
     "OBSERVATION_TOLERANCE",
     "PENETRATION_DEPTH_TOLERANCE",
@@ -503,11 +502,6 @@ def table_fixtures(table: TableSpec) -> list[Part]:
     return [Part(f.name, f.polygon) for f in table.fixtures]
 
 
-#: Witness samples of the transition graph the planner searches (0: the minimal
-#: catalogue; it derives the same 29 edges as the default graph, in a third of the time).
-GRAPH_SAMPLES = 0
-
-
 def transition_options(source: State, target: State) -> list[tuple[str, str, str]]:
     """The assembly-direction edges ``source -> target`` of the transition graph.
 
@@ -515,7 +509,7 @@ def transition_options(source: State, target: State) -> list[tuple[str, str, str
     taken from the edge's motion macro (:func:`apo_sym.macros.macro_for_edge`), e.g.
     ``[("T4", "translate to touch", "T")]`` for S -> A1.
     """
-    graph = transition_graph(samples=GRAPH_SAMPLES)
+    graph = transition_graph()
     out = []
     for m in ("T", "R"):
         if graph.has_edge(source, target, m):
@@ -537,7 +531,7 @@ def _edge(source: State, target: State, rotation: bool, where: str) -> tuple[str
             if kind == motion:
                 return label, macro, kind == "R"
     try:
-        chain = assembly_path(transition_graph(samples=GRAPH_SAMPLES), source, target)
+        chain = assembly_path(transition_graph(), source, target)
         how = "goes through " + " -> ".join([source.value, *(e.target.value for e in chain)])
     except InvalidInputError:
         how = "does not exist"
@@ -617,7 +611,7 @@ def _disassembly_steps(storage: KeyFrame, table: TableSpec, where: str) -> tuple
     """Translate to detach from the storage state, the reverse of the graph's path to it."""
     if storage.state is State.S:
         return ()
-    chain = disassembly_path(transition_graph(samples=GRAPH_SAMPLES), storage.state, State.S)
+    chain = disassembly_path(transition_graph(), storage.state, State.S)
     if len(chain) != 1 or chain[0].motion != "T":
         steps = ", ".join(f"{e.source.value}->{e.target.value} {e.macro}" for e in chain)
         raise InvalidGeometryError(
