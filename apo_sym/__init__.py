@@ -12,10 +12,17 @@ from . import (
     contact,
     enumeration,
     errors,
+    execution,
+    freedom,
+    localisation,
     macros,
+    plan,
+    poses,
     proof_report,
     rational,
+    robot,
     scene,
+    scenefile,
     simulate,
     states,
     transition_page,
@@ -28,10 +35,17 @@ from .cone import *  # noqa: F403
 from .contact import *  # noqa: F403
 from .enumeration import *  # noqa: F403
 from .errors import *  # noqa: F403
+from .execution import *  # noqa: F403
+from .freedom import *  # noqa: F403
+from .localisation import *  # noqa: F403
 from .macros import *  # noqa: F403
+from .plan import *  # noqa: F403
+from .poses import *  # noqa: F403
 from .proof_report import *  # noqa: F403
 from .rational import *  # noqa: F403
+from .robot import *  # noqa: F403
 from .scene import *  # noqa: F403
+from .scenefile import *  # noqa: F403
 from .simulate import *  # noqa: F403
 from .states import *  # noqa: F403
 from .transition_page import *  # noqa: F403
@@ -47,10 +61,17 @@ __all__ = [
     *contact.__all__,
     *enumeration.__all__,
     *errors.__all__,
+    *execution.__all__,
+    *freedom.__all__,
+    *localisation.__all__,
     *macros.__all__,
+    *plan.__all__,
+    *poses.__all__,
     *proof_report.__all__,
     *rational.__all__,
+    *robot.__all__,
     *scene.__all__,
+    *scenefile.__all__,
     *simulate.__all__,
     *states.__all__,
     *transition_page.__all__,
