@@ -1,0 +1,350 @@
+"""Table 1 and Figures 20–23 of the paper, regenerated from computed data.
+
+The inputs are the proofs' state certificate (``states.json``: each state's
+minimum number of contacts and a witness configuration realising it) and the
+derived transition graph.  Nothing is typed in: every row of Table 1 is
+recomputed by classifying the state's witness, and checked against both the
+certificate and :data:`~apo_sym.states.STATE_TABLE`; a mismatch is a
+:class:`~apo_sym.errors.VerificationError`.
+
+Output files are deterministic: SVGs are byte-identical across runs (fixed hash
+salt, no date) and PNGs carry fixed metadata.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+
+from .classification import Classification, classify
+from .contact import Contact
+from .errors import SceneFileError, VerificationError
+from .freedom import freedom_of
+from .plot import (
+    CCW_COLOUR,
+    CW_COLOUR,
+    TRANSLATION_COLOUR,
+    plot_centre_region,
+    plot_contacts,
+    plot_freedom,
+    plot_translation_fan,
+)
+from .rational import parse_rational
+from .states import STATE_TABLE, State
+
+__all__ = [
+    "DEFAULT_STATES",
+    "StateRecord",
+    "figure20",
+    "figure21",
+    "load_states",
+    "save_figure",
+    "table1_csv",
+    "table1_markdown",
+    "table1_rows",
+    "table1_tex",
+    "write_all",
+]
+
+#: Where ``apo-sym prove`` writes the state certificate, relative to the working directory.
+DEFAULT_STATES = Path("proofs") / "states.json"
+#: Resolution of the PNGs; the figures are sized for a printed page (7.5 inches wide).
+PNG_DPI = 150
+PAGE_WIDTH = 7.5
+#: Fixed output settings that make the files reproducible byte for byte.
+RC_DETERMINISTIC = {"svg.hashsalt": "apo-sym", "svg.fonttype": "path", "font.family": "DejaVu Sans"}
+SVG_METADATA = {"Date": None, "Creator": "apo-sym figures"}
+PNG_METADATA = {"Software": "apo-sym figures"}
+
+
+@dataclass(frozen=True)
+class StateRecord:
+    """One state of the certificate, re-verified: its witness and minimum contacts."""
+
+    state: State
+    min_contacts: int
+    witness: tuple[Contact, ...]
+    classification: Classification
+
+
+# --- reading and verifying the state certificate ----------------------------------------
+
+
+def load_states(path: Path | str) -> tuple[StateRecord, ...]:
+    """Read ``states.json`` and re-verify every entry by classifying its witness.
+
+    Raises
+    ------
+    SceneFileError
+        If the file is not the certificate's JSON format.
+    VerificationError
+        If a witness does not classify to its state, its rank or face dimensions
+        disagree with the certificate or with Table 1, its size differs from the
+        stated minimum, or the 18 states are not all present in Table 1's order.
+    """
+    import json
+
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise SceneFileError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
+    entries = data.get("states", data) if isinstance(data, dict) else data
+    if not isinstance(entries, list):
+        raise SceneFileError(f"{path}: expected a list of state entries, got {type(data).__name__}")
+    records = tuple(_record(entry, path, i) for i, entry in enumerate(entries))
+    names = [r.state.value for r in records]
+    expected = [s.value for s in State]
+    if names != expected:
+        raise VerificationError(
+            f"{path}: states must be the 18 of Table 1 in order {expected}, got {names}"
+        )
+    return records
+
+
+def _record(entry: Any, path: Path, index: int) -> StateRecord:
+    where = f"{path}: entry {index}"
+    keys = {"name", "rank", "astar_face_dims", "t_face_dims", "min_contacts", "witness"}
+    if not isinstance(entry, dict) or not keys <= set(entry):
+        raise SceneFileError(f"{where}: expected an object with keys {sorted(keys)}")
+    try:
+        state = State(entry["name"])
+        witness = tuple(_contact(item) for item in entry["witness"])
+        stated = (int(entry["rank"]), tuple(entry["astar_face_dims"]), tuple(entry["t_face_dims"]))
+        min_contacts = int(entry["min_contacts"])
+    except (ValueError, TypeError) as exc:
+        raise SceneFileError(f"{where}: {exc}") from None
+    result = classify(witness)
+    computed = (result.rank, result.astar_face_dims, result.t_face_dims)
+    info = STATE_TABLE[state]
+    table = (info.rank, info.astar_face_dims, info.t_face_dims)
+    if result.state is not state:
+        raise VerificationError(f"{where}: the witness of {state} classifies as {result.name}")
+    if computed != stated or computed != table:
+        raise VerificationError(
+            f"{where}: {state} computed (rank, faces A*, faces A*∩T) = {computed}, "
+            f"certificate says {stated}, Table 1 says {table}"
+        )
+    if len(witness) != min_contacts:
+        raise VerificationError(
+            f"{where}: the witness of {state} has {len(witness)} contacts, "
+            f"but its minimum is stated as {min_contacts}"
+        )
+    return StateRecord(state, min_contacts, witness, result)
+
+
+def _contact(item: Any) -> Contact:
+    if not isinstance(item, list) or len(item) != 4:
+        raise ValueError(f"a witness contact is [px, py, nx, ny], got {item!r}")
+    px, py, nx, ny = (parse_rational(str(v), "witness coordinate") for v in item)
+    return Contact((px, py), (nx, ny))
+
+
+# --- Table 1 ----------------------------------------------------------------------------
+
+TABLE1_HEADER = ("state", "rank r", "d = 3 − r", "faces of A*", "faces of A* ∩ T")
+
+
+def table1_rows(records: Iterable[StateRecord]) -> list[tuple[str, int, int, str, str]]:
+    """Table 1's rows from the classified witnesses: name, rank, d, face-dimension lists."""
+    rows = []
+    for r in records:
+        c = r.classification
+        rows.append(
+            (
+                c.name,
+                c.rank,
+                3 - c.rank,
+                ", ".join(map(str, c.astar_face_dims)),
+                ", ".join(map(str, c.t_face_dims)),
+            )
+        )
+    return rows
+
+
+def table1_markdown(rows: Sequence[tuple]) -> str:
+    """Table 1 as a Markdown table."""
+    lines = [
+        "| " + " | ".join(TABLE1_HEADER) + " |",
+        "|" + "|".join([":---"] + [":---:"] * (len(TABLE1_HEADER) - 1)) + "|",
+    ]
+    lines += ["| " + " | ".join(str(v) for v in row) + " |" for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+def table1_csv(rows: Sequence[tuple]) -> str:
+    """Table 1 as CSV (face lists quoted)."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(["state", "rank", "d", "astar_faces", "t_faces"])
+    writer.writerows(rows)
+    return out.getvalue()
+
+
+def table1_tex(rows: Sequence[tuple]) -> str:
+    """Table 1 as a LaTeX ``tabular`` (no packages needed)."""
+    head = r"State & Rank $r$ & $d = 3 - r$ & Faces of $A^*$ & Faces of $A^* \cap T$ \\"
+    body = []
+    for name, rank, d, faces, t_faces in rows:
+        tex_name = name[0] + (f"$_{{{name[1:]}}}$" if len(name) > 1 else "")
+        body.append(f"{tex_name} & {rank} & {d} & {faces} & {t_faces} \\\\")
+    return "\n".join(
+        [
+            r"\begin{tabular}{lcccc}",
+            r"\hline",
+            head,
+            r"\hline",
+            *body,
+            r"\hline",
+            r"\end{tabular}",
+            "",
+        ]
+    )
+
+
+# --- Figures 20 and 21 ------------------------------------------------------------------
+
+
+def _faces(dims: Sequence[int]) -> str:
+    return "{" + ",".join(map(str, dims)) + "}"
+
+
+def _caption(record: StateRecord) -> str:
+    c = record.classification
+    n = len(record.witness)
+    return (
+        f"r={c.rank} · A* {_faces(c.astar_face_dims)} · A*∩T {_faces(c.t_face_dims)} · "
+        f"{n} contact{'s' if n != 1 else ''}"
+    )
+
+
+def _legend(fig: Figure, y: float) -> None:
+    handles = [
+        Patch(facecolor=CCW_COLOUR, alpha=0.6, label="CCW rotation centres"),
+        Patch(facecolor=CW_COLOUR, alpha=0.6, label="CW rotation centres"),
+        Patch(facecolor=TRANSLATION_COLOUR, alpha=0.6, label="feasible translations"),
+        Line2D([], [], marker="+", color="black", ls="none", ms=7, label="default centre"),
+        Line2D([], [], marker="o", color="black", ls="none", ms=3, label="contact, normal"),
+    ]
+    fig.legend(
+        handles=handles,
+        loc="lower center",
+        ncol=5,
+        fontsize=7,
+        frameon=False,
+        bbox_to_anchor=(0.5, y),
+    )
+
+
+def figure20(records: Sequence[StateRecord]) -> Figure:
+    """Figure 20: the 18 states, each drawn from its witness with its name and freedom.
+
+    Each state is three panels as in the paper's Figure 9(c): CCW rotation centres,
+    CW rotation centres (over the witness contacts) and the fan of feasible
+    translations on the Gaussian circle.
+    """
+    columns = 3
+    rows = -(-len(records) // columns)
+    fig = Figure(figsize=(PAGE_WIDTH, 1.2 * rows + 0.4))
+    grid = fig.add_gridspec(
+        rows, 3 * columns, left=0.01, right=0.99, top=0.97, bottom=0.07, wspace=0.12, hspace=0.55
+    )
+    for k, record in enumerate(records):
+        r, c = divmod(k, columns)
+        axes = [fig.add_subplot(grid[r, 3 * c + i]) for i in range(3)]
+        plot_freedom(freedom_of(record.witness), axes, titles=False)
+        axes[0].set_title(record.state.value, loc="left", fontsize=11, fontweight="bold", pad=2)
+        axes[1].set_xlabel(_caption(record), fontsize=6, labelpad=2)
+    _legend(fig, 0.0)
+    return fig
+
+
+def figure21(records: Sequence[StateRecord]) -> Figure:
+    """Figure 21: the states sorted by their minimum number of contacts (0 to 4).
+
+    One row per number of contacts, in Table 1's order within a row; each state is its
+    minimal witness with both rotation-centre regions hatched over each other (CCW
+    ``//``, CW ``\\\\``) and its translation fan beside it.
+    """
+    by_count: dict[int, list[StateRecord]] = {}
+    for record in sorted(records, key=lambda r: r.min_contacts):
+        by_count.setdefault(record.min_contacts, []).append(record)
+    counts = sorted(by_count)
+    width = max(len(v) for v in by_count.values())
+    fig = Figure(figsize=(PAGE_WIDTH, 1.05 * len(counts) + 0.4))
+    grid = fig.add_gridspec(
+        len(counts),
+        2 * width + 1,
+        left=0.005,
+        right=0.995,
+        top=0.95,
+        bottom=0.07,
+        wspace=0.08,
+        hspace=0.45,
+        width_ratios=[0.9] + [1, 0.5] * width,
+    )
+    for row, count in enumerate(counts):
+        label = fig.add_subplot(grid[row, 0])
+        label.set_axis_off()
+        label.text(
+            0.5,
+            0.5,
+            f"{count} contact{'s' if count != 1 else ''}",
+            ha="center",
+            va="center",
+            fontsize=8,
+            fontweight="bold",
+        )
+        for col, record in enumerate(by_count[count]):
+            ax = fig.add_subplot(grid[row, 2 * col + 1])
+            fan = fig.add_subplot(grid[row, 2 * col + 2])
+            f = freedom_of(record.witness)
+            plot_centre_region(f.ccw, ax, hatch="//////", mark_centre=False)
+            plot_centre_region(f.cw, ax, hatch="\\\\\\\\\\\\", mark_centre=False)
+            plot_contacts(record.witness, ax, window=f.window)
+            plot_translation_fan(f.translations, fan)
+            fan.set_axis_off()
+            ax.set_title(record.state.value, fontsize=9, fontweight="bold", pad=2)
+    _legend(fig, 0.0)
+    return fig
+
+
+# --- writing ----------------------------------------------------------------------------
+
+
+def save_figure(fig: Figure, stem: Path) -> list[Path]:
+    """Write *fig* as ``stem.png`` and ``stem.svg`` with fixed metadata; returns the paths."""
+    png, svg = stem.with_suffix(".png"), stem.with_suffix(".svg")
+    with matplotlib.rc_context(RC_DETERMINISTIC):
+        fig.savefig(png, dpi=PNG_DPI, metadata=PNG_METADATA)
+        fig.savefig(svg, metadata=SVG_METADATA)
+    return [png, svg]
+
+
+def write_all(out: Path | str, states: Path | str = DEFAULT_STATES) -> list[Path]:
+    """Write Table 1 (md, csv, tex) and the figures into *out*; returns the paths written."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    with matplotlib.rc_context(RC_DETERMINISTIC):
+        records = load_states(states)
+        rows = table1_rows(records)
+        written = []
+        for name, text in (
+            ("table1.md", table1_markdown(rows)),
+            ("table1.csv", table1_csv(rows)),
+            ("table1.tex", table1_tex(rows)),
+        ):
+            (out / name).write_text(text, encoding="utf-8")
+            written.append(out / name)
+        written += save_figure(figure20(records), out / "fig20")
+        written += save_figure(figure21(records), out / "fig21")
+    return written

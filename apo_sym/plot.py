@@ -1,0 +1,518 @@
+"""Drawings of contact configurations and their freedom (matplotlib).
+
+Every function takes an optional ``ax`` (a new figure is made when it is
+``None``) and returns the axes it drew on.  Colours are module constants and are
+the same in every figure: :data:`CCW_COLOUR` for counter-clockwise rotation
+centres, :data:`CW_COLOUR` for clockwise ones, :data:`TRANSLATION_COLOUR` for
+the feasible translations on the Gaussian circle, and :data:`T_EDGE_COLOUR` /
+:data:`R_EDGE_COLOUR` for translation and rotation edges of the graphs.
+
+The rotation-centre panels follow the paper's Figure 9(c): one rectangle (the
+window) per rotation sense, the feasible centres shaded.  A line of centres (the
+contacts are kept, the object slides) is drawn as a thick line, a single centre
+as a dot; the region's centre, the default rotation centre, is marked ``+``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+import matplotlib.pyplot as plt
+import networkx as nx
+from matplotlib.axes import Axes
+from matplotlib.patches import Circle, Wedge
+from matplotlib.patches import Polygon as PolygonPatch
+from shapely.geometry import LineString, Polygon
+from shapely.geometry import Point as ShapelyPoint
+from shapely.geometry.base import BaseGeometry
+
+from .contact import Contact, ContactLike, as_contacts
+from .errors import InvalidInputError
+from .freedom import CentreRegion, Freedom, Sense, TranslationFreedom, freedom_of
+
+__all__ = [
+    "CCW_COLOUR",
+    "CONTACT_COLOUR",
+    "CW_COLOUR",
+    "ENVIRONMENT_COLOUR",
+    "OBJECT_COLOUR",
+    "R_EDGE_COLOUR",
+    "TRANSLATION_COLOUR",
+    "T_EDGE_COLOUR",
+    "plot_centre_region",
+    "plot_contacts",
+    "plot_freedom",
+    "plot_graph",
+    "plot_polygon",
+    "plot_translation_fan",
+    "sense_colour",
+]
+
+#: Okabe–Ito colours (distinguishable with colour-vision deficiencies).
+CCW_COLOUR = "#0072B2"
+CW_COLOUR = "#D55E00"
+TRANSLATION_COLOUR = "#009E73"
+CONTACT_COLOUR = "#000000"
+OBJECT_COLOUR = "#E8E8E8"
+ENVIRONMENT_COLOUR = "#9A9A9A"
+T_EDGE_COLOUR = "#0072B2"
+R_EDGE_COLOUR = "#D55E00"
+
+#: Opacity of shaded regions and sectors.
+REGION_ALPHA = 0.45
+#: Marker size of a single rotation centre; CCW and CW rings are concentric (state E).
+RING_SIZE = {Sense.CCW: 13.0, Sense.CW: 8.0}
+#: Length of a drawn normal arrow and half-width of the environment edge, as a
+#: fraction of the window's size.
+NORMAL_FRACTION = 0.16
+EDGE_FRACTION = 0.09
+
+
+def sense_colour(sense: Sense | str) -> str:
+    """The colour of *sense*'s rotation centres everywhere in the toolkit.
+
+    >>> sense_colour("ccw") == CCW_COLOUR, sense_colour(Sense.CW) == CW_COLOUR
+    (True, True)
+    """
+    return (
+        CCW_COLOUR if Sense(str(getattr(sense, "value", sense)).lower()) is Sense.CCW else CW_COLOUR
+    )
+
+
+def _axes(ax: Axes | None) -> Axes:
+    if ax is None:
+        _, ax = plt.subplots()
+    return ax
+
+
+def _float_window(window: Sequence[Any]) -> tuple[float, float, float, float]:
+    xmin, ymin, xmax, ymax = (float(v) for v in window)
+    return xmin, ymin, xmax, ymax
+
+
+def _frame(ax: Axes, window: Sequence[Any]) -> None:
+    xmin, ymin, xmax, ymax = _float_window(window)
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(ymin, ymax)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+def plot_polygon(
+    polygon: BaseGeometry | Sequence[Sequence[float]],
+    ax: Axes | None = None,
+    *,
+    colour: str = OBJECT_COLOUR,
+    edge: str = "#444444",
+    alpha: float = 1.0,
+    **kwargs: Any,
+) -> Axes:
+    """Draw a polygon (shapely ``Polygon`` or vertex list), e.g. an object or obstacle."""
+    ax = _axes(ax)
+    geom = polygon if isinstance(polygon, BaseGeometry) else Polygon(polygon)
+    if not isinstance(geom, Polygon) or geom.is_empty:
+        raise InvalidInputError(f"plot_polygon needs a non-empty polygon, got {geom.geom_type}")
+    ax.add_patch(
+        PolygonPatch(
+            list(geom.exterior.coords),
+            closed=True,
+            facecolor=colour,
+            edgecolor=edge,
+            alpha=alpha,
+            **kwargs,
+        )
+    )
+    return ax
+
+
+def plot_contacts(
+    contacts: Iterable[ContactLike],
+    ax: Axes | None = None,
+    *,
+    window: Sequence[Any] | None = None,
+    objects: Sequence[BaseGeometry | Sequence[Sequence[float]]] = (),
+    environment: Sequence[BaseGeometry | Sequence[Sequence[float]]] = (),
+) -> Axes:
+    """Draw contact points with their normal arrows and the environment edges they touch.
+
+    Each contact is a dot at its point, an arrow along its normal (pointing into the
+    object), and a short hatched segment of the environment edge perpendicular to the
+    normal.  Object and environment polygons are drawn underneath when given.
+
+    Parameters
+    ----------
+    contacts
+        Exact or float contacts.
+    window
+        ``(xmin, ymin, xmax, ymax)``; sets the limits and the arrow length.  Default:
+        the contacts' bounding box padded by one unit.
+    objects, environment
+        Polygons of the manipulated object(s) and the environment.
+    """
+    ax = _axes(ax)
+    validated = as_contacts(contacts)
+    if window is None:
+        xs = [float(c.point[0]) for c in validated] or [0.0]
+        ys = [float(c.point[1]) for c in validated] or [0.0]
+        window = (min(xs) - 1, min(ys) - 1, max(xs) + 1, max(ys) + 1)
+    xmin, ymin, xmax, ymax = _float_window(window)
+    size = max(xmax - xmin, ymax - ymin)
+    for poly in environment:
+        plot_polygon(poly, ax, colour=ENVIRONMENT_COLOUR, alpha=0.6)
+    for poly in objects:
+        plot_polygon(poly, ax, colour=OBJECT_COLOUR)
+    for contact in validated:
+        _draw_contact(ax, contact, size)
+    _frame(ax, (xmin, ymin, xmax, ymax))
+    return ax
+
+
+def _draw_contact(ax: Axes, contact: Contact, size: float) -> None:
+    px, py = (float(v) for v in contact.point)
+    nx_, ny_ = (float(v) for v in contact.normal)
+    norm = math.hypot(nx_, ny_)
+    ux, uy = nx_ / norm, ny_ / norm
+    arrow = NORMAL_FRACTION * size
+    half = EDGE_FRACTION * size
+    tx, ty = -uy * half, ux * half
+    depth = 0.4 * half  # a strip of the environment below the touched edge
+    ax.add_patch(
+        PolygonPatch(
+            [
+                (px - tx, py - ty),
+                (px + tx, py + ty),
+                (px + tx - ux * depth, py + ty - uy * depth),
+                (px - tx - ux * depth, py - ty - uy * depth),
+            ],
+            closed=True,
+            facecolor=ENVIRONMENT_COLOUR,
+            edgecolor="none",
+            alpha=0.8,
+            zorder=4,
+        )
+    )
+    ax.plot([px - tx, px + tx], [py - ty, py + ty], color=CONTACT_COLOUR, lw=1.0, zorder=4)
+    ax.annotate(
+        "",
+        xy=(px + ux * arrow, py + uy * arrow),
+        xytext=(px, py),
+        arrowprops={
+            "arrowstyle": "-|>",
+            "color": CONTACT_COLOUR,
+            "lw": 1.0,
+            "shrinkA": 0,
+            "shrinkB": 0,
+            "mutation_scale": 8,
+        },
+        zorder=5,
+    )
+    ax.plot([px], [py], "o", color=CONTACT_COLOUR, ms=3, zorder=6)
+
+
+def plot_centre_region(
+    region: CentreRegion,
+    ax: Axes | None = None,
+    *,
+    window: Sequence[Any] | None = None,
+    colour: str | None = None,
+    hatch: str | None = None,
+    mark_centre: bool = True,
+) -> Axes:
+    """Shade a rotation-centre region (in its sense's colour) inside *window*.
+
+    An area is filled (or hatched with the matplotlib *hatch* pattern, for overlaying
+    both senses), a line or segment of centres is drawn thick, a single centre as a
+    ring; an empty region draws nothing.  The region's centre (the default rotation
+    centre) is marked ``+``.
+    """
+    ax = _axes(ax)
+    win = region.window if window is None else window
+    colour = colour or sense_colour(region.sense)
+    geom = region.polygon(win)
+    _draw_geometry(ax, geom, colour, hatch, RING_SIZE[region.sense])
+    if mark_centre and not region.is_empty:
+        cx, cy = region.centre(win)
+        ax.plot([float(cx)], [float(cy)], "+", color="black", ms=7, mew=1.2, zorder=7)
+    _frame(ax, win)
+    return ax
+
+
+def _draw_geometry(
+    ax: Axes, geom: BaseGeometry, colour: str, hatch: str | None, ring: float
+) -> None:
+    if geom.is_empty:
+        return
+    if isinstance(geom, Polygon):
+        fill = (
+            {"facecolor": "none", "hatch": hatch, "lw": 0.0}
+            if hatch
+            else {"facecolor": colour, "alpha": REGION_ALPHA, "lw": 1.0}
+        )
+        ax.add_patch(
+            PolygonPatch(
+                list(geom.exterior.coords), closed=True, edgecolor=colour, zorder=1, **fill
+            )
+        )
+    elif isinstance(geom, LineString):
+        xs, ys = geom.xy
+        ax.plot(
+            list(xs), list(ys), color=colour, lw=3.5, alpha=0.9, solid_capstyle="butt", zorder=2
+        )
+    elif isinstance(geom, ShapelyPoint):
+        # a ring, drawn over the contacts that usually sit at the single centre
+        ax.plot([geom.x], [geom.y], "o", mfc="none", mec=colour, ms=ring, mew=2.2, zorder=8)
+    else:  # pragma: no cover - convex hulls are polygons, segments or points
+        raise InvalidInputError(f"cannot draw a {geom.geom_type}")
+
+
+def plot_translation_fan(
+    translations: TranslationFreedom,
+    ax: Axes | None = None,
+    *,
+    centre: tuple[float, float] = (0.0, 0.0),
+    radius: float = 1.0,
+    frame: bool = True,
+) -> Axes:
+    """Draw the feasible translation directions as a fan on a Gaussian circle.
+
+    A 2-D set of directions (plane, half-plane, wedge) is a shaded sector with a
+    thick arc; isolated directions (a line or half-line of translations) are arrows.
+    With no feasible translation only the empty circle is drawn.
+    """
+    ax = _axes(ax)
+    cx, cy = centre
+    ax.add_patch(Circle(centre, radius, fill=False, edgecolor="#555555", lw=0.8, zorder=1))
+    for start, end in translations.arcs():
+        a, b = math.degrees(start), math.degrees(end)
+        ax.add_patch(
+            Wedge(
+                centre,
+                radius,
+                a,
+                b,
+                facecolor=TRANSLATION_COLOUR,
+                alpha=REGION_ALPHA,
+                edgecolor="none",
+                zorder=2,
+            )
+        )
+        ax.add_patch(
+            Wedge(
+                centre,
+                radius,
+                a,
+                b,
+                width=0.08 * radius,
+                facecolor=TRANSLATION_COLOUR,
+                edgecolor="none",
+                zorder=3,
+            )
+        )
+    for angle in translations.spokes():
+        ax.annotate(
+            "",
+            xy=(cx + radius * math.cos(angle), cy + radius * math.sin(angle)),
+            xytext=centre,
+            arrowprops={
+                "arrowstyle": "-|>",
+                "color": TRANSLATION_COLOUR,
+                "lw": 2.0,
+                "shrinkA": 0,
+                "shrinkB": 0,
+                "mutation_scale": 10,
+            },
+            zorder=4,
+        )
+    ax.plot([cx], [cy], "o", color="#555555", ms=2, zorder=5)
+    if frame:
+        pad = 1.25 * radius
+        _frame(ax, (cx - pad, cy - pad, cx + pad, cy + pad))
+    return ax
+
+
+def plot_freedom(
+    configuration: Freedom | Iterable[ContactLike],
+    axes: Sequence[Axes] | None = None,
+    *,
+    window: Sequence[Any] | None = None,
+    objects: Sequence[BaseGeometry | Sequence[Sequence[float]]] = (),
+    environment: Sequence[BaseGeometry | Sequence[Sequence[float]]] = (),
+    titles: bool = True,
+) -> Sequence[Axes]:
+    """The paper's Figure 9(c) picture: CCW centres, CW centres, translation fan.
+
+    Parameters
+    ----------
+    configuration
+        A :class:`~apo_sym.Freedom` or exact contacts.
+    axes
+        Three axes (CCW panel, CW panel, Gaussian circle); new ones when ``None``.
+    window
+        Window of the two centre panels (default: the freedom's window).
+
+    Returns
+    -------
+    The three axes.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> axes = plot_freedom([((0, 0), (0, 1)), ((1, 0), (0, 1))])
+    >>> [a.get_title() for a in axes]
+    ['CCW centres', 'CW centres', 'translations']
+    """
+    f = configuration if isinstance(configuration, Freedom) else freedom_of(configuration)
+    if axes is None:
+        _, axes = plt.subplots(1, 3, figsize=(7.0, 2.4))
+    if len(axes) != 3:
+        raise InvalidInputError(f"plot_freedom needs 3 axes, got {len(axes)}")
+    win = f.window if window is None else window
+    for ax, sense in zip(axes[:2], Sense, strict=True):
+        plot_centre_region(f.region(sense), ax, window=win)
+        plot_contacts(f.contacts, ax, window=win, objects=objects, environment=environment)
+        if titles:
+            ax.set_title(f"{sense.value.upper()} centres", fontsize=9, color=sense_colour(sense))
+    plot_translation_fan(f.translations, axes[2])
+    if titles:
+        axes[2].set_title("translations", fontsize=9, color=TRANSLATION_COLOUR)
+    return axes
+
+
+def plot_graph(
+    graph: nx.DiGraph,
+    levels: Mapping[Any, int],
+    ax: Axes | None = None,
+    *,
+    edge_label: str | None = None,
+    node_labels: Mapping[Any, str] | None = None,
+    level_names: Mapping[int, str] | None = None,
+) -> Axes:
+    """Draw a state graph levelled by number of contacts (level 0 at the top).
+
+    Nodes of one level sit on one row, in the order of ``levels`` (dict order).  Edges
+    are coloured and styled by their ``motion`` attribute (``"T"`` solid in
+    :data:`T_EDGE_COLOUR`, ``"R"`` dashed in :data:`R_EDGE_COLOUR`); edges within a
+    row and parallel edges are drawn as arcs.  With *edge_label* each edge is labelled
+    with that attribute (e.g. ``"macro"``), otherwise with its motion letter.
+
+    Raises
+    ------
+    InvalidInputError
+        If a node has no level or an edge has no ``motion`` ``"T"``/``"R"``.
+    """
+    ax = _axes(ax)
+    missing = [n for n in graph.nodes if n not in levels]
+    if missing:
+        raise InvalidInputError(f"nodes without a level: {missing!r}")
+    pos = _levelled_positions([n for n in levels if n in graph.nodes], levels)
+    labels = node_labels or {n: str(n) for n in graph.nodes}
+    for u, v, data in graph.edges(data=True):
+        motion = data.get("motion")
+        if motion not in ("T", "R"):
+            raise InvalidInputError(f"edge {u!r} -> {v!r} needs motion 'T' or 'R', got {motion!r}")
+        _draw_edge(
+            ax,
+            pos,
+            u,
+            v,
+            graph,
+            motion,
+            str(data.get(edge_label, motion)) if edge_label else motion,
+        )
+    for node, (x, y) in pos.items():
+        ax.text(
+            x,
+            y,
+            labels[node],
+            ha="center",
+            va="center",
+            fontsize=10,
+            zorder=6,
+            bbox={
+                "boxstyle": "round,pad=0.3",
+                "facecolor": "white",
+                "edgecolor": "#333333",
+                "lw": 1.0,
+            },
+        )
+    if level_names:
+        for level, name in level_names.items():
+            ax.text(-0.6, -level, name, ha="right", va="center", fontsize=8, color="#555555")
+    xs = [p[0] for p in pos.values()] or [0.0]
+    ys = [p[1] for p in pos.values()] or [0.0]
+    ax.set_xlim(min(xs) - (1.6 if level_names else 0.8), max(xs) + 0.8)
+    ax.set_ylim(min(ys) - 0.6, max(ys) + 0.6)
+    ax.set_axis_off()
+    return ax
+
+
+def _levelled_positions(
+    nodes: Sequence[Any], levels: Mapping[Any, int]
+) -> dict[Any, tuple[float, float]]:
+    rows: dict[int, list[Any]] = {}
+    for n in nodes:
+        rows.setdefault(levels[n], []).append(n)
+    width = max((len(r) for r in rows.values()), default=1)
+    pos = {}
+    for level, row in rows.items():
+        offset = (width - len(row)) / 2
+        for i, n in enumerate(row):
+            pos[n] = (2.0 * (offset + i), -float(level))
+    return pos
+
+
+def _draw_edge(
+    ax: Axes, pos: Mapping, u: Any, v: Any, graph: nx.DiGraph, motion: str, label: str
+) -> None:
+    (x0, y0), (x1, y1) = pos[u], pos[v]
+    same_row = y0 == y1
+    twin = graph.has_edge(v, u)
+    rad = 0.0
+    if u == v:
+        rad = 0.0
+    elif same_row:
+        rad = 0.35
+    elif twin:
+        rad = 0.15
+    colour = T_EDGE_COLOUR if motion == "T" else R_EDGE_COLOUR
+    style = "-" if motion == "T" else "--"
+    ax.annotate(
+        "",
+        xy=(x1, y1),
+        xytext=(x0, y0),
+        arrowprops={
+            "arrowstyle": "-|>",
+            "color": colour,
+            "lw": 1.2,
+            "linestyle": style,
+            "shrinkA": 13,
+            "shrinkB": 13,
+            "mutation_scale": 11,
+            "connectionstyle": f"arc3,rad={rad}",
+        },
+        zorder=3,
+    )
+    # label at the arc's midpoint: half-way to arc3's Bézier control point
+    mx, my = (x0 + x1) / 2, (y0 + y1) / 2
+    dx, dy = x1 - x0, y1 - y0
+    lx, ly = mx + rad * dy / 2, my - rad * dx / 2
+    ax.text(
+        lx,
+        ly,
+        label,
+        ha="center",
+        va="center",
+        fontsize=7,
+        color=colour,
+        zorder=5,
+        bbox={
+            "boxstyle": "round,pad=0.1",
+            "facecolor": "white",
+            "edgecolor": "none",
+            "alpha": 0.85,
+        },
+    )

@@ -1,0 +1,133 @@
+"""figures: Table 1 from classified witnesses, deterministic figures, and the CLI."""
+
+import json
+
+import matplotlib
+import pytest
+
+from apo_sym import STATE_TABLE, Contact, SceneFileError, VerificationError, rational_str
+from apo_sym.cli import main
+from apo_sym.figures import (
+    figure20,
+    load_states,
+    save_figure,
+    table1_csv,
+    table1_markdown,
+    table1_rows,
+    table1_tex,
+)
+
+from .test_classify import WITNESSES
+
+matplotlib.use("Agg")
+
+
+def certificate(witnesses=WITNESSES):
+    """A states.json in the certificate's format, from the hand witnesses."""
+    out = []
+    for state, info in STATE_TABLE.items():
+        w = [Contact(p, n).as_list() for p, n in witnesses[state.value]]
+        out.append(
+            {
+                "name": state.value,
+                "rank": info.rank,
+                "astar_face_dims": list(info.astar_face_dims),
+                "t_face_dims": list(info.t_face_dims),
+                "min_contacts": len(w),
+                "witness": [[rational_str(v) for v in c] for c in w],
+            }
+        )
+    return out
+
+
+@pytest.fixture
+def states_file(tmp_path):
+    path = tmp_path / "states.json"
+    path.write_text(json.dumps(certificate()))
+    return path
+
+
+def test_table1_rows_are_computed_and_match_the_state_table(states_file):
+    rows = table1_rows(load_states(states_file))
+    assert [r[0] for r in rows] == [s.value for s in STATE_TABLE]
+    for (_name, rank, d, faces, t_faces), info in zip(rows, STATE_TABLE.values(), strict=True):
+        assert (rank, d) == (info.rank, 3 - info.rank)
+        assert faces == ", ".join(map(str, info.astar_face_dims))
+        assert t_faces == ", ".join(map(str, info.t_face_dims))
+    assert rows[8] == ("A1", 2, 1, "1, 2, 3", "1, 2")
+
+
+def test_table_formats(states_file):
+    rows = table1_rows(load_states(states_file))
+    md = table1_markdown(rows).splitlines()
+    assert (
+        len(md) == 20
+        and md[0].startswith("| state | rank r |")
+        and md[-1] == ("| B1 | 3 | 0 | 0, 1, 2, 3 | 0, 1, 2 |")
+    )
+    csv_lines = table1_csv(rows).splitlines()
+    assert csv_lines[0] == "state,rank,d,astar_faces,t_faces"
+    assert csv_lines[3] == 'A,1,2,"2, 3","1, 2"'
+    tex = table1_tex(rows)
+    assert (
+        tex.startswith(r"\begin{tabular}{lcccc}") and r"A$_{1}$ & 2 & 1 & 1, 2, 3 & 1, 2 \\" in tex
+    )
+
+
+def test_figures_are_deterministic(states_file, tmp_path):
+    records = load_states(states_file)
+    first = save_figure(figure20(records), tmp_path / "a")
+    second = save_figure(figure20(records), tmp_path / "b")
+    for p, q in zip(first, second, strict=True):
+        assert p.read_bytes() == q.read_bytes(), p.name
+    svg = first[1].read_text()
+    assert "<dc:date>" not in svg and "apo-sym figures" in svg
+
+
+def test_cli_writes_every_output(states_file, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["figures", "--out", str(out), "--states", str(states_file)]) == 0
+    names = sorted(p.name for p in out.iterdir())
+    assert names == sorted(
+        ["table1.md", "table1.csv", "table1.tex"]
+        + [f"fig{n}.{ext}" for n in (20, 21) for ext in ("png", "svg")]
+    )
+    assert len(capsys.readouterr().out.splitlines()) == len(names)
+
+
+def test_cli_reports_a_missing_certificate(tmp_path, capsys):
+    missing = tmp_path / "nope.json"
+    assert main(["figures", "--out", str(tmp_path), "--states", str(missing)]) == 2
+    assert "apo-sym figures: error: No such file or directory" in capsys.readouterr().err
+
+
+def write(tmp_path, data):
+    path = tmp_path / "bad.json"
+    path.write_text(data if isinstance(data, str) else json.dumps(data))
+    return path
+
+
+def test_certificate_errors(tmp_path):
+    with pytest.raises(SceneFileError, match="not valid JSON"):
+        load_states(write(tmp_path, "{"))
+    with pytest.raises(SceneFileError, match="expected a list of state entries"):
+        load_states(write(tmp_path, "3"))
+    with pytest.raises(SceneFileError, match="expected an object with keys"):
+        load_states(write(tmp_path, [{"name": "S"}]))
+    bad = certificate()
+    bad[2]["witness"] = [["0", "0", "1"]]
+    with pytest.raises(SceneFileError, match=r"entry 2: a witness contact is \[px, py, nx, ny\]"):
+        load_states(write(tmp_path, bad))
+    wrong = certificate({**WITNESSES, "A": WITNESSES["A1"]})
+    with pytest.raises(VerificationError, match="the witness of A classifies as A1"):
+        load_states(write(tmp_path, wrong))
+    faces = certificate()
+    faces[3]["t_face_dims"] = [0, 1]
+    with pytest.raises(VerificationError, match="certificate says"):
+        load_states(write(tmp_path, faces))
+    minimum = certificate()
+    minimum[1]["min_contacts"] = 1
+    with pytest.raises(VerificationError, match="has 2 contacts, but its minimum is stated as 1"):
+        load_states(write(tmp_path, minimum))
+    with pytest.raises(VerificationError, match="must be the 18 of Table 1 in order"):
+        load_states(write(tmp_path, certificate()[::-1]))
