@@ -15,12 +15,14 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import matplotlib
+import networkx as nx
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -32,10 +34,13 @@ from .freedom import freedom_of
 from .plot import (
     CCW_COLOUR,
     CW_COLOUR,
+    R_EDGE_COLOUR,
+    T_EDGE_COLOUR,
     TRANSLATION_COLOUR,
     plot_centre_region,
     plot_contacts,
     plot_freedom,
+    plot_graph,
     plot_translation_fan,
 )
 from .rational import parse_rational
@@ -43,10 +48,17 @@ from .states import STATE_TABLE, State
 
 __all__ = [
     "DEFAULT_STATES",
+    "DEFAULT_TRANSITIONS",
+    "MERGED_NODES",
     "StateRecord",
     "figure20",
     "figure21",
+    "figure22",
+    "figure23",
     "load_states",
+    "load_transitions",
+    "merged_graph",
+    "node_name",
     "save_figure",
     "table1_csv",
     "table1_markdown",
@@ -57,6 +69,8 @@ __all__ = [
 
 #: Where ``apo-sym prove`` writes the state certificate, relative to the working directory.
 DEFAULT_STATES = Path("proofs") / "states.json"
+#: Where ``apo-sym prove`` writes the transition graph.
+DEFAULT_TRANSITIONS = Path("proofs") / "transitions.json"
 #: Resolution of the PNGs; the figures are sized for a printed page (7.5 inches wide).
 PNG_DPI = 150
 PAGE_WIDTH = 7.5
@@ -91,16 +105,8 @@ def load_states(path: Path | str) -> tuple[StateRecord, ...]:
         disagree with the certificate or with Table 1, its size differs from the
         stated minimum, or the 18 states are not all present in Table 1's order.
     """
-    import json
-
     path = Path(path)
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise SceneFileError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
-    entries = data.get("states", data) if isinstance(data, dict) else data
-    if not isinstance(entries, list):
-        raise SceneFileError(f"{path}: expected a list of state entries, got {type(data).__name__}")
+    entries = _read_json_list(path, "state")
     records = tuple(_record(entry, path, i) for i, entry in enumerate(entries))
     names = [r.state.value for r in records]
     expected = [s.value for s in State]
@@ -109,6 +115,18 @@ def load_states(path: Path | str) -> tuple[StateRecord, ...]:
             f"{path}: states must be the 18 of Table 1 in order {expected}, got {names}"
         )
     return records
+
+
+def _read_json_list(path: Path, what: str) -> list:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise SceneFileError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
+    if not isinstance(data, list):
+        raise SceneFileError(
+            f"{path}: expected a list of {what} entries, got {type(data).__name__}"
+        )
+    return data
 
 
 def _record(entry: Any, path: Path, index: int) -> StateRecord:
@@ -318,6 +336,141 @@ def figure21(records: Sequence[StateRecord]) -> Figure:
     return fig
 
 
+# --- Figures 22 and 23: the transition and procedure graphs -----------------------------
+
+#: The nodes the paper's Figures 22-23 draw merged (same transition behaviour).
+MERGED_NODES: tuple[tuple[State, ...], ...] = (
+    (State.C, State.C1),
+    (State.D, State.D1),
+    (State.E, State.E1, State.E2),
+)
+
+
+def node_name(states: Sequence[State]) -> str:
+    """The label of a (possibly merged) node: ``"A1"`` or ``"(E, E1, E2)"``."""
+    names = [s.value for s in states]
+    return names[0] if len(names) == 1 else "(" + ", ".join(names) + ")"
+
+
+def load_transitions(path: Path | str) -> nx.MultiDiGraph:
+    """Read ``transitions.json`` (``apo-sym prove``) into a graph on :class:`State` nodes.
+
+    Each entry has ``source``, ``target`` (state names, assembly direction), ``motion``
+    (``"T"`` or ``"R"``), ``macro`` (its label) and ``witness`` (contacts as exact
+    rational strings).  Every witness is classified again and must realise one of the
+    edge's two states.
+
+    Raises
+    ------
+    SceneFileError
+        If the file does not follow that format.
+    VerificationError
+        If a witness classifies to neither end of its edge.
+    """
+    path = Path(path)
+    entries = _read_json_list(path, "transition")
+    graph = nx.MultiDiGraph()
+    for i, entry in enumerate(entries):
+        where = f"{path}: entry {i}"
+        keys = {"source", "target", "motion", "macro", "witness"}
+        if not isinstance(entry, dict) or not keys <= set(entry):
+            raise SceneFileError(f"{where}: expected an object with keys {sorted(keys)}")
+        try:
+            u, v = State(entry["source"]), State(entry["target"])
+            witness = tuple(_contact(item) for item in entry["witness"])
+        except (ValueError, TypeError) as exc:
+            raise SceneFileError(f"{where}: {exc}") from None
+        if entry["motion"] not in ("T", "R"):
+            raise SceneFileError(f"{where}: motion must be 'T' or 'R', got {entry['motion']!r}")
+        got = classify(witness).state
+        if got not in (u, v):
+            raise VerificationError(
+                f"{where}: the witness of {u}->{v} classifies as {got}, neither end of the edge"
+            )
+        graph.add_edge(u, v, motion=entry["motion"], macro=str(entry["macro"]), witness=witness)
+    return graph
+
+
+def merged_graph(
+    graph: nx.MultiDiGraph, groups: Sequence[Sequence[State]] = MERGED_NODES
+) -> nx.MultiDiGraph:
+    """The graph with each group of states drawn as one node, as in the paper.
+
+    Nodes are tuples of states.  Edges inside a group disappear; edges that become
+    parallel with the same motion are drawn once, with their macro labels joined by
+    ``/``.
+    """
+    node_of = {s: (s,) for s in graph.nodes}
+    for group in groups:
+        members = tuple(s for s in group if s in graph)
+        for s in members:
+            node_of[s] = members
+    merged = nx.MultiDiGraph()
+    for s in graph.nodes:
+        merged.add_node(node_of[s])
+    joined: dict[tuple, list[str]] = {}
+    for u, v, data in graph.edges(data=True):
+        key = (node_of[u], node_of[v], data["motion"])
+        if key[0] != key[1]:
+            joined.setdefault(key, [])
+            if data["macro"] not in joined[key]:
+                joined[key].append(data["macro"])
+    for (u, v, motion), macros in joined.items():
+        merged.add_edge(u, v, motion=motion, macro="/".join(macros))
+    return merged
+
+
+def _graph_figure(
+    graph: nx.MultiDiGraph, records: Sequence[StateRecord], edge_label: str | None, title: str
+) -> Figure:
+    fewest = {r.state: r.min_contacts for r in records}
+    merged = merged_graph(graph)
+    order = {s: i for i, s in enumerate(State)}
+    nodes = sorted(merged.nodes, key=lambda n: (min(fewest[s] for s in n), order[n[0]]))
+    levels = {n: min(fewest[s] for s in n) for n in nodes}
+    names = {lv: f"{lv} contact{'s' if lv != 1 else ''}" for lv in sorted(set(levels.values()))}
+    fig = Figure()
+    ax = fig.add_axes((0.0, 0.07, 1.0, 0.85))
+    plot_graph(
+        merged,
+        levels,
+        ax,
+        edge_label=edge_label,
+        node_labels={n: node_name(n) for n in nodes},
+        level_names=names,
+    )
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    fig.set_size_inches(PAGE_WIDTH, PAGE_WIDTH * (y1 - y0) / (x1 - x0) / 0.85)
+    n_t = sum(1 for *_e, d in merged.edges(data=True) if d["motion"] == "T")
+    n_r = merged.number_of_edges() - n_t
+    fig.suptitle(
+        f"{title}: {merged.number_of_nodes()} nodes, {merged.number_of_edges()} edges "
+        f"({n_t} translation T, {n_r} rotation R)",
+        fontsize=9,
+        y=0.97,
+    )
+    handles = [
+        Line2D([], [], color=T_EDGE_COLOUR, lw=1.5, label="translation (T)"),
+        Line2D([], [], color=R_EDGE_COLOUR, lw=1.5, ls=(0, (4, 2)), label="rotation (R)"),
+    ]
+    fig.legend(handles=handles, loc="lower center", ncol=2, fontsize=8, frameon=False)
+    return fig
+
+
+def figure22(graph: nx.MultiDiGraph, records: Sequence[StateRecord]) -> Figure:
+    """Figure 22: the transition graph (assembly direction), edges marked T or R.
+
+    Nodes are levelled by their minimum number of contacts (from *records*); C/C1,
+    D/D1 and E/E1/E2 are merged as in the paper.
+    """
+    return _graph_figure(graph, records, None, "Transition graph")
+
+
+def figure23(graph: nx.MultiDiGraph, records: Sequence[StateRecord]) -> Figure:
+    """Figure 23: the procedure graph, each edge labelled with its motion macro."""
+    return _graph_figure(graph, records, "macro", "Procedure graph")
+
+
 # --- writing ----------------------------------------------------------------------------
 
 
@@ -330,8 +483,12 @@ def save_figure(fig: Figure, stem: Path) -> list[Path]:
     return [png, svg]
 
 
-def write_all(out: Path | str, states: Path | str = DEFAULT_STATES) -> list[Path]:
-    """Write Table 1 (md, csv, tex) and the figures into *out*; returns the paths written."""
+def write_all(
+    out: Path | str,
+    states: Path | str = DEFAULT_STATES,
+    transitions: Path | str = DEFAULT_TRANSITIONS,
+) -> list[Path]:
+    """Write Table 1 (md, csv, tex) and Figures 20-23 into *out*; returns the paths written."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     with matplotlib.rc_context(RC_DETERMINISTIC):
@@ -347,4 +504,7 @@ def write_all(out: Path | str, states: Path | str = DEFAULT_STATES) -> list[Path
             written.append(out / name)
         written += save_figure(figure20(records), out / "fig20")
         written += save_figure(figure21(records), out / "fig21")
+        graph = load_transitions(transitions)
+        written += save_figure(figure22(graph, records), out / "fig22")
+        written += save_figure(figure23(graph, records), out / "fig23")
     return written

@@ -383,7 +383,7 @@ def plot_freedom(
 
 
 def plot_graph(
-    graph: nx.DiGraph,
+    graph: nx.DiGraph | nx.MultiDiGraph,
     levels: Mapping[Any, int],
     ax: Axes | None = None,
     *,
@@ -393,11 +393,14 @@ def plot_graph(
 ) -> Axes:
     """Draw a state graph levelled by number of contacts (level 0 at the top).
 
-    Nodes of one level sit on one row, in the order of ``levels`` (dict order).  Edges
-    are coloured and styled by their ``motion`` attribute (``"T"`` solid in
-    :data:`T_EDGE_COLOUR`, ``"R"`` dashed in :data:`R_EDGE_COLOUR`); edges within a
-    row and parallel edges are drawn as arcs.  With *edge_label* each edge is labelled
-    with that attribute (e.g. ``"macro"``), otherwise with its motion letter.
+    Nodes of one level sit on one row.  The first row keeps the order of ``levels``;
+    each later row is ordered by the mean position of its neighbours in the rows above
+    (ties in ``levels`` order), which keeps edges short and crossings few.  Edges are
+    coloured and styled by their ``motion`` attribute (``"T"`` solid in
+    :data:`T_EDGE_COLOUR`, ``"R"`` dashed in :data:`R_EDGE_COLOUR`); parallel and
+    opposite edges, edges within a row and edges that would pass through a node are
+    drawn as arcs.  With *edge_label* each edge is labelled with that attribute (e.g.
+    ``"macro"``), otherwise with its motion letter.
 
     Raises
     ------
@@ -408,21 +411,16 @@ def plot_graph(
     missing = [n for n in graph.nodes if n not in levels]
     if missing:
         raise InvalidInputError(f"nodes without a level: {missing!r}")
-    pos = _levelled_positions([n for n in levels if n in graph.nodes], levels)
-    labels = node_labels or {n: str(n) for n in graph.nodes}
+    edges = []
     for u, v, data in graph.edges(data=True):
         motion = data.get("motion")
         if motion not in ("T", "R"):
             raise InvalidInputError(f"edge {u!r} -> {v!r} needs motion 'T' or 'R', got {motion!r}")
-        _draw_edge(
-            ax,
-            pos,
-            u,
-            v,
-            graph,
-            motion,
-            str(data.get(edge_label, motion)) if edge_label else motion,
-        )
+        edges.append((u, v, motion, str(data.get(edge_label, motion)) if edge_label else motion))
+    pos = _levelled_positions(graph, [n for n in levels if n in graph.nodes], levels)
+    for (u, v, motion, label), rad in zip(edges, _edge_bends(edges, pos), strict=True):
+        _draw_edge(ax, pos[u], pos[v], rad, motion, label)
+    labels = node_labels or {n: str(n) for n in graph.nodes}
     for node, (x, y) in pos.items():
         ax.text(
             x,
@@ -439,47 +437,104 @@ def plot_graph(
                 "lw": 1.0,
             },
         )
-    if level_names:
-        for level, name in level_names.items():
-            ax.text(-0.6, -level, name, ha="right", va="center", fontsize=8, color="#555555")
     xs = [p[0] for p in pos.values()] or [0.0]
     ys = [p[1] for p in pos.values()] or [0.0]
-    ax.set_xlim(min(xs) - (1.6 if level_names else 0.8), max(xs) + 0.8)
+    if level_names:
+        for level, name in level_names.items():
+            ax.text(
+                min(xs) - 1.0,
+                -LEVEL_SPACING * level,
+                name,
+                ha="right",
+                va="center",
+                fontsize=8,
+                color="#555555",
+            )
+    ax.set_xlim(min(xs) - (2.6 if level_names else 0.8), max(xs) + 0.8)
     ax.set_ylim(min(ys) - 0.6, max(ys) + 0.6)
+    ax.set_aspect("equal")  # arcs and their label positions bend in data units
     ax.set_axis_off()
     return ax
 
 
+#: Horizontal distance between nodes of one row, and vertical distance between rows.
+NODE_SPACING = 2.0
+LEVEL_SPACING = 1.6
+#: Where along an edge (0 = source, 1 = target) its label sits; past the middle, so the
+#: labels of a node's many outgoing edges do not pile up next to it.
+LABEL_POSITION = 0.6
+#: arc3 ``rad`` between neighbouring parallel edges.
+PARALLEL_SPREAD = 0.3
+#: An edge passing closer than this to another node is bent around it.
+NODE_CLEARANCE = 0.35
+
+
 def _levelled_positions(
-    nodes: Sequence[Any], levels: Mapping[Any, int]
+    graph: nx.DiGraph, nodes: Sequence[Any], levels: Mapping[Any, int]
 ) -> dict[Any, tuple[float, float]]:
     rows: dict[int, list[Any]] = {}
     for n in nodes:
         rows.setdefault(levels[n], []).append(n)
     width = max((len(r) for r in rows.values()), default=1)
-    pos = {}
-    for level, row in rows.items():
+    undirected = graph.to_undirected(as_view=True)
+    pos: dict[Any, tuple[float, float]] = {}
+    for level in sorted(rows):
+        row = rows[level]
+        placed = [n for n in row if any(m in pos for m in undirected[n])]
+        if placed:
+
+            def barycentre(n: Any, row: list[Any] = row) -> tuple[float, int]:
+                xs = [pos[m][0] for m in undirected[n] if m in pos]
+                return (sum(xs) / len(xs) if xs else math.inf, row.index(n))
+
+            row = sorted(row, key=barycentre)
         offset = (width - len(row)) / 2
         for i, n in enumerate(row):
-            pos[n] = (2.0 * (offset + i), -float(level))
+            pos[n] = (NODE_SPACING * (offset + i), -LEVEL_SPACING * level)
     return pos
 
 
+def _edge_bends(edges: Sequence[tuple], pos: Mapping[Any, tuple[float, float]]) -> list[float]:
+    """arc3 ``rad`` per edge: fan out edges between one pair, avoid rows and nodes."""
+    groups: dict[frozenset, list[int]] = {}
+    for i, (u, v, *_rest) in enumerate(edges):
+        groups.setdefault(frozenset((u, v)), []).append(i)
+    rads = [0.0] * len(edges)
+    for members in groups.values():
+        u0, v0 = sorted(edges[members[0]][:2], key=str)
+        base = 0.3 if _blocked(pos[u0], pos[v0], pos) else 0.0
+        n = len(members)
+        for k, i in enumerate(members):
+            rad = base + PARALLEL_SPREAD * (k - (n - 1) / 2) if n > 1 else base
+            u, _v = edges[i][:2]
+            rads[i] = rad if u == u0 else -rad  # arc3 bends relative to the direction
+    return rads
+
+
+def _blocked(a: tuple[float, float], b: tuple[float, float], pos: Mapping) -> bool:
+    """Does the segment a-b pass near a node other than its ends (or run along a row)?"""
+    if a[1] == b[1] and abs(a[0] - b[0]) > NODE_SPACING * 1.01:
+        return True
+    for p in pos.values():
+        if p in (a, b):
+            continue
+        dx, dy = b[0] - a[0], b[1] - a[1]
+        t = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy)
+        if 0 < t < 1 and math.hypot(a[0] + t * dx - p[0], a[1] + t * dy - p[1]) < NODE_CLEARANCE:
+            return True
+    return False
+
+
 def _draw_edge(
-    ax: Axes, pos: Mapping, u: Any, v: Any, graph: nx.DiGraph, motion: str, label: str
+    ax: Axes,
+    start: tuple[float, float],
+    end: tuple[float, float],
+    rad: float,
+    motion: str,
+    label: str,
 ) -> None:
-    (x0, y0), (x1, y1) = pos[u], pos[v]
-    same_row = y0 == y1
-    twin = graph.has_edge(v, u)
-    rad = 0.0
-    if u == v:
-        rad = 0.0
-    elif same_row:
-        rad = 0.35
-    elif twin:
-        rad = 0.15
+    (x0, y0), (x1, y1) = start, end
     colour = T_EDGE_COLOUR if motion == "T" else R_EDGE_COLOUR
-    style = "-" if motion == "T" else "--"
     ax.annotate(
         "",
         xy=(x1, y1),
@@ -487,19 +542,21 @@ def _draw_edge(
         arrowprops={
             "arrowstyle": "-|>",
             "color": colour,
-            "lw": 1.2,
-            "linestyle": style,
-            "shrinkA": 13,
-            "shrinkB": 13,
-            "mutation_scale": 11,
+            "lw": 1.1,
+            "linestyle": "-" if motion == "T" else (0, (4, 2)),
+            "shrinkA": 12,
+            "shrinkB": 12,
+            "mutation_scale": 10,
             "connectionstyle": f"arc3,rad={rad}",
         },
         zorder=3,
     )
-    # label at the arc's midpoint: half-way to arc3's Bézier control point
-    mx, my = (x0 + x1) / 2, (y0 + y1) / 2
-    dx, dy = x1 - x0, y1 - y0
-    lx, ly = mx + rad * dy / 2, my - rad * dx / 2
+    # the label sits on arc3's quadratic Bézier curve, whose control point is c
+    cx = (x0 + x1) / 2 + rad * (y1 - y0)
+    cy = (y0 + y1) / 2 - rad * (x1 - x0)
+    t = LABEL_POSITION
+    lx = (1 - t) ** 2 * x0 + 2 * (1 - t) * t * cx + t**2 * x1
+    ly = (1 - t) ** 2 * y0 + 2 * (1 - t) * t * cy + t**2 * y1
     ax.text(
         lx,
         ly,

@@ -5,11 +5,22 @@ import json
 import matplotlib
 import pytest
 
-from apo_sym import STATE_TABLE, Contact, SceneFileError, VerificationError, rational_str
+from apo_sym import (
+    STATE_TABLE,
+    Contact,
+    SceneFileError,
+    State,
+    VerificationError,
+    rational_str,
+)
 from apo_sym.cli import main
 from apo_sym.figures import (
     figure20,
+    figure23,
     load_states,
+    load_transitions,
+    merged_graph,
+    node_name,
     save_figure,
     table1_csv,
     table1_markdown,
@@ -44,6 +55,37 @@ def certificate(witnesses=WITNESSES):
 def states_file(tmp_path):
     path = tmp_path / "states.json"
     path.write_text(json.dumps(certificate()))
+    return path
+
+
+#: A small graph in transitions.json's format (not the derived one): enough to exercise
+#: merging, parallel T/R edges and levels.
+EDGES = [
+    ("S", "A", "T", "T1"),
+    ("S", "A", "R", "R1"),
+    ("A", "A1", "T", "T2"),
+    ("A", "C", "T", "T3"),
+    ("A", "C1", "T", "T4"),
+    ("C", "C1", "T", "T5"),
+    ("A", "E", "R", "R2"),
+    ("S", "E2", "R", "R3"),
+]
+
+
+def transitions(edges=EDGES):
+    def contacts(name):
+        return [[rational_str(v) for v in Contact(p, n).as_list()] for p, n in WITNESSES[name]]
+
+    return [
+        {"source": u, "target": v, "motion": m, "macro": k, "witness": contacts(v)}
+        for u, v, m, k in edges
+    ]
+
+
+@pytest.fixture
+def transitions_file(tmp_path):
+    path = tmp_path / "transitions.json"
+    path.write_text(json.dumps(transitions()))
     return path
 
 
@@ -84,13 +126,14 @@ def test_figures_are_deterministic(states_file, tmp_path):
     assert "<dc:date>" not in svg and "apo-sym figures" in svg
 
 
-def test_cli_writes_every_output(states_file, tmp_path, capsys):
+def test_cli_writes_every_output(states_file, transitions_file, tmp_path, capsys):
     out = tmp_path / "out"
-    assert main(["figures", "--out", str(out), "--states", str(states_file)]) == 0
+    argv = ["figures", "--out", str(out), "--states", str(states_file)]
+    assert main([*argv, "--transitions", str(transitions_file)]) == 0
     names = sorted(p.name for p in out.iterdir())
     assert names == sorted(
         ["table1.md", "table1.csv", "table1.tex"]
-        + [f"fig{n}.{ext}" for n in (20, 21) for ext in ("png", "svg")]
+        + [f"fig{n}.{ext}" for n in (20, 21, 22, 23) for ext in ("png", "svg")]
     )
     assert len(capsys.readouterr().out.splitlines()) == len(names)
 
@@ -131,3 +174,43 @@ def test_certificate_errors(tmp_path):
         load_states(write(tmp_path, minimum))
     with pytest.raises(VerificationError, match="must be the 18 of Table 1 in order"):
         load_states(write(tmp_path, certificate()[::-1]))
+
+
+def test_transitions_load_and_merge_as_in_the_paper(transitions_file):
+    graph = load_transitions(transitions_file)
+    assert graph.number_of_edges() == len(EDGES)
+    assert {d["motion"] for *_e, d in graph.edges(data=True)} == {"T", "R"}
+    merged = merged_graph(graph)
+    cc1, ee = (State.C, State.C1), (State.E, State.E2)
+    assert set(merged.nodes) == {(State.S,), (State.A,), (State.A1,), cc1, ee}
+    edges = {(u, v, d["motion"]): d["macro"] for u, v, d in merged.edges(data=True)}
+    assert edges[((State.A,), cc1, "T")] == "T3/T4"  # joined; C->C1 is inside the node
+    assert edges[((State.S,), (State.A,), "T")] == "T1"
+    assert edges[((State.S,), (State.A,), "R")] == "R1"
+    assert len(edges) == 6 and node_name(ee) == "(E, E2)"
+
+
+def test_procedure_graph_labels_every_merged_edge(states_file, transitions_file):
+    fig = figure23(load_transitions(transitions_file), load_states(states_file))
+    texts = {t.get_text() for t in fig.axes[0].texts}
+    assert {"T1", "R1", "T2", "T3/T4", "R2", "R3", "(C, C1)", "(E, E2)", "2 contacts"} <= texts
+    assert "5 nodes, 6 edges (3 translation T, 3 rotation R)" in fig._suptitle.get_text()
+
+
+def test_transition_errors(tmp_path):
+    with pytest.raises(SceneFileError, match="expected a list of transition entries"):
+        load_transitions(write(tmp_path, {"edges": []}))
+    with pytest.raises(SceneFileError, match="expected an object with keys"):
+        load_transitions(write(tmp_path, [{"source": "S"}]))
+    bad = transitions()
+    bad[0]["motion"] = "X"
+    with pytest.raises(SceneFileError, match="motion must be 'T' or 'R'"):
+        load_transitions(write(tmp_path, bad))
+    bad = transitions()
+    bad[0]["source"] = "Q"
+    with pytest.raises(SceneFileError, match="'Q' is not a valid State"):
+        load_transitions(write(tmp_path, bad))
+    bad = transitions()
+    bad[0]["witness"] = transitions([("S", "B", "T", "T1")])[0]["witness"]
+    with pytest.raises(VerificationError, match="classifies as B, neither end of the edge"):
+        load_transitions(write(tmp_path, bad))

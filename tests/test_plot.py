@@ -114,7 +114,7 @@ def test_graph_is_levelled_and_edges_styled_by_motion():
     g.add_edge("S", "A1", motion="R", macro="R1")
     ax = plot_graph(g, {"S": 0, "A": 1, "A1": 1}, edge_label="macro")
     nodes = {t.get_text(): t.get_position() for t in ax.texts if t.get_text() in g}
-    assert nodes["S"][1] == 0 and nodes["A"][1] == nodes["A1"][1] == -1
+    assert nodes["A"][1] == nodes["A1"][1] < nodes["S"][1] == 0
     arrows = {t.get_text(): t for t in ax.texts if t.get_text() in ("T1", "R1")}
     assert same_colour(arrows["T1"].get_color(), T_EDGE_COLOUR)
     assert same_colour(arrows["R1"].get_color(), R_EDGE_COLOUR)

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 DEFAULT_STATES = Path("proofs") / "states.json"
+DEFAULT_TRANSITIONS = Path("proofs") / "transitions.json"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -21,12 +22,19 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="PATH",
         help=f"state certificate written by 'apo-sym prove' (default {DEFAULT_STATES})",
     )
+    p.add_argument(
+        "--transitions",
+        type=Path,
+        default=DEFAULT_TRANSITIONS,
+        metavar="PATH",
+        help=f"transition graph written by 'apo-sym prove' (default {DEFAULT_TRANSITIONS})",
+    )
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..figures import write_all  # matplotlib only when drawing
 
-    for path in write_all(args.out, args.states):
+    for path in write_all(args.out, args.states, args.transitions):
         print(path)
     return 0
