@@ -76,6 +76,9 @@ PNG_DPI = 150
 PAGE_WIDTH = 7.5
 #: Fixed output settings that make the files reproducible byte for byte.
 RC_DETERMINISTIC = {"svg.hashsalt": "apo-sym", "svg.fonttype": "path", "font.family": "DejaVu Sans"}
+#: Hatch patterns of Figure 21, where both senses' regions are drawn over each other.
+CCW_HATCH = "//////"
+CW_HATCH = "\\\\\\\\\\\\"
 SVG_METADATA = {"Date": None, "Creator": "apo-sym figures"}
 PNG_METADATA = {"Software": "apo-sym figures"}
 
@@ -245,10 +248,15 @@ def _caption(record: StateRecord) -> str:
     )
 
 
-def _legend(fig: Figure, y: float) -> None:
+def _legend(fig: Figure, y: float, hatched: bool = False) -> None:
+    def swatch(colour: str, hatch: str, label: str) -> Patch:
+        if hatched:
+            return Patch(facecolor="none", edgecolor=colour, hatch=hatch, lw=0, label=label)
+        return Patch(facecolor=colour, alpha=0.6, label=label)
+
     handles = [
-        Patch(facecolor=CCW_COLOUR, alpha=0.6, label="CCW rotation centres"),
-        Patch(facecolor=CW_COLOUR, alpha=0.6, label="CW rotation centres"),
+        swatch(CCW_COLOUR, CCW_HATCH, "CCW rotation centres"),
+        swatch(CW_COLOUR, CW_HATCH, "CW rotation centres"),
         Patch(facecolor=TRANSLATION_COLOUR, alpha=0.6, label="feasible translations"),
         Line2D([], [], marker="+", color="black", ls="none", ms=7, label="default centre"),
         Line2D([], [], marker="o", color="black", ls="none", ms=3, label="contact, normal"),
@@ -316,7 +324,7 @@ def figure21(records: Sequence[StateRecord]) -> Figure:
         label.text(
             0.5,
             0.5,
-            f"{count} contact{'s' if count != 1 else ''}",
+            f"{count}\ncontact{'s' if count != 1 else ''}",
             ha="center",
             va="center",
             fontsize=8,
@@ -326,13 +334,13 @@ def figure21(records: Sequence[StateRecord]) -> Figure:
             ax = fig.add_subplot(grid[row, 2 * col + 1])
             fan = fig.add_subplot(grid[row, 2 * col + 2])
             f = freedom_of(record.witness)
-            plot_centre_region(f.ccw, ax, hatch="//////", mark_centre=False)
-            plot_centre_region(f.cw, ax, hatch="\\\\\\\\\\\\", mark_centre=False)
+            plot_centre_region(f.ccw, ax, hatch=CCW_HATCH, mark_centre=False)
+            plot_centre_region(f.cw, ax, hatch=CW_HATCH, mark_centre=False)
             plot_contacts(record.witness, ax, window=f.window)
             plot_translation_fan(f.translations, fan)
             fan.set_axis_off()
             ax.set_title(record.state.value, fontsize=9, fontweight="bold", pad=2)
-    _legend(fig, 0.0)
+    _legend(fig, 0.0, hatched=True)
     return fig
 
 

@@ -62,8 +62,9 @@ R_EDGE_COLOUR = "#D55E00"
 
 #: Opacity of shaded regions and sectors.
 REGION_ALPHA = 0.45
-#: Marker size of a single rotation centre; CCW and CW rings are concentric (state E).
-RING_SIZE = {Sense.CCW: 13.0, Sense.CW: 8.0}
+#: Marker size of a single rotation centre (a ring), and three times the width of a
+#: line of centres: CCW larger than CW, so both show when drawn over each other.
+MARK_SIZE = {Sense.CCW: 13.0, Sense.CW: 7.5}
 #: Length of a drawn normal arrow and half-width of the environment edge, as a
 #: fraction of the window's size.
 NORMAL_FRACTION = 0.16
@@ -232,7 +233,7 @@ def plot_centre_region(
     win = region.window if window is None else window
     colour = colour or sense_colour(region.sense)
     geom = region.polygon(win)
-    _draw_geometry(ax, geom, colour, hatch, RING_SIZE[region.sense])
+    _draw_geometry(ax, geom, colour, hatch, MARK_SIZE[region.sense])
     if mark_centre and not region.is_empty:
         cx, cy = region.centre(win)
         ax.plot([float(cx)], [float(cy)], "+", color="black", ms=7, mew=1.2, zorder=7)
@@ -241,7 +242,7 @@ def plot_centre_region(
 
 
 def _draw_geometry(
-    ax: Axes, geom: BaseGeometry, colour: str, hatch: str | None, ring: float
+    ax: Axes, geom: BaseGeometry, colour: str, hatch: str | None, size: float
 ) -> None:
     if geom.is_empty:
         return
@@ -258,12 +259,10 @@ def _draw_geometry(
         )
     elif isinstance(geom, LineString):
         xs, ys = geom.xy
-        ax.plot(
-            list(xs), list(ys), color=colour, lw=3.5, alpha=0.9, solid_capstyle="butt", zorder=2
-        )
+        ax.plot(list(xs), list(ys), color=colour, lw=size / 3, solid_capstyle="butt", zorder=2)
     elif isinstance(geom, ShapelyPoint):
         # a ring, drawn over the contacts that usually sit at the single centre
-        ax.plot([geom.x], [geom.y], "o", mfc="none", mec=colour, ms=ring, mew=2.2, zorder=8)
+        ax.plot([geom.x], [geom.y], "o", mfc="none", mec=colour, ms=size, mew=2.2, zorder=8)
     else:  # pragma: no cover - convex hulls are polygons, segments or points
         raise InvalidInputError(f"cannot draw a {geom.geom_type}")
 

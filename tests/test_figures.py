@@ -1,6 +1,7 @@
 """figures: Table 1 from classified witnesses, deterministic figures, and the CLI."""
 
 import json
+from pathlib import Path
 
 import matplotlib
 import pytest
@@ -16,6 +17,7 @@ from apo_sym import (
 from apo_sym.cli import main
 from apo_sym.figures import (
     figure20,
+    figure21,
     figure23,
     load_states,
     load_transitions,
@@ -214,3 +216,26 @@ def test_transition_errors(tmp_path):
     bad[0]["witness"] = transitions([("S", "B", "T", "T1")])[0]["witness"]
     with pytest.raises(VerificationError, match="classifies as B, neither end of the edge"):
         load_transitions(write(tmp_path, bad))
+
+
+# --- the committed outputs are current ---------------------------------------------------
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_committed_tables_equal_the_regenerated_ones():
+    rows = table1_rows(load_states(ROOT / "proofs" / "states.json"))
+    committed = ROOT / "figures"
+    assert (committed / "table1.md").read_text() == table1_markdown(rows)
+    assert (committed / "table1.csv").read_text() == table1_csv(rows)
+    assert (committed / "table1.tex").read_text() == table1_tex(rows)
+    assert table1_markdown(rows) in (ROOT / "README.md").read_text()
+
+
+@pytest.mark.parametrize("name", ["fig20", "fig21"])
+def test_committed_state_figures_are_current(name, tmp_path):
+    records = load_states(ROOT / "proofs" / "states.json")
+    build = {"fig20": figure20, "fig21": figure21}[name]
+    png, svg = save_figure(build(records), tmp_path / name)
+    assert svg.read_bytes() == (ROOT / "figures" / f"{name}.svg").read_bytes()
+    assert png.read_bytes() == (ROOT / "figures" / f"{name}.png").read_bytes()
