@@ -118,10 +118,11 @@ def test_table_formats(states_file):
     )
 
 
-def test_figures_are_deterministic(states_file, tmp_path):
-    records = load_states(states_file)
-    first = save_figure(figure20(records), tmp_path / "a")
-    second = save_figure(figure20(records), tmp_path / "b")
+def test_figures_are_deterministic(states_file, transitions_file, tmp_path):
+    # (Figures 20-21 are also compared byte for byte with the committed copies below.)
+    graph, records = load_transitions(transitions_file), load_states(states_file)
+    first = save_figure(figure23(graph, records), tmp_path / "a")
+    second = save_figure(figure23(graph, records), tmp_path / "b")
     for p, q in zip(first, second, strict=True):
         assert p.read_bytes() == q.read_bytes(), p.name
     svg = first[1].read_text()

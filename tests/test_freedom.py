@@ -119,47 +119,58 @@ def test_region_membership_matches_the_cone_and_finite_rotations(contacts, data)
             assert penetrates is not inside
 
 
-@given(contacts=any_configuration)
-def test_region_is_empty_iff_the_cone_has_no_twist_of_that_sense(contacts):
+@given(contacts=any_configuration, angle=st.floats(0, 1))
+def test_region_and_fan_laws(contacts, angle):
+    """One generated configuration, every law of its regions and fan (shared set-up)."""
     f = freedom_of(contacts)
     astar = f.classification.astar
+    rows = [c.row for c in f.contacts]
     can_turn = {
         Sense.CCW: any(g[2] > 0 for g in astar.rays) or any(g[2] != 0 for g in astar.lines),
         Sense.CW: any(g[2] < 0 for g in astar.rays) or any(g[2] != 0 for g in astar.lines),
     }
-    for sense in Sense:
-        assert f.region(sense).is_empty is not can_turn[sense]
-
-
-@given(contacts=any_configuration)
-def test_centre_is_in_the_relative_interior_and_vertices_in_the_window(contacts):
-    f = freedom_of(contacts)
+    floats = [((float(px), float(py)), (float(nx), float(ny))) for (px, py), (nx, ny) in contacts]
+    xmin, ymin, xmax, ymax = f.window
+    win_area = float((xmax - xmin) * (ymax - ymin))
     for sense in Sense:
         region = f.region(sense)
+        # empty exactly when A* has no twist of this sense
+        assert region.is_empty is not can_turn[sense]
+        # the float (shapely) clipping agrees with the exact region's area part
+        approx = region_polygon(rotation_centre_halfplanes(floats, sense), f.window)
+        if region.dim == 2:
+            diff = region.polygon().symmetric_difference(approx).area
+            assert diff <= FLOAT_AREA_TOLERANCE * win_area
+        else:
+            assert approx.area <= FLOAT_AREA_TOLERANCE * win_area
         centre = region.centre()
         if region.is_empty:
             assert centre is None and region.clipped_vertices() == ()
             continue
+        # the centre is in the region, strictly inside every contact it does not keep
         assert region.contains(centre)
-        for h in region.halfplanes:  # strict for every contact the region does not keep
+        for h in region.halfplanes:
             assert (h.value(centre) == 0) is (h.contact in region.maintained)
-        xmin, ymin, xmax, ymax = f.window
+        # clipped vertices: in the region and the window; maintained contacts stay closed
         verts = region.clipped_vertices()
         assert verts and all(region.contains(v) for v in verts)
         assert all(xmin <= x <= xmax and ymin <= y <= ymax for x, y in verts)
         assert all(region.contains(p) for p in region.points)
-
-
-@given(contacts=any_configuration)
-def test_maintained_contacts_are_kept_by_every_rotation_about_the_region(contacts):
-    f = freedom_of(contacts)
-    rows = [c.row for c in f.contacts]
-    for sense in Sense:
-        region = f.region(sense)
-        for v in region.clipped_vertices():
-            twist = rotation_twist(v, sense)
+        for v in verts:
             for i in region.maintained:
-                assert dot(rows[i], twist) == 0
+                assert dot(rows[i], rotation_twist(v, sense)) == 0
+    # the translation fan: arcs and spokes are feasible directions
+    t = f.translations
+    for a, b in t.arcs():
+        mid = a + (b - a) * angle
+        if min(mid - a, b - mid) > 1e-6:  # arcs are closed: float errors only at their ends
+            assert t.contains((Fraction(math.cos(mid)), Fraction(math.sin(mid))))
+    generators = [*t.rays, *t.lines, *[(-x, -y) for x, y in t.lines]]
+    for a in t.spokes():  # each spoke points along a feasible generator
+        (g,) = [g for g in generators if abs(math.atan2(g[1], g[0]) % math.tau - a) < 1e-12]
+        assert t.contains(g)
+    assert len(t.arcs()) == (1 if t.dim == 2 else 0)
+    assert len(t.spokes()) == {"line": 2, "half-line": 1}.get(t.kind, 0)
 
 
 def test_rotating_a_square_on_a_table_agrees_with_its_regions():
@@ -236,38 +247,7 @@ def test_translation_fans_follow_the_state_letter():
         assert t.dim == classify(contacts).translations.dim
 
 
-@given(contacts=any_configuration, angle=st.floats(0, 6.283))
-def test_arcs_and_spokes_are_feasible_directions(contacts, angle):
-    t = freedom_of(contacts).translations
-    for a, b in t.arcs():
-        mid = a + (b - a) * (angle / 6.283)
-        d = (Fraction(math.cos(mid)), Fraction(math.sin(mid)))
-        # arcs are closed: tiny float errors only near their ends
-        if min(mid - a, b - mid) > 1e-6:
-            assert t.contains(d)
-    generators = [*t.rays, *t.lines, *[(-x, -y) for x, y in t.lines]]
-    for a in t.spokes():  # each spoke points along a feasible generator
-        (g,) = [g for g in generators if abs(math.atan2(g[1], g[0]) % math.tau - a) < 1e-12]
-        assert t.contains(g)
-    assert len(t.arcs()) == (1 if t.dim == 2 else 0)
-    assert len(t.spokes()) == {"line": 2, "half-line": 1}.get(t.kind, 0)
-
-
 # --- float drawing path ------------------------------------------------------------------
-
-
-@given(contacts=any_configuration)
-def test_float_clipping_agrees_with_the_exact_region(contacts):
-    f = freedom_of(contacts)
-    floats = [((float(px), float(py)), (float(nx), float(ny))) for (px, py), (nx, ny) in contacts]
-    win_area = float((f.window[2] - f.window[0]) * (f.window[3] - f.window[1]))
-    for sense in Sense:
-        exact = f.region(sense).polygon()
-        approx = region_polygon(rotation_centre_halfplanes(floats, sense), f.window)
-        if f.region(sense).dim == 2:
-            assert exact.symmetric_difference(approx).area <= FLOAT_AREA_TOLERANCE * win_area
-        else:
-            assert approx.area <= FLOAT_AREA_TOLERANCE * win_area
 
 
 def test_region_polygon_far_half_planes():
