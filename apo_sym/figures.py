@@ -2,9 +2,10 @@
 
 The inputs are the proofs' state certificate (``states.json``: each state's
 minimum number of contacts and a witness configuration realising it) and the
-derived transition graph.  Nothing is typed in: every row of Table 1 is
-recomputed by classifying the state's witness, and checked against both the
-certificate and :data:`~apo_sym.states.STATE_TABLE`; a mismatch is a
+transition graph derived by :func:`~apo_sym.transitions.transition_graph` (or read
+from the ``transitions.json`` that ``apo-sym prove`` writes).  Nothing is typed
+in: every row of Table 1 is recomputed by classifying the state's witness, and
+checked against both the certificate and :data:`~apo_sym.states.STATE_TABLE`; a mismatch is a
 :class:`~apo_sym.errors.VerificationError`.
 
 Output files are deterministic: SVGs are byte-identical across runs (fixed hash
@@ -45,10 +46,10 @@ from .plot import (
 )
 from .rational import parse_rational
 from .states import STATE_TABLE, State
+from .transitions import merged_nodes, transition_graph
 
 __all__ = [
     "DEFAULT_STATES",
-    "DEFAULT_TRANSITIONS",
     "MERGED_NODES",
     "StateRecord",
     "figure20",
@@ -69,8 +70,6 @@ __all__ = [
 
 #: Where ``apo-sym prove`` writes the state certificate, relative to the working directory.
 DEFAULT_STATES = Path("proofs") / "states.json"
-#: Where ``apo-sym prove`` writes the transition graph.
-DEFAULT_TRANSITIONS = Path("proofs") / "transitions.json"
 #: Resolution of the PNGs; the figures are sized for a printed page (7.5 inches wide).
 PNG_DPI = 150
 PAGE_WIDTH = 7.5
@@ -365,15 +364,16 @@ def load_transitions(path: Path | str) -> nx.MultiDiGraph:
 
     Each entry has ``source``, ``target`` (state names, assembly direction), ``motion``
     (``"T"`` or ``"R"``), ``macro`` (its label) and ``witness`` (contacts as exact
-    rational strings).  Every witness is classified again and must realise one of the
-    edge's two states.
+    rational strings, realising ``target``: the disassembly motion starts there), and
+    optionally ``witness_after`` (realising ``source``).  Every witness is classified
+    again.
 
     Raises
     ------
     SceneFileError
         If the file does not follow that format.
     VerificationError
-        If a witness classifies to neither end of its edge.
+        If a witness does not classify to its state.
     """
     path = Path(path)
     entries = _read_json_list(path, "transition")
@@ -385,17 +385,25 @@ def load_transitions(path: Path | str) -> nx.MultiDiGraph:
             raise SceneFileError(f"{where}: expected an object with keys {sorted(keys)}")
         try:
             u, v = State(entry["source"]), State(entry["target"])
-            witness = tuple(_contact(item) for item in entry["witness"])
         except (ValueError, TypeError) as exc:
             raise SceneFileError(f"{where}: {exc}") from None
         if entry["motion"] not in ("T", "R"):
             raise SceneFileError(f"{where}: motion must be 'T' or 'R', got {entry['motion']!r}")
-        got = classify(witness).state
-        if got not in (u, v):
-            raise VerificationError(
-                f"{where}: the witness of {u}->{v} classifies as {got}, neither end of the edge"
-            )
-        graph.add_edge(u, v, motion=entry["motion"], macro=str(entry["macro"]), witness=witness)
+        # the witness is where the disassembly motion starts (the target), witness_after
+        # where it ends (the source)
+        for key, expected in (("witness", v), ("witness_after", u)):
+            if key not in entry:
+                continue
+            try:
+                contacts = tuple(_contact(item) for item in entry[key])
+            except (ValueError, TypeError) as exc:
+                raise SceneFileError(f"{where}: {exc}") from None
+            got = classify(contacts).state
+            if got is not expected:
+                raise VerificationError(
+                    f"{where}: the {key} of {u}->{v} classifies as {got}, expected {expected}"
+                )
+        graph.add_edge(u, v, key=entry["motion"], motion=entry["motion"], macro=str(entry["macro"]))
     return graph
 
 
@@ -432,13 +440,15 @@ def _graph_figure(
     graph: nx.MultiDiGraph, records: Sequence[StateRecord], edge_label: str | None, title: str
 ) -> Figure:
     fewest = {r.state: r.min_contacts for r in records}
-    merged = merged_graph(graph)
+    full = nx.MultiDiGraph(graph)
+    full.add_nodes_from(s for s in State if s is not State.F)  # F allows no motion
+    merged = merged_graph(full)
     order = {s: i for i, s in enumerate(State)}
     nodes = sorted(merged.nodes, key=lambda n: (min(fewest[s] for s in n), order[n[0]]))
     levels = {n: min(fewest[s] for s in n) for n in nodes}
     names = {lv: f"{lv} contact{'s' if lv != 1 else ''}" for lv in sorted(set(levels.values()))}
     fig = Figure()
-    ax = fig.add_axes((0.0, 0.07, 1.0, 0.85))
+    ax = fig.add_axes((0.0, 0.12, 1.0, 0.8))
     plot_graph(
         merged,
         levels,
@@ -448,14 +458,27 @@ def _graph_figure(
         level_names=names,
     )
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
-    fig.set_size_inches(PAGE_WIDTH, PAGE_WIDTH * (y1 - y0) / (x1 - x0) / 0.85)
-    n_t = sum(1 for *_e, d in merged.edges(data=True) if d["motion"] == "T")
-    n_r = merged.number_of_edges() - n_t
+    fig.set_size_inches(PAGE_WIDTH, PAGE_WIDTH * (y1 - y0) / (x1 - x0) / 0.8)
+    n_t = sum(1 for *_e, d in full.edges(data=True) if d["motion"] == "T")
     fig.suptitle(
-        f"{title}: {merged.number_of_nodes()} nodes, {merged.number_of_edges()} edges "
-        f"({n_t} translation T, {n_r} rotation R)",
+        f"{title}: {full.number_of_nodes()} states, {full.number_of_edges()} transitions "
+        f"({n_t} translation T, {full.number_of_edges() - n_t} rotation R), "
+        f"drawn on {merged.number_of_nodes()} nodes",
         fontsize=9,
-        y=0.97,
+        y=0.975,
+    )
+    same = [node_name(g) for g in merged_nodes(full)]
+    fig.text(
+        0.5,
+        0.075,
+        "Merged as in the paper: "
+        + ", ".join(node_name(g) for g in MERGED_NODES)
+        + ".  States with identical derived edges: "
+        + (", ".join(same) if same else "none")
+        + ".  Levels: minimum number of contacts.",
+        ha="center",
+        fontsize=6.5,
+        color="#444444",
     )
     handles = [
         Line2D([], [], color=T_EDGE_COLOUR, lw=1.5, label="translation (T)"),
@@ -494,9 +517,13 @@ def save_figure(fig: Figure, stem: Path) -> list[Path]:
 def write_all(
     out: Path | str,
     states: Path | str = DEFAULT_STATES,
-    transitions: Path | str = DEFAULT_TRANSITIONS,
+    transitions: Path | str | None = None,
 ) -> list[Path]:
-    """Write Table 1 (md, csv, tex) and Figures 20-23 into *out*; returns the paths written."""
+    """Write Table 1 (md, csv, tex) and Figures 20-23 into *out*; returns the paths written.
+
+    The transition graph is derived with :func:`~apo_sym.transitions.transition_graph`
+    unless a ``transitions.json`` is given.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     with matplotlib.rc_context(RC_DETERMINISTIC):
@@ -512,7 +539,7 @@ def write_all(
             written.append(out / name)
         written += save_figure(figure20(records), out / "fig20")
         written += save_figure(figure21(records), out / "fig21")
-        graph = load_transitions(transitions)
+        graph = transition_graph() if transitions is None else load_transitions(transitions)
         written += save_figure(figure22(graph, records), out / "fig22")
         written += save_figure(figure23(graph, records), out / "fig23")
     return written

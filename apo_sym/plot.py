@@ -417,9 +417,11 @@ def plot_graph(
             raise InvalidInputError(f"edge {u!r} -> {v!r} needs motion 'T' or 'R', got {motion!r}")
         edges.append((u, v, motion, str(data.get(edge_label, motion)) if edge_label else motion))
     pos = _levelled_positions(graph, [n for n in levels if n in graph.nodes], levels)
-    for (u, v, motion, label), rad in zip(edges, _edge_bends(edges, pos), strict=True):
-        _draw_edge(ax, pos[u], pos[v], rad, motion, label)
     labels = node_labels or {n: str(n) for n in graph.nodes}
+    # boxes already taken (centre, half-width, half-height), nodes first
+    taken = [(p, NODE_CHAR * len(labels[n]) / 2 + 0.2, 0.22) for n, p in pos.items()]
+    for (u, v, motion, label), rad in zip(edges, _edge_bends(edges, pos), strict=True):
+        _draw_edge(ax, pos[u], pos[v], rad, motion, label, taken)
     for node, (x, y) in pos.items():
         ax.text(
             x,
@@ -459,9 +461,12 @@ def plot_graph(
 #: Horizontal distance between nodes of one row, and vertical distance between rows.
 NODE_SPACING = 2.0
 LEVEL_SPACING = 1.6
-#: Where along an edge (0 = source, 1 = target) its label sits; past the middle, so the
-#: labels of a node's many outgoing edges do not pile up next to it.
-LABEL_POSITION = 0.6
+#: Where along an edge (0 = source, 1 = target) its label may sit, in order of
+#: preference (past the middle first, so the labels of a node's many outgoing edges do
+#: not pile up next to it); the first that overlaps no node or earlier label is used.
+LABEL_CANDIDATES = (0.6, 0.45, 0.7, 0.38, 0.52, 0.65, 0.42)
+#: Approximate width of one character of an edge label / node name, in data units.
+LABEL_CHAR, NODE_CHAR = 0.12, 0.17
 #: arc3 ``rad`` between neighbouring parallel edges.
 PARALLEL_SPREAD = 0.3
 #: An edge passing closer than this to another node is bent around it.
@@ -531,6 +536,7 @@ def _draw_edge(
     rad: float,
     motion: str,
     label: str,
+    taken: list[tuple[tuple[float, float], float, float]],
 ) -> None:
     (x0, y0), (x1, y1) = start, end
     colour = T_EDGE_COLOUR if motion == "T" else R_EDGE_COLOUR
@@ -550,12 +556,25 @@ def _draw_edge(
         },
         zorder=3,
     )
-    # the label sits on arc3's quadratic Bézier curve, whose control point is c
+    # the label sits on arc3's quadratic Bézier curve (control point c), at the first
+    # candidate position that overlaps the fewest boxes already taken
     cx = (x0 + x1) / 2 + rad * (y1 - y0)
     cy = (y0 + y1) / 2 - rad * (x1 - x0)
-    t = LABEL_POSITION
-    lx = (1 - t) ** 2 * x0 + 2 * (1 - t) * t * cx + t**2 * x1
-    ly = (1 - t) ** 2 * y0 + 2 * (1 - t) * t * cy + t**2 * y1
+    half_w, half_h = LABEL_CHAR * len(label) / 2 + 0.05, 0.13
+
+    def at(t: float) -> tuple[float, float]:
+        return (
+            (1 - t) ** 2 * x0 + 2 * (1 - t) * t * cx + t**2 * x1,
+            (1 - t) ** 2 * y0 + 2 * (1 - t) * t * cy + t**2 * y1,
+        )
+
+    def overlaps(p: tuple[float, float]) -> int:
+        return sum(
+            abs(p[0] - q[0]) < half_w + w and abs(p[1] - q[1]) < half_h + h for q, w, h in taken
+        )
+
+    lx, ly = min((at(t) for t in LABEL_CANDIDATES), key=overlaps)  # min keeps the first
+    taken.append(((lx, ly), half_w, half_h))
     ax.text(
         lx,
         ly,

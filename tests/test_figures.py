@@ -14,10 +14,8 @@ from apo_sym import (
     VerificationError,
     rational_str,
 )
-from apo_sym.cli import main
+from apo_sym.cli import build_parser, main
 from apo_sym.figures import (
-    figure20,
-    figure21,
     figure23,
     load_states,
     load_transitions,
@@ -79,7 +77,14 @@ def transitions(edges=EDGES):
         return [[rational_str(v) for v in Contact(p, n).as_list()] for p, n in WITNESSES[name]]
 
     return [
-        {"source": u, "target": v, "motion": m, "macro": k, "witness": contacts(v)}
+        {
+            "source": u,
+            "target": v,
+            "motion": m,
+            "macro": k,
+            "witness": contacts(v),
+            "witness_after": contacts(u),
+        }
         for u, v, m, k in edges
     ]
 
@@ -129,16 +134,13 @@ def test_figures_are_deterministic(states_file, transitions_file, tmp_path):
     assert "<dc:date>" not in svg and "apo-sym figures" in svg
 
 
-def test_cli_writes_every_output(states_file, transitions_file, tmp_path, capsys):
-    out = tmp_path / "out"
-    argv = ["figures", "--out", str(out), "--states", str(states_file)]
-    assert main([*argv, "--transitions", str(transitions_file)]) == 0
-    names = sorted(p.name for p in out.iterdir())
-    assert names == sorted(
-        ["table1.md", "table1.csv", "table1.tex"]
-        + [f"fig{n}.{ext}" for n in (20, 21, 22, 23) for ext in ("png", "svg")]
+def test_cli_options(states_file, transitions_file, tmp_path):
+    args = build_parser().parse_args(
+        ["figures", "--out", str(tmp_path), "--transitions", str(transitions_file)]
     )
-    assert len(capsys.readouterr().out.splitlines()) == len(names)
+    assert args.out == tmp_path and args.transitions == transitions_file
+    assert str(args.states) == "proofs/states.json"
+    assert build_parser().parse_args(["figures", "--out", "x"]).transitions is None
 
 
 def test_cli_reports_a_missing_certificate(tmp_path, capsys):
@@ -196,8 +198,9 @@ def test_transitions_load_and_merge_as_in_the_paper(transitions_file):
 def test_procedure_graph_labels_every_merged_edge(states_file, transitions_file):
     fig = figure23(load_transitions(transitions_file), load_states(states_file))
     texts = {t.get_text() for t in fig.axes[0].texts}
-    assert {"T1", "R1", "T2", "T3/T4", "R2", "R3", "(C, C1)", "(E, E2)", "2 contacts"} <= texts
-    assert "5 nodes, 6 edges (3 translation T, 3 rotation R)" in fig._suptitle.get_text()
+    assert {"T1", "R1", "T2", "T3/T4", "R2", "R3", "(C, C1)", "(E, E1, E2)", "2 contacts"} <= texts
+    title = fig._suptitle.get_text()
+    assert "17 states, 8 transitions (5 translation T, 3 rotation R), drawn on 13 nodes" in title
 
 
 def test_transition_errors(tmp_path):
@@ -215,7 +218,18 @@ def test_transition_errors(tmp_path):
         load_transitions(write(tmp_path, bad))
     bad = transitions()
     bad[0]["witness"] = transitions([("S", "B", "T", "T1")])[0]["witness"]
-    with pytest.raises(VerificationError, match="classifies as B, neither end of the edge"):
+    with pytest.raises(VerificationError, match=r"the witness of S->A classifies as B, expected A"):
+        load_transitions(write(tmp_path, bad))
+    bad = transitions()
+    del bad[1]["witness_after"]
+    bad[0]["witness_after"] = bad[0]["witness"]
+    with pytest.raises(
+        VerificationError, match="witness_after of S->A classifies as A, expected S"
+    ):
+        load_transitions(write(tmp_path, bad))
+    bad = transitions()
+    bad[0]["witness_after"] = [["0", "0"]]
+    with pytest.raises(SceneFileError, match="a witness contact is"):
         load_transitions(write(tmp_path, bad))
 
 
@@ -224,19 +238,29 @@ def test_transition_errors(tmp_path):
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_committed_tables_equal_the_regenerated_ones():
+def test_committed_tables_and_readme_are_current():
     rows = table1_rows(load_states(ROOT / "proofs" / "states.json"))
     committed = ROOT / "figures"
     assert (committed / "table1.md").read_text() == table1_markdown(rows)
     assert (committed / "table1.csv").read_text() == table1_csv(rows)
     assert (committed / "table1.tex").read_text() == table1_tex(rows)
     assert table1_markdown(rows) in (ROOT / "README.md").read_text()
+    assert (
+        "![Figure 20: the 18 contact states](figures/fig20.png)" in (ROOT / "README.md").read_text()
+    )
 
 
-@pytest.mark.parametrize("name", ["fig20", "fig21"])
-def test_committed_state_figures_are_current(name, tmp_path):
-    records = load_states(ROOT / "proofs" / "states.json")
-    build = {"fig20": figure20, "fig21": figure21}[name]
-    png, svg = save_figure(build(records), tmp_path / name)
-    assert svg.read_bytes() == (ROOT / "figures" / f"{name}.svg").read_bytes()
-    assert png.read_bytes() == (ROOT / "figures" / f"{name}.png").read_bytes()
+def test_cli_regenerates_the_committed_outputs_byte_for_byte(tmp_path, capsys):
+    """`apo-sym figures` (graph derived, not read) reproduces every committed file."""
+    out = tmp_path / "out"
+    assert (
+        main(["figures", "--out", str(out), "--states", str(ROOT / "proofs" / "states.json")]) == 0
+    )
+    names = sorted(p.name for p in out.iterdir())
+    assert names == sorted(
+        ["table1.md", "table1.csv", "table1.tex"]
+        + [f"fig{n}.{ext}" for n in (20, 21, 22, 23) for ext in ("png", "svg")]
+    )
+    assert len(capsys.readouterr().out.splitlines()) == len(names)
+    for name in names:
+        assert (out / name).read_bytes() == (ROOT / "figures" / name).read_bytes(), name

@@ -6,7 +6,6 @@ import argparse
 from pathlib import Path
 
 DEFAULT_STATES = Path("proofs") / "states.json"
-DEFAULT_TRANSITIONS = Path("proofs") / "transitions.json"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -25,9 +24,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--transitions",
         type=Path,
-        default=DEFAULT_TRANSITIONS,
+        default=None,
         metavar="PATH",
-        help=f"transition graph written by 'apo-sym prove' (default {DEFAULT_TRANSITIONS})",
+        help="read the transition graph from a transitions.json written by 'apo-sym prove' "
+        "(default: derive it)",
     )
     p.set_defaults(func=run)
 
