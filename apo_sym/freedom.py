@@ -58,6 +58,7 @@ __all__ = [
     "Sense",
     "TranslationFreedom",
     "Window",
+    "as_sense",
     "default_window",
     "freedom_of",
     "region_polygon",
@@ -90,7 +91,12 @@ class Sense(Enum):
         return 1 if self is Sense.CCW else -1
 
 
-def _sense(sense: Sense | str) -> Sense:
+def as_sense(sense: Sense | str) -> Sense:
+    """Validate a rotation sense: a :class:`Sense` or ``"ccw"``/``"cw"`` (any case).
+
+    >>> as_sense("CW")
+    <Sense.CW: 'cw'>
+    """
     if isinstance(sense, Sense):
         return sense
     try:
@@ -108,7 +114,7 @@ def rotation_twist(centre: Sequence[Any], sense: Sense | str) -> tuple[Fraction,
     (Fraction(-2, 1), Fraction(1, 1), Fraction(-1, 1))
     """
     rx, ry = _exact_point(centre, "rotation centre")
-    s = _sense(sense).sign
+    s = as_sense(sense).sign
     return (s * ry, -s * rx, Fraction(s))
 
 
@@ -161,7 +167,7 @@ def rotation_centre_halfplanes(
     >>> (h.a, h.b, h.c)
     (Fraction(-1, 1), Fraction(0, 1), Fraction(0, 1))
     """
-    s = _sense(sense).sign
+    s = as_sense(sense).sign
     out = []
     for index, contact in enumerate(as_contacts(contacts)):
         a, b, c = contact.row
@@ -315,22 +321,38 @@ def rotation_centre_region(
     >>> rotation_centre_region(two, "ccw").kind
     'empty'
     """
-    validated = _exact_contacts(contacts)
-    s = _sense(sense)
-    win = default_window(validated) if window is None else _window(window)
-    return _region(validated, s, win)
+    return _regions(_exact_contacts(contacts), window)[as_sense(sense)]
 
 
-def _region(contacts: tuple[Contact, ...], sense: Sense, window: Window) -> CentreRegion:
+_RegionParts = tuple[
+    tuple[HalfPlane, ...],
+    tuple[Point, ...],
+    tuple[Point, ...],
+    tuple[Point, ...],
+    int,
+    tuple[int, ...],
+]
+
+
+def _region_parts(contacts: tuple[Contact, ...], sense: Sense) -> _RegionParts:
+    """H- and V-description, dimension and kept contacts of one region (no window)."""
     halfplanes = rotation_centre_halfplanes(contacts, sense)
     cone = _homogenised(halfplanes)
     points = tuple(sorted((r[0] / r[2], r[1] / r[2]) for r in cone.rays if r[2] > 0))
     if not points:
-        return CentreRegion(sense, halfplanes, (), (), (), -1, (), window)
+        return (halfplanes, (), (), (), -1, ())
     rays = tuple((r[0], r[1]) for r in cone.rays if r[2] == 0)
     lines = tuple((v[0], v[1]) for v in cone.lines)
     maintained = tuple(sorted(i for i in cone.implicit_equalities if i < len(halfplanes)))
-    return CentreRegion(sense, halfplanes, points, rays, lines, cone.dim - 1, maintained, window)
+    return (halfplanes, points, rays, lines, cone.dim - 1, maintained)
+
+
+def _regions(
+    contacts: tuple[Contact, ...], window: Sequence[Any] | None
+) -> dict[Sense, CentreRegion]:
+    parts = {sense: _region_parts(contacts, sense) for sense in Sense}
+    win = _window_around(contacts, parts) if window is None else _window(window)
+    return {sense: CentreRegion(sense, *parts[sense], win) for sense in Sense}
 
 
 def _homogenised(halfplanes: Sequence[HalfPlane], extra: Sequence[Sequence[Fraction]] = ()) -> Cone:
@@ -512,7 +534,7 @@ class Freedom:
 
     def region(self, sense: Sense | str) -> CentreRegion:
         """The rotation-centre region of *sense*."""
-        return self.ccw if _sense(sense) is Sense.CCW else self.cw
+        return self.ccw if as_sense(sense) is Sense.CCW else self.cw
 
 
 def freedom_of(contacts: Iterable[ContactLike], *, window: Sequence[Any] | None = None) -> Freedom:
@@ -548,13 +570,13 @@ def freedom_of(contacts: Iterable[ContactLike], *, window: Sequence[Any] | None 
     """
     validated = _exact_contacts(contacts)
     result = classify(validated)
-    win = default_window(validated) if window is None else _window(window)
+    regions = _regions(validated, window)
     return Freedom(
         classification=result,
         translations=translation_freedom(result),
-        ccw=_region(validated, Sense.CCW, win),
-        cw=_region(validated, Sense.CW, win),
-        window=win,
+        ccw=regions[Sense.CCW],
+        cw=regions[Sense.CW],
+        window=regions[Sense.CCW].window,
     )
 
 
@@ -568,10 +590,11 @@ def default_window(contacts: Iterable[ContactLike]) -> Window:
     (Fraction(-2, 1), Fraction(-4, 1), Fraction(6, 1), Fraction(4, 1))
     """
     validated = _exact_contacts(contacts)
-    pts = [c.point for c in validated]
-    for sense in Sense:
-        cone = _homogenised(rotation_centre_halfplanes(validated, sense))
-        pts += [(r[0] / r[2], r[1] / r[2]) for r in cone.rays if r[2] > 0]
+    return _window_around(validated, {s: _region_parts(validated, s) for s in Sense})
+
+
+def _window_around(contacts: tuple[Contact, ...], parts: dict[Sense, _RegionParts]) -> Window:
+    pts = [c.point for c in contacts] + [p for part in parts.values() for p in part[1]]
     if not pts:
         pts = [(Fraction(0), Fraction(0))]
     xmin, xmax = min(p[0] for p in pts), max(p[0] for p in pts)

@@ -30,7 +30,7 @@ from shapely.geometry.base import BaseGeometry
 
 from .contact import Contact, ContactLike, as_contacts
 from .errors import InvalidInputError
-from .freedom import CentreRegion, Freedom, Sense, TranslationFreedom, freedom_of
+from .freedom import CentreRegion, Freedom, Sense, TranslationFreedom, as_sense, freedom_of
 
 __all__ = [
     "CCW_COLOUR",
@@ -77,9 +77,7 @@ def sense_colour(sense: Sense | str) -> str:
     >>> sense_colour("ccw") == CCW_COLOUR, sense_colour(Sense.CW) == CW_COLOUR
     (True, True)
     """
-    return (
-        CCW_COLOUR if Sense(str(getattr(sense, "value", sense)).lower()) is Sense.CCW else CW_COLOUR
-    )
+    return CCW_COLOUR if as_sense(sense) is Sense.CCW else CW_COLOUR
 
 
 def _axes(ax: Axes | None) -> Axes:
@@ -234,7 +232,7 @@ def plot_centre_region(
     colour = colour or sense_colour(region.sense)
     geom = region.polygon(win)
     _draw_geometry(ax, geom, colour, hatch, MARK_SIZE[region.sense])
-    if mark_centre and not region.is_empty:
+    if mark_centre and not geom.is_empty:  # (an unbounded region may miss the window)
         cx, cy = region.centre(win)
         ax.plot([float(cx)], [float(cy)], "+", color="black", ms=7, mew=1.2, zorder=7)
     _frame(ax, win)

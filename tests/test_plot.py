@@ -106,6 +106,14 @@ def test_given_axes_are_used_and_returned():
 
 def test_sense_colours():
     assert sense_colour("CCW") == CCW_COLOUR and sense_colour("cw") == CW_COLOUR
+    with pytest.raises(InvalidInputError, match="sense must be 'ccw' or 'cw'"):
+        sense_colour("up")
+
+
+def test_a_region_outside_the_window_draws_nothing():
+    region = freedom_of(WITNESSES["A"]).ccw  # x <= 0
+    ax = plot_centre_region(region, window=(1, 0, 2, 1))
+    assert not ax.patches and not ax.lines and ax.get_xlim() == (1.0, 2.0)
 
 
 def test_graph_is_levelled_and_edges_styled_by_motion():
