@@ -22,7 +22,9 @@ import itertools
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import lru_cache
 from math import comb
+from typing import Any
 
 from .classification import OMEGA_ZERO
 from .cone import Vector, polyhedral_cone
@@ -302,13 +304,10 @@ def first_witnesses(
     wanted: Iterable[object],
     vectors: Sequence[Vector],
     max_size: int,
-    *,
-    accept: Callable[[tuple[Vector, ...]], bool] | None = None,
 ) -> dict[object, tuple[Vector, ...]]:
     """The first subset of *vectors* (by size, then in order) with each wanted key.
 
     Stops as soon as every wanted key has a witness; keys not found are absent.
-    Subsets rejected by *accept* are skipped.
 
     >>> name = lambda rows: cone_type_of_rows(rows, 2).name
     >>> w = first_witnesses(name, "SAB", search_vectors(2), 2)
@@ -320,8 +319,6 @@ def first_witnesses(
     for rows in _subsets(vectors, max_size):
         if not todo:
             break
-        if accept is not None and not accept(rows):
-            continue
         k = key(rows)
         if k in todo:
             found[k] = rows
@@ -336,11 +333,16 @@ def type_witnesses(n: int, max_size: int | None = None) -> dict[ConeType, tuple[
     >>> {t.name: len(rows) for t, rows in w.items()}
     {'S': 0, 'A': 1, 'C': 2, 'B': 2, 'D': 3, 'E': 3}
     """
-    size = n + 1 if max_size is None else max_size
+    return dict(_type_witnesses(n, n + 1 if max_size is None else max_size))
+
+
+@lru_cache(maxsize=8)
+def _type_witnesses(n: int, size: int) -> tuple[tuple[ConeType, tuple[Vector, ...]], ...]:
+    # Cached: the search is deterministic, and the command and the tests repeat it.
     found = first_witnesses(
         lambda rows: cone_type_of_rows(rows, n), cone_types(n), search_vectors(n), size
     )
-    return {t: found[t] for t in cone_types(n) if t in found}
+    return tuple((t, found[t]) for t in cone_types(n) if t in found)
 
 
 def _has_contact_normals(rows: Sequence[Vector]) -> bool:
@@ -364,6 +366,13 @@ def pair_witnesses(
     >>> len(rows), len(contacts), len(contacts[State.F])
     (22, 18, 4)
     """
+    by_inv, by_state = _pair_witnesses(max_size)
+    return dict(by_inv), dict(by_state)
+
+
+@lru_cache(maxsize=4)
+def _pair_witnesses(max_size: int) -> tuple[tuple[Any, ...], tuple[Any, ...]]:
+    # Cached: the search is deterministic, and the command and the tests repeat it.
     wanted = {c for c in candidate_invariants() if not impossibility_lemmas(c)}
     states = set(State)
     by_inv: dict[PairInvariants, tuple[Vector, ...]] = {}
@@ -377,8 +386,8 @@ def pair_witnesses(
             by_state.setdefault(inv.state, rows)
     order = {c: i for i, c in enumerate(candidate_invariants())}
     return (
-        dict(sorted(by_inv.items(), key=lambda kv: order.get(kv[0], len(order)))),
-        {s: by_state[s] for s in State if s in by_state},
+        tuple(sorted(by_inv.items(), key=lambda kv: order.get(kv[0], len(order)))),
+        tuple((s, by_state[s]) for s in State if s in by_state),
     )
 
 
@@ -430,6 +439,7 @@ def census(max_rows: int, progress: Progress | None = None) -> CensusResult:
         done += 1
         if progress is not None and (done % 5000 == 0 or done == total):
             progress(done, total)
+    fewest = {s: fewest[s] for s in State if s in fewest}
     return CensusResult(max_rows, done, counts, contact_counts, fewest)
 
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+from .states import State
+
 __all__ = ["render_report"]
 
 Json = Any
@@ -100,7 +102,8 @@ by increasing size; each has the fewest rows any cone of its type can have,
 **The translation special cases.**  For pure translations in the plane the rows are the
 contact normals in `R^2`, and any non-zero vector is a normal, so the 6 types of `R^2` are
 exactly the paper's six 2-D translation states S, A, B, C, D, E — the letter of every
-planar state is the type of its `A* ∩ T`.  For a polyhedron translating in space the
+planar state is the type of its `A* ∩ T` (except F, no motion at all, whose translations
+are of type E).  For a polyhedron translating in space the
 rows are its contact normals in `R^3`: the 10 types of `R^3` are the 10 states of 3-D
 translation.  The minimum numbers of contacts are the `min rows` column.
 """
@@ -138,8 +141,10 @@ multiple of `e3`.
 
 *Step 5 (contacts at infinity).*  **Lemma.** If `A*` has a 2-D face `F ⊂ T`, some row is a
 non-zero multiple of `e3`.  *Proof.* Let `I` be the rows vanishing on `F`; the span of a
-face of `{R x ≥ 0}` is `{x : R_I x = 0}`, so `span{r_i : i ∈ I} = T^⊥ = span(e3)`, and `I` is
-not empty because `F` spans `T ≠ R^3`.  Every row in `I` is then a multiple of `e3`.  ∎
+face of `{R x ≥ 0}` is `{x : R_I x = 0}` (a point of `F` at which every other row is
+positive has a neighbourhood in that subspace lying in `F`), so
+`span{r_i : i ∈ I} = T^⊥ = span(e3)`, and `I` is not empty because `F` spans `T ≠ R^3`.
+Every row in `I` is then a multiple of `e3`.  ∎
 Now if `l_N = 0` (`A* ∩ T` is 2-D) and `l = 1` (`A*` is 2-D), then `span A* = T` and `A*`
 itself is a 2-D face inside `T`; if `l_N = 0`, `r = 1` and `r_N = 0`, every row is a
 multiple of `e3` already (`N = 0`).  These are the 4 "contact at infinity" candidates.  Every
@@ -174,6 +179,8 @@ outside `L` must span `span K` modulo `L`, which takes at least `r − l` of the
 `m ≥ (l + 1) + (r − l) = r + 1` when `l > 0` and `m ≥ r` when `l = 0`.  ∎
 Each state's witness below (found by a search in a fixed order by increasing size) has
 exactly that many contacts and classifies to its state, so the bound is the minimum.
+(Contacts are counted with repetition; a repeated contact repeats a row, which the bound
+allows for.)
 """
 
 
@@ -303,7 +310,8 @@ def _corroboration(cert: Json | None) -> list[str]:
         for e in cert["row_sets_per_invariant"]
         if e["all_rows"]
     ]
-    fewest = ", ".join(f"{k} {v}" for k, v in cert["fewest_contacts"].items())
+    seen_states = [s.value for s in State if s.value in cert["fewest_contacts"]]
+    fewest = ", ".join(f"{k} {cert['fewest_contacts'][k]}" for k in seen_states)
     return [
         head,
         text,
