@@ -13,11 +13,13 @@ from . import (
     enumeration,
     errors,
     freedom,
+    macros,
     proof_report,
     rational,
     scene,
     simulate,
     states,
+    transition_page,
     transitions,
     witness_scenes,
 )
@@ -28,11 +30,13 @@ from .contact import *  # noqa: F403
 from .enumeration import *  # noqa: F403
 from .errors import *  # noqa: F403
 from .freedom import *  # noqa: F403
+from .macros import *  # noqa: F403
 from .proof_report import *  # noqa: F403
 from .rational import *  # noqa: F403
 from .scene import *  # noqa: F403
 from .simulate import *  # noqa: F403
 from .states import *  # noqa: F403
+from .transition_page import *  # noqa: F403
 from .transitions import *  # noqa: F403
 from .witness_scenes import *  # noqa: F403
 
@@ -46,11 +50,13 @@ __all__ = [
     *enumeration.__all__,
     *errors.__all__,
     *freedom.__all__,
+    *macros.__all__,
     *proof_report.__all__,
     *rational.__all__,
     *scene.__all__,
     *simulate.__all__,
     *states.__all__,
+    *transition_page.__all__,
     *transitions.__all__,
     *witness_scenes.__all__,
 ]
