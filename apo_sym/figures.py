@@ -24,6 +24,7 @@ from typing import Any
 
 import matplotlib
 import networkx as nx
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -32,6 +33,7 @@ from .classification import Classification, classify
 from .contact import Contact
 from .errors import SceneFileError, VerificationError
 from .freedom import freedom_of
+from .macros import procedure_graph
 from .plot import (
     CCW_COLOUR,
     CW_COLOUR,
@@ -436,6 +438,13 @@ def merged_graph(
     return merged
 
 
+#: Bands of the graph figures, in inches: title, footer (footnote and legend), one
+#: row of the macro key.
+TITLE_BAND, FOOTER_BAND, KEY_ROW = 0.35, 0.55, 0.14
+#: Left edges of the macro key's columns (translations, rotations), in axes fractions.
+KEY_COLUMNS = (0.0, 0.56)
+
+
 def _graph_figure(
     graph: nx.MultiDiGraph, records: Sequence[StateRecord], edge_label: str | None, title: str
 ) -> Figure:
@@ -448,7 +457,7 @@ def _graph_figure(
     levels = {n: min(fewest[s] for s in n) for n in nodes}
     names = {lv: f"{lv} contact{'s' if lv != 1 else ''}" for lv in sorted(set(levels.values()))}
     fig = Figure()
-    ax = fig.add_axes((0.0, 0.12, 1.0, 0.8))
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
     plot_graph(
         merged,
         levels,
@@ -458,19 +467,26 @@ def _graph_figure(
         level_names=names,
     )
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
-    fig.set_size_inches(PAGE_WIDTH, PAGE_WIDTH * (y1 - y0) / (x1 - x0) / 0.8)
+    graph_h = PAGE_WIDTH * (y1 - y0) / (x1 - x0)
+    key = _macro_key(full) if edge_label == "macro" else None
+    key_h = KEY_ROW * (max(len(c) for c in key) + 1) if key else 0.0
+    height = TITLE_BAND + graph_h + key_h + FOOTER_BAND
+    fig.set_size_inches(PAGE_WIDTH, height)
+    ax.set_position((0.0, (FOOTER_BAND + key_h) / height, 1.0, graph_h / height))
+    if key:
+        _draw_macro_key(fig.add_axes((0.03, FOOTER_BAND / height, 0.94, key_h / height)), key)
     n_t = sum(1 for *_e, d in full.edges(data=True) if d["motion"] == "T")
     fig.suptitle(
         f"{title}: {full.number_of_nodes()} states, {full.number_of_edges()} transitions "
         f"({n_t} translation T, {full.number_of_edges() - n_t} rotation R), "
         f"drawn on {merged.number_of_nodes()} nodes",
         fontsize=9,
-        y=0.975,
+        y=1 - 0.17 / height,
     )
     same = [node_name(g) for g in merged_nodes(full)]
     fig.text(
         0.5,
-        0.075,
+        0.4 / height,
         "Merged as in the paper: "
         + ", ".join(node_name(g) for g in MERGED_NODES)
         + ".  States with identical derived edges: "
@@ -488,6 +504,34 @@ def _graph_figure(
     return fig
 
 
+def _macro_key(graph: nx.MultiDiGraph) -> list[list[tuple[str, str, str]]] | None:
+    """Columns (T, R) of ``(label, edge, action)`` from the edges' attached macros."""
+    columns: dict[str, list[tuple[int, str, str, str]]] = {"T": [], "R": []}
+    for u, v, data in graph.edges(data=True):
+        macro = data.get("procedure")
+        if macro is None:
+            return None  # not a procedure graph: labels only
+        action = macro.description.split(", ", 1)[-1]
+        label = data["macro"]
+        columns[data["motion"]].append((int(label[1:]), label, f"{u}→{v}", action))
+    return [[row[1:] for row in sorted(col)] for col in columns.values() if col]
+
+
+def _draw_macro_key(ax: Axes, key: list[list[tuple[str, str, str]]]) -> None:
+    ax.set_axis_off()
+    rows = max(len(c) for c in key) + 1
+    for col, entries in enumerate(key):
+        x = KEY_COLUMNS[col]
+        colour = T_EDGE_COLOUR if entries[0][0].startswith("T") else R_EDGE_COLOUR
+        heading = "translation macros" if colour == T_EDGE_COLOUR else "rotation macros"
+        ax.text(x, 1.0, heading, fontsize=6.5, fontweight="bold", color=colour, va="top")
+        for i, (label, edge, action) in enumerate(entries, start=1):
+            y = 1.0 - i / rows
+            ax.text(x, y, label, fontsize=6, color=colour, va="top", fontweight="bold")
+            ax.text(x + 0.04, y, edge, fontsize=6, va="top")
+            ax.text(x + 0.1, y, action, fontsize=6, va="top", color="#333333")
+
+
 def figure22(graph: nx.MultiDiGraph, records: Sequence[StateRecord]) -> Figure:
     """Figure 22: the transition graph (assembly direction), edges marked T or R.
 
@@ -498,7 +542,12 @@ def figure22(graph: nx.MultiDiGraph, records: Sequence[StateRecord]) -> Figure:
 
 
 def figure23(graph: nx.MultiDiGraph, records: Sequence[StateRecord]) -> Figure:
-    """Figure 23: the procedure graph, each edge labelled with its motion macro."""
+    """Figure 23: the procedure graph, each edge labelled with its motion macro.
+
+    For a procedure graph (edges carrying their macro as ``procedure``, see
+    :func:`~apo_sym.macros.procedure_graph`) a key below the graph says what each
+    macro does.
+    """
     return _graph_figure(graph, records, "macro", "Procedure graph")
 
 
@@ -540,6 +589,7 @@ def write_all(
         written += save_figure(figure20(records), out / "fig20")
         written += save_figure(figure21(records), out / "fig21")
         graph = transition_graph() if transitions is None else load_transitions(transitions)
+        procedures = procedure_graph(graph) if transitions is None else graph
         written += save_figure(figure22(graph, records), out / "fig22")
-        written += save_figure(figure23(graph, records), out / "fig23")
+        written += save_figure(figure23(procedures, records), out / "fig23")
     return written

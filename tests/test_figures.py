@@ -2,6 +2,7 @@
 
 import json
 from pathlib import Path
+from types import SimpleNamespace
 
 import matplotlib
 import pytest
@@ -201,6 +202,17 @@ def test_procedure_graph_labels_every_merged_edge(states_file, transitions_file)
     assert {"T1", "R1", "T2", "T3/T4", "R2", "R3", "(C, C1)", "(E, E1, E2)", "2 contacts"} <= texts
     title = fig._suptitle.get_text()
     assert "17 states, 8 transitions (5 translation T, 3 rotation R), drawn on 13 nodes" in title
+    assert len(fig.axes) == 1  # no macros attached: labels only, no key
+
+
+def test_procedure_graph_key_lists_every_attached_macro(states_file, transitions_file):
+    graph = load_transitions(transitions_file)
+    for u, v, data in graph.edges(data=True):  # what macros.procedure_graph attaches
+        data["procedure"] = SimpleNamespace(description=f"{u}-to-{v}, do {data['macro']}")
+    fig = figure23(graph, load_states(states_file))
+    key = {t.get_text() for t in fig.axes[1].texts}
+    assert {"translation macros", "rotation macros", "S→A", "A→C1", "do T4", "do R3"} <= key
+    assert {e[3] for e in EDGES} <= key
 
 
 def test_transition_errors(tmp_path):
