@@ -128,6 +128,10 @@ def test_rotation_counts_match_the_paper_after_merging_E_E1_E2(graph):
     rotations = {(u, v) for u, v, k in graph.edges(keys=True) if k == "R"}
     merged = {(u, State.E if v in (State.E1, State.E2) else v) for u, v in rotations}
     assert len(merged) == 12
+    # one rotation edge per state reached by rotation, from A where a contact can stay
+    for s in graph.nodes:
+        sources = [u for u, _, k in graph.in_edges(s, keys=True) if k == "R"]
+        assert len(sources) <= 1
     # C1 and D1 have no rotation at all: their A* lies in T
     assert not any(k == "R" for _, _, k in graph.in_edges([State.C1, State.D1], keys=True))
 
@@ -152,6 +156,8 @@ def test_rigid_motion_of_a_witness_keeps_its_outcomes():
 def test_bad_arguments():
     with pytest.raises(InvalidInputError, match="non-negative int"):
         transition_graph(samples=-1)
+    with pytest.raises(InvalidInputError, match="seed must be an int"):
+        transition_graph(seed=0.5)
 
 
 # --- validation by execution -------------------------------------------------------------
@@ -165,15 +171,15 @@ def test_every_edge_is_validated_by_execution(graph):
 
 
 def test_validation_reports_a_wrong_edge(graph):
-    bad = nx.MultiDiGraph(graph)
-    data = dict(bad.edges[State.S, State.A, "T"])
-    bad.add_edge(State.S, State.B, key="T", **data)  # claims S -> B from A's witness
+    data = dict(graph.edges[State.S, State.A, "T"])
+    bad = nx.MultiDiGraph()
+    bad.add_edge(State.S, State.A, key="T", **data)
+    bad.add_edge(State.S, State.B, key="T", **data)  # claims S -> B from A's witnesses
     with pytest.raises(VerificationError, match="edge executions failed"):
         validate_graph(bad)
     records = validate_graph(bad, strict=False)
-    assert [r.edge for r in records if not r.ok] == [(State.S, State.B, "T")] * len(
-        data["witnesses"]
-    )
+    assert {r.edge for r in records if not r.ok} == {(State.S, State.B, "T")}
+    assert all(r.ok for r in records if r.edge[1] is State.A)
 
 
 # --- paths ------------------------------------------------------------------------------
@@ -326,3 +332,11 @@ def test_second_order_rule_agrees_with_execution(state):
                 assert run.penetrates is not predicted_free, (w.name, centre, sense)
                 checked += 1
     assert checked or state in (State.S, State.C1, State.D1, State.E, State.E1, State.E2)
+
+
+def test_transitions_json_refuses_an_unverified_graph(graph, tmp_path):
+    bad = nx.MultiDiGraph()
+    bad.add_edge(State.S, State.B, key="T", **dict(graph.edges[State.S, State.A, "T"]))
+    with pytest.raises(VerificationError, match="edge executions failed"):
+        write_transitions_json(tmp_path, bad)
+    assert not (tmp_path / "transitions.json").exists()
