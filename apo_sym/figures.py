@@ -440,7 +440,7 @@ def merged_graph(
 
 #: Bands of the graph figures, in inches: title, footer (footnote and legend), one
 #: row of the macro key.
-TITLE_BAND, FOOTER_BAND, KEY_ROW = 0.35, 0.55, 0.14
+TITLE_BAND, FOOTER_BAND, KEY_ROW = 0.35, 0.65, 0.14
 #: Left edges of the macro key's columns (translations, rotations), in axes fractions.
 KEY_COLUMNS = (0.0, 0.56)
 
@@ -486,12 +486,12 @@ def _graph_figure(
     same = [node_name(g) for g in merged_nodes(full)]
     fig.text(
         0.5,
-        0.4 / height,
+        0.33 / height,
         "Merged as in the paper: "
         + ", ".join(node_name(g) for g in MERGED_NODES)
-        + ".  States with identical derived edges: "
+        + ".  Levels: minimum number of contacts.\nStates with identical derived edges: "
         + (", ".join(same) if same else "none")
-        + ".  Levels: minimum number of contacts.",
+        + ".",
         ha="center",
         fontsize=6.5,
         color="#444444",
