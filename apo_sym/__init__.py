@@ -5,11 +5,13 @@ The public API is re-exported here from the modules' ``__all__`` lists.
 
 from __future__ import annotations
 
-from . import classification, cone, contact, errors, rational, states
+from . import classification, cone, contact, decision, errors, numeric, rational, states
 from .classification import *  # noqa: F403
 from .cone import *  # noqa: F403
 from .contact import *  # noqa: F403
+from .decision import *  # noqa: F403
 from .errors import *  # noqa: F403
+from .numeric import *  # noqa: F403
 from .rational import *  # noqa: F403
 from .states import *  # noqa: F403
 
@@ -19,7 +21,9 @@ __all__ = [
     *classification.__all__,
     *cone.__all__,
     *contact.__all__,
+    *decision.__all__,
     *errors.__all__,
+    *numeric.__all__,
     *rational.__all__,
     *states.__all__,
 ]

@@ -1,27 +1,47 @@
-"""Exact classification of a contact configuration into one of the 18 states.
+"""Classification of a contact configuration into one of the 18 states.
 
-``classify`` builds each contact's row from the screw derivation, computes the
-feasible-twist cone ``A*`` and its intersection with ``T = {ω = 0}`` exactly with
-cddlib, and looks the pair of face-dimension sets up in Table 1.
+``classify`` decides the state with the compiled decision procedure of
+:mod:`apo_sym.decision`: the signature ``(R, L, P, Λ)`` (rank of the contact rows,
+lineality of the cone they generate, the same two for the normals) read off the
+signs of a few minors.
+
+* **Exact input** (int, Fraction, sympy rationals): the minors are computed in
+  integer arithmetic after clearing each row's denominators, so the answer is
+  exact and never rounds.
+* **Float input** (any float coordinate): the numeric classifier
+  (:func:`apo_sym.classify_batch`) decides, with the named, scale-aware
+  tolerance ``tol``; the result says ``exact=False``.  A configuration within
+  ``tol`` of a degenerate one is given the degenerate state.
+
+The cones ``A*`` and ``A* ∩ T`` are computed with cddlib (:func:`polyhedral_cone`)
+only when first asked for, and then cached.  For float input they are the exact
+cones of the floats' exact binary values (``Fraction(x)`` for every
+coordinate): the true cones of the numbers given, which near a degeneracy can
+differ from the tolerant state (that is what the tolerance is for).
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from fractions import Fraction
+from functools import cached_property
+from typing import Any
 
 from .cone import Cone, Vector, polyhedral_cone
 from .contact import Contact, ContactLike, as_contacts
-from .errors import ApoSymError, InexactInputError
-from .states import State, state_from_face_dims
+from .decision import decide_rows, integer_row_function
+from .states import State
 
 __all__ = ["OMEGA_ZERO", "Classification", "classify", "twist_cones"]
 
 #: The equality ``ω = 0`` that cuts twist space down to the translation plane ``T``.
 OMEGA_ZERO: Vector = (0, 0, 1)
 
+Coordinates = tuple[Any, Any, Any, Any]  # (px, py, nx, ny)
 
-@dataclass(frozen=True)
+
+@dataclass(frozen=True, eq=False)
 class Classification:
     """The result of :func:`classify`.
 
@@ -29,21 +49,41 @@ class Classification:
     ----------
     state
         The contact state.
-    contacts
-        The validated contacts, in input order.
-    astar
-        The cone ``A*`` of feasible twists ``(vx, vy, ω)``.
-    translations
-        The cone ``A* ∩ T`` of feasible pure translations (embedded with ``ω = 0``).
     exact
-        True: computed in exact rational arithmetic.
+        True: decided in exact arithmetic; False: by the numeric classifier.
+    maintained
+        Indices of the contacts that every feasible motion keeps closed.
+    maintained_by_translations
+        Indices of the contacts that every feasible translation keeps closed.
+    tol
+        The tolerance of a numeric decision (None when exact).
     """
 
     state: State
-    contacts: tuple[Contact, ...]
-    astar: Cone
-    translations: Cone
-    exact: bool = True
+    exact: bool
+    maintained: tuple[int, ...]
+    maintained_by_translations: tuple[int, ...]
+    tol: float | None = None
+    _coordinates: tuple[Coordinates, ...] = field(default=(), repr=False)
+
+    @cached_property
+    def contacts(self) -> tuple[Contact, ...]:
+        """The validated contacts, in input order."""
+        return tuple(Contact((px, py), (nx, ny)) for px, py, nx, ny in self._coordinates)
+
+    @cached_property
+    def _cones(self) -> tuple[Cone, Cone]:
+        return twist_cones(self.contacts)
+
+    @property
+    def astar(self) -> Cone:
+        """The cone ``A*`` of feasible twists ``(vx, vy, ω)`` (computed on first use)."""
+        return self._cones[0]
+
+    @property
+    def translations(self) -> Cone:
+        """The cone ``A* ∩ T`` of feasible pure translations (embedded with ``ω = 0``)."""
+        return self._cones[1]
 
     @property
     def name(self) -> str:
@@ -53,49 +93,80 @@ class Classification:
     @property
     def rank(self) -> int:
         """Rank of the contact rows, ``3 − lineality_dim(A*)``."""
-        return 3 - self.astar.lineality_dim
+        return self.state.info.rank
 
     @property
     def astar_face_dims(self) -> tuple[int, ...]:
         """Face dimensions of ``A*``."""
-        return self.astar.face_dims
+        return self.state.info.astar_face_dims
 
     @property
     def t_face_dims(self) -> tuple[int, ...]:
         """Face dimensions of ``A* ∩ T``."""
-        return self.translations.face_dims
-
-    @property
-    def maintained(self) -> tuple[int, ...]:
-        """Indices of the contacts that every feasible motion keeps closed."""
-        return tuple(sorted(self.astar.implicit_equalities))
-
-    @property
-    def maintained_by_translations(self) -> tuple[int, ...]:
-        """Indices of the contacts that every feasible translation keeps closed."""
-        return tuple(sorted(self.translations.implicit_equalities))
+        return self.state.info.t_face_dims
 
     def __str__(self) -> str:
         return self.name
 
 
 def twist_cones(contacts: tuple[Contact, ...]) -> tuple[Cone, Cone]:
-    """The exact cones ``A*`` and ``A* ∩ T`` of validated exact contacts."""
-    rows = [c.row for c in contacts]
+    """The exact cones ``A*`` and ``A* ∩ T`` of validated contacts.
+
+    Float coordinates are taken at their exact binary values (``Fraction(x)``).
+    """
+    row = _exact_row_function()
+    rows = [row(*(Fraction(v) for v in c.as_list())) for c in contacts]
     astar = polyhedral_cone(rows, ambient_dim=3)
     translations = polyhedral_cone(rows, equalities=[OMEGA_ZERO], ambient_dim=3)
     return astar, translations
 
 
-def classify(contacts: Iterable[ContactLike]) -> Classification:
-    """Classify a planar contact configuration exactly.
+def _exact_row_function():
+    from .screw import contact_row_function
+
+    return contact_row_function("exact")
+
+
+def _plain_exact(contacts: Any) -> list[Coordinates] | None:
+    """Coordinates of ``((px, py), (nx, ny))`` pairs of ints and Fractions, else None.
+
+    A quick check of the common case; anything else (and every error) goes
+    through :func:`~apo_sym.contact.as_contacts`.
+    """
+    if not isinstance(contacts, (list, tuple)):
+        return None
+    out = []
+    for item in contacts:
+        if type(item) not in (list, tuple) or len(item) != 2:
+            return None
+        point, normal = item
+        if type(point) not in (list, tuple) or type(normal) not in (list, tuple):
+            return None
+        if len(point) != 2 or len(normal) != 2:
+            return None
+        coords = (*point, *normal)
+        if any(type(v) is not int and type(v) is not Fraction for v in coords):
+            return None
+        if not (coords[2] or coords[3]):
+            return None  # zero normal: let the validator say so
+        out.append(coords)
+    return out
+
+
+def classify(contacts: Iterable[ContactLike], *, tol: float | None = None) -> Classification:
+    """Classify a planar contact configuration.
 
     Parameters
     ----------
     contacts
-        :class:`~apo_sym.Contact` objects or ``((px, py), (nx, ny))`` pairs with int,
-        Fraction or sympy rational coordinates.  Normals point from the environment
-        into the manipulated object.  An empty iterable is state S.
+        :class:`~apo_sym.Contact` objects or ``((px, py), (nx, ny))`` pairs.  Normals
+        point from the environment into the manipulated object.  An empty iterable
+        is state S.  With int, Fraction or sympy rational coordinates the decision
+        is exact; if any coordinate is a float the numeric classifier decides.
+    tol
+        Tolerance of the numeric classifier (default
+        :data:`apo_sym.numeric.DEFAULT_TOL`, see :mod:`apo_sym.numeric`); unused
+        for exact input.
 
     Returns
     -------
@@ -105,30 +176,68 @@ def classify(contacts: Iterable[ContactLike]) -> Classification:
     ------
     InvalidContactError
         For malformed contacts (zero normal, NaN/inf, wrong shape, non-numbers).
-    InexactInputError
-        For float coordinates.
 
     Examples
     --------
     An L-shaped part resting on a table on two vertices:
 
     >>> r = classify([((0, 0), (0, 1)), ((3, 0), (0, 1))])
-    >>> r.name, r.rank, r.astar_face_dims, r.t_face_dims
-    ('A1', 2, (1, 2, 3), (1, 2))
+    >>> r.name, r.exact, r.rank, r.astar_face_dims, r.t_face_dims
+    ('A1', True, 2, (1, 2, 3), (1, 2))
     >>> classify([]).name
     'S'
+
+    The same with measured (float) coordinates, one vertex 1e-12 off the table:
+
+    >>> r = classify([((0.0, 0.0), (0.0, 1.0)), ((3.0, 1e-12), (0.0, 1.0))])
+    >>> r.name, r.exact, r.tol
+    ('A1', False, 1e-09)
     """
-    validated = as_contacts(contacts)
-    inexact = [i for i, c in enumerate(validated) if not c.exact]
-    if inexact:
-        raise InexactInputError(
-            f"contact {inexact[0]} has float coordinates; the exact classifier takes int, "
-            "Fraction or sympy Rational coordinates"
+    coordinates = _plain_exact(contacts)
+    if coordinates is None:
+        validated = as_contacts(contacts)
+        coordinates = [c.as_list() for c in validated]
+        if not all(c.exact for c in validated):
+            return _classify_numeric(validated, tol)
+    row = integer_row_function()
+    rows = [
+        row(
+            px.numerator,
+            px.denominator,
+            py.numerator,
+            py.denominator,
+            nx.numerator,
+            nx.denominator,
+            ny.numerator,
+            ny.denominator,
         )
-    astar, translations = twist_cones(validated)
-    state = state_from_face_dims(astar.face_dims, translations.face_dims)
-    if state is None:  # pragma: no cover - excluded by Theorem B for non-zero normals
-        raise ApoSymError(
-            f"face dimensions {astar.face_dims} / {translations.face_dims} match no state"
-        )
-    return Classification(state, validated, astar, translations)
+        for px, py, nx, ny in coordinates
+    ]
+    decision = decide_rows(rows)
+    return Classification(
+        decision.state,
+        True,
+        decision.maintained,
+        decision.maintained_by_translations,
+        None,
+        tuple(map(tuple, coordinates)),
+    )
+
+
+def _classify_numeric(validated: tuple[Contact, ...], tol: float | None) -> Classification:
+    import numpy as np
+
+    from .numeric import DEFAULT_TOL, STATE_CODES, decide_batch
+
+    tol = DEFAULT_TOL if tol is None else tol
+    points = np.array([[c.point for c in validated]], dtype=float).reshape(1, -1, 2)
+    normals = np.array([[c.normal for c in validated]], dtype=float).reshape(1, -1, 2)
+    batch = decide_batch(points, normals, tol=tol)
+    return Classification(
+        STATE_CODES[batch.codes[0]],
+        False,
+        tuple(int(i) for i in np.flatnonzero(batch.maintained[0])),
+        tuple(int(i) for i in np.flatnonzero(batch.maintained_by_translations[0])),
+        float(tol),
+        tuple(tuple(c.as_list()) for c in validated),
+    )

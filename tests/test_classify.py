@@ -9,11 +9,13 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from apo_sym import (
+    DEFAULT_TOL,
     Classification,
     Contact,
     InexactInputError,
     InvalidContactError,
     State,
+    as_rational,
     classify,
 )
 
@@ -125,8 +127,12 @@ def test_adding_a_contact_never_enlarges_the_cone(contacts, extra):
 
 
 def test_floats_are_refused_by_the_exact_classifier():
-    with pytest.raises(InexactInputError, match="contact 1 has float coordinates"):
-        classify([((0, 0), (0, 1)), ((0.5, 0), (0, 1))])
+    # Floats never enter exact arithmetic: they go to the numeric classifier, which says so.
+    r = classify([((0, 0), (0, 1)), ((0.5, 0), (0, 1))])
+    assert r.name == "A1" and not r.exact and r.tol == DEFAULT_TOL
+    assert all(not c.exact for c in r.contacts)
+    with pytest.raises(InexactInputError, match="float"):
+        as_rational(0.5, "coordinate")
 
 
 @pytest.mark.parametrize(
