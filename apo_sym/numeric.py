@@ -61,6 +61,7 @@ __all__ = [
     "DEFAULT_TOL",
     "STATE_CODES",
     "BatchDecision",
+    "check_tol",
     "classify_batch",
     "classify_batch_codes",
     "decide_batch",
@@ -176,7 +177,7 @@ def decide_batch(
     (array(['C'], dtype='<U2'), array([[ True,  True]]))
     """
     p, n, present = _validate(points, normals)
-    tol = _check_tol(tol)
+    tol = check_tol(tol)
     count, m = present.shape
     codes = np.empty(count, dtype=np.int8)
     width = m if with_maintained else 0
@@ -207,7 +208,12 @@ def _decide_exactly(points: np.ndarray, normals: np.ndarray) -> Decision:
     return decide_rows(rows)
 
 
-def _check_tol(tol: Any) -> float:
+def check_tol(tol: Any) -> float:
+    """Validate a tolerance: a finite number in ``[0, 1)``.
+
+    >>> check_tol(1e-6)
+    1e-06
+    """
     try:
         value = float(tol)
     except (TypeError, ValueError):
