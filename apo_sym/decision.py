@@ -202,6 +202,7 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
     """
     m = len(rows)
     cross: dict[tuple[int, int], tuple[int, int, int]] = {}
+    nsign: dict[tuple[int, int], int] = {}  # sign of n_i × n_j
     zero_cross: set[tuple[int, int]] = set()
     circ: set[int] = set()  # union of positive circuits of the rows
     circ_n: set[int] = set()  # ... of the normals
@@ -209,6 +210,7 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
         a, b = rows[i], rows[j]
         x = _cross(a, b)
         cross[i, j] = x
+        nsign[i, j] = _sign(x[2])
         if x == (0, 0, 0):
             zero_cross.add((i, j))
             if _dot(a, b) < 0:
@@ -220,7 +222,7 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
     big_n = False  # some 3-circuit of the normals: Λ = 2
     for i, j, k in combinations(range(m), 3):
         xij, xjk, xik = cross[i, j], cross[j, k], cross[i, k]
-        d = _dot(rows[i], xjk)
+        d = _sign(_dot(rows[i], xjk))
         det[i, j, k] = d
         if (
             d == 0
@@ -231,26 +233,28 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
         ):
             circ.update((i, j, k))
             big = True
-        s = _sign(xij[2])
-        if s and s == _sign(xjk[2]) == -_sign(xik[2]):
+        s = nsign[i, j]
+        if s and s == nsign[j, k] == -nsign[i, k]:
             circ_n.update((i, j, k))
             big_n = True
     full = False  # some 4-circuit: L = 3
-    for i, j, k, h in combinations(range(m), 4):
-        s = _sign(det[j, k, h])
-        if s and s == -_sign(det[i, k, h]) == _sign(det[i, j, h]) == -_sign(det[i, j, k]):
-            circ.update((i, j, k, h))
-            full = True
+    if m >= 4 and any(det.values()):
+        for i, j, k, h in combinations(range(m), 4):
+            s = det[j, k, h]
+            if s and s == -det[i, k, h] == det[i, j, h] == -det[i, j, k]:
+                circ.update((i, j, k, h))
+                full = True
     rank = 3 if any(det.values()) else 2 if len(zero_cross) < len(cross) else min(m, 1)
-    if full or any(d and {i, j, k} <= circ for (i, j, k), d in det.items()):
+    keep, keep_n = sorted(circ), sorted(circ_n)
+    if full or any(det[t] for t in combinations(keep, 3)):
         lin = 3
-    elif big or any(p not in zero_cross and {*p} <= circ for p in cross):
+    elif big or any(p not in zero_cross for p in combinations(keep, 2)):
         lin = 2
     else:
-        lin = min(len(circ), 1)
-    rank_n = 2 if any(x[2] for x in cross.values()) else min(m, 1)
-    if big_n or any(x[2] and {*p} <= circ_n for p, x in cross.items()):
+        lin = min(len(keep), 1)
+    rank_n = 2 if any(nsign.values()) else min(m, 1)
+    if big_n or any(nsign[p] for p in combinations(keep_n, 2)):
         lin_n = 2
     else:
-        lin_n = min(len(circ_n), 1)
-    return Decision((rank, lin, rank_n, lin_n), tuple(sorted(circ)), tuple(sorted(circ_n)))
+        lin_n = min(len(keep_n), 1)
+    return Decision((rank, lin, rank_n, lin_n), tuple(keep), tuple(keep_n))

@@ -65,6 +65,7 @@ __all__ = [
     "classify_batch",
     "classify_batch_codes",
     "decide_batch",
+    "decide_exactly",
 ]
 
 #: Default tolerance on the normalised minors (dimensionless, see the module text).
@@ -102,11 +103,15 @@ class BatchDecision:
         ``(N, m)`` bool: contact kept closed by every feasible motion.
     maintained_by_translations
         ``(N, m)`` bool: contact kept closed by every feasible translation.
+    exactly_decided
+        Indices of the configurations whose tolerant signs fit no state and which
+        were therefore decided exactly (see "Undecided patterns").
     """
 
     codes: np.ndarray
     maintained: np.ndarray
     maintained_by_translations: np.ndarray
+    exactly_decided: np.ndarray
 
     @property
     def names(self) -> np.ndarray:
@@ -188,18 +193,28 @@ def decide_batch(
         codes[block], z, zn = _decide_block(p[block], n[block], present[block], tol)
         if with_maintained:
             keep[block], keep_t[block] = z, zn
-    for k in np.flatnonzero(codes == _UNDECIDED):  # rare: see "Undecided patterns"
-        decision = _decide_exactly(p[k][present[k]], n[k][present[k]])
+    undecided = np.flatnonzero(codes == _UNDECIDED)
+    for k in undecided:  # rare: see "Undecided patterns"
+        decision = decide_exactly(p[k][present[k]], n[k][present[k]])
         codes[k] = STATE_CODES.index(decision.state)
         if with_maintained:
             slots = np.flatnonzero(present[k])
             keep[k, slots[list(decision.maintained)]] = True
             keep_t[k, slots[list(decision.maintained_by_translations)]] = True
-    return BatchDecision(codes, keep, keep_t)
+    return BatchDecision(codes, keep, keep_t, undecided)
 
 
-def _decide_exactly(points: np.ndarray, normals: np.ndarray) -> Decision:
-    """The exact decision for the floats' exact binary values."""
+def decide_exactly(points: Any, normals: Any) -> Decision:
+    """The exact decision of one float configuration, at the floats' exact binary values.
+
+    The reference the numeric classifier is checked against (``Fraction(x)`` of a
+    float is exact).  ``points`` and ``normals`` have shape ``(m, 2)``.
+
+    >>> decide_exactly([[0.0, 0.0], [0.1, 0.0]], [[0.0, 1.0], [0.0, 1.0]]).state
+    <State.A1: 'A1'>
+    """
+    points = np.asarray(points, dtype=float)
+    normals = np.asarray(normals, dtype=float)
     row = integer_row_function()
     rows = []
     for (px, py), (nx, ny) in zip(points.tolist(), normals.tolist(), strict=True):

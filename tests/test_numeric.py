@@ -16,8 +16,8 @@ from apo_sym import (
     classify_batch,
     classify_batch_codes,
     decide_batch,
+    decide_exactly,
 )
-from apo_sym.numeric import _decide_exactly
 
 from .strategies import any_configuration
 from .test_classify import WITNESSES
@@ -39,7 +39,7 @@ def exact_of_floats(points, normals):
     out = []
     for p, n in zip(points, normals, strict=True):
         here = ~np.isnan(p).any(axis=1)
-        out.append(_decide_exactly(p[here], n[here]).state.value)
+        out.append(decide_exactly(p[here], n[here]).state.value)
     return np.array(out)
 
 
@@ -141,8 +141,12 @@ def test_undecided_patterns_are_decided_exactly():
     # exact state of its floats, and all codes are states.
     rng = np.random.default_rng(0)
     points, normals = rng.normal(size=(3000, 3, 2)), rng.normal(size=(3000, 3, 2))
-    codes = classify_batch_codes(points, normals, tol=0.05)
-    assert codes.min() >= 0 and codes.max() < len(STATE_CODES)
+    d = decide_batch(points, normals, tol=0.05)
+    assert d.exactly_decided.size > 0
+    for k in d.exactly_decided:
+        assert STATE_CODES[d.codes[k]] is decide_exactly(points[k], normals[k]).state
+    assert (classify_batch_codes(points, normals, tol=0.05) == d.codes).all()
+    assert decide_batch(points, normals).exactly_decided.size == 0
 
 
 # --- outputs ----------------------------------------------------------------------------------
