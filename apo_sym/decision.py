@@ -143,12 +143,12 @@ class Decision:
 def integer_row_function() -> Callable:
     """Compile the contact row with cleared denominators from the screw derivation.
 
-    Returns ``f(p1, e1, p2, e2, n1, d1, n2, d2)`` giving integers proportional (by
+    Returns ``f(p1, e1, p2, e2, n1, d1, n2, d2)`` giving the list of integers proportional (by
     the positive factor ``e1 e2 d1 d2``) to the row of the contact
     ``p = (p1/e1, p2/e2)``, ``n = (n1/d1, n2/d2)``.
 
     >>> integer_row_function()(1, 2, 0, 1, 0, 1, 3, 1)   # p = (1/2, 0), n = (0, 3)
-    (0, 6, 3)
+    [0, 6, 3]
     """
     from .screw import NX, NY, PX, PY, contact_row_expr
 
@@ -158,25 +158,18 @@ def integer_row_function() -> Callable:
     subs = {PX: p1 / e1, PY: p2 / e2, NX: n1 / d1, NY: n2 / d2}
     row = [sp.expand(sp.cancel(entry.subs(subs) * scale)) for entry in contact_row_expr()]
     assert all(entry.is_polynomial(*syms) for entry in row)
-    f = sp.lambdify(syms, row, modules=[{}])
-
-    def integer_row(*args: int) -> tuple[int, int, int]:
-        a, b, c = f(*args)
-        return (a, b, c)
-
-    return integer_row
+    return sp.lambdify(syms, row, modules=[{}])
 
 
-def _cross(a: Sequence[int], b: Sequence[int]) -> tuple[int, int, int]:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+@cache
+def _subsets(m: int) -> tuple[list, list, list]:
+    """Pairs, triples, and quadruples (with their 3-subsets jkh, ikh, ijh, ijk) of m rows."""
+    quads = [(q, tuple(q[:s] + q[s + 1 :] for s in range(4))) for q in combinations(range(m), 4)]
+    return list(combinations(range(m), 2)), list(combinations(range(m), 3)), quads
 
 
 def _dot(a: Sequence[int], b: Sequence[int]) -> int:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def _sign(x: int) -> int:
-    return (x > 0) - (x < 0)
 
 
 def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
@@ -201,48 +194,54 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
     (<State.C2: 'C2'>, (0, 2), (0, 1, 2))
     """
     m = len(rows)
+    pairs, triples, quads = _subsets(m)
     cross: dict[tuple[int, int], tuple[int, int, int]] = {}
     nsign: dict[tuple[int, int], int] = {}  # sign of n_i × n_j
     zero_cross: set[tuple[int, int]] = set()
     circ: set[int] = set()  # union of positive circuits of the rows
     circ_n: set[int] = set()  # ... of the normals
-    for i, j in combinations(range(m), 2):
-        a, b = rows[i], rows[j]
-        x = _cross(a, b)
-        cross[i, j] = x
-        nsign[i, j] = _sign(x[2])
-        if x == (0, 0, 0):
-            zero_cross.add((i, j))
-            if _dot(a, b) < 0:
-                circ.update((i, j))
-        if x[2] == 0 and a[0] * b[0] + a[1] * b[1] < 0:
-            circ_n.update((i, j))
+    for p in pairs:
+        a0, a1, a2 = rows[p[0]]
+        b0, b1, b2 = rows[p[1]]
+        x = (a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0)
+        cross[p] = x
+        nsign[p] = (x[2] > 0) - (x[2] < 0)
+        if x[2] == 0:
+            ndot = a0 * b0 + a1 * b1
+            if ndot < 0:
+                circ_n.update(p)
+            if x[0] == 0 and x[1] == 0:
+                zero_cross.add(p)
+                if ndot + a2 * b2 < 0:
+                    circ.update(p)
     det: dict[tuple[int, int, int], int] = {}
     big = False  # some 3-circuit: L >= 2
     big_n = False  # some 3-circuit of the normals: Λ = 2
-    for i, j, k in combinations(range(m), 3):
-        xij, xjk, xik = cross[i, j], cross[j, k], cross[i, k]
-        d = _sign(_dot(rows[i], xjk))
-        det[i, j, k] = d
+    for t in triples:
+        i, j, k = t
+        xjk = cross[j, k]
+        r = rows[i]
+        d = r[0] * xjk[0] + r[1] * xjk[1] + r[2] * xjk[2]
+        det[t] = (d > 0) - (d < 0)
         if (
             d == 0
             and not {(i, j), (j, k), (i, k)} & zero_cross
-            and _dot(xij, xjk) > 0
-            and _dot(xjk, xik) < 0
-            and _dot(xik, xij) < 0
+            and _dot(cross[i, j], xjk) > 0
+            and _dot(xjk, cross[i, k]) < 0
+            and _dot(cross[i, k], cross[i, j]) < 0
         ):
-            circ.update((i, j, k))
+            circ.update(t)
             big = True
         s = nsign[i, j]
         if s and s == nsign[j, k] == -nsign[i, k]:
-            circ_n.update((i, j, k))
+            circ_n.update(t)
             big_n = True
     full = False  # some 4-circuit: L = 3
-    if m >= 4 and any(det.values()):
-        for i, j, k, h in combinations(range(m), 4):
-            s = det[j, k, h]
-            if s and s == -det[i, k, h] == det[i, j, h] == -det[i, j, k]:
-                circ.update((i, j, k, h))
+    if quads and any(det.values()):
+        for q, (jkh, ikh, ijh, ijk) in quads:
+            s = det[jkh]
+            if s and s == -det[ikh] == det[ijh] == -det[ijk]:
+                circ.update(q)
                 full = True
     rank = 3 if any(det.values()) else 2 if len(zero_cross) < len(cross) else min(m, 1)
     keep, keep_n = sorted(circ), sorted(circ_n)

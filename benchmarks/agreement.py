@@ -1,6 +1,6 @@
 """Agreement of the numeric classifier with the exact one on a million configurations and more.
 
-Three samples, each configuration with m = 1 … 6 contacts (``m`` uniform):
+Three samples, each configuration with m = 0 … 6 contacts (``m`` uniform):
 
 ``rational``
     Exact configurations with small rational coordinates (degenerate states are
@@ -38,8 +38,8 @@ from apo_sym.numeric import STATE_CODES, decide_batch, decide_exactly
 
 
 def padded(rng: np.random.Generator, count: int) -> np.ndarray:
-    """Mask of absent contact slots: configuration k has m_k ~ U{1..6} contacts."""
-    m = rng.integers(1, 7, size=count)
+    """Mask of absent contact slots: configuration k has m_k ~ U{0..6} contacts."""
+    m = rng.integers(0, 7, size=count)
     return np.arange(6)[None, :] >= m[:, None]
 
 

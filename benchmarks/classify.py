@@ -14,7 +14,8 @@ Baselines, as a user of cddlib without this toolkit would write them:
   the state.  It also checks that all three classifiers agree.
 
 Prints one JSON object: configurations per second for each classifier and m, and
-the ratios.  The process is pinned to one core.  The numeric classifier uses
+the ratios.  The process is pinned to one core and timed by its CPU time (best
+of three runs each).  The numeric classifier uses
 element-wise NumPy only (no BLAS), so the OPENBLAS_CORETYPE setting of this
 machine does not affect it.
 
@@ -102,12 +103,17 @@ def cdd_state(config):
     return apo_sym.state_from_face_dims(tuple(range(d, k + 1)), tuple(range(dt, kt + 1))).value
 
 
-def rate(fn, count, repeats):
+def rate(fn, count, repeats=3):
+    """Configurations per CPU second of this process, best of *repeats* runs.
+
+    CPU time rather than wall time: the machine is shared, and the process is
+    pinned to one core, so this is the one-core throughput.
+    """
     best = float("inf")
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         fn()
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.process_time() - start)
     return count / best
 
 
@@ -137,12 +143,12 @@ def main() -> None:
         exact = exact_lists(num, den, normals, sizes["exact"])
         apo_sym.classify_batch(points[:10], fnormals[:10])  # compile and warm up
         numeric_rate = rate(
-            lambda p=points, n=fnormals: apo_sym.classify_batch_codes(p, n), len(points), 3
+            lambda p=points, n=fnormals: apo_sym.classify_batch_codes(p, n), len(points)
         )
-        exact_rate = rate(lambda e=exact: [apo_sym.classify(c) for c in e], len(exact), 3)
+        exact_rate = rate(lambda e=exact: [apo_sym.classify(c) for c in e], len(exact))
         subset = exact[: sizes["cdd"]]
-        one_dd_rate = rate(lambda s=subset: [cdd_one_dd(c) for c in s], len(subset), 1)
-        state_rate = rate(lambda s=subset: [cdd_state(c) for c in s], len(subset), 1)
+        one_dd_rate = rate(lambda s=subset: [cdd_one_dd(c) for c in s], len(subset))
+        state_rate = rate(lambda s=subset: [cdd_state(c) for c in s], len(subset))
         names = apo_sym.classify_batch(points[: len(exact)], fnormals[: len(exact)]).tolist()
         exact_names = [apo_sym.classify(c).name for c in exact]
         out["agree"][m] = (
