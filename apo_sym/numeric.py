@@ -37,7 +37,7 @@ positively spanning).  Such a configuration is decided exactly from its floats'
 binary values instead (a Python loop over those configurations only).  On the
 agreement samples of ``benchmarks/agreement.py`` this happened to none of them
 at the default tolerance; on random Gaussian data with ``tol = 0.05`` it
-happens to about 1 in 1000 configurations of 3 contacts.
+happens to about 1 in 600 configurations of 3 contacts.
 
 For exact input use :func:`apo_sym.classify`, which runs the same procedure on
 integers and never rounds.

@@ -130,7 +130,7 @@ def test_floats_are_refused_by_the_exact_classifier():
     # Floats never enter exact arithmetic: they go to the numeric classifier, which says so.
     r = classify([((0, 0), (0, 1)), ((0.5, 0), (0, 1))])
     assert r.name == "A1" and not r.exact and r.tol == DEFAULT_TOL
-    assert all(not c.exact for c in r.contacts)
+    assert r.contacts[0].exact and not r.contacts[1].exact  # each contact as validated
     with pytest.raises(InexactInputError, match="float"):
         as_rational(0.5, "coordinate")
 

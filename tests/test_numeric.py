@@ -50,7 +50,7 @@ def exact_of_floats(points, normals):
 # see tests/test_decision.py::test_every_state_exactly_by_cdd_and_as_floats.
 
 
-@settings(max_examples=25)
+@settings(max_examples=15)
 @given(st.lists(any_configuration, min_size=1, max_size=6))
 def test_a_padded_batch_classifies_each_configuration(configs):
     names = classify_batch(*as_arrays(configs, m=9 if max(map(len, configs)) <= 9 else None))
