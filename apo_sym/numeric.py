@@ -199,6 +199,7 @@ def decide_batch(
         codes[k] = STATE_CODES.index(decision.state)
         if with_maintained:
             slots = np.flatnonzero(present[k])
+            keep[k], keep_t[k] = False, False
             keep[k, slots[list(decision.maintained)]] = True
             keep_t[k, slots[list(decision.maintained_by_translations)]] = True
     return BatchDecision(codes, keep, keep_t, undecided)

@@ -144,7 +144,12 @@ def test_undecided_patterns_are_decided_exactly():
     d = decide_batch(points, normals, tol=0.05)
     assert d.exactly_decided.size > 0
     for k in d.exactly_decided:
-        assert STATE_CODES[d.codes[k]] is decide_exactly(points[k], normals[k]).state
+        exact = decide_exactly(points[k], normals[k])
+        assert STATE_CODES[d.codes[k]] is exact.state
+        assert tuple(np.flatnonzero(d.maintained[k])) == exact.maintained
+        assert tuple(np.flatnonzero(d.maintained_by_translations[k])) == (
+            exact.maintained_by_translations
+        )
     assert (classify_batch_codes(points, normals, tol=0.05) == d.codes).all()
     assert decide_batch(points, normals).exactly_decided.size == 0
 
