@@ -41,7 +41,7 @@ OMEGA_ZERO: Vector = (0, 0, 1)
 Coordinates = tuple[Any, Any, Any, Any]  # (px, py, nx, ny)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True)
 class Classification:
     """The result of :func:`classify`.
 

@@ -217,3 +217,11 @@ def test_bad_arrays_get_a_clear_error(points, normals, error, message):
 def test_bad_tolerance_is_refused(tol):
     with pytest.raises(InvalidInputError, match="tol must be"):
         classify_batch(GOOD, GOOD, tol=tol)
+
+
+def test_classifications_compare_by_input_and_result():
+    exact, again = classify([((0, 0), (0, 1))]), classify([((0, 0), (0, 1))])
+    assert exact == again and hash(exact) == hash(again)
+    assert exact.astar.face_dims == (2, 3)  # computing the cones changes nothing
+    assert exact == classify([((0, 0), (0, 1))])
+    assert classify([((0.0, 0.0), (0.0, 1.0))]) != exact  # numeric, not exact
