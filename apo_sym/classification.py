@@ -127,30 +127,50 @@ def _exact_row_function():
     return contact_row_function("exact")
 
 
+_SEQUENCES = (list, tuple)
+_EXACT_TYPES = frozenset((int, Fraction))
+
+
 def _plain_exact(contacts: Any) -> list[Coordinates] | None:
     """Coordinates of ``((px, py), (nx, ny))`` pairs of ints and Fractions, else None.
 
     A quick check of the common case; anything else (and every error) goes
     through :func:`~apo_sym.contact.as_contacts`.
     """
-    if not isinstance(contacts, (list, tuple)):
+    if type(contacts) not in _SEQUENCES:
         return None
     out = []
     for item in contacts:
-        if type(item) not in (list, tuple) or len(item) != 2:
+        if type(item) not in _SEQUENCES or len(item) != 2:
             return None
         point, normal = item
-        if type(point) not in (list, tuple) or type(normal) not in (list, tuple):
+        if type(point) not in _SEQUENCES or type(normal) not in _SEQUENCES:
             return None
         if len(point) != 2 or len(normal) != 2:
             return None
-        coords = (*point, *normal)
-        if any(type(v) is not int and type(v) is not Fraction for v in coords):
-            return None
-        if not (coords[2] or coords[3]):
-            return None  # zero normal: let the validator say so
-        out.append(coords)
+        px, py = point
+        nx, ny = normal
+        if not {type(px), type(py), type(nx), type(ny)} <= _EXACT_TYPES or not (nx or ny):
+            return None  # not plain exact, or a zero normal: the validator says why
+        out.append((px, py, nx, ny))
     return out
+
+
+def _integer_rows(coordinates: list[Coordinates]) -> list[list[int]]:
+    row = integer_row_function()
+    return [
+        row(
+            px.numerator,
+            px.denominator,
+            py.numerator,
+            py.denominator,
+            nx.numerator,
+            nx.denominator,
+            ny.numerator,
+            ny.denominator,
+        )
+        for px, py, nx, ny in coordinates
+    ]
 
 
 def classify(contacts: Iterable[ContactLike], *, tol: float | None = None) -> Classification:
@@ -199,21 +219,7 @@ def classify(contacts: Iterable[ContactLike], *, tol: float | None = None) -> Cl
         coordinates = [c.as_list() for c in validated]
         if not all(c.exact for c in validated):
             return _classify_numeric(validated, tol)
-    row = integer_row_function()
-    rows = [
-        row(
-            px.numerator,
-            px.denominator,
-            py.numerator,
-            py.denominator,
-            nx.numerator,
-            nx.denominator,
-            ny.numerator,
-            ny.denominator,
-        )
-        for px, py, nx, ny in coordinates
-    ]
-    decision = decide_rows(rows)
+    decision = decide_rows(_integer_rows(coordinates))
     return Classification(
         decision.state,
         True,

@@ -162,10 +162,34 @@ def integer_row_function() -> Callable:
 
 
 @cache
-def _subsets(m: int) -> tuple[list, list, list]:
-    """Pairs, triples, and quadruples (with their 3-subsets jkh, ikh, ijh, ijk) of m rows."""
-    quads = [(q, tuple(q[:s] + q[s + 1 :] for s in range(4))) for q in combinations(range(m), 4)]
-    return list(combinations(range(m), 2)), list(combinations(range(m), 3)), quads
+def _subsets(m: int) -> tuple[list, list, list, dict, dict]:
+    """Index tables of the pairs, triples and quadruples of ``m`` rows.
+
+    A triple ``(i, j, k)`` carries the numbers of its pairs ``ij, jk, ik``; a
+    quadruple carries the numbers of its 3-subsets ``jkh, ikh, ijh, ijk``.  Then
+    the maps from a pair and from a triple to its number.
+    """
+    pairs = list(combinations(range(m), 2))
+    triples = list(combinations(range(m), 3))
+    pair_no = {p: n for n, p in enumerate(pairs)}
+    triple_no = {t: n for n, t in enumerate(triples)}
+    triple_rows = [
+        (t, pair_no[t[0], t[1]], pair_no[t[1], t[2]], pair_no[t[0], t[2]]) for t in triples
+    ]
+    quads = [
+        (q, *(triple_no[q[:s] + q[s + 1 :]] for s in range(4))) for q in combinations(range(m), 4)
+    ]
+    return pairs, triple_rows, quads, pair_no, triple_no
+
+
+def _rank3(members: list[int], det: list[int], triple_no: dict) -> bool:
+    """Do three of *members* have a non-zero determinant?"""
+    return any(det[triple_no[t]] for t in combinations(members, 3))
+
+
+def _rank2(members: list[int], independent: Sequence, pair_no: dict) -> bool:
+    """Are two of *members* independent (``independent`` is truthy per pair)?"""
+    return any(independent[pair_no[p]] for p in combinations(members, 2))
 
 
 def _dot(a: Sequence[int], b: Sequence[int]) -> int:
@@ -194,65 +218,66 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
     (<State.C2: 'C2'>, (0, 2), (0, 1, 2))
     """
     m = len(rows)
-    pairs, triples, quads = _subsets(m)
-    cross: dict[tuple[int, int], tuple[int, int, int]] = {}
-    nsign: dict[tuple[int, int], int] = {}  # sign of n_i × n_j
-    zero_cross: set[tuple[int, int]] = set()
+    pairs, triples, quads, pair_no, triple_no = _subsets(m)
+    cross: list[tuple[int, int, int]] = []
+    nsign: list[int] = []  # sign of n_i × n_j, per pair
+    parallel: list[bool] = []  # X_ij = 0, per pair
     circ: set[int] = set()  # union of positive circuits of the rows
     circ_n: set[int] = set()  # ... of the normals
     for p in pairs:
         a0, a1, a2 = rows[p[0]]
         b0, b1, b2 = rows[p[1]]
         x = (a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0)
-        cross[p] = x
-        nsign[p] = (x[2] > 0) - (x[2] < 0)
+        cross.append(x)
+        nsign.append((x[2] > 0) - (x[2] < 0))
+        zero = False
         if x[2] == 0:
             ndot = a0 * b0 + a1 * b1
             if ndot < 0:
                 circ_n.update(p)
             if x[0] == 0 and x[1] == 0:
-                zero_cross.add(p)
+                zero = True
                 if ndot + a2 * b2 < 0:
                     circ.update(p)
-    det: dict[tuple[int, int, int], int] = {}
+        parallel.append(zero)
+    det: list[int] = []  # sign of D_ijk, per triple
     big = False  # some 3-circuit: L >= 2
     big_n = False  # some 3-circuit of the normals: Λ = 2
-    for t in triples:
-        i, j, k = t
-        xjk = cross[j, k]
-        r = rows[i]
+    for t, ij, jk, ik in triples:
+        xjk = cross[jk]
+        r = rows[t[0]]
         d = r[0] * xjk[0] + r[1] * xjk[1] + r[2] * xjk[2]
-        det[t] = (d > 0) - (d < 0)
+        det.append((d > 0) - (d < 0))
         if (
             d == 0
-            and not {(i, j), (j, k), (i, k)} & zero_cross
-            and _dot(cross[i, j], xjk) > 0
-            and _dot(xjk, cross[i, k]) < 0
-            and _dot(cross[i, k], cross[i, j]) < 0
+            and not (parallel[ij] or parallel[jk] or parallel[ik])
+            and _dot(cross[ij], xjk) > 0
+            and _dot(xjk, cross[ik]) < 0
+            and _dot(cross[ik], cross[ij]) < 0
         ):
             circ.update(t)
             big = True
-        s = nsign[i, j]
-        if s and s == nsign[j, k] == -nsign[i, k]:
+        s = nsign[ij]
+        if s and s == nsign[jk] == -nsign[ik]:
             circ_n.update(t)
             big_n = True
+    rank = 3 if any(det) else 2 if not all(parallel) else min(m, 1)
     full = False  # some 4-circuit: L = 3
-    if quads and any(det.values()):
-        for q, (jkh, ikh, ijh, ijk) in quads:
+    if rank == 3:
+        for q, jkh, ikh, ijh, ijk in quads:
             s = det[jkh]
             if s and s == -det[ikh] == det[ijh] == -det[ijk]:
                 circ.update(q)
                 full = True
-    rank = 3 if any(det.values()) else 2 if len(zero_cross) < len(cross) else min(m, 1)
     keep, keep_n = sorted(circ), sorted(circ_n)
-    if full or any(det[t] for t in combinations(keep, 3)):
+    if full or (len(keep) >= 3 and _rank3(keep, det, triple_no)):
         lin = 3
-    elif big or any(p not in zero_cross for p in combinations(keep, 2)):
+    elif big or (len(keep) >= 2 and _rank2(keep, [not z for z in parallel], pair_no)):
         lin = 2
     else:
         lin = min(len(keep), 1)
-    rank_n = 2 if any(nsign.values()) else min(m, 1)
-    if big_n or any(nsign[p] for p in combinations(keep_n, 2)):
+    rank_n = 2 if any(nsign) else min(m, 1)
+    if big_n or (len(keep_n) >= 2 and _rank2(keep_n, nsign, pair_no)):
         lin_n = 2
     else:
         lin_n = min(len(keep_n), 1)

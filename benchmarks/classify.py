@@ -3,8 +3,8 @@
 One run, the same inputs for all three: random configurations of m = 1 … 6
 contacts with small rational coordinates (so degenerate states are common), as
 exact numbers for ``apo_sym.classify`` and the baseline and as floats for
-``apo_sym.classify_batch``.  The exact classifier and the baseline run on the
-first configurations of the set the numeric classifier runs on.
+``apo_sym.classify_batch``.  The exact classifier and the baselines run on the
+same first configurations of the set the numeric classifier runs on.
 
 Baselines, as a user of cddlib without this toolkit would write them:
 
@@ -37,8 +37,8 @@ import numpy as np
 
 import apo_sym
 
-SIZES = {"numeric": 1_000_000, "exact": 4000, "cdd": 400}
-QUICK = {"numeric": 20_000, "exact": 200, "cdd": 40}
+SIZES = {"numeric": 1_000_000, "exact_and_cdd": 1000}
+QUICK = {"numeric": 20_000, "exact_and_cdd": 100}
 
 
 def configurations(rng: np.random.Generator, count: int, m: int):
@@ -140,20 +140,17 @@ def main() -> None:
         num, den, normals = configurations(rng, sizes["numeric"], m)
         points = num / den
         fnormals = normals.astype(float)
-        exact = exact_lists(num, den, normals, sizes["exact"])
+        exact = exact_lists(num, den, normals, sizes["exact_and_cdd"])
         apo_sym.classify_batch(points[:10], fnormals[:10])  # compile and warm up
         numeric_rate = rate(
             lambda p=points, n=fnormals: apo_sym.classify_batch_codes(p, n), len(points)
         )
         exact_rate = rate(lambda e=exact: [apo_sym.classify(c) for c in e], len(exact))
-        subset = exact[: sizes["cdd"]]
-        one_dd_rate = rate(lambda s=subset: [cdd_one_dd(c) for c in s], len(subset))
-        state_rate = rate(lambda s=subset: [cdd_state(c) for c in s], len(subset))
+        one_dd_rate = rate(lambda e=exact: [cdd_one_dd(c) for c in e], len(exact))
+        state_rate = rate(lambda e=exact: [cdd_state(c) for c in e], len(exact))
         names = apo_sym.classify_batch(points[: len(exact)], fnormals[: len(exact)]).tolist()
         exact_names = [apo_sym.classify(c).name for c in exact]
-        out["agree"][m] = (
-            names == exact_names and [cdd_state(c) for c in subset] == exact_names[: len(subset)]
-        )
+        out["agree"][m] = names == exact_names and [cdd_state(c) for c in exact] == exact_names
         out["configs_per_second"][m] = {
             "numeric": round(numeric_rate),
             "exact": round(exact_rate),
