@@ -10,12 +10,14 @@ from . import (
     classification,
     cone,
     contact,
+    decision,
     enumeration,
     errors,
     execution,
     freedom,
     localisation,
     macros,
+    numeric,
     plan,
     poses,
     proof_report,
@@ -33,12 +35,14 @@ from .certificates import *  # noqa: F403
 from .classification import *  # noqa: F403
 from .cone import *  # noqa: F403
 from .contact import *  # noqa: F403
+from .decision import *  # noqa: F403
 from .enumeration import *  # noqa: F403
 from .errors import *  # noqa: F403
 from .execution import *  # noqa: F403
 from .freedom import *  # noqa: F403
 from .localisation import *  # noqa: F403
 from .macros import *  # noqa: F403
+from .numeric import *  # noqa: F403
 from .plan import *  # noqa: F403
 from .poses import *  # noqa: F403
 from .proof_report import *  # noqa: F403
@@ -59,12 +63,14 @@ __all__ = [
     *classification.__all__,
     *cone.__all__,
     *contact.__all__,
+    *decision.__all__,
     *enumeration.__all__,
     *errors.__all__,
     *execution.__all__,
     *freedom.__all__,
     *localisation.__all__,
     *macros.__all__,
+    *numeric.__all__,
     *plan.__all__,
     *poses.__all__,
     *proof_report.__all__,
