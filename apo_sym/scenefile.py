@@ -401,8 +401,7 @@ def parse_scene_text(text: str, fmt: str = "yaml", source: str = "<text>") -> Sc
         try:
             data = yaml.load(text, Loader=_StrictSafeLoader)
         except yaml.YAMLError as exc:
-            detail = str(exc).replace("\n", " ")
-            raise SceneFileError(f"{source}: malformed YAML: {detail}") from None
+            raise SceneFileError(f"{source}: malformed YAML: {_yaml_problem(exc)}") from None
     else:
         raise SceneFileError(f"{source}: unknown scene format {fmt!r} (expected 'yaml' or 'json')")
     return scene_from_data(data, source=source)
@@ -575,3 +574,11 @@ class _Builder:
                 if f.name in owners:
                     raise self.fail(field, f"name {f.name!r} is already used by {owners[f.name]}")
                 owners[f.name] = field
+
+
+def _yaml_problem(exc: yaml.YAMLError) -> str:
+    """One readable line: where the parser stopped and why (no echoed source excerpt)."""
+    mark = getattr(exc, "problem_mark", None)
+    problem = getattr(exc, "problem", None) or str(exc)
+    where = f"line {mark.line + 1} column {mark.column + 1}: " if mark is not None else ""
+    return where + " ".join(problem.split())

@@ -64,8 +64,8 @@ def test_clockwise_polygons_are_stored_counter_clockwise():
 @pytest.mark.parametrize(
     ("text", "fmt", "match"),
     [
-        ("format: [unclosed", "yaml", r"s: malformed YAML"),
-        ("{format: apo-sym-scene, format: x}", "yaml", r"malformed YAML: .*duplicate key"),
+        ("format: [unclosed", "yaml", r"s: malformed YAML: line 1 column 18: expected ',' or '\]'"),
+        ("{format: apo-sym-scene, format: x}", "yaml", r"YAML: line 1 column 25: duplicate key"),
         ("!!python/object:os.system {}", "yaml", r"malformed YAML"),
         ('{"format": ', "json", r"s: malformed JSON"),
         ('{"version": NaN}', "json", r"malformed JSON: NaN is not a number"),
