@@ -11,7 +11,7 @@ sys.path.insert(0, str(Path(__file__).parent / "_ext"))
 
 project = "apo_sym"
 author = "apo_sym developers"
-copyright = "the apo_sym developers, GPL-3.0-or-later"  # noqa: A001
+copyright = "the apo_sym developers, GPL-3.0-or-later"
 release = version = apo_sym.__version__
 
 extensions = [

@@ -74,7 +74,9 @@ def public_modules(package) -> list:
 
 def _is_alias(obj) -> bool:
     """A type alias such as ``tuple[Fraction, ...]`` (which ``inspect.isclass`` accepts)."""
-    return isinstance(obj, types.GenericAlias | types.UnionType) or typing.get_origin(obj) is not None
+    return (
+        isinstance(obj, types.GenericAlias | types.UnionType) or typing.get_origin(obj) is not None
+    )
 
 
 def _directive(obj) -> tuple[str, list[str]]:
@@ -225,7 +227,9 @@ def resolve_public_name(app, env, node, contnode):
         return None
     target = aliases[head] + (f".{rest}" if rest else "")
     py = env.get_domain("py")
-    return py.resolve_xref(env, node["refdoc"], app.builder, node["reftype"], target, node, contnode)
+    return py.resolve_xref(
+        env, node["refdoc"], app.builder, node["reftype"], target, node, contnode
+    )
 
 
 def setup(app):
