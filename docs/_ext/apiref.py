@@ -21,6 +21,7 @@ Nothing here lists a module or a name by hand, so a module another branch adds
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import importlib
 import inspect
 import os
@@ -83,6 +84,8 @@ def _directive(obj) -> tuple[str, list[str]]:
     if inspect.isclass(obj) and issubclass(obj, BaseException):
         return "autoexception", [":show-inheritance:"]
     if inspect.isclass(obj) and issubclass(obj, Enum):
+        return "autoclass", [":members:", ":undoc-members:", ":member-order: bysource"]
+    if dataclasses.is_dataclass(obj):  # the fields are its interface: give each a target
         return "autoclass", [":members:", ":undoc-members:", ":member-order: bysource"]
     if inspect.isclass(obj):
         return "autoclass", [":members:", ":member-order: bysource"]
@@ -204,6 +207,7 @@ def generate(app) -> None:
     out.mkdir(parents=True, exist_ok=True)
     modules = public_modules(package)
     app.env.apo_sym_aliases = aliases = public_aliases(package, modules)
+    app.env.apo_sym_modules = {m.__name__.rsplit(".", 1)[-1] for m in modules}
     wanted = {"modules.inc", "summary.inc", "cli.inc", "table1.inc"}
     for module in modules:
         wanted.add(f"{module.__name__}.rst")
@@ -218,14 +222,22 @@ def generate(app) -> None:
 
 
 def resolve_public_name(app, env, node, contnode):
-    """Resolve ``apo_sym.X[.attr]`` or ``X[.attr]`` to the entry of the module defining X."""
+    """Resolve a re-exported name, however it is spelled, to the entry that documents it.
+
+    ``apo_sym.X.attr``, ``X.attr`` and ``apo_sym.<module>.X.attr`` (how autodoc spells
+    an annotation naming X inside a module that imported it) all go to the module
+    that defines ``X``.
+    """
     if node.get("refdomain") != "py":
         return None
     aliases = getattr(env, "apo_sym_aliases", {})
-    head, _, rest = node["reftarget"].removeprefix("apo_sym.").partition(".")
-    if head not in aliases:
+    parts = node["reftarget"].split(".")
+    for i, part in enumerate(parts):
+        if part in aliases and all(p == "apo_sym" or p in env.apo_sym_modules for p in parts[:i]):
+            target = ".".join([aliases[part], *parts[i + 1 :]])
+            break
+    else:
         return None
-    target = aliases[head] + (f".{rest}" if rest else "")
     py = env.get_domain("py")
     return py.resolve_xref(
         env, node["refdoc"], app.builder, node["reftype"], target, node, contnode
