@@ -14,7 +14,11 @@ from . import (
     errors,
     proof_report,
     rational,
+    scene,
+    simulate,
     states,
+    transitions,
+    witness_scenes,
 )
 from .certificates import *  # noqa: F403
 from .classification import *  # noqa: F403
@@ -24,7 +28,11 @@ from .enumeration import *  # noqa: F403
 from .errors import *  # noqa: F403
 from .proof_report import *  # noqa: F403
 from .rational import *  # noqa: F403
+from .scene import *  # noqa: F403
+from .simulate import *  # noqa: F403
 from .states import *  # noqa: F403
+from .transitions import *  # noqa: F403
+from .witness_scenes import *  # noqa: F403
 
 __version__ = "0.1.0"
 
@@ -37,5 +45,9 @@ __all__ = [
     *errors.__all__,
     *proof_report.__all__,
     *rational.__all__,
+    *scene.__all__,
+    *simulate.__all__,
     *states.__all__,
+    *transitions.__all__,
+    *witness_scenes.__all__,
 ]
