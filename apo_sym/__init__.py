@@ -5,13 +5,16 @@ The public API is re-exported here from the modules' ``__all__`` lists.
 
 from __future__ import annotations
 
+<<<<<<< HEAD
 from . import (
     certificates,
     classification,
     cone,
     contact,
+    decision,
     enumeration,
     errors,
+    numeric,
     proof_report,
     rational,
     scene,
@@ -24,8 +27,10 @@ from .certificates import *  # noqa: F403
 from .classification import *  # noqa: F403
 from .cone import *  # noqa: F403
 from .contact import *  # noqa: F403
+from .decision import *  # noqa: F403
 from .enumeration import *  # noqa: F403
 from .errors import *  # noqa: F403
+from .numeric import *  # noqa: F403
 from .proof_report import *  # noqa: F403
 from .rational import *  # noqa: F403
 from .scene import *  # noqa: F403
@@ -41,8 +46,10 @@ __all__ = [
     *classification.__all__,
     *cone.__all__,
     *contact.__all__,
+    *decision.__all__,
     *enumeration.__all__,
     *errors.__all__,
+    *numeric.__all__,
     *proof_report.__all__,
     *rational.__all__,
     *scene.__all__,
