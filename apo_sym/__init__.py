@@ -5,7 +5,6 @@ The public API is re-exported here from the modules' ``__all__`` lists.
 
 from __future__ import annotations
 
-<<<<<<< HEAD
 from . import (
     certificates,
     classification,
@@ -14,6 +13,7 @@ from . import (
     decision,
     enumeration,
     errors,
+    freedom,
     numeric,
     proof_report,
     rational,
@@ -30,6 +30,7 @@ from .contact import *  # noqa: F403
 from .decision import *  # noqa: F403
 from .enumeration import *  # noqa: F403
 from .errors import *  # noqa: F403
+from .freedom import *  # noqa: F403
 from .numeric import *  # noqa: F403
 from .proof_report import *  # noqa: F403
 from .rational import *  # noqa: F403
@@ -49,6 +50,7 @@ __all__ = [
     *decision.__all__,
     *enumeration.__all__,
     *errors.__all__,
+    *freedom.__all__,
     *numeric.__all__,
     *proof_report.__all__,
     *rational.__all__,
