@@ -13,11 +13,17 @@ from . import (
     decision,
     enumeration,
     errors,
+    execution,
     freedom,
+    localisation,
     numeric,
+    plan,
+    poses,
     proof_report,
     rational,
+    robot,
     scene,
+    scenefile,
     simulate,
     states,
     transitions,
@@ -30,11 +36,17 @@ from .contact import *  # noqa: F403
 from .decision import *  # noqa: F403
 from .enumeration import *  # noqa: F403
 from .errors import *  # noqa: F403
+from .execution import *  # noqa: F403
 from .freedom import *  # noqa: F403
+from .localisation import *  # noqa: F403
 from .numeric import *  # noqa: F403
+from .plan import *  # noqa: F403
+from .poses import *  # noqa: F403
 from .proof_report import *  # noqa: F403
 from .rational import *  # noqa: F403
+from .robot import *  # noqa: F403
 from .scene import *  # noqa: F403
+from .scenefile import *  # noqa: F403
 from .simulate import *  # noqa: F403
 from .states import *  # noqa: F403
 from .transitions import *  # noqa: F403
@@ -50,11 +62,17 @@ __all__ = [
     *decision.__all__,
     *enumeration.__all__,
     *errors.__all__,
+    *execution.__all__,
     *freedom.__all__,
+    *localisation.__all__,
     *numeric.__all__,
+    *plan.__all__,
+    *poses.__all__,
     *proof_report.__all__,
     *rational.__all__,
+    *robot.__all__,
     *scene.__all__,
+    *scenefile.__all__,
     *simulate.__all__,
     *states.__all__,
     *transitions.__all__,
