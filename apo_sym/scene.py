@@ -69,7 +69,7 @@ CONTACT_DISTANCE_TOL = 1e-9
 #: Float path: normals whose directions differ by less than this (radians) are equal,
 #: and a neighbour this far (as a sine) behind a contact line still counts as "on its side".
 NORMAL_ANGLE_TOL = 1e-9
-#: Float path: a polygon whose |area| is at most this is degenerate (scene units²).
+#: Float path: a polygon whose ``|area|`` is at most this is degenerate (scene units²).
 AREA_TOL = 1e-12
 
 
