@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
 import apo_sym
 
 sys.path.insert(0, str(Path(__file__).parent / "_ext"))
+# command-output runs ``apo-sym``: the one installed beside this interpreter.
+os.environ["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"
 
 project = "apo_sym"
 author = "apo_sym developers"
@@ -20,7 +23,10 @@ extensions = [
     "sphinx.ext.mathjax",
     "numpydoc",
     "myst_parser",
+    "sphinxcontrib.programoutput",  # command-output: CLI examples run at build time
+    "matplotlib.sphinxext.plot_directive",  # plot: drawings made at build time
     "apiref",  # docs/_ext/apiref.py: the API and CLI reference, generated from __all__
+    "graphfigures",  # docs/_ext/graphfigures.py: Figures 22-23 from the derived graph
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
@@ -47,6 +53,14 @@ nitpick_ignore_regex = [
     (r"py:class", r"(Fraction|Iterable|Sequence|Mapping|Callable|Iterator|Any|Path)"),
     (r"py:class", r"(optional|default.*|array_like|ndarray|Matrix|Expr|Axes|Figure)"),
 ]
+
+# --- Command output (run from the repository root, so paths read as in a shell there) ---
+programoutput_prompt_template = "$ {command}\n{output}"
+
+# --- Drawings made at build time -------------------------------------------------------
+plot_formats = [("png", 110)]
+plot_html_show_formats = False
+plot_html_show_source_link = False
 
 # --- Markdown (proofs/REPORT.md and the other generated reports are included as is) --
 myst_enable_extensions = ["dollarmath", "colon_fence"]
