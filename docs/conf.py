@@ -72,7 +72,7 @@ html_title = f"apo_sym {release}"
 html_theme_options = {
     "description": "Contact states by polyhedral convex cones, and Assembly Plan from Observation",
     "fixed_sidebar": True,
-    "page_width": "1240px",
+    "page_width": "1100px",
     "sidebar_width": "240px",
 }
 html_static_path: list[str] = []
