@@ -16,6 +16,7 @@ from . import (
     execution,
     freedom,
     localisation,
+    macros,
     numeric,
     plan,
     poses,
@@ -26,6 +27,7 @@ from . import (
     scenefile,
     simulate,
     states,
+    transition_page,
     transitions,
     witness_scenes,
 )
@@ -39,6 +41,7 @@ from .errors import *  # noqa: F403
 from .execution import *  # noqa: F403
 from .freedom import *  # noqa: F403
 from .localisation import *  # noqa: F403
+from .macros import *  # noqa: F403
 from .numeric import *  # noqa: F403
 from .plan import *  # noqa: F403
 from .poses import *  # noqa: F403
@@ -49,6 +52,7 @@ from .scene import *  # noqa: F403
 from .scenefile import *  # noqa: F403
 from .simulate import *  # noqa: F403
 from .states import *  # noqa: F403
+from .transition_page import *  # noqa: F403
 from .transitions import *  # noqa: F403
 from .witness_scenes import *  # noqa: F403
 
@@ -65,6 +69,7 @@ __all__ = [
     *execution.__all__,
     *freedom.__all__,
     *localisation.__all__,
+    *macros.__all__,
     *numeric.__all__,
     *plan.__all__,
     *poses.__all__,
@@ -75,6 +80,7 @@ __all__ = [
     *scenefile.__all__,
     *simulate.__all__,
     *states.__all__,
+    *transition_page.__all__,
     *transitions.__all__,
     *witness_scenes.__all__,
 ]

@@ -128,6 +128,10 @@ def test_rotation_counts_match_the_paper_after_merging_E_E1_E2(graph):
     rotations = {(u, v) for u, v, k in graph.edges(keys=True) if k == "R"}
     merged = {(u, State.E if v in (State.E1, State.E2) else v) for u, v in rotations}
     assert len(merged) == 12
+    # one rotation edge per state reached by rotation, from A where a contact can stay
+    for s in graph.nodes:
+        sources = [u for u, _, k in graph.in_edges(s, keys=True) if k == "R"]
+        assert len(sources) <= 1
     # C1 and D1 have no rotation at all: their A* lies in T
     assert not any(k == "R" for _, _, k in graph.in_edges([State.C1, State.D1], keys=True))
 
@@ -152,6 +156,8 @@ def test_rigid_motion_of_a_witness_keeps_its_outcomes():
 def test_bad_arguments():
     with pytest.raises(InvalidInputError, match="non-negative int"):
         transition_graph(samples=-1)
+    with pytest.raises(InvalidInputError, match="seed must be an int"):
+        transition_graph(seed=0.5)
 
 
 # --- validation by execution -------------------------------------------------------------
@@ -165,15 +171,15 @@ def test_every_edge_is_validated_by_execution(graph):
 
 
 def test_validation_reports_a_wrong_edge(graph):
-    bad = nx.MultiDiGraph(graph)
-    data = dict(bad.edges[State.S, State.A, "T"])
-    bad.add_edge(State.S, State.B, key="T", **data)  # claims S -> B from A's witness
+    data = dict(graph.edges[State.S, State.A, "T"])
+    bad = nx.MultiDiGraph()
+    bad.add_edge(State.S, State.A, key="T", **data)
+    bad.add_edge(State.S, State.B, key="T", **data)  # claims S -> B from A's witnesses
     with pytest.raises(VerificationError, match="edge executions failed"):
         validate_graph(bad)
     records = validate_graph(bad, strict=False)
-    assert [r.edge for r in records if not r.ok] == [(State.S, State.B, "T")] * len(
-        data["witnesses"]
-    )
+    assert {r.edge for r in records if not r.ok} == {(State.S, State.B, "T")}
+    assert all(r.ok for r in records if r.edge[1] is State.A)
 
 
 # --- paths ------------------------------------------------------------------------------
@@ -239,3 +245,98 @@ def test_graphml_and_dot(graph, tmp_path):
     for _, _, d in graph.edges(data=True):
         assert f'label="{d["macro"]}"' in dot
     assert dot.count("->") == graph.number_of_edges()
+
+
+# --- the classifier's kinematics on every witness polygon --------------------------------
+
+EPS = Fraction(1, 50)
+
+
+def _small_motion(twist):
+    from apo_sym.simulate import Rotation, Translation
+
+    vx, vy, w = (Fraction(v) for v in twist)
+    if w == 0:
+        return Translation((EPS * vx, EPS * vy))
+    return Rotation((-vy / w, vx / w), EPS * w / 2)
+
+
+@pytest.mark.parametrize("state", list(WITNESS_SCENES), ids=lambda s: s.value)
+def test_feasible_twists_do_not_penetrate_infeasible_ones_do(state):
+    from apo_sym.simulate import execute
+
+    rng = np.random.default_rng(list(State).index(state))
+    w = WITNESS_SCENES[state][0]
+    cls = classify(w.scene.contacts())
+    rows = [c.row for c in cls.contacts]
+    interior = tuple(sum(g[i] for g in cls.astar.rays) for i in range(3))
+    twists = [tuple(-x for x in g) for g in cls.astar.rays]  # outside the cone
+    twists += [interior] + [tuple(int(x) for x in rng.integers(-2, 3, 3)) for _ in range(12)]
+    seen = {"feasible": 0, "infeasible": 0}
+    for twist in twists:
+        if not any(twist):
+            continue
+        values = [sum(r[i] * twist[i] for i in range(3)) for r in rows]
+        if rows and all(v > 0 for v in values):
+            assert not execute(w.scene, _small_motion(twist)).penetrates, twist
+            seen["feasible"] += 1
+        elif any(v < 0 for v in values):
+            assert execute(w.scene, _small_motion(twist)).penetrates, twist
+            seen["infeasible"] += 1
+    assert seen["infeasible"] >= 1 or state is State.S
+    if cls.astar.dim == 3 and rows:  # a solid cone has strictly feasible twists
+        assert seen["feasible"] >= 1
+
+
+# --- the motion model's rules, checked against the simulator -----------------------------
+
+
+def test_run_off_continues_through_an_edge_on_edge_hand_over():
+    from apo_sym.scene import Part, Scene
+
+    block = Part("block", [(0, 0), (2, 0), (2, 1), (0, 1)])
+    table = Part("table", [(-1, -1), (3, -1), (3, 0), (-1, 0)])
+    tooth = Part("tooth", [(Fraction(3, 2), 1), (2, 2), (1, 2)])
+    w = WitnessScene("block on a short table under a tooth", State.C1, Scene(block, (table, tooth)))
+    (right,) = [o for o in outcomes(w) if o.kind == "run-off" and o.finite.vector[0] > 0]
+    # at x = 1 the bottom contact hands over from the block's corner to the table's corner
+    # (still C1); the tooth runs off at x = 3/2 and leaves the block flat on the table
+    assert 1 < Fraction(3, 2) < right.finite.vector[0] <= Fraction(3, 2) + 1
+    assert right.target is State.A1 and not right.blocked
+
+
+@pytest.mark.parametrize("state", list(WITNESS_SCENES), ids=lambda s: s.value)
+def test_second_order_rule_agrees_with_execution(state):
+    """M3's exact second-order test predicts whether a rotation about a contact penetrates."""
+    from apo_sym.simulate import Rotation, execute
+    from apo_sym.transitions import ROTATION_HALF_TAN, _second_order_ok
+
+    checked = 0
+    for w in WITNESS_SCENES[state]:
+        detected = w.scene.detected()
+        cls = classify([d.contact for d in detected])
+        rows = [d.contact.row for d in detected]
+        for centre in {d.contact.point for d in detected}:
+            for sense in (1, -1):
+                x = (sense * centre[1], -sense * centre[0], Fraction(sense))
+                if not cls.astar.contains(x):
+                    continue
+                tight = [
+                    d
+                    for d, r in zip(detected, rows, strict=True)
+                    if sum(a * b for a, b in zip(r, x, strict=True)) == 0
+                    and d.contact.point != centre
+                ]
+                predicted_free = all(_second_order_ok(d, centre) for d in tight)
+                run = execute(w.scene, Rotation(centre, sense * ROTATION_HALF_TAN))
+                assert run.penetrates is not predicted_free, (w.name, centre, sense)
+                checked += 1
+    assert checked or state in (State.S, State.C1, State.D1, State.E, State.E1, State.E2)
+
+
+def test_transitions_json_refuses_an_unverified_graph(graph, tmp_path):
+    bad = nx.MultiDiGraph()
+    bad.add_edge(State.S, State.B, key="T", **dict(graph.edges[State.S, State.A, "T"]))
+    with pytest.raises(VerificationError, match="edge executions failed"):
+        write_transitions_json(tmp_path, bad)
+    assert not (tmp_path / "transitions.json").exists()
