@@ -143,12 +143,12 @@ class Decision:
 def integer_row_function() -> Callable:
     """Compile the contact row with cleared denominators from the screw derivation.
 
-    Returns ``f(p1, e1, p2, e2, n1, d1, n2, d2)`` giving integers proportional (by
+    Returns ``f(p1, e1, p2, e2, n1, d1, n2, d2)`` giving the list of integers proportional (by
     the positive factor ``e1 e2 d1 d2``) to the row of the contact
     ``p = (p1/e1, p2/e2)``, ``n = (n1/d1, n2/d2)``.
 
     >>> integer_row_function()(1, 2, 0, 1, 0, 1, 3, 1)   # p = (1/2, 0), n = (0, 3)
-    (0, 6, 3)
+    [0, 6, 3]
     """
     from .screw import NX, NY, PX, PY, contact_row_expr
 
@@ -158,25 +158,42 @@ def integer_row_function() -> Callable:
     subs = {PX: p1 / e1, PY: p2 / e2, NX: n1 / d1, NY: n2 / d2}
     row = [sp.expand(sp.cancel(entry.subs(subs) * scale)) for entry in contact_row_expr()]
     assert all(entry.is_polynomial(*syms) for entry in row)
-    f = sp.lambdify(syms, row, modules=[{}])
-
-    def integer_row(*args: int) -> tuple[int, int, int]:
-        a, b, c = f(*args)
-        return (a, b, c)
-
-    return integer_row
+    return sp.lambdify(syms, row, modules=[{}])
 
 
-def _cross(a: Sequence[int], b: Sequence[int]) -> tuple[int, int, int]:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+@cache
+def _subsets(m: int) -> tuple[list, list, list, dict, dict]:
+    """Index tables of the pairs, triples and quadruples of ``m`` rows.
+
+    A triple ``(i, j, k)`` carries the numbers of its pairs ``ij, jk, ik``; a
+    quadruple carries the numbers of its 3-subsets ``jkh, ikh, ijh, ijk``.  Then
+    the maps from a pair and from a triple to its number.
+    """
+    pairs = list(combinations(range(m), 2))
+    triples = list(combinations(range(m), 3))
+    pair_no = {p: n for n, p in enumerate(pairs)}
+    triple_no = {t: n for n, t in enumerate(triples)}
+    triple_rows = [
+        (t, pair_no[t[0], t[1]], pair_no[t[1], t[2]], pair_no[t[0], t[2]]) for t in triples
+    ]
+    quads = [
+        (q, *(triple_no[q[:s] + q[s + 1 :]] for s in range(4))) for q in combinations(range(m), 4)
+    ]
+    return pairs, triple_rows, quads, pair_no, triple_no
+
+
+def _rank3(members: list[int], det: list[int], triple_no: dict) -> bool:
+    """Do three of *members* have a non-zero determinant?"""
+    return any(det[triple_no[t]] for t in combinations(members, 3))
+
+
+def _rank2(members: list[int], independent: Sequence, pair_no: dict) -> bool:
+    """Are two of *members* independent (``independent`` is truthy per pair)?"""
+    return any(independent[pair_no[p]] for p in combinations(members, 2))
 
 
 def _dot(a: Sequence[int], b: Sequence[int]) -> int:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def _sign(x: int) -> int:
-    return (x > 0) - (x < 0)
 
 
 def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
@@ -201,59 +218,66 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
     (<State.C2: 'C2'>, (0, 2), (0, 1, 2))
     """
     m = len(rows)
-    cross: dict[tuple[int, int], tuple[int, int, int]] = {}
-    nsign: dict[tuple[int, int], int] = {}  # sign of n_i × n_j
-    zero_cross: set[tuple[int, int]] = set()
+    pairs, triples, quads, pair_no, triple_no = _subsets(m)
+    cross: list[tuple[int, int, int]] = []
+    nsign: list[int] = []  # sign of n_i × n_j, per pair
+    parallel: list[bool] = []  # X_ij = 0, per pair
     circ: set[int] = set()  # union of positive circuits of the rows
     circ_n: set[int] = set()  # ... of the normals
-    for i, j in combinations(range(m), 2):
-        a, b = rows[i], rows[j]
-        x = _cross(a, b)
-        cross[i, j] = x
-        nsign[i, j] = _sign(x[2])
-        if x == (0, 0, 0):
-            zero_cross.add((i, j))
-            if _dot(a, b) < 0:
-                circ.update((i, j))
-        if x[2] == 0 and a[0] * b[0] + a[1] * b[1] < 0:
-            circ_n.update((i, j))
-    det: dict[tuple[int, int, int], int] = {}
+    for p in pairs:
+        a0, a1, a2 = rows[p[0]]
+        b0, b1, b2 = rows[p[1]]
+        x = (a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0)
+        cross.append(x)
+        nsign.append((x[2] > 0) - (x[2] < 0))
+        zero = False
+        if x[2] == 0:
+            ndot = a0 * b0 + a1 * b1
+            if ndot < 0:
+                circ_n.update(p)
+            if x[0] == 0 and x[1] == 0:
+                zero = True
+                if ndot + a2 * b2 < 0:
+                    circ.update(p)
+        parallel.append(zero)
+    det: list[int] = []  # sign of D_ijk, per triple
     big = False  # some 3-circuit: L >= 2
     big_n = False  # some 3-circuit of the normals: Λ = 2
-    for i, j, k in combinations(range(m), 3):
-        xij, xjk, xik = cross[i, j], cross[j, k], cross[i, k]
-        d = _sign(_dot(rows[i], xjk))
-        det[i, j, k] = d
+    for t, ij, jk, ik in triples:
+        xjk = cross[jk]
+        r = rows[t[0]]
+        d = r[0] * xjk[0] + r[1] * xjk[1] + r[2] * xjk[2]
+        det.append((d > 0) - (d < 0))
         if (
             d == 0
-            and not {(i, j), (j, k), (i, k)} & zero_cross
-            and _dot(xij, xjk) > 0
-            and _dot(xjk, xik) < 0
-            and _dot(xik, xij) < 0
+            and not (parallel[ij] or parallel[jk] or parallel[ik])
+            and _dot(cross[ij], xjk) > 0
+            and _dot(xjk, cross[ik]) < 0
+            and _dot(cross[ik], cross[ij]) < 0
         ):
-            circ.update((i, j, k))
+            circ.update(t)
             big = True
-        s = nsign[i, j]
-        if s and s == nsign[j, k] == -nsign[i, k]:
-            circ_n.update((i, j, k))
+        s = nsign[ij]
+        if s and s == nsign[jk] == -nsign[ik]:
+            circ_n.update(t)
             big_n = True
+    rank = 3 if any(det) else 2 if not all(parallel) else min(m, 1)
     full = False  # some 4-circuit: L = 3
-    if m >= 4 and any(det.values()):
-        for i, j, k, h in combinations(range(m), 4):
-            s = det[j, k, h]
-            if s and s == -det[i, k, h] == det[i, j, h] == -det[i, j, k]:
-                circ.update((i, j, k, h))
+    if rank == 3:
+        for q, jkh, ikh, ijh, ijk in quads:
+            s = det[jkh]
+            if s and s == -det[ikh] == det[ijh] == -det[ijk]:
+                circ.update(q)
                 full = True
-    rank = 3 if any(det.values()) else 2 if len(zero_cross) < len(cross) else min(m, 1)
     keep, keep_n = sorted(circ), sorted(circ_n)
-    if full or any(det[t] for t in combinations(keep, 3)):
+    if full or (len(keep) >= 3 and _rank3(keep, det, triple_no)):
         lin = 3
-    elif big or any(p not in zero_cross for p in combinations(keep, 2)):
+    elif big or (len(keep) >= 2 and _rank2(keep, [not z for z in parallel], pair_no)):
         lin = 2
     else:
         lin = min(len(keep), 1)
-    rank_n = 2 if any(nsign.values()) else min(m, 1)
-    if big_n or any(nsign[p] for p in combinations(keep_n, 2)):
+    rank_n = 2 if any(nsign) else min(m, 1)
+    if big_n or (len(keep_n) >= 2 and _rank2(keep_n, nsign, pair_no)):
         lin_n = 2
     else:
         lin_n = min(len(keep_n), 1)

@@ -3,8 +3,8 @@
 One run, the same inputs for all three: random configurations of m = 1 … 6
 contacts with small rational coordinates (so degenerate states are common), as
 exact numbers for ``apo_sym.classify`` and the baseline and as floats for
-``apo_sym.classify_batch``.  The exact classifier and the baseline run on the
-first configurations of the set the numeric classifier runs on.
+``apo_sym.classify_batch``.  The exact classifier and the baselines run on the
+same first configurations of the set the numeric classifier runs on.
 
 Baselines, as a user of cddlib without this toolkit would write them:
 
@@ -14,7 +14,8 @@ Baselines, as a user of cddlib without this toolkit would write them:
   the state.  It also checks that all three classifiers agree.
 
 Prints one JSON object: configurations per second for each classifier and m, and
-the ratios.  The process is pinned to one core.  The numeric classifier uses
+the ratios.  The process is pinned to one core and timed by its CPU time (best
+of three runs each).  The numeric classifier uses
 element-wise NumPy only (no BLAS), so the OPENBLAS_CORETYPE setting of this
 machine does not affect it.
 
@@ -36,8 +37,8 @@ import numpy as np
 
 import apo_sym
 
-SIZES = {"numeric": 1_000_000, "exact": 4000, "cdd": 400}
-QUICK = {"numeric": 20_000, "exact": 200, "cdd": 40}
+SIZES = {"numeric": 1_000_000, "exact_and_cdd": 1000}
+QUICK = {"numeric": 20_000, "exact_and_cdd": 100}
 
 
 def configurations(rng: np.random.Generator, count: int, m: int):
@@ -102,12 +103,17 @@ def cdd_state(config):
     return apo_sym.state_from_face_dims(tuple(range(d, k + 1)), tuple(range(dt, kt + 1))).value
 
 
-def rate(fn, count, repeats):
+def rate(fn, count, repeats=3):
+    """Configurations per CPU second of this process, best of *repeats* runs.
+
+    CPU time rather than wall time: the machine is shared, and the process is
+    pinned to one core, so this is the one-core throughput.
+    """
     best = float("inf")
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         fn()
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.process_time() - start)
     return count / best
 
 
@@ -134,20 +140,17 @@ def main() -> None:
         num, den, normals = configurations(rng, sizes["numeric"], m)
         points = num / den
         fnormals = normals.astype(float)
-        exact = exact_lists(num, den, normals, sizes["exact"])
+        exact = exact_lists(num, den, normals, sizes["exact_and_cdd"])
         apo_sym.classify_batch(points[:10], fnormals[:10])  # compile and warm up
         numeric_rate = rate(
-            lambda p=points, n=fnormals: apo_sym.classify_batch_codes(p, n), len(points), 3
+            lambda p=points, n=fnormals: apo_sym.classify_batch_codes(p, n), len(points)
         )
-        exact_rate = rate(lambda e=exact: [apo_sym.classify(c) for c in e], len(exact), 3)
-        subset = exact[: sizes["cdd"]]
-        one_dd_rate = rate(lambda s=subset: [cdd_one_dd(c) for c in s], len(subset), 1)
-        state_rate = rate(lambda s=subset: [cdd_state(c) for c in s], len(subset), 1)
+        exact_rate = rate(lambda e=exact: [apo_sym.classify(c) for c in e], len(exact))
+        one_dd_rate = rate(lambda e=exact: [cdd_one_dd(c) for c in e], len(exact))
+        state_rate = rate(lambda e=exact: [cdd_state(c) for c in e], len(exact))
         names = apo_sym.classify_batch(points[: len(exact)], fnormals[: len(exact)]).tolist()
         exact_names = [apo_sym.classify(c).name for c in exact]
-        out["agree"][m] = (
-            names == exact_names and [cdd_state(c) for c in subset] == exact_names[: len(subset)]
-        )
+        out["agree"][m] = names == exact_names and [cdd_state(c) for c in exact] == exact_names
         out["configs_per_second"][m] = {
             "numeric": round(numeric_rate),
             "exact": round(exact_rate),

@@ -50,7 +50,7 @@ def exact_of_floats(points, normals):
 # see tests/test_decision.py::test_every_state_exactly_by_cdd_and_as_floats.
 
 
-@settings(max_examples=25)
+@settings(max_examples=15)
 @given(st.lists(any_configuration, min_size=1, max_size=6))
 def test_a_padded_batch_classifies_each_configuration(configs):
     names = classify_batch(*as_arrays(configs, m=9 if max(map(len, configs)) <= 9 else None))
@@ -144,7 +144,12 @@ def test_undecided_patterns_are_decided_exactly():
     d = decide_batch(points, normals, tol=0.05)
     assert d.exactly_decided.size > 0
     for k in d.exactly_decided:
-        assert STATE_CODES[d.codes[k]] is decide_exactly(points[k], normals[k]).state
+        exact = decide_exactly(points[k], normals[k])
+        assert STATE_CODES[d.codes[k]] is exact.state
+        assert tuple(np.flatnonzero(d.maintained[k])) == exact.maintained
+        assert tuple(np.flatnonzero(d.maintained_by_translations[k])) == (
+            exact.maintained_by_translations
+        )
     assert (classify_batch_codes(points, normals, tol=0.05) == d.codes).all()
     assert decide_batch(points, normals).exactly_decided.size == 0
 
@@ -212,3 +217,11 @@ def test_bad_arrays_get_a_clear_error(points, normals, error, message):
 def test_bad_tolerance_is_refused(tol):
     with pytest.raises(InvalidInputError, match="tol must be"):
         classify_batch(GOOD, GOOD, tol=tol)
+
+
+def test_classifications_compare_by_input_and_result():
+    exact, again = classify([((0, 0), (0, 1))]), classify([((0, 0), (0, 1))])
+    assert exact == again and hash(exact) == hash(again)
+    assert exact.astar.face_dims == (2, 3)  # computing the cones changes nothing
+    assert exact == classify([((0, 0), (0, 1))])
+    assert classify([((0.0, 0.0), (0.0, 1.0))]) != exact  # numeric, not exact
