@@ -2,9 +2,10 @@
 
 The inputs are the proofs' state certificate (``states.json``: each state's
 minimum number of contacts and a witness configuration realising it) and the
-derived transition graph.  Nothing is typed in: every row of Table 1 is
-recomputed by classifying the state's witness, and checked against both the
-certificate and :data:`~apo_sym.states.STATE_TABLE`; a mismatch is a
+transition graph derived by :func:`~apo_sym.transitions.transition_graph` (or read
+from the ``transitions.json`` that ``apo-sym prove`` writes).  Nothing is typed
+in: every row of Table 1 is recomputed by classifying the state's witness, and
+checked against both the certificate and :data:`~apo_sym.states.STATE_TABLE`; a mismatch is a
 :class:`~apo_sym.errors.VerificationError`.
 
 Output files are deterministic: SVGs are byte-identical across runs (fixed hash
@@ -23,6 +24,7 @@ from typing import Any
 
 import matplotlib
 import networkx as nx
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -31,6 +33,7 @@ from .classification import Classification, classify
 from .contact import Contact
 from .errors import SceneFileError, VerificationError
 from .freedom import freedom_of
+from .macros import procedure_graph
 from .plot import (
     CCW_COLOUR,
     CW_COLOUR,
@@ -45,10 +48,10 @@ from .plot import (
 )
 from .rational import parse_rational
 from .states import STATE_TABLE, State
+from .transitions import merged_nodes, transition_graph
 
 __all__ = [
     "DEFAULT_STATES",
-    "DEFAULT_TRANSITIONS",
     "MERGED_NODES",
     "StateRecord",
     "figure20",
@@ -69,8 +72,6 @@ __all__ = [
 
 #: Where ``apo-sym prove`` writes the state certificate, relative to the working directory.
 DEFAULT_STATES = Path("proofs") / "states.json"
-#: Where ``apo-sym prove`` writes the transition graph.
-DEFAULT_TRANSITIONS = Path("proofs") / "transitions.json"
 #: Resolution of the PNGs; the figures are sized for a printed page (7.5 inches wide).
 PNG_DPI = 150
 PAGE_WIDTH = 7.5
@@ -365,15 +366,16 @@ def load_transitions(path: Path | str) -> nx.MultiDiGraph:
 
     Each entry has ``source``, ``target`` (state names, assembly direction), ``motion``
     (``"T"`` or ``"R"``), ``macro`` (its label) and ``witness`` (contacts as exact
-    rational strings).  Every witness is classified again and must realise one of the
-    edge's two states.
+    rational strings, realising ``target``: the disassembly motion starts there), and
+    optionally ``witness_after`` (realising ``source``).  Every witness is classified
+    again.
 
     Raises
     ------
     SceneFileError
         If the file does not follow that format.
     VerificationError
-        If a witness classifies to neither end of its edge.
+        If a witness does not classify to its state.
     """
     path = Path(path)
     entries = _read_json_list(path, "transition")
@@ -385,17 +387,25 @@ def load_transitions(path: Path | str) -> nx.MultiDiGraph:
             raise SceneFileError(f"{where}: expected an object with keys {sorted(keys)}")
         try:
             u, v = State(entry["source"]), State(entry["target"])
-            witness = tuple(_contact(item) for item in entry["witness"])
         except (ValueError, TypeError) as exc:
             raise SceneFileError(f"{where}: {exc}") from None
         if entry["motion"] not in ("T", "R"):
             raise SceneFileError(f"{where}: motion must be 'T' or 'R', got {entry['motion']!r}")
-        got = classify(witness).state
-        if got not in (u, v):
-            raise VerificationError(
-                f"{where}: the witness of {u}->{v} classifies as {got}, neither end of the edge"
-            )
-        graph.add_edge(u, v, motion=entry["motion"], macro=str(entry["macro"]), witness=witness)
+        # the witness is where the disassembly motion starts (the target), witness_after
+        # where it ends (the source)
+        for key, expected in (("witness", v), ("witness_after", u)):
+            if key not in entry:
+                continue
+            try:
+                contacts = tuple(_contact(item) for item in entry[key])
+            except (ValueError, TypeError) as exc:
+                raise SceneFileError(f"{where}: {exc}") from None
+            got = classify(contacts).state
+            if got is not expected:
+                raise VerificationError(
+                    f"{where}: the {key} of {u}->{v} classifies as {got}, expected {expected}"
+                )
+        graph.add_edge(u, v, key=entry["motion"], motion=entry["motion"], macro=str(entry["macro"]))
     return graph
 
 
@@ -428,17 +438,26 @@ def merged_graph(
     return merged
 
 
+#: Bands of the graph figures, in inches: title, footer (footnote and legend), one
+#: row of the macro key.
+TITLE_BAND, FOOTER_BAND, KEY_ROW = 0.35, 0.65, 0.14
+#: Left edges of the macro key's columns (translations, rotations), in axes fractions.
+KEY_COLUMNS = (0.0, 0.56)
+
+
 def _graph_figure(
     graph: nx.MultiDiGraph, records: Sequence[StateRecord], edge_label: str | None, title: str
 ) -> Figure:
     fewest = {r.state: r.min_contacts for r in records}
-    merged = merged_graph(graph)
+    full = nx.MultiDiGraph(graph)
+    full.add_nodes_from(s for s in State if s is not State.F)  # F allows no motion
+    merged = merged_graph(full)
     order = {s: i for i, s in enumerate(State)}
     nodes = sorted(merged.nodes, key=lambda n: (min(fewest[s] for s in n), order[n[0]]))
     levels = {n: min(fewest[s] for s in n) for n in nodes}
     names = {lv: f"{lv} contact{'s' if lv != 1 else ''}" for lv in sorted(set(levels.values()))}
     fig = Figure()
-    ax = fig.add_axes((0.0, 0.07, 1.0, 0.85))
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
     plot_graph(
         merged,
         levels,
@@ -448,14 +467,34 @@ def _graph_figure(
         level_names=names,
     )
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
-    fig.set_size_inches(PAGE_WIDTH, PAGE_WIDTH * (y1 - y0) / (x1 - x0) / 0.85)
-    n_t = sum(1 for *_e, d in merged.edges(data=True) if d["motion"] == "T")
-    n_r = merged.number_of_edges() - n_t
+    graph_h = PAGE_WIDTH * (y1 - y0) / (x1 - x0)
+    key = _macro_key(full) if edge_label == "macro" else None
+    key_h = KEY_ROW * (max(len(c) for c in key) + 1) if key else 0.0
+    height = TITLE_BAND + graph_h + key_h + FOOTER_BAND
+    fig.set_size_inches(PAGE_WIDTH, height)
+    ax.set_position((0.0, (FOOTER_BAND + key_h) / height, 1.0, graph_h / height))
+    if key:
+        _draw_macro_key(fig.add_axes((0.03, FOOTER_BAND / height, 0.94, key_h / height)), key)
+    n_t = sum(1 for *_e, d in full.edges(data=True) if d["motion"] == "T")
     fig.suptitle(
-        f"{title}: {merged.number_of_nodes()} nodes, {merged.number_of_edges()} edges "
-        f"({n_t} translation T, {n_r} rotation R)",
+        f"{title}: {full.number_of_nodes()} states, {full.number_of_edges()} transitions "
+        f"({n_t} translation T, {full.number_of_edges() - n_t} rotation R), "
+        f"drawn on {merged.number_of_nodes()} nodes",
         fontsize=9,
-        y=0.97,
+        y=1 - 0.17 / height,
+    )
+    same = [node_name(g) for g in merged_nodes(full)]
+    fig.text(
+        0.5,
+        0.33 / height,
+        "Merged as in the paper: "
+        + ", ".join(node_name(g) for g in MERGED_NODES)
+        + ".  Levels: minimum number of contacts.\nStates with identical derived edges: "
+        + (", ".join(same) if same else "none")
+        + ".",
+        ha="center",
+        fontsize=6.5,
+        color="#444444",
     )
     handles = [
         Line2D([], [], color=T_EDGE_COLOUR, lw=1.5, label="translation (T)"),
@@ -463,6 +502,34 @@ def _graph_figure(
     ]
     fig.legend(handles=handles, loc="lower center", ncol=2, fontsize=8, frameon=False)
     return fig
+
+
+def _macro_key(graph: nx.MultiDiGraph) -> list[list[tuple[str, str, str]]] | None:
+    """Columns (T, R) of ``(label, edge, action)`` from the edges' attached macros."""
+    columns: dict[str, list[tuple[int, str, str, str]]] = {"T": [], "R": []}
+    for u, v, data in graph.edges(data=True):
+        macro = data.get("procedure")
+        if macro is None:
+            return None  # not a procedure graph: labels only
+        action = macro.description.split(", ", 1)[-1]
+        label = data["macro"]
+        columns[data["motion"]].append((int(label[1:]), label, f"{u}→{v}", action))
+    return [[row[1:] for row in sorted(col)] for col in columns.values() if col]
+
+
+def _draw_macro_key(ax: Axes, key: list[list[tuple[str, str, str]]]) -> None:
+    ax.set_axis_off()
+    rows = max(len(c) for c in key) + 1
+    for col, entries in enumerate(key):
+        x = KEY_COLUMNS[col]
+        colour = T_EDGE_COLOUR if entries[0][0].startswith("T") else R_EDGE_COLOUR
+        heading = "translation macros" if colour == T_EDGE_COLOUR else "rotation macros"
+        ax.text(x, 1.0, heading, fontsize=6.5, fontweight="bold", color=colour, va="top")
+        for i, (label, edge, action) in enumerate(entries, start=1):
+            y = 1.0 - i / rows
+            ax.text(x, y, label, fontsize=6, color=colour, va="top", fontweight="bold")
+            ax.text(x + 0.04, y, edge, fontsize=6, va="top")
+            ax.text(x + 0.1, y, action, fontsize=6, va="top", color="#333333")
 
 
 def figure22(graph: nx.MultiDiGraph, records: Sequence[StateRecord]) -> Figure:
@@ -475,7 +542,12 @@ def figure22(graph: nx.MultiDiGraph, records: Sequence[StateRecord]) -> Figure:
 
 
 def figure23(graph: nx.MultiDiGraph, records: Sequence[StateRecord]) -> Figure:
-    """Figure 23: the procedure graph, each edge labelled with its motion macro."""
+    """Figure 23: the procedure graph, each edge labelled with its motion macro.
+
+    For a procedure graph (edges carrying their macro as ``procedure``, see
+    :func:`~apo_sym.macros.procedure_graph`) a key below the graph says what each
+    macro does.
+    """
     return _graph_figure(graph, records, "macro", "Procedure graph")
 
 
@@ -494,9 +566,13 @@ def save_figure(fig: Figure, stem: Path) -> list[Path]:
 def write_all(
     out: Path | str,
     states: Path | str = DEFAULT_STATES,
-    transitions: Path | str = DEFAULT_TRANSITIONS,
+    transitions: Path | str | None = None,
 ) -> list[Path]:
-    """Write Table 1 (md, csv, tex) and Figures 20-23 into *out*; returns the paths written."""
+    """Write Table 1 (md, csv, tex) and Figures 20-23 into *out*; returns the paths written.
+
+    The transition graph is derived with :func:`~apo_sym.transitions.transition_graph`
+    unless a ``transitions.json`` is given.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     with matplotlib.rc_context(RC_DETERMINISTIC):
@@ -512,7 +588,8 @@ def write_all(
             written.append(out / name)
         written += save_figure(figure20(records), out / "fig20")
         written += save_figure(figure21(records), out / "fig21")
-        graph = load_transitions(transitions)
+        graph = transition_graph() if transitions is None else load_transitions(transitions)
+        procedures = procedure_graph(graph) if transitions is None else graph
         written += save_figure(figure22(graph, records), out / "fig22")
-        written += save_figure(figure23(graph, records), out / "fig23")
+        written += save_figure(figure23(procedures, records), out / "fig23")
     return written
