@@ -54,6 +54,7 @@ from .contact import Contact
 from .errors import InvalidGeometryError, InvalidInputError
 from .freedom import rotation_centre_region
 from .localisation import PointOnLine, RationalPose, localise, rational_pose
+from .macros import macro_for_edge
 from .poses import PoseTuple, apply_pose, compose, is_rotation, rotate_about, rotation_between
 from .robot import Program, Section, approachs, close, moves, open_, rotates
 from .scene import DetectedContact, Part, Pose, detect_contacts
@@ -65,7 +66,6 @@ __all__ = [
     "DEFAULT_APPROACH_DISTANCE",
     "DETACH_DISTANCE",
     "GLOBAL_CLEARANCE",
-    "GRAPH_SAMPLES",
     "HOME",
     "OBSERVATION_TOLERANCE",
     "PENETRATION_DEPTH_TOLERANCE",
@@ -215,9 +215,25 @@ def recognise(
     Raises
     ------
     InvalidGeometryError
-        The contacts cannot be made exact near the observed pose, or the
-        localised part overlaps the environment.
+        The contacts cannot be made exact near the observed pose, the localised
+        part overlaps the environment, or an environment part is not exact.
+
+    Examples
+    --------
+    A unit square seen 0.006 inch above a table and tilted 0.1 degree rests on it:
+
+    >>> table = Part("table", [(-5, -1), (5, -1), (5, 0), (-5, 0)])
+    >>> square = Part("square", [(0, 0), (1, 0), (1, 1), (0, 1)])
+    >>> frame = recognise(square, (0.25, 0.006, math.radians(0.1)), [table])
+    >>> frame.state.value, frame.pose.y, frame.pose.sin, len(frame.contacts)
+    ('A1', Fraction(0, 1), Fraction(0, 1), 2)
     """
+    inexact = [e.name for e in environment if not e.exact]
+    if inexact:
+        raise InvalidGeometryError(
+            f"{where}: environment parts must be exact (rational vertices and poses); "
+            f"{', '.join(inexact)} are not"
+        )
     candidates = contact_candidates(part, observed, environment, OBSERVATION_TOLERANCE)
     localised = localise(
         observed,
@@ -486,25 +502,20 @@ def table_fixtures(table: TableSpec) -> list[Part]:
     return [Part(f.name, f.polygon) for f in table.fixtures]
 
 
-#: Witness samples of the transition graph the planner searches (0: the minimal
-#: catalogue; it derives the same 29 edges as the default graph, in a third of the time).
-GRAPH_SAMPLES = 0
-
-_MACRO_NAMES = {"T": "translate to touch", "R": "rotate to touch"}
-
-
 def transition_options(source: State, target: State) -> list[tuple[str, str, str]]:
     """The assembly-direction edges ``source -> target`` of the transition graph.
 
-    Returns ``(label, macro name, motion)`` triples, translation first, e.g.
+    Returns ``(label, macro name, motion)`` triples, translation first, the name
+    taken from the edge's motion macro (:func:`apo_sym.macros.macro_for_edge`), e.g.
     ``[("T4", "translate to touch", "T")]`` for S -> A1.
     """
-    graph = transition_graph(samples=GRAPH_SAMPLES)
-    return [
-        (graph.edges[source, target, m]["macro"], _MACRO_NAMES[m], m)
-        for m in ("T", "R")
-        if graph.has_edge(source, target, m)
-    ]
+    graph = transition_graph()
+    out = []
+    for m in ("T", "R"):
+        if graph.has_edge(source, target, m):
+            macro = macro_for_edge(graph, source, target, m)
+            out.append((macro.label, macro.description.split(", ", 1)[-1], m))
+    return out
 
 
 def _edge(source: State, target: State, rotation: bool, where: str) -> tuple[str, str, bool]:
@@ -520,7 +531,7 @@ def _edge(source: State, target: State, rotation: bool, where: str) -> tuple[str
             if kind == motion:
                 return label, macro, kind == "R"
     try:
-        chain = assembly_path(transition_graph(samples=GRAPH_SAMPLES), source, target)
+        chain = assembly_path(transition_graph(), source, target)
         how = "goes through " + " -> ".join([source.value, *(e.target.value for e in chain)])
     except InvalidInputError:
         how = "does not exist"
@@ -600,7 +611,7 @@ def _disassembly_steps(storage: KeyFrame, table: TableSpec, where: str) -> tuple
     """Translate to detach from the storage state, the reverse of the graph's path to it."""
     if storage.state is State.S:
         return ()
-    chain = disassembly_path(transition_graph(samples=GRAPH_SAMPLES), storage.state, State.S)
+    chain = disassembly_path(transition_graph(), storage.state, State.S)
     if len(chain) != 1 or chain[0].motion != "T":
         steps = ", ".join(f"{e.source.value}->{e.target.value} {e.macro}" for e in chain)
         raise InvalidGeometryError(
@@ -612,8 +623,10 @@ def _disassembly_steps(storage: KeyFrame, table: TableSpec, where: str) -> tuple
     start = storage.localised
     end = (start[0] + distance * d[0], start[1] + distance * d[1], start[2])
     motion = _motion_to(TranslationMotion((float(d[0]), float(d[1])), distance, start, end), table)
-    name = _reverse_name(_MACRO_NAMES["T"])
-    return (Step("disassembly", storage.state, State.S, chain[0].macro, name, motion),)
+    name = next(n for _, n, m in transition_options(State.S, storage.state) if m == "T")
+    return (
+        Step("disassembly", storage.state, State.S, chain[0].macro, _reverse_name(name), motion),
+    )
 
 
 def _reverse_name(macro: str) -> str:
