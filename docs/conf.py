@@ -26,7 +26,6 @@ extensions = [
     "sphinxcontrib.programoutput",  # command-output: CLI examples run at build time
     "matplotlib.sphinxext.plot_directive",  # plot: drawings made at build time
     "apiref",  # docs/_ext/apiref.py: the API and CLI reference, generated from __all__
-    "graphfigures",  # docs/_ext/graphfigures.py: Figures 22-23 from the derived graph
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
