@@ -105,12 +105,17 @@ def _heading(text: str, char: str) -> list[str]:
 
 def public_aliases(package, modules) -> dict[str, str]:
     """``{public name: documented full name}`` for everything *package* re-exports."""
+    listing = {m.__name__: m for m in modules}
     aliases: dict[str, str] = {}
     for module in modules:
         for attr in module.__all__:
             obj = getattr(module, attr)
             if attr in package.__all__ and getattr(package, attr, None) is obj:
                 aliases.setdefault(attr, f"{module.__name__}.{attr}")
+                # A module that only re-exports a class or function yields to its definer.
+                home = listing.get(getattr(obj, "__module__", None) or "")
+                if home is not None and attr in home.__all__:
+                    aliases[attr] = f"{home.__name__}.{attr}"
     return aliases
 
 
