@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import pathlib
+import re
 from collections import Counter
 from collections.abc import Iterable
 
@@ -68,10 +69,27 @@ def _count(graph: nx.MultiDiGraph, motion: str) -> int:
     return sum(1 for _, _, k in graph.edges(keys=True) if k == motion)
 
 
+_RST_ROLE = re.compile(r":[a-z]+:`(~?)([^`]+)`")
+
+
+def _markdown(rst: str) -> str:
+    """Inline reStructuredText (roles, double back-quotes) as Markdown code spans."""
+
+    def role(m: re.Match) -> str:
+        target = m.group(2).rsplit(".", 1)[-1] if m.group(1) else m.group(2)
+        return f"`{target}`"
+
+    return _RST_ROLE.sub(role, rst).replace("``", "`")
+
+
 def _model_list() -> list[str]:
-    """MOTION_MODEL as a Markdown list, one item per rule."""
+    """MOTION_MODEL as a Markdown list, one item per rule.
+
+    >>> _markdown(":func:`~apo_sym.execute` keeps ``blocked``")
+    '`execute` keeps `blocked`'
+    """
     items: list[str] = []
-    for line in MOTION_MODEL.strip().splitlines():
+    for line in _markdown(MOTION_MODEL).strip().splitlines():
         if line[:1] == "M":
             rule, text = line.split(maxsplit=1)
             items.append(f"- **{rule}** {text.strip()}")
