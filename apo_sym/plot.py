@@ -417,8 +417,9 @@ def plot_graph(
     pos = _levelled_positions(graph, [n for n in levels if n in graph.nodes], levels)
     labels = node_labels or {n: str(n) for n in graph.nodes}
     # boxes already taken (centre, half-width, half-height), nodes first
-    taken = [(p, NODE_CHAR * len(labels[n]) / 2 + 0.2, 0.22) for n, p in pos.items()]
-    for (u, v, motion, label), rad in zip(edges, _edge_bends(edges, pos), strict=True):
+    boxes = {n: (p, NODE_CHAR * len(labels[n]) / 2 + 0.2, 0.22) for n, p in pos.items()}
+    taken = list(boxes.values())
+    for (u, v, motion, label), rad in zip(edges, _edge_bends(edges, boxes), strict=True):
         _draw_edge(ax, pos[u], pos[v], rad, motion, label, taken)
     for node, (x, y) in pos.items():
         ax.text(
@@ -467,8 +468,13 @@ LABEL_CANDIDATES = (0.6, 0.45, 0.7, 0.38, 0.52, 0.65, 0.42)
 LABEL_CHAR, NODE_CHAR = 0.12, 0.17
 #: arc3 ``rad`` between neighbouring parallel edges.
 PARALLEL_SPREAD = 0.3
-#: An edge passing closer than this to another node is bent around it.
-NODE_CLEARANCE = 0.35
+#: How far (data units) an edge must keep off the label box of a node it does not join.
+NODE_CLEARANCE = 0.2
+#: Bends tried in turn for the edges between two nodes (straight first, then arcs
+#: either way, growing); the first whose arcs keep clear of every other node is used.
+BEND_CANDIDATES = (0.0, 0.2, -0.2, 0.35, -0.35, 0.5, -0.5, 0.7, -0.7)
+#: Points sampled along an arc for the clearance test.
+ARC_SAMPLES = 40
 
 
 def _levelled_positions(
@@ -496,35 +502,56 @@ def _levelled_positions(
     return pos
 
 
-def _edge_bends(edges: Sequence[tuple], pos: Mapping[Any, tuple[float, float]]) -> list[float]:
-    """arc3 ``rad`` per edge: fan out edges between one pair, avoid rows and nodes."""
+def _edge_bends(edges: Sequence[tuple], boxes: Mapping[Any, tuple]) -> list[float]:
+    """arc3 ``rad`` per edge: fan out edges between one pair and keep clear of nodes.
+
+    *boxes* maps each node to ``(centre, half_width, half_height)`` of its label.  Each
+    pair of nodes takes the first bend of :data:`BEND_CANDIDATES` whose arcs (the
+    pair's parallel edges fanned out around it) keep :data:`NODE_CLEARANCE` off every
+    other node's box, or failing that the bend that keeps furthest off.
+    """
     groups: dict[frozenset, list[int]] = {}
     for i, (u, v, *_rest) in enumerate(edges):
         groups.setdefault(frozenset((u, v)), []).append(i)
     rads = [0.0] * len(edges)
     for members in groups.values():
         u0, v0 = sorted(edges[members[0]][:2], key=str)
-        base = 0.3 if _blocked(pos[u0], pos[v0], pos) else 0.0
         n = len(members)
+        spread = [PARALLEL_SPREAD * (k - (n - 1) / 2) for k in range(n)]
+        others = [b for node, b in boxes.items() if node not in (u0, v0)]
+        a, b = boxes[u0][0], boxes[v0][0]
+        clearance = {
+            rad: min(_arc_clearance(a, b, rad + d, others) for d in spread)
+            for rad in BEND_CANDIDATES
+        }
+        # the first (least bent) that is clear enough, else the clearest of all
+        base = next(
+            (rad for rad in BEND_CANDIDATES if clearance[rad] >= NODE_CLEARANCE),
+            max(BEND_CANDIDATES, key=clearance.__getitem__),
+        )
         for k, i in enumerate(members):
-            rad = base + PARALLEL_SPREAD * (k - (n - 1) / 2) if n > 1 else base
             u, _v = edges[i][:2]
+            rad = base + spread[k]
             rads[i] = rad if u == u0 else -rad  # arc3 bends relative to the direction
     return rads
 
 
-def _blocked(a: tuple[float, float], b: tuple[float, float], pos: Mapping) -> bool:
-    """Does the segment a-b pass near a node other than its ends (or run along a row)?"""
-    if a[1] == b[1] and abs(a[0] - b[0]) > NODE_SPACING * 1.01:
-        return True
-    for p in pos.values():
-        if p in (a, b):
-            continue
-        dx, dy = b[0] - a[0], b[1] - a[1]
-        t = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy)
-        if 0 < t < 1 and math.hypot(a[0] + t * dx - p[0], a[1] + t * dy - p[1]) < NODE_CLEARANCE:
-            return True
-    return False
+def _arc_point(a: tuple[float, float], b: tuple[float, float], rad: float, t: float):
+    """Point *t* of matplotlib's arc3 curve: the quadratic Bézier through its control point."""
+    (x0, y0), (x1, y1) = a, b
+    cx, cy = (x0 + x1) / 2 + rad * (y1 - y0), (y0 + y1) / 2 - rad * (x1 - x0)
+    s = 1 - t
+    return (s * s * x0 + 2 * s * t * cx + t * t * x1, s * s * y0 + 2 * s * t * cy + t * t * y1)
+
+
+def _arc_clearance(a, b, rad: float, boxes: Sequence[tuple]) -> float:
+    """Smallest gap (data units, negative inside) between the arc from *a* to *b* and a box."""
+    gap = math.inf
+    for step in range(1, ARC_SAMPLES):
+        x, y = _arc_point(a, b, rad, step / ARC_SAMPLES)
+        for (bx, by), hw, hh in boxes:
+            gap = min(gap, max(abs(x - bx) - hw, abs(y - by) - hh))
+    return gap
 
 
 def _draw_edge(
@@ -554,17 +581,12 @@ def _draw_edge(
         },
         zorder=3,
     )
-    # the label sits on arc3's quadratic Bézier curve (control point c), at the first
-    # candidate position that overlaps the fewest boxes already taken
-    cx = (x0 + x1) / 2 + rad * (y1 - y0)
-    cy = (y0 + y1) / 2 - rad * (x1 - x0)
+    # the label sits on the arc, at the first candidate position that overlaps the
+    # fewest boxes already taken
     half_w, half_h = LABEL_CHAR * len(label) / 2 + 0.05, 0.13
 
     def at(t: float) -> tuple[float, float]:
-        return (
-            (1 - t) ** 2 * x0 + 2 * (1 - t) * t * cx + t**2 * x1,
-            (1 - t) ** 2 * y0 + 2 * (1 - t) * t * cy + t**2 * y1,
-        )
+        return _arc_point(start, end, rad, t)
 
     def overlaps(p: tuple[float, float]) -> int:
         return sum(

@@ -138,3 +138,23 @@ def test_errors():
         plot_graph(g, {"S": 0})
     with pytest.raises(InvalidInputError, match="motion 'T' or 'R'"):
         plot_graph(g, {"S": 0, "A": 1})
+
+
+def test_an_edge_is_bent_around_a_node_it_would_cross():
+    from apo_sym import plot
+
+    # a, m, z stacked in one column: the straight a -> z edge would run through m.
+    g = nx.MultiDiGraph()
+    for u, v in [("a", "m"), ("m", "z"), ("a", "z")]:
+        g.add_edge(u, v, motion="T")
+    levels = {"a": 0, "m": 1, "z": 2}
+    pos = plot._levelled_positions(g, list(levels), levels)
+    boxes = {n: (p, plot.NODE_CHAR / 2 + 0.2, 0.22) for n, p in pos.items()}
+    edges = [(u, v, "T", "T") for u, v in g.edges()]
+    rads = plot._edge_bends(edges, boxes)
+    straight = dict(zip([e[:2] for e in edges], rads, strict=True))
+    assert straight[("a", "m")] == 0.0 and straight[("m", "z")] == 0.0
+    assert plot._arc_clearance(pos["a"], pos["z"], 0.0, [boxes["m"]]) < 0  # would cross m
+    bent = straight[("a", "z")]
+    assert bent != 0.0
+    assert plot._arc_clearance(pos["a"], pos["z"], bent, [boxes["m"]]) >= plot.NODE_CLEARANCE
