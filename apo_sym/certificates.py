@@ -102,7 +102,7 @@ def _rows_json(rows: Sequence[Sequence[Fraction]]) -> list[list[str]]:
 
 
 def _contacts_json(rows: Sequence[Vector]) -> list[list[str]]:
-    return [[rational_str(x) for x in contact_from_row(r).as_list()] for r in rows]
+    return [contact_from_row(r).as_strings() for r in rows]
 
 
 def _witness(found: dict[Any, tuple[Vector, ...]], key: Any, what: str) -> tuple[Vector, ...]:

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from .errors import ApoSymError, InvalidContactError
-from .rational import as_rational, is_exact_number
+from .errors import ApoSymError, InexactInputError, InvalidContactError
+from .rational import as_rational, is_exact_number, rational_str
 
 __all__ = ["Contact", "ContactLike", "as_contacts", "contact_row"]
 
@@ -104,6 +104,21 @@ class Contact:
     def as_list(self) -> list[Number]:
         """``[px, py, nx, ny]``."""
         return [*self.point, *self.normal]
+
+    def as_strings(self) -> list[str]:
+        """``[px, py, nx, ny]`` as exact rational strings: the certificates' contact format.
+
+        >>> Contact((Fraction(1, 2), 0), (0, 3)).as_strings()
+        ['1/2', '0', '0', '3']
+
+        Raises
+        ------
+        InexactInputError
+            For a float contact: certificates hold exact coordinates only.
+        """
+        if not self.exact:
+            raise InexactInputError(f"a certificate needs an exact contact, got {self}")
+        return [rational_str(x) for x in self.as_list()]
 
 
 ContactLike = Contact | Sequence[Sequence[Any]]

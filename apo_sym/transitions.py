@@ -20,7 +20,7 @@ import functools
 import itertools
 import json
 import pathlib
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -28,9 +28,9 @@ import networkx as nx
 import numpy as np
 
 from .classification import classify
+from .cone import _dot  # the exact dot product of the cone module
 from .contact import Contact
 from .errors import InvalidInputError, VerificationError
-from .rational import rational_str
 from .scene import DetectedContact, Scene
 from .simulate import PENETRATION_AREA_TOL, Rotation, Translation, execute, move
 from .states import State
@@ -151,10 +151,6 @@ class Outcome:
     def blocked(self) -> bool:
         """True when the finite motion runs into the environment on the way."""
         return self.penetration > PENETRATION_AREA_TOL
-
-
-def _dot(a: Sequence[Fraction], b: Sequence[Fraction]) -> Fraction:
-    return sum((x * y for x, y in zip(a, b, strict=True)), Fraction(0))
 
 
 def _combinations(rays: Sequence[Vec3], lines: Sequence[Vec3]) -> list[Vec3]:
@@ -597,10 +593,6 @@ def disassembly_path(
 # --- export ----------------------------------------------------------------------------
 
 
-def _contacts_json(contacts: Iterable[Contact]) -> list[list[str]]:
-    return [[rational_str(x) for x in c.as_list()] for c in contacts]
-
-
 def _sorted_edges(graph: nx.MultiDiGraph):
     def key(e):
         return (e[2] == "R", int(graph.edges[e]["macro"][1:]))
@@ -646,8 +638,8 @@ def write_transitions_json(
                 "target": v.value,
                 "motion": k,
                 "macro": data["macro"],
-                "witness": _contacts_json(w.before),
-                "witness_after": _contacts_json(w.after),
+                "witness": [c.as_strings() for c in w.before],
+                "witness_after": [c.as_strings() for c in w.after],
                 "witness_scene": w.witness.name,
             }
         )

@@ -4,7 +4,7 @@ from fractions import Fraction
 import pytest
 import sympy as sp
 
-from apo_sym import Contact, InvalidContactError, as_contacts
+from apo_sym import Contact, InexactInputError, InvalidContactError, as_contacts
 
 
 def test_exact_contact_keeps_fractions_and_row():
@@ -67,3 +67,10 @@ def test_as_contacts_needs_an_iterable_of_contacts(bad):
 def test_flipped_negates_the_row():
     c = Contact((2, 1), (1, 3))
     assert c.flipped().row == tuple(-x for x in c.row)
+
+
+def test_as_strings_is_the_exact_certificate_format():
+    c = Contact((Fraction(-3, 6), 2), (sp.Rational(1, 3), 0))
+    assert c.as_strings() == ["-1/2", "2", "1/3", "0"]
+    with pytest.raises(InexactInputError, match="certificate needs an exact contact"):
+        Contact((0.5, 0), (0, 1)).as_strings()
