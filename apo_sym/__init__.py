@@ -1,86 +1,78 @@
-"""apo_sym: exact planar contact-state analysis by polyhedral convex cones.
+"""apo_sym: exact contact-state analysis by polyhedral convex cones, and APO planning.
 
-The public API is re-exported here from the modules' ``__all__`` lists.
+The top-level namespace holds what a README user calls; everything else is
+imported from its subpackage, one per domain, in the order data flows:
+
+``errors``, ``exact`` → ``core`` → ``proofs``, ``geometry`` → ``transitions`` →
+``apo`` → ``robot``; ``viz`` and ``cli`` on top.
+
+Names load on first use (PEP 562), so ``import apo_sym`` imports none of sympy,
+shapely, networkx, jsonschema, yaml or matplotlib.
+
+>>> import apo_sym
+>>> apo_sym.classify([((0, 0), (0, 1)), ((3, 0), (0, 1))]).name
+'A1'
 """
 
 from __future__ import annotations
 
-from . import (
-    certificates,
-    classification,
-    cone,
-    contact,
-    decision,
-    enumeration,
-    errors,
-    execution,
-    freedom,
-    localisation,
-    macros,
-    numeric,
-    plan,
-    poses,
-    proof_report,
-    rational,
-    robot,
-    scene,
-    scenefile,
-    simulate,
-    states,
-    transition_page,
-    transitions,
-    witness_scenes,
+import importlib
+from typing import Any
+
+from .errors import (
+    ApoSymError,
+    InexactInputError,
+    InvalidContactError,
+    InvalidInputError,
+    PlanningError,
+    SceneFileError,
+    VerificationError,
 )
-from .certificates import *  # noqa: F403
-from .classification import *  # noqa: F403
-from .cone import *  # noqa: F403
-from .contact import *  # noqa: F403
-from .decision import *  # noqa: F403
-from .enumeration import *  # noqa: F403
-from .errors import *  # noqa: F403
-from .execution import *  # noqa: F403
-from .freedom import *  # noqa: F403
-from .localisation import *  # noqa: F403
-from .macros import *  # noqa: F403
-from .numeric import *  # noqa: F403
-from .plan import *  # noqa: F403
-from .poses import *  # noqa: F403
-from .proof_report import *  # noqa: F403
-from .rational import *  # noqa: F403
-from .robot import *  # noqa: F403
-from .scene import *  # noqa: F403
-from .scenefile import *  # noqa: F403
-from .simulate import *  # noqa: F403
-from .states import *  # noqa: F403
-from .transition_page import *  # noqa: F403
-from .transitions import *  # noqa: F403
-from .witness_scenes import *  # noqa: F403
 
 __version__ = "0.1.0"
 
+#: Each public name and the subpackage it is loaded from.
+_LAZY = {
+    "Classification": "core",
+    "Cone": "core",
+    "Contact": "core",
+    "STATE_TABLE": "core",
+    "State": "core",
+    "classify": "core",
+    "classify_batch": "core",
+    "freedom_of": "core",
+    "polyhedral_cone": "core",
+    "verify_certificates": "proofs",
+    "Part": "geometry",
+    "Pose": "geometry",
+    "Scene": "geometry",
+    "assembly_path": "transitions",
+    "transition_graph": "transitions",
+    "check_plan": "apo",
+    "load_scene_file": "apo",
+    "plan_scene": "apo",
+}
+
 __all__ = [
-    *certificates.__all__,
-    *classification.__all__,
-    *cone.__all__,
-    *contact.__all__,
-    *decision.__all__,
-    *enumeration.__all__,
-    *errors.__all__,
-    *execution.__all__,
-    *freedom.__all__,
-    *localisation.__all__,
-    *macros.__all__,
-    *numeric.__all__,
-    *plan.__all__,
-    *poses.__all__,
-    *proof_report.__all__,
-    *rational.__all__,
-    *robot.__all__,
-    *scene.__all__,
-    *scenefile.__all__,
-    *simulate.__all__,
-    *states.__all__,
-    *transition_page.__all__,
-    *transitions.__all__,
-    *witness_scenes.__all__,
+    "ApoSymError",
+    "InexactInputError",
+    "InvalidContactError",
+    "InvalidInputError",
+    "PlanningError",
+    "SceneFileError",
+    "VerificationError",
+    "__version__",
+    *sorted(_LAZY),
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
+        globals()[name] = value  # later look-ups skip this hook
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))

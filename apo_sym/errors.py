@@ -14,6 +14,8 @@ __all__ = [
     "InvalidContactError",
     "InvalidGeometryError",
     "InvalidInputError",
+    "NoPathError",
+    "PlanningError",
     "SceneFileError",
     "VerificationError",
 ]
@@ -45,6 +47,16 @@ class InvalidGeometryError(InvalidInputError):
 
 class SceneFileError(ApoSymError):
     """A scene or configuration file cannot be read or does not follow its schema."""
+
+
+class PlanningError(ApoSymError):
+    """Valid input that cannot be planned: an observation the planner cannot explain or
+    realise, or a motion the simulator refuses."""
+
+
+class NoPathError(PlanningError):
+    """No chain of transitions leads from one contact state to another (the outcome,
+    as networkx's ``NetworkXNoPath``, not a malformed input)."""
 
 
 class VerificationError(ApoSymError):

@@ -34,7 +34,7 @@ from fractions import Fraction
 import numpy as np
 
 import apo_sym
-from apo_sym.numeric import STATE_CODES, decide_batch, decide_exactly
+from apo_sym.core.numeric import STATE_CODES, decide_batch, decide_exactly
 
 
 def padded(rng: np.random.Generator, count: int) -> np.ndarray:
@@ -135,7 +135,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=6)
     args = parser.parse_args()
     rng = np.random.default_rng(args.seed)
-    out = {"tolerance": apo_sym.DEFAULT_TOL, "samples": {}}
+    out = {"tolerance": apo_sym.core.DEFAULT_TOLERANCE, "samples": {}}
     for name, sample in (
         ("rational", rational_sample),
         ("grid", grid_sample),

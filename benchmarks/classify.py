@@ -100,7 +100,7 @@ def cdd_state(config):
     """The state from two double descriptions (A* and A* ∩ T)."""
     rows = cdd_rows(config)
     (d, k), (dt, kt) = cdd_face_dims(rows), cdd_face_dims(rows, True)
-    return apo_sym.state_from_face_dims(tuple(range(d, k + 1)), tuple(range(dt, kt + 1))).value
+    return apo_sym.core.state_from_face_dims(tuple(range(d, k + 1)), tuple(range(dt, kt + 1))).value
 
 
 def rate(fn, count, repeats=3):
@@ -143,7 +143,7 @@ def main() -> None:
         exact = exact_lists(num, den, normals, sizes["exact_and_cdd"])
         apo_sym.classify_batch(points[:10], fnormals[:10])  # compile and warm up
         numeric_rate = rate(
-            lambda p=points, n=fnormals: apo_sym.classify_batch_codes(p, n), len(points)
+            lambda p=points, n=fnormals: apo_sym.core.classify_batch_codes(p, n), len(points)
         )
         exact_rate = rate(lambda e=exact: [apo_sym.classify(c) for c in e], len(exact))
         one_dd_rate = rate(lambda e=exact: [cdd_one_dd(c) for c in e], len(exact))

@@ -11,7 +11,12 @@ import argparse
 import sys
 from pathlib import Path
 
-from apo_sym.certificates import read_json, theorem_a_certificate, verify_theorem_a, write_json
+from apo_sym.proofs.certificates import (
+    read_json,
+    theorem_a_certificate,
+    verify_theorem_a,
+    write_json,
+)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -10,8 +10,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from apo_sym.certificates import read_json, theorem_b_certificate, verify_theorem_b, write_json
-from apo_sym.enumeration import pair_witnesses
+from apo_sym.proofs.certificates import (
+    read_json,
+    theorem_b_certificate,
+    verify_theorem_b,
+    write_json,
+)
+from apo_sym.proofs.enumeration import pair_witnesses
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -10,7 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from apo_sym.certificates import (
+from apo_sym.proofs.certificates import (
     read_json,
     states_certificate,
     theorem_c_certificate,
@@ -18,7 +18,7 @@ from apo_sym.certificates import (
     verify_theorem_c,
     write_json,
 )
-from apo_sym.enumeration import pair_witnesses
+from apo_sym.proofs.enumeration import pair_witnesses
 
 
 def main(argv: list[str] | None = None) -> int:

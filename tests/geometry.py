@@ -1,4 +1,4 @@
-"""Exact vector helpers for building test configurations (independent of apo_sym.cone)."""
+"""Exact vector helpers for building test configurations (independent of apo_sym.core.cone)."""
 
 from __future__ import annotations
 

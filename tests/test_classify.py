@@ -8,16 +8,9 @@ import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
 
-from apo_sym import (
-    DEFAULT_TOL,
-    Classification,
-    Contact,
-    InexactInputError,
-    InvalidContactError,
-    State,
-    as_rational,
-    classify,
-)
+from apo_sym import Classification, Contact, InexactInputError, InvalidContactError, State, classify
+from apo_sym.core import DEFAULT_TOLERANCE
+from apo_sym.exact import as_rational
 
 from .geometry import move_contact
 from .strategies import any_configuration, configurations, rigid_motions
@@ -129,7 +122,7 @@ def test_adding_a_contact_never_enlarges_the_cone(contacts, extra):
 def test_floats_are_refused_by_the_exact_classifier():
     # Floats never enter exact arithmetic: they go to the numeric classifier, which says so.
     r = classify([((0, 0), (0, 1)), ((0.5, 0), (0, 1))])
-    assert r.name == "A1" and not r.exact and r.tol == DEFAULT_TOL
+    assert r.name == "A1" and not r.exact and r.tol == DEFAULT_TOLERANCE
     assert r.contacts[0].exact and not r.contacts[1].exact  # each contact as validated
     with pytest.raises(InexactInputError, match="float"):
         as_rational(0.5, "coordinate")

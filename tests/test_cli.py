@@ -1,7 +1,7 @@
 import subprocess
 import sys
 
-from apo_sym.cli import main
+from apo_sym.cli.main import main
 
 
 def test_states_prints_the_eighteen_states(capsys):

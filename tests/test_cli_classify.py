@@ -5,7 +5,7 @@ import re
 
 import pytest
 
-from apo_sym.cli import main
+from apo_sym.cli.main import main
 
 JSON_FILE = """{"configurations": [
  {"label": "table", "contacts": [{"point": [0, 0], "normal": [0, 1]},

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from apo_sym.cli import main
-from apo_sym.robot import parse_robotworld, program_from_json
+from apo_sym.cli.main import main
+from apo_sym.robot.program import parse_robotworld, program_from_json
 
 EXAMPLE = str(Path(__file__).resolve().parent.parent / "examples" / "three_part_assembly.yaml")
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from apo_sym.cli import main
+from apo_sym.cli.main import main
 
 
 def test_transitions_command_prints_and_exports(capsys, tmp_path):

@@ -4,7 +4,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from apo_sym import InexactInputError, InvalidInputError, polyhedral_cone, primitive, rank
+from apo_sym import InexactInputError, InvalidInputError, polyhedral_cone
+from apo_sym.core import primitive, rank
 
 from .geometry import dot
 from .strategies import vec3

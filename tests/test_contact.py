@@ -4,7 +4,8 @@ from fractions import Fraction
 import pytest
 import sympy as sp
 
-from apo_sym import Contact, InexactInputError, InvalidContactError, as_contacts
+from apo_sym import Contact, InexactInputError, InvalidContactError
+from apo_sym.core import as_contacts
 
 
 def test_exact_contact_keeps_fractions_and_row():

@@ -10,13 +10,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from apo_sym import (
+from apo_sym import STATE_TABLE, ApoSymError, State, classify, classify_batch
+from apo_sym.core import (
     SIGNATURES,
-    STATE_TABLE,
-    ApoSymError,
-    State,
-    classify,
-    classify_batch,
     decide_rows,
     integer_row_function,
     state_from_signature,

@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from apo_sym import STATE_TABLE, Contact, InvalidInputError, State, classify
-from apo_sym.enumeration import (
+from apo_sym.proofs.enumeration import (
     ConeType,
     PairInvariants,
     candidate_invariants,

@@ -9,10 +9,10 @@ from pathlib import Path
 import pytest
 
 from apo_sym import State, VerificationError
-from apo_sym.execution import check_plan, run_program
-from apo_sym.plan import build_program, plan_scene
-from apo_sym.robot import Program, Section, approachs, close, moves, open_, rotates
-from apo_sym.scenefile import load_scene_file
+from apo_sym.apo.execution import check_plan, run_program
+from apo_sym.apo.plan import build_program, plan_scene
+from apo_sym.apo.scenefile import load_scene_file
+from apo_sym.robot.program import Program, Section, approachs, close, moves, open_, rotates
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "three_part_assembly.yaml"
 

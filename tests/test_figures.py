@@ -7,16 +7,10 @@ from types import SimpleNamespace
 import matplotlib
 import pytest
 
-from apo_sym import (
-    STATE_TABLE,
-    Contact,
-    SceneFileError,
-    State,
-    VerificationError,
-    rational_str,
-)
-from apo_sym.cli import build_parser, main
-from apo_sym.figures import (
+from apo_sym import STATE_TABLE, Contact, SceneFileError, State, VerificationError
+from apo_sym.cli.main import build_parser, main
+from apo_sym.exact import rational_str
+from apo_sym.viz.figures import (
     figure23,
     load_states,
     load_transitions,

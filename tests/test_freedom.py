@@ -14,16 +14,18 @@ from apo_sym import (
     InexactInputError,
     InvalidContactError,
     InvalidInputError,
-    Sense,
     State,
     classify,
-    default_window,
     freedom_of,
-    region_polygon,
+)
+from apo_sym.core import (
+    Sense,
+    default_window,
     rotation_centre_halfplanes,
     rotation_centre_region,
     rotation_twist,
 )
+from apo_sym.viz import region_geometry, region_polygon
 
 from .geometry import cross2, dot, rational_rotation
 from .strategies import any_configuration, nonzero2, vec2
@@ -90,8 +92,8 @@ def test_single_contact_regions_are_the_two_half_planes():
     f = freedom_of([((0, 0), (0, 1))])
     assert f.ccw.contains((-5, 7)) and not f.ccw.contains((1, 0))
     assert f.cw.contains((5, -7)) and not f.cw.contains((-1, 0))
-    assert f.ccw.polygon().bounds == (-1.0, -1.0, 0.0, 1.0)
-    assert f.cw.polygon().bounds == (0.0, -1.0, 1.0, 1.0)
+    assert region_geometry(f.ccw).bounds == (-1.0, -1.0, 0.0, 1.0)
+    assert region_geometry(f.cw).bounds == (0.0, -1.0, 1.0, 1.0)
 
 
 # --- agreement with the cone and with finite motions ------------------------------------
@@ -139,7 +141,7 @@ def test_region_and_fan_laws(contacts, angle):
         # the float (shapely) clipping agrees with the exact region's area part
         approx = region_polygon(rotation_centre_halfplanes(floats, sense), f.window)
         if region.dim == 2:
-            diff = region.polygon().symmetric_difference(approx).area
+            diff = region_geometry(region).symmetric_difference(approx).area
             assert diff <= FLOAT_AREA_TOLERANCE * win_area
         else:
             assert approx.area <= FLOAT_AREA_TOLERANCE * win_area

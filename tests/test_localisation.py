@@ -10,8 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from apo_sym import InvalidGeometryError
-from apo_sym.localisation import (
+from apo_sym.apo.localisation import (
     LOCALISATION_TOLERANCE,
     POSE_DENOMINATOR,
     PointOnLine,
@@ -19,6 +18,7 @@ from apo_sym.localisation import (
     localise,
     rational_pose,
 )
+from apo_sym.errors import InvalidGeometryError
 
 SQUARE = [(0, 0), (1, 0), (1, 1), (0, 1)]
 FLOOR = ((-10.0, 0.0), (10.0, 0.0))

@@ -2,18 +2,22 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from apo_sym import InvalidInputError, State, classify, transition_graph
-from apo_sym.macros import (
+from apo_sym.geometry.simulate import Rotation, Translation, execute, move
+from apo_sym.transitions.macros import (
     RotationMacro,
     TranslationMacro,
     macro_for_edge,
     macro_table,
     procedure_graph,
 )
-from apo_sym.simulate import Rotation, Translation, execute, move
-from apo_sym.transition_page import DEFAULT_PAGE, PAPER_FIGURE_22, comparison_page
+from apo_sym.transitions.page import PAPER_FIGURE_22, comparison_page
+
+COMMITTED_PAGE = Path(__file__).resolve().parent.parent / "proofs" / "TRANSITIONS.md"
 
 
 @pytest.fixture(scope="module")
@@ -77,9 +81,8 @@ def test_macro_for_a_missing_edge():
 
 
 def test_comparison_page_is_current():
-    assert DEFAULT_PAGE.read_text(encoding="utf-8") == comparison_page(), (
-        "proofs/TRANSITIONS.md is stale: run "
-        "`python -c 'from apo_sym.transition_page import write_comparison_page as w; w()'`"
+    assert COMMITTED_PAGE.read_text(encoding="utf-8") == comparison_page(), (
+        "proofs/TRANSITIONS.md is stale: run `apo-sym prove --out proofs`"
     )
 
 

@@ -7,13 +7,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from apo_sym import (
-    DEFAULT_TOL,
+from apo_sym import InvalidContactError, InvalidInputError, classify, classify_batch
+from apo_sym.core import (
+    DEFAULT_TOLERANCE,
     STATE_CODES,
-    InvalidContactError,
-    InvalidInputError,
-    classify,
-    classify_batch,
     classify_batch_codes,
     decide_batch,
     decide_exactly,
@@ -117,7 +114,7 @@ def test_within_tolerance_of_a_degeneracy_is_degenerate(name):
             normals + rng.uniform(-1, 1, size=normals.shape) * size,
         )
 
-    assert (classify_batch(*shaken(DEFAULT_TOL * 1e-2)) == name).all()
+    assert (classify_batch(*shaken(DEFAULT_TOLERANCE * 1e-2)) == name).all()
     # Far outside the tolerance the same kind of perturbation breaks the degeneracy,
     # and the numeric state is the exact state of the perturbed floats.
     big = shaken(1e-3)

@@ -14,8 +14,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString, Polygon
 
-from apo_sym import Contact, InvalidGeometryError, State, plan
-from apo_sym.plan import (
+from apo_sym import Contact, State
+from apo_sym.apo import plan
+from apo_sym.apo.plan import (
     DEFAULT_APPROACH_DISTANCE,
     OBSERVATION_TOLERANCE,
     KeyFrame,
@@ -25,9 +26,10 @@ from apo_sym.plan import (
     recognise,
     table_fixtures,
 )
-from apo_sym.poses import rotate_about
-from apo_sym.scene import Part
-from apo_sym.scenefile import EXAMPLE_MINIMAL_SCENE, load_scene_file, scene_from_data
+from apo_sym.apo.scenefile import EXAMPLE_MINIMAL_SCENE, load_scene_file, scene_from_data
+from apo_sym.errors import InvalidGeometryError
+from apo_sym.geometry.poses import rotate_about
+from apo_sym.geometry.scene import Part
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "three_part_assembly.yaml"
 SPEC = load_scene_file(EXAMPLE)

@@ -10,7 +10,7 @@ from matplotlib.patches import Wedge
 from shapely.geometry import box
 
 from apo_sym import InvalidInputError, freedom_of
-from apo_sym.plot import (
+from apo_sym.viz.plot import (
     CCW_COLOUR,
     CW_COLOUR,
     R_EDGE_COLOUR,
@@ -141,7 +141,7 @@ def test_errors():
 
 
 def test_an_edge_is_bent_around_a_node_it_would_cross():
-    from apo_sym import plot
+    from apo_sym.viz import plot
 
     # a, m, z stacked in one column: the straight a -> z edge would run through m.
     g = nx.MultiDiGraph()

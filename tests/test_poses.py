@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from apo_sym import InvalidInputError
-from apo_sym.poses import (
+from apo_sym.geometry.poses import (
     ROTATION_ANGLE_TOLERANCE,
     compose,
     interpolate_rotation,

@@ -13,16 +13,16 @@ from pathlib import Path
 import pytest
 
 from apo_sym import STATE_TABLE, State, VerificationError, classify
-from apo_sym.certificates import (
+from apo_sym.cli import prove
+from apo_sym.cli.main import main
+from apo_sym.exact import parse_rational, rational_str
+from apo_sym.proofs.certificates import (
     CERTIFICATE_FILES,
     read_json,
     verify_certificates,
     verify_corroboration,
 )
-from apo_sym.cli import main
-from apo_sym.commands import prove
-from apo_sym.proof_report import render_report
-from apo_sym.rational import parse_rational, rational_str
+from apo_sym.proofs.report import render_report
 
 PROOFS = Path(__file__).resolve().parents[1] / "proofs"
 
@@ -224,7 +224,7 @@ def test_verification_rejects_a_malformed_structure(tampered):
 
 
 def test_failed_check_exits_non_zero(tmp_path, monkeypatch, capsys):
-    from apo_sym import certificates
+    from apo_sym.proofs import certificates
 
     real = certificates.states_certificate
 
@@ -272,8 +272,8 @@ def test_proof_script_runs_as_a_program(tmp_path):
 
 
 def test_certificates_refuse_a_search_that_found_no_witness():
-    from apo_sym.certificates import states_certificate, theorem_b_certificate
-    from apo_sym.enumeration import pair_witnesses
+    from apo_sym.proofs.certificates import states_certificate, theorem_b_certificate
+    from apo_sym.proofs.enumeration import pair_witnesses
 
     by_inv, by_state = pair_witnesses()
     del by_state[State.F]

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from apo_sym import InexactInputError, InvalidInputError, as_rational, parse_rational, rational_str
+from apo_sym import InexactInputError, InvalidInputError
+from apo_sym.exact import as_rational, parse_rational, rational_str
 
 
 @pytest.mark.parametrize(

@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from apo_sym import InvalidInputError
-from apo_sym.robot import (
+from apo_sym.robot.program import (
     EMITTERS,
     Command,
     Program,

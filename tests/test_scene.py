@@ -7,9 +7,10 @@ from fractions import Fraction
 
 import pytest
 
-from apo_sym import Contact, InexactInputError, InvalidGeometryError, classify
-from apo_sym.scene import (
-    CONTACT_DISTANCE_TOL,
+from apo_sym import Contact, InexactInputError, classify
+from apo_sym.errors import InvalidGeometryError
+from apo_sym.geometry.scene import (
+    CONTACT_DISTANCE_TOLERANCE,
     Part,
     Pose,
     Scene,
@@ -65,17 +66,17 @@ def test_orientation_is_normalised_and_exactness_tracked():
 
 
 def test_pose_exact_rotation_and_errors():
-    p = Pose.exact(1, 0, cos=(3, 5), sin=(4, 5))
+    p = Pose.from_cos_sin(1, 0, cos=(3, 5), sin=(4, 5))
     assert p.is_exact and p.apply((5, 0)) == (4, 4)
     assert math.isclose(p.theta, math.atan2(4, 3))
     with pytest.raises(InvalidGeometryError, match=r"cos² \+ sin² = 1"):
-        Pose.exact(0, 0, cos=1, sin=1)
+        Pose.from_cos_sin(0, 0, cos=1, sin=1)
     with pytest.raises(InvalidGeometryError, match="either theta or"):
         Pose(0, 0, 0.5, Fraction(3, 5), Fraction(4, 5))
     with pytest.raises(InvalidGeometryError, match="must be finite"):
         Pose(math.inf, 0)
     with pytest.raises(InexactInputError, match="must be exact"):
-        Pose.exact(0.5, 0)
+        Pose.from_cos_sin(0.5, 0)
     with pytest.raises(InvalidGeometryError, match="pose must be a Pose"):
         Part("p", [(0, 0), (1, 0), (0, 1)], pose=(0, 0, 0))
 
@@ -146,7 +147,7 @@ def test_normals_are_primitive_integer_directions():
 
 
 def test_contacts_are_invariant_under_an_exact_rigid_motion():
-    pose = Pose.exact(3, -2, cos=(3, 5), sin=(4, 5))
+    pose = Pose.from_cos_sin(3, -2, cos=(3, 5), sin=(4, 5))
     obj, env = square(0, 0, 1), Part("e", [(-3, -1), (3, -1), (3, 0), (-3, 0)])
     moved = Scene(obj.placed(pose), (env.placed(pose),))
     assert len(moved.contacts()) == 2
@@ -154,8 +155,8 @@ def test_contacts_are_invariant_under_an_exact_rigid_motion():
 
 
 def test_float_path_uses_the_distance_tolerance():
-    near = square(0, CONTACT_DISTANCE_TOL / 2, 1).placed(Pose(0.0, 0.0))
-    far = square(0, 0, 1).placed(Pose(0.0, 10 * CONTACT_DISTANCE_TOL))
+    near = square(0, CONTACT_DISTANCE_TOLERANCE / 2, 1).placed(Pose(0.0, 0.0))
+    far = square(0, 0, 1).placed(Pose(0.0, 10 * CONTACT_DISTANCE_TOLERANCE))
     contacts = Scene(near, (TABLE,)).contacts()
     assert len(contacts) == 2 and not contacts[0].exact
     assert math.isclose(math.hypot(*contacts[0].normal), 1)

@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from apo_sym import SceneFileError
-from apo_sym.scenefile import (
+from apo_sym.apo.scenefile import (
     EXAMPLE_MINIMAL_SCENE,
     load_scene_file,
     parse_scene_text,

@@ -9,7 +9,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from apo_sym import Contact
-from apo_sym import screw as S
+from apo_sym.core import screw as S
 
 from .strategies import nonzero2, rationals, vec2
 
@@ -136,6 +136,7 @@ def test_rows_predict_finite_rotations_of_a_resting_triangle(apex, base, tilt, c
 def test_rows_predict_finite_translations(p, n, v):
     normal = nonzero2(n.draw)
     value = Contact(p, normal).row[0] * v[0] + Contact(p, normal).row[1] * v[1]
-    moved = (float(p[0]) + 1e-3 * float(v[0]), float(p[1]) + 1e-3 * float(v[1]))
-    gap = float(normal[0]) * (moved[0] - float(p[0])) + float(normal[1]) * (moved[1] - float(p[1]))
+    step = Fraction(1, 1000)  # a finite translation, computed exactly
+    moved = (p[0] + step * v[0], p[1] + step * v[1])
+    gap = normal[0] * (moved[0] - p[0]) + normal[1] * (moved[1] - p[1])
     assert (gap > 0) == (value > 0) and (gap < 0) == (value < 0)

@@ -8,11 +8,12 @@ from fractions import Fraction
 
 import pytest
 
-from apo_sym import InvalidGeometryError, InvalidInputError, classify
-from apo_sym.scene import Part, Pose, Scene
-from apo_sym.simulate import (
-    PENETRATION_AREA_TOL,
-    SWEEP_CHORD_TOL,
+from apo_sym import InvalidInputError, classify
+from apo_sym.errors import InvalidGeometryError
+from apo_sym.geometry.scene import Part, Pose, Scene
+from apo_sym.geometry.simulate import (
+    PENETRATION_AREA_TOLERANCE,
+    SWEEP_CHORD_TOLERANCE,
     Rotation,
     Translation,
     execute,
@@ -42,7 +43,7 @@ def test_lifting_detaches_and_pressing_penetrates():
     up = execute(RESTING, Translation((0, Fraction(1, 10))))
     assert not up.penetrates and up.contacts == ()
     down = execute(RESTING, Translation((0, Fraction(-1, 100))))
-    assert down.penetrates and down.sweep_penetration > PENETRATION_AREA_TOL
+    assert down.penetrates and down.sweep_penetration > PENETRATION_AREA_TOLERANCE
 
 
 def test_translation_sweep_catches_passing_through_a_thin_wall():
@@ -59,10 +60,10 @@ def test_rotation_sweep_catches_an_obstacle_passed_on_the_way():
     scene = Scene(BLOCK, (TABLE, post))
     half_turn = Rotation((0, 0), Fraction(1000))  # almost π
     end = move(scene, half_turn)
-    assert penetration_area(end) > PENETRATION_AREA_TOL  # it ends inside the table
+    assert penetration_area(end) > PENETRATION_AREA_TOLERANCE  # it ends inside the table
     quarter = Rotation((0, 0), Fraction(1))  # 90° CCW: upright, left of the post
     assert execute(scene, quarter).penetrates
-    assert sweep_penetration_area(scene, quarter) > PENETRATION_AREA_TOL
+    assert sweep_penetration_area(scene, quarter) > PENETRATION_AREA_TOLERANCE
 
 
 def test_tipping_about_a_corner_keeps_one_contact():
@@ -101,7 +102,7 @@ def test_chord_tolerance_bounds_the_sample_spacing():
     # a rotation whose chord error at one sample would exceed the tolerance is sampled
     r = Rotation((0, 0), Fraction(1, 2))
     radius = math.hypot(2, 1)
-    assert radius * (1 - math.cos(r.angle / 2)) > SWEEP_CHORD_TOL
+    assert radius * (1 - math.cos(r.angle / 2)) > SWEEP_CHORD_TOLERANCE
     assert not execute(Scene(BLOCK.placed(Pose(0, 2)), (TABLE,)), r).penetrates
 
 

@@ -1,4 +1,5 @@
-from apo_sym import STATE_TABLE, State, state_from_face_dims
+from apo_sym import STATE_TABLE, State
+from apo_sym.core import state_from_face_dims
 
 
 def test_eighteen_states_with_distinct_face_pairs():

@@ -11,24 +11,26 @@ import numpy as np
 import pytest
 
 from apo_sym import (
-    MIN_CONTACTS,
     InvalidInputError,
     State,
     VerificationError,
     assembly_path,
     classify,
+    transition_graph,
+)
+from apo_sym.exact import parse_rational
+from apo_sym.geometry.simulate import penetration_area
+from apo_sym.transitions import (
+    MIN_CONTACTS,
     disassembly_path,
     merged_nodes,
     outcomes,
-    parse_rational,
     to_dot,
-    transition_graph,
     validate_graph,
     write_graphml,
     write_transitions_json,
 )
-from apo_sym.simulate import penetration_area
-from apo_sym.witness_scenes import (
+from apo_sym.transitions.witnesses import (
     WITNESS_SCENES,
     WitnessScene,
     place_scene,
@@ -141,7 +143,7 @@ def test_sampled_witnesses_give_the_same_edges():
 
 
 def test_rigid_motion_of_a_witness_keeps_its_outcomes():
-    from apo_sym.scene import Pose
+    from apo_sym.geometry.scene import Pose
 
     w = WITNESS_SCENES[State.D][0]
     pose = Pose(Fraction(3), Fraction(-1, 2), 0, Fraction(5, 13), Fraction(12, 13))
@@ -253,7 +255,7 @@ EPS = Fraction(1, 50)
 
 
 def _small_motion(twist):
-    from apo_sym.simulate import Rotation, Translation
+    from apo_sym.geometry.simulate import Rotation, Translation
 
     vx, vy, w = (Fraction(v) for v in twist)
     if w == 0:
@@ -263,7 +265,7 @@ def _small_motion(twist):
 
 @pytest.mark.parametrize("state", list(WITNESS_SCENES), ids=lambda s: s.value)
 def test_feasible_twists_do_not_penetrate_infeasible_ones_do(state):
-    from apo_sym.simulate import execute
+    from apo_sym.geometry.simulate import execute
 
     rng = np.random.default_rng(list(State).index(state))
     w = WITNESS_SCENES[state][0]
@@ -292,7 +294,7 @@ def test_feasible_twists_do_not_penetrate_infeasible_ones_do(state):
 
 
 def test_run_off_continues_through_an_edge_on_edge_hand_over():
-    from apo_sym.scene import Part, Scene
+    from apo_sym.geometry.scene import Part, Scene
 
     block = Part("block", [(0, 0), (2, 0), (2, 1), (0, 1)])
     table = Part("table", [(-1, -1), (3, -1), (3, 0), (-1, 0)])
@@ -308,8 +310,8 @@ def test_run_off_continues_through_an_edge_on_edge_hand_over():
 @pytest.mark.parametrize("state", list(WITNESS_SCENES), ids=lambda s: s.value)
 def test_second_order_rule_agrees_with_execution(state):
     """M3's exact second-order test predicts whether a rotation about a contact penetrates."""
-    from apo_sym.simulate import Rotation, execute
-    from apo_sym.transitions import ROTATION_HALF_TAN, _second_order_ok
+    from apo_sym.geometry.simulate import Rotation, execute
+    from apo_sym.transitions.graph import ROTATION_HALF_TAN, _second_order_ok
 
     checked = 0
     for w in WITNESS_SCENES[state]:

@@ -1,0 +1,842 @@
+"""Task recognition and task instantiation (paper sections 3.6, 4.2 and 4.3).
+
+**Recognition.**  Every key frame -- a part's storage pose on the parts table
+and each observed pose at the work table -- goes through the same steps
+(:func:`recognise`):
+
+1. *candidate contacts*: vertex-on-edge pairs (both ways; edge-on-edge shows as
+   the two ends of the shared segment) between the part and its environment
+   closer than :data:`OBSERVATION_TOLERANCE`;
+2. *fine localisation* (:func:`apo_sym.apo.localisation.localise`): the smallest
+   pose correction that makes those contacts exact, then the exact rational pose
+   (:func:`apo_sym.apo.localisation.rational_pose`);
+3. *contacts and state*: :func:`apo_sym.geometry.scene.detect_contacts` at the localised
+   pose confirms the contacts (their features), which are then rebuilt exactly
+   from the rational pose and classified exactly by :func:`apo_sym.classify`;
+   a localised pose that still overlaps the environment is refused.
+
+The task model of a part is its states and transitions: disassembly at the
+parts table from its storage state to S, the global S-to-S move, and assembly
+from S through the observed key-frame states to the final state.  Each
+transition is looked up in the transition graph (:mod:`apo_sym.transitions.graph`);
+when both a translation and a rotation can make it, the translation is taken
+unless two consecutive observations differ by a rotation.
+
+**Instantiation.**  Each transition becomes a numeric motion:
+a translation (direction, distance, start and end poses) or a rotation
+(centre, sense, angle, start and end poses).  A rotation's angle and centre
+come from the observations; a centre that the final contacts do not allow is
+replaced by the centre of the feasible rotation-centre area
+(:meth:`apo_sym.core.freedom.CentreRegion.centre`).  Translations follow the mean
+contact normal, the paper's "opposite to the normal of contact", with the
+observed distance.  :func:`build_program` turns the task model into a robot
+:class:`~apo_sym.robot.program.Program` with grasps, approaches and a collision-free
+global path (:func:`global_path`).
+
+All recognition happens in each table's own frame; robot-frame coordinates are
+the table origin plus table coordinates.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+
+import networkx as nx
+import numpy as np
+from shapely.geometry import LineString, Point, Polygon
+
+from apo_sym.apo.localisation import PointOnLine, RationalPose, localise, rational_pose
+from apo_sym.apo.scenefile import Grasp, PartSpec, SceneSpec, TableSpec
+from apo_sym.core.classification import classify
+from apo_sym.core.cone import primitive
+from apo_sym.core.contact import Contact
+from apo_sym.core.freedom import rotation_centre_region
+from apo_sym.core.states import State
+from apo_sym.errors import InvalidGeometryError, InvalidInputError
+from apo_sym.geometry.poses import (
+    PoseTuple,
+    apply_pose,
+    compose,
+    is_rotation,
+    rotate_about,
+    rotation_between,
+)
+from apo_sym.geometry.scene import DetectedContact, Part, Pose, detect_contacts
+from apo_sym.robot.program import Program, Section, approachs, close, moves, open_, rotates
+from apo_sym.transitions.graph import assembly_path, disassembly_path, transition_graph
+from apo_sym.transitions.macros import macro_for_edge
+
+__all__ = [
+    "DEFAULT_APPROACH_DISTANCE",
+    "DETACH_DISTANCE",
+    "GLOBAL_CLEARANCE",
+    "HOME",
+    "OBSERVATION_TOLERANCE",
+    "PENETRATION_DEPTH_TOLERANCE",
+    "GlobalMove",
+    "KeyFrame",
+    "PartTask",
+    "RotationMotion",
+    "Step",
+    "TaskModel",
+    "TranslationMotion",
+    "build_program",
+    "contact_candidates",
+    "global_path",
+    "grasp_reach",
+    "plan_scene",
+    "recognise",
+    "table_fixtures",
+    "task_model_to_json",
+    "transition_options",
+    "workspace_obstacles",
+]
+
+#: A vertex closer than this (inch) to an edge in an observed pose is a candidate contact.
+OBSERVATION_TOLERANCE = 0.02
+#: Penetration depth (inch) tolerated in a localised or executed scene: the area
+#: tolerance is this depth times the part's perimeter (a band of that depth).
+PENETRATION_DEPTH_TOLERANCE = 0.01
+#: How far (inch) a part is translated off its storage contacts at the parts table.
+DETACH_DISTANCE = Fraction(1, 2)
+#: Clearance (inch) kept between a carried part and a workspace obstacle.
+GLOBAL_CLEARANCE = 0.25
+#: Translation distance (inch) used when no observation gives one.
+DEFAULT_APPROACH_DISTANCE = Fraction(1, 2)
+
+
+# --- recognition -------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class KeyFrame:
+    """One recognised key frame of a part (in its table's frame).
+
+    Attributes
+    ----------
+    observed
+        The pose as observed, ``(x, y, theta)`` in radians.
+    localised
+        The fine-localised pose as floats of the exact ``pose``.
+    pose
+        The exact rational pose nearest ``localised``.
+    part
+        The part placed exactly at ``pose``.
+    features
+        The contacts found at ``localised`` with the features making them.
+    contacts
+        The same contacts rebuilt exactly from ``pose``.
+    state
+        The contact state of ``contacts``.
+    """
+
+    observed: PoseTuple
+    localised: PoseTuple
+    pose: RationalPose
+    part: Part
+    features: tuple[DetectedContact, ...]
+    contacts: tuple[Contact, ...]
+    state: State
+
+
+def _outward(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Unit outward normal of the edge ``a -> b`` of a counter-clockwise polygon."""
+    n = np.array([b[1] - a[1], a[0] - b[0]])
+    return n / np.linalg.norm(n)
+
+
+def _segment_distance(v: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    d = b - a
+    s = min(1.0, max(0.0, float((v - a) @ d / (d @ d))))
+    return float(np.linalg.norm(v - (a + s * d)))
+
+
+def _touching(verts: np.ndarray, edges_of: np.ndarray, tol: float) -> list[tuple[int, int]]:
+    """(vertex, edge) pairs: a vertex of ``verts`` near an edge of ``edges_of`` (both CCW),
+    with the vertex's two edges on the outer side of that edge's line (within ``tol``)."""
+    out = []
+    n, m = len(verts), len(edges_of)
+    for j in range(m):
+        a, b = edges_of[j], edges_of[(j + 1) % m]
+        normal = _outward(a, b)
+        for i, v in enumerate(verts):
+            if _segment_distance(v, a, b) > tol:
+                continue
+            if all(normal @ (verts[k % n] - v) >= -tol for k in (i - 1, i + 1)):
+                out.append((i, j))
+    return out
+
+
+def contact_candidates(
+    part: Part, pose: PoseTuple, environment: Sequence[Part], tolerance: float
+) -> list[PointOnLine]:
+    """Contact equations for a rough pose: vertex-on-edge pairs closer than ``tolerance``."""
+    body = np.array([(float(x), float(y)) for x, y in part.vertices])
+    world = apply_pose(pose, body)
+    out = []
+    for env in environment:
+        ew = np.array([(float(x), float(y)) for x, y in env.world])
+        for i, j in _touching(world, ew, tolerance):
+            edge = (tuple(ew[j]), tuple(ew[(j + 1) % len(ew)]))
+            out.append(PointOnLine(True, tuple(body[i]), edge))
+        for i, j in _touching(ew, world, tolerance):
+            edge = (tuple(body[j]), tuple(body[(j + 1) % len(body)]))
+            out.append(PointOnLine(False, tuple(ew[i]), edge))
+    return out
+
+
+def _exact_contact(d: DetectedContact, obj: Part, env: dict[str, Part]) -> Contact:
+    """The contact of feature pair ``d`` computed exactly from exact parts."""
+    vertex_body = obj if d.vertex_owner == "object" else env[d.vertex_part]
+    edge_body = env[d.edge_part] if d.vertex_owner == "object" else obj
+    pts = edge_body.world
+    a, b = pts[d.edge_index], pts[(d.edge_index + 1) % len(pts)]
+    outward = (b[1] - a[1], a[0] - b[0])
+    normal = outward if d.vertex_owner == "object" else (-outward[0], -outward[1])
+    return Contact(vertex_body.world[d.vertex_index], primitive(normal))
+
+
+def _perimeter(part: Part) -> float:
+    return part.shape.length
+
+
+def recognise(
+    part: Part, observed: PoseTuple, environment: Sequence[Part], *, where: str = "pose"
+) -> KeyFrame:
+    """Recognise one key frame: candidate contacts, fine localisation, exact contact state.
+
+    Parameters
+    ----------
+    part
+        The manipulated part (its polygon; its own pose is ignored).
+    observed
+        The observed pose ``(x, y, theta)``, radians, in the table frame.
+    environment
+        Exact environment parts in the same frame.
+    where
+        A name for the key frame, used in error messages.
+
+    Raises
+    ------
+    InvalidGeometryError
+        The contacts cannot be made exact near the observed pose, the localised
+        part overlaps the environment, or an environment part is not exact.
+
+    Examples
+    --------
+    A unit square seen 0.006 inch above a table and tilted 0.1 degree rests on it:
+
+    >>> table = Part("table", [(-5, -1), (5, -1), (5, 0), (-5, 0)])
+    >>> square = Part("square", [(0, 0), (1, 0), (1, 1), (0, 1)])
+    >>> frame = recognise(square, (0.25, 0.006, math.radians(0.1)), [table])
+    >>> frame.state.value, frame.pose.y, frame.pose.sin, len(frame.contacts)
+    ('A1', Fraction(0, 1), Fraction(0, 1), 2)
+    """
+    inexact = [e.name for e in environment if not e.exact]
+    if inexact:
+        raise InvalidGeometryError(
+            f"{where}: environment parts must be exact (rational vertices and poses); "
+            f"{', '.join(inexact)} are not"
+        )
+    candidates = contact_candidates(part, observed, environment, OBSERVATION_TOLERANCE)
+    localised = localise(
+        observed,
+        candidates,
+        [(float(x), float(y)) for x, y in part.vertices],
+        max_correction=2 * OBSERVATION_TOLERANCE,
+    )
+    floating = part.placed(Pose(*localised))
+    allowed = PENETRATION_DEPTH_TOLERANCE * _perimeter(floating)
+    for env in environment:
+        overlap = floating.shape.intersection(env.shape).area
+        if overlap > allowed:
+            raise InvalidGeometryError(
+                f"{where}: {part.name} overlaps {env.name} (overlap area {overlap:.4g} inch², "
+                f"more than a {PENETRATION_DEPTH_TOLERANCE} inch deep band allows)"
+            )
+    exact_pose = rational_pose(localised)
+    exact = part.placed(
+        Pose.from_cos_sin(exact_pose.x, exact_pose.y, cos=exact_pose.cos, sin=exact_pose.sin)
+    )
+    features = detect_contacts(floating, environment)
+    by_name = {e.name: e for e in environment}
+    contacts = tuple(_exact_contact(d, exact, by_name) for d in features)
+    state = classify(contacts).state if contacts else State.S
+    return KeyFrame(observed, exact_pose.as_floats(), exact_pose, exact, features, contacts, state)
+
+
+# --- task model ----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class TranslationMotion:
+    """A pure translation of the part from ``start`` to ``end`` (robot frame, radians)."""
+
+    direction: tuple[float, float]
+    distance: float
+    start: PoseTuple
+    end: PoseTuple
+
+
+@dataclass(frozen=True)
+class RotationMotion:
+    """A pure rotation of the part about ``centre`` by ``angle`` (radians, CCW positive).
+
+    ``centre_source`` says where the centre came from: ``"observed"`` (two
+    consecutive observations) or ``"feasible-area centre"``.
+    """
+
+    centre: tuple[float, float]
+    angle: float
+    start: PoseTuple
+    end: PoseTuple
+    centre_source: str
+
+    @property
+    def sense(self) -> str:
+        """``"CCW"`` or ``"CW"``."""
+        return "CCW" if self.angle > 0 else "CW"
+
+
+@dataclass(frozen=True)
+class GlobalMove:
+    """The S-to-S move between the tables: tool waypoints at the safe height."""
+
+    start: PoseTuple
+    end: PoseTuple
+    waypoints: tuple[tuple[float, float], ...]
+
+
+Motion = TranslationMotion | RotationMotion | GlobalMove
+
+
+@dataclass(frozen=True)
+class Step:
+    """One transition of a part's task model.
+
+    Attributes
+    ----------
+    stage
+        ``"disassembly"`` (parts table), ``"global"`` or ``"assembly"`` (work table).
+    source, target
+        The contact states before and after.
+    label
+        The transition's macro label in the procedure graph (``"move"`` for the global move).
+    macro
+        The macro's name, e.g. ``"translate to detach"``.
+    motion
+        The instantiated motion with its numbers (robot frame).
+    """
+
+    stage: str
+    source: State
+    target: State
+    label: str
+    macro: str
+    motion: Motion
+
+
+@dataclass(frozen=True)
+class PartTask:
+    """The task model of one part: its key frames, grasp and transitions."""
+
+    part: PartSpec
+    grasp: Grasp
+    storage: KeyFrame
+    frames: tuple[KeyFrame, ...]
+    steps: tuple[Step, ...]
+
+    @property
+    def final(self) -> KeyFrame:
+        """The recognised final key frame."""
+        return self.frames[-1]
+
+
+@dataclass(frozen=True)
+class TaskModel:
+    """The task model of a whole scene: one :class:`PartTask` per part, in assembly order."""
+
+    scene: SceneSpec
+    tasks: tuple[PartTask, ...]
+
+
+def _to_robot(pose: PoseTuple, table: TableSpec) -> PoseTuple:
+    return (pose[0] + float(table.origin[0]), pose[1] + float(table.origin[1]), pose[2])
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+def _detach_direction(frame: KeyFrame, where: str) -> np.ndarray:
+    """The mean unit contact normal, if it strictly detaches every contact."""
+    normals = [_unit(np.array([float(c.normal[0]), float(c.normal[1])])) for c in frame.contacts]
+    d = _unit(np.sum(normals, axis=0)) if np.linalg.norm(np.sum(normals, axis=0)) > 0 else None
+    if d is None or min(float(n @ d) for n in normals) <= 0:
+        raise InvalidGeometryError(
+            f"{where}: no translation along the contact normals detaches the part from state "
+            f"{frame.state.value}; an intermediate observation must show the motion"
+        )
+    return d
+
+
+def _translation(frame_from: KeyFrame | None, frame_to: KeyFrame, where: str) -> TranslationMotion:
+    """Translate to touch into ``frame_to`` (the paper's "opposite to the contact normal")."""
+    end = frame_to.localised
+    d = _detach_direction(frame_to, where)
+    distance = float(DEFAULT_APPROACH_DISTANCE)
+    if frame_from is not None:
+        observed = float((np.array(frame_from.localised[:2]) - np.array(end[:2])) @ d)
+        distance = observed if observed > 0 else distance
+    start = (end[0] + distance * d[0], end[1] + distance * d[1], end[2])
+    return TranslationMotion((0.0 - d[0], 0.0 - d[1]), distance, start, end)
+
+
+def _rotation(frame_from: KeyFrame, frame_to: KeyFrame, where: str) -> RotationMotion:
+    """Rotate into ``frame_to``: angle from the observations, centre observed if feasible."""
+    end = frame_to.localised
+    centre, angle = rotation_between(frame_from.localised, end)
+    # Undoing the rotation from the final contacts must be feasible.
+    sense = "cw" if angle > 0 else "ccw"
+    region = rotation_centre_region(frame_to.contacts, sense)
+    source = "observed"
+    if region.is_empty:
+        raise InvalidGeometryError(
+            f"{where}: the observations show a {'CCW' if angle > 0 else 'CW'} rotation into "
+            f"state {frame_to.state.value}, but no such rotation is feasible there"
+        )
+    if not region.contains((Fraction(centre[0]), Fraction(centre[1]))):
+        c = region.centre()
+        centre, source = (float(c[0]), float(c[1])), "feasible-area centre"
+    start = rotate_about(end, centre, -angle)
+    return RotationMotion(centre, angle, start, end, source)
+
+
+# --- grasps and the global path ------------------------------------------------------------
+
+
+def _grasp_clear(grasp: Grasp, part: Part, environment: Sequence[Part], radius: float) -> bool:
+    """Does the fingers' footprint around ``grasp`` (part placed) stay off the environment?"""
+    x, y = (float(v) for v in part.pose.apply((grasp.x, grasp.y)))
+    footprint = Point(x, y).buffer(radius).difference(part.shape)
+    allowed = PENETRATION_DEPTH_TOLERANCE * 2 * math.pi * radius
+    return all(footprint.intersection(e.shape).area <= allowed for e in environment)
+
+
+def _choose_grasp(
+    spec: PartSpec, placements: Sequence[tuple[Part, Sequence[Part]]], radius: float
+) -> Grasp:
+    for grasp in spec.grasps:
+        if all(_grasp_clear(grasp, p, env, radius) for p, env in placements):
+            return grasp
+    raise InvalidGeometryError(
+        f"part {spec.name!r}: every grasp point's finger footprint (radius {radius} inch) "
+        f"touches another object at the parts table or the work table"
+    )
+
+
+def global_path(
+    start: Sequence[float],
+    goal: Sequence[float],
+    obstacles: Sequence[Polygon],
+    radius: float,
+) -> tuple[tuple[float, float], ...]:
+    """A short collision-free path for a disk of ``radius`` from ``start`` to ``goal``.
+
+    The obstacles are grown by ``radius + GLOBAL_CLEARANCE``; the path is the
+    shortest one through the grown obstacles' corners (a visibility graph,
+    searched with networkx) and keeps at least ``radius + GLOBAL_CLEARANCE / 2``
+    from every obstacle.  Returns the waypoints after ``start``, ending at ``goal``.
+
+    Raises
+    ------
+    InvalidGeometryError
+        ``start`` or ``goal`` is too close to an obstacle, or no path exists.
+
+    Examples
+    --------
+    >>> wall = Polygon([(4, -1), (6, -1), (6, 1), (4, 1)])
+    >>> [tuple(round(c, 2) for c in p) for p in global_path((0, 0), (10, 0), [wall], 0.5)]
+    [(3.25, -1.75), (6.75, -1.75), (10.0, 0.0)]
+    """
+    grow = radius + GLOBAL_CLEARANCE
+    nodes_from = [o.buffer(grow, join_style="mitre") for o in obstacles]
+    keep_out = [o.buffer(radius + GLOBAL_CLEARANCE / 2, join_style="mitre") for o in obstacles]
+    a, b = (float(start[0]), float(start[1])), (float(goal[0]), float(goal[1]))
+    for name, p in (("start", a), ("goal", b)):
+        if any(k.contains(Point(p)) for k in keep_out):
+            raise InvalidGeometryError(
+                f"global path: the {name} {p} is within {grow} inch of a workspace obstacle"
+            )
+    corners = [tuple(c) for g in nodes_from for c in g.exterior.coords[:-1]]
+    nodes = [a, b, *(c for c in corners if not any(k.contains(Point(c)) for k in keep_out))]
+    graph = nx.Graph()
+    graph.add_nodes_from(nodes)
+    for i, p in enumerate(nodes):
+        for q in nodes[i + 1 :]:
+            segment = LineString([p, q])
+            if not any(segment.intersects(k) for k in keep_out):
+                graph.add_edge(p, q, weight=math.dist(p, q))
+    try:
+        path = nx.shortest_path(graph, a, b, weight="weight")
+    except nx.NetworkXNoPath:
+        raise InvalidGeometryError(
+            f"global path: no collision-free path from {a} to {b} around the obstacles"
+        ) from None
+    return tuple((float(x), float(y)) for x, y in path[1:])
+
+
+def grasp_reach(part: PartSpec, grasp: Grasp) -> float:
+    """Largest distance (inch) from the grasp point to the part's vertices."""
+    return max(
+        math.dist((float(grasp.x), float(grasp.y)), (float(x), float(y))) for x, y in part.polygon
+    )
+
+
+def workspace_obstacles(spec: SceneSpec) -> list[Polygon]:
+    """The workspace obstacles as shapely polygons (robot frame)."""
+    return [Polygon([(float(x), float(y)) for x, y in o.polygon]) for o in spec.obstacles]
+
+
+# --- planning ------------------------------------------------------------------------------
+
+
+def table_fixtures(table: TableSpec) -> list[Part]:
+    """The fixtures of a table as exact parts in the table's frame."""
+    return [Part(f.name, f.polygon) for f in table.fixtures]
+
+
+def transition_options(source: State, target: State) -> list[tuple[str, str, str]]:
+    """The assembly-direction edges ``source -> target`` of the transition graph.
+
+    Returns ``(label, macro name, motion)`` triples, translation first, the name
+    taken from the edge's motion macro (:func:`apo_sym.transitions.macros.macro_for_edge`), e.g.
+    ``[("T4", "translate to touch", "T")]`` for S -> A1.
+    """
+    graph = transition_graph()
+    out = []
+    for m in ("T", "R"):
+        if graph.has_edge(source, target, m):
+            macro = macro_for_edge(graph, source, target, m)
+            out.append((macro.label, macro.description.split(", ", 1)[-1], m))
+    return out
+
+
+def _edge(source: State, target: State, rotation: bool, where: str) -> tuple[str, str, bool]:
+    """``(label, macro name, is_rotation)`` of the assembly-direction edge ``source -> target``.
+
+    A translation is used unless ``rotation`` (the observations show a rotation);
+    if only the other kind of edge exists, that one is used.
+    """
+    options = transition_options(source, target)
+    wanted = "R" if rotation else "T"
+    for motion in (wanted, "T" if rotation else "R"):
+        for label, macro, kind in options:
+            if kind == motion:
+                return label, macro, kind == "R"
+    try:
+        chain = assembly_path(transition_graph(), source, target)
+        how = "goes through " + " -> ".join([source.value, *(e.target.value for e in chain)])
+    except InvalidInputError:
+        how = "does not exist"
+    raise InvalidGeometryError(
+        f"{where}: the transition graph has no edge {source.value} -> {target.value} (the "
+        f"path {how}); observe the intermediate key frames"
+    )
+
+
+def _recognise_frames(
+    part: Part, poses: Sequence, environment: Sequence[Part], where: str
+) -> tuple[KeyFrame, ...]:
+    return tuple(
+        recognise(part, pose.as_floats(), environment, where=f"{where}.frames[{j}]")
+        for j, pose in enumerate(poses)
+    )
+
+
+def _assembly_steps(frames: Sequence[KeyFrame], table: TableSpec, where: str) -> tuple[Step, ...]:
+    steps = []
+    previous: KeyFrame | None = None
+    state = State.S
+    for frame in frames:
+        if frame.state is state:
+            previous = frame
+            continue
+        rotated = previous is not None and is_rotation(previous.localised, frame.localised)
+        label, macro, use_rotation = _edge(state, frame.state, rotated, where)
+        if use_rotation:
+            if previous is None:
+                raise InvalidGeometryError(
+                    f"{where}: reaching {frame.state.value} needs a rotation whose angle only an "
+                    "intermediate observation can give"
+                )
+            motion: Motion = _rotation(previous, frame, where)
+        elif previous is None or previous.state is State.S:
+            motion = _translation(previous, frame, where)
+        else:
+            motion = _slide(previous, frame)
+        steps.append(Step("assembly", state, frame.state, label, macro, _motion_to(motion, table)))
+        previous, state = frame, frame.state
+    return tuple(steps)
+
+
+def _slide(frame_from: KeyFrame, frame_to: KeyFrame) -> TranslationMotion:
+    """A translation between two contact states, along the observed displacement."""
+    end = frame_to.localised
+    start = (frame_from.localised[0], frame_from.localised[1], end[2])
+    delta = np.array(end[:2]) - np.array(start[:2])
+    distance = float(np.linalg.norm(delta))
+    direction = tuple(float(v) for v in delta / distance) if distance > 0 else (0.0, 0.0)
+    return TranslationMotion(direction, distance, start, end)  # type: ignore[arg-type]
+
+
+def _motion_to(motion: Motion, table: TableSpec) -> Motion:
+    """The motion in the robot frame."""
+    ox, oy = float(table.origin[0]), float(table.origin[1])
+    if isinstance(motion, TranslationMotion):
+        return TranslationMotion(
+            motion.direction,
+            motion.distance,
+            _to_robot(motion.start, table),
+            _to_robot(motion.end, table),
+        )
+    if isinstance(motion, RotationMotion):
+        return RotationMotion(
+            (motion.centre[0] + ox, motion.centre[1] + oy),
+            motion.angle,
+            _to_robot(motion.start, table),
+            _to_robot(motion.end, table),
+            motion.centre_source,
+        )
+    return motion
+
+
+def _disassembly_steps(storage: KeyFrame, table: TableSpec, where: str) -> tuple[Step, ...]:
+    """Translate to detach from the storage state, the reverse of the graph's path to it."""
+    if storage.state is State.S:
+        return ()
+    chain = disassembly_path(transition_graph(), storage.state, State.S)
+    if len(chain) != 1 or chain[0].motion != "T":
+        steps = ", ".join(f"{e.source.value}->{e.target.value} {e.macro}" for e in chain)
+        raise InvalidGeometryError(
+            f"{where}: taking the part out of its storage state {storage.state.value} needs "
+            f"{steps}; only a single translation can be planned without observations"
+        )
+    d = _detach_direction(storage, where)
+    distance = float(DETACH_DISTANCE)
+    start = storage.localised
+    end = (start[0] + distance * d[0], start[1] + distance * d[1], start[2])
+    motion = _motion_to(TranslationMotion((float(d[0]), float(d[1])), distance, start, end), table)
+    name = next(n for _, n, m in transition_options(State.S, storage.state) if m == "T")
+    return (
+        Step("disassembly", storage.state, State.S, chain[0].macro, _reverse_name(name), motion),
+    )
+
+
+def _reverse_name(macro: str) -> str:
+    """The disassembly name of an assembly macro ("translate to touch" -> "... to detach")."""
+    return macro.replace("to touch", "to detach")
+
+
+def plan_scene(spec: SceneSpec) -> TaskModel:
+    """Recognise and instantiate the task of every observed part, in assembly order.
+
+    Raises
+    ------
+    InvalidGeometryError
+        An observation is inconsistent (overlaps, contacts that cannot be made
+        exact), a final pose touches nothing, or a transition cannot be instantiated.
+    """
+    parts_env = table_fixtures(spec.parts_table)
+    work_env = table_fixtures(spec.work_table)
+    index = {p.name: i for i, p in enumerate(spec.parts)}
+    shapes = {p.name: Part(p.name, p.polygon) for p in spec.parts}
+    stored = {
+        p.name: recognise(
+            shapes[p.name],
+            p.storage.as_floats(),
+            parts_env,
+            where=f"parts[{index[p.name]}].storage",
+        ).part
+        for p in spec.parts
+    }
+    observed = [o.part for o in spec.observations]
+    robot_radius = float(spec.robot.gripper_radius)
+    tasks = []
+    for i, obs in enumerate(spec.observations):
+        where = f"observations[{i}]"
+        pspec, shape = spec.part(obs.part), shapes[obs.part]
+        still_stored = [stored[n] for n in stored if n not in observed[: i + 1]]
+        storage_env = parts_env + still_stored
+        storage = recognise(
+            shape,
+            pspec.storage.as_floats(),
+            storage_env,
+            where=f"parts[{index[obs.part]}].storage",
+        )
+        frames = _recognise_frames(shape, obs.frames, work_env, where)
+        if frames[-1].state is State.S:
+            raise InvalidGeometryError(
+                f"{where}: the final pose of {obs.part} touches nothing (no vertex within "
+                f"{OBSERVATION_TOLERANCE} inch of an edge); a final key frame must show the "
+                "part in contact with the assembly"
+            )
+        assembly = _assembly_steps(frames, spec.work_table, where)
+        disassembly = _disassembly_steps(storage, spec.parts_table, where)
+        first = (
+            assembly[0].motion.start
+            if assembly
+            else _to_robot(frames[-1].localised, spec.work_table)
+        )
+        last = (
+            disassembly[-1].motion.end
+            if disassembly
+            else _to_robot(storage.localised, spec.parts_table)
+        )
+        grasp = _choose_grasp(
+            pspec,
+            [(storage.part, storage_env), (frames[-1].part, work_env)],
+            robot_radius,
+        )
+        tool_start = compose(last, (float(grasp.x), float(grasp.y), 0.0))
+        tool_goal = compose(first, (float(grasp.x), float(grasp.y), 0.0))
+        reach = grasp_reach(pspec, grasp)
+        waypoints = global_path(tool_start[:2], tool_goal[:2], workspace_obstacles(spec), reach)
+        move = Step(
+            "global", State.S, State.S, "move", "global move", GlobalMove(last, first, waypoints)
+        )
+        tasks.append(PartTask(pspec, grasp, storage, frames, (*disassembly, move, *assembly)))
+        work_env = [*work_env, frames[-1].part]
+    return TaskModel(spec, tuple(tasks))
+
+
+# --- programs ------------------------------------------------------------------------------
+
+#: Where the tool starts and ends (robot frame, at the safe height, angle 0).
+HOME = (0.0, 0.0)
+
+
+def _tool(pose: PoseTuple, grasp: Grasp) -> tuple[float, float, float]:
+    """Tool point and angle (degrees) holding ``grasp`` of a part at ``pose``."""
+    x, y, theta = compose(pose, (float(grasp.x), float(grasp.y), math.radians(grasp.angle)))
+    return x, y, math.degrees(theta)
+
+
+def build_program(model: TaskModel) -> Program:
+    """The robot program of a task model: per part, disassembly, global move and assembly.
+
+    The arm starts at :data:`HOME` with the gripper open; free moves at the safe
+    height go around workspace obstacles (:func:`global_path`).
+    """
+    spec = model.scene
+    arm, safe, low = spec.robot.arm, float(spec.robot.safe_height), float(spec.robot.grasp_height)
+    obstacles = workspace_obstacles(spec)
+    here = HOME
+    sections = []
+    for task in model.tasks:
+        g = task.grasp
+        pick = _tool(_to_robot(task.storage.localised, spec.parts_table), g)
+        cmds = [open_(arm)]
+        path = global_path(here, pick[:2], obstacles, float(spec.robot.gripper_radius))
+        cmds += [moves(arm, x, y, safe) for x, y in path]
+        cmds += [
+            rotates(arm, pick[0], pick[1], safe, pick[2]),
+            approachs(arm, *pick[:2], low, pick[2]),
+        ]
+        cmds.append(close(arm))
+        tool = pick
+        for step in task.steps:
+            if step.stage == "global":
+                cmds.append(approachs(arm, tool[0], tool[1], safe, tool[2]))
+                sections.append(
+                    Section("Disassembly at the parts table", task.part.name, tuple(cmds))
+                )
+                start = _tool(step.motion.end, g)
+                cmds = [moves(arm, x, y, safe) for x, y in step.motion.waypoints]
+                cmds.append(rotates(arm, start[0], start[1], safe, start[2]))
+                sections.append(
+                    Section("Global motion to the work table", task.part.name, tuple(cmds))
+                )
+                cmds = [approachs(arm, start[0], start[1], low, start[2])]
+                tool = start
+                continue
+            tool = _tool(step.motion.end, g)
+            if isinstance(step.motion, RotationMotion):
+                cmds.append(rotates(arm, tool[0], tool[1], low, tool[2]))
+            elif step.stage == "assembly":
+                cmds.append(approachs(arm, tool[0], tool[1], low, tool[2]))
+            else:
+                cmds.append(moves(arm, tool[0], tool[1], low))
+        cmds += [open_(arm), approachs(arm, tool[0], tool[1], safe, tool[2])]
+        sections.append(Section("Assembly at the work table", task.part.name, tuple(cmds)))
+        here = tool[:2]
+    return Program(arm, tuple(sections))
+
+
+# --- JSON ----------------------------------------------------------------------------------
+
+
+def _pose_json(pose: PoseTuple) -> dict[str, float]:
+    return {
+        "x": round(pose[0], 6),
+        "y": round(pose[1], 6),
+        "theta": round(math.degrees(pose[2]), 6),
+    }
+
+
+def _motion_json(motion: Motion) -> dict[str, object]:
+    out: dict[str, object] = {"start": _pose_json(motion.start), "end": _pose_json(motion.end)}
+    if isinstance(motion, TranslationMotion):
+        out |= {
+            "kind": "translation",
+            "direction": [round(v, 6) for v in motion.direction],
+            "distance": round(motion.distance, 6),
+        }
+    elif isinstance(motion, RotationMotion):
+        out |= {
+            "kind": "rotation",
+            "sense": motion.sense,
+            "centre": [round(v, 6) for v in motion.centre],
+            "angle": round(math.degrees(motion.angle), 6),
+            "centre_source": motion.centre_source,
+        }
+    else:
+        out |= {"kind": "global", "waypoints": [[round(v, 6) for v in p] for p in motion.waypoints]}
+    return out
+
+
+def task_model_to_json(model: TaskModel) -> list[dict[str, object]]:
+    """The task model as plain JSON data: per part its states and transitions.
+
+    Poses are robot-frame inches and degrees, rounded to 1e-6.
+    """
+    out = []
+    for task in model.tasks:
+        out.append(
+            {
+                "part": task.part.name,
+                "grasp": {
+                    "x": float(task.grasp.x),
+                    "y": float(task.grasp.y),
+                    "angle": float(task.grasp.angle),
+                },
+                "storage_state": task.storage.state.value,
+                "observed_states": [f.state.value for f in task.frames],
+                "final_state": task.final.state.value,
+                "transitions": [
+                    {
+                        "stage": s.stage,
+                        "from": s.source.value,
+                        "to": s.target.value,
+                        "label": s.label,
+                        "macro": s.macro,
+                        "motion": _motion_json(s.motion),
+                    }
+                    for s in task.steps
+                ],
+            }
+        )
+    return out

@@ -1,0 +1,172 @@
+"""``apo-sym prove --out DIR [--quick]``: regenerate and re-verify the proof certificates.
+
+The work is an ordered list of :class:`Step` in :data:`STEPS`; each step gets the
+shared :class:`ProveContext` and returns a one-line summary.  Another step is
+added with one line, e.g. ``Step("transitions", lambda ctx: write(ctx.out_dir))``
+inserted before the ``REPORT.md`` step.  Verification re-reads the files from
+disk; a failed check raises :class:`~apo_sym.errors.VerificationError` and the
+command exits with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+
+@dataclass
+class ProveContext:
+    """What the steps share: the output directory, the mode, and computed results."""
+
+    out_dir: Path
+    quick: bool
+    results: dict[str, Any] = field(default_factory=dict)
+
+    def progress(self, label: str) -> Callable[[int, int], None]:
+        """A ``progress(done, total)`` callback printing to stderr."""
+
+        def report(done: int, total: int) -> None:
+            end = "\n" if done == total else ""
+            print(f"\r  {label}: {done}/{total}", end=end, file=sys.stderr, flush=True)
+
+        return report
+
+
+@dataclass(frozen=True)
+class Step:
+    """One named step of ``apo-sym prove``."""
+
+    title: str
+    run: Callable[[ProveContext], str | None]
+
+
+def _witnesses(ctx: ProveContext) -> Any:
+    from apo_sym.proofs.enumeration import pair_witnesses
+
+    if "witnesses" not in ctx.results:
+        ctx.results["witnesses"] = pair_witnesses()
+    return ctx.results["witnesses"]
+
+
+def _theorem_a(ctx: ProveContext) -> str:
+    from apo_sym.proofs.certificates import theorem_a_certificate, write_json
+
+    cert = theorem_a_certificate()
+    write_json(ctx.out_dir / "theorem_a.json", cert)
+    return f"{cert['counts']['2']} in R^2, {cert['counts']['3']} in R^3"
+
+
+def _theorem_b(ctx: ProveContext) -> str:
+    from apo_sym.proofs.certificates import theorem_b_certificate, write_json
+
+    cert = theorem_b_certificate(*_witnesses(ctx))
+    write_json(ctx.out_dir / "theorem_b.json", cert)
+    c = cert["counts"]
+    return (
+        f"{c['candidates']} candidates, {c['impossible']} impossible, "
+        f"{c['realisable']} realisable, "
+        f"{c['contact at infinity']} at infinity, {c['contact states']} contact states"
+    )
+
+
+def _theorem_c(ctx: ProveContext) -> str:
+    from apo_sym.proofs.certificates import theorem_c_certificate, write_json
+
+    cert = theorem_c_certificate(_witnesses(ctx)[1])
+    write_json(ctx.out_dir / "theorem_c.json", cert)
+    return " ".join(f"{e['name']}:{e['lower_bound']}" for e in cert["states"])
+
+
+def _states(ctx: ProveContext) -> str:
+    from apo_sym.proofs.certificates import states_certificate, write_json
+
+    cert = states_certificate(_witnesses(ctx)[1])
+    write_json(ctx.out_dir / "states.json", cert)
+    return f"{len(cert)} states with minimum-contact witnesses"
+
+
+#: Size of the row sets the full run's census examines (83,681 row sets).
+CENSUS_MAX_ROWS = 5
+
+
+def _census(ctx: ProveContext) -> str:
+    from apo_sym.proofs.certificates import corroboration_certificate, write_json
+    from apo_sym.proofs.enumeration import census
+
+    path = ctx.out_dir / "corroboration.json"
+    if ctx.quick:
+        path.unlink(missing_ok=True)  # a stale census must not pass for this run's
+        return "skipped (quick mode)"
+    result = census(CENSUS_MAX_ROWS, ctx.progress("census"))
+    write_json(path, corroboration_certificate(result))
+    return f"{result.configurations} row sets of at most {CENSUS_MAX_ROWS} rows classified"
+
+
+def _report(ctx: ProveContext) -> str:
+    from apo_sym.proofs.certificates import read_json
+    from apo_sym.proofs.report import render_report
+
+    d = ctx.out_dir
+    census = read_json(d / "corroboration.json") if (d / "corroboration.json").exists() else None
+    text = render_report(
+        read_json(d / "theorem_a.json"),
+        read_json(d / "theorem_b.json"),
+        read_json(d / "theorem_c.json"),
+        census,
+    )
+    (d / "REPORT.md").write_text(text, encoding="utf-8")
+    return f"REPORT.md ({len(text.splitlines())} lines)"
+
+
+def _verify(ctx: ProveContext) -> str:
+    from apo_sym.proofs.certificates import verify_certificates
+
+    return "; ".join(verify_certificates(ctx.out_dir))
+
+
+def _transitions(ctx: ProveContext) -> str:
+    from apo_sym.transitions.graph import transition_graph, write_transitions_json
+    from apo_sym.transitions.page import comparison_page
+
+    graph = transition_graph()
+    write_transitions_json(ctx.out_dir, graph)  # validates every edge by execution first
+    (ctx.out_dir / "TRANSITIONS.md").write_text(comparison_page(graph), encoding="utf-8")
+    return f"{graph.number_of_edges()} edges executed on their witnesses; TRANSITIONS.md"
+
+
+#: The steps of ``apo-sym prove``, in order.
+STEPS: list[Step] = [
+    Step("theorem A: cone types", _theorem_a),
+    Step("theorem B: cone/plane pairs", _theorem_b),
+    Step("theorem C: minimum contacts", _theorem_c),
+    Step("states.json", _states),
+    Step("corroboration census", _census),
+    Step("transitions.json", _transitions),
+    Step("report", _report),
+    Step("verify", _verify),
+]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("prove", help="regenerate and verify the proof certificates and report")
+    p.add_argument("--out", required=True, type=Path, help="directory for certificates and report")
+    p.add_argument("--quick", action="store_true", help="skip the corroboration census")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    out_dir: Path = args.out
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ctx = ProveContext(out_dir, args.quick)
+    for step in STEPS:
+        start = time.perf_counter()
+        summary = step.run(ctx)
+        took = time.perf_counter() - start
+        print(f"{step.title}: {summary or 'done'} ({took:.1f} s)")
+    print(f"all certificates in {out_dir} verified")
+    return 0

@@ -1,0 +1,284 @@
+"""The contact state as a function of the signs of a few minors: the compiled decision.
+
+This module turns the cone analysis of :mod:`apo_sym.core.classification` into a fixed,
+loop-free decision procedure.  It is exact here (Python integers); the numeric
+classifier (:mod:`apo_sym.core.numeric`) runs the *same* procedure on floats, with a
+tolerance deciding when a minor counts as zero.
+
+Derivation
+----------
+Let the contact rows be ``r_1 … r_m`` in twist space ``R³`` and ``n_i`` their
+first two entries (the normals).  ``A* = {x : r_i · x ≥ 0}`` is the dual of the
+cone ``K = cone(r_1 … r_m)``, and ``A* ∩ T`` is, in the coordinates ``(vx, vy)``
+of ``T = {ω = 0}``, the dual of the plane cone ``N = cone(n_1 … n_m)``.
+
+1. *Faces of a dual cone.*  For a cone ``K`` in ``Rᵈ`` the lineality space of
+   ``K*`` is ``K^⊥`` (dimension ``d − rank K``) and the linear hull of ``K*`` is
+   ``(lin K)^⊥`` (dimension ``d − dim lin K``), where ``lin K = K ∩ −K``.  By
+   Tucker–Goldman ``K*`` has faces of every dimension in between.  Hence
+
+   * faces of ``A*``:      ``3 − R … 3 − L`` with ``R = rank(r)``, ``L = dim lin K``;
+   * faces of ``A* ∩ T``:  ``2 − P … 2 − Λ`` with ``P = rank(n)``, ``Λ = dim lin N``.
+
+   The state is a function of the **signature** ``(R, L, P, Λ)``
+   (:data:`SIGNATURES`, derived from :data:`~apo_sym.core.states.STATE_TABLE`).
+
+2. *Lineality by positive circuits.*  ``r_i ∈ lin K`` iff ``−r_i ∈ K`` iff some
+   non-negative dependence ``Σ λ_j r_j = 0`` has ``λ_i > 0`` (Farkas).  By the
+   conformal decomposition of a non-negative kernel vector, ``i`` then lies in a
+   **positive circuit**: a minimal set ``C`` of rows with ``Σ_{j∈C} λ_j r_j = 0``,
+   all ``λ_j > 0`` (Carathéodory: ``|C| ≤ dim + 1``).  So ``lin K`` is spanned by
+   the union ``Z`` of the positive circuits, and ``L = rank(Z)``.  The rows in
+   ``Z`` are exactly the implicit equalities of ``A*``: the contacts every
+   feasible motion keeps closed (:attr:`Decision.maintained`).
+
+3. *Positive circuits as signs of minors.*  In ``R³`` (``×`` the cross product,
+   ``D_ijk = det(r_i, r_j, r_k)``, ``X_ij = r_i × r_j``):
+
+   * ``{i, j}``: ``X_ij = 0`` and ``r_i · r_j < 0`` (opposite rows);
+   * ``{i, j, k}``: ``D_ijk = 0``, no ``X`` of the three pairs is zero, and the
+     cyclic crosses ``X_ij, X_jk, X_ki`` point the same way (pairwise positive
+     dot products): ``0`` is then inside the triangle of the three rows in
+     their plane (Cramer's rule in the plane);
+   * ``{i, j, k, l}`` (``i<j<k<l``): ``D_jkl, −D_ikl, D_ijl, −D_ijk`` are non-zero
+     and of one sign (Cramer's rule for ``r_i = −Σ λ r``).
+
+   In the plane of normals the same with ``c_ij = n_i × n_j`` (the third entry
+   of ``X_ij``): ``{i, j}`` when ``c_ij = 0`` and ``n_i · n_j < 0``; ``{i, j, k}``
+   when ``c_ij, c_jk, c_ki`` are non-zero and of one sign.
+
+4. *Ranks by minors.*  ``R = 3`` iff some ``D ≠ 0``, else ``2`` iff some ``X ≠ 0``,
+   else ``1`` iff there is a row.  ``L`` is the rank of the rows in ``Z`` computed
+   the same way (a 4-circuit gives ``3`` and a 3-circuit ``≥ 2`` at once).  ``P``
+   and ``Λ`` likewise with ``c_ij``.
+
+Scaling a row by a positive number and applying an invertible linear map to
+twist space change no sign that matters here, so integer rows (denominators
+cleared row by row, see :func:`integer_row_function`) decide exactly.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from functools import cache
+from itertools import combinations
+
+import sympy as sp
+
+from apo_sym.core.states import STATE_TABLE, State, StateInfo
+from apo_sym.errors import ApoSymError
+
+__all__ = [
+    "SIGNATURES",
+    "Decision",
+    "Signature",
+    "decide_rows",
+    "integer_row_function",
+    "signature_of",
+    "state_from_signature",
+]
+
+#: ``(R, L, P, Λ)``: rank of the rows, dimension of ``lin cone(rows)``, rank of the
+#: normals, dimension of ``lin cone(normals)``.
+Signature = tuple[int, int, int, int]
+
+
+def signature_of(info: StateInfo) -> Signature:
+    """The signature a state's row of Table 1 forces (step 1 of the derivation).
+
+    >>> signature_of(State.A1.info)
+    (2, 0, 1, 0)
+    """
+    return (
+        info.rank,
+        3 - max(info.astar_face_dims),
+        2 - min(info.t_face_dims),
+        2 - max(info.t_face_dims),
+    )
+
+
+#: Signature -> state, for the 18 states; every other signature is unrealisable.
+SIGNATURES: dict[Signature, State] = {signature_of(i): s for s, i in STATE_TABLE.items()}
+
+
+def state_from_signature(signature: Signature) -> State:
+    """The state with this signature.
+
+    >>> state_from_signature((3, 0, 2, 0))
+    <State.B1: 'B1'>
+    """
+    try:
+        return SIGNATURES[tuple(signature)]
+    except KeyError:
+        raise ApoSymError(f"signature {tuple(signature)} belongs to no contact state") from None
+
+
+@dataclass(frozen=True)
+class Decision:
+    """Outcome of :func:`decide_rows`: the signature and the circuit supports.
+
+    Attributes
+    ----------
+    signature
+        ``(R, L, P, Λ)``.
+    maintained
+        Rows in a positive circuit of the rows (implicit equalities of ``A*``).
+    maintained_by_translations
+        Rows whose normal is in a positive circuit of the normals (implicit
+        equalities of ``A* ∩ T``).
+    """
+
+    signature: Signature
+    maintained: tuple[int, ...]
+    maintained_by_translations: tuple[int, ...]
+
+    @property
+    def state(self) -> State:
+        """The contact state."""
+        return state_from_signature(self.signature)
+
+
+@cache
+def integer_row_function() -> Callable:
+    """Compile the contact row with cleared denominators from the screw derivation.
+
+    Returns ``f(p1, e1, p2, e2, n1, d1, n2, d2)`` giving the list of integers proportional (by
+    the positive factor ``e1 e2 d1 d2``) to the row of the contact
+    ``p = (p1/e1, p2/e2)``, ``n = (n1/d1, n2/d2)``.
+
+    >>> integer_row_function()(1, 2, 0, 1, 0, 1, 3, 1)   # p = (1/2, 0), n = (0, 3)
+    [0, 6, 3]
+    """
+    from apo_sym.core.screw import NX, NY, PX, PY, contact_row_expr
+
+    syms = sp.symbols("p1 e1 p2 e2 n1 d1 n2 d2", integer=True)
+    p1, e1, p2, e2, n1, d1, n2, d2 = syms
+    scale = e1 * e2 * d1 * d2
+    subs = {PX: p1 / e1, PY: p2 / e2, NX: n1 / d1, NY: n2 / d2}
+    row = [sp.expand(sp.cancel(entry.subs(subs) * scale)) for entry in contact_row_expr()]
+    assert all(entry.is_polynomial(*syms) for entry in row)
+    return sp.lambdify(syms, row, modules=[{}])
+
+
+@cache
+def _subsets(m: int) -> tuple[list, list, list, dict, dict]:
+    """Index tables of the pairs, triples and quadruples of ``m`` rows.
+
+    A triple ``(i, j, k)`` carries the numbers of its pairs ``ij, jk, ik``; a
+    quadruple carries the numbers of its 3-subsets ``jkh, ikh, ijh, ijk``.  Then
+    the maps from a pair and from a triple to its number.
+    """
+    pairs = list(combinations(range(m), 2))
+    triples = list(combinations(range(m), 3))
+    pair_no = {p: n for n, p in enumerate(pairs)}
+    triple_no = {t: n for n, t in enumerate(triples)}
+    triple_rows = [
+        (t, pair_no[t[0], t[1]], pair_no[t[1], t[2]], pair_no[t[0], t[2]]) for t in triples
+    ]
+    quads = [
+        (q, *(triple_no[q[:s] + q[s + 1 :]] for s in range(4))) for q in combinations(range(m), 4)
+    ]
+    return pairs, triple_rows, quads, pair_no, triple_no
+
+
+def _rank3(members: list[int], det: list[int], triple_no: dict) -> bool:
+    """Do three of *members* have a non-zero determinant?"""
+    return any(det[triple_no[t]] for t in combinations(members, 3))
+
+
+def _rank2(members: list[int], independent: Sequence, pair_no: dict) -> bool:
+    """Are two of *members* independent (``independent`` is truthy per pair)?"""
+    return any(independent[pair_no[p]] for p in combinations(members, 2))
+
+
+def _dot(a: Sequence[int], b: Sequence[int]) -> int:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
+    """Decide the signature of exact contact rows by the signs of their minors.
+
+    Parameters
+    ----------
+    rows
+        Rows ``(nx, ny, c)`` with int (or Fraction) entries and non-zero normal
+        part; positive multiples of the contact rows give the same decision.
+
+    Examples
+    --------
+    Resting on two vertices of a table (A1), then pushed down by a third
+    contact from above on the same vertical line as the first (C2):
+
+    >>> d = decide_rows([(0, 1, 0), (0, 1, 3)])
+    >>> d.state, d.signature, d.maintained
+    (<State.A1: 'A1'>, (2, 0, 1, 0), ())
+    >>> d = decide_rows([(0, 1, 0), (0, 1, 3), (0, -1, 0)])
+    >>> d.state, d.maintained, d.maintained_by_translations
+    (<State.C2: 'C2'>, (0, 2), (0, 1, 2))
+    """
+    m = len(rows)
+    pairs, triples, quads, pair_no, triple_no = _subsets(m)
+    cross: list[tuple[int, int, int]] = []
+    nsign: list[int] = []  # sign of n_i × n_j, per pair
+    parallel: list[bool] = []  # X_ij = 0, per pair
+    circ: set[int] = set()  # union of positive circuits of the rows
+    circ_n: set[int] = set()  # ... of the normals
+    for p in pairs:
+        a0, a1, a2 = rows[p[0]]
+        b0, b1, b2 = rows[p[1]]
+        x = (a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0)
+        cross.append(x)
+        nsign.append((x[2] > 0) - (x[2] < 0))
+        zero = False
+        if x[2] == 0:
+            ndot = a0 * b0 + a1 * b1
+            if ndot < 0:
+                circ_n.update(p)
+            if x[0] == 0 and x[1] == 0:
+                zero = True
+                if ndot + a2 * b2 < 0:
+                    circ.update(p)
+        parallel.append(zero)
+    det: list[int] = []  # sign of D_ijk, per triple
+    big = False  # some 3-circuit: L >= 2
+    big_n = False  # some 3-circuit of the normals: Λ = 2
+    for t, ij, jk, ik in triples:
+        xjk = cross[jk]
+        r = rows[t[0]]
+        d = r[0] * xjk[0] + r[1] * xjk[1] + r[2] * xjk[2]
+        det.append((d > 0) - (d < 0))
+        if (
+            d == 0
+            and not (parallel[ij] or parallel[jk] or parallel[ik])
+            and _dot(cross[ij], xjk) > 0
+            and _dot(xjk, cross[ik]) < 0
+            and _dot(cross[ik], cross[ij]) < 0
+        ):
+            circ.update(t)
+            big = True
+        s = nsign[ij]
+        if s and s == nsign[jk] == -nsign[ik]:
+            circ_n.update(t)
+            big_n = True
+    rank = 3 if any(det) else 2 if not all(parallel) else min(m, 1)
+    full = False  # some 4-circuit: L = 3
+    if rank == 3:
+        for q, jkh, ikh, ijh, ijk in quads:
+            s = det[jkh]
+            if s and s == -det[ikh] == det[ijh] == -det[ijk]:
+                circ.update(q)
+                full = True
+    keep, keep_n = sorted(circ), sorted(circ_n)
+    if full or (len(keep) >= 3 and _rank3(keep, det, triple_no)):
+        lin = 3
+    elif big or (len(keep) >= 2 and _rank2(keep, [not z for z in parallel], pair_no)):
+        lin = 2
+    else:
+        lin = min(len(keep), 1)
+    rank_n = 2 if any(nsign) else min(m, 1)
+    if big_n or (len(keep_n) >= 2 and _rank2(keep_n, nsign, pair_no)):
+        lin_n = 2
+    else:
+        lin_n = min(len(keep_n), 1)
+    return Decision((rank, lin, rank_n, lin_n), tuple(keep), tuple(keep_n))

@@ -1,0 +1,398 @@
+"""The compiled floating-point classifier: many configurations at once, with tolerances.
+
+:func:`classify_batch` runs the decision procedure of :mod:`apo_sym.core.decision`
+(the state as a function of the signs of minors of the contact rows and normals)
+on float arrays, vectorised over configurations: every minor of every
+configuration of a block is one NumPy operation, and there is no Python loop per
+configuration.
+
+Scale-aware tolerance
+---------------------
+Before any minor is taken, each configuration is brought to a standard scale by
+changes that leave its state unchanged exactly:
+
+* every normal is divided by its length (a positive multiple of a row has the
+  same half-space);
+* the points are moved so that their centroid is the origin and divided by
+  ``ρ``, the largest distance of a contact point from that centroid (``ρ = 1``
+  when all points coincide).  Moving the origin and rescaling lengths are
+  invertible linear maps of twist space that keep ``T = {ω = 0}``.
+
+The rows ``(n̂x, n̂y, q × n̂)`` then have length between 1 and √2, so the minors
+are dimensionless: ``|X_ij|`` is the sine of the angle between two rows,
+``|D_ijk|`` the volume they span, ``|n̂_i × n̂_j|`` the sine between two normals.
+A minor whose magnitude is at most ``tol`` (``|X_ij|``, ``|D_ijk|`` and
+``|n̂_i × n̂_j|`` alike) is taken as zero.  Zero minors are the degeneracies
+(parallel, coplanar, concurrent, opposed contacts), so a configuration within
+``tol`` of a degenerate one is classified as the degenerate state.  The
+remaining tests (signs of dot products of rows or of crosses whose factors are
+already non-zero) are bounded away from zero and need no tolerance.
+
+Undecided patterns
+------------------
+Each test uses the tolerance on its own, so near two degeneracies at once the
+tolerant signs can form a pattern that no configuration has (for example rows
+that count as coplanar while their normals count as independent but not as
+positively spanning).  Such a configuration is decided exactly from its floats'
+binary values instead (a Python loop over those configurations only).  On the
+agreement samples of ``benchmarks/agreement.py`` this happened to none of them
+at the default tolerance; on random Gaussian data with ``tol = 0.05`` it
+happens to about 1 in 600 configurations of 3 contacts.
+
+For exact input use :func:`apo_sym.classify`, which runs the same procedure on
+integers and never rounds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from itertools import combinations
+from typing import Any
+
+import numpy as np
+
+from apo_sym.core.decision import SIGNATURES, Decision, decide_rows, integer_row_function
+from apo_sym.core.states import State
+from apo_sym.errors import InvalidContactError, InvalidInputError
+
+__all__ = [
+    "CHUNK_SIZE",
+    "DEFAULT_TOLERANCE",
+    "STATE_CODES",
+    "BatchDecision",
+    "check_tol",
+    "classify_batch",
+    "classify_batch_codes",
+    "decide_batch",
+    "decide_exactly",
+]
+
+#: Default tolerance on the normalised minors (dimensionless, see the module text).
+DEFAULT_TOLERANCE: float = 1e-9
+
+#: Configurations per block: the work arrays of one block stay in the CPU cache.
+CHUNK_SIZE: int = 4096
+
+#: Integer code -> state; the codes returned by :func:`classify_batch_codes`.
+STATE_CODES: tuple[State, ...] = tuple(State)
+
+_NAMES = np.array([s.value for s in STATE_CODES])
+_UNDECIDED = -1
+
+
+def _code_table() -> np.ndarray:
+    table = np.full((4, 4, 3, 3), _UNDECIDED, dtype=np.int8)
+    for signature, state in SIGNATURES.items():
+        table[signature] = STATE_CODES.index(state)
+    return table
+
+
+_CODE_TABLE = _code_table()
+
+
+@dataclass(frozen=True)
+class BatchDecision:
+    """Result of :func:`decide_batch` for ``N`` configurations of ``m`` contact slots.
+
+    Attributes
+    ----------
+    codes
+        ``(N,)`` int8 state codes (indices into :data:`STATE_CODES`).
+    maintained
+        ``(N, m)`` bool: contact kept closed by every feasible motion.
+    maintained_by_translations
+        ``(N, m)`` bool: contact kept closed by every feasible translation.
+    exactly_decided
+        Indices of the configurations whose tolerant signs fit no state and which
+        were therefore decided exactly (see "Undecided patterns").
+    """
+
+    codes: np.ndarray
+    maintained: np.ndarray
+    maintained_by_translations: np.ndarray
+    exactly_decided: np.ndarray
+
+    @property
+    def names(self) -> np.ndarray:
+        """``(N,)`` state names."""
+        return _NAMES[self.codes]
+
+
+def classify_batch(points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE) -> np.ndarray:
+    """Classify ``N`` float configurations of up to ``m`` contacts each.
+
+    Parameters
+    ----------
+    points, normals
+        Arrays of shape ``(N, m, 2)``.  Contact ``j`` of configuration ``k`` is the
+        point ``points[k, j]`` with normal ``normals[k, j]`` (pointing into the
+        manipulated object, any non-zero length).  A contact whose point and normal
+        are all NaN is absent, so configurations with fewer contacts share a batch.
+    tol
+        Tolerance on the normalised minors (see the module docstring).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(N,)`` array of state names such as ``"A1"``.
+
+    Raises
+    ------
+    InvalidInputError
+        For arrays of the wrong shape or type, or a negative tolerance.
+    InvalidContactError
+        For inf, NaN in only part of a contact, or a zero normal.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> nan = np.nan
+    >>> points = np.array([[[0, 0], [3, 0]], [[0, 0], [nan, nan]]])
+    >>> normals = np.array([[[0, 1], [0, 1]], [[0, 1], [nan, nan]]])
+    >>> classify_batch(points, normals)
+    array(['A1', 'A'], dtype='<U2')
+    >>> classify_batch(points + [[[0, 0], [0, 1e-12]]], normals)   # within tol: still A1
+    array(['A1', 'A'], dtype='<U2')
+    """
+    return _NAMES[classify_batch_codes(points, normals, tol=tol)]
+
+
+def classify_batch_codes(
+    points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE
+) -> np.ndarray:
+    """Like :func:`classify_batch`, returning int8 codes into :data:`STATE_CODES`.
+
+    >>> import numpy as np
+    >>> codes = classify_batch_codes(np.zeros((1, 1, 2)), np.array([[[0.0, 2.0]]]))
+    >>> STATE_CODES[codes[0]]
+    <State.A: 'A'>
+    """
+    return decide_batch(points, normals, tol=tol, with_maintained=False).codes
+
+
+def decide_batch(
+    points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE, with_maintained: bool = True
+) -> BatchDecision:
+    """The state codes and the maintained contacts of a batch (see :func:`classify_batch`).
+
+    With ``with_maintained=False`` the two masks are empty ``(N, 0)`` arrays.
+
+    >>> import numpy as np
+    >>> d = decide_batch(np.zeros((1, 2, 2)), np.array([[[0.0, 1.0], [0.0, -1.0]]]))
+    >>> d.names, d.maintained
+    (array(['C'], dtype='<U2'), array([[ True,  True]]))
+    """
+    p, n, present = _validate(points, normals)
+    tol = check_tol(tol)
+    count, m = present.shape
+    codes = np.empty(count, dtype=np.int8)
+    width = m if with_maintained else 0
+    keep = np.zeros((count, width), dtype=bool)
+    keep_t = np.zeros((count, width), dtype=bool)
+    for start in range(0, count, CHUNK_SIZE):
+        block = slice(start, min(start + CHUNK_SIZE, count))
+        codes[block], z, zn = _decide_block(p[block], n[block], present[block], tol)
+        if with_maintained:
+            keep[block], keep_t[block] = z, zn
+    undecided = np.flatnonzero(codes == _UNDECIDED)
+    for k in undecided:  # rare: see "Undecided patterns"
+        decision = decide_exactly(p[k][present[k]], n[k][present[k]])
+        codes[k] = STATE_CODES.index(decision.state)
+        if with_maintained:
+            slots = np.flatnonzero(present[k])
+            keep[k], keep_t[k] = False, False
+            keep[k, slots[list(decision.maintained)]] = True
+            keep_t[k, slots[list(decision.maintained_by_translations)]] = True
+    return BatchDecision(codes, keep, keep_t, undecided)
+
+
+def decide_exactly(points: Any, normals: Any) -> Decision:
+    """The exact decision of one float configuration, at the floats' exact binary values.
+
+    The reference the numeric classifier is checked against (``Fraction(x)`` of a
+    float is exact).  ``points`` and ``normals`` have shape ``(m, 2)``.
+
+    >>> decide_exactly([[0.0, 0.0], [0.1, 0.0]], [[0.0, 1.0], [0.0, 1.0]]).state
+    <State.A1: 'A1'>
+    """
+    points = np.asarray(points, dtype=float)
+    normals = np.asarray(normals, dtype=float)
+    row = integer_row_function()
+    rows = []
+    for (px, py), (nx, ny) in zip(points.tolist(), normals.tolist(), strict=True):
+        parts = (x.as_integer_ratio() for x in (px, py, nx, ny))
+        rows.append(row(*(v for pair in parts for v in pair)))
+    return decide_rows(rows)
+
+
+def check_tol(tol: Any) -> float:
+    """Validate a tolerance: a finite number in ``[0, 1)``.
+
+    >>> check_tol(1e-6)
+    1e-06
+    """
+    try:
+        value = float(tol)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"tol must be a number, got {tol!r}") from None
+    if not (np.isfinite(value) and 0 <= value < 1):
+        raise InvalidInputError(f"tol must be finite and in [0, 1), got {tol!r}")
+    return value
+
+
+def _as_float_array(values: Any, what: str) -> np.ndarray:
+    try:
+        array = np.asarray(values)
+    except ValueError as exc:  # ragged nested sequences
+        raise InvalidInputError(f"{what} must be an array of shape (N, m, 2): {exc}") from None
+    if array.dtype.kind not in "fiu":
+        raise InvalidInputError(
+            f"{what} must be a real float array of shape (N, m, 2), got dtype {array.dtype}"
+        )
+    if array.ndim != 3 or array.shape[2] != 2:
+        raise InvalidInputError(f"{what} must have shape (N, m, 2), got {array.shape}")
+    return array.astype(np.float64, copy=False)
+
+
+def _validate(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    p = _as_float_array(points, "points")
+    n = _as_float_array(normals, "normals")
+    if p.shape != n.shape:
+        raise InvalidInputError(
+            f"points and normals must have the same shape, got {p.shape} and {n.shape}"
+        )
+    total = p[..., 0] + p[..., 1] + n[..., 0] + n[..., 1]
+    zero = (n[..., 0] == 0) & (n[..., 1] == 0)
+    if np.isfinite(total).all():  # fast path: every contact present and finite
+        present = np.ones(total.shape, dtype=bool)
+    else:
+        nan = np.isnan(p).sum(axis=2) + np.isnan(n).sum(axis=2)
+        present = nan == 0
+        partial = (nan > 0) & (nan < 4)
+        if partial.any():
+            k, j = np.argwhere(partial)[0]
+            raise InvalidContactError(
+                f"configuration {k} contact {j}: NaN in only some of its coordinates; an "
+                "absent contact has NaN in all of point and normal"
+            )
+        infinite = np.isinf(p).any(axis=2) | np.isinf(n).any(axis=2)
+        if infinite.any():
+            k, j = np.argwhere(infinite)[0]
+            raise InvalidContactError(f"configuration {k} contact {j}: coordinates must be finite")
+    zero &= present
+    if zero.any():
+        k, j = np.argwhere(zero)[0]
+        raise InvalidContactError(f"configuration {k} contact {j}: normal must be non-zero")
+    return p, n, present
+
+
+@cache
+def _index_plan(m: int) -> dict[str, Any]:
+    """Index arrays of the pairs, triples and quadruples of ``m`` contacts."""
+    pairs = list(combinations(range(m), 2))
+    triples = list(combinations(range(m), 3))
+    quads = list(combinations(range(m), 4))
+    pair_at = {p: k for k, p in enumerate(pairs)}
+    triple_at = {t: k for k, t in enumerate(triples)}
+
+    def cols(items: list[tuple[int, ...]], i: int) -> np.ndarray:
+        return np.array([k for k, t in enumerate(items) if i in t], dtype=np.intp)
+
+    def arr(values: list[int]) -> np.ndarray:
+        return np.array(values, dtype=np.intp)
+
+    return {
+        "pi": arr([i for i, _ in pairs]),
+        "pj": arr([j for _, j in pairs]),
+        "ti": arr([t[0] for t in triples]),
+        "tj": arr([t[1] for t in triples]),
+        "tk": arr([t[2] for t in triples]),
+        "ij": arr([pair_at[i, j] for i, j, _ in triples]),
+        "jk": arr([pair_at[j, k] for _, j, k in triples]),
+        "ik": arr([pair_at[i, k] for i, _, k in triples]),
+        # the four 3-subsets of i<j<k<l in the order jkl, ikl, ijl, ijk
+        "q": [arr([triple_at[tuple(x for x in q if x != q[s])] for q in quads]) for s in range(4)],
+        "members": [(cols(pairs, i), cols(triples, i), cols(quads, i)) for i in range(m)],
+    }
+
+
+def _rows(p: np.ndarray, n: np.ndarray, present: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Normalised rows ``(a, b, c)``, each of shape ``(m, size)``; absent contacts are zero.
+
+    The contact axis comes first so that every per-contact or per-subset quantity is
+    a contiguous vector and reductions over subsets are element-wise operations.
+    """
+    from apo_sym.core.screw import contact_row_function
+
+    px, py = np.ascontiguousarray(p.transpose(2, 1, 0))
+    nx, ny = np.ascontiguousarray(n.transpose(2, 1, 0))
+    here = np.ascontiguousarray(present.T)
+    if not here.all():  # absent contacts: zero rows, left out of the centroid and the scale
+        for v in (px, py, nx, ny):
+            v[~here] = 0.0
+        nx[~here] = 1.0
+    length = np.sqrt(nx * nx + ny * ny)
+    if not np.isfinite(length).all():  # squares overflowed: take the slow, safe route
+        length = np.hypot(nx, ny)
+    nx, ny = nx / length, ny / length
+    nx[~here] = 0.0
+    count = np.maximum(here.sum(axis=0), 1)
+    qx = (px - px.sum(axis=0) / count) * here
+    qy = (py - py.sum(axis=0) / count) * here
+    rho = np.sqrt((qx * qx + qy * qy).max(axis=0, initial=0.0))
+    rho[rho == 0] = 1.0
+    a, b, c = contact_row_function("numpy")(qx / rho, qy / rho, nx, ny)
+    return a, b, c
+
+
+def _decide_block(
+    p: np.ndarray, n: np.ndarray, present: np.ndarray, tol: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    m = present.shape[1]
+    plan = _index_plan(m)
+    a, b, c = _rows(p, n, present)
+    pi, pj = plan["pi"], plan["pj"]
+    ai, bi, ci, aj, bj, cj = a[pi], b[pi], c[pi], a[pj], b[pj], c[pj]
+    x0, x1, x2 = bi * cj - ci * bj, ci * aj - ai * cj, ai * bj - bi * aj
+    ndot = ai * aj + bi * bj
+    indep = x0 * x0 + x1 * x1 + x2 * x2 > tol * tol  # the two rows are not parallel
+    circ2 = ~indep & (ndot + ci * cj < 0)
+    circ2_n = (np.abs(x2) <= tol) & (ndot < 0)
+    nsign = (x2 > tol).view(np.int8) - (x2 < -tol).view(np.int8)
+
+    ti, ij, jk, ik = plan["ti"], plan["ij"], plan["jk"], plan["ik"]
+    det = a[ti] * x0[jk] + b[ti] * x1[jk] + c[ti] * x2[jk]
+    flat = np.abs(det) <= tol
+
+    def xdot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return x0[u] * x0[v] + x1[u] * x1[v] + x2[u] * x2[v]
+
+    circ3 = flat & indep[ij] & indep[jk] & indep[ik]
+    circ3 &= (xdot(ij, jk) > 0) & (xdot(jk, ik) < 0) & (xdot(ik, ij) < 0)
+    s_ij = nsign[ij]
+    circ3_n = (s_ij != 0) & (s_ij == nsign[jk]) & (s_ij == -nsign[ik])
+
+    dsign = (det > tol).view(np.int8) - (det < -tol).view(np.int8)
+    q_jkl, q_ikl, q_ijl, q_ijk = (dsign[q] for q in plan["q"])
+    circ4 = (q_jkl != 0) & (q_jkl == -q_ikl) & (q_jkl == q_ijl) & (q_jkl == -q_ijk)
+
+    z = np.empty(a.shape, dtype=bool)
+    zn = np.empty(a.shape, dtype=bool)
+    for i, (pc, tc, qc) in enumerate(plan["members"]):
+        z[i] = circ2[pc].any(axis=0) | circ3[tc].any(axis=0) | circ4[qc].any(axis=0)
+        # a positive circuit of rows projects to a positive dependence of their normals
+        zn[i] = z[i] | circ2_n[pc].any(axis=0) | circ3_n[tc].any(axis=0)
+
+    any_present = present.any(axis=1).view(np.int8)
+    rank = np.where((~flat).any(axis=0), 3, np.where(indep.any(axis=0), 2, any_present))
+    z_triple = z[ti] & z[plan["tj"]] & z[plan["tk"]] & ~flat
+    lin = np.where(
+        circ4.any(axis=0) | z_triple.any(axis=0),
+        3,
+        np.where(circ3.any(axis=0) | (z[pi] & z[pj] & indep).any(axis=0), 2, z.any(axis=0)),
+    )
+    rank_n = np.where((nsign != 0).any(axis=0), 2, any_present)
+    zn_pair = zn[pi] & zn[pj] & (nsign != 0)
+    lin_n = np.where(circ3_n.any(axis=0) | zn_pair.any(axis=0), 2, zn.any(axis=0))
+    return _CODE_TABLE[rank, lin, rank_n, lin_n], z.T, zn.T

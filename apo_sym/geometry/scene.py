@@ -1,0 +1,499 @@
+"""Polygonal parts with poses, and vertex-on-edge contact detection.
+
+A :class:`Part` is a simple polygon given in its own frame plus a :class:`Pose`
+``(x, y, θ)``; a :class:`Scene` is one manipulated object among fixed
+environment parts.  Geometry that shapely needs (areas, overlaps) goes through
+shapely; incidence, which decides contacts, is done here.
+
+Two paths, never mixed silently:
+
+* **Exact.**  Vertices, pose and rotation given as int/Fraction/sympy rationals
+  (a rotation by its exact ``cos, sin`` pair, see :meth:`Pose.from_cos_sin`).  World
+  coordinates are Fractions, incidence tests are exact, and
+  :func:`detect_contacts` returns exact :class:`~apo_sym.Contact` objects that
+  :func:`apo_sym.classify` accepts.
+* **Float.**  Any float anywhere makes the part inexact; incidence is decided with
+  the named tolerances :data:`CONTACT_DISTANCE_TOLERANCE` and :data:`NORMAL_ANGLE_TOLERANCE`
+  and the contacts are float (unit normals).
+
+Contact rules (normals point from the environment into the object):
+
+* an object vertex on an environment edge gives the edge's outward normal;
+* an environment vertex on an object edge gives the object edge's inward normal;
+* edge-on-edge (collinear overlapping edges) needs no special case: the ends of
+  the shared segment are vertices lying on the other body's edge, so it becomes
+  two vertex-on-line contacts there;
+* a vertex on an edge counts only if the vertex's two adjacent edges lie in the
+  closed half-plane on its own side of the edge's line (the line locally
+  separates the bodies).  This decides **vertex-on-vertex** touching: each edge
+  at the common point whose line separates the bodies there contributes one
+  contact, and equal contacts (same point, same normal direction) are merged.  A
+  corner resting flush at the end of a table gives one contact (the table's top
+  edge), a vertex in a concave corner two, corner against corner one per
+  separating edge line — a convex (conservative) model of a contact whose true
+  free set is not convex.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import numbers
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+import shapely
+from shapely.geometry import Polygon
+
+from apo_sym.core.contact import Contact
+from apo_sym.errors import InvalidGeometryError
+from apo_sym.exact import as_rational, is_exact_number
+
+__all__ = [
+    "AREA_TOLERANCE",
+    "CONTACT_DISTANCE_TOLERANCE",
+    "NORMAL_ANGLE_TOLERANCE",
+    "DetectedContact",
+    "Part",
+    "Pose",
+    "Scene",
+    "detect_contacts",
+]
+
+Number = Fraction | float
+Point = tuple[Number, Number]
+
+#: Float path: a vertex within this distance of an edge touches it (scene units).
+CONTACT_DISTANCE_TOLERANCE = 1e-9
+#: Float path: normals whose directions differ by less than this (radians) are equal,
+#: and a neighbour this far (as a sine) behind a contact line still counts as "on its side".
+NORMAL_ANGLE_TOLERANCE = 1e-9
+#: Float path: a polygon whose ``|area|`` is at most this is degenerate (scene units²).
+AREA_TOLERANCE = 1e-12
+
+
+def _number(value: Any, what: str) -> Number:
+    if is_exact_number(value):
+        return as_rational(value, what)
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+        out = float(value)
+        if math.isfinite(out):
+            return out
+        raise InvalidGeometryError(f"{what} must be finite, got {out!r}")
+    raise InvalidGeometryError(f"{what} must be a number, got {type(value).__name__} {value!r}")
+
+
+def _pair(value: Any, what: str) -> tuple[Any, Any]:
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise InvalidGeometryError(f"{what} must be a pair (x, y), got {value!r}")
+    items = tuple(value)
+    if len(items) != 2:
+        raise InvalidGeometryError(f"{what} must have 2 coordinates, got {len(items)}")
+    return items
+
+
+def _uniform(values: list[Number]) -> list[Number]:
+    """All Fractions, or all floats if any is a float."""
+    if all(isinstance(v, Fraction) for v in values):
+        return values
+    return [float(v) for v in values]
+
+
+def _cross(a: Sequence, b: Sequence) -> Number:
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def _sub(a: Sequence, b: Sequence) -> Point:
+    return (a[0] - b[0], a[1] - b[1])
+
+
+def _dot(a: Sequence, b: Sequence) -> Number:
+    return a[0] * b[0] + a[1] * b[1]
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A rigid placement ``p ↦ R(θ) p + (x, y)``, stored as ``x, y, cos θ, sin θ``.
+
+    Build it with ``Pose(x, y, theta)`` (θ in radians; a non-zero θ makes the pose
+    float) or :meth:`Pose.from_cos_sin` (an exact rotation from rational ``cos, sin``).
+
+    Examples
+    --------
+    >>> Pose(1, 2).is_exact, Pose(1, 2).apply((1, 0))
+    (True, (Fraction(2, 1), Fraction(2, 1)))
+    >>> Pose.from_cos_sin(0, 0, cos=(3, 5), sin=(4, 5)).apply((5, 0))
+    (Fraction(3, 1), Fraction(4, 1))
+    >>> round(Pose(0, 0, math.pi / 2).theta, 6)
+    1.570796
+    """
+
+    x: Number = 0
+    y: Number = 0
+    theta: float | int = 0
+    cos: Number = field(default=1, repr=False)
+    sin: Number = field(default=0, repr=False)
+
+    def __post_init__(self) -> None:
+        x, y = _number(self.x, "pose x"), _number(self.y, "pose y")
+        theta = _number(self.theta, "pose theta")
+        c, s = _number(self.cos, "pose cos"), _number(self.sin, "pose sin")
+        if theta != 0:
+            if (c, s) != (1, 0):
+                raise InvalidGeometryError("give a pose either theta or (cos, sin), not both")
+            c, s = math.cos(float(theta)), math.sin(float(theta))
+        norm = c * c + s * s
+        if isinstance(norm, Fraction) and norm != 1:
+            raise InvalidGeometryError(f"exact pose needs cos² + sin² = 1, got {norm}")
+        if not isinstance(norm, Fraction) and abs(norm - 1) > NORMAL_ANGLE_TOLERANCE:
+            raise InvalidGeometryError(f"pose needs cos² + sin² = 1, got {norm!r}")
+        x, y, c, s = _uniform([x, y, c, s])
+        for name, value in (("x", x), ("y", y), ("cos", c), ("sin", s)):
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "theta", math.atan2(float(s), float(c)))
+
+    @classmethod
+    def from_cos_sin(cls, x: Any, y: Any, *, cos: Any = 1, sin: Any = 0) -> Pose:
+        """An exact pose; ``cos``/``sin`` may be numbers or ``(num, den)`` pairs."""
+
+        def frac(v: Any, what: str) -> Fraction:
+            if isinstance(v, tuple):
+                return Fraction(as_rational(v[0], what), as_rational(v[1], what))
+            return as_rational(v, what)
+
+        return cls(frac(x, "pose x"), frac(y, "pose y"), 0, frac(cos, "cos"), frac(sin, "sin"))
+
+    @property
+    def is_exact(self) -> bool:
+        """True when all four stored numbers are Fractions."""
+        return isinstance(self.cos, Fraction) and isinstance(self.x, Fraction)
+
+    def apply(self, point: Sequence[Any]) -> Point:
+        """World coordinates of a point given in the part's frame."""
+        px, py = point
+        return (self.cos * px - self.sin * py + self.x, self.sin * px + self.cos * py + self.y)
+
+    def then(self, cos: Number, sin: Number, centre: Point) -> Pose:
+        """This pose followed by the rotation ``(cos, sin)`` of the plane about *centre*."""
+        cx, cy = centre
+        dx, dy = self.x - cx, self.y - cy
+        return Pose(
+            cx + cos * dx - sin * dy,
+            cy + sin * dx + cos * dy,
+            0,
+            cos * self.cos - sin * self.sin,
+            sin * self.cos + cos * self.sin,
+        )
+
+    def shifted(self, dx: Number, dy: Number) -> Pose:
+        """This pose followed by the translation ``(dx, dy)``."""
+        return Pose(self.x + dx, self.y + dy, 0, self.cos, self.sin)
+
+
+@dataclass(frozen=True)
+class Part:
+    """A simple polygon (vertices in its own frame) placed by a :class:`Pose`.
+
+    Vertices are stored counter-clockwise (clockwise input is reversed, keeping the
+    first vertex first).  Rejected with
+    :class:`~apo_sym.InvalidGeometryError`: fewer than 3 vertices, repeated
+    vertices, zero area, three consecutive collinear vertices, self-intersection.
+
+    Examples
+    --------
+    >>> p = Part("block", [(0, 0), (0, 1), (2, 1), (2, 0)])  # clockwise input
+    >>> p.vertices[1], p.exact, p.shape.area
+    ((Fraction(2, 1), Fraction(0, 1)), True, 2.0)
+    >>> Part("bad", [(0, 0), (1, 1), (2, 2)])
+    Traceback (most recent call last):
+    ...
+    apo_sym.errors.InvalidGeometryError: part 'bad' has zero area: its vertices are collinear
+    """
+
+    name: str
+    vertices: tuple[Point, ...]
+    pose: Pose = field(default_factory=Pose)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.pose, Pose):
+            raise InvalidGeometryError(f"part {self.name!r}: pose must be a Pose")
+        object.__setattr__(self, "vertices", _validated_polygon(self.name, self.vertices))
+
+    @property
+    def exact(self) -> bool:
+        """True when the world coordinates are exact."""
+        return self.pose.is_exact and isinstance(self.vertices[0][0], Fraction)
+
+    @functools.cached_property
+    def world(self) -> tuple[Point, ...]:
+        """Vertices in world coordinates, counter-clockwise."""
+        pts = [self.pose.apply(v) for v in self.vertices]
+        if self.exact:
+            return tuple(pts)
+        return tuple((float(x), float(y)) for x, y in pts)
+
+    @property
+    def shape(self) -> Polygon:
+        """The shapely polygon of the world vertices (floats)."""
+        return Polygon([(float(x), float(y)) for x, y in self.world])
+
+    def placed(self, pose: Pose) -> Part:
+        """The same polygon at another pose (the vertices are not validated again)."""
+        if not isinstance(pose, Pose):
+            raise InvalidGeometryError(f"part {self.name!r}: pose must be a Pose")
+        part = object.__new__(Part)
+        for name, value in (("name", self.name), ("vertices", self.vertices), ("pose", pose)):
+            object.__setattr__(part, name, value)
+        return part
+
+
+def _validated_polygon(name: str, vertices: Any) -> tuple[Point, ...]:
+    if isinstance(vertices, (str, bytes)) or not isinstance(vertices, Iterable):
+        raise InvalidGeometryError(f"part {name!r}: vertices must be a sequence of (x, y)")
+    raw = [_pair(v, f"part {name!r} vertex {i}") for i, v in enumerate(vertices)]
+    if len(raw) < 3:
+        raise InvalidGeometryError(f"part {name!r} needs at least 3 vertices, got {len(raw)}")
+    flat = _uniform([_number(c, f"part {name!r} coordinate") for v in raw for c in v])
+    pts = [(flat[2 * i], flat[2 * i + 1]) for i in range(len(raw))]
+    exact = isinstance(flat[0], Fraction)
+    _check_distinct(name, pts, exact)
+    area2 = sum(_cross(pts[i], pts[(i + 1) % len(pts)]) for i in range(len(pts)))
+    if (area2 == 0) if exact else (abs(area2) <= 2 * AREA_TOLERANCE):
+        raise InvalidGeometryError(f"part {name!r} has zero area: its vertices are collinear")
+    if area2 < 0:  # keep the first vertex, reverse the order
+        pts = [pts[0], *pts[:0:-1]]
+    _check_simple(name, pts, exact)
+    return tuple(pts)
+
+
+def _check_distinct(name: str, pts: list[Point], exact: bool) -> None:
+    for i, a in enumerate(pts):
+        for j in range(i + 1, len(pts)):
+            b = pts[j]
+            same = a == b if exact else math.dist(a, b) <= CONTACT_DISTANCE_TOLERANCE
+            if same:
+                raise InvalidGeometryError(
+                    f"part {name!r} repeats vertex {i} at vertex {j} ({a}); "
+                    "vertices must be distinct"
+                )
+
+
+def _check_simple(name: str, pts: list[Point], exact: bool) -> None:
+    n = len(pts)
+    for i in range(n):
+        a, b, c = pts[i - 1], pts[i], pts[(i + 1) % n]
+        turn = _cross(_sub(b, a), _sub(c, b))
+        if (turn == 0) if exact else abs(turn) <= AREA_TOLERANCE:
+            raise InvalidGeometryError(
+                f"part {name!r}: vertices {(i - 1) % n}, {i}, {(i + 1) % n} are collinear; "
+                "drop the middle one"
+            )
+    if exact:
+        for i in range(n):
+            for j in range(i + 1, n):
+                if j == i + 1 or (i == 0 and j == n - 1):
+                    continue
+                if _segments_meet(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n]):
+                    raise InvalidGeometryError(
+                        f"part {name!r} is self-intersecting: edges {i} and {j} meet"
+                    )
+    elif not shapely.is_valid(Polygon(pts)):
+        reason = shapely.is_valid_reason(Polygon(pts))
+        raise InvalidGeometryError(f"part {name!r} is self-intersecting ({reason})")
+
+
+def _sign(v: Number) -> int:
+    return (v > 0) - (v < 0)
+
+
+def _on_segment(p: Point, a: Point, b: Point) -> bool:
+    ab, ap = _sub(b, a), _sub(p, a)
+    return _cross(ab, ap) == 0 and 0 <= _dot(ap, ab) <= _dot(ab, ab)
+
+
+def _segments_meet(a: Point, b: Point, c: Point, d: Point) -> bool:
+    """Exact test: do closed segments ab and cd share a point?"""
+    d1, d2 = _sign(_cross(_sub(b, a), _sub(c, a))), _sign(_cross(_sub(b, a), _sub(d, a)))
+    d3, d4 = _sign(_cross(_sub(d, c), _sub(a, c))), _sign(_cross(_sub(d, c), _sub(b, c)))
+    if d1 * d2 < 0 and d3 * d4 < 0:
+        return True
+    return (
+        _on_segment(c, a, b) or _on_segment(d, a, b) or _on_segment(a, c, d) or _on_segment(b, c, d)
+    )
+
+
+# --- contacts ----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class DetectedContact:
+    """A contact and the features that make it.
+
+    Attributes
+    ----------
+    contact
+        The :class:`~apo_sym.Contact` (normal from the environment into the object).
+    vertex_owner
+        ``"object"`` (an object vertex on an environment edge) or ``"environment"``.
+    vertex_part, vertex_index
+        The part and index of the touching vertex.
+    edge_part, edge_index
+        The part and index of the touched edge (from vertex ``edge_index`` to the next).
+    """
+
+    contact: Contact
+    vertex_owner: str
+    vertex_part: str
+    vertex_index: int
+    edge_part: str
+    edge_index: int
+
+
+def _primitive_normal(nx: Fraction, ny: Fraction) -> tuple[Fraction, Fraction]:
+    """The same direction scaled to coprime integers (normals need not be unit)."""
+    den = math.lcm(nx.denominator, ny.denominator)
+    ix, iy = int(nx * den), int(ny * den)
+    g = math.gcd(ix, iy)
+    return (Fraction(ix // g), Fraction(iy // g))
+
+
+def _touches(v: Point, a: Point, b: Point, exact: bool) -> bool:
+    if exact:
+        return _on_segment(v, a, b)
+    ab, av = _sub(b, a), _sub(v, a)
+    length = math.hypot(*ab)
+    along = _dot(av, ab) / length
+    return (
+        abs(_cross(ab, av)) / length <= CONTACT_DISTANCE_TOLERANCE
+        and -CONTACT_DISTANCE_TOLERANCE <= along <= length + CONTACT_DISTANCE_TOLERANCE
+    )
+
+
+def _on_side(v: Point, neighbours: Sequence[Point], n: Point, sign: int, exact: bool) -> bool:
+    """Do the edges from *v* to its neighbours lie in ``sign · n · (u − v) ≥ 0``?"""
+    for u in neighbours:
+        d = _sub(u, v)
+        s = sign * _dot(n, d)
+        if exact:
+            if s < 0:
+                return False
+        elif s < -NORMAL_ANGLE_TOLERANCE * math.hypot(*d) * math.hypot(*n):
+            return False
+    return True
+
+
+def _same_contact(c: Contact, d: Contact, exact: bool) -> bool:
+    if exact:
+        return (
+            c.point == d.point and _cross(c.normal, d.normal) == 0 and _dot(c.normal, d.normal) > 0
+        )
+    return (
+        math.dist(c.point, d.point) <= CONTACT_DISTANCE_TOLERANCE
+        and abs(_cross(c.normal, d.normal)) <= NORMAL_ANGLE_TOLERANCE
+        and _dot(c.normal, d.normal) > 0
+    )
+
+
+def _vertex_edge_contacts(
+    vertex_body: Part, edge_body: Part, owner: str, exact: bool
+) -> list[DetectedContact]:
+    vs, es = vertex_body.world, edge_body.world
+    out = []
+    for j, (a, b) in enumerate(zip(es, es[1:] + es[:1], strict=True)):
+        outward = (b[1] - a[1], a[0] - b[0])  # right-hand normal of a CCW edge
+        # normal from environment into object; the vertex body lies on sign·normal side
+        normal, sign = (outward, 1) if owner == "object" else ((-outward[0], -outward[1]), -1)
+        lo_x, hi_x = min(a[0], b[0]), max(a[0], b[0])
+        lo_y, hi_y = min(a[1], b[1]), max(a[1], b[1])
+        slack = 0 if exact else CONTACT_DISTANCE_TOLERANCE
+        for i, v in enumerate(vs):
+            if not (lo_x - slack <= v[0] <= hi_x + slack and lo_y - slack <= v[1] <= hi_y + slack):
+                continue  # outside the edge's bounding box: cannot touch it
+            if not _touches(v, a, b, exact):
+                continue
+            if not _on_side(v, (vs[i - 1], vs[(i + 1) % len(vs)]), normal, sign, exact):
+                continue
+            if exact:
+                n = _primitive_normal(*normal)
+            else:
+                length = math.hypot(*normal)
+                n = (normal[0] / length, normal[1] / length)
+            contact = Contact(v, n)
+            out.append(DetectedContact(contact, owner, vertex_body.name, i, edge_body.name, j))
+    return out
+
+
+def detect_contacts(obj: Part, environment: Sequence[Part]) -> tuple[DetectedContact, ...]:
+    """All vertex-on-edge contacts between *obj* and the *environment* parts.
+
+    Exact when every part is exact (then ``classify`` takes the contacts),
+    otherwise float with the module tolerances.  Object vertices come first, then
+    environment vertices, each in part, edge and vertex order; equal contacts are
+    merged (the first is kept).  Penetration is not checked here (see
+    :mod:`apo_sym.geometry.simulate`).
+
+    Examples
+    --------
+    A unit square resting on a table edge-on-edge gives two contacts:
+
+    >>> table = Part("table", [(-5, -1), (5, -1), (5, 0), (-5, 0)])
+    >>> block = Part("block", [(0, 0), (1, 0), (1, 1), (0, 1)])
+    >>> [list(map(str, d.contact.as_list())) for d in detect_contacts(block, [table])]
+    [['0', '0', '0', '1'], ['1', '0', '0', '1']]
+    """
+    parts = [obj, *environment]
+    if not all(isinstance(p, Part) for p in parts):
+        raise InvalidGeometryError("detect_contacts takes Part objects")
+    exact = all(p.exact for p in parts)
+    found: list[DetectedContact] = []
+    for env in environment:
+        found += _vertex_edge_contacts(obj, env, "object", exact)
+    for env in environment:
+        found += _vertex_edge_contacts(env, obj, "environment", exact)
+    unique: list[DetectedContact] = []
+    for d in found:
+        if not any(_same_contact(d.contact, u.contact, exact) for u in unique):
+            unique.append(d)
+    return tuple(unique)
+
+
+@dataclass(frozen=True)
+class Scene:
+    """One manipulated ``obj`` among fixed ``environment`` parts.
+
+    Examples
+    --------
+    >>> from apo_sym import classify
+    >>> table = Part("table", [(-5, -1), (5, -1), (5, 0), (-5, 0)])
+    >>> s = Scene(Part("block", [(0, 0), (1, 0), (1, 1), (0, 1)]), (table,))
+    >>> classify(s.contacts()).name
+    'A1'
+    """
+
+    obj: Part
+    environment: tuple[Part, ...]
+
+    def __post_init__(self) -> None:
+        env = tuple(self.environment)
+        if not isinstance(self.obj, Part) or not all(isinstance(p, Part) for p in env):
+            raise InvalidGeometryError("a Scene holds Part objects")
+        object.__setattr__(self, "environment", env)
+
+    @property
+    def exact(self) -> bool:
+        """True when every part is exact."""
+        return self.obj.exact and all(p.exact for p in self.environment)
+
+    def detected(self) -> tuple[DetectedContact, ...]:
+        """The contacts with the features that make them (see :func:`detect_contacts`)."""
+        return detect_contacts(self.obj, self.environment)
+
+    def contacts(self) -> tuple[Contact, ...]:
+        """The contacts alone."""
+        return tuple(d.contact for d in self.detected())
+
+    def with_object_pose(self, pose: Pose) -> Scene:
+        """The scene with the object moved to *pose*."""
+        return Scene(self.obj.placed(pose), self.environment)

@@ -1,0 +1,81 @@
+"""The transition graph: witness scenes, derivation by the motion model,
+motion macros, exporters and the comparison page.
+"""
+
+from __future__ import annotations
+
+from .graph import (
+    DETACH_STEP,
+    MAX_SLIDE_EVENTS,
+    MIN_CONTACTS,
+    MOTION_MODEL,
+    ROTATION_HALF_TAN,
+    RUN_OFF_OVERSHOOT,
+    EdgeStep,
+    Outcome,
+    Validation,
+    assembly_path,
+    disassembly_path,
+    merged_nodes,
+    outcomes,
+    to_dot,
+    transition_graph,
+    validate_graph,
+    write_graphml,
+    write_transitions_json,
+)
+from .macros import (
+    Macro,
+    RotationMacro,
+    TranslationMacro,
+    macro_for_edge,
+    macro_from_outcome,
+    macro_table,
+    procedure_graph,
+)
+from .page import (
+    PAPER_FIGURE_22,
+    comparison_page,
+    write_comparison_page,
+)
+from .witnesses import (
+    WITNESS_SCENES,
+    WitnessScene,
+    place_scene,
+    sampled_witness_scenes,
+)
+
+__all__ = [
+    "DETACH_STEP",
+    "MAX_SLIDE_EVENTS",
+    "MIN_CONTACTS",
+    "MOTION_MODEL",
+    "PAPER_FIGURE_22",
+    "ROTATION_HALF_TAN",
+    "RUN_OFF_OVERSHOOT",
+    "WITNESS_SCENES",
+    "EdgeStep",
+    "Macro",
+    "Outcome",
+    "RotationMacro",
+    "TranslationMacro",
+    "Validation",
+    "WitnessScene",
+    "assembly_path",
+    "comparison_page",
+    "disassembly_path",
+    "macro_for_edge",
+    "macro_from_outcome",
+    "macro_table",
+    "merged_nodes",
+    "outcomes",
+    "place_scene",
+    "procedure_graph",
+    "sampled_witness_scenes",
+    "to_dot",
+    "transition_graph",
+    "validate_graph",
+    "write_comparison_page",
+    "write_graphml",
+    "write_transitions_json",
+]
