@@ -7,10 +7,9 @@ from pathlib import Path
 import pytest
 
 from apo_sym import InvalidInputError, State, classify, transition_graph
+from apo_sym.core.freedom import Sense
 from apo_sym.geometry.simulate import Rotation, Translation, execute, move
 from apo_sym.transitions.macros import (
-    RotationMacro,
-    TranslationMacro,
     macro_for_edge,
     macro_table,
     procedure_graph,
@@ -32,12 +31,13 @@ def test_one_macro_per_edge_with_its_parameters(graph):
     )
     for m in ms:
         assert m.established, m.label  # assembly makes at least one new contact
-        assert graph.has_edge(m.source, m.target, m.motion)
-        if isinstance(m, TranslationMacro):
+        assert graph.has_edge(m.source, m.target, m.kind)
+        if m.kind == "T":
+            assert isinstance(m.motion, Translation)
             assert max(abs(x) for x in m.direction) == 1 and m.magnitude > 0
             assert "guarded move" in m.force_control
         else:
-            assert isinstance(m, RotationMacro) and m.direction in ("CW", "CCW")
+            assert isinstance(m.motion, Rotation) and m.sense in (Sense.CW, Sense.CCW)
             assert len(m.maintained) <= 1 and 0 < m.magnitude < 0.2
             assert "torque about the centre" in m.force_control
 
@@ -58,7 +58,7 @@ def test_executing_a_macro_assembles_the_target_state(graph, motion):
         w = d["witnesses"][0]
         start = move(w.witness.scene, w.finite)
         assert classify(start.contacts()).state is m.source
-        if isinstance(m, TranslationMacro):
+        if m.kind == "T":
             action = Translation(m.displacement)
         else:
             action = Rotation(m.centre, m.half_tan)

@@ -14,7 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString, Polygon
 
-from apo_sym import Contact, State
+from apo_sym import Contact, State, transition_graph
 from apo_sym.apo import plan
 from apo_sym.apo.plan import (
     DEFAULT_APPROACH_DISTANCE,
@@ -27,8 +27,9 @@ from apo_sym.apo.plan import (
     table_fixtures,
 )
 from apo_sym.apo.scenefile import EXAMPLE_MINIMAL_SCENE, load_scene_file, scene_from_data
-from apo_sym.errors import InvalidGeometryError
-from apo_sym.geometry.poses import rotate_about
+from apo_sym.core.freedom import Sense
+from apo_sym.errors import InvalidGeometryError, PlanningError
+from apo_sym.geometry.poses import Pose, rotate_about
 from apo_sym.geometry.scene import Part
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "three_part_assembly.yaml"
@@ -45,7 +46,7 @@ def work_scene() -> list:
     env = table_fixtures(SPEC.work_table)
     frames = []
     for obs in SPEC.observations:
-        frame = recognise(shape(obs.part), obs.final.as_floats(), env)
+        frame = recognise(shape(obs.part), obs.final, env)
         frames.append(frame)
         env = [*env, frame.part]
     return frames
@@ -53,7 +54,7 @@ def work_scene() -> list:
 
 def test_storage_states_are_a1():
     env = table_fixtures(SPEC.parts_table)
-    states = [recognise(shape(p.name), p.storage.as_floats(), env).state for p in SPEC.parts]
+    states = [recognise(shape(p.name), p.storage, env).state for p in SPEC.parts]
     assert states == [State.A1, State.A1, State.A1]
 
 
@@ -72,23 +73,23 @@ def test_final_states_are_a1_a1_e():
 def test_intermediate_key_frames_are_in_s():
     env = table_fixtures(SPEC.work_table)
     first = SPEC.observations[0].frames[0]
-    assert recognise(shape("part1"), first.as_floats(), env).state is State.S
+    assert recognise(shape("part1"), first, env).state is State.S
 
 
 def test_candidates_include_both_vertex_owners():
     # A block corner of the base touching part1's bottom edge shows as an environment vertex.
     env = table_fixtures(SPEC.work_table)
-    found = contact_candidates(shape("part1"), (2.0, 1.375 + 0.005, 0.0), env, 0.02)
+    found = contact_candidates(shape("part1"), Pose(2.0, 1.375 + 0.005, 0.0), env, 0.02)
     assert {c.part_vertex for c in found} == {True}
     post = [Part("pin", [(0, 0), (0.5, 0), (0.25, 1)])]
-    found = contact_candidates(shape("part1"), (0.5, 1.375 + 0.004, 0.0), post, 0.02)
+    found = contact_candidates(shape("part1"), Pose(0.5, 1.375 + 0.004, 0.0), post, 0.02)
     assert [c.part_vertex for c in found] == [False]
 
 
 def test_overlapping_parts_are_refused():
     env = table_fixtures(SPEC.work_table)
-    with pytest.raises(InvalidGeometryError, match="part1 overlaps base"):
-        recognise(shape("part1"), (2.0, 1.0, 0.0), env, where="frame")
+    with pytest.raises(PlanningError, match="part1 overlaps base"):
+        recognise(shape("part1"), Pose(2.0, 1.0, 0.0), env, where="frame")
 
 
 def test_contacts_that_cannot_all_hold_are_refused():
@@ -96,8 +97,8 @@ def test_contacts_that_cannot_all_hold_are_refused():
     env = table_fixtures(SPEC.work_table)
     lid = [(4, Fraction("2.99")), (8, Fraction("2.99")), (8, Fraction("3.5")), (4, Fraction("3.5"))]
     env = [*env, Part("lid", lid)]
-    with pytest.raises(InvalidGeometryError, match=r"contradict each other"):
-        recognise(shape("part3"), (6.0, 1.995, 0.0), env)
+    with pytest.raises(PlanningError, match=r"contradict each other"):
+        recognise(shape("part3"), Pose(6.0, 1.995, 0.0), env)
 
 
 def with_final(index: int, **pose) -> dict:
@@ -109,7 +110,7 @@ def with_final(index: int, **pose) -> dict:
 def test_a_final_pose_touching_nothing_is_refused():
     data = with_final(0, x=2, y=5, theta=0)
     with pytest.raises(
-        InvalidGeometryError,
+        PlanningError,
         match=r"observations\[0\]: the final pose of part1 "
         r"touches nothing \(no vertex within 0\.02 inch",
     ):
@@ -119,7 +120,7 @@ def test_a_final_pose_touching_nothing_is_refused():
 def test_a_final_pose_inside_another_part_is_refused():
     data = with_final(1, x=1.5, y=1.6, theta=0)  # part2 through part1
     with pytest.raises(
-        InvalidGeometryError,
+        PlanningError,
         match=r"observations\[1\]\.frames\[1\]: part2 "
         r"overlaps part1",
     ):
@@ -129,7 +130,7 @@ def test_a_final_pose_inside_another_part_is_refused():
 def test_overlapping_storage_is_refused():
     data = copy.deepcopy(RAW)
     data["parts"][1]["storage"] = {"x": 3.0, "y": 3.25, "theta": 90}  # through part1
-    with pytest.raises(InvalidGeometryError, match=r"parts\[\d\]\.storage: part\d overlaps part\d"):
+    with pytest.raises(PlanningError, match=r"parts\[\d\]\.storage: part\d overlaps part\d"):
         plan_scene(scene_from_data(data))
 
 
@@ -144,10 +145,10 @@ def test_global_path_goes_around_obstacles():
 
 def test_global_path_errors():
     wall = Polygon([(4, -3), (6, -3), (6, 3), (4, 3)])
-    with pytest.raises(InvalidGeometryError, match=r"the start .* is within"):
+    with pytest.raises(PlanningError, match=r"the start .* is within"):
         global_path((4.5, 0), (10, 0), [wall], 0.5)
     ring = Polygon([(-5, -5), (5, -5), (5, 5), (-5, 5)], [[(-3, -3), (3, -3), (3, 3), (-3, 3)]])
-    with pytest.raises(InvalidGeometryError, match="no collision-free path"):
+    with pytest.raises(PlanningError, match="no collision-free path"):
         global_path((0, 0), (10, 0), [ring], 0.5)
 
 
@@ -179,11 +180,11 @@ def summary(m) -> list:
 
 def test_task_model_of_the_example(model):
     translate = [
-        ("disassembly", State.A1, State.S, "T4", "TranslationMotion"),
+        ("disassembly", State.A1, State.S, "T4", "Translation"),
         ("global", State.S, State.S, "move", "GlobalMove"),
-        ("assembly", State.S, State.A1, "T4", "TranslationMotion"),
+        ("assembly", State.S, State.A1, "T4", "Translation"),
     ]
-    rotate = [*translate[:2], ("assembly", State.S, State.E, "R6", "RotationMotion")]
+    rotate = [*translate[:2], ("assembly", State.S, State.E, "R6", "Rotation")]
     assert summary(model) == [
         ("part1", State.A1, (State.S, State.A1), tuple(translate)),
         ("part2", State.A1, (State.S, State.A1), tuple(translate)),
@@ -198,18 +199,19 @@ def test_translations_follow_the_contact_normal(model):
     assert touch.motion.direction == pytest.approx((0, -1))
     # the distance comes from the observed S key frame above the base (y 2.40 -> 1.375)
     assert touch.motion.distance == pytest.approx(2.40 - 1.375)
-    assert touch.motion.end == pytest.approx((24 + 2.001764, 2 + 1.375, 0), abs=1e-6)
+    assert tuple(touch.end) == pytest.approx((24 + 2.001764, 2 + 1.375, 0), abs=1e-6)
 
 
 def test_rotation_angle_from_the_last_two_observations(model):
-    rotation = model.tasks[2].steps[-1].motion
-    assert rotation.sense == "CCW"
+    step = model.tasks[2].steps[-1]
+    rotation = step.motion
+    assert rotation.sense is Sense.CCW
     assert math.degrees(rotation.angle) == pytest.approx(20.0, abs=1e-4)
     # state E allows the rotation about one centre only: the observed one (off by the
     # observation error) is replaced by that feasible centre, in the robot frame
-    assert rotation.centre_source == "feasible-area centre"
+    assert step.centre_source == "feasible-area centre"
     assert rotation.centre == pytest.approx((24 + 6, 2 + 2))
-    assert rotation.end == pytest.approx((30, 4, 0), abs=1e-7)
+    assert tuple(step.end) == pytest.approx((30, 4, 0), abs=1e-7)
 
 
 def test_grasp_that_would_hit_the_shelf_is_skipped(model):
@@ -220,10 +222,11 @@ def test_grasp_that_would_hit_the_shelf_is_skipped(model):
 def test_global_move_avoids_the_column(model):
     column = Polygon([(19.5, 0), (22.5, 0), (22.5, 7), (19.5, 7)])
     for task in model.tasks:
-        move = task.steps[1].motion
-        assert move.start == task.steps[0].motion.end
-        assert move.end == task.steps[2].motion.start
-        assert LineString([move.start[:2], *move.waypoints]).distance(column) > 1.0
+        move = task.steps[1]
+        assert move.start == task.steps[0].end
+        assert move.end == task.steps[2].start
+        start = (move.start.x, move.start.y)
+        assert LineString([start, *move.motion.waypoints]).distance(column) > 1.0
 
 
 def block_scene(first_frame: tuple[float, float, float]) -> dict:
@@ -250,7 +253,7 @@ def test_rotation_is_chosen_only_when_observed():
     fx, fy = final["x"], final["y"]
     # observed: a 10 degree CCW turn about a centre above the block
     centre = (10.0, fy + 1.0)
-    x, y, t = rotate_about((fx, fy, math.radians(20)), centre, math.radians(-10))
+    x, y, t = rotate_about(Pose(fx, fy, math.radians(20)), centre, math.radians(-10))
     rotated = plan_scene(scene_from_data(block_scene((x, y, math.degrees(t)))))
     step = rotated.tasks[0].steps[-1]
     assert (step.source, step.target, step.label, step.macro) == (
@@ -259,7 +262,7 @@ def test_rotation_is_chosen_only_when_observed():
         "R1",
         "rotate to touch",
     )
-    assert step.motion.centre_source == "observed"
+    assert step.centre_source == "observed"
     assert step.motion.centre == pytest.approx((24 + centre[0], 2 + centre[1]), abs=1e-6)
     assert math.degrees(step.motion.angle) == pytest.approx(10, abs=1e-6)
     # observed: a straight approach from above -- the same transition by translation
@@ -276,7 +279,7 @@ def test_a_rotation_without_an_observation_is_refused():
     data = copy.deepcopy(RAW)
     data["observations"][2]["frames"] = data["observations"][2]["frames"][-1:]
     with pytest.raises(
-        InvalidGeometryError,
+        PlanningError,
         match=r"observations\[2\]: reaching E needs a "
         r"rotation whose angle only an intermediate observation can give",
     ):
@@ -321,7 +324,7 @@ def test_storage_that_needs_several_motions_is_refused():
     )
     data["parts"][0]["storage"] = {"x": 3, "y": 2.25, "theta": 0}  # in a slot: state C1
     with pytest.raises(
-        InvalidGeometryError,
+        PlanningError,
         match=r"taking the part out of its storage state "
         r"C1 needs C1->A1 T7, A1->S T4; only a single translation",
     ):
@@ -330,13 +333,13 @@ def test_storage_that_needs_several_motions_is_refused():
 
 def test_missing_edges_name_the_path():
     with pytest.raises(
-        InvalidGeometryError,
+        PlanningError,
         match=r"no edge S -> B1 \(the path goes through "
         r"S -> A -> B1\)",
     ):
-        plan._edge(State.S, State.B1, False, "here")
-    with pytest.raises(InvalidGeometryError, match=r"no edge S -> F \(the path does not exist"):
-        plan._edge(State.S, State.F, False, "here")
+        plan._edge(transition_graph(), State.S, State.B1, False, "here")
+    with pytest.raises(PlanningError, match=r"no edge S -> F \(the path does not exist"):
+        plan._edge(transition_graph(), State.S, State.F, False, "here")
 
 
 def pinched() -> KeyFrame:
@@ -347,19 +350,19 @@ def pinched() -> KeyFrame:
         Part("pin_b", [(3, f(5, 2)), (f(7, 2), f(14, 5)), (f(5, 2), f(14, 5))]),
     ]
     plate = Part("plate", [(-1, -0.5), (1, -0.5), (1, 0.5), (-1, 0.5)])
-    return recognise(plate, (3.0, 2.0, 0.0), pins)
+    return recognise(plate, Pose(3.0, 2.0, 0.0), pins)
 
 
 def test_environment_must_be_exact():
     with pytest.raises(InvalidGeometryError, match=r"environment parts must be exact.*pin are"):
-        recognise(shape("part1"), (0.0, 0.0, 0.0), [Part("pin", [(0.5, 0), (1, 0), (1, 1)])])
+        recognise(shape("part1"), Pose(0.0, 0.0, 0.0), [Part("pin", [(0.5, 0), (1, 0), (1, 1)])])
 
 
 def test_opposite_normals_give_no_detaching_translation():
     frame = pinched()
     assert frame.state is State.C
     with pytest.raises(
-        InvalidGeometryError,
+        PlanningError,
         match="no translation along the contact normals detaches the part from state C",
     ):
         plan._detach_direction(frame, "here")
@@ -371,11 +374,11 @@ def test_an_infeasible_observed_rotation_is_refused():
     frame = dataclasses.replace(
         pinched(),
         contacts=(Contact((0, 0), (0, 1)), Contact((1, 1), (0, -1))),
-        localised=(0.0, 0.0, 0.0),
+        localised=Pose(0.0, 0.0, 0.0),
     )
-    before = dataclasses.replace(frame, localised=(0.0, 0.0, 0.2))
+    before = dataclasses.replace(frame, localised=Pose(0.0, 0.0, 0.2))
     with pytest.raises(
-        InvalidGeometryError,
+        PlanningError,
         match="show a CW rotation into state C, but no such rotation is feasible",
     ):
         plan._rotation(before, frame, "here")

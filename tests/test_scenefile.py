@@ -40,7 +40,7 @@ def test_example_loads_with_exact_decimals():
     assert [p.name for p in spec.parts] == ["part1", "part2", "part3"]
     assert [o.part for o in spec.observations] == ["part1", "part2", "part3"]
     assert spec.robot.grasp_height == Fraction(27, 25)  # 1.08 exactly, not the binary float
-    assert spec.observations[0].final.theta == Fraction(1, 10)
+    assert spec.observations[0].final.degrees == Fraction(1, 10)
     assert spec.work_table.origin == (24, 2)
 
 
@@ -106,9 +106,9 @@ def test_schema_violations_name_the_field(changes, match):
         ({"observations__0__part": "gear"}, r"observations\[0\]\.part: unknown part 'gear'"),
         (
             {"parts__0__polygon": [[0, 0], [2, 2], [2, 0], [0, 2]]},
-            r"parts\[0\]\.polygon: is not a simple polygon \(Self-intersection",
+            r"parts\[0\]\.polygon: is self-intersecting",
         ),
-        ({"parts__0__polygon": [[0, 0], [1, 0], [1, 0], [0, 1]]}, r"repeats a vertex"),
+        ({"parts__0__polygon": [[0, 0], [1, 0], [1, 0], [0, 1]]}, r"repeats vertex 1 at vertex 2"),
         ({"robot__grasp_height": 5}, r"robot\.grasp_height: 5.0 must be below safe_height 3.0"),
         (
             {"tables__work_table__fixtures__0__name": "block"},

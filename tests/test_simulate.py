@@ -9,6 +9,7 @@ from fractions import Fraction
 import pytest
 
 from apo_sym import InvalidInputError, classify
+from apo_sym.core.freedom import Sense
 from apo_sym.errors import InvalidGeometryError
 from apo_sym.geometry.scene import Part, Pose, Scene
 from apo_sym.geometry.simulate import (
@@ -75,7 +76,7 @@ def test_tipping_about_a_corner_keeps_one_contact():
 
 def test_float_rotation_by_angle():
     r = Rotation.by_angle((0, 0), 0.2)
-    assert not r.exact and r.direction == "CCW" and math.isclose(r.angle, 0.2)
+    assert not r.exact and r.sense is Sense.CCW and math.isclose(r.angle, 0.2)
     assert execute(RESTING, Rotation.by_angle((0, 0), 0.2)).penetrates is False
     with pytest.raises(InvalidInputError, match=r"\(-π, π\)"):
         Rotation.by_angle((0, 0), 4.0)

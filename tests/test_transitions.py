@@ -18,6 +18,7 @@ from apo_sym import (
     classify,
     transition_graph,
 )
+from apo_sym.errors import NoPathError
 from apo_sym.exact import parse_rational
 from apo_sym.geometry.simulate import penetration_area
 from apo_sym.transitions import (
@@ -204,11 +205,11 @@ def test_path_to_a_rotation_only_state(graph):
 
 
 def test_path_errors(graph):
-    with pytest.raises(InvalidInputError, match="no assembly path from A to S"):
+    with pytest.raises(NoPathError, match="no assembly path from A to S"):
         assembly_path(graph, State.A, State.S)
     with pytest.raises(InvalidInputError, match="must be a state name"):
         assembly_path(graph, "Q", "S")
-    with pytest.raises(InvalidInputError, match="F is not in the transition graph"):
+    with pytest.raises(NoPathError, match="F is not in the transition graph"):
         assembly_path(graph, State.S, State.F)
 
 

@@ -35,8 +35,8 @@ from apo_sym.apo.plan import (
 from apo_sym.apo.scenefile import TableSpec
 from apo_sym.core.states import State
 from apo_sym.errors import InvalidInputError, VerificationError
-from apo_sym.geometry.poses import PoseTuple, compose, invert, rotation_between
-from apo_sym.geometry.scene import Part, Pose, Scene
+from apo_sym.geometry.poses import Pose, compose, invert, pole
+from apo_sym.geometry.scene import Part, Scene
 from apo_sym.geometry.simulate import Rotation, Translation, sweep_penetration_area
 from apo_sym.robot.program import (
     ANGLE_RESOLUTION,
@@ -66,7 +66,7 @@ class ExecutionReport:
     Attributes
     ----------
     poses
-        Each part's pose after the program (robot frame, radians).
+        Each part's pose after the program (robot frame).
     worst_penetration
         The largest sweep penetration depth estimate (overlap area / part perimeter, inch).
     motions
@@ -75,7 +75,7 @@ class ExecutionReport:
         Filled by :func:`check_plan`: the state recognised at each executed final pose.
     """
 
-    poses: dict[str, PoseTuple]
+    poses: dict[str, Pose]
     worst_penetration: float = 0.0
     motions: int = 0
     final_states: dict[str, State] = field(default_factory=dict)
@@ -89,14 +89,14 @@ class _World:
         self.tables = (spec.parts_table, spec.work_table)
         self.fixtures = {t.name: _shifted(table_fixtures(t), t) for t in self.tables}
         self.shapes = {t.part.name: Part(t.part.name, t.part.polygon) for t in model.tasks}
-        self.poses: dict[str, PoseTuple] = {
+        self.poses: dict[str, Pose] = {
             t.part.name: _robot(t.storage.localised, spec.parts_table) for t in model.tasks
         }
         self.reach = {t.part.name: grasp_reach(t.part, t.grasp) for t in model.tasks}
         self.obstacles = workspace_obstacles(spec)
         self.tool = (*HOME, self.safe, 0.0)
         self.held: str | None = None
-        self.grip: PoseTuple = (0.0, 0.0, 0.0)
+        self.grip = Pose(0.0, 0.0, 0.0)
         self.report = ExecutionReport(self.poses)
 
     def fail(self, n: int, text: str) -> VerificationError:
@@ -116,14 +116,14 @@ class _World:
 
     def environment(self, table: TableSpec) -> list[Part]:
         others = [
-            self.shapes[n].placed(Pose(*p))
+            self.shapes[n].placed(p)
             for n, p in self.poses.items()
             if n != self.held and self.table_at(*_centroid(self.shapes[n], p)) is table
         ]
         return self.fixtures[table.name] + others
 
     def held_part(self) -> Part:
-        return self.shapes[self.held].placed(Pose(*self.poses[self.held]))
+        return self.shapes[self.held].placed(self.poses[self.held])
 
     def planar(self, n: int, motion: Translation | Rotation) -> None:
         """Check an in-plane motion of the held part at the grasp height."""
@@ -152,21 +152,21 @@ class _World:
         if self.held:
             self.poses[self.held] = compose(self.tool2d(), self.grip)
 
-    def tool2d(self) -> PoseTuple:
+    def tool2d(self) -> Pose:
         x, y, _, a = self.tool
-        return (x, y, math.radians(a))
+        return Pose(x, y, math.radians(a))
 
 
 def _shifted(parts: list[Part], table: TableSpec) -> list[Part]:
     return [p.placed(Pose(float(table.origin[0]), float(table.origin[1]))) for p in parts]
 
 
-def _robot(pose: PoseTuple, table: TableSpec) -> PoseTuple:
-    return (pose[0] + float(table.origin[0]), pose[1] + float(table.origin[1]), pose[2])
+def _robot(pose: Pose, table: TableSpec) -> Pose:
+    return pose.shifted(float(table.origin[0]), float(table.origin[1]))
 
 
-def _centroid(shape: Part, pose: PoseTuple) -> tuple[float, float]:
-    c = shape.placed(Pose(*pose)).shape.centroid
+def _centroid(shape: Part, pose: Pose) -> tuple[float, float]:
+    c = shape.placed(pose).shape.centroid
     return (c.x, c.y)
 
 
@@ -205,7 +205,7 @@ def _rotate(w: _World, n: int, target: tuple[float, float, float, float]) -> Non
         if math.hypot(x1 - x0, y1 - y0) > _SAME:
             raise w.fail(n, "ROTATES without a change of angle cannot move the tool")
         return
-    centre, angle = rotation_between(w.tool2d(), (x1, y1, math.radians(a1)))
+    centre, angle = pole(w.tool2d(), Pose(x1, y1, math.radians(a1)))
     if w.held and abs(z0 - w.low) <= _SAME:
         w.planar(n, Rotation.by_angle(centre, angle))
     else:
@@ -230,9 +230,7 @@ def run_program(program: Program, model: TaskModel) -> ExecutionReport:
             if abs(w.tool[2] - w.low) > _SAME:
                 raise w.fail(n, "CLOSE above the grasp height grasps nothing")
             here = Point(w.tool[:2])
-            names = [
-                m for m, p in w.poses.items() if w.shapes[m].placed(Pose(*p)).shape.covers(here)
-            ]
+            names = [m for m, p in w.poses.items() if w.shapes[m].placed(p).shape.covers(here)]
             if not names:
                 raise w.fail(n, f"CLOSE at {w.tool[:2]} finds no part under the gripper")
             w.held = names[0]
@@ -270,13 +268,9 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
     for task in model.tasks:
         name = task.part.name
         executed = report.poses[name]
-        local = (
-            executed[0] - float(table.origin[0]),
-            executed[1] - float(table.origin[1]),
-            executed[2],
-        )
+        local = executed.shifted(-float(table.origin[0]), -float(table.origin[1]))
         shape = Part(name, task.part.polygon)
-        ends = [shape.placed(Pose(*p)).world for p in (local, task.final.localised)]
+        ends = [shape.placed(p).world for p in (local, task.final.localised)]
         drift = max(math.dist(a, b) for a, b in zip(*ends, strict=True))
         if drift > EXECUTION_POSE_TOLERANCE:
             raise VerificationError(

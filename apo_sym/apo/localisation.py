@@ -10,7 +10,8 @@ part's vertices (so the result does not depend on where the part frame's origin
 is).  Directions the contacts leave free (sliding along a resting edge) are not
 moved at all.
 
-The localised pose is then made exact by :func:`rational_pose`: position and
+The localised pose is then made exact by :func:`rational_pose` (an exact
+:class:`~apo_sym.geometry.poses.Pose`): position and
 the half-angle tangent ``tan(theta/2)`` are replaced by the nearest rationals
 with denominators at most :data:`POSE_DENOMINATOR`, which gives an exact
 rational rotation matrix, so that contact points and normals are exact and
@@ -22,8 +23,8 @@ A unit square observed slightly tilted, resting on the line ``y = 0``:
 
 >>> floor = ((0, 0), (10, 0))
 >>> c = [PointOnLine(True, (0, 0), floor), PointOnLine(True, (1, 0), floor)]
->>> pose = localise((2.0, 0.01, 0.003), c, [(0, 0), (1, 0), (1, 1), (0, 1)])
->>> round(pose[1], 12), round(pose[2], 12)   # resting flat; x slides a little
+>>> pose = localise(Pose(2.0, 0.01, 0.003), c, [(0, 0), (1, 0), (1, 1), (0, 1)])
+>>> round(pose.y, 12), round(pose.theta, 12)   # resting flat; x slides a little
 (0.0, 0.0)
 """
 
@@ -36,8 +37,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from apo_sym.errors import InvalidGeometryError
-from apo_sym.geometry.poses import PoseTuple
+from apo_sym.errors import PlanningError
+from apo_sym.geometry.poses import Pose
 
 __all__ = [
     "LOCALISATION_FLOOR",
@@ -46,7 +47,6 @@ __all__ = [
     "LOCALISATION_TOLERANCE",
     "POSE_DENOMINATOR",
     "PointOnLine",
-    "RationalPose",
     "contact_residuals",
     "localise",
     "rational_pose",
@@ -109,9 +109,9 @@ def _residual_and_gradient(pose: np.ndarray, c: PointOnLine) -> tuple[float, np.
     return dist, np.array([-rn[0], -rn[1], dtheta])
 
 
-def contact_residuals(pose: PoseTuple, constraints: Sequence[PointOnLine]) -> np.ndarray:
+def contact_residuals(pose: Pose, constraints: Sequence[PointOnLine]) -> np.ndarray:
     """The signed vertex-to-line distances of ``constraints`` at ``pose``."""
-    p = np.asarray(pose, dtype=float)
+    p = np.array([float(pose.x), float(pose.y), float(pose.theta)])
     return np.array([_residual_and_gradient(p, c)[0] for c in constraints])
 
 
@@ -126,18 +126,18 @@ def _metric_factor(pose: np.ndarray, vertices: Sequence[Sequence[float]]) -> np.
 
 
 def localise(
-    pose: PoseTuple,
+    pose: Pose,
     constraints: Sequence[PointOnLine],
     vertices: Sequence[Sequence[float]],
     *,
     max_correction: float | None = None,
-) -> PoseTuple:
-    """The pose nearest ``pose`` at which every contact equation holds.
+) -> Pose:
+    """The (float) pose nearest ``pose`` at which every contact equation holds.
 
     Parameters
     ----------
     pose
-        The observed pose ``(x, y, theta)`` (radians).
+        The observed pose.
     constraints
         The detected contacts as :class:`PointOnLine` equations.
     vertices
@@ -147,13 +147,13 @@ def localise(
 
     Raises
     ------
-    InvalidGeometryError
+    PlanningError
         The equations cannot all hold near the observed pose (no convergence,
         or a correction larger than ``max_correction``).
     """
-    p0 = np.asarray(pose, dtype=float)
+    p0 = np.array([float(pose.x), float(pose.y), float(pose.theta)])
     if not constraints:
-        return tuple(float(v) for v in p0)  # type: ignore[return-value]
+        return pose.as_float()
     p, best, best_error, stalled = p0.copy(), p0.copy(), math.inf, 0
     factor = _metric_factor(p0, vertices)
     inv = np.linalg.inv(factor)
@@ -171,7 +171,7 @@ def localise(
         u, *_ = np.linalg.lstsq(jac @ inv, -g, rcond=None)
         p = p + inv @ u
     if best_error > LOCALISATION_TOLERANCE:
-        raise InvalidGeometryError(
+        raise PlanningError(
             f"the observed pose {tuple(round(float(v), 6) for v in p0)} cannot be corrected to "
             f"make its {len(constraints)} detected contacts exact (a contact is still "
             f"{best_error:.3g} inch off): the contacts contradict each other"
@@ -182,43 +182,14 @@ def localise(
     after = moved @ _rot(p[2]).T + p[:2]
     shift = float(np.max(np.linalg.norm(after - before, axis=1)))
     if max_correction is not None and shift > max_correction:
-        raise InvalidGeometryError(
+        raise PlanningError(
             f"making the detected contacts exact would move the part by {shift:.3g} inch, more "
             f"than the {max_correction:.3g} inch a localisation may correct"
         )
-    return (float(p[0]), float(p[1]), float(p[2]))
+    return Pose(float(p[0]), float(p[1]), float(p[2]) or 0.0)
 
 
-@dataclass(frozen=True)
-class RationalPose:
-    """An exact pose: rational position and rotation ``(cos, sin)`` with ``cos² + sin² = 1``."""
-
-    x: Fraction
-    y: Fraction
-    cos: Fraction
-    sin: Fraction
-
-    def apply(self, point: Sequence[Fraction | int]) -> tuple[Fraction, Fraction]:
-        """World coordinates of a part-frame point, exactly."""
-        px, py = Fraction(point[0]), Fraction(point[1])
-        return (self.cos * px - self.sin * py + self.x, self.sin * px + self.cos * py + self.y)
-
-    def rotate(self, vector: Sequence[Fraction | int]) -> tuple[Fraction, Fraction]:
-        """A part-frame direction rotated into the world frame, exactly."""
-        vx, vy = Fraction(vector[0]), Fraction(vector[1])
-        return (self.cos * vx - self.sin * vy, self.sin * vx + self.cos * vy)
-
-    @property
-    def theta(self) -> float:
-        """The angle in radians (float)."""
-        return math.atan2(self.sin, self.cos)
-
-    def as_floats(self) -> PoseTuple:
-        """``(x, y, theta)`` as floats."""
-        return (float(self.x), float(self.y), self.theta)
-
-
-def rational_pose(pose: PoseTuple) -> RationalPose:
+def rational_pose(pose: Pose) -> Pose:
     """The exact pose nearest ``pose`` with denominators at most :data:`POSE_DENOMINATOR`.
 
     The rotation is rational through the half-angle tangent ``t``:
@@ -226,11 +197,11 @@ def rational_pose(pose: PoseTuple) -> RationalPose:
 
     Examples
     --------
-    >>> rp = rational_pose((1.5000000000001, -0.25, 1e-12))
+    >>> rp = rational_pose(Pose(1.5000000000001, -0.25, 1e-12))
     >>> rp.x, rp.y, rp.cos, rp.sin
     (Fraction(3, 2), Fraction(-1, 4), Fraction(1, 1), Fraction(0, 1))
     """
-    x, y, theta = pose
+    x, y, theta = (float(v) for v in pose)
     half = math.remainder(theta, 2 * math.pi) / 2
     if abs(abs(half) - math.pi / 2) < 1 / POSE_DENOMINATOR:
         cos, sin = Fraction(-1), Fraction(0)  # a half turn: tan(theta/2) is infinite
@@ -241,4 +212,4 @@ def rational_pose(pose: PoseTuple) -> RationalPose:
     def snap(v: float) -> Fraction:
         return Fraction(v).limit_denominator(POSE_DENOMINATOR)
 
-    return RationalPose(snap(x), snap(y), cos, sin)
+    return Pose(snap(x), snap(y), 0, cos, sin)

@@ -48,23 +48,23 @@ import networkx as nx
 import numpy as np
 from shapely.geometry import LineString, Point, Polygon
 
-from apo_sym.apo.localisation import PointOnLine, RationalPose, localise, rational_pose
+from apo_sym.apo.localisation import PointOnLine, localise, rational_pose
 from apo_sym.apo.scenefile import Grasp, PartSpec, SceneSpec, TableSpec
 from apo_sym.core.classification import classify
 from apo_sym.core.cone import primitive
 from apo_sym.core.contact import Contact
-from apo_sym.core.freedom import rotation_centre_region
+from apo_sym.core.freedom import Sense, rotation_centre_region
 from apo_sym.core.states import State
-from apo_sym.errors import InvalidGeometryError, InvalidInputError
+from apo_sym.errors import InvalidGeometryError, NoPathError, PlanningError
 from apo_sym.geometry.poses import (
-    PoseTuple,
-    apply_pose,
+    Pose,
     compose,
     is_rotation,
     rotate_about,
     rotation_between,
 )
-from apo_sym.geometry.scene import DetectedContact, Part, Pose, detect_contacts
+from apo_sym.geometry.scene import DetectedContact, Part, detect_contacts
+from apo_sym.geometry.simulate import Rotation, Translation
 from apo_sym.robot.program import Program, Section, approachs, close, moves, open_, rotates
 from apo_sym.transitions.graph import assembly_path, disassembly_path, transition_graph
 from apo_sym.transitions.macros import macro_for_edge
@@ -79,10 +79,8 @@ __all__ = [
     "GlobalMove",
     "KeyFrame",
     "PartTask",
-    "RotationMotion",
     "Step",
     "TaskModel",
-    "TranslationMotion",
     "build_program",
     "contact_candidates",
     "global_path",
@@ -118,7 +116,7 @@ class KeyFrame:
     Attributes
     ----------
     observed
-        The pose as observed, ``(x, y, theta)`` in radians.
+        The pose as observed.
     localised
         The fine-localised pose as floats of the exact ``pose``.
     pose
@@ -133,58 +131,33 @@ class KeyFrame:
         The contact state of ``contacts``.
     """
 
-    observed: PoseTuple
-    localised: PoseTuple
-    pose: RationalPose
+    observed: Pose
+    localised: Pose
+    pose: Pose
     part: Part
     features: tuple[DetectedContact, ...]
     contacts: tuple[Contact, ...]
     state: State
 
 
-def _outward(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Unit outward normal of the edge ``a -> b`` of a counter-clockwise polygon."""
-    n = np.array([b[1] - a[1], a[0] - b[0]])
-    return n / np.linalg.norm(n)
-
-
-def _segment_distance(v: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
-    d = b - a
-    s = min(1.0, max(0.0, float((v - a) @ d / (d @ d))))
-    return float(np.linalg.norm(v - (a + s * d)))
-
-
-def _touching(verts: np.ndarray, edges_of: np.ndarray, tol: float) -> list[tuple[int, int]]:
-    """(vertex, edge) pairs: a vertex of ``verts`` near an edge of ``edges_of`` (both CCW),
-    with the vertex's two edges on the outer side of that edge's line (within ``tol``)."""
-    out = []
-    n, m = len(verts), len(edges_of)
-    for j in range(m):
-        a, b = edges_of[j], edges_of[(j + 1) % m]
-        normal = _outward(a, b)
-        for i, v in enumerate(verts):
-            if _segment_distance(v, a, b) > tol:
-                continue
-            if all(normal @ (verts[k % n] - v) >= -tol for k in (i - 1, i + 1)):
-                out.append((i, j))
-    return out
-
-
 def contact_candidates(
-    part: Part, pose: PoseTuple, environment: Sequence[Part], tolerance: float
+    part: Part, pose: Pose, environment: Sequence[Part], tolerance: float
 ) -> list[PointOnLine]:
-    """Contact equations for a rough pose: vertex-on-edge pairs closer than ``tolerance``."""
-    body = np.array([(float(x), float(y)) for x, y in part.vertices])
-    world = apply_pose(pose, body)
+    """Contact equations for a rough pose: vertex-on-edge pairs closer than ``tolerance``
+    (found by :func:`apo_sym.geometry.scene.detect_contacts` with that tolerance)."""
+    placed = part.placed(pose)
+    by_name = {e.name: e for e in environment}
+    body = [(float(x), float(y)) for x, y in part.vertices]
     out = []
-    for env in environment:
-        ew = np.array([(float(x), float(y)) for x, y in env.world])
-        for i, j in _touching(world, ew, tolerance):
-            edge = (tuple(ew[j]), tuple(ew[(j + 1) % len(ew)]))
-            out.append(PointOnLine(True, tuple(body[i]), edge))
-        for i, j in _touching(ew, world, tolerance):
-            edge = (tuple(body[j]), tuple(body[(j + 1) % len(body)]))
-            out.append(PointOnLine(False, tuple(ew[i]), edge))
+    for d in detect_contacts(placed, environment, tolerance=tolerance):
+        if d.vertex_owner == "object":
+            ew = [(float(x), float(y)) for x, y in by_name[d.edge_part].world]
+            edge = (ew[d.edge_index], ew[(d.edge_index + 1) % len(ew)])
+            out.append(PointOnLine(True, body[d.vertex_index], edge))
+        else:
+            vw = by_name[d.vertex_part].world[d.vertex_index]
+            edge = (body[d.edge_index], body[(d.edge_index + 1) % len(body)])
+            out.append(PointOnLine(False, (float(vw[0]), float(vw[1])), edge))
     return out
 
 
@@ -204,7 +177,7 @@ def _perimeter(part: Part) -> float:
 
 
 def recognise(
-    part: Part, observed: PoseTuple, environment: Sequence[Part], *, where: str = "pose"
+    part: Part, observed: Pose, environment: Sequence[Part], *, where: str = "pose"
 ) -> KeyFrame:
     """Recognise one key frame: candidate contacts, fine localisation, exact contact state.
 
@@ -213,7 +186,7 @@ def recognise(
     part
         The manipulated part (its polygon; its own pose is ignored).
     observed
-        The observed pose ``(x, y, theta)``, radians, in the table frame.
+        The observed pose in the table frame.
     environment
         Exact environment parts in the same frame.
     where
@@ -221,9 +194,11 @@ def recognise(
 
     Raises
     ------
+    PlanningError
+        The contacts cannot be made exact near the observed pose, or the localised
+        part overlaps the environment.
     InvalidGeometryError
-        The contacts cannot be made exact near the observed pose, the localised
-        part overlaps the environment, or an environment part is not exact.
+        An environment part is not exact.
 
     Examples
     --------
@@ -231,7 +206,7 @@ def recognise(
 
     >>> table = Part("table", [(-5, -1), (5, -1), (5, 0), (-5, 0)])
     >>> square = Part("square", [(0, 0), (1, 0), (1, 1), (0, 1)])
-    >>> frame = recognise(square, (0.25, 0.006, math.radians(0.1)), [table])
+    >>> frame = recognise(square, Pose(0.25, 0.006, math.radians(0.1)), [table])
     >>> frame.state.value, frame.pose.y, frame.pose.sin, len(frame.contacts)
     ('A1', Fraction(0, 1), Fraction(0, 1), 2)
     """
@@ -248,69 +223,32 @@ def recognise(
         [(float(x), float(y)) for x, y in part.vertices],
         max_correction=2 * OBSERVATION_TOLERANCE,
     )
-    floating = part.placed(Pose(*localised))
+    floating = part.placed(localised)
     allowed = PENETRATION_DEPTH_TOLERANCE * _perimeter(floating)
     for env in environment:
         overlap = floating.shape.intersection(env.shape).area
         if overlap > allowed:
-            raise InvalidGeometryError(
+            raise PlanningError(
                 f"{where}: {part.name} overlaps {env.name} (overlap area {overlap:.4g} inch², "
                 f"more than a {PENETRATION_DEPTH_TOLERANCE} inch deep band allows)"
             )
     exact_pose = rational_pose(localised)
-    exact = part.placed(
-        Pose.from_cos_sin(exact_pose.x, exact_pose.y, cos=exact_pose.cos, sin=exact_pose.sin)
-    )
+    exact = part.placed(exact_pose)
     features = detect_contacts(floating, environment)
     by_name = {e.name: e for e in environment}
     contacts = tuple(_exact_contact(d, exact, by_name) for d in features)
     state = classify(contacts).state if contacts else State.S
-    return KeyFrame(observed, exact_pose.as_floats(), exact_pose, exact, features, contacts, state)
+    return KeyFrame(observed, exact_pose.as_float(), exact_pose, exact, features, contacts, state)
 
 
 # --- task model ----------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
-class TranslationMotion:
-    """A pure translation of the part from ``start`` to ``end`` (robot frame, radians)."""
-
-    direction: tuple[float, float]
-    distance: float
-    start: PoseTuple
-    end: PoseTuple
-
-
-@dataclass(frozen=True)
-class RotationMotion:
-    """A pure rotation of the part about ``centre`` by ``angle`` (radians, CCW positive).
-
-    ``centre_source`` says where the centre came from: ``"observed"`` (two
-    consecutive observations) or ``"feasible-area centre"``.
-    """
-
-    centre: tuple[float, float]
-    angle: float
-    start: PoseTuple
-    end: PoseTuple
-    centre_source: str
-
-    @property
-    def sense(self) -> str:
-        """``"CCW"`` or ``"CW"``."""
-        return "CCW" if self.angle > 0 else "CW"
-
-
-@dataclass(frozen=True)
 class GlobalMove:
     """The S-to-S move between the tables: tool waypoints at the safe height."""
 
-    start: PoseTuple
-    end: PoseTuple
     waypoints: tuple[tuple[float, float], ...]
-
-
-Motion = TranslationMotion | RotationMotion | GlobalMove
 
 
 @dataclass(frozen=True)
@@ -328,7 +266,14 @@ class Step:
     macro
         The macro's name, e.g. ``"translate to detach"``.
     motion
-        The instantiated motion with its numbers (robot frame).
+        The instantiated motion with its numbers (robot frame): a
+        :class:`~apo_sym.geometry.simulate.Translation`, a
+        :class:`~apo_sym.geometry.simulate.Rotation` or the :class:`GlobalMove`.
+    start, end
+        The part's poses before and after (robot frame).
+    centre_source
+        For a rotation, where its centre came from: ``"observed"`` (two
+        consecutive observations) or ``"feasible-area centre"``; else None.
     """
 
     stage: str
@@ -336,7 +281,10 @@ class Step:
     target: State
     label: str
     macro: str
-    motion: Motion
+    motion: Translation | Rotation | GlobalMove
+    start: Pose
+    end: Pose
+    centre_source: str | None = None
 
 
 @dataclass(frozen=True)
@@ -363,8 +311,8 @@ class TaskModel:
     tasks: tuple[PartTask, ...]
 
 
-def _to_robot(pose: PoseTuple, table: TableSpec) -> PoseTuple:
-    return (pose[0] + float(table.origin[0]), pose[1] + float(table.origin[1]), pose[2])
+def _to_robot(pose: Pose, table: TableSpec) -> Pose:
+    return pose.shifted(float(table.origin[0]), float(table.origin[1]))
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -376,35 +324,35 @@ def _detach_direction(frame: KeyFrame, where: str) -> np.ndarray:
     normals = [_unit(np.array([float(c.normal[0]), float(c.normal[1])])) for c in frame.contacts]
     d = _unit(np.sum(normals, axis=0)) if np.linalg.norm(np.sum(normals, axis=0)) > 0 else None
     if d is None or min(float(n @ d) for n in normals) <= 0:
-        raise InvalidGeometryError(
+        raise PlanningError(
             f"{where}: no translation along the contact normals detaches the part from state "
             f"{frame.state.value}; an intermediate observation must show the motion"
         )
     return d
 
 
-def _translation(frame_from: KeyFrame | None, frame_to: KeyFrame, where: str) -> TranslationMotion:
+def _translation(frame_from: KeyFrame | None, frame_to: KeyFrame, where: str) -> _Planned:
     """Translate to touch into ``frame_to`` (the paper's "opposite to the contact normal")."""
     end = frame_to.localised
     d = _detach_direction(frame_to, where)
     distance = float(DEFAULT_APPROACH_DISTANCE)
     if frame_from is not None:
-        observed = float((np.array(frame_from.localised[:2]) - np.array(end[:2])) @ d)
+        observed = float((np.array(_xy(frame_from.localised)) - np.array(_xy(end))) @ d)
         distance = observed if observed > 0 else distance
-    start = (end[0] + distance * d[0], end[1] + distance * d[1], end[2])
-    return TranslationMotion((0.0 - d[0], 0.0 - d[1]), distance, start, end)
+    start = Pose(float(end.x) + distance * d[0], float(end.y) + distance * d[1], end.theta)
+    return _Planned(Translation((-distance * d[0], -distance * d[1])), start, end)
 
 
-def _rotation(frame_from: KeyFrame, frame_to: KeyFrame, where: str) -> RotationMotion:
+def _rotation(frame_from: KeyFrame, frame_to: KeyFrame, where: str) -> _Planned:
     """Rotate into ``frame_to``: angle from the observations, centre observed if feasible."""
     end = frame_to.localised
     centre, angle = rotation_between(frame_from.localised, end)
     # Undoing the rotation from the final contacts must be feasible.
-    sense = "cw" if angle > 0 else "ccw"
-    region = rotation_centre_region(frame_to.contacts, sense)
+    undo = Sense.CW if angle > 0 else Sense.CCW
+    region = rotation_centre_region(frame_to.contacts, undo)
     source = "observed"
     if region.is_empty:
-        raise InvalidGeometryError(
+        raise PlanningError(
             f"{where}: the observations show a {'CCW' if angle > 0 else 'CW'} rotation into "
             f"state {frame_to.state.value}, but no such rotation is feasible there"
         )
@@ -412,7 +360,21 @@ def _rotation(frame_from: KeyFrame, frame_to: KeyFrame, where: str) -> RotationM
         c = region.centre()
         centre, source = (float(c[0]), float(c[1])), "feasible-area centre"
     start = rotate_about(end, centre, -angle)
-    return RotationMotion(centre, angle, start, end, source)
+    return _Planned(Rotation.by_angle(centre, angle), start, end, source)
+
+
+@dataclass(frozen=True)
+class _Planned:
+    """A motion with its start and end poses, in a table's frame."""
+
+    motion: Translation | Rotation
+    start: Pose
+    end: Pose
+    centre_source: str | None = None
+
+
+def _xy(pose: Pose) -> tuple[float, float]:
+    return (float(pose.x), float(pose.y))
 
 
 # --- grasps and the global path ------------------------------------------------------------
@@ -432,7 +394,7 @@ def _choose_grasp(
     for grasp in spec.grasps:
         if all(_grasp_clear(grasp, p, env, radius) for p, env in placements):
             return grasp
-    raise InvalidGeometryError(
+    raise PlanningError(
         f"part {spec.name!r}: every grasp point's finger footprint (radius {radius} inch) "
         f"touches another object at the parts table or the work table"
     )
@@ -453,7 +415,7 @@ def global_path(
 
     Raises
     ------
-    InvalidGeometryError
+    PlanningError
         ``start`` or ``goal`` is too close to an obstacle, or no path exists.
 
     Examples
@@ -468,7 +430,7 @@ def global_path(
     a, b = (float(start[0]), float(start[1])), (float(goal[0]), float(goal[1]))
     for name, p in (("start", a), ("goal", b)):
         if any(k.contains(Point(p)) for k in keep_out):
-            raise InvalidGeometryError(
+            raise PlanningError(
                 f"global path: the {name} {p} is within {grow} inch of a workspace obstacle"
             )
     corners = [tuple(c) for g in nodes_from for c in g.exterior.coords[:-1]]
@@ -483,7 +445,7 @@ def global_path(
     try:
         path = nx.shortest_path(graph, a, b, weight="weight")
     except nx.NetworkXNoPath:
-        raise InvalidGeometryError(
+        raise PlanningError(
             f"global path: no collision-free path from {a} to {b} around the obstacles"
         ) from None
     return tuple((float(x), float(y)) for x, y in path[1:])
@@ -509,14 +471,17 @@ def table_fixtures(table: TableSpec) -> list[Part]:
     return [Part(f.name, f.polygon) for f in table.fixtures]
 
 
-def transition_options(source: State, target: State) -> list[tuple[str, str, str]]:
+def transition_options(
+    source: State, target: State, graph: nx.MultiDiGraph | None = None
+) -> list[tuple[str, str, str]]:
     """The assembly-direction edges ``source -> target`` of the transition graph.
 
     Returns ``(label, macro name, motion)`` triples, translation first, the name
     taken from the edge's motion macro (:func:`apo_sym.transitions.macros.macro_for_edge`), e.g.
-    ``[("T4", "translate to touch", "T")]`` for S -> A1.
+    ``[("T4", "translate to touch", "T")]`` for S -> A1.  ``graph`` defaults to the
+    derived graph (:func:`~apo_sym.transition_graph`, computed once and cached).
     """
-    graph = transition_graph()
+    graph = transition_graph() if graph is None else graph
     out = []
     for m in ("T", "R"):
         if graph.has_edge(source, target, m):
@@ -525,39 +490,43 @@ def transition_options(source: State, target: State) -> list[tuple[str, str, str
     return out
 
 
-def _edge(source: State, target: State, rotation: bool, where: str) -> tuple[str, str, bool]:
+def _edge(
+    graph: nx.MultiDiGraph, source: State, target: State, rotation: bool, where: str
+) -> tuple[str, str, bool]:
     """``(label, macro name, is_rotation)`` of the assembly-direction edge ``source -> target``.
 
     A translation is used unless ``rotation`` (the observations show a rotation);
     if only the other kind of edge exists, that one is used.
     """
-    options = transition_options(source, target)
+    options = transition_options(source, target, graph)
     wanted = "R" if rotation else "T"
     for motion in (wanted, "T" if rotation else "R"):
         for label, macro, kind in options:
             if kind == motion:
                 return label, macro, kind == "R"
     try:
-        chain = assembly_path(transition_graph(), source, target)
+        chain = assembly_path(graph, source, target)
         how = "goes through " + " -> ".join([source.value, *(e.target.value for e in chain)])
-    except InvalidInputError:
+    except NoPathError:
         how = "does not exist"
-    raise InvalidGeometryError(
+    raise PlanningError(
         f"{where}: the transition graph has no edge {source.value} -> {target.value} (the "
         f"path {how}); observe the intermediate key frames"
     )
 
 
 def _recognise_frames(
-    part: Part, poses: Sequence, environment: Sequence[Part], where: str
+    part: Part, poses: Sequence[Pose], environment: Sequence[Part], where: str
 ) -> tuple[KeyFrame, ...]:
     return tuple(
-        recognise(part, pose.as_floats(), environment, where=f"{where}.frames[{j}]")
+        recognise(part, pose, environment, where=f"{where}.frames[{j}]")
         for j, pose in enumerate(poses)
     )
 
 
-def _assembly_steps(frames: Sequence[KeyFrame], table: TableSpec, where: str) -> tuple[Step, ...]:
+def _assembly_steps(
+    graph: nx.MultiDiGraph, frames: Sequence[KeyFrame], table: TableSpec, where: str
+) -> tuple[Step, ...]:
     steps = []
     previous: KeyFrame | None = None
     state = State.S
@@ -566,74 +535,83 @@ def _assembly_steps(frames: Sequence[KeyFrame], table: TableSpec, where: str) ->
             previous = frame
             continue
         rotated = previous is not None and is_rotation(previous.localised, frame.localised)
-        label, macro, use_rotation = _edge(state, frame.state, rotated, where)
+        label, macro, use_rotation = _edge(graph, state, frame.state, rotated, where)
         if use_rotation:
             if previous is None:
-                raise InvalidGeometryError(
+                raise PlanningError(
                     f"{where}: reaching {frame.state.value} needs a rotation whose angle only an "
                     "intermediate observation can give"
                 )
-            motion: Motion = _rotation(previous, frame, where)
+            planned = _rotation(previous, frame, where)
         elif previous is None or previous.state is State.S:
-            motion = _translation(previous, frame, where)
+            planned = _translation(previous, frame, where)
         else:
-            motion = _slide(previous, frame)
-        steps.append(Step("assembly", state, frame.state, label, macro, _motion_to(motion, table)))
+            planned = _slide(previous, frame)
+        steps.append(_step("assembly", state, frame.state, label, macro, planned, table))
         previous, state = frame, frame.state
     return tuple(steps)
 
 
-def _slide(frame_from: KeyFrame, frame_to: KeyFrame) -> TranslationMotion:
+def _slide(frame_from: KeyFrame, frame_to: KeyFrame) -> _Planned:
     """A translation between two contact states, along the observed displacement."""
     end = frame_to.localised
-    start = (frame_from.localised[0], frame_from.localised[1], end[2])
-    delta = np.array(end[:2]) - np.array(start[:2])
-    distance = float(np.linalg.norm(delta))
-    direction = tuple(float(v) for v in delta / distance) if distance > 0 else (0.0, 0.0)
-    return TranslationMotion(direction, distance, start, end)  # type: ignore[arg-type]
+    start = Pose(float(frame_from.localised.x), float(frame_from.localised.y), end.theta)
+    return _Planned(Translation((end.x - start.x, end.y - start.y)), start, end)
 
 
-def _motion_to(motion: Motion, table: TableSpec) -> Motion:
-    """The motion in the robot frame."""
+def _step(
+    stage: str,
+    source: State,
+    target: State,
+    label: str,
+    macro: str,
+    planned: _Planned,
+    table: TableSpec,
+) -> Step:
+    """The step of a planned motion, moved into the robot frame."""
     ox, oy = float(table.origin[0]), float(table.origin[1])
-    if isinstance(motion, TranslationMotion):
-        return TranslationMotion(
-            motion.direction,
-            motion.distance,
-            _to_robot(motion.start, table),
-            _to_robot(motion.end, table),
-        )
-    if isinstance(motion, RotationMotion):
-        return RotationMotion(
-            (motion.centre[0] + ox, motion.centre[1] + oy),
-            motion.angle,
-            _to_robot(motion.start, table),
-            _to_robot(motion.end, table),
-            motion.centre_source,
-        )
-    return motion
+    motion = planned.motion
+    if isinstance(motion, Rotation):
+        cx, cy = (float(v) for v in motion.centre)
+        motion = Rotation.by_angle((cx + ox, cy + oy), motion.angle)
+    return Step(
+        stage,
+        source,
+        target,
+        label,
+        macro,
+        motion,
+        _to_robot(planned.start, table),
+        _to_robot(planned.end, table),
+        planned.centre_source,
+    )
 
 
-def _disassembly_steps(storage: KeyFrame, table: TableSpec, where: str) -> tuple[Step, ...]:
+def _disassembly_steps(
+    graph: nx.MultiDiGraph, storage: KeyFrame, table: TableSpec, where: str
+) -> tuple[Step, ...]:
     """Translate to detach from the storage state, the reverse of the graph's path to it."""
     if storage.state is State.S:
         return ()
-    chain = disassembly_path(transition_graph(), storage.state, State.S)
+    chain = disassembly_path(graph, storage.state, State.S)
     if len(chain) != 1 or chain[0].motion != "T":
         steps = ", ".join(f"{e.source.value}->{e.target.value} {e.macro}" for e in chain)
-        raise InvalidGeometryError(
+        raise PlanningError(
             f"{where}: taking the part out of its storage state {storage.state.value} needs "
             f"{steps}; only a single translation can be planned without observations"
         )
     d = _detach_direction(storage, where)
     distance = float(DETACH_DISTANCE)
     start = storage.localised
-    end = (start[0] + distance * d[0], start[1] + distance * d[1], start[2])
-    motion = _motion_to(TranslationMotion((float(d[0]), float(d[1])), distance, start, end), table)
-    name = next(n for _, n, m in transition_options(State.S, storage.state) if m == "T")
+    end = Pose(float(start.x) + distance * d[0], float(start.y) + distance * d[1], start.theta)
+    planned = _Planned(Translation((distance * d[0], distance * d[1])), start, end)
+    name = next(n for _, n, m in transition_options(State.S, storage.state, graph) if m == "T")
     return (
-        Step("disassembly", storage.state, State.S, chain[0].macro, _reverse_name(name), motion),
-    )
+        _step(
+            "disassembly", storage.state, State.S, chain[0].macro, _reverse_name(name), planned,
+            table,
+        ),
+    )  # fmt: skip
 
 
 def _reverse_name(macro: str) -> str:
@@ -641,15 +619,25 @@ def _reverse_name(macro: str) -> str:
     return macro.replace("to touch", "to detach")
 
 
-def plan_scene(spec: SceneSpec) -> TaskModel:
+def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskModel:
     """Recognise and instantiate the task of every observed part, in assembly order.
+
+    Parameters
+    ----------
+    spec
+        The scene.
+    graph
+        The transition graph to plan with; by default the derived graph
+        (:func:`~apo_sym.transition_graph`, computed once per process and cached).
 
     Raises
     ------
-    InvalidGeometryError
+    PlanningError
         An observation is inconsistent (overlaps, contacts that cannot be made
-        exact), a final pose touches nothing, or a transition cannot be instantiated.
+        exact), a final pose touches nothing, or a transition cannot be instantiated
+        (:class:`~apo_sym.errors.NoPathError` when the graph has no path at all).
     """
+    graph = transition_graph() if graph is None else graph
     parts_env = table_fixtures(spec.parts_table)
     work_env = table_fixtures(spec.work_table)
     index = {p.name: i for i, p in enumerate(spec.parts)}
@@ -657,7 +645,7 @@ def plan_scene(spec: SceneSpec) -> TaskModel:
     stored = {
         p.name: recognise(
             shapes[p.name],
-            p.storage.as_floats(),
+            p.storage,
             parts_env,
             where=f"parts[{index[p.name]}].storage",
         ).part
@@ -671,42 +659,32 @@ def plan_scene(spec: SceneSpec) -> TaskModel:
         pspec, shape = spec.part(obs.part), shapes[obs.part]
         still_stored = [stored[n] for n in stored if n not in observed[: i + 1]]
         storage_env = parts_env + still_stored
-        storage = recognise(
-            shape,
-            pspec.storage.as_floats(),
-            storage_env,
-            where=f"parts[{index[obs.part]}].storage",
-        )
+        storage_where = f"parts[{index[obs.part]}].storage"
+        storage = recognise(shape, pspec.storage, storage_env, where=storage_where)
         frames = _recognise_frames(shape, obs.frames, work_env, where)
         if frames[-1].state is State.S:
-            raise InvalidGeometryError(
+            raise PlanningError(
                 f"{where}: the final pose of {obs.part} touches nothing (no vertex within "
                 f"{OBSERVATION_TOLERANCE} inch of an edge); a final key frame must show the "
                 "part in contact with the assembly"
             )
-        assembly = _assembly_steps(frames, spec.work_table, where)
-        disassembly = _disassembly_steps(storage, spec.parts_table, where)
-        first = (
-            assembly[0].motion.start
-            if assembly
-            else _to_robot(frames[-1].localised, spec.work_table)
-        )
+        assembly = _assembly_steps(graph, frames, spec.work_table, where)
+        disassembly = _disassembly_steps(graph, storage, spec.parts_table, storage_where)
+        first = assembly[0].start if assembly else _to_robot(frames[-1].localised, spec.work_table)
         last = (
-            disassembly[-1].motion.end
-            if disassembly
-            else _to_robot(storage.localised, spec.parts_table)
+            disassembly[-1].end if disassembly else _to_robot(storage.localised, spec.parts_table)
         )
         grasp = _choose_grasp(
             pspec,
             [(storage.part, storage_env), (frames[-1].part, work_env)],
             robot_radius,
         )
-        tool_start = compose(last, (float(grasp.x), float(grasp.y), 0.0))
-        tool_goal = compose(first, (float(grasp.x), float(grasp.y), 0.0))
+        tool_start = compose(last, Pose(float(grasp.x), float(grasp.y), 0.0))
+        tool_goal = compose(first, Pose(float(grasp.x), float(grasp.y), 0.0))
         reach = grasp_reach(pspec, grasp)
-        waypoints = global_path(tool_start[:2], tool_goal[:2], workspace_obstacles(spec), reach)
+        waypoints = global_path(_xy(tool_start), _xy(tool_goal), workspace_obstacles(spec), reach)
         move = Step(
-            "global", State.S, State.S, "move", "global move", GlobalMove(last, first, waypoints)
+            "global", State.S, State.S, "move", "global move", GlobalMove(waypoints), last, first
         )
         tasks.append(PartTask(pspec, grasp, storage, frames, (*disassembly, move, *assembly)))
         work_env = [*work_env, frames[-1].part]
@@ -719,10 +697,10 @@ def plan_scene(spec: SceneSpec) -> TaskModel:
 HOME = (0.0, 0.0)
 
 
-def _tool(pose: PoseTuple, grasp: Grasp) -> tuple[float, float, float]:
+def _tool(pose: Pose, grasp: Grasp) -> tuple[float, float, float]:
     """Tool point and angle (degrees) holding ``grasp`` of a part at ``pose``."""
-    x, y, theta = compose(pose, (float(grasp.x), float(grasp.y), math.radians(grasp.angle)))
-    return x, y, math.degrees(theta)
+    tool = compose(pose, Pose(float(grasp.x), float(grasp.y), math.radians(grasp.angle)))
+    return float(tool.x), float(tool.y), tool.degrees
 
 
 def build_program(model: TaskModel) -> Program:
@@ -754,7 +732,7 @@ def build_program(model: TaskModel) -> Program:
                 sections.append(
                     Section("Disassembly at the parts table", task.part.name, tuple(cmds))
                 )
-                start = _tool(step.motion.end, g)
+                start = _tool(step.end, g)
                 cmds = [moves(arm, x, y, safe) for x, y in step.motion.waypoints]
                 cmds.append(rotates(arm, start[0], start[1], safe, start[2]))
                 sections.append(
@@ -763,8 +741,8 @@ def build_program(model: TaskModel) -> Program:
                 cmds = [approachs(arm, start[0], start[1], low, start[2])]
                 tool = start
                 continue
-            tool = _tool(step.motion.end, g)
-            if isinstance(step.motion, RotationMotion):
+            tool = _tool(step.end, g)
+            if isinstance(step.motion, Rotation):
                 cmds.append(rotates(arm, tool[0], tool[1], low, tool[2]))
             elif step.stage == "assembly":
                 cmds.append(approachs(arm, tool[0], tool[1], low, tool[2]))
@@ -779,29 +757,30 @@ def build_program(model: TaskModel) -> Program:
 # --- JSON ----------------------------------------------------------------------------------
 
 
-def _pose_json(pose: PoseTuple) -> dict[str, float]:
+def _pose_json(pose: Pose) -> dict[str, float]:
     return {
-        "x": round(pose[0], 6),
-        "y": round(pose[1], 6),
-        "theta": round(math.degrees(pose[2]), 6),
+        "x": round(float(pose.x), 6),
+        "y": round(float(pose.y), 6),
+        "theta": round(pose.degrees, 6),
     }
 
 
-def _motion_json(motion: Motion) -> dict[str, object]:
-    out: dict[str, object] = {"start": _pose_json(motion.start), "end": _pose_json(motion.end)}
-    if isinstance(motion, TranslationMotion):
+def _motion_json(step: Step) -> dict[str, object]:
+    motion = step.motion
+    out: dict[str, object] = {"start": _pose_json(step.start), "end": _pose_json(step.end)}
+    if isinstance(motion, Translation):
         out |= {
             "kind": "translation",
             "direction": [round(v, 6) for v in motion.direction],
             "distance": round(motion.distance, 6),
         }
-    elif isinstance(motion, RotationMotion):
+    elif isinstance(motion, Rotation):
         out |= {
             "kind": "rotation",
-            "sense": motion.sense,
-            "centre": [round(v, 6) for v in motion.centre],
+            "sense": motion.sense.name,
+            "centre": [round(float(v), 6) for v in motion.centre],
             "angle": round(math.degrees(motion.angle), 6),
-            "centre_source": motion.centre_source,
+            "centre_source": step.centre_source,
         }
     else:
         out |= {"kind": "global", "waypoints": [[round(v, 6) for v in p] for p in motion.waypoints]}
@@ -833,7 +812,7 @@ def task_model_to_json(model: TaskModel) -> list[dict[str, object]]:
                         "to": s.target.value,
                         "label": s.label,
                         "macro": s.macro,
-                        "motion": _motion_json(s.motion),
+                        "motion": _motion_json(s),
                     }
                     for s in task.steps
                 ],

@@ -50,7 +50,7 @@ Examples
 --------
 >>> spec = scene_from_data(EXAMPLE_MINIMAL_SCENE)
 >>> [p.name for p in spec.parts], spec.observations[0].final
-(['block'], ObservedPose(x=Fraction(2, 1), y=Fraction(1, 1), theta=Fraction(0, 1)))
+(['block'], Pose(x=Fraction(2, 1), y=Fraction(1, 1), theta=0.0))
 """
 
 from __future__ import annotations
@@ -66,10 +66,11 @@ from typing import Any
 
 import jsonschema
 import jsonschema.exceptions
-import shapely
 import yaml
 
-from apo_sym.errors import SceneFileError
+from apo_sym.errors import InvalidGeometryError, SceneFileError
+from apo_sym.geometry.poses import Pose
+from apo_sym.geometry.scene import validated_polygon
 
 __all__ = [
     "EXAMPLE_MINIMAL_SCENE",
@@ -78,7 +79,6 @@ __all__ = [
     "Fixture",
     "Grasp",
     "Observation",
-    "ObservedPose",
     "PartSpec",
     "RobotSpec",
     "SceneSpec",
@@ -211,19 +211,6 @@ Point = tuple[Fraction, Fraction]
 
 
 @dataclass(frozen=True)
-class ObservedPose:
-    """A planar pose: position ``(x, y)`` in inches and angle ``theta`` in degrees (CCW)."""
-
-    x: Fraction
-    y: Fraction
-    theta: Fraction
-
-    def as_floats(self) -> tuple[float, float, float]:
-        """``(x, y, theta_radians)`` as floats."""
-        return float(self.x), float(self.y), math.radians(self.theta)
-
-
-@dataclass(frozen=True)
 class Grasp:
     """A predefined grasp point in the part frame; ``angle`` is the jaw direction (degrees)."""
 
@@ -257,7 +244,7 @@ class PartSpec:
     name: str
     polygon: tuple[Point, ...]
     grasps: tuple[Grasp, ...]
-    storage: ObservedPose
+    storage: Pose
 
 
 @dataclass(frozen=True)
@@ -265,10 +252,10 @@ class Observation:
     """The observed key frames of one manipulated part at the work table, in order."""
 
     part: str
-    frames: tuple[ObservedPose, ...]
+    frames: tuple[Pose, ...]
 
     @property
-    def final(self) -> ObservedPose:
+    def final(self) -> Pose:
         """The last key frame: the observed final pose."""
         return self.frames[-1]
 
@@ -465,22 +452,18 @@ class _Builder:
     def point(self, value: Sequence[Any], field: str) -> Point:
         return (self.number(value[0], f"{field}[0]"), self.number(value[1], f"{field}[1]"))
 
-    def pose(self, value: Mapping[str, Any], field: str) -> ObservedPose:
-        return ObservedPose(*(self.number(value[k], f"{field}.{k}") for k in ("x", "y", "theta")))
+    def pose(self, value: Mapping[str, Any], field: str) -> Pose:
+        """A scene file's pose (angle in degrees) as a :class:`~apo_sym.geometry.poses.Pose`."""
+        x, y, degrees = (self.number(value[k], f"{field}.{k}") for k in ("x", "y", "theta"))
+        return Pose.from_degrees(x, y, degrees)
 
     def polygon(self, value: Sequence[Any], field: str) -> tuple[Point, ...]:
         pts = tuple(self.point(p, f"{field}[{i}]") for i, p in enumerate(value))
-        if len(set(pts)) != len(pts):
-            raise self.fail(field, "repeats a vertex (a polygon lists each vertex once)")
-        shape = shapely.Polygon([(float(x), float(y)) for x, y in pts])
-        if not shape.is_valid:
-            reason = shapely.is_valid_reason(shape)
-            raise self.fail(field, f"is not a simple polygon ({reason})")
-        if shape.area == 0:
-            raise self.fail(field, "has zero area")
-        if not shape.exterior.is_ccw:
-            pts = pts[::-1]  # stored counter-clockwise
-        return pts
+        try:
+            return validated_polygon(field, pts)  # stored counter-clockwise
+        except InvalidGeometryError as exc:
+            problem = str(exc).removeprefix(f"part {field!r}").lstrip(" :")
+            raise self.fail(field, problem) from None
 
     def fixtures(self, items: Sequence[Mapping[str, Any]], field: str) -> tuple[Fixture, ...]:
         out = tuple(

@@ -23,15 +23,17 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _motion_text(step) -> str:
-    from apo_sym.apo.plan import GlobalMove, RotationMotion
+    from apo_sym.apo.plan import GlobalMove
+    from apo_sym.geometry.simulate import Rotation
 
     m = step.motion
     if isinstance(m, GlobalMove):
         return f"{len(m.waypoints)} waypoints at the safe height"
-    if isinstance(m, RotationMotion):
+    if isinstance(m, Rotation):
+        cx, cy = (float(v) for v in m.centre)
         return (
-            f"{m.sense} {abs(math.degrees(m.angle)):.2f} deg about ({m.centre[0]:.3f}, "
-            f"{m.centre[1]:.3f}) [{m.centre_source}]"
+            f"{m.sense.name} {abs(math.degrees(m.angle)):.2f} deg about ({cx:.3f}, "
+            f"{cy:.3f}) [{step.centre_source}]"
         )
     return f"direction ({m.direction[0]:.3f}, {m.direction[1]:.3f}), {m.distance:.3f} inch"
 

@@ -8,7 +8,8 @@ shapely; incidence, which decides contacts, is done here.
 Two paths, never mixed silently:
 
 * **Exact.**  Vertices, pose and rotation given as int/Fraction/sympy rationals
-  (a rotation by its exact ``cos, sin`` pair, see :meth:`Pose.from_cos_sin`).  World
+  (a rotation by its exact ``cos, sin`` pair, see
+  :meth:`~apo_sym.geometry.poses.Pose.from_cos_sin`).  World
   coordinates are Fractions, incidence tests are exact, and
   :func:`detect_contacts` returns exact :class:`~apo_sym.Contact` objects that
   :func:`apo_sym.classify` accepts.
@@ -38,7 +39,6 @@ from __future__ import annotations
 
 import functools
 import math
-import numbers
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -49,7 +49,7 @@ from shapely.geometry import Polygon
 
 from apo_sym.core.contact import Contact
 from apo_sym.errors import InvalidGeometryError
-from apo_sym.exact import as_rational, is_exact_number
+from apo_sym.geometry.poses import Pose, _number, _uniform
 
 __all__ = [
     "AREA_TOLERANCE",
@@ -60,6 +60,7 @@ __all__ = [
     "Pose",
     "Scene",
     "detect_contacts",
+    "validated_polygon",
 ]
 
 Number = Fraction | float
@@ -74,17 +75,6 @@ NORMAL_ANGLE_TOLERANCE = 1e-9
 AREA_TOLERANCE = 1e-12
 
 
-def _number(value: Any, what: str) -> Number:
-    if is_exact_number(value):
-        return as_rational(value, what)
-    if isinstance(value, numbers.Real) and not isinstance(value, bool):
-        out = float(value)
-        if math.isfinite(out):
-            return out
-        raise InvalidGeometryError(f"{what} must be finite, got {out!r}")
-    raise InvalidGeometryError(f"{what} must be a number, got {type(value).__name__} {value!r}")
-
-
 def _pair(value: Any, what: str) -> tuple[Any, Any]:
     if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
         raise InvalidGeometryError(f"{what} must be a pair (x, y), got {value!r}")
@@ -92,13 +82,6 @@ def _pair(value: Any, what: str) -> tuple[Any, Any]:
     if len(items) != 2:
         raise InvalidGeometryError(f"{what} must have 2 coordinates, got {len(items)}")
     return items
-
-
-def _uniform(values: list[Number]) -> list[Number]:
-    """All Fractions, or all floats if any is a float."""
-    if all(isinstance(v, Fraction) for v in values):
-        return values
-    return [float(v) for v in values]
 
 
 def _cross(a: Sequence, b: Sequence) -> Number:
@@ -111,85 +94,6 @@ def _sub(a: Sequence, b: Sequence) -> Point:
 
 def _dot(a: Sequence, b: Sequence) -> Number:
     return a[0] * b[0] + a[1] * b[1]
-
-
-@dataclass(frozen=True)
-class Pose:
-    """A rigid placement ``p ↦ R(θ) p + (x, y)``, stored as ``x, y, cos θ, sin θ``.
-
-    Build it with ``Pose(x, y, theta)`` (θ in radians; a non-zero θ makes the pose
-    float) or :meth:`Pose.from_cos_sin` (an exact rotation from rational ``cos, sin``).
-
-    Examples
-    --------
-    >>> Pose(1, 2).is_exact, Pose(1, 2).apply((1, 0))
-    (True, (Fraction(2, 1), Fraction(2, 1)))
-    >>> Pose.from_cos_sin(0, 0, cos=(3, 5), sin=(4, 5)).apply((5, 0))
-    (Fraction(3, 1), Fraction(4, 1))
-    >>> round(Pose(0, 0, math.pi / 2).theta, 6)
-    1.570796
-    """
-
-    x: Number = 0
-    y: Number = 0
-    theta: float | int = 0
-    cos: Number = field(default=1, repr=False)
-    sin: Number = field(default=0, repr=False)
-
-    def __post_init__(self) -> None:
-        x, y = _number(self.x, "pose x"), _number(self.y, "pose y")
-        theta = _number(self.theta, "pose theta")
-        c, s = _number(self.cos, "pose cos"), _number(self.sin, "pose sin")
-        if theta != 0:
-            if (c, s) != (1, 0):
-                raise InvalidGeometryError("give a pose either theta or (cos, sin), not both")
-            c, s = math.cos(float(theta)), math.sin(float(theta))
-        norm = c * c + s * s
-        if isinstance(norm, Fraction) and norm != 1:
-            raise InvalidGeometryError(f"exact pose needs cos² + sin² = 1, got {norm}")
-        if not isinstance(norm, Fraction) and abs(norm - 1) > NORMAL_ANGLE_TOLERANCE:
-            raise InvalidGeometryError(f"pose needs cos² + sin² = 1, got {norm!r}")
-        x, y, c, s = _uniform([x, y, c, s])
-        for name, value in (("x", x), ("y", y), ("cos", c), ("sin", s)):
-            object.__setattr__(self, name, value)
-        object.__setattr__(self, "theta", math.atan2(float(s), float(c)))
-
-    @classmethod
-    def from_cos_sin(cls, x: Any, y: Any, *, cos: Any = 1, sin: Any = 0) -> Pose:
-        """An exact pose; ``cos``/``sin`` may be numbers or ``(num, den)`` pairs."""
-
-        def frac(v: Any, what: str) -> Fraction:
-            if isinstance(v, tuple):
-                return Fraction(as_rational(v[0], what), as_rational(v[1], what))
-            return as_rational(v, what)
-
-        return cls(frac(x, "pose x"), frac(y, "pose y"), 0, frac(cos, "cos"), frac(sin, "sin"))
-
-    @property
-    def is_exact(self) -> bool:
-        """True when all four stored numbers are Fractions."""
-        return isinstance(self.cos, Fraction) and isinstance(self.x, Fraction)
-
-    def apply(self, point: Sequence[Any]) -> Point:
-        """World coordinates of a point given in the part's frame."""
-        px, py = point
-        return (self.cos * px - self.sin * py + self.x, self.sin * px + self.cos * py + self.y)
-
-    def then(self, cos: Number, sin: Number, centre: Point) -> Pose:
-        """This pose followed by the rotation ``(cos, sin)`` of the plane about *centre*."""
-        cx, cy = centre
-        dx, dy = self.x - cx, self.y - cy
-        return Pose(
-            cx + cos * dx - sin * dy,
-            cy + sin * dx + cos * dy,
-            0,
-            cos * self.cos - sin * self.sin,
-            sin * self.cos + cos * self.sin,
-        )
-
-    def shifted(self, dx: Number, dy: Number) -> Pose:
-        """This pose followed by the translation ``(dx, dy)``."""
-        return Pose(self.x + dx, self.y + dy, 0, self.cos, self.sin)
 
 
 @dataclass(frozen=True)
@@ -219,7 +123,7 @@ class Part:
     def __post_init__(self) -> None:
         if not isinstance(self.pose, Pose):
             raise InvalidGeometryError(f"part {self.name!r}: pose must be a Pose")
-        object.__setattr__(self, "vertices", _validated_polygon(self.name, self.vertices))
+        object.__setattr__(self, "vertices", validated_polygon(self.name, self.vertices))
 
     @property
     def exact(self) -> bool:
@@ -249,7 +153,26 @@ class Part:
         return part
 
 
-def _validated_polygon(name: str, vertices: Any) -> tuple[Point, ...]:
+def validated_polygon(name: str, vertices: Any) -> tuple[Point, ...]:
+    """The vertices of a simple polygon, counter-clockwise, first vertex kept first.
+
+    The one polygon check of the package (parts, fixtures and scene files use it).
+    Exact input stays exact (Fractions) and is checked exactly; any float makes
+    every coordinate float, checked with :data:`CONTACT_DISTANCE_TOLERANCE` and
+    :data:`AREA_TOLERANCE`.
+
+    Raises
+    ------
+    InvalidGeometryError
+        Fewer than 3 vertices, a non-number, repeated vertices, zero area, three
+        consecutive collinear vertices, or a self-intersection; the message starts
+        with ``part '<name>'``.
+
+    Examples
+    --------
+    >>> validated_polygon("tile", [(0, 0), (0, 1), (1, 0)])[1]
+    (Fraction(1, 1), Fraction(0, 1))
+    """
     if isinstance(vertices, (str, bytes)) or not isinstance(vertices, Iterable):
         raise InvalidGeometryError(f"part {name!r}: vertices must be a sequence of (x, y)")
     raw = [_pair(v, f"part {name!r} vertex {i}") for i, v in enumerate(vertices)]
@@ -261,6 +184,8 @@ def _validated_polygon(name: str, vertices: Any) -> tuple[Point, ...]:
     _check_distinct(name, pts, exact)
     area2 = sum(_cross(pts[i], pts[(i + 1) % len(pts)]) for i in range(len(pts)))
     if (area2 == 0) if exact else (abs(area2) <= 2 * AREA_TOLERANCE):
+        if len(pts) > 3:
+            _check_crossings(name, pts, exact)  # a bow-tie: say so, not "zero area"
         raise InvalidGeometryError(f"part {name!r} has zero area: its vertices are collinear")
     if area2 < 0:  # keep the first vertex, reverse the order
         pts = [pts[0], *pts[:0:-1]]
@@ -290,6 +215,11 @@ def _check_simple(name: str, pts: list[Point], exact: bool) -> None:
                 f"part {name!r}: vertices {(i - 1) % n}, {i}, {(i + 1) % n} are collinear; "
                 "drop the middle one"
             )
+    _check_crossings(name, pts, exact)
+
+
+def _check_crossings(name: str, pts: list[Point], exact: bool) -> None:
+    n = len(pts)
     if exact:
         for i in range(n):
             for j in range(i + 1, n):
@@ -359,27 +289,29 @@ def _primitive_normal(nx: Fraction, ny: Fraction) -> tuple[Fraction, Fraction]:
     return (Fraction(ix // g), Fraction(iy // g))
 
 
-def _touches(v: Point, a: Point, b: Point, exact: bool) -> bool:
+def _touches(v: Point, a: Point, b: Point, exact: bool, tol: float) -> bool:
     if exact:
         return _on_segment(v, a, b)
     ab, av = _sub(b, a), _sub(v, a)
     length = math.hypot(*ab)
     along = _dot(av, ab) / length
-    return (
-        abs(_cross(ab, av)) / length <= CONTACT_DISTANCE_TOLERANCE
-        and -CONTACT_DISTANCE_TOLERANCE <= along <= length + CONTACT_DISTANCE_TOLERANCE
-    )
+    return abs(_cross(ab, av)) / length <= tol and -tol <= along <= length + tol
 
 
-def _on_side(v: Point, neighbours: Sequence[Point], n: Point, sign: int, exact: bool) -> bool:
-    """Do the edges from *v* to its neighbours lie in ``sign · n · (u − v) ≥ 0``?"""
+def _on_side(
+    v: Point, neighbours: Sequence[Point], n: Point, sign: int, exact: bool, behind: float
+) -> bool:
+    """Do the edges from *v* to its neighbours lie in ``sign · n · (u − v) ≥ 0``?
+
+    Float path: a neighbour may lie ``behind`` (a distance) or, as a sine, up to
+    :data:`NORMAL_ANGLE_TOLERANCE` behind the line."""
     for u in neighbours:
         d = _sub(u, v)
         s = sign * _dot(n, d)
         if exact:
             if s < 0:
                 return False
-        elif s < -NORMAL_ANGLE_TOLERANCE * math.hypot(*d) * math.hypot(*n):
+        elif s < -max(NORMAL_ANGLE_TOLERANCE * math.hypot(*d), behind) * math.hypot(*n):
             return False
     return True
 
@@ -397,7 +329,7 @@ def _same_contact(c: Contact, d: Contact, exact: bool) -> bool:
 
 
 def _vertex_edge_contacts(
-    vertex_body: Part, edge_body: Part, owner: str, exact: bool
+    vertex_body: Part, edge_body: Part, owner: str, exact: bool, tol: float, behind: float
 ) -> list[DetectedContact]:
     vs, es = vertex_body.world, edge_body.world
     out = []
@@ -407,13 +339,13 @@ def _vertex_edge_contacts(
         normal, sign = (outward, 1) if owner == "object" else ((-outward[0], -outward[1]), -1)
         lo_x, hi_x = min(a[0], b[0]), max(a[0], b[0])
         lo_y, hi_y = min(a[1], b[1]), max(a[1], b[1])
-        slack = 0 if exact else CONTACT_DISTANCE_TOLERANCE
+        slack = 0 if exact else tol
         for i, v in enumerate(vs):
             if not (lo_x - slack <= v[0] <= hi_x + slack and lo_y - slack <= v[1] <= hi_y + slack):
                 continue  # outside the edge's bounding box: cannot touch it
-            if not _touches(v, a, b, exact):
+            if not _touches(v, a, b, exact, tol):
                 continue
-            if not _on_side(v, (vs[i - 1], vs[(i + 1) % len(vs)]), normal, sign, exact):
+            if not _on_side(v, (vs[i - 1], vs[(i + 1) % len(vs)]), normal, sign, exact, behind):
                 continue
             if exact:
                 n = _primitive_normal(*normal)
@@ -425,11 +357,16 @@ def _vertex_edge_contacts(
     return out
 
 
-def detect_contacts(obj: Part, environment: Sequence[Part]) -> tuple[DetectedContact, ...]:
+def detect_contacts(
+    obj: Part, environment: Sequence[Part], *, tolerance: float | None = None
+) -> tuple[DetectedContact, ...]:
     """All vertex-on-edge contacts between *obj* and the *environment* parts.
 
-    Exact when every part is exact (then ``classify`` takes the contacts),
-    otherwise float with the module tolerances.  Object vertices come first, then
+    Exact when every part is exact and no ``tolerance`` is given (then
+    ``classify`` takes the contacts), otherwise float with the module tolerances.
+    ``tolerance`` (scene units) replaces :data:`CONTACT_DISTANCE_TOLERANCE` for a
+    rough pose (an observation): a vertex that close to an edge touches it, and
+    its neighbours may lie that far behind the edge's line.  Object vertices come first, then
     environment vertices, each in part, edge and vertex order; equal contacts are
     merged (the first is kept).  Penetration is not checked here (see
     :mod:`apo_sym.geometry.simulate`).
@@ -446,12 +383,16 @@ def detect_contacts(obj: Part, environment: Sequence[Part]) -> tuple[DetectedCon
     parts = [obj, *environment]
     if not all(isinstance(p, Part) for p in parts):
         raise InvalidGeometryError("detect_contacts takes Part objects")
-    exact = all(p.exact for p in parts)
+    exact = tolerance is None and all(p.exact for p in parts)
+    tol = CONTACT_DISTANCE_TOLERANCE if tolerance is None else float(tolerance)
+    if not tol >= 0:
+        raise InvalidGeometryError(f"contact tolerance must be non-negative, got {tolerance!r}")
+    behind = 0.0 if tolerance is None else tol
     found: list[DetectedContact] = []
     for env in environment:
-        found += _vertex_edge_contacts(obj, env, "object", exact)
+        found += _vertex_edge_contacts(obj, env, "object", exact, tol, behind)
     for env in environment:
-        found += _vertex_edge_contacts(env, obj, "environment", exact)
+        found += _vertex_edge_contacts(env, obj, "environment", exact, tol, behind)
     unique: list[DetectedContact] = []
     for d in found:
         if not any(_same_contact(d.contact, u.contact, exact) for u in unique):

@@ -41,14 +41,17 @@ import shapely
 from shapely.geometry import Polygon
 
 from apo_sym.core.contact import Contact
+from apo_sym.core.freedom import Sense
 from apo_sym.errors import InvalidGeometryError, InvalidInputError
 from apo_sym.exact import as_rational, is_exact_number
-from apo_sym.geometry.scene import Part, Pose, Scene
+from apo_sym.geometry.poses import Pose
+from apo_sym.geometry.scene import Part, Scene
 
 __all__ = [
     "MAX_SWEEP_SAMPLES",
     "PENETRATION_AREA_TOLERANCE",
     "SWEEP_CHORD_TOLERANCE",
+    "Motion",
     "MotionResult",
     "Rotation",
     "Translation",
@@ -106,6 +109,19 @@ class Translation:
         """True when the vector is exact."""
         return all(isinstance(v, Fraction) for v in self.vector)
 
+    @property
+    def distance(self) -> float:
+        """The Euclidean length of the vector."""
+        return math.hypot(float(self.vector[0]), float(self.vector[1]))
+
+    @property
+    def direction(self) -> tuple[float, float]:
+        """The unit direction (floats); ``(0.0, 0.0)`` for a zero vector."""
+        d = self.distance
+        if d == 0:
+            return (0.0, 0.0)
+        return (float(self.vector[0]) / d, float(self.vector[1]) / d)
+
     def pose_after(self, pose: Pose, s: float | int = 1) -> Pose:
         """The object's pose after the fraction *s* of the motion."""
         return pose.shifted(self.vector[0] * s, self.vector[1] * s)
@@ -118,8 +134,8 @@ class Rotation:
     >>> r = Rotation((0, 0), Fraction(1, 2))
     >>> r.exact, r.cos_sin(), round(r.angle, 4)
     (True, (Fraction(3, 5), Fraction(4, 5)), 0.9273)
-    >>> Rotation.by_angle((0, 0), -0.1).direction
-    'CW'
+    >>> Rotation.by_angle((0, 0), -0.1).sense
+    <Sense.CW: 'cw'>
     """
 
     centre: tuple[Number, Number]
@@ -150,9 +166,9 @@ class Rotation:
         return 2 * math.atan(float(self.half_tan))
 
     @property
-    def direction(self) -> str:
-        """``"CCW"``, ``"CW"`` or ``"none"`` for a zero angle."""
-        return "CCW" if self.half_tan > 0 else "CW" if self.half_tan < 0 else "none"
+    def sense(self) -> Sense | None:
+        """:attr:`Sense.CCW <apo_sym.core.freedom.Sense>` or ``CW``; None for a zero angle."""
+        return Sense.CCW if self.half_tan > 0 else Sense.CW if self.half_tan < 0 else None
 
     def cos_sin(self) -> tuple[Number, Number]:
         """``(cos θ, sin θ)``: exact rationals for an exact rotation."""
@@ -169,6 +185,8 @@ class Rotation:
         return pose.then(c, si, self.centre)
 
 
+#: A finite motion of a body: the one family of motion types (witnesses, macros,
+#: task models and the execution check all use these two).
 Motion = Translation | Rotation
 
 

@@ -26,8 +26,6 @@ from .graph import (
 )
 from .macros import (
     Macro,
-    RotationMacro,
-    TranslationMacro,
     macro_for_edge,
     macro_from_outcome,
     macro_table,
@@ -57,8 +55,6 @@ __all__ = [
     "EdgeStep",
     "Macro",
     "Outcome",
-    "RotationMacro",
-    "TranslationMacro",
     "Validation",
     "WitnessScene",
     "assembly_path",

@@ -31,7 +31,7 @@ from apo_sym.core.classification import classify
 from apo_sym.core.cone import _dot  # the exact dot product of the cone module
 from apo_sym.core.contact import Contact
 from apo_sym.core.states import State
-from apo_sym.errors import InvalidInputError, VerificationError
+from apo_sym.errors import InvalidInputError, NoPathError, VerificationError
 from apo_sym.geometry.scene import DetectedContact, Scene
 from apo_sym.geometry.simulate import (
     PENETRATION_AREA_TOLERANCE,
@@ -550,12 +550,15 @@ def assembly_path(
     """The shortest chain of assembly edges from *source* to *target*.
 
     Shortest in number of edges; among equally short chains and between parallel
-    edges, translations are preferred to rotations (SPEC section 4).
+    edges, translations are preferred to rotations (the paper's preference, see
+    :doc:`/tutorials/plan`).
 
     Raises
     ------
     InvalidInputError
-        For unknown states or when no path exists.
+        For an argument that is not a state name.
+    NoPathError
+        When no path exists (also when a state has no edge in the graph).
 
     Examples
     --------
@@ -565,7 +568,10 @@ def assembly_path(
     s, t = _state(source, "source"), _state(target, "target")
     for x in (s, t):
         if x not in graph:
-            raise InvalidInputError(f"state {x.value} is not in the transition graph")
+            raise NoPathError(
+                f"no assembly path from {s.value} to {t.value}: state {x.value} is not in the "
+                "transition graph"
+            )
     simple = nx.DiGraph()
     for u, v, k in graph.edges(keys=True):
         if not simple.has_edge(u, v) or _WEIGHT[k] < simple.edges[u, v]["weight"]:
@@ -573,7 +579,7 @@ def assembly_path(
     try:
         nodes = nx.shortest_path(simple, s, t, weight="weight")
     except (nx.NetworkXNoPath, nx.NodeNotFound) as exc:
-        raise InvalidInputError(f"no assembly path from {s.value} to {t.value}") from exc
+        raise NoPathError(f"no assembly path from {s.value} to {t.value}") from exc
     steps = []
     for u, v in itertools.pairwise(nodes):
         k = simple.edges[u, v]["key"]

@@ -7,18 +7,19 @@ translations, ``R1…`` for rotations) and described in the assembly direction.
 Each macro's parameters are taken from the edge's first witness (the finite
 motion the simulator executed, reversed):
 
-* :class:`TranslationMacro` — direction, magnitude, the exact displacement, the
+* a translation macro — direction, magnitude, the exact displacement, the
   final position of the object;
-* :class:`RotationMacro` — direction (CW/CCW, project convention: CCW positive),
+* a rotation macro — sense (:class:`~apo_sym.core.freedom.Sense`, CCW positive),
   centre, magnitude, the exact half-angle tangent, the final position.
 
-Both name the contacts the macro *establishes* (new at the end) and *maintains*
+Both are one :class:`Macro` type holding the finite motion; both name the
+contacts the macro *establishes* (new at the end) and *maintains*
 (closed throughout), and give force-control notes: the motion is a guarded move
 that ends when a reaction along a new contact's normal (translation) or a torque
 about the centre (rotation) is felt, while maintained contacts are kept closed by
 a light force along their normals.  A planner replaces the witness numbers by
-the observed ones (SPEC section 4: a rotation's centre from observation or the
-centre of the feasible-centre region).
+the observed ones (a rotation's centre from observation or the centre of the
+feasible-centre region, see :doc:`/tutorials/plan`).
 
 The procedure graph is the transition graph with these macros attached
 (:func:`procedure_graph`).
@@ -33,6 +34,7 @@ from fractions import Fraction
 import networkx as nx
 
 from apo_sym.core.contact import Contact
+from apo_sym.core.freedom import Sense
 from apo_sym.core.states import State
 from apo_sym.errors import InvalidInputError
 from apo_sym.exact import rational_str
@@ -42,8 +44,6 @@ from apo_sym.transitions.graph import Outcome
 
 __all__ = [
     "Macro",
-    "RotationMacro",
-    "TranslationMacro",
     "macro_for_edge",
     "macro_from_outcome",
     "macro_table",
@@ -60,8 +60,8 @@ def _fmt_normals(contacts: tuple[Contact, ...]) -> str:
 
 
 @dataclass(frozen=True)
-class TranslationMacro:
-    """A translation macro (assembly direction).
+class Macro:
+    """A motion macro (assembly direction): one finite motion and what it does.
 
     Attributes
     ----------
@@ -69,12 +69,11 @@ class TranslationMacro:
         Edge label and its states (assembly direction).
     description
         What the macro does, in words.
-    direction
-        Unit direction in the max-norm (exact).
-    magnitude
-        Euclidean length of the witness displacement.
-    displacement
-        The exact witness displacement.
+    motion
+        The exact witness motion in the assembly direction, a
+        :class:`~apo_sym.geometry.simulate.Translation` or
+        :class:`~apo_sym.geometry.simulate.Rotation` (the one family of finite
+        motions; the planner instantiates the same types with observed numbers).
     final_position
         The object's pose at the end of the macro (in the witness scene).
     established, maintained
@@ -87,58 +86,52 @@ class TranslationMacro:
     source: State
     target: State
     description: str
-    direction: tuple[Fraction, Fraction]
-    magnitude: float
-    displacement: tuple[Fraction, Fraction]
+    motion: Translation | Rotation
     final_position: Pose
     established: tuple[Contact, ...]
     maintained: tuple[Contact, ...]
     force_control: str
 
     @property
-    def motion(self) -> str:
-        """``"T"``."""
-        return "T"
-
-
-@dataclass(frozen=True)
-class RotationMacro:
-    """A rotation macro (assembly direction).
-
-    Attributes
-    ----------
-    label, source, target, description, final_position, established, maintained, force_control
-        As for :class:`TranslationMacro`.
-    direction
-        ``"CCW"`` or ``"CW"`` (the project's checked convention, CCW positive).
-    centre
-        The exact rotation centre.
-    magnitude
-        The rotation angle in radians (positive).
-    half_tan
-        The exact signed tangent of half the angle (see :class:`~apo_sym.Rotation`).
-    """
-
-    label: str
-    source: State
-    target: State
-    description: str
-    direction: str
-    centre: tuple[Fraction, Fraction]
-    magnitude: float
-    half_tan: Fraction
-    final_position: Pose
-    established: tuple[Contact, ...]
-    maintained: tuple[Contact, ...]
-    force_control: str
+    def kind(self) -> str:
+        """``"T"`` (translation) or ``"R"`` (rotation), the edge key in the graph."""
+        return "T" if isinstance(self.motion, Translation) else "R"
 
     @property
-    def motion(self) -> str:
-        """``"R"``."""
-        return "R"
+    def direction(self) -> tuple[Fraction, Fraction] | None:
+        """A translation's direction, exact and of unit max-norm (None for a rotation)."""
+        if not isinstance(self.motion, Translation):
+            return None
+        dx, dy = self.motion.vector
+        m = max(abs(dx), abs(dy))
+        return (dx / m, dy / m)
 
+    @property
+    def sense(self) -> Sense | None:
+        """A rotation's sense (None for a translation)."""
+        return self.motion.sense if isinstance(self.motion, Rotation) else None
 
-Macro = TranslationMacro | RotationMacro
+    @property
+    def magnitude(self) -> float:
+        """Euclidean length (translation) or angle in radians, positive (rotation)."""
+        if isinstance(self.motion, Translation):
+            return math.hypot(*(float(v) for v in self.motion.vector))
+        return abs(self.motion.angle)
+
+    @property
+    def displacement(self) -> tuple[Fraction, Fraction]:
+        """A translation's exact displacement."""
+        return self.motion.vector  # type: ignore[union-attr]
+
+    @property
+    def centre(self) -> tuple[Fraction, Fraction]:
+        """A rotation's exact centre."""
+        return self.motion.centre  # type: ignore[union-attr]
+
+    @property
+    def half_tan(self) -> Fraction:
+        """A rotation's exact signed half-angle tangent."""
+        return self.motion.half_tan  # type: ignore[union-attr]
 
 
 def _feature(d) -> tuple:
@@ -171,7 +164,7 @@ def macro_from_outcome(label: str, o: Outcome) -> Macro:
     >>> from apo_sym import State, transition_graph
     >>> g = transition_graph(samples=0)
     >>> m = macro_for_edge(g, State.S, State.A, "R")
-    >>> m.label, m.direction, m.description
+    >>> m.label, m.sense.name, m.description
     ('R1', 'CW', 'S-to-A, rotate to touch')
     """
     established, maintained = _split_contacts(o)
@@ -185,14 +178,13 @@ def macro_from_outcome(label: str, o: Outcome) -> Macro:
         )
         if maintained:
             force += f"; keep a light force along {_fmt_normals(maintained)} (comply there)"
-        return TranslationMacro(
+        return Macro(
             label, o.target, o.source, _translation_text(o, o.kind, maintained),
-            (dx / m, dy / m), math.hypot(float(dx), float(dy)), (dx, dy), final,
-            established, maintained, force,
+            Translation((dx, dy)), final, established, maintained, force,
         )  # fmt: skip
     assert isinstance(o.finite, Rotation)
-    back = -o.finite.half_tan
-    direction = "CCW" if back > 0 else "CW"
+    back = Rotation(o.finite.centre, -o.finite.half_tan)
+    direction = back.sense.name
     about = "about the contact " if maintained else ""
     text = f"{o.target.value}-to-{o.source.value}, rotate {about}to touch"
     force = (
@@ -201,14 +193,11 @@ def macro_from_outcome(label: str, o: Outcome) -> Macro:
     )
     if maintained:
         force += f"; keep the centre contact closed with a force along {_fmt_normals(maintained)}"
-    return RotationMacro(
-        label, o.target, o.source, text, direction, o.finite.centre,
-        abs(2 * math.atan(float(back))), back, final, established, maintained, force,
-    )  # fmt: skip
+    return Macro(label, o.target, o.source, text, back, final, established, maintained, force)
 
 
-def _order(m: Macro) -> tuple[str, int]:
-    return (m.motion == "R", int(m.label[1:]))
+def _order(m: Macro) -> tuple[bool, int]:
+    return (m.kind == "R", int(m.label[1:]))
 
 
 def macro_table(graph: nx.MultiDiGraph) -> list[Macro]:

@@ -25,7 +25,7 @@ from apo_sym.transitions.graph import (
     transition_graph,
     validate_graph,
 )
-from apo_sym.transitions.macros import RotationMacro, macro_table
+from apo_sym.transitions.macros import macro_table
 
 __all__ = ["PAPER_FIGURE_22", "comparison_page", "write_comparison_page"]
 
@@ -184,9 +184,9 @@ def _macro_table(graph) -> list[str]:
     for m in macro_table(graph):
         pose = m.final_position
         final = f"final pose ({rational_str(pose.x)}, {rational_str(pose.y)}, θ={pose.theta:.4f})"
-        if isinstance(m, RotationMacro):
+        if m.kind == "R":
             params = (
-                f"{m.direction} about {_vec(m.centre)} by {m.magnitude:.4f} rad "
+                f"{m.sense.name} about {_vec(m.centre)} by {m.magnitude:.4f} rad "
                 f"(tan(θ/2) = {rational_str(abs(m.half_tan))}); {final}"
             )
         else:
