@@ -18,7 +18,8 @@ from apo_sym import Contact, State, transition_graph
 from apo_sym.apo import plan
 from apo_sym.apo.plan import (
     DEFAULT_APPROACH_DISTANCE,
-    OBSERVATION_TOLERANCE,
+    NOISE_GATE,
+    candidate_distance,
     KeyFrame,
     contact_candidates,
     global_path,
@@ -112,7 +113,7 @@ def test_a_final_pose_touching_nothing_is_refused():
     with pytest.raises(
         PlanningError,
         match=r"observations\[0\]: the final pose of part1 "
-        r"touches nothing \(no vertex within 0\.02 inch",
+        r"touches nothing \(no vertex within 0\.0\d+ inch",
     ):
         plan_scene(scene_from_data(data))
 
@@ -153,8 +154,12 @@ def test_global_path_errors():
 
 
 def test_observation_tolerance_is_a_few_hundredths():
-    assert 0 < OBSERVATION_TOLERANCE <= 0.05
-    assert math.isfinite(OBSERVATION_TOLERANCE)
+    # the candidate distance follows the noise model and the part's size
+    for p in SPEC.parts:
+        tolerance = candidate_distance(shape(p.name), SPEC.observation_noise)
+        assert 0 < tolerance <= 0.05
+        assert math.isfinite(tolerance)
+    assert 1 < NOISE_GATE < 3
 
 
 # --- the whole example ---------------------------------------------------------------------
@@ -199,7 +204,9 @@ def test_translations_follow_the_contact_normal(model):
     assert touch.motion.direction == pytest.approx((0, -1))
     # the distance comes from the observed S key frame above the base (y 2.40 -> 1.375)
     assert touch.motion.distance == pytest.approx(2.40 - 1.375)
-    assert tuple(touch.end) == pytest.approx((24 + 2.001764, 2 + 1.375, 0), abs=1e-6)
+    # localised as the most likely pose under the noise model: the observed 0.1 degree
+    # tilt is undone about the part frame's origin, whose x (2.003) is kept
+    assert tuple(touch.end) == pytest.approx((24 + 2.003, 2 + 1.375, 0), abs=1e-6)
 
 
 def test_rotation_angle_from_the_last_two_observations(model):

@@ -48,12 +48,14 @@ __all__ = [
     "POSE_DENOMINATOR",
     "PointOnLine",
     "contact_residuals",
+    "correction_cost",
     "localise",
     "rational_pose",
 ]
 
-#: A localisation is accepted when every contact equation holds to this (inch).
-LOCALISATION_TOLERANCE = 1e-9
+#: A localisation is accepted when every contact equation holds to this (inch): geometry
+#: written to 6 decimals (a triangle's √3 as 1.732051) is off by up to about 1e-6.
+LOCALISATION_TOLERANCE = 2e-6
 #: Iteration stops early once every equation holds to this (inch), about rounding level.
 LOCALISATION_FLOOR = 1e-14
 #: ... or when this many steps in a row did not improve the worst equation.
@@ -125,12 +127,26 @@ def _metric_factor(pose: np.ndarray, vertices: Sequence[Sequence[float]]) -> np.
     return np.linalg.cholesky(m).T
 
 
+def correction_cost(observed: Pose, localised: Pose, noise: tuple[float, float]) -> float:
+    """How many noise bounds the correction spans: ``‖(dx/p, dy/p, dθ/a)‖`` for the
+    noise bounds ``noise = (p, a)`` (inch, radians).
+
+    >>> round(correction_cost(Pose(0.0, 0.0, 0.0), Pose(0.003, 0.004, 0.0), (0.005, 0.01)), 9)
+    1.0
+    """
+    p, a = noise
+    dx, dy = float(localised.x) - float(observed.x), float(localised.y) - float(observed.y)
+    dt = math.remainder(float(localised.theta) - float(observed.theta), 2 * math.pi)
+    return math.sqrt((dx / p) ** 2 + (dy / p) ** 2 + (dt / a) ** 2)
+
+
 def localise(
     pose: Pose,
     constraints: Sequence[PointOnLine],
     vertices: Sequence[Sequence[float]],
     *,
     max_correction: float | None = None,
+    noise: tuple[float, float] | None = None,
 ) -> Pose:
     """The (float) pose nearest ``pose`` at which every contact equation holds.
 
@@ -144,6 +160,10 @@ def localise(
         The part's vertices (part frame), defining the correction's metric.
     max_correction
         If given, the largest vertex displacement (inch) accepted.
+    noise
+        If given, the bounds ``(position inch, angle radians)`` of the observation
+        error: the correction is then the smallest in :func:`correction_cost` (the
+        most likely one) instead of the smallest vertex displacement.
 
     Raises
     ------
@@ -155,7 +175,10 @@ def localise(
     if not constraints:
         return pose.as_float()
     p, best, best_error, stalled = p0.copy(), p0.copy(), math.inf, 0
-    factor = _metric_factor(p0, vertices)
+    if noise is not None:
+        factor = np.diag([1 / noise[0], 1 / noise[0], 1 / noise[1]])
+    else:
+        factor = _metric_factor(p0, vertices)
     inv = np.linalg.inv(factor)
     for _ in range(LOCALISATION_MAX_ITERATIONS):
         rows = [_residual_and_gradient(p, c) for c in constraints]

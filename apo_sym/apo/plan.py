@@ -6,7 +6,9 @@ and each observed pose at the work table -- goes through the same steps
 
 1. *candidate contacts*: vertex-on-edge pairs (both ways; edge-on-edge shows as
    the two ends of the shared segment) between the part and its environment
-   closer than :data:`OBSERVATION_TOLERANCE`;
+   closer than the observation noise allows (:func:`candidate_distance`), and
+   *hypotheses*, sets of candidates taken as real, judged by their localisation
+   residuals against the scene's noise model (see :func:`recognise`);
 2. *fine localisation* (:func:`apo_sym.apo.localisation.localise`): the smallest
    pose correction that makes those contacts exact, then the exact rational pose
    (:func:`apo_sym.apo.localisation.rational_pose`);
@@ -39,6 +41,7 @@ the table origin plus table coordinates.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -48,8 +51,8 @@ import networkx as nx
 import numpy as np
 from shapely.geometry import LineString, Point, Polygon
 
-from apo_sym.apo.localisation import PointOnLine, localise, rational_pose
-from apo_sym.apo.scenefile import Grasp, PartSpec, SceneSpec, TableSpec
+from apo_sym.apo.localisation import PointOnLine, correction_cost, localise, rational_pose
+from apo_sym.apo.scenefile import Grasp, ObservationNoise, PartSpec, SceneSpec, TableSpec
 from apo_sym.core.classification import classify
 from apo_sym.core.cone import primitive
 from apo_sym.core.contact import Contact
@@ -64,27 +67,33 @@ from apo_sym.geometry.poses import (
     rotation_between,
 )
 from apo_sym.geometry.scene import DetectedContact, Part, detect_contacts
-from apo_sym.geometry.simulate import Rotation, Translation
+from apo_sym.geometry.simulate import Rotation, Translation, penetration_depth
 from apo_sym.robot.program import Program, Section, approachs, close, moves, open_, rotates
 from apo_sym.transitions.graph import assembly_path, disassembly_path, transition_graph
 from apo_sym.transitions.macros import macro_for_edge
 
 __all__ = [
+    "CONTACT_CONFIRM_TOLERANCE",
     "DEFAULT_APPROACH_DISTANCE",
+    "DEFAULT_OBSERVATION_NOISE",
     "DETACH_DISTANCE",
     "GLOBAL_CLEARANCE",
     "HOME",
-    "OBSERVATION_TOLERANCE",
+    "MAX_CONTACT_HYPOTHESES",
+    "NOISE_GATE",
     "PENETRATION_DEPTH_TOLERANCE",
+    "RECOGNITION_DEPTH_TOLERANCE",
     "GlobalMove",
     "KeyFrame",
     "PartTask",
     "Step",
     "TaskModel",
     "build_program",
+    "candidate_distance",
     "contact_candidates",
     "global_path",
     "grasp_reach",
+    "noise_bounds",
     "plan_scene",
     "recognise",
     "table_fixtures",
@@ -93,10 +102,22 @@ __all__ = [
     "workspace_obstacles",
 ]
 
-#: A vertex closer than this (inch) to an edge in an observed pose is a candidate contact.
-OBSERVATION_TOLERANCE = 0.02
-#: Penetration depth (inch) tolerated in a localised or executed scene: the area
-#: tolerance is this depth times the part's perimeter (a band of that depth).
+#: The noise model when a scene file gives none: poses off by up to 0.005 inch and 0.1°.
+DEFAULT_OBSERVATION_NOISE = ObservationNoise()
+#: A contact hypothesis fits an observation when its correction spans at most this many
+#: noise bounds (``√3`` covers the worst bounded error; the rest is margin), and
+#: candidate contacts are searched this many noise displacements away.
+NOISE_GATE = 2.0
+#: Penetration (inch) a localised key frame may keep: the precision of geometry
+#: written to 6 decimals, not a physical allowance.
+RECOGNITION_DEPTH_TOLERANCE = 1e-5
+#: A localised vertex this close (inch) to an edge is in contact (6-decimal geometry).
+CONTACT_CONFIRM_TOLERANCE = 1e-5
+#: Recognition refuses a key frame needing more contact hypotheses than this.
+MAX_CONTACT_HYPOTHESES = 512
+#: Penetration depth (inch) an executed motion may reach
+#: (:func:`~apo_sym.geometry.simulate.penetration_depth`): the program's 0.01 inch
+#: steps put a part up to about 0.0071 inch off its planned pose.
 PENETRATION_DEPTH_TOLERANCE = 0.01
 #: How far (inch) a part is translated off its storage contacts at the parts table.
 DETACH_DISTANCE = Fraction(1, 2)
@@ -129,6 +150,9 @@ class KeyFrame:
         The same contacts rebuilt exactly from ``pose``.
     state
         The contact state of ``contacts``.
+    cost
+        The localisation's correction in noise bounds
+        (:func:`~apo_sym.apo.localisation.correction_cost`).
     """
 
     observed: Pose
@@ -138,6 +162,7 @@ class KeyFrame:
     features: tuple[DetectedContact, ...]
     contacts: tuple[Contact, ...]
     state: State
+    cost: float = 0.0
 
 
 def contact_candidates(
@@ -172,14 +197,71 @@ def _exact_contact(d: DetectedContact, obj: Part, env: dict[str, Part]) -> Conta
     return Contact(vertex_body.world[d.vertex_index], primitive(normal))
 
 
-def _perimeter(part: Part) -> float:
-    return part.shape.length
+def noise_bounds(noise: ObservationNoise | None) -> tuple[float, float]:
+    """``(position inch, angle radians)`` of a noise model (the default one for None)."""
+    noise = DEFAULT_OBSERVATION_NOISE if noise is None else noise
+    return float(noise.position), math.radians(float(noise.angle))
+
+
+def candidate_distance(part: Part, noise: ObservationNoise | None = None) -> float:
+    """How close (inch) a vertex must be to an edge in an observed pose of ``part`` to be a
+    candidate contact: :data:`NOISE_GATE` times the farthest a vertex can be moved by the
+    noise (``√2 · position`` plus ``angle ·`` the vertex's distance from the part origin).
+
+    >>> square = Part("square", [(0, 0), (1, 0), (1, 1), (0, 1)])
+    >>> round(candidate_distance(square), 4)
+    0.0191
+    """
+    p, a = noise_bounds(noise)
+    reach = max(math.hypot(float(x), float(y)) for x, y in part.vertices)
+    return NOISE_GATE * (math.sqrt(2) * p + reach * a)
+
+
+def _deepest(part: Part, environment: Sequence[Part]) -> tuple[float, str | None]:
+    worst, name = 0.0, None
+    shape = part.shape
+    for e in environment:
+        d = penetration_depth(shape, e.shape)
+        if d > worst:
+            worst, name = d, e.name
+    return worst, name
+
+
+def _frame(
+    part: Part, observed: Pose, localised: Pose, cost: float, environment: Sequence[Part]
+) -> KeyFrame:
+    exact_pose = rational_pose(localised)
+    exact = part.placed(exact_pose)
+    floating = part.placed(localised)
+    features = detect_contacts(floating, environment, tolerance=CONTACT_CONFIRM_TOLERANCE)
+    by_name = {e.name: e for e in environment}
+    contacts = tuple(_exact_contact(d, exact, by_name) for d in features)
+    state = classify(contacts).state if contacts else State.S
+    return KeyFrame(
+        observed, exact_pose.as_float(), exact_pose, exact, features, contacts, state, cost
+    )
 
 
 def recognise(
-    part: Part, observed: Pose, environment: Sequence[Part], *, where: str = "pose"
+    part: Part,
+    observed: Pose,
+    environment: Sequence[Part],
+    *,
+    where: str = "pose",
+    noise: ObservationNoise | None = None,
 ) -> KeyFrame:
-    """Recognise one key frame: candidate contacts, fine localisation, exact contact state.
+    """Recognise one key frame: contact hypotheses, fine localisation, exact contact state.
+
+    The observation noise (bounds on the position and angle error, default
+    :data:`DEFAULT_OBSERVATION_NOISE`) is the model.  Every vertex-edge pair
+    closer than :func:`candidate_distance` is a candidate contact; a *hypothesis*
+    is a set of candidates taken as real contacts.  It is localised (the most
+    likely pose satisfying it) and kept if its correction spans at most
+    :data:`NOISE_GATE` noise bounds (:func:`~apo_sym.apo.localisation.correction_cost`)
+    and the localised part overlaps nothing (deeper than
+    :data:`RECOGNITION_DEPTH_TOLERANCE`).  The largest kept hypotheses win (a
+    demonstrated part is in the contacts the observation allows); if they disagree
+    on the contact state, the evidence is ambiguous and the key frame is refused.
 
     Parameters
     ----------
@@ -191,12 +273,14 @@ def recognise(
         Exact environment parts in the same frame.
     where
         A name for the key frame, used in error messages.
+    noise
+        The observation noise model.
 
     Raises
     ------
     PlanningError
-        The contacts cannot be made exact near the observed pose, or the localised
-        part overlaps the environment.
+        No hypothesis fits (contacts that contradict each other, an overlap the
+        noise cannot explain), or hypotheses with different states fit.
     InvalidGeometryError
         An environment part is not exact.
 
@@ -216,29 +300,74 @@ def recognise(
             f"{where}: environment parts must be exact (rational vertices and poses); "
             f"{', '.join(inexact)} are not"
         )
-    candidates = contact_candidates(part, observed, environment, OBSERVATION_TOLERANCE)
-    localised = localise(
-        observed,
-        candidates,
-        [(float(x), float(y)) for x, y in part.vertices],
-        max_correction=2 * OBSERVATION_TOLERANCE,
-    )
-    floating = part.placed(localised)
-    allowed = PENETRATION_DEPTH_TOLERANCE * _perimeter(floating)
-    for env in environment:
-        overlap = floating.shape.intersection(env.shape).area
-        if overlap > allowed:
+    bounds = noise_bounds(noise)
+    verts = [(float(x), float(y)) for x, y in part.vertices]
+    tol = candidate_distance(part, noise)
+    candidates = contact_candidates(part, observed, environment, tol)
+
+    def attempt(idx: tuple[int, ...], check_depth: bool = True) -> tuple[float, Pose] | None:
+        try:
+            loc = localise(observed, [candidates[k] for k in idx], verts, noise=bounds)
+        except PlanningError:
+            return None
+        cost = correction_cost(observed, loc, bounds)
+        if cost > NOISE_GATE:
+            return None
+        if check_depth and _deepest(part.placed(loc), environment)[0] > RECOGNITION_DEPTH_TOLERANCE:
+            return None
+        return cost, loc
+
+    # adding contacts never shrinks the correction: a candidate whose own correction
+    # is too large is in no hypothesis
+    alive = [k for k in range(len(candidates)) if attempt((k,), check_depth=False)]
+    tried, passing = 0, []
+    for size in range(len(alive), -1, -1):
+        for idx in itertools.combinations(alive, size):
+            tried += 1
+            if tried > MAX_CONTACT_HYPOTHESES:
+                raise PlanningError(
+                    f"{where}: {len(alive)} candidate contacts of {part.name} give more than "
+                    f"{MAX_CONTACT_HYPOTHESES} hypotheses; the observation is too rough for "
+                    "this geometry (lower observation_noise if the sensor allows)"
+                )
+            found = attempt(idx)
+            if found is not None:
+                passing.append(found)
+        if passing:
+            break
+    if not passing:
+        try:
+            localise(observed, candidates, verts, noise=bounds)
+            contradiction = False
+        except PlanningError:
+            contradiction = True
+        p, a = bounds
+        model = f"position {p:g} inch, angle {math.degrees(a):g} deg"
+        if contradiction:
             raise PlanningError(
-                f"{where}: {part.name} overlaps {env.name} (overlap area {overlap:.4g} inch², "
-                f"more than a {PENETRATION_DEPTH_TOLERANCE} inch deep band allows)"
+                f"{where}: the {len(candidates)} contacts of {part.name} detected within "
+                f"{tol:.3g} inch contradict each other, and no subset of them places it "
+                f"without overlap within the observation noise ({model})"
             )
-    exact_pose = rational_pose(localised)
-    exact = part.placed(exact_pose)
-    features = detect_contacts(floating, environment)
-    by_name = {e.name: e for e in environment}
-    contacts = tuple(_exact_contact(d, exact, by_name) for d in features)
-    state = classify(contacts).state if contacts else State.S
-    return KeyFrame(observed, exact_pose.as_float(), exact_pose, exact, features, contacts, state)
+        depth, name = _deepest(part.placed(observed), environment)
+        if name is not None:
+            raise PlanningError(
+                f"{where}: {part.name} overlaps {name} ({depth:.3g} inch deep at the observed "
+                f"pose); no contact hypothesis within the observation noise ({model}) removes it"
+            )
+        raise PlanningError(
+            f"{where}: no contact hypothesis for {part.name} fits the observation within the "
+            f"observation noise ({model})"
+        )
+    frames = [_frame(part, observed, loc, cost, environment) for cost, loc in passing]
+    states = sorted({f.state.value for f in frames})
+    if len(states) > 1:
+        raise PlanningError(
+            f"{where}: the observation of {part.name} is ambiguous: within the observation "
+            f"noise it can be in state {' or '.join(states)} (equally many contacts fit); "
+            "observe it more precisely"
+        )
+    return min(frames, key=lambda f: f.cost)
 
 
 # --- task model ----------------------------------------------------------------------------
@@ -516,10 +645,14 @@ def _edge(
 
 
 def _recognise_frames(
-    part: Part, poses: Sequence[Pose], environment: Sequence[Part], where: str
+    part: Part,
+    poses: Sequence[Pose],
+    environment: Sequence[Part],
+    where: str,
+    noise: ObservationNoise | None,
 ) -> tuple[KeyFrame, ...]:
     return tuple(
-        recognise(part, pose, environment, where=f"{where}.frames[{j}]")
+        recognise(part, pose, environment, where=f"{where}.frames[{j}]", noise=noise)
         for j, pose in enumerate(poses)
     )
 
@@ -638,6 +771,7 @@ def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskMod
         (:class:`~apo_sym.errors.NoPathError` when the graph has no path at all).
     """
     graph = transition_graph() if graph is None else graph
+    noise = spec.observation_noise
     parts_env = table_fixtures(spec.parts_table)
     work_env = table_fixtures(spec.work_table)
     index = {p.name: i for i, p in enumerate(spec.parts)}
@@ -648,6 +782,7 @@ def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskMod
             p.storage,
             parts_env,
             where=f"parts[{index[p.name]}].storage",
+            noise=noise,
         ).part
         for p in spec.parts
     }
@@ -660,12 +795,13 @@ def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskMod
         still_stored = [stored[n] for n in stored if n not in observed[: i + 1]]
         storage_env = parts_env + still_stored
         storage_where = f"parts[{index[obs.part]}].storage"
-        storage = recognise(shape, pspec.storage, storage_env, where=storage_where)
-        frames = _recognise_frames(shape, obs.frames, work_env, where)
+        storage = recognise(shape, pspec.storage, storage_env, where=storage_where, noise=noise)
+        frames = _recognise_frames(shape, obs.frames, work_env, where, noise)
         if frames[-1].state is State.S:
             raise PlanningError(
                 f"{where}: the final pose of {obs.part} touches nothing (no vertex within "
-                f"{OBSERVATION_TOLERANCE} inch of an edge); a final key frame must show the "
+                f"{candidate_distance(shape, noise):.3g} inch of an edge); a final key frame "
+                "must show the "
                 "part in contact with the assembly"
             )
         assembly = _assembly_steps(graph, frames, spec.work_table, where)

@@ -41,6 +41,9 @@ Layout (units are inches, angles degrees, counter-clockwise positive)::
         polygon: [[x, y], ...]   #   part frame
         grasps: [{x: .., y: .., angle: ..}]   # part frame; angle of the gripper jaws
         storage: {x: .., y: .., theta: ..}    # pose on the parts table (table frame)
+    observation_noise:           # optional: how far observed poses may be off (bounds)
+      position: 0.005            #   inch, per coordinate (default 0.005)
+      angle: 0.1                 #   degrees (default 0.1)
     observations:                # required: assembly order, one entry per part
       - part: part1
         frames:                  #   key-frame poses at the work table (table frame)
@@ -79,6 +82,7 @@ __all__ = [
     "Fixture",
     "Grasp",
     "Observation",
+    "ObservationNoise",
     "PartSpec",
     "RobotSpec",
     "SceneSpec",
@@ -187,6 +191,14 @@ SCENE_SCHEMA: dict[str, Any] = {
                 "additionalProperties": False,
             },
         },
+        "observation_noise": {
+            "type": "object",
+            "properties": {
+                "position": {"type": "number", "exclusiveMinimum": 0},
+                "angle": {"type": "number", "exclusiveMinimum": 0},
+            },
+            "additionalProperties": False,
+        },
         "observations": {
             "type": "array",
             "minItems": 1,
@@ -208,6 +220,15 @@ SCENE_SCHEMA: dict[str, Any] = {
 _VALIDATOR = jsonschema.Draft202012Validator(SCENE_SCHEMA)
 
 Point = tuple[Fraction, Fraction]
+
+
+@dataclass(frozen=True)
+class ObservationNoise:
+    """How far an observed pose may be off: ``position`` (inch, per coordinate) and
+    ``angle`` (degrees) bound the error of every observed and stored pose."""
+
+    position: Fraction = Fraction(1, 200)
+    angle: Fraction = Fraction(1, 10)
 
 
 @dataclass(frozen=True)
@@ -282,6 +303,7 @@ class SceneSpec:
     parts: tuple[PartSpec, ...]
     observations: tuple[Observation, ...]
     source: str = "<data>"
+    observation_noise: ObservationNoise = ObservationNoise()
 
     def part(self, name: str) -> PartSpec:
         """The part called ``name``.
@@ -503,6 +525,13 @@ class _Builder:
             storage=self.pose(value["storage"], f"{field}.storage"),
         )
 
+    def noise(self, value: Mapping[str, Any]) -> ObservationNoise:
+        default = ObservationNoise()
+        return ObservationNoise(
+            self.number(value.get("position", default.position), "observation_noise.position"),
+            self.number(value.get("angle", default.angle), "observation_noise.angle"),
+        )
+
     def robot(self, value: Mapping[str, Any]) -> RobotSpec:
         robot = RobotSpec(
             arm=value["arm"],
@@ -542,6 +571,7 @@ class _Builder:
             parts=parts,
             observations=tuple(observations),
             source=self.source,
+            observation_noise=self.noise(data.get("observation_noise", {})),
         )
         self.names_distinct(spec)
         return spec

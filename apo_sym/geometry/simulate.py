@@ -48,6 +48,7 @@ from apo_sym.geometry.poses import Pose
 from apo_sym.geometry.scene import Part, Scene
 
 __all__ = [
+    "DEPTH_SAMPLE_SPACING",
     "MAX_SWEEP_SAMPLES",
     "PENETRATION_AREA_TOLERANCE",
     "SWEEP_CHORD_TOLERANCE",
@@ -58,11 +59,16 @@ __all__ = [
     "execute",
     "move",
     "penetration_area",
+    "penetration_depth",
     "sweep_penetration_area",
+    "sweep_penetration_depth",
 ]
 
 #: Interior overlap area (scene units²) above which two parts penetrate.
 PENETRATION_AREA_TOLERANCE = 1e-9
+#: :func:`penetration_depth` samples boundaries inside the other body at this spacing
+#: (scene units); the depth it reports is low by at most half of it.
+DEPTH_SAMPLE_SPACING = 1e-3
 #: Largest chord error (scene units) allowed when sampling a rotation's sweep.
 SWEEP_CHORD_TOLERANCE = 1e-5
 #: Upper bound on rotation sweep samples; a motion needing more is refused.
@@ -222,6 +228,42 @@ def penetration_area(scene: Scene) -> float:
     return _overlap(scene.obj.shape, scene.environment)
 
 
+def _deepest_inside(outer: Any, body: Any) -> float:
+    """Largest distance from ``body``'s boundary of a point of ``outer``'s boundary in ``body``."""
+    inner = outer.boundary.intersection(body)
+    if inner.is_empty:
+        return 0.0
+    pts = shapely.get_coordinates(shapely.segmentize(inner, DEPTH_SAMPLE_SPACING))
+    if len(pts) == 0:
+        return 0.0
+    return float(np.max(shapely.distance(shapely.points(pts), body.boundary)))
+
+
+def penetration_depth(a: Any, b: Any) -> float:
+    """How deep two bodies (shapely polygons) penetrate: the deepest point of either
+    boundary inside the other body, as its distance to that body's boundary.
+
+    A corner driven into a wall gives the corner's distance behind the wall -- the
+    translation that would pull it out -- however small the overlap area; touching
+    bodies give 0.  Boundaries are sampled at :data:`DEPTH_SAMPLE_SPACING` (vertices
+    and edge crossings always included), so the result is low by at most half that
+    spacing, and only where the deepest point lies inside an edge.
+
+    Examples
+    --------
+    >>> from shapely.geometry import Polygon
+    >>> wall = Polygon([(0, 0), (4, 0), (4, 1), (0, 1)])
+    >>> corner = Polygon([(2, 0.9), (3, 1.9), (2, 2.9), (1, 1.9)])  # tip 0.1 below y = 1
+    >>> round(penetration_depth(corner, wall), 9), corner.intersection(wall).area < 0.011
+    (0.1, True)
+    >>> penetration_depth(Polygon([(0, 1), (1, 1), (1, 2)]), wall)  # touching
+    0.0
+    """
+    if a.is_empty or b.is_empty or not a.intersects(b):
+        return 0.0
+    return max(_deepest_inside(a, b), _deepest_inside(b, a))
+
+
 def _rotation_samples(scene: Scene, motion: Rotation) -> int:
     cx, cy = (float(v) for v in motion.centre)
     r = max(math.hypot(x - cx, y - cy) for x, y in _float_pts(scene.obj))
@@ -296,6 +338,26 @@ def _swept_region(scene: Scene, motion: Motion) -> Any:
 def sweep_penetration_area(scene: Scene, motion: Motion) -> float:
     """Largest overlap area of the region swept by the object with an environment part."""
     return _overlap(_swept_region(scene, motion), scene.environment)
+
+
+def sweep_penetration_depth(scene: Scene, motion: Motion) -> tuple[float, str | None]:
+    """The deepest :func:`penetration_depth` of the region swept by the object into an
+    environment part, and that part's name (None when the sweep touches nothing).
+
+    >>> table = Part("table", [(-5, -1), (5, -1), (5, 0), (-5, 0)])
+    >>> s = Scene(Part("block", [(0, 0), (1, 0), (1, 1), (0, 1)]), (table,))
+    >>> sweep_penetration_depth(s, Rotation((1, 0), Fraction(1, 10)))[1]  # tips into the table
+    'table'
+    >>> sweep_penetration_depth(s, Translation((2, 0)))
+    (0.0, None)
+    """
+    region = _swept_region(scene, motion)
+    worst, name = 0.0, None
+    for e in scene.environment:
+        d = penetration_depth(region, e.shape)
+        if d > worst:
+            worst, name = d, e.name
+    return worst, name
 
 
 @dataclass(frozen=True)
