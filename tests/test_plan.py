@@ -19,8 +19,8 @@ from apo_sym.apo import plan
 from apo_sym.apo.plan import (
     DEFAULT_APPROACH_DISTANCE,
     NOISE_GATE,
-    candidate_distance,
     KeyFrame,
+    candidate_distance,
     contact_candidates,
     global_path,
     plan_scene,
