@@ -119,3 +119,52 @@ PICK = (
 def test_malformed_programs_are_refused(model, commands, match):
     with pytest.raises(VerificationError, match=match):
         run_program(Program(1, (Section("s", "p", commands),)), model)
+
+
+# --- constructed collisions: the check measures penetration as a depth --------------------
+
+
+def insert_commands(program: Program, section: int, index: int, commands) -> Program:
+    sections = list(program.sections)
+    cmds = list(sections[section].commands)
+    cmds[index:index] = commands
+    sections[section] = dataclasses.replace(sections[section], commands=tuple(cmds))
+    return Program(program.arm, tuple(sections))
+
+
+def test_a_corner_driven_into_the_base_is_caught_however_small_the_overlap(model, program):
+    # part1 rests on the base; turning it 8 degrees CW about the tool drives the far
+    # corner of its foot about 0.14 inch into the base -- an overlap area of only
+    # about 0.07 inch², which an area-per-perimeter measure would call 0.006 inch deep.
+    touch = program.sections[2].commands[1]
+    x, y, z, a = (float(v) for v in touch.args)
+    bad = insert_commands(program, 2, 2, [rotates(1, x, y, z, a - 8), rotates(1, x, y, z, a)])
+    with pytest.raises(
+        VerificationError,
+        match=r"command \d+: part1 penetrates the work_table scene: it cuts 0\.1\d+ inch into "
+        r"base .*\[ROTATES\(1,\[26\.50, 3\.38, 1\.08, -8\.00\]\)\]",
+    ):
+        run_program(bad, model)
+
+
+def test_a_slide_that_leaves_its_contact_is_caught(model, program):
+    # after touching the base, slide part1 one inch along a direction that lifts it
+    # 0.05 inch off the base, and come back: no penetration, the final pose is right,
+    # but the part was not in its planned state A1 after the first motion
+    touch = program.sections[2].commands[1]
+    x, y, z, a = (float(v) for v in touch.args)
+    bad = insert_commands(program, 2, 2, [moves(1, x - 1, y + 0.05, z), moves(1, x, y, z)])
+    assert run_program(bad, model).worst_penetration <= 0.01
+    with pytest.raises(
+        VerificationError,
+        match=r"part1 at the work_table passes through S -> A1 -> S -> A1; the plan says S -> A1",
+    ):
+        check_plan(model, bad)
+
+
+def test_a_slide_along_the_base_keeps_its_contact(model, program):
+    touch = program.sections[2].commands[1]
+    x, y, z, a = (float(v) for v in touch.args)
+    ok = insert_commands(program, 2, 2, [moves(1, x - 1, y, z), moves(1, x, y, z)])
+    report = check_plan(model, ok)
+    assert report.step_states["part1"][-3:] == [State.A1, State.A1, State.A1]

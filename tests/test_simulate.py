@@ -147,3 +147,36 @@ def test_strictly_feasible_twists_do_not_penetrate_infeasible_ones_do(name):
             assert result.penetrates, twist
             checked["infeasible"] += 1
     assert checked["feasible"] >= 2 and checked["infeasible"] >= 2
+
+
+# --- penetration depth: a corner cut at the tolerance boundary ----------------------------
+
+
+@pytest.mark.parametrize(("dip", "caught"), [(0.0099, False), (0.0101, True)])
+def test_a_corner_cut_at_the_tolerance_boundary(dip, caught):
+    from apo_sym.apo.plan import PENETRATION_DEPTH_TOLERANCE
+    from apo_sym.geometry.simulate import sweep_penetration_depth
+
+    # a 2 x 1 block on a table tipped CW about its left bottom corner: the right bottom
+    # corner dips 2 sin(angle) = dip below the table top
+    scene = Scene(BLOCK, (TABLE,))
+    turn = Rotation.by_angle((0, 0), -math.asin(dip / 2))
+    depth, hit = sweep_penetration_depth(scene, turn)
+    assert depth == pytest.approx(dip, abs=1e-9) and hit == "table"
+    assert (depth > PENETRATION_DEPTH_TOLERANCE) is caught
+    # the overlap area is tiny either way: spread over the perimeter (the former
+    # measure) it reads a fifth of the tolerance, and cannot tell the two apart
+    band = sweep_penetration_area(scene, turn) / BLOCK.shape.length
+    assert band < PENETRATION_DEPTH_TOLERANCE / 5
+
+
+def test_penetration_depth_of_crossing_bars_without_a_vertex_inside():
+    from shapely.geometry import Polygon
+
+    from apo_sym.geometry.simulate import penetration_depth
+
+    horizontal = Polygon([(-2, -0.1), (2, -0.1), (2, 0.1), (-2, 0.1)])
+    vertical = Polygon([(-0.1, -2), (0.1, -2), (0.1, 2), (-0.1, 2)])
+    assert penetration_depth(horizontal, vertical) == pytest.approx(0.1, abs=1e-3)
+    touching = Polygon([(2, -1), (3, -1), (3, 1), (2, 1)])
+    assert penetration_depth(horizontal, touching) == 0.0

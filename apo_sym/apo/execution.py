@@ -5,39 +5,59 @@ command (read back from its emitted RobotWorld text by :func:`check_plan`, so
 the numbers checked are the rounded ones the robot gets).  The tool carries the
 part it closed on; at the grasp height every motion of a held part is a finite
 translation or rotation checked along its whole sweep by
-:func:`apo_sym.geometry.simulate.sweep_penetration_area` against that table's fixtures
+:func:`apo_sym.geometry.simulate.sweep_penetration_depth` against that table's fixtures
 and the parts lying on it; at the safe height the carried part's footprint must
-keep clear of the workspace obstacles.  Penetration up to
-:data:`~apo_sym.apo.plan.PENETRATION_DEPTH_TOLERANCE` deep is tolerated (the
-program's 0.01 inch rounding makes final contacts a little loose or tight).
+keep clear of the workspace obstacles.  Penetration is a **depth** (the deepest
+point of the swept region inside a body, see
+:func:`apo_sym.geometry.simulate.penetration_depth`), tolerated up to
+:data:`~apo_sym.apo.plan.PENETRATION_DEPTH_TOLERANCE` (the program's 0.01 inch
+steps put a part up to about 0.0071 inch off its planned pose, so planned
+contacts execute a little loose or tight); a corner driven deeper is a collision,
+however small the overlap area.
 
-:func:`check_plan` then recognises every part's executed final pose like an
-observation and requires the observed contact state and a pose within
-:data:`EXECUTION_POSE_TOLERANCE` of the localised observation.
+:func:`check_plan` then recognises, like an observation with the program's own
+precision as its noise (:data:`EXECUTION_NOISE`), the part's pose after every
+motion at a table -- so every slide is verified to keep the contacts of its
+planned state -- and every part's executed final pose, which must be in the
+observed contact state and within :data:`EXECUTION_POSE_TOLERANCE` of the
+localised observation.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
 
 from shapely.geometry import LineString, Point, Polygon
 
 from apo_sym.apo.plan import (
     HOME,
     PENETRATION_DEPTH_TOLERANCE,
+    GlobalMove,
     TaskModel,
     grasp_reach,
     recognise,
     table_fixtures,
     workspace_obstacles,
 )
-from apo_sym.apo.scenefile import TableSpec
+from apo_sym.apo.scenefile import ObservationNoise, TableSpec
 from apo_sym.core.states import State
-from apo_sym.errors import InvalidInputError, VerificationError
+from apo_sym.errors import (
+    InvalidGeometryError,
+    InvalidInputError,
+    PlanningError,
+    VerificationError,
+)
 from apo_sym.geometry.poses import Pose, compose, invert, pole
 from apo_sym.geometry.scene import Part, Scene
-from apo_sym.geometry.simulate import Rotation, Translation, sweep_penetration_area
+from apo_sym.geometry.simulate import (
+    Rotation,
+    Translation,
+    penetration_depth,
+    sweep_penetration_depth,
+)
 from apo_sym.robot.program import (
     ANGLE_RESOLUTION,
     STEPPER_RESOLUTION,
@@ -47,6 +67,7 @@ from apo_sym.robot.program import (
 )
 
 __all__ = [
+    "EXECUTION_NOISE",
     "EXECUTION_POSE_TOLERANCE",
     "ExecutionReport",
     "check_plan",
@@ -55,6 +76,10 @@ __all__ = [
 
 #: Largest vertex displacement (inch) between an executed final pose and the observed one.
 EXECUTION_POSE_TOLERANCE = 0.02
+#: How far an executed pose is from the planned one: positions are rounded to 0.01 inch
+#: (0.005 per coordinate, plus the grasp offset turned by the angle rounding) and
+#: angles to 0.01 degree.  Executed poses are recognised with this noise model.
+EXECUTION_NOISE = ObservationNoise(Fraction(6, 1000), Fraction(1, 100))
 _SAME = float(STEPPER_RESOLUTION) / 2
 _SAME_ANGLE = float(ANGLE_RESOLUTION) / 2
 
@@ -68,17 +93,24 @@ class ExecutionReport:
     poses
         Each part's pose after the program (robot frame).
     worst_penetration
-        The largest sweep penetration depth estimate (overlap area / part perimeter, inch).
+        The largest penetration depth (inch) of a checked sweep or landing.
     motions
         Number of in-plane motions of a held part that were checked.
+    visits
+        ``(command number, part, table name, pose)`` after every in-plane motion and
+        landing of a held part at a table, in program order.
     final_states
         Filled by :func:`check_plan`: the state recognised at each executed final pose.
+    step_states
+        Filled by :func:`check_plan`: per part, the states recognised at its visits.
     """
 
     poses: dict[str, Pose]
     worst_penetration: float = 0.0
     motions: int = 0
+    visits: list[tuple[int, str, str, Pose]] = field(default_factory=list)
     final_states: dict[str, State] = field(default_factory=dict)
+    step_states: dict[str, list[State]] = field(default_factory=dict)
 
 
 class _World:
@@ -98,9 +130,11 @@ class _World:
         self.held: str | None = None
         self.grip = Pose(0.0, 0.0, 0.0)
         self.report = ExecutionReport(self.poses)
+        self.command: Any = None
+        self.n = 0
 
     def fail(self, n: int, text: str) -> VerificationError:
-        return VerificationError(f"program command {n}: {text}")
+        return VerificationError(f"program command {n}: {text} [{_text(self.command)}]")
 
     def table_at(self, x: float, y: float) -> TableSpec | None:
         for t in self.tables:
@@ -129,13 +163,19 @@ class _World:
         """Check an in-plane motion of the held part at the grasp height."""
         part = self.held_part()
         table = self.table_at(*self.tool[:2])  # a held part was lowered onto a table
-        area = sweep_penetration_area(Scene(part, tuple(self.environment(table))), motion)
-        depth = area / part.shape.length
+        try:
+            depth, hit = sweep_penetration_depth(
+                Scene(part, tuple(self.environment(table))), motion
+            )
+        except InvalidGeometryError as exc:
+            raise self.fail(n, f"the motion of {self.held} cannot be checked: {exc}") from None
         self.report.worst_penetration = max(self.report.worst_penetration, depth)
         self.report.motions += 1
         if depth > PENETRATION_DEPTH_TOLERANCE:
             raise self.fail(
-                n, f"{self.held} penetrates the {table.name} scene ({depth:.3g} inch deep)"
+                n,
+                f"{self.held} penetrates the {table.name} scene: it cuts {depth:.3g} inch "
+                f"into {hit} (tolerance {PENETRATION_DEPTH_TOLERANCE} inch)",
             )
 
     def free(self, n: int, path: LineString | Point, radius: float) -> None:
@@ -152,9 +192,23 @@ class _World:
         if self.held:
             self.poses[self.held] = compose(self.tool2d(), self.grip)
 
+    def visit(self) -> None:
+        """Record the held part's pose at the table under the tool."""
+        table = self.table_at(*self.tool[:2])
+        if self.held and table is not None:
+            self.report.visits.append((self.n, self.held, table.name, self.poses[self.held]))
+
     def tool2d(self) -> Pose:
         x, y, _, a = self.tool
         return Pose(x, y, math.radians(a))
+
+
+def _text(c: Any) -> str:
+    """A command as the RobotWorld line it came from."""
+    if c is None:
+        return "no command"
+    args = f",[{', '.join(str(a) for a in c.args)}]" if c.args else ""
+    return f"{c.op}({c.arm}{args})"
 
 
 def _shifted(parts: list[Part], table: TableSpec) -> list[Part]:
@@ -174,7 +228,8 @@ def _straight(w: _World, n: int, target: tuple[float, float, float, float]) -> N
     x0, y0, z0, _ = w.tool
     x1, y1, z1, _ = target
     moved = math.hypot(x1 - x0, y1 - y0) > _SAME
-    if abs(z0 - w.low) <= _SAME and abs(z1 - w.low) <= _SAME and moved and w.held:
+    planar = abs(z0 - w.low) <= _SAME and abs(z1 - w.low) <= _SAME and moved and bool(w.held)
+    if planar:
         w.planar(n, Translation((x1 - x0, y1 - y0)))
     elif moved and abs(z0 - z1) > _SAME:
         raise w.fail(n, "a move changes height and position at once")
@@ -189,11 +244,20 @@ def _straight(w: _World, n: int, target: tuple[float, float, float, float]) -> N
         if table is None:
             raise w.fail(n, f"{w.held} lowered off both tables")
         part = w.held_part()
-        overlap = max(
-            (part.shape.intersection(e.shape).area for e in w.environment(table)), default=0.0
+        depth, hit = max(
+            ((penetration_depth(part.shape, e.shape), e.name) for e in w.environment(table)),
+            default=(0.0, None),
         )
-        if overlap / part.shape.length > PENETRATION_DEPTH_TOLERANCE:
-            raise w.fail(n, f"{w.held} is lowered onto another object at the {table.name}")
+        w.report.worst_penetration = max(w.report.worst_penetration, depth)
+        if depth > PENETRATION_DEPTH_TOLERANCE:
+            raise w.fail(
+                n,
+                f"{w.held} is lowered onto another object at the {table.name}: it lands "
+                f"{depth:.3g} inch deep in {hit}",
+            )
+        w.visit()
+    elif planar:
+        w.visit()
 
 
 def _rotate(w: _World, n: int, target: tuple[float, float, float, float]) -> None:
@@ -206,12 +270,17 @@ def _rotate(w: _World, n: int, target: tuple[float, float, float, float]) -> Non
             raise w.fail(n, "ROTATES without a change of angle cannot move the tool")
         return
     centre, angle = pole(w.tool2d(), Pose(x1, y1, math.radians(a1)))
-    if w.held and abs(z0 - w.low) <= _SAME:
+    low = bool(w.held) and abs(z0 - w.low) <= _SAME
+    if low:
+        if not abs(angle) < math.pi:
+            raise w.fail(n, f"a held part turned by {math.degrees(angle):.2f} deg at once")
         w.planar(n, Rotation.by_angle(centre, angle))
     else:
         r = math.dist(centre, (x0, y0)) + w.radius()
         w.free(n, Point(centre), r)
     w.carry(target)
+    if low:
+        w.visit()
 
 
 def run_program(program: Program, model: TaskModel) -> ExecutionReport:
@@ -224,6 +293,7 @@ def run_program(program: Program, model: TaskModel) -> ExecutionReport:
     """
     w = _World(model)
     for n, c in enumerate(program.commands, start=1):
+        w.command, w.n = c, n
         if c.op == "OPEN":
             w.held = None
         elif c.op == "CLOSE":
@@ -250,26 +320,74 @@ def run_program(program: Program, model: TaskModel) -> ExecutionReport:
     return w.report
 
 
+def _moves(step: Any) -> bool:
+    m = step.motion
+    if isinstance(m, GlobalMove):
+        return False
+    return isinstance(m, Rotation) or m.distance > _SAME
+
+
+def _collapse(states: list[State]) -> list[State]:
+    return [s for i, s in enumerate(states) if i == 0 or s is not states[i - 1]]
+
+
+def _expected(task: Any) -> dict[str, list[State]]:
+    """The planned states after every executed motion, per table (consecutive repeats
+    collapsed: a slide within a state is verified by every visit keeping it)."""
+    parts = [s.target for s in task.steps if s.stage == "disassembly" and _moves(s)]
+    assembly = [s for s in task.steps if s.stage == "assembly"]
+    landing = assembly[0].source if assembly else task.final.state
+    work = []
+    for s in assembly:
+        if _moves(s):
+            work.append(s.target)
+        elif not work:
+            landing = s.target  # lowered along Z straight into the state
+    return {"parts_table": _collapse(parts), "work_table": _collapse([landing, *work])}
+
+
+def _recognised(shape: Part, pose: Pose, table: TableSpec, env: list[Part], where: str) -> State:
+    local = pose.shifted(-float(table.origin[0]), -float(table.origin[1]))
+    try:
+        return recognise(shape, local, env, where=where, noise=EXECUTION_NOISE).state
+    except PlanningError as exc:
+        raise VerificationError(
+            f"{where}: the executed pose is not a contact state: {exc}"
+        ) from None
+
+
 def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionReport:
     """Run the emitted RobotWorld program and compare the result with the observations.
+
+    Every pose a held part reaches at a table is recognised (noise model
+    :data:`EXECUTION_NOISE`) and the sequence of states must be the planned one, so a
+    slide that leaves its contacts, or a push that does not reach them, is caught.
 
     Raises
     ------
     VerificationError
-        The execution fails (see :func:`run_program`), or a part ends away from
-        its observed final pose or in another contact state.
+        The execution fails (see :func:`run_program`), a motion ends in another
+        state than planned, or a part ends away from its observed final pose or in
+        another contact state.
     """
     from apo_sym.apo.plan import build_program
 
     program = build_program(model) if program is None else program
     report = run_program(parse_robotworld(emit_robotworld(program)), model)
-    table = model.scene.work_table
-    env = table_fixtures(table)
-    for task in model.tasks:
+    spec = model.scene
+    tables = {t.name: t for t in (spec.parts_table, spec.work_table)}
+    placed: list[Part] = []
+    for k, task in enumerate(model.tasks):
         name = task.part.name
+        shape = Part(name, task.part.polygon)
+        envs = {
+            "parts_table": table_fixtures(spec.parts_table)
+            + [t.storage.part for t in model.tasks[k + 1 :]],
+            "work_table": table_fixtures(spec.work_table) + placed,
+        }
+        table = spec.work_table
         executed = report.poses[name]
         local = executed.shifted(-float(table.origin[0]), -float(table.origin[1]))
-        shape = Part(name, task.part.polygon)
         ends = [shape.placed(p).world for p in (local, task.final.localised)]
         drift = max(math.dist(a, b) for a, b in zip(*ends, strict=True))
         if drift > EXECUTION_POSE_TOLERANCE:
@@ -277,11 +395,29 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
                 f"{name} ends {drift:.3g} inch from its observed final pose "
                 f"(tolerance {EXECUTION_POSE_TOLERANCE})"
             )
-        frame = recognise(shape, local, env, where=f"executed final pose of {name}")
-        report.final_states[name] = frame.state
-        if frame.state is not task.final.state:
+        expected = _expected(task)
+        for tname in ("parts_table", "work_table"):
+            seen = [
+                (n, _recognised(shape, pose, tables[tname], envs[tname], f"{name} after "
+                                f"program command {n}"))
+                for n, part, t, pose in report.visits
+                if part == name and t == tname
+            ]  # fmt: skip
+            states = _collapse([s for _, s in seen])
+            report.step_states.setdefault(name, []).extend(s for _, s in seen)
+            if states != expected[tname]:
+                got = " -> ".join(s.value for s in states) or "nothing"
+                want = " -> ".join(s.value for s in expected[tname]) or "nothing"
+                raise VerificationError(
+                    f"{name} at the {tname} passes through {got}; the plan says {want}"
+                )
+        state = _recognised(
+            shape, executed, table, envs["work_table"], f"executed final pose of {name}"
+        )
+        report.final_states[name] = state
+        if state is not task.final.state:
             raise VerificationError(
-                f"{name} ends in state {frame.state.value}, observed {task.final.state.value}"
+                f"{name} ends in state {state.value}, observed {task.final.state.value}"
             )
-        env.append(frame.part)
+        placed.append(task.final.part)
     return report
