@@ -152,7 +152,7 @@ def test_a_slide_that_leaves_its_contact_is_caught(model, program):
     # 0.05 inch off the base, and come back: no penetration, the final pose is right,
     # but the part was not in its planned state A1 after the first motion
     touch = program.sections[2].commands[1]
-    x, y, z, a = (float(v) for v in touch.args)
+    x, y, z, _ = (float(v) for v in touch.args)
     bad = insert_commands(program, 2, 2, [moves(1, x - 1, y + 0.05, z), moves(1, x, y, z)])
     assert run_program(bad, model).worst_penetration <= 0.01
     with pytest.raises(
@@ -164,7 +164,7 @@ def test_a_slide_that_leaves_its_contact_is_caught(model, program):
 
 def test_a_slide_along_the_base_keeps_its_contact(model, program):
     touch = program.sections[2].commands[1]
-    x, y, z, a = (float(v) for v in touch.args)
+    x, y, z, _ = (float(v) for v in touch.args)
     ok = insert_commands(program, 2, 2, [moves(1, x - 1, y, z), moves(1, x, y, z)])
     report = check_plan(model, ok)
     assert report.step_states["part1"][-3:] == [State.A1, State.A1, State.A1]
