@@ -372,7 +372,7 @@ def test_opposite_normals_give_no_detaching_translation():
         PlanningError,
         match="no translation along the contact normals detaches the part from state C",
     ):
-        plan._detach_direction(frame, "here")
+        plan._detach_or_refuse(frame, "here")
 
 
 def test_an_infeasible_observed_rotation_is_refused():

@@ -41,6 +41,7 @@ the table origin plus table coordinates.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from collections.abc import Sequence
@@ -60,19 +61,36 @@ from apo_sym.core.freedom import Sense, rotation_centre_region
 from apo_sym.core.states import State
 from apo_sym.errors import InvalidGeometryError, NoPathError, PlanningError
 from apo_sym.geometry.poses import (
+    ROTATION_ANGLE_TOLERANCE,
     Pose,
     compose,
-    is_rotation,
+    normalise_angle,
     rotate_about,
     rotation_between,
 )
-from apo_sym.geometry.scene import DetectedContact, Part, detect_contacts
-from apo_sym.geometry.simulate import Rotation, Translation, penetration_depth
-from apo_sym.robot.program import Program, Section, approachs, close, moves, open_, rotates
+from apo_sym.geometry.scene import DetectedContact, Part, Scene, detect_contacts
+from apo_sym.geometry.simulate import (
+    Rotation,
+    Translation,
+    penetration_depth,
+    sweep_penetration_depth,
+)
+from apo_sym.robot.program import (
+    ANGLE_RESOLUTION,
+    STEPPER_RESOLUTION,
+    Program,
+    Section,
+    approachs,
+    close,
+    moves,
+    open_,
+    rotates,
+)
 from apo_sym.transitions.graph import assembly_path, disassembly_path, transition_graph
 from apo_sym.transitions.macros import macro_for_edge
 
 __all__ = [
+    "CONFIRM_DEPTH_TOLERANCE",
     "CONTACT_CONFIRM_TOLERANCE",
     "DEFAULT_APPROACH_DISTANCE",
     "DEFAULT_OBSERVATION_NOISE",
@@ -119,12 +137,19 @@ MAX_CONTACT_HYPOTHESES = 512
 #: (:func:`~apo_sym.geometry.simulate.penetration_depth`): the program's 0.01 inch
 #: steps put a part up to about 0.0071 inch off its planned pose.
 PENETRATION_DEPTH_TOLERANCE = 0.01
+#: A planned motion is confirmed when its simulated sweep cuts at most this deep (inch):
+#: the sweep's sampling precision, not an allowance.
+CONFIRM_DEPTH_TOLERANCE = 1e-4
 #: How far (inch) a part is translated off its storage contacts at the parts table.
 DETACH_DISTANCE = Fraction(1, 2)
 #: Clearance (inch) kept between a carried part and a workspace obstacle.
 GLOBAL_CLEARANCE = 0.25
 #: Translation distance (inch) used when no observation gives one.
 DEFAULT_APPROACH_DISTANCE = Fraction(1, 2)
+
+
+_HALF_STEP = float(STEPPER_RESOLUTION) / 2
+_ANGLE_DECIMALS = -ANGLE_RESOLUTION.as_tuple().exponent
 
 
 # --- recognition -------------------------------------------------------------------------
@@ -403,6 +428,12 @@ class Step:
     centre_source
         For a rotation, where its centre came from: ``"observed"`` (two
         consecutive observations) or ``"feasible-area centre"``; else None.
+    basis
+        Why the step is possible: ``"graph"`` (an edge of the transition graph),
+        ``"graph (reversed)"`` (an edge taken backwards, e.g. lifting a part off),
+        or ``"observed"`` (the observations show it and the simulator confirms it,
+        though the derived graph has no such edge: a snug insertion, a push into a
+        corner, a part lowered along Z, a motion within one state).
     """
 
     stage: str
@@ -414,6 +445,7 @@ class Step:
     start: Pose
     end: Pose
     centre_source: str | None = None
+    basis: str = "graph"
 
 
 @dataclass(frozen=True)
@@ -448,48 +480,25 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v)
 
 
-def _detach_direction(frame: KeyFrame, where: str) -> np.ndarray:
-    """The mean unit contact normal, if it strictly detaches every contact."""
+def _detach_direction(frame: KeyFrame) -> np.ndarray | None:
+    """The mean unit contact normal, if it strictly detaches every contact (else None)."""
     normals = [_unit(np.array([float(c.normal[0]), float(c.normal[1])])) for c in frame.contacts]
-    d = _unit(np.sum(normals, axis=0)) if np.linalg.norm(np.sum(normals, axis=0)) > 0 else None
-    if d is None or min(float(n @ d) for n in normals) <= 0:
+    total = np.sum(normals, axis=0)
+    if np.linalg.norm(total) <= 1e-12:
+        return None
+    d = _unit(total)
+    return d if min(float(n @ d) for n in normals) > 0 else None
+
+
+def _detach_or_refuse(frame: KeyFrame, where: str) -> np.ndarray:
+    """:func:`_detach_direction`, refusing when there is none."""
+    d = _detach_direction(frame)
+    if d is None:
         raise PlanningError(
             f"{where}: no translation along the contact normals detaches the part from state "
-            f"{frame.state.value}; an intermediate observation must show the motion"
+            f"{frame.state.value}"
         )
     return d
-
-
-def _translation(frame_from: KeyFrame | None, frame_to: KeyFrame, where: str) -> _Planned:
-    """Translate to touch into ``frame_to`` (the paper's "opposite to the contact normal")."""
-    end = frame_to.localised
-    d = _detach_direction(frame_to, where)
-    distance = float(DEFAULT_APPROACH_DISTANCE)
-    if frame_from is not None:
-        observed = float((np.array(_xy(frame_from.localised)) - np.array(_xy(end))) @ d)
-        distance = observed if observed > 0 else distance
-    start = Pose(float(end.x) + distance * d[0], float(end.y) + distance * d[1], end.theta)
-    return _Planned(Translation((-distance * d[0], -distance * d[1])), start, end)
-
-
-def _rotation(frame_from: KeyFrame, frame_to: KeyFrame, where: str) -> _Planned:
-    """Rotate into ``frame_to``: angle from the observations, centre observed if feasible."""
-    end = frame_to.localised
-    centre, angle = rotation_between(frame_from.localised, end)
-    # Undoing the rotation from the final contacts must be feasible.
-    undo = Sense.CW if angle > 0 else Sense.CCW
-    region = rotation_centre_region(frame_to.contacts, undo)
-    source = "observed"
-    if region.is_empty:
-        raise PlanningError(
-            f"{where}: the observations show a {'CCW' if angle > 0 else 'CW'} rotation into "
-            f"state {frame_to.state.value}, but no such rotation is feasible there"
-        )
-    if not region.contains((Fraction(centre[0]), Fraction(centre[1]))):
-        c = region.centre()
-        centre, source = (float(c[0]), float(c[1])), "feasible-area centre"
-    start = rotate_about(end, centre, -angle)
-    return _Planned(Rotation.by_angle(centre, angle), start, end, source)
 
 
 @dataclass(frozen=True)
@@ -504,6 +513,78 @@ class _Planned:
 
 def _xy(pose: Pose) -> tuple[float, float]:
     return (float(pose.x), float(pose.y))
+
+
+def _shift(pose: Pose, d: Sequence[float], distance: float) -> Pose:
+    return Pose(float(pose.x) + distance * d[0], float(pose.y) + distance * d[1], pose.theta)
+
+
+def _translation(frame_from: KeyFrame | None, frame_to: KeyFrame) -> _Planned | None:
+    """Translate to touch into ``frame_to`` (the paper's "opposite to the contact normal"),
+    by the observed distance, or None when no translation detaches every contact."""
+    end = frame_to.localised
+    d = _detach_direction(frame_to)
+    if d is None:
+        return None
+    distance = float(DEFAULT_APPROACH_DISTANCE)
+    if frame_from is not None:
+        observed = float((np.array(_xy(frame_from.localised)) - np.array(_xy(end))) @ d)
+        distance = observed if observed > 0 else distance
+    start = _shift(end, d, distance)
+    return _Planned(Translation((-distance * d[0], -distance * d[1])), start, end)
+
+
+def _observed_translation(frame_from: KeyFrame, frame_to: KeyFrame) -> _Planned:
+    """The observed displacement, at the angle of ``frame_to``."""
+    end = frame_to.localised
+    start = Pose(float(frame_from.localised.x), float(frame_from.localised.y), end.theta)
+    return _Planned(Translation((end.x - start.x, end.y - start.y)), start, end)
+
+
+def _kept_contact_point(frame_from: KeyFrame, frame_to: KeyFrame, near: float):
+    """An exact contact point present in both frames (a turn about a kept contact)."""
+    for c in frame_to.contacts:
+        for d in frame_from.contacts:
+            if math.dist(_xy_of(c.point), _xy_of(d.point)) <= near:
+                return c.point
+    return None
+
+
+def _xy_of(point: Sequence) -> tuple[float, float]:
+    return (float(point[0]), float(point[1]))
+
+
+def _rotation(frame_from: KeyFrame, frame_to: KeyFrame, where: str, near: float = 0.0) -> _Planned:
+    """Rotate into ``frame_to``: angle from the observations (rounded to what the robot
+    executes), centre observed if feasible.
+
+    Feasibility is decided exactly: the final contacts are exact, and the centre tested
+    is exact -- the kept contact point when the observed pole lies within ``near`` of
+    one, else the observed pole as a rational.
+    """
+    end = frame_to.localised
+    pole_xy, angle = rotation_between(frame_from.localised, end)
+    angle = math.radians(round(math.degrees(angle), _ANGLE_DECIMALS))  # what is executed
+    undo = Sense.CW if angle > 0 else Sense.CCW
+    region = rotation_centre_region(frame_to.contacts, undo)
+    if region.is_empty:
+        raise PlanningError(
+            f"{where}: the observations show a {'CCW' if angle > 0 else 'CW'} rotation into "
+            f"state {frame_to.state.value}, but no such rotation is feasible there (the final "
+            "contacts allow no rotation centre for it)"
+        )
+    kept = _kept_contact_point(frame_from, frame_to, near) if near > 0 else None
+    if kept is not None and math.dist(_xy_of(kept), pole_xy) <= near:
+        centre_exact = (Fraction(kept[0]), Fraction(kept[1]))
+    else:
+        centre_exact = (Fraction(pole_xy[0]), Fraction(pole_xy[1]))
+    source = "observed"
+    if not region.contains(centre_exact):
+        centre_exact = tuple(Fraction(v) for v in region.centre())
+        source = "feasible-area centre"
+    centre = _xy_of(centre_exact)
+    start = rotate_about(end, centre, -angle)
+    return _Planned(Rotation.by_angle(centre, angle), start, end, source)
 
 
 # --- grasps and the global path ------------------------------------------------------------
@@ -619,6 +700,20 @@ def transition_options(
     return out
 
 
+def _graph_edge(
+    graph: nx.MultiDiGraph, source: State, target: State, rotation: bool
+) -> tuple[str, str, bool] | None:
+    """``(label, macro name, is_rotation)`` of the graph edge ``source -> target`` of the
+    wanted kind (a rotation if ``rotation``), else of the other kind, else None."""
+    options = transition_options(source, target, graph)
+    wanted = "R" if rotation else "T"
+    for motion in (wanted, "T" if rotation else "R"):
+        for label, macro, kind in options:
+            if kind == motion:
+                return label, macro, kind == "R"
+    return None
+
+
 def _edge(
     graph: nx.MultiDiGraph, source: State, target: State, rotation: bool, where: str
 ) -> tuple[str, str, bool]:
@@ -626,22 +721,57 @@ def _edge(
 
     A translation is used unless ``rotation`` (the observations show a rotation);
     if only the other kind of edge exists, that one is used.
+
+    Raises
+    ------
+    PlanningError
+        The graph has no such edge; the message says whether a path exists.
     """
-    options = transition_options(source, target, graph)
-    wanted = "R" if rotation else "T"
-    for motion in (wanted, "T" if rotation else "R"):
-        for label, macro, kind in options:
-            if kind == motion:
-                return label, macro, kind == "R"
+    found = _graph_edge(graph, source, target, rotation)
+    if found is not None:
+        return found
     try:
         chain = assembly_path(graph, source, target)
-        how = "goes through " + " -> ".join([source.value, *(e.target.value for e in chain)])
     except NoPathError:
-        how = "does not exist"
+        raise PlanningError(
+            f"{where}: the transition graph has no edge {source.value} -> {target.value} (the "
+            "path does not exist in the graph)"
+        ) from None
+    how = " -> ".join([source.value, *(e.target.value for e in chain)])
     raise PlanningError(
         f"{where}: the transition graph has no edge {source.value} -> {target.value} (the "
-        f"path {how}); observe the intermediate key frames"
+        f"path goes through {how}); observe the intermediate key frames"
     )
+
+
+def _confirm(
+    part: Part, planned: _Planned, environment: Sequence[Part], where: str, what: str
+) -> None:
+    """The simulator's verdict on a planned motion: its sweep must not cut into anything."""
+    scene = Scene(part.placed(planned.start), tuple(environment))
+    try:
+        depth, hit = sweep_penetration_depth(scene, planned.motion)
+    except InvalidGeometryError as exc:
+        raise PlanningError(f"{where}: the {what} cannot be simulated: {exc}") from None
+    if depth > CONFIRM_DEPTH_TOLERANCE:
+        raise PlanningError(
+            f"{where}: the {what} would cut {depth:.3g} inch into {hit} in the simulator"
+        )
+
+
+def _moved(a: Pose, b: Pose) -> bool:
+    """Do two poses differ by more than what the robot can execute?"""
+    return (
+        math.dist(_xy(a), _xy(b)) > _HALF_STEP
+        or abs(math.degrees(b.theta - a.theta)) >= 10**-_ANGLE_DECIMALS
+    )
+
+
+def _turns(a: Pose, b: Pose, noise: ObservationNoise | None) -> bool:
+    """Is the change of angle a rotation rather than observation noise?  Two bounded
+    errors differ by at most twice the angle bound (the paper: prefer translation)."""
+    threshold = max(2 * noise_bounds(noise)[1], ROTATION_ANGLE_TOLERANCE)
+    return abs(normalise_angle(b.theta - a.theta)) > threshold
 
 
 def _recognise_frames(
@@ -658,38 +788,125 @@ def _recognise_frames(
 
 
 def _assembly_steps(
-    graph: nx.MultiDiGraph, frames: Sequence[KeyFrame], table: TableSpec, where: str
+    graph: nx.MultiDiGraph,
+    part: Part,
+    frames: Sequence[KeyFrame],
+    environment: Sequence[Part],
+    table: TableSpec,
+    where: str,
+    noise: ObservationNoise | None,
 ) -> tuple[Step, ...]:
-    steps = []
+    """The motions through the observed key frames, each confirmed by the simulator.
+
+    A transition in the graph gets its macro (label ``T…``/``R…``); one the graph does not
+    have (a snug peg entering a slot, a push into a corner, a part lifted off) is planned
+    from the observed displacement and marked ``basis="observed"``.  Key frames that
+    repeat a state with the part moved are real steps too (a slide, a turn).  A first
+    key frame in contact with no in-plane approach (a part lowered into a pocket) is
+    reached by lowering along Z.
+    """
+    steps: list[Step] = []
     previous: KeyFrame | None = None
     state = State.S
-    for frame in frames:
-        if frame.state is state:
+    near = candidate_distance(part, noise)
+    for j, frame in enumerate(frames):
+        here = f"{where}.frames[{j}]"
+        if previous is None and frame.state is State.S:
+            previous = frame  # where the part is lowered to
+            continue
+        if (
+            previous is not None
+            and frame.state is state
+            and not _moved(previous.localised, frame.localised)
+        ):
             previous = frame
             continue
-        rotated = previous is not None and is_rotation(previous.localised, frame.localised)
-        label, macro, use_rotation = _edge(graph, state, frame.state, rotated, where)
-        if use_rotation:
-            if previous is None:
+        rotated = previous is not None and _turns(previous.localised, frame.localised, noise)
+        edge = _graph_edge(graph, state, frame.state, rotated)
+        basis = "graph"
+        planned: _Planned | None = None
+        if previous is None:
+            # no observed approach: translate to touch if the graph has that edge and the
+            # simulator allows it; else, when no in-plane edge exists, lower along Z
+            if edge is not None and edge[2]:
                 raise PlanningError(
                     f"{where}: reaching {frame.state.value} needs a rotation whose angle only an "
                     "intermediate observation can give"
                 )
-            planned = _rotation(previous, frame, where)
-        elif previous is None or previous.state is State.S:
-            planned = _translation(previous, frame, where)
+            planned = _translation(None, frame) if edge is not None else None
+            if planned is not None:
+                try:
+                    _confirm(part, planned, environment, here, "approach")
+                except PlanningError:
+                    planned = None
+            if planned is None:
+                end = frame.localised
+                planned = _Planned(Translation((0, 0)), end, end)
+                steps.append(
+                    _step("assembly", state, frame.state, "Z", "lower along Z to touch", planned,
+                          table, "observed")
+                )  # fmt: skip
+                previous, state = frame, frame.state
+                continue
+        elif rotated:
+            planned = _rotation(previous, frame, here, near)
+        elif previous.state is State.S and frame.state is not State.S:
+            planned = _translation(previous, frame)
+            if planned is not None:
+                try:
+                    _confirm(part, planned, environment, here, "approach")
+                except PlanningError:
+                    planned = None
+            if planned is None:
+                planned = _observed_translation(previous, frame)
+                basis = "observed"
         else:
-            planned = _slide(previous, frame)
-        steps.append(_step("assembly", state, frame.state, label, macro, planned, table))
+            planned = _observed_translation(previous, frame)
+        kind = "rotation" if isinstance(planned.motion, Rotation) else "translation"
+        _confirm(part, planned, environment, here, f"observed {kind} {state.value} -> "
+                 f"{frame.state.value}")  # fmt: skip
+        if (
+            edge is not None
+            and edge[2] is isinstance(planned.motion, Rotation)
+            and basis == "graph"
+        ):
+            label, macro = edge[0], edge[1]
+        else:
+            label, macro, basis = _observed_names(graph, state, frame.state, planned)
+        if (
+            steps
+            and isinstance(planned.motion, Rotation)
+            and math.dist(_xy(planned.start), _xy(previous.localised)) > _HALF_STEP
+        ):
+            # the rotation starts where its centre puts it: reposition there first
+            bridge = _observed_translation(previous, _at(previous, planned.start))
+            _confirm(part, bridge, environment, here, "repositioning before the rotation")
+            steps.append(_step("assembly", state, state, "obs", "reposition for the rotation",
+                               bridge, table, "observed"))  # fmt: skip
+        steps.append(_step("assembly", state, frame.state, label, macro, planned, table, basis))
         previous, state = frame, frame.state
     return tuple(steps)
 
 
-def _slide(frame_from: KeyFrame, frame_to: KeyFrame) -> _Planned:
-    """A translation between two contact states, along the observed displacement."""
-    end = frame_to.localised
-    start = Pose(float(frame_from.localised.x), float(frame_from.localised.y), end.theta)
-    return _Planned(Translation((end.x - start.x, end.y - start.y)), start, end)
+def _at(frame: KeyFrame, pose: Pose) -> KeyFrame:
+    return dataclasses.replace(frame, localised=pose)
+
+
+def _observed_names(
+    graph: nx.MultiDiGraph, source: State, target: State, planned: _Planned
+) -> tuple[str, str, str]:
+    """Label, macro name and basis of a motion planned from the observations."""
+    rotation = isinstance(planned.motion, Rotation)
+    if source is target:
+        what = "turn about the kept contacts" if rotation else "slide along the kept contacts"
+        if source is State.S:
+            what = "turn in free space" if rotation else "move in free space"
+        return "obs", what, "observed"
+    reverse = _graph_edge(graph, target, source, rotation)
+    if reverse is not None and reverse[2] is rotation:
+        return reverse[0], _reverse_name(reverse[1]), "graph (reversed)"
+    what = "rotate" if rotation else "translate"
+    return "obs", f"{what} as observed", "observed"
 
 
 def _step(
@@ -700,6 +917,7 @@ def _step(
     macro: str,
     planned: _Planned,
     table: TableSpec,
+    basis: str = "graph",
 ) -> Step:
     """The step of a planned motion, moved into the robot frame."""
     ox, oy = float(table.origin[0]), float(table.origin[1])
@@ -717,34 +935,54 @@ def _step(
         _to_robot(planned.start, table),
         _to_robot(planned.end, table),
         planned.centre_source,
+        basis,
     )
 
 
 def _disassembly_steps(
-    graph: nx.MultiDiGraph, storage: KeyFrame, table: TableSpec, where: str
+    graph: nx.MultiDiGraph,
+    part: Part,
+    storage: KeyFrame,
+    environment: Sequence[Part],
+    table: TableSpec,
+    where: str,
 ) -> tuple[Step, ...]:
-    """Translate to detach from the storage state, the reverse of the graph's path to it."""
+    """Translate to detach from the storage state along the mean contact normal.
+
+    The graph's edge is named when its path back to S is that one translation; a
+    storage the graph leaves only by several transitions (a part in a corner) is
+    still taken out by one translation when the mean normal strictly detaches every
+    contact, confirmed by the simulator (``basis="observed"``).
+    """
     if storage.state is State.S:
         return ()
-    chain = disassembly_path(graph, storage.state, State.S)
-    if len(chain) != 1 or chain[0].motion != "T":
-        steps = ", ".join(f"{e.source.value}->{e.target.value} {e.macro}" for e in chain)
-        raise PlanningError(
-            f"{where}: taking the part out of its storage state {storage.state.value} needs "
-            f"{steps}; only a single translation can be planned without observations"
-        )
-    d = _detach_direction(storage, where)
+    try:
+        chain = disassembly_path(graph, storage.state, State.S)
+    except NoPathError:
+        chain = []
+    single = len(chain) == 1 and chain[0].motion == "T"
+    d = _detach_direction(storage)
+    if d is None:
+        if chain and not single:
+            steps = ", ".join(f"{e.source.value}->{e.target.value} {e.macro}" for e in chain)
+            raise PlanningError(
+                f"{where}: taking the part out of its storage state {storage.state.value} needs "
+                f"{steps}; only a single translation can be planned without observations, and "
+                "no translation along the contact normals detaches it"
+            )
+        _detach_or_refuse(storage, where)
     distance = float(DETACH_DISTANCE)
     start = storage.localised
-    end = Pose(float(start.x) + distance * d[0], float(start.y) + distance * d[1], start.theta)
-    planned = _Planned(Translation((distance * d[0], distance * d[1])), start, end)
-    name = next(n for _, n, m in transition_options(State.S, storage.state, graph) if m == "T")
-    return (
-        _step(
-            "disassembly", storage.state, State.S, chain[0].macro, _reverse_name(name), planned,
-            table,
-        ),
-    )  # fmt: skip
+    planned = _Planned(
+        Translation((distance * d[0], distance * d[1])), start, _shift(start, d, distance)
+    )
+    _confirm(part, planned, environment, where, "detaching translation")
+    if single:
+        name = next(n for _, n, m in transition_options(State.S, storage.state, graph) if m == "T")
+        label, macro, basis = chain[0].macro, _reverse_name(name), "graph"
+    else:
+        label, macro, basis = "obs", "translate to detach along the mean contact normal", "observed"
+    return (_step("disassembly", storage.state, State.S, label, macro, planned, table, basis),)
 
 
 def _reverse_name(macro: str) -> str:
@@ -804,8 +1042,10 @@ def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskMod
                 "must show the "
                 "part in contact with the assembly"
             )
-        assembly = _assembly_steps(graph, frames, spec.work_table, where)
-        disassembly = _disassembly_steps(graph, storage, spec.parts_table, storage_where)
+        assembly = _assembly_steps(graph, shape, frames, work_env, spec.work_table, where, noise)
+        disassembly = _disassembly_steps(
+            graph, shape, storage, storage_env, spec.parts_table, storage_where
+        )
         first = assembly[0].start if assembly else _to_robot(frames[-1].localised, spec.work_table)
         last = (
             disassembly[-1].end if disassembly else _to_robot(storage.localised, spec.parts_table)
