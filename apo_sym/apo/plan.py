@@ -41,7 +41,6 @@ the table origin plus table coordinates.
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import math
 from collections.abc import Sequence
@@ -252,6 +251,10 @@ def _deepest(part: Part, environment: Sequence[Part]) -> tuple[float, str | None
     return worst, name
 
 
+def _feature_key(d: DetectedContact) -> tuple:
+    return (d.vertex_owner, d.vertex_part, d.vertex_index, d.edge_part, d.edge_index)
+
+
 def _frame(
     part: Part, observed: Pose, localised: Pose, cost: float, environment: Sequence[Part]
 ) -> KeyFrame:
@@ -385,12 +388,17 @@ def recognise(
             f"observation noise ({model})"
         )
     frames = [_frame(part, observed, loc, cost, environment) for cost, loc in passing]
-    states = sorted({f.state.value for f in frames})
-    if len(states) > 1:
+    readings = {(f.state.value, frozenset(_feature_key(d) for d in f.features)) for f in frames}
+    if len(readings) > 1:
+        states = sorted({state for state, _ in readings})
+        how = (
+            f"in state {' or '.join(states)}"
+            if len(states) > 1
+            else f"in state {states[0]} with {len(readings)} different sets of contacts"
+        )
         raise PlanningError(
             f"{where}: the observation of {part.name} is ambiguous: within the observation "
-            f"noise it can be in state {' or '.join(states)} (equally many contacts fit); "
-            "observe it more precisely"
+            f"noise it can be {how} (equally many contacts fit); observe it more precisely"
         )
     return min(frames, key=lambda f: f.cost)
 
@@ -534,11 +542,40 @@ def _translation(frame_from: KeyFrame | None, frame_to: KeyFrame) -> _Planned | 
     return _Planned(Translation((-distance * d[0], -distance * d[1])), start, end)
 
 
+def _normals(frame: KeyFrame) -> list[np.ndarray]:
+    return [_unit(np.array([float(c.normal[0]), float(c.normal[1])])) for c in frame.contacts]
+
+
+def _cone_projection(
+    v: np.ndarray, keep_open: Sequence[np.ndarray], keep_closed: Sequence[np.ndarray]
+) -> np.ndarray:
+    """The vector nearest ``v`` with ``n · w ≥ 0`` for ``keep_open`` normals and
+    ``n · w ≤ 0`` for ``keep_closed`` ones (a translation that cuts into no contact of
+    the start, and ends in the contacts of the end)."""
+    rows = [*keep_open, *(-n for n in keep_closed)]
+
+    def feasible(w: np.ndarray) -> bool:
+        return all(float(n @ w) >= -1e-12 for n in rows)
+
+    if feasible(v):
+        return v
+    best = np.zeros(2)
+    for n in rows:
+        w = v - float(n @ v) * n
+        if feasible(w) and np.linalg.norm(w - v) < np.linalg.norm(best - v):
+            best = w
+    return best
+
+
 def _observed_translation(frame_from: KeyFrame, frame_to: KeyFrame) -> _Planned:
-    """The observed displacement, at the angle of ``frame_to``."""
+    """The observed displacement, at the angle of ``frame_to``, made consistent with the
+    contacts: it cuts into none of ``frame_from``'s and ends in ``frame_to``'s (an
+    entry into a snug slot is straight along its walls, whatever the noise)."""
     end = frame_to.localised
-    start = Pose(float(frame_from.localised.x), float(frame_from.localised.y), end.theta)
-    return _Planned(Translation((end.x - start.x, end.y - start.y)), start, end)
+    observed = np.array(_xy(end)) - np.array(_xy(frame_from.localised))
+    v = _cone_projection(observed, _normals(frame_from), _normals(frame_to))
+    start = Pose(float(end.x) - float(v[0]), float(end.y) - float(v[1]), end.theta)
+    return _Planned(Translation((float(v[0]), float(v[1]))), start, end)
 
 
 def _kept_contact_point(frame_from: KeyFrame, frame_to: KeyFrame, near: float):
@@ -873,23 +910,20 @@ def _assembly_steps(
             label, macro = edge[0], edge[1]
         else:
             label, macro, basis = _observed_names(graph, state, frame.state, planned)
-        if (
-            steps
-            and isinstance(planned.motion, Rotation)
-            and math.dist(_xy(planned.start), _xy(previous.localised)) > _HALF_STEP
-        ):
-            # the rotation starts where its centre puts it: reposition there first
-            bridge = _observed_translation(previous, _at(previous, planned.start))
-            _confirm(part, bridge, environment, here, "repositioning before the rotation")
-            steps.append(_step("assembly", state, state, "obs", "reposition for the rotation",
+        if steps and math.dist(_xy(planned.start), _xy(previous.localised)) > _HALF_STEP:
+            # the motion starts where its centre or contacts put it: reposition there first
+            start = previous.localised
+            bridge = _Planned(
+                Translation((planned.start.x - start.x, planned.start.y - start.y)),
+                start,
+                Pose(float(planned.start.x), float(planned.start.y), start.theta),
+            )
+            _confirm(part, bridge, environment, here, "repositioning before the motion")
+            steps.append(_step("assembly", state, state, "obs", "reposition for the next motion",
                                bridge, table, "observed"))  # fmt: skip
         steps.append(_step("assembly", state, frame.state, label, macro, planned, table, basis))
         previous, state = frame, frame.state
     return tuple(steps)
-
-
-def _at(frame: KeyFrame, pose: Pose) -> KeyFrame:
-    return dataclasses.replace(frame, localised=pose)
 
 
 def _observed_names(
