@@ -41,6 +41,7 @@ the table origin plus table coordinates.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from collections.abc import Sequence
@@ -572,6 +573,9 @@ def _observed_translation(frame_from: KeyFrame, frame_to: KeyFrame) -> _Planned:
     contacts: it cuts into none of ``frame_from``'s and ends in ``frame_to``'s (an
     entry into a snug slot is straight along its walls, whatever the noise)."""
     end = frame_to.localised
+    if frame_to.state is State.S:
+        # into free space: the angle is the one the contacts fixed, not the noise of S
+        end = Pose(float(end.x), float(end.y), frame_from.localised.theta)
     observed = np.array(_xy(end)) - np.array(_xy(frame_from.localised))
     v = _cone_projection(observed, _normals(frame_from), _normals(frame_to))
     start = Pose(float(end.x) - float(v[0]), float(end.y) - float(v[1]), end.theta)
@@ -922,7 +926,7 @@ def _assembly_steps(
             steps.append(_step("assembly", state, state, "obs", "reposition for the next motion",
                                bridge, table, "observed"))  # fmt: skip
         steps.append(_step("assembly", state, frame.state, label, macro, planned, table, basis))
-        previous, state = frame, frame.state
+        previous, state = dataclasses.replace(frame, localised=planned.end), frame.state
     return tuple(steps)
 
 
@@ -1222,6 +1226,7 @@ def task_model_to_json(model: TaskModel) -> list[dict[str, object]]:
                         "to": s.target.value,
                         "label": s.label,
                         "macro": s.macro,
+                        "basis": s.basis,
                         "motion": _motion_json(s),
                     }
                     for s in task.steps
