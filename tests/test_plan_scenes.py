@@ -169,3 +169,25 @@ def test_noisy_copies_plan_right_or_are_refused(name):
         assert states == reference  # a plan that passes the check has the right states
         right += 1
     assert right >= 2
+
+
+def test_a_grasp_outside_its_part_and_a_fixture_off_its_table_are_caught_on_reading():
+    from apo_sym.errors import SceneFileError
+
+    data = raw("two_parts")
+    data["parts"][1]["grasps"] = [{"x": 0.7, "y": 0}]
+    with pytest.raises(SceneFileError, match=r"parts\[1\]\.grasps\[0\]: \(0\.7, 0\.0\) is outside"):
+        scene_from_data(data, source="s.yaml")
+    data = raw("two_parts")
+    data["tables"]["work_table"]["fixtures"][1]["polygon"] = [[8, 1], [13, 1], [13, 4], [8, 4]]
+    with pytest.raises(SceneFileError, match=r"work_table\.fixtures\[1\]: 'post' extends past"):
+        scene_from_data(data, source="s.yaml")
+
+
+def test_planning_errors_name_the_file_the_observation_and_the_frame():
+    data = raw("two_parts")
+    data["observations"][0]["frames"][1]["y"] = 1.3  # block_a sunk into the base
+    with pytest.raises(
+        PlanningError, match=r"^s\.yaml: observations\[0\]\.frames\[1\]: block_a overlaps base"
+    ):
+        plan_scene(scene_from_data(data, source="s.yaml"))

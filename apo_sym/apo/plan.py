@@ -1057,7 +1057,7 @@ def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskMod
             shapes[p.name],
             p.storage,
             parts_env,
-            where=f"parts[{index[p.name]}].storage",
+            where=f"{spec.source}: parts[{index[p.name]}].storage",
             noise=noise,
         ).part
         for p in spec.parts
@@ -1066,11 +1066,11 @@ def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskMod
     robot_radius = float(spec.robot.gripper_radius)
     tasks = []
     for i, obs in enumerate(spec.observations):
-        where = f"observations[{i}]"
+        where = f"{spec.source}: observations[{i}]"
         pspec, shape = spec.part(obs.part), shapes[obs.part]
         still_stored = [stored[n] for n in stored if n not in observed[: i + 1]]
         storage_env = parts_env + still_stored
-        storage_where = f"parts[{index[obs.part]}].storage"
+        storage_where = f"{spec.source}: parts[{index[obs.part]}].storage"
         storage = recognise(shape, pspec.storage, storage_env, where=storage_where, noise=noise)
         frames = _recognise_frames(shape, obs.frames, work_env, where, noise)
         if frames[-1].state is State.S:

@@ -69,6 +69,7 @@ from typing import Any
 
 import jsonschema
 import jsonschema.exceptions
+import shapely
 import yaml
 
 from apo_sym.errors import InvalidGeometryError, SceneFileError
@@ -574,7 +575,28 @@ class _Builder:
             observation_noise=self.noise(data.get("observation_noise", {})),
         )
         self.names_distinct(spec)
+        self.placements(spec)
         return spec
+
+    def placements(self, spec: SceneSpec) -> None:
+        """Grasp points lie on their part; fixtures lie on their table's top."""
+        for i, p in enumerate(spec.parts):
+            shape = shapely.Polygon([(float(x), float(y)) for x, y in p.polygon])
+            for j, g in enumerate(p.grasps):
+                if not shape.covers(shapely.Point(float(g.x), float(g.y))):
+                    raise self.fail(
+                        f"parts[{i}].grasps[{j}]",
+                        f"({float(g.x)}, {float(g.y)}) is outside the part {p.name!r}",
+                    )
+        for table in (spec.parts_table, spec.work_table):
+            top = shapely.Polygon([(float(x), float(y)) for x, y in table.outline])
+            for i, f in enumerate(table.fixtures):
+                shape = shapely.Polygon([(float(x), float(y)) for x, y in f.polygon])
+                if not top.buffer(1e-9).covers(shape):
+                    raise self.fail(
+                        f"tables.{table.name}.fixtures[{i}]",
+                        f"{f.name!r} extends past the table's outline",
+                    )
 
     def names_distinct(self, spec: SceneSpec) -> None:
         """Parts and fixtures share one name space (contacts name the bodies they touch)."""
