@@ -59,12 +59,14 @@ from apo_sym.core.cone import primitive
 from apo_sym.core.contact import Contact
 from apo_sym.core.freedom import Sense, rotation_centre_region
 from apo_sym.core.states import State
-from apo_sym.errors import InvalidGeometryError, NoPathError, PlanningError
+from apo_sym.errors import InvalidGeometryError, InvalidInputError, NoPathError, PlanningError
 from apo_sym.geometry.poses import (
     ROTATION_ANGLE_TOLERANCE,
     Pose,
     compose,
+    invert,
     normalise_angle,
+    pole,
     rotate_about,
     rotation_between,
 )
@@ -443,6 +445,11 @@ class Step:
         or ``"observed"`` (the observations show it and the simulator confirms it,
         though the derived graph has no such edge: a snug insertion, a push into a
         corner, a part lowered along Z, a motion within one state).
+    executed_centre
+        For a rotation, the centre the robot really turns about (robot frame): the
+        pole of the program's rounded start and end tool poses, confirmed by the
+        simulator.  It differs from ``motion.centre`` by at most about
+        0.0071 / (2 sin(angle / 2)) inch.
     """
 
     stage: str
@@ -455,6 +462,7 @@ class Step:
     end: Pose
     centre_source: str | None = None
     basis: str = "graph"
+    executed_centre: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -786,15 +794,22 @@ def _edge(
 
 
 def _confirm(
-    part: Part, planned: _Planned, environment: Sequence[Part], where: str, what: str
+    part: Part,
+    planned: _Planned,
+    environment: Sequence[Part],
+    where: str,
+    what: str,
+    tolerance: float | None = None,
 ) -> None:
-    """The simulator's verdict on a planned motion: its sweep must not cut into anything."""
+    """The simulator's verdict on a planned motion: its sweep must not cut into anything
+    (deeper than ``tolerance``, by default :data:`CONFIRM_DEPTH_TOLERANCE`)."""
+    tolerance = CONFIRM_DEPTH_TOLERANCE if tolerance is None else tolerance
     scene = Scene(part.placed(planned.start), tuple(environment))
     try:
         depth, hit = sweep_penetration_depth(scene, planned.motion)
     except InvalidGeometryError as exc:
         raise PlanningError(f"{where}: the {what} cannot be simulated: {exc}") from None
-    if depth > CONFIRM_DEPTH_TOLERANCE:
+    if depth > tolerance:
         raise PlanningError(
             f"{where}: the {what} would cut {depth:.3g} inch into {hit} in the simulator"
         )
@@ -1100,9 +1115,54 @@ def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskMod
         move = Step(
             "global", State.S, State.S, "move", "global move", GlobalMove(waypoints), last, first
         )
+        assembly = tuple(
+            _as_executed(s, grasp, shape, work_env, spec.work_table, where) for s in assembly
+        )
         tasks.append(PartTask(pspec, grasp, storage, frames, (*disassembly, move, *assembly)))
         work_env = [*work_env, frames[-1].part]
     return TaskModel(spec, tuple(tasks))
+
+
+def _program_tool(pose: Pose, grasp: Grasp) -> Pose:
+    """The tool pose the program will command for a part at ``pose``: rounded as the
+    program rounds (0.01 inch, 0.01 degree)."""
+    x, y, a = _tool(pose, grasp)
+    c = rotates(1, x, y, 0, a)
+    return Pose(float(c.args[0]), float(c.args[1]), math.radians(float(c.args[3])))
+
+
+def _as_executed(
+    step: Step,
+    grasp: Grasp,
+    shape: Part,
+    environment: Sequence[Part],
+    table: TableSpec,
+    where: str,
+) -> Step:
+    """A rotation as the program will execute it: the robot turns about the pole of its
+    rounded start and end tool poses, which the simulator must confirm.  The task model
+    records that executed centre (``executed_centre``)."""
+    if not isinstance(step.motion, Rotation):
+        return step
+    t0, t1 = _program_tool(step.start, grasp), _program_tool(step.end, grasp)
+    try:
+        centre, angle = pole(t0, t1)
+    except InvalidInputError:
+        raise PlanningError(
+            f"{where}: the rotation {step.source.value} -> {step.target.value} rounds to no "
+            "turn at the program's 0.01 degree resolution"
+        ) from None
+    ox, oy = float(table.origin[0]), float(table.origin[1])
+    executed = Rotation.by_angle((centre[0] - ox, centre[1] - oy), angle)
+    # the part's start pose as the rounded tool holds it, in the table's frame
+    held = Pose(float(grasp.x), float(grasp.y), math.radians(grasp.angle))
+    start = compose(t0, invert(held)).shifted(-ox, -oy)
+    _confirm(
+        shape, _Planned(executed, start, start), environment, where,
+        f"rotation {step.source.value} -> {step.target.value} as the program executes it "
+        f"(about ({centre[0]:.4f}, {centre[1]:.4f}))", PENETRATION_DEPTH_TOLERANCE,
+    )  # fmt: skip
+    return dataclasses.replace(step, executed_centre=centre)
 
 
 # --- programs ------------------------------------------------------------------------------
@@ -1195,6 +1255,11 @@ def _motion_json(step: Step) -> dict[str, object]:
             "centre": [round(float(v), 6) for v in motion.centre],
             "angle": round(math.degrees(motion.angle), 6),
             "centre_source": step.centre_source,
+            "executed_centre": (
+                None
+                if step.executed_centre is None
+                else [round(v, 6) for v in step.executed_centre]
+            ),
         }
     else:
         out |= {"kind": "global", "waypoints": [[round(v, 6) for v in p] for p in motion.waypoints]}
