@@ -191,3 +191,29 @@ def test_planning_errors_name_the_file_the_observation_and_the_frame():
         PlanningError, match=r"^s\.yaml: observations\[0\]\.frames\[1\]: block_a overlaps base"
     ):
         plan_scene(scene_from_data(data, source="s.yaml"))
+
+
+def test_an_enclosed_fit_is_lowered_along_z():
+    # a lid closes the peg's slot above the floor: S -> F has no in-plane approach
+    data = raw("peg_in_slot")
+    data["tables"]["work_table"]["fixtures"].append(
+        {"name": "lid", "polygon": [[5, 2.5], [6, 2.5], [6, 3], [5, 3]]}
+    )
+    data["observations"][0]["frames"] = [{"x": 5.501, "y": 1.752, "theta": 0.03}]
+    model, report = plan(data)
+    assert steps(model)[0][-1] == ("assembly", "S", "F", "Z", "observed")
+    assert report.final_states == {"peg": State.F}
+
+
+def test_a_part_pushed_from_free_space_into_a_corner():
+    data = raw("two_parts")
+    data["observations"][0]["frames"] = [
+        {"x": 6.5, "y": 2.0, "theta": 0},
+        {"x": 7.002, "y": 1.499, "theta": 0.02},
+    ]
+    model, report = plan(data)
+    step = model.tasks[0].steps[-1]
+    assert (step.source, step.target, step.basis) == (State.S, State.B1, "observed")
+    dx, dy = step.motion.direction
+    assert dx > 0 and dy < 0  # diagonally down into the corner against the post
+    assert report.final_states["block_a"] is State.B1
