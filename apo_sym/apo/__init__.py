@@ -5,6 +5,7 @@ the task model, workspace paths, program building and the execution check.
 from __future__ import annotations
 
 from .execution import (
+    EXECUTION_NOISE,
     EXECUTION_POSE_TOLERANCE,
     ExecutionReport,
     check_plan,
@@ -23,6 +24,7 @@ from .localisation import (
     rational_pose,
 )
 from .plan import (
+    CONFIRM_DEPTH_TOLERANCE,
     CONTACT_CONFIRM_TOLERANCE,
     DEFAULT_APPROACH_DISTANCE,
     DEFAULT_OBSERVATION_NOISE,
@@ -69,11 +71,13 @@ from .scenefile import (
 )
 
 __all__ = [
+    "CONFIRM_DEPTH_TOLERANCE",
     "CONTACT_CONFIRM_TOLERANCE",
     "DEFAULT_APPROACH_DISTANCE",
     "DEFAULT_OBSERVATION_NOISE",
     "DETACH_DISTANCE",
     "EXAMPLE_MINIMAL_SCENE",
+    "EXECUTION_NOISE",
     "EXECUTION_POSE_TOLERANCE",
     "GLOBAL_CLEARANCE",
     "HOME",

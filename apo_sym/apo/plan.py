@@ -9,31 +9,40 @@ and each observed pose at the work table -- goes through the same steps
    closer than the observation noise allows (:func:`candidate_distance`), and
    *hypotheses*, sets of candidates taken as real, judged by their localisation
    residuals against the scene's noise model (see :func:`recognise`);
-2. *fine localisation* (:func:`apo_sym.apo.localisation.localise`): the smallest
-   pose correction that makes those contacts exact, then the exact rational pose
-   (:func:`apo_sym.apo.localisation.rational_pose`);
+2. *fine localisation* (:func:`apo_sym.apo.localisation.localise`): the most
+   likely pose under the noise model that makes a hypothesis's contacts exact,
+   then the exact rational pose (:func:`apo_sym.apo.localisation.rational_pose`);
+   the largest hypotheses whose correction the noise explains and whose pose
+   overlaps nothing win, and disagreeing winners make the key frame ambiguous
+   (refused);
 3. *contacts and state*: :func:`apo_sym.geometry.scene.detect_contacts` at the localised
    pose confirms the contacts (their features), which are then rebuilt exactly
-   from the rational pose and classified exactly by :func:`apo_sym.classify`;
-   a localised pose that still overlaps the environment is refused.
+   from the rational pose and classified exactly by :func:`apo_sym.classify`.
 
 The task model of a part is its states and transitions: disassembly at the
 parts table from its storage state to S, the global S-to-S move, and assembly
 from S through the observed key-frame states to the final state.  Each
 transition is looked up in the transition graph (:mod:`apo_sym.transitions.graph`);
 when both a translation and a rotation can make it, the translation is taken
-unless two consecutive observations differ by a rotation.
+unless the observations show a turn larger than their noise.  A transition the
+graph does not have, and a motion within one state, is planned from the
+observations when the simulator confirms it; every step says which
+(:attr:`Step.basis`).
 
 **Instantiation.**  Each transition becomes a numeric motion:
 a translation (direction, distance, start and end poses) or a rotation
-(centre, sense, angle, start and end poses).  A rotation's angle and centre
-come from the observations; a centre that the final contacts do not allow is
-replaced by the centre of the feasible rotation-centre area
-(:meth:`apo_sym.core.freedom.CentreRegion.centre`).  Translations follow the mean
-contact normal, the paper's "opposite to the normal of contact", with the
-observed distance.  :func:`build_program` turns the task model into a robot
-:class:`~apo_sym.robot.program.Program` with grasps, approaches and a collision-free
-global path (:func:`global_path`).
+(centre, sense, angle, start and end poses).  A rotation's angle comes from the
+observations, rounded to what the program executes; its centre is the observed
+pole (the exact contact point when the turn keeps a contact), and one that the
+final contacts do not allow -- decided exactly -- is replaced by the centre of
+the feasible rotation-centre area (:meth:`apo_sym.core.freedom.CentreRegion.centre`);
+:attr:`Step.executed_centre` is the centre the rounded program turns about.
+Translations to touch follow the mean contact normal, the paper's "opposite to
+the normal of contact", with the observed distance; other translations follow
+the observed displacement, kept to the contacts.  Every motion is swept in the
+simulator before it is accepted.  :func:`build_program` turns the task model into
+a robot :class:`~apo_sym.robot.program.Program` with grasps, approaches and a
+collision-free global path (:func:`global_path`).
 
 All recognition happens in each table's own frame; robot-frame coordinates are
 the table origin plus table coordinates.

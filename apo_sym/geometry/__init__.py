@@ -27,6 +27,7 @@ from .scene import (
     validated_polygon,
 )
 from .simulate import (
+    DEPTH_SAMPLE_SPACING,
     MAX_SWEEP_SAMPLES,
     PENETRATION_AREA_TOLERANCE,
     SWEEP_CHORD_TOLERANCE,
@@ -37,12 +38,15 @@ from .simulate import (
     execute,
     move,
     penetration_area,
+    penetration_depth,
     sweep_penetration_area,
+    sweep_penetration_depth,
 )
 
 __all__ = [
     "AREA_TOLERANCE",
     "CONTACT_DISTANCE_TOLERANCE",
+    "DEPTH_SAMPLE_SPACING",
     "MAX_SWEEP_SAMPLES",
     "NORMAL_ANGLE_TOLERANCE",
     "PENETRATION_AREA_TOLERANCE",
@@ -67,9 +71,11 @@ __all__ = [
     "move",
     "normalise_angle",
     "penetration_area",
+    "penetration_depth",
     "pole",
     "rotate_about",
     "rotation_between",
     "sweep_penetration_area",
+    "sweep_penetration_depth",
     "validated_polygon",
 ]
