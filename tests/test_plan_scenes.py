@@ -217,3 +217,17 @@ def test_a_part_pushed_from_free_space_into_a_corner():
     dx, dy = step.motion.direction
     assert dx > 0 and dy < 0  # diagonally down into the corner against the post
     assert report.final_states["block_a"] is State.B1
+
+
+def test_a_slide_within_one_state_is_a_real_step():
+    # part1 is set down on the base and then slid 0.8 inch along it: A1 -> A1
+    data = raw("three_part_assembly")
+    frames = data["observations"][0]["frames"]
+    frames[0]["x"] = 1.2
+    frames[1:1] = [{"x": 1.202, "y": 1.378, "theta": 0.05}]  # set down further left
+    model, report = plan(data)
+    slide = model.tasks[0].steps[-1]
+    assert (slide.source, slide.target) == (State.A1, State.A1)
+    assert slide.macro == "slide along the kept contacts"
+    assert slide.motion.direction == pytest.approx((1, 0)) and slide.motion.distance > 0.75
+    assert report.final_states["part1"] is State.A1
