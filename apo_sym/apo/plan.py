@@ -27,7 +27,7 @@ when both a translation and a rotation can make it, the translation is taken
 unless the observations show a turn larger than their noise.  A transition the
 graph does not have, and a motion within one state, is planned from the
 observations when the simulator confirms it; every step says which
-(:attr:`Step.basis`).
+(``basis`` of :class:`Step`).
 
 **Instantiation.**  Each transition becomes a numeric motion:
 a translation (direction, distance, start and end poses) or a rotation
@@ -36,7 +36,7 @@ observations, rounded to what the program executes; its centre is the observed
 pole (the exact contact point when the turn keeps a contact), and one that the
 final contacts do not allow -- decided exactly -- is replaced by the centre of
 the feasible rotation-centre area (:meth:`apo_sym.core.freedom.CentreRegion.centre`);
-:attr:`Step.executed_centre` is the centre the rounded program turns about.
+a step's ``executed_centre`` is the centre the rounded program turns about.
 Translations to touch follow the mean contact normal, the paper's "opposite to
 the normal of contact", with the observed distance; other translations follow
 the observed displacement, kept to the contacts.  Every motion is swept in the

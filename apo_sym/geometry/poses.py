@@ -10,7 +10,7 @@ programs, which are measured, with the named tolerance
 :data:`ROTATION_ANGLE_TOLERANCE`.
 
 Conversions happen at the edges only: scene files give angles in degrees
-(:meth:`Pose.from_degrees`), robot programs take degrees (:attr:`Pose.degrees`).
+(:meth:`Pose.from_degrees`), robot programs take degrees (``Pose.degrees``).
 
 Examples
 --------
@@ -106,7 +106,7 @@ class Pose:
     theta: float | int = 0
     cos: Number = field(default=1, repr=False)
     sin: Number = field(default=0, repr=False)
-    #: The angle in degrees exactly as a scene file wrote it (:meth:`from_degrees`), else None.
+    #: The angle in degrees exactly as a scene file wrote it (``from_degrees``), else None.
     given_degrees: Fraction | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -148,7 +148,7 @@ class Pose:
 
         A multiple of 90° keeps exact ``x, y`` exact; any other angle gives a float pose
         whose ``theta`` is ``radians(degrees)`` as given (not reduced).  An exact
-        angle is kept in :attr:`given_degrees` (and returned by :attr:`degrees`).
+        angle is kept in ``given_degrees`` (and returned by ``degrees``).
         """
         d = _number(degrees, "pose angle (degrees)")
         given = d if isinstance(d, Fraction) else None

@@ -173,7 +173,7 @@ class Rotation:
 
     @property
     def sense(self) -> Sense | None:
-        """:attr:`Sense.CCW <apo_sym.core.freedom.Sense>` or ``CW``; None for a zero angle."""
+        """:class:`~apo_sym.core.freedom.Sense` ``CCW`` or ``CW``; None for a zero angle."""
         return Sense.CCW if self.half_tan > 0 else Sense.CW if self.half_tan < 0 else None
 
     def cos_sin(self) -> tuple[Number, Number]:
