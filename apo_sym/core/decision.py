@@ -64,8 +64,6 @@ from dataclasses import dataclass
 from functools import cache
 from itertools import combinations
 
-import sympy as sp
-
 from apo_sym.core.states import STATE_TABLE, State, StateInfo
 from apo_sym.errors import ApoSymError
 
@@ -150,6 +148,8 @@ def integer_row_function() -> Callable:
     >>> integer_row_function()(1, 2, 0, 1, 0, 1, 3, 1)   # p = (1/2, 0), n = (0, 3)
     [0, 6, 3]
     """
+    import sympy as sp  # loaded on first compile, not at import
+
     from apo_sym.core.screw import NX, NY, PX, PY, contact_row_expr
 
     syms = sp.symbols("p1 e1 p2 e2 n1 d1 n2 d2", integer=True)

@@ -1,0 +1,141 @@
+"""The package layout: one-way imports between subpackages, read from the source.
+
+Every ``import`` statement of the package is parsed (those inside functions too, so a
+deferred import cannot hide an upward edge) and checked against the layer map below,
+the one drawn in ``docs/overview.rst``.
+"""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import apo_sym
+
+PACKAGE = Path(apo_sym.__file__).resolve().parent
+
+#: What each part of the package may import from the package (besides itself).
+ALLOWED = {
+    "errors": set(),
+    "exact": {"errors"},
+    "core": {"errors", "exact"},
+    "modes": {"errors", "exact", "core"},
+    "spatial": {"errors", "exact", "core", "modes"},
+    "proofs": {"errors", "exact", "core"},
+    "geometry": {"errors", "exact", "core"},
+    "robot": {"errors", "exact"},
+    "transitions": {"errors", "exact", "core", "geometry"},
+    "apo": {"errors", "exact", "core", "geometry", "transitions", "robot"},
+    "viz": {"errors", "exact", "core", "modes", "spatial", "proofs", "geometry", "transitions",
+            "apo", "robot"},
+    "cli": {"errors", "exact", "core", "modes", "spatial", "proofs", "geometry", "transitions",
+            "apo", "robot", "viz"},
+}  # fmt: skip
+
+#: Third-party packages a part must not import.
+FORBIDDEN = {
+    "core": {"shapely", "networkx", "matplotlib"},
+    **{part: {"matplotlib"} for part in ALLOWED if part not in {"viz", "cli"}},
+}
+
+
+def _part(path: Path) -> str:
+    rel = path.relative_to(PACKAGE)
+    return rel.parts[0].removesuffix(".py") if len(rel.parts) > 1 else rel.stem
+
+
+def _imports(path: Path) -> list[tuple[str, int]]:
+    """Absolute module names imported by *path* (relative imports resolved)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    rel = path.relative_to(PACKAGE.parent).with_suffix("")
+    package = list(rel.parts[:-1])  # the package a relative import starts from
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out += [(alias.name, node.lineno) for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[: len(package) - node.level + 1]
+                name = ".".join([*base, node.module] if node.module else base)
+            else:
+                name = node.module or ""
+            out.append((name, node.lineno))
+            if name == "apo_sym":  # `from apo_sym import core`: each name may be a part
+                out += [(f"apo_sym.{alias.name}", node.lineno) for alias in node.names]
+    return out
+
+
+def _edges():
+    for path in sorted(PACKAGE.rglob("*.py")):
+        if path.name == "__main__.py" or path == PACKAGE / "__init__.py":
+            continue
+        for name, line in _imports(path):
+            yield _part(path), name, f"{path.relative_to(PACKAGE.parent)}:{line}"
+
+
+def test_every_part_is_in_the_layer_map():
+    parts = {_part(p) for p in PACKAGE.rglob("*.py") if p.name != "__main__.py"} - {"__init__"}
+    assert parts <= set(ALLOWED), f"add {sorted(parts - set(ALLOWED))} to ALLOWED"
+
+
+def test_imports_flow_one_way():
+    upward = []
+    for part, name, where in _edges():
+        if not name.startswith("apo_sym."):
+            continue
+        target = name.split(".")[1]
+        if target != part and target not in ALLOWED[part]:
+            upward.append(f"{where}: {part} imports {name}")
+    assert not upward, "\n".join(upward)
+
+
+def test_forbidden_third_party_imports():
+    bad = [
+        f"{where}: {part} imports {name}"
+        for part, name, where in _edges()
+        if name.split(".")[0] in FORBIDDEN.get(part, set())
+    ]
+    assert not bad, "\n".join(bad)
+
+
+def test_nothing_imports_the_command_line():
+    bad = [f"{where}: {name}" for part, name, where in _edges() if part != "cli" and
+           name.startswith("apo_sym.cli")]  # fmt: skip
+    assert not bad, "\n".join(bad)
+
+
+@pytest.mark.parametrize("module", ["apo_sym"])
+def test_import_is_cheap(module):
+    """``import apo_sym`` loads none of the heavy dependencies."""
+    heavy = ["sympy", "shapely", "networkx", "matplotlib", "jsonschema", "yaml", "numpy", "cdd"]
+    code = f"import sys, {module}; print(' '.join(m for m in {heavy!r} if m in sys.modules))"
+    loaded = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout.split()
+    assert loaded == []
+
+
+def test_top_level_namespace_is_small_and_resolves():
+    names = [n for n in apo_sym.__all__ if n != "__version__"]
+    assert 15 <= len(names) <= 32
+    for name in names:
+        assert getattr(apo_sym, name) is not None
+    assert set(dir(apo_sym)) >= set(apo_sym.__all__)
+    with pytest.raises(AttributeError):
+        apo_sym.open_  # noqa: B018 - generic names live in their subpackage
+
+
+@pytest.mark.parametrize(
+    "sub", ["core", "proofs", "geometry", "transitions", "apo", "robot", "viz", "cli"]
+)
+def test_subpackage_all_is_explicit_and_importable(sub):
+    import importlib
+
+    module = importlib.import_module(f"apo_sym.{sub}")
+    assert len(set(module.__all__)) == len(module.__all__)
+    for name in module.__all__:
+        assert hasattr(module, name), f"apo_sym.{sub}.{name}"
