@@ -61,7 +61,6 @@ __all__ = [
     "PlanningError",
     "SceneFileError",
     "VerificationError",
-    "__version__",
     *sorted(_LAZY),
 ]
 

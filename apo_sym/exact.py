@@ -10,13 +10,14 @@ file readers use.
 from __future__ import annotations
 
 import numbers
+from collections.abc import Sequence
 from decimal import Decimal
 from fractions import Fraction
 from typing import Any
 
 from apo_sym.errors import InexactInputError, InvalidInputError
 
-__all__ = ["as_rational", "is_exact_number", "parse_rational", "rational_str"]
+__all__ = ["as_rational", "dot", "is_exact_number", "parse_rational", "rational_str"]
 
 
 def is_exact_number(value: Any) -> bool:
@@ -106,3 +107,12 @@ def rational_str(value: Fraction) -> str:
     '3/5'
     """
     return str(Fraction(value))
+
+
+def dot(a: Sequence[Fraction], b: Sequence[Fraction]) -> Fraction:
+    """The exact dot product of two equally long vectors of exact numbers.
+
+    >>> dot((Fraction(1, 2), 3), (4, Fraction(1, 3)))
+    Fraction(3, 1)
+    """
+    return sum((x * y for x, y in zip(a, b, strict=True)), Fraction(0))

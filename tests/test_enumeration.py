@@ -193,3 +193,8 @@ def test_pair_invariants_type_translation():
     assert inv.astar_type == ConeType(3, 0, 2)
     assert inv.t_type.name == "D"
     assert inv.state is State.D2
+
+
+def test_core_minimum_contacts_is_the_proved_one():
+    """The formula in core.states (used by the transition graph) is Theorem C's bound."""
+    assert all(s.info.min_contacts == state_min_contacts(s) for s in State)

@@ -7,13 +7,13 @@ from types import SimpleNamespace
 import matplotlib
 import pytest
 
-from apo_sym import STATE_TABLE, Contact, SceneFileError, State, VerificationError
+from apo_sym import STATE_TABLE, Contact, State, VerificationError
 from apo_sym.cli.main import build_parser, main
 from apo_sym.exact import rational_str
+from apo_sym.proofs import load_states
+from apo_sym.transitions import load_transitions
 from apo_sym.viz.figures import (
     figure23,
-    load_states,
-    load_transitions,
     merged_graph,
     node_name,
     save_figure,
@@ -151,15 +151,17 @@ def write(tmp_path, data):
 
 
 def test_certificate_errors(tmp_path):
-    with pytest.raises(SceneFileError, match="not valid JSON"):
+    with pytest.raises(VerificationError, match="not valid JSON"):
         load_states(write(tmp_path, "{"))
-    with pytest.raises(SceneFileError, match="expected a list of state entries"):
+    with pytest.raises(VerificationError, match="expected a list of state entries"):
         load_states(write(tmp_path, "3"))
-    with pytest.raises(SceneFileError, match="expected an object with keys"):
+    with pytest.raises(VerificationError, match="expected an object with keys"):
         load_states(write(tmp_path, [{"name": "S"}]))
     bad = certificate()
     bad[2]["witness"] = [["0", "0", "1"]]
-    with pytest.raises(SceneFileError, match=r"entry 2: a witness contact is \[px, py, nx, ny\]"):
+    with pytest.raises(
+        VerificationError, match=r"entry 2: a witness contact is \[px, py, nx, ny\]"
+    ):
         load_states(write(tmp_path, bad))
     wrong = certificate({**WITNESSES, "A": WITNESSES["A1"]})
     with pytest.raises(VerificationError, match="the witness of A classifies as A1"):
@@ -210,17 +212,17 @@ def test_procedure_graph_key_lists_every_attached_macro(states_file, transitions
 
 
 def test_transition_errors(tmp_path):
-    with pytest.raises(SceneFileError, match="expected a list of transition entries"):
+    with pytest.raises(VerificationError, match="expected a list of transition entries"):
         load_transitions(write(tmp_path, {"edges": []}))
-    with pytest.raises(SceneFileError, match="expected an object with keys"):
+    with pytest.raises(VerificationError, match="expected an object with keys"):
         load_transitions(write(tmp_path, [{"source": "S"}]))
     bad = transitions()
     bad[0]["motion"] = "X"
-    with pytest.raises(SceneFileError, match="motion must be 'T' or 'R'"):
+    with pytest.raises(VerificationError, match="motion must be 'T' or 'R'"):
         load_transitions(write(tmp_path, bad))
     bad = transitions()
     bad[0]["source"] = "Q"
-    with pytest.raises(SceneFileError, match="'Q' is not a valid State"):
+    with pytest.raises(VerificationError, match="'Q' is not a valid State"):
         load_transitions(write(tmp_path, bad))
     bad = transitions()
     bad[0]["witness"] = transitions([("S", "B", "T", "T1")])[0]["witness"]
@@ -235,7 +237,7 @@ def test_transition_errors(tmp_path):
         load_transitions(write(tmp_path, bad))
     bad = transitions()
     bad[0]["witness_after"] = [["0", "0"]]
-    with pytest.raises(SceneFileError, match="a witness contact is"):
+    with pytest.raises(VerificationError, match="a witness contact is"):
         load_transitions(write(tmp_path, bad))
 
 

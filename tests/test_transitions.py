@@ -21,7 +21,6 @@ from apo_sym import (
 from apo_sym.exact import parse_rational
 from apo_sym.geometry.simulate import penetration_area
 from apo_sym.transitions import (
-    MIN_CONTACTS,
     disassembly_path,
     merged_nodes,
     outcomes,
@@ -55,7 +54,7 @@ def test_witness_scenes_realise_their_state_minimally_without_penetration(state)
     for w in WITNESS_SCENES[state]:
         contacts = w.scene.contacts()
         assert w.scene.exact and classify(contacts).state is state, w.name
-        assert len(contacts) == MIN_CONTACTS[state], w.name  # Figure 21's minimum
+        assert len(contacts) == state.info.min_contacts, w.name  # Figure 21's minimum
         assert penetration_area(w.scene) == 0
 
 
@@ -86,7 +85,7 @@ def test_a_mislabelled_witness_is_refused():
 
 def test_nodes_are_the_17_states_with_their_levels(graph):
     assert set(graph.nodes) == set(State) - {State.F}
-    assert all(graph.nodes[s]["min_contacts"] == MIN_CONTACTS[s] for s in graph.nodes)
+    assert all(graph.nodes[s]["min_contacts"] == s.info.min_contacts for s in graph.nodes)
 
 
 def test_labels_are_contiguous_and_edges_typed(graph):
@@ -110,7 +109,7 @@ def test_known_edges_of_the_paper(graph):
 
 def test_assembly_edges_add_contacts_and_rotations_start_from_A_or_S(graph):
     for u, v, k in graph.edges(keys=True):
-        assert MIN_CONTACTS[u] < MIN_CONTACTS[v]
+        assert u.info.min_contacts < v.info.min_contacts
         if k == "R":
             assert u in (State.A, State.S)
 
@@ -118,10 +117,10 @@ def test_assembly_edges_add_contacts_and_rotations_start_from_A_or_S(graph):
 def test_gradual_rule_keeps_the_highest_level_per_state_and_motion(graph):
     kept = {}
     for u, v, k in graph.edges(keys=True):
-        kept.setdefault((v, k), set()).add(MIN_CONTACTS[u])
+        kept.setdefault((v, k), set()).add(u.info.min_contacts)
     assert all(len(levels) == 1 for levels in kept.values())
     for o in graph.graph["skipped"]:
-        assert MIN_CONTACTS[o.target] < next(iter(kept[(o.source, o.motion)]))
+        assert o.target.info.min_contacts < next(iter(kept[(o.source, o.motion)]))
 
 
 def test_rotation_counts_match_the_paper_after_merging_E_E1_E2(graph):

@@ -19,6 +19,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from apo_sym.transitions.graph import (
+        macro_order,
         to_dot,
         transition_graph,
         validate_graph,
@@ -28,9 +29,7 @@ def run(args: argparse.Namespace) -> int:
 
     graph = transition_graph(samples=args.samples, seed=args.seed)
     records = validate_graph(graph)  # raises VerificationError on any failed execution
-    order = sorted(
-        graph.edges(keys=True), key=lambda e: (e[2] == "R", int(graph.edges[e]["macro"][1:]))
-    )
+    order = sorted(graph.edges(keys=True), key=lambda e: macro_order(graph.edges[e]["macro"]))
     print(f"{'macro':<7}{'edge':<12}{'rule':<10}witnesses")
     for u, v, k in order:
         d = graph.edges[u, v, k]

@@ -29,7 +29,7 @@ import cdd
 import cdd.gmp
 
 from apo_sym.errors import InvalidInputError
-from apo_sym.exact import as_rational
+from apo_sym.exact import as_rational, dot
 
 __all__ = ["Cone", "Vector", "polyhedral_cone", "primitive", "rank"]
 
@@ -89,13 +89,9 @@ class Cone:
     def contains(self, x: Sequence[Any]) -> bool:
         """Exact membership test of an exact vector."""
         v = _vector(x, self.ambient_dim, "point")
-        return all(_dot(r, v) >= 0 for r in self.rows) and all(
-            _dot(e, v) == 0 for e in self.equalities
+        return all(dot(r, v) >= 0 for r in self.rows) and all(
+            dot(e, v) == 0 for e in self.equalities
         )
-
-
-def _dot(a: Sequence[Fraction], b: Sequence[Fraction]) -> Fraction:
-    return sum((x * y for x, y in zip(a, b, strict=True)), Fraction(0))
 
 
 def _vector(values: Any, n: int | None, what: str) -> Vector:
@@ -177,7 +173,7 @@ def polyhedral_cone(
     n = _ambient(row_list, eq_list, ambient_dim)
     lines, rays = _double_description(row_list, eq_list, n)
     implicit = frozenset(
-        i for i, r in enumerate(row_list) if all(_dot(r, g) == 0 for g in lines + rays)
+        i for i, r in enumerate(row_list) if all(dot(r, g) == 0 for g in lines + rays)
     )
     return Cone(n, tuple(row_list), tuple(eq_list), lines, rays, implicit)
 

@@ -16,7 +16,7 @@ from fractions import Fraction
 from typing import Any
 
 from apo_sym.errors import ApoSymError, InexactInputError, InvalidContactError
-from apo_sym.exact import as_rational, is_exact_number, rational_str
+from apo_sym.exact import as_rational, is_exact_number, parse_rational, rational_str
 
 __all__ = ["Contact", "ContactLike", "as_contacts", "contact_row"]
 
@@ -119,6 +119,23 @@ class Contact:
         if not self.exact:
             raise InexactInputError(f"a certificate needs an exact contact, got {self}")
         return [rational_str(x) for x in self.as_list()]
+
+    @classmethod
+    def from_strings(cls, item: Any) -> Contact:
+        """The reader of :meth:`as_strings`: ``[px, py, nx, ny]`` rational strings.
+
+        >>> Contact.from_strings(["1/2", "0", "0", "3"]) == Contact((Fraction(1, 2), 0), (0, 3))
+        True
+
+        Raises
+        ------
+        InvalidContactError
+            If *item* is not four rational strings (or numbers) making a valid contact.
+        """
+        if not isinstance(item, (list, tuple)) or len(item) != 4:
+            raise InvalidContactError(f"a witness contact is [px, py, nx, ny], got {item!r}")
+        px, py, nx, ny = (parse_rational(str(v), "witness coordinate") for v in item)
+        return cls((px, py), (nx, ny))
 
 
 ContactLike = Contact | Sequence[Sequence[Any]]

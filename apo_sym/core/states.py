@@ -33,6 +33,20 @@ class StateInfo:
         """``d = 3 − rank``: the dimension of the smallest face of ``A*``."""
         return 3 - self.rank
 
+    @property
+    def min_contacts(self) -> int:
+        """Fewest contacts realising the state: ``rank + [dim A* < 3]`` (Figure 21's levels).
+
+        A pointed part of rank ``r`` needs ``r`` independent rows; a cone ``A*`` of
+        dimension below 3 has rows whose cone contains a line, which needs one row
+        more.  Theorem C of ``apo-sym prove`` proves this bound and exhibits a witness
+        of that size for every state (``proofs/theorem_c.json``).
+
+        >>> State.F.info.min_contacts, State.B1.info.min_contacts, State.S.info.min_contacts
+        (4, 3, 0)
+        """
+        return self.rank + (1 if max(self.astar_face_dims) < 3 else 0)
+
 
 class State(Enum):
     """The 18 contact states, in the order of Table 1's rows.

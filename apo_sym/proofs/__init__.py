@@ -44,6 +44,7 @@ from .enumeration import (
     state_min_contacts,
     type_witnesses,
 )
+from .records import StateRecord, load_states
 from .report import (
     render_report,
 )
@@ -58,6 +59,7 @@ __all__ = [
     "ConeType",
     "PairInvariants",
     "Progress",
+    "StateRecord",
     "candidate_invariants",
     "census",
     "cone_type_of_rows",
@@ -66,6 +68,7 @@ __all__ = [
     "corroboration_certificate",
     "first_witnesses",
     "impossibility_lemmas",
+    "load_states",
     "min_generators",
     "needs_contact_at_infinity",
     "pair_invariants",

@@ -63,7 +63,7 @@ contact at infinity (derived, not assumed), the minimum number of contacts with 
 bound, and the witnesses.  The state names follow the project's reconstruction of Table 1
 (`apo_sym.STATE_TABLE`); the letters S, A, B, C, D, E of the 2-D translation types are the
 paper's (section 2.2.3).  The paper's sign convention for rotations differs from the
-project's (see SPEC); the face structure, hence every result here, is invariant under
+project's (docs/conventions.rst); the face structure, hence every result here, is invariant under
 `ω → −ω`.
 
 ## Notation

@@ -28,10 +28,10 @@ import networkx as nx
 import numpy as np
 
 from apo_sym.core.classification import classify
-from apo_sym.core.cone import _dot  # the exact dot product of the cone module
 from apo_sym.core.contact import Contact
 from apo_sym.core.states import State
 from apo_sym.errors import InvalidInputError, VerificationError
+from apo_sym.exact import dot
 from apo_sym.geometry.scene import DetectedContact, Scene
 from apo_sym.geometry.simulate import (
     PENETRATION_AREA_TOLERANCE,
@@ -45,7 +45,6 @@ from apo_sym.transitions.witnesses import WITNESS_SCENES, WitnessScene, sampled_
 __all__ = [
     "DETACH_STEP",
     "MAX_SLIDE_EVENTS",
-    "MIN_CONTACTS",
     "MOTION_MODEL",
     "ROTATION_HALF_TAN",
     "RUN_OFF_OVERSHOOT",
@@ -54,6 +53,8 @@ __all__ = [
     "Validation",
     "assembly_path",
     "disassembly_path",
+    "load_transitions",
+    "macro_order",
     "merged_nodes",
     "outcomes",
     "to_dot",
@@ -88,21 +89,13 @@ M3  *Rotations.*  A rotation ``x ∈ A*`` (``ω ≠ 0``) about the centre
     the centre (the paper's rule allows one).
 M4  *Gradual decrease.*  Of the outcomes of one state by one kind of motion (T or
     R), the edges keep those whose target has the largest minimum number of
-    contacts (:data:`MIN_CONTACTS`, the order of Figure 21); outcomes that jump
-    further down are recorded as ``skipped`` and shown on the comparison page.
+    contacts (:attr:`~apo_sym.core.states.StateInfo.min_contacts`, the order of
+    Figure 21); outcomes that jump further down are recorded as ``skipped`` and
+    shown on the comparison page.
     F is excluded (it allows no motion).
 M5  *Blocking.*  A motion whose sweep runs into the environment in the simulator
-    (:func:`~apo_sym.execute`) is no transition; it is recorded as ``blocked``.
+    (:func:`~apo_sym.geometry.simulate.execute`) is no transition; it is recorded as ``blocked``.
 """
-
-#: Minimum number of contacts realising each state: the levels of Figure 21.
-MIN_CONTACTS: dict[State, int] = {
-    **dict.fromkeys([State.S], 0),
-    **dict.fromkeys([State.A], 1),
-    **dict.fromkeys([State.C, State.C3, State.A1, State.B], 2),
-    **dict.fromkeys([State.E, State.C1, State.D, State.C2, State.E3, State.D3, State.B1], 3),
-    **dict.fromkeys([State.F, State.E1, State.D1, State.E2, State.D2], 4),
-}
 
 #: Length (max-norm, scene units) of a detaching translation.
 DETACH_STEP = Fraction(1, 8)
@@ -190,8 +183,8 @@ def _leave_time(d: DetectedContact, scene: Scene, direction: Sequence[Fraction])
     a, b = edge_body[d.edge_index], edge_body[(d.edge_index + 1) % len(edge_body)]
     sign = 1 if d.vertex_owner == "object" else -1  # environment vertices move by −d
     u = (b[0] - a[0], b[1] - a[1])
-    t0 = _dot((d.contact.point[0] - a[0], d.contact.point[1] - a[1]), u) / _dot(u, u)
-    rate = sign * _dot(direction, u) / _dot(u, u)
+    t0 = dot((d.contact.point[0] - a[0], d.contact.point[1] - a[1]), u) / dot(u, u)
+    rate = sign * dot(direction, u) / dot(u, u)
     if rate == 0:  # the edge is not along the slide: the vertex does not move along it
         return None
     return (1 - t0) / rate if rate > 0 else -t0 / rate
@@ -225,7 +218,7 @@ def _translation_outcomes(w: WitnessScene, contacts, cls) -> list[Outcome]:
     out, done = [], set()  # kept sets already reached by an unblocked motion
     for v in _combinations(cls.translations.rays, cls.translations.lines):
         direction = _max_norm_unit(v)
-        values = [_dot(r, v) for r in rows]
+        values = [dot(r, v) for r in rows]
         kept = [c for c, x in zip(contacts, values, strict=True) if x == 0]
         key = tuple(x == 0 for x in values) if len(kept) < len(contacts) else direction
         if key in done:
@@ -261,7 +254,7 @@ def _translation_outcomes(w: WitnessScene, contacts, cls) -> list[Outcome]:
 def _second_order_ok(d: DetectedContact, centre: tuple[Fraction, Fraction]) -> bool:
     """A first-order-tight contact off the centre: does the vertex leave its edge freely?"""
     (px, py), n = d.contact.point, d.contact.normal
-    lam = _dot((centre[0] - px, centre[1] - py), n) / _dot(n, n)  # centre = p + λ n
+    lam = dot((centre[0] - px, centre[1] - py), n) / dot(n, n)  # centre = p + λ n
     return lam > 0 if d.vertex_owner == "object" else lam < 0
 
 
@@ -282,7 +275,7 @@ def _rotation_outcomes(w: WitnessScene, detected, contacts, cls) -> list[Outcome
     out, seen = [], set()
     for x in _rotation_twists(contacts, cls):
         centre = (-x[1] / x[2], x[0] / x[2])
-        tight = [i for i, r in enumerate(rows) if _dot(r, x) == 0]
+        tight = [i for i, r in enumerate(rows) if dot(r, x) == 0]
         at_centre = [i for i in tight if contacts[i].point == centre]
         if len(at_centre) > 1:
             continue  # M3: a rotation keeps at most one contact
@@ -352,15 +345,15 @@ def _gradual(found: list[Outcome]) -> tuple[list[Outcome], list[Outcome]]:
     for o in found:
         groups.setdefault((o.source, o.motion), []).append(o)
     for group in groups.values():
-        best = max(MIN_CONTACTS[o.target] for o in group)
+        best = max(o.target.info.min_contacts for o in group)
         for o in group:
-            (kept if MIN_CONTACTS[o.target] == best else skipped).append(o)
+            (kept if o.target.info.min_contacts == best else skipped).append(o)
     return kept, skipped
 
 
 def _label_order(edge: tuple[State, State]) -> tuple[int, int, int, int]:
     u, v = edge  # assembly direction: u → v
-    return (MIN_CONTACTS[v], _ORDER[v], MIN_CONTACTS[u], _ORDER[u])
+    return (v.info.min_contacts, _ORDER[v], u.info.min_contacts, _ORDER[u])
 
 
 def transition_graph(samples: int = 1, seed: int = 0) -> nx.MultiDiGraph:
@@ -406,7 +399,7 @@ def _derived_graph(samples: int, seed: int) -> nx.MultiDiGraph:
     g = nx.MultiDiGraph(skipped=tuple(skipped), blocked=blocked, samples=samples, seed=seed)
     for state in State:
         if state is not State.F:
-            g.add_node(state, min_contacts=MIN_CONTACTS[state])
+            g.add_node(state, min_contacts=state.info.min_contacts)
     for o in kept:
         u, v = o.target, o.source
         if not g.has_edge(u, v, o.motion):
@@ -550,7 +543,7 @@ def assembly_path(
     """The shortest chain of assembly edges from *source* to *target*.
 
     Shortest in number of edges; among equally short chains and between parallel
-    edges, translations are preferred to rotations (SPEC section 4).
+    edges, translations are preferred to rotations (docs/reconstructed.rst).
 
     Raises
     ------
@@ -601,9 +594,20 @@ def disassembly_path(
 
 def _sorted_edges(graph: nx.MultiDiGraph):
     def key(e):
-        return (e[2] == "R", int(graph.edges[e]["macro"][1:]))
+        return macro_order(graph.edges[e]["macro"])
 
     return sorted(graph.edges(keys=True), key=key)
+
+
+def macro_order(label: str) -> tuple[bool, int]:
+    """Sort key of a macro label: translations ``T1, T2, …`` first, then ``R1, R2, …``.
+
+    >>> sorted(["R2", "T10", "R1", "T2"], key=macro_order)
+    ['T2', 'T10', 'R1', 'R2']
+    """
+    if len(label) < 2 or label[0] not in "TR" or not label[1:].isdigit():
+        raise InvalidInputError(f"a macro label is T or R and a number, got {label!r}")
+    return (label[0] == "R", int(label[1:]))
 
 
 def write_transitions_json(
@@ -686,10 +690,70 @@ def to_dot(graph: nx.MultiDiGraph) -> str:
     """
     lines = ["digraph transitions {", "  rankdir=LR;"]
     for s in sorted(graph.nodes, key=_ORDER.get):
-        lines.append(f'  "{s.value}" [label="{s.value} ({MIN_CONTACTS[s]})"];')
+        lines.append(f'  "{s.value}" [label="{s.value} ({s.info.min_contacts})"];')
     for u, v, k in _sorted_edges(graph):
         style = "solid" if k == "T" else "dashed"
         label = graph.edges[u, v, k]["macro"]
         lines.append(f'  "{u.value}" -> "{v.value}" [label="{label}", style={style}];')
     lines.append("}")
     return "\n".join(lines) + "\n"
+
+
+def load_transitions(path: pathlib.Path | str) -> nx.MultiDiGraph:
+    """Read ``transitions.json`` (``apo-sym prove``) into a graph on :class:`State` nodes.
+
+    Each entry has ``source``, ``target`` (state names, assembly direction), ``motion``
+    (``"T"`` or ``"R"``), ``macro`` (its label) and ``witness`` (contacts as exact
+    rational strings, realising ``target``: the disassembly motion starts there), and
+    optionally ``witness_after`` (realising ``source``).  Every witness is classified
+    again.
+
+    Raises
+    ------
+    VerificationError
+        If the file does not follow that format.
+    VerificationError
+        If a witness does not classify to its state.
+    """
+    path = pathlib.Path(path)
+    entries = _read_json_list(path, "transition")
+    graph = nx.MultiDiGraph()
+    for i, entry in enumerate(entries):
+        where = f"{path}: entry {i}"
+        keys = {"source", "target", "motion", "macro", "witness"}
+        if not isinstance(entry, dict) or not keys <= set(entry):
+            raise VerificationError(f"{where}: expected an object with keys {sorted(keys)}")
+        try:
+            u, v = State(entry["source"]), State(entry["target"])
+        except (ValueError, TypeError) as exc:
+            raise VerificationError(f"{where}: {exc}") from None
+        if entry["motion"] not in ("T", "R"):
+            raise VerificationError(f"{where}: motion must be 'T' or 'R', got {entry['motion']!r}")
+        # the witness is where the disassembly motion starts (the target), witness_after
+        # where it ends (the source)
+        for key, expected in (("witness", v), ("witness_after", u)):
+            if key not in entry:
+                continue
+            try:
+                contacts = tuple(Contact.from_strings(item) for item in entry[key])
+            except (ValueError, TypeError) as exc:
+                raise VerificationError(f"{where}: {exc}") from None
+            got = classify(contacts).state
+            if got is not expected:
+                raise VerificationError(
+                    f"{where}: the {key} of {u}->{v} classifies as {got}, expected {expected}"
+                )
+        graph.add_edge(u, v, key=entry["motion"], motion=entry["motion"], macro=str(entry["macro"]))
+    return graph
+
+
+def _read_json_list(path: pathlib.Path, what: str) -> list:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise VerificationError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
+    if not isinstance(data, list):
+        raise VerificationError(
+            f"{path}: expected a list of {what} entries, got {type(data).__name__}"
+        )
+    return data

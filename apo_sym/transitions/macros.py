@@ -17,7 +17,7 @@ Both name the contacts the macro *establishes* (new at the end) and *maintains*
 that ends when a reaction along a new contact's normal (translation) or a torque
 about the centre (rotation) is felt, while maintained contacts are kept closed by
 a light force along their normals.  A planner replaces the witness numbers by
-the observed ones (SPEC section 4: a rotation's centre from observation or the
+the observed ones (docs/reconstructed.rst: a rotation's centre from observation or the
 centre of the feasible-centre region).
 
 The procedure graph is the transition graph with these macros attached
@@ -38,7 +38,7 @@ from apo_sym.errors import InvalidInputError
 from apo_sym.exact import rational_str
 from apo_sym.geometry.scene import Pose
 from apo_sym.geometry.simulate import Rotation, Translation, move
-from apo_sym.transitions.graph import Outcome
+from apo_sym.transitions.graph import Outcome, macro_order
 
 __all__ = [
     "Macro",
@@ -208,7 +208,7 @@ def macro_from_outcome(label: str, o: Outcome) -> Macro:
 
 
 def _order(m: Macro) -> tuple[str, int]:
-    return (m.motion == "R", int(m.label[1:]))
+    return macro_order(m.label)
 
 
 def macro_table(graph: nx.MultiDiGraph) -> list[Macro]:

@@ -19,8 +19,8 @@ import networkx as nx
 from apo_sym.core.states import State
 from apo_sym.exact import rational_str
 from apo_sym.transitions.graph import (
-    MIN_CONTACTS,
     MOTION_MODEL,
+    macro_order,
     merged_nodes,
     transition_graph,
     validate_graph,
@@ -29,7 +29,7 @@ from apo_sym.transitions.macros import RotationMacro, macro_table
 
 __all__ = ["PAPER_FIGURE_22", "comparison_page", "write_comparison_page"]
 
-#: What the extracted text of the paper preserves about Figure 22 (SPEC section 4).
+#: What the extracted text of the paper preserves about Figure 22 (docs/reconstructed.rst).
 PAPER_FIGURE_22 = {
     "states": 17,
     "transitions": 28,
@@ -160,11 +160,11 @@ def _edge_table(graph) -> list[str]:
         "|---|---|---|---|---|",
     ]
     rows = []
-    for u, v, k, d in graph.edges(keys=True, data=True):
+    for u, v, d in graph.edges(data=True):
         scenes = sorted({w.witness.name for w in d["witnesses"] if "sample" not in w.witness.name})
         rows.append(
             (
-                (k == "R", int(d["macro"][1:])),
+                macro_order(d["macro"]),
                 f"| {d['macro']} | {u.value} → {v.value} | {', '.join(d['kinds'])} "
                 f"| {len(d['witnesses'])} | {'; '.join(scenes)} |",
             )
@@ -295,7 +295,9 @@ def comparison_page(graph: nx.MultiDiGraph | None = None) -> str:
         return _default_page()
     merged = _merge(graph, PAPER_FIGURE_22["merged"])
     records = validate_graph(graph)
-    levels = "; ".join(f"{n}: {_names(s for s in State if MIN_CONTACTS[s] == n)}" for n in range(5))
+    levels = "; ".join(
+        f"{n}: {_names(s for s in State if s.info.min_contacts == n)}" for n in range(5)
+    )
     lines = [
         "# Transition graph: derived vs. the paper (Figure 22)",
         "",
@@ -304,7 +306,7 @@ def comparison_page(graph: nx.MultiDiGraph | None = None) -> str:
         f"{graph.graph['samples']}, seed={graph.graph['seed']})`); do not edit by hand. "
         "Edges are in the assembly direction. The paper's Figure 22 and its Appendix A "
         "(the list of macros) are lost from the extracted text; what survives is listed in "
-        "SPEC section 4 and compared below.",
+        "docs/reconstructed.rst and compared below.",
         "",
         "## Motion model",
         "",

@@ -16,11 +16,8 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import matplotlib
 import networkx as nx
@@ -29,13 +26,10 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from apo_sym.core.classification import Classification, classify
-from apo_sym.core.contact import Contact
 from apo_sym.core.freedom import freedom_of
-from apo_sym.core.states import STATE_TABLE, State
-from apo_sym.errors import SceneFileError, VerificationError
-from apo_sym.exact import parse_rational
-from apo_sym.transitions.graph import merged_nodes, transition_graph
+from apo_sym.core.states import State
+from apo_sym.proofs.records import StateRecord, load_states
+from apo_sym.transitions.graph import load_transitions, macro_order, merged_nodes, transition_graph
 from apo_sym.transitions.macros import procedure_graph
 from apo_sym.viz.plot import (
     CCW_COLOUR,
@@ -53,13 +47,10 @@ from apo_sym.viz.plot import (
 __all__ = [
     "DEFAULT_STATES",
     "MERGED_NODES",
-    "StateRecord",
     "figure20",
     "figure21",
     "figure22",
     "figure23",
-    "load_states",
-    "load_transitions",
     "merged_graph",
     "node_name",
     "save_figure",
@@ -82,93 +73,6 @@ CCW_HATCH = "//////"
 CW_HATCH = "\\\\\\\\\\\\"
 SVG_METADATA = {"Date": None, "Creator": "apo-sym figures"}
 PNG_METADATA = {"Software": "apo-sym figures"}
-
-
-@dataclass(frozen=True)
-class StateRecord:
-    """One state of the certificate, re-verified: its witness and minimum contacts."""
-
-    state: State
-    min_contacts: int
-    witness: tuple[Contact, ...]
-    classification: Classification
-
-
-# --- reading and verifying the state certificate ----------------------------------------
-
-
-def load_states(path: Path | str) -> tuple[StateRecord, ...]:
-    """Read ``states.json`` and re-verify every entry by classifying its witness.
-
-    Raises
-    ------
-    SceneFileError
-        If the file is not the certificate's JSON format.
-    VerificationError
-        If a witness does not classify to its state, its rank or face dimensions
-        disagree with the certificate or with Table 1, its size differs from the
-        stated minimum, or the 18 states are not all present in Table 1's order.
-    """
-    path = Path(path)
-    entries = _read_json_list(path, "state")
-    records = tuple(_record(entry, path, i) for i, entry in enumerate(entries))
-    names = [r.state.value for r in records]
-    expected = [s.value for s in State]
-    if names != expected:
-        raise VerificationError(
-            f"{path}: states must be the 18 of Table 1 in order {expected}, got {names}"
-        )
-    return records
-
-
-def _read_json_list(path: Path, what: str) -> list:
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise SceneFileError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
-    if not isinstance(data, list):
-        raise SceneFileError(
-            f"{path}: expected a list of {what} entries, got {type(data).__name__}"
-        )
-    return data
-
-
-def _record(entry: Any, path: Path, index: int) -> StateRecord:
-    where = f"{path}: entry {index}"
-    keys = {"name", "rank", "astar_face_dims", "t_face_dims", "min_contacts", "witness"}
-    if not isinstance(entry, dict) or not keys <= set(entry):
-        raise SceneFileError(f"{where}: expected an object with keys {sorted(keys)}")
-    try:
-        state = State(entry["name"])
-        witness = tuple(_contact(item) for item in entry["witness"])
-        stated = (int(entry["rank"]), tuple(entry["astar_face_dims"]), tuple(entry["t_face_dims"]))
-        min_contacts = int(entry["min_contacts"])
-    except (ValueError, TypeError) as exc:
-        raise SceneFileError(f"{where}: {exc}") from None
-    result = classify(witness)
-    computed = (result.rank, result.astar_face_dims, result.t_face_dims)
-    info = STATE_TABLE[state]
-    table = (info.rank, info.astar_face_dims, info.t_face_dims)
-    if result.state is not state:
-        raise VerificationError(f"{where}: the witness of {state} classifies as {result.name}")
-    if computed != stated or computed != table:
-        raise VerificationError(
-            f"{where}: {state} computed (rank, faces A*, faces A*∩T) = {computed}, "
-            f"certificate says {stated}, Table 1 says {table}"
-        )
-    if len(witness) != min_contacts:
-        raise VerificationError(
-            f"{where}: the witness of {state} has {len(witness)} contacts, "
-            f"but its minimum is stated as {min_contacts}"
-        )
-    return StateRecord(state, min_contacts, witness, result)
-
-
-def _contact(item: Any) -> Contact:
-    if not isinstance(item, list) or len(item) != 4:
-        raise ValueError(f"a witness contact is [px, py, nx, ny], got {item!r}")
-    px, py, nx, ny = (parse_rational(str(v), "witness coordinate") for v in item)
-    return Contact((px, py), (nx, ny))
 
 
 # --- Table 1 ----------------------------------------------------------------------------
@@ -361,54 +265,6 @@ def node_name(states: Sequence[State]) -> str:
     return names[0] if len(names) == 1 else "(" + ", ".join(names) + ")"
 
 
-def load_transitions(path: Path | str) -> nx.MultiDiGraph:
-    """Read ``transitions.json`` (``apo-sym prove``) into a graph on :class:`State` nodes.
-
-    Each entry has ``source``, ``target`` (state names, assembly direction), ``motion``
-    (``"T"`` or ``"R"``), ``macro`` (its label) and ``witness`` (contacts as exact
-    rational strings, realising ``target``: the disassembly motion starts there), and
-    optionally ``witness_after`` (realising ``source``).  Every witness is classified
-    again.
-
-    Raises
-    ------
-    SceneFileError
-        If the file does not follow that format.
-    VerificationError
-        If a witness does not classify to its state.
-    """
-    path = Path(path)
-    entries = _read_json_list(path, "transition")
-    graph = nx.MultiDiGraph()
-    for i, entry in enumerate(entries):
-        where = f"{path}: entry {i}"
-        keys = {"source", "target", "motion", "macro", "witness"}
-        if not isinstance(entry, dict) or not keys <= set(entry):
-            raise SceneFileError(f"{where}: expected an object with keys {sorted(keys)}")
-        try:
-            u, v = State(entry["source"]), State(entry["target"])
-        except (ValueError, TypeError) as exc:
-            raise SceneFileError(f"{where}: {exc}") from None
-        if entry["motion"] not in ("T", "R"):
-            raise SceneFileError(f"{where}: motion must be 'T' or 'R', got {entry['motion']!r}")
-        # the witness is where the disassembly motion starts (the target), witness_after
-        # where it ends (the source)
-        for key, expected in (("witness", v), ("witness_after", u)):
-            if key not in entry:
-                continue
-            try:
-                contacts = tuple(_contact(item) for item in entry[key])
-            except (ValueError, TypeError) as exc:
-                raise SceneFileError(f"{where}: {exc}") from None
-            got = classify(contacts).state
-            if got is not expected:
-                raise VerificationError(
-                    f"{where}: the {key} of {u}->{v} classifies as {got}, expected {expected}"
-                )
-        graph.add_edge(u, v, key=entry["motion"], motion=entry["motion"], macro=str(entry["macro"]))
-    return graph
-
-
 def merged_graph(
     graph: nx.MultiDiGraph, groups: Sequence[Sequence[State]] = MERGED_NODES
 ) -> nx.MultiDiGraph:
@@ -513,7 +369,7 @@ def _macro_key(graph: nx.MultiDiGraph) -> list[list[tuple[str, str, str]]] | Non
             return None  # not a procedure graph: labels only
         action = macro.description.split(", ", 1)[-1]
         label = data["macro"]
-        columns[data["motion"]].append((int(label[1:]), label, f"{u}→{v}", action))
+        columns[data["motion"]].append((macro_order(label), label, f"{u}→{v}", action))
     return [[row[1:] for row in sorted(col)] for col in columns.values() if col]
 
 

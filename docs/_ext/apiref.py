@@ -3,10 +3,10 @@
 At ``builder-inited`` this writes ``docs/api/generated/`` (``.inc`` files are
 fragments included by checked-in pages, not pages of their own):
 
-* ``modules.inc`` — a toctree with one page per public module, in data-flow order;
-* ``<module>.rst`` — the module's docstring and an autodoc entry for every name in
-  its ``__all__``, under the module that defines it (so ``#:`` comments and
-  references inside the module resolve);
+* ``modules.inc`` — a toctree with one page per subpackage, in data-flow order;
+* ``<subpackage>.rst`` — the subpackage's docstring and, module by module, an
+  autodoc entry for every name in its ``__all__``, under the module that defines
+  it (so ``#:`` comments and references inside the module resolve);
 * ``summary.inc`` — an autosummary table of ``apo_sym.__all__``;
 * ``cli.inc`` — the ``--help`` text of ``apo-sym`` and of every sub-command;
 * ``table1.inc`` — Table 1 as a table, from :data:`apo_sym.STATE_TABLE`;
@@ -23,12 +23,14 @@ Nothing here lists a module or a name by hand, so a module another branch adds
 from __future__ import annotations
 
 import argparse
+import ast
 import dataclasses
 import importlib
 import inspect
 import json
 import os
 import pkgutil
+import sys
 import types
 import typing
 from enum import Enum
@@ -36,23 +38,19 @@ from pathlib import Path
 
 from sphinx.pycode import ModuleAnalyzer, PycodeError
 
-#: Modules in the order data flows through the library; others follow alphabetically.
+#: The parts of the package in the order data flows through it; others follow alphabetically.
 FLOW_ORDER = (
     "errors",
-    "rational",
-    "contact",
-    "screw",
-    "cone",
-    "states",
-    "classification",
-    "numeric",
-    "freedom",
-    "scene",
-    "simulate",
+    "exact",
+    "core",
+    "modes",
+    "spatial",
+    "proofs",
+    "geometry",
     "transitions",
-    "plan",
+    "apo",
     "robot",
-    "plot",
+    "viz",
     "cli",
 )
 
@@ -60,22 +58,37 @@ FLOW_ORDER = (
 HELP_COLUMNS = "88"
 
 
-def public_modules(package) -> list:
-    """Every module of *package* that declares ``__all__``, in :data:`FLOW_ORDER`."""
+def public_parts(package) -> list:
+    """The subpackages and top-level modules of *package* that declare ``__all__``."""
     found = []
-    for info in pkgutil.walk_packages(package.__path__, package.__name__ + "."):
-        if info.name.endswith("__main__"):
-            continue  # importing it would run the command line
-        module = importlib.import_module(info.name)
+    for info in pkgutil.iter_modules(package.__path__):
+        if info.name.startswith("_"):
+            continue  # __main__ would run the command line; private modules stay private
+        module = importlib.import_module(f"{package.__name__}.{info.name}")
         if hasattr(module, "__all__"):
             found.append(module)
 
     def key(module):
-        short = module.__name__.removeprefix(package.__name__ + ".")
+        short = module.__name__.rsplit(".", 1)[-1]
         rank = FLOW_ORDER.index(short) if short in FLOW_ORDER else len(FLOW_ORDER)
         return rank, short
 
     return sorted(found, key=key)
+
+
+def part_modules(part) -> list:
+    """The modules of a subpackage in the order its ``__init__`` imports them."""
+    if not hasattr(part, "__path__"):
+        return [part]
+    source = Path(part.__file__).read_text(encoding="utf-8")
+    order = [node.module for node in ast.parse(source).body if isinstance(node, ast.ImportFrom)]
+    modules = []
+    for name in order:
+        if name and not name.startswith("_"):
+            module = importlib.import_module(f"{part.__name__}.{name}")
+            if hasattr(module, "__all__") and module not in modules:
+                modules.append(module)
+    return modules
 
 
 def _is_alias(obj) -> bool:
@@ -103,38 +116,51 @@ def _heading(text: str, char: str) -> list[str]:
     return [text, char * len(text), ""]
 
 
-def public_aliases(package, modules) -> dict[str, str]:
-    """``{public name: documented full name}`` for everything *package* re-exports."""
-    listing = {m.__name__: m for m in modules}
+def public_aliases(parts) -> dict[str, str]:
+    """``{public name: documented full name}``: every name is documented where defined."""
     aliases: dict[str, str] = {}
-    for module in modules:
-        for attr in module.__all__:
-            obj = getattr(module, attr)
-            if attr in package.__all__ and getattr(package, attr, None) is obj:
+    for part in parts:
+        for module in part_modules(part):
+            for attr in module.__all__:
+                obj = getattr(module, attr)
+                defined_in = getattr(obj, "__module__", None)
+                if defined_in != module.__name__ and defined_in in sys.modules:
+                    home = sys.modules[defined_in]
+                    if attr in getattr(home, "__all__", ()):
+                        continue  # re-exported: documented by its definer
                 aliases.setdefault(attr, f"{module.__name__}.{attr}")
-                # A module that only re-exports a class or function yields to its definer.
-                home = listing.get(getattr(obj, "__module__", None) or "")
-                if home is not None and attr in home.__all__:
-                    aliases[attr] = f"{home.__name__}.{attr}"
     return aliases
 
 
-def module_page(module, aliases: dict[str, str]) -> str:
-    """The reference page of one module."""
-    name = module.__name__
-    lines = [f".. This file is generated by docs/_ext/apiref.py from {name}.__all__.", ""]
-    lines += _heading(f"``{name}``", "=")
-    lines += [f".. automodule:: {name}", "   :no-members:", ""]
+def _entries(module, aliases: dict[str, str]) -> list[str]:
+    lines = []
     for attr in module.__all__:
-        full = f"{name}.{attr}"
-        if aliases.get(attr, full) != full:
-            continue  # defined (and documented) in an earlier module, re-exported here
+        full = f"{module.__name__}.{attr}"
+        if aliases.get(attr) != full:
+            continue  # defined (and documented) elsewhere, re-exported here
         obj = getattr(module, attr)
         if _is_alias(obj):  # autodoc cannot format a generic alias: state it plainly
             lines += [f".. py:data:: {attr}", "", f"   Type alias of ``{obj!r}``.", ""]
             continue
         directive, options = _directive(obj)
         lines += [f".. {directive}:: {full}", *(f"   {o}" for o in options), ""]
+    return lines
+
+
+def part_page(part, aliases: dict[str, str]) -> str:
+    """The reference page of one subpackage (or top-level module): each module's names."""
+    name = part.__name__
+    lines = [f".. This file is generated by docs/_ext/apiref.py from {name}.__all__.", ""]
+    lines += _heading(f"``{name}``", "=")
+    lines += [f".. automodule:: {name}", "   :no-members:", ""]
+    modules = part_modules(part)
+    if modules == [part]:
+        return "\n".join(lines + _entries(part, aliases))
+    lines += [f"Import every name below from ``{name}``.", ""]
+    for module in modules:
+        lines += _heading(f"``{module.__name__}``", "-")
+        lines += [f".. automodule:: {module.__name__}", "   :no-members:", ""]
+        lines += _entries(module, aliases)
     return "\n".join(lines)
 
 
@@ -155,10 +181,10 @@ def summary_page(package, documented: dict[str, str]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def modules_toctree(modules) -> str:
+def modules_toctree(parts) -> str:
     # Included from api/index.rst, so the entries are relative to api/.
-    lines = [".. toctree::", "   :maxdepth: 1", ""]
-    lines += [f"   generated/{m.__name__}" for m in modules]
+    lines = [".. toctree::", "   :maxdepth: 2", ""]
+    lines += [f"   generated/{m.__name__}" for m in parts]
     return "\n".join(lines) + "\n"
 
 
@@ -266,15 +292,17 @@ def generate(app) -> None:
     states = importlib.import_module("apo_sym.core.states")
     out = Path(app.srcdir) / "api" / "generated"
     out.mkdir(parents=True, exist_ok=True)
-    modules = public_modules(package)
-    app.env.apo_sym_aliases = aliases = public_aliases(package, modules)
-    app.env.apo_sym_modules = {m.__name__.rsplit(".", 1)[-1] for m in modules}
+    parts = public_parts(package)
+    app.env.apo_sym_aliases = aliases = public_aliases(parts)
+    app.env.apo_sym_modules = {
+        m.__name__.rsplit(".", 1)[-1] for part in parts for m in [part, *part_modules(part)]
+    }
     wanted = {"modules.inc", "summary.inc", "cli.inc", "table1.inc", "benchmark.inc"}
     wanted.add("agreement.inc")
-    for module in modules:
-        wanted.add(f"{module.__name__}.rst")
-        _write(out / f"{module.__name__}.rst", module_page(module, aliases))
-    _write(out / "modules.inc", modules_toctree(modules))
+    for part in parts:
+        wanted.add(f"{part.__name__}.rst")
+        _write(out / f"{part.__name__}.rst", part_page(part, aliases))
+    _write(out / "modules.inc", modules_toctree(parts))
     _write(out / "summary.inc", summary_page(package, aliases))
     _write(out / "cli.inc", cli_page(cli))
     _write(out / "table1.inc", table1_page(states))
