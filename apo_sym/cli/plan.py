@@ -1,10 +1,27 @@
-"""``apo-sym plan FILE [--json]``: task model and robot program of an observed assembly."""
+"""``apo-sym plan FILE``: task model and robot program of an observed assembly.
+
+Stages: load the scene file, recognise and instantiate the task model, build the
+program, check it in the simulator (``--no-check`` skips that).  ``--json``
+prints the self-describing report of :mod:`apo_sym.apo.report` (its JSON Schema
+with ``--schema``); on a failure it still prints it, with an ``error`` object
+saying at which stage and where planning stopped and everything done before,
+and exits 2.  ``-o FILE`` writes the program (atomically; only when it passed
+the check or the check was skipped), ``--plot DIR`` the pictures of
+:mod:`apo_sym.viz.plan`.  ``--example`` prints a starter scene.
+"""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
+import os
+import re
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -16,9 +33,24 @@ def register(sub: argparse._SubParsersAction) -> None:
             "transitions, instantiate them, emit the robot program and run it in the simulator."
         ),
     )
-    p.add_argument("file", help="scene file (.yaml/.yml or .json)")
-    p.add_argument("--json", action="store_true", help="print task model and program as JSON")
-    p.add_argument("--dialect", default="robotworld", help="robot dialect of the printed program")
+    p.add_argument("file", nargs="?", help="scene file (.yaml/.yml or .json)")
+    p.add_argument(
+        "--json", action="store_true", help="print the plan as self-describing JSON (see --schema)"
+    )
+    p.add_argument("--dialect", default="robotworld", help="robot dialect of the program")
+    p.add_argument(
+        "-o", "--output", metavar="FILE", help="write the program (in --dialect) to FILE"
+    )
+    p.add_argument(
+        "--no-check", action="store_true", help="do not run the program in the simulator"
+    )
+    p.add_argument(
+        "--plot",
+        metavar="DIR",
+        help="draw key frames, motions and a storyboard into DIR (PNG, SVG)",
+    )
+    p.add_argument("--schema", action="store_true", help="print the JSON Schema of --json and exit")
+    p.add_argument("--example", action="store_true", help="print a starter scene file and exit")
     p.set_defaults(func=run)
 
 
@@ -36,31 +68,8 @@ def _motion_text(step) -> str:
     return f"direction ({m.direction[0]:.3f}, {m.direction[1]:.3f}), {m.distance:.3f} inch"
 
 
-def run(args: argparse.Namespace) -> int:
-    from apo_sym.apo.execution import check_plan
-    from apo_sym.apo.plan import build_program, plan_scene, task_model_to_json
-    from apo_sym.apo.scenefile import load_scene_file
-    from apo_sym.robot.program import emit, program_to_json
-
-    spec = load_scene_file(args.file)
-    model = plan_scene(spec)
-    program = build_program(model)
-    text = emit(program, args.dialect)
-    report = check_plan(model, program)
-    if args.json:
-        out = {
-            "scene": args.file,
-            "task_model": task_model_to_json(model),
-            "program": program_to_json(program),
-            "execution": {
-                "motions_checked": report.motions,
-                "worst_penetration": report.worst_penetration,
-                "final_states": {k: v.value for k, v in report.final_states.items()},
-            },
-        }
-        print(json.dumps(out, indent=2))
-        return 0
-    print(f"Task model of {args.file}")
+def _print_model(model, file: str) -> None:
+    print(f"Task model of {file}")
     for task in model.tasks:
         states = " -> ".join(f.state.value for f in task.frames)
         print(
@@ -72,13 +81,135 @@ def run(args: argparse.Namespace) -> int:
                 f"  {s.stage:<12}{s.source.value:>3} -> {s.target.value:<3} {s.label:<5} "
                 f"{s.macro:<20} {_motion_text(s)}"
             )
-    print()
-    print(f"Program ({args.dialect})")
-    print(text)
-    print()
+
+
+def write_atomic(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file in the same directory and a
+    rename, so that ``path`` is either the old file or the complete new one."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _partial_model(spec, exc: Exception):
+    """The task model of the parts before the observation that failed, if any."""
+    from apo_sym.apo.plan import plan_scene
+    from apo_sym.errors import ApoSymError
+
+    match = re.match(r"^observations\[(\d+)\]", str(exc))
+    if spec is None or match is None or int(match.group(1)) == 0:
+        return None
+    try:
+        return plan_scene(
+            dataclasses.replace(spec, observations=spec.observations[: int(match.group(1))])
+        )
+    except ApoSymError:  # the partial result is a courtesy; the error itself is reported
+        return None
+
+
+def run(args: argparse.Namespace) -> int:
+    from apo_sym.errors import ApoSymError, InvalidInputError
+    from apo_sym.robot.program import EMITTERS
+
+    if args.schema:
+        from apo_sym.apo.report import PLAN_SCHEMA
+
+        print(json.dumps(PLAN_SCHEMA, indent=2))
+        return 0
+    if args.example:
+        from apo_sym.apo.scenefile import EXAMPLE_STARTER_SCENE
+
+        sys.stdout.write(EXAMPLE_STARTER_SCENE)
+        return 0
+    if args.file is None:
+        raise InvalidInputError("a scene FILE is needed (or --schema, or --example)")
+    if args.dialect not in EMITTERS:
+        raise InvalidInputError(
+            f"unknown robot dialect {args.dialect!r} (known: {', '.join(EMITTERS)})"
+        )
+    done: dict[str, Any] = {}
+    stage = "load"
+    try:
+        from apo_sym.apo.execution import check_plan
+        from apo_sym.apo.plan import build_program, plan_scene
+        from apo_sym.apo.scenefile import load_scene_file
+
+        done["scene"] = load_scene_file(args.file)
+        stage = "recognition"
+        try:
+            done["model"] = plan_scene(done["scene"])
+        except ApoSymError as exc:
+            partial = _partial_model(done["scene"], exc)
+            if partial is not None:
+                done["model"] = partial
+            raise
+        stage = "program"
+        done["program"] = build_program(done["model"])
+        if args.plot:
+            stage = "plot"
+            _plot(args, done)
+        stage = "check"
+        if not args.no_check:
+            done["execution"] = check_plan(done["model"], done["program"])
+        if args.output:
+            stage = "output"
+            from apo_sym.robot.program import emit
+
+            write_atomic(args.output, emit(done["program"], args.dialect) + "\n")
+    except (ApoSymError, OSError) as exc:
+        _report(args, done, stage, exc)
+        raise
+    _report(args, done, None, None)
+    return 0
+
+
+def _plot(args: argparse.Namespace, done: dict[str, Any]) -> None:
+    from apo_sym.viz.plan import write_plan_figures
+
+    write_plan_figures(done["model"], args.plot, program=done.get("program"))
+
+
+def _report(args: argparse.Namespace, done: dict[str, Any], stage: str | None, exc) -> None:
+    """Print what was done: the JSON report, or the text blocks up to the failure."""
+    from apo_sym.robot.program import emit
+
+    if args.json:
+        from apo_sym.apo.report import error_object, plan_report
+
+        error = None if exc is None else error_object(stage, exc)
+        data = plan_report(
+            done.get("scene"),
+            model=done.get("model"),
+            program=done.get("program"),
+            execution=done.get("execution"),
+            dialect=args.dialect,
+            checked=not args.no_check and stage not in ("check", "output"),
+            error=error,
+            file=args.file,
+        )
+        print(json.dumps(data, indent=2))
+        return
+    if "model" in done:
+        _print_model(done["model"], args.file)
+    if "program" in done:
+        print()
+        print(f"Program ({args.dialect})")
+        print(emit(done["program"], args.dialect))
+        print()
+    if exc is not None:
+        return
+    if args.no_check:
+        print("Execution check: skipped (--no-check)")
+        return
+    report = done["execution"]
     finals = ", ".join(f"{k} {v.value}" for k, v in report.final_states.items())
     print(
         f"Execution check: {report.motions} part motions simulated without penetration "
         f"(worst {report.worst_penetration:.4f} inch); final poses and states match ({finals})"
     )
-    return 0

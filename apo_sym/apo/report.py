@@ -1,0 +1,637 @@
+"""The plan as self-describing JSON, and the JSON Schema it follows.
+
+:func:`plan_report` turns a planning result -- the
+:class:`~apo_sym.apo.plan.TaskModel`, the robot
+:class:`~apo_sym.robot.program.Program` and the
+:class:`~apo_sym.apo.execution.ExecutionReport` of the check, whichever of them
+exist -- into plain JSON data that a program can consume without reading this
+code: a format name and :data:`PLAN_SCHEMA_VERSION`, the units stated once
+(inch and degree, every pose in the robot frame), named fields instead of
+positional lists, part poses and gripper poses labelled as such, per key frame
+the recognised contacts and the localisation correction (observed against
+localised pose), per transition its motion, the robot program, the check's
+verdict and worst penetration, and, when something failed, an ``error`` object
+saying at which stage and where it stopped (what was done before is kept).
+
+:data:`PLAN_SCHEMA` is the JSON Schema (2020-12) of that data; ``apo-sym plan
+--schema`` prints it and the tests validate every example's output against it.
+
+Examples
+--------
+>>> import jsonschema
+>>> from apo_sym.apo.scenefile import scene_from_data, EXAMPLE_MINIMAL_SCENE
+>>> from apo_sym.apo.plan import plan_scene
+>>> model = plan_scene(scene_from_data(EXAMPLE_MINIMAL_SCENE))
+>>> data = plan_report(model=model)
+>>> jsonschema.validate(data, PLAN_SCHEMA)
+>>> data["units"], data["check"]["verdict"]
+({'length': 'inch', 'angle': 'deg', 'frame': 'robot'}, 'skipped')
+>>> frame = data["parts"][0]["key_frames"][-1]
+>>> frame["state"], [c["touches"] for c in frame["contacts"]]
+('A1', ['base', 'base'])
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from fractions import Fraction
+from typing import Any
+
+from apo_sym.apo.execution import ExecutionReport
+from apo_sym.apo.plan import (
+    GlobalMove,
+    KeyFrame,
+    PartTask,
+    RotationMotion,
+    Step,
+    TaskModel,
+    TranslationMotion,
+)
+from apo_sym.apo.scenefile import Grasp, SceneSpec, TableSpec
+from apo_sym.exact import rational_str
+from apo_sym.geometry.poses import PoseTuple, compose
+from apo_sym.robot.program import Program, emit, program_to_json
+
+__all__ = [
+    "PLAN_FORMAT",
+    "PLAN_SCHEMA",
+    "PLAN_SCHEMA_VERSION",
+    "REPORT_DIGITS",
+    "error_object",
+    "plan_report",
+]
+
+#: The ``format`` field of the plan's JSON.
+PLAN_FORMAT = "apo-sym-plan"
+#: Version of :data:`PLAN_SCHEMA`; raised on any incompatible change of the layout.
+PLAN_SCHEMA_VERSION = 1
+#: Floats in the JSON are rounded to this many decimals (1e-9 inch, far below the
+#: robot's 0.01 inch steppers); exact values are given as rational strings besides.
+REPORT_DIGITS = 9
+
+#: The stages of ``apo-sym plan``, in order; an error object names the one that failed.
+STAGES = ("load", "recognition", "program", "plot", "check", "output")
+
+
+def _r(v: float) -> float:
+    out = round(float(v), REPORT_DIGITS)
+    return 0.0 if out == 0 else out
+
+
+def _xy(p: Sequence[float]) -> dict[str, float]:
+    return {"x": _r(p[0]), "y": _r(p[1])}
+
+
+def _pose(p: PoseTuple) -> dict[str, float]:
+    return {"x": _r(p[0]), "y": _r(p[1]), "theta": _r(math.degrees(p[2]))}
+
+
+def _to_robot(p: PoseTuple, table: TableSpec) -> PoseTuple:
+    return (p[0] + float(table.origin[0]), p[1] + float(table.origin[1]), p[2])
+
+
+def _gripper(part_pose: PoseTuple, grasp: Grasp) -> dict[str, float]:
+    """The tool pose holding ``grasp`` of a part at ``part_pose`` (robot frame)."""
+    g = (float(grasp.x), float(grasp.y), math.radians(float(grasp.angle)))
+    return _pose(compose(part_pose, g))
+
+
+def _contacts(frame: KeyFrame, table: TableSpec, part: str) -> list[dict[str, Any]]:
+    ox, oy = float(table.origin[0]), float(table.origin[1])
+    out = []
+    for exact, d in zip(frame.contacts, frame.features, strict=True):
+        px, py = (float(v) for v in exact.point)
+        nx, ny = (float(v) for v in exact.normal)
+        norm = math.hypot(nx, ny)
+        other = d.edge_part if d.vertex_owner == "object" else d.vertex_part
+        out.append(
+            {
+                "point": {"x": _r(px + ox), "y": _r(py + oy)},
+                "normal": {"x": _r(nx / norm), "y": _r(ny / norm)},
+                "touches": other,
+                "kind": (
+                    f"vertex {d.vertex_index} of {part} on edge {d.edge_index} of {other}"
+                    if d.vertex_owner == "object"
+                    else f"vertex {d.vertex_index} of {other} on edge {d.edge_index} of {part}"
+                ),
+            }
+        )
+    return out
+
+
+def _correction(frame: KeyFrame, part_polygon: Sequence) -> dict[str, float]:
+    """Observed -> localised: the pose change and the largest vertex displacement."""
+    from apo_sym.geometry.poses import apply_pose
+
+    pts = [(float(x), float(y)) for x, y in part_polygon]
+    a, b = apply_pose(frame.observed, pts), apply_pose(frame.localised, pts)
+    moved = max(math.dist(p, q) for p, q in zip(a, b, strict=True))
+    return {
+        "dx": _r(frame.localised[0] - frame.observed[0]),
+        "dy": _r(frame.localised[1] - frame.observed[1]),
+        "dtheta": _r(
+            math.degrees(math.remainder(frame.localised[2] - frame.observed[2], math.tau))
+        ),
+        "max_vertex_displacement": _r(moved),
+    }
+
+
+def _key_frame(frame: KeyFrame, table: TableSpec, task: PartTask, label: str) -> dict[str, Any]:
+    ox, oy = table.origin
+    return {
+        "label": label,
+        "table": table.name,
+        "state": frame.state.value,
+        "observed_part_pose": _pose(_to_robot(frame.observed, table)),
+        "localised_part_pose": _pose(_to_robot(frame.localised, table)),
+        "exact_part_pose": {
+            "x": rational_str(frame.pose.x + Fraction(ox)),
+            "y": rational_str(frame.pose.y + Fraction(oy)),
+            "cos": rational_str(frame.pose.cos),
+            "sin": rational_str(frame.pose.sin),
+        },
+        "gripper_pose": _gripper(_to_robot(frame.localised, table), task.grasp),
+        "correction": _correction(frame, task.part.polygon),
+        "contacts": _contacts(frame, table, task.part.name),
+    }
+
+
+def _motion(step: Step, grasp: Grasp) -> dict[str, Any]:
+    m = step.motion
+    out: dict[str, Any] = {
+        "part_start": _pose(m.start),
+        "part_end": _pose(m.end),
+        "gripper_start": _gripper(m.start, grasp),
+        "gripper_end": _gripper(m.end, grasp),
+    }
+    if isinstance(m, TranslationMotion):
+        out = {
+            "kind": "translation",
+            "direction": _xy(m.direction),
+            "distance": _r(m.distance),
+        } | out
+    elif isinstance(m, RotationMotion):
+        out = {
+            "kind": "rotation",
+            "sense": m.sense,
+            "centre": _xy(m.centre),
+            "angle": _r(math.degrees(m.angle)),
+            "centre_source": m.centre_source,
+        } | out
+    else:
+        assert isinstance(m, GlobalMove)
+        out = {"kind": "global", "gripper_waypoints": [_xy(p) for p in m.waypoints]} | out
+    return out
+
+
+def _task(task: PartTask, scene: SceneSpec) -> dict[str, Any]:
+    frames = [
+        _key_frame(f, scene.work_table, task, f"observation {j}") for j, f in enumerate(task.frames)
+    ]
+    return {
+        "name": task.part.name,
+        "grasp": {
+            "x": _r(task.grasp.x),
+            "y": _r(task.grasp.y),
+            "angle": _r(task.grasp.angle),
+            "frame": "part",
+        },
+        "storage": _key_frame(task.storage, scene.parts_table, task, "storage"),
+        "key_frames": frames,
+        "final_state": task.final.state.value,
+        "transitions": [
+            {
+                "stage": s.stage,
+                "from": s.source.value,
+                "to": s.target.value,
+                "label": s.label,
+                "macro": s.macro,
+                "motion": _motion(s, task.grasp),
+            }
+            for s in task.steps
+        ],
+    }
+
+
+_WHERE = re.compile(r"^(?:(?P<source>[^:]+): )?(?P<field>[A-Za-z_]+(?:\[\d+\]|\.[A-Za-z_]+)*): ")
+
+
+def error_object(stage: str, exc: BaseException) -> dict[str, Any]:
+    """The JSON error object: the stage, the error's class, its message and, when the
+    message names one, the field of the scene file (e.g. ``observations[1].frames[0]``)
+    or the program command where it stopped.
+
+    >>> from apo_sym.errors import SceneFileError
+    >>> e = error_object("load", SceneFileError("s.yaml: parts[0].polygon: has zero area"))
+    >>> e["stage"], e["type"], e["field"]
+    ('load', 'SceneFileError', 'parts[0].polygon')
+    """
+    message = str(exc)
+    out: dict[str, Any] = {"stage": stage, "type": type(exc).__name__, "message": message}
+    command = re.match(r"^program command (\d+): ", message)
+    if command:
+        out["command"] = int(command.group(1))
+        return out
+    where = _WHERE.match(message)
+    if where and where.group("field") not in ("global path",):
+        field = where.group("field")
+        if re.match(r"^(parts|observations|tables|robot|workspace|units)\b", field):
+            out["field"] = field
+    return out
+
+
+def plan_report(
+    scene: SceneSpec | None = None,
+    *,
+    model: TaskModel | None = None,
+    program: Program | None = None,
+    execution: ExecutionReport | None = None,
+    dialect: str = "robotworld",
+    checked: bool | None = None,
+    error: dict[str, Any] | None = None,
+    file: str | None = None,
+) -> dict[str, Any]:
+    """The plan as JSON data following :data:`PLAN_SCHEMA`.
+
+    Parameters
+    ----------
+    scene
+        The scene (taken from ``model`` when omitted).
+    model, program, execution
+        What planning produced, as far as it got; a missing piece is ``null``.
+    dialect
+        The dialect of the program text (:func:`apo_sym.robot.program.emit`).
+    checked
+        False when the check was skipped on request; by default it counts as
+        done when ``execution`` is given.
+    error
+        An :func:`error_object` when a stage failed.
+    file
+        The scene file's name.
+    """
+    scene = scene if scene is not None else (model.scene if model is not None else None)
+    if checked is None:
+        checked = execution is not None
+    if error is not None and error["stage"] == "check":
+        verdict = "failed"
+    elif execution is not None:
+        verdict = "passed"
+    elif not checked:
+        verdict = "skipped"
+    else:
+        verdict = "not run"
+    check: dict[str, Any] = {"verdict": verdict}
+    if execution is not None:
+        check |= {
+            "motions_checked": execution.motions,
+            "worst_penetration": _r(execution.worst_penetration),
+            "final_states": {k: v.value for k, v in execution.final_states.items()},
+        }
+    return {
+        "format": PLAN_FORMAT,
+        "schema_version": PLAN_SCHEMA_VERSION,
+        "units": {"length": "inch", "angle": "deg", "frame": "robot"},
+        "scene": None
+        if scene is None
+        else {
+            "file": file if file is not None else scene.source,
+            "written_in": {"length": scene.units[0], "angle": scene.units[1]},
+            "tables": {
+                t.name: {"origin": _xy([float(v) for v in t.origin])}
+                for t in (scene.parts_table, scene.work_table)
+            },
+        },
+        "status": "ok" if error is None else "error",
+        "parts": [] if model is None else [_task(t, model.scene) for t in model.tasks],
+        "program": None
+        if program is None
+        else {
+            "dialect": dialect,
+            "text": emit(program, dialect),
+            "commands": program_to_json(program),
+        },
+        "check": check,
+        "error": error,
+    }
+
+
+# --- the schema ------------------------------------------------------------------------
+
+_NUM = {"type": "number"}
+_XY = {
+    "type": "object",
+    "properties": {"x": _NUM, "y": _NUM},
+    "required": ["x", "y"],
+    "additionalProperties": False,
+}
+_POSE = {
+    "description": "a pose in the robot frame: x, y (inch) and theta (degrees, CCW)",
+    "type": "object",
+    "properties": {"x": _NUM, "y": _NUM, "theta": _NUM},
+    "required": ["x", "y", "theta"],
+    "additionalProperties": False,
+}
+_RATIONAL = {"type": "string", "pattern": r"^-?\d+(/\d+)?$"}
+_STATE = {"type": "string", "pattern": "^[A-Z][0-9]*$"}
+_KEY_FRAME = {
+    "type": "object",
+    "properties": {
+        "label": {"type": "string"},
+        "table": {"enum": ["parts_table", "work_table"]},
+        "state": _STATE,
+        "observed_part_pose": {"$ref": "#/$defs/pose"},
+        "localised_part_pose": {"$ref": "#/$defs/pose"},
+        "exact_part_pose": {
+            "description": "the exact localised pose: rational x, y and rotation cos, sin",
+            "type": "object",
+            "properties": {"x": _RATIONAL, "y": _RATIONAL, "cos": _RATIONAL, "sin": _RATIONAL},
+            "required": ["x", "y", "cos", "sin"],
+            "additionalProperties": False,
+        },
+        "gripper_pose": {"$ref": "#/$defs/pose"},
+        "correction": {
+            "description": "localised minus observed pose, and the largest vertex displacement",
+            "type": "object",
+            "properties": {
+                "dx": _NUM,
+                "dy": _NUM,
+                "dtheta": _NUM,
+                "max_vertex_displacement": {"type": "number", "minimum": 0},
+            },
+            "required": ["dx", "dy", "dtheta", "max_vertex_displacement"],
+            "additionalProperties": False,
+        },
+        "contacts": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "properties": {
+                    "point": {"$ref": "#/$defs/xy"},
+                    "normal": {
+                        "description": "unit normal, from the environment into the part",
+                        "$ref": "#/$defs/xy",
+                    },
+                    "touches": {"type": "string"},
+                    "kind": {"type": "string"},
+                },
+                "required": ["point", "normal", "touches", "kind"],
+                "additionalProperties": False,
+            },
+        },
+    },
+    "required": [
+        "label",
+        "table",
+        "state",
+        "observed_part_pose",
+        "localised_part_pose",
+        "exact_part_pose",
+        "gripper_pose",
+        "correction",
+        "contacts",
+    ],
+    "additionalProperties": False,
+}
+_ENDS = {
+    "part_start": {"$ref": "#/$defs/pose"},
+    "part_end": {"$ref": "#/$defs/pose"},
+    "gripper_start": {"$ref": "#/$defs/pose"},
+    "gripper_end": {"$ref": "#/$defs/pose"},
+}
+_ENDS_REQUIRED = ["part_start", "part_end", "gripper_start", "gripper_end"]
+_MOTION = {
+    "oneOf": [
+        {
+            "type": "object",
+            "properties": {
+                "kind": {"const": "translation"},
+                "direction": {"$ref": "#/$defs/xy"},
+                "distance": {"type": "number", "minimum": 0},
+                **_ENDS,
+            },
+            "required": ["kind", "direction", "distance", *_ENDS_REQUIRED],
+            "additionalProperties": False,
+        },
+        {
+            "type": "object",
+            "properties": {
+                "kind": {"const": "rotation"},
+                "sense": {"enum": ["CCW", "CW"]},
+                "centre": {"$ref": "#/$defs/xy"},
+                "angle": _NUM,
+                "centre_source": {"enum": ["observed", "feasible-area centre"]},
+                **_ENDS,
+            },
+            "required": ["kind", "sense", "centre", "angle", "centre_source", *_ENDS_REQUIRED],
+            "additionalProperties": False,
+        },
+        {
+            "type": "object",
+            "properties": {
+                "kind": {"const": "global"},
+                "gripper_waypoints": {"type": "array", "items": {"$ref": "#/$defs/xy"}},
+                **_ENDS,
+            },
+            "required": ["kind", "gripper_waypoints", *_ENDS_REQUIRED],
+            "additionalProperties": False,
+        },
+    ]
+}
+
+#: JSON Schema (2020-12) of :func:`plan_report`'s data (``apo-sym plan --json``).
+PLAN_SCHEMA: dict[str, Any] = {
+    "$schema": "https://json-schema.org/draft/2020-12/schema",
+    "title": "apo-sym plan",
+    "type": "object",
+    "$defs": {"xy": _XY, "pose": _POSE, "key_frame": _KEY_FRAME, "motion": _MOTION},
+    "properties": {
+        "format": {"const": PLAN_FORMAT},
+        "schema_version": {"const": PLAN_SCHEMA_VERSION},
+        "units": {
+            "description": "the units of every number below, and the frame of every pose",
+            "type": "object",
+            "properties": {
+                "length": {"const": "inch"},
+                "angle": {"const": "deg"},
+                "frame": {"const": "robot"},
+            },
+            "required": ["length", "angle", "frame"],
+            "additionalProperties": False,
+        },
+        "scene": {
+            "oneOf": [
+                {"type": "null"},
+                {
+                    "type": "object",
+                    "properties": {
+                        "file": {"type": "string"},
+                        "written_in": {
+                            "type": "object",
+                            "properties": {
+                                "length": {"enum": ["inch", "mm"]},
+                                "angle": {"enum": ["deg", "rad"]},
+                            },
+                            "required": ["length", "angle"],
+                            "additionalProperties": False,
+                        },
+                        "tables": {
+                            "type": "object",
+                            "additionalProperties": {
+                                "type": "object",
+                                "properties": {"origin": {"$ref": "#/$defs/xy"}},
+                                "required": ["origin"],
+                                "additionalProperties": False,
+                            },
+                        },
+                    },
+                    "required": ["file", "written_in", "tables"],
+                    "additionalProperties": False,
+                },
+            ]
+        },
+        "status": {"enum": ["ok", "error"]},
+        "parts": {
+            "description": "the task model, one entry per part in assembly order",
+            "type": "array",
+            "items": {
+                "type": "object",
+                "properties": {
+                    "name": {"type": "string"},
+                    "grasp": {
+                        "description": "the grasp used, in the part frame",
+                        "type": "object",
+                        "properties": {
+                            "x": _NUM,
+                            "y": _NUM,
+                            "angle": _NUM,
+                            "frame": {"const": "part"},
+                        },
+                        "required": ["x", "y", "angle", "frame"],
+                        "additionalProperties": False,
+                    },
+                    "storage": {"$ref": "#/$defs/key_frame"},
+                    "key_frames": {"type": "array", "items": {"$ref": "#/$defs/key_frame"}},
+                    "final_state": _STATE,
+                    "transitions": {
+                        "type": "array",
+                        "items": {
+                            "type": "object",
+                            "properties": {
+                                "stage": {"enum": ["disassembly", "global", "assembly"]},
+                                "from": _STATE,
+                                "to": _STATE,
+                                "label": {"type": "string"},
+                                "macro": {"type": "string"},
+                                "motion": {"$ref": "#/$defs/motion"},
+                            },
+                            "required": ["stage", "from", "to", "label", "macro", "motion"],
+                            "additionalProperties": False,
+                        },
+                    },
+                },
+                "required": [
+                    "name",
+                    "grasp",
+                    "storage",
+                    "key_frames",
+                    "final_state",
+                    "transitions",
+                ],
+                "additionalProperties": False,
+            },
+        },
+        "program": {
+            "oneOf": [
+                {"type": "null"},
+                {
+                    "type": "object",
+                    "properties": {
+                        "dialect": {"type": "string"},
+                        "text": {"type": "string"},
+                        "commands": {
+                            "type": "object",
+                            "properties": {
+                                "arm": {"type": "integer"},
+                                "sections": {
+                                    "type": "array",
+                                    "items": {
+                                        "type": "object",
+                                        "properties": {
+                                            "title": {"type": "string"},
+                                            "part": {"type": "string"},
+                                            "commands": {
+                                                "type": "array",
+                                                "items": {
+                                                    "type": "object",
+                                                    "properties": {
+                                                        "op": {"type": "string"},
+                                                        "args": {"type": "array", "items": _NUM},
+                                                    },
+                                                    "required": ["op", "args"],
+                                                    "additionalProperties": False,
+                                                },
+                                            },
+                                        },
+                                        "required": ["title", "part", "commands"],
+                                        "additionalProperties": False,
+                                    },
+                                },
+                            },
+                            "required": ["arm", "sections"],
+                            "additionalProperties": False,
+                        },
+                    },
+                    "required": ["dialect", "text", "commands"],
+                    "additionalProperties": False,
+                },
+            ]
+        },
+        "check": {
+            "description": "the execution check in the simulator",
+            "type": "object",
+            "properties": {
+                "verdict": {"enum": ["passed", "failed", "skipped", "not run"]},
+                "motions_checked": {"type": "integer", "minimum": 0},
+                "worst_penetration": {
+                    "description": "largest sweep penetration depth (inch)",
+                    "type": "number",
+                    "minimum": 0,
+                },
+                "final_states": {"type": "object", "additionalProperties": _STATE},
+            },
+            "required": ["verdict"],
+            "additionalProperties": False,
+        },
+        "error": {
+            "oneOf": [
+                {"type": "null"},
+                {
+                    "type": "object",
+                    "properties": {
+                        "stage": {"enum": list(STAGES)},
+                        "type": {"type": "string"},
+                        "message": {"type": "string"},
+                        "field": {"type": "string"},
+                        "command": {"type": "integer", "minimum": 1},
+                    },
+                    "required": ["stage", "type", "message"],
+                    "additionalProperties": False,
+                },
+            ]
+        },
+    },
+    "required": [
+        "format",
+        "schema_version",
+        "units",
+        "scene",
+        "status",
+        "parts",
+        "program",
+        "check",
+        "error",
+    ],
+    "additionalProperties": False,
+}
