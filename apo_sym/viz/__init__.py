@@ -1,5 +1,5 @@
 """Drawing (the only subpackage that imports matplotlib): regions, plots,
-Table 1 and Figures 20–23.
+Table 1 and Figures 20–23, and pictures of an assembly plan.
 """
 
 from __future__ import annotations
@@ -22,6 +22,20 @@ from .figures import (
     table1_rows,
     table1_tex,
     write_all,
+)
+from .plan import (
+    CORRECTION_FLOOR,
+    MAX_MAGNIFICATION,
+    OBSERVED_COLOUR,
+    PART_COLOUR,
+    PLACED_COLOUR,
+    PLAN_PNG_METADATA,
+    PLAN_SVG_METADATA,
+    plot_correction,
+    plot_key_frame,
+    plot_motions,
+    plot_storyboard,
+    write_plan_figures,
 )
 from .plot import (
     CCW_COLOUR,
@@ -48,11 +62,18 @@ from .regions import (
 __all__ = [
     "CCW_COLOUR",
     "CONTACT_COLOUR",
+    "CORRECTION_FLOOR",
     "CW_COLOUR",
     "DEFAULT_STATES",
     "ENVIRONMENT_COLOUR",
+    "MAX_MAGNIFICATION",
     "MERGED_NODES",
     "OBJECT_COLOUR",
+    "OBSERVED_COLOUR",
+    "PART_COLOUR",
+    "PLACED_COLOUR",
+    "PLAN_PNG_METADATA",
+    "PLAN_SVG_METADATA",
     "R_EDGE_COLOUR",
     "TRANSLATION_COLOUR",
     "T_EDGE_COLOUR",
@@ -67,9 +88,13 @@ __all__ = [
     "node_name",
     "plot_centre_region",
     "plot_contacts",
+    "plot_correction",
     "plot_freedom",
     "plot_graph",
+    "plot_key_frame",
+    "plot_motions",
     "plot_polygon",
+    "plot_storyboard",
     "plot_translation_fan",
     "region_geometry",
     "region_polygon",
@@ -80,4 +105,5 @@ __all__ = [
     "table1_rows",
     "table1_tex",
     "write_all",
+    "write_plan_figures",
 ]

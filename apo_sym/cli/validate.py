@@ -1,0 +1,102 @@
+"""``apo-sym validate FILE``: check a scene file and say what was understood.
+
+Parses the file, checks it against the schema and for consistency, then checks
+its geometry (:func:`apo_sym.apo.scenefile.scene_problems`: simple polygons,
+parts on their tables, grasps on their parts, nothing overlapping at storage).
+A valid file gets a summary -- units, tables and fixtures, each part with its
+shape, grasps and storage pose, each observation's key frames (with the rule
+that placed a snapped pose) -- and exit status 0.  Otherwise every problem is
+printed, one line each on stderr, and the exit status is 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from fractions import Fraction
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "validate",
+        help="check a scene file, list every problem or summarise what was understood",
+        description=(
+            "Parse a scene file (YAML or JSON), check it against the schema, for consistency "
+            "and for geometry (simple polygons, parts on their tables, grasps on their parts, "
+            "nothing overlapping at storage).  Prints a summary and exits 0, or prints every "
+            "problem, one line each, and exits 2."
+        ),
+    )
+    p.add_argument("file", help="scene file (.yaml/.yml or .json)")
+    p.set_defaults(func=run)
+
+
+def _n(v) -> str:
+    if isinstance(v, Fraction):
+        return str(v.numerator) if v.denominator == 1 else f"{float(v):.6g}"
+    return f"≈{v:.6g}"
+
+
+def _pose(p) -> str:
+    unit = "°" if p.unit == "deg" else " rad"
+    rule = f" [{p.rule}]" if p.rule else ""
+    return f"({_n(p.x)}, {_n(p.y)}, {_n(p.theta)}{unit}){rule}"
+
+
+def summary(spec) -> list[str]:
+    """The lines of the summary of a valid scene (lengths in inches)."""
+    length, angle = spec.units
+    lines = [
+        f"{spec.source}: valid scene; written in {length} and {angle}, shown in inch and "
+        f"{angle} (≈ marks a value computed in floating point, which fine localisation "
+        "makes exact when the scene is planned)",
+        f"robot: arm {spec.robot.arm}, safe height {_n(spec.robot.safe_height)}, grasp "
+        f"height {_n(spec.robot.grasp_height)}, gripper radius {_n(spec.robot.gripper_radius)}",
+    ]
+    for t in (spec.parts_table, spec.work_table):
+        fixtures = ", ".join(f.name for f in t.fixtures) or "none"
+        frames = "; frames " + ", ".join(n for n, _ in t.frames) if t.frames else ""
+        lines.append(
+            f"{t.name}: origin ({_n(t.origin[0])}, {_n(t.origin[1])}), "
+            f"{len(t.outline)}-gon outline; fixtures {fixtures}{frames}"
+        )
+    if spec.obstacles:
+        lines.append("workspace obstacles: " + ", ".join(o.name for o in spec.obstacles))
+    for p in spec.parts:
+        grasps = ", ".join(f"({_n(g.x)}, {_n(g.y)})" for g in p.grasps)
+        lines.append(
+            f"part {p.name}: {len(p.polygon)} vertices, grasps {grasps}; stored at "
+            f"{_pose(p.storage)}"
+        )
+    for i, obs in enumerate(spec.observations):
+        lines.append(f"observation {i}: {obs.part}, {len(obs.frames)} key frames")
+        for j, f in enumerate(obs.frames):
+            lines.append(f"  frame {j}{' (final)' if j == len(obs.frames) - 1 else ''}: {_pose(f)}")
+    return lines
+
+
+def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from apo_sym.apo.scenefile import check_scene_data, read_scene_data
+    from apo_sym.errors import SceneFileError
+
+    path = Path(args.file)
+    text = path.read_text(encoding="utf-8")
+    fmt = "json" if path.suffix.lower() == ".json" else "yaml"
+    try:
+        data = read_scene_data(text, fmt, source=str(path))
+    except SceneFileError as exc:
+        print(f"apo-sym validate: error: {exc}", file=sys.stderr)
+        return 2
+    spec, problems = check_scene_data(data, source=str(path))
+    if problems:
+        for line in problems:
+            print(f"apo-sym validate: error: {line}", file=sys.stderr)
+        print(
+            f"apo-sym validate: {len(problems)} problem{'s' * (len(problems) != 1)} in {path}",
+            file=sys.stderr,
+        )
+        return 2
+    print("\n".join(summary(spec)))
+    return 0
