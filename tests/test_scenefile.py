@@ -13,8 +13,12 @@ import yaml
 from apo_sym import SceneFileError
 from apo_sym.apo.scenefile import (
     EXAMPLE_MINIMAL_SCENE,
+    Grasp,
+    check_scene_data,
+    edge_of,
     load_scene_file,
     parse_scene_text,
+    regular_polygon_points,
     scene_from_data,
 )
 
@@ -143,3 +147,233 @@ def test_scene_part_lookup():
 def test_unreadable_file_is_an_os_error(tmp_path):
     with pytest.raises(OSError):
         load_scene_file(tmp_path / "missing.yaml")
+
+
+# --- units, shapes, frames and snapped poses -----------------------------------------------
+
+BASE = """\
+format: apo-sym-scene
+version: 1
+{units}
+robot: {{arm: 1, safe_height: 4, grasp_height: 1}}
+tables:
+  parts_table:
+    origin: [0, 0]
+    outline: {{rectangle: {{width: 10, height: 8, corner: [0, 0]}}}}
+    fixtures:
+      - {{name: shelf, rectangle: {{width: 10, height: 1, corner: [0, 0]}}}}
+  work_table:
+    origin: [14, 0]
+    outline: {{rectangle: {{width: 10, height: 8, corner: [0, 0]}}}}
+    frames: {{corner: {{x: 6, y: 1, theta: 90}}}}
+    fixtures:
+      - {{name: base, rectangle: {{width: 10, height: 1, corner: [0, 0]}}}}
+      - {{name: ramp, polygon: [[6, 1], [9, 1], [9, 3]]}}
+      - {{name: post, rectangle: {{width: 0.5, height: 2, corner: [1, 1]}}}}
+parts:
+{parts}
+observations:
+{observations}
+"""
+
+
+def build(parts, observations, units=""):
+    text = BASE.format(units=units, parts=parts, observations=observations)
+    if "rad" in units:
+        text = text.replace("theta: 90", "theta: 0")
+    return parse_scene_text(text)
+
+
+BLOCK = "  - {name: block, rectangle: {width: 2, height: 1}, storage: {x: 3, rest_on: shelf}}"
+
+
+def final(frame, part=BLOCK):
+    spec = build(part, f"  - part: block\n    frames: [{frame}]")
+    return spec.observations[0].final
+
+
+def test_millimetres_are_inches_exactly():
+    spec = build(
+        "  - {name: block, rectangle: {width: 50.8, height: 25.4}, storage: {x: 76.2, y: 38.1}}",
+        "  - {part: block, frames: [{x: 127, y: 38.1, theta: 0}]}",
+        units="units: {length: mm}",
+    )
+    block = spec.parts[0]
+    assert block.polygon[0] == (-1, Fraction(-1, 2))
+    assert spec.robot.safe_height == Fraction(4, 254) * 10  # 4 written in mm
+    assert (block.storage.x, block.storage.y) == (3, Fraction(3, 2))
+    assert spec.observations[0].final.x == 5 and spec.units == ("mm", "deg")
+    # 0.1 mm is 1/254 inch, not a binary float
+    assert build(
+        BLOCK, "  - {part: block, frames: [{x: 0.1, y: 2, theta: 0}]}", units="units: mm"
+    ).observations[0].final.x == Fraction(1, 254)
+
+
+def test_radians_are_kept_as_written():
+    spec = build(
+        BLOCK, "  - {part: block, frames: [{x: 5, y: 2, theta: 0.5}]}", units="units: {angle: rad}"
+    )
+    pose = spec.observations[0].final
+    assert pose.theta == Fraction(1, 2) and pose.unit == "rad" and pose.radians == 0.5
+    assert pose.rotation is None and pose.as_floats() == (5.0, 2.0, 0.5)
+
+
+def test_quarter_turns_are_exact_rotations():
+    pose = final("{x: 5, y: 3, theta: -90}")
+    assert pose.rotation == (0, -1) and pose.is_exact
+    assert pose.apply((1, 0)) == (5, 2)
+
+
+def test_rest_on_snaps_along_the_normal_keeping_x():
+    pose = final("{x: 5, y: 7, rest_on: base}")
+    assert (pose.x, pose.y, pose.theta) == (5, Fraction(3, 2), 0) and pose.is_exact
+    assert pose.rule == "rest_on base"
+
+
+def test_side_lays_an_edge_flat_on_a_slanted_edge_exactly():
+    # the ramp's slanted edge (9, 1) -> (9, 3) -> (6, 1): its hypotenuse has slope 2/3,
+    # length sqrt(13); a 3-4-5 triangle's hypotenuse is rational, so is the rotation
+    tri = "  - {name: block, polygon: [[0, 0], [4, 0], [0, 3]], storage: {x: 3, rest_on: shelf}}"
+    pose = final("{rest_on: ramp.e2, side: e1}", part=tri)
+    assert pose.rotation is None  # sqrt(13) * 5 is not rational: the angle is a float
+    a, b = (9, 3), (6, 1)
+    tip = pose.apply((4, 0)), pose.apply((0, 3))
+    for p in tip:  # both ends of the part's edge lie on the ramp's line
+        cross = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+        assert abs(cross) < 1e-12
+    # resting on a horizontal edge with a 3-4-5 hypotenuse: an exact rational rotation
+    pose = final("{x: 5, rest_on: base, side: e1}", part=tri)
+    assert pose.rotation == (Fraction(-4, 5), Fraction(-3, 5)) and pose.is_exact
+    ends = [pose.apply(v) for v in ((4, 0), (0, 3))]
+    assert [p[1] for p in ends] == [1, 1]  # exactly on the base's top, y = 1
+
+
+def test_touch_slides_along_the_resting_edge():
+    pose = final("{rest_on: base, side: bottom, touch: post.right}")
+    assert (pose.x, pose.y) == (Fraction(5, 2), Fraction(3, 2))  # left side on x = 1.5
+    assert pose.rule == "rest_on base side bottom; touch post.right"
+
+
+def test_frames_offset_and_turn():
+    pose = final("{frame: corner, x: 0, y: -1, theta: -90}")
+    assert (pose.x, pose.y, pose.theta) == (7, 1, 0)
+    pose = final("{x: 5, rest_on: base, offset: [0, 0.5]}")
+    assert (pose.x, pose.y) == (5, 2)
+    pose = final("{x: 5, rest_on: base, turn: {angle: 90, about: v0}}")
+    # the lower-left corner (4, 1) stays; the block now stands on its right side
+    assert pose.is_exact and pose.apply((-1, Fraction(-1, 2))) == (4, 1)
+    pose = final("{x: 5, rest_on: base, turn: {angle: 30, about: v0}}")
+    assert pose.theta == 30 and isinstance(pose.x, float)
+    assert pose.apply((-1, Fraction(-1, 2))) == pytest.approx((4, 1))
+
+
+def test_part_edges_of_assembled_parts_can_be_rested_on():
+    parts = (
+        BLOCK
+        + "\n  - {name: cap, rectangle: {width: 1, height: 1}, storage: {x: 7, rest_on: shelf}}"
+    )
+    spec = build(
+        parts,
+        "  - {part: block, frames: [{x: 5, rest_on: base}]}\n"
+        "  - {part: cap, frames: [{x: 5, rest_on: block.top}]}",
+    )
+    cap = spec.observations[1].final
+    assert (cap.x, cap.y) == (5, Fraction(5, 2))
+
+
+def test_primitives_and_edge_names():
+    square = tuple((Fraction(x), Fraction(y)) for x, y in [(0, 0), (2, 0), (2, 2), (0, 2)])
+    assert [edge_of(square, n) for n in ("bottom", "right", "top", "left", "e3")] == [0, 1, 2, 3, 3]
+    with pytest.raises(SceneFileError, match="no top edge"):
+        edge_of(((0, 0), (2, 0), (1, 1)), "top")
+    notch = [(0, 0), (3, 0), (3, 2), (2, 2), (2, 1), (1, 1), (1, 2), (0, 2)]
+    with pytest.raises(SceneFileError, match="top is ambiguous"):
+        edge_of([(Fraction(x), Fraction(y)) for x, y in notch], "top")
+    with pytest.raises(SceneFileError, match="unknown edge 'lid'"):
+        edge_of(square, "lid")
+    ell = (
+        "  - {name: block, l_shape: {width: 3, height: 2, thickness: 0.5}, "
+        "grasps: [{x: 1, y: 0.25}], storage: {x: 3, rest_on: shelf}}"
+    )
+    spec = build(ell, "  - {part: block, frames: [{x: 3, rest_on: base}]}")
+    part = spec.parts[0]
+    assert len(part.polygon) == 6 and edge_of(part.polygon, "foot_top", part.edge_names) == 2
+    assert edge_of(part.polygon, "top", part.edge_names) == 4
+
+
+@pytest.mark.parametrize("sides", [3, 4, 5, 6, 8])
+def test_regular_polygons_are_rational_symmetric_and_on_their_circle(sides):
+    pts = regular_polygon_points(sides, Fraction(2))
+    assert all(isinstance(c, Fraction) for p in pts for c in p)
+    assert all(x * x + y * y == 4 for x, y in pts)
+    assert pts[0][1] == pts[1][1] and pts[0][0] == -pts[1][0]  # bottom edge level, centred
+    assert {(-x, y) for x, y in pts} == set(pts)
+    if sides % 2 == 0:
+        assert {(-x, -y) for x, y in pts} == set(pts)
+    import math
+
+    for k, (x, y) in enumerate(pts):
+        ideal = -math.pi / 2 - math.pi / sides + 2 * math.pi * k / sides
+        assert math.dist((float(x), float(y)), (2 * math.cos(ideal), 2 * math.sin(ideal))) < 1e-8
+
+
+def test_default_grasp_is_the_centroid():
+    assert build(BLOCK, "  - {part: block, frames: [{x: 5, rest_on: base}]}").parts[0].grasps[
+        0
+    ] == (Grasp(0, 0))
+
+
+@pytest.mark.parametrize(
+    ("frame", "match"),
+    [
+        ("{rest_on: gear}", r"frames\[0\]\.rest_on: unknown body 'gear' at the work table"),
+        ("{rest_on: base.lid}", r"rest_on: base: unknown edge 'lid'"),
+        ("{rest_on: base, touch: base.top}", r"touch: base.top is parallel to base"),
+        ("{rest_on: base, side: bottom, theta: 3}", r"theta: give either theta or side"),
+        ("{frame: nowhere, x: 1}", r"frame: unknown frame 'nowhere' \(frames here: corner\)"),
+        ("{rest_on: base, turn: {angle: 5, about: v9}}", r"vertex v9 does not exist"),
+        ("{side: bottom}", r"'rest_on' is a dependency of 'side'"),
+    ],
+)
+def test_bad_rules_name_the_field(frame, match):
+    with pytest.raises(SceneFileError, match=match):
+        final(frame)
+
+
+def test_check_scene_data_reports_every_problem():
+    data = copy.deepcopy(EXAMPLE_MINIMAL_SCENE)
+    data["parts"][0]["polygon"] = [[0, 0], [2, 2], [2, 0], [0, 2]]
+    data["observations"][0]["part"] = "gear"
+    data["tables"]["work_table"]["fixtures"][0]["name"] = "fence"
+    _, problems = check_scene_data(data, source="s")
+    assert len(problems) == 3
+    assert any("name 'fence' is already used" in p for p in problems)
+    assert any("self-intersection" in p.lower() for p in problems)
+    assert any("unknown part 'gear'" in p for p in problems)
+    # schema problems: all of them, one line each
+    data = copy.deepcopy(EXAMPLE_MINIMAL_SCENE)
+    data["robot"]["arm"] = 0
+    data["parts"][0]["colour"] = "red"
+    del data["observations"]
+    spec, problems = check_scene_data(data, source="s")
+    assert spec is None and len(problems) == 3
+    assert all(p.startswith("s: ") and "\n" not in p for p in problems)
+
+
+def test_scene_problems_geometry():
+    data = copy.deepcopy(EXAMPLE_MINIMAL_SCENE)
+    data["parts"].append(
+        {
+            "name": "twin",
+            "polygon": [[-1, -0.5], [1, -0.5], [1, 0.5], [-1, 0.5]],
+            "storage": {"x": 4, "y": 1.5, "theta": 0},
+        }
+    )
+    data["observations"].append({"part": "twin", "frames": [{"x": 12, "y": 1, "theta": 0}]})
+    _, problems = check_scene_data(data, source="s")
+    assert problems == [
+        "s: parts[1].storage: twin overlaps block at the parts table (area 1)",
+        "s: observations[1].frames[0]: twin is not on the work table",
+    ]
+    touching = copy.deepcopy(EXAMPLE_MINIMAL_SCENE)  # resting on the fence is no overlap
+    assert check_scene_data(touching)[1] == []

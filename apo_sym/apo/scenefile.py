@@ -1252,7 +1252,11 @@ class _Builder:
             theta = self.number(fv.get("theta", 0), f"{ff}.theta")
             pose = ObservedPose(x, y, theta, self.angle_unit)
             if pose.rotation is None:
-                self.fail(f"{ff}.theta", "a frame's angle must be a multiple of 90 degrees")
+                self.fail(
+                    f"{ff}.theta",
+                    "a frame's angle must be a multiple of 90 degrees (0 in radians), so that "
+                    "it is exact",
+                )
                 continue
             frames[fname] = pose
         outline = value["outline"]
