@@ -26,6 +26,7 @@ extensions = [
     "sphinxcontrib.programoutput",  # command-output: CLI examples run at build time
     "matplotlib.sphinxext.plot_directive",  # plot: drawings made at build time
     "apiref",  # docs/_ext/apiref.py: the API and CLI reference, generated from __all__
+    "sceneschema",  # docs/_ext/sceneschema.py: the scene-file reference, from SCENE_SCHEMA
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}

@@ -434,13 +434,19 @@ def _box(ax: Axes, pts: Sequence, pad: float) -> None:
     ax.tick_params(labelsize=6)
 
 
-def plot_storyboard(model: TaskModel) -> Figure:
+def plot_storyboard(model: TaskModel, fig: Figure | None = None) -> Figure:
     """The whole assembly on one page: a row per part (storage, each key frame, its
     assembly motions at the work table) and a last row with every part's motions
-    across the workspace."""
+    across the workspace.  Drawn into ``fig`` (resized, constrained layout) when
+    given, e.g. a ``pyplot`` figure, else into a new one."""
     rows = len(model.tasks)
     cols = 1 + max(len(t.frames) for t in model.tasks) + 1
-    fig = Figure(figsize=(2.1 * cols, 2.2 * rows + 2.6), layout="constrained")
+    size = (2.1 * cols, 2.2 * rows + 2.6)
+    if fig is None:
+        fig = Figure(figsize=size, layout="constrained")
+    else:
+        fig.set_size_inches(*size)
+        fig.set_layout_engine("constrained")
     grid = fig.add_gridspec(rows + 1, cols, height_ratios=[1] * rows + [1.1])
     for i, task in enumerate(model.tasks):
         plot_key_frame(model, i, "storage", fig.add_subplot(grid[i, 0]))
