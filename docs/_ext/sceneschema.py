@@ -42,6 +42,8 @@ def _type(schema: dict[str, Any]) -> str:
         return f"``{schema['const']!r}``".replace("'", '"')
     if "enum" in schema:
         return "one of " + ", ".join(f"``{v}``" for v in schema["enum"])
+    if "properties" in schema:
+        return "mapping (below)"
     if "oneOf" in schema:
         return " or ".join(_type(s) for s in schema["oneOf"])
     kind = schema.get("type")
@@ -93,9 +95,12 @@ def _rows(schema: dict[str, Any], prefix: str = "") -> list[tuple[str, str, str,
         rows.append(
             (path, _type(sub), "yes" if name in required else "", sub.get("description", ""))
         )
+        if "$ref" in sub and not sub.get("description"):
+            rows[-1] = (*rows[-1][:3], "see " + _type(sub))
         target = sub.get("items", sub) if sub.get("type") == "array" else sub
-        if target.get("type") == "object" and "properties" in target:
-            rows += _rows(target, f"{path}{'[]' if sub.get('type') == 'array' else ''}.")
+        for option in [target, *target.get("oneOf", [])]:
+            if option.get("type") == "object" and "properties" in option:
+                rows += _rows(option, f"{path}{'[]' if sub.get('type') == 'array' else ''}.")
     return rows
 
 
