@@ -49,20 +49,28 @@ def run_json(capsys, *argv):
     return status, data, out.err
 
 
+#: The complete scene of the scene-file reference page (every field of the format).
+COMPLETE = {name: ["A1->S T4", "S->S move", "S->A1 T4"] for name in ("bracket", "nut", "bar")}
+SCENES = {
+    **{f"examples/{name}": steps for name, steps in EXAMPLES.items()},
+    "docs/data/complete_scene.yaml": COMPLETE,
+}
+
+
 def test_every_example_is_in_the_table():
     assert sorted(p.name for p in (ROOT / "examples").glob("*.yaml")) == sorted(EXAMPLES)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", sorted(EXAMPLES))
+@pytest.mark.parametrize("name", sorted(SCENES))
 def test_every_example_plans_and_passes_the_check(capsys, name):
-    status, data, _ = run_json(capsys, str(ROOT / "examples" / name))
+    status, data, _ = run_json(capsys, str(ROOT / name))
     assert status == 0 and data["status"] == "ok" and data["error"] is None
     steps = {
         p["name"]: [f"{t['from']}->{t['to']} {t['label']}" for t in p["transitions"]]
         for p in data["parts"]
     }
-    assert steps == EXAMPLES[name]
+    assert steps == SCENES[name]
     check = data["check"]
     assert check["verdict"] == "passed"
     assert check["final_states"] == {p["name"]: p["final_state"] for p in data["parts"]}

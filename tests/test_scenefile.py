@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 import yaml
+from hypothesis import given
+from hypothesis import strategies as st
 
 from apo_sym import SceneFileError
 from apo_sym.apo.scenefile import (
@@ -377,3 +379,39 @@ def test_scene_problems_geometry():
     ]
     touching = copy.deepcopy(EXAMPLE_MINIMAL_SCENE)  # resting on the fence is no overlap
     assert check_scene_data(touching)[1] == []
+
+
+@given(
+    p=st.integers(1, 6),
+    q=st.integers(0, 5),
+    k=st.fractions(Fraction(1, 4), 3, max_denominator=8),
+    w=st.fractions(Fraction(1, 4), 3, max_denominator=8),
+    h=st.fractions(Fraction(1, 4), 3, max_denominator=8),
+    along=st.fractions(0, 1, max_denominator=8),
+    flip=st.booleans(),
+)
+def test_rest_on_with_side_is_exact_on_any_rational_direction(p, q, k, w, h, along, flip):
+    """A part laid by ``side`` on an edge whose direction has a rational length lies on
+    it exactly: both ends of its side on the edge's line, every vertex on the outside,
+    the side running opposite to the edge (checked in exact arithmetic)."""
+    v = (p * p - q * q, 2 * p * q) if not flip else (-2 * p * q, p * p - q * q)
+    v = (k * v[0], k * v[1])
+    a = (Fraction(0), Fraction(0))
+    b = (a[0] + v[0], a[1] + v[1])
+    c = (a[0] + v[0] / 2 - v[1], a[1] + v[1] / 2 + v[0])  # on the left: the triangle is CCW
+    data = copy.deepcopy(EXAMPLE_MINIMAL_SCENE)
+    data["tables"]["work_table"]["fixtures"] = [
+        {"name": "ramp", "polygon": [list(t) for t in (a, b, c)]}  # exact numbers as data
+    ]
+    x0, y0 = a[0] + along * v[0], a[1] + along * v[1]
+    data["parts"][0]["polygon"] = [[0, 0], [w, 0], [w, h], [0, h]]
+    data["observations"][0]["frames"] = [{"x": x0, "y": y0, "rest_on": "ramp.e0", "side": "bottom"}]
+    pose = scene_from_data(data).observations[0].final
+    assert pose.is_exact
+    n = (v[1], -v[0])
+    corners = [pose.apply(t) for t in [(0, 0), (w, 0), (w, h), (0, h)]]
+    for end in corners[:2]:
+        assert v[0] * (end[1] - a[1]) - v[1] * (end[0] - a[0]) == 0
+    assert all(n[0] * (t[0] - a[0]) + n[1] * (t[1] - a[1]) >= 0 for t in corners)
+    side = (corners[1][0] - corners[0][0], corners[1][1] - corners[0][1])
+    assert side[0] * v[0] + side[1] * v[1] < 0
