@@ -415,3 +415,14 @@ def test_rest_on_with_side_is_exact_on_any_rational_direction(p, q, k, w, h, alo
     assert all(n[0] * (t[0] - a[0]) + n[1] * (t[1] - a[1]) >= 0 for t in corners)
     side = (corners[1][0] - corners[0][0], corners[1][1] - corners[0][1])
     assert side[0] * v[0] + side[1] * v[1] < 0
+
+
+def test_yaml_decimals_keep_every_digit():
+    text = EXAMPLE.read_text().replace("grasp_height: 1.08", "grasp_height: 1.0000000000000000001")
+    spec = parse_scene_text(text)
+    assert spec.robot.grasp_height == Fraction(10**19 + 1, 10**19)  # a float would give 1
+    bad = EXAMPLE.read_text().replace("safe_height: 4.0", "safe_height: -1.5")
+    with pytest.raises(SceneFileError, match=r"robot\.safe_height: -1\.5 is less than or equal"):
+        parse_scene_text(bad)
+    with pytest.raises(SceneFileError, match=r"parts\[0\]\.storage\.x: inf is not a finite number"):
+        parse_scene_text(EXAMPLE.read_text().replace("storage: {x: 2.5,", "storage: {x: .inf,"))

@@ -56,6 +56,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from decimal import Decimal
@@ -757,6 +758,19 @@ _StrictSafeLoader.add_constructor(
 )
 
 
+def _construct_decimal(loader: _StrictSafeLoader, node: yaml.ScalarNode) -> Decimal | float:
+    """A YAML float as the exact decimal written (``0.1`` is 1/10, and a long decimal keeps
+    every digit); infinities and NaN stay floats, refused later as not finite."""
+    text = str(loader.construct_scalar(node)).replace("_", "")
+    if text.lower().lstrip("+-") in (".inf", ".nan") or ":" in text:
+        return loader.construct_yaml_float(node)
+    return Decimal(text)
+
+
+_StrictSafeLoader.add_constructor("tag:yaml.org,2002:float", _construct_decimal)
+_DECIMAL_REPR = re.compile(r"Decimal\('([^']*)'\)")
+
+
 def _refuse_constant(name: str) -> float:
     raise ValueError(f"{name} is not a number a scene may contain")
 
@@ -835,12 +849,17 @@ def _field(path: Sequence[Any]) -> str:
     return out or "(top level)"
 
 
+def _message(error: jsonschema.exceptions.ValidationError) -> str:
+    """The schema's message with decimals shown as written (``1.5``, not ``Decimal('1.5')``)."""
+    return _DECIMAL_REPR.sub(r"\1", error.message)
+
+
 def _schema_problems(data: Any, source: str) -> list[str]:
     """One line per schema violation, the most specific error of each field first."""
     out = []
     for error in sorted(_VALIDATOR.iter_errors(data), key=lambda e: list(map(str, e.path))):
         best = jsonschema.exceptions.best_match([error])
-        out.append(f"{source}: {_field(best.absolute_path)}: {best.message}")
+        out.append(f"{source}: {_field(best.absolute_path)}: {_message(best)}")
     return out
 
 
@@ -855,7 +874,7 @@ def scene_from_data(data: Any, source: str = "<data>") -> SceneSpec:
     """
     error = jsonschema.exceptions.best_match(_VALIDATOR.iter_errors(data))
     if error is not None:
-        raise SceneFileError(f"{source}: {_field(error.absolute_path)}: {error.message}")
+        raise SceneFileError(f"{source}: {_field(error.absolute_path)}: {_message(error)}")
     builder = _Builder(source)
     spec = builder.scene(data)
     if builder.problems:
