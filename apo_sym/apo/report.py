@@ -22,7 +22,7 @@ Examples
 >>> from apo_sym.apo.scenefile import scene_from_data, EXAMPLE_MINIMAL_SCENE
 >>> from apo_sym.apo.plan import plan_scene
 >>> model = plan_scene(scene_from_data(EXAMPLE_MINIMAL_SCENE))
->>> data = plan_report(model=model)
+>>> data = plan_report(model=model, checked=False)
 >>> jsonschema.validate(data, PLAN_SCHEMA)
 >>> data["units"], data["check"]["verdict"]
 ({'length': 'inch', 'angle': 'deg', 'frame': 'robot'}, 'skipped')
@@ -51,7 +51,7 @@ from apo_sym.apo.plan import (
 )
 from apo_sym.apo.scenefile import Grasp, SceneSpec, TableSpec
 from apo_sym.exact import rational_str
-from apo_sym.geometry.poses import PoseTuple, compose
+from apo_sym.geometry.poses import PoseTuple, apply_pose, compose
 from apo_sym.robot.program import Program, emit, program_to_json
 
 __all__ = [
@@ -123,8 +123,6 @@ def _contacts(frame: KeyFrame, table: TableSpec, part: str) -> list[dict[str, An
 
 def _correction(frame: KeyFrame, part_polygon: Sequence) -> dict[str, float]:
     """Observed -> localised: the pose change and the largest vertex displacement."""
-    from apo_sym.geometry.poses import apply_pose
-
     pts = [(float(x), float(y)) for x, y in part_polygon]
     a, b = apply_pose(frame.observed, pts), apply_pose(frame.localised, pts)
     moved = max(math.dist(p, q) for p, q in zip(a, b, strict=True))
@@ -249,7 +247,7 @@ def plan_report(
     program: Program | None = None,
     execution: ExecutionReport | None = None,
     dialect: str = "robotworld",
-    checked: bool | None = None,
+    checked: bool = True,
     error: dict[str, Any] | None = None,
     file: str | None = None,
 ) -> dict[str, Any]:
@@ -264,16 +262,25 @@ def plan_report(
     dialect
         The dialect of the program text (:func:`apo_sym.robot.program.emit`).
     checked
-        False when the check was skipped on request; by default it counts as
-        done when ``execution`` is given.
+        False when the check was skipped on request (verdict ``"skipped"``); when
+        True and there is no ``execution``, the verdict is ``"not run"`` (an
+        earlier stage failed).
     error
         An :func:`error_object` when a stage failed.
     file
         The scene file's name.
+
+    Examples
+    --------
+    A scene that failed to load: no scene, no parts, the error and where it stopped.
+
+    >>> from apo_sym.errors import SceneFileError
+    >>> error = error_object("load", SceneFileError("s.yaml: robot.arm: 0 is less than 1"))
+    >>> data = plan_report(error=error, file="s.yaml")
+    >>> data["status"], data["scene"], data["error"]["field"], data["check"]["verdict"]
+    ('error', None, 'robot.arm', 'not run')
     """
     scene = scene if scene is not None else (model.scene if model is not None else None)
-    if checked is None:
-        checked = execution is not None
     if error is not None and error["stage"] == "check":
         verdict = "failed"
     elif execution is not None:

@@ -782,6 +782,11 @@ def read_scene_data(text: str, fmt: str = "yaml", source: str = "<text>") -> Any
     ------
     SceneFileError
         Malformed YAML/JSON or an unknown ``fmt``.
+
+    Examples
+    --------
+    >>> read_scene_data("robot: {safe_height: 0.1}")
+    {'robot': {'safe_height': Decimal('0.1')}}
     """
     if fmt == "json":
         try:
@@ -934,6 +939,11 @@ def scene_problems(spec: SceneSpec) -> list[str]:
     part; nothing overlaps at storage (parts, fixtures) and no final pose overlaps
     the fixtures or the parts assembled before it.  Touching is not overlapping:
     a shared area up to :data:`STORAGE_OVERLAP_TOLERANCE` deep is allowed.
+
+    Examples
+    --------
+    >>> scene_problems(scene_from_data(EXAMPLE_MINIMAL_SCENE))
+    []
     """
     src = spec.source
     out: list[str] = []
@@ -1018,6 +1028,17 @@ def regular_polygon_points(sides: int, radius: Fraction) -> tuple[Point, ...]:
 
     Every vertex lies exactly on the circle of ``radius``; the polygon is exactly
     symmetric about the y axis and, for an even number of sides, about the origin.
+
+    Examples
+    --------
+    >>> square = regular_polygon_points(4, Fraction(1))   # (±1/√2, ±1/√2), nearly
+    >>> [(round(float(x), 9), round(float(y), 9)) for x, y in square[:2]]
+    [(-0.707106781, -0.707106781), (0.707106781, -0.707106781)]
+    >>> all(x * x + y * y == 1 for x, y in square), square[0][1] == square[1][1]
+    (True, True)
+    >>> hexagon = regular_polygon_points(6, Fraction(2))
+    >>> all(x * x + y * y == 4 for x, y in hexagon), round(float(hexagon[1][1]), 9)   # -√3
+    (True, -1.732050808)
     """
     pts: dict[int, Point] = {}
     for k in range(sides):
