@@ -267,6 +267,39 @@ def test_frames_offset_and_turn():
     pose = final("{x: 5, rest_on: base, turn: {angle: 30, about: v0}}")
     assert pose.theta == 30 and isinstance(pose.x, float)
     assert pose.apply((-1, Fraction(-1, 2))) == pytest.approx((4, 1))
+    assert pose.rule == "rest_on base; turn 30 deg about v0"
+
+
+LATCH = "  - {name: block, rectangle: {width: 4, height: 0.5}, storage: {x: 3, rest_on: shelf}}"
+
+
+def test_turn_until_swings_a_latch_shut_without_an_angle():
+    # the bar lies on the base, x from 2 to 6; swung up about its left corner (2, 1), its
+    # upper right corner first touches the underside y = 2.5 of a catch above its right end
+    text = BASE.format(
+        units="",
+        parts=LATCH,
+        observations="  - part: block\n    frames: [{x: 4, rest_on: base, turn: "
+        "{until: catch.bottom, sense: ccw, about: v0}}]",
+    ).replace(
+        "      - {name: post,",
+        "      - {name: catch, polygon: [[5, 2.5], [8, 2.5], [8, 3], [5, 3]]}\n"
+        "      - {name: post,",
+    )
+    pose = parse_scene_text(text).observations[0].final
+    corners = [pose.apply(v) for v in parse_scene_text(text).parts[0].polygon]
+    assert corners[0] == pytest.approx((2, 1), abs=1e-12)  # the hinge corner stays
+    assert max(y for _, y in corners) == pytest.approx(2.5, abs=1e-12)  # touches the catch
+    import math
+
+    expected = math.degrees(math.asin(1.5 / math.hypot(4, 0.5)) - math.atan2(0.5, 4))
+    assert pose.theta == pytest.approx(expected, abs=1e-9)  # 1 + 4 sin t + 0.5 cos t = 2.5
+    assert pose.rule == "rest_on base; turn ccw until catch.bottom about v0"
+    far = text.replace(
+        "[[5, 2.5], [8, 2.5], [8, 3], [5, 3]]", "[[5, 7], [8, 7], [8, 7.5], [5, 7.5]]"
+    )
+    with pytest.raises(SceneFileError, match=r"turning ccw about v0 never touches catch.bottom"):
+        parse_scene_text(far)  # out of the bar's reach
 
 
 def test_part_edges_of_assembled_parts_can_be_rested_on():

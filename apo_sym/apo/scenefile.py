@@ -32,8 +32,9 @@ its dimensions; tables may declare named ``frames`` that poses and fixtures
 are given in; and a pose may be *snapped*: ``rest_on: shelf.top`` moves the
 part along that edge's normal until it rests on the edge, ``side: bottom``
 also turns it so that its own bottom edge lies flat on it (no angle to solve),
-and ``touch: post.left`` slides it along the resting edge until it touches a
-second edge.  Edge names are ``top``, ``bottom``, ``left``, ``right`` (the
+``touch: post.left`` slides it along the resting edge until it touches a
+second edge, and ``turn: {until: catch.bottom, sense: ccw, about: v0}`` swings
+it about a vertex until it first touches an edge.  Edge names are ``top``, ``bottom``, ``left``, ``right`` (the
 outermost horizontal or vertical edge facing that way), ``e0``, ``e1``, ...
 (edge ``i`` runs from vertex ``i`` to vertex ``i + 1``, counter-clockwise) and
 the extra names of a primitive (``l_shape``: ``foot_top``, ``inner``).
@@ -82,6 +83,7 @@ __all__ = [
     "SCENE_FORMAT",
     "SCENE_SCHEMA",
     "STORAGE_OVERLAP_TOLERANCE",
+    "TURN_START_TOLERANCE",
     "Fixture",
     "Grasp",
     "Observation",
@@ -176,12 +178,16 @@ _POSE = _d(
                 {"$ref": "#/$defs/point"},
             ),
             "turn": _d(
-                "last: rotate by ``angle`` about ``about``: ``[x, y]`` (table frame), "
-                "``origin`` (the part frame's origin, the default) or ``v<i>`` (vertex i)",
+                "last: rotate by ``angle``, or in the ``sense`` ``ccw``/``cw`` ``until`` the "
+                "part first touches an edge (a latch swung shut: no angle to solve), about "
+                "``about``: ``[x, y]`` (table frame), ``origin`` (the part frame's origin, the "
+                "default) or ``v<i>`` (vertex i)",
                 {
                     "type": "object",
                     "properties": {
                         "angle": _NUMBER,
+                        "until": {"$ref": "#/$defs/edge"},
+                        "sense": {"enum": ["ccw", "cw"]},
                         "about": {
                             "oneOf": [
                                 {"$ref": "#/$defs/point"},
@@ -189,7 +195,10 @@ _POSE = _d(
                             ]
                         },
                     },
-                    "required": ["angle"],
+                    "oneOf": [
+                        {"required": ["angle"], "not": {"required": ["until"]}},
+                        {"required": ["until", "sense"], "not": {"required": ["angle"]}},
+                    ],
                     "additionalProperties": False,
                 },
             ),
@@ -1397,7 +1406,6 @@ class _Builder:
             rules.append(f"offset ({_num(dx)}, {_num(dy)})")
         if "turn" in value:
             t = value["turn"]
-            angle = self.number(t["angle"], f"{field}.turn.angle")
             about = t.get("about", "origin")
             c, s = cs
             if isinstance(about, list):
@@ -1413,13 +1421,26 @@ class _Builder:
                     )
                 px, py = ctx.polygon[i]
                 cx, cy = c * px - s * py + x, s * px + c * py + y
+            if "until" in t:
+                a3, b3 = self.edge(t["until"], ctx, f"{field}.turn.until")
+                world = [(c * px - s * py + x, s * px + c * py + y) for px, py in ctx.polygon]
+                rad = _first_touch(world, (cx, cy), (a3, b3), t["sense"] == "ccw")
+                if rad is None:
+                    raise self.fail(
+                        f"{field}.turn.until",
+                        f"turning {t['sense']} about {about} never touches {t['until']}",
+                    )
+                angle: Number = math.degrees(rad) if unit == "deg" else rad
+            else:
+                angle = self.number(t["angle"], f"{field}.turn.angle")
             turn = _exact_turn(angle, unit)
             tc, ts = turn or ObservedPose(0, 0, angle, unit).cos_sin()
             x, y = cx + tc * (x - cx) - ts * (y - cy), cy + ts * (x - cx) + tc * (y - cy)
             cs = (tc * c - ts * s, ts * c + tc * s)
             rotation = cs if (turn is not None and rotation is not None) else None  # type: ignore[assignment]
             theta = theta + angle
-            rules.append(f"turn {_num(angle)} {unit} about {about}")
+            how = f"{t['sense']} until {t['until']}" if "until" in t else f"{_num(angle)} {unit}"
+            rules.append(f"turn {how} about {about}")
         if rotation is None and not isinstance(theta, Fraction):
             x, y = float(x), float(y)
         return ObservedPose(x, y, theta, unit, rotation, "; ".join(rules))
@@ -1564,6 +1585,75 @@ class _Builder:
                 if f.name in owners:
                     self.fail(field, f"name {f.name!r} is already used by {owners[f.name]}")
                 owners.setdefault(f.name, field)
+
+
+#: A rotation ``turn: {until: ...}`` must turn by more than this (radians) before the
+#: first touch: a vertex already on the edge's line does not stop it.
+TURN_START_TOLERANCE = 1e-9
+
+
+def _solve_turn(r: Point, n: Point, offset: float, ccw: bool) -> list[float]:
+    """Angles φ (in the sense, in (0, 2π)) with ``n · R(φ) r + offset = 0``."""
+    a = float(n[0] * r[0] + n[1] * r[1])
+    b = float(n[1] * r[0] - n[0] * r[1])
+    size = math.hypot(a, b)
+    if size == 0 or abs(offset) > size:
+        return []
+    base, spread = math.atan2(b, a), math.acos(max(-1.0, min(1.0, -offset / size)))
+    out = []
+    for phi in (base + spread, base - spread):
+        phi = phi % (2 * math.pi) if ccw else -((-phi) % (2 * math.pi))
+        if abs(phi) > TURN_START_TOLERANCE:
+            out.append(phi)
+    return out
+
+
+def _on_segment(p: Sequence[float], a: Point, b: Point) -> bool:
+    d = (float(b[0] - a[0]), float(b[1] - a[1]))
+    t = ((p[0] - float(a[0])) * d[0] + (p[1] - float(a[1])) * d[1]) / (d[0] ** 2 + d[1] ** 2)
+    return -EDGE_AXIS_TOLERANCE <= t <= 1 + EDGE_AXIS_TOLERANCE
+
+
+def _first_touch(
+    world: Sequence[Point], centre: Point, edge: tuple[Point, Point], ccw: bool
+) -> float | None:
+    """The smallest turn (radians, signed by the sense) of the polygon ``world`` about
+    ``centre`` at which a vertex of it meets the edge, or an end of the edge meets one
+    of its sides; None if it never does."""
+    (ax, ay), (bx, by) = edge
+    cx, cy = float(centre[0]), float(centre[1])
+    n = (float(by - ay), float(ax - bx))
+    best: float | None = None
+
+    def consider(phi: float) -> None:
+        nonlocal best
+        if best is None or abs(phi) < abs(best):
+            best = phi
+
+    for px, py in world:
+        r = (float(px) - cx, float(py) - cy)
+        for phi in _solve_turn(r, n, n[0] * (cx - float(ax)) + n[1] * (cy - float(ay)), ccw):
+            hit = (
+                cx + math.cos(phi) * r[0] - math.sin(phi) * r[1],
+                cy + math.sin(phi) * r[0] + math.cos(phi) * r[1],
+            )
+            if _on_segment(hit, (ax, ay), (bx, by)):
+                consider(phi)
+    m = len(world)
+    for q in edge:  # an end of the edge meets a side of the turning polygon
+        r = (float(q[0]) - cx, float(q[1]) - cy)
+        for i in range(m):
+            p0, p1 = world[i], world[(i + 1) % m]
+            side = (float(p1[1] - p0[1]), float(p0[0] - p1[0]))
+            offset = side[0] * (cx - float(p0[0])) + side[1] * (cy - float(p0[1]))
+            for psi in _solve_turn(r, side, offset, not ccw):
+                hit = (
+                    cx + math.cos(psi) * r[0] - math.sin(psi) * r[1],
+                    cy + math.sin(psi) * r[0] + math.cos(psi) * r[1],
+                )
+                if _on_segment(hit, p0, p1):
+                    consider(-psi)
+    return best
 
 
 def _angle_of(cs: tuple[Number, Number], unit: str) -> Number:
