@@ -35,9 +35,10 @@ also turns it so that its own bottom edge lies flat on it (no angle to solve),
 ``touch: post.left`` slides it along the resting edge until it touches a
 second edge, and ``turn: {until: catch.bottom, sense: ccw, about: v0}`` swings
 it about a vertex until it first touches an edge.  Edge names are ``top``,
-``bottom``, ``left``, ``right`` (the outermost horizontal or vertical edge facing that way), ``e0``, ``e1``, ...
-(edge ``i`` runs from vertex ``i`` to vertex ``i + 1``, counter-clockwise) and
-the extra names of a primitive (``l_shape``: ``foot_top``, ``inner``).
+``bottom``, ``left``, ``right`` (the outermost horizontal or vertical edge
+facing that way), ``e0``, ``e1``, ... (edge ``i`` runs from vertex ``i`` to
+vertex ``i + 1``, counter-clockwise) and the extra names of a primitive
+(``l_shape``: ``foot_top``, ``inner``).
 
 Examples
 --------
