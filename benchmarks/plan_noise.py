@@ -42,7 +42,7 @@ from apo_sym.apo.scenefile import scene_from_data
 from apo_sym.errors import PlanningError, VerificationError
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
-SCENES = ("three_part_assembly", "peg_in_slot", "tile_into_pocket", "two_parts")
+SCENES = ("three_part_assembly", "snug_peg_in_slot", "tile_into_pocket", "two_parts")
 #: (position inch, angle degrees) bounds of the added noise
 LEVELS = ((0.002, 0.1), (0.005, 0.25), (0.01, 0.5), (0.02, 1.0))
 #: the largest observation error already in the example files

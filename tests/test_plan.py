@@ -47,7 +47,7 @@ def work_scene() -> list:
     env = table_fixtures(SPEC.work_table)
     frames = []
     for obs in SPEC.observations:
-        frame = recognise(shape(obs.part), obs.final, env)
+        frame = recognise(shape(obs.part), obs.final.as_pose(), env)
         frames.append(frame)
         env = [*env, frame.part]
     return frames
@@ -55,7 +55,7 @@ def work_scene() -> list:
 
 def test_storage_states_are_a1():
     env = table_fixtures(SPEC.parts_table)
-    states = [recognise(shape(p.name), p.storage, env).state for p in SPEC.parts]
+    states = [recognise(shape(p.name), p.storage.as_pose(), env).state for p in SPEC.parts]
     assert states == [State.A1, State.A1, State.A1]
 
 
@@ -74,7 +74,7 @@ def test_final_states_are_a1_a1_e():
 def test_intermediate_key_frames_are_in_s():
     env = table_fixtures(SPEC.work_table)
     first = SPEC.observations[0].frames[0]
-    assert recognise(shape("part1"), first, env).state is State.S
+    assert recognise(shape("part1"), first.as_pose(), env).state is State.S
 
 
 def test_candidates_include_both_vertex_owners():

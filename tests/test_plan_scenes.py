@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from fractions import Fraction
 from pathlib import Path
 
@@ -42,7 +43,7 @@ def steps(model) -> list:
 
 
 def test_a_snug_peg_enters_its_slot_as_observed():
-    model, report = plan(raw("peg_in_slot"))
+    model, report = plan(raw("snug_peg_in_slot"))
     assert steps(model) == [
         [
             ("disassembly", "A1", "S", "T4", "graph"),
@@ -58,7 +59,7 @@ def test_a_snug_peg_enters_its_slot_as_observed():
 
 
 def test_a_peg_lowered_along_z_straight_into_the_slot():
-    data = raw("peg_in_slot")
+    data = raw("snug_peg_in_slot")
     data["observations"][0]["frames"] = data["observations"][0]["frames"][-1:]
     model, report = plan(data)
     step = model.tasks[0].steps[-1]
@@ -120,7 +121,7 @@ def test_a_corner_stored_part_refusal_names_its_storage():
 def test_a_peg_with_clearance_on_both_sides_is_ambiguous():
     # the slot is 0.01 inch wider than the peg; seen centred, the peg can lean on
     # either wall within the observation noise: refuse rather than guess
-    data = raw("peg_in_slot")
+    data = raw("snug_peg_in_slot")
     data["tables"]["work_table"]["fixtures"][2]["polygon"] = [
         [6.01, 1], [7, 1], [7, 3], [6.01, 3]
     ]  # fmt: skip
@@ -145,7 +146,7 @@ def test_geometry_written_to_six_decimals_localises():
     assert frame.localised.theta == pytest.approx(0, abs=1e-6)
 
 
-@pytest.mark.parametrize("name", ["three_part_assembly", "peg_in_slot", "tile_into_pocket"])
+@pytest.mark.parametrize("name", ["three_part_assembly", "snug_peg_in_slot", "tile_into_pocket"])
 def test_noisy_copies_plan_right_or_are_refused(name):
     """0.01 inch and 0.5 degree on every pose: never a wrong plan that passes the check."""
     data = raw(name)
@@ -172,30 +173,33 @@ def test_noisy_copies_plan_right_or_are_refused(name):
 
 
 def test_a_grasp_outside_its_part_and_a_fixture_off_its_table_are_caught_on_reading():
-    from apo_sym.errors import SceneFileError
+    from apo_sym.apo.scenefile import check_scene_data
 
     data = raw("two_parts")
     data["parts"][1]["grasps"] = [{"x": 0.7, "y": 0}]
-    with pytest.raises(SceneFileError, match=r"parts\[1\]\.grasps\[0\]: \(0\.7, 0\.0\) is outside"):
-        scene_from_data(data, source="s.yaml")
-    data = raw("two_parts")
     data["tables"]["work_table"]["fixtures"][1]["polygon"] = [[8, 1], [13, 1], [13, 4], [8, 4]]
-    with pytest.raises(SceneFileError, match=r"work_table\.fixtures\[1\]: 'post' extends past"):
-        scene_from_data(data, source="s.yaml")
+    _, problems = check_scene_data(data, source="s.yaml")
+    assert any(
+        re.search(r"parts\[1\]\.grasps\[0\]: grasp point \(0\.7, 0\) is not on", p)
+        for p in problems
+    )
+    assert any(
+        re.search(r"work_table\.fixtures\[1\]: post is not on the table", p) for p in problems
+    )
 
 
-def test_planning_errors_name_the_file_the_observation_and_the_frame():
+def test_planning_errors_name_the_observation_the_frame_and_the_part():
     data = raw("two_parts")
     data["observations"][0]["frames"][1]["y"] = 1.3  # block_a sunk into the base
     with pytest.raises(
-        PlanningError, match=r"^s\.yaml: observations\[0\]\.frames\[1\]: block_a overlaps base"
+        PlanningError, match=r"^observations\[0\]\.frames\[1\]: block_a overlaps base"
     ):
         plan_scene(scene_from_data(data, source="s.yaml"))
 
 
 def test_an_enclosed_fit_is_lowered_along_z():
     # a lid closes the peg's slot above the floor: S -> F has no in-plane approach
-    data = raw("peg_in_slot")
+    data = raw("snug_peg_in_slot")
     data["tables"]["work_table"]["fixtures"].append(
         {"name": "lid", "polygon": [[5, 2.5], [6, 2.5], [6, 3], [5, 3]]}
     )

@@ -1079,9 +1079,9 @@ def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskMod
     stored = {
         p.name: recognise(
             shapes[p.name],
-            p.storage,
+            p.storage.as_pose(),
             parts_env,
-            where=f"{spec.source}: parts[{index[p.name]}].storage",
+            where=f"parts[{index[p.name]}].storage",
             noise=noise,
         ).part
         for p in spec.parts
@@ -1090,13 +1090,15 @@ def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskMod
     robot_radius = float(spec.robot.gripper_radius)
     tasks = []
     for i, obs in enumerate(spec.observations):
-        where = f"{spec.source}: observations[{i}]"
+        where = f"observations[{i}]"
         pspec, shape = spec.part(obs.part), shapes[obs.part]
         still_stored = [stored[n] for n in stored if n not in observed[: i + 1]]
         storage_env = parts_env + still_stored
-        storage_where = f"{spec.source}: parts[{index[obs.part]}].storage"
-        storage = recognise(shape, pspec.storage, storage_env, where=storage_where, noise=noise)
-        frames = _recognise_frames(shape, obs.frames, work_env, where, noise)
+        storage_where = f"parts[{index[obs.part]}].storage"
+        storage = recognise(
+            shape, pspec.storage.as_pose(), storage_env, where=storage_where, noise=noise
+        )
+        frames = _recognise_frames(shape, [f.as_pose() for f in obs.frames], work_env, where, noise)
         if frames[-1].state is State.S:
             raise PlanningError(
                 f"{where}: the final pose of {obs.part} touches nothing (no vertex within "

@@ -165,6 +165,13 @@ class Pose:
         """``x, y, theta``."""
         return iter((self.x, self.y, self.theta))
 
+    def __len__(self) -> int:
+        return 3
+
+    def __getitem__(self, index: int | slice) -> Any:
+        """``(x, y, theta)[index]``: a pose reads like the triple it was written as."""
+        return (self.x, self.y, self.theta)[index]
+
     @property
     def is_exact(self) -> bool:
         """True when all four stored numbers are Fractions."""

@@ -18,8 +18,8 @@ contacts the macro *establishes* (new at the end) and *maintains*
 that ends when a reaction along a new contact's normal (translation) or a torque
 about the centre (rotation) is felt, while maintained contacts are kept closed by
 a light force along their normals.  A planner replaces the witness numbers by
-the observed ones (a rotation's centre from observation or the centre of the
-feasible-centre region, see :doc:`/tutorials/plan`).
+the observed ones (docs/reconstructed.rst: a rotation's centre from observation or the
+centre of the feasible-centre region).
 
 The procedure graph is the transition graph with these macros attached
 (:func:`procedure_graph`).
@@ -40,7 +40,7 @@ from apo_sym.errors import InvalidInputError
 from apo_sym.exact import rational_str
 from apo_sym.geometry.scene import Pose
 from apo_sym.geometry.simulate import Rotation, Translation, move
-from apo_sym.transitions.graph import Outcome
+from apo_sym.transitions.graph import Outcome, macro_order
 
 __all__ = [
     "Macro",
@@ -197,7 +197,7 @@ def macro_from_outcome(label: str, o: Outcome) -> Macro:
 
 
 def _order(m: Macro) -> tuple[bool, int]:
-    return (m.kind == "R", int(m.label[1:]))
+    return macro_order(m.label)
 
 
 def macro_table(graph: nx.MultiDiGraph) -> list[Macro]:
