@@ -6,7 +6,6 @@ plan's self-describing JSON report.
 from __future__ import annotations
 
 from .execution import (
-    EXECUTION_NOISE,
     EXECUTION_POSE_TOLERANCE,
     ExecutionReport,
     check_plan,
@@ -28,7 +27,6 @@ from .plan import (
     CONFIRM_DEPTH_TOLERANCE,
     CONTACT_CONFIRM_TOLERANCE,
     DEFAULT_APPROACH_DISTANCE,
-    DEFAULT_OBSERVATION_NOISE,
     DETACH_DISTANCE,
     GLOBAL_CLEARANCE,
     HOME,
@@ -96,12 +94,10 @@ __all__ = [
     "CONFIRM_DEPTH_TOLERANCE",
     "CONTACT_CONFIRM_TOLERANCE",
     "DEFAULT_APPROACH_DISTANCE",
-    "DEFAULT_OBSERVATION_NOISE",
     "DETACH_DISTANCE",
     "EDGE_AXIS_TOLERANCE",
     "EXAMPLE_MINIMAL_SCENE",
     "EXAMPLE_STARTER_SCENE",
-    "EXECUTION_NOISE",
     "EXECUTION_POSE_TOLERANCE",
     "GLOBAL_CLEARANCE",
     "HOME",

@@ -16,7 +16,7 @@ contacts execute a little loose or tight); a corner driven deeper is a collision
 however small the overlap area.
 
 :func:`check_plan` then recognises, like an observation with the program's own
-precision as its noise (:data:`EXECUTION_NOISE`), the part's pose after every
+precision as its noise (``EXECUTION_NOISE``), the part's pose after every
 motion at a table -- so every slide is verified to keep the contacts of its
 planned state -- and every part's executed final pose, which must be in the
 observed contact state and within :data:`EXECUTION_POSE_TOLERANCE` of the
@@ -67,7 +67,6 @@ from apo_sym.robot.program import (
 )
 
 __all__ = [
-    "EXECUTION_NOISE",
     "EXECUTION_POSE_TOLERANCE",
     "ExecutionReport",
     "check_plan",
@@ -360,7 +359,7 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
     """Run the emitted RobotWorld program and compare the result with the observations.
 
     Every pose a held part reaches at a table is recognised (noise model
-    :data:`EXECUTION_NOISE`) and the sequence of states must be the planned one, so a
+    ``EXECUTION_NOISE``) and the sequence of states must be the planned one, so a
     slide that leaves its contacts, or a push that does not reach them, is caught.
 
     Raises

@@ -104,7 +104,6 @@ __all__ = [
     "CONFIRM_DEPTH_TOLERANCE",
     "CONTACT_CONFIRM_TOLERANCE",
     "DEFAULT_APPROACH_DISTANCE",
-    "DEFAULT_OBSERVATION_NOISE",
     "DETACH_DISTANCE",
     "GLOBAL_CLEARANCE",
     "HOME",
@@ -293,7 +292,7 @@ def recognise(
     """Recognise one key frame: contact hypotheses, fine localisation, exact contact state.
 
     The observation noise (bounds on the position and angle error, default
-    :data:`DEFAULT_OBSERVATION_NOISE`) is the model.  Every vertex-edge pair
+    ``DEFAULT_OBSERVATION_NOISE``) is the model.  Every vertex-edge pair
     closer than :func:`candidate_distance` is a candidate contact; a *hypothesis*
     is a set of candidates taken as real contacts.  It is localised (the most
     likely pose satisfying it) and kept if its correction spans at most
