@@ -71,8 +71,9 @@ import jsonschema.exceptions
 import shapely
 import yaml
 
-from apo_sym.errors import SceneFileError
+from apo_sym.errors import InvalidGeometryError, SceneFileError
 from apo_sym.geometry.poses import Pose
+from apo_sym.geometry.scene import validated_polygon
 
 __all__ = [
     "ANGLE_UNITS",
@@ -1242,17 +1243,21 @@ class _Builder:
         return self.simple(pts, field)
 
     def simple(self, pts: tuple[Point, ...], field: str) -> tuple[Point, ...]:
-        if len(set(pts)) != len(pts):
-            raise self.fail(field, "repeats a vertex (a polygon lists each vertex once)")
-        shape = _shape(pts)
-        if not shape.is_valid:
-            reason = shapely.is_valid_reason(shape)
-            raise self.fail(field, f"is not a simple polygon ({reason})")
-        if shape.area == 0:
-            raise self.fail(field, "has zero area")
-        if not shape.exterior.is_ccw:
-            pts = pts[::-1]  # stored counter-clockwise
-        return pts
+        """The polygon checked by the package's one polygon check
+        (:func:`apo_sym.geometry.scene.validated_polygon`), stored counter-clockwise."""
+        try:
+            ccw = validated_polygon(field, pts)
+        except InvalidGeometryError as exc:
+            problem = str(exc).removeprefix(f"part {field!r}").lstrip(" :")
+            if problem.startswith("repeats vertex"):
+                problem = f"repeats a vertex (a polygon lists each vertex once): {problem}"
+            elif problem.startswith("is self-intersecting"):
+                detail = problem.removeprefix("is self-intersecting").lstrip(" :")
+                problem = f"is not a simple polygon (Self-intersection: {detail})"
+            raise self.fail(field, problem) from None
+        if ccw == pts:
+            return pts
+        return pts[::-1]  # stored counter-clockwise, as written reversed
 
     def shape(
         self, value: Mapping[str, Any], field: str
