@@ -127,11 +127,15 @@ def contact_row(p: Vec, n: Vec) -> Vec:
 
 def primitive(row: Iterable[Fraction]) -> tuple[int, ...]:
     """The primitive integer vector on the ray of ``row`` (positive multiple)."""
-    row = [Fraction(x) for x in row]
-    den = 1
-    for x in row:
-        den = den * x.denominator // math.gcd(den, x.denominator)
-    ints = [int(x * den) for x in row]
+    row = list(row)
+    if all(type(x) is int for x in row):
+        ints = row
+    else:
+        row = [Fraction(x) for x in row]
+        den = 1
+        for x in row:
+            den = den * x.denominator // math.gcd(den, x.denominator)
+        ints = [x.numerator * (den // x.denominator) for x in row]
     g = 0
     for v in ints:
         g = math.gcd(g, v)
@@ -141,25 +145,27 @@ def primitive(row: Iterable[Fraction]) -> tuple[int, ...]:
 
 
 def rank(rows: Iterable[Iterable[Any]]) -> int:
-    """Exact rank by Gaussian elimination over the rationals."""
-    m = [[Fraction(x) for x in r] for r in rows]
-    if not m:
-        return 0
-    ncol = len(m[0])
-    r = 0
-    for c in range(ncol):
-        piv = next((i for i in range(r, len(m)) if m[i][c] != 0), None)
-        if piv is None:
-            continue
-        m[r], m[piv] = m[piv], m[r]
-        for i in range(len(m)):
-            if i != r and m[i][c] != 0:
-                f = m[i][c] / m[r][c]
-                m[i] = [a - f * b for a, b in zip(m[i], m[r], strict=True)]
-        r += 1
-        if r == len(m):
-            break
-    return r
+    """Exact rank over the rationals (fraction-free elimination on integers)."""
+    m = [list(primitive(r)) for r in rows]
+    m = [r for r in m if any(r)]
+    rk = 0
+    while m:
+        piv = m.pop()
+        c = next(k for k, a in enumerate(piv) if a)
+        rk += 1
+        nxt = []
+        for r in m:
+            if r[c]:
+                r = [a * piv[c] - b * r[c] for a, b in zip(r, piv, strict=True)]
+                g = 0
+                for a in r:
+                    g = math.gcd(g, a)
+                if g == 0:
+                    continue
+                r = [a // g for a in r]
+            nxt.append(r)
+        m = nxt
+    return rk
 
 
 # --------------------------------------------------------------------------- #
@@ -213,9 +219,21 @@ def cdd_dual_type(rows: list[tuple[int, ...]], dim: int) -> tuple[int, int]:
     return rank(lines), rank(lines + rays)
 
 
+_ROWS: dict[Contact, tuple[int, ...]] = {}
+
+
+def contact_primitive_row(p: Vec, n: Vec) -> tuple[int, ...]:
+    """The primitive integer row of a contact (memoised)."""
+    key = (tuple(p), tuple(n))
+    r = _ROWS.get(key)
+    if r is None:
+        r = _ROWS[key] = primitive(contact_row(p, n))
+    return r
+
+
 def canonical_rows(contacts: list[Contact]) -> tuple[tuple[int, ...], ...]:
     """The set of rows up to positive scaling, sorted (the state depends only on it)."""
-    return tuple(sorted({primitive(contact_row(p, n)) for p, n in contacts}))
+    return tuple(sorted({contact_primitive_row(p, n) for p, n in contacts}))
 
 
 _CACHE: dict[tuple[tuple[int, ...], ...], dict[str, Any]] = {}
