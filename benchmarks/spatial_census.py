@@ -370,6 +370,7 @@ DIRS2 = [vec(*d) for d in itertools.product(range(-2, 3), repeat=3) if any(d)]
 
 
 def scene_record(obj: Polytope, features: list[dict[str, Any]]) -> dict[str, Any]:
+    """A JSON-ready scene: the object and its contact features (obstacles, spikes, edges)."""
     return {
         "object": obj.name,
         "object_vertices": [[str(x) for x in v] for v in obj.vertices],
@@ -377,18 +378,77 @@ def scene_record(obj: Polytope, features: list[dict[str, Any]]) -> dict[str, Any
     }
 
 
+def _fvec(xs: list[str]) -> Vec:
+    return tuple(Fraction(x) for x in xs)
+
+
+def feature_contacts(obj: Polytope, feat: dict[str, Any]) -> list[Contact]:
+    """The contacts one scene feature makes with the object."""
+    if feat["kind"] == "half-space obstacle":
+        return obj.support_contacts(_fvec(feat["normal"]))
+    if feat["kind"] == "face-vertex":
+        return [(_fvec(feat["point"]), _fvec(feat["facet_normal"]))]
+    if feat["kind"] == "edge-edge":
+        return [(_fvec(feat["point"]), _fvec(feat["normal"]))]
+    raise ValueError(f"unknown scene feature {feat['kind']!r}")
+
+
+def scene_contacts(scene: dict[str, Any]) -> list[Contact]:
+    """All contacts of a scene, regenerated from its features."""
+    obj = next(p for p in POLYTOPES if p.name == scene["object"])
+    out: list[Contact] = []
+    for feat in scene["features"]:
+        out += feature_contacts(obj, feat)
+    return out
+
+
+def reduce_scene(scene: dict[str, Any], rng: np.random.Generator, tries: int = 3) -> dict[str, Any]:
+    """Delete whole features (an obstacle, a spike, an edge) while the state stays the
+    same: the result is still a physical scene of the same state."""
+    target = signature(scene_contacts(scene))
+    key = (target["astar"], target["trans"])
+    best = scene
+    for _ in range(tries):
+        order = rng.permutation(len(scene["features"])).tolist()
+        cur = [scene["features"][i] for i in order]
+        changed = True
+        while changed:
+            changed = False
+            i = 0
+            while i < len(cur):
+                trial = {**scene, "features": cur[:i] + cur[i + 1 :]}
+                sig = signature(scene_contacts(trial))
+                if (sig["astar"], sig["trans"]) == key:
+                    cur = trial["features"]
+                    changed = True
+                else:
+                    i += 1
+        cand = {**scene, "features": cur}
+        if len(scene_contacts(cand)) < len(scene_contacts(best)):
+            best = cand
+    return best
+
+
 def face_vertex_contact(
-    rng: np.random.Generator, obj: Polytope, allowed: Any = None
+    rng: np.random.Generator,
+    obj: Polytope,
+    allowed: Any = None,
+    facet: int | None = None,
+    kind: int | None = None,
 ) -> tuple[Contact, dict[str, Any]] | None:
-    """An environment vertex touching an object facet at a rational point of it
-    (only facets whose normal passes ``allowed``, if given)."""
+    """An environment vertex (a spike tip) touching an object facet at a rational
+    point of it: a facet vertex, an edge midpoint, the centroid or a random convex
+    combination (only facets whose normal passes ``allowed``, if given)."""
     facets = [j for j, (n, _) in enumerate(obj.facets) if allowed is None or allowed(n)]
+    if facet is not None:
+        facets = [facet]
     if not facets:
         return None
     j = facets[int(rng.integers(len(facets)))]
     n, _ = obj.facets[j]
     verts = [v for v, on in zip(obj.vertices, obj.on, strict=True) if j in on]
-    kind = int(rng.integers(3))
+    if kind is None:
+        kind = int(rng.integers(4))
     if kind == 0:
         q = verts[int(rng.integers(len(verts)))]
         where = "facet vertex"
@@ -396,9 +456,17 @@ def face_vertex_contact(
         i, k = rng.choice(len(verts), size=2, replace=False)
         q = scale(Fraction(1, 2), add(verts[int(i)], verts[int(k)]))
         where = "midpoint of two facet vertices"
-    else:
+    elif kind == 2:
         q = scale(Fraction(1, len(verts)), tuple(sum(c) for c in zip(*verts, strict=True)))
         where = "facet centroid"
+    else:
+        w = rng.integers(0, 3, size=len(verts))
+        if not w.any():
+            w[0] = 1
+        q = vec(0, 0, 0)
+        for wi, x in zip(w.tolist(), verts, strict=True):
+            q = add(q, scale(Fraction(wi, int(w.sum())), x))
+        where = "convex combination of facet vertices"
     feat = {
         "kind": "face-vertex",
         "facet_normal": [str(x) for x in n],
@@ -406,6 +474,15 @@ def face_vertex_contact(
         "where": where,
     }
     return (q, n), feat
+
+
+def unit(k: int) -> Vec:
+    """The k-th unit vector of R³."""
+    return tuple(Fraction(int(i == k)) for i in range(3))
+
+
+# objects whose facet-centroid normals all pass through one centre
+CENTRED = ("unit cube", "box 2x1x1", "box 2x3x1", "regular tetrahedron", "octahedron")
 
 
 def edge_edge_contact(
@@ -467,8 +544,51 @@ def scene_configs(rng: np.random.Generator, count: int) -> Iterator[tuple[str, l
         fname, allowed = (
             filters[0] if rng.random() < 0.6 else filters[int(rng.integers(1, len(filters)))]
         )
-        mode = int(rng.integers(4))
-        if mode == 0:  # a named set-up, some obstacles possibly dropped
+        mode = int(rng.integers(7))
+        if mode == 6:  # a box pinched between pairs of spikes on opposite facets
+            bname = ("unit cube", "box 2x1x1", "box 2x3x1")[int(rng.integers(3))]
+            obj = next(p for p in POLYTOPES if p.name == bname)
+            ext = [max(x[k] for x in obj.vertices) for k in range(3)]
+            axes = [k for k in range(3) if allowed is None or allowed(unit(k))]
+            for _ in range(int(rng.integers(1, 5)) if axes else 0):
+                k = axes[int(rng.integers(len(axes)))]
+                q = [Fraction(int(rng.integers(0, 2 * int(ext[i]) + 1)), 2) for i in range(3)]
+                q[k] = Fraction(0)
+                q2 = list(q)
+                q2[k] = ext[k]
+                for pt, nn in ((tuple(q), unit(k)), (tuple(q2), scale(-1, unit(k)))):
+                    contacts.append((pt, nn))
+                    feats.append(
+                        {
+                            "kind": "face-vertex",
+                            "facet_normal": [str(x) for x in nn],
+                            "point": [str(x) for x in pt],
+                            "where": "pinch between opposite facets",
+                        }
+                    )
+            dirs = [
+                DIRS[int(i)]
+                for i in rng.choice(len(DIRS), size=int(rng.integers(0, 3)), replace=False)
+            ]
+        elif mode == 4:  # spikes at facet centroids: concurrent normal lines
+            cname = CENTRED[int(rng.integers(len(CENTRED)))]
+            obj = next(p for p in POLYTOPES if p.name == cname)
+            for _ in range(int(rng.integers(1, 9))):
+                got = face_vertex_contact(rng, obj, allowed, kind=2)
+                if got is not None:
+                    contacts.append(got[0])
+                    feats.append(got[1])
+            dirs = [
+                DIRS[int(i)]
+                for i in rng.choice(len(DIRS), size=int(rng.integers(0, 3)), replace=False)
+            ]
+        elif mode == 5:  # a vertex in a polyhedral pit: supporting planes at one vertex
+            vi = int(rng.integers(len(obj.vertices)))
+            at = obj.vertices[vi]
+            sup = [d for d in DIRS2 if all(dot(d, sub(x, at)) >= 0 for x in obj.vertices)]
+            k = min(len(sup), int(rng.integers(1, 7)))
+            dirs = [sup[int(i)] for i in rng.choice(len(sup), size=k, replace=False)]
+        elif mode == 0:  # a named set-up, some obstacles possibly dropped
             name = list(SETUPS)[int(rng.integers(len(SETUPS)))]
             dirs = [E[d] for d in SETUPS[name]]
             dirs = [d for d in dirs if rng.random() < 0.8] or dirs[:1]
@@ -491,9 +611,12 @@ def scene_configs(rng: np.random.Generator, count: int) -> Iterator[tuple[str, l
             if got is not None:
                 contacts.append(got[0])
                 feats.append(got[1])
+        rec = scene_record(obj, feats)
         if allowed is not None:
-            feats.append({"kind": "generator note", "normal_filter": fname})
-        yield "scene", contacts, scene_record(obj, feats)
+            rec["normal_filter"] = fname
+        if scene_contacts(rec) != contacts:
+            raise AssertionError("scene features do not reproduce the scene's contacts")
+        yield "scene", contacts, rec
 
 
 # --------------------------------------------------------------------------- #
@@ -654,7 +777,8 @@ def contact_json(contacts: list[Contact]) -> dict[str, Any]:
 
 MODES = {
     # configurations per family, exhaustive subset bound, random subsets per pool,
-    # smallest configurations kept per state (each then reduced)
+    # smallest configurations kept per state (each then reduced, with this many
+    # random deletion orders)
     "quick": dict(
         random=400,
         coincident=900,
@@ -664,6 +788,7 @@ MODES = {
         exh_size=2,
         exh_random=40,
         keep=1,
+        tries=1,
     ),
     "default": dict(
         random=20000,
@@ -674,6 +799,7 @@ MODES = {
         exh_size=4,
         exh_random=3000,
         keep=6,
+        tries=3,
     ),
 }
 
@@ -788,8 +914,7 @@ def run(
                     "families": Counter(),
                     "min_by_family": {},
                     "keep": [],
-                    "scene_best": None,
-                    "scene_key": None,
+                    "scene_keep": [],
                 }
             rec["count"] += 1
             rec["families"][family] += 1
@@ -803,8 +928,11 @@ def run(
                     keep.append((wk, (family, contacts, scene)))
                     keep.sort(key=lambda t: t[0])
                     del keep[sz["keep"] :]
-            if wk[1] == 0 and (rec["scene_key"] is None or wk < rec["scene_key"]):
-                rec["scene_key"], rec["scene_best"] = wk, (family, contacts, scene)
+            skeep = rec["scene_keep"]
+            if wk[1] == 0 and (len(skeep) < sz["keep"] or wk < skeep[-1][0]):
+                skeep.append((wk, (family, contacts, scene)))
+                skeep.sort(key=lambda t: t[0])
+                del skeep[sz["keep"] :]
             now = time.monotonic()
             if progress and now - last > 10:
                 last = now
@@ -824,9 +952,24 @@ def run(
         smallest_seen = rec["keep"][0][1]
         best = smallest_seen
         for _, (family, contacts, _scene) in rec["keep"]:
-            red = reduce_witness(contacts, rng)
+            red = reduce_witness(contacts, rng, sz["tries"])
             if len(red) < len(best[1]):  # a strictly smaller witness (no longer a full scene)
                 best = (family + " (reduced)", red, None)
+        scene_best = None
+        for _, (family, _contacts, scene) in rec["scene_keep"]:
+            red = reduce_scene(scene, rng, sz["tries"])
+            red_contacts = scene_contacts(red)
+            if scene_best is None or len(red_contacts) < len(scene_best[1]):
+                label = family if red is scene else family + " (features reduced)"
+                scene_best = (label, red_contacts, red)
+        if scene_best is not None:
+            # a physical scene as small as any witness is preferred; its contacts,
+            # reduced further, are one more candidate for the smallest witness
+            if len(scene_best[1]) <= len(best[1]):
+                best = scene_best
+            red = reduce_witness(scene_best[1], rng, sz["tries"])
+            if len(red) < len(best[1]):
+                best = (scene_best[0] + ", contacts reduced", red, None)
         entry: dict[str, Any] = {
             "astar_type": list(key[0]),
             "astar_face_dims": face_dims(key[0]),
@@ -842,7 +985,8 @@ def run(
             "families": dict(sorted(rec["families"].items())),
             "min_contacts_by_family": dict(sorted(rec["min_by_family"].items())),
         }
-        for label, w in (("witness", best), ("scene_witness", rec["scene_best"])):
+        entry["min_contacts_scene"] = None if scene_best is None else len(scene_best[1])
+        for label, w in (("witness", best), ("scene_witness", scene_best)):
             if w is None:
                 entry[label] = None
                 continue

@@ -238,3 +238,33 @@ def test_tiny_run_is_consistent():
         assert e["astar_face_dims"] == list(range(key[0][0], key[0][1] + 1))
         assert (e["R"], e["L"], e["P"], e["Lambda"]) in cand
     assert out["configurations"] == sum(out["configurations_by_family"].values())
+
+
+def test_scene_witnesses_are_physical_scenes():
+    # a scene witness's contacts are regenerated from its features (supporting
+    # half-space obstacles touch exactly the vertices of the support set), and
+    # deleting a feature from a reduced scene changes nothing it should not
+    sizes = dict(
+        random=0, coincident=0, scene=60, planar=0, translational=0, exh_size=-1, exh_random=0
+    )
+    out = census.run("quick", seed=5, cdd_fraction=0.0, progress=False, sizes=sizes)
+    scenes = [e for e in out["states"] if e["scene_witness"] is not None]
+    assert len(scenes) >= 10
+    for e in scenes:
+        w = e["scene_witness"]
+        regenerated = census.scene_contacts(w["scene"])
+        assert [([str(x) for x in p], [str(x) for x in n]) for p, n in regenerated] == [
+            (c["p"], c["n"]) for c in w["contacts"]
+        ]
+        key = (tuple(e["astar_type"]), tuple(e["translation_type"]))
+        assert census.cdd_state(regenerated) == key
+        assert e["min_contacts"] <= e["min_contacts_scene"] == len(regenerated)
+        obj = next(p for p in census.POLYTOPES if p.name == w["scene"]["object"])
+        for feat in w["scene"]["features"]:
+            if feat["kind"] == "half-space obstacle":
+                n = census.vec(*map(Fraction, feat["normal"]))
+                touching = census.feature_contacts(obj, feat)
+                lo = min(census.dot(n, x) for x in obj.vertices)
+                assert {p for p, _ in touching} == {
+                    x for x in obj.vertices if census.dot(n, x) == lo
+                }
