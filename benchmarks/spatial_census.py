@@ -50,6 +50,13 @@ Families (each configuration carries its family name):
     Every subset, up to a size bound, of small pools of contacts, and random
     larger subsets of the same pools.
 
+Every witness kept for a state is shrunk afterwards by deleting contacts (or,
+for a scene, whole features, so it stays a physical scene) while the state is
+unchanged.  Each state also gets the elementary lower bound on its number of
+contacts, ``R`` if ``L = 0`` and ``R + 1`` otherwise, and the candidate
+signatures allowed by a few elementary necessary conditions
+(``elementary_candidates``) are compared with those seen.
+
 This is an empirical lower bound on the number of realisable spatial states; it
 proves nothing about states it does not find.
 
@@ -981,6 +988,10 @@ def run(
             "Lambda": rec["sig"]["RLPL"][3],
             "count": rec["count"],
             "min_contacts": len(best[1]),
+            # a cone of rank R needs >= R generators, and >= R + 1 if it has
+            # lineality L > 0 (R independent generators span a pointed cone)
+            "contacts_lower_bound_elementary": rec["sig"]["RLPL"][0]
+            + (1 if rec["sig"]["RLPL"][1] else 0),
             "min_contacts_sampled": len(smallest_seen[1]),
             "families": dict(sorted(rec["families"].items())),
             "min_contacts_by_family": dict(sorted(rec["min_by_family"].items())),
@@ -1018,6 +1029,9 @@ def run(
         "cdd_disagreement_count": len(cdd_disagree),
         "cdd_disagreements": cdd_disagree[:20],
         "num_states": len(out_states),
+        "states_meeting_elementary_contact_bound": sum(
+            e["min_contacts"] == e["contacts_lower_bound_elementary"] for e in out_states
+        ),
         "elementary_candidates": {
             "note": (
                 "signatures passing informal necessary conditions "
@@ -1033,6 +1047,21 @@ def run(
     }
 
 
+def dumps(obj: Any, indent: int = 0) -> str:
+    """JSON with one line per vector (lists of scalars stay on one line)."""
+    pad, inner = " " * indent, " " * (indent + 1)
+    if isinstance(obj, dict):
+        if not obj:
+            return "{}"
+        items = [f"{inner}{json.dumps(str(k))}: {dumps(v, indent + 1)}" for k, v in obj.items()]
+        return "{\n" + ",\n".join(items) + "\n" + pad + "}"
+    if isinstance(obj, (list, tuple)):
+        if all(not isinstance(x, (dict, list, tuple)) for x in obj):
+            return json.dumps(list(obj))
+        return "[\n" + ",\n".join(inner + dumps(x, indent + 1) for x in obj) + "\n" + pad + "]"
+    return json.dumps(obj)
+
+
 def write_atomic(path: str, text: str) -> None:
     d = os.path.dirname(os.path.abspath(path))
     os.makedirs(d, exist_ok=True)
@@ -1040,6 +1069,7 @@ def write_atomic(path: str, text: str) -> None:
     try:
         with os.fdopen(fd, "w") as fh:
             fh.write(text)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
         os.unlink(tmp)
@@ -1059,7 +1089,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", help="write the JSON here (atomically) instead of stdout")
     args = ap.parse_args(argv)
     result = run("quick" if args.quick else "default", args.seed, args.cdd_fraction)
-    text = json.dumps(result, indent=1, sort_keys=False) + "\n"
+    text = dumps(result) + "\n"
     if args.out:
         write_atomic(args.out, text)
     else:

@@ -237,6 +237,8 @@ def test_tiny_run_is_consistent():
         assert census.cdd_state(contacts) == key
         assert e["astar_face_dims"] == list(range(key[0][0], key[0][1] + 1))
         assert (e["R"], e["L"], e["P"], e["Lambda"]) in cand
+        # no witness may beat the elementary bound: R contacts, R + 1 if L > 0
+        assert e["min_contacts"] >= e["contacts_lower_bound_elementary"] == e["R"] + (e["L"] > 0)
     assert out["configurations"] == sum(out["configurations_by_family"].values())
 
 
@@ -268,3 +270,12 @@ def test_scene_witnesses_are_physical_scenes():
                 assert {p for p, _ in touching} == {
                     x for x in obj.vertices if census.dot(n, x) == lo
                 }
+
+
+def test_json_output_round_trips(tmp_path):
+    data = {"a": [1, "1/2"], "b": [{"p": ["0", "1", "2"]}], "c": [], "d": {}, "e": None}
+    text = census.dumps(data)
+    assert census.json.loads(text) == data
+    out = tmp_path / "sub" / "x.json"
+    census.write_atomic(str(out), text)
+    assert out.read_text() == text
