@@ -279,3 +279,37 @@ def test_json_output_round_trips(tmp_path):
     out = tmp_path / "sub" / "x.json"
     census.write_atomic(str(out), text)
     assert out.read_text() == text
+
+
+def test_state_invariant_under_rigid_motion_and_scaling():
+    # A rigid motion maps rows by an invertible linear map of R⁶ (and normals by
+    # the rotation), so cone types are unchanged; so is scaling a normal by a
+    # positive factor.  Signed permutations with det +1 and integer shifts keep
+    # everything exact.
+    rng = np.random.default_rng(11)
+    for _ in range(150):
+        m = int(rng.integers(0, 8))
+        contacts = [
+            (census.rint_vec(rng, -1, 1), census.rint_vec(rng, -1, 1, True)) for _ in range(m)
+        ]
+        while True:
+            perm = rng.permutation(3)
+            signs = rng.choice([-1, 1], size=3)
+            rot = np.zeros((3, 3), dtype=int)
+            rot[np.arange(3), perm] = signs
+            if round(np.linalg.det(rot)) == 1:
+                break
+        shift = census.vec(*rng.integers(-3, 4, size=3).tolist())
+
+        def apply(x, rot=rot):
+            return tuple(
+                sum((int(rot[i, j]) * x[j] for j in range(3)), Fraction(0)) for i in range(3)
+            )
+
+        moved = [
+            (census.add(apply(p), shift), census.scale(int(rng.integers(1, 4)), apply(n)))
+            for p, n in contacts
+        ]
+        expected = census.cdd_state(contacts)
+        sig = census.signature(moved)
+        assert (sig["astar"], sig["trans"]) == expected
