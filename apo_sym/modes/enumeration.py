@@ -1,0 +1,669 @@
+"""Exact enumeration of contact modes: faces of ``A*`` and their sliding/sticking cells.
+
+Conventions (:doc:`/modes`).  ``n`` contacts with rows ``N`` (``N x ≤ 0`` feasible
+with ``feasible="le"``, ``N x ≥ 0`` with ``"ge"``) and optional tangent rows ``T``
+(``k`` per contact, rows ``i·k … i·k+k−1`` of contact ``i``).  A **mode** is a sign
+pattern realised by some twist ``x``: each contact is kept (``N_i x = 0``, ``'0'``)
+or separating (``'-'``, in the modus convention), and each tangent row of a kept
+contact has a sign ``+``, ``-`` or ``0`` (``T_ij x``).
+
+Algorithm (all exact, integer arithmetic, no LP):
+
+1. **Decomposition.**  The rows (normals and tangents) are split into the
+   connected components of their linear matroid, merged so that a contact's rows
+   stay together.  Components whose spans meet only in 0 are independent: the
+   modes are the product of the components' modes.  Each component is solved in
+   coordinates ``y = B x`` of its own row basis ``B`` (full rank, smaller).
+2. **cs modes** are the non-empty faces of the cone ``{y : N y ≥ 0}`` (``A*``):
+   one exact double description (:func:`apo_sym.core.cone.polyhedral_cone`,
+   cddlib), the incidences of rows and extreme rays as bit masks, and the face
+   lattice by closure (a face is the set of rays tight on a set of rows; joins by
+   intersecting masks).  The witness of a face is the sum of its rays and lines.
+3. **ss modes** of a cs face ``F``: its generators are refined by the tangent rows of
+   its kept contacts one at a time.  A cell is a relatively open cone kept as the
+   extreme rays and lines of its closure, each ray with the bit mask of the rows
+   it makes tight.  A row positive (negative) on some generator and negative
+   (positive) on another splits the cell into three; the new rays are the
+   combinations of adjacent ray pairs (double-description step, adjacency by the
+   combinatorial test on the masks).  The witness of a cell is the sum of its rays
+   and lines (a point of its relative interior).
+4. Every witness is checked exactly against every row before it is returned.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+from functools import cached_property
+from typing import Any, Literal, overload
+
+from apo_sym.core.cone import polyhedral_cone
+from apo_sym.errors import InvalidInputError, VerificationError
+from apo_sym.modes.linalg import (
+    component_basis,
+    int_rank,
+    integer_row,
+    primitive_int,
+    right_inverse,
+)
+from apo_sym.modes.matrix import SNAP_TOLERANCE, SnappedEntry, as_exact_matrix
+
+__all__ = ["Mode", "ModeSet", "enumerate_modes", "mode_signs"]
+
+IntVec = tuple[int, ...]
+_SIGN_CHAR = {1: "+", -1: "-", 0: "0"}
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One contact mode.
+
+    Attributes
+    ----------
+    contacts
+        One character per contact: ``'0'`` kept, ``'-'`` separating (modus convention).
+    tangents
+        Per contact, the signs (``1``, ``-1``, ``0``) of its tangent rows at the
+        witness; ``()`` for a separating contact or when there are no tangents.
+    witness
+        A twist realising the mode: a primitive integer vector, checked exactly.
+    dim
+        Dimension of the mode's cell (a relatively open polyhedral cone).
+    state
+        For planar cs modes made by :func:`apo_sym.modes.contact_modes`: the contact
+        state (of the 18) of the kept contacts; otherwise ``None``.
+    """
+
+    contacts: str
+    tangents: tuple[tuple[int, ...], ...]
+    witness: IntVec
+    dim: int
+    state: str | None = None
+
+    @property
+    def kept(self) -> tuple[int, ...]:
+        """Indices of the kept contacts."""
+        return tuple(i for i, c in enumerate(self.contacts) if c == "0")
+
+    @property
+    def separating(self) -> tuple[int, ...]:
+        """Indices of the separating contacts."""
+        return tuple(i for i, c in enumerate(self.contacts) if c == "-")
+
+    @property
+    def key(self) -> tuple[str, tuple[tuple[int, ...], ...]]:
+        """``(contacts, tangents)``: what identifies the mode."""
+        return (self.contacts, self.tangents)
+
+    @property
+    def string(self) -> str:
+        """The modus string: the cs string, then ``+``/``-``/``0`` for the kept contacts' tangents.
+
+        >>> Mode("0-", ((1, 0), ()), (1, 0, 0), 2).string
+        '0-+0'
+        """
+        return self.contacts + "".join(_SIGN_CHAR[s] for t in self.tangents for s in t)
+
+    def __str__(self) -> str:
+        return self.string
+
+
+@dataclass(frozen=True)
+class ModeSet(Sequence[Mode]):
+    """The modes of a contact configuration, with the exact rows they were computed from.
+
+    Attributes
+    ----------
+    modes
+        The modes, cs faces in order of increasing dimension and, within a face,
+        its cells in the order found.
+    rows, tangent_rows
+        The contact rows and tangent rows as exact Fractions, in the ``feasible``
+        convention of the input.
+    feasible
+        ``"le"`` (``N x ≤ 0`` feasible) or ``"ge"``.
+    k
+        Tangent rows per contact (0: cs modes only).
+    rule
+        How the input was made exact (``"exact input"`` or the float rule).
+    snapped
+        The float entries the rule moved.
+    """
+
+    modes: tuple[Mode, ...]
+    rows: tuple[tuple[Fraction, ...], ...]
+    tangent_rows: tuple[tuple[Fraction, ...], ...]
+    feasible: str
+    k: int
+    rule: str
+    snapped: tuple[SnappedEntry, ...] = ()
+    planar: bool = field(default=False, compare=False)
+
+    @overload
+    def __getitem__(self, index: int) -> Mode: ...
+    @overload
+    def __getitem__(self, index: slice) -> tuple[Mode, ...]: ...
+    def __getitem__(self, index):
+        return self.modes[index]
+
+    def __len__(self) -> int:
+        return len(self.modes)
+
+    def __iter__(self) -> Iterator[Mode]:
+        return iter(self.modes)
+
+    @property
+    def n_contacts(self) -> int:
+        """Number of contacts."""
+        return len(self.rows)
+
+    @property
+    def twist_dim(self) -> int:
+        """Dimension ``d`` of twist space."""
+        return len(self.rows[0]) if self.rows else len(self.modes[0].witness)
+
+    def strings(self) -> list[str]:
+        """The modus strings of the modes (:attr:`Mode.string`)."""
+        return [m.string for m in self.modes]
+
+    def letters(self) -> list[str]:
+        """Planar frictional modes as MATLAB-convention letters, one per contact.
+
+        ``s`` separating, ``f`` fixed (sticking), ``r`` sliding along ``+t``, ``l``
+        along ``−t`` (``t = (ny, −nx)``).  Needs exactly one tangent row per contact.
+
+        >>> from apo_sym.modes import contact_modes
+        >>> sorted(contact_modes([((0, 0), (0, 1)), ((1, 0), (0, 1))], friction=True).letters())
+        ['ff', 'fs', 'll', 'ls', 'rr', 'rs', 'sf', 'sl', 'sr', 'ss']
+        """
+        if self.k != 1:
+            raise InvalidInputError(
+                f"letters need one tangent row per contact (planar friction), got k={self.k}"
+            )
+        return [_letters(m) for m in self.modes]
+
+    def find(self, key: str) -> Mode:
+        """The mode with modus string *key*.
+
+        Raises
+        ------
+        InvalidInputError
+            When no mode has that string.
+        """
+        for m in self.modes:
+            if m.string == key:
+                return m
+        raise InvalidInputError(f"no mode {key!r} in this set")
+
+    @cached_property
+    def graph(self) -> Any:
+        """The face lattice of the modes as a :class:`networkx.DiGraph`.
+
+        Nodes are mode indices (attributes ``mode``, ``string``, ``dim``); an edge
+        ``a → b`` says that mode ``a``'s cell is a facet of mode ``b``'s closure
+        (``a`` lies in the closure of ``b`` and has one dimension less): the
+        transitions between modes by making or breaking one contact or starting or
+        stopping one slip.  Cost: quadratic in the number of modes.
+        """
+        import networkx as nx
+
+        g = nx.DiGraph()
+        for i, m in enumerate(self.modes):
+            g.add_node(i, mode=m, string=m.string, dim=m.dim)
+        coded = [_code(m, self.k) for m in self.modes]
+        by_dim: dict[int, list[int]] = {}
+        for i, m in enumerate(self.modes):
+            by_dim.setdefault(m.dim, []).append(i)
+        for dim, upper in by_dim.items():
+            for b in upper:
+                for a in by_dim.get(dim - 1, ()):
+                    if _below(coded[a], coded[b]):
+                        g.add_edge(a, b)
+        return g
+
+    def adjacency(self) -> Any:
+        """The mode adjacency graph: :attr:`graph` as an undirected :class:`networkx.Graph`."""
+        return self.graph.to_undirected()
+
+
+def _letters(m: Mode) -> str:
+    out = []
+    for c, t in zip(m.contacts, m.tangents, strict=True):
+        if c == "-":
+            out.append("s")
+        else:
+            out.append({0: "f", 1: "r", -1: "l"}[t[0]])
+    return "".join(out)
+
+
+def _code(m: Mode, k: int) -> tuple[int, int, int, int]:
+    """Bit masks (kept, tangent-defined, tangent-positive, tangent-negative) of a mode."""
+    kept = defined = pos = neg = 0
+    for i, (c, t) in enumerate(zip(m.contacts, m.tangents, strict=True)):
+        if c == "0":
+            kept |= 1 << i
+            for j, s in enumerate(t):
+                bit = 1 << (i * k + j)
+                defined |= bit
+                if s > 0:
+                    pos |= bit
+                elif s < 0:
+                    neg |= bit
+    return kept, defined, pos, neg
+
+
+def _below(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> bool:
+    """Is mode a in the closure of mode b?
+
+    Contacts kept by b are kept by a, and where b defines a tangent sign, a's sign is
+    0 or b's.
+    """
+    if b[0] & ~a[0]:
+        return False
+    return not (a[2] & b[1] & ~b[2]) and not (a[3] & b[1] & ~b[3])
+
+
+@dataclass
+class _Problem:
+    """A component: rows in its own coordinates (integers), contacts it owns."""
+
+    contacts: list[int]  # global contact indices, in order
+    normals: list[IntVec]  # one per contact
+    tangents: list[list[IntVec]]  # k per contact
+    dim: int
+
+
+def enumerate_modes(
+    N: Any,
+    T: Any = None,
+    *,
+    feasible: Literal["le", "ge"] = "le",
+    include_zero: bool = True,
+    include_separating: bool = True,
+    snap: float | None = SNAP_TOLERANCE,
+) -> ModeSet:
+    """Enumerate the contact modes of contact rows *N* (and tangent rows *T*) exactly.
+
+    Parameters
+    ----------
+    N
+        ``(n, d)`` array-like of contact rows; ``d`` is any twist dimension (3 planar,
+        6 spatial, ``6 b`` for ``b`` stacked bodies).
+    T
+        ``(n·k, d)`` tangent rows, rows ``i·k … i·k+k−1`` of contact ``i``; ``None`` for
+        cs modes only.
+    feasible
+        ``"le"``: ``N x ≤ 0`` is feasible (modus, contact_modes); ``"ge"``: ``N x ≥ 0``
+        (this project's contact rows).
+    include_zero
+        List the mode of the zero twist (every contact kept and, with tangents, every
+        tangent sign 0).
+    include_separating
+        List the all-separating mode when it is feasible.
+    snap
+        Rule for float entries: the relative tolerance of the simplest-rational rule
+        (default :data:`~apo_sym.modes.matrix.SNAP_TOLERANCE`), or ``None`` for the
+        floats' exact binary values.  Exact entries are never changed.
+
+    Returns
+    -------
+    ModeSet
+
+    Raises
+    ------
+    InvalidInputError
+        For malformed matrices (shapes, non-numbers, NaN/inf) or a bad option.
+    VerificationError
+        If a witness failed its exact re-check (a bug; never expected).
+
+    Examples
+    --------
+    A planar body on two table vertices, ``N x ≤ 0`` rows (``−(nx, ny, px ny − py nx)``):
+
+    >>> ms = enumerate_modes([[0, -1, 0], [0, -1, -1]])
+    >>> [(m.contacts, m.dim) for m in ms]
+    [('00', 1), ('0-', 2), ('-0', 2), ('--', 3)]
+    >>> ms[1].witness
+    (0, 0, 1)
+
+    With the tangent rows ``(1, 0, 0)`` of both contacts, the ten frictional modes:
+
+    >>> len(enumerate_modes([[0, -1, 0], [0, -1, -1]], [[1, 0, 0], [1, 0, 0]]))
+    10
+    """
+    if feasible not in ("le", "ge"):
+        raise InvalidInputError(f'feasible must be "le" or "ge", got {feasible!r}')
+    nm = as_exact_matrix(N, "N", snap=snap)
+    n = len(nm.rows)
+    if n == 0:
+        raise InvalidInputError("N must have at least one contact row")
+    d = len(nm.rows[0])
+    if d == 0:
+        raise InvalidInputError("N rows must have at least one entry")
+    tm = None
+    k = 0
+    if T is not None:
+        tm = as_exact_matrix(T, "T", width=d, snap=snap)
+        if len(tm.rows) % n:
+            raise InvalidInputError(
+                f"T must have a multiple of n = {n} rows (k per contact), got {len(tm.rows)}"
+            )
+        k = len(tm.rows) // n
+        if k == 0:
+            tm = None
+    rule = nm.rule if tm is None or tm.rule == nm.rule else _join_rule(nm.rule, tm.rule)
+    snapped = nm.snapped + (tm.snapped if tm else ())
+    tangents = tm.rows if tm else ()
+    sign = -1 if feasible == "le" else 1
+    ge_rows = [integer_row(tuple(sign * v for v in r)) for r in nm.rows]
+    t_rows = [integer_row(r) for r in tangents]
+    modes = _enumerate(ge_rows, t_rows, n, k, d)
+    if not include_zero:
+        modes = [m for m in modes if not _is_zero_mode(m)]
+    if not include_separating:
+        modes = [m for m in modes if "0" in m.contacts]
+    return ModeSet(tuple(modes), nm.rows, tangents, feasible, k, rule, snapped)
+
+
+def _join_rule(a: str, b: str) -> str:
+    return b if a == "exact input" else a
+
+
+def _is_zero_mode(m: Mode) -> bool:
+    return "-" not in m.contacts and not any(s for t in m.tangents for s in t)
+
+
+def mode_signs(
+    rows: Sequence[Sequence[int]], tangents: Sequence[Sequence[int]], k: int, x: Sequence[int]
+) -> tuple[str, tuple[tuple[int, ...], ...]]:
+    """The mode (cs string, tangent signs) of twist *x* for ``rows x ≥ 0`` rows.
+
+    Raises
+    ------
+    InvalidInputError
+        When *x* is infeasible (some ``rows · x < 0``).
+
+    >>> mode_signs([(0, 1, 0), (0, 1, 1)], [(1, 0, 0), (1, 0, 0)], 1, (1, 0, 0))
+    ('00', ((1,), (1,)))
+    """
+    cs = []
+    tan = []
+    for i, r in enumerate(rows):
+        v = sum(a * b for a, b in zip(r, x, strict=True))
+        if v < 0:
+            raise InvalidInputError(f"twist {tuple(x)} violates contact {i}")
+        cs.append("0" if v == 0 else "-")
+        if v == 0:
+            tan.append(
+                tuple(
+                    _sgn(sum(a * b for a, b in zip(tangents[i * k + j], x, strict=True)))
+                    for j in range(k)
+                )
+            )
+        else:
+            tan.append(())
+    return "".join(cs), tuple(tan)
+
+
+def _sgn(v: int) -> int:
+    return (v > 0) - (v < 0)
+
+
+# --- the algorithm ----------------------------------------------------------------------
+
+
+def _enumerate(rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int) -> list[Mode]:
+    problems, lift, lift_den = _decompose(rows, tangents, n, k, d)
+    per_problem = [_solve(p, k) for p in problems]
+    # Product of the components' modes; each part is (cs chars, tangent signs, y, dim).
+    out: list[Mode] = []
+    order = [c for p in problems for c in p.contacts]
+    position = {c: i for i, c in enumerate(order)}
+    offsets = []
+    acc = 0
+    for p in problems:
+        offsets.append(acc)
+        acc += p.dim
+    combos: list[list[tuple[str, tuple[tuple[int, ...], ...], IntVec, int]]] = [[]]
+    for part in per_problem:
+        combos = [c + [m] for c in combos for m in part]
+    for combo in combos:
+        cs_chars = "".join(m[0] for m in combo)
+        tan = tuple(t for m in combo for t in m[1])
+        y = tuple(v for m in combo for v in m[2])
+        dim = sum(m[3] for m in combo)
+        x = primitive_int(tuple(sum(a * b for a, b in zip(row, y, strict=True)) for row in lift))
+        contacts = "".join(cs_chars[position[c]] for c in range(n))
+        tangents_ordered = tuple(tan[position[c]] for c in range(n))
+        out.append(Mode(contacts, tangents_ordered, x, dim + (d - acc)))
+    out.sort(key=lambda m: (m.dim, m.contacts.count("-")))
+    _check(out, rows, tangents, k)
+    return out
+
+
+def _check(modes: list[Mode], rows: list[IntVec], tangents: list[IntVec], k: int) -> None:
+    seen = set()
+    for m in modes:
+        got = mode_signs(rows, tangents, k, m.witness)
+        if got != m.key:
+            raise VerificationError(
+                f"witness {m.witness} of mode {m.string} realises {got}, not the mode"
+            )
+        if m.key in seen:
+            raise VerificationError(f"mode {m.string} enumerated twice")
+        seen.add(m.key)
+
+
+def _decompose(
+    rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int
+) -> tuple[list[_Problem], list[IntVec], int]:
+    """Components of the row matroid (merged per contact), each in its own coordinates."""
+    all_rows = list(rows) + list(tangents)
+    owner = list(range(n)) + [i // k for i in range(len(tangents))] if k else list(range(n))
+    basis, expr = component_basis(all_rows)
+    parent = list(range(n))
+
+    def find(a: int) -> int:
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    for i, e in expr.items():
+        for j in e:
+            ra, rb = find(owner[i]), find(owner[j])
+            if ra != rb:
+                parent[ra] = rb
+    groups: dict[int, list[int]] = {}
+    for c in range(n):
+        groups.setdefault(find(c), []).append(c)
+    problems = []
+    lift_rows: list[IntVec] = []
+    basis_set = set(basis)
+    for contacts in groups.values():
+        mine = set(contacts)
+        gbasis = [b for b in basis if owner[b] in mine]
+        index = {b: j for j, b in enumerate(gbasis)}
+
+        def coords(i: int, index=index) -> IntVec:
+            vec = [Fraction(0)] * len(index)
+            for j, c in expr[i].items():
+                vec[index[j]] = c
+            return integer_row(tuple(vec)) if vec else ()
+
+        normals = [coords(c) for c in contacts]
+        tans = [[coords(n + c * k + j) for j in range(k)] for c in contacts]
+        problems.append(_Problem(contacts, normals, tans, len(gbasis)))
+        lift_rows.extend(all_rows[b] for b in gbasis)
+    assert len(lift_rows) == len(basis_set)
+    # x = M y / den solves (stacked bases) x = y; positive scaling keeps every sign.
+    if not lift_rows:
+        return problems, [() for _ in range(d)], 1
+    inv, den = right_inverse(lift_rows)
+    return problems, [tuple(r) for r in inv], den
+
+
+def _solve(p: _Problem, k: int) -> list[tuple[str, tuple[tuple[int, ...], ...], IntVec, int]]:
+    """Modes of one component: (cs chars, tangent signs per contact, witness y, dim)."""
+    m = len(p.contacts)
+    if p.dim == 0:
+        return [("0" * m, tuple((0,) * k for _ in range(m)), (), 0)]
+    cone = polyhedral_cone(p.normals, ambient_dim=p.dim)
+    lines = [tuple(int(v) for v in g) for g in cone.lines]
+    rays = [tuple(int(v) for v in g) for g in cone.rays]
+    full = (1 << m) - 1
+    zmask = [sum(1 << i for i, r in enumerate(p.normals) if _dot(r, g) == 0) for g in rays]
+    faces = _faces(zmask, len(rays), full)
+    out = []
+    for emask, rmask in faces:
+        face_rays = [rays[j] for j in range(len(rays)) if rmask >> j & 1]
+        dim = len(lines) + int_rank(face_rays)
+        cs = "".join("0" if emask >> i & 1 else "-" for i in range(m))
+        if k == 0:
+            out.append((cs, tuple(() for _ in range(m)), _sum(face_rays + lines, p.dim), dim))
+            continue
+        masks = [zmask[j] for j in range(len(rays)) if rmask >> j & 1]
+        kept = [i for i in range(m) if emask >> i & 1]
+        for signs, y, cdim in _refine(p, k, kept, lines, face_rays, masks, dim):
+            tan = tuple(signs[i] if i in signs else () for i in range(m))
+            out.append((cs, tan, y, cdim))
+    return out
+
+
+def _dot(a: Sequence[int], b: Sequence[int]) -> int:
+    return sum(x * y for x, y in zip(a, b, strict=True))
+
+
+def _sum(vectors: list[IntVec], dim: int) -> IntVec:
+    if not vectors:
+        return (0,) * dim
+    return primitive_int(tuple(sum(c) for c in zip(*vectors, strict=True)))
+
+
+def _faces(zmask: list[int], nrays: int, full: int) -> list[tuple[int, int]]:
+    """All faces as (equality mask over rows, ray mask), by closure from the lineality face."""
+    bottom = (full, 0)
+    seen = {0: full}
+    order = [bottom]
+    frontier = [bottom]
+    while frontier:
+        nxt = []
+        for emask, rmask in frontier:
+            for j in range(nrays):
+                if rmask >> j & 1:
+                    continue
+                e2 = emask & zmask[j]
+                r2 = 0
+                for h in range(nrays):
+                    if zmask[h] & e2 == e2:
+                        r2 |= 1 << h
+                if r2 not in seen:
+                    seen[r2] = e2
+                    order.append((e2, r2))
+                    nxt.append((e2, r2))
+        frontier = nxt
+    return order
+
+
+def _refine(
+    p: _Problem,
+    k: int,
+    kept: list[int],
+    lines: list[IntVec],
+    rays: list[IntVec],
+    masks: list[int],
+    dim: int,
+) -> list[tuple[dict[int, tuple[int, ...]], IntVec, int]]:
+    """Cells of a cs face cut by the kept contacts' tangent rows (see the module docstring)."""
+    m = len(p.contacts)
+    # cell: (signs per kept contact so far, lines, rays, masks, dim)
+    cells: list[tuple[tuple[int, ...], list[IntVec], list[IntVec], list[int], int]] = [
+        ((), lines, rays, masks, dim)
+    ]
+    bit = m  # tangent row bits follow the normal-row bits
+    for c in kept:
+        for j in range(k):
+            t = p.tangents[c][j]
+            b = 1 << bit
+            bit += 1
+            nxt = []
+            for cell in cells:
+                nxt.extend(_split(cell, t, b))
+            cells = nxt
+    out = []
+    for signs, lines_, rays_, _masks, cdim in cells:
+        per = {}
+        for a, c in enumerate(kept):
+            per[c] = signs[a * k : (a + 1) * k]
+        out.append((per, _sum(rays_ + lines_, p.dim), cdim))
+    return out
+
+
+def _split(cell, t: IntVec, b: int):
+    signs, lines, rays, masks, dim = cell
+    lv = [_dot(t, g) for g in lines]
+    if any(lv):
+        piv = next(i for i, v in enumerate(lv) if v)
+        l0, a0 = lines[piv], lv[piv]
+        if a0 < 0:
+            l0, a0 = tuple(-x for x in l0), -a0
+        # Project along l0 onto t = 0 (positive multiples: every old sign is kept).
+        new_lines = [
+            primitive_int(tuple(a0 * x - v * y for x, y in zip(g, l0, strict=True)))
+            for i, (g, v) in enumerate(zip(lines, lv, strict=True))
+            if i != piv
+        ]
+        proj = []
+        for g in rays:
+            v = _dot(t, g)
+            proj.append(
+                primitive_int(tuple(a0 * x - v * y for x, y in zip(g, l0, strict=True))) if v else g
+            )
+        # The line becomes a ray tight on every earlier constraint (all rows vanish on
+        # lines), not on t.
+        l0_mask = b - 1
+        zero_masks = [mk | b for mk in masks]
+        neg_l0 = tuple(-x for x in l0)
+        return [
+            (signs + (1,), new_lines, [*proj, l0], [*zero_masks, l0_mask], dim),
+            (signs + (0,), new_lines, proj, zero_masks, dim - 1),
+            (signs + (-1,), new_lines, [*proj, neg_l0], [*zero_masks, l0_mask], dim),
+        ]
+    vals = [_dot(t, g) for g in rays]
+    pos = [i for i, v in enumerate(vals) if v > 0]
+    neg = [i for i, v in enumerate(vals) if v < 0]
+    if not pos or not neg:
+        new_masks = [mk | b if v == 0 else mk for mk, v in zip(masks, vals, strict=True)]
+        s = 1 if pos else (-1 if neg else 0)
+        return [(signs + (s,), lines, rays, new_masks, dim)]
+    zero = [i for i, v in enumerate(vals) if v == 0]
+    new_rays, new_masks = [], []
+    for i in pos:
+        for j in neg:
+            common = masks[i] & masks[j]
+            if any(h != i and h != j and masks[h] & common == common for h in range(len(rays))):
+                continue
+            vi, vj = vals[i], -vals[j]
+            g = primitive_int(tuple(vi * y + vj * x for x, y in zip(rays[i], rays[j], strict=True)))
+            new_rays.append(g)
+            new_masks.append(common | b)
+    z_rays = [rays[i] for i in zero]
+    z_masks = [masks[i] | b for i in zero]
+    return [
+        (
+            signs + (1,),
+            lines,
+            [rays[i] for i in pos] + z_rays + new_rays,
+            [masks[i] for i in pos] + z_masks + new_masks,
+            dim,
+        ),
+        (signs + (0,), lines, z_rays + new_rays, z_masks + new_masks, dim - 1),
+        (
+            signs + (-1,),
+            lines,
+            [rays[i] for i in neg] + z_rays + new_rays,
+            [masks[i] for i in neg] + z_masks + new_masks,
+            dim,
+        ),
+    ]

@@ -1,0 +1,155 @@
+"""Small exact linear algebra on integer and rational vectors (no tolerance anywhere).
+
+Used by the mode enumerator: integer scaling of rows, exact rank, matroid
+components of a vector configuration, and a right inverse of a full-row-rank
+matrix.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from fractions import Fraction
+from math import gcd, lcm
+
+__all__ = [
+    "component_basis",
+    "int_rank",
+    "integer_row",
+    "primitive_int",
+    "right_inverse",
+]
+
+IntVec = tuple[int, ...]
+
+
+def integer_row(row: Sequence[Fraction]) -> IntVec:
+    """The row times the positive lcm of its denominators (signs of ``row · x`` unchanged).
+
+    >>> integer_row((Fraction(1, 2), Fraction(-1, 3), 0))
+    (3, -2, 0)
+    """
+    den = lcm(*(Fraction(v).denominator for v in row)) if row else 1
+    return tuple(int(Fraction(v) * den) for v in row)
+
+
+def primitive_int(v: Sequence[int]) -> IntVec:
+    """Divide an integer vector by the gcd of its entries (the zero vector is returned as is).
+
+    >>> primitive_int((4, -6, 0))
+    (2, -3, 0)
+    """
+    g = gcd(*v) if v else 0
+    return tuple(v) if g in (0, 1) else tuple(x // g for x in v)
+
+
+def int_rank(vectors: Sequence[Sequence[int]]) -> int:
+    """Exact rank of integer vectors by fraction-free elimination.
+
+    >>> int_rank([(1, 2, 3), (2, 4, 6), (0, 0, 1)])
+    2
+    """
+    rows = [list(v) for v in vectors if any(v)]
+    rank = 0
+    if not rows:
+        return 0
+    width = len(rows[0])
+    for col in range(width):
+        pivot = next((i for i in range(rank, len(rows)) if rows[i][col]), None)
+        if pivot is None:
+            continue
+        rows[rank], rows[pivot] = rows[pivot], rows[rank]
+        p = rows[rank]
+        for i in range(rank + 1, len(rows)):
+            r = rows[i]
+            if r[col]:
+                a, b = p[col], r[col]
+                rows[i] = [a * y - b * x for x, y in zip(p, r, strict=True)]
+        rank += 1
+        if rank == len(rows):
+            break
+    return rank
+
+
+def component_basis(
+    rows: Sequence[Sequence[int]],
+) -> tuple[list[int], dict[int, dict[int, Fraction]]]:
+    """A row basis and every row's expression in it.
+
+    Returns ``(basis, expr)``: ``basis`` lists the indices of a maximal independent set
+    of rows (greedy, in order); ``expr[i]`` maps basis indices to the coefficients with
+    ``rows[i] = Σ expr[i][j] · rows[j]`` (for a basis row, ``{i: 1}``).  The non-zero
+    coefficients of a non-basis row are its fundamental circuit, so the matroid's
+    connected components are the classes of "appears in one expression".
+
+    >>> basis, expr = component_basis([(1, 0), (0, 1), (2, 3)])
+    >>> basis, expr[2]
+    ([0, 1], {0: Fraction(2, 1), 1: Fraction(3, 1)})
+    """
+    reduced: list[tuple[int, list[Fraction], dict[int, Fraction]]] = []  # pivot, vec, expr
+    basis: list[int] = []
+    expr: dict[int, dict[int, Fraction]] = {}
+    for i, row in enumerate(rows):
+        v = [Fraction(x) for x in row]
+        e: dict[int, Fraction] = {i: Fraction(1)}
+        for pivot, b, be in reduced:
+            if v[pivot]:
+                c = v[pivot] / b[pivot]
+                v = [x - c * y for x, y in zip(v, b, strict=True)]
+                for j, cj in be.items():
+                    e[j] = e.get(j, Fraction(0)) - c * cj
+        if any(v):
+            pivot = next(k for k, x in enumerate(v) if x)
+            reduced.append((pivot, v, e))
+            basis.append(i)
+            expr[i] = {i: Fraction(1)}
+        else:
+            # row_i - Σ (−e_j) row_j = 0  →  row_i = Σ −e_j row_j over basis rows.
+            expr[i] = {j: -c for j, c in e.items() if j != i and c}
+    return basis, expr
+
+
+def right_inverse(matrix: Sequence[Sequence[int]]) -> tuple[list[list[int]], int]:
+    """An integer matrix ``M`` and ``den > 0`` with ``A · (M / den) = I`` for full-row-rank ``A``.
+
+    ``A`` is ``p × d`` with rank ``p``; ``M`` is ``d × p``, zero outside ``p`` pivot
+    columns.
+
+    >>> M, den = right_inverse([[1, 1, 0], [0, 2, 0]])
+    >>> [[sum(a * m for a, m in zip(row, col)) for col in zip(*M)] for row in [[1, 1, 0], [0, 2, 0]]], den
+    ([[2, 0], [0, 2]], 2)
+    """
+    p = len(matrix)
+    if p == 0:
+        return [], 1
+    d = len(matrix[0])
+    # Gauss–Jordan on [A | I] over the rationals, choosing pivot columns greedily.
+    rows = [
+        [Fraction(x) for x in r] + [Fraction(int(i == j)) for j in range(p)]
+        for i, r in enumerate(matrix)
+    ]
+    pivots = []
+    r = 0
+    for col in range(d):
+        piv = next((i for i in range(r, p) if rows[i][col]), None)
+        if piv is None:
+            continue
+        rows[r], rows[piv] = rows[piv], rows[r]
+        inv = 1 / rows[r][col]
+        rows[r] = [x * inv for x in rows[r]]
+        for i in range(p):
+            if i != r and rows[i][col]:
+                c = rows[i][col]
+                rows[i] = [x - c * y for x, y in zip(rows[i], rows[r], strict=True)]
+        pivots.append(col)
+        r += 1
+        if r == p:
+            break
+    if r < p:
+        raise ValueError("right_inverse needs a matrix of full row rank")
+    # Row k of the reduced system reads x[pivots[k]] + (free terms) = (B y)_k; set free x = 0.
+    inv_rows = [row[d:] for row in rows]
+    den = lcm(*(x.denominator for row in inv_rows for x in row))
+    out = [[0] * p for _ in range(d)]
+    for k, col in enumerate(pivots):
+        out[col] = [int(x * den) for x in inv_rows[k]]
+    return out, den

@@ -1,0 +1,88 @@
+"""The naive exact method: every sign vector decided by one exact LP (``cdd.gmp``).
+
+Independent of :func:`~apo_sym.modes.enumerate_modes` (no double description, no
+face lattice, no refinement): the reference the test suite and the benchmark
+compare it with.  Exponential in the number of rows; small cases only.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from fractions import Fraction
+from itertools import product
+
+import cdd
+import cdd.gmp
+
+from apo_sym.errors import InvalidInputError
+
+__all__ = ["brute_force_modes", "cell_witness"]
+
+
+def cell_witness(
+    zero: Sequence[Sequence[Fraction]], positive: Sequence[Sequence[Fraction]], d: int
+) -> tuple[Fraction, ...] | None:
+    """A point with ``z · x = 0`` for every ``z`` in *zero* and ``p · x > 0`` for every *p*.
+
+    One exact LP: maximise ``s`` subject to the equalities, ``p · x ≥ s`` and
+    ``s ≤ 1``; the cell is non-empty iff the optimum is positive.  ``None`` when empty.
+
+    >>> cell_witness([(0, 1)], [(1, 0)], 2)
+    (Fraction(1, 1), Fraction(0, 1))
+    >>> cell_witness([], [(1, 0), (-1, 0)], 2) is None
+    True
+    """
+    if not positive:
+        return tuple(Fraction(0) for _ in range(d))
+    array = [[0, *p, -1] for p in positive]
+    array += [[0, *z, 0] for z in zero] + [[0, *(-v for v in z), 0] for z in zero]
+    array.append([1, *([0] * d), -1])
+    array.append([0, *([0] * d), 1])  # objective: maximise s
+    lp = cdd.gmp.linprog_from_array(array, cdd.LPObjType.MAX)
+    cdd.gmp.linprog_solve(lp)
+    if lp.status != cdd.LPStatusType.OPTIMAL or lp.obj_value <= 0:
+        return None
+    return tuple(Fraction(v) for v in lp.primal_solution[:d])
+
+
+def brute_force_modes(
+    rows: Sequence[Sequence[Fraction]],
+    tangents: Sequence[Sequence[Fraction]] = (),
+    k: int = 0,
+) -> dict[tuple[str, tuple[tuple[int, ...], ...]], tuple[Fraction, ...]]:
+    """Every mode of ``rows x ≥ 0`` (and tangent rows, *k* per contact) by exhaustion.
+
+    Returns a dict from the mode key ``(contacts, tangents)`` (as
+    :attr:`apo_sym.modes.Mode.key`) to a witness.  Tries every cs string and, for its
+    kept contacts, every tangent sign vector: ``Σ_kept 3^(k·kept)`` LPs.
+
+    >>> sorted(brute_force_modes([(0, 1, 0), (0, 1, 1)]))[:2]
+    [('--', ((), ())), ('-0', ((), ()))]
+    """
+    n = len(rows)
+    if n == 0:
+        raise InvalidInputError("brute_force_modes needs at least one row")
+    d = len(rows[0])
+    if len(tangents) != n * k:
+        raise InvalidInputError(f"expected {n * k} tangent rows, got {len(tangents)}")
+    out = {}
+    for cs in product("0-", repeat=n):
+        kept = [i for i, c in enumerate(cs) if c == "0"]
+        zero_n = [rows[i] for i in kept]
+        pos_n = [rows[i] for i, c in enumerate(cs) if c == "-"]
+        for signs in product((1, 0, -1), repeat=k * len(kept)):
+            zero, pos = list(zero_n), list(pos_n)
+            tan: list[tuple[int, ...]] = [() for _ in range(n)]
+            for a, i in enumerate(kept):
+                s_i = signs[a * k : (a + 1) * k]
+                tan[i] = tuple(s_i)
+                for j, s in enumerate(s_i):
+                    t = tangents[i * k + j]
+                    if s == 0:
+                        zero.append(t)
+                    else:
+                        pos.append(tuple(s * v for v in t))
+            w = cell_witness(zero, pos, d)
+            if w is not None:
+                out[("".join(cs), tuple(tan))] = w
+    return out
