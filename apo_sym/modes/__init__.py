@@ -6,11 +6,18 @@ networkx is imported only when a mode graph is asked for.
 
 from __future__ import annotations
 
+from .contacts import (
+    contact_modes,
+    planar_rows,
+    spatial_rows,
+    tangent_directions,
+)
 from .enumeration import (
     Mode,
     ModeSet,
     enumerate_modes,
     mode_signs,
+    modes_of_rows,
 )
 from .matrix import (
     SNAP_TOLERANCE,
@@ -27,7 +34,12 @@ __all__ = [
     "ModeSet",
     "SnappedEntry",
     "as_exact_matrix",
+    "contact_modes",
     "enumerate_modes",
     "mode_signs",
+    "modes_of_rows",
+    "planar_rows",
     "simplest_rational",
+    "spatial_rows",
+    "tangent_directions",
 ]

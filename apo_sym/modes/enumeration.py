@@ -33,7 +33,7 @@ Algorithm (all exact, integer arithmetic, no LP):
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from functools import cached_property
 from typing import Any, Literal, overload
@@ -49,7 +49,7 @@ from apo_sym.modes.linalg import (
 )
 from apo_sym.modes.matrix import SNAP_TOLERANCE, SnappedEntry, as_exact_matrix
 
-__all__ = ["Mode", "ModeSet", "enumerate_modes", "mode_signs"]
+__all__ = ["Mode", "ModeSet", "enumerate_modes", "mode_signs", "modes_of_rows"]
 
 IntVec = tuple[int, ...]
 _SIGN_CHAR = {1: "+", -1: "-", 0: "0"}
@@ -138,7 +138,6 @@ class ModeSet(Sequence[Mode]):
     k: int
     rule: str
     snapped: tuple[SnappedEntry, ...] = ()
-    planar: bool = field(default=False, compare=False)
 
     @overload
     def __getitem__(self, index: int) -> Mode: ...
@@ -352,18 +351,57 @@ def enumerate_modes(
         k = len(tm.rows) // n
         if k == 0:
             tm = None
-    rule = nm.rule if tm is None or tm.rule == nm.rule else _join_rule(nm.rule, tm.rule)
+    rule = nm.rule if tm is None else _join_rule(nm.rule, tm.rule)
     snapped = nm.snapped + (tm.snapped if tm else ())
-    tangents = tm.rows if tm else ()
+    return modes_of_rows(
+        nm.rows,
+        tm.rows if tm else (),
+        feasible=feasible,
+        include_zero=include_zero,
+        include_separating=include_separating,
+        rule=rule,
+        snapped=snapped,
+    )
+
+
+def modes_of_rows(
+    rows: Sequence[Sequence[Fraction]],
+    tangents: Sequence[Sequence[Fraction]] = (),
+    *,
+    feasible: Literal["le", "ge"] = "ge",
+    include_zero: bool = True,
+    include_separating: bool = True,
+    rule: str = "exact input",
+    snapped: tuple[SnappedEntry, ...] = (),
+    states: Any = None,
+) -> ModeSet:
+    """:func:`enumerate_modes` of rows already exact (Fractions), recording *rule*.
+
+    *states*, if given, maps a cs string to the name of the contact state of its kept
+    contacts (planar contacts).
+    """
+    n = len(rows)
+    d = len(rows[0])
+    k = len(tangents) // n
     sign = -1 if feasible == "le" else 1
-    ge_rows = [integer_row(tuple(sign * v for v in r)) for r in nm.rows]
-    t_rows = [integer_row(r) for r in tangents]
+    ge_rows = [integer_row(tuple(sign * v for v in r)) for r in rows]
+    t_rows = [integer_row(tuple(r)) for r in tangents]
     modes = _enumerate(ge_rows, t_rows, n, k, d)
     if not include_zero:
         modes = [m for m in modes if not _is_zero_mode(m)]
     if not include_separating:
         modes = [m for m in modes if "0" in m.contacts]
-    return ModeSet(tuple(modes), nm.rows, tangents, feasible, k, rule, snapped)
+    if states is not None:
+        modes = [replace(m, state=states(m.contacts)) for m in modes]
+    return ModeSet(
+        tuple(modes),
+        tuple(tuple(r) for r in rows),
+        tuple(tuple(r) for r in tangents),
+        feasible,
+        k,
+        rule,
+        snapped,
+    )
 
 
 def _join_rule(a: str, b: str) -> str:
@@ -414,7 +452,7 @@ def _sgn(v: int) -> int:
 
 
 def _enumerate(rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int) -> list[Mode]:
-    problems, lift, lift_den = _decompose(rows, tangents, n, k, d)
+    problems, lift, _lift_den = _decompose(rows, tangents, n, k, d)
     per_problem = [_solve(p, k) for p in problems]
     # Product of the components' modes; each part is (cs chars, tangent signs, y, dim).
     out: list[Mode] = []
@@ -427,7 +465,7 @@ def _enumerate(rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: in
         acc += p.dim
     combos: list[list[tuple[str, tuple[tuple[int, ...], ...], IntVec, int]]] = [[]]
     for part in per_problem:
-        combos = [c + [m] for c in combos for m in part]
+        combos = [[*c, m] for c in combos for m in part]
     for combo in combos:
         cs_chars = "".join(m[0] for m in combo)
         tan = tuple(t for m in combo for t in m[1])
@@ -626,9 +664,9 @@ def _split(cell, t: IntVec, b: int):
         zero_masks = [mk | b for mk in masks]
         neg_l0 = tuple(-x for x in l0)
         return [
-            (signs + (1,), new_lines, [*proj, l0], [*zero_masks, l0_mask], dim),
-            (signs + (0,), new_lines, proj, zero_masks, dim - 1),
-            (signs + (-1,), new_lines, [*proj, neg_l0], [*zero_masks, l0_mask], dim),
+            ((*signs, 1), new_lines, [*proj, l0], [*zero_masks, l0_mask], dim),
+            ((*signs, 0), new_lines, proj, zero_masks, dim - 1),
+            ((*signs, -1), new_lines, [*proj, neg_l0], [*zero_masks, l0_mask], dim),
         ]
     vals = [_dot(t, g) for g in rays]
     pos = [i for i, v in enumerate(vals) if v > 0]
@@ -636,7 +674,7 @@ def _split(cell, t: IntVec, b: int):
     if not pos or not neg:
         new_masks = [mk | b if v == 0 else mk for mk, v in zip(masks, vals, strict=True)]
         s = 1 if pos else (-1 if neg else 0)
-        return [(signs + (s,), lines, rays, new_masks, dim)]
+        return [((*signs, s), lines, rays, new_masks, dim)]
     zero = [i for i, v in enumerate(vals) if v == 0]
     new_rays, new_masks = [], []
     for i in pos:
@@ -652,15 +690,15 @@ def _split(cell, t: IntVec, b: int):
     z_masks = [masks[i] | b for i in zero]
     return [
         (
-            signs + (1,),
+            (*signs, 1),
             lines,
             [rays[i] for i in pos] + z_rays + new_rays,
             [masks[i] for i in pos] + z_masks + new_masks,
             dim,
         ),
-        (signs + (0,), lines, z_rays + new_rays, z_masks + new_masks, dim - 1),
+        ((*signs, 0), lines, z_rays + new_rays, z_masks + new_masks, dim - 1),
         (
-            signs + (-1,),
+            (*signs, -1),
             lines,
             [rays[i] for i in neg] + z_rays + new_rays,
             [masks[i] for i in neg] + z_masks + new_masks,

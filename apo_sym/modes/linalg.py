@@ -114,8 +114,9 @@ def right_inverse(matrix: Sequence[Sequence[int]]) -> tuple[list[list[int]], int
     ``A`` is ``p × d`` with rank ``p``; ``M`` is ``d × p``, zero outside ``p`` pivot
     columns.
 
-    >>> M, den = right_inverse([[1, 1, 0], [0, 2, 0]])
-    >>> [[sum(a * m for a, m in zip(row, col)) for col in zip(*M)] for row in [[1, 1, 0], [0, 2, 0]]], den
+    >>> A = [[1, 1, 0], [0, 2, 0]]
+    >>> M, den = right_inverse(A)
+    >>> [[sum(a * m for a, m in zip(row, col)) for col in zip(*M)] for row in A], den
     ([[2, 0], [0, 2]], 2)
     """
     p = len(matrix)

@@ -1,0 +1,273 @@
+"""Modes of point contacts: planar ``((px, py), (nx, ny))`` or spatial ``((px, py, pz), (nx, ny, nz))``.
+
+Rows follow the project's conventions (:doc:`/conventions`, :doc:`/modes`):
+
+* planar: the contact row ``(nx, ny, px·ny − py·nx)`` on twists ``(vx, vy, ω)``;
+  with friction one tangent ``t = (ny, −nx)`` turned into a row the same way, so
+  ``+`` (letter ``r``) means the object's contact point slides along ``+t``;
+* spatial: the row ``(n, p × n)`` on twists ``(v, ω)`` (the point velocity is
+  ``v + ω × p``); with friction ``planes = K`` tangent rows ``(d_j, p × d_j)``
+  for directions ``d_j`` in the tangent plane, ``K`` lines through the normal
+  (the polyhedral friction cone's sliding planes), see :func:`tangent_directions`.
+
+Normals point from the environment into the object.  Float coordinates are made
+exact by the rule of :func:`apo_sym.modes.matrix.as_exact_matrix` applied to the
+points and to the normals.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from fractions import Fraction
+from math import isqrt
+from typing import Any
+
+from apo_sym.core.contact import Contact
+from apo_sym.errors import ApoSymError, InvalidContactError, InvalidInputError
+from apo_sym.modes.enumeration import ModeSet, modes_of_rows
+from apo_sym.modes.matrix import SNAP_TOLERANCE, as_exact_matrix
+
+__all__ = [
+    "contact_modes",
+    "planar_rows",
+    "spatial_rows",
+    "tangent_directions",
+]
+
+Vec3 = tuple[Fraction, Fraction, Fraction]
+
+
+def _cross(a, b) -> Vec3:
+    return (
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    )
+
+
+def _rational_sqrt(q: Fraction) -> Fraction | None:
+    a, b = q.numerator, q.denominator
+    ra, rb = isqrt(a), isqrt(b)
+    return Fraction(ra, rb) if ra * ra == a and rb * rb == b else None
+
+
+def tangent_directions(normal: Any, planes: int) -> list[Vec3]:
+    """Exact tangent directions of a spatial contact: ``planes`` lines, ``π/planes`` apart.
+
+    ``u1 = n × e_k`` with ``e_k`` the axis of the smallest ``|n_k|`` (the last such
+    axis on a tie, so a normal ``(nx, ny, 0)`` gets the planar tangent
+    ``(ny, −nx, 0)``), ``u2 = n × u1 / |n|`` (the same length, ``(u1, u2, n)``
+    right-handed).  ``planes = 1``: ``u1``; ``2``: ``u1, u2``; ``4``: ``u1, u1 + u2,
+    u2, u2 − u1``.  Other counts need irrational directions and are refused, as is
+    ``planes = 4`` with a normal of irrational length.
+
+    >>> tangent_directions((0, 0, 1), 2)
+    [(Fraction(-1, 1), Fraction(0, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(-1, 1), Fraction(0, 1))]
+    >>> tangent_directions((0, 1, 0), 1)
+    [(Fraction(1, 1), Fraction(0, 1), Fraction(0, 1))]
+    """
+    n = tuple(Fraction(v) for v in normal)
+    if planes not in (1, 2, 4):
+        raise InvalidInputError(
+            f"planes must be 1, 2 or 4 (directions pi/planes apart must be rational), "
+            f"got {planes!r}"
+        )
+    smallest = min(abs(v) for v in n)
+    axis = max(i for i in range(3) if abs(n[i]) == smallest)
+    e = tuple(Fraction(int(i == axis)) for i in range(3))
+    u1 = _cross(n, e)
+    if planes == 1:
+        return [u1]
+    length = _rational_sqrt(sum(v * v for v in n))
+    u2 = _cross(n, u1)
+    if length is not None:
+        u2 = tuple(v / length for v in u2)
+    if planes == 2:
+        return [u1, u2]
+    if length is None:
+        raise InvalidInputError(
+            f"planes=4 needs a normal of rational length (45-degree directions), got {normal}"
+        )
+    return [
+        u1,
+        tuple(a + b for a, b in zip(u1, u2, strict=True)),
+        u2,
+        tuple(b - a for a, b in zip(u1, u2, strict=True)),
+    ]
+
+
+def planar_rows(point, normal) -> tuple[tuple[Fraction, ...], tuple[Fraction, ...]]:
+    """The planar contact row and tangent row of exact coordinates.
+
+    >>> planar_rows((1, 0), (0, 1))
+    ((Fraction(0, 1), Fraction(1, 1), Fraction(1, 1)), (Fraction(1, 1), Fraction(0, 1), Fraction(0, 1)))
+    """
+    px, py = (Fraction(v) for v in point)
+    nx, ny = (Fraction(v) for v in normal)
+    tx, ty = ny, -nx
+    return (nx, ny, px * ny - py * nx), (tx, ty, px * ty - py * tx)
+
+
+def spatial_rows(point, normal, planes: int = 0) -> tuple[tuple[Fraction, ...], list]:
+    """The spatial contact row ``(n, p × n)`` and ``planes`` tangent rows ``(d, p × d)``.
+
+    >>> row, tangents = spatial_rows((1, 0, 0), (0, 0, 1), 1)
+    >>> [int(v) for v in row], [[int(v) for v in t] for t in tangents]
+    ([0, 0, 1, 0, -1, 0], [[-1, 0, 0, 0, 0, 0]])
+    """
+    p = tuple(Fraction(v) for v in point)
+    n = tuple(Fraction(v) for v in normal)
+    row = (*n, *_cross(p, n))
+    tangents = [(*d, *_cross(p, d)) for d in tangent_directions(n, planes)] if planes else []
+    return row, tangents
+
+
+def _split_contacts(contacts: Any) -> tuple[list[Any], list[Any], int]:
+    if isinstance(contacts, (str, bytes, Contact)) or not isinstance(contacts, Iterable):
+        raise InvalidContactError(
+            f"contacts must be an iterable of contacts, got {type(contacts).__name__}"
+        )
+    points, normals, dims = [], [], set()
+    for index, item in enumerate(contacts):
+        if isinstance(item, Contact):
+            points.append(list(item.point))
+            normals.append(list(item.normal))
+            dims.add(2)
+            continue
+        try:
+            if isinstance(item, (str, bytes)) or not isinstance(item, Iterable):
+                raise InvalidContactError(f"expected a (point, normal) pair, got {item!r}")
+            parts = list(item)
+            if len(parts) != 2:
+                raise InvalidContactError(
+                    f"expected a (point, normal) pair, got {len(parts)} items"
+                )
+            point, normal = ([*v] if isinstance(v, Iterable) else v for v in parts)
+            if not isinstance(point, list) or not isinstance(normal, list):
+                raise InvalidContactError("point and normal must be sequences of numbers")
+            if len(point) != len(normal) or len(point) not in (2, 3):
+                raise InvalidContactError(
+                    f"point and normal must both have 2 (planar) or 3 (spatial) coordinates, "
+                    f"got {len(point)} and {len(normal)}"
+                )
+        except ApoSymError as exc:
+            raise type(exc)(f"contact {index}: {exc}") from None
+        points.append(point)
+        normals.append(normal)
+        dims.add(len(point))
+    if not points:
+        raise InvalidContactError("contact_modes needs at least one contact")
+    if len(dims) > 1:
+        raise InvalidContactError("contacts mix planar (2-D) and spatial (3-D) coordinates")
+    return points, normals, dims.pop()
+
+
+def contact_modes(
+    contacts: Iterable[Any],
+    *,
+    friction: bool = False,
+    planes: int | None = None,
+    include_zero: bool = True,
+    include_separating: bool = True,
+    snap: float | None = SNAP_TOLERANCE,
+) -> ModeSet:
+    """The contact modes of planar or spatial point contacts, exactly, with witnesses.
+
+    Parameters
+    ----------
+    contacts
+        Planar: :class:`~apo_sym.Contact` objects or ``((px, py), (nx, ny))`` pairs
+        (twists ``(vx, vy, ω)``).  Spatial: ``((px, py, pz), (nx, ny, nz))`` pairs
+        (twists ``(v, ω)``).
+    friction
+        Also split kept contacts into sticking and sliding (ss modes).
+    planes
+        Spatial only: sliding planes per contact (1, 2 or 4; default 2 with
+        friction).  Giving it implies ``friction``.
+    include_zero, include_separating, snap
+        As for :func:`~apo_sym.modes.enumerate_modes`.
+
+    Returns
+    -------
+    ModeSet
+        Rows in the project's ``"ge"`` convention.  For planar contacts each mode's
+        :attr:`~apo_sym.modes.Mode.state` names the contact state of its kept
+        contacts, and with friction :meth:`~apo_sym.modes.ModeSet.letters` gives the
+        s/f/r/l strings.
+
+    Examples
+    --------
+    A box on a table on two vertices:
+
+    >>> ms = contact_modes([((0, 0), (0, 1)), ((1, 0), (0, 1))])
+    >>> [(m.contacts, m.state) for m in ms]
+    [('00', 'A1'), ('0-', 'A'), ('-0', 'A'), ('--', 'S')]
+    >>> sorted(contact_modes([((0, 0), (0, 1)), ((1, 0), (0, 1))], friction=True).letters())
+    ['ff', 'fs', 'll', 'ls', 'rr', 'rs', 'sf', 'sl', 'sr', 'ss']
+
+    A cube on a table (4 vertex contacts) with 2 sliding planes:
+
+    >>> cube = [((x, y, 0), (0, 0, 1)) for x in (0, 1) for y in (0, 1)]
+    >>> len(contact_modes(cube)), len(contact_modes(cube, planes=2))
+    (10, 196)
+    """
+    if not isinstance(friction, bool):
+        raise InvalidInputError(f"friction must be True or False, got {friction!r}")
+    points, normals, dim = _split_contacts(contacts)
+    pm = as_exact_matrix(points, "points", snap=snap)
+    nm = as_exact_matrix(normals, "normals", snap=snap)
+    for i, nv in enumerate(nm.rows):
+        if not any(nv):
+            raise InvalidContactError(f"contact {i}: normal must be non-zero, got {normals[i]}")
+    rule = pm.rule if pm.had_floats else nm.rule
+    snapped = pm.snapped + nm.snapped
+    if dim == 2:
+        if planes is not None:
+            raise InvalidInputError("planes applies to spatial contacts only (planar: one tangent)")
+        pairs = [planar_rows(p, n) for p, n in zip(pm.rows, nm.rows, strict=True)]
+        rows = [r for r, _ in pairs]
+        tangents = [t for _, t in pairs] if friction else []
+        exact = list(zip(pm.rows, nm.rows, strict=True))
+        return modes_of_rows(
+            rows,
+            tangents,
+            feasible="ge",
+            include_zero=include_zero,
+            include_separating=include_separating,
+            rule=rule,
+            snapped=snapped,
+            states=_state_namer(exact),
+        )
+    if planes is not None:
+        if isinstance(planes, bool) or not isinstance(planes, int):
+            raise InvalidInputError(f"planes must be an int, got {planes!r}")
+        friction = True
+    k = (2 if planes is None else planes) if friction else 0
+    rows, tangents = [], []
+    for p, n in zip(pm.rows, nm.rows, strict=True):
+        r, ts = spatial_rows(p, n, k)
+        rows.append(r)
+        tangents.extend(ts)
+    return modes_of_rows(
+        rows,
+        tangents,
+        feasible="ge",
+        include_zero=include_zero,
+        include_separating=include_separating,
+        rule=rule,
+        snapped=snapped,
+    )
+
+
+def _state_namer(exact: list[tuple[Any, Any]]):
+    from apo_sym.core.classification import classify
+
+    cache: dict[str, str] = {}
+
+    def name(cs: str) -> str:
+        if cs not in cache:
+            kept = [(p, n) for (p, n), c in zip(exact, cs, strict=True) if c == "0"]
+            cache[cs] = classify(kept).name
+        return cache[cs]
+
+    return name
