@@ -38,7 +38,9 @@ from fractions import Fraction
 from functools import cached_property
 from typing import Any, Literal, overload
 
-from apo_sym.core.cone import polyhedral_cone
+import cdd
+import cdd.gmp
+
 from apo_sym.errors import InvalidInputError, VerificationError
 from apo_sym.modes.linalg import (
     component_basis,
@@ -444,6 +446,21 @@ def mode_signs(
     return "".join(cs), tuple(tan)
 
 
+def _row_values(rows: list[IntVec], points: list[IntVec]) -> list[list[int]]:
+    """``rows · point`` for every point, exactly (int64 NumPy when no product can overflow)."""
+    if not rows or not points:
+        return [[] for _ in points]
+    import numpy as np
+
+    d = len(rows[0])
+    big_r = max(abs(v) for r in rows for v in r)
+    big_p = max((abs(v) for p in points for v in p), default=0)
+    if big_r * big_p * max(d, 1) < 2**62:
+        out = np.array(points, dtype=np.int64) @ np.array(rows, dtype=np.int64).T
+        return out.tolist()
+    return [[_dot(r, p) for r in rows] for p in points]
+
+
 def _sgn(v: int) -> int:
     return (v > 0) - (v < 0)
 
@@ -452,38 +469,50 @@ def _sgn(v: int) -> int:
 
 
 def _enumerate(rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int) -> list[Mode]:
-    problems, lift, _lift_den = _decompose(rows, tangents, n, k, d)
+    problems, lift, _ = _decompose(rows, tangents, n, k, d)
     per_problem = [_solve(p, k) for p in problems]
     # Product of the components' modes; each part is (cs chars, tangent signs, y, dim).
-    out: list[Mode] = []
     order = [c for p in problems for c in p.contacts]
-    position = {c: i for i, c in enumerate(order)}
-    offsets = []
-    acc = 0
-    for p in problems:
-        offsets.append(acc)
-        acc += p.dim
-    combos: list[list[tuple[str, tuple[tuple[int, ...], ...], IntVec, int]]] = [[]]
+    identity = order == list(range(n))
+    position = [0] * n
+    for i, c in enumerate(order):
+        position[c] = i
+    free = d - sum(p.dim for p in problems)  # directions no row sees
+    combos: list[tuple] = [((), (), (), 0)]
     for part in per_problem:
-        combos = [[*c, m] for c in combos for m in part]
-    for combo in combos:
-        cs_chars = "".join(m[0] for m in combo)
-        tan = tuple(t for m in combo for t in m[1])
-        y = tuple(v for m in combo for v in m[2])
-        dim = sum(m[3] for m in combo)
+        combos = [
+            ((*cs, m[0]), (*tan, *m[1]), (*y, *m[2]), dim + m[3])
+            for cs, tan, y, dim in combos
+            for m in part
+        ]
+    out: list[Mode] = []
+    for cs_parts, tan, y, dim in combos:
+        cs_chars = "".join(cs_parts)
         x = primitive_int(tuple(sum(a * b for a, b in zip(row, y, strict=True)) for row in lift))
-        contacts = "".join(cs_chars[position[c]] for c in range(n))
-        tangents_ordered = tuple(tan[position[c]] for c in range(n))
-        out.append(Mode(contacts, tangents_ordered, x, dim + (d - acc)))
+        if identity:
+            out.append(Mode(cs_chars, tan, x, dim + free))
+        else:
+            contacts = "".join([cs_chars[position[c]] for c in range(n)])
+            out.append(Mode(contacts, tuple(tan[position[c]] for c in range(n)), x, dim + free))
     out.sort(key=lambda m: (m.dim, m.contacts.count("-")))
     _check(out, rows, tangents, k)
     return out
 
 
 def _check(modes: list[Mode], rows: list[IntVec], tangents: list[IntVec], k: int) -> None:
+    """Re-check every witness exactly against every row, and that no mode repeats."""
     seen = set()
-    for m in modes:
-        got = mode_signs(rows, tangents, k, m.witness)
+    values = _row_values(rows + tangents, [m.witness for m in modes])
+    n = len(rows)
+    for m, vals in zip(modes, values, strict=True):
+        if any(v < 0 for v in vals[:n]):
+            raise VerificationError(f"witness {m.witness} of mode {m.string} is infeasible")
+        cs = "".join("0" if v == 0 else "-" for v in vals[:n])
+        tan = tuple(
+            tuple(_sgn(v) for v in vals[n + i * k : n + (i + 1) * k]) if c == "0" else ()
+            for i, c in enumerate(cs)
+        )
+        got = (cs, tan)
         if got != m.key:
             raise VerificationError(
                 f"witness {m.witness} of mode {m.string} realises {got}, not the mode"
@@ -547,9 +576,7 @@ def _solve(p: _Problem, k: int) -> list[tuple[str, tuple[tuple[int, ...], ...], 
     m = len(p.contacts)
     if p.dim == 0:
         return [("0" * m, tuple((0,) * k for _ in range(m)), (), 0)]
-    cone = polyhedral_cone(p.normals, ambient_dim=p.dim)
-    lines = [tuple(int(v) for v in g) for g in cone.lines]
-    rays = [tuple(int(v) for v in g) for g in cone.rays]
+    lines, rays = _double_description(p.normals, p.dim)
     full = (1 << m) - 1
     zmask = [sum(1 << i for i, r in enumerate(p.normals) if _dot(r, g) == 0) for g in rays]
     faces = _faces(zmask, len(rays), full)
@@ -569,6 +596,27 @@ def _solve(p: _Problem, k: int) -> list[tuple[str, tuple[tuple[int, ...], ...], 
     return out
 
 
+def _double_description(rows: list[IntVec], dim: int) -> tuple[list[IntVec], list[IntVec]]:
+    """Lines and extreme rays of ``{y : rows · y ≥ 0}`` as primitive integer vectors.
+
+    cddlib's exact double description (``cdd.gmp``) on integer rows, read as in
+    :func:`apo_sym.core.cone.polyhedral_cone` (apex skipped, the empty system is the
+    whole space).
+    """
+    nonzero = [r for r in rows if any(r)]
+    if not nonzero:
+        return [tuple(int(i == j) for j in range(dim)) for i in range(dim)], []
+    mat = cdd.gmp.matrix_from_array([[0, *r] for r in nonzero], rep_type=cdd.RepType.INEQUALITY)
+    gen = cdd.gmp.copy_generators(cdd.gmp.polyhedron_from_matrix(mat))
+    lines, rays = [], []
+    for index, (t, *v) in enumerate(gen.array):
+        if t != 0 or not any(v):
+            continue
+        vec = primitive_int(integer_row(v))
+        (lines if index in gen.lin_set else rays).append(vec)
+    return lines, rays
+
+
 def _dot(a: Sequence[int], b: Sequence[int]) -> int:
     return sum(x * y for x, y in zip(a, b, strict=True))
 
@@ -580,11 +628,14 @@ def _sum(vectors: list[IntVec], dim: int) -> IntVec:
 
 
 def _faces(zmask: list[int], nrays: int, full: int) -> list[tuple[int, int]]:
-    """All faces as (equality mask over rows, ray mask), by closure from the lineality face."""
-    bottom = (full, 0)
-    seen = {0: full}
-    order = [bottom]
-    frontier = [bottom]
+    """All faces as (equality mask over rows, ray mask), by closure from the lineality face.
+
+    A face is determined by its equality set, so a join already seen is skipped before
+    its closure is computed.
+    """
+    order = [(full, 0)]
+    seen = {full}
+    frontier = order[:]
     while frontier:
         nxt = []
         for emask, rmask in frontier:
@@ -592,14 +643,15 @@ def _faces(zmask: list[int], nrays: int, full: int) -> list[tuple[int, int]]:
                 if rmask >> j & 1:
                     continue
                 e2 = emask & zmask[j]
+                if e2 in seen:
+                    continue
+                seen.add(e2)
                 r2 = 0
-                for h in range(nrays):
-                    if zmask[h] & e2 == e2:
+                for h, zh in enumerate(zmask):
+                    if zh & e2 == e2:
                         r2 |= 1 << h
-                if r2 not in seen:
-                    seen[r2] = e2
-                    order.append((e2, r2))
-                    nxt.append((e2, r2))
+                order.append((e2, r2))
+                nxt.append((e2, r2))
         frontier = nxt
     return order
 

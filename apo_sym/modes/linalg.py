@@ -28,8 +28,11 @@ def integer_row(row: Sequence[Fraction]) -> IntVec:
     >>> integer_row((Fraction(1, 2), Fraction(-1, 3), 0))
     (3, -2, 0)
     """
-    den = lcm(*(Fraction(v).denominator for v in row)) if row else 1
-    return tuple(int(Fraction(v) * den) for v in row)
+    if all(type(v) is int for v in row):
+        return tuple(row)
+    vals = [Fraction(v) for v in row]
+    den = lcm(*(v.denominator for v in vals)) if vals else 1
+    return tuple(int(v * den) for v in vals)
 
 
 def primitive_int(v: Sequence[int]) -> IntVec:
@@ -80,31 +83,39 @@ def component_basis(
     ``rows[i] = Σ expr[i][j] · rows[j]`` (for a basis row, ``{i: 1}``).  The non-zero
     coefficients of a non-basis row are its fundamental circuit, so the matroid's
     connected components are the classes of "appears in one expression".
+    Fraction-free integer elimination.
 
     >>> basis, expr = component_basis([(1, 0), (0, 1), (2, 3)])
     >>> basis, expr[2]
     ([0, 1], {0: Fraction(2, 1), 1: Fraction(3, 1)})
     """
-    reduced: list[tuple[int, list[Fraction], dict[int, Fraction]]] = []  # pivot, vec, expr
+    # Each reduced vector b is kept with integer coefficients e, b = Σ e_j rows_j.
+    reduced: list[tuple[int, list[int], dict[int, int]]] = []
     basis: list[int] = []
     expr: dict[int, dict[int, Fraction]] = {}
     for i, row in enumerate(rows):
-        v = [Fraction(x) for x in row]
-        e: dict[int, Fraction] = {i: Fraction(1)}
+        v = [int(x) for x in row]
+        e: dict[int, int] = {i: 1}
         for pivot, b, be in reduced:
             if v[pivot]:
-                c = v[pivot] / b[pivot]
-                v = [x - c * y for x, y in zip(v, b, strict=True)]
+                bp, vp = b[pivot], v[pivot]
+                v = [bp * x - vp * y for x, y in zip(v, b, strict=True)]
+                e = {j: bp * e.get(j, 0) for j in set(e) | set(be)}
                 for j, cj in be.items():
-                    e[j] = e.get(j, Fraction(0)) - c * cj
+                    e[j] -= vp * cj
+                g = gcd(*v, *e.values())
+                if g > 1:
+                    v = [x // g for x in v]
+                    e = {j: c // g for j, c in e.items()}
         if any(v):
             pivot = next(k for k, x in enumerate(v) if x)
             reduced.append((pivot, v, e))
             basis.append(i)
             expr[i] = {i: Fraction(1)}
         else:
-            # row_i - Σ (−e_j) row_j = 0  →  row_i = Σ −e_j row_j over basis rows.
-            expr[i] = {j: -c for j, c in e.items() if j != i and c}
+            # 0 = Σ e_j rows_j with e_i ≠ 0: rows_i = Σ −(e_j / e_i) rows_j.
+            ei = e[i]
+            expr[i] = {j: Fraction(-c, ei) for j, c in e.items() if j != i and c}
     return basis, expr
 
 
