@@ -19,6 +19,17 @@ from .enumeration import (
     mode_signs,
     modes_of_rows,
 )
+from .formats import (
+    FORMATS,
+    from_contact_modes,
+    from_matlab,
+    from_modus,
+    load_npz,
+    modes_from_npz,
+    to_contact_modes,
+    to_matlab,
+    to_modus,
+)
 from .matrix import (
     SNAP_TOLERANCE,
     ExactMatrix,
@@ -28,6 +39,7 @@ from .matrix import (
 )
 
 __all__ = [
+    "FORMATS",
     "SNAP_TOLERANCE",
     "ExactMatrix",
     "Mode",
@@ -36,10 +48,18 @@ __all__ = [
     "as_exact_matrix",
     "contact_modes",
     "enumerate_modes",
+    "from_contact_modes",
+    "from_matlab",
+    "from_modus",
+    "load_npz",
     "mode_signs",
+    "modes_from_npz",
     "modes_of_rows",
     "planar_rows",
     "simplest_rational",
     "spatial_rows",
     "tangent_directions",
+    "to_contact_modes",
+    "to_matlab",
+    "to_modus",
 ]

@@ -1,4 +1,4 @@
-"""Modes of point contacts: planar ``((px, py), (nx, ny))`` or spatial ``((px, py, pz), (nx, ny, nz))``.
+"""Modes of point contacts, planar ``((px, py), (nx, ny))`` or spatial (3-D points and normals).
 
 Rows follow the project's conventions (:doc:`/conventions`, :doc:`/modes`):
 
@@ -61,10 +61,10 @@ def tangent_directions(normal: Any, planes: int) -> list[Vec3]:
     u2, u2 − u1``.  Other counts need irrational directions and are refused, as is
     ``planes = 4`` with a normal of irrational length.
 
-    >>> tangent_directions((0, 0, 1), 2)
-    [(Fraction(-1, 1), Fraction(0, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(-1, 1), Fraction(0, 1))]
-    >>> tangent_directions((0, 1, 0), 1)
-    [(Fraction(1, 1), Fraction(0, 1), Fraction(0, 1))]
+    >>> [[int(v) for v in d] for d in tangent_directions((0, 0, 1), 2)]
+    [[-1, 0, 0], [0, -1, 0]]
+    >>> [[int(v) for v in d] for d in tangent_directions((0, 1, 0), 1)]
+    [[1, 0, 0]]
     """
     n = tuple(Fraction(v) for v in normal)
     if planes not in (1, 2, 4):
@@ -99,8 +99,8 @@ def tangent_directions(normal: Any, planes: int) -> list[Vec3]:
 def planar_rows(point, normal) -> tuple[tuple[Fraction, ...], tuple[Fraction, ...]]:
     """The planar contact row and tangent row of exact coordinates.
 
-    >>> planar_rows((1, 0), (0, 1))
-    ((Fraction(0, 1), Fraction(1, 1), Fraction(1, 1)), (Fraction(1, 1), Fraction(0, 1), Fraction(0, 1)))
+    >>> [[int(v) for v in r] for r in planar_rows((1, 0), (0, 1))]
+    [[0, 1, 1], [1, 0, 0]]
     """
     px, py = (Fraction(v) for v in point)
     nx, ny = (Fraction(v) for v in normal)
