@@ -46,6 +46,7 @@ from apo_sym.modes.linalg import (
     component_basis,
     int_rank,
     integer_row,
+    null_space,
     primitive_int,
     right_inverse,
 )
@@ -326,7 +327,7 @@ def enumerate_modes(
     >>> [(m.contacts, m.dim) for m in ms]
     [('00', 1), ('0-', 2), ('-0', 2), ('--', 3)]
     >>> ms[1].witness
-    (0, 0, 1)
+    (1, 0, 1)
 
     With the tangent rows ``(1, 0, 0)`` of both contacts, the ten frictional modes:
 
@@ -469,7 +470,11 @@ def _sgn(v: int) -> int:
 
 
 def _enumerate(rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int) -> list[Mode]:
-    problems, lift, _ = _decompose(rows, tangents, n, k, d)
+    problems, lift, den = _decompose(rows, tangents, n, k, d)
+    # Directions no row sees: added to every witness (no sign changes), so a mode of
+    # positive dimension has a non-zero witness.
+    kernel = null_space(rows + tangents, d)
+    shift = tuple(den * sum(col) for col in zip(*kernel, strict=True)) if kernel else None
     per_problem = [_solve(p, k) for p in problems]
     # Product of the components' modes; each part is (cs chars, tangent signs, y, dim).
     order = [c for p in problems for c in p.contacts]
@@ -488,7 +493,8 @@ def _enumerate(rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: in
     out: list[Mode] = []
     for cs_parts, tan, y, dim in combos:
         cs_chars = "".join(cs_parts)
-        x = primitive_int(tuple(sum(a * b for a, b in zip(row, y, strict=True)) for row in lift))
+        x = tuple(sum(a * b for a, b in zip(row, y, strict=True)) for row in lift)
+        x = primitive_int(tuple(a + b for a, b in zip(x, shift, strict=True)) if shift else x)
         if identity:
             out.append(Mode(cs_chars, tan, x, dim + free))
         else:

@@ -15,6 +15,7 @@ __all__ = [
     "component_basis",
     "int_rank",
     "integer_row",
+    "null_space",
     "primitive_int",
     "right_inverse",
 ]
@@ -165,3 +166,35 @@ def right_inverse(matrix: Sequence[Sequence[int]]) -> tuple[list[list[int]], int
     for k, col in enumerate(pivots):
         out[col] = [int(x * den) for x in inv_rows[k]]
     return out, den
+
+
+def null_space(matrix: Sequence[Sequence[int]], d: int) -> list[IntVec]:
+    """A basis of ``{x : A x = 0}`` as primitive integer vectors (``d`` columns).
+
+    >>> null_space([[1, 1, 0]], 3)
+    [(-1, 1, 0), (0, 0, 1)]
+    """
+    rows = [[Fraction(x) for x in r] for r in matrix if any(r)]
+    pivots: list[int] = []
+    r = 0
+    for col in range(d):
+        piv = next((i for i in range(r, len(rows)) if rows[i][col]), None)
+        if piv is None:
+            continue
+        rows[r], rows[piv] = rows[piv], rows[r]
+        inv = 1 / rows[r][col]
+        rows[r] = [x * inv for x in rows[r]]
+        for i in range(len(rows)):
+            if i != r and rows[i][col]:
+                c = rows[i][col]
+                rows[i] = [x - c * y for x, y in zip(rows[i], rows[r], strict=True)]
+        pivots.append(col)
+        r += 1
+    out = []
+    for f in (c for c in range(d) if c not in pivots):
+        v = [Fraction(0)] * d
+        v[f] = Fraction(1)
+        for k, col in enumerate(pivots):
+            v[col] = -rows[k][f]
+        out.append(primitive_int(integer_row(v)))
+    return out
