@@ -40,6 +40,7 @@ _LAZY = {
     "State": "core",
     "classify": "core",
     "classify_batch": "core",
+    "contact_modes": "modes",
     "freedom_of": "core",
     "polyhedral_cone": "core",
     "verify_certificates": "proofs",
