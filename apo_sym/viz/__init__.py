@@ -1,5 +1,5 @@
 """Drawing (the only subpackage that imports matplotlib): regions, plots,
-Table 1 and Figures 20–23.
+Table 1 and Figures 20–23, pictures of contact modes.
 """
 
 from __future__ import annotations
@@ -22,6 +22,15 @@ from .figures import (
     table1_rows,
     table1_tex,
     write_all,
+)
+from .modes import (
+    MODE_SCENES,
+    MOTION_LENGTH,
+    WINDOW,
+    ModeScene,
+    mode_figure,
+    plot_mode,
+    write_mode_figures,
 )
 from .plot import (
     CCW_COLOUR,
@@ -52,10 +61,14 @@ __all__ = [
     "DEFAULT_STATES",
     "ENVIRONMENT_COLOUR",
     "MERGED_NODES",
+    "MODE_SCENES",
+    "MOTION_LENGTH",
     "OBJECT_COLOUR",
     "R_EDGE_COLOUR",
     "TRANSLATION_COLOUR",
     "T_EDGE_COLOUR",
+    "WINDOW",
+    "ModeScene",
     "StateRecord",
     "figure20",
     "figure21",
@@ -64,11 +77,13 @@ __all__ = [
     "load_states",
     "load_transitions",
     "merged_graph",
+    "mode_figure",
     "node_name",
     "plot_centre_region",
     "plot_contacts",
     "plot_freedom",
     "plot_graph",
+    "plot_mode",
     "plot_polygon",
     "plot_translation_fan",
     "region_geometry",
@@ -80,4 +95,5 @@ __all__ = [
     "table1_rows",
     "table1_tex",
     "write_all",
+    "write_mode_figures",
 ]
