@@ -111,6 +111,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="small budget, one repeat")
     parser.add_argument("--budget", type=float, default=None, help="naive seconds per case")
     parser.add_argument("--repeat", type=int, default=None, help="runs of ours per case")
+    parser.add_argument("--rst", default=None, help="also write the results as an rst table here")
     args = parser.parse_args()
     budget = args.budget if args.budget is not None else (0.5 if args.quick else 3.0)
     repeat = args.repeat if args.repeat is not None else (1 if args.quick else 3)
@@ -172,6 +173,39 @@ def main() -> None:
         "corner_contact_modes_planes4_s": round(t_ss, 4),
     }
     print(json.dumps({"cases": results, "summary": summary}, indent=1))
+    if args.rst:
+        with open(args.rst, "w", encoding="utf-8") as f:
+            f.write(rst_table(results, budget))
+
+
+def rst_table(results, budget) -> str:
+    """The results as an rst list-table (the docs include it)."""
+    lines = [
+        ".. list-table::",
+        "   :header-rows: 1",
+        "",
+        "   * - scene",
+        "     - contacts",
+        "     - planes",
+        "     - modes",
+        "     - apo_sym.modes",
+        f"     - naive (budget {budget:g} s)",
+        "     - ratio",
+        "     - sets agree",
+    ]
+    for r in results:
+        mark = "~" if r["naive_extrapolated"] else ""
+        lines += [
+            f"   * - {r['scene']}",
+            f"     - {r['contacts']}",
+            f"     - {r['planes'] or 'cs only'}",
+            f"     - {r['modes']}",
+            f"     - {r['ours_s'] * 1e3:.1f} ms",
+            f"     - {mark}{r['naive_s']:.3g} s",
+            f"     - {mark}{r['ratio']:.3g}",
+            f"     - {'yes' if r['agree'] else ('no' if r['agree'] is False else 'not run')}",
+        ]
+    return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":
