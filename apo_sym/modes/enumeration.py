@@ -587,9 +587,16 @@ def _solve(p: _Problem, k: int) -> list[tuple[str, tuple[tuple[int, ...], ...], 
     zmask = [sum(1 << i for i, r in enumerate(p.normals) if _dot(r, g) == 0) for g in rays]
     faces = _faces(zmask, len(rays), full)
     out = []
-    for emask, rmask in faces:
+    ranks: list[int] = []
+    for emask, rmask, parent in faces:
         face_rays = [rays[j] for j in range(len(rays)) if rmask >> j & 1]
-        dim = len(lines) + int_rank(face_rays)
+        if parent < 0:
+            ranks.append(0)
+        elif rmask.bit_count() == faces[parent][1].bit_count() + 1:
+            ranks.append(ranks[parent] + 1)  # one ray more than a proper subface
+        else:
+            ranks.append(int_rank(face_rays))
+        dim = len(lines) + ranks[-1]
         cs = "".join("0" if emask >> i & 1 else "-" for i in range(m))
         if k == 0:
             out.append((cs, tuple(() for _ in range(m)), _sum(face_rays + lines, p.dim), dim))
@@ -633,18 +640,20 @@ def _sum(vectors: list[IntVec], dim: int) -> IntVec:
     return primitive_int(tuple(sum(c) for c in zip(*vectors, strict=True)))
 
 
-def _faces(zmask: list[int], nrays: int, full: int) -> list[tuple[int, int]]:
-    """All faces as (equality mask over rows, ray mask), by closure from the lineality face.
+def _faces(zmask: list[int], nrays: int, full: int) -> list[tuple[int, int, int]]:
+    """All faces as (equality mask over rows, ray mask, index of a subface it was reached from).
 
-    A face is determined by its equality set, so a join already seen is skipped before
-    its closure is computed.
+    By closure from the lineality face (subface index -1): each face joined with each
+    ray outside it.  A face is determined by its equality set, so a join already seen
+    is skipped before its closure is computed.
     """
-    order = [(full, 0)]
+    order = [(full, 0, -1)]
     seen = {full}
-    frontier = order[:]
+    frontier = [0]
     while frontier:
         nxt = []
-        for emask, rmask in frontier:
+        for index in frontier:
+            emask, rmask, _ = order[index]
             for j in range(nrays):
                 if rmask >> j & 1:
                     continue
@@ -656,8 +665,8 @@ def _faces(zmask: list[int], nrays: int, full: int) -> list[tuple[int, int]]:
                 for h, zh in enumerate(zmask):
                     if zh & e2 == e2:
                         r2 |= 1 << h
-                order.append((e2, r2))
-                nxt.append((e2, r2))
+                order.append((e2, r2, index))
+                nxt.append(len(order) - 1)
         frontier = nxt
     return order
 
