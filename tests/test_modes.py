@@ -437,3 +437,16 @@ def test_mode_figures_are_current(tmp_path):
     fig, ms = mode_figure(MODE_SCENES[0], friction=True)
     assert sorted(ms.letters()) == "ff fs ll ls rr rs sf sl sr ss".split()
     assert len([ax for ax in fig.axes if ax.get_title()]) == 10
+
+
+def test_graph_of_decoupled_bodies_is_the_product_lattice():
+    from apo_sym.modes.enumeration import _hasse_edges
+
+    box = contact_modes(BOX, friction=True)
+    rows = [[*r, 0, 0, 0] for r in box.rows] + [[0, 0, 0, *r] for r in box.rows]
+    tangents = [[*t, 0, 0, 0] for t in box.tangent_rows] + [[0, 0, 0, *t] for t in box.tangent_rows]
+    ms = enumerate_modes(rows, tangents, feasible="ge")
+    assert len(ms) == 100 and len(ms._factors.components) == 2
+    assert set(ms.graph.edges) == set(_hasse_edges(ms.modes, 1))
+    partial = enumerate_modes(rows, tangents, feasible="ge", include_zero=False)
+    assert set(partial.graph.edges) == set(_hasse_edges(partial.modes, 1))

@@ -33,7 +33,7 @@ Algorithm (all exact, integer arithmetic, no LP):
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from functools import cached_property
 from typing import Any, Literal, overload
@@ -141,6 +141,7 @@ class ModeSet(Sequence[Mode]):
     k: int
     rule: str
     snapped: tuple[SnappedEntry, ...] = ()
+    _factors: Any = field(default=None, repr=False, compare=False)
 
     @overload
     def __getitem__(self, index: int) -> Mode: ...
@@ -206,22 +207,31 @@ class ModeSet(Sequence[Mode]):
         ``a → b`` says that mode ``a``'s cell is a facet of mode ``b``'s closure
         (``a`` lies in the closure of ``b`` and has one dimension less): the
         transitions between modes by making or breaking one contact or starting or
-        stopping one slip.  Cost: quadratic in the number of modes.
+        stopping one slip.
+
+        Cost: quadratic in the number of modes of each independent component (see
+        :func:`enumerate_modes`); the modes of decoupled components form a product,
+        whose lattice is the product of theirs, built in time linear in its edges.
         """
         import networkx as nx
 
         g = nx.DiGraph()
         for i, m in enumerate(self.modes):
             g.add_node(i, mode=m, string=m.string, dim=m.dim)
-        coded = [_code(m, self.k) for m in self.modes]
-        by_dim: dict[int, list[int]] = {}
-        for i, m in enumerate(self.modes):
-            by_dim.setdefault(m.dim, []).append(i)
-        for dim, upper in by_dim.items():
-            for b in upper:
-                for a in by_dim.get(dim - 1, ()):
-                    if _below(coded[a], coded[b]):
-                        g.add_edge(a, b)
+        factors = self._factors
+        if factors is None or len(factors.components) < 2:
+            g.add_edges_from(_hasse_edges(self.modes, self.k))
+            return g
+        where = {parts: i for i, parts in enumerate(factors.parts)}
+        for c, local in enumerate(factors.components):
+            below: dict[int, list[int]] = {}
+            for a, b in _hasse_edges(local, self.k):
+                below.setdefault(b, []).append(a)
+            for i, parts in enumerate(factors.parts):
+                for a in below.get(parts[c], ()):
+                    j = where.get((*parts[:c], a, *parts[c + 1 :]))
+                    if j is not None:
+                        g.add_edge(j, i)
         return g
 
     def adjacency(self) -> Any:
@@ -389,11 +399,15 @@ def modes_of_rows(
     sign = -1 if feasible == "le" else 1
     ge_rows = [integer_row(tuple(sign * v for v in r)) for r in rows]
     t_rows = [integer_row(tuple(r)) for r in tangents]
-    modes = _enumerate(ge_rows, t_rows, n, k, d)
-    if not include_zero:
-        modes = [m for m in modes if not _is_zero_mode(m)]
-    if not include_separating:
-        modes = [m for m in modes if "0" in m.contacts]
+    modes, factors = _enumerate(ge_rows, t_rows, n, k, d)
+    keep = [
+        i
+        for i, m in enumerate(modes)
+        if (include_zero or not _is_zero_mode(m)) and (include_separating or "0" in m.contacts)
+    ]
+    if len(keep) < len(modes):
+        modes = [modes[i] for i in keep]
+        factors = factors.select(keep)
     if states is not None:
         modes = [replace(m, state=states(m.contacts)) for m in modes]
     return ModeSet(
@@ -404,6 +418,7 @@ def modes_of_rows(
         k,
         rule,
         snapped,
+        factors,
     )
 
 
@@ -469,7 +484,10 @@ def _sgn(v: int) -> int:
 # --- the algorithm ----------------------------------------------------------------------
 
 
-def _enumerate(rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int) -> list[Mode]:
+def _enumerate(
+    rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int
+) -> tuple[list[Mode], _Factors]:
+    """The modes, and their factors: the components' own modes and each mode's parts."""
     problems, lift, den = _decompose(rows, tangents, n, k, d)
     # Directions no row sees: added to every witness (no sign changes), so a mode of
     # positive dimension has a non-zero witness.
@@ -483,15 +501,17 @@ def _enumerate(rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: in
     for i, c in enumerate(order):
         position[c] = i
     free = d - sum(p.dim for p in problems)  # directions no row sees
-    combos: list[tuple] = [((), (), (), 0)]
+    combos: list[tuple] = [((), (), (), 0, ())]
     for part in per_problem:
         combos = [
-            ((*cs, m[0]), (*tan, *m[1]), (*y, *m[2]), dim + m[3])
-            for cs, tan, y, dim in combos
-            for m in part
+            ((*cs, m[0]), (*tan, *m[1]), (*y, *m[2]), dim + m[3], (*parts, j))
+            for cs, tan, y, dim, parts in combos
+            for j, m in enumerate(part)
         ]
     out: list[Mode] = []
-    for cs_parts, tan, y, dim in combos:
+    index_of: list[tuple[int, ...]] = []
+    for cs_parts, tan, y, dim, parts in combos:
+        index_of.append(parts)
         cs_chars = "".join(cs_parts)
         x = tuple(sum(a * b for a, b in zip(row, y, strict=True)) for row in lift)
         x = primitive_int(tuple(a + b for a, b in zip(x, shift, strict=True)) if shift else x)
@@ -500,9 +520,38 @@ def _enumerate(rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: in
         else:
             contacts = "".join([cs_chars[position[c]] for c in range(n)])
             out.append(Mode(contacts, tuple(tan[position[c]] for c in range(n)), x, dim + free))
-    out.sort(key=lambda m: (m.dim, m.contacts.count("-")))
+    order_ = sorted(range(len(out)), key=lambda i: (out[i].dim, out[i].contacts.count("-")))
+    out = [out[i] for i in order_]
+    index_of = [index_of[i] for i in order_]
     _check(out, rows, tangents, k)
-    return out
+    local = [[Mode(m[0], m[1], m[2], m[3]) for m in part] for part in per_problem]
+    return out, _Factors(local, index_of)
+
+
+@dataclass(frozen=True)
+class _Factors:
+    """The product structure of a mode set: each component's modes, each mode's parts."""
+
+    components: list[list[Mode]]
+    parts: list[tuple[int, ...]]
+
+    def select(self, keep: list[int]) -> _Factors:
+        return _Factors(self.components, [self.parts[i] for i in keep])
+
+
+def _hasse_edges(modes: Sequence[Mode], k: int) -> list[tuple[int, int]]:
+    """Facet edges (a, b): a in the closure of b, one dimension less (pairwise test)."""
+    coded = [_code(m, k) for m in modes]
+    by_dim: dict[int, list[int]] = {}
+    for i, m in enumerate(modes):
+        by_dim.setdefault(m.dim, []).append(i)
+    edges = []
+    for dim, upper in by_dim.items():
+        for b in upper:
+            for a in by_dim.get(dim - 1, ()):
+                if _below(coded[a], coded[b]):
+                    edges.append((a, b))
+    return edges
 
 
 def _check(modes: list[Mode], rows: list[IntVec], tangents: list[IntVec], k: int) -> None:
