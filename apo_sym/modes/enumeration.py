@@ -491,7 +491,8 @@ def _enumerate(
     problems, lift, den = _decompose(rows, tangents, n, k, d)
     # Directions no row sees: added to every witness (no sign changes), so a mode of
     # positive dimension has a non-zero witness.
-    kernel = null_space(rows + tangents, d)
+    rank = sum(p.dim for p in problems)
+    kernel = null_space(rows + tangents, d) if rank < d else []
     shift = tuple(den * sum(col) for col in zip(*kernel, strict=True)) if kernel else None
     per_problem = [_solve(p, k) for p in problems]
     # Product of the components' modes; each part is (cs chars, tangent signs, y, dim).
@@ -674,7 +675,10 @@ def _double_description(rows: list[IntVec], dim: int) -> tuple[list[IntVec], lis
     for index, (t, *v) in enumerate(gen.array):
         if t != 0 or not any(v):
             continue
-        vec = primitive_int(integer_row(v))
+        if all(x.denominator == 1 for x in v):
+            vec = primitive_int(tuple(int(x.numerator) for x in v))
+        else:
+            vec = primitive_int(integer_row(v))
         (lines if index in gen.lin_set else rays).append(vec)
     return lines, rays
 
