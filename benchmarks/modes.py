@@ -11,7 +11,11 @@ For each scene: cs modes, and cs+ss modes with 1, 2 and 4 sliding planes per
 contact (``stacked``: 1 and 2).  ``apo_sym.modes`` is timed (best of
 ``--repeat`` runs) in the same run as the naive exact method
 (:func:`apo_sym.modes.reference.brute_force_modes`: every sign vector decided by
-one exact LP), and the ratio naive / ours printed.  The naive method is given a
+one exact LP), and the ratio naive / ours printed.  A second, fairer baseline is
+:func:`apo_sym.modes.reference.lp_refinement_modes` (sign vectors grown one row at
+a time, one exact LP per candidate, infeasible prefixes pruned), run on the cases
+with at most ``--lp-limit`` modes; both baselines' mode sets are compared with
+ours.  The naive method is given a
 time budget per case (``--budget`` seconds); when it does not finish, its time is
 extrapolated from the rate of LPs it managed and marked ``~`` — the count of
 sign vectors, ``(1 + 3^k)^n`` (``2^n`` for cs modes), is exact.  When it does
@@ -32,7 +36,7 @@ from fractions import Fraction
 from itertools import product
 
 from apo_sym.modes import contact_modes, enumerate_modes, spatial_rows
-from apo_sym.modes.reference import cell_witness
+from apo_sym.modes.reference import cell_witness, lp_refinement_modes
 
 
 def floor(z=0, top=False):
@@ -112,9 +116,16 @@ def main() -> None:
     parser.add_argument("--budget", type=float, default=None, help="naive seconds per case")
     parser.add_argument("--repeat", type=int, default=None, help="runs of ours per case")
     parser.add_argument("--rst", default=None, help="also write the results as an rst table here")
+    parser.add_argument(
+        "--lp-limit",
+        type=int,
+        default=None,
+        help="run the LP-refinement baseline on cases with at most this many modes",
+    )
     args = parser.parse_args()
     budget = args.budget if args.budget is not None else (0.5 if args.quick else 3.0)
     repeat = args.repeat if args.repeat is not None else (1 if args.quick else 3)
+    lp_limit = args.lp_limit if args.lp_limit is not None else (250 if args.quick else 1000)
     cases = []
     scenes = {
         "table": floor(),
@@ -136,6 +147,12 @@ def main() -> None:
         )
         found, naive_s, done = naive(rows, tangents, planes, budget)
         agree = {m.key for m in ms} == found if done else None
+        lp_s = lp_agree = None
+        if len(ms) <= lp_limit:
+            t = time.perf_counter()
+            lp_modes = lp_refinement_modes(rows, tangents, planes)
+            lp_s = time.perf_counter() - t
+            lp_agree = {m.key for m in ms} == set(lp_modes)
         results.append(
             {
                 "scene": name,
@@ -148,13 +165,21 @@ def main() -> None:
                 "naive_extrapolated": not done,
                 "ratio": float(f"{naive_s / ours:.4g}"),
                 "agree": agree,
+                "lp_refinement_s": None if lp_s is None else round(lp_s, 3),
+                "lp_ratio": None if lp_s is None else float(f"{lp_s / ours:.4g}"),
+                "lp_agree": lp_agree,
             }
         )
         mark = "~" if not done else " "
         print(
             f"{name:11s} n={n:2d} planes={planes} modes={len(ms):6d}  ours {ours * 1e3:9.2f} ms"
             f"  naive {mark}{naive_s:9.3g} s  ratio {mark}{naive_s / ours:9.3g}"
-            f"  agree={agree}",
+            f"  agree={agree}"
+            + (
+                ""
+                if lp_s is None
+                else f"  lp {lp_s:7.2f} s ratio {lp_s / ours:7.1f} agree={lp_agree}"
+            ),
             flush=True,
         )
     # contact_modes (from points and normals) on the corner, the user's entry point
@@ -192,6 +217,9 @@ def rst_table(results, budget) -> str:
         f"     - naive (budget {budget:g} s)",
         "     - ratio",
         "     - sets agree",
+        "     - LP refinement",
+        "     - ratio",
+        "     - sets agree",
     ]
     for r in results:
         mark = "~" if r["naive_extrapolated"] else ""
@@ -205,6 +233,14 @@ def rst_table(results, budget) -> str:
             f"     - {mark}{r['ratio']:.3g}",
             f"     - {'yes' if r['agree'] else ('no' if r['agree'] is False else 'not run')}",
         ]
+        if r["lp_refinement_s"] is None:
+            lines += ["     - not run", "     -", "     -"]
+        else:
+            lines += [
+                f"     - {r['lp_refinement_s']:.3g} s",
+                f"     - {r['lp_ratio']:.3g}",
+                f"     - {'yes' if r['lp_agree'] else 'no'}",
+            ]
     return "\n".join(lines) + "\n"
 
 

@@ -450,3 +450,19 @@ def test_graph_of_decoupled_bodies_is_the_product_lattice():
     assert set(ms.graph.edges) == set(_hasse_edges(ms.modes, 1))
     partial = enumerate_modes(rows, tangents, feasible="ge", include_zero=False)
     assert set(partial.graph.edges) == set(_hasse_edges(partial.modes, 1))
+
+
+@pytest.mark.parametrize(
+    ("contacts", "planes"), [("table", 2), ("table+wall", 1), ("corner", None)]
+)
+def test_cube_scenes_agree_with_the_lp_refinement(contacts, planes):
+    """The whole mode set of the standard scenes, against an independent LP method."""
+    from apo_sym.modes.reference import lp_refinement_modes
+
+    scene = {
+        "table": cube_floor(),
+        "table+wall": cube_floor() + cube_wall_x(),
+        "corner": cube_floor() + cube_wall_x() + cube_wall_y(),
+    }[contacts]
+    ms = contact_modes(scene, planes=planes)
+    assert keys(ms) == set(lp_refinement_modes(ms.rows, ms.tangent_rows, ms.k))

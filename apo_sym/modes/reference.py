@@ -16,7 +16,7 @@ import cdd.gmp
 
 from apo_sym.errors import InvalidInputError
 
-__all__ = ["brute_force_modes", "cell_witness"]
+__all__ = ["brute_force_modes", "cell_witness", "lp_refinement_modes"]
 
 
 def cell_witness(
@@ -85,4 +85,63 @@ def brute_force_modes(
             w = cell_witness(zero, pos, d)
             if w is not None:
                 out[("".join(cs), tuple(tan))] = w
+    return out
+
+
+def lp_refinement_modes(
+    rows: Sequence[Sequence[Fraction]],
+    tangents: Sequence[Sequence[Fraction]] = (),
+    k: int = 0,
+) -> dict[tuple[str, tuple[tuple[int, ...], ...]], tuple[Fraction, ...]]:
+    """Every mode by sign-vector refinement with one exact LP per candidate cell.
+
+    The contacts' rows are taken one at a time (each contact's tangent rows right
+    after its normal, when it is kept): a cell, a sign vector on the rows taken so
+    far, is extended by each sign the next row may take, and kept when an exact LP
+    (:func:`cell_witness`) finds a point.  An infeasible prefix prunes all its
+    extensions.  No double description, no face lattice: an independent method,
+    polynomial in the output for these sizes.  Same result format as
+    :func:`brute_force_modes`.
+
+    >>> sorted(lp_refinement_modes([(0, 1, 0), (0, 1, 1)])) == sorted(
+    ...     brute_force_modes([(0, 1, 0), (0, 1, 1)]))
+    True
+    """
+    n = len(rows)
+    if n == 0:
+        raise InvalidInputError("lp_refinement_modes needs at least one row")
+    d = len(rows[0])
+    if len(tangents) != n * k:
+        raise InvalidInputError(f"expected {n * k} tangent rows, got {len(tangents)}")
+    rows = [tuple(Fraction(v) for v in r) for r in rows]
+    tangents = [tuple(Fraction(v) for v in t) for t in tangents]
+    # cell: (cs chars, tangent signs per contact so far, zero rows, positive rows)
+    cells = [("", (), [], [])]
+    for i in range(n):
+        nxt = []
+        for cs, tan, zero, pos in cells:
+            for c in "0-":
+                z = [*zero, rows[i]] if c == "0" else zero
+                p = pos if c == "0" else [*pos, rows[i]]
+                if cell_witness(z, p, d) is None:
+                    continue
+                branch = [(cs + c, (*tan, ()), z, p)]
+                if c == "0":
+                    for j in range(k):
+                        t = tangents[i * k + j]
+                        grown = []
+                        for cs2, tan2, z2, p2 in branch:
+                            for s in (1, 0, -1):
+                                z3 = [*z2, t] if s == 0 else z2
+                                p3 = p2 if s == 0 else [*p2, tuple(s * v for v in t)]
+                                if cell_witness(z3, p3, d) is not None:
+                                    grown.append((cs2, (*tan2[:-1], (*tan2[-1], s)), z3, p3))
+                        branch = grown
+                nxt.extend(branch)
+        cells = nxt
+    out = {}
+    for cs, tan, zero, pos in cells:
+        w = cell_witness(zero, pos, d)
+        assert w is not None
+        out[(cs, tan)] = w
     return out
