@@ -120,6 +120,34 @@ def component_basis(
     return basis, expr
 
 
+def _gauss_jordan(rows: list[list[int]], ncols: int) -> tuple[list[list[int]], list[int]]:
+    """Fraction-free Gauss–Jordan on the first *ncols* columns of integer rows.
+
+    Returns the non-zero reduced rows (row ``k`` has a non-zero pivot at column
+    ``pivots[k]`` and zeros at every other pivot column) and the pivot columns.
+    """
+    rows = [list(r) for r in rows]
+    pivots: list[int] = []
+    r = 0
+    for col in range(ncols):
+        piv = next((i for i in range(r, len(rows)) if rows[i][col]), None)
+        if piv is None:
+            continue
+        rows[r], rows[piv] = rows[piv], rows[r]
+        p = rows[r]
+        for i in range(len(rows)):
+            if i != r and rows[i][col]:
+                a, b = p[col], rows[i][col]
+                new = [a * x - b * y for x, y in zip(rows[i], p, strict=True)]
+                g = gcd(*new)
+                rows[i] = [x // g for x in new] if g > 1 else new
+        pivots.append(col)
+        r += 1
+        if r == len(rows):
+            break
+    return rows[:r], pivots
+
+
 def right_inverse(matrix: Sequence[Sequence[int]]) -> tuple[list[list[int]], int]:
     """An integer matrix ``M`` and ``den > 0`` with ``A · (M / den) = I`` for full-row-rank ``A``.
 
@@ -135,36 +163,16 @@ def right_inverse(matrix: Sequence[Sequence[int]]) -> tuple[list[list[int]], int
     if p == 0:
         return [], 1
     d = len(matrix[0])
-    # Gauss–Jordan on [A | I] over the rationals, choosing pivot columns greedily.
-    rows = [
-        [Fraction(x) for x in r] + [Fraction(int(i == j)) for j in range(p)]
-        for i, r in enumerate(matrix)
-    ]
-    pivots = []
-    r = 0
-    for col in range(d):
-        piv = next((i for i in range(r, p) if rows[i][col]), None)
-        if piv is None:
-            continue
-        rows[r], rows[piv] = rows[piv], rows[r]
-        inv = 1 / rows[r][col]
-        rows[r] = [x * inv for x in rows[r]]
-        for i in range(p):
-            if i != r and rows[i][col]:
-                c = rows[i][col]
-                rows[i] = [x - c * y for x, y in zip(rows[i], rows[r], strict=True)]
-        pivots.append(col)
-        r += 1
-        if r == p:
-            break
-    if r < p:
+    aug = [[int(x) for x in r] + [int(i == j) for j in range(p)] for i, r in enumerate(matrix)]
+    rows, pivots = _gauss_jordan(aug, d)
+    if len(pivots) < p:
         raise ValueError("right_inverse needs a matrix of full row rank")
-    # Row k of the reduced system reads x[pivots[k]] + (free terms) = (B y)_k; set free x = 0.
-    inv_rows = [row[d:] for row in rows]
-    den = lcm(*(x.denominator for row in inv_rows for x in row))
+    # Row k reads  piv_k · x[pivots[k]] + (free columns) = row_k[d:] · y;  free x = 0.
+    den = lcm(*(abs(row[c]) for row, c in zip(rows, pivots, strict=True)))
     out = [[0] * p for _ in range(d)]
-    for k, col in enumerate(pivots):
-        out[col] = [int(x * den) for x in inv_rows[k]]
+    for row, col in zip(rows, pivots, strict=True):
+        f = den // row[col]  # signed: divides by the pivot with its sign
+        out[col] = [x * f for x in row[d:]]
     return out, den
 
 
@@ -174,27 +182,13 @@ def null_space(matrix: Sequence[Sequence[int]], d: int) -> list[IntVec]:
     >>> null_space([[1, 1, 0]], 3)
     [(-1, 1, 0), (0, 0, 1)]
     """
-    rows = [[Fraction(x) for x in r] for r in matrix if any(r)]
-    pivots: list[int] = []
-    r = 0
-    for col in range(d):
-        piv = next((i for i in range(r, len(rows)) if rows[i][col]), None)
-        if piv is None:
-            continue
-        rows[r], rows[piv] = rows[piv], rows[r]
-        inv = 1 / rows[r][col]
-        rows[r] = [x * inv for x in rows[r]]
-        for i in range(len(rows)):
-            if i != r and rows[i][col]:
-                c = rows[i][col]
-                rows[i] = [x - c * y for x, y in zip(rows[i], rows[r], strict=True)]
-        pivots.append(col)
-        r += 1
+    rows, pivots = _gauss_jordan([[int(x) for x in r] for r in matrix if any(r)], d)
     out = []
     for f in (c for c in range(d) if c not in pivots):
-        v = [Fraction(0)] * d
-        v[f] = Fraction(1)
-        for k, col in enumerate(pivots):
-            v[col] = -rows[k][f]
-        out.append(primitive_int(integer_row(v)))
+        den = lcm(*(abs(row[c]) for row, c in zip(rows, pivots, strict=True))) if rows else 1
+        v = [0] * d
+        v[f] = den
+        for row, col in zip(rows, pivots, strict=True):
+            v[col] = -row[f] * den // row[col]
+        out.append(primitive_int(tuple(v)))
     return out
