@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 from fractions import Fraction
 from itertools import product
@@ -198,9 +199,11 @@ def main() -> None:
         "corner_contact_modes_planes4_s": round(t_ss, 4),
     }
     print(json.dumps({"cases": results, "summary": summary}, indent=1))
-    if args.rst:
-        with open(args.rst, "w", encoding="utf-8") as f:
+    if args.rst:  # atomically: a partial table never replaces the committed one
+        tmp = f"{args.rst}.tmp"
+        with open(tmp, "w", encoding="utf-8") as f:
             f.write(rst_table(results, budget))
+        os.replace(tmp, args.rst)
 
 
 def rst_table(results, budget) -> str:

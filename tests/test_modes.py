@@ -504,3 +504,24 @@ def test_coupled_bodies_agree_with_the_lp_refinement():
     assert keys(ms) == set(lp_refinement_modes(ms.rows, ms.tangent_rows, 1))
     assert len(ms._factors.components) == 1  # genuinely coupled
     exact_check(ms)
+
+
+def test_a_wrong_witness_is_refused():
+    from dataclasses import replace
+
+    from apo_sym.errors import VerificationError
+    from apo_sym.modes.enumeration import _check
+
+    ms = contact_modes(BOX, friction=True)
+    rows = [integer_row(r) for r in ms.rows]
+    tangents = [integer_row(t) for t in ms.tangent_rows]
+    _check(list(ms.modes), rows, tangents, 1)
+    wrong = [replace(ms.modes[1], witness=(0, 1, 0)), *ms.modes[2:]]
+    with pytest.raises(VerificationError, match="realises"):
+        _check(wrong, rows, tangents, 1)
+    with pytest.raises(VerificationError, match="twice"):
+        _check([ms.modes[0], ms.modes[0]], rows, tangents, 1)
+    with pytest.raises(VerificationError, match="infeasible"):
+        _check([replace(ms.modes[0], witness=(0, -1, 0))], rows, tangents, 1)
+    with pytest.raises(InvalidInputError, match="include_zero"):
+        enumerate_modes([[1, 0]], include_zero=None)

@@ -346,6 +346,9 @@ def enumerate_modes(
     """
     if feasible not in ("le", "ge"):
         raise InvalidInputError(f'feasible must be "le" or "ge", got {feasible!r}')
+    for name, flag in (("include_zero", include_zero), ("include_separating", include_separating)):
+        if not isinstance(flag, bool):
+            raise InvalidInputError(f"{name} must be True or False, got {flag!r}")
     nm = as_exact_matrix(N, "N", snap=snap)
     n = len(nm.rows)
     if n == 0:
