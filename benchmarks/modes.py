@@ -10,9 +10,9 @@ Scenes (unit cube, vertex contacts, normals into the cube):
 For each scene: cs modes, and cs+ss modes with 1, 2 and 4 sliding planes per
 contact (``stacked``: 1 and 2).  ``apo_sym.modes`` is timed (best of
 ``--repeat`` runs) in the same run as the naive exact method
-(:func:`apo_sym.modes.reference.brute_force_modes`: every sign vector decided by
+(:func:`apo_sym.modes.brute_force_modes`: every sign vector decided by
 one exact LP), and the ratio naive / ours printed.  A second, fairer baseline is
-:func:`apo_sym.modes.reference.lp_refinement_modes` (sign vectors grown one row at
+:func:`apo_sym.modes.lp_refinement_modes` (sign vectors grown one row at
 a time, one exact LP per candidate, infeasible prefixes pruned), run on the cases
 with at most ``--lp-limit`` modes; both baselines' mode sets are compared with
 ours.  The naive method is given a

@@ -37,6 +37,11 @@ from .matrix import (
     as_exact_matrix,
     simplest_rational,
 )
+from .reference import (
+    brute_force_modes,
+    cell_witness,
+    lp_refinement_modes,
+)
 
 __all__ = [
     "FORMATS",
@@ -46,12 +51,15 @@ __all__ = [
     "ModeSet",
     "SnappedEntry",
     "as_exact_matrix",
+    "brute_force_modes",
+    "cell_witness",
     "contact_modes",
     "enumerate_modes",
     "from_contact_modes",
     "from_matlab",
     "from_modus",
     "load_npz",
+    "lp_refinement_modes",
     "mode_signs",
     "modes_from_npz",
     "modes_of_rows",
