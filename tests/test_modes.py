@@ -525,3 +525,33 @@ def test_a_wrong_witness_is_refused():
         _check([replace(ms.modes[0], witness=(0, -1, 0))], rows, tangents, 1)
     with pytest.raises(InvalidInputError, match="include_zero"):
         enumerate_modes([[1, 0]], include_zero=None)
+
+
+def _rotate3(q, v):
+    """The rotation of the unit quaternion direction q = (a, b, c, d) (Cayley, exact)."""
+    a, b, c, d = (Fraction(x) for x in q)
+    s = a * a + b * b + c * c + d * d
+    m = [
+        [a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c)],
+        [2 * (b * c + a * d), a * a - b * b + c * c - d * d, 2 * (c * d - a * b)],
+        [2 * (b * d - a * c), 2 * (c * d + a * b), a * a - b * b - c * c + d * d],
+    ]
+    return tuple(sum(m[i][j] * v[j] for j in range(3)) / s for i in range(3))
+
+
+@given(
+    st.tuples(st.integers(-3, 3), st.integers(-3, 3), st.integers(-3, 3), st.integers(-3, 3)),
+    st.tuples(st.integers(-4, 4), st.integers(-4, 4), st.integers(-4, 4)),
+)
+def test_spatial_modes_invariant_under_rigid_motions(q, shift):
+    scene = cube_floor() + cube_wall_x()
+    if not any(q):
+        q = (1, 0, 0, 0)
+    moved = [
+        (tuple(a + b for a, b in zip(_rotate3(q, p), shift, strict=True)), _rotate3(q, n))
+        for p, n in scene
+    ]
+    assert keys(contact_modes(moved)) == keys(contact_modes(scene))
+    # tangent directions are fixed to the axes, so with friction: translations only
+    shifted = [(tuple(a + b for a, b in zip(p, shift, strict=True)), n) for p, n in scene]
+    assert keys(contact_modes(shifted, planes=2)) == keys(contact_modes(scene, planes=2))
