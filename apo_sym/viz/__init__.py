@@ -1,5 +1,5 @@
 """Drawing (the only subpackage that imports matplotlib): regions, plots,
-Table 1 and Figures 20–23, and pictures of an assembly plan.
+Table 1 and Figures 20–23, pictures of an assembly plan and of contact modes.
 """
 
 from __future__ import annotations
@@ -19,6 +19,15 @@ from .figures import (
     table1_rows,
     table1_tex,
     write_all,
+)
+from .modes import (
+    MODE_SCENES,
+    MOTION_LENGTH,
+    WINDOW,
+    ModeScene,
+    mode_figure,
+    plot_mode,
+    write_mode_figures,
 )
 from .plan import (
     CORRECTION_FLOOR,
@@ -65,6 +74,8 @@ __all__ = [
     "ENVIRONMENT_COLOUR",
     "MAX_MAGNIFICATION",
     "MERGED_NODES",
+    "MODE_SCENES",
+    "MOTION_LENGTH",
     "OBJECT_COLOUR",
     "OBSERVED_COLOUR",
     "PART_COLOUR",
@@ -74,11 +85,14 @@ __all__ = [
     "R_EDGE_COLOUR",
     "TRANSLATION_COLOUR",
     "T_EDGE_COLOUR",
+    "WINDOW",
+    "ModeScene",
     "figure20",
     "figure21",
     "figure22",
     "figure23",
     "merged_graph",
+    "mode_figure",
     "node_name",
     "plot_centre_region",
     "plot_contacts",
@@ -86,6 +100,7 @@ __all__ = [
     "plot_freedom",
     "plot_graph",
     "plot_key_frame",
+    "plot_mode",
     "plot_motions",
     "plot_polygon",
     "plot_storyboard",
@@ -99,5 +114,6 @@ __all__ = [
     "table1_rows",
     "table1_tex",
     "write_all",
+    "write_mode_figures",
     "write_plan_figures",
 ]
