@@ -1,0 +1,244 @@
+"""Classification of spatial contact configurations into spatial contact states.
+
+The decision is the signature ``(R, L, P, Λ)`` (see :mod:`apo_sym.spatial.states`),
+computed by exact tests whose cost grows polynomially with the number of contacts:
+
+* ``R`` and ``P`` are ranks, by exact Gaussian elimination over the rationals;
+* the rows inside the lineality space of ``K = cone(rows)`` are the support of a
+  maximal non-negative dependence ``Σ λ_i r_i = 0`` (Farkas: ``r_i ∈ lin K`` iff
+  ``−r_i ∈ K``), found by **one** exact linear program (cddlib's GMP simplex):
+  maximise ``Σ t_i`` subject to ``Σ λ_i r_i = 0``, ``λ_i ≥ t_i``, ``0 ≤ t_i ≤ 1``;
+  the optimum has ``t_i = 1`` exactly on that support.  ``L`` is the rank of those
+  rows, and the same for the normals gives ``Λ``.
+
+Those support sets are also the contacts every feasible motion keeps closed (the
+implicit equalities of ``A*``) and the contacts every feasible translation keeps
+closed (the implicit equalities of ``A* ∩ T``).  :func:`classify_by_double_description`
+recomputes everything from cddlib's double description of the two cones; the tests
+compare the two.
+
+Floats are decided on their exact binary values (``Fraction(x)``): there is no
+tolerance, so a float input is never silently misclassified — but a configuration
+meant to be degenerate (three coplanar points, say) whose decimal coordinates are not
+binary fractions may be classified as the slightly perturbed configuration the floats
+actually describe.  :attr:`SpatialClassification.exact` says which kind of input it was.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+
+import cdd
+import cdd.gmp
+
+from apo_sym.errors import ApoSymError
+from apo_sym.spatial.contact import SpatialContactLike, as_spatial_contacts
+from apo_sym.spatial.states import SpatialSignature, SpatialState, spatial_state
+
+__all__ = [
+    "SpatialClassification",
+    "classify",
+    "classify_by_double_description",
+    "exact_rank",
+    "lineality_support",
+    "signature_of_rows",
+    "translation_equalities",
+]
+
+Vector = tuple[Fraction, ...]
+
+
+def exact_rank(vectors: Sequence[Sequence[Fraction]]) -> int:
+    """Rank of rational vectors by fraction-exact Gaussian elimination.
+
+    >>> exact_rank([(1, 2, 3), (2, 4, 6), (0, 0, 1)])
+    2
+    """
+    rows = [[Fraction(x) for x in v] for v in vectors]
+    rank = 0
+    width = len(rows[0]) if rows else 0
+    for col in range(width):
+        pivot = next((i for i in range(rank, len(rows)) if rows[i][col] != 0), None)
+        if pivot is None:
+            continue
+        rows[rank], rows[pivot] = rows[pivot], rows[rank]
+        p = rows[rank]
+        for i in range(rank + 1, len(rows)):
+            f = rows[i][col] / p[col]
+            if f:
+                rows[i] = [a - f * b for a, b in zip(rows[i], p, strict=True)]
+        rank += 1
+    return rank
+
+
+def lineality_support(vectors: Sequence[Sequence[Fraction]]) -> frozenset[int]:
+    """Indices of the vectors lying in the lineality space of the cone they generate.
+
+    One exact LP (see the module docstring).  Zero vectors are always in it.
+
+    >>> sorted(lineality_support([(1, 0), (-1, 0), (0, 1)]))
+    [0, 1]
+    """
+    vecs = [tuple(Fraction(x) for x in v) for v in vectors]
+    m = len(vecs)
+    if m == 0:
+        return frozenset()
+    dim = len(vecs[0])
+    # Variables (λ_1..λ_m, t_1..t_m); cdd rows are b + A x >= 0 (or = 0 in lin_set).
+    array: list[list[Fraction]] = []
+    zero = [Fraction(0)] * (2 * m)
+    for k in range(dim):
+        array.append([Fraction(0)] + [v[k] for v in vecs] + [Fraction(0)] * m)
+    for i in range(m):
+        row = [Fraction(0), *zero]
+        row[1 + i], row[1 + m + i] = Fraction(1), Fraction(-1)
+        array.append(row)  # λ_i - t_i >= 0
+        row = [Fraction(0), *zero]
+        row[1 + m + i] = Fraction(1)
+        array.append(row)  # t_i >= 0
+        row = [Fraction(1), *zero]
+        row[1 + m + i] = Fraction(-1)
+        array.append(row)  # 1 - t_i >= 0
+    mat = cdd.gmp.matrix_from_array(
+        array,
+        lin_set=set(range(dim)),
+        rep_type=cdd.RepType.INEQUALITY,
+        obj_type=cdd.LPObjType.MAX,
+        obj_func=[Fraction(0)] * (m + 1) + [Fraction(1)] * m,
+    )
+    lp = cdd.gmp.linprog_from_matrix(mat)
+    cdd.gmp.linprog_solve(lp)
+    if lp.status != cdd.LPStatusType.OPTIMAL:  # pragma: no cover - λ = t = 0 is feasible
+        raise ApoSymError(f"lineality LP ended with status {lp.status!r}")
+    t = lp.primal_solution[m:]
+    return frozenset(i for i in range(m) if t[i] == 1)
+
+
+def signature_of_rows(rows: Sequence[Sequence[Fraction]]) -> SpatialSignature:
+    """The signature ``(R, L, P, Λ)`` of exact 6-D rows (first three entries: normals).
+
+    >>> signature_of_rows([(0, 0, 1, 0, 0, 0), (0, 0, -1, 0, 0, 0)])
+    SpatialSignature(rank=1, lineality=1, normal_rank=1, normal_lineality=1)
+    """
+    rows = [tuple(Fraction(x) for x in r) for r in rows]
+    normals = [r[:3] for r in rows]
+    closed = lineality_support(rows)
+    closed_t = lineality_support(normals)
+    return SpatialSignature(
+        exact_rank(rows),
+        exact_rank([rows[i] for i in sorted(closed)]),
+        exact_rank(normals),
+        exact_rank([normals[i] for i in sorted(closed_t)]),
+    )
+
+
+@dataclass(frozen=True)
+class SpatialClassification:
+    """The result of :func:`classify`.
+
+    Attributes
+    ----------
+    state
+        The spatial contact state.
+    signature
+        ``(R, L, P, Λ)``.
+    closed
+        Indices of the contacts that every feasible motion keeps closed.
+    closed_by_translations
+        Indices of the contacts that every feasible translation keeps closed.
+    exact
+        True when every input coordinate was exact.
+    """
+
+    state: SpatialState
+    signature: SpatialSignature
+    closed: frozenset[int]
+    closed_by_translations: frozenset[int]
+    exact: bool
+
+    @property
+    def astar_face_dims(self) -> tuple[int, ...]:
+        """Face dimensions of ``A* ⊂ R⁶``."""
+        return self.signature.astar_face_dims
+
+    @property
+    def translation_face_dims(self) -> tuple[int, ...]:
+        """Face dimensions of ``A* ∩ T ⊂ R³``."""
+        return self.signature.translation_face_dims
+
+
+def classify(contacts: Iterable[SpatialContactLike]) -> SpatialClassification:
+    """Classify spatial contacts into their spatial contact state.
+
+    Parameters
+    ----------
+    contacts
+        :class:`~apo_sym.spatial.SpatialContact` objects or ``(point, normal)`` pairs.
+
+    Examples
+    --------
+    A box resting on a table by three of its bottom corners:
+
+    >>> c = classify([((0, 0, 0), (0, 0, 1)), ((1, 0, 0), (0, 0, 1)), ((0, 1, 0), (0, 0, 1))])
+    >>> c.state.name, c.astar_face_dims, c.translation_face_dims, sorted(c.closed)
+    ('A2', (3, 4, 5, 6), (2, 3), [])
+
+    The same box with a fourth contact pushing down from above at the fourth corner (outside the
+    triangle of the other three, so it does not clamp)
+
+    >>> c = classify([((0, 0, 0), (0, 0, 1)), ((1, 0, 0), (0, 0, 1)),
+    ...               ((0, 1, 0), (0, 0, 1)), ((1, 1, 1), (0, 0, -1))])
+    >>> c.state.name, sorted(c.closed), sorted(c.closed_by_translations)
+    ('C7', [], [0, 1, 2, 3])
+    """
+    cs = as_spatial_contacts(contacts)
+    rows = [c.row for c in cs]
+    normals = [r[:3] for r in rows]
+    closed = lineality_support(rows)
+    closed_t = lineality_support(normals)
+    sig = SpatialSignature(
+        exact_rank(rows),
+        exact_rank([rows[i] for i in sorted(closed)]),
+        exact_rank(normals),
+        exact_rank([normals[i] for i in sorted(closed_t)]),
+    )
+    return SpatialClassification(
+        spatial_state(sig), sig, closed, closed_t, all(c.exact for c in cs)
+    )
+
+
+#: Equalities ``ω = 0`` of the translation subspace ``T`` in twist coordinates ``(v, ω)``.
+translation_equalities: tuple[Vector, ...] = tuple(
+    tuple(Fraction(int(i == j)) for j in range(6)) for i in range(3, 6)
+)
+
+
+def classify_by_double_description(
+    contacts: Iterable[SpatialContactLike],
+) -> SpatialClassification:
+    """The same result as :func:`classify`, from cddlib's double description of the cones.
+
+    ``A*`` and ``A* ∩ T`` are computed as cones of R⁶ (generators and implicit
+    equalities, :func:`apo_sym.core.cone.polyhedral_cone`).
+
+    >>> classify_by_double_description([((0, 0, 0), (0, 0, 1))]).state.name
+    'A'
+    """
+    from apo_sym.core.cone import polyhedral_cone
+
+    cs = as_spatial_contacts(contacts)
+    rows = [c.row for c in cs]
+    astar = polyhedral_cone(rows, ambient_dim=6)
+    trans = polyhedral_cone(rows, equalities=translation_equalities, ambient_dim=6)
+    # A* ∩ T lives in the 3-space T: shift its face dimensions by nothing (it is a
+    # cone of R⁶ contained in T, so its dimensions are those in T ≅ R³).
+    sig = SpatialSignature.from_face_dims(astar.face_dims, trans.face_dims)
+    return SpatialClassification(
+        spatial_state(sig),
+        sig,
+        astar.implicit_equalities,
+        trans.implicit_equalities,
+        all(c.exact for c in cs),
+    )
