@@ -29,10 +29,23 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="read the transition graph from a transitions.json written by 'apo-sym prove' "
         "(default: derive it)",
     )
+    p.add_argument(
+        "--spatial",
+        action="store_true",
+        help="the spatial Table 1 and witness-scene figure instead, from --states "
+        "(default proofs/spatial/spatial_states.json)",
+    )
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    if getattr(args, "spatial", False):
+        from apo_sym.viz.spatial import DEFAULT_SPATIAL_STATES, write_spatial
+
+        states = DEFAULT_SPATIAL_STATES if args.states == DEFAULT_STATES else args.states
+        for path in write_spatial(args.out, states):
+            print(path)
+        return 0
     from apo_sym.viz.figures import write_all  # matplotlib only when drawing
 
     for path in write_all(args.out, args.states, args.transitions):

@@ -156,6 +156,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("prove", help="regenerate and verify the proof certificates and report")
     p.add_argument("--out", required=True, type=Path, help="directory for certificates and report")
     p.add_argument("--quick", action="store_true", help="skip the corroboration census")
+    p.add_argument(
+        "--spatial",
+        action="store_true",
+        help="the spatial contact states instead (with --quick: reuse the witnesses in --out)",
+    )
     p.set_defaults(func=run)
 
 
@@ -163,6 +168,13 @@ def run(args: argparse.Namespace) -> int:
     out_dir: Path = args.out
     out_dir.mkdir(parents=True, exist_ok=True)
     ctx = ProveContext(out_dir, args.quick)
+    if getattr(args, "spatial", False):
+        from apo_sym.spatial.proofs import run_spatial_proofs
+
+        for line in run_spatial_proofs(out_dir, args.quick, print, ctx.progress("states")):
+            print(line)
+        print(f"all spatial certificates in {out_dir} verified")
+        return 0
     for step in STEPS:
         start = time.perf_counter()
         summary = step.run(ctx)

@@ -16,6 +16,9 @@ from .classification import (
     signature_of_rows,
 )
 from .contact import SpatialContact, SpatialContactLike, as_spatial_contacts, spatial_row
+from .lemmas import FACTS, check_fact
+from .proofs import SPATIAL_FILES, run_spatial_proofs, verify_spatial, write_atomic
+from .report import render_spatial_report, spatial_table_rows
 from .states import (
     CONTACT_LEMMAS,
     GENERAL_LEMMAS,
@@ -30,28 +33,56 @@ from .states import (
     spatial_state,
     translation_type_to_spatial,
 )
+from .witnesses import (
+    SEARCH_SEED,
+    Line,
+    SpatialScene,
+    build_scene,
+    infinity_candidates,
+    min_contacts_lower_bound,
+    search_infinity_witnesses,
+    search_witnesses,
+    verify_scene,
+)
 
 __all__ = [
     "CONTACT_LEMMAS",
+    "FACTS",
     "GENERAL_LEMMAS",
+    "SEARCH_SEED",
+    "SPATIAL_FILES",
     "SPATIAL_STATES",
     "TRANSLATION_LETTERS",
+    "Line",
     "SpatialClassification",
     "SpatialContact",
     "SpatialContactLike",
+    "SpatialScene",
     "SpatialSignature",
     "SpatialState",
     "as_spatial_contacts",
+    "build_scene",
     "candidate_signatures",
+    "check_fact",
     "classify",
     "classify_by_double_description",
     "contact_lemmas_violated",
     "exact_rank",
     "general_lemmas_violated",
+    "infinity_candidates",
     "lineality_support",
+    "min_contacts_lower_bound",
     "planar_to_spatial",
+    "render_spatial_report",
+    "run_spatial_proofs",
+    "search_infinity_witnesses",
+    "search_witnesses",
     "signature_of_rows",
     "spatial_row",
     "spatial_state",
+    "spatial_table_rows",
     "translation_type_to_spatial",
+    "verify_scene",
+    "verify_spatial",
+    "write_atomic",
 ]

@@ -44,11 +44,21 @@ from .regions import (
     region_geometry,
     region_polygon,
 )
+from .spatial import (
+    DEFAULT_SPATIAL_STATES,
+    load_spatial_states,
+    spatial_figure,
+    spatial_table_csv,
+    spatial_table_markdown,
+    spatial_table_tex,
+    write_spatial,
+)
 
 __all__ = [
     "CCW_COLOUR",
     "CONTACT_COLOUR",
     "CW_COLOUR",
+    "DEFAULT_SPATIAL_STATES",
     "DEFAULT_STATES",
     "ENVIRONMENT_COLOUR",
     "MERGED_NODES",
@@ -61,6 +71,7 @@ __all__ = [
     "figure21",
     "figure22",
     "figure23",
+    "load_spatial_states",
     "load_states",
     "load_transitions",
     "merged_graph",
@@ -75,9 +86,14 @@ __all__ = [
     "region_polygon",
     "save_figure",
     "sense_colour",
+    "spatial_figure",
+    "spatial_table_csv",
+    "spatial_table_markdown",
+    "spatial_table_tex",
     "table1_csv",
     "table1_markdown",
     "table1_rows",
     "table1_tex",
     "write_all",
+    "write_spatial",
 ]

@@ -1,0 +1,364 @@
+"""Witnesses for the spatial partition: contact lines, rows at infinity, polyhedral scenes.
+
+* :func:`search_witnesses` finds, by a deterministic randomised search over small
+  integer contact lines, a configuration of each spatial state with the fewest
+  contacts the lower bound :func:`min_contacts_lower_bound` allows.
+* :func:`search_infinity_witnesses` does the same for the candidates that need a
+  pure moment ``(0, m)`` among the rows (a contact at infinity).
+* :func:`build_scene` turns contact lines into a physical scene: a convex polyhedral
+  object with integer vertices whose faces carry the contacts, and at each contact a
+  small integer tetrahedron of the environment touching the object with one vertex
+  (a face–vertex contact).  :func:`verify_scene` checks it exactly.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from math import gcd, isqrt, lcm
+
+import cdd
+import cdd.gmp
+import numpy as np
+
+from apo_sym.errors import VerificationError
+from apo_sym.spatial.classification import signature_of_rows
+from apo_sym.spatial.contact import spatial_row
+from apo_sym.spatial.states import (
+    SPATIAL_STATES,
+    SpatialSignature,
+    candidate_signatures,
+    contact_lemmas_violated,
+    general_lemmas_violated,
+)
+
+__all__ = [
+    "SEARCH_SEED",
+    "Line",
+    "SpatialScene",
+    "build_scene",
+    "infinity_candidates",
+    "min_contacts_lower_bound",
+    "search_infinity_witnesses",
+    "search_witnesses",
+    "verify_scene",
+]
+
+Vec3 = tuple[int, int, int]
+Line = tuple[Vec3, Vec3]
+"""A contact line ``(point, normal)`` with integer coordinates."""
+
+#: Seed of the witness search (any seed works; this one is recorded in the certificates).
+SEARCH_SEED = 20260515
+
+_DIRS: tuple[Vec3, ...] = tuple(d for d in itertools.product((-1, 0, 1), repeat=3) if any(d))
+_POINTS: tuple[Vec3, ...] = tuple(itertools.product((-1, 0, 1), repeat=3))
+
+
+def min_contacts_lower_bound(sig: SpatialSignature) -> int:
+    """``max(R + [L > 0], P + [Λ > 0])``: fewer contacts cannot have signature *sig*.
+
+    A cone with a lineality space of dimension ``l > 0`` inside a span of dimension
+    ``r`` needs ``r + 1`` generators (``l + 1`` inside the lineality space, which they
+    must positively span, and ``r − l`` outside it); applied to the rows in ``R⁶`` and
+    to the normals in ``R³``.
+
+    >>> min_contacts_lower_bound(SpatialSignature(6, 6, 3, 3))
+    7
+    """
+    r, lo, p, lam = sig
+    return max(r + (lo > 0), p + (lam > 0))
+
+
+def _cross(a: Sequence[int], b: Sequence[int]) -> Vec3:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _random_lines(rng: np.random.Generator, k: int) -> list[Line]:
+    ndirs = int(rng.integers(1, k + 1))
+    base = [_DIRS[int(rng.integers(len(_DIRS)))] for _ in range(ndirs)]
+    concurrent = rng.random() < 0.25
+    lines = []
+    for _ in range(k):
+        n = base[int(rng.integers(ndirs))]
+        if rng.random() < 0.35:
+            n = (-n[0], -n[1], -n[2])
+        p = (0, 0, 0) if concurrent else _POINTS[int(rng.integers(len(_POINTS)))]
+        lines.append((p, n))
+    return lines
+
+
+def _float_ranks(lines: Sequence[Line]) -> tuple[int, int]:
+    arr = np.array([(*n, *_cross(p, n)) for p, n in lines], dtype=float).reshape(-1, 6)
+    if not len(arr):
+        return (0, 0)
+    return int(np.linalg.matrix_rank(arr)), int(np.linalg.matrix_rank(arr[:, :3]))
+
+
+def _rows(lines: Sequence[Line]) -> list[tuple[Fraction, ...]]:
+    return [spatial_row(p, n) for p, n in lines]
+
+
+def search_witnesses(
+    seed: int = SEARCH_SEED,
+    max_tries: int = 400_000,
+    progress: Callable[[int, int], None] | None = None,
+) -> dict[SpatialSignature, list[Line]]:
+    """A minimum-size configuration of contact lines for each spatial state.
+
+    Sizes are tried from 0 up; for each state the first configuration found with
+    exactly :func:`min_contacts_lower_bound` contacts is kept (a larger one only if
+    the search runs out of tries, which the certificates then report).
+
+    >>> w = search_witnesses(max_tries=2000)
+    >>> w[SpatialSignature(1, 0, 1, 0)]
+    [((0, 0, 0), (0, 0, 1))]
+    """
+    rng = np.random.default_rng(seed)
+    wanted = {s.signature for s in SPATIAL_STATES}
+    found: dict[SpatialSignature, list[Line]] = {SpatialSignature(0, 0, 0, 0): []}
+    # Deterministic seeds for the smallest cases: one contact, and its opposite.
+    for lines in ([((0, 0, 0), (0, 0, 1))], [((0, 0, 0), (0, 0, 1)), ((0, 0, 0), (0, 0, -1))]):
+        found.setdefault(signature_of_rows(_rows(lines)), lines)
+    best = {s: len(w) for s, w in found.items()}
+    tries = 0
+    total = len(wanted)
+    while tries < max_tries and any(best.get(s, 99) > min_contacts_lower_bound(s) for s in wanted):
+        missing = [s for s in wanted if best.get(s, 99) > min_contacts_lower_bound(s)]
+        target = missing[int(rng.integers(len(missing)))]
+        k = min_contacts_lower_bound(target)
+        lines = _random_lines(rng, max(k, 1))
+        tries += 1
+        # Cheap filter (float ranks); every kept witness is recomputed exactly below.
+        if _float_ranks(lines) not in {(s.rank, s.normal_rank) for s in missing}:
+            continue
+        sig = signature_of_rows(_rows(lines))
+        if sig in wanted and len(lines) < best.get(sig, 99):
+            found[sig], best[sig] = lines, len(lines)
+            if progress is not None:
+                progress(sum(best[s] == min_contacts_lower_bound(s) for s in best), total)
+    return found
+
+
+def infinity_candidates() -> tuple[SpatialSignature, ...]:
+    """Candidates allowed by the general lemmas but ruled out for contact rows (35).
+
+    >>> len(infinity_candidates())
+    35
+    """
+    return tuple(
+        s
+        for s in candidate_signatures()
+        if not general_lemmas_violated(s) and contact_lemmas_violated(s)
+    )
+
+
+_E = ((1, 0, 0), (0, 1, 0), (0, 0, 1))
+_MOMENT_SETS: tuple[tuple[Vec3, ...], ...] = (
+    _E[:1],
+    _E[:2],
+    _E,
+    (_E[0], (-1, 0, 0)),
+    (*_E[:2], (0, -1, 0)),
+    (*_E[:2], (-1, -1, 0)),
+    (*_E, (0, 0, -1)),
+    (*_E, (0, -1, -1)),
+    (*_E, (-1, -1, -1)),
+)
+
+
+def search_infinity_witnesses(
+    seed: int = SEARCH_SEED, max_tries: int = 200_000
+) -> dict[SpatialSignature, list[tuple[int, ...]]]:
+    """Rows realising each :func:`infinity_candidates` entry: contact rows and pure moments.
+
+    Every row is ``(n, p × n)`` of an integer line or ``(0, m)`` with ``m ≠ 0`` (a
+    contact at infinity); at least one row of each witness is of the second kind
+    (necessarily, by the contact lemmas).
+
+    >>> w = search_infinity_witnesses(max_tries=3000)
+    >>> w[SpatialSignature(1, 0, 0, 0)]
+    [(0, 0, 0, 0, 0, 1)]
+    """
+    rng = np.random.default_rng(seed)
+    wanted = set(infinity_candidates())
+    found: dict[SpatialSignature, list[tuple[int, ...]]] = {}
+    tries = 0
+    while tries < max_tries and wanted - set(found):
+        tries += 1
+        k = int(rng.integers(0, 7))
+        lines = _random_lines(rng, k) if k else []
+        rows = [tuple(int(x) for x in r) for r in _rows(lines)]
+        # The pure moments: one of the minimal generating sets of the cone types of R³.
+        moments = _MOMENT_SETS[int(rng.integers(len(_MOMENT_SETS)))]
+        rows.extend((0, 0, 0, *m) for m in moments)
+        rows.sort()
+        missing = wanted - set(found)
+        arr = np.array(rows, dtype=float)
+        ranks = (int(np.linalg.matrix_rank(arr)), int(np.linalg.matrix_rank(arr[:, :3])))
+        if ranks not in {(s.rank, s.normal_rank) for s in missing}:
+            continue
+        sig = signature_of_rows(rows)
+        if sig in wanted and (sig not in found or len(rows) < len(found[sig])):
+            found[sig] = rows
+    return found
+
+
+@dataclass(frozen=True)
+class SpatialScene:
+    """A physical scene: a convex polyhedral object and one environment body per contact.
+
+    Attributes
+    ----------
+    object_vertices
+        Integer vertices of the convex object.
+    contacts
+        ``(point, normal)`` per contact, integer; ``point`` lies on a face of the object
+        whose inward normal is ``normal``.
+    environment
+        Per contact, the four integer vertices of a tetrahedron whose first vertex is
+        the contact point and whose other three lie strictly on the far side of the
+        contact plane.
+    """
+
+    object_vertices: tuple[Vec3, ...]
+    contacts: tuple[Line, ...]
+    environment: tuple[tuple[Vec3, ...], ...]
+
+
+def _primitive(v: Sequence[int]) -> Vec3:
+    g = gcd(*v)
+    return (v[0] // g, v[1] // g, v[2] // g)
+
+
+def _dot(a: Sequence, b: Sequence):  # type: ignore[no-untyped-def]
+    return sum(x * y for x, y in zip(a, b, strict=True))
+
+
+def _upper_norm(d: Sequence[int], k: int = 10**6) -> Fraction:
+    """A rational upper bound of the Euclidean norm with denominator *k* (exact if it can be)."""
+    sq = _dot(d, d)
+    root = isqrt(sq)
+    if root * root == sq:
+        return Fraction(root)
+    return Fraction(isqrt(sq * k * k) + 1, k)
+
+
+def _vertices(ineqs: list[list[Fraction]]) -> list[tuple[Fraction, ...]]:
+    mat = cdd.gmp.matrix_from_array(ineqs, rep_type=cdd.RepType.INEQUALITY)
+    gen = cdd.gmp.copy_generators(cdd.gmp.polyhedron_from_matrix(mat))
+    out = []
+    for t, *v in gen.array:
+        if t != 1:
+            raise VerificationError("scene object is unbounded")  # pragma: no cover
+        out.append(tuple(Fraction(x) for x in v))
+    return sorted(set(out))
+
+
+def build_scene(lines: Sequence[Line]) -> SpatialScene:
+    """A polyhedral scene whose contacts are the given lines (up to sliding along them).
+
+    Contacts with the same normal direction share one face of the object; each face
+    ``d · x ≥ −T |d|`` is pushed out far enough (``T`` doubled until it works) that
+    every contact point lies strictly inside every other face's half-space.  The scene
+    is then scaled to integer coordinates (a uniform scaling changes no contact state).
+
+    >>> s = build_scene([((0, 0, 0), (0, 0, 1))])
+    >>> len(s.object_vertices), s.contacts[0][1]
+    (8, (0, 0, 1))
+    """
+    dirs = sorted({_primitive(n) for _, n in lines})
+    found = None
+    for precision in (2, 8, 64, 10**6):
+        norms = {d: _upper_norm(d, precision) for d in dirs}
+        big = 2
+        while big <= 2**16 and found is None:
+            planes = {d: -big * norms[d] for d in dirs}
+            points = []
+            for p, n in lines:
+                d = _primitive(n)
+                t = (planes[d] - _dot(d, p)) / _dot(d, n)
+                points.append(tuple(Fraction(x) + t * y for x, y in zip(p, n, strict=True)))
+            if all(
+                _dot(e, q) > planes[e]
+                for q, (_, n) in zip(points, lines, strict=True)
+                for e in dirs
+                if e != _primitive(n)
+            ):
+                found = planes, points
+            big *= 2
+        if found is not None:
+            break
+    if found is None:  # pragma: no cover - precision 1e-6 separates integer directions
+        raise VerificationError("could not place the contact faces")
+    planes, points = found
+    big //= 2
+    box = max((abs(x) for q in points for x in q), default=0) + big
+    ineqs = [[-c, *d] for d, c in planes.items()]
+    for k in range(3):
+        for s in (1, -1):
+            e = [0, 0, 0]
+            e[k] = -s
+            ineqs.append([box, *e])
+    verts = _vertices([[Fraction(x) for x in row] for row in ineqs])
+    env = []
+    size = Fraction(big, 2)
+    for q, (_, n) in zip(points, lines, strict=True):
+        a = min(((1, 0, 0), (0, 1, 0), (0, 0, 1)), key=lambda e: abs(_dot(e, n)))
+        e1 = _cross(n, a)
+        e2 = _cross(n, e1)
+        depth = size / Fraction(_dot(n, n))
+        s1 = size / max(abs(x) for x in e1)
+        s2 = size / max(abs(x) for x in e2)
+        base = []
+        for u, w in ((1, 0), (0, 1), (-1, -1)):
+            base.append(
+                tuple(q[k] - depth * n[k] + s1 * u * e1[k] + s2 * w * e2[k] for k in range(3))
+            )
+        env.append((q, *base))
+    den = lcm(
+        1, *(x.denominator for v in (*verts, *points, *(b for e in env for b in e)) for x in v)
+    )
+
+    def scale(v: Sequence[Fraction]) -> Vec3:
+        return (int(v[0] * den), int(v[1] * den), int(v[2] * den))
+
+    return SpatialScene(
+        tuple(scale(v) for v in verts),
+        tuple((scale(q), tuple(n)) for q, (_, n) in zip(points, lines, strict=True)),  # type: ignore[misc]
+        tuple(tuple(scale(b) for b in e) for e in env),
+    )
+
+
+def verify_scene(scene: SpatialScene) -> None:
+    """Check a scene exactly; raise :class:`~apo_sym.errors.VerificationError` if wrong.
+
+    For each contact ``(p, n)``: every object vertex satisfies ``n · (v − p) ≥ 0`` and
+    the vertices with equality span a 2-D face containing ``p`` in its affine hull (a
+    face of the object, with inward normal along ``n``); ``p`` is in the object; the
+    environment tetrahedron has ``p`` as a vertex and its other vertices strictly on
+    the far side, so the two bodies meet only at ``p`` and the object is not
+    penetrated.  The object is a solid (its vertices span R³).
+    """
+    from apo_sym.spatial.classification import exact_rank
+
+    verts = scene.object_vertices
+    if exact_rank([[x - y for x, y in zip(v, verts[0], strict=True)] for v in verts]) != 3:
+        raise VerificationError("scene object is not a solid")
+    mat = cdd.gmp.matrix_from_array([[1, *v] for v in verts], rep_type=cdd.RepType.GENERATOR)
+    facets = cdd.gmp.copy_inequalities(cdd.gmp.polyhedron_from_matrix(mat)).array
+    for i, ((p, n), body) in enumerate(zip(scene.contacts, scene.environment, strict=True)):
+        if any(f[0] + _dot(f[1:], p) < 0 for f in facets):
+            raise VerificationError(f"contact {i}: point {p} is not on the object")
+        off = [_dot(n, [x - y for x, y in zip(v, p, strict=True)]) for v in verts]
+        if min(off) < 0:
+            raise VerificationError(f"contact {i}: the contact plane cuts the object")
+        on = [v for v, o in zip(verts, off, strict=True) if o == 0]
+        if exact_rank([[x - y for x, y in zip(v, p, strict=True)] for v in on]) != 2:
+            raise VerificationError(f"contact {i}: {p} is not on a face with normal {n}")
+        if tuple(body[0]) != tuple(p) or any(
+            _dot(n, [x - y for x, y in zip(w, p, strict=True)]) >= 0 for w in body[1:]
+        ):
+            raise VerificationError(f"contact {i}: environment body does not touch at {p} only")
