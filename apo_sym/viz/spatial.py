@@ -170,7 +170,7 @@ def spatial_figure(data: dict[str, Any], columns: int = 10) -> Figure:
         "contact normals red)",
         fontsize=9,
     )
-    fig.subplots_adjust(left=0, right=1, bottom=0, top=0.97, wspace=0, hspace=0.05)
+    fig.subplots_adjust(left=0, right=1, bottom=0, top=0.955, wspace=0, hspace=0.05)
     return fig
 
 
@@ -194,7 +194,7 @@ def write_spatial(out: Path | str, states: Path | str = DEFAULT_SPATIAL_STATES) 
         fig = spatial_figure(data)
         png = out / "states.png"
         tmp = out / ".states.png.tmp"
-        fig.savefig(tmp, dpi=110, metadata=PNG_METADATA, format="png")
+        fig.savefig(tmp, dpi=90, metadata=PNG_METADATA, format="png")
         plt.close(fig)
         tmp.replace(png)
     written.append(png)
