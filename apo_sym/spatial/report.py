@@ -82,6 +82,18 @@ _STEP3 = """\
   one `u`, so by *parallel lines* they span at most 3 dimensions: `L ≤ 3`.
 """
 
+_WITNESS_NOTE = """\
+*How the witnesses were found.*  A deterministic randomised search (seed in
+`spatial_states.json`) over small integer contact lines — normals in `{−1, 0, 1}³`, points
+in `{−1, 0, 1}³` or all through the origin — of exactly the lower-bound size of Theorem M,
+until every state had one.  The scene is then built from the lines: contacts with one
+normal direction share a face of the object, each face pushed out until every contact
+point lies strictly inside every other face's half-space; the object is the polytope of
+those faces cut by a box, and the scene is scaled to integer coordinates.  All contacts
+are face–vertex contacts (the environment's vertex on the object's face); no witness uses
+an edge–edge contact.
+"""
+
 _STEP45 = """\
 *Step 4 (contacts at infinity).*  A pure moment `(0, m)`, `m ≠ 0`, is the limit of the
 rows `(n/t, m)` of lines moving off to infinity, and the row of no contact.  Every
@@ -102,6 +114,40 @@ interpenetrate.  The scene's contacts are classified by `apo_sym.spatial.classif
 `A* ∩ T`; both give the state's signature.  Together: every contact configuration has
 one of the candidate signatures that pass Steps 2–3, and each of those occurs.  ∎
 """
+
+
+def _special_cases(states: Json) -> list[str]:
+    from apo_sym.core.states import State
+    from apo_sym.spatial.states import TRANSLATION_LETTERS, planar_to_spatial
+
+    out = [
+        "",
+        "## Special cases",
+        "",
+        "*Translation only.*  Contacts whose lines pass through one point `q` have, after moving",
+        "the origin to `q`, the rows `(n, 0)`: `K ≅ N` and `R = P`, `L = Λ`, so `A* = N* × R³`.",
+        "These are the 10 states with `R = P` (lemma *injective* allows no others), one per",
+        "cone type of R³, i.e. per state of the earlier APO system's 3-D translation analysis,",
+        "and they carry the bare letters:",
+        "",
+        "| translation type (faces of N*) | state |",
+        "|---|---|",
+    ]
+    for (d, k), letter in TRANSLATION_LETTERS.items():
+        out.append(f"| {_faces(list(range(d, k + 1)))} | {letter} |")
+    out += [
+        "",
+        "*Planar configurations.*  A planar configuration embedded at `z = 0` has the rows",
+        "`(a, b, 0, 0, 0, c)` and normals `(a, b, 0)`: its four invariants `(r, l, r_N, l_N)` are",
+        "the spatial signature.  The planar states map to:",
+        "",
+        "| planar state | spatial state |",
+        "|---|---|",
+    ]
+    for st in State:
+        spatial = planar_to_spatial(st.value).name
+        out.append(f"| {st.value} | {spatial} |")
+    return out
 
 
 def render_spatial_report(lemmas: Json, partition: Json, states: Json) -> str:
@@ -133,6 +179,7 @@ def render_spatial_report(lemmas: Json, partition: Json, states: Json) -> str:
         "",
         _STEP3,
         _STEP45,
+        _WITNESS_NOTE,
         "### Machine-checked facts",
         "",
         "Each fact's negation is an SMT-LIB script (in `spatial_lemmas.json`) that z3 reports",
@@ -178,6 +225,7 @@ def render_spatial_report(lemmas: Json, partition: Json, states: Json) -> str:
             f"{len(e['closed'])} of {e['witness_contacts']} | "
             f"{len(e['closed_by_translations'])} of {e['witness_contacts']} |"
         )
+    lines += _special_cases(states)
     lines += [
         "",
         "## Contacts at infinity",
