@@ -6,10 +6,13 @@ computed by exact tests whose cost grows polynomially with the number of contact
 * ``R`` and ``P`` are ranks, by exact Gaussian elimination over the rationals;
 * the rows inside the lineality space of ``K = cone(rows)`` are the support of a
   maximal non-negative dependence ``Σ λ_i r_i = 0`` (Farkas: ``r_i ∈ lin K`` iff
-  ``−r_i ∈ K``), found by **one** exact linear program (cddlib's GMP simplex):
-  maximise ``Σ t_i`` subject to ``Σ λ_i r_i = 0``, ``λ_i ≥ t_i``, ``0 ≤ t_i ≤ 1``;
-  the optimum has ``t_i = 1`` exactly on that support.  ``L`` is the rank of those
-  rows, and the same for the normals gives ``Λ``.
+  ``−r_i ∈ K``), found by exact linear programs in ``7`` variables (cddlib's GMP
+  simplex): maximise ``s ≤ 1`` subject to ``r_i · x ≥ s`` for the undecided rows and
+  ``r_j · x = 0`` for the rows already proved closed.  If ``s > 0`` no undecided
+  row is closed; if ``s = 0`` the dual solution is a non-negative dependence, and
+  the rows it uses are closed.  Each LP decides at least one row, and in practice
+  one or two LPs suffice.  ``L`` is the rank of the closed rows, and the same for
+  the normals (LPs in 4 variables) gives ``Λ``.
 
 Those support sets are also the contacts every feasible motion keeps closed (the
 implicit equalities of ``A*``) and the contacts every feasible translation keeps
@@ -76,44 +79,45 @@ def exact_rank(vectors: Sequence[Sequence[Fraction]]) -> int:
 def lineality_support(vectors: Sequence[Sequence[Fraction]]) -> frozenset[int]:
     """Indices of the vectors lying in the lineality space of the cone they generate.
 
-    One exact LP (see the module docstring).  Zero vectors are always in it.
+    Small exact LPs in ``dim + 1`` variables (see the module docstring): each either
+    finds a point where every undecided row is strictly positive, or, by LP duality,
+    a non-negative dependence that proves some undecided rows closed.  Zero vectors
+    are always in it.
 
     >>> sorted(lineality_support([(1, 0), (-1, 0), (0, 1)]))
     [0, 1]
     """
     vecs = [tuple(Fraction(x) for x in v) for v in vectors]
-    m = len(vecs)
-    if m == 0:
+    if not vecs:
         return frozenset()
     dim = len(vecs[0])
-    # Variables (λ_1..λ_m, t_1..t_m); cdd rows are b + A x >= 0 (or = 0 in lin_set).
-    array: list[list[Fraction]] = []
-    zero = [Fraction(0)] * (2 * m)
-    for k in range(dim):
-        array.append([Fraction(0)] + [v[k] for v in vecs] + [Fraction(0)] * m)
-    for i in range(m):
-        row = [Fraction(0), *zero]
-        row[1 + i], row[1 + m + i] = Fraction(1), Fraction(-1)
-        array.append(row)  # λ_i - t_i >= 0
-        row = [Fraction(0), *zero]
-        row[1 + m + i] = Fraction(1)
-        array.append(row)  # t_i >= 0
-        row = [Fraction(1), *zero]
-        row[1 + m + i] = Fraction(-1)
-        array.append(row)  # 1 - t_i >= 0
-    mat = cdd.gmp.matrix_from_array(
-        array,
-        lin_set=set(range(dim)),
-        rep_type=cdd.RepType.INEQUALITY,
-        obj_type=cdd.LPObjType.MAX,
-        obj_func=[Fraction(0)] * (m + 1) + [Fraction(1)] * m,
-    )
-    lp = cdd.gmp.linprog_from_matrix(mat)
-    cdd.gmp.linprog_solve(lp)
-    if lp.status != cdd.LPStatusType.OPTIMAL:  # pragma: no cover - λ = t = 0 is feasible
-        raise ApoSymError(f"lineality LP ended with status {lp.status!r}")
-    t = lp.primal_solution[m:]
-    return frozenset(i for i in range(m) if t[i] == 1)
+    closed = {i for i, v in enumerate(vecs) if not any(v)}
+    undecided = [i for i in range(len(vecs)) if i not in closed]
+    while undecided:
+        known = sorted(closed - {i for i, v in enumerate(vecs) if not any(v)})
+        # Variables (x, s): r_i · x − s ≥ 0 (undecided), r_j · x = 0 (closed), 1 − s ≥ 0.
+        array = [[Fraction(0), *vecs[i], Fraction(-1)] for i in undecided]
+        array += [[Fraction(0), *vecs[j], Fraction(0)] for j in known]
+        array.append([Fraction(1)] + [Fraction(0)] * dim + [Fraction(-1)])
+        mat = cdd.gmp.matrix_from_array(
+            array,
+            lin_set=set(range(len(undecided), len(undecided) + len(known))),
+            rep_type=cdd.RepType.INEQUALITY,
+            obj_type=cdd.LPObjType.MAX,
+            obj_func=[Fraction(0)] * (dim + 1) + [Fraction(1)],
+        )
+        lp = cdd.gmp.linprog_from_matrix(mat)
+        cdd.gmp.linprog_solve(lp)
+        if lp.status != cdd.LPStatusType.OPTIMAL:  # pragma: no cover - x = s = 0 is feasible
+            raise ApoSymError(f"lineality LP ended with status {lp.status!r}")
+        if lp.obj_value > 0:
+            break  # every undecided row is positive somewhere on the cone: none is closed
+        proved = {undecided[k] for k, y in lp.dual_solution if k < len(undecided) and y != 0}
+        if not proved:  # pragma: no cover - LP duality guarantees a dependence
+            raise ApoSymError("lineality LP gave no dual certificate")
+        closed |= proved
+        undecided = [i for i in undecided if i not in proved]
+    return frozenset(closed)
 
 
 def signature_of_rows(rows: Sequence[Sequence[Fraction]]) -> SpatialSignature:

@@ -179,8 +179,8 @@ def search_infinity_witnesses(
     (necessarily, by the contact lemmas).
 
     >>> w = search_infinity_witnesses(max_tries=3000)
-    >>> w[SpatialSignature(1, 0, 0, 0)]
-    [(0, 0, 0, 0, 0, 1)]
+    >>> len(w), w[SpatialSignature(1, 0, 0, 0)]
+    (35, [(0, 0, 0, 1, 0, 0)])
     """
     rng = np.random.default_rng(seed)
     wanted = set(infinity_candidates())
