@@ -52,7 +52,7 @@ def _triple(value: Any, what: str) -> tuple[Any, Any, Any]:
 
 
 def spatial_row(point: Sequence[Fraction], normal: Sequence[Fraction]) -> tuple[Fraction, ...]:
-    """The exact row ``(n, p × n)`` of a contact (compiled from :func:`spatial_row_expr`).
+    """The exact row ``(n, p × n)`` of a contact (compiled from the sympy derivation).
 
     >>> [str(x) for x in spatial_row((0, 0, 1), (1, 0, 0))]
     ['1', '0', '0', '0', '1', '0']

@@ -33,9 +33,8 @@ normals maps to the bare letter.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import NamedTuple
 
 from apo_sym.errors import InvalidInputError
 
@@ -55,13 +54,20 @@ __all__ = [
 ]
 
 
-class SpatialSignature(NamedTuple):
-    """``(R, L, P, Λ)``: rank and lineality dimension of the rows, then of the normals."""
+@dataclass(frozen=True, order=True)
+class SpatialSignature:
+    """``(R, L, P, Λ)``: rank and lineality dimension of the rows, then of the normals.
+
+    Iterating gives the four numbers in that order.
+    """
 
     rank: int
     lineality: int
     normal_rank: int
     normal_lineality: int
+
+    def __iter__(self) -> Iterator[int]:
+        return iter((self.rank, self.lineality, self.normal_rank, self.normal_lineality))
 
     @property
     def astar_face_dims(self) -> tuple[int, ...]:
@@ -306,4 +312,5 @@ def translation_type_to_spatial(face_dims: tuple[int, ...]) -> SpatialState:
     """
     t = tuple(face_dims)
     sig = SpatialSignature.from_face_dims(tuple(range(3, 7)), t)
-    return spatial_state(SpatialSignature(sig.normal_rank, sig.normal_lineality, *sig[2:]))
+    p, lam = sig.normal_rank, sig.normal_lineality
+    return spatial_state(SpatialSignature(p, lam, p, lam))

@@ -1,7 +1,7 @@
 """The spatial Table 1 (markdown, CSV, LaTeX) and the figure of every state's witness scene.
 
 Both are drawn from ``spatial_states.json`` written by ``apo-sym prove --spatial``; the
-certificate is re-verified (:func:`apo_sym.spatial.proofs.verify_states`) before drawing.
+certificate is re-verified (``apo_sym.spatial.proofs.verify_states``) before drawing.
 """
 
 from __future__ import annotations
