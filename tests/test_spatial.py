@@ -187,6 +187,20 @@ def test_rigid_motion_scaling_permutation_invariance(name, motion, data):
     )
 
 
+@given(st.sampled_from(sorted(WITNESSES)), st.data())
+def test_a_repeated_contact_slid_along_its_line_changes_nothing(name, data):
+    contacts = list(WITNESSES[name])
+    if not contacts:
+        return
+    i = data.draw(st.integers(0, len(contacts) - 1))
+    (p, n), t = contacts[i], data.draw(st.fractions(-3, 3, max_denominator=6))
+    contacts.append((tuple(a + t * b for a, b in zip(p, n, strict=True)), n))
+    base, got = classify(WITNESSES[name]), classify(contacts)
+    assert got.state == base.state
+    extra = {len(contacts) - 1} if i in base.closed else set()
+    assert got.closed == base.closed | extra
+
+
 @pytest.mark.parametrize("name", sorted(WITNESSES))
 def test_lp_decision_agrees_with_double_description(name):
     a, b = classify(WITNESSES[name]), classify_by_double_description(WITNESSES[name])
@@ -335,3 +349,23 @@ def test_spatial_table_from_a_tampered_certificate_is_refused(tmp_path):
     path.write_text(json.dumps(data))
     with pytest.raises(VerificationError):
         load_spatial_states(path)
+
+
+@pytest.mark.slow
+def test_the_witness_search_reproduces_the_committed_witnesses():
+    from apo_sym.spatial.witnesses import search_infinity_witnesses, search_witnesses
+
+    lines = {
+        e["name"]: [(tuple(p), tuple(n)) for p, n in e["lines"]] for e in STATES_JSON["states"]
+    }
+    found = search_witnesses()
+    assert {spatial_state(s).name: w for s, w in found.items()} == lines
+    partition = json.loads((COMMITTED / "spatial_partition.json").read_text(encoding="utf-8"))
+    rows = {
+        tuple(c["signature"][k] for k in ("R", "L", "P", "Lambda")): [
+            tuple(int(x) for x in r) for r in c["rows"]
+        ]
+        for c in partition["candidates"]
+        if c["status"] == "contact at infinity"
+    }
+    assert {tuple(s): r for s, r in search_infinity_witnesses().items()} == rows

@@ -22,7 +22,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from apo_sym.errors import VerificationError
+from apo_sym.errors import ApoSymError, VerificationError
 from apo_sym.exact import parse_rational, rational_str
 from apo_sym.spatial.classification import (
     classify,
@@ -319,16 +319,19 @@ def _reused_witnesses(out_dir: Path) -> tuple[dict, dict] | None:
         return None
     if states.get("seed") != SEARCH_SEED:
         return None
-    lines = {}
-    for entry in states["states"]:
-        lines[_sig_from_json(entry["signature"])] = [
-            (tuple(int(x) for x in p), tuple(int(x) for x in n)) for p, n in entry["lines"]
-        ]
-    infinity = {}
-    for e in partition["candidates"]:
-        if e["status"] == "contact at infinity":
-            rows = [tuple(parse_rational(x) for x in r) for r in e["rows"]]
-            infinity[_sig_from_json(e["signature"])] = rows
+    try:
+        lines = {}
+        for entry in states["states"]:
+            lines[_sig_from_json(entry["signature"])] = [
+                (tuple(int(x) for x in p), tuple(int(x) for x in n)) for p, n in entry["lines"]
+            ]
+        infinity = {}
+        for e in partition["candidates"]:
+            if e["status"] == "contact at infinity":
+                rows = [tuple(parse_rational(x) for x in r) for r in e["rows"]]
+                infinity[_sig_from_json(e["signature"])] = rows
+    except (KeyError, TypeError, ValueError, ApoSymError):
+        return None  # not reusable: search afresh
     return lines, infinity
 
 
