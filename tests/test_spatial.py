@@ -287,6 +287,20 @@ def test_scene_checks_reject_penetration():
         verify_scene(bad)
 
 
+def test_scenes_have_all_three_contact_kinds_and_labels_are_checked():
+    lines = [((0, 0, 0), (0, 0, 1)), ((1, 0, 0), (1, 0, 0)), ((0, 1, 0), (0, -1, 0))]
+    scene = build_scene(lines)
+    assert scene.kinds == ("face-vertex", "vertex-face", "edge-edge")
+    verify_scene(scene)
+    relabelled = SpatialScene(
+        scene.object_vertices, scene.contacts, scene.environment, ("face-vertex",) * 3
+    )
+    with pytest.raises(VerificationError):
+        verify_scene(relabelled)
+    kinds = {k for e in STATES_JSON["states"] for k in e["scene"]["kinds"]}
+    assert kinds == {"face-vertex", "vertex-face", "edge-edge"}
+
+
 def test_committed_certificates_verify():
     summary = verify_spatial(COMMITTED)
     assert summary[-1] == "280 candidates: 150 impossible, 35 at infinity, 95 states"

@@ -129,6 +129,7 @@ def _scene_json(scene: SpatialScene) -> Json:
         "object_vertices": [list(v) for v in scene.object_vertices],
         "contacts": [[list(p), list(n)] for p, n in scene.contacts],
         "environment": [[list(v) for v in body] for body in scene.environment],
+        "kinds": list(scene.kinds),
     }
 
 
@@ -141,6 +142,7 @@ def _scene_from_json(data: Json) -> SpatialScene:
                 for p, n in data["contacts"]
             ),
             tuple(tuple(tuple(int(x) for x in v) for v in b) for b in data["environment"]),  # type: ignore[misc]
+            tuple(str(k) for k in data["kinds"]),
         )
     except (KeyError, TypeError, ValueError) as exc:
         raise VerificationError(f"malformed scene: {exc}") from exc

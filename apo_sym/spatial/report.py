@@ -89,9 +89,10 @@ in `{−1, 0, 1}³` or all through the origin — of exactly the lower-bound siz
 until every state had one.  The scene is then built from the lines: contacts with one
 normal direction share a face of the object, each face pushed out until every contact
 point lies strictly inside every other face's half-space; the object is the polytope of
-those faces cut by a box, and the scene is scaled to integer coordinates.  All contacts
-are face–vertex contacts (the environment's vertex on the object's face); no witness uses
-an edge–edge contact.
+those faces cut by a box, and the scene is scaled to integer coordinates.  Contacts that
+share a face are face–vertex contacts; a contact alone on its face is, in turn, left on the
+face, or moved out along its own line onto a new vertex or edge of the object (the row
+does not change).
 """
 
 _STEP45 = """\
@@ -104,14 +105,15 @@ paper's planar exclusions.
 
 *Step 5 (witnesses).*  Every candidate that passes Steps 2 and 3 has a witness scene:
 a convex polyhedron with integer vertices (the object) and, at each contact, an integer
-tetrahedron of the environment touching a face of the object with one vertex
-(a face–vertex contact, normal into the object).  The checks: the object is a solid,
-each contact point lies on the object, on a face of it whose inward normal is the
-contact normal, and the tetrahedron's other vertices lie strictly on the far side of
-that face's plane, so the bodies touch only at the contact point and do not
-interpenetrate.  The scene's contacts are classified by `apo_sym.spatial.classify`
-(ranks and one exact LP) and again from cddlib's double description of `A*` and
-`A* ∩ T`; both give the state's signature.  Together: every contact configuration has
+tetrahedron of the environment.  Each contact is checked to be a face–vertex contact
+(the environment's vertex on a face of the object), a vertex–face contact (a vertex of
+the object on a face of the environment) or an edge–edge contact (non-parallel edges
+crossing): the two bodies lie on opposite sides of the contact plane, both contain the
+contact point, and their intersections with the plane have affine dimensions (2, 0),
+(0, 2) or (1, 1) — so they meet only at the contact point and do not interpenetrate.
+The object is a solid.  The scene's contacts are classified by `apo_sym.spatial.classify`
+(ranks and exact LPs) and again from cddlib's double description of `A*` and `A* ∩ T`;
+both give the state's signature.  Together: every contact configuration has
 one of the candidate signatures that pass Steps 2–3, and each of those occurs.  ∎
 """
 
@@ -225,6 +227,16 @@ def render_spatial_report(lemmas: Json, partition: Json, states: Json) -> str:
             f"{len(e['closed'])} of {e['witness_contacts']} | "
             f"{len(e['closed_by_translations'])} of {e['witness_contacts']} |"
         )
+    kinds: dict[str, int] = {}
+    for e in states["states"]:
+        for k in e["scene"]["kinds"]:
+            kinds[k] = kinds.get(k, 0) + 1
+    lines += [
+        "",
+        "Contacts in the witness scenes: "
+        + ", ".join(f"{v} {k}" for k, v in sorted(kinds.items()))
+        + ".",
+    ]
     lines += _special_cases(states)
     lines += [
         "",

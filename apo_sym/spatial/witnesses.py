@@ -6,9 +6,9 @@
 * :func:`search_infinity_witnesses` does the same for the candidates that need a
   pure moment ``(0, m)`` among the rows (a contact at infinity).
 * :func:`build_scene` turns contact lines into a physical scene: a convex polyhedral
-  object with integer vertices whose faces carry the contacts, and at each contact a
-  small integer tetrahedron of the environment touching the object with one vertex
-  (a face–vertex contact).  :func:`verify_scene` checks it exactly.
+  object with integer vertices and at each contact a small integer tetrahedron of the
+  environment, touching in a face–vertex, vertex–face or edge–edge contact.
+  :func:`verify_scene` checks it exactly.
 """
 
 from __future__ import annotations
@@ -39,6 +39,7 @@ __all__ = [
     "Line",
     "SpatialScene",
     "build_scene",
+    "contact_kind",
     "infinity_candidates",
     "min_contacts_lower_bound",
     "search_infinity_witnesses",
@@ -218,14 +219,17 @@ class SpatialScene:
         ``(point, normal)`` per contact, integer; ``point`` lies on a face of the object
         whose inward normal is ``normal``.
     environment
-        Per contact, the four integer vertices of a tetrahedron whose first vertex is
-        the contact point and whose other three lie strictly on the far side of the
-        contact plane.
+        Per contact, the four integer vertices of a tetrahedron of the environment.
+    kinds
+        Per contact, ``face-vertex`` (the environment's vertex on the object's face),
+        ``vertex-face`` (the object's vertex on the environment's face) or
+        ``edge-edge``.
     """
 
     object_vertices: tuple[Vec3, ...]
     contacts: tuple[Line, ...]
     environment: tuple[tuple[Vec3, ...], ...]
+    kinds: tuple[str, ...] = ()
 
 
 def _primitive(v: Sequence[int]) -> Vec3:
@@ -303,62 +307,143 @@ def build_scene(lines: Sequence[Line]) -> SpatialScene:
             e[k] = -s
             ineqs.append([box, *e])
     verts = _vertices([[Fraction(x) for x in row] for row in ineqs])
-    env = []
+    # Contact kinds: a contact alone on its face may stand on a vertex or an edge of the
+    # object, pushed out along its own line (the row is unchanged).
+    share = {d: sum(_primitive(n) == d for _, n in lines) for d in dirs}
     size = Fraction(big, 2)
-    for q, (_, n) in zip(points, lines, strict=True):
+    env, bumps, kinds, contact_points = [], [], [], []
+    for i, (q, (_, n)) in enumerate(zip(points, lines, strict=True)):
         a = min(((1, 0, 0), (0, 1, 0), (0, 0, 1)), key=lambda e: abs(_dot(e, n)))
         e1 = _cross(n, a)
-        e2 = _cross(n, e1)
+        e2 = _cross(n, e1)  # e1 × e2 is a positive multiple of n
         depth = size / Fraction(_dot(n, n))
         s1 = size / max(abs(x) for x in e1)
         s2 = size / max(abs(x) for x in e2)
-        base = []
-        for u, w in ((1, 0), (0, 1), (-1, -1)):
-            base.append(
-                tuple(q[k] - depth * n[k] + s1 * u * e1[k] + s2 * w * e2[k] for k in range(3))
-            )
-        env.append((q, *base))
-    den = lcm(
-        1, *(x.denominator for v in (*verts, *points, *(b for e in env for b in e)) for x in v)
-    )
+        kind = "face-vertex"
+        if share[_primitive(n)] == 1 and i % 3:
+            kind = "vertex-face" if i % 3 == 1 else "edge-edge"
+        if kind == "face-vertex":
+            c = q
+            body = [c]
+            for u, w in ((1, 0), (0, 1), (-1, -1)):
+                body.append(
+                    tuple(c[k] - depth * n[k] + s1 * u * e1[k] + s2 * w * e2[k] for k in range(3))
+                )
+        else:
+            shrink = Fraction(1, 4)
+            while True:
+                c = tuple(q[k] - shrink * depth * n[k] for k in range(3))
+                extra = (
+                    [c]
+                    if kind == "vertex-face"
+                    else [tuple(c[k] + t * shrink * s1 * e1[k] for k in range(3)) for t in (1, -1)]
+                )
+                own = _primitive(n)
+                if all(_dot(e, x) > planes[e] for x in extra for e in dirs if e != own):
+                    break
+                shrink /= 2
+            bumps += extra
+            if kind == "vertex-face":
+                body = [
+                    tuple(c[k] + s1 * u * e1[k] + s2 * w * e2[k] for k in range(3))
+                    for u, w in ((1, 0), (0, 1), (-1, -1))
+                ]
+                body.append(tuple(c[k] - depth * n[k] for k in range(3)))
+            else:
+                body = [tuple(c[k] + t * s2 * e2[k] for k in range(3)) for t in (1, -1)]
+                body += [
+                    tuple(c[k] - depth * n[k] + t * s1 * e1[k] for k in range(3)) for t in (1, -1)
+                ]
+        env.append(tuple(body))
+        kinds.append(kind)
+        contact_points.append(c)
+    if bumps:
+        verts = _hull_vertices([*verts, *bumps])
+    every = (*verts, *contact_points, *(b for e in env for b in e))
+    den = lcm(1, *(x.denominator for v in every for x in v))
 
     def scale(v: Sequence[Fraction]) -> Vec3:
         return (int(v[0] * den), int(v[1] * den), int(v[2] * den))
 
     return SpatialScene(
         tuple(scale(v) for v in verts),
-        tuple((scale(q), tuple(n)) for q, (_, n) in zip(points, lines, strict=True)),  # type: ignore[misc]
+        tuple((scale(c), tuple(n)) for c, (_, n) in zip(contact_points, lines, strict=True)),  # type: ignore[misc]
         tuple(tuple(scale(b) for b in e) for e in env),
+        tuple(kinds),
     )
+
+
+def _hull_vertices(points: Sequence[Sequence[Fraction]]) -> list[tuple[Fraction, ...]]:
+    mat = cdd.gmp.matrix_from_array([[1, *p] for p in points], rep_type=cdd.RepType.GENERATOR)
+    ineqs = cdd.gmp.copy_inequalities(cdd.gmp.polyhedron_from_matrix(mat))
+    return _vertices([list(r) for r in ineqs.array])
+
+
+def _facets(vertices: Sequence[Sequence[int]]) -> list:
+    mat = cdd.gmp.matrix_from_array([[1, *v] for v in vertices], rep_type=cdd.RepType.GENERATOR)
+    return cdd.gmp.copy_inequalities(cdd.gmp.polyhedron_from_matrix(mat)).array
+
+
+def contact_kind(
+    object_vertices: Sequence[Vec3], body: Sequence[Vec3], point: Vec3, normal: Vec3
+) -> str:
+    """The kind of a contact between two convex bodies, checked exactly.
+
+    Both bodies must lie on their own side of the plane through *point* with
+    normal *normal* (the object on the side *normal* points to), and contain
+    *point*.  The kind is read off the affine dimensions of the two bodies'
+    intersections with the plane: ``face-vertex`` (2, 0), ``vertex-face`` (0, 2) or
+    ``edge-edge`` (1, 1, the two edges not parallel).  In each case the bodies meet
+    in the single point *point*: they do not interpenetrate.  Anything else raises
+    :class:`~apo_sym.errors.VerificationError`.
+    """
+    from apo_sym.spatial.classification import exact_rank
+
+    def side(vs: Sequence[Vec3]) -> list:
+        return [_dot(normal, [x - y for x, y in zip(v, point, strict=True)]) for v in vs]
+
+    obj_off, env_off = side(object_vertices), side(body)
+    if min(obj_off) < 0:
+        raise VerificationError(f"the contact plane at {point} cuts the object")
+    if max(env_off) > 0:
+        raise VerificationError(f"the environment body at {point} crosses the contact plane")
+    for vs, what in ((object_vertices, "object"), (body, "environment body")):
+        if any(f[0] + _dot(f[1:], point) < 0 for f in _facets(vs)):
+            raise VerificationError(f"contact point {point} is not on the {what}")
+    on_obj = [v for v, o in zip(object_vertices, obj_off, strict=True) if o == 0]
+    on_env = [v for v, o in zip(body, env_off, strict=True) if o == 0]
+
+    def directions(vs: list) -> list:
+        return [[x - y for x, y in zip(v, vs[0], strict=True)] for v in vs[1:]]
+
+    dims = (exact_rank(directions(on_obj)), exact_rank(directions(on_env)))
+    if dims == (2, 0):
+        return "face-vertex"
+    if dims == (0, 2):
+        return "vertex-face"
+    if dims == (1, 1) and exact_rank(directions(on_obj) + directions(on_env)) == 2:
+        return "edge-edge"
+    raise VerificationError(f"contact at {point} is not a vertex, edge or face contact: {dims}")
 
 
 def verify_scene(scene: SpatialScene) -> None:
     """Check a scene exactly; raise :class:`~apo_sym.errors.VerificationError` if wrong.
 
-    For each contact ``(p, n)``: every object vertex satisfies ``n · (v − p) ≥ 0`` and
-    the vertices with equality span a 2-D face containing ``p`` in its affine hull (a
-    face of the object, with inward normal along ``n``); ``p`` is in the object; the
-    environment tetrahedron has ``p`` as a vertex and its other vertices strictly on
-    the far side, so the two bodies meet only at ``p`` and the object is not
-    penetrated.  The object is a solid (its vertices span R³).
+    The object must be a solid (its vertices span R³), and each contact must be a
+    face–vertex, vertex–face or edge–edge contact of the object and its environment
+    body, of the recorded kind, with the bodies meeting only at the contact point
+    (:func:`contact_kind`).
     """
     from apo_sym.spatial.classification import exact_rank
 
     verts = scene.object_vertices
     if exact_rank([[x - y for x, y in zip(v, verts[0], strict=True)] for v in verts]) != 3:
         raise VerificationError("scene object is not a solid")
-    mat = cdd.gmp.matrix_from_array([[1, *v] for v in verts], rep_type=cdd.RepType.GENERATOR)
-    facets = cdd.gmp.copy_inequalities(cdd.gmp.polyhedron_from_matrix(mat)).array
-    for i, ((p, n), body) in enumerate(zip(scene.contacts, scene.environment, strict=True)):
-        if any(f[0] + _dot(f[1:], p) < 0 for f in facets):
-            raise VerificationError(f"contact {i}: point {p} is not on the object")
-        off = [_dot(n, [x - y for x, y in zip(v, p, strict=True)]) for v in verts]
-        if min(off) < 0:
-            raise VerificationError(f"contact {i}: the contact plane cuts the object")
-        on = [v for v, o in zip(verts, off, strict=True) if o == 0]
-        if exact_rank([[x - y for x, y in zip(v, p, strict=True)] for v in on]) != 2:
-            raise VerificationError(f"contact {i}: {p} is not on a face with normal {n}")
-        if tuple(body[0]) != tuple(p) or any(
-            _dot(n, [x - y for x, y in zip(w, p, strict=True)]) >= 0 for w in body[1:]
-        ):
-            raise VerificationError(f"contact {i}: environment body does not touch at {p} only")
+    if not len(scene.contacts) == len(scene.environment) == len(scene.kinds):
+        raise VerificationError("scene lists differ in length")
+    for i, ((p, n), body, kind) in enumerate(
+        zip(scene.contacts, scene.environment, scene.kinds, strict=True)
+    ):
+        got = contact_kind(verts, body, p, n)
+        if got != kind:
+            raise VerificationError(f"contact {i} is {got}, recorded as {kind}")

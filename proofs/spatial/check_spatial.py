@@ -12,9 +12,10 @@ standard library.  It recomputes, from the certificate files alone:
 * for every contact at infinity: every row is a contact row ``(n, m)`` with
   ``n != 0``, ``n . m = 0`` or a pure moment ``(0, m)``, at least one is a pure
   moment, and the rows have the claimed signature;
-* for every state: the witness scene is physical (solid object, each contact point
-  on a face of the object with the contact normal as inward normal, environment
-  tetrahedron touching only there), its rows ``(n, p x n)`` give the claimed face
+* for every state: the witness scene is physical (solid object; each contact a
+  face-vertex, vertex-face or edge-edge contact of the object and an environment
+  tetrahedron on opposite sides of the contact plane, meeting only at the contact
+  point), its rows ``(n, p x n)`` give the claimed face
   dimensions of ``A*`` and ``A* ∩ T`` by cddlib's double description, the closed
   contacts are the implicit equalities, and the minimum number of contacts equals
   the lower bound and the witness size.
@@ -121,26 +122,47 @@ def check_lemmas(data):
     return len(data["facts"])
 
 
+def facets(vertices):
+    mat = cdd.gmp.matrix_from_array([[1, *v] for v in vertices], rep_type=cdd.RepType.GENERATOR)
+    return cdd.gmp.copy_inequalities(cdd.gmp.polyhedron_from_matrix(mat)).array
+
+
+def affine_directions(points):
+    return [[a - b for a, b in zip(v, points[0], strict=True)] for v in points[1:]]
+
+
+def contact_kind(name, i, verts, body, p, n):
+    """face-vertex, vertex-face or edge-edge, with the bodies meeting only at p."""
+    obj_off = [dot(n, [a - b for a, b in zip(v, p, strict=True)]) for v in verts]
+    env_off = [dot(n, [a - b for a, b in zip(w, p, strict=True)]) for w in body]
+    check(min(obj_off) >= 0, f"{name}: contact {i} plane cuts the object")
+    check(max(env_off) <= 0, f"{name}: environment body {i} crosses the contact plane")
+    check(all(f[0] + dot(f[1:], p) >= 0 for f in facets(verts)), f"{name}: {i} off the object")
+    check(all(f[0] + dot(f[1:], p) >= 0 for f in facets(body)), f"{name}: {i} off the body")
+    on_obj = [v for v, o in zip(verts, obj_off, strict=True) if o == 0]
+    on_env = [w for w, o in zip(body, env_off, strict=True) if o == 0]
+    # The bodies lie on opposite sides of the plane, so they meet inside it, where they
+    # are conv(on_obj) and conv(on_env), both containing p.
+    dims = (rank(affine_directions(on_obj)), rank(affine_directions(on_env)))
+    if dims == (2, 0):
+        return "face-vertex"  # on_env is the single vertex p
+    if dims == (0, 2):
+        return "vertex-face"  # on_obj is the single vertex p
+    both = affine_directions(on_obj) + affine_directions(on_env)
+    if dims == (1, 1) and rank(both) == 2:
+        return "edge-edge"  # two non-parallel segments through p meet only there
+    raise CheckError(f"{name}: contact {i} is no vertex, edge or face contact ({dims})")
+
+
 def check_scene(name, scene):
     verts = [tuple(v) for v in scene["object_vertices"]]
-    diffs = [[a - b for a, b in zip(v, verts[0], strict=True)] for v in verts]
-    check(rank(diffs) == 3, f"{name}: flat object")
-    mat = cdd.gmp.matrix_from_array([[1, *v] for v in verts], rep_type=cdd.RepType.GENERATOR)
-    facets = cdd.gmp.copy_inequalities(cdd.gmp.polyhedron_from_matrix(mat)).array
+    check(rank(affine_directions(verts)) == 3, f"{name}: flat object")
     rows = []
-    for i, ((p, n), body) in enumerate(zip(scene["contacts"], scene["environment"], strict=True)):
+    triples = zip(scene["contacts"], scene["environment"], scene["kinds"], strict=True)
+    for i, ((p, n), body, kind) in enumerate(triples):
         check(any(n), f"{name}: contact {i} has a zero normal")
-        check(all(f[0] + dot(f[1:], p) >= 0 for f in facets), f"{name}: contact {i} off the object")
-        off = [dot(n, [a - b for a, b in zip(v, p, strict=True)]) for v in verts]
-        check(min(off) >= 0, f"{name}: contact {i} plane cuts the object")
-        on = [v for v, o in zip(verts, off, strict=True) if o == 0]
-        face = [[a - b for a, b in zip(v, p, strict=True)] for v in on]
-        check(rank(face) == 2, f"{name}: contact {i} face")
-        check(list(body[0]) == list(p), f"{name}: environment body {i} misses the contact")
-        check(
-            all(dot(n, [a - b for a, b in zip(w, p, strict=True)]) < 0 for w in body[1:]),
-            f"{name}: environment body {i} crosses the contact plane",
-        )
+        got = contact_kind(name, i, verts, [tuple(w) for w in body], p, n)
+        check(got == kind, f"{name}: contact {i} is {got}, recorded as {kind}")
         rows.append((*n, *cross(p, n)))
     return rows
 
