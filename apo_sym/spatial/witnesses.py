@@ -432,7 +432,7 @@ def verify_scene(scene: SpatialScene) -> None:
     The object must be a solid (its vertices span R³), and each contact must be a
     face–vertex, vertex–face or edge–edge contact of the object and its environment
     body, of the recorded kind, with the bodies meeting only at the contact point
-    (:func:`contact_kind`).
+    (:func:`apo_sym.spatial.witnesses.contact_kind`).
     """
     from apo_sym.spatial.classification import exact_rank
 
