@@ -64,12 +64,22 @@ from .regions import (
     region_geometry,
     region_polygon,
 )
+from .spatial import (
+    DEFAULT_SPATIAL_STATES,
+    load_spatial_states,
+    spatial_figure,
+    spatial_table_csv,
+    spatial_table_markdown,
+    spatial_table_tex,
+    write_spatial,
+)
 
 __all__ = [
     "CCW_COLOUR",
     "CONTACT_COLOUR",
     "CORRECTION_FLOOR",
     "CW_COLOUR",
+    "DEFAULT_SPATIAL_STATES",
     "DEFAULT_STATES",
     "ENVIRONMENT_COLOUR",
     "MAX_MAGNIFICATION",
@@ -91,6 +101,7 @@ __all__ = [
     "figure21",
     "figure22",
     "figure23",
+    "load_spatial_states",
     "merged_graph",
     "mode_figure",
     "node_name",
@@ -109,6 +120,10 @@ __all__ = [
     "region_polygon",
     "save_figure",
     "sense_colour",
+    "spatial_figure",
+    "spatial_table_csv",
+    "spatial_table_markdown",
+    "spatial_table_tex",
     "table1_csv",
     "table1_markdown",
     "table1_rows",
@@ -116,4 +131,5 @@ __all__ = [
     "write_all",
     "write_mode_figures",
     "write_plan_figures",
+    "write_spatial",
 ]
