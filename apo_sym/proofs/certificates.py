@@ -25,13 +25,14 @@ Files (in a certificate directory):
 
 from __future__ import annotations
 
+import itertools
 import json
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from apo_sym.core.classification import classify
+from apo_sym.core.classification import OMEGA_ZERO
 from apo_sym.core.cone import Vector, polyhedral_cone
 from apo_sym.core.states import STATE_TABLE, State
 from apo_sym.errors import ApoSymError, VerificationError
@@ -51,6 +52,17 @@ from apo_sym.proofs.enumeration import (
     state_min_contacts,
     type_witnesses,
 )
+from apo_sym.proofs.lemmas import (
+    NORMAL_FORMS,
+    STATEMENTS,
+    candidates,
+    holds_for,
+    run_queries,
+    statement_queries,
+)
+
+#: The statements of Theorem B's "no other state" half (``theorem_b.json``).
+B_STATEMENTS = ("cand", "a", "b", "c", "inf")
 
 __all__ = [
     "CERTIFICATE_FILES",
@@ -63,10 +75,12 @@ __all__ = [
     "theorem_c_certificate",
     "verify_certificates",
     "verify_corroboration",
+    "verify_proof_objects",
     "verify_states",
     "verify_theorem_a",
     "verify_theorem_b",
     "verify_theorem_c",
+    "verify_witness_lists",
     "write_json",
 ]
 
@@ -176,7 +190,15 @@ def theorem_b_certificate(
                     _witness(contact_witnesses, state, f"state {state.value}")
                 )
         entries.append(entry)
-    return {"theorem": "B", "lemmas": LEMMAS, "candidates": entries, "counts": _b_counts(entries)}
+    return {
+        "theorem": "B",
+        "lemmas": LEMMAS,
+        "statements": {k: STATEMENTS[k] for k in B_STATEMENTS},
+        "normal_forms": [[list(x), list(xt)] for x, xt in NORMAL_FORMS],
+        "proof_objects": {k: [q.line for q in statement_queries(k)] for k in B_STATEMENTS},
+        "candidates": entries,
+        "counts": _b_counts(entries),
+    }
 
 
 def _b_counts(entries: list[Json]) -> dict[str, int]:
@@ -206,7 +228,12 @@ def theorem_c_certificate(contact_witnesses: dict[State, tuple[Vector, ...]]) ->
                 "witness": _contacts_json(_witness(contact_witnesses, state, str(state))),
             }
         )
-    return {"theorem": "C", "states": entries}
+    return {
+        "theorem": "C",
+        "statement": STATEMENTS["minc"],
+        "proof_objects": [q.line for q in statement_queries("minc")],
+        "states": entries,
+    }
 
 
 def states_certificate(contact_witnesses: dict[State, tuple[Vector, ...]]) -> Json:
@@ -265,14 +292,28 @@ def _parse_vectors(data: Json, width: int, what: str) -> list[tuple[Fraction, ..
     return out
 
 
-def _classify_witness(data: Json, what: str) -> Any:
+def _face_dims(rows: Sequence[Vector], equalities: Sequence[Vector] = ()) -> tuple[int, ...]:
+    """Dimensions of all faces of ``{x ∈ R^3 : rows·x ≥ 0, equalities·x = 0}``, enumerated.
+
+    Each subset of the rows set to equality gives a face (cddlib's double description
+    of it, through :func:`~apo_sym.core.cone.polyhedral_cone`), and every face arises so,
+    from the rows tight on it.  Independent of the decision procedure behind ``classify``.
+    """
+    dims = set()
+    for k in range(len(rows) + 1):
+        for tight in itertools.combinations(range(len(rows)), k):
+            ineqs = [r for i, r in enumerate(rows) if i not in tight]
+            eqs = [rows[i] for i in tight] + list(equalities)
+            dims.add(polyhedral_cone(ineqs, equalities=eqs, ambient_dim=3).dim)
+    return tuple(sorted(dims))
+
+
+def _witness_faces(data: Json, what: str) -> tuple[tuple[int, ...], tuple[int, ...], int]:
+    """Faces of ``A*`` and ``A* ∩ T`` of a contact witness, and its number of contacts."""
     contacts = _parse_vectors(data, 4, what)
-    try:
-        return classify([((px, py), (nx, ny)) for px, py, nx, ny in contacts])
-    except ApoSymError as exc:
-        raise VerificationError(
-            f"{what}: witness is not a valid contact configuration ({exc})"
-        ) from exc
+    _check(all(nx != 0 or ny != 0 for _, _, nx, ny in contacts), f"{what}: a zero normal")
+    rows = [(nx, ny, px * ny - py * nx) for px, py, nx, ny in contacts]
+    return _face_dims(rows), _face_dims(rows, [OMEGA_ZERO]), len(rows)
 
 
 def verify_theorem_a(cert: Json) -> None:
@@ -295,15 +336,33 @@ def verify_theorem_a(cert: Json) -> None:
 
 
 def verify_theorem_b(cert: Json) -> None:
-    """Re-check Theorem B: lemmas, row witnesses, exclusions, and that 18 states remain."""
+    """Re-check Theorem B: statements, lemma labels, row and contact witnesses, exclusions.
+
+    The proof objects are checked against a regeneration here (their digests) and run
+    by :func:`verify_proof_objects`.
+    """
     entries = cert["candidates"]
     cands = candidate_invariants()
     _check([e["invariants"] for e in entries] == [c.as_list() for c in cands], "B: candidate list")
     _check(cert["lemmas"] == LEMMAS, "theorem B: lemma statements differ from the library's")
+    _check(
+        cert["statements"] == {k: STATEMENTS[k] for k in B_STATEMENTS},
+        "theorem B: the SMT-LIB2 statements differ from the library's",
+    )
+    _check(
+        [tuple(c.as_list()) for c in cands] == list(candidates()),
+        "theorem B: the candidates are not the values satisfying statement cand",
+    )
+    _check(
+        cert["normal_forms"] == [[list(x), list(xt)] for x, xt in NORMAL_FORMS],
+        "theorem B: normal forms",
+    )
     states_found = []
     for cand, e in zip(cands, entries, strict=True):
         what = f"theorem B, candidate {cand.as_list()}"
-        _check(e["lemmas"] == list(impossibility_lemmas(cand)), f"{what}: lemma labels")
+        q = cand.as_list()
+        broken = [k for k in ("a", "b", "c") if not holds_for(STATEMENTS[k], q)]
+        _check(e["lemmas"] == broken == list(impossibility_lemmas(cand)), f"{what}: lemma labels")
         _check(
             (e["astar_face_dims"], e["t_face_dims"])
             == (list(cand.astar_face_dims), list(cand.t_face_dims)),
@@ -314,41 +373,58 @@ def verify_theorem_b(cert: Json) -> None:
                 bool(e["lemmas"]) and e["row_witness"] is None, f"{what}: impossible needs a lemma"
             )
             continue
+        _check(not e["lemmas"], f"{what}: ruled out by a lemma, yet {e['status']!r}")
         rows = _parse_vectors(e["row_witness"], 3, what)
         _check(pair_invariants(rows) == cand, f"{what}: row witness has other invariants")
+        _check(
+            (_face_dims(rows), _face_dims(rows, [OMEGA_ZERO]))
+            == (cand.astar_face_dims, cand.t_face_dims),
+            f"{what}: the row witness has other faces",
+        )
         at_infinity = e["status"] == "contact at infinity"
-        _check(at_infinity == needs_contact_at_infinity(cand), f"{what}: exclusion status")
+        criterion = not holds_for(STATEMENTS["inf"], q, "(define-fun atinf () Bool false)")
+        _check(
+            at_infinity == criterion == needs_contact_at_infinity(cand), f"{what}: exclusion status"
+        )
         if at_infinity:
-            _check_face_in_t(rows, what)
+            _check(e["contact_witness"] is None, f"{what}: a contact witness at infinity")
             continue
         _check(e["status"] == "contact state", f"{what}: unknown status {e['status']!r}")
-        result = _classify_witness(e["contact_witness"], what)
-        _check(result.name == e["state"], f"{what}: contact witness classifies as {result.name}")
-        _check(pair_invariants([c.row for c in result.contacts]) == cand, f"{what}: witness pair")
+        astar, t, _ = _witness_faces(e["contact_witness"], what)
+        _check((astar, t) == (cand.astar_face_dims, cand.t_face_dims), f"{what}: witness faces")
+        state = (
+            STATE_TABLE.get(State(e["state"])) if e["state"] in State._value2member_map_ else None
+        )
+        _check(
+            state is not None and (state.astar_face_dims, state.t_face_dims) == (astar, t),
+            f"{what}: the contact witness is not of state {e['state']}",
+        )
         states_found.append(e["state"])
     _check(
         sorted(states_found) == sorted(s.value for s in State),
         f"theorem B: contact states {states_found} are not the 18 of Table 1, once each",
     )
     _check(cert["counts"] == _b_counts(entries), "theorem B: counts do not match the entries")
+    for k in B_STATEMENTS:
+        _check(
+            cert["proof_objects"][k] == [x.line for x in statement_queries(k)],
+            f"theorem B: the proof objects of statement {k!r} differ from a regeneration",
+        )
 
 
-def _check_face_in_t(rows: list[tuple[Fraction, ...]], what: str) -> None:
-    """The excluded witnesses: a row (0, 0, c), and A* has a 2-D face inside T."""
-    _check(any(r[0] == 0 and r[1] == 0 for r in rows), f"{what}: no row at infinity")
-    astar = polyhedral_cone(rows, ambient_dim=3)
-    gens = astar.lines + astar.rays
-    in_t = astar.dim == 2 and all(g[2] == 0 for g in gens)
-    boundary_is_t = (
-        astar.dim == 3 and astar.lineality_dim == 2 and all(g[2] == 0 for g in astar.lines)
-    )
-    _check(in_t or boundary_is_t, f"{what}: A* has no 2-D face inside T")
+def _least_count(rank: int, lineality: int) -> int:
+    """The least ``m`` at which statement ``minc`` holds for ``(r, l)``."""
+    for m in range(5):
+        if holds_for(STATEMENTS["minc"], (rank, lineality, 0, 0), f"(define-fun m () Int {m})"):
+            return m
+    raise VerificationError(f"statement minc holds for no m <= 4 at r={rank}, l={lineality}")
 
 
 def verify_theorem_c(cert: Json) -> None:
-    """Re-check Theorem C: each bound from the state's rank and dimension; a witness at it."""
+    """Re-check Theorem C: each bound from the proved statement; a witness at it (cddlib)."""
     entries = cert["states"]
     _check([e["name"] for e in entries] == [s.value for s in State], "theorem C: state list")
+    _check(cert["statement"] == STATEMENTS["minc"], "theorem C: the statement differs")
     for state, e in zip(State, entries, strict=True):
         what = f"theorem C, state {state.value}"
         info = STATE_TABLE[state]
@@ -356,13 +432,18 @@ def verify_theorem_c(cert: Json) -> None:
         _check((e["rank"], e["generated_lineality"]) == (info.rank, lin), f"{what}: invariants")
         _check(e["rows_in_lineality"] == (lin + 1 if lin else 0), f"{what}: rows in lineality")
         _check(e["rows_outside_lineality"] == info.rank - lin, f"{what}: rows outside lineality")
-        bound = e["rows_in_lineality"] + e["rows_outside_lineality"]
-        _check(e["lower_bound"] == bound == min_generators(info.rank, lin), f"{what}: bound")
-        result = _classify_witness(e["witness"], what)
-        _check(result.state is state, f"{what}: witness classifies as {result.name}")
+        bound = _least_count(info.rank, lin)
         _check(
-            len(result.contacts) == bound, f"{what}: witness has {len(result.contacts)} contacts"
+            e["lower_bound"] == bound == e["rows_in_lineality"] + e["rows_outside_lineality"],
+            f"{what}: lower bound {e['lower_bound']}, the statement gives {bound}",
         )
+        astar, t, count = _witness_faces(e["witness"], what)
+        _check((astar, t) == (info.astar_face_dims, info.t_face_dims), f"{what}: witness faces")
+        _check(count == bound, f"{what}: witness has {count} contacts")
+    _check(
+        cert["proof_objects"] == [x.line for x in statement_queries("minc")],
+        "theorem C: the proof objects differ from a regeneration",
+    )
 
 
 def verify_states(cert: Json) -> None:
@@ -377,9 +458,9 @@ def verify_states(cert: Json) -> None:
         _check(e["astar_face_dims"] == list(info.astar_face_dims), f"{what}: faces of A*")
         _check(e["t_face_dims"] == list(info.t_face_dims), f"{what}: faces of A* ∩ T")
         _check(e["min_contacts"] == state_min_contacts(state), f"{what}: min_contacts")
-        _check(len(e["witness"]) == e["min_contacts"], f"{what}: witness size")
-        result = _classify_witness(e["witness"], what)
-        _check(result.state is state, f"{what}: witness classifies as {result.name}")
+        astar, t, count = _witness_faces(e["witness"], what)
+        _check((astar, t) == (info.astar_face_dims, info.t_face_dims), f"{what}: witness faces")
+        _check(count == e["min_contacts"], f"{what}: witness size")
 
 
 def verify_corroboration(cert: Json) -> None:
@@ -403,8 +484,55 @@ def verify_corroboration(cert: Json) -> None:
             _check(seen == bound, f"census: {state.value} seen with {seen} rows, bound {bound}")
 
 
-def verify_certificates(out_dir: Path) -> list[str]:
-    """Re-read every certificate in *out_dir* and verify it; returns one line per file.
+def verify_witness_lists(theorem_b: Json, theorem_c: Json, states: Json) -> None:
+    """The contact witnesses of the three certificates are the same, state by state."""
+    from_b = {
+        e["state"]: e["contact_witness"]
+        for e in theorem_b["candidates"]
+        if e["status"] == "contact state"
+    }
+    from_c = {e["name"]: e["witness"] for e in theorem_c["states"]}
+    from_s = {e["name"]: e["witness"] for e in states}
+    _check(from_b == from_c == from_s, "the witness lists of theorem_b, theorem_c, states differ")
+
+
+def verify_proof_objects(
+    workers: int = 1, progress: Callable[[int, int], None] | None = None
+) -> int:
+    """Run every proof object of the library's statements in z3; each must be ``unsat``.
+
+    The certificates' lists were compared with these queries by :func:`verify_theorem_b`
+    and :func:`verify_theorem_c`; returns the number of queries run.
+    """
+    queries = [q for k in (*B_STATEMENTS, "minc") for q in statement_queries(k)]
+    answers = run_queries([q.text for q in queries], workers, progress)
+    for q, answer in zip(queries, answers, strict=True):
+        _check(
+            answer == "unsat",
+            f"proof object {q.line} of statement {q.label!r} is {answer}, not unsat",
+        )
+    return len(queries)
+
+
+def verify_certificates(
+    out_dir: Path,
+    *,
+    run_proofs: bool = True,
+    workers: int = 1,
+    progress: Callable[[int, int], None] | None = None,
+) -> list[str]:
+    """Re-read every certificate in *out_dir* and verify it; returns one line per check.
+
+    Parameters
+    ----------
+    out_dir
+        The certificate directory.
+    run_proofs
+        Run the proof objects in z3 (else only compare them with a regeneration).
+    workers
+        Processes for the z3 queries.
+    progress
+        ``progress(done, total)`` for the queries.
 
     Raises
     ------
@@ -421,10 +549,21 @@ def verify_certificates(out_dir: Path) -> list[str]:
     if (out_dir / "corroboration.json").exists():
         checks.append(("corroboration.json", verify_corroboration))
     done = []
+    loaded = {}
     for name, check in checks:
         try:
-            check(read_json(out_dir / name))
-        except (KeyError, TypeError, ValueError) as exc:
+            loaded[name] = read_json(out_dir / name)
+            check(loaded[name])
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
             raise VerificationError(f"{name}: malformed certificate ({exc!r})") from exc
         done.append(f"{name}: verified")
+    try:
+        verify_witness_lists(
+            loaded["theorem_b.json"], loaded["theorem_c.json"], loaded["states.json"]
+        )
+    except (KeyError, TypeError) as exc:
+        raise VerificationError(f"malformed witness lists ({exc!r})") from exc
+    done.append("witness lists agree")
+    if run_proofs:
+        done.append(f"{verify_proof_objects(workers, progress)} proof objects unsat")
     return done
