@@ -16,11 +16,12 @@ from math import lcm
 from pathlib import Path
 
 import numpy as np
+
+# pplpy is a test dependency: without it this module fails to import, never skips.
+import ppl
 import pytest
 
-ppl = pytest.importorskip("ppl")
-
-from apo_sym import STATE_TABLE, State, classify  # noqa: E402
+from apo_sym import STATE_TABLE, State, classify
 
 PROOFS = Path(__file__).resolve().parents[1] / "proofs"
 #: Random configurations checked against PPL (kept to a few seconds of run time).
@@ -114,6 +115,30 @@ def test_theorem_b_row_witnesses_in_ppl():
         rows = [tuple(Fraction(x) for x in r) for r in e["row_witness"]]
         assert list(ppl_face_dims(rows, 3)) == e["astar_face_dims"]
         assert list(ppl_face_dims(rows, 3, [(0, 0, 1)])) == e["t_face_dims"]
+
+
+def test_theorem_b_contact_witnesses_in_ppl():
+    """The contact witness of each of the 18 contact-state candidates."""
+    seen = 0
+    for e in _load("theorem_b.json")["candidates"]:
+        if e["contact_witness"] is None:
+            continue
+        astar, t = ppl_pair(_contacts(e["contact_witness"]))
+        assert (list(astar), list(t)) == (e["astar_face_dims"], e["t_face_dims"]), e["state"]
+        info = STATE_TABLE[State(e["state"])]
+        assert (info.astar_face_dims, info.t_face_dims) == (astar, t)
+        seen += 1
+    assert seen == 18
+
+
+@pytest.mark.parametrize("entry", _load("theorem_c.json")["states"], ids=lambda e: e["name"])
+def test_theorem_c_witnesses_in_ppl(entry):
+    info = STATE_TABLE[State(entry["name"])]
+    astar, t = ppl_pair(_contacts(entry["witness"]))
+    assert (astar, t) == (info.astar_face_dims, info.t_face_dims)
+    assert len(entry["witness"]) == entry["lower_bound"]
+    rows = contact_rows(_contacts(entry["witness"]))
+    assert 3 - ppl_lineality(rows, 3) == entry["rank"]
 
 
 def _random_configuration(rng: np.random.Generator):

@@ -159,7 +159,7 @@ def test_extra_step_runs_in_order(tmp_path, monkeypatch):
         seen.append(sorted(p.name for p in ctx.out_dir.iterdir()))
         return "extra done"
 
-    steps = [*prove.STEPS[:-2], prove.Step("extra", extra), *prove.STEPS[-2:]]
+    steps = [*prove.STEPS[:-3], prove.Step("extra", extra), *prove.STEPS[-3:]]
     monkeypatch.setattr(prove, "STEPS", steps)
     assert main(["prove", "--out", str(tmp_path), "--quick"]) == 0
     assert seen == [sorted([*CERTIFICATE_FILES, "TRANSITIONS.md", "transitions.json"])]
@@ -168,7 +168,7 @@ def test_extra_step_runs_in_order(tmp_path, monkeypatch):
 def test_verification_rejects_a_wrong_witness(tampered):
     # E's witness replaced by three equal contacts, which is state A
     _edit(tampered / "states.json", lambda d: d[3].update(witness=[["0", "0", "0", "1"]] * 3))
-    with pytest.raises(VerificationError, match="state E: witness classifies as A"):
+    with pytest.raises(VerificationError, match="state E: witness faces"):
         verify_certificates(tampered)
 
 

@@ -1,16 +1,19 @@
-"""``apo-sym prove --out DIR [--quick]``: regenerate and re-verify the proof certificates.
+"""``apo-sym prove --out DIR [--quick] [--workers N]``: regenerate and re-verify the certificates.
 
 The work is an ordered list of :class:`Step` in :data:`STEPS`; each step gets the
 shared :class:`ProveContext` and returns a one-line summary.  Another step is
 added with one line, e.g. ``Step("transitions", lambda ctx: write(ctx.out_dir))``
 inserted before the ``REPORT.md`` step.  Verification re-reads the files from
 disk; a failed check raises :class:`~apo_sym.errors.VerificationError` and the
-command exits with status 2.
+command exits with status 2.  The last step runs the standalone checker
+``proofs/check_certificates.py`` (no apo_sym code) on the output in a subprocess.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import subprocess
 import sys
 import time
 from collections.abc import Callable
@@ -25,6 +28,7 @@ class ProveContext:
 
     out_dir: Path
     quick: bool
+    workers: int = 1
     results: dict[str, Any] = field(default_factory=dict)
 
     def progress(self, label: str) -> Callable[[int, int], None]:
@@ -90,7 +94,7 @@ def _states(ctx: ProveContext) -> str:
     return f"{len(cert)} states with minimum-contact witnesses"
 
 
-#: Size of the row sets the full run's census examines (83,681 row sets).
+#: Size of the row sets the full run's census examines (83,682 row sets).
 CENSUS_MAX_ROWS = 5
 
 
@@ -102,7 +106,7 @@ def _census(ctx: ProveContext) -> str:
     if ctx.quick:
         path.unlink(missing_ok=True)  # a stale census must not pass for this run's
         return "skipped (quick mode)"
-    result = census(CENSUS_MAX_ROWS, ctx.progress("census"))
+    result = census(CENSUS_MAX_ROWS, ctx.progress("census"), workers=ctx.workers)
     write_json(path, corroboration_certificate(result))
     return f"{result.configurations} row sets of at most {CENSUS_MAX_ROWS} rows classified"
 
@@ -126,7 +130,36 @@ def _report(ctx: ProveContext) -> str:
 def _verify(ctx: ProveContext) -> str:
     from apo_sym.proofs.certificates import verify_certificates
 
-    return "; ".join(verify_certificates(ctx.out_dir))
+    lines = verify_certificates(
+        ctx.out_dir,
+        run_proofs=not ctx.quick,
+        workers=ctx.workers,
+        progress=ctx.progress("proof objects"),
+    )
+    if ctx.quick:
+        lines.append("proof objects not run (quick mode)")
+    return "; ".join(lines)
+
+
+#: The standalone checker, shipped beside the certificates in the source tree.
+CHECKER = Path(__file__).resolve().parents[2] / "proofs" / "check_certificates.py"
+
+
+def _standalone_check(ctx: ProveContext) -> str:
+    from apo_sym.errors import VerificationError
+
+    if not CHECKER.is_file():
+        raise VerificationError(
+            f"the standalone checker {CHECKER} is missing (it ships in the source tree's proofs/)"
+        )
+    cmd = [sys.executable, str(CHECKER), str(ctx.out_dir), "--workers", str(ctx.workers)]
+    if ctx.quick:
+        cmd.append("--no-smt")
+    done = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        why = (done.stderr.strip() or done.stdout.strip()).splitlines()
+        raise VerificationError(f"the standalone checker failed: {why[-1] if why else '?'}")
+    return done.stdout.strip().splitlines()[-1]
 
 
 def _transitions(ctx: ProveContext) -> str:
@@ -149,20 +182,35 @@ STEPS: list[Step] = [
     Step("transitions.json", _transitions),
     Step("report", _report),
     Step("verify", _verify),
+    Step("standalone checker", _standalone_check),
 ]
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("prove", help="regenerate and verify the proof certificates and report")
     p.add_argument("--out", required=True, type=Path, help="directory for certificates and report")
-    p.add_argument("--quick", action="store_true", help="skip the corroboration census")
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="skip the corroboration census and running the proof objects in z3",
+    )
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=min(2, os.cpu_count() or 1),
+        help="processes for the census and the proof objects (default: up to 2)",
+    )
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     out_dir: Path = args.out
     out_dir.mkdir(parents=True, exist_ok=True)
-    ctx = ProveContext(out_dir, args.quick)
+    if args.workers < 1:
+        from apo_sym.errors import InvalidInputError
+
+        raise InvalidInputError(f"--workers must be at least 1, got {args.workers}")
+    ctx = ProveContext(out_dir, args.quick, args.workers)
     for step in STEPS:
         start = time.perf_counter()
         summary = step.run(ctx)

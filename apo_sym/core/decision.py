@@ -24,10 +24,12 @@ of ``T = {ω = 0}``, the dual of the plane cone ``N = cone(n_1 … n_m)``.
    (:data:`SIGNATURES`, derived from :data:`~apo_sym.core.states.STATE_TABLE`).
 
 2. *Lineality by positive circuits.*  ``r_i ∈ lin K`` iff ``−r_i ∈ K`` iff some
-   non-negative dependence ``Σ λ_j r_j = 0`` has ``λ_i > 0`` (Farkas).  By the
+   non-negative dependence ``Σ λ_j r_j = 0`` has ``λ_i > 0`` (write ``−r_i`` as a
+   non-negative combination and move it across: no theorem is needed).  By the
    conformal decomposition of a non-negative kernel vector, ``i`` then lies in a
    **positive circuit**: a minimal set ``C`` of rows with ``Σ_{j∈C} λ_j r_j = 0``,
-   all ``λ_j > 0`` (Carathéodory: ``|C| ≤ dim + 1``).  So ``lin K`` is spanned by
+   all ``λ_j > 0`` (a minimal dependent set has at most ``rank + 1`` elements, so
+   ``|C| ≤ 4``).  So ``lin K`` is spanned by
    the union ``Z`` of the positive circuits, and ``L = rank(Z)``.  The rows in
    ``Z`` are exactly the implicit equalities of ``A*``: the contacts every
    feasible motion keeps closed (:attr:`Decision.maintained`).
@@ -67,7 +69,7 @@ from itertools import combinations
 import sympy as sp
 
 from apo_sym.core.states import STATE_TABLE, State, StateInfo
-from apo_sym.errors import ApoSymError
+from apo_sym.errors import ApoSymError, InvalidContactError
 
 __all__ = [
     "SIGNATURES",
@@ -205,6 +207,12 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
         Rows ``(nx, ny, c)`` with int (or Fraction) entries and non-zero normal
         part; positive multiples of the contact rows give the same decision.
 
+    Raises
+    ------
+    InvalidContactError
+        If a row has a zero normal part: ``(0, 0, c)`` is a contact at infinity and
+        ``(0, 0, 0)`` no constraint at all; neither is a contact row.
+
     Examples
     --------
     Resting on two vertices of a table (A1), then pushed down by a third
@@ -216,7 +224,18 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
     >>> d = decide_rows([(0, 1, 0), (0, 1, 3), (0, -1, 0)])
     >>> d.state, d.maintained, d.maintained_by_translations
     (<State.C2: 'C2'>, (0, 2), (0, 1, 2))
+    >>> decide_rows([(0, 0, 1)])
+    Traceback (most recent call last):
+    ...
+    apo_sym.errors.InvalidContactError: row 0 (0, 0, 1) has a zero normal part: not a contact row
     """
+    for i, row in enumerate(rows):
+        if len(row) != 3:
+            raise InvalidContactError(f"row {i} {tuple(row)} needs three entries (nx, ny, c)")
+        if row[0] == 0 and row[1] == 0:
+            raise InvalidContactError(
+                f"row {i} {tuple(row)} has a zero normal part: not a contact row"
+            )
     m = len(rows)
     pairs, triples, quads, pair_no, triple_no = _subsets(m)
     cross: list[tuple[int, int, int]] = []

@@ -416,29 +416,74 @@ class CensusResult:
     fewest_contacts: dict[State, int]
 
 
-def census(max_rows: int, progress: Progress | None = None) -> CensusResult:
-    """Classify every subset of at most *max_rows* vectors of ``{−1, 0, 1}^3`` (corroboration).
+#: Row sets per task of the parallel census.
+_CENSUS_CHUNK = 4096
 
-    >>> c = census(1)
-    >>> c.configurations, len(c.counts), c.fewest_contacts[State.A]
-    (27, 3, 1)
-    """
-    vectors = search_vectors(3)
-    total = sum(comb(len(vectors), s) for s in range(max_rows + 1))
+
+def _census_chunk(task: tuple[int, int, int]) -> tuple[int, dict, dict, dict]:
+    """Classify the row sets ``start … stop − 1`` of the census order (one worker's share)."""
+    max_rows, start, stop = task
     counts: dict[PairInvariants, int] = {}
     contact_counts: dict[PairInvariants, int] = {}
     fewest: dict[State, int] = {}
     done = 0
-    for rows in _subsets(vectors, max_rows):
+    for rows in itertools.islice(_subsets(search_vectors(3), max_rows), start, stop):
         inv = pair_invariants(rows)
         counts[inv] = counts.get(inv, 0) + 1
         if _has_contact_normals(rows):
             contact_counts[inv] = contact_counts.get(inv, 0) + 1
             if inv.state is not None:
-                fewest.setdefault(inv.state, len(rows))
+                fewest[inv.state] = min(fewest.get(inv.state, len(rows)), len(rows))
         done += 1
-        if progress is not None and (done % 5000 == 0 or done == total):
+    return done, counts, contact_counts, fewest
+
+
+def census(max_rows: int, progress: Progress | None = None, workers: int = 1) -> CensusResult:
+    """Classify every subset of at most *max_rows* vectors of ``{−1, 0, 1}^3`` (corroboration).
+
+    The row sets are split into chunks of a fixed order; with ``workers > 1`` the chunks
+    run in that many processes.  The result does not depend on *workers*.
+
+    >>> c = census(1)
+    >>> c.configurations, len(c.counts), c.fewest_contacts[State.A]
+    (27, 3, 1)
+    """
+    if not isinstance(workers, int) or workers < 1:
+        raise InvalidInputError(f"workers must be a positive int, got {workers!r}")
+    total = sum(comb(len(search_vectors(3)), s) for s in range(max_rows + 1))
+    tasks = [(max_rows, a, min(a + _CENSUS_CHUNK, total)) for a in range(0, total, _CENSUS_CHUNK)]
+    counts: dict[PairInvariants, int] = {}
+    contact_counts: dict[PairInvariants, int] = {}
+    fewest: dict[State, int] = {}
+    done = 0
+
+    def merge(part: tuple[int, dict, dict, dict]) -> None:
+        nonlocal done
+        n, c, cc, f = part
+        done += n
+        for k, v in c.items():
+            counts[k] = counts.get(k, 0) + v
+        for k, v in cc.items():
+            contact_counts[k] = contact_counts.get(k, 0) + v
+        for k, v in f.items():
+            fewest[k] = min(fewest.get(k, v), v)
+        if progress is not None:
             progress(done, total)
+
+    if workers == 1 or len(tasks) <= 1:
+        for task in tasks:
+            merge(_census_chunk(task))
+    else:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            for part in pool.map(_census_chunk, tasks):
+                merge(part)
+    order = {c: i for i, c in enumerate(candidate_invariants())}
+    counts = dict(sorted(counts.items(), key=lambda kv: order.get(kv[0], len(order))))
+    contact_counts = dict(
+        sorted(contact_counts.items(), key=lambda kv: order.get(kv[0], len(order)))
+    )
     fewest = {s: fewest[s] for s in State if s in fewest}
     return CensusResult(max_rows, done, counts, contact_counts, fewest)
 
