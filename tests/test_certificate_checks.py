@@ -166,7 +166,7 @@ def test_standalone_checker_passes_on_the_committed_certificates(tmp_path):
     done = _checker(PROOFS, "--workers", "2", "--dump", str(tmp_path))
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip().endswith("check")
-    assert len(list(tmp_path.glob("*.smt2"))) == 1920
+    assert len(list(tmp_path.glob("*.smt2"))) == 1952
 
 
 def test_a_wrong_lemma_is_refuted_by_a_satisfiable_query(monkeypatch):
@@ -179,9 +179,7 @@ def test_a_wrong_lemma_is_refuted_by_a_satisfiable_query(monkeypatch):
 
 def test_a_wrong_exclusion_is_refuted(monkeypatch):
     """Claiming that state A1 (r=2, l=0, rN=1, lN=0) needs a contact at infinity fails."""
-    monkeypatch.setitem(
-        lemmas.STATEMENTS, "inf", "(=> (and (= lN 0) (or (= l 0) (= l 1))) atinf)"
-    )
+    monkeypatch.setitem(lemmas.STATEMENTS, "inf", "(=> (and (= lN 0) (or (= l 0) (= l 1))) atinf)")
     queries = [q for q in lemmas.statement_queries("inf") if q.invariants == (2, 0, 1, 0)]
     assert "sat" in [lemmas.run_query(q.text) for q in queries if q.rows == 2]
 
