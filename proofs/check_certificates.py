@@ -78,6 +78,15 @@ NORMAL_FORMS: tuple[tuple[tuple[int, int, int], tuple[int, int, int]], ...] = (
     ((0, 0, 1), (1, 0, 0)),
 )
 
+#: The statements whose tighter row bounds :func:`row_bound` uses (proved for these texts
+#: only; any other text of the same label gets the generic bound).
+PROVED_BOUNDS: dict[str, str] = {
+    "cand": "(and (<= l r) (<= lN rN) (<= rN r) (>= rN (- r 1)))",
+    "a": "(=> (= l r) (= lN rN))",
+    "b": "(>= lN (- l 1))",
+    "c": "(=> (= rN r) (= lN l))",
+}
+
 #: Milliseconds z3 may spend on one query; ``unknown`` is a failure, never a pass.
 QUERY_TIMEOUT_MS = 60_000
 
@@ -255,15 +264,21 @@ def candidates() -> tuple[tuple[int, int, int, int], ...]:
 def row_bound(label: str, q: Sequence[int]) -> int:
     """Rows needed to refute statement *label* at invariants *q* (``proofs/REPORT.md``).
 
-    Every row set with invariants *q* that violates the statement has a violating subset of
-    at most this many rows (Steinitz's theorem and monotonicity of lineality).
+    A smallest row set with invariants *q* that violates the statement has at most this
+    many rows.  For any statement about the invariants alone: ``r + l + lN + min(l, lN)``
+    (rows positively spanning ``lin K`` and ``lin π(K)``, by Steinitz's theorem, and a
+    basis: a subset with the same invariants).  The statements ``cand``, ``a``, ``b``,
+    ``c`` *as written in* :data:`PROVED_BOUNDS` have the tighter bounds proved there.
 
     >>> row_bound("a", (3, 3, 2, 1)), row_bound("c", (2, 1, 2, 2)), row_bound("inf", (2, 1, 1, 0))
-    (6, 4, 2)
+    (6, 4, 3)
     """
     r, lin, rn, ln = q
+    generic = r + lin + ln + min(lin, ln)
+    if STATEMENTS[label] != PROVED_BOUNDS.get(label):
+        return generic
     if label == "cand":
-        options = []
+        options = [generic]
         if not r - 1 <= rn <= r:
             options.append(r)  # a basis of span R keeps r and rN
         if lin > r:
@@ -273,11 +288,7 @@ def row_bound(label: str, q: Sequence[int]) -> int:
         return min(options)
     if label in ("a", "b"):
         return 2 * lin
-    if label == "c":
-        return r + max(lin, ln)
-    if label == "inf":
-        return 2 if lin == 1 else 1
-    raise Failure(f"statement {label!r} has no row bound")
+    return r + max(lin, ln)  # "c"
 
 
 def statement_queries(label: str) -> list[tuple[str, tuple[int, ...], int, int, str]]:

@@ -4,9 +4,12 @@ Each ``*_certificate`` function computes one certificate as plain JSON data
 (exact numbers as strings such as ``"3/5"``); :func:`write_json` writes it with
 sorted keys and no timestamps, so a regeneration is byte-identical.  The
 ``verify_*`` functions take certificate data *read back from disk* and re-check
-every claim from the witnesses alone: each witness is recomputed with
-:func:`~apo_sym.core.cone.polyhedral_cone` and :func:`~apo_sym.classify`, and every
-count is recounted.  A failed check raises :class:`~apo_sym.errors.VerificationError`.
+every claim: each witness by enumerating all faces of its cones (cddlib's double
+description through :func:`~apo_sym.core.cone.polyhedral_cone`, not the decision
+procedure behind :func:`~apo_sym.classify`), the labels, exclusions and minima from
+the SMT-LIB2 statements of :mod:`apo_sym.proofs.lemmas`, and the proof objects by
+regenerating them (:func:`verify_proof_objects` runs them in z3).  A failed check
+raises :class:`~apo_sym.errors.VerificationError`.
 
 Files (in a certificate directory):
 
@@ -14,7 +17,8 @@ Files (in a certificate directory):
     The cone types of ``R^2`` and ``R^3`` with fewest-rows witnesses.
 ``theorem_b.json``
     The 34 candidate invariants, the lemma ruling out each impossible one, a row
-    witness for each of the 22 others, and which 4 need a contact at infinity.
+    witness for each of the 22 others, and which 4 need a contact at infinity; the
+    SMT-LIB2 statements and the digests of their proof objects.
 ``theorem_c.json``
     Per state, the lower bound on the number of contacts and a witness at it.
 ``states.json``

@@ -26,8 +26,8 @@ answer is a genuine row set contradicting the statement.  z3 is imported only wh
 a query is run.
 
 >>> q = [x for x in statement_queries("b") if x.invariants == (3, 2, 2, 0)]
->>> len(q), q[0].rows, q[0].text.splitlines()[-2]
-(8, 4, '(assert (not (>= lN (- l 1))))')
+>>> len(q), q[0].rows, "(assert (not (>= lN (- l 1))))" in q[0].text.splitlines()
+(8, 4, True)
 """
 
 from __future__ import annotations
@@ -202,11 +202,11 @@ def _sum(parts: Sequence[str]) -> str:
 def query_text(label: str, m: int, form: int, invariants: Sequence[int] | None = None) -> str:
     """The SMT-LIB2 text of the negation of ``STATEMENTS[label]`` for *m* rows in *form*.
 
-    >>> print(query_text("minc", 0, 0))  # doctest: +ELLIPSIS
-    ; apo_sym proof object: statement minc, 0 rows, normal form x=(0, 0, 0) x_T=(0, 0, 0)
-    ...
-    (assert (not (>= m (+ r (ite (> l 0) 1 0)))))
-    (check-sat)
+    >>> text = query_text("minc", 0, 0)
+    >>> text.splitlines()[0]
+    '; apo_sym proof object: statement minc, 0 rows, normal form x=(0, 0, 0) x_T=(0, 0, 0)'
+    >>> text.splitlines()[-2:]
+    ['(assert (not (>= m (+ r (ite (> l 0) 1 0)))))', '(check-sat)']
     """
     x, xt = NORMAL_FORMS[form]
     out = [
