@@ -207,3 +207,16 @@ def test_decide_rows_refuses_rows_that_are_not_contact_rows(row):
         decide_rows([row])
     with pytest.raises(InvalidContactError, match="row 1"):
         decide_rows([(1, 0, 0), row])
+
+
+def test_prove_refuses_a_bad_worker_count(tmp_path, capsys):
+    from apo_sym.cli.main import main
+
+    assert main(["prove", "--out", str(tmp_path), "--workers", "0"]) == 2
+    assert "--workers must be at least 1" in capsys.readouterr().err
+
+
+def test_census_does_not_depend_on_the_worker_count():
+    from apo_sym.proofs.enumeration import census
+
+    assert census(2) == census(2, workers=2)
