@@ -63,6 +63,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cache
 from itertools import combinations
+from typing import Any
 
 import sympy as sp
 
@@ -70,10 +71,12 @@ from apo_sym.core.states import STATE_TABLE, State, StateInfo
 from apo_sym.errors import ApoSymError
 
 __all__ = [
+    "EXACT_QUADRUPLE_LIMIT",
     "SIGNATURES",
     "Decision",
     "Signature",
     "decide_rows",
+    "decide_rows_lp",
     "integer_row_function",
     "signature_of",
     "state_from_signature",
@@ -218,6 +221,8 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
     (<State.C2: 'C2'>, (0, 2), (0, 1, 2))
     """
     m = len(rows)
+    if m > EXACT_QUADRUPLE_LIMIT:
+        return decide_rows_lp(rows)
     pairs, triples, quads, pair_no, triple_no = _subsets(m)
     cross: list[tuple[int, int, int]] = []
     nsign: list[int] = []  # sign of n_i × n_j, per pair
@@ -282,3 +287,162 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
     else:
         lin_n = min(len(keep_n), 1)
     return Decision((rank, lin, rank_n, lin_n), tuple(keep), tuple(keep_n))
+
+
+# --- many contacts: one exact LP and two angular sorts instead of all quadruples -------------
+
+#: Above this many rows :func:`decide_rows` uses :func:`decide_rows_lp` (chosen by timing:
+#: the quadruple enumeration grows as m⁴, the LP route as m log m plus one small LP).
+EXACT_QUADRUPLE_LIMIT: int = 10
+
+
+def _cross2(u: Sequence[int], v: Sequence[int]) -> int:
+    return u[0] * v[1] - u[1] * v[0]
+
+
+def _half(v: Sequence[int]) -> int:
+    return 0 if v[1] > 0 or (v[1] == 0 and v[0] > 0) else 1
+
+
+def _angle_order(u: tuple[int, Sequence[int]], v: tuple[int, Sequence[int]]) -> int:
+    hu, hv = _half(u[1]), _half(v[1])
+    if hu != hv:
+        return hu - hv
+    return -_cross2(u[1], v[1])  # counter-clockwise first; parallel ones tie
+
+
+def _plane_lineality(vectors: Sequence[Sequence[int]]) -> tuple[int, int, list[int]]:
+    """``(rank, dim lin cone, rows in lin cone)`` of exact vectors in the plane.
+
+    Zero vectors lie in every lineality space.  Otherwise: if all vectors lie in a
+    closed half-plane ``{v : v · y ≥ 0}``, the positive dependences use only the
+    vectors on its boundary line (dot with ``y``), which lie in the lineality space
+    exactly when both directions of that line occur; if no such half-plane exists
+    the cone is the plane.  The half-plane is found from the angular order: a gap of
+    at least π between consecutive directions.
+    """
+    from functools import cmp_to_key
+
+    zero = [i for i, v in enumerate(vectors) if not (v[0] or v[1])]
+    items = [(i, v) for i, v in enumerate(vectors) if v[0] or v[1]]
+    if not items:
+        return 0, 0, zero
+    first = items[0][1]
+    if all(_cross2(first, v) == 0 for _, v in items):
+        both = any(first[0] * v[0] + first[1] * v[1] < 0 for _, v in items)
+        return 1, int(both), sorted(zero + [i for i, _ in items]) if both else zero
+    ordered = sorted(items, key=cmp_to_key(_angle_order))
+    for (_, u), (_, w) in zip(ordered, ordered[1:] + ordered[:1], strict=True):
+        turn = _cross2(u, w)
+        if turn < 0 or (turn == 0 and u[0] * w[0] + u[1] * w[1] < 0):
+            # every vector v has w × v >= 0: the boundary line is the line of w
+            line = [(i, v) for i, v in items if _cross2(w, v) == 0]
+            both = any(w[0] * v[0] + w[1] * v[1] < 0 for _, v in line)
+            return 2, int(both), sorted(zero + [i for i, _ in line]) if both else zero
+    return 2, 2, list(range(len(vectors)))
+
+
+def _rank_rows(rows: Sequence[Sequence[int]]) -> int:
+    """Exact rank of rows in R³ (at most one pass for each of the three steps)."""
+    first = next((r for r in rows if any(r)), None)
+    if first is None:
+        return 0
+    second = None
+    for r in rows:
+        x = _cross3(first, r)
+        if any(x):
+            second = x
+            break
+    if second is None:
+        return 1
+    return 3 if any(_dot(second, r) for r in rows) else 2
+
+
+def _cross3(a: Sequence[int], b: Sequence[int]) -> tuple[int, int, int]:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _feasible_direction(rows: list[list[int]]) -> list[Any] | None:
+    """A non-zero ``x`` with ``row · x ≥ 0`` for every row, or None if only ``x = 0``.
+
+    One exact LP (cddlib, GMP): maximise ``(Σ rows) · x`` over ``rows · x ≥ 0`` and the
+    box ``|x_k| ≤ 1``.  Its optimum is 0 exactly when every row vanishes on the whole
+    cone ``{x : rows · x ≥ 0}``; then, the rows spanning R³, the cone is ``{0}``.
+    """
+    import cdd
+    import cdd.gmp
+
+    total = [sum(r[k] for r in rows) for k in range(3)]
+    box = [[1, -1, 0, 0], [1, 1, 0, 0], [1, 0, -1, 0], [1, 0, 1, 0], [1, 0, 0, -1], [1, 0, 0, 1]]
+    lp = cdd.gmp.linprog_from_array(
+        [[0, *r] for r in rows] + box + [[0, *total]], obj_type=cdd.LPObjType.MAX
+    )
+    cdd.gmp.linprog_solve(lp)
+    if lp.status != cdd.LPStatusType.OPTIMAL:
+        raise ApoSymError(f"the exact LP of the lineality test ended with status {lp.status!r}")
+    if lp.obj_value == 0:
+        return None
+    return list(lp.primal_solution)
+
+
+def decide_rows_lp(rows: Sequence[Sequence[int]]) -> Decision:
+    """The same decision as :func:`decide_rows`, without enumerating subsets of rows.
+
+    For many rows (:data:`EXACT_QUADRUPLE_LIMIT`).  Exact throughout:
+
+    * ``R`` and ``L``: if ``x ≠ 0`` has ``rows · x ≥ 0`` (one exact LP, or the normal
+      of the plane of the rows when ``R < 3``), a non-negative dependence cannot use
+      a row with ``row · x > 0``, so the positive circuits are those of the rows in
+      the plane ``x^⊥``, a problem in the plane (an angular sort); if no such ``x``
+      exists, ``lin K = R³``.
+    * ``P`` and ``Λ``: the same problem in the plane for the normals.
+
+    Examples
+    --------
+    >>> rows = [(0, 1, 0), (0, 1, 3), (0, -1, 0)]
+    >>> decide_rows_lp(rows) == decide_rows(rows)
+    True
+    >>> decide_rows_lp(rows).state, decide_rows_lp(rows * 100).state
+    (<State.C2: 'C2'>, <State.C2: 'C2'>)
+    """
+    rows = [list(r) if all(type(v) is int for v in r) else _integer(r) for r in rows]
+    rank_n, lin_n, keep_n = _plane_lineality([(r[0], r[1]) for r in rows])
+    rank_r = _rank_rows(rows)
+    if rank_r == 0:
+        keep = list(range(len(rows)))
+        lin = 0
+    else:
+        if rank_r == 3:
+            x = _feasible_direction(rows)
+        else:  # the rows lie in a plane (or on a line): its normal
+            x = _plane_normal(rows)
+        if x is None:
+            keep = list(range(len(rows)))
+        else:
+            axis = next(k for k in range(3) if x[k] != 0)
+            drop = [k for k in range(3) if k != axis]
+            on = [i for i, r in enumerate(rows) if _dot(r, x) == 0]
+            _, _, sub = _plane_lineality([(rows[i][drop[0]], rows[i][drop[1]]) for i in on])
+            keep = [on[s] for s in sub]
+        lin = _rank_rows([rows[i] for i in keep])
+    return Decision((rank_r, lin, rank_n, lin_n), tuple(keep), tuple(keep_n))
+
+
+def _plane_normal(rows: Sequence[Sequence[int]]) -> tuple[int, int, int]:
+    first = next(r for r in rows if any(r))
+    for r in rows:
+        x = _cross3(first, r)
+        if any(x):
+            return x
+    # all rows on one line: any vector orthogonal to it
+    return next(x for x in (_cross3(first, e) for e in ((1, 0, 0), (0, 1, 0))) if any(x))
+
+
+def _integer(row: Sequence[Any]) -> list[int]:
+    """A positive multiple of a rational row with integer entries."""
+    from fractions import Fraction
+    from math import lcm
+
+    values = [Fraction(v) for v in row]
+    scale = lcm(*(v.denominator for v in values))
+    return [int(v * scale) for v in values]

@@ -45,6 +45,8 @@ integers and never rounds.
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
 from functools import cache
 from itertools import combinations
@@ -57,10 +59,14 @@ from apo_sym.core.states import State
 from apo_sym.errors import InvalidContactError, InvalidInputError
 
 __all__ = [
+    "BLOCK_BYTES",
     "CHUNK_SIZE",
     "DEFAULT_TOLERANCE",
+    "MIN_TOLERANCE",
+    "QUADRUPLE_LIMIT",
     "STATE_CODES",
     "BatchDecision",
+    "block_size",
     "check_tol",
     "classify_batch",
     "classify_batch_codes",
@@ -71,8 +77,20 @@ __all__ = [
 #: Default tolerance on the normalised minors (dimensionless, see the module text).
 DEFAULT_TOLERANCE: float = 1e-9
 
-#: Configurations per block: the work arrays of one block stay in the CPU cache.
+#: Smallest positive tolerance: below it float rounding (about 1e-15 on the
+#: normalised minors) could decide a sign, so ``tol`` must be 0 or at least this.
+MIN_TOLERANCE: float = 1e-12
+
+#: Configurations per block at small m: the work arrays of one block stay in the CPU cache.
 CHUNK_SIZE: int = 4096
+
+#: Upper bound on the work arrays of one block (bytes); blocks shrink with m to keep it.
+BLOCK_BYTES: int = 256 * 2**20
+
+#: Above this many contact slots the numeric classifier does not enumerate quadruples:
+#: each configuration is decided exactly at its floats' binary values by
+#: :func:`~apo_sym.core.decision.decide_rows_lp` (``tol`` is then not applied).
+QUADRUPLE_LIMIT: int = 20
 
 #: Integer code -> state; the codes returned by :func:`classify_batch_codes`.
 STATE_CODES: tuple[State, ...] = tuple(State)
@@ -190,13 +208,25 @@ def decide_batch(
     width = m if with_maintained else 0
     keep = np.zeros((count, width), dtype=bool)
     keep_t = np.zeros((count, width), dtype=bool)
-    for start in range(0, count, CHUNK_SIZE):
-        block = slice(start, min(start + CHUNK_SIZE, count))
-        codes[block], z, zn = _decide_block(p[block], n[block], present[block], tol)
-        if with_maintained:
-            keep[block], keep_t[block] = z, zn
+    if m > QUADRUPLE_LIMIT:  # many contacts: every configuration by the scalable route
+        codes[:] = _UNDECIDED
+    else:
+        exact_mode = tol == 0.0
+        step = block_size(m)
+        for start in range(0, count, step):
+            block = slice(start, min(start + step, count))
+            if exact_mode:  # tol = 0: the floats decide where no minor is near zero
+                c, z, zn, unsure = _decide_block(
+                    p[block], n[block], present[block], MIN_TOLERANCE, True
+                )
+                c[unsure] = _UNDECIDED
+            else:
+                c, z, zn, _ = _decide_block(p[block], n[block], present[block], tol)
+            codes[block] = c
+            if with_maintained:
+                keep[block], keep_t[block] = z, zn
     undecided = np.flatnonzero(codes == _UNDECIDED)
-    for k in undecided:  # rare: see "Undecided patterns"
+    for k in undecided:  # rare: see "Undecided patterns"; or tol = 0; or many contacts
         decision = decide_exactly(p[k][present[k]], n[k][present[k]])
         codes[k] = STATE_CODES.index(decision.state)
         if with_maintained:
@@ -205,6 +235,19 @@ def decide_batch(
             keep[k, slots[list(decision.maintained)]] = True
             keep_t[k, slots[list(decision.maintained_by_translations)]] = True
     return BatchDecision(codes, keep, keep_t, undecided)
+
+
+def block_size(m: int) -> int:
+    """Configurations per block for ``m`` contact slots: :data:`CHUNK_SIZE`, or fewer so
+    that one block's work arrays stay within :data:`BLOCK_BYTES`.
+
+    >>> block_size(4), block_size(32)
+    (4096, 106)
+    """
+    pairs, triples = m * (m - 1) // 2, m * (m - 1) * (m - 2) // 6
+    quads = triples * (m - 3) // 4
+    per_configuration = 64 + 64 * m + 160 * pairs + 320 * triples + 24 * quads
+    return int(max(1, min(CHUNK_SIZE, BLOCK_BYTES // per_configuration)))
 
 
 def decide_exactly(points: Any, normals: Any) -> Decision:
@@ -227,18 +270,36 @@ def decide_exactly(points: Any, normals: Any) -> Decision:
 
 
 def check_tol(tol: Any) -> float:
-    """Validate a tolerance: a finite number in ``[0, 1)``.
+    """Validate a tolerance: ``0`` (decide exactly) or a real number in
+    ``[MIN_TOLERANCE, 1)``.
 
     >>> check_tol(1e-6)
     1e-06
+
+    Raises
+    ------
+    InvalidInputError
+        For a non-number (a string included), a number outside the range, NaN.
     """
+    if isinstance(tol, bool) or not isinstance(tol, numbers.Real):
+        raise InvalidInputError(f"tol must be a real number, got {type(tol).__name__} {tol!r}")
     try:
         value = float(tol)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"tol must be a number, got {tol!r}") from None
-    if not (np.isfinite(value) and 0 <= value < 1):
-        raise InvalidInputError(f"tol must be finite and in [0, 1), got {tol!r}")
+    except (OverflowError, ValueError, TypeError):
+        value = math.inf
+    if not (math.isfinite(value) and 0 <= value < 1):
+        raise InvalidInputError(f"tol must be finite and in [0, 1), got {_short(tol)}")
+    if 0 < value < MIN_TOLERANCE:
+        raise InvalidInputError(
+            f"tol must be 0 (decide exactly) or at least MIN_TOLERANCE = {MIN_TOLERANCE:g} "
+            f"(the rounding floor of the float computation), got {_short(tol)}"
+        )
     return value
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def _as_float_array(values: Any, what: str) -> np.ndarray:
@@ -322,33 +383,40 @@ def _rows(p: np.ndarray, n: np.ndarray, present: np.ndarray) -> tuple[np.ndarray
 
     The contact axis comes first so that every per-contact or per-subset quantity is
     a contiguous vector and reductions over subsets are element-wise operations.
+    Each normal and each configuration's points are first scaled by a power of two
+    (exact, :func:`numpy.frexp`/:func:`numpy.ldexp`), so no square below overflows
+    or underflows whatever the magnitude of the input.
     """
-    from apo_sym.core.screw import contact_row_function
-
     px, py = np.ascontiguousarray(p.transpose(2, 1, 0))
     nx, ny = np.ascontiguousarray(n.transpose(2, 1, 0))
     here = np.ascontiguousarray(present.T)
-    if not here.all():  # absent contacts: zero rows, left out of the centroid and the scale
+    if not here.all():  # absent contacts: zero rows, left out of the scale
         for v in (px, py, nx, ny):
             v[~here] = 0.0
         nx[~here] = 1.0
+    # normals: largest entry into [1/2, 1) by a power of two, then unit length
+    shift = np.frexp(np.maximum(np.abs(nx), np.abs(ny)))[1]
+    nx, ny = np.ldexp(nx, -shift), np.ldexp(ny, -shift)
     length = np.sqrt(nx * nx + ny * ny)
-    if not np.isfinite(length).all():  # squares overflowed: take the slow, safe route
-        length = np.hypot(nx, ny)
     nx, ny = nx / length, ny / length
     nx[~here] = 0.0
-    count = np.maximum(here.sum(axis=0), 1)
-    qx = (px - px.sum(axis=0) / count) * here
-    qy = (py - py.sum(axis=0) / count) * here
-    rho = np.sqrt((qx * qx + qy * qy).max(axis=0, initial=0.0))
-    rho[rho == 0] = 1.0
-    a, b, c = contact_row_function("numpy")(qx / rho, qy / rho, nx, ny)
-    return a, b, c
+    # points: per configuration, largest entry into [1/2, 1), then divided by ℓ
+    shift = np.frexp(np.maximum(np.abs(px), np.abs(py)).max(axis=0, initial=0.0))[1]
+    px, py = np.ldexp(px, -shift), np.ldexp(py, -shift)
+    ell = np.sqrt((px * px + py * py).max(axis=0, initial=0.0))
+    ell[ell == 0] = 1.0
+    qx, qy = px / ell, py / ell
+    return nx, ny, ny * qx - nx * qy
 
 
 def _decide_block(
-    p: np.ndarray, n: np.ndarray, present: np.ndarray, tol: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    p: np.ndarray, n: np.ndarray, present: np.ndarray, tol: float, want_unsure: bool = False
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
+    """Codes, maintained masks and the *unsure* flag of one block.
+
+    A configuration is unsure when some minor counted as zero: with ``tol`` at the
+    rounding floor (the ``tol = 0`` mode) such a configuration is decided exactly.
+    """
     m = present.shape[1]
     plan = _index_plan(m)
     a, b, c = _rows(p, n, present)
@@ -356,14 +424,21 @@ def _decide_block(
     ai, bi, ci, aj, bj, cj = a[pi], b[pi], c[pi], a[pj], b[pj], c[pj]
     x0, x1, x2 = bi * cj - ci * bj, ci * aj - ai * cj, ai * bj - bi * aj
     ndot = ai * aj + bi * bj
-    indep = x0 * x0 + x1 * x1 + x2 * x2 > tol * tol  # the two rows are not parallel
+    sine = np.abs(x2)  # |sin| of the angle between the two normals
+    par_n = sine <= tol  # the normals are parallel or opposite
+    # the two rows are parallel: same line of action (angle and distance within tol)
+    indep = ~par_n | (x0 * x0 + x1 * x1 > tol * tol)
     circ2 = ~indep & (ndot + ci * cj < 0)
-    circ2_n = (np.abs(x2) <= tol) & (ndot < 0)
+    circ2_n = par_n & (ndot < 0)
     nsign = (x2 > tol).view(np.int8) - (x2 < -tol).view(np.int8)
 
     ti, ij, jk, ik = plan["ti"], plan["ij"], plan["jk"], plan["ik"]
     det = a[ti] * x0[jk] + b[ti] * x1[jk] + c[ti] * x2[jk]
-    flat = np.abs(det) <= tol
+    # three lines concur: one passes within tol of the crossing of the other two
+    # (|D| / |sin| is that distance for the pair of the largest sine), or all three
+    # normals are parallel
+    smax = np.maximum(np.maximum(sine[ij], sine[jk]), sine[ik])
+    flat = (np.abs(det) <= tol * smax) | (smax <= tol)
 
     def xdot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
         return x0[u] * x0[v] + x1[u] * x1[v] + x2[u] * x2[v]
@@ -373,7 +448,7 @@ def _decide_block(
     s_ij = nsign[ij]
     circ3_n = (s_ij != 0) & (s_ij == nsign[jk]) & (s_ij == -nsign[ik])
 
-    dsign = (det > tol).view(np.int8) - (det < -tol).view(np.int8)
+    dsign = ((det > 0).view(np.int8) - (det < 0).view(np.int8)) * (~flat).view(np.int8)
     q_jkl, q_ikl, q_ijl, q_ijk = (dsign[q] for q in plan["q"])
     circ4 = (q_jkl != 0) & (q_jkl == -q_ikl) & (q_jkl == q_ijl) & (q_jkl == -q_ijk)
 
@@ -395,4 +470,10 @@ def _decide_block(
     rank_n = np.where((nsign != 0).any(axis=0), 2, any_present)
     zn_pair = zn[pi] & zn[pj] & (nsign != 0)
     lin_n = np.where(circ3_n.any(axis=0) | zn_pair.any(axis=0), 2, zn.any(axis=0))
-    return _CODE_TABLE[rank, lin, rank_n, lin_n], z.T, zn.T
+    unsure = None
+    if want_unsure:  # a minor of present contacts counted as zero
+        here = present.T
+        pair_real = here[pi] & here[pj]
+        triple_real = pair_real[ij] & here[plan["tk"]]
+        unsure = (par_n & pair_real).any(axis=0) | (flat & triple_real).any(axis=0)
+    return _CODE_TABLE[rank, lin, rank_n, lin_n], z.T, zn.T, unsure
