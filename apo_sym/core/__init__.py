@@ -26,10 +26,12 @@ from .contact import (
     contact_row,
 )
 from .decision import (
+    EXACT_QUADRUPLE_LIMIT,
     SIGNATURES,
     Decision,
     Signature,
     decide_rows,
+    decide_rows_lp,
     integer_row_function,
     signature_of,
     state_from_signature,
@@ -54,10 +56,14 @@ from .freedom import (
     translation_freedom,
 )
 from .numeric import (
+    BLOCK_BYTES,
     CHUNK_SIZE,
     DEFAULT_TOLERANCE,
+    MIN_TOLERANCE,
+    QUADRUPLE_LIMIT,
     STATE_CODES,
     BatchDecision,
+    block_size,
     check_tol,
     classify_batch,
     classify_batch_codes,
@@ -84,11 +90,15 @@ from .states import (
 )
 
 __all__ = [
+    "BLOCK_BYTES",
     "CHUNK_SIZE",
     "DEFAULT_TOLERANCE",
     "DEFAULT_WINDOW_MARGIN",
     "DEFAULT_WINDOW_PAD",
+    "EXACT_QUADRUPLE_LIMIT",
+    "MIN_TOLERANCE",
     "OMEGA_ZERO",
+    "QUADRUPLE_LIMIT",
     "SIGNATURES",
     "STATE_CODES",
     "STATE_TABLE",
@@ -111,6 +121,7 @@ __all__ = [
     "Window",
     "as_contacts",
     "as_sense",
+    "block_size",
     "check_tol",
     "classify",
     "classify_batch",
@@ -121,6 +132,7 @@ __all__ = [
     "decide_batch",
     "decide_exactly",
     "decide_rows",
+    "decide_rows_lp",
     "default_window",
     "float_window",
     "freedom_of",

@@ -196,6 +196,8 @@ def classify(contacts: Iterable[ContactLike], *, tol: float | None = None) -> Cl
     ------
     InvalidContactError
         For malformed contacts (zero normal, NaN/inf, wrong shape, non-numbers).
+    InvalidInputError
+        For a tolerance that is not 0 or a real number in ``[MIN_TOLERANCE, 1)``.
 
     Examples
     --------
@@ -213,6 +215,10 @@ def classify(contacts: Iterable[ContactLike], *, tol: float | None = None) -> Cl
     >>> r.name, r.exact, r.tol
     ('A1', False, 1e-09)
     """
+    if tol is not None:  # validated even where exact input leaves it unused
+        from apo_sym.core.numeric import check_tol
+
+        tol = check_tol(tol)
     coordinates = _plain_exact(contacts)
     if coordinates is None:
         validated = as_contacts(contacts)
