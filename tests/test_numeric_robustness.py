@@ -209,7 +209,7 @@ def test_many_contacts_exact_and_float():
     points = rng.integers(-50, 51, size=(m, 2))
     normals = rng.integers(-3, 4, size=(m, 2))
     normals[(normals == 0).all(axis=1)] = (0, 1)
-    exact = [((int(a), int(b)), (int(c), int(d))) for (a, b), (c, d) in zip(points, normals)]
+    exact = [((int(a), int(b)), (int(c), int(d))) for (a, b), (c, d) in zip(points, normals, strict=True)]
     assert classify(exact).name == "F"
     floats = [((a * 0.25, b * 0.25), (c * 1.0, d * 1.0)) for (a, b), (c, d) in exact]
     assert classify(floats).name == "F"
@@ -235,7 +235,7 @@ def test_large_batches_above_the_limit_agree_with_cdd_reference():
     for k in range(12):
         contacts = [
             ((Fraction(p[0]), Fraction(p[1])), (int(n[0]), int(n[1])))
-            for p, n in zip(points[k], normals[k])
+            for p, n in zip(points[k], normals[k], strict=True)
         ]
         r = classify(contacts)
         a, t = r.astar, r.translations  # the exact cones, by cddlib
