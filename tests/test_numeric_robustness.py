@@ -98,9 +98,10 @@ def test_the_reported_coincidence():
     witness = [((0.3, 0.0), (1.0, 0.0)), ((0.3, 0.0), (0.0, 1.0)), ((point, 0.0), (-1.0, -1.0))]
     assert classify(witness).name == "E"
     # the floats themselves are not concurrent: tol = 0 decides them exactly
-    assert classify(witness, tol=0).name == decide_exactly(
-        [c[0] for c in witness], [c[1] for c in witness]
-    ).state.value
+    assert (
+        classify(witness, tol=0).name
+        == decide_exactly([c[0] for c in witness], [c[1] for c in witness]).state.value
+    )
 
 
 @pytest.mark.parametrize("size", [1e-6, 1e-3, 1.0, 1e3, 1e6])
@@ -209,7 +210,8 @@ def test_many_contacts_exact_and_float():
     points = rng.integers(-50, 51, size=(m, 2))
     normals = rng.integers(-3, 4, size=(m, 2))
     normals[(normals == 0).all(axis=1)] = (0, 1)
-    exact = [((int(a), int(b)), (int(c), int(d))) for (a, b), (c, d) in zip(points, normals, strict=True)]
+    pairs = zip(points.tolist(), normals.tolist(), strict=True)
+    exact = [((a, b), (c, d)) for (a, b), (c, d) in pairs]
     assert classify(exact).name == "F"
     floats = [((a * 0.25, b * 0.25), (c * 1.0, d * 1.0)) for (a, b), (c, d) in exact]
     assert classify(floats).name == "F"
