@@ -59,6 +59,7 @@ from apo_sym.core.states import State
 from apo_sym.errors import InvalidContactError, InvalidInputError
 
 __all__ = [
+    "BACKENDS",
     "BLOCK_BYTES",
     "CHUNK_SIZE",
     "DEFAULT_TOLERANCE",
@@ -66,6 +67,7 @@ __all__ = [
     "QUADRUPLE_LIMIT",
     "STATE_CODES",
     "BatchDecision",
+    "active_backend",
     "block_size",
     "check_tol",
     "classify_batch",
@@ -97,6 +99,26 @@ STATE_CODES: tuple[State, ...] = tuple(State)
 
 _NAMES = np.array([s.value for s in STATE_CODES])
 _UNDECIDED = -1
+
+try:  # the compiled kernel (apo_sym/core/_kernel.c), built by ``pip install``
+    from apo_sym.core import _kernel
+except ImportError:  # not built: the NumPy implementation decides
+    _kernel = None
+
+#: The implementations :func:`decide_batch` can run (``backend=``).
+BACKENDS: tuple[str, ...] = ("auto", "compiled", "numpy")
+
+
+def active_backend() -> str:
+    """``"compiled"`` if the compiled kernel is importable, else ``"numpy"``.
+
+    Both give bit-identical results; ``backend="auto"`` uses the compiled one when
+    it is available (and the number of contact slots is at most 24).
+
+    >>> active_backend() in ("compiled", "numpy")
+    True
+    """
+    return "numpy" if _kernel is None else "compiled"
 
 
 def _code_table() -> np.ndarray:
@@ -137,7 +159,14 @@ class BatchDecision:
         return _NAMES[self.codes]
 
 
-def classify_batch(points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE) -> np.ndarray:
+def classify_batch(
+    points: Any,
+    normals: Any,
+    *,
+    tol: float = DEFAULT_TOLERANCE,
+    workers: int = 1,
+    backend: str = "auto",
+) -> Any:
     """Classify ``N`` float configurations of up to ``m`` contacts each.
 
     Parameters
@@ -148,12 +177,19 @@ def classify_batch(points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE)
         manipulated object, any non-zero length).  A contact whose point and normal
         are all NaN is absent, so configurations with fewer contacts share a batch.
     tol
-        Tolerance on the normalised minors (see the module docstring).
+        Tolerance on the normalised minors (see the module docstring); ``0`` decides
+        exactly at the floats' binary values.
+    workers
+        Threads to run blocks of configurations on (the GIL is released).
+    backend
+        ``"auto"`` (the compiled kernel if built, see :func:`active_backend`),
+        ``"compiled"`` (refuse if it is not built) or ``"numpy"`` (the reference).
 
     Returns
     -------
     numpy.ndarray
-        ``(N,)`` array of state names such as ``"A1"``.
+        ``(N,)`` array of state names such as ``"A1"``.  For Dask arrays (chunked
+        along configurations only), a Dask array of the same chunks.
 
     Raises
     ------
@@ -173,12 +209,19 @@ def classify_batch(points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE)
     >>> classify_batch(points + [[[0, 0], [0, 1e-12]]], normals)   # within tol: still A1
     array(['A1', 'A'], dtype='<U2')
     """
-    return _NAMES[classify_batch_codes(points, normals, tol=tol)]
+    if _is_dask(points) or _is_dask(normals):
+        return _dask_map(points, normals, tol, workers, backend, names=True)
+    return _NAMES[classify_batch_codes(points, normals, tol=tol, workers=workers, backend=backend)]
 
 
 def classify_batch_codes(
-    points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE
-) -> np.ndarray:
+    points: Any,
+    normals: Any,
+    *,
+    tol: float = DEFAULT_TOLERANCE,
+    workers: int = 1,
+    backend: str = "auto",
+) -> Any:
     """Like :func:`classify_batch`, returning int8 codes into :data:`STATE_CODES`.
 
     >>> import numpy as np
@@ -186,11 +229,21 @@ def classify_batch_codes(
     >>> STATE_CODES[codes[0]]
     <State.A: 'A'>
     """
-    return decide_batch(points, normals, tol=tol, with_maintained=False).codes
+    if _is_dask(points) or _is_dask(normals):
+        return _dask_map(points, normals, tol, workers, backend, names=False)
+    return decide_batch(
+        points, normals, tol=tol, with_maintained=False, workers=workers, backend=backend
+    ).codes
 
 
 def decide_batch(
-    points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE, with_maintained: bool = True
+    points: Any,
+    normals: Any,
+    *,
+    tol: float = DEFAULT_TOLERANCE,
+    with_maintained: bool = True,
+    workers: int = 1,
+    backend: str = "auto",
 ) -> BatchDecision:
     """The state codes and the maintained contacts of a batch (see :func:`classify_batch`).
 
@@ -208,23 +261,42 @@ def decide_batch(
     width = m if with_maintained else 0
     keep = np.zeros((count, width), dtype=bool)
     keep_t = np.zeros((count, width), dtype=bool)
+    workers = _check_workers(workers)
+    compiled = _use_kernel(backend, m)
+    exact_mode = tol == 0.0
+    band = MIN_TOLERANCE if exact_mode else tol  # tol = 0: floats decide where no minor is near 0
     if m > QUADRUPLE_LIMIT:  # many contacts: every configuration by the scalable route
         codes[:] = _UNDECIDED
+    elif compiled:
+        c, z, zn, unsure = _kernel.decide(
+            p, n, present, band, _CODE_TABLE, with_maintained, exact_mode, workers
+        )
+        codes[:] = c
+        if exact_mode:
+            codes[unsure] = _UNDECIDED
+        if with_maintained:
+            keep[:], keep_t[:] = z, zn
     else:
-        exact_mode = tol == 0.0
         step = block_size(m)
-        for start in range(0, count, step):
+
+        def run(start: int) -> None:
             block = slice(start, min(start + step, count))
-            if exact_mode:  # tol = 0: the floats decide where no minor is near zero
-                c, z, zn, unsure = _decide_block(
-                    p[block], n[block], present[block], MIN_TOLERANCE, True
-                )
+            c, z, zn, unsure = _decide_block(p[block], n[block], present[block], band, exact_mode)
+            if exact_mode:
                 c[unsure] = _UNDECIDED
-            else:
-                c, z, zn, _ = _decide_block(p[block], n[block], present[block], tol)
             codes[block] = c
             if with_maintained:
                 keep[block], keep_t[block] = z, zn
+
+        starts = range(0, count, step)
+        if workers == 1 or len(starts) <= 1:
+            for start in starts:
+                run(start)
+        else:
+            from concurrent.futures import ThreadPoolExecutor
+
+            with ThreadPoolExecutor(max_workers=workers) as pool:
+                list(pool.map(run, starts))
     undecided = np.flatnonzero(codes == _UNDECIDED)
     for k in undecided:  # rare: see "Undecided patterns"; or tol = 0; or many contacts
         decision = decide_exactly(p[k][present[k]], n[k][present[k]])
@@ -235,6 +307,58 @@ def decide_batch(
             keep[k, slots[list(decision.maintained)]] = True
             keep_t[k, slots[list(decision.maintained_by_translations)]] = True
     return BatchDecision(codes, keep, keep_t, undecided)
+
+
+def _check_workers(workers: Any) -> int:
+    if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
+        raise InvalidInputError(f"workers must be a positive int, got {workers!r}")
+    return int(workers)
+
+
+def _use_kernel(backend: Any, m: int) -> bool:
+    if backend not in BACKENDS:
+        raise InvalidInputError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+    if backend == "compiled" and _kernel is None:
+        raise InvalidInputError(
+            "backend='compiled' but the compiled kernel is not built (reinstall with a C "
+            "compiler: pip install -e .); use backend='auto' or 'numpy'"
+        )
+    return backend != "numpy" and _kernel is not None and m <= _kernel.MAX_M
+
+
+def _is_dask(values: Any) -> bool:
+    return type(values).__module__.startswith("dask.")
+
+
+def _dask_map(points: Any, normals: Any, tol: Any, workers: int, backend: str, names: bool):
+    """Map the classifier over the chunks of Dask arrays chunked along configurations."""
+    import dask.array as da
+
+    tol = check_tol(tol)
+    _check_workers(workers)
+    _use_kernel(backend, 0)
+    points, normals = da.asarray(points), da.asarray(normals)
+    if points.ndim != 3 or points.shape[2] != 2 or points.shape != normals.shape:
+        raise InvalidInputError(
+            f"points and normals must have one shape (N, m, 2), got {points.shape} and "
+            f"{normals.shape}"
+        )
+    # one chunk along the contact and coordinate axes; configurations as chunked
+    points = points.rechunk({1: -1, 2: -1})
+    normals = normals.rechunk(points.chunks)
+
+    def block(p: np.ndarray, n: np.ndarray) -> np.ndarray:
+        codes = classify_batch_codes(p, n, tol=tol, workers=workers, backend=backend)
+        return _NAMES[codes] if names else codes
+
+    return da.map_blocks(
+        block,
+        points,
+        normals,
+        drop_axis=[1, 2],
+        dtype=_NAMES.dtype if names else np.int8,
+        meta=np.empty((0,), dtype=_NAMES.dtype if names else np.int8),
+    )
 
 
 def block_size(m: int) -> int:

@@ -1,0 +1,347 @@
+/*
+ * Compiled kernel of the numeric classifier (apo_sym.core.numeric).
+ *
+ * The same decision as the NumPy reference (_rows and _decide_block in numeric.py),
+ * operation for operation: every floating-point value is computed by the same
+ * sequence of IEEE-754 double operations (+, -, *, /, sqrt, frexp, ldexp, fabs,
+ * comparisons), so the results are bit-identical.  Built with -ffp-contract=off so
+ * that no multiply-add is fused; no -march flag, so one build runs everywhere.
+ *
+ * decide(p, n, present, tol, table, want_masks, want_unsure, workers)
+ *   p, n      float64 (N, m, 2), C-contiguous; present bool (N, m)
+ *   table     int8 (4, 4, 3, 3): signature -> state code (-1: undecided)
+ *   returns   (codes int8 (N,), z bool (N, m) or None, zn bool (N, m) or None,
+ *              unsure bool (N,) or None)
+ * Configurations are split into contiguous ranges, one per worker thread; the GIL
+ * is released while they run.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <numpy/arrayobject.h>
+
+#include <math.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_M 24
+
+typedef struct {
+    int m, npairs, ntriples;
+    int pair_at[MAX_M][MAX_M];
+    int triple_at[MAX_M][MAX_M][MAX_M];
+    int pi[MAX_M * (MAX_M - 1) / 2], pj[MAX_M * (MAX_M - 1) / 2];
+} Plan;
+
+typedef struct {
+    const Plan *plan;
+    const double *p, *n;
+    const npy_bool *present;
+    double tol;
+    const int8_t *table;
+    int8_t *codes;
+    npy_bool *z, *zn, *unsure;
+    npy_intp start, stop;
+    int failed;
+} Job;
+
+static inline int sgn_tol(double x, double tol) { return (x > tol) - (x < -tol); }
+
+static void decide_range(Job *job)
+{
+    const Plan *plan = job->plan;
+    const int m = plan->m, np_ = plan->npairs, nt = plan->ntriples;
+    const double tol = job->tol, tol2 = tol * tol;
+    double a[MAX_M], b[MAX_M], c[MAX_M], px[MAX_M], py[MAX_M];
+    double *x0 = malloc(sizeof(double) * (size_t)(4 * np_ + 1));
+    int8_t *flags = malloc((size_t)(5 * np_ + 1));
+    int8_t *tri = malloc((size_t)(2 * nt + 1));
+    if (!x0 || !flags || !tri) {
+        free(x0), free(flags), free(tri);
+        job->failed = 1;
+        return;
+    }
+    double *x1 = x0 + np_, *x2 = x1 + np_, *sine = x2 + np_;
+    int8_t *indep = flags, *nsign = flags + np_, *circ2 = flags + 2 * np_;
+    int8_t *circ2n = flags + 3 * np_;
+    int8_t *tflat = tri, *dsign = tri + nt;
+    for (npy_intp k = job->start; k < job->stop; k++) {
+        const double *pk = job->p + 2 * (npy_intp)m * k, *nk = job->n + 2 * (npy_intp)m * k;
+        const npy_bool *here = job->present + (npy_intp)m * k;
+        int any_present = 0, e;
+        double big = 0.0, ell2 = 0.0;
+        /* rows: normals by a power of two, then to unit length */
+        for (int j = 0; j < m; j++) {
+            double x = 0.0, y = 0.0, u = 1.0, v = 0.0;
+            if (here[j]) {
+                x = pk[2 * j], y = pk[2 * j + 1], u = nk[2 * j], v = nk[2 * j + 1];
+                any_present = 1;
+            }
+            double au = fabs(u), av = fabs(v);
+            frexp(au >= av ? au : av, &e);
+            u = ldexp(u, -e), v = ldexp(v, -e);
+            double length = sqrt(u * u + v * v);
+            u = u / length, v = v / length;
+            a[j] = here[j] ? u : 0.0;
+            b[j] = v;
+            px[j] = x, py[j] = y;
+            double ax = fabs(x), ay = fabs(y);
+            double mx = ax >= ay ? ax : ay;
+            if (mx > big) big = mx;
+        }
+        /* points: by a power of two per configuration, then divided by ell */
+        frexp(big, &e);
+        for (int j = 0; j < m; j++) {
+            px[j] = ldexp(px[j], -e), py[j] = ldexp(py[j], -e);
+            double r2 = px[j] * px[j] + py[j] * py[j];
+            if (r2 > ell2) ell2 = r2;
+        }
+        double ell = sqrt(ell2);
+        if (ell == 0.0) ell = 1.0;
+        for (int j = 0; j < m; j++) {
+            double qx = px[j] / ell, qy = py[j] / ell;
+            c[j] = b[j] * qx - a[j] * qy;
+        }
+        /* pairs */
+        int any_indep = 0, any_nsign = 0, unsure = 0;
+        uint32_t z = 0, zn = 0;
+        for (int q = 0; q < np_; q++) {
+            int i = plan->pi[q], j = plan->pj[q];
+            double ai = a[i], bi = b[i], ci = c[i], aj = a[j], bj = b[j], cj = c[j];
+            double X0 = bi * cj - ci * bj, X1 = ci * aj - ai * cj, X2 = ai * bj - bi * aj;
+            double ndot = ai * aj + bi * bj;
+            double s = fabs(X2);
+            int pn = s <= tol;
+            int ind = !pn || (X0 * X0 + X1 * X1 > tol2);
+            x0[q] = X0, x1[q] = X1, x2[q] = X2, sine[q] = s;
+            indep[q] = (int8_t)ind;
+            circ2[q] = (int8_t)(!ind && (ndot + ci * cj < 0));
+            circ2n[q] = (int8_t)(pn && (ndot < 0));
+            nsign[q] = (int8_t)sgn_tol(X2, tol);
+            any_indep |= ind;
+            any_nsign |= nsign[q] != 0;
+            if (pn && here[i] && here[j]) unsure = 1;
+            if (circ2[q]) z |= (1u << i) | (1u << j);
+            if (circ2n[q]) zn |= (1u << i) | (1u << j);
+        }
+        /* triples */
+        int any_notflat = 0, any_circ3 = 0, any_circ3n = 0, t = 0;
+        for (int i = 0; i < m; i++)
+            for (int j = i + 1; j < m; j++)
+                for (int l = j + 1; l < m; l++, t++) {
+                    int ij = plan->pair_at[i][j], jk = plan->pair_at[j][l];
+                    int ik = plan->pair_at[i][l];
+                    double det = a[i] * x0[jk] + b[i] * x1[jk] + c[i] * x2[jk];
+                    double s1 = sine[ij], s2 = sine[jk], s3 = sine[ik];
+                    double smax = s1 >= s2 ? s1 : s2;
+                    smax = smax >= s3 ? smax : s3;
+                    int flat = (fabs(det) <= tol * smax) || (smax <= tol);
+                    tflat[t] = (int8_t)flat;
+                    dsign[t] = flat ? 0 : (int8_t)((det > 0) - (det < 0));
+                    any_notflat |= !flat;
+                    if (flat && here[i] && here[j] && here[l]) unsure = 1;
+                    if (flat && indep[ij] && indep[jk] && indep[ik]) {
+                        double d1 = x0[ij] * x0[jk] + x1[ij] * x1[jk] + x2[ij] * x2[jk];
+                        double d2 = x0[jk] * x0[ik] + x1[jk] * x1[ik] + x2[jk] * x2[ik];
+                        double d3 = x0[ik] * x0[ij] + x1[ik] * x1[ij] + x2[ik] * x2[ij];
+                        if (d1 > 0 && d2 < 0 && d3 < 0) {
+                            z |= (1u << i) | (1u << j) | (1u << l);
+                            any_circ3 = 1;
+                        }
+                    }
+                    int sij = nsign[ij];
+                    if (sij != 0 && sij == nsign[jk] && sij == -nsign[ik]) {
+                        zn |= (1u << i) | (1u << j) | (1u << l);
+                        any_circ3n = 1;
+                    }
+                }
+        /* quadruples: D_jkl, -D_ikl, D_ijl, -D_ijk non-zero and of one sign */
+        int any_circ4 = 0;
+        for (int i = 0; i < m; i++)
+            for (int j = i + 1; j < m; j++)
+                for (int l = j + 1; l < m; l++)
+                    for (int h = l + 1; h < m; h++) {
+                        int s0 = dsign[plan->triple_at[j][l][h]];
+                        if (s0 && s0 == -dsign[plan->triple_at[i][l][h]] &&
+                            s0 == dsign[plan->triple_at[i][j][h]] &&
+                            s0 == -dsign[plan->triple_at[i][j][l]]) {
+                            z |= (1u << i) | (1u << j) | (1u << l) | (1u << h);
+                            any_circ4 = 1;
+                        }
+                    }
+        zn |= z;
+        /* signature */
+        int rank = any_notflat ? 3 : any_indep ? 2 : any_present;
+        int lin;
+        int z_triple = 0;
+        if (!any_circ4) {
+            t = 0;
+            for (int i = 0; i < m && !z_triple; i++)
+                for (int j = i + 1; j < m && !z_triple; j++)
+                    for (int l = j + 1; l < m; l++)
+                        if (((z >> i) & (z >> j) & (z >> l) & 1u) &&
+                            !tflat[plan->triple_at[i][j][l]]) {
+                            z_triple = 1;
+                            break;
+                        }
+        }
+        if (any_circ4 || z_triple) {
+            lin = 3;
+        } else {
+            int z_pair = 0;
+            for (int q = 0; q < np_ && !z_pair; q++)
+                z_pair = ((z >> plan->pi[q]) & (z >> plan->pj[q]) & 1u) && indep[q];
+            lin = (any_circ3 || z_pair) ? 2 : (z != 0);
+        }
+        int rank_n = any_nsign ? 2 : any_present;
+        int zn_pair = 0;
+        for (int q = 0; q < np_ && !zn_pair; q++)
+            zn_pair = ((zn >> plan->pi[q]) & (zn >> plan->pj[q]) & 1u) && nsign[q] != 0;
+        int lin_n = (any_circ3n || zn_pair) ? 2 : (zn != 0);
+        job->codes[k] = job->table[((rank * 4 + lin) * 3 + rank_n) * 3 + lin_n];
+        if (job->z) {
+            npy_bool *zk = job->z + (npy_intp)m * k, *znk = job->zn + (npy_intp)m * k;
+            for (int j = 0; j < m; j++) {
+                zk[j] = (npy_bool)((z >> j) & 1u);
+                znk[j] = (npy_bool)((zn >> j) & 1u);
+            }
+        }
+        if (job->unsure) job->unsure[k] = (npy_bool)unsure;
+    }
+    free(x0), free(flags), free(tri);
+}
+
+static void *run_job(void *arg)
+{
+    decide_range((Job *)arg);
+    return NULL;
+}
+
+static PyObject *kernel_decide(PyObject *self, PyObject *args)
+{
+    PyObject *p_obj, *n_obj, *present_obj, *table_obj;
+    double tol;
+    int want_masks, want_unsure, workers;
+    if (!PyArg_ParseTuple(args, "OOOdOppi", &p_obj, &n_obj, &present_obj, &tol, &table_obj,
+                          &want_masks, &want_unsure, &workers))
+        return NULL;
+    PyArrayObject *p = (PyArrayObject *)PyArray_FROMANY(p_obj, NPY_DOUBLE, 3, 3,
+                                                        NPY_ARRAY_IN_ARRAY);
+    PyArrayObject *n = (PyArrayObject *)PyArray_FROMANY(n_obj, NPY_DOUBLE, 3, 3,
+                                                        NPY_ARRAY_IN_ARRAY);
+    PyArrayObject *present = (PyArrayObject *)PyArray_FROMANY(present_obj, NPY_BOOL, 2, 2,
+                                                              NPY_ARRAY_IN_ARRAY);
+    PyArrayObject *table = (PyArrayObject *)PyArray_FROMANY(table_obj, NPY_INT8, 4, 4,
+                                                            NPY_ARRAY_IN_ARRAY);
+    PyArrayObject *codes = NULL, *z = NULL, *zn = NULL, *unsure = NULL;
+    Plan *plan = NULL;
+    Job *jobs = NULL;
+    pthread_t *threads = NULL;
+    PyObject *result = NULL;
+    if (!p || !n || !present || !table) goto done;
+    npy_intp count = PyArray_DIM(p, 0), m = PyArray_DIM(p, 1);
+    if (PyArray_DIM(p, 2) != 2 || PyArray_DIM(n, 0) != count || PyArray_DIM(n, 1) != m ||
+        PyArray_DIM(n, 2) != 2 || PyArray_DIM(present, 0) != count ||
+        PyArray_DIM(present, 1) != m || PyArray_SIZE(table) != 4 * 4 * 3 * 3) {
+        PyErr_SetString(PyExc_ValueError, "decide: inconsistent array shapes");
+        goto done;
+    }
+    if (m > MAX_M) {
+        PyErr_Format(PyExc_ValueError, "decide: at most %d contact slots", MAX_M);
+        goto done;
+    }
+    if (workers < 1) {
+        PyErr_SetString(PyExc_ValueError, "decide: workers must be at least 1");
+        goto done;
+    }
+    npy_intp dims[2] = {count, m};
+    codes = (PyArrayObject *)PyArray_SimpleNew(1, dims, NPY_INT8);
+    if (want_masks) {
+        z = (PyArrayObject *)PyArray_ZEROS(2, dims, NPY_BOOL, 0);
+        zn = (PyArrayObject *)PyArray_ZEROS(2, dims, NPY_BOOL, 0);
+    }
+    if (want_unsure) unsure = (PyArrayObject *)PyArray_ZEROS(1, dims, NPY_BOOL, 0);
+    if (!codes || (want_masks && (!z || !zn)) || (want_unsure && !unsure)) goto done;
+    plan = calloc(1, sizeof(Plan));
+    if (!plan) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    plan->m = (int)m;
+    for (int i = 0, q = 0; i < m; i++)
+        for (int j = i + 1; j < m; j++, q++) {
+            plan->pair_at[i][j] = q, plan->pi[q] = i, plan->pj[q] = j;
+            plan->npairs = q + 1;
+        }
+    for (int i = 0, t = 0; i < m; i++)
+        for (int j = i + 1; j < m; j++)
+            for (int l = j + 1; l < m; l++, t++) {
+                plan->triple_at[i][j][l] = t;
+                plan->ntriples = t + 1;
+            }
+    if (count > 0 && (npy_intp)workers > count) workers = (int)count;
+    if (count == 0) workers = 1;
+    jobs = calloc((size_t)workers, sizeof(Job));
+    threads = calloc((size_t)workers, sizeof(pthread_t));
+    if (!jobs || !threads) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    for (int w = 0; w < workers; w++) {
+        Job *job = &jobs[w];
+        job->plan = plan;
+        job->p = (const double *)PyArray_DATA(p);
+        job->n = (const double *)PyArray_DATA(n);
+        job->present = (const npy_bool *)PyArray_DATA(present);
+        job->tol = tol;
+        job->table = (const int8_t *)PyArray_DATA(table);
+        job->codes = (int8_t *)PyArray_DATA(codes);
+        job->z = z ? (npy_bool *)PyArray_DATA(z) : NULL;
+        job->zn = zn ? (npy_bool *)PyArray_DATA(zn) : NULL;
+        job->unsure = unsure ? (npy_bool *)PyArray_DATA(unsure) : NULL;
+        job->start = count * w / workers;
+        job->stop = count * (w + 1) / workers;
+    }
+    int started = 0, failed = 0;
+    Py_BEGIN_ALLOW_THREADS
+    for (int w = 1; w < workers; w++) {
+        if (pthread_create(&threads[w], NULL, run_job, &jobs[w]) != 0) break;
+        started = w;
+    }
+    for (int w = started + 1; w < workers; w++) decide_range(&jobs[w]); /* not started */
+    decide_range(&jobs[0]);
+    for (int w = 1; w <= started; w++) pthread_join(threads[w], NULL);
+    Py_END_ALLOW_THREADS
+    for (int w = 0; w < workers; w++) failed |= jobs[w].failed;
+    if (failed) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    result = Py_BuildValue("(OOOO)", (PyObject *)codes, z ? (PyObject *)z : Py_None,
+                           zn ? (PyObject *)zn : Py_None,
+                           unsure ? (PyObject *)unsure : Py_None);
+done:
+    Py_XDECREF(p), Py_XDECREF(n), Py_XDECREF(present), Py_XDECREF(table);
+    Py_XDECREF(codes), Py_XDECREF(z), Py_XDECREF(zn), Py_XDECREF(unsure);
+    free(plan), free(jobs), free(threads);
+    return result;
+}
+
+static PyMethodDef methods[] = {
+    {"decide", kernel_decide, METH_VARARGS,
+     "decide(p, n, present, tol, table, want_masks, want_unsure, workers) -> "
+     "(codes, z, zn, unsure)"},
+    {NULL, NULL, 0, NULL}};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_kernel",
+                                    "Compiled kernel of apo_sym.core.numeric.", -1, methods};
+
+PyMODINIT_FUNC PyInit__kernel(void)
+{
+    import_array();
+    PyObject *mod = PyModule_Create(&module);
+    if (mod) PyModule_AddIntConstant(mod, "MAX_M", MAX_M);
+    return mod;
+}

@@ -1,0 +1,88 @@
+"""The compiled kernel: which implementation is active, and identical results to NumPy."""
+
+import numpy as np
+import pytest
+
+from apo_sym import InvalidInputError, classify_batch
+from apo_sym.core import numeric
+from apo_sym.core.numeric import active_backend, decide_batch
+
+from .test_classify import WITNESSES
+from .test_numeric import as_arrays
+
+COMPILED = numeric._kernel is not None
+
+
+def test_the_active_implementation_is_reported():
+    # says which path runs; a build without a compiler is legal and runs NumPy
+    assert active_backend() == ("compiled" if COMPILED else "numpy")
+    if not COMPILED:
+        with pytest.raises(InvalidInputError, match="not built"):
+            classify_batch(np.zeros((1, 1, 2)), np.ones((1, 1, 2)), backend="compiled")
+    print(f"numeric classifier backend: {active_backend()}")
+
+
+def inputs(rng, count, m, kind):
+    """Generated inputs: integer grids, rotated grids, straddling values, absent slots."""
+    points = rng.integers(-3, 4, size=(count, m, 2)) / rng.integers(1, 3, size=(count, m, 2))
+    normals = rng.integers(-2, 3, size=(count, m, 2)).astype(float)
+    normals[(normals == 0).all(axis=2)] = (0.0, 1.0)
+    if kind in ("rotated", "straddling"):
+        angle = rng.uniform(0, 2 * np.pi, size=(count, 1))
+        cos, sin = np.cos(angle), np.sin(angle)
+        for v in (points, normals):
+            x, y = v[..., 0].copy(), v[..., 1].copy()
+            v[..., 0], v[..., 1] = cos * x - sin * y, sin * x + cos * y
+    if kind == "straddling":  # shifts around the default tolerance
+        points += rng.choice([-2e-9, -1e-9, 0.0, 1e-9, 2e-9], size=points.shape)
+        normals += rng.choice([-1e-9, 0.0, 1e-9], size=normals.shape)
+    if kind == "scaled":
+        points *= 2.0 ** rng.integers(-900, 900, size=(count, 1, 1))
+        normals *= 2.0 ** rng.integers(-900, 900, size=(count, m, 1))
+    if m:
+        absent = rng.random(size=(count, m)) < 0.2
+        points[absent] = np.nan
+        normals[absent] = np.nan
+    return points, normals
+
+
+@pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
+@pytest.mark.parametrize("m", [0, 1, 2, 3, 4, 5, 6, 9, 13, 20])
+@pytest.mark.parametrize("kind", ["grid", "rotated", "straddling", "scaled"])
+@pytest.mark.parametrize("tol", [1e-9, 0.05, 0.0])
+def test_compiled_equals_numpy(m, kind, tol):
+    rng = np.random.default_rng(m * 100 + len(kind))
+    count = 3000 if m <= 6 else 300
+    points, normals = inputs(rng, count, m, kind)
+    ref = decide_batch(points, normals, tol=tol, backend="numpy")
+    for workers in (1, 2, 3):
+        got = decide_batch(points, normals, tol=tol, backend="compiled", workers=workers)
+        assert np.array_equal(got.codes, ref.codes)
+        assert np.array_equal(got.maintained, ref.maintained)
+        assert np.array_equal(got.maintained_by_translations, ref.maintained_by_translations)
+        assert np.array_equal(got.exactly_decided, ref.exactly_decided)
+
+
+@pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
+def test_compiled_gives_every_state():
+    points, normals = as_arrays(list(WITNESSES.values()))
+    assert classify_batch(points, normals, backend="compiled").tolist() == list(WITNESSES)
+    assert classify_batch(points, normals, backend="numpy").tolist() == list(WITNESSES)
+
+
+@pytest.mark.parametrize("workers", [0, -1, 1.5, True, "2"])
+def test_bad_workers_are_refused(workers):
+    with pytest.raises(InvalidInputError, match="workers must be"):
+        classify_batch(np.zeros((1, 1, 2)), np.ones((1, 1, 2)), workers=workers)
+
+
+def test_bad_backend_is_refused():
+    with pytest.raises(InvalidInputError, match="backend must be"):
+        classify_batch(np.zeros((1, 1, 2)), np.ones((1, 1, 2)), backend="gpu")
+
+
+def test_numpy_path_with_threads_is_the_same():
+    rng = np.random.default_rng(3)
+    points, normals = inputs(rng, 9000, 4, "rotated")
+    one = classify_batch(points, normals, backend="numpy")
+    assert np.array_equal(classify_batch(points, normals, backend="numpy", workers=2), one)
