@@ -49,6 +49,31 @@ typedef struct {
 
 static inline int sgn_tol(double x, double tol) { return (x > tol) - (x < -tol); }
 
+/* The exponent frexp gives (x = f * 2^e, 0.5 <= |f| < 1), from the bits when x is normal. */
+static inline int exponent_of(double x)
+{
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    int biased = (int)((bits >> 52) & 0x7ff);
+    if (biased == 0) { /* zero or subnormal */
+        int e = 0;
+        frexp(x, &e);
+        return e;
+    }
+    return biased - 1022;
+}
+
+/* ldexp(x, k): one multiplication by 2^k when 2^k is a normal double (the product is
+ * then rounded once, as ldexp rounds), otherwise the library call. */
+static inline double times_power_of_two(double x, int k)
+{
+    if (k < -1022 || k > 1023) return ldexp(x, k);
+    uint64_t bits = (uint64_t)(k + 1023) << 52;
+    double scale;
+    memcpy(&scale, &bits, sizeof scale);
+    return x * scale;
+}
+
 static void decide_range(Job *job)
 {
     const Plan *plan = job->plan;
@@ -80,8 +105,8 @@ static void decide_range(Job *job)
                 any_present = 1;
             }
             double au = fabs(u), av = fabs(v);
-            frexp(au >= av ? au : av, &e);
-            u = ldexp(u, -e), v = ldexp(v, -e);
+            e = exponent_of(au >= av ? au : av);
+            u = times_power_of_two(u, -e), v = times_power_of_two(v, -e);
             double length = sqrt(u * u + v * v);
             u = u / length, v = v / length;
             a[j] = here[j] ? u : 0.0;
@@ -92,9 +117,9 @@ static void decide_range(Job *job)
             if (mx > big) big = mx;
         }
         /* points: by a power of two per configuration, then divided by ell */
-        frexp(big, &e);
+        e = exponent_of(big);
         for (int j = 0; j < m; j++) {
-            px[j] = ldexp(px[j], -e), py[j] = ldexp(py[j], -e);
+            px[j] = times_power_of_two(px[j], -e), py[j] = times_power_of_two(py[j], -e);
             double r2 = px[j] * px[j] + py[j] * py[j];
             if (r2 > ell2) ell2 = r2;
         }
