@@ -18,6 +18,21 @@ CSV
     float otherwise (``0.5``, ``1e-3``).  Blank lines and lines starting with
     ``#`` are ignored.
 
+NPY (streamed)
+    A float or integer array of shape ``(N, m, 4)``: configuration, contact slot,
+    ``px, py, nx, ny``; a slot with all four NaN is an absent contact.  Read
+    memory-mapped, ``--chunk`` configurations at a time, all numeric.
+
+Parquet (streamed, needs pyarrow)
+    Columns ``config, px, py, nx, ny`` (floats), one contact per row, the rows of
+    one configuration consecutive (a label met again later starts a new
+    configuration).  Read by record batches, all numeric.
+
+Streamed inputs are classified chunk by chunk with bounded memory; each chunk's
+lines are printed as soon as it is done, ``--out FILE.npy`` writes the states as a
+``(N,)`` array of names instead (to a temporary file renamed into place when
+complete), and on a terminal a progress line is shown on stderr.
+
 A configuration whose coordinates are all exact is classified exactly; one with
 any float goes, with all the other float configurations of the file, through the
 vectorised numeric classifier (tolerance ``--tol``).  Output: one line per
@@ -42,6 +57,9 @@ __all__ = ["Configuration", "read_configurations", "register", "run"]
 
 _HEADER = ["config", "px", "py", "nx", "ny"]
 
+#: Configurations per chunk of a streamed (.npy, Parquet) input.
+STREAM_CHUNK = 65536
+
 
 @dataclass
 class Configuration:
@@ -65,8 +83,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("file", type=Path, help="configurations (.json or .csv)")
     p.add_argument("--json", action="store_true", help="machine-readable JSON output")
-    p.add_argument("--format", choices=["json", "csv"], help="file format (default: by extension)")
+    p.add_argument(
+        "--format",
+        choices=["json", "csv", "npy", "parquet"],
+        help="file format (default: by extension)",
+    )
     p.add_argument("--tol", type=float, default=None, help="tolerance of the numeric classifier")
+    p.add_argument(
+        "--chunk",
+        type=int,
+        default=STREAM_CHUNK,
+        help=f"configurations per chunk of a streamed input (default {STREAM_CHUNK})",
+    )
+    p.add_argument("--workers", type=int, default=1, help="threads of the numeric classifier")
+    p.add_argument("--out", type=Path, help="streamed input: write the states to this .npy")
     p.set_defaults(func=run)
 
 
@@ -75,6 +105,11 @@ def run(args: argparse.Namespace) -> int:
     from apo_sym.core.numeric import DEFAULT_TOLERANCE, STATE_CODES, check_tol, decide_batch
 
     tol = check_tol(DEFAULT_TOLERANCE if args.tol is None else args.tol)
+    fmt = args.format or args.file.suffix.lower().lstrip(".")
+    if fmt in ("npy", "parquet"):
+        return _run_stream(args, fmt, tol)
+    if args.out is not None:
+        raise SceneFileError("--out is for streamed inputs (.npy, .parquet)")
     configs = read_configurations(args.file, args.format)
     results: list[dict[str, Any] | None] = [None] * len(configs)
     numeric = [k for k, c in enumerate(configs) if not c.exact]
@@ -267,3 +302,131 @@ def _csv_number(text: str, where: str) -> Fraction | float:
         return Fraction(text)
     except (ValueError, ZeroDivisionError):
         raise SceneFileError(f"{where}: not a number: {text!r}") from None
+
+
+# --- streamed inputs: .npy and Parquet ----------------------------------------------------
+
+
+def _run_stream(args: argparse.Namespace, fmt: str, tol: float) -> int:
+    import os
+    import sys
+    import tempfile
+
+    import numpy as np
+
+    from apo_sym.core.numeric import classify_batch
+
+    if isinstance(args.chunk, bool) or args.chunk < 1:
+        raise SceneFileError(
+            f"--chunk must be a positive number of configurations, got {args.chunk}"
+        )
+    chunks, total = (_npy_chunks if fmt == "npy" else _parquet_chunks)(args.file, args.chunk)
+    progress = sys.stderr.isatty()
+    out = None
+    tmp = None
+    try:
+        if args.out is not None:
+            if total is None:
+                raise SceneFileError("--out needs an input whose length is known (.npy)")
+            fd, tmp = tempfile.mkstemp(
+                dir=args.out.parent or Path("."), prefix=args.out.name + ".", suffix=".tmp"
+            )
+            os.close(fd)
+            out = np.lib.format.open_memmap(tmp, mode="w+", dtype="<U2", shape=(total,))
+        done = 0
+        for labels, points, normals in chunks:
+            names = classify_batch(points, normals, tol=tol, workers=args.workers)
+            if out is not None:
+                out[done : done + len(names)] = names
+            else:
+                sys.stdout.write(
+                    "".join(
+                        f"{lab}\t{name}\tnumeric\n" for lab, name in zip(labels, names, strict=True)
+                    )
+                )
+                sys.stdout.flush()
+            done += len(names)
+            if progress:
+                shown = f"{done}/{total}" if total is not None else f"{done}"
+                sys.stderr.write(f"\rclassified {shown} configurations")
+                sys.stderr.flush()
+        if progress:
+            sys.stderr.write("\n")
+        if out is not None:
+            out.flush()
+            del out
+            os.replace(tmp, args.out)
+            tmp = None
+    finally:
+        if tmp is not None and os.path.exists(tmp):
+            os.unlink(tmp)
+    return 0
+
+
+def _npy_chunks(path: Path, chunk: int):
+    import numpy as np
+
+    try:
+        data = np.load(path, mmap_mode="r", allow_pickle=False)
+    except (OSError, ValueError) as exc:
+        raise SceneFileError(f"{path}: not a readable .npy array: {exc}") from None
+    if data.ndim != 3 or data.shape[2] != 4 or data.dtype.kind not in "fiu":
+        raise SceneFileError(
+            f"{path}: expected a real array of shape (N, m, 4) (px, py, nx, ny), got "
+            f"{data.dtype} {data.shape}"
+        )
+
+    def generate():
+        for start in range(0, data.shape[0], chunk):
+            block = np.asarray(data[start : start + chunk], dtype=np.float64)
+            labels = range(start, start + len(block))
+            yield labels, block[..., :2], block[..., 2:]
+
+    return generate(), data.shape[0]
+
+
+def _parquet_chunks(path: Path, chunk: int):
+    try:
+        import pyarrow.parquet as pq
+    except ImportError:
+        raise SceneFileError(
+            f"{path}: reading Parquet needs pyarrow (pip install 'apo-sym[parquet]')"
+        ) from None
+    import numpy as np
+
+    try:
+        reader = pq.ParquetFile(path)
+    except Exception as exc:  # pyarrow raises its own error types for bad files
+        raise SceneFileError(f"{path}: not a readable Parquet file: {exc}") from None
+    names = reader.schema_arrow.names
+    if sorted(names) != sorted(_HEADER):
+        raise SceneFileError(f"{path}: expected the columns {','.join(_HEADER)}, got {names}")
+
+    def pack(labels: list, rows: list) -> tuple[list, np.ndarray, np.ndarray]:
+        width = max((len(r) for r in rows), default=0)
+        block = np.full((len(rows), width, 4), np.nan)
+        for k, r in enumerate(rows):
+            if r:
+                block[k, : len(r)] = r
+        return labels, block[..., :2], block[..., 2:]
+
+    def generate():
+        labels: list = []
+        rows: list = []
+        for batch in reader.iter_batches(batch_size=max(1, chunk), columns=_HEADER):
+            columns = batch.to_pydict()
+            values = zip(*(columns[h] for h in _HEADER), strict=True)
+            for label, *coords in values:
+                if not labels or label != labels[-1]:
+                    if len(labels) >= chunk:  # a full chunk: the last one may continue
+                        yield pack(labels, rows)
+                        labels, rows = [], []
+                    labels.append(label)
+                    rows.append([])
+                if any(v is None for v in coords):
+                    raise SceneFileError(f"{path}: configuration {label!r}: a missing coordinate")
+                rows[-1].append([float(v) for v in coords])
+        if labels:
+            yield pack(labels, rows)
+
+    return generate(), None
