@@ -74,7 +74,7 @@ static inline double times_power_of_two(double x, int k)
     return x * scale;
 }
 
-static void decide_range(Job *job)
+static void decide_scalar(Job *job, npy_intp first, npy_intp last)
 {
     const Plan *plan = job->plan;
     const int m = plan->m, np_ = plan->npairs, nt = plan->ntriples;
@@ -92,7 +92,7 @@ static void decide_range(Job *job)
     int8_t *indep = flags, *nsign = flags + np_, *circ2 = flags + 2 * np_;
     int8_t *circ2n = flags + 3 * np_;
     int8_t *tflat = tri, *dsign = tri + nt;
-    for (npy_intp k = job->start; k < job->stop; k++) {
+    for (npy_intp k = first; k < last; k++) {
         const double *pk = job->p + 2 * (npy_intp)m * k, *nk = job->n + 2 * (npy_intp)m * k;
         const npy_bool *here = job->present + (npy_intp)m * k;
         int any_present = 0, e;
@@ -235,6 +235,214 @@ static void decide_range(Job *job)
         }
         if (job->unsure) job->unsure[k] = (npy_bool)unsure;
     }
+    free(x0), free(flags), free(tri);
+}
+
+/* ---- the same decision on W configurations at once (portable GCC vector code) ---- */
+
+#define W 4
+typedef double vd __attribute__((vector_size(8 * W)));
+typedef int64_t vi __attribute__((vector_size(8 * W)));
+
+static inline vd vsel(vi mask, vd x, vd y) { return (vd)(((vi)x & mask) | ((vi)y & ~mask)); }
+static inline vd vabs(vd x) { return (vd)((vi)x & (vi){0} + INT64_MAX); }
+static inline vd vmax(vd x, vd y) { return vsel(x >= y, x, y); }
+static inline vd vsqrt(vd x)
+{
+    vd r;
+    for (int l = 0; l < W; l++) r[l] = sqrt(x[l]);
+    return r;
+}
+/* exponent of frexp and the factor 2^-e, for lanes where both are plain (a normal
+ * or zero x, 2^-e normal); *ok is cleared otherwise */
+static inline vd vscale_of(vd x, int *ok)
+{
+    vi bits = (vi)x;
+    vi biased = (bits >> 52) & 0x7ff;
+    vi zero = x == (vd){0};
+    vi e = (biased - 1022) & ~zero; /* frexp(0) gives 0 */
+    vi bad = (biased == 0) & ~zero; /* subnormal */
+    bad |= e > 1022;
+    for (int l = 0; l < W; l++)
+        if (bad[l]) *ok = 0;
+    return (vd)((1023 - e) << 52); /* 2^-e */
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define MULTIVERSION __attribute__((target_clones("avx2", "default")))
+#else
+#define MULTIVERSION
+#endif
+
+MULTIVERSION static int decide_group(Job *job, npy_intp k0, vd *x0, vi *flags, vi *tri)
+{
+    const Plan *plan = job->plan;
+    const int m = plan->m, np_ = plan->npairs, nt = plan->ntriples;
+    const double tol = job->tol;
+    const vd vt = (vd){0} + tol, vt2 = (vd){0} + tol * tol, vnt = (vd){0} - tol;
+    const vd zero = (vd){0}, one = zero + 1.0;
+    vd a[MAX_M], b[MAX_M], c[MAX_M], px[MAX_M], py[MAX_M];
+    vi here[MAX_M];
+    int ok = 1;
+    vi any_present = {0};
+    vd big = zero;
+    for (int j = 0; j < m; j++) {
+        vd x, y, u, v;
+        vi h;
+        for (int l = 0; l < W; l++) {
+            npy_intp k = k0 + l;
+            const double *pk = job->p + 2 * (npy_intp)m * k, *nk = job->n + 2 * (npy_intp)m * k;
+            int present = job->present[(npy_intp)m * k + j] != 0;
+            h[l] = -(int64_t)present;
+            x[l] = present ? pk[2 * j] : 0.0, y[l] = present ? pk[2 * j + 1] : 0.0;
+            u[l] = present ? nk[2 * j] : 1.0, v[l] = present ? nk[2 * j + 1] : 0.0;
+        }
+        here[j] = h;
+        any_present |= h;
+        vd s = vscale_of(vmax(vabs(u), vabs(v)), &ok);
+        u = u * s, v = v * s;
+        vd length = vsqrt(u * u + v * v);
+        u = u / length, v = v / length;
+        a[j] = vsel(h, u, zero);
+        b[j] = v;
+        px[j] = x, py[j] = y;
+        vd mx = vmax(vabs(x), vabs(y));
+        big = vsel(mx > big, mx, big);
+    }
+    vd s = vscale_of(big, &ok);
+    if (!ok) return 0;
+    vd ell2 = zero;
+    for (int j = 0; j < m; j++) {
+        px[j] = px[j] * s, py[j] = py[j] * s;
+        vd r2 = px[j] * px[j] + py[j] * py[j];
+        ell2 = vsel(r2 > ell2, r2, ell2);
+    }
+    vd ell = vsqrt(ell2);
+    ell = vsel(ell == zero, one, ell);
+    for (int j = 0; j < m; j++) {
+        vd qx = px[j] / ell, qy = py[j] / ell;
+        c[j] = b[j] * qx - a[j] * qy;
+    }
+    vd *x1 = x0 + np_, *x2 = x1 + np_, *sine = x2 + np_;
+    vi *indep = flags;
+    vd *nsign = (vd *)(flags + np_); /* signs as -1.0, 0.0, 1.0: compared as doubles */
+    vi *tflat = tri;
+    vd *dsign = (vd *)(tri + nt);
+    vi any_indep = {0}, any_nsign = {0}, unsure = {0}, z = {0}, zn = {0};
+    for (int q = 0; q < np_; q++) {
+        int i = plan->pi[q], j = plan->pj[q];
+        vd ai = a[i], bi = b[i], ci = c[i], aj = a[j], bj = b[j], cj = c[j];
+        vd X0 = bi * cj - ci * bj, X1 = ci * aj - ai * cj, X2 = ai * bj - bi * aj;
+        vd ndot = ai * aj + bi * bj;
+        vd sn = vabs(X2);
+        vi pn = sn <= vt;
+        vi ind = ~pn | (X0 * X0 + X1 * X1 > vt2);
+        x0[q] = X0, x1[q] = X1, x2[q] = X2, sine[q] = sn;
+        indep[q] = ind;
+        vi c2 = ~ind & (ndot + ci * cj < zero);
+        vi c2n = pn & (ndot < zero);
+        vd sg = vsel(X2 > vt, one, zero) - vsel(X2 < vnt, one, zero);
+        nsign[q] = sg;
+        any_indep |= ind;
+        any_nsign |= sg != zero;
+        unsure |= pn & here[i] & here[j];
+        vi bits = ((vi){0} + 1) << i | ((vi){0} + 1) << j;
+        z |= c2 & bits;
+        zn |= c2n & bits;
+    }
+    vi any_notflat = {0}, any_circ3 = {0}, any_circ3n = {0};
+    int t = 0;
+    for (int i = 0; i < m; i++)
+        for (int j = i + 1; j < m; j++)
+            for (int l = j + 1; l < m; l++, t++) {
+                int ij = plan->pair_at[i][j], jk = plan->pair_at[j][l], ik = plan->pair_at[i][l];
+                vd det = a[i] * x0[jk] + b[i] * x1[jk] + c[i] * x2[jk];
+                vd smax = vmax(vmax(sine[ij], sine[jk]), sine[ik]);
+                vi flat = (vabs(det) <= vt * smax) | (smax <= vt);
+                tflat[t] = flat;
+                dsign[t] = vsel(~flat, vsel(det > zero, one, zero) - vsel(det < zero, one, zero),
+                                zero);
+                any_notflat |= ~flat;
+                unsure |= flat & here[i] & here[j] & here[l];
+                vd d1 = x0[ij] * x0[jk] + x1[ij] * x1[jk] + x2[ij] * x2[jk];
+                vd d2 = x0[jk] * x0[ik] + x1[jk] * x1[ik] + x2[jk] * x2[ik];
+                vd d3 = x0[ik] * x0[ij] + x1[ik] * x1[ij] + x2[ik] * x2[ij];
+                vi c3 = flat & indep[ij] & indep[jk] & indep[ik] & (d1 > zero) & (d2 < zero) &
+                        (d3 < zero);
+                vi bits = ((vi){0} + 1) << i | ((vi){0} + 1) << j | ((vi){0} + 1) << l;
+                z |= c3 & bits;
+                any_circ3 |= c3;
+                vd sij = nsign[ij];
+                vi c3n = (sij != zero) & (sij == nsign[jk]) & (sij == -nsign[ik]);
+                zn |= c3n & bits;
+                any_circ3n |= c3n;
+            }
+    vi any_circ4 = {0};
+    for (int i = 0; i < m; i++)
+        for (int j = i + 1; j < m; j++)
+            for (int l = j + 1; l < m; l++)
+                for (int h = l + 1; h < m; h++) {
+                    vd s0 = dsign[plan->triple_at[j][l][h]];
+                    vi c4 = (s0 != zero) & (s0 == -dsign[plan->triple_at[i][l][h]]) &
+                            (s0 == dsign[plan->triple_at[i][j][h]]) &
+                            (s0 == -dsign[plan->triple_at[i][j][l]]);
+                    vi bits = ((vi){0} + 1) << i | ((vi){0} + 1) << j | ((vi){0} + 1) << l |
+                              ((vi){0} + 1) << h;
+                    z |= c4 & bits;
+                    any_circ4 |= c4;
+                }
+    zn |= z;
+    vi z_triple = {0};
+    t = 0;
+    for (int i = 0; i < m; i++)
+        for (int j = i + 1; j < m; j++)
+            for (int l = j + 1; l < m; l++, t++)
+                z_triple |= -((z >> i) & (z >> j) & (z >> l) & 1) & ~tflat[t];
+    vi z_pair = {0}, zn_pair = {0};
+    for (int q = 0; q < np_; q++) {
+        vi both = (z >> plan->pi[q]) & (z >> plan->pj[q]) & 1;
+        vi both_n = (zn >> plan->pi[q]) & (zn >> plan->pj[q]) & 1;
+        z_pair |= -both & indep[q];
+        zn_pair |= -both_n & (nsign[q] != zero);
+    }
+    for (int l = 0; l < W; l++) {
+        npy_intp k = k0 + l;
+        int present = any_present[l] != 0;
+        int rank = any_notflat[l] ? 3 : any_indep[l] ? 2 : present;
+        int lin = (any_circ4[l] || z_triple[l]) ? 3
+                  : (any_circ3[l] || z_pair[l]) ? 2
+                                                : (z[l] != 0);
+        int rank_n = any_nsign[l] ? 2 : present;
+        int lin_n = (any_circ3n[l] || zn_pair[l]) ? 2 : (zn[l] != 0);
+        job->codes[k] = job->table[((rank * 4 + lin) * 3 + rank_n) * 3 + lin_n];
+        if (job->z) {
+            npy_bool *zk = job->z + (npy_intp)m * k, *znk = job->zn + (npy_intp)m * k;
+            for (int j = 0; j < m; j++) {
+                zk[j] = (npy_bool)((z[l] >> j) & 1);
+                znk[j] = (npy_bool)((zn[l] >> j) & 1);
+            }
+        }
+        if (job->unsure) job->unsure[k] = (npy_bool)(unsure[l] != 0);
+    }
+    return 1;
+}
+
+static void decide_range(Job *job)
+{
+    const Plan *plan = job->plan;
+    /* vector work arrays: aligned for the widest vector loads */
+    vd *x0 = aligned_alloc(64, sizeof(vd) * (size_t)(4 * plan->npairs + 2));
+    vi *flags = aligned_alloc(64, sizeof(vi) * (size_t)(2 * plan->npairs + 2));
+    vi *tri = aligned_alloc(64, sizeof(vi) * (size_t)(2 * plan->ntriples + 2));
+    if (!x0 || !flags || !tri) {
+        free(x0), free(flags), free(tri);
+        job->failed = 1;
+        return;
+    }
+    npy_intp k = job->start;
+    for (; k + W <= job->stop; k += W)
+        if (!decide_group(job, k, x0, flags, tri)) decide_scalar(job, k, k + W);
+    decide_scalar(job, k, job->stop);
     free(x0), free(flags), free(tri);
 }
 
