@@ -47,12 +47,12 @@ def inputs(rng, count, m, kind):
 
 
 @pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
-@pytest.mark.parametrize("m", [0, 1, 2, 3, 4, 5, 6, 9, 13, 20])
+@pytest.mark.parametrize("m", [0, 1, 2, 3, 4, 5, 6, 9, 13, 20, 32])
 @pytest.mark.parametrize("kind", ["grid", "rotated", "straddling", "scaled"])
 @pytest.mark.parametrize("tol", [1e-9, 0.05, 0.0])
 def test_compiled_equals_numpy(m, kind, tol):
     rng = np.random.default_rng(m * 100 + len(kind))
-    count = 3000 if m <= 6 else 300
+    count = 3000 if m <= 6 else 300 if m <= 20 else 40
     points, normals = inputs(rng, count, m, kind)
     ref = decide_batch(points, normals, tol=tol, backend="numpy")
     for workers in (1, 2, 3):

@@ -255,7 +255,7 @@ def test_block_size_bounds_the_memory(m):
         rng = np.random.default_rng(m)
         points, normals = grid_batch(rng, block_size(m), m)
         tracemalloc.start()
-        decide_batch(points, normals)
+        decide_batch(points, normals, backend="numpy")
         peak = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
         assert peak <= BLOCK_BYTES

@@ -56,6 +56,7 @@ from .freedom import (
     translation_freedom,
 )
 from .numeric import (
+    BACKENDS,
     BLOCK_BYTES,
     CHUNK_SIZE,
     DEFAULT_TOLERANCE,
@@ -63,6 +64,7 @@ from .numeric import (
     QUADRUPLE_LIMIT,
     STATE_CODES,
     BatchDecision,
+    active_backend,
     block_size,
     check_tol,
     classify_batch,
@@ -90,6 +92,7 @@ from .states import (
 )
 
 __all__ = [
+    "BACKENDS",
     "BLOCK_BYTES",
     "CHUNK_SIZE",
     "DEFAULT_TOLERANCE",
@@ -119,6 +122,7 @@ __all__ = [
     "TranslationFreedom",
     "Vector",
     "Window",
+    "active_backend",
     "as_contacts",
     "as_sense",
     "block_size",

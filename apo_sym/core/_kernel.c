@@ -26,7 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAX_M 24
+#define MAX_M 32
 
 typedef struct {
     int m, npairs, ntriples;

@@ -92,7 +92,7 @@ BLOCK_BYTES: int = 256 * 2**20
 #: Above this many contact slots the numeric classifier does not enumerate quadruples:
 #: each configuration is decided exactly at its floats' binary values by
 #: :func:`~apo_sym.core.decision.decide_rows_lp` (``tol`` is then not applied).
-QUADRUPLE_LIMIT: int = 20
+QUADRUPLE_LIMIT: int = 32
 
 #: Integer code -> state; the codes returned by :func:`classify_batch_codes`.
 STATE_CODES: tuple[State, ...] = tuple(State)
@@ -113,7 +113,7 @@ def active_backend() -> str:
     """``"compiled"`` if the compiled kernel is importable, else ``"numpy"``.
 
     Both give bit-identical results; ``backend="auto"`` uses the compiled one when
-    it is available (and the number of contact slots is at most 24).
+    it is available (and the number of contact slots is at most 32).
 
     >>> active_backend() in ("compiled", "numpy")
     True
