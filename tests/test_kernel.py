@@ -86,3 +86,67 @@ def test_numpy_path_with_threads_is_the_same():
     points, normals = inputs(rng, 9000, 4, "rotated")
     one = classify_batch(points, normals, backend="numpy")
     assert np.array_equal(classify_batch(points, normals, backend="numpy", workers=2), one)
+
+
+# --- the exact decision in 128-bit integers ---------------------------------------------------
+
+from fractions import Fraction  # noqa: E402
+
+from hypothesis import given, settings  # noqa: E402
+
+from apo_sym import classify  # noqa: E402
+from apo_sym.core import compiled_decision, decide_rows  # noqa: E402
+from apo_sym.core.classification import _integer_rows  # noqa: E402
+
+from .strategies import any_configuration  # noqa: E402
+
+
+def coordinates(contacts):
+    return [
+        (Fraction(px), Fraction(py), Fraction(nx), Fraction(ny)) for (px, py), (nx, ny) in contacts
+    ]
+
+
+@pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
+@settings(max_examples=100, deadline=None)
+@given(contacts=any_configuration)
+def test_compiled_exact_decision_equals_python(contacts):
+    c = coordinates(contacts)
+    got = compiled_decision(c)  # None where an entry reaches 2**30: Python decides
+    if got is not None:
+        assert got == decide_rows(_integer_rows(c))
+
+
+@pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
+def test_compiled_exact_decision_on_grids_and_its_limits():
+    rng = np.random.default_rng(8)
+    for m in range(0, 11):
+        for _ in range(150):
+            num = rng.integers(-4, 5, size=(m, 4))
+            den = rng.integers(1, 4, size=(m, 4))
+            num[(num[:, 2:] == 0).all(axis=1), 3] = 1
+            c = [
+                tuple(Fraction(int(a), int(b)) for a, b in zip(n, d, strict=True))
+                for n, d in zip(num, den, strict=True)
+            ]
+            assert compiled_decision(c) == decide_rows(_integer_rows(c))
+    # entries of 2**30 and more, and more than 10 contacts: the Python integers decide
+    big = [(0, 0, 0, 1), (2**40, 0, 0, 1)]
+    assert compiled_decision(big) is None
+    assert classify([((0, 0), (0, 1)), ((2**40, 0), (0, 1))]).name == "A1"
+    assert compiled_decision([(0, 0, 0, 1)] * 11) is None
+    assert compiled_decision([(Fraction(1, 2**62), 0, 0, 1)]) is None
+    assert compiled_decision([(0, 0, -(2**29), 2**29 - 1)]) is not None
+
+
+def test_exact_classifications_are_the_same_objects_either_way():
+    from apo_sym.core import Classification, State
+
+    contacts = [((Fraction(1, 2), 0), (0, 1)), ((3, 0), (0, 1))]
+    fast = classify(contacts)
+    made = Classification(State.A1, True, (), (), None, tuple(coordinates(contacts)))
+    assert fast == made and hash(fast) == hash(made) and repr(fast) == repr(made)
+    assert classify(iter(contacts)) == fast
+    assert fast.astar.face_dims == (1, 2, 3) and fast.maintained == ()
+    with pytest.raises(AttributeError):
+        fast.state = None

@@ -10,6 +10,7 @@ from .classification import (
     OMEGA_ZERO,
     Classification,
     classify,
+    compiled_decision,
     twist_cones,
 )
 from .cone import (
@@ -130,6 +131,7 @@ __all__ = [
     "classify",
     "classify_batch",
     "classify_batch_codes",
+    "compiled_decision",
     "contact_row",
     "contact_row_expr",
     "contact_row_function",

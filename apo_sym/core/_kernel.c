@@ -562,10 +562,189 @@ done:
     return result;
 }
 
+/* ---- the exact decision (apo_sym.core.decision.decide_rows) for small integer rows ----
+ *
+ * decide_exact(coordinates) with coordinates a list of m <= 10 tuples (px, py, nx, ny) of
+ * Python ints or Fractions.  Each row is cleared of denominators exactly as
+ * integer_row_function does; if every entry is below 2^30 in magnitude all minors
+ * and their dot products fit in 128-bit integers and the decision is computed here,
+ * returning (R, L, P, Lambda, maintained mask, maintained-by-translations mask);
+ * otherwise None (the caller uses the Python integers). */
+
+#define EXACT_MAX_M 10
+#define ENTRY_LIMIT ((int64_t)1 << 30)
+typedef __int128 i128;
+
+static inline int sgn128(i128 x) { return (x > 0) - (x < 0); }
+
+/* numerator and denominator of an int or a Fraction that fit in int64; 0 if not */
+static int ratio_of(PyObject *v, int64_t *num, int64_t *den)
+{
+    int overflow = 0;
+    if (PyLong_CheckExact(v)) {
+        *num = PyLong_AsLongLongAndOverflow(v, &overflow);
+        *den = 1;
+        return !overflow && !(*num == -1 && PyErr_Occurred());
+    }
+    /* fractions.Fraction keeps its terms in slots; other rationals by the properties */
+    static PyObject *s_num = NULL, *s_den = NULL, *s_pnum = NULL, *s_pden = NULL;
+    if (!s_num) {
+        s_num = PyUnicode_InternFromString("_numerator");
+        s_den = PyUnicode_InternFromString("_denominator");
+        s_pnum = PyUnicode_InternFromString("numerator");
+        s_pden = PyUnicode_InternFromString("denominator");
+        if (!s_num || !s_den || !s_pnum || !s_pden) return 0;
+    }
+    int slots = strcmp(Py_TYPE(v)->tp_name, "Fraction") == 0;
+    PyObject *n = PyObject_GetAttr(v, slots ? s_num : s_pnum);
+    PyObject *d = n ? PyObject_GetAttr(v, slots ? s_den : s_pden) : NULL;
+    int ok = n && d && PyLong_Check(n) && PyLong_Check(d);
+    if (ok) {
+        *num = PyLong_AsLongLongAndOverflow(n, &overflow);
+        ok = !overflow && !(*num == -1 && PyErr_Occurred());
+    }
+    if (ok) {
+        *den = PyLong_AsLongLongAndOverflow(d, &overflow);
+        ok = !overflow && !(*den == -1 && PyErr_Occurred()) && *den > 0;
+    }
+    Py_XDECREF(n), Py_XDECREF(d);
+    PyErr_Clear();
+    return ok;
+}
+
+static int mul4(int64_t a, int64_t b, int64_t c, int64_t d, int64_t *out)
+{
+    int64_t x, y;
+    if (__builtin_mul_overflow(a, b, &x) || __builtin_mul_overflow(x, c, &y) ||
+        __builtin_mul_overflow(y, d, out))
+        return 0;
+    return 1;
+}
+
+static inline int small(int64_t x) { return x < ENTRY_LIMIT && x > -ENTRY_LIMIT; }
+
+static PyObject *kernel_decide_exact(PyObject *self, PyObject *arg)
+{
+    PyObject *seq = PySequence_Fast(arg, "decide_exact: expected a sequence of contacts");
+    if (!seq) return NULL;
+    Py_ssize_t m = PySequence_Fast_GET_SIZE(seq);
+    int64_t r[EXACT_MAX_M][3];
+    if (m > EXACT_MAX_M) goto fallback;
+    for (Py_ssize_t i = 0; i < m; i++) {
+        PyObject *item = PySequence_Fast_GET_ITEM(seq, i);
+        if (!PyTuple_Check(item) || PyTuple_GET_SIZE(item) != 4) goto fallback;
+        int64_t num[4], den[4];
+        for (int k = 0; k < 4; k++)
+            if (!ratio_of(PyTuple_GET_ITEM(item, k), &num[k], &den[k])) goto fallback;
+        /* p = (p1/e1, p2/e2), n = (n1/d1, n2/d2):
+         * (n1 e1 e2 d2, n2 e1 e2 d1, p1 e2 n2 d1 - p2 e1 n1 d2) */
+        int64_t p1 = num[0], e1 = den[0], p2 = num[1], e2 = den[1];
+        int64_t n1 = num[2], d1 = den[2], n2 = num[3], d2 = den[3], u, v;
+        if (!mul4(n1, e1, e2, d2, &r[i][0]) || !mul4(n2, e1, e2, d1, &r[i][1]) ||
+            !mul4(p1, e2, n2, d1, &u) || !mul4(p2, e1, n1, d2, &v) ||
+            __builtin_sub_overflow(u, v, &r[i][2]))
+            goto fallback;
+        if (!small(r[i][0]) || !small(r[i][1]) || !small(r[i][2])) goto fallback;
+    }
+    Py_DECREF(seq);
+    {
+        int pair_at[EXACT_MAX_M][EXACT_MAX_M], np_ = 0;
+        i128 X[EXACT_MAX_M * (EXACT_MAX_M - 1) / 2][3];
+        int nsign[EXACT_MAX_M * (EXACT_MAX_M - 1) / 2], parallel[EXACT_MAX_M * (EXACT_MAX_M - 1) / 2];
+        int det[EXACT_MAX_M][EXACT_MAX_M][EXACT_MAX_M];
+        unsigned circ = 0, circ_n = 0;
+        int all_parallel = 1, any_nsign = 0;
+        for (int i = 0; i < m; i++)
+            for (int j = i + 1; j < m; j++, np_++) {
+                i128 a0 = r[i][0], a1 = r[i][1], a2 = r[i][2];
+                i128 b0 = r[j][0], b1 = r[j][1], b2 = r[j][2];
+                i128 *x = X[np_];
+                x[0] = a1 * b2 - a2 * b1, x[1] = a2 * b0 - a0 * b2, x[2] = a0 * b1 - a1 * b0;
+                pair_at[i][j] = np_;
+                nsign[np_] = sgn128(x[2]);
+                any_nsign |= nsign[np_] != 0;
+                int zero = 0;
+                if (x[2] == 0) {
+                    i128 ndot = a0 * b0 + a1 * b1;
+                    if (ndot < 0) circ_n |= (1u << i) | (1u << j);
+                    if (x[0] == 0 && x[1] == 0) {
+                        zero = 1;
+                        if (ndot + a2 * b2 < 0) circ |= (1u << i) | (1u << j);
+                    }
+                }
+                parallel[np_] = zero;
+                all_parallel &= zero;
+            }
+        int any_det = 0, big = 0, big_n = 0;
+#define XDOT(u, v) (X[u][0] * X[v][0] + X[u][1] * X[v][1] + X[u][2] * X[v][2])
+        for (int i = 0; i < m; i++)
+            for (int j = i + 1; j < m; j++)
+                for (int k = j + 1; k < m; k++) {
+                    int ij = pair_at[i][j], jk = pair_at[j][k], ik = pair_at[i][k];
+                    i128 d = r[i][0] * X[jk][0] + r[i][1] * X[jk][1] + r[i][2] * X[jk][2];
+                    int s = sgn128(d);
+                    det[i][j][k] = s;
+                    any_det |= s != 0;
+                    if (d == 0 && !(parallel[ij] || parallel[jk] || parallel[ik]) &&
+                        XDOT(ij, jk) > 0 && XDOT(jk, ik) < 0 && XDOT(ik, ij) < 0) {
+                        circ |= (1u << i) | (1u << j) | (1u << k);
+                        big = 1;
+                    }
+                    int t = nsign[ij];
+                    if (t && t == nsign[jk] && t == -nsign[ik]) {
+                        circ_n |= (1u << i) | (1u << j) | (1u << k);
+                        big_n = 1;
+                    }
+                }
+#undef XDOT
+        int rank = any_det ? 3 : !all_parallel ? 2 : (m > 0);
+        int full = 0;
+        if (rank == 3)
+            for (int i = 0; i < m; i++)
+                for (int j = i + 1; j < m; j++)
+                    for (int k = j + 1; k < m; k++)
+                        for (int h = k + 1; h < m; h++) {
+                            int s = det[j][k][h];
+                            if (s && s == -det[i][k][h] && s == det[i][j][h] &&
+                                s == -det[i][j][k]) {
+                                circ |= (1u << i) | (1u << j) | (1u << k) | (1u << h);
+                                full = 1;
+                            }
+                        }
+        int nkeep = __builtin_popcount(circ), nkeep_n = __builtin_popcount(circ_n);
+        int lin;
+        int rank3 = 0, rank2 = 0, rank2_n = 0;
+        for (int i = 0; i < m; i++)
+            for (int j = i + 1; j < m; j++) {
+                int both = ((circ >> i) & (circ >> j) & 1u) != 0;
+                if (both && !parallel[pair_at[i][j]]) rank2 = 1;
+                if (((circ_n >> i) & (circ_n >> j) & 1u) && nsign[pair_at[i][j]]) rank2_n = 1;
+                if (both)
+                    for (int k = j + 1; k < m; k++)
+                        if (((circ >> k) & 1u) && det[i][j][k]) rank3 = 1;
+            }
+        if (full || (nkeep >= 3 && rank3))
+            lin = 3;
+        else if (big || (nkeep >= 2 && rank2))
+            lin = 2;
+        else
+            lin = nkeep < 1 ? nkeep : 1;
+        int rank_n = any_nsign ? 2 : (m > 0);
+        int lin_n = (big_n || (nkeep_n >= 2 && rank2_n)) ? 2 : (nkeep_n < 1 ? nkeep_n : 1);
+        return Py_BuildValue("(iiiiII)", rank, lin, rank_n, lin_n, circ, circ_n);
+    }
+fallback:
+    Py_DECREF(seq);
+    if (PyErr_Occurred()) return NULL;
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef methods[] = {
     {"decide", kernel_decide, METH_VARARGS,
      "decide(p, n, present, tol, table, want_masks, want_unsure, workers) -> "
      "(codes, z, zn, unsure)"},
+    {"decide_exact", kernel_decide_exact, METH_O,
+     "decide_exact(coordinates) -> (R, L, P, Lambda, maintained, maintained_t) or None"},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_kernel",
@@ -576,5 +755,6 @@ PyMODINIT_FUNC PyInit__kernel(void)
     import_array();
     PyObject *mod = PyModule_Create(&module);
     if (mod) PyModule_AddIntConstant(mod, "MAX_M", MAX_M);
+    if (mod) PyModule_AddIntConstant(mod, "EXACT_MAX_M", EXACT_MAX_M);
     return mod;
 }

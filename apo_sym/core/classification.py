@@ -30,10 +30,10 @@ from typing import Any
 
 from apo_sym.core.cone import Cone, Vector, polyhedral_cone
 from apo_sym.core.contact import Contact, ContactLike, as_contacts
-from apo_sym.core.decision import decide_rows, integer_row_function
+from apo_sym.core.decision import SIGNATURES, Decision, decide_rows, integer_row_function
 from apo_sym.core.states import State
 
-__all__ = ["OMEGA_ZERO", "Classification", "classify", "twist_cones"]
+__all__ = ["OMEGA_ZERO", "Classification", "classify", "compiled_decision", "twist_cones"]
 
 #: The equality ``ω = 0`` that cuts twist space down to the translation plane ``T``.
 OMEGA_ZERO: Vector = (0, 0, 1)
@@ -222,9 +222,22 @@ def classify(contacts: Iterable[ContactLike], *, tol: float | None = None) -> Cl
     coordinates = _plain_exact(contacts)
     if coordinates is None:
         validated = as_contacts(contacts)
-        coordinates = [c.as_list() for c in validated]
+        coordinates = [tuple(c.as_list()) for c in validated]
         if not all(c.exact for c in validated):
             return _classify_numeric(validated, tol)
+    fast = _compiled(coordinates)
+    if fast is not None:
+        # the fields set directly: the same object the dataclass __init__ makes
+        result = object.__new__(Classification)
+        result.__dict__.update(
+            state=SIGNATURES[fast[:4]],
+            exact=True,
+            maintained=_MASKS[fast[4]],
+            maintained_by_translations=_MASKS[fast[5]],
+            tol=None,
+            _coordinates=tuple(coordinates),
+        )
+        return result
     decision = decide_rows(_integer_rows(coordinates))
     return Classification(
         decision.state,
@@ -234,6 +247,39 @@ def classify(contacts: Iterable[ContactLike], *, tol: float | None = None) -> Cl
         None,
         tuple(map(tuple, coordinates)),
     )
+
+
+_KERNEL: list = []  # the compiled kernel module (or None), imported on first use
+_MASKS = tuple(tuple(i for i in range(10) if mask >> i & 1) for mask in range(1 << 10))
+
+
+def _compiled(coordinates: list[Coordinates]) -> tuple | None:
+    if not _KERNEL:
+        try:
+            from apo_sym.core import _kernel
+        except ImportError:
+            _kernel = None
+        _KERNEL.append(_kernel)
+    kernel = _KERNEL[0]
+    if kernel is None or len(coordinates) > kernel.EXACT_MAX_M:
+        return None
+    return kernel.decide_exact(coordinates)
+
+
+def compiled_decision(coordinates: list[Coordinates]) -> Decision | None:
+    """The decision of :func:`~apo_sym.core.decision.decide_rows` by the compiled kernel.
+
+    For at most 10 exact contacts ``(px, py, nx, ny)`` (ints or Fractions) whose
+    integer rows have entries below ``2**30``: all minors then fit in 128-bit
+    integers and the kernel computes the same signs exactly.  None when it does
+    not apply (or is not built); the caller then decides in Python integers.
+
+    >>> d = compiled_decision([(0, 0, 0, 1), (Fraction(3, 5), 0, 0, 1)])
+    >>> d is None or d == decide_rows([(0, 1, 0), (0, 5, 3)])
+    True
+    """
+    out = _compiled(coordinates)
+    return None if out is None else Decision(out[:4], _MASKS[out[4]], _MASKS[out[5]])
 
 
 def _classify_numeric(validated: tuple[Contact, ...], tol: float | None) -> Classification:
