@@ -1,43 +1,70 @@
-"""The compiled floating-point classifier: many configurations at once, with tolerances.
+"""The floating-point classifier: many configurations at once, with one tolerance.
 
 :func:`classify_batch` runs the decision procedure of :mod:`apo_sym.core.decision`
 (the state as a function of the signs of minors of the contact rows and normals)
-on float arrays, vectorised over configurations: every minor of every
-configuration of a block is one NumPy operation, and there is no Python loop per
-configuration.
+on float arrays, vectorised over configurations.  Two implementations give
+identical results: the compiled kernel (``apo_sym/core/_kernel.c``, built by
+``pip install``; several configurations per vector register, ``workers`` threads)
+and the NumPy reference (every minor of a block is one NumPy operation).
+:func:`active_backend` says which one runs.
 
-Scale-aware tolerance
----------------------
+Normalisation
+-------------
 Before any minor is taken, each configuration is brought to a standard scale by
 changes that leave its state unchanged exactly:
 
-* every normal is divided by its length (a positive multiple of a row has the
-  same half-space);
-* the points are moved so that their centroid is the origin and divided by
-  ``ρ``, the largest distance of a contact point from that centroid (``ρ = 1``
-  when all points coincide).  Moving the origin and rescaling lengths are
-  invertible linear maps of twist space that keep ``T = {ω = 0}``.
+* every normal is scaled by a power of two (exact) so that its larger entry lies
+  in ``[1/2, 1)``, then divided by its length;
+* the points of a configuration are scaled by one power of two so that the
+  largest entry lies in ``[1/2, 1)``, then divided by ``ℓ``, the largest distance
+  of a contact point from the origin (``ℓ = 1`` when all points are the origin).
 
-The rows ``(n̂x, n̂y, q × n̂)`` then have length between 1 and √2, so the minors
-are dimensionless: ``|X_ij|`` is the sine of the angle between two rows,
-``|D_ijk|`` the volume they span, ``|n̂_i × n̂_j|`` the sine between two normals.
-A minor whose magnitude is at most ``tol`` (``|X_ij|``, ``|D_ijk|`` and
-``|n̂_i × n̂_j|`` alike) is taken as zero.  Zero minors are the degeneracies
-(parallel, coplanar, concurrent, opposed contacts), so a configuration within
-``tol`` of a degenerate one is classified as the degenerate state.  The
-remaining tests (signs of dot products of rows or of crosses whose factors are
-already non-zero) are bounded away from zero and need no tolerance.
+Powers of two (:func:`numpy.frexp`, :func:`numpy.ldexp`) are exact, so nothing
+overflows or underflows at any magnitude of the input (1e-300 or 1e300 alike),
+and the squares taken afterwards are of numbers at most 1.
+
+The tolerance
+-------------
+``tol`` is an angle and a distance relative to ``ℓ``, and means exactly this for
+every degeneracy the decision tests (the line of action of a contact is the line
+through its point along its normal):
+
+* two normals are parallel (or opposite) when the sine of their angle is at most
+  ``tol``;
+* two contacts with parallel normals share their line of action when the two
+  lines are at most ``tol · ℓ`` apart;
+* three lines of action are concurrent when one passes within ``tol · ℓ`` of the
+  crossing of the other two (the pair crossing at the largest angle), or when the
+  three normals are pairwise parallel.
+
+``ℓ`` is measured from the origin, not from the points' centroid, because that is
+the magnitude rounding errors of the coordinates are proportional to: three
+points that coincide up to rounding (``0.3`` and ``0.1 + 0.2``) coincide within
+``tol``.  The remaining tests (signs of dot products of rows, or of crosses whose
+factors are already non-zero) are bounded away from zero and use no tolerance.
+Rounding in the computation itself is about 1e-15 on these quantities, hence
+:data:`MIN_TOLERANCE`.
+
+``tol = 0`` decides exactly at the floats' binary values: a configuration none of
+whose quantities falls below :data:`MIN_TOLERANCE` is decided by the floats (its
+signs are certain), every other one exactly (:func:`decide_exactly`).
 
 Undecided patterns
 ------------------
 Each test uses the tolerance on its own, so near two degeneracies at once the
-tolerant signs can form a pattern that no configuration has (for example rows
-that count as coplanar while their normals count as independent but not as
-positively spanning).  Such a configuration is decided exactly from its floats'
-binary values instead (a Python loop over those configurations only).  On the
-agreement samples of ``benchmarks/agreement.py`` this happened to none of them
-at the default tolerance; on random Gaussian data with ``tol = 0.05`` it
-happens to about 1 in 600 configurations of 3 contacts.
+tolerant signs can form a pattern that no configuration has.  Such a
+configuration is decided exactly from its floats' binary values instead (a
+Python loop over those configurations only; :attr:`BatchDecision.exactly_decided`
+lists them).
+
+Many contacts
+-------------
+Blocks shrink with the number of contact slots ``m`` so that their work arrays
+stay below :data:`BLOCK_BYTES` (:func:`block_size`).  Above
+:data:`QUADRUPLE_LIMIT` slots the quadruples are not enumerated: each
+configuration is decided exactly at its floats' binary values by
+:func:`~apo_sym.core.decision.decide_rows_lp` (one exact LP and two angular
+sorts), so ``tol`` is not applied there.
 
 For exact input use :func:`apo_sym.classify`, which runs the same procedure on
 integers and never rounds.
