@@ -150,3 +150,19 @@ def test_exact_classifications_are_the_same_objects_either_way():
     assert fast.astar.face_dims == (1, 2, 3) and fast.maintained == ()
     with pytest.raises(AttributeError):
         fast.state = None
+
+
+def test_everything_works_without_the_compiled_kernel(monkeypatch):
+    # as after an install without a C compiler
+    from apo_sym.core import classification
+
+    monkeypatch.setattr(numeric, "_kernel", None)
+    monkeypatch.setattr(classification, "_KERNEL", [None])
+    assert active_backend() == "numpy"
+    points, normals = as_arrays(list(WITNESSES.values()))
+    assert classify_batch(points, normals).tolist() == list(WITNESSES)
+    assert classify_batch(points, normals, workers=2).tolist() == list(WITNESSES)
+    with pytest.raises(InvalidInputError, match="not built"):
+        classify_batch(points, normals, backend="compiled")
+    assert [classify(c).name for c in WITNESSES.values()] == list(WITNESSES)
+    assert compiled_decision([(0, 0, 0, 1)]) is None

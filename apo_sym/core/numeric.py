@@ -103,11 +103,11 @@ __all__ = [
     "decide_exactly",
 ]
 
-#: Default tolerance on the normalised minors (dimensionless, see the module text).
+#: Default tolerance: the sine of an angle and a distance relative to ``ℓ`` (module text).
 DEFAULT_TOLERANCE: float = 1e-9
 
 #: Smallest positive tolerance: below it float rounding (about 1e-15 on the
-#: normalised minors) could decide a sign, so ``tol`` must be 0 or at least this.
+#: normalised quantities) could decide a sign, so ``tol`` must be 0 or at least this.
 MIN_TOLERANCE: float = 1e-12
 
 #: Configurations per block at small m: the work arrays of one block stay in the CPU cache.
@@ -433,7 +433,9 @@ def check_tol(tol: Any) -> float:
         For a non-number (a string included), a number outside the range, NaN.
     """
     if isinstance(tol, bool) or not isinstance(tol, numbers.Real):
-        raise InvalidInputError(f"tol must be a real number, got {type(tol).__name__} {tol!r}")
+        raise InvalidInputError(
+            f"tol must be a real number, got {type(tol).__name__} {_short(tol)}"
+        )
     try:
         value = float(tol)
     except (OverflowError, ValueError, TypeError):
