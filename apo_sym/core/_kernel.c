@@ -44,10 +44,40 @@ typedef struct {
     int8_t *codes;
     npy_bool *z, *zn, *unsure;
     npy_intp start, stop;
-    int failed;
+    int failed, invalid;
 } Job;
 
 static inline int sgn_tol(double x, double tol) { return (x > tol) - (x < -tol); }
+
+/* Contact j of a configuration when no presence mask is given: 1 present, 0 absent
+ * (all four coordinates NaN), -1 invalid (some NaN, an infinity, a zero normal): the
+ * caller then validates in Python, which names the error. */
+static inline int contact_state(const double *pk, const double *nk, int j)
+{
+    double v[4] = {pk[2 * j], pk[2 * j + 1], nk[2 * j], nk[2 * j + 1]};
+    int nan = isnan(v[0]) + isnan(v[1]) + isnan(v[2]) + isnan(v[3]);
+    if (nan == 4) return 0;
+    if (nan) return -1;
+    if (isinf(v[0]) || isinf(v[1]) || isinf(v[2]) || isinf(v[3])) return -1;
+    if (v[2] == 0.0 && v[3] == 0.0) return -1;
+    return 1;
+}
+
+/* the presence of every contact of configuration k (into here[]); 0 if one is invalid */
+static int presence(const Job *job, npy_intp k, int m, npy_bool *here)
+{
+    const double *pk = job->p + 2 * (npy_intp)m * k, *nk = job->n + 2 * (npy_intp)m * k;
+    if (job->present) {
+        memcpy(here, job->present + (npy_intp)m * k, (size_t)m * sizeof(npy_bool));
+        return 1;
+    }
+    for (int j = 0; j < m; j++) {
+        int state = contact_state(pk, nk, j);
+        if (state < 0) return 0;
+        here[j] = (npy_bool)state;
+    }
+    return 1;
+}
 
 /* The exponent frexp gives (x = f * 2^e, 0.5 <= |f| < 1), from the bits when x is normal. */
 static inline int exponent_of(double x)
@@ -94,7 +124,11 @@ static void decide_scalar(Job *job, npy_intp first, npy_intp last)
     int8_t *tflat = tri, *dsign = tri + nt;
     for (npy_intp k = first; k < last; k++) {
         const double *pk = job->p + 2 * (npy_intp)m * k, *nk = job->n + 2 * (npy_intp)m * k;
-        const npy_bool *here = job->present + (npy_intp)m * k;
+        npy_bool here[MAX_M];
+        if (!presence(job, k, m, here)) {
+            job->invalid = 1;
+            break;
+        }
         int any_present = 0, e;
         double big = 0.0, ell2 = 0.0;
         /* rows: normals by a power of two, then to unit length */
@@ -286,13 +320,19 @@ MULTIVERSION static int decide_group(Job *job, npy_intp k0, vd *x0, vi *flags, v
     int ok = 1;
     vi any_present = {0};
     vd big = zero;
+    npy_bool lanes[W][MAX_M];
+    for (int l = 0; l < W; l++)
+        if (!presence(job, k0 + l, m, lanes[l])) {
+            job->invalid = 1;
+            return 1;
+        }
     for (int j = 0; j < m; j++) {
         vd x, y, u, v;
         vi h;
         for (int l = 0; l < W; l++) {
             npy_intp k = k0 + l;
             const double *pk = job->p + 2 * (npy_intp)m * k, *nk = job->n + 2 * (npy_intp)m * k;
-            int present = job->present[(npy_intp)m * k + j] != 0;
+            int present = lanes[l][j] != 0;
             h[l] = -(int64_t)present;
             x[l] = present ? pk[2 * j] : 0.0, y[l] = present ? pk[2 * j + 1] : 0.0;
             u[l] = present ? nk[2 * j] : 1.0, v[l] = present ? nk[2 * j + 1] : 0.0;
@@ -440,9 +480,9 @@ static void decide_range(Job *job)
         return;
     }
     npy_intp k = job->start;
-    for (; k + W <= job->stop; k += W)
+    for (; k + W <= job->stop && !job->invalid; k += W)
         if (!decide_group(job, k, x0, flags, tri)) decide_scalar(job, k, k + W);
-    decide_scalar(job, k, job->stop);
+    if (!job->invalid) decide_scalar(job, k, job->stop);
     free(x0), free(flags), free(tri);
 }
 
@@ -464,8 +504,10 @@ static PyObject *kernel_decide(PyObject *self, PyObject *args)
                                                         NPY_ARRAY_IN_ARRAY);
     PyArrayObject *n = (PyArrayObject *)PyArray_FROMANY(n_obj, NPY_DOUBLE, 3, 3,
                                                         NPY_ARRAY_IN_ARRAY);
-    PyArrayObject *present = (PyArrayObject *)PyArray_FROMANY(present_obj, NPY_BOOL, 2, 2,
-                                                              NPY_ARRAY_IN_ARRAY);
+    PyArrayObject *present = NULL; /* None: presence and validity from the values */
+    if (present_obj != Py_None)
+        present = (PyArrayObject *)PyArray_FROMANY(present_obj, NPY_BOOL, 2, 2,
+                                                   NPY_ARRAY_IN_ARRAY);
     PyArrayObject *table = (PyArrayObject *)PyArray_FROMANY(table_obj, NPY_INT8, 4, 4,
                                                             NPY_ARRAY_IN_ARRAY);
     PyArrayObject *codes = NULL, *z = NULL, *zn = NULL, *unsure = NULL;
@@ -473,11 +515,12 @@ static PyObject *kernel_decide(PyObject *self, PyObject *args)
     Job *jobs = NULL;
     pthread_t *threads = NULL;
     PyObject *result = NULL;
-    if (!p || !n || !present || !table) goto done;
+    if (!p || !n || (present_obj != Py_None && !present) || !table) goto done;
     npy_intp count = PyArray_DIM(p, 0), m = PyArray_DIM(p, 1);
     if (PyArray_DIM(p, 2) != 2 || PyArray_DIM(n, 0) != count || PyArray_DIM(n, 1) != m ||
-        PyArray_DIM(n, 2) != 2 || PyArray_DIM(present, 0) != count ||
-        PyArray_DIM(present, 1) != m || PyArray_SIZE(table) != 4 * 4 * 3 * 3) {
+        PyArray_DIM(n, 2) != 2 ||
+        (present && (PyArray_DIM(present, 0) != count || PyArray_DIM(present, 1) != m)) ||
+        PyArray_SIZE(table) != 4 * 4 * 3 * 3) {
         PyErr_SetString(PyExc_ValueError, "decide: inconsistent array shapes");
         goto done;
     }
@@ -527,7 +570,7 @@ static PyObject *kernel_decide(PyObject *self, PyObject *args)
         job->plan = plan;
         job->p = (const double *)PyArray_DATA(p);
         job->n = (const double *)PyArray_DATA(n);
-        job->present = (const npy_bool *)PyArray_DATA(present);
+        job->present = present ? (const npy_bool *)PyArray_DATA(present) : NULL;
         job->tol = tol;
         job->table = (const int8_t *)PyArray_DATA(table);
         job->codes = (int8_t *)PyArray_DATA(codes);
@@ -547,9 +590,15 @@ static PyObject *kernel_decide(PyObject *self, PyObject *args)
     decide_range(&jobs[0]);
     for (int w = 1; w <= started; w++) pthread_join(threads[w], NULL);
     Py_END_ALLOW_THREADS
-    for (int w = 0; w < workers; w++) failed |= jobs[w].failed;
+    int invalid = 0;
+    for (int w = 0; w < workers; w++) failed |= jobs[w].failed, invalid |= jobs[w].invalid;
     if (failed) {
         PyErr_NoMemory();
+        goto done;
+    }
+    if (invalid) { /* an invalid contact: the caller validates and names it */
+        result = Py_None;
+        Py_INCREF(result);
         goto done;
     }
     result = Py_BuildValue("(OOOO)", (PyObject *)codes, z ? (PyObject *)z : Py_None,

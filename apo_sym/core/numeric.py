@@ -281,29 +281,37 @@ def decide_batch(
     >>> d.names, d.maintained
     (array(['C'], dtype='<U2'), array([[ True,  True]]))
     """
-    p, n, present = _validate(points, normals)
+    p, n = _arrays(points, normals)
     tol = check_tol(tol)
-    count, m = present.shape
-    codes = np.empty(count, dtype=np.int8)
-    width = m if with_maintained else 0
-    keep = np.zeros((count, width), dtype=bool)
-    keep_t = np.zeros((count, width), dtype=bool)
+    count, m = p.shape[:2]
     workers = _check_workers(workers)
-    compiled = _use_kernel(backend, m)
+    compiled = _use_kernel(backend, m) and m <= QUADRUPLE_LIMIT
     exact_mode = tol == 0.0
     band = MIN_TOLERANCE if exact_mode else tol  # tol = 0: floats decide where no minor is near 0
-    if m > QUADRUPLE_LIMIT:  # many contacts: every configuration by the scalable route
-        codes[:] = _UNDECIDED
-    elif compiled:
-        c, z, zn, unsure = _kernel.decide(
-            p, n, present, band, _CODE_TABLE, with_maintained, exact_mode, workers
-        )
-        codes[:] = c
+    width = m if with_maintained else 0
+    present = None
+    out = None
+    if compiled:  # the kernel finds absent contacts itself, and any invalid one
+        p = np.ascontiguousarray(p)
+        n = np.ascontiguousarray(n)
+        out = _kernel.decide(p, n, None, band, _CODE_TABLE, with_maintained, exact_mode, workers)
+    if out is None:  # not compiled, or an invalid contact: validate (naming it) in NumPy
+        present = _presence(p, n)
+    if compiled and out is None:
+        out = _kernel.decide(p, n, present, band, _CODE_TABLE, with_maintained, exact_mode, workers)
+    if out is not None:
+        codes, z, zn, unsure = out
         if exact_mode:
             codes[unsure] = _UNDECIDED
-        if with_maintained:
-            keep[:], keep_t[:] = z, zn
+        keep, keep_t = (z, zn) if with_maintained else (np.zeros((count, 0), dtype=bool),) * 2
+    elif m > QUADRUPLE_LIMIT:  # many contacts: every configuration by the scalable route
+        codes = np.full(count, _UNDECIDED, dtype=np.int8)
+        keep = np.zeros((count, width), dtype=bool)
+        keep_t = np.zeros((count, width), dtype=bool)
     else:
+        codes = np.empty(count, dtype=np.int8)
+        keep = np.zeros((count, width), dtype=bool)
+        keep_t = np.zeros((count, width), dtype=bool)
         step = block_size(m)
 
         def run(start: int) -> None:
@@ -325,6 +333,8 @@ def decide_batch(
             with ThreadPoolExecutor(max_workers=workers) as pool:
                 list(pool.map(run, starts))
     undecided = np.flatnonzero(codes == _UNDECIDED)
+    if undecided.size and present is None:
+        present = ~np.isnan(p).any(axis=2)  # the kernel found every contact valid
     for k in undecided:  # rare: see "Undecided patterns"; or tol = 0; or many contacts
         decision = decide_exactly(p[k][present[k]], n[k][present[k]])
         codes[k] = STATE_CODES.index(decision.state)
@@ -470,12 +480,22 @@ def _as_float_array(values: Any, what: str) -> np.ndarray:
 
 
 def _validate(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    p, n = _arrays(points, normals)
+    return p, n, _presence(p, n)
+
+
+def _arrays(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray]:
     p = _as_float_array(points, "points")
     n = _as_float_array(normals, "normals")
     if p.shape != n.shape:
         raise InvalidInputError(
             f"points and normals must have the same shape, got {p.shape} and {n.shape}"
         )
+    return p, n
+
+
+def _presence(p: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """The mask of present contacts; InvalidContactError for a malformed one."""
     total = p[..., 0] + p[..., 1] + n[..., 0] + n[..., 1]
     zero = (n[..., 0] == 0) & (n[..., 1] == 0)
     if np.isfinite(total).all():  # fast path: every contact present and finite
@@ -498,7 +518,7 @@ def _validate(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray, np.nda
     if zero.any():
         k, j = np.argwhere(zero)[0]
         raise InvalidContactError(f"configuration {k} contact {j}: normal must be non-zero")
-    return p, n, present
+    return present
 
 
 @cache
