@@ -1,43 +1,70 @@
-"""The compiled floating-point classifier: many configurations at once, with tolerances.
+"""The floating-point classifier: many configurations at once, with one tolerance.
 
 :func:`classify_batch` runs the decision procedure of :mod:`apo_sym.core.decision`
 (the state as a function of the signs of minors of the contact rows and normals)
-on float arrays, vectorised over configurations: every minor of every
-configuration of a block is one NumPy operation, and there is no Python loop per
-configuration.
+on float arrays, vectorised over configurations.  Two implementations give
+identical results: the compiled kernel (``apo_sym/core/_kernel.c``, built by
+``pip install``; several configurations per vector register, ``workers`` threads)
+and the NumPy reference (every minor of a block is one NumPy operation).
+:func:`active_backend` says which one runs.
 
-Scale-aware tolerance
----------------------
+Normalisation
+-------------
 Before any minor is taken, each configuration is brought to a standard scale by
 changes that leave its state unchanged exactly:
 
-* every normal is divided by its length (a positive multiple of a row has the
-  same half-space);
-* the points are moved so that their centroid is the origin and divided by
-  ``ρ``, the largest distance of a contact point from that centroid (``ρ = 1``
-  when all points coincide).  Moving the origin and rescaling lengths are
-  invertible linear maps of twist space that keep ``T = {ω = 0}``.
+* every normal is scaled by a power of two (exact) so that its larger entry lies
+  in ``[1/2, 1)``, then divided by its length;
+* the points of a configuration are scaled by one power of two so that the
+  largest entry lies in ``[1/2, 1)``, then divided by ``ℓ``, the largest distance
+  of a contact point from the origin (``ℓ = 1`` when all points are the origin).
 
-The rows ``(n̂x, n̂y, q × n̂)`` then have length between 1 and √2, so the minors
-are dimensionless: ``|X_ij|`` is the sine of the angle between two rows,
-``|D_ijk|`` the volume they span, ``|n̂_i × n̂_j|`` the sine between two normals.
-A minor whose magnitude is at most ``tol`` (``|X_ij|``, ``|D_ijk|`` and
-``|n̂_i × n̂_j|`` alike) is taken as zero.  Zero minors are the degeneracies
-(parallel, coplanar, concurrent, opposed contacts), so a configuration within
-``tol`` of a degenerate one is classified as the degenerate state.  The
-remaining tests (signs of dot products of rows or of crosses whose factors are
-already non-zero) are bounded away from zero and need no tolerance.
+Powers of two (:func:`numpy.frexp`, :func:`numpy.ldexp`) are exact, so nothing
+overflows or underflows at any magnitude of the input (1e-300 or 1e300 alike),
+and the squares taken afterwards are of numbers at most 1.
+
+The tolerance
+-------------
+``tol`` is an angle and a distance relative to ``ℓ``, and means exactly this for
+every degeneracy the decision tests (the line of action of a contact is the line
+through its point along its normal):
+
+* two normals are parallel (or opposite) when the sine of their angle is at most
+  ``tol``;
+* two contacts with parallel normals share their line of action when the two
+  lines are at most ``tol · ℓ`` apart;
+* three lines of action are concurrent when one passes within ``tol · ℓ`` of the
+  crossing of the other two (the pair crossing at the largest angle), or when the
+  three normals are pairwise parallel.
+
+``ℓ`` is measured from the origin, not from the points' centroid, because that is
+the magnitude rounding errors of the coordinates are proportional to: three
+points that coincide up to rounding (``0.3`` and ``0.1 + 0.2``) coincide within
+``tol``.  The remaining tests (signs of dot products of rows, or of crosses whose
+factors are already non-zero) are bounded away from zero and use no tolerance.
+Rounding in the computation itself is about 1e-15 on these quantities, hence
+:data:`MIN_TOLERANCE`.
+
+``tol = 0`` decides exactly at the floats' binary values: a configuration none of
+whose quantities falls below :data:`MIN_TOLERANCE` is decided by the floats (its
+signs are certain), every other one exactly (:func:`decide_exactly`).
 
 Undecided patterns
 ------------------
 Each test uses the tolerance on its own, so near two degeneracies at once the
-tolerant signs can form a pattern that no configuration has (for example rows
-that count as coplanar while their normals count as independent but not as
-positively spanning).  Such a configuration is decided exactly from its floats'
-binary values instead (a Python loop over those configurations only).  On the
-agreement samples of ``benchmarks/agreement.py`` this happened to none of them
-at the default tolerance; on random Gaussian data with ``tol = 0.05`` it
-happens to about 1 in 600 configurations of 3 contacts.
+tolerant signs can form a pattern that no configuration has.  Such a
+configuration is decided exactly from its floats' binary values instead (a
+Python loop over those configurations only; :attr:`BatchDecision.exactly_decided`
+lists them).
+
+Many contacts
+-------------
+Blocks shrink with the number of contact slots ``m`` so that their work arrays
+stay below :data:`BLOCK_BYTES` (:func:`block_size`).  Above
+:data:`QUADRUPLE_LIMIT` slots the quadruples are not enumerated: each
+configuration is decided exactly at its floats' binary values by
+:func:`~apo_sym.core.decision.decide_rows_lp` (one exact LP and two angular
+sorts), so ``tol`` is not applied there.
 
 For exact input use :func:`apo_sym.classify`, which runs the same procedure on
 integers and never rounds.
@@ -45,6 +72,8 @@ integers and never rounds.
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
 from functools import cache
 from itertools import combinations
@@ -57,10 +86,16 @@ from apo_sym.core.states import State
 from apo_sym.errors import InvalidContactError, InvalidInputError
 
 __all__ = [
+    "BACKENDS",
+    "BLOCK_BYTES",
     "CHUNK_SIZE",
     "DEFAULT_TOLERANCE",
+    "MIN_TOLERANCE",
+    "QUADRUPLE_LIMIT",
     "STATE_CODES",
     "BatchDecision",
+    "active_backend",
+    "block_size",
     "check_tol",
     "classify_batch",
     "classify_batch_codes",
@@ -68,17 +103,49 @@ __all__ = [
     "decide_exactly",
 ]
 
-#: Default tolerance on the normalised minors (dimensionless, see the module text).
+#: Default tolerance: the sine of an angle and a distance relative to ``ℓ`` (module text).
 DEFAULT_TOLERANCE: float = 1e-9
 
-#: Configurations per block: the work arrays of one block stay in the CPU cache.
+#: Smallest positive tolerance: below it float rounding (about 1e-15 on the
+#: normalised quantities) could decide a sign, so ``tol`` must be 0 or at least this.
+MIN_TOLERANCE: float = 1e-12
+
+#: Configurations per block at small m: the work arrays of one block stay in the CPU cache.
 CHUNK_SIZE: int = 4096
+
+#: Upper bound on the work arrays of one block (bytes); blocks shrink with m to keep it.
+BLOCK_BYTES: int = 256 * 2**20
+
+#: Above this many contact slots the numeric classifier does not enumerate quadruples:
+#: each configuration is decided exactly at its floats' binary values by
+#: :func:`~apo_sym.core.decision.decide_rows_lp` (``tol`` is then not applied).
+QUADRUPLE_LIMIT: int = 32
 
 #: Integer code -> state; the codes returned by :func:`classify_batch_codes`.
 STATE_CODES: tuple[State, ...] = tuple(State)
 
 _NAMES = np.array([s.value for s in STATE_CODES])
 _UNDECIDED = -1
+
+try:  # the compiled kernel (apo_sym/core/_kernel.c), built by ``pip install``
+    from apo_sym.core import _kernel
+except ImportError:  # not built: the NumPy implementation decides
+    _kernel = None
+
+#: The implementations :func:`decide_batch` can run (``backend=``).
+BACKENDS: tuple[str, ...] = ("auto", "compiled", "numpy")
+
+
+def active_backend() -> str:
+    """``"compiled"`` if the compiled kernel is importable, else ``"numpy"``.
+
+    Both give bit-identical results; ``backend="auto"`` uses the compiled one when
+    it is available (and the number of contact slots is at most 32).
+
+    >>> active_backend() in ("compiled", "numpy")
+    True
+    """
+    return "numpy" if _kernel is None else "compiled"
 
 
 def _code_table() -> np.ndarray:
@@ -119,7 +186,14 @@ class BatchDecision:
         return _NAMES[self.codes]
 
 
-def classify_batch(points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE) -> np.ndarray:
+def classify_batch(
+    points: Any,
+    normals: Any,
+    *,
+    tol: float = DEFAULT_TOLERANCE,
+    workers: int = 1,
+    backend: str = "auto",
+) -> Any:
     """Classify ``N`` float configurations of up to ``m`` contacts each.
 
     Parameters
@@ -130,12 +204,19 @@ def classify_batch(points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE)
         manipulated object, any non-zero length).  A contact whose point and normal
         are all NaN is absent, so configurations with fewer contacts share a batch.
     tol
-        Tolerance on the normalised minors (see the module docstring).
+        Tolerance on the normalised minors (see the module docstring); ``0`` decides
+        exactly at the floats' binary values.
+    workers
+        Threads to run blocks of configurations on (the GIL is released).
+    backend
+        ``"auto"`` (the compiled kernel if built, see :func:`active_backend`),
+        ``"compiled"`` (refuse if it is not built) or ``"numpy"`` (the reference).
 
     Returns
     -------
     numpy.ndarray
-        ``(N,)`` array of state names such as ``"A1"``.
+        ``(N,)`` array of state names such as ``"A1"``.  For Dask arrays (chunked
+        along configurations only), a Dask array of the same chunks.
 
     Raises
     ------
@@ -155,12 +236,19 @@ def classify_batch(points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE)
     >>> classify_batch(points + [[[0, 0], [0, 1e-12]]], normals)   # within tol: still A1
     array(['A1', 'A'], dtype='<U2')
     """
-    return _NAMES[classify_batch_codes(points, normals, tol=tol)]
+    if _is_dask(points) or _is_dask(normals):
+        return _dask_map(points, normals, tol, workers, backend, names=True)
+    return _NAMES[classify_batch_codes(points, normals, tol=tol, workers=workers, backend=backend)]
 
 
 def classify_batch_codes(
-    points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE
-) -> np.ndarray:
+    points: Any,
+    normals: Any,
+    *,
+    tol: float = DEFAULT_TOLERANCE,
+    workers: int = 1,
+    backend: str = "auto",
+) -> Any:
     """Like :func:`classify_batch`, returning int8 codes into :data:`STATE_CODES`.
 
     >>> import numpy as np
@@ -168,11 +256,21 @@ def classify_batch_codes(
     >>> STATE_CODES[codes[0]]
     <State.A: 'A'>
     """
-    return decide_batch(points, normals, tol=tol, with_maintained=False).codes
+    if _is_dask(points) or _is_dask(normals):
+        return _dask_map(points, normals, tol, workers, backend, names=False)
+    return decide_batch(
+        points, normals, tol=tol, with_maintained=False, workers=workers, backend=backend
+    ).codes
 
 
 def decide_batch(
-    points: Any, normals: Any, *, tol: float = DEFAULT_TOLERANCE, with_maintained: bool = True
+    points: Any,
+    normals: Any,
+    *,
+    tol: float = DEFAULT_TOLERANCE,
+    with_maintained: bool = True,
+    workers: int = 1,
+    backend: str = "auto",
 ) -> BatchDecision:
     """The state codes and the maintained contacts of a batch (see :func:`classify_batch`).
 
@@ -183,20 +281,61 @@ def decide_batch(
     >>> d.names, d.maintained
     (array(['C'], dtype='<U2'), array([[ True,  True]]))
     """
-    p, n, present = _validate(points, normals)
+    p, n = _arrays(points, normals)
     tol = check_tol(tol)
-    count, m = present.shape
-    codes = np.empty(count, dtype=np.int8)
+    count, m = p.shape[:2]
+    workers = _check_workers(workers)
+    compiled = _use_kernel(backend, m) and m <= QUADRUPLE_LIMIT
+    exact_mode = tol == 0.0
+    band = MIN_TOLERANCE if exact_mode else tol  # tol = 0: floats decide where no minor is near 0
     width = m if with_maintained else 0
-    keep = np.zeros((count, width), dtype=bool)
-    keep_t = np.zeros((count, width), dtype=bool)
-    for start in range(0, count, CHUNK_SIZE):
-        block = slice(start, min(start + CHUNK_SIZE, count))
-        codes[block], z, zn = _decide_block(p[block], n[block], present[block], tol)
-        if with_maintained:
-            keep[block], keep_t[block] = z, zn
+    present = None
+    out = None
+    if compiled:  # the kernel finds absent contacts itself, and any invalid one
+        p = np.ascontiguousarray(p)
+        n = np.ascontiguousarray(n)
+        out = _kernel.decide(p, n, None, band, _CODE_TABLE, with_maintained, exact_mode, workers)
+    if out is None:  # not compiled, or an invalid contact: validate (naming it) in NumPy
+        present = _presence(p, n)
+    if compiled and out is None:
+        out = _kernel.decide(p, n, present, band, _CODE_TABLE, with_maintained, exact_mode, workers)
+    if out is not None:
+        codes, z, zn, unsure = out
+        if exact_mode:
+            codes[unsure] = _UNDECIDED
+        keep, keep_t = (z, zn) if with_maintained else (np.zeros((count, 0), dtype=bool),) * 2
+    elif m > QUADRUPLE_LIMIT:  # many contacts: every configuration by the scalable route
+        codes = np.full(count, _UNDECIDED, dtype=np.int8)
+        keep = np.zeros((count, width), dtype=bool)
+        keep_t = np.zeros((count, width), dtype=bool)
+    else:
+        codes = np.empty(count, dtype=np.int8)
+        keep = np.zeros((count, width), dtype=bool)
+        keep_t = np.zeros((count, width), dtype=bool)
+        step = block_size(m)
+
+        def run(start: int) -> None:
+            block = slice(start, min(start + step, count))
+            c, z, zn, unsure = _decide_block(p[block], n[block], present[block], band, exact_mode)
+            if exact_mode:
+                c[unsure] = _UNDECIDED
+            codes[block] = c
+            if with_maintained:
+                keep[block], keep_t[block] = z, zn
+
+        starts = range(0, count, step)
+        if workers == 1 or len(starts) <= 1:
+            for start in starts:
+                run(start)
+        else:
+            from concurrent.futures import ThreadPoolExecutor
+
+            with ThreadPoolExecutor(max_workers=workers) as pool:
+                list(pool.map(run, starts))
     undecided = np.flatnonzero(codes == _UNDECIDED)
-    for k in undecided:  # rare: see "Undecided patterns"
+    if undecided.size and present is None:
+        present = ~np.isnan(p).any(axis=2)  # the kernel found every contact valid
+    for k in undecided:  # rare: see "Undecided patterns"; or tol = 0; or many contacts
         decision = decide_exactly(p[k][present[k]], n[k][present[k]])
         codes[k] = STATE_CODES.index(decision.state)
         if with_maintained:
@@ -205,6 +344,71 @@ def decide_batch(
             keep[k, slots[list(decision.maintained)]] = True
             keep_t[k, slots[list(decision.maintained_by_translations)]] = True
     return BatchDecision(codes, keep, keep_t, undecided)
+
+
+def _check_workers(workers: Any) -> int:
+    if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
+        raise InvalidInputError(f"workers must be a positive int, got {workers!r}")
+    return int(workers)
+
+
+def _use_kernel(backend: Any, m: int) -> bool:
+    if backend not in BACKENDS:
+        raise InvalidInputError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+    if backend == "compiled" and _kernel is None:
+        raise InvalidInputError(
+            "backend='compiled' but the compiled kernel is not built (reinstall with a C "
+            "compiler: pip install -e .); use backend='auto' or 'numpy'"
+        )
+    return backend != "numpy" and _kernel is not None and m <= _kernel.MAX_M
+
+
+def _is_dask(values: Any) -> bool:
+    return type(values).__module__.startswith("dask.")
+
+
+def _dask_map(points: Any, normals: Any, tol: Any, workers: int, backend: str, names: bool):
+    """Map the classifier over the chunks of Dask arrays chunked along configurations."""
+    import dask.array as da
+
+    tol = check_tol(tol)
+    _check_workers(workers)
+    _use_kernel(backend, 0)
+    points, normals = da.asarray(points), da.asarray(normals)
+    if points.ndim != 3 or points.shape[2] != 2 or points.shape != normals.shape:
+        raise InvalidInputError(
+            f"points and normals must have one shape (N, m, 2), got {points.shape} and "
+            f"{normals.shape}"
+        )
+    # one chunk along the contact and coordinate axes; configurations as chunked
+    points = points.rechunk({1: -1, 2: -1})
+    normals = normals.rechunk(points.chunks)
+
+    def block(p: np.ndarray, n: np.ndarray) -> np.ndarray:
+        codes = classify_batch_codes(p, n, tol=tol, workers=workers, backend=backend)
+        return _NAMES[codes] if names else codes
+
+    return da.map_blocks(
+        block,
+        points,
+        normals,
+        drop_axis=[1, 2],
+        dtype=_NAMES.dtype if names else np.int8,
+        meta=np.empty((0,), dtype=_NAMES.dtype if names else np.int8),
+    )
+
+
+def block_size(m: int) -> int:
+    """Configurations per block for ``m`` contact slots: :data:`CHUNK_SIZE`, or fewer so
+    that one block's work arrays stay within :data:`BLOCK_BYTES`.
+
+    >>> block_size(4), block_size(32)
+    (4096, 106)
+    """
+    pairs, triples = m * (m - 1) // 2, m * (m - 1) * (m - 2) // 6
+    quads = triples * (m - 3) // 4
+    per_configuration = 64 + 64 * m + 160 * pairs + 320 * triples + 24 * quads
+    return int(max(1, min(CHUNK_SIZE, BLOCK_BYTES // per_configuration)))
 
 
 def decide_exactly(points: Any, normals: Any) -> Decision:
@@ -227,18 +431,38 @@ def decide_exactly(points: Any, normals: Any) -> Decision:
 
 
 def check_tol(tol: Any) -> float:
-    """Validate a tolerance: a finite number in ``[0, 1)``.
+    """Validate a tolerance: ``0`` (decide exactly) or a real number in
+    ``[MIN_TOLERANCE, 1)``.
 
     >>> check_tol(1e-6)
     1e-06
+
+    Raises
+    ------
+    InvalidInputError
+        For a non-number (a string included), a number outside the range, NaN.
     """
+    if isinstance(tol, bool) or not isinstance(tol, numbers.Real):
+        raise InvalidInputError(
+            f"tol must be a real number, got {type(tol).__name__} {_short(tol)}"
+        )
     try:
         value = float(tol)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"tol must be a number, got {tol!r}") from None
-    if not (np.isfinite(value) and 0 <= value < 1):
-        raise InvalidInputError(f"tol must be finite and in [0, 1), got {tol!r}")
+    except (OverflowError, ValueError, TypeError):
+        value = math.inf
+    if not (math.isfinite(value) and 0 <= value < 1):
+        raise InvalidInputError(f"tol must be finite and in [0, 1), got {_short(tol)}")
+    if 0 < value < MIN_TOLERANCE:
+        raise InvalidInputError(
+            f"tol must be 0 (decide exactly) or at least MIN_TOLERANCE = {MIN_TOLERANCE:g} "
+            f"(the rounding floor of the float computation), got {_short(tol)}"
+        )
     return value
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def _as_float_array(values: Any, what: str) -> np.ndarray:
@@ -256,12 +480,22 @@ def _as_float_array(values: Any, what: str) -> np.ndarray:
 
 
 def _validate(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    p, n = _arrays(points, normals)
+    return p, n, _presence(p, n)
+
+
+def _arrays(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray]:
     p = _as_float_array(points, "points")
     n = _as_float_array(normals, "normals")
     if p.shape != n.shape:
         raise InvalidInputError(
             f"points and normals must have the same shape, got {p.shape} and {n.shape}"
         )
+    return p, n
+
+
+def _presence(p: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """The mask of present contacts; InvalidContactError for a malformed one."""
     total = p[..., 0] + p[..., 1] + n[..., 0] + n[..., 1]
     zero = (n[..., 0] == 0) & (n[..., 1] == 0)
     if np.isfinite(total).all():  # fast path: every contact present and finite
@@ -284,7 +518,7 @@ def _validate(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray, np.nda
     if zero.any():
         k, j = np.argwhere(zero)[0]
         raise InvalidContactError(f"configuration {k} contact {j}: normal must be non-zero")
-    return p, n, present
+    return present
 
 
 @cache
@@ -322,33 +556,40 @@ def _rows(p: np.ndarray, n: np.ndarray, present: np.ndarray) -> tuple[np.ndarray
 
     The contact axis comes first so that every per-contact or per-subset quantity is
     a contiguous vector and reductions over subsets are element-wise operations.
+    Each normal and each configuration's points are first scaled by a power of two
+    (exact, :func:`numpy.frexp`/:func:`numpy.ldexp`), so no square below overflows
+    or underflows whatever the magnitude of the input.
     """
-    from apo_sym.core.screw import contact_row_function
-
     px, py = np.ascontiguousarray(p.transpose(2, 1, 0))
     nx, ny = np.ascontiguousarray(n.transpose(2, 1, 0))
     here = np.ascontiguousarray(present.T)
-    if not here.all():  # absent contacts: zero rows, left out of the centroid and the scale
+    if not here.all():  # absent contacts: zero rows, left out of the scale
         for v in (px, py, nx, ny):
             v[~here] = 0.0
         nx[~here] = 1.0
+    # normals: largest entry into [1/2, 1) by a power of two, then unit length
+    shift = np.frexp(np.maximum(np.abs(nx), np.abs(ny)))[1]
+    nx, ny = np.ldexp(nx, -shift), np.ldexp(ny, -shift)
     length = np.sqrt(nx * nx + ny * ny)
-    if not np.isfinite(length).all():  # squares overflowed: take the slow, safe route
-        length = np.hypot(nx, ny)
     nx, ny = nx / length, ny / length
     nx[~here] = 0.0
-    count = np.maximum(here.sum(axis=0), 1)
-    qx = (px - px.sum(axis=0) / count) * here
-    qy = (py - py.sum(axis=0) / count) * here
-    rho = np.sqrt((qx * qx + qy * qy).max(axis=0, initial=0.0))
-    rho[rho == 0] = 1.0
-    a, b, c = contact_row_function("numpy")(qx / rho, qy / rho, nx, ny)
-    return a, b, c
+    # points: per configuration, largest entry into [1/2, 1), then divided by ℓ
+    shift = np.frexp(np.maximum(np.abs(px), np.abs(py)).max(axis=0, initial=0.0))[1]
+    px, py = np.ldexp(px, -shift), np.ldexp(py, -shift)
+    ell = np.sqrt((px * px + py * py).max(axis=0, initial=0.0))
+    ell[ell == 0] = 1.0
+    qx, qy = px / ell, py / ell
+    return nx, ny, ny * qx - nx * qy
 
 
 def _decide_block(
-    p: np.ndarray, n: np.ndarray, present: np.ndarray, tol: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    p: np.ndarray, n: np.ndarray, present: np.ndarray, tol: float, want_unsure: bool = False
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
+    """Codes, maintained masks and the *unsure* flag of one block.
+
+    A configuration is unsure when some minor counted as zero: with ``tol`` at the
+    rounding floor (the ``tol = 0`` mode) such a configuration is decided exactly.
+    """
     m = present.shape[1]
     plan = _index_plan(m)
     a, b, c = _rows(p, n, present)
@@ -356,14 +597,21 @@ def _decide_block(
     ai, bi, ci, aj, bj, cj = a[pi], b[pi], c[pi], a[pj], b[pj], c[pj]
     x0, x1, x2 = bi * cj - ci * bj, ci * aj - ai * cj, ai * bj - bi * aj
     ndot = ai * aj + bi * bj
-    indep = x0 * x0 + x1 * x1 + x2 * x2 > tol * tol  # the two rows are not parallel
+    sine = np.abs(x2)  # |sin| of the angle between the two normals
+    par_n = sine <= tol  # the normals are parallel or opposite
+    # the two rows are parallel: same line of action (angle and distance within tol)
+    indep = ~par_n | (x0 * x0 + x1 * x1 > tol * tol)
     circ2 = ~indep & (ndot + ci * cj < 0)
-    circ2_n = (np.abs(x2) <= tol) & (ndot < 0)
+    circ2_n = par_n & (ndot < 0)
     nsign = (x2 > tol).view(np.int8) - (x2 < -tol).view(np.int8)
 
     ti, ij, jk, ik = plan["ti"], plan["ij"], plan["jk"], plan["ik"]
     det = a[ti] * x0[jk] + b[ti] * x1[jk] + c[ti] * x2[jk]
-    flat = np.abs(det) <= tol
+    # three lines concur: one passes within tol of the crossing of the other two
+    # (|D| / |sin| is that distance for the pair of the largest sine), or all three
+    # normals are parallel
+    smax = np.maximum(np.maximum(sine[ij], sine[jk]), sine[ik])
+    flat = (np.abs(det) <= tol * smax) | (smax <= tol)
 
     def xdot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
         return x0[u] * x0[v] + x1[u] * x1[v] + x2[u] * x2[v]
@@ -373,7 +621,7 @@ def _decide_block(
     s_ij = nsign[ij]
     circ3_n = (s_ij != 0) & (s_ij == nsign[jk]) & (s_ij == -nsign[ik])
 
-    dsign = (det > tol).view(np.int8) - (det < -tol).view(np.int8)
+    dsign = ((det > 0).view(np.int8) - (det < 0).view(np.int8)) * (~flat).view(np.int8)
     q_jkl, q_ikl, q_ijl, q_ijk = (dsign[q] for q in plan["q"])
     circ4 = (q_jkl != 0) & (q_jkl == -q_ikl) & (q_jkl == q_ijl) & (q_jkl == -q_ijk)
 
@@ -395,4 +643,10 @@ def _decide_block(
     rank_n = np.where((nsign != 0).any(axis=0), 2, any_present)
     zn_pair = zn[pi] & zn[pj] & (nsign != 0)
     lin_n = np.where(circ3_n.any(axis=0) | zn_pair.any(axis=0), 2, zn.any(axis=0))
-    return _CODE_TABLE[rank, lin, rank_n, lin_n], z.T, zn.T
+    unsure = None
+    if want_unsure:  # a minor of present contacts counted as zero
+        here = present.T
+        pair_real = here[pi] & here[pj]
+        triple_real = pair_real[ij] & here[plan["tk"]]
+        unsure = (par_n & pair_real).any(axis=0) | (flat & triple_real).any(axis=0)
+    return _CODE_TABLE[rank, lin, rank_n, lin_n], z.T, zn.T, unsure
