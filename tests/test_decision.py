@@ -10,7 +10,14 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from apo_sym import STATE_TABLE, ApoSymError, State, classify, classify_batch
+from apo_sym import (
+    STATE_TABLE,
+    ApoSymError,
+    InvalidContactError,
+    State,
+    classify,
+    classify_batch,
+)
 from apo_sym.core import (
     SIGNATURES,
     decide_rows,
@@ -106,3 +113,15 @@ def test_decide_rows_reports_circuits():
     # A fourth contact off the centre: E1, the rotation is only one way.
     d = decide_rows([(1, 0, 0), (0, 1, 0), (-1, -1, 0), (1, 0, 1)])
     assert d.state is State.E1 and d.signature == (3, 2, 2, 2)
+
+
+@pytest.mark.parametrize("row", [(0, 0, 1), (0, 0, 0), (0, 0, -5)])
+def test_many_row_route_refuses_rows_without_a_normal(row):
+    """The LP route (used above the quadruple limit) guards like decide_rows."""
+    from apo_sym.core.decision import EXACT_QUADRUPLE_LIMIT, decide_rows_lp
+
+    rows = [(0, 1, k) for k in range(EXACT_QUADRUPLE_LIMIT + 1)] + [row]
+    with pytest.raises(InvalidContactError, match="zero normal part"):
+        decide_rows_lp([row])
+    with pytest.raises(InvalidContactError, match="zero normal part"):
+        decide_rows(rows)

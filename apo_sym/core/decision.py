@@ -232,13 +232,7 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
     ...
     apo_sym.errors.InvalidContactError: row 0 (0, 0, 1) has a zero normal part: not a contact row
     """
-    for i, row in enumerate(rows):
-        if len(row) != 3:
-            raise InvalidContactError(f"row {i} {tuple(row)} needs three entries (nx, ny, c)")
-        if row[0] == 0 and row[1] == 0:
-            raise InvalidContactError(
-                f"row {i} {tuple(row)} has a zero normal part: not a contact row"
-            )
+    _check_contact_rows(rows)
     m = len(rows)
     if m > EXACT_QUADRUPLE_LIMIT:
         return decide_rows_lp(rows)
@@ -404,6 +398,16 @@ def _feasible_direction(rows: list[list[int]]) -> list[Any] | None:
     return list(lp.primal_solution)
 
 
+def _check_contact_rows(rows: Sequence[Sequence[int]]) -> None:
+    for i, row in enumerate(rows):
+        if len(row) != 3:
+            raise InvalidContactError(f"row {i} {tuple(row)} needs three entries (nx, ny, c)")
+        if row[0] == 0 and row[1] == 0:
+            raise InvalidContactError(
+                f"row {i} {tuple(row)} has a zero normal part: not a contact row"
+            )
+
+
 def decide_rows_lp(rows: Sequence[Sequence[int]]) -> Decision:
     """The same decision as :func:`decide_rows`, without enumerating subsets of rows.
 
@@ -423,7 +427,13 @@ def decide_rows_lp(rows: Sequence[Sequence[int]]) -> Decision:
     True
     >>> decide_rows_lp(rows).state, decide_rows_lp(rows * 100).state
     (<State.C2: 'C2'>, <State.C2: 'C2'>)
+
+    Raises
+    ------
+    InvalidContactError
+        For a row with a zero normal part, as :func:`decide_rows`.
     """
+    _check_contact_rows(rows)
     rows = [list(r) if all(type(v) is int for v in r) else _integer(r) for r in rows]
     rank_n, lin_n, keep_n = _plane_lineality([(r[0], r[1]) for r in rows])
     rank_r = _rank_rows(rows)

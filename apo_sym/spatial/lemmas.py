@@ -131,7 +131,7 @@ def check_fact(script: str, timeout_ms: int = 60_000) -> str:
         import z3
     except ImportError as exc:  # pragma: no cover - z3 is in the proofs and test extras
         raise VerificationError(
-            "checking the spatial lemmas needs z3: pip install 'apo-sym[proofs]'"
+            "checking the spatial lemmas needs z3 (z3-solver, a dependency of apo-sym)"
         ) from exc
 
     solver = z3.Solver()
