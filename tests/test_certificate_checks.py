@@ -174,7 +174,7 @@ def test_a_wrong_lemma_is_refuted_by_a_satisfiable_query(monkeypatch):
     monkeypatch.setitem(lemmas.STATEMENTS, "b", "(>= lN l)")
     queries = [q for q in lemmas.statement_queries("b") if q.invariants == (2, 2, 1, 1)]
     assert len(queries) == 8
-    assert "sat" in [lemmas.run_query(q.text) for q in queries]
+    assert any(lemmas.run_query(q.text) == "sat" for q in queries)  # stops at the first
 
 
 def test_a_wrong_exclusion_is_refuted(monkeypatch):

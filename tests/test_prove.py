@@ -130,10 +130,13 @@ def test_checked_in_census_is_consistent_with_the_theorems():
 
 def test_full_run_writes_and_verifies_the_census(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(prove, "CENSUS_MAX_ROWS", 2)
-    assert main(["prove", "--out", str(tmp_path)]) == 0
+    # z3 on the proof objects is covered by the standalone-checker test; here the census
+    assert main(["prove", "--out", str(tmp_path), "--no-smt"]) == 0
+    out = capsys.readouterr()
+    assert "not run in z3" in out.out
     cert = read_json(tmp_path / "corroboration.json")
     assert cert["max_rows"] == 2 and cert["fewest_contacts"]["B"] == 2
-    assert "census: " in capsys.readouterr().err  # progress on stderr
+    assert "census: " in out.err  # progress on stderr
     assert "exhaustive census" in (tmp_path / "REPORT.md").read_text(encoding="utf-8")
     # a later quick run must not leave the stale census behind
     assert main(["prove", "--out", str(tmp_path), "--quick"]) == 0

@@ -29,6 +29,8 @@ class ProveContext:
     out_dir: Path
     quick: bool
     workers: int = 1
+    #: Run the proof objects in z3 (``--quick`` and ``--no-smt`` turn it off).
+    smt: bool = True
     results: dict[str, Any] = field(default_factory=dict)
 
     def progress(self, label: str) -> Callable[[int, int], None]:
@@ -132,12 +134,12 @@ def _verify(ctx: ProveContext) -> str:
 
     lines = verify_certificates(
         ctx.out_dir,
-        run_proofs=not ctx.quick,
+        run_proofs=ctx.smt,
         workers=ctx.workers,
         progress=ctx.progress("proof objects"),
     )
-    if ctx.quick:
-        lines.append("proof objects not run (quick mode)")
+    if not ctx.smt:
+        lines.append("proof objects not run in z3 (--quick or --no-smt)")
     return "; ".join(lines)
 
 
@@ -153,7 +155,7 @@ def _standalone_check(ctx: ProveContext) -> str:
             f"the standalone checker {CHECKER} is missing (it ships in the source tree's proofs/)"
         )
     cmd = [sys.executable, str(CHECKER), str(ctx.out_dir), "--workers", str(ctx.workers)]
-    if ctx.quick:
+    if not ctx.smt:
         cmd.append("--no-smt")
     done = subprocess.run(cmd, capture_output=True, text=True, check=False)
     if done.returncode != 0:
@@ -195,6 +197,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="skip the corroboration census and running the proof objects in z3",
     )
     p.add_argument(
+        "--no-smt",
+        action="store_true",
+        help="write the proof objects and check their digests, but do not run them in z3",
+    )
+    p.add_argument(
         "--workers",
         type=int,
         default=min(2, os.cpu_count() or 1),
@@ -215,7 +222,7 @@ def run(args: argparse.Namespace) -> int:
         from apo_sym.errors import InvalidInputError
 
         raise InvalidInputError(f"--workers must be at least 1, got {args.workers}")
-    ctx = ProveContext(out_dir, args.quick, args.workers)
+    ctx = ProveContext(out_dir, args.quick, args.workers, smt=not (args.quick or args.no_smt))
     if getattr(args, "spatial", False):
         from apo_sym.spatial.proofs import run_spatial_proofs
 
