@@ -555,3 +555,16 @@ def test_spatial_modes_invariant_under_rigid_motions(q, shift):
     # tangent directions are fixed to the axes, so with friction: translations only
     shifted = [(tuple(a + b for a, b in zip(p, shift, strict=True)), n) for p, n in scene]
     assert keys(contact_modes(shifted, planes=2)) == keys(contact_modes(scene, planes=2))
+
+
+def test_cli_figures_modes_regenerates_the_committed_figures(tmp_path):
+    """`apo-sym figures --modes` writes the figures committed under figures/."""
+    from pathlib import Path
+
+    from apo_sym.cli.main import main
+
+    assert main(["figures", "--modes", "--out", str(tmp_path)]) == 0
+    committed = Path(__file__).resolve().parent.parent / "figures"
+    written = sorted(tmp_path.iterdir())
+    assert written and all(p.read_bytes() == (committed / p.name).read_bytes() for p in written)
+    assert main(["figures", "--modes", "--spatial", "--out", str(tmp_path)]) == 2

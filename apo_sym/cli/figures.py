@@ -1,4 +1,5 @@
-"""``apo-sym figures --out DIR``: Table 1 and Figures 20-23 (see :mod:`apo_sym.viz.figures`)."""
+"""``apo-sym figures --out DIR [--spatial | --modes]``: Table 1 and Figures 20-23, the spatial
+table and figure, or the contact-mode figures (see :mod:`apo_sym.viz`)."""
 
 from __future__ import annotations
 
@@ -35,10 +36,25 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="the spatial Table 1 and witness-scene figure instead, from --states "
         "(default proofs/spatial/spatial_states.json)",
     )
+    p.add_argument(
+        "--modes",
+        action="store_true",
+        help="the contact-mode figures instead (a box on a table and in a corner)",
+    )
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.modes and args.spatial:
+        from apo_sym.errors import InvalidInputError
+
+        raise InvalidInputError("--modes and --spatial draw different figures: give one")
+    if args.modes:
+        from apo_sym.viz.modes import write_mode_figures
+
+        for path in write_mode_figures(args.out):
+            print(path)
+        return 0
     if getattr(args, "spatial", False):
         from apo_sym.viz.spatial import DEFAULT_SPATIAL_STATES, write_spatial
 
