@@ -355,7 +355,7 @@ def test_cli_figures_spatial_regenerates_the_committed_tables(tmp_path):
 
 
 def test_spatial_table_from_a_tampered_certificate_is_refused(tmp_path):
-    from apo_sym.viz.spatial import load_spatial_states
+    from apo_sym.spatial import load_spatial_states
 
     data = json.loads((COMMITTED / "spatial_states.json").read_text())
     data["states"][3]["signature"]["L"] = 0

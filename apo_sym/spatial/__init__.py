@@ -17,7 +17,13 @@ from .classification import (
 )
 from .contact import SpatialContact, SpatialContactLike, as_spatial_contacts, spatial_row
 from .lemmas import FACTS, check_fact
-from .proofs import SPATIAL_FILES, run_spatial_proofs, verify_spatial, write_atomic
+from .proofs import (
+    SPATIAL_FILES,
+    load_spatial_states,
+    run_spatial_proofs,
+    verify_spatial,
+    write_atomic,
+)
 from .report import render_spatial_report, spatial_table_rows
 from .states import (
     CONTACT_LEMMAS,
@@ -73,6 +79,7 @@ __all__ = [
     "general_lemmas_violated",
     "infinity_candidates",
     "lineality_support",
+    "load_spatial_states",
     "min_contacts_lower_bound",
     "planar_to_spatial",
     "render_spatial_report",

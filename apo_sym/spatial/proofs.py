@@ -52,6 +52,7 @@ from apo_sym.spatial.witnesses import (
 
 __all__ = [
     "SPATIAL_FILES",
+    "load_spatial_states",
     "run_spatial_proofs",
     "verify_spatial",
     "write_atomic",
@@ -76,6 +77,22 @@ def write_atomic(path: Path, text: str) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def load_spatial_states(path: Path | str) -> Json:
+    """Read ``spatial_states.json`` and re-verify it (the reader of what the proofs write).
+
+    Raises
+    ------
+    VerificationError
+        If the file is missing, not JSON, or does not verify.
+    """
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise VerificationError(f"cannot read spatial states {path}: {exc}") from exc
+    verify_states(data)
+    return data
 
 
 def _write_json(path: Path, data: Json) -> None:

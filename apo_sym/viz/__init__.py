@@ -66,7 +66,6 @@ from .regions import (
 )
 from .spatial import (
     DEFAULT_SPATIAL_STATES,
-    load_spatial_states,
     spatial_figure,
     spatial_table_csv,
     spatial_table_markdown,
@@ -101,7 +100,6 @@ __all__ = [
     "figure21",
     "figure22",
     "figure23",
-    "load_spatial_states",
     "merged_graph",
     "mode_figure",
     "node_name",

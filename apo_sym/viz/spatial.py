@@ -6,7 +6,6 @@ certificate is re-verified (``apo_sym.spatial.proofs.verify_states``) before dra
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -21,11 +20,10 @@ import matplotlib.pyplot as plt
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-from apo_sym.errors import SceneFileError
+from apo_sym.spatial.proofs import load_spatial_states
 
 __all__ = [
     "DEFAULT_SPATIAL_STATES",
-    "load_spatial_states",
     "spatial_figure",
     "spatial_table_csv",
     "spatial_table_markdown",
@@ -37,18 +35,6 @@ __all__ = [
 DEFAULT_SPATIAL_STATES = Path("proofs") / "spatial" / "spatial_states.json"
 
 _COLUMNS = ("state", "R", "L", "P", "Lambda", "faces of A*", "faces of A* ∩ T", "min contacts")
-
-
-def load_spatial_states(path: Path | str) -> dict[str, Any]:
-    """Read and re-verify a ``spatial_states.json``."""
-    from apo_sym.spatial.proofs import verify_states
-
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError) as exc:
-        raise SceneFileError(f"cannot read spatial states {path}: {exc}") from exc
-    verify_states(data)
-    return data
 
 
 def _rows(data: dict[str, Any]) -> list[dict[str, str]]:
