@@ -4,7 +4,7 @@ import math
 from fractions import Fraction
 
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 from shapely import affinity
 from shapely.geometry import box
@@ -121,7 +121,20 @@ def test_region_membership_matches_the_cone_and_finite_rotations(contacts, data)
             assert penetrates is not inside
 
 
+F = Fraction
+# found by hypothesis: opposite half-planes through a vertex of the clipped polygon
+# (GEOS overlay returned the unclipped polygon, area 1.58, for a 1-D region)
+OPPOSITE_HALFPLANES = [
+    ((0, 1), (F(-3, 26), F(-5, 104))),
+    ((F(12, 13), F(18, 13)), (F(5, 104), F(-3, 26))),
+    ((0, 1), (F(-5, 104), F(3, 26))),
+    ((0, 1), (F(3, 208), F(5, 832))),
+    ((0, 1), (F(-3, 208), F(-5, 832))),
+]
+
+
 @given(contacts=any_configuration, angle=st.floats(0, 1))
+@example(contacts=OPPOSITE_HALFPLANES, angle=0.0)
 def test_region_and_fan_laws(contacts, angle):
     """One generated configuration, every law of its regions and fan (shared set-up)."""
     f = freedom_of(contacts)

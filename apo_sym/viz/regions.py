@@ -10,8 +10,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-import shapely
-from shapely.geometry import MultiPoint, Polygon, box
+from shapely.geometry import MultiPoint, Polygon
 from shapely.geometry.base import BaseGeometry
 
 from apo_sym.core.freedom import CentreRegion, HalfPlane, float_window
@@ -35,11 +34,18 @@ def region_geometry(region: CentreRegion, window: Sequence[Any] | None = None) -
 
 
 def region_polygon(halfplanes: Sequence[HalfPlane], window: Sequence[Any]) -> BaseGeometry:
-    """Clip *window* by float or exact half-planes with shapely (the drawing path).
+    """Clip *window* by float or exact half-planes in floating point (the drawing path).
 
     Returns the 2-D part of the region inside the window (a ``Polygon``, possibly
     empty).  Regions of lower dimension need exact data: use
     :func:`region_geometry`.
+
+    The clipping is Sutherland-Hodgman on the convex window, one half-plane at a
+    time, evaluating each vertex's signed distance to the boundary line.  Each step
+    keeps a subset of the previous polygon (up to one rounding of a new vertex), so
+    a region squeezed between opposite half-planes collapses to (nearly) zero area.
+    Shapely's polygon overlay is not used: with a clipping edge collinear to an
+    existing edge, GEOS can return the unclipped polygon.
 
     >>> from apo_sym.core.freedom import rotation_centre_halfplanes
     >>> hp = rotation_centre_halfplanes([((0.0, 0.0), (0.0, 1.0))], "ccw")
@@ -47,30 +53,32 @@ def region_polygon(halfplanes: Sequence[HalfPlane], window: Sequence[Any]) -> Ba
     (-2.0, -1.0, 0.0, 1.0)
     """
     xmin, ymin, xmax, ymax = float_window(window)
-    geom: BaseGeometry = box(xmin, ymin, xmax, ymax)
-    mx, my = (xmin + xmax) / 2, (ymin + ymax) / 2
-    radius = math.hypot(xmax - xmin, ymax - ymin) / 2
+    poly = [(xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)]
     for h in halfplanes:
         a, b, c = float(h.a), float(h.b), float(h.c)
         norm = math.hypot(a, b)
-        if norm == 0:
-            raise InvalidInputError(f"half-plane {h!r} has a zero normal")
-        nx, ny = a / norm, b / norm
-        s = (a * mx + b * my + c) / norm  # signed distance of the window centre
-        if s >= radius:
-            continue
-        if s <= -radius:
+        if norm == 0 or not math.isfinite(norm) or not math.isfinite(c):
+            raise InvalidInputError(f"half-plane {h!r} has a zero or non-finite normal")
+        a, b, c = a / norm, b / norm, c / norm
+        poly = _clip(poly, a, b, c)
+        if len(poly) < 3:
             return Polygon()
-        qx, qy = mx - s * nx, my - s * ny  # foot of the centre on the boundary line
-        tx, ty = -ny * 2 * radius, nx * 2 * radius
-        ux, uy = nx * 3 * radius, ny * 3 * radius
-        quad = Polygon(
-            [
-                (qx - tx, qy - ty),
-                (qx + tx, qy + ty),
-                (qx + tx + ux, qy + ty + uy),
-                (qx - tx + ux, qy - ty + uy),
-            ]
-        )
-        geom = shapely.intersection(geom, quad)
-    return geom if isinstance(geom, Polygon) and geom.area > 0 else Polygon()
+    geom = Polygon(poly)
+    return geom if geom.area > 0 else Polygon()
+
+
+Outline = list[tuple[float, float]]
+
+
+def _clip(poly: Outline, a: float, b: float, c: float) -> Outline:
+    """The part of the convex polygon *poly* where ``a·x + b·y + c >= 0``."""
+    out: Outline = []
+    values = [a * x + b * y + c for x, y in poly]
+    for i, (p, v) in enumerate(zip(poly, values, strict=True)):
+        q, w = poly[i - 1], values[i - 1]  # the previous vertex
+        if (v >= 0) != (w >= 0):
+            t = w / (w - v)
+            out.append((q[0] + t * (p[0] - q[0]), q[1] + t * (p[1] - q[1])))
+        if v >= 0:
+            out.append(p)
+    return out
