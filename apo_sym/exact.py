@@ -5,6 +5,10 @@ The exact path accepts ``int``, :class:`fractions.Fraction`, any
 :class:`decimal.Decimal`; it refuses floats rather than rounding them, in the
 spirit of ``cdd.gmp``.  Strings are accepted only by :func:`parse_rational`, which
 file readers use.
+
+A Decimal's exponent is bounded by :data:`DECIMAL_EXPONENT_LIMIT`: the exact value
+of ``Decimal("1E-99999999")`` has a hundred million digits, and computing it
+would not finish.
 """
 
 from __future__ import annotations
@@ -16,7 +20,18 @@ from typing import Any
 
 from apo_sym.errors import InexactInputError, InvalidInputError
 
-__all__ = ["as_rational", "is_exact_number", "parse_rational", "rational_str"]
+__all__ = [
+    "DECIMAL_EXPONENT_LIMIT",
+    "as_rational",
+    "is_exact_number",
+    "parse_rational",
+    "rational_str",
+]
+
+#: Largest decimal exponent (in absolute value) of a Decimal or a decimal string the
+#: exact path takes: ``1E+4300`` and ``1E-4300`` are accepted, ``1E+4301`` is refused.
+#: The same bound as Python's default limit on the digits of an int read from text.
+DECIMAL_EXPONENT_LIMIT = 4300
 
 
 def is_exact_number(value: Any) -> bool:
@@ -64,6 +79,7 @@ def as_rational(value: Any, what: str = "value") -> Fraction:
     if isinstance(value, Decimal):
         if not value.is_finite():
             raise InvalidInputError(f"{what} must be finite, got {value}")
+        _check_exponent(value, what)
         return Fraction(value)
     if isinstance(value, numbers.Real) or _is_sympy_float(value):
         raise InexactInputError(
@@ -73,6 +89,18 @@ def as_rational(value: Any, what: str = "value") -> Fraction:
     raise InvalidInputError(f"{what} must be a number, got {type(value).__name__} {value!r}")
 
 
+def _check_exponent(value: Decimal, what: str) -> None:
+    if value.is_zero():
+        return
+    low, high = value.as_tuple().exponent, value.adjusted()
+    assert isinstance(low, int)  # finite
+    if max(-low, high) > DECIMAL_EXPONENT_LIMIT:
+        raise InvalidInputError(
+            f"{what}: the decimal exponent of {value:.6E} is out of range (exact numbers "
+            f"from decimals are limited to exponents within ±{DECIMAL_EXPONENT_LIMIT})"
+        )
+
+
 def _is_sympy_float(value: Any) -> bool:
     return type(value).__module__.startswith("sympy") and getattr(value, "is_Float", False)
 
@@ -80,8 +108,9 @@ def _is_sympy_float(value: Any) -> bool:
 def parse_rational(text: str, what: str = "value") -> Fraction:
     """Parse an exact rational from a string such as ``"3/5"``, ``"-2"`` or ``"0.25"``.
 
-    Decimal notation is exact (``"0.1"`` is 1/10).  Exponents, ``inf`` and ``nan``
-    are refused.
+    Decimal notation is exact (``"0.1"`` is 1/10).  Exponents, ``inf``, ``nan`` and
+    digit separators (``"1_0"``) are refused, and so are numbers of more than
+    :data:`DECIMAL_EXPONENT_LIMIT` digits.
 
     >>> parse_rational("3/5")
     Fraction(3, 5)
@@ -91,12 +120,23 @@ def parse_rational(text: str, what: str = "value") -> Fraction:
     if not isinstance(text, str):
         raise InvalidInputError(f"{what} must be a string, got {type(text).__name__}")
     s = text.strip()
-    if not s or any(ch in s.lower() for ch in "einf") or s.count("/") > 1:
-        raise InvalidInputError(f"{what} is not an exact rational string: {text!r}")
+    if not s or any(ch in s.lower() for ch in "einf_") or s.count("/") > 1:
+        raise InvalidInputError(f"{what} is not an exact rational string: {_short(text)}")
+    if len(s) > DECIMAL_EXPONENT_LIMIT + 2:
+        raise InvalidInputError(
+            f"{what} has {len(s)} characters; exact numbers in text are limited to "
+            f"{DECIMAL_EXPONENT_LIMIT} digits"
+        )
     try:
         return Fraction(s)
-    except (ValueError, ZeroDivisionError) as exc:
-        raise InvalidInputError(f"{what} is not an exact rational string: {text!r}") from exc
+    except (ValueError, ZeroDivisionError):
+        raise InvalidInputError(f"{what} is not an exact rational string: {_short(text)}") from None
+
+
+def _short(text: str, limit: int = 60) -> str:
+    """``repr(text)``, cut to *limit* characters: error messages stay one short line."""
+    out = repr(text)
+    return out if len(out) <= limit else f"{out[: limit - 5]}...{out[-1]} ({len(text)} characters)"
 
 
 def rational_str(value: Fraction) -> str:

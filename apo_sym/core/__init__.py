@@ -20,6 +20,7 @@ from .cone import (
     rank,
 )
 from .contact import (
+    CONTACT_ITERATOR_LIMIT,
     Contact,
     ContactLike,
     as_contacts,
@@ -85,6 +86,7 @@ from .states import (
 
 __all__ = [
     "CHUNK_SIZE",
+    "CONTACT_ITERATOR_LIMIT",
     "DEFAULT_TOLERANCE",
     "DEFAULT_WINDOW_MARGIN",
     "DEFAULT_WINDOW_PAD",

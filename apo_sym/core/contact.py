@@ -4,13 +4,26 @@ A :class:`Contact` is a point ``p`` and a normal ``n`` pointing from the
 environment into the manipulated object (the direction the object may move
 away).  Coordinates are stored exactly (:class:`~fractions.Fraction`) when all
 four are exact, otherwise as finite floats; :attr:`Contact.exact` says which.
+
+Mixed contacts: a contact with any float coordinate is a *numeric* contact, and
+its exact coordinates are rounded to the nearest float (as ``float(x)`` does).
+An exact coordinate too large for a float (``10**400``) cannot be rounded and
+gives an :class:`~apo_sym.errors.InvalidContactError`; write all four
+coordinates exactly to keep such a contact on the exact path.
+
+Points and normals are finite ordered pairs: sets and mappings (no order) are
+refused, and an iterator is read no further than its third item.  A NumPy
+masked array of contacts (shape ``(m, 2, 2)``) is honoured: a fully masked
+contact is absent, a partly masked one is refused.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 import numbers
-from collections.abc import Iterable, Sequence
+import sys
+from collections.abc import Iterable, Mapping, Sequence, Set, Sized
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -18,33 +31,72 @@ from typing import Any
 from apo_sym.errors import ApoSymError, InexactInputError, InvalidContactError
 from apo_sym.exact import as_rational, is_exact_number, rational_str
 
-__all__ = ["Contact", "ContactLike", "as_contacts", "contact_row"]
+__all__ = ["CONTACT_ITERATOR_LIMIT", "Contact", "ContactLike", "as_contacts", "contact_row"]
+
+#: Most contacts read from an iterable without a length (a generator): an endless
+#: iterator (``itertools.repeat(c)``) is refused after this many, not read forever.
+CONTACT_ITERATOR_LIMIT = 100_000
 
 Number = Fraction | float
 
 
 def _coerce_number(value: Any, what: str) -> Number:
     if is_exact_number(value):
-        return as_rational(value, what)
+        try:
+            return as_rational(value, what)
+        except ApoSymError as exc:
+            raise InvalidContactError(str(exc)) from None
     if isinstance(value, numbers.Real) and not isinstance(value, bool):
-        out = float(value)
+        pass
     elif type(value).__module__.startswith("sympy") and getattr(value, "is_Float", False):
-        out = float(value)
+        pass
     else:
-        raise InvalidContactError(f"{what} must be a number, got {type(value).__name__} {value!r}")
+        raise InvalidContactError(
+            f"{what} must be a number, got {type(value).__name__} {_short(value)}"
+        )
+    try:
+        out = float(value)
+    except (OverflowError, ValueError, TypeError):
+        out = math.nan
     if not math.isfinite(out):
-        raise InvalidContactError(f"{what} must be finite, got {out!r}")
+        raise InvalidContactError(f"{what} must be finite, got {_short(value)}")
     return out
 
 
-def _coerce_pair(value: Any, what: str) -> tuple[Any, Any]:
-    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+def _as_float(value: Number, what: str) -> float:
+    """An exact coordinate of a numeric contact, rounded to the nearest float."""
+    try:
+        return float(value)
+    except OverflowError:
         raise InvalidContactError(
-            f"{what} must be a pair of numbers (x, y), got {type(value).__name__} {value!r}"
+            f"{what} = {_short(value)} is too large for a float, and the contact has a float "
+            "coordinate (a numeric contact); give all four coordinates exactly"
+        ) from None
+
+
+def _short(value: Any, limit: int = 60) -> str:
+    """``repr(value)`` cut to *limit* characters (huge numbers make one short line)."""
+    try:
+        out = repr(value)
+    except ValueError:  # an int of more digits than Python prints
+        return f"<{type(value).__name__} of more than {sys.get_int_max_str_digits()} digits>"
+    return out if len(out) <= limit else f"{out[: limit - 5]}...{out[-1]} ({len(out)} characters)"
+
+
+def _unordered(value: Any) -> bool:
+    return isinstance(value, (Set, Mapping))
+
+
+def _coerce_pair(value: Any, what: str) -> tuple[Any, Any]:
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable) or _unordered(value):
+        raise InvalidContactError(
+            f"{what} must be an ordered pair of numbers (x, y), got "
+            f"{type(value).__name__} {_short(value)}"
         )
-    items = tuple(value)
+    items = tuple(itertools.islice(value, 3))
     if len(items) != 2:
-        raise InvalidContactError(f"{what} must have 2 coordinates (x, y), got {len(items)}")
+        got = "more than 2" if len(items) == 3 else str(len(items))
+        raise InvalidContactError(f"{what} must have 2 coordinates (x, y), got {got}")
     return items
 
 
@@ -81,7 +133,8 @@ class Contact:
             for v, name in ((px, "point x"), (py, "point y"), (nx, "normal x"), (ny, "normal y"))
         ]
         if not all(isinstance(v, Fraction) for v in values):
-            values = [float(v) for v in values]
+            names = ("point x", "point y", "normal x", "normal y")
+            values = [_as_float(v, f"contact {n}") for v, n in zip(values, names, strict=True)]
         if values[2] == 0 and values[3] == 0:
             raise InvalidContactError(f"contact normal must be non-zero, got ({nx}, {ny})")
         object.__setattr__(self, "point", (values[0], values[1]))
@@ -138,28 +191,75 @@ def as_contacts(contacts: Iterable[ContactLike]) -> tuple[Contact, ...]:
     Raises
     ------
     InvalidContactError
-        Naming the offending item's index.
+        Naming the offending item's index; also for sets and mappings (their order
+        is undefined) and for iterators longer than :data:`CONTACT_ITERATOR_LIMIT`.
     """
-    if isinstance(contacts, (str, bytes, Contact)) or not isinstance(contacts, Iterable):
+    if (
+        isinstance(contacts, (str, bytes, Contact))
+        or not isinstance(contacts, Iterable)
+        or _unordered(contacts)
+    ):
         raise InvalidContactError(
-            f"contacts must be an iterable of contacts, got {type(contacts).__name__}"
+            f"contacts must be an iterable of contacts, in order (a list or tuple), "
+            f"got {type(contacts).__name__}"
         )
+    if _is_masked(contacts):
+        contacts = _unmasked(contacts)
+    if not isinstance(contacts, Sized):
+        contacts = tuple(itertools.islice(contacts, CONTACT_ITERATOR_LIMIT + 1))
+        if len(contacts) > CONTACT_ITERATOR_LIMIT:
+            raise InvalidContactError(
+                f"the contacts iterator gave more than CONTACT_ITERATOR_LIMIT = "
+                f"{CONTACT_ITERATOR_LIMIT} items (endless?); pass a list"
+            )
     out = []
     for index, item in enumerate(contacts):
         if isinstance(item, Contact):
             out.append(item)
             continue
         try:
-            if isinstance(item, (str, bytes)) or not isinstance(item, Iterable):
+            if (
+                isinstance(item, (str, bytes))
+                or not isinstance(item, Iterable)
+                or _unordered(item)
+                or _is_masked(item)
+            ):
                 raise InvalidContactError(
                     f"expected Contact or ((px, py), (nx, ny)), got {type(item).__name__}"
                 )
-            parts = tuple(item)
+            parts = tuple(itertools.islice(item, 3))
             if len(parts) != 2:
                 raise InvalidContactError(
-                    f"expected a (point, normal) pair, got {len(parts)} items"
+                    "expected a (point, normal) pair, got "
+                    + ("more than 2 items" if len(parts) == 3 else f"{len(parts)} items")
                 )
             out.append(Contact(point=parts[0], normal=parts[1]))
         except ApoSymError as exc:
             raise type(exc)(f"contact {index}: {exc}") from None
     return tuple(out)
+
+
+def _is_masked(value: Any) -> bool:
+    return type(value).__module__.startswith("numpy.ma")
+
+
+def _unmasked(contacts: Any) -> list[Any]:
+    """The contacts of a masked array: fully masked contacts are absent."""
+    import numpy as np
+
+    data = np.ma.getdata(contacts)
+    mask = np.ma.getmaskarray(contacts)
+    if data.ndim != 3 or data.shape[1:] != (2, 2):
+        raise InvalidContactError(
+            f"a masked array of contacts must have shape (m, 2, 2), got {data.shape}"
+        )
+    out = []
+    for index, (row, hidden) in enumerate(zip(data.tolist(), mask, strict=True)):
+        if hidden.all():
+            continue
+        if hidden.any():
+            raise InvalidContactError(
+                f"contact {index}: partly masked (mask it whole to leave the contact out)"
+            )
+        out.append(row)
+    return out
