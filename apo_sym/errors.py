@@ -15,6 +15,7 @@ __all__ = [
     "InvalidGeometryError",
     "InvalidInputError",
     "NoPathError",
+    "OutputError",
     "PlanningError",
     "SceneFileError",
     "VerificationError",
@@ -61,3 +62,7 @@ class NoPathError(PlanningError):
 
 class VerificationError(ApoSymError):
     """A computed result failed its own re-verification (a certificate did not check)."""
+
+
+class OutputError(ApoSymError):
+    """An output file could not be written or failed its check; the previous file is kept."""

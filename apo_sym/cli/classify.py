@@ -15,8 +15,12 @@ CSV
     same ``config`` label form one configuration, in order of first appearance.
     A line with a label and four empty fields is a configuration without
     contacts.  A field is exact when it is an integer or ``p/q`` (``3/5``) and a
-    float otherwise (``0.5``, ``1e-3``).  Blank lines and lines starting with
-    ``#`` are ignored.
+    float otherwise (``0.5``, ``1e-3``); digit separators (``1_0``) are refused.
+    Blank lines and lines starting with ``#`` are ignored.
+
+A file is UTF-8 text (a byte-order mark is accepted) of at most 64 MiB, nested
+at most 100 levels deep.  A configuration with any float coordinate is numeric:
+its integers are rounded to floats, and one too large for a float is refused.
 
 A configuration whose coordinates are all exact is classified exactly; one with
 any float goes, with all the other float configurations of the file, through the
@@ -41,6 +45,8 @@ from apo_sym.errors import ApoSymError, SceneFileError
 __all__ = ["Configuration", "read_configurations", "register", "run"]
 
 _HEADER = ["config", "px", "py", "nx", "ny"]
+#: Largest configuration file read (bytes).
+INPUT_SIZE_LIMIT = 64 * 2**20
 
 
 @dataclass
@@ -125,13 +131,12 @@ def read_configurations(path: Path, fmt: str | None = None) -> list[Configuratio
     SceneFileError
         Naming the line (CSV) or entry (JSON) and the field at fault.
     """
+    from apo_sym._io import read_text_limited
+
     fmt = fmt or path.suffix.lower().lstrip(".")
     if fmt not in ("json", "csv"):
         raise SceneFileError(f"{path}: cannot tell the format; use .json or .csv or --format")
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise SceneFileError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    text = read_text_limited(path, INPUT_SIZE_LIMIT, "configuration file")
     return _read_json(text, path) if fmt == "json" else _read_csv(text, path)
 
 
@@ -139,12 +144,17 @@ def read_configurations(path: Path, fmt: str | None = None) -> list[Configuratio
 
 
 def _read_json(text: str, path: Path) -> list[Configuration]:
+    from apo_sym._io import check_structure
+
     try:
         data = json.loads(text, parse_float=_JsonFloat, parse_constant=_bad_constant)
     except json.JSONDecodeError as exc:
         raise SceneFileError(f"{path}: line {exc.lineno} column {exc.colno}: {exc.msg}") from None
-    except ValueError as exc:
-        raise SceneFileError(f"{path}: {exc}") from None
+    except RecursionError:
+        raise SceneFileError(f"{path}: nested too deeply to read") from None
+    except ValueError as exc:  # e.g. an integer of more digits than Python reads
+        raise SceneFileError(f"{path}: {_value_problem(exc)}") from None
+    check_structure(data, str(path))
     if isinstance(data, dict):
         if "configurations" not in data:
             raise SceneFileError(f'{path}: expected an object with "configurations" or a list')
@@ -152,6 +162,14 @@ def _read_json(text: str, path: Path) -> list[Configuration]:
     if not isinstance(data, list):
         raise SceneFileError(f"{path}: configurations must be a list, got {type(data).__name__}")
     return [_json_configuration(item, k, path) for k, item in enumerate(data)]
+
+
+def _value_problem(exc: ValueError) -> str:
+    import sys
+
+    if "integer string conversion" in str(exc):
+        return f"an integer of more than {sys.get_int_max_str_digits()} digits (the limit)"
+    return " ".join(str(exc).split())
 
 
 class _JsonFloat(float):
@@ -258,9 +276,16 @@ def _read_csv(text: str, path: Path) -> list[Configuration]:
     return list(configs.values())
 
 
+_FIELD_LIMIT = 4300  # characters of one CSV number: Python's default limit on int digits
+
+
 def _csv_number(text: str, where: str) -> Fraction | float:
     if not text:
         raise SceneFileError(f"{where}: empty (a contact needs all four coordinates)")
+    if "_" in text:
+        raise SceneFileError(f"{where}: not a number: {text!r} (no digit separators)")
+    if len(text) > _FIELD_LIMIT:
+        raise SceneFileError(f"{where}: a number of {len(text)} characters (limit {_FIELD_LIMIT})")
     try:
         if any(ch in text for ch in ".eE") or text.lower().lstrip("+-") in ("inf", "nan"):
             return float(text)

@@ -2,7 +2,10 @@
 
 Sub-commands live in :mod:`apo_sym.cli`, one module each.  Any
 :class:`~apo_sym.errors.ApoSymError` (and any unreadable file) is printed as one
-line on stderr and the command exits with status 2.
+line on stderr and the command exits with status 2; so is a malformed command
+line (argparse's usage text is left to ``--help``).  Floating-point warnings of
+NumPy and shapely (overflow in an intermediate product and the like) are not
+printed: every answer is decided, or refused, by the library itself.
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ import argparse
 import importlib
 import pkgutil
 import sys
+import warnings
 from collections.abc import Sequence
 
 import apo_sym.cli as commands
@@ -19,9 +23,16 @@ from apo_sym.errors import ApoSymError
 __all__ = ["build_parser", "main"]
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line on stderr (exit status 2)."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} -h)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every sub-command of :mod:`apo_sym.cli`."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="apo-sym",
         description="Exact planar contact-state analysis (Paul & Ikeuchi 1994) and APO planning.",
     )
@@ -37,7 +48,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     args = build_parser().parse_args(argv)
     try:
-        return args.func(args)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            for module in ("numpy", "shapely"):
+                warnings.filterwarnings("ignore", module=module)
+            return args.func(args)
     except ApoSymError as exc:
         print(f"apo-sym {args.command}: error: {exc}", file=sys.stderr)
         return 2
@@ -46,9 +61,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stdout = None
         return 0
     except OSError as exc:
-        print(
-            f"apo-sym {args.command}: error: {exc.strerror or exc}: {exc.filename}", file=sys.stderr
-        )
+        where = f": {exc.filename}" if exc.filename is not None else ""
+        print(f"apo-sym {args.command}: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("apo-sym: interrupted", file=sys.stderr)

@@ -77,7 +77,7 @@ def _as_float(value: Number, what: str) -> float:
 def _short(value: Any, limit: int = 60) -> str:
     """``repr(value)`` cut to *limit* characters (huge numbers make one short line)."""
     try:
-        out = repr(value)
+        out = str(value) if isinstance(value, Fraction) else repr(value)
     except ValueError:  # an int of more digits than Python prints
         return f"<{type(value).__name__} of more than {sys.get_int_max_str_digits()} digits>"
     return out if len(out) <= limit else f"{out[: limit - 5]}...{out[-1]} ({len(out)} characters)"

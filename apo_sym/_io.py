@@ -1,0 +1,259 @@
+"""Bounded reading and atomic writing of files: the edges where input arrives and output leaves.
+
+Reading: :func:`read_text_limited` reads at most a given number of bytes (so
+``/dev/zero`` or a runaway file is refused at once instead of exhausting memory),
+accepts a UTF-8 byte-order mark and names the file in every error.
+:func:`check_structure` bounds the nesting depth and the number of values of
+parsed JSON/YAML data, counting shared (aliased) values every time they occur, so
+a "billion laughs" file is refused before anything walks it.
+
+Writing: :func:`atomic_write` writes to a temporary file in the target's directory,
+checks it and renames it into place, so a reader sees the old file or the new
+complete one, never a truncated one.  :class:`AtomicOutputs` does the same for a
+group of files: nothing is renamed until every file of the group has been written
+and verified, so a failed run leaves all previous outputs untouched.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+from apo_sym.errors import ApoSymError, OutputError, SceneFileError
+
+__all__ = [
+    "INPUT_DEPTH_LIMIT",
+    "INPUT_VALUES_LIMIT",
+    "AtomicOutputs",
+    "atomic_path",
+    "atomic_write",
+    "check_structure",
+    "read_text_limited",
+]
+
+#: Deepest nesting of lists and mappings accepted in a JSON or YAML input file.
+INPUT_DEPTH_LIMIT = 100
+#: Most values (numbers, strings, lists, mappings; aliases counted at every use) in
+#: one parsed input file.
+INPUT_VALUES_LIMIT = 2_000_000
+
+
+def read_text_limited(path: str | Path, limit: int, what: str = "input file") -> str:
+    """The UTF-8 text of *path*, refusing files larger than *limit* bytes.
+
+    A leading byte-order mark is dropped.
+
+    Raises
+    ------
+    SceneFileError
+        The file is larger than *limit* bytes or is not UTF-8 text.
+    OSError
+        The file cannot be opened or read.
+
+    Examples
+    --------
+    >>> read_text_limited("/dev/zero", 1024)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    apo_sym.errors.SceneFileError: /dev/zero: input file larger than 1024 bytes...
+    """
+    with open(path, "rb") as handle:
+        data = handle.read(limit + 1)
+    if len(data) > limit:
+        raise SceneFileError(f"{path}: {what} larger than {limit} bytes (the limit); refused")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise SceneFileError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+
+
+def check_structure(
+    data: Any,
+    source: str,
+    *,
+    depth_limit: int = INPUT_DEPTH_LIMIT,
+    values_limit: int = INPUT_VALUES_LIMIT,
+) -> None:
+    """Refuse parsed data nested deeper than *depth_limit* or with more than *values_limit* values.
+
+    The walk is iterative (no recursion) and counts a value shared by YAML aliases
+    once per occurrence, i.e. the size of the data as any consumer would see it.
+
+    >>> check_structure([[1, 2], {"a": 3}], "x.json")
+    >>> nested = [[]]
+    >>> for _ in range(200):
+    ...     nested = [nested]
+    >>> check_structure(nested, "x.json")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    apo_sym.errors.SceneFileError: x.json: nested deeper than 100 levels; refused
+    """
+    stack: list[tuple[Any, int]] = [(data, 0)]
+    count = 0
+    while stack:
+        value, depth = stack.pop()
+        count += 1
+        if count > values_limit:
+            raise SceneFileError(
+                f"{source}: more than {values_limit} values (YAML aliases counted at every "
+                "use); refused"
+            )
+        if isinstance(value, dict):
+            children = [*value.keys(), *value.values()]
+        elif isinstance(value, list | tuple):
+            children = list(value)
+        else:
+            continue
+        if depth >= depth_limit:
+            raise SceneFileError(f"{source}: nested deeper than {depth_limit} levels; refused")
+        stack.extend((child, depth + 1) for child in children)
+
+
+def _temporary(path: Path) -> Path:
+    fd, name = tempfile.mkstemp(
+        prefix=f".{path.name}.", suffix=f".tmp{path.suffix}", dir=path.parent
+    )
+    os.close(fd)
+    return Path(name)
+
+
+def _fail(path: Path, exc: BaseException) -> OutputError:
+    if isinstance(exc, OSError):
+        reason = exc.strerror or str(exc)
+    else:
+        reason = str(exc) or type(exc).__name__
+    return OutputError(f"cannot write {path}: {reason} (the previous file, if any, is kept)")
+
+
+class AtomicOutputs:
+    """A group of output files written to temporaries and renamed into place together.
+
+    Use as a context manager: :meth:`write` (bytes or text) or :meth:`path` (a
+    temporary path for writers that want a file name, e.g. matplotlib) stage each
+    file; leaving the block normally verifies and renames every staged file; an
+    exception removes the temporaries and leaves every previous output untouched.
+
+    Parameters
+    ----------
+    verify
+        Optional check called as ``verify(final_path, temporary_path)`` for every
+        staged file before anything is renamed; it raises to refuse the group.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> with AtomicOutputs() as out:
+    ...     _ = out.write(d / "a.txt", "one")
+    ...     _ = out.write(d / "b.txt", b"two")
+    >>> sorted(p.name for p in d.iterdir())
+    ['a.txt', 'b.txt']
+    >>> with AtomicOutputs() as out:  # doctest: +ELLIPSIS
+    ...     _ = out.write(d / "a.txt", "changed")
+    ...     raise ValueError("boom")
+    Traceback (most recent call last):
+    ...
+    ValueError: boom
+    >>> (d / "a.txt").read_text(), sorted(p.name for p in d.iterdir())
+    ('one', ['a.txt', 'b.txt'])
+    """
+
+    def __init__(self, verify: Callable[[Path, Path], None] | None = None) -> None:
+        self._staged: dict[Path, Path] = {}
+        self._verify = verify
+
+    def __enter__(self) -> AtomicOutputs:
+        return self
+
+    def path(self, path: str | Path) -> Path:
+        """A temporary path (same directory and suffix) to write the final *path* to."""
+        final = Path(path)
+        if final in self._staged:
+            return self._staged[final]
+        try:
+            final.parent.mkdir(parents=True, exist_ok=True)
+            tmp = _temporary(final)
+        except OSError as exc:
+            raise _fail(final, exc) from None
+        self._staged[final] = tmp
+        return tmp
+
+    def write(self, path: str | Path, content: str | bytes) -> Path:
+        """Stage *content* for *path* (text is written as UTF-8); returns the final path."""
+        final = Path(path)
+        tmp = self.path(final)
+        data = content.encode("utf-8") if isinstance(content, str) else content
+        try:
+            with open(tmp, "wb") as handle:
+                handle.write(data)
+                handle.flush()
+                os.fsync(handle.fileno())
+        except OSError as exc:
+            raise _fail(final, exc) from None
+        if tmp.stat().st_size != len(data):
+            raise _fail(final, OSError(0, f"wrote {tmp.stat().st_size} of {len(data)} bytes"))
+        return final
+
+    def commit(self) -> list[Path]:
+        """Verify every staged file, then rename all into place; returns the final paths."""
+        for final, tmp in self._staged.items():
+            try:
+                if tmp.stat().st_size == 0:
+                    raise OutputError("the written file is empty")
+                if self._verify is not None:
+                    self._verify(final, tmp)
+            except (ApoSymError, OSError, ValueError) as exc:
+                raise _fail(final, exc) from None
+        done = []
+        for final, tmp in self._staged.items():
+            try:
+                os.replace(tmp, final)
+            except OSError as exc:
+                raise _fail(final, exc) from None
+            done.append(final)
+        self._staged.clear()
+        return done
+
+    def discard(self) -> None:
+        """Remove every staged temporary file."""
+        for tmp in self._staged.values():
+            with contextlib.suppress(OSError):
+                tmp.unlink()
+        self._staged.clear()
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            try:
+                self.commit()
+            finally:
+                self.discard()
+        else:
+            self.discard()
+
+
+def atomic_write(
+    path: str | Path, content: str | bytes, verify: Callable[[Path, Path], None] | None = None
+) -> Path:
+    """Write *content* to *path* atomically (temporary file, optional check, rename).
+
+    >>> import tempfile, pathlib
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "x.json"
+    >>> atomic_write(p, '{"a": 1}').read_text()
+    '{"a": 1}'
+    """
+    with AtomicOutputs(verify) as out:
+        out.write(path, content)
+    return Path(path)
+
+
+@contextlib.contextmanager
+def atomic_path(
+    path: str | Path, verify: Callable[[Path, Path], None] | None = None
+) -> Iterator[Path]:
+    """A temporary path to write; renamed to *path* when the block ends without error."""
+    with AtomicOutputs(verify) as out:
+        yield out.path(path)
