@@ -17,7 +17,9 @@ from .poses import (
 from .scene import (
     AREA_TOLERANCE,
     CONTACT_DISTANCE_TOLERANCE,
+    COORDINATE_LIMIT,
     NORMAL_ANGLE_TOLERANCE,
+    VERTEX_LIMIT,
     DetectedContact,
     Part,
     Pose,
@@ -40,11 +42,13 @@ from .simulate import (
 __all__ = [
     "AREA_TOLERANCE",
     "CONTACT_DISTANCE_TOLERANCE",
+    "COORDINATE_LIMIT",
     "MAX_SWEEP_SAMPLES",
     "NORMAL_ANGLE_TOLERANCE",
     "PENETRATION_AREA_TOLERANCE",
     "ROTATION_ANGLE_TOLERANCE",
     "SWEEP_CHORD_TOLERANCE",
+    "VERTEX_LIMIT",
     "DetectedContact",
     "MotionResult",
     "Part",

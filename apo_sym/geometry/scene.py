@@ -37,9 +37,10 @@ Contact rules (normals point from the environment into the object):
 from __future__ import annotations
 
 import functools
+import itertools
 import math
 import numbers
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence, Set
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -54,7 +55,9 @@ from apo_sym.exact import as_rational, is_exact_number
 __all__ = [
     "AREA_TOLERANCE",
     "CONTACT_DISTANCE_TOLERANCE",
+    "COORDINATE_LIMIT",
     "NORMAL_ANGLE_TOLERANCE",
+    "VERTEX_LIMIT",
     "DetectedContact",
     "Part",
     "Pose",
@@ -74,23 +77,51 @@ NORMAL_ANGLE_TOLERANCE = 1e-9
 AREA_TOLERANCE = 1e-12
 
 
+#: Largest magnitude of a coordinate (or pose number) of a part, exact or float
+#: (scene units).  The float checks (shapely areas and overlaps, the sweep) use the
+#: absolute tolerances above; beyond this a float's spacing (1.2e-10 at 1e6)
+#: approaches them, and squares of far larger numbers overflow.
+COORDINATE_LIMIT = 10**6
+#: Most vertices of one part (an endless iterable of vertices stops here).
+VERTEX_LIMIT = 100_000
+
+
+def _magnitude(value: Number) -> str:
+    try:
+        return f"{float(value):.6g}"
+    except OverflowError:
+        return f"a number of {len(str(abs(int(value))))} digits"
+
+
 def _number(value: Any, what: str) -> Number:
     if is_exact_number(value):
-        return as_rational(value, what)
-    if isinstance(value, numbers.Real) and not isinstance(value, bool):
-        out = float(value)
-        if math.isfinite(out):
-            return out
-        raise InvalidGeometryError(f"{what} must be finite, got {out!r}")
-    raise InvalidGeometryError(f"{what} must be a number, got {type(value).__name__} {value!r}")
+        out: Number = as_rational(value, what)
+    elif isinstance(value, numbers.Real) and not isinstance(value, bool):
+        try:
+            out = float(value)
+        except OverflowError:
+            out = math.inf
+        if not math.isfinite(out):
+            raise InvalidGeometryError(f"{what} must be finite, got {out!r}")
+    else:
+        raise InvalidGeometryError(
+            f"{what} must be a number, got {type(value).__name__} {value!r}"[:200]
+        )
+    if abs(out) > COORDINATE_LIMIT:
+        raise InvalidGeometryError(
+            f"{what} = {_magnitude(out)} is out of range: coordinates are limited to "
+            f"|x| <= COORDINATE_LIMIT = {COORDINATE_LIMIT:g}"
+        )
+    return out
 
 
 def _pair(value: Any, what: str) -> tuple[Any, Any]:
-    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
-        raise InvalidGeometryError(f"{what} must be a pair (x, y), got {value!r}")
-    items = tuple(value)
+    if isinstance(value, (str, bytes, Set, Mapping)) or not isinstance(value, Iterable):
+        raise InvalidGeometryError(f"{what} must be an ordered pair (x, y), got {value!r}"[:200])
+    items = tuple(itertools.islice(value, 3))
     if len(items) != 2:
-        raise InvalidGeometryError(f"{what} must have 2 coordinates, got {len(items)}")
+        got = "more than 2" if len(items) == 3 else len(items)
+        raise InvalidGeometryError(f"{what} must have 2 coordinates, got {got}")
     return items
 
 
@@ -250,8 +281,13 @@ class Part:
 
 
 def _validated_polygon(name: str, vertices: Any) -> tuple[Point, ...]:
-    if isinstance(vertices, (str, bytes)) or not isinstance(vertices, Iterable):
+    if isinstance(vertices, (str, bytes, Set, Mapping)) or not isinstance(vertices, Iterable):
         raise InvalidGeometryError(f"part {name!r}: vertices must be a sequence of (x, y)")
+    vertices = list(itertools.islice(vertices, VERTEX_LIMIT + 1))
+    if len(vertices) > VERTEX_LIMIT:
+        raise InvalidGeometryError(
+            f"part {name!r}: more than VERTEX_LIMIT = {VERTEX_LIMIT} vertices"
+        )
     raw = [_pair(v, f"part {name!r} vertex {i}") for i, v in enumerate(vertices)]
     if len(raw) < 3:
         raise InvalidGeometryError(f"part {name!r} needs at least 3 vertices, got {len(raw)}")

@@ -73,8 +73,10 @@ def _coord(value: Any, what: str) -> Number:
         return as_rational(value, what)
     try:
         out = float(value)
+    except OverflowError:
+        out = math.inf
     except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"{what} must be a number, got {value!r}") from exc
+        raise InvalidInputError(f"{what} must be a number, got {value!r}"[:200]) from exc
     if isinstance(value, bool) or not math.isfinite(out):
         raise InvalidInputError(f"{what} must be a finite number, got {value!r}")
     return out
@@ -210,7 +212,11 @@ def _rotation_samples(scene: Scene, motion: Rotation) -> int:
     angle = abs(motion.angle)
     if angle == 0 or r <= SWEEP_CHORD_TOLERANCE:
         return 1
-    step = 2 * math.acos(1 - SWEEP_CHORD_TOLERANCE / r)
+    # the angle whose chord sagitta at radius r is the tolerance: 2 acos(1 - h/r),
+    # written 4 asin(sqrt(h / 2r)) so that it stays positive for radii far above 1/h
+    step = 4 * math.asin(math.sqrt(SWEEP_CHORD_TOLERANCE / (2 * r)))
+    if not (step > 0 and math.isfinite(r)):
+        raise InvalidGeometryError(f"rotation at radius {r:.3g}: too far from its centre to sample")
     n = max(1, math.ceil(angle / step))
     if n > MAX_SWEEP_SAMPLES:
         raise InvalidGeometryError(
@@ -226,7 +232,11 @@ def _split_at_feet(outline: list[tuple[float, float]], centre) -> list[float]:
     feet = []
     for (ax, ay), (bx, by) in zip(outline, outline[1:] + outline[:1], strict=True):
         ux, uy = bx - ax, by - ay
-        t = ((cx - ax) * ux + (cy - ay) * uy) / (ux * ux + uy * uy)
+        length2 = ux * ux + uy * uy
+        if not (length2 > 0 and math.isfinite(length2)):
+            feet.append(-1.0)  # an edge rounded to a point: nothing to split
+            continue
+        t = ((cx - ax) * ux + (cy - ay) * uy) / length2
         feet.append(t if 0 < t < 1 else -1.0)
     return feet
 

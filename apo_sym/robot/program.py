@@ -39,10 +39,11 @@ True
 from __future__ import annotations
 
 import json
+import math
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
-from decimal import ROUND_HALF_EVEN, Decimal
+from decimal import ROUND_HALF_EVEN, Decimal, localcontext
 from typing import Any
 
 from apo_sym.errors import InvalidInputError
@@ -79,9 +80,21 @@ OPS: dict[str, int] = {"OPEN": 0, "CLOSE": 0, "MOVES": 3, "APPROACHS": 4, "ROTAT
 
 
 def _round(value: float | Decimal, step: Decimal) -> Decimal:
-    q = (Decimal(repr(float(value))) / step).quantize(Decimal(1), rounding=ROUND_HALF_EVEN)
-    out = q * step
-    return out + 0 if out != 0 else Decimal(0).quantize(step)  # no "-0.00"
+    try:
+        number = float(value)
+    except (OverflowError, TypeError, ValueError):
+        number = math.nan
+    if not math.isfinite(number):
+        raise InvalidInputError(f"a robot program number must be finite, got {value!r}"[:200])
+    exact = Decimal(repr(number))
+    # enough digits for any finite float divided by the step (the default 28 would
+    # make quantize fail on e.g. -1e308)
+    digits = max(28, exact.adjusted() - step.adjusted() + 3)
+    with localcontext() as ctx:
+        ctx.prec = digits
+        q = (exact / step).quantize(Decimal(1), rounding=ROUND_HALF_EVEN)
+        out = q * step
+        return out + 0 if out != 0 else Decimal(0).quantize(step)  # no "-0.00"
 
 
 @dataclass(frozen=True)
