@@ -14,7 +14,10 @@ names, simple polygons, heights).  Any problem raises one
 ``parts[1].polygon``, and says what was wrong.
 
 Numbers are read exactly: a decimal ``0.1`` in the file becomes
-``Fraction(1, 10)``, never the binary float nearest to it.
+``Fraction(1, 10)``, never the binary float nearest to it.  A number must be below
+``1e12`` in magnitude with at most 30 decimal places (so ``1e999999999`` is refused
+at once rather than expanded), and a file is at most 1 MiB, 100 levels deep and
+100,000 values (YAML aliases counted at every use).
 
 Layout (units are inches, angles degrees, counter-clockwise positive)::
 
@@ -57,6 +60,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from decimal import Decimal
@@ -73,8 +77,12 @@ from apo_sym.errors import SceneFileError
 
 __all__ = [
     "EXAMPLE_MINIMAL_SCENE",
+    "SCENE_DECIMALS_LIMIT",
     "SCENE_FORMAT",
+    "SCENE_NUMBER_DIGITS",
     "SCENE_SCHEMA",
+    "SCENE_SIZE_LIMIT",
+    "SCENE_VALUES_LIMIT",
     "Fixture",
     "Grasp",
     "Observation",
@@ -90,6 +98,14 @@ __all__ = [
 
 #: The value of a scene file's ``format`` field.
 SCENE_FORMAT = "apo-sym-scene"
+#: Largest scene file read (bytes, or characters of a text).
+SCENE_SIZE_LIMIT = 2**20
+#: Most values in a scene (YAML aliases counted at every use: no "billion laughs").
+SCENE_VALUES_LIMIT = 100_000
+#: Scene numbers are below ``10**SCENE_NUMBER_DIGITS`` in magnitude.
+SCENE_NUMBER_DIGITS = 12
+#: Most decimal places of a scene number.
+SCENE_DECIMALS_LIMIT = 30
 
 _NAME = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_.-]*$"}
 _POINT = {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2}
@@ -392,19 +408,36 @@ def parse_scene_text(text: str, fmt: str = "yaml", source: str = "<text>") -> Sc
     ...
     apo_sym.errors.SceneFileError: s.yaml: (top level): 'version' is a required property
     """
+    from apo_sym._io import check_structure
+
+    if len(text) > SCENE_SIZE_LIMIT:
+        raise SceneFileError(f"{source}: larger than {SCENE_SIZE_LIMIT} characters; refused")
     if fmt == "json":
         try:
             data = json.loads(text, parse_float=Decimal, parse_constant=_refuse_constant)
+        except RecursionError:
+            raise SceneFileError(f"{source}: malformed JSON: nested too deeply") from None
         except (json.JSONDecodeError, ValueError) as exc:
-            raise SceneFileError(f"{source}: malformed JSON: {exc}") from None
+            raise SceneFileError(f"{source}: malformed JSON: {_value_problem(exc)}") from None
     elif fmt == "yaml":
         try:
             data = yaml.load(text, Loader=_StrictSafeLoader)
         except yaml.YAMLError as exc:
             raise SceneFileError(f"{source}: malformed YAML: {_yaml_problem(exc)}") from None
+        except RecursionError:
+            raise SceneFileError(f"{source}: malformed YAML: nested too deeply") from None
+        except ValueError as exc:  # an integer of more digits than Python reads
+            raise SceneFileError(f"{source}: malformed YAML: {_value_problem(exc)}") from None
     else:
         raise SceneFileError(f"{source}: unknown scene format {fmt!r} (expected 'yaml' or 'json')")
+    check_structure(data, source, values_limit=SCENE_VALUES_LIMIT)
     return scene_from_data(data, source=source)
+
+
+def _value_problem(exc: ValueError) -> str:
+    if "integer string conversion" in str(exc):
+        return f"an integer of more than {sys.get_int_max_str_digits()} digits (the limit)"
+    return " ".join(str(exc).split())
 
 
 def load_scene_file(path: str | Path) -> SceneSpec:
@@ -417,8 +450,10 @@ def load_scene_file(path: str | Path) -> SceneSpec:
     OSError
         The file cannot be read.
     """
+    from apo_sym._io import read_text_limited
+
     path = Path(path)
-    text = path.read_text(encoding="utf-8")
+    text = read_text_limited(path, SCENE_SIZE_LIMIT, "scene file")
     fmt = "json" if path.suffix.lower() == ".json" else "yaml"
     return parse_scene_text(text, fmt, source=str(path))
 
@@ -457,9 +492,23 @@ class _Builder:
         if isinstance(value, float) and not math.isfinite(value):
             raise self.fail(field, f"{value} is not a finite number")
         if isinstance(value, float):
-            return Fraction(repr(value))  # the decimal written in the file, not the binary float
-        if isinstance(value, Decimal) and not value.is_finite():
-            raise self.fail(field, f"{value} is not a finite number")
+            value = Decimal(repr(value))  # the decimal written in the file, not the binary float
+        if isinstance(value, Decimal):
+            if not value.is_finite():
+                raise self.fail(field, f"{value} is not a finite number")
+            # bound the size before converting: Fraction(Decimal("1e999999999")) would not end
+            if not value.is_zero() and value.adjusted() > SCENE_NUMBER_DIGITS:
+                raise self.fail(
+                    field, f"{value:.6E} is out of range (|x| < 1e{SCENE_NUMBER_DIGITS})"
+                )
+            exponent = value.as_tuple().exponent
+            assert isinstance(exponent, int)
+            if not value.is_zero() and -exponent > SCENE_DECIMALS_LIMIT:
+                raise self.fail(
+                    field, f"{value:.6E} has more than {SCENE_DECIMALS_LIMIT} decimal places"
+                )
+        elif abs(value) >= 10**SCENE_NUMBER_DIGITS:
+            raise self.fail(field, f"an integer out of range (|x| < 1e{SCENE_NUMBER_DIGITS})")
         return Fraction(value)
 
     def point(self, value: Sequence[Any], field: str) -> Point:
