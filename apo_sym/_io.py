@@ -11,13 +11,17 @@ Writing: :func:`atomic_write` writes to a temporary file in the target's directo
 checks it and renames it into place, so a reader sees the old file or the new
 complete one, never a truncated one.  :class:`AtomicOutputs` does the same for a
 group of files: nothing is renamed until every file of the group has been written
-and verified, so a failed run leaves all previous outputs untouched.
+and verified, so a failed run leaves all previous outputs untouched;
+:func:`staged_directory` gives a whole run (which writes, then re-reads and
+verifies its files) a staging directory whose files are renamed into the output
+directory only when the run has succeeded.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import shutil
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -33,6 +37,7 @@ __all__ = [
     "atomic_write",
     "check_structure",
     "read_text_limited",
+    "staged_directory",
 ]
 
 #: Deepest nesting of lists and mappings accepted in a JSON or YAML input file.
@@ -113,6 +118,42 @@ def check_structure(
         stack.extend((child, depth + 1) for child in children)
 
 
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+_PNG_END = b"\x00\x00\x00\x00IEND\xaeB`\x82"
+
+
+def check_output_file(final: Path, written: Path) -> None:
+    """Check that *written* (to become *final*) is a complete file of its kind.
+
+    By the suffix of *final*: a PNG has its signature and its closing ``IEND``
+    chunk, an SVG or GraphML file is well-formed XML, a JSON file parses; any file
+    is non-empty.  Raises :class:`~apo_sym.errors.OutputError` otherwise.
+    """
+    data = Path(written).read_bytes()
+    suffix = Path(final).suffix.lower()
+    problem = None
+    if not data:
+        problem = "the written file is empty"
+    elif suffix == ".png" and not (data.startswith(_PNG_SIGNATURE) and data.endswith(_PNG_END)):
+        problem = "the written PNG is incomplete"
+    elif suffix in (".svg", ".graphml"):
+        import xml.etree.ElementTree as ET
+
+        try:
+            ET.fromstring(data)
+        except ET.ParseError as exc:
+            problem = f"the written XML is malformed ({exc})"
+    elif suffix == ".json":
+        import json
+
+        try:
+            json.loads(data)
+        except ValueError as exc:
+            problem = f"the written JSON is malformed ({exc})"
+    if problem is not None:
+        raise OutputError(problem)
+
+
 def _temporary(path: Path) -> Path:
     fd, name = tempfile.mkstemp(
         prefix=f".{path.name}.", suffix=f".tmp{path.suffix}", dir=path.parent
@@ -140,8 +181,9 @@ class AtomicOutputs:
     Parameters
     ----------
     verify
-        Optional check called as ``verify(final_path, temporary_path)`` for every
-        staged file before anything is renamed; it raises to refuse the group.
+        Check called as ``verify(final_path, temporary_path)`` for every staged
+        file before anything is renamed; it raises to refuse the group.  By
+        default :func:`check_output_file`.
 
     Examples
     --------
@@ -162,7 +204,7 @@ class AtomicOutputs:
     ('one', ['a.txt', 'b.txt'])
     """
 
-    def __init__(self, verify: Callable[[Path, Path], None] | None = None) -> None:
+    def __init__(self, verify: Callable[[Path, Path], None] | None = check_output_file) -> None:
         self._staged: dict[Path, Path] = {}
         self._verify = verify
 
@@ -236,7 +278,9 @@ class AtomicOutputs:
 
 
 def atomic_write(
-    path: str | Path, content: str | bytes, verify: Callable[[Path, Path], None] | None = None
+    path: str | Path,
+    content: str | bytes,
+    verify: Callable[[Path, Path], None] | None = check_output_file,
 ) -> Path:
     """Write *content* to *path* atomically (temporary file, optional check, rename).
 
@@ -257,3 +301,52 @@ def atomic_path(
     """A temporary path to write; renamed to *path* when the block ends without error."""
     with AtomicOutputs(verify) as out:
         yield out.path(path)
+
+
+@contextlib.contextmanager
+def staged_directory(out_dir: str | Path, remove: tuple[str, ...] = ()) -> Iterator[Path]:
+    """A staging directory for a run that writes into *out_dir*.
+
+    The block writes (and may re-read and verify) its files in the yielded
+    directory, a hidden subdirectory of *out_dir*.  When the block ends without
+    error, every file is renamed to the same relative path in *out_dir* and the
+    names in *remove* are deleted from *out_dir* (outputs the run deliberately did
+    not produce); on error nothing in *out_dir* changes, and an *out_dir* the
+    run created is removed again.
+
+    >>> import tempfile, pathlib
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "certs"
+    >>> with staged_directory(out) as d:
+    ...     _ = (d / "a.json").write_text("{}")
+    >>> [p.name for p in out.iterdir()]
+    ['a.json']
+    """
+    out = Path(out_dir)
+    created = not out.exists()
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        stage = Path(tempfile.mkdtemp(prefix=".staging-", dir=out))
+    except OSError as exc:
+        raise _fail(out, exc) from None
+    try:
+        try:
+            yield stage
+        except BaseException:
+            shutil.rmtree(stage, ignore_errors=True)
+            if created:
+                with contextlib.suppress(OSError):
+                    out.rmdir()
+            raise
+        for src in sorted(stage.rglob("*")):
+            if src.is_file():
+                dst = out / src.relative_to(stage)
+                try:
+                    dst.parent.mkdir(parents=True, exist_ok=True)
+                    os.replace(src, dst)
+                except OSError as exc:
+                    raise _fail(dst, exc) from None
+        for name in remove:
+            with contextlib.suppress(FileNotFoundError):
+                (out / name).unlink()
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)

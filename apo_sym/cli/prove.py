@@ -6,6 +6,10 @@ added with one line, e.g. ``Step("transitions", lambda ctx: write(ctx.out_dir))`
 inserted before the ``REPORT.md`` step.  Verification re-reads the files from
 disk; a failed check raises :class:`~apo_sym.errors.VerificationError` and the
 command exits with status 2.
+
+The steps write into a staging directory next to ``--out``; only when every step,
+verification included, has succeeded are the files renamed into ``--out``.  A
+failed or interrupted run leaves the previous outputs untouched.
 """
 
 from __future__ import annotations
@@ -17,6 +21,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from apo_sym._io import atomic_write
 
 
 @dataclass
@@ -119,7 +125,7 @@ def _report(ctx: ProveContext) -> str:
         read_json(d / "theorem_c.json"),
         census,
     )
-    (d / "REPORT.md").write_text(text, encoding="utf-8")
+    atomic_write(d / "REPORT.md", text)
     return f"REPORT.md ({len(text.splitlines())} lines)"
 
 
@@ -135,7 +141,7 @@ def _transitions(ctx: ProveContext) -> str:
 
     graph = transition_graph()
     write_transitions_json(ctx.out_dir, graph)  # validates every edge by execution first
-    (ctx.out_dir / "TRANSITIONS.md").write_text(comparison_page(graph), encoding="utf-8")
+    atomic_write(ctx.out_dir / "TRANSITIONS.md", comparison_page(graph))
     return f"{graph.number_of_edges()} edges executed on their witnesses; TRANSITIONS.md"
 
 
@@ -160,13 +166,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from apo_sym._io import staged_directory
+
     out_dir: Path = args.out
-    out_dir.mkdir(parents=True, exist_ok=True)
-    ctx = ProveContext(out_dir, args.quick)
-    for step in STEPS:
-        start = time.perf_counter()
-        summary = step.run(ctx)
-        took = time.perf_counter() - start
-        print(f"{step.title}: {summary or 'done'} ({took:.1f} s)")
+    with staged_directory(out_dir, remove=() if not args.quick else ("corroboration.json",)) as d:
+        ctx = ProveContext(d, args.quick)
+        for step in STEPS:
+            start = time.perf_counter()
+            summary = step.run(ctx)
+            took = time.perf_counter() - start
+            print(f"{step.title}: {summary or 'done'} ({took:.1f} s)")
     print(f"all certificates in {out_dir} verified")
     return 0

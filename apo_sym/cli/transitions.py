@@ -18,6 +18,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from apo_sym._io import atomic_write
     from apo_sym.transitions.graph import (
         to_dot,
         transition_graph,
@@ -44,6 +45,6 @@ def run(args: argparse.Namespace) -> int:
     if args.out is not None:
         write_transitions_json(args.out, graph)
         write_graphml(graph, args.out / "transitions.graphml")
-        (args.out / "transitions.dot").write_text(to_dot(graph), encoding="utf-8")
+        atomic_write(args.out / "transitions.dot", to_dot(graph))
         print(f"wrote {args.out / 'transitions.json'}, transitions.graphml, transitions.dot")
     return 0

@@ -83,8 +83,14 @@ Json = Any
 
 
 def write_json(path: Path, data: Json) -> None:
-    """Write *data* deterministically: sorted keys, one-space indent, final newline."""
-    Path(path).write_text(json.dumps(data, sort_keys=True, indent=1) + "\n", encoding="utf-8")
+    """Write *data* deterministically: sorted keys, one-space indent, final newline.
+
+    The file is written atomically (:func:`apo_sym._io.atomic_write`): a failed
+    write leaves the previous file in place.
+    """
+    from apo_sym._io import atomic_write
+
+    atomic_write(path, json.dumps(data, sort_keys=True, indent=1) + "\n")
 
 
 def read_json(path: Path) -> Json:

@@ -27,6 +27,7 @@ from fractions import Fraction
 import networkx as nx
 import numpy as np
 
+from apo_sym._io import atomic_path, atomic_write
 from apo_sym.core.classification import classify
 from apo_sym.core.cone import _dot  # the exact dot product of the cone module
 from apo_sym.core.contact import Contact
@@ -650,7 +651,7 @@ def write_transitions_json(
             }
         )
     path = out / "transitions.json"
-    path.write_text(json.dumps(records, indent=1) + "\n", encoding="utf-8")
+    atomic_write(path, json.dumps(records, indent=1) + "\n")
     return path
 
 
@@ -674,7 +675,8 @@ def _plain(graph: nx.MultiDiGraph) -> nx.MultiDiGraph:
 def write_graphml(graph: nx.MultiDiGraph, path: str | pathlib.Path) -> pathlib.Path:
     """Write the graph as GraphML (state names, motion, macro, kinds, witness count)."""
     path = pathlib.Path(path)
-    nx.write_graphml(_plain(graph), path)
+    with atomic_path(path) as tmp:
+        nx.write_graphml(_plain(graph), tmp)
     return path
 
 

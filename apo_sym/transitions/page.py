@@ -361,7 +361,6 @@ def _default_page() -> str:
 
 def write_comparison_page(path: str | pathlib.Path) -> pathlib.Path:
     """Write :func:`comparison_page` of the default graph to *path* (a file) and return it."""
-    target = pathlib.Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    target.write_text(comparison_page(), encoding="utf-8")
-    return target
+    from apo_sym._io import atomic_write
+
+    return atomic_write(pathlib.Path(path), comparison_page())

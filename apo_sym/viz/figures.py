@@ -29,6 +29,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from apo_sym._io import AtomicOutputs
 from apo_sym.core.classification import Classification, classify
 from apo_sym.core.contact import Contact
 from apo_sym.core.freedom import freedom_of
@@ -554,12 +555,19 @@ def figure23(graph: nx.MultiDiGraph, records: Sequence[StateRecord]) -> Figure:
 # --- writing ----------------------------------------------------------------------------
 
 
-def save_figure(fig: Figure, stem: Path) -> list[Path]:
-    """Write *fig* as ``stem.png`` and ``stem.svg`` with fixed metadata; returns the paths."""
+def save_figure(fig: Figure, stem: Path, outputs: AtomicOutputs | None = None) -> list[Path]:
+    """Write *fig* as ``stem.png`` and ``stem.svg`` with fixed metadata; returns the paths.
+
+    The files are written atomically: staged in *outputs* (renamed when the
+    caller's group is complete) or, without it, checked and renamed here.
+    """
+    if outputs is None:
+        with AtomicOutputs() as group:
+            return save_figure(fig, stem, group)
     png, svg = stem.with_suffix(".png"), stem.with_suffix(".svg")
     with matplotlib.rc_context(RC_DETERMINISTIC):
-        fig.savefig(png, dpi=PNG_DPI, metadata=PNG_METADATA)
-        fig.savefig(svg, metadata=SVG_METADATA)
+        fig.savefig(outputs.path(png), format="png", dpi=PNG_DPI, metadata=PNG_METADATA)
+        fig.savefig(outputs.path(svg), format="svg", metadata=SVG_METADATA)
     return [png, svg]
 
 
@@ -572,24 +580,29 @@ def write_all(
 
     The transition graph is derived with :func:`~apo_sym.transitions.graph.transition_graph`
     unless a ``transitions.json`` is given.
+
+    The inputs are read and checked before anything is written; every output is
+    staged in a temporary file and checked, and only when all are complete are they
+    renamed into *out* (:class:`apo_sym._io.AtomicOutputs`).  A failed run leaves
+    the previous outputs, and a missing *out*, as they were.
     """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     with matplotlib.rc_context(RC_DETERMINISTIC):
         records = load_states(states)
+        loaded = None if transitions is None else load_transitions(transitions)
         rows = table1_rows(records)
         written = []
-        for name, text in (
-            ("table1.md", table1_markdown(rows)),
-            ("table1.csv", table1_csv(rows)),
-            ("table1.tex", table1_tex(rows)),
-        ):
-            (out / name).write_text(text, encoding="utf-8")
-            written.append(out / name)
-        written += save_figure(figure20(records), out / "fig20")
-        written += save_figure(figure21(records), out / "fig21")
-        graph = transition_graph() if transitions is None else load_transitions(transitions)
-        procedures = procedure_graph(graph) if transitions is None else graph
-        written += save_figure(figure22(graph, records), out / "fig22")
-        written += save_figure(figure23(procedures, records), out / "fig23")
+        with AtomicOutputs() as outputs:
+            for name, text in (
+                ("table1.md", table1_markdown(rows)),
+                ("table1.csv", table1_csv(rows)),
+                ("table1.tex", table1_tex(rows)),
+            ):
+                written.append(outputs.write(out / name, text))
+            written += save_figure(figure20(records), out / "fig20", outputs)
+            written += save_figure(figure21(records), out / "fig21", outputs)
+            graph = transition_graph() if loaded is None else loaded
+            procedures = procedure_graph(graph) if loaded is None else graph
+            written += save_figure(figure22(graph, records), out / "fig22", outputs)
+            written += save_figure(figure23(procedures, records), out / "fig23", outputs)
     return written
