@@ -268,5 +268,59 @@ def test_cli_regenerates_the_committed_outputs_byte_for_byte(tmp_path, capsys):
         + [f"fig{n}.{ext}" for n in (20, 21, 22, 23) for ext in ("png", "svg")]
     )
     assert len(capsys.readouterr().out.splitlines()) == len(names)
+    pinned = _rendering_is_pinned()
     for name in names:
-        assert (out / name).read_bytes() == (ROOT / "figures" / name).read_bytes(), name
+        new, committed = out / name, ROOT / "figures" / name
+        if pinned or name.startswith("table1"):
+            assert new.read_bytes() == committed.read_bytes(), name
+        else:
+            _assert_same_figure(new, committed)
+
+
+#: RMS difference (0-255 grey levels) a compatible matplotlib may make to a committed PNG.
+RENDERING_RMS_TOLERANCE = 2.0
+
+
+def _rendering_is_pinned() -> bool:
+    """True when the installed matplotlib is the one pinned in constraints/test.txt.
+
+    Under the pins (``scripts/setup test``) the figures must match byte for byte;
+    with another matplotlib (and the freetype its wheel bundles) they are compared
+    as images instead, so a compatible upgrade does not fail the suite while a
+    changed figure still does.
+    """
+    pins = dict(
+        line.split("==", 1)
+        for line in (ROOT / "constraints" / "test.txt").read_text().splitlines()
+        if "==" in line and not line.startswith("#")
+    )
+    return pins.get("matplotlib") == matplotlib.__version__
+
+
+def _assert_same_figure(new: Path, committed: Path) -> None:
+    import xml.etree.ElementTree as ET
+
+    if new.suffix == ".png":
+        from matplotlib.testing.compare import compare_images
+
+        diff = compare_images(str(committed), str(new), tol=RENDERING_RMS_TOLERANCE)
+        assert diff is None, f"{new.name} differs from the committed figure: {diff}"
+    else:  # svg: same drawing size and the same number of drawn elements
+        a, b = ET.parse(new).getroot(), ET.parse(committed).getroot()
+        assert (a.get("width"), a.get("height")) == (b.get("width"), b.get("height")), new.name
+        assert abs(len(list(a.iter())) - len(list(b.iter()))) <= 0.01 * len(list(b.iter()))
+
+
+def test_the_rendering_fallback_detects_a_changed_figure(tmp_path):
+    """The image comparison used without the pins tells a different figure apart."""
+    from PIL import Image
+
+    committed = ROOT / "figures" / "fig20.png"
+    changed = tmp_path / "fig20.png"
+    image = Image.open(committed).convert("RGB")
+    width, height = image.size
+    image.paste((255, 0, 0), (0, 0, width // 3, height // 3))
+    image.save(changed)
+    _assert_same_figure(committed, committed)
+    with pytest.raises(AssertionError, match="differs"):
+        _assert_same_figure(changed, committed)
