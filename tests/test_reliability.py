@@ -175,6 +175,14 @@ def test_execute_far_centres_and_tiny_motions(motion):
         assert result.sweep_penetration >= 0
 
 
+def test_motions_beyond_float_range_are_refused():
+    """Found by the fuzz harness: a centre of 10**400 overflowed in the float sweep."""
+    with pytest.raises(InvalidInputError, match="too large for the float sweep"):
+        Rotation((0, 10**400), 0)
+    with pytest.raises(InvalidInputError, match="too large for the float sweep"):
+        Translation((Fraction(10**400, 3), 0))
+
+
 def test_robot_program_rounds_any_finite_float():
     command = moves(1, -1e308, 0.125, 1e300)
     assert command.args[0] == Decimal("-1E+308") and command.args[0].as_tuple().exponent == -2

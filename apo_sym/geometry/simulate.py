@@ -70,7 +70,14 @@ Number = Fraction | float
 
 def _coord(value: Any, what: str) -> Number:
     if is_exact_number(value):
-        return as_rational(value, what)
+        exact = as_rational(value, what)
+        try:
+            float(exact)  # the sweep is sampled in floats
+        except OverflowError:
+            raise InvalidInputError(
+                f"{what} is too large for the float sweep ({len(str(abs(int(exact))))} digits)"
+            ) from None
+        return exact
     try:
         out = float(value)
     except OverflowError:
