@@ -223,7 +223,7 @@ def test_scene_numbers_are_bounded_before_conversion(number, problem):
     ("text", "fmt", "problem"),
     [
         ("[" * 3000, "json", "nested too deeply"),
-        ("[" * 5000, "yaml", "nested too deeply"),
+        ("[" * 5000, "yaml", "nested deeper than 100"),
         ("[" * 150 + "]" * 150, "json", "nested deeper than 100"),
         ("x: " + "1" * 5000, "yaml", "more than 4300 digits"),
         ("x: " + "1" * 400, "yaml", "required property"),  # a big integer is just a number
@@ -304,7 +304,7 @@ def test_classify_cli_refuses_dev_zero(capsys):
 @pytest.mark.parametrize(
     ("name", "text", "problem"),
     [
-        ("deep.yaml", "[" * 5000, "nested too deeply"),
+        ("deep.yaml", "[" * 5000, "nested deeper than 100"),
         ("int.yaml", "x: " + "1" * 5000, "more than 4300 digits"),
         ("laughs.yaml", billion_laughs(), "aliases counted"),
         ("e.json", _scene_json(**{'"theta": 0': '"theta": 1e999999999'}), "out of range"),

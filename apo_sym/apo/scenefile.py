@@ -360,7 +360,23 @@ EXAMPLE_MINIMAL_SCENE: dict[str, Any] = {
 
 
 class _StrictSafeLoader(yaml.SafeLoader):
-    """``yaml.SafeLoader`` that refuses duplicate mapping keys."""
+    """``yaml.SafeLoader`` that refuses duplicate mapping keys and deep nesting."""
+
+    _depth = 0
+
+    def compose_node(self, parent, index):  # type: ignore[no-untyped-def]
+        from apo_sym._io import INPUT_DEPTH_LIMIT
+
+        if self._depth >= INPUT_DEPTH_LIMIT:
+            mark = self.peek_event().start_mark
+            raise yaml.composer.ComposerError(
+                None, None, f"nested deeper than {INPUT_DEPTH_LIMIT} levels", mark
+            )
+        self._depth += 1
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
 
 def _construct_mapping(loader: _StrictSafeLoader, node: yaml.MappingNode, deep: bool = False):
@@ -475,7 +491,8 @@ def scene_from_data(data: Any, source: str = "<data>") -> SceneSpec:
     """
     error = jsonschema.exceptions.best_match(_VALIDATOR.iter_errors(data))
     if error is not None:
-        raise SceneFileError(f"{source}: {_field(error.absolute_path)}: {error.message}")
+        message = error.message if len(error.message) <= 300 else error.message[:280] + " ..."
+        raise SceneFileError(f"{source}: {_field(error.absolute_path)}: {message}")
     return _Builder(source).scene(data)
 
 
