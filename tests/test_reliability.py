@@ -122,6 +122,23 @@ def test_masked_arrays_honour_the_mask():
         classify(partly)
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="classify_batch validates its arrays in core/numeric.py, where np.asarray drops "
+    "the mask: to be honoured (masked -> NaN padding) or refused there",
+)
+def test_classify_batch_honours_masked_arrays():
+    from apo_sym import classify_batch
+
+    points = np.ma.masked_array([[[0.0, 0], [5, 0]]], mask=[[[0, 0], [1, 1]]])
+    normals = np.ma.masked_array([[[0.0, 1], [0, 1]]], mask=[[[0, 0], [1, 1]]])
+    try:
+        names = classify_batch(points, normals).tolist()
+    except ApoSymError:
+        return  # refused: also correct
+    assert names == ["A"]  # one contact: the masked one is absent
+
+
 def test_rational_strings_refuse_digit_separators_and_huge_texts():
     with pytest.raises(InvalidInputError, match="not an exact rational"):
         parse_rational("1_0")
