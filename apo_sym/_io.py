@@ -183,7 +183,7 @@ class AtomicOutputs:
     verify
         Check called as ``verify(final_path, temporary_path)`` for every staged
         file before anything is renamed; it raises to refuse the group.  By
-        default :func:`check_output_file`.
+        default ``check_output_file``.
 
     Examples
     --------
