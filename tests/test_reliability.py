@@ -72,6 +72,13 @@ def test_a_huge_exact_number_in_a_float_contact_is_a_clear_error():
     assert Contact((Fraction(10**400, 10**399), 0.5), (0, 1)).point == (10.0, 0.5)
 
 
+def test_a_huge_exact_contact_in_a_float_configuration_is_a_clear_error():
+    """Found by the fuzz harness: an exact contact beside a float one overflowed in NumPy."""
+    with pytest.raises(InvalidContactError, match=r"contact 0: .* too large for a float"):
+        classify([((10**400, 0), (0, 1)), ((0.5, 0), (0, 1))])
+    assert classify([((1, 0), (0, 1)), ((0.5, 0), (0, 1))]).name == "A1"
+
+
 def test_decimal_exponents_are_bounded_not_expanded():
     with pytest.raises(InvalidContactError, match=r"exponent .* out of range"):
         classify([((Decimal("1E-99999999"), 0), (0, 1))])
@@ -258,6 +265,13 @@ def billion_laughs(levels: int = 9) -> str:
     return text
 
 
+@pytest.mark.parametrize("text", ["? ? ", "? [1]: 2", "? {a: 1}: 2"])
+def test_yaml_complex_keys_are_refused(text):
+    """Found by the fuzz harness: a mapping as a key raised TypeError (unhashable)."""
+    with pytest.raises(SceneFileError, match="mapping key must be a scalar"):
+        parse_scene_text(text, "yaml", "k.yaml")
+
+
 def test_billion_laughs_is_refused_fast():
     text = billion_laughs()
     assert len(text) < 700
@@ -297,6 +311,7 @@ def test_size_limited_read(tmp_path):
         ("inf.json", "[[[[1e400, 0], [0, 1]]]]", "finite"),
         ("big.csv", "config,px,py,nx,ny\na," + "1" * 400 + ",0.5,0,1\n", "too large for a float"),
         ("sep.csv", "config,px,py,nx,ny\na,1_0,0,0,1\n", "digit separators"),
+        ("mixed.json", "[[[[" + "1" * 400 + ", 0], [0, 1]], [[0.5, 0], [0, 1]]]]", "too large"),
     ],
 )
 def test_classify_cli_bad_files(tmp_path, capsys, name, text, problem):

@@ -96,7 +96,11 @@ def run(args: argparse.Namespace) -> int:
         normals = np.full((len(numeric), width, 2), np.nan)
         for row, k in enumerate(numeric):
             for j, c in enumerate(configs[k].contacts):
-                points[row, j], normals[row, j] = c.point, c.normal
+                try:  # the exact contacts of a float configuration are rounded
+                    px, py, nx, ny = c.as_floats()
+                except ApoSymError as exc:
+                    raise SceneFileError(f"{configs[k].where}: contact {j}: {exc}") from None
+                points[row, j], normals[row, j] = (px, py), (nx, ny)
         batch = decide_batch(points, normals, tol=tol)
         for row, k in enumerate(numeric):
             state = STATE_CODES[batch.codes[row]].value

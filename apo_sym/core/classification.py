@@ -32,6 +32,7 @@ from apo_sym.core.cone import Cone, Vector, polyhedral_cone
 from apo_sym.core.contact import Contact, ContactLike, as_contacts
 from apo_sym.core.decision import decide_rows, integer_row_function
 from apo_sym.core.states import State
+from apo_sym.errors import ApoSymError
 
 __all__ = ["OMEGA_ZERO", "Classification", "classify", "twist_cones"]
 
@@ -236,8 +237,14 @@ def _classify_numeric(validated: tuple[Contact, ...], tol: float | None) -> Clas
     from apo_sym.core.numeric import DEFAULT_TOLERANCE, STATE_CODES, decide_batch
 
     tol = DEFAULT_TOLERANCE if tol is None else tol
-    points = np.array([[c.point for c in validated]], dtype=float).reshape(1, -1, 2)
-    normals = np.array([[c.normal for c in validated]], dtype=float).reshape(1, -1, 2)
+    rows = []
+    for index, c in enumerate(validated):  # exact contacts of a float configuration round
+        try:
+            rows.append(c.as_floats())
+        except ApoSymError as exc:
+            raise type(exc)(f"contact {index}: {exc}") from None
+    coords = np.array(rows, dtype=float).reshape(1, -1, 4)
+    points, normals = coords[:, :, :2], coords[:, :, 2:]
     batch = decide_batch(points, normals, tol=tol)
     return Classification(
         STATE_CODES[batch.codes[0]],

@@ -6,7 +6,8 @@ away).  Coordinates are stored exactly (:class:`~fractions.Fraction`) when all
 four are exact, otherwise as finite floats; :attr:`Contact.exact` says which.
 
 Mixed contacts: a contact with any float coordinate is a *numeric* contact, and
-its exact coordinates are rounded to the nearest float (as ``float(x)`` does).
+its exact coordinates are rounded to the nearest float (as ``float(x)`` does);
+so are the exact contacts of a configuration that has a float contact.
 An exact coordinate too large for a float (``10**400``) cannot be rounded and
 gives an :class:`~apo_sym.errors.InvalidContactError`; write all four
 coordinates exactly to keep such a contact on the exact path.
@@ -69,8 +70,8 @@ def _as_float(value: Number, what: str) -> float:
         return float(value)
     except OverflowError:
         raise InvalidContactError(
-            f"{what} = {_short(value)} is too large for a float, and the contact has a float "
-            "coordinate (a numeric contact); give all four coordinates exactly"
+            f"{what} = {_short(value)} is too large for a float, and the contact or its "
+            "configuration has a float coordinate (numeric); give every coordinate exactly"
         ) from None
 
 
@@ -157,6 +158,23 @@ class Contact:
     def as_list(self) -> list[Number]:
         """``[px, py, nx, ny]``."""
         return [*self.point, *self.normal]
+
+    def as_floats(self) -> tuple[float, float, float, float]:
+        """``(px, py, nx, ny)`` as floats: how a numeric configuration sees this contact.
+
+        >>> Contact((Fraction(1, 2), 0), (0, 3)).as_floats()
+        (0.5, 0.0, 0.0, 3.0)
+
+        Raises
+        ------
+        InvalidContactError
+            For an exact coordinate too large for a float (e.g. ``10**400``).
+        """
+        names = ("point x", "point y", "normal x", "normal y")
+        px, py, nx, ny = (
+            _as_float(v, f"contact {n}") for v, n in zip(self.as_list(), names, strict=True)
+        )
+        return (px, py, nx, ny)
 
     def as_strings(self) -> list[str]:
         """``[px, py, nx, ny]`` as exact rational strings: the certificates' contact format.

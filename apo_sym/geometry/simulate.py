@@ -275,7 +275,8 @@ def _sample_outlines(scene: Scene, motion: Motion) -> list[list[tuple[float, flo
     return outlines
 
 
-def _swept_region(scene: Scene, motion: Motion) -> Any:
+def _swept_pieces(scene: Scene, motion: Motion) -> list[Any]:
+    """Polygons whose union is the swept region: the sampled outlines and the hulls between."""
     outlines = _sample_outlines(scene, motion)
     pieces = [Polygon(o) for o in outlines]
     if isinstance(motion, Rotation):
@@ -289,12 +290,27 @@ def _swept_region(scene: Scene, motion: Motion) -> Any:
         m = len(before)
         quads += [(before[i], before[(i + 1) % m], after[i], after[(i + 1) % m]) for i in range(m)]
     hulls = shapely.convex_hull(shapely.multipoints(np.asarray(quads, dtype=float)))
-    return shapely.union_all([*pieces, *hulls])
+    return [*pieces, *hulls]
 
 
 def sweep_penetration_area(scene: Scene, motion: Motion) -> float:
-    """Largest overlap area of the region swept by the object with an environment part."""
-    return _overlap(_swept_region(scene, motion), scene.environment)
+    """Largest overlap area of the region swept by the object with an environment part.
+
+    Per environment part only the pieces of the sweep that meet it are united (an
+    STR-tree query), so a long sampled rotation far from most of the environment
+    stays cheap; the area is that of the whole sweep's overlap.
+    """
+    if not scene.environment:
+        return 0.0
+    pieces = _swept_pieces(scene, motion)
+    tree = shapely.STRtree(pieces)
+    worst = 0.0
+    for part in scene.environment:
+        near = tree.query(part.shape, predicate="intersects")
+        if len(near):
+            region = shapely.union_all([pieces[i] for i in near])
+            worst = max(worst, region.intersection(part.shape).area)
+    return worst
 
 
 @dataclass(frozen=True)
