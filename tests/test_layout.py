@@ -22,18 +22,19 @@ PACKAGE = Path(apo_sym.__file__).resolve().parent
 ALLOWED = {
     "errors": set(),
     "exact": {"errors"},
+    "_io": {"errors"},  # bounded reading and atomic writing, beside exact at the bottom
     "core": {"errors", "exact"},
     "modes": {"errors", "exact", "core"},
     "spatial": {"errors", "exact", "core", "modes"},
-    "proofs": {"errors", "exact", "core"},
+    "proofs": {"errors", "exact", "_io", "core"},
     "geometry": {"errors", "exact", "core"},
     "robot": {"errors", "exact"},
-    "transitions": {"errors", "exact", "core", "geometry"},
-    "apo": {"errors", "exact", "core", "geometry", "transitions", "robot"},
-    "viz": {"errors", "exact", "core", "modes", "spatial", "proofs", "geometry", "transitions",
-            "apo", "robot"},
-    "cli": {"errors", "exact", "core", "modes", "spatial", "proofs", "geometry", "transitions",
-            "apo", "robot", "viz"},
+    "transitions": {"errors", "exact", "_io", "core", "geometry"},
+    "apo": {"errors", "exact", "_io", "core", "geometry", "transitions", "robot"},
+    "viz": {"errors", "exact", "_io", "core", "modes", "spatial", "proofs", "geometry",
+            "transitions", "apo", "robot"},
+    "cli": {"errors", "exact", "_io", "core", "modes", "spatial", "proofs", "geometry",
+            "transitions", "apo", "robot", "viz"},
 }  # fmt: skip
 
 #: Third-party packages a part must not import.
