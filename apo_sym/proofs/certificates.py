@@ -85,7 +85,7 @@ Json = Any
 def write_json(path: Path, data: Json) -> None:
     """Write *data* deterministically: sorted keys, one-space indent, final newline.
 
-    The file is written atomically (:func:`apo_sym._io.atomic_write`): a failed
+    The file is written atomically (``apo_sym._io.atomic_write``): a failed
     write leaves the previous file in place.
     """
     from apo_sym._io import atomic_write

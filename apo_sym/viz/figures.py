@@ -411,15 +411,18 @@ def figure23(graph: nx.MultiDiGraph, records: Sequence[StateRecord]) -> Figure:
 # --- writing ----------------------------------------------------------------------------
 
 
-def save_figure(fig: Figure, stem: Path, outputs: AtomicOutputs | None = None) -> list[Path]:
+def save_figure(fig: Figure, stem: Path) -> list[Path]:
     """Write *fig* as ``stem.png`` and ``stem.svg`` with fixed metadata; returns the paths.
 
-    The files are written atomically: staged in *outputs* (renamed when the
-    caller's group is complete) or, without it, checked and renamed here.
+    Both files are written atomically: each to a temporary file, checked, then
+    renamed into place.
     """
-    if outputs is None:
-        with AtomicOutputs() as group:
-            return save_figure(fig, stem, group)
+    with AtomicOutputs() as outputs:
+        return _stage_figure(fig, stem, outputs)
+
+
+def _stage_figure(fig: Figure, stem: Path, outputs: AtomicOutputs) -> list[Path]:
+    """Write *fig* into temporary files of *outputs* (renamed when the group completes)."""
     png, svg = stem.with_suffix(".png"), stem.with_suffix(".svg")
     with matplotlib.rc_context(RC_DETERMINISTIC):
         fig.savefig(outputs.path(png), format="png", dpi=PNG_DPI, metadata=PNG_METADATA)
@@ -439,8 +442,8 @@ def write_all(
 
     The inputs are read and checked before anything is written; every output is
     staged in a temporary file and checked, and only when all are complete are they
-    renamed into *out* (:class:`apo_sym._io.AtomicOutputs`).  A failed run leaves
-    the previous outputs, and a missing *out*, as they were.
+    renamed into *out*.  A failed run leaves the previous outputs, and a missing
+    *out*, as they were.
     """
     out = Path(out)
     with matplotlib.rc_context(RC_DETERMINISTIC):
@@ -455,10 +458,10 @@ def write_all(
                 ("table1.tex", table1_tex(rows)),
             ):
                 written.append(outputs.write(out / name, text))
-            written += save_figure(figure20(records), out / "fig20", outputs)
-            written += save_figure(figure21(records), out / "fig21", outputs)
+            written += _stage_figure(figure20(records), out / "fig20", outputs)
+            written += _stage_figure(figure21(records), out / "fig21", outputs)
             graph = transition_graph() if loaded is None else loaded
             procedures = procedure_graph(graph) if loaded is None else graph
-            written += save_figure(figure22(graph, records), out / "fig22", outputs)
-            written += save_figure(figure23(procedures, records), out / "fig23", outputs)
+            written += _stage_figure(figure22(graph, records), out / "fig22", outputs)
+            written += _stage_figure(figure23(procedures, records), out / "fig23", outputs)
     return written
