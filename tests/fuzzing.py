@@ -13,6 +13,7 @@ failure instead of stopping at the first).
 from __future__ import annotations
 
 import contextlib
+import copy
 import io
 import itertools
 import json
@@ -242,7 +243,7 @@ def scene_documents(draw: Callable) -> Any:
         if draw(st.integers(0, 4)) == 0:
             del parent[path[-1]]
         else:
-            parent[path[-1]] = draw(scene_values)
+            parent[path[-1]] = copy.deepcopy(draw(scene_values))  # never share a drawn list
     return data
 
 
