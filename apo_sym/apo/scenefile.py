@@ -26,7 +26,7 @@ Where a computed value cannot be rational, it is a ``float`` (never a
 ``Fraction`` that only looks exact), and the planner's fine localisation makes
 the pose exact from its contacts.
 
-**Bounded input.**  A number must be below ``1e12`` in magnitude with at most 30
+**Bounded input.**  A number must be below ``1e12`` in magnitude with at most 400
 decimal places (checked before it is converted, so ``1e999999999`` is refused
 at once rather than expanded), and a file is at most 1 MiB, nested at most 100
 levels, with at most 100,000 values (YAML aliases counted at every use).
@@ -137,8 +137,9 @@ SCENE_SIZE_LIMIT = 2**20
 SCENE_VALUES_LIMIT = 100_000
 #: Scene numbers are below ``10**SCENE_NUMBER_DIGITS`` in magnitude.
 SCENE_NUMBER_DIGITS = 12
-#: Most decimal places of a scene number.
-SCENE_DECIMALS_LIMIT = 30
+#: Most decimal places of a scene number (every float's shortest repr fits: the
+#: smallest, ``5e-324``, has 324).
+SCENE_DECIMALS_LIMIT = 400
 
 #: An edge of a body placed at an inexact (float) rotation counts as horizontal or
 #: vertical for the names ``top``, ``bottom``, ``left``, ``right`` when its slope is
