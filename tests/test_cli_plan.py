@@ -38,6 +38,12 @@ EXAMPLES = {
         "cap": ["A1->S T4", "S->S move", "S->A1 T4"],
     },
     "noisy_observations.yaml": {"block": ["A1->S T4", "S->S move", "S->A1 T4"]},
+    "snug_peg_in_slot.yaml": {"peg": ["A1->S T4", "S->S move", "S->C1 obs", "C1->D1 T14"]},
+    "tile_into_pocket.yaml": {"tile": ["A1->S T4", "S->S move", "S->A T1", "A->A1 R4"]},
+    "two_parts.yaml": {
+        "block_a": ["B1->S obs", "S->S move", "S->A1 T4", "A1->B1 obs"],
+        "block_b": ["A1->S T4", "S->S move", "S->A1 T4", "A1->S T4", "S->S obs", "S->A1 T4"],
+    },
 }
 
 

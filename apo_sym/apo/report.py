@@ -44,14 +44,13 @@ from apo_sym.apo.plan import (
     GlobalMove,
     KeyFrame,
     PartTask,
-    RotationMotion,
     Step,
     TaskModel,
-    TranslationMotion,
 )
 from apo_sym.apo.scenefile import Grasp, SceneSpec, TableSpec
 from apo_sym.exact import rational_str
-from apo_sym.geometry.poses import PoseTuple, apply_pose, compose
+from apo_sym.geometry.poses import Pose, apply_pose, compose
+from apo_sym.geometry.simulate import Rotation, Translation
 from apo_sym.robot.program import Program, emit, program_to_json
 
 __all__ = [
@@ -84,17 +83,17 @@ def _xy(p: Sequence[float]) -> dict[str, float]:
     return {"x": _r(p[0]), "y": _r(p[1])}
 
 
-def _pose(p: PoseTuple) -> dict[str, float]:
+def _pose(p: Pose) -> dict[str, float]:
     return {"x": _r(p[0]), "y": _r(p[1]), "theta": _r(math.degrees(p[2]))}
 
 
-def _to_robot(p: PoseTuple, table: TableSpec) -> PoseTuple:
-    return (p[0] + float(table.origin[0]), p[1] + float(table.origin[1]), p[2])
+def _to_robot(p: Pose, table: TableSpec) -> Pose:
+    return p.shifted(float(table.origin[0]), float(table.origin[1]))
 
 
-def _gripper(part_pose: PoseTuple, grasp: Grasp) -> dict[str, float]:
+def _gripper(part_pose: Pose, grasp: Grasp) -> dict[str, float]:
     """The tool pose holding ``grasp`` of a part at ``part_pose`` (robot frame)."""
-    g = (float(grasp.x), float(grasp.y), math.radians(float(grasp.angle)))
+    g = Pose(float(grasp.x), float(grasp.y), math.radians(float(grasp.angle)))
     return _pose(compose(part_pose, g))
 
 
@@ -159,24 +158,25 @@ def _key_frame(frame: KeyFrame, table: TableSpec, task: PartTask, label: str) ->
 def _motion(step: Step, grasp: Grasp) -> dict[str, Any]:
     m = step.motion
     out: dict[str, Any] = {
-        "part_start": _pose(m.start),
-        "part_end": _pose(m.end),
-        "gripper_start": _gripper(m.start, grasp),
-        "gripper_end": _gripper(m.end, grasp),
+        "part_start": _pose(step.start),
+        "part_end": _pose(step.end),
+        "gripper_start": _gripper(step.start, grasp),
+        "gripper_end": _gripper(step.end, grasp),
     }
-    if isinstance(m, TranslationMotion):
+    if isinstance(m, Translation):
         out = {
             "kind": "translation",
             "direction": _xy(m.direction),
             "distance": _r(m.distance),
         } | out
-    elif isinstance(m, RotationMotion):
+    elif isinstance(m, Rotation):
         out = {
             "kind": "rotation",
-            "sense": m.sense,
-            "centre": _xy(m.centre),
+            "sense": m.sense.name,
+            "centre": _xy([float(v) for v in m.centre]),
             "angle": _r(math.degrees(m.angle)),
-            "centre_source": m.centre_source,
+            "centre_source": step.centre_source,
+            "executed_centre": None if step.executed_centre is None else _xy(step.executed_centre),
         } | out
     else:
         assert isinstance(m, GlobalMove)
@@ -206,6 +206,7 @@ def _task(task: PartTask, scene: SceneSpec) -> dict[str, Any]:
                 "to": s.target.value,
                 "label": s.label,
                 "macro": s.macro,
+                "basis": s.basis,
                 "motion": _motion(s, task.grasp),
             }
             for s in task.steps
@@ -429,6 +430,10 @@ _MOTION = {
                 "centre": {"$ref": "#/$defs/xy"},
                 "angle": _NUM,
                 "centre_source": {"enum": ["observed", "feasible-area centre"]},
+                "executed_centre": {
+                    "description": "the centre the rounded program turns about",
+                    "oneOf": [{"$ref": "#/$defs/xy"}, {"type": "null"}],
+                },
                 **_ENDS,
             },
             "required": ["kind", "sense", "centre", "angle", "centre_source", *_ENDS_REQUIRED],
@@ -531,6 +536,11 @@ PLAN_SCHEMA: dict[str, Any] = {
                                 "to": _STATE,
                                 "label": {"type": "string"},
                                 "macro": {"type": "string"},
+                                "basis": {
+                                    "description": "graph edge, reversed graph edge, or "
+                                    "observed and confirmed by the simulator",
+                                    "enum": ["graph", "graph (reversed)", "observed"],
+                                },
                                 "motion": {"$ref": "#/$defs/motion"},
                             },
                             "required": ["stage", "from", "to", "label", "macro", "motion"],

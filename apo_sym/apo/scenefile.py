@@ -77,7 +77,9 @@ import jsonschema.exceptions
 import shapely
 import yaml
 
-from apo_sym.errors import SceneFileError
+from apo_sym.errors import InvalidGeometryError, SceneFileError
+from apo_sym.geometry.poses import Pose
+from apo_sym.geometry.scene import validated_polygon
 
 __all__ = [
     "ANGLE_UNITS",
@@ -98,6 +100,7 @@ __all__ = [
     "Fixture",
     "Grasp",
     "Observation",
+    "ObservationNoise",
     "ObservedPose",
     "PartSpec",
     "RobotSpec",
@@ -480,6 +483,19 @@ SCENE_SCHEMA: dict[str, Any] = {
                 ),
             },
         ),
+        "observation_noise": _d(
+            "how far observed and stored poses may be off: bounds on each coordinate's "
+            "error (file length unit) and on the angle's (file angle unit); default "
+            "0.005 inch and 0.1 degree",
+            {
+                "type": "object",
+                "properties": {
+                    "position": {"type": "number", "exclusiveMinimum": 0},
+                    "angle": {"type": "number", "exclusiveMinimum": 0},
+                },
+                "additionalProperties": False,
+            },
+        ),
         "observations": _d(
             "assembly order, one entry per manipulated part",
             {
@@ -587,9 +603,30 @@ class ObservedPose:
         c, s = self.cos_sin()
         return (c * point[0] - s * point[1] + self.x, s * point[0] + c * point[1] + self.y)
 
+    def as_pose(self) -> Pose:
+        """The pose as a :class:`~apo_sym.geometry.poses.Pose` (the planner's one pose
+        type): exact when position and rotation are exact, else float in radians."""
+        if self.is_exact:
+            c, s = self.rotation  # type: ignore[misc]
+            return Pose(self.x, self.y, 0, c, s, given_degrees=_exact_degrees(self))
+        return Pose(float(self.x), float(self.y), self.radians or 0.0)
+
     def as_floats(self) -> tuple[float, float, float]:
         """``(x, y, theta_radians)`` as floats."""
         return float(self.x), float(self.y), self.radians
+
+
+def _exact_degrees(pose: ObservedPose) -> Fraction | None:
+    return pose.theta if pose.unit == "deg" and isinstance(pose.theta, Fraction) else None
+
+
+@dataclass(frozen=True)
+class ObservationNoise:
+    """How far an observed pose may be off: ``position`` (inch, per coordinate) and
+    ``angle`` (degrees) bound the error of every observed and stored pose."""
+
+    position: Fraction = Fraction(1, 200)
+    angle: Fraction = Fraction(1, 10)
 
 
 @dataclass(frozen=True)
@@ -678,6 +715,7 @@ class SceneSpec:
     observations: tuple[Observation, ...]
     source: str = "<data>"
     units: tuple[str, str] = ("inch", "deg")
+    observation_noise: ObservationNoise = ObservationNoise()
 
     def part(self, name: str) -> PartSpec:
         """The part called ``name``.
@@ -1283,17 +1321,21 @@ class _Builder:
         return self.simple(pts, field)
 
     def simple(self, pts: tuple[Point, ...], field: str) -> tuple[Point, ...]:
-        if len(set(pts)) != len(pts):
-            raise self.fail(field, "repeats a vertex (a polygon lists each vertex once)")
-        shape = _shape(pts)
-        if not shape.is_valid:
-            reason = shapely.is_valid_reason(shape)
-            raise self.fail(field, f"is not a simple polygon ({reason})")
-        if shape.area == 0:
-            raise self.fail(field, "has zero area")
-        if not shape.exterior.is_ccw:
-            pts = pts[::-1]  # stored counter-clockwise
-        return pts
+        """The polygon checked by the package's one polygon check
+        (:func:`apo_sym.geometry.scene.validated_polygon`), stored counter-clockwise."""
+        try:
+            ccw = validated_polygon(field, pts)
+        except InvalidGeometryError as exc:
+            problem = str(exc).removeprefix(f"part {field!r}").lstrip(" :")
+            if problem.startswith("repeats vertex"):
+                problem = f"repeats a vertex (a polygon lists each vertex once): {problem}"
+            elif problem.startswith("is self-intersecting"):
+                detail = problem.removeprefix("is self-intersecting").lstrip(" :")
+                problem = f"is not a simple polygon (Self-intersection: {detail})"
+            raise self.fail(field, problem) from None
+        if ccw == pts:
+            return pts
+        return pts[::-1]  # stored counter-clockwise, as written reversed
 
     def shape(
         self, value: Mapping[str, Any], field: str
@@ -1552,6 +1594,18 @@ class _Builder:
         angle = self.number(value, field)
         return angle if self.angle_unit == "deg" else math.degrees(angle)
 
+    def noise(self, value: Mapping[str, Any]) -> ObservationNoise:
+        default = ObservationNoise()
+        position = default.position
+        if "position" in value:
+            position = self.length(value["position"], "observation_noise.position")
+        angle = default.angle
+        if "angle" in value:
+            angle = self.number(value["angle"], "observation_noise.angle")
+            if self.angle_unit == "rad":
+                angle = Fraction(math.degrees(angle))
+        return ObservationNoise(position, angle)
+
     def robot(self, value: Mapping[str, Any]) -> RobotSpec:
         robot = RobotSpec(
             arm=value["arm"],
@@ -1649,6 +1703,7 @@ class _Builder:
             observations=tuple(observations),
             source=self.source,
             units=(length, angle),
+            observation_noise=self.noise(data.get("observation_noise", {})),
         )
 
     def names_distinct(

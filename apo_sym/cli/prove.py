@@ -162,6 +162,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("prove", help="regenerate and verify the proof certificates and report")
     p.add_argument("--out", required=True, type=Path, help="directory for certificates and report")
     p.add_argument("--quick", action="store_true", help="skip the corroboration census")
+    p.add_argument(
+        "--spatial",
+        action="store_true",
+        help="the spatial contact states instead (with --quick: reuse the witnesses in --out)",
+    )
     p.set_defaults(func=run)
 
 
@@ -169,6 +174,15 @@ def run(args: argparse.Namespace) -> int:
     from apo_sym._io import staged_directory
 
     out_dir: Path = args.out
+    if getattr(args, "spatial", False):  # writes its own files atomically, reusing witnesses
+        from apo_sym.spatial.proofs import run_spatial_proofs
+
+        out_dir.mkdir(parents=True, exist_ok=True)
+        ctx = ProveContext(out_dir, args.quick)
+        for line in run_spatial_proofs(out_dir, args.quick, print, ctx.progress("states")):
+            print(line)
+        print(f"all spatial certificates in {out_dir} verified")
+        return 0
     with staged_directory(out_dir, remove=() if not args.quick else ("corroboration.json",)) as d:
         ctx = ProveContext(d, args.quick)
         for step in STEPS:

@@ -41,25 +41,34 @@ import shapely
 from shapely.geometry import Polygon
 
 from apo_sym.core.contact import Contact
+from apo_sym.core.freedom import Sense
 from apo_sym.errors import InvalidGeometryError, InvalidInputError
 from apo_sym.exact import as_rational, is_exact_number
-from apo_sym.geometry.scene import Part, Pose, Scene
+from apo_sym.geometry.poses import Pose
+from apo_sym.geometry.scene import Part, Scene
 
 __all__ = [
+    "DEPTH_SAMPLE_SPACING",
     "MAX_SWEEP_SAMPLES",
     "PENETRATION_AREA_TOLERANCE",
     "SWEEP_CHORD_TOLERANCE",
+    "Motion",
     "MotionResult",
     "Rotation",
     "Translation",
     "execute",
     "move",
     "penetration_area",
+    "penetration_depth",
     "sweep_penetration_area",
+    "sweep_penetration_depth",
 ]
 
 #: Interior overlap area (scene units²) above which two parts penetrate.
 PENETRATION_AREA_TOLERANCE = 1e-9
+#: :func:`penetration_depth` samples boundaries inside the other body at this spacing
+#: (scene units); the depth it reports is low by at most half of it.
+DEPTH_SAMPLE_SPACING = 1e-3
 #: Largest chord error (scene units) allowed when sampling a rotation's sweep.
 SWEEP_CHORD_TOLERANCE = 1e-5
 #: Upper bound on rotation sweep samples; a motion needing more is refused.
@@ -115,6 +124,19 @@ class Translation:
         """True when the vector is exact."""
         return all(isinstance(v, Fraction) for v in self.vector)
 
+    @property
+    def distance(self) -> float:
+        """The Euclidean length of the vector."""
+        return math.hypot(float(self.vector[0]), float(self.vector[1]))
+
+    @property
+    def direction(self) -> tuple[float, float]:
+        """The unit direction (floats); ``(0.0, 0.0)`` for a zero vector."""
+        d = self.distance
+        if d == 0:
+            return (0.0, 0.0)
+        return (float(self.vector[0]) / d, float(self.vector[1]) / d)
+
     def pose_after(self, pose: Pose, s: float | int = 1) -> Pose:
         """The object's pose after the fraction *s* of the motion."""
         return pose.shifted(self.vector[0] * s, self.vector[1] * s)
@@ -127,8 +149,8 @@ class Rotation:
     >>> r = Rotation((0, 0), Fraction(1, 2))
     >>> r.exact, r.cos_sin(), round(r.angle, 4)
     (True, (Fraction(3, 5), Fraction(4, 5)), 0.9273)
-    >>> Rotation.by_angle((0, 0), -0.1).direction
-    'CW'
+    >>> Rotation.by_angle((0, 0), -0.1).sense
+    <Sense.CW: 'cw'>
     """
 
     centre: tuple[Number, Number]
@@ -159,9 +181,9 @@ class Rotation:
         return 2 * math.atan(float(self.half_tan))
 
     @property
-    def direction(self) -> str:
-        """``"CCW"``, ``"CW"`` or ``"none"`` for a zero angle."""
-        return "CCW" if self.half_tan > 0 else "CW" if self.half_tan < 0 else "none"
+    def sense(self) -> Sense | None:
+        """:class:`~apo_sym.core.freedom.Sense` ``CCW`` or ``CW``; None for a zero angle."""
+        return Sense.CCW if self.half_tan > 0 else Sense.CW if self.half_tan < 0 else None
 
     def cos_sin(self) -> tuple[Number, Number]:
         """``(cos θ, sin θ)``: exact rationals for an exact rotation."""
@@ -178,6 +200,8 @@ class Rotation:
         return pose.then(c, si, self.centre)
 
 
+#: A finite motion of a body: the one family of motion types (witnesses, macros,
+#: task models and the execution check all use these two).
 Motion = Translation | Rotation
 
 
@@ -211,6 +235,42 @@ def penetration_area(scene: Scene) -> float:
     0.5
     """
     return _overlap(scene.obj.shape, scene.environment)
+
+
+def _deepest_inside(outer: Any, body: Any) -> float:
+    """Largest distance from ``body``'s boundary of a point of ``outer``'s boundary in ``body``."""
+    inner = outer.boundary.intersection(body)
+    if inner.is_empty:
+        return 0.0
+    pts = shapely.get_coordinates(shapely.segmentize(inner, DEPTH_SAMPLE_SPACING))
+    if len(pts) == 0:
+        return 0.0
+    return float(np.max(shapely.distance(shapely.points(pts), body.boundary)))
+
+
+def penetration_depth(a: Any, b: Any) -> float:
+    """How deep two bodies (shapely polygons) penetrate: the deepest point of either
+    boundary inside the other body, as its distance to that body's boundary.
+
+    A corner driven into a wall gives the corner's distance behind the wall -- the
+    translation that would pull it out -- however small the overlap area; touching
+    bodies give 0.  Boundaries are sampled at :data:`DEPTH_SAMPLE_SPACING` (vertices
+    and edge crossings always included), so the result is low by at most half that
+    spacing, and only where the deepest point lies inside an edge.
+
+    Examples
+    --------
+    >>> from shapely.geometry import Polygon
+    >>> wall = Polygon([(0, 0), (4, 0), (4, 1), (0, 1)])
+    >>> corner = Polygon([(2, 0.9), (3, 1.9), (2, 2.9), (1, 1.9)])  # tip 0.1 below y = 1
+    >>> round(penetration_depth(corner, wall), 9), corner.intersection(wall).area < 0.011
+    (0.1, True)
+    >>> penetration_depth(Polygon([(0, 1), (1, 1), (1, 2)]), wall)  # touching
+    0.0
+    """
+    if a.is_empty or b.is_empty or not a.intersects(b):
+        return 0.0
+    return max(_deepest_inside(a, b), _deepest_inside(b, a))
 
 
 def _rotation_samples(scene: Scene, motion: Rotation) -> int:
@@ -293,6 +353,11 @@ def _swept_pieces(scene: Scene, motion: Motion) -> list[Any]:
     return [*pieces, *hulls]
 
 
+def _swept_region(scene: Scene, motion: Motion) -> Any:
+    """The region swept by the object (the union of :func:`_swept_pieces`)."""
+    return shapely.union_all(_swept_pieces(scene, motion))
+
+
 def sweep_penetration_area(scene: Scene, motion: Motion) -> float:
     """Largest overlap area of the region swept by the object with an environment part.
 
@@ -311,6 +376,26 @@ def sweep_penetration_area(scene: Scene, motion: Motion) -> float:
             region = shapely.union_all([pieces[i] for i in near])
             worst = max(worst, region.intersection(part.shape).area)
     return worst
+
+
+def sweep_penetration_depth(scene: Scene, motion: Motion) -> tuple[float, str | None]:
+    """The deepest :func:`penetration_depth` of the region swept by the object into an
+    environment part, and that part's name (None when the sweep touches nothing).
+
+    >>> table = Part("table", [(-5, -1), (5, -1), (5, 0), (-5, 0)])
+    >>> s = Scene(Part("block", [(0, 0), (1, 0), (1, 1), (0, 1)]), (table,))
+    >>> sweep_penetration_depth(s, Rotation((1, 0), Fraction(1, 10)))[1]  # tips into the table
+    'table'
+    >>> sweep_penetration_depth(s, Translation((2, 0)))
+    (0.0, None)
+    """
+    region = _swept_region(scene, motion)
+    worst, name = 0.0, None
+    for e in scene.environment:
+        d = penetration_depth(region, e.shape)
+        if d > worst:
+            worst, name = d, e.name
+    return worst, name
 
 
 @dataclass(frozen=True)

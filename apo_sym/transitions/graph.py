@@ -31,7 +31,7 @@ from apo_sym._io import atomic_path, atomic_write
 from apo_sym.core.classification import classify
 from apo_sym.core.contact import Contact
 from apo_sym.core.states import State
-from apo_sym.errors import InvalidInputError, VerificationError
+from apo_sym.errors import InvalidInputError, NoPathError, VerificationError
 from apo_sym.exact import dot
 from apo_sym.geometry.scene import DetectedContact, Scene
 from apo_sym.geometry.simulate import (
@@ -549,7 +549,9 @@ def assembly_path(
     Raises
     ------
     InvalidInputError
-        For unknown states or when no path exists.
+        For an argument that is not a state name.
+    NoPathError
+        When no path exists (also when a state has no edge in the graph).
 
     Examples
     --------
@@ -559,7 +561,10 @@ def assembly_path(
     s, t = _state(source, "source"), _state(target, "target")
     for x in (s, t):
         if x not in graph:
-            raise InvalidInputError(f"state {x.value} is not in the transition graph")
+            raise NoPathError(
+                f"no assembly path from {s.value} to {t.value}: state {x.value} is not in the "
+                "transition graph"
+            )
     simple = nx.DiGraph()
     for u, v, k in graph.edges(keys=True):
         if not simple.has_edge(u, v) or _WEIGHT[k] < simple.edges[u, v]["weight"]:
@@ -567,7 +572,7 @@ def assembly_path(
     try:
         nodes = nx.shortest_path(simple, s, t, weight="weight")
     except (nx.NetworkXNoPath, nx.NodeNotFound) as exc:
-        raise InvalidInputError(f"no assembly path from {s.value} to {t.value}") from exc
+        raise NoPathError(f"no assembly path from {s.value} to {t.value}") from exc
     steps = []
     for u, v in itertools.pairwise(nodes):
         k = simple.edges[u, v]["key"]

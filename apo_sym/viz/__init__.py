@@ -1,5 +1,5 @@
 """Drawing (the only subpackage that imports matplotlib): regions, plots,
-Table 1 and Figures 20–23, and pictures of an assembly plan.
+Table 1 and Figures 20–23, pictures of an assembly plan and of contact modes.
 """
 
 from __future__ import annotations
@@ -19,6 +19,15 @@ from .figures import (
     table1_rows,
     table1_tex,
     write_all,
+)
+from .modes import (
+    MODE_SCENES,
+    MOTION_LENGTH,
+    WINDOW,
+    ModeScene,
+    mode_figure,
+    plot_mode,
+    write_mode_figures,
 )
 from .plan import (
     CORRECTION_FLOOR,
@@ -55,16 +64,28 @@ from .regions import (
     region_geometry,
     region_polygon,
 )
+from .spatial import (
+    DEFAULT_SPATIAL_STATES,
+    load_spatial_states,
+    spatial_figure,
+    spatial_table_csv,
+    spatial_table_markdown,
+    spatial_table_tex,
+    write_spatial,
+)
 
 __all__ = [
     "CCW_COLOUR",
     "CONTACT_COLOUR",
     "CORRECTION_FLOOR",
     "CW_COLOUR",
+    "DEFAULT_SPATIAL_STATES",
     "DEFAULT_STATES",
     "ENVIRONMENT_COLOUR",
     "MAX_MAGNIFICATION",
     "MERGED_NODES",
+    "MODE_SCENES",
+    "MOTION_LENGTH",
     "OBJECT_COLOUR",
     "OBSERVED_COLOUR",
     "PART_COLOUR",
@@ -74,11 +95,15 @@ __all__ = [
     "R_EDGE_COLOUR",
     "TRANSLATION_COLOUR",
     "T_EDGE_COLOUR",
+    "WINDOW",
+    "ModeScene",
     "figure20",
     "figure21",
     "figure22",
     "figure23",
+    "load_spatial_states",
     "merged_graph",
+    "mode_figure",
     "node_name",
     "plot_centre_region",
     "plot_contacts",
@@ -86,6 +111,7 @@ __all__ = [
     "plot_freedom",
     "plot_graph",
     "plot_key_frame",
+    "plot_mode",
     "plot_motions",
     "plot_polygon",
     "plot_storyboard",
@@ -94,10 +120,16 @@ __all__ = [
     "region_polygon",
     "save_figure",
     "sense_colour",
+    "spatial_figure",
+    "spatial_table_csv",
+    "spatial_table_markdown",
+    "spatial_table_tex",
     "table1_csv",
     "table1_markdown",
     "table1_rows",
     "table1_tex",
     "write_all",
+    "write_mode_figures",
     "write_plan_figures",
+    "write_spatial",
 ]

@@ -46,13 +46,12 @@ from apo_sym.apo.plan import (
     GlobalMove,
     KeyFrame,
     PartTask,
-    RotationMotion,
     TaskModel,
-    TranslationMotion,
 )
 from apo_sym.apo.scenefile import TableSpec
 from apo_sym.errors import InvalidInputError
-from apo_sym.geometry.poses import PoseTuple, apply_pose, compose
+from apo_sym.geometry.poses import Pose, apply_pose, compose
+from apo_sym.geometry.simulate import Rotation, Translation
 from apo_sym.viz.figures import PNG_DPI, RC_DETERMINISTIC
 from apo_sym.viz.plot import (
     CCW_COLOUR,
@@ -292,9 +291,9 @@ def plot_correction(
     return ax
 
 
-def _arc(ax: Axes, centre, start: PoseTuple, angle: float, point, colour: str) -> None:
+def _arc(ax: Axes, centre, start: Pose, angle: float, point, colour: str) -> None:
     """The arc swept by ``point`` (part frame) rotating about ``centre`` by ``angle``."""
-    p = compose(start, (float(point[0]), float(point[1]), 0.0))
+    p = compose(start, Pose(float(point[0]), float(point[1]), 0.0))
     r = math.dist(centre, p[:2])
     a0 = math.degrees(math.atan2(p[1] - centre[1], p[0] - centre[0]))
     a1 = a0 + math.degrees(angle)
@@ -377,18 +376,18 @@ def plot_motions(
         _poly(ax, _shift(task.final.part.world, spec.work_table), face=PART_COLOUR, alpha=0.85)
         for step in task.steps:
             m = step.motion
-            a = compose(m.start, (*g, 0.0))[:2]
-            b = compose(m.end, (*g, 0.0))[:2]
+            a = compose(step.start, Pose(*g, 0.0))[:2]
+            b = compose(step.end, Pose(*g, 0.0))[:2]
             if step.stage == "assembly":
-                start = apply_pose(m.start, body)
-                focus += [tuple(p) for p in start] + [tuple(p) for p in apply_pose(m.end, body)]
+                start = apply_pose(step.start, body)
+                focus += [tuple(p) for p in start] + [tuple(p) for p in apply_pose(step.end, body)]
                 if zoom == "assembly":
                     ax.add_patch(
                         PolygonPatch(
                             start, closed=True, fill=False, edgecolor="#444444", linestyle=":"
                         )
                     )
-            if isinstance(m, TranslationMotion):
+            if isinstance(m, Translation):
                 ax.add_patch(
                     FancyArrowPatch(
                         a,
@@ -400,10 +399,13 @@ def plot_motions(
                         zorder=6,
                     )
                 )
-            elif isinstance(m, RotationMotion):
-                far = max(body, key=lambda v: math.dist(compose(m.start, (*v, 0.0))[:2], m.centre))
-                _arc(ax, m.centre, m.start, m.angle, far, CCW_COLOUR if m.angle > 0 else CW_COLOUR)
-                focus.append(m.centre)
+            elif isinstance(m, Rotation):
+                centre = tuple(float(v) for v in m.centre)
+                far = max(
+                    body, key=lambda v: math.dist(compose(step.start, Pose(*v, 0.0))[:2], centre)
+                )
+                _arc(ax, centre, step.start, m.angle, far, CCW_COLOUR if m.angle > 0 else CW_COLOUR)
+                focus.append(centre)
             elif isinstance(m, GlobalMove):
                 path = [a, *m.waypoints]
                 xs, ys = zip(*path, strict=True)

@@ -1,0 +1,90 @@
+"""Spatial contact states: 3-D point contacts, 6-D rows, classification into states.
+
+A contact in R³ gives the row ``(n, p × n)`` (derived in :mod:`apo_sym.spatial.screw`);
+the state is the pair of face-dimension sets of ``A* ⊂ R⁶`` and ``A* ∩ T ⊂ R³``.
+The partition into states is proved by ``apo-sym prove --spatial``.
+"""
+
+from __future__ import annotations
+
+from .classification import (
+    SpatialClassification,
+    classify,
+    classify_by_double_description,
+    exact_rank,
+    lineality_support,
+    signature_of_rows,
+)
+from .contact import SpatialContact, SpatialContactLike, as_spatial_contacts, spatial_row
+from .lemmas import FACTS, check_fact
+from .proofs import SPATIAL_FILES, run_spatial_proofs, verify_spatial, write_atomic
+from .report import render_spatial_report, spatial_table_rows
+from .states import (
+    CONTACT_LEMMAS,
+    GENERAL_LEMMAS,
+    SPATIAL_STATES,
+    TRANSLATION_LETTERS,
+    SpatialSignature,
+    SpatialState,
+    candidate_signatures,
+    contact_lemmas_violated,
+    general_lemmas_violated,
+    planar_to_spatial,
+    spatial_state,
+    translation_type_to_spatial,
+)
+from .witnesses import (
+    SEARCH_SEED,
+    Line,
+    SpatialScene,
+    build_scene,
+    contact_kind,
+    infinity_candidates,
+    min_contacts_lower_bound,
+    search_infinity_witnesses,
+    search_witnesses,
+    verify_scene,
+)
+
+__all__ = [
+    "CONTACT_LEMMAS",
+    "FACTS",
+    "GENERAL_LEMMAS",
+    "SEARCH_SEED",
+    "SPATIAL_FILES",
+    "SPATIAL_STATES",
+    "TRANSLATION_LETTERS",
+    "Line",
+    "SpatialClassification",
+    "SpatialContact",
+    "SpatialContactLike",
+    "SpatialScene",
+    "SpatialSignature",
+    "SpatialState",
+    "as_spatial_contacts",
+    "build_scene",
+    "candidate_signatures",
+    "check_fact",
+    "classify",
+    "classify_by_double_description",
+    "contact_kind",
+    "contact_lemmas_violated",
+    "exact_rank",
+    "general_lemmas_violated",
+    "infinity_candidates",
+    "lineality_support",
+    "min_contacts_lower_bound",
+    "planar_to_spatial",
+    "render_spatial_report",
+    "run_spatial_proofs",
+    "search_infinity_witnesses",
+    "search_witnesses",
+    "signature_of_rows",
+    "spatial_row",
+    "spatial_state",
+    "spatial_table_rows",
+    "translation_type_to_spatial",
+    "verify_scene",
+    "verify_spatial",
+    "write_atomic",
+]
