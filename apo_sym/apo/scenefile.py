@@ -26,6 +26,11 @@ Where a computed value cannot be rational, it is a ``float`` (never a
 ``Fraction`` that only looks exact), and the planner's fine localisation makes
 the pose exact from its contacts.
 
+**Bounded input.**  A number must be below ``1e12`` in magnitude with at most 400
+decimal places (checked before it is converted, so ``1e999999999`` is refused
+at once rather than expanded), and a file is at most 1 MiB, nested at most 100
+levels, with at most 100,000 values (YAML aliases counted at every use).
+
 **Writing scenes without solving anything.**  Besides vertex lists, a polygon
 may be a primitive (``rectangle``, ``regular_polygon``, ``l_shape``) given by
 its dimensions; tables may declare named ``frames`` that poses and fixtures
@@ -59,6 +64,7 @@ from __future__ import annotations
 import json
 import math
 import re
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from decimal import Decimal
@@ -83,8 +89,12 @@ __all__ = [
     "LENGTH_UNITS",
     "MM_PER_INCH",
     "REGULAR_POLYGON_DENOMINATOR",
+    "SCENE_DECIMALS_LIMIT",
     "SCENE_FORMAT",
+    "SCENE_NUMBER_DIGITS",
     "SCENE_SCHEMA",
+    "SCENE_SIZE_LIMIT",
+    "SCENE_VALUES_LIMIT",
     "STORAGE_OVERLAP_TOLERANCE",
     "TURN_START_TOLERANCE",
     "Fixture",
@@ -124,6 +134,15 @@ REGULAR_POLYGON_DENOMINATOR = 10**9
 #: than nothing only up to this depth (inch) times the part's perimeter: a band of
 #: rounding, as the planner allows for a localised pose.
 STORAGE_OVERLAP_TOLERANCE = 0.01
+#: Largest scene file read (bytes, or characters of a text).
+SCENE_SIZE_LIMIT = 2**20
+#: Most values in a scene (YAML aliases counted at every use: no "billion laughs").
+SCENE_VALUES_LIMIT = 100_000
+#: Scene numbers are below ``10**SCENE_NUMBER_DIGITS`` in magnitude.
+SCENE_NUMBER_DIGITS = 12
+#: Most decimal places of a scene number (every float's shortest repr fits: the
+#: smallest, ``5e-324``, has 324).
+SCENE_DECIMALS_LIMIT = 400
 
 #: An edge of a body placed at an inexact (float) rotation counts as horizontal or
 #: vertical for the names ``top``, ``bottom``, ``left``, ``right`` when its slope is
@@ -786,13 +805,36 @@ observations:
 
 
 class _StrictSafeLoader(yaml.SafeLoader):
-    """``yaml.SafeLoader`` that refuses duplicate mapping keys."""
+    """``yaml.SafeLoader`` that refuses duplicate mapping keys and deep nesting."""
+
+    _depth = 0
+
+    def compose_node(self, parent, index):  # type: ignore[no-untyped-def]
+        from apo_sym._io import INPUT_DEPTH_LIMIT
+
+        if self._depth >= INPUT_DEPTH_LIMIT:
+            mark = self.peek_event().start_mark
+            raise yaml.composer.ComposerError(
+                None, None, f"nested deeper than {INPUT_DEPTH_LIMIT} levels", mark
+            )
+        self._depth += 1
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
 
 def _construct_mapping(loader: _StrictSafeLoader, node: yaml.MappingNode, deep: bool = False):
     seen: set[Any] = set()
     for key_node, _ in node.value:
         key = loader.construct_object(key_node, deep=deep)
+        if not isinstance(key, str | int | float | Decimal | bool | None):
+            raise yaml.constructor.ConstructorError(
+                None,
+                None,
+                f"a mapping key must be a scalar, got a {type(key).__name__}",
+                key_node.start_mark,
+            )
         if key in seen:
             raise yaml.constructor.ConstructorError(
                 None, None, f"duplicate key {key!r}", key_node.start_mark
@@ -836,17 +878,30 @@ def read_scene_data(text: str, fmt: str = "yaml", source: str = "<text>") -> Any
     >>> read_scene_data("robot: {safe_height: 0.1}")
     {'robot': {'safe_height': Decimal('0.1')}}
     """
+    from apo_sym._io import check_structure
+
+    if len(text) > SCENE_SIZE_LIMIT:
+        raise SceneFileError(f"{source}: larger than {SCENE_SIZE_LIMIT} characters; refused")
     if fmt == "json":
         try:
-            return json.loads(text, parse_float=Decimal, parse_constant=_refuse_constant)
+            data = json.loads(text, parse_float=Decimal, parse_constant=_refuse_constant)
+        except RecursionError:
+            raise SceneFileError(f"{source}: malformed JSON: nested too deeply") from None
         except (json.JSONDecodeError, ValueError) as exc:
-            raise SceneFileError(f"{source}: malformed JSON: {exc}") from None
-    if fmt == "yaml":
+            raise SceneFileError(f"{source}: malformed JSON: {_value_problem(exc)}") from None
+    elif fmt == "yaml":
         try:
-            return yaml.load(text, Loader=_StrictSafeLoader)
+            data = yaml.load(text, Loader=_StrictSafeLoader)
         except yaml.YAMLError as exc:
             raise SceneFileError(f"{source}: malformed YAML: {_yaml_problem(exc)}") from None
-    raise SceneFileError(f"{source}: unknown scene format {fmt!r} (expected 'yaml' or 'json')")
+        except RecursionError:
+            raise SceneFileError(f"{source}: malformed YAML: nested too deeply") from None
+        except ValueError as exc:  # an integer of more digits than Python reads
+            raise SceneFileError(f"{source}: malformed YAML: {_value_problem(exc)}") from None
+    else:
+        raise SceneFileError(f"{source}: unknown scene format {fmt!r} (expected 'yaml' or 'json')")
+    check_structure(data, source, values_limit=SCENE_VALUES_LIMIT)
+    return data
 
 
 def parse_scene_text(text: str, fmt: str = "yaml", source: str = "<text>") -> SceneSpec:
@@ -880,6 +935,12 @@ def _format_of(path: Path) -> str:
     return "json" if path.suffix.lower() == ".json" else "yaml"
 
 
+def _value_problem(exc: ValueError) -> str:
+    if "integer string conversion" in str(exc):
+        return f"an integer of more than {sys.get_int_max_str_digits()} digits (the limit)"
+    return " ".join(str(exc).split())
+
+
 def load_scene_file(path: str | Path) -> SceneSpec:
     """Read a scene file; ``.json`` files are JSON, everything else YAML.
 
@@ -890,8 +951,10 @@ def load_scene_file(path: str | Path) -> SceneSpec:
     OSError
         The file cannot be read.
     """
+    from apo_sym._io import read_text_limited
+
     path = Path(path)
-    text = path.read_text(encoding="utf-8")
+    text = read_text_limited(path, SCENE_SIZE_LIMIT, "scene file")
     return parse_scene_text(text, _format_of(path), source=str(path))
 
 
@@ -904,7 +967,8 @@ def _field(path: Sequence[Any]) -> str:
 
 def _message(error: jsonschema.exceptions.ValidationError) -> str:
     """The schema's message with decimals shown as written (``1.5``, not ``Decimal('1.5')``)."""
-    return _DECIMAL_REPR.sub(r"\1", error.message)
+    message = _DECIMAL_REPR.sub(r"\1", error.message)
+    return message if len(message) <= 300 else message[:280] + " ..."
 
 
 def _schema_problems(data: Any, source: str) -> list[str]:
@@ -1225,9 +1289,23 @@ class _Builder:
         if isinstance(value, float) and not math.isfinite(value):
             raise self.fail(field, f"{value} is not a finite number")
         if isinstance(value, float):
-            return Fraction(repr(value))  # the decimal written in the file, not the binary float
-        if isinstance(value, Decimal) and not value.is_finite():
-            raise self.fail(field, f"{value} is not a finite number")
+            value = Decimal(repr(value))  # the decimal written in the file, not the binary float
+        if isinstance(value, Decimal):
+            if not value.is_finite():
+                raise self.fail(field, f"{value} is not a finite number")
+            # bound the size before converting: Fraction(Decimal("1e999999999")) would not end
+            if not value.is_zero() and value.adjusted() >= SCENE_NUMBER_DIGITS:
+                raise self.fail(
+                    field, f"{value:.6E} is out of range (|x| < 1e{SCENE_NUMBER_DIGITS})"
+                )
+            exponent = value.as_tuple().exponent
+            assert isinstance(exponent, int)
+            if not value.is_zero() and -exponent > SCENE_DECIMALS_LIMIT:
+                raise self.fail(
+                    field, f"{value:.6E} has more than {SCENE_DECIMALS_LIMIT} decimal places"
+                )
+        elif abs(value) >= 10**SCENE_NUMBER_DIGITS:
+            raise self.fail(field, f"an integer out of range (|x| < 1e{SCENE_NUMBER_DIGITS})")
         return Fraction(value)
 
     def length(self, value: Any, field: str) -> Fraction:

@@ -21,6 +21,7 @@ from .cone import (
     rank,
 )
 from .contact import (
+    CONTACT_ITERATOR_LIMIT,
     Contact,
     ContactLike,
     as_contacts,
@@ -96,6 +97,7 @@ __all__ = [
     "BACKENDS",
     "BLOCK_BYTES",
     "CHUNK_SIZE",
+    "CONTACT_ITERATOR_LIMIT",
     "DEFAULT_TOLERANCE",
     "DEFAULT_WINDOW_MARGIN",
     "DEFAULT_WINDOW_PAD",

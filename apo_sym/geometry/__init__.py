@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .poses import (
+    COORDINATE_LIMIT,
     POSE_NORM_TOLERANCE,
     ROTATION_ANGLE_TOLERANCE,
     Pose,
@@ -20,6 +21,7 @@ from .scene import (
     AREA_TOLERANCE,
     CONTACT_DISTANCE_TOLERANCE,
     NORMAL_ANGLE_TOLERANCE,
+    VERTEX_LIMIT,
     DetectedContact,
     Part,
     Scene,
@@ -46,6 +48,7 @@ from .simulate import (
 __all__ = [
     "AREA_TOLERANCE",
     "CONTACT_DISTANCE_TOLERANCE",
+    "COORDINATE_LIMIT",
     "DEPTH_SAMPLE_SPACING",
     "MAX_SWEEP_SAMPLES",
     "NORMAL_ANGLE_TOLERANCE",
@@ -53,6 +56,7 @@ __all__ = [
     "POSE_NORM_TOLERANCE",
     "ROTATION_ANGLE_TOLERANCE",
     "SWEEP_CHORD_TOLERANCE",
+    "VERTEX_LIMIT",
     "DetectedContact",
     "Motion",
     "MotionResult",

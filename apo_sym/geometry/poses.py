@@ -36,6 +36,7 @@ from apo_sym.errors import InvalidGeometryError, InvalidInputError
 from apo_sym.exact import as_rational, is_exact_number
 
 __all__ = [
+    "COORDINATE_LIMIT",
     "POSE_NORM_TOLERANCE",
     "ROTATION_ANGLE_TOLERANCE",
     "Pose",
@@ -59,15 +60,40 @@ ROTATION_ANGLE_TOLERANCE = 1e-3
 POSE_NORM_TOLERANCE = 1e-9
 
 
+#: Largest magnitude of a coordinate (or pose number) of a part, exact or float
+#: (scene units).  The float checks (shapely areas and overlaps, the sweep) use
+#: absolute tolerances of about 1e-9; beyond this a float's spacing (1.2e-10 at
+#: 1e6) approaches them, and squares of far larger numbers overflow.
+COORDINATE_LIMIT = 10**6
+
+
+def _magnitude(value: Number) -> str:
+    try:
+        return f"{float(value):.6g}"
+    except OverflowError:
+        return f"a number of {len(str(abs(int(value))))} digits"
+
+
 def _number(value: Any, what: str) -> Number:
     if is_exact_number(value):
-        return as_rational(value, what)
-    if isinstance(value, numbers.Real) and not isinstance(value, bool):
-        out = float(value)
-        if math.isfinite(out):
-            return out
-        raise InvalidGeometryError(f"{what} must be finite, got {out!r}")
-    raise InvalidGeometryError(f"{what} must be a number, got {type(value).__name__} {value!r}")
+        out: Number = as_rational(value, what)
+    elif isinstance(value, numbers.Real) and not isinstance(value, bool):
+        try:
+            out = float(value)
+        except OverflowError:
+            out = math.inf
+        if not math.isfinite(out):
+            raise InvalidGeometryError(f"{what} must be finite, got {out!r}")
+    else:
+        raise InvalidGeometryError(
+            f"{what} must be a number, got {type(value).__name__} {value!r}"[:200]
+        )
+    if abs(out) > COORDINATE_LIMIT:
+        raise InvalidGeometryError(
+            f"{what} = {_magnitude(out)} is out of range: coordinates are limited to "
+            f"|x| <= COORDINATE_LIMIT = {COORDINATE_LIMIT:g}"
+        )
+    return out
 
 
 def _uniform(values: list[Number]) -> list[Number]:

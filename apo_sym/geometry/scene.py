@@ -38,8 +38,9 @@ Contact rules (normals point from the environment into the object):
 from __future__ import annotations
 
 import functools
+import itertools
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence, Set
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -55,6 +56,7 @@ __all__ = [
     "AREA_TOLERANCE",
     "CONTACT_DISTANCE_TOLERANCE",
     "NORMAL_ANGLE_TOLERANCE",
+    "VERTEX_LIMIT",
     "DetectedContact",
     "Part",
     "Pose",
@@ -73,14 +75,17 @@ CONTACT_DISTANCE_TOLERANCE = 1e-9
 NORMAL_ANGLE_TOLERANCE = 1e-9
 #: Float path: a polygon whose ``|area|`` is at most this is degenerate (scene units²).
 AREA_TOLERANCE = 1e-12
+#: Most vertices of one part (an endless iterable of vertices stops here).
+VERTEX_LIMIT = 100_000
 
 
 def _pair(value: Any, what: str) -> tuple[Any, Any]:
-    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
-        raise InvalidGeometryError(f"{what} must be a pair (x, y), got {value!r}")
-    items = tuple(value)
+    if isinstance(value, (str, bytes, Set, Mapping)) or not isinstance(value, Iterable):
+        raise InvalidGeometryError(f"{what} must be an ordered pair (x, y), got {value!r}"[:200])
+    items = tuple(itertools.islice(value, 3))
     if len(items) != 2:
-        raise InvalidGeometryError(f"{what} must have 2 coordinates, got {len(items)}")
+        got = "more than 2" if len(items) == 3 else len(items)
+        raise InvalidGeometryError(f"{what} must have 2 coordinates, got {got}")
     return items
 
 
@@ -173,8 +178,13 @@ def validated_polygon(name: str, vertices: Any) -> tuple[Point, ...]:
     >>> validated_polygon("tile", [(0, 0), (0, 1), (1, 0)])[1]
     (Fraction(1, 1), Fraction(0, 1))
     """
-    if isinstance(vertices, (str, bytes)) or not isinstance(vertices, Iterable):
+    if isinstance(vertices, (str, bytes, Set, Mapping)) or not isinstance(vertices, Iterable):
         raise InvalidGeometryError(f"part {name!r}: vertices must be a sequence of (x, y)")
+    vertices = list(itertools.islice(vertices, VERTEX_LIMIT + 1))
+    if len(vertices) > VERTEX_LIMIT:
+        raise InvalidGeometryError(
+            f"part {name!r}: more than VERTEX_LIMIT = {VERTEX_LIMIT} vertices"
+        )
     raw = [_pair(v, f"part {name!r} vertex {i}") for i, v in enumerate(vertices)]
     if len(raw) < 3:
         raise InvalidGeometryError(f"part {name!r} needs at least 3 vertices, got {len(raw)}")

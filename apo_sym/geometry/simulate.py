@@ -79,11 +79,20 @@ Number = Fraction | float
 
 def _coord(value: Any, what: str) -> Number:
     if is_exact_number(value):
-        return as_rational(value, what)
+        exact = as_rational(value, what)
+        try:
+            float(exact)  # the sweep is sampled in floats
+        except OverflowError:
+            raise InvalidInputError(
+                f"{what} is too large for the float sweep ({len(str(abs(int(exact))))} digits)"
+            ) from None
+        return exact
     try:
         out = float(value)
+    except OverflowError:
+        out = math.inf
     except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"{what} must be a number, got {value!r}") from exc
+        raise InvalidInputError(f"{what} must be a number, got {value!r}"[:200]) from exc
     if isinstance(value, bool) or not math.isfinite(out):
         raise InvalidInputError(f"{what} must be a finite number, got {value!r}")
     return out
@@ -270,7 +279,11 @@ def _rotation_samples(scene: Scene, motion: Rotation) -> int:
     angle = abs(motion.angle)
     if angle == 0 or r <= SWEEP_CHORD_TOLERANCE:
         return 1
-    step = 2 * math.acos(1 - SWEEP_CHORD_TOLERANCE / r)
+    # the angle whose chord sagitta at radius r is the tolerance: 2 acos(1 - h/r),
+    # written 4 asin(sqrt(h / 2r)) so that it stays positive for radii far above 1/h
+    step = 4 * math.asin(math.sqrt(SWEEP_CHORD_TOLERANCE / (2 * r)))
+    if not (step > 0 and math.isfinite(r)):
+        raise InvalidGeometryError(f"rotation at radius {r:.3g}: too far from its centre to sample")
     n = max(1, math.ceil(angle / step))
     if n > MAX_SWEEP_SAMPLES:
         raise InvalidGeometryError(
@@ -286,7 +299,11 @@ def _split_at_feet(outline: list[tuple[float, float]], centre) -> list[float]:
     feet = []
     for (ax, ay), (bx, by) in zip(outline, outline[1:] + outline[:1], strict=True):
         ux, uy = bx - ax, by - ay
-        t = ((cx - ax) * ux + (cy - ay) * uy) / (ux * ux + uy * uy)
+        length2 = ux * ux + uy * uy
+        if not (length2 > 0 and math.isfinite(length2)):
+            feet.append(-1.0)  # an edge rounded to a point: nothing to split
+            continue
+        t = ((cx - ax) * ux + (cy - ay) * uy) / length2
         feet.append(t if 0 < t < 1 else -1.0)
     return feet
 
@@ -318,7 +335,8 @@ def _sample_outlines(scene: Scene, motion: Motion) -> list[list[tuple[float, flo
     return outlines
 
 
-def _swept_region(scene: Scene, motion: Motion) -> Any:
+def _swept_pieces(scene: Scene, motion: Motion) -> list[Any]:
+    """Polygons whose union is the swept region: the sampled outlines and the hulls between."""
     outlines = _sample_outlines(scene, motion)
     pieces = [Polygon(o) for o in outlines]
     if isinstance(motion, Rotation):
@@ -332,12 +350,32 @@ def _swept_region(scene: Scene, motion: Motion) -> Any:
         m = len(before)
         quads += [(before[i], before[(i + 1) % m], after[i], after[(i + 1) % m]) for i in range(m)]
     hulls = shapely.convex_hull(shapely.multipoints(np.asarray(quads, dtype=float)))
-    return shapely.union_all([*pieces, *hulls])
+    return [*pieces, *hulls]
+
+
+def _swept_region(scene: Scene, motion: Motion) -> Any:
+    """The region swept by the object (the union of :func:`_swept_pieces`)."""
+    return shapely.union_all(_swept_pieces(scene, motion))
 
 
 def sweep_penetration_area(scene: Scene, motion: Motion) -> float:
-    """Largest overlap area of the region swept by the object with an environment part."""
-    return _overlap(_swept_region(scene, motion), scene.environment)
+    """Largest overlap area of the region swept by the object with an environment part.
+
+    Per environment part only the pieces of the sweep that meet it are united (an
+    STR-tree query), so a long sampled rotation far from most of the environment
+    stays cheap; the area is that of the whole sweep's overlap.
+    """
+    if not scene.environment:
+        return 0.0
+    pieces = _swept_pieces(scene, motion)
+    tree = shapely.STRtree(pieces)
+    worst = 0.0
+    for part in scene.environment:
+        near = tree.query(part.shape, predicate="intersects")
+        if len(near):
+            region = shapely.union_all([pieces[i] for i in near])
+            worst = max(worst, region.intersection(part.shape).area)
+    return worst
 
 
 def sweep_penetration_depth(scene: Scene, motion: Motion) -> tuple[float, str | None]:

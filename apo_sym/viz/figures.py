@@ -26,6 +26,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from apo_sym._io import AtomicOutputs
 from apo_sym.core.freedom import freedom_of
 from apo_sym.core.states import State
 from apo_sym.proofs.records import StateRecord, load_states
@@ -411,11 +412,21 @@ def figure23(graph: nx.MultiDiGraph, records: Sequence[StateRecord]) -> Figure:
 
 
 def save_figure(fig: Figure, stem: Path) -> list[Path]:
-    """Write *fig* as ``stem.png`` and ``stem.svg`` with fixed metadata; returns the paths."""
+    """Write *fig* as ``stem.png`` and ``stem.svg`` with fixed metadata; returns the paths.
+
+    Both files are written atomically: each to a temporary file, checked, then
+    renamed into place.
+    """
+    with AtomicOutputs() as outputs:
+        return _stage_figure(fig, stem, outputs)
+
+
+def _stage_figure(fig: Figure, stem: Path, outputs: AtomicOutputs) -> list[Path]:
+    """Write *fig* into temporary files of *outputs* (renamed when the group completes)."""
     png, svg = stem.with_suffix(".png"), stem.with_suffix(".svg")
     with matplotlib.rc_context(RC_DETERMINISTIC):
-        fig.savefig(png, dpi=PNG_DPI, metadata=PNG_METADATA)
-        fig.savefig(svg, metadata=SVG_METADATA)
+        fig.savefig(outputs.path(png), format="png", dpi=PNG_DPI, metadata=PNG_METADATA)
+        fig.savefig(outputs.path(svg), format="svg", metadata=SVG_METADATA)
     return [png, svg]
 
 
@@ -428,24 +439,29 @@ def write_all(
 
     The transition graph is derived with :func:`~apo_sym.transitions.graph.transition_graph`
     unless a ``transitions.json`` is given.
+
+    The inputs are read and checked before anything is written; every output is
+    staged in a temporary file and checked, and only when all are complete are they
+    renamed into *out*.  A failed run leaves the previous outputs, and a missing
+    *out*, as they were.
     """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     with matplotlib.rc_context(RC_DETERMINISTIC):
         records = load_states(states)
+        loaded = None if transitions is None else load_transitions(transitions)
         rows = table1_rows(records)
         written = []
-        for name, text in (
-            ("table1.md", table1_markdown(rows)),
-            ("table1.csv", table1_csv(rows)),
-            ("table1.tex", table1_tex(rows)),
-        ):
-            (out / name).write_text(text, encoding="utf-8")
-            written.append(out / name)
-        written += save_figure(figure20(records), out / "fig20")
-        written += save_figure(figure21(records), out / "fig21")
-        graph = transition_graph() if transitions is None else load_transitions(transitions)
-        procedures = procedure_graph(graph) if transitions is None else graph
-        written += save_figure(figure22(graph, records), out / "fig22")
-        written += save_figure(figure23(procedures, records), out / "fig23")
+        with AtomicOutputs() as outputs:
+            for name, text in (
+                ("table1.md", table1_markdown(rows)),
+                ("table1.csv", table1_csv(rows)),
+                ("table1.tex", table1_tex(rows)),
+            ):
+                written.append(outputs.write(out / name, text))
+            written += _stage_figure(figure20(records), out / "fig20", outputs)
+            written += _stage_figure(figure21(records), out / "fig21", outputs)
+            graph = transition_graph() if loaded is None else loaded
+            procedures = procedure_graph(graph) if loaded is None else graph
+            written += _stage_figure(figure22(graph, records), out / "fig22", outputs)
+            written += _stage_figure(figure23(procedures, records), out / "fig23", outputs)
     return written
