@@ -22,8 +22,10 @@ from typing import Any
 from .errors import (
     ApoSymError,
     InexactInputError,
+    InputFileError,
     InvalidContactError,
     InvalidInputError,
+    OutputError,
     PlanningError,
     SceneFileError,
     VerificationError,
@@ -57,8 +59,10 @@ _LAZY = {
 __all__ = [
     "ApoSymError",
     "InexactInputError",
+    "InputFileError",
     "InvalidContactError",
     "InvalidInputError",
+    "OutputError",
     "PlanningError",
     "SceneFileError",
     "VerificationError",

@@ -27,7 +27,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from apo_sym.errors import ApoSymError, OutputError, SceneFileError
+from apo_sym.errors import ApoSymError, InputFileError, OutputError
 
 __all__ = [
     "INPUT_DEPTH_LIMIT",
@@ -54,7 +54,7 @@ def read_text_limited(path: str | Path, limit: int, what: str = "input file") ->
 
     Raises
     ------
-    SceneFileError
+    InputFileError
         The file is larger than *limit* bytes or is not UTF-8 text.
     OSError
         The file cannot be opened or read.
@@ -64,16 +64,16 @@ def read_text_limited(path: str | Path, limit: int, what: str = "input file") ->
     >>> read_text_limited("/dev/zero", 1024)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    apo_sym.errors.SceneFileError: /dev/zero: input file larger than 1024 bytes...
+    apo_sym.errors.InputFileError: /dev/zero: input file larger than 1024 bytes...
     """
     with open(path, "rb") as handle:
         data = handle.read(limit + 1)
     if len(data) > limit:
-        raise SceneFileError(f"{path}: {what} larger than {limit} bytes (the limit); refused")
+        raise InputFileError(f"{path}: {what} larger than {limit} bytes (the limit); refused")
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        raise SceneFileError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+        raise InputFileError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
 
 
 def check_structure(
@@ -95,7 +95,7 @@ def check_structure(
     >>> check_structure(nested, "x.json")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    apo_sym.errors.SceneFileError: x.json: nested deeper than 100 levels; refused
+    apo_sym.errors.InputFileError: x.json: nested deeper than 100 levels; refused
     """
     stack: list[tuple[Any, int]] = [(data, 0)]
     count = 0
@@ -103,7 +103,7 @@ def check_structure(
         value, depth = stack.pop()
         count += 1
         if count > values_limit:
-            raise SceneFileError(
+            raise InputFileError(
                 f"{source}: more than {values_limit} values (YAML aliases counted at every "
                 "use); refused"
             )
@@ -114,7 +114,7 @@ def check_structure(
         else:
             continue
         if depth >= depth_limit:
-            raise SceneFileError(f"{source}: nested deeper than {depth_limit} levels; refused")
+            raise InputFileError(f"{source}: nested deeper than {depth_limit} levels; refused")
         stack.extend((child, depth + 1) for child in children)
 
 

@@ -11,6 +11,7 @@ __all__ = [
     "ApoSymError",
     "DegenerateInputError",
     "InexactInputError",
+    "InputFileError",
     "InvalidContactError",
     "InvalidGeometryError",
     "InvalidInputError",
@@ -46,8 +47,13 @@ class InvalidGeometryError(InvalidInputError):
     """A polygon or pose is invalid: too few vertices, self-intersection, overlap."""
 
 
-class SceneFileError(ApoSymError):
-    """A scene or configuration file cannot be read or does not follow its schema."""
+class InputFileError(ApoSymError):
+    """A data file (contact configurations, mode matrices, ...) cannot be read or does
+    not follow its format."""
+
+
+class SceneFileError(InputFileError):
+    """A scene file cannot be read or does not follow its schema."""
 
 
 class PlanningError(ApoSymError):

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 import apo_sym
 from apo_sym.cli.main import main
-from apo_sym.errors import InvalidInputError, SceneFileError
+from apo_sym.errors import InputFileError, InvalidInputError
 from apo_sym.modes import (
     SNAP_TOLERANCE,
     contact_modes,
@@ -312,7 +312,7 @@ def test_npz_input(tmp_path):
     assert A.shape == (2, 3) and T.shape == (2, 3)
     bad = tmp_path / "bad.npz"
     np.savez(bad, A=np.ones((2, 3)), b=np.ones(2))
-    with pytest.raises(SceneFileError, match="b must be zeros"):
+    with pytest.raises(InputFileError, match="b must be zeros"):
         load_npz(bad)
 
 

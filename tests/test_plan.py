@@ -299,8 +299,14 @@ noise = st.floats(min_value=-1, max_value=1, allow_nan=False)
 @settings(max_examples=12, deadline=None)  # each example plans the whole scene (~0.7 s)
 @given(st.lists(st.tuples(noise, noise, noise), min_size=9, max_size=9))
 def test_small_observation_noise_gives_the_same_task_model(model, jitter):
-    """Up to 0.004 inch and 0.05 degree on every observed and stored pose."""
+    """Up to 0.004 inch and 0.05 degree on every observed and stored pose.
+
+    The jitter comes on top of the example's own observation errors (up to 0.1
+    degree), so the scene declares the sum as its noise model: recognition reads a
+    pose only within the declared noise (beyond it, a tilted part is one on a corner).
+    """
     data = copy.deepcopy(RAW)
+    data["observation_noise"] = {"position": 0.01, "angle": 0.2}
     poses = [p["storage"] for p in data["parts"]]
     poses += [f for o in data["observations"] for f in o["frames"]]
     for pose, (dx, dy, dt) in zip(poses, jitter, strict=True):

@@ -35,6 +35,7 @@ from apo_sym.cli.main import main
 from apo_sym.core.contact import CONTACT_ITERATOR_LIMIT, Contact, as_contacts
 from apo_sym.errors import (
     ApoSymError,
+    InputFileError,
     InvalidContactError,
     InvalidGeometryError,
     InvalidInputError,
@@ -129,21 +130,17 @@ def test_masked_arrays_honour_the_mask():
         classify(partly)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="classify_batch validates its arrays in core/numeric.py, where np.asarray drops "
-    "the mask: to be honoured (masked -> NaN padding) or refused there",
-)
 def test_classify_batch_honours_masked_arrays():
+    """A masked contact is absent (as NaN padding); a partly masked one is refused."""
     from apo_sym import classify_batch
 
     points = np.ma.masked_array([[[0.0, 0], [5, 0]]], mask=[[[0, 0], [1, 1]]])
     normals = np.ma.masked_array([[[0.0, 1], [0, 1]]], mask=[[[0, 0], [1, 1]]])
-    try:
-        names = classify_batch(points, normals).tolist()
-    except ApoSymError:
-        return  # refused: also correct
-    assert names == ["A"]  # one contact: the masked one is absent
+    assert classify_batch(points, normals).tolist() == ["A"]
+    assert classify_batch(points.data, normals.data).tolist() == ["A1"]  # the mask mattered
+    half = np.ma.masked_array(normals.data, mask=[[[0, 0], [0, 1]]])
+    with pytest.raises(InvalidContactError, match="contact 1"):
+        classify_batch(points.data, half)
 
 
 def test_rational_strings_refuse_digit_separators_and_huge_texts():
@@ -282,19 +279,19 @@ def test_billion_laughs_is_refused_fast():
 def test_check_structure_counts_shared_values_at_every_use():
     shared = list(range(1000))
     check_structure([shared] * 100, "ok")  # 100,101 values
-    with pytest.raises(SceneFileError, match="more than 100000"):
+    with pytest.raises(InputFileError, match="more than 100000"):
         check_structure([shared] * 100, "x", values_limit=100_000)
 
 
 def test_size_limited_read(tmp_path):
-    with pytest.raises(SceneFileError, match="larger than 100 bytes"):
+    with pytest.raises(InputFileError, match="larger than 100 bytes"):
         read_text_limited("/dev/zero", 100)
     bom = tmp_path / "bom.txt"
     bom.write_bytes(b"\xef\xbb\xbfconfig")
     assert read_text_limited(bom, 100) == "config"
     bad = tmp_path / "bad.txt"
     bad.write_bytes(b"\xff\xfe")
-    with pytest.raises(SceneFileError, match="not UTF-8"):
+    with pytest.raises(InputFileError, match="not UTF-8"):
         read_text_limited(bad, 100)
 
 

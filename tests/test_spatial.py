@@ -233,7 +233,8 @@ def test_float_input_agrees_with_exact(name, shift):
     exact = [(tuple(Fraction(x, 2**shift) for x in p), n) for p, n in WITNESSES[name]]
     floats = [(tuple(float(x) for x in p), tuple(float(x) for x in n)) for p, n in exact]
     a, b = classify(exact), classify(floats)
-    assert a.state == b.state and a.closed == b.closed and a.exact and not b.exact
+    assert a.state == b.state and a.closed == b.closed and a.exact
+    assert b.exact is (not floats)  # no contact: nothing inexact to decide
 
 
 def test_floats_are_decided_on_their_binary_values():

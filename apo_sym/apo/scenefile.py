@@ -77,7 +77,7 @@ import jsonschema.exceptions
 import shapely
 import yaml
 
-from apo_sym.errors import InvalidGeometryError, SceneFileError
+from apo_sym.errors import InputFileError, InvalidGeometryError, SceneFileError
 from apo_sym.geometry.poses import Pose
 from apo_sym.geometry.scene import validated_polygon
 
@@ -900,7 +900,10 @@ def read_scene_data(text: str, fmt: str = "yaml", source: str = "<text>") -> Any
             raise SceneFileError(f"{source}: malformed YAML: {_value_problem(exc)}") from None
     else:
         raise SceneFileError(f"{source}: unknown scene format {fmt!r} (expected 'yaml' or 'json')")
-    check_structure(data, source, values_limit=SCENE_VALUES_LIMIT)
+    try:
+        check_structure(data, source, values_limit=SCENE_VALUES_LIMIT)
+    except InputFileError as exc:  # a scene file's problem is a SceneFileError
+        raise SceneFileError(str(exc)) from None
     return data
 
 
@@ -954,7 +957,10 @@ def load_scene_file(path: str | Path) -> SceneSpec:
     from apo_sym._io import read_text_limited
 
     path = Path(path)
-    text = read_text_limited(path, SCENE_SIZE_LIMIT, "scene file")
+    try:
+        text = read_text_limited(path, SCENE_SIZE_LIMIT, "scene file")
+    except InputFileError as exc:  # a scene file's problem is a SceneFileError
+        raise SceneFileError(str(exc)) from None
     return parse_scene_text(text, _format_of(path), source=str(path))
 
 

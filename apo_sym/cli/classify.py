@@ -55,7 +55,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from apo_sym.errors import ApoSymError, SceneFileError
+from apo_sym.errors import ApoSymError, InputFileError
 
 __all__ = ["Configuration", "read_configurations", "register", "run"]
 
@@ -115,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
     if fmt in ("npy", "parquet"):
         return _run_stream(args, fmt, tol)
     if args.out is not None:
-        raise SceneFileError("--out is for streamed inputs (.npy, .parquet)")
+        raise InputFileError("--out is for streamed inputs (.npy, .parquet)")
     configs = read_configurations(args.file, args.format)
     results: list[dict[str, Any] | None] = [None] * len(configs)
     numeric = [k for k, c in enumerate(configs) if not c.exact]
@@ -134,7 +134,7 @@ def run(args: argparse.Namespace) -> int:
                 try:  # the exact contacts of a float configuration are rounded
                     px, py, nx, ny = c.as_floats()
                 except ApoSymError as exc:
-                    raise SceneFileError(f"{configs[k].where}: contact {j}: {exc}") from None
+                    raise InputFileError(f"{configs[k].where}: contact {j}: {exc}") from None
                 points[row, j], normals[row, j] = (px, py), (nx, ny)
         batch = decide_batch(points, normals, tol=tol)
         for row, k in enumerate(numeric):
@@ -167,14 +167,14 @@ def read_configurations(path: Path, fmt: str | None = None) -> list[Configuratio
 
     Raises
     ------
-    SceneFileError
+    InputFileError
         Naming the line (CSV) or entry (JSON) and the field at fault.
     """
     from apo_sym._io import read_text_limited
 
     fmt = fmt or path.suffix.lower().lstrip(".")
     if fmt not in ("json", "csv"):
-        raise SceneFileError(f"{path}: cannot tell the format; use .json or .csv or --format")
+        raise InputFileError(f"{path}: cannot tell the format; use .json or .csv or --format")
     text = read_text_limited(path, INPUT_SIZE_LIMIT, "configuration file")
     return _read_json(text, path) if fmt == "json" else _read_csv(text, path)
 
@@ -188,18 +188,18 @@ def _read_json(text: str, path: Path) -> list[Configuration]:
     try:
         data = json.loads(text, parse_float=_JsonFloat, parse_constant=_bad_constant)
     except json.JSONDecodeError as exc:
-        raise SceneFileError(f"{path}: line {exc.lineno} column {exc.colno}: {exc.msg}") from None
+        raise InputFileError(f"{path}: line {exc.lineno} column {exc.colno}: {exc.msg}") from None
     except RecursionError:
-        raise SceneFileError(f"{path}: nested too deeply to read") from None
+        raise InputFileError(f"{path}: nested too deeply to read") from None
     except ValueError as exc:  # e.g. an integer of more digits than Python reads
-        raise SceneFileError(f"{path}: {_value_problem(exc)}") from None
+        raise InputFileError(f"{path}: {_value_problem(exc)}") from None
     check_structure(data, str(path))
     if isinstance(data, dict):
         if "configurations" not in data:
-            raise SceneFileError(f'{path}: expected an object with "configurations" or a list')
+            raise InputFileError(f'{path}: expected an object with "configurations" or a list')
         data = data["configurations"]
     if not isinstance(data, list):
-        raise SceneFileError(f"{path}: configurations must be a list, got {type(data).__name__}")
+        raise InputFileError(f"{path}: configurations must be a list, got {type(data).__name__}")
     return [_json_configuration(item, k, path) for k, item in enumerate(data)]
 
 
@@ -225,13 +225,13 @@ def _json_configuration(item: Any, k: int, path: Path) -> Configuration:
     if isinstance(item, dict):
         unknown = set(item) - {"label", "contacts"}
         if unknown or "contacts" not in item:
-            raise SceneFileError(
+            raise InputFileError(
                 f'{where}: expected keys "label" (optional) and "contacts", got {sorted(item)}'
             )
         label = str(item.get("label", label))
         item = item["contacts"]
     if not isinstance(item, list):
-        raise SceneFileError(f"{where}: contacts must be a list, got {type(item).__name__}")
+        raise InputFileError(f"{where}: contacts must be a list, got {type(item).__name__}")
     contacts = [_json_contact(c, f"{where}.contacts[{j}]") for j, c in enumerate(item)]
     return Configuration(label, contacts, where)
 
@@ -241,28 +241,28 @@ def _json_contact(item: Any, where: str) -> Any:
 
     if isinstance(item, dict):
         if set(item) != {"point", "normal"}:
-            raise SceneFileError(f'{where}: expected keys "point" and "normal", got {sorted(item)}')
+            raise InputFileError(f'{where}: expected keys "point" and "normal", got {sorted(item)}')
         point, normal = item["point"], item["normal"]
     elif isinstance(item, list) and len(item) == 2:
         point, normal = item
     else:
-        raise SceneFileError(f'{where}: expected {{"point": [x, y], "normal": [x, y]}}')
+        raise InputFileError(f'{where}: expected {{"point": [x, y], "normal": [x, y]}}')
     coords = []
     for name, pair in (("point", point), ("normal", normal)):
         if not isinstance(pair, list) or len(pair) != 2:
-            raise SceneFileError(f"{where}.{name}: expected two coordinates [x, y], got {pair!r}")
+            raise InputFileError(f"{where}.{name}: expected two coordinates [x, y], got {pair!r}")
         coords.append([_json_number(v, f"{where}.{name}") for v in pair])
     try:
         return Contact(tuple(coords[0]), tuple(coords[1]))
     except ApoSymError as exc:
-        raise SceneFileError(f"{where}: {exc}") from None
+        raise InputFileError(f"{where}: {exc}") from None
 
 
 def _json_number(value: Any, where: str) -> Fraction | int | float:
     from apo_sym.exact import parse_rational
 
     if isinstance(value, bool) or value is None:
-        raise SceneFileError(f"{where}: expected a number, got {json.dumps(value)}")
+        raise InputFileError(f"{where}: expected a number, got {json.dumps(value)}")
     if isinstance(value, _JsonFloat):
         return float(value)
     if isinstance(value, int):
@@ -271,8 +271,8 @@ def _json_number(value: Any, where: str) -> Fraction | int | float:
         try:
             return parse_rational(value, "coordinate")
         except ApoSymError as exc:
-            raise SceneFileError(f"{where}: {exc}") from None
-    raise SceneFileError(f"{where}: expected a number, got {type(value).__name__}")
+            raise InputFileError(f"{where}: {exc}") from None
+    raise InputFileError(f"{where}: expected a number, got {type(value).__name__}")
 
 
 # --- CSV --------------------------------------------------------------------------------
@@ -287,21 +287,21 @@ def _read_csv(text: str, path: Path) -> list[Configuration]:
         if line.strip() and not line.lstrip().startswith("#")
     ]
     if not lines:
-        raise SceneFileError(f"{path}: empty file; expected the header {','.join(_HEADER)}")
+        raise InputFileError(f"{path}: empty file; expected the header {','.join(_HEADER)}")
     n, header = lines[0]
     if [h.strip() for h in next(csv.reader([header]))] != _HEADER:
-        raise SceneFileError(f"{path}: line {n}: expected the header {','.join(_HEADER)}")
+        raise InputFileError(f"{path}: line {n}: expected the header {','.join(_HEADER)}")
     configs: dict[str, Configuration] = {}
     for n, line in lines[1:]:
         fields = [f.strip() for f in next(csv.reader([line]))]
         where = f"{path}: line {n}"
         if len(fields) != len(_HEADER):
-            raise SceneFileError(
+            raise InputFileError(
                 f"{where}: expected {len(_HEADER)} fields ({','.join(_HEADER)}), got {len(fields)}"
             )
         label, values = fields[0], fields[1:]
         if not label:
-            raise SceneFileError(f"{where}, field config: the label is empty")
+            raise InputFileError(f"{where}, field config: the label is empty")
         config = configs.setdefault(label, Configuration(label, [], where))
         if not any(values):
             continue  # a configuration without contacts
@@ -311,7 +311,7 @@ def _read_csv(text: str, path: Path) -> list[Configuration]:
         try:
             config.contacts.append(Contact(tuple(numbers[:2]), tuple(numbers[2:])))
         except ApoSymError as exc:
-            raise SceneFileError(f"{where}: {exc}") from None
+            raise InputFileError(f"{where}: {exc}") from None
     return list(configs.values())
 
 
@@ -320,17 +320,17 @@ _FIELD_LIMIT = 4300  # characters of one CSV number: Python's default limit on i
 
 def _csv_number(text: str, where: str) -> Fraction | float:
     if not text:
-        raise SceneFileError(f"{where}: empty (a contact needs all four coordinates)")
+        raise InputFileError(f"{where}: empty (a contact needs all four coordinates)")
     if "_" in text:
-        raise SceneFileError(f"{where}: not a number: {text!r} (no digit separators)")
+        raise InputFileError(f"{where}: not a number: {text!r} (no digit separators)")
     if len(text) > _FIELD_LIMIT:
-        raise SceneFileError(f"{where}: a number of {len(text)} characters (limit {_FIELD_LIMIT})")
+        raise InputFileError(f"{where}: a number of {len(text)} characters (limit {_FIELD_LIMIT})")
     try:
         if any(ch in text for ch in ".eE") or text.lower().lstrip("+-") in ("inf", "nan"):
             return float(text)
         return Fraction(text)
     except (ValueError, ZeroDivisionError):
-        raise SceneFileError(f"{where}: not a number: {text!r}") from None
+        raise InputFileError(f"{where}: not a number: {text!r}") from None
 
 
 # --- streamed inputs: .npy and Parquet ----------------------------------------------------
@@ -346,7 +346,7 @@ def _run_stream(args: argparse.Namespace, fmt: str, tol: float) -> int:
     from apo_sym.core.numeric import classify_batch
 
     if isinstance(args.chunk, bool) or args.chunk < 1:
-        raise SceneFileError(
+        raise InputFileError(
             f"--chunk must be a positive number of configurations, got {args.chunk}"
         )
     chunks, total = (_npy_chunks if fmt == "npy" else _parquet_chunks)(args.file, args.chunk)
@@ -356,7 +356,7 @@ def _run_stream(args: argparse.Namespace, fmt: str, tol: float) -> int:
     try:
         if args.out is not None:
             if total is None:
-                raise SceneFileError("--out needs an input whose length is known (.npy)")
+                raise InputFileError("--out needs an input whose length is known (.npy)")
             fd, tmp = tempfile.mkstemp(
                 dir=args.out.parent or Path("."), prefix=args.out.name + ".", suffix=".tmp"
             )
@@ -398,9 +398,9 @@ def _npy_chunks(path: Path, chunk: int):
     try:
         data = np.load(path, mmap_mode="r", allow_pickle=False)
     except (OSError, ValueError) as exc:
-        raise SceneFileError(f"{path}: not a readable .npy array: {exc}") from None
+        raise InputFileError(f"{path}: not a readable .npy array: {exc}") from None
     if data.ndim != 3 or data.shape[2] != 4 or data.dtype.kind not in "fiu":
-        raise SceneFileError(
+        raise InputFileError(
             f"{path}: expected a real array of shape (N, m, 4) (px, py, nx, ny), got "
             f"{data.dtype} {data.shape}"
         )
@@ -418,7 +418,7 @@ def _parquet_chunks(path: Path, chunk: int):
     try:
         import pyarrow.parquet as pq
     except ImportError:
-        raise SceneFileError(
+        raise InputFileError(
             f"{path}: reading Parquet needs pyarrow (pip install 'apo-sym[parquet]')"
         ) from None
     import numpy as np
@@ -426,10 +426,10 @@ def _parquet_chunks(path: Path, chunk: int):
     try:
         reader = pq.ParquetFile(path)
     except Exception as exc:  # pyarrow raises its own error types for bad files
-        raise SceneFileError(f"{path}: not a readable Parquet file: {exc}") from None
+        raise InputFileError(f"{path}: not a readable Parquet file: {exc}") from None
     names = reader.schema_arrow.names
     if sorted(names) != sorted(_HEADER):
-        raise SceneFileError(f"{path}: expected the columns {','.join(_HEADER)}, got {names}")
+        raise InputFileError(f"{path}: expected the columns {','.join(_HEADER)}, got {names}")
 
     def pack(labels: list, rows: list) -> tuple[list, np.ndarray, np.ndarray]:
         width = max((len(r) for r in rows), default=0)
@@ -453,7 +453,7 @@ def _parquet_chunks(path: Path, chunk: int):
                     labels.append(label)
                     rows.append([])
                 if any(v is None for v in coords):
-                    raise SceneFileError(f"{path}: configuration {label!r}: a missing coordinate")
+                    raise InputFileError(f"{path}: configuration {label!r}: a missing coordinate")
                 rows[-1].append([float(v) for v in coords])
         if labels:
             yield pack(labels, rows)

@@ -26,7 +26,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from apo_sym.errors import ApoSymError, SceneFileError
+from apo_sym.errors import ApoSymError, InputFileError
 
 __all__ = ["read_spatial_json", "register", "run"]
 
@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     results: list[tuple[str, Any]] = []
     if path.suffix.lower() == ".npz":
         if args.planes is not None:
-            raise SceneFileError(f"{path}: --planes does not apply to .npz input (T gives them)")
+            raise InputFileError(f"{path}: --planes does not apply to .npz input (T gives them)")
         results.append((path.stem, modes_from_npz(path, friction=friction)))
     else:
         for label, contacts, planar in _configurations(path):
@@ -72,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
             except ApoSymError as exc:
                 raise type(exc)(f"{path}: configuration {label}: {exc}") from None
             if planar and args.planes is not None:
-                raise SceneFileError(f"{path}: --planes applies to spatial contacts only")
+                raise InputFileError(f"{path}: --planes applies to spatial contacts only")
             results.append((label, ms))
     if args.json:
         print(
@@ -106,7 +106,7 @@ def read_spatial_json(path: Path) -> list[tuple[str, list[Any], bool]] | None:
 
     Raises
     ------
-    SceneFileError
+    InputFileError
         For a malformed spatial file.
     """
     from apo_sym.cli.classify import _bad_constant, _json_number, _JsonFloat
@@ -143,7 +143,7 @@ def read_spatial_json(path: Path) -> list[tuple[str, list[Any], bool]] | None:
             if len(point) != 3 or len(normal) != 3:
                 if len(point) == 2 and len(normal) == 2:
                     return None
-                raise SceneFileError(f"{where}: expected 3-D point and normal")
+                raise InputFileError(f"{where}: expected 3-D point and normal")
             contacts.append(
                 (
                     tuple(_json_number(v, f"{where}.point") for v in point),

@@ -466,6 +466,10 @@ def _short(value: Any) -> str:
 
 
 def _as_float_array(values: Any, what: str) -> np.ndarray:
+    if np.ma.isMaskedArray(values):  # a masked entry is absent: NaN padding, never dropped
+        if values.dtype.kind not in "fiu":
+            raise InvalidInputError(f"{what} must be a real array, got dtype {values.dtype}")
+        values = values.astype(np.float64).filled(np.nan)
     try:
         array = np.asarray(values)
     except ValueError as exc:  # ragged nested sequences
@@ -496,7 +500,8 @@ def _arrays(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray]:
 
 def _presence(p: np.ndarray, n: np.ndarray) -> np.ndarray:
     """The mask of present contacts; InvalidContactError for a malformed one."""
-    total = p[..., 0] + p[..., 1] + n[..., 0] + n[..., 1]
+    with np.errstate(over="ignore", invalid="ignore"):  # huge values take the slow path
+        total = p[..., 0] + p[..., 1] + n[..., 0] + n[..., 1]
     zero = (n[..., 0] == 0) & (n[..., 1] == 0)
     if np.isfinite(total).all():  # fast path: every contact present and finite
         present = np.ones(total.shape, dtype=bool)

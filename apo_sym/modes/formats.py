@@ -27,7 +27,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from apo_sym.errors import InvalidInputError, SceneFileError
+from apo_sym.errors import InputFileError, InvalidInputError
 from apo_sym.modes.enumeration import ModeSet, enumerate_modes
 from apo_sym.modes.matrix import SNAP_TOLERANCE
 
@@ -203,7 +203,7 @@ def load_npz(path: str | Path) -> tuple[Any, Any, Any]:
 
     Raises
     ------
-    SceneFileError
+    InputFileError
         For an unreadable file, a missing ``A``, a non-zero ``b`` or bad shapes.
     """
     import numpy as np
@@ -213,23 +213,23 @@ def load_npz(path: str | Path) -> tuple[Any, Any, Any]:
         with np.load(path, allow_pickle=False) as data:
             arrays = {key: data[key] for key in data.files}
     except (OSError, ValueError) as exc:
-        raise SceneFileError(f"{path}: not a readable .npz file ({exc})") from None
+        raise InputFileError(f"{path}: not a readable .npz file ({exc})") from None
     if "A" not in arrays:
-        raise SceneFileError(f"{path}: expected an array A (n x d, A x <= 0 feasible)")
+        raise InputFileError(f"{path}: expected an array A (n x d, A x <= 0 feasible)")
     A = arrays["A"]
     if A.ndim != 2 or A.shape[0] == 0:
-        raise SceneFileError(f"{path}: A must be a non-empty 2-D array, got shape {A.shape}")
+        raise InputFileError(f"{path}: A must be a non-empty 2-D array, got shape {A.shape}")
     b = arrays.get("b")
     if b is not None:
         if b.size not in (0, A.shape[0]) or np.any(b != 0):
-            raise SceneFileError(
+            raise InputFileError(
                 f"{path}: b must be zeros of length {A.shape[0]} (modes of a cone)"
             )
     T = arrays.get("T")
     if T is not None and T.size == 0:
         T = None
     if T is not None and (T.ndim != 2 or T.shape[1] != A.shape[1] or T.shape[0] % A.shape[0]):
-        raise SceneFileError(
+        raise InputFileError(
             f"{path}: T must be (n*k) x {A.shape[1]} with n = {A.shape[0]}, got shape {T.shape}"
         )
     return A, b, T
@@ -258,4 +258,4 @@ def modes_from_npz(
             snap=snap,
         )
     except InvalidInputError as exc:
-        raise SceneFileError(f"{path}: {exc}") from None
+        raise InputFileError(f"{path}: {exc}") from None
