@@ -25,7 +25,7 @@ ALLOWED = {
     "_io": {"errors"},  # bounded reading and atomic writing, beside exact at the bottom
     "core": {"errors", "exact"},
     "modes": {"errors", "exact", "core"},
-    "spatial": {"errors", "exact", "core", "modes"},
+    "spatial": {"errors", "exact", "_io", "core", "modes"},
     "proofs": {"errors", "exact", "_io", "core"},
     "geometry": {"errors", "exact", "core"},
     "robot": {"errors", "exact"},

@@ -337,12 +337,12 @@ def _csv_number(text: str, where: str) -> Fraction | float:
 
 
 def _run_stream(args: argparse.Namespace, fmt: str, tol: float) -> int:
-    import os
+    import contextlib
     import sys
-    import tempfile
 
     import numpy as np
 
+    from apo_sym._io import atomic_path
     from apo_sym.core.numeric import classify_batch
 
     if isinstance(args.chunk, bool) or args.chunk < 1:
@@ -351,16 +351,12 @@ def _run_stream(args: argparse.Namespace, fmt: str, tol: float) -> int:
         )
     chunks, total = (_npy_chunks if fmt == "npy" else _parquet_chunks)(args.file, args.chunk)
     progress = sys.stderr.isatty()
-    out = None
-    tmp = None
-    try:
-        if args.out is not None:
-            if total is None:
-                raise InputFileError("--out needs an input whose length is known (.npy)")
-            fd, tmp = tempfile.mkstemp(
-                dir=args.out.parent or Path("."), prefix=args.out.name + ".", suffix=".tmp"
-            )
-            os.close(fd)
+    if args.out is not None and total is None:
+        raise InputFileError("--out needs an input whose length is known (.npy)")
+    with contextlib.ExitStack() as stack:
+        out = None
+        if args.out is not None:  # written beside --out, renamed into place when complete
+            tmp = stack.enter_context(atomic_path(args.out))
             out = np.lib.format.open_memmap(tmp, mode="w+", dtype="<U2", shape=(total,))
         done = 0
         for labels, points, normals in chunks:
@@ -383,12 +379,7 @@ def _run_stream(args: argparse.Namespace, fmt: str, tol: float) -> int:
             sys.stderr.write("\n")
         if out is not None:
             out.flush()
-            del out
-            os.replace(tmp, args.out)
-            tmp = None
-    finally:
-        if tmp is not None and os.path.exists(tmp):
-            os.unlink(tmp)
+            del out  # close the memory map before the rename
     return 0
 
 

@@ -16,12 +16,11 @@ import argparse
 import dataclasses
 import json
 import math
-import os
 import re
 import sys
-import tempfile
-from pathlib import Path
 from typing import Any
+
+from apo_sym._io import atomic_write
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -83,20 +82,6 @@ def _print_model(model, file: str) -> None:
                 f"  {s.stage:<12}{s.source.value:>3} -> {s.target.value:<3} {s.label:<5} "
                 f"{s.macro:<20} {_motion_text(s)}"
             )
-
-
-def write_atomic(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same directory and a
-    rename, so that ``path`` is either the old file or the complete new one."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def _partial_model(spec, exc: Exception):
@@ -163,7 +148,7 @@ def run(args: argparse.Namespace) -> int:
             stage = "output"
             from apo_sym.robot.program import emit
 
-            write_atomic(args.output, emit(done["program"], args.dialect) + "\n")
+            atomic_write(args.output, emit(done["program"], args.dialect) + "\n")
     except (ApoSymError, OSError) as exc:
         _report(args, done, stage, exc)
         raise

@@ -22,7 +22,6 @@ from .proofs import (
     load_spatial_states,
     run_spatial_proofs,
     verify_spatial,
-    write_atomic,
 )
 from .report import render_spatial_report, spatial_table_rows
 from .states import (
@@ -93,5 +92,4 @@ __all__ = [
     "translation_type_to_spatial",
     "verify_scene",
     "verify_spatial",
-    "write_atomic",
 ]

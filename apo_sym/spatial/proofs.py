@@ -15,13 +15,12 @@ standalone ``proofs/spatial/check_spatial.py`` does the same without apo_sym.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from collections.abc import Callable
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
+from apo_sym._io import atomic_write
 from apo_sym.errors import ApoSymError, VerificationError
 from apo_sym.exact import parse_rational, rational_str
 from apo_sym.spatial.classification import (
@@ -55,7 +54,6 @@ __all__ = [
     "load_spatial_states",
     "run_spatial_proofs",
     "verify_spatial",
-    "write_atomic",
 ]
 
 Json = Any
@@ -63,20 +61,6 @@ Progress = Callable[[int, int], None]
 
 #: The certificate files, in the order they are written.
 SPATIAL_FILES = ("spatial_lemmas.json", "spatial_partition.json", "spatial_states.json")
-
-
-def write_atomic(path: Path, text: str) -> None:
-    """Write *text* to *path* through a temporary file and a rename."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def load_spatial_states(path: Path | str) -> Json:
@@ -96,7 +80,7 @@ def load_spatial_states(path: Path | str) -> Json:
 
 
 def _write_json(path: Path, data: Json) -> None:
-    write_atomic(path, json.dumps(data, sort_keys=True, indent=1) + "\n")
+    atomic_write(path, json.dumps(data, sort_keys=True, indent=1) + "\n")
 
 
 def _read_json(path: Path) -> Json:
@@ -391,5 +375,5 @@ def run_spatial_proofs(
         _read_json(out_dir / "spatial_partition.json"),
         _read_json(out_dir / "spatial_states.json"),
     )
-    write_atomic(out_dir / "REPORT.md", text)
+    atomic_write(out_dir / "REPORT.md", text)
     return summary

@@ -30,8 +30,6 @@ Examples
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -42,6 +40,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Arc, FancyArrowPatch
 from matplotlib.patches import Polygon as PolygonPatch
 
+from apo_sym._io import atomic_path, check_output_file
 from apo_sym.apo.plan import (
     GlobalMove,
     KeyFrame,
@@ -469,14 +468,8 @@ def _save(fig: Figure, stem: Path) -> list[Path]:
             (".svg", {"metadata": PLAN_SVG_METADATA}),
         ):
             path = stem.with_suffix(ext)
-            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=ext, dir=path.parent)
-            os.close(fd)
-            try:
+            with atomic_path(path, check_output_file) as tmp:
                 fig.savefig(tmp, format=ext[1:], **kwargs)
-                os.replace(tmp, path)
-            except BaseException:
-                Path(tmp).unlink(missing_ok=True)
-                raise
             out.append(path)
     return out
 

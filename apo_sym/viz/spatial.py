@@ -162,7 +162,7 @@ def spatial_figure(data: dict[str, Any], columns: int = 10) -> Figure:
 
 def write_spatial(out: Path | str, states: Path | str = DEFAULT_SPATIAL_STATES) -> list[Path]:
     """Write the spatial Table 1 (md, csv, tex) and the scene figure (png) into *out*."""
-    from apo_sym.spatial.proofs import write_atomic
+    from apo_sym._io import atomic_write
     from apo_sym.viz.figures import PNG_METADATA, RC_DETERMINISTIC
 
     out = Path(out)
@@ -174,7 +174,7 @@ def write_spatial(out: Path | str, states: Path | str = DEFAULT_SPATIAL_STATES) 
         ("table1.csv", spatial_table_csv(data)),
         ("table1.tex", spatial_table_tex(data)),
     ):
-        write_atomic(out / name, text)
+        atomic_write(out / name, text)
         written.append(out / name)
     with matplotlib.rc_context(RC_DETERMINISTIC):
         fig = spatial_figure(data)
