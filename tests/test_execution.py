@@ -168,3 +168,22 @@ def test_a_slide_along_the_base_keeps_its_contact(model, program):
     ok = insert_commands(program, 2, 2, [moves(1, x - 1, y, z), moves(1, x, y, z)])
     report = check_plan(model, ok)
     assert report.step_states["part1"][-3:] == [State.A1, State.A1, State.A1]
+
+
+def test_a_motion_that_swaps_contacts_within_a_state_is_caught():
+    """A1 on the floor and A1 on a step are the same state but other contacts."""
+    from apo_sym.apo.execution import _check_kept_contacts
+    from apo_sym.apo.plan import recognise
+    from apo_sym.geometry import Part, Pose
+
+    block = Part("block", [(0, 0), (2, 0), (2, 1), (0, 1)])
+    floor = Part("floor", [(-10, -1), (3, -1), (3, 0), (-10, 0)])
+    step = Part("step", [(4, -1), (10, -1), (10, 1), (4, 1)])
+    env = [floor, step]
+    on_floor = recognise(block, Pose(-6, 0, 0), env)
+    slid = recognise(block, Pose(-3, 0, 0), env)
+    on_step = recognise(block, Pose(6, 1, 0), env)
+    assert on_floor.state is slid.state is on_step.state is State.A1
+    _check_kept_contacts("block", "table", [(1, on_floor), (2, slid)])  # a slide: same line
+    with pytest.raises(VerificationError, match="command 3 keeps the state A1 but not its"):
+        _check_kept_contacts("block", "table", [(1, on_floor), (2, slid), (3, on_step)])

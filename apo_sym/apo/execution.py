@@ -25,6 +25,7 @@ localised observation.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -346,13 +347,56 @@ def _expected(task: Any) -> dict[str, list[State]]:
 
 
 def _recognised(shape: Part, pose: Pose, table: TableSpec, env: list[Part], where: str) -> State:
+    return _recognised_frame(shape, pose, table, env, where).state
+
+
+def _recognised_frame(shape: Part, pose: Pose, table: TableSpec, env: list[Part], where: str):
     local = pose.shifted(-float(table.origin[0]), -float(table.origin[1]))
     try:
-        return recognise(shape, local, env, where=where, noise=EXECUTION_NOISE).state
+        return recognise(shape, local, env, where=where, noise=EXECUTION_NOISE)
     except PlanningError as exc:
         raise VerificationError(
             f"{where}: the executed pose is not a contact state: {exc}"
         ) from None
+
+
+def _contact_lines(frame: Any) -> list[tuple[float, float, float]]:
+    """Each contact's line of contact: unit normal and offset ``n · p`` (floats)."""
+    lines = []
+    for d in frame.features:
+        (px, py), (nx, ny) = (map(float, d.contact.point), map(float, d.contact.normal))
+        length = math.hypot(nx, ny)
+        lines.append((nx / length, ny / length, (nx * px + ny * py) / length))
+    return lines
+
+
+def _same_line(a: tuple[float, float, float], b: tuple[float, float, float]) -> bool:
+    angle = math.radians(float(EXECUTION_NOISE.angle))
+    turned = abs(a[0] * b[1] - a[1] * b[0]) <= math.sin(angle) and a[0] * b[0] + a[1] * b[1] > 0
+    return turned and abs(a[2] - b[2]) <= float(EXECUTION_NOISE.position)
+
+
+def _check_kept_contacts(name: str, table: str, frames: list) -> None:
+    """A motion that stays in one contact state keeps the contacts it slides along.
+
+    Each contact's line (normal and offset) must still carry a contact afterwards,
+    and no new line may appear: a vertex handing its contact over to the next along
+    the same line is a slide, a contact moved to another line is a broken contact,
+    even where the state's name is the same.  Lines match within
+    ``EXECUTION_NOISE`` (its angle and position bounds).
+    """
+    for (_, before), (n, after) in itertools.pairwise(frames):
+        if before.state is not after.state:
+            continue
+        was, now = _contact_lines(before), _contact_lines(after)
+        lost = [a for a in was if not any(_same_line(a, b) for b in now)]
+        made = [b for b in now if not any(_same_line(a, b) for a in was)]
+        if lost or made:
+            raise VerificationError(
+                f"{name} at the {table}: program command {n} keeps the state "
+                f"{after.state.value} but not its contacts ({len(lost)} contact lines lost, "
+                f"{len(made)} made): a slide must keep the contacts it slides along"
+            )
 
 
 def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionReport:
@@ -396,20 +440,21 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
             )
         expected = _expected(task)
         for tname in ("parts_table", "work_table"):
-            seen = [
-                (n, _recognised(shape, pose, tables[tname], envs[tname], f"{name} after "
-                                f"program command {n}"))
+            frames = [
+                (n, _recognised_frame(shape, pose, tables[tname], envs[tname], f"{name} after "
+                                      f"program command {n}"))
                 for n, part, t, pose in report.visits
                 if part == name and t == tname
             ]  # fmt: skip
-            states = _collapse([s for _, s in seen])
-            report.step_states.setdefault(name, []).extend(s for _, s in seen)
+            states = _collapse([f.state for _, f in frames])
+            report.step_states.setdefault(name, []).extend(f.state for _, f in frames)
             if states != expected[tname]:
                 got = " -> ".join(s.value for s in states) or "nothing"
                 want = " -> ".join(s.value for s in expected[tname]) or "nothing"
                 raise VerificationError(
                     f"{name} at the {tname} passes through {got}; the plan says {want}"
                 )
+            _check_kept_contacts(name, tname, frames)
         state = _recognised(
             shape, executed, table, envs["work_table"], f"executed final pose of {name}"
         )

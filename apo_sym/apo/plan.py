@@ -262,10 +262,6 @@ def _deepest(part: Part, environment: Sequence[Part]) -> tuple[float, str | None
     return worst, name
 
 
-def _feature_key(d: DetectedContact) -> tuple:
-    return (d.vertex_owner, d.vertex_part, d.vertex_index, d.edge_part, d.edge_index)
-
-
 def _frame(
     part: Part, observed: Pose, localised: Pose, cost: float, environment: Sequence[Part]
 ) -> KeyFrame:
@@ -399,7 +395,7 @@ def recognise(
             f"observation noise ({model})"
         )
     frames = [_frame(part, observed, loc, cost, environment) for cost, loc in passing]
-    readings = {(f.state.value, frozenset(_feature_key(d) for d in f.features)) for f in frames}
+    readings = {(f.state.value, frozenset(d.key for d in f.features)) for f in frames}
     if len(readings) > 1:
         states = sorted({state for state, _ in readings})
         how = (

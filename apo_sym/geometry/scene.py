@@ -290,6 +290,13 @@ class DetectedContact:
     edge_part: str
     edge_index: int
 
+    @property
+    def key(self) -> tuple[str, str, int, str, int]:
+        """Which features touch (owner, vertex part and index, edge part and index):
+        the contact's identity, unchanged while a slide keeps it."""
+        return (self.vertex_owner, self.vertex_part, self.vertex_index, self.edge_part,
+                self.edge_index)  # fmt: skip
+
 
 def _primitive_normal(nx: Fraction, ny: Fraction) -> tuple[Fraction, Fraction]:
     """The same direction scaled to coprime integers (normals need not be unit)."""
