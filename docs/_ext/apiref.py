@@ -77,11 +77,13 @@ def public_parts(package) -> list:
 
 
 def part_modules(part) -> list:
-    """The modules of a subpackage in the order its ``__init__`` imports them."""
+    """The modules of a subpackage: those its ``__init__`` imports, in that order, then the rest."""
     if not hasattr(part, "__path__"):
         return [part]
     source = Path(part.__file__).read_text(encoding="utf-8")
     order = [node.module for node in ast.parse(source).body if isinstance(node, ast.ImportFrom)]
+    # then the public modules the package does not import (kept out of its import cost)
+    order += sorted(info.name for info in pkgutil.iter_modules(part.__path__))
     modules = []
     for name in order:
         if name and not name.startswith("_"):
@@ -160,6 +162,8 @@ def part_page(part, aliases: dict[str, str]) -> str:
     for module in modules:
         lines += _heading(f"``{module.__name__}``", "-")
         lines += [f".. automodule:: {module.__name__}", "   :no-members:", ""]
+        if not set(module.__all__) & set(part.__all__):
+            lines += [f"Not re-exported by ``{name}``: import from ``{module.__name__}``.", ""]
         lines += _entries(module, aliases)
     return "\n".join(lines)
 
