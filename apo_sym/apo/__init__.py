@@ -48,7 +48,6 @@ from .plan import (
     plan_scene,
     recognise,
     table_fixtures,
-    task_model_to_json,
     transition_options,
     workspace_obstacles,
 )
@@ -168,7 +167,6 @@ __all__ = [
     "scene_from_data",
     "scene_problems",
     "table_fixtures",
-    "task_model_to_json",
     "transition_options",
     "workspace_obstacles",
 ]

@@ -125,7 +125,6 @@ __all__ = [
     "plan_scene",
     "recognise",
     "table_fixtures",
-    "task_model_to_json",
     "transition_options",
     "workspace_obstacles",
 ]
@@ -1235,73 +1234,3 @@ def build_program(model: TaskModel) -> Program:
 
 
 # --- JSON ----------------------------------------------------------------------------------
-
-
-def _pose_json(pose: Pose) -> dict[str, float]:
-    return {
-        "x": round(float(pose.x), 6),
-        "y": round(float(pose.y), 6),
-        "theta": round(pose.degrees, 6),
-    }
-
-
-def _motion_json(step: Step) -> dict[str, object]:
-    motion = step.motion
-    out: dict[str, object] = {"start": _pose_json(step.start), "end": _pose_json(step.end)}
-    if isinstance(motion, Translation):
-        out |= {
-            "kind": "translation",
-            "direction": [round(v, 6) for v in motion.direction],
-            "distance": round(motion.distance, 6),
-        }
-    elif isinstance(motion, Rotation):
-        out |= {
-            "kind": "rotation",
-            "sense": motion.sense.name,
-            "centre": [round(float(v), 6) for v in motion.centre],
-            "angle": round(math.degrees(motion.angle), 6),
-            "centre_source": step.centre_source,
-            "executed_centre": (
-                None
-                if step.executed_centre is None
-                else [round(v, 6) for v in step.executed_centre]
-            ),
-        }
-    else:
-        out |= {"kind": "global", "waypoints": [[round(v, 6) for v in p] for p in motion.waypoints]}
-    return out
-
-
-def task_model_to_json(model: TaskModel) -> list[dict[str, object]]:
-    """The task model as plain JSON data: per part its states and transitions.
-
-    Poses are robot-frame inches and degrees, rounded to 1e-6.
-    """
-    out = []
-    for task in model.tasks:
-        out.append(
-            {
-                "part": task.part.name,
-                "grasp": {
-                    "x": float(task.grasp.x),
-                    "y": float(task.grasp.y),
-                    "angle": float(task.grasp.angle),
-                },
-                "storage_state": task.storage.state.value,
-                "observed_states": [f.state.value for f in task.frames],
-                "final_state": task.final.state.value,
-                "transitions": [
-                    {
-                        "stage": s.stage,
-                        "from": s.source.value,
-                        "to": s.target.value,
-                        "label": s.label,
-                        "macro": s.macro,
-                        "basis": s.basis,
-                        "motion": _motion_json(s),
-                    }
-                    for s in task.steps
-                ],
-            }
-        )
-    return out
