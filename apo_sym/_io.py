@@ -20,6 +20,7 @@ directory only when the run has succeeded.
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import shutil
 import tempfile
@@ -27,7 +28,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from apo_sym.errors import ApoSymError, InputFileError, OutputError
+from apo_sym.errors import ApoSymError, InputFileError, OutputError, VerificationError
 
 __all__ = [
     "INPUT_DEPTH_LIMIT",
@@ -74,6 +75,20 @@ def read_text_limited(path: str | Path, limit: int, what: str = "input file") ->
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise InputFileError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+
+
+def read_json_list(path: Path, what: str) -> list:
+    """A generated file holding a JSON list of *what* entries (a certificate, the
+    transitions): anything else is a :class:`~apo_sym.errors.VerificationError`."""
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise VerificationError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
+    if not isinstance(data, list):
+        raise VerificationError(
+            f"{path}: expected a list of {what} entries, got {type(data).__name__}"
+        )
+    return data
 
 
 def check_structure(

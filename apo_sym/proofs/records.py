@@ -6,11 +6,11 @@ reader, used by the figures and anyone who wants the witnesses as objects.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from apo_sym._io import read_json_list
 from apo_sym.core.classification import Classification, classify
 from apo_sym.core.contact import Contact
 from apo_sym.core.states import STATE_TABLE, State
@@ -45,7 +45,7 @@ def load_states(path: Path | str) -> tuple[StateRecord, ...]:
         stated minimum, or the 18 states are not all present in Table 1's order.
     """
     path = Path(path)
-    entries = _read_json_list(path, "state")
+    entries = read_json_list(path, "state")
     records = tuple(_record(entry, path, i) for i, entry in enumerate(entries))
     names = [r.state.value for r in records]
     expected = [s.value for s in State]
@@ -54,18 +54,6 @@ def load_states(path: Path | str) -> tuple[StateRecord, ...]:
             f"{path}: states must be the 18 of Table 1 in order {expected}, got {names}"
         )
     return records
-
-
-def _read_json_list(path: Path, what: str) -> list:
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise VerificationError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
-    if not isinstance(data, list):
-        raise VerificationError(
-            f"{path}: expected a list of {what} entries, got {type(data).__name__}"
-        )
-    return data
 
 
 def _record(entry: Any, path: Path, index: int) -> StateRecord:

@@ -27,7 +27,7 @@ from fractions import Fraction
 import networkx as nx
 import numpy as np
 
-from apo_sym._io import atomic_path, atomic_write
+from apo_sym._io import atomic_path, atomic_write, read_json_list
 from apo_sym.core.classification import classify
 from apo_sym.core.contact import Contact
 from apo_sym.core.states import State
@@ -723,7 +723,7 @@ def load_transitions(path: pathlib.Path | str) -> nx.MultiDiGraph:
         If a witness does not classify to its state.
     """
     path = pathlib.Path(path)
-    entries = _read_json_list(path, "transition")
+    entries = read_json_list(path, "transition")
     graph = nx.MultiDiGraph()
     for i, entry in enumerate(entries):
         where = f"{path}: entry {i}"
@@ -752,15 +752,3 @@ def load_transitions(path: pathlib.Path | str) -> nx.MultiDiGraph:
                 )
         graph.add_edge(u, v, key=entry["motion"], motion=entry["motion"], macro=str(entry["macro"]))
     return graph
-
-
-def _read_json_list(path: pathlib.Path, what: str) -> list:
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise VerificationError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
-    if not isinstance(data, list):
-        raise VerificationError(
-            f"{path}: expected a list of {what} entries, got {type(data).__name__}"
-        )
-    return data
