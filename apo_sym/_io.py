@@ -37,6 +37,7 @@ __all__ = [
     "atomic_path",
     "atomic_write",
     "check_structure",
+    "read_json_list",
     "read_text_limited",
     "staged_directory",
 ]
@@ -365,3 +366,9 @@ def staged_directory(out_dir: str | Path, remove: tuple[str, ...] = ()) -> Itera
                 (out / name).unlink()
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+
+
+def write_json(path: str | Path, data: Any) -> Path:
+    """Write *data* deterministically (sorted keys, one-space indent, final newline),
+    atomically: the format of every certificate."""
+    return atomic_write(path, json.dumps(data, sort_keys=True, indent=1) + "\n")

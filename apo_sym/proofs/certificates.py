@@ -36,6 +36,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
+from apo_sym._io import write_json
 from apo_sym.core.classification import OMEGA_ZERO
 from apo_sym.core.cone import Vector, polyhedral_cone
 from apo_sym.core.states import STATE_TABLE, State
@@ -98,17 +99,6 @@ Json = Any
 
 
 # -- writing -------------------------------------------------------------------------------
-
-
-def write_json(path: Path, data: Json) -> None:
-    """Write *data* deterministically: sorted keys, one-space indent, final newline.
-
-    The file is written atomically (``apo_sym._io.atomic_write``): a failed
-    write leaves the previous file in place.
-    """
-    from apo_sym._io import atomic_write
-
-    atomic_write(path, json.dumps(data, sort_keys=True, indent=1) + "\n")
 
 
 def read_json(path: Path) -> Json:

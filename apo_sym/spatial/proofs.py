@@ -20,7 +20,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from apo_sym._io import atomic_write
+from apo_sym._io import atomic_write, write_json
 from apo_sym.errors import ApoSymError, VerificationError
 from apo_sym.exact import parse_rational, rational_str
 from apo_sym.spatial.classification import (
@@ -77,10 +77,6 @@ def load_spatial_states(path: Path | str) -> Json:
         raise VerificationError(f"cannot read spatial states {path}: {exc}") from exc
     verify_states(data)
     return data
-
-
-def _write_json(path: Path, data: Json) -> None:
-    atomic_write(path, json.dumps(data, sort_keys=True, indent=1) + "\n")
 
 
 def _read_json(path: Path) -> Json:
@@ -364,10 +360,10 @@ def run_spatial_proofs(
         witnesses = search_witnesses(progress=progress)
         log("searching rows at infinity")
         infinity = search_infinity_witnesses()
-    _write_json(out_dir / "spatial_lemmas.json", lemmas_certificate())
-    _write_json(out_dir / "spatial_partition.json", partition_certificate(infinity))
+    write_json(out_dir / "spatial_lemmas.json", lemmas_certificate())
+    write_json(out_dir / "spatial_partition.json", partition_certificate(infinity))
     log("building and classifying the witness scenes")
-    _write_json(out_dir / "spatial_states.json", states_certificate(witnesses))
+    write_json(out_dir / "spatial_states.json", states_certificate(witnesses))
     log("verifying the certificates from the written files")
     summary = verify_spatial(out_dir)
     text = render_spatial_report(
