@@ -475,3 +475,16 @@ def test_prove_failure_leaves_previous_outputs(tmp_path, capsys, monkeypatch):
     assert "a claim failed" in one_error_line(capsys, "prove")
     assert (out / "theorem_a.json").read_text() == "previous\n"
     assert sorted(p.name for p in out.iterdir()) == ["theorem_a.json"]
+
+
+@pytest.mark.parametrize("noise", [{"position": 1e13}, {"angle": 1e13}])
+def test_observation_noise_out_of_range_is_one_scene_file_error(noise):
+    """Every field's problem is a SceneFileError, the noise model's included."""
+    import copy
+
+    from apo_sym.apo.scenefile import EXAMPLE_MINIMAL_SCENE, scene_from_data
+
+    data = copy.deepcopy(EXAMPLE_MINIMAL_SCENE)
+    data["observation_noise"] = noise
+    with pytest.raises(SceneFileError, match=r"observation_noise.* out of range"):
+        scene_from_data(data)

@@ -1698,7 +1698,8 @@ class _Builder:
                 continue
             observations.append(Observation(obs["part"], tuple(frames)))
             assembled[pspec.name] = (_placed(pspec, frames[-1]), pspec.edge_names)
-        if robot is None or self.problems:
+        noise = self.attempt(self.noise, data.get("observation_noise", {}))
+        if robot is None or noise is None or self.problems:
             return None
         return SceneSpec(
             robot=robot,
@@ -1709,7 +1710,7 @@ class _Builder:
             observations=tuple(observations),
             source=self.source,
             units=(length, angle),
-            observation_noise=self.noise(data.get("observation_noise", {})),
+            observation_noise=noise,
         )
 
     def names_distinct(
