@@ -5,7 +5,7 @@ import pytest
 
 from apo_sym import InvalidInputError, classify_batch
 from apo_sym.core import numeric
-from apo_sym.core.numeric import active_backend, decide_batch
+from apo_sym.core.numeric import QUADRUPLE_LIMIT, active_backend, decide_batch
 
 from .test_classify import WITNESSES
 from .test_numeric import as_arrays
@@ -22,8 +22,9 @@ def test_the_active_implementation_is_reported():
     print(f"numeric classifier backend: {active_backend()}")
 
 
-def inputs(rng, count, m, kind):
-    """Generated inputs: integer grids, rotated grids, straddling values, absent slots."""
+def inputs(rng, count, m, kind, absent=True):
+    """Generated inputs: integer grids, rotated grids, straddling values, magnitudes
+    across the whole float range, and (with *absent*) absent slots."""
     points = rng.integers(-3, 4, size=(count, m, 2)) / rng.integers(1, 3, size=(count, m, 2))
     normals = rng.integers(-2, 3, size=(count, m, 2)).astype(float)
     normals[(normals == 0).all(axis=2)] = (0.0, 1.0)
@@ -39,21 +40,17 @@ def inputs(rng, count, m, kind):
     if kind == "scaled":
         points *= 2.0 ** rng.integers(-900, 900, size=(count, 1, 1))
         normals *= 2.0 ** rng.integers(-900, 900, size=(count, m, 1))
-    if m:
-        absent = rng.random(size=(count, m)) < 0.2
-        points[absent] = np.nan
-        normals[absent] = np.nan
+    if kind == "extreme":  # subnormal and near-overflow scales: the kernel's odd lanes
+        points *= rng.choice([2.0**-1070, 2.0**-1030, 1.0, 2.0**1020], size=(count, 1, 1))
+        normals *= rng.choice([2.0**-1073, 2.0**-1040, 1.0, 2.0**1021], size=(count, m, 1))
+    if m and absent:
+        gone = rng.random(size=(count, m)) < 0.2
+        points[gone] = np.nan
+        normals[gone] = np.nan
     return points, normals
 
 
-@pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
-@pytest.mark.parametrize("m", [0, 1, 2, 3, 4, 5, 6, 9, 13, 20, 32])
-@pytest.mark.parametrize("kind", ["grid", "rotated", "straddling", "scaled"])
-@pytest.mark.parametrize("tol", [1e-9, 0.05, 0.0])
-def test_compiled_equals_numpy(m, kind, tol):
-    rng = np.random.default_rng(m * 100 + len(kind))
-    count = 3000 if m <= 6 else 300 if m <= 20 else 40
-    points, normals = inputs(rng, count, m, kind)
+def assert_compiled_equals_numpy(points, normals, tol):
     ref = decide_batch(points, normals, tol=tol, backend="numpy")
     for workers in (1, 2, 3):
         got = decide_batch(points, normals, tol=tol, backend="compiled", workers=workers)
@@ -61,6 +58,31 @@ def test_compiled_equals_numpy(m, kind, tol):
         assert np.array_equal(got.maintained, ref.maintained)
         assert np.array_equal(got.maintained_by_translations, ref.maintained_by_translations)
         assert np.array_equal(got.exactly_decided, ref.exactly_decided)
+
+
+KINDS = ["grid", "rotated", "straddling", "scaled", "extreme"]
+
+
+@pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
+@pytest.mark.parametrize("m", [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 20, 32, 40])
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("absent", [True, False], ids=["absent", "full"])
+@pytest.mark.parametrize("tol", [1e-9, 0.05, 0.0])
+def test_compiled_equals_numpy(m, kind, absent, tol):
+    """Both bodies of the kernel (every contact present, and the general one), the
+    unrolled small-m ones and the bit-set quadruples, against the NumPy reference."""
+    rng = np.random.default_rng(m * 100 + len(kind) + 7 * absent)
+    count = 2000 if m <= 6 else 600 if m <= 8 else 200 if m <= 20 else 40 if m <= 32 else 6
+    points, normals = inputs(rng, count, m, kind, absent)
+    assert_compiled_equals_numpy(points, normals, tol)
+
+
+@pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
+@pytest.mark.parametrize("absent", [True, False], ids=["absent", "full"])
+def test_compiled_equals_numpy_at_the_quadruple_limit(absent):
+    rng = np.random.default_rng(64 + absent)
+    points, normals = inputs(rng, 3, QUADRUPLE_LIMIT, "grid", absent)
+    assert_compiled_equals_numpy(points, normals, 1e-9)
 
 
 @pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")

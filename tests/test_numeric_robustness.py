@@ -246,10 +246,10 @@ def test_large_batches_above_the_limit_agree_with_cdd_reference():
         assert state_from_face_dims(a.face_dims, t.face_dims).value == got[k] == r.name
 
 
-@pytest.mark.parametrize("m", [1, 4, 8, 16, 24, 32, 64, 200])
+@pytest.mark.parametrize("m", [1, 4, 8, 16, 24, 32, 48, 64, 200])
 def test_block_size_bounds_the_memory(m):
     assert 1 <= block_size(m) <= 4096
-    if m <= QUADRUPLE_LIMIT and m >= 16:
+    if 16 <= m <= 48:  # the NumPy reference, at the sizes a test can afford
         import tracemalloc
 
         rng = np.random.default_rng(m)

@@ -5,13 +5,22 @@
  * operation for operation: every floating-point value is computed by the same
  * sequence of IEEE-754 double operations (+, -, *, /, sqrt, frexp, ldexp, fabs,
  * comparisons), so the results are bit-identical.  Built with -ffp-contract=off so
- * that no multiply-add is fused; no -march flag, so one build runs everywhere.
+ * that no multiply-add is fused; no -march flag, so one build runs everywhere (an
+ * AVX2 clone of the hot functions is chosen at run time).
+ *
+ * W configurations are decided at once, one per vector lane.  The body of that
+ * decision is in _kernel_group.h, instantiated three times: every contact present
+ * and ordinary with m <= SMALL_LIMIT a compile-time constant (loops unrolled), the
+ * same for any m, and a general body (absent contacts, validity, scales that need
+ * ldexp).  The quadruples are not enumerated: for each triple, the fourth contacts
+ * completing a positive circuit are an intersection of bit sets (m <= 64).
  *
  * decide(p, n, present, tol, table, want_masks, want_unsure, workers)
- *   p, n      float64 (N, m, 2), C-contiguous; present bool (N, m)
+ *   p, n      float64 (N, m, 2), C-contiguous; present bool (N, m) or None
  *   table     int8 (4, 4, 3, 3): signature -> state code (-1: undecided)
  *   returns   (codes int8 (N,), z bool (N, m) or None, zn bool (N, m) or None,
- *              unsure bool (N,) or None)
+ *              unsure bool (N,) or None), or None if a contact is invalid (the
+ *              caller validates and names it)
  * Configurations are split into contiguous ranges, one per worker thread; the GIL
  * is released while they run.
  */
@@ -20,23 +29,29 @@
 #define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
 #include <numpy/arrayobject.h>
 
+#pragma GCC diagnostic ignored "-Wpsabi" /* vector arguments of inlined helpers only */
+
+#include <float.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
-#define MAX_M 32
+#define MAX_M 64
+
+/* ---- vectors of W configurations, one per lane (portable GCC vector extensions) ----
+ *
+ * Lanes are independent: each IEEE-754 operation on a lane is the operation the
+ * NumPy reference performs on that configuration, so lane-parallel evaluation keeps
+ * the results bit-identical.  Subsets of contacts are uint64 bit sets (m <= 64). */
+
+#define W 4
+typedef double vd __attribute__((vector_size(8 * W)));
+typedef int64_t vi __attribute__((vector_size(8 * W)));
+typedef uint64_t vu __attribute__((vector_size(8 * W)));
 
 typedef struct {
-    int m, npairs, ntriples;
-    int pair_at[MAX_M][MAX_M];
-    int triple_at[MAX_M][MAX_M][MAX_M];
-    int pi[MAX_M * (MAX_M - 1) / 2], pj[MAX_M * (MAX_M - 1) / 2];
-} Plan;
-
-typedef struct {
-    const Plan *plan;
     const double *p, *n;
     const npy_bool *present;
     double tol;
@@ -44,263 +59,111 @@ typedef struct {
     int8_t *codes;
     npy_bool *z, *zn, *unsure;
     npy_intp start, stop;
-    int failed, invalid;
+    int m, failed, invalid;
 } Job;
 
-static inline int sgn_tol(double x, double tol) { return (x > tol) - (x < -tol); }
+/* Per-pair work of one group of W configurations (allocated once per thread). */
+typedef struct {
+    vd *x0, *x1, *x2, *sine;
+    vi *indep, *nsign, *pn;
+    vu *pos, *neg; /* pos[ij]: bit l set when the triple i<j<l has D > 0 (not flat) */
+} Work;
 
-/* Contact j of a configuration when no presence mask is given: 1 present, 0 absent
- * (all four coordinates NaN), -1 invalid (some NaN, an infinity, a zero normal): the
- * caller then validates in Python, which names the error. */
-static inline int contact_state(const double *pk, const double *nk, int j)
+#define ALWAYS_INLINE inline __attribute__((always_inline))
+
+static ALWAYS_INLINE vd vsel(vi mask, vd x, vd y) { return (vd)(((vi)x & mask) | ((vi)y & ~mask)); }
+static ALWAYS_INLINE vi vseli(vi mask, vi x, vi y) { return (x & mask) | (y & ~mask); }
+static ALWAYS_INLINE vd vabs(vd x) { return (vd)((vi)x & INT64_MAX); }
+static ALWAYS_INLINE vd vmax(vd x, vd y) { return vsel(x >= y, x, y); }
+static ALWAYS_INLINE int any(vi x)
 {
-    double v[4] = {pk[2 * j], pk[2 * j + 1], nk[2 * j], nk[2 * j + 1]};
-    int nan = isnan(v[0]) + isnan(v[1]) + isnan(v[2]) + isnan(v[3]);
-    if (nan == 4) return 0;
-    if (nan) return -1;
-    if (isinf(v[0]) || isinf(v[1]) || isinf(v[2]) || isinf(v[3])) return -1;
-    if (v[2] == 0.0 && v[3] == 0.0) return -1;
-    return 1;
+    int64_t r = 0;
+    for (int l = 0; l < W; l++) r |= x[l];
+    return r != 0;
 }
-
-/* the presence of every contact of configuration k (into here[]); 0 if one is invalid */
-static int presence(const Job *job, npy_intp k, int m, npy_bool *here)
-{
-    const double *pk = job->p + 2 * (npy_intp)m * k, *nk = job->n + 2 * (npy_intp)m * k;
-    if (job->present) {
-        memcpy(here, job->present + (npy_intp)m * k, (size_t)m * sizeof(npy_bool));
-        return 1;
-    }
-    for (int j = 0; j < m; j++) {
-        int state = contact_state(pk, nk, j);
-        if (state < 0) return 0;
-        here[j] = (npy_bool)state;
-    }
-    return 1;
-}
-
-/* The exponent frexp gives (x = f * 2^e, 0.5 <= |f| < 1), from the bits when x is normal. */
-static inline int exponent_of(double x)
-{
-    uint64_t bits;
-    memcpy(&bits, &x, sizeof bits);
-    int biased = (int)((bits >> 52) & 0x7ff);
-    if (biased == 0) { /* zero or subnormal */
-        int e = 0;
-        frexp(x, &e);
-        return e;
-    }
-    return biased - 1022;
-}
-
-/* ldexp(x, k): one multiplication by 2^k when 2^k is a normal double (the product is
- * then rounded once, as ldexp rounds), otherwise the library call. */
-static inline double times_power_of_two(double x, int k)
-{
-    if (k < -1022 || k > 1023) return ldexp(x, k);
-    uint64_t bits = (uint64_t)(k + 1023) << 52;
-    double scale;
-    memcpy(&scale, &bits, sizeof scale);
-    return x * scale;
-}
-
-static void decide_scalar(Job *job, npy_intp first, npy_intp last)
-{
-    const Plan *plan = job->plan;
-    const int m = plan->m, np_ = plan->npairs, nt = plan->ntriples;
-    const double tol = job->tol, tol2 = tol * tol;
-    double a[MAX_M], b[MAX_M], c[MAX_M], px[MAX_M], py[MAX_M];
-    double *x0 = malloc(sizeof(double) * (size_t)(4 * np_ + 1));
-    int8_t *flags = malloc((size_t)(5 * np_ + 1));
-    int8_t *tri = malloc((size_t)(2 * nt + 1));
-    if (!x0 || !flags || !tri) {
-        free(x0), free(flags), free(tri);
-        job->failed = 1;
-        return;
-    }
-    double *x1 = x0 + np_, *x2 = x1 + np_, *sine = x2 + np_;
-    int8_t *indep = flags, *nsign = flags + np_, *circ2 = flags + 2 * np_;
-    int8_t *circ2n = flags + 3 * np_;
-    int8_t *tflat = tri, *dsign = tri + nt;
-    for (npy_intp k = first; k < last; k++) {
-        const double *pk = job->p + 2 * (npy_intp)m * k, *nk = job->n + 2 * (npy_intp)m * k;
-        npy_bool here[MAX_M];
-        if (!presence(job, k, m, here)) {
-            job->invalid = 1;
-            break;
-        }
-        int any_present = 0, e;
-        double big = 0.0, ell2 = 0.0;
-        /* rows: normals by a power of two, then to unit length */
-        for (int j = 0; j < m; j++) {
-            double x = 0.0, y = 0.0, u = 1.0, v = 0.0;
-            if (here[j]) {
-                x = pk[2 * j], y = pk[2 * j + 1], u = nk[2 * j], v = nk[2 * j + 1];
-                any_present = 1;
-            }
-            double au = fabs(u), av = fabs(v);
-            e = exponent_of(au >= av ? au : av);
-            u = times_power_of_two(u, -e), v = times_power_of_two(v, -e);
-            double length = sqrt(u * u + v * v);
-            u = u / length, v = v / length;
-            a[j] = here[j] ? u : 0.0;
-            b[j] = v;
-            px[j] = x, py[j] = y;
-            double ax = fabs(x), ay = fabs(y);
-            double mx = ax >= ay ? ax : ay;
-            if (mx > big) big = mx;
-        }
-        /* points: by a power of two per configuration, then divided by ell */
-        e = exponent_of(big);
-        for (int j = 0; j < m; j++) {
-            px[j] = times_power_of_two(px[j], -e), py[j] = times_power_of_two(py[j], -e);
-            double r2 = px[j] * px[j] + py[j] * py[j];
-            if (r2 > ell2) ell2 = r2;
-        }
-        double ell = sqrt(ell2);
-        if (ell == 0.0) ell = 1.0;
-        for (int j = 0; j < m; j++) {
-            double qx = px[j] / ell, qy = py[j] / ell;
-            c[j] = b[j] * qx - a[j] * qy;
-        }
-        /* pairs */
-        int any_indep = 0, any_nsign = 0, unsure = 0;
-        uint32_t z = 0, zn = 0;
-        for (int q = 0; q < np_; q++) {
-            int i = plan->pi[q], j = plan->pj[q];
-            double ai = a[i], bi = b[i], ci = c[i], aj = a[j], bj = b[j], cj = c[j];
-            double X0 = bi * cj - ci * bj, X1 = ci * aj - ai * cj, X2 = ai * bj - bi * aj;
-            double ndot = ai * aj + bi * bj;
-            double s = fabs(X2);
-            int pn = s <= tol;
-            int ind = !pn || (X0 * X0 + X1 * X1 > tol2);
-            x0[q] = X0, x1[q] = X1, x2[q] = X2, sine[q] = s;
-            indep[q] = (int8_t)ind;
-            circ2[q] = (int8_t)(!ind && (ndot + ci * cj < 0));
-            circ2n[q] = (int8_t)(pn && (ndot < 0));
-            nsign[q] = (int8_t)sgn_tol(X2, tol);
-            any_indep |= ind;
-            any_nsign |= nsign[q] != 0;
-            if (pn && here[i] && here[j]) unsure = 1;
-            if (circ2[q]) z |= (1u << i) | (1u << j);
-            if (circ2n[q]) zn |= (1u << i) | (1u << j);
-        }
-        /* triples */
-        int any_notflat = 0, any_circ3 = 0, any_circ3n = 0, t = 0;
-        for (int i = 0; i < m; i++)
-            for (int j = i + 1; j < m; j++)
-                for (int l = j + 1; l < m; l++, t++) {
-                    int ij = plan->pair_at[i][j], jk = plan->pair_at[j][l];
-                    int ik = plan->pair_at[i][l];
-                    double det = a[i] * x0[jk] + b[i] * x1[jk] + c[i] * x2[jk];
-                    double s1 = sine[ij], s2 = sine[jk], s3 = sine[ik];
-                    double smax = s1 >= s2 ? s1 : s2;
-                    smax = smax >= s3 ? smax : s3;
-                    int flat = (fabs(det) <= tol * smax) || (smax <= tol);
-                    tflat[t] = (int8_t)flat;
-                    dsign[t] = flat ? 0 : (int8_t)((det > 0) - (det < 0));
-                    any_notflat |= !flat;
-                    if (flat && here[i] && here[j] && here[l]) unsure = 1;
-                    if (flat && indep[ij] && indep[jk] && indep[ik]) {
-                        double d1 = x0[ij] * x0[jk] + x1[ij] * x1[jk] + x2[ij] * x2[jk];
-                        double d2 = x0[jk] * x0[ik] + x1[jk] * x1[ik] + x2[jk] * x2[ik];
-                        double d3 = x0[ik] * x0[ij] + x1[ik] * x1[ij] + x2[ik] * x2[ij];
-                        if (d1 > 0 && d2 < 0 && d3 < 0) {
-                            z |= (1u << i) | (1u << j) | (1u << l);
-                            any_circ3 = 1;
-                        }
-                    }
-                    int sij = nsign[ij];
-                    if (sij != 0 && sij == nsign[jk] && sij == -nsign[ik]) {
-                        zn |= (1u << i) | (1u << j) | (1u << l);
-                        any_circ3n = 1;
-                    }
-                }
-        /* quadruples: D_jkl, -D_ikl, D_ijl, -D_ijk non-zero and of one sign */
-        int any_circ4 = 0;
-        for (int i = 0; i < m; i++)
-            for (int j = i + 1; j < m; j++)
-                for (int l = j + 1; l < m; l++)
-                    for (int h = l + 1; h < m; h++) {
-                        int s0 = dsign[plan->triple_at[j][l][h]];
-                        if (s0 && s0 == -dsign[plan->triple_at[i][l][h]] &&
-                            s0 == dsign[plan->triple_at[i][j][h]] &&
-                            s0 == -dsign[plan->triple_at[i][j][l]]) {
-                            z |= (1u << i) | (1u << j) | (1u << l) | (1u << h);
-                            any_circ4 = 1;
-                        }
-                    }
-        zn |= z;
-        /* signature */
-        int rank = any_notflat ? 3 : any_indep ? 2 : any_present;
-        int lin;
-        int z_triple = 0;
-        if (!any_circ4) {
-            t = 0;
-            for (int i = 0; i < m && !z_triple; i++)
-                for (int j = i + 1; j < m && !z_triple; j++)
-                    for (int l = j + 1; l < m; l++)
-                        if (((z >> i) & (z >> j) & (z >> l) & 1u) &&
-                            !tflat[plan->triple_at[i][j][l]]) {
-                            z_triple = 1;
-                            break;
-                        }
-        }
-        if (any_circ4 || z_triple) {
-            lin = 3;
-        } else {
-            int z_pair = 0;
-            for (int q = 0; q < np_ && !z_pair; q++)
-                z_pair = ((z >> plan->pi[q]) & (z >> plan->pj[q]) & 1u) && indep[q];
-            lin = (any_circ3 || z_pair) ? 2 : (z != 0);
-        }
-        int rank_n = any_nsign ? 2 : any_present;
-        int zn_pair = 0;
-        for (int q = 0; q < np_ && !zn_pair; q++)
-            zn_pair = ((zn >> plan->pi[q]) & (zn >> plan->pj[q]) & 1u) && nsign[q] != 0;
-        int lin_n = (any_circ3n || zn_pair) ? 2 : (zn != 0);
-        job->codes[k] = job->table[((rank * 4 + lin) * 3 + rank_n) * 3 + lin_n];
-        if (job->z) {
-            npy_bool *zk = job->z + (npy_intp)m * k, *znk = job->zn + (npy_intp)m * k;
-            for (int j = 0; j < m; j++) {
-                zk[j] = (npy_bool)((z >> j) & 1u);
-                znk[j] = (npy_bool)((zn >> j) & 1u);
-            }
-        }
-        if (job->unsure) job->unsure[k] = (npy_bool)unsure;
-    }
-    free(x0), free(flags), free(tri);
-}
-
-/* ---- the same decision on W configurations at once (portable GCC vector code) ---- */
-
-#define W 4
-typedef double vd __attribute__((vector_size(8 * W)));
-typedef int64_t vi __attribute__((vector_size(8 * W)));
-
-static inline vd vsel(vi mask, vd x, vd y) { return (vd)(((vi)x & mask) | ((vi)y & ~mask)); }
-static inline vd vabs(vd x) { return (vd)((vi)x & (vi){0} + INT64_MAX); }
-static inline vd vmax(vd x, vd y) { return vsel(x >= y, x, y); }
-static inline vd vsqrt(vd x)
+static ALWAYS_INLINE vd vsqrt(vd x)
 {
     vd r;
-    for (int l = 0; l < W; l++) r[l] = sqrt(x[l]);
+    for (int l = 0; l < W; l++) r[l] = __builtin_sqrt(x[l]);
     return r;
 }
-/* exponent of frexp and the factor 2^-e, for lanes where both are plain (a normal
- * or zero x, 2^-e normal); *ok is cleared otherwise */
-static inline vd vscale_of(vd x, int *ok)
+/* index of the pair i < j among the pairs of m contacts in lexicographic order */
+static ALWAYS_INLINE int pair_index(int i, int j, int m) { return i * (2 * m - i - 1) / 2 + j - i - 1; }
+
+/* The factor 2^-e with e the exponent frexp gives for f (f = g 2^e, 1/2 <= |g| < 1;
+ * e = 0 for f = 0), so that multiplying by it is numpy.ldexp(x, -e).  Lanes where
+ * 2^-e is not a normal double, or f is subnormal, are set in *odd: the caller
+ * applies ldexp there, as the reference does. */
+static ALWAYS_INLINE vd scale_of(vd f, vi *odd)
 {
-    vi bits = (vi)x;
+    vi bits = (vi)f;
     vi biased = (bits >> 52) & 0x7ff;
-    vi zero = x == (vd){0};
-    vi e = (biased - 1022) & ~zero; /* frexp(0) gives 0 */
-    vi bad = (biased == 0) & ~zero; /* subnormal */
-    bad |= e > 1022;
-    for (int l = 0; l < W; l++)
-        if (bad[l]) *ok = 0;
-    return (vd)((1023 - e) << 52); /* 2^-e */
+    vi zero = f == 0.0;
+    vi e = (biased - 1022) & ~zero;
+    *odd = ((biased == 0) & ~zero) | (e > 1022);
+    return (vd)((1023 - e) << 52);
 }
+/* ldexp(x, -e(f)) lane by lane, for the lanes in odd */
+static void scale_odd_lanes(vd *x, vd f, vi odd)
+{
+    for (int l = 0; l < W; l++)
+        if (odd[l]) {
+            int e = 0;
+            frexp(f[l], &e);
+            (*x)[l] = ldexp((*x)[l], -e);
+        }
+}
+
+#define SMALL_LIMIT 8
+
+/* Contacts j and j + 1 of the W configurations at rows[0..W-1]: the 4 x 4 transpose
+ * of their coordinates (x_j, y_j, x_j+1, y_j+1), one vector per coordinate. */
+static ALWAYS_INLINE void transpose_pairs(const double *const rows[W], int j, vd *c0, vd *c1,
+                                          vd *c2, vd *c3)
+{
+#if W == 4
+    vd r[4];
+    typedef double vd_unaligned __attribute__((vector_size(8 * W), aligned(8)));
+    for (int l = 0; l < 4; l++) r[l] = *(const vd_unaligned *)(rows[l] + 2 * j);
+    vd t0 = __builtin_shuffle(r[0], r[1], (vi){0, 4, 2, 6});
+    vd t1 = __builtin_shuffle(r[0], r[1], (vi){1, 5, 3, 7});
+    vd t2 = __builtin_shuffle(r[2], r[3], (vi){0, 4, 2, 6});
+    vd t3 = __builtin_shuffle(r[2], r[3], (vi){1, 5, 3, 7});
+    *c0 = __builtin_shuffle(t0, t2, (vi){0, 1, 4, 5});
+    *c1 = __builtin_shuffle(t1, t3, (vi){0, 1, 4, 5});
+    *c2 = __builtin_shuffle(t0, t2, (vi){2, 3, 6, 7});
+    *c3 = __builtin_shuffle(t1, t3, (vi){2, 3, 6, 7});
+#else
+    for (int l = 0; l < W; l++) {
+        (*c0)[l] = rows[l][2 * j], (*c1)[l] = rows[l][2 * j + 1];
+        (*c2)[l] = rows[l][2 * j + 2], (*c3)[l] = rows[l][2 * j + 3];
+    }
+#endif
+}
+
+/* Three instances of the group body: (fast) every contact present and ordinary, m a
+ * small constant; (fast) any m; (general) absent contacts, validity, odd scales. */
+#define GROUP_BODY group_fast_small
+#define GROUP_CAP SMALL_LIMIT
+#define GROUP_FAST 1
+#define UNROLL _Pragma("GCC unroll 64")
+#include "_kernel_group.h"
+#undef GROUP_BODY
+#undef GROUP_CAP
+#undef UNROLL
+#define GROUP_BODY group_fast_any
+#define GROUP_CAP MAX_M
+#define UNROLL
+#include "_kernel_group.h"
+#undef GROUP_BODY
+#undef GROUP_FAST
+#define GROUP_BODY group_general
+#define GROUP_FAST 0
+#include "_kernel_group.h"
+#undef GROUP_BODY
+#undef GROUP_CAP
+#undef GROUP_FAST
+#undef UNROLL
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
 #define MULTIVERSION __attribute__((target_clones("avx2", "default")))
@@ -308,182 +171,62 @@ static inline vd vscale_of(vd x, int *ok)
 #define MULTIVERSION
 #endif
 
-MULTIVERSION static int decide_group(Job *job, npy_intp k0, vd *x0, vi *flags, vi *tri)
+/* A group with m a compile-time constant: the loops unroll and the work stays in
+ * registers and on the stack. */
+#define SMALL_M(M)                                                                           \
+    MULTIVERSION static int group_##M(Job *job, npy_intp k0, int valid)                      \
+    {                                                                                        \
+        enum { NP = M * (M - 1) / 2 + 1 };                                                   \
+        vd x0[NP], x1[NP], x2[NP], sine[NP];                                                 \
+        vi indep[NP], nsign[NP], pn[NP];                                                     \
+        vu pos[NP], neg[NP];                                                                 \
+        Work w = {x0, x1, x2, sine, indep, nsign, pn, pos, neg};                               \
+        return group_fast_small(job, k0, valid, M, w);                                       \
+    }
+SMALL_M(1)
+SMALL_M(2)
+SMALL_M(3)
+SMALL_M(4)
+SMALL_M(5)
+SMALL_M(6)
+SMALL_M(7)
+SMALL_M(8)
+
+MULTIVERSION static int group_fast(Job *job, npy_intp k0, int valid, Work w)
 {
-    const Plan *plan = job->plan;
-    const int m = plan->m, np_ = plan->npairs, nt = plan->ntriples;
-    const double tol = job->tol;
-    const vd vt = (vd){0} + tol, vt2 = (vd){0} + tol * tol, vnt = (vd){0} - tol;
-    const vd zero = (vd){0}, one = zero + 1.0;
-    vd a[MAX_M], b[MAX_M], c[MAX_M], px[MAX_M], py[MAX_M];
-    vi here[MAX_M];
-    int ok = 1;
-    vi any_present = {0};
-    vd big = zero;
-    npy_bool lanes[W][MAX_M];
-    for (int l = 0; l < W; l++)
-        if (!presence(job, k0 + l, m, lanes[l])) {
-            job->invalid = 1;
-            return 1;
-        }
-    for (int j = 0; j < m; j++) {
-        vd x, y, u, v;
-        vi h;
-        for (int l = 0; l < W; l++) {
-            npy_intp k = k0 + l;
-            const double *pk = job->p + 2 * (npy_intp)m * k, *nk = job->n + 2 * (npy_intp)m * k;
-            int present = lanes[l][j] != 0;
-            h[l] = -(int64_t)present;
-            x[l] = present ? pk[2 * j] : 0.0, y[l] = present ? pk[2 * j + 1] : 0.0;
-            u[l] = present ? nk[2 * j] : 1.0, v[l] = present ? nk[2 * j + 1] : 0.0;
-        }
-        here[j] = h;
-        any_present |= h;
-        vd s = vscale_of(vmax(vabs(u), vabs(v)), &ok);
-        u = u * s, v = v * s;
-        vd length = vsqrt(u * u + v * v);
-        u = u / length, v = v / length;
-        a[j] = vsel(h, u, zero);
-        b[j] = v;
-        px[j] = x, py[j] = y;
-        vd mx = vmax(vabs(x), vabs(y));
-        big = vsel(mx > big, mx, big);
-    }
-    vd s = vscale_of(big, &ok);
-    if (!ok) return 0;
-    vd ell2 = zero;
-    for (int j = 0; j < m; j++) {
-        px[j] = px[j] * s, py[j] = py[j] * s;
-        vd r2 = px[j] * px[j] + py[j] * py[j];
-        ell2 = vsel(r2 > ell2, r2, ell2);
-    }
-    vd ell = vsqrt(ell2);
-    ell = vsel(ell == zero, one, ell);
-    for (int j = 0; j < m; j++) {
-        vd qx = px[j] / ell, qy = py[j] / ell;
-        c[j] = b[j] * qx - a[j] * qy;
-    }
-    vd *x1 = x0 + np_, *x2 = x1 + np_, *sine = x2 + np_;
-    vi *indep = flags;
-    vd *nsign = (vd *)(flags + np_); /* signs as -1.0, 0.0, 1.0: compared as doubles */
-    vi *tflat = tri;
-    vd *dsign = (vd *)(tri + nt);
-    vi any_indep = {0}, any_nsign = {0}, unsure = {0}, z = {0}, zn = {0};
-    for (int q = 0; q < np_; q++) {
-        int i = plan->pi[q], j = plan->pj[q];
-        vd ai = a[i], bi = b[i], ci = c[i], aj = a[j], bj = b[j], cj = c[j];
-        vd X0 = bi * cj - ci * bj, X1 = ci * aj - ai * cj, X2 = ai * bj - bi * aj;
-        vd ndot = ai * aj + bi * bj;
-        vd sn = vabs(X2);
-        vi pn = sn <= vt;
-        vi ind = ~pn | (X0 * X0 + X1 * X1 > vt2);
-        x0[q] = X0, x1[q] = X1, x2[q] = X2, sine[q] = sn;
-        indep[q] = ind;
-        vi c2 = ~ind & (ndot + ci * cj < zero);
-        vi c2n = pn & (ndot < zero);
-        vd sg = vsel(X2 > vt, one, zero) - vsel(X2 < vnt, one, zero);
-        nsign[q] = sg;
-        any_indep |= ind;
-        any_nsign |= sg != zero;
-        unsure |= pn & here[i] & here[j];
-        vi bits = ((vi){0} + 1) << i | ((vi){0} + 1) << j;
-        z |= c2 & bits;
-        zn |= c2n & bits;
-    }
-    vi any_notflat = {0}, any_circ3 = {0}, any_circ3n = {0};
-    int t = 0;
-    for (int i = 0; i < m; i++)
-        for (int j = i + 1; j < m; j++)
-            for (int l = j + 1; l < m; l++, t++) {
-                int ij = plan->pair_at[i][j], jk = plan->pair_at[j][l], ik = plan->pair_at[i][l];
-                vd det = a[i] * x0[jk] + b[i] * x1[jk] + c[i] * x2[jk];
-                vd smax = vmax(vmax(sine[ij], sine[jk]), sine[ik]);
-                vi flat = (vabs(det) <= vt * smax) | (smax <= vt);
-                tflat[t] = flat;
-                dsign[t] = vsel(~flat, vsel(det > zero, one, zero) - vsel(det < zero, one, zero),
-                                zero);
-                any_notflat |= ~flat;
-                unsure |= flat & here[i] & here[j] & here[l];
-                vd d1 = x0[ij] * x0[jk] + x1[ij] * x1[jk] + x2[ij] * x2[jk];
-                vd d2 = x0[jk] * x0[ik] + x1[jk] * x1[ik] + x2[jk] * x2[ik];
-                vd d3 = x0[ik] * x0[ij] + x1[ik] * x1[ij] + x2[ik] * x2[ij];
-                vi c3 = flat & indep[ij] & indep[jk] & indep[ik] & (d1 > zero) & (d2 < zero) &
-                        (d3 < zero);
-                vi bits = ((vi){0} + 1) << i | ((vi){0} + 1) << j | ((vi){0} + 1) << l;
-                z |= c3 & bits;
-                any_circ3 |= c3;
-                vd sij = nsign[ij];
-                vi c3n = (sij != zero) & (sij == nsign[jk]) & (sij == -nsign[ik]);
-                zn |= c3n & bits;
-                any_circ3n |= c3n;
-            }
-    vi any_circ4 = {0};
-    for (int i = 0; i < m; i++)
-        for (int j = i + 1; j < m; j++)
-            for (int l = j + 1; l < m; l++)
-                for (int h = l + 1; h < m; h++) {
-                    vd s0 = dsign[plan->triple_at[j][l][h]];
-                    vi c4 = (s0 != zero) & (s0 == -dsign[plan->triple_at[i][l][h]]) &
-                            (s0 == dsign[plan->triple_at[i][j][h]]) &
-                            (s0 == -dsign[plan->triple_at[i][j][l]]);
-                    vi bits = ((vi){0} + 1) << i | ((vi){0} + 1) << j | ((vi){0} + 1) << l |
-                              ((vi){0} + 1) << h;
-                    z |= c4 & bits;
-                    any_circ4 |= c4;
-                }
-    zn |= z;
-    vi z_triple = {0};
-    t = 0;
-    for (int i = 0; i < m; i++)
-        for (int j = i + 1; j < m; j++)
-            for (int l = j + 1; l < m; l++, t++)
-                z_triple |= -((z >> i) & (z >> j) & (z >> l) & 1) & ~tflat[t];
-    vi z_pair = {0}, zn_pair = {0};
-    for (int q = 0; q < np_; q++) {
-        vi both = (z >> plan->pi[q]) & (z >> plan->pj[q]) & 1;
-        vi both_n = (zn >> plan->pi[q]) & (zn >> plan->pj[q]) & 1;
-        z_pair |= -both & indep[q];
-        zn_pair |= -both_n & (nsign[q] != zero);
-    }
-    for (int l = 0; l < W; l++) {
-        npy_intp k = k0 + l;
-        int present = any_present[l] != 0;
-        int rank = any_notflat[l] ? 3 : any_indep[l] ? 2 : present;
-        int lin = (any_circ4[l] || z_triple[l]) ? 3
-                  : (any_circ3[l] || z_pair[l]) ? 2
-                                                : (z[l] != 0);
-        int rank_n = any_nsign[l] ? 2 : present;
-        int lin_n = (any_circ3n[l] || zn_pair[l]) ? 2 : (zn[l] != 0);
-        job->codes[k] = job->table[((rank * 4 + lin) * 3 + rank_n) * 3 + lin_n];
-        if (job->z) {
-            npy_bool *zk = job->z + (npy_intp)m * k, *znk = job->zn + (npy_intp)m * k;
-            for (int j = 0; j < m; j++) {
-                zk[j] = (npy_bool)((z[l] >> j) & 1);
-                znk[j] = (npy_bool)((zn[l] >> j) & 1);
-            }
-        }
-        if (job->unsure) job->unsure[k] = (npy_bool)(unsure[l] != 0);
-    }
-    return 1;
+    return group_fast_any(job, k0, valid, job->m, w);
+}
+
+MULTIVERSION static int group_any(Job *job, npy_intp k0, int valid, Work w)
+{
+    return group_general(job, k0, valid, job->m, w);
 }
 
 static void decide_range(Job *job)
 {
-    const Plan *plan = job->plan;
-    /* vector work arrays: aligned for the widest vector loads */
-    vd *x0 = aligned_alloc(64, sizeof(vd) * (size_t)(4 * plan->npairs + 2));
-    vi *flags = aligned_alloc(64, sizeof(vi) * (size_t)(2 * plan->npairs + 2));
-    vi *tri = aligned_alloc(64, sizeof(vi) * (size_t)(2 * plan->ntriples + 2));
-    if (!x0 || !flags || !tri) {
-        free(x0), free(flags), free(tri);
+    typedef int (*small_group)(Job *, npy_intp, int);
+    static const small_group small[SMALL_LIMIT + 1] = {
+        NULL, group_1, group_2, group_3, group_4, group_5, group_6, group_7, group_8};
+    const int m = job->m;
+    size_t np_ = (size_t)m * (size_t)(m > 0 ? m - 1 : 0) / 2 + 1;
+    void *block = aligned_alloc(64, sizeof(vd) * 9 * np_);
+    if (!block) {
         job->failed = 1;
         return;
     }
-    npy_intp k = job->start;
-    for (; k + W <= job->stop && !job->invalid; k += W)
-        if (!decide_group(job, k, x0, flags, tri)) decide_scalar(job, k, k + W);
-    if (!job->invalid) decide_scalar(job, k, job->stop);
-    free(x0), free(flags), free(tri);
+    vd *d = block;
+    vi *i = (vi *)(d + 4 * np_);
+    vu *u = (vu *)(i + 3 * np_);
+    Work w = {d, d + np_, d + 2 * np_, d + 3 * np_, i, i + np_, i + 2 * np_, u, u + np_};
+    for (npy_intp k = job->start; k < job->stop; k += W) {
+        int valid = job->stop - k < W ? (int)(job->stop - k) : W;
+        int done = -1; /* the fast bodies need every contact present and ordinary */
+        if (m > 0 && !job->present)
+            done = m <= SMALL_LIMIT ? small[m](job, k, valid) : group_fast(job, k, valid, w);
+        if (done < 0) done = group_any(job, k, valid, w);
+        if (!done) break;
+    }
+    free(block);
 }
 
 static void *run_job(void *arg)
@@ -511,7 +254,6 @@ static PyObject *kernel_decide(PyObject *self, PyObject *args)
     PyArrayObject *table = (PyArrayObject *)PyArray_FROMANY(table_obj, NPY_INT8, 4, 4,
                                                             NPY_ARRAY_IN_ARRAY);
     PyArrayObject *codes = NULL, *z = NULL, *zn = NULL, *unsure = NULL;
-    Plan *plan = NULL;
     Job *jobs = NULL;
     pthread_t *threads = NULL;
     PyObject *result = NULL;
@@ -540,23 +282,6 @@ static PyObject *kernel_decide(PyObject *self, PyObject *args)
     }
     if (want_unsure) unsure = (PyArrayObject *)PyArray_ZEROS(1, dims, NPY_BOOL, 0);
     if (!codes || (want_masks && (!z || !zn)) || (want_unsure && !unsure)) goto done;
-    plan = calloc(1, sizeof(Plan));
-    if (!plan) {
-        PyErr_NoMemory();
-        goto done;
-    }
-    plan->m = (int)m;
-    for (int i = 0, q = 0; i < m; i++)
-        for (int j = i + 1; j < m; j++, q++) {
-            plan->pair_at[i][j] = q, plan->pi[q] = i, plan->pj[q] = j;
-            plan->npairs = q + 1;
-        }
-    for (int i = 0, t = 0; i < m; i++)
-        for (int j = i + 1; j < m; j++)
-            for (int l = j + 1; l < m; l++, t++) {
-                plan->triple_at[i][j][l] = t;
-                plan->ntriples = t + 1;
-            }
     if (count > 0 && (npy_intp)workers > count) workers = (int)count;
     if (count == 0) workers = 1;
     jobs = calloc((size_t)workers, sizeof(Job));
@@ -567,7 +292,7 @@ static PyObject *kernel_decide(PyObject *self, PyObject *args)
     }
     for (int w = 0; w < workers; w++) {
         Job *job = &jobs[w];
-        job->plan = plan;
+        job->m = (int)m;
         job->p = (const double *)PyArray_DATA(p);
         job->n = (const double *)PyArray_DATA(n);
         job->present = present ? (const npy_bool *)PyArray_DATA(present) : NULL;
@@ -607,7 +332,7 @@ static PyObject *kernel_decide(PyObject *self, PyObject *args)
 done:
     Py_XDECREF(p), Py_XDECREF(n), Py_XDECREF(present), Py_XDECREF(table);
     Py_XDECREF(codes), Py_XDECREF(z), Py_XDECREF(zn), Py_XDECREF(unsure);
-    free(plan), free(jobs), free(threads);
+    free(jobs), free(threads);
     return result;
 }
 

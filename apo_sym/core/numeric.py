@@ -60,9 +60,12 @@ lists them).
 Many contacts
 -------------
 Blocks shrink with the number of contact slots ``m`` so that their work arrays
-stay below :data:`BLOCK_BYTES` (:func:`block_size`).  Above
-:data:`QUADRUPLE_LIMIT` slots the quadruples are not enumerated: each
-configuration is decided exactly at its floats' binary values by
+stay below :data:`BLOCK_BYTES` (:func:`block_size`).  The compiled kernel does
+not enumerate quadruples: the contacts ``h`` completing a triple to a positive
+circuit of four are the intersection of three bit sets of the triples' signs, so
+its work grows as ``m³`` (the NumPy reference enumerates them, with the same
+result).  Above :data:`QUADRUPLE_LIMIT` slots each configuration is decided
+exactly at its floats' binary values by
 :func:`~apo_sym.core.decision.decide_rows_lp` (one exact LP and two angular
 sorts), so ``tol`` is not applied there.
 
@@ -116,10 +119,12 @@ CHUNK_SIZE: int = 4096
 #: Upper bound on the work arrays of one block (bytes); blocks shrink with m to keep it.
 BLOCK_BYTES: int = 256 * 2**20
 
-#: Above this many contact slots the numeric classifier does not enumerate quadruples:
-#: each configuration is decided exactly at its floats' binary values by
+#: Up to this many contact slots the numeric classifier decides with the tolerance
+#: (pairs, triples and quadruples of contacts; the compiled kernel evaluates the
+#: quadruples as intersections of bit sets).  Above it each configuration is decided
+#: exactly at its floats' binary values by
 #: :func:`~apo_sym.core.decision.decide_rows_lp` (``tol`` is then not applied).
-QUADRUPLE_LIMIT: int = 32
+QUADRUPLE_LIMIT: int = 64
 
 #: Integer code -> state; the codes returned by :func:`classify_batch_codes`.
 STATE_CODES: tuple[State, ...] = tuple(State)
