@@ -114,7 +114,7 @@ static void scale_odd_lanes(vd *x, vd f, vi odd)
         }
 }
 
-#define SMALL_LIMIT 8
+#define SMALL_LIMIT 5 /* larger m: unrolling costs minutes of compilation */
 
 /* Contacts j and j + 1 of the W configurations at rows[0..W-1]: the 4 x 4 transpose
  * of their coordinates (x_j, y_j, x_j+1, y_j+1), one vector per coordinate. */
@@ -188,9 +188,6 @@ SMALL_M(2)
 SMALL_M(3)
 SMALL_M(4)
 SMALL_M(5)
-SMALL_M(6)
-SMALL_M(7)
-SMALL_M(8)
 
 MULTIVERSION static int group_fast(Job *job, npy_intp k0, int valid, Work w)
 {
@@ -206,7 +203,7 @@ static void decide_range(Job *job)
 {
     typedef int (*small_group)(Job *, npy_intp, int);
     static const small_group small[SMALL_LIMIT + 1] = {
-        NULL, group_1, group_2, group_3, group_4, group_5, group_6, group_7, group_8};
+        NULL, group_1, group_2, group_3, group_4, group_5};
     const int m = job->m;
     size_t np_ = (size_t)m * (size_t)(m > 0 ? m - 1 : 0) / 2 + 1;
     void *block = aligned_alloc(64, sizeof(vd) * 9 * np_);
