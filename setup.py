@@ -18,7 +18,7 @@ setup(
         Extension(
             "apo_sym.core._kernel",
             ["apo_sym/core/_kernel.c"],
-            depends=["apo_sym/core/_kernel_group.h"],
+            depends=["apo_sym/core/_kernel_lanes.h", "apo_sym/core/_kernel_group.h"],
             include_dirs=[numpy.get_include()],
             extra_compile_args=args + ([] if sys.platform == "win32" else ["-pthread"]),
             extra_link_args=[] if sys.platform == "win32" else ["-pthread"],

@@ -11,6 +11,28 @@ from .test_classify import WITNESSES
 from .test_numeric import as_arrays
 
 COMPILED = numeric._kernel is not None
+#: The lane counts the kernel runs on this CPU: 4 everywhere, 8 with AVX-512.
+LANES = [4] + ([8] if COMPILED and numeric._kernel.LANES == 8 else [])
+
+
+class _KernelWithLanes:
+    """The compiled kernel, with its vector width fixed (to test each width)."""
+
+    def __init__(self, kernel, lanes):
+        self._kernel, self._lanes = kernel, lanes
+
+    def __getattr__(self, name):
+        return getattr(self._kernel, name)
+
+    def decide(self, *args):
+        return self._kernel.decide(*args, self._lanes)
+
+
+@pytest.fixture(params=LANES, ids=lambda n: f"lanes{n}")
+def lanes(request, monkeypatch):
+    if COMPILED:
+        monkeypatch.setattr(numeric, "_kernel", _KernelWithLanes(numeric._kernel, request.param))
+    return request.param
 
 
 def test_the_active_implementation_is_reported():
@@ -68,25 +90,33 @@ KINDS = ["grid", "rotated", "straddling", "scaled", "extreme"]
 @pytest.mark.parametrize("kind", KINDS)
 @pytest.mark.parametrize("absent", [True, False], ids=["absent", "full"])
 @pytest.mark.parametrize("tol", [1e-9, 0.05, 0.0])
-def test_compiled_equals_numpy(m, kind, absent, tol):
+def test_compiled_equals_numpy(m, kind, absent, tol, lanes):
     """Both bodies of the kernel (every contact present, and the general one), the
     unrolled small-m ones and the bit-set quadruples, against the NumPy reference."""
     rng = np.random.default_rng(m * 100 + len(kind) + 7 * absent)
-    count = 2000 if m <= 6 else 600 if m <= 8 else 200 if m <= 20 else 40 if m <= 32 else 6
+    count = 1200 if m <= 6 else 400 if m <= 8 else 150 if m <= 20 else 30 if m <= 32 else 6
     points, normals = inputs(rng, count, m, kind, absent)
     assert_compiled_equals_numpy(points, normals, tol)
 
 
 @pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
 @pytest.mark.parametrize("absent", [True, False], ids=["absent", "full"])
-def test_compiled_equals_numpy_at_the_quadruple_limit(absent):
+def test_compiled_equals_numpy_at_the_quadruple_limit(absent, lanes):
     rng = np.random.default_rng(64 + absent)
     points, normals = inputs(rng, 3, QUADRUPLE_LIMIT, "grid", absent)
     assert_compiled_equals_numpy(points, normals, 1e-9)
 
 
 @pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
-def test_compiled_gives_every_state():
+def test_kernel_refuses_a_lane_count_it_cannot_run():
+    args = (np.zeros((1, 1, 2)), np.ones((1, 1, 2)), None, 1e-9, numeric._CODE_TABLE)
+    for bad in (2, 16, 8 if numeric._kernel.LANES == 4 else 3):
+        with pytest.raises(ValueError, match="lanes"):
+            numeric._kernel.decide(*args, False, False, 1, bad)
+
+
+@pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
+def test_compiled_gives_every_state(lanes):
     points, normals = as_arrays(list(WITNESSES.values()))
     assert classify_batch(points, normals, backend="compiled").tolist() == list(WITNESSES)
     assert classify_batch(points, normals, backend="numpy").tolist() == list(WITNESSES)

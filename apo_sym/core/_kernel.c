@@ -15,12 +15,14 @@
  * ldexp).  The quadruples are not enumerated: for each triple, the fourth contacts
  * completing a positive circuit are an intersection of bit sets (m <= 64).
  *
- * decide(p, n, present, tol, table, want_masks, want_unsure, workers)
+ * decide(p, n, present, tol, table, want_masks, want_unsure, workers[, lanes])
  *   p, n      float64 (N, m, 2), C-contiguous; present bool (N, m) or None
  *   table     int8 (4, 4, 3, 3): signature -> state code (-1: undecided)
  *   returns   (codes int8 (N,), z bool (N, m) or None, zn bool (N, m) or None,
  *              unsure bool (N,) or None), or None if a contact is invalid (the
  *              caller validates and names it)
+ *   lanes     configurations per vector: 0 (default) the widest this CPU runs
+ *             (LANES: 8 with AVX-512, else 4), or 4 or LANES explicitly
  * Configurations are split into contiguous ranges, one per worker thread; the GIL
  * is released while they run.
  */
@@ -46,11 +48,6 @@
  * NumPy reference performs on that configuration, so lane-parallel evaluation keeps
  * the results bit-identical.  Subsets of contacts are uint64 bit sets (m <= 64). */
 
-#define W 4
-typedef double vd __attribute__((vector_size(8 * W)));
-typedef int64_t vi __attribute__((vector_size(8 * W)));
-typedef uint64_t vu __attribute__((vector_size(8 * W)));
-
 typedef struct {
     const double *p, *n;
     const npy_bool *present;
@@ -59,171 +56,65 @@ typedef struct {
     int8_t *codes;
     npy_bool *z, *zn, *unsure;
     npy_intp start, stop;
-    int m, failed, invalid;
+    int m, lanes, failed, invalid;
 } Job;
 
-/* Per-pair work of one group of W configurations (allocated once per thread). */
-typedef struct {
-    vd *x0, *x1, *x2, *sine;
-    vi *indep, *nsign, *pn;
-    vu *pos, *neg; /* pos[ij]: bit l set when the triple i<j<l has D > 0 (not flat) */
-} Work;
-
 #define ALWAYS_INLINE inline __attribute__((always_inline))
-
-static ALWAYS_INLINE vd vsel(vi mask, vd x, vd y) { return (vd)(((vi)x & mask) | ((vi)y & ~mask)); }
-static ALWAYS_INLINE vi vseli(vi mask, vi x, vi y) { return (x & mask) | (y & ~mask); }
-static ALWAYS_INLINE vd vabs(vd x) { return (vd)((vi)x & INT64_MAX); }
-static ALWAYS_INLINE vd vmax(vd x, vd y) { return vsel(x >= y, x, y); }
-static ALWAYS_INLINE int any(vi x)
-{
-    int64_t r = 0;
-    for (int l = 0; l < W; l++) r |= x[l];
-    return r != 0;
-}
-static ALWAYS_INLINE vd vsqrt(vd x)
-{
-    vd r;
-    for (int l = 0; l < W; l++) r[l] = __builtin_sqrt(x[l]);
-    return r;
-}
-/* index of the pair i < j among the pairs of m contacts in lexicographic order */
-static ALWAYS_INLINE int pair_index(int i, int j, int m) { return i * (2 * m - i - 1) / 2 + j - i - 1; }
-
-/* The factor 2^-e with e the exponent frexp gives for f (f = g 2^e, 1/2 <= |g| < 1;
- * e = 0 for f = 0), so that multiplying by it is numpy.ldexp(x, -e).  Lanes where
- * 2^-e is not a normal double, or f is subnormal, are set in *odd: the caller
- * applies ldexp there, as the reference does. */
-static ALWAYS_INLINE vd scale_of(vd f, vi *odd)
-{
-    vi bits = (vi)f;
-    vi biased = (bits >> 52) & 0x7ff;
-    vi zero = f == 0.0;
-    vi e = (biased - 1022) & ~zero;
-    *odd = ((biased == 0) & ~zero) | (e > 1022);
-    return (vd)((1023 - e) << 52);
-}
-/* ldexp(x, -e(f)) lane by lane, for the lanes in odd */
-static void scale_odd_lanes(vd *x, vd f, vi odd)
-{
-    for (int l = 0; l < W; l++)
-        if (odd[l]) {
-            int e = 0;
-            frexp(f[l], &e);
-            (*x)[l] = ldexp((*x)[l], -e);
-        }
-}
-
 #define SMALL_LIMIT 5 /* larger m: unrolling costs minutes of compilation */
+#define CAT_(a, b) a##_##b
+#define CAT(a, b) CAT_(a, b)
+#define LANES(name) CAT(name, W)
 
-/* Contacts j and j + 1 of the W configurations at rows[0..W-1]: the 4 x 4 transpose
- * of their coordinates (x_j, y_j, x_j+1, y_j+1), one vector per coordinate. */
-static ALWAYS_INLINE void transpose_pairs(const double *const rows[W], int j, vd *c0, vd *c1,
-                                          vd *c2, vd *c3)
-{
-#if W == 4
-    vd r[4];
-    typedef double vd_unaligned __attribute__((vector_size(8 * W), aligned(8)));
-    for (int l = 0; l < 4; l++) r[l] = *(const vd_unaligned *)(rows[l] + 2 * j);
-    vd t0 = __builtin_shuffle(r[0], r[1], (vi){0, 4, 2, 6});
-    vd t1 = __builtin_shuffle(r[0], r[1], (vi){1, 5, 3, 7});
-    vd t2 = __builtin_shuffle(r[2], r[3], (vi){0, 4, 2, 6});
-    vd t3 = __builtin_shuffle(r[2], r[3], (vi){1, 5, 3, 7});
-    *c0 = __builtin_shuffle(t0, t2, (vi){0, 1, 4, 5});
-    *c1 = __builtin_shuffle(t1, t3, (vi){0, 1, 4, 5});
-    *c2 = __builtin_shuffle(t0, t2, (vi){2, 3, 6, 7});
-    *c3 = __builtin_shuffle(t1, t3, (vi){2, 3, 6, 7});
-#else
-    for (int l = 0; l < W; l++) {
-        (*c0)[l] = rows[l][2 * j], (*c1)[l] = rows[l][2 * j + 1];
-        (*c2)[l] = rows[l][2 * j + 2], (*c3)[l] = rows[l][2 * j + 3];
-    }
-#endif
-}
+/* index of the pair i < j among the pairs of m contacts in lexicographic order */
+#define pair_index(i, j, m) ((i) * (2 * (m) - (i) - 1) / 2 + (j) - (i) - 1)
 
-/* Three instances of the group body: (fast) every contact present and ordinary, m a
- * small constant; (fast) any m; (general) absent contacts, validity, odd scales. */
-#define GROUP_BODY group_fast_small
-#define GROUP_CAP SMALL_LIMIT
-#define GROUP_FAST 1
-#define UNROLL _Pragma("GCC unroll 64")
-#include "_kernel_group.h"
-#undef GROUP_BODY
-#undef GROUP_CAP
-#undef UNROLL
-#define GROUP_BODY group_fast_any
-#define GROUP_CAP MAX_M
-#define UNROLL
-#include "_kernel_group.h"
-#undef GROUP_BODY
-#undef GROUP_FAST
-#define GROUP_BODY group_general
-#define GROUP_FAST 0
-#include "_kernel_group.h"
-#undef GROUP_BODY
-#undef GROUP_CAP
-#undef GROUP_FAST
-#undef UNROLL
-
+/* Four lanes: AVX2 or SSE2, a clone of each hot function chosen at run time */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
 #define MULTIVERSION __attribute__((target_clones("avx2", "default")))
+#define WIDE_LANES 1
 #else
 #define MULTIVERSION
+#define WIDE_LANES 0
+#endif
+#define W 4
+#include "_kernel_lanes.h"
+#undef W
+#undef MULTIVERSION
+
+/* Eight lanes where the CPU has AVX-512: one 512-bit register per vector */
+#if WIDE_LANES
+#pragma GCC push_options
+#pragma GCC target("avx512f,avx512vl,avx512dq,avx512bw")
+#define MULTIVERSION
+#define W 8
+#include "_kernel_lanes.h"
+#undef W
+#undef MULTIVERSION
+#pragma GCC pop_options
 #endif
 
-/* A group with m a compile-time constant: the loops unroll and the work stays in
- * registers and on the stack. */
-#define SMALL_M(M)                                                                           \
-    MULTIVERSION static int group_##M(Job *job, npy_intp k0, int valid)                      \
-    {                                                                                        \
-        enum { NP = M * (M - 1) / 2 + 1 };                                                   \
-        vd x0[NP], x1[NP], x2[NP], sine[NP];                                                 \
-        vi indep[NP], nsign[NP], pn[NP];                                                     \
-        vu pos[NP], neg[NP];                                                                 \
-        Work w = {x0, x1, x2, sine, indep, nsign, pn, pos, neg};                               \
-        return group_fast_small(job, k0, valid, M, w);                                       \
-    }
-SMALL_M(1)
-SMALL_M(2)
-SMALL_M(3)
-SMALL_M(4)
-SMALL_M(5)
+/* The widest lane count this CPU runs (set when the module is imported). */
+static int widest_lanes = 4;
 
-MULTIVERSION static int group_fast(Job *job, npy_intp k0, int valid, Work w)
+static void detect_lanes(void)
 {
-    return group_fast_any(job, k0, valid, job->m, w);
-}
-
-MULTIVERSION static int group_any(Job *job, npy_intp k0, int valid, Work w)
-{
-    return group_general(job, k0, valid, job->m, w);
+#if WIDE_LANES
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+        __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw"))
+        widest_lanes = 8;
+#endif
 }
 
 static void decide_range(Job *job)
 {
-    typedef int (*small_group)(Job *, npy_intp, int);
-    static const small_group small[SMALL_LIMIT + 1] = {
-        NULL, group_1, group_2, group_3, group_4, group_5};
-    const int m = job->m;
-    size_t np_ = (size_t)m * (size_t)(m > 0 ? m - 1 : 0) / 2 + 1;
-    void *block = aligned_alloc(64, sizeof(vd) * 9 * np_);
-    if (!block) {
-        job->failed = 1;
+#if WIDE_LANES
+    if (job->lanes == 8) {
+        decide_range_8(job);
         return;
     }
-    vd *d = block;
-    vi *i = (vi *)(d + 4 * np_);
-    vu *u = (vu *)(i + 3 * np_);
-    Work w = {d, d + np_, d + 2 * np_, d + 3 * np_, i, i + np_, i + 2 * np_, u, u + np_};
-    for (npy_intp k = job->start; k < job->stop; k += W) {
-        int valid = job->stop - k < W ? (int)(job->stop - k) : W;
-        int done = -1; /* the fast bodies need every contact present and ordinary */
-        if (m > 0 && !job->present)
-            done = m <= SMALL_LIMIT ? small[m](job, k, valid) : group_fast(job, k, valid, w);
-        if (done < 0) done = group_any(job, k, valid, w);
-        if (!done) break;
-    }
-    free(block);
+#endif
+    decide_range_4(job);
 }
 
 static void *run_job(void *arg)
@@ -236,9 +127,9 @@ static PyObject *kernel_decide(PyObject *self, PyObject *args)
 {
     PyObject *p_obj, *n_obj, *present_obj, *table_obj;
     double tol;
-    int want_masks, want_unsure, workers;
-    if (!PyArg_ParseTuple(args, "OOOdOppi", &p_obj, &n_obj, &present_obj, &tol, &table_obj,
-                          &want_masks, &want_unsure, &workers))
+    int want_masks, want_unsure, workers, lanes = 0;
+    if (!PyArg_ParseTuple(args, "OOOdOppi|i", &p_obj, &n_obj, &present_obj, &tol, &table_obj,
+                          &want_masks, &want_unsure, &workers, &lanes))
         return NULL;
     PyArrayObject *p = (PyArrayObject *)PyArray_FROMANY(p_obj, NPY_DOUBLE, 3, 3,
                                                         NPY_ARRAY_IN_ARRAY);
@@ -267,6 +158,12 @@ static PyObject *kernel_decide(PyObject *self, PyObject *args)
         PyErr_Format(PyExc_ValueError, "decide: at most %d contact slots", MAX_M);
         goto done;
     }
+    if (lanes == 0) lanes = widest_lanes;
+    if (lanes != 4 && (lanes != 8 || widest_lanes < 8)) {
+        PyErr_Format(PyExc_ValueError, "decide: lanes must be 0 (the widest), 4 or %d",
+                     widest_lanes);
+        goto done;
+    }
     if (workers < 1) {
         PyErr_SetString(PyExc_ValueError, "decide: workers must be at least 1");
         goto done;
@@ -289,7 +186,7 @@ static PyObject *kernel_decide(PyObject *self, PyObject *args)
     }
     for (int w = 0; w < workers; w++) {
         Job *job = &jobs[w];
-        job->m = (int)m;
+        job->m = (int)m, job->lanes = lanes;
         job->p = (const double *)PyArray_DATA(p);
         job->n = (const double *)PyArray_DATA(n);
         job->present = present ? (const npy_bool *)PyArray_DATA(present) : NULL;
@@ -512,7 +409,7 @@ fallback:
 
 static PyMethodDef methods[] = {
     {"decide", kernel_decide, METH_VARARGS,
-     "decide(p, n, present, tol, table, want_masks, want_unsure, workers) -> "
+     "decide(p, n, present, tol, table, want_masks, want_unsure, workers[, lanes]) -> "
      "(codes, z, zn, unsure)"},
     {"decide_exact", kernel_decide_exact, METH_O,
      "decide_exact(coordinates) -> (R, L, P, Lambda, maintained, maintained_t) or None"},
@@ -525,7 +422,9 @@ PyMODINIT_FUNC PyInit__kernel(void)
 {
     import_array();
     PyObject *mod = PyModule_Create(&module);
+    detect_lanes();
     if (mod) PyModule_AddIntConstant(mod, "MAX_M", MAX_M);
+    if (mod) PyModule_AddIntConstant(mod, "LANES", widest_lanes);
     if (mod) PyModule_AddIntConstant(mod, "EXACT_MAX_M", EXACT_MAX_M);
     return mod;
 }
