@@ -36,7 +36,7 @@ static ALWAYS_INLINE int GROUP_BODY(Job *job, npy_intp k0, int valid, const int 
     }
     vd finite = zero; /* stays finite unless some coordinate is NaN or infinite */
     vi unusual = {0};
-    any_present = ~any_present;
+    any_present = ~(vi){0}; /* every contact is present here */
     UNROLL
     for (int j = 0; j < m; j++) {
         vd x = xs[j], y = ys[j], u = us[j], v = vs[j];
