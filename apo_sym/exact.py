@@ -14,7 +14,6 @@ would not finish.
 from __future__ import annotations
 
 import numbers
-from collections.abc import Sequence
 from decimal import Decimal
 from fractions import Fraction
 from typing import Any
@@ -24,7 +23,6 @@ from apo_sym.errors import InexactInputError, InvalidInputError
 __all__ = [
     "DECIMAL_EXPONENT_LIMIT",
     "as_rational",
-    "dot",
     "is_exact_number",
     "parse_rational",
     "rational_str",
@@ -148,12 +146,3 @@ def rational_str(value: Fraction) -> str:
     '3/5'
     """
     return str(Fraction(value))
-
-
-def dot(a: Sequence[Fraction], b: Sequence[Fraction]) -> Fraction:
-    """The exact dot product of two equally long vectors of exact numbers.
-
-    >>> dot((Fraction(1, 2), 3), (4, Fraction(1, 3)))
-    Fraction(3, 1)
-    """
-    return sum((x * y for x, y in zip(a, b, strict=True)), Fraction(0))

@@ -22,18 +22,19 @@ PACKAGE = Path(apo_sym.__file__).resolve().parent
 ALLOWED = {
     "errors": set(),
     "exact": {"errors"},
+    "linalg": {"errors"},  # exact products, ranks, primitive vectors: the bottom layer's
     "_io": {"errors"},  # bounded reading and atomic writing, beside exact at the bottom
-    "core": {"errors", "exact"},
-    "modes": {"errors", "exact", "core"},
-    "spatial": {"errors", "exact", "_io", "core", "modes"},
-    "proofs": {"errors", "exact", "_io", "core"},
-    "geometry": {"errors", "exact", "core"},
-    "robot": {"errors", "exact"},
-    "transitions": {"errors", "exact", "_io", "core", "geometry"},
-    "apo": {"errors", "exact", "_io", "core", "geometry", "transitions", "robot"},
-    "viz": {"errors", "exact", "_io", "core", "modes", "spatial", "proofs", "geometry",
+    "core": {"errors", "exact", "linalg"},
+    "modes": {"errors", "exact", "linalg", "core"},
+    "spatial": {"errors", "exact", "linalg", "_io", "core", "modes"},
+    "proofs": {"errors", "exact", "linalg", "_io", "core"},
+    "geometry": {"errors", "exact", "linalg", "core"},
+    "robot": {"errors", "exact", "linalg"},
+    "transitions": {"errors", "exact", "linalg", "_io", "core", "geometry"},
+    "apo": {"errors", "exact", "linalg", "_io", "core", "geometry", "transitions", "robot"},
+    "viz": {"errors", "exact", "linalg", "_io", "core", "modes", "spatial", "proofs", "geometry",
             "transitions", "apo", "robot"},
-    "cli": {"errors", "exact", "_io", "core", "modes", "spatial", "proofs", "geometry",
+    "cli": {"errors", "exact", "linalg", "_io", "core", "modes", "spatial", "proofs", "geometry",
             "transitions", "apo", "robot", "viz"},
 }  # fmt: skip
 

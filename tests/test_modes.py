@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 import apo_sym
 from apo_sym.cli.main import main
 from apo_sym.errors import InputFileError, InvalidInputError
+from apo_sym.linalg import int_rank, integer_row
 from apo_sym.modes import (
     SNAP_TOLERANCE,
     contact_modes,
@@ -30,7 +31,6 @@ from apo_sym.modes import (
     to_matlab,
     to_modus,
 )
-from apo_sym.modes.linalg import int_rank, integer_row
 from apo_sym.modes.reference import brute_force_modes, cell_witness
 
 from .geometry import move_contact, rational_rotation

@@ -29,7 +29,8 @@ import cdd
 import cdd.gmp
 
 from apo_sym.errors import InvalidInputError
-from apo_sym.exact import as_rational, dot
+from apo_sym.exact import as_rational
+from apo_sym.linalg import dot
 
 __all__ = ["Cone", "Vector", "polyhedral_cone", "primitive", "rank"]
 

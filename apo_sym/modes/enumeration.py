@@ -42,7 +42,7 @@ import cdd
 import cdd.gmp
 
 from apo_sym.errors import InvalidInputError, VerificationError
-from apo_sym.modes.linalg import (
+from apo_sym.linalg import (
     component_basis,
     int_rank,
     integer_row,

@@ -32,7 +32,6 @@ from apo_sym.core.classification import classify
 from apo_sym.core.contact import Contact
 from apo_sym.core.states import State
 from apo_sym.errors import InvalidInputError, NoPathError, VerificationError
-from apo_sym.exact import dot
 from apo_sym.geometry.scene import DetectedContact, Scene
 from apo_sym.geometry.simulate import (
     PENETRATION_AREA_TOLERANCE,
@@ -41,6 +40,7 @@ from apo_sym.geometry.simulate import (
     execute,
     move,
 )
+from apo_sym.linalg import dot
 from apo_sym.transitions.witnesses import WITNESS_SCENES, WitnessScene, sampled_witness_scenes
 
 __all__ = [

@@ -42,6 +42,7 @@ from sphinx.pycode import ModuleAnalyzer, PycodeError
 FLOW_ORDER = (
     "errors",
     "exact",
+    "linalg",
     "core",
     "modes",
     "spatial",

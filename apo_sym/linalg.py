@@ -1,8 +1,10 @@
-"""Small exact linear algebra on integer and rational vectors (no tolerance anywhere).
+"""Exact linear algebra on integer and rational vectors: the one home (no tolerance anywhere).
 
-Used by the mode enumerator: integer scaling of rows, exact rank, matroid
-components of a vector configuration, and a right inverse of a full-row-rank
-matrix.
+Every layer of the package takes its products, ranks and normalisations from here:
+dot and cross products, exact rank, primitive integer vectors, the rational
+half-angle rotation, and for the mode enumerator integer scaling of rows, matroid
+components of a vector configuration, a right inverse and a null space.  Nothing
+here imports anything of the package but :mod:`apo_sym.errors`.
 """
 
 from __future__ import annotations
@@ -10,20 +12,98 @@ from __future__ import annotations
 from collections.abc import Sequence
 from fractions import Fraction
 from math import gcd, lcm
+from typing import Any, TypeVar
+
+from apo_sym.errors import InvalidInputError
 
 __all__ = [
     "component_basis",
+    "cos_sin_from_half_tan",
+    "cross2",
+    "cross3",
+    "dot",
     "int_rank",
     "integer_row",
     "null_space",
+    "primitive",
     "primitive_int",
+    "rank",
     "right_inverse",
 ]
 
 IntVec = tuple[int, ...]
+N = TypeVar("N", int, Fraction)
 
 
-def integer_row(row: Sequence[Fraction]) -> IntVec:
+def dot(a: Sequence[Any], b: Sequence[Any]) -> Any:
+    """The exact dot product of two equally long vectors (ints give an int).
+
+    >>> dot((Fraction(1, 2), 3), (4, Fraction(1, 3)))
+    Fraction(3, 1)
+    >>> dot((1, 2, 3), (4, 5, 6))
+    32
+    """
+    return sum((x * y for x, y in zip(a, b, strict=True)), 0)
+
+
+def cross2(a: Sequence[Any], b: Sequence[Any]) -> Any:
+    """The scalar cross product ``a_x b_y − a_y b_x`` of two plane vectors.
+
+    >>> cross2((1, 0), (0, 1))
+    1
+    """
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def cross3(a: Sequence[Any], b: Sequence[Any]) -> tuple[Any, Any, Any]:
+    """The cross product of two vectors of R³.
+
+    >>> cross3((1, 0, 0), (0, 1, 0))
+    (0, 0, 1)
+    """
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def cos_sin_from_half_tan(t: N) -> tuple[N, N]:
+    """``(cos θ, sin θ)`` of the angle ``θ = 2 atan t``: rational for rational ``t``.
+
+    The half-angle (Weierstrass) form keeps rotations exact: ``t = 1/2`` is
+    ``cos θ = 3/5``, ``sin θ = 4/5``.
+
+    >>> cos_sin_from_half_tan(Fraction(1, 2))
+    (Fraction(3, 5), Fraction(4, 5))
+    """
+    d = 1 + t * t
+    if isinstance(t, int):
+        return Fraction(1 - t * t, d), Fraction(2 * t, d)  # type: ignore[return-value]
+    return (1 - t * t) / d, 2 * t / d
+
+
+def primitive(v: Sequence[Any]) -> tuple[Fraction, ...]:
+    """Scale a non-zero rational vector to the primitive integer vector on its ray.
+
+    The entries are returned as :class:`~fractions.Fraction` with denominator 1
+    (use :func:`primitive_int` for plain ints).
+
+    >>> primitive((Fraction(1, 2), Fraction(-3, 4)))
+    (Fraction(2, 1), Fraction(-3, 1))
+    """
+    ints = primitive_int(integer_row(v))
+    if not any(ints):
+        raise InvalidInputError("cannot normalise the zero vector")
+    return tuple(Fraction(i) for i in ints)
+
+
+def rank(vectors: Sequence[Sequence[Any]]) -> int:
+    """Exact rank of rational vectors (0 for an empty list), by fraction-free elimination.
+
+    >>> rank([(1, 2, 3), (2, 4, 6), (0, 0, Fraction(1, 2))])
+    2
+    """
+    return int_rank([integer_row(v) for v in vectors])
+
+
+def integer_row(row: Sequence[Any]) -> IntVec:
     """The row times the positive lcm of its denominators (signs of ``row · x`` unchanged).
 
     >>> integer_row((Fraction(1, 2), Fraction(-1, 3), 0))
