@@ -59,21 +59,23 @@ from .report import (
     error_object,
     plan_report,
 )
-from .scenefile import (
-    ANGLE_UNITS,
-    EDGE_AXIS_TOLERANCE,
-    EXAMPLE_MINIMAL_SCENE,
-    EXAMPLE_STARTER_SCENE,
-    LENGTH_UNITS,
-    MM_PER_INCH,
-    REGULAR_POLYGON_DENOMINATOR,
+from .scene_building import check_scene_data, load_scene_file, parse_scene_text, scene_from_data
+from .scene_checks import STORAGE_OVERLAP_TOLERANCE, scene_problems
+from .scene_reading import (
     SCENE_DECIMALS_LIMIT,
-    SCENE_FORMAT,
     SCENE_NUMBER_DIGITS,
-    SCENE_SCHEMA,
     SCENE_SIZE_LIMIT,
     SCENE_VALUES_LIMIT,
-    STORAGE_OVERLAP_TOLERANCE,
+    read_scene_data,
+)
+from .scene_schema import ANGLE_UNITS, LENGTH_UNITS, MM_PER_INCH, SCENE_FORMAT, SCENE_SCHEMA
+from .scene_shapes import (
+    EDGE_AXIS_TOLERANCE,
+    REGULAR_POLYGON_DENOMINATOR,
+    edge_of,
+    regular_polygon_points,
+)
+from .scene_spec import (
     Fixture,
     Grasp,
     Observation,
@@ -82,15 +84,8 @@ from .scenefile import (
     RobotSpec,
     SceneSpec,
     TableSpec,
-    check_scene_data,
-    edge_of,
-    load_scene_file,
-    parse_scene_text,
-    read_scene_data,
-    regular_polygon_points,
-    scene_from_data,
-    scene_problems,
 )
+from .scenefile import EXAMPLE_MINIMAL_SCENE, EXAMPLE_STARTER_SCENE
 
 __all__ = [
     "ANGLE_UNITS",

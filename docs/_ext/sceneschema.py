@@ -1,6 +1,6 @@
 """The ``scene-schema`` directive: the scene-file reference, generated from the schema.
 
-``.. scene-schema::`` renders :data:`apo_sym.apo.scenefile.SCENE_SCHEMA` -- every
+``.. scene-schema::`` renders :data:`apo_sym.apo.scene_schema.SCENE_SCHEMA` -- every
 field with its type, whether it is required, and its ``description`` -- as one
 table for the top level and one for each shared definition (pose, table,
 fixture, shapes).  Nothing is typed in by hand: a field added to the schema
@@ -131,7 +131,7 @@ class SceneSchema(SphinxDirective):
     """Render the scene-file schema."""
 
     def run(self) -> list[nodes.Node]:
-        from apo_sym.apo.scenefile import SCENE_SCHEMA
+        from apo_sym.apo.scene_schema import SCENE_SCHEMA
 
         container = nodes.section()
         container.document = self.state.document
