@@ -68,6 +68,7 @@ from .scene_reading import (
     SCENE_VALUES_LIMIT,
     read_scene_data,
 )
+from .scene_rules import TURN_START_TOLERANCE
 from .scene_schema import ANGLE_UNITS, LENGTH_UNITS, MM_PER_INCH, SCENE_FORMAT, SCENE_SCHEMA
 from .scene_shapes import (
     EDGE_AXIS_TOLERANCE,
@@ -80,6 +81,7 @@ from .scene_spec import (
     Grasp,
     Observation,
     ObservationNoise,
+    ObservedPose,
     PartSpec,
     RobotSpec,
     SceneSpec,
@@ -122,6 +124,7 @@ __all__ = [
     "SCENE_SIZE_LIMIT",
     "SCENE_VALUES_LIMIT",
     "STORAGE_OVERLAP_TOLERANCE",
+    "TURN_START_TOLERANCE",
     "ExecutionReport",
     "Fixture",
     "GlobalMove",
@@ -129,6 +132,7 @@ __all__ = [
     "KeyFrame",
     "Observation",
     "ObservationNoise",
+    "ObservedPose",
     "PartSpec",
     "PartTask",
     "PointOnLine",
