@@ -52,6 +52,7 @@ nitpick_ignore_regex = [
     (r"py:.*", r"(sympy|sp|numpy|np|networkx|nx|shapely|matplotlib|cdd)(\..*)?"),
     (r"py:class", r"(Fraction|Iterable|Sequence|Mapping|Callable|Iterator|Any|Path)"),
     (r"py:class", r"(optional|default.*|array_like|ndarray|Matrix|Expr|Axes|Figure)"),
+    (r"py:class", r"apo_sym(\.\w+)*\.[A-Z]"),  # type variables (one capital) have no entry
 ]
 
 # --- Command output (run from the repository root, so paths read as in a shell there) ---
