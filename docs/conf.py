@@ -21,12 +21,14 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",  # MathJax copied into _static/mathjax: math renders offline
     "numpydoc",
     "myst_parser",
     "sphinxcontrib.programoutput",  # command-output: CLI examples run at build time
     "matplotlib.sphinxext.plot_directive",  # plot: drawings made at build time
     "apiref",  # docs/_ext/apiref.py: the API and CLI reference, generated from __all__
     "sceneschema",  # docs/_ext/sceneschema.py: the scene-file reference, from SCENE_SCHEMA
+    "selfcontained",  # docs/_ext/selfcontained.py: fails on any load from outside the site
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
