@@ -70,12 +70,24 @@ myst_enable_extensions = ["dollarmath", "colon_fence"]
 myst_heading_anchors = 3
 
 # --- HTML -------------------------------------------------------------------------------
-html_theme = "alabaster"
+# The scientific-Python theme (numpy, scipy, networkx): code blocks and tables scroll
+# inside themselves, so a long doctest line never makes the page scroll sideways.
+# Everything it loads ships with it (no web fonts, no CDN); docs/_ext/selfcontained.py
+# and docs/_ext/pagecheck.py check that.  One sidebar (this page's sections, then the
+# site) leaves the text column up to 60em wide, room for the wide tables.
+html_theme = "pydata_sphinx_theme"
 html_title = f"apo_sym {release}"
+templates_path = ["_ext/templates"]
+html_sidebars = {"**": ["page-toc.html", "site-nav.html"]}
 html_theme_options = {
-    "description": "Contact states by polyhedral convex cones, and Assembly Plan from Observation",
-    "fixed_sidebar": True,
-    "page_width": "1100px",
-    "sidebar_width": "240px",
+    "header_links_before_dropdown": 4,
+    "navbar_end": ["theme-switcher"],
+    "secondary_sidebar_items": [],
+    "primary_sidebar_end": [],
+    "show_toc_level": 2,
+    "navigation_with_keys": False,
+    "footer_start": ["copyright"],
+    "footer_end": ["sphinx-version", "theme-version"],
 }
+html_context = {"default_mode": "light"}  # the figures are drawn on white
 html_static_path: list[str] = []
