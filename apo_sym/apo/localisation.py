@@ -66,7 +66,8 @@ LOCALISATION_STALL_STEPS = 5
 LOCALISATION_MAX_ITERATIONS = 200
 #: Localised coordinates and ``tan(theta/2)`` become the nearest rationals with at
 #: most this denominator: an error below 1/(2 * POSE_DENOMINATOR) per number, and a
-#: value within about 1e-9 of a simple rational (the scene's own numbers) snaps to it.
+#: value within about 1e-9 of a simple rational (the scene's own numbers) snaps to it
+#: (unit: dimensionless, a denominator).
 POSE_DENOMINATOR = 10**6
 
 

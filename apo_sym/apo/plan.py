@@ -133,7 +133,7 @@ __all__ = [
 DEFAULT_OBSERVATION_NOISE = ObservationNoise()
 #: A contact hypothesis fits an observation when its correction spans at most this many
 #: noise bounds (``√3`` covers the worst bounded error; the rest is margin), and
-#: candidate contacts are searched this many noise displacements away.
+#: candidate contacts are searched this many noise displacements away (unit: noise bounds).
 NOISE_GATE = 2.0
 #: Penetration (inch) a localised key frame may keep: the precision of geometry
 #: written to 6 decimals, not a physical allowance.

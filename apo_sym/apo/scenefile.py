@@ -128,7 +128,7 @@ ANGLE_UNITS = ("deg", "rad")
 #: points whose half-angle tangents have at most this denominator: each vertex is
 #: within about ``radius / REGULAR_POLYGON_DENOMINATOR`` of the ideal one, and the
 #: polygon keeps its mirror symmetry and, for an even number of sides, its
-#: parallel opposite sides exactly.
+#: parallel opposite sides exactly (unit: dimensionless, a denominator).
 REGULAR_POLYGON_DENOMINATOR = 10**9
 #: Two bodies at storage (or a part and its table's outside) may share more area
 #: than nothing only up to this depth (inch) times the part's perimeter: a band of
@@ -146,7 +146,7 @@ SCENE_DECIMALS_LIMIT = 400
 
 #: An edge of a body placed at an inexact (float) rotation counts as horizontal or
 #: vertical for the names ``top``, ``bottom``, ``left``, ``right`` when its slope is
-#: below this (exact bodies are compared exactly).
+#: below this (unit: dimensionless, a slope); exact bodies are compared exactly.
 EDGE_AXIS_TOLERANCE = 1e-9
 
 Number = Fraction | float

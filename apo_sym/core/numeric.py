@@ -106,11 +106,13 @@ __all__ = [
     "decide_exactly",
 ]
 
-#: Default tolerance: the sine of an angle and a distance relative to ``ℓ`` (module text).
+#: Default tolerance: the sine of an angle and a distance relative to ``ℓ`` (module text)
+#: (unit: dimensionless).
 DEFAULT_TOLERANCE: float = 1e-9
 
 #: Smallest positive tolerance: below it float rounding (about 1e-15 on the
-#: normalised quantities) could decide a sign, so ``tol`` must be 0 or at least this.
+#: normalised quantities) could decide a sign, so ``tol`` must be 0 or at least this
+#: (unit: dimensionless).
 MIN_TOLERANCE: float = 1e-12
 
 #: Configurations per block at small m: the work arrays of one block stay in the CPU cache.

@@ -56,7 +56,8 @@ Number = Fraction | float
 #: Two observed poses whose angles differ by less than this (radians, about 0.06°)
 #: are related by a translation, not a rotation.
 ROTATION_ANGLE_TOLERANCE = 1e-3
-#: Float poses: ``|cos² + sin² − 1|`` allowed for a given ``(cos, sin)`` pair.
+#: Float poses: ``|cos² + sin² − 1|`` allowed for a given ``(cos, sin)`` pair
+#: (unit: dimensionless).
 POSE_NORM_TOLERANCE = 1e-9
 
 

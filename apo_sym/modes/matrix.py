@@ -36,7 +36,7 @@ __all__ = [
 ]
 
 #: Relative tolerance of the default float → rational rule: a float may move by at most
-#: this fraction of the largest magnitude in its row.
+#: this fraction of the largest magnitude in its row (unit: dimensionless, relative).
 SNAP_TOLERANCE = 1e-9
 
 
