@@ -28,6 +28,7 @@ extensions = [
     "matplotlib.sphinxext.plot_directive",  # plot: drawings made at build time
     "apiref",  # docs/_ext/apiref.py: the API and CLI reference, generated from __all__
     "sceneschema",  # docs/_ext/sceneschema.py: the scene-file reference, from SCENE_SCHEMA
+    "tolerances",  # docs/_ext/tolerances.py: the table of every tolerance constant
     "selfcontained",  # docs/_ext/selfcontained.py: fails on any load from outside the site
 ]
 
