@@ -45,11 +45,11 @@ __all__ = [
 #: points whose half-angle tangents have at most this denominator: each vertex is
 #: within about ``radius / REGULAR_POLYGON_DENOMINATOR`` of the ideal one, and the
 #: polygon keeps its mirror symmetry and, for an even number of sides, its
-#: parallel opposite sides exactly.
+#: parallel opposite sides exactly (unit: dimensionless, a denominator).
 REGULAR_POLYGON_DENOMINATOR = 10**9
 #: An edge of a body placed at an inexact (float) rotation counts as horizontal or
 #: vertical for the names ``top``, ``bottom``, ``left``, ``right`` when its slope is
-#: below this (exact bodies are compared exactly).
+#: below this (unit: dimensionless, a slope); exact bodies are compared exactly.
 EDGE_AXIS_TOLERANCE = 1e-9
 
 Polygon = tuple[Point, ...]
