@@ -24,7 +24,7 @@ ALLOWED = {
     "exact": {"errors"},
     "linalg": {"errors"},  # exact products, ranks, primitive vectors: the bottom layer's
     "_io": {"errors"},  # bounded reading and atomic writing, beside exact at the bottom
-    "core": {"errors", "exact", "linalg"},
+    "core": {"errors", "exact", "linalg", "_io"},  # _io: bounded reading of configuration files
     "modes": {"errors", "exact", "linalg", "core"},
     "spatial": {"errors", "exact", "linalg", "_io", "core", "modes"},
     "proofs": {"errors", "exact", "linalg", "_io", "core"},

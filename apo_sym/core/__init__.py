@@ -1,5 +1,6 @@
 """Planar contact analysis: contacts, screw rows, exact cones, the 18 states,
-the decision procedure, classification (exact and numeric), freedom regions.
+the decision procedure, classification (exact and numeric), freedom regions, and
+configuration files (reading them, classifying every configuration in one).
 
 Nothing here imports shapely, networkx or matplotlib.
 """
@@ -20,6 +21,19 @@ from .cone import (
     primitive,
     rank,
 )
+from .configfile import (
+    CONFIGURATION_READERS,
+    INPUT_SIZE_LIMIT,
+    STREAM_CHUNK,
+    STREAM_READERS,
+    Configuration,
+    ConfigurationChunk,
+    ConfigurationStream,
+    file_format,
+    read_configurations,
+    read_spatial_configurations,
+    stream_configurations,
+)
 from .contact import (
     CONTACT_ITERATOR_LIMIT,
     Contact,
@@ -37,6 +51,14 @@ from .decision import (
     integer_row_function,
     signature_of,
     state_from_signature,
+)
+from .fileclassification import (
+    ClassifiedChunk,
+    ClassifiedConfiguration,
+    ClassifiedStream,
+    FileClassification,
+    classify_chunks,
+    classify_file,
 )
 from .freedom import (
     DEFAULT_WINDOW_MARGIN,
@@ -97,24 +119,35 @@ __all__ = [
     "BACKENDS",
     "BLOCK_BYTES",
     "CHUNK_SIZE",
+    "CONFIGURATION_READERS",
     "CONTACT_ITERATOR_LIMIT",
     "DEFAULT_TOLERANCE",
     "DEFAULT_WINDOW_MARGIN",
     "DEFAULT_WINDOW_PAD",
     "EXACT_QUADRUPLE_LIMIT",
+    "INPUT_SIZE_LIMIT",
     "MIN_TOLERANCE",
     "OMEGA_ZERO",
     "QUADRUPLE_LIMIT",
     "SIGNATURES",
     "STATE_CODES",
     "STATE_TABLE",
+    "STREAM_CHUNK",
+    "STREAM_READERS",
     "BatchDecision",
     "CentreRegion",
     "Classification",
+    "ClassifiedChunk",
+    "ClassifiedConfiguration",
+    "ClassifiedStream",
     "Cone",
+    "Configuration",
+    "ConfigurationChunk",
+    "ConfigurationStream",
     "Contact",
     "ContactLike",
     "Decision",
+    "FileClassification",
     "Freedom",
     "HalfPlane",
     "Point",
@@ -133,6 +166,8 @@ __all__ = [
     "classify",
     "classify_batch",
     "classify_batch_codes",
+    "classify_chunks",
+    "classify_file",
     "compiled_decision",
     "contact_row",
     "contact_row_expr",
@@ -142,6 +177,7 @@ __all__ = [
     "decide_rows",
     "decide_rows_lp",
     "default_window",
+    "file_format",
     "float_window",
     "freedom_of",
     "integer_row_function",
@@ -153,6 +189,8 @@ __all__ = [
     "polyhedral_cone",
     "primitive",
     "rank",
+    "read_configurations",
+    "read_spatial_configurations",
     "reciprocal_product",
     "rotation_centre_expr",
     "rotation_centre_halfplanes",
@@ -162,6 +200,7 @@ __all__ = [
     "signature_of",
     "state_from_face_dims",
     "state_from_signature",
+    "stream_configurations",
     "translation_freedom",
     "twist_cones",
 ]
