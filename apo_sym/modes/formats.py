@@ -1,4 +1,4 @@
-"""Readers and writers of the mode formats of other enumerators, and ``.npz`` input.
+"""The mode formats of other enumerators: writers and readers, one registry entry each.
 
 ======================  ======================================================
 format                  a mode is written as
@@ -16,35 +16,36 @@ format                  a mode is written as
                         2 right sliding (``+t``), 3 left sliding (``−t``)
 ======================  ======================================================
 
-The ``.npz`` layout is that of the contact_modes and CMGMP test matrices: ``A``
-(``n × d``, ``A x ≤ 0`` feasible), ``b`` (zeros) and optionally ``T``
-(``n·k × d``).
+``to_<format>`` and ``from_<format>`` convert between a
+:class:`~apo_sym.modes.ModeSet` and the format's own values (strings, arrays,
+code rows); :data:`MODE_FORMATS` maps each format name to a :class:`ModeFormat`
+that writes a mode set as lines of text, one per mode, and reads such lines back
+(:func:`write_modes`, :func:`read_modes`).  A new format is one entry there: the
+``apo-sym modes --format`` choices are its keys.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
-from pathlib import Path
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
-from apo_sym.errors import InputFileError, InvalidInputError
-from apo_sym.modes.enumeration import ModeSet, enumerate_modes
-from apo_sym.modes.matrix import SNAP_TOLERANCE
+from apo_sym.errors import InvalidInputError
+from apo_sym.modes.enumeration import ModeSet
 
 __all__ = [
     "FORMATS",
+    "MODE_FORMATS",
+    "ModeFormat",
     "from_contact_modes",
     "from_matlab",
     "from_modus",
-    "load_npz",
-    "modes_from_npz",
+    "read_modes",
     "to_contact_modes",
     "to_matlab",
     "to_modus",
+    "write_modes",
 ]
-
-#: The mode formats the writers know.
-FORMATS = ("apo", "modus", "contact_modes", "matlab")
 
 ModeKey = tuple[str, tuple[tuple[int, ...], ...]]
 _SIGN = {"+": 1, "-": -1, "0": 0}
@@ -198,64 +199,131 @@ def from_matlab(codes: Iterable[Sequence[int]]) -> list[ModeKey]:
     return out
 
 
-def load_npz(path: str | Path) -> tuple[Any, Any, Any]:
-    """``(A, b, T)`` from an ``.npz`` file (``T`` is ``None`` when absent).
+# --- the registry: each format as lines of text ------------------------------------------
+
+
+@dataclass(frozen=True)
+class ModeFormat:
+    """One mode format: how a mode set is written as lines of text and read back."""
+
+    name: str
+    #: ``write(modes)``: one line per mode.
+    write: Callable[[ModeSet], list[str]]
+    #: ``read(lines, n, k)``: the mode keys of lines written for *n* contacts, *k*
+    #: tangent rows each.
+    read: Callable[[Sequence[str], int, int], list[ModeKey]]
+    #: What a line holds, in a few words.
+    description: str
+
+
+def _write_apo(modes: ModeSet) -> list[str]:
+    return [
+        "\t".join(
+            [m.string, f"dim={m.dim}", f"state={m.state or '-'}", ",".join(map(str, m.witness))]
+        )
+        for m in modes
+    ]
+
+
+def _read_apo(lines: Sequence[str], n: int, k: int) -> list[ModeKey]:
+    return from_modus([line.split("\t", 1)[0] for line in lines], n, k)
+
+
+def _write_contact_modes(modes: ModeSet) -> list[str]:
+    return _joined(to_contact_modes(modes).tolist())
+
+
+def _read_contact_modes(lines: Sequence[str], n: int, k: int) -> list[ModeKey]:
+    rows = [line.split() for line in lines] if k == 0 else _integer_rows(lines, "contact_modes")
+    return from_contact_modes(rows, n, k)
+
+
+def _write_matlab(modes: ModeSet) -> list[str]:
+    return _joined(to_matlab(modes))
+
+
+def _read_matlab(lines: Sequence[str], n: int, k: int) -> list[ModeKey]:
+    return from_matlab(_integer_rows(lines, "matlab"))
+
+
+def _joined(rows: Iterable[Iterable[Any]]) -> list[str]:
+    return [" ".join(str(v) for v in row) for row in rows]
+
+
+def _integer_rows(lines: Sequence[str], fmt: str) -> list[list[int]]:
+    try:
+        return [[int(v) for v in line.split()] for line in lines]
+    except ValueError:
+        raise InvalidInputError(f"{fmt} lines must hold integers separated by spaces") from None
+
+
+#: The mode formats, by name: each writes a mode set as lines and reads them back.
+MODE_FORMATS: dict[str, ModeFormat] = {
+    f.name: f
+    for f in (
+        ModeFormat(
+            "apo",
+            _write_apo,
+            _read_apo,
+            "the mode string, dim=, state= and the exact witness, tab-separated",
+        ),
+        ModeFormat(
+            "modus",
+            to_modus,
+            from_modus,
+            "0/- per contact, then +/-/0 per tangent row of the kept contacts",
+        ),
+        ModeFormat(
+            "contact_modes",
+            _write_contact_modes,
+            _read_contact_modes,
+            "c/s per contact, or 1/0 per contact then the tangent signs",
+        ),
+        ModeFormat(
+            "matlab",
+            _write_matlab,
+            _read_matlab,
+            "one code per contact: 0 separate, 1 fixed, 2 right, 3 left (planar friction)",
+        ),
+    )
+}
+
+#: The names of the mode formats, in the order of :data:`MODE_FORMATS`.
+FORMATS: tuple[str, ...] = tuple(MODE_FORMATS)
+
+
+def _format(fmt: str) -> ModeFormat:
+    try:
+        return MODE_FORMATS[fmt]
+    except KeyError:
+        known = ", ".join(MODE_FORMATS)
+        raise InvalidInputError(f"unknown mode format {fmt!r} (known: {known})") from None
+
+
+def write_modes(modes: ModeSet, fmt: str = "apo") -> list[str]:
+    """The lines of *modes* in the format *fmt*, one per mode.
+
+    >>> from apo_sym.modes import contact_modes
+    >>> write_modes(contact_modes([((0, 0), (0, 1))], friction=True), "matlab")
+    ['1', '2', '3', '0']
 
     Raises
     ------
-    InputFileError
-        For an unreadable file, a missing ``A``, a non-zero ``b`` or bad shapes.
+    InvalidInputError
+        For an unknown format, or modes the format cannot express.
     """
-    import numpy as np
-
-    path = Path(path)
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            arrays = {key: data[key] for key in data.files}
-    except (OSError, ValueError) as exc:
-        raise InputFileError(f"{path}: not a readable .npz file ({exc})") from None
-    if "A" not in arrays:
-        raise InputFileError(f"{path}: expected an array A (n x d, A x <= 0 feasible)")
-    A = arrays["A"]
-    if A.ndim != 2 or A.shape[0] == 0:
-        raise InputFileError(f"{path}: A must be a non-empty 2-D array, got shape {A.shape}")
-    b = arrays.get("b")
-    if b is not None:
-        if b.size not in (0, A.shape[0]) or np.any(b != 0):
-            raise InputFileError(
-                f"{path}: b must be zeros of length {A.shape[0]} (modes of a cone)"
-            )
-    T = arrays.get("T")
-    if T is not None and T.size == 0:
-        T = None
-    if T is not None and (T.ndim != 2 or T.shape[1] != A.shape[1] or T.shape[0] % A.shape[0]):
-        raise InputFileError(
-            f"{path}: T must be (n*k) x {A.shape[1]} with n = {A.shape[0]}, got shape {T.shape}"
-        )
-    return A, b, T
+    return _format(fmt).write(modes)
 
 
-def modes_from_npz(
-    path: str | Path,
-    *,
-    friction: bool = True,
-    include_zero: bool = True,
-    include_separating: bool = True,
-    snap: float | None = SNAP_TOLERANCE,
-) -> ModeSet:
-    """:func:`~apo_sym.modes.enumerate_modes` of the matrices in an ``.npz`` file (``A x ≤ 0``).
+def read_modes(lines: Iterable[str], fmt: str, n: int, k: int = 0) -> list[ModeKey]:
+    """The mode keys of *lines* written in the format *fmt* for *n* contacts, *k* tangents each.
 
-    With ``friction=False`` the tangent rows ``T`` are ignored (cs modes only).
+    >>> read_modes(["1", "2", "0"], "matlab", 1, 1)
+    [('0', ((0,),)), ('0', ((1,),)), ('-', ((),))]
+
+    Raises
+    ------
+    InvalidInputError
+        For an unknown format or a line that is not of it.
     """
-    A, _, T = load_npz(path)
-    try:
-        return enumerate_modes(
-            A,
-            T if friction else None,
-            feasible="le",
-            include_zero=include_zero,
-            include_separating=include_separating,
-            snap=snap,
-        )
-    except InvalidInputError as exc:
-        raise InputFileError(f"{path}: {exc}") from None
+    return _format(fmt).read(list(lines), n, k)
