@@ -234,3 +234,18 @@ def test_registry_names_are_the_cli_choices(capsys):
     with pytest.raises(SystemExit):
         main(["classify", "-h"])
     assert "--format {json,csv,npy,parquet}" in capsys.readouterr().out
+
+
+def test_a_new_format_is_one_entry(tmp_path, monkeypatch, capsys):
+    monkeypatch.setitem(CONFIGURATION_READERS, "tsv", read_tsv)
+    path = write(tmp_path, "c.tsv", CSV_FILE.replace(",", "\t"))
+    assert [c.name for c in classify_file(path)] == ["A1", "C3", "S"]
+    assert main(["classify", str(path)]) == 0
+    assert capsys.readouterr().out.splitlines()[1] == "b\tC3\tnumeric"
+    assert main(["classify", str(write(tmp_path, "c.txt", "x")), "--format", "tsv"]) == 2
+    assert "expected the header" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["classify", "-h"])
+    assert "--format {json,csv,tsv,npy,parquet}" in capsys.readouterr().out
+    with pytest.raises(InputFileError, match=r"use \.json or \.csv or \.tsv or --format"):
+        read_configurations(write(tmp_path, "c.yaml", "x"))

@@ -6,10 +6,12 @@ import json
 import numpy as np
 import pytest
 
+from apo_sym.cli.main import main
 from apo_sym.errors import InputFileError, InvalidContactError, InvalidInputError
 from apo_sym.modes import (
     FORMATS,
     MODE_FORMATS,
+    ModeFormat,
     contact_modes,
     file_modes,
     is_matrix_file,
@@ -69,6 +71,31 @@ def test_registry_errors():
         read_modes(["0+"], "modus", 2, 1)
 
 
+LETTER_KEYS = {"s": ("-", ()), "f": ("0", (0,)), "r": ("0", (1,)), "l": ("0", (-1,))}
+
+
+def read_letters(lines, n, k):
+    return [
+        ("".join(LETTER_KEYS[c][0] for c in s), tuple(LETTER_KEYS[c][1] for c in s)) for s in lines
+    ]
+
+
+LETTERS = ModeFormat("letters", lambda ms: ms.letters(), read_letters, "s/f/r/l per contact")
+
+
+def test_a_new_format_is_one_entry(tmp_path, monkeypatch, capsys):
+    monkeypatch.setitem(MODE_FORMATS, "letters", LETTERS)
+    ms = contact_modes(BOX, friction=True)
+    assert read_modes(write_modes(ms, "letters"), "letters", 2, 1) == keys(ms)
+    path = tmp_path / "box.json"
+    path.write_text(json.dumps([{"label": "box", "contacts": [list(map(list, c)) for c in BOX]}]))
+    assert main(["modes", str(path), "--friction", "--format", "letters"]) == 0
+    assert capsys.readouterr().out.splitlines()[1:] == ms.letters()
+    with pytest.raises(SystemExit):
+        main(["modes", "-h"])
+    assert "--format {apo,modus,contact_modes,matlab,letters}" in capsys.readouterr().out
+
+
 # --- input files ------------------------------------------------------------------------
 
 
@@ -96,3 +123,11 @@ def test_file_modes_errors_name_the_file_and_configuration(tmp_path):
         list(file_modes(bad))
     with pytest.raises(InputFileError, match=r"missing\.npz: not a readable \.npz file"):
         list(file_modes(tmp_path / "missing.npz"))
+
+
+def test_a_deeply_nested_json_file_is_one_error_line(tmp_path, capsys):
+    deep = tmp_path / "deep.json"
+    deep.write_text("[" * 3000 + "]" * 3000)
+    assert main(["modes", str(deep)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "nested too deeply" in err

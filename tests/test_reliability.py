@@ -11,6 +11,7 @@ from __future__ import annotations
 import itertools
 import json
 import os
+import re
 import subprocess
 import sys
 from decimal import Decimal
@@ -32,6 +33,7 @@ from apo_sym._io import (
 )
 from apo_sym.apo.scenefile import parse_scene_text
 from apo_sym.cli.main import main
+from apo_sym.core import classify_file
 from apo_sym.core.contact import CONTACT_ITERATOR_LIMIT, Contact, as_contacts
 from apo_sym.errors import (
     ApoSymError,
@@ -298,7 +300,7 @@ def test_size_limited_read(tmp_path):
 # --- the command line: one line, status 2 ------------------------------------------------
 
 
-@pytest.mark.parametrize(
+BAD_CONFIGURATION_FILES = pytest.mark.parametrize(
     ("name", "text", "problem"),
     [
         ("deep.json", "[" * 3000, "nested too deeply"),
@@ -311,11 +313,22 @@ def test_size_limited_read(tmp_path):
         ("mixed.json", "[[[[" + "1" * 400 + ", 0], [0, 1]], [[0.5, 0], [0, 1]]]]", "too large"),
     ],
 )
+
+
+@BAD_CONFIGURATION_FILES
 def test_classify_cli_bad_files(tmp_path, capsys, name, text, problem):
     path = tmp_path / name
     path.write_text(text)
     assert main(["classify", str(path)]) == 2
     assert problem in one_error_line(capsys, "classify")
+
+
+@BAD_CONFIGURATION_FILES
+def test_classify_file_bad_files(tmp_path, name, text, problem):
+    path = tmp_path / name
+    path.write_text(text)
+    with pytest.raises(InputFileError, match=re.escape(problem)):
+        classify_file(path)
 
 
 def test_classify_cli_accepts_a_bom(tmp_path, capsys):

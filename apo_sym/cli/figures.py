@@ -6,14 +6,16 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from apo_sym.cli._common import command, flag
+
 DEFAULT_STATES = Path("proofs") / "states.json"
 
 
+HELP = "regenerate Table 1 and Figures 20-23 from the proofs and the transition graph"
+
+
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "figures",
-        help="regenerate Table 1 and Figures 20-23 from the proofs and the transition graph",
-    )
+    p = command(sub, "figures", run, HELP)
     p.add_argument("--out", required=True, type=Path, metavar="DIR", help="output directory")
     p.add_argument(
         "--states",
@@ -30,18 +32,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="read the transition graph from a transitions.json written by 'apo-sym prove' "
         "(default: derive it)",
     )
-    p.add_argument(
+    flag(
+        p,
         "--spatial",
-        action="store_true",
-        help="the spatial Table 1 and witness-scene figure instead, from --states "
+        "the spatial Table 1 and witness-scene figure instead, from --states "
         "(default proofs/spatial/spatial_states.json)",
     )
-    p.add_argument(
-        "--modes",
-        action="store_true",
-        help="the contact-mode figures instead (a box on a table and in a corner)",
-    )
-    p.set_defaults(func=run)
+    flag(p, "--modes", "the contact-mode figures instead (a box on a table and in a corner)")
 
 
 def run(args: argparse.Namespace) -> int:

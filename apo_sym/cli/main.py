@@ -18,28 +18,22 @@ import warnings
 from collections.abc import Sequence
 
 import apo_sym.cli as commands
+from apo_sym.cli._common import Parser
 from apo_sym.errors import ApoSymError
 
 __all__ = ["build_parser", "main"]
 
 
-class _Parser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line on stderr (exit status 2)."""
-
-    def error(self, message: str):  # type: ignore[override]
-        self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} -h)\n")
-
-
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every sub-command of :mod:`apo_sym.cli`."""
-    parser = _Parser(
+    parser = Parser(
         prog="apo-sym",
         description="Exact planar contact-state analysis (Paul & Ikeuchi 1994) and APO planning.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
-        if info.name == "main":
-            continue
+        if info.name == "main" or info.name.startswith("_"):
+            continue  # the entry point, and what the sub-commands share
         importlib.import_module(f"{commands.__name__}.{info.name}").register(sub)
     return parser
 

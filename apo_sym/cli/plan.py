@@ -21,36 +21,31 @@ import sys
 from typing import Any
 
 from apo_sym._io import atomic_write
+from apo_sym.cli._common import command, flag
+
+HELP = "recognise an observed assembly, print its task model and robot program"
+DESCRIPTION = (
+    "Read a scene file (YAML or JSON), recognise each part's contact states and "
+    "transitions, instantiate them, emit the robot program and run it in the simulator."
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "plan",
-        help="recognise an observed assembly, print its task model and robot program",
-        description=(
-            "Read a scene file (YAML or JSON), recognise each part's contact states and "
-            "transitions, instantiate them, emit the robot program and run it in the simulator."
-        ),
-    )
+    p = command(sub, "plan", run, HELP, description=DESCRIPTION)
     p.add_argument("file", nargs="?", help="scene file (.yaml/.yml or .json)")
-    p.add_argument(
-        "--json", action="store_true", help="print the plan as self-describing JSON (see --schema)"
-    )
+    flag(p, "--json", "print the plan as self-describing JSON (see --schema)")
     p.add_argument("--dialect", default="robotworld", help="robot dialect of the program")
     p.add_argument(
         "-o", "--output", metavar="FILE", help="write the program (in --dialect) to FILE"
     )
-    p.add_argument(
-        "--no-check", action="store_true", help="do not run the program in the simulator"
-    )
+    flag(p, "--no-check", "do not run the program in the simulator")
     p.add_argument(
         "--plot",
         metavar="DIR",
         help="draw key frames, motions and a storyboard into DIR (PNG, SVG)",
     )
-    p.add_argument("--schema", action="store_true", help="print the JSON Schema of --json and exit")
-    p.add_argument("--example", action="store_true", help="print a starter scene file and exit")
-    p.set_defaults(func=run)
+    flag(p, "--schema", "print the JSON Schema of --json and exit")
+    flag(p, "--example", "print a starter scene file and exit")
 
 
 def _motion_text(step) -> str:

@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from apo_sym._io import atomic_write
+from apo_sym.cli._common import command, flag
 
 
 @dataclass
@@ -195,17 +196,11 @@ STEPS: list[Step] = [
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("prove", help="regenerate and verify the proof certificates and report")
+    p = command(sub, "prove", run, "regenerate and verify the proof certificates and report")
     p.add_argument("--out", required=True, type=Path, help="directory for certificates and report")
-    p.add_argument(
-        "--quick",
-        action="store_true",
-        help="skip the corroboration census and running the proof objects in z3",
-    )
-    p.add_argument(
-        "--no-smt",
-        action="store_true",
-        help="write the proof objects and check their digests, but do not run them in z3",
+    flag(p, "--quick", "skip the corroboration census and running the proof objects in z3")
+    flag(
+        p, "--no-smt", "write the proof objects and check their digests, but do not run them in z3"
     )
     p.add_argument(
         "--workers",
@@ -213,12 +208,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=min(2, os.cpu_count() or 1),
         help="processes for the census and the proof objects (default: up to 2)",
     )
-    p.add_argument(
+    flag(
+        p,
         "--spatial",
-        action="store_true",
-        help="the spatial contact states instead (with --quick: reuse the witnesses in --out)",
+        "the spatial contact states instead (with --quick: reuse the witnesses in --out)",
     )
-    p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import argparse
 
+from apo_sym.cli._common import command
+
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("states", help="print the table of the 18 contact states")
-    p.set_defaults(func=run)
+    command(sub, "states", run, "print the table of the 18 contact states")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -5,16 +5,16 @@ from __future__ import annotations
 import argparse
 import pathlib
 
+from apo_sym.cli._common import command
+
+HELP = "derive the transition graph from witness scenes, validate it by execution"
+
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "transitions",
-        help="derive the transition graph from witness scenes, validate it by execution",
-    )
+    p = command(sub, "transitions", run, HELP)
     p.add_argument("--out", type=pathlib.Path, help="write transitions.json, .graphml, .dot here")
     p.add_argument("--samples", type=int, default=1, help="random placements per witness scene")
     p.add_argument("--seed", type=int, default=0, help="seed of the random placements")
-    p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:

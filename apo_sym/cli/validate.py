@@ -15,20 +15,20 @@ import argparse
 import sys
 from fractions import Fraction
 
+from apo_sym.cli._common import command
+
+HELP = "check a scene file, list every problem or summarise what was understood"
+DESCRIPTION = (
+    "Parse a scene file (YAML or JSON), check it against the schema, for consistency "
+    "and for geometry (simple polygons, parts on their tables, grasps on their parts, "
+    "nothing overlapping at storage).  Prints a summary and exits 0, or prints every "
+    "problem, one line each, and exits 2."
+)
+
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "validate",
-        help="check a scene file, list every problem or summarise what was understood",
-        description=(
-            "Parse a scene file (YAML or JSON), check it against the schema, for consistency "
-            "and for geometry (simple polygons, parts on their tables, grasps on their parts, "
-            "nothing overlapping at storage).  Prints a summary and exits 0, or prints every "
-            "problem, one line each, and exits 2."
-        ),
-    )
+    p = command(sub, "validate", run, HELP, description=DESCRIPTION)
     p.add_argument("file", help="scene file (.yaml/.yml or .json)")
-    p.set_defaults(func=run)
 
 
 def _n(v) -> str:
