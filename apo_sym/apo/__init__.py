@@ -47,7 +47,6 @@ from .plan import (
     noise_bounds,
     plan_scene,
     recognise,
-    table_fixtures,
     transition_options,
     workspace_obstacles,
 )
@@ -91,6 +90,7 @@ from .scenefile import (
     scene_from_data,
     scene_problems,
 )
+from .tables import robot_to_table, table_fixtures, table_origin, table_to_robot
 
 __all__ = [
     "ANGLE_UNITS",
@@ -163,10 +163,13 @@ __all__ = [
     "read_scene_data",
     "recognise",
     "regular_polygon_points",
+    "robot_to_table",
     "run_program",
     "scene_from_data",
     "scene_problems",
     "table_fixtures",
+    "table_origin",
+    "table_to_robot",
     "transition_options",
     "workspace_obstacles",
 ]

@@ -40,10 +40,10 @@ from apo_sym.apo.plan import (
     TaskModel,
     grasp_reach,
     recognise,
-    table_fixtures,
     workspace_obstacles,
 )
 from apo_sym.apo.scenefile import ObservationNoise, TableSpec
+from apo_sym.apo.tables import robot_to_table, table_fixtures, table_origin, table_to_robot
 from apo_sym.core.states import State
 from apo_sym.errors import (
     InvalidGeometryError,
@@ -59,6 +59,7 @@ from apo_sym.geometry.simulate import (
     penetration_depth,
     sweep_penetration_depth,
 )
+from apo_sym.linalg import cross2, dot
 from apo_sym.robot.program import (
     ANGLE_RESOLUTION,
     STEPPER_RESOLUTION,
@@ -122,7 +123,7 @@ class _World:
         self.fixtures = {t.name: _shifted(table_fixtures(t), t) for t in self.tables}
         self.shapes = {t.part.name: Part(t.part.name, t.part.polygon) for t in model.tasks}
         self.poses: dict[str, Pose] = {
-            t.part.name: _robot(t.storage.localised, spec.parts_table) for t in model.tasks
+            t.part.name: table_to_robot(t.storage.localised, spec.parts_table) for t in model.tasks
         }
         self.reach = {t.part.name: grasp_reach(t.part, t.grasp) for t in model.tasks}
         self.obstacles = workspace_obstacles(spec)
@@ -138,12 +139,8 @@ class _World:
 
     def table_at(self, x: float, y: float) -> TableSpec | None:
         for t in self.tables:
-            outline = Polygon(
-                [
-                    (float(a) + float(t.origin[0]), float(b) + float(t.origin[1]))
-                    for a, b in t.outline
-                ]
-            )
+            ox, oy = table_origin(t)
+            outline = Polygon([(float(a) + ox, float(b) + oy) for a, b in t.outline])
             if outline.covers(Point(x, y)):
                 return t
         return None
@@ -212,11 +209,8 @@ def _text(c: Any) -> str:
 
 
 def _shifted(parts: list[Part], table: TableSpec) -> list[Part]:
-    return [p.placed(Pose(float(table.origin[0]), float(table.origin[1]))) for p in parts]
-
-
-def _robot(pose: Pose, table: TableSpec) -> Pose:
-    return pose.shifted(float(table.origin[0]), float(table.origin[1]))
+    """Exact parts in ``table``'s frame placed in the robot frame."""
+    return [p.placed(Pose(*table_origin(table))) for p in parts]
 
 
 def _centroid(shape: Part, pose: Pose) -> tuple[float, float]:
@@ -351,7 +345,7 @@ def _recognised(shape: Part, pose: Pose, table: TableSpec, env: list[Part], wher
 
 
 def _recognised_frame(shape: Part, pose: Pose, table: TableSpec, env: list[Part], where: str):
-    local = pose.shifted(-float(table.origin[0]), -float(table.origin[1]))
+    local = robot_to_table(pose, table)
     try:
         return recognise(shape, local, env, where=where, noise=EXECUTION_NOISE)
     except PlanningError as exc:
@@ -372,7 +366,7 @@ def _contact_lines(frame: Any) -> list[tuple[float, float, float]]:
 
 def _same_line(a: tuple[float, float, float], b: tuple[float, float, float]) -> bool:
     angle = math.radians(float(EXECUTION_NOISE.angle))
-    turned = abs(a[0] * b[1] - a[1] * b[0]) <= math.sin(angle) and a[0] * b[0] + a[1] * b[1] > 0
+    turned = abs(cross2(a, b)) <= math.sin(angle) and dot(a[:2], b[:2]) > 0
     return turned and abs(a[2] - b[2]) <= float(EXECUTION_NOISE.position)
 
 
@@ -430,7 +424,7 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
         }
         table = spec.work_table
         executed = report.poses[name]
-        local = executed.shifted(-float(table.origin[0]), -float(table.origin[1]))
+        local = robot_to_table(executed, table)
         ends = [shape.placed(p).world for p in (local, task.final.localised)]
         drift = max(math.dist(a, b) for a, b in zip(*ends, strict=True))
         if drift > EXECUTION_POSE_TOLERANCE:

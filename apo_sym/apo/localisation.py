@@ -39,6 +39,7 @@ import numpy as np
 
 from apo_sym.errors import PlanningError
 from apo_sym.geometry.poses import Pose
+from apo_sym.linalg import cos_sin_from_half_tan
 
 __all__ = [
     "LOCALISATION_FLOOR",
@@ -216,7 +217,8 @@ def rational_pose(pose: Pose) -> Pose:
     """The exact pose nearest ``pose`` with denominators at most :data:`POSE_DENOMINATOR`.
 
     The rotation is rational through the half-angle tangent ``t``:
-    ``cos = (1 - t²)/(1 + t²)``, ``sin = 2t/(1 + t²)``.
+    ``cos = (1 - t²)/(1 + t²)``, ``sin = 2t/(1 + t²)``
+    (:func:`apo_sym.linalg.cos_sin_from_half_tan`).
 
     Examples
     --------
@@ -230,7 +232,7 @@ def rational_pose(pose: Pose) -> Pose:
         cos, sin = Fraction(-1), Fraction(0)  # a half turn: tan(theta/2) is infinite
     else:
         t = Fraction(math.tan(half)).limit_denominator(POSE_DENOMINATOR)
-        cos, sin = (1 - t * t) / (1 + t * t), 2 * t / (1 + t * t)
+        cos, sin = cos_sin_from_half_tan(t)
 
     def snap(v: float) -> Fraction:
         return Fraction(v).limit_denominator(POSE_DENOMINATOR)

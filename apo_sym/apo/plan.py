@@ -63,8 +63,8 @@ from shapely.geometry import LineString, Point, Polygon
 
 from apo_sym.apo.localisation import PointOnLine, correction_cost, localise, rational_pose
 from apo_sym.apo.scenefile import Grasp, ObservationNoise, PartSpec, SceneSpec, TableSpec
+from apo_sym.apo.tables import robot_to_table, table_fixtures, table_origin, table_to_robot
 from apo_sym.core.classification import classify
-from apo_sym.core.cone import primitive
 from apo_sym.core.contact import Contact
 from apo_sym.core.freedom import Sense, rotation_centre_region
 from apo_sym.core.states import State
@@ -86,6 +86,7 @@ from apo_sym.geometry.simulate import (
     penetration_depth,
     sweep_penetration_depth,
 )
+from apo_sym.linalg import primitive
 from apo_sym.robot.program import (
     ANGLE_RESOLUTION,
     STEPPER_RESOLUTION,
@@ -492,10 +493,6 @@ class TaskModel:
     tasks: tuple[PartTask, ...]
 
 
-def _to_robot(pose: Pose, table: TableSpec) -> Pose:
-    return pose.shifted(float(table.origin[0]), float(table.origin[1]))
-
-
 def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v)
 
@@ -726,11 +723,6 @@ def workspace_obstacles(spec: SceneSpec) -> list[Polygon]:
 
 
 # --- planning ------------------------------------------------------------------------------
-
-
-def table_fixtures(table: TableSpec) -> list[Part]:
-    """The fixtures of a table as exact parts in the table's frame."""
-    return [Part(f.name, f.polygon) for f in table.fixtures]
 
 
 def transition_options(
@@ -976,9 +968,9 @@ def _step(
     basis: str = "graph",
 ) -> Step:
     """The step of a planned motion, moved into the robot frame."""
-    ox, oy = float(table.origin[0]), float(table.origin[1])
     motion = planned.motion
     if isinstance(motion, Rotation):
+        ox, oy = table_origin(table)
         cx, cy = (float(v) for v in motion.centre)
         motion = Rotation.by_angle((cx + ox, cy + oy), motion.angle)
     return Step(
@@ -988,8 +980,8 @@ def _step(
         label,
         macro,
         motion,
-        _to_robot(planned.start, table),
-        _to_robot(planned.end, table),
+        table_to_robot(planned.start, table),
+        table_to_robot(planned.end, table),
         planned.centre_source,
         basis,
     )
@@ -1104,9 +1096,13 @@ def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskMod
         disassembly = _disassembly_steps(
             graph, shape, storage, storage_env, spec.parts_table, storage_where
         )
-        first = assembly[0].start if assembly else _to_robot(frames[-1].localised, spec.work_table)
+        first = (
+            assembly[0].start if assembly else table_to_robot(frames[-1].localised, spec.work_table)
+        )
         last = (
-            disassembly[-1].end if disassembly else _to_robot(storage.localised, spec.parts_table)
+            disassembly[-1].end
+            if disassembly
+            else table_to_robot(storage.localised, spec.parts_table)
         )
         grasp = _choose_grasp(
             pspec,
@@ -1157,11 +1153,11 @@ def _as_executed(
             f"{where}: the rotation {step.source.value} -> {step.target.value} rounds to no "
             "turn at the program's 0.01 degree resolution"
         ) from None
-    ox, oy = float(table.origin[0]), float(table.origin[1])
+    ox, oy = table_origin(table)
     executed = Rotation.by_angle((centre[0] - ox, centre[1] - oy), angle)
     # the part's start pose as the rounded tool holds it, in the table's frame
     held = Pose(float(grasp.x), float(grasp.y), math.radians(grasp.angle))
-    start = compose(t0, invert(held)).shifted(-ox, -oy)
+    start = robot_to_table(compose(t0, invert(held)), table)
     _confirm(
         shape, _Planned(executed, start, start), environment, where,
         f"rotation {step.source.value} -> {step.target.value} as the program executes it "
@@ -1195,7 +1191,7 @@ def build_program(model: TaskModel) -> Program:
     sections = []
     for task in model.tasks:
         g = task.grasp
-        pick = _tool(_to_robot(task.storage.localised, spec.parts_table), g)
+        pick = _tool(table_to_robot(task.storage.localised, spec.parts_table), g)
         cmds = [open_(arm)]
         path = global_path(here, pick[:2], obstacles, float(spec.robot.gripper_radius))
         cmds += [moves(arm, x, y, safe) for x, y in path]

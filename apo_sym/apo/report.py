@@ -48,6 +48,7 @@ from apo_sym.apo.plan import (
     TaskModel,
 )
 from apo_sym.apo.scenefile import Grasp, SceneSpec, TableSpec
+from apo_sym.apo.tables import table_origin, table_to_robot
 from apo_sym.exact import rational_str
 from apo_sym.geometry.poses import Pose, apply_pose, compose
 from apo_sym.geometry.simulate import Rotation, Translation
@@ -87,10 +88,6 @@ def _pose(p: Pose) -> dict[str, float]:
     return {"x": _r(p[0]), "y": _r(p[1]), "theta": _r(math.degrees(p[2]))}
 
 
-def _to_robot(p: Pose, table: TableSpec) -> Pose:
-    return p.shifted(float(table.origin[0]), float(table.origin[1]))
-
-
 def _gripper(part_pose: Pose, grasp: Grasp) -> dict[str, float]:
     """The tool pose holding ``grasp`` of a part at ``part_pose`` (robot frame)."""
     g = Pose(float(grasp.x), float(grasp.y), math.radians(float(grasp.angle)))
@@ -98,7 +95,7 @@ def _gripper(part_pose: Pose, grasp: Grasp) -> dict[str, float]:
 
 
 def _contacts(frame: KeyFrame, table: TableSpec, part: str) -> list[dict[str, Any]]:
-    ox, oy = float(table.origin[0]), float(table.origin[1])
+    ox, oy = table_origin(table)
     out = []
     for exact, d in zip(frame.contacts, frame.features, strict=True):
         px, py = (float(v) for v in exact.point)
@@ -141,15 +138,15 @@ def _key_frame(frame: KeyFrame, table: TableSpec, task: PartTask, label: str) ->
         "label": label,
         "table": table.name,
         "state": frame.state.value,
-        "observed_part_pose": _pose(_to_robot(frame.observed, table)),
-        "localised_part_pose": _pose(_to_robot(frame.localised, table)),
+        "observed_part_pose": _pose(table_to_robot(frame.observed, table)),
+        "localised_part_pose": _pose(table_to_robot(frame.localised, table)),
         "exact_part_pose": {
             "x": rational_str(frame.pose.x + Fraction(ox)),
             "y": rational_str(frame.pose.y + Fraction(oy)),
             "cos": rational_str(frame.pose.cos),
             "sin": rational_str(frame.pose.sin),
         },
-        "gripper_pose": _gripper(_to_robot(frame.localised, table), task.grasp),
+        "gripper_pose": _gripper(table_to_robot(frame.localised, table), task.grasp),
         "correction": _correction(frame, task.part.polygon),
         "contacts": _contacts(frame, table, task.part.name),
     }

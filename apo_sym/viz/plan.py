@@ -48,6 +48,7 @@ from apo_sym.apo.plan import (
     TaskModel,
 )
 from apo_sym.apo.scenefile import TableSpec
+from apo_sym.apo.tables import table_origin
 from apo_sym.errors import InvalidInputError
 from apo_sym.geometry.poses import Pose, apply_pose, compose
 from apo_sym.geometry.simulate import Rotation, Translation
@@ -104,7 +105,7 @@ def _poly(ax: Axes, pts, *, face: str, edge: str = "#444444", **kw) -> None:
 
 
 def _shift(pts, table: TableSpec):
-    ox, oy = float(table.origin[0]), float(table.origin[1])
+    ox, oy = table_origin(table)
     return [(float(x) + ox, float(y) + oy) for x, y in pts]
 
 
