@@ -10,7 +10,8 @@ import pytest
 
 from apo_sym import State, VerificationError
 from apo_sym.apo.execution import check_plan, run_program
-from apo_sym.apo.plan import build_program, plan_scene
+from apo_sym.apo.plan import plan_scene
+from apo_sym.apo.program import build_program
 from apo_sym.apo.scenefile import load_scene_file
 from apo_sym.robot.program import Program, Section, approachs, close, moves, open_, rotates
 
@@ -173,7 +174,7 @@ def test_a_slide_along_the_base_keeps_its_contact(model, program):
 def test_a_motion_that_swaps_contacts_within_a_state_is_caught():
     """A1 on the floor and A1 on a step are the same state but other contacts."""
     from apo_sym.apo.execution import _check_kept_contacts
-    from apo_sym.apo.plan import recognise
+    from apo_sym.apo.recognition import recognise
     from apo_sym.geometry import Part, Pose
 
     block = Part("block", [(0, 0), (2, 0), (2, 1), (0, 1)])

@@ -15,19 +15,19 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString, Polygon
 
 from apo_sym import Contact, State, transition_graph
-from apo_sym.apo import plan
-from apo_sym.apo.plan import (
-    DEFAULT_APPROACH_DISTANCE,
+from apo_sym.apo import motions, taskmodel
+from apo_sym.apo.motions import DEFAULT_APPROACH_DISTANCE
+from apo_sym.apo.plan import plan_scene
+from apo_sym.apo.recognition import (
     NOISE_GATE,
     KeyFrame,
     candidate_distance,
     contact_candidates,
-    global_path,
-    plan_scene,
     recognise,
-    table_fixtures,
 )
 from apo_sym.apo.scenefile import EXAMPLE_MINIMAL_SCENE, load_scene_file, scene_from_data
+from apo_sym.apo.tables import table_fixtures
+from apo_sym.apo.workspace import global_path
 from apo_sym.core.freedom import Sense
 from apo_sym.errors import InvalidGeometryError, PlanningError
 from apo_sym.geometry.poses import Pose, rotate_about
@@ -350,9 +350,9 @@ def test_missing_edges_name_the_path():
         match=r"no edge S -> B1 \(the path goes through "
         r"S -> A -> B1\)",
     ):
-        plan._edge(transition_graph(), State.S, State.B1, False, "here")
+        taskmodel._edge(transition_graph(), State.S, State.B1, False, "here")
     with pytest.raises(PlanningError, match=r"no edge S -> F \(the path does not exist"):
-        plan._edge(transition_graph(), State.S, State.F, False, "here")
+        taskmodel._edge(transition_graph(), State.S, State.F, False, "here")
 
 
 def pinched() -> KeyFrame:
@@ -378,7 +378,7 @@ def test_opposite_normals_give_no_detaching_translation():
         PlanningError,
         match="no translation along the contact normals detaches the part from state C",
     ):
-        plan._detach_or_refuse(frame, "here")
+        motions._detach_or_refuse(frame, "here")
 
 
 def test_an_infeasible_observed_rotation_is_refused():
@@ -394,4 +394,4 @@ def test_an_infeasible_observed_rotation_is_refused():
         PlanningError,
         match="show a CW rotation into state C, but no such rotation is feasible",
     ):
-        plan._rotation(before, frame, "here")
+        motions._rotation(before, frame, "here")

@@ -23,32 +23,24 @@ from .localisation import (
     localise,
     rational_pose,
 )
-from .plan import (
+from .motions import (
     CONFIRM_DEPTH_TOLERANCE,
-    CONTACT_CONFIRM_TOLERANCE,
     DEFAULT_APPROACH_DISTANCE,
     DETACH_DISTANCE,
-    GLOBAL_CLEARANCE,
-    HOME,
+    PENETRATION_DEPTH_TOLERANCE,
+)
+from .plan import plan_scene
+from .program import HOME, build_program
+from .recognition import (
+    CONTACT_CONFIRM_TOLERANCE,
     MAX_CONTACT_HYPOTHESES,
     NOISE_GATE,
-    PENETRATION_DEPTH_TOLERANCE,
     RECOGNITION_DEPTH_TOLERANCE,
-    GlobalMove,
     KeyFrame,
-    PartTask,
-    Step,
-    TaskModel,
-    build_program,
     candidate_distance,
     contact_candidates,
-    global_path,
-    grasp_reach,
     noise_bounds,
-    plan_scene,
     recognise,
-    transition_options,
-    workspace_obstacles,
 )
 from .report import (
     PLAN_FORMAT,
@@ -77,6 +69,7 @@ from .scenefile import (
     Grasp,
     Observation,
     ObservationNoise,
+    ObservedPose,
     PartSpec,
     RobotSpec,
     SceneSpec,
@@ -91,6 +84,8 @@ from .scenefile import (
     scene_problems,
 )
 from .tables import robot_to_table, table_fixtures, table_origin, table_to_robot
+from .taskmodel import GlobalMove, PartTask, Step, TaskModel, transition_options
+from .workspace import GLOBAL_CLEARANCE, global_path, grasp_reach, workspace_obstacles
 
 __all__ = [
     "ANGLE_UNITS",
@@ -134,6 +129,7 @@ __all__ = [
     "KeyFrame",
     "Observation",
     "ObservationNoise",
+    "ObservedPose",
     "PartSpec",
     "PartTask",
     "PointOnLine",

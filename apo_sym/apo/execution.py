@@ -10,7 +10,7 @@ and the parts lying on it; at the safe height the carried part's footprint must
 keep clear of the workspace obstacles.  Penetration is a **depth** (the deepest
 point of the swept region inside a body, see
 :func:`apo_sym.geometry.simulate.penetration_depth`), tolerated up to
-:data:`~apo_sym.apo.plan.PENETRATION_DEPTH_TOLERANCE` (the program's 0.01 inch
+:data:`~apo_sym.apo.motions.PENETRATION_DEPTH_TOLERANCE` (the program's 0.01 inch
 steps put a part up to about 0.0071 inch off its planned pose, so planned
 contacts execute a little loose or tight); a corner driven deeper is a collision,
 however small the overlap area.
@@ -33,17 +33,13 @@ from typing import Any
 
 from shapely.geometry import LineString, Point, Polygon
 
-from apo_sym.apo.plan import (
-    HOME,
-    PENETRATION_DEPTH_TOLERANCE,
-    GlobalMove,
-    TaskModel,
-    grasp_reach,
-    recognise,
-    workspace_obstacles,
-)
+from apo_sym.apo.motions import _HALF_STEP, PENETRATION_DEPTH_TOLERANCE
+from apo_sym.apo.program import HOME, build_program
+from apo_sym.apo.recognition import recognise
 from apo_sym.apo.scenefile import ObservationNoise, TableSpec
 from apo_sym.apo.tables import robot_to_table, table_fixtures, table_origin, table_to_robot
+from apo_sym.apo.taskmodel import GlobalMove, TaskModel
+from apo_sym.apo.workspace import grasp_reach, workspace_obstacles
 from apo_sym.core.states import State
 from apo_sym.errors import (
     InvalidGeometryError,
@@ -60,13 +56,7 @@ from apo_sym.geometry.simulate import (
     sweep_penetration_depth,
 )
 from apo_sym.linalg import cross2, dot
-from apo_sym.robot.program import (
-    ANGLE_RESOLUTION,
-    STEPPER_RESOLUTION,
-    Program,
-    emit_robotworld,
-    parse_robotworld,
-)
+from apo_sym.robot.program import ANGLE_RESOLUTION, Program, emit_robotworld, parse_robotworld
 
 __all__ = [
     "EXECUTION_POSE_TOLERANCE",
@@ -81,7 +71,6 @@ EXECUTION_POSE_TOLERANCE = 0.02
 #: (0.005 per coordinate, plus the grasp offset turned by the angle rounding) and
 #: angles to 0.01 degree.  Executed poses are recognised with this noise model.
 EXECUTION_NOISE = ObservationNoise(Fraction(6, 1000), Fraction(1, 100))
-_SAME = float(STEPPER_RESOLUTION) / 2
 _SAME_ANGLE = float(ANGLE_RESOLUTION) / 2
 
 
@@ -221,18 +210,20 @@ def _centroid(shape: Part, pose: Pose) -> tuple[float, float]:
 def _straight(w: _World, n: int, target: tuple[float, float, float, float]) -> None:
     x0, y0, z0, _ = w.tool
     x1, y1, z1, _ = target
-    moved = math.hypot(x1 - x0, y1 - y0) > _SAME
-    planar = abs(z0 - w.low) <= _SAME and abs(z1 - w.low) <= _SAME and moved and bool(w.held)
+    moved = math.hypot(x1 - x0, y1 - y0) > _HALF_STEP
+    planar = (
+        abs(z0 - w.low) <= _HALF_STEP and abs(z1 - w.low) <= _HALF_STEP and moved and bool(w.held)
+    )
     if planar:
         w.planar(n, Translation((x1 - x0, y1 - y0)))
-    elif moved and abs(z0 - z1) > _SAME:
+    elif moved and abs(z0 - z1) > _HALF_STEP:
         raise w.fail(n, "a move changes height and position at once")
     elif moved:
-        if abs(z0 - w.safe) > _SAME:
+        if abs(z0 - w.safe) > _HALF_STEP:
             raise w.fail(n, f"a free move below the safe height ({z0:.2f} inch)")
         w.free(n, LineString([(x0, y0), (x1, y1)]), w.radius())
     w.carry(target)
-    if w.held and abs(z1 - w.low) <= _SAME and abs(z0 - z1) > _SAME:
+    if w.held and abs(z1 - w.low) <= _HALF_STEP and abs(z0 - z1) > _HALF_STEP:
         # lowered onto a table: the part must land clear of everything there
         table = w.table_at(x1, y1)
         if table is None:
@@ -257,14 +248,14 @@ def _straight(w: _World, n: int, target: tuple[float, float, float, float]) -> N
 def _rotate(w: _World, n: int, target: tuple[float, float, float, float]) -> None:
     x0, y0, z0, a0 = w.tool
     x1, y1, z1, a1 = target
-    if abs(z1 - z0) > _SAME:
+    if abs(z1 - z0) > _HALF_STEP:
         raise w.fail(n, "ROTATES must keep the height")
     if abs(a1 - a0) <= _SAME_ANGLE:
-        if math.hypot(x1 - x0, y1 - y0) > _SAME:
+        if math.hypot(x1 - x0, y1 - y0) > _HALF_STEP:
             raise w.fail(n, "ROTATES without a change of angle cannot move the tool")
         return
     centre, angle = pole(w.tool2d(), Pose(x1, y1, math.radians(a1)))
-    low = bool(w.held) and abs(z0 - w.low) <= _SAME
+    low = bool(w.held) and abs(z0 - w.low) <= _HALF_STEP
     if low:
         if not abs(angle) < math.pi:
             raise w.fail(n, f"a held part turned by {math.degrees(angle):.2f} deg at once")
@@ -291,7 +282,7 @@ def run_program(program: Program, model: TaskModel) -> ExecutionReport:
         if c.op == "OPEN":
             w.held = None
         elif c.op == "CLOSE":
-            if abs(w.tool[2] - w.low) > _SAME:
+            if abs(w.tool[2] - w.low) > _HALF_STEP:
                 raise w.fail(n, "CLOSE above the grasp height grasps nothing")
             here = Point(w.tool[:2])
             names = [m for m, p in w.poses.items() if w.shapes[m].placed(p).shape.covers(here)]
@@ -318,7 +309,7 @@ def _moves(step: Any) -> bool:
     m = step.motion
     if isinstance(m, GlobalMove):
         return False
-    return isinstance(m, Rotation) or m.distance > _SAME
+    return isinstance(m, Rotation) or m.distance > _HALF_STEP
 
 
 def _collapse(states: list[State]) -> list[State]:
@@ -407,8 +398,6 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
         state than planned, or a part ends away from its observed final pose or in
         another contact state.
     """
-    from apo_sym.apo.plan import build_program
-
     program = build_program(model) if program is None else program
     report = run_program(parse_robotworld(emit_robotworld(program)), model)
     spec = model.scene

@@ -1,7 +1,7 @@
 """The plan as self-describing JSON, and the JSON Schema it follows.
 
 :func:`plan_report` turns a planning result -- the
-:class:`~apo_sym.apo.plan.TaskModel`, the robot
+:class:`~apo_sym.apo.taskmodel.TaskModel`, the robot
 :class:`~apo_sym.robot.program.Program` and the
 :class:`~apo_sym.apo.execution.ExecutionReport` of the check, whichever of them
 exist -- into plain JSON data that a program can consume without reading this
@@ -40,15 +40,10 @@ from fractions import Fraction
 from typing import Any
 
 from apo_sym.apo.execution import ExecutionReport
-from apo_sym.apo.plan import (
-    GlobalMove,
-    KeyFrame,
-    PartTask,
-    Step,
-    TaskModel,
-)
+from apo_sym.apo.recognition import KeyFrame
 from apo_sym.apo.scenefile import Grasp, SceneSpec, TableSpec
 from apo_sym.apo.tables import table_origin, table_to_robot
+from apo_sym.apo.taskmodel import GlobalMove, PartTask, Step, TaskModel
 from apo_sym.exact import rational_str
 from apo_sym.geometry.poses import Pose, apply_pose, compose
 from apo_sym.geometry.simulate import Rotation, Translation

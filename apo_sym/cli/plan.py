@@ -54,7 +54,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _motion_text(step) -> str:
-    from apo_sym.apo.plan import GlobalMove
+    from apo_sym.apo.taskmodel import GlobalMove
     from apo_sym.geometry.simulate import Rotation
 
     m = step.motion
@@ -124,7 +124,8 @@ def run(args: argparse.Namespace) -> int:
     stage = "load"
     try:
         from apo_sym.apo.execution import check_plan
-        from apo_sym.apo.plan import build_program, plan_scene
+        from apo_sym.apo.plan import plan_scene
+        from apo_sym.apo.program import build_program
         from apo_sym.apo.scenefile import load_scene_file
 
         done["scene"] = load_scene_file(args.file)

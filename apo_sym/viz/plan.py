@@ -1,6 +1,6 @@
 """Pictures of a plan: key frames, localisation corrections, motions, a storyboard.
 
-What the planner understood, drawn from its :class:`~apo_sym.apo.plan.TaskModel`:
+What the planner understood, drawn from its :class:`~apo_sym.apo.taskmodel.TaskModel`:
 
 * :func:`plot_key_frame` -- one key frame at its table: the fixtures and the parts
   already there, the part at its localised pose, its observed pose (dashed), the
@@ -41,14 +41,10 @@ from matplotlib.patches import Arc, FancyArrowPatch
 from matplotlib.patches import Polygon as PolygonPatch
 
 from apo_sym._io import atomic_path, check_output_file
-from apo_sym.apo.plan import (
-    GlobalMove,
-    KeyFrame,
-    PartTask,
-    TaskModel,
-)
+from apo_sym.apo.recognition import KeyFrame
 from apo_sym.apo.scenefile import TableSpec
 from apo_sym.apo.tables import table_origin
+from apo_sym.apo.taskmodel import GlobalMove, PartTask, TaskModel
 from apo_sym.errors import InvalidInputError
 from apo_sym.geometry.poses import Pose, apply_pose, compose
 from apo_sym.geometry.simulate import Rotation, Translation

@@ -1,0 +1,350 @@
+"""Recognition: the exact contacts and contact state of an observed key frame (paper 4.2).
+
+Every key frame -- a part's storage pose on the parts table and each observed
+pose at the work table -- goes through the same steps (:func:`recognise`):
+
+1. *candidate contacts*: vertex-on-edge pairs (both ways; edge-on-edge shows as
+   the two ends of the shared segment) between the part and its environment
+   closer than the observation noise allows (:func:`candidate_distance`), and
+   *hypotheses*, sets of candidates taken as real, judged by their localisation
+   residuals against the scene's noise model;
+2. *fine localisation* (:func:`apo_sym.apo.localisation.localise`): the most
+   likely pose under the noise model that makes a hypothesis's contacts exact,
+   then the exact rational pose (:func:`apo_sym.apo.localisation.rational_pose`);
+   the largest hypotheses whose correction the noise explains and whose pose
+   overlaps nothing win, and disagreeing winners make the key frame ambiguous
+   (refused);
+3. *contacts and state*: :func:`apo_sym.geometry.scene.detect_contacts` at the localised
+   pose confirms the contacts (their features), which are then rebuilt exactly
+   from the rational pose and classified exactly by :func:`apo_sym.classify`.
+
+All recognition happens in the table's own frame.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from apo_sym.apo.localisation import PointOnLine, correction_cost, localise, rational_pose
+from apo_sym.apo.scenefile import ObservationNoise
+from apo_sym.core.classification import classify
+from apo_sym.core.contact import Contact
+from apo_sym.core.states import State
+from apo_sym.errors import InvalidGeometryError, PlanningError
+from apo_sym.geometry.poses import Pose
+from apo_sym.geometry.scene import DetectedContact, Part, detect_contacts
+from apo_sym.geometry.simulate import penetration_depth
+from apo_sym.linalg import primitive
+
+__all__ = [
+    "CONTACT_CONFIRM_TOLERANCE",
+    "MAX_CONTACT_HYPOTHESES",
+    "NOISE_GATE",
+    "RECOGNITION_DEPTH_TOLERANCE",
+    "KeyFrame",
+    "candidate_distance",
+    "contact_candidates",
+    "noise_bounds",
+    "recognise",
+]
+
+#: The noise model when a scene file gives none: poses off by up to 0.005 inch and 0.1°.
+DEFAULT_OBSERVATION_NOISE = ObservationNoise()
+#: A contact hypothesis fits an observation when its correction spans at most this many
+#: noise bounds (``√3`` covers the worst bounded error; the rest is margin), and
+#: candidate contacts are searched this many noise displacements away.
+NOISE_GATE = 2.0
+#: Penetration (inch) a localised key frame may keep: the precision of geometry
+#: written to 6 decimals, not a physical allowance.
+RECOGNITION_DEPTH_TOLERANCE = 1e-5
+#: A localised vertex this close (inch) to an edge is in contact (6-decimal geometry).
+CONTACT_CONFIRM_TOLERANCE = 1e-5
+#: Recognition refuses a key frame needing more contact hypotheses than this.
+MAX_CONTACT_HYPOTHESES = 512
+
+
+@dataclass(frozen=True)
+class KeyFrame:
+    """One recognised key frame of a part (in its table's frame).
+
+    Attributes
+    ----------
+    observed
+        The pose as observed.
+    localised
+        The fine-localised pose as floats of the exact ``pose``.
+    pose
+        The exact rational pose nearest ``localised``.
+    part
+        The part placed exactly at ``pose``.
+    features
+        The contacts found at ``localised`` with the features making them.
+    contacts
+        The same contacts rebuilt exactly from ``pose``.
+    state
+        The contact state of ``contacts``.
+    cost
+        The localisation's correction in noise bounds
+        (:func:`~apo_sym.apo.localisation.correction_cost`).
+    """
+
+    observed: Pose
+    localised: Pose
+    pose: Pose
+    part: Part
+    features: tuple[DetectedContact, ...]
+    contacts: tuple[Contact, ...]
+    state: State
+    cost: float = 0.0
+
+
+def contact_candidates(
+    part: Part, pose: Pose, environment: Sequence[Part], tolerance: float
+) -> list[PointOnLine]:
+    """Contact equations for a rough pose: vertex-on-edge pairs closer than ``tolerance``
+    (found by :func:`apo_sym.geometry.scene.detect_contacts` with that tolerance)."""
+    placed = part.placed(pose)
+    by_name = {e.name: e for e in environment}
+    body = [(float(x), float(y)) for x, y in part.vertices]
+    out = []
+    for d in detect_contacts(placed, environment, tolerance=tolerance):
+        if d.vertex_owner == "object":
+            ew = [(float(x), float(y)) for x, y in by_name[d.edge_part].world]
+            edge = (ew[d.edge_index], ew[(d.edge_index + 1) % len(ew)])
+            out.append(PointOnLine(True, body[d.vertex_index], edge))
+        else:
+            vw = by_name[d.vertex_part].world[d.vertex_index]
+            edge = (body[d.edge_index], body[(d.edge_index + 1) % len(body)])
+            out.append(PointOnLine(False, (float(vw[0]), float(vw[1])), edge))
+    return out
+
+
+def _exact_contact(d: DetectedContact, obj: Part, env: dict[str, Part]) -> Contact:
+    """The contact of feature pair ``d`` computed exactly from exact parts."""
+    vertex_body = obj if d.vertex_owner == "object" else env[d.vertex_part]
+    edge_body = env[d.edge_part] if d.vertex_owner == "object" else obj
+    pts = edge_body.world
+    a, b = pts[d.edge_index], pts[(d.edge_index + 1) % len(pts)]
+    outward = (b[1] - a[1], a[0] - b[0])
+    normal = outward if d.vertex_owner == "object" else (-outward[0], -outward[1])
+    return Contact(vertex_body.world[d.vertex_index], primitive(normal))
+
+
+def noise_bounds(noise: ObservationNoise | None) -> tuple[float, float]:
+    """``(position inch, angle radians)`` of a noise model (the default one for None)."""
+    noise = DEFAULT_OBSERVATION_NOISE if noise is None else noise
+    return float(noise.position), math.radians(float(noise.angle))
+
+
+def candidate_distance(part: Part, noise: ObservationNoise | None = None) -> float:
+    """How close (inch) a vertex must be to an edge in an observed pose of ``part`` to be a
+    candidate contact: :data:`NOISE_GATE` times the farthest a vertex can be moved by the
+    noise (``√2 · position`` plus ``angle ·`` the vertex's distance from the part origin).
+
+    >>> square = Part("square", [(0, 0), (1, 0), (1, 1), (0, 1)])
+    >>> round(candidate_distance(square), 4)
+    0.0191
+    """
+    p, a = noise_bounds(noise)
+    reach = max(math.hypot(float(x), float(y)) for x, y in part.vertices)
+    return NOISE_GATE * (math.sqrt(2) * p + reach * a)
+
+
+def _deepest(part: Part, environment: Sequence[Part]) -> tuple[float, str | None]:
+    worst, name = 0.0, None
+    shape = part.shape
+    for e in environment:
+        d = penetration_depth(shape, e.shape)
+        if d > worst:
+            worst, name = d, e.name
+    return worst, name
+
+
+def _frame(
+    part: Part, observed: Pose, localised: Pose, cost: float, environment: Sequence[Part]
+) -> KeyFrame:
+    exact_pose = rational_pose(localised)
+    exact = part.placed(exact_pose)
+    floating = part.placed(localised)
+    features = detect_contacts(floating, environment, tolerance=CONTACT_CONFIRM_TOLERANCE)
+    by_name = {e.name: e for e in environment}
+    contacts = tuple(_exact_contact(d, exact, by_name) for d in features)
+    state = classify(contacts).state if contacts else State.S
+    return KeyFrame(
+        observed, exact_pose.as_float(), exact_pose, exact, features, contacts, state, cost
+    )
+
+
+@dataclass(frozen=True)
+class _Observation:
+    """One observed pose of a part with its candidate contacts and noise model."""
+
+    part: Part
+    vertices: list[tuple[float, float]]
+    observed: Pose
+    environment: Sequence[Part]
+    where: str
+    bounds: tuple[float, float]
+    tolerance: float
+    candidates: list[PointOnLine]
+
+    def localise(self, idx: Sequence[int]) -> Pose:
+        """The most likely pose making the candidates ``idx`` exact (PlanningError if none)."""
+        chosen = [self.candidates[k] for k in idx]
+        return localise(self.observed, chosen, self.vertices, noise=self.bounds)
+
+    def attempt(self, idx: tuple[int, ...], check_depth: bool = True) -> tuple[float, Pose] | None:
+        """``(cost, localised pose)`` of the hypothesis ``idx`` if the noise explains it
+        (and, with ``check_depth``, the localised part overlaps nothing)."""
+        try:
+            loc = self.localise(idx)
+        except PlanningError:
+            return None
+        cost = correction_cost(self.observed, loc, self.bounds)
+        if cost > NOISE_GATE:
+            return None
+        depth = _deepest(self.part.placed(loc), self.environment)[0] if check_depth else 0.0
+        return None if depth > RECOGNITION_DEPTH_TOLERANCE else (cost, loc)
+
+
+def _largest_fitting(obs: _Observation) -> list[tuple[float, Pose]]:
+    """The localisations of the largest hypotheses that fit (none if none fits)."""
+    # adding contacts never shrinks the correction: a candidate whose own correction
+    # is too large is in no hypothesis
+    alive = [k for k in range(len(obs.candidates)) if obs.attempt((k,), check_depth=False)]
+    tried, passing = 0, []
+    for size in range(len(alive), -1, -1):
+        for idx in itertools.combinations(alive, size):
+            tried += 1
+            if tried > MAX_CONTACT_HYPOTHESES:
+                raise PlanningError(
+                    f"{obs.where}: {len(alive)} candidate contacts of {obs.part.name} give more "
+                    f"than {MAX_CONTACT_HYPOTHESES} hypotheses; the observation is too rough for "
+                    "this geometry (lower observation_noise if the sensor allows)"
+                )
+            found = obs.attempt(idx)
+            if found is not None:
+                passing.append(found)
+        if passing:
+            break
+    return passing
+
+
+def _no_fit(obs: _Observation) -> PlanningError:
+    """Why no hypothesis fits: contradicting contacts, an overlap, or neither."""
+    try:
+        obs.localise(range(len(obs.candidates)))
+        contradiction = False
+    except PlanningError:
+        contradiction = True
+    p, a = obs.bounds
+    model = f"position {p:g} inch, angle {math.degrees(a):g} deg"
+    name = obs.part.name
+    if contradiction:
+        return PlanningError(
+            f"{obs.where}: the {len(obs.candidates)} contacts of {name} detected within "
+            f"{obs.tolerance:.3g} inch contradict each other, and no subset of them places it "
+            f"without overlap within the observation noise ({model})"
+        )
+    depth, other = _deepest(obs.part.placed(obs.observed), obs.environment)
+    if other is not None:
+        return PlanningError(
+            f"{obs.where}: {name} overlaps {other} ({depth:.3g} inch deep at the observed "
+            f"pose); no contact hypothesis within the observation noise ({model}) removes it"
+        )
+    return PlanningError(
+        f"{obs.where}: no contact hypothesis for {name} fits the observation within the "
+        f"observation noise ({model})"
+    )
+
+
+def _one_reading(frames: Sequence[KeyFrame], obs: _Observation) -> None:
+    """Refuse winning hypotheses that disagree on the state or the contacts."""
+    readings = {(f.state.value, frozenset(d.key for d in f.features)) for f in frames}
+    if len(readings) > 1:
+        states = sorted({state for state, _ in readings})
+        how = (
+            f"in state {' or '.join(states)}"
+            if len(states) > 1
+            else f"in state {states[0]} with {len(readings)} different sets of contacts"
+        )
+        raise PlanningError(
+            f"{obs.where}: the observation of {obs.part.name} is ambiguous: within the "
+            f"observation noise it can be {how} (equally many contacts fit); observe it more "
+            "precisely"
+        )
+
+
+def recognise(
+    part: Part,
+    observed: Pose,
+    environment: Sequence[Part],
+    *,
+    where: str = "pose",
+    noise: ObservationNoise | None = None,
+) -> KeyFrame:
+    """Recognise one key frame: contact hypotheses, fine localisation, exact contact state.
+
+    The observation noise (bounds on the position and angle error, default
+    ``DEFAULT_OBSERVATION_NOISE``) is the model.  Every vertex-edge pair
+    closer than :func:`candidate_distance` is a candidate contact; a *hypothesis*
+    is a set of candidates taken as real contacts.  It is localised (the most
+    likely pose satisfying it) and kept if its correction spans at most
+    :data:`NOISE_GATE` noise bounds (:func:`~apo_sym.apo.localisation.correction_cost`)
+    and the localised part overlaps nothing (deeper than
+    :data:`RECOGNITION_DEPTH_TOLERANCE`).  The largest kept hypotheses win (a
+    demonstrated part is in the contacts the observation allows); if they disagree
+    on the contact state, the evidence is ambiguous and the key frame is refused.
+
+    Parameters
+    ----------
+    part
+        The manipulated part (its polygon; its own pose is ignored).
+    observed
+        The observed pose in the table frame.
+    environment
+        Exact environment parts in the same frame.
+    where
+        A name for the key frame, used in error messages.
+    noise
+        The observation noise model.
+
+    Raises
+    ------
+    PlanningError
+        No hypothesis fits (contacts that contradict each other, an overlap the
+        noise cannot explain), or hypotheses with different states fit.
+    InvalidGeometryError
+        An environment part is not exact.
+
+    Examples
+    --------
+    A unit square seen 0.006 inch above a table and tilted 0.1 degree rests on it:
+
+    >>> table = Part("table", [(-5, -1), (5, -1), (5, 0), (-5, 0)])
+    >>> square = Part("square", [(0, 0), (1, 0), (1, 1), (0, 1)])
+    >>> frame = recognise(square, Pose(0.25, 0.006, math.radians(0.1)), [table])
+    >>> frame.state.value, frame.pose.y, frame.pose.sin, len(frame.contacts)
+    ('A1', Fraction(0, 1), Fraction(0, 1), 2)
+    """
+    inexact = [e.name for e in environment if not e.exact]
+    if inexact:
+        raise InvalidGeometryError(
+            f"{where}: environment parts must be exact (rational vertices and poses); "
+            f"{', '.join(inexact)} are not"
+        )
+    tolerance = candidate_distance(part, noise)
+    candidates = contact_candidates(part, observed, environment, tolerance)
+    verts = [(float(x), float(y)) for x, y in part.vertices]
+    obs = _Observation(
+        part, verts, observed, environment, where, noise_bounds(noise), tolerance, candidates
+    )
+    passing = _largest_fitting(obs)
+    if not passing:
+        raise _no_fit(obs)
+    frames = [_frame(part, observed, loc, cost, environment) for cost, loc in passing]
+    _one_reading(frames, obs)
+    return min(frames, key=lambda f: f.cost)
