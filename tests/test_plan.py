@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import json
 import math
 from fractions import Fraction
 from pathlib import Path
@@ -25,8 +26,10 @@ from apo_sym.apo.recognition import (
     contact_candidates,
     recognise,
 )
+from apo_sym.apo.report import PLAN_SCHEMA
 from apo_sym.apo.scenefile import EXAMPLE_MINIMAL_SCENE, load_scene_file, scene_from_data
 from apo_sym.apo.tables import table_fixtures
+from apo_sym.apo.taskmodel import Basis, GlobalMove, Stage, Step
 from apo_sym.apo.workspace import global_path
 from apo_sym.core.freedom import Sense
 from apo_sym.errors import InvalidGeometryError, PlanningError
@@ -395,3 +398,63 @@ def test_an_infeasible_observed_rotation_is_refused():
         match="show a CW rotation into state C, but no such rotation is feasible",
     ):
         motions._rotation(before, frame, "here")
+
+
+# --- the step's stage and basis ------------------------------------------------------------
+
+
+def test_stage_and_basis_values_are_the_names_in_the_output():
+    assert [s.value for s in Stage] == ["disassembly", "global", "assembly"]
+    assert [b.value for b in Basis] == ["graph", "graph (reversed)", "observed"]
+    assert Stage.ASSEMBLY == "assembly" and Basis.GRAPH_REVERSED == "graph (reversed)"
+    assert f"{Stage.GLOBAL:<8}|" == "global  |" and str(Basis.OBSERVED) == "observed"
+    assert json.dumps([Stage.DISASSEMBLY, Basis.GRAPH]) == '["disassembly", "graph"]'
+    transition = PLAN_SCHEMA["properties"]["parts"]["items"]["properties"]["transitions"]
+    fields = transition["items"]["properties"]
+    assert fields["stage"]["enum"] == [s.value for s in Stage]
+    assert fields["basis"]["enum"] == [b.value for b in Basis]
+
+
+def step_fields(**changes):
+    fields = {
+        "stage": Stage.GLOBAL,
+        "source": State.S,
+        "target": State.S,
+        "label": "move",
+        "macro": "global move",
+        "motion": GlobalMove(()),
+        "start": Pose(),
+        "end": Pose(),
+    }
+    return fields | changes
+
+
+def test_a_step_is_built_with_keywords():
+    step = Step(**step_fields())
+    assert (step.stage, step.basis, step.centre_source, step.executed_centre) == (
+        Stage.GLOBAL,
+        Basis.GRAPH,
+        None,
+        None,
+    )
+    with pytest.raises(TypeError):
+        Step(*step_fields().values())
+
+
+def test_a_step_takes_stage_and_basis_by_value_and_refuses_others():
+    step = Step(**step_fields(stage="assembly", basis="graph (reversed)"))
+    assert step.stage is Stage.ASSEMBLY and step.basis is Basis.GRAPH_REVERSED
+    with pytest.raises(ValueError, match="'lifting' is not a valid Stage"):
+        Step(**step_fields(stage="lifting"))
+    with pytest.raises(ValueError, match="'guessed' is not a valid Basis"):
+        Step(**step_fields(basis="guessed"))
+
+
+def test_planned_steps_carry_the_enums(model):
+    steps = [s for t in model.tasks for s in t.steps]
+    assert {type(s.stage) for s in steps} == {Stage} and {type(s.basis) for s in steps} == {Basis}
+    assert [s.stage for s in model.tasks[0].steps] == [
+        Stage.DISASSEMBLY,
+        Stage.GLOBAL,
+        Stage.ASSEMBLY,
+    ]

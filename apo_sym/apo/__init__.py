@@ -84,7 +84,7 @@ from .scenefile import (
     scene_problems,
 )
 from .tables import robot_to_table, table_fixtures, table_origin, table_to_robot
-from .taskmodel import GlobalMove, PartTask, Step, TaskModel, transition_options
+from .taskmodel import Basis, GlobalMove, PartTask, Stage, Step, TaskModel, transition_options
 from .workspace import GLOBAL_CLEARANCE, global_path, grasp_reach, workspace_obstacles
 
 __all__ = [
@@ -122,6 +122,7 @@ __all__ = [
     "SCENE_SIZE_LIMIT",
     "SCENE_VALUES_LIMIT",
     "STORAGE_OVERLAP_TOLERANCE",
+    "Basis",
     "ExecutionReport",
     "Fixture",
     "GlobalMove",
@@ -135,6 +136,7 @@ __all__ = [
     "PointOnLine",
     "RobotSpec",
     "SceneSpec",
+    "Stage",
     "Step",
     "TableSpec",
     "TaskModel",

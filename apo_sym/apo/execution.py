@@ -38,7 +38,7 @@ from apo_sym.apo.program import HOME, build_program
 from apo_sym.apo.recognition import recognise
 from apo_sym.apo.scenefile import ObservationNoise, TableSpec
 from apo_sym.apo.tables import robot_to_table, table_fixtures, table_origin, table_to_robot
-from apo_sym.apo.taskmodel import GlobalMove, TaskModel
+from apo_sym.apo.taskmodel import GlobalMove, Stage, TaskModel
 from apo_sym.apo.workspace import grasp_reach, workspace_obstacles
 from apo_sym.core.states import State
 from apo_sym.errors import (
@@ -319,8 +319,8 @@ def _collapse(states: list[State]) -> list[State]:
 def _expected(task: Any) -> dict[str, list[State]]:
     """The planned states after every executed motion, per table (consecutive repeats
     collapsed: a slide within a state is verified by every visit keeping it)."""
-    parts = [s.target for s in task.steps if s.stage == "disassembly" and _moves(s)]
-    assembly = [s for s in task.steps if s.stage == "assembly"]
+    parts = [s.target for s in task.steps if s.stage is Stage.DISASSEMBLY and _moves(s)]
+    assembly = [s for s in task.steps if s.stage is Stage.ASSEMBLY]
     landing = assembly[0].source if assembly else task.final.state
     work = []
     for s in assembly:

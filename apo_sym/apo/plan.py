@@ -72,8 +72,10 @@ from apo_sym.apo.recognition import (
 from apo_sym.apo.scenefile import Grasp, ObservationNoise, PartSpec, SceneSpec, TableSpec
 from apo_sym.apo.tables import table_fixtures, table_origin, table_to_robot
 from apo_sym.apo.taskmodel import (
+    Basis,
     GlobalMove,
     PartTask,
+    Stage,
     Step,
     TaskModel,
     _graph_edge,
@@ -99,14 +101,14 @@ __all__ = ["plan_scene"]
 
 
 def _step(
-    stage: str,
+    stage: Stage,
     source: State,
     target: State,
     label: str,
     macro: str,
     planned: _Planned,
     table: TableSpec,
-    basis: str = "graph",
+    basis: Basis = Basis.GRAPH,
 ) -> Step:
     """The step of a planned motion, moved into the robot frame."""
     motion = planned.motion
@@ -148,10 +150,10 @@ class _Assembly:
         return candidate_distance(self.part, self.noise)
 
     def step(
-        self, source: State, target: State, label: str, macro: str, planned: _Planned, basis: str
+        self, source: State, target: State, label: str, macro: str, planned: _Planned, basis: Basis
     ) -> Step:
         """An assembly step at this table."""
-        return _step("assembly", source, target, label, macro, planned, self.table, basis)
+        return _step(Stage.ASSEMBLY, source, target, label, macro, planned, self.table, basis)
 
 
 def _adds_no_motion(previous: KeyFrame | None, state: State, frame: KeyFrame) -> bool:
@@ -177,7 +179,7 @@ def _named_step(
     what = f"observed {'rotation' if rotation else 'translation'} {source.value} -> "
     _confirm(at.part, planned, at.environment, here, what + frame.state.value)
     if edge is not None and edge[2] is rotation and not observed_only:
-        label, macro, basis = edge[0], edge[1], "graph"
+        label, macro, basis = edge[0], edge[1], Basis.GRAPH
     else:
         label, macro, basis = _observed_names(at.graph, source, frame.state, rotation)
     return at.step(source, frame.state, label, macro, planned, basis)
@@ -199,7 +201,7 @@ def _first_contact(at: _Assembly, frame: KeyFrame, here: str) -> tuple[_Planned,
     end = frame.localised
     planned = _Planned(Translation((0, 0)), end, end)
     lowering = "lower along Z to touch"
-    return planned, at.step(State.S, frame.state, "Z", lowering, planned, "observed")
+    return planned, at.step(State.S, frame.state, "Z", lowering, planned, Basis.OBSERVED)
 
 
 def _observed_motion(
@@ -236,7 +238,7 @@ def _repositioning(
         return []
     bridge = _reposition(previous.localised, planned.start)
     _confirm(at.part, bridge, at.environment, here, "repositioning before the motion")
-    return [at.step(state, state, "obs", "reposition for the next motion", bridge, "observed")]
+    return [at.step(state, state, "obs", "reposition for the next motion", bridge, Basis.OBSERVED)]
 
 
 def _assembly_steps(at: _Assembly, frames: Sequence[KeyFrame]) -> tuple[Step, ...]:
@@ -307,11 +309,11 @@ def _disassembly_steps(
     _confirm(part, planned, environment, where, "detaching translation")
     if single:
         name = next(n for _, n, m in transition_options(State.S, storage.state, graph) if m == "T")
-        label, macro, basis = chain[0].macro, _reverse_name(name), "graph"
+        label, macro, basis = chain[0].macro, _reverse_name(name), Basis.GRAPH
     else:
         label, macro = "obs", "translate to detach along the mean contact normal"
-        basis = "observed"
-    return (_step("disassembly", storage.state, State.S, label, macro, planned, table, basis),)
+        basis = Basis.OBSERVED
+    return (_step(Stage.DISASSEMBLY, storage.state, State.S, label, macro, planned, table, basis),)
 
 
 # --- the scene ---------------------------------------------------------------------------
@@ -377,7 +379,7 @@ def _global_move(spec: SceneSpec, part: PartSpec, grasp: Grasp, last: Pose, firs
     reach = grasp_reach(part, grasp)
     waypoints = global_path(_xy(tool_start), _xy(tool_goal), workspace_obstacles(spec), reach)
     return Step(
-        stage="global",
+        stage=Stage.GLOBAL,
         source=State.S,
         target=State.S,
         label="move",

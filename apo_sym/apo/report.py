@@ -43,7 +43,7 @@ from apo_sym.apo.execution import ExecutionReport
 from apo_sym.apo.recognition import KeyFrame
 from apo_sym.apo.scenefile import Grasp, SceneSpec, TableSpec
 from apo_sym.apo.tables import table_origin, table_to_robot
-from apo_sym.apo.taskmodel import GlobalMove, PartTask, Step, TaskModel
+from apo_sym.apo.taskmodel import Basis, GlobalMove, PartTask, Stage, Step, TaskModel
 from apo_sym.exact import rational_str
 from apo_sym.geometry.poses import Pose, apply_pose, compose
 from apo_sym.geometry.simulate import Rotation, Translation
@@ -193,12 +193,12 @@ def _task(task: PartTask, scene: SceneSpec) -> dict[str, Any]:
         "final_state": task.final.state.value,
         "transitions": [
             {
-                "stage": s.stage,
+                "stage": s.stage.value,
                 "from": s.source.value,
                 "to": s.target.value,
                 "label": s.label,
                 "macro": s.macro,
-                "basis": s.basis,
+                "basis": s.basis.value,
                 "motion": _motion(s, task.grasp),
             }
             for s in task.steps
@@ -523,7 +523,7 @@ PLAN_SCHEMA: dict[str, Any] = {
                         "items": {
                             "type": "object",
                             "properties": {
-                                "stage": {"enum": ["disassembly", "global", "assembly"]},
+                                "stage": {"enum": [stage.value for stage in Stage]},
                                 "from": _STATE,
                                 "to": _STATE,
                                 "label": {"type": "string"},
@@ -531,7 +531,7 @@ PLAN_SCHEMA: dict[str, Any] = {
                                 "basis": {
                                     "description": "graph edge, reversed graph edge, or "
                                     "observed and confirmed by the simulator",
-                                    "enum": ["graph", "graph (reversed)", "observed"],
+                                    "enum": [basis.value for basis in Basis],
                                 },
                                 "motion": {"$ref": "#/$defs/motion"},
                             },

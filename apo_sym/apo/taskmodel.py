@@ -6,13 +6,14 @@ from S through the observed key-frame states to the final state.  Each
 transition is looked up in the transition graph (:mod:`apo_sym.transitions.graph`,
 :func:`transition_options`); a transition the graph does not have, and a motion
 within one state, is planned from the observations when the simulator confirms
-it.  Every :class:`Step` says at which stage it happens and on which basis it
-is possible.
+it.  Every :class:`Step` says at which :class:`Stage` it happens and on which
+:class:`Basis` it is possible.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 
 import networkx as nx
 
@@ -26,12 +27,42 @@ from apo_sym.transitions.graph import assembly_path, transition_graph
 from apo_sym.transitions.macros import macro_for_edge
 
 __all__ = [
+    "Basis",
     "GlobalMove",
     "PartTask",
+    "Stage",
     "Step",
     "TaskModel",
     "transition_options",
 ]
+
+
+class Stage(StrEnum):
+    """Where a :class:`Step` happens; its value is the name in the plan's text and JSON.
+
+    >>> Stage.ASSEMBLY == "assembly", f"{Stage.GLOBAL:<8}|"
+    (True, 'global  |')
+    """
+
+    #: At the parts table, taking the part out of its storage state.
+    DISASSEMBLY = "disassembly"
+    #: The S-to-S move between the tables.
+    GLOBAL = "global"
+    #: At the work table, through the observed key frames.
+    ASSEMBLY = "assembly"
+
+
+class Basis(StrEnum):
+    """Why a :class:`Step` is possible; its value is the name in the plan's text and JSON."""
+
+    #: An edge of the transition graph.
+    GRAPH = "graph"
+    #: An edge taken backwards, e.g. lifting a part off.
+    GRAPH_REVERSED = "graph (reversed)"
+    #: The observations show it and the simulator confirms it, though the derived graph
+    #: has no such edge: a snug insertion, a push into a corner, a part lowered along Z,
+    #: a motion within one state.
+    OBSERVED = "observed"
 
 
 @dataclass(frozen=True)
@@ -41,14 +72,14 @@ class GlobalMove:
     waypoints: tuple[tuple[float, float], ...]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Step:
-    """One transition of a part's task model.
+    """One transition of a part's task model (built with keywords only).
 
     Attributes
     ----------
     stage
-        ``"disassembly"`` (parts table), ``"global"`` or ``"assembly"`` (work table).
+        The :class:`Stage`: disassembly (parts table), global or assembly (work table).
     source, target
         The contact states before and after.
     label
@@ -65,19 +96,25 @@ class Step:
         For a rotation, where its centre came from: ``"observed"`` (two
         consecutive observations) or ``"feasible-area centre"``; else None.
     basis
-        Why the step is possible: ``"graph"`` (an edge of the transition graph),
-        ``"graph (reversed)"`` (an edge taken backwards, e.g. lifting a part off),
-        or ``"observed"`` (the observations show it and the simulator confirms it,
-        though the derived graph has no such edge: a snug insertion, a push into a
-        corner, a part lowered along Z, a motion within one state).
+        The :class:`Basis`: an edge of the transition graph, one taken backwards, or
+        observed (the observations show it and the simulator confirms it).
     executed_centre
         For a rotation, the centre the robot really turns about (robot frame): the
         pole of the program's rounded start and end tool poses, confirmed by the
         simulator.  It differs from ``motion.centre`` by at most about
         0.0071 / (2 sin(angle / 2)) inch.
+
+    Examples
+    --------
+    ``stage`` and ``basis`` may be given by their values:
+
+    >>> step = Step(stage="global", source=State.S, target=State.S, label="move",
+    ...             macro="global move", motion=GlobalMove(()), start=Pose(), end=Pose())
+    >>> step.stage is Stage.GLOBAL, step.basis is Basis.GRAPH
+    (True, True)
     """
 
-    stage: str
+    stage: Stage
     source: State
     target: State
     label: str
@@ -86,8 +123,13 @@ class Step:
     start: Pose
     end: Pose
     centre_source: str | None = None
-    basis: str = "graph"
+    basis: Basis = Basis.GRAPH
     executed_centre: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        # a value names its member; anything else is refused (ValueError)
+        object.__setattr__(self, "stage", Stage(self.stage))
+        object.__setattr__(self, "basis", Basis(self.basis))
 
 
 @dataclass(frozen=True)
@@ -187,16 +229,16 @@ def _reverse_name(macro: str) -> str:
 
 def _observed_names(
     graph: nx.MultiDiGraph, source: State, target: State, rotation: bool
-) -> tuple[str, str, str]:
+) -> tuple[str, str, Basis]:
     """Label, macro name and basis of a motion (a rotation if ``rotation``) planned from
     the observations."""
     if source is target:
         what = "turn about the kept contacts" if rotation else "slide along the kept contacts"
         if source is State.S:
             what = "turn in free space" if rotation else "move in free space"
-        return "obs", what, "observed"
+        return "obs", what, Basis.OBSERVED
     reverse = _graph_edge(graph, target, source, rotation)
     if reverse is not None and reverse[2] is rotation:
-        return reverse[0], _reverse_name(reverse[1]), "graph (reversed)"
+        return reverse[0], _reverse_name(reverse[1]), Basis.GRAPH_REVERSED
     what = "rotate" if rotation else "translate"
-    return "obs", f"{what} as observed", "observed"
+    return "obs", f"{what} as observed", Basis.OBSERVED
