@@ -319,130 +319,184 @@ def plan_report(
 
 # --- the schema ------------------------------------------------------------------------
 
+
+def _object(
+    properties: dict[str, Any],
+    required: Sequence[str] | None = None,
+    description: str | None = None,
+) -> dict[str, Any]:
+    """A closed object: ``properties``, the ``required`` ones (default: all), no others."""
+    head = {} if description is None else {"description": description}
+    return head | {
+        "type": "object",
+        "properties": properties,
+        "required": list(properties if required is None else required),
+        "additionalProperties": False,
+    }
+
+
+def _nullable(schema: dict[str, Any]) -> dict[str, Any]:
+    """``schema``, or null (a stage that was not reached)."""
+    return {"oneOf": [{"type": "null"}, schema]}
+
+
+def _array(items: dict[str, Any], description: str | None = None) -> dict[str, Any]:
+    head = {} if description is None else {"description": description}
+    return head | {"type": "array", "items": items}
+
+
 _NUM = {"type": "number"}
-_XY = {
-    "type": "object",
-    "properties": {"x": _NUM, "y": _NUM},
-    "required": ["x", "y"],
-    "additionalProperties": False,
-}
-_POSE = {
-    "description": "a pose in the robot frame: x, y (inch) and theta (degrees, CCW)",
-    "type": "object",
-    "properties": {"x": _NUM, "y": _NUM, "theta": _NUM},
-    "required": ["x", "y", "theta"],
-    "additionalProperties": False,
-}
+_TEXT = {"type": "string"}
+_XY_REF = {"$ref": "#/$defs/xy"}
+_POSE_REF = {"$ref": "#/$defs/pose"}
+_XY = _object({"x": _NUM, "y": _NUM})
+_POSE = _object(
+    {"x": _NUM, "y": _NUM, "theta": _NUM},
+    description="a pose in the robot frame: x, y (inch) and theta (degrees, CCW)",
+)
 _RATIONAL = {"type": "string", "pattern": r"^-?\d+(/\d+)?$"}
 _STATE = {"type": "string", "pattern": "^[A-Z][0-9]*$"}
-_KEY_FRAME = {
-    "type": "object",
-    "properties": {
-        "label": {"type": "string"},
+_CONTACT = _object(
+    {
+        "point": _XY_REF,
+        "normal": {
+            "description": "unit normal, from the environment into the part",
+            "$ref": "#/$defs/xy",
+        },
+        "touches": _TEXT,
+        "kind": _TEXT,
+    }
+)
+_KEY_FRAME = _object(
+    {
+        "label": _TEXT,
         "table": {"enum": ["parts_table", "work_table"]},
         "state": _STATE,
-        "observed_part_pose": {"$ref": "#/$defs/pose"},
-        "localised_part_pose": {"$ref": "#/$defs/pose"},
-        "exact_part_pose": {
-            "description": "the exact localised pose: rational x, y and rotation cos, sin",
-            "type": "object",
-            "properties": {"x": _RATIONAL, "y": _RATIONAL, "cos": _RATIONAL, "sin": _RATIONAL},
-            "required": ["x", "y", "cos", "sin"],
-            "additionalProperties": False,
-        },
-        "gripper_pose": {"$ref": "#/$defs/pose"},
-        "correction": {
-            "description": "localised minus observed pose, and the largest vertex displacement",
-            "type": "object",
-            "properties": {
+        "observed_part_pose": _POSE_REF,
+        "localised_part_pose": _POSE_REF,
+        "exact_part_pose": _object(
+            {"x": _RATIONAL, "y": _RATIONAL, "cos": _RATIONAL, "sin": _RATIONAL},
+            description="the exact localised pose: rational x, y and rotation cos, sin",
+        ),
+        "gripper_pose": _POSE_REF,
+        "correction": _object(
+            {
                 "dx": _NUM,
                 "dy": _NUM,
                 "dtheta": _NUM,
                 "max_vertex_displacement": {"type": "number", "minimum": 0},
             },
-            "required": ["dx", "dy", "dtheta", "max_vertex_displacement"],
-            "additionalProperties": False,
-        },
-        "contacts": {
-            "type": "array",
-            "items": {
-                "type": "object",
-                "properties": {
-                    "point": {"$ref": "#/$defs/xy"},
-                    "normal": {
-                        "description": "unit normal, from the environment into the part",
-                        "$ref": "#/$defs/xy",
-                    },
-                    "touches": {"type": "string"},
-                    "kind": {"type": "string"},
-                },
-                "required": ["point", "normal", "touches", "kind"],
-                "additionalProperties": False,
-            },
-        },
-    },
-    "required": [
-        "label",
-        "table",
-        "state",
-        "observed_part_pose",
-        "localised_part_pose",
-        "exact_part_pose",
-        "gripper_pose",
-        "correction",
-        "contacts",
-    ],
-    "additionalProperties": False,
-}
+            description="localised minus observed pose, and the largest vertex displacement",
+        ),
+        "contacts": _array(_CONTACT),
+    }
+)
 _ENDS = {
-    "part_start": {"$ref": "#/$defs/pose"},
-    "part_end": {"$ref": "#/$defs/pose"},
-    "gripper_start": {"$ref": "#/$defs/pose"},
-    "gripper_end": {"$ref": "#/$defs/pose"},
+    "part_start": _POSE_REF,
+    "part_end": _POSE_REF,
+    "gripper_start": _POSE_REF,
+    "gripper_end": _POSE_REF,
 }
-_ENDS_REQUIRED = ["part_start", "part_end", "gripper_start", "gripper_end"]
+_ROTATION = {
+    "kind": {"const": "rotation"},
+    "sense": {"enum": ["CCW", "CW"]},
+    "centre": _XY_REF,
+    "angle": _NUM,
+    "centre_source": {"enum": ["observed", "feasible-area centre"]},
+    "executed_centre": {
+        "description": "the centre the rounded program turns about",
+        "oneOf": [_XY_REF, {"type": "null"}],
+    },
+    **_ENDS,
+}
 _MOTION = {
     "oneOf": [
-        {
-            "type": "object",
-            "properties": {
+        _object(
+            {
                 "kind": {"const": "translation"},
-                "direction": {"$ref": "#/$defs/xy"},
+                "direction": _XY_REF,
                 "distance": {"type": "number", "minimum": 0},
                 **_ENDS,
-            },
-            "required": ["kind", "direction", "distance", *_ENDS_REQUIRED],
-            "additionalProperties": False,
-        },
-        {
-            "type": "object",
-            "properties": {
-                "kind": {"const": "rotation"},
-                "sense": {"enum": ["CCW", "CW"]},
-                "centre": {"$ref": "#/$defs/xy"},
-                "angle": _NUM,
-                "centre_source": {"enum": ["observed", "feasible-area centre"]},
-                "executed_centre": {
-                    "description": "the centre the rounded program turns about",
-                    "oneOf": [{"$ref": "#/$defs/xy"}, {"type": "null"}],
-                },
-                **_ENDS,
-            },
-            "required": ["kind", "sense", "centre", "angle", "centre_source", *_ENDS_REQUIRED],
-            "additionalProperties": False,
-        },
-        {
-            "type": "object",
-            "properties": {
-                "kind": {"const": "global"},
-                "gripper_waypoints": {"type": "array", "items": {"$ref": "#/$defs/xy"}},
-                **_ENDS,
-            },
-            "required": ["kind", "gripper_waypoints", *_ENDS_REQUIRED],
-            "additionalProperties": False,
-        },
+            }
+        ),
+        _object(_ROTATION, [k for k in _ROTATION if k != "executed_centre"]),
+        _object(
+            {"kind": {"const": "global"}, "gripper_waypoints": _array(_XY_REF), **_ENDS},
+        ),
     ]
 }
+_TRANSITION = {
+    "stage": {"enum": [stage.value for stage in Stage]},
+    "from": _STATE,
+    "to": _STATE,
+    "label": _TEXT,
+    "macro": _TEXT,
+    "basis": {
+        "description": "graph edge, reversed graph edge, or "
+        "observed and confirmed by the simulator",
+        "enum": [basis.value for basis in Basis],
+    },
+    "motion": {"$ref": "#/$defs/motion"},
+}
+_PART = _object(
+    {
+        "name": _TEXT,
+        "grasp": _object(
+            {"x": _NUM, "y": _NUM, "angle": _NUM, "frame": {"const": "part"}},
+            description="the grasp used, in the part frame",
+        ),
+        "storage": {"$ref": "#/$defs/key_frame"},
+        "key_frames": _array({"$ref": "#/$defs/key_frame"}),
+        "final_state": _STATE,
+        "transitions": _array(_object(_TRANSITION, [k for k in _TRANSITION if k != "basis"])),
+    }
+)
+_SCENE = _object(
+    {
+        "file": _TEXT,
+        "written_in": _object(
+            {"length": {"enum": ["inch", "mm"]}, "angle": {"enum": ["deg", "rad"]}}
+        ),
+        "tables": {"type": "object", "additionalProperties": _object({"origin": _XY_REF})},
+    }
+)
+_COMMAND = _object({"op": _TEXT, "args": _array(_NUM)})
+_SECTION = _object({"title": _TEXT, "part": _TEXT, "commands": _array(_COMMAND)})
+_PROGRAM = _object(
+    {
+        "dialect": _TEXT,
+        "text": _TEXT,
+        "commands": _object({"arm": {"type": "integer"}, "sections": _array(_SECTION)}),
+    }
+)
+_CHECK = _object(
+    {
+        "verdict": {"enum": ["passed", "failed", "skipped", "not run"]},
+        "motions_checked": {"type": "integer", "minimum": 0},
+        "worst_penetration": {
+            "description": "largest sweep penetration depth (inch)",
+            "type": "number",
+            "minimum": 0,
+        },
+        "final_states": {"type": "object", "additionalProperties": _STATE},
+    },
+    ["verdict"],
+    description="the execution check in the simulator",
+)
+_ERROR = _object(
+    {
+        "stage": {"enum": list(STAGES)},
+        "type": _TEXT,
+        "message": _TEXT,
+        "field": _TEXT,
+        "command": {"type": "integer", "minimum": 1},
+    },
+    ["stage", "type", "message"],
+)
+_UNITS = _object(
+    {"length": {"const": "inch"}, "angle": {"const": "deg"}, "frame": {"const": "robot"}},
+    description="the units of every number below, and the frame of every pose",
+)
 
 #: JSON Schema (2020-12) of :func:`plan_report`'s data (``apo-sym plan --json``).
 PLAN_SCHEMA: dict[str, Any] = {
@@ -453,183 +507,13 @@ PLAN_SCHEMA: dict[str, Any] = {
     "properties": {
         "format": {"const": PLAN_FORMAT},
         "schema_version": {"const": PLAN_SCHEMA_VERSION},
-        "units": {
-            "description": "the units of every number below, and the frame of every pose",
-            "type": "object",
-            "properties": {
-                "length": {"const": "inch"},
-                "angle": {"const": "deg"},
-                "frame": {"const": "robot"},
-            },
-            "required": ["length", "angle", "frame"],
-            "additionalProperties": False,
-        },
-        "scene": {
-            "oneOf": [
-                {"type": "null"},
-                {
-                    "type": "object",
-                    "properties": {
-                        "file": {"type": "string"},
-                        "written_in": {
-                            "type": "object",
-                            "properties": {
-                                "length": {"enum": ["inch", "mm"]},
-                                "angle": {"enum": ["deg", "rad"]},
-                            },
-                            "required": ["length", "angle"],
-                            "additionalProperties": False,
-                        },
-                        "tables": {
-                            "type": "object",
-                            "additionalProperties": {
-                                "type": "object",
-                                "properties": {"origin": {"$ref": "#/$defs/xy"}},
-                                "required": ["origin"],
-                                "additionalProperties": False,
-                            },
-                        },
-                    },
-                    "required": ["file", "written_in", "tables"],
-                    "additionalProperties": False,
-                },
-            ]
-        },
+        "units": _UNITS,
+        "scene": _nullable(_SCENE),
         "status": {"enum": ["ok", "error"]},
-        "parts": {
-            "description": "the task model, one entry per part in assembly order",
-            "type": "array",
-            "items": {
-                "type": "object",
-                "properties": {
-                    "name": {"type": "string"},
-                    "grasp": {
-                        "description": "the grasp used, in the part frame",
-                        "type": "object",
-                        "properties": {
-                            "x": _NUM,
-                            "y": _NUM,
-                            "angle": _NUM,
-                            "frame": {"const": "part"},
-                        },
-                        "required": ["x", "y", "angle", "frame"],
-                        "additionalProperties": False,
-                    },
-                    "storage": {"$ref": "#/$defs/key_frame"},
-                    "key_frames": {"type": "array", "items": {"$ref": "#/$defs/key_frame"}},
-                    "final_state": _STATE,
-                    "transitions": {
-                        "type": "array",
-                        "items": {
-                            "type": "object",
-                            "properties": {
-                                "stage": {"enum": [stage.value for stage in Stage]},
-                                "from": _STATE,
-                                "to": _STATE,
-                                "label": {"type": "string"},
-                                "macro": {"type": "string"},
-                                "basis": {
-                                    "description": "graph edge, reversed graph edge, or "
-                                    "observed and confirmed by the simulator",
-                                    "enum": [basis.value for basis in Basis],
-                                },
-                                "motion": {"$ref": "#/$defs/motion"},
-                            },
-                            "required": ["stage", "from", "to", "label", "macro", "motion"],
-                            "additionalProperties": False,
-                        },
-                    },
-                },
-                "required": [
-                    "name",
-                    "grasp",
-                    "storage",
-                    "key_frames",
-                    "final_state",
-                    "transitions",
-                ],
-                "additionalProperties": False,
-            },
-        },
-        "program": {
-            "oneOf": [
-                {"type": "null"},
-                {
-                    "type": "object",
-                    "properties": {
-                        "dialect": {"type": "string"},
-                        "text": {"type": "string"},
-                        "commands": {
-                            "type": "object",
-                            "properties": {
-                                "arm": {"type": "integer"},
-                                "sections": {
-                                    "type": "array",
-                                    "items": {
-                                        "type": "object",
-                                        "properties": {
-                                            "title": {"type": "string"},
-                                            "part": {"type": "string"},
-                                            "commands": {
-                                                "type": "array",
-                                                "items": {
-                                                    "type": "object",
-                                                    "properties": {
-                                                        "op": {"type": "string"},
-                                                        "args": {"type": "array", "items": _NUM},
-                                                    },
-                                                    "required": ["op", "args"],
-                                                    "additionalProperties": False,
-                                                },
-                                            },
-                                        },
-                                        "required": ["title", "part", "commands"],
-                                        "additionalProperties": False,
-                                    },
-                                },
-                            },
-                            "required": ["arm", "sections"],
-                            "additionalProperties": False,
-                        },
-                    },
-                    "required": ["dialect", "text", "commands"],
-                    "additionalProperties": False,
-                },
-            ]
-        },
-        "check": {
-            "description": "the execution check in the simulator",
-            "type": "object",
-            "properties": {
-                "verdict": {"enum": ["passed", "failed", "skipped", "not run"]},
-                "motions_checked": {"type": "integer", "minimum": 0},
-                "worst_penetration": {
-                    "description": "largest sweep penetration depth (inch)",
-                    "type": "number",
-                    "minimum": 0,
-                },
-                "final_states": {"type": "object", "additionalProperties": _STATE},
-            },
-            "required": ["verdict"],
-            "additionalProperties": False,
-        },
-        "error": {
-            "oneOf": [
-                {"type": "null"},
-                {
-                    "type": "object",
-                    "properties": {
-                        "stage": {"enum": list(STAGES)},
-                        "type": {"type": "string"},
-                        "message": {"type": "string"},
-                        "field": {"type": "string"},
-                        "command": {"type": "integer", "minimum": 1},
-                    },
-                    "required": ["stage", "type", "message"],
-                    "additionalProperties": False,
-                },
-            ]
-        },
+        "parts": _array(_PART, "the task model, one entry per part in assembly order"),
+        "program": _nullable(_PROGRAM),
+        "check": _CHECK,
+        "error": _nullable(_ERROR),
     },
     "required": [
         "format",
