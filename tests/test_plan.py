@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import json
 import math
 from fractions import Fraction
 from pathlib import Path
@@ -15,19 +16,21 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString, Polygon
 
 from apo_sym import Contact, State, transition_graph
-from apo_sym.apo import plan
-from apo_sym.apo.plan import (
-    DEFAULT_APPROACH_DISTANCE,
+from apo_sym.apo import motions, taskmodel
+from apo_sym.apo.motions import DEFAULT_APPROACH_DISTANCE
+from apo_sym.apo.plan import plan_scene
+from apo_sym.apo.recognition import (
     NOISE_GATE,
     KeyFrame,
     candidate_distance,
     contact_candidates,
-    global_path,
-    plan_scene,
     recognise,
-    table_fixtures,
 )
+from apo_sym.apo.report import PLAN_SCHEMA
 from apo_sym.apo.scenefile import EXAMPLE_MINIMAL_SCENE, load_scene_file, scene_from_data
+from apo_sym.apo.tables import table_fixtures
+from apo_sym.apo.taskmodel import Basis, GlobalMove, Stage, Step
+from apo_sym.apo.workspace import global_path
 from apo_sym.core.freedom import Sense
 from apo_sym.errors import InvalidGeometryError, PlanningError
 from apo_sym.geometry.poses import Pose, rotate_about
@@ -350,9 +353,9 @@ def test_missing_edges_name_the_path():
         match=r"no edge S -> B1 \(the path goes through "
         r"S -> A -> B1\)",
     ):
-        plan._edge(transition_graph(), State.S, State.B1, False, "here")
+        taskmodel._edge(transition_graph(), State.S, State.B1, False, "here")
     with pytest.raises(PlanningError, match=r"no edge S -> F \(the path does not exist"):
-        plan._edge(transition_graph(), State.S, State.F, False, "here")
+        taskmodel._edge(transition_graph(), State.S, State.F, False, "here")
 
 
 def pinched() -> KeyFrame:
@@ -378,7 +381,7 @@ def test_opposite_normals_give_no_detaching_translation():
         PlanningError,
         match="no translation along the contact normals detaches the part from state C",
     ):
-        plan._detach_or_refuse(frame, "here")
+        motions._detach_or_refuse(frame, "here")
 
 
 def test_an_infeasible_observed_rotation_is_refused():
@@ -394,4 +397,64 @@ def test_an_infeasible_observed_rotation_is_refused():
         PlanningError,
         match="show a CW rotation into state C, but no such rotation is feasible",
     ):
-        plan._rotation(before, frame, "here")
+        motions._rotation(before, frame, "here")
+
+
+# --- the step's stage and basis ------------------------------------------------------------
+
+
+def test_stage_and_basis_values_are_the_names_in_the_output():
+    assert [s.value for s in Stage] == ["disassembly", "global", "assembly"]
+    assert [b.value for b in Basis] == ["graph", "graph (reversed)", "observed"]
+    assert Stage.ASSEMBLY == "assembly" and Basis.GRAPH_REVERSED == "graph (reversed)"
+    assert f"{Stage.GLOBAL:<8}|" == "global  |" and str(Basis.OBSERVED) == "observed"
+    assert json.dumps([Stage.DISASSEMBLY, Basis.GRAPH]) == '["disassembly", "graph"]'
+    transition = PLAN_SCHEMA["properties"]["parts"]["items"]["properties"]["transitions"]
+    fields = transition["items"]["properties"]
+    assert fields["stage"]["enum"] == [s.value for s in Stage]
+    assert fields["basis"]["enum"] == [b.value for b in Basis]
+
+
+def step_fields(**changes):
+    fields = {
+        "stage": Stage.GLOBAL,
+        "source": State.S,
+        "target": State.S,
+        "label": "move",
+        "macro": "global move",
+        "motion": GlobalMove(()),
+        "start": Pose(),
+        "end": Pose(),
+    }
+    return fields | changes
+
+
+def test_a_step_is_built_with_keywords():
+    step = Step(**step_fields())
+    assert (step.stage, step.basis, step.centre_source, step.executed_centre) == (
+        Stage.GLOBAL,
+        Basis.GRAPH,
+        None,
+        None,
+    )
+    with pytest.raises(TypeError):
+        Step(*step_fields().values())
+
+
+def test_a_step_takes_stage_and_basis_by_value_and_refuses_others():
+    step = Step(**step_fields(stage="assembly", basis="graph (reversed)"))
+    assert step.stage is Stage.ASSEMBLY and step.basis is Basis.GRAPH_REVERSED
+    with pytest.raises(ValueError, match="'lifting' is not a valid Stage"):
+        Step(**step_fields(stage="lifting"))
+    with pytest.raises(ValueError, match="'guessed' is not a valid Basis"):
+        Step(**step_fields(basis="guessed"))
+
+
+def test_planned_steps_carry_the_enums(model):
+    steps = [s for t in model.tasks for s in t.steps]
+    assert {type(s.stage) for s in steps} == {Stage} and {type(s.basis) for s in steps} == {Basis}
+    assert [s.stage for s in model.tasks[0].steps] == [
+        Stage.DISASSEMBLY,
+        Stage.GLOBAL,
+        Stage.ASSEMBLY,
+    ]

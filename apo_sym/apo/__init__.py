@@ -23,33 +23,24 @@ from .localisation import (
     localise,
     rational_pose,
 )
-from .plan import (
+from .motions import (
     CONFIRM_DEPTH_TOLERANCE,
-    CONTACT_CONFIRM_TOLERANCE,
     DEFAULT_APPROACH_DISTANCE,
     DETACH_DISTANCE,
-    GLOBAL_CLEARANCE,
-    HOME,
+    PENETRATION_DEPTH_TOLERANCE,
+)
+from .plan import plan_scene
+from .program import HOME, build_program
+from .recognition import (
+    CONTACT_CONFIRM_TOLERANCE,
     MAX_CONTACT_HYPOTHESES,
     NOISE_GATE,
-    PENETRATION_DEPTH_TOLERANCE,
     RECOGNITION_DEPTH_TOLERANCE,
-    GlobalMove,
     KeyFrame,
-    PartTask,
-    Step,
-    TaskModel,
-    build_program,
     candidate_distance,
     contact_candidates,
-    global_path,
-    grasp_reach,
     noise_bounds,
-    plan_scene,
     recognise,
-    table_fixtures,
-    transition_options,
-    workspace_obstacles,
 )
 from .report import (
     PLAN_FORMAT,
@@ -88,6 +79,9 @@ from .scene_spec import (
     TableSpec,
 )
 from .scenefile import EXAMPLE_MINIMAL_SCENE, EXAMPLE_STARTER_SCENE
+from .tables import robot_to_table, table_fixtures, table_origin, table_to_robot
+from .taskmodel import Basis, GlobalMove, PartTask, Stage, Step, TaskModel, transition_options
+from .workspace import GLOBAL_CLEARANCE, global_path, grasp_reach, workspace_obstacles
 
 __all__ = [
     "ANGLE_UNITS",
@@ -125,6 +119,7 @@ __all__ = [
     "SCENE_VALUES_LIMIT",
     "STORAGE_OVERLAP_TOLERANCE",
     "TURN_START_TOLERANCE",
+    "Basis",
     "ExecutionReport",
     "Fixture",
     "GlobalMove",
@@ -138,6 +133,7 @@ __all__ = [
     "PointOnLine",
     "RobotSpec",
     "SceneSpec",
+    "Stage",
     "Step",
     "TableSpec",
     "TaskModel",
@@ -162,10 +158,13 @@ __all__ = [
     "read_scene_data",
     "recognise",
     "regular_polygon_points",
+    "robot_to_table",
     "run_program",
     "scene_from_data",
     "scene_problems",
     "table_fixtures",
+    "table_origin",
+    "table_to_robot",
     "transition_options",
     "workspace_obstacles",
 ]

@@ -49,7 +49,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _motion_text(step) -> str:
-    from apo_sym.apo.plan import GlobalMove
+    from apo_sym.apo.taskmodel import GlobalMove
     from apo_sym.geometry.simulate import Rotation
 
     m = step.motion
@@ -119,7 +119,8 @@ def run(args: argparse.Namespace) -> int:
     stage = "load"
     try:
         from apo_sym.apo.execution import check_plan
-        from apo_sym.apo.plan import build_program, plan_scene
+        from apo_sym.apo.plan import plan_scene
+        from apo_sym.apo.program import build_program
         from apo_sym.apo.scenefile import load_scene_file
 
         done["scene"] = load_scene_file(args.file)
