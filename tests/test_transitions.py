@@ -311,7 +311,7 @@ def test_run_off_continues_through_an_edge_on_edge_hand_over():
 def test_second_order_rule_agrees_with_execution(state):
     """M3's exact second-order test predicts whether a rotation about a contact penetrates."""
     from apo_sym.geometry.simulate import Rotation, execute
-    from apo_sym.transitions.graph import ROTATION_HALF_TAN, _second_order_ok
+    from apo_sym.transitions.derivation import ROTATION_HALF_TAN, _second_order_ok
 
     checked = 0
     for w in WITNESS_SCENES[state]:

@@ -171,7 +171,8 @@ def _standalone_check(ctx: ProveContext) -> str:
 
 
 def _transitions(ctx: ProveContext) -> str:
-    from apo_sym.transitions.graph import transition_graph, write_transitions_json
+    from apo_sym.transitions.formats import write_transitions_json
+    from apo_sym.transitions.graph import transition_graph
     from apo_sym.transitions.page import comparison_page
 
     graph = transition_graph()

@@ -19,14 +19,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from apo_sym._io import atomic_write
-    from apo_sym.transitions.graph import (
-        macro_order,
-        to_dot,
-        transition_graph,
-        validate_graph,
-        write_graphml,
-        write_transitions_json,
-    )
+    from apo_sym.transitions.derivation import validate_graph
+    from apo_sym.transitions.formats import to_dot, write_graphml, write_transitions_json
+    from apo_sym.transitions.graph import macro_order, transition_graph
 
     graph = transition_graph(samples=args.samples, seed=args.seed)
     records = validate_graph(graph)  # raises VerificationError on any failed execution

@@ -1,29 +1,33 @@
-"""The transition graph: witness scenes, derivation by the motion model,
-motion macros, exporters and the comparison page.
+"""The transition graph: witness scenes, derivation by the motion model, the graph and
+its queries, its files, motion macros and the comparison page.
 """
 
 from __future__ import annotations
 
-from .graph import (
+from .derivation import (
     DETACH_STEP,
     MAX_SLIDE_EVENTS,
     MOTION_MODEL,
     ROTATION_HALF_TAN,
     RUN_OFF_OVERSHOOT,
-    EdgeStep,
     Outcome,
     Validation,
-    assembly_path,
-    disassembly_path,
-    load_transitions,
-    macro_order,
-    merged_nodes,
     outcomes,
-    to_dot,
-    transition_graph,
     validate_graph,
+)
+from .formats import (
+    load_transitions,
+    to_dot,
     write_graphml,
     write_transitions_json,
+)
+from .graph import (
+    EdgeStep,
+    assembly_path,
+    disassembly_path,
+    macro_order,
+    merged_nodes,
+    transition_graph,
 )
 from .macros import (
     Macro,

@@ -40,7 +40,8 @@ from apo_sym.errors import InvalidInputError
 from apo_sym.exact import rational_str
 from apo_sym.geometry.scene import Pose
 from apo_sym.geometry.simulate import Rotation, Translation, move
-from apo_sym.transitions.graph import Outcome, macro_order
+from apo_sym.transitions.derivation import Outcome
+from apo_sym.transitions.graph import macro_order
 
 __all__ = [
     "Macro",

@@ -18,13 +18,8 @@ import networkx as nx
 
 from apo_sym.core.states import State
 from apo_sym.exact import rational_str
-from apo_sym.transitions.graph import (
-    MOTION_MODEL,
-    macro_order,
-    merged_nodes,
-    transition_graph,
-    validate_graph,
-)
+from apo_sym.transitions.derivation import MOTION_MODEL, validate_graph
+from apo_sym.transitions.graph import macro_order, merged_nodes, transition_graph
 from apo_sym.transitions.macros import macro_table
 
 __all__ = ["PAPER_FIGURE_22", "comparison_page", "write_comparison_page"]

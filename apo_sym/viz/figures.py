@@ -30,7 +30,8 @@ from apo_sym._io import AtomicOutputs
 from apo_sym.core.freedom import freedom_of
 from apo_sym.core.states import State
 from apo_sym.proofs.records import StateRecord, load_states
-from apo_sym.transitions.graph import load_transitions, macro_order, merged_nodes, transition_graph
+from apo_sym.transitions.formats import load_transitions
+from apo_sym.transitions.graph import macro_order, merged_nodes, transition_graph
 from apo_sym.transitions.macros import procedure_graph
 from apo_sym.viz.plot import (
     CCW_COLOUR,
