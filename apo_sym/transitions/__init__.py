@@ -24,6 +24,7 @@ from .formats import (
 from .graph import (
     EdgeStep,
     assembly_path,
+    contract_nodes,
     disassembly_path,
     macro_order,
     merged_nodes,
@@ -63,6 +64,7 @@ __all__ = [
     "WitnessScene",
     "assembly_path",
     "comparison_page",
+    "contract_nodes",
     "disassembly_path",
     "load_transitions",
     "macro_for_edge",

@@ -12,14 +12,15 @@ which are edges.
 Every edge carries the witnesses that produced it: the scene, the exact
 disassembly motion and the contacts before and after
 (:func:`~apo_sym.transitions.derivation.validate_graph` executes them again).  The
-queries on the graph are here too: paths for the planner and states with
-identical edges.
+queries on the graph are here too: paths for the planner, states with identical
+edges, the graph with groups of states contracted.
 """
 
 from __future__ import annotations
 
 import functools
 import itertools
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import networkx as nx
@@ -33,6 +34,7 @@ from apo_sym.transitions.witnesses import WITNESS_SCENES, WitnessScene, sampled_
 __all__ = [
     "EdgeStep",
     "assembly_path",
+    "contract_nodes",
     "disassembly_path",
     "macro_order",
     "merged_nodes",
@@ -178,6 +180,36 @@ def merged_nodes(graph: nx.MultiDiGraph) -> list[tuple[State, ...]]:
     for s in sorted(graph.nodes, key=_ORDER.get):
         classes.setdefault(groups[s], []).append(s)
     return [tuple(c) for c in classes.values() if len(c) > 1]
+
+
+def contract_nodes(graph: nx.MultiDiGraph, groups: Iterable[Sequence[State]]) -> nx.MultiDiGraph:
+    """The quotient of *graph* by *groups* of its states: each group drawn as one node.
+
+    Nodes are tuples of states (a group's members present in *graph*, or one
+    state).  Edges inside a group disappear; edges that become parallel with the
+    same motion are one edge, keyed and attributed by its ``motion``, with the
+    ``macro`` labels joined by ``/`` in edge order.
+
+    >>> g = contract_nodes(transition_graph(samples=0), [(State.E, State.E1, State.E2)])
+    >>> g.edges[(State.S,), (State.E, State.E1, State.E2), "R"]["macro"]
+    'R6/R12/R13'
+    """
+    node_of = {s: (s,) for s in graph.nodes}
+    for group in groups:
+        members = tuple(s for s in group if s in graph)
+        for s in members:
+            node_of[s] = members
+    joined: dict[tuple[tuple[State, ...], tuple[State, ...], str], list[str]] = {}
+    for u, v, data in graph.edges(data=True):
+        if node_of[u] != node_of[v]:
+            macros = joined.setdefault((node_of[u], node_of[v], data["motion"]), [])
+            if data["macro"] not in macros:
+                macros.append(data["macro"])
+    quotient = nx.MultiDiGraph()
+    quotient.add_nodes_from(node_of[s] for s in graph.nodes)
+    for (a, b, motion), macros in joined.items():
+        quotient.add_edge(a, b, key=motion, motion=motion, macro="/".join(macros))
+    return quotient
 
 
 # --- paths for the planner -------------------------------------------------------------

@@ -19,7 +19,7 @@ import networkx as nx
 from apo_sym.core.states import State
 from apo_sym.exact import rational_str
 from apo_sym.transitions.derivation import MOTION_MODEL, validate_graph
-from apo_sym.transitions.graph import macro_order, merged_nodes, transition_graph
+from apo_sym.transitions.graph import contract_nodes, macro_order, merged_nodes, transition_graph
 from apo_sym.transitions.macros import macro_table
 
 __all__ = ["PAPER_FIGURE_22", "comparison_page", "write_comparison_page"]
@@ -43,19 +43,6 @@ PAPER_FIGURE_22 = {
 
 def _names(states: Iterable[State]) -> str:
     return ", ".join(s.value for s in states)
-
-
-def _merge(graph: nx.MultiDiGraph, groups) -> nx.MultiDiGraph:
-    """The graph with each group drawn as one node (self-loops dropped, parallel merged)."""
-    rep = {s: "(" + _names(g) + ")" for g in groups for s in g}
-    m = nx.MultiDiGraph()
-    for s in graph.nodes:
-        m.add_node(rep.get(s, s.value))
-    for u, v, k in graph.edges(keys=True):
-        a, b = rep.get(u, u.value), rep.get(v, v.value)
-        if a != b and not m.has_edge(a, b, k):
-            m.add_edge(a, b, key=k)
-    return m
 
 
 def _count(graph: nx.MultiDiGraph, motion: str) -> int:
@@ -288,7 +275,7 @@ def comparison_page(graph: nx.MultiDiGraph | None = None) -> str:
     """
     if graph is None:
         return _default_page()
-    merged = _merge(graph, PAPER_FIGURE_22["merged"])
+    merged = contract_nodes(graph, PAPER_FIGURE_22["merged"])
     records = validate_graph(graph)
     levels = "; ".join(
         f"{n}: {_names(s for s in State if s.info.min_contacts == n)}" for n in range(5)

@@ -31,7 +31,7 @@ from apo_sym.core.freedom import freedom_of
 from apo_sym.core.states import State
 from apo_sym.proofs.records import StateRecord, load_states
 from apo_sym.transitions.formats import load_transitions
-from apo_sym.transitions.graph import macro_order, merged_nodes, transition_graph
+from apo_sym.transitions.graph import contract_nodes, macro_order, merged_nodes, transition_graph
 from apo_sym.transitions.macros import procedure_graph
 from apo_sym.viz.plot import (
     CCW_COLOUR,
@@ -272,28 +272,12 @@ def merged_graph(
 ) -> nx.MultiDiGraph:
     """The graph with each group of states drawn as one node, as in the paper.
 
-    Nodes are tuples of states.  Edges inside a group disappear; edges that become
-    parallel with the same motion are drawn once, with their macro labels joined by
-    ``/``.
+    :func:`~apo_sym.transitions.graph.contract_nodes` with the paper's groups by
+    default: nodes are tuples of states, edges inside a group disappear, edges that
+    become parallel with the same motion are drawn once, with their macro labels
+    joined by ``/``.
     """
-    node_of = {s: (s,) for s in graph.nodes}
-    for group in groups:
-        members = tuple(s for s in group if s in graph)
-        for s in members:
-            node_of[s] = members
-    merged = nx.MultiDiGraph()
-    for s in graph.nodes:
-        merged.add_node(node_of[s])
-    joined: dict[tuple, list[str]] = {}
-    for u, v, data in graph.edges(data=True):
-        key = (node_of[u], node_of[v], data["motion"])
-        if key[0] != key[1]:
-            joined.setdefault(key, [])
-            if data["macro"] not in joined[key]:
-                joined[key].append(data["macro"])
-    for (u, v, motion), macros in joined.items():
-        merged.add_edge(u, v, motion=motion, macro="/".join(macros))
-    return merged
+    return contract_nodes(graph, groups)
 
 
 #: Bands of the graph figures, in inches: title, footer (footnote and legend), one
