@@ -24,6 +24,7 @@ from typing import Any
 
 from apo_sym.core.contact import Contact
 from apo_sym.errors import ApoSymError, InvalidContactError, InvalidInputError
+from apo_sym.linalg import cross2, cross3, dot
 from apo_sym.modes.enumeration import ModeSet, modes_of_rows
 from apo_sym.modes.matrix import SNAP_TOLERANCE, as_exact_matrix
 
@@ -35,14 +36,6 @@ __all__ = [
 ]
 
 Vec3 = tuple[Fraction, Fraction, Fraction]
-
-
-def _cross(a, b) -> Vec3:
-    return (
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    )
 
 
 def _rational_sqrt(q: Fraction) -> Fraction | None:
@@ -75,11 +68,11 @@ def tangent_directions(normal: Any, planes: int) -> list[Vec3]:
     smallest = min(abs(v) for v in n)
     axis = max(i for i in range(3) if abs(n[i]) == smallest)
     e = tuple(Fraction(int(i == axis)) for i in range(3))
-    u1 = _cross(n, e)
+    u1 = cross3(n, e)
     if planes == 1:
         return [u1]
-    length = _rational_sqrt(sum(v * v for v in n))
-    u2 = _cross(n, u1)
+    length = _rational_sqrt(dot(n, n))
+    u2 = cross3(n, u1)
     if length is not None:
         u2 = tuple(v / length for v in u2)
     if planes == 2:
@@ -105,7 +98,7 @@ def planar_rows(point, normal) -> tuple[tuple[Fraction, ...], tuple[Fraction, ..
     px, py = (Fraction(v) for v in point)
     nx, ny = (Fraction(v) for v in normal)
     tx, ty = ny, -nx
-    return (nx, ny, px * ny - py * nx), (tx, ty, px * ty - py * tx)
+    return (nx, ny, cross2((px, py), (nx, ny))), (tx, ty, cross2((px, py), (tx, ty)))
 
 
 def spatial_rows(point, normal, planes: int = 0) -> tuple[tuple[Fraction, ...], list]:
@@ -117,8 +110,8 @@ def spatial_rows(point, normal, planes: int = 0) -> tuple[tuple[Fraction, ...], 
     """
     p = tuple(Fraction(v) for v in point)
     n = tuple(Fraction(v) for v in normal)
-    row = (*n, *_cross(p, n))
-    tangents = [(*d, *_cross(p, d)) for d in tangent_directions(n, planes)] if planes else []
+    row = (*n, *cross3(p, n))
+    tangents = [(*d, *cross3(p, d)) for d in tangent_directions(n, planes)] if planes else []
     return row, tangents
 
 

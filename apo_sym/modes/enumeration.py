@@ -44,6 +44,7 @@ import cdd.gmp
 from apo_sym.errors import InvalidInputError, VerificationError
 from apo_sym.linalg import (
     component_basis,
+    dot,
     int_rank,
     integer_row,
     null_space,
@@ -449,17 +450,12 @@ def mode_signs(
     cs = []
     tan = []
     for i, r in enumerate(rows):
-        v = sum(a * b for a, b in zip(r, x, strict=True))
+        v = dot(r, x)
         if v < 0:
             raise InvalidInputError(f"twist {tuple(x)} violates contact {i}")
         cs.append("0" if v == 0 else "-")
         if v == 0:
-            tan.append(
-                tuple(
-                    _sgn(sum(a * b for a, b in zip(tangents[i * k + j], x, strict=True)))
-                    for j in range(k)
-                )
-            )
+            tan.append(tuple(_sgn(dot(tangents[i * k + j], x)) for j in range(k)))
         else:
             tan.append(())
     return "".join(cs), tuple(tan)
@@ -477,7 +473,7 @@ def _row_values(rows: list[IntVec], points: list[IntVec]) -> list[list[int]]:
     if big_r * big_p * max(d, 1) < 2**62:
         out = np.array(points, dtype=np.int64) @ np.array(rows, dtype=np.int64).T
         return out.tolist()
-    return [[_dot(r, p) for r in rows] for p in points]
+    return [[dot(r, p) for r in rows] for p in points]
 
 
 def _sgn(v: int) -> int:
@@ -517,7 +513,7 @@ def _enumerate(
     for cs_parts, tan, y, dim, parts in combos:
         index_of.append(parts)
         cs_chars = "".join(cs_parts)
-        x = tuple(sum(a * b for a, b in zip(row, y, strict=True)) for row in lift)
+        x = tuple(dot(row, y) for row in lift)
         x = primitive_int(tuple(a + b for a, b in zip(x, shift, strict=True)) if shift else x)
         if identity:
             out.append(Mode(cs_chars, tan, x, dim + free))
@@ -637,7 +633,7 @@ def _solve(p: _Problem, k: int) -> list[tuple[str, tuple[tuple[int, ...], ...], 
         return [("0" * m, tuple((0,) * k for _ in range(m)), (), 0)]
     lines, rays = _double_description(p.normals, p.dim)
     full = (1 << m) - 1
-    zmask = [sum(1 << i for i, r in enumerate(p.normals) if _dot(r, g) == 0) for g in rays]
+    zmask = [sum(1 << i for i, r in enumerate(p.normals) if dot(r, g) == 0) for g in rays]
     faces = _faces(zmask, len(rays), full)
     out = []
     ranks: list[int] = []
@@ -684,10 +680,6 @@ def _double_description(rows: list[IntVec], dim: int) -> tuple[list[IntVec], lis
             vec = primitive_int(integer_row(v))
         (lines if index in gen.lin_set else rays).append(vec)
     return lines, rays
-
-
-def _dot(a: Sequence[int], b: Sequence[int]) -> int:
-    return sum(x * y for x, y in zip(a, b, strict=True))
 
 
 def _sum(vectors: list[IntVec], dim: int) -> IntVec:
@@ -763,7 +755,7 @@ def _refine(
 
 def _split(cell, t: IntVec, b: int):
     signs, lines, rays, masks, dim = cell
-    lv = [_dot(t, g) for g in lines]
+    lv = [dot(t, g) for g in lines]
     if any(lv):
         piv = next(i for i, v in enumerate(lv) if v)
         l0, a0 = lines[piv], lv[piv]
@@ -777,7 +769,7 @@ def _split(cell, t: IntVec, b: int):
         ]
         proj = []
         for g in rays:
-            v = _dot(t, g)
+            v = dot(t, g)
             proj.append(
                 primitive_int(tuple(a0 * x - v * y for x, y in zip(g, l0, strict=True))) if v else g
             )
@@ -791,7 +783,7 @@ def _split(cell, t: IntVec, b: int):
             ((*signs, 0), new_lines, proj, zero_masks, dim - 1),
             ((*signs, -1), new_lines, [*proj, neg_l0], [*zero_masks, l0_mask], dim),
         ]
-    vals = [_dot(t, g) for g in rays]
+    vals = [dot(t, g) for g in rays]
     pos = [i for i, v in enumerate(vals) if v > 0]
     neg = [i for i, v in enumerate(vals) if v < 0]
     if not pos or not neg:

@@ -42,6 +42,7 @@ import numpy as np
 from apo_sym.core.states import State
 from apo_sym.errors import InvalidInputError
 from apo_sym.geometry.scene import Part, Pose, Scene
+from apo_sym.linalg import cos_sin_from_half_tan
 
 __all__ = ["WITNESS_SCENES", "WitnessScene", "place_scene", "sampled_witness_scenes"]
 
@@ -221,8 +222,7 @@ def place_scene(scene: Scene, pose: Pose) -> Scene:
 
 
 def _random_exact_pose(rng: np.random.Generator) -> Pose:
-    t = F(int(rng.integers(-12, 13)), int(rng.integers(1, 13)))
-    cos, sin = (1 - t * t) / (1 + t * t), 2 * t / (1 + t * t)
+    cos, sin = cos_sin_from_half_tan(F(int(rng.integers(-12, 13)), int(rng.integers(1, 13))))
     x, y = (F(int(rng.integers(-24, 25)), int(rng.integers(1, 7))) for _ in range(2))
     return Pose(x, y, 0, cos, sin)
 
