@@ -510,7 +510,7 @@ def test_a_wrong_witness_is_refused():
     from dataclasses import replace
 
     from apo_sym.errors import VerificationError
-    from apo_sym.modes.enumeration import _check
+    from apo_sym.modes._witnesses import check_modes as _check
 
     ms = contact_modes(BOX, friction=True)
     rows = [integer_row(r) for r in ms.rows]

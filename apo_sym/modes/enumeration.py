@@ -7,27 +7,21 @@ pattern realised by some twist ``x``: each contact is kept (``N_i x = 0``, ``'0'
 or separating (``'-'``, in the modus convention), and each tangent row of a kept
 contact has a sign ``+``, ``-`` or ``0`` (``T_ij x``).
 
-Algorithm (all exact, integer arithmetic, no LP):
+Algorithm (all exact, integer arithmetic, no LP), one private module per step:
 
-1. **Decomposition.**  The rows (normals and tangents) are split into the
-   connected components of their linear matroid, merged so that a contact's rows
-   stay together.  Components whose spans meet only in 0 are independent: the
-   modes are the product of the components' modes.  Each component is solved in
-   coordinates ``y = B x`` of its own row basis ``B`` (full rank, smaller).
-2. **cs modes** are the non-empty faces of the cone ``{y : N y ≥ 0}`` (``A*``):
-   one exact double description (:func:`apo_sym.core.cone.polyhedral_cone`,
-   cddlib), the incidences of rows and extreme rays as bit masks, and the face
-   lattice by closure (a face is the set of rays tight on a set of rows; joins by
-   intersecting masks).  The witness of a face is the sum of its rays and lines.
-3. **ss modes** of a cs face ``F``: its generators are refined by the tangent rows of
-   its kept contacts one at a time.  A cell is a relatively open cone kept as the
-   extreme rays and lines of its closure, each ray with the bit mask of the rows
-   it makes tight.  A row positive (negative) on some generator and negative
-   (positive) on another splits the cell into three; the new rays are the
-   combinations of adjacent ray pairs (double-description step, adjacency by the
-   combinatorial test on the masks).  The witness of a cell is the sum of its rays
-   and lines (a point of its relative interior).
-4. Every witness is checked exactly against every row before it is returned.
+1. **Decomposition** (``_components``): the rows split into the connected
+   components of their linear matroid, a contact's rows kept together; the modes
+   are the product of the components' modes, each solved in coordinates of its own
+   row basis.
+2. **cs modes** (``_lattice``): the non-empty faces of ``A* = {y : N y ≥ 0}``, from
+   one exact double description (cddlib) and the face lattice by closure on
+   row/ray incidence masks.
+3. **ss modes** (``_refinement``): each face cut into its sliding/sticking cells by
+   the kept contacts' tangent rows, one row at a time (double-description steps).
+4. **Witnesses** (``_witnesses``): the sum of a cell's rays and lines, checked
+   exactly against every row before it is returned.
+
+The modes, the mode set and its graph (the facet relation between the modes) are here.
 """
 
 from __future__ import annotations
@@ -38,19 +32,11 @@ from fractions import Fraction
 from functools import cached_property
 from typing import Any, Literal, overload
 
-import cdd
-import cdd.gmp
-
-from apo_sym.errors import InvalidInputError, VerificationError
-from apo_sym.linalg import (
-    component_basis,
-    dot,
-    int_rank,
-    integer_row,
-    null_space,
-    primitive_int,
-    right_inverse,
-)
+from apo_sym.errors import InvalidInputError
+from apo_sym.linalg import dot, integer_row
+from apo_sym.modes._components import Factors, decompose, product
+from apo_sym.modes._lattice import component_modes
+from apo_sym.modes._witnesses import check_modes, signs
 from apo_sym.modes.matrix import SNAP_TOLERANCE, SnappedEntry, as_exact_matrix
 
 __all__ = ["Mode", "ModeSet", "enumerate_modes", "mode_signs", "modes_of_rows"]
@@ -142,7 +128,7 @@ class ModeSet(Sequence[Mode]):
     k: int
     rule: str
     snapped: tuple[SnappedEntry, ...] = ()
-    _factors: Any = field(default=None, repr=False, compare=False)
+    _factors: Factors | None = field(default=None, repr=False, compare=False)
 
     @overload
     def __getitem__(self, index: int) -> Mode: ...
@@ -248,43 +234,6 @@ def _letters(m: Mode) -> str:
         else:
             out.append({0: "f", 1: "r", -1: "l"}[t[0]])
     return "".join(out)
-
-
-def _code(m: Mode, k: int) -> tuple[int, int, int, int]:
-    """Bit masks (kept, tangent-defined, tangent-positive, tangent-negative) of a mode."""
-    kept = defined = pos = neg = 0
-    for i, (c, t) in enumerate(zip(m.contacts, m.tangents, strict=True)):
-        if c == "0":
-            kept |= 1 << i
-            for j, s in enumerate(t):
-                bit = 1 << (i * k + j)
-                defined |= bit
-                if s > 0:
-                    pos |= bit
-                elif s < 0:
-                    neg |= bit
-    return kept, defined, pos, neg
-
-
-def _below(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> bool:
-    """Is mode a in the closure of mode b?
-
-    Contacts kept by b are kept by a, and where b defines a tangent sign, a's sign is
-    0 or b's.
-    """
-    if b[0] & ~a[0]:
-        return False
-    return not (a[2] & b[1] & ~b[2]) and not (a[3] & b[1] & ~b[3])
-
-
-@dataclass
-class _Problem:
-    """A component: rows in its own coordinates (integers), contacts it owns."""
-
-    contacts: list[int]  # global contact indices, in order
-    normals: list[IntVec]  # one per contact
-    tangents: list[list[IntVec]]  # k per contact
-    dim: int
 
 
 def enumerate_modes(
@@ -439,6 +388,8 @@ def mode_signs(
 ) -> tuple[str, tuple[tuple[int, ...], ...]]:
     """The mode (cs string, tangent signs) of twist *x* for ``rows x ≥ 0`` rows.
 
+    *tangents* holds *k* rows per contact, rows ``i·k … i·k+k−1`` of contact ``i``.
+
     Raises
     ------
     InvalidInputError
@@ -447,37 +398,11 @@ def mode_signs(
     >>> mode_signs([(0, 1, 0), (0, 1, 1)], [(1, 0, 0), (1, 0, 0)], 1, (1, 0, 0))
     ('00', ((1,), (1,)))
     """
-    cs = []
-    tan = []
-    for i, r in enumerate(rows):
-        v = dot(r, x)
+    values = [dot(r, x) for r in rows]
+    for i, v in enumerate(values):
         if v < 0:
             raise InvalidInputError(f"twist {tuple(x)} violates contact {i}")
-        cs.append("0" if v == 0 else "-")
-        if v == 0:
-            tan.append(tuple(_sgn(dot(tangents[i * k + j], x)) for j in range(k)))
-        else:
-            tan.append(())
-    return "".join(cs), tuple(tan)
-
-
-def _row_values(rows: list[IntVec], points: list[IntVec]) -> list[list[int]]:
-    """``rows · point`` for every point, exactly (int64 NumPy when no product can overflow)."""
-    if not rows or not points:
-        return [[] for _ in points]
-    import numpy as np
-
-    d = len(rows[0])
-    big_r = max(abs(v) for r in rows for v in r)
-    big_p = max((abs(v) for p in points for v in p), default=0)
-    if big_r * big_p * max(d, 1) < 2**62:
-        out = np.array(points, dtype=np.int64) @ np.array(rows, dtype=np.int64).T
-        return out.tolist()
-    return [[dot(r, p) for r in rows] for p in points]
-
-
-def _sgn(v: int) -> int:
-    return (v > 0) - (v < 0)
+    return signs(values + [dot(t, x) for t in tangents], len(rows), k)
 
 
 # --- the algorithm ----------------------------------------------------------------------
@@ -485,58 +410,46 @@ def _sgn(v: int) -> int:
 
 def _enumerate(
     rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int
-) -> tuple[list[Mode], _Factors]:
-    """The modes, and their factors: the components' own modes and each mode's parts."""
-    problems, lift, den = _decompose(rows, tangents, n, k, d)
-    # Directions no row sees: added to every witness (no sign changes), so a mode of
-    # positive dimension has a non-zero witness.
-    rank = sum(p.dim for p in problems)
-    kernel = null_space(rows + tangents, d) if rank < d else []
-    shift = tuple(den * sum(col) for col in zip(*kernel, strict=True)) if kernel else None
-    per_problem = [_solve(p, k) for p in problems]
-    # Product of the components' modes; each part is (cs chars, tangent signs, y, dim).
-    order = [c for p in problems for c in p.contacts]
-    identity = order == list(range(n))
-    position = [0] * n
-    for i, c in enumerate(order):
-        position[c] = i
-    free = d - sum(p.dim for p in problems)  # directions no row sees
-    combos: list[tuple] = [((), (), (), 0, ())]
-    for part in per_problem:
-        combos = [
-            ((*cs, m[0]), (*tan, *m[1]), (*y, *m[2]), dim + m[3], (*parts, j))
-            for cs, tan, y, dim, parts in combos
-            for j, m in enumerate(part)
-        ]
-    out: list[Mode] = []
-    index_of: list[tuple[int, ...]] = []
-    for cs_parts, tan, y, dim, parts in combos:
-        index_of.append(parts)
-        cs_chars = "".join(cs_parts)
-        x = tuple(dot(row, y) for row in lift)
-        x = primitive_int(tuple(a + b for a, b in zip(x, shift, strict=True)) if shift else x)
-        if identity:
-            out.append(Mode(cs_chars, tan, x, dim + free))
-        else:
-            contacts = "".join([cs_chars[position[c]] for c in range(n)])
-            out.append(Mode(contacts, tuple(tan[position[c]] for c in range(n)), x, dim + free))
-    order_ = sorted(range(len(out)), key=lambda i: (out[i].dim, out[i].contacts.count("-")))
-    out = [out[i] for i in order_]
-    index_of = [index_of[i] for i in order_]
-    _check(out, rows, tangents, k)
-    local = [[Mode(m[0], m[1], m[2], m[3]) for m in part] for part in per_problem]
-    return out, _Factors(local, index_of)
+) -> tuple[list[Mode], Factors]:
+    """The modes, checked, and their factors: the components' own modes and each mode's parts."""
+    dec = decompose(rows, tangents, n, k, d)
+    per_component = [component_modes(c, k) for c in dec.components]
+    combined = product(per_component, dec, n)
+    combined.sort(key=lambda m: (m[3], m[0].count("-")))  # stable: by dim, then separations
+    modes = [Mode(cs, tan, x, dim) for cs, tan, x, dim, _ in combined]
+    check_modes(modes, rows, tangents, k)
+    local = [[Mode(*m) for m in part] for part in per_component]
+    return modes, Factors(local, [parts for *_, parts in combined])
 
 
-@dataclass(frozen=True)
-class _Factors:
-    """The product structure of a mode set: each component's modes, each mode's parts."""
+# --- the mode graph ----------------------------------------------------------------------
 
-    components: list[list[Mode]]
-    parts: list[tuple[int, ...]]
 
-    def select(self, keep: list[int]) -> _Factors:
-        return _Factors(self.components, [self.parts[i] for i in keep])
+def _code(m: Mode, k: int) -> tuple[int, int, int, int]:
+    """Bit masks (kept, tangent-defined, tangent-positive, tangent-negative) of a mode."""
+    kept = defined = pos = neg = 0
+    for i, (c, t) in enumerate(zip(m.contacts, m.tangents, strict=True)):
+        if c == "0":
+            kept |= 1 << i
+            for j, s in enumerate(t):
+                bit = 1 << (i * k + j)
+                defined |= bit
+                if s > 0:
+                    pos |= bit
+                elif s < 0:
+                    neg |= bit
+    return kept, defined, pos, neg
+
+
+def _below(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> bool:
+    """Is mode a in the closure of mode b?
+
+    Contacts kept by b are kept by a, and where b defines a tangent sign, a's sign is
+    0 or b's.
+    """
+    if b[0] & ~a[0]:
+        return False
+    return not (a[2] & b[1] & ~b[2]) and not (a[3] & b[1] & ~b[3])
 
 
 def _hasse_edges(modes: Sequence[Mode], k: int) -> list[tuple[int, int]]:
@@ -552,271 +465,3 @@ def _hasse_edges(modes: Sequence[Mode], k: int) -> list[tuple[int, int]]:
                 if _below(coded[a], coded[b]):
                     edges.append((a, b))
     return edges
-
-
-def _check(modes: list[Mode], rows: list[IntVec], tangents: list[IntVec], k: int) -> None:
-    """Re-check every witness exactly against every row, and that no mode repeats."""
-    seen = set()
-    values = _row_values(rows + tangents, [m.witness for m in modes])
-    n = len(rows)
-    for m, vals in zip(modes, values, strict=True):
-        if any(v < 0 for v in vals[:n]):
-            raise VerificationError(f"witness {m.witness} of mode {m.string} is infeasible")
-        cs = "".join("0" if v == 0 else "-" for v in vals[:n])
-        tan = tuple(
-            tuple(_sgn(v) for v in vals[n + i * k : n + (i + 1) * k]) if c == "0" else ()
-            for i, c in enumerate(cs)
-        )
-        got = (cs, tan)
-        if got != m.key:
-            raise VerificationError(
-                f"witness {m.witness} of mode {m.string} realises {got}, not the mode"
-            )
-        if m.key in seen:
-            raise VerificationError(f"mode {m.string} enumerated twice")
-        seen.add(m.key)
-
-
-def _decompose(
-    rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int
-) -> tuple[list[_Problem], list[IntVec], int]:
-    """Components of the row matroid (merged per contact), each in its own coordinates."""
-    all_rows = list(rows) + list(tangents)
-    owner = list(range(n)) + [i // k for i in range(len(tangents))] if k else list(range(n))
-    basis, expr = component_basis(all_rows)
-    parent = list(range(n))
-
-    def find(a: int) -> int:
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
-
-    for i, e in expr.items():
-        for j in e:
-            ra, rb = find(owner[i]), find(owner[j])
-            if ra != rb:
-                parent[ra] = rb
-    groups: dict[int, list[int]] = {}
-    for c in range(n):
-        groups.setdefault(find(c), []).append(c)
-    problems = []
-    lift_rows: list[IntVec] = []
-    basis_set = set(basis)
-    for contacts in groups.values():
-        mine = set(contacts)
-        gbasis = [b for b in basis if owner[b] in mine]
-        index = {b: j for j, b in enumerate(gbasis)}
-
-        def coords(i: int, index=index) -> IntVec:
-            vec = [Fraction(0)] * len(index)
-            for j, c in expr[i].items():
-                vec[index[j]] = c
-            return integer_row(tuple(vec)) if vec else ()
-
-        normals = [coords(c) for c in contacts]
-        tans = [[coords(n + c * k + j) for j in range(k)] for c in contacts]
-        problems.append(_Problem(contacts, normals, tans, len(gbasis)))
-        lift_rows.extend(all_rows[b] for b in gbasis)
-    assert len(lift_rows) == len(basis_set)
-    # x = M y / den solves (stacked bases) x = y; positive scaling keeps every sign.
-    if not lift_rows:
-        return problems, [() for _ in range(d)], 1
-    inv, den = right_inverse(lift_rows)
-    return problems, [tuple(r) for r in inv], den
-
-
-def _solve(p: _Problem, k: int) -> list[tuple[str, tuple[tuple[int, ...], ...], IntVec, int]]:
-    """Modes of one component: (cs chars, tangent signs per contact, witness y, dim)."""
-    m = len(p.contacts)
-    if p.dim == 0:
-        return [("0" * m, tuple((0,) * k for _ in range(m)), (), 0)]
-    lines, rays = _double_description(p.normals, p.dim)
-    full = (1 << m) - 1
-    zmask = [sum(1 << i for i, r in enumerate(p.normals) if dot(r, g) == 0) for g in rays]
-    faces = _faces(zmask, len(rays), full)
-    out = []
-    ranks: list[int] = []
-    for emask, rmask, parent in faces:
-        face_rays = [rays[j] for j in range(len(rays)) if rmask >> j & 1]
-        if parent < 0:
-            ranks.append(0)
-        elif rmask.bit_count() == faces[parent][1].bit_count() + 1:
-            ranks.append(ranks[parent] + 1)  # one ray more than a proper subface
-        else:
-            ranks.append(int_rank(face_rays))
-        dim = len(lines) + ranks[-1]
-        cs = "".join("0" if emask >> i & 1 else "-" for i in range(m))
-        if k == 0:
-            out.append((cs, tuple(() for _ in range(m)), _sum(face_rays + lines, p.dim), dim))
-            continue
-        masks = [zmask[j] for j in range(len(rays)) if rmask >> j & 1]
-        kept = [i for i in range(m) if emask >> i & 1]
-        for signs, y, cdim in _refine(p, k, kept, lines, face_rays, masks, dim):
-            tan = tuple(signs[i] if i in signs else () for i in range(m))
-            out.append((cs, tan, y, cdim))
-    return out
-
-
-def _double_description(rows: list[IntVec], dim: int) -> tuple[list[IntVec], list[IntVec]]:
-    """Lines and extreme rays of ``{y : rows · y ≥ 0}`` as primitive integer vectors.
-
-    cddlib's exact double description (``cdd.gmp``) on integer rows, read as in
-    :func:`apo_sym.core.cone.polyhedral_cone` (apex skipped, the empty system is the
-    whole space).
-    """
-    nonzero = [r for r in rows if any(r)]
-    if not nonzero:
-        return [tuple(int(i == j) for j in range(dim)) for i in range(dim)], []
-    mat = cdd.gmp.matrix_from_array([[0, *r] for r in nonzero], rep_type=cdd.RepType.INEQUALITY)
-    gen = cdd.gmp.copy_generators(cdd.gmp.polyhedron_from_matrix(mat))
-    lines, rays = [], []
-    for index, (t, *v) in enumerate(gen.array):
-        if t != 0 or not any(v):
-            continue
-        if all(x.denominator == 1 for x in v):
-            vec = primitive_int(tuple(int(x.numerator) for x in v))
-        else:
-            vec = primitive_int(integer_row(v))
-        (lines if index in gen.lin_set else rays).append(vec)
-    return lines, rays
-
-
-def _sum(vectors: list[IntVec], dim: int) -> IntVec:
-    if not vectors:
-        return (0,) * dim
-    return primitive_int(tuple(sum(c) for c in zip(*vectors, strict=True)))
-
-
-def _faces(zmask: list[int], nrays: int, full: int) -> list[tuple[int, int, int]]:
-    """All faces as (equality mask over rows, ray mask, index of a subface it was reached from).
-
-    By closure from the lineality face (subface index -1): each face joined with each
-    ray outside it.  A face is determined by its equality set, so a join already seen
-    is skipped before its closure is computed.
-    """
-    order = [(full, 0, -1)]
-    seen = {full}
-    frontier = [0]
-    while frontier:
-        nxt = []
-        for index in frontier:
-            emask, rmask, _ = order[index]
-            for j in range(nrays):
-                if rmask >> j & 1:
-                    continue
-                e2 = emask & zmask[j]
-                if e2 in seen:
-                    continue
-                seen.add(e2)
-                r2 = 0
-                for h, zh in enumerate(zmask):
-                    if zh & e2 == e2:
-                        r2 |= 1 << h
-                order.append((e2, r2, index))
-                nxt.append(len(order) - 1)
-        frontier = nxt
-    return order
-
-
-def _refine(
-    p: _Problem,
-    k: int,
-    kept: list[int],
-    lines: list[IntVec],
-    rays: list[IntVec],
-    masks: list[int],
-    dim: int,
-) -> list[tuple[dict[int, tuple[int, ...]], IntVec, int]]:
-    """Cells of a cs face cut by the kept contacts' tangent rows (see the module docstring)."""
-    m = len(p.contacts)
-    # cell: (signs per kept contact so far, lines, rays, masks, dim)
-    cells: list[tuple[tuple[int, ...], list[IntVec], list[IntVec], list[int], int]] = [
-        ((), lines, rays, masks, dim)
-    ]
-    bit = m  # tangent row bits follow the normal-row bits
-    for c in kept:
-        for j in range(k):
-            t = p.tangents[c][j]
-            b = 1 << bit
-            bit += 1
-            nxt = []
-            for cell in cells:
-                nxt.extend(_split(cell, t, b))
-            cells = nxt
-    out = []
-    for signs, lines_, rays_, _masks, cdim in cells:
-        per = {}
-        for a, c in enumerate(kept):
-            per[c] = signs[a * k : (a + 1) * k]
-        out.append((per, _sum(rays_ + lines_, p.dim), cdim))
-    return out
-
-
-def _split(cell, t: IntVec, b: int):
-    signs, lines, rays, masks, dim = cell
-    lv = [dot(t, g) for g in lines]
-    if any(lv):
-        piv = next(i for i, v in enumerate(lv) if v)
-        l0, a0 = lines[piv], lv[piv]
-        if a0 < 0:
-            l0, a0 = tuple(-x for x in l0), -a0
-        # Project along l0 onto t = 0 (positive multiples: every old sign is kept).
-        new_lines = [
-            primitive_int(tuple(a0 * x - v * y for x, y in zip(g, l0, strict=True)))
-            for i, (g, v) in enumerate(zip(lines, lv, strict=True))
-            if i != piv
-        ]
-        proj = []
-        for g in rays:
-            v = dot(t, g)
-            proj.append(
-                primitive_int(tuple(a0 * x - v * y for x, y in zip(g, l0, strict=True))) if v else g
-            )
-        # The line becomes a ray tight on every earlier constraint (all rows vanish on
-        # lines), not on t.
-        l0_mask = b - 1
-        zero_masks = [mk | b for mk in masks]
-        neg_l0 = tuple(-x for x in l0)
-        return [
-            ((*signs, 1), new_lines, [*proj, l0], [*zero_masks, l0_mask], dim),
-            ((*signs, 0), new_lines, proj, zero_masks, dim - 1),
-            ((*signs, -1), new_lines, [*proj, neg_l0], [*zero_masks, l0_mask], dim),
-        ]
-    vals = [dot(t, g) for g in rays]
-    pos = [i for i, v in enumerate(vals) if v > 0]
-    neg = [i for i, v in enumerate(vals) if v < 0]
-    if not pos or not neg:
-        new_masks = [mk | b if v == 0 else mk for mk, v in zip(masks, vals, strict=True)]
-        s = 1 if pos else (-1 if neg else 0)
-        return [((*signs, s), lines, rays, new_masks, dim)]
-    zero = [i for i, v in enumerate(vals) if v == 0]
-    new_rays, new_masks = [], []
-    for i in pos:
-        for j in neg:
-            common = masks[i] & masks[j]
-            if any(h != i and h != j and masks[h] & common == common for h in range(len(rays))):
-                continue
-            vi, vj = vals[i], -vals[j]
-            g = primitive_int(tuple(vi * y + vj * x for x, y in zip(rays[i], rays[j], strict=True)))
-            new_rays.append(g)
-            new_masks.append(common | b)
-    z_rays = [rays[i] for i in zero]
-    z_masks = [masks[i] | b for i in zero]
-    return [
-        (
-            (*signs, 1),
-            lines,
-            [rays[i] for i in pos] + z_rays + new_rays,
-            [masks[i] for i in pos] + z_masks + new_masks,
-            dim,
-        ),
-        ((*signs, 0), lines, z_rays + new_rays, z_masks + new_masks, dim - 1),
-        (
-            (*signs, -1),
-            lines,
-            [rays[i] for i in neg] + z_rays + new_rays,
-            [masks[i] for i in neg] + z_masks + new_masks,
-            dim,
-        ),
-    ]

@@ -1,0 +1,163 @@
+"""Products of decoupled bodies: the rows split into the components of their matroid.
+
+The rows (normals and tangents) are split into the connected components of their
+linear matroid, merged so that a contact's rows stay together.  Components whose
+spans meet only in 0 are independent: the modes are the product of the
+components' modes.  Each component is solved in coordinates ``y = B x`` of its own
+row basis ``B`` (full rank, smaller); a mode's twist is lifted back by a right
+inverse of the stacked bases.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import TYPE_CHECKING
+
+from apo_sym.linalg import (
+    component_basis,
+    dot,
+    integer_row,
+    null_space,
+    primitive_int,
+    right_inverse,
+)
+
+if TYPE_CHECKING:
+    from apo_sym.modes.enumeration import Mode
+
+IntVec = tuple[int, ...]
+Signs = tuple[tuple[int, ...], ...]
+#: A mode of one component: (cs chars, tangent signs per contact, witness y, dim).
+Part = tuple[str, Signs, IntVec, int]
+
+
+@dataclass
+class Component:
+    """A component: rows in its own coordinates (integers), contacts it owns."""
+
+    contacts: list[int]  # global contact indices, in order
+    normals: list[IntVec]  # one per contact
+    tangents: list[list[IntVec]]  # k per contact
+    dim: int
+
+
+@dataclass(frozen=True)
+class Decomposition:
+    """The components of a row set and the way back from their coordinates to twists."""
+
+    components: list[Component]
+    #: ``x = lift · y / den`` solves (stacked bases) ``x = y``; ``den > 0`` is dropped.
+    lift: list[IntVec]
+    #: Directions no row sees, added to every witness (no sign changes) so that a mode
+    #: of positive dimension has a non-zero witness; ``None`` when there are none.
+    shift: IntVec | None
+    #: Dimension of the directions no row sees.
+    free: int
+
+    def twist(self, y: Sequence[int]) -> IntVec:
+        """The primitive twist of the stacked component coordinates *y*."""
+        x = tuple(dot(row, y) for row in self.lift)
+        if self.shift:
+            x = tuple(a + b for a, b in zip(x, self.shift, strict=True))
+        return primitive_int(x)
+
+
+def decompose(rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int) -> Decomposition:
+    """Components of the row matroid (merged per contact), each in its own coordinates."""
+    all_rows = list(rows) + list(tangents)
+    owner = list(range(n)) + [i // k for i in range(len(tangents))] if k else list(range(n))
+    basis, expr = component_basis(all_rows)
+    components = []
+    lift_rows: list[IntVec] = []
+    for contacts in _contact_groups(expr, owner, n):
+        mine = set(contacts)
+        gbasis = [b for b in basis if owner[b] in mine]
+        index = {b: j for j, b in enumerate(gbasis)}
+
+        def coords(i: int, index: dict[int, int] = index) -> IntVec:
+            vec = [Fraction(0)] * len(index)
+            for j, c in expr[i].items():
+                vec[index[j]] = c
+            return integer_row(tuple(vec)) if vec else ()
+
+        normals = [coords(c) for c in contacts]
+        tans = [[coords(n + c * k + j) for j in range(k)] for c in contacts]
+        components.append(Component(contacts, normals, tans, len(gbasis)))
+        lift_rows.extend(all_rows[b] for b in gbasis)
+    assert len(lift_rows) == len(set(basis))
+    rank = len(lift_rows)
+    if not lift_rows:
+        lift, den = [() for _ in range(d)], 1
+    else:
+        inv, den = right_inverse(lift_rows)
+        lift = [tuple(r) for r in inv]
+    kernel = null_space(all_rows, d) if rank < d else []
+    shift = tuple(den * sum(col) for col in zip(*kernel, strict=True)) if kernel else None
+    return Decomposition(components, lift, shift, d - rank)
+
+
+def _contact_groups(
+    expr: dict[int, dict[int, Fraction]], owner: list[int], n: int
+) -> list[list[int]]:
+    """The contacts joined by the rows' fundamental circuits (union-find), each group in order."""
+    parent = list(range(n))
+
+    def find(a: int) -> int:
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    for i, e in expr.items():
+        for j in e:
+            ra, rb = find(owner[i]), find(owner[j])
+            if ra != rb:
+                parent[ra] = rb
+    groups: dict[int, list[int]] = {}
+    for c in range(n):
+        groups.setdefault(find(c), []).append(c)
+    return list(groups.values())
+
+
+def product(
+    per_component: list[list[Part]], dec: Decomposition, n: int
+) -> list[tuple[str, Signs, IntVec, int, tuple[int, ...]]]:
+    """Every combination of one mode per component, in the input's contact order.
+
+    Each entry is ``(cs string, tangent signs, twist, dim, parts)``: *parts* indexes
+    the combined mode in each component's list.
+    """
+    order = [c for comp in dec.components for c in comp.contacts]
+    identity = order == list(range(n))
+    position = [0] * n
+    for i, c in enumerate(order):
+        position[c] = i
+    combos: list[tuple] = [((), (), (), 0, ())]
+    for modes in per_component:
+        combos = [
+            ((*cs, m[0]), (*tan, *m[1]), (*y, *m[2]), dim + m[3], (*parts, j))
+            for cs, tan, y, dim, parts in combos
+            for j, m in enumerate(modes)
+        ]
+    out = []
+    for cs_parts, tan, y, dim, parts in combos:
+        cs = "".join(cs_parts)
+        if not identity:
+            cs = "".join([cs[position[c]] for c in range(n)])
+            tan = tuple(tan[position[c]] for c in range(n))
+        out.append((cs, tan, dec.twist(y), dim + dec.free, parts))
+    return out
+
+
+@dataclass(frozen=True)
+class Factors:
+    """The product structure of a mode set: each component's modes, each mode's parts."""
+
+    components: list[list[Mode]]
+    parts: list[tuple[int, ...]]
+
+    def select(self, keep: list[int]) -> Factors:
+        """The structure of the modes at indices *keep*."""
+        return Factors(self.components, [self.parts[i] for i in keep])
