@@ -17,7 +17,7 @@ points and to the normals.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Sequence
 from fractions import Fraction
 from math import isqrt
 from typing import Any
@@ -36,6 +36,7 @@ __all__ = [
 ]
 
 Vec3 = tuple[Fraction, Fraction, Fraction]
+Row = tuple[Fraction, ...]
 
 
 def _rational_sqrt(q: Fraction) -> Fraction | None:
@@ -215,32 +216,10 @@ def contact_modes(
     rule = pm.rule if pm.had_floats else nm.rule
     snapped = pm.snapped + nm.snapped
     if dim == 2:
-        if planes is not None:
-            raise InvalidInputError("planes applies to spatial contacts only (planar: one tangent)")
-        pairs = [planar_rows(p, n) for p, n in zip(pm.rows, nm.rows, strict=True)]
-        rows = [r for r, _ in pairs]
-        tangents = [t for _, t in pairs] if friction else []
-        exact = list(zip(pm.rows, nm.rows, strict=True))
-        return modes_of_rows(
-            rows,
-            tangents,
-            feasible="ge",
-            include_zero=include_zero,
-            include_separating=include_separating,
-            rule=rule,
-            snapped=snapped,
-            states=_state_namer(exact),
-        )
-    if planes is not None:
-        if isinstance(planes, bool) or not isinstance(planes, int):
-            raise InvalidInputError(f"planes must be an int, got {planes!r}")
-        friction = True
-    k = (2 if planes is None else planes) if friction else 0
-    rows, tangents = [], []
-    for p, n in zip(pm.rows, nm.rows, strict=True):
-        r, ts = spatial_rows(p, n, k)
-        rows.append(r)
-        tangents.extend(ts)
+        rows, tangents, states = _planar_problem(pm.rows, nm.rows, friction, planes)
+    else:
+        rows, tangents = _spatial_problem(pm.rows, nm.rows, friction, planes)
+        states = None
     return modes_of_rows(
         rows,
         tangents,
@@ -249,10 +228,46 @@ def contact_modes(
         include_separating=include_separating,
         rule=rule,
         snapped=snapped,
+        states=states,
     )
 
 
-def _state_namer(exact: list[tuple[Any, Any]]):
+def _planar_problem(
+    points: Sequence[Sequence[Fraction]],
+    normals: Sequence[Sequence[Fraction]],
+    friction: bool,
+    planes: int | None,
+) -> tuple[list[Row], list[Row], Callable[[str], str]]:
+    """Rows, tangent rows (with friction) and the state namer of exact planar contacts."""
+    if planes is not None:
+        raise InvalidInputError("planes applies to spatial contacts only (planar: one tangent)")
+    pairs = [planar_rows(p, n) for p, n in zip(points, normals, strict=True)]
+    tangents = [t for _, t in pairs] if friction else []
+    return [r for r, _ in pairs], tangents, _state_namer(list(zip(points, normals, strict=True)))
+
+
+def _spatial_problem(
+    points: Sequence[Sequence[Fraction]],
+    normals: Sequence[Sequence[Fraction]],
+    friction: bool,
+    planes: int | None,
+) -> tuple[list[Row], list[Row]]:
+    """Rows and ``planes`` tangent rows per contact (2 by default with friction), exact."""
+    if planes is not None:
+        if isinstance(planes, bool) or not isinstance(planes, int):
+            raise InvalidInputError(f"planes must be an int, got {planes!r}")
+        friction = True
+    k = (2 if planes is None else planes) if friction else 0
+    rows, tangents = [], []
+    for p, n in zip(points, normals, strict=True):
+        r, ts = spatial_rows(p, n, k)
+        rows.append(r)
+        tangents.extend(ts)
+    return rows, tangents
+
+
+def _state_namer(exact: list[tuple[Any, Any]]) -> Callable[[str], str]:
+    """The name of the contact state of a cs string's kept contacts (cached per string)."""
     from apo_sym.core.classification import classify
 
     cache: dict[str, str] = {}

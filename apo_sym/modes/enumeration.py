@@ -296,9 +296,6 @@ def enumerate_modes(
     """
     if feasible not in ("le", "ge"):
         raise InvalidInputError(f'feasible must be "le" or "ge", got {feasible!r}')
-    for name, flag in (("include_zero", include_zero), ("include_separating", include_separating)):
-        if not isinstance(flag, bool):
-            raise InvalidInputError(f"{name} must be True or False, got {flag!r}")
     nm = as_exact_matrix(N, "N", snap=snap)
     n = len(nm.rows)
     if n == 0:
@@ -345,7 +342,15 @@ def modes_of_rows(
 
     *states*, if given, maps a cs string to the name of the contact state of its kept
     contacts (planar contacts).
+
+    Raises
+    ------
+    InvalidInputError
+        When *include_zero* or *include_separating* is not a bool.
     """
+    for name, flag in (("include_zero", include_zero), ("include_separating", include_separating)):
+        if not isinstance(flag, bool):
+            raise InvalidInputError(f"{name} must be True or False, got {flag!r}")
     n = len(rows)
     d = len(rows[0])
     k = len(tangents) // n

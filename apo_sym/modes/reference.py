@@ -45,6 +45,18 @@ def cell_witness(
     return tuple(Fraction(v) for v in lp.primal_solution[:d])
 
 
+def _shape(
+    rows: Sequence[Sequence[Fraction]], tangents: Sequence[object], k: int, what: str
+) -> tuple[int, int]:
+    """``(n, d)``: the number of contacts and the twist dimension, after checking the counts."""
+    n = len(rows)
+    if n == 0:
+        raise InvalidInputError(f"{what} needs at least one row")
+    if len(tangents) != n * k:
+        raise InvalidInputError(f"expected {n * k} tangent rows, got {len(tangents)}")
+    return n, len(rows[0])
+
+
 def brute_force_modes(
     rows: Sequence[Sequence[Fraction]],
     tangents: Sequence[Sequence[Fraction]] = (),
@@ -59,12 +71,7 @@ def brute_force_modes(
     >>> sorted(brute_force_modes([(0, 1, 0), (0, 1, 1)]))[:2]
     [('--', ((), ())), ('-0', ((), ()))]
     """
-    n = len(rows)
-    if n == 0:
-        raise InvalidInputError("brute_force_modes needs at least one row")
-    d = len(rows[0])
-    if len(tangents) != n * k:
-        raise InvalidInputError(f"expected {n * k} tangent rows, got {len(tangents)}")
+    n, d = _shape(rows, tangents, k, "brute_force_modes")
     out = {}
     for cs in product("0-", repeat=n):
         kept = [i for i, c in enumerate(cs) if c == "0"]
@@ -107,12 +114,7 @@ def lp_refinement_modes(
     ...     brute_force_modes([(0, 1, 0), (0, 1, 1)]))
     True
     """
-    n = len(rows)
-    if n == 0:
-        raise InvalidInputError("lp_refinement_modes needs at least one row")
-    d = len(rows[0])
-    if len(tangents) != n * k:
-        raise InvalidInputError(f"expected {n * k} tangent rows, got {len(tangents)}")
+    n, d = _shape(rows, tangents, k, "lp_refinement_modes")
     rows = [tuple(Fraction(v) for v in r) for r in rows]
     tangents = [tuple(Fraction(v) for v in t) for t in tangents]
     # cell: (cs chars, tangent signs per contact so far, zero rows, positive rows)
