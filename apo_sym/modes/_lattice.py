@@ -4,8 +4,7 @@ One exact double description (cddlib) gives the lines and extreme rays of ``A*``
 the incidences of rows and rays are bit masks, and the face lattice is built by
 closure (a face is the set of rays tight on a set of rows; joins intersect the
 masks).  The witness of a face is the sum of its rays and lines.  With tangent
-rows each face is then cut into its sliding/sticking cells
-(``_refinement``).
+rows each face is then cut into its sliding/sticking cells (``_refinement``).
 """
 
 from __future__ import annotations

@@ -128,7 +128,8 @@ class ModeSet(Sequence[Mode]):
     k: int
     rule: str
     snapped: tuple[SnappedEntry, ...] = ()
-    _factors: Factors | None = field(default=None, repr=False, compare=False)
+    # The product structure (a private _components.Factors) that graph builds on.
+    _factors: Any = field(default=None, repr=False, compare=False)
 
     @overload
     def __getitem__(self, index: int) -> Mode: ...

@@ -91,10 +91,11 @@ def transition_graph(samples: int = 1, seed: int = 0) -> nx.MultiDiGraph:
         Nodes are :class:`~apo_sym.State` members (F excluded) with attribute
         ``min_contacts``.  Edges ``u → v`` (assembly direction) are keyed by
         their motion ``"T"`` or ``"R"`` and carry ``motion``, ``macro`` (label
-        ``T1…``/``R1…``), ``kinds`` and ``witnesses`` (the :class:`Outcome` list,
-        disassembly direction ``v → u``).  The graph attribute ``skipped`` lists
-        the outcomes dropped by the gradual rule M4, ``blocked`` the motions that
-        ran into the environment in the simulator.  Cached: do not mutate.
+        ``T1…``/``R1…``), ``kinds`` and ``witnesses`` (the
+        :class:`~apo_sym.transitions.derivation.Outcome` list, disassembly
+        direction ``v → u``).  The graph attribute ``skipped`` lists the outcomes
+        dropped by the gradual rule M4, ``blocked`` the motions that ran into the
+        environment in the simulator.  Cached: do not mutate.
 
     Examples
     --------
