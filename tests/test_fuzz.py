@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from .fuzzing import TARGETS
+from .support.fuzzing import TARGETS
 
 #: Examples per target in the suite (the hypothesis profile may lower it).
 EXAMPLES = {"apo-sym plan": 25, "apo-sym classify": 40, "execute": 40}

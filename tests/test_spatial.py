@@ -40,7 +40,7 @@ from apo_sym.spatial.witnesses import (
     verify_scene,
 )
 
-from .spatial_strategies import (
+from .support.spatial_strategies import (
     TYPES,
     concurrent_contacts,
     cross,
@@ -50,7 +50,7 @@ from .spatial_strategies import (
     table_supports,
     vec3,
 )
-from .strategies import positive
+from .support.strategies import positive
 
 ROOT = Path(__file__).resolve().parents[1]
 COMMITTED = ROOT / "proofs" / "spatial"

@@ -1,0 +1,72 @@
+"""The `apo-sym modes` command and `apo-sym figures --modes`."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from apo_sym.cli.main import main
+from apo_sym.modes import (
+    contact_modes,
+    to_matlab,
+)
+
+from ..support.modes import (
+    BOX,
+    cube_floor,
+)
+from ..support.paths import ROOT
+
+
+def test_cli_planar_and_spatial(tmp_path, capsys):
+    planar = tmp_path / "box.json"
+    planar.write_text(
+        json.dumps([{"label": "box", "contacts": [[[0, 0], [0, 1]], [[1, 0], [0, 1]]]}])
+    )
+    assert main(["modes", str(planar), "--friction", "--format", "matlab"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("# box: 10 modes")
+    assert sorted(tuple(map(int, line.split())) for line in out[1:]) == sorted(
+        tuple(r) for r in to_matlab(contact_modes(BOX, friction=True))
+    )
+    spatial = tmp_path / "cube.json"
+    spatial.write_text(
+        json.dumps(
+            {"configurations": [{"contacts": [[list(p), list(n)] for p, n in cube_floor()]}]}
+        )
+    )
+    assert main(["modes", str(spatial), "--planes", "2", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert len(data["configurations"][0]["modes"]) == 196
+    csv = tmp_path / "box.csv"
+    csv.write_text("config,px,py,nx,ny\nb,0,0,0,1\nb,1,0,0,1\n")
+    assert main(["modes", str(csv), "--format", "modus"]) == 0
+    assert capsys.readouterr().out.splitlines()[1:] == ["00", "0-", "-0", "--"]
+
+
+def test_cli_npz_and_errors(tmp_path, capsys):
+    path = tmp_path / "m.npz"
+    np.savez(path, A=np.array([[0, -1, 0], [0, -1, -0.9999999999999889]]), b=np.zeros(2))
+    assert main(["modes", str(path), "--format", "contact_modes"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[1:] == ["c c", "c s", "s c", "s s"]
+    assert main(["modes", str(tmp_path / "missing.npz")]) == 2
+    assert "error" in capsys.readouterr().err
+    bad = tmp_path / "cube.json"
+    bad.write_text(json.dumps([[[[0, 0, 0], [0, 0, 1]]]]))
+    assert main(["modes", str(bad), "--planes", "3"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "planes" in err
+
+
+def test_cli_figures_modes_regenerates_the_committed_figures(tmp_path):
+    """`apo-sym figures --modes` writes the figures committed under figures/."""
+
+    from apo_sym.cli.main import main
+
+    assert main(["figures", "--modes", "--out", str(tmp_path)]) == 0
+    committed = ROOT / "figures"
+    written = sorted(tmp_path.iterdir())
+    assert written and all(p.read_bytes() == (committed / p.name).read_bytes() for p in written)
+    assert main(["figures", "--modes", "--spatial", "--out", str(tmp_path)]) == 2

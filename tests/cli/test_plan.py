@@ -1,0 +1,268 @@
+"""``apo-sym plan``: task model and program as text and as self-describing JSON (checked
+against its published schema), every example planned, errors as one line or a JSON object."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import jsonschema
+import pytest
+import yaml
+
+from apo_sym.apo.report import PLAN_SCHEMA
+from apo_sym.apo.scenefile import EXAMPLE_STARTER_SCENE, parse_scene_text
+from apo_sym.cli.main import main
+from apo_sym.errors import VerificationError
+from apo_sym.robot.program import parse_robotworld, program_from_json
+
+from ..support.paths import ROOT
+
+EXAMPLE = str(ROOT / "examples" / "three_part_assembly.yaml")
+VALIDATOR = jsonschema.Draft202012Validator(PLAN_SCHEMA)
+
+#: Every example scene and the transitions its parts must be planned with.
+EXAMPLES = {
+    "three_part_assembly.yaml": {
+        "part1": ["A1->S T4", "S->S move", "S->A1 T4"],
+        "part2": ["A1->S T4", "S->S move", "S->A1 T4"],
+        "part3": ["A1->S T4", "S->S move", "S->E R6"],
+    },
+    "peg_in_slot.yaml": {"peg": ["A1->S T4", "S->S move", "S->A1 T4"]},
+    "peg_in_slot_mm.yaml": {"peg": ["A1->S T4", "S->S move", "S->A1 T4"]},
+    "latch_rotation_about_contact.yaml": {
+        "latch": ["A1->S T4", "S->S move", "S->A T1", "A->A1 R4"]
+    },
+    "rhombus_rotation_about_centre.yaml": {"rhombus": ["A1->S T4", "S->S move", "S->E R6"]},
+    "stacked_blocks.yaml": {
+        "base_block": ["A1->S T4", "S->S move", "S->A1 T4"],
+        "cap": ["A1->S T4", "S->S move", "S->A1 T4"],
+    },
+    "noisy_observations.yaml": {"block": ["A1->S T4", "S->S move", "S->A1 T4"]},
+    "snug_peg_in_slot.yaml": {"peg": ["A1->S T4", "S->S move", "S->C1 obs", "C1->D1 T14"]},
+    "tile_into_pocket.yaml": {"tile": ["A1->S T4", "S->S move", "S->A T1", "A->A1 R4"]},
+    "two_parts.yaml": {
+        "block_a": ["B1->S obs", "S->S move", "S->A1 T4", "A1->B1 obs"],
+        "block_b": ["A1->S T4", "S->S move", "S->A1 T4", "A1->S T4", "S->S obs", "S->A1 T4"],
+    },
+}
+
+
+def run_json(capsys, *argv):
+    status = main(["plan", *argv, "--json"])
+    out = capsys.readouterr()
+    data = json.loads(out.out)
+    VALIDATOR.validate(data)
+    return status, data, out.err
+
+
+#: The complete scene of the scene-file reference page (every field of the format).
+COMPLETE = {name: ["A1->S T4", "S->S move", "S->A1 T4"] for name in ("bracket", "nut", "bar")}
+SCENES = {
+    **{f"examples/{name}": steps for name, steps in EXAMPLES.items()},
+    "docs/data/complete_scene.yaml": COMPLETE,
+}
+
+
+def test_every_example_is_in_the_table():
+    assert sorted(p.name for p in (ROOT / "examples").glob("*.yaml")) == sorted(EXAMPLES)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(SCENES))
+def test_every_example_plans_and_passes_the_check(capsys, name):
+    status, data, _ = run_json(capsys, str(ROOT / name))
+    assert status == 0 and data["status"] == "ok" and data["error"] is None
+    steps = {
+        p["name"]: [f"{t['from']}->{t['to']} {t['label']}" for t in p["transitions"]]
+        for p in data["parts"]
+    }
+    assert steps == SCENES[name]
+    check = data["check"]
+    assert check["verdict"] == "passed"
+    assert check["final_states"] == {p["name"]: p["final_state"] for p in data["parts"]}
+    assert check["worst_penetration"] <= 0.01
+    for part in data["parts"]:
+        for frame in [part["storage"], *part["key_frames"]]:
+            assert (frame["state"] == "S") == (frame["contacts"] == [])
+            # a correction is what localisation moved: at most twice the observation tolerance
+            assert frame["correction"]["max_vertex_displacement"] <= 0.04
+
+
+def test_plan_prints_task_model_program_and_check(capsys):
+    assert main(["plan", EXAMPLE]) == 0
+    out = capsys.readouterr().out
+    model, rest = out.split("\nProgram (robotworld)\n")
+    program, check = rest.rsplit("\n\n", 1)
+    assert "part3: stored in A1, observed S -> E" in model
+    assert "S -> E   R6    rotate to touch      CCW 20.00 deg about (30.000, 4.000)" in model
+    assert model.count("A1 -> S   T4    translate to detach") == 3
+    assert len(parse_robotworld(program).sections) == 9
+    assert check.startswith("Execution check: 6 part motions simulated without penetration")
+    assert "(part1 A1, part2 A1, part3 E)" in check
+
+
+def test_plan_json_is_self_describing(capsys):
+    status, data, _ = run_json(capsys, EXAMPLE)
+    assert status == 0
+    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 1
+    assert data["units"] == {"length": "inch", "angle": "deg", "frame": "robot"}
+    assert data["scene"]["tables"]["work_table"]["origin"] == {"x": 24.0, "y": 2.0}
+    assert [p["final_state"] for p in data["parts"]] == ["A1", "A1", "E"]
+    part3 = data["parts"][2]
+    rotation = part3["transitions"][-1]
+    assert rotation["label"] == "R6" and rotation["motion"]["kind"] == "rotation"
+    assert rotation["motion"]["angle"] == pytest.approx(20.0, abs=1e-4)
+    assert rotation["motion"]["centre"] == pytest.approx({"x": 30.0, "y": 4.0})
+    final = part3["key_frames"][-1]
+    assert final["state"] == "E" and {c["touches"] for c in final["contacts"]} == {
+        "left_post",
+        "right_post",
+        "base",
+        "part2",
+    }
+    # the observed pose was 0.05 degree off; the correction says so, in degrees
+    assert final["correction"]["dtheta"] == pytest.approx(-0.05, abs=1e-6)
+    assert final["localised_part_pose"]["theta"] == 0.0
+    assert final["exact_part_pose"] == {"x": "30", "y": "4", "cos": "1", "sin": "0"}
+    # the gripper holds the grasp point, here the part frame's origin
+    assert final["gripper_pose"] == final["localised_part_pose"]
+    assert len(program_from_json(data["program"]["commands"]).sections) == 9
+    assert parse_robotworld(data["program"]["text"]).sections
+    assert data["check"]["final_states"] == {"part1": "A1", "part2": "A1", "part3": "E"}
+
+
+def test_schema_is_a_valid_json_schema(capsys):
+    assert main(["plan", "--schema"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    jsonschema.Draft202012Validator.check_schema(schema)
+    assert schema == json.loads(json.dumps(PLAN_SCHEMA))
+
+
+def test_example_prints_the_starter_scene(capsys):
+    assert main(["plan", "--example"]) == 0
+    text = capsys.readouterr().out
+    assert text == EXAMPLE_STARTER_SCENE
+    assert parse_scene_text(text).units == ("mm", "deg")
+    # the mm example in examples/ is the starter scene with a header
+    assert (ROOT / "examples" / "peg_in_slot_mm.yaml").read_text().endswith(text)
+
+
+def test_dialect_json_with_json_and_output_file(tmp_path, capsys):
+    out = tmp_path / "program.json"
+    status, data, _ = run_json(
+        capsys, str(ROOT / "examples" / "peg_in_slot.yaml"), "--dialect", "json", "-o", str(out)
+    )
+    assert status == 0 and data["program"]["dialect"] == "json"
+    assert json.loads(data["program"]["text"]) == data["program"]["commands"]
+    assert json.loads(out.read_text()) == data["program"]["commands"]
+    assert [p.name for p in tmp_path.iterdir()] == ["program.json"]  # no temporary left
+
+
+def test_no_check_skips_the_simulation(capsys, monkeypatch):
+    import apo_sym.apo.execution as execution
+
+    def refuse(*_):
+        raise AssertionError("the check ran")
+
+    monkeypatch.setattr(execution, "check_plan", refuse)
+    path = str(ROOT / "examples" / "peg_in_slot.yaml")
+    status, data, _ = run_json(capsys, path, "--no-check")
+    assert status == 0 and data["check"] == {"verdict": "skipped"}
+    assert main(["plan", path, "--no-check"]) == 0
+    assert capsys.readouterr().out.rstrip().endswith("Execution check: skipped (--no-check)")
+
+
+def test_failed_check_is_reported_with_the_command_and_no_program_written(
+    tmp_path, capsys, monkeypatch
+):
+    import apo_sym.apo.execution as execution
+
+    def fail(*_):
+        raise VerificationError("program command 7: peg penetrates the work_table scene")
+
+    monkeypatch.setattr(execution, "check_plan", fail)
+    out = tmp_path / "program.txt"
+    status, data, err = run_json(
+        capsys, str(ROOT / "examples" / "peg_in_slot.yaml"), "-o", str(out)
+    )
+    assert status == 2 and data["status"] == "error"
+    assert data["error"]["stage"] == "check" and data["error"]["command"] == 7
+    assert data["check"]["verdict"] == "failed"
+    assert data["parts"] and data["program"] is not None  # what was done before is kept
+    assert err.startswith("apo-sym plan: error: program command 7")
+    assert not out.exists()
+
+
+def stacked(tmp_path, change):
+    data = yaml.safe_load((ROOT / "examples" / "stacked_blocks.yaml").read_text())
+    change(data)
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+def test_planning_failure_keeps_the_parts_before_it(tmp_path, capsys):
+    def lift_cap(data):
+        data["observations"][1]["frames"][-1]["offset"] = [0, 2]  # the cap touches nothing
+
+    path = stacked(tmp_path, lift_cap)
+    status, data, err = run_json(capsys, path)
+    assert status == 2 and data["error"]["stage"] == "recognition"
+    assert data["error"]["field"] == "observations[1]"
+    assert "touches nothing" in data["error"]["message"]
+    assert [p["name"] for p in data["parts"]] == ["base_block"]
+    assert data["program"] is None and data["check"] == {"verdict": "not run"}
+    assert "\n" not in err.strip()
+    # as text: the parts planned before the failure, then one error line
+    assert main(["plan", path]) == 2
+    out = capsys.readouterr()
+    assert out.out.startswith("Task model of") and "cap" not in out.out
+    assert out.err.startswith("apo-sym plan: error: observations[1]: the final pose of cap")
+
+
+def test_load_failure_is_a_json_error_object(tmp_path, capsys):
+    path = tmp_path / "bad.yaml"
+    path.write_text("format: apo-sym-scene\nversion: 1\n")
+    status, data, _ = run_json(capsys, str(path))
+    assert status == 2 and data["scene"] is None and data["parts"] == []
+    assert data["error"]["stage"] == "load" and data["error"]["type"] == "SceneFileError"
+    assert "'robot' is a required property" in data["error"]["message"]
+    status, data, _ = run_json(capsys, str(tmp_path / "none.yaml"))
+    assert status == 2 and data["error"]["type"] == "FileNotFoundError"
+
+
+@pytest.mark.parametrize(
+    ("text", "match"),
+    [
+        ("parts: [", "malformed YAML"),
+        ("format: apo-sym-scene\nversion: 1\n", "(top level): 'robot' is a required property"),
+        (Path(EXAMPLE).read_text().replace("version: 1", "version: 2"), "version: 1 was expected"),
+        (Path(EXAMPLE).read_text().replace("part: part2", "part: gear"), "unknown part 'gear'"),
+    ],
+)
+def test_bad_scene_files_give_one_line(tmp_path, capsys, text, match):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    assert main(["plan", str(path)]) == 2
+    captured = capsys.readouterr()
+    err = captured.err.strip()
+    assert err.startswith("apo-sym plan: error: ") and match in err and "\n" not in err
+    assert captured.out == ""
+
+
+def test_missing_file_unknown_dialect_and_no_file(tmp_path, capsys):
+    assert main(["plan", str(tmp_path / "none.yaml")]) == 2
+    assert "No such file or directory" in capsys.readouterr().err
+    assert main(["plan", EXAMPLE, "--dialect", "val"]) == 2
+    assert "unknown robot dialect 'val'" in capsys.readouterr().err
+    assert main(["plan"]) == 2
+    assert "a scene FILE is needed" in capsys.readouterr().err
+
+
+def test_plot_writes_pictures(tmp_path, capsys):
+    out = tmp_path / "pictures"
+    assert main(["plan", str(ROOT / "examples" / "peg_in_slot.yaml"), "--plot", str(out)]) == 0
+    names = sorted(p.name for p in out.iterdir())
+    stems = ["motions", "peg-key-frames", "peg-localisation", "storyboard"]
+    assert names == sorted(f"{s}.{e}" for s in stems for e in ("png", "svg"))

@@ -1,0 +1,67 @@
+"""``apo-sym validate``: a summary of what was understood, or every problem on its own line."""
+
+from __future__ import annotations
+
+import pytest
+import yaml
+
+from apo_sym.cli.main import main
+
+from ..support.paths import ROOT
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "examples").glob("*.yaml")), ids=lambda p: p.name)
+def test_every_example_is_valid(path, capsys):
+    assert main(["validate", str(path)]) == 0
+    out = capsys.readouterr()
+    assert out.err == "" and out.out.startswith(f"{path}: valid scene")
+
+
+def test_summary_says_what_was_understood(capsys):
+    assert main(["validate", str(ROOT / "examples" / "peg_in_slot_mm.yaml")]) == 0
+    out = capsys.readouterr().out
+    assert "written in mm and deg, shown in inch and deg" in out
+    assert (
+        "part peg: 4 vertices, grasps (0, 0); stored at (2, 2, 0°) [rest_on shelf side bottom]"
+        in out
+    )
+    assert "  frame 1 (final): (4, 2, 0°) [rest_on slot_floor side bottom]" in out
+
+
+def test_every_problem_is_reported(tmp_path, capsys):
+    data = yaml.safe_load((ROOT / "examples" / "stacked_blocks.yaml").read_text())
+    data["parts"][0]["grasps"] = [{"x": 9, "y": 9}]  # off the part
+    data["parts"][1]["storage"] = {"x": 3.5, "y": 1.5, "theta": 0}  # inside base_block
+    data["observations"][1]["frames"][0]["rest_on"] = "lid"  # no such body
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["validate", str(path)]) == 2
+    out = capsys.readouterr()
+    lines = out.err.strip().split("\n")
+    assert out.out == ""
+    assert lines == [
+        f"apo-sym validate: error: {path}: observations[1].frames[0].rest_on: unknown body "
+        "'lid' at the work table (bodies: plate, base_block; an observation may refer to "
+        "fixtures and parts assembled before it)",
+        f"apo-sym validate: 1 problem in {path}",
+    ]
+    data["observations"][1]["frames"][0]["rest_on"] = "base_block.top"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["validate", str(path)]) == 2
+    lines = capsys.readouterr().err.strip().split("\n")
+    assert lines == [
+        f"apo-sym validate: error: {path}: parts[0].grasps[0]: grasp point (9, 9) is not on "
+        "the part",
+        f"apo-sym validate: error: {path}: parts[1].storage: cap overlaps base_block at the "
+        "parts table (area 1)",
+        f"apo-sym validate: 2 problems in {path}",
+    ]
+
+
+def test_malformed_and_missing_files(tmp_path, capsys):
+    path = tmp_path / "bad.yaml"
+    path.write_text("parts: [")
+    assert main(["validate", str(path)]) == 2
+    assert "malformed YAML" in capsys.readouterr().err
+    assert main(["validate", str(tmp_path / "none.yaml")]) == 2
+    assert "No such file or directory" in capsys.readouterr().err
