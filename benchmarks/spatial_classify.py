@@ -55,10 +55,10 @@ def main() -> None:
         items = configurations(rng, m, count)
         for c in items:
             a, b = classify(c), classify_by_double_description(c)
-            if (a.signature, a.closed, a.closed_by_translations) != (
+            if (a.signature, a.maintained, a.maintained_by_translations) != (
                 b.signature,
-                b.closed,
-                b.closed_by_translations,
+                b.maintained,
+                b.maintained_by_translations,
             ):
                 raise SystemExit(f"disagreement on {c}")
         t_lp = best_time(classify, items)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -50,7 +51,7 @@ from .spatial_strategies import (
     table_supports,
     vec3,
 )
-from .strategies import positive
+from .strategies import configurations, positive
 
 ROOT = Path(__file__).resolve().parents[1]
 COMMITTED = ROOT / "proofs" / "spatial"
@@ -101,13 +102,25 @@ def test_names_follow_the_rule():
     assert len(set(names)) == len(names)
     for s in SPATIAL_STATES:
         t = (3 - s.signature.normal_rank, 3 - s.signature.normal_lineality)
-        if s.name != "F":
-            assert s.letter == TRANSLATION_LETTERS[t]
-    assert spatial_state("F").signature == SpatialSignature(6, 6, 3, 3)
+        assert s.letter == TRANSLATION_LETTERS[t]
+    assert spatial_state("K12").signature == SpatialSignature(6, 6, 3, 3)
+    assert spatial_state("K12").description == "no motion at all"
+    with pytest.raises(InvalidInputError):
+        spatial_state("F")
     # Bare letters are the concurrent-contact states R = P.
     for s in SPATIAL_STATES:
-        bare = s.name.isalpha() and s.name != "F"
+        bare = s.name.isalpha()
         assert bare == (s.signature.rank == s.signature.normal_rank)
+
+
+def test_subscripts_follow_the_planar_ones_in_table_order():
+    planar = {planar_to_spatial(s).signature for s in State if s is not State.F}
+    for letter in set(TRANSLATION_LETTERS.values()):
+        group = [s for s in SPATIAL_STATES if s.letter == letter]
+        kept = [int(s.name[1:] or 0) for s in group if s.signature in planar]
+        rest = [int(s.name[1:] or 0) for s in group if s.signature not in planar]
+        start = max(kept) + 1 if kept else 0
+        assert rest == list(range(start, start + len(rest)))  # SPATIAL_STATES is in table order
 
 
 def test_translation_types_map_to_the_bare_letters():
@@ -118,11 +131,43 @@ def test_translation_types_map_to_the_bare_letters():
 def test_planar_states_map_injectively():
     mapped = {s: planar_to_spatial(s.value).name for s in State}
     assert len(set(mapped.values())) == 18
-    assert mapped[State.A] == "A" and mapped[State.F] == "E1" and mapped[State.S] == "S"
+    # a shared name denotes the same state: every planar name but F is kept
+    assert {s: n for s, n in mapped.items() if n != s.value} == {State.F: "E4"}
+    assert planar_to_spatial(State.E1) == spatial_state("E1")
     with pytest.raises(InvalidInputError):
         planar_to_spatial("Z9")
     with pytest.raises(InvalidInputError):
         spatial_state("nope")
+
+
+def _docs_correspondence() -> list[list[str]]:
+    text = (ROOT / "docs" / "spatial.rst").read_text(encoding="utf-8")
+    # the rows between the header's rule and the closing rule
+    rows = text.split("\nplanar  (R, L, P, Λ)")[1].split("\n======")[1].splitlines()[1:]
+    return [re.split(r"\s{2,}", line.strip()) for line in rows]
+
+
+def test_the_docs_table_is_the_planar_embedding():
+    def faces(dims):
+        return "{" + ", ".join(map(str, dims)) + "}"
+
+    expected = []
+    for s in State:
+        image = planar_to_spatial(s)
+        signature = "(" + ", ".join(map(str, image.signature)) + ")"
+        # the words of the description; no contact (S) is described as free motion
+        last = "all of R³" if s is State.S else image.description.split("translations: ")[1]
+        expected.append(
+            [
+                s.value,
+                signature,
+                image.name,
+                faces(image.astar_face_dims),
+                faces(image.t_face_dims),
+                last,
+            ]
+        )
+    assert _docs_correspondence() == expected
 
 
 # ---------------------------------------------------------------- constructive strategies
@@ -133,8 +178,8 @@ def test_concurrent_contacts_have_the_translation_state(case):
     t, contacts = case
     c = classify(contacts)
     assert c.state == translation_type_to_spatial(tuple(range(t[0], t[1] + 1)))
-    assert c.translation_face_dims == tuple(range(t[0], t[1] + 1))
-    assert c.closed == c.closed_by_translations  # rows (n, q × n) ≅ normals
+    assert c.t_face_dims == tuple(range(t[0], t[1] + 1))
+    assert c.maintained == c.maintained_by_translations  # rows (n, q × n) ≅ normals
 
 
 @given(
@@ -146,10 +191,27 @@ def test_embedded_planar_configurations(case, motion):
     assert classify(move(contacts, motion)).state == planar_to_spatial(state.value)
 
 
+@given(st.sampled_from(list(State)).flatmap(configurations))
+def test_the_spatial_result_speaks_the_planar_vocabulary(planar):
+    from apo_sym import classify as classify_planar
+
+    flat = classify_planar(planar)
+    space = classify([((p[0], p[1], 0), (n[0], n[1], 0)) for p, n in planar])
+    assert space.state == planar_to_spatial(flat.state)
+    assert space.name == space.state.name == str(space)
+    assert space.name == flat.name or flat.name == "F"
+    assert space.rank == flat.rank  # the rows (a, b, 0, 0, 0, c) of the rows (a, b, c)
+    assert space.maintained == flat.maintained
+    assert space.maintained_by_translations == flat.maintained_by_translations
+    assert space.astar_face_dims == space.astar.face_dims == space.state.astar_face_dims
+    assert space.t_face_dims == space.translations.face_dims == space.state.t_face_dims
+    assert space.lineality == space.signature.lineality and space.exact == flat.exact
+
+
 @given(st.sampled_from([1, 2, 3]).flatmap(lambda k: st.tuples(st.just(k), table_supports(k))))
 def test_resting_on_a_table(case):
     k, contacts = case
-    assert classify(contacts).state.name == {1: "A", 2: "A1", 3: "A2"}[k]
+    assert classify(contacts).name == {1: "A", 2: "A1", 3: "A2"}[k]
 
 
 def test_seven_contacts_can_fix_a_cube():
@@ -165,8 +227,8 @@ def test_seven_contacts_can_fix_a_cube():
         ((2, 2, 2), (-1, -1, -1)),
     ]
     c = classify(contacts)
-    assert c.state.name == classify_by_double_description(contacts).state.name
-    assert c.signature.rank == 6
+    assert c.name == classify_by_double_description(contacts).name
+    assert c.signature.rank == c.rank == 6
 
 
 # ---------------------------------------------------------------- invariance, agreement
@@ -180,10 +242,10 @@ def test_rigid_motion_scaling_permutation_invariance(name, motion, data):
     moved = move(contacts, motion, scales)
     moved = [moved[i] for i in perm]
     base, got = classify(contacts), classify(moved)
-    assert got.state.name == name == base.state.name
-    assert got.closed == frozenset(perm.index(i) for i in base.closed)
-    assert got.closed_by_translations == frozenset(
-        perm.index(i) for i in base.closed_by_translations
+    assert got.name == name == base.name
+    assert got.maintained == tuple(sorted(perm.index(i) for i in base.maintained))
+    assert got.maintained_by_translations == tuple(
+        sorted(perm.index(i) for i in base.maintained_by_translations)
     )
 
 
@@ -197,17 +259,17 @@ def test_a_repeated_contact_slid_along_its_line_changes_nothing(name, data):
     contacts.append((tuple(a + t * b for a, b in zip(p, n, strict=True)), n))
     base, got = classify(WITNESSES[name]), classify(contacts)
     assert got.state == base.state
-    extra = {len(contacts) - 1} if i in base.closed else set()
-    assert got.closed == base.closed | extra
+    extra = (len(contacts) - 1,) if i in base.maintained else ()
+    assert got.maintained == base.maintained + extra
 
 
 @pytest.mark.parametrize("name", sorted(WITNESSES))
 def test_lp_decision_agrees_with_double_description(name):
     a, b = classify(WITNESSES[name]), classify_by_double_description(WITNESSES[name])
-    assert (a.signature, a.closed, a.closed_by_translations) == (
+    assert (a.signature, a.maintained, a.maintained_by_translations) == (
         b.signature,
-        b.closed,
-        b.closed_by_translations,
+        b.maintained,
+        b.maintained_by_translations,
     )
 
 
@@ -220,10 +282,10 @@ def test_lp_decision_agrees_with_double_description(name):
 def test_random_integer_configurations_agree(raw):
     contacts = [(p, n) for p, n in raw if any(n)]
     a, b = classify(contacts), classify_by_double_description(contacts)
-    assert (a.signature, a.closed, a.closed_by_translations) == (
+    assert (a.signature, a.maintained, a.maintained_by_translations) == (
         b.signature,
-        b.closed,
-        b.closed_by_translations,
+        b.maintained,
+        b.maintained_by_translations,
     )
     assert not contact_lemmas_violated(a.signature) and not general_lemmas_violated(a.signature)
 
@@ -233,7 +295,7 @@ def test_float_input_agrees_with_exact(name, shift):
     exact = [(tuple(Fraction(x, 2**shift) for x in p), n) for p, n in WITNESSES[name]]
     floats = [(tuple(float(x) for x in p), tuple(float(x) for x in n)) for p, n in exact]
     a, b = classify(exact), classify(floats)
-    assert a.state == b.state and a.closed == b.closed and a.exact
+    assert a.state == b.state and a.maintained == b.maintained and a.exact
     assert b.exact is (not floats)  # no contact: nothing inexact to decide
 
 
@@ -252,7 +314,7 @@ def test_bad_input():
         classify("abc")
     with pytest.raises(InvalidContactError):
         SpatialContact((0, 0, float("nan")), (0, 0, 1))
-    assert classify([]).state.name == "S"
+    assert classify([]).name == "S"
 
 
 # ---------------------------------------------------------------- lemmas and bounds
@@ -326,6 +388,25 @@ def test_standalone_checker_passes_and_catches_tampering(tmp_path):
     contact = data["states"][5]["scene"]["contacts"][0]
     contact[1] = [-x for x in contact[1]]  # the normal now points out of the object
     (tmp_path / "spatial_states.json").write_text(json.dumps(data))
+    bad = _checker(tmp_path)
+    assert bad.returncode == 1 and "FAILED" in bad.stderr
+    with pytest.raises(VerificationError):
+        verify_spatial(tmp_path)
+
+
+@pytest.mark.parametrize("new_name", ["E1", "F"])  # the name of another state; a wrong letter
+def test_standalone_checker_catches_a_name_that_means_two_states(tmp_path, new_name):
+    for f in ("spatial_lemmas.json", "spatial_partition.json", "spatial_states.json"):
+        shutil.copy(COMMITTED / f, tmp_path / f)
+    states = json.loads((tmp_path / "spatial_states.json").read_text())
+    partition = json.loads((tmp_path / "spatial_partition.json").read_text())
+    entry = next(e for e in states["states"] if e["name"] == "E4")  # renamed consistently
+    entry["name"] = new_name
+    for e in partition["candidates"]:
+        if e.get("state") == "E4":
+            e["state"] = new_name
+    (tmp_path / "spatial_states.json").write_text(json.dumps(states))
+    (tmp_path / "spatial_partition.json").write_text(json.dumps(partition))
     bad = _checker(tmp_path)
     assert bad.returncode == 1 and "FAILED" in bad.stderr
     with pytest.raises(VerificationError):

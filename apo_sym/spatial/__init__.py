@@ -14,6 +14,8 @@ from .classification import (
     exact_rank,
     lineality_support,
     signature_of_rows,
+    translation_equalities,
+    twist_cones,
 )
 from .contact import SpatialContact, SpatialContactLike, as_spatial_contacts, spatial_row
 from .lemmas import FACTS, check_fact
@@ -24,6 +26,13 @@ from .proofs import (
     verify_spatial,
 )
 from .report import render_spatial_report, spatial_table_rows
+from .screw import (
+    SPATIAL_TWIST_SYMBOLS,
+    planar_reduction,
+    spatial_row_expr,
+    spatial_row_function,
+    spatial_twist,
+)
 from .states import (
     CONTACT_LEMMAS,
     GENERAL_LEMMAS,
@@ -58,6 +67,7 @@ __all__ = [
     "SEARCH_SEED",
     "SPATIAL_FILES",
     "SPATIAL_STATES",
+    "SPATIAL_TWIST_SYMBOLS",
     "TRANSLATION_LETTERS",
     "Line",
     "SpatialClassification",
@@ -80,6 +90,7 @@ __all__ = [
     "lineality_support",
     "load_spatial_states",
     "min_contacts_lower_bound",
+    "planar_reduction",
     "planar_to_spatial",
     "render_spatial_report",
     "run_spatial_proofs",
@@ -87,9 +98,14 @@ __all__ = [
     "search_witnesses",
     "signature_of_rows",
     "spatial_row",
+    "spatial_row_expr",
+    "spatial_row_function",
     "spatial_state",
     "spatial_table_rows",
+    "spatial_twist",
+    "translation_equalities",
     "translation_type_to_spatial",
+    "twist_cones",
     "verify_scene",
     "verify_spatial",
 ]

@@ -15,8 +15,9 @@ computed by exact tests whose cost grows polynomially with the number of contact
   the normals (LPs in 4 variables) gives ``Λ``.
 
 Those support sets are also the contacts every feasible motion keeps closed (the
-implicit equalities of ``A*``) and the contacts every feasible translation keeps
-closed (the implicit equalities of ``A* ∩ T``).  :func:`classify_by_double_description`
+implicit equalities of ``A*``, :attr:`SpatialClassification.maintained`, as in the
+plane) and the contacts every feasible translation keeps closed (the implicit
+equalities of ``A* ∩ T``).  :func:`classify_by_double_description`
 recomputes everything from cddlib's double description of the two cones; the tests
 compare the two.
 
@@ -30,14 +31,16 @@ actually describe.  :attr:`SpatialClassification.exact` says which kind of input
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
+from functools import cached_property
 
 import cdd
 import cdd.gmp
 
+from apo_sym.core.cone import Cone, polyhedral_cone
 from apo_sym.errors import ApoSymError
-from apo_sym.spatial.contact import SpatialContactLike, as_spatial_contacts
+from apo_sym.spatial.contact import SpatialContact, SpatialContactLike, as_spatial_contacts
 from apo_sym.spatial.states import SpatialSignature, SpatialState, spatial_state
 
 __all__ = [
@@ -48,6 +51,7 @@ __all__ = [
     "lineality_support",
     "signature_of_rows",
     "translation_equalities",
+    "twist_cones",
 ]
 
 Vector = tuple[Fraction, ...]
@@ -140,7 +144,8 @@ def signature_of_rows(rows: Sequence[Sequence[Fraction]]) -> SpatialSignature:
 
 @dataclass(frozen=True)
 class SpatialClassification:
-    """The result of :func:`classify`.
+    """The result of :func:`classify`, in the vocabulary of the planar
+    :class:`~apo_sym.core.classification.Classification`.
 
     Attributes
     ----------
@@ -148,19 +153,38 @@ class SpatialClassification:
         The spatial contact state.
     signature
         ``(R, L, P, Λ)``.
-    closed
-        Indices of the contacts that every feasible motion keeps closed.
-    closed_by_translations
-        Indices of the contacts that every feasible translation keeps closed.
+    maintained
+        Indices of the contacts that every feasible motion keeps closed, in order.
+    maintained_by_translations
+        Indices of the contacts that every feasible translation keeps closed, in order.
     exact
-        True when every input coordinate was exact.
+        True when every input coordinate was exact (the decision is exact either way:
+        floats are taken at their binary values).
+    contacts
+        The validated contacts, in input order.
     """
 
     state: SpatialState
     signature: SpatialSignature
-    closed: frozenset[int]
-    closed_by_translations: frozenset[int]
+    maintained: tuple[int, ...]
+    maintained_by_translations: tuple[int, ...]
     exact: bool
+    contacts: tuple[SpatialContact, ...] = field(default=(), repr=False)
+
+    @property
+    def name(self) -> str:
+        """The state's name, e.g. ``"A2"``."""
+        return self.state.name
+
+    @property
+    def rank(self) -> int:
+        """Rank ``R`` of the contact rows, ``6 − lineality_dim(A*)``."""
+        return self.signature.rank
+
+    @property
+    def lineality(self) -> int:
+        """Dimension ``L`` of the lineality space of the rows' cone, ``6 − dim A*``."""
+        return self.signature.lineality
 
     @property
     def astar_face_dims(self) -> tuple[int, ...]:
@@ -168,9 +192,42 @@ class SpatialClassification:
         return self.signature.astar_face_dims
 
     @property
-    def translation_face_dims(self) -> tuple[int, ...]:
+    def t_face_dims(self) -> tuple[int, ...]:
         """Face dimensions of ``A* ∩ T ⊂ R³``."""
-        return self.signature.translation_face_dims
+        return self.signature.t_face_dims
+
+    @cached_property
+    def _cones(self) -> tuple[Cone, Cone]:
+        return twist_cones(self.contacts)
+
+    @property
+    def astar(self) -> Cone:
+        """The cone ``A*`` of feasible twists ``(v, ω)`` (computed on first use)."""
+        return self._cones[0]
+
+    @property
+    def translations(self) -> Cone:
+        """The cone ``A* ∩ T`` of feasible pure translations (embedded with ``ω = 0``)."""
+        return self._cones[1]
+
+    def __str__(self) -> str:
+        return self.name
+
+
+def _result(
+    sig: SpatialSignature,
+    maintained: Iterable[int],
+    maintained_by_translations: Iterable[int],
+    contacts: tuple[SpatialContact, ...],
+) -> SpatialClassification:
+    return SpatialClassification(
+        state=spatial_state(sig),
+        signature=sig,
+        maintained=tuple(sorted(maintained)),
+        maintained_by_translations=tuple(sorted(maintained_by_translations)),
+        exact=all(c.exact for c in contacts),
+        contacts=contacts,
+    )
 
 
 def classify(contacts: Iterable[SpatialContactLike]) -> SpatialClassification:
@@ -181,21 +238,25 @@ def classify(contacts: Iterable[SpatialContactLike]) -> SpatialClassification:
     contacts
         :class:`~apo_sym.spatial.SpatialContact` objects or ``(point, normal)`` pairs.
 
+    Returns
+    -------
+    SpatialClassification
+
     Examples
     --------
     A box resting on a table by three of its bottom corners:
 
     >>> c = classify([((0, 0, 0), (0, 0, 1)), ((1, 0, 0), (0, 0, 1)), ((0, 1, 0), (0, 0, 1))])
-    >>> c.state.name, c.astar_face_dims, c.translation_face_dims, sorted(c.closed)
-    ('A2', (3, 4, 5, 6), (2, 3), [])
+    >>> c.name, c.rank, c.astar_face_dims, c.t_face_dims, c.maintained
+    ('A2', 3, (3, 4, 5, 6), (2, 3), ())
 
     The same box with a fourth contact pushing down from above at the fourth corner (outside the
     triangle of the other three, so it does not clamp)
 
     >>> c = classify([((0, 0, 0), (0, 0, 1)), ((1, 0, 0), (0, 0, 1)),
     ...               ((0, 1, 0), (0, 0, 1)), ((1, 1, 1), (0, 0, -1))])
-    >>> c.state.name, sorted(c.closed), sorted(c.closed_by_translations)
-    ('C7', [], [0, 1, 2, 3])
+    >>> c.name, c.maintained, c.maintained_by_translations
+    ('C7', (), (0, 1, 2, 3))
     """
     cs = as_spatial_contacts(contacts)
     rows = [c.row for c in cs]
@@ -208,9 +269,7 @@ def classify(contacts: Iterable[SpatialContactLike]) -> SpatialClassification:
         exact_rank(normals),
         exact_rank([normals[i] for i in sorted(closed_t)]),
     )
-    return SpatialClassification(
-        spatial_state(sig), sig, closed, closed_t, all(c.exact for c in cs)
-    )
+    return _result(sig, closed, closed_t, cs)
 
 
 #: Equalities ``ω = 0`` of the translation subspace ``T`` in twist coordinates ``(v, ω)``.
@@ -227,22 +286,25 @@ def classify_by_double_description(
     ``A*`` and ``A* ∩ T`` are computed as cones of R⁶ (generators and implicit
     equalities, :func:`apo_sym.core.cone.polyhedral_cone`).
 
-    >>> classify_by_double_description([((0, 0, 0), (0, 0, 1))]).state.name
+    >>> classify_by_double_description([((0, 0, 0), (0, 0, 1))]).name
     'A'
     """
-    from apo_sym.core.cone import polyhedral_cone
-
     cs = as_spatial_contacts(contacts)
-    rows = [c.row for c in cs]
-    astar = polyhedral_cone(rows, ambient_dim=6)
-    trans = polyhedral_cone(rows, equalities=translation_equalities, ambient_dim=6)
+    astar, trans = twist_cones(cs)
     # A* ∩ T lives in the 3-space T: shift its face dimensions by nothing (it is a
     # cone of R⁶ contained in T, so its dimensions are those in T ≅ R³).
     sig = SpatialSignature.from_face_dims(astar.face_dims, trans.face_dims)
-    return SpatialClassification(
-        spatial_state(sig),
-        sig,
-        astar.implicit_equalities,
-        trans.implicit_equalities,
-        all(c.exact for c in cs),
-    )
+    return _result(sig, astar.implicit_equalities, trans.implicit_equalities, cs)
+
+
+def twist_cones(contacts: Iterable[SpatialContact]) -> tuple[Cone, Cone]:
+    """The exact cones ``A* ⊂ R⁶`` and ``A* ∩ T`` of validated contacts (cddlib).
+
+    >>> astar, translations = twist_cones([SpatialContact((0, 0, 0), (0, 0, 1))])
+    >>> astar.face_dims, translations.face_dims
+    ((5, 6), (2, 3))
+    """
+    rows = [c.row for c in contacts]
+    astar = polyhedral_cone(rows, ambient_dim=6)
+    translations = polyhedral_cone(rows, equalities=translation_equalities, ambient_dim=6)
+    return astar, translations

@@ -117,7 +117,7 @@ def _sig_json(sig: SpatialSignature) -> Json:
         "P": sig.normal_rank,
         "Lambda": sig.normal_lineality,
         "astar_face_dims": list(sig.astar_face_dims),
-        "translation_face_dims": list(sig.translation_face_dims),
+        "translation_face_dims": list(sig.t_face_dims),
     }
 
 
@@ -164,8 +164,8 @@ def states_certificate(witnesses: dict[SpatialSignature, list]) -> Json:
                 "lower_bound": bound,
                 "min_contacts": len(contacts) if len(contacts) == bound else None,
                 "witness_contacts": len(contacts),
-                "closed": sorted(c.closed),
-                "closed_by_translations": sorted(c.closed_by_translations),
+                "closed": list(c.maintained),
+                "closed_by_translations": list(c.maintained_by_translations),
                 "scene": _scene_json(scene),
                 "lines": [[list(p), list(n)] for p, n in lines],
             }
@@ -208,7 +208,7 @@ def _sig_from_json(data: Json) -> SpatialSignature:
     sig = SpatialSignature(data["R"], data["L"], data["P"], data["Lambda"])
     _check(
         list(sig.astar_face_dims) == data["astar_face_dims"]
-        and list(sig.translation_face_dims) == data["translation_face_dims"],
+        and list(sig.t_face_dims) == data["translation_face_dims"],
         f"face dimensions of {tuple(sig)} are inconsistent",
     )
     return sig
@@ -273,10 +273,10 @@ def verify_states(cert: Json) -> None:
         c, d = classify(contacts), classify_by_double_description(contacts)
         _check(c.signature == sig == d.signature, f"{entry['name']}: scene has another state")
         _check(
-            sorted(c.closed) == entry["closed"] == sorted(d.closed)
-            and sorted(c.closed_by_translations)
+            list(c.maintained) == entry["closed"] == list(d.maintained)
+            and list(c.maintained_by_translations)
             == entry["closed_by_translations"]
-            == sorted(d.closed_by_translations),
+            == list(d.maintained_by_translations),
             f"{entry['name']}: closed contacts differ",
         )
         bound = min_contacts_lower_bound(sig)

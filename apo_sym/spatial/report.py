@@ -152,6 +152,15 @@ def _special_cases(states: Json) -> list[str]:
     return out
 
 
+def _renamed_planar() -> str:
+    """The planar states whose image has another name, as ``planar F, whose image is E4``."""
+    from apo_sym.core.states import State
+    from apo_sym.spatial.states import planar_to_spatial
+
+    images = ((st.value, planar_to_spatial(st).name) for st in State)
+    return ", ".join(f"planar {p}, whose image is {s}" for p, s in images if p != s)
+
+
 def render_spatial_report(lemmas: Json, partition: Json, states: Json) -> str:
     """Render ``REPORT.md`` from the three spatial certificates."""
     c = partition["counts"]
@@ -213,8 +222,10 @@ def render_spatial_report(lemmas: Json, partition: Json, states: Json) -> str:
         "",
         "Naming: the letter is the type of `A* ∩ T` (S all, A half-space, C plane, B dihedral",
         "wedge, D half-plane, E line, G pointed solid cone, H planar sector, J ray, K origin",
-        "only; F no motion at all); the subscript numbers the states of a letter by increasing",
-        "`R`, then decreasing `L`.",
+        "only, which includes no motion at all).  The image of a planar state keeps its planar",
+        f"name where the letters agree (all but {_renamed_planar()}); the other states of a",
+        "letter are numbered after its highest planar subscript by increasing `R`, then",
+        "decreasing `L`.",
         "",
         "| state | R | L | P | Λ | faces of A* | faces of A* ∩ T | min contacts "
         "| closed by every motion | closed by every translation |",

@@ -18,17 +18,23 @@ infinity") are admitted, is proved by the certificates of ``apo-sym prove --spat
 
 Naming rule
 -----------
-The **letter** is the type of ``A* ∩ T`` (the translational freedom), as in the
+The **letter** is always the type of ``A* ∩ T`` (the translational freedom), as in the
 plane.  A planar configuration embedded in space leaves translation along ``z`` free,
 so the planar letters name the translation cones that contain a line:
 ``S`` all of R³, ``A`` half-space, ``C`` plane, ``B`` dihedral wedge, ``D`` half-plane,
 ``E`` line.  The pointed translation cones get new letters: ``G`` solid pointed
-cone, ``H`` planar sector, ``J`` ray, ``K`` the origin only; ``F`` is no motion at all
-(``A* = {0}``), as in the plane.  The **subscript** numbers the states of one letter by
-increasing rank ``R``, then by increasing dimension of ``A*`` (decreasing ``L``); the
-first state of a letter has no subscript.  It is always the state of contacts whose
-lines pass through one point (``R = P``), so a translation-only configuration of
-normals maps to the bare letter.
+cone, ``H`` planar sector, ``J`` ray, ``K`` the origin only (no motion at all,
+``A* = {0}``, is a ``K`` state).
+
+A name shared with the plane denotes the same state: the image of a planar state under
+the embedding (:func:`planar_to_spatial`) carries the planar name whenever its letter
+is the planar letter, which holds for all planar states but ``F`` (no planar motion,
+whose image still translates along ``z``: an ``E`` state).  The other states of a
+letter are numbered after the highest planar subscript of that letter, in table order
+(increasing rank ``R``, then increasing dimension of ``A*``); a letter with no planar
+state starts with no subscript.  The state with no subscript is always the state of
+contacts whose lines pass through one point (``R = P``), so a translation-only
+configuration of normals maps to the bare letter.
 """
 
 from __future__ import annotations
@@ -36,6 +42,8 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
+from apo_sym.core.decision import signature_of
+from apo_sym.core.states import STATE_TABLE, State
 from apo_sym.errors import InvalidInputError
 
 __all__ = [
@@ -75,20 +83,20 @@ class SpatialSignature:
         return tuple(range(6 - self.rank, 6 - self.lineality + 1))
 
     @property
-    def translation_face_dims(self) -> tuple[int, ...]:
+    def t_face_dims(self) -> tuple[int, ...]:
         """Face dimensions of ``A* ∩ T ⊂ R³``: ``3 − P … 3 − Λ``."""
         return tuple(range(3 - self.normal_rank, 3 - self.normal_lineality + 1))
 
     @classmethod
     def from_face_dims(
-        cls, astar_face_dims: tuple[int, ...], translation_face_dims: tuple[int, ...]
+        cls, astar_face_dims: tuple[int, ...], t_face_dims: tuple[int, ...]
     ) -> SpatialSignature:
         """The signature with the given face-dimension sets (consecutive integers).
 
         >>> SpatialSignature.from_face_dims((5, 6), (2, 3))
         SpatialSignature(rank=1, lineality=0, normal_rank=1, normal_lineality=0)
         """
-        a, t = tuple(astar_face_dims), tuple(translation_face_dims)
+        a, t = tuple(astar_face_dims), tuple(t_face_dims)
         ok = (
             a
             and t
@@ -202,8 +210,8 @@ class SpatialState:
     """One spatial contact state: its name, signature and face-dimension sets.
 
     >>> s = spatial_state(SpatialSignature(6, 6, 3, 3))
-    >>> s.name, s.astar_face_dims, s.translation_face_dims
-    ('F', (0,), (0,))
+    >>> s.name, s.astar_face_dims, s.t_face_dims, s.description
+    ('K12', (0,), (0,), 'no motion at all')
     """
 
     name: str
@@ -211,7 +219,7 @@ class SpatialState:
 
     @property
     def letter(self) -> str:
-        """The translational letter (``F`` for no motion at all)."""
+        """The translational letter: the type of ``A* ∩ T``."""
         return self.name[0]
 
     @property
@@ -220,16 +228,16 @@ class SpatialState:
         return self.signature.astar_face_dims
 
     @property
-    def translation_face_dims(self) -> tuple[int, ...]:
+    def t_face_dims(self) -> tuple[int, ...]:
         """Face dimensions of ``A* ∩ T``."""
-        return self.signature.translation_face_dims
+        return self.signature.t_face_dims
 
     @property
     def description(self) -> str:
         """A short description in words."""
         r, lo, _, _ = self.signature
         words = _TRANSLATION_WORDS[TRANSLATION_LETTERS[_t_type(self.signature)]]
-        if self.name == "F":
+        if lo == 6:  # A* = {0}
             return "no motion at all"
         if r == 0:
             return "no contact: free motion"
@@ -240,28 +248,50 @@ def _t_type(sig: SpatialSignature) -> tuple[int, int]:
     return (3 - sig.normal_rank, 3 - sig.normal_lineality)
 
 
-def _name_states() -> tuple[SpatialState, ...]:
-    sigs = [
-        s
-        for s in candidate_signatures()
-        if not general_lemmas_violated(s) and not contact_lemmas_violated(s)
-    ]
-    by_letter: dict[str, list[SpatialSignature]] = {}
-    named: dict[SpatialSignature, str] = {}
-    for s in sigs:
-        if s == SpatialSignature(6, 6, 3, 3):
-            named[s] = "F"
-            continue
-        by_letter.setdefault(TRANSLATION_LETTERS[_t_type(s)], []).append(s)
-    for letter, group in by_letter.items():
-        for i, s in enumerate(sorted(group, key=lambda s: (s.rank, -s.lineality))):
-            named[s] = letter if i == 0 else f"{letter}{i}"
-    order = sorted(sigs, key=lambda s: (s.rank, -s.lineality, s.normal_rank, -s.normal_lineality))
-    return tuple(SpatialState(named[s], s) for s in order)
+def _table_key(s: SpatialSignature) -> tuple[int, int, int, int]:
+    """Table order: rank, then faces of ``A*`` (decreasing ``L``), then of ``A* ∩ T``."""
+    return (s.rank, -s.lineality, s.normal_rank, -s.normal_lineality)
 
+
+def _planar_signatures() -> dict[str, SpatialSignature]:
+    """The spatial signature of every planar state's embedding, by planar name."""
+    return {
+        state.value: SpatialSignature(*signature_of(info)) for state, info in STATE_TABLE.items()
+    }
+
+
+def _subscript(name: str) -> int:
+    return int(name[1:]) if name[1:] else 0
+
+
+def _name_states(planar: dict[str, SpatialSignature]) -> tuple[SpatialState, ...]:
+    """The states in table order, named by the rule of the module docstring."""
+    sigs = sorted(
+        (
+            s
+            for s in candidate_signatures()
+            if not general_lemmas_violated(s) and not contact_lemmas_violated(s)
+        ),
+        key=_table_key,
+    )
+    letter = {s: TRANSLATION_LETTERS[_t_type(s)] for s in sigs}
+    # a planar name is kept where its letter is the type of the image's A* ∩ T
+    named = {sig: name for name, sig in planar.items() if name[0] == letter[sig]}
+    following: dict[str, int] = {}  # the next subscript of each letter (0: no subscript)
+    for name in named.values():
+        following[name[0]] = max(following.get(name[0], 0), _subscript(name) + 1)
+    for s in sigs:
+        if s not in named:
+            k = following.get(letter[s], 0)
+            named[s] = f"{letter[s]}{k or ''}"
+            following[letter[s]] = k + 1
+    return tuple(SpatialState(named[s], s) for s in sigs)
+
+
+_PLANAR_SIGNATURES = _planar_signatures()
 
 #: The spatial contact states in table order (rank, then faces of ``A*``, then of ``A* ∩ T``).
-SPATIAL_STATES: tuple[SpatialState, ...] = _name_states()
+SPATIAL_STATES: tuple[SpatialState, ...] = _name_states(_PLANAR_SIGNATURES)
 
 _BY_SIGNATURE = {s.signature: s for s in SPATIAL_STATES}
 _BY_NAME = {s.name: s for s in SPATIAL_STATES}
@@ -280,24 +310,20 @@ def spatial_state(key: SpatialSignature | str) -> SpatialState:
         raise InvalidInputError(f"no spatial contact state {key!r}") from exc
 
 
-def planar_to_spatial(planar_state: str) -> SpatialState:
+def planar_to_spatial(planar_state: str | State) -> SpatialState:
     """The spatial state of a planar configuration embedded in space (``z = 0``, ``n_z = 0``).
 
     Embedding keeps all four invariants: the planar rows ``(a, b, c)`` become the
     rows ``(a, b, 0, 0, 0, c)``, and the normals ``(a, b)`` become ``(a, b, 0)``.
 
-    >>> planar_to_spatial("A").name, planar_to_spatial("F").name
-    ('A', 'E1')
+    >>> planar_to_spatial("A1").name, planar_to_spatial("F").name
+    ('A1', 'E4')
     """
-    from apo_sym.core.decision import signature_of
-    from apo_sym.core.states import STATE_TABLE, State
-
     try:
-        state = State(planar_state)
-    except ValueError as exc:
+        sig = _PLANAR_SIGNATURES[str(planar_state)]
+    except KeyError as exc:
         raise InvalidInputError(f"no planar contact state {planar_state!r}") from exc
-    sig = signature_of(STATE_TABLE[state])
-    return spatial_state(SpatialSignature(*sig))
+    return spatial_state(sig)
 
 
 def translation_type_to_spatial(face_dims: tuple[int, ...]) -> SpatialState:

@@ -18,7 +18,8 @@ standard library.  It recomputes, from the certificate files alone:
   point), its rows ``(n, p x n)`` give the claimed face
   dimensions of ``A*`` and ``A* ∩ T`` by cddlib's double description, the closed
   contacts are the implicit equalities, and the minimum number of contacts equals
-  the lower bound and the witness size.
+  the lower bound and the witness size;
+* every state has its own name, whose letter is the type of its cone ``A* ∩ T``.
 
 Exit status 0 when everything checks, 1 with a message otherwise.
 """
@@ -92,6 +93,21 @@ def signature(rows):
     lin_t, dim_t, closed_t = cone(rows, 6, T_EQ)
     # A* has lineality 6 - R and dimension 6 - L; A* ∩ T (in T) 3 - P and 3 - Λ.
     return (6 - lin_a, 6 - dim_a, 3 - lin_t, 3 - dim_t), closed, closed_t
+
+
+# letter of each cone type (lineality, dimension) of A* ∩ T in R^3
+LETTERS = {
+    (3, 3): "S",
+    (2, 3): "A",
+    (2, 2): "C",
+    (1, 3): "B",
+    (1, 2): "D",
+    (1, 1): "E",
+    (0, 3): "G",
+    (0, 2): "H",
+    (0, 1): "J",
+    (0, 0): "K",
+}
 
 
 def general_ok(R, L, P, Lm):
@@ -208,6 +224,8 @@ def main(directory):
         sig = sig_of(entry)
         check(sig in expected_states, f"{name}: {sig} is not a contact state")
         check(sig not in seen, f"{name}: same signature as {seen.get(sig)}")
+        check(name not in seen.values(), f"{name}: the name of two states")
+        check(name[:1] == LETTERS[(3 - sig[2], 3 - sig[3])], f"{name}: letter is not A* ∩ T's")
         seen[sig] = name
         rows = check_scene(name, entry["scene"])
         got, closed, closed_t = signature(rows)
