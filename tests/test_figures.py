@@ -9,6 +9,7 @@ import pytest
 
 from apo_sym import STATE_TABLE, Contact, State, VerificationError
 from apo_sym.cli.main import build_parser, main
+from apo_sym.errors import OutputError
 from apo_sym.exact import rational_str
 from apo_sym.proofs import load_states
 from apo_sym.transitions import load_transitions
@@ -16,12 +17,12 @@ from apo_sym.viz.figures import (
     figure23,
     merged_graph,
     node_name,
-    save_figure,
     table1_csv,
     table1_markdown,
     table1_rows,
     table1_tex,
 )
+from apo_sym.viz.output import save_figure
 
 from .test_classify import WITNESSES
 
@@ -127,6 +128,30 @@ def test_figures_are_deterministic(states_file, transitions_file, tmp_path):
         assert p.read_bytes() == q.read_bytes(), p.name
     svg = first[1].read_text()
     assert "<dc:date>" not in svg and "apo-sym figures" in svg
+
+
+def test_every_figure_file_is_written_by_save_figure():
+    viz = ROOT / "apo_sym" / "viz"
+    writers = sorted(p.name for p in viz.glob("*.py") if ".savefig(" in p.read_text())
+    assert writers == ["output.py"]
+
+
+def test_save_figure_checks_the_files_and_keeps_the_previous_ones(tmp_path, monkeypatch):
+    from matplotlib.figure import Figure
+
+    (tmp_path / "f.png").write_bytes(b"old")
+    fig = Figure(figsize=(1, 1))
+    first = save_figure(fig, tmp_path / "g", ("png",), dpi=20)
+    assert [p.name for p in first] == ["g.png"] and first[0].stat().st_size > 0
+
+    def truncated(self, fname, **kwargs):
+        Path(fname).write_bytes(b"\x89PNG\r\n\x1a\nhalf")
+
+    monkeypatch.setattr(Figure, "savefig", truncated)
+    with pytest.raises(OutputError, match=r"f.png: the written PNG is incomplete"):
+        save_figure(fig, tmp_path / "f")
+    assert (tmp_path / "f.png").read_bytes() == b"old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.png", "g.png"]
 
 
 def test_cli_options(states_file, transitions_file, tmp_path):

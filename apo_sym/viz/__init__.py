@@ -1,5 +1,6 @@
 """Drawing (the only subpackage that imports matplotlib): regions, plots,
-Table 1 and Figures 20–23, pictures of an assembly plan and of contact modes.
+Table 1 and Figures 20–23, pictures of an assembly plan and of contact modes, and
+the one function that writes a figure file (:func:`~apo_sym.viz.output.save_figure`).
 """
 
 from __future__ import annotations
@@ -13,7 +14,6 @@ from .figures import (
     figure23,
     merged_graph,
     node_name,
-    save_figure,
     table1_csv,
     table1_markdown,
     table1_rows,
@@ -28,6 +28,12 @@ from .modes import (
     mode_figure,
     plot_mode,
     write_mode_figures,
+)
+from .output import (
+    PNG_DPI,
+    RC_DETERMINISTIC,
+    figure_metadata,
+    save_figure,
 )
 from .plan import (
     CORRECTION_FLOOR,
@@ -91,6 +97,8 @@ __all__ = [
     "PLACED_COLOUR",
     "PLAN_PNG_METADATA",
     "PLAN_SVG_METADATA",
+    "PNG_DPI",
+    "RC_DETERMINISTIC",
     "R_EDGE_COLOUR",
     "TRANSLATION_COLOUR",
     "T_EDGE_COLOUR",
@@ -100,6 +108,7 @@ __all__ = [
     "figure21",
     "figure22",
     "figure23",
+    "figure_metadata",
     "merged_graph",
     "mode_figure",
     "node_name",

@@ -8,8 +8,8 @@ in: every row of Table 1 is recomputed by classifying the state's witness, and
 checked against both the certificate and :data:`~apo_sym.core.states.STATE_TABLE`; a mismatch is a
 :class:`~apo_sym.errors.VerificationError`.
 
-Output files are deterministic: SVGs are byte-identical across runs (fixed hash
-salt, no date) and PNGs carry fixed metadata.
+The files are written by :func:`~apo_sym.viz.output.save_figure`, byte-identical
+from run to run, and renamed into place together once all are complete.
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ from apo_sym.proofs.records import StateRecord, load_states
 from apo_sym.transitions.formats import load_transitions
 from apo_sym.transitions.graph import contract_nodes, macro_order, merged_nodes, transition_graph
 from apo_sym.transitions.macros import procedure_graph
+from apo_sym.viz.output import RC_DETERMINISTIC, save_figure
 from apo_sym.viz.plot import (
     CCW_COLOUR,
     CW_COLOUR,
@@ -55,7 +56,6 @@ __all__ = [
     "figure23",
     "merged_graph",
     "node_name",
-    "save_figure",
     "table1_csv",
     "table1_markdown",
     "table1_rows",
@@ -65,16 +65,11 @@ __all__ = [
 
 #: Where ``apo-sym prove`` writes the state certificate, relative to the working directory.
 DEFAULT_STATES = Path("proofs") / "states.json"
-#: Resolution of the PNGs; the figures are sized for a printed page (7.5 inches wide).
-PNG_DPI = 150
+#: Width of the figures in inches: a printed page.
 PAGE_WIDTH = 7.5
-#: Fixed output settings that make the files reproducible byte for byte.
-RC_DETERMINISTIC = {"svg.hashsalt": "apo-sym", "svg.fonttype": "path", "font.family": "DejaVu Sans"}
 #: Hatch patterns of Figure 21, where both senses' regions are drawn over each other.
 CCW_HATCH = "//////"
 CW_HATCH = "\\\\\\\\\\\\"
-SVG_METADATA = {"Date": None, "Creator": "apo-sym figures"}
-PNG_METADATA = {"Software": "apo-sym figures"}
 
 
 # --- Table 1 ----------------------------------------------------------------------------
@@ -396,25 +391,6 @@ def figure23(graph: nx.MultiDiGraph, records: Sequence[StateRecord]) -> Figure:
 # --- writing ----------------------------------------------------------------------------
 
 
-def save_figure(fig: Figure, stem: Path) -> list[Path]:
-    """Write *fig* as ``stem.png`` and ``stem.svg`` with fixed metadata; returns the paths.
-
-    Both files are written atomically: each to a temporary file, checked, then
-    renamed into place.
-    """
-    with AtomicOutputs() as outputs:
-        return _stage_figure(fig, stem, outputs)
-
-
-def _stage_figure(fig: Figure, stem: Path, outputs: AtomicOutputs) -> list[Path]:
-    """Write *fig* into temporary files of *outputs* (renamed when the group completes)."""
-    png, svg = stem.with_suffix(".png"), stem.with_suffix(".svg")
-    with matplotlib.rc_context(RC_DETERMINISTIC):
-        fig.savefig(outputs.path(png), format="png", dpi=PNG_DPI, metadata=PNG_METADATA)
-        fig.savefig(outputs.path(svg), format="svg", metadata=SVG_METADATA)
-    return [png, svg]
-
-
 def write_all(
     out: Path | str,
     states: Path | str = DEFAULT_STATES,
@@ -443,10 +419,10 @@ def write_all(
                 ("table1.tex", table1_tex(rows)),
             ):
                 written.append(outputs.write(out / name, text))
-            written += _stage_figure(figure20(records), out / "fig20", outputs)
-            written += _stage_figure(figure21(records), out / "fig21", outputs)
+            written += save_figure(figure20(records), out / "fig20", outputs=outputs)
+            written += save_figure(figure21(records), out / "fig21", outputs=outputs)
             graph = transition_graph() if loaded is None else loaded
             procedures = procedure_graph(graph) if loaded is None else graph
-            written += _stage_figure(figure22(graph, records), out / "fig22", outputs)
-            written += _stage_figure(figure23(procedures, records), out / "fig23", outputs)
+            written += save_figure(figure22(graph, records), out / "fig22", outputs=outputs)
+            written += save_figure(figure23(procedures, records), out / "fig23", outputs=outputs)
     return written

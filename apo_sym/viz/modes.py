@@ -19,8 +19,9 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon as PolygonPatch
 
+from apo_sym._io import AtomicOutputs
 from apo_sym.modes import Mode, ModeSet, contact_modes
-from apo_sym.viz.figures import RC_DETERMINISTIC, save_figure
+from apo_sym.viz.output import RC_DETERMINISTIC, save_figure
 from apo_sym.viz.plot import (
     CCW_COLOUR,
     CONTACT_COLOUR,
@@ -173,15 +174,18 @@ def mode_figure(scene: ModeScene, *, friction: bool, columns: int = 5) -> tuple[
 
 
 def write_mode_figures(out: Path | str) -> list[Path]:
-    """Write the cs and frictional mode figures of :data:`MODE_SCENES` into *out*."""
+    """Write the cs and frictional mode figures of :data:`MODE_SCENES` into *out*.
+
+    Each as PNG and SVG, renamed into place together once all are complete.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
-    with matplotlib.rc_context(RC_DETERMINISTIC):
+    with matplotlib.rc_context(RC_DETERMINISTIC), AtomicOutputs() as outputs:
         for scene in MODE_SCENES:
             for friction in (False, True):
                 fig, _ = mode_figure(scene, friction=friction)
                 stem = out / f"{scene.name}_{'friction' if friction else 'cs'}"
-                written += save_figure(fig, stem)
+                written += save_figure(fig, stem, outputs=outputs)
                 plt.close(fig)
     return written

@@ -14,8 +14,9 @@ What the planner understood, drawn from its :class:`~apo_sym.apo.taskmodel.TaskM
 * :func:`plot_storyboard` -- the whole assembly on one page, a row per part:
   storage, each observed key frame and the planned motions;
 * :func:`write_plan_figures` -- all of them as PNG and SVG files (``apo-sym plan
-  --plot DIR``).  The files are deterministic: fixed metadata, a fixed SVG hash
-  salt, no dates; each is written atomically.
+  --plot DIR``).  The files are deterministic (fixed metadata, a fixed SVG hash
+  salt, no dates) and written by :func:`~apo_sym.viz.output.save_figure`: checked,
+  and renamed into place together once all are complete.
 
 Examples
 --------
@@ -40,7 +41,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Arc, FancyArrowPatch
 from matplotlib.patches import Polygon as PolygonPatch
 
-from apo_sym._io import atomic_path, check_output_file
+from apo_sym._io import AtomicOutputs
 from apo_sym.apo.recognition import KeyFrame
 from apo_sym.apo.scenefile import TableSpec
 from apo_sym.apo.tables import table_origin
@@ -48,7 +49,7 @@ from apo_sym.apo.taskmodel import GlobalMove, PartTask, TaskModel
 from apo_sym.errors import InvalidInputError
 from apo_sym.geometry.poses import Pose, apply_pose, compose
 from apo_sym.geometry.simulate import Rotation, Translation
-from apo_sym.viz.figures import PNG_DPI, RC_DETERMINISTIC
+from apo_sym.viz.output import RC_DETERMINISTIC, figure_metadata, save_figure
 from apo_sym.viz.plot import (
     CCW_COLOUR,
     CONTACT_COLOUR,
@@ -83,9 +84,10 @@ PLACED_COLOUR = "#F0E442"
 CORRECTION_FLOOR = 1e-9
 #: The largest magnification of a drawn correction.
 MAX_MAGNIFICATION = 1000.0
+_CREATOR = "apo-sym plan"
 #: Fixed metadata of the written files (no dates), so that runs are byte-identical.
-PLAN_SVG_METADATA = {"Date": None, "Creator": "apo-sym plan"}
-PLAN_PNG_METADATA = {"Software": "apo-sym plan"}
+PLAN_SVG_METADATA = figure_metadata("svg", _CREATOR)
+PLAN_PNG_METADATA = figure_metadata("png", _CREATOR)
 
 
 def _poly(ax: Axes, pts, *, face: str, edge: str = "#444444", **kw) -> None:
@@ -456,21 +458,6 @@ def plot_storyboard(model: TaskModel, fig: Figure | None = None) -> Figure:
     return fig
 
 
-def _save(fig: Figure, stem: Path) -> list[Path]:
-    """``stem.png`` and ``stem.svg``, deterministic, each written atomically."""
-    out = []
-    with matplotlib.rc_context(RC_DETERMINISTIC):
-        for ext, kwargs in (
-            (".png", {"dpi": PNG_DPI, "metadata": PLAN_PNG_METADATA}),
-            (".svg", {"metadata": PLAN_SVG_METADATA}),
-        ):
-            path = stem.with_suffix(ext)
-            with atomic_path(path, check_output_file) as tmp:
-                fig.savefig(tmp, format=ext[1:], **kwargs)
-            out.append(path)
-    return out
-
-
 def write_plan_figures(
     model: TaskModel, directory: str | Path, program: object | None = None
 ) -> list[Path]:
@@ -485,11 +472,16 @@ def write_plan_figures(
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
-    with matplotlib.rc_context(RC_DETERMINISTIC):
-        written += _save(plot_storyboard(model), out / "storyboard")
+    outputs = AtomicOutputs()
+
+    def save(fig: Figure, stem: str) -> None:
+        written.extend(save_figure(fig, out / stem, creator=_CREATOR, outputs=outputs))
+
+    with matplotlib.rc_context(RC_DETERMINISTIC), outputs:
+        save(plot_storyboard(model), "storyboard")
         fig = Figure(figsize=(7.5, 4), layout="constrained")
         plot_motions(model, None, fig.subplots())
-        written += _save(fig, out / "motions")
+        save(fig, "motions")
         for i, task in enumerate(model.tasks):
             n = 1 + len(task.frames)
             for stem, draw in (("key-frames", plot_key_frame), ("localisation", plot_correction)):
@@ -498,5 +490,5 @@ def write_plan_figures(
                 draw(model, i, "storage", axes[0])
                 for j in range(len(task.frames)):
                     draw(model, i, j, axes[1 + j])
-                written += _save(fig, out / f"{task.part.name}-{stem}")
+                save(fig, f"{task.part.name}-{stem}")
     return written

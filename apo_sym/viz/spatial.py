@@ -1,7 +1,8 @@
 """The spatial Table 1 (markdown, CSV, LaTeX) and the figure of every state's witness scene.
 
 Both are drawn from ``spatial_states.json`` written by ``apo-sym prove --spatial``; the
-certificate is re-verified (``apo_sym.spatial.proofs.verify_states``) before drawing.
+certificate is re-verified (``apo_sym.spatial.proofs.verify_states``) before drawing, and
+the files are renamed into place together once all are written and checked.
 """
 
 from __future__ import annotations
@@ -20,7 +21,9 @@ import matplotlib.pyplot as plt
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+from apo_sym._io import AtomicOutputs
 from apo_sym.spatial.proofs import load_spatial_states
+from apo_sym.viz.output import RC_DETERMINISTIC, save_figure
 
 __all__ = [
     "DEFAULT_SPATIAL_STATES",
@@ -33,6 +36,8 @@ __all__ = [
 
 #: The committed spatial state certificate.
 DEFAULT_SPATIAL_STATES = Path("proofs") / "spatial" / "spatial_states.json"
+#: Resolution of the scene figure (a grid of 95 small drawings).
+_SCENE_DPI = 90
 
 _COLUMNS = ("state", "R", "L", "P", "Lambda", "faces of A*", "faces of A* ∩ T", "min contacts")
 
@@ -161,27 +166,23 @@ def spatial_figure(data: dict[str, Any], columns: int = 10) -> Figure:
 
 
 def write_spatial(out: Path | str, states: Path | str = DEFAULT_SPATIAL_STATES) -> list[Path]:
-    """Write the spatial Table 1 (md, csv, tex) and the scene figure (png) into *out*."""
-    from apo_sym._io import atomic_write
-    from apo_sym.viz.figures import PNG_METADATA, RC_DETERMINISTIC
+    """Write the spatial Table 1 (md, csv, tex) and the scene figure (png) into *out*.
 
+    The certificate is read and verified before anything is written; the four files
+    are renamed into *out* only when all are complete.
+    """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     data = load_spatial_states(states)
-    written = []
-    for name, text in (
-        ("table1.md", spatial_table_markdown(data)),
-        ("table1.csv", spatial_table_csv(data)),
-        ("table1.tex", spatial_table_tex(data)),
-    ):
-        atomic_write(out / name, text)
-        written.append(out / name)
-    with matplotlib.rc_context(RC_DETERMINISTIC):
+    with matplotlib.rc_context(RC_DETERMINISTIC), AtomicOutputs() as outputs:
+        written = [
+            outputs.write(out / name, text)
+            for name, text in (
+                ("table1.md", spatial_table_markdown(data)),
+                ("table1.csv", spatial_table_csv(data)),
+                ("table1.tex", spatial_table_tex(data)),
+            )
+        ]
         fig = spatial_figure(data)
-        png = out / "states.png"
-        tmp = out / ".states.png.tmp"
-        fig.savefig(tmp, dpi=90, metadata=PNG_METADATA, format="png")
+        written += save_figure(fig, out / "states", ("png",), dpi=_SCENE_DPI, outputs=outputs)
         plt.close(fig)
-        tmp.replace(png)
-    written.append(png)
     return written
