@@ -32,6 +32,7 @@ from .modes import (
 from .output import (
     PNG_DPI,
     RC_DETERMINISTIC,
+    StagedOutputs,
     figure_metadata,
     save_figure,
 )
@@ -104,6 +105,7 @@ __all__ = [
     "T_EDGE_COLOUR",
     "WINDOW",
     "ModeScene",
+    "StagedOutputs",
     "figure20",
     "figure21",
     "figure22",

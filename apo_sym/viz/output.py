@@ -2,25 +2,25 @@
 
 Every figure file is rendered with fixed settings (:data:`RC_DETERMINISTIC`, a fixed
 SVG hash salt, metadata without dates), so it is byte-identical from run to run, and
-written through :class:`~apo_sym._io.AtomicOutputs`: to a temporary file in its
-directory, checked (a PNG has its closing chunk, an SVG parses as XML, nothing is
-empty) and renamed into place only when every file of its group is complete, so a
-failed run leaves the previous files untouched (the guarantee of the *Outputs*
-section of the reliability page).
+written through the atomic writer of ``apo_sym._io`` (``AtomicOutputs``): to a
+temporary file in its directory, checked (a PNG has its closing chunk, an SVG parses
+as XML, nothing is empty) and renamed into place only when every file of its group
+is complete, so a failed run leaves the previous files untouched (the guarantee of
+the *Outputs* section of the reliability page).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import matplotlib
 from matplotlib.figure import Figure
 
 from apo_sym._io import AtomicOutputs
 
-__all__ = ["PNG_DPI", "RC_DETERMINISTIC", "figure_metadata", "save_figure"]
+__all__ = ["PNG_DPI", "RC_DETERMINISTIC", "StagedOutputs", "figure_metadata", "save_figure"]
 
 #: Resolution of the PNGs; the figures are sized for a printed page (7.5 inches wide).
 PNG_DPI = 150
@@ -28,6 +28,14 @@ PNG_DPI = 150
 RC_DETERMINISTIC = {"svg.hashsalt": "apo-sym", "svg.fonttype": "path", "font.family": "DejaVu Sans"}
 
 _RASTER = frozenset({"png"})
+
+
+class StagedOutputs(Protocol):
+    """A group of files renamed into place together (``apo_sym._io.AtomicOutputs``)."""
+
+    def path(self, path: str | Path) -> Path:
+        """A temporary path to write the final *path* to; checked and renamed later."""
+        ...
 
 
 def figure_metadata(fmt: str, creator: str) -> dict[str, Any]:
@@ -48,7 +56,7 @@ def save_figure(
     *,
     dpi: float = PNG_DPI,
     creator: str = "apo-sym figures",
-    outputs: AtomicOutputs | None = None,
+    outputs: StagedOutputs | None = None,
 ) -> list[Path]:
     """Write *fig* as ``stem.<format>`` for each of *formats*; returns the paths.
 
