@@ -14,12 +14,13 @@ from __future__ import annotations
 import importlib.util
 import sys
 from fractions import Fraction
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-_PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "spatial_census.py"
+from ..support.paths import ROOT
+
+_PATH = ROOT / "benchmarks" / "spatial_census.py"
 _spec = importlib.util.spec_from_file_location("spatial_census", _PATH)
 census = importlib.util.module_from_spec(_spec)
 sys.modules["spatial_census"] = census

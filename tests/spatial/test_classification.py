@@ -1,0 +1,173 @@
+"""Spatial classification: constructive cases, invariances, exact agreement, errors."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from apo_sym import State
+from apo_sym.errors import InvalidContactError
+from apo_sym.spatial import (
+    SpatialContact,
+    classify,
+    classify_by_double_description,
+    contact_lemmas_violated,
+    general_lemmas_violated,
+    planar_to_spatial,
+    translation_type_to_spatial,
+)
+
+from ..support.spatial_cases import WITNESSES
+from ..support.spatial_strategies import (
+    TYPES,
+    concurrent_contacts,
+    embedded_planar,
+    move,
+    rigid_motions3,
+    table_supports,
+)
+from ..support.strategies import configurations, positive
+
+
+@given(st.sampled_from(TYPES).flatmap(lambda t: st.tuples(st.just(t), concurrent_contacts(t))))
+def test_concurrent_contacts_have_the_translation_state(case):
+    t, contacts = case
+    c = classify(contacts)
+    assert c.state == translation_type_to_spatial(tuple(range(t[0], t[1] + 1)))
+    assert c.t_face_dims == tuple(range(t[0], t[1] + 1))
+    assert c.maintained == c.maintained_by_translations  # rows (n, q × n) ≅ normals
+
+
+@given(
+    st.sampled_from(list(State)).flatmap(lambda s: st.tuples(st.just(s), embedded_planar(s))),
+    rigid_motions3(),
+)
+def test_embedded_planar_configurations(case, motion):
+    state, contacts = case
+    assert classify(move(contacts, motion)).state == planar_to_spatial(state.value)
+
+
+@given(st.sampled_from(list(State)).flatmap(configurations))
+def test_the_spatial_result_speaks_the_planar_vocabulary(planar):
+    from apo_sym import classify as classify_planar
+
+    flat = classify_planar(planar)
+    space = classify([((p[0], p[1], 0), (n[0], n[1], 0)) for p, n in planar])
+    assert space.state == planar_to_spatial(flat.state)
+    assert space.name == space.state.name == str(space)
+    assert space.name == flat.name or flat.name == "F"
+    assert space.rank == flat.rank  # the rows (a, b, 0, 0, 0, c) of the rows (a, b, c)
+    assert space.maintained == flat.maintained
+    assert space.maintained_by_translations == flat.maintained_by_translations
+    assert space.astar_face_dims == space.astar.face_dims == space.state.astar_face_dims
+    assert space.t_face_dims == space.translations.face_dims == space.state.t_face_dims
+    assert space.lineality == space.signature.lineality and space.exact == flat.exact
+
+
+@given(st.sampled_from([1, 2, 3]).flatmap(lambda k: st.tuples(st.just(k), table_supports(k))))
+def test_resting_on_a_table(case):
+    k, contacts = case
+    assert classify(contacts).name == {1: "A", 2: "A1", 3: "A2"}[k]
+
+
+def test_seven_contacts_can_fix_a_cube():
+    # The cube [0, 2]³ held by seven contacts: three on the bottom, two on a side,
+    # one on the front, and one pushing on the top-opposite corner region.
+    contacts = [
+        ((0, 0, 0), (0, 0, 1)),
+        ((2, 0, 0), (0, 0, 1)),
+        ((0, 2, 0), (0, 0, 1)),
+        ((0, 0, 1), (1, 0, 0)),
+        ((0, 2, 1), (1, 0, 0)),
+        ((1, 0, 1), (0, 1, 0)),
+        ((2, 2, 2), (-1, -1, -1)),
+    ]
+    c = classify(contacts)
+    assert c.name == classify_by_double_description(contacts).name
+    assert c.signature.rank == c.rank == 6
+
+
+@given(st.sampled_from(sorted(WITNESSES)), rigid_motions3(), st.data())
+def test_rigid_motion_scaling_permutation_invariance(name, motion, data):
+    contacts = WITNESSES[name]
+    scales = [data.draw(positive) for _ in contacts]
+    perm = data.draw(st.permutations(range(len(contacts))))
+    moved = move(contacts, motion, scales)
+    moved = [moved[i] for i in perm]
+    base, got = classify(contacts), classify(moved)
+    assert got.name == name == base.name
+    assert got.maintained == tuple(sorted(perm.index(i) for i in base.maintained))
+    assert got.maintained_by_translations == tuple(
+        sorted(perm.index(i) for i in base.maintained_by_translations)
+    )
+
+
+@given(st.sampled_from(sorted(WITNESSES)), st.data())
+def test_a_repeated_contact_slid_along_its_line_changes_nothing(name, data):
+    contacts = list(WITNESSES[name])
+    if not contacts:
+        return
+    i = data.draw(st.integers(0, len(contacts) - 1))
+    (p, n), t = contacts[i], data.draw(st.fractions(-3, 3, max_denominator=6))
+    contacts.append((tuple(a + t * b for a, b in zip(p, n, strict=True)), n))
+    base, got = classify(WITNESSES[name]), classify(contacts)
+    assert got.state == base.state
+    extra = (len(contacts) - 1,) if i in base.maintained else ()
+    assert got.maintained == base.maintained + extra
+
+
+@pytest.mark.parametrize("name", sorted(WITNESSES))
+def test_lp_decision_agrees_with_double_description(name):
+    a, b = classify(WITNESSES[name]), classify_by_double_description(WITNESSES[name])
+    assert (a.signature, a.maintained, a.maintained_by_translations) == (
+        b.signature,
+        b.maintained,
+        b.maintained_by_translations,
+    )
+
+
+@given(
+    st.lists(
+        st.tuples(st.tuples(*[st.integers(-2, 2)] * 3), st.tuples(*[st.integers(-1, 1)] * 3)),
+        max_size=8,
+    )
+)
+def test_random_integer_configurations_agree(raw):
+    contacts = [(p, n) for p, n in raw if any(n)]
+    a, b = classify(contacts), classify_by_double_description(contacts)
+    assert (a.signature, a.maintained, a.maintained_by_translations) == (
+        b.signature,
+        b.maintained,
+        b.maintained_by_translations,
+    )
+    assert not contact_lemmas_violated(a.signature) and not general_lemmas_violated(a.signature)
+
+
+@given(st.sampled_from(sorted(WITNESSES)), st.integers(0, 6))
+def test_float_input_agrees_with_exact(name, shift):
+    exact = [(tuple(Fraction(x, 2**shift) for x in p), n) for p, n in WITNESSES[name]]
+    floats = [(tuple(float(x) for x in p), tuple(float(x) for x in n)) for p, n in exact]
+    a, b = classify(exact), classify(floats)
+    assert a.state == b.state and a.maintained == b.maintained and a.exact
+    assert b.exact is (not floats)  # no contact: nothing inexact to decide
+
+
+def test_floats_are_decided_on_their_binary_values():
+    contacts = [((0.1, 0.2, 0.0), (0.0, 0.0, 1.0)), ((0.3, 0.7, 0.0), (0.0, 0.0, 1.0))]
+    exact = [(tuple(Fraction(x) for x in p), tuple(Fraction(x) for x in n)) for p, n in contacts]
+    assert classify(contacts).signature == classify(exact).signature
+
+
+def test_bad_input():
+    with pytest.raises(InvalidContactError):
+        classify([((0, 0, 0), (0, 0, 0))])
+    with pytest.raises(InvalidContactError):
+        classify([((0, 0), (0, 1))])
+    with pytest.raises(InvalidContactError):
+        classify("abc")
+    with pytest.raises(InvalidContactError):
+        SpatialContact((0, 0, float("nan")), (0, 0, 1))
+    assert classify([]).name == "S"
