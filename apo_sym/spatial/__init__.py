@@ -18,7 +18,7 @@ from .classification import (
     twist_cones,
 )
 from .contact import SpatialContact, SpatialContactLike, as_spatial_contacts, spatial_row
-from .lemmas import FACTS, check_fact
+from .lemmas import FACTS, SpatialFact, check_fact
 from .proofs import (
     SPATIAL_FILES,
     load_spatial_states,
@@ -73,6 +73,7 @@ __all__ = [
     "SpatialClassification",
     "SpatialContact",
     "SpatialContactLike",
+    "SpatialFact",
     "SpatialScene",
     "SpatialSignature",
     "SpatialState",

@@ -23,6 +23,7 @@ from typing import Any
 from apo_sym._io import atomic_write, write_json
 from apo_sym.errors import ApoSymError, VerificationError
 from apo_sym.exact import parse_rational, rational_str
+from apo_sym.linalg import cross3
 from apo_sym.spatial.classification import (
     classify,
     classify_by_double_description,
@@ -103,10 +104,7 @@ def lemmas_certificate() -> Json:
     return {
         "general": dict(GENERAL_LEMMAS),
         "contact": dict(CONTACT_LEMMAS),
-        "facts": [
-            {"label": k, "statement": s, "lemma": lemma, "smtlib": script, "expected": "unsat"}
-            for k, (s, lemma, script) in FACTS.items()
-        ],
+        "facts": [fact.certificate() for fact in FACTS.values()],
     }
 
 
@@ -215,15 +213,23 @@ def _sig_from_json(data: Json) -> SpatialSignature:
 
 
 def verify_lemmas(cert: Json) -> None:
-    """Every fact's negation is unsat (z3), and the lemma texts are the library's."""
-    from apo_sym.spatial.lemmas import check_fact
+    """The lemma texts and the facts are exactly the library's; each fact is proved (z3).
+
+    A fact is proved when its negation is ``unsat``; its hypotheses alone must be
+    ``sat``, so that it does not hold vacuously.
+    """
+    from apo_sym.spatial.lemmas import FACTS, check_fact
 
     _check(cert["general"] == GENERAL_LEMMAS, "general lemma texts differ from the library's")
     _check(cert["contact"] == CONTACT_LEMMAS, "contact lemma texts differ from the library's")
-    for fact in cert["facts"]:
-        answer = check_fact(fact["smtlib"])
-        _check(answer == "unsat", f"fact {fact['label']!r}: z3 answered {answer}, not unsat")
-        _check(fact["lemma"] in CONTACT_LEMMAS, f"fact {fact['label']!r} serves no lemma")
+    labels = [f.get("label") for f in cert["facts"]]
+    _check(labels == list(FACTS), f"the facts are {labels}, the library's are {list(FACTS)}")
+    for got, fact in zip(cert["facts"], FACTS.values(), strict=True):
+        _check(got == fact.certificate(), f"fact {fact.label!r} differs from the library's")
+        answer = check_fact(fact.script)
+        _check(answer == "unsat", f"fact {fact.label!r}: z3 answered {answer}, not unsat")
+        answer = check_fact(fact.hypotheses_script)
+        _check(answer == "sat", f"fact {fact.label!r}: its hypotheses are {answer}, not sat")
 
 
 def _is_contact_row(r: tuple[Fraction, ...]) -> bool:
@@ -237,8 +243,15 @@ def verify_partition(cert: Json, states: Json) -> None:
     sigs = [_sig_from_json(e["signature"]) for e in entries]
     _check(sorted(sigs) == sorted(candidate_signatures()), "candidate list is not the 280 pairs")
     state_names = {s["name"] for s in states["states"]}
+    counts: dict[str, int] = {"candidates": len(entries)}
     for sig, e in zip(sigs, entries, strict=True):
         general, contact = general_lemmas_violated(sig), contact_lemmas_violated(sig)
+        counts[e["status"]] = counts.get(e["status"], 0) + 1
+        # closed contacts for Λ = 2, 3 (L <= 5, 6) follows from lineality and span
+        _check(
+            bool(general) or sig.lineality <= sig.normal_lineality + 3,
+            f"{tuple(sig)}: passes the general lemmas with L > Λ + 3",
+        )
         if e["status"] == "impossible":
             _check(bool(general) and e["lemmas"] == list(general), f"{tuple(sig)}: lemmas")
         elif e["status"] == "contact at infinity":
@@ -259,6 +272,25 @@ def verify_partition(cert: Json, states: Json) -> None:
             _check(e["state"] in state_names, f"{tuple(sig)}: state has no witness")
         else:
             raise VerificationError(f"{tuple(sig)}: unknown status {e['status']!r}")
+    _check(cert["counts"] == counts, f"candidate counts {cert['counts']}, should be {counts}")
+
+
+def _scene_realises_lines(lines: Json, scene: SpatialScene) -> bool:
+    """The scene's contacts are the witness *lines* scaled by one ``s > 0`` (same normals).
+
+    Scaling space by ``s`` maps the row ``(n, m)`` to ``(n, s m)``, an invertible map
+    that keeps ``T``: it changes no state.
+    """
+    if len(lines) != len(scene.contacts):
+        return False
+    pairs = []
+    for (p, n), (q, k) in zip(lines, scene.contacts, strict=True):
+        if tuple(n) != tuple(k):
+            return False
+        pairs += zip(cross3(p, n), cross3(q, k), strict=True)
+    ratios = {Fraction(y, x) for x, y in pairs if x}
+    zeros_kept = all(y == 0 for x, y in pairs if not x)
+    return zeros_kept and len(ratios) <= 1 and min(ratios, default=1) > 0
 
 
 def verify_states(cert: Json) -> None:
@@ -269,6 +301,10 @@ def verify_states(cert: Json) -> None:
         sig = _sig_from_json(entry["signature"])
         scene = _scene_from_json(entry["scene"])
         verify_scene(scene)
+        _check(
+            _scene_realises_lines(entry["lines"], scene),
+            f"{entry['name']}: the witness lines are not the scene's contact lines",
+        )
         contacts = [SpatialContact(p, n) for p, n in scene.contacts]
         c, d = classify(contacts), classify_by_double_description(contacts)
         _check(c.signature == sig == d.signature, f"{entry['name']}: scene has another state")
@@ -294,13 +330,13 @@ def verify_spatial(out_dir: Path) -> list[str]:
     states = _read_json(d / "spatial_states.json")
     try:
         verify_lemmas(lemmas)
-        verify_states(states)
         verify_partition(partition, states)
+        verify_states(states)
     except (KeyError, TypeError, ValueError) as exc:
         raise VerificationError(f"malformed spatial certificate: {exc!r}") from exc
     c = partition["counts"]
     return [
-        f"{len(lemmas['facts'])} facts unsat",
+        f"{len(lemmas['facts'])} facts proved (negation unsat, hypotheses sat)",
         f"{len(states['states'])} state scenes",
         f"{c['candidates']} candidates: {c.get('impossible', 0)} impossible, "
         f"{c.get('contact at infinity', 0)} at infinity, {c.get('contact state', 0)} states",

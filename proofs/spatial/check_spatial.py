@@ -1,31 +1,48 @@
 #!/usr/bin/env python3
-"""Standalone checker of the spatial contact-state certificates.
+"""Standalone checker of the spatial contact-state certificates; imports no apo_sym code.
 
-Usage: ``python check_spatial.py [DIR]`` (default: this file's directory).
+Usage: ``python check_spatial.py [DIR] [--no-smt]`` (default DIR: this file's directory).
 
-It imports no apo_sym code: only pycddlib (exact GMP arithmetic), z3 and the
-standard library.  It recomputes, from the certificate files alone:
+It uses only pycddlib (exact GMP arithmetic), z3 and the standard library, and
+recomputes from the certificate files alone:
 
-* every lemma fact: z3 answers ``unsat`` for its negation;
-* the 280 candidate pairs and, from its own copy of the lemma inequalities, which
-  are impossible, which need a contact at infinity, which are contact states;
-* for every contact at infinity: every row is a contact row ``(n, m)`` with
-  ``n != 0``, ``n . m = 0`` or a pure moment ``(0, m)``, at least one is a pure
-  moment, and the rows have the claimed signature;
+* the lemmas: the certificate must state exactly the lemmas of :data:`GENERAL_LEMMAS`
+  and :data:`CONTACT_LEMMAS` below, word for word;
+* the facts: the certificate must list exactly the facts of :data:`FACTS` below, in
+  that order, each with the same statement, variables, hypotheses, conclusion and
+  SMT-LIB script — the script is rebuilt here from the fact's hypotheses and
+  conclusion, so a missing, reworded, weakened, relabelled or vacuous fact fails; z3
+  must answer ``unsat`` for each rebuilt script and ``sat`` for its hypotheses alone
+  (no fact holds only because its hypotheses contradict each other);
+* the 280 candidate pairs and, from this file's own transcription of the lemmas into
+  inequalities (:data:`INEQUALITIES`), which are impossible, which need a contact at
+  infinity, which are contact states, and which lemmas each violates; that the clauses
+  of :data:`IMPLIED_CLAUSES` remove nothing the general lemmas leave;
+* for every contact at infinity: every row is a contact row ``(n, m)`` with ``n != 0``,
+  ``n . m = 0`` (facts *moment orthogonal* and *line rows*: exactly the rows of
+  contacts) or a pure moment ``(0, m)``, at least one is a pure moment, and the rows
+  have the claimed signature;
 * for every state: the witness scene is physical (solid object; each contact a
   face-vertex, vertex-face or edge-edge contact of the object and an environment
   tetrahedron on opposite sides of the contact plane, meeting only at the contact
-  point), its rows ``(n, p x n)`` give the claimed face
-  dimensions of ``A*`` and ``A* ∩ T`` by cddlib's double description, the closed
-  contacts are the implicit equalities, and the minimum number of contacts equals
-  the lower bound and the witness size;
+  point), its rows ``(n, p x n)`` give the claimed face dimensions of ``A*`` and
+  ``A* ∩ T`` by cddlib's double description, the closed contacts are the implicit
+  equalities, the recorded witness lines are the scene's contacts up to one scaling
+  of space, and the minimum number of contacts equals Theorem M's lower bound and the
+  witness size;
 * every state has its own name, whose letter is the type of its cone ``A* ∩ T``.
+
+What it trusts: Python, cddlib (through pycddlib), z3, the transcription of each lemma
+into the inequality beside it, and the written proofs of ``REPORT.md`` ("What is
+machine-checked"): the duality and face facts of Step 1, the linear algebra of Step 2,
+the steps from the facts to the contact lemmas in Step 3, and Theorem M's lower bound.
 
 Exit status 0 when everything checks, 1 with a message otherwise.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from fractions import Fraction
@@ -33,7 +50,6 @@ from pathlib import Path
 
 import cdd
 import cdd.gmp
-import z3
 
 
 class CheckError(Exception):
@@ -45,8 +61,217 @@ def check(ok, message):
         raise CheckError(message)
 
 
-def frac(s):
-    return Fraction(s)
+# -- the lemmas this checker certifies, and their inequalities ---------------------------
+
+#: The general lemmas (any rows of R^6; pi drops the moment part), as the certificate
+#: must state them.
+GENERAL_LEMMAS = {
+    "span": "P <= R <= P + 3: pi maps span K onto span N with a kernel inside "
+    "ker pi = {(0, m)}, of dimension 3",
+    "subspace": "L = R implies Λ = P: if K is a subspace, so is its image N = pi(K)",
+    "lineality": "Λ >= L - (R - P): pi(lin K) lies in lin N and loses at most R - P dimensions",
+    "injective": "R = P implies L = Λ: pi is injective on span K and maps K onto N",
+}
+
+#: The contact lemmas (rows (n, p x n) with n != 0), as the certificate must state them.
+CONTACT_LEMMAS = {
+    "no normal": "P = 0 implies R = 0: every contact row has a non-zero normal",
+    "parallel lines": "P = 1 implies R <= 3: lines of one direction u have moments "
+    "orthogonal to u, so their rows lie in a 3-dimensional subspace",
+    "closed contacts": "Λ = 0 implies L = 0, and Λ = 1 implies L <= 3: lin K is "
+    "generated by the rows inside it, whose normals lie in lin N",
+}
+
+#: Each lemma as an inequality on the signature (R, L, P, Λ): true when it holds.
+INEQUALITIES = {
+    "span": lambda R, L, P, Lm: P <= R <= P + 3,
+    "subspace": lambda R, L, P, Lm: L != R or Lm == P,
+    "lineality": lambda R, L, P, Lm: Lm >= L - (R - P),
+    "injective": lambda R, L, P, Lm: R != P or L == Lm,
+    "no normal": lambda R, L, P, Lm: P != 0 or R == 0,
+    "parallel lines": lambda R, L, P, Lm: P != 1 or R <= 3,
+    "closed contacts": lambda R, L, P, Lm: (Lm != 0 or L == 0) and (Lm != 1 or L <= 3),
+}
+
+#: Clauses that apo_sym applies with *closed contacts* (L <= 5 for Λ = 2, L <= 6 for
+#: Λ = 3); both follow from *lineality* and *span* (L <= Λ + (R - P) <= Λ + 3), and this
+#: checker confirms that they remove no candidate the general lemmas leave.
+IMPLIED_CLAUSES = {
+    "Λ = 2 implies L <= 5": lambda R, L, P, Lm: Lm != 2 or L <= 5,
+    "Λ = 3 implies L <= 6": lambda R, L, P, Lm: Lm != 3 or L <= 6,
+}
+
+
+def violated(labels, sig):
+    return [k for k in labels if not INEQUALITIES[k](*sig)]
+
+
+# -- the facts and their SMT-LIB scripts, rebuilt here ----------------------------------
+
+
+def vec(name):
+    return (f"{name}x", f"{name}y", f"{name}z")
+
+
+def op(name, *terms):
+    return terms[0] if len(terms) == 1 else f"({name} {' '.join(terms)})"
+
+
+def s_dot(a, b):
+    return op("+", *(f"(* {x} {y})" for x, y in zip(a, b, strict=True)))
+
+
+def s_cross(a, b):
+    def minor(i, j):
+        return f"(- (* {a[i]} {b[j]}) (* {a[j]} {b[i]}))"
+
+    return (minor(1, 2), minor(2, 0), minor(0, 1))
+
+
+def s_scale(s, a):
+    return tuple(f"(* {s} {x})" for x in a)
+
+
+def s_add(*vectors):
+    return tuple(op("+", *(v[k] for v in vectors)) for k in range(3))
+
+
+def s_equal(a, b):
+    return op("and", *(f"(= {x} {y})" for x, y in zip(a, b, strict=True)))
+
+
+def s_zero(a):
+    return s_equal(a, ("0.0", "0.0", "0.0"))
+
+
+def s_variables(vectors, scalars=()):
+    return [c for v in vectors.split() for c in vec(v)] + list(scalars)
+
+
+P_, N_, M_, U_, A_, B_, C_ = (vec(v) for v in "pnmuabc")
+N1, N2, N3 = (vec(f"n{i}") for i in (1, 2, 3))
+
+#: The facts this checker certifies: label, what it serves, statement, variables,
+#: hypotheses and conclusion (SMT-LIB terms).  Read each formula against its statement.
+FACTS = [
+    {
+        "label": "moment orthogonal",
+        "serves": "contacts at infinity",
+        "statement": "For every contact (p, n), n . (p x n) = 0: the moment part of a contact "
+        "row (n, p x n) is orthogonal to its normal part.",
+        "variables": s_variables("p n"),
+        "hypotheses": [],
+        "conclusion": f"(= {s_dot(N_, s_cross(P_, N_))} 0.0)",
+    },
+    {
+        "label": "line rows",
+        "serves": "contacts at infinity",
+        "statement": "If n != 0, n . m = 0 and (n . n) p = n x m, then p x n = m: every row "
+        "(n, m) with n != 0 and n . m = 0 is the row of a contact, at the point "
+        "p = (n x m) / (n . n) with normal n.",
+        "variables": s_variables("n m p"),
+        "hypotheses": [
+            f"(not {s_zero(N_)})",
+            f"(= {s_dot(N_, M_)} 0.0)",
+            s_equal(s_scale(s_dot(N_, N_), P_), s_cross(N_, M_)),
+        ],
+        "conclusion": s_equal(s_cross(P_, N_), M_),
+    },
+    {
+        "label": "parallel moment",
+        "serves": "parallel lines",
+        "statement": "If n = lam u, then u . (p x n) = 0: the moment of a contact whose normal "
+        "is parallel to u is orthogonal to u.",
+        "variables": s_variables("p n u", ["lam"]),
+        "hypotheses": [s_equal(N_, s_scale("lam", U_))],
+        "conclusion": f"(= {s_dot(U_, s_cross(P_, N_))} 0.0)",
+    },
+    {
+        "label": "parallel vectors",
+        "serves": "parallel lines",
+        "statement": "If u != 0 and a x u = 0, then (u . u) a = (a . u) u: a vector parallel to "
+        "u is the multiple ((a . u) / (u . u)) u, so such vectors span at most the line of u.",
+        "variables": s_variables("u a"),
+        "hypotheses": [f"(not {s_zero(U_)})", s_zero(s_cross(A_, U_))],
+        "conclusion": s_equal(s_scale(s_dot(U_, U_), A_), s_scale(s_dot(A_, U_), U_)),
+    },
+    {
+        "label": "moment plane",
+        "serves": "parallel lines",
+        "statement": "If u != 0 and a . u = b . u = c . u = 0, then a . (b x c) = 0: any three "
+        "vectors orthogonal to u are linearly dependent, so the vectors orthogonal to u span "
+        "at most a plane (a set of vectors contains a basis of its span, and three vectors "
+        "spanning R^3 have a non-zero determinant a . (b x c)).",
+        "variables": s_variables("u a b c"),
+        "hypotheses": [f"(not {s_zero(U_)})"] + [f"(= {s_dot(v, U_)} 0.0)" for v in (A_, B_, C_)],
+        "conclusion": f"(= {s_dot(A_, s_cross(B_, C_))} 0.0)",
+    },
+    {
+        "label": "pointed normals",
+        "serves": "closed contacts",
+        "statement": "If c . n_j > 0 and mu_j >= 0 for j = 1, 2, 3, then mu_1 n_1 + mu_2 n_2 + "
+        "mu_3 n_3 = 0 only if mu_1 = mu_2 = mu_3 = 0: normals on one side of a plane have no "
+        "vanishing non-negative combination but the zero one.  This covers one and two "
+        "normals (some mu_j = 0); more than three follow from the same sum, "
+        "c . (sum_j mu_j n_j) = sum_j mu_j (c . n_j) > 0 once some mu_j > 0.",
+        "variables": s_variables("c n1 n2 n3", ["mu1", "mu2", "mu3"]),
+        "hypotheses": [f"(> {s_dot(C_, n)} 0.0)" for n in (N1, N2, N3)]
+        + [f"(>= mu{i} 0.0)" for i in (1, 2, 3)]
+        + [s_zero(s_add(s_scale("mu1", N1), s_scale("mu2", N2), s_scale("mu3", N3)))],
+        "conclusion": "(and (= mu1 0.0) (= mu2 0.0) (= mu3 0.0))",
+    },
+]
+
+
+def script(fact, negated=True):
+    """The fact's negation (hypotheses and not the conclusion), or its hypotheses alone."""
+    expected = "unsat" if negated else "sat"
+    asserts = fact["hypotheses"] + ([f"(not {fact['conclusion']})"] if negated else [])
+    return (
+        f"; apo_sym spatial fact {fact['label']!r} (serves {fact['serves']!r}); "
+        f"expected answer: {expected}\n"
+        f"; {fact['statement']}\n"
+        "(set-logic QF_NRA)\n"
+        + "".join(f"(declare-const {v} Real)\n" for v in fact["variables"])
+        + "".join(f"(assert {a})\n" for a in asserts)
+        + "(check-sat)\n"
+    )
+
+
+def expected_fact(fact):
+    return {**fact, "smtlib": script(fact), "expected": "unsat", "hypotheses_expected": "sat"}
+
+
+def z3_answer(text):
+    try:
+        import z3
+    except ImportError as exc:
+        raise CheckError("z3 (z3-solver) is needed to run the facts; --no-smt skips them") from exc
+    solver = z3.Solver()
+    solver.set("timeout", 60000)
+    solver.from_string(text)
+    return str(solver.check())
+
+
+def check_lemmas(data, run_smt):
+    check(data["general"] == GENERAL_LEMMAS, "the general lemmas differ from this checker's")
+    check(data["contact"] == CONTACT_LEMMAS, "the contact lemmas differ from this checker's")
+    labels = [f.get("label") for f in data["facts"]]
+    wanted = [f["label"] for f in FACTS]
+    check(labels == wanted, f"the facts are {labels}, this checker certifies {wanted}")
+    for got, fact in zip(data["facts"], FACTS, strict=True):
+        want = expected_fact(fact)
+        for key in sorted(set(want) | set(got)):
+            check(got.get(key) == want.get(key), f"fact {fact['label']!r}: {key} differs")
+        if run_smt:
+            answer = z3_answer(script(fact))
+            check(answer == "unsat", f"fact {fact['label']!r}: z3 says {answer}, not unsat")
+            answer = z3_answer(script(fact, negated=False))
+            check(answer == "sat", f"fact {fact['label']!r}: hypotheses are {answer}, not sat")
+    return len(FACTS)
+
+
+# -- cones by cddlib ---------------------------------------------------------------------
 
 
 def cross(a, b):
@@ -110,15 +335,6 @@ LETTERS = {
 }
 
 
-def general_ok(R, L, P, Lm):
-    return P <= R <= P + 3 and (L != R or Lm == P) and Lm >= L - (R - P) and (R != P or L == Lm)
-
-
-def contact_ok(R, L, P, Lm):
-    max_line_rank = {0: 0, 1: 3, 2: 5, 3: 6}
-    return (P > 0 or R == 0) and (P != 1 or R <= 3) and L <= max_line_rank[Lm]
-
-
 def sig_of(entry):
     s = entry["signature"]
     sig = (s["R"], s["L"], s["P"], s["Lambda"])
@@ -128,14 +344,58 @@ def sig_of(entry):
     return sig
 
 
-def check_lemmas(data):
-    for fact in data["facts"]:
-        solver = z3.Solver()
-        solver.set("timeout", 60000)
-        solver.from_string(fact["smtlib"])
-        answer = str(solver.check())
-        check(answer == "unsat", f"fact {fact['label']}: z3 says {answer}")
-    return len(data["facts"])
+# -- the partition -----------------------------------------------------------------------
+
+
+def check_partition(partition):
+    """Every candidate's status and lemma labels from :data:`INEQUALITIES`; returns the states."""
+    candidates = [
+        (R, L, P, Lm)
+        for R in range(7)
+        for L in range(R + 1)
+        for P in range(4)
+        for Lm in range(P + 1)
+    ]
+    check(len(candidates) == 280, "candidate count")
+    entries = {sig_of(e): e for e in partition["candidates"]}
+    check(len(entries) == len(partition["candidates"]), "a candidate is listed twice")
+    check(sorted(entries) == sorted(candidates), "the candidates are not the 280 pairs")
+    counts = {"candidates": 280}
+    states = {}
+    for sig, e in entries.items():
+        general, contact = violated(GENERAL_LEMMAS, sig), violated(CONTACT_LEMMAS, sig)
+        if not general:
+            for clause, holds in IMPLIED_CLAUSES.items():
+                check(holds(*sig), f"{sig}: passes the general lemmas but not {clause}")
+        status, labels = (
+            ("impossible", general)
+            if general
+            else ("contact at infinity", contact)
+            if contact
+            else ("contact state", None)
+        )
+        check(e["status"] == status, f"{sig}: status {e['status']!r}, should be {status!r}")
+        check(e.get("lemmas") == labels, f"{sig}: lemmas {e.get('lemmas')}, should be {labels}")
+        if status == "contact at infinity":
+            check_rows_at_infinity(sig, e["rows"])
+        elif status == "contact state":
+            states[sig] = e["state"]
+        counts[status] = counts.get(status, 0) + 1
+    check(partition["counts"] == counts, f"counts {partition['counts']}, should be {counts}")
+    return states, counts
+
+
+def check_rows_at_infinity(sig, rows):
+    rows = [tuple(Fraction(x) for x in r) for r in rows]
+    check(all(len(r) == 6 for r in rows), f"{sig}: a row without six entries")
+    pure = [r for r in rows if not any(r[:3])]
+    check(pure and all(any(r[3:]) for r in pure), f"{sig}: no pure moment, or a zero row")
+    check(all(dot(r[:3], r[3:]) == 0 for r in rows if any(r[:3])), f"{sig}: a row is not a line")
+    got, _, _ = signature(rows)
+    check(got == sig, f"{sig}: rows at infinity give {got}")
+
+
+# -- the witness scenes ------------------------------------------------------------------
 
 
 def facets(vertices):
@@ -183,51 +443,31 @@ def check_scene(name, scene):
     return rows
 
 
-def main(directory):
-    d = Path(directory)
-    lemmas = json.loads((d / "spatial_lemmas.json").read_text(encoding="utf-8"))
-    partition = json.loads((d / "spatial_partition.json").read_text(encoding="utf-8"))
-    states = json.loads((d / "spatial_states.json").read_text(encoding="utf-8"))
-    facts = check_lemmas(lemmas)
+def check_lines(name, lines, contacts):
+    """The witness lines are the scene's contacts (normals equal, moments scaled by one s > 0)."""
+    check(len(lines) == len(contacts), f"{name}: {len(lines)} lines, {len(contacts)} contacts")
+    scale = None
+    for (p, n), (q, k) in zip(lines, contacts, strict=True):
+        check(list(n) == list(k), f"{name}: a witness line has another normal than its contact")
+        for x, y in zip(cross(p, n), cross(q, k), strict=True):
+            ratio = Fraction(y, x) if x else None
+            ok = (y == 0) if x == 0 else ratio > 0 and scale in (None, ratio)
+            check(ok, f"{name}: the witness lines are not the scene's contact lines")
+            scale = ratio or scale
 
-    candidates = [
-        (R, L, P, Lm)
-        for R in range(7)
-        for L in range(R + 1)
-        for P in range(4)
-        for Lm in range(P + 1)
-    ]
-    check(len(candidates) == 280, "candidate count")
-    entries = {sig_of(e): e for e in partition["candidates"]}
-    check(sorted(entries) == sorted(candidates), "the candidates are not the 280 pairs")
-    expected_states = {c for c in candidates if general_ok(*c) and contact_ok(*c)}
-    for sig, e in entries.items():
-        if not general_ok(*sig):
-            check(e["status"] == "impossible", f"{sig}: should be impossible")
-        elif not contact_ok(*sig):
-            check(e["status"] == "contact at infinity", f"{sig}: should be at infinity")
-            rows = [tuple(frac(x) for x in r) for r in e["rows"]]
-            pure = [r for r in rows if not any(r[:3])]
-            check(pure and all(any(r[3:]) for r in pure), f"{sig}: no pure moment")
-            check(
-                all(dot(r[:3], r[3:]) == 0 for r in rows if any(r[:3])),
-                f"{sig}: a row is not a line",
-            )
-            got, _, _ = signature(rows)
-            check(got == sig, f"{sig}: rows at infinity give {got}")
-        else:
-            check(e["status"] == "contact state", f"{sig}: should be a contact state")
 
+def check_states(states, partition_states):
     seen = {}
     for entry in states["states"]:
         name = entry["name"]
         sig = sig_of(entry)
-        check(sig in expected_states, f"{name}: {sig} is not a contact state")
+        check(sig in partition_states, f"{name}: {sig} is not a contact state")
         check(sig not in seen, f"{name}: same signature as {seen.get(sig)}")
         check(name not in seen.values(), f"{name}: the name of two states")
         check(name[:1] == LETTERS[(3 - sig[2], 3 - sig[3])], f"{name}: letter is not A* ∩ T's")
         seen[sig] = name
         rows = check_scene(name, entry["scene"])
+        check_lines(name, entry["lines"], entry["scene"]["contacts"])
         got, closed, closed_t = signature(rows)
         check(got == sig, f"{name}: scene gives {got}, claimed {sig}")
         check(sorted(closed) == entry["closed"], f"{name}: closed contacts")
@@ -235,28 +475,59 @@ def main(directory):
             sorted(closed_t) == entry["closed_by_translations"], f"{name}: closed by translations"
         )
         R, L, P, Lm = sig
-        bound = max(R + (L > 0), P + (Lm > 0))
+        bound = max(R + (L > 0), P + (Lm > 0))  # Theorem M
         check(entry["lower_bound"] == bound, f"{name}: lower bound")
         check(entry["witness_contacts"] == len(rows), f"{name}: witness size")
         check(entry["min_contacts"] == (bound if len(rows) == bound else None), f"{name}: minimum")
-        name_of_state = entries[sig].get("state")
-        check(name_of_state == name, f"{name}: partition calls it {name_of_state}")
-    check(set(seen) == expected_states, "some contact state has no witness scene")
-    open_minima = [s["name"] for s in states["states"] if s["min_contacts"] is None]
-    print(
-        f"spatial certificates OK: {facts} facts unsat; 280 candidates, "
-        f"{sum(not general_ok(*c) for c in candidates)} impossible, "
-        f"{sum(general_ok(*c) and not contact_ok(*c) for c in candidates)} at infinity, "
-        f"{len(seen)} contact states with physical witness scenes; "
-        f"minimum contacts proved for {len(seen) - len(open_minima)}"
+        check(partition_states[sig] == name, f"{name}: partition calls it {partition_states[sig]}")
+    check(set(seen) == set(partition_states), "some contact state has no witness scene")
+    return [s["name"] for s in states["states"] if s["min_contacts"] is None]
+
+
+def load(directory, name):
+    try:
+        return json.loads((Path(directory) / name).read_text(encoding="utf-8"))
+    except FileNotFoundError as exc:
+        raise CheckError(f"{name} is missing") from exc
+    except json.JSONDecodeError as exc:
+        raise CheckError(f"{name} is not valid JSON: {exc}") from exc
+
+
+def check_all(directory, run_smt=True):
+    """Check the three certificates in *directory*; the one-line summary."""
+    lemmas = load(directory, "spatial_lemmas.json")
+    partition = load(directory, "spatial_partition.json")
+    states = load(directory, "spatial_states.json")
+    try:
+        facts = check_lemmas(lemmas, run_smt)
+        partition_states, counts = check_partition(partition)
+        open_minima = check_states(states, partition_states)
+    except (KeyError, TypeError, ValueError, AttributeError, ZeroDivisionError) as exc:
+        raise CheckError(f"malformed certificate ({exc!r})") from exc
+    verdict = "unsat, hypotheses sat" if run_smt else "as certified, not run (--no-smt)"
+    n = len(partition_states)
+    return (
+        f"spatial certificates OK: {facts} facts {verdict}; 280 candidates, "
+        f"{counts.get('impossible', 0)} impossible, "
+        f"{counts.get('contact at infinity', 0)} at infinity, "
+        f"{n} contact states with physical witness scenes; "
+        f"minimum contacts proved for {n - len(open_minima)}"
         + (f", open: {', '.join(open_minima)}" if open_minima else "")
     )
 
 
-if __name__ == "__main__":
-    target = sys.argv[1] if len(sys.argv) > 1 else Path(__file__).resolve().parent
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("directory", nargs="?", type=Path, default=Path(__file__).resolve().parent)
+    parser.add_argument("--no-smt", action="store_true", help="check the facts, do not run z3")
+    args = parser.parse_args(argv)
     try:
-        main(target)
-    except (CheckError, KeyError, TypeError, ValueError, OSError) as exc:
+        print(check_all(args.directory, run_smt=not args.no_smt))
+    except CheckError as exc:
         print(f"check_spatial: FAILED: {exc}", file=sys.stderr)
-        sys.exit(1)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

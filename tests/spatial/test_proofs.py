@@ -1,24 +1,37 @@
-"""Spatial certificates: verification, the standalone checker, tampering."""
+"""Spatial certificates: verification, the standalone checker, tampering (both checkers fail)."""
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import shutil
 import subprocess
 import sys
+from collections.abc import Callable
+from pathlib import Path
 
 import pytest
 
 from apo_sym.errors import VerificationError
-from apo_sym.spatial import (
-    spatial_state,
+from apo_sym.spatial import spatial_state
+from apo_sym.spatial.lemmas import FACTS
+from apo_sym.spatial.proofs import SPATIAL_FILES, lemmas_certificate, verify_spatial
+from apo_sym.spatial.states import (
+    CONTACT_LEMMAS,
+    GENERAL_LEMMAS,
+    candidate_signatures,
+    contact_lemmas_violated,
+    general_lemmas_violated,
 )
-from apo_sym.spatial.proofs import verify_spatial
-from apo_sym.spatial.witnesses import (
-    min_contacts_lower_bound,
-)
+from apo_sym.spatial.witnesses import min_contacts_lower_bound
 
 from ..support.spatial_cases import COMMITTED, WITNESSES
+
+CHECKER = COMMITTED / "check_spatial.py"
+_spec = importlib.util.spec_from_file_location("check_spatial", CHECKER)
+checker = importlib.util.module_from_spec(_spec)
+sys.modules["check_spatial"] = checker
+_spec.loader.exec_module(checker)
 
 
 @pytest.mark.parametrize("name", sorted(WITNESSES))
@@ -28,48 +41,263 @@ def test_witness_meets_the_lower_bound(name):
 
 def test_committed_certificates_verify():
     summary = verify_spatial(COMMITTED)
+    assert summary[0] == "6 facts proved (negation unsat, hypotheses sat)"
     assert summary[-1] == "280 candidates: 150 impossible, 35 at infinity, 95 states"
 
 
-def _checker(directory):
+def _run_checker(directory: Path, *extra: str) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, str(COMMITTED / "check_spatial.py"), str(directory)],
+        [sys.executable, str(CHECKER), str(directory), *extra],
         capture_output=True,
         text=True,
         check=False,
     )
 
 
-def test_standalone_checker_passes_and_catches_tampering(tmp_path):
-    ok = _checker(COMMITTED)
+def test_standalone_checker_passes_with_z3():
+    ok = _run_checker(COMMITTED)
     assert ok.returncode == 0, ok.stderr
-    assert "95 contact states" in ok.stdout
-    for f in ("spatial_lemmas.json", "spatial_partition.json", "spatial_states.json"):
-        shutil.copy(COMMITTED / f, tmp_path / f)
-    data = json.loads((tmp_path / "spatial_states.json").read_text())
-    contact = data["states"][5]["scene"]["contacts"][0]
-    contact[1] = [-x for x in contact[1]]  # the normal now points out of the object
-    (tmp_path / "spatial_states.json").write_text(json.dumps(data))
-    bad = _checker(tmp_path)
+    assert ok.stdout.startswith("spatial certificates OK: 6 facts unsat, hypotheses sat;")
+    assert "95 contact states" in ok.stdout and "minimum contacts proved for 95" in ok.stdout
+
+
+def test_checker_imports_no_apo_sym_code():
+    text = CHECKER.read_text(encoding="utf-8")
+    assert "import apo_sym" not in text and "from apo_sym" not in text
+
+
+def test_checker_holds_the_library_lemmas_and_facts():
+    """Two transcriptions of one proof: the texts, scripts and inequalities agree."""
+    assert checker.GENERAL_LEMMAS == GENERAL_LEMMAS
+    assert checker.CONTACT_LEMMAS == CONTACT_LEMMAS
+    assert [checker.expected_fact(f) for f in checker.FACTS] == lemmas_certificate()["facts"]
+    assert [f["label"] for f in checker.FACTS] == list(FACTS)
+    for sig in candidate_signatures():
+        general = checker.violated(checker.GENERAL_LEMMAS, tuple(sig))
+        assert general == list(general_lemmas_violated(sig))
+        if not general:  # the library's extra closed-contacts clauses bind only here
+            contact = checker.violated(checker.CONTACT_LEMMAS, tuple(sig))
+            assert contact == list(contact_lemmas_violated(sig))
+
+
+def test_checker_without_z3_refuses_to_run_the_facts(monkeypatch):
+    monkeypatch.setitem(sys.modules, "z3", None)  # import z3 now fails
+    with pytest.raises(checker.CheckError, match="--no-smt"):
+        checker.z3_answer("(check-sat)\n")
+
+
+def test_checker_refuses_a_vacuous_fact_of_its_own(monkeypatch, certs):
+    """If the checker's own table held contradictory hypotheses, the sat check would fail."""
+    facts = list(checker.FACTS)
+    facts[2] = dict(facts[2], hypotheses=[*facts[2]["hypotheses"], "(= 0.0 1.0)"])
+    monkeypatch.setattr(checker, "FACTS", facts)
+    data = json.loads((certs / "spatial_lemmas.json").read_text(encoding="utf-8"))
+    data["facts"][2] = checker.expected_fact(facts[2])  # the certificate agrees with it
+    with pytest.raises(checker.CheckError, match="hypotheses are unsat"):
+        checker.check_lemmas(data, run_smt=True)
+
+
+# -- tampering -----------------------------------------------------------------------------
+
+
+@pytest.fixture
+def certs(tmp_path) -> Path:
+    for name in SPATIAL_FILES:
+        shutil.copy(COMMITTED / name, tmp_path / name)
+    return tmp_path
+
+
+def _edit(path: Path, change: Callable) -> None:
+    data = json.loads(path.read_text(encoding="utf-8"))
+    change(data)
+    path.write_text(json.dumps(data), encoding="utf-8")
+
+
+def _fact(d, label):
+    return next(f for f in d["facts"] if f["label"] == label)
+
+
+def _state(d, name):
+    return next(e for e in d["states"] if e["name"] == name)
+
+
+def _candidate(d, sig):
+    keys = ("R", "L", "P", "Lambda")
+    return next(e for e in d["candidates"] if tuple(e["signature"][k] for k in keys) == sig)
+
+
+def _keep_one_fact(d):
+    d["facts"] = d["facts"][:1]
+
+
+VACUOUS = "(set-logic QF_NRA)\n(assert false)\n(check-sat)\n"
+
+
+def _vacuous_scripts(d):
+    for f in d["facts"]:
+        f["smtlib"] = VACUOUS  # z3 says unsat, and proves nothing
+
+
+def _one_vacuous_script(d):
+    _fact(d, "moment plane")["smtlib"] = VACUOUS
+
+
+def _vacuous_hypotheses(d):
+    """A consistent rewrite: contradictory hypotheses, the script rebuilt to match."""
+    f = _fact(d, "parallel vectors")
+    f["hypotheses"].append("(= 0.0 1.0)")
+    f["smtlib"] = f["smtlib"].replace(
+        "(assert (not (and", "(assert (= 0.0 1.0))\n(assert (not (and"
+    )
+
+
+def _rewritten_lemmas(d):
+    d["general"]["span"] = "P <= R <= P + 4: pi maps span K onto span N"
+    d["contact"]["parallel lines"] = "P = 1 implies R <= 4: lines of one direction"
+
+
+def _rewritten_contact_lemma(d):
+    d["contact"]["closed contacts"] = d["contact"]["closed contacts"].replace("L <= 3", "L <= 2")
+
+
+def _weakened_inequality(d):
+    """c . n_1 > 0 becomes >= 0, in the hypotheses and in the script (which z3 finds sat)."""
+    f = _fact(d, "pointed normals")
+    f["hypotheses"][0] = f["hypotheses"][0].replace("(> ", "(>= ", 1)
+    f["smtlib"] = f["smtlib"].replace("(assert (> ", "(assert (>= ", 1)
+
+
+def _weakened_conclusion(d):
+    f = _fact(d, "moment plane")
+    f["conclusion"] = "true"
+    f["smtlib"] = f["smtlib"].rsplit("(assert (not", 1)[0] + "(assert (not true))\n(check-sat)\n"
+
+
+def _swapped_labels(d):
+    a, b = _fact(d, "parallel moment"), _fact(d, "moment plane")
+    a["label"], b["label"] = b["label"], a["label"]
+
+
+def _swapped_facts(d):
+    d["facts"][2], d["facts"][4] = d["facts"][4], d["facts"][2]
+
+
+def _reworded_statement(d):
+    _fact(d, "pointed normals")["statement"] = "Normals in a pointed cone: shown for two normals."
+
+
+def _other_use(d):
+    _fact(d, "pointed normals")["serves"] = "no normal"
+
+
+def _swapped_witnesses(d):
+    a, b = _state(d, "C3"), _state(d, "A1")  # scene and lines: a consistent witness each
+    for key in ("scene", "lines"):
+        a[key], b[key] = b[key], a[key]
+
+
+def _swapped_scenes(d):
+    a, b = _state(d, "C"), _state(d, "A1")
+    a["scene"], b["scene"] = b["scene"], a["scene"]
+
+
+def _swapped_lines(d):
+    a, b = _state(d, "A1"), _state(d, "B")  # two contacts each
+    a["lines"], b["lines"] = b["lines"], a["lines"]
+
+
+def _wrong_lemma_labels(d):
+    _candidate(d, (0, 0, 1, 0))["lemmas"] = ["span"]  # it violates span, subspace, lineality
+
+
+def _at_infinity_called_a_state(d):
+    e = _candidate(d, (4, 0, 1, 0))
+    e.update(status="contact state", state="A2")
+    del e["lemmas"], e["rows"]
+
+
+def _wrong_counts(d):
+    d["counts"]["contact state"] = 96
+
+
+TAMPERINGS = {
+    "four of the facts deleted": ("spatial_lemmas.json", _keep_one_fact),
+    "every script vacuous": ("spatial_lemmas.json", _vacuous_scripts),
+    "one script vacuous": ("spatial_lemmas.json", _one_vacuous_script),
+    "contradictory hypotheses": ("spatial_lemmas.json", _vacuous_hypotheses),
+    "lemma texts rewritten": ("spatial_lemmas.json", _rewritten_lemmas),
+    "contact lemma strengthened": ("spatial_lemmas.json", _rewritten_contact_lemma),
+    "a fact's inequality weakened": ("spatial_lemmas.json", _weakened_inequality),
+    "a fact's conclusion weakened": ("spatial_lemmas.json", _weakened_conclusion),
+    "two facts' labels swapped": ("spatial_lemmas.json", _swapped_labels),
+    "two facts reordered": ("spatial_lemmas.json", _swapped_facts),
+    "a statement reworded": ("spatial_lemmas.json", _reworded_statement),
+    "a fact put to another use": ("spatial_lemmas.json", _other_use),
+    "two states' witnesses swapped": ("spatial_states.json", _swapped_witnesses),
+    "two states' witness scenes swapped": ("spatial_states.json", _swapped_scenes),
+    "two states' witness lines swapped": ("spatial_states.json", _swapped_lines),
+    "a candidate's lemma labels": ("spatial_partition.json", _wrong_lemma_labels),
+    "a contact at infinity called a state": ("spatial_partition.json", _at_infinity_called_a_state),
+    "the counts": ("spatial_partition.json", _wrong_counts),
+}
+
+
+@pytest.mark.parametrize("name", TAMPERINGS)
+def test_tampering_fails_both_checkers(certs, name):
+    path, change = TAMPERINGS[name]
+    _edit(certs / path, change)
+    with pytest.raises(checker.CheckError):
+        checker.check_all(certs, run_smt=False)
+    with pytest.raises(VerificationError):
+        verify_spatial(certs)
+
+
+@pytest.mark.parametrize("name", ["four of the facts deleted", "every script vacuous"])
+def test_tampering_fails_the_standalone_checker_from_the_command_line(certs, name):
+    path, change = TAMPERINGS[name]
+    _edit(certs / path, change)
+    bad = _run_checker(certs, "--no-smt")
+    assert bad.returncode == 1 and bad.stderr.startswith("check_spatial: FAILED: ")
+
+
+def test_the_weakened_fact_is_false(certs):
+    """The tampering above is a real weakening: z3 finds a counterexample to it."""
+    _edit(certs / "spatial_lemmas.json", _weakened_inequality)
+    script = _fact(json.loads((certs / "spatial_lemmas.json").read_text()), "pointed normals")
+    assert checker.z3_answer(script["smtlib"]) == "sat"
+
+
+def test_tampered_scene_fails_both_checkers(certs):
+    def flip(d):
+        contact = d["states"][5]["scene"]["contacts"][0]
+        contact[1] = [-x for x in contact[1]]  # the normal now points out of the object
+
+    _edit(certs / "spatial_states.json", flip)
+    bad = _run_checker(certs, "--no-smt")
     assert bad.returncode == 1 and "FAILED" in bad.stderr
     with pytest.raises(VerificationError):
-        verify_spatial(tmp_path)
+        verify_spatial(certs)
 
 
 @pytest.mark.parametrize("new_name", ["E1", "F"])  # the name of another state; a wrong letter
-def test_standalone_checker_catches_a_name_that_means_two_states(tmp_path, new_name):
-    for f in ("spatial_lemmas.json", "spatial_partition.json", "spatial_states.json"):
-        shutil.copy(COMMITTED / f, tmp_path / f)
-    states = json.loads((tmp_path / "spatial_states.json").read_text())
-    partition = json.loads((tmp_path / "spatial_partition.json").read_text())
-    entry = next(e for e in states["states"] if e["name"] == "E4")  # renamed consistently
-    entry["name"] = new_name
-    for e in partition["candidates"]:
-        if e.get("state") == "E4":
-            e["state"] = new_name
-    (tmp_path / "spatial_states.json").write_text(json.dumps(states))
-    (tmp_path / "spatial_partition.json").write_text(json.dumps(partition))
-    bad = _checker(tmp_path)
-    assert bad.returncode == 1 and "FAILED" in bad.stderr
+def test_standalone_checker_catches_a_name_that_means_two_states(certs, new_name):
+    def rename(d):
+        for e in d.get("states", []) + d.get("candidates", []):
+            if e.get("name") == "E4":
+                e["name"] = new_name
+            if e.get("state") == "E4":
+                e["state"] = new_name
+
+    _edit(certs / "spatial_states.json", rename)
+    _edit(certs / "spatial_partition.json", rename)
+    with pytest.raises(checker.CheckError):
+        checker.check_all(certs, run_smt=False)
     with pytest.raises(VerificationError):
-        verify_spatial(tmp_path)
+        verify_spatial(certs)
+
+
+def test_checker_reports_missing_and_malformed_files(certs):
+    (certs / "spatial_states.json").write_text("[", encoding="utf-8")
+    assert "not valid JSON" in _run_checker(certs, "--no-smt").stderr
+    (certs / "spatial_states.json").unlink()
+    assert "spatial_states.json is missing" in _run_checker(certs, "--no-smt").stderr
