@@ -32,9 +32,16 @@ is the planar letter, which holds for all planar states but ``F`` (no planar mot
 whose image still translates along ``z``: an ``E`` state).  The other states of a
 letter are numbered after the highest planar subscript of that letter, in table order
 (increasing rank ``R``, then increasing dimension of ``A*``); a letter with no planar
-state starts with no subscript.  The state with no subscript is always the state of
-contacts whose lines pass through one point (``R = P``), so a translation-only
-configuration of normals maps to the bare letter.
+state starts with no subscript.  The state with no subscript is always the letter's
+state with ``R = P``, where the moments add no rank to the normals.  Contacts whose
+lines pass through one point have ``R = P`` (their rows are ``(n, 0)`` once the origin
+is there), so a translation-only configuration of normals maps to the bare letter; but
+``R = P`` does not make the lines concurrent: two contacts on skew lines with
+independent normals are in ``B`` too.
+
+>>> from apo_sym.spatial import classify
+>>> classify([((0, 0, 0), (1, 0, 0)), ((0, 0, 1), (0, 1, 0))]).name  # skew lines
+'B'
 """
 
 from __future__ import annotations
