@@ -149,6 +149,8 @@ class _World:
         """Check an in-plane motion of the held part at the grasp height."""
         part = self.held_part()
         table = self.table_at(*self.tool[:2])  # a held part was lowered onto a table
+        if table is None:  # e.g. a part stored outside its table's outline
+            raise self.fail(n, f"{self.held} is moved in the plane over no table")
         try:
             depth, hit = sweep_penetration_depth(
                 Scene(part, tuple(self.environment(table))), motion

@@ -189,3 +189,23 @@ def test_a_motion_that_swaps_contacts_within_a_state_is_caught():
     _check_kept_contacts("block", "table", [(1, on_floor), (2, slid)])  # a slide: same line
     with pytest.raises(VerificationError, match="command 3 keeps the state A1 but not its"):
         _check_kept_contacts("block", "table", [(1, on_floor), (2, slid), (3, on_step)])
+
+
+def test_a_part_moved_over_no_table_is_refused_not_a_crash(tmp_path):
+    """A part stored outside its table's outline is moved over no table: a clear refusal."""
+    from apo_sym.apo.scenefile import parse_scene_text
+
+    text = """{"format": "apo-sym-scene", "version": 1,
+      "robot": {"arm": 1, "safe_height": 3, "grasp_height": 1},
+      "tables": {"parts_table": {"origin": [0, 0], "outline": [[10, 0], [10, 10], [0, 10]],
+                   "fixtures": [{"name": "fence", "polygon": [[0, 0], [10, 0], [10, 1], [0, 1]]}]},
+                 "work_table": {"origin": [20, 0], "outline": [[0, 0], [10, 0], [10, 10], [0, 10]],
+                   "fixtures": [{"name": "base",
+                                 "polygon": [[0, 0], [10, 0], [10, 0.5], [0, 0.5]]}]}},
+      "parts": [{"name": "block", "polygon": [[-1, -0.5], [1, -0.5], [1, 0.5], [-1, 0.5]],
+                 "grasps": [{"x": 0, "y": 0}], "storage": {"x": 3, "y": 1.5, "theta": 0}}],
+      "observations": [{"part": "block", "frames": [{"x": 2, "y": 1, "theta": 0}]}]}"""
+    spec = parse_scene_text(text, "json")
+    model = plan_scene(spec)
+    with pytest.raises(VerificationError, match="over no table"):
+        check_plan(model, build_program(model))
