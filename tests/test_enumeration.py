@@ -9,9 +9,11 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from apo_sym import STATE_TABLE, Contact, InvalidInputError, State, classify
+from apo_sym.core import Signature, signature_of, state_from_face_dims
 from apo_sym.proofs.enumeration import (
     ConeType,
     PairInvariants,
+    astar_type,
     candidate_invariants,
     census,
     cone_type_of_rows,
@@ -24,6 +26,7 @@ from apo_sym.proofs.enumeration import (
     pair_witnesses,
     search_vectors,
     state_min_contacts,
+    t_type,
     type_witnesses,
 )
 
@@ -190,9 +193,20 @@ def test_census_reports_progress():
 
 def test_pair_invariants_type_translation():
     inv = PairInvariants(3, 1, 2, 1)
-    assert inv.astar_type == ConeType(3, 0, 2)
-    assert inv.t_type.name == "D"
+    assert astar_type(inv) == ConeType(3, 0, 2)
+    assert t_type(inv).name == "D"
     assert inv.state is State.D2
+
+
+def test_pair_invariants_are_the_decision_signature():
+    """Theorem B's invariants and the decision procedure's signature are one type."""
+    assert PairInvariants is Signature
+    for inv in candidate_invariants():
+        assert inv.astar_face_dims == astar_type(inv).face_dims
+        assert inv.t_face_dims == t_type(inv).face_dims
+        assert inv.state is state_from_face_dims(inv.astar_face_dims, inv.t_face_dims)
+    for state in State:
+        assert signature_of(state.info).state is state
 
 
 def test_core_minimum_contacts_is_the_proved_one():

@@ -2,10 +2,14 @@
 the decision procedure, classification (exact and numeric), freedom regions.
 
 Nothing here imports shapely, networkx or matplotlib.
+
+``primitive`` and ``rank`` are :mod:`apo_sym.linalg`'s, re-exported here for the code
+that imported them from this subpackage before linear algebra had its own home.
 """
 
 from __future__ import annotations
 
+from ..linalg import primitive, rank  # re-exported for users; their home is apo_sym.linalg
 from .classification import (
     OMEGA_ZERO,
     Classification,
@@ -17,8 +21,6 @@ from .cone import (
     Cone,
     Vector,
     polyhedral_cone,
-    primitive,
-    rank,
 )
 from .contact import (
     CONTACT_ITERATOR_LIMIT,

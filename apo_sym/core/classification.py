@@ -30,7 +30,13 @@ from typing import Any
 
 from apo_sym.core.cone import Cone, Vector, polyhedral_cone
 from apo_sym.core.contact import Contact, ContactLike, as_contacts
-from apo_sym.core.decision import SIGNATURES, Decision, decide_rows, integer_row_function
+from apo_sym.core.decision import (
+    SIGNATURES,
+    Decision,
+    Signature,
+    decide_rows,
+    integer_row_function,
+)
 from apo_sym.core.states import State
 from apo_sym.errors import ApoSymError
 
@@ -280,7 +286,9 @@ def compiled_decision(coordinates: list[Coordinates]) -> Decision | None:
     True
     """
     out = _compiled(coordinates)
-    return None if out is None else Decision(out[:4], _MASKS[out[4]], _MASKS[out[5]])
+    if out is None:
+        return None
+    return Decision(Signature(*out[:4]), _MASKS[out[4]], _MASKS[out[5]])
 
 
 def _classify_numeric(validated: tuple[Contact, ...], tol: float | None) -> Classification:

@@ -22,7 +22,6 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from math import gcd, lcm
 from typing import Any
 
 import cdd
@@ -30,9 +29,9 @@ import cdd.gmp
 
 from apo_sym.errors import InvalidInputError
 from apo_sym.exact import as_rational
-from apo_sym.linalg import dot
+from apo_sym.linalg import dot, primitive, rank
 
-__all__ = ["Cone", "Vector", "polyhedral_cone", "primitive", "rank"]
+__all__ = ["Cone", "Vector", "polyhedral_cone"]
 
 Vector = tuple[Fraction, ...]
 
@@ -104,38 +103,11 @@ def _vector(values: Any, n: int | None, what: str) -> Vector:
     return vec
 
 
-def primitive(v: Sequence[Fraction]) -> Vector:
-    """Scale a non-zero rational vector to the primitive integer vector on its ray.
-
-    >>> primitive((Fraction(1, 2), Fraction(-3, 4)))
-    (Fraction(2, 1), Fraction(-3, 1))
-    """
-    den = lcm(*(Fraction(x).denominator for x in v))
-    ints = [int(x * den) for x in v]
-    g = gcd(*ints)
-    if g == 0:
-        raise InvalidInputError("cannot normalise the zero vector")
-    return tuple(Fraction(i // g) for i in ints)
-
-
 def _line_key(v: Vector) -> Vector:
     """Lines have no orientation: make the first non-zero entry positive."""
     p = primitive(v)
     first = next(x for x in p if x != 0)
     return p if first > 0 else tuple(-x for x in p)
-
-
-def rank(vectors: Sequence[Sequence[Any]]) -> int:
-    """Exact rank of a list of vectors (0 for an empty list), by cddlib.
-
-    >>> rank([(1, 2, 3), (2, 4, 6), (0, 0, 1)])
-    2
-    """
-    vecs = [tuple(v) for v in vectors]
-    if not vecs:
-        return 0
-    mat = cdd.gmp.matrix_from_array([[0, *v] for v in vecs], rep_type=cdd.RepType.GENERATOR)
-    return cdd.gmp.matrix_rank(mat)[2]
 
 
 def polyhedral_cone(

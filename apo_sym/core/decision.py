@@ -65,10 +65,11 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cache
 from itertools import combinations
-from typing import Any
+from typing import Any, NamedTuple
 
 from apo_sym.core.states import STATE_TABLE, State, StateInfo
 from apo_sym.errors import ApoSymError, InvalidContactError
+from apo_sym.linalg import cross2, cross3, integer_row
 
 __all__ = [
     "EXACT_QUADRUPLE_LIMIT",
@@ -82,18 +83,55 @@ __all__ = [
     "state_from_signature",
 ]
 
-#: ``(R, L, P, Λ)``: rank of the rows, dimension of ``lin cone(rows)``, rank of the
-#: normals, dimension of ``lin cone(normals)``.
-Signature = tuple[int, int, int, int]
+
+class Signature(NamedTuple):
+    """``(R, L, P, Λ)``: the four integers that fix the pair (type of ``A*``, type of ``A* ∩ T``).
+
+    ``rank`` is the rank of the rows, ``lineality`` the dimension of ``lin cone(rows)``,
+    ``normal_rank`` the rank of the normals and ``normal_lineality`` the dimension of
+    ``lin cone(normals)``; ``A*`` has faces of the dimensions ``3 − R … 3 − L`` and
+    ``A* ∩ T`` of ``2 − P … 2 − Λ`` (step 1 of the derivation).  A named tuple: it
+    compares, sorts and hashes as the plain tuple of the four numbers.
+
+    >>> s = Signature(2, 0, 1, 0)
+    >>> s.astar_face_dims, s.t_face_dims, s.state
+    ((1, 2, 3), (1, 2), <State.A1: 'A1'>)
+    >>> s == (2, 0, 1, 0), Signature(1, 1, 0, 0).state is None
+    (True, True)
+    """
+
+    rank: int
+    lineality: int
+    normal_rank: int
+    normal_lineality: int
+
+    @property
+    def astar_face_dims(self) -> tuple[int, ...]:
+        """Face dimensions of ``A*``: ``3 − R … 3 − L``."""
+        return tuple(range(3 - self.rank, 3 - self.lineality + 1))
+
+    @property
+    def t_face_dims(self) -> tuple[int, ...]:
+        """Face dimensions of ``A* ∩ T``: ``2 − P … 2 − Λ``."""
+        return tuple(range(2 - self.normal_rank, 2 - self.normal_lineality + 1))
+
+    @property
+    def state(self) -> State | None:
+        """The contact state with this signature, or None when no state has it."""
+        return SIGNATURES.get(self)
+
+    def as_list(self) -> list[int]:
+        """``[R, L, P, Λ]``."""
+        return list(self)
 
 
 def signature_of(info: StateInfo) -> Signature:
     """The signature a state's row of Table 1 forces (step 1 of the derivation).
 
     >>> signature_of(State.A1.info)
-    (2, 0, 1, 0)
+    Signature(rank=2, lineality=0, normal_rank=1, normal_lineality=0)
     """
-    return (
+    return Signature(
         info.rank,
         3 - max(info.astar_face_dims),
         2 - min(info.t_face_dims),
@@ -105,16 +143,17 @@ def signature_of(info: StateInfo) -> Signature:
 SIGNATURES: dict[Signature, State] = {signature_of(i): s for s, i in STATE_TABLE.items()}
 
 
-def state_from_signature(signature: Signature) -> State:
+def state_from_signature(signature: Sequence[int]) -> State:
     """The state with this signature.
 
     >>> state_from_signature((3, 0, 2, 0))
     <State.B1: 'B1'>
     """
-    try:
-        return SIGNATURES[tuple(signature)]
-    except KeyError:
-        raise ApoSymError(f"signature {tuple(signature)} belongs to no contact state") from None
+    key = tuple(signature)
+    state = SIGNATURES.get(Signature(*key)) if len(key) == 4 else None
+    if state is None:
+        raise ApoSymError(f"signature {key} belongs to no contact state")
+    return state
 
 
 @dataclass(frozen=True)
@@ -197,7 +236,10 @@ def _rank2(members: list[int], independent: Sequence, pair_no: dict) -> bool:
     return any(independent[pair_no[p]] for p in combinations(members, 2))
 
 
-def _dot(a: Sequence[int], b: Sequence[int]) -> int:
+def _dot3(a: Sequence[int], b: Sequence[int]) -> int:
+    # Unrolled on purpose (not apo_sym.linalg.dot): on coplanar rows, contacts along one
+    # edge, every triple reaches the circuit test, and decide_rows is 1.3x (m = 4) to
+    # 1.7x (m = 10) slower with the general product (measured with time.process_time).
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
@@ -222,7 +264,7 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
     contact from above on the same vertical line as the first (C2):
 
     >>> d = decide_rows([(0, 1, 0), (0, 1, 3)])
-    >>> d.state, d.signature, d.maintained
+    >>> d.state, tuple(d.signature), d.maintained
     (<State.A1: 'A1'>, (2, 0, 1, 0), ())
     >>> d = decide_rows([(0, 1, 0), (0, 1, 3), (0, -1, 0)])
     >>> d.state, d.maintained, d.maintained_by_translations
@@ -269,9 +311,9 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
         if (
             d == 0
             and not (parallel[ij] or parallel[jk] or parallel[ik])
-            and _dot(cross[ij], xjk) > 0
-            and _dot(xjk, cross[ik]) < 0
-            and _dot(cross[ik], cross[ij]) < 0
+            and _dot3(cross[ij], xjk) > 0
+            and _dot3(xjk, cross[ik]) < 0
+            and _dot3(cross[ik], cross[ij]) < 0
         ):
             circ.update(t)
             big = True
@@ -299,7 +341,7 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
         lin_n = 2
     else:
         lin_n = min(len(keep_n), 1)
-    return Decision((rank, lin, rank_n, lin_n), tuple(keep), tuple(keep_n))
+    return Decision(Signature(rank, lin, rank_n, lin_n), tuple(keep), tuple(keep_n))
 
 
 # --- many contacts: one exact LP and two angular sorts instead of all quadruples -------------
@@ -307,10 +349,6 @@ def decide_rows(rows: Sequence[Sequence[int]]) -> Decision:
 #: Above this many rows :func:`decide_rows` uses :func:`decide_rows_lp` (chosen by timing:
 #: the quadruple enumeration grows as m⁴, the LP route as m log m plus one small LP).
 EXACT_QUADRUPLE_LIMIT: int = 10
-
-
-def _cross2(u: Sequence[int], v: Sequence[int]) -> int:
-    return u[0] * v[1] - u[1] * v[0]
 
 
 def _half(v: Sequence[int]) -> int:
@@ -321,7 +359,7 @@ def _angle_order(u: tuple[int, Sequence[int]], v: tuple[int, Sequence[int]]) -> 
     hu, hv = _half(u[1]), _half(v[1])
     if hu != hv:
         return hu - hv
-    return -_cross2(u[1], v[1])  # counter-clockwise first; parallel ones tie
+    return -cross2(u[1], v[1])  # counter-clockwise first; parallel ones tie
 
 
 def _plane_lineality(vectors: Sequence[Sequence[int]]) -> tuple[int, int, list[int]]:
@@ -341,38 +379,39 @@ def _plane_lineality(vectors: Sequence[Sequence[int]]) -> tuple[int, int, list[i
     if not items:
         return 0, 0, zero
     first = items[0][1]
-    if all(_cross2(first, v) == 0 for _, v in items):
+    if all(cross2(first, v) == 0 for _, v in items):
         both = any(first[0] * v[0] + first[1] * v[1] < 0 for _, v in items)
         return 1, int(both), sorted(zero + [i for i, _ in items]) if both else zero
     ordered = sorted(items, key=cmp_to_key(_angle_order))
     for (_, u), (_, w) in zip(ordered, ordered[1:] + ordered[:1], strict=True):
-        turn = _cross2(u, w)
+        turn = cross2(u, w)
         if turn < 0 or (turn == 0 and u[0] * w[0] + u[1] * w[1] < 0):
             # every vector v has w × v >= 0: the boundary line is the line of w
-            line = [(i, v) for i, v in items if _cross2(w, v) == 0]
+            line = [(i, v) for i, v in items if cross2(w, v) == 0]
             both = any(w[0] * v[0] + w[1] * v[1] < 0 for _, v in line)
             return 2, int(both), sorted(zero + [i for i, _ in line]) if both else zero
     return 2, 2, list(range(len(vectors)))
 
 
 def _rank_rows(rows: Sequence[Sequence[int]]) -> int:
-    """Exact rank of rows in R³ (at most one pass for each of the three steps)."""
+    """Exact rank of rows in R³ (at most one pass for each of the three steps).
+
+    Kept beside :func:`apo_sym.linalg.int_rank`, which eliminates every row of a rank-
+    deficient set: with it :func:`decide_rows_lp` is 1.5x to 1.9x slower on coplanar
+    rows (m = 11 … 200, measured), the common case of many contacts along one edge.
+    """
     first = next((r for r in rows if any(r)), None)
     if first is None:
         return 0
     second = None
     for r in rows:
-        x = _cross3(first, r)
+        x = cross3(first, r)
         if any(x):
             second = x
             break
     if second is None:
         return 1
-    return 3 if any(_dot(second, r) for r in rows) else 2
-
-
-def _cross3(a: Sequence[int], b: Sequence[int]) -> tuple[int, int, int]:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+    return 3 if any(_dot3(second, r) for r in rows) else 2
 
 
 def _feasible_direction(rows: list[list[int]]) -> list[Any] | None:
@@ -434,44 +473,34 @@ def decide_rows_lp(rows: Sequence[Sequence[int]]) -> Decision:
         For a row with a zero normal part, as :func:`decide_rows`.
     """
     _check_contact_rows(rows)
-    rows = [list(r) if all(type(v) is int for v in r) else _integer(r) for r in rows]
-    rank_n, lin_n, keep_n = _plane_lineality([(r[0], r[1]) for r in rows])
-    rank_r = _rank_rows(rows)
+    ints = [list(integer_row(r)) for r in rows]
+    rank_n, lin_n, keep_n = _plane_lineality([(r[0], r[1]) for r in ints])
+    rank_r = _rank_rows(ints)
     if rank_r == 0:
-        keep = list(range(len(rows)))
+        keep = list(range(len(ints)))
         lin = 0
     else:
         if rank_r == 3:
-            x = _feasible_direction(rows)
+            x = _feasible_direction(ints)
         else:  # the rows lie in a plane (or on a line): its normal
-            x = _plane_normal(rows)
+            x = _plane_normal(ints)
         if x is None:
-            keep = list(range(len(rows)))
+            keep = list(range(len(ints)))
         else:
             axis = next(k for k in range(3) if x[k] != 0)
             drop = [k for k in range(3) if k != axis]
-            on = [i for i, r in enumerate(rows) if _dot(r, x) == 0]
-            _, _, sub = _plane_lineality([(rows[i][drop[0]], rows[i][drop[1]]) for i in on])
+            on = [i for i, r in enumerate(ints) if _dot3(r, x) == 0]
+            _, _, sub = _plane_lineality([(ints[i][drop[0]], ints[i][drop[1]]) for i in on])
             keep = [on[s] for s in sub]
-        lin = _rank_rows([rows[i] for i in keep])
-    return Decision((rank_r, lin, rank_n, lin_n), tuple(keep), tuple(keep_n))
+        lin = _rank_rows([ints[i] for i in keep])
+    return Decision(Signature(rank_r, lin, rank_n, lin_n), tuple(keep), tuple(keep_n))
 
 
 def _plane_normal(rows: Sequence[Sequence[int]]) -> tuple[int, int, int]:
     first = next(r for r in rows if any(r))
     for r in rows:
-        x = _cross3(first, r)
+        x = cross3(first, r)
         if any(x):
             return x
     # all rows on one line: any vector orthogonal to it
-    return next(x for x in (_cross3(first, e) for e in ((1, 0, 0), (0, 1, 0))) if any(x))
-
-
-def _integer(row: Sequence[Any]) -> list[int]:
-    """A positive multiple of a rational row with integer entries."""
-    from fractions import Fraction
-    from math import lcm
-
-    values = [Fraction(v) for v in row]
-    scale = lcm(*(v.denominator for v in values))
-    return [int(v * scale) for v in values]
+    return next(x for x in (cross3(first, e) for e in ((1, 0, 0), (0, 1, 0))) if any(x))

@@ -43,6 +43,7 @@ from apo_sym.core.cone import Cone, polyhedral_cone
 from apo_sym.core.contact import Contact, ContactLike, as_contacts
 from apo_sym.errors import InexactInputError, InvalidInputError
 from apo_sym.exact import as_rational
+from apo_sym.linalg import cross2
 
 __all__ = [
     "DEFAULT_WINDOW_MARGIN",
@@ -359,10 +360,6 @@ def _clipped_vertices(halfplanes: Sequence[HalfPlane], window: Window) -> tuple[
     return _ccw_order(verts) if verts else ()
 
 
-def _cross(o: Point, a: Point, b: Point) -> Fraction:
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-
 def _ccw_order(points: Sequence[Point]) -> tuple[Point, ...]:
     """The vertices of a convex polygon in counter-clockwise order, exactly."""
     pts = sorted(set(points))
@@ -378,7 +375,8 @@ def _ccw_order(points: Sequence[Point]) -> tuple[Point, ...]:
     def compare(p: Point, q: Point) -> int:
         if half(p) != half(q):
             return half(p) - half(q)
-        return -1 if _cross(mid, p, q) > 0 else (1 if _cross(mid, p, q) < 0 else 0)
+        turn = cross2((p[0] - mid[0], p[1] - mid[1]), (q[0] - mid[0], q[1] - mid[1]))
+        return -1 if turn > 0 else (1 if turn < 0 else 0)
 
     return tuple(sorted(pts, key=cmp_to_key(compare)))
 
@@ -391,7 +389,7 @@ def _centroid(verts: Sequence[Point]) -> Point:
     cx = cy = Fraction(0)
     for i, p in enumerate(verts):
         q = verts[(i + 1) % len(verts)]
-        cross = p[0] * q[1] - q[0] * p[1]
+        cross = cross2(p, q)
         area2 += cross
         cx += (p[0] + q[0]) * cross
         cy += (p[1] + q[1]) * cross
@@ -451,12 +449,12 @@ class TranslationFreedom:
             return ((0.0, 2 * math.pi),)
         if len(self.lines) == 1 and self.rays:
             (line,), (ray,) = self.lines, self.rays
-            start = line if line[0] * ray[1] - line[1] * ray[0] > 0 else (-line[0], -line[1])
+            start = line if cross2(line, ray) > 0 else (-line[0], -line[1])
             a = _angle(start)
             return ((a, a + math.pi),)
         if len(self.rays) == 2:
             r1, r2 = self.rays
-            start, end = (r1, r2) if r1[0] * r2[1] - r1[1] * r2[0] > 0 else (r2, r1)
+            start, end = (r1, r2) if cross2(r1, r2) > 0 else (r2, r1)
             a, b = _angle(start), _angle(end)
             return ((a, b if b > a else b + 2 * math.pi),)
         return ()

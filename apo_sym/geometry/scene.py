@@ -51,6 +51,7 @@ from shapely.geometry import Polygon
 from apo_sym.core.contact import Contact
 from apo_sym.errors import InvalidGeometryError
 from apo_sym.geometry.poses import Pose, _number, _uniform
+from apo_sym.linalg import cross2, dot, primitive
 
 __all__ = [
     "AREA_TOLERANCE",
@@ -89,16 +90,8 @@ def _pair(value: Any, what: str) -> tuple[Any, Any]:
     return items
 
 
-def _cross(a: Sequence, b: Sequence) -> Number:
-    return a[0] * b[1] - a[1] * b[0]
-
-
 def _sub(a: Sequence, b: Sequence) -> Point:
     return (a[0] - b[0], a[1] - b[1])
-
-
-def _dot(a: Sequence, b: Sequence) -> Number:
-    return a[0] * b[0] + a[1] * b[1]
 
 
 @dataclass(frozen=True)
@@ -192,7 +185,7 @@ def validated_polygon(name: str, vertices: Any) -> tuple[Point, ...]:
     pts = [(flat[2 * i], flat[2 * i + 1]) for i in range(len(raw))]
     exact = isinstance(flat[0], Fraction)
     _check_distinct(name, pts, exact)
-    area2 = sum(_cross(pts[i], pts[(i + 1) % len(pts)]) for i in range(len(pts)))
+    area2 = sum(cross2(pts[i], pts[(i + 1) % len(pts)]) for i in range(len(pts)))
     if (area2 == 0) if exact else (abs(area2) <= 2 * AREA_TOLERANCE):
         if len(pts) > 3:
             _check_crossings(name, pts, exact)  # a bow-tie: say so, not "zero area"
@@ -219,7 +212,7 @@ def _check_simple(name: str, pts: list[Point], exact: bool) -> None:
     n = len(pts)
     for i in range(n):
         a, b, c = pts[i - 1], pts[i], pts[(i + 1) % n]
-        turn = _cross(_sub(b, a), _sub(c, b))
+        turn = cross2(_sub(b, a), _sub(c, b))
         if (turn == 0) if exact else abs(turn) <= AREA_TOLERANCE:
             raise InvalidGeometryError(
                 f"part {name!r}: vertices {(i - 1) % n}, {i}, {(i + 1) % n} are collinear; "
@@ -250,13 +243,13 @@ def _sign(v: Number) -> int:
 
 def _on_segment(p: Point, a: Point, b: Point) -> bool:
     ab, ap = _sub(b, a), _sub(p, a)
-    return _cross(ab, ap) == 0 and 0 <= _dot(ap, ab) <= _dot(ab, ab)
+    return cross2(ab, ap) == 0 and 0 <= dot(ap, ab) <= dot(ab, ab)
 
 
 def _segments_meet(a: Point, b: Point, c: Point, d: Point) -> bool:
     """Exact test: do closed segments ab and cd share a point?"""
-    d1, d2 = _sign(_cross(_sub(b, a), _sub(c, a))), _sign(_cross(_sub(b, a), _sub(d, a)))
-    d3, d4 = _sign(_cross(_sub(d, c), _sub(a, c))), _sign(_cross(_sub(d, c), _sub(b, c)))
+    d1, d2 = _sign(cross2(_sub(b, a), _sub(c, a))), _sign(cross2(_sub(b, a), _sub(d, a)))
+    d3, d4 = _sign(cross2(_sub(d, c), _sub(a, c))), _sign(cross2(_sub(d, c), _sub(b, c)))
     if d1 * d2 < 0 and d3 * d4 < 0:
         return True
     return (
@@ -298,21 +291,13 @@ class DetectedContact:
                 self.edge_index)  # fmt: skip
 
 
-def _primitive_normal(nx: Fraction, ny: Fraction) -> tuple[Fraction, Fraction]:
-    """The same direction scaled to coprime integers (normals need not be unit)."""
-    den = math.lcm(nx.denominator, ny.denominator)
-    ix, iy = int(nx * den), int(ny * den)
-    g = math.gcd(ix, iy)
-    return (Fraction(ix // g), Fraction(iy // g))
-
-
 def _touches(v: Point, a: Point, b: Point, exact: bool, tol: float) -> bool:
     if exact:
         return _on_segment(v, a, b)
     ab, av = _sub(b, a), _sub(v, a)
     length = math.hypot(*ab)
-    along = _dot(av, ab) / length
-    return abs(_cross(ab, av)) / length <= tol and -tol <= along <= length + tol
+    along = dot(av, ab) / length
+    return abs(cross2(ab, av)) / length <= tol and -tol <= along <= length + tol
 
 
 def _on_side(
@@ -324,7 +309,7 @@ def _on_side(
     :data:`NORMAL_ANGLE_TOLERANCE` behind the line."""
     for u in neighbours:
         d = _sub(u, v)
-        s = sign * _dot(n, d)
+        s = sign * dot(n, d)
         if exact:
             if s < 0:
                 return False
@@ -336,12 +321,12 @@ def _on_side(
 def _same_contact(c: Contact, d: Contact, exact: bool) -> bool:
     if exact:
         return (
-            c.point == d.point and _cross(c.normal, d.normal) == 0 and _dot(c.normal, d.normal) > 0
+            c.point == d.point and cross2(c.normal, d.normal) == 0 and dot(c.normal, d.normal) > 0
         )
     return (
         math.dist(c.point, d.point) <= CONTACT_DISTANCE_TOLERANCE
-        and abs(_cross(c.normal, d.normal)) <= NORMAL_ANGLE_TOLERANCE
-        and _dot(c.normal, d.normal) > 0
+        and abs(cross2(c.normal, d.normal)) <= NORMAL_ANGLE_TOLERANCE
+        and dot(c.normal, d.normal) > 0
     )
 
 
@@ -365,7 +350,7 @@ def _vertex_edge_contacts(
             if not _on_side(v, (vs[i - 1], vs[(i + 1) % len(vs)]), normal, sign, exact, behind):
                 continue
             if exact:
-                n = _primitive_normal(*normal)
+                n = primitive(normal)
             else:
                 length = math.hypot(*normal)
                 n = (normal[0] / length, normal[1] / length)

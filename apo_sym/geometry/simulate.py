@@ -46,6 +46,7 @@ from apo_sym.errors import InvalidGeometryError, InvalidInputError
 from apo_sym.exact import as_rational, is_exact_number
 from apo_sym.geometry.poses import Pose
 from apo_sym.geometry.scene import Part, Scene
+from apo_sym.linalg import cos_sin_from_half_tan
 
 __all__ = [
     "DEPTH_SAMPLE_SPACING",
@@ -187,8 +188,7 @@ class Rotation:
 
     def cos_sin(self) -> tuple[Number, Number]:
         """``(cos θ, sin θ)``: exact rationals for an exact rotation."""
-        t = self.half_tan
-        return ((1 - t * t) / (1 + t * t), 2 * t / (1 + t * t))
+        return cos_sin_from_half_tan(self.half_tan)
 
     def pose_after(self, pose: Pose, s: float | int = 1) -> Pose:
         """The object's pose after the fraction *s* of the motion (exact at ``s = 1``)."""

@@ -31,6 +31,7 @@ from .enumeration import (
     ConeType,
     PairInvariants,
     Progress,
+    astar_type,
     candidate_invariants,
     census,
     cone_type_of_rows,
@@ -44,6 +45,7 @@ from .enumeration import (
     pair_witnesses,
     search_vectors,
     state_min_contacts,
+    t_type,
     type_witnesses,
 )
 from .lemmas import (
@@ -82,6 +84,7 @@ __all__ = [
     "Progress",
     "SmtQuery",
     "StateRecord",
+    "astar_type",
     "candidate_invariants",
     "candidates",
     "census",
@@ -108,6 +111,7 @@ __all__ = [
     "state_min_contacts",
     "statement_queries",
     "states_certificate",
+    "t_type",
     "theorem_a_certificate",
     "theorem_b_certificate",
     "theorem_c_certificate",

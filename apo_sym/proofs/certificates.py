@@ -39,13 +39,13 @@ from typing import Any
 from apo_sym._io import write_json
 from apo_sym.core.classification import OMEGA_ZERO
 from apo_sym.core.cone import Vector, polyhedral_cone
+from apo_sym.core.decision import Signature
 from apo_sym.core.states import STATE_TABLE, State
 from apo_sym.errors import ApoSymError, VerificationError
 from apo_sym.exact import parse_rational, rational_str
 from apo_sym.proofs.enumeration import (
     LEMMAS,
     CensusResult,
-    PairInvariants,
     candidate_invariants,
     cone_type_of_rows,
     cone_types,
@@ -150,7 +150,7 @@ def theorem_a_certificate() -> Json:
 
 
 def theorem_b_certificate(
-    row_witnesses: dict[PairInvariants, tuple[Vector, ...]],
+    row_witnesses: dict[Signature, tuple[Vector, ...]],
     contact_witnesses: dict[State, tuple[Vector, ...]],
 ) -> Json:
     """Theorem B: the status of every candidate invariant, with its evidence.

@@ -17,13 +17,14 @@ import itertools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from math import gcd, isqrt, lcm
+from math import isqrt, lcm
 
 import cdd
 import cdd.gmp
 import numpy as np
 
 from apo_sym.errors import VerificationError
+from apo_sym.linalg import cross3, dot, primitive_int, rank
 from apo_sym.spatial.classification import signature_of_rows
 from apo_sym.spatial.contact import spatial_row
 from apo_sym.spatial.states import (
@@ -73,10 +74,6 @@ def min_contacts_lower_bound(sig: SpatialSignature) -> int:
     return max(r + (lo > 0), p + (lam > 0))
 
 
-def _cross(a: Sequence[int], b: Sequence[int]) -> Vec3:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
 def _random_lines(rng: np.random.Generator, k: int) -> list[Line]:
     ndirs = int(rng.integers(1, k + 1))
     base = [_DIRS[int(rng.integers(len(_DIRS)))] for _ in range(ndirs)]
@@ -92,7 +89,7 @@ def _random_lines(rng: np.random.Generator, k: int) -> list[Line]:
 
 
 def _float_ranks(lines: Sequence[Line]) -> tuple[int, int]:
-    arr = np.array([(*n, *_cross(p, n)) for p, n in lines], dtype=float).reshape(-1, 6)
+    arr = np.array([(*n, *cross3(p, n)) for p, n in lines], dtype=float).reshape(-1, 6)
     if not len(arr):
         return (0, 0)
     return int(np.linalg.matrix_rank(arr)), int(np.linalg.matrix_rank(arr[:, :3]))
@@ -232,18 +229,9 @@ class SpatialScene:
     kinds: tuple[str, ...] = ()
 
 
-def _primitive(v: Sequence[int]) -> Vec3:
-    g = gcd(*v)
-    return (v[0] // g, v[1] // g, v[2] // g)
-
-
-def _dot(a: Sequence, b: Sequence):  # type: ignore[no-untyped-def]
-    return sum(x * y for x, y in zip(a, b, strict=True))
-
-
 def _upper_norm(d: Sequence[int], k: int = 10**6) -> Fraction:
     """A rational upper bound of the Euclidean norm with denominator *k* (exact if it can be)."""
-    sq = _dot(d, d)
+    sq = dot(d, d)
     root = isqrt(sq)
     if root * root == sq:
         return Fraction(root)
@@ -273,7 +261,7 @@ def build_scene(lines: Sequence[Line]) -> SpatialScene:
     >>> len(s.object_vertices), s.contacts[0][1]
     (8, (0, 0, 1))
     """
-    dirs = sorted({_primitive(n) for _, n in lines})
+    dirs = sorted({primitive_int(n) for _, n in lines})
     found = None
     for precision in (2, 8, 64, 10**6):
         norms = {d: _upper_norm(d, precision) for d in dirs}
@@ -282,14 +270,14 @@ def build_scene(lines: Sequence[Line]) -> SpatialScene:
             planes = {d: -big * norms[d] for d in dirs}
             points = []
             for p, n in lines:
-                d = _primitive(n)
-                t = (planes[d] - _dot(d, p)) / _dot(d, n)
+                d = primitive_int(n)
+                t = (planes[d] - dot(d, p)) / dot(d, n)
                 points.append(tuple(Fraction(x) + t * y for x, y in zip(p, n, strict=True)))
             if all(
-                _dot(e, q) > planes[e]
+                dot(e, q) > planes[e]
                 for q, (_, n) in zip(points, lines, strict=True)
                 for e in dirs
-                if e != _primitive(n)
+                if e != primitive_int(n)
             ):
                 found = planes, points
             big *= 2
@@ -309,18 +297,18 @@ def build_scene(lines: Sequence[Line]) -> SpatialScene:
     verts = _vertices([[Fraction(x) for x in row] for row in ineqs])
     # Contact kinds: a contact alone on its face may stand on a vertex or an edge of the
     # object, pushed out along its own line (the row is unchanged).
-    share = {d: sum(_primitive(n) == d for _, n in lines) for d in dirs}
+    share = {d: sum(primitive_int(n) == d for _, n in lines) for d in dirs}
     size = Fraction(big, 2)
     env, bumps, kinds, contact_points = [], [], [], []
     for i, (q, (_, n)) in enumerate(zip(points, lines, strict=True)):
-        a = min(((1, 0, 0), (0, 1, 0), (0, 0, 1)), key=lambda e: abs(_dot(e, n)))
-        e1 = _cross(n, a)
-        e2 = _cross(n, e1)  # e1 × e2 is a positive multiple of n
-        depth = size / Fraction(_dot(n, n))
+        a = min(((1, 0, 0), (0, 1, 0), (0, 0, 1)), key=lambda e: abs(dot(e, n)))
+        e1 = cross3(n, a)
+        e2 = cross3(n, e1)  # e1 × e2 is a positive multiple of n
+        depth = size / Fraction(dot(n, n))
         s1 = size / max(abs(x) for x in e1)
         s2 = size / max(abs(x) for x in e2)
         kind = "face-vertex"
-        if share[_primitive(n)] == 1 and i % 3:
+        if share[primitive_int(n)] == 1 and i % 3:
             kind = "vertex-face" if i % 3 == 1 else "edge-edge"
         if kind == "face-vertex":
             c = q
@@ -338,8 +326,8 @@ def build_scene(lines: Sequence[Line]) -> SpatialScene:
                     if kind == "vertex-face"
                     else [tuple(c[k] + t * shrink * s1 * e1[k] for k in range(3)) for t in (1, -1)]
                 )
-                own = _primitive(n)
-                if all(_dot(e, x) > planes[e] for x in extra for e in dirs if e != own):
+                own = primitive_int(n)
+                if all(dot(e, x) > planes[e] for x in extra for e in dirs if e != own):
                     break
                 shrink /= 2
             bumps += extra
@@ -397,10 +385,9 @@ def contact_kind(
     in the single point *point*: they do not interpenetrate.  Anything else raises
     :class:`~apo_sym.errors.VerificationError`.
     """
-    from apo_sym.spatial.classification import exact_rank
 
     def side(vs: Sequence[Vec3]) -> list:
-        return [_dot(normal, [x - y for x, y in zip(v, point, strict=True)]) for v in vs]
+        return [dot(normal, [x - y for x, y in zip(v, point, strict=True)]) for v in vs]
 
     obj_off, env_off = side(object_vertices), side(body)
     if min(obj_off) < 0:
@@ -408,7 +395,7 @@ def contact_kind(
     if max(env_off) > 0:
         raise VerificationError(f"the environment body at {point} crosses the contact plane")
     for vs, what in ((object_vertices, "object"), (body, "environment body")):
-        if any(f[0] + _dot(f[1:], point) < 0 for f in _facets(vs)):
+        if any(f[0] + dot(f[1:], point) < 0 for f in _facets(vs)):
             raise VerificationError(f"contact point {point} is not on the {what}")
     on_obj = [v for v, o in zip(object_vertices, obj_off, strict=True) if o == 0]
     on_env = [v for v, o in zip(body, env_off, strict=True) if o == 0]
@@ -416,12 +403,12 @@ def contact_kind(
     def directions(vs: list) -> list:
         return [[x - y for x, y in zip(v, vs[0], strict=True)] for v in vs[1:]]
 
-    dims = (exact_rank(directions(on_obj)), exact_rank(directions(on_env)))
+    dims = (rank(directions(on_obj)), rank(directions(on_env)))
     if dims == (2, 0):
         return "face-vertex"
     if dims == (0, 2):
         return "vertex-face"
-    if dims == (1, 1) and exact_rank(directions(on_obj) + directions(on_env)) == 2:
+    if dims == (1, 1) and rank(directions(on_obj) + directions(on_env)) == 2:
         return "edge-edge"
     raise VerificationError(f"contact at {point} is not a vertex, edge or face contact: {dims}")
 
@@ -434,10 +421,8 @@ def verify_scene(scene: SpatialScene) -> None:
     body, of the recorded kind, with the bodies meeting only at the contact point
     (:func:`apo_sym.spatial.witnesses.contact_kind`).
     """
-    from apo_sym.spatial.classification import exact_rank
-
     verts = scene.object_vertices
-    if exact_rank([[x - y for x, y in zip(v, verts[0], strict=True)] for v in verts]) != 3:
+    if rank([[x - y for x, y in zip(v, verts[0], strict=True)] for v in verts]) != 3:
         raise VerificationError("scene object is not a solid")
     if not len(scene.contacts) == len(scene.environment) == len(scene.kinds):
         raise VerificationError("scene lists differ in length")
