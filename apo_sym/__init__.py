@@ -17,7 +17,7 @@ shapely, networkx, jsonschema, yaml or matplotlib.
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .errors import (
     ApoSymError,
@@ -30,6 +30,27 @@ from .errors import (
     SceneFileError,
     VerificationError,
 )
+
+if TYPE_CHECKING:  # the lazy names of _LAZY, for type checkers and editors (never run)
+    from .apo import check_plan as check_plan
+    from .apo import load_scene_file as load_scene_file
+    from .apo import plan_scene as plan_scene
+    from .core import STATE_TABLE as STATE_TABLE
+    from .core import Classification as Classification
+    from .core import Cone as Cone
+    from .core import Contact as Contact
+    from .core import State as State
+    from .core import classify as classify
+    from .core import classify_batch as classify_batch
+    from .core import freedom_of as freedom_of
+    from .core import polyhedral_cone as polyhedral_cone
+    from .geometry import Part as Part
+    from .geometry import Pose as Pose
+    from .geometry import Scene as Scene
+    from .modes import contact_modes as contact_modes
+    from .proofs import verify_certificates as verify_certificates
+    from .transitions import assembly_path as assembly_path
+    from .transitions import transition_graph as transition_graph
 
 __version__ = "0.1.0"
 

@@ -22,13 +22,13 @@ differ from the tolerant state (that is what the tolerance is for).
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from fractions import Fraction
 from functools import cached_property
 from typing import Any
 
-from apo_sym.core.cone import Cone, Vector, polyhedral_cone
+from apo_sym.core.cone import Cone, polyhedral_cone
 from apo_sym.core.contact import Contact, ContactLike, as_contacts
 from apo_sym.core.decision import (
     SIGNATURES,
@@ -43,7 +43,7 @@ from apo_sym.errors import ApoSymError
 __all__ = ["OMEGA_ZERO", "Classification", "classify", "compiled_decision", "twist_cones"]
 
 #: The equality ``ω = 0`` that cuts twist space down to the translation plane ``T``.
-OMEGA_ZERO: Vector = (0, 0, 1)
+OMEGA_ZERO: tuple[int, int, int] = (0, 0, 1)
 
 Coordinates = tuple[Any, Any, Any, Any]  # (px, py, nx, ny)
 
@@ -128,7 +128,7 @@ def twist_cones(contacts: tuple[Contact, ...]) -> tuple[Cone, Cone]:
     return astar, translations
 
 
-def _exact_row_function():
+def _exact_row_function() -> Callable[..., Any]:
     from apo_sym.core.screw import contact_row_function
 
     return contact_row_function("exact")
@@ -229,7 +229,7 @@ def classify(contacts: Iterable[ContactLike], *, tol: float | None = None) -> Cl
     coordinates = _plain_exact(contacts)
     if coordinates is None:
         validated = as_contacts(contacts)
-        coordinates = [tuple(c.as_list()) for c in validated]
+        coordinates = [(*c.point, *c.normal) for c in validated]
         if not all(c.exact for c in validated):
             return _classify_numeric(validated, tol)
     fast = _compiled(coordinates)
@@ -256,16 +256,16 @@ def classify(contacts: Iterable[ContactLike], *, tol: float | None = None) -> Cl
     )
 
 
-_KERNEL: list = []  # the compiled kernel module (or None), imported on first use
+_KERNEL: list[Any] = []  # the compiled kernel module (or None), imported on first use
 _MASKS = tuple(tuple(i for i in range(10) if mask >> i & 1) for mask in range(1 << 10))
 
 
-def _compiled(coordinates: list[Coordinates]) -> tuple | None:
+def _compiled(coordinates: list[Coordinates]) -> tuple[int, int, int, int, int, int] | None:
     if not _KERNEL:
         try:
             from apo_sym.core import _kernel
         except ImportError:
-            _kernel = None
+            _kernel = None  # type: ignore[assignment]
         _KERNEL.append(_kernel)
     kernel = _KERNEL[0]
     if kernel is None or len(coordinates) > kernel.EXACT_MAX_M:
@@ -312,5 +312,5 @@ def _classify_numeric(validated: tuple[Contact, ...], tol: float | None) -> Clas
         tuple(int(i) for i in np.flatnonzero(batch.maintained[0])),
         tuple(int(i) for i in np.flatnonzero(batch.maintained_by_translations[0])),
         float(tol),
-        tuple(tuple(c.as_list()) for c in validated),
+        tuple((*c.point, *c.normal) for c in validated),
     )

@@ -176,7 +176,8 @@ def _double_description(
         # cddlib returns no generators for an empty system; the cone is the whole space.
         basis = tuple(tuple(Fraction(int(i == j)) for j in range(n)) for i in range(n))
         return basis, ()
-    array = [[0, *r] for r in nonzero_rows] + [[0, *e] for e in nonzero_eqs]
+    array: list[list[int | Fraction]] = [[0, *r] for r in nonzero_rows]
+    array += [[0, *e] for e in nonzero_eqs]
     lin_set = set(range(len(nonzero_rows), len(array)))
     mat = cdd.gmp.matrix_from_array(array, lin_set=lin_set, rep_type=cdd.RepType.INEQUALITY)
     gen = cdd.gmp.copy_generators(cdd.gmp.polyhedron_from_matrix(mat))

@@ -189,7 +189,7 @@ class Contact:
         """
         if not self.exact:
             raise InexactInputError(f"a certificate needs an exact contact, got {self}")
-        return [rational_str(x) for x in self.as_list()]
+        return [rational_str(Fraction(x)) for x in self.as_list()]
 
     @classmethod
     def from_strings(cls, item: Any) -> Contact:

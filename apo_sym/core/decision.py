@@ -140,7 +140,9 @@ def signature_of(info: StateInfo) -> Signature:
 
 
 #: Signature -> state, for the 18 states; every other signature is unrealisable.
-SIGNATURES: dict[Signature, State] = {signature_of(i): s for s, i in STATE_TABLE.items()}
+SIGNATURES: dict[tuple[int, int, int, int], State] = {
+    signature_of(i): s for s, i in STATE_TABLE.items()
+}
 
 
 def state_from_signature(signature: Sequence[int]) -> State:
@@ -216,7 +218,7 @@ def _subsets(m: int) -> tuple[list, list, list, dict, dict]:
     pairs = list(combinations(range(m), 2))
     triples = list(combinations(range(m), 3))
     pair_no = {p: n for n, p in enumerate(pairs)}
-    triple_no = {t: n for n, t in enumerate(triples)}
+    triple_no: dict[tuple[int, ...], int] = {t: n for n, t in enumerate(triples)}
     triple_rows = [
         (t, pair_no[t[0], t[1]], pair_no[t[1], t[2]], pair_no[t[0], t[2]]) for t in triples
     ]
@@ -480,6 +482,7 @@ def decide_rows_lp(rows: Sequence[Sequence[int]]) -> Decision:
         keep = list(range(len(ints)))
         lin = 0
     else:
+        x: Sequence[Any] | None
         if rank_r == 3:
             x = _feasible_direction(ints)
         else:  # the rows lie in a plane (or on a line): its normal

@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 from fractions import Fraction
 from functools import cmp_to_key
-from typing import Any
+from typing import Any, cast
 
 from apo_sym.core.classification import Classification, classify
 from apo_sym.core.cone import Cone, polyhedral_cone
@@ -578,7 +578,8 @@ def default_window(contacts: Iterable[ContactLike]) -> Window:
 
 
 def _window_around(contacts: tuple[Contact, ...], parts: dict[Sense, _RegionParts]) -> Window:
-    pts = [c.point for c in contacts] + [p for part in parts.values() for p in part[1]]
+    pts = [cast(Point, c.point) for c in contacts]  # exact: checked by _exact_contacts
+    pts += [p for part in parts.values() for p in part[1]]
     if not pts:
         pts = [(Fraction(0), Fraction(0))]
     xmin, xmax = min(p[0] for p in pts), max(p[0] for p in pts)

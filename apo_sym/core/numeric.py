@@ -77,6 +77,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cache
 from itertools import combinations
@@ -135,7 +136,7 @@ _UNDECIDED = -1
 try:  # the compiled kernel (apo_sym/core/_kernel.c), built by ``pip install``
     from apo_sym.core import _kernel
 except ImportError:  # not built: the NumPy implementation decides
-    _kernel = None
+    _kernel = None  # type: ignore[assignment]
 
 #: The implementations :func:`decide_batch` can run (``backend=``).
 BACKENDS: tuple[str, ...] = ("auto", "compiled", "numpy")
@@ -318,10 +319,12 @@ def decide_batch(
         keep = np.zeros((count, width), dtype=bool)
         keep_t = np.zeros((count, width), dtype=bool)
         step = block_size(m)
+        valid = present
+        assert valid is not None  # out is None: validated above
 
         def run(start: int) -> None:
             block = slice(start, min(start + step, count))
-            c, z, zn, unsure = _decide_block(p[block], n[block], present[block], band, exact_mode)
+            c, z, zn, unsure = _decide_block(p[block], n[block], valid[block], band, exact_mode)
             if exact_mode:
                 c[unsure] = _UNDECIDED
             codes[block] = c
@@ -341,6 +344,7 @@ def decide_batch(
     if undecided.size and present is None:
         present = ~np.isnan(p).any(axis=2)  # the kernel found every contact valid
     for k in undecided:  # rare: see "Undecided patterns"; or tol = 0; or many contacts
+        assert present is not None  # set above whenever a configuration is undecided
         decision = decide_exactly(p[k][present[k]], n[k][present[k]])
         codes[k] = STATE_CODES.index(decision.state)
         if with_maintained:
@@ -372,7 +376,7 @@ def _is_dask(values: Any) -> bool:
     return type(values).__module__.startswith("dask.")
 
 
-def _dask_map(points: Any, normals: Any, tol: Any, workers: int, backend: str, names: bool):
+def _dask_map(points: Any, normals: Any, tol: Any, workers: int, backend: str, names: bool) -> Any:
     """Map the classifier over the chunks of Dask arrays chunked along configurations."""
     import dask.array as da
 
@@ -474,7 +478,7 @@ def _as_float_array(values: Any, what: str) -> np.ndarray:
     if np.ma.isMaskedArray(values):  # a masked entry is absent: NaN padding, never dropped
         if values.dtype.kind not in "fiu":
             raise InvalidInputError(f"{what} must be a real array, got dtype {values.dtype}")
-        values = values.astype(np.float64).filled(np.nan)
+        values = np.ma.filled(values.astype(np.float64), np.nan)
     try:
         array = np.asarray(values)
     except ValueError as exc:  # ragged nested sequences
@@ -538,9 +542,9 @@ def _index_plan(m: int) -> dict[str, Any]:
     triples = list(combinations(range(m), 3))
     quads = list(combinations(range(m), 4))
     pair_at = {p: k for k, p in enumerate(pairs)}
-    triple_at = {t: k for k, t in enumerate(triples)}
+    triple_at: dict[tuple[int, ...], int] = {t: k for k, t in enumerate(triples)}
 
-    def cols(items: list[tuple[int, ...]], i: int) -> np.ndarray:
+    def cols(items: Sequence[tuple[int, ...]], i: int) -> np.ndarray:
         return np.array([k for k, t in enumerate(items) if i in t], dtype=np.intp)
 
     def arr(values: list[int]) -> np.ndarray:

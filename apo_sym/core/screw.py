@@ -86,7 +86,9 @@ def contact_row_expr() -> sp.Matrix:
     return row
 
 
-def point_velocity(q: sp.Matrix, vx: sp.Expr = VX, vy: sp.Expr = VY, omega: sp.Expr = W):
+def point_velocity(
+    q: sp.Matrix, vx: sp.Expr = VX, vy: sp.Expr = VY, omega: sp.Expr = W
+) -> sp.Matrix:
     """Velocity ``v + ω ẑ × q`` of the body point at *q* (a 2-vector) under ``(vx, vy, ω)``."""
     return sp.Matrix([vx - omega * q[1], vy + omega * q[0]])
 
