@@ -191,6 +191,23 @@ def test_compiled_exact_decision_on_grids_and_its_limits():
     assert compiled_decision([(0, 0, -(2**29), 2**29 - 1)]) is not None
 
 
+@pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
+def test_compiled_exact_decision_passes_on_only_the_errors_it_does_not_expect():
+    class Broken(Fraction):  # a rational whose terms cannot be read
+        @property
+        def numerator(self):
+            raise RuntimeError("numerator unavailable")
+
+    class Lacking:  # no numerator at all: not a ratio, Python decides
+        pass
+
+    kernel = numeric._kernel
+    assert kernel.decide_exact([(0.5, 0, 0, 1)]) is None
+    assert kernel.decide_exact([(Lacking(), 0, 0, 1)]) is None
+    with pytest.raises(RuntimeError, match="numerator unavailable"):
+        kernel.decide_exact([(Broken(1, 2), 0, 0, 1)])
+
+
 def test_exact_classifications_are_the_same_objects_either_way():
     from apo_sym.core import Classification, State
 

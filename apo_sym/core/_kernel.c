@@ -276,7 +276,9 @@ static int ratio_of(PyObject *v, int64_t *num, int64_t *den)
         ok = !overflow && !(*den == -1 && PyErr_Occurred()) && *den > 0;
     }
     Py_XDECREF(n), Py_XDECREF(d);
-    PyErr_Clear();
+    /* A value without the attributes is no ratio (the caller decides in Python); any
+     * other error (MemoryError, an exception raised by a property) is the caller's. */
+    if (PyErr_Occurred() && PyErr_ExceptionMatches(PyExc_AttributeError)) PyErr_Clear();
     return ok;
 }
 

@@ -1,7 +1,10 @@
-/* The body of the numeric decision on one group of W configurations, included twice
- * by _kernel.c: with m a small compile-time constant (loops unrolled, work in
- * registers) and for any m.  Defines GROUP_BODY(job, k0, valid, m, work) from
- * GROUP_BODY (its name), GROUP_CAP (the largest m) and UNROLL (a loop pragma). */
+/* The body of the numeric decision on one group of W configurations, included three
+ * times by _kernel_lanes.h (itself included once per lane width W by _kernel.c):
+ * the fast body with m a small compile-time constant (loops unrolled, work in
+ * registers), the fast body for any m, and the general body (absent contacts,
+ * validity, scales that need ldexp).  Defines GROUP_BODY(job, k0, valid, m, work)
+ * from GROUP_BODY (its name), GROUP_CAP (the largest m), GROUP_FAST (1 for the fast
+ * bodies) and UNROLL (a loop pragma). */
 
 /* The decision for configurations k0 .. k0 + valid - 1 (valid <= W; the other lanes
  * repeat the last one).  Returns 0 if a contact is invalid (job->invalid is set). */

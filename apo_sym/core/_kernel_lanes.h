@@ -167,7 +167,9 @@ static void decide_range(Job *job)
         NULL, group_1, group_2, group_3, group_4, group_5};
     const int m = job->m;
     size_t np_ = (size_t)m * (size_t)(m > 0 ? m - 1 : 0) / 2 + 1;
-    void *block = aligned_alloc(64, sizeof(vd) * 9 * np_);
+    /* C11 aligned_alloc needs a size that is a multiple of the alignment */
+    size_t bytes = (sizeof(vd) * 9 * np_ + 63) / 64 * 64;
+    void *block = aligned_alloc(64, bytes);
     if (!block) {
         job->failed = 1;
         return;
