@@ -131,9 +131,41 @@ def test_top_level_namespace_is_small_and_resolves():
         apo_sym.open_  # noqa: B018 - generic names live in their subpackage
 
 
-@pytest.mark.parametrize(
-    "sub", ["core", "proofs", "geometry", "transitions", "apo", "robot", "viz", "cli"]
-)
+#: Every subpackage, from the source tree (so a new one is checked without listing it).
+SUBPACKAGES = sorted(p.parent.name for p in PACKAGE.glob("*/__init__.py"))
+
+#: Names a subpackage re-exports beyond its modules' ``__all__``, and why.
+SUPERSETS = {
+    # apo_sym.linalg's, kept importable from core (their home before linalg existed)
+    "core": {"primitive", "rank"},
+}
+
+#: Subpackages whose ``__init__`` does not yet re-export all of its modules' names.
+PENDING = {
+    "apo": "apo/__init__.py does not re-export ObservedPose and TURN_START_TOLERANCE yet",
+    "spatial": "spatial/__init__.py does not re-export six names of its modules yet",
+}
+
+
+def _public_modules(sub: str) -> list:
+    """The public modules of a subpackage; the command line's sub-command modules (those
+    with ``register``) are parts of the command, not of the API, and are left out."""
+    import importlib
+    import pkgutil
+
+    package = importlib.import_module(f"apo_sym.{sub}")
+    modules = []
+    for info in pkgutil.iter_modules(package.__path__):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"{package.__name__}.{info.name}")
+        if sub == "cli" and hasattr(module, "register"):
+            continue
+        modules.append(module)
+    return modules
+
+
+@pytest.mark.parametrize("sub", SUBPACKAGES)
 def test_subpackage_all_is_explicit_and_importable(sub):
     import importlib
 
@@ -141,3 +173,62 @@ def test_subpackage_all_is_explicit_and_importable(sub):
     assert len(set(module.__all__)) == len(module.__all__)
     for name in module.__all__:
         assert hasattr(module, name), f"apo_sym.{sub}.{name}"
+
+
+@pytest.mark.parametrize(
+    "sub",
+    [
+        pytest.param(s, marks=pytest.mark.xfail(reason=PENDING[s], strict=True))
+        if s in PENDING
+        else s
+        for s in SUBPACKAGES
+    ],
+)
+def test_subpackage_all_is_its_modules_all(sub):
+    """A subpackage re-exports exactly its public modules' names (the same objects)."""
+    import importlib
+
+    package = importlib.import_module(f"apo_sym.{sub}")
+    names: set[str] = set()
+    for module in _public_modules(sub):
+        assert hasattr(module, "__all__"), f"{module.__name__} has no __all__"
+        names |= set(module.__all__)
+        for name in set(module.__all__) & set(package.__all__):
+            assert getattr(package, name) is getattr(module, name), f"{sub}.{name}"
+    extra = SUPERSETS.get(sub, set())
+    assert set(package.__all__) - extra == names, (
+        f"missing {sorted(names - set(package.__all__))}, "
+        f"undocumented {sorted(set(package.__all__) - extra - names)}"
+    )
+
+
+def test_core_keeps_the_linear_algebra_it_exported():
+    from apo_sym import core, linalg
+
+    assert core.primitive is linalg.primitive and core.rank is linalg.rank
+
+
+def test_lazy_top_level_names_are_typed():
+    """The ``TYPE_CHECKING`` block of ``apo_sym/__init__.py`` imports each lazy name
+    from the subpackage it is loaded from, as an explicit re-export."""
+    tree = ast.parse((PACKAGE / "__init__.py").read_text(encoding="utf-8"))
+    block = next(
+        n for n in tree.body if isinstance(n, ast.If) and ast.unparse(n.test) == "TYPE_CHECKING"
+    )
+    typed = {}
+    for node in block.body:
+        assert isinstance(node, ast.ImportFrom) and node.level == 1
+        for alias in node.names:
+            assert alias.asname == alias.name, f"{alias.name}: import it as {alias.name}"
+            typed[alias.name] = node.module
+    assert typed == apo_sym._LAZY
+
+
+def test_the_package_ships_its_types():
+    import tomllib
+
+    assert (PACKAGE / "py.typed").is_file()
+    config = tomllib.loads((PACKAGE.parent / "pyproject.toml").read_text(encoding="utf-8"))
+    data = config["tool"]["setuptools"]["package-data"]["apo_sym"]
+    assert "py.typed" in data
+    assert all((PACKAGE / d).is_file() for d in data)

@@ -51,6 +51,7 @@ from .enumeration import (
 from .lemmas import (
     BOX,
     NORMAL_FORMS,
+    PROVED_BOUNDS,
     QUERY_TIMEOUT_MS,
     STATEMENTS,
     SmtQuery,
@@ -73,6 +74,7 @@ __all__ = [
     "CERTIFICATE_FILES",
     "LEMMAS",
     "NORMAL_FORMS",
+    "PROVED_BOUNDS",
     "QUERY_TIMEOUT_MS",
     "STATEMENTS",
     "STATE_KEYS",
