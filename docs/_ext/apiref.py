@@ -82,7 +82,8 @@ def part_modules(part) -> list:
     if not hasattr(part, "__path__"):
         return [part]
     source = Path(part.__file__).read_text(encoding="utf-8")
-    order = [node.module for node in ast.parse(source).body if isinstance(node, ast.ImportFrom)]
+    body = ast.parse(source).body  # its own modules: `from .x import` (not `from ..linalg`)
+    order = [n.module for n in body if isinstance(n, ast.ImportFrom) and n.level == 1]
     # then the public modules the package does not import (kept out of its import cost)
     order += sorted(info.name for info in pkgutil.iter_modules(part.__path__))
     modules = []
@@ -352,7 +353,8 @@ def data_docstrings(app, what, name, obj, options, lines) -> None:
     """
     if what not in ("data", "attribute") or inspect.isclass(obj) or not lines:
         return
-    own = inspect.cleandoc(type(obj).__doc__ or "").splitlines()
+    doc = type(obj).__doc__  # a descriptor, not text, for a named tuple's field getter
+    own = inspect.cleandoc(doc).splitlines() if isinstance(doc, str) else []
     if not own or lines[0].strip() != own[0].strip():
         return
     modname, _, attr = name.rpartition(".")
