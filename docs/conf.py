@@ -21,12 +21,15 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",  # MathJax copied into _static/mathjax: math renders offline
     "numpydoc",
     "myst_parser",
     "sphinxcontrib.programoutput",  # command-output: CLI examples run at build time
     "matplotlib.sphinxext.plot_directive",  # plot: drawings made at build time
     "apiref",  # docs/_ext/apiref.py: the API and CLI reference, generated from __all__
     "sceneschema",  # docs/_ext/sceneschema.py: the scene-file reference, from SCENE_SCHEMA
+    "tolerances",  # docs/_ext/tolerances.py: the table of every tolerance constant
+    "selfcontained",  # docs/_ext/selfcontained.py: fails on any load from outside the site
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
@@ -52,6 +55,7 @@ nitpick_ignore_regex = [
     (r"py:.*", r"(sympy|sp|numpy|np|networkx|nx|shapely|matplotlib|cdd)(\..*)?"),
     (r"py:class", r"(Fraction|Iterable|Sequence|Mapping|Callable|Iterator|Any|Path)"),
     (r"py:class", r"(optional|default.*|array_like|ndarray|Matrix|Expr|Axes|Figure)"),
+    (r"py:class", r"apo_sym(\.\w+)*\.[A-Z]"),  # type variables (one capital) have no entry
 ]
 
 # --- Command output (run from the repository root, so paths read as in a shell there) ---
@@ -67,12 +71,24 @@ myst_enable_extensions = ["dollarmath", "colon_fence"]
 myst_heading_anchors = 3
 
 # --- HTML -------------------------------------------------------------------------------
-html_theme = "alabaster"
+# The scientific-Python theme (numpy, scipy, networkx): code blocks and tables scroll
+# inside themselves, so a long doctest line never makes the page scroll sideways.
+# Everything it loads ships with it (no web fonts, no CDN); docs/_ext/selfcontained.py
+# and docs/_ext/pagecheck.py check that.  One sidebar (this page's sections, then the
+# site) leaves the text column up to 60em wide, room for the wide tables.
+html_theme = "pydata_sphinx_theme"
 html_title = f"apo_sym {release}"
+templates_path = ["_ext/templates"]
+html_sidebars = {"**": ["page-toc.html", "site-nav.html"]}
 html_theme_options = {
-    "description": "Contact states by polyhedral convex cones, and Assembly Plan from Observation",
-    "fixed_sidebar": True,
-    "page_width": "1100px",
-    "sidebar_width": "240px",
+    "header_links_before_dropdown": 4,
+    "navbar_end": ["theme-switcher"],
+    "secondary_sidebar_items": [],
+    "primary_sidebar_end": [],
+    "show_toc_level": 2,
+    "navigation_with_keys": False,
+    "footer_start": ["copyright"],
+    "footer_end": ["sphinx-version", "theme-version"],
 }
+html_context = {"default_mode": "light"}  # the figures are drawn on white
 html_static_path: list[str] = []

@@ -23,33 +23,24 @@ from .localisation import (
     localise,
     rational_pose,
 )
-from .plan import (
+from .motions import (
     CONFIRM_DEPTH_TOLERANCE,
-    CONTACT_CONFIRM_TOLERANCE,
     DEFAULT_APPROACH_DISTANCE,
     DETACH_DISTANCE,
-    GLOBAL_CLEARANCE,
-    HOME,
+    PENETRATION_DEPTH_TOLERANCE,
+)
+from .plan import plan_scene
+from .program import HOME, build_program
+from .recognition import (
+    CONTACT_CONFIRM_TOLERANCE,
     MAX_CONTACT_HYPOTHESES,
     NOISE_GATE,
-    PENETRATION_DEPTH_TOLERANCE,
     RECOGNITION_DEPTH_TOLERANCE,
-    GlobalMove,
     KeyFrame,
-    PartTask,
-    Step,
-    TaskModel,
-    build_program,
     candidate_distance,
     contact_candidates,
-    global_path,
-    grasp_reach,
     noise_bounds,
-    plan_scene,
     recognise,
-    table_fixtures,
-    transition_options,
-    workspace_obstacles,
 )
 from .report import (
     PLAN_FORMAT,
@@ -59,38 +50,38 @@ from .report import (
     error_object,
     plan_report,
 )
-from .scenefile import (
-    ANGLE_UNITS,
-    EDGE_AXIS_TOLERANCE,
-    EXAMPLE_MINIMAL_SCENE,
-    EXAMPLE_STARTER_SCENE,
-    LENGTH_UNITS,
-    MM_PER_INCH,
-    REGULAR_POLYGON_DENOMINATOR,
+from .scene_building import check_scene_data, load_scene_file, parse_scene_text, scene_from_data
+from .scene_checks import STORAGE_OVERLAP_TOLERANCE, scene_problems
+from .scene_reading import (
     SCENE_DECIMALS_LIMIT,
-    SCENE_FORMAT,
     SCENE_NUMBER_DIGITS,
-    SCENE_SCHEMA,
     SCENE_SIZE_LIMIT,
     SCENE_VALUES_LIMIT,
-    STORAGE_OVERLAP_TOLERANCE,
+    read_scene_data,
+)
+from .scene_rules import TURN_START_TOLERANCE
+from .scene_schema import ANGLE_UNITS, LENGTH_UNITS, MM_PER_INCH, SCENE_FORMAT, SCENE_SCHEMA
+from .scene_shapes import (
+    EDGE_AXIS_TOLERANCE,
+    REGULAR_POLYGON_DENOMINATOR,
+    edge_of,
+    regular_polygon_points,
+)
+from .scene_spec import (
     Fixture,
     Grasp,
     Observation,
     ObservationNoise,
+    ObservedPose,
     PartSpec,
     RobotSpec,
     SceneSpec,
     TableSpec,
-    check_scene_data,
-    edge_of,
-    load_scene_file,
-    parse_scene_text,
-    read_scene_data,
-    regular_polygon_points,
-    scene_from_data,
-    scene_problems,
 )
+from .scenefile import EXAMPLE_MINIMAL_SCENE, EXAMPLE_STARTER_SCENE
+from .tables import robot_to_table, table_fixtures, table_origin, table_to_robot
+from .taskmodel import Basis, GlobalMove, PartTask, Stage, Step, TaskModel, transition_options
+from .workspace import GLOBAL_CLEARANCE, global_path, grasp_reach, workspace_obstacles
 
 __all__ = [
     "ANGLE_UNITS",
@@ -127,6 +118,8 @@ __all__ = [
     "SCENE_SIZE_LIMIT",
     "SCENE_VALUES_LIMIT",
     "STORAGE_OVERLAP_TOLERANCE",
+    "TURN_START_TOLERANCE",
+    "Basis",
     "ExecutionReport",
     "Fixture",
     "GlobalMove",
@@ -134,11 +127,13 @@ __all__ = [
     "KeyFrame",
     "Observation",
     "ObservationNoise",
+    "ObservedPose",
     "PartSpec",
     "PartTask",
     "PointOnLine",
     "RobotSpec",
     "SceneSpec",
+    "Stage",
     "Step",
     "TableSpec",
     "TaskModel",
@@ -163,10 +158,13 @@ __all__ = [
     "read_scene_data",
     "recognise",
     "regular_polygon_points",
+    "robot_to_table",
     "run_program",
     "scene_from_data",
     "scene_problems",
     "table_fixtures",
+    "table_origin",
+    "table_to_robot",
     "transition_options",
     "workspace_obstacles",
 ]

@@ -10,7 +10,7 @@ and the parts lying on it; at the safe height the carried part's footprint must
 keep clear of the workspace obstacles.  Penetration is a **depth** (the deepest
 point of the swept region inside a body, see
 :func:`apo_sym.geometry.simulate.penetration_depth`), tolerated up to
-:data:`~apo_sym.apo.plan.PENETRATION_DEPTH_TOLERANCE` (the program's 0.01 inch
+:data:`~apo_sym.apo.motions.PENETRATION_DEPTH_TOLERANCE` (the program's 0.01 inch
 steps put a part up to about 0.0071 inch off its planned pose, so planned
 contacts execute a little loose or tight); a corner driven deeper is a collision,
 however small the overlap area.
@@ -33,17 +33,13 @@ from typing import Any
 
 from shapely.geometry import LineString, Point, Polygon
 
-from apo_sym.apo.plan import (
-    HOME,
-    PENETRATION_DEPTH_TOLERANCE,
-    GlobalMove,
-    TaskModel,
-    grasp_reach,
-    recognise,
-    table_fixtures,
-    workspace_obstacles,
-)
+from apo_sym.apo.motions import _HALF_STEP, PENETRATION_DEPTH_TOLERANCE
+from apo_sym.apo.program import HOME, build_program
+from apo_sym.apo.recognition import recognise
 from apo_sym.apo.scenefile import ObservationNoise, TableSpec
+from apo_sym.apo.tables import robot_to_table, table_fixtures, table_origin, table_to_robot
+from apo_sym.apo.taskmodel import GlobalMove, Stage, TaskModel
+from apo_sym.apo.workspace import grasp_reach, workspace_obstacles
 from apo_sym.core.states import State
 from apo_sym.errors import (
     InvalidGeometryError,
@@ -59,13 +55,8 @@ from apo_sym.geometry.simulate import (
     penetration_depth,
     sweep_penetration_depth,
 )
-from apo_sym.robot.program import (
-    ANGLE_RESOLUTION,
-    STEPPER_RESOLUTION,
-    Program,
-    emit_robotworld,
-    parse_robotworld,
-)
+from apo_sym.linalg import cross2, dot
+from apo_sym.robot.program import ANGLE_RESOLUTION, Program, emit_robotworld, parse_robotworld
 
 __all__ = [
     "EXECUTION_POSE_TOLERANCE",
@@ -80,7 +71,6 @@ EXECUTION_POSE_TOLERANCE = 0.02
 #: (0.005 per coordinate, plus the grasp offset turned by the angle rounding) and
 #: angles to 0.01 degree.  Executed poses are recognised with this noise model.
 EXECUTION_NOISE = ObservationNoise(Fraction(6, 1000), Fraction(1, 100))
-_SAME = float(STEPPER_RESOLUTION) / 2
 _SAME_ANGLE = float(ANGLE_RESOLUTION) / 2
 
 
@@ -122,7 +112,7 @@ class _World:
         self.fixtures = {t.name: _shifted(table_fixtures(t), t) for t in self.tables}
         self.shapes = {t.part.name: Part(t.part.name, t.part.polygon) for t in model.tasks}
         self.poses: dict[str, Pose] = {
-            t.part.name: _robot(t.storage.localised, spec.parts_table) for t in model.tasks
+            t.part.name: table_to_robot(t.storage.localised, spec.parts_table) for t in model.tasks
         }
         self.reach = {t.part.name: grasp_reach(t.part, t.grasp) for t in model.tasks}
         self.obstacles = workspace_obstacles(spec)
@@ -138,12 +128,8 @@ class _World:
 
     def table_at(self, x: float, y: float) -> TableSpec | None:
         for t in self.tables:
-            outline = Polygon(
-                [
-                    (float(a) + float(t.origin[0]), float(b) + float(t.origin[1]))
-                    for a, b in t.outline
-                ]
-            )
+            ox, oy = table_origin(t)
+            outline = Polygon([(float(a) + ox, float(b) + oy) for a, b in t.outline])
             if outline.covers(Point(x, y)):
                 return t
         return None
@@ -212,11 +198,8 @@ def _text(c: Any) -> str:
 
 
 def _shifted(parts: list[Part], table: TableSpec) -> list[Part]:
-    return [p.placed(Pose(float(table.origin[0]), float(table.origin[1]))) for p in parts]
-
-
-def _robot(pose: Pose, table: TableSpec) -> Pose:
-    return pose.shifted(float(table.origin[0]), float(table.origin[1]))
+    """Exact parts in ``table``'s frame placed in the robot frame."""
+    return [p.placed(Pose(*table_origin(table))) for p in parts]
 
 
 def _centroid(shape: Part, pose: Pose) -> tuple[float, float]:
@@ -227,18 +210,20 @@ def _centroid(shape: Part, pose: Pose) -> tuple[float, float]:
 def _straight(w: _World, n: int, target: tuple[float, float, float, float]) -> None:
     x0, y0, z0, _ = w.tool
     x1, y1, z1, _ = target
-    moved = math.hypot(x1 - x0, y1 - y0) > _SAME
-    planar = abs(z0 - w.low) <= _SAME and abs(z1 - w.low) <= _SAME and moved and bool(w.held)
+    moved = math.hypot(x1 - x0, y1 - y0) > _HALF_STEP
+    planar = (
+        abs(z0 - w.low) <= _HALF_STEP and abs(z1 - w.low) <= _HALF_STEP and moved and bool(w.held)
+    )
     if planar:
         w.planar(n, Translation((x1 - x0, y1 - y0)))
-    elif moved and abs(z0 - z1) > _SAME:
+    elif moved and abs(z0 - z1) > _HALF_STEP:
         raise w.fail(n, "a move changes height and position at once")
     elif moved:
-        if abs(z0 - w.safe) > _SAME:
+        if abs(z0 - w.safe) > _HALF_STEP:
             raise w.fail(n, f"a free move below the safe height ({z0:.2f} inch)")
         w.free(n, LineString([(x0, y0), (x1, y1)]), w.radius())
     w.carry(target)
-    if w.held and abs(z1 - w.low) <= _SAME and abs(z0 - z1) > _SAME:
+    if w.held and abs(z1 - w.low) <= _HALF_STEP and abs(z0 - z1) > _HALF_STEP:
         # lowered onto a table: the part must land clear of everything there
         table = w.table_at(x1, y1)
         if table is None:
@@ -263,14 +248,14 @@ def _straight(w: _World, n: int, target: tuple[float, float, float, float]) -> N
 def _rotate(w: _World, n: int, target: tuple[float, float, float, float]) -> None:
     x0, y0, z0, a0 = w.tool
     x1, y1, z1, a1 = target
-    if abs(z1 - z0) > _SAME:
+    if abs(z1 - z0) > _HALF_STEP:
         raise w.fail(n, "ROTATES must keep the height")
     if abs(a1 - a0) <= _SAME_ANGLE:
-        if math.hypot(x1 - x0, y1 - y0) > _SAME:
+        if math.hypot(x1 - x0, y1 - y0) > _HALF_STEP:
             raise w.fail(n, "ROTATES without a change of angle cannot move the tool")
         return
     centre, angle = pole(w.tool2d(), Pose(x1, y1, math.radians(a1)))
-    low = bool(w.held) and abs(z0 - w.low) <= _SAME
+    low = bool(w.held) and abs(z0 - w.low) <= _HALF_STEP
     if low:
         if not abs(angle) < math.pi:
             raise w.fail(n, f"a held part turned by {math.degrees(angle):.2f} deg at once")
@@ -297,7 +282,7 @@ def run_program(program: Program, model: TaskModel) -> ExecutionReport:
         if c.op == "OPEN":
             w.held = None
         elif c.op == "CLOSE":
-            if abs(w.tool[2] - w.low) > _SAME:
+            if abs(w.tool[2] - w.low) > _HALF_STEP:
                 raise w.fail(n, "CLOSE above the grasp height grasps nothing")
             here = Point(w.tool[:2])
             names = [m for m, p in w.poses.items() if w.shapes[m].placed(p).shape.covers(here)]
@@ -324,7 +309,7 @@ def _moves(step: Any) -> bool:
     m = step.motion
     if isinstance(m, GlobalMove):
         return False
-    return isinstance(m, Rotation) or m.distance > _SAME
+    return isinstance(m, Rotation) or m.distance > _HALF_STEP
 
 
 def _collapse(states: list[State]) -> list[State]:
@@ -334,8 +319,8 @@ def _collapse(states: list[State]) -> list[State]:
 def _expected(task: Any) -> dict[str, list[State]]:
     """The planned states after every executed motion, per table (consecutive repeats
     collapsed: a slide within a state is verified by every visit keeping it)."""
-    parts = [s.target for s in task.steps if s.stage == "disassembly" and _moves(s)]
-    assembly = [s for s in task.steps if s.stage == "assembly"]
+    parts = [s.target for s in task.steps if s.stage is Stage.DISASSEMBLY and _moves(s)]
+    assembly = [s for s in task.steps if s.stage is Stage.ASSEMBLY]
     landing = assembly[0].source if assembly else task.final.state
     work = []
     for s in assembly:
@@ -351,7 +336,7 @@ def _recognised(shape: Part, pose: Pose, table: TableSpec, env: list[Part], wher
 
 
 def _recognised_frame(shape: Part, pose: Pose, table: TableSpec, env: list[Part], where: str):
-    local = pose.shifted(-float(table.origin[0]), -float(table.origin[1]))
+    local = robot_to_table(pose, table)
     try:
         return recognise(shape, local, env, where=where, noise=EXECUTION_NOISE)
     except PlanningError as exc:
@@ -372,7 +357,7 @@ def _contact_lines(frame: Any) -> list[tuple[float, float, float]]:
 
 def _same_line(a: tuple[float, float, float], b: tuple[float, float, float]) -> bool:
     angle = math.radians(float(EXECUTION_NOISE.angle))
-    turned = abs(a[0] * b[1] - a[1] * b[0]) <= math.sin(angle) and a[0] * b[0] + a[1] * b[1] > 0
+    turned = abs(cross2(a, b)) <= math.sin(angle) and dot(a[:2], b[:2]) > 0
     return turned and abs(a[2] - b[2]) <= float(EXECUTION_NOISE.position)
 
 
@@ -413,8 +398,6 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
         state than planned, or a part ends away from its observed final pose or in
         another contact state.
     """
-    from apo_sym.apo.plan import build_program
-
     program = build_program(model) if program is None else program
     report = run_program(parse_robotworld(emit_robotworld(program)), model)
     spec = model.scene
@@ -430,7 +413,7 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
         }
         table = spec.work_table
         executed = report.poses[name]
-        local = executed.shifted(-float(table.origin[0]), -float(table.origin[1]))
+        local = robot_to_table(executed, table)
         ends = [shape.placed(p).world for p in (local, task.final.localised)]
         drift = max(math.dist(a, b) for a, b in zip(*ends, strict=True))
         if drift > EXECUTION_POSE_TOLERANCE:

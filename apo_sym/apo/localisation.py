@@ -39,6 +39,7 @@ import numpy as np
 
 from apo_sym.errors import PlanningError
 from apo_sym.geometry.poses import Pose
+from apo_sym.linalg import cos_sin_from_half_tan
 
 __all__ = [
     "LOCALISATION_FLOOR",
@@ -66,7 +67,8 @@ LOCALISATION_STALL_STEPS = 5
 LOCALISATION_MAX_ITERATIONS = 200
 #: Localised coordinates and ``tan(theta/2)`` become the nearest rationals with at
 #: most this denominator: an error below 1/(2 * POSE_DENOMINATOR) per number, and a
-#: value within about 1e-9 of a simple rational (the scene's own numbers) snaps to it.
+#: value within about 1e-9 of a simple rational (the scene's own numbers) snaps to it
+#: (unit: dimensionless, a denominator).
 POSE_DENOMINATOR = 10**6
 
 
@@ -216,7 +218,8 @@ def rational_pose(pose: Pose) -> Pose:
     """The exact pose nearest ``pose`` with denominators at most :data:`POSE_DENOMINATOR`.
 
     The rotation is rational through the half-angle tangent ``t``:
-    ``cos = (1 - t²)/(1 + t²)``, ``sin = 2t/(1 + t²)``.
+    ``cos = (1 - t²)/(1 + t²)``, ``sin = 2t/(1 + t²)``
+    (:func:`apo_sym.linalg.cos_sin_from_half_tan`).
 
     Examples
     --------
@@ -230,7 +233,7 @@ def rational_pose(pose: Pose) -> Pose:
         cos, sin = Fraction(-1), Fraction(0)  # a half turn: tan(theta/2) is infinite
     else:
         t = Fraction(math.tan(half)).limit_denominator(POSE_DENOMINATOR)
-        cos, sin = (1 - t * t) / (1 + t * t), 2 * t / (1 + t * t)
+        cos, sin = cos_sin_from_half_tan(t)
 
     def snap(v: float) -> Fraction:
         return Fraction(v).limit_denominator(POSE_DENOMINATOR)

@@ -5,28 +5,23 @@ from __future__ import annotations
 import argparse
 import pathlib
 
+from apo_sym.cli._common import command
+
+HELP = "derive the transition graph from witness scenes, validate it by execution"
+
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "transitions",
-        help="derive the transition graph from witness scenes, validate it by execution",
-    )
+    p = command(sub, "transitions", run, HELP)
     p.add_argument("--out", type=pathlib.Path, help="write transitions.json, .graphml, .dot here")
     p.add_argument("--samples", type=int, default=1, help="random placements per witness scene")
     p.add_argument("--seed", type=int, default=0, help="seed of the random placements")
-    p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from apo_sym._io import atomic_write
-    from apo_sym.transitions.graph import (
-        macro_order,
-        to_dot,
-        transition_graph,
-        validate_graph,
-        write_graphml,
-        write_transitions_json,
-    )
+    from apo_sym.transitions.derivation import validate_graph
+    from apo_sym.transitions.formats import to_dot, write_graphml, write_transitions_json
+    from apo_sym.transitions.graph import macro_order, transition_graph
 
     graph = transition_graph(samples=args.samples, seed=args.seed)
     records = validate_graph(graph)  # raises VerificationError on any failed execution

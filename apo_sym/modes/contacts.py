@@ -17,13 +17,14 @@ points and to the normals.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Sequence
 from fractions import Fraction
 from math import isqrt
 from typing import Any
 
 from apo_sym.core.contact import Contact
 from apo_sym.errors import ApoSymError, InvalidContactError, InvalidInputError
+from apo_sym.linalg import cross2, cross3, dot
 from apo_sym.modes.enumeration import ModeSet, modes_of_rows
 from apo_sym.modes.matrix import SNAP_TOLERANCE, as_exact_matrix
 
@@ -35,14 +36,7 @@ __all__ = [
 ]
 
 Vec3 = tuple[Fraction, Fraction, Fraction]
-
-
-def _cross(a, b) -> Vec3:
-    return (
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    )
+Row = tuple[Fraction, ...]
 
 
 def _rational_sqrt(q: Fraction) -> Fraction | None:
@@ -75,11 +69,11 @@ def tangent_directions(normal: Any, planes: int) -> list[Vec3]:
     smallest = min(abs(v) for v in n)
     axis = max(i for i in range(3) if abs(n[i]) == smallest)
     e = tuple(Fraction(int(i == axis)) for i in range(3))
-    u1 = _cross(n, e)
+    u1 = cross3(n, e)
     if planes == 1:
         return [u1]
-    length = _rational_sqrt(sum(v * v for v in n))
-    u2 = _cross(n, u1)
+    length = _rational_sqrt(dot(n, n))
+    u2 = cross3(n, u1)
     if length is not None:
         u2 = tuple(v / length for v in u2)
     if planes == 2:
@@ -105,7 +99,7 @@ def planar_rows(point, normal) -> tuple[tuple[Fraction, ...], tuple[Fraction, ..
     px, py = (Fraction(v) for v in point)
     nx, ny = (Fraction(v) for v in normal)
     tx, ty = ny, -nx
-    return (nx, ny, px * ny - py * nx), (tx, ty, px * ty - py * tx)
+    return (nx, ny, cross2((px, py), (nx, ny))), (tx, ty, cross2((px, py), (tx, ty)))
 
 
 def spatial_rows(point, normal, planes: int = 0) -> tuple[tuple[Fraction, ...], list]:
@@ -117,8 +111,8 @@ def spatial_rows(point, normal, planes: int = 0) -> tuple[tuple[Fraction, ...], 
     """
     p = tuple(Fraction(v) for v in point)
     n = tuple(Fraction(v) for v in normal)
-    row = (*n, *_cross(p, n))
-    tangents = [(*d, *_cross(p, d)) for d in tangent_directions(n, planes)] if planes else []
+    row = (*n, *cross3(p, n))
+    tangents = [(*d, *cross3(p, d)) for d in tangent_directions(n, planes)] if planes else []
     return row, tangents
 
 
@@ -222,32 +216,10 @@ def contact_modes(
     rule = pm.rule if pm.had_floats else nm.rule
     snapped = pm.snapped + nm.snapped
     if dim == 2:
-        if planes is not None:
-            raise InvalidInputError("planes applies to spatial contacts only (planar: one tangent)")
-        pairs = [planar_rows(p, n) for p, n in zip(pm.rows, nm.rows, strict=True)]
-        rows = [r for r, _ in pairs]
-        tangents = [t for _, t in pairs] if friction else []
-        exact = list(zip(pm.rows, nm.rows, strict=True))
-        return modes_of_rows(
-            rows,
-            tangents,
-            feasible="ge",
-            include_zero=include_zero,
-            include_separating=include_separating,
-            rule=rule,
-            snapped=snapped,
-            states=_state_namer(exact),
-        )
-    if planes is not None:
-        if isinstance(planes, bool) or not isinstance(planes, int):
-            raise InvalidInputError(f"planes must be an int, got {planes!r}")
-        friction = True
-    k = (2 if planes is None else planes) if friction else 0
-    rows, tangents = [], []
-    for p, n in zip(pm.rows, nm.rows, strict=True):
-        r, ts = spatial_rows(p, n, k)
-        rows.append(r)
-        tangents.extend(ts)
+        rows, tangents, states = _planar_problem(pm.rows, nm.rows, friction, planes)
+    else:
+        rows, tangents = _spatial_problem(pm.rows, nm.rows, friction, planes)
+        states = None
     return modes_of_rows(
         rows,
         tangents,
@@ -256,10 +228,46 @@ def contact_modes(
         include_separating=include_separating,
         rule=rule,
         snapped=snapped,
+        states=states,
     )
 
 
-def _state_namer(exact: list[tuple[Any, Any]]):
+def _planar_problem(
+    points: Sequence[Sequence[Fraction]],
+    normals: Sequence[Sequence[Fraction]],
+    friction: bool,
+    planes: int | None,
+) -> tuple[list[Row], list[Row], Callable[[str], str]]:
+    """Rows, tangent rows (with friction) and the state namer of exact planar contacts."""
+    if planes is not None:
+        raise InvalidInputError("planes applies to spatial contacts only (planar: one tangent)")
+    pairs = [planar_rows(p, n) for p, n in zip(points, normals, strict=True)]
+    tangents = [t for _, t in pairs] if friction else []
+    return [r for r, _ in pairs], tangents, _state_namer(list(zip(points, normals, strict=True)))
+
+
+def _spatial_problem(
+    points: Sequence[Sequence[Fraction]],
+    normals: Sequence[Sequence[Fraction]],
+    friction: bool,
+    planes: int | None,
+) -> tuple[list[Row], list[Row]]:
+    """Rows and ``planes`` tangent rows per contact (2 by default with friction), exact."""
+    if planes is not None:
+        if isinstance(planes, bool) or not isinstance(planes, int):
+            raise InvalidInputError(f"planes must be an int, got {planes!r}")
+        friction = True
+    k = (2 if planes is None else planes) if friction else 0
+    rows, tangents = [], []
+    for p, n in zip(points, normals, strict=True):
+        r, ts = spatial_rows(p, n, k)
+        rows.append(r)
+        tangents.extend(ts)
+    return rows, tangents
+
+
+def _state_namer(exact: list[tuple[Any, Any]]) -> Callable[[str], str]:
+    """The name of the contact state of a cs string's kept contacts (cached per string)."""
     from apo_sym.core.classification import classify
 
     cache: dict[str, str] = {}
