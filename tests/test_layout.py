@@ -140,12 +140,6 @@ SUPERSETS = {
     "core": {"primitive", "rank"},
 }
 
-#: Subpackages whose ``__init__`` does not yet re-export all of its modules' names.
-PENDING = {
-    "apo": "apo/__init__.py does not re-export ObservedPose and TURN_START_TOLERANCE yet",
-    "spatial": "spatial/__init__.py does not re-export six names of its modules yet",
-}
-
 
 def _public_modules(sub: str) -> list:
     """The public modules of a subpackage; the command line's sub-command modules (those
@@ -175,15 +169,7 @@ def test_subpackage_all_is_explicit_and_importable(sub):
         assert hasattr(module, name), f"apo_sym.{sub}.{name}"
 
 
-@pytest.mark.parametrize(
-    "sub",
-    [
-        pytest.param(s, marks=pytest.mark.xfail(reason=PENDING[s], strict=True))
-        if s in PENDING
-        else s
-        for s in SUBPACKAGES
-    ],
-)
+@pytest.mark.parametrize("sub", SUBPACKAGES)
 def test_subpackage_all_is_its_modules_all(sub):
     """A subpackage re-exports exactly its public modules' names (the same objects)."""
     import importlib

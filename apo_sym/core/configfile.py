@@ -261,8 +261,9 @@ def _json_contact(item: Any, where: str) -> Contact:
         if not isinstance(pair, list) or len(pair) != 2:
             raise InputFileError(f"{where}.{name}: expected two coordinates [x, y], got {pair!r}")
         coords.append([_json_number(v, f"{where}.{name}") for v in pair])
+    (px, py), (nx, ny) = coords
     try:
-        return Contact(tuple(coords[0]), tuple(coords[1]))
+        return Contact((px, py), (nx, ny))
     except ApoSymError as exc:
         raise InputFileError(f"{where}: {exc}") from None
 
@@ -390,7 +391,8 @@ def _csv_line(line: str, where: str, configs: dict[str, Configuration]) -> None:
         _csv_number(v, f"{where}, field {h}") for v, h in zip(values, _HEADER[1:], strict=True)
     ]
     try:
-        config.contacts.append(Contact(tuple(numbers[:2]), tuple(numbers[2:])))
+        px, py, nx, ny = numbers
+        config.contacts.append(Contact((px, py), (nx, ny)))
     except ApoSymError as exc:
         raise InputFileError(f"{where}: {exc}") from None
 
