@@ -2,11 +2,23 @@
 
 A contact in R³ gives the row ``(n, p × n)`` (derived in :mod:`apo_sym.spatial.screw`);
 the state is the pair of face-dimension sets of ``A* ⊂ R⁶`` and ``A* ∩ T ⊂ R³``.
-The partition into states is proved by ``apo-sym prove --spatial``.
+The partition into states is proved by ``apo-sym prove --spatial``.  Float input is
+decided with a tolerance (:mod:`apo_sym.spatial.tolerance`), many configurations at
+once by :func:`classify_batch` (:mod:`apo_sym.spatial.batch`).
 """
 
 from __future__ import annotations
 
+from .batch import (
+    SPATIAL_BACKENDS,
+    SPATIAL_STATE_CODES,
+    SpatialBatchDecision,
+    active_spatial_backend,
+    classify_batch,
+    classify_batch_codes,
+    classify_floats,
+    decide_batch,
+)
 from .classification import (
     SpatialClassification,
     classify,
@@ -47,6 +59,13 @@ from .states import (
     spatial_state,
     translation_type_to_spatial,
 )
+from .tolerance import (
+    DEFAULT_SPATIAL_TOLERANCE,
+    SPATIAL_BAND,
+    FloatDecision,
+    decide_configuration,
+    normalised_rows,
+)
 from .witnesses import (
     SEARCH_SEED,
     Line,
@@ -62,14 +81,20 @@ from .witnesses import (
 
 __all__ = [
     "CONTACT_LEMMAS",
+    "DEFAULT_SPATIAL_TOLERANCE",
     "FACTS",
     "GENERAL_LEMMAS",
     "SEARCH_SEED",
+    "SPATIAL_BACKENDS",
+    "SPATIAL_BAND",
     "SPATIAL_FILES",
     "SPATIAL_STATES",
+    "SPATIAL_STATE_CODES",
     "SPATIAL_TWIST_SYMBOLS",
     "TRANSLATION_LETTERS",
+    "FloatDecision",
     "Line",
+    "SpatialBatchDecision",
     "SpatialClassification",
     "SpatialContact",
     "SpatialContactLike",
@@ -77,20 +102,27 @@ __all__ = [
     "SpatialScene",
     "SpatialSignature",
     "SpatialState",
+    "active_spatial_backend",
     "as_spatial_contacts",
     "build_scene",
     "candidate_signatures",
     "check_fact",
     "classify",
+    "classify_batch",
+    "classify_batch_codes",
     "classify_by_double_description",
+    "classify_floats",
     "contact_kind",
     "contact_lemmas_violated",
+    "decide_batch",
+    "decide_configuration",
     "exact_rank",
     "general_lemmas_violated",
     "infinity_candidates",
     "lineality_support",
     "load_spatial_states",
     "min_contacts_lower_bound",
+    "normalised_rows",
     "planar_reduction",
     "planar_to_spatial",
     "render_spatial_report",

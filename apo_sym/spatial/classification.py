@@ -21,11 +21,10 @@ equalities of ``A* ∩ T``).  :func:`classify_by_double_description`
 recomputes everything from cddlib's double description of the two cones; the tests
 compare the two.
 
-Floats are decided on their exact binary values (``Fraction(x)``): there is no
-tolerance, so a float input is never silently misclassified — but a configuration
-meant to be degenerate (three coplanar points, say) whose decimal coordinates are not
-binary fractions may be classified as the slightly perturbed configuration the floats
-actually describe.  :attr:`SpatialClassification.exact` says which kind of input it was.
+Float input is decided with a tolerance by :mod:`apo_sym.spatial.tolerance` (the same
+decision as :func:`apo_sym.spatial.classify_batch`), or with ``tol=0`` exactly at the
+floats' binary values (``Fraction(x)``).  :attr:`SpatialClassification.exact` says which
+kind of input it was.
 """
 
 from __future__ import annotations
@@ -158,8 +157,8 @@ class SpatialClassification:
     maintained_by_translations
         Indices of the contacts that every feasible translation keeps closed, in order.
     exact
-        True when every input coordinate was exact (the decision is exact either way:
-        floats are taken at their binary values).
+        True when every input coordinate was exact (float input is decided with the
+        tolerance of :mod:`apo_sym.spatial.tolerance`, or at its binary values).
     contacts
         The validated contacts, in input order.
     """
@@ -230,13 +229,22 @@ def _result(
     )
 
 
-def classify(contacts: Iterable[SpatialContactLike]) -> SpatialClassification:
+def classify(
+    contacts: Iterable[SpatialContactLike], *, tol: float | None = None
+) -> SpatialClassification:
     """Classify spatial contacts into their spatial contact state.
 
     Parameters
     ----------
     contacts
         :class:`~apo_sym.spatial.SpatialContact` objects or ``(point, normal)`` pairs.
+        With int, Fraction or sympy rational coordinates the decision is exact; if any
+        coordinate is a float the float classifier decides.
+    tol
+        Tolerance of the float classifier (default
+        :data:`~apo_sym.spatial.tolerance.DEFAULT_SPATIAL_TOLERANCE`; its meaning is in
+        :mod:`apo_sym.spatial.tolerance`); ``0`` decides floats exactly at their binary
+        values.  Unused for exact input.
 
     Returns
     -------
@@ -257,8 +265,24 @@ def classify(contacts: Iterable[SpatialContactLike]) -> SpatialClassification:
     ...               ((0, 1, 0), (0, 0, 1)), ((1, 1, 1), (0, 0, -1))])
     >>> c.name, c.maintained, c.maintained_by_translations
     ('C7', (), (0, 1, 2, 3))
+
+    Measured coordinates: one normal 1e-9 off vertical is read as vertical, while
+    ``tol=0`` decides the floats as they are.
+
+    >>> box = [((0.0, 0.0, 0.0), (0.0, 0.0, 1.0)), ((2.0, 0.0, 0.0), (1e-9, 0.0, 1.0)),
+    ...        ((0.0, 2.0, 0.0), (0.0, 0.0, 1.0))]
+    >>> classify(box).signature, classify(box, tol=0).signature.normal_rank
+    (SpatialSignature(rank=3, lineality=0, normal_rank=1, normal_lineality=0), 2)
     """
+    if tol is not None:  # validated even where exact input leaves it unused
+        from apo_sym.core import check_tol
+
+        tol = check_tol(tol)
     cs = as_spatial_contacts(contacts)
+    if tol != 0 and not all(c.exact for c in cs):
+        from apo_sym.spatial.batch import classify_floats
+
+        return classify_floats(cs, tol)
     rows = [c.row for c in cs]
     normals = [r[:3] for r in rows]
     closed = lineality_support(rows)
