@@ -20,7 +20,7 @@ import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -32,6 +32,9 @@ from apo_sym.spatial.tolerance import (
     SPATIAL_BAND,
     decide_configuration,
 )
+
+if TYPE_CHECKING:
+    from apo_sym.spatial.classification import SpatialClassification
 
 __all__ = [
     "SPATIAL_BACKENDS",
@@ -219,9 +222,17 @@ def decide_batch(
     if out is None:  # not compiled, tol = 0, or an invalid contact: validated (and named) here
         present = _presence(p, n)
         out = _reference(p, n, present, tol)
+    exactly = _decide_undecided(p, n, *out)
     codes, sigs, closed, closed_t = out
+    if not with_closed:
+        closed = closed_t = np.zeros((len(codes), 0), dtype=bool)
+    return SpatialBatchDecision(codes, sigs, closed, closed_t, exactly)
+
+
+def _decide_undecided(p: np.ndarray, n: np.ndarray, codes, sigs, closed, closed_t) -> np.ndarray:
+    """Decide the configurations with code -1 exactly, in place; returns their indices."""
     exactly = np.flatnonzero(codes == _UNDECIDED)
-    for k in exactly:  # undecided by the floats, or tol = 0
+    for k in exactly:
         here = np.flatnonzero(~np.isnan(p[k]).any(axis=1))
         sig, z, zt = _exact_decision(p[k][here], n[k][here])
         sigs[k] = tuple(sig)
@@ -229,9 +240,7 @@ def decide_batch(
         closed[k], closed_t[k] = False, False
         closed[k, here[sorted(z)]] = True
         closed_t[k, here[sorted(zt)]] = True
-    if not with_closed:
-        closed = closed_t = np.zeros((len(codes), 0), dtype=bool)
-    return SpatialBatchDecision(codes, sigs, closed, closed_t, exactly)
+    return exactly
 
 
 def _reference(p: np.ndarray, n: np.ndarray, present: np.ndarray, tol: float) -> tuple:
@@ -271,9 +280,12 @@ def _exact_decision(
     return sig, z, zt
 
 
-def classify_floats(contacts: Sequence[SpatialContact], tol: float | None = None):
+def classify_floats(
+    contacts: Sequence[SpatialContact], tol: float | None = None
+) -> SpatialClassification:
     """:func:`apo_sym.spatial.classify` of float contacts: the batch decision of one
-    configuration (exact at the binary values when ``tol = 0``).
+    configuration (exact at the binary values when ``tol = 0``, or when an exact
+    coordinate among them is too large for a float).
 
     >>> from apo_sym.spatial import SpatialContact
     >>> c = classify_floats([SpatialContact((0.0, 0, 0), (0, 0, 1)),
@@ -281,11 +293,18 @@ def classify_floats(contacts: Sequence[SpatialContact], tol: float | None = None
     >>> c.signature, c.maintained
     (SpatialSignature(rank=1, lineality=1, normal_rank=1, normal_lineality=1), (0, 1))
     """
+    from apo_sym.spatial.classification import classify
+
     tol = DEFAULT_SPATIAL_TOLERANCE if tol is None else tol
     contacts = tuple(contacts)
     m = len(contacts)
-    p = np.array([c.point for c in contacts], dtype=float).reshape(1, m, 3)
-    n = np.array([c.normal for c in contacts], dtype=float).reshape(1, m, 3)
+    try:
+        p = np.array([c.point for c in contacts], dtype=float).reshape(1, m, 3)
+        n = np.array([c.normal for c in contacts], dtype=float).reshape(1, m, 3)
+    except OverflowError:  # an exact coordinate beyond the floats
+        return classify(contacts, tol=0)
+    if tol == 0:
+        return classify(contacts, tol=0)
     d = decide_batch(p, n, tol=tol)
     return _classification(
         d.signatures[0].tolist(),
@@ -295,8 +314,12 @@ def classify_floats(contacts: Sequence[SpatialContact], tol: float | None = None
     )
 
 
-def _classification(signature: Sequence[int], maintained: Sequence[int],
-                    maintained_t: Sequence[int], contacts: tuple[SpatialContact, ...]):  # fmt: skip
+def _classification(
+    signature: Sequence[int],
+    maintained: Sequence[int],
+    maintained_t: Sequence[int],
+    contacts: tuple[SpatialContact, ...],
+) -> SpatialClassification:
     """The one place a :class:`~apo_sym.spatial.SpatialClassification` is built here."""
     from apo_sym.spatial.classification import SpatialClassification
 

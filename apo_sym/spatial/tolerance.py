@@ -10,64 +10,76 @@ means the exact decision at the floats' binary values.
 Normalisation
 -------------
 As in the plane, and exactly (powers of two, :func:`math.frexp`, :func:`math.ldexp`):
-each normal is scaled so that its largest entry lies in ``[1/2, 1)`` and divided by
-its length, giving ``u``; the points of a configuration are scaled by one power of
-two and divided by ``ℓ``, giving ``q`` with ``|q| ≤ 1``.  The contact's row is the
-Plücker line ``r = (u, q × u)``, of length between 1 and √2.  Rotating the
-configuration rotates ``u`` and ``q × u`` alike (an orthogonal map of R⁶), so every
-quantity below is invariant under rotations, permutations and scalings of the whole
-configuration (up to rounding).
+each normal is scaled so that its largest entry lies in ``[1/2, 1)`` and made unit,
+giving ``u``; the points of a configuration are scaled by one power of two and
+divided by ``ℓ``, giving ``q`` with ``|q| ≤ 1``.  The contact's row is the Plücker
+line ``r = (u, q × u)``, of length between 1 and √2.  A rotation of the configuration
+maps every ``u`` and ``q × u`` by the same rotation (an orthogonal map of R⁶), so
+every quantity below is invariant under rotations, permutations and scalings of the
+whole configuration, up to rounding.  As in the plane it is not invariant under
+translations: ``ℓ`` is measured from the origin, the scale the rounding errors of the
+coordinates have.
 
 The decision
 ------------
 *Ranks* are greedy: pivoted Gram–Schmidt takes, at each step, the vector farthest
 from the span of those taken so far and stops when every vector is within ``tol``
 of that span.  So ``R = k`` says that every row lies within ``tol`` of the span of
-``k`` of the rows.  For two rows with one normal, the distance is about the
-distance of their lines over ``ℓ``; for two normals it is the sine of their angle,
-exactly the planar test.  This one test covers every rank drop of the Plücker rows:
-parallel or coplanar normals (``P``), lines of action meeting, parallel, coplanar,
-concurrent or in a common linear line complex (``R``).
+``k`` of the rows.  For two normals the distance is the sine of their angle (the
+planar test); for two rows with one normal it is the distance of their lines over
+``ℓ``, up to a factor between 1 and √2.  This one test covers every rank drop of the
+Plücker rows: parallel or coplanar normals (``P``); lines of action meeting,
+parallel, coplanar, concurrent, or in a common linear line complex (``R``).
 
-*Closed contacts* are found in rounds, with ``C`` the contacts found so far
-(starting empty) and ``y_i`` row ``i`` with its component in the span of ``C``'s
-rows removed:
+*Closed contacts* need a dependence, so when the rows are independent within the
+tolerance (``R`` is the number of contacts) none is closed.  Otherwise they are found
+in rounds, with ``C`` the contacts found so far (none at first) and ``y_i`` row ``i``
+less its component in the span of ``C``'s rows:
 
 1. a row with ``|y_i| ≤ tol`` is closed: it lies within ``tol`` of the lineality
-   space already found;
-2. otherwise the point of the convex hull of the remaining ``y_i`` nearest the origin
-   is found (Wolfe's algorithm, stopped as soon as a point within ``tol`` appears).
-   If it is within ``tol``, those rows are nearly positively dependent: a convex
-   combination of them lies within ``tol`` of the span of ``C``, and moving each by at
-   most ``tol`` makes the dependence exact.  The rows whose share in it,
-   ``λ_i |y_i|``, exceeds ``tol`` are closed (a share within ``tol`` is a row that the
-   combination does not need); the next round follows.  If the nearest point is
-   farther than ``tol``, no other row is closed.
+   space found so far;
+2. otherwise Wolfe's algorithm looks for the point of the convex hull of the other
+   ``y_i`` nearest the origin, stopping at the first point within ``tol``.  Such a
+   point is a near positive dependence: a convex combination ``Σ λ_i y_i`` within
+   ``tol`` of zero, which moving each of its rows by at most ``tol`` makes exact.  Its
+   rows whose share ``λ_i |y_i|`` exceeds ``tol`` are kept (a smaller share is a row
+   the combination does not need).  If dropping one of them leaves a dependent set
+   (in ranks, as above), the near positive dependence inside that set is taken
+   instead, until none does: the kept rows are then a circuit within the tolerance,
+   as a configuration within ``tol`` of one with more equalities is read as that one.
+   They are closed, and the next round follows.  If the hull stays farther than
+   ``tol`` from the origin, no further row is closed.
 
 This is the exact procedure of :func:`~apo_sym.spatial.lineality_support` (a
-non-negative dependence modulo the rows already proved closed) with the LP replaced
-by a distance.  ``L`` is the rank of the closed rows.  The normals are treated the
-same way in R³ (their closed set starts from the normals of the closed rows, since a
-positive dependence of rows is one of their normals), giving ``Λ``.
+non-negative dependence modulo the rows already proved closed) with its LP replaced
+by a distance.  ``L`` is the rank of the closed rows.  The normals are treated in the
+same way in R³, their closed set starting from the normals of the closed rows (a
+positive dependence of rows is one of their normals); that gives ``Λ``.
 
 Undecided configurations
 ------------------------
-Where floats cannot decide within the tolerance the configuration is *undecided*:
-a tested quantity (a pivot distance, the distance of the nearest hull point, a
-share) lies in ``(tol, BAND · tol]``; Wolfe's iteration stalls; or the four numbers
-are not the signature of one of the 95 states.  Undecided configurations are
-decided exactly at the floats' binary values, never guessed
-(:attr:`apo_sym.spatial.batch.SpatialBatchDecision.exactly_decided` lists them).
+Where the floats cannot decide within the tolerance the configuration is
+*undecided*: a tested quantity (a pivot distance, the hull's distance from the
+origin, a share) lies in ``(tol, SPATIAL_BAND · tol]``, ``SPATIAL_BAND = 4``; a
+dependent set has no near positive dependence inside; Wolfe's iteration stalls (it
+stops at ``x`` when no ``y_i`` has ``x · y_i < (7/8) |x|²``, which puts the true
+distance between ``(7/8) |x|`` and ``|x|``); or ``(R, L, P, Λ)`` is not the signature of one of the
+95 states.  An undecided configuration is decided exactly at the floats' binary
+values, never guessed (:attr:`apo_sym.spatial.SpatialBatchDecision.exactly_decided`
+lists them).
 
 The default tolerance
 ---------------------
-:data:`DEFAULT_SPATIAL_TOLERANCE` is ``1e-7``, not the planar ``1e-9``: a relative
-error ``ε`` of the coordinates moves the distances above by a few ``ε`` and, where
-three or more rows are nearly dependent, by a factor of the conditioning of the
-rows taken as pivots (up to about 30 on the certificate witnesses).  So measured
-data with ``1e-9`` relative error needs a tolerance well above ``1e-9``; ``1e-7``
-leaves a margin of three on the witnesses' worst case and stays four orders of
-magnitude below their smallest non-zero distance.
+:data:`DEFAULT_SPATIAL_TOLERANCE` is ``1e-6``, not the planar ``1e-9``.  Measured
+data with a relative error ``ε`` moves the distances above by a few ``ε``, and by the
+conditioning of the pivots where three or more rows are nearly dependent: on the 95
+certificate witnesses and their contact lines, each rotated, rescaled and moved by
+``1e-9`` relative noise (5,640 configurations), every tolerance from ``5e-8`` to
+``3e-3`` gives every witness its exact state and closed contacts, while at ``1e-8``
+and below some are undecided, or read as the noisy configurations they then are.  So
+``1e-9`` noise needs a tolerance 50 times larger; ``1e-6`` leaves a factor 20 more
+and stays 3,000 times below the witnesses' smallest features.  Single-precision data
+(``ε ≈ 6e-8``) needs about ``1e-5``.
 
 Implementation
 --------------
@@ -91,13 +103,13 @@ __all__ = [
     "normalised_rows",
 ]
 
-#: Default tolerance of the spatial float classifier (module text: why not 1e-9).
+#: Default tolerance of the spatial float classifier (module text: why not the planar 1e-9).
 DEFAULT_SPATIAL_TOLERANCE: float = 1e-6
 
 #: A tested quantity in ``(tol, SPATIAL_BAND · tol]`` leaves the configuration undecided.
 SPATIAL_BAND: float = 4.0
 
-#: Wolfe's iteration adds a point only if it lowers ``x · y`` by this fraction of ``|x|²``.
+#: Wolfe's iteration stops at ``x`` when no point ``y`` has ``x · y < (1 - η) |x|²``.
 _WOLFE_ETA: float = 0.125
 
 #: Major steps of Wolfe's iteration before the configuration counts as undecided.
@@ -135,7 +147,9 @@ def _dot(u: Vec, v: Vec) -> float:
     return s
 
 
-def normalised_rows(points: Sequence[Sequence[float]], normals: Sequence[Sequence[float]]):
+def normalised_rows(
+    points: Sequence[Sequence[float]], normals: Sequence[Sequence[float]]
+) -> tuple[list[Vec], list[Vec]]:
     """Unit normals and Plücker rows ``(u, q × u)`` of one configuration (module text).
 
     >>> rows, units = normalised_rows([(0.0, 0.0, 4.0)], [(0.0, 3.0, 0.0)])
@@ -238,7 +252,9 @@ def _affine(ys: list[Vec], corral: list[int]) -> list[float] | None:
     return mu if all(math.isfinite(x) for x in mu) else None
 
 
-def _wolfe(ys: list[Vec], n2: list[float], tol2: float, band2: float):
+def _wolfe(
+    ys: list[Vec], n2: list[float], tol2: float, band2: float
+) -> tuple[int, list[int], list[float], bool]:
     """Wolfe's nearest point of ``conv(ys)``, stopped at a point within ``tol``.
 
     Returns ``(status, corral, weights, band)``: ``_NEAR`` (a convex combination within
@@ -289,7 +305,9 @@ def _wolfe(ys: list[Vec], n2: list[float], tol2: float, band2: float):
     return _STUCK, corral, lam, False
 
 
-def _shares(corral: list[int], lam: list[float], n2: list[float], tol2: float, band2: float):
+def _shares(
+    corral: list[int], lam: list[float], n2: list[float], tol2: float, band2: float
+) -> tuple[list[int], bool]:
     """The corral members whose share ``λ_i |y_i|`` exceeds ``tol`` (in corral order), and
     whether a share fell in the band."""
     kept, unsure = [], False
@@ -301,7 +319,9 @@ def _shares(corral: list[int], lam: list[float], n2: list[float], tol2: float, b
     return kept, unsure
 
 
-def _circuit(ys: list[Vec], n2: list[float], members: list[int], dim: int, tol2, band2):
+def _circuit(
+    ys: list[Vec], n2: list[float], members: list[int], dim: int, tol2: float, band2: float
+) -> tuple[list[int], bool]:
     """A circuit inside the nearly positively dependent *members*: while dropping one
     member leaves a dependent set, the near positive dependence inside that set.
     Returns ``(members, unsure)``; unsure if a dependent remainder has none."""
@@ -329,7 +349,9 @@ def _circuit(ys: list[Vec], n2: list[float], members: list[int], dim: int, tol2,
             return members, unsure or dependent
 
 
-def _closed(vectors: list[Vec], dim: int, seed: list[bool], tol2: float, band2: float):
+def _closed(
+    vectors: list[Vec], dim: int, seed: list[bool], tol2: float, band2: float
+) -> tuple[list[bool], int, bool]:
     """Closed vectors by rounds (module text); returns ``(closed, rank of closed, unsure)``."""
     closed = list(seed)
     basis: list[Vec] = []

@@ -228,3 +228,8 @@ def test_the_default_tolerance_is_documented_as_not_the_planar_one():
     from apo_sym.core import DEFAULT_TOLERANCE
 
     assert DEFAULT_SPATIAL_TOLERANCE == 1e-6 != DEFAULT_TOLERANCE
+
+
+def test_an_exact_coordinate_too_large_for_a_float_is_decided_exactly():
+    contacts = [((10**400, 0, 0), (0, 0, 1)), ((0.5, 0.0, 0.0), (0.0, 0.0, 1.0))]
+    assert answer(classify(contacts)) == answer(classify(_exact_value(contacts)))
