@@ -9,7 +9,7 @@ means the exact decision at the floats' binary values.
 
 Normalisation
 -------------
-As in the plane, and exactly (powers of two, :func:`math.frexp`, :func:`math.ldexp`):
+As in the plane, and exactly (powers of two, ``math.frexp``, ``math.ldexp``):
 each normal is scaled so that its largest entry lies in ``[1/2, 1)`` and made unit,
 giving ``u``; the points of a configuration are scaled by one power of two and
 divided by ``ℓ``, giving ``q`` with ``|q| ≤ 1``.  The contact's row is the Plücker
