@@ -91,9 +91,9 @@ class SpatialBatchDecision:
         ``(N,)`` int8 state codes (indices into :data:`SPATIAL_STATE_CODES`).
     signatures
         ``(N, 4)`` int8: ``(R, L, P, Λ)`` of each configuration.
-    closed
+    maintained
         ``(N, m)`` bool: contact kept closed by every feasible motion.
-    closed_by_translations
+    maintained_by_translations
         ``(N, m)`` bool: contact kept closed by every feasible translation.
     exactly_decided
         Indices of the configurations decided exactly at the floats' binary values
@@ -102,8 +102,8 @@ class SpatialBatchDecision:
 
     codes: np.ndarray
     signatures: np.ndarray
-    closed: np.ndarray
-    closed_by_translations: np.ndarray
+    maintained: np.ndarray
+    maintained_by_translations: np.ndarray
     exactly_decided: np.ndarray
 
     @property
@@ -186,7 +186,7 @@ def classify_batch_codes(
     SpatialSignature(rank=1, lineality=0, normal_rank=1, normal_lineality=0)
     """
     decision = decide_batch(
-        points, normals, tol=tol, workers=workers, backend=backend, with_closed=False
+        points, normals, tol=tol, workers=workers, backend=backend, with_maintained=False
     )
     return decision.codes
 
@@ -198,15 +198,15 @@ def decide_batch(
     tol: float = DEFAULT_SPATIAL_TOLERANCE,
     workers: int = 1,
     backend: str = "auto",
-    with_closed: bool = True,
+    with_maintained: bool = True,
 ) -> SpatialBatchDecision:
-    """Codes, signatures and closed contacts of a batch (see :func:`classify_batch`).
+    """Codes, signatures and maintained contacts of a batch (see :func:`classify_batch`).
 
-    With ``with_closed=False`` the two masks are empty ``(N, 0)`` arrays.
+    With ``with_maintained=False`` the two masks are empty ``(N, 0)`` arrays.
 
     >>> import numpy as np
     >>> d = decide_batch(np.zeros((1, 2, 3)), np.array([[[0.0, 0, 1], [0, 0, -1]]]))
-    >>> d.signatures.tolist(), d.closed.tolist()
+    >>> d.signatures.tolist(), d.maintained.tolist()
     ([[1, 1, 1, 1]], [[True, True]])
     """
     from apo_sym.core import check_tol
@@ -224,7 +224,7 @@ def decide_batch(
         out = _reference(p, n, present, tol)
     exactly = _decide_undecided(p, n, *out)
     codes, sigs, closed, closed_t = out
-    if not with_closed:
+    if not with_maintained:
         closed = closed_t = np.zeros((len(codes), 0), dtype=bool)
     return SpatialBatchDecision(codes, sigs, closed, closed_t, exactly)
 
@@ -254,7 +254,7 @@ def _reference(p: np.ndarray, n: np.ndarray, present: np.ndarray, tol: float) ->
         here = present[k]
         d = decide_configuration(p[k][here].tolist(), n[k][here].tolist(), tol)
         sigs[k] = d.signature
-        closed[k, here], closed_t[k, here] = d.closed, d.closed_by_translations
+        closed[k, here], closed_t[k, here] = d.maintained, d.maintained_by_translations
         codes[k] = _UNDECIDED if d.undecided else _CODE_TABLE[d.signature]
     return codes, sigs, closed, closed_t
 
@@ -262,7 +262,7 @@ def _reference(p: np.ndarray, n: np.ndarray, present: np.ndarray, tol: float) ->
 def _exact_decision(
     points: np.ndarray, normals: np.ndarray
 ) -> tuple[SpatialSignature, frozenset[int], frozenset[int]]:
-    """Signature and closed contacts of one float configuration at its exact binary values."""
+    """Signature and maintained contacts of one float configuration at its binary values."""
     from apo_sym.spatial.classification import exact_rank, lineality_support
 
     rows = [
@@ -308,8 +308,8 @@ def classify_floats(
     d = decide_batch(p, n, tol=tol)
     return _classification(
         d.signatures[0].tolist(),
-        np.flatnonzero(d.closed[0]).tolist(),
-        np.flatnonzero(d.closed_by_translations[0]).tolist(),
+        np.flatnonzero(d.maintained[0]).tolist(),
+        np.flatnonzero(d.maintained_by_translations[0]).tolist(),
         contacts,
     )
 

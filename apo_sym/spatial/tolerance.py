@@ -103,10 +103,12 @@ __all__ = [
     "normalised_rows",
 ]
 
-#: Default tolerance of the spatial float classifier (module text: why not the planar 1e-9).
+#: Default tolerance of the spatial float classifier: the sine of an angle and a distance
+#: relative to ``ℓ``, as in the plane (module text: why not 1e-9) (unit: dimensionless).
 DEFAULT_SPATIAL_TOLERANCE: float = 1e-6
 
-#: A tested quantity in ``(tol, SPATIAL_BAND · tol]`` leaves the configuration undecided.
+#: A tested quantity in ``(tol, SPATIAL_BAND · tol]`` leaves the configuration undecided
+#: (unit: a factor of ``tol``).
 SPATIAL_BAND: float = 4.0
 
 #: Wolfe's iteration stops at ``x`` when no point ``y`` has ``x · y < (1 - η) |x|²``.
@@ -128,15 +130,15 @@ class FloatDecision:
     ----------
     signature
         ``(R, L, P, Λ)``.
-    closed, closed_by_translations
+    maintained, maintained_by_translations
         Per contact: kept closed by every feasible motion / translation.
     undecided
         True when floats could not decide within the tolerance (module text).
     """
 
     signature: tuple[int, int, int, int]
-    closed: tuple[bool, ...]
-    closed_by_translations: tuple[bool, ...]
+    maintained: tuple[bool, ...]
+    maintained_by_translations: tuple[bool, ...]
     undecided: bool
 
 

@@ -22,7 +22,13 @@ from ..support.spatial_floats import answer, exact_answer, rotation, witness_lin
 
 COMPILED = active_spatial_backend() == "compiled"
 needs_kernel = pytest.mark.skipif(not COMPILED, reason="spatial kernel not built")
-FIELDS = ("codes", "signatures", "closed", "closed_by_translations", "exactly_decided")
+FIELDS = (
+    "codes",
+    "signatures",
+    "maintained",
+    "maintained_by_translations",
+    "exactly_decided",
+)
 
 
 def grid(rng: np.random.Generator, count: int, m: int, absent: float = 0.0):
@@ -66,8 +72,8 @@ def assert_agrees_with_classify(p, n, tol):
         r = classify(contacts_of(p[k], n[k]), tol=tol)
         got = (
             tuple(int(x) for x in d.signatures[k]),
-            slots(d.closed[k], p[k]),
-            slots(d.closed_by_translations[k], p[k]),
+            slots(d.maintained[k], p[k]),
+            slots(d.maintained_by_translations[k], p[k]),
         )
         assert (tuple(r.signature), *answer(r)[1:]) == got
         assert names[k] == r.state.name == SPATIAL_STATE_CODES[d.codes[k]].name
@@ -96,7 +102,7 @@ def test_integer_grids_as_floats_give_the_exact_answers():
             exact = tuple(
                 (tuple(map(int, a)), tuple(map(int, b))) for a, b in contacts_of(p[k], n[k])
             )
-            got = (d.signatures[k].tolist(), slots(d.closed[k], p[k]))
+            got = (d.signatures[k].tolist(), slots(d.maintained[k], p[k]))
             sig, closed, _ = exact_answer(exact)
             assert got == (list(sig), closed)
 
