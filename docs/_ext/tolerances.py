@@ -36,7 +36,7 @@ NAME_RULE = re.compile(
     r"|_RESOLUTION|_DENOMINATOR)$"
 )
 #: Tolerances whose names do not follow :data:`NAME_RULE`.
-ALSO = frozenset({"DEPTH_SAMPLE_SPACING"})
+ALSO = frozenset({"DEPTH_SAMPLE_SPACING", "SPATIAL_BAND"})
 #: Units recognised in parentheses in a comment, longest first ("(scene units²)").
 UNITS = ("scene units²", "scene units", "data units", "inches", "inch", "mm", "radians", "degrees")
 #: Non-integer constants below this in magnitude look like tolerances (the largest is 0.02).
