@@ -576,13 +576,13 @@ def _rows(p: np.ndarray, n: np.ndarray, present: np.ndarray) -> tuple[np.ndarray
     (exact, :func:`numpy.frexp`/:func:`numpy.ldexp`), so no square below overflows
     or underflows whatever the magnitude of the input.
     """
+    # these may be views of the caller's arrays (Fortran order): never written below
     px, py = np.ascontiguousarray(p.transpose(2, 1, 0))
     nx, ny = np.ascontiguousarray(n.transpose(2, 1, 0))
     here = np.ascontiguousarray(present.T)
-    if not here.all():  # absent contacts: zero rows, left out of the scale
-        for v in (px, py, nx, ny):
-            v[~here] = 0.0
-        nx[~here] = 1.0
+    if not here.all():  # absent contacts: zero rows, left out of the scale (new arrays)
+        px, py, ny = (np.where(here, v, 0.0) for v in (px, py, ny))
+        nx = np.where(here, nx, 1.0)
     # normals: largest entry into [1/2, 1) by a power of two, then unit length
     shift = np.frexp(np.maximum(np.abs(nx), np.abs(ny)))[1]
     nx, ny = np.ldexp(nx, -shift), np.ldexp(ny, -shift)
