@@ -67,7 +67,15 @@ its work grows as ``m³`` (the NumPy reference enumerates them, with the same
 result).  Above :data:`QUADRUPLE_LIMIT` slots each configuration is decided
 exactly at its floats' binary values by
 :func:`~apo_sym.core.decision.decide_rows_lp` (one exact LP and two angular
-sorts), so ``tol`` is not applied there.
+sorts), so ``tol`` is not applied there.  The NumPy reference enumerates
+quadruples, whose work grows as ``m⁴`` (3.6 s of CPU per configuration at
+``m = 64``): without the compiled kernel, and above ``m = 64`` slots where the
+kernel does not run, it takes that exact route already above
+:data:`NUMPY_QUADRUPLE_LIMIT` slots, where enumeration stops paying
+(``benchmarks/numpy_fallback.py``).  Between the two limits the two backends
+therefore agree wherever ``tol`` changes no sign (every input whose
+degeneracies are exact, e.g. grid coordinates); near a degeneracy the NumPy
+backend answers exactly at the floats' binary values.
 
 For exact input use :func:`apo_sym.classify`, which runs the same procedure on
 integers and never rounds.
@@ -95,6 +103,7 @@ __all__ = [
     "CHUNK_SIZE",
     "DEFAULT_TOLERANCE",
     "MIN_TOLERANCE",
+    "NUMPY_QUADRUPLE_LIMIT",
     "QUADRUPLE_LIMIT",
     "STATE_CODES",
     "BatchDecision",
@@ -128,6 +137,13 @@ BLOCK_BYTES: int = 256 * 2**20
 #: exactly at its floats' binary values by
 #: :func:`~apo_sym.core.decision.decide_rows_lp` (``tol`` is then not applied).
 QUADRUPLE_LIMIT: int = 64
+
+#: Without the compiled kernel, the NumPy reference enumerates pairs, triples and
+#: quadruples only up to this many contact slots (unit: contacts per configuration);
+#: above it each configuration takes the exact LP route as above :data:`QUADRUPLE_LIMIT`.
+#: Measured by ``benchmarks/numpy_fallback.py``: the enumeration costs 0.8 of the LP
+#: route's CPU time at m = 20 and 1.7 times it at m = 24 (3 times at m = 32).
+NUMPY_QUADRUPLE_LIMIT: int = 20
 
 #: Integer code -> state; the codes returned by :func:`classify_batch_codes`.
 STATE_CODES: tuple[State, ...] = tuple(State)
@@ -294,6 +310,7 @@ def decide_batch(
     count, m = p.shape[:2]
     workers = _check_workers(workers)
     compiled = _use_kernel(backend, m) and m <= QUADRUPLE_LIMIT
+    enumerate_up_to = QUADRUPLE_LIMIT if compiled else NUMPY_QUADRUPLE_LIMIT
     exact_mode = tol == 0.0
     band = MIN_TOLERANCE if exact_mode else tol  # tol = 0: floats decide where no minor is near 0
     width = m if with_maintained else 0
@@ -312,7 +329,7 @@ def decide_batch(
         if exact_mode:
             codes[unsure] = _UNDECIDED
         keep, keep_t = (z, zn) if with_maintained else (np.zeros((count, 0), dtype=bool),) * 2
-    elif m > QUADRUPLE_LIMIT:  # many contacts: every configuration by the scalable route
+    elif m > enumerate_up_to:  # many contacts: every configuration by the scalable route
         codes = np.full(count, _UNDECIDED, dtype=np.int8)
         keep = np.zeros((count, width), dtype=bool)
         keep_t = np.zeros((count, width), dtype=bool)

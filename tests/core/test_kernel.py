@@ -5,7 +5,12 @@ import pytest
 
 from apo_sym import InvalidInputError, classify_batch
 from apo_sym.core import numeric
-from apo_sym.core.numeric import QUADRUPLE_LIMIT, active_backend, decide_batch
+from apo_sym.core.numeric import (
+    NUMPY_QUADRUPLE_LIMIT,
+    QUADRUPLE_LIMIT,
+    active_backend,
+    decide_batch,
+)
 
 from ..support.cases import WITNESSES
 from .test_numeric import as_arrays
@@ -72,8 +77,19 @@ def inputs(rng, count, m, kind, absent=True):
     return points, normals
 
 
+def numpy_enumeration(points, normals, tol):
+    """The NumPy reference's tolerant enumeration at any m up to QUADRUPLE_LIMIT (the
+    kernel's reference; the NumPy backend itself switches to the LP route earlier)."""
+    saved = numeric.NUMPY_QUADRUPLE_LIMIT
+    numeric.NUMPY_QUADRUPLE_LIMIT = QUADRUPLE_LIMIT
+    try:
+        return decide_batch(points, normals, tol=tol, backend="numpy")
+    finally:
+        numeric.NUMPY_QUADRUPLE_LIMIT = saved
+
+
 def assert_compiled_equals_numpy(points, normals, tol):
-    ref = decide_batch(points, normals, tol=tol, backend="numpy")
+    ref = numpy_enumeration(points, normals, tol)
     for workers in (1, 2, 3):
         got = decide_batch(points, normals, tol=tol, backend="compiled", workers=workers)
         assert np.array_equal(got.codes, ref.codes)
@@ -235,3 +251,29 @@ def test_everything_works_without_the_compiled_kernel(monkeypatch):
         classify_batch(points, normals, backend="compiled")
     assert [classify(c).name for c in WITNESSES.values()] == list(WITNESSES)
     assert compiled_decision([(0, 0, 0, 1)]) is None
+
+
+def generic(rng, count, m):
+    """Random float configurations: no degeneracy within any tolerance (almost surely)."""
+    points = rng.uniform(-1, 1, size=(count, m, 2))
+    normals = rng.normal(size=(count, m, 2))
+    return points, normals
+
+
+@pytest.mark.skipif(not COMPILED, reason="compiled kernel not built")
+@pytest.mark.parametrize("m", [NUMPY_QUADRUPLE_LIMIT + 1, 40, QUADRUPLE_LIMIT, QUADRUPLE_LIMIT + 3])
+@pytest.mark.parametrize("kind", ["grid", "scaled", "generic"])
+def test_numpy_backend_agrees_with_the_kernel_above_its_enumeration_limit(m, kind):
+    """Above NUMPY_QUADRUPLE_LIMIT the NumPy backend takes the exact LP route; wherever
+    the tolerance changes no sign (exact degeneracies, or none) it agrees with the kernel."""
+    rng = np.random.default_rng(m)
+    if kind == "generic":
+        points, normals = generic(rng, 8, m)
+    else:
+        points, normals = inputs(rng, 8, m, kind)
+    got = decide_batch(points, normals, backend="numpy")
+    ref = decide_batch(points, normals, backend="compiled")
+    assert np.array_equal(got.codes, ref.codes)
+    assert np.array_equal(got.maintained, ref.maintained)
+    assert np.array_equal(got.maintained_by_translations, ref.maintained_by_translations)
+    assert got.exactly_decided.tolist() == list(range(8))  # the LP route, every one
