@@ -8,11 +8,13 @@ The partition into states is proved by ``apo-sym prove --spatial``.
 from __future__ import annotations
 
 from .classification import (
+    LP_ENTRY_BITS,
     SpatialClassification,
     classify,
     classify_by_double_description,
     exact_rank,
     lineality_support,
+    normalised_rows,
     signature_of_rows,
     translation_equalities,
     twist_cones,
@@ -64,6 +66,7 @@ __all__ = [
     "CONTACT_LEMMAS",
     "FACTS",
     "GENERAL_LEMMAS",
+    "LP_ENTRY_BITS",
     "SEARCH_SEED",
     "SPATIAL_FILES",
     "SPATIAL_STATES",
@@ -91,6 +94,7 @@ __all__ = [
     "lineality_support",
     "load_spatial_states",
     "min_contacts_lower_bound",
+    "normalised_rows",
     "planar_reduction",
     "planar_to_spatial",
     "render_spatial_report",

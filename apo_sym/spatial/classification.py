@@ -14,6 +14,17 @@ computed by exact tests whose cost grows polynomially with the number of contact
   one or two LPs suffice.  ``L`` is the rank of the closed rows, and the same for
   the normals (LPs in 4 variables) gives ``Λ``.
 
+What reaches cddlib is normalised first (:func:`normalised_rows`), by changes that
+leave the state unchanged exactly: each row (homogeneous) becomes its primitive
+integer multiple, and the moment coordinates of all rows are divided by their
+common factor (``x ↦ diag(I, cI) x`` maps ``A*``, ``T`` and their faces onto
+themselves for every ``c > 0``).  A configuration at coordinates ``10**30`` and the
+same one at ``1`` thus give cddlib the same LPs.  Entries longer than
+:data:`LP_ENTRY_BITS` after that are refused.  The LPs are solved by cddlib's
+criss-cross method: its default dual simplex in GMP mode (cddlib 0.94m) starts
+from a floating-point solve, which on entries far beyond the float's 53 bits of
+precision corrupts the heap (``free(): invalid size``).
+
 Those support sets are also the contacts every feasible motion keeps closed (the
 implicit equalities of ``A*``, :attr:`SpatialClassification.maintained`, as in the
 plane) and the contacts every feasible translation keeps closed (the implicit
@@ -30,6 +41,7 @@ actually describe.  :attr:`SpatialClassification.exact` says which kind of input
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -39,22 +51,69 @@ import cdd
 import cdd.gmp
 
 from apo_sym.core.cone import Cone, polyhedral_cone
-from apo_sym.errors import ApoSymError
+from apo_sym.errors import ApoSymError, InvalidInputError
 from apo_sym.spatial.contact import SpatialContact, SpatialContactLike, as_spatial_contacts
 from apo_sym.spatial.states import SpatialSignature, SpatialState, spatial_state
 
 __all__ = [
+    "LP_ENTRY_BITS",
     "SpatialClassification",
     "classify",
     "classify_by_double_description",
     "exact_rank",
     "lineality_support",
+    "normalised_rows",
     "signature_of_rows",
     "translation_equalities",
     "twist_cones",
 ]
 
 Vector = tuple[Fraction, ...]
+
+#: Longest entry (unit: bits) of a normalised row passed to cddlib's exact LPs; a
+#: longer one is refused (:class:`~apo_sym.errors.InvalidInputError`) rather than left
+#: to run for minutes.  4096 bits is about 1233 decimal digits.
+LP_ENTRY_BITS: int = 4096
+
+
+def _primitive(row: Sequence[Fraction]) -> tuple[int, ...]:
+    """The primitive integer vector on the ray of *row* (zero stays zero)."""
+    den = math.lcm(*(x.denominator for x in row))
+    ints = [int(x * den) for x in row]
+    g = math.gcd(*ints) or 1
+    return tuple(v // g for v in ints)
+
+
+def normalised_rows(rows: Sequence[Sequence[Fraction]], split: int = 3) -> list[tuple[int, ...]]:
+    """Primitive integer rows with the common factor of the coordinates from *split* on
+    removed: the same state, the same supports, bounded entries for cddlib.
+
+    Each row is scaled by a positive number (rows are homogeneous), and the coordinates
+    ``split:`` of every row by one positive number (``x ↦ diag(I, cI) x``).
+
+    >>> S = 10**30
+    >>> normalised_rows([(0, 0, 1, S, 0, 0), (1, 0, 0, 0, 2 * S, -S)])
+    [(0, 0, 1, 1, 0, 0), (1, 0, 0, 0, 2, -1)]
+
+    Raises
+    ------
+    InvalidInputError
+        If an entry is still longer than :data:`LP_ENTRY_BITS` bits.
+    """
+    ints = [_primitive([Fraction(x) for x in r]) for r in rows]
+    common = math.gcd(*(v for r in ints for v in r[split:]))
+    if common > 1:
+        ints = [
+            _primitive([Fraction(v) for v in (*r[:split], *(w // common for w in r[split:]))])
+            for r in ints
+        ]
+    longest = max((abs(v).bit_length() for r in ints for v in r), default=0)
+    if longest > LP_ENTRY_BITS:
+        raise InvalidInputError(
+            f"a contact row has an entry of {longest} bits after normalisation; the exact "
+            f"spatial classifier takes at most LP_ENTRY_BITS = {LP_ENTRY_BITS} bits"
+        )
+    return ints
 
 
 def exact_rank(vectors: Sequence[Sequence[Fraction]]) -> int:
@@ -111,7 +170,7 @@ def lineality_support(vectors: Sequence[Sequence[Fraction]]) -> frozenset[int]:
             obj_func=[Fraction(0)] * (dim + 1) + [Fraction(1)],
         )
         lp = cdd.gmp.linprog_from_matrix(mat)
-        cdd.gmp.linprog_solve(lp)
+        cdd.gmp.linprog_solve(lp, cdd.LPSolverType.CRISS_CROSS)  # exact only: module text
         if lp.status != cdd.LPStatusType.OPTIMAL:  # pragma: no cover - x = s = 0 is feasible
             raise ApoSymError(f"lineality LP ended with status {lp.status!r}")
         if lp.obj_value > 0:
@@ -130,8 +189,8 @@ def signature_of_rows(rows: Sequence[Sequence[Fraction]]) -> SpatialSignature:
     >>> signature_of_rows([(0, 0, 1, 0, 0, 0), (0, 0, -1, 0, 0, 0)])
     SpatialSignature(rank=1, lineality=1, normal_rank=1, normal_lineality=1)
     """
-    rows = [tuple(Fraction(x) for x in r) for r in rows]
-    normals = [r[:3] for r in rows]
+    rows = normalised_rows(rows)
+    normals = [_primitive([Fraction(x) for x in r[:3]]) for r in rows]
     closed = lineality_support(rows)
     closed_t = lineality_support(normals)
     return SpatialSignature(
@@ -259,8 +318,8 @@ def classify(contacts: Iterable[SpatialContactLike]) -> SpatialClassification:
     ('C7', (), (0, 1, 2, 3))
     """
     cs = as_spatial_contacts(contacts)
-    rows = [c.row for c in cs]
-    normals = [r[:3] for r in rows]
+    rows = normalised_rows([c.row for c in cs])
+    normals = [_primitive([Fraction(x) for x in r[:3]]) for r in rows]
     closed = lineality_support(rows)
     closed_t = lineality_support(normals)
     sig = SpatialSignature(

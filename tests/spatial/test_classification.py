@@ -171,3 +171,80 @@ def test_bad_input():
     with pytest.raises(InvalidContactError):
         SpatialContact((0, 0, float("nan")), (0, 0, 1))
     assert classify([]).name == "S"
+
+
+# --- huge coordinates: what reaches cddlib is normalised, and never crashes it ---------------
+
+_HUGE_SCRIPT = r"""
+import json, random, sys
+from apo_sym.spatial import classify, classify_by_double_description
+
+S = 10**30
+reported = [((-2*S, 0, 2*S), (2, -1, 1)), ((S, -S, -2*S), (0, 0, 1)), ((-S, 2*S, S), (0, 0, -1)),
+            ((2*S, 0, 0), (0, 0, -1)), ((2*S, -2*S, 0), (-2, 1, -1))]
+rng = random.Random(int(sys.argv[1]))
+cases = [reported]
+for _ in range(int(sys.argv[2])):
+    m = rng.randint(1, 7)
+    scale = 10 ** rng.choice([20, 22, 30, 60, 200])
+    cases.append([
+        (tuple(rng.randint(-2, 2) * scale for _ in range(3)),
+         tuple(rng.randint(-2, 2) or 1 for _ in range(3)))
+        for _ in range(m)
+    ])
+out = []
+for contacts in cases:
+    big = classify(contacts)
+    # the same configuration scaled down by the common factor of the points (exact)
+    import math
+    g = math.gcd(*(x for p, _ in contacts for x in p)) or 1
+    down = classify([(tuple(x // g for x in p), n) for p, n in contacts])
+    dd = classify_by_double_description(contacts)
+    out.append([big.name, down.name, dd.name, list(big.maintained), list(down.maintained),
+                list(dd.maintained), list(big.maintained_by_translations),
+                list(dd.maintained_by_translations)])
+print(json.dumps(out))
+"""
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_huge_coordinates_never_crash_and_agree(seed):
+    """In a subprocess, so a crash inside cddlib fails this test instead of killing pytest."""
+    import json
+    import subprocess
+    import sys
+
+    from ..support.paths import ROOT
+
+    run = subprocess.run(
+        [sys.executable, "-c", _HUGE_SCRIPT, str(seed), "25"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
+    )
+    assert run.returncode == 0, f"exit {run.returncode}: {run.stderr[-500:]}"
+    results = json.loads(run.stdout)
+    assert results[0][0] == "E9"  # the reported case (its scaled-down twin is E9 too)
+    for big, down, dd, keep, keep_down, keep_dd, keep_t, keep_t_dd in results:
+        assert big == down == dd
+        assert keep == keep_down == keep_dd
+        assert keep_t == keep_t_dd
+
+
+def test_rows_are_normalised_before_cddlib():
+    from apo_sym.spatial import normalised_rows
+
+    S = 5**40  # odd: the first row stays primitive
+    rows = [(0, 0, 2, 3 * S, 0, 0), (Fraction(1, 2), 0, 0, 0, S, -S)]
+    assert normalised_rows(rows) == [(0, 0, 2, 3, 0, 0), (1, 0, 0, 0, 2, -2)]
+    assert normalised_rows([(0, 0, 0, 0, 0, 0)]) == [(0, 0, 0, 0, 0, 0)]
+
+
+def test_entries_beyond_the_lp_bound_are_refused():
+    from apo_sym.errors import InvalidInputError
+    from apo_sym.spatial import LP_ENTRY_BITS
+
+    huge = 2 ** (LP_ENTRY_BITS + 8)
+    with pytest.raises(InvalidInputError, match="LP_ENTRY_BITS"):
+        classify([((huge, 0, 0), (0, 0, 1)), ((1, 0, 0), (0, 1, 0))])
