@@ -41,7 +41,10 @@ from .contact import (
     Contact,
     ContactLike,
     as_contacts,
+    as_float,
     contact_row,
+    read_contacts,
+    read_coordinates,
 )
 from .decision import (
     EXACT_QUADRUPLE_LIMIT,
@@ -164,6 +167,7 @@ __all__ = [
     "Window",
     "active_backend",
     "as_contacts",
+    "as_float",
     "as_sense",
     "block_size",
     "check_tol",
@@ -194,6 +198,8 @@ __all__ = [
     "primitive",
     "rank",
     "read_configurations",
+    "read_contacts",
+    "read_coordinates",
     "read_spatial_configurations",
     "reciprocal_product",
     "rotation_centre_expr",

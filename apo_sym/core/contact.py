@@ -24,21 +24,31 @@ import itertools
 import math
 import numbers
 import sys
-from collections.abc import Iterable, Mapping, Sequence, Set, Sized
+from collections.abc import Callable, Iterable, Mapping, Sequence, Set, Sized
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from typing import Any, TypeVar
 
 from apo_sym.errors import ApoSymError, InexactInputError, InvalidContactError
 from apo_sym.exact import as_rational, is_exact_number, parse_rational, rational_str
 
-__all__ = ["CONTACT_ITERATOR_LIMIT", "Contact", "ContactLike", "as_contacts", "contact_row"]
+__all__ = [
+    "CONTACT_ITERATOR_LIMIT",
+    "Contact",
+    "ContactLike",
+    "as_contacts",
+    "as_float",
+    "contact_row",
+    "read_contacts",
+    "read_coordinates",
+]
 
 #: Most contacts read from an iterable without a length (a generator): an endless
 #: iterator (``itertools.repeat(c)``) is refused after this many, not read forever.
 CONTACT_ITERATOR_LIMIT = 100_000
 
 Number = Fraction | float
+T = TypeVar("T")
 
 
 def _coerce_number(value: Any, what: str) -> Number:
@@ -64,8 +74,17 @@ def _coerce_number(value: Any, what: str) -> Number:
     return out
 
 
-def _as_float(value: Number, what: str) -> float:
-    """An exact coordinate of a numeric contact, rounded to the nearest float."""
+def as_float(value: Number, what: str) -> float:
+    """An exact coordinate of a numeric contact, rounded to the nearest float.
+
+    >>> as_float(Fraction(1, 2), "x")
+    0.5
+
+    Raises
+    ------
+    InvalidContactError
+        For a value too large for a float (``10**400``), instead of OverflowError.
+    """
     try:
         return float(value)
     except OverflowError:
@@ -89,16 +108,8 @@ def _unordered(value: Any) -> bool:
 
 
 def _coerce_pair(value: Any, what: str) -> tuple[Any, Any]:
-    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable) or _unordered(value):
-        raise InvalidContactError(
-            f"{what} must be an ordered pair of numbers (x, y), got "
-            f"{type(value).__name__} {_short(value)}"
-        )
-    items = tuple(itertools.islice(value, 3))
-    if len(items) != 2:
-        got = "more than 2" if len(items) == 3 else str(len(items))
-        raise InvalidContactError(f"{what} must have 2 coordinates (x, y), got {got}")
-    return items
+    x, y = read_coordinates(value, 2, what)
+    return x, y
 
 
 @dataclass(frozen=True, slots=True)
@@ -135,7 +146,7 @@ class Contact:
         ]
         if not all(isinstance(v, Fraction) for v in values):
             names = ("point x", "point y", "normal x", "normal y")
-            values = [_as_float(v, f"contact {n}") for v, n in zip(values, names, strict=True)]
+            values = [as_float(v, f"contact {n}") for v, n in zip(values, names, strict=True)]
         if values[2] == 0 and values[3] == 0:
             raise InvalidContactError(f"contact normal must be non-zero, got ({nx}, {ny})")
         object.__setattr__(self, "point", (values[0], values[1]))
@@ -172,7 +183,7 @@ class Contact:
         """
         names = ("point x", "point y", "normal x", "normal y")
         px, py, nx, ny = (
-            _as_float(v, f"contact {n}") for v, n in zip(self.as_list(), names, strict=True)
+            as_float(v, f"contact {n}") for v, n in zip(self.as_list(), names, strict=True)
         )
         return (px, py, nx, ny)
 
@@ -229,11 +240,36 @@ def as_contacts(contacts: Iterable[ContactLike]) -> tuple[Contact, ...]:
         Naming the offending item's index; also for sets and mappings (their order
         is undefined) and for iterators longer than :data:`CONTACT_ITERATOR_LIMIT`.
     """
-    if (
-        isinstance(contacts, (str, bytes, Contact))
-        or not isinstance(contacts, Iterable)
-        or _unordered(contacts)
-    ):
+    return read_contacts(contacts, Contact, kind=Contact)
+
+
+def read_contacts(
+    contacts: Any, make: Callable[[Any, Any], T], *, kind: type | tuple[type, ...] = ()
+) -> tuple[T, ...]:
+    """The one bounded reader of contact-like input, for every entry point.
+
+    Reads *contacts* (a list, tuple, array or bounded iterator of ``(point, normal)``
+    pairs, or of instances of *kind*, which pass through) and builds each pair with
+    ``make(point, normal)``; an error of ``make`` is re-raised naming the item's index.
+    Nothing unbounded is consumed: an iterator of contacts stops after
+    :data:`CONTACT_ITERATOR_LIMIT` items and an item after 3 parts (see
+    :func:`read_coordinates` for the coordinates).
+
+    >>> read_contacts([((0, 0), (0, 1))], lambda p, n: (tuple(p), tuple(n)))
+    (((0, 0), (0, 1)),)
+
+    Raises
+    ------
+    InvalidContactError
+        Naming the offending item's index; also for sets and mappings (their order
+        is undefined) and for iterators longer than :data:`CONTACT_ITERATOR_LIMIT`.
+    """
+    if isinstance(contacts, (str, bytes)) or (kind and isinstance(contacts, kind)):
+        raise InvalidContactError(
+            "contacts must be an iterable of contacts, in order (a list or tuple), "
+            f"got {type(contacts).__name__}"
+        )
+    if not isinstance(contacts, Iterable) or _unordered(contacts):
         raise InvalidContactError(
             f"contacts must be an iterable of contacts, in order (a list or tuple), "
             f"got {type(contacts).__name__}"
@@ -247,9 +283,9 @@ def as_contacts(contacts: Iterable[ContactLike]) -> tuple[Contact, ...]:
                 f"the contacts iterator gave more than CONTACT_ITERATOR_LIMIT = "
                 f"{CONTACT_ITERATOR_LIMIT} items (endless?); pass a list"
             )
-    out = []
+    out: list[T] = []
     for index, item in enumerate(contacts):
-        if isinstance(item, Contact):
+        if kind and isinstance(item, kind):
             out.append(item)
             continue
         try:
@@ -260,7 +296,8 @@ def as_contacts(contacts: Iterable[ContactLike]) -> tuple[Contact, ...]:
                 or _is_masked(item)
             ):
                 raise InvalidContactError(
-                    f"expected Contact or ((px, py), (nx, ny)), got {type(item).__name__}"
+                    f"expected {_kind_name(kind)} or a (point, normal) pair, got "
+                    f"{type(item).__name__}"
                 )
             parts = tuple(itertools.islice(item, 3))
             if len(parts) != 2:
@@ -268,10 +305,40 @@ def as_contacts(contacts: Iterable[ContactLike]) -> tuple[Contact, ...]:
                     "expected a (point, normal) pair, got "
                     + ("more than 2 items" if len(parts) == 3 else f"{len(parts)} items")
                 )
-            out.append(Contact(point=parts[0], normal=parts[1]))
+            out.append(make(parts[0], parts[1]))
         except ApoSymError as exc:
             raise type(exc)(f"contact {index}: {exc}") from None
     return tuple(out)
+
+
+def _kind_name(kind: type | tuple[type, ...]) -> str:
+    kinds = kind if isinstance(kind, tuple) else (kind,)
+    return " or ".join(k.__name__ for k in kinds) or "a contact"
+
+
+def read_coordinates(value: Any, dimension: int, what: str) -> tuple[Any, ...]:
+    """The *dimension* coordinates of a point or normal, read boundedly (at most one
+    more than *dimension* items of an iterator are consumed).
+
+    >>> read_coordinates(iter([1, 2, 3]), 3, "point")
+    (1, 2, 3)
+
+    Raises
+    ------
+    InvalidContactError
+        For a string, a set or mapping, a non-iterable, or the wrong number of items.
+    """
+    names = "(x, y)" if dimension == 2 else "(x, y, z)"
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable) or _unordered(value):
+        shape = "an ordered pair of" if dimension == 2 else f"an ordered sequence of {dimension}"
+        raise InvalidContactError(
+            f"{what} must be {shape} numbers {names}, got {type(value).__name__} {_short(value)}"
+        )
+    items = tuple(itertools.islice(value, dimension + 1))
+    if len(items) != dimension:
+        got = f"more than {dimension}" if len(items) > dimension else str(len(items))
+        raise InvalidContactError(f"{what} must have {dimension} coordinates {names}, got {got}")
+    return items
 
 
 def _is_masked(value: Any) -> bool:

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+from apo_sym.core.contact import as_float, read_contacts, read_coordinates
 from apo_sym.errors import InvalidContactError
 from apo_sym.exact import as_rational, is_exact_number
 
@@ -41,14 +42,8 @@ def _number(value: Any, what: str) -> Number:
 
 
 def _triple(value: Any, what: str) -> tuple[Any, Any, Any]:
-    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
-        raise InvalidContactError(
-            f"{what} must be three numbers (x, y, z), got {type(value).__name__} {value!r}"
-        )
-    items = tuple(value)
-    if len(items) != 3:
-        raise InvalidContactError(f"{what} must have 3 coordinates (x, y, z), got {len(items)}")
-    return items  # type: ignore[return-value]
+    x, y, z = read_coordinates(value, 3, what)
+    return x, y, z
 
 
 def spatial_row(point: Sequence[Fraction], normal: Sequence[Fraction]) -> tuple[Fraction, ...]:
@@ -92,8 +87,8 @@ class SpatialContact:
         p = _triple(self.point, "contact point")
         n = _triple(self.normal, "contact normal")
         values = [_number(v, "contact coordinate") for v in (*p, *n)]
-        if not all(isinstance(v, Fraction) for v in values):
-            values = [float(v) for v in values]
+        if not all(isinstance(v, Fraction) for v in values):  # 10**400 next to 0.5: refused
+            values = [as_float(v, "contact coordinate") for v in values]
         if not any(values[3:]):
             shown = ", ".join(str(int(v)) if v == int(v) else str(v) for v in values[3:])
             raise InvalidContactError(f"contact normal must be non-zero, got ({shown})")
@@ -130,17 +125,4 @@ def as_spatial_contacts(contacts: Iterable[SpatialContactLike]) -> tuple[Spatial
     >>> as_spatial_contacts([((0, 0, 0), (0, 0, 1))])[0].normal
     (Fraction(0, 1), Fraction(0, 1), Fraction(1, 1))
     """
-    if isinstance(contacts, (str, bytes)) or not isinstance(contacts, Iterable):
-        raise InvalidContactError(f"contacts must be a sequence, got {type(contacts).__name__}")
-    out = []
-    for i, c in enumerate(contacts):
-        if isinstance(c, SpatialContact):
-            out.append(c)
-            continue
-        if isinstance(c, (str, bytes)) or not isinstance(c, Iterable):
-            raise InvalidContactError(f"contact {i} must be a SpatialContact or (point, normal)")
-        items = tuple(c)
-        if len(items) != 2:
-            raise InvalidContactError(f"contact {i} must be a pair (point, normal)")
-        out.append(SpatialContact(items[0], items[1]))
-    return tuple(out)
+    return read_contacts(contacts, SpatialContact, kind=SpatialContact)

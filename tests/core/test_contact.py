@@ -75,3 +75,17 @@ def test_as_strings_is_the_exact_certificate_format():
     assert c.as_strings() == ["-1/2", "2", "1/3", "0"]
     with pytest.raises(InexactInputError, match="certificate needs an exact contact"):
         Contact((0.5, 0), (0, 1)).as_strings()
+
+
+def test_one_bounded_reader_serves_every_entry_point():
+    import itertools
+
+    from apo_sym.core.contact import read_contacts, read_coordinates
+
+    assert read_contacts([((0, 0), (0, 1))], lambda p, n: (p, n)) == (((0, 0), (0, 1)),)
+    with pytest.raises(InvalidContactError, match=r"contact 0: .*more than 3"):
+        read_contacts([(itertools.count(), (0, 0, 1))], lambda p, n: read_coordinates(p, 3, "p"))
+    with pytest.raises(InvalidContactError, match="CONTACT_ITERATOR_LIMIT"):
+        read_contacts(itertools.repeat(((0, 0), (0, 1))), lambda p, n: (p, n))
+    with pytest.raises(InvalidContactError, match="more than 2"):
+        read_coordinates(itertools.count(), 2, "point")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from fractions import Fraction
 
 import pytest
@@ -248,3 +249,25 @@ def test_entries_beyond_the_lp_bound_are_refused():
     huge = 2 ** (LP_ENTRY_BITS + 8)
     with pytest.raises(InvalidInputError, match="LP_ENTRY_BITS"):
         classify([((huge, 0, 0), (0, 0, 1)), ((1, 0, 0), (0, 1, 0))])
+
+
+def test_a_huge_exact_coordinate_next_to_a_float_is_one_clear_error():
+    with pytest.raises(InvalidContactError, match="too large for a float"):
+        classify([((10**400, 0.5, 0), (0, 0, 1))])
+    # all exact: decided exactly, however large
+    assert classify([((10**400, 1, 0), (0, 0, 1))]).name == "A"
+
+
+@pytest.mark.parametrize(
+    "contacts",
+    [
+        [(itertools.count(), (0, 0, 1))],
+        [((0, 0, 0), itertools.count())],
+        [iter([(0, 0, 0), (0, 0, 1), (1, 1, 1)])],
+        itertools.repeat(((0, 0, 0), (0, 0, 1))),
+    ],
+    ids=["endless-point", "endless-normal", "three-parts", "endless-contacts"],
+)
+def test_endless_input_is_refused_not_read_forever(contacts):
+    with pytest.raises(InvalidContactError):
+        classify(contacts)
