@@ -3,7 +3,8 @@
 :func:`classify_batch` runs the decision procedure of :mod:`apo_sym.core.decision`
 (the state as a function of the signs of minors of the contact rows and normals)
 on float arrays, vectorised over configurations.  Two implementations give
-identical results: the compiled kernel (``apo_sym/core/_kernel.c``, built by
+identical results up to :data:`NUMPY_QUADRUPLE_LIMIT` slots (see "Many
+contacts" for above): the compiled kernel (``apo_sym/core/_kernel.c``, built by
 ``pip install``; several configurations per vector register, ``workers`` threads)
 and the NumPy reference (every minor of a block is one NumPy operation).
 :func:`active_backend` says which one runs.
@@ -163,8 +164,9 @@ BACKENDS: tuple[str, ...] = ("auto", "compiled", "numpy")
 def active_backend() -> str:
     """``"compiled"`` if the compiled kernel is importable, else ``"numpy"``.
 
-    Both give bit-identical results; ``backend="auto"`` uses the compiled one when
-    it is available (and the number of contact slots is at most 32).
+    Both give bit-identical results up to :data:`NUMPY_QUADRUPLE_LIMIT` contact slots
+    (above it see the module text, "Many contacts"); ``backend="auto"`` uses the
+    compiled one when it is available (and the number of slots is at most 64).
 
     >>> active_backend() in ("compiled", "numpy")
     True
