@@ -3,7 +3,8 @@
 :func:`classify_batch` runs the decision procedure of :mod:`apo_sym.core.decision`
 (the state as a function of the signs of minors of the contact rows and normals)
 on float arrays, vectorised over configurations.  Two implementations give
-identical results: the compiled kernel (``apo_sym/core/_kernel.c``, built by
+identical results up to :data:`NUMPY_QUADRUPLE_LIMIT` slots (see "Many
+contacts" for above): the compiled kernel (``apo_sym/core/_kernel.c``, built by
 ``pip install``; several configurations per vector register, ``workers`` threads)
 and the NumPy reference (every minor of a block is one NumPy operation).
 :func:`active_backend` says which one runs.
@@ -67,7 +68,15 @@ its work grows as ``m³`` (the NumPy reference enumerates them, with the same
 result).  Above :data:`QUADRUPLE_LIMIT` slots each configuration is decided
 exactly at its floats' binary values by
 :func:`~apo_sym.core.decision.decide_rows_lp` (one exact LP and two angular
-sorts), so ``tol`` is not applied there.
+sorts), so ``tol`` is not applied there.  The NumPy reference enumerates
+quadruples, whose work grows as ``m⁴`` (3.6 s of CPU per configuration at
+``m = 64``): without the compiled kernel, and above ``m = 64`` slots where the
+kernel does not run, it takes that exact route already above
+:data:`NUMPY_QUADRUPLE_LIMIT` slots, where enumeration stops paying
+(``benchmarks/numpy_fallback.py``).  Between the two limits the two backends
+therefore agree wherever ``tol`` changes no sign (every input whose
+degeneracies are exact, e.g. grid coordinates); near a degeneracy the NumPy
+backend answers exactly at the floats' binary values.
 
 For exact input use :func:`apo_sym.classify`, which runs the same procedure on
 integers and never rounds.
@@ -95,6 +104,7 @@ __all__ = [
     "CHUNK_SIZE",
     "DEFAULT_TOLERANCE",
     "MIN_TOLERANCE",
+    "NUMPY_QUADRUPLE_LIMIT",
     "QUADRUPLE_LIMIT",
     "STATE_CODES",
     "BatchDecision",
@@ -129,6 +139,13 @@ BLOCK_BYTES: int = 256 * 2**20
 #: :func:`~apo_sym.core.decision.decide_rows_lp` (``tol`` is then not applied).
 QUADRUPLE_LIMIT: int = 64
 
+#: Without the compiled kernel, the NumPy reference enumerates pairs, triples and
+#: quadruples only up to this many contact slots (unit: contacts per configuration);
+#: above it each configuration takes the exact LP route as above :data:`QUADRUPLE_LIMIT`.
+#: Measured by ``benchmarks/numpy_fallback.py``: the enumeration costs 0.8 of the LP
+#: route's CPU time at m = 20 and 1.7 times it at m = 24 (3 times at m = 32).
+NUMPY_QUADRUPLE_LIMIT: int = 20
+
 #: Integer code -> state; the codes returned by :func:`classify_batch_codes`.
 STATE_CODES: tuple[State, ...] = tuple(State)
 
@@ -147,8 +164,9 @@ BACKENDS: tuple[str, ...] = ("auto", "compiled", "numpy")
 def active_backend() -> str:
     """``"compiled"`` if the compiled kernel is importable, else ``"numpy"``.
 
-    Both give bit-identical results; ``backend="auto"`` uses the compiled one when
-    it is available (and the number of contact slots is at most 32).
+    Both give bit-identical results up to :data:`NUMPY_QUADRUPLE_LIMIT` contact slots
+    (above it see the module text, "Many contacts"); ``backend="auto"`` uses the
+    compiled one when it is available (and the number of slots is at most 64).
 
     >>> active_backend() in ("compiled", "numpy")
     True
@@ -294,6 +312,7 @@ def decide_batch(
     count, m = p.shape[:2]
     workers = _check_workers(workers)
     compiled = _use_kernel(backend, m) and m <= QUADRUPLE_LIMIT
+    enumerate_up_to = QUADRUPLE_LIMIT if compiled else NUMPY_QUADRUPLE_LIMIT
     exact_mode = tol == 0.0
     band = MIN_TOLERANCE if exact_mode else tol  # tol = 0: floats decide where no minor is near 0
     width = m if with_maintained else 0
@@ -312,7 +331,7 @@ def decide_batch(
         if exact_mode:
             codes[unsure] = _UNDECIDED
         keep, keep_t = (z, zn) if with_maintained else (np.zeros((count, 0), dtype=bool),) * 2
-    elif m > QUADRUPLE_LIMIT:  # many contacts: every configuration by the scalable route
+    elif m > enumerate_up_to:  # many contacts: every configuration by the scalable route
         codes = np.full(count, _UNDECIDED, dtype=np.int8)
         keep = np.zeros((count, width), dtype=bool)
         keep_t = np.zeros((count, width), dtype=bool)
@@ -576,13 +595,13 @@ def _rows(p: np.ndarray, n: np.ndarray, present: np.ndarray) -> tuple[np.ndarray
     (exact, :func:`numpy.frexp`/:func:`numpy.ldexp`), so no square below overflows
     or underflows whatever the magnitude of the input.
     """
+    # these may be views of the caller's arrays (Fortran order): never written below
     px, py = np.ascontiguousarray(p.transpose(2, 1, 0))
     nx, ny = np.ascontiguousarray(n.transpose(2, 1, 0))
     here = np.ascontiguousarray(present.T)
-    if not here.all():  # absent contacts: zero rows, left out of the scale
-        for v in (px, py, nx, ny):
-            v[~here] = 0.0
-        nx[~here] = 1.0
+    if not here.all():  # absent contacts: zero rows, left out of the scale (new arrays)
+        px, py, ny = (np.where(here, v, 0.0) for v in (px, py, ny))
+        nx = np.where(here, nx, 1.0)
     # normals: largest entry into [1/2, 1) by a power of two, then unit length
     shift = np.frexp(np.maximum(np.abs(nx), np.abs(ny)))[1]
     nx, ny = np.ldexp(nx, -shift), np.ldexp(ny, -shift)

@@ -20,11 +20,13 @@ from .batch import (
     decide_batch,
 )
 from .classification import (
+    LP_ENTRY_BITS,
     SpatialClassification,
     classify,
     classify_by_double_description,
     exact_rank,
     lineality_support,
+    normalised_rows,
     signature_of_rows,
     translation_equalities,
     twist_cones,
@@ -84,6 +86,7 @@ __all__ = [
     "DEFAULT_SPATIAL_TOLERANCE",
     "FACTS",
     "GENERAL_LEMMAS",
+    "LP_ENTRY_BITS",
     "SEARCH_SEED",
     "SPATIAL_BACKENDS",
     "SPATIAL_BAND",
