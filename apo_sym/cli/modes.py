@@ -6,9 +6,10 @@ Input (by extension):
     Planar configurations in the format of ``apo-sym classify`` (see its help).  A
     JSON contact may also be spatial, ``{"point": [x, y, z], "normal": [x, y, z]}``.
 ``.npz``
-    Matrices ``A`` (``n × d``, ``A x ≤ 0`` feasible), ``b`` (zeros) and optionally
-    ``T`` (``n·k × d`` tangent rows), the layout of the contact_modes and CMGMP test
-    files; floats are made exact by the simplest-rational rule.
+    Matrices ``A`` (``n × d``, ``A x ≤ 0`` feasible), ``b`` (zeros, or the round-off
+    CMGMP stores) and optionally ``T`` (``n·k × d`` tangent rows), the layout of the
+    contact_modes and CMGMP test files; floats are made exact by the simplest-ratio
+    rule, and every entry it moved is listed by ``--json``.
 
 ``--friction`` adds the sliding/sticking split (planar: one tangent per contact;
 spatial: ``--planes K`` sliding planes, default 2; ``.npz``: the rows ``T``).
@@ -67,8 +68,9 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps({"configurations": configurations}, indent=1))
     else:
         for r in results:
+            lines = write_modes(r.modes, args.format)  # before the header: it may refuse
             print(f"# {r.label}: {len(r.modes)} modes ({r.modes.rule})")
-            for line in write_modes(r.modes, args.format):
+            for line in lines:
                 print(line)
     return 0
 

@@ -21,10 +21,12 @@ from .enumeration import (
 )
 from .files import (
     FileModes,
+    StoredModes,
     file_modes,
     is_matrix_file,
     load_npz,
     modes_from_npz,
+    stored_modes,
 )
 from .formats import (
     FORMATS,
@@ -62,6 +64,7 @@ __all__ = [
     "ModeFormat",
     "ModeSet",
     "SnappedEntry",
+    "StoredModes",
     "as_exact_matrix",
     "brute_force_modes",
     "cell_witness",
@@ -81,6 +84,7 @@ __all__ = [
     "read_modes",
     "simplest_rational",
     "spatial_rows",
+    "stored_modes",
     "tangent_directions",
     "to_contact_modes",
     "to_matlab",

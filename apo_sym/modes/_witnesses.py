@@ -66,7 +66,9 @@ def row_values(rows: list[IntVec], points: list[IntVec]) -> list[list[int]]:
     d = len(rows[0])
     big_r = max(abs(v) for r in rows for v in r)
     big_p = max((abs(v) for p in points for v in p), default=0)
-    if big_r * big_p * max(d, 1) < 2**62:
+    # Every entry and every sum of products must fit int64 (a zero witness says nothing
+    # of the size of the rows, hence the max with 1).
+    if max(big_r, 1) * max(big_p, 1) * max(d, 1) < 2**62:
         out = np.array(points, dtype=np.int64) @ np.array(rows, dtype=np.int64).T
         return out.tolist()
     return [[dot(r, p) for r in rows] for p in points]

@@ -11,18 +11,23 @@ Rows follow the project's conventions (:doc:`/conventions`, :doc:`/modes`):
   (the polyhedral friction cone's sliding planes), see :func:`tangent_directions`.
 
 Normals point from the environment into the object.  Float coordinates are made
-exact by the rule of :func:`apo_sym.modes.matrix.as_exact_matrix` applied to the
-points and to the normals.
+exact by the rule of :func:`apo_sym.modes.matrix.as_exact_matrix`: each normal by
+its own proportions (a normal is a direction), the points by their ratios to the
+largest coordinate of the configuration (a uniform scaling of the scene changes no
+mode).  The contacts are read as :func:`apo_sym.classify` reads them
+(:func:`apo_sym.core.contact.as_contacts` for planar contacts: a contact with a float
+coordinate is numeric, an endless iterator is refused).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Sequence
+import itertools
+from collections.abc import Callable, Iterable, Mapping, Sequence, Set, Sized
 from fractions import Fraction
 from math import isqrt
 from typing import Any
 
-from apo_sym.core.contact import Contact
+from apo_sym.core.contact import CONTACT_ITERATOR_LIMIT, Contact, as_contacts
 from apo_sym.errors import ApoSymError, InvalidContactError, InvalidInputError
 from apo_sym.linalg import cross2, cross3, dot
 from apo_sym.modes.enumeration import ModeSet, modes_of_rows
@@ -117,43 +122,87 @@ def spatial_rows(point, normal, planes: int = 0) -> tuple[tuple[Fraction, ...], 
 
 
 def _split_contacts(contacts: Any) -> tuple[list[Any], list[Any], int]:
-    if isinstance(contacts, (str, bytes, Contact)) or not isinstance(contacts, Iterable):
+    """Points, normals and the dimension (2 or 3) of contact-like input, read boundedly.
+
+    Planar input is read by :func:`apo_sym.core.contact.as_contacts`, the reader of
+    :func:`apo_sym.classify` (Contact objects, pairs, masked arrays; an endless
+    iterator is refused after ``CONTACT_ITERATOR_LIMIT`` items); the first item
+    decides between planar and spatial.
+    """
+    if isinstance(contacts, (str, bytes, Contact, Set, Mapping)) or not isinstance(
+        contacts, Iterable
+    ):
         raise InvalidContactError(
-            f"contacts must be an iterable of contacts, got {type(contacts).__name__}"
+            f"contacts must be an iterable of contacts, in order (a list or tuple), "
+            f"got {type(contacts).__name__}"
         )
-    points, normals, dims = [], [], set()
-    for index, item in enumerate(contacts):
-        if isinstance(item, Contact):
-            points.append(list(item.point))
-            normals.append(list(item.normal))
-            dims.add(2)
-            continue
-        try:
-            if isinstance(item, (str, bytes)) or not isinstance(item, Iterable):
-                raise InvalidContactError(f"expected a (point, normal) pair, got {item!r}")
-            parts = list(item)
-            if len(parts) != 2:
-                raise InvalidContactError(
-                    f"expected a (point, normal) pair, got {len(parts)} items"
-                )
-            point, normal = ([*v] if isinstance(v, Iterable) else v for v in parts)
-            if not isinstance(point, list) or not isinstance(normal, list):
-                raise InvalidContactError("point and normal must be sequences of numbers")
-            if len(point) != len(normal) or len(point) not in (2, 3):
-                raise InvalidContactError(
-                    f"point and normal must both have 2 (planar) or 3 (spatial) coordinates, "
-                    f"got {len(point)} and {len(normal)}"
-                )
-        except ApoSymError as exc:
-            raise type(exc)(f"contact {index}: {exc}") from None
-        points.append(point)
-        normals.append(normal)
-        dims.add(len(point))
-    if not points:
+    if type(contacts).__module__.startswith("numpy.ma"):  # masked arrays are planar
+        return _planar_contacts(contacts)
+    it = iter(contacts)
+    head = list(itertools.islice(it, 1))
+    if not head:
         raise InvalidContactError("contact_modes needs at least one contact")
-    if len(dims) > 1:
-        raise InvalidContactError("contacts mix planar (2-D) and spatial (3-D) coordinates")
-    return points, normals, dims.pop()
+    first = _pair(head[0], 0)  # read once: the item may hold iterators
+    # A sized input stays sized (as_contacts bounds only iterators without a length).
+    items: Iterable[Any] = (
+        [first, *it] if isinstance(contacts, Sized) else itertools.chain([first], it)
+    )
+    if isinstance(first, Contact) or len(first[0]) == 2:
+        return _planar_contacts(items)
+    return _spatial_contacts(items)
+
+
+def _pair(item: Any, index: int) -> tuple[list[Any], list[Any]] | Contact:
+    """A contact item as ``(point, normal)`` lists, each read no further than 4 entries."""
+    if isinstance(item, Contact):
+        return item
+    try:
+        if isinstance(item, (str, bytes, Set, Mapping)) or not isinstance(item, Iterable):
+            raise InvalidContactError(f"expected a (point, normal) pair, got {item!r}")
+        parts = list(itertools.islice(item, 3))
+        if len(parts) != 2:
+            got = "more than 2" if len(parts) == 3 else str(len(parts))
+            raise InvalidContactError(f"expected a (point, normal) pair, got {got} items")
+        point, normal = (_coordinates(v) for v in parts)
+    except ApoSymError as exc:
+        raise type(exc)(f"contact {index}: {exc}") from None
+    return point, normal
+
+
+def _coordinates(value: Any) -> list[Any]:
+    if isinstance(value, (str, bytes, Set, Mapping)) or not isinstance(value, Iterable):
+        raise InvalidContactError("point and normal must be sequences of numbers")
+    coords = list(itertools.islice(value, 4))
+    if len(coords) not in (2, 3):
+        got = "more than 3" if len(coords) == 4 else str(len(coords))
+        raise InvalidContactError(f"a point or normal must have 2 or 3 coordinates, got {got}")
+    return coords
+
+
+def _planar_contacts(items: Any) -> tuple[list[Any], list[Any], int]:
+    planar = as_contacts(items)
+    if not planar:
+        raise InvalidContactError("contact_modes needs at least one contact")
+    return [list(c.point) for c in planar], [list(c.normal) for c in planar], 2
+
+
+def _spatial_contacts(items: Iterable[Any]) -> tuple[list[Any], list[Any], int]:
+    points, normals = [], []
+    # The bound of the planar reader (CONTACT_ITERATOR_LIMIT), for spatial contacts.
+    for index, item in enumerate(itertools.islice(items, CONTACT_ITERATOR_LIMIT + 1)):
+        if index == CONTACT_ITERATOR_LIMIT:
+            raise InvalidContactError(
+                f"the contacts iterator gave more than CONTACT_ITERATOR_LIMIT = "
+                f"{CONTACT_ITERATOR_LIMIT} items (endless?); pass a list"
+            )
+        pair = _pair(item, index)
+        if isinstance(pair, Contact) or len(pair[0]) != 3 or len(pair[1]) != 3:
+            raise InvalidContactError(
+                f"contact {index}: contacts mix planar (2-D) and spatial (3-D) coordinates"
+            )
+        points.append(pair[0])
+        normals.append(pair[1])
+    return points, normals, 3
 
 
 def contact_modes(
@@ -208,7 +257,7 @@ def contact_modes(
     if not isinstance(friction, bool):
         raise InvalidInputError(f"friction must be True or False, got {friction!r}")
     points, normals, dim = _split_contacts(contacts)
-    pm = as_exact_matrix(points, "points", snap=snap)
+    pm = as_exact_matrix(points, "points", snap=snap, scale="matrix")
     nm = as_exact_matrix(normals, "normals", snap=snap)
     for i, nv in enumerate(nm.rows):
         if not any(nv):

@@ -12,7 +12,7 @@ JSON contacts may also be spatial, ``{"point": [x, y, z], "normal": [x, y, z]}``
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -20,9 +20,17 @@ from apo_sym.core.configfile import file_format, read_configurations, read_spati
 from apo_sym.errors import ApoSymError, InputFileError, InvalidInputError
 from apo_sym.modes.contacts import contact_modes
 from apo_sym.modes.enumeration import ModeSet, enumerate_modes
-from apo_sym.modes.matrix import SNAP_TOLERANCE
+from apo_sym.modes.matrix import SNAP_TOLERANCE, SnappedEntry, as_exact_matrix
 
-__all__ = ["FileModes", "file_modes", "is_matrix_file", "load_npz", "modes_from_npz"]
+__all__ = [
+    "FileModes",
+    "StoredModes",
+    "file_modes",
+    "is_matrix_file",
+    "load_npz",
+    "modes_from_npz",
+    "stored_modes",
+]
 
 
 @dataclass(frozen=True)
@@ -104,32 +112,30 @@ def _configurations(path: Path) -> list[tuple[str, list[Any], str]]:
 
 
 def load_npz(path: str | Path) -> tuple[Any, Any, Any]:
-    """``(A, b, T)`` from an ``.npz`` file (``T`` is ``None`` when absent).
+    """``(A, b, T)`` from an ``.npz`` file (``b`` and ``T`` are ``None`` when absent).
+
+    Only the layout is checked here; :func:`modes_from_npz` makes the entries exact
+    and refuses a ``b`` that is not 0 (after snapping: the anchors store round-off
+    such as ``1.7e-17``).
 
     Raises
     ------
     InputFileError
-        For an unreadable file, a missing ``A``, a non-zero ``b`` or bad shapes.
+        For an unreadable, empty or truncated file, a missing ``A`` or bad shapes.
     """
-    import numpy as np
-
-    path = Path(path)
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            arrays = {key: data[key] for key in data.files}
-    except (OSError, ValueError) as exc:
-        raise InputFileError(f"{path}: not a readable .npz file ({exc})") from None
+    arrays = _read_arrays(Path(path))
     if "A" not in arrays:
         raise InputFileError(f"{path}: expected an array A (n x d, A x <= 0 feasible)")
     A = arrays["A"]
-    if A.ndim != 2 or A.shape[0] == 0:
+    if A.ndim != 2 or A.shape[0] == 0 or A.shape[1] == 0:
         raise InputFileError(f"{path}: A must be a non-empty 2-D array, got shape {A.shape}")
     b = arrays.get("b")
-    if b is not None:
-        if b.size not in (0, A.shape[0]) or np.any(b != 0):
-            raise InputFileError(
-                f"{path}: b must be zeros of length {A.shape[0]} (modes of a cone)"
-            )
+    if b is not None and b.size == 0:
+        b = None
+    if b is not None and (b.size != A.shape[0] or b.ndim > 2):
+        raise InputFileError(
+            f"{path}: b must hold one entry per row of A ({A.shape[0]}), got shape {b.shape}"
+        )
     T = arrays.get("T")
     if T is not None and T.size == 0:
         T = None
@@ -138,6 +144,91 @@ def load_npz(path: str | Path) -> tuple[Any, Any, Any]:
             f"{path}: T must be (n*k) x {A.shape[1]} with n = {A.shape[0]}, got shape {T.shape}"
         )
     return A, b, T
+
+
+def _read_arrays(path: Path) -> dict[str, Any]:
+    """Every array of an ``.npz`` file, or one clear error (never NumPy's or zipfile's)."""
+    import zipfile
+    import zlib
+
+    import numpy as np
+
+    try:
+        if path.is_file() and path.stat().st_size == 0:
+            raise InputFileError(f"{path}: not a readable .npz file (the file is empty)")
+        loaded = np.load(path, allow_pickle=False)
+        if not isinstance(loaded, np.lib.npyio.NpzFile):
+            raise InputFileError(f"{path}: not an .npz archive (a single .npy array?)")
+        with loaded as data:
+            return {key: data[key] for key in data.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error, KeyError) as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InputFileError(f"{path}: not a readable .npz file ({reason})") from None
+
+
+@dataclass(frozen=True)
+class StoredModes:
+    """The mode list an anchor stored beside its matrices (CMGMP/modus test files).
+
+    ``cs_modes`` holds one row of ``'c'``/``'s'`` character codes (``uint32``) per cs
+    mode; an ss file holds, under each cs string (``"cscs"``), the modus strings of
+    that face's ss modes as character codes.  The anchors' ss lists leave out the
+    zero twist's mode and the all-separating mode.
+    """
+
+    #: ``"cs"`` or ``"ss"``.
+    kind: str
+    #: Tangent rows per contact of the keys (0 for cs modes).
+    k: int
+    #: The stored modes as mode keys (:attr:`apo_sym.modes.Mode.key`), in file order.
+    keys: tuple[tuple[str, tuple[tuple[int, ...], ...]], ...]
+
+
+def stored_modes(path: str | Path) -> StoredModes | None:
+    """The modes stored in an anchor's ``.npz`` test file, or ``None`` when it has none.
+
+    Raises
+    ------
+    InputFileError
+        For an unreadable file or a stored list that is not of the layout above.
+    """
+    from apo_sym.modes.formats import from_contact_modes, from_modus
+
+    path = Path(path)
+    arrays = _read_arrays(path)
+    A, _, T = load_npz(path)
+    n = A.shape[0]
+    k = T.shape[0] // n if T is not None else 0
+    try:
+        if "cs_modes" in arrays:
+            rows = [list(_characters(r, path)) for r in _code_rows(arrays["cs_modes"], path)]
+            return StoredModes("cs", 0, tuple(from_contact_modes(rows, n)))
+        faces = [key for key in arrays if len(key) == n and set(key) <= {"c", "s"}]
+        if not faces:
+            return None
+        keys = []
+        for face in faces:
+            strings = [_characters(r, path) for r in _code_rows(arrays[face], path)]
+            for key in from_modus(strings, n, k):
+                if key[0] != face.replace("c", "0").replace("s", "-"):
+                    raise InvalidInputError(f"mode {key[0]} stored under the face {face}")
+                keys.append(key)
+        return StoredModes("ss", k, tuple(keys))
+    except InvalidInputError as exc:
+        raise InputFileError(f"{path}: stored modes: {exc}") from None
+
+
+def _code_rows(array: Any, path: Path) -> list[list[int]]:
+    if array.ndim != 2 or array.dtype.kind not in "iu":
+        raise InputFileError(f"{path}: stored modes must be 2-D character codes")
+    return array.tolist()
+
+
+def _characters(codes: list[int], path: Path) -> str:
+    try:
+        return "".join(map(chr, codes))
+    except (ValueError, OverflowError):
+        raise InputFileError(f"{path}: stored modes hold a code that is no character") from None
 
 
 def modes_from_npz(
@@ -150,12 +241,39 @@ def modes_from_npz(
 ) -> ModeSet:
     """:func:`~apo_sym.modes.enumerate_modes` of the matrices in an ``.npz`` file (``A x ≤ 0``).
 
-    With ``friction=False`` the tangent rows ``T`` are ignored (cs modes only).
+    Each row ``(A_i, b_i)`` is made exact as one homogeneous row (its ``b_i`` is
+    snapped relative to the row, like any entry, and recorded in
+    :attr:`~apo_sym.modes.ModeSet.snapped` as matrix ``"b"``); the snapped ``b`` must
+    be 0 (modes of a cone).  With ``friction=False`` the tangent rows ``T`` are
+    ignored (cs modes only).
+
+    Raises
+    ------
+    InputFileError
+        For a malformed file, a ``b`` that is not 0, or matrices
+        :func:`~apo_sym.modes.enumerate_modes` refuses.
     """
-    A, _, T = load_npz(path)
+    import numpy as np
+
+    A, b, T = load_npz(path)
+    n, d = A.shape
     try:
-        return enumerate_modes(
-            A,
+        if b is not None:
+            A = np.hstack([A, np.asarray(b).reshape(n, 1)])
+        aug = as_exact_matrix(A, "A", snap=snap)
+        nonzero = [i for i, row in enumerate(aug.rows) if len(row) > d and row[d] != 0]
+        if nonzero:
+            i = nonzero[0]
+            raise InputFileError(
+                f"{path}: b must be 0 (modes of a cone); row {i} has "
+                f"b = {float(aug.rows[i][d])!r}, not round-off at the rule ({aug.rule})"
+            )
+        rows = [row[:d] for row in aug.rows]
+        snapped = tuple(
+            e if e.col < d else SnappedEntry("b", e.row, 0, e.value, e.exact) for e in aug.snapped
+        )
+        ms = enumerate_modes(
+            rows,
             T if friction else None,
             feasible="le",
             include_zero=include_zero,
@@ -164,3 +282,5 @@ def modes_from_npz(
         )
     except InvalidInputError as exc:
         raise InputFileError(f"{path}: {exc}") from None
+    rule = aug.rule if ms.rule == "exact input" else ms.rule
+    return replace(ms, rule=rule, snapped=snapped + ms.snapped)

@@ -26,6 +26,7 @@ that writes a mode set as lines of text, one per mode, and reads such lines back
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -70,10 +71,14 @@ def from_modus(strings: Iterable[str], n: int, k: int = 0) -> list[ModeKey]:
     Raises
     ------
     InvalidInputError
-        For a string of the wrong length or with a character outside ``0 - +``.
+        For a value that is not a string, a string of the wrong length or with a
+        character outside ``0 - +``, or a bad *n* or *k*.
     """
+    _check_counts(n, k)
     out = []
-    for s in strings:
+    for index, s in enumerate(_items(strings, "modus strings")):
+        if not isinstance(s, str):
+            raise InvalidInputError(f"modus string {index} must be a str, got {_short(s)}")
         s = s.strip()
         cs, rest = s[:n], s[n:]
         if len(cs) != n or set(cs) - {"0", "-"}:
@@ -98,6 +103,46 @@ def from_modus(strings: Iterable[str], n: int, k: int = 0) -> list[ModeKey]:
                 tangents.append(())
         out.append((cs, tuple(tangents)))
     return out
+
+
+def _check_counts(n: Any, k: Any) -> None:
+    for name, value, least in (("n", n, 1), ("k", k, 0)):
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < least:
+            raise InvalidInputError(f"{name} must be an int >= {least}, got {_short(value)}")
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:55] + "..."
+
+
+def _items(values: Any, what: str) -> list[Any]:
+    """The items of a list, tuple, NumPy array or other iterable of rows (not a string)."""
+    if hasattr(values, "tolist") and not isinstance(values, (list, tuple)):
+        values = values.tolist()
+    if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
+        raise InvalidInputError(f"{what} must be a list of rows, got {_short(values)}")
+    return list(values)
+
+
+def _row(value: Any, what: str) -> list[Any]:
+    """One row of a mode array: a sequence of entries (not a string)."""
+    if hasattr(value, "tolist") and not isinstance(value, (list, tuple)):
+        value = value.tolist()
+    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
+        raise InvalidInputError(f"{what} must be a sequence of entries, got {_short(value)}")
+    return list(value)
+
+
+def _sign_entry(value: Any, allowed: tuple[int, ...]) -> int | None:
+    """*value* as one of the ints *allowed* (an integral int or float), else None."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        return None
+    try:
+        as_int = int(value)
+    except (OverflowError, ValueError):  # inf, nan
+        return None
+    return as_int if as_int == value and as_int in allowed else None
 
 
 def to_contact_modes(modes: ModeSet) -> Any:
@@ -134,27 +179,36 @@ def from_contact_modes(array: Any, n: int, k: int = 0) -> list[ModeKey]:
     [('0-', ((), ()))]
     >>> from_contact_modes([[0, 1, -1, 0]], 2, 1)
     [('0-', ((-1,), ()))]
+
+    Raises
+    ------
+    InvalidInputError
+        For a row of the wrong length or with an entry outside the format.
     """
-    rows = array.tolist() if hasattr(array, "tolist") else list(array)
+    _check_counts(n, k)
     out = []
-    for r in rows:
-        r = list(r)
+    for index, raw in enumerate(_items(array, "contact_modes rows")):
+        r = _row(raw, f"contact_modes row {index}")
         if k == 0:
-            if len(r) != n or set(map(str, r)) - {"c", "s"}:
-                raise InvalidInputError(f"cs row {r!r}: expected {n} entries of 'c' and 's'")
-            out.append(("".join("0" if c == "c" else "-" for c in map(str, r)), ((),) * n))
+            if len(r) != n or any(c not in ("c", "s") for c in r):
+                raise InvalidInputError(f"cs row {_short(r)}: expected {n} entries of 'c' and 's'")
+            out.append(("".join("0" if c == "c" else "-" for c in r), ((),) * n))
             continue
-        if len(r) != n * (1 + k) or any(int(v) != v or int(v) not in (-1, 0, 1) for v in r):
-            raise InvalidInputError(f"ss row {r!r}: expected {n * (1 + k)} entries of -1, 0, 1")
-        r = [int(v) for v in r]
-        if any(v not in (0, 1) for v in r[:n]):
-            raise InvalidInputError(f"ss row {r!r}: contact entries must be 0 (kept) or 1")
-        cs = "".join("-" if v else "0" for v in r[:n])
+        signs = [_sign_entry(v, (-1, 0, 1)) for v in r]
+        if len(r) != n * (1 + k) or None in signs:
+            raise InvalidInputError(
+                f"ss row {_short(r)}: expected {n * (1 + k)} entries of -1, 0, 1"
+            )
+        if any(v not in (0, 1) for v in signs[:n]):
+            raise InvalidInputError(f"ss row {_short(r)}: contact entries must be 0 (kept) or 1")
+        cs = "".join("-" if v else "0" for v in signs[:n])
         tangents = []
         for i, c in enumerate(cs):
-            t = tuple(r[n + i * k : n + (i + 1) * k])
+            t = tuple(signs[n + i * k : n + (i + 1) * k])
             if c == "-" and any(t):
-                raise InvalidInputError(f"ss row {r!r}: separating contact {i} has tangent signs")
+                raise InvalidInputError(
+                    f"ss row {_short(r)}: separating contact {i} has tangent signs"
+                )
             tangents.append(t if c == "0" else ())
         out.append((cs, tuple(tangents)))
     return out
@@ -187,14 +241,20 @@ def from_matlab(codes: Iterable[Sequence[int]]) -> list[ModeKey]:
 
     >>> from_matlab([[0, 2]])
     [('-0', ((), (1,)))]
+
+    Raises
+    ------
+    InvalidInputError
+        For a row that is not a sequence of the codes 0, 1, 2, 3.
     """
     out = []
-    for row in codes:
+    for index, raw in enumerate(_items(codes, "MATLAB code rows")):
         parts = []
-        for v in row:
-            if v not in _FROM_MATLAB:
-                raise InvalidInputError(f"MATLAB code {v!r}: expected 0, 1, 2 or 3")
-            parts.append(_FROM_MATLAB[int(v)])
+        for v in _row(raw, f"MATLAB code row {index}"):
+            code = _sign_entry(v, (0, 1, 2, 3))
+            if code is None:
+                raise InvalidInputError(f"MATLAB code {_short(v)}: expected 0, 1, 2 or 3")
+            parts.append(_FROM_MATLAB[code])
         out.append(("".join(c for c, _ in parts), tuple(t for _, t in parts)))
     return out
 
@@ -324,6 +384,12 @@ def read_modes(lines: Iterable[str], fmt: str, n: int, k: int = 0) -> list[ModeK
     Raises
     ------
     InvalidInputError
-        For an unknown format or a line that is not of it.
+        For an unknown format, a line that is not a string or not of the format.
     """
-    return _format(fmt).read(list(lines), n, k)
+    reader = _format(fmt).read
+    _check_counts(n, k)
+    items = _items(lines, "lines")
+    for index, line in enumerate(items):
+        if not isinstance(line, str):
+            raise InvalidInputError(f"line {index} must be a str, got {_short(line)}")
+    return reader(items, n, k)

@@ -3,14 +3,26 @@
 Exact entries (int, Fraction, sympy rationals, finite Decimal, NumPy integers)
 are taken as they are.  Float entries are made exact by one of two stated rules:
 
-``snap=SNAP_TOLERANCE`` (the default)
-    each float ``x`` of a row becomes the *simplest* rational (smallest
-    denominator, then smallest numerator) within ``SNAP_TOLERANCE × s`` of
-    ``x``, where ``s`` is the largest magnitude in that row.  Stored matrices
-    carry round-off where the geometry is degenerate (``0.4999999999999889``
+``snap=SNAP_TOLERANCE`` (the default): simplest ratios
+    Let ``s`` be the largest magnitude of the float's *row* (the exact value of
+    each entry; ``scale="matrix"``: of the whole matrix).  The float ``x`` becomes
+    ``s · q``, where ``q`` is the *simplest* rational (smallest denominator, then
+    smallest magnitude) within ``SNAP_TOLERANCE`` of the ratio ``x / s``.  Stored
+    matrices carry round-off where the geometry is degenerate (``0.4999999999999889``
     for 1/2, ``2.2e-14`` for 0); this rule recovers the geometry meant.
 ``snap=None``
     each float is its exact binary value, ``Fraction(x)``.
+
+Why ratios: contact and tangent rows are homogeneous (scaling a row by a positive
+number changes no mode), so the rule looks only at the proportions of a row.
+Scaling a row by a power of two changes no snapped ratio, and any other positive
+factor only moves the floats by round-off, which the tolerance absorbs: the row
+``(-1e10, 0, 1e10)`` is ``1e10 · (-1, 0, 1)`` exactly, as is ``(-1, 0, 1)``.  A float
+whose ratio to ``s`` is a fraction ``a/b`` with ``b² < 1 / SNAP_TOLERANCE``
+(``b ≤ 31622``) is never moved, since no simpler rational lies that close to it:
+integer-valued floats of such rows, dyadic fractions and their power-of-two
+multiples are taken exactly.  The snapped rows are proportional to what was meant;
+``s`` keeps their scale.
 
 Every entry that the rule moved (``Fraction(x) != snapped``) is recorded.
 """
@@ -22,7 +34,7 @@ import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from typing import Any, Literal
 
 from apo_sym.errors import InvalidInputError
 from apo_sym.exact import as_rational, is_exact_number
@@ -35,8 +47,9 @@ __all__ = [
     "simplest_rational",
 ]
 
-#: Relative tolerance of the default float → rational rule: a float may move by at most
-#: this fraction of the largest magnitude in its row (unit: dimensionless, relative).
+#: Relative tolerance of the default float → rational rule: the ratio of a float to the
+#: largest magnitude of its row may move by at most this much (unit: dimensionless,
+#: relative).
 SNAP_TOLERANCE = 1e-9
 
 
@@ -83,15 +96,23 @@ def simplest_rational(lo: Fraction, hi: Fraction) -> Fraction:
 
 
 def _simplest_positive(lo: Fraction, hi: Fraction) -> Fraction:
-    # Stern–Brocot descent by continued fractions (0 < lo <= hi).
-    floor = math.floor(lo)
-    if floor == lo:
-        return Fraction(floor)
-    if floor + 1 <= hi:
-        return Fraction(floor + 1)
-    # lo and hi share the integer part: recurse on the reciprocals of the fractional parts.
-    rest = _simplest_positive(1 / (hi - floor), 1 / (lo - floor))
-    return floor + 1 / rest
+    # Stern–Brocot descent by continued fractions (0 < lo <= hi), as a loop: the
+    # expansion of a subnormal float has more terms than Python's recursion limit.
+    terms: list[int] = []
+    while True:
+        floor = math.floor(lo)
+        if floor == lo:
+            q = Fraction(floor)
+            break
+        if floor + 1 <= hi:
+            q = Fraction(floor + 1)
+            break
+        # lo and hi share the integer part: go on with the reciprocals of the rests.
+        terms.append(floor)
+        lo, hi = 1 / (hi - floor), 1 / (lo - floor)
+    for a in reversed(terms):
+        q = a + 1 / q
+    return q
 
 
 def _is_float(value: Any) -> bool:
@@ -116,7 +137,12 @@ def _entries(data: Any, name: str) -> list[list[Any]]:
 
 
 def as_exact_matrix(
-    data: Any, name: str, *, width: int | None = None, snap: float | None = SNAP_TOLERANCE
+    data: Any,
+    name: str,
+    *,
+    width: int | None = None,
+    snap: float | None = SNAP_TOLERANCE,
+    scale: Literal["row", "matrix"] = "row",
 ) -> ExactMatrix:
     """Rows of *data* as exact Fractions (see the module docstring for the float rule).
 
@@ -129,8 +155,12 @@ def as_exact_matrix(
     width
         Required row length (``None``: all rows of one length).
     snap
-        The relative tolerance of the simplest-rational rule, or ``None`` for the floats'
+        The relative tolerance of the simplest-ratio rule, or ``None`` for the floats'
         exact binary values.
+    scale
+        ``"row"``: ratios to the largest magnitude of each row (homogeneous rows);
+        ``"matrix"``: to the largest magnitude of the whole matrix (coordinates of
+        points, whose common scale is what a similarity may change).
 
     Examples
     --------
@@ -141,6 +171,11 @@ def as_exact_matrix(
     [(0, 0), (0, 1)]
     >>> as_exact_matrix([[0.5, 1]], "N", snap=None).rows
     ((Fraction(1, 2), Fraction(1, 1)),)
+
+    The rule looks at proportions, so a row's scale does not matter:
+
+    >>> as_exact_matrix([[2e10, -1e10 * (1 + 1e-12), 0.0]], "N").rows
+    ((Fraction(20000000000, 1), Fraction(-10000000000, 1), Fraction(0, 1)),)
     """
     if snap is not None and (
         isinstance(snap, bool)
@@ -149,43 +184,71 @@ def as_exact_matrix(
         or not 0 <= snap < 1
     ):
         raise InvalidInputError(f"snap must be None or a tolerance in [0, 1), got {snap!r}")
+    if scale not in ("row", "matrix"):
+        raise InvalidInputError(f'scale must be "row" or "matrix", got {scale!r}')
     raw = _entries(data, name)
-    out, moved, had_floats = [], [], False
+    values, floats = [], []
     for i, row in enumerate(raw):
         if width is not None and len(row) != width:
             raise InvalidInputError(f"{name} row {i} must have {width} entries, got {len(row)}")
-        if width is None and out and len(row) != len(out[0]):
+        if width is None and values and len(row) != len(values[0]):
             raise InvalidInputError(f"{name} rows must have one length; row {i} has {len(row)}")
-        floats = [_is_float(v) for v in row]
-        values = []
-        for j, (v, is_f) in enumerate(zip(row, floats, strict=True)):
-            if is_f:
-                f = float(v)
-                if not math.isfinite(f):
-                    raise InvalidInputError(f"{name}[{i}][{j}] must be finite, got {f!r}")
-                values.append(Fraction(f))
-            else:
-                try:
-                    values.append(as_rational(v, f"{name}[{i}][{j}]"))
-                except InvalidInputError:
-                    raise
-        if any(floats):
-            had_floats = True
-            if snap is not None:
-                scale = max((abs(v) for v in values), default=Fraction(0))
-                width_ = scale * Fraction(snap)
-                for j, is_f in enumerate(floats):
-                    if not is_f:
-                        continue
-                    q = simplest_rational(values[j] - width_, values[j] + width_)
-                    if q != values[j]:
-                        moved.append(SnappedEntry(name, i, j, float(values[j]), q))
-                        values[j] = q
-        out.append(tuple(values))
+        entries = [_exact_entry(v, f"{name}[{i}][{j}]") for j, v in enumerate(row)]
+        values.append([v for v, _ in entries])
+        floats.append([f for _, f in entries])
+    had_floats = any(any(f) for f in floats)
+    moved: list[SnappedEntry] = []
+    if had_floats and snap is not None:
+        moved = _snap(values, floats, name, Fraction(snap), scale)
     if not had_floats:
         rule = "exact input"
     elif snap is None:
         rule = "exact binary value of each float"
     else:
-        rule = f"simplest rational within {snap:g} x the row's largest magnitude"
-    return ExactMatrix(tuple(out), rule, tuple(moved), had_floats)
+        of = "its row" if scale == "row" else "the matrix"
+        rule = f"simplest ratio within {snap:g} to the largest magnitude of {of}"
+    return ExactMatrix(tuple(tuple(r) for r in values), rule, tuple(moved), had_floats)
+
+
+def _exact_entry(value: Any, what: str) -> tuple[Fraction, bool]:
+    """The exact value of one entry, and whether it was a float."""
+    if not _is_float(value):
+        return as_rational(value, what), False
+    try:
+        f = float(value)
+    except (OverflowError, ValueError, TypeError):
+        f = math.nan
+    if not math.isfinite(f):
+        raise InvalidInputError(f"{what} must be finite, got {value!r}")
+    return Fraction(f), True
+
+
+def _snap(
+    values: list[list[Fraction]],
+    floats: list[list[bool]],
+    name: str,
+    tol: Fraction,
+    scale: str,
+) -> list[SnappedEntry]:
+    """Snap the float entries of *values* in place (ratios to the scale); the moved ones."""
+    whole = max((abs(v) for row in values for v in row), default=Fraction(0))
+    moved = []
+    memo: dict[tuple[Fraction, Fraction], Fraction] = {}  # rows repeat their values
+    for i, (row, is_float) in enumerate(zip(values, floats, strict=True)):
+        if not any(is_float):
+            continue
+        s = whole if scale == "matrix" else max(abs(v) for v in row)
+        if s == 0:
+            continue
+        for j, f in enumerate(is_float):
+            if not f:
+                continue
+            x = row[j]
+            q = memo.get((x, s))
+            if q is None:
+                ratio = x / s
+                q = memo[(x, s)] = s * simplest_rational(ratio - tol, ratio + tol)
+            if q != x:
+                moved.append(SnappedEntry(name, i, j, float(x), q))
+                row[j] = q
+    return moved

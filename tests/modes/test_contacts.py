@@ -134,7 +134,7 @@ def test_bad_contacts():
     with pytest.raises(InvalidInputError, match="spatial"):
         contact_modes(BOX, planes=2)
     with pytest.raises(InvalidInputError, match="mix"):
-        contact_modes([*BOX, ((0, 0, 0), (0, 0, 1))])
+        contact_modes([((0, 0, 0), (0, 0, 1)), *BOX])
     with pytest.raises(InvalidInputError, match="non-zero"):
         contact_modes([((0, 0, 0), (0, 0, 0))])
     with pytest.raises(InvalidInputError, match="feasible"):
@@ -157,3 +157,49 @@ def test_spatial_modes_invariant_under_rigid_motions(q, shift):
     # tangent directions are fixed to the axes, so with friction: translations only
     shifted = [(tuple(a + b for a, b in zip(p, shift, strict=True)), n) for p, n in scene]
     assert keys(contact_modes(shifted, planes=2)) == keys(contact_modes(scene, planes=2))
+
+
+def test_large_float_coordinates_give_the_exact_modes():
+    floats = [((3e10, 0.0), (1.0, 0.0)), ((2e10, 1e10), (-1.0, 1.0))]
+    ints = [((3 * 10**10, 0), (1, 0)), ((2 * 10**10, 10**10), (-1, 1))]
+    assert keys(contact_modes(floats, friction=True)) == keys(contact_modes(ints, friction=True))
+    assert len(contact_modes(ints, friction=True)) == 8
+
+
+@given(
+    planar_contacts, st.integers(-40, 40), st.lists(st.integers(-20, 20), min_size=4, max_size=4)
+)
+def test_float_contacts_with_exact_values_give_the_exact_modes(contacts, e, normal_scales):
+    """The scene scaled by 2^e, each normal by its own power of two, as floats (exact)."""
+    scene = Fraction(2) ** e
+    exact = [
+        ((px * scene, py * scene), (nx * Fraction(2) ** s, ny * Fraction(2) ** s))
+        for ((px, py), (nx, ny)), s in zip(contacts, normal_scales, strict=False)
+    ]
+    floats = [(tuple(map(float, p)), tuple(map(float, n))) for p, n in exact]
+    ms = contact_modes(floats, friction=True)
+    assert keys(ms) == keys(contact_modes(contacts, friction=True))
+    assert not ms.snapped
+
+
+def test_endless_and_odd_contact_input_is_refused():
+    import itertools
+
+    from apo_sym.errors import InvalidContactError
+
+    for bad, match in [
+        ([(itertools.count(), (0, 1))], "2 or 3 coordinates, got more than 3"),
+        ([((0, 0), itertools.count())], "got more than 3"),
+        (itertools.repeat(((0, 0), (0, 1))), "CONTACT_ITERATOR_LIMIT"),
+        (itertools.repeat(((0, 0, 0), (0, 0, 1))), "CONTACT_ITERATOR_LIMIT"),
+        ({((0, 0), (0, 1))}, "in order"),
+        (iter([]), "at least one"),
+        ([((0, 0, 0), (0, 0, 1)), ((0, 0), (0, 1))], "mix planar"),
+        ([((0, 0), (0, 1)), ((0, 0, 0), (0, 0, 1))], "2 coordinates"),
+    ]:
+        with pytest.raises(InvalidContactError, match=match):
+            contact_modes(bad)
+    generated = ((p, (0, 1)) for p in [(0, 0), (1, 0)])
+    assert keys(contact_modes(generated)) == keys(contact_modes(BOX))
+    lazy = [(iter(p), iter(n)) for p, n in cube_floor()]  # items read once
+    assert len(contact_modes(lazy)) == 10

@@ -18,9 +18,13 @@ from apo_sym.modes import (
     load_npz,
     modes_from_npz,
     read_modes,
+    stored_modes,
     to_matlab,
     write_modes,
 )
+
+from ..support.paths import ROOT
+from .anchor_files import B_ROUND_OFF, CS_COUNTS, SS_COUNTS
 
 BOX = [((0, 0), (0, 1)), ((1, 0), (0, 1))]
 CUBE = [((0, 0, 0), (0, 0, 1)), ((1, 0, 0), (0, 0, 1)), ((0, 1, 0), (0, 0, 1))]
@@ -142,6 +146,89 @@ def test_npz_input(tmp_path):
     A, _b, T = load_npz(path)
     assert A.shape == (2, 3) and T.shape == (2, 3)
     bad = tmp_path / "bad.npz"
-    np.savez(bad, A=np.ones((2, 3)), b=np.ones(2))
-    with pytest.raises(InputFileError, match="b must be zeros"):
+    np.savez(bad, A=np.ones((2, 3)), b=np.ones(3))
+    with pytest.raises(InputFileError, match="one entry per row"):
         load_npz(bad)
+
+
+# --- the anchors' files ------------------------------------------------------------------
+
+ANCHORS = ROOT / "tests" / "data" / "anchors"
+
+
+@pytest.mark.parametrize("case", list(CS_COUNTS))
+def test_anchor_cs_files_load_and_give_the_reference_counts(case):
+    path = ANCHORS / "cs_modes" / f"{case}.npz"
+    stored = stored_modes(path)
+    ms = modes_from_npz(path, friction=False)
+    assert stored.kind == "cs" and len(stored.keys) == CS_COUNTS[case]
+    assert set(keys(ms)) == set(stored.keys)
+    assert len(ms) == CS_COUNTS[case]
+    # b's round-off is snapped and recorded, like every other snapped entry
+    b = [e for e in ms.snapped if e.matrix == "b"]
+    assert len(b) == ms.n_contacts and all(e.value == B_ROUND_OFF and e.exact == 0 for e in b)
+
+
+@pytest.mark.parametrize("case", list(SS_COUNTS))
+def test_anchor_ss_files_load_and_give_the_reference_counts(case, capsys):
+    path = ANCHORS / "ss_modes" / f"{case}.npz"
+    stored = stored_modes(path)
+    ms = modes_from_npz(path, include_zero=False, include_separating=False)
+    assert (stored.kind, stored.k, ms.k) == ("ss", 2, 2)
+    assert len(stored.keys) == SS_COUNTS[case] == len(ms)
+    assert set(keys(ms)) == set(stored.keys)
+    assert main(["modes", str(path), "--friction", "--format", "modus"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith(f"# {case}: {SS_COUNTS[case] + 2} modes")  # + zero, all-separating
+
+
+def test_the_anchor_files_are_what_the_generator_writes(tmp_path):
+    from .anchor_files import write_cs
+
+    assert write_cs("box-1", tmp_path).read_bytes() == (ANCHORS / "cs_modes/box-1.npz").read_bytes()
+
+
+def test_b_that_is_not_round_off_is_refused(tmp_path):
+    path = tmp_path / "affine.npz"
+    np.savez(path, A=np.array([[0, -1.0, 0], [0, -1, -1]]), b=np.array([[1e-17], [0.25]]))
+    with pytest.raises(InputFileError, match=r"row 1 has b = 0\.25"):
+        modes_from_npz(path)
+    tiny = tmp_path / "tiny.npz"  # relative to a row of 1e-200, 1e-205 is no round-off
+    np.savez(tiny, A=np.array([[0, -1e-200, 0]]), b=np.array([1e-205]))
+    with pytest.raises(InputFileError, match="b must be 0"):
+        modes_from_npz(tiny)
+    np.savez(tiny, A=np.array([[0, -1e-200, 0]]), b=np.array([1e-217]))  # but 1e-217 is
+    assert modes_from_npz(tiny).snapped[-1].matrix == "b"
+    np.savez(tiny, A=np.array([[0, -1e-200, 0], [1e-200, -3e-200, 0]]), b=np.zeros(2))
+    assert len(modes_from_npz(tiny)) == 4
+
+
+@pytest.mark.parametrize(
+    ("content", "match"),
+    [
+        (b"", "the file is empty"),
+        (b"PK\x03\x04 truncated", "not a readable .npz file"),
+        (b"\x93NUMPY junk", "not a readable .npz file"),
+    ],
+)
+def test_broken_npz_files_are_one_error(tmp_path, capsys, content, match):
+    path = tmp_path / "broken.npz"
+    path.write_bytes(content)
+    with pytest.raises(InputFileError, match=match):
+        load_npz(path)
+    assert main(["modes", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and match in err
+
+
+def test_a_truncated_anchor_file_and_a_single_array_are_one_error(tmp_path):
+    data = (ANCHORS / "cs_modes/box-1.npz").read_bytes()
+    cut = tmp_path / "cut.npz"
+    cut.write_bytes(data[: len(data) // 2])
+    with pytest.raises(InputFileError, match="not a readable"):
+        load_npz(cut)
+    single = tmp_path / "single.npz"
+    with open(single, "wb") as f:
+        np.save(f, np.eye(3))
+    with pytest.raises(InputFileError, match=r"single \.npy"):
+        load_npz(single)
