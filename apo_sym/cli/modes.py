@@ -12,7 +12,9 @@ Input (by extension):
     rule, and every entry it moved is listed by ``--json``.
 
 ``--friction`` adds the sliding/sticking split (planar: one tangent per contact;
-spatial: ``--planes K`` sliding planes, default 2; ``.npz``: the rows ``T``).
+spatial: ``--planes K`` sliding planes, any ``K >= 1``, default 2, exact directions
+for 1, 2 and 4 and rational ones within 1e-6 rad of ``π/K`` apart otherwise;
+``.npz``: the rows ``T``).
 Output: per configuration a header line ``# label: M modes``, then one line per
 mode in the chosen ``--format``: ``apo`` (string, dimension, state, witness),
 ``modus`` (``0``/``-`` then ``+``/``-``/``0``), ``contact_modes`` (``c``/``s`` or

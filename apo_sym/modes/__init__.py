@@ -10,7 +10,6 @@ from .contacts import (
     contact_modes,
     planar_rows,
     spatial_rows,
-    tangent_directions,
 )
 from .enumeration import (
     Mode,
@@ -53,11 +52,16 @@ from .reference import (
     cell_witness,
     lp_refinement_modes,
 )
+from .tangents import (
+    TANGENT_ANGLE_TOLERANCE,
+    tangent_directions,
+)
 
 __all__ = [
     "FORMATS",
     "MODE_FORMATS",
     "SNAP_TOLERANCE",
+    "TANGENT_ANGLE_TOLERANCE",
     "ExactMatrix",
     "FileModes",
     "Mode",

@@ -8,7 +8,8 @@ Rows follow the project's conventions (:doc:`/conventions`, :doc:`/modes`):
 * spatial: the row ``(n, p × n)`` on twists ``(v, ω)`` (the point velocity is
   ``v + ω × p``); with friction ``planes = K`` tangent rows ``(d_j, p × d_j)``
   for directions ``d_j`` in the tangent plane, ``K`` lines through the normal
-  (the polyhedral friction cone's sliding planes), see :func:`tangent_directions`.
+  (the polyhedral friction cone's sliding planes), see
+  :func:`~apo_sym.modes.tangent_directions`.
 
 Normals point from the environment into the object.  Float coordinates are made
 exact by the rule of :func:`apo_sym.modes.matrix.as_exact_matrix`: each normal by
@@ -24,75 +25,23 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable, Iterable, Mapping, Sequence, Set, Sized
 from fractions import Fraction
-from math import isqrt
 from typing import Any
 
 from apo_sym.core.contact import CONTACT_ITERATOR_LIMIT, Contact, as_contacts
 from apo_sym.errors import ApoSymError, InvalidContactError, InvalidInputError
+from apo_sym.exact import as_rational
 from apo_sym.linalg import cross2, cross3, dot
 from apo_sym.modes.enumeration import ModeSet, modes_of_rows
 from apo_sym.modes.matrix import SNAP_TOLERANCE, as_exact_matrix
+from apo_sym.modes.tangents import tangent_directions
 
 __all__ = [
     "contact_modes",
     "planar_rows",
     "spatial_rows",
-    "tangent_directions",
 ]
 
-Vec3 = tuple[Fraction, Fraction, Fraction]
 Row = tuple[Fraction, ...]
-
-
-def _rational_sqrt(q: Fraction) -> Fraction | None:
-    a, b = q.numerator, q.denominator
-    ra, rb = isqrt(a), isqrt(b)
-    return Fraction(ra, rb) if ra * ra == a and rb * rb == b else None
-
-
-def tangent_directions(normal: Any, planes: int) -> list[Vec3]:
-    """Exact tangent directions of a spatial contact: ``planes`` lines, ``π/planes`` apart.
-
-    ``u1 = n × e_k`` with ``e_k`` the axis of the smallest ``|n_k|`` (the last such
-    axis on a tie, so a normal ``(nx, ny, 0)`` gets the planar tangent
-    ``(ny, −nx, 0)``), ``u2 = n × u1 / |n|`` (the same length, ``(u1, u2, n)``
-    right-handed).  ``planes = 1``: ``u1``; ``2``: ``u1, u2``; ``4``: ``u1, u1 + u2,
-    u2, u2 − u1``.  Other counts need irrational directions and are refused, as is
-    ``planes = 4`` with a normal of irrational length.
-
-    >>> [[int(v) for v in d] for d in tangent_directions((0, 0, 1), 2)]
-    [[-1, 0, 0], [0, -1, 0]]
-    >>> [[int(v) for v in d] for d in tangent_directions((0, 1, 0), 1)]
-    [[1, 0, 0]]
-    """
-    n = tuple(Fraction(v) for v in normal)
-    if planes not in (1, 2, 4):
-        raise InvalidInputError(
-            f"planes must be 1, 2 or 4 (directions pi/planes apart must be rational), "
-            f"got {planes!r}"
-        )
-    smallest = min(abs(v) for v in n)
-    axis = max(i for i in range(3) if abs(n[i]) == smallest)
-    e = tuple(Fraction(int(i == axis)) for i in range(3))
-    u1 = cross3(n, e)
-    if planes == 1:
-        return [u1]
-    length = _rational_sqrt(dot(n, n))
-    u2 = cross3(n, u1)
-    if length is not None:
-        u2 = tuple(v / length for v in u2)
-    if planes == 2:
-        return [u1, u2]
-    if length is None:
-        raise InvalidInputError(
-            f"planes=4 needs a normal of rational length (45-degree directions), got {normal}"
-        )
-    return [
-        u1,
-        tuple(a + b for a, b in zip(u1, u2, strict=True)),
-        u2,
-        tuple(b - a for a, b in zip(u1, u2, strict=True)),
-    ]
 
 
 def planar_rows(point, normal) -> tuple[tuple[Fraction, ...], tuple[Fraction, ...]]:
@@ -107,18 +56,42 @@ def planar_rows(point, normal) -> tuple[tuple[Fraction, ...], tuple[Fraction, ..
     return (nx, ny, cross2((px, py), (nx, ny))), (tx, ty, cross2((px, py), (tx, ty)))
 
 
-def spatial_rows(point, normal, planes: int = 0) -> tuple[tuple[Fraction, ...], list]:
+def spatial_rows(
+    point: Any, normal: Any, planes: int = 0, *, directions: Sequence[Any] | None = None
+) -> tuple[tuple[Fraction, ...], list]:
     """The spatial contact row ``(n, p × n)`` and ``planes`` tangent rows ``(d, p × d)``.
+
+    The directions ``d`` are :func:`~apo_sym.modes.tangent_directions` of the normal,
+    or the given *directions* (exact 3-vectors orthogonal to the normal; *planes* is
+    then ignored): another enumerator's tangent frame.
 
     >>> row, tangents = spatial_rows((1, 0, 0), (0, 0, 1), 1)
     >>> [int(v) for v in row], [[int(v) for v in t] for t in tangents]
     ([0, 0, 1, 0, -1, 0], [[-1, 0, 0, 0, 0, 0]])
+    >>> [[int(v) for v in t] for t in spatial_rows((0, 0, 1), (1, 0, 0), directions=[(0, 0, 1)])[1]]
+    [[0, 0, 1, 0, 0, 0]]
+
+    Raises
+    ------
+    InvalidInputError
+        For a direction that is not a 3-vector orthogonal to the normal.
     """
     p = tuple(Fraction(v) for v in point)
     n = tuple(Fraction(v) for v in normal)
     row = (*n, *cross3(p, n))
-    tangents = [(*d, *cross3(p, d)) for d in tangent_directions(n, planes)] if planes else []
-    return row, tangents
+    if directions is not None:
+        chosen = []
+        for d in directions:
+            d = tuple(as_rational(v, "tangent direction") for v in d)
+            if len(d) != 3 or not any(d) or dot(d, n) != 0:
+                raise InvalidInputError(
+                    f"a tangent direction must be a non-zero 3-vector orthogonal to the "
+                    f"normal {tuple(map(str, n))}, got {tuple(map(str, d))}"
+                )
+            chosen.append(d)
+    else:
+        chosen = tangent_directions(n, planes) if planes else []
+    return row, [(*d, *cross3(p, d)) for d in chosen]
 
 
 def _split_contacts(contacts: Any) -> tuple[list[Any], list[Any], int]:
@@ -225,8 +198,11 @@ def contact_modes(
     friction
         Also split kept contacts into sticking and sliding (ss modes).
     planes
-        Spatial only: sliding planes per contact (1, 2 or 4; default 2 with
-        friction).  Giving it implies ``friction``.
+        Spatial only: sliding planes per contact, any ``K >= 1`` (default 2 with
+        friction; exact directions for 1, 2 and 4, rational ones within
+        :data:`~apo_sym.modes.tangents.TANGENT_ANGLE_TOLERANCE` of ``π/K`` apart
+        otherwise: :func:`~apo_sym.modes.tangent_directions`).  Giving it implies
+        ``friction``.
     include_zero, include_separating, snap
         As for :func:`~apo_sym.modes.enumerate_modes`.
 
@@ -303,8 +279,8 @@ def _spatial_problem(
 ) -> tuple[list[Row], list[Row]]:
     """Rows and ``planes`` tangent rows per contact (2 by default with friction), exact."""
     if planes is not None:
-        if isinstance(planes, bool) or not isinstance(planes, int):
-            raise InvalidInputError(f"planes must be an int, got {planes!r}")
+        if isinstance(planes, bool) or not isinstance(planes, int) or planes < 1:
+            raise InvalidInputError(f"planes must be an int >= 1, got {planes!r}")
         friction = True
     k = (2 if planes is None else planes) if friction else 0
     rows, tangents = [], []

@@ -55,7 +55,7 @@ def test_cli_npz_and_errors(tmp_path, capsys):
     assert "error" in capsys.readouterr().err
     bad = tmp_path / "cube.json"
     bad.write_text(json.dumps([[[[0, 0, 0], [0, 0, 1]]]]))
-    assert main(["modes", str(bad), "--planes", "3"]) == 2
+    assert main(["modes", str(bad), "--planes", "0"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "planes" in err
 

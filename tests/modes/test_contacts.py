@@ -130,7 +130,7 @@ def test_planar_modes_equal_the_modes_of_the_planar_embedding(contacts, friction
 
 def test_bad_contacts():
     with pytest.raises(InvalidInputError, match="planes"):
-        contact_modes(cube_floor(), planes=3)
+        contact_modes(cube_floor(), planes=0)
     with pytest.raises(InvalidInputError, match="spatial"):
         contact_modes(BOX, planes=2)
     with pytest.raises(InvalidInputError, match="mix"):
