@@ -10,7 +10,6 @@ from .contacts import (
     contact_modes,
     planar_rows,
     spatial_rows,
-    tangent_directions,
 )
 from .enumeration import (
     Mode,
@@ -21,10 +20,12 @@ from .enumeration import (
 )
 from .files import (
     FileModes,
+    StoredModes,
     file_modes,
     is_matrix_file,
     load_npz,
     modes_from_npz,
+    stored_modes,
 )
 from .formats import (
     FORMATS,
@@ -51,17 +52,23 @@ from .reference import (
     cell_witness,
     lp_refinement_modes,
 )
+from .tangents import (
+    TANGENT_ANGLE_TOLERANCE,
+    tangent_directions,
+)
 
 __all__ = [
     "FORMATS",
     "MODE_FORMATS",
     "SNAP_TOLERANCE",
+    "TANGENT_ANGLE_TOLERANCE",
     "ExactMatrix",
     "FileModes",
     "Mode",
     "ModeFormat",
     "ModeSet",
     "SnappedEntry",
+    "StoredModes",
     "as_exact_matrix",
     "brute_force_modes",
     "cell_witness",
@@ -81,6 +88,7 @@ __all__ = [
     "read_modes",
     "simplest_rational",
     "spatial_rows",
+    "stored_modes",
     "tangent_directions",
     "to_contact_modes",
     "to_matlab",
