@@ -66,7 +66,7 @@ from .tolerance import (
     SPATIAL_BAND,
     FloatDecision,
     decide_configuration,
-    normalised_rows,
+    unit_plucker_rows,
 )
 from .witnesses import (
     SEARCH_SEED,
@@ -142,6 +142,7 @@ __all__ = [
     "translation_equalities",
     "translation_type_to_spatial",
     "twist_cones",
+    "unit_plucker_rows",
     "verify_scene",
     "verify_spatial",
 ]

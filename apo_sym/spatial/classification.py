@@ -338,17 +338,12 @@ def classify(
 
         tol = check_tol(tol)
     cs = as_spatial_contacts(contacts)
-<<<<<<< HEAD
     if tol != 0 and not all(c.exact for c in cs):
         from apo_sym.spatial.batch import classify_floats
 
         return classify_floats(cs, tol)
-    rows = [c.row for c in cs]
-    normals = [r[:3] for r in rows]
-=======
     rows = normalised_rows([c.row for c in cs])
     normals = [_primitive([Fraction(x) for x in r[:3]]) for r in rows]
->>>>>>> rel-lib
     closed = lineality_support(rows)
     closed_t = lineality_support(normals)
     sig = SpatialSignature(

@@ -100,7 +100,7 @@ __all__ = [
     "SPATIAL_BAND",
     "FloatDecision",
     "decide_configuration",
-    "normalised_rows",
+    "unit_plucker_rows",
 ]
 
 #: Default tolerance of the spatial float classifier: the sine of an angle and a distance
@@ -149,12 +149,12 @@ def _dot(u: Vec, v: Vec) -> float:
     return s
 
 
-def normalised_rows(
+def unit_plucker_rows(
     points: Sequence[Sequence[float]], normals: Sequence[Sequence[float]]
 ) -> tuple[list[Vec], list[Vec]]:
     """Unit normals and Plücker rows ``(u, q × u)`` of one configuration (module text).
 
-    >>> rows, units = normalised_rows([(0.0, 0.0, 4.0)], [(0.0, 3.0, 0.0)])
+    >>> rows, units = unit_plucker_rows([(0.0, 0.0, 4.0)], [(0.0, 3.0, 0.0)])
     >>> rows[0], units[0]
     ([0.0, 1.0, 0.0, -1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
     """
@@ -399,7 +399,7 @@ def decide_configuration(
     >>> d.signature, d.undecided
     ((2, 0, 1, 0), False)
     """
-    rows, units = normalised_rows(points, normals)
+    rows, units = unit_plucker_rows(points, normals)
     tol2, band2 = tol * tol, (SPATIAL_BAND * tol) ** 2
     rank_rows: list[Vec] = []
     rank_units: list[Vec] = []
