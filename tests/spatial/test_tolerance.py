@@ -23,8 +23,8 @@ from apo_sym.spatial import (
     classify,
     decide_batch,
     decide_configuration,
-    normalised_rows,
     planar_to_spatial,
+    unit_plucker_rows,
 )
 
 from ..support.spatial_floats import (
@@ -220,8 +220,8 @@ def test_power_of_two_scalings_give_bit_identical_rows(k):
     rng = np.random.default_rng(k & 0xFFFF)
     p = rng.uniform(-3, 3, size=(5, 3))
     n = rng.uniform(-1, 1, size=(5, 3))
-    base = normalised_rows(p.tolist(), n.tolist())
-    assert normalised_rows(np.ldexp(p, k).tolist(), np.ldexp(n, -k).tolist()) == base
+    base = unit_plucker_rows(p.tolist(), n.tolist())
+    assert unit_plucker_rows(np.ldexp(p, k).tolist(), np.ldexp(n, -k).tolist()) == base
 
 
 def test_the_default_tolerance_is_documented_as_not_the_planar_one():
