@@ -286,7 +286,7 @@ def read_contacts(
     out: list[T] = []
     for index, item in enumerate(contacts):
         if kind and isinstance(item, kind):
-            out.append(item)
+            out.append(item)  # type: ignore[arg-type]  # an instance of ``kind`` is a T
             continue
         try:
             if (
