@@ -142,7 +142,8 @@ def classify_batch(
     Returns
     -------
     numpy.ndarray
-        ``(N,)`` state names.
+        ``(N,)`` state names.  For Dask arrays (chunked along configurations only),
+        a Dask array of the same chunks, computed block by block.
 
     Raises
     ------
@@ -167,6 +168,8 @@ def classify_batch(
     >>> names.tolist() == [classify(box).state.name, classify(box[:1]).state.name]
     True
     """
+    if _is_dask(points) or _is_dask(normals):
+        return _dask_map(points, normals, tol, workers, backend, names=True)
     return _NAMES[classify_batch_codes(points, normals, tol=tol, workers=workers, backend=backend)]
 
 
@@ -185,6 +188,8 @@ def classify_batch_codes(
     >>> SPATIAL_STATE_CODES[codes[0]].signature
     SpatialSignature(rank=1, lineality=0, normal_rank=1, normal_lineality=0)
     """
+    if _is_dask(points) or _is_dask(normals):
+        return _dask_map(points, normals, tol, workers, backend, names=False)
     decision = decide_batch(
         points, normals, tol=tol, workers=workers, backend=backend, with_maintained=False
     )
@@ -227,6 +232,42 @@ def decide_batch(
     if not with_maintained:
         closed = closed_t = np.zeros((len(codes), 0), dtype=bool)
     return SpatialBatchDecision(codes, sigs, closed, closed_t, exactly)
+
+
+def _is_dask(values: Any) -> bool:
+    return type(values).__module__.startswith("dask.")
+
+
+def _dask_map(points: Any, normals: Any, tol: Any, workers: Any, backend: Any, names: bool) -> Any:
+    """Map the classifier over the blocks of Dask arrays chunked along configurations."""
+    import dask.array as da
+
+    from apo_sym.core import check_tol
+
+    tol = check_tol(tol)  # the arguments are checked now, not when a block is computed
+    _check_workers(workers)
+    _use_kernel(backend)
+    points, normals = da.asarray(points), da.asarray(normals)
+    if points.ndim != 3 or points.shape[2] != 3 or points.shape != normals.shape:
+        raise InvalidInputError(
+            f"points and normals must have one shape (N, m, 3), got {points.shape} and "
+            f"{normals.shape}"
+        )
+    for what, array in (("points", points), ("normals", normals)):
+        if array.dtype.kind not in "fiu":
+            raise InvalidInputError(f"{what} must be a real array, got dtype {array.dtype}")
+    # one block along the contact and coordinate axes; configurations as chunked
+    points = points.rechunk({1: -1, 2: -1})
+    normals = normals.rechunk(points.chunks)
+    dtype = _NAMES.dtype if names else np.dtype(np.int8)
+
+    def block(p: np.ndarray, n: np.ndarray) -> np.ndarray:
+        codes = classify_batch_codes(p, n, tol=tol, workers=workers, backend=backend)
+        return _NAMES[codes] if names else codes
+
+    return da.map_blocks(
+        block, points, normals, drop_axis=[1, 2], dtype=dtype, meta=np.empty((0,), dtype=dtype)
+    )
 
 
 def _decide_undecided(p: np.ndarray, n: np.ndarray, codes, sigs, closed, closed_t) -> np.ndarray:
