@@ -37,6 +37,15 @@ lines are printed as soon as it is done, ``--out FILE.npy`` writes the states as
 ``(N,)`` array of names instead (to a temporary file renamed into place when
 complete), and on a terminal a progress line is shown on stderr.
 
+Spatial configurations (recognised by their content, no option needed)
+    The same formats with 3-D points and normals: JSON contacts ``{"point": [x,
+    y, z], "normal": [x, y, z]}``; the CSV header ``config,px,py,pz,nx,ny,nz``
+    (six empty fields: no contacts); an ``.npy`` array of shape ``(N, m, 6)``
+    (``px, py, pz, nx, ny, nz``, six NaN for an absent contact); Parquet
+    columns ``config, px, py, pz, nx, ny, nz``.  Their states are the spatial
+    ones (``apo-sym prove --spatial``), decided as ``apo_sym.spatial.classify``
+    decides them; ``--tol`` defaults to the spatial default tolerance.
+
 A configuration whose coordinates are all exact is classified exactly; one with
 any float goes, with all the other float configurations of the file, through the
 vectorised numeric classifier (tolerance ``--tol``).  Output: one line per
@@ -50,17 +59,20 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+from typing import Any
 
 from apo_sym.cli._common import file_command, flag
 from apo_sym.errors import InputFileError
 
 __all__ = ["register", "run"]
 
-HELP = "classify the contact configurations in a JSON or CSV file"
+HELP = "classify the planar or spatial contact configurations in a file"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = file_command(sub, "classify", run, HELP, __doc__, "configurations (.json or .csv)")
+    p = file_command(
+        sub, "classify", run, HELP, __doc__, "configurations (.json, .csv, .npy or .parquet)"
+    )
     flag(p, "--json", "machine-readable JSON output")
     fmt = p.add_argument("--format", help="file format (default: by extension)")
     p.add_argument("--tol", type=float, default=None, help="tolerance of the numeric classifier")
@@ -84,16 +96,30 @@ def run(args: argparse.Namespace) -> int:
         STREAM_READERS,
         check_tol,
         classify_file,
+        file_dimension,
         file_format,
     )
 
-    tol = check_tol(DEFAULT_TOLERANCE if args.tol is None else args.tol)
+    spatial = file_dimension(args.file, args.format) == 3
+    if args.tol is not None:
+        tol = check_tol(args.tol)
+    elif spatial:
+        from apo_sym.spatial import DEFAULT_SPATIAL_TOLERANCE
+
+        tol = DEFAULT_SPATIAL_TOLERANCE
+    else:
+        tol = DEFAULT_TOLERANCE
     if file_format(args.file, args.format) in STREAM_READERS:
-        return _run_stream(args, tol)
+        return _run_stream(args, tol, spatial)
     if args.out is not None:
         streamed = ", ".join(f".{name}" for name in STREAM_READERS)
         raise InputFileError(f"--out is for streamed inputs ({streamed})")
-    result = classify_file(args.file, fmt=args.format, tol=tol)
+    if spatial:
+        from apo_sym.spatial import classify_spatial_file
+
+        result: Any = classify_spatial_file(args.file, fmt=args.format, tol=tol)
+    else:
+        result = classify_file(args.file, fmt=args.format, tol=tol)
     if args.json:
         print(json.dumps(result.as_dict(), indent=1))
     else:
@@ -102,7 +128,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _run_stream(args: argparse.Namespace, tol: float) -> int:
+def _run_stream(args: argparse.Namespace, tol: float, spatial: bool) -> int:
     """Print (or write to ``--out``) the states of a streamed input, chunk by chunk."""
     import contextlib
     import sys
@@ -116,9 +142,10 @@ def _run_stream(args: argparse.Namespace, tol: float) -> int:
         raise InputFileError(
             f"--chunk must be a positive number of configurations, got {args.chunk}"
         )
-    stream = classify_chunks(
-        args.file, fmt=args.format, chunk=args.chunk, tol=tol, workers=args.workers
-    )
+    classify: Any = classify_chunks
+    if spatial:
+        from apo_sym.spatial import classify_spatial_chunks as classify
+    stream = classify(args.file, fmt=args.format, chunk=args.chunk, tol=tol, workers=args.workers)
     progress = sys.stderr.isatty()
     if args.out is not None and stream.total is None:
         raise InputFileError("--out needs an input whose length is known (.npy)")
@@ -126,7 +153,8 @@ def _run_stream(args: argparse.Namespace, tol: float) -> int:
         out = None
         if args.out is not None:  # written beside --out, renamed into place when complete
             tmp = stack.enter_context(atomic_path(args.out))
-            out = np.lib.format.open_memmap(tmp, mode="w+", dtype="<U2", shape=(stream.total,))
+            width = "<U3" if spatial else "<U2"  # the longest state names: K11, A1
+            out = np.lib.format.open_memmap(tmp, mode="w+", dtype=width, shape=(stream.total,))
         done = 0
         for chunk in stream:
             if out is not None:

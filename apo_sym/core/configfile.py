@@ -23,6 +23,14 @@ format         read      content
                          pyarrow).
 =============  ========  ==================================================================
 
+Spatial configurations (contacts with 3-D points and normals) are the same formats
+with a third coordinate, recognised by their content (:func:`file_dimension`): JSON
+contacts of three coordinates each; the CSV header ``config,px,py,pz,nx,ny,nz``; an
+``.npy`` array of shape ``(N, m, 6)`` (``px, py, pz, nx, ny, nz``, six NaN for an
+absent contact); Parquet columns ``config, px, py, pz, nx, ny, nz``.  Whole spatial
+files are read by :func:`read_spatial_configurations`, streamed ones by
+:func:`stream_configurations` (chunks of 3-D arrays).
+
 A whole file is UTF-8 text (a byte-order mark is accepted) of at most
 :data:`INPUT_SIZE_LIMIT` bytes, nested at most 100 levels deep, read into
 :class:`Configuration` objects of validated contacts: :func:`read_configurations`.
@@ -64,6 +72,7 @@ __all__ = [
     "Configuration",
     "ConfigurationChunk",
     "ConfigurationStream",
+    "file_dimension",
     "file_format",
     "read_configurations",
     "read_spatial_configurations",
@@ -77,6 +86,8 @@ INPUT_SIZE_LIMIT = 64 * 2**20
 STREAM_CHUNK = 65536
 
 _HEADER = ["config", "px", "py", "nx", "ny"]
+_SPATIAL_HEADER = ["config", "px", "py", "pz", "nx", "ny", "nz"]
+_HEADERS = {2: _HEADER, 3: _SPATIAL_HEADER}  # contact dimension -> columns
 _FIELD_LIMIT = 4300  # characters of one CSV number: Python's default limit on int digits
 
 _Triple = tuple[Fraction | int | float, ...]
@@ -114,9 +125,9 @@ class ConfigurationChunk:
 
     #: The configurations' labels: their indices (``.npy``) or ``config`` values (Parquet).
     labels: Sequence[Any]
-    #: ``(n, m, 2)`` contact points, NaN for an absent contact.
+    #: ``(n, m, d)`` contact points (``d = 2``, or 3 for spatial), NaN for an absent contact.
     points: np.ndarray
-    #: ``(n, m, 2)`` contact normals, NaN for an absent contact.
+    #: ``(n, m, d)`` contact normals, NaN for an absent contact.
     normals: np.ndarray
 
 
@@ -131,6 +142,8 @@ class ConfigurationStream:
     chunks: Iterator[ConfigurationChunk]
     #: Number of configurations, when the format knows it before reading (``.npy``).
     total: int | None
+    #: Dimension of the contacts' points and normals: 2 (planar) or 3 (spatial).
+    dimension: int = 2
 
     def __iter__(self) -> Iterator[ConfigurationChunk]:
         return self.chunks
@@ -143,6 +156,51 @@ def file_format(path: str | Path, fmt: str | None = None) -> str:
     ('csv', 'json')
     """
     return fmt or Path(path).suffix.lower().lstrip(".")
+
+
+def file_dimension(path: str | Path, fmt: str | None = None) -> int:
+    """3 when *path* holds spatial configurations (3-D contacts), else 2.
+
+    Told by the content: an ``.npy`` array's last axis (6), the Parquet columns or
+    CSV header with ``pz``, JSON contacts of three coordinates.  A file that is
+    neither is 2, and its reader reports what is wrong with it.
+
+    >>> import pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "c.csv"
+    >>> _ = p.write_text("config,px,py,pz,nx,ny,nz\\na,0,0,0,0,0,1\\n")
+    >>> file_dimension(p)
+    3
+    """
+    path = Path(path)
+    fmt = file_format(path, fmt)
+    try:
+        if fmt == "npy":
+            shape = np.load(path, mmap_mode="r", allow_pickle=False).shape
+            return 3 if len(shape) == 3 and shape[2] == 6 else 2
+        if fmt == "parquet":
+            import pyarrow.parquet as pq
+
+            names = pq.ParquetFile(path).schema_arrow.names
+            return 3 if sorted(names) == sorted(_SPATIAL_HEADER) else 2
+        if fmt == "csv":
+            return 3 if _csv_header(path) == _SPATIAL_HEADER else 2
+    except Exception:  # unreadable: the format's reader names the problem
+        return 2
+    if fmt == "json":
+        try:
+            return 2 if read_spatial_configurations(path) is None else 3
+        except InputFileError:  # mixed 2-D and 3-D: the planar reader names the entry
+            return 2
+    return 2
+
+
+def _csv_header(path: Path) -> list[str]:
+    """The fields of the first line that is neither blank nor a ``#`` comment."""
+    with open(path, encoding="utf-8-sig") as handle:
+        for line in iter(lambda: handle.readline(_FIELD_LIMIT * 8), ""):
+            if line.strip() and not line.lstrip().startswith("#"):
+                return [h.strip() for h in next(csv.reader([line]))]
+    return []
 
 
 def read_configurations(path: str | Path, fmt: str | None = None) -> list[Configuration]:
@@ -286,13 +344,24 @@ def _json_number(value: Any, where: str) -> Fraction | int | float:
 # --- spatial JSON -------------------------------------------------------------------------
 
 
-def read_spatial_configurations(path: str | Path) -> list[_SpatialConfiguration] | None:
-    """The ``(label, [(point, normal), ...])`` of a JSON file whose contacts are 3-D.
+def read_spatial_configurations(
+    path: str | Path, fmt: str | None = None
+) -> list[_SpatialConfiguration] | None:
+    """The ``(label, [(point, normal), ...])`` of a JSON or CSV file whose contacts are 3-D.
 
     The JSON layout is the planar one with three coordinates per point and
-    normal.  ``None`` when the file is not a spatial configuration file (its
-    contacts are planar, or it is malformed in a way :func:`read_configurations`
-    reports precisely); the contacts are validated by whoever uses them.
+    normal; the CSV one has the header ``config,px,py,pz,nx,ny,nz`` (a label with
+    six empty fields is a configuration without contacts).  ``None`` when the file
+    is not a spatial configuration file (its contacts are planar, or it is
+    malformed in a way :func:`read_configurations` reports precisely); the
+    contacts are validated by whoever uses them.
+
+    >>> import pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "c.csv"
+    >>> _ = p.write_text("config,px,py,pz,nx,ny,nz\\nbox,0,0,0,0,0,1\\nbox,2,0,0,0,0,0.5\\n")
+    >>> [(label, len(contacts), contacts[1][1][2]) for label, contacts in
+    ...  read_spatial_configurations(p)]
+    [('box', 2, 0.5)]
 
     Raises
     ------
@@ -300,6 +369,8 @@ def read_spatial_configurations(path: str | Path) -> list[_SpatialConfiguration]
         For a contact that is neither 2-D nor 3-D, or a bad coordinate.
     """
     path = Path(path)
+    if file_format(path, fmt) == "csv":
+        return _read_spatial_csv(path)
     data = _spatial_data(path)
     if isinstance(data, dict):
         data = data.get("configurations")
@@ -354,6 +425,37 @@ def _spatial_contact(item: Any, where: str) -> tuple[_Triple, _Triple] | None:
     )
 
 
+def _read_spatial_csv(path: Path) -> list[_SpatialConfiguration] | None:
+    """The configurations of a CSV file with the spatial header, else None."""
+    text = read_text_limited(path, INPUT_SIZE_LIMIT, "configuration file")
+    lines = [
+        (n, line)
+        for n, line in enumerate(text.splitlines(), start=1)
+        if line.strip() and not line.lstrip().startswith("#")
+    ]
+    if not lines or [h.strip() for h in next(csv.reader([lines[0][1]]))] != _SPATIAL_HEADER:
+        return None
+    configs: dict[str, list[tuple[_Triple, _Triple]]] = {}
+    for n, line in lines[1:]:
+        where = f"{path}: line {n}"
+        fields = [f.strip() for f in next(csv.reader([line]))]
+        if len(fields) != len(_SPATIAL_HEADER):
+            raise InputFileError(
+                f"{where}: expected {len(_SPATIAL_HEADER)} fields ({','.join(_SPATIAL_HEADER)}), "
+                f"got {len(fields)}"
+            )
+        if not fields[0]:
+            raise InputFileError(f"{where}, field config: the label is empty")
+        contacts = configs.setdefault(fields[0], [])
+        if any(fields[1:]):  # else a configuration without contacts
+            values = [
+                _csv_number(v, f"{where}, field {h}", 6)
+                for v, h in zip(fields[1:], _SPATIAL_HEADER[1:], strict=True)
+            ]
+            contacts.append((tuple(values[:3]), tuple(values[3:])))
+    return list(configs.items())
+
+
 # --- CSV --------------------------------------------------------------------------------
 
 
@@ -397,9 +499,9 @@ def _csv_line(line: str, where: str, configs: dict[str, Configuration]) -> None:
         raise InputFileError(f"{where}: {exc}") from None
 
 
-def _csv_number(text: str, where: str) -> Fraction | float:
+def _csv_number(text: str, where: str, count: int = 4) -> Fraction | float:
     if not text:
-        raise InputFileError(f"{where}: empty (a contact needs all four coordinates)")
+        raise InputFileError(f"{where}: empty (a contact needs all {count} coordinates)")
     if "_" in text:
         raise InputFileError(f"{where}: not a number: {text!r} (no digit separators)")
     if len(text) > _FIELD_LIMIT:
@@ -420,19 +522,20 @@ def _npy_stream(path: Path, chunk: int) -> ConfigurationStream:
         data = np.load(path, mmap_mode="r", allow_pickle=False)
     except (OSError, ValueError) as exc:
         raise InputFileError(f"{path}: not a readable .npy array: {exc}") from None
-    if data.ndim != 3 or data.shape[2] != 4 or data.dtype.kind not in "fiu":
+    if data.ndim != 3 or data.shape[2] not in (4, 6) or data.dtype.kind not in "fiu":
         raise InputFileError(
-            f"{path}: expected a real array of shape (N, m, 4) (px, py, nx, ny), got "
-            f"{data.dtype} {data.shape}"
+            f"{path}: expected a real array of shape (N, m, 4) (px, py, nx, ny) or, spatial, "
+            f"(N, m, 6) (px, py, pz, nx, ny, nz), got {data.dtype} {data.shape}"
         )
+    d = data.shape[2] // 2
 
     def generate() -> Iterator[ConfigurationChunk]:
         for start in range(0, data.shape[0], chunk):
             block = np.asarray(data[start : start + chunk], dtype=np.float64)
             labels = range(start, start + len(block))
-            yield ConfigurationChunk(labels, block[..., :2], block[..., 2:])
+            yield ConfigurationChunk(labels, block[..., :d], block[..., d:])
 
-    return ConfigurationStream(generate(), data.shape[0])
+    return ConfigurationStream(generate(), data.shape[0], d)
 
 
 def _parquet_stream(path: Path, chunk: int) -> ConfigurationStream:
@@ -447,19 +550,27 @@ def _parquet_stream(path: Path, chunk: int) -> ConfigurationStream:
     except Exception as exc:  # pyarrow raises its own error types for bad files
         raise InputFileError(f"{path}: not a readable Parquet file: {exc}") from None
     names = reader.schema_arrow.names
-    if sorted(names) != sorted(_HEADER):
-        raise InputFileError(f"{path}: expected the columns {','.join(_HEADER)}, got {names}")
-    return ConfigurationStream(_group_rows(_parquet_rows(reader, chunk), chunk, path), None)
+    d = next((d for d, header in _HEADERS.items() if sorted(names) == sorted(header)), None)
+    if d is None:
+        raise InputFileError(
+            f"{path}: expected the columns {','.join(_HEADER)} or, spatial, "
+            f"{','.join(_SPATIAL_HEADER)}, got {names}"
+        )
+    rows = _parquet_rows(reader, chunk, _HEADERS[d])
+    return ConfigurationStream(_group_rows(rows, chunk, path, d), None, d)
 
 
-def _parquet_rows(reader: Any, chunk: int) -> Iterator[tuple]:
-    for batch in reader.iter_batches(batch_size=chunk, columns=_HEADER):
+def _parquet_rows(reader: Any, chunk: int, header: list[str]) -> Iterator[tuple]:
+    for batch in reader.iter_batches(batch_size=chunk, columns=header):
         columns = batch.to_pydict()
-        yield from zip(*(columns[h] for h in _HEADER), strict=True)
+        yield from zip(*(columns[h] for h in header), strict=True)
 
 
-def _group_rows(rows: Iterator[tuple], chunk: int, path: Path) -> Iterator[ConfigurationChunk]:
-    """Chunks of *chunk* configurations from contact rows ``(label, px, py, nx, ny)``.
+def _group_rows(
+    rows: Iterator[tuple], chunk: int, path: Path, d: int = 2
+) -> Iterator[ConfigurationChunk]:
+    """Chunks of *chunk* configurations from contact rows ``(label, point..., normal...)``
+    of *d*-dimensional points and normals.
 
     Consecutive rows of one label form one configuration; a chunk is yielded only
     when the next configuration starts, since the last one may continue.
@@ -469,7 +580,7 @@ def _group_rows(rows: Iterator[tuple], chunk: int, path: Path) -> Iterator[Confi
     for label, *coords in rows:
         if not labels or label != labels[-1]:
             if len(labels) >= chunk:
-                yield _pack(labels, contacts)
+                yield _pack(labels, contacts, d)
                 labels, contacts = [], []
             labels.append(label)
             contacts.append([])
@@ -477,16 +588,16 @@ def _group_rows(rows: Iterator[tuple], chunk: int, path: Path) -> Iterator[Confi
             raise InputFileError(f"{path}: configuration {label!r}: a missing coordinate")
         contacts[-1].append([float(v) for v in coords])
     if labels:
-        yield _pack(labels, contacts)
+        yield _pack(labels, contacts, d)
 
 
-def _pack(labels: list, contacts: list[list[list[float]]]) -> ConfigurationChunk:
+def _pack(labels: list, contacts: list[list[list[float]]], d: int) -> ConfigurationChunk:
     width = max((len(c) for c in contacts), default=0)
-    block = np.full((len(contacts), width, 4), np.nan)
+    block = np.full((len(contacts), width, 2 * d), np.nan)
     for k, c in enumerate(contacts):
         if c:
             block[k, : len(c)] = c
-    return ConfigurationChunk(labels, block[..., :2], block[..., 2:])
+    return ConfigurationChunk(labels, block[..., :d], block[..., d:])
 
 
 #: Whole-file formats: name → reader of the file's text, ``reader(text, path)``.

@@ -9,6 +9,9 @@ rounded to floats.  A streamed file (``.npy``, Parquet) is numeric throughout.
 
 :func:`classify_chunks` classifies a streamed file chunk by chunk instead, with
 bounded memory, for files too large to hold their results.
+
+Files of spatial configurations are classified by :mod:`apo_sym.spatial.files`
+(which uses the same readers and result types); here they are refused by name.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ from apo_sym.core.configfile import (
     STREAM_READERS,
     Configuration,
     ConfigurationChunk,
+    ConfigurationStream,
     file_format,
     read_configurations,
     stream_configurations,
@@ -185,7 +189,7 @@ def classify_file(
     tol = check_tol(tol)
     options = {"tol": tol, "workers": workers, "backend": backend}
     if file_format(path, fmt) in STREAM_READERS:
-        stream = stream_configurations(path, fmt, chunk=chunk)
+        stream = _planar(stream_configurations(path, fmt, chunk=chunk), path)
         results = [r for c in stream for r in _classify_chunk(c, **options)]
     else:
         results = _classify_configurations(read_configurations(path, fmt), **options)
@@ -214,7 +218,7 @@ def classify_chunks(
         For a bad tolerance or chunk size.
     """
     tol = check_tol(tol)
-    stream = stream_configurations(path, fmt, chunk=chunk)
+    stream = _planar(stream_configurations(path, fmt, chunk=chunk), Path(path))
     chunks = (
         ClassifiedChunk(
             c.labels, classify_batch(c.points, c.normals, tol=tol, workers=workers, backend=backend)
@@ -222,6 +226,15 @@ def classify_chunks(
         for c in stream
     )
     return ClassifiedStream(chunks, stream.total)
+
+
+def _planar(stream: ConfigurationStream, path: Path) -> ConfigurationStream:
+    if stream.dimension != 2:
+        raise InputFileError(
+            f"{path}: holds spatial configurations (3-D contacts); classify it with "
+            "apo_sym.spatial.classify_file or apo-sym classify"
+        )
+    return stream
 
 
 def _classify_configurations(

@@ -4,7 +4,8 @@ A contact in R³ gives the row ``(n, p × n)`` (derived in :mod:`apo_sym.spatial
 the state is the pair of face-dimension sets of ``A* ⊂ R⁶`` and ``A* ∩ T ⊂ R³``.
 The partition into states is proved by ``apo-sym prove --spatial``.  Float input is
 decided with a tolerance (:mod:`apo_sym.spatial.tolerance`), many configurations at
-once by :func:`classify_batch` (:mod:`apo_sym.spatial.batch`).
+once by :func:`classify_batch` (:mod:`apo_sym.spatial.batch`), whole files by
+:func:`classify_spatial_file` (:mod:`apo_sym.spatial.files`).
 """
 
 from __future__ import annotations
@@ -32,6 +33,12 @@ from .classification import (
     twist_cones,
 )
 from .contact import SpatialContact, SpatialContactLike, as_spatial_contacts, spatial_row
+from .files import (
+    ClassifiedSpatialConfiguration,
+    SpatialFileClassification,
+    classify_spatial_chunks,
+    classify_spatial_file,
+)
 from .lemmas import FACTS, SpatialFact, check_fact
 from .proofs import (
     SPATIAL_FILES,
@@ -95,6 +102,7 @@ __all__ = [
     "SPATIAL_STATE_CODES",
     "SPATIAL_TWIST_SYMBOLS",
     "TRANSLATION_LETTERS",
+    "ClassifiedSpatialConfiguration",
     "FloatDecision",
     "Line",
     "SpatialBatchDecision",
@@ -102,6 +110,7 @@ __all__ = [
     "SpatialContact",
     "SpatialContactLike",
     "SpatialFact",
+    "SpatialFileClassification",
     "SpatialScene",
     "SpatialSignature",
     "SpatialState",
@@ -115,6 +124,8 @@ __all__ = [
     "classify_batch_codes",
     "classify_by_double_description",
     "classify_floats",
+    "classify_spatial_chunks",
+    "classify_spatial_file",
     "contact_kind",
     "contact_lemmas_violated",
     "decide_batch",
