@@ -7,37 +7,16 @@ from __future__ import annotations
 
 import json
 import re
-import tracemalloc
 
 import numpy as np
 import pytest
 
 from apo_sym.cli.main import main
-from apo_sym.core import classify_chunks, classify_file, file_dimension
-from apo_sym.errors import InputFileError
-from apo_sym.spatial import classify, classify_spatial_chunks, classify_spatial_file
+from apo_sym.core import file_dimension
+from apo_sym.spatial import classify
 
+from ..spatial.test_files import expected, sample
 from ..support.spatial_floats import measured, witnesses
-
-
-def sample(count: int, m: int, seed: int = 0, absent: float = 0.2) -> np.ndarray:
-    """``(count, m, 6)`` grid configurations, rotated by 90° steps, some contacts NaN."""
-    rng = np.random.default_rng(seed)
-    data = np.empty((count, m, 6))
-    data[..., :3] = rng.integers(-2, 3, size=(count, m, 3)) / 2.0
-    data[..., 3:] = rng.integers(-1, 2, size=(count, m, 3))
-    data[(data[..., 3:] == 0).all(axis=2), 5] = 1.0
-    data[rng.random(size=(count, m)) < absent] = np.nan
-    return data
-
-
-def expected(data: np.ndarray) -> list[str]:
-    """``spatial.classify`` of each configuration's present contacts (floats)."""
-    out = []
-    for config in data:
-        here = config[~np.isnan(config).all(axis=1)]
-        out.append(classify([(tuple(c[:3]), tuple(c[3:])) for c in here.tolist()]).state.name)
-    return out
 
 
 def test_npy_streams_and_agrees_with_spatial_classify(tmp_path, capsys):
@@ -96,22 +75,6 @@ def test_npy_to_npy_output_is_complete_or_absent(tmp_path, capsys):
     ]
 
 
-def test_streamed_memory_is_bounded_by_the_chunk(tmp_path):
-    data = sample(20000, 6, seed=2)
-    np.save(tmp_path / "big.npy", data)
-    tracemalloc.start()
-    try:
-        count = 0
-        for chunk in classify_spatial_chunks(tmp_path / "big.npy", chunk=500):
-            assert len(chunk.names) <= 500
-            count += len(chunk.names)
-        _, peak = tracemalloc.get_traced_memory()
-    finally:
-        tracemalloc.stop()
-    assert count == 20000
-    assert peak < data.nbytes / 4  # the 5.8 MB file is never held whole
-
-
 JSON_FILE = {
     "configurations": [
         {
@@ -157,27 +120,6 @@ def test_json_spatial_file_exact_and_float(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["configurations"][0]["maintained"] == list(classify(box).maintained)
     assert [c["state"] for c in out["configurations"]] == [w[1] for w in want]
-
-
-def test_csv_spatial_file_with_empty_configuration_and_comments(tmp_path, capsys):
-    path = tmp_path / "s.csv"
-    path.write_text(
-        "# measured on the CMM\nconfig,px,py,pz,nx,ny,nz\n"
-        "a,0,0,0,0,0,1\nempty,,,,,,\na,0,0,1.0,0,0,-1\nb,1/2,0,0,1,0,0\n"
-    )
-    result = classify_spatial_file(path)
-    assert [(c.label, c.exact, c.n_contacts) for c in result] == [
-        ("a", False, 2),
-        ("empty", True, 0),
-        ("b", True, 1),
-    ]
-    assert [c.name for c in result] == [
-        classify([((0, 0, 0), (0, 0, 1)), ((0, 0, 1.0), (0, 0, -1))]).state.name,
-        classify([]).state.name,
-        classify([((0.5, 0, 0), (1, 0, 0))]).state.name,
-    ]
-    assert main(["classify", str(path)]) == 0
-    assert capsys.readouterr().out.splitlines()[1] == f"empty\t{classify([]).state.name}\texact"
 
 
 def test_parquet_spatial_file_streams_across_batches(tmp_path, capsys):
@@ -231,16 +173,12 @@ def test_bad_spatial_npy_gives_one_clear_error(tmp_path, capsys):
     assert "(N, m, 6)" in capsys.readouterr().err
 
 
-def test_each_classifier_refuses_the_other_dimension(tmp_path):
-    np.save(tmp_path / "s.npy", sample(4, 2))
-    np.save(tmp_path / "p.npy", np.tile([0.0, 0, 0, 1], (4, 2, 1)))
-    with pytest.raises(InputFileError, match="spatial configurations"):
-        classify_file(tmp_path / "s.npy")
-    with pytest.raises(InputFileError, match="spatial configurations"):
-        classify_chunks(tmp_path / "s.npy")
-    with pytest.raises(InputFileError, match="planar configurations"):
-        classify_spatial_chunks(tmp_path / "p.npy")
-    (tmp_path / "p.csv").write_text("config,px,py,nx,ny\na,0,0,0,1\n")
-    with pytest.raises(InputFileError, match="not a file of spatial configurations"):
-        classify_spatial_file(tmp_path / "p.csv")
-    assert file_dimension(tmp_path / "p.npy") == file_dimension(tmp_path / "p.csv") == 2
+def test_csv_spatial_file_one_line_per_configuration(tmp_path, capsys):
+    path = tmp_path / "s.csv"
+    path.write_text("config,px,py,pz,nx,ny,nz\nempty,,,,,,\na,0,0,0,0,0,1\na,0,0,1.0,0,0,-1\n")
+    assert main(["classify", str(path)]) == 0
+    pair = [((0, 0, 0), (0, 0, 1)), ((0, 0, 1.0), (0, 0, -1))]
+    assert capsys.readouterr().out.splitlines() == [
+        f"empty\t{classify([]).state.name}\texact",
+        f"a\t{classify(pair).state.name}\tnumeric",
+    ]

@@ -17,6 +17,7 @@ from apo_sym.core import (
     State,
     classify_chunks,
     classify_file,
+    file_dimension,
     file_format,
     read_configurations,
     read_spatial_configurations,
@@ -105,6 +106,36 @@ def test_read_spatial_configurations(tmp_path):
     assert read_spatial_configurations(write(tmp_path, "bad.json", "[[")) is None
     with pytest.raises(InputFileError, match=r"contacts\[0\]: expected 3-D point and normal"):
         read_spatial_configurations(write(tmp_path, "w.json", "[[[[0, 0, 0], [0, 1, 0, 1]]]]"))
+
+
+def test_read_spatial_csv(tmp_path):
+    text = "# cmm\nconfig,px,py,pz,nx,ny,nz\nb,0,0,1/2,0,0,1\nnone,,,,,,\nb,0.5,0,0,0,0,-1\n"
+    assert read_spatial_configurations(write(tmp_path, "s.csv", text)) == [
+        ("b", [((0, 0, Fraction(1, 2)), (0, 0, 1)), ((0.5, 0, 0), (0, 0, -1))]),
+        ("none", []),
+    ]
+    assert read_spatial_configurations(write(tmp_path, "p.csv", "config,px,py,nx,ny\n")) is None
+    with pytest.raises(InputFileError, match="line 2, field nz: empty"):
+        read_spatial_configurations(
+            write(tmp_path, "e.csv", "config,px,py,pz,nx,ny,nz\nb,0,0,0,0,0,\n")
+        )
+
+
+def test_file_dimension_by_content(tmp_path):
+    np.save(tmp_path / "s.npy", np.zeros((2, 1, 6)))
+    np.save(tmp_path / "p.npy", np.zeros((2, 1, 4)))
+    spatial_json = json.dumps([[[[0, 0, 0], [0, 0, 1]]]])
+    assert file_dimension(tmp_path / "s.npy") == 3
+    assert file_dimension(tmp_path / "p.npy") == 2
+    assert file_dimension(write(tmp_path, "s.json", spatial_json)) == 3
+    assert file_dimension(write(tmp_path, "x.txt", spatial_json), "json") == 3
+    assert file_dimension(write(tmp_path, "p.json", JSON_FILE)) == 2
+    assert file_dimension(write(tmp_path, "s.csv", "config,px,py,pz,nx,ny,nz\n")) == 3
+    assert file_dimension(write(tmp_path, "bad.npy", "junk")) == 2  # its reader says why
+    assert file_dimension(tmp_path / "missing.csv") == 2
+    stream = stream_configurations(tmp_path / "s.npy")
+    assert stream.dimension == 3
+    assert [c.points.shape for c in stream] == [(2, 1, 3)]
 
 
 def test_stream_configurations_chunks_and_total(tmp_path):
