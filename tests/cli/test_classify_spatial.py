@@ -16,6 +16,7 @@ from apo_sym.core import file_dimension
 from apo_sym.spatial import classify
 
 from ..spatial.test_files import expected, sample
+from ..support.paths import ROOT
 from ..support.spatial_floats import measured, witnesses
 
 
@@ -182,3 +183,19 @@ def test_csv_spatial_file_one_line_per_configuration(tmp_path, capsys):
         f"empty\t{classify([]).state.name}\texact",
         f"a\t{classify(pair).state.name}\tnumeric",
     ]
+
+
+def test_the_example_file_gives_the_states_of_spatial_classify(capsys):
+    path = ROOT / "examples" / "spatial_configurations.json"
+    assert main(["classify", str(path)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    configs = json.loads(path.read_text(encoding="utf-8"))["configurations"]
+    want = [classify([(c["point"], c["normal"]) for c in x["contacts"]]) for x in configs]
+    assert lines == [
+        f"{x['label']}\t{w.state.name}\t{'exact' if w.exact else 'numeric'}"
+        for x, w in zip(configs, want, strict=True)
+    ]
+    # the cases: measured data read as the exact configuration it was meant to be
+    names = dict(line.split("\t")[:2] for line in lines)
+    assert names["box, measured normals"] == names["box on three corners"]
+    assert names["witness-K2 in decimetres"] == names["witness-K2"]
