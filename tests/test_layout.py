@@ -32,16 +32,23 @@ ALLOWED = {
     "robot": {"errors", "exact", "linalg"},
     "transitions": {"errors", "exact", "linalg", "_io", "core", "geometry"},
     "apo": {"errors", "exact", "linalg", "_io", "core", "geometry", "transitions", "robot"},
+    # physics: the program run in MuJoCo; above the planner and the program model
+    "physics": {"errors", "exact", "linalg", "_io", "core", "geometry", "transitions", "apo",
+                "robot"},
     "viz": {"errors", "exact", "linalg", "_io", "core", "modes", "spatial", "proofs", "geometry",
-            "transitions", "apo", "robot"},
+            "transitions", "apo", "robot", "physics"},
     "cli": {"errors", "exact", "linalg", "_io", "core", "modes", "spatial", "proofs", "geometry",
-            "transitions", "apo", "robot", "viz"},
+            "transitions", "apo", "robot", "physics", "viz"},
 }  # fmt: skip
 
-#: Third-party packages a part must not import.
+#: Third-party packages a part must not import (MuJoCo: every part but physics).
 FORBIDDEN = {
     "core": {"shapely", "networkx", "matplotlib"},
     **{part: {"matplotlib"} for part in ALLOWED if part not in {"viz", "cli"}},
+}
+FORBIDDEN = {
+    part: FORBIDDEN.get(part, set()) | (set() if part == "physics" else {"mujoco"})
+    for part in ALLOWED
 }
 
 
@@ -114,6 +121,7 @@ def test_nothing_imports_the_command_line():
 def test_import_is_cheap(module):
     """``import apo_sym`` loads none of the heavy dependencies."""
     heavy = ["sympy", "shapely", "networkx", "matplotlib", "jsonschema", "yaml", "numpy", "cdd"]
+    heavy.append("mujoco")
     code = f"import sys, {module}; print(' '.join(m for m in {heavy!r} if m in sys.modules))"
     loaded = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
