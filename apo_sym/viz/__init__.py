@@ -1,6 +1,7 @@
 """Drawing (the only subpackage that imports matplotlib): regions, plots,
-Table 1 and Figures 20–23, pictures of an assembly plan and of contact modes, and
-the one function that writes a figure file (:func:`~apo_sym.viz.output.save_figure`).
+Table 1 and Figures 20–23, pictures of an assembly plan, of its physics run and of
+contact modes, and the one function that writes a figure file
+(:func:`~apo_sym.viz.output.save_figure`).
 """
 
 from __future__ import annotations
@@ -35,6 +36,14 @@ from .output import (
     StagedOutputs,
     figure_metadata,
     save_figure,
+)
+from .physics import (
+    CONTROLLER_COLOURS,
+    PATH_COLOURS,
+    plot_physics_forces,
+    plot_physics_paths,
+    plot_physics_run,
+    write_physics_figures,
 )
 from .plan import (
     CORRECTION_FLOOR,
@@ -83,6 +92,7 @@ from .spatial import (
 __all__ = [
     "CCW_COLOUR",
     "CONTACT_COLOUR",
+    "CONTROLLER_COLOURS",
     "CORRECTION_FLOOR",
     "CW_COLOUR",
     "DEFAULT_SPATIAL_STATES",
@@ -95,6 +105,7 @@ __all__ = [
     "OBJECT_COLOUR",
     "OBSERVED_COLOUR",
     "PART_COLOUR",
+    "PATH_COLOURS",
     "PLACED_COLOUR",
     "PLAN_PNG_METADATA",
     "PLAN_SVG_METADATA",
@@ -122,6 +133,9 @@ __all__ = [
     "plot_key_frame",
     "plot_mode",
     "plot_motions",
+    "plot_physics_forces",
+    "plot_physics_paths",
+    "plot_physics_run",
     "plot_polygon",
     "plot_storyboard",
     "plot_translation_fan",
@@ -139,6 +153,7 @@ __all__ = [
     "table1_tex",
     "write_all",
     "write_mode_figures",
+    "write_physics_figures",
     "write_plan_figures",
     "write_spatial",
 ]
