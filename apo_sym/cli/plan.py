@@ -39,6 +39,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "-o", "--output", metavar="FILE", help="write the program (in --dialect) to FILE"
     )
     flag(p, "--no-check", "do not run the program in the simulator")
+    flag(p, "--physics", "also run it closed loop in the MuJoCo physics engine (after the check)")
     p.add_argument(
         "--plot",
         metavar="DIR",
@@ -102,6 +103,8 @@ def run(args: argparse.Namespace) -> int:
     if args.schema:
         from apo_sym.apo.report import PLAN_SCHEMA
 
+        if args.physics:
+            from apo_sym.physics import PLAN_PHYSICS_SCHEMA as PLAN_SCHEMA
         print(json.dumps(PLAN_SCHEMA, indent=2))
         return 0
     if args.example:
@@ -140,6 +143,8 @@ def run(args: argparse.Namespace) -> int:
         stage = "check"
         if not args.no_check:
             done["execution"] = check_plan(done["model"], done["program"])
+        if args.physics:
+            _physics(args, done)
         if args.output:
             stage = "output"
             from apo_sym.robot.program import emit
@@ -156,6 +161,20 @@ def _plot(args: argparse.Namespace, done: dict[str, Any]) -> None:
     from apo_sym.viz.plan import write_plan_figures
 
     write_plan_figures(done["model"], args.plot, program=done.get("program"))
+
+
+def _physics(args: argparse.Namespace, done: dict[str, Any]) -> None:
+    """Run the program in MuJoCo; a failed run is a failed check."""
+    from apo_sym.errors import VerificationError
+    from apo_sym.physics import run_program
+
+    done["physics"] = report = run_program(done["model"], done["program"])
+    if args.plot:
+        from apo_sym.viz.physics import write_physics_figures
+
+        write_physics_figures(report, done["model"], args.plot)
+    if not report.ok:
+        raise VerificationError(f"physics: {report.failure}")
 
 
 def _report(args: argparse.Namespace, done: dict[str, Any], stage: str | None, exc) -> None:
@@ -176,6 +195,8 @@ def _report(args: argparse.Namespace, done: dict[str, Any], stage: str | None, e
             error=error,
             file=args.file,
         )
+        if args.physics:
+            data["physics"] = done["physics"].as_dict() if "physics" in done else None
         print(json.dumps(data, indent=2))
         return
     if "model" in done:
@@ -185,14 +206,16 @@ def _report(args: argparse.Namespace, done: dict[str, Any], stage: str | None, e
         print(f"Program ({args.dialect})")
         print(emit(done["program"], args.dialect))
         print()
-    if exc is not None:
+    if exc is not None and "physics" not in done:
         return
     if args.no_check:
         print("Execution check: skipped (--no-check)")
-        return
-    report = done["execution"]
-    finals = ", ".join(f"{k} {v.value}" for k, v in report.final_states.items())
-    print(
-        f"Execution check: {report.motions} part motions simulated without penetration "
-        f"(worst {report.worst_penetration:.4f} inch); final poses and states match ({finals})"
-    )
+    else:
+        report = done["execution"]
+        finals = ", ".join(f"{k} {v.value}" for k, v in report.final_states.items())
+        print(
+            f"Execution check: {report.motions} part motions simulated without penetration "
+            f"(worst {report.worst_penetration:.4f} inch); final poses and states match ({finals})"
+        )
+    if "physics" in done:
+        print("\n".join(done["physics"].lines()))
