@@ -7,7 +7,8 @@ with ``--schema``); on a failure it still prints it, with an ``error`` object
 saying at which stage and where planning stopped and everything done before,
 and exits 2.  ``-o FILE`` writes the program (atomically; only when it passed
 the check or the check was skipped), ``--plot DIR`` the pictures of
-:mod:`apo_sym.viz.plan`.  ``--example`` prints a starter scene.
+:mod:`apo_sym.viz.plan`.  ``--physics`` also runs the program in MuJoCo
+(:mod:`apo_sym.physics`) as part of the check.  ``--example`` prints a starter scene.
 """
 
 from __future__ import annotations
@@ -166,9 +167,9 @@ def _plot(args: argparse.Namespace, done: dict[str, Any]) -> None:
 def _physics(args: argparse.Namespace, done: dict[str, Any]) -> None:
     """Run the program in MuJoCo; a failed run is a failed check."""
     from apo_sym.errors import VerificationError
-    from apo_sym.physics import run_program
+    from apo_sym.physics import run_physics
 
-    done["physics"] = report = run_program(done["model"], done["program"])
+    done["physics"] = report = run_physics(done["model"], done["program"])
     if args.plot:
         from apo_sym.viz.physics import write_physics_figures
 

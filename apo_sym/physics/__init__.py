@@ -16,14 +16,14 @@ recorded states).
   slides and rotations, each written once.
 * :mod:`~apo_sym.physics.schedule` -- which plan step each command executes and
   which controller runs it.
-* :mod:`~apo_sym.physics.run` -- :func:`run_program`, the verdicts; its report in
+* :mod:`~apo_sym.physics.run` -- :func:`run_physics`, the verdicts; its report in
   :mod:`~apo_sym.physics.report`.
 * :mod:`~apo_sym.physics.uncertainty` and :mod:`~apo_sym.physics.trials` --
   starts perturbed within the scene's observation noise, success rates.
 
 >>> from apo_sym.apo.plan import plan_scene
 >>> from apo_sym.apo.scenefile import scene_from_data, EXAMPLE_MINIMAL_SCENE
->>> report = run_program(plan_scene(scene_from_data(EXAMPLE_MINIMAL_SCENE)))
+>>> report = run_physics(plan_scene(scene_from_data(EXAMPLE_MINIMAL_SCENE)))
 >>> report.ok, report.failure
 (True, None)
 """
@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from .controllers import (
     CONTROLLERS,
-    Outcome,
+    ControlOutcome,
     Path,
     compliant_rotation,
     compliant_slide,
@@ -54,8 +54,10 @@ from .parameters import (
 )
 from .pieces import CONVEXITY_TOLERANCE, convex_pieces, prism_vertices
 from .report import PHYSICS_SCHEMA, PLAN_PHYSICS_SCHEMA, PartVerdict, PhysicsReport, StepVerdict
-from .run import run_program
+from .run import run_physics
 from .schedule import (
+    SAME_LINE_ANGLE_TOLERANCE,
+    SAME_LINE_TOLERANCE,
     PlannedContact,
     PlannedStep,
     controller_for,
@@ -78,9 +80,11 @@ __all__ = [
     "POSE_TOLERANCE",
     "RESIST_TOLERANCE",
     "REST_HEIGHT_TOLERANCE",
+    "SAME_LINE_ANGLE_TOLERANCE",
+    "SAME_LINE_TOLERANCE",
     "BodyContact",
     "BuiltModel",
-    "Outcome",
+    "ControlOutcome",
     "PartVerdict",
     "Path",
     "PhysicsParameters",
@@ -107,7 +111,7 @@ __all__ = [
     "plan_schedule",
     "position_move",
     "prism_vertices",
-    "run_program",
+    "run_physics",
     "storage_poses",
     "success_rate",
     "turn",

@@ -17,7 +17,11 @@ A command moves the tool along a :class:`Path` -- a straight :func:`line` or a
    is compliant in the directions the motion does not command (across a
    translation and in rotation, in both directions of the plane during a turn;
    zero force is the target): a snug part that meets an edge yields to it instead
-   of being driven into it.
+   of being driven into it.  An insertion (a guarded move that expects no contact
+   against it, only walls it slides between) that lands on the edge of its opening
+   holds, and slides across, away from the side the contact is on (found from the
+   wrist's torque and the part's leading face), until the reaction drops, then goes
+   on.
 :func:`compliant_slide`
    Slide along a contact: a translation that keeps the maintained contacts closed
    with ``contact_force`` along their normals (impedance control of the tool
@@ -36,7 +40,7 @@ time constant ``sensor_timeconst``), ``F*`` the target, up to the wrist's travel
 (``wrist_travel``, ``wrist_turn``).  Every controller
 stops early on a jam (a contact force above ``force_limit``) or a penetration
 beyond :data:`~apo_sym.physics.parameters.PENETRATION_TOLERANCE`, and reports how
-and where it ended (:class:`Outcome`).
+and where it ended (:class:`ControlOutcome`).
 """
 
 from __future__ import annotations
@@ -51,7 +55,7 @@ from apo_sym.physics.world import World
 
 __all__ = [
     "CONTROLLERS",
-    "Outcome",
+    "ControlOutcome",
     "Path",
     "compliant_rotation",
     "compliant_slide",
@@ -119,7 +123,7 @@ def turn(start: np.ndarray, centre: tuple[float, float], angle: float) -> Path:
 
 
 @dataclass(frozen=True)
-class Outcome:
+class ControlOutcome:
     """How a controller ended.
 
     Attributes
@@ -129,7 +133,10 @@ class Outcome:
     stop
         ``"end"`` (the planned end reached), ``"contact"`` (a guarded stop),
         ``"no contact"`` (the expected contact not found by the end of the
-        overshoot), ``"jam"`` (force limit) or ``"penetration"``.
+        overshoot), ``"jam"`` (force limit), ``"penetration"`` or ``"stuck"`` (an
+        insertion that slid the wrist's whole travel without getting off the edge it
+        rests on, or any move still running after twice the time its path takes at
+        ``contact_speed``).
     travelled
         How far along the path it went (inch or radians).
     band
@@ -189,7 +196,7 @@ def _apply(pose: np.ndarray, offset: np.ndarray) -> np.ndarray:
     return pose + np.array([offset[0], offset[1], 0.0, offset[2]])
 
 
-def _follow(world: World, path: Path, mode: _Mode) -> Outcome:
+def _follow(world: World, path: Path, mode: _Mode) -> ControlOutcome:
     """Follow ``path`` under ``mode`` until it ends, stops on contact, or fails.
 
     Lengths along a turn are the arc of its farthest point (``scale`` inches per
@@ -216,41 +223,49 @@ def _follow(world: World, path: Path, mode: _Mode) -> Outcome:
     smoothing = dt / (dt + params.sensor_timeconst)
     band = [math.inf, -math.inf] if mode.band_axis is not None else None
     elapsed = 0.0
-    held = False  # an insertion resting on an edge: hold, and slide off it
+    held = 0.0  # an insertion resting on an edge: the way (±1) it slides off, else 0
+    # a watchdog: twice the time the whole path takes at contact speed, and a second
+    deadline = 2 * limit / min(mode.speed, params.contact_speed) + 1.0
     while True:
         rate = _profile(s, mode.speed, params.contact_speed, zone, params.acceleration, brake, dt)
-        s = s if held else min(s + rate * dt, limit)
+        s = min(s + rate * dt, limit) if not held else s
         world.command(_apply(path.at(s / scale), offset))
         world.advance()
         elapsed += dt
         w = world.watch
         if w.force > params.force_limit:
-            return Outcome(mode.name, "jam", s / scale, _band(band))
+            return ControlOutcome(mode.name, "jam", s / scale, _band(band))
         if w.penetration > PENETRATION_TOLERANCE:
-            return Outcome(mode.name, "penetration", s / scale, _band(band))
+            return ControlOutcome(mode.name, "penetration", s / scale, _band(band))
         wrench = world.wrench()
         sensed += (wrench - sensed) * smoothing  # the force sensor's low-pass filter
         armed = mode.guard is not None and s >= slow_from
         if armed and _reaction(wrench, path, world, mode) >= mode.guard:
-            return Outcome(mode.name, "contact", s / scale, _band(band))
+            return ControlOutcome(mode.name, "contact", s / scale, _band(band))
         if mode.search:
             held, offset = _search(world, path, wrench, offset, held)
+            if held and np.linalg.norm(offset[:2]) >= params.wrist_travel * (1 - 1e-9):
+                return ControlOutcome(mode.name, "stuck", s / scale, _band(band))
+        if elapsed > deadline:
+            return ControlOutcome(mode.name, "stuck", s / scale, _band(band))
         if band is not None and elapsed > _BAND_SETTLE:
             f = float(sensed[:2] @ mode.band_axis)
             band[0], band[1] = min(band[0], f), max(band[1], f)
         if s >= limit:
             stop = "end" if mode.guard is None else "no contact"
-            return Outcome(mode.name, stop, s / scale, _band(band))
+            return ControlOutcome(mode.name, stop, s / scale, _band(band))
         offset = _bounded(offset + _admittance(sensed, mode, params) * dt, params)
 
 
 def _search(
-    world: World, path: Path, wrench: np.ndarray, offset: np.ndarray, held: bool
-) -> tuple[bool, np.ndarray]:
+    world: World, path: Path, wrench: np.ndarray, offset: np.ndarray, held: float
+) -> tuple[float, np.ndarray]:
     """An insertion that meets a reaction against it rests on the edge of the opening:
-    it holds (``held``) while the reaction exceeds ``guard_force`` and slides across,
-    away from the side the contact is on, at ``contact_speed``; it goes on once the
-    reaction has dropped to half of that.
+    it holds while the reaction exceeds ``guard_force`` and slides across, away from
+    the side the contact is on, at ``contact_speed``; it goes on once the reaction has
+    dropped to half of that.  Returns the way it slides (``held``: ±1 along the
+    direction across the motion, decided when the hold begins; 0 when not holding)
+    and the new compliance offset.
 
     The side is where the contact point is across the motion: on the part's leading
     face, a distance ``lead`` ahead of the tool, the torque ``τ`` about the tool of
@@ -260,19 +275,19 @@ def _search(
     p = world.params
     reaction = _reaction(wrench, path, world, None)
     if reaction < (p.guard_force / 2 if held else p.guard_force):
-        return False, offset
-    d = path.twist(world.tool[:2])[:2]
+        return 0.0, offset
     a = _across(world, path)[0]
-    force = wrench[:2]
-    corners = np.asarray(world.footprint(world.held).exterior.coords) - world.tool[:2]
-    lead = float(np.max(corners @ d))
-    a_x_f = a[0] * force[1] - a[1] * force[0]
-    d_x_f = d[0] * force[1] - d[1] * force[0]
-    if abs(a_x_f) < 1e-9:
-        return True, offset
-    side = (wrench[2] - lead * d_x_f) / a_x_f
-    step = -math.copysign(p.contact_speed * p.control_period, side) * a
-    return True, _bounded(offset + np.array([step[0], step[1], 0.0]), p)
+    if not held:
+        d = path.twist(world.tool[:2])[:2]
+        force = wrench[:2]
+        corners = np.asarray(world.footprint(world.held).exterior.coords) - world.tool[:2]
+        lead = float(np.max(corners @ d))
+        a_x_f = a[0] * force[1] - a[1] * force[0]
+        d_x_f = d[0] * force[1] - d[1] * force[0]
+        side = (wrench[2] - lead * d_x_f) / a_x_f if abs(a_x_f) > 1e-9 else 0.0
+        held = -1.0 if side > 0 else 1.0  # away from the contact (a flat landing: +a)
+    step = held * p.contact_speed * p.control_period * a
+    return held, _bounded(offset + np.array([step[0], step[1], 0.0]), p)
 
 
 def _reaction(wrench: np.ndarray, path: Path, world: World, mode: _Mode | None) -> float:
@@ -312,7 +327,7 @@ def _admittance(wrench: np.ndarray, mode: _Mode, params: PhysicsParameters) -> n
     return rate
 
 
-def position_move(world: World, path: Path, speed: float) -> Outcome:
+def position_move(world: World, path: Path, speed: float) -> ControlOutcome:
     """Follow ``path`` exactly at up to ``speed`` (inch/s; a turn: its farthest point)."""
     return _follow(world, path, _Mode("position move", speed))
 
@@ -332,7 +347,7 @@ def _across(world: World, path: Path) -> np.ndarray:
 
 def guarded_move(
     world: World, path: Path, *, lever: float = 1.0, guard: bool = True, contact_at: float = 1.0
-) -> Outcome:
+) -> ControlOutcome:
     """Move until contact along ``path``, with a wrist compliant where it does not move.
 
     The move runs at ``move_speed`` and its last ``slow_distance`` at
@@ -341,7 +356,7 @@ def guarded_move(
     lever``.  With ``guard`` false the move expects no contact against the motion,
     only contacts it slides into (a snug insertion): it runs at ``slide_speed``
     (``contact_speed`` from ``slow_distance`` before ``contact_at`` to as far after
-    it), slides off an edge of the opening it lands on (:func:`_search`), and ends
+    it), slides off an edge of the opening it lands on (see the module docstring), and ends
     at its planned end.
     """
     p = world.params
@@ -379,7 +394,7 @@ def compliant_slide(
     *,
     guard: bool = False,
     contact_at: float = 1.0,
-) -> Outcome:
+) -> ControlOutcome:
     """Slide along ``path`` at ``slide_speed`` keeping ``contact_force`` on the maintained
     contacts.
 
@@ -414,7 +429,7 @@ def compliant_rotation(
     lever: float = 1.0,
     guard: bool = False,
     contact_at: float = 1.0,
-) -> Outcome:
+) -> ControlOutcome:
     """Turn along ``path`` about a kept contact, keeping ``contact_force`` on it.
 
     ``normals`` are the unit normals of the contacts kept at the centre; the tool's

@@ -48,6 +48,7 @@ import copy
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -93,8 +94,8 @@ class BuiltModel:
         (The joints measure from ``qpos0``, the zero configuration.)
     """
 
-    model: mujoco.MjModel
-    spec: mujoco.MjSpec
+    model: Any  # a mujoco.MjModel
+    spec: Any  # a mujoco.MjSpec
     parts: tuple[str, ...]
     geom_owner: tuple[str, ...]
     polygons: Mapping[str, tuple[tuple[float, float], ...]]
@@ -139,32 +140,48 @@ def _add_prisms(
     owner: str,
     owners: list[str],
 ) -> None:
-    """The convex pieces of ``polygon`` (metres) as prism geoms of ``body``."""
+    """The convex pieces of ``polygon`` (metres) as prism geoms of ``body``, ``top`` tall:
+    a rectangle as a box (MuJoCo's box collider is exact and several times faster),
+    any other piece as the convex mesh of its prism's vertices."""
     for piece in convex_pieces(polygon):
-        k = len(owners)
-        geom = body.add_geom()
-        geom.name = f"g{k}"
+        geom = _add_geom(body, params, owner, owners)
         box = _rectangle(piece)
-        if box is not None:  # MuJoCo's box collider is exact and several times faster
+        if box is not None:
             (cx, cy), (hx, hy), angle = box
             geom.type = mujoco.mjtGeom.mjGEOM_BOX
             geom.size = [hx, hy, top / 2]
             geom.pos = [cx, cy, top / 2]
             geom.quat = [math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2)]
         else:
-            mesh = spec.add_mesh()
-            mesh.name = f"m{k}"
-            mesh.uservert = prism_vertices(piece, 0.0, top)
-            geom.type = mujoco.mjtGeom.mjGEOM_MESH
-            geom.meshname = mesh.name
-        geom.density = params.density
-        geom.friction = [params.friction, 0.0, 0.0]
-        geom.condim = 3
-        # listed from CONTACT_PRESENCE_TOLERANCE apart (a pair sums its geoms' gaps), force
-        # only when touching (margin 0)
-        geom.margin, geom.gap = 0.0, CONTACT_PRESENCE_TOLERANCE * INCH / 2
-        geom.solref = [params.contact_timeconst, 1.0]
-        owners.append(owner)
+            _make_convex(spec, geom, prism_vertices(piece, 0.0, top))
+
+
+def _make_convex(spec: mujoco.MjSpec, geom: mujoco.MjsGeom, vertices: Sequence[float]) -> None:
+    """Make ``geom`` the convex hull of ``vertices`` (flat x, y, z list, metres): the one
+    shape a convex piece of any part, planar or 3-D, becomes."""
+    mesh = spec.add_mesh()
+    mesh.name = f"m{geom.name[1:]}"
+    mesh.uservert = list(vertices)
+    geom.type = mujoco.mjtGeom.mjGEOM_MESH
+    geom.meshname = mesh.name
+
+
+def _add_geom(
+    body: mujoco.MjsBody, params: PhysicsParameters, owner: str, owners: list[str]
+) -> mujoco.MjsGeom:
+    """A geom of ``owner`` with the scene's material and contact settings (its shape is
+    set by the caller), named by its index in ``owners``."""
+    geom = body.add_geom()
+    geom.name = f"g{len(owners)}"
+    geom.density = params.density
+    geom.friction = [params.friction, 0.0, 0.0]
+    geom.condim = 3
+    # listed from CONTACT_PRESENCE_TOLERANCE apart (a pair sums its geoms' gaps), force
+    # only when touching (margin 0)
+    geom.margin, geom.gap = 0.0, CONTACT_PRESENCE_TOLERANCE * INCH / 2
+    geom.solref = [params.contact_timeconst, 1.0]
+    owners.append(owner)
+    return geom
 
 
 def _rectangle(piece: Sequence[tuple[float, float]]):
@@ -346,9 +363,10 @@ def build_model(
     return BuiltModel(model, spec, parts, owner, polygons, tables, friction, start)
 
 
-def initial_data(built: BuiltModel) -> tuple[mujoco.MjModel, mujoco.MjData]:
-    """A copy of the model to run (a run changes its grip sites and frictions) and a
-    fresh ``MjData`` at the start poses, every part resting (table friction on)."""
+def initial_data(built: BuiltModel) -> tuple[Any, Any]:
+    """A copy of the model to run (a ``mujoco.MjModel``: a run changes its grip sites and
+    frictions) and a fresh ``mujoco.MjData`` at the start poses, every part resting
+    (table friction on)."""
     model = copy.copy(built.model)
     data = mujoco.MjData(model)
     data.qpos[:] = built.start

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 from apo_sym.apo.execution import EXECUTION_POSE_TOLERANCE
 from apo_sym.apo.motions import PENETRATION_DEPTH_TOLERANCE
+from apo_sym.apo.scene_schema import MM_PER_INCH
 from apo_sym.errors import InvalidInputError
 
 __all__ = [
@@ -42,7 +43,7 @@ __all__ = [
 ]
 
 #: One inch in metres: the scene's unit in the model's.
-INCH = 0.0254
+INCH = float(MM_PER_INCH) / 1000
 
 #: Deepest penetration (inch) of two bodies in MuJoCo's contact list during a run.
 #: Contacts are soft: a pressed contact sinks by about 1e-4 inch per newton, so this
@@ -53,7 +54,8 @@ PENETRATION_TOLERANCE = PENETRATION_DEPTH_TOLERANCE
 CONTACT_PRESENCE_TOLERANCE = 0.005
 #: Largest vertex displacement (inch) of a part from its planned or observed pose at
 #: the end of a step, as in the kinematic check; a run from a perturbed start adds
-#: what the declared observation noise can move a vertex (:func:`noise_allowance`).
+#: what the declared observation noise can move a vertex
+#: (:func:`~apo_sym.physics.uncertainty.noise_allowance`).
 POSE_TOLERANCE = EXECUTION_POSE_TOLERANCE
 #: Largest vertex displacement (inch) of a part nobody holds while another is moved:
 #: beyond it the part was knocked out of place.

@@ -1,6 +1,6 @@
 """What a physics run found: a verdict per program command, per part, and overall.
 
-:class:`PhysicsReport` is what :func:`~apo_sym.physics.run.run_program` returns;
+:class:`PhysicsReport` is what :func:`~apo_sym.physics.run.run_physics` returns;
 :meth:`PhysicsReport.as_dict` is its JSON form (:data:`PHYSICS_SCHEMA`), the
 ``physics`` member of ``apo-sym plan --physics --json``
 (:data:`PLAN_PHYSICS_SCHEMA`), and :meth:`PhysicsReport.lines` its text.
@@ -47,7 +47,7 @@ class StepVerdict:
         That step's stage (disassembly, assembly), if any.
     controller, stop
         The controller that ran it and how it ended
-        (:class:`~apo_sym.physics.controllers.Outcome`).
+        (:class:`~apo_sym.physics.controllers.ControlOutcome`).
     ok, failures
         Whether it passed, and each reason it did not.
     duration
@@ -198,7 +198,7 @@ class PhysicsReport:
     commands: int
     feedback: bool
     seed: int | None
-    perturbation: dict[str, tuple[float, float, float]]
+    perturbation: dict[str, tuple]
     parameters: dict[str, Any]
     trajectory: Trajectory = field(repr=False)
     mujoco: str = ""

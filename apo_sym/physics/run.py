@@ -1,6 +1,6 @@
 """Running a robot program in MuJoCo, closed loop, and judging what happens.
 
-:func:`run_program` builds the model of the plan's scene
+:func:`run_physics` builds the model of the plan's scene
 (:func:`~apo_sym.physics.model.build_model`), matches the program's commands to
 the plan's steps (:func:`~apo_sym.physics.schedule.plan_schedule`) and executes
 the program command by command -- read back from its RobotWorld text, so the
@@ -26,7 +26,7 @@ Examples
 >>> from apo_sym.apo.plan import plan_scene
 >>> from apo_sym.apo.scenefile import scene_from_data, EXAMPLE_MINIMAL_SCENE
 >>> plan = plan_scene(scene_from_data(EXAMPLE_MINIMAL_SCENE))
->>> report = run_program(plan)
+>>> report = run_physics(plan)
 >>> report.ok, [s.controller for s in report.steps if s.step]
 (True, ['position move', 'guarded move'])
 >>> report.parts[0].present
@@ -40,12 +40,13 @@ import math
 import mujoco
 import numpy as np
 
+from apo_sym.apo.motions import _HALF_STEP
 from apo_sym.apo.program import build_program
 from apo_sym.apo.tables import table_to_robot
 from apo_sym.apo.taskmodel import TaskModel
 from apo_sym.geometry.poses import Pose, pole
 from apo_sym.physics.controllers import (
-    Outcome,
+    ControlOutcome,
     Path,
     compliant_rotation,
     compliant_slide,
@@ -75,11 +76,10 @@ from apo_sym.robot.program import (
     parse_robotworld,
 )
 
-__all__ = ["run_program"]
+__all__ = ["run_physics"]
 
-_SAME_HEIGHT = 0.005  # inch: half a stepper step
 _SAME_ANGLE = math.radians(float(ANGLE_RESOLUTION) / 2)
-_GRASP_SETTLE = 0.01  # s simulated after the gripper closes
+_GRASP_SETTLE = 5  # control periods simulated after the gripper closes
 
 
 def _text(c: Command) -> str:
@@ -92,8 +92,7 @@ class _Run:
 
     def __init__(self, plan: TaskModel, world: World, schedule, feedback: bool, perturbed: bool):
         self.plan, self.world, self.schedule, self.feedback = plan, world, schedule, feedback
-        robot = plan.scene.robot
-        self.low, self.safe = float(robot.grasp_height), float(robot.safe_height)
+        self.low = float(plan.scene.robot.grasp_height)
         self.previous = world.tool.copy()  # the program's last target (its own semantics)
         self.tolerance = {
             t.part.name: POSE_TOLERANCE + (noise_allowance(plan, t.part.name) if perturbed else 0)
@@ -110,20 +109,20 @@ class _Run:
         failures: list[str] = []
         held = w.held
         if c.op == "OPEN":
-            outcome = Outcome("gripper", "open", 0.0)
+            outcome = ControlOutcome("gripper", "open", 0.0)
             w.open()
             w.settle(w.params.settle_time)
             if held is not None:
                 failures += self._resting(held)
                 w.rested(held)
         elif c.op == "CLOSE":
-            outcome = Outcome("gripper", "closed", 0.0)
+            outcome = ControlOutcome("gripper", "closed", 0.0)
             part = w.part_under_tool(self.low)
             if part is None:
                 failures.append("CLOSE finds no part under the gripper at the grasp height")
             else:
                 w.close(part)
-                w.settle(_GRASP_SETTLE)
+                w.advance(_GRASP_SETTLE)
                 held = part
         else:
             outcome = self._move(c, planned)
@@ -173,7 +172,7 @@ class _Run:
             return turn(w.tool, centre, float(target[3] - w.tool[3]))
         return line(w.tool, target)
 
-    def _move(self, c: Command, planned: PlannedStep | None) -> Outcome:
+    def _move(self, c: Command, planned: PlannedStep | None) -> ControlOutcome:
         w, p = self.world, self.world.params
         target = self._target(c)
         path = self._path(c, target)
@@ -181,10 +180,10 @@ class _Run:
         if w.held is None:  # the empty tool has no geometry: its moves push nothing
             w.command(path.end)
             w.advance()
-            return Outcome("position move", "end", path.length)
+            return ControlOutcome("position move", "end", path.length)
         if not self.feedback or planned is None:
-            lifting = abs(path.end[2] - path.start[2]) > _SAME_HEIGHT
-            low = abs(path.start[2] - self.low) <= _SAME_HEIGHT
+            lifting = abs(path.end[2] - path.start[2]) > _HALF_STEP
+            low = abs(path.start[2] - self.low) <= _HALF_STEP
             speed = p.lift_speed if lifting else p.move_speed if low else p.transfer_speed
             return position_move(w, path, speed)
         normals = np.array([k.normal for k in planned.maintained]).reshape(-1, 2)
@@ -202,7 +201,7 @@ class _Run:
 
     # --- verdicts ------------------------------------------------------------------------
 
-    def _watched(self, outcome: Outcome) -> list[str]:
+    def _watched(self, outcome: ControlOutcome) -> list[str]:
         """What the watch saw go wrong during the command."""
         w, p, out = self.world, self.world.params, []
         watch = w.watch
@@ -216,6 +215,11 @@ class _Run:
             out.append(
                 f"{a} and {b} penetrate {watch.penetration:.4f} inch deep "
                 f"(tolerance {PENETRATION_TOLERANCE} inch)"
+            )
+        if outcome.stop == "stuck":
+            out.append(
+                "the part is stuck: it rests on an edge it could not slide off within "
+                f"the wrist's travel ({p.wrist_travel:g} inch), or it stopped moving"
             )
         if outcome.stop == "no contact":
             out.append(
@@ -331,7 +335,7 @@ def _others(task) -> set[str]:
     }
 
 
-def run_program(
+def run_physics(
     plan: TaskModel,
     program: Program | None = None,
     *,
@@ -352,9 +356,10 @@ def run_program(
         what runs is what the robot would get.
     seed, perturb
         With ``perturb``, the parts start at their storage poses moved within the
-        scene's declared observation noise (:func:`~apo_sym.physics.uncertainty.
-        perturbed_starts`, ``numpy.random.default_rng(seed)``); the pose tolerances
-        then grow by what that noise can move a vertex.
+        scene's declared observation noise
+        (:func:`~apo_sym.physics.uncertainty.perturbed_starts` with
+        ``numpy.random.default_rng(seed)``); the pose tolerances then grow by what that
+        noise can move a vertex.
     feedback
         Run the guarded and compliant controllers where the plan's steps ask for
         them (True), or every command position-controlled (False: open loop).

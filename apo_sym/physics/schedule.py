@@ -50,6 +50,8 @@ from apo_sym.physics.parameters import (
 from apo_sym.robot.program import Program
 
 __all__ = [
+    "SAME_LINE_ANGLE_TOLERANCE",
+    "SAME_LINE_TOLERANCE",
     "PlannedContact",
     "PlannedStep",
     "controller_for",
@@ -57,8 +59,12 @@ __all__ = [
     "plan_schedule",
 ]
 
-_SAME_LINE_ANGLE = math.radians(1.0)  # normals this close belong to one contact line
-_SAME_LINE_OFFSET = 0.01  # inch: offsets this close belong to one contact line
+#: Two contacts of one body lie on the same contact line when their normals differ by
+#: at most this (radians, one degree) ...
+SAME_LINE_ANGLE_TOLERANCE = math.radians(1.0)
+#: ... and their lines' offsets by at most this (inch): a slide hands its contact over
+#: from vertex to vertex along such a line.
+SAME_LINE_TOLERANCE = 0.01
 _CONTACT_SAMPLES = 100  # samples of a motion searched for its first contact
 
 
@@ -75,10 +81,10 @@ class PlannedContact:
         """On the same contact line of the same body (a slide hands a contact over along
         its line from vertex to vertex)."""
         a, b = np.array(self.normal), np.array(other.normal)
-        if self.other != other.other or float(a @ b) < math.cos(_SAME_LINE_ANGLE):
+        if self.other != other.other or float(a @ b) < math.cos(SAME_LINE_ANGLE_TOLERANCE):
             return False
         return abs(float(a @ np.array(self.point)) - float(a @ np.array(other.point))) <= (
-            _SAME_LINE_OFFSET
+            SAME_LINE_TOLERANCE
         )
 
 

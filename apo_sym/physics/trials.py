@@ -24,7 +24,7 @@ from typing import Any
 from apo_sym.apo.taskmodel import TaskModel
 from apo_sym.errors import InvalidInputError
 from apo_sym.physics.parameters import PhysicsParameters
-from apo_sym.physics.run import run_program
+from apo_sym.physics.run import run_physics
 from apo_sym.robot.program import Program
 
 __all__ = ["SuccessRate", "success_rate"]
@@ -93,7 +93,7 @@ def success_rate(
     if not seeds:
         raise InvalidInputError("a success rate needs at least one seed")
     failures = tuple(
-        run_program(plan, program, seed=s, perturb=True, feedback=feedback, params=params).failure
+        run_physics(plan, program, seed=s, perturb=True, feedback=feedback, params=params).failure
         for s in seeds
     )
     return SuccessRate(feedback, seeds, failures)

@@ -20,6 +20,7 @@ import mujoco
 import numpy as np
 from shapely.geometry import Point, Polygon
 
+from apo_sym.apo.motions import _HALF_STEP
 from apo_sym.physics.model import BuiltModel, initial_data
 from apo_sym.physics.parameters import INCH, PhysicsParameters
 
@@ -79,11 +80,11 @@ class Trajectory:
         The largest contact force on the held part (N), ``(n,)``.
     """
 
-    time: list[float] = field(default_factory=list)
-    command: list[int] = field(default_factory=list)
-    tool: list[tuple[float, float, float, float]] = field(default_factory=list)
-    parts: dict[str, list[tuple[float, float, float, float]]] = field(default_factory=dict)
-    force: list[float] = field(default_factory=list)
+    time: list = field(default_factory=list)
+    command: list = field(default_factory=list)
+    tool: list = field(default_factory=list)
+    parts: dict = field(default_factory=dict)
+    force: list = field(default_factory=list)
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The samples as arrays (``parts`` entries named ``part:<name>``)."""
@@ -153,7 +154,7 @@ class World:
 
     def part_under_tool(self, grasp_height: float) -> str | None:
         """The resting part whose footprint covers the tool point, if the tool is low."""
-        if abs(self.tool[2] - grasp_height) > 0.005:
+        if abs(self.tool[2] - grasp_height) > _HALF_STEP:
             return None
         here = Point(*self.tool[:2])
         for part in self.built.parts:

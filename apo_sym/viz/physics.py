@@ -24,7 +24,9 @@ import matplotlib
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.patches import Patch
 from matplotlib.patches import Polygon as PolygonPatch
+from matplotlib.path import Path as OutlinePath
 
 from apo_sym.apo.tables import table_origin, table_to_robot
 from apo_sym.apo.taskmodel import TaskModel
@@ -97,7 +99,7 @@ def plot_physics_paths(
         pts = [(float(x) + ox, float(y) + oy) for x, y in fixture.polygon]
         _patch(ax, pts, facecolor=ENVIRONMENT_COLOUR, edgecolor="#444444", linewidth=0.6)
     arrays = report.trajectory.arrays()
-    inside = matplotlib.path.Path(outline)
+    inside = OutlinePath(outline)
     seen: list = []  # every drawn point of a part, for the window
     for i, task in enumerate(plan.tasks):
         name = task.part.name
@@ -147,10 +149,10 @@ def plot_physics_forces(report: PhysicsReport, ax: Axes | None = None) -> Axes:
     ax.set_xlabel("simulated time (s)", fontsize=7)
     ax.set_ylabel("contact force (N)", fontsize=7)
     ax.tick_params(labelsize=6)
-    handles = [matplotlib.patches.Patch(color=c, alpha=0.4, label=n)
+    handles = [Patch(color=c, alpha=0.4, label=n)
                for n, c in CONTROLLER_COLOURS.items()]  # fmt: skip
     if not report.ok:
-        handles.append(matplotlib.patches.Patch(color="#CC0000", alpha=0.4, label="failed"))
+        handles.append(Patch(color="#CC0000", alpha=0.4, label="failed"))
     ax.legend(handles=handles, fontsize=6, loc="upper left")
     ax.set_ylim(0, max(limit * 1.1, float(force.max(initial=0.0)) * 1.1))
     return ax
@@ -163,9 +165,9 @@ def plot_physics_run(report: PhysicsReport, plan: TaskModel, fig: Figure | None 
     --------
     >>> from apo_sym.apo.plan import plan_scene
     >>> from apo_sym.apo.scenefile import scene_from_data, EXAMPLE_MINIMAL_SCENE
-    >>> from apo_sym.physics import run_program
+    >>> from apo_sym.physics import run_physics
     >>> plan = plan_scene(scene_from_data(EXAMPLE_MINIMAL_SCENE))
-    >>> fig = plot_physics_run(run_program(plan), plan)
+    >>> fig = plot_physics_run(run_physics(plan), plan)
     >>> [ax.get_title() for ax in fig.axes[:2]], fig.axes[2].get_ylabel()
     (['parts_table', 'work_table'], 'contact force (N)')
     """

@@ -7,9 +7,11 @@ import json
 
 import jsonschema
 import pytest
+import yaml
 
 import apo_sym.physics
 from apo_sym.apo.report import PLAN_SCHEMA
+from apo_sym.apo.scenefile import EXAMPLE_MINIMAL_SCENE
 from apo_sym.cli.main import main
 from apo_sym.physics import PLAN_PHYSICS_SCHEMA
 
@@ -53,12 +55,12 @@ def cut_corner(tmp_path, monkeypatch):
     """The post scene, with the physics run given the corner-cutting program."""
     path = tmp_path / "post.yaml"
     path.write_text(POST_SCENE, encoding="utf-8")
-    real = apo_sym.physics.run_program
+    real = apo_sym.physics.run_physics
 
     def swung(plan, program=None, **kw):
         return real(plan, corner_cut(program)[0], **kw)
 
-    monkeypatch.setattr(apo_sym.physics, "run_program", swung)
+    monkeypatch.setattr(apo_sym.physics, "run_physics", swung)
     return str(path)
 
 
@@ -78,7 +80,10 @@ def test_a_failed_run_is_one_error_line_and_the_json_says_where(cut_corner, caps
 
 
 def test_plot_draws_the_run_beside_the_plan(tmp_path, capsys):
-    assert main(["plan", PEG, "--physics", "--plot", str(tmp_path)]) == 0
+    scene = tmp_path / "minimal.yaml"  # one part, one key frame: few pictures to draw
+    scene.write_text(yaml.safe_dump(EXAMPLE_MINIMAL_SCENE), encoding="utf-8")
+    pictures = tmp_path / "pictures"
+    assert main(["plan", str(scene), "--physics", "--plot", str(pictures)]) == 0
     capsys.readouterr()
-    names = {p.name for p in tmp_path.iterdir()}
+    names = {p.name for p in pictures.iterdir()}
     assert {"physics.png", "physics.svg", "storyboard.png"} <= names

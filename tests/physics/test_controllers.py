@@ -119,3 +119,14 @@ def test_a_turn_into_the_plate_under_position_control_jams(world):
     corner = (25 - 0.0005, 0.5)
     out = position_move(world, turn(world.tool, corner, math.radians(5)), PARAMS.move_speed)
     assert out.stop in ("jam", "penetration")
+
+
+def test_an_insertion_landing_on_a_flat_plate_slides_the_wrist_travel_and_is_stuck(world):
+    # an insertion expects no contact against it: on the plate it holds and slides
+    # sideways looking for the opening, and there is none
+    down = line(world.tool, world.tool - np.array([0, 0.5, 0, 0]))
+    out = guarded_move(world, down, guard=False, contact_at=0.5)
+    assert out.stop == "stuck" and out.travelled < 0.3
+    moved = abs(world.tool[0] - 24.0)
+    assert PARAMS.wrist_travel * 0.99 <= moved <= PARAMS.wrist_travel * 1.01
+    assert world.watch.force < PARAMS.force_limit  # it held, it did not push on

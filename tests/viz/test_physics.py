@@ -6,7 +6,7 @@ import numpy as np
 
 from apo_sym.apo.plan import plan_scene
 from apo_sym.apo.scenefile import EXAMPLE_MINIMAL_SCENE, scene_from_data
-from apo_sym.physics import run_program
+from apo_sym.physics import run_physics
 from apo_sym.viz.physics import (
     CONTROLLER_COLOURS,
     plot_physics_forces,
@@ -16,7 +16,7 @@ from apo_sym.viz.physics import (
 )
 
 PLAN = plan_scene(scene_from_data(EXAMPLE_MINIMAL_SCENE))
-REPORT = run_program(PLAN)
+REPORT = run_physics(PLAN)
 
 
 def test_the_work_table_shows_the_path_the_end_and_the_observed_pose():
