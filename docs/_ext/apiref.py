@@ -51,6 +51,7 @@ FLOW_ORDER = (
     "transitions",
     "apo",
     "robot",
+    "physics",
     "viz",
     "cli",
 )
