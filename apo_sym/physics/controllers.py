@@ -133,7 +133,8 @@ class ControlOutcome:
     stop
         ``"end"`` (the planned end reached), ``"contact"`` (a guarded stop),
         ``"no contact"`` (the expected contact not found by the end of the
-        overshoot), ``"jam"`` (force limit), ``"penetration"`` or ``"stuck"`` (an
+        overshoot), ``"jam"`` (force limit), ``"penetration"``, ``"unstable"`` (the
+        simulation diverged) or ``"stuck"`` (an
         insertion that slid the wrist's whole travel without getting off the edge it
         rests on, or any move still running after twice the time its path takes at
         ``contact_speed``).
@@ -233,6 +234,8 @@ def _follow(world: World, path: Path, mode: _Mode) -> ControlOutcome:
         world.advance()
         elapsed += dt
         w = world.watch
+        if w.unstable:
+            return ControlOutcome(mode.name, "unstable", s / scale, _band(band))
         if w.force > params.force_limit:
             return ControlOutcome(mode.name, "jam", s / scale, _band(band))
         if w.penetration > PENETRATION_TOLERANCE:

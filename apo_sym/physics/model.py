@@ -333,7 +333,12 @@ def build_model(
         body.add_site().name = f"grip:{name}"
     _add_static(spec, scene, params, owners)
     _add_gripper(spec, scene, parts, params)
-    model = spec.compile()
+    # a diverging state is an error to report, not one for MuJoCo to reset silently
+    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_AUTORESET
+    try:
+        model = spec.compile()
+    except ValueError as exc:  # MuJoCo's compiler refuses the geometry
+        raise InvalidGeometryError(f"MuJoCo cannot build the scene's model: {exc}") from None
     model.site_sameframe[:] = 0  # grip sites are moved at run time: never skip their pose
     friction = {}
     for i, name in enumerate(parts):

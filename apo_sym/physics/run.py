@@ -205,6 +205,8 @@ class _Run:
         """What the watch saw go wrong during the command."""
         w, p, out = self.world, self.world.params, []
         watch = w.watch
+        if watch.unstable:
+            return ["the simulation diverged (MuJoCo found a bad state): no verdict is possible"]
         if watch.force > p.force_limit:
             out.append(
                 f"jammed against {watch.pushed_by}: contact force {watch.force:.1f} N "

@@ -60,6 +60,7 @@ class Watch:
     knocked: float = 0.0
     knocked_part: str | None = None
     duration: float = 0.0
+    unstable: bool = False
 
 
 @dataclass
@@ -280,9 +281,12 @@ class World:
         self.advance(max(1, round(seconds / self.params.control_period)))
 
     def _observe(self) -> None:
-        self._sense()
         w = self.watch
         w.duration += self.params.control_period
+        if not self.stable():
+            w.unstable = True
+            return
+        self._sense()
         if len(self._dist) and -self._dist.min() > w.penetration:
             i = int(np.argmin(self._dist))
             w.penetration = -float(self._dist[i])
@@ -303,6 +307,15 @@ class World:
             w.grip = max(w.grip, self.grip_load())
         if self._periods % _RECORD_EVERY == 0:
             self.check_places()
+
+    def stable(self) -> bool:
+        """False once the simulation has diverged (MuJoCo warned of a bad state, or a
+        coordinate is not finite); it is then not reset, and its verdict fails."""
+        bad = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
+               mujoco.mjtWarning.mjWARN_BADQACC)  # fmt: skip
+        if any(self.data.warning[int(k)].number for k in bad):
+            return False
+        return bool(np.isfinite(self.data.qpos).all() and np.isfinite(self.data.qvel).all())
 
     def check_places(self) -> None:
         """Update the watch's displacement of the parts not held (every few periods: the

@@ -130,3 +130,9 @@ def test_an_insertion_landing_on_a_flat_plate_slides_the_wrist_travel_and_is_stu
     moved = abs(world.tool[0] - 24.0)
     assert PARAMS.wrist_travel * 0.99 <= moved <= PARAMS.wrist_travel * 1.01
     assert world.watch.force < PARAMS.force_limit  # it held, it did not push on
+
+
+def test_a_diverging_simulation_is_reported_not_reset(world):
+    world.data.qvel[0] = np.inf  # as a blown-up solver would leave it
+    out = position_move(world, line(world.tool, world.tool + np.array([1, 0, 0, 0])), 4.0)
+    assert out.stop == "unstable" and world.watch.unstable and not world.stable()
