@@ -206,7 +206,7 @@ class _Run:
         w, p, out = self.world, self.world.params, []
         watch = w.watch
         if watch.unstable:
-            return ["the simulation diverged (MuJoCo found a bad state): no verdict is possible"]
+            return [f"the simulation diverged ({w.diverged}): no verdict is possible"]
         if watch.force > p.force_limit:
             out.append(
                 f"jammed against {watch.pushed_by}: contact force {watch.force:.1f} N "

@@ -27,6 +27,17 @@ from apo_sym.physics.parameters import INCH, PhysicsParameters
 __all__ = ["BodyContact", "Trajectory", "Watch", "World"]
 
 _RECORD_EVERY = 10  # control periods between two samples of the trajectory
+#: MuJoCo's warnings of a diverging state, and the word its messages use for each.
+_BAD_STATE = {"mjWARN_BADQPOS": "QPOS", "mjWARN_BADQVEL": "QVEL", "mjWARN_BADQACC": "QACC"}
+
+
+def _quiet(message: str) -> None:
+    """MuJoCo's warning handler: drop the message.  Every warning is also counted in
+    ``MjData.warning``, which :meth:`World.stable` reads; MuJoCo's own handler would
+    append it to ``MUJOCO_LOG.TXT`` in the working directory (a file nobody asked for)."""
+
+
+mujoco.set_mju_user_warning(_quiet)
 
 
 @dataclass(frozen=True)
@@ -111,6 +122,7 @@ class World:
         self._owner_index = np.array([self._owner_names.index(o) for o in built.geom_owner])
         self._rest = {p: self.pose(p) for p in built.parts}
         self._periods = 0
+        self.diverged = ""  # why the simulation is taken as diverged (see stable)
         self._force = 0.0
         self._held_index = -1
         self._sense()
@@ -311,11 +323,18 @@ class World:
     def stable(self) -> bool:
         """False once the simulation has diverged (MuJoCo warned of a bad state, or a
         coordinate is not finite); it is then not reset, and its verdict fails."""
-        bad = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
-               mujoco.mjtWarning.mjWARN_BADQACC)  # fmt: skip
-        if any(self.data.warning[int(k)].number for k in bad):
+        for name, word in _BAD_STATE.items():
+            warning = self.data.warning[int(getattr(mujoco.mjtWarning, name))]
+            if warning.number:
+                self.diverged = (
+                    f"MuJoCo: NaN, Inf or huge value in {word} at DOF {warning.lastinfo}, "
+                    f"t = {self.data.time:.4f} s"
+                )
+                return False
+        if not (np.isfinite(self.data.qpos).all() and np.isfinite(self.data.qvel).all()):
+            self.diverged = "a coordinate is not finite"
             return False
-        return bool(np.isfinite(self.data.qpos).all() and np.isfinite(self.data.qvel).all())
+        return True
 
     def check_places(self) -> None:
         """Update the watch's displacement of the parts not held (every few periods: the

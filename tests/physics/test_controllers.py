@@ -132,7 +132,10 @@ def test_an_insertion_landing_on_a_flat_plate_slides_the_wrist_travel_and_is_stu
     assert world.watch.force < PARAMS.force_limit  # it held, it did not push on
 
 
-def test_a_diverging_simulation_is_reported_not_reset(world):
+def test_a_diverging_simulation_is_reported_not_reset(world, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     world.data.qvel[0] = np.inf  # as a blown-up solver would leave it
     out = position_move(world, line(world.tool, world.tool + np.array([1, 0, 0, 0])), 4.0)
     assert out.stop == "unstable" and world.watch.unstable and not world.stable()
+    assert world.diverged.startswith("MuJoCo: NaN, Inf or huge value in Q")  # QPOS or QVEL
+    assert not any(tmp_path.iterdir())  # MuJoCo wrote no MUJOCO_LOG.TXT
