@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import pathlib
+from fractions import Fraction
 
 import networkx as nx
 
@@ -17,6 +18,7 @@ from apo_sym.core.classification import classify
 from apo_sym.core.contact import Contact
 from apo_sym.core.states import State
 from apo_sym.errors import VerificationError
+from apo_sym.geometry.simulate import Rotation, Translation
 from apo_sym.transitions.derivation import validate_graph
 from apo_sym.transitions.graph import macro_order, transition_graph
 
@@ -34,10 +36,14 @@ def write_transitions_json(
     """Write ``out_dir/transitions.json``: the edges of the derived graph.
 
     Each edge: ``source``, ``target`` (assembly direction), ``motion`` (``"T"``/``"R"``),
-    ``macro``, ``witness`` (the contacts realising ``target`` from which the witness
-    disassembly motion starts, as ``[px, py, nx, ny]`` rational strings),
-    ``witness_after`` (the contacts after it, realising ``source``) and
-    ``witness_scene`` (the scene's name).  T edges come first, then R, in label order.
+    ``macro``, the witness disassembly motion -- ``kind`` (``"detach"``, ``"run-off"``
+    or ``"rotate"``: rules M1-M3), ``twist`` (its direction ``[vx, vy, ω]`` in ``A*``)
+    and ``finite_motion`` (what was executed: ``{"translation": [dx, dy]}`` or
+    ``{"centre": [cx, cy], "half_tan": t}``, a turn by ``2 atan t``, CCW positive) --,
+    ``witness`` (the contacts realising ``target`` from which that motion starts, as
+    ``[px, py, nx, ny]``), ``witness_after`` (the contacts after it, realising
+    ``source``) and ``witness_scene`` (the scene's name); every number an exact
+    rational string.  T edges come first, then R, in label order.
 
     The graph is validated by execution first (:func:`validate_graph`); nothing is
     written if any witness fails.
@@ -66,6 +72,9 @@ def write_transitions_json(
                 "target": v.value,
                 "motion": k,
                 "macro": data["macro"],
+                "kind": w.kind,
+                "twist": [str(Fraction(x)) for x in w.twist],
+                "finite_motion": _finite_motion(w.finite),
                 "witness": [c.as_strings() for c in w.before],
                 "witness_after": [c.as_strings() for c in w.after],
                 "witness_scene": w.witness.name,
@@ -74,6 +83,16 @@ def write_transitions_json(
     path = out / "transitions.json"
     atomic_write(path, json.dumps(records, indent=1) + "\n")
     return path
+
+
+def _finite_motion(motion: Translation | Rotation) -> dict[str, object]:
+    """A witness's executed motion in exact strings (see :func:`write_transitions_json`)."""
+    if isinstance(motion, Translation):
+        return {"translation": [str(Fraction(x)) for x in motion.vector]}
+    return {
+        "centre": [str(Fraction(x)) for x in motion.centre],
+        "half_tan": str(Fraction(motion.half_tan)),
+    }
 
 
 def _plain(graph: nx.MultiDiGraph) -> nx.MultiDiGraph:
