@@ -17,7 +17,13 @@ It re-checks, from the JSON files alone:
   written in :data:`STATEMENTS` below: the certificate must carry the same text, the
   candidate set, lemma labels, exclusions and minima must follow from it, and every
   proof object (an SMT-LIB2 query, regenerated here and compared with the
-  certificate's SHA-256) must be ``unsat`` in z3.
+  certificate's SHA-256) must be ``unsat`` in z3;
+* every edge of ``transitions.json`` (:func:`check_transitions`): both witnesses
+  classified by the same face enumeration to the edge's states, the witness motion
+  in ``A*`` of the contacts it starts from, and the contacts after it the tangent ones
+  that motion keeps, carried along.  The witness scenes' polygons are not in the
+  certificate, so the sweep's freedom from penetration and where a run-off slide
+  leaves its edge are the simulator's claims (``apo-sym prove`` executes every edge).
 
 What it trusts: Python, cddlib (through pycddlib), z3, and the reduction argument
 of REPORT.md ("Why the queries cover every row set") that turns "every finite row
@@ -450,6 +456,132 @@ def pair_dims(rows: Sequence[Sequence[Fraction]]) -> tuple[list[int], list[int]]
     return face_dims(rows, 3), face_dims(rows, 3, [OMEGA])
 
 
+# -- the transition certificate ----------------------------------------------------------
+
+Vec2 = tuple[Fraction, Fraction]
+
+
+def _same_direction(a: Sequence[Fraction], b: Sequence[Fraction]) -> bool:
+    """``a = λ b`` for some ``λ > 0`` (plane vectors)."""
+    return a[0] * b[1] == a[1] * b[0] and a[0] * b[0] + a[1] * b[1] > 0
+
+
+def show(point: Sequence[Fraction]) -> str:
+    """``(17/8, 0)``: a point as the certificates write it."""
+    return "(" + ", ".join(str(v) for v in point) + ")"
+
+
+def contacts(witness: Sequence, what: str) -> list[tuple[Vec2, Vec2]]:
+    """``(point, normal)`` of contacts ``[px, py, nx, ny]``."""
+    check(isinstance(witness, list), f"{what}: contacts must be a list")
+    out = []
+    for c in witness:
+        px, py, nx, ny = parse(c, 4, what)
+        check(nx != 0 or ny != 0, f"{what}: a contact with a zero normal")
+        out.append(((px, py), (nx, ny)))
+    return out
+
+
+def finite_motion(entry, twist: Sequence[Fraction], what: str):
+    """The executed motion of a transition as two maps, of points and of directions,
+    after checking that it is the finite motion of ``twist`` (``entry["motion"]``:
+    ``"T"`` a translation along ``(vx, vy)``, ``"R"`` a turn about the twist's centre
+    ``(-vy/ω, vx/ω)`` in the sense of ``ω``, by ``2 atan(half_tan)``)."""
+    motion, vx, vy, w = entry["finite_motion"], *twist
+    check(isinstance(motion, dict), f"{what}: finite_motion must be an object")
+    if entry["motion"] == "T":
+        check(w == 0 and (vx, vy) != (0, 0), f"{what}: a translation's twist is (vx, vy, 0)")
+        check(set(motion) == {"translation"}, f"{what}: a translation needs its vector")
+        d = parse(motion["translation"], 2, what)
+        check(_same_direction(d, (vx, vy)), f"{what}: the translation is not along the twist")
+        return (lambda p: (p[0] + d[0], p[1] + d[1])), (lambda n: n)
+    check(w != 0, f"{what}: a rotation's twist has ω ≠ 0")
+    check(set(motion) == {"centre", "half_tan"}, f"{what}: a rotation needs centre and half_tan")
+    c = parse(motion["centre"], 2, what)
+    (t,) = parse([motion["half_tan"]], 1, what)
+    check(c == (-vy / w, vx / w), f"{what}: the centre {show(c)} is not the twist's")
+    check(t != 0 and (t > 0) == (w > 0), f"{what}: the turn is not in the twist's sense")
+    cos, sin = (1 - t * t) / (1 + t * t), 2 * t / (1 + t * t)
+
+    def turn(v):
+        return (cos * v[0] - sin * v[1], sin * v[0] + cos * v[1])
+
+    def carry(p):
+        x, y = turn((p[0] - c[0], p[1] - c[1]))
+        return (c[0] + x, c[1] + y)
+
+    return carry, turn
+
+
+def check_transition(entry, faces: dict, what: str) -> None:
+    """One edge: its witnesses classify to its states, its motion is feasible for the
+    witness and keeps exactly the contacts the motion model says (see
+    :func:`check_transitions`)."""
+    source, target, kind = entry["source"], entry["target"], entry["kind"]
+    check(source in faces and target in faces and source != target, f"{what}: states")
+    check(entry["motion"] in ("T", "R"), f"{what}: motion must be 'T' or 'R'")
+    label = entry["macro"]
+    check(label[:1] == entry["motion"] and label[1:].isdigit(), f"{what}: macro label {label}")
+    for key, state in (("witness", target), ("witness_after", source)):
+        dims = pair_dims(contact_rows(entry[key], f"{what}, {key}"))
+        named = [name for name, f in faces.items() if f == dims]
+        check(named == [state], f"{what}: the {key} is state {named or dims}, not {state}")
+    before = contacts(entry["witness"], what)
+    after = contacts(entry["witness_after"], what)
+    twist = parse(entry["twist"], 3, what)
+    rows = contact_rows(entry["witness"], what)
+    speeds = [sum(a * b for a, b in zip(r, twist, strict=True)) for r in rows]  # n · velocity
+    check(all(v >= 0 for v in speeds), f"{what}: the twist is not in A* of the witness")
+    carry, turn = finite_motion(entry, twist, what)
+    kept = [i for i, v in enumerate(speeds) if v == 0]  # tangent to the motion
+    if entry["motion"] == "R":  # M3: only a contact at the centre can stay on its edge
+        vx, vy, w = twist
+        kept = [i for i in kept if before[i][0] == (-vy / w, vx / w)]
+        check(len(kept) <= 1, f"{what}: a rotation keeps at most the one contact at its centre")
+    matched = []
+    for p, n in after:
+        # a vertex of the part is carried along the environment's edge (its normal stays),
+        # or a vertex of the environment stays on the part's edge (the normal turns)
+        hit = [
+            i
+            for i in kept
+            if (p == carry(before[i][0]) and _same_direction(n, before[i][1]))
+            or (p == before[i][0] and _same_direction(n, turn(before[i][1])))
+        ]
+        check(len(hit) == 1, f"{what}: the contact at {show(p)} after it is no kept one moved")
+        matched += hit
+    check(len(set(matched)) == len(matched), f"{what}: two after-contacts from one contact")
+    if kind == "run-off":  # M2: every feasible translation slides, until a contact runs off
+        check(entry["motion"] == "T" and faces[target][1] == [1], f"{what}: no run-off slide")
+        check(len(matched) < len(kept), f"{what}: the slide lost no contact")
+    else:
+        check(kind == ("detach" if entry["motion"] == "T" else "rotate"), f"{what}: kind {kind}")
+        check(sorted(matched) == kept, f"{what}: a tangent contact was not kept")
+
+
+def check_transitions(transitions, faces: dict) -> int:
+    """Every edge of ``transitions.json`` (assembly direction; the witness motion goes
+    from ``witness``, state ``target``, to ``witness_after``, state ``source``).
+
+    Both witnesses are classified by face enumeration (:func:`pair_dims`) to the states
+    of ``states.json``; the twist lies in ``A*`` of the witness (no contact penetrates
+    to first order) and the finite motion is the twist's (a translation along it, or a
+    turn about its centre in its sense); the contacts after it are the tangent
+    contacts carried along by that motion -- all of them (a detaching translation),
+    all but the ones that ran off (a run-off slide, allowed only where ``A* ∩ T`` is a
+    line), or the one at the centre (a rotation).  Returns the number of edges.
+    """
+    check(isinstance(transitions, list) and transitions, "transitions.json: need a list of edges")
+    seen = set()
+    for i, entry in enumerate(transitions):
+        what = f"transitions.json, edge {i} ({entry['macro']})"
+        check_transition(entry, faces, what)
+        key = (entry["source"], entry["target"], entry["motion"])
+        check(key not in seen and entry["macro"] not in seen, f"{what}: a repeated edge")
+        seen |= {key, entry["macro"]}
+    return len(transitions)
+
+
 # -- the certificates -------------------------------------------------------------------
 
 
@@ -574,8 +706,9 @@ def check_all(directory: Path, workers: int = 1, run: bool = True, dump: Path | 
     """Check every certificate in *directory*; returns one line per file."""
     if dump is not None:
         dump.mkdir(parents=True, exist_ok=True)
-    a, b, c, s = (
-        load(directory, f"{x}.json") for x in ("theorem_a", "theorem_b", "theorem_c", "states")
+    a, b, c, s, transitions = (
+        load(directory, f"{x}.json")
+        for x in ("theorem_a", "theorem_b", "theorem_c", "states", "transitions")
     )
     try:
         check_theorem_a(a)
@@ -588,6 +721,7 @@ def check_all(directory: Path, workers: int = 1, run: bool = True, dump: Path | 
             state_witness == b_witness == c_witness,
             "the contact witnesses of states.json, theorem_b.json and theorem_c.json differ",
         )
+        nt = check_transitions(transitions, faces)
     except (KeyError, TypeError, ValueError, AttributeError, StopIteration) as exc:
         raise Failure(f"malformed certificate ({exc!r})") from exc
     verdict = "unsat, all of them" if run else "not run (--no-smt)"
@@ -597,6 +731,8 @@ def check_all(directory: Path, workers: int = 1, run: bool = True, dump: Path | 
         f"theorem_b.json: statements, labels, witnesses; {nb} proof objects {verdict}",
         f"theorem_c.json: bounds from the statement, witnesses; {nc} proof objects {verdict}",
         "the three witness lists agree",
+        f"transitions.json: {nt} edges, both witnesses of each in their states (cddlib), "
+        "each motion in A* of its witness keeping the contacts it should",
     ]
 
 

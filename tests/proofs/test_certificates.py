@@ -8,7 +8,9 @@ proof object — makes both fail.
 
 from __future__ import annotations
 
+import importlib.util
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -27,7 +29,12 @@ from ..support.paths import ROOT
 
 PROOFS = ROOT / "proofs"
 CHECKER = PROOFS / "check_certificates.py"
-FILES = ("theorem_a.json", "theorem_b.json", "theorem_c.json", "states.json")
+FILES = ("theorem_a.json", "theorem_b.json", "theorem_c.json", "states.json", "transitions.json")
+
+# the checker as a module, to check transitions.json alone (the whole run takes seconds)
+_spec = importlib.util.spec_from_file_location("check_certificates", CHECKER)
+standalone = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(standalone)
 
 
 def _checker(directory: Path, *extra: str) -> subprocess.CompletedProcess:
@@ -146,6 +153,82 @@ def test_checker_reports_missing_and_malformed_files(certs):
     assert "not valid JSON" in _checker(certs, "--no-smt").stderr
     (certs / "states.json").unlink()
     assert "states.json is missing" in _checker(certs, "--no-smt").stderr
+
+
+def _edge(d, macro):
+    return next(e for e in d if e["macro"] == macro)
+
+
+def _set(label, **fields):
+    """Set fields of the edge of macro ``label``."""
+    return lambda d: _edge(d, label).update(fields)
+
+
+def _move(label, **fields):
+    """Set fields of that edge's finite motion."""
+    return lambda d: _edge(d, label)["finite_motion"].update(fields)
+
+
+def _after_normal(d):
+    _edge(d, "R2")["witness_after"][0][2] = "-40"  # the tooth's normal turned the wrong way
+
+
+def _swap_witnesses(d):
+    e = _edge(d, "T5")
+    e["witness"], e["witness_after"] = e["witness_after"], e["witness"]
+
+
+TRANSITION_TAMPERINGS = {
+    "target": (_set("T2", target="C3"), "the witness is state ['C'], not C3"),
+    "source": (_set("R4", source="S"), "the witness_after is state ['A'], not S"),
+    "witnesses swapped": (_swap_witnesses, "the witness is state ['A'], not B"),
+    "motion": (_set("T2", motion="R", macro="R15"), "a rotation's twist has ω ≠ 0"),
+    "motion letter": (_set("T2", motion="R"), "macro label T2"),
+    "rotation as translation": (_set("R2", motion="T", macro="T17"), "twist is (vx, vy, 0)"),
+    "twist out of A*": (_set("T1", twist=["0", "-1", "0"]), "not in A* of the witness"),
+    "twist of a rotation": (_set("R3", twist=["1", "0", "1"]), "not in A* of the witness"),
+    "translation length": (_move("T2", translation=["2", "0"]), "at (17/8, 0) after it"),
+    "translation direction": (_move("T5", translation=["0", "1/8"]), "not along the twist"),
+    "rotation centre": (_move("R5", centre=["0", "0"]), "is not the twist's"),
+    "rotation sense": (_move("R2", half_tan="-1/20"), "not in the twist's sense"),
+    "rotation angle": (_move("R2", half_tan="1/10"), "at (0, 2) after it"),
+    "after-contact": (_after_normal, "at (0, 2) after it"),
+    "kept contact dropped": (lambda d: _edge(d, "T8")["witness_after"].pop(), "not C"),
+    "detach for run-off": (_set("T2", kind="detach"), "a tangent contact was not kept"),
+    "run-off for detach": (_set("T1", kind="run-off"), "no run-off slide"),
+    "repeated edge": (lambda d: d.append(dict(d[0])), "a repeated edge"),
+}
+
+
+@pytest.fixture(scope="module")
+def state_faces():
+    states = json.loads((PROOFS / "states.json").read_text(encoding="utf-8"))
+    return {e["name"]: (e["astar_face_dims"], e["t_face_dims"]) for e in states}
+
+
+def _transitions():
+    return json.loads((PROOFS / "transitions.json").read_text(encoding="utf-8"))
+
+
+def test_the_standalone_checker_passes_every_transition(state_faces):
+    assert standalone.check_transitions(_transitions(), state_faces) == 30
+
+
+@pytest.mark.parametrize("name", TRANSITION_TAMPERINGS)
+def test_a_tampered_transition_fails_the_standalone_checker(state_faces, name):
+    change, message = TRANSITION_TAMPERINGS[name]
+    data = _transitions()
+    change(data)
+    with pytest.raises(standalone.Failure, match=re.escape(message)):
+        standalone.check_transitions(data, state_faces)
+
+
+def test_the_checker_run_fails_on_a_tampered_transition_and_a_missing_file(certs):
+    _edit(certs / "transitions.json", _set("R2", target="C3"))
+    done = _checker(certs, "--no-smt")
+    assert done.returncode == 1 and "(R2): the witness is state ['C'], not C3" in done.stderr
+    (certs / "transitions.json").unlink()
+    assert "transitions.json is missing" in _checker(certs, "--no-smt").stderr
 
 
 def test_checker_imports_no_apo_sym_code():
