@@ -68,6 +68,8 @@ from .scene_shapes import (
     regular_polygon_points,
 )
 from .scene_spec import (
+    DEFAULT_FRICTION,
+    DEFAULT_TABLE_FRICTION,
     Fixture,
     Grasp,
     Observation,
@@ -88,6 +90,8 @@ __all__ = [
     "CONFIRM_DEPTH_TOLERANCE",
     "CONTACT_CONFIRM_TOLERANCE",
     "DEFAULT_APPROACH_DISTANCE",
+    "DEFAULT_FRICTION",
+    "DEFAULT_TABLE_FRICTION",
     "DETACH_DISTANCE",
     "EDGE_AXIS_TOLERANCE",
     "EXAMPLE_MINIMAL_SCENE",

@@ -176,6 +176,7 @@ class _Builder(_Reader):
         parts = self.parts(data["parts"], parts_table)
         observations = self.observations(data, parts, work_table)
         noise = self.attempt(self.noise, data.get("observation_noise", {}))
+        friction = self.attempt(self.friction, data.get("friction"), "friction")
         if robot is None or noise is None or self.problems:
             return None
         return SceneSpec(
@@ -188,6 +189,7 @@ class _Builder(_Reader):
             source=self.source,
             units=(length, angle),
             observation_noise=noise,
+            friction=friction,
         )
 
     def units(self, value: Any) -> tuple[str, str]:
@@ -250,7 +252,8 @@ class _Builder(_Reader):
                 if placed is None:
                     continue
                 pts = placed
-            out.append(Fixture(f["name"], pts, names))
+            friction = self.attempt(self.friction, f.get("friction"), f"{fi}.friction")
+            out.append(Fixture(f["name"], pts, names, friction))
         self.unique([f["name"] for f in items], field)
         return tuple(out)
 
@@ -318,13 +321,14 @@ class _Builder(_Reader):
             grasps = (Grasp(cx, cy),)
         ctx.polygon, ctx.edge_names = polygon, names
         storage = _place(self, value["storage"], f"{field}.storage", ctx)
-        return PartSpec(value["name"], polygon, grasps, storage, names)
+        friction = self.friction(value.get("friction"), f"{field}.friction")
+        return PartSpec(value["name"], polygon, grasps, storage, names, friction)
 
     def jaw_angle(self, value: Any, field: str) -> Number:
         angle = self.number(value, field)
         return angle if self.angle_unit == "deg" else math.degrees(angle)
 
-    # observations, robot, noise ------------------------------------------------------------
+    # observations, robot, noise, friction --------------------------------------------------
 
     def observations(
         self, data: Mapping[str, Any], parts: Sequence[PartSpec], table: TableSpec
@@ -383,6 +387,11 @@ class _Builder(_Reader):
                 f"{float(robot.grasp_height)} must be below safe_height {float(robot.safe_height)}",
             )
         return robot
+
+    def friction(self, value: Any, field: str) -> Fraction | None:
+        """A Coulomb friction coefficient (the schema makes it a number >= 0), None when
+        not given."""
+        return None if value is None else self.number(value, field)
 
     def noise(self, value: Mapping[str, Any]) -> ObservationNoise:
         default = ObservationNoise()

@@ -55,6 +55,7 @@ def _object(properties: dict[str, Any], **rules: Any) -> dict[str, Any]:
 
 _NUMBER = {"type": "number"}
 _POSITIVE = {"type": "number", "exclusiveMinimum": 0}
+_FRICTION = {"type": "number", "minimum": 0}
 _NAME_PATTERN = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_.-]*$"}
 _NAME = _d("a name: letters, digits, ``_ . -``", _NAME_PATTERN)
 _NAME_REF = {"$ref": "#/$defs/name"}
@@ -170,6 +171,11 @@ _FIXTURE = _d(
             "name": _NAME_REF,
             **_SHAPE_PROPERTIES,
             "frame": _d("a table frame the shape is given in", _NAME_REF),
+            "friction": _d(
+                "its own Coulomb friction coefficient (default the scene's ``friction``); "
+                "a pair of bodies takes the larger of their two",
+                _FRICTION,
+            ),
         },
         required=["name"],
         **_ONE_SHAPE,
@@ -256,6 +262,12 @@ _PART = _d(
             **_SHAPE_PROPERTIES,
             "grasps": _GRASPS,
             "storage": _d("the pose on the parts table (table frame)", {"$ref": "#/$defs/pose"}),
+            "friction": _d(
+                "its own Coulomb friction coefficient (default the scene's ``friction``); "
+                "a pair of bodies takes the larger of their two, and so does the part and "
+                "a table",
+                _FRICTION,
+            ),
         },
         required=["name", "storage"],
         **_ONE_SHAPE,
@@ -326,6 +338,12 @@ SCENE_SCHEMA: dict[str, Any] = {
             "error (file length unit) and on the angle's (file angle unit); default "
             "0.005 inch and 0.1 degree",
             _object({"position": _POSITIVE, "angle": _POSITIVE}),
+        ),
+        "friction": _d(
+            "Coulomb friction coefficient (>= 0) of every body -- parts, fixtures, "
+            "obstacles, the tables' tops -- that gives none of its own; default 0.3 "
+            "between bodies and 0.25 between a part and a table (used by the physics run)",
+            _FRICTION,
         ),
         "observations": _d(
             "assembly order, one entry per manipulated part",

@@ -25,6 +25,8 @@ from apo_sym.errors import SceneFileError
 from apo_sym.geometry.poses import Pose
 
 __all__ = [
+    "DEFAULT_FRICTION",
+    "DEFAULT_TABLE_FRICTION",
     "Fixture",
     "Grasp",
     "Observation",
@@ -35,6 +37,13 @@ __all__ = [
     "SceneSpec",
     "TableSpec",
 ]
+
+#: Coulomb friction coefficient (dimensionless) of a body -- part, fixture or workspace
+#: obstacle -- when neither it nor the scene gives one.
+DEFAULT_FRICTION = Fraction(3, 10)
+#: Coulomb friction coefficient (dimensionless) of the tables' tops when the scene gives
+#: no ``friction``.
+DEFAULT_TABLE_FRICTION = Fraction(1, 4)
 
 Number = Fraction | float
 Point = tuple[Number, Number]
@@ -161,12 +170,14 @@ class Grasp:
 class Fixture:
     """A named fixed polygon (table fixture or workspace obstacle), counter-clockwise.
 
-    ``edge_names`` are a primitive's own edge names, ``(name, edge index)``.
+    ``edge_names`` are a primitive's own edge names, ``(name, edge index)``;
+    ``friction`` is its own Coulomb coefficient, None for the scene's.
     """
 
     name: str
     polygon: tuple[Point, ...]
     edge_names: tuple[tuple[str, int], ...] = ()
+    friction: Fraction | None = None
 
 
 @dataclass(frozen=True)
@@ -182,13 +193,15 @@ class TableSpec:
 
 @dataclass(frozen=True)
 class PartSpec:
-    """A part: polygon (part frame, counter-clockwise), grasp points and storage pose."""
+    """A part: polygon (part frame, counter-clockwise), grasp points and storage pose;
+    ``friction`` is its own Coulomb coefficient, None for the scene's."""
 
     name: str
     polygon: tuple[Point, ...]
     grasps: tuple[Grasp, ...]
     storage: ObservedPose
     edge_names: tuple[tuple[str, int], ...] = ()
+    friction: Fraction | None = None
 
 
 @dataclass(frozen=True)
@@ -219,7 +232,20 @@ class RobotSpec:
 class SceneSpec:
     """A validated scene file; lengths in inches whatever the file's ``units``.
 
-    ``units`` is ``(length, angle)`` as the file was written.
+    ``units`` is ``(length, angle)`` as the file was written.  ``friction`` is the
+    file's Coulomb coefficient of every body that gives none of its own, None when the
+    file gives none (:attr:`body_friction` and :attr:`table_friction` then have the
+    defaults).
+
+    Examples
+    --------
+    >>> from apo_sym.apo.scenefile import scene_from_data, EXAMPLE_MINIMAL_SCENE
+    >>> spec = scene_from_data(EXAMPLE_MINIMAL_SCENE)
+    >>> spec.friction, spec.body_friction, spec.table_friction
+    (None, Fraction(3, 10), Fraction(1, 4))
+    >>> spec = scene_from_data({**EXAMPLE_MINIMAL_SCENE, "friction": 0.5})
+    >>> spec.friction, spec.body_friction, spec.table_friction
+    (Fraction(1, 2), Fraction(1, 2), Fraction(1, 2))
     """
 
     robot: RobotSpec
@@ -231,6 +257,17 @@ class SceneSpec:
     source: str = "<data>"
     units: tuple[str, str] = ("inch", "deg")
     observation_noise: ObservationNoise = ObservationNoise()
+    friction: Fraction | None = None
+
+    @property
+    def body_friction(self) -> Fraction:
+        """The Coulomb coefficient of a part, fixture or obstacle without its own."""
+        return DEFAULT_FRICTION if self.friction is None else self.friction
+
+    @property
+    def table_friction(self) -> Fraction:
+        """The Coulomb coefficient of the tables' tops."""
+        return DEFAULT_TABLE_FRICTION if self.friction is None else self.friction
 
     def part(self, name: str) -> PartSpec:
         """The part called ``name``.

@@ -3,9 +3,10 @@
 Parses the file, checks it against the schema and for consistency, then checks
 its geometry (:func:`apo_sym.apo.scenefile.scene_problems`: simple polygons,
 parts on their tables, grasps on their parts, nothing overlapping at storage).
-A valid file gets a summary -- units, tables and fixtures, each part with its
-shape, grasps and storage pose, each observation's key frames (with the rule
-that placed a snapped pose) -- and exit status 0.  Otherwise every problem is
+A valid file gets a summary -- units, tables and fixtures, the friction
+coefficients, each part with its shape, grasps and storage pose, each
+observation's key frames (with the rule that placed a snapped pose) -- and exit
+status 0.  Otherwise every problem is
 printed, one line each on stderr, and the exit status is 2.
 """
 
@@ -43,6 +44,19 @@ def _pose(p) -> str:
     return f"({_n(p.x)}, {_n(p.y)}, {_n(p.theta)}{unit}){rule}"
 
 
+def _friction(spec) -> str:
+    """The friction line: the scene's coefficients and the bodies with their own."""
+    given = "given" if spec.friction is not None else "default"
+    line = (
+        f"friction ({given}): {_n(spec.body_friction)} between bodies, "
+        f"{_n(spec.table_friction)} on the tables"
+    )
+    bodies = [*spec.parts, *spec.obstacles]
+    bodies += [f for t in (spec.parts_table, spec.work_table) for f in t.fixtures]
+    own = [f"{b.name} {_n(b.friction)}" for b in bodies if b.friction is not None]
+    return line + ("; own: " + ", ".join(own) if own else "")
+
+
 def summary(spec) -> list[str]:
     """The lines of the summary of a valid scene (lengths in inches)."""
     length, angle = spec.units
@@ -62,6 +76,7 @@ def summary(spec) -> list[str]:
         )
     if spec.obstacles:
         lines.append("workspace obstacles: " + ", ".join(o.name for o in spec.obstacles))
+    lines.append(_friction(spec))
     for p in spec.parts:
         grasps = ", ".join(f"({_n(g.x)}, {_n(g.y)})" for g in p.grasps)
         lines.append(
