@@ -41,6 +41,7 @@ from .controllers import (
     position_move,
     turn,
 )
+from .friction import body_friction, pair_friction, table_friction
 from .model import BuiltModel, build_model, fixture_names, initial_data, storage_poses
 from .parameters import (
     CONTACT_PRESENCE_TOLERANCE,
@@ -96,6 +97,7 @@ __all__ = [
     "Trajectory",
     "Watch",
     "World",
+    "body_friction",
     "build_model",
     "compliant_rotation",
     "compliant_slide",
@@ -107,6 +109,7 @@ __all__ = [
     "line",
     "macro_controllers",
     "noise_allowance",
+    "pair_friction",
     "perturbed_starts",
     "plan_schedule",
     "position_move",
@@ -114,5 +117,6 @@ __all__ = [
     "run_physics",
     "storage_poses",
     "success_rate",
+    "table_friction",
     "turn",
 ]

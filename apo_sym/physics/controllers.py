@@ -26,7 +26,8 @@ A command moves the tool along a :class:`Path` -- a straight :func:`line` or a
    Slide along a contact: a translation that keeps the maintained contacts closed
    with ``contact_force`` along their normals (impedance control of the tool
    across the motion), ending like a guarded move when it also establishes a
-   contact that resists it (the friction of the kept contacts, ``friction`` times
+   contact that resists it (the friction of the kept contacts, their Coulomb
+   coefficient -- :meth:`~apo_sym.physics.world.World.contact_friction` -- times
    their force, is not taken for that reaction).
 :func:`compliant_rotation`
    Rotate about a contact: a turn about the kept contact whose position across
@@ -295,10 +296,11 @@ def _search(
 
 def _reaction(wrench: np.ndarray, path: Path, world: World, mode: _Mode | None) -> float:
     """The reaction against the motion (N, or N·inch about a turn's centre), less the
-    friction a slide's maintained contacts make (``friction`` times their force)."""
+    friction a slide's maintained contacts make (their Coulomb coefficient times their
+    force)."""
     reaction = -float(wrench @ path.twist(world.tool[:2]))
     if mode is not None and mode.band_axis is not None and path.centre is None:
-        reaction -= world.params.friction * max(0.0, float(wrench[:2] @ mode.band_axis))
+        reaction -= world.contact_friction() * max(0.0, float(wrench[:2] @ mode.band_axis))
     return reaction
 
 

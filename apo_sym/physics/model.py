@@ -15,9 +15,10 @@ What is modelled, in SI units (the scene's inches times :data:`INCH`):
   joint set; a 3-D part would get a free joint, the rest unchanged.  The table is
   the lower limit of the slide-z joint (a part rests on it under gravity), and its
   friction is dry friction (``frictionloss``) on the three planar joints while the
-  part rests on it: ``table_friction · m · g`` on each slide, times the footprint's
-  polar radius of gyration on the hinge (a decoupled approximation of Coulomb
-  friction spread over the footprint).
+  part rests on it: ``μ · m · g`` on each slide, times the footprint's polar radius
+  of gyration on the hinge (a decoupled approximation of Coulomb friction spread
+  over the footprint), ``μ`` the part's table coefficient
+  (:func:`~apo_sym.physics.friction.table_friction`).
 * **The gripper** is a mocap body (the tool point, driven by the controllers) with
   no geometry of its own, and one weld per part, between a site on the tool and a
   site on the part, inactive until the gripper closes on that part (the site is
@@ -26,7 +27,9 @@ What is modelled, in SI units (the scene's inches times :data:`INCH`):
   compliance is the wrist's); a load beyond what the fingers hold (``grip_force``)
   makes the part slip out of them, which the verdicts report.
   The fingers' own clearance is the kinematic check's business.
-* **Contacts** between everything, with the scene friction (``friction``), soft
+* **Contacts** between everything, each geom with its body's Coulomb coefficient
+  (:func:`~apo_sym.physics.friction.body_friction`: the scene's, a part's or
+  fixture's own, or the parameters' override; MuJoCo gives a pair the larger), soft
   (``contact_timeconst``), listed from :data:`CONTACT_PRESENCE_TOLERANCE` apart
   (MuJoCo's gap: a contact in the list, whose force acts only once they touch).
 
@@ -45,6 +48,7 @@ Examples
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -59,6 +63,7 @@ from apo_sym.apo.tables import table_origin, table_to_robot
 from apo_sym.apo.taskmodel import TaskModel
 from apo_sym.errors import InvalidGeometryError
 from apo_sym.geometry.poses import Pose
+from apo_sym.physics.friction import body_friction, table_friction
 from apo_sym.physics.parameters import CONTACT_PRESENCE_TOLERANCE, INCH, PhysicsParameters
 from apo_sym.physics.pieces import convex_pieces, prism_vertices
 
@@ -92,6 +97,11 @@ class BuiltModel:
     start
         The start configuration (``qpos``): each part's x, y, z (m) and angle (rad).
         (The joints measure from ``qpos0``, the zero configuration.)
+    friction
+        The Coulomb coefficient of every part, fixture and obstacle (by the names of
+        ``geom_owner``).
+    table_coefficients
+        Per part, its Coulomb coefficient on a table.
     """
 
     model: Any  # a mujoco.MjModel
@@ -102,6 +112,8 @@ class BuiltModel:
     tables: tuple[tuple[str, tuple[tuple[float, float], ...]], ...]
     table_friction: Mapping[str, tuple[float, float, float]]
     start: np.ndarray
+    friction: Mapping[str, float] = dataclasses.field(default_factory=dict)
+    table_coefficients: Mapping[str, float] = dataclasses.field(default_factory=dict)
 
     def body(self, part: str) -> int:
         """The body id of a part."""
@@ -137,12 +149,13 @@ def _add_prisms(
     polygon: Sequence[tuple[float, float]],
     top: float,
     params: PhysicsParameters,
-    owner: str,
+    owner: tuple[str, float],
     owners: list[str],
 ) -> None:
     """The convex pieces of ``polygon`` (metres) as prism geoms of ``body``, ``top`` tall:
     a rectangle as a box (MuJoCo's box collider is exact and several times faster),
-    any other piece as the convex mesh of its prism's vertices."""
+    any other piece as the convex mesh of its prism's vertices.  ``owner`` is the
+    body's name and Coulomb coefficient."""
     for piece in convex_pieces(polygon):
         geom = _add_geom(body, params, owner, owners)
         box = _rectangle(piece)
@@ -167,20 +180,20 @@ def _make_convex(spec: mujoco.MjSpec, geom: mujoco.MjsGeom, vertices: Sequence[f
 
 
 def _add_geom(
-    body: mujoco.MjsBody, params: PhysicsParameters, owner: str, owners: list[str]
+    body: mujoco.MjsBody, params: PhysicsParameters, owner: tuple[str, float], owners: list[str]
 ) -> mujoco.MjsGeom:
-    """A geom of ``owner`` with the scene's material and contact settings (its shape is
-    set by the caller), named by its index in ``owners``."""
+    """A geom of ``owner`` (name, Coulomb coefficient) with the scene's material and
+    contact settings (its shape is set by the caller), named by its index in ``owners``."""
     geom = body.add_geom()
     geom.name = f"g{len(owners)}"
     geom.density = params.density
-    geom.friction = [params.friction, 0.0, 0.0]
+    geom.friction = [owner[1], 0.0, 0.0]
     geom.condim = 3
     # listed from CONTACT_PRESENCE_TOLERANCE apart (a pair sums its geoms' gaps), force
     # only when touching (margin 0)
     geom.margin, geom.gap = 0.0, CONTACT_PRESENCE_TOLERANCE * INCH / 2
     geom.solref = [params.contact_timeconst, 1.0]
-    owners.append(owner)
+    owners.append(owner[0])
     return geom
 
 
@@ -222,14 +235,12 @@ def _add_static(spec: mujoco.MjSpec, scene: SceneSpec, params: PhysicsParameters
         origin = table_origin(table)
         for fixture in table.fixtures:
             poly = _metres(fixture.polygon, origin)
-            _add_prisms(
-                spec, spec.worldbody, poly, height, params, names[table.name, fixture.name], owners
-            )
+            owner = (names[table.name, fixture.name], body_friction(scene, fixture, params))
+            _add_prisms(spec, spec.worldbody, poly, height, params, owner, owners)
     tall = (float(scene.robot.safe_height) + params.thickness) * INCH
     for obstacle in scene.obstacles:
-        _add_prisms(
-            spec, spec.worldbody, _metres(obstacle.polygon), tall, params, obstacle.name, owners
-        )
+        owner = (obstacle.name, body_friction(scene, obstacle, params))
+        _add_prisms(spec, spec.worldbody, _metres(obstacle.polygon), tall, params, owner, owners)
 
 
 def _add_joints(body: mujoco.MjsBody, params: PhysicsParameters) -> None:
@@ -300,7 +311,9 @@ def build_model(
         Each part's start pose (robot frame, inch); by default its localised storage
         pose (:func:`storage_poses`).
     params
-        The physical parameters (default :class:`PhysicsParameters`).
+        The physical parameters (default :class:`PhysicsParameters`); their
+        ``friction`` and ``table_friction``, when set, override the scene's
+        (:mod:`~apo_sym.physics.friction`).
     """
     params = PhysicsParameters() if params is None else params
     scene = task_model.scene
@@ -317,6 +330,7 @@ def build_model(
         t.part.name: tuple((float(x), float(y)) for x, y in t.part.polygon)
         for t in task_model.tasks
     }
+    specs = {t.part.name: t.part for t in task_model.tasks}
     for name in parts:
         body = spec.worldbody.add_body()
         body.name = name
@@ -327,7 +341,7 @@ def build_model(
             _metres(_shrunk(polygons[name], params.clearance)),
             params.thickness * INCH,
             params,
-            name,
+            (name, body_friction(scene, specs[name], params)),
             owners,
         )
         body.add_site().name = f"grip:{name}"
@@ -340,9 +354,10 @@ def build_model(
     except ValueError as exc:  # MuJoCo's compiler refuses the geometry
         raise InvalidGeometryError(f"MuJoCo cannot build the scene's model: {exc}") from None
     model.site_sameframe[:] = 0  # grip sites are moved at run time: never skip their pose
+    on_table = {name: table_friction(scene, specs[name], params) for name in parts}
     friction = {}
     for i, name in enumerate(parts):
-        weight = params.table_friction * float(model.body_mass[i + 1]) * _GRAVITY
+        weight = on_table[name] * float(model.body_mass[i + 1]) * _GRAVITY
         radius = _gyration_radius(polygons[name]) * INCH
         friction[name] = (weight, weight, weight * radius)
     tables = tuple(
@@ -365,7 +380,10 @@ def build_model(
             0.0,
             float(pose.theta),
         ]
-    return BuiltModel(model, spec, parts, owner, polygons, tables, friction, start)
+    coefficients = {owner[g]: float(model.geom_friction[g][0]) for g in range(model.ngeom)}
+    return BuiltModel(
+        model, spec, parts, owner, polygons, tables, friction, start, coefficients, on_table
+    )
 
 
 def initial_data(built: BuiltModel) -> tuple[Any, Any]:

@@ -12,8 +12,8 @@ kinematic check (:mod:`apo_sym.apo.execution`) where the question is the same.
 Examples
 --------
 >>> p = PhysicsParameters()
->>> p.friction, p.guard_force, p.control_period
-(0.3, 2.0, 0.002)
+>>> p.friction, p.guard_force, p.control_period     # friction: the scene's
+(None, 2.0, 0.002)
 >>> PhysicsParameters(friction=-1)
 Traceback (most recent call last):
     ...
@@ -86,10 +86,14 @@ class PhysicsParameters:
     density
         Density of the parts (kg/m³; aluminium).
     friction
-        Coulomb friction coefficient between a part and a fixture or another part.
-        The scene format has no friction field; this is the documented default.
+        Coulomb friction coefficient of every part, fixture and obstacle, overriding
+        the scene's; None (the default) takes the scene's
+        (:mod:`~apo_sym.physics.friction`: a scene's ``friction``, a body's own, or
+        :data:`~apo_sym.apo.scene_spec.DEFAULT_FRICTION`, 0.3).
     table_friction
-        Coulomb friction coefficient between a resting part and its table.
+        Coulomb friction coefficient between a resting part and its table, overriding
+        the scene's; None (the default) takes the scene's (its ``friction``, or
+        :data:`~apo_sym.apo.scene_spec.DEFAULT_TABLE_FRICTION`, 0.25).
     timestep
         The solver's time step (s).
     control_steps
@@ -152,8 +156,8 @@ class PhysicsParameters:
     thickness: float = 0.5
     clearance: float = 0.0005
     density: float = 2700.0
-    friction: float = 0.3
-    table_friction: float = 0.25
+    friction: float | None = None
+    table_friction: float | None = None
     timestep: float = 0.0005
     control_steps: int = 4
     contact_timeconst: float = 0.001
@@ -181,6 +185,8 @@ class PhysicsParameters:
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
+            if value is None and f.name in ("friction", "table_friction"):
+                continue  # the scene's
             values = value if isinstance(value, tuple) else (value,)
             for v in values:
                 zero_ok = f.name in (
@@ -217,8 +223,8 @@ class PhysicsParameters:
         """Seconds between two controller updates."""
         return self.timestep * self.control_steps
 
-    def as_dict(self) -> dict[str, float | list[float]]:
-        """The parameters as plain JSON data."""
+    def as_dict(self) -> dict[str, float | list[float] | None]:
+        """The parameters as plain JSON data (None: the scene's friction)."""
         return {
             k: list(v) if isinstance(v, tuple) else v for k, v in dataclasses.asdict(self).items()
         }

@@ -184,7 +184,9 @@ class PhysicsReport:
         The seed of the perturbed start, and each part's start offset
         ``(dx, dy, dtheta)`` (inch, inch, degrees); empty for the nominal start.
     parameters
-        The :class:`~apo_sym.physics.parameters.PhysicsParameters` as data.
+        The :class:`~apo_sym.physics.parameters.PhysicsParameters` as data, with the
+        Coulomb coefficients used: ``friction`` per part, fixture and obstacle,
+        ``table_friction`` per part (:mod:`~apo_sym.physics.friction`).
     trajectory
         The sampled states (:class:`~apo_sym.physics.world.Trajectory`).
     mujoco

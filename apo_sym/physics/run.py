@@ -414,7 +414,8 @@ def run_physics(
         feedback=feedback,
         seed=seed if perturb else None,
         perturbation=offsets,
-        parameters=params.as_dict(),
+        parameters=params.as_dict()
+        | {"friction": dict(built.friction), "table_friction": dict(built.table_coefficients)},
         trajectory=world.trajectory,
         mujoco=mujoco.__version__,
     )

@@ -236,6 +236,7 @@ class World:
         self._normal = np.maximum(local[:, 0], 0.0)
         self._forces = np.einsum("nji,nj->ni", c.frame[:n].reshape(n, 3, 3), local)
         self._points = c.pos[:n, :2] / INCH
+        self._mu = c.friction[:n, 0].copy()
 
     def contacts(self) -> list[BodyContact]:
         """MuJoCo's contact list, merged per body pair and mapped to names."""
@@ -254,6 +255,16 @@ class World:
                 )
             )
         return sorted(out, key=lambda c: c.bodies)
+
+    def contact_friction(self) -> float:
+        """The Coulomb coefficient of the held part's contacts now: the largest of MuJoCo's
+        (the pair rule applied), or the part's own when it touches nothing."""
+        if self.held is None:
+            return 0.0
+        mine = (self._a == self._held_index) | (self._b == self._held_index)
+        if mine.any():
+            return float(self._mu[mine].max())
+        return float(self.built.friction.get(self.held, 0.0))
 
     def wrench(self, about: np.ndarray | None = None) -> np.ndarray:
         """The contact wrench on the held part: ``(fx, fy, torque)`` (N, N·inch), the torque
