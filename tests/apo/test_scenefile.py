@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 from fractions import Fraction
 
 import pytest
@@ -460,3 +461,60 @@ def test_yaml_decimals_keep_every_digit():
         parse_scene_text(bad)
     with pytest.raises(SceneFileError, match=r"parts\[0\]\.storage\.x: inf is not a finite number"):
         parse_scene_text(EXAMPLE.read_text().replace("storage: {x: 2.5,", "storage: {x: .inf,"))
+
+
+FRICTION_SCENE = """
+friction: 0.8
+workspace:
+  obstacles: [{name: pillar, polygon: [[14, 0], [15, 0], [15, 1], [14, 1]], friction: 0.6}]
+"""
+
+
+def test_friction_is_read_exactly_with_the_bodies_own():
+    data = {**copy.deepcopy(EXAMPLE_MINIMAL_SCENE), **yaml.safe_load(FRICTION_SCENE)}
+    data["parts"][0]["friction"] = 1.25
+    data["tables"]["work_table"]["fixtures"][0]["friction"] = 0
+    spec = parse_scene_text(json.dumps(data, default=str))
+    assert spec.friction == Fraction(4, 5) and spec.body_friction == spec.table_friction
+    assert spec.parts[0].friction == Fraction(5, 4)
+    assert spec.work_table.fixtures[0].friction == 0
+    assert spec.parts_table.fixtures[0].friction is None  # the scene's
+    assert spec.obstacles[0].friction == Fraction(3, 5)
+    # a decimal is the exact rational written, in YAML as in JSON
+    assert parse_scene_text(yaml.safe_dump(data)).friction == Fraction(4, 5)
+
+
+def test_friction_defaults_when_the_scene_gives_none():
+    spec = scene_from_data(EXAMPLE_MINIMAL_SCENE)
+    assert spec.friction is None and spec.parts[0].friction is None
+    assert (spec.body_friction, spec.table_friction) == (Fraction(3, 10), Fraction(1, 4))
+
+
+@pytest.mark.parametrize(
+    "where", ["friction", "parts__0__friction", "tables__work_table__fixtures__0__friction"]
+)
+@pytest.mark.parametrize(
+    "text, problem",
+    [
+        ("-0.1", "-0.1 is less than the minimum of 0"),
+        (".nan", "nan is not a finite number"),
+        (".inf", "inf is not a finite number"),
+        ("high", "'high' is not of type 'number'"),
+        ("[0.3]", "[0.3] is not of type 'number'"),
+        ("true", "True is not of type 'number'"),
+        ("null", "None is not of type 'number'"),
+    ],
+)
+def test_bad_friction_is_one_problem_naming_its_field(where, text, problem):
+    data = scene(**{where: yaml.safe_load(text)})
+    field = where.replace("__0__", "[0].").replace("__", ".")
+    _, problems = check_scene_data(data, source="s")
+    assert problems == [f"s: {field}: {problem}"]
+    with pytest.raises(SceneFileError, match=f"^s: {re.escape(field)}: "):
+        scene_from_data(data, source="s")
+
+
+def test_nan_friction_in_json_is_malformed():
+    data = json.dumps(EXAMPLE_MINIMAL_SCENE)[:-1] + ', "friction": NaN}'
+    with pytest.raises(SceneFileError, match="malformed JSON: NaN is not a number"):
+        parse_scene_text(data, fmt="json")

@@ -65,3 +65,29 @@ def test_malformed_and_missing_files(tmp_path, capsys):
     assert "malformed YAML" in capsys.readouterr().err
     assert main(["validate", str(tmp_path / "none.yaml")]) == 2
     assert "No such file or directory" in capsys.readouterr().err
+
+
+def test_summary_says_the_friction(tmp_path, capsys):
+    assert main(["validate", str(ROOT / "examples" / "two_parts.yaml")]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert "friction (default): 0.3 between bodies, 0.25 on the tables" in out
+    data = yaml.safe_load((ROOT / "examples" / "two_parts.yaml").read_text())
+    data["friction"] = 0.5
+    data["parts"][1]["friction"] = 1.2
+    data["tables"]["work_table"]["fixtures"][1]["friction"] = 0.05
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["validate", str(path)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert (
+        "friction (given): 0.5 between bodies, 0.5 on the tables; own: block_b 1.2, post 0.05"
+        in out
+    )
+    data["parts"][1]["friction"] = -1
+    path.write_text(yaml.safe_dump(data))
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert err == [
+        f"apo-sym validate: error: {path}: parts[1].friction: -1 is less than the minimum of 0",
+        f"apo-sym validate: 1 problem in {path}",
+    ]

@@ -44,10 +44,43 @@ observations:
 """
 
 
+#: A block lowered onto a base plate and slid along it against a post: one compliant
+#: slide (the plan's A1 -> B1), under the friction appended by :func:`slide_plan`.
+SLIDE_SCENE = """
+format: apo-sym-scene
+version: 1
+robot: {arm: 1, safe_height: 4, grasp_height: 1}
+tables:
+  parts_table:
+    origin: [0, 0]
+    outline: [[0, 0], [10, 0], [10, 8], [0, 8]]
+    fixtures: [{name: shelf, polygon: [[0, 0], [10, 0], [10, 1], [0, 1]]}]
+  work_table:
+    origin: [20, 0]
+    outline: [[0, 0], [12, 0], [12, 8], [0, 8]]
+    fixtures:
+      - {name: base, polygon: [[0, 0], [12, 0], [12, 1], [0, 1]]}
+      - {name: post, polygon: [[8, 1], [9, 1], [9, 4], [8, 4]]}
+parts:
+  - name: block
+    polygon: [[-1, -0.5], [1, -0.5], [1, 0.5], [-1, 0.5]]
+    storage: {x: 3, y: 1.5, theta: 0}
+observations:
+  - part: block
+    frames: [{x: 5, y: 2.5, theta: 0}, {x: 5, y: 1.5, theta: 0}, {x: 7, y: 1.5, theta: 0}]
+"""
+
+
 @functools.cache
 def example(name: str) -> TaskModel:
     """The plan of ``examples/<name>``."""
     return plan_scene(load_scene_file(ROOT / "examples" / name))
+
+
+@functools.cache
+def slide_plan(friction: str) -> TaskModel:
+    """The plan of :data:`SLIDE_SCENE` with the scene friction ``friction`` (as written)."""
+    return plan_scene(parse_scene_text(SLIDE_SCENE + f"friction: {friction}\n"))
 
 
 @functools.cache

@@ -11,10 +11,10 @@ import pytest
 from apo_sym import VerificationError
 from apo_sym.apo.execution import check_plan
 from apo_sym.apo.program import build_program
-from apo_sym.physics import PHYSICS_SCHEMA, POSE_TOLERANCE, run_physics, success_rate
+from apo_sym.physics import PHYSICS_SCHEMA, POSE_TOLERANCE, World, run_physics, success_rate
 from apo_sym.robot.program import Program
 
-from .scenes import EXAMPLES, corner_cut, example, post_plan
+from .scenes import EXAMPLES, corner_cut, example, post_plan, slide_plan
 
 VALIDATOR = jsonschema.Draft202012Validator(PHYSICS_SCHEMA)
 
@@ -93,3 +93,26 @@ def test_a_program_ending_with_the_part_held_or_grasping_nothing_fails():
     empty = dataclasses.replace(first, commands=(first.commands[0], first.commands[4]))
     report = run_physics(plan, Program(1, (empty,)))
     assert report.where == 2 and "CLOSE finds no part" in report.failure
+
+
+def test_a_slide_under_a_high_scene_friction_discounts_it_and_succeeds(monkeypatch):
+    plan = slide_plan("1.0")
+    report = run_physics(plan)
+    assert report.ok, report.failure
+    (slide,) = (s for s in report.steps if s.controller == "compliant slide")
+    assert report.parameters["friction"] == {"block": 1.0, "shelf": 1.0, "base": 1.0, "post": 1.0}
+    # the friction of the contact kept with the base (1 N times 1.0) is no resisting
+    # contact; taken at the default coefficient 0.3, the slide stops short of the post
+    monkeypatch.setattr(World, "contact_friction", lambda self: 0.3)
+    report = run_physics(plan)
+    assert not report.ok and report.where == slide.number
+    assert "the plan's contact with post is missing" in report.failure
+
+
+def test_a_slide_without_friction_keeps_its_contact_force_at_the_target():
+    report = run_physics(slide_plan("0"))
+    assert report.ok, report.failure
+    assert report.parameters["table_friction"] == {"block": 0.0}
+    (slide,) = (s for s in report.steps if s.controller == "compliant slide")
+    target = report.parameters["contact_force"]
+    assert target - 0.25 < slide.band[0] <= slide.band[1] < target + 0.25
