@@ -1,9 +1,10 @@
 # A scene that uses every field of the format: units, a workspace obstacle, named
 # frames, fixtures given as shapes in a frame, the three shape primitives, grasps
-# with a jaw angle, and poses placed by rules (rest_on, side, offset).
+# with a jaw angle, poses placed by rules (rest_on, side, offset), and friction.
 format: apo-sym-scene
 version: 1
 units: {length: inch, angle: deg}
+friction: 0.3                      # Coulomb coefficient of every body and the tables
 
 robot:
   arm: 1
@@ -40,6 +41,7 @@ parts:
   - name: bar
     rectangle: {width: 2, height: 0.4}
     storage: {x: 9.5, rest_on: shelf, side: bottom}
+    friction: 0.5                  # its own: a contact takes the larger of its two
 
 observations:
   - part: bracket
