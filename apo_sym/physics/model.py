@@ -48,7 +48,6 @@ Examples
 from __future__ import annotations
 
 import copy
-import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -112,8 +111,8 @@ class BuiltModel:
     tables: tuple[tuple[str, tuple[tuple[float, float], ...]], ...]
     table_friction: Mapping[str, tuple[float, float, float]]
     start: np.ndarray
-    friction: Mapping[str, float] = dataclasses.field(default_factory=dict)
-    table_coefficients: Mapping[str, float] = dataclasses.field(default_factory=dict)
+    friction: Mapping[str, float]
+    table_coefficients: Mapping[str, float]
 
     def body(self, part: str) -> int:
         """The body id of a part."""

@@ -264,7 +264,7 @@ class World:
         mine = (self._a == self._held_index) | (self._b == self._held_index)
         if mine.any():
             return float(self._mu[mine].max())
-        return float(self.built.friction.get(self.held, 0.0))
+        return float(self.built.friction[self.held])
 
     def wrench(self, about: np.ndarray | None = None) -> np.ndarray:
         """The contact wrench on the held part: ``(fx, fy, torque)`` (N, N·inch), the torque
