@@ -12,9 +12,9 @@ from .contacts import (
     spatial_rows,
 )
 from .enumeration import (
-    Mode,
-    ModeSet,
+    count_modes,
     enumerate_modes,
+    iter_modes,
     mode_signs,
     modes_of_rows,
 )
@@ -47,6 +47,11 @@ from .matrix import (
     as_exact_matrix,
     simplest_rational,
 )
+from .modeset import (
+    Mode,
+    ModeChunk,
+    ModeSet,
+)
 from .reference import (
     brute_force_modes,
     cell_witness,
@@ -65,6 +70,7 @@ __all__ = [
     "ExactMatrix",
     "FileModes",
     "Mode",
+    "ModeChunk",
     "ModeFormat",
     "ModeSet",
     "SnappedEntry",
@@ -73,12 +79,14 @@ __all__ = [
     "brute_force_modes",
     "cell_witness",
     "contact_modes",
+    "count_modes",
     "enumerate_modes",
     "file_modes",
     "from_contact_modes",
     "from_matlab",
     "from_modus",
     "is_matrix_file",
+    "iter_modes",
     "load_npz",
     "lp_refinement_modes",
     "mode_signs",

@@ -10,27 +10,17 @@ inverse of the stacked bases.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import TYPE_CHECKING
 
 from apo_sym.linalg import (
     component_basis,
-    dot,
     integer_row,
     null_space,
-    primitive_int,
     right_inverse,
 )
 
-if TYPE_CHECKING:
-    from apo_sym.modes.enumeration import Mode
-
 IntVec = tuple[int, ...]
-Signs = tuple[tuple[int, ...], ...]
-#: A mode of one component: (cs chars, tangent signs per contact, witness y, dim).
-Part = tuple[str, Signs, IntVec, int]
 
 
 @dataclass
@@ -55,13 +45,6 @@ class Decomposition:
     shift: IntVec | None
     #: Dimension of the directions no row sees.
     free: int
-
-    def twist(self, y: Sequence[int]) -> IntVec:
-        """The primitive twist of the stacked component coordinates *y*."""
-        x = tuple(dot(row, y) for row in self.lift)
-        if self.shift:
-            x = tuple(a + b for a, b in zip(x, self.shift, strict=True))
-        return primitive_int(x)
 
 
 def decompose(rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int) -> Decomposition:
@@ -119,45 +102,3 @@ def _contact_groups(
     for c in range(n):
         groups.setdefault(find(c), []).append(c)
     return list(groups.values())
-
-
-def product(
-    per_component: list[list[Part]], dec: Decomposition, n: int
-) -> list[tuple[str, Signs, IntVec, int, tuple[int, ...]]]:
-    """Every combination of one mode per component, in the input's contact order.
-
-    Each entry is ``(cs string, tangent signs, twist, dim, parts)``: *parts* indexes
-    the combined mode in each component's list.
-    """
-    order = [c for comp in dec.components for c in comp.contacts]
-    identity = order == list(range(n))
-    position = [0] * n
-    for i, c in enumerate(order):
-        position[c] = i
-    combos: list[tuple] = [((), (), (), 0, ())]
-    for modes in per_component:
-        combos = [
-            ((*cs, m[0]), (*tan, *m[1]), (*y, *m[2]), dim + m[3], (*parts, j))
-            for cs, tan, y, dim, parts in combos
-            for j, m in enumerate(modes)
-        ]
-    out = []
-    for cs_parts, tan, y, dim, parts in combos:
-        cs = "".join(cs_parts)
-        if not identity:
-            cs = "".join([cs[position[c]] for c in range(n)])
-            tan = tuple(tan[position[c]] for c in range(n))
-        out.append((cs, tan, dec.twist(y), dim + dec.free, parts))
-    return out
-
-
-@dataclass(frozen=True)
-class Factors:
-    """The product structure of a mode set: each component's modes, each mode's parts."""
-
-    components: list[list[Mode]]
-    parts: list[tuple[int, ...]]
-
-    def select(self, keep: list[int]) -> Factors:
-        """The structure of the modes at indices *keep*."""
-        return Factors(self.components, [self.parts[i] for i in keep])

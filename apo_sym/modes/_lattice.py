@@ -1,49 +1,163 @@
-"""cs modes of one component: the faces of its cone ``A* = {y : N y ≥ 0}``.
+"""cs modes of one component: the faces of its cone ``A* = {y : N y ≥ 0}``, face by face.
 
 One exact double description (cddlib) gives the lines and extreme rays of ``A*``;
 the incidences of rows and rays are bit masks, and the face lattice is built by
 closure (a face is the set of rays tight on a set of rows; joins intersect the
 masks).  The witness of a face is the sum of its rays and lines.  With tangent
 rows each face is then cut into its sliding/sticking cells (``_refinement``).
+
+The modes of a component come as one :class:`~apo_sym.modes._blocks.Block` per face
+(:func:`face_blocks`), so that they can be counted or streamed without holding
+them all.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import cdd
 import cdd.gmp
+import numpy as np
 
-from apo_sym.linalg import dot, int_rank, integer_row, primitive_int
-from apo_sym.modes._components import Component, Part
+from apo_sym.errors import InvalidInputError
+from apo_sym.linalg import int_rank, integer_row, primitive_int
+from apo_sym.modes._blocks import Block, witnesses
+from apo_sym.modes._components import Component
 from apo_sym.modes._refinement import refine
-from apo_sym.modes._witnesses import interior_point
 
 IntVec = tuple[int, ...]
 
 
-def component_modes(p: Component, k: int) -> list[Part]:
-    """Modes of one component: every face of its ``A*``, refined by *k* tangent rows per contact."""
+#: Cells gathered into one block: the arrays of several small faces are made at once.
+CELLS_PER_BLOCK = 8192
+
+
+def face_blocks(p: Component, k: int, only: str | None = None) -> Iterator[Block]:
+    """The modes of one component, face by face of its ``A*`` (refined by *k* tangent rows
+    per contact), small faces gathered into blocks of about :data:`CELLS_PER_BLOCK` cells;
+    with *only* (a cs string of the component's contacts), that face's.
+
+    Raises
+    ------
+    InvalidInputError
+        When *only* is not a cs mode of the component.
+    """
     m = len(p.contacts)
     if p.dim == 0:
-        return [("0" * m, tuple((0,) * k for _ in range(m)), (), 0)]
+        if only is not None and "-" in only:
+            raise InvalidInputError(f"contacts {_names(p, only)} cannot separate")
+        batch = _Batch(p, k)
+        batch.add((1 << m) - 1, [((0,) * (m * k), [], [], 0)], [])
+        yield batch.block()
+        return
+    if only is not None:
+        yield from _one_face(p, k, only)
+        return
     lines, rays = double_description(p.normals, p.dim)
-    zmask = [sum(1 << i for i, r in enumerate(p.normals) if dot(r, g) == 0) for g in rays]
+    zmask = [_tight(p.normals, g) for g in rays]
     lattice = faces(zmask, len(rays), (1 << m) - 1)
-    out: list[Part] = []
+    batch = _Batch(p, k)
     for (emask, rmask, _), rank in zip(lattice, _ranks(lattice, rays), strict=True):
-        face_rays = [rays[j] for j in range(len(rays)) if rmask >> j & 1]
-        dim = len(lines) + rank
-        cs = "".join("0" if emask >> i & 1 else "-" for i in range(m))
-        if k == 0:
-            out.append(
-                (cs, tuple(() for _ in range(m)), interior_point(face_rays + lines, p.dim), dim)
-            )
-            continue
-        masks = [zmask[j] for j in range(len(rays)) if rmask >> j & 1]
-        kept = [i for i in range(m) if emask >> i & 1]
-        for signs, y, cdim in refine(p, k, kept, lines, face_rays, masks, dim):
-            tan = tuple(signs[i] if i in signs else () for i in range(m))
-            out.append((cs, tan, y, cdim))
-    return out
+        ids = [j for j in range(len(rays)) if rmask >> j & 1]
+        _refine_into(batch, emask, lines, [rays[j] for j in ids], [zmask[j] for j in ids], rank)
+        if len(batch) >= CELLS_PER_BLOCK:
+            yield batch.block()
+            batch = _Batch(p, k)
+    if len(batch):
+        yield batch.block()
+
+
+def _refine_into(
+    batch: _Batch,
+    emask: int,
+    lines: list[IntVec],
+    rays: list[IntVec],
+    masks: list[int],
+    rank: int,
+) -> None:
+    """Add one face's cells, cut by the kept contacts' tangent rows, to *batch*."""
+    p, k = batch.p, batch.k
+    m = len(p.contacts)
+    kept = [i for i in range(m) if emask >> i & 1]
+    rows = [p.tangents[c][j] for c in kept for j in range(k)]
+    cells, pool = refine(rows, lines, rays, masks, len(lines) + rank, m)
+    batch.add(emask, cells, pool.vectors)
+
+
+class _Batch:
+    """Cells of several faces of one component, made into one block at once."""
+
+    def __init__(self, p: Component, k: int) -> None:
+        self.p, self.k = p, k
+        self.faces: list[tuple[int, int, int]] = []  # (emask, first cell, end)
+        self.cells: list[tuple[list[int], list[IntVec]]] = []  # pool ids (offset), lines
+        self.signs: list[tuple[int, ...]] = []
+        self.dims: list[int] = []
+        self.vectors: list[IntVec] = []
+
+    def __len__(self) -> int:
+        return len(self.cells)
+
+    def add(self, emask: int, cells: list, vectors: list[IntVec]) -> None:
+        offset, first = len(self.vectors), len(self.cells)
+        self.vectors.extend(vectors)
+        for signs, ids, lines, dim in cells:
+            self.cells.append(([i + offset for i in ids] if offset else ids, lines))
+            self.signs.append(signs)
+            self.dims.append(dim)
+        self.faces.append((emask, first, len(self.cells)))
+
+    def block(self) -> Block:
+        m, k = len(self.p.contacts), self.k
+        count = len(self.cells)
+        kept = np.zeros((count, m), dtype=bool)
+        tangents = np.zeros((count, m * k), dtype=np.int8)
+        for emask, first, end in self.faces:
+            columns = [i for i in range(m) if emask >> i & 1]
+            kept[first:end, columns] = True
+            if k and columns and end > first:
+                t_cols = [c * k + j for c in columns for j in range(k)]
+                tangents[first:end, t_cols] = self.signs[first:end]
+        dims = np.array(self.dims, dtype=np.int64)
+        return Block(kept, tangents, dims, witnesses(self.cells, self.vectors, self.p.dim))
+
+
+def _one_face(p: Component, k: int, cs: str) -> Iterator[Block]:
+    """The face of one cs string, by one double description of it (no lattice)."""
+    m = len(p.contacts)
+    kept = [i for i, c in enumerate(cs) if c == "0"]
+    rows = [[0, *p.normals[i]] for i in range(m)]
+    mat = cdd.gmp.matrix_from_array(rows, rep_type=cdd.RepType.INEQUALITY, lin_set=kept)
+    lines, rays = _generators(mat)
+    zmask = [_tight(p.normals, g) for g in rays]
+    emask = (1 << m) - 1
+    for z in zmask:
+        emask &= z
+    for g in lines:  # lines are tight on every row; a non-zero row value is impossible
+        assert _tight(p.normals, g) == (1 << m) - 1
+    want = sum(1 << i for i in kept)
+    if emask != want:
+        forced = [i for i in range(m) if emask >> i & 1 and not want >> i & 1]
+        raise InvalidInputError(
+            f"contacts {', '.join(map(str, forced))} of this component are kept by every "
+            f"motion that keeps the others of {cs!r}: not a cs mode"
+        )
+    batch = _Batch(p, k)
+    _refine_into(batch, emask, lines, rays, zmask, int_rank(rays) if rays else 0)
+    yield batch.block()
+
+
+def _names(p: Component, cs: str) -> str:
+    return ", ".join(str(p.contacts[i]) for i, c in enumerate(cs) if c == "-")
+
+
+def _tight(rows: list[IntVec], g: IntVec) -> int:
+    """The mask of the rows that vanish on *g*."""
+    mask = 0
+    for i, r in enumerate(rows):
+        if not sum(a * b for a, b in zip(r, g, strict=True)):
+            mask |= 1 << i
+    return mask
 
 
 def _ranks(lattice: list[tuple[int, int, int]], rays: list[IntVec]) -> list[int]:
@@ -70,6 +184,10 @@ def double_description(rows: list[IntVec], dim: int) -> tuple[list[IntVec], list
     if not nonzero:
         return [tuple(int(i == j) for j in range(dim)) for i in range(dim)], []
     mat = cdd.gmp.matrix_from_array([[0, *r] for r in nonzero], rep_type=cdd.RepType.INEQUALITY)
+    return _generators(mat)
+
+
+def _generators(mat: object) -> tuple[list[IntVec], list[IntVec]]:
     gen = cdd.gmp.copy_generators(cdd.gmp.polyhedron_from_matrix(mat))
     lines, rays = [], []
     for index, (t, *v) in enumerate(gen.array):

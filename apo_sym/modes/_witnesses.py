@@ -1,21 +1,23 @@
-"""Witnesses of modes: a point inside each cell, and the exact re-check of every witness.
+"""Witnesses of modes: a point inside each cell, and the exact check of every witness.
 
 A cell (a relatively open polyhedral cone) is kept as the extreme rays and lines
 of its closure; the sum of them is a point of its relative interior, its witness.
-Before a mode set is returned every witness is evaluated exactly on every row and
-must realise its mode's signs.
+Every witness of a component is evaluated exactly on the component's rows (in its
+own coordinates) and must realise its mode's signs; a witness lifted to twist space
+is checked again against every row when the mode is built
+(:mod:`apo_sym.modes.modeset`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any
+from typing import Any
+
+import numpy as np
 
 from apo_sym.errors import VerificationError
-from apo_sym.linalg import dot, primitive_int
-
-if TYPE_CHECKING:
-    from apo_sym.modes.enumeration import Mode
+from apo_sym.linalg import primitive_int
+from apo_sym.modes._blocks import Block, exact_array, products
 
 IntVec = tuple[int, ...]
 #: A mode as sign patterns: the cs string and, per contact, its tangent signs.
@@ -57,42 +59,58 @@ def signs(values: Sequence[Any], n: int, k: int) -> ModeKey:
     return cs, tangents
 
 
-def row_values(rows: list[IntVec], points: list[IntVec]) -> list[list[int]]:
-    """``rows · point`` for every point, exactly (int64 NumPy when no product can overflow)."""
-    if not rows or not points:
-        return [[] for _ in points]
-    import numpy as np
+def check_block(block: Block, normals: list[IntVec], tangents: list[IntVec], k: int) -> None:
+    """Check every witness of a block exactly against its rows, and that no mode repeats.
 
-    d = len(rows[0])
-    big_r = max(abs(v) for r in rows for v in r)
-    big_p = max((abs(v) for p in points for v in p), default=0)
-    # Every entry and every sum of products must fit int64 (a zero witness says nothing
-    # of the size of the rows, hence the max with 1).
-    if max(big_r, 1) * max(big_p, 1) * max(d, 1) < 2**62:
-        out = np.array(points, dtype=np.int64) @ np.array(rows, dtype=np.int64).T
-        return out.tolist()
-    return [[dot(r, p) for r in rows] for p in points]
-
-
-def check_modes(modes: Sequence[Mode], rows: list[IntVec], tangents: list[IntVec], k: int) -> None:
-    """Re-check every witness exactly against every row, and that no mode repeats.
+    *normals* are the ``≥ 0`` contact rows and *tangents* the ``k`` tangent rows per
+    contact, in the coordinates of the block's witnesses.
 
     Raises
     ------
     VerificationError
         For an infeasible witness, a witness of another mode, or a repeated mode.
     """
-    seen = set()
-    values = row_values(rows + tangents, [m.witness for m in modes])
-    n = len(rows)
-    for m, vals in zip(modes, values, strict=True):
-        if any(v < 0 for v in vals[:n]):
-            raise VerificationError(f"witness {m.witness} of mode {m.string} is infeasible")
-        got = signs(vals, n, k)
-        if got != m.key:
-            raise VerificationError(
-                f"witness {m.witness} of mode {m.string} realises {got}, not the mode"
-            )
-        if m.key in seen:
-            raise VerificationError(f"mode {m.string} enumerated twice")
-        seen.add(m.key)
+    m = len(normals)
+    if not len(block):
+        return
+    width = block.y.shape[1]
+    rows = exact_array([*normals, *tangents], width)
+    values = products(block.y, rows.T) if width else np.zeros((len(block), m + m * k), int)
+    normal = values[:, :m]
+    infeasible = np.flatnonzero((normal < 0).any(axis=1))
+    if infeasible.size:
+        i = int(infeasible[0])
+        raise VerificationError(
+            f"witness {_w(block, i)} of mode {_name(block, i, k)} is infeasible"
+        )
+    got_kept = normal == 0
+    got_t = np.sign(values[:, m:]).astype(np.int8) * np.repeat(got_kept, k, axis=1)
+    wrong = np.flatnonzero(
+        (got_kept != block.kept).any(axis=1) | (got_t != block.tangents).any(axis=1)
+    )
+    if wrong.size:
+        i = int(wrong[0])
+        raise VerificationError(
+            f"witness {_w(block, i)} of mode {_name(block, i, k)} realises another mode"
+        )
+    keys = np.ascontiguousarray(
+        np.concatenate([block.kept.astype(np.int8), block.tangents], axis=1)
+    )
+    as_bytes = keys.view(np.dtype((np.void, keys.shape[1]))).ravel()
+    unique, first = np.unique(as_bytes, return_index=True)
+    if len(unique) != len(keys):
+        i = int(np.setdiff1d(np.arange(len(keys)), first)[0])
+        raise VerificationError(f"mode {_name(block, i, k)} enumerated twice")
+
+
+def _w(block: Block, i: int) -> IntVec:
+    return tuple(int(v) for v in block.y[i])
+
+
+def _name(block: Block, i: int, k: int) -> str:
+    kept = block.kept[i].tolist()
+    t = block.tangents[i].tolist()
+    signs_ = "".join(
+        "+-0"[[1, -1, 0].index(t[c * k + j])] for c in range(len(kept)) if kept[c] for j in range(k)
+    )
+    return "".join("0" if c else "-" for c in kept) + signs_

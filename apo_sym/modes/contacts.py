@@ -186,6 +186,7 @@ def contact_modes(
     include_zero: bool = True,
     include_separating: bool = True,
     snap: float | None = SNAP_TOLERANCE,
+    cs: str | None = None,
 ) -> ModeSet:
     """The contact modes of planar or spatial point contacts, exactly, with witnesses.
 
@@ -203,8 +204,9 @@ def contact_modes(
         :data:`~apo_sym.modes.tangents.TANGENT_ANGLE_TOLERANCE` of ``π/K`` apart
         otherwise: :func:`~apo_sym.modes.tangent_directions`).  Giving it implies
         ``friction``.
-    include_zero, include_separating, snap
-        As for :func:`~apo_sym.modes.enumerate_modes`.
+    include_zero, include_separating, snap, cs
+        As for :func:`~apo_sym.modes.enumerate_modes` (*cs*: only the sliding modes
+        of that cs mode, computed on demand).
 
     Returns
     -------
@@ -254,6 +256,7 @@ def contact_modes(
         rule=rule,
         snapped=snapped,
         states=states,
+        cs=cs,
     )
 
 

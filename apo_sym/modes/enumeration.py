@@ -18,223 +18,41 @@ Algorithm (all exact, integer arithmetic, no LP), one private module per step:
    row/ray incidence masks.
 3. **ss modes** (``_refinement``): each face cut into its sliding/sticking cells by
    the kept contacts' tangent rows, one row at a time (double-description steps).
-4. **Witnesses** (``_witnesses``): the sum of a cell's rays and lines, checked
-   exactly against every row before it is returned.
+4. **Witnesses** (``_blocks``, ``_witnesses``): the sum of a cell's rays and lines,
+   checked exactly against the component's rows; lifted to twist space and checked
+   against every row when a mode is built.
 
-The modes, the mode set and its graph (the facet relation between the modes) are here.
+The modes of a component are kept as sign arrays (``_blocks``), those of the whole
+configuration as their product (:class:`~apo_sym.modes.ModeSet`, in
+:mod:`apo_sym.modes.modeset`); :func:`count_modes` and :func:`iter_modes` count and
+stream them face by face without keeping them.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
-from dataclasses import dataclass, field, replace
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
 from fractions import Fraction
-from functools import cached_property
-from typing import Any, Literal, overload
+from typing import Any, Literal
 
 from apo_sym.errors import InvalidInputError
 from apo_sym.linalg import dot, integer_row
-from apo_sym.modes._components import Factors, decompose, product
-from apo_sym.modes._lattice import component_modes
-from apo_sym.modes._witnesses import check_modes, signs
+from apo_sym.modes._blocks import Block
+from apo_sym.modes._components import Component, Decomposition, decompose
+from apo_sym.modes._lattice import face_blocks
+from apo_sym.modes._witnesses import check_block, signs
 from apo_sym.modes.matrix import SNAP_TOLERANCE, SnappedEntry, as_exact_matrix
+from apo_sym.modes.modeset import CHUNK, ModeSet, make_product
 
-__all__ = ["Mode", "ModeSet", "enumerate_modes", "mode_signs", "modes_of_rows"]
+__all__ = [
+    "count_modes",
+    "enumerate_modes",
+    "iter_modes",
+    "mode_signs",
+    "modes_of_rows",
+]
 
 IntVec = tuple[int, ...]
-_SIGN_CHAR = {1: "+", -1: "-", 0: "0"}
-
-
-@dataclass(frozen=True)
-class Mode:
-    """One contact mode.
-
-    Attributes
-    ----------
-    contacts
-        One character per contact: ``'0'`` kept, ``'-'`` separating (modus convention).
-    tangents
-        Per contact, the signs (``1``, ``-1``, ``0``) of its tangent rows at the
-        witness; ``()`` for a separating contact or when there are no tangents.
-    witness
-        A twist realising the mode: a primitive integer vector, checked exactly.
-    dim
-        Dimension of the mode's cell (a relatively open polyhedral cone).
-    state
-        For planar cs modes made by :func:`apo_sym.modes.contact_modes`: the contact
-        state (of the 18) of the kept contacts; otherwise ``None``.
-    """
-
-    contacts: str
-    tangents: tuple[tuple[int, ...], ...]
-    witness: IntVec
-    dim: int
-    state: str | None = None
-
-    @property
-    def kept(self) -> tuple[int, ...]:
-        """Indices of the kept contacts."""
-        return tuple(i for i, c in enumerate(self.contacts) if c == "0")
-
-    @property
-    def separating(self) -> tuple[int, ...]:
-        """Indices of the separating contacts."""
-        return tuple(i for i, c in enumerate(self.contacts) if c == "-")
-
-    @property
-    def key(self) -> tuple[str, tuple[tuple[int, ...], ...]]:
-        """``(contacts, tangents)``: what identifies the mode."""
-        return (self.contacts, self.tangents)
-
-    @property
-    def string(self) -> str:
-        """The modus string: the cs string, then ``+``/``-``/``0`` for the kept contacts' tangents.
-
-        >>> Mode("0-", ((1, 0), ()), (1, 0, 0), 2).string
-        '0-+0'
-        """
-        return self.contacts + "".join(_SIGN_CHAR[s] for t in self.tangents for s in t)
-
-    def __str__(self) -> str:
-        return self.string
-
-
-@dataclass(frozen=True)
-class ModeSet(Sequence[Mode]):
-    """The modes of a contact configuration, with the exact rows they were computed from.
-
-    Attributes
-    ----------
-    modes
-        The modes, cs faces in order of increasing dimension and, within a face,
-        its cells in the order found.
-    rows, tangent_rows
-        The contact rows and tangent rows as exact Fractions, in the ``feasible``
-        convention of the input.
-    feasible
-        ``"le"`` (``N x ≤ 0`` feasible) or ``"ge"``.
-    k
-        Tangent rows per contact (0: cs modes only).
-    rule
-        How the input was made exact (``"exact input"`` or the float rule).
-    snapped
-        The float entries the rule moved.
-    """
-
-    modes: tuple[Mode, ...]
-    rows: tuple[tuple[Fraction, ...], ...]
-    tangent_rows: tuple[tuple[Fraction, ...], ...]
-    feasible: str
-    k: int
-    rule: str
-    snapped: tuple[SnappedEntry, ...] = ()
-    # The product structure (a private _components.Factors) that graph builds on.
-    _factors: Any = field(default=None, repr=False, compare=False)
-
-    @overload
-    def __getitem__(self, index: int) -> Mode: ...
-    @overload
-    def __getitem__(self, index: slice) -> tuple[Mode, ...]: ...
-    def __getitem__(self, index):
-        return self.modes[index]
-
-    def __len__(self) -> int:
-        return len(self.modes)
-
-    def __iter__(self) -> Iterator[Mode]:
-        return iter(self.modes)
-
-    @property
-    def n_contacts(self) -> int:
-        """Number of contacts."""
-        return len(self.rows)
-
-    @property
-    def twist_dim(self) -> int:
-        """Dimension ``d`` of twist space."""
-        return len(self.rows[0]) if self.rows else len(self.modes[0].witness)
-
-    def strings(self) -> list[str]:
-        """The modus strings of the modes (:attr:`Mode.string`)."""
-        return [m.string for m in self.modes]
-
-    def letters(self) -> list[str]:
-        """Planar frictional modes as MATLAB-convention letters, one per contact.
-
-        ``s`` separating, ``f`` fixed (sticking), ``r`` sliding along ``+t``, ``l``
-        along ``−t`` (``t = (ny, −nx)``).  Needs exactly one tangent row per contact.
-
-        >>> from apo_sym.modes import contact_modes
-        >>> sorted(contact_modes([((0, 0), (0, 1)), ((1, 0), (0, 1))], friction=True).letters())
-        ['ff', 'fs', 'll', 'ls', 'rr', 'rs', 'sf', 'sl', 'sr', 'ss']
-        """
-        if self.k != 1:
-            raise InvalidInputError(
-                f"letters need one tangent row per contact (planar friction), got k={self.k}"
-            )
-        return [_letters(m) for m in self.modes]
-
-    def find(self, key: str) -> Mode:
-        """The mode with modus string *key*.
-
-        Raises
-        ------
-        InvalidInputError
-            When no mode has that string.
-        """
-        for m in self.modes:
-            if m.string == key:
-                return m
-        raise InvalidInputError(f"no mode {key!r} in this set")
-
-    @cached_property
-    def graph(self) -> Any:
-        """The face lattice of the modes as a :class:`networkx.DiGraph`.
-
-        Nodes are mode indices (attributes ``mode``, ``string``, ``dim``); an edge
-        ``a → b`` says that mode ``a``'s cell is a facet of mode ``b``'s closure
-        (``a`` lies in the closure of ``b`` and has one dimension less): the
-        transitions between modes by making or breaking one contact or starting or
-        stopping one slip.
-
-        Cost: quadratic in the number of modes of each independent component (see
-        :func:`enumerate_modes`); the modes of decoupled components form a product,
-        whose lattice is the product of theirs, built in time linear in its edges.
-        """
-        import networkx as nx
-
-        g = nx.DiGraph()
-        for i, m in enumerate(self.modes):
-            g.add_node(i, mode=m, string=m.string, dim=m.dim)
-        factors = self._factors
-        if factors is None or len(factors.components) < 2:
-            g.add_edges_from(_hasse_edges(self.modes, self.k))
-            return g
-        where = {parts: i for i, parts in enumerate(factors.parts)}
-        for c, local in enumerate(factors.components):
-            below: dict[int, list[int]] = {}
-            for a, b in _hasse_edges(local, self.k):
-                below.setdefault(b, []).append(a)
-            for i, parts in enumerate(factors.parts):
-                for a in below.get(parts[c], ()):
-                    j = where.get((*parts[:c], a, *parts[c + 1 :]))
-                    if j is not None:
-                        g.add_edge(j, i)
-        return g
-
-    def adjacency(self) -> Any:
-        """The mode adjacency graph: :attr:`graph` as an undirected :class:`networkx.Graph`."""
-        return self.graph.to_undirected()
-
-
-def _letters(m: Mode) -> str:
-    out = []
-    for c, t in zip(m.contacts, m.tangents, strict=True):
-        if c == "-":
-            out.append("s")
-        else:
-            out.append({0: "f", 1: "r", -1: "l"}[t[0]])
-    return "".join(out)
 
 
 def enumerate_modes(
@@ -245,6 +63,7 @@ def enumerate_modes(
     include_zero: bool = True,
     include_separating: bool = True,
     snap: float | None = SNAP_TOLERANCE,
+    cs: str | None = None,
 ) -> ModeSet:
     """Enumerate the contact modes of contact rows *N* (and tangent rows *T*) exactly.
 
@@ -265,9 +84,13 @@ def enumerate_modes(
     include_separating
         List the all-separating mode when it is feasible.
     snap
-        Rule for float entries: the relative tolerance of the simplest-rational rule
+        Rule for float entries: the relative tolerance of the simplest-ratio rule
         (default :data:`~apo_sym.modes.matrix.SNAP_TOLERANCE`), or ``None`` for the
         floats' exact binary values.  Exact entries are never changed.
+    cs
+        Only the modes of this cs mode (a string of ``0`` kept and ``-`` separating,
+        one per contact): its sliding/sticking modes, computed from one double
+        description of that face alone (no face lattice).
 
     Returns
     -------
@@ -290,11 +113,37 @@ def enumerate_modes(
     >>> ms[1].witness
     (1, 0, 1)
 
-    With the tangent rows ``(1, 0, 0)`` of both contacts, the ten frictional modes:
+    With the tangent rows ``(1, 0, 0)`` of both contacts, the ten frictional modes,
+    three of them with both contacts kept:
 
     >>> len(enumerate_modes([[0, -1, 0], [0, -1, -1]], [[1, 0, 0], [1, 0, 0]]))
     10
+    >>> enumerate_modes([[0, -1, 0], [0, -1, -1]], [[1, 0, 0], [1, 0, 0]], cs="00").strings()
+    ['0000', '00++', '00--']
     """
+    problem = _exact_problem(N, T, feasible, snap)
+    return modes_of_rows(
+        problem.rows,
+        problem.tangents,
+        feasible=feasible,
+        include_zero=include_zero,
+        include_separating=include_separating,
+        rule=problem.rule,
+        snapped=problem.snapped,
+        cs=cs,
+    )
+
+
+@dataclass(frozen=True)
+class _Problem:
+    rows: tuple[tuple[Fraction, ...], ...]
+    tangents: tuple[tuple[Fraction, ...], ...]
+    rule: str
+    snapped: tuple[SnappedEntry, ...]
+
+
+def _exact_problem(N: Any, T: Any, feasible: str, snap: float | None) -> _Problem:
+    """The rows and tangent rows of the input made exact, with the rule and what it moved."""
     if feasible not in ("le", "ge"):
         raise InvalidInputError(f'feasible must be "le" or "ge", got {feasible!r}')
     nm = as_exact_matrix(N, "N", snap=snap)
@@ -317,15 +166,7 @@ def enumerate_modes(
             tm = None
     rule = nm.rule if tm is None else _join_rule(nm.rule, tm.rule)
     snapped = nm.snapped + (tm.snapped if tm else ())
-    return modes_of_rows(
-        nm.rows,
-        tm.rows if tm else (),
-        feasible=feasible,
-        include_zero=include_zero,
-        include_separating=include_separating,
-        rule=rule,
-        snapped=snapped,
-    )
+    return _Problem(nm.rows, tm.rows if tm else (), rule, snapped)
 
 
 def modes_of_rows(
@@ -337,7 +178,8 @@ def modes_of_rows(
     include_separating: bool = True,
     rule: str = "exact input",
     snapped: tuple[SnappedEntry, ...] = (),
-    states: Any = None,
+    states: Callable[[str], str] | None = None,
+    cs: str | None = None,
 ) -> ModeSet:
     """:func:`enumerate_modes` of rows already exact (Fractions), recording *rule*.
 
@@ -347,46 +189,186 @@ def modes_of_rows(
     Raises
     ------
     InvalidInputError
-        When *include_zero* or *include_separating* is not a bool.
+        When *include_zero* or *include_separating* is not a bool, or *cs* is not a
+        cs mode.
     """
+    setup = _setup(rows, tangents, feasible, include_zero, include_separating, cs)
+    blocks = [
+        _component(c, setup.k, only).ordered()
+        for c, only in zip(setup.dec.components, setup.only, strict=True)
+    ]
+    product = setup.product(blocks, include_zero, include_separating, states)
+    return ModeSet(
+        tuple(tuple(r) for r in rows),
+        tuple(tuple(r) for r in tangents),
+        feasible,
+        setup.k,
+        rule,
+        snapped,
+        product,
+    )
+
+
+def count_modes(
+    N: Any,
+    T: Any = None,
+    *,
+    feasible: Literal["le", "ge"] = "le",
+    include_zero: bool = True,
+    include_separating: bool = True,
+    snap: float | None = SNAP_TOLERANCE,
+    cs: str | None = None,
+) -> int:
+    """The number of modes :func:`enumerate_modes` would return, without keeping them.
+
+    Each component's modes are enumerated face by face and checked, then dropped;
+    decoupled components multiply.  Memory: one face's cells at a time.
+
+    >>> count_modes([[0, -1, 0], [0, -1, -1]], [[1, 0, 0], [1, 0, 0]])
+    10
+    >>> count_modes([[1, 0, 0], [0, 1, 0], [0, 0, 1]] * 1, include_zero=False)
+    7
+    """
+    problem = _exact_problem(N, T, feasible, snap)
+    setup = _setup(problem.rows, problem.tangents, feasible, include_zero, include_separating, cs)
+    total, all_separating = 1, True
+    for c, only in zip(setup.dec.components, setup.only, strict=True):
+        count, separating = 0, False
+        for block in face_blocks(c, setup.k, only):
+            _checked(block, c, setup.k)
+            count += len(block)
+            separating = separating or not block.kept.any(axis=1).all()
+        total *= count
+        all_separating = all_separating and separating
+    return total - (not include_zero) - (not include_separating and all_separating)
+
+
+def iter_modes(
+    N: Any,
+    T: Any = None,
+    *,
+    feasible: Literal["le", "ge"] = "le",
+    include_zero: bool = True,
+    include_separating: bool = True,
+    snap: float | None = SNAP_TOLERANCE,
+    cs: str | None = None,
+    chunks: bool = False,
+) -> Iterator[Any]:
+    """The modes of :func:`enumerate_modes`, streamed in bounded memory.
+
+    The component with the most contacts is enumerated face by face, the others are
+    kept compact; each face's modes are yielded (with the other components' modes)
+    before the next face is computed.  Order: face by face, so not the order of
+    :func:`enumerate_modes`.
+
+    Parameters
+    ----------
+    chunks
+        Yield :class:`~apo_sym.modes.ModeChunk` arrays (no Mode objects, no
+        witnesses) instead of :class:`~apo_sym.modes.Mode` objects.
+
+    Other parameters are those of :func:`enumerate_modes`.
+
+    >>> sorted(m.string for m in iter_modes([[0, -1, 0], [0, -1, -1]]))
+    ['--', '-0', '0-', '00']
+    """
+    problem = _exact_problem(N, T, feasible, snap)
+    setup = _setup(problem.rows, problem.tangents, feasible, include_zero, include_separating, cs)
+    components = setup.dec.components
+    big = max(range(len(components)), key=lambda i: len(components[i].contacts))
+    kept = [
+        None if i == big else _component(c, setup.k, only)
+        for i, (c, only) in enumerate(zip(components, setup.only, strict=True))
+    ]
+    # The zero twist's and the all-separating mode lie in one face of the streamed
+    # component each; they are left out when their face comes.
+    for face in face_blocks(components[big], setup.k, setup.only[big]):
+        _checked(face, components[big], setup.k)
+        blocks = [face if b is None else b for b in kept]
+        product = setup.product(blocks, include_zero, include_separating, None)
+        for start in range(0, product.total, CHUNK):
+            stop = min(start + CHUNK, product.total)
+            if chunks:
+                yield product.chunk(start, stop)
+            else:
+                yield from product.modes(start, stop)
+
+
+@dataclass(frozen=True)
+class _Setup:
+    dec: Decomposition
+    only: list[str | None]
+    ge_rows: list[IntVec]
+    t_rows: list[IntVec]
+    n: int
+    k: int
+
+    def product(
+        self,
+        blocks: list[Block],
+        include_zero: bool,
+        include_separating: bool,
+        states: Callable[[str], str] | None,
+    ) -> Any:
+        return make_product(
+            blocks,
+            [tuple(c.contacts) for c in self.dec.components],
+            self.dec.lift,
+            self.dec.shift,
+            self.dec.free,
+            self.ge_rows + self.t_rows,
+            self.n,
+            self.k,
+            include_zero=include_zero,
+            include_separating=include_separating,
+            states=states,
+        )
+
+
+def _setup(
+    rows: Sequence[Sequence[Fraction]],
+    tangents: Sequence[Sequence[Fraction]],
+    feasible: str,
+    include_zero: Any,
+    include_separating: Any,
+    cs: Any,
+) -> _Setup:
+    """Integer ``≥ 0`` rows, their decomposition and the cs string of each component."""
     for name, flag in (("include_zero", include_zero), ("include_separating", include_separating)):
         if not isinstance(flag, bool):
             raise InvalidInputError(f"{name} must be True or False, got {flag!r}")
     n = len(rows)
     d = len(rows[0])
     k = len(tangents) // n
+    if cs is not None and (not isinstance(cs, str) or len(cs) != n or set(cs) - {"0", "-"}):
+        raise InvalidInputError(f"cs must be a string of {n} characters 0 and -, got {cs!r}")
     sign = -1 if feasible == "le" else 1
     ge_rows = [integer_row(tuple(sign * v for v in r)) for r in rows]
     t_rows = [integer_row(tuple(r)) for r in tangents]
-    modes, factors = _enumerate(ge_rows, t_rows, n, k, d)
-    keep = [
-        i
-        for i, m in enumerate(modes)
-        if (include_zero or not _is_zero_mode(m)) and (include_separating or "0" in m.contacts)
-    ]
-    if len(keep) < len(modes):
-        modes = [modes[i] for i in keep]
-        factors = factors.select(keep)
-    if states is not None:
-        modes = [replace(m, state=states(m.contacts)) for m in modes]
-    return ModeSet(
-        tuple(modes),
-        tuple(tuple(r) for r in rows),
-        tuple(tuple(r) for r in tangents),
-        feasible,
-        k,
-        rule,
-        snapped,
-        factors,
-    )
+    dec = decompose(ge_rows, t_rows, n, k, d)
+    only = [None if cs is None else "".join(cs[i] for i in c.contacts) for c in dec.components]
+    return _Setup(dec, only, ge_rows, t_rows, n, k)
+
+
+def _component(p: Component, k: int, only: str | None) -> Block:
+    """The modes of one component, face by face, each face's checked."""
+    return Block.join([_checked(b, p, k) for b in face_blocks(p, k, only)])
+
+
+def _checked(block: Block, p: Component, k: int) -> Block:
+    """*block*, after checking every witness against the component's rows (own coordinates).
+
+    Raises
+    ------
+    VerificationError
+        For a witness of another mode, an infeasible one, or a mode found twice.
+    """
+    check_block(block, p.normals, [t for ts in p.tangents for t in ts], k)
+    return block
 
 
 def _join_rule(a: str, b: str) -> str:
     return b if a == "exact input" else a
-
-
-def _is_zero_mode(m: Mode) -> bool:
-    return "-" not in m.contacts and not any(s for t in m.tangents for s in t)
 
 
 def mode_signs(
@@ -409,65 +391,3 @@ def mode_signs(
         if v < 0:
             raise InvalidInputError(f"twist {tuple(x)} violates contact {i}")
     return signs(values + [dot(t, x) for t in tangents], len(rows), k)
-
-
-# --- the algorithm ----------------------------------------------------------------------
-
-
-def _enumerate(
-    rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int
-) -> tuple[list[Mode], Factors]:
-    """The modes, checked, and their factors: the components' own modes and each mode's parts."""
-    dec = decompose(rows, tangents, n, k, d)
-    per_component = [component_modes(c, k) for c in dec.components]
-    combined = product(per_component, dec, n)
-    combined.sort(key=lambda m: (m[3], m[0].count("-")))  # stable: by dim, then separations
-    modes = [Mode(cs, tan, x, dim) for cs, tan, x, dim, _ in combined]
-    check_modes(modes, rows, tangents, k)
-    local = [[Mode(*m) for m in part] for part in per_component]
-    return modes, Factors(local, [parts for *_, parts in combined])
-
-
-# --- the mode graph ----------------------------------------------------------------------
-
-
-def _code(m: Mode, k: int) -> tuple[int, int, int, int]:
-    """Bit masks (kept, tangent-defined, tangent-positive, tangent-negative) of a mode."""
-    kept = defined = pos = neg = 0
-    for i, (c, t) in enumerate(zip(m.contacts, m.tangents, strict=True)):
-        if c == "0":
-            kept |= 1 << i
-            for j, s in enumerate(t):
-                bit = 1 << (i * k + j)
-                defined |= bit
-                if s > 0:
-                    pos |= bit
-                elif s < 0:
-                    neg |= bit
-    return kept, defined, pos, neg
-
-
-def _below(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> bool:
-    """Is mode a in the closure of mode b?
-
-    Contacts kept by b are kept by a, and where b defines a tangent sign, a's sign is
-    0 or b's.
-    """
-    if b[0] & ~a[0]:
-        return False
-    return not (a[2] & b[1] & ~b[2]) and not (a[3] & b[1] & ~b[3])
-
-
-def _hasse_edges(modes: Sequence[Mode], k: int) -> list[tuple[int, int]]:
-    """Facet edges (a, b): a in the closure of b, one dimension less (pairwise test)."""
-    coded = [_code(m, k) for m in modes]
-    by_dim: dict[int, list[int]] = {}
-    for i, m in enumerate(modes):
-        by_dim.setdefault(m.dim, []).append(i)
-    edges = []
-    for dim, upper in by_dim.items():
-        for b in upper:
-            for a in by_dim.get(dim - 1, ()):
-                if _below(coded[a], coded[b]):
-                    edges.append((a, b))
-    return edges

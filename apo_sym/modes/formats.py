@@ -158,18 +158,13 @@ def to_contact_modes(modes: ModeSet) -> Any:
     import numpy as np
 
     n, k = modes.n_contacts, modes.k
+    chunks = list(modes.chunks())
     if k == 0:
-        return np.array(
-            [["c" if c == "0" else "s" for c in m.contacts] for m in modes], dtype="<U1"
-        )
-    out = np.zeros((len(modes), n * (1 + k)), dtype=np.int64)
-    for row, m in enumerate(modes):
-        for i, (c, t) in enumerate(zip(m.contacts, m.tangents, strict=True)):
-            if c == "-":
-                out[row, i] = 1
-            else:
-                out[row, n + i * k : n + (i + 1) * k] = t
-    return out
+        kept = np.concatenate([c.kept for c in chunks]) if chunks else np.zeros((0, n), bool)
+        return np.where(kept, "c", "s").astype("<U1")
+    if not chunks:
+        return np.zeros((0, n * (1 + k)), dtype=np.int64)
+    return np.concatenate([c.signs for c in chunks]).astype(np.int64)
 
 
 def from_contact_modes(array: Any, n: int, k: int = 0) -> list[ModeKey]:

@@ -90,13 +90,13 @@ def test_graph_is_the_face_lattice():
 
 
 def test_graph_of_decoupled_bodies_is_the_product_lattice():
-    from apo_sym.modes.enumeration import _hasse_edges
+    from apo_sym.modes.modeset import _hasse_edges
 
     box = contact_modes(BOX, friction=True)
     rows = [[*r, 0, 0, 0] for r in box.rows] + [[0, 0, 0, *r] for r in box.rows]
     tangents = [[*t, 0, 0, 0] for t in box.tangent_rows] + [[0, 0, 0, *t] for t in box.tangent_rows]
     ms = enumerate_modes(rows, tangents, feasible="ge")
-    assert len(ms) == 100 and len(ms._factors.components) == 2
+    assert len(ms) == 100 and len(ms._product.blocks) == 2
     assert set(ms.graph.edges) == set(_hasse_edges(ms.modes, 1))
     partial = enumerate_modes(rows, tangents, feasible="ge", include_zero=False)
     assert set(partial.graph.edges) == set(_hasse_edges(partial.modes, 1))
@@ -105,19 +105,32 @@ def test_graph_of_decoupled_bodies_is_the_product_lattice():
 def test_a_wrong_witness_is_refused():
     from dataclasses import replace
 
+    import numpy as np
+
     from apo_sym.errors import VerificationError
-    from apo_sym.modes._witnesses import check_modes as _check
+    from apo_sym.modes._blocks import Block
+    from apo_sym.modes._witnesses import check_block
 
     ms = contact_modes(BOX, friction=True)
     rows = [integer_row(r) for r in ms.rows]
     tangents = [integer_row(t) for t in ms.tangent_rows]
-    _check(list(ms.modes), rows, tangents, 1)
-    wrong = [replace(ms.modes[1], witness=(0, 1, 0)), *ms.modes[2:]]
-    with pytest.raises(VerificationError, match="realises"):
-        _check(wrong, rows, tangents, 1)
+    kept = np.array([[c == "0" for c in m.contacts] for m in ms])
+    signs = np.array([[t[0] if t else 0 for t in m.tangents] for m in ms], dtype=np.int8)
+    block = Block(kept, signs, np.array([m.dim for m in ms]), np.array([m.witness for m in ms]))
+    check_block(block, rows, tangents, 1)
+    with pytest.raises(VerificationError, match="realises another mode"):
+        y = block.y.copy()
+        y[1] = (0, 1, 0)
+        check_block(replace(block, y=y), rows, tangents, 1)
     with pytest.raises(VerificationError, match="twice"):
-        _check([ms.modes[0], ms.modes[0]], rows, tangents, 1)
+        check_block(block.take(np.array([0, 0])), rows, tangents, 1)
     with pytest.raises(VerificationError, match="infeasible"):
-        _check([replace(ms.modes[0], witness=(0, -1, 0))], rows, tangents, 1)
+        y = block.y.copy()
+        y[0] = (0, -1, 0)
+        check_block(replace(block, y=y), rows, tangents, 1)
     with pytest.raises(InvalidInputError, match="include_zero"):
         enumerate_modes([[1, 0]], include_zero=None)
+    # a lifted witness is checked again when its mode is built
+    broken = replace(ms._product, shift=np.array([0, 1, 0]))
+    with pytest.raises(VerificationError, match="does not realise"):
+        list(replace(ms, _product=broken))

@@ -80,5 +80,5 @@ def test_coupled_bodies_agree_with_the_lp_refinement():
         tangents.append([*(-v for v in t), *t])
     ms = enumerate_modes(rows, tangents, feasible="ge")
     assert keys(ms) == set(lp_refinement_modes(ms.rows, ms.tangent_rows, 1))
-    assert len(ms._factors.components) == 1  # genuinely coupled
+    assert len(ms._product.blocks) == 1  # genuinely coupled
     exact_check(ms)
