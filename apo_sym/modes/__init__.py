@@ -1,11 +1,17 @@
 """Exact contact-mode enumeration: cs modes (faces of ``A*``) and ss modes (their
-sliding/sticking cells), planar and spatial, one or several bodies (:doc:`/modes`).
+sliding/sticking cells), planar and spatial, one or several bodies (:doc:`/modes`);
+counting and streaming them, their force balance, contacts of two polyhedra.
 
 networkx is imported only when a mode graph is asked for.
 """
 
 from __future__ import annotations
 
+from .balance import (
+    Balance,
+    balanced_modes,
+    force_balance,
+)
 from .contacts import (
     contact_modes,
     planar_rows,
@@ -52,6 +58,9 @@ from .modeset import (
     ModeChunk,
     ModeSet,
 )
+from .polyhedra import (
+    polyhedron_contacts,
+)
 from .reference import (
     brute_force_modes,
     cell_witness,
@@ -67,6 +76,7 @@ __all__ = [
     "MODE_FORMATS",
     "SNAP_TOLERANCE",
     "TANGENT_ANGLE_TOLERANCE",
+    "Balance",
     "ExactMatrix",
     "FileModes",
     "Mode",
@@ -76,12 +86,14 @@ __all__ = [
     "SnappedEntry",
     "StoredModes",
     "as_exact_matrix",
+    "balanced_modes",
     "brute_force_modes",
     "cell_witness",
     "contact_modes",
     "count_modes",
     "enumerate_modes",
     "file_modes",
+    "force_balance",
     "from_contact_modes",
     "from_matlab",
     "from_modus",
@@ -93,6 +105,7 @@ __all__ = [
     "modes_from_npz",
     "modes_of_rows",
     "planar_rows",
+    "polyhedron_contacts",
     "read_modes",
     "simplest_rational",
     "spatial_rows",
