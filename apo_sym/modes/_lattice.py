@@ -56,6 +56,9 @@ def face_blocks(p: Component, k: int, only: str | None = None) -> Iterator[Block
     lines, rays = double_description(p.normals, p.dim)
     zmask = [_tight(p.normals, g) for g in rays]
     lattice = faces(zmask, len(rays), (1 << m) - 1)
+    if k == 0:  # one cell per face: all faces in one block, without a refinement
+        yield _faces_block(p, lattice, _ranks(lattice, rays), lines, rays)
+        return
     batch = _Batch(p, k)
     for (emask, rmask, _), rank in zip(lattice, _ranks(lattice, rays), strict=True):
         ids = [j for j in range(len(rays)) if rmask >> j & 1]
@@ -65,6 +68,32 @@ def face_blocks(p: Component, k: int, only: str | None = None) -> Iterator[Block
             batch = _Batch(p, k)
     if len(batch):
         yield batch.block()
+
+
+def _faces_block(
+    p: Component,
+    lattice: list[tuple[int, int, int]],
+    ranks: list[int],
+    lines: list[IntVec],
+    rays: list[IntVec],
+) -> Block:
+    """The cs modes of all faces at once: kept flags, dimensions and witnesses as arrays."""
+    m = len(p.contacts)
+    count = len(lattice)
+    kept = _bits([e for e, _, _ in lattice], m)
+    members = _bits([r for _, r, _ in lattice], len(rays))
+    dims = np.array(ranks, dtype=np.int64) + len(lines)
+    cells = [(np.flatnonzero(row).tolist(), lines) for row in members]
+    y = witnesses(cells, rays, p.dim)
+    return Block(kept, np.zeros((count, 0), dtype=np.int8), dims, y)
+
+
+def _bits(masks: list[int], width: int) -> np.ndarray:
+    """``(len(masks), width)`` bool: bit ``j`` of each mask."""
+    if width <= 62:
+        values = np.array(masks, dtype=np.int64)
+        return (values[:, None] >> np.arange(width, dtype=np.int64)) & 1 == 1
+    return np.array([[bool(mk >> j & 1) for j in range(width)] for mk in masks], dtype=bool)
 
 
 def _refine_into(

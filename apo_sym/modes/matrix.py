@@ -240,10 +240,22 @@ def _snap(
         s = whole if scale == "matrix" else max(abs(v) for v in row)
         if s == 0:
             continue
+        try:
+            s_float = float(s)
+        except OverflowError:  # an exact entry beyond floats: every float is ~0 of it
+            s_float = math.inf
         for j, f in enumerate(is_float):
-            if not f:
+            if not f or not row[j]:
                 continue
             x = row[j]
+            # Round-off far inside the tolerance snaps to 0, an entry of the row's scale is
+            # its own ratio ±1: both without Fractions (float error is far below the margin).
+            if abs(float(x)) < 0.25 * float(tol) * s_float:
+                moved.append(SnappedEntry(name, i, j, float(x), Fraction(0)))
+                row[j] = Fraction(0)
+                continue
+            if abs(x) == s:
+                continue
             q = memo.get((x, s))
             if q is None:
                 ratio = x / s
