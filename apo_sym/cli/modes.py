@@ -19,7 +19,10 @@ Output: per configuration a header line ``# label: M modes``, then one line per
 mode in the chosen ``--format``: ``apo`` (string, dimension, state, witness),
 ``modus`` (``0``/``-`` then ``+``/``-``/``0``), ``contact_modes`` (``c``/``s`` or
 ±1/0 entries) or ``matlab`` (codes 0 1 2 3, planar friction).  ``--json`` prints
-one JSON object.  Bad input gives one error line and exit status 2.
+one JSON object, ``--count`` only the number of modes of each configuration.
+``--cs MODE`` (a string of ``0`` kept and ``-`` separating, one per contact) gives
+only the sliding modes of that cs mode, computed on demand.  Bad input gives one
+error line and exit status 2.
 """
 
 from __future__ import annotations
@@ -44,6 +47,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--planes", type=int, default=None, metavar="K", help="spatial sliding planes")
     fmt = p.add_argument("--format", default="apo", help="how to write each mode (default apo)")
     flag(p, "--json", "machine-readable JSON output")
+    p.add_argument(
+        "--cs", default=None, metavar="MODE", help="only the sliding modes of this cs mode (0/-)"
+    )
+    flag(p, "--count", "print the number of modes of each configuration, not the modes")
 
     def complete() -> None:  # the formats are the library's registry
         from apo_sym.modes.formats import MODE_FORMATS
@@ -61,10 +68,14 @@ def run(args: argparse.Namespace) -> int:
         raise InputFileError(f"{path}: --planes does not apply to .npz input (T gives them)")
     friction = args.friction or args.planes is not None
     results = []
-    for item in file_modes(path, friction=friction, planes=args.planes):
+    for item in file_modes(path, friction=friction, planes=args.planes, cs=args.cs):
         if item.kind == "planar" and args.planes is not None:
             raise InputFileError(f"{path}: --planes applies to spatial contacts only")
         results.append(item)
+    if args.count:
+        for r in results:
+            print(f"{r.label}\t{len(r.modes)}")
+        return 0
     if args.json:
         configurations = [_json(r.label, r.modes, args.format) for r in results]
         print(json.dumps({"configurations": configurations}, indent=1))

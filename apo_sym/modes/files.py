@@ -54,7 +54,11 @@ def is_matrix_file(path: str | Path) -> bool:
 
 
 def file_modes(
-    path: str | Path, *, friction: bool = False, planes: int | None = None
+    path: str | Path,
+    *,
+    friction: bool = False,
+    planes: int | None = None,
+    cs: str | None = None,
 ) -> Iterator[FileModes]:
     """The modes of every configuration in a file, or of the matrices of an ``.npz`` file.
 
@@ -71,6 +75,8 @@ def file_modes(
     planes
         Sliding planes of spatial contacts (planar contacts have one tangent, an
         ``.npz`` file its rows ``T``).
+    cs
+        Only the sliding modes of this cs mode (:func:`~apo_sym.modes.enumerate_modes`).
 
     Raises
     ------
@@ -90,12 +96,15 @@ def file_modes(
     """
     path = Path(path)
     if is_matrix_file(path):
-        yield FileModes(path.stem, modes_from_npz(path, friction=friction), "matrices")
+        yield FileModes(path.stem, modes_from_npz(path, friction=friction, cs=cs), "matrices")
         return
     for label, contacts, kind in _configurations(path):
         try:
             ms = contact_modes(
-                contacts, friction=friction, planes=planes if kind == "spatial" else None
+                contacts,
+                friction=friction,
+                planes=planes if kind == "spatial" else None,
+                cs=cs,
             )
         except ApoSymError as exc:
             raise type(exc)(f"{path}: configuration {label}: {exc}") from None
@@ -238,6 +247,7 @@ def modes_from_npz(
     include_zero: bool = True,
     include_separating: bool = True,
     snap: float | None = SNAP_TOLERANCE,
+    cs: str | None = None,
 ) -> ModeSet:
     """:func:`~apo_sym.modes.enumerate_modes` of the matrices in an ``.npz`` file (``A x ≤ 0``).
 
@@ -279,6 +289,7 @@ def modes_from_npz(
             include_zero=include_zero,
             include_separating=include_separating,
             snap=snap,
+            cs=cs,
         )
     except InvalidInputError as exc:
         raise InputFileError(f"{path}: {exc}") from None

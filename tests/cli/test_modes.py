@@ -70,3 +70,28 @@ def test_cli_figures_modes_regenerates_the_committed_figures(tmp_path):
     written = sorted(tmp_path.iterdir())
     assert written and all(p.read_bytes() == (committed / p.name).read_bytes() for p in written)
     assert main(["figures", "--modes", "--spatial", "--out", str(tmp_path)]) == 2
+
+
+def test_cli_cs_and_count(tmp_path, capsys):
+    planar = tmp_path / "box.json"
+    planar.write_text(
+        json.dumps([{"label": "box", "contacts": [[[0, 0], [0, 1]], [[1, 0], [0, 1]]]}])
+    )
+    assert main(["modes", str(planar), "--friction", "--cs", "00", "--format", "modus"]) == 0
+    assert capsys.readouterr().out.splitlines()[1:] == ["0000", "00++", "00--"]
+    assert main(["modes", str(planar), "--friction", "--count"]) == 0
+    assert capsys.readouterr().out == "box\t10\n"
+    path = ROOT / "tests" / "data" / "anchors" / "ss_modes" / "box-1.npz"
+    assert main(["modes", str(path), "--friction", "--count"]) == 0
+    assert capsys.readouterr().out == "box-1\t196\n"
+    assert main(["modes", str(planar), "--cs", "0+"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "cs must be" in err
+
+
+def test_cli_matlab_without_friction_is_one_line(tmp_path, capsys):
+    planar = tmp_path / "box.json"
+    planar.write_text(json.dumps([{"label": "b", "contacts": [[[0, 0], [0, 1]]]}]))
+    assert main(["modes", str(planar), "--format", "matlab"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err.count("\n") == 1
