@@ -60,10 +60,12 @@ def decompose(rows: list[IntVec], tangents: list[IntVec], n: int, k: int, d: int
         index = {b: j for j, b in enumerate(gbasis)}
 
         def coords(i: int, index: dict[int, int] = index) -> IntVec:
-            vec = [Fraction(0)] * len(index)
+            vec: list = [0] * len(index)
             for j, c in expr[i].items():
                 vec[index[j]] = c
-            return integer_row(tuple(vec)) if vec else ()
+            if all(getattr(c, "denominator", 1) == 1 for c in vec):
+                return tuple(int(c) for c in vec)  # the common case, without Fractions
+            return integer_row(tuple(Fraction(c) for c in vec))
 
         normals = [coords(c) for c in contacts]
         tans = [[coords(n + c * k + j) for j in range(k)] for c in contacts]

@@ -343,11 +343,18 @@ def _setup(
     if cs is not None and (not isinstance(cs, str) or len(cs) != n or set(cs) - {"0", "-"}):
         raise InvalidInputError(f"cs must be a string of {n} characters 0 and -, got {cs!r}")
     sign = -1 if feasible == "le" else 1
-    ge_rows = [integer_row(tuple(sign * v for v in r)) for r in rows]
-    t_rows = [integer_row(tuple(r)) for r in tangents]
+    ge_rows = [_integers(r, sign) for r in rows]
+    t_rows = [_integers(r, 1) for r in tangents]
     dec = decompose(ge_rows, t_rows, n, k, d)
     only = [None if cs is None else "".join(cs[i] for i in c.contacts) for c in dec.components]
     return _Setup(dec, only, ge_rows, t_rows, n, k)
+
+
+def _integers(row: Sequence[Fraction], sign: int) -> IntVec:
+    """``sign · row`` as integers: the numerators when every entry is an integer."""
+    if all(getattr(v, "denominator", 1) == 1 for v in row):
+        return tuple(sign * int(v) for v in row)
+    return integer_row(tuple(sign * v for v in row))
 
 
 def _component(p: Component, k: int, only: str | None) -> Block:
