@@ -286,14 +286,12 @@ def _as_modes(
         digits = (tangents.reshape(count, n, k).astype(np.int64) + 1) * (3 ** np.arange(k))
         codes = np.where(kept, digits.sum(axis=2), -1).tolist()
         table = _sign_tuples(k)
-        tans = [tuple(table[c] for c in row) for row in codes]
+        look = table.__getitem__
+        tans = [tuple(map(look, row)) for row in codes]
     else:
         tans = [((),) * n] * count
-    names = [states(c) for c in cs] if states else [None] * count
-    return [
-        Mode(c, t, tuple(w), d, s)
-        for c, t, w, d, s in zip(cs, tans, x.tolist(), dims.tolist(), names, strict=True)
-    ]
+    names = list(map(states, cs)) if states else [None] * count
+    return list(map(Mode, cs, tans, map(tuple, x.tolist()), dims.tolist(), names))
 
 
 def _char_rows(kept: np.ndarray) -> list[str]:
