@@ -1,10 +1,16 @@
 """cs modes of one component: the faces of its cone ``A* = {y : N y ≥ 0}``, face by face.
 
-One exact double description (cddlib) gives the lines and extreme rays of ``A*``;
+One exact double description gives the lines and extreme rays of ``A*``;
 the incidences of rows and rays are bit masks, and the face lattice is built by
 closure (a face is the set of rays tight on a set of rows; joins intersect the
 masks).  The witness of a face is the sum of its rays and lines.  With tangent
 rows each face is then cut into its sliding/sticking cells (``_refinement``).
+
+Two routes give the same faces: the compiled kernel (``apo_sym/modes/_kernel.c``:
+the double description, the lattice by covers and the checked witnesses in integer
+arithmetic with overflow checks, for up to 64 rows) and cddlib's exact double
+description (``cdd.gmp``) with the lattice here, taken where the kernel is absent or
+declines (an overflow, more rows, a size limit).
 
 The modes of a component come as one :class:`~apo_sym.modes._blocks.Block` per face
 (:func:`face_blocks`), so that they can be counted or streamed without holding
@@ -19,11 +25,16 @@ import cdd
 import cdd.gmp
 import numpy as np
 
-from apo_sym.errors import InvalidInputError
+from apo_sym.errors import InvalidInputError, VerificationError
 from apo_sym.linalg import int_rank, integer_row, primitive_int
 from apo_sym.modes._blocks import Block, witnesses
 from apo_sym.modes._components import Component
 from apo_sym.modes._refinement import refine
+
+try:  # the compiled kernel (apo_sym/modes/_kernel.c), built by ``pip install``
+    from apo_sym.modes import _kernel
+except ImportError:  # pragma: no cover - the cddlib route answers alike
+    _kernel = None
 
 IntVec = tuple[int, ...]
 
@@ -53,10 +64,15 @@ def face_blocks(p: Component, k: int, only: str | None = None) -> Iterator[Block
     if only is not None:
         yield from _one_face(p, k, only)
         return
+    if k == 0:  # one cell per face: all faces in one block, without a refinement
+        compiled = _compiled_faces(p)
+        if compiled is not None:
+            yield compiled
+            return
     lines, rays = double_description(p.normals, p.dim)
     zmask = [_tight(p.normals, g) for g in rays]
     lattice = faces(zmask, len(rays), (1 << m) - 1)
-    if k == 0:  # one cell per face: all faces in one block, without a refinement
+    if k == 0:
         yield _faces_block(p, lattice, _ranks(lattice, rays), lines, rays)
         return
     batch = _Batch(p, k)
@@ -68,6 +84,45 @@ def face_blocks(p: Component, k: int, only: str | None = None) -> Iterator[Block
             batch = _Batch(p, k)
     if len(batch):
         yield batch.block()
+
+
+def _int64_bytes(rows: list[IntVec], width: int) -> bytes | None:
+    """*rows* as int64 bytes for the kernel, or None when it is absent or an entry is too big."""
+    if _kernel is None or not 0 < len(rows) <= _kernel.MAX_ROWS or not 0 < width <= _kernel.MAX_DIM:
+        return None
+    try:
+        return np.array(rows, dtype=np.int64).reshape(len(rows), width).tobytes()
+    except OverflowError:
+        return None
+
+
+def _compiled_faces(p: Component) -> Block | None:
+    """The cs modes of all faces from the compiled kernel (witnesses checked there), or None.
+
+    Raises
+    ------
+    VerificationError
+        When the kernel found a witness that does not realise its face (a bug).
+    """
+    data = _int64_bytes(p.normals, p.dim)
+    if data is None:
+        return None
+    try:
+        out = _kernel.faces(data, len(p.normals), p.dim)
+    except RuntimeError as error:
+        raise VerificationError(f"compiled cs modes: {error}") from None
+    if out is None:
+        return None
+    emasks, dims, y = out
+    masks = np.frombuffer(emasks, dtype=np.uint64)
+    m = len(p.normals)
+    kept = (masks[:, None] >> np.arange(m, dtype=np.uint64)) & np.uint64(1) == 1
+    return Block(
+        kept,
+        np.zeros((len(masks), 0), dtype=np.int8),
+        np.frombuffer(dims, dtype=np.int32).astype(np.int64),
+        np.frombuffer(y, dtype=np.int64).reshape(len(masks), p.dim).copy(),
+    )
 
 
 def _faces_block(
@@ -212,6 +267,11 @@ def double_description(rows: list[IntVec], dim: int) -> tuple[list[IntVec], list
     nonzero = [r for r in rows if any(r)]
     if not nonzero:
         return [tuple(int(i == j) for j in range(dim)) for i in range(dim)], []
+    data = _int64_bytes(nonzero, dim)
+    compiled = None if data is None else _kernel.rays(data, len(nonzero), dim)
+    if compiled is not None:  # of full rank: no lines
+        flat = np.frombuffer(compiled[0], dtype=np.int64).reshape(-1, dim)
+        return [], [tuple(r) for r in flat.tolist()]
     mat = cdd.gmp.matrix_from_array([[0, *r] for r in nonzero], rep_type=cdd.RepType.INEQUALITY)
     return _generators(mat)
 

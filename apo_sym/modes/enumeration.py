@@ -353,7 +353,7 @@ def _setup(
 def _integers(row: Sequence[Fraction], sign: int) -> IntVec:
     """``sign · row`` as integers: the numerators when every entry is an integer."""
     if all(getattr(v, "denominator", 1) == 1 for v in row):
-        return tuple(sign * int(v) for v in row)
+        return tuple(sign * v.numerator for v in row)
     return integer_row(tuple(sign * v for v in row))
 
 

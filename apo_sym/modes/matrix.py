@@ -193,6 +193,10 @@ def as_exact_matrix(
             raise InvalidInputError(f"{name} row {i} must have {width} entries, got {len(row)}")
         if width is None and values and len(row) != len(values[0]):
             raise InvalidInputError(f"{name} rows must have one length; row {i} has {len(row)}")
+        if all(type(v) is int for v in row):  # the common exact case, without the ABC checks
+            values.append([Fraction(v) for v in row])
+            floats.append([False] * len(row))
+            continue
         entries = [_exact_entry(v, f"{name}[{i}][{j}]") for j, v in enumerate(row)]
         values.append([v for v, _ in entries])
         floats.append([f for _, f in entries])

@@ -1,0 +1,81 @@
+"""The compiled cs-mode kernel (apo_sym/modes/_kernel.c) against cddlib's route."""
+
+from __future__ import annotations
+
+import random
+
+import numpy as np
+import pytest
+
+from apo_sym.linalg import int_rank
+from apo_sym.modes import _lattice, enumerate_modes
+from apo_sym.modes.reference import brute_force_modes
+
+kernel = _lattice._kernel
+pytestmark = pytest.mark.skipif(kernel is None, reason="the modes kernel did not build")
+
+
+def _cddlib_route(monkeypatch, rows, tangents=None):
+    with monkeypatch.context() as m:
+        m.setattr(_lattice, "_kernel", None)
+        return enumerate_modes(rows, tangents, feasible="ge")
+
+
+def _cases(count, seed):
+    rnd = random.Random(seed)
+    while count:
+        d = rnd.randint(1, 6)
+        rows = [
+            tuple(rnd.choice((-2, -1, 0, 0, 1, 1, 2, 3)) for _ in range(d))
+            for _ in range(d + rnd.randint(0, 9))
+        ]
+        if rnd.random() < 0.3:  # parallel rows: degenerate faces
+            rows.append(tuple(2 * v for v in rows[0]))
+        if int_rank(rows) == d:
+            count -= 1
+            yield rows
+
+
+def _summary(ms):
+    return sorted((m.string, m.dim, m.witness) for m in ms)
+
+
+def test_faces_agree_with_cddlib(monkeypatch):
+    for rows in _cases(60, 7):
+        ours = enumerate_modes(rows, feasible="ge")
+        assert [(s, d) for s, d, _ in _summary(ours)] == [
+            (s, d) for s, d, _ in _summary(_cddlib_route(monkeypatch, rows))
+        ]
+
+
+def test_rays_are_cddlibs(monkeypatch):
+    for rows in _cases(40, 11):
+        d = len(rows[0])
+        out = kernel.rays(np.array(rows, dtype=np.int64).tobytes(), len(rows), d)
+        assert out is not None
+        mine = set(map(tuple, np.frombuffer(out[0], dtype=np.int64).reshape(-1, d).tolist()))
+        monkeypatch.setattr(_lattice, "_kernel", None)
+        assert mine == set(_lattice.double_description(rows, d)[1])
+        monkeypatch.setattr(_lattice, "_kernel", kernel)
+
+
+def test_sliding_modes_with_kernel_rays_agree(monkeypatch):
+    rows = [(0, 1, 0), (0, 1, 1), (1, 1, 0), (-1, 2, 1)]
+    tangents = [(1, 0, 0), (1, 0, 1), (0, 0, 1), (1, 1, 0)]
+    ours = enumerate_modes(rows, tangents, feasible="ge")
+    assert _summary(ours) == _summary(_cddlib_route(monkeypatch, rows, tangents))
+
+
+def test_declines_what_it_cannot_do_exactly():
+    big = [(2**61, 1), (1, 2**61), (-(2**61), 3)]
+    assert kernel.faces(np.array(big, dtype=np.int64).tobytes(), 3, 2) is None
+    low_rank = [(1, 0), (2, 0)]  # not of full rank: the caller's decomposition first
+    assert kernel.faces(np.array(low_rank, dtype=np.int64).tobytes(), 2, 2) is None
+    with pytest.raises(ValueError):
+        kernel.faces(b"\0" * 8, 2, 2)
+
+
+def test_huge_entries_take_the_cddlib_route():
+    rows = [(10**30, 1, 0), (1, 10**30, 0), (-1, 1, 1), (0, 0, 1)]
+    ms = enumerate_modes(rows, feasible="ge")
+    assert {m.key for m in ms} == set(brute_force_modes(rows))
