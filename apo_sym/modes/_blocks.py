@@ -33,6 +33,8 @@ class Block:
     dims: np.ndarray
     #: ``(M, d_c)``: a witness of each mode in the component's coordinates.
     y: np.ndarray
+    #: The witnesses were already checked exactly (by the compiled kernel).
+    checked: bool = False
 
     def __len__(self) -> int:
         return len(self.dims)
@@ -41,10 +43,14 @@ class Block:
         return Block(self.kept[index], self.tangents[index], self.dims[index], self.y[index])
 
     def ordered(self) -> Block:
-        """The modes by dimension, then number of separating contacts (stable)."""
+        """The modes by dimension, then number of separating contacts, then the kept
+        contacts (the first contact's kept modes first, and so on), else as they came:
+        an order that does not depend on how the faces were found."""
         separating = (~self.kept).sum(axis=1)
-        key = self.dims * (self.kept.shape[1] + 1) + separating
-        return self.take(np.argsort(key, kind="stable"))
+        columns = [~self.kept[:, j] for j in range(self.kept.shape[1] - 1, -1, -1)]
+        order = np.lexsort([*columns, separating, self.dims]) if len(self) else np.arange(0)
+        out = self.take(order)
+        return Block(out.kept, out.tangents, out.dims, out.y, self.checked)
 
     @staticmethod
     def join(blocks: Sequence[Block]) -> Block:

@@ -1,16 +1,17 @@
-/* Compiled cs-mode step of apo_sym.modes (_lattice): the faces of a pointed cone
- * A* = {y : N y >= 0} of full rank, exactly, in integer arithmetic.
+/* Compiled cs-mode step of apo_sym.modes (_lattice): the faces of a cone
+ * A* = {y : N y >= 0}, exactly, in integer arithmetic.
  *
- *   rays(N)      the extreme rays, by the double description method (lines first,
- *                each row that meets the lineality turns a line into a ray; then
- *                the usual step with the combinatorial adjacency test);
- *   faces(N)     every face: its equality mask over the rows, its dimension (from
- *                the covers: the minimal joins of a face with one ray), and its
- *                witness, the primitive sum of its rays, checked against every row.
+ *   rays(N)      the lines and extreme rays, by the double description method (lines
+ *                first, each row that meets the lineality turns a line into a ray;
+ *                then the usual step with the combinatorial adjacency test);
+ *   faces(N)     every face: its equality mask over the rows, the rank of its rays
+ *                (from the covers: the minimal joins of a face with one ray), and its
+ *                witness, the primitive sum of its rays, checked against every row;
+ *                and the lines.
  *
  * Every product and sum is done in __int128 with overflow checks and every stored
- * entry fits in int64: any overflow, more than 64 rows, a rank below the dimension or
- * a size limit returns None, and the caller takes the pure-Python route (cddlib).
+ * entry fits in int64: any overflow, more than 64 rows or a size limit returns None,
+ * and the caller takes the pure-Python route (cddlib).
  * A witness whose row values do not match its face raises RuntimeError (a bug).
  * Inputs: N as little-endian int64 bytes, row-major (m, d).
  */
@@ -81,9 +82,10 @@ static int combine(i128 alpha, const int64_t *x, i128 beta, const int64_t *y, in
     return 1;
 }
 
-/* The extreme rays of {y : N y >= 0}; 1 if done, 0 if the caller must fall back. */
-static int double_description(const int64_t *N, int m, int d, Vecs *rays) {
-    Vecs lines = {d, 0, 0, NULL, NULL}, next = {d, 0, 0, NULL, NULL};
+/* The lines and extreme rays (modulo the lines) of {y : N y >= 0}; 1 if done, 0 if the
+ * caller must fall back.  *lines* is empty and initialised by the caller. */
+static int double_description(const int64_t *N, int m, int d, Vecs *rays, Vecs *lines_out) {
+    Vecs lines = *lines_out, next = {d, 0, 0, NULL, NULL};
     int64_t e[MAX_DIM], t[MAX_DIM];
     int ok = 1;
     for (int i = 0; i < d && ok; i++) {
@@ -155,8 +157,8 @@ static int double_description(const int64_t *N, int m, int d, Vecs *rays) {
         }
         Vecs swap = *rays; *rays = next; next = swap;
     }
-    if (ok && lines.n) ok = 0; /* not of full rank: the caller's route */
-    free(val); free(lines.v); free(lines.z); free(next.v); free(next.z);
+    *lines_out = lines;
+    free(val); free(next.v); free(next.z);
     return ok;
 }
 
@@ -224,7 +226,7 @@ static int faces_add(Faces *f, uint64_t e, const Vecs *rays, int dim) {
 /* Every face, from the apex up by covers: the covers of a face are its minimal joins
  * with one ray (maximal equality masks), one dimension higher; the face lattice is
  * graded, so every face is reached this way.  1 if done. */
-static int face_lattice(const Vecs *rays, int m, Faces *f) {
+static int face_lattice(const Vecs *rays, int m, int max_faces, Faces *f) {
     uint64_t full = m == 64 ? ~(uint64_t)0 : (((uint64_t)1 << m) - 1);
     uint64_t *join = malloc(sizeof(uint64_t) * (size_t)(rays->n ? rays->n : 1));
     if (!join || faces_add(f, full, rays, 0) < 0) { free(join); return 0; }
@@ -244,7 +246,10 @@ static int face_lattice(const Vecs *rays, int m, Faces *f) {
             for (int o = 0; o < count && cover; o++)
                 if (o != c && (join[o] & join[c]) == join[c]) cover = 0;
             if (!cover || faces_find(f, join[c]) >= 0) continue;
-            if (faces_add(f, join[c], rays, f->dim[g] + 1) < 0) { free(join); return 0; }
+            if (f->n >= max_faces || faces_add(f, join[c], rays, f->dim[g] + 1) < 0) {
+                free(join);
+                return 0;
+            }
             r = f->r + (size_t)g * f->w; /* the records may have moved */
         }
     }
@@ -269,13 +274,13 @@ static PyObject *py_rays(PyObject *self, PyObject *args) {
     if (!PyArg_ParseTuple(args, "y*ii", &buf, &m, &d)) return NULL;
     int state = read_matrix(&buf, m, d);
     if (state < 0) { PyBuffer_Release(&buf); PyErr_SetString(PyExc_ValueError, "N is not (m, d) int64"); return NULL; }
-    Vecs rays = {d, 0, 0, NULL, NULL};
-    int ok = state && double_description(buf.buf, m, d, &rays);
+    Vecs rays = {d, 0, 0, NULL, NULL}, lines = {d, 0, 0, NULL, NULL};
+    int ok = state && double_description(buf.buf, m, d, &rays, &lines);
     PyBuffer_Release(&buf);
-    PyObject *out = ok ? Py_BuildValue("(y#y#)", (char *)rays.v, (Py_ssize_t)(sizeof(int64_t) * rays.n * d),
-                                       (char *)rays.z, (Py_ssize_t)(sizeof(uint64_t) * rays.n))
+    PyObject *out = ok ? Py_BuildValue("(y#y#)", (char *)lines.v, (Py_ssize_t)(sizeof(int64_t) * lines.n * d),
+                                       (char *)rays.v, (Py_ssize_t)(sizeof(int64_t) * rays.n * d))
                        : Py_NewRef(Py_None);
-    free(rays.v); free(rays.z);
+    free(rays.v); free(rays.z); free(lines.v); free(lines.z);
     return out;
 }
 
@@ -308,18 +313,18 @@ static int witnesses(const int64_t *N, int m, int d, const Vecs *rays, const Fac
 
 static PyObject *py_faces(PyObject *self, PyObject *args) {
     Py_buffer buf;
-    int m, d;
-    if (!PyArg_ParseTuple(args, "y*ii", &buf, &m, &d)) return NULL;
+    int m, d, max_faces;
+    if (!PyArg_ParseTuple(args, "y*iii", &buf, &m, &d, &max_faces)) return NULL;
     int state = read_matrix(&buf, m, d);
     if (state < 0) { PyBuffer_Release(&buf); PyErr_SetString(PyExc_ValueError, "N is not (m, d) int64"); return NULL; }
     const int64_t *N = buf.buf;
-    Vecs rays = {d, 0, 0, NULL, NULL};
+    Vecs rays = {d, 0, 0, NULL, NULL}, lines = {d, 0, 0, NULL, NULL};
     Faces f = {0};
     int64_t *y = NULL;
-    int bad = -1, ok = state && double_description(N, m, d, &rays);
+    int bad = -1, ok = state && double_description(N, m, d, &rays, &lines);
     if (ok) {
         f.w = rays.n / 64 + 1;
-        ok = face_lattice(&rays, m, &f);
+        ok = face_lattice(&rays, m, max_faces, &f);
     }
     if (ok) {
         y = malloc(sizeof(int64_t) * (size_t)f.n * d);
@@ -333,18 +338,20 @@ static PyObject *py_faces(PyObject *self, PyObject *args) {
     } else if (!ok) {
         out = Py_NewRef(Py_None);
     } else {
-        out = Py_BuildValue("(y#y#y#)", (char *)f.e, (Py_ssize_t)(sizeof(uint64_t) * f.n),
+        out = Py_BuildValue("(y#y#y#y#)", (char *)f.e, (Py_ssize_t)(sizeof(uint64_t) * f.n),
                             (char *)f.dim, (Py_ssize_t)(sizeof(int) * f.n),
-                            (char *)y, (Py_ssize_t)(sizeof(int64_t) * f.n * d));
+                            (char *)y, (Py_ssize_t)(sizeof(int64_t) * f.n * d),
+                            (char *)lines.v, (Py_ssize_t)(sizeof(int64_t) * lines.n * d));
     }
-    free(y); faces_free(&f); free(rays.v); free(rays.z);
+    free(y); faces_free(&f); free(rays.v); free(rays.z); free(lines.v); free(lines.z);
     return out;
 }
 
 static PyMethodDef methods[] = {
-    {"rays", py_rays, METH_VARARGS, "rays(N_bytes, m, d) -> (ray int64 bytes, zero-mask uint64 bytes) or None"},
+    {"rays", py_rays, METH_VARARGS, "rays(N_bytes, m, d) -> (lines, rays) as int64 bytes, or None"},
     {"faces", py_faces, METH_VARARGS,
-     "faces(N_bytes, m, d) -> (equality masks uint64, dims int32, witnesses int64) bytes, or None"},
+     "faces(N_bytes, m, d, max_faces) -> (equality masks uint64, ray ranks int32, witnesses int64,\n"
+     "lines int64) as bytes, or None"},
     {NULL, NULL, 0, NULL},
 };
 

@@ -97,32 +97,56 @@ def _int64_bytes(rows: list[IntVec], width: int) -> bytes | None:
 
 
 def _compiled_faces(p: Component) -> Block | None:
-    """The cs modes of all faces from the compiled kernel (witnesses checked there), or None.
+    """The cs modes of all faces of a component from the compiled kernel, or None."""
+    out = compiled_cs_modes(p.normals, p.dim, MAX_COMPILED_FACES)
+    if out is None:
+        return None
+    block, lines = out
+    assert not lines  # a component is of full rank in its own coordinates
+    return block
+
+
+#: Faces the kernel builds before it gives up (then the route through cddlib answers).
+MAX_COMPILED_FACES = 4_000_000
+
+
+def compiled_cs_modes(
+    rows: list[IntVec], width: int, max_faces: int
+) -> tuple[Block, list[IntVec]] | None:
+    """The faces of ``{y : rows · y ≥ 0}`` from the compiled kernel, and its lines, or None.
+
+    The block's dimensions are the ranks of the faces' rays (the lines not counted)
+    and its witnesses the sums of their rays; the kernel checked every witness
+    exactly against every row.  None when the kernel is absent or declines (more than
+    64 rows, an overflow, more than *max_faces* faces).
 
     Raises
     ------
     VerificationError
         When the kernel found a witness that does not realise its face (a bug).
     """
-    data = _int64_bytes(p.normals, p.dim)
+    data = _int64_bytes(rows, width)
     if data is None:
         return None
     try:
-        out = _kernel.faces(data, len(p.normals), p.dim)
+        out = _kernel.faces(data, len(rows), width, max_faces)
     except RuntimeError as error:
         raise VerificationError(f"compiled cs modes: {error}") from None
     if out is None:
         return None
-    emasks, dims, y = out
+    emasks, ranks, y, lines = (b or b"" for b in out)  # an empty array comes as None
     masks = np.frombuffer(emasks, dtype=np.uint64)
-    m = len(p.normals)
+    count, m = len(masks), len(rows)
     kept = (masks[:, None] >> np.arange(m, dtype=np.uint64)) & np.uint64(1) == 1
-    return Block(
+    block = Block(
         kept,
-        np.zeros((len(masks), 0), dtype=np.int8),
-        np.frombuffer(dims, dtype=np.int32).astype(np.int64),
-        np.frombuffer(y, dtype=np.int64).reshape(len(masks), p.dim).copy(),
+        np.zeros((count, 0), dtype=np.int8),
+        np.frombuffer(ranks, dtype=np.int32).astype(np.int64),
+        np.frombuffer(y, dtype=np.int64).reshape(count, width).copy(),
+        checked=True,
     )
+    found = np.frombuffer(lines, dtype=np.int64).reshape(-1, width).tolist()
+    return block, [tuple(g) for g in found]
 
 
 def _faces_block(
@@ -269,9 +293,9 @@ def double_description(rows: list[IntVec], dim: int) -> tuple[list[IntVec], list
         return [tuple(int(i == j) for j in range(dim)) for i in range(dim)], []
     data = _int64_bytes(nonzero, dim)
     compiled = None if data is None else _kernel.rays(data, len(nonzero), dim)
-    if compiled is not None:  # of full rank: no lines
-        flat = np.frombuffer(compiled[0], dtype=np.int64).reshape(-1, dim)
-        return [], [tuple(r) for r in flat.tolist()]
+    if compiled is not None:
+        lines, rays = (np.frombuffer(b or b"", dtype=np.int64).reshape(-1, dim) for b in compiled)
+        return [tuple(g) for g in lines.tolist()], [tuple(g) for g in rays.tolist()]
     mat = cdd.gmp.matrix_from_array([[0, *r] for r in nonzero], rep_type=cdd.RepType.INEQUALITY)
     return _generators(mat)
 

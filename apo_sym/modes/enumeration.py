@@ -39,7 +39,7 @@ from apo_sym.errors import InvalidInputError
 from apo_sym.linalg import dot, integer_row
 from apo_sym.modes._blocks import Block
 from apo_sym.modes._components import Component, Decomposition, decompose
-from apo_sym.modes._lattice import face_blocks
+from apo_sym.modes._lattice import compiled_cs_modes, face_blocks
 from apo_sym.modes._witnesses import check_block, signs
 from apo_sym.modes.matrix import SNAP_TOLERANCE, SnappedEntry, as_exact_matrix
 from apo_sym.modes.modeset import CHUNK, ModeSet, make_product
@@ -192,20 +192,67 @@ def modes_of_rows(
         When *include_zero* or *include_separating* is not a bool, or *cs* is not a
         cs mode.
     """
-    setup = _setup(rows, tangents, feasible, include_zero, include_separating, cs)
-    blocks = [
-        _component(c, setup.k, only).ordered()
-        for c, only in zip(setup.dec.components, setup.only, strict=True)
-    ]
-    product = setup.product(blocks, include_zero, include_separating, states)
+    product = None
+    if not tangents and cs is None:
+        product = _compiled(rows, feasible, include_zero, include_separating, states)
+    if product is None:
+        setup = _setup(rows, tangents, feasible, include_zero, include_separating, cs)
+        blocks = [
+            _component(c, setup.k, only).ordered()
+            for c, only in zip(setup.dec.components, setup.only, strict=True)
+        ]
+        product = setup.product(blocks, include_zero, include_separating, states)
+    k = len(tangents) // len(rows)
     return ModeSet(
         tuple(tuple(r) for r in rows),
         tuple(tuple(r) for r in tangents),
         feasible,
-        setup.k,
+        k,
         rule,
         snapped,
         product,
+    )
+
+
+#: cs modes of one cone found directly (no decomposition) up to this many faces; beyond,
+#: decoupled bodies are solved apart and their modes kept as a product.
+DIRECT_FACES = 1 << 14
+
+
+def _compiled(
+    rows: Sequence[Sequence[Fraction]],
+    feasible: str,
+    include_zero: Any,
+    include_separating: Any,
+    states: Callable[[str], str] | None,
+) -> Any:
+    """The cs modes of all the rows as one cone, from the compiled kernel, or None.
+
+    No decomposition: the faces of ``{x : rows · x ≥ 0}`` in twist coordinates, the
+    lineality (the twists no row sees) added to every witness and dimension.
+    """
+    _check_flags(include_zero, include_separating)
+    sign = -1 if feasible == "le" else 1
+    ge_rows = [_integers(r, sign) for r in rows]
+    d = len(ge_rows[0])
+    out = compiled_cs_modes(ge_rows, d, DIRECT_FACES)
+    if out is None:
+        return None
+    block, lines = out
+    shift = tuple(sum(c) for c in zip(*lines, strict=True)) if lines else None
+    identity = [tuple(int(i == j) for j in range(d)) for i in range(d)]
+    return make_product(
+        [block.ordered()],
+        [tuple(range(len(rows)))],
+        identity,
+        shift,
+        len(lines),
+        ge_rows,
+        len(rows),
+        0,
+        include_zero=include_zero,
+        include_separating=include_separating,
+        states=states,
     )
 
 
@@ -334,9 +381,7 @@ def _setup(
     cs: Any,
 ) -> _Setup:
     """Integer ``≥ 0`` rows, their decomposition and the cs string of each component."""
-    for name, flag in (("include_zero", include_zero), ("include_separating", include_separating)):
-        if not isinstance(flag, bool):
-            raise InvalidInputError(f"{name} must be True or False, got {flag!r}")
+    _check_flags(include_zero, include_separating)
     n = len(rows)
     d = len(rows[0])
     k = len(tangents) // n
@@ -348,6 +393,12 @@ def _setup(
     dec = decompose(ge_rows, t_rows, n, k, d)
     only = [None if cs is None else "".join(cs[i] for i in c.contacts) for c in dec.components]
     return _Setup(dec, only, ge_rows, t_rows, n, k)
+
+
+def _check_flags(include_zero: Any, include_separating: Any) -> None:
+    for name, flag in (("include_zero", include_zero), ("include_separating", include_separating)):
+        if not isinstance(flag, bool):
+            raise InvalidInputError(f"{name} must be True or False, got {flag!r}")
 
 
 def _integers(row: Sequence[Fraction], sign: int) -> IntVec:
@@ -370,7 +421,8 @@ def _checked(block: Block, p: Component, k: int) -> Block:
     VerificationError
         For a witness of another mode, an infeasible one, or a mode found twice.
     """
-    check_block(block, p.normals, [t for ts in p.tangents for t in ts], k)
+    if not block.checked:
+        check_block(block, p.normals, [t for ts in p.tangents for t in ts], k)
     return block
 
 

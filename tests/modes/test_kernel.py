@@ -36,6 +36,16 @@ def _cases(count, seed):
             yield rows
 
 
+def ms_route(rows):
+    """The modes by decomposition and cddlib (no kernel)."""
+    saved = _lattice._kernel
+    _lattice._kernel = None
+    try:
+        return enumerate_modes(rows, feasible="ge")
+    finally:
+        _lattice._kernel = saved
+
+
 def _summary(ms):
     return sorted((m.string, m.dim, m.witness) for m in ms)
 
@@ -53,7 +63,8 @@ def test_rays_are_cddlibs(monkeypatch):
         d = len(rows[0])
         out = kernel.rays(np.array(rows, dtype=np.int64).tobytes(), len(rows), d)
         assert out is not None
-        mine = set(map(tuple, np.frombuffer(out[0], dtype=np.int64).reshape(-1, d).tolist()))
+        assert not out[0]  # of full rank: no lines
+        mine = set(map(tuple, np.frombuffer(out[1], dtype=np.int64).reshape(-1, d).tolist()))
         monkeypatch.setattr(_lattice, "_kernel", None)
         assert mine == set(_lattice.double_description(rows, d)[1])
         monkeypatch.setattr(_lattice, "_kernel", kernel)
@@ -68,11 +79,25 @@ def test_sliding_modes_with_kernel_rays_agree(monkeypatch):
 
 def test_declines_what_it_cannot_do_exactly():
     big = [(2**61, 1), (1, 2**61), (-(2**61), 3)]
-    assert kernel.faces(np.array(big, dtype=np.int64).tobytes(), 3, 2) is None
-    low_rank = [(1, 0), (2, 0)]  # not of full rank: the caller's decomposition first
-    assert kernel.faces(np.array(low_rank, dtype=np.int64).tobytes(), 2, 2) is None
+    assert kernel.faces(np.array(big, dtype=np.int64).tobytes(), 3, 2, 100) is None
+    many = [(1, 0, 0), (0, 1, 0), (0, 0, 1)]  # 8 faces
+    assert kernel.faces(np.array(many, dtype=np.int64).tobytes(), 3, 3, 7) is None
+    assert len(kernel.faces(np.array(many, dtype=np.int64).tobytes(), 3, 3, 8)[1]) == 4 * 8
     with pytest.raises(ValueError):
-        kernel.faces(b"\0" * 8, 2, 2)
+        kernel.faces(b"\0" * 8, 2, 2, 100)
+
+
+def test_lines_of_a_cone_with_lineality(monkeypatch):
+    rows = [(1, 0, 0, 1, 0), (0, 1, 0, 1, 0), (-1, -1, 0, 0, 0)]  # lineality: 2-dimensional
+    lines, rays = _lattice.double_description(rows, 5)
+    assert len(lines) == 2
+    assert all(sum(a * b for a, b in zip(r, g, strict=True)) == 0 for r in rows for g in lines)
+    monkeypatch.setattr(_lattice, "_kernel", None)
+    c_lines, c_rays = _lattice.double_description(rows, 5)
+    assert len(c_lines) == 2 and len(c_rays) == len(rays)
+    # the cs modes of the whole cone, found at once with its lineality, are the route's
+    ours = enumerate_modes(rows, feasible="ge")
+    assert [(m.string, m.dim) for m in ours] == [(m.string, m.dim) for m in ms_route(rows)]
 
 
 def test_huge_entries_take_the_cddlib_route():
