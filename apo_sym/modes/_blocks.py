@@ -46,9 +46,14 @@ class Block:
         """The modes by dimension, then number of separating contacts, then the kept
         contacts (the first contact's kept modes first, and so on), else as they came:
         an order that does not depend on how the faces were found."""
-        separating = (~self.kept).sum(axis=1)
-        columns = [~self.kept[:, j] for j in range(self.kept.shape[1] - 1, -1, -1)]
-        order = np.lexsort([*columns, separating, self.dims]) if len(self) else np.arange(0)
+        m = self.kept.shape[1]
+        separating = m - np.count_nonzero(self.kept, axis=1)
+        if m <= 63:  # the separating contacts as one number, the first the most significant
+            weights = np.left_shift(np.uint64(1), np.arange(m - 1, -1, -1, dtype=np.uint64))
+            columns = [(~self.kept).astype(np.uint64) @ weights]
+        else:
+            columns = [~self.kept[:, j] for j in range(m - 1, -1, -1)]
+        order = np.lexsort([*columns, separating, self.dims])
         out = self.take(order)
         return Block(out.kept, out.tangents, out.dims, out.y, self.checked)
 

@@ -6,8 +6,8 @@
  *                then the usual step with the combinatorial adjacency test);
  *   faces(N)     every face: its equality mask over the rows, the rank of its rays
  *                (from the covers: the minimal joins of a face with one ray), and its
- *                witness, the primitive sum of its rays, checked against every row;
- *                and the lines.
+ *                witness, the primitive sum of its rays, checked against every row,
+ *                in the order of Block.ordered; and the lines.
  *
  * Every product and sum is done in __int128 with overflow checks and every stored
  * entry fits in int64: any overflow, more than 64 rows or a size limit returns None,
@@ -284,6 +284,43 @@ static PyObject *py_rays(PyObject *self, PyObject *args) {
     return out;
 }
 
+/* The order of Block.ordered: rank, then separating rows, then the separating rows as
+ * a number whose most significant bit is row 0; the records are permuted to it. */
+typedef struct {
+    int dim, kept, index;
+    uint64_t separating;
+} FaceKey;
+
+static int face_order(const void *a, const void *b) {
+    const FaceKey *x = a, *y = b;
+    if (x->dim != y->dim) return x->dim < y->dim ? -1 : 1;
+    if (x->kept != y->kept) return x->kept > y->kept ? -1 : 1;
+    return x->separating < y->separating ? -1 : x->separating > y->separating;
+}
+
+static int sort_faces(Faces *f, int m) {
+    size_t n = f->n > 0 ? (size_t)f->n : 1;
+    FaceKey *key = malloc(sizeof(FaceKey) * n);
+    uint64_t *e = malloc(sizeof(uint64_t) * n), *r = malloc(sizeof(uint64_t) * n * f->w);
+    int *dim = malloc(sizeof(int) * n);
+    if (!key || !e || !r || !dim) { free(key); free(e); free(r); free(dim); return 0; }
+    for (int g = 0; g < f->n; g++) {
+        uint64_t number = 0;
+        for (int i = 0; i < m; i++) number = number << 1 | (~f->e[g] >> i & 1);
+        key[g] = (FaceKey){f->dim[g], __builtin_popcountll(f->e[g]), g, number};
+    }
+    qsort(key, f->n, sizeof(FaceKey), face_order); /* masks are distinct: a total order */
+    for (int g = 0; g < f->n; g++) {
+        int from = key[g].index;
+        e[g] = f->e[from];
+        dim[g] = f->dim[from];
+        memcpy(r + (size_t)g * f->w, f->r + (size_t)from * f->w, sizeof(uint64_t) * f->w);
+    }
+    free(f->e); free(f->r); free(f->dim); free(key);
+    f->e = e; f->r = r; f->dim = dim; /* the mask set is not used any more */
+    return 1;
+}
+
 /* The faces' witnesses, checked: zero exactly on the face's rows, positive elsewhere. */
 static int witnesses(const int64_t *N, int m, int d, const Vecs *rays, const Faces *f, int64_t *y, int *bad) {
     i128 w[MAX_DIM], v;
@@ -324,7 +361,7 @@ static PyObject *py_faces(PyObject *self, PyObject *args) {
     int bad = -1, ok = state && double_description(N, m, d, &rays, &lines);
     if (ok) {
         f.w = rays.n / 64 + 1;
-        ok = face_lattice(&rays, m, max_faces, &f);
+        ok = face_lattice(&rays, m, max_faces, &f) && sort_faces(&f, m);
     }
     if (ok) {
         y = malloc(sizeof(int64_t) * (size_t)f.n * d);
@@ -338,10 +375,14 @@ static PyObject *py_faces(PyObject *self, PyObject *args) {
     } else if (!ok) {
         out = Py_NewRef(Py_None);
     } else {
-        out = Py_BuildValue("(y#y#y#y#)", (char *)f.e, (Py_ssize_t)(sizeof(uint64_t) * f.n),
-                            (char *)f.dim, (Py_ssize_t)(sizeof(int) * f.n),
+        int64_t *dims = malloc(sizeof(int64_t) * (f.n > 0 ? (size_t)f.n : 1));
+        for (int g = 0; dims && g < f.n; g++) dims[g] = f.dim[g];
+        out = !dims ? PyErr_NoMemory() :
+              Py_BuildValue("(y#y#y#y#)", (char *)f.e, (Py_ssize_t)(sizeof(uint64_t) * f.n),
+                            (char *)dims, (Py_ssize_t)(sizeof(int64_t) * f.n),
                             (char *)y, (Py_ssize_t)(sizeof(int64_t) * f.n * d),
                             (char *)lines.v, (Py_ssize_t)(sizeof(int64_t) * lines.n * d));
+        free(dims);
     }
     free(y); faces_free(&f); free(rays.v); free(rays.z); free(lines.v); free(lines.z);
     return out;
@@ -350,7 +391,7 @@ static PyObject *py_faces(PyObject *self, PyObject *args) {
 static PyMethodDef methods[] = {
     {"rays", py_rays, METH_VARARGS, "rays(N_bytes, m, d) -> (lines, rays) as int64 bytes, or None"},
     {"faces", py_faces, METH_VARARGS,
-     "faces(N_bytes, m, d, max_faces) -> (equality masks uint64, ray ranks int32, witnesses int64,\n"
+     "faces(N_bytes, m, d, max_faces) -> (equality masks uint64, ray ranks int64, witnesses int64,\n"
      "lines int64) as bytes, or None"},
     {NULL, NULL, 0, NULL},
 };

@@ -106,6 +106,7 @@ def _compiled_faces(p: Component) -> Block | None:
     return block
 
 
+_BITS = np.arange(64, dtype=np.uint64)
 #: Faces the kernel builds before it gives up (then the route through cddlib answers).
 MAX_COMPILED_FACES = 4_000_000
 
@@ -137,12 +138,12 @@ def compiled_cs_modes(
     emasks, ranks, y, lines = (b or b"" for b in out)  # an empty array comes as None
     masks = np.frombuffer(emasks, dtype=np.uint64)
     count, m = len(masks), len(rows)
-    kept = (masks[:, None] >> np.arange(m, dtype=np.uint64)) & np.uint64(1) == 1
+    kept = (masks[:, None] >> _BITS[:m]) & np.uint64(1) == 1
     block = Block(
         kept,
         np.zeros((count, 0), dtype=np.int8),
-        np.frombuffer(ranks, dtype=np.int32).astype(np.int64),
-        np.frombuffer(y, dtype=np.int64).reshape(count, width).copy(),
+        np.frombuffer(ranks, dtype=np.int64),
+        np.frombuffer(y, dtype=np.int64).reshape(count, width),
         checked=True,
     )
     found = np.frombuffer(lines, dtype=np.int64).reshape(-1, width).tolist()

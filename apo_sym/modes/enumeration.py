@@ -33,16 +33,20 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import cache
+from operator import attrgetter, neg
 from typing import Any, Literal
+
+import numpy as np
 
 from apo_sym.errors import InvalidInputError
 from apo_sym.linalg import dot, integer_row
-from apo_sym.modes._blocks import Block
+from apo_sym.modes._blocks import Block, exact_array
 from apo_sym.modes._components import Component, Decomposition, decompose
 from apo_sym.modes._lattice import compiled_cs_modes, face_blocks
 from apo_sym.modes._witnesses import check_block, signs
 from apo_sym.modes.matrix import SNAP_TOLERANCE, SnappedEntry, as_exact_matrix
-from apo_sym.modes.modeset import CHUNK, ModeSet, make_product
+from apo_sym.modes.modeset import CHUNK, ModeSet, Product, make_product
 
 __all__ = [
     "count_modes",
@@ -239,21 +243,32 @@ def _compiled(
     if out is None:
         return None
     block, lines = out
-    shift = tuple(sum(c) for c in zip(*lines, strict=True)) if lines else None
-    identity = [tuple(int(i == j) for j in range(d)) for i in range(d)]
-    return make_product(
-        [block.ordered()],
-        [tuple(range(len(rows)))],
-        identity,
-        shift,
+    n = len(rows)
+    # In the kernel's order the apex (every contact kept) is first and the cone itself
+    # (all separating, when nothing is kept on it) last.
+    excluded = [0] if not include_zero else []
+    if not include_separating and not block.kept[-1].any():
+        excluded.append(len(block) - 1)
+    shift = np.array([sum(c) for c in zip(*lines, strict=True)], dtype=object) if lines else None
+    return Product(
+        (block,),
+        (tuple(range(n)),),
+        tuple(excluded),
+        _identity(d),
+        None if shift is None else exact_array([tuple(shift)], d)[0],
         len(lines),
-        ge_rows,
-        len(rows),
+        exact_array(ge_rows, d),
+        n,
         0,
-        include_zero=include_zero,
-        include_separating=include_separating,
-        states=states,
+        states,
     )
+
+
+@cache
+def _identity(d: int) -> np.ndarray:
+    out = np.eye(d, dtype=np.int64)
+    out.flags.writeable = False  # shared between mode sets
+    return out
 
 
 def count_modes(
@@ -403,9 +418,17 @@ def _check_flags(include_zero: Any, include_separating: Any) -> None:
 
 def _integers(row: Sequence[Fraction], sign: int) -> IntVec:
     """``sign · row`` as integers: the numerators when every entry is an integer."""
-    if all(getattr(v, "denominator", 1) == 1 for v in row):
-        return tuple(sign * v.numerator for v in row)
+    try:
+        whole = set(map(_DENOMINATOR, row)) == {1}
+    except AttributeError:  # not a rational (a sympy number): the general route
+        whole = False
+    if whole:
+        numerators = map(_NUMERATOR, row)
+        return tuple(numerators if sign > 0 else map(neg, numerators))
     return integer_row(tuple(sign * v for v in row))
+
+
+_DENOMINATOR, _NUMERATOR = attrgetter("denominator"), attrgetter("numerator")
 
 
 def _component(p: Component, k: int, only: str | None) -> Block:

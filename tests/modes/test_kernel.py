@@ -82,7 +82,8 @@ def test_declines_what_it_cannot_do_exactly():
     assert kernel.faces(np.array(big, dtype=np.int64).tobytes(), 3, 2, 100) is None
     many = [(1, 0, 0), (0, 1, 0), (0, 0, 1)]  # 8 faces
     assert kernel.faces(np.array(many, dtype=np.int64).tobytes(), 3, 3, 7) is None
-    assert len(kernel.faces(np.array(many, dtype=np.int64).tobytes(), 3, 3, 8)[1]) == 4 * 8
+    masks = kernel.faces(np.array(many, dtype=np.int64).tobytes(), 3, 3, 8)[0]
+    assert sorted(np.frombuffer(masks, dtype=np.uint64).tolist()) == list(range(8))
     with pytest.raises(ValueError):
         kernel.faces(b"\0" * 8, 2, 2, 100)
 
@@ -104,3 +105,10 @@ def test_huge_entries_take_the_cddlib_route():
     rows = [(10**30, 1, 0), (1, 10**30, 0), (-1, 1, 1), (0, 0, 1)]
     ms = enumerate_modes(rows, feasible="ge")
     assert {m.key for m in ms} == set(brute_force_modes(rows))
+
+
+def test_faces_come_in_the_order_of_ordered_blocks():
+    for rows in _cases(30, 5):
+        block, _ = _lattice.compiled_cs_modes(rows, len(rows[0]), 10**6)
+        again = block.ordered()
+        assert (again.kept == block.kept).all() and (again.dims == block.dims).all()
