@@ -86,19 +86,20 @@ def face_blocks(p: Component, k: int, only: str | None = None) -> Iterator[Block
         yield batch.block()
 
 
-def _int64_bytes(rows: list[IntVec], width: int) -> bytes | None:
-    """*rows* as int64 bytes for the kernel, or None when it is absent or an entry is too big."""
+def kernel_rows(rows: list[IntVec], width: int) -> np.ndarray | None:
+    """*rows* as an int64 array for the kernel, or None when it is absent or cannot take them."""
     if _kernel is None or not 0 < len(rows) <= _kernel.MAX_ROWS or not 0 < width <= _kernel.MAX_DIM:
         return None
     try:
-        return np.array(rows, dtype=np.int64).reshape(len(rows), width).tobytes()
+        return np.array(rows, dtype=np.int64).reshape(len(rows), width)
     except OverflowError:
         return None
 
 
 def _compiled_faces(p: Component) -> Block | None:
     """The cs modes of all faces of a component from the compiled kernel, or None."""
-    out = compiled_cs_modes(p.normals, p.dim, MAX_COMPILED_FACES)
+    array = kernel_rows(p.normals, p.dim)
+    out = None if array is None else compiled_cs_modes(array, MAX_COMPILED_FACES)
     if out is None:
         return None
     block, lines = out
@@ -106,16 +107,14 @@ def _compiled_faces(p: Component) -> Block | None:
     return block
 
 
-_BITS = np.arange(64, dtype=np.uint64)
 #: Faces the kernel builds before it gives up (then the route through cddlib answers).
 MAX_COMPILED_FACES = 4_000_000
 
 
-def compiled_cs_modes(
-    rows: list[IntVec], width: int, max_faces: int
-) -> tuple[Block, list[IntVec]] | None:
+def compiled_cs_modes(rows: np.ndarray, max_faces: int) -> tuple[Block, list[IntVec]] | None:
     """The faces of ``{y : rows · y ≥ 0}`` from the compiled kernel, and its lines, or None.
 
+    *rows* come from :func:`kernel_rows`.
     The block's dimensions are the ranks of the faces' rays (the lines not counted)
     and its witnesses the sums of their rays; the kernel checked every witness
     exactly against every row.  None when the kernel is absent or declines (more than
@@ -126,19 +125,18 @@ def compiled_cs_modes(
     VerificationError
         When the kernel found a witness that does not realise its face (a bug).
     """
-    data = _int64_bytes(rows, width)
-    if data is None:
-        return None
+    m, width = rows.shape
     try:
-        out = _kernel.faces(data, len(rows), width, max_faces)
+        out = _kernel.faces(rows.tobytes(), m, width, max_faces)
     except RuntimeError as error:
         raise VerificationError(f"compiled cs modes: {error}") from None
     if out is None:
         return None
-    emasks, ranks, y, lines = (b or b"" for b in out)  # an empty array comes as None
-    masks = np.frombuffer(emasks, dtype=np.uint64)
-    count, m = len(masks), len(rows)
-    kept = (masks[:, None] >> _BITS[:m]) & np.uint64(1) == 1
+    emasks, ranks, y, lines = out  # an empty array comes as None (the lines only)
+    # bit i of a mask: bit i % 8 of its little-endian byte i // 8
+    masks = np.frombuffer(emasks, dtype=np.uint64).astype("<u8").view(np.uint8).reshape(-1, 8)
+    count = len(masks)
+    kept = np.unpackbits(masks, axis=1, count=m, bitorder="little").view(bool)
     block = Block(
         kept,
         np.zeros((count, 0), dtype=np.int8),
@@ -146,8 +144,11 @@ def compiled_cs_modes(
         np.frombuffer(y, dtype=np.int64).reshape(count, width),
         checked=True,
     )
-    found = np.frombuffer(lines, dtype=np.int64).reshape(-1, width).tolist()
-    return block, [tuple(g) for g in found]
+    if not lines:
+        return block, []
+    return block, [
+        tuple(g) for g in np.frombuffer(lines, dtype=np.int64).reshape(-1, width).tolist()
+    ]
 
 
 def _faces_block(
@@ -292,8 +293,8 @@ def double_description(rows: list[IntVec], dim: int) -> tuple[list[IntVec], list
     nonzero = [r for r in rows if any(r)]
     if not nonzero:
         return [tuple(int(i == j) for j in range(dim)) for i in range(dim)], []
-    data = _int64_bytes(nonzero, dim)
-    compiled = None if data is None else _kernel.rays(data, len(nonzero), dim)
+    array = kernel_rows(nonzero, dim)
+    compiled = None if array is None else _kernel.rays(array.tobytes(), len(nonzero), dim)
     if compiled is not None:
         lines, rays = (np.frombuffer(b or b"", dtype=np.int64).reshape(-1, dim) for b in compiled)
         return [tuple(g) for g in lines.tolist()], [tuple(g) for g in rays.tolist()]

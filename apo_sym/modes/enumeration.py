@@ -41,9 +41,9 @@ import numpy as np
 
 from apo_sym.errors import InvalidInputError
 from apo_sym.linalg import dot, integer_row
-from apo_sym.modes._blocks import Block, exact_array
+from apo_sym.modes._blocks import Block
 from apo_sym.modes._components import Component, Decomposition, decompose
-from apo_sym.modes._lattice import compiled_cs_modes, face_blocks
+from apo_sym.modes._lattice import compiled_cs_modes, face_blocks, kernel_rows
 from apo_sym.modes._witnesses import check_block, signs
 from apo_sym.modes.matrix import SNAP_TOLERANCE, SnappedEntry, as_exact_matrix
 from apo_sym.modes.modeset import CHUNK, ModeSet, Product, make_product
@@ -126,6 +126,12 @@ def enumerate_modes(
     ['0000', '00++', '00--']
     """
     problem = _exact_problem(N, T, feasible, snap)
+    if problem.integers is not None and not problem.tangents and cs is None:
+        sign = -1 if feasible == "le" else 1
+        ge_rows = [r if sign > 0 else tuple(map(neg, r)) for r in problem.integers]
+        product = _compiled(ge_rows, include_zero, include_separating, None)
+        if product is not None:
+            return ModeSet(problem.rows, (), feasible, 0, problem.rule, problem.snapped, product)
     return modes_of_rows(
         problem.rows,
         problem.tangents,
@@ -144,6 +150,8 @@ class _Problem:
     tangents: tuple[tuple[Fraction, ...], ...]
     rule: str
     snapped: tuple[SnappedEntry, ...]
+    #: The contact rows as Python integers when they were given so.
+    integers: tuple[tuple[int, ...], ...] | None = None
 
 
 def _exact_problem(N: Any, T: Any, feasible: str, snap: float | None) -> _Problem:
@@ -170,7 +178,7 @@ def _exact_problem(N: Any, T: Any, feasible: str, snap: float | None) -> _Proble
             tm = None
     rule = nm.rule if tm is None else _join_rule(nm.rule, tm.rule)
     snapped = nm.snapped + (tm.snapped if tm else ())
-    return _Problem(nm.rows, tm.rows if tm else (), rule, snapped)
+    return _Problem(nm.rows, tm.rows if tm else (), rule, snapped, nm.integers)
 
 
 def modes_of_rows(
@@ -198,7 +206,10 @@ def modes_of_rows(
     """
     product = None
     if not tangents and cs is None:
-        product = _compiled(rows, feasible, include_zero, include_separating, states)
+        sign = -1 if feasible == "le" else 1
+        product = _compiled(
+            [_integers(r, sign) for r in rows], include_zero, include_separating, states
+        )
     if product is None:
         setup = _setup(rows, tangents, feasible, include_zero, include_separating, cs)
         blocks = [
@@ -224,40 +235,42 @@ DIRECT_FACES = 1 << 14
 
 
 def _compiled(
-    rows: Sequence[Sequence[Fraction]],
-    feasible: str,
+    ge_rows: list[IntVec],
     include_zero: Any,
     include_separating: Any,
     states: Callable[[str], str] | None,
 ) -> Any:
-    """The cs modes of all the rows as one cone, from the compiled kernel, or None.
+    """The cs modes of integer ``≥ 0`` rows as one cone, from the compiled kernel, or None.
 
     No decomposition: the faces of ``{x : rows · x ≥ 0}`` in twist coordinates, the
     lineality (the twists no row sees) added to every witness and dimension.
     """
     _check_flags(include_zero, include_separating)
-    sign = -1 if feasible == "le" else 1
-    ge_rows = [_integers(r, sign) for r in rows]
     d = len(ge_rows[0])
-    out = compiled_cs_modes(ge_rows, d, DIRECT_FACES)
+    array = kernel_rows(ge_rows, d)
+    out = None if array is None else compiled_cs_modes(array, DIRECT_FACES)
     if out is None:
         return None
     block, lines = out
-    n = len(rows)
+    n = len(ge_rows)
     # In the kernel's order the apex (every contact kept) is first and the cone itself
     # (all separating, when nothing is kept on it) last.
     excluded = [0] if not include_zero else []
     if not include_separating and not block.kept[-1].any():
         excluded.append(len(block) - 1)
-    shift = np.array([sum(c) for c in zip(*lines, strict=True)], dtype=object) if lines else None
+    shift = None
+    if lines:
+        total = list(map(sum, zip(*lines, strict=True)))
+        small = max(map(abs, total)) < 2**62
+        shift = np.array(total, dtype=np.int64 if small else object)
     return Product(
         (block,),
         (tuple(range(n)),),
         tuple(excluded),
         _identity(d),
-        None if shift is None else exact_array([tuple(shift)], d)[0],
+        shift,
         len(lines),
-        exact_array(ge_rows, d),
+        array,  # products() takes Python integers where int64 sums could overflow
         n,
         0,
         states,
@@ -418,17 +431,17 @@ def _check_flags(include_zero: Any, include_separating: Any) -> None:
 
 def _integers(row: Sequence[Fraction], sign: int) -> IntVec:
     """``sign · row`` as integers: the numerators when every entry is an integer."""
-    try:
-        whole = set(map(_DENOMINATOR, row)) == {1}
-    except AttributeError:  # not a rational (a sympy number): the general route
-        whole = False
-    if whole:
-        numerators = map(_NUMERATOR, row)
-        return tuple(numerators if sign > 0 else map(neg, numerators))
+    if set(map(type, row)) == _FRACTION:  # the fields themselves, not the properties
+        if set(map(_DENOMINATOR, row)) == _ONE:
+            numerators = map(_NUMERATOR, row)
+            return tuple(numerators if sign > 0 else map(neg, numerators))
+    elif all(getattr(v, "denominator", 1) == 1 for v in row):
+        return tuple(sign * v.numerator for v in row)
     return integer_row(tuple(sign * v for v in row))
 
 
-_DENOMINATOR, _NUMERATOR = attrgetter("denominator"), attrgetter("numerator")
+_FRACTION, _ONE = {Fraction}, {1}
+_DENOMINATOR, _NUMERATOR = attrgetter("_denominator"), attrgetter("_numerator")
 
 
 def _component(p: Component, k: int, only: str | None) -> Block:

@@ -34,6 +34,7 @@ import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import lru_cache
 from typing import Any, Literal
 
 from apo_sym.errors import InvalidInputError
@@ -72,6 +73,8 @@ class ExactMatrix:
     rule: str
     snapped: tuple[SnappedEntry, ...]
     had_floats: bool
+    #: The rows as Python integers when every entry was one (no Fractions needed).
+    integers: tuple[tuple[int, ...], ...] | None = None
 
 
 def simplest_rational(lo: Fraction, hi: Fraction) -> Fraction:
@@ -124,12 +127,17 @@ def _is_float(value: Any) -> bool:
 
 
 def _entries(data: Any, name: str) -> list[list[Any]]:
-    if hasattr(data, "tolist") and not isinstance(data, (list, tuple)):
+    if type(data) in (list, tuple):
+        pass
+    elif hasattr(data, "tolist"):
         data = data.tolist()
-    if isinstance(data, (str, bytes)) or not isinstance(data, Sequence):
+    if isinstance(data, (str, bytes)) or not isinstance(data, (list, tuple, Sequence)):
         raise InvalidInputError(f"{name} must be a 2-D array of numbers, got {type(data).__name__}")
     rows = []
     for i, row in enumerate(data):
+        if type(row) in (list, tuple):  # without the ABC check
+            rows.append(list(row))
+            continue
         if isinstance(row, (str, bytes)) or not isinstance(row, Sequence):
             raise InvalidInputError(f"{name} row {i} must be a sequence of numbers, got {row!r}")
         rows.append(list(row))
@@ -177,25 +185,30 @@ def as_exact_matrix(
     >>> as_exact_matrix([[2e10, -1e10 * (1 + 1e-12), 0.0]], "N").rows
     ((Fraction(20000000000, 1), Fraction(-10000000000, 1), Fraction(0, 1)),)
     """
-    if snap is not None and (
-        isinstance(snap, bool)
-        or not isinstance(snap, numbers.Real)
-        or not math.isfinite(snap)
-        or not 0 <= snap < 1
+    if (
+        snap is not None
+        and not (type(snap) is float and 0 <= snap < 1)
+        and (
+            isinstance(snap, bool)
+            or not isinstance(snap, numbers.Real)
+            or not math.isfinite(snap)
+            or not 0 <= snap < 1
+        )
     ):
         raise InvalidInputError(f"snap must be None or a tolerance in [0, 1), got {snap!r}")
     if scale not in ("row", "matrix"):
         raise InvalidInputError(f'scale must be "row" or "matrix", got {scale!r}')
     raw = _entries(data, name)
-    values, floats = [], []
+    values, floats, integers = [], [], 0
     for i, row in enumerate(raw):
         if width is not None and len(row) != width:
             raise InvalidInputError(f"{name} row {i} must have {width} entries, got {len(row)}")
         if width is None and values and len(row) != len(values[0]):
             raise InvalidInputError(f"{name} rows must have one length; row {i} has {len(row)}")
-        if all(type(v) is int for v in row):  # the common exact case, without the ABC checks
-            values.append([Fraction(v) for v in row])
+        if set(map(type, row)) == _INT:  # the common exact case, without the ABC checks
+            values.append(list(map(_int_fraction, row)))
             floats.append([False] * len(row))
+            integers += 1
             continue
         entries = [_exact_entry(v, f"{name}[{i}][{j}]") for j, v in enumerate(row)]
         values.append([v for v, _ in entries])
@@ -211,7 +224,13 @@ def as_exact_matrix(
     else:
         of = "its row" if scale == "row" else "the matrix"
         rule = f"simplest ratio within {snap:g} to the largest magnitude of {of}"
-    return ExactMatrix(tuple(tuple(r) for r in values), rule, tuple(moved), had_floats)
+    whole = tuple(map(tuple, raw)) if integers == len(raw) else None
+    return ExactMatrix(tuple(map(tuple, values)), rule, tuple(moved), had_floats, whole)
+
+
+_INT = {int}
+#: Fractions of integers, shared (immutable): rows repeat a few small values.
+_int_fraction = lru_cache(maxsize=4096)(Fraction)
 
 
 def _exact_entry(value: Any, what: str) -> tuple[Fraction, bool]:

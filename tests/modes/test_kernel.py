@@ -109,6 +109,6 @@ def test_huge_entries_take_the_cddlib_route():
 
 def test_faces_come_in_the_order_of_ordered_blocks():
     for rows in _cases(30, 5):
-        block, _ = _lattice.compiled_cs_modes(rows, len(rows[0]), 10**6)
+        block, _ = _lattice.compiled_cs_modes(_lattice.kernel_rows(rows, len(rows[0])), 10**6)
         again = block.ordered()
         assert (again.kept == block.kept).all() and (again.dims == block.dims).all()
