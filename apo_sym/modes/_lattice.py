@@ -233,12 +233,13 @@ class _Batch:
 
 
 def _one_face(p: Component, k: int, cs: str) -> Iterator[Block]:
-    """The face of one cs string, by one double description of it (no lattice)."""
+    """The face of one cs string, by one double description of it (no lattice): the
+    compiled kernel's, else cddlib's."""
     m = len(p.contacts)
     kept = [i for i, c in enumerate(cs) if c == "0"]
-    rows = [[0, *p.normals[i]] for i in range(m)]
-    mat = cdd.gmp.matrix_from_array(rows, rep_type=cdd.RepType.INEQUALITY, lin_set=kept)
-    lines, rays = _generators(mat)
+    # the kept rows as equalities: each also negated (the kernel takes inequalities)
+    rows = [*p.normals, *(tuple(-v for v in p.normals[i]) for i in kept)]
+    lines, rays = double_description(rows, p.dim)
     zmask = [_tight(p.normals, g) for g in rays]
     emask = (1 << m) - 1
     for z in zmask:

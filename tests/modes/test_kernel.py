@@ -112,3 +112,16 @@ def test_faces_come_in_the_order_of_ordered_blocks():
         block, _ = _lattice.compiled_cs_modes(_lattice.kernel_rows(rows, len(rows[0])), 10**6)
         again = block.ordered()
         assert (again.kept == block.kept).all() and (again.dims == block.dims).all()
+
+
+def test_sliding_modes_of_one_cs_mode_by_both_routes(monkeypatch):
+    rows = [(0, 1, 0), (0, 1, 1), (1, 1, 0), (-1, 2, 1)]
+    tangents = [(1, 0, 0), (1, 0, 1), (0, 0, 1), (1, 1, 0)]
+    every = enumerate_modes(rows, tangents, feasible="ge")
+    for cs in sorted({m.contacts for m in every}):
+        ours = enumerate_modes(rows, tangents, feasible="ge", cs=cs)
+        with monkeypatch.context() as m:
+            m.setattr(_lattice, "_kernel", None)
+            theirs = enumerate_modes(rows, tangents, feasible="ge", cs=cs)
+        assert _summary(ours) == _summary(theirs)
+        assert {x.key for x in ours} == {x.key for x in every if x.contacts == cs}
