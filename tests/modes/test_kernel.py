@@ -125,3 +125,14 @@ def test_sliding_modes_of_one_cs_mode_by_both_routes(monkeypatch):
             theirs = enumerate_modes(rows, tangents, feasible="ge", cs=cs)
         assert _summary(ours) == _summary(theirs)
         assert {x.key for x in ours} == {x.key for x in every if x.contacts == cs}
+
+
+def test_sixty_four_rows_in_the_kernel_sixty_five_by_cddlib(monkeypatch):
+    rnd = random.Random(3)
+    for m, compiled in ((64, True), (65, False)):
+        rows = [(rnd.randint(-9, 9), rnd.randint(-9, 9), 10) for _ in range(m)]
+        ours = enumerate_modes(rows, feasible="ge")
+        assert ours._product.blocks[0].checked is compiled
+        assert [(s, d) for s, d, _ in _summary(ours)] == [
+            (s, d) for s, d, _ in _summary(_cddlib_route(monkeypatch, rows))
+        ]
