@@ -1,20 +1,26 @@
 """Exact contact-mode enumeration: cs modes (faces of ``A*``) and ss modes (their
-sliding/sticking cells), planar and spatial, one or several bodies (:doc:`/modes`).
+sliding/sticking cells), planar and spatial, one or several bodies (:doc:`/modes`);
+counting and streaming them, their force balance, contacts of two polyhedra.
 
 networkx is imported only when a mode graph is asked for.
 """
 
 from __future__ import annotations
 
+from .balance import (
+    Balance,
+    balanced_modes,
+    force_balance,
+)
 from .contacts import (
     contact_modes,
     planar_rows,
     spatial_rows,
 )
 from .enumeration import (
-    Mode,
-    ModeSet,
+    count_modes,
     enumerate_modes,
+    iter_modes,
     mode_signs,
     modes_of_rows,
 )
@@ -47,6 +53,14 @@ from .matrix import (
     as_exact_matrix,
     simplest_rational,
 )
+from .modeset import (
+    Mode,
+    ModeChunk,
+    ModeSet,
+)
+from .polyhedra import (
+    polyhedron_contacts,
+)
 from .reference import (
     brute_force_modes,
     cell_witness,
@@ -62,29 +76,36 @@ __all__ = [
     "MODE_FORMATS",
     "SNAP_TOLERANCE",
     "TANGENT_ANGLE_TOLERANCE",
+    "Balance",
     "ExactMatrix",
     "FileModes",
     "Mode",
+    "ModeChunk",
     "ModeFormat",
     "ModeSet",
     "SnappedEntry",
     "StoredModes",
     "as_exact_matrix",
+    "balanced_modes",
     "brute_force_modes",
     "cell_witness",
     "contact_modes",
+    "count_modes",
     "enumerate_modes",
     "file_modes",
+    "force_balance",
     "from_contact_modes",
     "from_matlab",
     "from_modus",
     "is_matrix_file",
+    "iter_modes",
     "load_npz",
     "lp_refinement_modes",
     "mode_signs",
     "modes_from_npz",
     "modes_of_rows",
     "planar_rows",
+    "polyhedron_contacts",
     "read_modes",
     "simplest_rational",
     "spatial_rows",
