@@ -29,13 +29,15 @@ ALLOWED = {
     "spatial": {"errors", "exact", "linalg", "_io", "core", "modes"},
     "proofs": {"errors", "exact", "linalg", "_io", "core"},
     "geometry": {"errors", "exact", "linalg", "core"},
+    "solids": {"errors", "exact", "linalg", "_io", "core", "spatial"},  # 3-D geometry
     "robot": {"errors", "exact", "linalg"},
-    "transitions": {"errors", "exact", "linalg", "_io", "core", "geometry"},
-    "apo": {"errors", "exact", "linalg", "_io", "core", "geometry", "transitions", "robot"},
+    "transitions": {"errors", "exact", "linalg", "_io", "core", "geometry", "solids"},
+    "apo": {"errors", "exact", "linalg", "_io", "core", "geometry", "solids", "transitions",
+            "robot"},
     "viz": {"errors", "exact", "linalg", "_io", "core", "modes", "spatial", "proofs", "geometry",
-            "transitions", "apo", "robot"},
+            "solids", "transitions", "apo", "robot"},
     "cli": {"errors", "exact", "linalg", "_io", "core", "modes", "spatial", "proofs", "geometry",
-            "transitions", "apo", "robot", "viz"},
+            "solids", "transitions", "apo", "robot", "viz"},
 }  # fmt: skip
 
 #: Third-party packages a part must not import.
