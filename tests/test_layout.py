@@ -34,10 +34,12 @@ ALLOWED = {
     "transitions": {"errors", "exact", "linalg", "_io", "core", "geometry", "solids"},
     "apo": {"errors", "exact", "linalg", "_io", "core", "geometry", "solids", "transitions",
             "robot"},
+    "apo3d": {"errors", "exact", "linalg", "_io", "core", "spatial", "geometry", "solids",
+              "transitions", "apo", "robot"},  # the spatial planner, on the planar one's files
     "viz": {"errors", "exact", "linalg", "_io", "core", "modes", "spatial", "proofs", "geometry",
-            "solids", "transitions", "apo", "robot"},
+            "solids", "transitions", "apo", "apo3d", "robot"},
     "cli": {"errors", "exact", "linalg", "_io", "core", "modes", "spatial", "proofs", "geometry",
-            "solids", "transitions", "apo", "robot", "viz"},
+            "solids", "transitions", "apo", "apo3d", "robot", "viz"},
 }  # fmt: skip
 
 #: Third-party packages a part must not import.

@@ -7,6 +7,10 @@ A valid file gets a summary -- units, tables and fixtures, each part with its
 shape, grasps and storage pose, each observation's key frames (with the rule
 that placed a snapped pose) -- and exit status 0.  Otherwise every problem is
 printed, one line each on stderr, and the exit status is 2.
+
+A file that says ``space: 3d`` is a spatial scene (:doc:`/scenefile3d`), checked by
+:func:`apo_sym.apo3d.check_spatial_scene_data` (mesh paths relative to the file) and
+summarised with its solids and exact poses.
 """
 
 from __future__ import annotations
@@ -75,6 +79,59 @@ def summary(spec) -> list[str]:
     return lines
 
 
+def spatial_summary(spec) -> list[str]:
+    """The lines of the summary of a valid spatial scene (lengths in inches)."""
+    length, angle = spec.units
+    noise = spec.observation_noise
+    lines = [
+        f"{spec.source}: valid spatial scene (z up, gravity along -z); written in {length} and "
+        f"{angle}, shown in inch and degrees (≈ marks a rotation rounded to an exact one)",
+        f"observation noise: position {_n(noise.position)} inch, angle {_n(noise.angle)}°",
+    ]
+    for t in (spec.parts_table, spec.work_table):
+        fixtures = ", ".join(f"{f.name} ({_pieces(f)})" for f in t.fixtures) or "none"
+        origin = ", ".join(f"{v:.6g}" for v in t.origin)
+        lines.append(f"{t.name}: origin ({origin}), table {_pieces(t.solid)}; fixtures {fixtures}")
+    for p in spec.parts:
+        lines.append(f"part {p.name}: {_pieces(p.solid)}; stored at {_pose3(p.storage)}")
+    for i, obs in enumerate(spec.observations):
+        lines.append(f"observation {i}: {obs.part}, {len(obs.frames)} key frames")
+        for j, f in enumerate(obs.frames):
+            final = " (final)" if j == len(obs.frames) - 1 else ""
+            lines.append(f"  frame {j}{final}: {_pose3(f)}")
+    return lines
+
+
+def _pieces(solid) -> str:
+    n = len(solid.pieces)
+    faces = sum(len(p.faces) for p in solid.pieces)
+    return f"{n} convex piece{'s' * (n != 1)}, {faces} faces"
+
+
+def _pose3(p) -> str:
+    xyz = ", ".join(_n(v) for v in p.pose.translation)
+    mark = "" if p.exact else "≈"
+    rpy = ", ".join(f"{mark}{v:.6g}" for v in p.rpy_degrees())
+    rule = f" [{p.rule}]" if p.rule else ""
+    return f"({xyz}), rpy ({rpy})°{rule}"
+
+
+def _run_spatial(data, path) -> int:
+    from apo_sym.apo3d import check_spatial_scene_data
+
+    spec, problems = check_spatial_scene_data(data, source=str(path), base=path.parent)
+    if problems:
+        for line in problems:
+            print(f"apo-sym validate: error: {line}", file=sys.stderr)
+        print(
+            f"apo-sym validate: {len(problems)} problem{'s' * (len(problems) != 1)} in {path}",
+            file=sys.stderr,
+        )
+        return 2
+    print("\n".join(spatial_summary(spec)))
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -89,6 +146,10 @@ def run(args: argparse.Namespace) -> int:
     except SceneFileError as exc:
         print(f"apo-sym validate: error: {exc}", file=sys.stderr)
         return 2
+    from apo_sym.apo3d import is_spatial_scene
+
+    if is_spatial_scene(data):
+        return _run_spatial(data, path)
     spec, problems = check_scene_data(data, source=str(path))
     if problems:
         for line in problems:

@@ -65,3 +65,26 @@ def test_malformed_and_missing_files(tmp_path, capsys):
     assert "malformed YAML" in capsys.readouterr().err
     assert main(["validate", str(tmp_path / "none.yaml")]) == 2
     assert "No such file or directory" in capsys.readouterr().err
+
+
+def test_validate_spatial_starter(capsys):
+    assert main(["validate", str(ROOT / "examples" / "spatial" / "peg_in_hole_3d.yaml")]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert "valid spatial scene (z up, gravity along -z)" in out[0]
+    assert "fixtures block (4 convex pieces, 24 faces)" in out[3]
+    assert out[-1].startswith("  frame 1 (final): (") and "[rest_on block.top]" in out[-1]
+
+
+def test_validate_spatial_problems_one_line_each(tmp_path, capsys):
+    text = (ROOT / "examples" / "spatial" / "peg_in_hole_3d.yaml").read_text()
+    path = tmp_path / "bad.yaml"
+    path.write_text(text.replace("touch: block.f5", "touch: block.f99").replace(
+        "meshes/lid.obj", "meshes/none.obj"))  # fmt: skip
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert err[0] == f"apo-sym validate: error: {path}: parts[1].mesh: no mesh file " + repr(
+        str(tmp_path / "meshes" / "none.obj")
+    )
+    assert err[1].endswith("observations[0].frames[2].touch: block has no face 'f99' (top, "
+                           "bottom, left, right, front, back or f<i>)")  # fmt: skip
+    assert err[2] == f"apo-sym validate: 2 problems in {path}"

@@ -1,0 +1,54 @@
+"""Assembly Plan from Observation in space: spatial scene files and recognition.
+
+The spatial sibling of :mod:`apo_sym.apo`: a scene file that says ``space: 3d``
+(:doc:`/scenefile3d`) describes solids on two tables and the observed poses of each
+part; :func:`load_spatial_scene_file` builds it exactly, and :func:`recognise_spatial`
+finds each key frame's contacts and its spatial contact state (one of the 95 of
+:mod:`apo_sym.spatial`).
+"""
+
+from __future__ import annotations
+
+from .meshes import CUBE_OBJ, MESH_FACE_LIMIT, mesh_pieces, mesh_text_obj
+from .spatial_building import (
+    EXAMPLE_SPATIAL_SCENE,
+    check_spatial_scene_data,
+    load_spatial_scene_file,
+    parse_spatial_scene_text,
+    spatial_scene_from_data,
+)
+from .spatial_rules import FACE_AXIS_TOLERANCE, FACE_NAMES, face_plane
+from .spatial_schema import SPACE_3D, SPATIAL_SCENE_SCHEMA, is_spatial_scene
+from .spatial_shapes import SHAPE_KEYS, shape_pieces
+from .spatial_spec import (
+    SpatialObservation,
+    SpatialObservedPose,
+    SpatialPartSpec,
+    SpatialSceneSpec,
+    SpatialTableSpec,
+)
+
+__all__ = [
+    "CUBE_OBJ",
+    "EXAMPLE_SPATIAL_SCENE",
+    "FACE_AXIS_TOLERANCE",
+    "FACE_NAMES",
+    "MESH_FACE_LIMIT",
+    "SHAPE_KEYS",
+    "SPACE_3D",
+    "SPATIAL_SCENE_SCHEMA",
+    "SpatialObservation",
+    "SpatialObservedPose",
+    "SpatialPartSpec",
+    "SpatialSceneSpec",
+    "SpatialTableSpec",
+    "check_spatial_scene_data",
+    "face_plane",
+    "is_spatial_scene",
+    "load_spatial_scene_file",
+    "mesh_pieces",
+    "mesh_text_obj",
+    "parse_spatial_scene_text",
+    "shape_pieces",
+    "spatial_scene_from_data",
+]

@@ -1,0 +1,313 @@
+"""The schema of a spatial (3-D) scene file, as JSON Schema 2020-12.
+
+A spatial scene is a scene file of the same family as the planar one (``format:
+apo-sym-scene``, ``version: 1``, ``units``) that says ``space: 3d``.  Bodies are
+solids (:mod:`apo_sym.apo3d.spatial_shapes`), poses are positions ``x, y, z`` and a
+rotation (roll–pitch–yaw or a quaternion), and gravity is along −z of each table
+frame.  Every field has a ``description``; :doc:`/scenefile3d` documents the format.
+
+Examples
+--------
+>>> sorted(SPATIAL_SCENE_SCHEMA["$defs"]["pose"]["properties"])
+['offset', 'quaternion', 'rest_on', 'rpy', 'touch', 'x', 'y', 'z']
+>>> is_spatial_scene({"format": "apo-sym-scene", "space": "3d"})
+True
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import jsonschema
+import jsonschema.exceptions
+
+from apo_sym.apo.scene_schema import ANGLE_UNITS, LENGTH_UNITS, SCENE_FORMAT
+
+__all__ = ["SPACE_3D", "SPATIAL_SCENE_SCHEMA", "is_spatial_scene"]
+
+#: The value of the ``space`` field that makes a scene file spatial.
+SPACE_3D = "3d"
+
+
+def _d(text: str, schema: dict[str, Any]) -> dict[str, Any]:
+    return {"description": text, **schema}
+
+
+def _object(properties: dict[str, Any], **rules: Any) -> dict[str, Any]:
+    return {"type": "object", "properties": properties, **rules, "additionalProperties": False}
+
+
+def _numbers(n: int, what: str) -> dict[str, Any]:
+    return _d(what, {"type": "array", "items": {"type": "number"}, "minItems": n, "maxItems": n})
+
+
+_NUMBER = {"type": "number"}
+_POSITIVE = {"type": "number", "exclusiveMinimum": 0}
+_NAME_PATTERN = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_-]*$"}
+_FACE_PATTERN = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_-]*([.][A-Za-z0-9_]+)?$"}
+_POINT3 = _numbers(3, "``[x, y, z]`` (length unit)")
+_POINT2 = _numbers(2, "``[x, y]`` (length unit)")
+_FACE = _d(
+    "a face: ``body`` (its ``top`` face) or ``body.face``; body is ``table`` (the table "
+    "itself), a fixture or a part placed before (for an observation, a part already "
+    "assembled); face is top, bottom, left (−x), right (+x), front (−y), back (+y) — the "
+    "outermost face whose outward normal is that axis — or f<i> (face i of the body's "
+    "pieces, counted piece after piece)",
+    _FACE_PATTERN,
+)
+_POSE = _d(
+    "a pose of a body: position of its frame and rotation, optionally snapped by rules",
+    _object(
+        {
+            "x": _d("x of the body frame's origin (length unit)", _NUMBER),
+            "y": _d("y of the body frame's origin (length unit)", _NUMBER),
+            "z": _d(
+                "z of the body frame's origin (length unit); may be left out with ``rest_on``",
+                _NUMBER,
+            ),
+            "rpy": _numbers(
+                3,
+                "roll, pitch, yaw (angle unit): rotations about the fixed x, then y, then z "
+                "axis; exact for multiples of 90 degrees",
+            ),
+            "quaternion": _numbers(
+                4,
+                "``[w, x, y, z]``, any non-zero one (it is normalised exactly: a rational "
+                "quaternion gives an exact rotation)",
+            ),
+            "rest_on": _d(
+                "snap: move along the face's outward normal until the body rests on it",
+                {"$ref": "#/$defs/face"},
+            ),
+            "touch": _d(
+                "with ``rest_on``: then slide in the resting plane towards this face until "
+                "touching it",
+                {"$ref": "#/$defs/face"},
+            ),
+            "offset": _d(
+                "after snapping: move by ``[dx, dy, dz]`` (e.g. lift a key frame off its contact)",
+                {"$ref": "#/$defs/point3"},
+            ),
+        },
+        required=["x", "y"],
+        anyOf=[{"required": ["z"]}, {"required": ["rest_on"]}],
+        dependentRequired={"touch": ["rest_on"]},
+        **{"not": {"required": ["rpy", "quaternion"]}},
+    ),
+)
+_FIXED_POSE = _d(
+    "where a fixture's shape is put (table frame): ``x, y, z`` and ``rpy`` or "
+    "``quaternion`` as in a pose, no rules",
+    _object(
+        {
+            "x": _NUMBER,
+            "y": _NUMBER,
+            "z": _NUMBER,
+            "rpy": _numbers(3, "roll, pitch, yaw (angle unit)"),
+            "quaternion": _numbers(4, "``[w, x, y, z]``"),
+        },
+        **{"not": {"required": ["rpy", "quaternion"]}},
+    ),
+)
+_SHAPE_DEFS: dict[str, Any] = {
+    "box": _d(
+        "a box of ``size`` ``[dx, dy, dz]``, centred on ``centre`` (default the origin) or with "
+        "its lowest corner at ``corner``",
+        _object(
+            {
+                "size": _numbers(3, "edge lengths"),
+                "centre": {"$ref": "#/$defs/point3"},
+                "corner": {"$ref": "#/$defs/point3"},
+            },
+            required=["size"],
+            **{"not": {"required": ["centre", "corner"]}},
+        ),
+    ),
+    "prism": _d(
+        "a simple polygon of the plane z = ``base`` (default 0) extruded up by ``height``; a "
+        "non-convex one is cut into triangles (exact ear clipping), each one convex piece",
+        _object(
+            {
+                "polygon": {"type": "array", "items": {"$ref": "#/$defs/point2"}, "minItems": 3},
+                "height": _POSITIVE,
+                "base": _NUMBER,
+            },
+            required=["polygon", "height"],
+        ),
+    ),
+    "regular_prism": _d(
+        "a regular polygon of ``sides`` sides on a circle of ``radius`` about the z axis (one "
+        "edge parallel to x, at the bottom: −y), from z = ``base`` (default 0) up by ``height``",
+        _object(
+            {
+                "sides": {"type": "integer", "minimum": 3, "maximum": 64},
+                "radius": _POSITIVE,
+                "height": _POSITIVE,
+                "base": _NUMBER,
+            },
+            required=["sides", "radius", "height"],
+        ),
+    ),
+    "wedge": _d(
+        "a right wedge: ``length`` along x, ``width`` along y, ``height`` along z at x = 0, "
+        "sloping down to nothing at x = length; its corner at ``corner`` (default the origin)",
+        _object(
+            {
+                "length": _POSITIVE,
+                "width": _POSITIVE,
+                "height": _POSITIVE,
+                "corner": {"$ref": "#/$defs/point3"},
+            },
+            required=["length", "width", "height"],
+        ),
+    ),
+    "hull": _d(
+        "the convex hull of ``[[x, y, z], ...]`` (at least 4 points not on one plane)",
+        {"type": "array", "items": {"$ref": "#/$defs/point3"}, "minItems": 4},
+    ),
+    "mesh": _d(
+        "a closed, consistently oriented triangle mesh file (``.stl`` or ``.obj``, read with "
+        "trimesh) in the length unit, times ``scale``; the path is relative to the scene "
+        "file; a convex mesh is one piece, a non-convex one is refused (give its convex "
+        "pieces as a ``union``)",
+        _object(
+            {"file": {"type": "string", "minLength": 1}, "scale": _POSITIVE}, required=["file"]
+        ),
+    ),
+}
+_SHAPES = (*_SHAPE_DEFS, "union")
+_ONE_SHAPE = {"oneOf": [{"required": [s]} for s in _SHAPES]}
+_SHAPE_PROPERTIES: dict[str, Any] = {s: {"$ref": f"#/$defs/{s}"} for s in _SHAPE_DEFS}
+_SHAPE_PROPERTIES["union"] = _d(
+    "a union of shapes (each convex or cut into convex pieces), in one body frame",
+    {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/shape"}},
+)
+_SHAPE = _d("exactly one shape", _object(dict(_SHAPE_PROPERTIES), **_ONE_SHAPE))
+_FIXTURE = _d(
+    "a named fixed solid: exactly one shape, optionally placed by ``pose`` (table frame)",
+    _object(
+        {"name": {"$ref": "#/$defs/name"}, **_SHAPE_PROPERTIES, "pose": _FIXED_POSE},
+        required=["name"],
+        **_ONE_SHAPE,
+    ),
+)
+_TABLE = _d(
+    "a table: its frame's origin in the robot frame, the table itself as a solid (named "
+    "``table``; its top is usually the plane z = 0) and its fixtures",
+    _object(
+        {
+            "origin": _d("the table frame's origin in the robot frame", {"$ref": "#/$defs/point3"}),
+            "solid": _d("the table's own solid (table frame)", {"$ref": "#/$defs/shape"}),
+            "fixtures": _d(
+                "the fixed environment on the table",
+                {"type": "array", "items": {"$ref": "#/$defs/fixture"}},
+            ),
+        },
+        required=["origin", "solid"],
+    ),
+)
+_PART = _d(
+    "a part: a name, exactly one shape (part frame) and its storage pose",
+    _object(
+        {
+            "name": {"$ref": "#/$defs/name"},
+            **_SHAPE_PROPERTIES,
+            "storage": _d("the pose on the parts table (table frame)", {"$ref": "#/$defs/pose"}),
+        },
+        required=["name", "storage"],
+        **_ONE_SHAPE,
+    ),
+)
+_OBSERVATION = _object(
+    {
+        "part": _d("the part's name", {"$ref": "#/$defs/name"}),
+        "frames": _d(
+            "observed key-frame poses at the work table (table frame); the last is the final pose",
+            {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/pose"}},
+        ),
+    },
+    required=["part", "frames"],
+)
+_UNITS = _d(
+    "units of every length and angle in the file (default inch and deg)",
+    {
+        "oneOf": [
+            {"enum": sorted(LENGTH_UNITS)},
+            _object(
+                {"length": {"enum": sorted(LENGTH_UNITS)}, "angle": {"enum": list(ANGLE_UNITS)}}
+            ),
+        ]
+    },
+)
+
+#: JSON Schema (2020-12) of a spatial scene file (``space: 3d``).
+SPATIAL_SCENE_SCHEMA: dict[str, Any] = {
+    "$schema": "https://json-schema.org/draft/2020-12/schema",
+    "title": "apo-sym spatial scene file",
+    "type": "object",
+    "$defs": {
+        "name": _d("a name: letters, digits, ``_ -``", _NAME_PATTERN),
+        "point2": _POINT2,
+        "point3": _POINT3,
+        "face": _FACE,
+        "pose": _POSE,
+        "shape": _SHAPE,
+        **_SHAPE_DEFS,
+        "fixture": _FIXTURE,
+        "table": _TABLE,
+    },
+    "properties": {
+        "format": _d("the file format, this exact string", {"const": SCENE_FORMAT}),
+        "version": _d("the format version", {"const": 1}),
+        "space": _d("``3d``: a spatial scene (z up, gravity along −z)", {"const": SPACE_3D}),
+        "units": _UNITS,
+        "tables": _d(
+            "both tables",
+            _object(
+                {"parts_table": {"$ref": "#/$defs/table"}, "work_table": {"$ref": "#/$defs/table"}},
+                required=["parts_table", "work_table"],
+            ),
+        ),
+        "parts": _d(
+            "the manipulated parts, at least one", {"type": "array", "minItems": 1, "items": _PART}
+        ),
+        "observation_noise": _d(
+            "how far observed and stored poses may be off: a bound on each coordinate's error "
+            "(length unit) and on the rotation angle's (angle unit); default 0.005 inch and "
+            "0.1 degree",
+            _object({"position": _POSITIVE, "angle": _POSITIVE}),
+        ),
+        "observations": _d(
+            "assembly order, one entry per manipulated part",
+            {"type": "array", "minItems": 1, "items": _OBSERVATION},
+        ),
+    },
+    "required": ["format", "version", "space", "tables", "parts", "observations"],
+    "additionalProperties": False,
+}
+
+_VALIDATOR = jsonschema.Draft202012Validator(SPATIAL_SCENE_SCHEMA)
+
+
+def is_spatial_scene(data: Any) -> bool:
+    """True when parsed scene data declares ``space: 3d`` (whatever else it says)."""
+    return isinstance(data, dict) and data.get("space") == SPACE_3D
+
+
+def _field(path: Sequence[Any]) -> str:
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out or "(top level)"
+
+
+def _schema_problems(data: Any, source: str) -> list[str]:
+    """One line per schema violation (the most specific error of each), field named."""
+    from apo_sym.apo.scene_schema import _message
+
+    out = []
+    for error in sorted(_VALIDATOR.iter_errors(data), key=lambda e: list(map(str, e.path))):
+        best = jsonschema.exceptions.best_match([error])
+        out.append(f"{source}: {_field(best.absolute_path)}: {_message(best)}")
+    return out

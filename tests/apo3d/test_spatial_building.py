@@ -1,0 +1,233 @@
+"""Spatial scene files: shapes, exact poses, placement rules, meshes, one line per problem."""
+
+from __future__ import annotations
+
+import copy
+from fractions import Fraction
+
+import pytest
+
+from apo_sym.apo3d import (
+    CUBE_OBJ,
+    EXAMPLE_SPATIAL_SCENE,
+    check_spatial_scene_data,
+    load_spatial_scene_file,
+    mesh_text_obj,
+    spatial_scene_from_data,
+)
+from apo_sym.errors import SceneFileError
+from apo_sym.solids import ConvexPolyhedron, detect_contacts
+from tests.support.paths import ROOT
+
+INCH = Fraction(1)
+
+
+def _scene(**part):
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    data["parts"][0] = {"name": "block", "storage": {"x": 3, "y": 3, "rest_on": "table"}, **part}
+    return data
+
+
+def test_example_scene_rests_exactly():
+    spec = spatial_scene_from_data(EXAMPLE_SPATIAL_SCENE)
+    final = spec.observations[0].final
+    assert final.pose.translation == (2, 1, 1)  # the unit box centred: half above z = 1/2
+    assert final.rule == "rest_on plate.top" and final.exact
+
+
+@pytest.mark.parametrize(
+    ("shape", "pieces", "vertices"),
+    [
+        ({"box": {"size": [1, 2, 3]}}, 1, 8),
+        ({"prism": {"polygon": [[0, 0], [2, 0], [2, 2], [1, 1], [0, 2]], "height": 1}}, 3, 18),
+        ({"regular_prism": {"sides": 6, "radius": 1, "height": 1}}, 1, 12),
+        ({"wedge": {"length": 2, "width": 1, "height": 1}}, 1, 6),
+        ({"hull": [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [0.1, 0.1, 0.1]]}, 1, 4),
+        (
+            {
+                "union": [
+                    {"box": {"size": [1, 1, 1]}},
+                    {"wedge": {"length": 1, "width": 1, "height": 1}},
+                ]
+            },
+            2,
+            14,
+        ),
+    ],
+)
+def test_shapes_become_exact_convex_pieces(shape, pieces, vertices):
+    spec = spatial_scene_from_data(_scene(**shape))
+    solid = spec.parts[0].solid
+    assert len(solid.pieces) == pieces
+    assert sum(len(p.vertices) for p in solid.pieces) == vertices
+    assert all(isinstance(c, Fraction) for p in solid.pieces for v in p.vertices for c in v)
+
+
+def test_millimetres_are_inches_exactly():
+    data = _scene(box={"size": [25.4, 25.4, 25.4]})
+    data["units"] = "mm"
+    data["tables"]["work_table"]["fixtures"][0]["box"] = {
+        "size": [254, 254, 12.7],
+        "corner": [0, 0, 0],
+    }
+    data["observations"][0]["frames"] = [{"x": 50.8, "y": 25.4, "rest_on": "plate"}]
+    spec = spatial_scene_from_data(data)
+    assert spec.observations[0].final.pose.translation == (2, 1, 1)
+    assert spec.units == ("mm", "deg")
+
+
+def test_rotations_exact_for_quarter_turns_and_quaternions():
+    data = _scene(box={"size": [2, 1, 1]})
+    data["observations"][0]["frames"] = [
+        {"x": 2, "y": 2, "z": 3, "rpy": [90, 0, 90]},
+        {"x": 2, "y": 2, "z": 3, "quaternion": [1, 0, 0, 1]},  # 90° about z
+        {"x": 2, "y": 2, "z": 3, "rpy": [0, 0, 30]},
+    ]
+    frames = spatial_scene_from_data(data).observations[0].frames
+    r = frames[0].pose.rotation  # Rz(90) Rx(90): x -> y, y -> z, z -> x
+    assert r == ((0, 0, 1), (1, 0, 0), (0, 1, 0)) and frames[0].exact
+    assert frames[1].pose.rotation[0] == (0, -1, 0) and frames[1].exact
+    assert not frames[2].exact and frames[2].rpy_degrees()[2] == pytest.approx(30, abs=1e-6)
+    assert frames[0].rpy_degrees() == pytest.approx((90, 0, 90))
+
+
+def test_rest_on_and_touch_make_contacts_exactly():
+    data = _scene(box={"size": [1, 1, 1]})
+    plate = data["tables"]["work_table"]["fixtures"]
+    plate.append({"name": "wall", "box": {"size": [1, 6, 2], "corner": [6, 0, 0]}})
+    data["observations"][0]["frames"] = [
+        {"x": 2, "y": 3, "rest_on": "plate", "touch": "wall.left", "rpy": [0, 0, 30]}
+    ]
+    spec = spatial_scene_from_data(data)
+    solid = spec.parts[0].placed(spec.observations[0].final)
+    bodies = spec.work_table.bodies()
+    assert detect_contacts(solid, bodies["plate"]) and detect_contacts(solid, bodies["wall"])
+    assert max(v[0] for p in solid.pieces for v in p.vertices) == 6
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            lambda d: d["observations"][0]["frames"][1].update(rest_on="nowhere"),
+            "observations[0].frames[1].rest_on: unknown body 'nowhere' at the work table",
+        ),
+        (
+            lambda d: d["observations"][0]["frames"][1].update(rest_on="plate.f99"),
+            "observations[0].frames[1].rest_on: plate has no face 'f99'",
+        ),
+        (
+            lambda d: d["observations"][0]["frames"][1].update(x=9, y=9),
+            "observations[0].frames[1].rest_on: after snapping, the part does not touch plate",
+        ),
+        (
+            lambda d: (
+                d["tables"]["work_table"]["fixtures"][0].update(name="block")
+                or d["observations"][0]["frames"][1].update(rest_on="table")
+            ),
+            "tables.work_table.fixtures[0].name: name 'block' is already used by parts[0].name",
+        ),
+        (
+            lambda d: d["observations"][0].update(part="ghost"),
+            "observations[0].part: unknown part 'ghost'",
+        ),
+        (
+            lambda d: d["parts"][0].update(box={"size": [1, 0, 1]}),
+            "parts[0].box.size: every edge length must be positive",
+        ),
+        (
+            lambda d: (
+                d["parts"][0].pop("box")
+                and d["parts"][0].update(hull=[[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]])
+            ),
+            "parts[0].hull: the points lie on one plane",
+        ),
+        (
+            lambda d: d["observations"][0]["frames"][0].update(quaternion=[0, 0, 0, 0]),
+            "the quaternion (0, 0, 0, 0) has no rotation",
+        ),
+        (lambda d: d["observations"][0]["frames"][0].pop("z"), "observations[0].frames[0]:"),
+    ],
+)
+def test_problems_one_line_each_naming_the_field(change, message):
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    change(data)
+    spec, problems = check_spatial_scene_data(data, "s")
+    assert spec is None and len(problems) == 1, problems
+    assert problems[0].startswith("s: ") and message in problems[0], problems
+    with pytest.raises(SceneFileError, match=r"^s: "):
+        spatial_scene_from_data(data, "s")
+
+
+def _mesh_scene(tmp_path, text, name="m.obj"):
+    if isinstance(text, str):
+        (tmp_path / name).write_text(text)
+    else:
+        (tmp_path / name).write_bytes(text)
+    return check_spatial_scene_data(_scene(mesh={"file": name, "scale": 2}), "s", tmp_path)
+
+
+def test_convex_mesh_is_one_exact_piece(tmp_path):
+    spec, problems = _mesh_scene(tmp_path, CUBE_OBJ)
+    assert not problems
+    assert spec.parts[0].solid.pieces[0] == ConvexPolyhedron(
+        [(x, y, z) for x in (0, 2) for y in (0, 2) for z in (0, 2)]
+    )
+
+
+def test_binary_stl_coordinates_become_the_decimals_written(tmp_path):
+    trimesh = pytest.importorskip("trimesh")
+    box = trimesh.creation.box((0.1, 0.2, 0.3))
+    spec, problems = _mesh_scene(tmp_path, box.export(file_type="stl"), "b.stl")
+    assert not problems
+    xs = sorted({v[0] for v in spec.parts[0].solid.pieces[0].vertices})
+    assert xs == [Fraction(-1, 10), Fraction(1, 10)]  # ±0.05 scaled by 2, exactly
+
+
+_VERTS = [(x, y, z) for x in (0, 1) for y in (0, 1) for z in (0, 1)]
+_FACES = [
+    tuple(int(i) - 1 for i in line.split()[1:])
+    for line in CUBE_OBJ.splitlines()
+    if line.startswith("f")
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (mesh_text_obj(_VERTS, _FACES[:-1]), "the mesh is not closed"),
+        (mesh_text_obj(_VERTS, [f[::-1] for f in _FACES]), "the triangles face inwards"),
+        (mesh_text_obj(_VERTS, [*_FACES[:-1], _FACES[-1][::-1]]), "not"),
+        ("v 0 0 0\n", "the file has no triangles"),
+    ],
+)
+def test_bad_meshes_refused_with_one_clear_line(tmp_path, text, message):
+    spec, problems = _mesh_scene(tmp_path, text)
+    assert spec is None and len(problems) == 1 and message in problems[0], problems
+    assert problems[0].startswith("s: parts[0].mesh: m.obj: ")
+
+
+def test_non_convex_mesh_refused_naming_the_way_out(tmp_path):
+    # an L-shaped prism: two boxes' worth of volume, not its hull's
+    pts = [(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)]
+    verts = [(x, y, z) for z in (0, 1) for x, y in pts]
+    faces = [(0, 2, 1), (0, 3, 2), (0, 5, 3), (3, 5, 4)]
+    faces += [(6 + a, 6 + c, 6 + b) for a, b, c in faces]
+    for i in range(6):
+        j = (i + 1) % 6
+        faces += [(i, j, 6 + j), (i, 6 + j, 6 + i)]
+    spec, problems = _mesh_scene(tmp_path, mesh_text_obj(verts, faces))
+    assert spec is None and "not convex; give it as a union of convex pieces" in problems[0]
+
+
+def test_missing_mesh_file(tmp_path):
+    _, problems = check_spatial_scene_data(_scene(mesh={"file": "no.stl"}), "s", tmp_path)
+    assert problems == [f"s: parts[0].mesh: no mesh file {str(tmp_path / 'no.stl')!r}"]
+
+
+def test_starter_example_loads():
+    spec = load_spatial_scene_file(ROOT / "examples" / "spatial" / "peg_in_hole_3d.yaml")
+    assert [p.name for p in spec.parts] == ["peg", "lid"]
+    assert len(spec.work_table.fixtures[0].pieces) == 4
+    lid = spec.observations[1].final.pose.translation
+    assert lid[2] == Fraction(30, 1) / Fraction(254, 10) + Fraction(2, 100) / Fraction(254, 10)
