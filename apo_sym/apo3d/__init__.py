@@ -17,6 +17,25 @@ from .spatial_building import (
     parse_spatial_scene_text,
     spatial_scene_from_data,
 )
+from .spatial_localisation import (
+    SPATIAL_LOCALISATION_FLOOR,
+    SPATIAL_LOCALISATION_ITERATIONS,
+    SPATIAL_POSE_DENOMINATOR,
+    ContactEquation,
+    FloatPose,
+    localise_spatial,
+    rational_spatial_pose,
+)
+from .spatial_recognition import (
+    MAX_SPATIAL_HYPOTHESES,
+    SPATIAL_CONFIRM_TOLERANCE,
+    SPATIAL_DEPTH_TOLERANCE,
+    SPATIAL_NOISE_GATE,
+    SpatialKeyFrame,
+    recognise_spatial,
+    recognise_spatial_frame,
+    spatial_noise_reach,
+)
 from .spatial_rules import FACE_AXIS_TOLERANCE, FACE_NAMES, face_plane
 from .spatial_schema import SPACE_3D, SPATIAL_SCENE_SCHEMA, is_spatial_scene
 from .spatial_shapes import SHAPE_KEYS, shape_pieces
@@ -33,10 +52,20 @@ __all__ = [
     "EXAMPLE_SPATIAL_SCENE",
     "FACE_AXIS_TOLERANCE",
     "FACE_NAMES",
+    "MAX_SPATIAL_HYPOTHESES",
     "MESH_FACE_LIMIT",
     "SHAPE_KEYS",
     "SPACE_3D",
+    "SPATIAL_CONFIRM_TOLERANCE",
+    "SPATIAL_DEPTH_TOLERANCE",
+    "SPATIAL_LOCALISATION_FLOOR",
+    "SPATIAL_LOCALISATION_ITERATIONS",
+    "SPATIAL_NOISE_GATE",
+    "SPATIAL_POSE_DENOMINATOR",
     "SPATIAL_SCENE_SCHEMA",
+    "ContactEquation",
+    "FloatPose",
+    "SpatialKeyFrame",
     "SpatialObservation",
     "SpatialObservedPose",
     "SpatialPartSpec",
@@ -46,9 +75,14 @@ __all__ = [
     "face_plane",
     "is_spatial_scene",
     "load_spatial_scene_file",
+    "localise_spatial",
     "mesh_pieces",
     "mesh_text_obj",
     "parse_spatial_scene_text",
+    "rational_spatial_pose",
+    "recognise_spatial",
+    "recognise_spatial_frame",
     "shape_pieces",
+    "spatial_noise_reach",
     "spatial_scene_from_data",
 ]

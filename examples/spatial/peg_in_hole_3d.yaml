@@ -1,5 +1,5 @@
 # A spatial starter scene: a square peg is put into a square hole, then a lid
-# (a mesh file) is laid on the block beside it.  Check it with
+# (a mesh file) is laid on the block, against the side of the peg.  Check it with
 # `apo-sym validate examples/spatial/peg_in_hole_3d.yaml`.
 format: apo-sym-scene
 version: 1
@@ -40,4 +40,5 @@ observations:
   - part: lid
     frames:
       - {x: 115, y: 140, z: 60}
-      - {x: 115, y: 140, rest_on: block.top, offset: [0, 0, 0.02]}  # seen 0.02 mm high
+      # on the block, against the peg's side; seen 0.02 mm high (recognition puts it down)
+      - {x: 115, y: 140, rest_on: block.top, offset: [0, 0, 0.02]}
