@@ -127,16 +127,32 @@ def schema_lines(schema: dict[str, Any]) -> list[str]:
     return lines
 
 
+def spatial_schema_lines() -> list[str]:
+    """The lines of the spatial schema, its labels ``scene3d-*`` (apart from the planar ones)."""
+    from apo_sym.apo3d.spatial_schema import SPATIAL_SCENE_SCHEMA
+
+    return [
+        line.replace("<scene-", "<scene3d-").replace(".. _scene-", ".. _scene3d-")
+        for line in schema_lines(SPATIAL_SCENE_SCHEMA)
+    ]
+
+
 class SceneSchema(SphinxDirective):
-    """Render the scene-file schema."""
+    """Render the scene-file schema (``:spatial:``: the spatial one, :doc:`/scenefile3d`)."""
+
+    option_spec = {"spatial": lambda arg: True}
 
     def run(self) -> list[nodes.Node]:
         from apo_sym.apo.scene_schema import SCENE_SCHEMA
 
+        if "spatial" in self.options:
+            lines, source = spatial_schema_lines(), "SPATIAL_SCENE_SCHEMA"
+        else:
+            lines, source = schema_lines(SCENE_SCHEMA), "SCENE_SCHEMA"
         container = nodes.section()
         container.document = self.state.document
         self.state.nested_parse(
-            StringList(schema_lines(SCENE_SCHEMA), source="SCENE_SCHEMA"),
+            StringList(lines, source=source),
             0,
             container,
             match_titles=True,
