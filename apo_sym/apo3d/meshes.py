@@ -37,6 +37,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 from pathlib import Path
+from typing import Any
 
 from apo_sym.errors import ApoSymError, SceneFileError
 from apo_sym.linalg import cross3, dot
@@ -90,7 +91,7 @@ def _shortest(value: float, single: bool) -> Fraction:
     return Fraction(repr(float(value)))
 
 
-def _load(path: Path, field: str):  # type: ignore[no-untyped-def]
+def _load(path: Path, field: str) -> Any:
     try:
         import trimesh
     except ImportError:
@@ -113,7 +114,7 @@ def _load(path: Path, field: str):  # type: ignore[no-untyped-def]
     return mesh
 
 
-def _volume6(vertices: list[Vec], triangles) -> Fraction:  # type: ignore[no-untyped-def]
+def _volume6(vertices: list[Vec], triangles: list[tuple[int, ...]]) -> Fraction:
     """Six times the exact signed volume enclosed by oriented triangles."""
     return sum(
         (dot(vertices[a], cross3(vertices[b], vertices[c])) for a, b, c in triangles), Fraction(0)

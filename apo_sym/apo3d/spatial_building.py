@@ -190,16 +190,14 @@ class _Builder(_Reader):
 
     def table(self, name: str, value: Mapping[str, Any]) -> SpatialTableSpec:
         field = f"tables.{name}"
-        origin = tuple(
-            float(self.length(v, f"{field}.origin[{i}]")) for i, v in enumerate(value["origin"])
-        )
+        x, y, z = (self.length(v, f"{field}.origin[{i}]") for i, v in enumerate(value["origin"]))
         solid = self.solid("table", value["solid"], f"{field}.solid")
         fixtures = []
         for i, f in enumerate(value.get("fixtures", [])):
             fixture = self.attempt(self.fixture, f, f"{field}.fixtures[{i}]")
             if fixture is not None:
                 fixtures.append(fixture)
-        return SpatialTableSpec(name, origin, solid, tuple(fixtures))  # type: ignore[arg-type]
+        return SpatialTableSpec(name, (x, y, z), solid, tuple(fixtures))
 
     def fixture(self, value: Mapping[str, Any], field: str) -> Solid:
         solid = self.solid(value["name"], value, field)
@@ -294,8 +292,9 @@ class _Builder(_Reader):
             ]
             if any(f is None for f in frames):
                 continue
-            out.append(SpatialObservation(part.name, tuple(frames)))  # type: ignore[arg-type]
-            bodies[part.name] = part.placed(frames[-1])  # type: ignore[arg-type]
+            placed = tuple(f for f in frames if f is not None)
+            out.append(SpatialObservation(part.name, placed))
+            bodies[part.name] = part.placed(placed[-1])
         return out
 
     def noise(self, value: Mapping[str, Any]) -> ObservationNoise:

@@ -103,7 +103,7 @@ def _residuals(pose: FloatPose, eqs: Sequence[ContactEquation]) -> np.ndarray:
     for e in eqs:
         n = np.asarray(e.normal, dtype=float)
         n = n / np.linalg.norm(n)
-        scale = np.linalg.norm(e.normal)
+        scale = float(np.linalg.norm(e.normal))
         if e.kind == "fixed-face":
             out += [
                 float(n @ (r @ np.asarray(v, float) + t)) - e.offset / scale for v in e.vertices
@@ -206,8 +206,9 @@ def rational_spatial_pose(pose: FloatPose) -> SpatialPose:
     shift = [Fraction(float(c)).limit_denominator(SPATIAL_POSE_DENOMINATOR) for c in t]
     rotation = _snapped_matrix(r)
     if rotation is not None:
-        return SpatialPose(rotation.rotation, shift)
+        return SpatialPose(rotation.rotation, (shift[0], shift[1], shift[2]))
     q = _quaternion(r)
     big = max(q, key=abs)
     ratios = [Fraction(c / big).limit_denominator(SPATIAL_POSE_DENOMINATOR) for c in q]
-    return SpatialPose.from_quaternion(*ratios, translation=shift)
+    w, x, y, z = ratios
+    return SpatialPose.from_quaternion(w, x, y, z, translation=shift)

@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -45,6 +45,7 @@ import numpy as np
 from apo_sym.apo.scene_spec import ObservationNoise
 from apo_sym.apo3d.spatial_localisation import (
     ContactEquation,
+    FloatPose,
     localise_spatial,
     rational_spatial_pose,
 )
@@ -214,31 +215,21 @@ def _candidates(placed: Solid, part: Solid, bodies: Mapping[str, Solid], tol: Fr
         for d in detect_contacts(placed, body, tol):
             key = (name, (d.moving_touching, d.fixed_touching))
             if key not in out:
-                eq = _equation(d, part, body)
-                if eq.kind == "edge-edge":  # edge lines are exact at any pose: solve for them
-                    eq = _edge_equation(d, part, body)
-                out[key] = (eq, d)
+                out[key] = (_equation(d, part, body), d)
     return out
-
-
-def _edge_equation(d: SpatialDetectedContact, part: Solid, body: Solid) -> ContactEquation:
-    mp, fp = part.pieces[d.moving_touching.piece], body.pieces[d.fixed_touching.piece]
-    a = tuple(mp.vertices[i] for i in mp.edges[d.moving_touching.index])
-    b = tuple(fp.vertices[i] for i in fp.edges[d.fixed_touching.index])
-    return ContactEquation("edge-edge", (1, 0, 0), 0.0, (*a, *b))
 
 
 # --- one key frame -------------------------------------------------------------------------
 
 
-def _float_pose(pose: SpatialPose):  # type: ignore[no-untyped-def]
+def _float_pose(pose: SpatialPose) -> FloatPose:
     return (
         np.array([[float(v) for v in row] for row in pose.rotation]),
         np.array([float(v) for v in pose.translation]),
     )
 
 
-def _correction(part: Solid, a, b) -> float:  # type: ignore[no-untyped-def]
+def _correction(part: Solid, a: FloatPose, b: FloatPose) -> float:
     pts = np.array([[float(c) for c in v] for p in part.pieces for v in p.vertices])
     return float(np.max(np.linalg.norm(pts @ a[0].T + a[1] - (pts @ b[0].T + b[1]), axis=1)))
 
@@ -336,11 +327,11 @@ def recognise_spatial_frame(
     )
 
 
-def _signature(contacts) -> frozenset:  # type: ignore[no-untyped-def]
+def _signature(contacts: Sequence[tuple[str, SpatialDetectedContact]]) -> frozenset:
     return frozenset((n, d.moving_touching, d.fixed_touching) for n, d in contacts)
 
 
-def _one(part: Solid, label: str, observed: SpatialPose, winners) -> SpatialKeyFrame:  # type: ignore[no-untyped-def]
+def _one(part: Solid, label: str, observed: SpatialPose, winners: list) -> SpatialKeyFrame:
     first = winners[0]
     for other in winners[1:]:
         if other[0] != first[0] or _signature(other[1]) != _signature(first[1]):

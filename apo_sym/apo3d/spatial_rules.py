@@ -133,15 +133,15 @@ def _rotation(
         ]
         if not any(q):
             raise reader.fail(f"{field}.quaternion", "the quaternion (0, 0, 0, 0) has no rotation")
-        return SpatialPose.from_quaternion(*q, translation=t), True
+        return SpatialPose.from_quaternion(q[0], q[1], q[2], q[3], translation=t), True
     angles = [
         reader.number(v, f"{field}.rpy[{i}]") for i, v in enumerate(value.get("rpy", [0] * 3))
     ]
     quarters = [_quarter(a, reader.angle_unit) for a in angles]
     if all(q is not None for q in quarters):
         rot = [[int(i == j) for j in range(3)] for i in range(3)]
-        for axis, q in enumerate(quarters):
-            m = _axis_matrix(axis, q)  # type: ignore[arg-type]
+        for axis, turns in enumerate(quarters):
+            m = _axis_matrix(axis, turns or 0)
             rot = [[sum(m[i][k] * rot[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
         return SpatialPose(rot, t), True  # type: ignore[arg-type]
     rad = [float(a) if reader.angle_unit == "rad" else math.radians(a) for a in angles]

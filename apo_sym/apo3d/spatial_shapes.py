@@ -90,8 +90,8 @@ def _regular_prism(reader: _Reader, r: Mapping[str, Any], f: str, base: Path) ->
 def _wedge(reader: _Reader, r: Mapping[str, Any], f: str, base: Path) -> Pieces:
     a, w, h = (reader.length(r[k], f"{f}.{k}") for k in ("length", "width", "height"))
     cx, cy, cz = _p3(reader, r.get("corner", [0, 0, 0]), f"{f}.corner")
-    tri = [(0, 0), (a, 0), (0, h)]  # in the x–z plane
-    return (ConvexPolyhedron([(cx + x, cy + y, cz + z) for x, z in tri for y in (0, w)]),)
+    tri = [(Fraction(0), Fraction(0)), (a, Fraction(0)), (Fraction(0), h)]  # the x–z plane
+    return (ConvexPolyhedron([(cx + x, cy + y, cz + z) for x, z in tri for y in (Fraction(0), w)]),)
 
 
 def _hull(reader: _Reader, r: Any, f: str, base: Path) -> Pieces:

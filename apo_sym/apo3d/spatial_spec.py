@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from fractions import Fraction
 
 from apo_sym.apo.scene_spec import ObservationNoise
 from apo_sym.errors import SceneFileError
@@ -62,7 +63,7 @@ class SpatialTableSpec:
     and its fixtures (solids in the table frame)."""
 
     name: str
-    origin: tuple[float, float, float]
+    origin: tuple[Fraction, Fraction, Fraction]
     solid: Solid
     fixtures: tuple[Solid, ...]
 

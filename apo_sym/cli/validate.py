@@ -90,7 +90,7 @@ def spatial_summary(spec) -> list[str]:
     ]
     for t in (spec.parts_table, spec.work_table):
         fixtures = ", ".join(f"{f.name} ({_pieces(f)})" for f in t.fixtures) or "none"
-        origin = ", ".join(f"{v:.6g}" for v in t.origin)
+        origin = ", ".join(_n(v) for v in t.origin)
         lines.append(f"{t.name}: origin ({origin}), table {_pieces(t.solid)}; fixtures {fixtures}")
     for p in spec.parts:
         lines.append(f"part {p.name}: {_pieces(p.solid)}; stored at {_pose3(p.storage)}")

@@ -9,9 +9,10 @@ appears on the page.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 from docutils import nodes
+from docutils.parsers.rst import directives
 from docutils.statemachine import StringList
 from sphinx.util.docutils import SphinxDirective
 
@@ -140,7 +141,7 @@ def spatial_schema_lines() -> list[str]:
 class SceneSchema(SphinxDirective):
     """Render the scene-file schema (``:spatial:``: the spatial one, :doc:`/scenefile3d`)."""
 
-    option_spec = {"spatial": lambda arg: True}
+    option_spec: ClassVar[dict[str, Any]] = {"spatial": directives.flag}
 
     def run(self) -> list[nodes.Node]:
         from apo_sym.apo.scene_schema import SCENE_SCHEMA
