@@ -1,0 +1,139 @@
+"""Contact detection between touching solids, against brute force and the witness scenes."""
+
+from __future__ import annotations
+
+import itertools
+import json
+from fractions import Fraction
+
+import cdd
+import cdd.gmp
+import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
+
+from apo_sym.errors import InvalidInputError
+from apo_sym.linalg import cross3, dot
+from apo_sym.solids.contacts import detect_contacts
+from apo_sym.solids.polyhedra import ConvexPolyhedron, Solid, box
+from apo_sym.solids.poses import SpatialPose
+from apo_sym.spatial import classify
+from tests.support.paths import ROOT
+
+from .test_polyhedra import clouds, spans_space
+
+STATES = json.loads((ROOT / "proofs/spatial/spatial_states.json").read_text(encoding="utf-8"))
+SCENES = [s for s in STATES["states"] if s["scene"]["environment"]]
+
+
+def _direction(n):
+    from math import gcd
+
+    g = gcd(*(int(x) for x in n))
+    return tuple(int(x) // g for x in n)
+
+
+@pytest.mark.parametrize("state", SCENES, ids=[s["name"] for s in SCENES])
+def test_witness_scenes_give_their_contacts(state):
+    """Every witness scene's detected contacts are its recorded contacts (so the state)."""
+    scene = state["scene"]
+    obj = Solid("object", (ConvexPolyhedron(scene["object_vertices"]),))
+    env = Solid("environment", tuple(ConvexPolyhedron(e) for e in scene["environment"]))
+    found = detect_contacts(obj, env)
+    got = sorted((tuple(int(x) for x in d.contact.point), _direction(d.contact.normal), d.kind,
+                  d.fixed.piece) for d in found)  # fmt: skip
+    want = sorted((tuple(p), _direction(n), k, i) for i, ((p, n), k) in
+                  enumerate(zip(scene["contacts"], scene["kinds"], strict=True)))  # fmt: skip
+    assert got == want
+
+
+@pytest.mark.parametrize("state", SCENES[::8], ids=[s["name"] for s in SCENES[::8]])
+def test_witness_scenes_classify_to_their_state(state):
+    scene = state["scene"]
+    obj = ConvexPolyhedron(scene["object_vertices"])
+    env = Solid("environment", tuple(ConvexPolyhedron(e) for e in scene["environment"]))
+    assert classify([d.contact for d in detect_contacts(obj, env)]).name == state["name"]
+
+
+def _intersection_vertices(p, q):
+    """Vertices of ``p ∩ q`` from cddlib's double description (independent of the detector)."""
+    rows = [[f.offset, *(-x for x in f.normal)] for f in (*p.faces, *q.faces)]
+    mat = cdd.gmp.matrix_from_array(rows, rep_type=cdd.RepType.INEQUALITY)
+    gen = cdd.gmp.copy_generators(cdd.gmp.polyhedron_from_matrix(mat))
+    return {tuple(Fraction(x) for x in r[1:]) for r in gen.array if r[0] == 1}
+
+
+def _touching_pair(moving, fixed, m):
+    """*moving* translated along *m* until its support plane meets *fixed*'s."""
+    lo = min(dot(m, v) for v in moving.vertices)
+    hi = max(dot(m, w) for w in fixed.vertices)
+    s = Fraction(hi - lo) / dot(m, m)
+    return moving.transformed(SpatialPose(translation=tuple(s * x for x in m)))
+
+
+@given(clouds, clouds, st.data())
+def test_detection_matches_brute_force(a, b, data):
+    assume(spans_space(a) and spans_space(b))
+    fixed, moving = ConvexPolyhedron(b), ConvexPolyhedron(a)
+    axes = [f.normal for f in fixed.faces] + [tuple(-x for x in f.normal) for f in moving.faces]
+    axes += [cross3(moving.edge_vector(i), fixed.edge_vector(j))
+             for i in range(len(moving.edges)) for j in range(len(fixed.edges))]  # fmt: skip
+    axes = [m for m in axes if any(m)]
+    m = data.draw(st.sampled_from(axes))
+    moving = _touching_pair(moving, fixed, m)
+    found = detect_contacts(moving, fixed)
+    assert {d.contact.point for d in found} == _intersection_vertices(moving, fixed)
+    for d in found:
+        n = d.contact.normal
+        # the normal separates the bodies and points into the moving one
+        assert min(dot(n, v) for v in moving.vertices) == dot(n, d.contact.point)
+        assert max(dot(n, w) for w in fixed.vertices) == dot(n, d.contact.point)
+    keys = [(*d.key, d.contact.normal) for d in found]
+    assert len(keys) == len(set(keys))
+
+
+def test_face_face_edge_face_and_corners():
+    table = box((-5, -5, -1), (5, 5, 0))
+    cube = box((0, 0, 0), (1, 1, 1))
+    assert {d.kind for d in detect_contacts(cube, table)} == {"face-face"}
+    # a wedge on its edge: the two ends of the contact segment
+    wedge = ConvexPolyhedron([(0, 0, 0), (0, 2, 0), (1, 0, 1), (1, 2, 1), (-1, 0, 1), (-1, 2, 1)])
+    found = detect_contacts(wedge, table)
+    assert [d.kind for d in found] == ["edge-face", "edge-face"]
+    assert {d.contact.point for d in found} == {(0, 0, 0), (0, 2, 0)}
+    assert {d.moving.kind for d in found} == {"vertex"}
+    # an upside-down pyramid on its tip: one vertex-face contact
+    tip = ConvexPolyhedron([(0, 0, 0), (1, 1, 1), (-1, 1, 1), (1, -1, 1), (-1, -1, 1)])
+    (only,) = detect_contacts(tip, table)
+    assert only.kind == "vertex-face" and only.contact.normal == (0, 0, 1)
+    # a box in a corner of two walls and the floor: the four corners of each of three faces
+    walls = Solid("walls", (table, box((-5, -5, 0), (0, 5, 5)), box((-5, -5, 0), (5, 0, 5))))
+    found = detect_contacts(box((0, 0, 0), (1, 1, 1)), walls)
+    want = set()
+    for k in range(3):
+        n = tuple(int(i == k) for i in range(3))
+        want |= {(tuple(Fraction(x) for x in p), n)
+                 for p in itertools.product((0, 1), repeat=3) if p[k] == 0}  # fmt: skip
+    assert {(d.contact.point, d.contact.normal) for d in found} == want
+    assert classify([d.contact for d in found]).t_face_dims == (0, 1, 2, 3)  # an octant
+
+
+def test_unions_of_pieces_merge_shared_contacts():
+    table = box((-5, -5, -1), (5, 5, 0))
+    ell = Solid("ell", (box((0, 0, 0), (2, 1, 1)), box((0, 1, 0), (1, 2, 1))))
+    found = detect_contacts(ell, table)
+    # the corner (0, 1, 0) is a corner of both pieces: merged (8 corners, 7 contacts)
+    assert len(found) == 7 and len({d.contact.point for d in found}) == 7
+    assert {d.moving.piece for d in found} == {0, 1}
+
+
+def test_tolerance_accepts_a_small_gap():
+    table = box((-5, -5, -1), (5, 5, 0))
+    lifted = box((0, 0, Fraction(1, 1000)), (1, 1, 1))
+    assert detect_contacts(lifted, table) == ()
+    near = detect_contacts(lifted, table, tol=Fraction(1, 100))
+    assert len(near) == 4 and {d.contact.point[2] for d in near} == {Fraction(1, 2000)}
+    with pytest.raises(InvalidInputError, match="non-negative"):
+        detect_contacts(lifted, table, tol=-1)
+    with pytest.raises(InvalidInputError, match="Solid"):
+        detect_contacts("box", table)
