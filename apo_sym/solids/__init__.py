@@ -10,6 +10,13 @@ of a moving solid with a fixed one, exactly, as the point contacts that
 from __future__ import annotations
 
 from .contacts import Feature, SpatialDetectedContact, detect_contacts
+from .penetration import (
+    Penetration,
+    candidate_axes,
+    penetrates,
+    penetration,
+    penetration_depth,
+)
 from .polyhedra import (
     MAX_HULL_POINTS,
     ConvexPolyhedron,
@@ -17,6 +24,7 @@ from .polyhedra import (
     Solid,
     as_solid,
     box,
+    common_integer_vertices,
     convex_hull,
     prism,
 )
@@ -30,13 +38,19 @@ __all__ = [
     "Face",
     "Feature",
     "Matrix3",
+    "Penetration",
     "Solid",
     "SpatialDetectedContact",
     "SpatialPose",
     "Vector3",
     "as_solid",
     "box",
+    "candidate_axes",
+    "common_integer_vertices",
     "convex_hull",
     "detect_contacts",
+    "penetrates",
+    "penetration",
+    "penetration_depth",
     "prism",
 ]

@@ -36,7 +36,6 @@ closest to the normal) onto the plane midway between the two pieces' support pla
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
@@ -44,7 +43,7 @@ from typing import Any
 
 from apo_sym.errors import InvalidInputError
 from apo_sym.linalg import cross2, cross3, dot, primitive_int
-from apo_sym.solids.polyhedra import ConvexPolyhedron, as_solid
+from apo_sym.solids.polyhedra import ConvexPolyhedron, as_solid, common_integer_vertices
 from apo_sym.spatial.contact import SpatialContact
 
 __all__ = ["Feature", "SpatialDetectedContact", "detect_contacts"]
@@ -207,14 +206,6 @@ def _within(value: int, tol2: Fraction | int, norm2: int) -> bool:
     return value * value <= tol2 * norm2
 
 
-def _scaled(p: ConvexPolyhedron, q: ConvexPolyhedron) -> tuple[list, list, int]:
-    """Both pieces' vertices as integers over one common denominator (fast exact dots)."""
-    den = math.lcm(*(x.denominator for v in (*p.vertices, *q.vertices) for x in v))
-    return ([tuple(x.numerator * (den // x.denominator) for x in v) for v in p.vertices],
-            [tuple(x.numerator * (den // x.denominator) for x in w) for w in q.vertices],
-            den)  # fmt: skip
-
-
 def _plane(m: tuple[int, int, int], vp: list, vq: list, den: int, tol2: Fraction,
            from_edges: bool) -> _Plane | None:  # fmt: skip
     """The contact plane with normal *m* (from q into p), if the pieces touch along it."""
@@ -231,7 +222,7 @@ def _plane(m: tuple[int, int, int], vp: list, vq: list, den: int, tol2: Fraction
 
 
 def _candidate_planes(p: ConvexPolyhedron, q: ConvexPolyhedron, tol2: Fraction) -> list[_Plane]:
-    vp, vq, den = _scaled(p, q)
+    (vp, vq), den = common_integer_vertices(p, q)
     out = []
     for f in q.faces:
         out.append(_plane(f.normal, vp, vq, den, tol2, False))

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import functools
 import itertools
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
@@ -49,6 +50,7 @@ __all__ = [
     "Solid",
     "as_solid",
     "box",
+    "common_integer_vertices",
     "convex_hull",
     "prism",
 ]
@@ -348,3 +350,18 @@ def prism(polygon: Sequence[Sequence[Any]], height: Any, name: str = "prism") ->
     parts = [poly] if _is_convex(poly) else _ear_triangles(poly)
     pieces = tuple(ConvexPolyhedron([(x, y, z) for x, y in part for z in (0, h)]) for part in parts)
     return Solid(name, pieces)
+
+
+def common_integer_vertices(*pieces: ConvexPolyhedron) -> tuple[list[list[tuple[int, ...]]], int]:
+    """The pieces' vertices as integers over one common denominator ``den``.
+
+    Exact dot products with integer normals then stay in integers (much faster than
+    Fractions); a comparison of ``m · v`` between pieces is unchanged by the scaling.
+
+    >>> common_integer_vertices(box((0, 0, 0), (Fraction(1, 2), 1, 1)))[1]
+    2
+    """
+    den = math.lcm(*(x.denominator for p in pieces for v in p.vertices for x in v))
+    out = [[tuple(x.numerator * (den // x.denominator) for x in v) for v in p.vertices]
+           for p in pieces]  # fmt: skip
+    return out, den
