@@ -29,16 +29,33 @@ from .polyhedra import (
     prism,
 )
 from .poses import POSE_DENOMINATOR, ROTATION_MATRIX_TOLERANCE, Matrix3, SpatialPose, Vector3
+from .sweep import (
+    FLOAT_ENCLOSURE,
+    MAX_SWEEP_DEPTH,
+    MAX_SWEEP_INTERVALS,
+    SWEEP_RATIO_DENOMINATOR,
+    Screw,
+    screw_is_free,
+    screw_motion_is_free,
+    swept_by_translation,
+    translation_is_free,
+    translation_vector,
+)
 
 __all__ = [
+    "FLOAT_ENCLOSURE",
     "MAX_HULL_POINTS",
+    "MAX_SWEEP_DEPTH",
+    "MAX_SWEEP_INTERVALS",
     "POSE_DENOMINATOR",
     "ROTATION_MATRIX_TOLERANCE",
+    "SWEEP_RATIO_DENOMINATOR",
     "ConvexPolyhedron",
     "Face",
     "Feature",
     "Matrix3",
     "Penetration",
+    "Screw",
     "Solid",
     "SpatialDetectedContact",
     "SpatialPose",
@@ -53,4 +70,9 @@ __all__ = [
     "penetration",
     "penetration_depth",
     "prism",
+    "screw_is_free",
+    "screw_motion_is_free",
+    "swept_by_translation",
+    "translation_is_free",
+    "translation_vector",
 ]
