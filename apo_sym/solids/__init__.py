@@ -30,7 +30,7 @@ from .polyhedra import (
 )
 from .poses import POSE_DENOMINATOR, ROTATION_MATRIX_TOLERANCE, Matrix3, SpatialPose, Vector3
 from .sweep import (
-    FLOAT_ENCLOSURE,
+    ATAN_ENCLOSURE_TOLERANCE,
     MAX_SWEEP_DEPTH,
     MAX_SWEEP_INTERVALS,
     SWEEP_RATIO_DENOMINATOR,
@@ -43,7 +43,7 @@ from .sweep import (
 )
 
 __all__ = [
-    "FLOAT_ENCLOSURE",
+    "ATAN_ENCLOSURE_TOLERANCE",
     "MAX_HULL_POINTS",
     "MAX_SWEEP_DEPTH",
     "MAX_SWEEP_INTERVALS",

@@ -29,7 +29,7 @@ penetrates an obstacle piece at *any* angle of the motion, not only at samples:
   :data:`MAX_SWEEP_DEPTH` times and :data:`MAX_SWEEP_INTERVALS` intervals.
 
 So ``True`` is a proof (exact arithmetic throughout; only ``atan`` of the sample
-angles is taken in floats, widened by :data:`FLOAT_ENCLOSURE`), and ``False`` means a
+angles is taken in floats, widened by :data:`ATAN_ENCLOSURE_TOLERANCE`), and ``False`` means a
 penetration at an exact pose of the motion or a sweep the refinement could not
 certify — stricter than the planar check (:mod:`apo_sym.geometry.simulate`), which
 samples the sweep in floats and accepts a penetration shallower than its chord
@@ -52,7 +52,7 @@ from apo_sym.solids.polyhedra import ConvexPolyhedron, Solid, as_solid
 from apo_sym.solids.poses import POSE_DENOMINATOR, SpatialPose, Vector3
 
 __all__ = [
-    "FLOAT_ENCLOSURE",
+    "ATAN_ENCLOSURE_TOLERANCE",
     "MAX_SWEEP_DEPTH",
     "MAX_SWEEP_INTERVALS",
     "SWEEP_RATIO_DENOMINATOR",
@@ -66,7 +66,7 @@ __all__ = [
 
 #: Float ``atan`` values of sample angles are widened by this relative amount before
 #: they enter a bound (unit: dimensionless; IEEE ``atan`` is good to a few ulps, 1e-16).
-FLOAT_ENCLOSURE = 1e-12
+ATAN_ENCLOSURE_TOLERANCE = 1e-12
 #: The axial position of a screw's sample pose is its fraction of the motion rounded
 #: to a multiple of ``1 / SWEEP_RATIO_DENOMINATOR`` (unit: fraction of the advance);
 #: the bounds allow ``2⁻³⁹`` for rounding and float error together.
@@ -284,8 +284,8 @@ class _Motion:
         dd = Fraction(dot(screw.axis_direction, screw.axis_direction))
         lo, hi = _sqrt_bounds(dd)
         theta = screw.angle
-        return cls(screw, dd, lo, hi, Fraction(theta * (1 - FLOAT_ENCLOSURE)),
-                   Fraction(theta * (1 + FLOAT_ENCLOSURE)))  # fmt: skip
+        return cls(screw, dd, lo, hi, Fraction(theta * (1 - ATAN_ENCLOSURE_TOLERANCE)),
+                   Fraction(theta * (1 + ATAN_ENCLOSURE_TOLERANCE)))  # fmt: skip
 
     def pose_at(self, u: Fraction) -> SpatialPose:
         s = self.screw
@@ -313,17 +313,19 @@ class _Motion:
 
 
 def _stays_on_side(motion: _Motion, m: tuple[int, int, int], c: Fraction, xa: list, xb: list,
-                   sign: int, dtheta: Fraction) -> bool:  # fmt: skip
+                   sign: int, dtheta: Fraction, rounded: tuple[bool, bool]) -> bool:  # fmt: skip
     """Do the points (at xa, xb at the interval's ends) keep ``m · x ≥ c`` throughout?
 
     *sign* is +1 for points moving with the screw and −1 for points moving with its
-    inverse (obstacle vertices seen from the body)."""
+    inverse (obstacle vertices seen from the body); *rounded* says which end pose has
+    its axial position rounded (the interior samples; the start and end are exact)."""
     s = motion.screw
     md = Fraction(dot(m, s.axis_direction))
     m_perp2 = dot(m, m) - md * md / motion.dd
     slack = abs(md * s.advance) * _RATIO_ERROR
+    slack_a, slack_b = (slack if r else 0 for r in rounded)
     for a, b in zip(xa, xb, strict=True):
-        ga, gb = dot(m, a) - c - slack, dot(m, b) - c - slack
+        ga, gb = dot(m, a) - c - slack_a, dot(m, b) - c - slack_b
         if ga < 0 or gb < 0:
             return False
         rel = [a[i] - s.axis_point[i] for i in range(3)]
@@ -355,18 +357,18 @@ def _normals(p: ConvexPolyhedron, q: ConvexPolyhedron) -> list[tuple[int, int, i
 
 
 def _certified(motion: _Motion, p0: ConvexPolyhedron, q: ConvexPolyhedron, a: SpatialPose,
-               b: SpatialPose, dtheta: Fraction) -> bool:  # fmt: skip
+               b: SpatialPose, dtheta: Fraction, rounded: tuple[bool, bool]) -> bool:  # fmt: skip
     """Is there a plane separating the moving piece from the obstacle over the interval?"""
     pa, pb = p0.transformed(a), p0.transformed(b)
     for m in _normals(pa, q):  # world-fixed planes: the moving vertices stay beyond
         c = max(dot(m, w) for w in q.vertices)
-        if _stays_on_side(motion, m, c, list(pa.vertices), list(pb.vertices), 1, dtheta):
+        if _stays_on_side(motion, m, c, list(pa.vertices), list(pb.vertices), 1, dtheta, rounded):
             return True
     ia, ib = a.inverse(), b.inverse()
     qa, qb = q.transformed(ia), q.transformed(ib)
     for m in _normals(p0, qa):  # body-fixed planes: the obstacle's vertices stay beyond
         c = max(dot(m, v) for v in p0.vertices)
-        if _stays_on_side(motion, m, c, list(qa.vertices), list(qb.vertices), -1, dtheta):
+        if _stays_on_side(motion, m, c, list(qa.vertices), list(qb.vertices), -1, dtheta, rounded):
             return True
     return False
 
@@ -406,7 +408,8 @@ def screw_motion_is_free(moving: Any, obstacles: Any, screw: Screw) -> bool:
         a = poses.setdefault(ua, motion.pose_at(ua))
         b = poses.setdefault(ub, motion.pose_at(ub))
         dtheta = 2 * motion.d_hi * (ub - ua)  # dθ/du = 2|d| / (1 + u²|d|²) ≤ 2|d|
-        if _certified(motion, p, q, a, b, dtheta):
+        rounded = (ua not in (0, u_end), ub not in (0, u_end))
+        if _certified(motion, p, q, a, b, dtheta, rounded):
             continue
         if penetrates(p.transformed(a), q) or penetrates(p.transformed(b), q):
             return False
