@@ -48,6 +48,7 @@ FLOW_ORDER = (
     "spatial",
     "proofs",
     "geometry",
+    "solids",
     "transitions",
     "apo",
     "robot",
