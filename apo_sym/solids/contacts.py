@@ -232,8 +232,8 @@ def _candidate_planes(p: ConvexPolyhedron, q: ConvexPolyhedron, tol2: Fraction) 
     for a, b in p.edges:
         e = tuple(vp[b][i] - vp[a][i] for i in range(3))
         for c, d in q.edges:
-            f = tuple(vq[d][i] - vq[c][i] for i in range(3))
-            cr = cross3(e, f)
+            e2 = tuple(vq[d][i] - vq[c][i] for i in range(3))
+            cr = cross3(e, e2)
             if not any(cr):
                 continue
             m = primitive_int(cr)

@@ -107,7 +107,7 @@ def _ccw(points: Sequence[Vector3], normal: Sequence[int]) -> list[int]:
     cy = sum(p[1] for p in flat) / len(flat)
     rel = [(x - cx, y - cy) for x, y in flat]
 
-    def half(v: tuple[Fraction, Fraction]) -> int:
+    def half(v: tuple[Any, Any]) -> int:
         return 0 if (v[1] > 0 or (v[1] == 0 and v[0] > 0)) else 1
 
     def cmp(i: int, j: int) -> int:

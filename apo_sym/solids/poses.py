@@ -235,12 +235,12 @@ class SpatialPose:
             # s on a grid finer by ⌈|axis|⌉, so that s·axis is within the grid's step
             fine = POSE_DENOMINATOR * math.ceil(norm)
             s = Fraction(round(math.sin(half) / norm * fine), fine)
-            q = (_grid(math.cos(half)), s * exact[0], s * exact[1], s * exact[2])
+            q = [_grid(math.cos(half)), s * exact[0], s * exact[1], s * exact[2]]
         else:
-            q = (_grid(math.cos(half)), *(_grid(math.sin(half) * v / norm) for v in ax))
+            q = [_grid(math.cos(half)), *(_grid(math.sin(half) * v / norm) for v in ax)]
         if not any(q):  # pragma: no cover - cos and sin never both round to 0
-            q = (Fraction(1), Fraction(0), Fraction(0), Fraction(0))
-        pose = cls.from_quaternion(*q)
+            q = [Fraction(1), Fraction(0), Fraction(0), Fraction(0)]
+        pose = cls.from_quaternion(q[0], q[1], q[2], q[3])
         if centre is not None:
             pose = pose.about(_vector(centre, "rotation centre"))
         shift = _edge_vector(translation, "translation")
@@ -274,10 +274,8 @@ class SpatialPose:
         det = dot(m[0], cross3(m[1], m[2]))
         if abs(det - 1) > ROTATION_MATRIX_TOLERANCE:
             raise InvalidGeometryError(f"float rotation has determinant {det:.6g}, not +1")
-        q = _quaternion_of(m)
-        return cls.from_quaternion(
-            *(_grid(c) for c in q), translation=_edge_vector(translation, "translation")
-        )
+        w, x, y, z = (_grid(c) for c in _quaternion_of(m))
+        return cls.from_quaternion(w, x, y, z, translation=_edge_vector(translation, "translation"))
 
     def apply(self, point: Sequence[Any]) -> Vector3:
         """World coordinates ``R p + t`` of a body point (exact)."""

@@ -239,7 +239,7 @@ class Screw:
         u = Fraction(round(math.tan(a / 2) / norm * fine), fine)
         executed = 2 * math.atan(float(u) * norm)
         advance = Fraction(round(h * executed / norm * fine), fine)
-        return cls(axis_point, d, u, advance)
+        return cls(_vec(axis_point, "screw axis point"), d, u, advance)
 
     @property
     def angle(self) -> float:
@@ -261,8 +261,9 @@ class Screw:
 def _screw_pose(s: Screw, u: Fraction, ratio: Fraction) -> SpatialPose:
     d = s.axis_direction
     turn = SpatialPose.from_quaternion(1, u * d[0], u * d[1], u * d[2]).about(s.axis_point)
-    shift = tuple(turn.translation[i] + ratio * s.advance * d[i] for i in range(3))
-    return SpatialPose(turn.rotation, shift)
+    t = turn.translation
+    a = ratio * s.advance
+    return SpatialPose(turn.rotation, (t[0] + a * d[0], t[1] + a * d[1], t[2] + a * d[2]))
 
 
 @dataclass(frozen=True)
