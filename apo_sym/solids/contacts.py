@@ -43,7 +43,7 @@ from typing import Any
 
 from apo_sym.errors import InvalidInputError
 from apo_sym.linalg import cross2, cross3, dot, primitive_int
-from apo_sym.solids.polyhedra import ConvexPolyhedron, as_solid, common_integer_vertices
+from apo_sym.solids.polyhedra import ConvexPolyhedron, Solid, as_solid, common_integer_vertices
 from apo_sym.spatial.contact import SpatialContact
 
 __all__ = ["Feature", "SpatialDetectedContact", "detect_contacts"]
@@ -341,10 +341,13 @@ def detect_contacts(a: Any, b: Any, tol: Any = 0) -> tuple[SpatialDetectedContac
 
     Parameters
     ----------
-    a, b
-        :class:`~apo_sym.solids.polyhedra.Solid` or
-        :class:`~apo_sym.solids.polyhedra.ConvexPolyhedron` (named ``"moving"`` and
-        ``"fixed"`` then).
+    a
+        The moving body: a :class:`~apo_sym.solids.polyhedra.Solid` or a
+        :class:`~apo_sym.solids.polyhedra.ConvexPolyhedron` (named ``"moving"`` then).
+    b
+        The fixed bodies: a solid, a convex polyhedron (named ``"fixed"``) or a
+        sequence of them (``"fixed 0"``, ... for bare polyhedra); each contact's
+        :class:`Feature` names its solid.
     tol
         An exact non-negative distance (scene units); 0 (the default) decides exactly.
         A float is taken at its exact binary value.
@@ -352,8 +355,9 @@ def detect_contacts(a: Any, b: Any, tol: Any = 0) -> tuple[SpatialDetectedContac
     Returns
     -------
     tuple of SpatialDetectedContact
-        In piece-pair order (pieces of *a*, then of *b*), then plane order (faces of
-        *b*'s piece, faces of *a*'s, edge pairs), equal contacts merged.
+        In piece-pair order (pieces of *a*, then the fixed solids and their pieces),
+        then plane order (faces of the fixed piece, faces of the moving one, edge
+        pairs), equal contacts merged.
 
     Examples
     --------
@@ -367,7 +371,15 @@ def detect_contacts(a: Any, b: Any, tol: Any = 0) -> tuple[SpatialDetectedContac
     >>> classify([c.contact for c in cs]).name   # the cone of three corners on a plane
     'A2'
     """
-    sa, sb = as_solid(a, "moving"), as_solid(b, "fixed")
+    sa = as_solid(a, "moving")
+    fixed = [as_solid(b, "fixed")] if isinstance(b, (Solid, ConvexPolyhedron)) else None
+    if fixed is None:
+        try:
+            fixed = [as_solid(x, f"fixed {k}") for k, x in enumerate(b)]
+        except TypeError:
+            raise InvalidInputError(
+                "b must be a Solid, a ConvexPolyhedron or a sequence of them"
+            ) from None
     if isinstance(tol, bool):
         raise InvalidInputError("tol must be a number")
     try:
@@ -378,9 +390,10 @@ def detect_contacts(a: Any, b: Any, tol: Any = 0) -> tuple[SpatialDetectedContac
         raise InvalidInputError(f"tol must be non-negative, got {tol!r}")
     found: list[SpatialDetectedContact] = []
     for i, p in enumerate(sa.pieces):
-        for j, q in enumerate(sb.pieces):
-            if _boxes_meet(p, q, t):
-                found += _pair_contacts(p, q, (sa.name, sb.name), (i, j), t * t)
+        for sb in fixed:
+            for j, q in enumerate(sb.pieces):
+                if _boxes_meet(p, q, t):
+                    found += _pair_contacts(p, q, (sa.name, sb.name), (i, j), t * t)
     unique: list[SpatialDetectedContact] = []
     for d in found:
         if not any(_same(d.contact, u.contact) for u in unique):

@@ -125,6 +125,12 @@ def test_unions_of_pieces_merge_shared_contacts():
     # the corner (0, 1, 0) is a corner of both pieces: merged (8 corners, 7 contacts)
     assert len(found) == 7 and len({d.contact.point for d in found}) == 7
     assert {d.moving.piece for d in found} == {0, 1}
+    # several fixed solids: each contact names its own
+    wall = Solid("wall", (box((-5, -5, 0), (0, 5, 5)),))
+    table_solid = Solid("table", (table,))
+    named = detect_contacts(ell, [table_solid, wall])
+    assert {d.fixed.solid for d in named} == {"table", "wall"}
+    assert len(named) == 7 + 6  # the faces x = 0 of the pieces: 8 corners, 2 shared
 
 
 def test_tolerance_accepts_a_small_gap():
