@@ -10,6 +10,13 @@ of a moving solid with a fixed one, exactly, as the point contacts that
 from __future__ import annotations
 
 from .contacts import Feature, SpatialDetectedContact, detect_contacts
+from .penetration import (
+    Penetration,
+    candidate_axes,
+    penetrates,
+    penetration,
+    penetration_depth,
+)
 from .polyhedra import (
     MAX_HULL_POINTS,
     ConvexPolyhedron,
@@ -17,26 +24,55 @@ from .polyhedra import (
     Solid,
     as_solid,
     box,
+    common_integer_vertices,
     convex_hull,
     prism,
 )
 from .poses import POSE_DENOMINATOR, ROTATION_MATRIX_TOLERANCE, Matrix3, SpatialPose, Vector3
+from .sweep import (
+    ATAN_ENCLOSURE_TOLERANCE,
+    MAX_SWEEP_DEPTH,
+    MAX_SWEEP_INTERVALS,
+    SWEEP_RATIO_DENOMINATOR,
+    Screw,
+    screw_is_free,
+    screw_motion_is_free,
+    swept_by_translation,
+    translation_is_free,
+    translation_vector,
+)
 
 __all__ = [
+    "ATAN_ENCLOSURE_TOLERANCE",
     "MAX_HULL_POINTS",
+    "MAX_SWEEP_DEPTH",
+    "MAX_SWEEP_INTERVALS",
     "POSE_DENOMINATOR",
     "ROTATION_MATRIX_TOLERANCE",
+    "SWEEP_RATIO_DENOMINATOR",
     "ConvexPolyhedron",
     "Face",
     "Feature",
     "Matrix3",
+    "Penetration",
+    "Screw",
     "Solid",
     "SpatialDetectedContact",
     "SpatialPose",
     "Vector3",
     "as_solid",
     "box",
+    "candidate_axes",
+    "common_integer_vertices",
     "convex_hull",
     "detect_contacts",
+    "penetrates",
+    "penetration",
+    "penetration_depth",
     "prism",
+    "screw_is_free",
+    "screw_motion_is_free",
+    "swept_by_translation",
+    "translation_is_free",
+    "translation_vector",
 ]
