@@ -8,8 +8,8 @@ the work table — goes through the steps of the planar recognition
    coordinate and a rotation angle) move a part vertex ``v`` at most
    ``δ = √3 · position + angle · |v|`` (:func:`spatial_noise_reach`);
 2. **refusal of the impossible**: at the observed pose no piece of the part may
-   overlap a body by more than :data:`SPATIAL_NOISE_GATE` ``· δ`` (the depth is the
-   separating-axis overlap, exact for convex pieces up to rounding) — such an
+   penetrate a body by more than :data:`SPATIAL_NOISE_GATE` ``· δ``
+   (:func:`apo_sym.solids.penetration_depth`, exact separating axes) — such an
    observation is not noise but an error, and it is refused;
 3. **candidate contacts**: :func:`apo_sym.solids.detect_contacts` with the tolerance
    ``SPATIAL_NOISE_GATE · δ``, grouped by contact plane (which features of which
@@ -57,6 +57,7 @@ from apo_sym.solids import (
     SpatialDetectedContact,
     SpatialPose,
     detect_contacts,
+    penetration_depth,
 )
 from apo_sym.spatial import SpatialClassification, classify
 
@@ -135,44 +136,16 @@ def spatial_noise_reach(solid: Solid, noise: ObservationNoise) -> float:
     return math.sqrt(3) * float(noise.position) + math.radians(float(noise.angle)) * radius
 
 
-# --- overlap depth (separating axes, floats) ---------------------------------------------
-
-
-def _array(piece: ConvexPolyhedron) -> np.ndarray:
-    return np.array([[float(c) for c in v] for v in piece.vertices])
-
-
-def _axes(p: ConvexPolyhedron, q: ConvexPolyhedron, vp: np.ndarray, vq: np.ndarray) -> np.ndarray:
-    """Unit face normals of both pieces and the unit cross products of their edges."""
-    normals = np.array([[float(c) for c in f.normal] for f in (*p.faces, *q.faces)])
-    normals /= np.linalg.norm(normals, axis=1)[:, None]
-    ep = np.array([vp[j] - vp[i] for i, j in p.edges])
-    eq = np.array([vq[j] - vq[i] for i, j in q.edges])
-    ep /= np.linalg.norm(ep, axis=1)[:, None]
-    eq /= np.linalg.norm(eq, axis=1)[:, None]
-    cross = np.cross(ep[:, None, :], eq[None, :, :]).reshape(-1, 3)
-    norms = np.linalg.norm(cross, axis=1)
-    keep = norms > 1e-6  # nearly parallel edges: their plane is a face's, already an axis
-    return np.vstack([normals, cross[keep] / norms[keep, None]])
-
-
-def _depth(p: ConvexPolyhedron, q: ConvexPolyhedron) -> float:
-    """How deep two convex pieces overlap (inch; ≤ 0 when they do not)."""
-    vp, vq = _array(p), _array(q)
-    axes = _axes(p, q, vp, vq)
-    sp, sq = vp @ axes.T, vq @ axes.T
-    overlap = np.minimum(sq.max(axis=0) - sp.min(axis=0), sp.max(axis=0) - sq.min(axis=0))
-    return float(overlap.min())
+# --- overlap depth ---------------------------------------------------------------------
 
 
 def _deepest(solid: Solid, bodies: Mapping[str, Solid]) -> tuple[float, str | None]:
+    """The deepest exact penetration of *solid* into a body (inch) and that body's name."""
     best: tuple[float, str | None] = (0.0, None)
     for name, body in bodies.items():
-        for p in solid.pieces:
-            for q in body.pieces:
-                d = _depth(p, q)
-                if d > best[0]:
-                    best = (d, name)
+        depth = penetration_depth(solid, body)
+        if depth > best[0]:
+            best = (depth, name)
     return best
 
 
