@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import math
 from fractions import Fraction
 
 import pytest
@@ -231,3 +232,48 @@ def test_starter_example_loads():
     assert len(spec.work_table.fixtures[0].pieces) == 4
     lid = spec.observations[1].final.pose.translation
     assert lid[2] == Fraction(30, 1) / Fraction(254, 10) + Fraction(2, 100) / Fraction(254, 10)
+
+
+def test_face_names_and_fixture_poses():
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    data["units"] = {"length": "inch", "angle": "rad"}
+    fixtures = data["tables"]["work_table"]["fixtures"]
+    # a wall turned a quarter about z (exact, as a quaternion) and moved: its front is -y
+    fixtures.append(
+        {
+            "name": "wall",
+            "box": {"size": [1, 4, 2], "corner": [0, 0, 0]},
+            "pose": {"x": 8, "y": 1, "quaternion": [1, 0, 0, 1]},
+        }
+    )
+    data["observations"][0]["frames"] = [
+        {"x": 5, "y": 0.5, "rest_on": "plate.top", "touch": "wall.back"},
+        {"x": 2, "y": 2, "z": 3, "rpy": [0, 0, 0.5]},  # radians: not a quarter turn, rounded
+    ]
+    spec = spatial_scene_from_data(data)
+    wall = spec.work_table.bodies()["wall"]
+    assert sorted({v[1] for p in wall.pieces for v in p.vertices}) == [1, 2]
+    first, second = spec.observations[0].frames
+    assert first.pose.translation[1] == Fraction(5, 2)  # slid to the wall's back face y = 2
+    assert not second.exact
+    assert second.rpy_degrees()[2] == pytest.approx(math.degrees(0.5), abs=1e-5)
+
+
+def test_touch_parallel_to_the_resting_face_is_refused():
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    data["observations"][0]["frames"][1]["touch"] = "table.top"
+    _, problems = check_spatial_scene_data(data, "s")
+    assert problems == [
+        "s: observations[0].frames[1].touch: the touched face is parallel to the resting "
+        "face: no slide reaches it"
+    ]
+
+
+def test_schema_problems_come_all_at_once():
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    data["parts"][0]["box"] = {"size": [1, 1]}
+    data["observations"][0]["frames"][0]["rpy"] = [0, 0, 0]
+    data["observations"][0]["frames"][0]["quaternion"] = [1, 0, 0, 0]
+    _, problems = check_spatial_scene_data(data, "s")
+    assert len(problems) == 2 and problems[0].startswith("s: observations[0].frames[0]: ")
+    assert problems[1].startswith("s: parts[0].box.size: ")
