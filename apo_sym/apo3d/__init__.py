@@ -9,7 +9,7 @@ finds each key frame's contacts and its spatial contact state (one of the 95 of
 
 from __future__ import annotations
 
-from .meshes import CUBE_OBJ, MESH_FACE_LIMIT, mesh_pieces, mesh_text_obj
+from .meshes import CUBE_OBJ, MESH_FACE_LIMIT, MESH_FILE_LIMIT, mesh_pieces, mesh_text_obj
 from .spatial_building import (
     EXAMPLE_SPATIAL_SCENE,
     check_spatial_scene_data,
@@ -54,6 +54,7 @@ __all__ = [
     "FACE_NAMES",
     "MAX_SPATIAL_HYPOTHESES",
     "MESH_FACE_LIMIT",
+    "MESH_FILE_LIMIT",
     "SHAPE_KEYS",
     "SPACE_3D",
     "SPATIAL_CONFIRM_TOLERANCE",

@@ -4,7 +4,8 @@
 (an optional dependency: ``pip install apo-sym[mesh]``) and refuses, with one
 clear :class:`~apo_sym.errors.SceneFileError`, anything it cannot take exactly:
 
-* a file trimesh cannot read, or one with no triangles;
+* a file trimesh cannot read, one with no triangles, or one too large
+  (:data:`MESH_FILE_LIMIT`, :data:`MESH_FACE_LIMIT`);
 * a mesh that is **not closed** (some edge is not shared by exactly two triangles) or
   **not consistently oriented** (two neighbouring triangles run their shared edge the
   same way) — trimesh's ``is_watertight`` and ``is_winding_consistent``;
@@ -43,10 +44,13 @@ from apo_sym.errors import ApoSymError, SceneFileError
 from apo_sym.linalg import cross3, dot
 from apo_sym.solids import ConvexPolyhedron
 
-__all__ = ["CUBE_OBJ", "MESH_FACE_LIMIT", "mesh_pieces", "mesh_text_obj"]
+__all__ = ["CUBE_OBJ", "MESH_FACE_LIMIT", "MESH_FILE_LIMIT", "mesh_pieces", "mesh_text_obj"]
 
-#: Most triangles of a mesh file (more is refused: exact hulls of huge meshes take minutes).
-MESH_FACE_LIMIT = 20_000
+#: Most triangles of a mesh file: more is refused, since exact contact detection pairs
+#: every edge of a piece with every edge of another (a convex CAD part has far fewer).
+MESH_FACE_LIMIT = 1_000
+#: Largest mesh file read (bytes); checked before the file is parsed.
+MESH_FILE_LIMIT = 16 * 2**20
 
 Vec = tuple[Fraction, Fraction, Fraction]
 
@@ -100,6 +104,10 @@ def _load(path: Path, field: str) -> Any:
         ) from None
     if not path.is_file():
         raise SceneFileError(f"{field}: no mesh file {str(path)!r}")
+    if path.stat().st_size > MESH_FILE_LIMIT:
+        raise SceneFileError(
+            f"{field}: {path.name}: larger than MESH_FILE_LIMIT = {MESH_FILE_LIMIT} bytes"
+        )
     kind = path.suffix.lower().lstrip(".")
     if kind not in ("stl", "obj"):
         raise SceneFileError(f"{field}: {path.name}: a mesh file must be .stl or .obj")

@@ -277,3 +277,14 @@ def test_schema_problems_come_all_at_once():
     _, problems = check_spatial_scene_data(data, "s")
     assert len(problems) == 2 and problems[0].startswith("s: observations[0].frames[0]: ")
     assert problems[1].startswith("s: parts[0].box.size: ")
+
+
+def test_meshes_too_large_are_refused_before_the_work(tmp_path, monkeypatch):
+    from apo_sym.apo3d import meshes
+
+    monkeypatch.setattr(meshes, "MESH_FACE_LIMIT", 11)
+    _, problems = _mesh_scene(tmp_path, CUBE_OBJ)
+    assert problems == ["s: parts[0].mesh: m.obj: more than MESH_FACE_LIMIT = 11 triangles"]
+    monkeypatch.setattr(meshes, "MESH_FILE_LIMIT", 100)
+    _, problems = _mesh_scene(tmp_path, CUBE_OBJ)
+    assert problems == ["s: parts[0].mesh: m.obj: larger than MESH_FILE_LIMIT = 100 bytes"]
