@@ -302,12 +302,31 @@ def _field(path: Sequence[Any]) -> str:
     return out or "(top level)"
 
 
+def _plain(error: jsonschema.exceptions.ValidationError) -> str | None:
+    """A plainer message for the spatial schema's own combinations, or None."""
+    if error.validator == "anyOf" and {"z", "rest_on"} <= set(error.schema.get("properties", {})):
+        return "give z, or rest_on to snap it onto a face"
+    if error.validator == "not" and error.validator_value == {"required": ["rpy", "quaternion"]}:
+        return "give rpy or quaternion, not both"
+    if error.validator == "oneOf" and isinstance(error.instance, dict):
+        keys = [k for k in _SHAPES if k in error.instance]
+        if len(keys) != 1 and all("required" in o for o in error.validator_value):
+            got = ", ".join(keys) or "none"
+            return f"exactly one shape of {', '.join(_SHAPES)} (got {got})"
+    return None
+
+
 def _schema_problems(data: Any, source: str) -> list[str]:
-    """One line per schema violation (the most specific error of each), field named."""
+    """One line per schema violation (the most specific error of each), field named.
+
+    >>> _schema_problems({"format": "apo-sym-scene", "version": 1, "space": "3d"}, "s")[0]
+    "s: (top level): 'tables' is a required property"
+    """
     from apo_sym.apo.scene_schema import _message
 
     out = []
     for error in sorted(_VALIDATOR.iter_errors(data), key=lambda e: list(map(str, e.path))):
         best = jsonschema.exceptions.best_match([error])
-        out.append(f"{source}: {_field(best.absolute_path)}: {_message(best)}")
+        message = _plain(best) or _plain(error) or _message(best)
+        out.append(f"{source}: {_field(best.absolute_path)}: {message}")
     return out

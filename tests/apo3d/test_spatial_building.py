@@ -147,7 +147,21 @@ def test_rest_on_and_touch_make_contacts_exactly():
             lambda d: d["observations"][0]["frames"][0].update(quaternion=[0, 0, 0, 0]),
             "the quaternion (0, 0, 0, 0) has no rotation",
         ),
-        (lambda d: d["observations"][0]["frames"][0].pop("z"), "observations[0].frames[0]:"),
+        (
+            lambda d: d["observations"][0]["frames"][0].pop("z"),
+            "observations[0].frames[0]: give z, or rest_on to snap it onto a face",
+        ),
+        (
+            lambda d: d["observations"][0]["frames"][0].update(
+                rpy=[0, 0, 0], quaternion=[1, 0, 0, 0]
+            ),
+            "observations[0].frames[0]: give rpy or quaternion, not both",
+        ),
+        (
+            lambda d: d["tables"]["work_table"]["fixtures"][0].update(hull=[[0, 0, 0]] * 4),
+            "tables.work_table.fixtures[0]: exactly one shape of box, prism, regular_prism, "
+            "wedge, hull, mesh, union (got box, hull)",
+        ),
     ],
 )
 def test_problems_one_line_each_naming_the_field(change, message):
