@@ -185,3 +185,21 @@ def test_input_is_not_changed():
     before = copy.deepcopy(data)
     recognise_spatial(_spec(data))
     assert data == before
+
+
+def test_tilted_poses_are_recognised_within_the_confirm_tolerance():
+    from apo_sym.apo3d import EXAMPLE_SPATIAL_SCENE
+
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    data["observations"][0]["frames"] = [
+        {"x": 2, "y": 2, "rest_on": "plate", "rpy": [0, 30, 0]},  # on an edge
+        {"x": 2, "y": 2, "rest_on": "plate", "rpy": [10, 25, 40], "offset": [0, 0, 0.003]},
+    ]
+    edge, corner = recognise_spatial(spatial_scene_from_data(data))[1:]
+    assert (edge.state_name, [d.kind for _, d in edge.contacts]) == ("A1", ["edge-face"] * 2)
+    assert (corner.state_name, [d.kind for _, d in corner.contacts]) == ("A", ["vertex-face"])
+    assert edge.snapped and corner.snapped  # irrational rotations: rounded, then projected
+    assert 0.003 <= corner.correction < 0.01  # the lowest corner put down, the rest turned a little
+    for frame in (edge, corner):
+        contacts = [d.contact for _, d in frame.contacts]
+        assert classify_by_double_description(contacts).name == frame.state_name
