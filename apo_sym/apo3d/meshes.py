@@ -1,6 +1,6 @@
 """Mesh files (STL, OBJ) as exact convex solids, read with trimesh.
 
-:func:`mesh_pieces` reads a triangle mesh with `trimesh <https://trimesh.org>`_
+:func:`mesh_pieces` reads a triangle mesh with trimesh
 (an optional dependency: ``pip install apo-sym[mesh]``) and refuses, with one
 clear :class:`~apo_sym.errors.SceneFileError`, anything it cannot take exactly:
 
