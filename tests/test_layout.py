@@ -29,16 +29,20 @@ ALLOWED = {
     "spatial": {"errors", "exact", "linalg", "_io", "core", "modes"},
     "proofs": {"errors", "exact", "linalg", "_io", "core"},
     "geometry": {"errors", "exact", "linalg", "core"},
+    "solids": {"errors", "exact", "linalg", "_io", "core", "spatial"},  # 3-D geometry
     "robot": {"errors", "exact", "linalg"},
-    "transitions": {"errors", "exact", "linalg", "_io", "core", "geometry"},
-    "apo": {"errors", "exact", "linalg", "_io", "core", "geometry", "transitions", "robot"},
-    # physics: the program run in MuJoCo; above the planner and the program model
-    "physics": {"errors", "exact", "linalg", "_io", "core", "geometry", "transitions", "apo",
-                "robot"},
+    "transitions": {"errors", "exact", "linalg", "_io", "core", "geometry", "solids"},
+    "apo": {"errors", "exact", "linalg", "_io", "core", "geometry", "solids", "transitions",
+            "robot"},
+    "apo3d": {"errors", "exact", "linalg", "_io", "core", "spatial", "geometry", "solids",
+              "transitions", "apo", "robot"},  # the spatial planner, on the planar one's files
+    # physics: the program run in MuJoCo; above the planners and the program model
+    "physics": {"errors", "exact", "linalg", "_io", "core", "spatial", "geometry", "solids",
+                "transitions", "apo", "apo3d", "robot"},
     "viz": {"errors", "exact", "linalg", "_io", "core", "modes", "spatial", "proofs", "geometry",
-            "transitions", "apo", "robot", "physics"},
+            "solids", "transitions", "apo", "apo3d", "robot", "physics"},
     "cli": {"errors", "exact", "linalg", "_io", "core", "modes", "spatial", "proofs", "geometry",
-            "transitions", "apo", "robot", "physics", "viz"},
+            "solids", "transitions", "apo", "apo3d", "robot", "physics", "viz"},
 }  # fmt: skip
 
 #: Third-party packages a part must not import (MuJoCo: every part but physics).
