@@ -11,33 +11,45 @@ Writing: :func:`atomic_write` writes to a temporary file in the target's directo
 checks it and renames it into place, so a reader sees the old file or the new
 complete one, never a truncated one.  :class:`AtomicOutputs` does the same for a
 group of files: nothing is renamed until every file of the group has been written
-and verified, so a failed run leaves all previous outputs untouched;
-:func:`staged_directory` gives a whole run (which writes, then re-reads and
-verifies its files) a staging directory whose files are renamed into the output
-directory only when the run has succeeded.
+and verified, and the renames are undone if one of them fails, so a failed run
+leaves all previous outputs untouched; :func:`staged_directory` gives a whole run
+(which writes, then re-reads and verifies its files) a staging directory whose
+files are renamed into the output directory only when the run has succeeded.
+Outputs get the permissions of any new file (the umask applies).
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
+import itertools
 import json
 import os
+import secrets
 import shutil
+import signal
+import stat
 import tempfile
+import threading
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
+from tokenize import TokenError
+from typing import Any, BinaryIO
 
 from apo_sym.errors import ApoSymError, InputFileError, OutputError, VerificationError
 
 __all__ = [
+    "GENERATED_FILE_LIMIT",
     "INPUT_DEPTH_LIMIT",
     "INPUT_VALUES_LIMIT",
     "AtomicOutputs",
     "atomic_path",
     "atomic_write",
     "check_structure",
+    "one_line",
+    "read_json_file",
     "read_json_list",
+    "read_npy_header",
     "read_text_limited",
     "staged_directory",
 ]
@@ -47,6 +59,8 @@ INPUT_DEPTH_LIMIT = 100
 #: Most values (numbers, strings, lists, mappings; aliases counted at every use) in
 #: one parsed input file.
 INPUT_VALUES_LIMIT = 2_000_000
+#: Largest generated JSON file read back (a certificate, ``transitions.json``), in bytes.
+GENERATED_FILE_LIMIT = 64 * 2**20
 
 
 def read_text_limited(path: str | Path, limit: int, what: str = "input file") -> str:
@@ -78,13 +92,105 @@ def read_text_limited(path: str | Path, limit: int, what: str = "input file") ->
         raise InputFileError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
 
 
-def read_json_list(path: Path, what: str) -> list:
-    """A generated file holding a JSON list of *what* entries (a certificate, the
-    transitions): anything else is a :class:`~apo_sym.errors.VerificationError`."""
+def one_line(text: str) -> str:
+    """*text* as one line: each line break (and the blanks around it) becomes one space.
+
+    Messages of dependencies (pyarrow's span lines) and names with line breaks
+    would otherwise break the one-line errors of the command line.
+
+    >>> one_line("Parquet error:\\n  magic bytes not found\\n")
+    'Parquet error: magic bytes not found'
+    """
+    return " ".join(part.strip() for part in text.splitlines() if part.strip())
+
+
+#: What numpy's ``.npy`` header parser raises for a damaged or hostile header.
+_NPY_HEADER_ERRORS = (ValueError, EOFError, OverflowError, SyntaxError, TypeError, TokenError)
+
+
+def read_npy_header(handle: BinaryIO, source: str) -> tuple[tuple[int, ...], bool, Any]:
+    """``(shape, fortran_order, dtype)`` from the ``.npy`` header at *handle*, left at the data.
+
+    The data is not read: the caller compares what the header promises with what
+    the file holds before reading any of it.
+
+    Raises
+    ------
+    InputFileError
+        Naming *source*, for a damaged header, a format version other than the
+        1.0 and 2.0 that numpy writes for numeric arrays, and a dtype holding
+        Python objects: such an array is a pickle, and is never unpickled.
+
+    Examples
+    --------
+    >>> import io, numpy as np
+    >>> buffer = io.BytesIO()
+    >>> np.save(buffer, np.zeros((2, 3)))
+    >>> _ = buffer.seek(0)
+    >>> read_npy_header(buffer, "a.npy")
+    ((2, 3), False, dtype('float64'))
+    >>> buffer = io.BytesIO()
+    >>> np.save(buffer, np.array([{}], dtype=object), allow_pickle=True)
+    >>> _ = buffer.seek(0)
+    >>> read_npy_header(buffer, "p.npy")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    apo_sym.errors.InputFileError: p.npy: the array holds Python objects (a pickle); refused...
+    """
+    from numpy.lib import format as npy
+
     try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
+        version = npy.read_magic(handle)
+        if version not in ((1, 0), (2, 0)):
+            raise InputFileError(
+                f"{source}: .npy format version {version[0]}.{version[1]} not read"
+            )
+        read = npy.read_array_header_1_0 if version == (1, 0) else npy.read_array_header_2_0
+        shape, fortran, dtype = read(handle)
+    except _NPY_HEADER_ERRORS as exc:
+        reason = "a damaged header" if isinstance(exc, TokenError) else one_line(str(exc))
+        raise InputFileError(f"{source}: not a readable .npy array ({reason})") from None
+    if dtype.hasobject:
+        raise InputFileError(
+            f"{source}: the array holds Python objects (a pickle); refused, never unpickled"
+        )
+    return shape, fortran, dtype
+
+
+def read_json_file(path: str | Path, what: str = "JSON file") -> Any:
+    """The parsed content of the JSON file *path*, read with the limits of any input.
+
+    At most :data:`GENERATED_FILE_LIMIT` bytes of UTF-8, nested at most
+    :data:`INPUT_DEPTH_LIMIT` levels (:func:`check_structure`).
+
+    Raises
+    ------
+    VerificationError
+        The file is not valid JSON (a generated file that does not parse is not
+        the file its writer wrote).
+    InputFileError
+        The file is too large, not UTF-8 or nested too deeply.
+    OSError
+        The file cannot be opened or read.
+    """
+    text = read_text_limited(path, GENERATED_FILE_LIMIT, what)
+    try:
+        data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise VerificationError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
+    except RecursionError:
+        raise InputFileError(f"{path}: nested too deeply to read") from None
+    except ValueError as exc:  # an integer of more digits than Python converts
+        raise VerificationError(f"{path}: not valid JSON ({one_line(str(exc))})") from None
+    check_structure(data, str(path))
+    return data
+
+
+def read_json_list(path: Path, what: str) -> list:
+    """A generated file holding a JSON list of *what* entries (a certificate, the
+    transitions), read by :func:`read_json_file`: anything else is a
+    :class:`~apo_sym.errors.VerificationError`."""
+    data = read_json_file(path, f"{what} file")
     if not isinstance(data, list):
         raise VerificationError(
             f"{path}: expected a list of {what} entries, got {type(data).__name__}"
@@ -137,6 +243,14 @@ def check_structure(
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _PNG_END = b"\x00\x00\x00\x00IEND\xaeB`\x82"
 
+#: Random names tried for one temporary or backup file (one clash is already unlikely).
+_NAME_ATTEMPTS = 100
+#: Signals held back while a group of files is renamed into place and delivered
+#: after, so that an interrupt cannot leave the group half committed.
+_DEFERRED_SIGNALS = frozenset(
+    getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name)
+)
+
 
 def check_output_file(final: Path, written: Path) -> None:
     """Check that *written* (to become *final*) is a complete file of its kind.
@@ -160,8 +274,6 @@ def check_output_file(final: Path, written: Path) -> None:
         except ET.ParseError as exc:
             problem = f"the written XML is malformed ({exc})"
     elif suffix == ".json":
-        import json
-
         try:
             json.loads(data)
         except ValueError as exc:
@@ -170,29 +282,159 @@ def check_output_file(final: Path, written: Path) -> None:
         raise OutputError(problem)
 
 
-def _temporary(path: Path) -> Path:
-    fd, name = tempfile.mkstemp(
-        prefix=f".{path.name}.", suffix=f".tmp{path.suffix}", dir=path.parent
-    )
-    os.close(fd)
-    return Path(name)
-
-
 def _fail(path: Path, exc: BaseException) -> OutputError:
     if isinstance(exc, OSError):
         reason = exc.strerror or str(exc)
     else:
         reason = str(exc) or type(exc).__name__
-    return OutputError(f"cannot write {path}: {reason} (the previous file, if any, is kept)")
+    return OutputError(
+        f"cannot write {path}: {one_line(reason)} (nothing was replaced: the previous "
+        "files, if any, are kept)"
+    )
+
+
+def _free_names(path: Path, tag: str) -> Iterator[Path]:
+    """Hidden names beside *path* for a temporary (``tag="tmp"``) or backup file."""
+    for _ in range(_NAME_ATTEMPTS):
+        yield path.parent / f".{path.name}.{secrets.token_hex(4)}.{tag}{path.suffix}"
+    raise FileExistsError(errno.EEXIST, f"no free name for a .{tag} file", str(path))
+
+
+def _temporary(path: Path) -> Path:
+    """A new empty file beside *path*, created as any new file is (``0o666`` less the umask).
+
+    Not :func:`tempfile.mkstemp`, whose ``0o600`` would become the output's mode.
+    """
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
+    for name in _free_names(path, "tmp"):
+        try:
+            os.close(os.open(name, flags, 0o666))
+        except FileExistsError:
+            continue
+        return name
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def _kept_mode(final: Path) -> int | None:
+    """The permission bits of the regular file at *final*, which its replacement keeps."""
+    try:
+        st = os.stat(final)
+    except OSError:
+        return None
+    return stat.S_IMODE(st.st_mode) & 0o777 if stat.S_ISREG(st.st_mode) else None
+
+
+def _backup(final: Path) -> Path | None:
+    """A hard link to (or a copy of) the file at *final*, to restore it from; None if none."""
+    if not os.path.lexists(final) or (final.is_dir() and not final.is_symlink()):
+        return None
+    for name in _free_names(final, "bak"):
+        try:
+            os.link(final, name, follow_symlinks=False)
+        except FileExistsError:
+            continue
+        except OSError:  # a file system without hard links: a copy does
+            shutil.copy2(final, name, follow_symlinks=False)
+        return name
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def _unlink(path: Path | None) -> None:
+    if path is not None:
+        with contextlib.suppress(OSError):
+            os.unlink(path)
+
+
+def _restore(done: list[tuple[Path, Path | None]]) -> list[tuple[Path, Path | None]]:
+    """Undo *done* (``(final, backup)`` pairs, newest last); returns the pairs that failed."""
+    stuck = []
+    for final, backup in reversed(done):
+        try:
+            if backup is None:
+                os.unlink(final)  # it did not exist before
+            else:
+                os.replace(backup, final)
+        except OSError:
+            stuck.append((final, backup))
+    return stuck
+
+
+def _replace_all(moves: list[tuple[Path, Path]], removals: list[Path]) -> None:
+    """Rename every ``(temporary, final)`` of *moves* into place and delete *removals*: all or none.
+
+    Each file replaced or deleted is first linked to a backup beside it; when a
+    rename fails part-way, the files already renamed are put back, so every
+    final path ends as it was or as new, and each is old or new at every moment.
+    """
+    steps = [(final, tmp) for tmp, final in moves] + [(final, None) for final in removals]
+    done: list[tuple[Path, Path | None]] = []
+    final = Path()
+    try:
+        for final, tmp in steps:
+            backup = _backup(final)
+            if tmp is None and backup is None:
+                continue  # nothing to delete
+            try:
+                if tmp is None:
+                    os.unlink(final)
+                else:
+                    os.replace(tmp, final)
+            except BaseException:
+                _unlink(backup)
+                raise
+            done.append((final, backup))
+    except BaseException as exc:
+        stuck = _restore(done)
+        if not isinstance(exc, Exception):
+            raise  # an interrupt, after putting everything back
+        error = _fail(final, exc)
+        if stuck:
+            kept = "; ".join(f"{f} is in {b}" if b else f"{f} is new" for f, b in stuck)
+            error = OutputError(f"{error}; but not every file could be put back: {kept}")
+        raise error from None
+    for _, backup in done:
+        _unlink(backup)
+
+
+def _sync_directories(directories: set[Path]) -> None:
+    """Make the renames in *directories* durable, where the file system allows it."""
+    for directory in directories:
+        with contextlib.suppress(OSError):
+            fd = os.open(directory, os.O_RDONLY)
+            try:
+                os.fsync(fd)
+            finally:
+                os.close(fd)
+
+
+@contextlib.contextmanager
+def _signals_deferred() -> Iterator[None]:
+    """Hold back :data:`_DEFERRED_SIGNALS` in the block (main thread only; others cannot)."""
+    if threading.current_thread() is not threading.main_thread() or not _DEFERRED_SIGNALS:
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, _DEFERRED_SIGNALS)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 class AtomicOutputs:
     """A group of output files written to temporaries and renamed into place together.
 
-    Use as a context manager: :meth:`write` (bytes or text) or :meth:`path` (a
-    temporary path for writers that want a file name, e.g. matplotlib) stage each
-    file; leaving the block normally verifies and renames every staged file; an
-    exception removes the temporaries and leaves every previous output untouched.
+    Use as a context manager: :meth:`write` (bytes or text), :meth:`path` or
+    :meth:`writing` (a temporary path, for writers that want a file name, e.g.
+    matplotlib) and :meth:`directory` (a staging directory for a whole tree of
+    files) stage the files; :meth:`remove` names files the group deletes.  Leaving
+    the block normally checks every staged file, then renames them all into place:
+    if one rename fails, those already done are undone, so the group commits
+    entirely or not at all (interrupts wait until it has).  An exception removes
+    the temporaries, and the directories the group created, and leaves every
+    previous output untouched.
+
+    A new file gets the permissions of any new file (``0o666`` less the umask); a
+    file that replaces another keeps the permissions of the one it replaces.
 
     Parameters
     ----------
@@ -218,11 +460,24 @@ class AtomicOutputs:
     ValueError: boom
     >>> (d / "a.txt").read_text(), sorted(p.name for p in d.iterdir())
     ('one', ['a.txt', 'b.txt'])
+    >>> (d / "c.txt").mkdir()  # a directory where the group wants a file
+    >>> with AtomicOutputs() as out:  # doctest: +ELLIPSIS
+    ...     _ = out.write(d / "a.txt", "changed")
+    ...     _ = out.write(d / "c.txt", "three")
+    Traceback (most recent call last):
+    ...
+    apo_sym.errors.OutputError: cannot write .../c.txt: Is a directory (nothing was replaced...)
+    >>> (d / "a.txt").read_text()
+    'one'
     """
 
     def __init__(self, verify: Callable[[Path, Path], None] | None = check_output_file) -> None:
-        self._staged: dict[Path, Path] = {}
         self._verify = verify
+        self._staged: dict[Path, Path] = {}  # final path -> temporary file
+        self._directories: dict[Path, Path] = {}  # final directory -> staging directory
+        self._removals: list[Path] = []
+        self._created: list[Path] = []  # directories made for the group, outermost first
+        self._committed = False
 
     def __enter__(self) -> AtomicOutputs:
         return self
@@ -233,63 +488,124 @@ class AtomicOutputs:
         if final in self._staged:
             return self._staged[final]
         try:
-            final.parent.mkdir(parents=True, exist_ok=True)
+            self._make_directory(final.parent)
             tmp = _temporary(final)
         except OSError as exc:
             raise _fail(final, exc) from None
         self._staged[final] = tmp
         return tmp
 
+    @contextlib.contextmanager
+    def writing(self, path: str | Path) -> Iterator[Path]:
+        """:meth:`path` for the block; an :class:`OSError` in it (a full disk) names *path*."""
+        final = Path(path)
+        tmp = self.path(final)
+        try:
+            yield tmp
+        except OSError as exc:
+            raise _fail(final, exc) from None
+
     def write(self, path: str | Path, content: str | bytes) -> Path:
         """Stage *content* for *path* (text is written as UTF-8); returns the final path."""
         final = Path(path)
-        tmp = self.path(final)
         data = content.encode("utf-8") if isinstance(content, str) else content
-        try:
+        with self.writing(final) as tmp:
             with open(tmp, "wb") as handle:
                 handle.write(data)
-                handle.flush()
-                os.fsync(handle.fileno())
-        except OSError as exc:
-            raise _fail(final, exc) from None
-        if tmp.stat().st_size != len(data):
-            raise _fail(final, OSError(0, f"wrote {tmp.stat().st_size} of {len(data)} bytes"))
+            if tmp.stat().st_size != len(data):
+                raise OSError(0, f"wrote {tmp.stat().st_size} of {len(data)} bytes")
         return final
 
-    def commit(self) -> list[Path]:
-        """Verify every staged file, then rename all into place; returns the final paths."""
-        for final, tmp in self._staged.items():
+    def directory(self, path: str | Path) -> Path:
+        """A staging directory for the directory *path* (created if missing).
+
+        Every file written under it is renamed to the same relative place under
+        *path* with the rest of the group; a run can write, re-read and verify its
+        files there first.
+        """
+        final = Path(path)
+        if final not in self._directories:
             try:
-                if tmp.stat().st_size == 0:
-                    raise OutputError("the written file is empty")
-                if self._verify is not None:
-                    self._verify(final, tmp)
-            except (ApoSymError, OSError, ValueError) as exc:
-                raise _fail(final, exc) from None
-        done = []
-        for final, tmp in self._staged.items():
-            try:
-                os.replace(tmp, final)
+                self._make_directory(final)
+                self._directories[final] = Path(tempfile.mkdtemp(prefix=".staging-", dir=final))
             except OSError as exc:
                 raise _fail(final, exc) from None
-            done.append(final)
+        return self._directories[final]
+
+    def remove(self, path: str | Path) -> None:
+        """Delete the file *path*, if it exists, when the group commits."""
+        self._removals.append(Path(path))
+
+    def _make_directory(self, directory: Path) -> None:
+        """Make *directory* and its missing parents, remembered to remove if the group fails."""
+        missing = list(
+            itertools.takewhile(lambda d: not d.exists(), (directory, *directory.parents))
+        )
+        directory.mkdir(parents=True, exist_ok=True)
+        self._created.extend(reversed(missing))
+
+    def _moves(self) -> list[tuple[Path, Path]]:
+        moves = [(tmp, final) for final, tmp in self._staged.items()]
+        temporaries = set(self._staged.values())  # a staged file may be in a staging directory
+        for final, stage in self._directories.items():
+            for src in sorted(stage.rglob("*")):
+                if src not in temporaries and (src.is_symlink() or not src.is_dir()):
+                    moves.append((src, final / src.relative_to(stage)))
+        return moves
+
+    def _check(self, tmp: Path, final: Path) -> None:
+        """Check the staged *tmp*, give it its permissions and make its content durable."""
+        if tmp.stat().st_size == 0:
+            raise OutputError("the written file is empty")
+        with open(tmp, "rb") as handle:
+            os.fsync(handle.fileno())  # where a full disk may show only now
+        if self._verify is not None:
+            self._verify(final, tmp)
+        mode = _kept_mode(final)
+        if mode is not None:
+            os.chmod(tmp, mode)
+
+    def commit(self) -> list[Path]:
+        """Check every staged file, then rename all into place; returns the final paths.
+
+        Once committed, the group commits nothing more (leaving the block is then a no-op).
+        """
+        if self._committed:
+            return []
+        moves = self._moves()
+        for tmp, final in moves:
+            try:
+                self._make_directory(final.parent)
+                self._check(tmp, final)
+            except (ApoSymError, OSError, ValueError) as exc:
+                raise _fail(final, exc) from None
+        with _signals_deferred():
+            _replace_all(moves, self._removals)
+            self._committed = True
+        _sync_directories({final.parent for _, final in moves})
         self._staged.clear()
-        return done
+        self._removals.clear()
+        return [final for _, final in moves]
 
     def discard(self) -> None:
-        """Remove every staged temporary file."""
+        """Remove every temporary and staging directory (and, before a commit, made directories)."""
         for tmp in self._staged.values():
-            with contextlib.suppress(OSError):
-                tmp.unlink()
+            _unlink(tmp)
+        for stage in self._directories.values():
+            shutil.rmtree(stage, ignore_errors=True)
+        if not self._committed:
+            for directory in reversed(self._created):
+                with contextlib.suppress(OSError):
+                    directory.rmdir()  # only if empty: never what someone else put there
         self._staged.clear()
+        self._directories.clear()
+        self._created.clear()
 
     def __exit__(self, exc_type, exc, tb) -> None:
-        if exc_type is None:
-            try:
+        try:
+            if exc_type is None:
                 self.commit()
-            finally:
-                self.discard()
-        else:
+        finally:
             self.discard()
 
 
@@ -314,21 +630,25 @@ def atomic_write(
 def atomic_path(
     path: str | Path, verify: Callable[[Path, Path], None] | None = None
 ) -> Iterator[Path]:
-    """A temporary path to write; renamed to *path* when the block ends without error."""
-    with AtomicOutputs(verify) as out:
-        yield out.path(path)
+    """A temporary path to write; renamed to *path* when the block ends without error.
+
+    An :class:`OSError` in the block (a full disk) is an
+    :class:`~apo_sym.errors.OutputError` naming *path*.
+    """
+    with AtomicOutputs(verify) as out, out.writing(path) as tmp:
+        yield tmp
 
 
 @contextlib.contextmanager
 def staged_directory(out_dir: str | Path, remove: tuple[str, ...] = ()) -> Iterator[Path]:
-    """A staging directory for a run that writes into *out_dir*.
+    """A staging directory for a run that writes into *out_dir* (:meth:`AtomicOutputs.directory`).
 
     The block writes (and may re-read and verify) its files in the yielded
     directory, a hidden subdirectory of *out_dir*.  When the block ends without
     error, every file is renamed to the same relative path in *out_dir* and the
     names in *remove* are deleted from *out_dir* (outputs the run deliberately did
-    not produce); on error nothing in *out_dir* changes, and an *out_dir* the
-    run created is removed again.
+    not produce), all or none; on error nothing in *out_dir* changes, and an
+    *out_dir* the run created is removed again.
 
     >>> import tempfile, pathlib
     >>> out = pathlib.Path(tempfile.mkdtemp()) / "certs"
@@ -338,34 +658,11 @@ def staged_directory(out_dir: str | Path, remove: tuple[str, ...] = ()) -> Itera
     ['a.json']
     """
     out = Path(out_dir)
-    created = not out.exists()
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        stage = Path(tempfile.mkdtemp(prefix=".staging-", dir=out))
-    except OSError as exc:
-        raise _fail(out, exc) from None
-    try:
-        try:
-            yield stage
-        except BaseException:
-            shutil.rmtree(stage, ignore_errors=True)
-            if created:
-                with contextlib.suppress(OSError):
-                    out.rmdir()
-            raise
-        for src in sorted(stage.rglob("*")):
-            if src.is_file():
-                dst = out / src.relative_to(stage)
-                try:
-                    dst.parent.mkdir(parents=True, exist_ok=True)
-                    os.replace(src, dst)
-                except OSError as exc:
-                    raise _fail(dst, exc) from None
+    with AtomicOutputs() as group:
+        stage = group.directory(out)
         for name in remove:
-            with contextlib.suppress(FileNotFoundError):
-                (out / name).unlink()
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
+            group.remove(out / name)
+        yield stage
 
 
 def write_json(path: str | Path, data: Any) -> Path:

@@ -6,12 +6,14 @@ written through the atomic writer of ``apo_sym._io`` (``AtomicOutputs``): to a
 temporary file in its directory, checked (a PNG has its closing chunk, an SVG parses
 as XML, nothing is empty) and renamed into place only when every file of its group
 is complete, so a failed run leaves the previous files untouched (the guarantee of
-the *Outputs* section of the reliability page).
+the *Outputs* section of the reliability page).  A file that cannot be written (a
+full disk) is named in the error.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -35,6 +37,10 @@ class StagedOutputs(Protocol):
 
     def path(self, path: str | Path) -> Path:
         """A temporary path to write the final *path* to; checked and renamed later."""
+        ...
+
+    def writing(self, path: str | Path) -> AbstractContextManager[Path]:
+        """:meth:`path` for a block in which an :class:`OSError` (a full disk) names *path*."""
         ...
 
 
@@ -94,6 +100,7 @@ def save_figure(
             options: dict[str, Any] = {"metadata": figure_metadata(fmt, creator)}
             if fmt in _RASTER:
                 options["dpi"] = dpi
-            fig.savefig(outputs.path(path), format=fmt, **options)
+            with outputs.writing(path) as tmp:
+                fig.savefig(tmp, format=fmt, **options)
             written.append(path)
     return written
