@@ -41,7 +41,10 @@ choices are their names).
 from __future__ import annotations
 
 import csv
+import io
 import json
+import math
+import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
@@ -51,7 +54,7 @@ from typing import Any
 
 import numpy as np
 
-from apo_sym._io import check_structure, read_text_limited
+from apo_sym._io import check_structure, one_line, read_npy_header, read_text_limited
 from apo_sym.core.contact import Contact
 from apo_sym.errors import ApoSymError, InputFileError, InvalidInputError
 from apo_sym.exact import parse_rational
@@ -60,12 +63,14 @@ __all__ = [
     "CONFIGURATION_READERS",
     "INPUT_SIZE_LIMIT",
     "STREAM_CHUNK",
+    "STREAM_CHUNK_SLOTS",
     "STREAM_READERS",
     "Configuration",
     "ConfigurationChunk",
     "ConfigurationStream",
     "file_format",
     "read_configurations",
+    "read_npy_bytes",
     "read_spatial_configurations",
     "stream_configurations",
 ]
@@ -75,6 +80,10 @@ INPUT_SIZE_LIMIT = 64 * 2**20
 
 #: Configurations per chunk of a streamed (.npy, Parquet) input.
 STREAM_CHUNK = 65536
+#: Most contact slots in one chunk of a streamed input, and in one Parquet
+#: configuration (4 Mi slots: 128 MiB of coordinates), so a wide file still streams
+#: in bounded memory.
+STREAM_CHUNK_SLOTS = 2**22
 
 _HEADER = ["config", "px", "py", "nx", "ny"]
 _FIELD_LIMIT = 4300  # characters of one CSV number: Python's default limit on int digits
@@ -325,13 +334,13 @@ def read_spatial_configurations(path: str | Path) -> list[_SpatialConfiguration]
 
 def _spatial_data(path: Path) -> Any:
     """The parsed JSON of *path*, or None where the planar reader reports the problem."""
-    with open(path, "rb") as handle:
-        raw = handle.read(INPUT_SIZE_LIMIT + 1)
-    if len(raw) > INPUT_SIZE_LIMIT:
+    try:
+        text = read_text_limited(path, INPUT_SIZE_LIMIT, "configuration file")
+    except InputFileError:
         return None
     try:
-        return json.loads(raw.decode("utf-8"), parse_float=_JsonFloat, parse_constant=_bad_constant)
-    except (json.JSONDecodeError, UnicodeDecodeError, ValueError, RecursionError):
+        return json.loads(text, parse_float=_JsonFloat, parse_constant=_bad_constant)
+    except (ValueError, RecursionError):  # JSONDecodeError is a ValueError
         return None
 
 
@@ -366,7 +375,7 @@ def _read_csv(text: str, path: Path) -> list[Configuration]:
     if not lines:
         raise InputFileError(f"{path}: empty file; expected the header {','.join(_HEADER)}")
     n, header = lines[0]
-    if [h.strip() for h in next(csv.reader([header]))] != _HEADER:
+    if _csv_fields(header, f"{path}: line {n}") != _HEADER:
         raise InputFileError(f"{path}: line {n}: expected the header {','.join(_HEADER)}")
     configs: dict[str, Configuration] = {}
     for n, line in lines[1:]:
@@ -376,7 +385,7 @@ def _read_csv(text: str, path: Path) -> list[Configuration]:
 
 def _csv_line(line: str, where: str, configs: dict[str, Configuration]) -> None:
     """Add the contact of one CSV line to its configuration in *configs*."""
-    fields = [f.strip() for f in next(csv.reader([line]))]
+    fields = _csv_fields(line, where)
     if len(fields) != len(_HEADER):
         raise InputFileError(
             f"{where}: expected {len(_HEADER)} fields ({','.join(_HEADER)}), got {len(fields)}"
@@ -395,6 +404,13 @@ def _csv_line(line: str, where: str, configs: dict[str, Configuration]) -> None:
         config.contacts.append(Contact((px, py), (nx, ny)))
     except ApoSymError as exc:
         raise InputFileError(f"{where}: {exc}") from None
+
+
+def _csv_fields(line: str, where: str) -> list[str]:
+    try:
+        return [f.strip() for f in next(csv.reader([line]))]
+    except csv.Error as exc:  # e.g. a field beyond the csv module's size limit
+        raise InputFileError(f"{where}: not a CSV line ({exc})") from None
 
 
 def _csv_number(text: str, where: str) -> Fraction | float:
@@ -416,27 +432,110 @@ def _csv_number(text: str, where: str) -> Fraction | float:
 
 
 def _npy_stream(path: Path, chunk: int) -> ConfigurationStream:
-    try:
-        data = np.load(path, mmap_mode="r", allow_pickle=False)
-    except (OSError, ValueError) as exc:
-        raise InputFileError(f"{path}: not a readable .npy array: {exc}") from None
+    data = _open_npy(path)
     if data.ndim != 3 or data.shape[2] != 4 or data.dtype.kind not in "fiu":
         raise InputFileError(
             f"{path}: expected a real array of shape (N, m, 4) (px, py, nx, ny), got "
             f"{data.dtype} {data.shape}"
         )
+    rows = _rows_per_chunk(chunk, data.shape[1])
 
     def generate() -> Iterator[ConfigurationChunk]:
-        for start in range(0, data.shape[0], chunk):
-            block = np.asarray(data[start : start + chunk], dtype=np.float64)
+        for start in range(0, data.shape[0], rows):
+            block = np.array(data[start : start + rows], dtype=np.float64)
             labels = range(start, start + len(block))
+            _check_block(block, labels, path)
             yield ConfigurationChunk(labels, block[..., :2], block[..., 2:])
 
     return ConfigurationStream(generate(), data.shape[0])
 
 
+def _open_npy(path: Path) -> np.ndarray:
+    """The array of a ``.npy`` file, memory-mapped once its header has been checked
+    against the file's size: never read whole, never unpickled."""
+    with open(path, "rb") as handle:
+        if not handle.read(1):
+            raise InputFileError(f"{path}: an empty file, not a .npy array")
+        handle.seek(0)
+        shape, _, dtype = read_npy_header(handle, str(path))
+        _promised(shape, dtype, os.fstat(handle.fileno()).st_size - handle.tell(), str(path))
+    try:
+        return np.load(path, mmap_mode="r", allow_pickle=False)
+    except (OSError, ValueError) as exc:  # e.g. a file that changed since its header was read
+        raise InputFileError(f"{path}: not a readable .npy array ({_reason(exc)})") from None
+
+
+def read_npy_bytes(raw: bytes, source: str) -> np.ndarray:
+    """The array of the ``.npy`` bytes *raw* (a member of an ``.npz`` archive), read-only.
+
+    Its header is checked against the bytes that hold it before any is read, so a
+    header promising a huge array allocates nothing; an array of Python objects is
+    refused, never unpickled.
+
+    >>> import io
+    >>> buffer = io.BytesIO()
+    >>> np.save(buffer, np.eye(2))
+    >>> read_npy_bytes(buffer.getvalue(), "A").tolist()
+    [[1.0, 0.0], [0.0, 1.0]]
+    >>> read_npy_bytes(buffer.getvalue()[:-8], "m.npz: A")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    apo_sym.errors.InputFileError: m.npz: A: truncated: its header promises float64 (2, 2) ...
+
+    Raises
+    ------
+    InputFileError
+        Naming *source*, for a damaged, truncated or pickled array.
+    """
+    handle = io.BytesIO(raw)
+    shape, fortran, dtype = read_npy_header(handle, source)
+    start = handle.tell()
+    count = _promised(shape, dtype, len(raw) - start, source)
+    flat = np.frombuffer(raw, dtype=dtype, count=count, offset=start)
+    return flat.reshape(shape, order="F" if fortran else "C")
+
+
+def _promised(shape: tuple[int, ...], dtype: np.dtype, available: int, source: str) -> int:
+    """The number of items the header promises, refusing more than *available* bytes hold."""
+    count = math.prod(shape)
+    if available < count * dtype.itemsize:
+        raise InputFileError(
+            f"{source}: truncated: its header promises {dtype} {shape} "
+            f"({count * dtype.itemsize} bytes), the file holds {available}"
+        )
+    return count
+
+
+def _reason(exc: BaseException) -> str:
+    """A dependency's error on one line (an OSError's reason without its path)."""
+    if isinstance(exc, OSError) and exc.strerror:
+        return exc.strerror
+    return one_line(str(exc)) or type(exc).__name__
+
+
+def _rows_per_chunk(chunk: int, width: int) -> int:
+    """Configurations per chunk: *chunk*, fewer when they have many contact slots each."""
+    return max(1, min(chunk, STREAM_CHUNK_SLOTS // max(width, 1)))
+
+
+def _check_block(block: np.ndarray, labels: Sequence[Any], path: Path) -> None:
+    """Refuse a contact slot that is neither four NaN (absent) nor four finite numbers with a
+    non-zero normal, naming the configuration by its label (the streamed formats' rule)."""
+    absent = np.isnan(block).all(axis=2)
+    bad_values = ~absent & ~np.isfinite(block).all(axis=2)
+    zero_normal = ~absent & (block[..., 2:] == 0).all(axis=2)
+    for mask, problem in (
+        (bad_values, "a coordinate is NaN or infinite (an absent contact is four NaN)"),
+        (zero_normal, "the normal is zero"),
+    ):
+        if mask.any():
+            k, j = (int(i) for i in np.argwhere(mask)[0])
+            raise InputFileError(f"{path}: configuration {labels[k]!r}, contact {j}: {problem}")
+
+
 def _parquet_stream(path: Path, chunk: int) -> ConfigurationStream:
     try:
+        import pyarrow as pa
         import pyarrow.parquet as pq
     except ImportError:
         raise InputFileError(
@@ -444,48 +543,73 @@ def _parquet_stream(path: Path, chunk: int) -> ConfigurationStream:
         ) from None
     try:
         reader = pq.ParquetFile(path)
-    except Exception as exc:  # pyarrow raises its own error types for bad files
-        raise InputFileError(f"{path}: not a readable Parquet file: {exc}") from None
-    names = reader.schema_arrow.names
+        schema = reader.schema_arrow
+    except (pa.ArrowException, OSError) as exc:
+        raise InputFileError(f"{path}: not a readable Parquet file ({_reason(exc)})") from None
+    names = schema.names
     if sorted(names) != sorted(_HEADER):
         raise InputFileError(f"{path}: expected the columns {','.join(_HEADER)}, got {names}")
-    return ConfigurationStream(_group_rows(_parquet_rows(reader, chunk), chunk, path), None)
+    for name in _HEADER:
+        kind = schema.field(name).type
+        numeric = pa.types.is_integer(kind) or pa.types.is_floating(kind)
+        if (name != "config" and not numeric) or pa.types.is_nested(kind):
+            wanted = "labels (strings or integers)" if name == "config" else "numbers"
+            raise InputFileError(f"{path}: column {name} holds {kind}, not {wanted}")
+    rows = _parquet_rows(reader, chunk, path, pa.ArrowException)
+    return ConfigurationStream(_group_rows(rows, chunk, path), None)
 
 
-def _parquet_rows(reader: Any, chunk: int) -> Iterator[tuple]:
-    for batch in reader.iter_batches(batch_size=chunk, columns=_HEADER):
+def _parquet_rows(reader: Any, chunk: int, path: Path, arrow_error: type) -> Iterator[tuple]:
+    batches = reader.iter_batches(batch_size=chunk, columns=_HEADER)
+    while True:
+        try:
+            batch = next(batches, None)
+        except (arrow_error, OSError) as exc:  # a damaged page, found when it is read
+            raise InputFileError(f"{path}: unreadable Parquet data ({_reason(exc)})") from None
+        if batch is None:
+            return
         columns = batch.to_pydict()
         yield from zip(*(columns[h] for h in _HEADER), strict=True)
 
 
 def _group_rows(rows: Iterator[tuple], chunk: int, path: Path) -> Iterator[ConfigurationChunk]:
-    """Chunks of *chunk* configurations from contact rows ``(label, px, py, nx, ny)``.
+    """Chunks of at most *chunk* configurations from contact rows ``(label, px, py, nx, ny)``.
 
     Consecutive rows of one label form one configuration; a chunk is yielded only
-    when the next configuration starts, since the last one may continue.
+    when the next configuration starts, since the last one may continue.  A chunk
+    also ends at :data:`STREAM_CHUNK_SLOTS` contacts, and one configuration may
+    have no more.
     """
     labels: list = []
     contacts: list[list[list[float]]] = []
+    slots = 0
     for label, *coords in rows:
         if not labels or label != labels[-1]:
-            if len(labels) >= chunk:
-                yield _pack(labels, contacts)
-                labels, contacts = [], []
+            if len(labels) >= chunk or slots >= STREAM_CHUNK_SLOTS:
+                yield _pack(labels, contacts, path)
+                labels, contacts, slots = [], [], 0
             labels.append(label)
             contacts.append([])
         if any(v is None for v in coords):
             raise InputFileError(f"{path}: configuration {label!r}: a missing coordinate")
+        if len(contacts[-1]) >= STREAM_CHUNK_SLOTS:
+            raise InputFileError(
+                f"{path}: configuration {label!r}: more than {STREAM_CHUNK_SLOTS} contacts "
+                "(STREAM_CHUNK_SLOTS)"
+            )
         contacts[-1].append([float(v) for v in coords])
+        slots += 1
     if labels:
-        yield _pack(labels, contacts)
+        yield _pack(labels, contacts, path)
 
 
-def _pack(labels: list, contacts: list[list[list[float]]]) -> ConfigurationChunk:
+def _pack(labels: list, contacts: list[list[list[float]]], path: Path) -> ConfigurationChunk:
     width = max((len(c) for c in contacts), default=0)
     block = np.full((len(contacts), width, 4), np.nan)
     for k, c in enumerate(contacts):
         if c:
             block[k, : len(c)] = c
+    _check_block(block, labels, path)
     return ConfigurationChunk(labels, block[..., :2], block[..., 2:])
 
 

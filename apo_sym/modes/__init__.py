@@ -19,6 +19,7 @@ from .enumeration import (
     modes_of_rows,
 )
 from .files import (
+    NPZ_SIZE_LIMIT,
     FileModes,
     StoredModes,
     file_modes,
@@ -60,6 +61,7 @@ from .tangents import (
 __all__ = [
     "FORMATS",
     "MODE_FORMATS",
+    "NPZ_SIZE_LIMIT",
     "SNAP_TOLERANCE",
     "TANGENT_ANGLE_TOLERANCE",
     "ExactMatrix",

@@ -11,18 +11,28 @@ JSON contacts may also be spatial, ``{"point": [x, y, z], "normal": [x, y, z]}``
 
 from __future__ import annotations
 
+import lzma
+import struct
+import zipfile
+import zlib
 from collections.abc import Iterator
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from apo_sym.core.configfile import file_format, read_configurations, read_spatial_configurations
+from apo_sym.core.configfile import (
+    file_format,
+    read_configurations,
+    read_npy_bytes,
+    read_spatial_configurations,
+)
 from apo_sym.errors import ApoSymError, InputFileError, InvalidInputError
 from apo_sym.modes.contacts import contact_modes
 from apo_sym.modes.enumeration import ModeSet, enumerate_modes
 from apo_sym.modes.matrix import SNAP_TOLERANCE, SnappedEntry, as_exact_matrix
 
 __all__ = [
+    "NPZ_SIZE_LIMIT",
     "FileModes",
     "StoredModes",
     "file_modes",
@@ -31,6 +41,9 @@ __all__ = [
     "modes_from_npz",
     "stored_modes",
 ]
+
+#: Largest ``.npz`` file read, and largest total of its arrays once unpacked (bytes).
+NPZ_SIZE_LIMIT = 64 * 2**20
 
 
 @dataclass(frozen=True)
@@ -118,14 +131,25 @@ def load_npz(path: str | Path) -> tuple[Any, Any, Any]:
     and refuses a ``b`` that is not 0 (after snapping: the anchors store round-off
     such as ``1.7e-17``).
 
+    The file is read with bounded memory: at most :data:`NPZ_SIZE_LIMIT` bytes,
+    compressed or not; each array's header is checked against the bytes that hold
+    it before it is read; arrays of Python objects (pickles) are refused, never
+    unpickled.  The arrays are read-only.
+
     Raises
     ------
     InputFileError
-        For an unreadable, empty or truncated file, a missing ``A`` or bad shapes.
+        For an unreadable, empty, truncated or damaged file, a missing ``A``, an
+        array that does not hold real numbers or bad shapes.
     """
-    arrays = _read_arrays(Path(path))
+    path = Path(path)
+    arrays = _read_arrays(path)
     if "A" not in arrays:
         raise InputFileError(f"{path}: expected an array A (n x d, A x <= 0 feasible)")
+    for name in ("A", "b", "T"):
+        array = arrays.get(name)
+        if array is not None and array.dtype.kind not in "fiu":
+            raise InputFileError(f"{path}: {name} must hold real numbers, got {array.dtype}")
     A = arrays["A"]
     if A.ndim != 2 or A.shape[0] == 0 or A.shape[1] == 0:
         raise InputFileError(f"{path}: A must be a non-empty 2-D array, got shape {A.shape}")
@@ -146,24 +170,51 @@ def load_npz(path: str | Path) -> tuple[Any, Any, Any]:
     return A, b, T
 
 
+#: What reading a damaged zip archive raises (zipfile, and its decompressors).
+_ZIP_ERRORS = (
+    zipfile.BadZipFile,
+    zlib.error,
+    lzma.LZMAError,
+    EOFError,
+    OSError,
+    ValueError,
+    RuntimeError,  # an encrypted member; NotImplementedError: an unknown compression
+    OverflowError,
+    struct.error,
+)
+
+
 def _read_arrays(path: Path) -> dict[str, Any]:
-    """Every array of an ``.npz`` file, or one clear error (never NumPy's or zipfile's)."""
-    import zipfile
-    import zlib
-
-    import numpy as np
-
+    """Every array of an ``.npz`` file (a zip of ``.npy`` members), or one clear error."""
     try:
-        if path.is_file() and path.stat().st_size == 0:
-            raise InputFileError(f"{path}: not a readable .npz file (the file is empty)")
-        loaded = np.load(path, allow_pickle=False)
-        if not isinstance(loaded, np.lib.npyio.NpzFile):
-            raise InputFileError(f"{path}: not an .npz archive (a single .npy array?)")
-        with loaded as data:
-            return {key: data[key] for key in data.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error, KeyError) as exc:
-        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputFileError(f"{path}: not a readable .npz file ({reason})") from None
+        size = path.stat().st_size
+        if size == 0:
+            raise InputFileError(f"{path}: an empty file, not an .npz file")
+        if size > NPZ_SIZE_LIMIT:
+            raise InputFileError(f"{path}: larger than {NPZ_SIZE_LIMIT} bytes (the limit); refused")
+        with zipfile.ZipFile(path) as archive:
+            members = {
+                info.filename.removesuffix(".npy"): info
+                for info in archive.infolist()
+                if info.filename.endswith(".npy")
+            }
+            unpacked = sum(info.file_size for info in members.values())
+            if unpacked > NPZ_SIZE_LIMIT:
+                raise InputFileError(
+                    f"{path}: its arrays unpack to {unpacked} bytes, more than {NPZ_SIZE_LIMIT} "
+                    "(the limit); refused"
+                )
+            data = {name: archive.read(info) for name, info in members.items()}
+    except _ZIP_ERRORS as exc:
+        raise InputFileError(f"{path}: not a readable .npz file ({_reason(exc)})") from None
+    return {name: read_npy_bytes(raw, f"{path}: {name}") for name, raw in data.items()}
+
+
+def _reason(exc: BaseException) -> str:
+    """The error of a failed read on one line (an OSError's reason without its path)."""
+    if isinstance(exc, OSError) and exc.strerror:
+        return exc.strerror
+    return " ".join(str(exc).split()) or type(exc).__name__
 
 
 @dataclass(frozen=True)
