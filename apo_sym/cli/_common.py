@@ -14,7 +14,20 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Parser", "command", "file_command", "flag"]
+__all__ = [
+    "WORKERS_LIMIT",
+    "Parser",
+    "command",
+    "file_command",
+    "flag",
+    "input_path",
+    "output_path",
+    "workers",
+]
+
+#: Most threads or processes one ``--workers`` option starts: beyond the machine's
+#: cores they only add overhead, and a huge number would exhaust it.
+WORKERS_LIMIT = 256
 
 
 class Parser(argparse.ArgumentParser):
@@ -23,6 +36,8 @@ class Parser(argparse.ArgumentParser):
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self._pending: list[Callable[[], None]] = []
+        #: The sub-commands' parsers by name (set on the top-level parser).
+        self.commands: dict[str, argparse.ArgumentParser] = {}
 
     def when_used(self, complete: Callable[[], None]) -> None:
         """Run *complete()* before this parser first parses or formats its help or usage."""
@@ -48,6 +63,49 @@ class Parser(argparse.ArgumentParser):
 
     def error(self, message: str):  # type: ignore[override]
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} -h)\n")
+
+
+def output_path(text: str) -> Path:
+    """The argument type of an output option (``--out``, ``-o``, ``--plot``): a non-empty path.
+
+    An empty path would mean the current directory, never what was meant.
+
+    >>> output_path("figures")
+    PosixPath('figures')
+    >>> output_path(" ")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: an empty path: name the output
+    """
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty path: name the output")
+    return Path(text)
+
+
+def workers(text: str) -> int:
+    """The argument type of ``--workers``: a whole number from 1 to :data:`WORKERS_LIMIT`.
+
+    >>> workers("2")
+    2
+    >>> workers("0")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: must be from 1 to 256, got 0
+    """
+    try:
+        count = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if not 1 <= count <= WORKERS_LIMIT:
+        raise argparse.ArgumentTypeError(f"must be from 1 to {WORKERS_LIMIT}, got {count}")
+    return count
+
+
+def input_path(text: str) -> Path:
+    """The argument type of an input file: a non-empty path."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty path: name the file")
+    return Path(text)
 
 
 def command(
@@ -85,7 +143,7 @@ def file_command(
 ) -> Parser:
     """A sub-command that reads one ``file`` (a :class:`~pathlib.Path`), described by *doc*."""
     parser = command(sub, name, run, help, doc=doc)
-    parser.add_argument("file", type=Path, help=file_help)
+    parser.add_argument("file", type=input_path, help=file_help)
     return parser
 
 

@@ -51,8 +51,8 @@ import argparse
 import json
 from pathlib import Path
 
-from apo_sym.cli._common import file_command, flag
-from apo_sym.errors import InputFileError
+from apo_sym.cli._common import file_command, flag, output_path, workers
+from apo_sym.errors import InputFileError, InvalidInputError
 
 __all__ = ["register", "run"]
 
@@ -65,8 +65,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     fmt = p.add_argument("--format", help="file format (default: by extension)")
     p.add_argument("--tol", type=float, default=None, help="tolerance of the numeric classifier")
     chunk = p.add_argument("--chunk", type=int)
-    p.add_argument("--workers", type=int, default=1, help="threads of the numeric classifier")
-    p.add_argument("--out", type=Path, help="streamed input: write the states to this .npy")
+    p.add_argument("--workers", type=workers, default=1, help="threads of the numeric classifier")
+    p.add_argument("--out", type=output_path, help="streamed input: write the states to this .npy")
 
     def complete() -> None:  # the formats and the chunk size are the library's
         from apo_sym.core.configfile import CONFIGURATION_READERS, STREAM_CHUNK, STREAM_READERS
@@ -116,6 +116,8 @@ def _run_stream(args: argparse.Namespace, tol: float) -> int:
         raise InputFileError(
             f"--chunk must be a positive number of configurations, got {args.chunk}"
         )
+    if args.out is not None and _same_file(args.out, args.file):
+        raise InvalidInputError(f"--out {args.out} is the input file: name another file")
     stream = classify_chunks(
         args.file, fmt=args.format, chunk=args.chunk, tol=tol, workers=args.workers
     )
@@ -142,6 +144,15 @@ def _run_stream(args: argparse.Namespace, tol: float) -> int:
             out.flush()
             del out  # close the memory map before the rename
     return 0
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    import os
+
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist (yet)
+        return False
 
 
 def _print_chunk(labels, names) -> None:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from apo_sym.cli._common import command, flag
+from apo_sym.cli._common import command, flag, input_path, output_path
 
 DEFAULT_STATES = Path("proofs") / "states.json"
 
@@ -16,17 +16,17 @@ HELP = "regenerate Table 1 and Figures 20-23 from the proofs and the transition 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = command(sub, "figures", run, HELP)
-    p.add_argument("--out", required=True, type=Path, metavar="DIR", help="output directory")
+    p.add_argument("--out", required=True, type=output_path, metavar="DIR", help="output directory")
     p.add_argument(
         "--states",
-        type=Path,
+        type=input_path,
         default=DEFAULT_STATES,
         metavar="PATH",
         help=f"state certificate written by 'apo-sym prove' (default {DEFAULT_STATES})",
     )
     p.add_argument(
         "--transitions",
-        type=Path,
+        type=input_path,
         default=None,
         metavar="PATH",
         help="read the transition graph from a transitions.json written by 'apo-sym prove' "
@@ -53,9 +53,11 @@ def run(args: argparse.Namespace) -> int:
             print(path)
         return 0
     if getattr(args, "spatial", False):
+        from apo_sym._io import read_json_file
         from apo_sym.viz.spatial import DEFAULT_SPATIAL_STATES, write_spatial
 
         states = DEFAULT_SPATIAL_STATES if args.states == DEFAULT_STATES else args.states
+        read_json_file(states, "spatial states file")  # bounded: a damaged file is one error
         for path in write_spatial(args.out, states):
             print(path)
         return 0

@@ -65,15 +65,18 @@ def run(args: argparse.Namespace) -> int:
         if item.kind == "planar" and args.planes is not None:
             raise InputFileError(f"{path}: --planes applies to spatial contacts only")
         results.append(item)
+    # The whole output is made before any of it is printed: an error (a format that
+    # does not apply to these modes) leaves stdout empty.
     if args.json:
         configurations = [_json(r.label, r.modes, args.format) for r in results]
-        print(json.dumps({"configurations": configurations}, indent=1))
+        lines = [json.dumps({"configurations": configurations}, indent=1)]
     else:
+        lines = []
         for r in results:
-            lines = write_modes(r.modes, args.format)  # before the header: it may refuse
-            print(f"# {r.label}: {len(r.modes)} modes ({r.modes.rule})")
-            for line in lines:
-                print(line)
+            lines.append(f"# {r.label}: {len(r.modes)} modes ({r.modes.rule})")
+            lines.extend(write_modes(r.modes, args.format))
+    if lines:
+        print("\n".join(lines))
     return 0
 
 

@@ -5,9 +5,10 @@ program, check it in the simulator (``--no-check`` skips that).  ``--json``
 prints the self-describing report of :mod:`apo_sym.apo.report` (its JSON Schema
 with ``--schema``); on a failure it still prints it, with an ``error`` object
 saying at which stage and where planning stopped and everything done before,
-and exits 2.  ``-o FILE`` writes the program (atomically; only when it passed
-the check or the check was skipped), ``--plot DIR`` the pictures of
-:mod:`apo_sym.viz.plan`.  ``--example`` prints a starter scene.
+and exits 2.  ``-o FILE`` writes the program, ``--plot DIR`` the pictures of
+:mod:`apo_sym.viz.plan`: both are renamed into place together, and only when
+every stage has passed (the check included, unless skipped); a failed run
+leaves the previous files.  ``--example`` prints a starter scene.
 """
 
 from __future__ import annotations
@@ -20,8 +21,8 @@ import re
 import sys
 from typing import Any
 
-from apo_sym._io import atomic_write
-from apo_sym.cli._common import command, flag
+from apo_sym._io import AtomicOutputs
+from apo_sym.cli._common import command, flag, input_path, output_path
 
 HELP = "recognise an observed assembly, print its task model and robot program"
 DESCRIPTION = (
@@ -32,15 +33,20 @@ DESCRIPTION = (
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = command(sub, "plan", run, HELP, description=DESCRIPTION)
-    p.add_argument("file", nargs="?", help="scene file (.yaml/.yml or .json)")
+    p.add_argument("file", nargs="?", type=input_path, help="scene file (.yaml/.yml or .json)")
     flag(p, "--json", "print the plan as self-describing JSON (see --schema)")
     p.add_argument("--dialect", default="robotworld", help="robot dialect of the program")
     p.add_argument(
-        "-o", "--output", metavar="FILE", help="write the program (in --dialect) to FILE"
+        "-o",
+        "--output",
+        type=output_path,
+        metavar="FILE",
+        help="write the program (in --dialect) to FILE",
     )
     flag(p, "--no-check", "do not run the program in the simulator")
     p.add_argument(
         "--plot",
+        type=output_path,
         metavar="DIR",
         help="draw key frames, motions and a storyboard into DIR (PNG, SVG)",
     )
@@ -116,46 +122,59 @@ def run(args: argparse.Namespace) -> int:
             f"unknown robot dialect {args.dialect!r} (known: {', '.join(EMITTERS)})"
         )
     done: dict[str, Any] = {}
-    stage = "load"
-    try:
-        from apo_sym.apo.execution import check_plan
-        from apo_sym.apo.plan import plan_scene
-        from apo_sym.apo.program import build_program
-        from apo_sym.apo.scenefile import load_scene_file
-
-        done["scene"] = load_scene_file(args.file)
-        stage = "recognition"
+    stage = "output"
+    # The outputs are staged first (an unwritable place fails before the work) and
+    # renamed into place together at the end, only when every stage has passed.
+    with AtomicOutputs() as outputs:
         try:
-            done["model"] = plan_scene(done["scene"])
-        except ApoSymError as exc:
-            partial = _partial_model(done["scene"], exc)
-            if partial is not None:
-                done["model"] = partial
-            raise
-        stage = "program"
-        done["program"] = build_program(done["model"])
-        if args.plot:
-            stage = "plot"
-            _plot(args, done)
-        stage = "check"
-        if not args.no_check:
-            done["execution"] = check_plan(done["model"], done["program"])
-        if args.output:
-            stage = "output"
-            from apo_sym.robot.program import emit
+            program_file = None if args.output is None else outputs.path(args.output)
+            plot_dir = None if args.plot is None else outputs.directory(args.plot)
+            from apo_sym.apo.execution import check_plan
+            from apo_sym.apo.program import build_program
+            from apo_sym.apo.scenefile import load_scene_file
 
-            atomic_write(args.output, emit(done["program"], args.dialect) + "\n")
-    except (ApoSymError, OSError) as exc:
-        _report(args, done, stage, exc)
-        raise
+            stage = "load"
+            done["scene"] = load_scene_file(args.file)
+            stage = "recognition"
+            _recognise(done)
+            stage = "program"
+            done["program"] = build_program(done["model"])
+            if plot_dir is not None:
+                stage = "plot"
+                from apo_sym.viz.plan import write_plan_figures
+
+                write_plan_figures(done["model"], plot_dir, program=done["program"])
+            stage = "check"
+            if not args.no_check:
+                done["execution"] = check_plan(done["model"], done["program"])
+            stage = "output"
+            if program_file is not None:
+                from apo_sym.robot.program import emit
+
+                with outputs.writing(args.output):
+                    text = emit(done["program"], args.dialect) + "\n"
+                    program_file.write_text(text, encoding="utf-8")
+            outputs.commit()
+        except (ApoSymError, OSError) as exc:
+            _report(args, done, stage, exc)
+            raise
     _report(args, done, None, None)
     return 0
 
 
-def _plot(args: argparse.Namespace, done: dict[str, Any]) -> None:
-    from apo_sym.viz.plan import write_plan_figures
+def _recognise(done: dict[str, Any]) -> None:
+    """``done["model"]``: the task model of ``done["scene"]``, or on a failure that of the
+    parts before the one that failed (if any), for the report."""
+    from apo_sym.apo.plan import plan_scene
+    from apo_sym.errors import ApoSymError
 
-    write_plan_figures(done["model"], args.plot, program=done.get("program"))
+    try:
+        done["model"] = plan_scene(done["scene"])
+    except ApoSymError as exc:
+        partial = _partial_model(done["scene"], exc)
+        if partial is not None:
+            done["model"] = partial
+        raise
 
 
 def _report(args: argparse.Namespace, done: dict[str, Any], stage: str | None, exc) -> None:
@@ -174,7 +193,7 @@ def _report(args: argparse.Namespace, done: dict[str, Any], stage: str | None, e
             dialect=args.dialect,
             checked=not args.no_check and stage not in ("check", "output"),
             error=error,
-            file=args.file,
+            file=None if args.file is None else str(args.file),
         )
         print(json.dumps(data, indent=2))
         return

@@ -9,14 +9,17 @@ command exits with status 2.  The last step runs the standalone checker
 ``proofs/check_certificates.py`` (no apo_sym code) on the output in a subprocess.
 
 The steps write into a staging directory inside ``--out``; only when every step,
-verification included, has succeeded are the files renamed into ``--out``.  A
-failed or interrupted run leaves the previous outputs untouched.
+verification included, has succeeded are the files renamed into ``--out``, all
+together.  A failed or interrupted run leaves the previous outputs untouched.  So
+does ``--spatial``, whose ``--quick`` run starts from copies of the certificates
+in ``--out``.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -26,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from apo_sym._io import atomic_write
-from apo_sym.cli._common import command, flag
+from apo_sym.cli._common import command, flag, output_path, workers
 
 
 @dataclass
@@ -196,16 +199,22 @@ STEPS: list[Step] = [
 ]
 
 
+#: The certificates of ``apo-sym prove --spatial``.
+SPATIAL_CERTIFICATES = ("spatial_lemmas.json", "spatial_partition.json", "spatial_states.json")
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = command(sub, "prove", run, "regenerate and verify the proof certificates and report")
-    p.add_argument("--out", required=True, type=Path, help="directory for certificates and report")
+    p.add_argument(
+        "--out", required=True, type=output_path, help="directory for certificates and report"
+    )
     flag(p, "--quick", "skip the corroboration census and running the proof objects in z3")
     flag(
         p, "--no-smt", "write the proof objects and check their digests, but do not run them in z3"
     )
     p.add_argument(
         "--workers",
-        type=int,
+        type=workers,
         default=min(2, os.cpu_count() or 1),
         help="processes for the census and the proof objects (default: up to 2)",
     )
@@ -220,18 +229,18 @@ def run(args: argparse.Namespace) -> int:
     from apo_sym._io import staged_directory
 
     out_dir: Path = args.out
-    if args.workers < 1:
-        from apo_sym.errors import InvalidInputError
-
-        raise InvalidInputError(f"--workers must be at least 1, got {args.workers}")
     smt = not (args.quick or args.no_smt)
-    if getattr(args, "spatial", False):  # writes its own files atomically, reusing witnesses
+    if getattr(args, "spatial", False):
         from apo_sym.spatial.proofs import run_spatial_proofs
 
-        out_dir.mkdir(parents=True, exist_ok=True)
-        ctx = ProveContext(out_dir, args.quick, args.workers, smt=smt)
-        for line in run_spatial_proofs(out_dir, args.quick, print, ctx.progress("states")):
-            print(line)
+        with staged_directory(out_dir) as d:
+            if args.quick:  # the certificates the run rewrites, whose witnesses it reuses
+                for name in SPATIAL_CERTIFICATES:
+                    if (out_dir / name).is_file():
+                        shutil.copyfile(out_dir / name, d / name)
+            ctx = ProveContext(d, args.quick, args.workers, smt=smt)
+            for line in run_spatial_proofs(d, args.quick, print, ctx.progress("states")):
+                print(line)
         print(f"all spatial certificates in {out_dir} verified")
         return 0
     with staged_directory(out_dir, remove=() if not args.quick else ("corroboration.json",)) as d:

@@ -15,7 +15,7 @@ import argparse
 import sys
 from fractions import Fraction
 
-from apo_sym.cli._common import command
+from apo_sym.cli._common import command, input_path
 
 HELP = "check a scene file, list every problem or summarise what was understood"
 DESCRIPTION = (
@@ -28,7 +28,7 @@ DESCRIPTION = (
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = command(sub, "validate", run, HELP, description=DESCRIPTION)
-    p.add_argument("file", help="scene file (.yaml/.yml or .json)")
+    p.add_argument("file", type=input_path, help="scene file (.yaml/.yml or .json)")
 
 
 def _n(v) -> str:
@@ -78,11 +78,12 @@ def summary(spec) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from apo_sym.apo.scenefile import check_scene_data, read_scene_data
+    from apo_sym._io import read_text_limited
+    from apo_sym.apo.scenefile import SCENE_SIZE_LIMIT, check_scene_data, read_scene_data
     from apo_sym.errors import SceneFileError
 
     path = Path(args.file)
-    text = path.read_text(encoding="utf-8")
+    text = read_text_limited(path, SCENE_SIZE_LIMIT, "scene file")  # as plan reads it
     fmt = "json" if path.suffix.lower() == ".json" else "yaml"
     try:
         data = read_scene_data(text, fmt, source=str(path))
