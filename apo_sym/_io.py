@@ -409,15 +409,27 @@ def _sync_directories(directories: set[Path]) -> None:
 
 @contextlib.contextmanager
 def _signals_deferred() -> Iterator[None]:
-    """Hold back :data:`_DEFERRED_SIGNALS` in the block (main thread only; others cannot)."""
-    if threading.current_thread() is not threading.main_thread() or not _DEFERRED_SIGNALS:
+    """Hold back :data:`_DEFERRED_SIGNALS` in the block; they are raised again after it.
+
+    Python runs signal handlers in the main thread only, so the handlers are
+    replaced there by one that records the signal (blocking it with
+    ``pthread_sigmask`` would not do: another thread would receive it).
+    """
+    if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, _DEFERRED_SIGNALS)
+    pending: list[int] = []
+    previous = {}
+    for signum in _DEFERRED_SIGNALS:
+        if signal.getsignal(signum) is not None:  # None: a handler Python did not install
+            previous[signum] = signal.signal(signum, lambda got, frame: pending.append(got))
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+        for signum in pending:
+            signal.raise_signal(signum)  # now, to the handler it would have had
 
 
 class AtomicOutputs:
