@@ -1,19 +1,28 @@
 """Long fuzzing run of every entry point: prints the inputs tried and every failure found.
 
 The same strategies and properties as the suite's ``tests/test_fuzz.py`` (defined in
-``tests/fuzzing.py``), run with many more examples per target and without
+``tests/support/fuzzing.py``), run with many more examples per target and without
 stopping at the first failure: each target answers or raises one ApoSymError; the
-command line exits 0 with an empty stderr or 2 with one error line; a case slower
-than ``SLOW_SECONDS`` counts as a failure too.
+command line exits 0 with an empty stderr or 2 with one error line, leaves its
+input unchanged and leaves no partial output; a case slower than ``SLOW_SECONDS``
+counts as a failure too.
+
+``--long`` adds the exhaustive corpora of ``tests/support/broken_files.py`` and
+``tests/support/broken_outputs.py``: every truncation and every replaced byte
+(:data:`~tests.support.broken_files.REPLACEMENTS`) of every small valid input file
+with each command line that reads it, every format-specific hostile file, and
+every output option of every command at every kind of place, with the real work
+(figures drawn, proofs run).  ``--quick`` runs a sample of the corpora (for a check
+of this script).
 
 Each target runs in a child process with a time limit; a child that hangs inside C
 code (where no alarm can interrupt it) or dies is reported with the case it was
 running, read from a journal file the child rewrites before every case.
 
 Usage: ``python benchmarks/fuzz.py [--examples N] [--seed S] [--target NAME ...]
-[--timeout SECONDS]``.  Prints one JSON object: per target the inputs tried and
-their outcomes (``ok``, ``error`` = a clean ApoSymError, ``FAILED``), then the
-failures with their inputs.  Exit status 1 if anything failed.
+[--timeout SECONDS] [--long | --quick]``.  Prints one JSON object: per target the
+inputs tried and their outcomes (``ok``, ``error`` = a clean ApoSymError,
+``FAILED``), then the failures with their inputs.  Exit status 1 if anything failed.
 """
 
 from __future__ import annotations
@@ -31,15 +40,25 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from tests import fuzzing  # noqa: E402
+from tests.support import broken_files, broken_outputs, fuzzing  # noqa: E402
+
+#: Corpus targets of ``--long``: name -> the cases (exhaustive, or a sample).
+CORPORA = {
+    "corpus: damaged files": lambda full: broken_files.damaged_cases(full, step=1 if full else 97),
+    "corpus: hostile files": lambda full: broken_files.hostile_cases(),
+    "corpus: outputs": lambda full: (
+        (command, location)
+        for command in broken_outputs.COMMANDS
+        if full or not command.heavy
+        for location in broken_outputs.locations(command)
+    ),
+}
 
 
-def child(name: str, examples: int, seed_value: int, journal: Path) -> None:
-    """Run one target in this process; print its tally as JSON."""
+def child_target(name: str, examples: int, seed_value: int) -> None:
+    """Run one hypothesis target in this process."""
     from hypothesis import HealthCheck, given, seed, settings
 
-    fuzzing.TALLY.collect = True
-    fuzzing.TALLY.journal = journal
     strategy, check = fuzzing.TARGETS[name]
     run = seed(seed_value)(
         settings(
@@ -49,49 +68,77 @@ def child(name: str, examples: int, seed_value: int, journal: Path) -> None:
             suppress_health_check=list(HealthCheck),
         )(given(strategy)(check))
     )
+    run()
+
+
+def child_corpus(name: str, full: bool) -> None:
+    """Run every case of one corpus in this process."""
+    check = fuzzing.check_output_case if name == "corpus: outputs" else fuzzing.check_file_case
+    for case in CORPORA[name](full):
+        check(case)
+
+
+def child(args: argparse.Namespace) -> None:
+    """Run one target; print its tally as JSON."""
+    fuzzing.TALLY.collect = True
+    fuzzing.TALLY.journal = args.journal
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        run()
+        warnings.simplefilter("ignore")
+        fuzzing.warm_up()
+        if args.child in CORPORA:
+            child_corpus(args.child, args.long)
+        else:
+            child_target(args.child, args.examples, args.seed)
     t = fuzzing.TALLY
     print(json.dumps({"tried": t.tried, "outcomes": t.outcomes, "failures": t.failures}))
 
 
+def run_child(name: str, args: argparse.Namespace) -> tuple[dict, list[dict], int]:
+    """The report entry, the failures and the number of inputs of one target's child."""
+    with tempfile.NamedTemporaryFile(suffix=".txt", delete=False) as handle:
+        journal = Path(handle.name)
+    cmd = [sys.executable, __file__, "--child", name, "--examples", str(args.examples)]
+    cmd += ["--seed", str(args.seed), "--journal", str(journal)]
+    cmd += ["--long"] if args.long else []
+    start = time.perf_counter()
+    try:
+        done = subprocess.run(
+            cmd, capture_output=True, text=True, timeout=args.timeout, check=False
+        )
+        output, died = done.stdout, done.returncode != 0
+    except subprocess.TimeoutExpired:
+        output, died = "", True
+    entry: dict = {"seconds": round(time.perf_counter() - start, 1)}
+    failures: list[dict] = []
+    tried = 0
+    if died or not output.strip():
+        last = journal.read_text(encoding="utf-8") if journal.exists() else ""
+        _, _, case = last.partition("\n")
+        failures.append(
+            {"target": name, "problem": "hang or crash of the process", "input": case.strip()}
+        )
+        entry["tried"] = "unknown (process did not finish)"
+    else:
+        tally = json.loads(output.strip().splitlines()[-1])
+        tried = entry["tried"] = sum(tally["tried"].values())
+        for sub, outcomes in tally["outcomes"].items():
+            entry[sub] = outcomes
+        failures += [{"target": t, "problem": p, "input": i} for t, p, i in tally["failures"]]
+    journal.unlink(missing_ok=True)
+    return entry, failures, tried
+
+
 def parent(args: argparse.Namespace) -> int:
     report: dict = {"examples_per_target": args.examples, "seed": args.seed, "targets": {}}
+    names = args.target or [*sorted(fuzzing.TARGETS), *(CORPORA if args.long or args.quick else ())]
     failures = []
     total = 0
-    for name in args.target or sorted(fuzzing.TARGETS):
-        with tempfile.NamedTemporaryFile(suffix=".txt", delete=False) as handle:
-            journal = Path(handle.name)
-        cmd = [sys.executable, __file__, "--child", name, "--examples", str(args.examples)]
-        cmd += ["--seed", str(args.seed), "--journal", str(journal)]
-        start = time.perf_counter()
-        try:
-            done = subprocess.run(
-                cmd, capture_output=True, text=True, timeout=args.timeout, check=False
-            )
-            output, died = done.stdout, done.returncode != 0
-        except subprocess.TimeoutExpired:
-            output, died = "", True
-        took = round(time.perf_counter() - start, 1)
-        entry: dict = {"seconds": took}
-        if died or not output.strip():
-            last = journal.read_text(encoding="utf-8") if journal.exists() else ""
-            _, _, case = last.partition("\n")
-            failures.append(
-                {"target": name, "problem": "hang or crash of the process", "input": case.strip()}
-            )
-            entry["tried"] = "unknown (process did not finish)"
-        else:
-            tally = json.loads(output.strip().splitlines()[-1])
-            entry["tried"] = sum(tally["tried"].values())
-            for sub, outcomes in tally["outcomes"].items():
-                entry[sub] = outcomes
-            total += entry["tried"]
-            failures += [{"target": t, "problem": p, "input": i} for t, p, i in tally["failures"]]
-        journal.unlink(missing_ok=True)
+    for name in names:
+        entry, found, tried = run_child(name, args)
         report["targets"][name] = entry
-        print(f"{name}: {entry['tried']} inputs, {took} s", file=sys.stderr, flush=True)
+        failures += found
+        total += tried
+        print(f"{name}: {entry['tried']} inputs, {entry['seconds']} s", file=sys.stderr, flush=True)
     report["inputs_tried"] = total
     report["failures"] = len(failures)
     report["failure_list"] = failures[:200]
@@ -103,14 +150,17 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--examples", type=int, default=2000, help="examples per target")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--target", action="append", choices=sorted(fuzzing.TARGETS))
-    parser.add_argument("--timeout", type=float, default=1800, help="seconds per target")
+    parser.add_argument("--target", action="append", choices=[*sorted(fuzzing.TARGETS), *CORPORA])
+    parser.add_argument("--timeout", type=float, default=7200, help="seconds per target")
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--long", action="store_true", help="also every corpus case, real work")
+    mode.add_argument("--quick", action="store_true", help="also a sample of the corpora")
     parser.add_argument("--child", help=argparse.SUPPRESS)
     parser.add_argument("--journal", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
         os.environ.setdefault("PYTHONHASHSEED", "0")
-        child(args.child, args.examples, args.seed, args.journal)
+        child(args)
         return 0
     return parent(args)
 

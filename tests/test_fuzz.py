@@ -1,8 +1,9 @@
-"""Bounded fuzzing of every entry point (strategies and properties in ``tests/fuzzing.py``).
+"""Bounded fuzzing of every entry point (strategies and properties in ``tests/support/fuzzing.py``).
 
 Each target must answer or raise one ApoSymError; the command line must exit 0
-with an empty stderr or 2 with one error line.  ``benchmarks/fuzz.py`` runs the
-same targets for longer and lists every failure.
+with an empty stderr or 2 with one error line, leave its input unchanged and leave
+no partial output.  ``benchmarks/fuzz.py`` runs the same targets for longer, and
+with ``--long`` every damaged file and every output location of every command.
 """
 
 from __future__ import annotations
@@ -10,10 +11,18 @@ from __future__ import annotations
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from .support.fuzzing import TARGETS
+from .support.broken_files import hostile_cases
+from .support.broken_outputs import COMMANDS, locations
+from .support.fuzzing import TARGETS, check_file_case, check_output_case
 
 #: Examples per target in the suite (the hypothesis profile may lower it).
-EXAMPLES = {"apo-sym plan": 25, "apo-sym classify": 40, "execute": 40}
+EXAMPLES = {
+    "apo-sym plan": 25,
+    "apo-sym classify": 40,
+    "execute": 40,
+    "apo-sym files": 60,
+    "apo-sym options": 40,
+}
 
 
 @pytest.mark.parametrize("target", sorted(TARGETS))
@@ -26,3 +35,33 @@ def test_fuzz(target):
         suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
     )(given(strategy)(check))
     run()
+
+
+HOSTILE = list(hostile_cases())
+
+
+@pytest.mark.parametrize(
+    "case", HOSTILE, ids=[f"{c.suffix} {c.label} | {' '.join(c.command[:2])}" for c in HOSTILE]
+)
+def test_hostile_files(case):
+    """Every format-specific hostile file: headers, pickles, dtypes, zip bombs, columns."""
+    check_file_case(case)
+
+
+#: Output locations tried in the suite for the commands that take seconds.
+SECONDS = ("new", "replacing every output", "an output name is a directory", "a regular file")
+OUTPUT_CASES = [
+    (command, location)
+    for command in COMMANDS
+    if not command.heavy or command.name == "figures --out"  # with blank figures
+    for location in locations(command)
+    if command.kind == "file" or command.name == "figures --out" or location in SECONDS
+]
+
+
+@pytest.mark.parametrize(
+    "case", OUTPUT_CASES, ids=[f"{c.name} @ {where}" for c, where in OUTPUT_CASES]
+)
+def test_outputs(case):
+    """Every output option at every kind of place: complete outputs, or nothing changed."""
+    check_output_case(case)

@@ -12,8 +12,10 @@ import itertools
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
+import time
 from decimal import Decimal
 from fractions import Fraction
 from pathlib import Path
@@ -501,3 +503,211 @@ def test_observation_noise_out_of_range_is_one_scene_file_error(noise):
     data["observation_noise"] = noise
     with pytest.raises(SceneFileError, match=r"observation_noise.* out of range"):
         scene_from_data(data)
+
+
+# --- round 3: the command line on broken files of every format -----------------------
+
+
+def _parquet(path, **columns):
+    pa = pytest.importorskip("pyarrow")
+    pq = pytest.importorskip("pyarrow.parquet")
+    base = {"config": ["a"], "px": [0.0], "py": [0.0], "nx": [0.0], "ny": [1.0]}
+    pq.write_table(pa.table({**base, **columns}), path)
+    return path
+
+
+def _broken_files(tmp_path):
+    """The files of the reliability report's tracebacks, and their commands."""
+    (tmp_path / "empty.npy").write_bytes(b"")
+    (tmp_path / "empty.npz").write_bytes(b"")
+    np.savez(tmp_path / "good.npz", A=np.array([[0.0, -1, 0], [0, -1, -1]]))
+    data = (tmp_path / "good.npz").read_bytes()
+    (tmp_path / "truncated.npz").write_bytes(data[: len(data) // 2])
+    _parquet(tmp_path / "strings.parquet", px=["x"])
+    _parquet(tmp_path / "lists.parquet", px=[[1.0]])
+    data = _parquet(tmp_path / "good.parquet").read_bytes()
+    (tmp_path / "corrupt.parquet").write_bytes(b"PAR1" + b"x" * 100 + b"PAR1")
+    (tmp_path / "truncated.parquet").write_bytes(data[:-10])
+    (tmp_path / "deep.json").write_text("[" * 5000 + "]" * 5000)
+    return [
+        (["classify", "empty.npy"], "an empty file, not a .npy array"),
+        (["modes", "empty.npz"], "an empty file"),
+        (["modes", "truncated.npz"], "not a readable .npz file (File is not a zip file)"),
+        (["classify", "strings.parquet"], "column px holds string, not numbers"),
+        (["classify", "lists.parquet"], "column px holds list<element: double>, not numbers"),
+        (["classify", "corrupt.parquet"], "not a readable Parquet file"),
+        (["classify", "truncated.parquet"], "not a readable Parquet file"),
+        (["modes", "deep.json"], "nested too deeply"),
+    ]
+
+
+def test_every_reported_reader_traceback_is_one_error_line(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    for argv, problem in _broken_files(tmp_path):
+        assert main(argv) == 2, argv
+        line = one_error_line(capsys, argv[0])
+        assert f"{argv[1]}: " in line and problem in line, line
+
+
+def test_a_damaged_parquet_page_is_one_error_line(tmp_path, capsys):
+    """Damage past the footer check is found while the rows are read: one line too."""
+    pa = pytest.importorskip("pyarrow")
+    pq = pytest.importorskip("pyarrow.parquet")
+    path = tmp_path / "c.parquet"
+    values = [float(v) for v in range(2000)]
+    table = pa.table({"config": [f"c{v // 3}" for v in range(2000)], "px": values,
+                      "py": values, "nx": values, "ny": [1.0] * 2000})  # fmt: skip
+    pq.write_table(table, path, compression="snappy")
+    data = bytearray(path.read_bytes())
+    for i in range(200, 1200, 7):  # inside the first column chunk's pages
+        data[i] ^= 0x5A
+    path.write_bytes(bytes(data))
+    status = main(["classify", str(path)])
+    err = capsys.readouterr().err
+    if status == 2:
+        assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+    else:
+        assert status == 0 and err == ""
+
+
+def test_a_pickled_npy_is_refused_and_never_unpickled(tmp_path, capsys):
+    marker = tmp_path / "unpickled"
+
+    class Payload:
+        def __reduce__(self):
+            return (marker.write_text, ("ran",))
+
+    np.save(tmp_path / "p.npy", np.array([[[Payload()] * 4]], dtype=object), allow_pickle=True)
+    np.savez(tmp_path / "p.npz", A=np.array([[Payload()] * 3], dtype=object))
+    assert main(["classify", str(tmp_path / "p.npy")]) == 2
+    assert "holds Python objects (a pickle); refused, never unpickled" in one_error_line(
+        capsys, "classify"
+    )
+    assert main(["modes", str(tmp_path / "p.npz")]) == 2
+    assert "never unpickled" in one_error_line(capsys, "modes")
+    assert not marker.exists()
+
+
+def test_generated_files_are_read_with_the_input_limits(tmp_path, capsys):
+    (tmp_path / "bad.json").write_bytes(b"\xff\xfe[")
+    (tmp_path / "deep.json").write_text("[" * 100_000)
+    states = ROOT / "proofs" / "states.json"
+    for name, problem in (("bad.json", "not UTF-8"), ("deep.json", "nested too deeply")):
+        bad = str(tmp_path / name)
+        for argv in (
+            ["figures", "--out", str(tmp_path / "o"), "--states", bad],
+            [
+                "figures",
+                "--out",
+                str(tmp_path / "o"),
+                "--states",
+                str(states),
+                "--transitions",
+                bad,
+            ],
+            ["figures", "--spatial", "--out", str(tmp_path / "o"), "--states", bad],
+        ):
+            assert main(argv) == 2
+            assert problem in one_error_line(capsys, "figures")
+    assert not (tmp_path / "o").exists()
+
+
+def test_validate_reads_through_the_bounded_reader(tmp_path, capsys):
+    (tmp_path / "bin.yaml").write_bytes(b"\xff\xfe")
+    assert main(["validate", str(tmp_path / "bin.yaml")]) == 2
+    assert "not UTF-8" in one_error_line(capsys, "validate")
+    assert main(["validate", "/dev/zero"]) == 2
+    assert "larger than" in one_error_line(capsys, "validate")
+
+
+def test_error_messages_with_line_breaks_are_printed_on_one_line(tmp_path, capsys):
+    path = tmp_path / "two\nlines.csv"
+    path.write_text("x,y\n")
+    assert main(["classify", str(path)]) == 2
+    assert "two lines.csv" in one_error_line(capsys, "classify")
+
+
+# --- round 3: a group of outputs commits all or none ----------------------------------
+
+
+def test_a_failed_rename_puts_back_the_files_renamed_before_it(tmp_path, monkeypatch):
+    (tmp_path / "a.txt").write_text("old a")
+    real = os.replace
+    calls = []
+
+    def fail_second(src, dst):
+        calls.append(dst)
+        if len(calls) == 2:
+            raise OSError(28, "No space left on device")
+        return real(src, dst)
+
+    monkeypatch.setattr(os, "replace", fail_second)
+    with pytest.raises(OutputError, match=r"cannot write .*b\.txt: No space left on device"):
+        with AtomicOutputs() as out:
+            out.write(tmp_path / "a.txt", "new a")
+            out.write(tmp_path / "b.txt", "new b")
+            out.write(tmp_path / "sub" / "c.txt", "new c")
+    assert (tmp_path / "a.txt").read_text() == "old a"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt"]  # no b, c, sub, temporaries
+
+
+def test_a_failed_group_says_which_file_it_could_not_put_back(tmp_path, monkeypatch):
+    (tmp_path / "a.txt").write_text("old a")
+    real = os.replace
+
+    def fail(src, dst):
+        if Path(dst).name == "b.txt" or Path(src).name.endswith(".bak.txt"):
+            raise OSError(5, "Input/output error")
+        return real(src, dst)
+
+    monkeypatch.setattr(os, "replace", fail)
+    with pytest.raises(
+        OutputError, match=r"not every file could be put back: .*a\.txt is in .*bak"
+    ):
+        with AtomicOutputs() as out:
+            out.write(tmp_path / "a.txt", "new a")
+            out.write(tmp_path / "b.txt", "new b")
+
+
+def test_staged_directory_removals_are_undone_with_the_group(tmp_path):
+    out = tmp_path / "certs"
+    out.mkdir()
+    (out / "corroboration.json").write_text("{}")
+    (out / "REPORT.md").mkdir()  # the run's REPORT.md cannot be renamed over it
+    with pytest.raises(OutputError, match=r"REPORT\.md"):
+        with staged_directory(out, remove=("corroboration.json",)) as d:
+            (d / "a.json").write_text("{}")
+            (d / "REPORT.md").write_text("report")
+    assert (out / "corroboration.json").read_text() == "{}"
+    assert sorted(p.name for p in out.iterdir()) == ["REPORT.md", "corroboration.json"]
+
+
+def test_interrupts_wait_until_a_group_is_committed():
+    from apo_sym._io import _signals_deferred
+
+    received = []
+    previous = signal.signal(signal.SIGHUP, lambda signum, frame: received.append(signum))
+    try:
+        with _signals_deferred():
+            os.kill(os.getpid(), signal.SIGHUP)
+            time.sleep(0.05)
+            assert received == []  # held back while the renames run
+        time.sleep(0.05)
+        assert received == [signal.SIGHUP]
+    finally:
+        signal.signal(signal.SIGHUP, previous)
+
+
+@pytest.mark.parametrize("mask", [0o022, 0o077])
+def test_atomic_files_respect_the_umask(tmp_path, mask):
+    previous = os.umask(mask)
+    try:
+        atomic_write(tmp_path / "new.json", "{}")
+        with staged_directory(tmp_path / "run") as d:
+            (d / "cert.json").write_text("{}")
+        (tmp_path / "plain").write_text("x")
+    finally:
+        os.umask(previous)
+    expected = 0o666 & ~mask
+    for path in (tmp_path / "new.json", tmp_path / "run" / "cert.json", tmp_path / "plain"):
+        assert path.stat().st_mode & 0o777 == expected, path

@@ -38,7 +38,7 @@ def test_npy_to_npy_output_is_complete_or_absent(tmp_path, capsys):
     data[650, 0] = (0.0, 0.0, 0.0, 0.0)  # a zero normal
     np.save(tmp_path / "c.npy", data)
     assert main(["classify", str(tmp_path / "c.npy"), "--chunk", "100", "--out", str(out)]) == 2
-    assert "normal must be non-zero" in capsys.readouterr().err
+    assert "c.npy: configuration 650, contact 0: the normal is zero" in capsys.readouterr().err
     assert np.load(out).tolist() == got.tolist()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["c.npy", "states.npy"]
 

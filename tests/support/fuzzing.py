@@ -14,12 +14,18 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import hashlib
 import io
 import itertools
 import json
+import os
+import re
+import shutil
+import signal
+import stat
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from decimal import Decimal
 from pathlib import Path
@@ -312,7 +318,6 @@ def hang_alarm() -> Any:
     if not TALLY.collect:
         yield
         return
-    import signal
 
     def ring(signum: int, frame: Any) -> None:
         raise Hang(f"no answer after {HANG_SECONDS} s")
@@ -426,31 +431,65 @@ def run_cli(argv: list[str]) -> tuple[Any, str, str]:
             status = exc.code
         except (Exception, Hang) as exc:
             status = exc
+    if status == 128 + signal.SIGTERM:  # the run itself was told to stop: main caught it
+        raise SystemExit(status)
     return status, out.getvalue(), err.getvalue()
 
 
-def check_cli(target: str, argv: list[str], case: Any) -> None:
-    command = argv[0]
+#: Commands that print as they go, so an error may follow output on stdout (documented):
+#: ``plan`` prints what was done before the failure, ``prove`` a line per step.
+PRINTS_AS_IT_GOES = frozenset({"plan", "prove"})
+#: Commands whose error is one line per problem found (each ``apo-sym CMD: ...``).
+LISTS_EVERY_PROBLEM = frozenset({"validate"})
+#: Printed by an object whose unpickling the readers must never allow.
+UNPICKLED = "UNPICKLED"
+
+
+def check_cli(
+    target: str, argv: list[str], case: Any, *, streamed: bool = False
+) -> tuple[Any, str, str]:
+    """Run ``apo-sym argv`` and check the one-line-error property; returns what it printed.
+
+    Exit status 0 with nothing on stderr, or 2 with exactly one line ``apo-sym
+    CMD: error: ...`` and (unless the command prints as it goes, or *streamed*
+    output is printed chunk by chunk) nothing on stdout.  Never a traceback.
+    """
+    command = argv[0] if argv else ""
     TALLY.start(target, case)
     start = time.perf_counter()
-    status, _, err = run_cli(argv)
+    status, out, err = run_cli(argv)
     took = time.perf_counter() - start
     if isinstance(status, BaseException):
         TALLY.record(target, "FAILED")
         TALLY.fail(target, case, f"{type(status).__name__} escaped: {_short(str(status), 200)}")
-        return
+        return status, out, err
     TALLY.record(target, {0: "ok", 2: "error"}.get(status, f"status {status}"))
+    for problem in _result_problems(command, status, out, err, streamed):
+        TALLY.fail(target, case, problem)
+    if TALLY.collect and took > SLOW_SECONDS:
+        TALLY.fail(target, case, f"slow: {took:.1f} s")
+    return status, out, err
+
+
+def _result_problems(command: str, status: Any, out: str, err: str, streamed: bool) -> list[str]:
     lines = err.splitlines()
+    problems = []
+    if "Traceback" in err or UNPICKLED in out:
+        problems.append(f"traceback or unpickled data: {_short(err + out, 300)}")
     if status == 0 and err:
-        TALLY.fail(target, case, f"success with stderr: {_short(err, 200)}")
+        problems.append(f"success with stderr: {_short(err, 200)}")
+    elif status == 2 and command in LISTS_EVERY_PROBLEM:
+        if not lines or not all(line.startswith(f"apo-sym {command}: ") for line in lines):
+            problems.append(f"error lines not all apo-sym {command}: {_short(err, 300)}")
     elif status == 2 and (
         len(lines) != 1 or not lines[0].startswith(f"apo-sym {command}: error: ")
     ):
-        TALLY.fail(target, case, f"error not one line: {_short(err, 300)}")
+        problems.append(f"error not one line: {_short(err, 300)}")
+    elif status == 2 and out and command not in PRINTS_AS_IT_GOES and not streamed:
+        problems.append(f"stdout before the error: {_short(out, 200)}")
     elif status not in (0, 2):
-        TALLY.fail(target, case, f"exit status {status!r}")
-    if TALLY.collect and took > SLOW_SECONDS:
-        TALLY.fail(target, case, f"slow: {took:.1f} s")
+        problems.append(f"exit status {status!r}")
+    return problems
 
 
 def _in_file(suffix: str, text: str) -> Path:
@@ -514,6 +553,341 @@ def check_execute(case: tuple[list, list[list], tuple]) -> None:
         TALLY.fail("execute", case, f"sweep penetration {result.sweep_penetration!r}")
 
 
+# --- the command line on broken files, and its outputs -----------------------------------
+
+#: A temporary file or staging directory the atomic writers leave only by a bug.
+_LEFTOVER = re.compile(r"^(\..*\.(tmp|bak)(\.\w+)?|\.staging-.*)$")
+
+
+def snapshot(root: Path) -> dict[str, tuple]:
+    """Everything under *root*: relative path -> (kind, content digest or link, mode)."""
+    found: dict[str, tuple] = {}
+    for directory, dirs, files in os.walk(root):
+        for name in dirs + files:
+            path = Path(directory) / name
+            rel = str(path.relative_to(root))
+            info = path.lstat()
+            if stat.S_ISLNK(info.st_mode):
+                found[rel] = ("link", os.readlink(path))
+            elif stat.S_ISDIR(info.st_mode):
+                found[rel] = ("dir", stat.S_IMODE(info.st_mode))
+            else:
+                digest = hashlib.sha256(path.read_bytes()).hexdigest()
+                found[rel] = ("file", digest, stat.S_IMODE(info.st_mode))
+    return found
+
+
+def leftovers(root: Path) -> list[str]:
+    """Temporary files and staging directories left anywhere under *root*."""
+    return sorted(rel for rel in snapshot(root) if _LEFTOVER.match(Path(rel).name))
+
+
+def _difference(before: dict, after: dict) -> str:
+    changed = sorted(k for k in before.keys() | after.keys() if before.get(k) != after.get(k))
+    return ", ".join(changed[:6]) + (" ..." if len(changed) > 6 else "")
+
+
+def _argv(template: Sequence[str], **paths: Path | str) -> list[str]:
+    out = []
+    for arg in template:
+        for key, path in paths.items():
+            arg = arg.replace("{" + key + "}", str(path))
+        out.append(arg)
+    return out
+
+
+@contextlib.contextmanager
+def blank_figures() -> Any:
+    """Figures 20-23 drawn as blank one-inch figures while the block runs.
+
+    For cases about reading inputs and writing outputs, not about drawing (the
+    figure tests compare the real ones byte for byte): ``apo-sym figures`` then
+    takes a fraction of a second instead of seconds.
+    """
+    from unittest import mock
+
+    from matplotlib.figure import Figure
+
+    import apo_sym.viz.figures as figures
+
+    def blank(*args: Any) -> Figure:
+        return Figure(figsize=(1, 1))
+
+    names = ("figure20", "figure21", "figure22", "figure23")
+    with contextlib.ExitStack() as stack:
+        for name in names:
+            stack.enter_context(mock.patch.object(figures, name, blank))
+        yield
+
+
+def warm_up() -> None:
+    """Run every seed's command lines once, unrecorded: the first run of a command pays
+    its imports and caches (seconds), which the long run would report as slow."""
+    from .broken_files import seeds
+
+    root = Path(tempfile.mkdtemp(prefix="apo-sym-fuzz-"))
+    try:
+        for seed in seeds():
+            path = root / f"input{seed.suffix}"
+            path.write_bytes(seed.data)
+            for command in seed.commands:
+                with blank_figures() if command[0] == "figures" else contextlib.nullcontext():
+                    run_cli(_argv(command, **{"in": path, "out": root / "out"}))
+    finally:
+        shutil.rmtree(root, ignore_errors=True)
+
+
+def check_file_case(case: Any) -> None:
+    """Run the command of a broken-file case: one error line, input unchanged, nothing left.
+
+    A failed run leaves its directory (the input, and the output directory it was
+    given) exactly as before.
+    """
+    command = case.command[0]
+    target = f"apo-sym {command} files"
+    root = Path(tempfile.mkdtemp(prefix="apo-sym-fuzz-"))
+    try:
+        path = root / f"input{case.suffix}"
+        path.write_bytes(case.data)
+        before = snapshot(root)
+        argv = _argv(case.command, **{"in": path, "out": root / "out"})
+        streamed = command == "classify" and case.suffix in (".npy", ".parquet")
+        with blank_figures() if command == "figures" else contextlib.nullcontext():
+            status, _, _ = check_cli(target, argv, case, streamed=streamed)
+        if path.read_bytes() != case.data:
+            TALLY.fail(target, case, "the input file changed")
+        after = snapshot(root)
+        if status != 0 and after != before:
+            TALLY.fail(target, case, f"a failed run changed {_difference(before, after)}")
+        if leftovers(root):
+            TALLY.fail(target, case, f"left behind: {leftovers(root)}")
+    finally:
+        shutil.rmtree(root, ignore_errors=True)
+
+
+def current_umask() -> int:
+    """The process's umask (set and restored at once: read it nowhere else)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def check_output_case(case: tuple[Any, str]) -> None:
+    """Run an output command at a location: complete outputs, or one error line and no change.
+
+    Blank figures stand in for the drawings in the suite (``figures --out``); the
+    long run draws them.
+    """
+    from .broken_files import _npy, configurations_array, seeds
+    from .broken_outputs import BYSTANDER, OLD, locations, place
+
+    command, location = case
+    target = f"apo-sym {command.name}"
+    root = Path(tempfile.mkdtemp(prefix="apo-sym-fuzz-"))
+    try:
+        inputs = {"npy": root / "input.npy", "scene": root / "scene.yaml"}
+        inputs["npy"].write_bytes(_npy(configurations_array()))
+        inputs["scene"].write_bytes(next(s.data for s in seeds() if s.suffix == ".yaml"))
+        out = place(root, command, location, inputs)
+        before = snapshot(root)
+        argv = _argv(command.argv, loc=out, **inputs)
+        blank = command.name == "figures --out" and not TALLY.collect
+        with blank_figures() if blank else contextlib.nullcontext():
+            status, _, err = check_cli(target, argv, case)
+        after = snapshot(root)
+        must_succeed = locations(command)[location]
+        if must_succeed and status != 0:
+            TALLY.fail(target, case, f"failed where it must succeed: {_short(err, 300)}")
+        elif not must_succeed and status == 0:
+            TALLY.fail(target, case, "succeeded where it must fail")
+        if status == 0:
+            for problem in _output_problems(command, Path(out), location, OLD, BYSTANDER):
+                TALLY.fail(target, case, problem)
+        elif after != before:
+            TALLY.fail(target, case, f"a failed run changed {_difference(before, after)}")
+        if leftovers(root):
+            TALLY.fail(target, case, f"left behind: {leftovers(root)}")
+    finally:
+        shutil.rmtree(root, ignore_errors=True)
+
+
+def _output_problems(command: Any, out: Path, location: str, old: bytes, bystander: str):
+    """What is wrong with the outputs of a successful run at *out*."""
+    new_mode = 0o666 & ~current_umask()
+    if command.kind == "file":
+        files = {out: 0o444 if "read-only" in location else new_mode}
+    else:
+        files = {out / name: new_mode for name in command.names}
+        if location.startswith("replacing"):
+            if (out / bystander).read_bytes() != old:
+                yield f"{bystander} beside the outputs changed"
+    for path, mode in files.items():
+        if path.is_symlink() or not path.is_file():
+            yield f"{path.name}: not written"
+        elif path.read_bytes() == old:
+            yield f"{path.name}: still the old file"
+        elif stat.S_IMODE(path.stat().st_mode) != mode:
+            yield f"{path.name}: mode {stat.S_IMODE(path.stat().st_mode):o}, expected {mode:o}"
+
+
+@st.composite
+def damaged_files(draw: Callable) -> Any:
+    """A small valid input file, damaged: truncated, bytes replaced or inserted."""
+    from .broken_files import REPLACEMENTS, Case, seeds
+
+    seed = draw(st.sampled_from(seeds()))
+    data = seed.data
+    kind = draw(st.integers(0, 2))
+    if kind == 0:
+        n = draw(st.integers(0, len(data)))
+        what, data = f"truncated to {n} bytes", data[:n]
+    elif kind == 1:
+        edits = draw(
+            st.lists(
+                st.tuples(st.integers(0, len(data) - 1), st.sampled_from(REPLACEMENTS)),
+                min_size=1,
+                max_size=3,
+            )
+        )
+        for i, r in edits:
+            data = data[:i] + r + data[i + 1 :]
+        what = f"bytes replaced {edits}"
+    else:
+        i = draw(st.integers(0, len(data)))
+        junk = draw(st.binary(min_size=1, max_size=8))
+        what, data = f"{junk!r} inserted at {i}", data[:i] + junk + data[i:]
+    command = draw(st.sampled_from(seed.commands))
+    return Case(f"{seed.name}{seed.suffix}: {what}", seed.suffix, data, command)
+
+
+#: Hostile values of the options (argparse types, then the library's checks).
+_NUMBERS = ("0", "-1", "1", "2", "nan", "inf", "-inf", "1e400", "1" + "0" * 30, "x", "", " ")
+_OPTIONS: dict[str, dict[str, tuple[str, ...]]] = {
+    "classify": {
+        "--tol": ("0", "-1", "nan", "inf", "1e400", "0.999999", "1e-300", "x", ""),
+        "--chunk": _NUMBERS,
+        "--workers": ("0", "-1", "1", "3", "100000", "x"),
+        "--format": ("json", "csv", "npy", "parquet", "yaml", ""),
+        "--out": ("{out}/s.npy", "{out}", ""),
+        "--json": (),
+    },
+    "modes": {
+        "--planes": ("0", "-1", "1", "2", "3", "1000000", "x"),
+        "--format": ("apo", "modus", "contact_modes", "matlab", "x"),
+        "--friction": (),
+        "--json": (),
+    },
+    "plan": {
+        "--dialect": ("robotworld", "x", ""),
+        "-o": ("{out}/p.txt", "{out}", ""),
+        "--no-check": (),
+        "--json": (),
+        "--schema": (),
+        "--example": (),
+    },
+    "validate": {},
+    "states": {"--x": ()},
+    "transitions": {"--samples": ("-1", "x", ""), "--seed": _NUMBERS, "--out": ("{out}", "")},
+    "figures": {
+        "--states": ("{missing}", "{json}", "{directory}", "{devnull}", ""),
+        "--transitions": ("{missing}", "{json}", "{devnull}"),
+        "--out": ("{out}", ""),
+        "--modes": (),
+        "--spatial": (),
+    },
+    "prove": {"--workers": ("0", "-1", "x", ""), "--out": ("",), "--quick": (), "--spatial": ()},
+}
+#: The input file each command may be given (placeholders of :func:`check_options`).
+_POSITIONAL = {
+    "classify": (
+        "{json}",
+        "{csv}",
+        "{npy}",
+        "{parquet}",
+        "{missing}",
+        "{directory}",
+        "{devnull}",
+        "",
+    ),
+    "modes": ("{json}", "{csv}", "{npz}", "{spatial}", "{npy}", "{missing}", "{devnull}"),
+    "plan": ("{scene}", "{missing}", "{json}", "{devnull}"),
+    "validate": ("{scene}", "{missing}", "{json}", "{directory}", "{devnull}", ""),
+}
+
+
+@st.composite
+def command_lines(draw: Callable) -> list[str]:
+    """A sub-command with a hostile choice of inputs and option values.
+
+    Commands that take seconds on success (figures, prove, transitions) get only
+    options that make them fail early here; their successful runs are the output
+    cases.
+    """
+    command = draw(st.sampled_from(sorted(_OPTIONS)))
+    argv = [command]
+    if command in _POSITIONAL:
+        argv.append(draw(st.sampled_from(_POSITIONAL[command])))
+    options = _OPTIONS[command]
+    chosen = (
+        draw(st.lists(st.sampled_from(sorted(options)), unique=True, max_size=4)) if options else []
+    )
+    for option in chosen:
+        values = options[option]
+        argv += [option, draw(st.sampled_from(values))] if values else [option]
+    if command in ("figures", "prove", "transitions") and not _fails_early(argv):
+        argv.append("--bogus")  # argparse refuses it: one line, at once
+    return argv
+
+
+def _fails_early(argv: list[str]) -> bool:
+    pairs = dict(zip(argv, [*argv[1:], None], strict=True))
+    command = argv[0]
+    if command == "figures":
+        return ("--modes" in argv and "--spatial" in argv) or pairs.get("--states") not in (
+            None,
+            "{json}",
+        )
+    if command == "prove":
+        return pairs.get("--workers") is not None or pairs.get("--out") == ""
+    return (
+        pairs.get("--samples") is not None
+        or pairs.get("--out") == ""
+        or (pairs.get("--seed") in ("x", "", " "))
+    )
+
+
+def check_options(argv: list[str]) -> None:
+    """Run a command line of :func:`command_lines`: one error line or a clean success,
+    its inputs unchanged, and on failure nothing changed at all."""
+    from .broken_files import seeds
+
+    target = "apo-sym options"
+    root = Path(tempfile.mkdtemp(prefix="apo-sym-fuzz-"))
+    try:
+        files = {"missing": root / "missing.json", "directory": root, "devnull": Path(os.devnull)}
+        for seed in seeds():
+            key = "spatial" if seed.name == "spatial" else seed.suffix.lstrip(".")
+            key = "scene" if seed.name == "scene" and seed.suffix == ".yaml" else key
+            if seed.name in ("configurations", "spatial", "matrices", "scene"):
+                path = root / f"{seed.name}{seed.suffix}"
+                path.write_bytes(seed.data)
+                files.setdefault(key, path)
+        files["out"] = root / "out"
+        before = snapshot(root)
+        line = _argv(argv, **files)
+        status, _, _ = check_cli(target, line, argv, streamed=argv[0] == "classify")
+        after = snapshot(root)
+        inputs = {k: v for k, v in before.items() if not k.startswith("out")}
+        if any(after.get(k) != v for k, v in inputs.items()):
+            TALLY.fail(target, argv, f"an input changed: {_difference(inputs, after)}")
+        if status != 0 and after != before:
+            TALLY.fail(target, argv, f"a failed run changed {_difference(before, after)}")
+        if leftovers(root):
+            TALLY.fail(target, argv, f"left behind: {leftovers(root)}")
+    finally:
+        shutil.rmtree(root, ignore_errors=True)
+
+
 #: Target name -> (strategy, check): what both the suite and the long run exercise.
 TARGETS: dict[str, tuple[st.SearchStrategy, Callable[[Any], None]]] = {
     "classify": (contacts, check_classify),
@@ -524,4 +898,6 @@ TARGETS: dict[str, tuple[st.SearchStrategy, Callable[[Any], None]]] = {
     "scene file": (scene_texts(), check_scene_text),
     "scene data": (st.one_of(scene_documents(), json_values), check_scene_data),
     "execute": (executions(), check_execute),
+    "apo-sym files": (damaged_files(), check_file_case),
+    "apo-sym options": (command_lines(), check_options),
 }
