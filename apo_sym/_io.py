@@ -46,6 +46,7 @@ __all__ = [
     "atomic_path",
     "atomic_write",
     "check_structure",
+    "naming_errors",
     "one_line",
     "read_json_file",
     "read_json_list",
@@ -293,6 +294,23 @@ def _fail(path: Path, exc: BaseException) -> OutputError:
     )
 
 
+@contextlib.contextmanager
+def naming_errors(path: str | Path) -> Iterator[None]:
+    """In the block, an :class:`OSError` (a full disk) becomes an
+    :class:`~apo_sym.errors.OutputError` naming the output *path*.
+
+    >>> with naming_errors("figs/fig20.png"):  # doctest: +ELLIPSIS
+    ...     raise OSError(28, "No space left on device")
+    Traceback (most recent call last):
+    ...
+    apo_sym.errors.OutputError: cannot write figs/fig20.png: No space left on device (nothing...)
+    """
+    try:
+        yield
+    except OSError as exc:
+        raise _fail(Path(path), exc) from None
+
+
 def _free_names(path: Path, tag: str) -> Iterator[Path]:
     """Hidden names beside *path* for a temporary (``tag="tmp"``) or backup file."""
     for _ in range(_NAME_ATTEMPTS):
@@ -510,12 +528,9 @@ class AtomicOutputs:
     @contextlib.contextmanager
     def writing(self, path: str | Path) -> Iterator[Path]:
         """:meth:`path` for the block; an :class:`OSError` in it (a full disk) names *path*."""
-        final = Path(path)
-        tmp = self.path(final)
-        try:
+        tmp = self.path(path)
+        with naming_errors(path):
             yield tmp
-        except OSError as exc:
-            raise _fail(final, exc) from None
 
     def write(self, path: str | Path, content: str | bytes) -> Path:
         """Stage *content* for *path* (text is written as UTF-8); returns the final path."""

@@ -10,6 +10,6 @@ imports this package.
 
 from __future__ import annotations
 
-from .main import build_parser, main
+from .main import Terminated, build_parser, main
 
-__all__ = ["build_parser", "main"]
+__all__ = ["Terminated", "build_parser", "main"]

@@ -13,14 +13,13 @@ full disk) is named in the error.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import Any, Protocol
 
 import matplotlib
 from matplotlib.figure import Figure
 
-from apo_sym._io import AtomicOutputs
+from apo_sym._io import AtomicOutputs, naming_errors
 
 __all__ = ["PNG_DPI", "RC_DETERMINISTIC", "StagedOutputs", "figure_metadata", "save_figure"]
 
@@ -37,10 +36,6 @@ class StagedOutputs(Protocol):
 
     def path(self, path: str | Path) -> Path:
         """A temporary path to write the final *path* to; checked and renamed later."""
-        ...
-
-    def writing(self, path: str | Path) -> AbstractContextManager[Path]:
-        """:meth:`path` for a block in which an :class:`OSError` (a full disk) names *path*."""
         ...
 
 
@@ -100,7 +95,8 @@ def save_figure(
             options: dict[str, Any] = {"metadata": figure_metadata(fmt, creator)}
             if fmt in _RASTER:
                 options["dpi"] = dpi
-            with outputs.writing(path) as tmp:
+            tmp = outputs.path(path)
+            with naming_errors(path):  # a full disk names the figure, not the temporary
                 fig.savefig(tmp, format=fmt, **options)
             written.append(path)
     return written
