@@ -9,20 +9,23 @@ counts as a failure too.
 
 ``--long`` adds the exhaustive corpora of ``tests/support/broken_files.py`` and
 ``tests/support/broken_outputs.py``: every truncation and every replaced byte
-(:data:`~tests.support.broken_files.REPLACEMENTS`) of every small valid input file
-with each command line that reads it, every format-specific hostile file, and
-every output option of every command at every kind of place, with the real work
-(figures drawn, proofs run).  ``--quick`` runs a sample of the corpora (for a check
-of this script).
+(``REPLACEMENTS``) of every small valid input file with each command line that
+reads it, every format-specific hostile file, and every output option of every
+command at every kind of place, with the real work (figures drawn, proofs run).
+``--quick`` runs a sample of the corpora (for a check of this script).
+``--corpus DIR`` adds every file under DIR, a corpus made by someone else (a
+parser's test suite, files that crashed other readers), given to every command as
+every input format.
 
 Each target runs in a child process with a time limit; a child that hangs inside C
 code (where no alarm can interrupt it) or dies is reported with the case it was
 running, read from a journal file the child rewrites before every case.
 
 Usage: ``python benchmarks/fuzz.py [--examples N] [--seed S] [--target NAME ...]
-[--timeout SECONDS] [--long | --quick]``.  Prints one JSON object: per target the
-inputs tried and their outcomes (``ok``, ``error`` = a clean ApoSymError,
-``FAILED``), then the failures with their inputs.  Exit status 1 if anything failed.
+[--timeout SECONDS] [--long | --quick] [--corpus DIR ...]``.  Prints one JSON
+object: per target the inputs tried and their outcomes (``ok``, ``error`` = a clean
+ApoSymError, ``FAILED``), then the failures with their inputs.  Exit status 1 if
+anything failed.
 """
 
 from __future__ import annotations
@@ -72,9 +75,13 @@ def child_target(name: str, examples: int, seed_value: int) -> None:
 
 
 def child_corpus(name: str, full: bool) -> None:
-    """Run every case of one corpus in this process."""
+    """Run every case of one corpus in this process (an outside one: ``corpus: DIR``)."""
+    if name in CORPORA:
+        cases = CORPORA[name](full)
+    else:
+        cases = broken_files.corpus_cases(Path(name.removeprefix("corpus: ")))
     check = fuzzing.check_output_case if name == "corpus: outputs" else fuzzing.check_file_case
-    for case in CORPORA[name](full):
+    for case in cases:
         check(case)
 
 
@@ -85,7 +92,7 @@ def child(args: argparse.Namespace) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         fuzzing.warm_up()
-        if args.child in CORPORA:
+        if args.child.startswith("corpus: "):
             child_corpus(args.child, args.long)
         else:
             child_target(args.child, args.examples, args.seed)
@@ -131,6 +138,7 @@ def run_child(name: str, args: argparse.Namespace) -> tuple[dict, list[dict], in
 def parent(args: argparse.Namespace) -> int:
     report: dict = {"examples_per_target": args.examples, "seed": args.seed, "targets": {}}
     names = args.target or [*sorted(fuzzing.TARGETS), *(CORPORA if args.long or args.quick else ())]
+    names += [f"corpus: {Path(d).resolve()}" for d in args.corpus or ()]
     failures = []
     total = 0
     for name in names:
@@ -152,6 +160,12 @@ def main() -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--target", action="append", choices=[*sorted(fuzzing.TARGETS), *CORPORA])
     parser.add_argument("--timeout", type=float, default=7200, help="seconds per target")
+    parser.add_argument(
+        "--corpus",
+        action="append",
+        metavar="DIR",
+        help="also every file under DIR (a corpus made by others) as every input format",
+    )
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--long", action="store_true", help="also every corpus case, real work")
     mode.add_argument("--quick", action="store_true", help="also a sample of the corpora")

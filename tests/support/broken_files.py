@@ -19,6 +19,7 @@ import warnings
 import zipfile
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -412,6 +413,27 @@ def damaged_cases(exhaustive: bool, step: int = 1) -> Iterator[Case]:
         for what, data in damaged(seed.data, exhaustive, step, replacements):
             for command in seed.commands:
                 yield Case(f"{seed.name}{seed.suffix}: {what}", seed.suffix, data, command)
+
+
+#: Largest file of an outside corpus tried (bytes).
+CORPUS_FILE_LIMIT = 8 * 2**20
+
+
+def corpus_cases(directory: Path) -> Iterator[Case]:
+    """Every file under *directory* (a corpus made by others: parser test suites, files
+    that crashed other readers) as every format, with each command line of that format."""
+    commands: dict[str, list[tuple[str, ...]]] = {}
+    for seed in seeds():
+        for command in seed.commands:
+            if command not in commands.setdefault(seed.suffix, []):
+                commands[seed.suffix].append(command)
+    for path in sorted(directory.rglob("*")):
+        if not path.is_file() or path.stat().st_size > CORPUS_FILE_LIMIT:
+            continue
+        data = path.read_bytes()
+        for suffix, lines in commands.items():
+            for command in lines:
+                yield Case(str(path.relative_to(directory)), suffix, data, command)
 
 
 def all_cases(exhaustive: bool, step: int = 1) -> Callable[[], Iterator[Case]]:
