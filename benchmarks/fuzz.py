@@ -13,9 +13,9 @@ counts as a failure too.
 reads it, every format-specific hostile file, and every output option of every
 command at every kind of place, with the real work (figures drawn, proofs run).
 ``--quick`` runs a sample of the corpora (for a check of this script).
-``--corpus DIR`` adds every file under DIR, a corpus made by someone else (a
+``--corpus DIR`` runs every file under DIR, a corpus made by someone else (a
 parser's test suite, files that crashed other readers), given to every command as
-every input format.
+every input format (with ``--target``, besides those targets).
 
 Each target runs in a child process with a time limit; a child that hangs inside C
 code (where no alarm can interrupt it) or dies is reported with the case it was
@@ -137,7 +137,8 @@ def run_child(name: str, args: argparse.Namespace) -> tuple[dict, list[dict], in
 
 def parent(args: argparse.Namespace) -> int:
     report: dict = {"examples_per_target": args.examples, "seed": args.seed, "targets": {}}
-    names = args.target or [*sorted(fuzzing.TARGETS), *(CORPORA if args.long or args.quick else ())]
+    everything = [*sorted(fuzzing.TARGETS), *(CORPORA if args.long or args.quick else ())]
+    names = args.target or ([] if args.corpus else everything)
     names += [f"corpus: {Path(d).resolve()}" for d in args.corpus or ()]
     failures = []
     total = 0
@@ -164,7 +165,7 @@ def main() -> int:
         "--corpus",
         action="append",
         metavar="DIR",
-        help="also every file under DIR (a corpus made by others) as every input format",
+        help="every file under DIR (a corpus made by others) as every input format",
     )
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--long", action="store_true", help="also every corpus case, real work")

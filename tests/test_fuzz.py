@@ -65,3 +65,53 @@ OUTPUT_CASES = [
 def test_outputs(case):
     """Every output option at every kind of place: complete outputs, or nothing changed."""
     check_output_case(case)
+
+
+# --- the properties can fail -----------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("status", "out", "err", "problem"),
+    [
+        (2, "", "Traceback (most recent call last):\n", "traceback"),
+        (2, "", "apo-sym modes: error: a\napo-sym modes: error: b\n", "not one line"),
+        (2, "# box: 10 modes\n", "apo-sym modes: error: no tangent row\n", "stdout before"),
+        (0, "", "a warning\n", "success with stderr"),
+        (1, "", "", "exit status 1"),
+        (0, "UNPICKLED\n", "", "unpickled"),
+    ],
+)
+def test_the_one_line_property_fails_on_a_bad_result(status, out, err, problem):
+    from .support.fuzzing import _result_problems
+
+    assert any(problem in p for p in _result_problems("modes", status, out, err, False))
+    assert _result_problems("modes", 2, "", "apo-sym modes: error: no tangent row\n", False) == []
+
+
+def _broken_reader(effect):
+    from apo_sym.errors import InputFileError
+
+    def read(text, path):
+        effect(path)
+        raise InputFileError(f"{path}: refused")
+
+    return read
+
+
+@pytest.mark.parametrize(
+    ("effect", "problem"),
+    [
+        (lambda path: path.write_text("changed"), "the input file changed"),
+        (lambda path: (path.parent / ".x.csv.1234abcd.tmp.csv").write_text("x"), r"\.tmp\.csv"),
+        (lambda path: (path.parent / "out").mkdir(), "a failed run changed out"),
+    ],
+)
+def test_the_file_property_fails_on_a_reader_that_leaves_traces(monkeypatch, effect, problem):
+    from apo_sym.core import configfile
+
+    from .support.broken_files import Case
+
+    monkeypatch.setitem(configfile.CONFIGURATION_READERS, "csv", _broken_reader(effect))
+    case = Case("planted", ".csv", b"config,px,py,nx,ny\n", ("classify", "{in}"))
+    with pytest.raises(AssertionError, match=problem):
+        check_file_case(case)

@@ -3,7 +3,13 @@
 The property is the same everywhere: an entry point returns a well-formed answer
 or raises one :class:`~apo_sym.errors.ApoSymError`; the command line exits 0
 (printing nothing on stderr) or 2 (printing exactly one ``apo-sym CMD: error:``
-line).  Any other exception, or a second line, is a failure.
+line, and nothing on stdout before it).  Any other exception, or a second line,
+is a failure.  The command line also leaves its input unchanged, leaves no
+temporary file, changes nothing at all when it fails, and writes every output
+complete (with the permissions of any new file) when it succeeds:
+:func:`check_file_case` runs it on the broken files of ``broken_files``,
+:func:`check_output_case` at the output places of ``broken_outputs``,
+:func:`check_options` with hostile option values.
 
 Used by ``tests/test_fuzz.py`` (bounded, part of the suite) and by
 ``benchmarks/fuzz.py`` (a long run that counts the inputs tried and lists every
