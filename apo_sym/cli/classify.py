@@ -127,12 +127,13 @@ def _run_stream(args: argparse.Namespace, tol: float) -> int:
     with contextlib.ExitStack() as stack:
         out = None
         if args.out is not None:  # written beside --out, renamed into place when complete
-            tmp = stack.enter_context(atomic_path(args.out))
-            out = np.lib.format.open_memmap(tmp, mode="w+", dtype="<U2", shape=(stream.total,))
+            out = stack.enter_context(open(stack.enter_context(atomic_path(args.out)), "wb"))
+            header = {"descr": "<U2", "fortran_order": False, "shape": (stream.total,)}
+            np.lib.format.write_array_header_1_0(out, header)
         done = 0
         for chunk in stream:
-            if out is not None:
-                out[done : done + len(chunk.names)] = chunk.names
+            if out is not None:  # appended, not memory-mapped: a full disk is an error, not SIGBUS
+                out.write(np.asarray(chunk.names, dtype="<U2").tobytes())
             else:
                 _print_chunk(chunk.labels, chunk.names)
             done += len(chunk.names)
@@ -140,9 +141,6 @@ def _run_stream(args: argparse.Namespace, tol: float) -> int:
                 _show_progress(done, stream.total)
         if progress:
             sys.stderr.write("\n")
-        if out is not None:
-            out.flush()
-            del out  # close the memory map before the rename
     return 0
 
 
