@@ -628,12 +628,35 @@ class AtomicOutputs:
         self._directories.clear()
         self._created.clear()
 
+    def _outside(self, text: str) -> str:
+        """*text* with each staging directory named as the directory it stands for."""
+        for final, stage in self._directories.items():
+            text = text.replace(str(stage), str(final))
+        return text
+
+    def _for_the_user(self, exc: BaseException) -> BaseException:
+        """*exc*, naming the final paths where it names staged ones (``out/REPORT.md``,
+        not ``out/.staging-…/REPORT.md``)."""
+        if isinstance(exc, OSError) and exc.filename is not None:
+            named = self._outside(str(exc.filename))
+            return _fail(Path(named), exc) if named != str(exc.filename) else exc
+        if isinstance(exc, ApoSymError) and self._outside(str(exc)) != str(exc):
+            return type(exc)(self._outside(str(exc)))
+        return exc
+
     def __exit__(self, exc_type, exc, tb) -> None:
-        try:
-            if exc_type is None:
+        if exc_type is None:
+            try:
                 self.commit()
-        finally:
-            self.discard()
+            except (OSError, ApoSymError) as failed:
+                raise self._for_the_user(failed) from None
+            finally:
+                self.discard()
+            return
+        shown = self._for_the_user(exc)
+        self.discard()
+        if shown is not exc:
+            raise shown from None
 
 
 def atomic_write(
