@@ -711,3 +711,18 @@ def test_atomic_files_respect_the_umask(tmp_path, mask):
     expected = 0o666 & ~mask
     for path in (tmp_path / "new.json", tmp_path / "run" / "cert.json", tmp_path / "plain"):
         assert path.stat().st_mode & 0o777 == expected, path
+
+
+def test_errors_name_the_final_path_not_the_staging_directory(tmp_path):
+    out = tmp_path / "certs"
+    with pytest.raises(OutputError) as failed:
+        with AtomicOutputs() as group:
+            stage = group.directory(out)
+            raise OSError(28, "No space left on device", str(stage / "REPORT.md"))
+    assert str(failed.value).startswith(f"cannot write {out / 'REPORT.md'}: No space left")
+    assert ".staging-" not in str(failed.value)
+    with pytest.raises(InputFileError) as failed:
+        with AtomicOutputs() as group:
+            raise InputFileError(f"{group.directory(out) / 'a.json'}: bad")
+    assert str(failed.value) == f"{out / 'a.json'}: bad"
+    assert not out.exists()

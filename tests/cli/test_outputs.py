@@ -6,6 +6,7 @@ from __future__ import annotations
 import contextlib
 import errno
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -278,6 +279,36 @@ def test_a_table_on_a_full_disk_names_the_file(tmp_path, capsys, monkeypatch):
         assert main([*argv, "--transitions", str(TRANSITIONS)]) == 2
     assert "table1.md: No space left on device" in one_error_line(capsys, "figures")
     assert list(tmp_path.iterdir()) == []  # not even the directory made for the outputs
+
+
+def test_classify_out_on_a_really_full_disk(tmp_path):
+    """On a 64 KiB tmpfs (a user namespace: no root needed where the kernel allows it).
+
+    The output used to be memory-mapped: a full disk then killed the process with
+    SIGBUS and left its temporary file.
+    """
+    if shutil.which("unshare") is None:
+        pytest.skip("no unshare(1)")
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    data = np.zeros((20_000, 1, 4))
+    data[..., 3] = 1
+    np.save(tmp_path / "c.npy", data)
+    classify = f"{sys.executable} -m apo_sym classify {tmp_path / 'c.npy'} --out {disk}/s.npy"
+    mount = f"mount -t tmpfs -o size=64k tmpfs {disk} || exit 99"
+    script = f"{mount}; {classify}; echo status=$?; ls -A {disk}"
+    done = subprocess.run(
+        ["unshare", "--user", "--map-root-user", "--mount", "sh", "-c", script],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        check=False,
+    )
+    if done.returncode != 0:
+        pytest.skip(f"no user namespace with a tmpfs here: {done.stderr.strip()[:100]}")
+    assert done.stdout.split() == ["status=2"]  # and nothing left on the disk
+    assert len(done.stderr.splitlines()) == 1
+    assert f"cannot write {disk}/s.npy: No space left on device" in done.stderr
 
 
 # --- nothing printed before an error ---------------------------------------------------
