@@ -11,8 +11,9 @@ counts as a failure too.
 ``tests/support/broken_outputs.py``: every truncation and every replaced byte
 (``REPLACEMENTS``) of every small valid input file with each command line that
 reads it, every format-specific hostile file, and every output option of every
-command at every kind of place, with the real work (figures drawn, proofs run).
-``--quick`` runs a sample of the corpora (for a check of this script).
+command at every kind of place, with the real work (figures drawn, proofs run),
+and onto a really full disk (a small tmpfs in a user namespace).  ``--quick`` runs
+a sample of the corpora (for a check of this script).
 ``--corpus DIR`` runs every file under DIR, a corpus made by someone else (a
 parser's test suite, files that crashed other readers), given to every command as
 every input format (with ``--target``, besides those targets).
@@ -55,6 +56,7 @@ CORPORA = {
         if full or not command.heavy
         for location in broken_outputs.locations(command)
     ),
+    "corpus: full disks": lambda full: fuzzing.full_disk_cases(heavy=full),
 }
 
 
@@ -80,7 +82,10 @@ def child_corpus(name: str, full: bool) -> None:
         cases = CORPORA[name](full)
     else:
         cases = broken_files.corpus_cases(Path(name.removeprefix("corpus: ")))
-    check = fuzzing.check_output_case if name == "corpus: outputs" else fuzzing.check_file_case
+    check = {
+        "corpus: outputs": fuzzing.check_output_case,
+        "corpus: full disks": fuzzing.check_full_disk_case,
+    }.get(name, fuzzing.check_file_case)
     for case in cases:
         check(case)
 

@@ -894,6 +894,74 @@ def check_options(argv: list[str]) -> None:
         shutil.rmtree(root, ignore_errors=True)
 
 
+#: Sizes of the tmpfs a full-disk case writes to: from nothing fitting to most fitting.
+FULL_DISK_SIZES = ("16k", "64k", "256k", "1m")
+
+
+def full_disk_cases(heavy: bool) -> list[tuple[Any, str]]:
+    """Every output command (the heavy ones if *heavy*) with every full-disk size."""
+    from .broken_outputs import COMMANDS
+
+    chosen = [c for c in COMMANDS if not c.reuses and (heavy or not c.heavy)]
+    return [(command, size) for command in chosen for size in FULL_DISK_SIZES]
+
+
+def check_full_disk_case(case: tuple[Any, str]) -> None:
+    """Run an output command onto a small tmpfs of its own (a user namespace, no root).
+
+    A real full disk, not a simulated one: a success leaves every output on it; a
+    failure is one error line, exit status 2, and leaves the disk empty.  Where no
+    user namespace can mount a tmpfs, the case is counted as skipped.
+    """
+    import shlex
+    import subprocess
+    import sys
+
+    from .broken_files import _npy, configurations_array, seeds
+    from .paths import ROOT
+
+    command, size = case
+    target = f"full disk: {command.name}"
+    root = Path(tempfile.mkdtemp(prefix="apo-sym-fuzz-"))
+    try:
+        inputs = {"npy": root / "input.npy", "scene": root / "scene.yaml"}
+        inputs["npy"].write_bytes(_npy(np.tile(configurations_array(), (3000, 1, 1))))
+        inputs["scene"].write_bytes(next(s.data for s in seeds() if s.suffix == ".yaml"))
+        disk = root / "disk"
+        disk.mkdir()
+        argv = [sys.executable, "-m", "apo_sym", *_argv(command.argv, loc=disk / "out", **inputs)]
+        script = (
+            f"mount -t tmpfs -o size={size} tmpfs {disk} || exit 99; {shlex.join(argv)} "
+            f">/dev/null; echo status=$?; cd {disk} && find . -mindepth 1 | sort"
+        )
+        TALLY.start(target, case)
+        done = subprocess.run(
+            ["unshare", "--user", "--map-root-user", "--mount", "sh", "-c", script],
+            capture_output=True,
+            text=True,
+            env={**os.environ, "PYTHONPATH": str(ROOT)},
+            check=False,
+        )
+        if done.returncode != 0 or not done.stdout.startswith("status="):
+            TALLY.record(target, "skipped (no tmpfs in a user namespace)")
+            return
+        status_line, *listing = done.stdout.split("\n")
+        status = int(status_line.removeprefix("status="))
+        files = {Path(line).name for line in listing if line.strip()}
+        TALLY.record(target, {0: "ok", 2: "error"}.get(status, f"status {status}"))
+        for problem in _result_problems(command.argv[0], status, "", done.stderr, True):
+            TALLY.fail(target, case, problem)
+        expected = set(command.names) if command.kind == "directory" else {"out"}
+        if status == 0 and not expected <= files:
+            TALLY.fail(target, case, f"missing outputs: {sorted(expected - files)}")
+        if status != 0 and files:
+            TALLY.fail(target, case, f"a failed run left on the disk: {sorted(files)[:6]}")
+        if any(_LEFTOVER.match(name) for name in files):
+            TALLY.fail(target, case, f"left behind: {sorted(files)[:6]}")
+    finally:
+        shutil.rmtree(root, ignore_errors=True)
+
+
 #: Target name -> (strategy, check): what both the suite and the long run exercise.
 TARGETS: dict[str, tuple[st.SearchStrategy, Callable[[Any], None]]] = {
     "classify": (contacts, check_classify),
