@@ -33,8 +33,7 @@ import tempfile
 import threading
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from tokenize import TokenError
-from typing import Any, BinaryIO
+from typing import Any
 
 from apo_sym.errors import ApoSymError, InputFileError, OutputError, VerificationError
 
@@ -46,11 +45,11 @@ __all__ = [
     "atomic_path",
     "atomic_write",
     "check_structure",
+    "error_reason",
     "naming_errors",
     "one_line",
     "read_json_file",
     "read_json_list",
-    "read_npy_header",
     "read_text_limited",
     "staged_directory",
 ]
@@ -105,57 +104,16 @@ def one_line(text: str) -> str:
     return " ".join(part.strip() for part in text.splitlines() if part.strip())
 
 
-#: What numpy's ``.npy`` header parser raises for a damaged or hostile header.
-_NPY_HEADER_ERRORS = (ValueError, EOFError, OverflowError, SyntaxError, TypeError, TokenError)
+def error_reason(exc: BaseException) -> str:
+    """Why *exc* failed, on one line: an OSError's reason (without the path, which the
+    caller names), else its message, else its type's name.
 
-
-def read_npy_header(handle: BinaryIO, source: str) -> tuple[tuple[int, ...], bool, Any]:
-    """``(shape, fortran_order, dtype)`` from the ``.npy`` header at *handle*, left at the data.
-
-    The data is not read: the caller compares what the header promises with what
-    the file holds before reading any of it.
-
-    Raises
-    ------
-    InputFileError
-        Naming *source*, for a damaged header, a format version other than the
-        1.0 and 2.0 that numpy writes for numeric arrays, and a dtype holding
-        Python objects: such an array is a pickle, and is never unpickled.
-
-    Examples
-    --------
-    >>> import io, numpy as np
-    >>> buffer = io.BytesIO()
-    >>> np.save(buffer, np.zeros((2, 3)))
-    >>> _ = buffer.seek(0)
-    >>> read_npy_header(buffer, "a.npy")
-    ((2, 3), False, dtype('float64'))
-    >>> buffer = io.BytesIO()
-    >>> np.save(buffer, np.array([{}], dtype=object), allow_pickle=True)
-    >>> _ = buffer.seek(0)
-    >>> read_npy_header(buffer, "p.npy")  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    apo_sym.errors.InputFileError: p.npy: the array holds Python objects (a pickle); refused...
+    >>> error_reason(FileNotFoundError(2, "No such file or directory", "x.npz"))
+    'No such file or directory'
     """
-    from numpy.lib import format as npy
-
-    try:
-        version = npy.read_magic(handle)
-        if version not in ((1, 0), (2, 0)):
-            raise InputFileError(
-                f"{source}: .npy format version {version[0]}.{version[1]} not read"
-            )
-        read = npy.read_array_header_1_0 if version == (1, 0) else npy.read_array_header_2_0
-        shape, fortran, dtype = read(handle)
-    except _NPY_HEADER_ERRORS as exc:
-        reason = "a damaged header" if isinstance(exc, TokenError) else one_line(str(exc))
-        raise InputFileError(f"{source}: not a readable .npy array ({reason})") from None
-    if dtype.hasobject:
-        raise InputFileError(
-            f"{source}: the array holds Python objects (a pickle); refused, never unpickled"
-        )
-    return shape, fortran, dtype
+    if isinstance(exc, OSError) and exc.strerror:
+        return exc.strerror
+    return one_line(str(exc)) or type(exc).__name__
 
 
 def read_json_file(path: str | Path, what: str = "JSON file") -> Any:

@@ -34,7 +34,6 @@ from .configfile import (
     ConfigurationStream,
     file_format,
     read_configurations,
-    read_npy_bytes,
     read_spatial_configurations,
     stream_configurations,
 )
@@ -86,6 +85,7 @@ from .freedom import (
     rotation_twist,
     translation_freedom,
 )
+from .npyfile import open_npy, read_npy_bytes, read_npy_header
 from .numeric import (
     BACKENDS,
     BLOCK_BYTES,
@@ -193,6 +193,7 @@ __all__ = [
     "freedom_of",
     "integer_row_function",
     "line_screw",
+    "open_npy",
     "paper_contact_row_expr",
     "paper_rotation_twist_expr",
     "planar_twist",
@@ -204,6 +205,7 @@ __all__ = [
     "read_contacts",
     "read_coordinates",
     "read_npy_bytes",
+    "read_npy_header",
     "read_spatial_configurations",
     "reciprocal_product",
     "rotation_centre_expr",

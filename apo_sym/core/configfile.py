@@ -41,10 +41,7 @@ choices are their names).
 from __future__ import annotations
 
 import csv
-import io
 import json
-import math
-import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
@@ -54,8 +51,9 @@ from typing import Any
 
 import numpy as np
 
-from apo_sym._io import check_structure, one_line, read_npy_header, read_text_limited
+from apo_sym._io import check_structure, error_reason, read_text_limited
 from apo_sym.core.contact import Contact
+from apo_sym.core.npyfile import open_npy
 from apo_sym.errors import ApoSymError, InputFileError, InvalidInputError
 from apo_sym.exact import parse_rational
 
@@ -70,7 +68,6 @@ __all__ = [
     "ConfigurationStream",
     "file_format",
     "read_configurations",
-    "read_npy_bytes",
     "read_spatial_configurations",
     "stream_configurations",
 ]
@@ -432,7 +429,7 @@ def _csv_number(text: str, where: str) -> Fraction | float:
 
 
 def _npy_stream(path: Path, chunk: int) -> ConfigurationStream:
-    data = _open_npy(path)
+    data = open_npy(path)
     if data.ndim != 3 or data.shape[2] != 4 or data.dtype.kind not in "fiu":
         raise InputFileError(
             f"{path}: expected a real array of shape (N, m, 4) (px, py, nx, ny), got "
@@ -448,69 +445,6 @@ def _npy_stream(path: Path, chunk: int) -> ConfigurationStream:
             yield ConfigurationChunk(labels, block[..., :2], block[..., 2:])
 
     return ConfigurationStream(generate(), data.shape[0])
-
-
-def _open_npy(path: Path) -> np.ndarray:
-    """The array of a ``.npy`` file, memory-mapped once its header has been checked
-    against the file's size: never read whole, never unpickled."""
-    with open(path, "rb") as handle:
-        if not handle.read(1):
-            raise InputFileError(f"{path}: an empty file, not a .npy array")
-        handle.seek(0)
-        shape, _, dtype = read_npy_header(handle, str(path))
-        _promised(shape, dtype, os.fstat(handle.fileno()).st_size - handle.tell(), str(path))
-    try:
-        return np.load(path, mmap_mode="r", allow_pickle=False)
-    except (OSError, ValueError) as exc:  # e.g. a file that changed since its header was read
-        raise InputFileError(f"{path}: not a readable .npy array ({_reason(exc)})") from None
-
-
-def read_npy_bytes(raw: bytes, source: str) -> np.ndarray:
-    """The array of the ``.npy`` bytes *raw* (a member of an ``.npz`` archive), read-only.
-
-    Its header is checked against the bytes that hold it before any is read, so a
-    header promising a huge array allocates nothing; an array of Python objects is
-    refused, never unpickled.
-
-    >>> import io
-    >>> buffer = io.BytesIO()
-    >>> np.save(buffer, np.eye(2))
-    >>> read_npy_bytes(buffer.getvalue(), "A").tolist()
-    [[1.0, 0.0], [0.0, 1.0]]
-    >>> read_npy_bytes(buffer.getvalue()[:-8], "m.npz: A")  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    apo_sym.errors.InputFileError: m.npz: A: truncated: its header promises float64 (2, 2) ...
-
-    Raises
-    ------
-    InputFileError
-        Naming *source*, for a damaged, truncated or pickled array.
-    """
-    handle = io.BytesIO(raw)
-    shape, fortran, dtype = read_npy_header(handle, source)
-    start = handle.tell()
-    count = _promised(shape, dtype, len(raw) - start, source)
-    flat = np.frombuffer(raw, dtype=dtype, count=count, offset=start)
-    return flat.reshape(shape, order="F" if fortran else "C")
-
-
-def _promised(shape: tuple[int, ...], dtype: np.dtype, available: int, source: str) -> int:
-    """The number of items the header promises, refusing more than *available* bytes hold."""
-    count = math.prod(shape)
-    if available < count * dtype.itemsize:
-        raise InputFileError(
-            f"{source}: truncated: its header promises {dtype} {shape} "
-            f"({count * dtype.itemsize} bytes), the file holds {available}"
-        )
-    return count
-
-
-def _reason(exc: BaseException) -> str:
-    """A dependency's error on one line (an OSError's reason without its path)."""
-    if isinstance(exc, OSError) and exc.strerror:
-        return exc.strerror
-    return one_line(str(exc)) or type(exc).__name__
 
 
 def _rows_per_chunk(chunk: int, width: int) -> int:
@@ -545,7 +479,7 @@ def _parquet_stream(path: Path, chunk: int) -> ConfigurationStream:
         reader = pq.ParquetFile(path)
         schema = reader.schema_arrow
     except (pa.ArrowException, OSError) as exc:
-        raise InputFileError(f"{path}: not a readable Parquet file ({_reason(exc)})") from None
+        raise InputFileError(f"{path}: not a readable Parquet file ({error_reason(exc)})") from None
     names = schema.names
     if sorted(names) != sorted(_HEADER):
         raise InputFileError(f"{path}: expected the columns {','.join(_HEADER)}, got {names}")
@@ -565,7 +499,7 @@ def _parquet_rows(reader: Any, chunk: int, path: Path, arrow_error: type) -> Ite
         try:
             batch = next(batches, None)
         except (arrow_error, OSError) as exc:  # a damaged page, found when it is read
-            raise InputFileError(f"{path}: unreadable Parquet data ({_reason(exc)})") from None
+            raise InputFileError(f"{path}: unreadable Parquet data ({error_reason(exc)})") from None
         if batch is None:
             return
         columns = batch.to_pydict()

@@ -20,12 +20,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from apo_sym.core.configfile import (
-    file_format,
-    read_configurations,
-    read_npy_bytes,
-    read_spatial_configurations,
-)
+from apo_sym.core.configfile import file_format, read_configurations, read_spatial_configurations
+from apo_sym.core.npyfile import read_npy_bytes
 from apo_sym.errors import ApoSymError, InputFileError, InvalidInputError
 from apo_sym.modes.contacts import contact_modes
 from apo_sym.modes.enumeration import ModeSet, enumerate_modes
