@@ -17,18 +17,21 @@ format         read      content
                          skipped.
 ``npy``        streamed  A real array of shape ``(N, m, 4)``: configuration, contact slot,
                          ``px, py, nx, ny``; a slot of four NaN is an absent contact.  Read
-                         memory-mapped.
-``parquet``    streamed  Columns ``config, px, py, nx, ny``, one contact per row, the rows
-                         of one configuration consecutive.  Read by record batches (needs
-                         pyarrow).
+                         memory-mapped once its header is checked against the file
+                         (:func:`~apo_sym.core.npyfile.open_npy`: pickles are refused).
+``parquet``    streamed  Columns ``config, px, py, nx, ny`` (labels, then numbers), one
+                         contact per row, the rows of one configuration consecutive.  Read
+                         by record batches (needs pyarrow).
 =============  ========  ==================================================================
 
 A whole file is UTF-8 text (a byte-order mark is accepted) of at most
 :data:`INPUT_SIZE_LIMIT` bytes, nested at most 100 levels deep, read into
 :class:`Configuration` objects of validated contacts: :func:`read_configurations`.
 A streamed file is read in chunks (by default of :data:`STREAM_CHUNK`
-configurations) as float arrays, with bounded memory: :func:`stream_configurations`.
-The format is the file's extension unless named.
+configurations, at most :data:`STREAM_CHUNK_SLOTS` contact slots) as float arrays,
+with bounded memory: :func:`stream_configurations`; each slot is four NaN or four
+finite numbers with a non-zero normal.  The format is the file's extension unless
+named.
 
 Every malformed file raises one :class:`~apo_sym.errors.InputFileError` naming the
 file, the line or entry and the field.
