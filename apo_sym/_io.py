@@ -93,15 +93,20 @@ def read_text_limited(path: str | Path, limit: int, what: str = "input file") ->
 
 
 def one_line(text: str) -> str:
-    """*text* as one line: each line break (and the blanks around it) becomes one space.
+    """*text* as one printable line: each line break (and the blanks around it) becomes
+    one space, any other control character its escape.
 
-    Messages of dependencies (pyarrow's span lines) and names with line breaks
-    would otherwise break the one-line errors of the command line.
+    Messages of dependencies (pyarrow's span lines, the bytes of a damaged file) and
+    names with line breaks would otherwise break the one-line errors of the
+    command line, or reach the terminal raw.
 
     >>> one_line("Parquet error:\\n  magic bytes not found\\n")
     'Parquet error: magic bytes not found'
+    >>> one_line("unknown type: \\x0f")
+    'unknown type: \\\\x0f'
     """
-    return " ".join(part.strip() for part in text.splitlines() if part.strip())
+    joined = " ".join(part.strip() for part in text.splitlines() if part.strip())
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in joined)
 
 
 def error_reason(exc: BaseException) -> str:

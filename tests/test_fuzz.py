@@ -79,6 +79,7 @@ def test_outputs(case):
         (0, "", "a warning\n", "success with stderr"),
         (1, "", "", "exit status 1"),
         (0, "UNPICKLED\n", "", "unpickled"),
+        (2, "", "apo-sym modes: error: type \x0f\n", "control character"),
     ],
 )
 def test_the_one_line_property_fails_on_a_bad_result(status, out, err, problem):

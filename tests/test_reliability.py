@@ -564,8 +564,8 @@ def test_a_damaged_parquet_page_is_one_error_line(tmp_path, capsys):
     path.write_bytes(bytes(data))
     status = main(["classify", str(path)])
     err = capsys.readouterr().err
-    if status == 2:
-        assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+    if status == 2:  # pyarrow's message had line breaks and raw bytes of the file
+        assert len(err.splitlines()) == 1 and err[:-1].isprintable(), err
     else:
         assert status == 0 and err == ""
 

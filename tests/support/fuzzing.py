@@ -482,6 +482,8 @@ def _result_problems(command: str, status: Any, out: str, err: str, streamed: bo
     problems = []
     if "Traceback" in err or UNPICKLED in out:
         problems.append(f"traceback or unpickled data: {_short(err + out, 300)}")
+    if any(not line.isprintable() for line in lines):
+        problems.append(f"a raw control character on stderr: {_short(err, 300)}")
     if status == 0 and err:
         problems.append(f"success with stderr: {_short(err, 200)}")
     elif status == 2 and command in LISTS_EVERY_PROBLEM:
