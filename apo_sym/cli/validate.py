@@ -78,7 +78,7 @@ def summary(spec) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from apo_sym._io import read_text_limited
+    from apo_sym._io import one_line, read_text_limited
     from apo_sym.apo.scenefile import SCENE_SIZE_LIMIT, check_scene_data, read_scene_data
     from apo_sym.errors import SceneFileError
 
@@ -88,14 +88,16 @@ def run(args: argparse.Namespace) -> int:
     try:
         data = read_scene_data(text, fmt, source=str(path))
     except SceneFileError as exc:
-        print(f"apo-sym validate: error: {exc}", file=sys.stderr)
+        print(f"apo-sym validate: error: {one_line(str(exc))}", file=sys.stderr)
         return 2
     spec, problems = check_scene_data(data, source=str(path))
     if problems:
         for line in problems:
-            print(f"apo-sym validate: error: {line}", file=sys.stderr)
+            print(f"apo-sym validate: error: {one_line(line)}", file=sys.stderr)
         print(
-            f"apo-sym validate: {len(problems)} problem{'s' * (len(problems) != 1)} in {path}",
+            one_line(
+                f"apo-sym validate: {len(problems)} problem{'s' * (len(problems) != 1)} in {path}"
+            ),
             file=sys.stderr,
         )
         return 2
