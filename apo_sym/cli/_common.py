@@ -22,6 +22,7 @@ __all__ = [
     "flag",
     "input_path",
     "output_path",
+    "printable",
     "workers",
 ]
 
@@ -106,6 +107,16 @@ def input_path(text: str) -> Path:
     if not text.strip():
         raise argparse.ArgumentTypeError("an empty path: name the file")
     return Path(text)
+
+
+def printable(label: object) -> str:
+    """*label* for a line of text output: control characters (a tab, a line break) as
+    their escapes, so one configuration stays one line of its tab-separated columns.
+
+    >>> printable("part\\n2"), printable(7)
+    ('part\\\\n2', '7')
+    """
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(label))
 
 
 def command(

@@ -40,9 +40,10 @@ complete), and on a terminal a progress line is shown on stderr.
 A configuration whose coordinates are all exact is classified exactly; one with
 any float goes, with all the other float configurations of the file, through the
 vectorised numeric classifier (tolerance ``--tol``).  Output: one line per
-configuration, ``label<TAB>state<TAB>exact|numeric``; ``--json`` prints one JSON
-object instead.  A malformed file gives one error line naming the line or entry
-and field, and exit status 2.
+configuration, ``label<TAB>state<TAB>exact|numeric`` (a tab or line break in a
+label written as its escape); ``--json`` prints one JSON object instead.  A
+malformed file gives one error line naming the line or entry and field, and exit
+status 2.
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ import argparse
 import json
 from pathlib import Path
 
-from apo_sym.cli._common import file_command, flag, output_path, workers
+from apo_sym.cli._common import file_command, flag, output_path, printable, workers
 from apo_sym.errors import InputFileError, InvalidInputError
 
 __all__ = ["register", "run"]
@@ -98,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(result.as_dict(), indent=1))
     else:
         for c in result:
-            print(f"{c.label}\t{c.name}\t{'exact' if c.exact else 'numeric'}")
+            print(f"{printable(c.label)}\t{c.name}\t{'exact' if c.exact else 'numeric'}")
     return 0
 
 
@@ -156,7 +157,8 @@ def _same_file(a: Path, b: Path) -> bool:
 def _print_chunk(labels, names) -> None:
     import sys
 
-    lines = (f"{lab}\t{name}\tnumeric\n" for lab, name in zip(labels, names, strict=True))
+    pairs = zip(labels, names, strict=True)
+    lines = (f"{printable(label)}\t{name}\tnumeric\n" for label, name in pairs)
     sys.stdout.write("".join(lines))
     sys.stdout.flush()
 

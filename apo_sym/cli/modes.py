@@ -29,7 +29,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from apo_sym.cli._common import file_command, flag
+from apo_sym.cli._common import file_command, flag, printable
 from apo_sym.errors import InputFileError
 
 __all__ = ["register", "run"]
@@ -73,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         lines = []
         for r in results:
-            lines.append(f"# {r.label}: {len(r.modes)} modes ({r.modes.rule})")
+            lines.append(f"# {printable(r.label)}: {len(r.modes)} modes ({r.modes.rule})")
             lines.extend(write_modes(r.modes, args.format))
     if lines:
         print("\n".join(lines))

@@ -112,3 +112,10 @@ def test_binary_and_missing_files(tmp_path, capsys):
 def test_bad_tolerance_option(tmp_path, capsys):
     assert run(tmp_path, "c.csv", CSV_FILE, "--tol", "-1") == 2
     assert "tol must be finite and in [0, 1)" in capsys.readouterr().err
+
+
+def test_a_label_with_a_line_break_stays_on_its_line(tmp_path, capsys):
+    path = tmp_path / "c.json"
+    path.write_text('[{"label": "a\\nb\\tc", "contacts": [[[0, 0], [0, 1]]]}]')
+    assert main(["classify", str(path)]) == 0
+    assert capsys.readouterr().out == "a\\nb\\tc\tA\texact\n"
