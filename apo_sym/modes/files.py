@@ -185,9 +185,12 @@ def _read_arrays(path: Path) -> dict[str, Any]:
     try:
         size = path.stat().st_size
         if size == 0:
-            raise InputFileError(f"{path}: an empty file, not an .npz file")
+            raise InputFileError(f"{path}: not a readable .npz file (the file is empty)")
         if size > NPZ_SIZE_LIMIT:
             raise InputFileError(f"{path}: larger than {NPZ_SIZE_LIMIT} bytes (the limit); refused")
+        with path.open("rb") as f:
+            if f.read(6) == b"\x93NUMPY":
+                raise InputFileError(f"{path}: not a readable .npz file (a single .npy array?)")
         with zipfile.ZipFile(path) as archive:
             members = {
                 info.filename.removesuffix(".npy"): info
