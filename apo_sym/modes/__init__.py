@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from .contacts import (
     contact_modes,
+    exact_vector,
     planar_rows,
     spatial_rows,
 )
@@ -31,6 +32,7 @@ from .files import (
 from .formats import (
     FORMATS,
     MODE_FORMATS,
+    MODE_ITERATOR_LIMIT,
     ModeFormat,
     from_contact_modes,
     from_matlab,
@@ -54,6 +56,7 @@ from .reference import (
     lp_refinement_modes,
 )
 from .tangents import (
+    PLANES_LIMIT,
     TANGENT_ANGLE_TOLERANCE,
     tangent_directions,
 )
@@ -61,7 +64,9 @@ from .tangents import (
 __all__ = [
     "FORMATS",
     "MODE_FORMATS",
+    "MODE_ITERATOR_LIMIT",
     "NPZ_SIZE_LIMIT",
+    "PLANES_LIMIT",
     "SNAP_TOLERANCE",
     "TANGENT_ANGLE_TOLERANCE",
     "ExactMatrix",
@@ -76,6 +81,7 @@ __all__ = [
     "cell_witness",
     "contact_modes",
     "enumerate_modes",
+    "exact_vector",
     "file_modes",
     "from_contact_modes",
     "from_matlab",

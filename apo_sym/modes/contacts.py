@@ -23,20 +23,22 @@ coordinate is numeric, an endless iterator is refused).
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Callable, Iterable, Mapping, Sequence, Set, Sized
 from fractions import Fraction
 from typing import Any
 
-from apo_sym.core.contact import CONTACT_ITERATOR_LIMIT, Contact, as_contacts
+from apo_sym.core.contact import CONTACT_ITERATOR_LIMIT, Contact, as_contacts, read_coordinates
 from apo_sym.errors import ApoSymError, InvalidContactError, InvalidInputError
 from apo_sym.exact import as_rational
 from apo_sym.linalg import cross2, cross3, dot
 from apo_sym.modes.enumeration import ModeSet, modes_of_rows
 from apo_sym.modes.matrix import SNAP_TOLERANCE, as_exact_matrix
-from apo_sym.modes.tangents import tangent_directions
+from apo_sym.modes.tangents import PLANES_LIMIT, tangent_directions
 
 __all__ = [
     "contact_modes",
+    "exact_vector",
     "planar_rows",
     "spatial_rows",
 ]
@@ -44,14 +46,58 @@ __all__ = [
 Row = tuple[Fraction, ...]
 
 
-def planar_rows(point, normal) -> tuple[tuple[Fraction, ...], tuple[Fraction, ...]]:
+def exact_vector(value: Any, dimension: int, what: str) -> tuple[Fraction, ...]:
+    """The *dimension* coordinates of *value* as exact rationals, read boundedly.
+
+    A float is its exact binary value (these rows are built from coordinates
+    already made exact; no rounding happens here).
+
+    >>> exact_vector(iter([1, Fraction(1, 2), 0.25]), 3, "point")
+    (Fraction(1, 1), Fraction(1, 2), Fraction(1, 4))
+
+    Raises
+    ------
+    InvalidContactError
+        For anything but *dimension* numbers (an endless iterator among them).
+    InvalidInputError
+        For a coordinate that is not a finite number.
+    """
+    return tuple(_exact(v, what) for v in read_coordinates(value, dimension, what))
+
+
+def _exact(value: Any, what: str) -> Fraction:
+    kind = type(value)
+    binary = isinstance(value, float) or (
+        kind.__module__ == "numpy" and kind.__name__.startswith("float")
+    )
+    if binary and math.isfinite(value):
+        return Fraction(float(value))
+    return as_rational(value, what)
+
+
+def _bounded(values: Any, what: str) -> list[Any]:
+    """At most PLANES_LIMIT items of *values* (explicit tangent directions)."""
+    if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
+        raise InvalidInputError(f"{what} must be a list of 3-vectors, got {type(values).__name__}")
+    items = list(itertools.islice(values, PLANES_LIMIT + 1))
+    if len(items) > PLANES_LIMIT:
+        raise InvalidInputError(f"more than PLANES_LIMIT = {PLANES_LIMIT} {what}")
+    return items
+
+
+def planar_rows(point: Any, normal: Any) -> tuple[tuple[Fraction, ...], tuple[Fraction, ...]]:
     """The planar contact row and tangent row of exact coordinates.
 
     >>> [[int(v) for v in r] for r in planar_rows((1, 0), (0, 1))]
     [[0, 1, 1], [1, 0, 0]]
+
+    Raises
+    ------
+    InvalidInputError
+        For a point or normal that is not two finite numbers.
     """
-    px, py = (Fraction(v) for v in point)
-    nx, ny = (Fraction(v) for v in normal)
+    px, py = exact_vector(point, 2, "point")
+    nx, ny = exact_vector(normal, 2, "normal")
     tx, ty = ny, -nx
     return (nx, ny, cross2((px, py), (nx, ny))), (tx, ty, cross2((px, py), (tx, ty)))
 
@@ -74,16 +120,17 @@ def spatial_rows(
     Raises
     ------
     InvalidInputError
-        For a direction that is not a 3-vector orthogonal to the normal.
+        For a point or normal that is not three finite numbers, or a direction that
+        is not a 3-vector orthogonal to the normal.
     """
-    p = tuple(Fraction(v) for v in point)
-    n = tuple(Fraction(v) for v in normal)
+    p = exact_vector(point, 3, "point")
+    n = exact_vector(normal, 3, "normal")
     row = (*n, *cross3(p, n))
     if directions is not None:
         chosen = []
-        for d in directions:
-            d = tuple(as_rational(v, "tangent direction") for v in d)
-            if len(d) != 3 or not any(d) or dot(d, n) != 0:
+        for d in _bounded(directions, "tangent directions"):
+            d = exact_vector(d, 3, "tangent direction")
+            if not any(d) or dot(d, n) != 0:
                 raise InvalidInputError(
                     f"a tangent direction must be a non-zero 3-vector orthogonal to the "
                     f"normal {tuple(map(str, n))}, got {tuple(map(str, d))}"
@@ -198,7 +245,7 @@ def contact_modes(
     friction
         Also split kept contacts into sticking and sliding (ss modes).
     planes
-        Spatial only: sliding planes per contact, any ``K >= 1`` (default 2 with
+        Spatial only: sliding planes per contact, ``1 <= K <= PLANES_LIMIT`` (default 2 with
         friction; exact directions for 1, 2 and 4, rational ones within
         :data:`~apo_sym.modes.tangents.TANGENT_ANGLE_TOLERANCE` of ``π/K`` apart
         otherwise: :func:`~apo_sym.modes.tangent_directions`).  Giving it implies

@@ -20,7 +20,12 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from apo_sym.core.configfile import file_format, read_configurations, read_spatial_configurations
+from apo_sym.core.configfile import (
+    CONFIGURATION_READERS,
+    file_format,
+    read_configurations,
+    read_spatial_configurations,
+)
 from apo_sym.core.npyfile import read_npy_bytes
 from apo_sym.errors import ApoSymError, InputFileError, InvalidInputError
 from apo_sym.modes.contacts import contact_modes
@@ -113,7 +118,11 @@ def file_modes(
 
 def _configurations(path: Path) -> list[tuple[str, list[Any], str]]:
     """``(label, contacts, kind)`` of every configuration: spatial JSON, else planar."""
-    if file_format(path) == "json":
+    fmt = file_format(path)
+    if fmt not in CONFIGURATION_READERS:  # read_configurations would suggest --format
+        known = ", ".join(f".{name}" for name in CONFIGURATION_READERS)
+        raise InputFileError(f"{path}: cannot tell the format; modes are read from .npz, {known}")
+    if fmt == "json":
         spatial = read_spatial_configurations(path)
         if spatial is not None:
             return [(label, contacts, "spatial") for label, contacts in spatial]

@@ -26,8 +26,9 @@ that writes a mode set as lines of text, one per mode, and reads such lines back
 
 from __future__ import annotations
 
+import itertools
 import numbers
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence, Sized
 from dataclasses import dataclass
 from typing import Any
 
@@ -37,6 +38,7 @@ from apo_sym.modes.enumeration import ModeSet
 __all__ = [
     "FORMATS",
     "MODE_FORMATS",
+    "MODE_ITERATOR_LIMIT",
     "ModeFormat",
     "from_contact_modes",
     "from_matlab",
@@ -49,6 +51,10 @@ __all__ = [
 ]
 
 ModeKey = tuple[str, tuple[tuple[int, ...], ...]]
+
+#: Most modes (rows, strings or lines) read from an iterator that is not a sized
+#: collection: an endless iterator is refused instead of filling the memory.
+MODE_ITERATOR_LIMIT = 100_000
 _SIGN = {"+": 1, "-": -1, "0": 0}
 
 
@@ -122,7 +128,15 @@ def _items(values: Any, what: str) -> list[Any]:
         values = values.tolist()
     if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
         raise InvalidInputError(f"{what} must be a list of rows, got {_short(values)}")
-    return list(values)
+    if isinstance(values, Sized):
+        return list(values)
+    items = list(itertools.islice(values, MODE_ITERATOR_LIMIT + 1))
+    if len(items) > MODE_ITERATOR_LIMIT:
+        raise InvalidInputError(
+            f"{what}: the iterator gave more than MODE_ITERATOR_LIMIT = {MODE_ITERATOR_LIMIT} "
+            "items (an endless iterator?); pass a list"
+        )
+    return items
 
 
 def _row(value: Any, what: str) -> list[Any]:

@@ -39,11 +39,15 @@ from apo_sym.errors import InvalidInputError
 from apo_sym.linalg import cross3, dot
 from apo_sym.modes.matrix import simplest_rational
 
-__all__ = ["TANGENT_ANGLE_TOLERANCE", "tangent_directions"]
+__all__ = ["PLANES_LIMIT", "TANGENT_ANGLE_TOLERANCE", "tangent_directions"]
 
 #: Largest angle between a sliding plane's rational tangent direction and its exact
 #: direction ``j·π/K`` from the first one (unit: radians).
 TANGENT_ANGLE_TOLERANCE = 1e-6
+
+#: Most sliding planes per contact.  Each plane is a tangent row per contact, and the
+#: modes grow with them: two contacts with 32 planes have 8,206 modes (about 6 s).
+PLANES_LIMIT = 32
 
 Vec3 = tuple[Fraction, Fraction, Fraction]
 
@@ -66,12 +70,17 @@ def tangent_directions(normal: Any, planes: int) -> list[Vec3]:
     Raises
     ------
     InvalidInputError
-        For a zero normal or a count of planes that is not an int ``>= 1``.
+        For a zero normal or a count of planes that is not an int from 1 to
+        :data:`PLANES_LIMIT`.
     """
-    if isinstance(planes, bool) or not isinstance(planes, int) or planes < 1:
-        raise InvalidInputError(f"planes must be an int >= 1, got {planes!r}")
-    n = tuple(Fraction(v) for v in normal)
-    if len(n) != 3 or not any(n):
+    from apo_sym.modes.contacts import exact_vector
+
+    if isinstance(planes, bool) or not isinstance(planes, int) or not 1 <= planes <= PLANES_LIMIT:
+        raise InvalidInputError(
+            f"planes must be an int >= 1 and at most PLANES_LIMIT = {PLANES_LIMIT}, got {planes!r}"
+        )
+    n = exact_vector(normal, 3, "normal")
+    if not any(n):
         raise InvalidInputError(f"a tangent plane needs a non-zero 3-D normal, got {normal}")
     smallest = min(abs(v) for v in n)
     axis = max(i for i in range(3) if abs(n[i]) == smallest)

@@ -203,3 +203,21 @@ def test_endless_and_odd_contact_input_is_refused():
     assert keys(contact_modes(generated)) == keys(contact_modes(BOX))
     lazy = [(iter(p), iter(n)) for p, n in cube_floor()]  # items read once
     assert len(contact_modes(lazy)) == 10
+
+
+def test_row_builders_read_boundedly_and_refuse_junk():
+    import itertools
+
+    from apo_sym.errors import InvalidContactError, InvalidInputError
+    from apo_sym.modes import planar_rows, spatial_rows
+
+    with pytest.raises(InvalidContactError, match="more than 3"):
+        spatial_rows(itertools.count(), (0, 0, 1))  # was endless
+    with pytest.raises(InvalidContactError, match="more than 2"):
+        planar_rows(itertools.count(), (0, 1))  # was a ValueError
+    with pytest.raises(InvalidInputError, match="point must be a number"):
+        planar_rows((0.5, "x"), (0, 1))
+    with pytest.raises(InvalidInputError, match="tangent directions"):
+        spatial_rows((0, 0, 0), (0, 0, 1), directions=itertools.repeat((1, 0, 0)))
+    row, _ = spatial_rows((0, 0, 0.5), (0, 0, 1))  # a float is its exact binary value
+    assert row == (0, 0, 1, 0, 0, 0)

@@ -107,3 +107,22 @@ def test_fuzzed_parsers_return_mode_keys_or_raise_invalid_input(data, n, k):
         assert isinstance(out, list), name
         for cs, tangents in out:
             assert set(cs) <= {"0", "-"} and len(tangents) == len(cs), name
+
+
+@pytest.mark.parametrize(
+    "read",
+    [
+        lambda it: from_modus(it, 2),
+        lambda it: from_contact_modes(it, 2),
+        lambda it: from_matlab(it),
+        lambda it: read_modes(it, "modus", 2),
+    ],
+)
+def test_endless_iterators_of_modes_are_refused(read):
+    import itertools
+
+    from apo_sym.modes import MODE_ITERATOR_LIMIT
+
+    with pytest.raises(InvalidInputError, match="MODE_ITERATOR_LIMIT"):
+        read(itertools.repeat("0-"))  # the bound comes before any check of the items
+    assert MODE_ITERATOR_LIMIT >= 10**5

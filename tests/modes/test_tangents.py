@@ -99,3 +99,19 @@ def test_more_planes_refine_the_modes():
     rows = [t[:3] for t in ms.tangent_rows]
     assert rows[:3] == tangent_directions((0, 0, 1), 3)
     assert all(isinstance(v, Fraction) for r in rows for v in r)
+
+
+def test_plane_counts_are_bounded_and_normals_read_boundedly():
+    import itertools
+
+    from apo_sym.errors import InvalidContactError
+    from apo_sym.modes import PLANES_LIMIT
+
+    assert len(tangent_directions((0, 0, 1), PLANES_LIMIT)) == PLANES_LIMIT
+    for bad in (PLANES_LIMIT + 1, 10**9):
+        with pytest.raises(InvalidInputError, match="at most PLANES_LIMIT"):
+            tangent_directions((0, 0, 1), bad)
+        with pytest.raises(InvalidInputError, match="at most PLANES_LIMIT"):
+            contact_modes(cube_floor(), planes=bad)  # was a run of minutes to hours
+    with pytest.raises(InvalidContactError, match="more than 3"):
+        tangent_directions(itertools.count(), 2)  # was endless
