@@ -12,7 +12,7 @@ Input (by extension):
     rule, and every entry it moved is listed by ``--json``.
 
 ``--friction`` adds the sliding/sticking split (planar: one tangent per contact;
-spatial: ``--planes K`` sliding planes, any ``K >= 1``, default 2, exact directions
+spatial: ``--planes K`` sliding planes, ``1 <= K <= 32``, default 2, exact directions
 for 1, 2 and 4 and rational ones within 1e-6 rad of ``π/K`` apart otherwise;
 ``.npz``: the rows ``T``).
 Output: per configuration a header line ``# label: M modes``, then one line per
