@@ -44,7 +44,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from tests.support import broken_files, broken_outputs, fuzzing  # noqa: E402
+from tests.support import broken_files, broken_outputs, fuzz_surfaces, fuzzing  # noqa: E402
 
 #: Corpus targets of ``--long``: name -> the cases (exhaustive, or a sample).
 CORPORA = {
@@ -64,7 +64,7 @@ def child_target(name: str, examples: int, seed_value: int) -> None:
     """Run one hypothesis target in this process."""
     from hypothesis import HealthCheck, given, seed, settings
 
-    strategy, check = fuzzing.TARGETS[name]
+    strategy, check = fuzz_surfaces.ALL_TARGETS[name]
     run = seed(seed_value)(
         settings(
             max_examples=examples,
@@ -142,7 +142,7 @@ def run_child(name: str, args: argparse.Namespace) -> tuple[dict, list[dict], in
 
 def parent(args: argparse.Namespace) -> int:
     report: dict = {"examples_per_target": args.examples, "seed": args.seed, "targets": {}}
-    everything = [*sorted(fuzzing.TARGETS), *(CORPORA if args.long or args.quick else ())]
+    everything = [*sorted(fuzz_surfaces.ALL_TARGETS), *(CORPORA if args.long or args.quick else ())]
     names = args.target or ([] if args.corpus else everything)
     names += [f"corpus: {Path(d).resolve()}" for d in args.corpus or ()]
     failures = []
@@ -164,7 +164,9 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--examples", type=int, default=2000, help="examples per target")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--target", action="append", choices=[*sorted(fuzzing.TARGETS), *CORPORA])
+    parser.add_argument(
+        "--target", action="append", choices=[*sorted(fuzz_surfaces.ALL_TARGETS), *CORPORA]
+    )
     parser.add_argument("--timeout", type=float, default=7200, help="seconds per target")
     parser.add_argument(
         "--corpus",

@@ -8,12 +8,15 @@ with ``--long`` every damaged file and every output location of every command.
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 from hypothesis import HealthCheck, given, settings
 
 from .support.broken_files import hostile_cases
 from .support.broken_outputs import COMMANDS, locations
-from .support.fuzzing import TARGETS, check_file_case, check_output_case
+from .support.fuzz_surfaces import ALL_TARGETS
+from .support.fuzzing import check_file_case, check_output_case
 
 #: Examples per target in the suite (the hypothesis profile may lower it).
 EXAMPLES = {
@@ -22,12 +25,17 @@ EXAMPLES = {
     "execute": 40,
     "apo-sym files": 60,
     "apo-sym options": 40,
+    "enumerate_modes": 30,
+    "apo-sym classify stream": 30,
+    "apo-sym modes": 30,
+    "spatial.classify": 40,
+    "spatial.classify_batch": 40,
 }
 
 
-@pytest.mark.parametrize("target", sorted(TARGETS))
+@pytest.mark.parametrize("target", sorted(ALL_TARGETS))
 def test_fuzz(target):
-    strategy, check = TARGETS[target]
+    strategy, check = ALL_TARGETS[target]
     limit = min(EXAMPLES.get(target, 60), settings().max_examples)
     run = settings(
         max_examples=limit,
@@ -116,3 +124,62 @@ def test_the_file_property_fails_on_a_reader_that_leaves_traces(monkeypatch, eff
     case = Case("planted", ".csv", b"config,px,py,nx,ny\n", ("classify", "{in}"))
     with pytest.raises(AssertionError, match=problem):
         check_file_case(case)
+
+
+# --- the properties of the new surfaces can fail ----------------------------------------
+
+
+def _dropping_one(enumerate_modes):
+    def enumerate_fewer(*args, **kwargs):
+        ms = enumerate_modes(*args, **kwargs)
+        return dataclasses.replace(ms, modes=ms.modes[:-1]) if len(ms) > 1 else ms
+
+    return enumerate_fewer
+
+
+def _mutating(classify):
+    def classify_and_write(contacts, **kwargs):
+        result = classify(contacts, **kwargs)
+        if isinstance(contacts, list) and contacts:
+            contacts[0] = contacts[-1]
+        return result
+
+    return classify_and_write
+
+
+def test_the_mode_property_fails_on_a_missing_mode(monkeypatch):
+    from apo_sym import modes
+
+    from .support.fuzz_surfaces import check_enumerate_modes
+
+    monkeypatch.setattr(modes, "enumerate_modes", _dropping_one(modes.enumerate_modes))
+    case = ([[0, 1, 0], [0, 1, 1]], [], 0, [1] * 8, [0, 1, 2, 3])
+    with pytest.raises(AssertionError, match="the brute force finds"):
+        check_enumerate_modes(case)
+
+
+def test_the_spatial_property_fails_on_a_changed_input(monkeypatch):
+    from fractions import Fraction
+
+    from apo_sym import spatial
+
+    from .support.fuzz_surfaces import check_spatial
+
+    monkeypatch.setattr(spatial, "classify", _mutating(spatial.classify))
+    contacts = [((0, 0, 0), (0, 0, 1)), ((1, 0, 0), (1, 0, 0))]
+    with pytest.raises(AssertionError, match="argument 0 changed"):
+        check_spatial((contacts, (1, 0, 0, 0), (0, 0, 0), Fraction(1), [0, 1, 2, 3, 4]))
+
+
+def test_the_batch_property_fails_on_a_wrong_state(monkeypatch):
+    import numpy as np
+
+    import apo_sym
+
+    from .support.fuzz_surfaces import check_planar_batch
+
+    monkeypatch.setattr(apo_sym, "classify_batch", lambda P, N, **k: np.array(["S"] * len(P)))
+    P = np.array([[[0.0, 0.0], [1.0, 0.0]]])
+    N = np.array([[[0.0, 1.0], [0.0, 1.0]]])
+    with pytest.raises(AssertionError, match="exactly"):
+        check_planar_batch((P, N, "auto"))
