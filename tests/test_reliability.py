@@ -531,7 +531,7 @@ def _broken_files(tmp_path):
     (tmp_path / "deep.json").write_text("[" * 5000 + "]" * 5000)
     return [
         (["classify", "empty.npy"], "an empty file, not a .npy array"),
-        (["modes", "empty.npz"], "an empty file"),
+        (["modes", "empty.npz"], "the file is empty"),
         (["modes", "truncated.npz"], "not a readable .npz file (File is not a zip file)"),
         (["classify", "strings.parquet"], "column px holds string, not numbers"),
         (["classify", "lists.parquet"], "column px holds list<element: double>, not numbers"),

@@ -81,7 +81,6 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from apo_sym.core import (
-        CONFIGURATION_READERS,
         DEFAULT_TOLERANCE,
         STREAM_READERS,
         check_tol,
@@ -90,11 +89,7 @@ def run(args: argparse.Namespace) -> int:
     )
 
     tol = check_tol(DEFAULT_TOLERANCE if args.tol is None else args.tol)
-    fmt = file_format(args.file, args.format)
-    if fmt not in CONFIGURATION_READERS and fmt not in STREAM_READERS:
-        known = ", ".join(f".{name}" for name in (*CONFIGURATION_READERS, *STREAM_READERS))
-        raise InputFileError(f"{args.file}: cannot tell the format; use {known} or --format")
-    if fmt in STREAM_READERS:
+    if file_format(args.file, args.format) in STREAM_READERS:
         return _run_stream(args, tol)
     if args.out is not None:
         streamed = ", ".join(f".{name}" for name in STREAM_READERS)

@@ -70,3 +70,29 @@ def test_cli_figures_modes_regenerates_the_committed_figures(tmp_path):
     written = sorted(tmp_path.iterdir())
     assert written and all(p.read_bytes() == (committed / p.name).read_bytes() for p in written)
     assert main(["figures", "--modes", "--spatial", "--out", str(tmp_path)]) == 2
+
+
+def test_cli_names_the_formats_it_reads(tmp_path, capsys):
+    path = tmp_path / "c.parquet"
+    path.write_bytes(b"PAR1")
+    assert main(["modes", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "modes are read from .npz, .json, .csv" in err
+    assert "--format" not in err  # the option of modes chooses the output format
+
+
+def test_cli_tiny_floats_and_too_many_planes(tmp_path, capsys):
+    tiny = tmp_path / "tiny.npz"  # an OverflowError in the witness check of round 2
+    np.savez(
+        tiny, A=np.array([[-1e-200, 0, 1e-200], [0, -1e-200, 1e-200], [1e-200, 1e-200, -3e-200]])
+    )
+    assert main(["modes", str(tiny)]) == 0
+    from apo_sym.modes import enumerate_modes
+
+    exact = len(enumerate_modes([[-1, 0, 1], [0, -1, 1], [1, 1, -3]]))  # the same proportions
+    assert capsys.readouterr().out.startswith(f"# tiny: {exact} modes")
+    cube = tmp_path / "cube.json"
+    contacts = [{"point": [x, 0, 0], "normal": [0, 0, 1]} for x in (0, 1)]
+    cube.write_text(json.dumps({"configurations": [{"label": "c", "contacts": contacts}]}))
+    assert main(["modes", str(cube), "--planes", "1000000"]) == 2
+    assert "at most PLANES_LIMIT = 32" in capsys.readouterr().err
