@@ -250,6 +250,28 @@ contact_mode_cases = st.tuples(
 )
 
 
+def check_classify_motions(case: tuple[list, bool, int, tuple, Fraction, list[int]]) -> None:
+    """Planar states: rigid motions, scaling, permutation and exact-valued floats change none."""
+    from apo_sym import classify
+
+    target = "classify motions"
+    contacts, _, r, shift, scale, order = case
+    first = unchanged(target, case, classify, contacts)
+    if first is None:
+        return
+    n = len(contacts)
+    floats = [(tuple(map(float, p)), tuple(map(float, v))) for p, v in contacts]
+    variants = {
+        "moved": _rigid2(contacts, PLANAR_ROTATIONS[r], shift, scale),
+        "permuted": [contacts[i] for i in order if i < n],
+        "floats": floats,
+    }
+    for name, cs in variants.items():
+        other = guarded(target, case, lambda cs=cs: classify(cs))
+        if other is not None and other.name != first.name:
+            TALLY.fail(target, case, f"{name}: {other.name}, exactly {first.name}")
+
+
 def check_hostile_modes(case: tuple[str, Any]) -> None:
     """Junk to the mode functions and readers: an answer or one ApoSymError, input intact."""
     from apo_sym import modes
@@ -565,6 +587,7 @@ modes_cli_cases = st.tuples(
 TARGETS: dict[str, tuple[st.SearchStrategy, Callable[[Any], None]]] = {
     "enumerate_modes": (mode_cases, check_enumerate_modes),
     "contact_modes": (contact_mode_cases, check_contact_modes),
+    "classify motions": (contact_mode_cases, check_classify_motions),
     "modes junk": (hostile_mode_cases, check_hostile_modes),
     "spatial.classify": (spatial_cases, check_spatial),
     "spatial.classify junk": (hostile_spatial, check_hostile_spatial),
