@@ -1,4 +1,4 @@
-"""Bounded fuzzing of every entry point (strategies and properties in ``tests/support/fuzzing.py``).
+"""Bounded fuzzing of every entry point (``tests/support/fuzzing.py``, ``fuzz_surfaces.py``).
 
 Each target must answer or raise one ApoSymError; the command line must exit 0
 with an empty stderr or 2 with one error line, leave its input unchanged and leave
