@@ -1,24 +1,41 @@
-"""Bounded fuzzing of every entry point (strategies and properties in ``tests/fuzzing.py``).
+"""Bounded fuzzing of every entry point (``tests/support/fuzzing.py``, ``fuzz_surfaces.py``).
 
 Each target must answer or raise one ApoSymError; the command line must exit 0
-with an empty stderr or 2 with one error line.  ``benchmarks/fuzz.py`` runs the
-same targets for longer and lists every failure.
+with an empty stderr or 2 with one error line, leave its input unchanged and leave
+no partial output.  ``benchmarks/fuzz.py`` runs the same targets for longer, and
+with ``--long`` every damaged file and every output location of every command.
 """
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from .support.fuzzing import TARGETS
+from .support.broken_files import hostile_cases
+from .support.broken_outputs import COMMANDS, locations
+from .support.fuzz_surfaces import ALL_TARGETS
+from .support.fuzzing import check_file_case, check_output_case
 
 #: Examples per target in the suite (the hypothesis profile may lower it).
-EXAMPLES = {"apo-sym plan": 25, "apo-sym classify": 40, "execute": 40}
+EXAMPLES = {
+    "apo-sym plan": 25,
+    "apo-sym classify": 40,
+    "execute": 40,
+    "apo-sym files": 60,
+    "apo-sym options": 40,
+    "enumerate_modes": 30,
+    "apo-sym classify stream": 30,
+    "apo-sym modes": 30,
+    "spatial.classify": 40,
+    "spatial.classify_batch": 40,
+}
 
 
-@pytest.mark.parametrize("target", sorted(TARGETS))
+@pytest.mark.parametrize("target", sorted(ALL_TARGETS))
 def test_fuzz(target):
-    strategy, check = TARGETS[target]
+    strategy, check = ALL_TARGETS[target]
     limit = min(EXAMPLES.get(target, 60), settings().max_examples)
     run = settings(
         max_examples=limit,
@@ -26,3 +43,162 @@ def test_fuzz(target):
         suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
     )(given(strategy)(check))
     run()
+
+
+HOSTILE = list(hostile_cases())
+
+
+@pytest.mark.parametrize(
+    "case", HOSTILE, ids=[f"{c.suffix} {c.label} | {' '.join(c.command[:2])}" for c in HOSTILE]
+)
+def test_hostile_files(case):
+    """Every format-specific hostile file: headers, pickles, dtypes, zip bombs, columns."""
+    check_file_case(case)
+
+
+#: Output locations tried in the suite for the commands that take seconds.
+SECONDS = ("new", "replacing every output", "an output name is a directory", "a regular file")
+OUTPUT_CASES = [
+    (command, location)
+    for command in COMMANDS
+    if not command.heavy or command.name == "figures --out"  # with blank figures
+    for location in locations(command)
+    if command.kind == "file" or command.name == "figures --out" or location in SECONDS
+]
+
+
+@pytest.mark.parametrize(
+    "case", OUTPUT_CASES, ids=[f"{c.name} @ {where}" for c, where in OUTPUT_CASES]
+)
+def test_outputs(case):
+    """Every output option at every kind of place: complete outputs, or nothing changed."""
+    check_output_case(case)
+
+
+# --- the properties can fail -----------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("status", "out", "err", "problem"),
+    [
+        (2, "", "Traceback (most recent call last):\n", "traceback"),
+        (2, "", "apo-sym modes: error: a\napo-sym modes: error: b\n", "not one line"),
+        (2, "# box: 10 modes\n", "apo-sym modes: error: no tangent row\n", "stdout before"),
+        (0, "", "a warning\n", "success with stderr"),
+        (1, "", "", "exit status 1"),
+        (0, "UNPICKLED\n", "", "unpickled"),
+        (2, "", "apo-sym modes: error: type \x0f\n", "control character"),
+    ],
+)
+def test_the_one_line_property_fails_on_a_bad_result(status, out, err, problem):
+    from .support.fuzzing import _result_problems
+
+    assert any(problem in p for p in _result_problems("modes", status, out, err, False))
+    assert _result_problems("modes", 2, "", "apo-sym modes: error: no tangent row\n", False) == []
+
+
+def _broken_reader(effect):
+    from apo_sym.errors import InputFileError
+
+    def read(text, path):
+        effect(path)
+        raise InputFileError(f"{path}: refused")
+
+    return read
+
+
+@pytest.mark.parametrize(
+    ("effect", "problem"),
+    [
+        (lambda path: path.write_text("changed"), "the input file changed"),
+        (lambda path: (path.parent / ".x.csv.1234abcd.tmp.csv").write_text("x"), r"\.tmp\.csv"),
+        (lambda path: (path.parent / "out").mkdir(), "a failed run changed out"),
+    ],
+)
+def test_the_file_property_fails_on_a_reader_that_leaves_traces(monkeypatch, effect, problem):
+    from apo_sym.core import configfile
+
+    from .support.broken_files import Case
+
+    monkeypatch.setitem(configfile.CONFIGURATION_READERS, "csv", _broken_reader(effect))
+    case = Case("planted", ".csv", b"config,px,py,nx,ny\n", ("classify", "{in}"))
+    with pytest.raises(AssertionError, match=problem):
+        check_file_case(case)
+
+
+# --- the properties of the new surfaces can fail ----------------------------------------
+
+
+class _Fewer:
+    """A mode set with its last mode missing (everything else as the real one's)."""
+
+    def __init__(self, modes):
+        self._real, self._modes = modes, list(modes)[:-1]
+
+    def __len__(self):
+        return len(self._modes)
+
+    def __getitem__(self, index):
+        return self._modes[index]
+
+    def __iter__(self):
+        return iter(self._modes)
+
+    def __getattr__(self, name):
+        return getattr(self._real, name)
+
+
+def _dropping_one(enumerate_modes):
+    def enumerate_fewer(*args, **kwargs):
+        ms = enumerate_modes(*args, **kwargs)
+        return _Fewer(ms) if len(ms) > 1 else ms
+
+    return enumerate_fewer
+
+
+def _mutating(classify):
+    def classify_and_write(contacts, **kwargs):
+        result = classify(contacts, **kwargs)
+        if isinstance(contacts, list) and contacts:
+            contacts[0] = contacts[-1]
+        return result
+
+    return classify_and_write
+
+
+def test_the_mode_property_fails_on_a_missing_mode(monkeypatch):
+    from apo_sym import modes
+
+    from .support.fuzz_surfaces import check_enumerate_modes
+
+    monkeypatch.setattr(modes, "enumerate_modes", _dropping_one(modes.enumerate_modes))
+    case = ([[0, 1, 0], [0, 1, 1]], [], 0, [1] * 8, [0, 1, 2, 3])
+    with pytest.raises(AssertionError, match="the brute force finds"):
+        check_enumerate_modes(case)
+
+
+def test_the_spatial_property_fails_on_a_changed_input(monkeypatch):
+    from fractions import Fraction
+
+    from apo_sym import spatial
+
+    from .support.fuzz_surfaces import check_spatial
+
+    monkeypatch.setattr(spatial, "classify", _mutating(spatial.classify))
+    contacts = [((0, 0, 0), (0, 0, 1)), ((1, 0, 0), (1, 0, 0))]
+    with pytest.raises(AssertionError, match="argument 0 changed"):
+        check_spatial((contacts, (1, 0, 0, 0), (0, 0, 0), Fraction(1), [0, 1, 2, 3, 4]))
+
+
+def test_the_batch_property_fails_on_a_wrong_state(monkeypatch):
+    import numpy as np
+
+    import apo_sym
+
+    from .support.fuzz_surfaces import check_planar_batch
+
+    monkeypatch.setattr(apo_sym, "classify_batch", lambda P, N, **k: np.array(["S"] * len(P)))
+    P = np.array([[[0.0, 0.0], [1.0, 0.0]]])
+    N = np.array([[[0.0, 1.0], [0.0, 1.0]]])
+    with pytest.raises(AssertionError, match="exactly"):
+        check_planar_batch((P, N, "auto"))

@@ -49,9 +49,10 @@ Spatial configurations (recognised by their content, no option needed)
 A configuration whose coordinates are all exact is classified exactly; one with
 any float goes, with all the other float configurations of the file, through the
 vectorised numeric classifier (tolerance ``--tol``).  Output: one line per
-configuration, ``label<TAB>state<TAB>exact|numeric``; ``--json`` prints one JSON
-object instead.  A malformed file gives one error line naming the line or entry
-and field, and exit status 2.
+configuration, ``label<TAB>state<TAB>exact|numeric`` (a tab or line break in a
+label written as its escape); ``--json`` prints one JSON object instead.  A
+malformed file gives one error line naming the line or entry and field, and exit
+status 2.
 """
 
 from __future__ import annotations
@@ -61,8 +62,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-from apo_sym.cli._common import file_command, flag
-from apo_sym.errors import InputFileError
+from apo_sym.cli._common import file_command, flag, output_path, printable, workers
+from apo_sym.errors import InputFileError, InvalidInputError
 
 __all__ = ["register", "run"]
 
@@ -77,8 +78,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     fmt = p.add_argument("--format", help="file format (default: by extension)")
     p.add_argument("--tol", type=float, default=None, help="tolerance of the numeric classifier")
     chunk = p.add_argument("--chunk", type=int)
-    p.add_argument("--workers", type=int, default=1, help="threads of the numeric classifier")
-    p.add_argument("--out", type=Path, help="streamed input: write the states to this .npy")
+    p.add_argument("--workers", type=workers, default=1, help="threads of the numeric classifier")
+    p.add_argument("--out", type=output_path, help="streamed input: write the states to this .npy")
 
     def complete() -> None:  # the formats and the chunk size are the library's
         from apo_sym.core.configfile import CONFIGURATION_READERS, STREAM_CHUNK, STREAM_READERS
@@ -124,7 +125,7 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(result.as_dict(), indent=1))
     else:
         for c in result:
-            print(f"{c.label}\t{c.name}\t{'exact' if c.exact else 'numeric'}")
+            print(f"{printable(c.label)}\t{c.name}\t{'exact' if c.exact else 'numeric'}")
     return 0
 
 
@@ -142,6 +143,8 @@ def _run_stream(args: argparse.Namespace, tol: float, spatial: bool) -> int:
         raise InputFileError(
             f"--chunk must be a positive number of configurations, got {args.chunk}"
         )
+    if args.out is not None and _same_file(args.out, args.file):
+        raise InvalidInputError(f"--out {args.out} is the input file: name another file")
     classify: Any = classify_chunks
     if spatial:
         from apo_sym.spatial import classify_spatial_chunks as classify
@@ -149,16 +152,17 @@ def _run_stream(args: argparse.Namespace, tol: float, spatial: bool) -> int:
     progress = sys.stderr.isatty()
     if args.out is not None and stream.total is None:
         raise InputFileError("--out needs an input whose length is known (.npy)")
+    width = "<U3" if spatial else "<U2"  # the longest state names: K11, A1
     with contextlib.ExitStack() as stack:
         out = None
         if args.out is not None:  # written beside --out, renamed into place when complete
-            tmp = stack.enter_context(atomic_path(args.out))
-            width = "<U3" if spatial else "<U2"  # the longest state names: K11, A1
-            out = np.lib.format.open_memmap(tmp, mode="w+", dtype=width, shape=(stream.total,))
+            out = stack.enter_context(open(stack.enter_context(atomic_path(args.out)), "wb"))
+            header = {"descr": width, "fortran_order": False, "shape": (stream.total,)}
+            np.lib.format.write_array_header_1_0(out, header)
         done = 0
         for chunk in stream:
-            if out is not None:
-                out[done : done + len(chunk.names)] = chunk.names
+            if out is not None:  # appended, not memory-mapped: a full disk is an error, not SIGBUS
+                out.write(np.asarray(chunk.names, dtype=width).tobytes())
             else:
                 _print_chunk(chunk.labels, chunk.names)
             done += len(chunk.names)
@@ -166,16 +170,23 @@ def _run_stream(args: argparse.Namespace, tol: float, spatial: bool) -> int:
                 _show_progress(done, stream.total)
         if progress:
             sys.stderr.write("\n")
-        if out is not None:
-            out.flush()
-            del out  # close the memory map before the rename
     return 0
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    import os
+
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist (yet)
+        return False
 
 
 def _print_chunk(labels, names) -> None:
     import sys
 
-    lines = (f"{lab}\t{name}\tnumeric\n" for lab, name in zip(labels, names, strict=True))
+    pairs = zip(labels, names, strict=True)
+    lines = (f"{printable(label)}\t{name}\tnumeric\n" for label, name in pairs)
     sys.stdout.write("".join(lines))
     sys.stdout.flush()
 

@@ -12,7 +12,7 @@ Input (by extension):
     rule, and every entry it moved is listed by ``--json``.
 
 ``--friction`` adds the sliding/sticking split (planar: one tangent per contact;
-spatial: ``--planes K`` sliding planes, any ``K >= 1``, default 2, exact directions
+spatial: ``--planes K`` sliding planes, ``1 <= K <= 32``, default 2, exact directions
 for 1, 2 and 4 and rational ones within 1e-6 rad of ``π/K`` apart otherwise;
 ``.npz``: the rows ``T``).
 Output: per configuration a header line ``# label: M modes``, then one line per
@@ -32,7 +32,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from apo_sym.cli._common import file_command, flag
+from apo_sym.cli._common import file_command, flag, printable
 from apo_sym.errors import InputFileError
 
 __all__ = ["register", "run"]
@@ -73,18 +73,20 @@ def run(args: argparse.Namespace) -> int:
             raise InputFileError(f"{path}: --planes applies to spatial contacts only")
         results.append(item)
     if args.count:
-        for r in results:
-            print(f"{r.label}\t{len(r.modes)}")
+        print("\n".join(f"{printable(r.label)}\t{len(r.modes)}" for r in results))
         return 0
+    # The whole output is made before any of it is printed: an error (a format that
+    # does not apply to these modes) leaves stdout empty.
     if args.json:
         configurations = [_json(r.label, r.modes, args.format) for r in results]
-        print(json.dumps({"configurations": configurations}, indent=1))
+        lines = [json.dumps({"configurations": configurations}, indent=1)]
     else:
+        lines = []
         for r in results:
-            lines = write_modes(r.modes, args.format)  # before the header: it may refuse
-            print(f"# {r.label}: {len(r.modes)} modes ({r.modes.rule})")
-            for line in lines:
-                print(line)
+            lines.append(f"# {printable(r.label)}: {len(r.modes)} modes ({r.modes.rule})")
+            lines.extend(write_modes(r.modes, args.format))
+    if lines:
+        print("\n".join(lines))
     return 0
 
 

@@ -20,7 +20,7 @@ import argparse
 import sys
 from fractions import Fraction
 
-from apo_sym.cli._common import command
+from apo_sym.cli._common import command, input_path
 
 HELP = "check a scene file, list every problem or summarise what was understood"
 DESCRIPTION = (
@@ -33,7 +33,7 @@ DESCRIPTION = (
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = command(sub, "validate", run, HELP, description=DESCRIPTION)
-    p.add_argument("file", help="scene file (.yaml/.yml or .json)")
+    p.add_argument("file", type=input_path, help="scene file (.yaml/.yml or .json)")
 
 
 def _n(v) -> str:
@@ -150,16 +150,17 @@ def _run_spatial(data, path) -> int:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from apo_sym.apo.scenefile import check_scene_data, read_scene_data
+    from apo_sym._io import one_line, read_text_limited
+    from apo_sym.apo.scenefile import SCENE_SIZE_LIMIT, check_scene_data, read_scene_data
     from apo_sym.errors import SceneFileError
 
     path = Path(args.file)
-    text = path.read_text(encoding="utf-8")
+    text = read_text_limited(path, SCENE_SIZE_LIMIT, "scene file")  # as plan reads it
     fmt = "json" if path.suffix.lower() == ".json" else "yaml"
     try:
         data = read_scene_data(text, fmt, source=str(path))
     except SceneFileError as exc:
-        print(f"apo-sym validate: error: {exc}", file=sys.stderr)
+        print(f"apo-sym validate: error: {one_line(str(exc))}", file=sys.stderr)
         return 2
     from apo_sym.apo3d import is_spatial_scene
 
@@ -168,9 +169,11 @@ def run(args: argparse.Namespace) -> int:
     spec, problems = check_scene_data(data, source=str(path))
     if problems:
         for line in problems:
-            print(f"apo-sym validate: error: {line}", file=sys.stderr)
+            print(f"apo-sym validate: error: {one_line(line)}", file=sys.stderr)
         print(
-            f"apo-sym validate: {len(problems)} problem{'s' * (len(problems) != 1)} in {path}",
+            one_line(
+                f"apo-sym validate: {len(problems)} problem{'s' * (len(problems) != 1)} in {path}"
+            ),
             file=sys.stderr,
         )
         return 2

@@ -27,6 +27,7 @@ from .configfile import (
     CONFIGURATION_READERS,
     INPUT_SIZE_LIMIT,
     STREAM_CHUNK,
+    STREAM_CHUNK_SLOTS,
     STREAM_READERS,
     Configuration,
     ConfigurationChunk,
@@ -85,6 +86,7 @@ from .freedom import (
     rotation_twist,
     translation_freedom,
 )
+from .npyfile import open_npy, read_npy_bytes, read_npy_header
 from .numeric import (
     BACKENDS,
     BLOCK_BYTES,
@@ -141,6 +143,7 @@ __all__ = [
     "STATE_CODES",
     "STATE_TABLE",
     "STREAM_CHUNK",
+    "STREAM_CHUNK_SLOTS",
     "STREAM_READERS",
     "BatchDecision",
     "CentreRegion",
@@ -192,6 +195,7 @@ __all__ = [
     "freedom_of",
     "integer_row_function",
     "line_screw",
+    "open_npy",
     "paper_contact_row_expr",
     "paper_rotation_twist_expr",
     "planar_twist",
@@ -202,6 +206,8 @@ __all__ = [
     "read_configurations",
     "read_contacts",
     "read_coordinates",
+    "read_npy_bytes",
+    "read_npy_header",
     "read_spatial_configurations",
     "reciprocal_product",
     "rotation_centre_expr",

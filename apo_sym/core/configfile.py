@@ -17,10 +17,11 @@ format         read      content
                          skipped.
 ``npy``        streamed  A real array of shape ``(N, m, 4)``: configuration, contact slot,
                          ``px, py, nx, ny``; a slot of four NaN is an absent contact.  Read
-                         memory-mapped.
-``parquet``    streamed  Columns ``config, px, py, nx, ny``, one contact per row, the rows
-                         of one configuration consecutive.  Read by record batches (needs
-                         pyarrow).
+                         memory-mapped once its header is checked against the file
+                         (:func:`~apo_sym.core.npyfile.open_npy`: pickles are refused).
+``parquet``    streamed  Columns ``config, px, py, nx, ny`` (labels, then numbers), one
+                         contact per row, the rows of one configuration consecutive.  Read
+                         by record batches (needs pyarrow).
 =============  ========  ==================================================================
 
 Spatial configurations (contacts with 3-D points and normals) are the same formats
@@ -35,8 +36,10 @@ A whole file is UTF-8 text (a byte-order mark is accepted) of at most
 :data:`INPUT_SIZE_LIMIT` bytes, nested at most 100 levels deep, read into
 :class:`Configuration` objects of validated contacts: :func:`read_configurations`.
 A streamed file is read in chunks (by default of :data:`STREAM_CHUNK`
-configurations) as float arrays, with bounded memory: :func:`stream_configurations`.
-The format is the file's extension unless named.
+configurations, at most :data:`STREAM_CHUNK_SLOTS` contact slots) as float arrays,
+with bounded memory: :func:`stream_configurations`; each slot is four NaN or four
+finite numbers with a non-zero normal.  The format is the file's extension unless
+named.
 
 Every malformed file raises one :class:`~apo_sym.errors.InputFileError` naming the
 file, the line or entry and the field.
@@ -59,8 +62,9 @@ from typing import Any
 
 import numpy as np
 
-from apo_sym._io import check_structure, read_text_limited
+from apo_sym._io import check_structure, error_reason, read_text_limited
 from apo_sym.core.contact import Contact
+from apo_sym.core.npyfile import open_npy
 from apo_sym.errors import ApoSymError, InputFileError, InvalidInputError
 from apo_sym.exact import parse_rational
 
@@ -68,6 +72,7 @@ __all__ = [
     "CONFIGURATION_READERS",
     "INPUT_SIZE_LIMIT",
     "STREAM_CHUNK",
+    "STREAM_CHUNK_SLOTS",
     "STREAM_READERS",
     "Configuration",
     "ConfigurationChunk",
@@ -84,6 +89,10 @@ INPUT_SIZE_LIMIT = 64 * 2**20
 
 #: Configurations per chunk of a streamed (.npy, Parquet) input.
 STREAM_CHUNK = 65536
+#: Most contact slots in one chunk of a streamed input, and in one Parquet
+#: configuration (4 Mi slots: 128 MiB of coordinates), so a wide file still streams
+#: in bounded memory.
+STREAM_CHUNK_SLOTS = 2**22
 
 _HEADER = ["config", "px", "py", "nx", "ny"]
 _SPATIAL_HEADER = ["config", "px", "py", "pz", "nx", "ny", "nz"]
@@ -396,13 +405,13 @@ def read_spatial_configurations(
 
 def _spatial_data(path: Path) -> Any:
     """The parsed JSON of *path*, or None where the planar reader reports the problem."""
-    with open(path, "rb") as handle:
-        raw = handle.read(INPUT_SIZE_LIMIT + 1)
-    if len(raw) > INPUT_SIZE_LIMIT:
+    try:
+        text = read_text_limited(path, INPUT_SIZE_LIMIT, "configuration file")
+    except InputFileError:
         return None
     try:
-        return json.loads(raw.decode("utf-8"), parse_float=_JsonFloat, parse_constant=_bad_constant)
-    except (json.JSONDecodeError, UnicodeDecodeError, ValueError, RecursionError):
+        return json.loads(text, parse_float=_JsonFloat, parse_constant=_bad_constant)
+    except (ValueError, RecursionError):  # JSONDecodeError is a ValueError
         return None
 
 
@@ -468,7 +477,7 @@ def _read_csv(text: str, path: Path) -> list[Configuration]:
     if not lines:
         raise InputFileError(f"{path}: empty file; expected the header {','.join(_HEADER)}")
     n, header = lines[0]
-    if [h.strip() for h in next(csv.reader([header]))] != _HEADER:
+    if _csv_fields(header, f"{path}: line {n}") != _HEADER:
         raise InputFileError(f"{path}: line {n}: expected the header {','.join(_HEADER)}")
     configs: dict[str, Configuration] = {}
     for n, line in lines[1:]:
@@ -478,7 +487,7 @@ def _read_csv(text: str, path: Path) -> list[Configuration]:
 
 def _csv_line(line: str, where: str, configs: dict[str, Configuration]) -> None:
     """Add the contact of one CSV line to its configuration in *configs*."""
-    fields = [f.strip() for f in next(csv.reader([line]))]
+    fields = _csv_fields(line, where)
     if len(fields) != len(_HEADER):
         raise InputFileError(
             f"{where}: expected {len(_HEADER)} fields ({','.join(_HEADER)}), got {len(fields)}"
@@ -497,6 +506,13 @@ def _csv_line(line: str, where: str, configs: dict[str, Configuration]) -> None:
         config.contacts.append(Contact((px, py), (nx, ny)))
     except ApoSymError as exc:
         raise InputFileError(f"{where}: {exc}") from None
+
+
+def _csv_fields(line: str, where: str) -> list[str]:
+    try:
+        return [f.strip() for f in next(csv.reader([line]))]
+    except csv.Error as exc:  # e.g. a field beyond the csv module's size limit
+        raise InputFileError(f"{where}: not a CSV line ({exc})") from None
 
 
 def _csv_number(text: str, where: str, count: int = 4) -> Fraction | float:
@@ -518,28 +534,48 @@ def _csv_number(text: str, where: str, count: int = 4) -> Fraction | float:
 
 
 def _npy_stream(path: Path, chunk: int) -> ConfigurationStream:
-    try:
-        data = np.load(path, mmap_mode="r", allow_pickle=False)
-    except (OSError, ValueError) as exc:
-        raise InputFileError(f"{path}: not a readable .npy array: {exc}") from None
+    data = open_npy(path)
     if data.ndim != 3 or data.shape[2] not in (4, 6) or data.dtype.kind not in "fiu":
         raise InputFileError(
             f"{path}: expected a real array of shape (N, m, 4) (px, py, nx, ny) or, spatial, "
             f"(N, m, 6) (px, py, pz, nx, ny, nz), got {data.dtype} {data.shape}"
         )
     d = data.shape[2] // 2
+    rows = _rows_per_chunk(chunk, data.shape[1])
 
     def generate() -> Iterator[ConfigurationChunk]:
-        for start in range(0, data.shape[0], chunk):
-            block = np.asarray(data[start : start + chunk], dtype=np.float64)
+        for start in range(0, data.shape[0], rows):
+            block = np.array(data[start : start + rows], dtype=np.float64)
             labels = range(start, start + len(block))
+            _check_block(block, labels, path, d)
             yield ConfigurationChunk(labels, block[..., :d], block[..., d:])
 
     return ConfigurationStream(generate(), data.shape[0], d)
 
 
+def _rows_per_chunk(chunk: int, width: int) -> int:
+    """Configurations per chunk: *chunk*, fewer when they have many contact slots each."""
+    return max(1, min(chunk, STREAM_CHUNK_SLOTS // max(width, 1)))
+
+
+def _check_block(block: np.ndarray, labels: Sequence[Any], path: Path, d: int = 2) -> None:
+    """Refuse a contact slot that is neither all NaN (absent) nor ``2 d`` finite numbers with
+    a non-zero normal, naming the configuration by its label (the streamed formats' rule)."""
+    absent = np.isnan(block).all(axis=2)
+    bad_values = ~absent & ~np.isfinite(block).all(axis=2)
+    zero_normal = ~absent & (block[..., d:] == 0).all(axis=2)
+    for mask, problem in (
+        (bad_values, "a coordinate is NaN or infinite (an absent contact is all NaN)"),
+        (zero_normal, "the normal is zero"),
+    ):
+        if mask.any():
+            k, j = (int(i) for i in np.argwhere(mask)[0])
+            raise InputFileError(f"{path}: configuration {labels[k]!r}, contact {j}: {problem}")
+
+
 def _parquet_stream(path: Path, chunk: int) -> ConfigurationStream:
     try:
+        import pyarrow as pa
         import pyarrow.parquet as pq
     except ImportError:
         raise InputFileError(
@@ -547,21 +583,37 @@ def _parquet_stream(path: Path, chunk: int) -> ConfigurationStream:
         ) from None
     try:
         reader = pq.ParquetFile(path)
-    except Exception as exc:  # pyarrow raises its own error types for bad files
-        raise InputFileError(f"{path}: not a readable Parquet file: {exc}") from None
-    names = reader.schema_arrow.names
+        schema = reader.schema_arrow
+    except (pa.ArrowException, OSError) as exc:
+        raise InputFileError(f"{path}: not a readable Parquet file ({error_reason(exc)})") from None
+    names = schema.names
     d = next((d for d, header in _HEADERS.items() if sorted(names) == sorted(header)), None)
     if d is None:
         raise InputFileError(
             f"{path}: expected the columns {','.join(_HEADER)} or, spatial, "
             f"{','.join(_SPATIAL_HEADER)}, got {names}"
         )
-    rows = _parquet_rows(reader, chunk, _HEADERS[d])
+    for name in _HEADERS[d]:
+        kind = schema.field(name).type
+        numeric = pa.types.is_integer(kind) or pa.types.is_floating(kind)
+        if (name != "config" and not numeric) or pa.types.is_nested(kind):
+            wanted = "labels (strings or integers)" if name == "config" else "numbers"
+            raise InputFileError(f"{path}: column {name} holds {kind}, not {wanted}")
+    rows = _parquet_rows(reader, chunk, path, pa.ArrowException, _HEADERS[d])
     return ConfigurationStream(_group_rows(rows, chunk, path, d), None, d)
 
 
-def _parquet_rows(reader: Any, chunk: int, header: list[str]) -> Iterator[tuple]:
-    for batch in reader.iter_batches(batch_size=chunk, columns=header):
+def _parquet_rows(
+    reader: Any, chunk: int, path: Path, arrow_error: type, header: list[str]
+) -> Iterator[tuple]:
+    batches = reader.iter_batches(batch_size=chunk, columns=header)
+    while True:
+        try:
+            batch = next(batches, None)
+        except (arrow_error, OSError) as exc:  # a damaged page, found when it is read
+            raise InputFileError(f"{path}: unreadable Parquet data ({error_reason(exc)})") from None
+        if batch is None:
+            return
         columns = batch.to_pydict()
         yield from zip(*(columns[h] for h in header), strict=True)
 
@@ -569,34 +621,46 @@ def _parquet_rows(reader: Any, chunk: int, header: list[str]) -> Iterator[tuple]
 def _group_rows(
     rows: Iterator[tuple], chunk: int, path: Path, d: int = 2
 ) -> Iterator[ConfigurationChunk]:
-    """Chunks of *chunk* configurations from contact rows ``(label, point..., normal...)``
-    of *d*-dimensional points and normals.
+    """Chunks of at most *chunk* configurations from contact rows
+    ``(label, point..., normal...)`` of *d*-dimensional points and normals.
 
     Consecutive rows of one label form one configuration; a chunk is yielded only
-    when the next configuration starts, since the last one may continue.
+    when the next configuration starts, since the last one may continue.  A chunk
+    also ends at :data:`STREAM_CHUNK_SLOTS` contacts, and one configuration may
+    have no more.
     """
     labels: list = []
     contacts: list[list[list[float]]] = []
+    slots = 0
     for label, *coords in rows:
         if not labels or label != labels[-1]:
-            if len(labels) >= chunk:
-                yield _pack(labels, contacts, d)
-                labels, contacts = [], []
+            if len(labels) >= chunk or slots >= STREAM_CHUNK_SLOTS:
+                yield _pack(labels, contacts, path, d)
+                labels, contacts, slots = [], [], 0
             labels.append(label)
             contacts.append([])
         if any(v is None for v in coords):
             raise InputFileError(f"{path}: configuration {label!r}: a missing coordinate")
+        if len(contacts[-1]) >= STREAM_CHUNK_SLOTS:
+            raise InputFileError(
+                f"{path}: configuration {label!r}: more than {STREAM_CHUNK_SLOTS} contacts "
+                "(STREAM_CHUNK_SLOTS)"
+            )
         contacts[-1].append([float(v) for v in coords])
+        slots += 1
     if labels:
-        yield _pack(labels, contacts, d)
+        yield _pack(labels, contacts, path, d)
 
 
-def _pack(labels: list, contacts: list[list[list[float]]], d: int) -> ConfigurationChunk:
+def _pack(
+    labels: list, contacts: list[list[list[float]]], path: Path, d: int
+) -> ConfigurationChunk:
     width = max((len(c) for c in contacts), default=0)
     block = np.full((len(contacts), width, 2 * d), np.nan)
     for k, c in enumerate(contacts):
         if c:
             block[k, : len(c)] = c
+    _check_block(block, labels, path, d)
     return ConfigurationChunk(labels, block[..., :d], block[..., d:])
 
 

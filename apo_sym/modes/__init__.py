@@ -14,6 +14,7 @@ from .balance import (
 )
 from .contacts import (
     contact_modes,
+    exact_vector,
     planar_rows,
     spatial_rows,
 )
@@ -25,6 +26,7 @@ from .enumeration import (
     modes_of_rows,
 )
 from .files import (
+    NPZ_SIZE_LIMIT,
     FileModes,
     StoredModes,
     file_modes,
@@ -36,6 +38,7 @@ from .files import (
 from .formats import (
     FORMATS,
     MODE_FORMATS,
+    MODE_ITERATOR_LIMIT,
     ModeFormat,
     from_contact_modes,
     from_matlab,
@@ -67,6 +70,7 @@ from .reference import (
     lp_refinement_modes,
 )
 from .tangents import (
+    PLANES_LIMIT,
     TANGENT_ANGLE_TOLERANCE,
     tangent_directions,
 )
@@ -74,6 +78,9 @@ from .tangents import (
 __all__ = [
     "FORMATS",
     "MODE_FORMATS",
+    "MODE_ITERATOR_LIMIT",
+    "NPZ_SIZE_LIMIT",
+    "PLANES_LIMIT",
     "SNAP_TOLERANCE",
     "TANGENT_ANGLE_TOLERANCE",
     "Balance",
@@ -92,6 +99,7 @@ __all__ = [
     "contact_modes",
     "count_modes",
     "enumerate_modes",
+    "exact_vector",
     "file_modes",
     "force_balance",
     "from_contact_modes",

@@ -6,7 +6,8 @@ written through the atomic writer of ``apo_sym._io`` (``AtomicOutputs``): to a
 temporary file in its directory, checked (a PNG has its closing chunk, an SVG parses
 as XML, nothing is empty) and renamed into place only when every file of its group
 is complete, so a failed run leaves the previous files untouched (the guarantee of
-the *Outputs* section of the reliability page).
+the *Outputs* section of the reliability page).  A file that cannot be written (a
+full disk) is named in the error.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from typing import Any, Protocol
 import matplotlib
 from matplotlib.figure import Figure
 
-from apo_sym._io import AtomicOutputs
+from apo_sym._io import AtomicOutputs, naming_errors
 
 __all__ = ["PNG_DPI", "RC_DETERMINISTIC", "StagedOutputs", "figure_metadata", "save_figure"]
 
@@ -94,6 +95,8 @@ def save_figure(
             options: dict[str, Any] = {"metadata": figure_metadata(fmt, creator)}
             if fmt in _RASTER:
                 options["dpi"] = dpi
-            fig.savefig(outputs.path(path), format=fmt, **options)
+            tmp = outputs.path(path)
+            with naming_errors(path):  # a full disk names the figure, not the temporary
+                fig.savefig(tmp, format=fmt, **options)
             written.append(path)
     return written

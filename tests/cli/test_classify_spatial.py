@@ -66,7 +66,8 @@ def test_npy_to_npy_output_is_complete_or_absent(tmp_path, capsys):
     np.save(tmp_path / "c.npy", data)
     assert main(args) == 2
     err = capsys.readouterr().err
-    assert "normal must be non-zero" in err and len(err.strip().splitlines()) == 1
+    assert "configuration 450, contact 0: the normal is zero" in err
+    assert len(err.strip().splitlines()) == 1
     assert np.load(out).tolist() == got.tolist()
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "c.npy",
@@ -168,7 +169,7 @@ def test_bad_spatial_npy_gives_one_clear_error(tmp_path, capsys):
     data[3, 1, 2] = np.nan  # NaN in only part of a contact
     np.save(tmp_path / "p.npy", data)
     assert main(["classify", str(tmp_path / "p.npy")]) == 2
-    assert "configuration 3 contact 1: NaN in only some" in capsys.readouterr().err
+    assert "configuration 3, contact 1: a coordinate is NaN" in capsys.readouterr().err
     np.save(tmp_path / "w.npy", np.zeros((3, 2, 5)))
     assert main(["classify", str(tmp_path / "w.npy")]) == 2
     assert "(N, m, 6)" in capsys.readouterr().err

@@ -122,8 +122,8 @@ def test_read_spatial_csv(tmp_path):
 
 
 def test_file_dimension_by_content(tmp_path):
-    np.save(tmp_path / "s.npy", np.zeros((2, 1, 6)))
-    np.save(tmp_path / "p.npy", np.zeros((2, 1, 4)))
+    np.save(tmp_path / "s.npy", np.tile([0.0, 0, 0, 0, 0, 1], (2, 1, 1)))
+    np.save(tmp_path / "p.npy", np.tile([0.0, 0, 0, 1], (2, 1, 1)))
     spatial_json = json.dumps([[[[0, 0, 0], [0, 0, 1]]]])
     assert file_dimension(tmp_path / "s.npy") == 3
     assert file_dimension(tmp_path / "p.npy") == 2
