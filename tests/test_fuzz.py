@@ -8,8 +8,6 @@ with ``--long`` every damaged file and every output location of every command.
 
 from __future__ import annotations
 
-import dataclasses
-
 import pytest
 from hypothesis import HealthCheck, given, settings
 
