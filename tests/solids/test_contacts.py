@@ -92,6 +92,82 @@ def test_detection_matches_brute_force(a, b, data):
     assert len(keys) == len(set(keys))
 
 
+def _brute_force_feature_points(p, q):
+    """Vertices of either piece lying in the other, and crossing points of edge pairs."""
+    pts = {v for v in p.vertices if q.contains(v)} | {w for w in q.vertices if p.contains(w)}
+    for i in range(len(p.edges)):
+        a, e = p.vertices[p.edges[i][0]], p.edge_vector(i)
+        for j in range(len(q.edges)):
+            b, f = q.vertices[q.edges[j][0]], q.edge_vector(j)
+            n = cross3(e, f)
+            ab = tuple(y - x for x, y in zip(a, b, strict=True))
+            if not any(n) or dot(ab, n) != 0:
+                continue  # parallel, or skew: no single crossing point
+            s = dot(cross3(ab, f), n) / dot(n, n)  # a + s e = b + t f
+            t = dot(cross3(ab, e), n) / dot(n, n)
+            if 0 <= s <= 1 and 0 <= t <= 1:
+                pts.add(tuple(x + s * y for x, y in zip(a, e, strict=True)))
+    return pts
+
+
+@given(clouds, clouds, st.data())
+def test_detection_matches_a_pairwise_feature_check(a, b, data):
+    assume(spans_space(a) and spans_space(b))
+    fixed, moving = ConvexPolyhedron(b), ConvexPolyhedron(a)
+    m = data.draw(st.sampled_from([f.normal for f in fixed.faces] +
+                                  [tuple(-x for x in f.normal) for f in moving.faces]))  # fmt: skip
+    moving = _touching_pair(moving, fixed, m)
+    found = detect_contacts(moving, fixed)
+    assert {d.contact.point for d in found} == _brute_force_feature_points(moving, fixed)
+
+
+def _add(*vs):
+    return tuple(sum(c) for c in zip(*vs, strict=True))
+
+
+def _scale(k, v):
+    return tuple(k * x for x in v)
+
+
+@given(clouds, st.data())
+def test_constructed_face_face_and_edge_edge_contacts(b, data):
+    """Pieces built to touch face to face (a random polygon on a face's plane) or edge
+    across edge (a tetrahedron whose edge crosses an edge of the other in a plane that
+    supports it there only)."""
+    assume(spans_space(b))
+    fixed = ConvexPolyhedron(b)
+    if data.draw(st.booleans()):
+        f = data.draw(st.sampled_from(fixed.faces))
+        v0, v1, v2 = (fixed.vertices[i] for i in f.vertices[:3])
+        ij = data.draw(st.lists(st.tuples(st.integers(-2, 2), st.integers(-2, 2)), min_size=3,
+                                max_size=5, unique=True))  # fmt: skip
+        flat = [_add(v0, _scale(i, _add(v1, _scale(-1, v0))), _scale(j, _add(v2, _scale(-1, v0))))
+                for i, j in ij]  # fmt: skip
+        apex = _add(v0, _scale(data.draw(st.integers(1, 3)), f.normal))  # outside the face
+        assume(spans_space([*flat, apex]))
+        moving = ConvexPolyhedron([*flat, apex])
+        found = detect_contacts(moving, fixed)
+        assert {d.contact.point for d in found} == _brute_force_feature_points(moving, fixed)
+        if len({d.contact.point for d in found}) >= 3:  # a polygon: only its plane holds it
+            assert {d.kind for d in found} == {"face-face"}
+    else:
+        k = data.draw(st.integers(0, len(fixed.edges) - 1))
+        i, j = fixed.edges[k]
+        a, c = fixed.vertices[i], fixed.vertices[j]
+        n1, n2 = (fc.normal for fc in fixed.faces if {i, j} <= set(fc.vertices))
+        m = _add(_scale(-1, n1), _scale(-1, n2))  # supports the fixed piece along the edge only
+        e = _add(c, _scale(-1, a))
+        t = cross3(m, e)
+        mid = tuple(Fraction(x + y, 2) for x, y in zip(a, c, strict=True))
+        up = _add(mid, _scale(-1, m))
+        moving = ConvexPolyhedron(
+            [_add(mid, t), _add(mid, _scale(-1, t)), _add(up, e), _add(up, _scale(-1, e))]
+        )
+        (only,) = detect_contacts(moving, fixed)
+        assert only.kind == "edge-edge" and only.contact.point == mid
+        assert not any(cross3(only.contact.normal, m)) and dot(only.contact.normal, m) < 0
+
+
 def test_face_face_edge_face_and_corners():
     table = box((-5, -5, -1), (5, 5, 0))
     cube = box((0, 0, 0), (1, 1, 1))
