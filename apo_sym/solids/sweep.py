@@ -24,9 +24,10 @@ penetrates an obstacle piece at *any* angle of the motion, not only at samples:
   |m⊥| r Δθ² / 8`` (linear interpolation), or if a Taylor bound from either end with
   the exact derivative there does (a contact point on the axis, a face turning about
   one of its edges: ``g(θa) = 0`` and ``g'(θa) ≥ 0``);
-* a pair that is not certified is tested exactly at the interval's two poses: a
-  penetration there blocks the motion; otherwise the interval is halved, up to
-  :data:`MAX_SWEEP_DEPTH` times and :data:`MAX_SWEEP_INTERVALS` intervals.
+* the start pose and each interval's end pose are tested exactly first (a
+  penetration there blocks the motion); a pair that is not certified has its interval
+  halved, up to :data:`MAX_SWEEP_DEPTH` times and :data:`MAX_SWEEP_INTERVALS`
+  intervals.
 
 So ``True`` is a proof (exact arithmetic throughout; only ``atan`` of the sample
 angles is taken in floats, widened by :data:`ATAN_ENCLOSURE_TOLERANCE`), and ``False`` means a
@@ -46,9 +47,9 @@ from typing import Any
 
 from apo_sym.errors import InvalidGeometryError, InvalidInputError
 from apo_sym.exact import as_rational, is_exact_number
-from apo_sym.linalg import cross3, dot
-from apo_sym.solids.penetration import candidate_axes, penetrates
-from apo_sym.solids.polyhedra import ConvexPolyhedron, Solid, as_solid
+from apo_sym.linalg import cross3, dot, primitive_int
+from apo_sym.solids.penetration import penetrates
+from apo_sym.solids.polyhedra import ConvexPolyhedron, Solid, as_solid, common_integer_vertices
 from apo_sym.solids.poses import POSE_DENOMINATOR, SpatialPose, Vector3
 
 __all__ = [
@@ -73,7 +74,7 @@ ATAN_ENCLOSURE_TOLERANCE = 1e-12
 SWEEP_RATIO_DENOMINATOR = 2**40
 _RATIO_ERROR = Fraction(1, 2**39)
 #: Most times one interval of a screw motion is halved before the check gives up.
-MAX_SWEEP_DEPTH = 16
+MAX_SWEEP_DEPTH = 10
 #: Most intervals (summed over pairs of pieces) a screw check examines.
 MAX_SWEEP_INTERVALS = 4096
 _START_STEP = math.pi / 8  # initial intervals of at most this angle (radians)
@@ -348,26 +349,47 @@ def _stays_on_side(motion: _Motion, m: tuple[int, int, int], c: Fraction, xa: li
     return True
 
 
-def _normals(p: ConvexPolyhedron, q: ConvexPolyhedron) -> list[tuple[int, int, int]]:
-    """Candidate plane normals: the axes, the faces and the edge pairs (both signs)."""
+def _normals(p: ConvexPolyhedron, q: ConvexPolyhedron, vp: list, vq: list) -> list:
+    """Candidate plane normals: the axes, the faces and the edge pairs (both signs), the
+    edge pairs from the integer-scaled vertices *vp*, *vq* (the same directions)."""
     out: list[tuple[int, int, int]] = [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0),
                                        (0, 0, 1), (0, 0, -1)]  # fmt: skip
-    for m in candidate_axes(p, q):
-        out += [m, (-m[0], -m[1], -m[2])]
+    for f in (*p.faces, *q.faces):
+        out += [f.normal, (-f.normal[0], -f.normal[1], -f.normal[2])]
+    for i, j in p.edges:
+        e = (vp[j][0] - vp[i][0], vp[j][1] - vp[i][1], vp[j][2] - vp[i][2])
+        for k, h in q.edges:
+            c = cross3(e, (vq[h][0] - vq[k][0], vq[h][1] - vq[k][1], vq[h][2] - vq[k][2]))
+            if any(c):
+                m = primitive_int(c)
+                out += [m, (-m[0], -m[1], -m[2])]
     return list(dict.fromkeys(out))
+
+
+def _beyond(m: tuple[int, int, int], static: list, xa: list, xb: list) -> bool:
+    """Integer pre-test: are the moving points at both ends on the far side of the
+    static points along *m* (necessary for a certificate)?"""
+    c = max(m[0] * w[0] + m[1] * w[1] + m[2] * w[2] for w in static)
+    return all(m[0] * x[0] + m[1] * x[1] + m[2] * x[2] >= c for x in (*xa, *xb))
 
 
 def _certified(motion: _Motion, p0: ConvexPolyhedron, q: ConvexPolyhedron, a: SpatialPose,
                b: SpatialPose, dtheta: Fraction, rounded: tuple[bool, bool]) -> bool:  # fmt: skip
     """Is there a plane separating the moving piece from the obstacle over the interval?"""
     pa, pb = p0.transformed(a), p0.transformed(b)
-    for m in _normals(pa, q):  # world-fixed planes: the moving vertices stay beyond
+    (ipa, ipb, iq), _ = common_integer_vertices(pa, pb, q)
+    for m in _normals(pa, q, ipa, iq):  # world-fixed planes: the moving vertices stay beyond
+        if not _beyond(m, iq, ipa, ipb):
+            continue
         c = max(dot(m, w) for w in q.vertices)
         if _stays_on_side(motion, m, c, list(pa.vertices), list(pb.vertices), 1, dtheta, rounded):
             return True
     ia, ib = a.inverse(), b.inverse()
     qa, qb = q.transformed(ia), q.transformed(ib)
-    for m in _normals(p0, qa):  # body-fixed planes: the obstacle's vertices stay beyond
+    (ip0, iqa, iqb), _ = common_integer_vertices(p0, qa, qb)
+    for m in _normals(p0, qa, ip0, iqa):  # body-fixed planes: the obstacle's vertices stay beyond
+        if not _beyond(m, ip0, iqa, iqb):
+            continue
         c = max(dot(m, v) for v in p0.vertices)
         if _stays_on_side(motion, m, c, list(qa.vertices), list(qb.vertices), -1, dtheta, rounded):
             return True
@@ -393,6 +415,8 @@ def screw_motion_is_free(moving: Any, obstacles: Any, screw: Screw) -> bool:
         v = tuple(screw.advance * x for x in screw.axis_direction)
         swept = swept_by_translation(solid, v)
         return not any(penetrates(swept, o) for o in obstacle_list)
+    if any(penetrates(solid, o) for o in obstacle_list):
+        return False  # the motion starts penetrating
     motion = _Motion.of(screw)
     u_end = motion.screw.half_turn
     n = max(1, math.ceil(motion.screw.angle / _START_STEP))
@@ -409,11 +433,11 @@ def screw_motion_is_free(moving: Any, obstacles: Any, screw: Screw) -> bool:
         a = poses.setdefault(ua, motion.pose_at(ua))
         b = poses.setdefault(ub, motion.pose_at(ub))
         dtheta = 2 * motion.d_hi * (ub - ua)  # dθ/du = 2|d| / (1 + u²|d|²) ≤ 2|d|
+        if penetrates(p.transformed(b), q):  # cheap (integers): blocked at an exact pose
+            return False
         rounded = (ua not in (0, u_end), ub not in (0, u_end))
         if _certified(motion, p, q, a, b, dtheta, rounded):
             continue
-        if penetrates(p.transformed(a), q) or penetrates(p.transformed(b), q):
-            return False
         if depth >= MAX_SWEEP_DEPTH:
             return False
         mid = (ua + ub) / 2
