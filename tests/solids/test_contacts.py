@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 from fractions import Fraction
 
 import cdd
@@ -53,6 +54,26 @@ def test_witness_scenes_classify_to_their_state(state):
     obj = ConvexPolyhedron(scene["object_vertices"])
     env = Solid("environment", tuple(ConvexPolyhedron(e) for e in scene["environment"]))
     assert classify([d.contact for d in detect_contacts(obj, env)]).name == state["name"]
+
+
+@pytest.mark.parametrize("state", SCENES[3::20], ids=[s["name"] for s in SCENES[3::20]])
+def test_rounded_float_poses_keep_their_contacts_within_a_tolerance(state):
+    """The object placed by a float pose (rounded at the edge) still gives its contacts,
+    moved by no more than the shift, with a tolerance above it, and none without one.
+    (Its exact state may change: the points move, and many witnesses are special
+    positions; measured contacts are classified with the spatial tolerance.)"""
+    scene = state["scene"]
+    env = Solid("environment", tuple(ConvexPolyhedron(e) for e in scene["environment"]))
+    # a shift no contact normal (entries -1, 0, 1) is perpendicular to: every contact
+    # opens or closes by a few millionths
+    pose = SpatialPose.from_float(((1, 0, 0), (0, 1, 0), (0, 0, 1)), (1e-6, 2.7e-6, 4.1e-6))
+    obj = ConvexPolyhedron(scene["object_vertices"]).transformed(pose)
+    assert detect_contacts(obj, env) == ()
+    found = detect_contacts(obj, env, tol=Fraction(1, 10**4))
+    got = sorted((_direction(d.contact.normal), [float(x) for x in d.contact.point]) for d in found)
+    want = sorted((_direction(n), [float(x) for x in p]) for p, n in scene["contacts"])
+    assert [g[0] for g in got] == [w[0] for w in want]
+    assert all(math.dist(g[1], w[1]) < 1e-5 for g, w in zip(got, want, strict=True))
 
 
 def _intersection_vertices(p, q):
