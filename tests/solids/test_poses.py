@@ -72,15 +72,20 @@ def test_float_edges_round_within_the_stated_bound(axis, angle, shift):
     k = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
     ref = np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k  # Rodrigues
     r, t = as_float(pose)
-    assert np.abs(r - ref).max() <= 4 / POSE_DENOMINATOR
+    # the stated bound: a point at distance r moves at most 4 r / POSE_DENOMINATOR
+    assert np.linalg.norm(r - ref, 2) <= 4 / POSE_DENOMINATOR
     assert np.abs(t - np.array(shift)).max() <= 1 / POSE_DENOMINATOR
     back = SpatialPose.from_float(ref, shift)
-    assert np.abs(as_float(back)[0] - ref).max() <= 4 / POSE_DENOMINATOR
+    assert np.linalg.norm(as_float(back)[0] - ref, 2) <= 4 / POSE_DENOMINATOR
 
 
 @given(st.tuples(small, small, small).filter(any), st.floats(-3.1, 3.1))
 def test_exact_axis_is_kept_exactly(axis, angle):
     pose = SpatialPose.from_axis_angle_float(axis, angle, centre=(1, 2, 3))
+    u = np.array(axis, dtype=float) / np.linalg.norm(axis)
+    k = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+    ref = np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
+    assert np.linalg.norm(as_float(pose)[0] - ref, 2) <= 4 / POSE_DENOMINATOR
     assert pose.apply_vector(axis) == tuple(Fraction(v) for v in axis)
     assert pose.apply((1, 2, 3)) == (1, 2, 3)
 
