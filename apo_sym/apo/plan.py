@@ -61,6 +61,7 @@ from apo_sym.apo.program import (
 from apo_sym.apo.recognition import (
     CONTACT_CONFIRM_TOLERANCE,  # noqa: F401
     MAX_CONTACT_HYPOTHESES,  # noqa: F401
+    NEAR_STATE_FACTOR,
     NOISE_GATE,  # noqa: F401
     RECOGNITION_DEPTH_TOLERANCE,  # noqa: F401
     KeyFrame,
@@ -390,9 +391,21 @@ def _global_move(spec: SceneSpec, part: PartSpec, grasp: Grasp, last: Pose, firs
     )
 
 
-def _part_task(scene: _Scene, i: int, work_env: list[Part]) -> PartTask:
+def _refuse_near(frame: KeyFrame, where: str) -> None:
+    """``strict``: refuse a key frame that another reading nearly fits."""
+    if frame.near:
+        raise PlanningError(
+            f"{where}: read as {frame.state.value} ({len(frame.contacts)} contact"
+            f"{'' if len(frame.contacts) == 1 else 's'}), but "
+            f"{frame.near[0].describe()}; an observation error up to {NEAR_STATE_FACTOR} "
+            "times the declared observation_noise would change the reading (strict)"
+        )
+
+
+def _part_task(scene: _Scene, i: int, work_env: list[Part], strict: bool) -> PartTask:
     """Recognise and instantiate observation ``i``, its part taken from storage and put
-    among ``work_env`` (the fixtures and the parts placed before)."""
+    among ``work_env`` (the fixtures and the parts placed before); ``strict`` refuses a
+    key frame with a near reading."""
     spec, obs, where = scene.spec, scene.spec.observations[i], f"observations[{i}]"
     pspec, shape = spec.part(obs.part), scene.shapes[obs.part]
     storage_env, storage_where = scene.storage_environment(i), scene.storage_where(obs.part)
@@ -401,6 +414,10 @@ def _part_task(scene: _Scene, i: int, work_env: list[Part]) -> PartTask:
     )
     poses = [f.as_pose() for f in obs.frames]
     frames = _observed_frames(shape, poses, work_env, where, scene.noise)
+    if strict:
+        _refuse_near(storage, storage_where)
+        for j, frame in enumerate(frames):
+            _refuse_near(frame, f"{where}.frames[{j}]")
     at = _Assembly(scene.graph, shape, work_env, spec.work_table, scene.noise, where)
     assembly = _assembly_steps(at, frames)
     disassembly = _disassembly_steps(
@@ -419,7 +436,9 @@ def _part_task(scene: _Scene, i: int, work_env: list[Part]) -> PartTask:
     return PartTask(pspec, grasp, storage, frames, (*disassembly, move, *assembly))
 
 
-def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskModel:
+def plan_scene(
+    spec: SceneSpec, graph: nx.MultiDiGraph | None = None, *, strict: bool = False
+) -> TaskModel:
     """Recognise and instantiate the task of every observed part, in assembly order.
 
     Parameters
@@ -429,18 +448,23 @@ def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskMod
     graph
         The transition graph to plan with; by default the derived graph
         (:func:`~apo_sym.transition_graph`, computed once per process and cached).
+    strict
+        Refuse a key frame that another reading nearly fits (its
+        :attr:`~apo_sym.apo.recognition.KeyFrame.near` is not empty) instead of
+        planning it and listing the near readings.
 
     Raises
     ------
     PlanningError
         An observation is inconsistent (overlaps, contacts that cannot be made
         exact), a final pose touches nothing, or a transition cannot be instantiated
-        (:class:`~apo_sym.errors.NoPathError` when the graph has no path at all).
+        (:class:`~apo_sym.errors.NoPathError` when the graph has no path at all);
+        with ``strict``, a key frame has a near reading.
     """
     scene = _Scene(spec, transition_graph() if graph is None else graph)
     work_env = scene.work_env
     tasks = []
     for i in range(len(spec.observations)):
-        tasks.append(_part_task(scene, i, work_env))
+        tasks.append(_part_task(scene, i, work_env, strict))
         work_env = [*work_env, tasks[-1].final.part]
     return TaskModel(spec, tuple(tasks))

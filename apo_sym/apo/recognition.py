@@ -15,14 +15,25 @@ pose at the work table -- goes through the same steps (:func:`recognise`):
    overlaps nothing win, and disagreeing winners make the key frame ambiguous
    (refused);
 3. *contacts and state*: :func:`apo_sym.geometry.scene.detect_contacts` at the localised
-   pose confirms the contacts (their features), which are then rebuilt exactly
-   from the rational pose and classified exactly by :func:`apo_sym.classify`.
+   pose confirms the contacts (their features); coincident contacts are one contact
+   (:func:`merge_coincident`); they are then rebuilt exactly from the rational pose
+   and classified exactly by :func:`apo_sym.classify`;
+4. *near readings* (:class:`NearReading`): every other reading with at least as many
+   contacts that an observation up to :data:`NEAR_STATE_FACTOR` times the declared
+   noise off would give is listed with the key frame, so that a reading that real
+   error beyond the declared noise could have changed is never silent.
+
+The tie principle: a demonstrated part is in the contacts the observation allows, so
+among the hypotheses the declared noise explains the one with *more contacts* wins
+(a part resting flat rather than balanced on a corner); hypotheses with equally many
+contacts but different readings make the key frame ambiguous, and it is refused.
 
 All recognition happens in the table's own frame.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from collections.abc import Sequence
@@ -42,11 +53,14 @@ from apo_sym.linalg import primitive
 __all__ = [
     "CONTACT_CONFIRM_TOLERANCE",
     "MAX_CONTACT_HYPOTHESES",
+    "NEAR_STATE_FACTOR",
     "NOISE_GATE",
     "RECOGNITION_DEPTH_TOLERANCE",
     "KeyFrame",
+    "NearReading",
     "candidate_distance",
     "contact_candidates",
+    "merge_coincident",
     "noise_bounds",
     "recognise",
 ]
@@ -64,6 +78,46 @@ RECOGNITION_DEPTH_TOLERANCE = 1e-5
 CONTACT_CONFIRM_TOLERANCE = 1e-5
 #: Recognition refuses a key frame needing more contact hypotheses than this.
 MAX_CONTACT_HYPOTHESES = 512
+#: A key frame is flagged when another reading with at least as many contacts fits an
+#: observation off by up to this many times the declared noise (unit: multiples of the
+#: declared noise bounds; the gate and the candidate search widen by it).
+NEAR_STATE_FACTOR = 3
+
+
+@dataclass(frozen=True)
+class NearReading:
+    """Another reading of a key frame that the observation nearly fits.
+
+    Attributes
+    ----------
+    state
+        Its contact state; None when the nearby contacts give more than
+        :data:`MAX_CONTACT_HYPOTHESES` hypotheses, so that not every reading was tried.
+    contacts
+        Its number of contacts.
+    cost
+        Its correction in declared noise bounds
+        (:func:`~apo_sym.apo.localisation.correction_cost`; at most
+        :data:`NEAR_STATE_FACTOR` times :data:`NOISE_GATE`).
+    """
+
+    state: State | None
+    contacts: int
+    cost: float
+
+    def describe(self) -> str:
+        """One line: what the other reading is and how far it is.
+
+        >>> NearReading(State.A1, 2, 2.41).describe()
+        'A1 with 2 contacts fits with a correction of 2.41 noise bounds'
+        """
+        if self.state is None:
+            return "too many nearby contacts to try every reading"
+        plural = "" if self.contacts == 1 else "s"
+        return (
+            f"{self.state.value} with {self.contacts} contact{plural} fits with a "
+            f"correction of {self.cost:.2f} noise bounds"
+        )
 
 
 @dataclass(frozen=True)
@@ -89,6 +143,10 @@ class KeyFrame:
     cost
         The localisation's correction in noise bounds
         (:func:`~apo_sym.apo.localisation.correction_cost`).
+    near
+        The other readings with at least as many contacts within
+        :data:`NEAR_STATE_FACTOR` times the declared noise, nearest first; empty
+        when the reading stands clear of every other.
     """
 
     observed: Pose
@@ -99,6 +157,12 @@ class KeyFrame:
     contacts: tuple[Contact, ...]
     state: State
     cost: float = 0.0
+    near: tuple[NearReading, ...] = ()
+
+    @property
+    def reading(self) -> tuple[str, frozenset[tuple[str, str, int, str, int]]]:
+        """The state and the features touching: what two readings must share to agree."""
+        return self.state.value, frozenset(d.key for d in self.features)
 
 
 def contact_candidates(
@@ -163,13 +227,66 @@ def _deepest(part: Part, environment: Sequence[Part]) -> tuple[float, str | None
     return worst, name
 
 
+def _convex_at(points: Sequence[tuple[float, float]], i: int) -> bool:
+    """Is vertex ``i`` of the counter-clockwise polygon ``points`` convex?"""
+    (ax, ay), (bx, by) = points[i - 1], points[i]
+    cx, cy = points[(i + 1) % len(points)]
+    return (bx - ax) * (cy - by) - (by - ay) * (cx - bx) > 0
+
+
+def _vertex_point(d: DetectedContact, body: list[tuple[float, float]], env: dict) -> tuple:
+    if d.vertex_owner == "object":
+        return body[d.vertex_index]
+    x, y = env[d.vertex_part].world[d.vertex_index]
+    return float(x), float(y)
+
+
+def merge_coincident(
+    features: Sequence[DetectedContact], placed: Part, environment: Sequence[Part]
+) -> tuple[DetectedContact, ...]:
+    """The contacts of ``placed`` with coincident contacts made one.
+
+    Where a vertex of the part and an environment vertex coincide (within
+    :data:`CONTACT_CONFIRM_TOLERANCE`), the contacts are those of the vertex that sits
+    in the other side's corner: a convex part vertex on two or more environment edges
+    (a vertex in a concave corner, state B) keeps its own contacts, and an environment
+    vertex lying on the part's edges there is the same contact, dropped; a reflex part
+    vertex around an environment vertex on two or more of its edges keeps the
+    environment vertex's.  Otherwise rounding would put two copies of one contact a
+    hair apart and raise the rank (B read as B1).
+
+    >>> base = Part("base", [(0, 0), (10, 0), (10, 1), (0, 1)])
+    >>> post = Part("post", [(4, 1), (5, 1), (5, 3), (4, 3)])
+    >>> wedge = Part("wedge", [(0, 0), (-1, 1), (-2, 0.5)]).placed(Pose(4, 1, 0))
+    >>> found = detect_contacts(wedge, [base, post], tolerance=1e-5)
+    >>> len(found), len(merge_coincident(found, wedge, [base, post]))
+    (3, 2)
+    """
+    body = [(float(x), float(y)) for x, y in placed.world]
+    env = {e.name: e for e in environment}
+    points = [_vertex_point(d, body, env) for d in features]
+    drop: set[int] = set()
+    for i, p in enumerate(body):
+        here = [k for k, q in enumerate(points) if math.dist(p, q) <= CONTACT_CONFIRM_TOLERANCE]
+        own = [k for k in here if features[k].vertex_owner == "object"]
+        other = [k for k in here if features[k].vertex_owner != "object"]
+        if not own or not other:
+            continue
+        if _convex_at(body, i):
+            drop |= set(other) if len(own) >= 2 else set()
+        elif len(other) >= 2:
+            drop |= set(own)
+    return tuple(d for k, d in enumerate(features) if k not in drop)
+
+
 def _frame(
     part: Part, observed: Pose, localised: Pose, cost: float, environment: Sequence[Part]
 ) -> KeyFrame:
     exact_pose = rational_pose(localised)
     exact = part.placed(exact_pose)
     floating = part.placed(localised)
-    features = detect_contacts(floating, environment, tolerance=CONTACT_CONFIRM_TOLERANCE)
+    found = detect_contacts(floating, environment, tolerance=CONTACT_CONFIRM_TOLERANCE)
+    features = merge_coincident(found, floating, environment)
     by_name = {e.name: e for e in environment}
     contacts = tuple(_exact_contact(d, exact, by_name) for d in features)
     state = classify(contacts).state if contacts else State.S
@@ -196,18 +313,21 @@ class _Observation:
         chosen = [self.candidates[k] for k in idx]
         return localise(self.observed, chosen, self.vertices, noise=self.bounds)
 
-    def attempt(self, idx: tuple[int, ...], check_depth: bool = True) -> tuple[float, Pose] | None:
-        """``(cost, localised pose)`` of the hypothesis ``idx`` if the noise explains it
-        (and, with ``check_depth``, the localised part overlaps nothing)."""
+    def attempt(
+        self, idx: tuple[int, ...], check_depth: bool = True, gate: float = NOISE_GATE
+    ) -> tuple[float, Pose | None] | None:
+        """``(cost, localised pose)`` of the hypothesis ``idx`` if its correction spans at
+        most ``gate`` noise bounds; the pose is None when, with ``check_depth``, the
+        localised part overlaps something.  None if it does not fit."""
         try:
             loc = self.localise(idx)
         except PlanningError:
             return None
         cost = correction_cost(self.observed, loc, self.bounds)
-        if cost > NOISE_GATE:
+        if cost > gate:
             return None
         depth = _deepest(self.part.placed(loc), self.environment)[0] if check_depth else 0.0
-        return None if depth > RECOGNITION_DEPTH_TOLERANCE else (cost, loc)
+        return (cost, None if depth > RECOGNITION_DEPTH_TOLERANCE else loc)
 
 
 def _largest_fitting(obs: _Observation) -> list[tuple[float, Pose]]:
@@ -226,8 +346,8 @@ def _largest_fitting(obs: _Observation) -> list[tuple[float, Pose]]:
                     "this geometry (lower observation_noise if the sensor allows)"
                 )
             found = obs.attempt(idx)
-            if found is not None:
-                passing.append(found)
+            if found is not None and found[1] is not None:
+                passing.append((found[0], found[1]))
         if passing:
             break
     return passing
@@ -263,7 +383,7 @@ def _no_fit(obs: _Observation) -> PlanningError:
 
 def _one_reading(frames: Sequence[KeyFrame], obs: _Observation) -> None:
     """Refuse winning hypotheses that disagree on the state or the contacts."""
-    readings = {(f.state.value, frozenset(d.key for d in f.features)) for f in frames}
+    readings = {f.reading for f in frames}
     if len(readings) > 1:
         states = sorted({state for state, _ in readings})
         how = (
@@ -276,6 +396,68 @@ def _one_reading(frames: Sequence[KeyFrame], obs: _Observation) -> None:
             f"observation noise it can be {how} (equally many contacts fit); observe it more "
             "precisely"
         )
+
+
+def _wider(obs: _Observation) -> _Observation:
+    """The observation with the noise bounds and the candidate search widened by
+    :data:`NEAR_STATE_FACTOR` (the gate stays in declared noise bounds)."""
+    tolerance = NEAR_STATE_FACTOR * obs.tolerance
+    candidates = contact_candidates(obs.part, obs.observed, obs.environment, tolerance)
+    return dataclasses.replace(obs, tolerance=tolerance, candidates=candidates)
+
+
+def _near_hypotheses(obs: _Observation) -> tuple[list[tuple[float, Pose]], bool]:
+    """The localisations of every hypothesis fitting within :data:`NEAR_STATE_FACTOR`
+    times the gate, and whether all were tried (False past
+    :data:`MAX_CONTACT_HYPOTHESES`).  Smallest first: a set whose correction is too
+    large (or contradictory) has no superset that fits, so supersets of it are skipped."""
+    gate = NEAR_STATE_FACTOR * NOISE_GATE
+    alive: list[tuple[int, ...]] = [()]
+    found, tried = [], 0
+    for size in range(1, len(obs.candidates) + 1):
+        fitting = set(alive)
+        grown: list[tuple[int, ...]] = []
+        for idx in itertools.combinations(range(len(obs.candidates)), size):
+            if any(idx[:k] + idx[k + 1 :] not in fitting for k in range(size)):
+                continue
+            tried += 1
+            if tried > MAX_CONTACT_HYPOTHESES:
+                return found, False
+            got = obs.attempt(idx, gate=gate)
+            if got is None:
+                continue
+            grown.append(idx)
+            if got[1] is not None:
+                found.append((got[0], got[1]))
+        if not grown:
+            break
+        alive = grown
+    return found, True
+
+
+def _near_readings(best: KeyFrame, obs: _Observation) -> tuple[NearReading, ...]:
+    """The other readings with at least as many contacts as ``best`` that an observation
+    off by up to :data:`NEAR_STATE_FACTOR` times the declared noise would give, one per
+    reading (its smallest correction), nearest first."""
+    wide = _wider(obs)
+    found, complete = _near_hypotheses(wide)
+    near: dict[tuple, NearReading] = {}
+    for cost, loc in found:
+        floating = obs.part.placed(loc)
+        found_here = detect_contacts(floating, obs.environment, tolerance=CONTACT_CONFIRM_TOLERANCE)
+        features = merge_coincident(found_here, floating, obs.environment)
+        keys = frozenset(d.key for d in features)
+        if len(features) < len(best.features) or keys == best.reading[1]:
+            continue
+        frame = _frame(obs.part, obs.observed, loc, cost, obs.environment)
+        if frame.reading == best.reading or len(frame.contacts) < len(best.contacts):
+            continue
+        if frame.reading not in near or cost < near[frame.reading].cost:
+            near[frame.reading] = NearReading(frame.state, len(frame.contacts), cost)
+    out = sorted(near.values(), key=lambda r: r.cost)
+    if not complete:
+        out.append(NearReading(None, 0, NEAR_STATE_FACTOR * NOISE_GATE))
+    return tuple(out)
 
 
 def recognise(
@@ -295,9 +477,13 @@ def recognise(
     likely pose satisfying it) and kept if its correction spans at most
     :data:`NOISE_GATE` noise bounds (:func:`~apo_sym.apo.localisation.correction_cost`)
     and the localised part overlaps nothing (deeper than
-    :data:`RECOGNITION_DEPTH_TOLERANCE`).  The largest kept hypotheses win (a
-    demonstrated part is in the contacts the observation allows); if they disagree
-    on the contact state, the evidence is ambiguous and the key frame is refused.
+    :data:`RECOGNITION_DEPTH_TOLERANCE`).  The largest kept hypotheses win (the tie
+    principle: a demonstrated part is in the contacts the observation allows, so more
+    contacts win); if they disagree on the contact state, the evidence is ambiguous
+    and the key frame is refused.  Every other reading with at least as many contacts
+    that fits within :data:`NEAR_STATE_FACTOR` times the declared noise is listed in
+    the key frame's ``near`` (real error beyond the declared noise could have given
+    it; ``apo-sym plan --strict`` refuses such a frame).
 
     Parameters
     ----------
@@ -347,4 +533,5 @@ def recognise(
         raise _no_fit(obs)
     frames = [_frame(part, observed, loc, cost, environment) for cost, loc in passing]
     _one_reading(frames, obs)
-    return min(frames, key=lambda f: f.cost)
+    best = min(frames, key=lambda f: f.cost)
+    return dataclasses.replace(best, near=_near_readings(best, obs))

@@ -8,8 +8,8 @@ exist -- into plain JSON data that a program can consume without reading this
 code: a format name and :data:`PLAN_SCHEMA_VERSION`, the units stated once
 (inch and degree, every pose in the robot frame), named fields instead of
 positional lists, part poses and gripper poses labelled as such, per key frame
-the recognised contacts and the localisation correction (observed against
-localised pose), per transition its motion, the robot program, the check's
+the recognised contacts, the localisation correction (observed against
+localised pose) and the readings near it, per transition its motion, the robot program, the check's
 verdict and worst penetration, and, when something failed, an ``error`` object
 saying at which stage and where it stopped (what was done before is kept).
 
@@ -61,7 +61,7 @@ __all__ = [
 #: The ``format`` field of the plan's JSON.
 PLAN_FORMAT = "apo-sym-plan"
 #: Version of :data:`PLAN_SCHEMA`; raised on any incompatible change of the layout.
-PLAN_SCHEMA_VERSION = 1
+PLAN_SCHEMA_VERSION = 2
 #: Floats in the JSON are rounded to this many decimals (1e-9 inch, far below the
 #: robot's 0.01 inch steppers); exact values are given as rational strings besides.
 REPORT_DIGITS = 9
@@ -144,6 +144,14 @@ def _key_frame(frame: KeyFrame, table: TableSpec, task: PartTask, label: str) ->
         "gripper_pose": _gripper(table_to_robot(frame.localised, table), task.grasp),
         "correction": _correction(frame, task.part.polygon),
         "contacts": _contacts(frame, table, task.part.name),
+        "near_readings": [
+            {
+                "state": None if r.state is None else r.state.value,
+                "contacts": r.contacts,
+                "cost": _r(r.cost),
+            }
+            for r in frame.near
+        ],
     }
 
 
@@ -389,6 +397,19 @@ _KEY_FRAME = _object(
             description="localised minus observed pose, and the largest vertex displacement",
         ),
         "contacts": _array(_CONTACT),
+        "near_readings": _array(
+            _object(
+                {
+                    "state": {"oneOf": [_STATE, {"type": "null"}]},
+                    "contacts": {"type": "integer", "minimum": 0},
+                    "cost": {"type": "number", "minimum": 0},
+                }
+            ),
+            "other readings with at least as many contacts that an observation off by "
+            "up to NEAR_STATE_FACTOR times the declared noise would give (cost in noise "
+            "bounds; state null: too many nearby contacts to try every reading); empty "
+            "when the reading stands clear",
+        ),
     }
 )
 _ENDS = {

@@ -39,6 +39,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "-o", "--output", metavar="FILE", help="write the program (in --dialect) to FILE"
     )
     flag(p, "--no-check", "do not run the program in the simulator")
+    flag(
+        p,
+        "--strict",
+        "refuse a key frame that another reading nearly fits (within 3 times the "
+        "declared observation noise) instead of planning it with a warning",
+    )
     p.add_argument(
         "--plot",
         metavar="DIR",
@@ -64,6 +70,21 @@ def _motion_text(step) -> str:
     return f"direction ({m.direction[0]:.3f}, {m.direction[1]:.3f}), {m.distance:.3f} inch"
 
 
+def _contacts(n: int) -> str:
+    return f"{n} contact{'' if n == 1 else 's'}"
+
+
+def _near_lines(task) -> list[str]:
+    """The warnings of a part's key frames that another reading nearly fits."""
+    named = [("storage", task.storage)] + [(f"frame {j}", f) for j, f in enumerate(task.frames)]
+    return [
+        f"  warning: {name} read as {frame.state.value} ({_contacts(len(frame.contacts))}), "
+        f"but {near.describe()}"
+        for name, frame in named
+        for near in frame.near
+    ]
+
+
 def _print_model(model, file: str) -> None:
     print(f"Task model of {file}")
     for task in model.tasks:
@@ -72,6 +93,8 @@ def _print_model(model, file: str) -> None:
             f"{task.part.name}: stored in {task.storage.state.value}, observed {states}; "
             f"grasp ({float(task.grasp.x):g}, {float(task.grasp.y):g})"
         )
+        for line in _near_lines(task):
+            print(line)
         for s in task.steps:
             print(
                 f"  {s.stage:<12}{s.source.value:>3} -> {s.target.value:<3} {s.label:<5} "
@@ -126,7 +149,7 @@ def run(args: argparse.Namespace) -> int:
         done["scene"] = load_scene_file(args.file)
         stage = "recognition"
         try:
-            done["model"] = plan_scene(done["scene"])
+            done["model"] = plan_scene(done["scene"], strict=args.strict)
         except ApoSymError as exc:
             partial = _partial_model(done["scene"], exc)
             if partial is not None:

@@ -71,7 +71,8 @@ def test_every_example_is_in_the_table():
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(SCENES))
 def test_every_example_plans_and_passes_the_check(capsys, name):
-    status, data, _ = run_json(capsys, str(ROOT / name))
+    # strict: no key frame of an example is near another reading
+    status, data, _ = run_json(capsys, str(ROOT / name), "--strict")
     assert status == 0 and data["status"] == "ok" and data["error"] is None
     steps = {
         p["name"]: [f"{t['from']}->{t['to']} {t['label']}" for t in p["transitions"]]
@@ -85,6 +86,7 @@ def test_every_example_plans_and_passes_the_check(capsys, name):
     for part in data["parts"]:
         for frame in [part["storage"], *part["key_frames"]]:
             assert (frame["state"] == "S") == (frame["contacts"] == [])
+            assert frame["near_readings"] == []
             # a correction is what localisation moved: at most twice the observation tolerance
             assert frame["correction"]["max_vertex_displacement"] <= 0.04
 
@@ -105,7 +107,7 @@ def test_plan_prints_task_model_program_and_check(capsys):
 def test_plan_json_is_self_describing(capsys):
     status, data, _ = run_json(capsys, EXAMPLE)
     assert status == 0
-    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 1
+    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 2
     assert data["units"] == {"length": "inch", "angle": "deg", "frame": "robot"}
     assert data["scene"]["tables"]["work_table"]["origin"] == {"x": 24.0, "y": 2.0}
     assert [p["final_state"] for p in data["parts"]] == ["A1", "A1", "E"]
@@ -200,6 +202,35 @@ def stacked(tmp_path, change):
     path = tmp_path / "scene.yaml"
     path.write_text(yaml.safe_dump(data))
     return str(path)
+
+
+def three_part(tmp_path, change):
+    data = yaml.safe_load(Path(EXAMPLE).read_text())
+    change(data)
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+def test_a_reading_near_another_is_flagged_and_strict_refuses_it(tmp_path, capsys):
+    def beyond_the_declared_noise(data):
+        # part1 0.009 inch and 0.244 degree off with 0.005 inch and 0.2 degree declared
+        data["observation_noise"] = {"position": 0.005, "angle": 0.2}
+        data["observations"][0]["frames"][1] = {"x": 2.0, "y": 1.384, "theta": 0.244}
+
+    path = three_part(tmp_path, beyond_the_declared_noise)
+    assert main(["plan", path, "--no-check"]) == 0
+    out = capsys.readouterr().out
+    assert "part1: stored in A1, observed S -> A;" in out
+    assert "  warning: frame 1 read as A (1 contact), but A1 with 2 contacts fits" in out
+    status, data, _ = run_json(capsys, path, "--no-check")
+    near = data["parts"][0]["key_frames"][1]["near_readings"]
+    assert status == 0 and "A1" in [r["state"] for r in near]
+    assert all(r["cost"] > 2 and r["contacts"] >= 1 for r in near)
+    status, data, err = run_json(capsys, path, "--strict")
+    assert status == 2 and data["error"]["stage"] == "recognition"
+    assert data["error"]["field"] == "observations[0].frames[1]"
+    assert "(strict)" in data["error"]["message"] and "\n" not in err.strip()
 
 
 def test_planning_failure_keeps_the_parts_before_it(tmp_path, capsys):
