@@ -467,6 +467,7 @@ def recognise(
     *,
     where: str = "pose",
     noise: ObservationNoise | None = None,
+    near: bool = True,
 ) -> KeyFrame:
     """Recognise one key frame: contact hypotheses, fine localisation, exact contact state.
 
@@ -497,6 +498,9 @@ def recognise(
         A name for the key frame, used in error messages.
     noise
         The observation noise model.
+    near
+        Whether to look for the near readings (False leaves ``near`` empty: for a pose
+        only needed localised).
 
     Raises
     ------
@@ -534,4 +538,4 @@ def recognise(
     frames = [_frame(part, observed, loc, cost, environment) for cost, loc in passing]
     _one_reading(frames, obs)
     best = min(frames, key=lambda f: f.cost)
-    return dataclasses.replace(best, near=_near_readings(best, obs))
+    return dataclasses.replace(best, near=_near_readings(best, obs)) if near else best

@@ -173,9 +173,9 @@ class _Builder(_Reader):
             return None
         self.unique([p["name"] for p in data["parts"]], "parts")
         self.names_distinct(data["parts"], (parts_table, work_table))
-        parts = self.parts(data["parts"], parts_table)
-        observations = self.observations(data, parts, work_table)
         noise = self.attempt(self.noise, data.get("observation_noise", {}))
+        parts = self.parts(data["parts"], parts_table, noise)
+        observations = self.observations(data, parts, work_table, noise)
         if robot is None or noise is None or self.problems:
             return None
         return SceneSpec(
@@ -281,8 +281,14 @@ class _Builder(_Reader):
 
     # parts ---------------------------------------------------------------------------------
 
-    def parts(self, raw_parts: Sequence[Mapping[str, Any]], table: TableSpec) -> list[PartSpec]:
-        """The parts in order; a storage pose may refer to the parts stored before it."""
+    def parts(
+        self,
+        raw_parts: Sequence[Mapping[str, Any]],
+        table: TableSpec,
+        noise: ObservationNoise | None,
+    ) -> list[PartSpec]:
+        """The parts in order; a storage pose may refer to the parts stored before it
+        (each as the planner localises it, beside the fixtures)."""
         bodies: _Bodies = {f.name: (f.polygon, f.edge_names) for f in table.fixtures}
         parts: list[PartSpec] = []
         for i, p in enumerate(raw_parts):
@@ -291,11 +297,15 @@ class _Builder(_Reader):
                 dict(table.frames),
                 dict(bodies),
                 hint="a storage pose may refer to fixtures and parts listed before it",
+                localised=frozenset(s.name for s in parts),
             )
             spec = self.attempt(self.part, p, f"parts[{i}]", ctx)
             if spec is not None:
                 parts.append(spec)
-                bodies[spec.name] = (_placed(spec, spec.storage), spec.edge_names)
+                bodies[spec.name] = (
+                    _localised(spec, spec.storage, _fixtures(table), noise),
+                    spec.edge_names,
+                )
         return parts
 
     def part(self, value: Mapping[str, Any], field: str, ctx: _Context) -> PartSpec:
@@ -327,13 +337,19 @@ class _Builder(_Reader):
     # observations, robot, noise ------------------------------------------------------------
 
     def observations(
-        self, data: Mapping[str, Any], parts: Sequence[PartSpec], table: TableSpec
+        self,
+        data: Mapping[str, Any],
+        parts: Sequence[PartSpec],
+        table: TableSpec,
+        noise: ObservationNoise | None,
     ) -> list[Observation]:
         """The observations in assembly order; a key frame may refer to the parts
-        assembled before it (each in its final pose)."""
+        assembled before it (each in its final pose as the planner localises it, so
+        that a snap onto it does not add that part's observation error to its own)."""
         names = [p["name"] for p in data["parts"]]
         by_name = {p.name: p for p in parts}
         assembled: _Bodies = {f.name: (f.polygon, f.edge_names) for f in table.fixtures}
+        environment = _fixtures(table)
         observations: list[Observation] = []
         seen: list[str] = []
         for i, obs in enumerate(data["observations"]):
@@ -355,6 +371,7 @@ class _Builder(_Reader):
                 pspec.polygon,
                 pspec.edge_names,
                 hint="an observation may refer to fixtures and parts assembled before it",
+                localised=frozenset(seen[:-1]),
             )
             frames = [
                 self.attempt(_place, self, f, f"observations[{i}].frames[{j}]", ctx)
@@ -363,7 +380,9 @@ class _Builder(_Reader):
             if any(f is None for f in frames):
                 continue
             observations.append(Observation(obs["part"], tuple(frames)))
-            assembled[pspec.name] = (_placed(pspec, frames[-1]), pspec.edge_names)
+            final = _localised(pspec, frames[-1], environment, noise)
+            assembled[pspec.name] = (final, pspec.edge_names)
+            environment = [*environment, _part(pspec.name, final)]
         return observations
 
     def robot(self, value: Mapping[str, Any]) -> RobotSpec:
@@ -395,3 +414,34 @@ class _Builder(_Reader):
             if self.angle_unit == "rad":
                 angle = Fraction(math.degrees(angle))
         return ObservationNoise(position, angle)
+
+
+# --- the bodies later poses snap to --------------------------------------------------------
+
+
+def _part(name: str, polygon: Sequence[Point]) -> Any:
+    from apo_sym.geometry.scene import Part
+
+    return Part(name, list(polygon))
+
+
+def _fixtures(table: TableSpec) -> list[Any]:
+    return [_part(f.name, f.polygon) for f in table.fixtures]
+
+
+def _localised(
+    spec: PartSpec, pose: ObservedPose, environment: Sequence[Any], noise: ObservationNoise | None
+) -> tuple[Point, ...]:
+    """The polygon of ``spec`` at ``pose`` as the planner localises it among
+    ``environment`` (:func:`~apo_sym.apo.recognition.recognise`), or as written when it
+    cannot be localised (the planner then refuses that pose and says why)."""
+    from apo_sym.apo.recognition import recognise  # recognition reads scene specs
+    from apo_sym.errors import ApoSymError
+
+    try:
+        frame = recognise(
+            _part(spec.name, spec.polygon), pose.as_pose(), environment, noise=noise, near=False
+        )
+    except ApoSymError:
+        return _placed(spec, pose)
+    return tuple(frame.part.world)

@@ -68,6 +68,12 @@ class _Context:
     polygon: tuple[Point, ...] = ()
     edge_names: EdgeNames = ()
     hint: str = ""
+    localised: frozenset[str] = frozenset()  # parts whose bodies are as localised
+
+    def as_localised(self, ref: str) -> str:
+        """`` (as localised)`` when the edge ``ref`` is on a part taken as localised."""
+        body = ref if ref in self.bodies else ref.rpartition(".")[0] or ref
+        return " (as localised)" if body in self.localised else ""
 
 
 @dataclass
@@ -171,7 +177,7 @@ def _rest_on(
     lam = (dot(normal, a) - lowest) / dot(normal, normal)
     at.x, at.y = at.x + lam * normal[0], at.y + lam * normal[1]
     side = f" side {value['side']}" if "side" in value else ""
-    at.rules.append(f"rest_on {value['rest_on']}{side}")
+    at.rules.append(f"rest_on {value['rest_on']}{side}{ctx.as_localised(value['rest_on'])}")
 
 
 def _lay_on_side(
@@ -220,7 +226,7 @@ def _touch(
         )
     mu = (dot(n2, a) - min(dot(n2, w) for w in at.world(ctx.polygon))) / along
     at.x, at.y = at.x + mu * v[0], at.y + mu * v[1]
-    at.rules.append(f"touch {value['touch']}")
+    at.rules.append(f"touch {value['touch']}{ctx.as_localised(value['touch'])}")
 
 
 def _offset(

@@ -317,6 +317,26 @@ def test_part_edges_of_assembled_parts_can_be_rested_on():
     assert (cap.x, cap.y) == (5, Fraction(5, 2))
 
 
+def test_a_snap_onto_an_assembled_part_uses_its_localised_pose():
+    # the block is observed 0.004 inch high and tilted 0.08 degree; the planner
+    # localises it flat on the base, and the cap snapped onto it rests on that pose,
+    # not on the observation error (which would add to the cap's own)
+    parts = (
+        BLOCK
+        + "\n  - {name: cap, rectangle: {width: 1, height: 1}, storage: {x: 7, rest_on: shelf}}"
+    )
+    spec = build(
+        parts,
+        "  - {part: block, frames: [{x: 5, rest_on: base, offset: [0, 0.004], "
+        "turn: {angle: 0.08}}]}\n"
+        "  - {part: cap, frames: [{x: 5, rest_on: block.top, side: bottom}]}",
+    )
+    block, cap = spec.observations[0].final, spec.observations[1].final
+    assert block.y == pytest.approx(1.504) and block.theta == Fraction(8, 100)
+    assert (cap.x, cap.y, cap.theta) == (5, Fraction(5, 2), 0)
+    assert cap.rule == "rest_on block.top side bottom (as localised)"
+
+
 def test_primitives_and_edge_names():
     square = tuple((Fraction(x), Fraction(y)) for x, y in [(0, 0), (2, 0), (2, 2), (0, 2)])
     assert [edge_of(square, n) for n in ("bottom", "right", "top", "left", "e3")] == [0, 1, 2, 3, 3]
