@@ -237,6 +237,14 @@ def penetration_area(scene: Scene) -> float:
     return _overlap(scene.obj.shape, scene.environment)
 
 
+def _areal(g: Any) -> Any:
+    """The polygonal part of ``g``: a union that meets a piece only along a line or at a
+    point (a vertex in a corner) is a GeometryCollection, which has no boundary."""
+    if g.geom_type != "GeometryCollection":
+        return g
+    return shapely.union_all([p for p in shapely.get_parts(g) if p.area > 0])
+
+
 def _deepest_inside(outer: Any, body: Any) -> float:
     """Largest distance from ``body``'s boundary of a point of ``outer``'s boundary in ``body``."""
     inner = outer.boundary.intersection(body)
@@ -268,6 +276,7 @@ def penetration_depth(a: Any, b: Any) -> float:
     >>> penetration_depth(Polygon([(0, 1), (1, 1), (1, 2)]), wall)  # touching
     0.0
     """
+    a, b = _areal(a), _areal(b)
     if a.is_empty or b.is_empty or not a.intersects(b):
         return 0.0
     return max(_deepest_inside(a, b), _deepest_inside(b, a))

@@ -180,3 +180,18 @@ def test_penetration_depth_of_crossing_bars_without_a_vertex_inside():
     assert penetration_depth(horizontal, vertical) == pytest.approx(0.1, abs=1e-3)
     touching = Polygon([(2, -1), (3, -1), (3, 1), (2, 1)])
     assert penetration_depth(horizontal, touching) == 0.0
+
+
+def test_penetration_depth_of_a_collection_with_a_stray_line():
+    # a union that leaves a line or a point beside the area (a vertex in a corner) is a
+    # GeometryCollection; its area is what penetrates
+    from shapely.geometry import GeometryCollection, LineString, Polygon
+
+    from apo_sym.geometry.simulate import penetration_depth
+
+    wall = Polygon([(0, 0), (4, 0), (4, 1), (0, 1)])
+    tip = Polygon([(2, 0.9), (3, 1.9), (2, 2.9), (1, 1.9)])
+    mixed = GeometryCollection([tip, LineString([(5, 5), (6, 6)])])
+    assert penetration_depth(mixed, wall) == pytest.approx(0.1)
+    assert penetration_depth(wall, mixed) == pytest.approx(0.1)
+    assert penetration_depth(GeometryCollection([LineString([(1, 0.5), (2, 0.5)])]), wall) == 0
