@@ -8,6 +8,8 @@ from fractions import Fraction
 
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from apo_sym import State
 from apo_sym.apo.plan import plan_scene
@@ -122,6 +124,40 @@ def test_the_three_part_copy_reading_a_corner_is_flagged_and_strict_refuses_it()
     assert all(f.near == () for t in model.tasks[1:] for f in t.frames)
     with pytest.raises(PlanningError, match=r"^observations\[0\]\.frames\[1\]: read as A "):
         plan_scene(scene_from_data(data), strict=True)
+
+
+def readings(model) -> list:
+    return [(t.storage.state, tuple(f.state for f in t.frames)) for t in model.tasks]
+
+
+REFERENCE = readings(plan_scene(scene_from_data(RAW)))
+unit = st.floats(min_value=-1, max_value=1, allow_nan=False)
+
+
+@pytest.mark.slow
+@settings(max_examples=6, deadline=None)  # each example plans the whole scene (~1 s)
+@given(st.booleans(), st.lists(st.tuples(unit, unit, unit), min_size=9, max_size=9))
+def test_real_error_up_to_three_times_the_noise_is_right_refused_or_flagged(declared, jitter):
+    """Declared (0.005 inch, 0.2 degree) or the default (0.005 inch, 0.1 degree) kept:
+    the files' own errors (up to 0.004 inch and 0.1 degree) plus the jitter stay within
+    three times the noise, and every copy reads as the original, is refused, or flags
+    the key frame whose reading real error could have changed."""
+    data = copy.deepcopy(RAW)
+    angle = 0.2 if declared else 0.1
+    if declared:
+        data["observation_noise"] = {"position": 0.005, "angle": angle}
+    poses = [p["storage"] for p in data["parts"]]
+    poses += [f for o in data["observations"] for f in o["frames"]]
+    for pose, (dx, dy, dt) in zip(poses, jitter, strict=True):
+        pose["x"] += 0.011 * dx
+        pose["y"] += 0.011 * dy
+        pose["theta"] += (3 * angle - 0.1) * dt
+    try:
+        model = plan_scene(scene_from_data(data))
+    except PlanningError:
+        return
+    flagged = any(f.near for t in model.tasks for f in (t.storage, *t.frames))
+    assert flagged or readings(model) == REFERENCE
 
 
 # --- coincident contacts -----------------------------------------------------------------
