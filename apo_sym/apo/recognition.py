@@ -99,23 +99,27 @@ class NearReading:
         Its correction in declared noise bounds
         (:func:`~apo_sym.apo.localisation.correction_cost`; at most
         :data:`NEAR_STATE_FACTOR` times :data:`NOISE_GATE`).
+    touches
+        The bodies its contacts touch, sorted.
     """
 
     state: State | None
     contacts: int
     cost: float
+    touches: tuple[str, ...] = ()
 
     def describe(self) -> str:
         """One line: what the other reading is and how far it is.
 
-        >>> NearReading(State.A1, 2, 2.41).describe()
-        'A1 with 2 contacts fits with a correction of 2.41 noise bounds'
+        >>> NearReading(State.A1, 2, 2.41, ("base",)).describe()
+        'A1 with 2 contacts (touching base) fits with a correction of 2.41 noise bounds'
         """
         if self.state is None:
             return "too many nearby contacts to try every reading"
         plural = "" if self.contacts == 1 else "s"
+        touching = f" (touching {', '.join(self.touches)})" if self.touches else ""
         return (
-            f"{self.state.value} with {self.contacts} contact{plural} fits with a "
+            f"{self.state.value} with {self.contacts} contact{plural}{touching} fits with a "
             f"correction of {self.cost:.2f} noise bounds"
         )
 
@@ -398,6 +402,13 @@ def _one_reading(frames: Sequence[KeyFrame], obs: _Observation) -> None:
         )
 
 
+def _touched(features: Sequence[DetectedContact]) -> tuple[str, ...]:
+    """The environment bodies a part's contacts touch, sorted."""
+    return tuple(
+        sorted({d.edge_part if d.vertex_owner == "object" else d.vertex_part for d in features})
+    )
+
+
 def _wider(obs: _Observation) -> _Observation:
     """The observation with the noise bounds and the candidate search widened by
     :data:`NEAR_STATE_FACTOR` (the gate stays in declared noise bounds)."""
@@ -453,7 +464,9 @@ def _near_readings(best: KeyFrame, obs: _Observation) -> tuple[NearReading, ...]
         if frame.reading == best.reading or len(frame.contacts) < len(best.contacts):
             continue
         if frame.reading not in near or cost < near[frame.reading].cost:
-            near[frame.reading] = NearReading(frame.state, len(frame.contacts), cost)
+            near[frame.reading] = NearReading(
+                frame.state, len(frame.contacts), cost, _touched(frame.features)
+            )
     out = sorted(near.values(), key=lambda r: r.cost)
     if not complete:
         out.append(NearReading(None, 0, NEAR_STATE_FACTOR * NOISE_GATE))

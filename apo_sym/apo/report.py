@@ -149,6 +149,7 @@ def _key_frame(frame: KeyFrame, table: TableSpec, task: PartTask, label: str) ->
                 "state": None if r.state is None else r.state.value,
                 "contacts": r.contacts,
                 "cost": _r(r.cost),
+                "touches": list(r.touches),
             }
             for r in frame.near
         ],
@@ -403,6 +404,7 @@ _KEY_FRAME = _object(
                     "state": {"oneOf": [_STATE, {"type": "null"}]},
                     "contacts": {"type": "integer", "minimum": 0},
                     "cost": {"type": "number", "minimum": 0},
+                    "touches": _array(_TEXT),
                 }
             ),
             "other readings with at least as many contacts that an observation off by "

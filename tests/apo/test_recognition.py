@@ -72,7 +72,7 @@ def test_a_tilt_beyond_the_declared_noise_is_read_as_a_corner_and_flagged():
     assert frame.state is State.A
     assert [(r.state, r.contacts) for r in frame.near] == [(State.A1, 2)]
     assert NOISE_GATE < frame.near[0].cost <= NEAR_STATE_FACTOR * NOISE_GATE
-    assert frame.near[0].describe().startswith("A1 with 2 contacts fits with a correction of")
+    assert frame.near[0].describe().startswith("A1 with 2 contacts (touching table) fits with a")
 
 
 def test_a_tilt_far_beyond_the_declared_noise_is_not_near():

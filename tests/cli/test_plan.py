@@ -222,7 +222,10 @@ def test_a_reading_near_another_is_flagged_and_strict_refuses_it(tmp_path, capsy
     assert main(["plan", path, "--no-check"]) == 0
     out = capsys.readouterr().out
     assert "part1: stored in A1, observed S -> A;" in out
-    assert "  warning: frame 1 read as A (1 contact), but A1 with 2 contacts fits" in out
+    assert (
+        "  warning: frame 1 read as A (1 contact), but A1 with 2 contacts (touching base) fits"
+        in out
+    )
     status, data, _ = run_json(capsys, path, "--no-check")
     near = data["parts"][0]["key_frames"][1]["near_readings"]
     assert status == 0 and "A1" in [r["state"] for r in near]
