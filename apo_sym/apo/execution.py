@@ -9,10 +9,11 @@ translation or rotation checked along its whole sweep by
 and the parts lying on it; at the safe height the carried part's footprint must
 keep clear of the workspace obstacles.  Penetration is a **depth** (the deepest
 point of the swept region inside a body, see
-:func:`apo_sym.geometry.simulate.penetration_depth`), tolerated up to
-:data:`~apo_sym.apo.motions.PENETRATION_DEPTH_TOLERANCE` (the program's 0.01 inch
-steps put a part up to about 0.0071 inch off its planned pose, so planned
-contacts execute a little loose or tight); a corner driven deeper is a collision,
+:func:`apo_sym.geometry.simulate.penetration_depth`), tolerated up to the scene's
+``robot.max_penetration`` (by default
+:data:`~apo_sym.apo.motions.PENETRATION_DEPTH_TOLERANCE`: the program's 0.01 inch
+steps put a part up to about 0.0071 inch off its planned pose, so planned contacts
+execute a little loose or tight); a corner driven deeper is a collision,
 however small the overlap area.
 
 :func:`check_plan` then recognises, like an observation with the program's own
@@ -84,6 +85,9 @@ class ExecutionReport:
         Each part's pose after the program (robot frame).
     worst_penetration
         The largest penetration depth (inch) of a checked sweep or landing.
+    allowed_penetration
+        The deepest penetration (inch) the check accepts (the scene's
+        ``robot.max_penetration``).
     motions
         Number of in-plane motions of a held part that were checked.
     visits
@@ -97,6 +101,7 @@ class ExecutionReport:
 
     poses: dict[str, Pose]
     worst_penetration: float = 0.0
+    allowed_penetration: float = PENETRATION_DEPTH_TOLERANCE
     motions: int = 0
     visits: list[tuple[int, str, str, Pose]] = field(default_factory=list)
     final_states: dict[str, State] = field(default_factory=dict)
@@ -108,6 +113,7 @@ class _World:
         spec = model.scene
         self.spec = spec
         self.safe, self.low = float(spec.robot.safe_height), float(spec.robot.grasp_height)
+        self.allowed = float(spec.robot.max_penetration)
         self.tables = (spec.parts_table, spec.work_table)
         self.fixtures = {t.name: _shifted(table_fixtures(t), t) for t in self.tables}
         self.shapes = {t.part.name: Part(t.part.name, t.part.polygon) for t in model.tasks}
@@ -119,7 +125,7 @@ class _World:
         self.tool = (*HOME, self.safe, 0.0)
         self.held: str | None = None
         self.grip = Pose(0.0, 0.0, 0.0)
-        self.report = ExecutionReport(self.poses)
+        self.report = ExecutionReport(self.poses, allowed_penetration=self.allowed)
         self.command: Any = None
         self.n = 0
 
@@ -159,11 +165,11 @@ class _World:
             raise self.fail(n, f"the motion of {self.held} cannot be checked: {exc}") from None
         self.report.worst_penetration = max(self.report.worst_penetration, depth)
         self.report.motions += 1
-        if depth > PENETRATION_DEPTH_TOLERANCE:
+        if depth > self.allowed:
             raise self.fail(
                 n,
                 f"{self.held} penetrates the {table.name} scene: it cuts {depth:.3g} inch "
-                f"into {hit} (tolerance {PENETRATION_DEPTH_TOLERANCE} inch)",
+                f"into {hit} (the scene allows {self.allowed:g} inch, robot.max_penetration)",
             )
 
     def free(self, n: int, path: LineString | Point, radius: float) -> None:
@@ -236,11 +242,12 @@ def _straight(w: _World, n: int, target: tuple[float, float, float, float]) -> N
             default=(0.0, None),
         )
         w.report.worst_penetration = max(w.report.worst_penetration, depth)
-        if depth > PENETRATION_DEPTH_TOLERANCE:
+        if depth > w.allowed:
             raise w.fail(
                 n,
                 f"{w.held} is lowered onto another object at the {table.name}: it lands "
-                f"{depth:.3g} inch deep in {hit}",
+                f"{depth:.3g} inch deep in {hit} (the scene allows {w.allowed:g} inch, "
+                "robot.max_penetration)",
             )
         w.visit()
     elif planar:

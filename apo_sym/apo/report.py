@@ -296,6 +296,7 @@ def plan_report(
         check |= {
             "motions_checked": execution.motions,
             "worst_penetration": _r(execution.worst_penetration),
+            "allowed_penetration": _r(execution.allowed_penetration),
             "final_states": {k: v.value for k, v in execution.final_states.items()},
         }
     return {
@@ -498,6 +499,12 @@ _CHECK = _object(
         "motions_checked": {"type": "integer", "minimum": 0},
         "worst_penetration": {
             "description": "largest sweep penetration depth (inch)",
+            "type": "number",
+            "minimum": 0,
+        },
+        "allowed_penetration": {
+            "description": "the deepest penetration the check accepts (inch, the scene's "
+            "robot.max_penetration)",
             "type": "number",
             "minimum": 0,
         },

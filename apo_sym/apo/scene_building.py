@@ -395,6 +395,11 @@ class _Builder(_Reader):
                 if "gripper_radius" in value
                 else Fraction(1, 4)
             ),
+            max_penetration=(
+                self.length(value["max_penetration"], "robot.max_penetration")
+                if "max_penetration" in value
+                else Fraction(1, 100)
+            ),
         )
         if robot.grasp_height >= robot.safe_height:
             raise self.fail(

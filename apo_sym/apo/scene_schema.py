@@ -233,6 +233,12 @@ _ROBOT = _d(
                 "the fingers' footprint around a grasp point (default 0.25 inch)",
                 {"type": "number", "minimum": 0},
             ),
+            "max_penetration": _d(
+                "the deepest penetration the execution check accepts (default 0.01 inch, "
+                "the robot's step; the program's rounding puts a part up to about 0.007 "
+                "inch off its planned pose)",
+                {"type": "number", "minimum": 0},
+            ),
         },
         required=["arm", "safe_height", "grasp_height"],
     ),

@@ -206,13 +206,16 @@ class Observation:
 
 @dataclass(frozen=True)
 class RobotSpec:
-    """The manipulator: arm number, Z heights of free motion and of holding a part, and the
-    radius of the fingers' footprint around a grasp point (inches)."""
+    """The manipulator: arm number, Z heights of free motion and of holding a part, the
+    radius of the fingers' footprint around a grasp point, and the deepest penetration
+    the execution check accepts (inches; by default the planner's own tolerance,
+    0.01 inch, the robot's step)."""
 
     arm: int
     safe_height: Fraction
     grasp_height: Fraction
     gripper_radius: Fraction = Fraction(1, 4)
+    max_penetration: Fraction = Fraction(1, 100)
 
 
 @dataclass(frozen=True)

@@ -216,6 +216,7 @@ def _report(args: argparse.Namespace, done: dict[str, Any], stage: str | None, e
     report = done["execution"]
     finals = ", ".join(f"{k} {v.value}" for k, v in report.final_states.items())
     print(
-        f"Execution check: {report.motions} part motions simulated without penetration "
-        f"(worst {report.worst_penetration:.4f} inch); final poses and states match ({finals})"
+        f"Execution check: {report.motions} part motions simulated; worst penetration "
+        f"{report.worst_penetration:.4f} inch (allowed {report.allowed_penetration:g}); "
+        f"final poses and states match ({finals})"
     )

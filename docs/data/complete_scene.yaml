@@ -10,6 +10,7 @@ robot:
   safe_height: 5
   grasp_height: 1
   gripper_radius: 0.2
+  max_penetration: 0.01            # the deepest penetration the check accepts
 
 workspace:
   obstacles:                       # robot frame

@@ -100,7 +100,8 @@ def test_plan_prints_task_model_program_and_check(capsys):
     assert "S -> E   R6    rotate to touch      CCW 20.00 deg about (30.000, 4.000)" in model
     assert model.count("A1 -> S   T4    translate to detach") == 3
     assert len(parse_robotworld(program).sections) == 9
-    assert check.startswith("Execution check: 6 part motions simulated without penetration")
+    assert check.startswith("Execution check: 6 part motions simulated; worst penetration 0.0000")
+    assert "inch (allowed 0.01); final poses" in check
     assert "(part1 A1, part2 A1, part3 E)" in check
 
 
@@ -194,6 +195,22 @@ def test_failed_check_is_reported_with_the_command_and_no_program_written(
     assert data["parts"] and data["program"] is not None  # what was done before is kept
     assert err.startswith("apo-sym plan: error: program command 7")
     assert not out.exists()
+
+
+def test_the_check_refuses_more_penetration_than_the_scene_allows(tmp_path, capsys):
+    # the rounded program leaves the rhombus 0.0017 inch in a wall: reported, and
+    # refused by a scene that allows less
+    example = ROOT / "examples" / "rhombus_rotation_about_centre.yaml"
+    status, report, _ = run_json(capsys, str(example))
+    worst = report["check"]["worst_penetration"]
+    assert status == 0 and report["check"]["allowed_penetration"] == 0.01 and worst > 0.001
+    data = yaml.safe_load(example.read_text())
+    data["robot"]["max_penetration"] = 0.001
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(data))
+    status, report, _ = run_json(capsys, str(path))
+    assert status == 2 and report["check"]["verdict"] == "failed"
+    assert "(the scene allows 0.001 inch, robot.max_penetration)" in report["error"]["message"]
 
 
 def stacked(tmp_path, change):
