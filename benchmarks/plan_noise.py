@@ -41,6 +41,7 @@ from __future__ import annotations
 import argparse
 import copy
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -131,6 +132,7 @@ def main() -> None:
             rows.append(
                 {"scene": name, "regime": regime, "position": level[0], "angle": level[1]} | counts
             )
+            print(json.dumps(rows[-1]), file=sys.stderr, flush=True)  # progress
     seconds = time.perf_counter() - start
     if args.rst:
         print(".. list-table::\n   :header-rows: 1\n")

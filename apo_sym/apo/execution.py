@@ -57,7 +57,13 @@ from apo_sym.geometry.simulate import (
     sweep_penetration_depth,
 )
 from apo_sym.linalg import cross2, dot
-from apo_sym.robot.program import ANGLE_RESOLUTION, Program, emit_robotworld, parse_robotworld
+from apo_sym.robot.program import (
+    ANGLE_RESOLUTION,
+    STEPPER_RESOLUTION,
+    Program,
+    emit_robotworld,
+    parse_robotworld,
+)
 
 __all__ = [
     "EXECUTION_POSE_TOLERANCE",
@@ -344,11 +350,29 @@ def _recognised(shape: Part, pose: Pose, table: TableSpec, env: list[Part], wher
     return _recognised_frame(shape, pose, table, env, where).state
 
 
+# an ambiguous executed pose is the robot's precision, not an observation's
+_ROBOT_NOT_OBSERVATION = (
+    ("; observe it more precisely", ""),
+    ("the observation of", "the executed pose of"),
+    ("within the observation noise", "at that precision"),
+)
+
+
 def _recognised_frame(shape: Part, pose: Pose, table: TableSpec, env: list[Part], where: str):
     local = robot_to_table(pose, table)
     try:
-        return recognise(shape, local, env, where=where, noise=EXECUTION_NOISE)
+        return recognise(shape, local, env, where=where, noise=EXECUTION_NOISE, near=False)
     except PlanningError as exc:
+        reason = str(exc).removeprefix(f"{where}: ")
+        if "ambiguous" in reason:  # the cause is the robot's precision, not an observation
+            for said, meant in _ROBOT_NOT_OBSERVATION:
+                reason = reason.replace(said, meant)
+            raise VerificationError(
+                f"{where}: the robot's steps ({STEPPER_RESOLUTION} inch, {ANGLE_RESOLUTION} "
+                f"deg) place a part only to within {float(EXECUTION_NOISE.position):g} inch "
+                f"and {float(EXECUTION_NOISE.angle):g} deg, so its contacts cannot be "
+                f"verified: {reason}; a clearance this small needs a robot with finer steps"
+            ) from None
         raise VerificationError(
             f"{where}: the executed pose is not a contact state: {exc}"
         ) from None

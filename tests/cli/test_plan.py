@@ -213,6 +213,28 @@ def test_the_check_refuses_more_penetration_than_the_scene_allows(tmp_path, caps
     assert "(the scene allows 0.001 inch, robot.max_penetration)" in report["error"]["message"]
 
 
+def test_a_clearance_below_the_robots_step_names_the_robot_as_the_cause(tmp_path, capsys):
+    # a 20 mm peg into a 20.1 mm slot, observed precisely: the plan is right, but the
+    # robot's 0.01 inch steps cannot verify which wall the peg touches
+    data = yaml.safe_load((ROOT / "examples" / "peg_in_slot_mm.yaml").read_text())
+    data["observation_noise"] = {"position": 0.01, "angle": 0.01}
+    data["tables"]["work_table"]["fixtures"] = [
+        {"name": "left_block", "rectangle": {"width": 88.9, "height": 38.1, "corner": [0, 0]}},
+        {"name": "right_block", "rectangle": {"width": 145, "height": 38.1, "corner": [109, 0]}},
+        {"name": "slot_floor", "rectangle": {"width": 20.1, "height": 25.4, "corner": [88.9, 0]}},
+    ]
+    data["parts"][0]["rectangle"] = {"width": 20, "height": 50.8}
+    for frame in data["observations"][0]["frames"]:
+        frame["x"] = 98.95
+    path = tmp_path / "snug.yaml"
+    path.write_text(yaml.safe_dump(data))
+    status, report, _ = run_json(capsys, str(path))
+    assert status == 2 and report["error"]["stage"] == "check"
+    message = report["error"]["message"]
+    assert "the robot's steps (0.01 inch, 0.01 deg) place a part only to within" in message
+    assert "observe it more precisely" not in message and "finer steps" in message
+
+
 def stacked(tmp_path, change):
     data = yaml.safe_load((ROOT / "examples" / "stacked_blocks.yaml").read_text())
     change(data)
