@@ -98,7 +98,10 @@ from apo_sym.geometry.scene import Part
 from apo_sym.geometry.simulate import Rotation, Translation
 from apo_sym.transitions.graph import disassembly_path, transition_graph
 
-__all__ = ["plan_scene"]
+__all__ = ["LIFT_MACRO", "plan_scene"]
+
+#: The macro of an assembly step lifted over an obstacle between two free key frames.
+LIFT_MACRO = "lift over and lower"
 
 
 def _step(
@@ -220,14 +223,28 @@ def _observed_motion(
     return _observed_translation(previous, frame), False
 
 
+def _lift(at: _Assembly, previous: KeyFrame, frame: KeyFrame) -> tuple[_Planned, Step]:
+    """Between two free key frames whose straight path is blocked: up to the safe height,
+    across, and down (its tool waypoints are filled in once the grasp is known)."""
+    planned = _Planned(Translation((0, 0)), previous.localised, frame.localised)
+    step = _step(Stage.ASSEMBLY, State.S, State.S, "lift", LIFT_MACRO, planned, at.table)
+    return planned, dataclasses.replace(step, motion=GlobalMove(()), basis=Basis.OBSERVED)
+
+
 def _next_motion(
     at: _Assembly, previous: KeyFrame, state: State, frame: KeyFrame, here: str
 ) -> tuple[_Planned, Step]:
-    """The motion from the key frame ``previous`` (in ``state``) into ``frame``."""
+    """The motion from the key frame ``previous`` (in ``state``) into ``frame``; between
+    two free key frames a lift over what blocks the straight path."""
     rotated = _turns(previous.localised, frame.localised, at.noise)
     edge = _graph_edge(at.graph, state, frame.state, rotated)
     planned, observed_only = _observed_motion(at, previous, rotated, frame, here)
-    return planned, _named_step(at, state, frame, planned, edge, observed_only, here)
+    try:
+        return planned, _named_step(at, state, frame, planned, edge, observed_only, here)
+    except PlanningError:
+        if state is not State.S or frame.state is not State.S:
+            raise
+        return _lift(at, previous, frame)
 
 
 def _repositioning(
@@ -402,6 +419,18 @@ def _refuse_near(frame: KeyFrame, where: str) -> None:
         )
 
 
+def _lift_path(spec: SceneSpec, part: PartSpec, grasp: Grasp, step: Step) -> Step:
+    """A lift step with its tool waypoints at the safe height, around the workspace
+    obstacles (any other step as it is)."""
+    if not isinstance(step.motion, GlobalMove):
+        return step
+    grip = Pose(float(grasp.x), float(grasp.y), 0.0)
+    tool_start, tool_goal = compose(step.start, grip), compose(step.end, grip)
+    reach = grasp_reach(part, grasp)
+    waypoints = global_path(_xy(tool_start), _xy(tool_goal), workspace_obstacles(spec), reach)
+    return dataclasses.replace(step, motion=GlobalMove(waypoints))
+
+
 def _part_task(scene: _Scene, i: int, work_env: list[Part], strict: bool) -> PartTask:
     """Recognise and instantiate observation ``i``, its part taken from storage and put
     among ``work_env`` (the fixtures and the parts placed before); ``strict`` refuses a
@@ -425,6 +454,7 @@ def _part_task(scene: _Scene, i: int, work_env: list[Part], strict: bool) -> Par
     )
     placements = [(storage.part, storage_env), (frames[-1].part, work_env)]
     grasp = _choose_grasp(pspec, placements, float(spec.robot.gripper_radius))
+    assembly = tuple(_lift_path(spec, pspec, grasp, s) for s in assembly)
     stored = table_to_robot(storage.localised, spec.parts_table)
     final = table_to_robot(frames[-1].localised, spec.work_table)
     last = disassembly[-1].end if disassembly else stored

@@ -21,7 +21,7 @@ from shapely.geometry import Polygon
 from apo_sym.apo.motions import PENETRATION_DEPTH_TOLERANCE, _confirm, _Planned
 from apo_sym.apo.scenefile import Grasp, RobotSpec, SceneSpec, TableSpec
 from apo_sym.apo.tables import robot_to_table, table_origin, table_to_robot
-from apo_sym.apo.taskmodel import PartTask, Stage, Step, TaskModel
+from apo_sym.apo.taskmodel import GlobalMove, PartTask, Stage, Step, TaskModel
 from apo_sym.apo.workspace import global_path, workspace_obstacles
 from apo_sym.errors import InvalidInputError, PlanningError
 from apo_sym.geometry.poses import Pose, compose, invert, pole
@@ -138,6 +138,12 @@ def _part_sections(
     cmds = _pick(robot, here, tool, obstacles)
     sections = []
     for step in task.steps:
+        if step.stage is Stage.ASSEMBLY and isinstance(step.motion, GlobalMove):
+            cmds.append(approachs(arm, tool[0], tool[1], safe, tool[2]))  # lift
+            tool = _tool(step.end, g)
+            cmds += _global_commands(robot, step, tool)
+            cmds.append(approachs(arm, tool[0], tool[1], low, tool[2]))
+            continue
         if step.stage is not Stage.GLOBAL:
             tool = _tool(step.end, g)
             cmds.append(_step_command(robot, step, tool))

@@ -459,3 +459,46 @@ def test_planned_steps_carry_the_enums(model):
         Stage.GLOBAL,
         Stage.ASSEMBLY,
     ]
+
+
+def fenced(wall_top: float = 4) -> dict:
+    """The minimal scene with a wall on the work table between two free key frames."""
+    data = copy.deepcopy(EXAMPLE_MINIMAL_SCENE)
+    wall = [[5, 0.5], [5.5, 0.5], [5.5, wall_top], [5, wall_top]]
+    data["tables"]["work_table"]["fixtures"].append({"name": "wall", "polygon": wall})
+    data["observations"][0]["frames"] = [
+        {"x": 2, "y": 2, "theta": 0},  # free, left of the wall
+        {"x": 8, "y": 2, "theta": 0},  # free, right of it
+        {"x": 8, "y": 1, "theta": 0},  # on the base
+    ]
+    return data
+
+
+def test_a_blocked_path_between_free_frames_is_lifted_over_and_checked():
+    from apo_sym.apo.execution import check_plan
+    from apo_sym.apo.plan import LIFT_MACRO
+    from apo_sym.apo.program import build_program
+
+    model = plan_scene(scene_from_data(fenced()))
+    steps = model.tasks[0].steps
+    lift = steps[2]
+    assert (lift.stage, lift.label, lift.macro, lift.basis) == (
+        Stage.ASSEMBLY, "lift", LIFT_MACRO, Basis.OBSERVED
+    )  # fmt: skip
+    assert isinstance(lift.motion, GlobalMove) and lift.motion.waypoints[-1] == (28.0, 2.0)
+    program = build_program(model)
+    ops = [(c.op, c.args[2] if len(c.args) > 2 else None) for c in program.sections[2].commands]
+    # down to the first frame, up, across at the safe height, turn, down, into contact
+    assert ops[:5] == [("APPROACHS", 1), ("APPROACHS", 3), ("MOVES", 3), ("ROTATES", 3),
+                       ("APPROACHS", 1)]  # fmt: skip
+    report = check_plan(model, program)
+    assert report.final_states == {"block": State.A1}
+
+
+def test_a_clear_path_between_free_frames_stays_a_translation():
+    data = fenced(wall_top=1)  # a low wall: the frames at y = 2 pass over it in the plane
+    data["tables"]["work_table"]["fixtures"][-1]["polygon"] = [
+        [5, 0.5], [5.5, 0.5], [5.5, 1], [5, 1]
+    ]  # fmt: skip
+    steps = plan_scene(scene_from_data(data)).tasks[0].steps
+    assert [s.label for s in steps] == ["T4", "move", "obs", "T4"]
