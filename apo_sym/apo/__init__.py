@@ -29,7 +29,7 @@ from .motions import (
     DETACH_DISTANCE,
     PENETRATION_DEPTH_TOLERANCE,
 )
-from .plan import plan_scene
+from .plan import LIFT_MACRO, plan_scene
 from .program import HOME, build_program
 from .recognition import (
     CONTACT_CONFIRM_TOLERANCE,
@@ -99,6 +99,7 @@ __all__ = [
     "GLOBAL_CLEARANCE",
     "HOME",
     "LENGTH_UNITS",
+    "LIFT_MACRO",
     "LOCALISATION_FLOOR",
     "LOCALISATION_MAX_ITERATIONS",
     "LOCALISATION_STALL_STEPS",

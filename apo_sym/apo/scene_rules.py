@@ -296,7 +296,15 @@ _RULES: dict[str, Callable[[_Reader, Mapping[str, Any], str, _Context, _Placemen
 
 
 def _place(reader: _Reader, value: Mapping[str, Any], field: str, ctx: _Context) -> ObservedPose:
-    """The pose ``value`` (a storage pose or a key frame) placed by its rules."""
+    """The pose ``value`` (a storage pose or a key frame) placed by its rules; a
+    ``rest_on`` that no ``touch`` places along its edge needs ``x`` or ``y`` (where along
+    the edge), which would otherwise silently be 0."""
+    if "rest_on" in value and "touch" not in value and "x" not in value and "y" not in value:
+        raise reader.fail(
+            field,
+            f"rest_on {value['rest_on']} needs x (or y): where along the edge the part "
+            "rests (or touch: a second edge to slide to)",
+        )
     at = _written(reader, value, field, ctx)
     for key, rule in _RULES.items():
         if key in value:

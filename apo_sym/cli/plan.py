@@ -34,7 +34,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = command(sub, "plan", run, HELP, description=DESCRIPTION)
     p.add_argument("file", nargs="?", help="scene file (.yaml/.yml or .json)")
     flag(p, "--json", "print the plan as self-describing JSON (see --schema)")
-    p.add_argument("--dialect", default="robotworld", help="robot dialect of the program")
+    from apo_sym.robot.program import EMITTERS
+
+    p.add_argument(
+        "--dialect",
+        default="robotworld",
+        metavar="NAME",
+        help=f"robot dialect of the program: {', '.join(EMITTERS)} (default robotworld)",
+    )
     p.add_argument(
         "-o", "--output", metavar="FILE", help="write the program (in --dialect) to FILE"
     )

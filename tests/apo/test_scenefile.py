@@ -233,6 +233,13 @@ def test_rest_on_snaps_along_the_normal_keeping_x():
     assert pose.rule == "rest_on base"
 
 
+def test_rest_on_without_x_or_y_is_refused():
+    with pytest.raises(SceneFileError, match=r"frames\[0\]: rest_on base needs x \(or y\)"):
+        final("{rest_on: base}")
+    assert final("{y: 7, rest_on: base}").x == 0  # a y given: the edge is placed as written
+    assert final("{rest_on: base, touch: base.left}").rule == "rest_on base; touch base.left"
+
+
 def test_side_lays_an_edge_flat_on_a_slanted_edge_exactly():
     # the ramp's slanted edge (9, 1) -> (9, 3) -> (6, 1): its hypotenuse has slope 2/3,
     # length sqrt(13); a 3-4-5 triangle's hypotenuse is rational, so is the rotation

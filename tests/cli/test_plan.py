@@ -135,6 +135,14 @@ def test_plan_json_is_self_describing(capsys):
     assert data["check"]["final_states"] == {"part1": "A1", "part2": "A1", "part3": "E"}
 
 
+def test_help_lists_the_dialects(capsys):
+    with pytest.raises(SystemExit):
+        main(["plan", "--help"])
+    assert "robot dialect of the program: robotworld, json" in " ".join(
+        capsys.readouterr().out.split()
+    )
+
+
 def test_schema_is_a_valid_json_schema(capsys):
     assert main(["plan", "--schema"]) == 0
     schema = json.loads(capsys.readouterr().out)
