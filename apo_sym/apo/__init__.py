@@ -62,7 +62,7 @@ from .scene_reading import (
     SCENE_VALUES_LIMIT,
     read_scene_data,
 )
-from .scene_rules import TURN_START_TOLERANCE
+from .scene_rules import SNAP_SLAB_TOLERANCE, TURN_START_TOLERANCE
 from .scene_schema import ANGLE_UNITS, LENGTH_UNITS, MM_PER_INCH, SCENE_FORMAT, SCENE_SCHEMA
 from .scene_shapes import (
     EDGE_AXIS_TOLERANCE,
@@ -122,6 +122,7 @@ __all__ = [
     "SCENE_SCHEMA",
     "SCENE_SIZE_LIMIT",
     "SCENE_VALUES_LIMIT",
+    "SNAP_SLAB_TOLERANCE",
     "STORAGE_OVERLAP_TOLERANCE",
     "TURN_START_TOLERANCE",
     "Basis",

@@ -49,11 +49,15 @@ from apo_sym.apo.scene_spec import EdgeNames, Number, ObservedPose, Point, _exac
 from apo_sym.errors import SceneFileError
 from apo_sym.linalg import cross2, dot
 
-__all__ = ["TURN_START_TOLERANCE"]
+__all__ = ["SNAP_SLAB_TOLERANCE", "TURN_START_TOLERANCE"]
 
 #: A rotation ``turn: {until: ...}`` must turn by more than this (radians) before the
 #: first touch: a vertex already on the edge's line does not stop it.
 TURN_START_TOLERANCE = 1e-9
+
+#: A float-placed part's vertex this far (relative to the edge's extent, dimensionless)
+#: beyond an end of the edge it snaps to still counts as over it: float rounding.
+SNAP_SLAB_TOLERANCE = 1e-9
 
 Edge = tuple[Point, Point]
 
@@ -173,7 +177,13 @@ def _rest_on(
     normal = (v[1], -v[0])
     if "side" in value:
         _lay_on_side(reader, value, field, ctx, at, v)
-    lowest = min(dot(normal, w) for w in at.world(ctx.polygon))
+    lowest = _lowest_over(at.world(ctx.polygon), (a, b), normal, normal)
+    if lowest is None:
+        raise reader.fail(
+            f"{field}.rest_on",
+            f"the part is not over the edge {value['rest_on']} (from {_pt(a)} to {_pt(b)}): "
+            "resting on it, it would touch nothing (move x or y over it)",
+        )
     lam = (dot(normal, a) - lowest) / dot(normal, normal)
     at.x, at.y = at.x + lam * normal[0], at.y + lam * normal[1]
     side = f" side {value['side']}" if "side" in value else ""
@@ -224,7 +234,14 @@ def _touch(
             f"{value['touch']} is parallel to {value['rest_on']}: sliding along "
             "the resting edge never reaches it",
         )
-    mu = (dot(n2, a) - min(dot(n2, w) for w in at.world(ctx.polygon))) / along
+    lowest = _lowest_over(at.world(ctx.polygon), (a, b), n2, v)
+    if lowest is None:
+        raise reader.fail(
+            f"{field}.touch",
+            f"sliding along {value['rest_on']}, the part passes the edge {value['touch']} "
+            f"(from {_pt(a)} to {_pt(b)}) without touching it",
+        )
+    mu = (dot(n2, a) - lowest) / along
     at.x, at.y = at.x + mu * v[0], at.y + mu * v[1]
     at.rules.append(f"touch {value['touch']}{ctx.as_localised(value['touch'])}")
 
@@ -299,20 +316,45 @@ def _place(reader: _Reader, value: Mapping[str, Any], field: str, ctx: _Context)
     """The pose ``value`` (a storage pose or a key frame) placed by its rules; a
     ``rest_on`` that no ``touch`` places along its edge needs ``x`` or ``y`` (where along
     the edge), which would otherwise silently be 0."""
+    at = _written(reader, value, field, ctx)
+    for key, rule in _RULES.items():
+        if key in value:
+            rule(reader, value, field, ctx, at)
     if "rest_on" in value and "touch" not in value and "x" not in value and "y" not in value:
         raise reader.fail(
             field,
             f"rest_on {value['rest_on']} needs x (or y): where along the edge the part "
             "rests (or touch: a second edge to slide to)",
         )
-    at = _written(reader, value, field, ctx)
-    for key, rule in _RULES.items():
-        if key in value:
-            rule(reader, value, field, ctx, at)
     return at.pose()
 
 
 # --- exact and float geometry of the rules -----------------------------------------------------
+
+
+def _pt(p: Point) -> str:
+    return f"({_num(p[0])}, {_num(p[1])})"
+
+
+def _lowest_over(world: Sequence[Point], edge: Edge, n: Point, v: Point) -> Number | None:
+    """The least ``n · p`` over the points ``p`` of the polygon ``world`` whose line along
+    ``v`` crosses the segment ``edge``: the first points to meet the edge when the
+    polygon moves along ``v`` (None if the polygon passes the segment by).  Those points
+    lie in the slab across ``v`` that the segment spans; the least is at a vertex inside
+    it or where an edge crosses the slab's sides."""
+    across = (-v[1], v[0])
+    lo, hi = sorted((dot(across, edge[0]), dot(across, edge[1])))
+    if not all(isinstance(c, Fraction) for p in (*world, *edge, v) for c in p):
+        slack = SNAP_SLAB_TOLERANCE * max(1.0, abs(float(hi - lo)))  # float rounding
+        lo, hi = lo - slack, hi + slack
+    heights = [dot(n, p) for p in world if lo <= dot(across, p) <= hi]
+    for p, q in zip(world, [*world[1:], world[0]], strict=True):
+        tp, tq = dot(across, p), dot(across, q)
+        for side in (lo, hi):
+            if (tp - side) * (tq - side) < 0:
+                f = (side - tp) / (tq - tp)
+                heights.append(dot(n, (p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1]))))
+    return min(heights, default=None)
 
 
 def _exact_sqrt(q: Number) -> Fraction | None:

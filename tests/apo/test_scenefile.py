@@ -240,11 +240,43 @@ def test_rest_on_without_x_or_y_is_refused():
     assert final("{rest_on: base, touch: base.left}").rule == "rest_on base; touch base.left"
 
 
+def test_rest_on_snaps_to_the_edge_not_its_line():
+    # beside the base's right end: resting on its line would touch nothing
+    with pytest.raises(SceneFileError, match=r"rest_on: the part is not over the edge base"):
+        final("{x: 12, rest_on: base}")
+    # a block wider than the post's top, turned: the lowest point over the top rests on
+    # it (the post's corner under the block's bottom edge), not the lowest vertex
+    pose = final("{x: 1.25, rest_on: post}")
+    assert (pose.x, pose.y) == (Fraction(5, 4), Fraction(7, 2))  # level: on the post top
+    tilted = final("{x: 1.25, y: 9, theta: 10, rest_on: post}")
+    cos, sin = tilted.cos_sin()
+    corners = [(tilted.x + cos * x - sin * y, tilted.y + sin * x + cos * y)
+               for x, y in [(-1, -0.5), (1, -0.5)]]  # fmt: skip
+    assert min(y for _, y in corners) < 3  # the lowest vertex hangs below the post top
+    bottom_at_post = corners[0][1] + (1 - corners[0][0]) * (
+        (corners[1][1] - corners[0][1]) / (corners[1][0] - corners[0][0])
+    )
+    assert bottom_at_post == pytest.approx(3)  # the bottom edge on the post's left corner
+
+
+def test_touch_snaps_to_the_edge_not_its_line():
+    from apo_sym.apo.scene_rules import _lowest_over
+
+    square = [(Fraction(0), Fraction(0)), (Fraction(1), Fraction(0)),
+              (Fraction(1), Fraction(1)), (Fraction(0), Fraction(1))]  # fmt: skip
+    high = ((Fraction(5), Fraction(2)), (Fraction(5), Fraction(3)))  # above its path
+    assert _lowest_over(square, high, (Fraction(-1), Fraction(0)), (1, 0)) is None
+    low = ((Fraction(5), Fraction(1, 2)), (Fraction(5), Fraction(3)))
+    assert _lowest_over(square, low, (Fraction(-1), Fraction(0)), (1, 0)) == -1
+    pose = final("{x: 5, rest_on: base, touch: post.right}")
+    assert pose.x == Fraction(5, 2)  # slid left until touching the post's right side
+
+
 def test_side_lays_an_edge_flat_on_a_slanted_edge_exactly():
     # the ramp's slanted edge (9, 1) -> (9, 3) -> (6, 1): its hypotenuse has slope 2/3,
     # length sqrt(13); a 3-4-5 triangle's hypotenuse is rational, so is the rotation
     tri = "  - {name: block, polygon: [[0, 0], [4, 0], [0, 3]], storage: {x: 3, rest_on: shelf}}"
-    pose = final("{rest_on: ramp.e2, side: e1}", part=tri)
+    pose = final("{x: 6, y: 3, rest_on: ramp.e2, side: e1}", part=tri)
     assert pose.rotation is None  # sqrt(13) * 5 is not rational: the angle is a float
     a, b = (9, 3), (6, 1)
     tip = pose.apply((4, 0)), pose.apply((0, 3))
