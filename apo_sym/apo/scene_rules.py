@@ -55,8 +55,8 @@ __all__ = ["SNAP_SLAB_TOLERANCE", "TURN_START_TOLERANCE"]
 #: first touch: a vertex already on the edge's line does not stop it.
 TURN_START_TOLERANCE = 1e-9
 
-#: A float-placed part's vertex this far (relative to the edge's extent, dimensionless)
-#: beyond an end of the edge it snaps to still counts as over it: float rounding.
+#: A float-placed part's vertex this far beyond an end of the edge it snaps to still
+#: counts as over it: float rounding (unit: dimensionless, a fraction of the edge's extent).
 SNAP_SLAB_TOLERANCE = 1e-9
 
 Edge = tuple[Point, Point]
