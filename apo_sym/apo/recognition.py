@@ -419,7 +419,7 @@ def _wider(obs: _Observation) -> _Observation:
 
 def _near_hypotheses(obs: _Observation) -> tuple[list[tuple[float, Pose]], bool]:
     """The localisations of every hypothesis fitting within :data:`NEAR_STATE_FACTOR`
-    times the gate, and whether all were tried (False past
+    times the gate (overlap not yet checked), and whether all were tried (False past
     :data:`MAX_CONTACT_HYPOTHESES`).  Smallest first: a set whose correction is too
     large (or contradictory) has no superset that fits, so supersets of it are skipped."""
     gate = NEAR_STATE_FACTOR * NOISE_GATE
@@ -434,12 +434,11 @@ def _near_hypotheses(obs: _Observation) -> tuple[list[tuple[float, Pose]], bool]
             tried += 1
             if tried > MAX_CONTACT_HYPOTHESES:
                 return found, False
-            got = obs.attempt(idx, gate=gate)
+            got = obs.attempt(idx, check_depth=False, gate=gate)  # depth: for the few kept
             if got is None:
                 continue
             grown.append(idx)
-            if got[1] is not None:
-                found.append((got[0], got[1]))
+            found.append((got[0], got[1]))
         if not grown:
             break
         alive = grown
@@ -453,13 +452,17 @@ def _near_readings(best: KeyFrame, obs: _Observation) -> tuple[NearReading, ...]
     wide = _wider(obs)
     found, complete = _near_hypotheses(wide)
     near: dict[tuple, NearReading] = {}
-    for cost, loc in found:
+    cheapest: dict[frozenset, float] = {}  # contact sets seen, at their least cost
+    for cost, loc in sorted(found, key=lambda f: f[0]):
         floating = obs.part.placed(loc)
         found_here = detect_contacts(floating, obs.environment, tolerance=CONTACT_CONFIRM_TOLERANCE)
         features = merge_coincident(found_here, floating, obs.environment)
         keys = frozenset(d.key for d in features)
-        if len(features) < len(best.features) or keys == best.reading[1]:
+        if len(features) < len(best.features) or keys == best.reading[1] or keys in cheapest:
             continue
+        if _deepest(floating, obs.environment)[0] > RECOGNITION_DEPTH_TOLERANCE:
+            continue
+        cheapest[keys] = cost
         frame = _frame(obs.part, obs.observed, loc, cost, obs.environment)
         if frame.reading == best.reading or len(frame.contacts) < len(best.contacts):
             continue
