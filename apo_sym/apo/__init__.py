@@ -29,16 +29,19 @@ from .motions import (
     DETACH_DISTANCE,
     PENETRATION_DEPTH_TOLERANCE,
 )
-from .plan import plan_scene
+from .plan import LIFT_MACRO, plan_scene
 from .program import HOME, build_program
 from .recognition import (
     CONTACT_CONFIRM_TOLERANCE,
     MAX_CONTACT_HYPOTHESES,
+    NEAR_STATE_FACTOR,
     NOISE_GATE,
     RECOGNITION_DEPTH_TOLERANCE,
     KeyFrame,
+    NearReading,
     candidate_distance,
     contact_candidates,
+    merge_coincident,
     noise_bounds,
     recognise,
 )
@@ -59,7 +62,7 @@ from .scene_reading import (
     SCENE_VALUES_LIMIT,
     read_scene_data,
 )
-from .scene_rules import TURN_START_TOLERANCE
+from .scene_rules import SNAP_SLAB_TOLERANCE, TURN_START_TOLERANCE
 from .scene_schema import ANGLE_UNITS, LENGTH_UNITS, MM_PER_INCH, SCENE_FORMAT, SCENE_SCHEMA
 from .scene_shapes import (
     EDGE_AXIS_TOLERANCE,
@@ -100,12 +103,14 @@ __all__ = [
     "GLOBAL_CLEARANCE",
     "HOME",
     "LENGTH_UNITS",
+    "LIFT_MACRO",
     "LOCALISATION_FLOOR",
     "LOCALISATION_MAX_ITERATIONS",
     "LOCALISATION_STALL_STEPS",
     "LOCALISATION_TOLERANCE",
     "MAX_CONTACT_HYPOTHESES",
     "MM_PER_INCH",
+    "NEAR_STATE_FACTOR",
     "NOISE_GATE",
     "PENETRATION_DEPTH_TOLERANCE",
     "PLAN_FORMAT",
@@ -121,6 +126,7 @@ __all__ = [
     "SCENE_SCHEMA",
     "SCENE_SIZE_LIMIT",
     "SCENE_VALUES_LIMIT",
+    "SNAP_SLAB_TOLERANCE",
     "STORAGE_OVERLAP_TOLERANCE",
     "TURN_START_TOLERANCE",
     "Basis",
@@ -129,6 +135,7 @@ __all__ = [
     "GlobalMove",
     "Grasp",
     "KeyFrame",
+    "NearReading",
     "Observation",
     "ObservationNoise",
     "ObservedPose",
@@ -154,6 +161,7 @@ __all__ = [
     "grasp_reach",
     "load_scene_file",
     "localise",
+    "merge_coincident",
     "noise_bounds",
     "parse_scene_text",
     "plan_report",

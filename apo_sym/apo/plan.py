@@ -61,6 +61,7 @@ from apo_sym.apo.program import (
 from apo_sym.apo.recognition import (
     CONTACT_CONFIRM_TOLERANCE,  # noqa: F401
     MAX_CONTACT_HYPOTHESES,  # noqa: F401
+    NEAR_STATE_FACTOR,
     NOISE_GATE,  # noqa: F401
     RECOGNITION_DEPTH_TOLERANCE,  # noqa: F401
     KeyFrame,
@@ -97,7 +98,10 @@ from apo_sym.geometry.scene import Part
 from apo_sym.geometry.simulate import Rotation, Translation
 from apo_sym.transitions.graph import disassembly_path, transition_graph
 
-__all__ = ["plan_scene"]
+__all__ = ["LIFT_MACRO", "plan_scene"]
+
+#: The macro of an assembly step lifted over an obstacle between two free key frames.
+LIFT_MACRO = "lift over and lower"
 
 
 def _step(
@@ -219,14 +223,28 @@ def _observed_motion(
     return _observed_translation(previous, frame), False
 
 
+def _lift(at: _Assembly, previous: KeyFrame, frame: KeyFrame) -> tuple[_Planned, Step]:
+    """Between two free key frames whose straight path is blocked: up to the safe height,
+    across, and down (its tool waypoints are filled in once the grasp is known)."""
+    planned = _Planned(Translation((0, 0)), previous.localised, frame.localised)
+    step = _step(Stage.ASSEMBLY, State.S, State.S, "lift", LIFT_MACRO, planned, at.table)
+    return planned, dataclasses.replace(step, motion=GlobalMove(()), basis=Basis.OBSERVED)
+
+
 def _next_motion(
     at: _Assembly, previous: KeyFrame, state: State, frame: KeyFrame, here: str
 ) -> tuple[_Planned, Step]:
-    """The motion from the key frame ``previous`` (in ``state``) into ``frame``."""
+    """The motion from the key frame ``previous`` (in ``state``) into ``frame``; between
+    two free key frames a lift over what blocks the straight path."""
     rotated = _turns(previous.localised, frame.localised, at.noise)
     edge = _graph_edge(at.graph, state, frame.state, rotated)
     planned, observed_only = _observed_motion(at, previous, rotated, frame, here)
-    return planned, _named_step(at, state, frame, planned, edge, observed_only, here)
+    try:
+        return planned, _named_step(at, state, frame, planned, edge, observed_only, here)
+    except PlanningError:
+        if state is not State.S or frame.state is not State.S:
+            raise
+        return _lift(at, previous, frame)
 
 
 def _repositioning(
@@ -390,9 +408,33 @@ def _global_move(spec: SceneSpec, part: PartSpec, grasp: Grasp, last: Pose, firs
     )
 
 
-def _part_task(scene: _Scene, i: int, work_env: list[Part]) -> PartTask:
+def _refuse_near(frame: KeyFrame, where: str) -> None:
+    """``strict``: refuse a key frame that another reading nearly fits."""
+    if frame.near:
+        raise PlanningError(
+            f"{where}: read as {frame.state.value} ({len(frame.contacts)} contact"
+            f"{'' if len(frame.contacts) == 1 else 's'}), but "
+            f"{frame.near[0].describe()}; an observation error up to {NEAR_STATE_FACTOR} "
+            "times the declared observation_noise would change the reading (strict)"
+        )
+
+
+def _lift_path(spec: SceneSpec, part: PartSpec, grasp: Grasp, step: Step) -> Step:
+    """A lift step with its tool waypoints at the safe height, around the workspace
+    obstacles (any other step as it is)."""
+    if not isinstance(step.motion, GlobalMove):
+        return step
+    grip = Pose(float(grasp.x), float(grasp.y), 0.0)
+    tool_start, tool_goal = compose(step.start, grip), compose(step.end, grip)
+    reach = grasp_reach(part, grasp)
+    waypoints = global_path(_xy(tool_start), _xy(tool_goal), workspace_obstacles(spec), reach)
+    return dataclasses.replace(step, motion=GlobalMove(waypoints))
+
+
+def _part_task(scene: _Scene, i: int, work_env: list[Part], strict: bool) -> PartTask:
     """Recognise and instantiate observation ``i``, its part taken from storage and put
-    among ``work_env`` (the fixtures and the parts placed before)."""
+    among ``work_env`` (the fixtures and the parts placed before); ``strict`` refuses a
+    key frame with a near reading."""
     spec, obs, where = scene.spec, scene.spec.observations[i], f"observations[{i}]"
     pspec, shape = spec.part(obs.part), scene.shapes[obs.part]
     storage_env, storage_where = scene.storage_environment(i), scene.storage_where(obs.part)
@@ -401,6 +443,10 @@ def _part_task(scene: _Scene, i: int, work_env: list[Part]) -> PartTask:
     )
     poses = [f.as_pose() for f in obs.frames]
     frames = _observed_frames(shape, poses, work_env, where, scene.noise)
+    if strict:
+        _refuse_near(storage, storage_where)
+        for j, frame in enumerate(frames):
+            _refuse_near(frame, f"{where}.frames[{j}]")
     at = _Assembly(scene.graph, shape, work_env, spec.work_table, scene.noise, where)
     assembly = _assembly_steps(at, frames)
     disassembly = _disassembly_steps(
@@ -408,6 +454,7 @@ def _part_task(scene: _Scene, i: int, work_env: list[Part]) -> PartTask:
     )
     placements = [(storage.part, storage_env), (frames[-1].part, work_env)]
     grasp = _choose_grasp(pspec, placements, float(spec.robot.gripper_radius))
+    assembly = tuple(_lift_path(spec, pspec, grasp, s) for s in assembly)
     stored = table_to_robot(storage.localised, spec.parts_table)
     final = table_to_robot(frames[-1].localised, spec.work_table)
     last = disassembly[-1].end if disassembly else stored
@@ -419,7 +466,9 @@ def _part_task(scene: _Scene, i: int, work_env: list[Part]) -> PartTask:
     return PartTask(pspec, grasp, storage, frames, (*disassembly, move, *assembly))
 
 
-def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskModel:
+def plan_scene(
+    spec: SceneSpec, graph: nx.MultiDiGraph | None = None, *, strict: bool = False
+) -> TaskModel:
     """Recognise and instantiate the task of every observed part, in assembly order.
 
     Parameters
@@ -429,18 +478,23 @@ def plan_scene(spec: SceneSpec, graph: nx.MultiDiGraph | None = None) -> TaskMod
     graph
         The transition graph to plan with; by default the derived graph
         (:func:`~apo_sym.transition_graph`, computed once per process and cached).
+    strict
+        Refuse a key frame that another reading nearly fits (its
+        :attr:`~apo_sym.apo.recognition.KeyFrame.near` is not empty) instead of
+        planning it and listing the near readings.
 
     Raises
     ------
     PlanningError
         An observation is inconsistent (overlaps, contacts that cannot be made
         exact), a final pose touches nothing, or a transition cannot be instantiated
-        (:class:`~apo_sym.errors.NoPathError` when the graph has no path at all).
+        (:class:`~apo_sym.errors.NoPathError` when the graph has no path at all);
+        with ``strict``, a key frame has a near reading.
     """
     scene = _Scene(spec, transition_graph() if graph is None else graph)
     work_env = scene.work_env
     tasks = []
     for i in range(len(spec.observations)):
-        tasks.append(_part_task(scene, i, work_env))
+        tasks.append(_part_task(scene, i, work_env, strict))
         work_env = [*work_env, tasks[-1].final.part]
     return TaskModel(spec, tuple(tasks))

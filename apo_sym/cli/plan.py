@@ -36,7 +36,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = command(sub, "plan", run, HELP, description=DESCRIPTION)
     p.add_argument("file", nargs="?", type=input_path, help="scene file (.yaml/.yml or .json)")
     flag(p, "--json", "print the plan as self-describing JSON (see --schema)")
-    p.add_argument("--dialect", default="robotworld", help="robot dialect of the program")
+    from apo_sym.robot.program import EMITTERS
+
+    p.add_argument(
+        "--dialect",
+        default="robotworld",
+        metavar="NAME",
+        help=f"robot dialect of the program: {', '.join(EMITTERS)} (default robotworld)",
+    )
     p.add_argument(
         "-o",
         "--output",
@@ -46,6 +53,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     flag(p, "--no-check", "do not run the program in the simulator")
     flag(p, "--physics", "also run it closed loop in the MuJoCo physics engine (after the check)")
+    flag(
+        p,
+        "--strict",
+        "refuse a key frame that another reading nearly fits (within 3 times the "
+        "declared observation noise) instead of planning it with a warning",
+    )
     p.add_argument(
         "--plot",
         type=output_path,
@@ -72,6 +85,21 @@ def _motion_text(step) -> str:
     return f"direction ({m.direction[0]:.3f}, {m.direction[1]:.3f}), {m.distance:.3f} inch"
 
 
+def _contacts(n: int) -> str:
+    return f"{n} contact{'' if n == 1 else 's'}"
+
+
+def _near_lines(task) -> list[str]:
+    """The warnings of a part's key frames that another reading nearly fits."""
+    named = [("storage", task.storage)] + [(f"frame {j}", f) for j, f in enumerate(task.frames)]
+    return [
+        f"  warning: {name} read as {frame.state.value} ({_contacts(len(frame.contacts))}), "
+        f"but {near.describe()}"
+        for name, frame in named
+        for near in frame.near
+    ]
+
+
 def _print_model(model, file: str) -> None:
     print(f"Task model of {file}")
     for task in model.tasks:
@@ -80,6 +108,8 @@ def _print_model(model, file: str) -> None:
             f"{task.part.name}: stored in {task.storage.state.value}, observed {states}; "
             f"grasp ({float(task.grasp.x):g}, {float(task.grasp.y):g})"
         )
+        for line in _near_lines(task):
+            print(line)
         for s in task.steps:
             print(
                 f"  {s.stage:<12}{s.source.value:>3} -> {s.target.value:<3} {s.label:<5} "
@@ -140,7 +170,7 @@ def run(args: argparse.Namespace) -> int:
             stage = "load"
             done["scene"] = load_scene_file(args.file)
             stage = "recognition"
-            _recognise(done)
+            _recognise(done, strict=args.strict)
             stage = "program"
             done["program"] = build_program(done["model"])
             if plot_dir is not None:
@@ -168,14 +198,14 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _recognise(done: dict[str, Any]) -> None:
+def _recognise(done: dict[str, Any], *, strict: bool = False) -> None:
     """``done["model"]``: the task model of ``done["scene"]``, or on a failure that of the
     parts before the one that failed (if any), for the report."""
     from apo_sym.apo.plan import plan_scene
     from apo_sym.errors import ApoSymError
 
     try:
-        done["model"] = plan_scene(done["scene"])
+        done["model"] = plan_scene(done["scene"], strict=strict)
     except ApoSymError as exc:
         partial = _partial_model(done["scene"], exc)
         if partial is not None:
@@ -235,8 +265,9 @@ def _report(args: argparse.Namespace, done: dict[str, Any], stage: str | None, e
         report = done["execution"]
         finals = ", ".join(f"{k} {v.value}" for k, v in report.final_states.items())
         print(
-            f"Execution check: {report.motions} part motions simulated without penetration "
-            f"(worst {report.worst_penetration:.4f} inch); final poses and states match ({finals})"
+            f"Execution check: {report.motions} part motions simulated; worst penetration "
+            f"{report.worst_penetration:.4f} inch (allowed {report.allowed_penetration:g}); "
+            f"final poses and states match ({finals})"
         )
     if "physics" in done:
         print("\n".join(done["physics"].lines()))

@@ -71,7 +71,8 @@ def test_every_example_is_in_the_table():
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(SCENES))
 def test_every_example_plans_and_passes_the_check(capsys, name):
-    status, data, _ = run_json(capsys, str(ROOT / name))
+    # strict: no key frame of an example is near another reading
+    status, data, _ = run_json(capsys, str(ROOT / name), "--strict")
     assert status == 0 and data["status"] == "ok" and data["error"] is None
     steps = {
         p["name"]: [f"{t['from']}->{t['to']} {t['label']}" for t in p["transitions"]]
@@ -85,6 +86,7 @@ def test_every_example_plans_and_passes_the_check(capsys, name):
     for part in data["parts"]:
         for frame in [part["storage"], *part["key_frames"]]:
             assert (frame["state"] == "S") == (frame["contacts"] == [])
+            assert frame["near_readings"] == []
             # a correction is what localisation moved: at most twice the observation tolerance
             assert frame["correction"]["max_vertex_displacement"] <= 0.04
 
@@ -98,14 +100,15 @@ def test_plan_prints_task_model_program_and_check(capsys):
     assert "S -> E   R6    rotate to touch      CCW 20.00 deg about (30.000, 4.000)" in model
     assert model.count("A1 -> S   T4    translate to detach") == 3
     assert len(parse_robotworld(program).sections) == 9
-    assert check.startswith("Execution check: 6 part motions simulated without penetration")
+    assert check.startswith("Execution check: 6 part motions simulated; worst penetration 0.0000")
+    assert "inch (allowed 0.01); final poses" in check
     assert "(part1 A1, part2 A1, part3 E)" in check
 
 
 def test_plan_json_is_self_describing(capsys):
     status, data, _ = run_json(capsys, EXAMPLE)
     assert status == 0
-    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 1
+    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 2
     assert data["units"] == {"length": "inch", "angle": "deg", "frame": "robot"}
     assert data["scene"]["tables"]["work_table"]["origin"] == {"x": 24.0, "y": 2.0}
     assert [p["final_state"] for p in data["parts"]] == ["A1", "A1", "E"]
@@ -130,6 +133,14 @@ def test_plan_json_is_self_describing(capsys):
     assert len(program_from_json(data["program"]["commands"]).sections) == 9
     assert parse_robotworld(data["program"]["text"]).sections
     assert data["check"]["final_states"] == {"part1": "A1", "part2": "A1", "part3": "E"}
+
+
+def test_help_lists_the_dialects(capsys):
+    with pytest.raises(SystemExit):
+        main(["plan", "--help"])
+    assert "robot dialect of the program: robotworld, json" in " ".join(
+        capsys.readouterr().out.split()
+    )
 
 
 def test_schema_is_a_valid_json_schema(capsys):
@@ -194,12 +205,82 @@ def test_failed_check_is_reported_with_the_command_and_no_program_written(
     assert not out.exists()
 
 
+def test_the_check_refuses_more_penetration_than_the_scene_allows(tmp_path, capsys):
+    # the rounded program leaves the rhombus 0.0017 inch in a wall: reported, and
+    # refused by a scene that allows less
+    example = ROOT / "examples" / "rhombus_rotation_about_centre.yaml"
+    status, report, _ = run_json(capsys, str(example))
+    worst = report["check"]["worst_penetration"]
+    assert status == 0 and report["check"]["allowed_penetration"] == 0.01 and worst > 0.001
+    data = yaml.safe_load(example.read_text())
+    data["robot"]["max_penetration"] = 0.001
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(data))
+    status, report, _ = run_json(capsys, str(path))
+    assert status == 2 and report["check"]["verdict"] == "failed"
+    assert "(the scene allows 0.001 inch, robot.max_penetration)" in report["error"]["message"]
+
+
+def test_a_clearance_below_the_robots_step_names_the_robot_as_the_cause(tmp_path, capsys):
+    # a 20 mm peg into a 20.1 mm slot, observed precisely: the plan is right, but the
+    # robot's 0.01 inch steps cannot verify which wall the peg touches
+    data = yaml.safe_load((ROOT / "examples" / "peg_in_slot_mm.yaml").read_text())
+    data["observation_noise"] = {"position": 0.01, "angle": 0.01}
+    data["tables"]["work_table"]["fixtures"] = [
+        {"name": "left_block", "rectangle": {"width": 88.9, "height": 38.1, "corner": [0, 0]}},
+        {"name": "right_block", "rectangle": {"width": 145, "height": 38.1, "corner": [109, 0]}},
+        {"name": "slot_floor", "rectangle": {"width": 20.1, "height": 25.4, "corner": [88.9, 0]}},
+    ]
+    data["parts"][0]["rectangle"] = {"width": 20, "height": 50.8}
+    for frame in data["observations"][0]["frames"]:
+        frame["x"] = 98.95
+    path = tmp_path / "snug.yaml"
+    path.write_text(yaml.safe_dump(data))
+    status, report, _ = run_json(capsys, str(path))
+    assert status == 2 and report["error"]["stage"] == "check"
+    message = report["error"]["message"]
+    assert "the robot's steps (0.01 inch, 0.01 deg) place a part only to within" in message
+    assert "observe it more precisely" not in message and "finer steps" in message
+
+
 def stacked(tmp_path, change):
     data = yaml.safe_load((ROOT / "examples" / "stacked_blocks.yaml").read_text())
     change(data)
     path = tmp_path / "scene.yaml"
     path.write_text(yaml.safe_dump(data))
     return str(path)
+
+
+def three_part(tmp_path, change):
+    data = yaml.safe_load(Path(EXAMPLE).read_text())
+    change(data)
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+def test_a_reading_near_another_is_flagged_and_strict_refuses_it(tmp_path, capsys):
+    def beyond_the_declared_noise(data):
+        # part1 0.009 inch and 0.244 degree off with 0.005 inch and 0.2 degree declared
+        data["observation_noise"] = {"position": 0.005, "angle": 0.2}
+        data["observations"][0]["frames"][1] = {"x": 2.0, "y": 1.384, "theta": 0.244}
+
+    path = three_part(tmp_path, beyond_the_declared_noise)
+    assert main(["plan", path, "--no-check"]) == 0
+    out = capsys.readouterr().out
+    assert "part1: stored in A1, observed S -> A;" in out
+    assert (
+        "  warning: frame 1 read as A (1 contact), but A1 with 2 contacts (touching base) fits"
+        in out
+    )
+    status, data, _ = run_json(capsys, path, "--no-check")
+    near = data["parts"][0]["key_frames"][1]["near_readings"]
+    assert status == 0 and "A1" in [r["state"] for r in near]
+    assert all(r["cost"] > 2 and r["contacts"] >= 1 for r in near)
+    status, data, err = run_json(capsys, path, "--strict")
+    assert status == 2 and data["error"]["stage"] == "recognition"
+    assert data["error"]["field"] == "observations[0].frames[1]"
+    assert "(strict)" in data["error"]["message"] and "\n" not in err.strip()
 
 
 def test_planning_failure_keeps_the_parts_before_it(tmp_path, capsys):
