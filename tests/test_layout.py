@@ -30,7 +30,7 @@ ALLOWED = {
     "proofs": {"errors", "exact", "linalg", "_io", "core"},
     "geometry": {"errors", "exact", "linalg", "core"},
     "robot": {"errors", "exact", "linalg"},
-    "transitions": {"errors", "exact", "linalg", "_io", "core", "geometry"},
+    "transitions": {"errors", "exact", "linalg", "_io", "core", "spatial", "geometry"},
     "apo": {"errors", "exact", "linalg", "_io", "core", "geometry", "transitions", "robot"},
     "viz": {"errors", "exact", "linalg", "_io", "core", "modes", "spatial", "proofs", "geometry",
             "transitions", "apo", "robot"},

@@ -30,7 +30,17 @@ recomputes from the certificate files alone:
   equalities, the recorded witness lines are the scene's contacts up to one scaling
   of space, and the minimum number of contacts equals Theorem M's lower bound and the
   witness size;
-* every state has its own name, whose letter is the type of its cone ``A* ∩ T``.
+* every state has its own name, whose letter is the type of its cone ``A* ∩ T``;
+* if ``spatial_transitions.json`` is present, every transition: its witness is the
+  target state's scene, both witnesses (before and after the motion) are classified
+  by the double description to their states, the twist lies in ``A*`` of the
+  witness, the kept contacts are tight and kept by the motion's rule (a translation
+  keeps exactly the tight ones, a run-off loses the ones whose point left its body, a
+  screw keeps contacts on its axis or turning in their plane and opens the others at
+  first or second order), the finite motion's parameters are the twist's (axis point,
+  pitch, the rational rotation of the quaternion ``(1, s omega)``, the advance
+  ``2 h s omega``), and the after-contacts are exactly the kept contacts moved by the
+  motion, still touching both bodies.
 
 What it trusts: Python, cddlib (through pycddlib), z3, the transcription of each lemma
 into the inequality beside it, and the written proofs of ``REPORT.md`` ("What is
@@ -484,6 +494,235 @@ def check_states(states, partition_states):
     return [s["name"] for s in states["states"] if s["min_contacts"] is None]
 
 
+# -- the transitions ---------------------------------------------------------------------
+
+
+def quaternion_matrix(s, w):
+    """Rotation matrix of the quaternion (1, s w), exact."""
+    x, y, z = (s * c for c in w)
+    n = 1 + x * x + y * y + z * z
+    rows = (
+        (1 + x * x - y * y - z * z, 2 * (x * y - z), 2 * (x * z + y)),
+        (2 * (x * y + z), 1 - x * x + y * y - z * z, 2 * (y * z - x)),
+        (2 * (x * z - y), 2 * (y * z + x), 1 - x * x - y * y + z * z),
+    )
+    return [[Fraction(v) / n for v in r] for r in rows]
+
+
+def mat_vec(m, v):
+    return tuple(dot(r, v) for r in m)
+
+
+def frac(values):
+    return tuple(Fraction(v) for v in values)
+
+
+def edge_direction(vertices, p):
+    """Direction of the edge of conv(vertices) through p (two tight facets)."""
+    tight = [f[1:] for f in facets(vertices) if f[0] + dot(f[1:], p) == 0]
+    for i, a in enumerate(tight):
+        for b in tight[i + 1 :]:
+            d = cross(a, b)
+            if any(d):
+                return frac(d)
+    raise CheckError(f"no edge through {p}")
+
+
+class Motion:
+    """The finite motion x -> R (x - c) + c + t of a transition, read and checked."""
+
+    def __init__(self, where, t):
+        self.twist = frac(t["twist"])
+        check(len(self.twist) == 6, f"{where}: twist has not six entries")
+        v, w = self.twist[:3], self.twist[3:]
+        self.omega, zero = w, (Fraction(0),) * 3
+        if t["motion"] == "T":
+            check(not any(w) and any(v), f"{where}: a translation with a rotation")
+            check(t["kind"] in ("detach", "run-off"), f"{where}: kind of a translation")
+            check(frac(t["direction"]) == v, f"{where}: direction is not the twist's")
+            d = frac(t["displacement"])
+            ratios = {a / b for a, b in zip(d, v, strict=True) if b} | {
+                None for a, b in zip(d, v, strict=True) if not b and a
+            }
+            check(
+                len(ratios) == 1 and None not in ratios and min(ratios) > 0,
+                f"{where}: the displacement is not a positive multiple of the direction",
+            )
+            self.rotation, self.centre, self.shift, self.pitch = None, zero, d, Fraction(0)
+        else:
+            check(t["motion"] == "R" and any(w), f"{where}: a screw without rotation")
+            check(t["kind"] == "screw", f"{where}: kind of a screw")
+            ww = dot(w, w)
+            c = tuple(x / ww for x in cross(w, v))
+            self.pitch = dot(w, v) / ww
+            check(frac(t["axis_point"]) == c, f"{where}: axis point is not the twist's")
+            check(frac(t["axis_direction"]) == w, f"{where}: axis direction is not omega")
+            check(Fraction(t["pitch"]) == self.pitch, f"{where}: pitch is not the twist's")
+            s = Fraction(t["cayley"])
+            check(s > 0, f"{where}: Cayley parameter not positive")
+            self.rotation = quaternion_matrix(s, w)
+            check(
+                [frac(r) for r in t["rotation"]] == [tuple(r) for r in self.rotation],
+                f"{where}: rotation matrix is not the quaternion's",
+            )
+            self.shift = tuple(2 * self.pitch * s * x for x in w)
+            check(frac(t["advance"]) == self.shift, f"{where}: advance is not 2 h s omega")
+            self.centre = c
+
+    def rotate(self, v):
+        return tuple(v) if self.rotation is None else mat_vec(self.rotation, v)
+
+    def apply(self, x):
+        c = self.centre
+        r = self.rotate([a - b for a, b in zip(x, c, strict=True)])
+        return tuple(a + b + e for a, b, e in zip(r, c, self.shift, strict=True))
+
+    def unapply(self, y):
+        c = self.centre
+        u = [a - b - e for a, b, e in zip(y, self.shift, c, strict=True)]
+        back = (
+            u
+            if self.rotation is None
+            else [dot(col, u) for col in zip(*self.rotation, strict=True)]
+        )
+        return tuple(a + b for a, b in zip(back, c, strict=True))
+
+
+def line_meet(p, a, q, b):
+    w = [y - x for x, y in zip(p, q, strict=True)]
+    aa, ab, bb, wa, wb = dot(a, a), dot(a, b), dot(b, b), dot(w, a), dot(w, b)
+    det = aa * bb - ab * ab
+    if det == 0:
+        return None
+    s, u = (wa * bb - wb * ab) / det, (wa * ab - wb * aa) / det
+    x = tuple(pi + s * ai for pi, ai in zip(p, a, strict=True))
+    return x if x == tuple(qi + u * bi for qi, bi in zip(q, b, strict=True)) else None
+
+
+def moved(kind, p, n, edges, m):
+    """A kept contact after the motion: by its kind (which body's feature is fixed)."""
+    if kind == "face-vertex":
+        return p, m.rotate(n)
+    if kind == "vertex-face":
+        return m.apply(p), n
+    a, b = m.rotate(edges[0]), edges[1]
+    meet = line_meet(m.apply(p), a, p, b)
+    if meet is None:
+        return None, None
+    k = cross(a, b)
+    return meet, k if dot(k, n) > 0 else tuple(-x for x in k)
+
+
+def touches(point, m, verts, body):
+    local = m.unapply(point)
+    return all(f[0] + dot(f[1:], local) >= 0 for f in facets(verts)) and all(
+        f[0] + dot(f[1:], point) >= 0 for f in facets(body)
+    )
+
+
+def opens_at_second_order(kind, p, n, m):
+    """Sign test of the gap's second derivative (vertex-face: n.(w x v_p); face-vertex: minus)."""
+    if kind == "edge-edge":
+        return False
+    w = m.omega
+    vp = tuple(a + b for a, b in zip(m.twist[:3], cross(w, p), strict=True))
+    g = dot(n, cross(w, vp))
+    return g > 0 if kind == "vertex-face" else g < 0
+
+
+def screw_keeps(kind, p, n, m):
+    """The model's rule M3: on the axis (pitch 0, or not edge-edge), or turning in its plane."""
+    on_axis = not any(cross([a - b for a, b in zip(p, m.centre, strict=True)], m.omega))
+    if on_axis:
+        return m.pitch == 0 or kind != "edge-edge"
+    return m.pitch == 0 and not any(cross(n, m.omega))
+
+
+def same_contact(got, want):
+    (p, n), (q, k) = got, want
+    if p is None or tuple(p) != tuple(q) or rank([n, k]) != 1:
+        return False
+    return dot(n, k) > 0
+
+
+def check_transition(t, entry, name_of):
+    """One transition: witnesses' states by face enumeration, motion feasible, kept = after."""
+    where = f"transition {t['macro']} ({t['source']} -> {t['target']})"
+    check(t["witness_scene"] == t["target"], f"{where}: witness scene is not the target's")
+    scene = entry["scene"]
+    verts = [tuple(v) for v in scene["object_vertices"]]
+    before = [(frac(c[:3]), frac(c[3:])) for c in t["witness"]]
+    after = [(frac(c[:3]), frac(c[3:])) for c in t["witness_after"]]
+    check(
+        before == [(frac(p), frac(n)) for p, n in scene["contacts"]],
+        f"{where}: witness is not the scene's contacts",
+    )
+    rows = [(*n, *cross(p, n)) for p, n in before]
+    check(name_of.get(signature(rows)[0]) == t["target"], f"{where}: witness is not {t['target']}")
+    after_rows = [(*n, *cross(p, n)) for p, n in after]
+    check(
+        name_of.get(signature(after_rows)[0]) == t["source"],
+        f"{where}: the contacts after the motion are not {t['source']}",
+    )
+    m = Motion(where, t)
+    x = m.twist
+    check(all(dot(r, x) >= 0 for r in rows), f"{where}: the twist is not in A*")
+    kept = t["kept"]
+    check(kept == sorted(set(kept)) and all(0 <= i < len(rows) for i in kept), f"{where}: kept")
+    check(len(kept) == len(after), f"{where}: after-contacts are not the kept ones")
+    moves = []
+    for i, ((p, n), kind, body) in enumerate(
+        zip(before, scene["kinds"], scene["environment"], strict=True)
+    ):
+        body = [tuple(v) for v in body]
+        edges = (edge_direction(verts, p), edge_direction(body, p)) if kind == "edge-edge" else ()
+        tight = dot(rows[i], x) == 0
+        if i in kept:
+            check(tight, f"{where}: kept contact {i} opens at first order")
+            if t["kind"] == "screw":
+                check(screw_keeps(kind, p, n, m), f"{where}: the screw does not keep contact {i}")
+            got = moved(kind, p, n, edges, m)
+            check(
+                got[0] is not None and touches(got[0], m, verts, body),
+                f"{where}: kept contact {i} does not touch after the motion",
+            )
+            moves.append(got)
+        elif t["kind"] == "detach":
+            check(not tight, f"{where}: contact {i} is tight but not kept")
+        elif t["kind"] == "run-off":
+            check(tight, f"{where}: a run-off that is no slide of contact {i}")
+            got = moved(kind, p, n, edges, m)
+            check(
+                got[0] is None or not touches(got[0], m, verts, body),
+                f"{where}: contact {i} has not run off",
+            )
+        else:
+            check(
+                not tight or opens_at_second_order(kind, p, n, m),
+                f"{where}: contact {i} is neither kept nor opened by the screw",
+            )
+    check(
+        all(same_contact(g, w) for g, w in zip(moves, after, strict=True)),
+        f"{where}: after-contacts are not the kept contacts moved",
+    )
+
+
+def check_transitions(data, states):
+    """Every transition of spatial_transitions.json; returns (transitions, T, R)."""
+    by_name = {e["name"]: e for e in states["states"]}
+    name_of = {sig_of(e): e["name"] for e in states["states"]}
+    edges = data["transitions"]
+    keys = [(t["source"], t["target"], t["motion"]) for t in edges]
+    check(len(set(keys)) == len(keys), "a transition is listed twice")
+    check(len({t["macro"] for t in edges}) == len(edges), "two transitions share a macro")
+    for t in edges:
+        check(t["macro"][:1] == t["motion"], f"macro {t['macro']}: letter is not the motion's")
+        check(t["witness_scene"] in by_name, f"macro {t['macro']}: unknown witness scene")
+        check_transition(t, by_name[t["witness_scene"]], name_of)
+    n_t = sum(t["motion"] == "T" for t in edges)
+    return len(edges), n_t, len(edges) - n_t
+
+
 def load(directory, name):
     try:
         return json.loads((Path(directory) / name).read_text(encoding="utf-8"))
@@ -494,7 +733,7 @@ def load(directory, name):
 
 
 def check_all(directory, run_smt=True):
-    """Check the three certificates in *directory*; the one-line summary."""
+    """Check the certificates in *directory* (the transitions if present); a summary line."""
     lemmas = load(directory, "spatial_lemmas.json")
     partition = load(directory, "spatial_partition.json")
     states = load(directory, "spatial_states.json")
@@ -502,6 +741,9 @@ def check_all(directory, run_smt=True):
         facts = check_lemmas(lemmas, run_smt)
         partition_states, counts = check_partition(partition)
         open_minima = check_states(states, partition_states)
+        transitions = None
+        if (Path(directory) / "spatial_transitions.json").exists():
+            transitions = check_transitions(load(directory, "spatial_transitions.json"), states)
     except (KeyError, TypeError, ValueError, AttributeError, ZeroDivisionError) as exc:
         raise CheckError(f"malformed certificate ({exc!r})") from exc
     verdict = "unsat, hypotheses sat" if run_smt else "as certified, not run (--no-smt)"
@@ -513,6 +755,11 @@ def check_all(directory, run_smt=True):
         f"{n} contact states with physical witness scenes; "
         f"minimum contacts proved for {n - len(open_minima)}"
         + (f", open: {', '.join(open_minima)}" if open_minima else "")
+        + (
+            f"; {transitions[0]} transitions ({transitions[1]} T, {transitions[2]} R) re-checked"
+            if transitions
+            else "; no spatial_transitions.json"
+        )
     )
 
 

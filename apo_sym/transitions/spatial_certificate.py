@@ -1,0 +1,177 @@
+"""The spatial transition certificate ``spatial_transitions.json``: written, read, checked.
+
+Each transition has the fields of the planar ``proofs/transitions.json`` —
+``source``, ``target``, ``motion``, ``macro``, ``witness``, ``witness_after`` (the
+contacts before and after the disassembly motion, six exact rationals each) — plus
+``witness_scene`` (the state whose scene in ``spatial_states.json`` the motion runs
+on), ``kind``, ``kept`` and the motion's exact parameters: the twist, and for a
+translation its displacement, for a screw the axis point and direction, the pitch,
+the Cayley parameter ``s`` (rotation of the quaternion ``(1, s ω)``), the advance
+along the axis and the rotation matrix.  ``proofs/spatial/check_spatial.py``
+re-checks all of it without importing apo_sym; :func:`verify_spatial_transitions`
+is the library's own check.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+from apo_sym._io import write_json
+from apo_sym.errors import VerificationError
+from apo_sym.exact import parse_rational, rational_str
+from apo_sym.linalg import cross3, dot
+from apo_sym.spatial import classify, spatial_state
+from apo_sym.spatial.witnesses import SpatialScene
+from apo_sym.transitions.spatial_derivation import SPATIAL_MOTION_MODEL, SpatialOutcome
+from apo_sym.transitions.spatial_graph import SpatialGraph
+
+__all__ = [
+    "SPATIAL_TRANSITIONS_FILE",
+    "load_spatial_transitions",
+    "motion_json",
+    "spatial_transitions_certificate",
+    "verify_spatial_transitions",
+    "write_spatial_transitions",
+]
+
+#: The certificate's file name inside the spatial proofs directory.
+SPATIAL_TRANSITIONS_FILE = "spatial_transitions.json"
+
+Json = Any
+
+
+def _strs(v: Sequence[Fraction]) -> list[str]:
+    return [rational_str(Fraction(x)) for x in v]
+
+
+def _contacts(cs: Sequence[tuple[Sequence[Fraction], Sequence[Fraction]]]) -> list[list[str]]:
+    return [_strs((*p, *n)) for p, n in cs]
+
+
+def motion_json(o: SpatialOutcome) -> Json:
+    """The exact parameters of an outcome's finite motion."""
+    m = o.motion
+    out: Json = {"kind": m.kind, "twist": _strs(m.twist)}
+    if m.motion == "T":
+        out["direction"] = _strs(m.twist[:3])
+        out["displacement"] = _strs(m.translation)
+    else:
+        out["axis_point"] = _strs(m.axis_point)
+        out["axis_direction"] = _strs(m.omega)
+        out["pitch"] = rational_str(m.pitch)
+        out["cayley"] = rational_str(m.cayley)
+        out["advance"] = _strs(m.translation)
+        out["rotation"] = [_strs(r) for r in m.rotation]
+    return out
+
+
+def _outcome_json(o: SpatialOutcome) -> Json:
+    """An outcome in the disassembly direction (a skipped or blocked one)."""
+    return {
+        "from": o.source.name,
+        "to": o.target.name,
+        "motion": o.motion.motion,
+        "kind": o.kind,
+        "witness_scene": o.witness,
+    }
+
+
+def spatial_transitions_certificate(graph: SpatialGraph, planar: Json | None = None) -> Json:
+    """The certificate of a derived graph (and of its relation to the planar graph)."""
+    edges = []
+    for e in graph.edges:
+        o = e.outcome
+        entry = {
+            "source": e.source.name,
+            "target": e.target.name,
+            "motion": e.motion,
+            "macro": e.macro,
+            "witness": _contacts(o.before),
+            "witness_after": _contacts(o.after),
+            "witness_scene": o.witness,
+            "kept": list(o.kept),
+            "motions": e.motions,
+            "executed": e.execution is not None,
+            **motion_json(o),
+        }
+        edges.append(entry)
+    return {
+        "model": SPATIAL_MOTION_MODEL,
+        "direction": "edges in the assembly direction: witness is the disassembly motion's "
+        "start (state target), witness_after its end (state source)",
+        "executed": graph.executed,
+        "counts": graph.counts(),
+        "transitions": edges,
+        "skipped": [_outcome_json(o) for o in graph.skipped],
+        "blocked": [{**_outcome_json(o), "note": r.note} for o, r in graph.blocked],
+        "planar": planar if planar is not None else [],
+    }
+
+
+def write_spatial_transitions(out_dir: Path | str, cert: Json) -> Path:
+    """Write the certificate atomically into *out_dir*."""
+    return write_json(Path(out_dir) / SPATIAL_TRANSITIONS_FILE, cert)
+
+
+def _parse(v: Sequence[str]) -> tuple[Fraction, ...]:
+    return tuple(parse_rational(x, "certificate number") for x in v)
+
+
+def _check(ok: bool, message: str) -> None:
+    if not ok:
+        raise VerificationError(message)
+
+
+def verify_spatial_transitions(cert: Json, scenes: dict[str, SpatialScene]) -> None:
+    """Check every transition with the library's classifier.
+
+    The witness must be the named scene's contacts and classify to ``target``, the
+    after-contacts to ``source``; the twist must lie in ``A*`` of the witness with
+    the kept contacts tight (first order) and the others not kept.
+
+    Raises
+    ------
+    VerificationError
+        On the first transition that fails.
+    """
+    try:
+        for t in cert["transitions"]:
+            where = f"{t['macro']} ({t['source']} -> {t['target']})"
+            scene = scenes[t["witness_scene"]]
+            before = [(_parse(c[:3]), _parse(c[3:])) for c in t["witness"]]
+            after = [(_parse(c[:3]), _parse(c[3:])) for c in t["witness_after"]]
+            _check(
+                before
+                == [(tuple(map(Fraction, p)), tuple(map(Fraction, n))) for p, n in scene.contacts],
+                f"{where}: witness is not the scene's contacts",
+            )
+            _check(classify(before).state is spatial_state(t["target"]), f"{where}: witness state")
+            _check(classify(after).state is spatial_state(t["source"]), f"{where}: state after")
+            x = _parse(t["twist"])
+            rows = [(*n, *cross3(p, n)) for p, n in before]
+            _check(all(dot(r, x) >= 0 for r in rows), f"{where}: twist not in A*")
+            _check(all(dot(rows[i], x) == 0 for i in t["kept"]), f"{where}: kept contact opens")
+            _check(t["motion"] == ("R" if any(x[3:]) else "T"), f"{where}: motion letter")
+            _check(len(after) == len(t["kept"]), f"{where}: after-contacts are not the kept ones")
+    except (KeyError, TypeError, ValueError, IndexError) as exc:
+        raise VerificationError(f"malformed spatial transition certificate: {exc!r}") from exc
+
+
+def load_spatial_transitions(path: Path | str, scenes: dict[str, SpatialScene]) -> Json:
+    """Read ``spatial_transitions.json`` and verify it against the witness *scenes*.
+
+    Raises
+    ------
+    VerificationError
+        If the file is missing, not JSON, or does not verify.
+    """
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise VerificationError(f"cannot read spatial transitions {path}: {exc}") from exc
+    verify_spatial_transitions(data, scenes)
+    return data
