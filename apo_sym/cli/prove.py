@@ -232,6 +232,10 @@ def run(args: argparse.Namespace) -> int:
         ctx = ProveContext(out_dir, args.quick, args.workers, smt=smt)
         for line in run_spatial_proofs(out_dir, args.quick, print, ctx.progress("states")):
             print(line)
+        from apo_sym.transitions.spatial_certificate import run_spatial_transitions
+
+        for line in run_spatial_transitions(out_dir, print):
+            print(line)
         print(f"all spatial certificates in {out_dir} verified")
         return 0
     with staged_directory(out_dir, remove=() if not args.quick else ("corroboration.json",)) as d:

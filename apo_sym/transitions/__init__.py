@@ -46,6 +46,7 @@ from .spatial_certificate import (
     SPATIAL_TRANSITIONS_FILE,
     load_spatial_transitions,
     motion_json,
+    run_spatial_transitions,
     spatial_transitions_certificate,
     verify_spatial_transitions,
     write_spatial_transitions,
@@ -69,6 +70,11 @@ from .spatial_graph import (
     spatial_level,
     spatial_transition_graph,
 )
+from .spatial_macros import (
+    SpatialMacro,
+    spatial_macro,
+    spatial_macro_table,
+)
 from .spatial_motion import (
     SceneContact,
     SceneGeometry,
@@ -76,6 +82,10 @@ from .spatial_motion import (
     exit_time,
     moved_contact,
     second_order,
+)
+from .spatial_page import (
+    SPATIAL_CHOICES,
+    spatial_transitions_page,
 )
 from .spatial_relation import (
     planar_labels,
@@ -96,6 +106,7 @@ __all__ = [
     "ROTATION_HALF_TAN",
     "RUN_OFF_OVERSHOOT",
     "SPATIAL_AMOUNT",
+    "SPATIAL_CHOICES",
     "SPATIAL_MOTION_MODEL",
     "SPATIAL_TRANSITIONS_FILE",
     "WITNESS_SCENES",
@@ -108,6 +119,7 @@ __all__ = [
     "SceneContact",
     "SceneGeometry",
     "SpatialGraph",
+    "SpatialMacro",
     "SpatialMotion",
     "SpatialOutcome",
     "SpatialTransition",
@@ -134,12 +146,16 @@ __all__ = [
     "planar_labels",
     "planar_relation",
     "procedure_graph",
+    "run_spatial_transitions",
     "sampled_witness_scenes",
     "second_order",
     "spatial_level",
+    "spatial_macro",
+    "spatial_macro_table",
     "spatial_outcomes",
     "spatial_transition_graph",
     "spatial_transitions_certificate",
+    "spatial_transitions_page",
     "to_dot",
     "transition_graph",
     "validate_graph",

@@ -15,7 +15,7 @@ is the library's own check.
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -33,6 +33,7 @@ __all__ = [
     "SPATIAL_TRANSITIONS_FILE",
     "load_spatial_transitions",
     "motion_json",
+    "run_spatial_transitions",
     "spatial_transitions_certificate",
     "verify_spatial_transitions",
     "write_spatial_transitions",
@@ -175,3 +176,67 @@ def load_spatial_transitions(path: Path | str, scenes: dict[str, SpatialScene]) 
         raise VerificationError(f"cannot read spatial transitions {path}: {exc}") from exc
     verify_spatial_transitions(data, scenes)
     return data
+
+
+def _scenes(states: Json) -> list[tuple[str, SpatialScene]]:
+    from apo_sym.spatial.proofs import _scene_from_json
+
+    return [(e["name"], _scene_from_json(e["scene"])) for e in states["states"]]
+
+
+def run_spatial_transitions(
+    out_dir: Path | str, say: Callable[[str], None] | None = None
+) -> list[str]:
+    """Derive the spatial graph from ``spatial_states.json`` in *out_dir*; write and verify.
+
+    Writes ``spatial_transitions.json`` and ``TRANSITIONS.md`` next to it.  The
+    edges are executed (rule M5) when the 3-D simulator is available
+    (:mod:`apo_sym.transitions.spatial_execution`); otherwise the certificate says
+    ``"executed": false``.
+    """
+    from apo_sym._io import atomic_write
+    from apo_sym.spatial.proofs import load_spatial_states
+    from apo_sym.transitions.graph import transition_graph
+    from apo_sym.transitions.spatial_graph import spatial_transition_graph
+    from apo_sym.transitions.spatial_macros import spatial_macro_table
+    from apo_sym.transitions.spatial_page import spatial_transitions_page
+    from apo_sym.transitions.spatial_relation import planar_labels, planar_relation
+
+    log = say or (lambda _msg: None)
+    out = Path(out_dir)
+    witnesses = _scenes(load_spatial_states(out / "spatial_states.json"))
+    log("deriving the planar graph (for the macro names and the relation)")
+    planar = transition_graph(samples=1, seed=0)
+    executor = _executor()
+    log("deriving the spatial transitions" + (" and executing them" if executor else ""))
+    graph = spatial_transition_graph(
+        witnesses, planar_labels=planar_labels(planar), execute=executor
+    )
+    cert = spatial_transitions_certificate(graph, planar_relation(planar, graph))
+    write_spatial_transitions(out, cert)
+    data = load_spatial_transitions(out / SPATIAL_TRANSITIONS_FILE, dict(witnesses))
+    atomic_write(
+        out / "TRANSITIONS.md", spatial_transitions_page(data, spatial_macro_table(graph.edges))
+    )
+    n_t = sum(t["motion"] == "T" for t in data["transitions"])
+    c = data["counts"]
+    derived = sum(k["derived"] for k in c.values())
+    return [
+        f"{len(data['transitions'])} spatial transitions ({n_t} T, "
+        f"{len(data['transitions']) - n_t} R) from {derived} derived outcomes, "
+        f"{sum(k['skipped'] for k in c.values())} skipped by M4, "
+        + (
+            f"{sum(k['executed'] for k in c.values())} executed, "
+            f"{sum(k['blocked'] for k in c.values())} blocked"
+            if data["executed"]
+            else "not executed (no 3-D simulator)"
+        )
+    ]
+
+
+def _executor() -> Callable | None:
+    try:
+        from apo_sym.transitions.spatial_execution import execute_outcome
+    except ImportError:
+        return None
+    return execute_outcome
