@@ -8,6 +8,7 @@ import shutil
 import subprocess
 import sys
 from collections.abc import Callable
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
@@ -15,7 +16,12 @@ import pytest
 from apo_sym.errors import VerificationError
 from apo_sym.spatial import spatial_state
 from apo_sym.spatial.lemmas import FACTS
-from apo_sym.spatial.proofs import SPATIAL_FILES, lemmas_certificate, verify_spatial
+from apo_sym.spatial.proofs import (
+    SPATIAL_FILES,
+    _scene_from_json,
+    lemmas_certificate,
+    verify_spatial,
+)
 from apo_sym.spatial.states import (
     CONTACT_LEMMAS,
     GENERAL_LEMMAS,
@@ -25,7 +31,7 @@ from apo_sym.spatial.states import (
 )
 from apo_sym.spatial.witnesses import min_contacts_lower_bound
 
-from ..support.spatial_cases import COMMITTED, WITNESSES
+from ..support.spatial_cases import COMMITTED, STATES_JSON, WITNESSES
 
 CHECKER = COMMITTED / "check_spatial.py"
 _spec = importlib.util.spec_from_file_location("check_spatial", CHECKER)
@@ -301,3 +307,76 @@ def test_checker_reports_missing_and_malformed_files(certs):
     assert "not valid JSON" in _run_checker(certs, "--no-smt").stderr
     (certs / "spatial_states.json").unlink()
     assert "spatial_states.json is missing" in _run_checker(certs, "--no-smt").stderr
+
+
+# -- the transition certificate --------------------------------------------------------
+
+
+def _transitions():
+    return json.loads((COMMITTED / "spatial_transitions.json").read_text(encoding="utf-8"))
+
+
+def _first(d, **match):
+    return next(t for t in d["transitions"] if all(t[k] == v for k, v in match.items()))
+
+
+def _bump(values, k=0):
+    values[k] = str(Fraction(values[k]) + 1)
+
+
+TRANSITION_TAMPERINGS = {
+    "a changed target": lambda d: _first(d, kind="detach").update(target="C"),
+    "a changed source": lambda d: _first(d, kind="screw").update(source="B"),
+    "a translation called a rotation": lambda d: _first(d, kind="run-off").update(motion="R"),
+    "a changed twist": lambda d: _bump(_first(d, kind="screw")["twist"], 1),
+    "a changed direction": lambda d: _bump(_first(d, kind="detach")["direction"], 2),
+    "a changed Cayley parameter": lambda d: _first(d, kind="screw").update(cayley="1/2"),
+    "a changed pitch": lambda d: _first(d, kind="screw").update(pitch="5"),
+    "a run-off that does not run off": lambda d: _first(d, kind="run-off").update(
+        displacement=[str(Fraction(x) / 64) for x in _first(d, kind="run-off")["displacement"]]
+    ),
+    "an after-contact moved": lambda d: _bump(
+        next(t for t in d["transitions"] if t["witness_after"])["witness_after"][0]
+    ),
+}
+
+
+def _tampered(name):
+    data = _transitions()
+    TRANSITION_TAMPERINGS[name](data)
+    original = _transitions()["transitions"]
+    changed = [t for t, u in zip(data["transitions"], original, strict=True) if t != u]
+    assert len(changed) == 1
+    return data, changed[0]
+
+
+@pytest.mark.parametrize("name", TRANSITION_TAMPERINGS)
+def test_tampered_transition_fails_the_standalone_checker(name):
+    _, entry = _tampered(name)
+    with pytest.raises(checker.CheckError):
+        checker.check_transitions({"transitions": [entry]}, STATES_JSON)
+
+
+@pytest.mark.parametrize(
+    "name", ["a changed target", "a changed source", "a translation called a rotation"]
+)
+def test_tampered_transition_fails_the_library_check(name):
+    from apo_sym.transitions.spatial_certificate import verify_spatial_transitions
+
+    _, entry = _tampered(name)
+    scenes = {e["name"]: _scene_from_json(e["scene"]) for e in STATES_JSON["states"]}
+    with pytest.raises(VerificationError):
+        verify_spatial_transitions({"transitions": [entry]}, scenes)
+
+
+def test_untampered_transitions_pass_entry_by_entry_sample():
+    data = _transitions()
+    sample = data["transitions"][:: max(1, len(data["transitions"]) // 12)]
+    assert checker.check_transitions({"transitions": sample}, STATES_JSON)[0] == len(sample)
+
+
+def test_tampered_transition_file_fails_from_the_command_line(certs):
+    data, _ = _tampered("a changed target")
+    (certs / "spatial_transitions.json").write_text(json.dumps(data), encoding="utf-8")
+    bad = _run_checker(certs, "--no-smt")
+    assert bad.returncode == 1 and "transition" in bad.stderr
