@@ -35,8 +35,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     flag(
         p,
         "--spatial",
-        "the spatial Table 1 and witness-scene figure instead, from --states "
-        "(default proofs/spatial/spatial_states.json)",
+        "the spatial Table 1, witness-scene figure and transition-graph figure instead, "
+        "from --states (default proofs/spatial/spatial_states.json) and the "
+        "spatial_transitions.json beside it",
     )
     flag(p, "--modes", "the contact-mode figures instead (a box on a table and in a corner)")
 
@@ -58,6 +59,17 @@ def run(args: argparse.Namespace) -> int:
         states = DEFAULT_SPATIAL_STATES if args.states == DEFAULT_STATES else args.states
         for path in write_spatial(args.out, states):
             print(path)
+        graph = Path(states).parent / "spatial_transitions.json"
+        if graph.exists():  # the transition graph's figure, from its verified certificate
+            from apo_sym.spatial.proofs import _scene_from_json, load_spatial_states
+            from apo_sym.transitions.spatial_certificate import load_spatial_transitions
+            from apo_sym.viz.spatial_transitions import write_spatial_transitions_figure
+
+            data = load_spatial_states(states)
+            scenes = {e["name"]: _scene_from_json(e["scene"]) for e in data["states"]}
+            cert = load_spatial_transitions(graph, scenes)
+            for path in write_spatial_transitions_figure(cert, args.out / "spatial_transitions"):
+                print(path)
         return 0
     from apo_sym.viz.figures import write_all  # matplotlib only when drawing
 

@@ -1,4 +1,8 @@
-"""``apo-sym transitions``: derive, validate and export the transition graph."""
+"""``apo-sym transitions [--spatial]``: derive, validate and export the transition graph.
+
+With ``--spatial`` the spatial graph's certificate is read, verified against the
+witness scenes, printed, and exported (JSON, DOT) with ``--out``.
+"""
 
 from __future__ import annotations
 
@@ -15,9 +19,54 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", type=pathlib.Path, help="write transitions.json, .graphml, .dot here")
     p.add_argument("--samples", type=int, default=1, help="random placements per witness scene")
     p.add_argument("--seed", type=int, default=0, help="seed of the random placements")
+    p.add_argument(
+        "--spatial",
+        action="store_true",
+        help="the spatial graph instead: read and verify --certificate against --states",
+    )
+    p.add_argument(
+        "--certificate",
+        type=pathlib.Path,
+        default=pathlib.Path("proofs") / "spatial" / "spatial_transitions.json",
+        help="spatial transition certificate (with --spatial)",
+    )
+    p.add_argument(
+        "--states",
+        type=pathlib.Path,
+        default=pathlib.Path("proofs") / "spatial" / "spatial_states.json",
+        help="spatial state certificate holding the witness scenes (with --spatial)",
+    )
+
+
+def run_spatial(args: argparse.Namespace) -> int:
+    """Print the verified spatial certificate; export it as JSON and DOT with --out."""
+    from apo_sym._io import atomic_write, write_json
+    from apo_sym.spatial.proofs import _scene_from_json, load_spatial_states
+    from apo_sym.transitions.spatial_certificate import load_spatial_transitions
+    from apo_sym.transitions.spatial_formats import spatial_table, spatial_to_dot
+
+    states = load_spatial_states(args.states)
+    scenes = {e["name"]: _scene_from_json(e["scene"]) for e in states["states"]}
+    cert = load_spatial_transitions(args.certificate, scenes)
+    for line in spatial_table(cert):
+        print(line)
+    edges = cert["transitions"]
+    n_t = sum(t["motion"] == "T" for t in edges)
+    done = "executed" if cert["executed"] else "derived, not executed"
+    print(
+        f"{len(edges)} spatial edges ({n_t} T, {len(edges) - n_t} R), {done}; certificate verified"
+    )
+    if args.out is not None:
+        args.out.mkdir(parents=True, exist_ok=True)
+        write_json(args.out / "spatial_transitions.json", cert)
+        atomic_write(args.out / "spatial_transitions.dot", spatial_to_dot(cert))
+        print(f"wrote {args.out / 'spatial_transitions.json'}, spatial_transitions.dot")
+    return 0
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.spatial:
+        return run_spatial(args)
     from apo_sym._io import atomic_write
     from apo_sym.transitions.derivation import validate_graph
     from apo_sym.transitions.formats import to_dot, write_graphml, write_transitions_json

@@ -62,6 +62,10 @@ from .spatial_derivation import (
     SpatialOutcome,
     spatial_outcomes,
 )
+from .spatial_formats import (
+    spatial_table,
+    spatial_to_dot,
+)
 from .spatial_graph import (
     Execution,
     Executor,
@@ -153,6 +157,8 @@ __all__ = [
     "spatial_macro",
     "spatial_macro_table",
     "spatial_outcomes",
+    "spatial_table",
+    "spatial_to_dot",
     "spatial_transition_graph",
     "spatial_transitions_certificate",
     "spatial_transitions_page",

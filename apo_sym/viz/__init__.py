@@ -79,6 +79,10 @@ from .spatial import (
     spatial_table_tex,
     write_spatial,
 )
+from .spatial_transitions import (
+    spatial_transitions_figure,
+    write_spatial_transitions_figure,
+)
 
 __all__ = [
     "CCW_COLOUR",
@@ -133,6 +137,7 @@ __all__ = [
     "spatial_table_csv",
     "spatial_table_markdown",
     "spatial_table_tex",
+    "spatial_transitions_figure",
     "table1_csv",
     "table1_markdown",
     "table1_rows",
@@ -141,4 +146,5 @@ __all__ = [
     "write_mode_figures",
     "write_plan_figures",
     "write_spatial",
+    "write_spatial_transitions_figure",
 ]
