@@ -62,6 +62,12 @@ from .spatial_derivation import (
     SpatialOutcome,
     spatial_outcomes,
 )
+from .spatial_execution import (
+    SCREW_SWEEP_SAMPLES,
+    SEPARATION_FILTER,
+    execute_outcome,
+    interiors_meet,
+)
 from .spatial_formats import (
     spatial_table,
     spatial_to_dot,
@@ -109,6 +115,8 @@ __all__ = [
     "PAPER_FIGURE_22",
     "ROTATION_HALF_TAN",
     "RUN_OFF_OVERSHOOT",
+    "SCREW_SWEEP_SAMPLES",
+    "SEPARATION_FILTER",
     "SPATIAL_AMOUNT",
     "SPATIAL_CHOICES",
     "SPATIAL_MOTION_MODEL",
@@ -135,7 +143,9 @@ __all__ = [
     "cone_generators",
     "contract_nodes",
     "disassembly_path",
+    "execute_outcome",
     "exit_time",
+    "interiors_meet",
     "load_spatial_transitions",
     "load_transitions",
     "macro_for_edge",

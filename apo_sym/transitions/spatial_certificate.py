@@ -109,6 +109,9 @@ def spatial_transitions_certificate(graph: SpatialGraph, planar: Json | None = N
         "transitions": edges,
         "skipped": [_outcome_json(o) for o in graph.skipped],
         "blocked": [{**_outcome_json(o), "note": r.note} for o, r in graph.blocked],
+        "re-detected otherwise": [
+            {**_outcome_json(o), "note": r.note} for o, r in graph.mismatched
+        ],
         "planar": planar if planar is not None else [],
     }
 
@@ -191,8 +194,8 @@ def run_spatial_transitions(
 
     Writes ``spatial_transitions.json`` and ``TRANSITIONS.md`` next to it.  The
     edges are executed (rule M5) when the 3-D simulator is available
-    (:mod:`apo_sym.transitions.spatial_execution`); otherwise the certificate says
-    ``"executed": false``.
+    (:mod:`apo_sym.transitions.spatial_execution`); the certificate says so
+    (``"executed"``).
     """
     from apo_sym._io import atomic_write
     from apo_sym.spatial.proofs import load_spatial_states
@@ -208,7 +211,7 @@ def run_spatial_transitions(
     log("deriving the planar graph (for the macro names and the relation)")
     planar = transition_graph(samples=1, seed=0)
     executor = _executor()
-    log("deriving the spatial transitions" + (" and executing them" if executor else ""))
+    log("deriving the spatial transitions and executing them on the polyhedral scenes")
     graph = spatial_transition_graph(
         witnesses, planar_labels=planar_labels(planar), execute=executor
     )
@@ -234,9 +237,7 @@ def run_spatial_transitions(
     ]
 
 
-def _executor() -> Callable | None:
-    try:
-        from apo_sym.transitions.spatial_execution import execute_outcome
-    except ImportError:
-        return None
+def _executor() -> Callable:
+    from apo_sym.transitions.spatial_execution import execute_outcome
+
     return execute_outcome

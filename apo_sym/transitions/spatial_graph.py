@@ -2,9 +2,11 @@
 
 :func:`spatial_transition_graph` applies rules M1–M3
 (:func:`~apo_sym.transitions.spatial_derivation.spatial_outcomes`) to every witness
-scene of ``spatial_states.json``, then M4 (per state and kind of motion, only the
-outcomes reaching the highest level of the minimum number of contacts are edges)
-and, given an executor, M5 (an outcome whose execution is blocked is no edge).
+scene of ``spatial_states.json``; given an executor, M5 (an outcome whose execution
+is blocked, or whose contacts re-detected after it are not the predicted ones, is no
+edge); then M4 among the rest (per state and kind of motion, only the outcomes
+reaching the highest level of the minimum number of contacts are edges).  M5 comes
+first, so a blocked outcome leaves its level to the executed ones.
 Edges run in the assembly direction, as in the plane: the edge ``u → v`` is the
 disassembly outcome ``v → u`` reversed.
 """
@@ -76,21 +78,22 @@ class SpatialGraph:
     blocked: list[tuple[SpatialOutcome, Execution]] = field(default_factory=list)
     outcomes: list[SpatialOutcome] = field(default_factory=list)
     executed: bool = False
+    mismatched: list[tuple[SpatialOutcome, Execution]] = field(default_factory=list)
 
     def counts(self) -> dict[str, dict[str, int]]:
-        """Per motion kind (detach, run-off, screw): derived, skipped, blocked, edges."""
+        """Per motion kind: derived, executed, blocked (M5), re-detected otherwise, skipped (M4)."""
         kinds = ("detach", "run-off", "screw")
-        out = {k: dict.fromkeys(("derived", "skipped", "executed", "blocked"), 0) for k in kinds}
+        names = ("derived", "executed", "blocked", "re-detected otherwise", "skipped")
+        out = {k: dict.fromkeys(names, 0) for k in kinds}
         for o in self.outcomes:
             out[o.kind]["derived"] += 1
-        for o in self.skipped:
-            out[o.kind]["skipped"] += 1
+            out[o.kind]["executed"] += self.executed
         for o, _ in self.blocked:
             out[o.kind]["blocked"] += 1
-            out[o.kind]["executed"] += 1
-        for e in self.edges:
-            if e.execution is not None:
-                out[e.outcome.kind]["executed"] += 1
+        for o, _ in self.mismatched:
+            out[o.kind]["re-detected otherwise"] += 1
+        for o in self.skipped:
+            out[o.kind]["skipped"] += 1
         return out
 
 
@@ -135,18 +138,24 @@ def spatial_transition_graph(
     *execute* the edges are derived only (``executed`` is False).
     """
     outcomes = [o for name, scene in witnesses for o in spatial_outcomes(name, scene)]
-    candidates, skipped = _m4(outcomes)
-    graph = SpatialGraph([], skipped, [], outcomes, execute is not None)
+    runs = [execute(o) if execute is not None else None for o in outcomes]
+    graph = SpatialGraph([], [], [], outcomes, execute is not None)
+    executed = []
+    for o, run in zip(outcomes, runs, strict=True):
+        if run is not None and run.blocked:
+            graph.blocked.append((o, run))
+        elif run is not None and run.note:
+            graph.mismatched.append((o, run))
+        else:
+            executed.append((o, run))
+    by_id = {id(o): run for o, run in executed}
+    candidates, graph.skipped = _m4([o for o, _ in executed])  # M5 first, then M4
     chosen: dict[tuple[str, str, str], tuple[SpatialOutcome, Execution | None]] = {}
     count: dict[tuple[str, str, str], int] = {}
     for o in candidates:
         key = (o.target.name, o.source.name, o.motion.motion)  # assembly direction
-        run = execute(o) if execute is not None else None
-        if run is not None and run.blocked:
-            graph.blocked.append((o, run))
-            continue
         count[key] = count.get(key, 0) + 1
-        chosen.setdefault(key, (o, run))
+        chosen.setdefault(key, (o, by_id[id(o)]))
     labels = _labels(list(chosen), planar_labels or {})
     for key in sorted(chosen, key=lambda k: (k[2] != "T", int(labels[k][1:]))):
         o, run = chosen[key]

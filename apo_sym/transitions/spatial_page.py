@@ -58,6 +58,15 @@ SPATIAL_CHOICES = """\
   (≈ `h θ ω/|ω|`: an exact rational displacement in place of the transcendental
   `h θ`). An outcome is kept only if the state of the kept contacts at the start of
   the motion equals the state of the contacts after the finite motion.
+- **Execution (M5), before M4.** Every derived outcome is executed on its scene made of
+  solids (`apo_sym.solids`): a translation's sweep exactly (the convex hull of the
+  object at the start and the end is the swept volume of a convex body; its interior
+  must not meet an environment body, by the separating-axis theorem in exact
+  arithmetic), a screw at its end pose and at 8 exact intermediate poses (a sampled
+  sweep: no proof of a free path between the samples). The contacts are then
+  re-detected exactly (`apo_sym.solids.detect_contacts`, not the derivation's own
+  prediction) and must be exactly the predicted after-contacts. M4 then chooses among
+  the executed outcomes, so a blocked outcome leaves its level to the others.
 - **Levels for M4.** The level of a state is its minimum number of contacts
   (Theorem M's bound, met by the witness of every one of the 95 states).
 - **One witness per state.** The derivation runs on the certified scene of each state;
@@ -89,8 +98,8 @@ def _counts_table(cert: Json) -> list[str]:
     for kind in ("detach", "run-off", "screw"):
         k = c[kind]
         rows.append(
-            f"| {kind} | {k['derived']} | {k['skipped']} | {k['executed']} | {k['blocked']} "
-            f"| {edges[kind]} |"
+            f"| {kind} | {k['derived']} | {k['executed']} | {k['blocked']} "
+            f"| {k['re-detected otherwise']} | {k['skipped']} | {edges[kind]} |"
         )
     return rows
 
@@ -157,11 +166,19 @@ def spatial_transitions_page(cert: Json, macros: list | None = None) -> str:
         ]
     out += ["", "## Outcomes that are not edges", ""]
     skipped = Counter((s["from"], s["to"], s["motion"]) for s in cert["skipped"])
+    rejected = cert["blocked"] + cert["re-detected otherwise"]
     out.append(
-        f"{sum(skipped.values())} outcomes skipped by M4 (they jump past the highest level "
-        f"reached from their state by the same kind of motion), {len(cert['blocked'])} "
-        "blocked by M5."
+        f"{sum(skipped.values())} executed outcomes skipped by M4 (they jump past the highest "
+        f"level reached from their state by the same kind of motion), {len(cert['blocked'])} "
+        f"blocked by M5, {len(cert['re-detected otherwise'])} whose re-detected contacts are "
+        "not the predicted ones."
     )
+    if rejected:
+        out += ["", "| outcome (disassembly) | motion | kind | why |", "|---|---|---|---|"]
+        out += [
+            f"| {r['from']} → {r['to']} | {r['motion']} | {r['kind']} | {r['note']} |"
+            for r in rejected
+        ]
     return "\n".join(out) + "\n"
 
 

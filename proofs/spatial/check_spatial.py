@@ -42,6 +42,10 @@ recomputes from the certificate files alone:
   ``2 h s omega``), and the after-contacts are exactly the kept contacts moved by the
   motion, still touching both bodies.
 
+For the transitions it does not re-check which outcomes the model derives (M1-M3's
+enumeration), the choice among them (M4) or the sweep of the motion (M5): it checks
+that each listed transition is a true one of the stated model on its witness.
+
 What it trusts: Python, cddlib (through pycddlib), z3, the transcription of each lemma
 into the inequality beside it, and the written proofs of ``REPORT.md`` ("What is
 machine-checked"): the duality and face facts of Step 1, the linear algebra of Step 2,

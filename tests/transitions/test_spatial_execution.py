@@ -1,0 +1,96 @@
+"""Rule M5's geometry: the exact interior test against the double description, executions."""
+
+from __future__ import annotations
+
+import json
+from fractions import Fraction
+
+import cdd
+import cdd.gmp
+import numpy as np
+import pytest
+
+from apo_sym.linalg import rank
+from apo_sym.solids import ConvexPolyhedron, box
+from apo_sym.spatial.proofs import _scene_from_json
+from apo_sym.transitions.spatial_derivation import spatial_outcomes
+from apo_sym.transitions.spatial_execution import execute_outcome, interiors_meet
+
+from ..support.spatial_cases import COMMITTED, STATES_JSON
+
+SCENES = {e["name"]: e["scene"] for e in STATES_JSON["states"]}
+
+
+def _intersection_is_solid(a: ConvexPolyhedron, b: ConvexPolyhedron) -> bool:
+    """Independent answer: the vertices of a ∩ b (double description) span R³."""
+    rows = [[f.offset, *(-x for x in f.normal)] for f in (*a.faces, *b.faces)]
+    mat = cdd.gmp.matrix_from_array(rows, rep_type=cdd.RepType.INEQUALITY)
+    gen = cdd.gmp.copy_generators(cdd.gmp.polyhedron_from_matrix(mat)).array
+    pts = [tuple(Fraction(x) for x in g[1:]) for g in gen if g[0] == 1]
+    return (
+        len(pts) >= 4
+        and rank([[x - y for x, y in zip(p, pts[0], strict=True)] for p in pts[1:]]) == 3
+    )
+
+
+def _random_polyhedron(rng, centre):
+    pts = [
+        tuple(int(c + x) for c, x in zip(centre, rng.integers(-3, 4, 3), strict=True))
+        for _ in range(7)
+    ]
+    try:
+        return ConvexPolyhedron(pts)
+    except Exception:  # flat samples: try again
+        return None
+
+
+def test_interiors_meet_agrees_with_the_double_description_on_random_polyhedra():
+    rng = np.random.default_rng(7)
+    seen = {True: 0, False: 0}
+    for _ in range(120):
+        a = _random_polyhedron(rng, (0, 0, 0))
+        b = _random_polyhedron(rng, tuple(int(x) for x in rng.integers(-4, 5, 3)))
+        if a is None or b is None:
+            continue
+        want = _intersection_is_solid(a, b)
+        assert interiors_meet(a, b) is want
+        seen[want] += 1
+    assert seen[True] > 10 and seen[False] > 10
+
+
+@pytest.mark.parametrize(
+    ("other", "meet"),
+    [
+        (box((1, 0, 0), (2, 1, 1)), False),  # face to face
+        (box((1, 1, 1), (2, 2, 2)), False),  # corner to corner
+        (box((Fraction(1, 2), 0, 0), (2, 1, 1)), True),
+        (
+            ConvexPolyhedron([(1, 1, 0), (2, 0, 0), (2, 2, 0), (2, 1, 5)]),
+            False,
+        ),  # an edge on a face
+    ],
+)
+def test_touching_is_not_meeting(other, meet):
+    assert interiors_meet(box((0, 0, 0), (1, 1, 1)), other) is meet
+
+
+def test_an_edge_motion_executes_and_a_tampered_one_is_caught():
+    """The witness of A executes to S; pushed into the environment it is blocked."""
+    from dataclasses import replace
+
+    scene = _scene_from_json(SCENES["A"])
+    outcomes = spatial_outcomes("A", scene)
+    o = next(o for o in outcomes if o.kind == "detach")
+    run = execute_outcome(o)
+    assert not run.blocked and run.state_after is o.target and not run.note
+    into = replace(o.motion, translation=tuple(-4 * x for x in o.motion.translation))
+    bad = execute_outcome(replace(o, motion=into))
+    assert bad.blocked
+
+
+def test_certificate_records_the_execution():
+    cert = json.loads((COMMITTED / "spatial_transitions.json").read_text(encoding="utf-8"))
+    assert cert["executed"] is True
+    assert all(t["executed"] for t in cert["transitions"])
+    c = cert["counts"]
+    assert all(k["executed"] == k["derived"] for k in c.values())
