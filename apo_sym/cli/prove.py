@@ -212,7 +212,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     flag(
         p,
         "--spatial",
-        "the spatial contact states instead (with --quick: reuse the witnesses in --out)",
+        "the spatial contact states and transitions instead (with --quick: reuse the "
+        "witnesses and the verified transitions in --out)",
     )
 
 
@@ -234,7 +235,7 @@ def run(args: argparse.Namespace) -> int:
             print(line)
         from apo_sym.transitions.spatial_certificate import run_spatial_transitions
 
-        for line in run_spatial_transitions(out_dir, print):
+        for line in run_spatial_transitions(out_dir, print, quick=args.quick):
             print(line)
         print(f"all spatial certificates in {out_dir} verified")
         return 0

@@ -188,14 +188,15 @@ def _scenes(states: Json) -> list[tuple[str, SpatialScene]]:
 
 
 def run_spatial_transitions(
-    out_dir: Path | str, say: Callable[[str], None] | None = None
+    out_dir: Path | str, say: Callable[[str], None] | None = None, quick: bool = False
 ) -> list[str]:
     """Derive the spatial graph from ``spatial_states.json`` in *out_dir*; write and verify.
 
-    Writes ``spatial_transitions.json`` and ``TRANSITIONS.md`` next to it.  The
-    edges are executed (rule M5) when the 3-D simulator is available
-    (:mod:`apo_sym.transitions.spatial_execution`); the certificate says so
-    (``"executed"``).
+    Writes ``spatial_transitions.json`` and ``TRANSITIONS.md`` next to it.  Every
+    derived outcome is executed on its polyhedral scene (rule M5,
+    :mod:`apo_sym.transitions.spatial_execution`).  With ``quick=True`` a
+    certificate and page already in *out_dir* are kept when the certificate
+    verifies against the witness scenes (nothing is derived or executed again).
     """
     from apo_sym._io import atomic_write
     from apo_sym.spatial.proofs import load_spatial_states
@@ -208,6 +209,14 @@ def run_spatial_transitions(
     log = say or (lambda _msg: None)
     out = Path(out_dir)
     witnesses = _scenes(load_spatial_states(out / "spatial_states.json"))
+    if quick and (out / "TRANSITIONS.md").exists():
+        try:
+            data = load_spatial_transitions(out / SPATIAL_TRANSITIONS_FILE, dict(witnesses))
+        except VerificationError:
+            data = None
+        if data is not None:
+            log("reusing the verified spatial transitions in the output directory (quick mode)")
+            return _summary(data)
     log("deriving the planar graph (for the macro names and the relation)")
     planar = transition_graph(samples=1, seed=0)
     executor = _executor()
@@ -221,6 +230,10 @@ def run_spatial_transitions(
     atomic_write(
         out / "TRANSITIONS.md", spatial_transitions_page(data, spatial_macro_table(graph.edges))
     )
+    return _summary(data)
+
+
+def _summary(data: Json) -> list[str]:
     n_t = sum(t["motion"] == "T" for t in data["transitions"])
     c = data["counts"]
     derived = sum(k["derived"] for k in c.values())
@@ -232,7 +245,7 @@ def run_spatial_transitions(
             f"{sum(k['executed'] for k in c.values())} executed, "
             f"{sum(k['blocked'] for k in c.values())} blocked"
             if data["executed"]
-            else "not executed (no 3-D simulator)"
+            else "not executed"
         )
     ]
 

@@ -14,16 +14,45 @@ from apo_sym.spatial import (
 
 from ..support.spatial_cases import COMMITTED, ROOT
 
+_FILES = (
+    "spatial_lemmas.json",
+    "spatial_partition.json",
+    "spatial_states.json",
+    "spatial_transitions.json",
+    "TRANSITIONS.md",
+)
+
 
 def test_cli_prove_spatial_quick(tmp_path):
+    """Quick mode reuses the witnesses and the verified transitions: all byte-identical."""
     from apo_sym.cli.main import main
 
-    for f in ("spatial_lemmas.json", "spatial_partition.json", "spatial_states.json"):
+    for f in _FILES:
         shutil.copy(COMMITTED / f, tmp_path / f)
     assert main(["prove", "--spatial", "--quick", "--out", str(tmp_path)]) == 0
-    for f in ("spatial_lemmas.json", "spatial_partition.json", "spatial_states.json"):
+    for f in _FILES:
         assert (tmp_path / f).read_text() == (COMMITTED / f).read_text()
     assert (tmp_path / "REPORT.md").read_text() == (COMMITTED / "REPORT.md").read_text()
+
+
+def test_cli_prove_spatial_quick_rederives_a_tampered_transition_file(tmp_path, monkeypatch):
+    """A transition certificate that does not verify is not reused."""
+    from apo_sym.transitions import spatial_certificate
+
+    for f in _FILES:
+        shutil.copy(COMMITTED / f, tmp_path / f)
+    data = json.loads((tmp_path / "spatial_transitions.json").read_text())
+    data["transitions"][0]["target"] = "C"
+    (tmp_path / "spatial_transitions.json").write_text(json.dumps(data))
+    calls = []
+    monkeypatch.setattr(
+        spatial_certificate, "_executor", lambda: calls.append(1) or (lambda o: None)
+    )
+    monkeypatch.setattr(
+        "apo_sym.transitions.spatial_graph.spatial_outcomes", lambda name, scene: []
+    )
+    spatial_certificate.run_spatial_transitions(tmp_path, quick=True)
+    assert calls == [1]  # derived again, not reused
 
 
 @pytest.mark.slow

@@ -21,3 +21,32 @@ def test_transitions_command_prints_and_exports(capsys, tmp_path):
 def test_transitions_command_rejects_bad_samples(capsys):
     assert main(["transitions", "--samples", "-1"]) == 2
     assert "samples must be a non-negative int" in capsys.readouterr().err
+
+
+def test_spatial_transitions_command_prints_and_exports(capsys, tmp_path):
+    from ..support.spatial_cases import COMMITTED
+
+    cert = COMMITTED / "spatial_transitions.json"
+    states = COMMITTED / "spatial_states.json"
+    args = ["transitions", "--spatial", "--certificate", str(cert), "--states", str(states)]
+    assert main([*args, "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert out.splitlines()[1].startswith("T1     S -> A")
+    assert "spatial edges" in out and "executed; certificate verified" in out
+    assert json.loads((tmp_path / "spatial_transitions.json").read_text()) == json.loads(
+        cert.read_text()
+    )
+    dot = (tmp_path / "spatial_transitions.dot").read_text()
+    assert dot.startswith("digraph spatial_transitions {") and "cluster_K" in dot
+
+
+def test_spatial_transitions_command_refuses_a_tampered_certificate(capsys, tmp_path):
+    from ..support.spatial_cases import COMMITTED
+
+    data = json.loads((COMMITTED / "spatial_transitions.json").read_text())
+    data["transitions"][0]["source"] = "B"
+    bad = tmp_path / "t.json"
+    bad.write_text(json.dumps(data))
+    states = str(COMMITTED / "spatial_states.json")
+    assert main(["transitions", "--spatial", "--certificate", str(bad), "--states", states]) == 2
+    assert "state after" in capsys.readouterr().err

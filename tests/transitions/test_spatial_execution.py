@@ -94,3 +94,17 @@ def test_certificate_records_the_execution():
     assert all(t["executed"] for t in cert["transitions"])
     c = cert["counts"]
     assert all(k["executed"] == k["derived"] for k in c.values())
+
+
+def test_benchmark_quick_mode_agrees_with_the_certificate(capsys):
+    import importlib.util
+
+    from ..support.paths import ROOT
+
+    spec = importlib.util.spec_from_file_location(
+        "bench_spatial_transitions", ROOT / "benchmarks" / "spatial_transitions.py"
+    )
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    assert bench.main(["--quick"]) == 0
+    assert "all executed: True; certificate edges among them: True" in capsys.readouterr().out
