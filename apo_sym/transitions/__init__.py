@@ -64,7 +64,7 @@ from .spatial_derivation import (
 )
 from .spatial_execution import (
     SCREW_SWEEP_SAMPLES,
-    SEPARATION_FILTER,
+    SEPARATION_FILTER_TOLERANCE,
     execute_outcome,
     interiors_meet,
 )
@@ -116,7 +116,7 @@ __all__ = [
     "ROTATION_HALF_TAN",
     "RUN_OFF_OVERSHOOT",
     "SCREW_SWEEP_SAMPLES",
-    "SEPARATION_FILTER",
+    "SEPARATION_FILTER_TOLERANCE",
     "SPATIAL_AMOUNT",
     "SPATIAL_CHOICES",
     "SPATIAL_MOTION_MODEL",

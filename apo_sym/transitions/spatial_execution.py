@@ -35,7 +35,12 @@ from apo_sym.transitions.spatial_derivation import SpatialOutcome
 from apo_sym.transitions.spatial_graph import Execution
 from apo_sym.transitions.spatial_motion import SpatialMotion
 
-__all__ = ["SCREW_SWEEP_SAMPLES", "SEPARATION_FILTER", "execute_outcome", "interiors_meet"]
+__all__ = [
+    "SCREW_SWEEP_SAMPLES",
+    "SEPARATION_FILTER_TOLERANCE",
+    "execute_outcome",
+    "interiors_meet",
+]
 
 #: Intermediate poses (besides the end) at which a screw's sweep is checked exactly.
 SCREW_SWEEP_SAMPLES = 8
@@ -45,7 +50,7 @@ SCREW_SWEEP_SAMPLES = 8
 #: separating axis) of the band in which the floating-point pre-test of
 #: :func:`interiors_meet` defers to exact arithmetic; its own rounding error is below
 #: 1e-13 of that sum, so outside the band the float answer is the exact one.
-SEPARATION_FILTER = 1e-9
+SEPARATION_FILTER_TOLERANCE = 1e-9
 
 
 class _Body:
@@ -110,7 +115,7 @@ def interiors_meet(a: ConvexPolyhedron | _Body, b: ConvexPolyhedron | _Body) -> 
     normals are among the face normals of both and the cross products of an edge of
     each: so iff the projections onto one of those axes overlap in at most a point
     (the separating-axis theorem, touching allowed).  Each axis is tried in floats
-    first; only an axis inside the :data:`SEPARATION_FILTER` band is decided again
+    first; only an axis inside the :data:`SEPARATION_FILTER_TOLERANCE` band is decided again
     exactly, so the answer is exact.
 
     >>> from apo_sym.solids import box
@@ -128,7 +133,7 @@ def interiors_meet(a: ConvexPolyhedron | _Body, b: ConvexPolyhedron | _Body) -> 
     pa, pb = axes @ a.floats.T, axes @ b.floats.T
     gap = np.maximum(pa.min(axis=1) - pb.max(axis=1), pb.min(axis=1) - pa.max(axis=1))
     scale = np.abs(axes) @ np.abs(np.vstack([a.floats, b.floats])).max(axis=0)
-    band = SEPARATION_FILTER * (scale + 1.0)
+    band = SEPARATION_FILTER_TOLERANCE * (scale + 1.0)
     if np.any(gap > band):
         return False  # separated along an axis, beyond any rounding
     ea, eb = None, None
