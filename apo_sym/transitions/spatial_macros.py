@@ -60,13 +60,13 @@ def spatial_macro(edge: SpatialTransition) -> SpatialMacro:
     word = _WORDS[o.kind]
     if m.motion == "T":
         d = tuple(-x for x in m.twist[:3])
-        what = f"{edge.source}-to-{edge.target}, {word}"
+        what = f"{edge.source.name}-to-{edge.target.name}, {word}"
         params = f"direction {_v(d)}, displacement {_v(tuple(-x for x in m.translation))}"
         force = f"guarded move along {_v(d)}: stop on a reaction force along {_contacts(made)}"
     else:
         w = tuple(-x for x in m.omega)
         kind = "rotate" if m.pitch == 0 else "screw"
-        what = f"{edge.source}-to-{edge.target}, {kind} about the axis to touch"
+        what = f"{edge.source.name}-to-{edge.target.name}, {kind} about the axis to touch"
         params = (
             f"axis through {_v(m.axis_point)} along {_v(w)}, pitch {rational_str(m.pitch)}, "
             f"Cayley parameter {rational_str(m.cayley)} (quaternion (1, s ω))"

@@ -91,8 +91,9 @@ def _model_bullets(model: str) -> list[str]:
 def _counts_table(cert: Json) -> list[str]:
     c = cert["counts"]
     rows = [
-        "| motion kind | derived | skipped by M4 | executed | blocked | edges |",
-        "|---|---|---|---|---|---|",
+        "| motion kind | derived | executed | blocked (M5) | re-detected otherwise "
+        "| skipped by M4 | edges |",
+        "|---|---|---|---|---|---|---|",
     ]
     edges = Counter(t["kind"] for t in cert["transitions"])
     for kind in ("detach", "run-off", "screw"):
@@ -138,7 +139,8 @@ def spatial_transitions_page(cert: Json, macros: list | None = None) -> str:
         f"{len(edges)} transitions ({n_t} T, {len(edges) - n_t} R) between "
         f"{len({t['source'] for t in edges} | {t['target'] for t in edges})} states; "
         + (
-            "every edge's witness motion executed in the 3-D simulator (M5)."
+            "every derived outcome executed on its polyhedral scene, its contacts re-detected "
+            "(M5); the table counts them per motion kind."
             if executed
             else "**not yet executed** (M5 not applied: the derived candidates are listed "
             "without any claim of execution)."

@@ -148,3 +148,17 @@ def test_counts_add_up():
     edges = len(CERT["transitions"])
     assert sum(k["skipped"] for k in c.values()) == len(CERT["skipped"])
     assert sum(k["derived"] - k["skipped"] - k["blocked"] for k in c.values()) >= edges
+
+
+def test_a_spatial_macro_reads_in_the_assembly_direction():
+    from apo_sym.transitions.spatial_graph import SpatialTransition
+    from apo_sym.transitions.spatial_macros import spatial_macro
+
+    scene = _scene_from_json(SCENES["A"])
+    o = next(o for o in spatial_outcomes("A", scene) if o.kind == "detach")
+    edge = SpatialTransition(o.target, o.source, "T", "T1", o, None, 1)
+    m = spatial_macro(edge)
+    assert m.description == "S-to-A, translate to touch"
+    d = tuple(-x for x in o.motion.twist[:3])
+    assert m.force_control.startswith(f"guarded move along ({', '.join(str(x) for x in d)})")
+    assert "stop on a reaction force along n=" in m.force_control
