@@ -55,16 +55,17 @@ M3  *Screws.*  A twist ``x = (v, ω) ∈ A*`` with ``ω ≠ 0`` is the screw abo
     contact is *kept* by the finite screw when it is on the axis (``h = 0``, or
     ``n · ω = 0`` and not edge-edge: it slides along the axis), or when ``h = 0`` and
     its normal is parallel to ``ω`` (it turns in its own plane).  A first-order-tight
-    contact that is not kept is decided at second order: it opens
-    (:func:`~apo_sym.transitions.spatial_motion.second_order` ``> 0``) or the twist
-    is discarded (it would penetrate, or the sign is zero, or it is an edge-edge
-    contact, which is not decided at second order).
-M4  *Gradual decrease.*  Of the outcomes of one state by one kind of motion (T or
-    R), the edges keep those whose target has the largest minimum number of
+    contact that is not kept is decided at second order: it opens (the sign of the
+    gap's second derivative is positive) or the twist is discarded (it would
+    penetrate, or the sign is zero, or it is an edge-edge contact, which is not
+    decided at second order).
+M4  *Gradual decrease.*  Of the executed outcomes of one state by one kind of motion
+    (T or R), the edges keep those whose target has the largest minimum number of
     contacts (Theorem M's bound, the spatial Figure 21); the others are recorded as
     ``skipped``.  States without motion (``A* = {0}``) are left out.
-M5  *Blocking.*  A motion whose sweep runs into the environment in the 3-D
-    simulator is no transition; it is recorded as ``blocked``.
+M5  *Blocking.*  Every outcome is executed on its polyhedral scene before M4: a
+    motion whose sweep runs into the environment is no transition (``blocked``),
+    nor one whose contacts, re-detected after it, are not the predicted ones.
 """
 
 #: Largest displacement (max-norm) of any object point in one motion, as a fraction of
