@@ -97,6 +97,7 @@ def spatial_transitions_certificate(graph: SpatialGraph, planar: Json | None = N
             "kept": list(o.kept),
             "motions": e.motions,
             "executed": e.execution is not None,
+            "sweep": e.execution.sweep if e.execution is not None else "not executed",
             **motion_json(o),
         }
         edges.append(entry)

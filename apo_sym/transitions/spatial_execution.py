@@ -4,19 +4,19 @@ The witness scene becomes solids (:mod:`apo_sym.solids`): the object, and one co
 piece per environment tetrahedron.  :func:`execute_outcome` moves the object by the
 outcome's exact finite motion and
 
-* checks the sweep: for a translation exactly (the convex hull of the object at the
-  start and at the end is the swept volume of a convex piece; its interior must
-  not meet an environment piece), for a screw at the end pose and at
-  :data:`SCREW_SWEEP_SAMPLES` exact intermediate poses (rotation by the Cayley
-  parameter ``j s / K``, advance ``j t / K``): a sampled sweep, weaker than a proof
-  of a free path between the samples;
+* checks the sweep: for a translation exactly
+  (:func:`apo_sym.solids.swept_by_translation`), for a screw by the certified
+  :func:`apo_sym.solids.screw_motion_is_free`, and where that cannot certify the
+  motion, at the end pose and at :data:`SCREW_SWEEP_SAMPLES` exact intermediate poses
+  (rotation by the Cayley parameter ``j s / K``, advance ``j t / K``): a sampled
+  sweep, weaker than a proof of a free path between the samples (the execution
+  records which);
 * re-detects the contacts after the motion exactly
   (:func:`apo_sym.solids.detect_contacts`, independent of the derivation's own
   prediction) and classifies them (:func:`apo_sym.spatial.classify`).
 
-Interiors are tested exactly by the separating-axis theorem (:func:`interiors_meet`).
-:mod:`apo_sym.solids` has no penetration or swept-motion test yet, so this module
-carries its own.
+The sampled poses are tested exactly by the separating-axis theorem
+(:func:`interiors_meet`, with a float pre-test for speed).
 """
 
 from __future__ import annotations
@@ -28,7 +28,16 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from apo_sym.linalg import cross3, dot
-from apo_sym.solids import ConvexPolyhedron, Solid, SpatialPose, detect_contacts
+from apo_sym.solids import (
+    ConvexPolyhedron,
+    Screw,
+    Solid,
+    SpatialPose,
+    detect_contacts,
+    penetrates,
+    screw_motion_is_free,
+    swept_by_translation,
+)
 from apo_sym.spatial import classify
 from apo_sym.spatial.witnesses import SpatialScene
 from apo_sym.transitions.spatial_derivation import SpatialOutcome
@@ -167,22 +176,32 @@ def _pose(m: SpatialMotion) -> SpatialPose:
     return SpatialPose(r, shift)
 
 
-def _sweep_hits(obj: ConvexPolyhedron, env: Sequence[ConvexPolyhedron], m: SpatialMotion) -> str:
-    """Empty when the sweep is free, else what it runs into."""
-    bodies = [_Body.of(e) for e in env]
+def _sweep_hits(
+    obj: ConvexPolyhedron, env: Sequence[ConvexPolyhedron], m: SpatialMotion
+) -> tuple[str, str]:
+    """``(what the sweep runs into or "", how it was checked)``.
+
+    A translation's sweep is exact; a screw's is first proved free by
+    :func:`apo_sym.solids.screw_motion_is_free` (``"certified"``); where that cannot
+    certify it (contacts that stay closed or open only at second order), it is
+    checked at exact sampled poses (``"sampled"``).
+    """
     if m.motion == "T":
-        end = [tuple(v[k] + m.translation[k] for k in range(3)) for v in obj.vertices]
-        swept = _Body.of(ConvexPolyhedron([*obj.vertices, *end]))
-        hit = [i for i, e in enumerate(bodies) if interiors_meet(swept, e)]
-        return f"the translation's sweep enters environment body {hit[0]}" if hit else ""
+        swept = swept_by_translation(obj, m.translation)
+        hit = [i for i, e in enumerate(env) if penetrates(swept, e)]
+        return (f"the translation's sweep enters environment body {hit[0]}" if hit else ""), "exact"
+    screw = Screw(m.axis_point, m.omega, m.cayley, 2 * m.pitch * m.cayley)
+    if screw_motion_is_free(obj, list(env), screw):
+        return "", "certified"
+    bodies = [_Body.of(e) for e in env]
     start = _Body.of(obj)
     steps = SCREW_SWEEP_SAMPLES + 1
     for j in range(1, steps + 1):
         moved = start.moved(m, Fraction(j, steps))
         hit = [i for i, e in enumerate(bodies) if interiors_meet(moved, e)]
         if hit:
-            return f"the screw enters environment body {hit[0]} at step {j} of {steps}"
-    return ""
+            return f"the screw enters environment body {hit[0]} at step {j} of {steps}", "sampled"
+    return "", "sampled"
 
 
 def _same(got: Sequence, want: Sequence) -> bool:
@@ -201,9 +220,9 @@ def execute_outcome(o: SpatialOutcome) -> Execution:
     contacts are exactly the outcome's predicted after-contacts; ``note`` says why not.
     """
     obj, env = _bodies(o.scene)
-    hit = _sweep_hits(obj, env, o.motion)
+    hit, sweep = _sweep_hits(obj, env, o.motion)
     if hit:
-        return Execution(True, None, 0, hit)
+        return Execution(True, None, 0, hit, sweep)
     moved = Solid("object", (obj.transformed(_pose(o.motion)),))
     found = detect_contacts(moved, Solid("environment", env)) if env else ()
     contacts = [(d.contact.point, d.contact.normal) for d in found]
@@ -216,4 +235,4 @@ def execute_outcome(o: SpatialOutcome) -> Execution:
             f"re-detected {len(contacts)} contacts ({state.name}), "
             f"predicted {len(o.after)} ({o.target.name})",
         )
-    return Execution(False, state, len(contacts), "")
+    return Execution(False, state, len(contacts), "", sweep)

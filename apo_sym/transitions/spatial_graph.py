@@ -35,13 +35,15 @@ class Execution:
     """The execution of one outcome in a 3-D simulator (rule M5).
 
     ``blocked``: the sweep runs into the environment; ``state_after``: the state of
-    the contacts detected after the motion (``None`` when blocked).
+    the contacts detected after the motion (``None`` when blocked); ``sweep``: how the
+    sweep was checked (``"exact"``, ``"certified"`` or ``"sampled"``).
     """
 
     blocked: bool
     state_after: SpatialState | None
     detected_after: int = 0
     note: str = ""
+    sweep: str = ""
 
 
 Executor = Callable[[SpatialOutcome], Execution]
@@ -79,15 +81,22 @@ class SpatialGraph:
     outcomes: list[SpatialOutcome] = field(default_factory=list)
     executed: bool = False
     mismatched: list[tuple[SpatialOutcome, Execution]] = field(default_factory=list)
+    runs: list[tuple[SpatialOutcome, Execution]] = field(default_factory=list)
 
     def counts(self) -> dict[str, dict[str, int]]:
         """Per motion kind: derived, executed, blocked (M5), re-detected otherwise, skipped (M4)."""
         kinds = ("detach", "run-off", "screw")
         names = ("derived", "executed", "blocked", "re-detected otherwise", "skipped")
+        names += ("sweep certified", "sweep sampled")
         out = {k: dict.fromkeys(names, 0) for k in kinds}
         for o in self.outcomes:
             out[o.kind]["derived"] += 1
             out[o.kind]["executed"] += self.executed
+        for o, run in self.runs:
+            if run.sweep in ("exact", "certified"):
+                out[o.kind]["sweep certified"] += 1
+            elif run.sweep == "sampled":
+                out[o.kind]["sweep sampled"] += 1
         for o, _ in self.blocked:
             out[o.kind]["blocked"] += 1
         for o, _ in self.mismatched:
@@ -140,6 +149,7 @@ def spatial_transition_graph(
     outcomes = [o for name, scene in witnesses for o in spatial_outcomes(name, scene)]
     runs = [execute(o) if execute is not None else None for o in outcomes]
     graph = SpatialGraph([], [], [], outcomes, execute is not None)
+    graph.runs = [(o, r) for o, r in zip(outcomes, runs, strict=True) if r is not None]
     executed = []
     for o, run in zip(outcomes, runs, strict=True):
         if run is not None and run.blocked:

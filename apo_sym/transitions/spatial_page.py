@@ -62,8 +62,12 @@ SPATIAL_CHOICES = """\
   solids (`apo_sym.solids`): a translation's sweep exactly (the convex hull of the
   object at the start and the end is the swept volume of a convex body; its interior
   must not meet an environment body, by the separating-axis theorem in exact
-  arithmetic), a screw at its end pose and at 8 exact intermediate poses (a sampled
-  sweep: no proof of a free path between the samples). The contacts are then
+  arithmetic), a screw by `apo_sym.solids.screw_motion_is_free` (a proof that no
+  pose of the motion penetrates), and where that cannot certify it (contacts that
+  stay closed, or open only at second order, defeat its interval bounds) at its end
+  pose and 8 exact intermediate poses (a sampled sweep: no proof of a free path
+  between the samples). The counts say how many sweeps are proved and how many
+  only sampled. The contacts are then
   re-detected exactly (`apo_sym.solids.detect_contacts`, not the derivation's own
   prediction) and must be exactly the predicted after-contacts. M4 then chooses among
   the executed outcomes, so a blocked outcome leaves its level to the others.
@@ -91,15 +95,16 @@ def _model_bullets(model: str) -> list[str]:
 def _counts_table(cert: Json) -> list[str]:
     c = cert["counts"]
     rows = [
-        "| motion kind | derived | executed | blocked (M5) | re-detected otherwise "
-        "| skipped by M4 | edges |",
-        "|---|---|---|---|---|---|---|",
+        "| motion kind | derived | executed | sweep proved | sweep sampled | blocked (M5) "
+        "| re-detected otherwise | skipped by M4 | edges |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     edges = Counter(t["kind"] for t in cert["transitions"])
     for kind in ("detach", "run-off", "screw"):
         k = c[kind]
         rows.append(
-            f"| {kind} | {k['derived']} | {k['executed']} | {k['blocked']} "
+            f"| {kind} | {k['derived']} | {k['executed']} | {k['sweep certified']} "
+            f"| {k['sweep sampled']} | {k['blocked']} "
             f"| {k['re-detected otherwise']} | {k['skipped']} | {edges[kind]} |"
         )
     return rows

@@ -92,8 +92,15 @@ def test_certificate_records_the_execution():
     cert = json.loads((COMMITTED / "spatial_transitions.json").read_text(encoding="utf-8"))
     assert cert["executed"] is True
     assert all(t["executed"] for t in cert["transitions"])
+    assert {t["sweep"] for t in cert["transitions"] if t["motion"] == "T"} == {"exact"}
+    assert {t["sweep"] for t in cert["transitions"] if t["motion"] == "R"} <= {
+        "certified",
+        "sampled",
+    }
     c = cert["counts"]
     assert all(k["executed"] == k["derived"] for k in c.values())
+    for k in c.values():
+        assert k["sweep certified"] + k["sweep sampled"] == k["executed"]
 
 
 def test_benchmark_quick_mode_agrees_with_the_certificate(capsys):
