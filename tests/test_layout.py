@@ -31,7 +31,7 @@ ALLOWED = {
     "geometry": {"errors", "exact", "linalg", "core"},
     "solids": {"errors", "exact", "linalg", "_io", "core", "spatial"},  # 3-D geometry
     "robot": {"errors", "exact", "linalg"},
-    "transitions": {"errors", "exact", "linalg", "_io", "core", "geometry", "solids"},
+    "transitions": {"errors", "exact", "linalg", "_io", "core", "spatial", "geometry", "solids"},
     "apo": {"errors", "exact", "linalg", "_io", "core", "geometry", "solids", "transitions",
             "robot"},
     "apo3d": {"errors", "exact", "linalg", "_io", "core", "spatial", "geometry", "solids",

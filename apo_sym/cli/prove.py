@@ -200,7 +200,15 @@ STEPS: list[Step] = [
 
 
 #: The certificates of ``apo-sym prove --spatial``.
-SPATIAL_CERTIFICATES = ("spatial_lemmas.json", "spatial_partition.json", "spatial_states.json")
+#: The spatial outputs a quick run may reuse (witnesses, and a transition
+#: certificate that still verifies), copied into its staging directory first.
+SPATIAL_CERTIFICATES = (
+    "spatial_lemmas.json",
+    "spatial_partition.json",
+    "spatial_states.json",
+    "spatial_transitions.json",
+    "TRANSITIONS.md",
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -221,7 +229,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     flag(
         p,
         "--spatial",
-        "the spatial contact states instead (with --quick: reuse the witnesses in --out)",
+        "the spatial contact states and transitions instead (with --quick: reuse the "
+        "witnesses and the verified transitions in --out)",
     )
 
 
@@ -232,6 +241,7 @@ def run(args: argparse.Namespace) -> int:
     smt = not (args.quick or args.no_smt)
     if getattr(args, "spatial", False):
         from apo_sym.spatial.proofs import run_spatial_proofs
+        from apo_sym.transitions.spatial_certificate import run_spatial_transitions
 
         with staged_directory(out_dir) as d:
             if args.quick:  # the certificates the run rewrites, whose witnesses it reuses
@@ -240,6 +250,8 @@ def run(args: argparse.Namespace) -> int:
                         shutil.copyfile(out_dir / name, d / name)
             ctx = ProveContext(d, args.quick, args.workers, smt=smt)
             for line in run_spatial_proofs(d, args.quick, print, ctx.progress("states")):
+                print(line)
+            for line in run_spatial_transitions(d, print, quick=args.quick):
                 print(line)
         print(f"all spatial certificates in {out_dir} verified")
         return 0

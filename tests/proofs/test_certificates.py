@@ -297,8 +297,11 @@ def test_decide_rows_refuses_rows_that_are_not_contact_rows(row):
 def test_prove_refuses_a_bad_worker_count(tmp_path, capsys):
     from apo_sym.cli.main import main
 
-    assert main(["prove", "--out", str(tmp_path), "--workers", "0"]) == 2
-    assert "--workers must be at least 1" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit:  # refused by the option's type, before any work
+        main(["prove", "--out", str(tmp_path), "--workers", "0"])
+    assert exit.value.code == 2
+    err = capsys.readouterr().err
+    assert "--workers: must be from 1 to 256, got 0" in err and err.count("\n") == 1
 
 
 def test_census_does_not_depend_on_the_worker_count():
