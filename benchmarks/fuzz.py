@@ -2,10 +2,10 @@
 
 The same strategies and properties as the suite's ``tests/test_fuzz.py`` (defined in
 ``tests/support/fuzzing.py`` and ``tests/support/fuzz_surfaces.py``), run with many
-more examples per target and without stopping at the first failure: each target answers or raises one ApoSymError; the
-command line exits 0 with an empty stderr or 2 with one error line, leaves its
-input unchanged and leaves no partial output; a case slower than ``SLOW_SECONDS``
-counts as a failure too.
+more examples per target and without stopping at the first failure: each target
+answers or raises one ApoSymError; the command line exits 0 with an empty stderr
+or 2 with one error line, leaves its input unchanged and leaves no partial
+output; a case slower than ``SLOW_SECONDS`` counts as a failure too.
 
 ``--long`` adds the exhaustive corpora of ``tests/support/broken_files.py`` and
 ``tests/support/broken_outputs.py``: every truncation and every replaced byte
