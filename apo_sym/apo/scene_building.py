@@ -108,6 +108,12 @@ def scene_from_data(data: Any, source: str = "<data>") -> SceneSpec:
         A schema violation or an inconsistent scene (the first problem found);
         the message names the field.
     """
+    if isinstance(data, dict) and "space" in data:  # the spatial family (apo_sym.apo3d)
+        raise SceneFileError(
+            f"{source}: a spatial scene (space: {data['space']}): the planner plans planar "
+            "scenes only; `apo-sym validate` checks a spatial scene and "
+            "apo_sym.apo3d.recognise_spatial reads its key frames"
+        )
     problem = _first_schema_problem(data, source)
     if problem is not None:
         raise SceneFileError(problem)

@@ -347,3 +347,12 @@ def test_plot_writes_pictures(tmp_path, capsys):
     names = sorted(p.name for p in out.iterdir())
     stems = ["motions", "peg-key-frames", "peg-localisation", "storyboard"]
     assert names == sorted(f"{s}.{e}" for s in stems for e in ("png", "svg"))
+
+
+def test_a_spatial_scene_is_refused_by_name(capsys):
+    """The planar planner does not read a ``space: 3d`` file as a broken planar one."""
+    path = ROOT / "examples" / "spatial" / "peg_in_hole_3d.yaml"
+    assert main(["plan", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "a spatial scene (space: 3d)" in err
+    assert "apo-sym validate" in err
