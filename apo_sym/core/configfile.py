@@ -604,7 +604,7 @@ def _parquet_stream(path: Path, chunk: int) -> ConfigurationStream:
 
 
 def _parquet_rows(
-    reader: Any, chunk: int, path: Path, arrow_error: type, header: list[str]
+    reader: Any, chunk: int, path: Path, arrow_error: type[Exception], header: list[str]
 ) -> Iterator[tuple]:
     batches = reader.iter_batches(batch_size=chunk, columns=header)
     while True:
