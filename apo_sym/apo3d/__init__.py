@@ -9,6 +9,7 @@ finds each key frame's contacts and its spatial contact state (one of the 95 of
 
 from __future__ import annotations
 
+from .mesh_contacts import mesh_contacts
 from .meshes import CUBE_OBJ, MESH_FACE_LIMIT, MESH_FILE_LIMIT, mesh_pieces, mesh_text_obj
 from .spatial_building import (
     EXAMPLE_SPATIAL_SCENE,
@@ -77,6 +78,7 @@ __all__ = [
     "is_spatial_scene",
     "load_spatial_scene_file",
     "localise_spatial",
+    "mesh_contacts",
     "mesh_pieces",
     "mesh_text_obj",
     "parse_spatial_scene_text",

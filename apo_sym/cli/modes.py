@@ -11,6 +11,14 @@ Input (by extension):
     contact_modes and CMGMP test files; floats are made exact by the simplest-ratio
     rule, and every entry it moved is listed by ``--json``.
 
+``.stl`` / ``.obj`` with ``--on FIXED`` (a mesh; repeat for several)
+    Contacts from geometry: the moving body's mesh resting on the fixed ones,
+    each read as the spatial scene files read meshes (closed, outward, convex;
+    the file's units) and their contacts detected exactly; the contacts found are
+    listed (``# contact``: point, normal from the fixed body into the moving one,
+    the touching features) before the modes.  Overlapping bodies, or bodies that
+    do not touch, are an error.
+
 ``--friction`` adds the sliding/sticking split (planar: one tangent per contact;
 spatial: ``--planes K`` sliding planes, ``1 <= K <= 32``, default 2, exact directions
 for 1, 2 and 4 and rational ones within 1e-6 rad of ``π/K`` apart otherwise;
@@ -32,7 +40,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from apo_sym.cli._common import file_command, flag, printable
+from apo_sym.cli._common import file_command, flag, input_path, printable
 from apo_sym.errors import InputFileError
 
 __all__ = ["register", "run"]
@@ -51,6 +59,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--cs", default=None, metavar="MODE", help="only the sliding modes of this cs mode (0/-)"
     )
     flag(p, "--count", "print the number of modes of each configuration, not the modes")
+    p.add_argument(
+        "--on",
+        action="append",
+        type=input_path,
+        default=None,
+        metavar="FIXED",
+        help="a fixed mesh (.stl, .obj) the mesh FILE rests on; repeat for several",
+    )
 
     def complete() -> None:  # the formats are the library's registry
         from apo_sym.modes.formats import MODE_FORMATS
@@ -67,11 +83,21 @@ def run(args: argparse.Namespace) -> int:
     if is_matrix_file(path) and args.planes is not None:
         raise InputFileError(f"{path}: --planes does not apply to .npz input (T gives them)")
     friction = args.friction or args.planes is not None
+    is_mesh = path.suffix.lower() in MESH_SUFFIXES
+    if is_mesh != (args.on is not None):
+        raise InputFileError(
+            f"{path}: --on FIXED goes with a mesh FILE (.stl, .obj), and a mesh FILE needs it"
+        )
+    detected: tuple[Any, ...] = ()
     results = []
-    for item in file_modes(path, friction=friction, planes=args.planes, cs=args.cs):
-        if item.kind == "planar" and args.planes is not None:
-            raise InputFileError(f"{path}: --planes applies to spatial contacts only")
+    if is_mesh:
+        detected, item = _mesh_modes(path, args.on, friction, args.planes, args.cs)
         results.append(item)
+    else:
+        for item in file_modes(path, friction=friction, planes=args.planes, cs=args.cs):
+            if item.kind == "planar" and args.planes is not None:
+                raise InputFileError(f"{path}: --planes applies to spatial contacts only")
+            results.append(item)
     if args.count:
         print("\n".join(f"{printable(r.label)}\t{len(r.modes)}" for r in results))
         return 0
@@ -79,15 +105,55 @@ def run(args: argparse.Namespace) -> int:
     # does not apply to these modes) leaves stdout empty.
     if args.json:
         configurations = [_json(r.label, r.modes, args.format) for r in results]
+        if detected:
+            configurations[0]["detected"] = [_detected_json(d) for d in detected]
         lines = [json.dumps({"configurations": configurations}, indent=1)]
     else:
-        lines = []
+        lines = [_detected_line(i, d) for i, d in enumerate(detected)]
         for r in results:
             lines.append(f"# {printable(r.label)}: {len(r.modes)} modes ({r.modes.rule})")
             lines.extend(write_modes(r.modes, args.format))
     if lines:
         print("\n".join(lines))
     return 0
+
+
+#: The suffixes of mesh files (read by :func:`apo_sym.apo3d.mesh_pieces`).
+MESH_SUFFIXES = (".stl", ".obj")
+
+
+def _mesh_modes(
+    path: Path, fixed: list[Path], friction: bool, planes: int | None, cs: str | None
+) -> tuple[tuple[Any, ...], Any]:
+    """The contacts of the mesh *path* on the meshes *fixed*, and their modes."""
+    from apo_sym.apo3d import mesh_contacts
+    from apo_sym.modes import FileModes, contact_modes
+
+    detected = mesh_contacts(path, fixed)
+    pairs = [(d.contact.point, d.contact.normal) for d in detected]
+    label = f"{path.name} on {', '.join(f.name for f in fixed)}"
+    ms = contact_modes(pairs, friction=friction, planes=planes, cs=cs)
+    return detected, FileModes(label, ms, "spatial")
+
+
+def _vector(v: Any) -> str:
+    return "(" + ", ".join(str(x) for x in v) + ")"
+
+
+def _detected_line(i: int, d: Any) -> str:
+    c = d.contact
+    return f"# contact {i}: point {_vector(c.point)} normal {_vector(c.normal)} {d.kind}"
+
+
+def _detected_json(d: Any) -> dict[str, Any]:
+    c = d.contact
+    return {
+        "point": [str(x) for x in c.point],
+        "normal": [str(x) for x in c.normal],
+        "kind": d.kind,
+        "moving": d.moving_touching.solid,
+        "fixed": d.fixed_touching.solid,
+    }
 
 
 def _json(label: str, ms: Any, fmt: str) -> dict[str, Any]:
