@@ -14,16 +14,7 @@ from apo_sym.linalg import cross3
 from apo_sym.modes import contact_modes, polyhedron_contacts
 from apo_sym.solids import ConvexPolyhedron, detect_contacts, penetrates
 
-from ..support.modes import cube_floor
-
-#: The cube's triangles (OBJ, 1-based), reused for any axis-aligned box.
-FACES = [line for line in CUBE_OBJ.splitlines() if line.startswith("f")]
-
-
-def box_obj(lower, upper) -> str:
-    corners = [(x, y, z) for x in (lower[0], upper[0]) for y in (lower[1], upper[1])
-               for z in (lower[2], upper[2])]  # fmt: skip
-    return "\n".join([f"v {x} {y} {z}" for x, y, z in corners] + FACES) + "\n"
+from ..support.modes import box_obj, cube_floor
 
 
 def write(tmp_path, name, text):

@@ -6,15 +6,19 @@ import json
 
 import numpy as np
 
+from apo_sym.apo3d import CUBE_OBJ
 from apo_sym.cli.main import main
 from apo_sym.modes import (
     contact_modes,
     to_matlab,
+    write_modes,
 )
 
 from ..support.modes import (
     BOX,
+    box_obj,
     cube_floor,
+    cube_wall_x,
 )
 from ..support.paths import ROOT
 
@@ -121,3 +125,46 @@ def test_cli_tiny_floats_and_too_many_planes(tmp_path, capsys):
     cube.write_text(json.dumps({"configurations": [{"label": "c", "contacts": contacts}]}))
     assert main(["modes", str(cube), "--planes", "1000000"]) == 2
     assert "at most PLANES_LIMIT = 32" in capsys.readouterr().err
+
+
+def test_cli_modes_of_meshes(tmp_path, capsys):
+    cube, slab, wall = (tmp_path / n for n in ("cube.obj", "slab.obj", "wall.obj"))
+    cube.write_text(CUBE_OBJ)
+    slab.write_text(box_obj((-2, -2, -1), (3, 3, 0)))
+    wall.write_text(box_obj((-1, -2, 0), (0, 3, 3)))
+    assert main(["modes", str(cube), "--on", str(slab), "--format", "modus"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    listed = [line for line in out if line.startswith("# contact ")]
+    assert len(listed) == 4 and all(line.endswith("normal (0, 0, 1) face-face") for line in listed)
+    assert out[4].startswith("# cube.obj on slab.obj: 10 modes")
+    points = [tuple(int(v) for v in line.split("(")[1].split(")")[0].split(",")) for line in listed]
+    assert sorted(out[5:]) == sorted(
+        write_modes(contact_modes([(p, (0, 0, 1)) for p in points]), "modus")
+    )
+    argv = ["modes", str(cube), "--on", str(slab), "--on", str(wall), "--planes", "2", "--json"]
+    assert main(argv) == 0
+    (config,) = json.loads(capsys.readouterr().out)["configurations"]
+    got = [(tuple(map(int, d["point"])), tuple(map(int, d["normal"]))) for d in config["detected"]]
+    assert sorted(got) == sorted(cube_floor() + cube_wall_x())
+    assert {d["fixed"] for d in config["detected"]} == {"slab.obj", "wall.obj"}
+    assert len(config["modes"]) == len(contact_modes(got, planes=2)) == 228
+
+
+def test_cli_meshes_refused_with_one_line(tmp_path, capsys):
+    cube, slab = tmp_path / "cube.obj", tmp_path / "slab.obj"
+    cube.write_text(CUBE_OBJ)
+    slab.write_text(box_obj((-2, -2, -1), (3, 3, 0)))
+    (tmp_path / "open.obj").write_text(CUBE_OBJ.rsplit("f", 1)[0])
+    (tmp_path / "far.obj").write_text(box_obj((5, 5, 5), (6, 6, 6)))
+    (tmp_path / "deep.obj").write_text(box_obj((-2, -2, -1), (3, 3, 0.5)))
+    cases = [
+        ([str(tmp_path / "open.obj"), "--on", str(slab)], "not closed"),
+        ([str(cube), "--on", str(tmp_path / "far.obj")], "does not touch"),
+        ([str(cube), "--on", str(tmp_path / "deep.obj")], "overlap"),
+        ([str(cube)], "--on FIXED"),
+        ([str(tmp_path / "x.json"), "--on", str(slab)], "--on FIXED"),
+    ]
+    for argv, message in cases:
+        assert main(["modes", *argv]) == 2
+        captured = capsys.readouterr()
+        assert captured.out == "" and captured.err.count("\n") == 1 and message in captured.err

@@ -16,6 +16,16 @@ from apo_sym.modes.reference import cell_witness
 BOX = [((0, 0), (0, 1)), ((1, 0), (0, 1))]
 
 
+def box_obj(lower, upper) -> str:
+    """The OBJ text of the box ``[lower, upper]`` (the cube's outward triangles)."""
+    from apo_sym.apo3d import CUBE_OBJ
+
+    faces = [line for line in CUBE_OBJ.splitlines() if line.startswith("f")]
+    corners = [(x, y, z) for x in (lower[0], upper[0]) for y in (lower[1], upper[1])
+               for z in (lower[2], upper[2])]  # fmt: skip
+    return "\n".join([f"v {x} {y} {z}" for x, y, z in corners] + faces) + "\n"
+
+
 def keys(ms):
     return {m.key for m in ms}
 
