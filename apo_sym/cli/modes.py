@@ -49,7 +49,7 @@ HELP = "enumerate the exact contact modes of contact configurations or .npz matr
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    files = "configurations (.json, .csv) or matrices (.npz)"
+    files = "configurations (.json, .csv), matrices (.npz) or a moving mesh (.stl, .obj)"
     p = file_command(sub, "modes", run, HELP, __doc__, files)
     flag(p, "--friction", "split kept contacts by sliding")
     p.add_argument("--planes", type=int, default=None, metavar="K", help="spatial sliding planes")
