@@ -6,9 +6,12 @@ plan's self-describing JSON report.
 from __future__ import annotations
 
 from .execution import (
+    EXECUTION_NOISE,
     EXECUTION_POSE_TOLERANCE,
+    EXECUTION_STEP_SHARE,
     ExecutionReport,
     check_plan,
+    execution_noise,
     run_program,
 )
 from .localisation import (
@@ -99,7 +102,9 @@ __all__ = [
     "EDGE_AXIS_TOLERANCE",
     "EXAMPLE_MINIMAL_SCENE",
     "EXAMPLE_STARTER_SCENE",
+    "EXECUTION_NOISE",
     "EXECUTION_POSE_TOLERANCE",
+    "EXECUTION_STEP_SHARE",
     "GLOBAL_CLEARANCE",
     "HOME",
     "LENGTH_UNITS",
@@ -157,6 +162,7 @@ __all__ = [
     "correction_cost",
     "edge_of",
     "error_object",
+    "execution_noise",
     "global_path",
     "grasp_reach",
     "load_scene_file",

@@ -17,7 +17,8 @@ execute a little loose or tight); a corner driven deeper is a collision,
 however small the overlap area.
 
 :func:`check_plan` then recognises, like an observation with the program's own
-precision as its noise (``EXECUTION_NOISE``), the part's pose after every
+precision as its noise (:func:`execution_noise` of the scene's ``robot.resolution``,
+the robot's step), the part's pose after every
 motion at a table -- so every slide is verified to keep the contacts of its
 planned state -- and every part's executed final pose, which must be in the
 observed contact state and within :data:`EXECUTION_POSE_TOLERANCE` of the
@@ -29,6 +30,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass, field
+from decimal import Decimal
 from fractions import Fraction
 from typing import Any
 
@@ -66,18 +68,38 @@ from apo_sym.robot.program import (
 )
 
 __all__ = [
+    "EXECUTION_NOISE",
     "EXECUTION_POSE_TOLERANCE",
+    "EXECUTION_STEP_SHARE",
     "ExecutionReport",
     "check_plan",
+    "execution_noise",
     "run_program",
 ]
 
 #: Largest vertex displacement (inch) between an executed final pose and the observed one.
 EXECUTION_POSE_TOLERANCE = 0.02
-#: How far an executed pose is from the planned one: positions are rounded to 0.01 inch
-#: (0.005 per coordinate, plus the grasp offset turned by the angle rounding) and
-#: angles to 0.01 degree.  Executed poses are recognised with this noise model.
-EXECUTION_NOISE = ObservationNoise(Fraction(6, 1000), Fraction(1, 100))
+#: How far an executed pose is from the planned one, as a share of the robot's step
+#: (unit: the step): half a step per coordinate, plus the grasp offset turned by the
+#: angle rounding (0.01 degree).
+EXECUTION_STEP_SHARE = Fraction(3, 5)
+
+
+def execution_noise(step: Decimal) -> ObservationNoise:
+    """The noise model executed poses are recognised with, for a robot whose program
+    positions are multiples of ``step`` inch: :data:`EXECUTION_STEP_SHARE` of the step
+    and the program's angle resolution.
+
+    Examples
+    --------
+    >>> execution_noise(Decimal("0.01")).position
+    Fraction(3, 500)
+    """
+    return ObservationNoise(EXECUTION_STEP_SHARE * Fraction(step), Fraction(ANGLE_RESOLUTION))
+
+
+#: The noise model of executed poses for the default robot (0.01 inch steps).
+EXECUTION_NOISE = execution_noise(STEPPER_RESOLUTION)
 _SAME_ANGLE = float(ANGLE_RESOLUTION) / 2
 
 
@@ -346,8 +368,10 @@ def _expected(task: Any) -> dict[str, list[State]]:
     return {"parts_table": _collapse(parts), "work_table": _collapse([landing, *work])}
 
 
-def _recognised(shape: Part, pose: Pose, table: TableSpec, env: list[Part], where: str) -> State:
-    return _recognised_frame(shape, pose, table, env, where).state
+def _recognised(
+    shape: Part, pose: Pose, table: TableSpec, env: list[Part], where: str, noise=EXECUTION_NOISE
+) -> State:
+    return _recognised_frame(shape, pose, table, env, where, noise).state
 
 
 # an ambiguous executed pose is the robot's precision, not an observation's
@@ -358,20 +382,28 @@ _ROBOT_NOT_OBSERVATION = (
 )
 
 
-def _recognised_frame(shape: Part, pose: Pose, table: TableSpec, env: list[Part], where: str):
+def _recognised_frame(
+    shape: Part,
+    pose: Pose,
+    table: TableSpec,
+    env: list[Part],
+    where: str,
+    noise: ObservationNoise = EXECUTION_NOISE,
+):
     local = robot_to_table(pose, table)
     try:
-        return recognise(shape, local, env, where=where, noise=EXECUTION_NOISE, near=False)
+        return recognise(shape, local, env, where=where, noise=noise, near=False)
     except PlanningError as exc:
         reason = str(exc).removeprefix(f"{where}: ")
         if "ambiguous" in reason:  # the cause is the robot's precision, not an observation
             for said, meant in _ROBOT_NOT_OBSERVATION:
                 reason = reason.replace(said, meant)
             raise VerificationError(
-                f"{where}: the robot's steps ({STEPPER_RESOLUTION} inch, {ANGLE_RESOLUTION} "
-                f"deg) place a part only to within {float(EXECUTION_NOISE.position):g} inch "
-                f"and {float(EXECUTION_NOISE.angle):g} deg, so its contacts cannot be "
-                f"verified: {reason}; a clearance this small needs a robot with finer steps"
+                f"{where}: the robot's steps ({_step_of(noise)} inch, robot.resolution; "
+                f"{ANGLE_RESOLUTION} deg) place a part only to within "
+                f"{float(noise.position):g} inch and {float(noise.angle):g} deg, so its "
+                f"contacts cannot be verified: {reason}; a clearance this small needs a "
+                "robot with finer steps (a smaller robot.resolution)"
             ) from None
         raise VerificationError(
             f"{where}: the executed pose is not a contact state: {exc}"
@@ -388,27 +420,38 @@ def _contact_lines(frame: Any) -> list[tuple[float, float, float]]:
     return lines
 
 
-def _same_line(a: tuple[float, float, float], b: tuple[float, float, float]) -> bool:
-    angle = math.radians(float(EXECUTION_NOISE.angle))
+def _step_of(noise: ObservationNoise) -> str:
+    """The robot's step (inch) that ``noise`` was made for, as the program writes it."""
+    return format(float(noise.position / EXECUTION_STEP_SHARE), "g")
+
+
+def _same_line(
+    a: tuple[float, float, float],
+    b: tuple[float, float, float],
+    noise: ObservationNoise = EXECUTION_NOISE,
+) -> bool:
+    angle = math.radians(float(noise.angle))
     turned = abs(cross2(a, b)) <= math.sin(angle) and dot(a[:2], b[:2]) > 0
-    return turned and abs(a[2] - b[2]) <= float(EXECUTION_NOISE.position)
+    return turned and abs(a[2] - b[2]) <= float(noise.position)
 
 
-def _check_kept_contacts(name: str, table: str, frames: list) -> None:
+def _check_kept_contacts(
+    name: str, table: str, frames: list, noise: ObservationNoise = EXECUTION_NOISE
+) -> None:
     """A motion that stays in one contact state keeps the contacts it slides along.
 
     Each contact's line (normal and offset) must still carry a contact afterwards,
     and no new line may appear: a vertex handing its contact over to the next along
     the same line is a slide, a contact moved to another line is a broken contact,
     even where the state's name is the same.  Lines match within
-    ``EXECUTION_NOISE`` (its angle and position bounds).
+    ``noise`` (its angle and position bounds; the robot's, :func:`execution_noise`).
     """
     for (_, before), (n, after) in itertools.pairwise(frames):
         if before.state is not after.state:
             continue
         was, now = _contact_lines(before), _contact_lines(after)
-        lost = [a for a in was if not any(_same_line(a, b) for b in now)]
-        made = [b for b in now if not any(_same_line(a, b) for a in was)]
+        lost = [a for a in was if not any(_same_line(a, b, noise) for b in now)]
+        made = [b for b in now if not any(_same_line(a, b, noise) for a in was)]
         if lost or made:
             raise VerificationError(
                 f"{name} at the {table}: program command {n} keeps the state "
@@ -421,8 +464,9 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
     """Run the emitted RobotWorld program and compare the result with the observations.
 
     Every pose a held part reaches at a table is recognised (noise model
-    ``EXECUTION_NOISE``) and the sequence of states must be the planned one, so a
-    slide that leaves its contacts, or a push that does not reach them, is caught.
+    :func:`execution_noise` of the scene's ``robot.resolution``) and the sequence of
+    states must be the planned one, so a slide that leaves its contacts, or a push that
+    does not reach them, is caught.
 
     Raises
     ------
@@ -434,6 +478,7 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
     program = build_program(model) if program is None else program
     report = run_program(parse_robotworld(emit_robotworld(program)), model)
     spec = model.scene
+    noise = execution_noise(spec.robot.step)
     tables = {t.name: t for t in (spec.parts_table, spec.work_table)}
     placed: list[Part] = []
     for k, task in enumerate(model.tasks):
@@ -458,7 +503,7 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
         for tname in ("parts_table", "work_table"):
             frames = [
                 (n, _recognised_frame(shape, pose, tables[tname], envs[tname], f"{name} after "
-                                      f"program command {n}"))
+                                      f"program command {n}", noise))
                 for n, part, t, pose in report.visits
                 if part == name and t == tname
             ]  # fmt: skip
@@ -470,9 +515,9 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
                 raise VerificationError(
                     f"{name} at the {tname} passes through {got}; the plan says {want}"
                 )
-            _check_kept_contacts(name, tname, frames)
+            _check_kept_contacts(name, tname, frames, noise)
         state = _recognised(
-            shape, executed, table, envs["work_table"], f"executed final pose of {name}"
+            shape, executed, table, envs["work_table"], f"executed final pose of {name}", noise
         )
         report.final_states[name] = state
         if state is not task.final.state:

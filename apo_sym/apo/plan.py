@@ -461,7 +461,8 @@ def _part_task(scene: _Scene, i: int, work_env: list[Part], strict: bool) -> Par
     first = assembly[0].start if assembly else final
     move = _global_move(spec, pspec, grasp, last, first)
     assembly = tuple(
-        _as_executed(s, grasp, shape, work_env, spec.work_table, where) for s in assembly
+        _as_executed(s, grasp, shape, work_env, spec.work_table, where, spec.robot.step)
+        for s in assembly
     )
     return PartTask(pspec, grasp, storage, frames, (*disassembly, move, *assembly))
 

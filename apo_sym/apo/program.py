@@ -15,6 +15,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
+from decimal import Decimal
 
 from shapely.geometry import Polygon
 
@@ -28,6 +29,7 @@ from apo_sym.geometry.poses import Pose, compose, invert, pole
 from apo_sym.geometry.scene import Part
 from apo_sym.geometry.simulate import Rotation
 from apo_sym.robot.program import (
+    STEPPER_RESOLUTION,
     Command,
     Program,
     Section,
@@ -55,11 +57,11 @@ def _tool(pose: Pose, grasp: Grasp) -> _Tool:
     return float(tool.x), float(tool.y), tool.degrees
 
 
-def _program_tool(pose: Pose, grasp: Grasp) -> Pose:
+def _program_tool(pose: Pose, grasp: Grasp, step: Decimal) -> Pose:
     """The tool pose the program will command for a part at ``pose``: rounded as the
-    program rounds (0.01 inch, 0.01 degree)."""
+    program rounds (to the robot's ``step`` inch, 0.01 degree)."""
     x, y, a = _tool(pose, grasp)
-    c = rotates(1, x, y, 0, a)
+    c = rotates(1, x, y, 0, a, step=step)
     return Pose(float(c.args[0]), float(c.args[1]), math.radians(float(c.args[3])))
 
 
@@ -70,13 +72,15 @@ def _as_executed(
     environment: Sequence[Part],
     table: TableSpec,
     where: str,
+    resolution: Decimal = STEPPER_RESOLUTION,
 ) -> Step:
     """A rotation as the program will execute it: the robot turns about the pole of its
     rounded start and end tool poses, which the simulator must confirm.  The task model
-    records that executed centre (``executed_centre``)."""
+    records that executed centre (``executed_centre``); ``resolution`` is the robot's
+    step (inch)."""
     if not isinstance(step.motion, Rotation):
         return step
-    t0, t1 = _program_tool(step.start, grasp), _program_tool(step.end, grasp)
+    t0, t1 = (_program_tool(p, grasp, resolution) for p in (step.start, step.end))
     try:
         centre, angle = pole(t0, t1)
     except InvalidInputError:
@@ -99,33 +103,33 @@ def _as_executed(
 
 def _pick(robot: RobotSpec, here: Sequence[float], pick: _Tool, obstacles: list[Polygon]):
     """Open, go around the obstacles from ``here`` to above ``pick``, turn, lower, close."""
-    arm, safe, low = robot.arm, float(robot.safe_height), float(robot.grasp_height)
+    arm, safe, low, k = robot.arm, float(robot.safe_height), float(robot.grasp_height), robot.step
     path = global_path(here, pick[:2], obstacles, float(robot.gripper_radius))
     return [
         open_(arm),
-        *(moves(arm, x, y, safe) for x, y in path),
-        rotates(arm, pick[0], pick[1], safe, pick[2]),
-        approachs(arm, *pick[:2], low, pick[2]),
+        *(moves(arm, x, y, safe, step=k) for x, y in path),
+        rotates(arm, pick[0], pick[1], safe, pick[2], step=k),
+        approachs(arm, *pick[:2], low, pick[2], step=k),
         close(arm),
     ]
 
 
 def _global_commands(robot: RobotSpec, step: Step, start: _Tool) -> tuple[Command, ...]:
     """The global move's waypoints at the safe height, turning to ``start`` at the end."""
-    arm, safe = robot.arm, float(robot.safe_height)
-    cmds = [moves(arm, x, y, safe) for x, y in step.motion.waypoints]
-    return (*cmds, rotates(arm, start[0], start[1], safe, start[2]))
+    arm, safe, k = robot.arm, float(robot.safe_height), robot.step
+    cmds = [moves(arm, x, y, safe, step=k) for x, y in step.motion.waypoints]
+    return (*cmds, rotates(arm, start[0], start[1], safe, start[2], step=k))
 
 
 def _step_command(robot: RobotSpec, step: Step, tool: _Tool) -> Command:
     """An in-plane step at the grasp height: a rotation turns, an assembly translation
     approaches (a guarded move), a disassembly translation moves."""
-    arm, low = robot.arm, float(robot.grasp_height)
+    arm, low, k = robot.arm, float(robot.grasp_height), robot.step
     if isinstance(step.motion, Rotation):
-        return rotates(arm, tool[0], tool[1], low, tool[2])
+        return rotates(arm, tool[0], tool[1], low, tool[2], step=k)
     if step.stage is Stage.ASSEMBLY:
-        return approachs(arm, tool[0], tool[1], low, tool[2])
-    return moves(arm, tool[0], tool[1], low)
+        return approachs(arm, tool[0], tool[1], low, tool[2], step=k)
+    return moves(arm, tool[0], tool[1], low, step=k)
 
 
 def _part_sections(
@@ -139,23 +143,23 @@ def _part_sections(
     sections = []
     for step in task.steps:
         if step.stage is Stage.ASSEMBLY and isinstance(step.motion, GlobalMove):
-            cmds.append(approachs(arm, tool[0], tool[1], safe, tool[2]))  # lift
+            cmds.append(approachs(arm, tool[0], tool[1], safe, tool[2], step=robot.step))  # lift
             tool = _tool(step.end, g)
             cmds += _global_commands(robot, step, tool)
-            cmds.append(approachs(arm, tool[0], tool[1], low, tool[2]))
+            cmds.append(approachs(arm, tool[0], tool[1], low, tool[2], step=robot.step))
             continue
         if step.stage is not Stage.GLOBAL:
             tool = _tool(step.end, g)
             cmds.append(_step_command(robot, step, tool))
             continue
-        cmds.append(approachs(arm, tool[0], tool[1], safe, tool[2]))
+        cmds.append(approachs(arm, tool[0], tool[1], safe, tool[2], step=robot.step))
         sections.append(Section("Disassembly at the parts table", name, tuple(cmds)))
         tool = _tool(step.end, g)
         sections.append(
             Section("Global motion to the work table", name, _global_commands(robot, step, tool))
         )
-        cmds = [approachs(arm, tool[0], tool[1], low, tool[2])]
-    cmds += [open_(arm), approachs(arm, tool[0], tool[1], safe, tool[2])]
+        cmds = [approachs(arm, tool[0], tool[1], low, tool[2], step=robot.step)]
+    cmds += [open_(arm), approachs(arm, tool[0], tool[1], safe, tool[2], step=robot.step)]
     sections.append(Section("Assembly at the work table", name, tuple(cmds)))
     return sections, tool[:2]
 

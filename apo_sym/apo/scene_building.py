@@ -43,6 +43,7 @@ from apo_sym.apo.scene_spec import (
     _placed,
 )
 from apo_sym.errors import InputFileError, SceneFileError
+from apo_sym.robot.program import STEP_DECIMALS
 
 __all__ = ["check_scene_data", "load_scene_file", "parse_scene_text", "scene_from_data"]
 
@@ -404,7 +405,19 @@ class _Builder(_Reader):
                 if "max_penetration" in value
                 else Fraction(1, 100)
             ),
+            resolution=(
+                self.length(value["resolution"], "robot.resolution")
+                if "resolution" in value
+                else Fraction(1, 100)
+            ),
         )
+        if not Fraction(1, 10**STEP_DECIMALS) <= robot.resolution <= Fraction(1, 100):
+            raise self.fail(
+                "robot.resolution",
+                f"{float(robot.resolution):g} inch is outside 1e-{STEP_DECIMALS} to 0.01 inch "
+                "(the program's places; the planner's motion thresholds are half of 0.01 "
+                "inch, so a coarser robot is not supported)",
+            )
         if robot.grasp_height >= robot.safe_height:
             raise self.fail(
                 "robot.grasp_height",

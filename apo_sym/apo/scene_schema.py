@@ -245,6 +245,12 @@ _ROBOT = _d(
                 "inch off its planned pose)",
                 {"type": "number", "minimum": 0},
             ),
+            "resolution": _d(
+                "the robot's step: program positions are multiples of it, and the check "
+                "places a part only to within 0.6 of it (default and largest 0.01 inch, the "
+                "paper's RobotWorld; at least 1e-6 inch, written to the micro-inch)",
+                {"type": "number", "exclusiveMinimum": 0},
+            ),
         },
         required=["arm", "safe_height", "grasp_height"],
     ),

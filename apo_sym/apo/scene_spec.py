@@ -19,10 +19,12 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from decimal import Decimal
 from fractions import Fraction
 
 from apo_sym.errors import SceneFileError
 from apo_sym.geometry.poses import Pose
+from apo_sym.robot.program import program_step
 
 __all__ = [
     "DEFAULT_FRICTION",
@@ -220,15 +222,22 @@ class Observation:
 @dataclass(frozen=True)
 class RobotSpec:
     """The manipulator: arm number, Z heights of free motion and of holding a part, the
-    radius of the fingers' footprint around a grasp point, and the deepest penetration
+    radius of the fingers' footprint around a grasp point, the deepest penetration
     the execution check accepts (inches; by default the planner's own tolerance,
-    0.01 inch, the robot's step)."""
+    0.01 inch, the robot's step), and the robot's resolution: the step its program
+    positions are rounded to (inches; by default the paper's RobotWorld, 0.01 inch)."""
 
     arm: int
     safe_height: Fraction
     grasp_height: Fraction
     gripper_radius: Fraction = Fraction(1, 4)
     max_penetration: Fraction = Fraction(1, 100)
+    resolution: Fraction = Fraction(1, 100)
+
+    @property
+    def step(self) -> Decimal:
+        """The program's position step (inch): :attr:`resolution` as an exact decimal."""
+        return program_step(self.resolution)
 
 
 @dataclass(frozen=True)

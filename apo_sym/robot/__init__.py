@@ -6,6 +6,7 @@ from .program import (
     ANGLE_RESOLUTION,
     EMITTERS,
     OPS,
+    STEP_DECIMALS,
     STEPPER_RESOLUTION,
     Command,
     Program,
@@ -19,6 +20,7 @@ from .program import (
     open_,
     parse_robotworld,
     program_from_json,
+    program_step,
     program_to_json,
     rotates,
 )
@@ -28,6 +30,7 @@ __all__ = [
     "EMITTERS",
     "OPS",
     "STEPPER_RESOLUTION",
+    "STEP_DECIMALS",
     "Command",
     "Program",
     "Section",
@@ -40,6 +43,7 @@ __all__ = [
     "open_",
     "parse_robotworld",
     "program_from_json",
+    "program_step",
     "program_to_json",
     "rotates",
 ]

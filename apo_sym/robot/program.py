@@ -2,10 +2,11 @@
 
 A :class:`Program` is a list of :class:`Section` s (disassembly at the parts
 table, global motion, assembly at the work table, for each part in turn), each a
-list of :class:`Command` s.  Every position is rounded to
-:data:`STEPPER_RESOLUTION` (RobotWorld's steppers are accurate to 0.01 inch) and
-every angle to :data:`ANGLE_RESOLUTION` when the command is made, so what is
-emitted is what is executed.
+list of :class:`Command` s.  Every position is rounded to the robot's step, by
+default :data:`STEPPER_RESOLUTION` (RobotWorld's steppers are accurate to 0.01
+inch; a finer robot's step is given by :func:`program_step`), and every angle to
+:data:`ANGLE_RESOLUTION` when the command is made, so what is emitted is what is
+executed.
 
 Emitters turn a program into text and are looked up in :data:`EMITTERS` by
 dialect name; a new robot dialect is one more function there.  The RobotWorld
@@ -44,6 +45,7 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from decimal import ROUND_HALF_EVEN, Decimal, localcontext
+from fractions import Fraction
 from typing import Any
 
 from apo_sym.errors import InvalidInputError
@@ -53,6 +55,7 @@ __all__ = [
     "EMITTERS",
     "OPS",
     "STEPPER_RESOLUTION",
+    "STEP_DECIMALS",
     "Command",
     "Program",
     "Section",
@@ -65,6 +68,7 @@ __all__ = [
     "open_",
     "parse_robotworld",
     "program_from_json",
+    "program_step",
     "program_to_json",
     "rotates",
 ]
@@ -74,6 +78,9 @@ STEPPER_RESOLUTION = Decimal("0.01")
 #: Resolution of program angles (degrees).  The paper gives none for the wrist;
 #: 0.01° moves a point 3 inches from the axis by 0.0005 inch, well inside the stepper's.
 ANGLE_RESOLUTION = Decimal("0.01")
+#: Decimal places of a program step (inch): a robot's resolution is written to the
+#: micro-inch, so its multiples are exact decimals in the program text.
+STEP_DECIMALS = 6
 
 #: Operation name -> number of numeric arguments.
 OPS: dict[str, int] = {"OPEN": 0, "CLOSE": 0, "MOVES": 3, "APPROACHS": 4, "ROTATES": 4}
@@ -124,8 +131,41 @@ class Command:
         return float(self.args[3]) if len(self.args) == 4 else None
 
 
-def _command(op: str, arm: int, *values: float) -> Command:
-    steps = [STEPPER_RESOLUTION] * 3 + [ANGLE_RESOLUTION]
+def program_step(resolution: float | Decimal | Fraction) -> Decimal:
+    """The program's position step (inch) for a robot of ``resolution`` inch: the
+    resolution to :data:`STEP_DECIMALS` places, so every position is an exact decimal.
+
+    Raises
+    ------
+    InvalidInputError
+        The resolution is not finite, or below 10**-STEP_DECIMALS inch (it would round
+        to 0 or lose its meaning).
+
+    Examples
+    --------
+    >>> program_step(Fraction(1, 100))
+    Decimal('0.01')
+    >>> program_step(Fraction(1, 100) / Fraction(254, 10))  # 0.01 mm
+    Decimal('0.000394')
+    >>> moves(1, 0.123456, 0, 1, step=program_step(Fraction(1, 2540))).args  # multiples of it
+    (Decimal('0.123322'), Decimal('0.000000'), Decimal('0.999972'))
+    """
+    smallest = Decimal(1).scaleb(-STEP_DECIMALS)
+    try:
+        value = Fraction(resolution)
+    except (OverflowError, TypeError, ValueError):
+        value = None
+    if value is None or value < Fraction(smallest):
+        raise InvalidInputError(
+            f"the robot's resolution must be a number of at least {smallest} inch, "
+            f"got {resolution!r}"[:200]
+        )
+    step = _round(Decimal(value.numerator) / Decimal(value.denominator), smallest)
+    return Decimal(format(step, "f").rstrip("0"))  # 0.010000 -> 0.01: its places are the text's
+
+
+def _command(op: str, arm: int, *values: float, step: Decimal = STEPPER_RESOLUTION) -> Command:
+    steps = [step] * 3 + [ANGLE_RESOLUTION]
     return Command(op, arm, tuple(_round(v, s) for v, s in zip(values, steps, strict=False)))
 
 
@@ -139,19 +179,23 @@ def close(arm: int) -> Command:
     return Command("CLOSE", arm)
 
 
-def moves(arm: int, x: float, y: float, z: float) -> Command:
-    """``MOVES(arm,[x, y, z])`` with the numbers rounded to the stepper resolution."""
-    return _command("MOVES", arm, x, y, z)
+def moves(arm: int, x: float, y: float, z: float, *, step: Decimal = STEPPER_RESOLUTION) -> Command:
+    """``MOVES(arm,[x, y, z])`` with the numbers rounded to the robot's ``step`` (inch)."""
+    return _command("MOVES", arm, x, y, z, step=step)
 
 
-def approachs(arm: int, x: float, y: float, z: float, angle: float) -> Command:
+def approachs(
+    arm: int, x: float, y: float, z: float, angle: float, *, step: Decimal = STEPPER_RESOLUTION
+) -> Command:
     """``APPROACHS(arm,[x, y, z, angle])`` (angle in degrees), rounded."""
-    return _command("APPROACHS", arm, x, y, z, angle)
+    return _command("APPROACHS", arm, x, y, z, angle, step=step)
 
 
-def rotates(arm: int, x: float, y: float, z: float, angle: float) -> Command:
+def rotates(
+    arm: int, x: float, y: float, z: float, angle: float, *, step: Decimal = STEPPER_RESOLUTION
+) -> Command:
     """``ROTATES(arm,[x, y, z, angle])`` (angle in degrees), rounded."""
-    return _command("ROTATES", arm, x, y, z, angle)
+    return _command("ROTATES", arm, x, y, z, angle, step=step)
 
 
 @dataclass(frozen=True)
@@ -250,8 +294,9 @@ def program_to_json(program: Program) -> dict[str, Any]:
     }
 
 
-def program_from_json(data: dict[str, Any]) -> Program:
-    """Inverse of :func:`program_to_json` (numbers re-rounded to the resolutions).
+def program_from_json(data: dict[str, Any], step: Decimal = STEPPER_RESOLUTION) -> Program:
+    """Inverse of :func:`program_to_json` (numbers re-rounded to the resolutions: positions
+    to ``step`` inch, the robot's, angles to :data:`ANGLE_RESOLUTION`).
 
     Raises
     ------
@@ -264,7 +309,7 @@ def program_from_json(data: dict[str, Any]) -> Program:
             Section(
                 str(s["title"]),
                 str(s["part"]),
-                tuple(_command(c["op"], arm, *c["args"]) for c in s["commands"]),
+                tuple(_command(c["op"], arm, *c["args"], step=step) for c in s["commands"]),
             )
             for s in data["sections"]
         )

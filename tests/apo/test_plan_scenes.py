@@ -6,6 +6,7 @@ from __future__ import annotations
 import copy
 import math
 import re
+from dataclasses import replace
 from fractions import Fraction
 
 import numpy as np
@@ -15,9 +16,10 @@ import yaml
 from apo_sym import State
 from apo_sym.apo.execution import check_plan
 from apo_sym.apo.plan import plan_scene, recognise
+from apo_sym.apo.program import build_program
 from apo_sym.apo.scenefile import scene_from_data
 from apo_sym.core.freedom import Sense
-from apo_sym.errors import PlanningError, VerificationError
+from apo_sym.errors import PlanningError, SceneFileError, VerificationError
 from apo_sym.geometry.poses import Pose
 from apo_sym.geometry.scene import Part
 from apo_sym.geometry.simulate import Rotation, Translation
@@ -236,3 +238,103 @@ def test_a_slide_within_one_state_is_a_real_step():
     assert slide.macro == "slide along the kept contacts"
     assert slide.motion.direction == pytest.approx((1, 0)) and slide.motion.distance > 0.75
     assert report.final_states["part1"] is State.A1
+
+
+def snug_mm_scene(x: float = 110.05, resolution: float | None = None) -> dict:
+    """A 20 mm peg lowered into a 20.1 mm slot (0.05 mm per side), resting at ``x``."""
+    robot = {"arm": 1, "safe_height": 101.6, "grasp_height": 38.1, "gripper_radius": 5}
+    if resolution is not None:
+        robot["resolution"] = resolution
+    block = {"width": 100, "height": 50}
+    return {
+        "format": "apo-sym-scene",
+        "version": 1,
+        "units": {"length": "mm", "angle": "deg"},
+        "robot": robot,
+        "observation_noise": {"position": 0.01, "angle": 0.01},
+        "tables": {
+            "parts_table": {
+                "origin": [0, 0],
+                "outline": {"rectangle": {"width": 254, "height": 203.2, "corner": [0, 0]}},
+                "fixtures": [
+                    {"name": "shelf", "rectangle": {"width": 254, "height": 25.4, "corner": [0, 0]}}
+                ],
+            },
+            "work_table": {
+                "origin": [381, 0],
+                "outline": {"rectangle": {"width": 254, "height": 203.2, "corner": [0, 0]}},
+                "fixtures": [
+                    {"name": "left_block", "rectangle": {**block, "corner": [0, 0]}},
+                    {"name": "right_block", "rectangle": {**block, "corner": [120.1, 0]}},
+                    {
+                        "name": "floor",
+                        "rectangle": {"width": 20.1, "height": 25, "corner": [100, 0]},
+                    },
+                ],
+            },
+        },
+        "parts": [
+            {
+                "name": "peg",
+                "rectangle": {"width": 20, "height": 50},
+                "grasps": [{"x": 0, "y": 15}],
+                "storage": {"x": 50, "rest_on": "shelf", "side": "bottom"},
+            }
+        ],
+        "observations": [
+            {
+                "part": "peg",
+                "frames": [
+                    {"x": x, "rest_on": "floor", "side": "bottom", "offset": [0, 40]},
+                    {"x": x, "rest_on": "floor", "side": "bottom"},
+                ],
+            }
+        ],
+    }
+
+
+def test_the_snug_peg_needs_a_robot_that_fine_and_the_refusal_says_so():
+    # at the default 0.01 inch steps the check cannot tell which wall the peg touches
+    with pytest.raises(VerificationError) as caught:
+        plan(snug_mm_scene(x=110.0))
+    message = str(caught.value)
+    assert "(0.01 inch, robot.resolution" in message and "0.006 inch" in message
+    assert "a smaller robot.resolution" in message and "observe it more precisely" not in message
+
+
+@pytest.mark.parametrize(("x", "state"), [(110.05, State.A1), (110.0, State.B1)])
+def test_the_snug_peg_plans_and_passes_with_the_robot_resolution_declared(x, state):
+    # 0.01 mm steps: the peg centred in the slot touches only the floor; against the
+    # left wall it touches the floor and that wall
+    model, report = plan(snug_mm_scene(x=x, resolution=0.01))
+    assert model.scene.robot.resolution == Fraction(1, 2540)
+    assert report.final_states == {"peg": state}
+    assert report.worst_penetration <= 0.0001
+    insertion = model.tasks[0].steps[-1]
+    assert (insertion.source, insertion.target) == (State.S, state)
+    assert insertion.motion.direction == pytest.approx((0, -1))
+
+
+def test_the_declared_resolution_still_refuses_an_interference_fit():
+    # the same robot and a 20.2 mm peg: the walls are 0.05 mm inside it on each side
+    data = snug_mm_scene(resolution=0.01)
+    data["parts"][0]["rectangle"]["width"] = 20.2
+    with pytest.raises(PlanningError, match="overlaps right_block"):
+        plan(data)
+
+
+def test_a_program_coarser_than_the_declared_robot_fails_the_check():
+    # the plan of the 0.01 mm robot, run as a 0.01 inch program: rounding x by 0.07 mm
+    # pushes the peg into a wall, which the robot's own precision cannot explain away
+    model = plan_scene(scene_from_data(snug_mm_scene(resolution=0.01)))
+    spec = model.scene
+    coarse = replace(spec, robot=replace(spec.robot, resolution=Fraction(1, 100)))
+    program = build_program(replace(model, scene=coarse))
+    with pytest.raises(VerificationError, match="overlaps"):
+        check_plan(model, program)
+
+
+@pytest.mark.parametrize("resolution", [0.5, 0.00001])
+def test_a_robot_resolution_outside_the_supported_range_is_refused(resolution):
+    with pytest.raises(SceneFileError, match=r"robot\.resolution"):
+        scene_from_data(snug_mm_scene(resolution=resolution))

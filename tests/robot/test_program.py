@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from decimal import Decimal
+from fractions import Fraction
 
 import pytest
 from hypothesis import given
@@ -22,6 +23,7 @@ from apo_sym.robot.program import (
     open_,
     parse_robotworld,
     program_from_json,
+    program_step,
     program_to_json,
     rotates,
 )
@@ -57,6 +59,30 @@ def test_numbers_are_rounded_to_the_stepper_resolution():
 def test_rounding_error_is_at_most_half_a_step(x, y, z):
     c = moves(1, x, y, z)
     assert all(abs(float(a) - v) <= 0.005 + 1e-12 for a, v in zip(c.args, (x, y, z), strict=True))
+
+
+def test_a_finer_robot_rounds_to_its_own_step_to_the_micro_inch():
+    fine = program_step(Fraction(1, 2540))  # 0.01 mm
+    assert fine == Decimal("0.000394") and program_step(Fraction(1, 100)) == Decimal("0.01")
+    c = approachs(1, 4.33, -0.0002, 1.5, 12.345, step=fine)
+    assert c.args == (
+        Decimal("4.330060"),  # 10990 steps
+        Decimal("-0.000394"),
+        Decimal("1.499958"),
+        Decimal("12.34"),  # angles keep their own resolution (half even)
+    )
+    assert all(x % fine == 0 for x in c.args[:3])
+    assert all(abs(float(a) - v) <= float(fine) / 2 for a, v in zip(c.args, (4.33, -0.0002, 1.5)))
+    p = Program(1, (Section("Assembly at the work table", "peg", (c, open_(1))),))
+    assert parse_robotworld(emit(p)) == p
+    assert program_from_json(json.loads(emit(p, "json")), fine) == p
+    assert program_from_json(json.loads(emit(p, "json"))) != p  # re-rounded to 0.01 inch
+
+
+@pytest.mark.parametrize("resolution", [Fraction(1, 10**7), 0.0, float("nan")])
+def test_a_step_below_a_micro_inch_is_refused(resolution):
+    with pytest.raises(InvalidInputError, match="resolution"):
+        program_step(resolution)
 
 
 def test_robotworld_text_follows_figure_26():
