@@ -4,6 +4,7 @@ against its published schema), every example planned, errors as one line or a JS
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import jsonschema
@@ -239,8 +240,15 @@ def test_a_clearance_below_the_robots_step_names_the_robot_as_the_cause(tmp_path
     status, report, _ = run_json(capsys, str(path))
     assert status == 2 and report["error"]["stage"] == "check"
     message = report["error"]["message"]
-    assert "the robot's steps (0.01 inch, 0.01 deg) place a part only to within" in message
+    assert "the robot's steps (0.01 inch, robot.resolution; 0.01 deg) place a part" in message
     assert "observe it more precisely" not in message and "finer steps" in message
+    # the same scene with the robot's resolution declared at 0.01 mm plans and passes
+    data["robot"]["resolution"] = 0.01
+    path.write_text(yaml.safe_dump(data))
+    status, report, _ = run_json(capsys, str(path))
+    assert status == 0 and report["check"]["verdict"] == "passed"
+    assert report["check"]["final_states"] == {"peg": "A1"}
+    assert re.search(r"MOVES\(1,\[\d+\.\d{6}, ", report["program"]["text"])  # 0.000394 inch
 
 
 def stacked(tmp_path, change):

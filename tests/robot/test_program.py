@@ -72,7 +72,9 @@ def test_a_finer_robot_rounds_to_its_own_step_to_the_micro_inch():
         Decimal("12.34"),  # angles keep their own resolution (half even)
     )
     assert all(x % fine == 0 for x in c.args[:3])
-    assert all(abs(float(a) - v) <= float(fine) / 2 for a, v in zip(c.args, (4.33, -0.0002, 1.5)))
+    wanted = (4.33, -0.0002, 1.5)
+    errors = [abs(float(a) - v) for a, v in zip(c.args[:3], wanted, strict=True)]
+    assert max(errors) <= float(fine) / 2
     p = Program(1, (Section("Assembly at the work table", "peg", (c, open_(1))),))
     assert parse_robotworld(emit(p)) == p
     assert program_from_json(json.loads(emit(p, "json")), fine) == p
