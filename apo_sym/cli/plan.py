@@ -69,7 +69,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     flag(p, "--example", "print a starter scene file and exit")
 
 
-def _motion_text(step) -> str:
+#: Decimals of a printed length per unit: positions and distances, then penetrations
+#: (a thousandth of an inch, a hundredth of a millimetre: finer than the 0.01 inch steps).
+_DECIMALS = {"inch": (3, 4), "mm": (2, 3)}
+
+
+def _in_scene_units(unit: str, inches: float, fine: bool = False) -> str:
+    """``inches`` as a number in the scene file's length ``unit`` (no unit name)."""
+    from apo_sym.apo.scene_schema import LENGTH_UNITS
+
+    digits = _DECIMALS.get(unit, (4, 5))[fine]
+    return f"{inches / float(LENGTH_UNITS[unit]):.{digits}f}"
+
+
+def _motion_text(step, unit: str = "inch") -> str:
     from apo_sym.apo.taskmodel import GlobalMove
     from apo_sym.geometry.simulate import Rotation
 
@@ -77,12 +90,13 @@ def _motion_text(step) -> str:
     if isinstance(m, GlobalMove):
         return f"{len(m.waypoints)} waypoints at the safe height"
     if isinstance(m, Rotation):
-        cx, cy = (float(v) for v in m.centre)
+        cx, cy = (_in_scene_units(unit, float(v)) for v in m.centre)
         return (
-            f"{m.sense.name} {abs(math.degrees(m.angle)):.2f} deg about ({cx:.3f}, "
-            f"{cy:.3f}) [{step.centre_source}]"
+            f"{m.sense.name} {abs(math.degrees(m.angle)):.2f} deg about ({cx}, {cy}) {unit} "
+            f"[{step.centre_source}]"
         )
-    return f"direction ({m.direction[0]:.3f}, {m.direction[1]:.3f}), {m.distance:.3f} inch"
+    distance = _in_scene_units(unit, m.distance)
+    return f"direction ({m.direction[0]:.3f}, {m.direction[1]:.3f}), {distance} {unit}"
 
 
 def _contacts(n: int) -> str:
@@ -101,19 +115,23 @@ def _near_lines(task) -> list[str]:
 
 
 def _print_model(model, file: str) -> None:
+    from apo_sym.apo.scene_schema import LENGTH_UNITS
+
+    unit = model.scene.units[0]
     print(f"Task model of {file}")
     for task in model.tasks:
         states = " -> ".join(f.state.value for f in task.frames)
+        gx, gy = (float(v) / float(LENGTH_UNITS[unit]) for v in (task.grasp.x, task.grasp.y))
         print(
             f"{task.part.name}: stored in {task.storage.state.value}, observed {states}; "
-            f"grasp ({float(task.grasp.x):g}, {float(task.grasp.y):g})"
+            f"grasp ({gx:.6g}, {gy:.6g}) {unit}"
         )
         for line in _near_lines(task):
             print(line)
         for s in task.steps:
             print(
                 f"  {s.stage:<12}{s.source.value:>3} -> {s.target.value:<3} {s.label:<5} "
-                f"{s.macro:<20} {_motion_text(s)}"
+                f"{s.macro:<20} {_motion_text(s, unit)}"
             )
 
 
@@ -264,9 +282,14 @@ def _report(args: argparse.Namespace, done: dict[str, Any], stage: str | None, e
     else:
         report = done["execution"]
         finals = ", ".join(f"{k} {v.value}" for k, v in report.final_states.items())
+        unit = done["scene"].units[0]
+        worst, allowed = (
+            _in_scene_units(unit, v, fine=True)
+            for v in (report.worst_penetration, report.allowed_penetration)
+        )
         print(
             f"Execution check: {report.motions} part motions simulated; worst penetration "
-            f"{report.worst_penetration:.4f} inch (allowed {report.allowed_penetration:g}); "
+            f"{worst} {unit} (allowed {allowed.rstrip('0').rstrip('.')}); "
             f"final poses and states match ({finals})"
         )
     if "physics" in done:

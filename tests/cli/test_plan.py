@@ -106,6 +106,19 @@ def test_plan_prints_task_model_program_and_check(capsys):
     assert "(part1 A1, part2 A1, part3 E)" in check
 
 
+def test_a_mm_scene_prints_its_lengths_in_mm(capsys):
+    # the starter scene is written in mm: a 12.7 mm detach, a 25.4 mm descent, the
+    # penetration allowed (0.01 inch) as 0.254 mm; the program stays in the robot's inches
+    assert main(["plan", str(ROOT / "examples" / "peg_in_slot_mm.yaml")]) == 0
+    model, rest = capsys.readouterr().out.split("\nProgram (robotworld)\n")
+    assert "peg: stored in A1, observed S -> A1; grasp (0, 0) mm" in model
+    assert "translate to detach  direction (0.000, 1.000), 12.70 mm" in model
+    assert "translate to touch   direction (-0.000, -1.000), 25.40 mm" in model
+    assert "inch" not in model
+    assert "worst penetration 0.000 mm (allowed 0.254); final poses" in rest
+    assert "MOVES(1,[2.00, 2.00, 4.00])" in rest  # above the peg at x 50.8 mm, 101.6 mm up
+
+
 def test_plan_json_is_self_describing(capsys):
     status, data, _ = run_json(capsys, EXAMPLE)
     assert status == 0
