@@ -6,7 +6,8 @@
 :class:`~apo_sym.apo.execution.ExecutionReport` of the check, whichever of them
 exist -- into plain JSON data that a program can consume without reading this
 code: a format name and :data:`PLAN_SCHEMA_VERSION`, the units stated once
-(inch and degree, every pose in the robot frame), named fields instead of
+(the scene file's length unit and degree, every pose in the robot frame; the
+program's positions stay in the robot's inches), named fields instead of
 positional lists, part poses and gripper poses labelled as such, per key frame
 the recognised contacts, the localisation correction (observed against
 localised pose) and the readings near it, per transition its motion, the robot program, the check's
@@ -41,6 +42,7 @@ from typing import Any
 
 from apo_sym.apo.execution import ExecutionReport
 from apo_sym.apo.recognition import KeyFrame
+from apo_sym.apo.scene_schema import LENGTH_UNITS
 from apo_sym.apo.scenefile import Grasp, SceneSpec, TableSpec
 from apo_sym.apo.tables import table_origin, table_to_robot
 from apo_sym.apo.taskmodel import Basis, GlobalMove, PartTask, Stage, Step, TaskModel
@@ -61,9 +63,9 @@ __all__ = [
 #: The ``format`` field of the plan's JSON.
 PLAN_FORMAT = "apo-sym-plan"
 #: Version of :data:`PLAN_SCHEMA`; raised on any incompatible change of the layout.
-PLAN_SCHEMA_VERSION = 2
-#: Floats in the JSON are rounded to this many decimals (1e-9 inch, far below the
-#: robot's 0.01 inch steppers); exact values are given as rational strings besides.
+PLAN_SCHEMA_VERSION = 3
+#: Floats in the JSON are rounded to this many decimals (1e-9 of its length unit, far
+#: below the robot's 0.01 inch steppers); exact values are given as rational strings besides.
 REPORT_DIGITS = 9
 
 #: The stages of ``apo-sym plan``, in order; an error object names the one that failed.
@@ -75,21 +77,28 @@ def _r(v: float) -> float:
     return 0.0 if out == 0 else out
 
 
-def _xy(p: Sequence[float]) -> dict[str, float]:
-    return {"x": _r(p[0]), "y": _r(p[1])}
+def _xy(p: Sequence[float], k: float = 1.0) -> dict[str, float]:
+    """A point (inch) in the report's length unit, ``k`` of them per inch; a unit vector
+    with the default ``k``."""
+    return {"x": _r(p[0] * k), "y": _r(p[1] * k)}
 
 
-def _pose(p: Pose) -> dict[str, float]:
-    return {"x": _r(p[0]), "y": _r(p[1]), "theta": _r(math.degrees(p[2]))}
+def _pose(p: Pose, k: float) -> dict[str, float]:
+    return {"x": _r(p[0] * k), "y": _r(p[1] * k), "theta": _r(math.degrees(p[2]))}
 
 
-def _gripper(part_pose: Pose, grasp: Grasp) -> dict[str, float]:
+def _gripper(part_pose: Pose, grasp: Grasp, k: float) -> dict[str, float]:
     """The tool pose holding ``grasp`` of a part at ``part_pose`` (robot frame)."""
     g = Pose(float(grasp.x), float(grasp.y), math.radians(float(grasp.angle)))
-    return _pose(compose(part_pose, g))
+    return _pose(compose(part_pose, g), k)
 
 
-def _contacts(frame: KeyFrame, table: TableSpec, part: str) -> list[dict[str, Any]]:
+def _per_inch(scene: SceneSpec | None) -> Fraction:
+    """Length units of the report per inch: the scene file's unit (inch without a scene)."""
+    return 1 / LENGTH_UNITS[scene.units[0]] if scene is not None else Fraction(1)
+
+
+def _contacts(frame: KeyFrame, table: TableSpec, part: str, k: float) -> list[dict[str, Any]]:
     ox, oy = table_origin(table)
     out = []
     for exact, d in zip(frame.contacts, frame.features, strict=True):
@@ -99,7 +108,7 @@ def _contacts(frame: KeyFrame, table: TableSpec, part: str) -> list[dict[str, An
         other = d.edge_part if d.vertex_owner == "object" else d.vertex_part
         out.append(
             {
-                "point": {"x": _r(px + ox), "y": _r(py + oy)},
+                "point": _xy((px + ox, py + oy), k),
                 "normal": {"x": _r(nx / norm), "y": _r(ny / norm)},
                 "touches": other,
                 "kind": (
@@ -112,38 +121,41 @@ def _contacts(frame: KeyFrame, table: TableSpec, part: str) -> list[dict[str, An
     return out
 
 
-def _correction(frame: KeyFrame, part_polygon: Sequence) -> dict[str, float]:
+def _correction(frame: KeyFrame, part_polygon: Sequence, k: float) -> dict[str, float]:
     """Observed -> localised: the pose change and the largest vertex displacement."""
     pts = [(float(x), float(y)) for x, y in part_polygon]
     a, b = apply_pose(frame.observed, pts), apply_pose(frame.localised, pts)
     moved = max(math.dist(p, q) for p, q in zip(a, b, strict=True))
     return {
-        "dx": _r(frame.localised[0] - frame.observed[0]),
-        "dy": _r(frame.localised[1] - frame.observed[1]),
+        "dx": _r((frame.localised[0] - frame.observed[0]) * k),
+        "dy": _r((frame.localised[1] - frame.observed[1]) * k),
         "dtheta": _r(
             math.degrees(math.remainder(frame.localised[2] - frame.observed[2], math.tau))
         ),
-        "max_vertex_displacement": _r(moved),
+        "max_vertex_displacement": _r(moved * k),
     }
 
 
-def _key_frame(frame: KeyFrame, table: TableSpec, task: PartTask, label: str) -> dict[str, Any]:
+def _key_frame(
+    frame: KeyFrame, table: TableSpec, task: PartTask, label: str, unit: Fraction
+) -> dict[str, Any]:
     ox, oy = table.origin
+    k = float(unit)
     return {
         "label": label,
         "table": table.name,
         "state": frame.state.value,
-        "observed_part_pose": _pose(table_to_robot(frame.observed, table)),
-        "localised_part_pose": _pose(table_to_robot(frame.localised, table)),
+        "observed_part_pose": _pose(table_to_robot(frame.observed, table), k),
+        "localised_part_pose": _pose(table_to_robot(frame.localised, table), k),
         "exact_part_pose": {
-            "x": rational_str(frame.pose.x + Fraction(ox)),
-            "y": rational_str(frame.pose.y + Fraction(oy)),
+            "x": rational_str((frame.pose.x + Fraction(ox)) * unit),
+            "y": rational_str((frame.pose.y + Fraction(oy)) * unit),
             "cos": rational_str(frame.pose.cos),
             "sin": rational_str(frame.pose.sin),
         },
-        "gripper_pose": _gripper(table_to_robot(frame.localised, table), task.grasp),
-        "correction": _correction(frame, task.part.polygon),
-        "contacts": _contacts(frame, table, task.part.name),
+        "gripper_pose": _gripper(table_to_robot(frame.localised, table), task.grasp, k),
+        "correction": _correction(frame, task.part.polygon, k),
+        "contacts": _contacts(frame, table, task.part.name, k),
         "near_readings": [
             {
                 "state": None if r.state is None else r.state.value,
@@ -156,48 +168,53 @@ def _key_frame(frame: KeyFrame, table: TableSpec, task: PartTask, label: str) ->
     }
 
 
-def _motion(step: Step, grasp: Grasp) -> dict[str, Any]:
+def _motion(step: Step, grasp: Grasp, k: float) -> dict[str, Any]:
     m = step.motion
     out: dict[str, Any] = {
-        "part_start": _pose(step.start),
-        "part_end": _pose(step.end),
-        "gripper_start": _gripper(step.start, grasp),
-        "gripper_end": _gripper(step.end, grasp),
+        "part_start": _pose(step.start, k),
+        "part_end": _pose(step.end, k),
+        "gripper_start": _gripper(step.start, grasp, k),
+        "gripper_end": _gripper(step.end, grasp, k),
     }
     if isinstance(m, Translation):
         out = {
             "kind": "translation",
             "direction": _xy(m.direction),
-            "distance": _r(m.distance),
+            "distance": _r(m.distance * k),
         } | out
     elif isinstance(m, Rotation):
         out = {
             "kind": "rotation",
             "sense": m.sense.name,
-            "centre": _xy([float(v) for v in m.centre]),
+            "centre": _xy([float(v) for v in m.centre], k),
             "angle": _r(math.degrees(m.angle)),
             "centre_source": step.centre_source,
-            "executed_centre": None if step.executed_centre is None else _xy(step.executed_centre),
+            "executed_centre": None
+            if step.executed_centre is None
+            else _xy(step.executed_centre, k),
         } | out
     else:
         assert isinstance(m, GlobalMove)
-        out = {"kind": "global", "gripper_waypoints": [_xy(p) for p in m.waypoints]} | out
+        out = {"kind": "global", "gripper_waypoints": [_xy(p, k) for p in m.waypoints]} | out
     return out
 
 
 def _task(task: PartTask, scene: SceneSpec) -> dict[str, Any]:
+    unit = _per_inch(scene)
+    k = float(unit)
     frames = [
-        _key_frame(f, scene.work_table, task, f"observation {j}") for j, f in enumerate(task.frames)
+        _key_frame(f, scene.work_table, task, f"observation {j}", unit)
+        for j, f in enumerate(task.frames)
     ]
     return {
         "name": task.part.name,
         "grasp": {
-            "x": _r(task.grasp.x),
-            "y": _r(task.grasp.y),
+            "x": _r(task.grasp.x * unit),
+            "y": _r(task.grasp.y * unit),
             "angle": _r(task.grasp.angle),
             "frame": "part",
         },
-        "storage": _key_frame(task.storage, scene.parts_table, task, "storage"),
+        "storage": _key_frame(task.storage, scene.parts_table, task, "storage", unit),
         "key_frames": frames,
         "final_state": task.final.state.value,
         "transitions": [
@@ -208,7 +225,7 @@ def _task(task: PartTask, scene: SceneSpec) -> dict[str, Any]:
                 "label": s.label,
                 "macro": s.macro,
                 "basis": s.basis.value,
-                "motion": _motion(s, task.grasp),
+                "motion": _motion(s, task.grasp, k),
             }
             for s in task.steps
         ],
@@ -291,25 +308,30 @@ def plan_report(
         verdict = "skipped"
     else:
         verdict = "not run"
+    k = float(_per_inch(scene))
     check: dict[str, Any] = {"verdict": verdict}
     if execution is not None:
         check |= {
             "motions_checked": execution.motions,
-            "worst_penetration": _r(execution.worst_penetration),
-            "allowed_penetration": _r(execution.allowed_penetration),
+            "worst_penetration": _r(execution.worst_penetration * k),
+            "allowed_penetration": _r(execution.allowed_penetration * k),
             "final_states": {k: v.value for k, v in execution.final_states.items()},
         }
     return {
         "format": PLAN_FORMAT,
         "schema_version": PLAN_SCHEMA_VERSION,
-        "units": {"length": "inch", "angle": "deg", "frame": "robot"},
+        "units": {
+            "length": "inch" if scene is None else scene.units[0],
+            "angle": "deg",
+            "frame": "robot",
+        },
         "scene": None
         if scene is None
         else {
             "file": file if file is not None else scene.source,
             "written_in": {"length": scene.units[0], "angle": scene.units[1]},
             "tables": {
-                t.name: {"origin": _xy([float(v) for v in t.origin])}
+                t.name: {"origin": _xy([float(v) for v in t.origin], k)}
                 for t in (scene.parts_table, scene.work_table)
             },
         },
@@ -319,6 +341,7 @@ def plan_report(
         if program is None
         else {
             "dialect": dialect,
+            "length_unit": "inch",
             "text": emit(program, dialect),
             "commands": program_to_json(program),
         },
@@ -362,7 +385,7 @@ _POSE_REF = {"$ref": "#/$defs/pose"}
 _XY = _object({"x": _NUM, "y": _NUM})
 _POSE = _object(
     {"x": _NUM, "y": _NUM, "theta": _NUM},
-    description="a pose in the robot frame: x, y (inch) and theta (degrees, CCW)",
+    description="a pose in the robot frame: x, y (the units' length) and theta (degrees, CCW)",
 )
 _RATIONAL = {"type": "string", "pattern": r"^-?\d+(/\d+)?$"}
 _STATE = {"type": "string", "pattern": "^[A-Z][0-9]*$"}
@@ -489,6 +512,11 @@ _SECTION = _object({"title": _TEXT, "part": _TEXT, "commands": _array(_COMMAND)}
 _PROGRAM = _object(
     {
         "dialect": _TEXT,
+        "length_unit": {
+            "description": "the program's positions are in the robot's inches, whatever "
+            "the units above",
+            "const": "inch",
+        },
         "text": _TEXT,
         "commands": _object({"arm": {"type": "integer"}, "sections": _array(_SECTION)}),
     }
@@ -498,13 +526,13 @@ _CHECK = _object(
         "verdict": {"enum": ["passed", "failed", "skipped", "not run"]},
         "motions_checked": {"type": "integer", "minimum": 0},
         "worst_penetration": {
-            "description": "largest sweep penetration depth (inch)",
+            "description": "largest sweep penetration depth (the units' length)",
             "type": "number",
             "minimum": 0,
         },
         "allowed_penetration": {
-            "description": "the deepest penetration the check accepts (inch, the scene's "
-            "robot.max_penetration)",
+            "description": "the deepest penetration the check accepts (the units' length; "
+            "the scene's robot.max_penetration)",
             "type": "number",
             "minimum": 0,
         },
@@ -524,8 +552,13 @@ _ERROR = _object(
     ["stage", "type", "message"],
 )
 _UNITS = _object(
-    {"length": {"const": "inch"}, "angle": {"const": "deg"}, "frame": {"const": "robot"}},
-    description="the units of every number below, and the frame of every pose",
+    {
+        "length": {"enum": sorted(LENGTH_UNITS)},
+        "angle": {"const": "deg"},
+        "frame": {"const": "robot"},
+    },
+    description="the units of every number below (the scene file's length unit; the "
+    "program's positions excepted), and the frame of every pose",
 )
 
 #: JSON Schema (2020-12) of :func:`plan_report`'s data (``apo-sym plan --json``).

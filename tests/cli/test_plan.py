@@ -119,10 +119,26 @@ def test_a_mm_scene_prints_its_lengths_in_mm(capsys):
     assert "MOVES(1,[2.00, 2.00, 4.00])" in rest  # above the peg at x 50.8 mm, 101.6 mm up
 
 
+def test_a_mm_scene_gets_mm_in_its_json(capsys):
+    status, data, _ = run_json(capsys, str(ROOT / "examples" / "peg_in_slot_mm.yaml"))
+    assert status == 0 and data["units"]["length"] == "mm"
+    assert data["scene"]["tables"]["work_table"]["origin"] == {"x": 381.0, "y": 0.0}
+    peg = data["parts"][0]
+    final = peg["key_frames"][-1]
+    # x 101.6 mm on the work table at 381 mm, resting on the 25.4 mm floor: y 25.4 + 25.4
+    assert final["localised_part_pose"] == {"x": 482.6, "y": 50.8, "theta": 0.0}
+    assert (final["exact_part_pose"]["x"], final["exact_part_pose"]["y"]) == ("2413/5", "254/5")
+    assert {c["point"]["y"] for c in final["contacts"]} == {25.4}
+    assert peg["transitions"][0]["motion"]["distance"] == pytest.approx(12.7)
+    assert data["check"]["allowed_penetration"] == pytest.approx(0.254)
+    assert data["program"]["length_unit"] == "inch"  # the robot's numbers are inches
+    assert data["program"]["commands"]["sections"][0]["commands"][1]["args"] == [2.0, 2.0, 4.0]
+
+
 def test_plan_json_is_self_describing(capsys):
     status, data, _ = run_json(capsys, EXAMPLE)
     assert status == 0
-    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 2
+    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 3
     assert data["units"] == {"length": "inch", "angle": "deg", "frame": "robot"}
     assert data["scene"]["tables"]["work_table"]["origin"] == {"x": 24.0, "y": 2.0}
     assert [p["final_state"] for p in data["parts"]] == ["A1", "A1", "E"]
