@@ -40,9 +40,11 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Arc, FancyArrowPatch
 from matplotlib.patches import Polygon as PolygonPatch
+from matplotlib.ticker import FuncFormatter, MultipleLocator
 
 from apo_sym._io import AtomicOutputs
 from apo_sym.apo.recognition import KeyFrame
+from apo_sym.apo.scene_schema import LENGTH_UNITS
 from apo_sym.apo.scenefile import TableSpec
 from apo_sym.apo.tables import table_origin
 from apo_sym.apo.taskmodel import GlobalMove, PartTask, TaskModel
@@ -129,7 +131,31 @@ def _environment(model: TaskModel, index: int, at_storage: bool) -> tuple[TableS
     return spec.work_table, [f.polygon for f in spec.work_table.fixtures], others
 
 
-def _window(ax: Axes, pts: Sequence, pad: float) -> None:
+def _per_inch(model: TaskModel) -> tuple[str, float]:
+    """The scene file's length unit and how many of it make an inch."""
+    unit = model.scene.units[0]
+    return unit, float(1 / LENGTH_UNITS[unit])
+
+
+def _scene_units(ax: Axes, model: TaskModel) -> None:
+    """Ticks in the scene file's length unit (the drawing is in inches), and the unit
+    named under the x axis."""
+    unit, k = _per_inch(model)
+    if k != 1:
+        for axis, (lo, hi) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+            step = _nice_step((hi - lo) * k / 5)
+            axis.set_major_locator(MultipleLocator(step / k))
+            axis.set_major_formatter(FuncFormatter(lambda v, _, k=k: f"{round(v * k, 6):g}"))
+    ax.set_xlabel(unit, fontsize=6, labelpad=1)
+
+
+def _nice_step(span: float) -> float:
+    """The 1, 2 or 5 times a power of ten nearest above ``span``."""
+    power = 10 ** math.floor(math.log10(span))
+    return next(m * power for m in (1, 2, 5, 10) if m * power >= span)
+
+
+def _window(ax: Axes, pts: Sequence, pad: float, model: TaskModel) -> None:
     xs = [float(p[0]) for p in pts]
     ys = [float(p[1]) for p in pts]
     size = max(max(xs) - min(xs), max(ys) - min(ys)) / 2 + pad
@@ -138,6 +164,7 @@ def _window(ax: Axes, pts: Sequence, pad: float) -> None:
     ax.set_ylim(cy - size, cy + size)
     ax.set_aspect("equal")
     ax.tick_params(labelsize=6)
+    _scene_units(ax, model)
 
 
 def plot_key_frame(
@@ -214,11 +241,12 @@ def plot_key_frame(
         )
     ax.set_title(f"{task.part.name}: {label} ({kf.state.value})", fontsize=8)
     near = world + [tuple(p) for p in observed]
-    _window(ax, near, pad=max(size * 0.6, 0.5))
+    _window(ax, near, pad=max(size * 0.6, 0.5), model=model)
+    count = len(kf.contacts)
     ax.text(
         0.02,
         0.02,
-        f"{len(kf.contacts)} contacts · {table.name}",
+        f"{count} contact{'' if count == 1 else 's'} · {table.name}",
         transform=ax.transAxes,
         fontsize=6,
         va="bottom",
@@ -277,15 +305,16 @@ def plot_correction(
                 )
             )
     name = "storage" if frame == "storage" else f"observation {int(frame) % len(task.frames)}"
+    unit, k = _per_inch(model)
     if worst <= CORRECTION_FLOOR:
         title = f"{task.part.name}: {name}\nno correction (below {CORRECTION_FLOOR:g} inch)"
     else:
         title = (
             f"{task.part.name}: {name}, correction ×{factor:g}\n"
-            f"largest vertex move {worst:.2g} inch"
+            f"largest vertex move {worst * k:.2g} {unit}"
         )
     ax.set_title(title, fontsize=7)
-    _window(ax, list(map(tuple, localised)) + list(map(tuple, shown)), pad=size * 0.25)
+    _window(ax, list(map(tuple, localised)) + list(map(tuple, shown)), size * 0.25, model)
     return ax
 
 
@@ -419,19 +448,20 @@ def plot_motions(
     name = "" if part is None else f"{model.tasks[indices[0]].part.name}: "
     ax.set_title(name + ("planned motions" if zoom == "workspace" else "assembly"), fontsize=8)
     if zoom == "assembly" and focus:
-        _window(ax, focus, pad=0.4)
+        _window(ax, focus, pad=0.4, model=model)
     else:
-        _box(ax, everything, pad=0.5)
+        _box(ax, everything, pad=0.5, model=model)
     return ax
 
 
-def _box(ax: Axes, pts: Sequence, pad: float) -> None:
+def _box(ax: Axes, pts: Sequence, pad: float, model: TaskModel) -> None:
     xs = [float(p[0]) for p in pts]
     ys = [float(p[1]) for p in pts]
     ax.set_xlim(min(xs) - pad, max(xs) + pad)
     ax.set_ylim(min(ys) - pad, max(ys) + pad)
     ax.set_aspect("equal")
     ax.tick_params(labelsize=6)
+    _scene_units(ax, model)
 
 
 def plot_storyboard(model: TaskModel, fig: Figure | None = None) -> Figure:

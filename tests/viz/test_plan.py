@@ -90,3 +90,17 @@ def test_files_are_deterministic(model, tmp_path):
         assert a.read_bytes() == b.read_bytes(), a.name
     assert b"<dc:date>" not in first[1].read_bytes()
     assert not [p for p in (tmp_path / "a").iterdir() if p.name.startswith(".")]
+
+
+def test_a_mm_scene_is_drawn_with_mm_ticks_and_one_contact_is_singular():
+    mm = plan_scene(load_scene_file(ROOT / "examples" / "peg_in_slot_mm.yaml"))
+    ax = plot_key_frame(mm, "peg", -1)
+    assert ax.get_xlabel() == "mm"
+    ticks = [t.get_text() for t in ax.get_xticklabels()]
+    assert "100" in ticks and all(float(t) % 50 == 0 for t in ticks if t)  # 50 mm steps
+    assert "2 contacts · work_table" in [t.get_text() for t in ax.texts]
+    assert plot_motions(mm).get_xlabel() == "mm"
+    tile = plan_scene(load_scene_file(ROOT / "examples" / "tile_into_pocket.yaml"))
+    corner = plot_key_frame(tile, "tile", 1)  # resting on one corner: state A
+    assert corner.get_title() == "tile: observation 1 (A)" and corner.get_xlabel() == "inch"
+    assert "1 contact · work_table" in [t.get_text() for t in corner.texts]
