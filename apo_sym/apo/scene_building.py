@@ -23,7 +23,13 @@ from typing import Any
 import shapely
 
 from apo_sym.apo.scene_checks import _shape, scene_problems
-from apo_sym.apo.scene_reading import SCENE_SIZE_LIMIT, _format_of, _Reader, read_scene_data
+from apo_sym.apo.scene_reading import (
+    SCENE_SIZE_LIMIT,
+    _format_of,
+    _num,
+    _Reader,
+    read_scene_data,
+)
 from apo_sym.apo.scene_rules import _Context, _named_frame, _place
 from apo_sym.apo.scene_schema import LENGTH_UNITS, _first_schema_problem, _schema_problems
 from apo_sym.apo.scene_shapes import _centroid, _polygon, _shape_of
@@ -411,17 +417,20 @@ class _Builder(_Reader):
                 else Fraction(1, 100)
             ),
         )
+        unit = next(name for name, inches in LENGTH_UNITS.items() if inches == self.scale)
         if not Fraction(1, 10**STEP_DECIMALS) <= robot.resolution <= Fraction(1, 100):
             raise self.fail(
                 "robot.resolution",
-                f"{float(robot.resolution):g} inch is outside 1e-{STEP_DECIMALS} to 0.01 inch "
+                f"{_num(self.number(value['resolution'], 'robot.resolution'))} {unit} is "
+                f"outside 1e-{STEP_DECIMALS} to 0.01 inch "
                 "(the program's places; the planner's motion thresholds are half of 0.01 "
                 "inch, so a coarser robot is not supported)",
             )
         if robot.grasp_height >= robot.safe_height:
             raise self.fail(
                 "robot.grasp_height",
-                f"{float(robot.grasp_height)} must be below safe_height {float(robot.safe_height)}",
+                f"{_num(robot.grasp_height / self.scale)} {unit} must be below safe_height "
+                f"{_num(robot.safe_height / self.scale)} {unit}",
             )
         return robot
 

@@ -336,5 +336,12 @@ def test_a_program_coarser_than_the_declared_robot_fails_the_check():
 
 @pytest.mark.parametrize("resolution", [0.5, 0.00001])
 def test_a_robot_resolution_outside_the_supported_range_is_refused(resolution):
-    with pytest.raises(SceneFileError, match=r"robot\.resolution"):
+    with pytest.raises(SceneFileError, match=rf"robot\.resolution: {resolution:g} mm is outside"):
         scene_from_data(snug_mm_scene(resolution=resolution))
+
+
+def test_heights_are_refused_in_the_scenes_unit():
+    data = snug_mm_scene()
+    data["robot"]["grasp_height"] = 120
+    with pytest.raises(SceneFileError, match=r"120 mm must be below safe_height 101\.6 mm"):
+        scene_from_data(data)

@@ -117,7 +117,7 @@ def test_schema_violations_name_the_field(changes, match):
             r"parts\[0\]\.polygon: is not a simple polygon \(Self-intersection",
         ),
         ({"parts__0__polygon": [[0, 0], [1, 0], [1, 0], [0, 1]]}, r"repeats a vertex"),
-        ({"robot__grasp_height": 5}, r"robot\.grasp_height: 5.0 must be below safe_height 3.0"),
+        ({"robot__grasp_height": 5}, r"robot\.grasp_height: 5 inch must be below safe_height 3"),
         (
             {"tables__work_table__fixtures__0__name": "block"},
             r"tables\.work_table\.fixtures\[0\]\.name: name 'block' is already used by parts\[0\]",
