@@ -167,10 +167,35 @@ def _window(ax: Axes, pts: Sequence, pad: float, model: TaskModel) -> None:
     _scene_units(ax, model)
 
 
+def _feature_labels(ax: Axes, world: Sequence[tuple[float, float]]) -> None:
+    """Name the part's vertices ``v<i>`` (just outside each) and edges ``e<i>`` (inside
+    each edge's middle), numbered as the scene file names them (counter-clockwise)."""
+    style = {"fontsize": 5, "color": "#333333", "ha": "center", "va": "center", "zorder": 7}
+    n = len(world)
+    # outward normal of edge i (v<i> -> v<i+1>) of a counter-clockwise polygon
+    out = [
+        _away((world[(i + 1) % n][1] - y, x - world[(i + 1) % n][0]), 1.0)
+        for i, (x, y) in enumerate(world)
+    ]
+    for i, (x, y) in enumerate(world):
+        corner = (out[i - 1][0] + out[i][0], out[i - 1][1] + out[i][1])
+        ax.annotate(f"v{i}", (x, y), xytext=_away(corner, 7), textcoords="offset points", **style)
+        mx, my = (x + world[(i + 1) % n][0]) / 2, (y + world[(i + 1) % n][1]) / 2
+        inward = (-out[i][0], -out[i][1])
+        ax.annotate(f"e{i}", (mx, my), xytext=_away(inward, 6), textcoords="offset points", **style)
+
+
+def _away(direction: tuple[float, float], points: float) -> tuple[float, float]:
+    """An offset of ``points`` along ``direction`` (none for a zero direction)."""
+    n = math.hypot(*direction)
+    return (0.0, 0.0) if n == 0 else (points * direction[0] / n, points * direction[1] / n)
+
+
 def plot_key_frame(
     model: TaskModel, part: int | str, frame: int | str = -1, ax: Axes | None = None
 ) -> Axes:
-    """Draw one key frame of a part (table frame): environment, part, contacts, state.
+    """Draw one key frame of a part (table frame): environment, part, contacts, state,
+    and the part's vertex and edge numbers (``v<i>``, ``e<i>``, as in scene files).
 
     Parameters
     ----------
@@ -239,6 +264,7 @@ def plot_key_frame(
                 zorder=5,
             )
         )
+    _feature_labels(ax, world)
     ax.set_title(f"{task.part.name}: {label} ({kf.state.value})", fontsize=8)
     near = world + [tuple(p) for p in observed]
     _window(ax, near, pad=max(size * 0.6, 0.5), model=model)

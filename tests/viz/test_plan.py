@@ -104,3 +104,14 @@ def test_a_mm_scene_is_drawn_with_mm_ticks_and_one_contact_is_singular():
     corner = plot_key_frame(tile, "tile", 1)  # resting on one corner: state A
     assert corner.get_title() == "tile: observation 1 (A)" and corner.get_xlabel() == "inch"
     assert "1 contact · work_table" in [t.get_text() for t in corner.texts]
+
+
+def test_key_frames_name_the_parts_vertices_and_edges_as_scene_files_do(model):
+    ax = plot_key_frame(model, "block", "storage")
+    marks = {t.get_text(): t for t in ax.texts if t.get_text()[:1] in "ve"}
+    assert set(marks) == {"v0", "v1", "v2", "v3", "e0", "e1", "e2", "e3"}
+    world = [tuple(map(float, p)) for p in model.tasks[0].storage.part.world]
+    assert min(world, key=lambda p: (p[1], p[0])) == pytest.approx(marks["v0"].xy)  # lower left
+    bottom = ((world[0][0] + world[1][0]) / 2, (world[0][1] + world[1][1]) / 2)
+    assert marks["e0"].xy == pytest.approx(bottom)  # the edge from v0 to v1: the bottom
+    assert marks["e0"].xyann[1] > 0 and marks["v0"].xyann[0] < 0  # e0 inside, v0 outside
