@@ -38,7 +38,8 @@ import matplotlib
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
-from matplotlib.patches import Arc, FancyArrowPatch
+from matplotlib.lines import Line2D
+from matplotlib.patches import Arc, FancyArrowPatch, Patch
 from matplotlib.patches import Polygon as PolygonPatch
 from matplotlib.ticker import FuncFormatter, MultipleLocator
 
@@ -168,8 +169,8 @@ def _window(ax: Axes, pts: Sequence, pad: float, model: TaskModel) -> None:
 
 
 def _feature_labels(ax: Axes, world: Sequence[tuple[float, float]]) -> None:
-    """Name the part's vertices ``v<i>`` (just outside each) and edges ``e<i>`` (inside
-    each edge's middle), numbered as the scene file names them (counter-clockwise)."""
+    """Name the part's vertices ``v<i>`` and edges ``e<i>`` just outside them (a thin
+    part has no room inside), numbered as the scene file names them (counter-clockwise)."""
     style = {"fontsize": 5, "color": "#333333", "ha": "center", "va": "center", "zorder": 7}
     n = len(world)
     # outward normal of edge i (v<i> -> v<i+1>) of a counter-clockwise polygon
@@ -181,8 +182,7 @@ def _feature_labels(ax: Axes, world: Sequence[tuple[float, float]]) -> None:
         corner = (out[i - 1][0] + out[i][0], out[i - 1][1] + out[i][1])
         ax.annotate(f"v{i}", (x, y), xytext=_away(corner, 7), textcoords="offset points", **style)
         mx, my = (x + world[(i + 1) % n][0]) / 2, (y + world[(i + 1) % n][1]) / 2
-        inward = (-out[i][0], -out[i][1])
-        ax.annotate(f"e{i}", (mx, my), xytext=_away(inward, 6), textcoords="offset points", **style)
+        ax.annotate(f"e{i}", (mx, my), xytext=_away(out[i], 5), textcoords="offset points", **style)
 
 
 def _away(direction: tuple[float, float], points: float) -> tuple[float, float]:
@@ -511,7 +511,22 @@ def plot_storyboard(model: TaskModel, fig: Figure | None = None) -> Figure:
         plot_motions(model, i, fig.add_subplot(grid[i, cols - 1]), zoom="assembly")
     plot_motions(model, None, fig.add_subplot(grid[rows, :]))
     fig.suptitle(f"Assembly plan of {Path(model.scene.source).name}", fontsize=9)
+    fig.legend(handles=_legend_handles(), loc="outside lower center", ncols=4, fontsize=6)
     return fig
+
+
+def _legend_handles() -> list:
+    """What the panels' colours and marks mean."""
+    return [
+        Patch(facecolor=PART_COLOUR, label="part, localised"),
+        Patch(facecolor="none", edgecolor=OBSERVED_COLOUR, linestyle="--", label="part, observed"),
+        Patch(facecolor=ENVIRONMENT_COLOUR, label="fixtures"),
+        Patch(facecolor=PLACED_COLOUR, label="parts placed or stored"),
+        Line2D([], [], marker="o", color=CONTACT_COLOUR, markersize=3.5, label="contact, normal"),
+        Line2D([], [], color=TRANSLATION_COLOUR, label="translation"),
+        Line2D([], [], color=CCW_COLOUR, label="rotation CCW"),
+        Line2D([], [], color=CW_COLOUR, label="rotation CW"),
+    ]
 
 
 def write_plan_figures(

@@ -114,4 +114,11 @@ def test_key_frames_name_the_parts_vertices_and_edges_as_scene_files_do(model):
     assert min(world, key=lambda p: (p[1], p[0])) == pytest.approx(marks["v0"].xy)  # lower left
     bottom = ((world[0][0] + world[1][0]) / 2, (world[0][1] + world[1][1]) / 2)
     assert marks["e0"].xy == pytest.approx(bottom)  # the edge from v0 to v1: the bottom
-    assert marks["e0"].xyann[1] > 0 and marks["v0"].xyann[0] < 0  # e0 inside, v0 outside
+    assert marks["e0"].xyann[1] < 0 and marks["v0"].xyann[0] < 0  # both outside the part
+
+
+def test_the_storyboard_has_a_legend_of_its_colours_and_marks(model):
+    (legend,) = plot_storyboard(model).legends
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert labels[:2] == ["part, localised", "part, observed"]
+    assert {"fixtures", "contact, normal", "rotation CCW", "rotation CW"} <= set(labels)
