@@ -23,7 +23,13 @@ from typing import Any
 import shapely
 
 from apo_sym.apo.scene_checks import _shape, scene_problems
-from apo_sym.apo.scene_reading import SCENE_SIZE_LIMIT, _format_of, _Reader, read_scene_data
+from apo_sym.apo.scene_reading import (
+    SCENE_SIZE_LIMIT,
+    _format_of,
+    _num,
+    _Reader,
+    read_scene_data,
+)
 from apo_sym.apo.scene_rules import _Context, _named_frame, _place
 from apo_sym.apo.scene_schema import LENGTH_UNITS, _first_schema_problem, _schema_problems
 from apo_sym.apo.scene_shapes import _centroid, _polygon, _shape_of
@@ -43,6 +49,7 @@ from apo_sym.apo.scene_spec import (
     _placed,
 )
 from apo_sym.errors import InputFileError, SceneFileError
+from apo_sym.robot.program import STEP_DECIMALS
 
 __all__ = ["check_scene_data", "load_scene_file", "parse_scene_text", "scene_from_data"]
 
@@ -410,11 +417,26 @@ class _Builder(_Reader):
                 if "max_penetration" in value
                 else Fraction(1, 100)
             ),
+            resolution=(
+                self.length(value["resolution"], "robot.resolution")
+                if "resolution" in value
+                else Fraction(1, 100)
+            ),
         )
+        unit = next(name for name, inches in LENGTH_UNITS.items() if inches == self.scale)
+        if not Fraction(1, 10**STEP_DECIMALS) <= robot.resolution <= Fraction(1, 100):
+            raise self.fail(
+                "robot.resolution",
+                f"{_num(self.number(value['resolution'], 'robot.resolution'))} {unit} is "
+                f"outside 1e-{STEP_DECIMALS} to 0.01 inch "
+                "(the program's places; the planner's motion thresholds are half of 0.01 "
+                "inch, so a coarser robot is not supported)",
+            )
         if robot.grasp_height >= robot.safe_height:
             raise self.fail(
                 "robot.grasp_height",
-                f"{float(robot.grasp_height)} must be below safe_height {float(robot.safe_height)}",
+                f"{_num(robot.grasp_height / self.scale)} {unit} must be below safe_height "
+                f"{_num(robot.safe_height / self.scale)} {unit}",
             )
         return robot
 

@@ -4,6 +4,7 @@ against its published schema), every example planned, errors as one line or a JS
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import jsonschema
@@ -105,10 +106,39 @@ def test_plan_prints_task_model_program_and_check(capsys):
     assert "(part1 A1, part2 A1, part3 E)" in check
 
 
+def test_a_mm_scene_prints_its_lengths_in_mm(capsys):
+    # the starter scene is written in mm: a 12.7 mm detach, a 25.4 mm descent, the
+    # penetration allowed (0.01 inch) as 0.254 mm; the program stays in the robot's inches
+    assert main(["plan", str(ROOT / "examples" / "peg_in_slot_mm.yaml")]) == 0
+    model, rest = capsys.readouterr().out.split("\nProgram (robotworld)\n")
+    assert "peg: stored in A1, observed S -> A1; grasp (0, 0) mm" in model
+    assert "translate to detach  direction (0.000, 1.000), 12.70 mm" in model
+    assert "translate to touch   direction (-0.000, -1.000), 25.40 mm" in model
+    assert "inch" not in model
+    assert "worst penetration 0.000 mm (allowed 0.254); final poses" in rest
+    assert "MOVES(1,[2.00, 2.00, 4.00])" in rest  # above the peg at x 50.8 mm, 101.6 mm up
+
+
+def test_a_mm_scene_gets_mm_in_its_json(capsys):
+    status, data, _ = run_json(capsys, str(ROOT / "examples" / "peg_in_slot_mm.yaml"))
+    assert status == 0 and data["units"]["length"] == "mm"
+    assert data["scene"]["tables"]["work_table"]["origin"] == {"x": 381.0, "y": 0.0}
+    peg = data["parts"][0]
+    final = peg["key_frames"][-1]
+    # x 101.6 mm on the work table at 381 mm, resting on the 25.4 mm floor: y 25.4 + 25.4
+    assert final["localised_part_pose"] == {"x": 482.6, "y": 50.8, "theta": 0.0}
+    assert (final["exact_part_pose"]["x"], final["exact_part_pose"]["y"]) == ("2413/5", "254/5")
+    assert {c["point"]["y"] for c in final["contacts"]} == {25.4}
+    assert peg["transitions"][0]["motion"]["distance"] == pytest.approx(12.7)
+    assert data["check"]["allowed_penetration"] == pytest.approx(0.254)
+    assert data["program"]["length_unit"] == "inch"  # the robot's numbers are inches
+    assert data["program"]["commands"]["sections"][0]["commands"][1]["args"] == [2.0, 2.0, 4.0]
+
+
 def test_plan_json_is_self_describing(capsys):
     status, data, _ = run_json(capsys, EXAMPLE)
     assert status == 0
-    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 2
+    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 3
     assert data["units"] == {"length": "inch", "angle": "deg", "frame": "robot"}
     assert data["scene"]["tables"]["work_table"]["origin"] == {"x": 24.0, "y": 2.0}
     assert [p["final_state"] for p in data["parts"]] == ["A1", "A1", "E"]
@@ -239,8 +269,15 @@ def test_a_clearance_below_the_robots_step_names_the_robot_as_the_cause(tmp_path
     status, report, _ = run_json(capsys, str(path))
     assert status == 2 and report["error"]["stage"] == "check"
     message = report["error"]["message"]
-    assert "the robot's steps (0.01 inch, 0.01 deg) place a part only to within" in message
+    assert "the robot's steps (0.01 inch, robot.resolution; 0.01 deg) place a part" in message
     assert "observe it more precisely" not in message and "finer steps" in message
+    # the same scene with the robot's resolution declared at 0.01 mm plans and passes
+    data["robot"]["resolution"] = 0.01
+    path.write_text(yaml.safe_dump(data))
+    status, report, _ = run_json(capsys, str(path))
+    assert status == 0 and report["check"]["verdict"] == "passed"
+    assert report["check"]["final_states"] == {"peg": "A1"}
+    assert re.search(r"MOVES\(1,\[\d+\.\d{6}, ", report["program"]["text"])  # 0.000394 inch
 
 
 def stacked(tmp_path, change):

@@ -90,3 +90,35 @@ def test_files_are_deterministic(model, tmp_path):
         assert a.read_bytes() == b.read_bytes(), a.name
     assert b"<dc:date>" not in first[1].read_bytes()
     assert not [p for p in (tmp_path / "a").iterdir() if p.name.startswith(".")]
+
+
+def test_a_mm_scene_is_drawn_with_mm_ticks_and_one_contact_is_singular():
+    mm = plan_scene(load_scene_file(ROOT / "examples" / "peg_in_slot_mm.yaml"))
+    ax = plot_key_frame(mm, "peg", -1)
+    assert ax.get_xlabel() == "mm"
+    ticks = [t.get_text() for t in ax.get_xticklabels()]
+    assert "100" in ticks and all(float(t) % 50 == 0 for t in ticks if t)  # 50 mm steps
+    assert "2 contacts · work_table" in [t.get_text() for t in ax.texts]
+    assert plot_motions(mm).get_xlabel() == "mm"
+    tile = plan_scene(load_scene_file(ROOT / "examples" / "tile_into_pocket.yaml"))
+    corner = plot_key_frame(tile, "tile", 1)  # resting on one corner: state A
+    assert corner.get_title() == "tile: observation 1 (A)" and corner.get_xlabel() == "inch"
+    assert "1 contact · work_table" in [t.get_text() for t in corner.texts]
+
+
+def test_key_frames_name_the_parts_vertices_and_edges_as_scene_files_do(model):
+    ax = plot_key_frame(model, "block", "storage")
+    marks = {t.get_text(): t for t in ax.texts if t.get_text()[:1] in "ve"}
+    assert set(marks) == {"v0", "v1", "v2", "v3", "e0", "e1", "e2", "e3"}
+    world = [tuple(map(float, p)) for p in model.tasks[0].storage.part.world]
+    assert min(world, key=lambda p: (p[1], p[0])) == pytest.approx(marks["v0"].xy)  # lower left
+    bottom = ((world[0][0] + world[1][0]) / 2, (world[0][1] + world[1][1]) / 2)
+    assert marks["e0"].xy == pytest.approx(bottom)  # the edge from v0 to v1: the bottom
+    assert marks["e0"].xyann[1] < 0 and marks["v0"].xyann[0] < 0  # both outside the part
+
+
+def test_the_storyboard_has_a_legend_of_its_colours_and_marks(model):
+    (legend,) = plot_storyboard(model).legends
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert labels[:2] == ["part, localised", "part, observed"]
+    assert {"fixtures", "contact, normal", "rotation CCW", "rotation CW"} <= set(labels)
