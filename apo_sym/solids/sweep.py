@@ -24,6 +24,17 @@ penetrates an obstacle piece at *any* angle of the motion, not only at samples:
   |m⊥| r Δθ² / 8`` (linear interpolation), or if a Taylor bound from either end with
   the exact derivative there does (a contact point on the axis, a face turning about
   one of its edges: ``g(θa) = 0`` and ``g'(θa) ≥ 0``);
+* where those bounds fail (a contact kept closed off the axis or opened only at
+  second order: ``g(0) = g'(0) = 0``, which no bound by ``|g''|`` certifies), the gap
+  is taken exactly: with ``u = tan(θ/2) / |d|`` the rotation is rational in ``u``, so
+  ``(1 + u²|d|²) g`` is the quadratic ``G0 + 2Bu + Ku²`` (``r = x₀ − c``,
+  ``G0 = g(0)``, ``B = ±m · (d × r)``, ``K = |d|²(m · c − const − m · r) +
+  2 (d · r)(m · d)``; the sign ``−`` for points moving with the inverse motion) plus
+  the axial term ``A λ(u) (1 + u²|d|²)``, ``A = ±advance (m · d)``, ``λ = θ/θ_end``
+  increasing in ``u``.  The quadratic's minimum on ``[ua, ub]`` is exact (its ends
+  and, for ``K > 0``, its vertex), and the axial term is bounded from below at one
+  end of the interval by ``t − t³/3 ≤ atan t ≤ t``, so the test is exact rational
+  arithmetic but for the enclosure of ``θ_end``; it needs no rounded pose;
 * the start pose and each interval's end pose are tested exactly first (a
   penetration there blocks the motion); a pair that is not certified has its interval
   halved, up to :data:`MAX_SWEEP_DEPTH` times and :data:`MAX_SWEEP_INTERVALS`
@@ -314,21 +325,54 @@ class _Motion:
         return t1[0] + t2[0], t1[1] + t2[1]
 
 
+def _exact_gap_holds(motion: _Motion, m: tuple[int, int, int], c: Fraction, x0: Sequence,
+                     sign: int, ua: Fraction, ub: Fraction) -> bool:  # fmt: skip
+    """Does the point starting at *x0* keep ``m · x ≥ c`` for every ``u`` in ``[ua, ub]``?
+
+    Exact (see the module docstring): ``(1 + u²|d|²) g(u)`` is the quadratic
+    ``G0 + 2Bu + Ku²`` plus the axial term ``A λ(u) (1 + u²|d|²)``, bounded from below
+    by the monotone ``λ`` (rotation fraction of the motion) at an end of the interval."""
+    s = motion.screw
+    d, dd = s.axis_direction, motion.dd
+    r = [Fraction(x0[i]) - s.axis_point[i] for i in range(3)]
+    e = dot(m, s.axis_point) - c
+    mr, md = dot(m, r), Fraction(dot(m, d))
+    g0 = e + mr
+    b = sign * Fraction(dot(m, cross3(d, r)))
+    k = dd * e - dd * mr + 2 * dot(d, r) * md
+    low = min(g0 + 2 * b * u + k * u * u for u in (ua, ub))
+    if k > 0 and ua * k < -b < ub * k:
+        low = min(low, g0 - b * b / k)
+    a = sign * s.advance * md
+    if a > 0:  # λ(ua) ≥ 2(t − t³/3)/θ_end with t = ua |d| (atan t ≥ t − t³/3)
+        t = ua * motion.d_lo
+        low += a * max(Fraction(0), 2 * (t - t**3 / 3) / motion.theta_hi) * (1 + ua * ua * dd)
+    elif a < 0:  # λ(ub) ≤ min(1, 2 ub |d| / θ_end) (atan t ≤ t)
+        lam = min(Fraction(1), 2 * ub * motion.d_hi / motion.theta_lo)
+        low += a * lam * (1 + ub * ub * dd)
+    return low >= 0
+
+
 def _stays_on_side(motion: _Motion, m: tuple[int, int, int], c: Fraction, xa: list, xb: list,
-                   sign: int, dtheta: Fraction, rounded: tuple[bool, bool]) -> bool:  # fmt: skip
+                   sign: int, dtheta: Fraction, rounded: tuple[bool, bool],
+                   x0: Sequence, span: tuple[Fraction, Fraction]) -> bool:  # fmt: skip
     """Do the points (at xa, xb at the interval's ends) keep ``m · x ≥ c`` throughout?
 
     *sign* is +1 for points moving with the screw and −1 for points moving with its
     inverse (obstacle vertices seen from the body); *rounded* says which end pose has
-    its axial position rounded (the interior samples; the start and end are exact)."""
+    its axial position rounded (the interior samples; the start and end are exact);
+    *x0* are the points at the start of the motion and *span* the interval in ``u``,
+    for the exact test (:func:`_exact_gap_holds`) where the interval bounds fail."""
     s = motion.screw
     md = Fraction(dot(m, s.axis_direction))
     m_perp2 = dot(m, m) - md * md / motion.dd
     slack = abs(md * s.advance) * _RATIO_ERROR
     slack_a, slack_b = (slack if r else 0 for r in rounded)
-    for a, b in zip(xa, xb, strict=True):
+    for a, b, start in zip(xa, xb, x0, strict=True):
         ga, gb = dot(m, a) - c - slack_a, dot(m, b) - c - slack_b
         if ga < 0 or gb < 0:
+            if _exact_gap_holds(motion, m, c, start, sign, *span):
+                continue
             return False
         rel = [a[i] - s.axis_point[i] for i in range(3)]
         along = dot(rel, s.axis_direction)
@@ -344,6 +388,8 @@ def _stays_on_side(motion: _Motion, m: tuple[int, int, int], c: Fraction, xa: li
         if ga + lo_a * dtheta - k * dtheta * dtheta / 2 >= 0:
             continue
         if gb - hi_b * dtheta - k * dtheta * dtheta / 2 >= 0:
+            continue
+        if _exact_gap_holds(motion, m, c, start, sign, *span):
             continue
         return False
     return True
@@ -374,7 +420,8 @@ def _beyond(m: tuple[int, int, int], static: list, xa: list, xb: list) -> bool:
 
 
 def _certified(motion: _Motion, p0: ConvexPolyhedron, q: ConvexPolyhedron, a: SpatialPose,
-               b: SpatialPose, dtheta: Fraction, rounded: tuple[bool, bool]) -> bool:  # fmt: skip
+               b: SpatialPose, dtheta: Fraction, rounded: tuple[bool, bool],
+               span: tuple[Fraction, Fraction]) -> bool:  # fmt: skip
     """Is there a plane separating the moving piece from the obstacle over the interval?"""
     pa, pb = p0.transformed(a), p0.transformed(b)
     (ipa, ipb, iq), _ = common_integer_vertices(pa, pb, q)
@@ -382,7 +429,8 @@ def _certified(motion: _Motion, p0: ConvexPolyhedron, q: ConvexPolyhedron, a: Sp
         if not _beyond(m, iq, ipa, ipb):
             continue
         c = max(dot(m, w) for w in q.vertices)
-        if _stays_on_side(motion, m, c, list(pa.vertices), list(pb.vertices), 1, dtheta, rounded):
+        ends = (list(pa.vertices), list(pb.vertices))
+        if _stays_on_side(motion, m, c, *ends, 1, dtheta, rounded, p0.vertices, span):
             return True
     ia, ib = a.inverse(), b.inverse()
     qa, qb = q.transformed(ia), q.transformed(ib)
@@ -391,7 +439,8 @@ def _certified(motion: _Motion, p0: ConvexPolyhedron, q: ConvexPolyhedron, a: Sp
         if not _beyond(m, ip0, iqa, iqb):
             continue
         c = max(dot(m, v) for v in p0.vertices)
-        if _stays_on_side(motion, m, c, list(qa.vertices), list(qb.vertices), -1, dtheta, rounded):
+        ends = (list(qa.vertices), list(qb.vertices))
+        if _stays_on_side(motion, m, c, *ends, -1, dtheta, rounded, q.vertices, span):
             return True
     return False
 
@@ -436,7 +485,7 @@ def screw_motion_is_free(moving: Any, obstacles: Any, screw: Screw) -> bool:
         if penetrates(p.transformed(b), q):  # cheap (integers): blocked at an exact pose
             return False
         rounded = (ua not in (0, u_end), ub not in (0, u_end))
-        if _certified(motion, p, q, a, b, dtheta, rounded):
+        if _certified(motion, p, q, a, b, dtheta, rounded, (ua, ub)):
             continue
         if depth >= MAX_SWEEP_DEPTH:
             return False

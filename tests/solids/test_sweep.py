@@ -109,6 +109,44 @@ def test_rotations_that_keep_contacts_are_certified():
     assert screw_is_free(upper, lower, (0, 0, 0), (1, 0, 0), 0, 0.3)
 
 
+@pytest.mark.parametrize("axis", [(1, 0, 0), (1, 2, 0), (-3, 1, 0)])
+def test_contacts_opening_at_second_order_are_certified_and_digging_in_is_refused(axis):
+    """A tip on the table turned about a horizontal axis above it rolls off at second
+    order (g(0) = g'(0) = 0, g'' > 0); about the axis below it, it digs in at second order."""
+    tip = ConvexPolyhedron([(0, 0, 0), (1, 0, 2), (-1, 1, 2), (-1, -1, 2)])
+    for h in (1, 3):
+        above = Screw((0, 0, h), axis, Fraction(1, 20))
+        assert screw_motion_is_free(tip, TABLE, above)
+        assert not _dense_poses_penetrate(tip, TABLE, above)
+        below = Screw((0, 0, -h), axis, Fraction(1, 20))
+        assert _dense_poses_penetrate(tip, TABLE, below)
+        assert not screw_motion_is_free(tip, TABLE, below)
+    # with pitch: rising along a tilted axis keeps it free, sinking along it does not
+    rise = Screw((0, 0, 2), (axis[0], axis[1], 1), Fraction(1, 20), Fraction(1, 4))
+    assert screw_motion_is_free(tip, TABLE, rise)
+    assert not _dense_poses_penetrate(tip, TABLE, rise)
+    sink = Screw((0, 0, 2), (axis[0], axis[1], 1), Fraction(1, 20), Fraction(-1, 4))
+    assert not screw_motion_is_free(tip, TABLE, sink)
+
+
+def test_a_face_rolling_on_an_edge_of_the_obstacle():
+    """A block on a ridge (edge-face contact along y): rolled about an axis below its face
+    the contact opens at second order (certified by a body-fixed plane); about an axis
+    above it, the face sinks onto the ridge at second order (refused)."""
+    ridge = ConvexPolyhedron([(-1, -3, -1), (1, -3, -1), (0, -3, 0), (-1, 3, -1), (1, 3, -1),
+                              (0, 3, 0)])  # fmt: skip
+    block = box((-1, -1, 0), (1, 1, 1))
+    for u in (Fraction(1, 10), Fraction(-1, 10)):
+        under = Screw((0, 0, -1), (0, 1, 0), u)
+        assert screw_motion_is_free(block, ridge, under)
+        assert not _dense_poses_penetrate(block, ridge, under)
+        over = Screw((0, 0, 1), (0, 1, 0), u)
+        assert _dense_poses_penetrate(block, ridge, over)
+        assert not screw_motion_is_free(block, ridge, over)
+    # about the ridge line itself the contact stays closed exactly (on the axis)
+    assert screw_motion_is_free(block, ridge, Screw((0, 0, 0), (0, 1, 0), Fraction(1, 10)))
+
+
 def test_screws_with_pitch():
     lift = Screw((0, 0, 0), (0, 0, 1), Fraction(1, 3), Fraction(1, 2))  # spin and rise
     assert screw_motion_is_free(CUBE, TABLE, lift)

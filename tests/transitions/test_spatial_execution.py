@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from apo_sym.linalg import rank
-from apo_sym.solids import ConvexPolyhedron, box
+from apo_sym.solids import ConvexPolyhedron, Screw, box, screw_motion_is_free
 from apo_sym.spatial.proofs import _scene_from_json
 from apo_sym.transitions.spatial_derivation import spatial_outcomes
-from apo_sym.transitions.spatial_execution import execute_outcome, interiors_meet
+from apo_sym.transitions.spatial_execution import _bodies, execute_outcome, interiors_meet
 
 from ..support.spatial_cases import COMMITTED, STATES_JSON
 
@@ -115,3 +115,36 @@ def test_benchmark_quick_mode_agrees_with_the_certificate(capsys):
     spec.loader.exec_module(bench)
     assert bench.main(["--quick"]) == 0
     assert "all executed: True; certificate edges among them: True" in capsys.readouterr().out
+
+
+def _penetrates_at_dense_poses(obj, env, screw: Screw, count: int = 12) -> bool:
+    """Exact poses at count + 1 rational half-turns of the motion, the advance in proportion
+    to the angle turned: does the object penetrate an environment body at any of them?"""
+    for k in range(1, count + 1):
+        u = screw.half_turn * Fraction(k, count)
+        part = Screw(screw.axis_point, screw.axis_direction, u, Fraction(0))
+        ratio = Fraction(part.angle / screw.angle) if screw.advance else Fraction(0)
+        moved = Screw(screw.axis_point, screw.axis_direction, u, ratio * screw.advance)
+        if any(interiors_meet(obj.transformed(moved.pose()), e) for e in env):
+            return True
+    return False
+
+
+@pytest.mark.parametrize("name", ["B", "D7"])
+def test_screws_that_keep_contacts_are_proved_and_free_at_dense_poses(name):
+    """Screws of B's and D7's witnesses that keep a contact closed or open it at second
+    order (one of D7's with pitch) were only sampled before the exact gap bound; they are
+    proved now, and no dense exact pose of a proved motion penetrates."""
+    outcomes = [o for o in spatial_outcomes(name, _scene_from_json(SCENES[name]))
+                if o.motion.motion == "R"]  # fmt: skip
+    proved = []
+    for o in outcomes:
+        m = o.motion
+        obj, env = _bodies(o.scene)
+        screw = Screw(m.axis_point, m.omega, m.cayley, 2 * m.pitch * m.cayley)
+        if screw_motion_is_free(obj, list(env), screw):
+            assert not _penetrates_at_dense_poses(obj, env, screw)
+            proved.append(o)
+    kept = [o for o in proved if o.after]
+    assert len(proved) >= {"B": 3, "D7": 4}[name] and kept
+    assert name != "D7" or any(o.motion.pitch for o in proved)
