@@ -183,8 +183,9 @@ def _sweep_hits(
 
     A translation's sweep is exact; a screw's is first proved free by
     :func:`apo_sym.solids.screw_motion_is_free` (``"certified"``); where that cannot
-    certify it (contacts that stay closed or open only at second order), it is
-    checked at exact sampled poses (``"sampled"``).
+    certify it (a contact made at the end of the motion that no fixed plane separates
+    throughout, such as an edge-edge contact), it is checked at exact sampled poses
+    (``"sampled"``).
     """
     if m.motion == "T":
         swept = swept_by_translation(obj, m.translation)

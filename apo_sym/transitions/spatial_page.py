@@ -63,9 +63,10 @@ SPATIAL_CHOICES = """\
   object at the start and the end is the swept volume of a convex body; its interior
   must not meet an environment body, by the separating-axis theorem in exact
   arithmetic), a screw by `apo_sym.solids.screw_motion_is_free` (a proof that no
-  pose of the motion penetrates), and where that cannot certify it (contacts that
-  stay closed, or open only at second order, defeat its interval bounds) at its end
-  pose and 8 exact intermediate poses (a sampled sweep: no proof of a free path
+  pose of the motion penetrates; contacts kept closed or opened at second order by an
+  exact gap), and where that cannot certify it (a contact made at the end of the
+  motion that no fixed plane separates throughout, such as an edge-edge contact) at
+  its end pose and 8 exact intermediate poses (a sampled sweep: no proof of a free path
   between the samples). The counts say how many sweeps are proved and how many
   only sampled. The contacts are then
   re-detected exactly (`apo_sym.solids.detect_contacts`, not the derivation's own
