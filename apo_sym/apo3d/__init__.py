@@ -39,7 +39,7 @@ from .spatial_recognition import (
 )
 from .spatial_rules import FACE_AXIS_TOLERANCE, FACE_NAMES, face_plane
 from .spatial_schema import SPACE_3D, SPATIAL_SCENE_SCHEMA, is_spatial_scene
-from .spatial_shapes import SHAPE_KEYS, shape_pieces
+from .spatial_shapes import SHAPE_KEYS
 from .spatial_spec import (
     SpatialObservation,
     SpatialObservedPose,
@@ -85,7 +85,6 @@ __all__ = [
     "rational_spatial_pose",
     "recognise_spatial",
     "recognise_spatial_frame",
-    "shape_pieces",
     "spatial_noise_reach",
     "spatial_scene_from_data",
 ]

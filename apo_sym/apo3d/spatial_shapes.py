@@ -35,7 +35,7 @@ from apo_sym.apo.scene_shapes import regular_polygon_points
 from apo_sym.errors import ApoSymError, SceneFileError
 from apo_sym.solids import ConvexPolyhedron, prism
 
-__all__ = ["SHAPE_KEYS", "shape_pieces"]
+__all__ = ["SHAPE_KEYS"]  # shape_pieces is the builder's step (it takes its reader)
 
 #: The keys of a spatial shape in a scene file.
 SHAPE_KEYS = ("box", "prism", "regular_prism", "wedge", "hull", "mesh", "union")

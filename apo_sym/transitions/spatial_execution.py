@@ -117,7 +117,7 @@ def _separated_along(axis, a: Sequence, b: Sequence) -> bool:
     return max(pa) <= min(pb) or max(pb) <= min(pa)
 
 
-def interiors_meet(a: ConvexPolyhedron | _Body, b: ConvexPolyhedron | _Body) -> bool:
+def interiors_meet(a: ConvexPolyhedron, b: ConvexPolyhedron) -> bool:
     """True when the interiors of two convex polyhedra intersect (exact).
 
     The interiors are disjoint iff ``0`` is not interior to ``a − b``, whose facet
@@ -133,8 +133,11 @@ def interiors_meet(a: ConvexPolyhedron | _Body, b: ConvexPolyhedron | _Body) -> 
     >>> interiors_meet(box((0, 0, 0), (1, 1, 1)), box((0, 0, 0), (1, 1, 1)))
     True
     """
-    a = a if isinstance(a, _Body) else _Body.of(a)
-    b = b if isinstance(b, _Body) else _Body.of(b)
+    return _meet(_Body.of(a), _Body.of(b))
+
+
+def _meet(a: _Body, b: _Body) -> bool:
+    """:func:`interiors_meet` of two bodies already prepared (moved ones, in the sweep)."""
     fa, fb = np.array(a.edge_vectors(False)), np.array(b.edge_vectors(False))
     pairs = [(i, j) for i in range(len(fa)) for j in range(len(fb))]
     cross = np.cross(fa[:, None, :], fb[None, :, :]).reshape(-1, 3)
@@ -199,7 +202,7 @@ def _sweep_hits(
     steps = SCREW_SWEEP_SAMPLES + 1
     for j in range(1, steps + 1):
         moved = start.moved(m, Fraction(j, steps))
-        hit = [i for i, e in enumerate(bodies) if interiors_meet(moved, e)]
+        hit = [i for i, e in enumerate(bodies) if _meet(moved, e)]
         if hit:
             return f"the screw enters environment body {hit[0]} at step {j} of {steps}", "sampled"
     return "", "sampled"
