@@ -109,7 +109,7 @@ def _directive(obj) -> tuple[str, list[str]]:
         return "autoexception", [":show-inheritance:"]
     if inspect.isclass(obj) and issubclass(obj, Enum):
         return "autoclass", [":members:", ":undoc-members:", ":member-order: bysource"]
-    if dataclasses.is_dataclass(obj):  # the fields are its interface: give each a target
+    if inspect.isclass(obj) and dataclasses.is_dataclass(obj):  # fields: one target each
         return "autoclass", [":members:", ":undoc-members:", ":member-order: bysource"]
     if inspect.isclass(obj):
         return "autoclass", [":members:", ":member-order: bysource"]
