@@ -192,7 +192,7 @@ _ZIP_ERRORS = (
     EOFError,
     OSError,
     ValueError,
-    RuntimeError,  # an encrypted member; NotImplementedError: an unknown compression
+    RuntimeError,  # an encrypted member, and an unknown compression (a subclass of it)
     OverflowError,
     struct.error,
 )

@@ -28,8 +28,10 @@ from apo_sym.core import (
     STREAM_CHUNK,
     STREAM_READERS,
     ClassifiedChunk,
+    ClassifiedConfiguration,
     ClassifiedStream,
     ConfigurationStream,
+    FileClassification,
     check_tol,
     file_format,
     read_spatial_configurations,
@@ -51,73 +53,25 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class ClassifiedSpatialConfiguration:
-    """The spatial contact state of one configuration of a file.
+class ClassifiedSpatialConfiguration(ClassifiedConfiguration):
+    """The spatial contact state of one configuration of a file: the planar result's
+    fields and JSON (:class:`~apo_sym.core.ClassifiedConfiguration`), with ``state``
+    a :class:`~apo_sym.spatial.SpatialState`, decided exactly or by the tolerant float
+    decision, and the label an ``.npy`` file's index."""
 
-    Attributes
-    ----------
-    label
-        The configuration's label in the file (its index in an ``.npy`` file).
-    state
-        Its spatial contact state.
-    exact
-        True: decided in exact arithmetic; False: by the tolerant float decision.
-    n_contacts
-        Its number of (present) contacts.
-    maintained
-        Indices of the contacts that every feasible motion keeps closed.
-    maintained_by_translations
-        Indices of the contacts that every feasible translation keeps closed.
-    """
-
-    label: str
-    state: SpatialState
-    exact: bool
-    n_contacts: int
-    maintained: tuple[int, ...]
-    maintained_by_translations: tuple[int, ...]
+    state: SpatialState  # type: ignore[assignment]
 
     @property
     def name(self) -> str:
         """The state's name, e.g. ``"A1"``."""
         return self.state.name
 
-    def as_dict(self) -> dict[str, Any]:
-        """The JSON object of ``apo-sym classify --json`` for this configuration."""
-        return {
-            "label": self.label,
-            "state": self.name,
-            "exact": self.exact,
-            "contacts": self.n_contacts,
-            "maintained": list(self.maintained),
-            "maintained_by_translations": list(self.maintained_by_translations),
-        }
-
 
 @dataclass(frozen=True)
-class SpatialFileClassification:
-    """The result of :func:`classify_spatial_file`, one entry per configuration in order.
-
-    Iterating, ``len`` and indexing go over :attr:`configurations`.
-    """
-
-    path: Path
-    #: The tolerance of the float decisions.
-    tol: float
-    configurations: tuple[ClassifiedSpatialConfiguration, ...]
-
-    def __iter__(self) -> Iterator[ClassifiedSpatialConfiguration]:
-        return iter(self.configurations)
-
-    def __len__(self) -> int:
-        return len(self.configurations)
-
-    def __getitem__(self, index: int) -> ClassifiedSpatialConfiguration:
-        return self.configurations[index]
-
-    def as_dict(self) -> dict[str, Any]:
-        """The JSON object printed by ``apo-sym classify --json``."""
-        return {"tolerance": self.tol, "configurations": [c.as_dict() for c in self]}
+class SpatialFileClassification(FileClassification):
+    """The result of :func:`classify_spatial_file`, one
+    :class:`ClassifiedSpatialConfiguration` per configuration in order; otherwise a
+    :class:`~apo_sym.core.FileClassification` (iteration, ``len``, indexing, JSON)."""
 
 
 def classify_spatial_file(
