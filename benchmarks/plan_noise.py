@@ -18,18 +18,21 @@ Each copy is planned and its program run through the execution check, and counte
 
 ``right``
     planned, checked, every stored and observed key frame recognised in the state of
-    the noise-free plan, and no key frame flagged;
+    the noise-free plan, the same kinds of motion planned, and nothing flagged;
 ``refused``
     the planner refused it (a :class:`~apo_sym.errors.PlanningError`, e.g. an
     ambiguous observation);
 ``flagged``
     planned, with a key frame that another reading nearly fits (its ``near``
-    readings, which ``apo-sym plan`` prints as warnings and ``--strict`` refuses);
+    readings) or a motion decision that a larger error could flip (the part's
+    ``near_motions``), which ``apo-sym plan`` prints as warnings and ``--strict``
+    refuses;
 ``caught``
     planned and not flagged, but the execution check failed;
 ``wrong``
-    planned with other states, not flagged, and the check passed -- the failure the
-    planner must never have.
+    planned with other states or other motions (a rotation for a translation, a
+    slide more or less), not flagged, and the check passed -- the failure the planner
+    must never have.
 
 Usage: ``python benchmarks/plan_noise.py [--copies N] [--seed S] [--rst] [--quick]``
 (``--rst`` prints the table as reStructuredText, as in the docs; ``--quick`` one
@@ -67,7 +70,15 @@ OUTCOMES = ("right", "refused", "flagged", "caught", "wrong")
 
 
 def states(model) -> list:
-    return [(t.storage.state, tuple(f.state for f in t.frames)) for t in model.tasks]
+    """Per part the recognised states and the kind of every planned motion."""
+    return [
+        (
+            t.storage.state,
+            tuple(f.state for f in t.frames),
+            tuple((s.source, s.target, type(s.motion).__name__) for s in t.steps),
+        )
+        for t in model.tasks
+    ]
 
 
 def noisy(
@@ -91,7 +102,9 @@ def outcome(data: dict, reference: list) -> str:
         model = plan_scene(scene_from_data(data))
     except PlanningError:
         return "refused"
-    if any(f.near for t in model.tasks for f in (t.storage, *t.frames)):
+    if any(f.near for t in model.tasks for f in (t.storage, *t.frames)) or any(
+        t.near_motions for t in model.tasks
+    ):
         return "flagged"
     try:
         check_plan(model)

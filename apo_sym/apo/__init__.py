@@ -5,6 +5,7 @@ plan's self-describing JSON report.
 
 from __future__ import annotations
 
+from .decisions import NearDecision, move_decision, turn_decision
 from .execution import (
     EXECUTION_NOISE,
     EXECUTION_POSE_TOLERANCE,
@@ -140,6 +141,7 @@ __all__ = [
     "GlobalMove",
     "Grasp",
     "KeyFrame",
+    "NearDecision",
     "NearReading",
     "Observation",
     "ObservationNoise",
@@ -168,6 +170,7 @@ __all__ = [
     "load_scene_file",
     "localise",
     "merge_coincident",
+    "move_decision",
     "noise_bounds",
     "parse_scene_text",
     "plan_report",
@@ -184,5 +187,6 @@ __all__ = [
     "table_origin",
     "table_to_robot",
     "transition_options",
+    "turn_decision",
     "workspace_obstacles",
 ]

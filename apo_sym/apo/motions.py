@@ -22,15 +22,12 @@ from fractions import Fraction
 
 import numpy as np
 
-from apo_sym.apo.recognition import KeyFrame, noise_bounds
-from apo_sym.apo.scenefile import ObservationNoise
+from apo_sym.apo.recognition import KeyFrame
 from apo_sym.core.freedom import Sense, rotation_centre_region
 from apo_sym.core.states import State
 from apo_sym.errors import InvalidGeometryError, PlanningError
 from apo_sym.geometry.poses import (
-    ROTATION_ANGLE_TOLERANCE,
     Pose,
-    normalise_angle,
     rotate_about,
     rotation_between,
 )
@@ -260,18 +257,3 @@ def _confirm(
         raise PlanningError(
             f"{where}: the {what} would cut {depth:.3g} inch into {hit} in the simulator"
         )
-
-
-def _moved(a: Pose, b: Pose) -> bool:
-    """Do two poses differ by more than what the robot can execute?"""
-    return (
-        math.dist(_xy(a), _xy(b)) > _HALF_STEP
-        or abs(math.degrees(b.theta - a.theta)) >= 10**-_ANGLE_DECIMALS
-    )
-
-
-def _turns(a: Pose, b: Pose, noise: ObservationNoise | None) -> bool:
-    """Is the change of angle a rotation rather than observation noise?  Two bounded
-    errors differ by at most twice the angle bound (the paper: prefer translation)."""
-    threshold = max(2 * noise_bounds(noise)[1], ROTATION_ANGLE_TOLERANCE)
-    return abs(normalise_angle(b.theta - a.theta)) > threshold

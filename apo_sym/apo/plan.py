@@ -32,6 +32,8 @@ from dataclasses import dataclass
 
 import networkx as nx
 
+from apo_sym.apo.decisions import NearDecision, move_decision, turn_decision
+
 # This module once defined the whole planner: the names marked F401 are imported from it
 # still (each is defined, and documented, in its own module).
 from apo_sym.apo.motions import (
@@ -45,12 +47,10 @@ from apo_sym.apo.motions import (
     _detach,
     _detach_direction,
     _detach_or_refuse,
-    _moved,
     _observed_translation,
     _Planned,
     _reposition,
     _rotation,
-    _turns,
     _xy,
 )
 from apo_sym.apo.program import (
@@ -147,6 +147,8 @@ class _Assembly:
     table: TableSpec
     noise: ObservationNoise | None
     where: str
+    strict: bool = False
+    unit: str = "inch"
 
     @property
     def near(self) -> float:
@@ -160,12 +162,18 @@ class _Assembly:
         return _step(Stage.ASSEMBLY, source, target, label, macro, planned, self.table, basis)
 
 
-def _adds_no_motion(previous: KeyFrame | None, state: State, frame: KeyFrame) -> bool:
+def _adds_no_motion(
+    at: _Assembly, previous: KeyFrame | None, state: State, frame: KeyFrame
+) -> tuple[bool, NearDecision | None]:
     """Is ``frame`` no step: free space before the first contact (where the part is
-    lowered to), or the state kept with the part not moved?"""
+    lowered to), or the state kept with the part not moved by more than the noise?  And
+    the decision, when a larger observation error could flip it."""
     if previous is None:
-        return frame.state is State.S
-    return frame.state is state and not _moved(previous.localised, frame.localised)
+        return frame.state is State.S, None
+    if frame.state is not state:
+        return False, None
+    moved, near = move_decision(previous.localised, frame.localised, at.noise)
+    return not moved, near
 
 
 def _named_step(
@@ -233,18 +241,33 @@ def _lift(at: _Assembly, previous: KeyFrame, frame: KeyFrame) -> tuple[_Planned,
 
 def _next_motion(
     at: _Assembly, previous: KeyFrame, state: State, frame: KeyFrame, here: str
-) -> tuple[_Planned, Step]:
+) -> tuple[_Planned, Step, NearDecision | None]:
     """The motion from the key frame ``previous`` (in ``state``) into ``frame``; between
-    two free key frames a lift over what blocks the straight path."""
-    rotated = _turns(previous.localised, frame.localised, at.noise)
+    two free key frames a lift over what blocks the straight path.  Also the turn
+    decision, when a larger observation error could flip it."""
+    rotated, near = turn_decision(previous.localised, frame.localised, at.noise)
     edge = _graph_edge(at.graph, state, frame.state, rotated)
     planned, observed_only = _observed_motion(at, previous, rotated, frame, here)
     try:
-        return planned, _named_step(at, state, frame, planned, edge, observed_only, here)
+        return planned, _named_step(at, state, frame, planned, edge, observed_only, here), near
     except PlanningError:
         if state is not State.S or frame.state is not State.S:
             raise
-        return _lift(at, previous, frame)
+        return (*_lift(at, previous, frame), near)
+
+
+def _noted(at: _Assembly, near: NearDecision | None, frames: tuple[int, int]) -> list:
+    """A near decision between key frames ``frames``, as a list to collect; refused when
+    ``strict``."""
+    if near is None:
+        return []
+    near = dataclasses.replace(near, frames=frames)
+    if at.strict:
+        raise PlanningError(
+            f"{at.where}.frames[{frames[1]}]: {at.part.name} key frames {frames[0]} -> "
+            f"{frames[1]} {near.describe(at.unit)} (strict)"
+        )
+    return [near]
 
 
 def _repositioning(
@@ -259,7 +282,9 @@ def _repositioning(
     return [at.step(state, state, "obs", "reposition for the next motion", bridge, Basis.OBSERVED)]
 
 
-def _assembly_steps(at: _Assembly, frames: Sequence[KeyFrame]) -> tuple[Step, ...]:
+def _assembly_steps(
+    at: _Assembly, frames: Sequence[KeyFrame]
+) -> tuple[tuple[Step, ...], tuple[NearDecision, ...]]:
     """The motions through the observed key frames, each confirmed by the simulator.
 
     A transition in the graph gets its macro (label ``T…``/``R…``); one the graph does not
@@ -267,25 +292,30 @@ def _assembly_steps(at: _Assembly, frames: Sequence[KeyFrame]) -> tuple[Step, ..
     from the observed displacement and marked ``basis="observed"``.  Key frames that
     repeat a state with the part moved are real steps too (a slide, a turn).  A first
     key frame in contact with no in-plane approach (a part lowered into a pocket) is
-    reached by lowering along Z.
+    reached by lowering along Z.  Returned with the motion decisions that a larger
+    observation error could flip (:mod:`apo_sym.apo.decisions`).
     """
     steps: list[Step] = []
+    nears: list[NearDecision] = []
     previous: KeyFrame | None = None
-    state = State.S
+    state, i = State.S, 0
     for j, frame in enumerate(frames):
         here = f"{at.where}.frames[{j}]"
-        if _adds_no_motion(previous, state, frame):
+        still, near = _adds_no_motion(at, previous, state, frame)
+        nears += _noted(at, near, (i, j))
+        if still:
             previous = frame
             continue
         if previous is None:
             planned, step = _first_contact(at, frame, here)
         else:
-            planned, step = _next_motion(at, previous, state, frame, here)
+            planned, step, near = _next_motion(at, previous, state, frame, here)
+            nears += _noted(at, near, (i, j))
             if steps:
                 steps += _repositioning(at, previous, state, planned, here)
         steps.append(step)
-        previous, state = dataclasses.replace(frame, localised=planned.end), frame.state
-    return tuple(steps)
+        previous, state, i = dataclasses.replace(frame, localised=planned.end), frame.state, j
+    return tuple(steps), tuple(nears)
 
 
 # --- disassembly: off the storage --------------------------------------------------------
@@ -447,8 +477,10 @@ def _part_task(scene: _Scene, i: int, work_env: list[Part], strict: bool) -> Par
         _refuse_near(storage, storage_where)
         for j, frame in enumerate(frames):
             _refuse_near(frame, f"{where}.frames[{j}]")
-    at = _Assembly(scene.graph, shape, work_env, spec.work_table, scene.noise, where)
-    assembly = _assembly_steps(at, frames)
+    at = _Assembly(
+        scene.graph, shape, work_env, spec.work_table, scene.noise, where, strict, spec.units[0]
+    )
+    assembly, near_motions = _assembly_steps(at, frames)
     disassembly = _disassembly_steps(
         scene.graph, shape, storage, storage_env, spec.parts_table, storage_where
     )
@@ -464,7 +496,7 @@ def _part_task(scene: _Scene, i: int, work_env: list[Part], strict: bool) -> Par
         _as_executed(s, grasp, shape, work_env, spec.work_table, where, spec.robot.step)
         for s in assembly
     )
-    return PartTask(pspec, grasp, storage, frames, (*disassembly, move, *assembly))
+    return PartTask(pspec, grasp, storage, frames, (*disassembly, move, *assembly), near_motions)
 
 
 def plan_scene(
@@ -481,8 +513,10 @@ def plan_scene(
         (:func:`~apo_sym.transition_graph`, computed once per process and cached).
     strict
         Refuse a key frame that another reading nearly fits (its
-        :attr:`~apo_sym.apo.recognition.KeyFrame.near` is not empty) instead of
-        planning it and listing the near readings.
+        :attr:`~apo_sym.apo.recognition.KeyFrame.near` is not empty), and a motion
+        decision that a larger observation error could flip
+        (:class:`~apo_sym.apo.decisions.NearDecision`), instead of planning them and
+        listing them.
 
     Raises
     ------
@@ -490,7 +524,7 @@ def plan_scene(
         An observation is inconsistent (overlaps, contacts that cannot be made
         exact), a final pose touches nothing, or a transition cannot be instantiated
         (:class:`~apo_sym.errors.NoPathError` when the graph has no path at all);
-        with ``strict``, a key frame has a near reading.
+        with ``strict``, a key frame has a near reading or a motion decision is near.
     """
     scene = _Scene(spec, transition_graph() if graph is None else graph)
     work_env = scene.work_env

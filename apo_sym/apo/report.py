@@ -40,6 +40,7 @@ from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
 
+from apo_sym.apo.decisions import NearDecision
 from apo_sym.apo.execution import ExecutionReport
 from apo_sym.apo.recognition import KeyFrame
 from apo_sym.apo.scene_schema import LENGTH_UNITS
@@ -63,7 +64,7 @@ __all__ = [
 #: The ``format`` field of the plan's JSON.
 PLAN_FORMAT = "apo-sym-plan"
 #: Version of :data:`PLAN_SCHEMA`; raised on any incompatible change of the layout.
-PLAN_SCHEMA_VERSION = 3
+PLAN_SCHEMA_VERSION = 4
 #: Floats in the JSON are rounded to this many decimals (1e-9 of its length unit, far
 #: below the robot's 0.01 inch steppers); exact values are given as rational strings besides.
 REPORT_DIGITS = 9
@@ -199,6 +200,22 @@ def _motion(step: Step, grasp: Grasp, k: float) -> dict[str, Any]:
     return out
 
 
+def _near_motion(near: NearDecision, k: float) -> dict[str, Any]:
+    """A motion decision a larger observation error could flip; a displacement in the
+    report's length unit (``k`` per inch), an angle in degrees."""
+    scale = k if near.quantity == "displacement" else 1.0
+    return {
+        "from_frame": near.frames[0],
+        "to_frame": near.frames[1],
+        "planned": near.planned,
+        "alternative": near.alternative,
+        "quantity": near.quantity,
+        "observed": _r(near.observed * scale),
+        "threshold": _r(near.threshold * scale),
+        "limit": _r(near.limit * scale),
+    }
+
+
 def _task(task: PartTask, scene: SceneSpec) -> dict[str, Any]:
     unit = _per_inch(scene)
     k = float(unit)
@@ -217,6 +234,7 @@ def _task(task: PartTask, scene: SceneSpec) -> dict[str, Any]:
         "storage": _key_frame(task.storage, scene.parts_table, task, "storage", unit),
         "key_frames": frames,
         "final_state": task.final.state.value,
+        "near_motions": [_near_motion(n, k) for n in task.near_motions],
         "transitions": [
             {
                 "stage": s.stage.value,
@@ -495,6 +513,25 @@ _PART = _object(
         "storage": {"$ref": "#/$defs/key_frame"},
         "key_frames": _array({"$ref": "#/$defs/key_frame"}),
         "final_state": _STATE,
+        "near_motions": _array(
+            _object(
+                {
+                    "from_frame": {"type": "integer", "minimum": 0},
+                    "to_frame": {"type": "integer", "minimum": 0},
+                    "planned": {"enum": ["rotation", "motion"]},
+                    "alternative": {"enum": ["translation", "no motion"]},
+                    "quantity": {"enum": ["angle", "displacement"]},
+                    "observed": {"type": "number", "minimum": 0},
+                    "threshold": {"type": "number", "minimum": 0},
+                    "limit": {"type": "number", "minimum": 0},
+                }
+            ),
+            "motion decisions between two key frames (indices into key_frames) that an "
+            "observation off by up to NEAR_STATE_FACTOR times the declared noise would "
+            "flip: the observed change (degrees, or the units' length) exceeds the threshold "
+            "the declared noise explains but not the limit (NEAR_STATE_FACTOR times it); "
+            "empty when every decision stands clear",
+        ),
         "transitions": _array(_object(_TRANSITION, [k for k in _TRANSITION if k != "basis"])),
     }
 )

@@ -17,6 +17,7 @@ from enum import StrEnum
 
 import networkx as nx
 
+from apo_sym.apo.decisions import NearDecision
 from apo_sym.apo.recognition import KeyFrame
 from apo_sym.apo.scenefile import Grasp, PartSpec, SceneSpec
 from apo_sym.core.states import State
@@ -134,13 +135,16 @@ class Step:
 
 @dataclass(frozen=True)
 class PartTask:
-    """The task model of one part: its key frames, grasp and transitions."""
+    """The task model of one part: its key frames, grasp and transitions, and the motion
+    decisions between key frames that a larger observation error could flip
+    (``near_motions``, :mod:`apo_sym.apo.decisions`)."""
 
     part: PartSpec
     grasp: Grasp
     storage: KeyFrame
     frames: tuple[KeyFrame, ...]
     steps: tuple[Step, ...]
+    near_motions: tuple[NearDecision, ...] = ()
 
     @property
     def final(self) -> KeyFrame:

@@ -103,14 +103,18 @@ def _contacts(n: int) -> str:
     return f"{n} contact{'' if n == 1 else 's'}"
 
 
-def _near_lines(task) -> list[str]:
-    """The warnings of a part's key frames that another reading nearly fits."""
+def _near_lines(task, unit: str = "inch") -> list[str]:
+    """The warnings of a part's key frames that another reading nearly fits, and of its
+    motion decisions that a larger observation error could flip."""
     named = [("storage", task.storage)] + [(f"frame {j}", f) for j, f in enumerate(task.frames)]
     return [
         f"  warning: {name} read as {frame.state.value} ({_contacts(len(frame.contacts))}), "
         f"but {near.describe()}"
         for name, frame in named
         for near in frame.near
+    ] + [
+        f"  warning: {task.part.name} frames {n.frames[0]} -> {n.frames[1]} {n.describe(unit)}"
+        for n in task.near_motions
     ]
 
 
@@ -126,7 +130,7 @@ def _print_model(model, file: str) -> None:
             f"{task.part.name}: stored in {task.storage.state.value}, observed {states}; "
             f"grasp ({gx:.6g}, {gy:.6g}) {unit}"
         )
-        for line in _near_lines(task):
+        for line in _near_lines(task, unit):
             print(line)
         for s in task.steps:
             print(

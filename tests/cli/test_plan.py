@@ -138,7 +138,7 @@ def test_a_mm_scene_gets_mm_in_its_json(capsys):
 def test_plan_json_is_self_describing(capsys):
     status, data, _ = run_json(capsys, EXAMPLE)
     assert status == 0
-    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 3
+    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 4
     assert data["units"] == {"length": "inch", "angle": "deg", "frame": "robot"}
     assert data["scene"]["tables"]["work_table"]["origin"] == {"x": 24.0, "y": 2.0}
     assert [p["final_state"] for p in data["parts"]] == ["A1", "A1", "E"]
