@@ -70,7 +70,7 @@ PLAN_SCHEMA_VERSION = 4
 REPORT_DIGITS = 9
 
 #: The stages of ``apo-sym plan``, in order; an error object names the one that failed.
-STAGES = ("load", "recognition", "program", "plot", "check", "output")
+STAGES = ("load", "recognition", "program", "plot", "check", "physics", "output")
 
 
 def _r(v: float) -> float:

@@ -171,18 +171,19 @@ def run(args: argparse.Namespace) -> int:
 
         sys.stdout.write(EXAMPLE_STARTER_SCENE)
         return 0
-    if args.file is None:
-        raise InvalidInputError("a scene FILE is needed (or --schema, or --example)")
-    if args.dialect not in EMITTERS:
-        raise InvalidInputError(
-            f"unknown robot dialect {args.dialect!r} (known: {', '.join(EMITTERS)})"
-        )
     done: dict[str, Any] = {}
-    stage = "output"
+    stage = "load"
     # The outputs are staged first (an unwritable place fails before the work) and
     # renamed into place together at the end, only when every stage has passed.
     with AtomicOutputs() as outputs:
         try:
+            if args.file is None:
+                raise InvalidInputError("a scene FILE is needed (or --schema, or --example)")
+            if args.dialect not in EMITTERS:
+                raise InvalidInputError(
+                    f"unknown robot dialect {args.dialect!r} (known: {', '.join(EMITTERS)})"
+                )
+            stage = "output"
             program_file = None if args.output is None else outputs.path(args.output)
             plot_dir = None if args.plot is None else outputs.directory(args.plot)
             from apo_sym.apo.execution import check_plan
@@ -204,6 +205,7 @@ def run(args: argparse.Namespace) -> int:
             if not args.no_check:
                 done["execution"] = check_plan(done["model"], done["program"])
             if args.physics:
+                stage = "physics"
                 _physics(done, plot_dir)
             stage = "output"
             if program_file is not None:

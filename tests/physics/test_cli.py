@@ -75,7 +75,7 @@ def test_a_failed_run_is_one_error_line_and_the_json_says_where(cut_corner, caps
     assert main(["plan", cut_corner, "--physics", "--json"]) == 2
     data = json.loads(capsys.readouterr().out)
     jsonschema.Draft202012Validator(PLAN_PHYSICS_SCHEMA).validate(data)
-    assert data["error"]["stage"] == "check" and data["error"]["message"].startswith("physics:")
+    assert data["error"]["stage"] == "physics" and data["error"]["message"].startswith("physics:")
     assert data["physics"]["verdict"] == "failed" and data["physics"]["failed_command"] == 12
 
 
