@@ -90,6 +90,7 @@ from .scene_spec import (
 from .scenefile import EXAMPLE_MINIMAL_SCENE, EXAMPLE_STARTER_SCENE
 from .tables import robot_to_table, table_fixtures, table_origin, table_to_robot
 from .taskmodel import Basis, GlobalMove, PartTask, Stage, Step, TaskModel, transition_options
+from .units import area_text, current_unit, length_text, point_text, scene_units
 from .workspace import GLOBAL_CLEARANCE, global_path, grasp_reach, workspace_obstacles
 
 __all__ = [
@@ -155,6 +156,7 @@ __all__ = [
     "Step",
     "TableSpec",
     "TaskModel",
+    "area_text",
     "build_program",
     "candidate_distance",
     "check_plan",
@@ -162,11 +164,13 @@ __all__ = [
     "contact_candidates",
     "contact_residuals",
     "correction_cost",
+    "current_unit",
     "edge_of",
     "error_object",
     "execution_noise",
     "global_path",
     "grasp_reach",
+    "length_text",
     "load_scene_file",
     "localise",
     "merge_coincident",
@@ -175,6 +179,7 @@ __all__ = [
     "parse_scene_text",
     "plan_report",
     "plan_scene",
+    "point_text",
     "rational_pose",
     "read_scene_data",
     "recognise",
@@ -183,6 +188,7 @@ __all__ = [
     "run_program",
     "scene_from_data",
     "scene_problems",
+    "scene_units",
     "table_fixtures",
     "table_origin",
     "table_to_robot",

@@ -42,6 +42,7 @@ from apo_sym.apo.recognition import recognise
 from apo_sym.apo.scenefile import ObservationNoise, TableSpec
 from apo_sym.apo.tables import robot_to_table, table_fixtures, table_origin, table_to_robot
 from apo_sym.apo.taskmodel import GlobalMove, Stage, TaskModel
+from apo_sym.apo.units import length_text, point_text, scene_units
 from apo_sym.apo.workspace import grasp_reach, workspace_obstacles
 from apo_sym.core.states import State
 from apo_sym.errors import (
@@ -196,8 +197,9 @@ class _World:
         if depth > self.allowed:
             raise self.fail(
                 n,
-                f"{self.held} penetrates the {table.name} scene: it cuts {depth:.3g} inch "
-                f"into {hit} (the scene allows {self.allowed:g} inch, robot.max_penetration)",
+                f"{self.held} penetrates the {table.name} scene: it cuts {length_text(depth)} "
+                f"into {hit} (the scene allows {length_text(self.allowed, 'g')}, "
+                "robot.max_penetration)",
             )
 
     def free(self, n: int, path: LineString | Point, radius: float) -> None:
@@ -256,7 +258,7 @@ def _straight(w: _World, n: int, target: tuple[float, float, float, float]) -> N
         raise w.fail(n, "a move changes height and position at once")
     elif moved:
         if abs(z0 - w.safe) > _HALF_STEP:
-            raise w.fail(n, f"a free move below the safe height ({z0:.2f} inch)")
+            raise w.fail(n, f"a free move below the safe height ({length_text(z0, '.4g')})")
         w.free(n, LineString([(x0, y0), (x1, y1)]), w.radius())
     w.carry(target)
     if w.held and abs(z1 - w.low) <= _HALF_STEP and abs(z0 - z1) > _HALF_STEP:
@@ -274,7 +276,8 @@ def _straight(w: _World, n: int, target: tuple[float, float, float, float]) -> N
             raise w.fail(
                 n,
                 f"{w.held} is lowered onto another object at the {table.name}: it lands "
-                f"{depth:.3g} inch deep in {hit} (the scene allows {w.allowed:g} inch, "
+                f"{length_text(depth)} deep in {hit} (the scene allows "
+                f"{length_text(w.allowed, 'g')}, "
                 "robot.max_penetration)",
             )
         w.visit()
@@ -313,33 +316,36 @@ def run_program(program: Program, model: TaskModel) -> ExecutionReport:
     VerificationError
         A motion penetrates, hits an obstacle, grasps nothing, or is malformed.
     """
-    w = _World(model)
-    for n, c in enumerate(program.commands, start=1):
-        w.command, w.n = c, n
-        if c.op == "OPEN":
-            w.held = None
-        elif c.op == "CLOSE":
-            if abs(w.tool[2] - w.low) > _HALF_STEP:
-                raise w.fail(n, "CLOSE above the grasp height grasps nothing")
-            here = Point(w.tool[:2])
-            names = [m for m, p in w.poses.items() if w.shapes[m].placed(p).shape.covers(here)]
-            if not names:
-                raise w.fail(n, f"CLOSE at {w.tool[:2]} finds no part under the gripper")
-            w.held = names[0]
-            w.grip = compose(invert(w.tool2d()), w.poses[w.held])
-        elif c.op == "MOVES":
-            _straight(w, n, (*c.position, w.tool[3]))  # type: ignore[arg-type]
-        elif c.op == "APPROACHS":
-            if abs(c.angle - w.tool[3]) > _SAME_ANGLE:
-                raise w.fail(n, "APPROACHS must keep the tool angle")
-            _straight(w, n, (*c.position, c.angle))  # type: ignore[arg-type]
-        elif c.op == "ROTATES":
-            _rotate(w, n, (*c.position, c.angle))  # type: ignore[arg-type]
-        else:  # pragma: no cover - Command validates op
-            raise InvalidInputError(f"unknown command {c.op}")
-    if w.held is not None:
-        raise VerificationError(f"the program ends still holding {w.held}")
-    return w.report
+    with scene_units(model.scene.units[0]):
+        w = _World(model)
+        for n, c in enumerate(program.commands, start=1):
+            w.command, w.n = c, n
+            if c.op == "OPEN":
+                w.held = None
+            elif c.op == "CLOSE":
+                if abs(w.tool[2] - w.low) > _HALF_STEP:
+                    raise w.fail(n, "CLOSE above the grasp height grasps nothing")
+                here = Point(w.tool[:2])
+                names = [m for m, p in w.poses.items() if w.shapes[m].placed(p).shape.covers(here)]
+                if not names:
+                    raise w.fail(
+                        n, f"CLOSE at {point_text(w.tool[:2])} finds no part under the gripper"
+                    )
+                w.held = names[0]
+                w.grip = compose(invert(w.tool2d()), w.poses[w.held])
+            elif c.op == "MOVES":
+                _straight(w, n, (*c.position, w.tool[3]))  # type: ignore[arg-type]
+            elif c.op == "APPROACHS":
+                if abs(c.angle - w.tool[3]) > _SAME_ANGLE:
+                    raise w.fail(n, "APPROACHS must keep the tool angle")
+                _straight(w, n, (*c.position, c.angle))  # type: ignore[arg-type]
+            elif c.op == "ROTATES":
+                _rotate(w, n, (*c.position, c.angle))  # type: ignore[arg-type]
+            else:  # pragma: no cover - Command validates op
+                raise InvalidInputError(f"unknown command {c.op}")
+        if w.held is not None:
+            raise VerificationError(f"the program ends still holding {w.held}")
+        return w.report
 
 
 def _moves(step: Any) -> bool:
@@ -399,9 +405,9 @@ def _recognised_frame(
             for said, meant in _ROBOT_NOT_OBSERVATION:
                 reason = reason.replace(said, meant)
             raise VerificationError(
-                f"{where}: the robot's steps ({_step_of(noise)} inch, robot.resolution; "
-                f"{ANGLE_RESOLUTION} deg) place a part only to within "
-                f"{float(noise.position):g} inch and {float(noise.angle):g} deg, so its "
+                f"{where}: the robot's steps ({length_text(_step_of(noise), 'g')}, "
+                f"robot.resolution; {ANGLE_RESOLUTION} deg) place a part only to within "
+                f"{length_text(noise.position, '.3g')} and {float(noise.angle):g} deg, so its "
                 f"contacts cannot be verified: {reason}; a clearance this small needs a "
                 "robot with finer steps (a smaller robot.resolution)"
             ) from None
@@ -475,54 +481,55 @@ def check_plan(model: TaskModel, program: Program | None = None) -> ExecutionRep
         state than planned, or a part ends away from its observed final pose or in
         another contact state.
     """
-    program = build_program(model) if program is None else program
-    report = run_program(parse_robotworld(emit_robotworld(program)), model)
-    spec = model.scene
-    noise = execution_noise(spec.robot.step)
-    tables = {t.name: t for t in (spec.parts_table, spec.work_table)}
-    placed: list[Part] = []
-    for k, task in enumerate(model.tasks):
-        name = task.part.name
-        shape = Part(name, task.part.polygon)
-        envs = {
-            "parts_table": table_fixtures(spec.parts_table)
-            + [t.storage.part for t in model.tasks[k + 1 :]],
-            "work_table": table_fixtures(spec.work_table) + placed,
-        }
-        table = spec.work_table
-        executed = report.poses[name]
-        local = robot_to_table(executed, table)
-        ends = [shape.placed(p).world for p in (local, task.final.localised)]
-        drift = max(math.dist(a, b) for a, b in zip(*ends, strict=True))
-        if drift > EXECUTION_POSE_TOLERANCE:
-            raise VerificationError(
-                f"{name} ends {drift:.3g} inch from its observed final pose "
-                f"(tolerance {EXECUTION_POSE_TOLERANCE})"
-            )
-        expected = _expected(task)
-        for tname in ("parts_table", "work_table"):
-            frames = [
-                (n, _recognised_frame(shape, pose, tables[tname], envs[tname], f"{name} after "
-                                      f"program command {n}", noise))
-                for n, part, t, pose in report.visits
-                if part == name and t == tname
-            ]  # fmt: skip
-            states = _collapse([f.state for _, f in frames])
-            report.step_states.setdefault(name, []).extend(f.state for _, f in frames)
-            if states != expected[tname]:
-                got = " -> ".join(s.value for s in states) or "nothing"
-                want = " -> ".join(s.value for s in expected[tname]) or "nothing"
+    with scene_units(model.scene.units[0]):
+        program = build_program(model) if program is None else program
+        report = run_program(parse_robotworld(emit_robotworld(program)), model)
+        spec = model.scene
+        noise = execution_noise(spec.robot.step)
+        tables = {t.name: t for t in (spec.parts_table, spec.work_table)}
+        placed: list[Part] = []
+        for k, task in enumerate(model.tasks):
+            name = task.part.name
+            shape = Part(name, task.part.polygon)
+            envs = {
+                "parts_table": table_fixtures(spec.parts_table)
+                + [t.storage.part for t in model.tasks[k + 1 :]],
+                "work_table": table_fixtures(spec.work_table) + placed,
+            }
+            table = spec.work_table
+            executed = report.poses[name]
+            local = robot_to_table(executed, table)
+            ends = [shape.placed(p).world for p in (local, task.final.localised)]
+            drift = max(math.dist(a, b) for a, b in zip(*ends, strict=True))
+            if drift > EXECUTION_POSE_TOLERANCE:
                 raise VerificationError(
-                    f"{name} at the {tname} passes through {got}; the plan says {want}"
+                    f"{name} ends {length_text(drift)} from its observed final pose "
+                    f"(tolerance {length_text(EXECUTION_POSE_TOLERANCE, 'g')})"
                 )
-            _check_kept_contacts(name, tname, frames, noise)
-        state = _recognised(
-            shape, executed, table, envs["work_table"], f"executed final pose of {name}", noise
-        )
-        report.final_states[name] = state
-        if state is not task.final.state:
-            raise VerificationError(
-                f"{name} ends in state {state.value}, observed {task.final.state.value}"
+            expected = _expected(task)
+            for tname in ("parts_table", "work_table"):
+                frames = [
+                    (n, _recognised_frame(shape, pose, tables[tname], envs[tname], f"{name} after "
+                                          f"program command {n}", noise))
+                    for n, part, t, pose in report.visits
+                    if part == name and t == tname
+                ]  # fmt: skip
+                states = _collapse([f.state for _, f in frames])
+                report.step_states.setdefault(name, []).extend(f.state for _, f in frames)
+                if states != expected[tname]:
+                    got = " -> ".join(s.value for s in states) or "nothing"
+                    want = " -> ".join(s.value for s in expected[tname]) or "nothing"
+                    raise VerificationError(
+                        f"{name} at the {tname} passes through {got}; the plan says {want}"
+                    )
+                _check_kept_contacts(name, tname, frames, noise)
+            state = _recognised(
+                shape, executed, table, envs["work_table"], f"executed final pose of {name}", noise
             )
-        placed.append(task.final.part)
-    return report
+            report.final_states[name] = state
+            if state is not task.final.state:
+                raise VerificationError(
+                    f"{name} ends in state {state.value}, observed {task.final.state.value}"
+                )
+            placed.append(task.final.part)
+        return report

@@ -37,6 +37,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from apo_sym.apo.units import length_text
 from apo_sym.errors import PlanningError
 from apo_sym.geometry.poses import Pose
 from apo_sym.linalg import cos_sin_from_half_tan
@@ -199,7 +200,7 @@ def localise(
         raise PlanningError(
             f"the observed pose {tuple(round(float(v), 6) for v in p0)} cannot be corrected to "
             f"make its {len(constraints)} detected contacts exact (a contact is still "
-            f"{best_error:.3g} inch off): the contacts contradict each other"
+            f"{length_text(best_error)} off): the contacts contradict each other"
         )
     p = best
     moved = np.asarray(vertices, dtype=float)
@@ -208,8 +209,8 @@ def localise(
     shift = float(np.max(np.linalg.norm(after - before, axis=1)))
     if max_correction is not None and shift > max_correction:
         raise PlanningError(
-            f"making the detected contacts exact would move the part by {shift:.3g} inch, more "
-            f"than the {max_correction:.3g} inch a localisation may correct"
+            f"making the detected contacts exact would move the part by {length_text(shift)}, "
+            f"more than the {length_text(max_correction)} a localisation may correct"
         )
     return Pose(float(p[0]), float(p[1]), float(p[2]) or 0.0)
 

@@ -23,6 +23,7 @@ from fractions import Fraction
 import numpy as np
 
 from apo_sym.apo.recognition import KeyFrame
+from apo_sym.apo.units import length_text
 from apo_sym.core.freedom import Sense, rotation_centre_region
 from apo_sym.core.states import State
 from apo_sym.errors import InvalidGeometryError, PlanningError
@@ -255,5 +256,5 @@ def _confirm(
         raise PlanningError(f"{where}: the {what} cannot be simulated: {exc}") from None
     if depth > tolerance:
         raise PlanningError(
-            f"{where}: the {what} would cut {depth:.3g} inch into {hit} in the simulator"
+            f"{where}: the {what} would cut {length_text(depth)} into {hit} in the simulator"
         )

@@ -84,6 +84,7 @@ from apo_sym.apo.taskmodel import (
     _reverse_name,
     transition_options,
 )
+from apo_sym.apo.units import length_text, scene_units
 from apo_sym.apo.workspace import (
     GLOBAL_CLEARANCE,  # noqa: F401
     _choose_grasp,
@@ -413,7 +414,7 @@ def _observed_frames(
     if frames[-1].state is State.S:
         raise PlanningError(
             f"{where}: the final pose of {shape.name} touches nothing (no vertex within "
-            f"{candidate_distance(shape, noise):.3g} inch of an edge); a final key frame "
+            f"{length_text(candidate_distance(shape, noise))} of an edge); a final key frame "
             "must show the part in contact with the assembly"
         )
     return frames
@@ -526,10 +527,11 @@ def plan_scene(
         (:class:`~apo_sym.errors.NoPathError` when the graph has no path at all);
         with ``strict``, a key frame has a near reading or a motion decision is near.
     """
-    scene = _Scene(spec, transition_graph() if graph is None else graph)
-    work_env = scene.work_env
-    tasks = []
-    for i in range(len(spec.observations)):
-        tasks.append(_part_task(scene, i, work_env, strict))
-        work_env = [*work_env, tasks[-1].final.part]
+    with scene_units(spec.units[0]):  # lengths in messages in the scene's unit
+        scene = _Scene(spec, transition_graph() if graph is None else graph)
+        work_env = scene.work_env
+        tasks = []
+        for i in range(len(spec.observations)):
+            tasks.append(_part_task(scene, i, work_env, strict))
+            work_env = [*work_env, tasks[-1].final.part]
     return TaskModel(spec, tuple(tasks))

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 
 from apo_sym.apo.localisation import PointOnLine, correction_cost, localise, rational_pose
 from apo_sym.apo.scenefile import ObservationNoise
+from apo_sym.apo.units import length_text
 from apo_sym.core.classification import classify
 from apo_sym.core.contact import Contact
 from apo_sym.core.states import State
@@ -365,18 +366,18 @@ def _no_fit(obs: _Observation) -> PlanningError:
     except PlanningError:
         contradiction = True
     p, a = obs.bounds
-    model = f"position {p:g} inch, angle {math.degrees(a):g} deg"
+    model = f"position {length_text(p, 'g')}, angle {math.degrees(a):g} deg"
     name = obs.part.name
     if contradiction:
         return PlanningError(
             f"{obs.where}: the {len(obs.candidates)} contacts of {name} detected within "
-            f"{obs.tolerance:.3g} inch contradict each other, and no subset of them places it "
+            f"{length_text(obs.tolerance)} contradict each other, and no subset of them places it "
             f"without overlap within the observation noise ({model})"
         )
     depth, other = _deepest(obs.part.placed(obs.observed), obs.environment)
     if other is not None:
         return PlanningError(
-            f"{obs.where}: {name} overlaps {other} ({depth:.3g} inch deep at the observed "
+            f"{obs.where}: {name} overlaps {other} ({length_text(depth)} deep at the observed "
             f"pose); no contact hypothesis within the observation noise ({model}) removes it"
         )
     return PlanningError(

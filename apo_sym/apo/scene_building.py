@@ -48,6 +48,7 @@ from apo_sym.apo.scene_spec import (
     TableSpec,
     _placed,
 )
+from apo_sym.apo.units import scene_units
 from apo_sym.errors import InputFileError, SceneFileError
 from apo_sym.robot.program import STEP_DECIMALS
 
@@ -148,8 +149,8 @@ def check_scene_data(data: Any, source: str = "<data>") -> tuple[SceneSpec | Non
     >>> data["parts"][0]["grasps"] = [{"x": 5, "y": 0}]                # off the part
     >>> spec, problems = check_scene_data(data, source="s")
     >>> print("\\n".join(problems))
-    s: parts[0].grasps[0]: grasp point (5, 0) is not on the part
-    s: parts[0].storage: block overlaps fence at the parts table (area 1)
+    s: parts[0].grasps[0]: grasp point (5, 0) inch is not on the part
+    s: parts[0].storage: block overlaps fence at the parts table (area 1 inch²)
     """
     schema = _schema_problems(data, source)
     if schema:
@@ -174,6 +175,10 @@ class _Builder(_Reader):
     def scene(self, data: Mapping[str, Any]) -> SceneSpec | None:
         length, angle = self.units(data.get("units"))
         self.scale, self.angle_unit = LENGTH_UNITS[length], angle
+        with scene_units(length):  # lengths in messages in the file's unit
+            return self._scene(data, length, angle)
+
+    def _scene(self, data: Mapping[str, Any], length: str, angle: str) -> SceneSpec | None:
         robot = self.attempt(self.robot, data["robot"])
         tables = {
             n: self.attempt(self.table, n, data["tables"][n]) for n in ("parts_table", "work_table")

@@ -7,8 +7,8 @@ from collections.abc import Iterator, Sequence
 
 import shapely
 
-from apo_sym.apo.scene_reading import _num
 from apo_sym.apo.scene_spec import Point, SceneSpec, TableSpec, _placed
+from apo_sym.apo.units import area_text, point_text, scene_units
 
 __all__ = ["STORAGE_OVERLAP_TOLERANCE", "scene_problems"]
 
@@ -34,11 +34,12 @@ def _off_table(points: Sequence[Point], table: TableSpec) -> bool:
 
 
 def _overlaps(world: Sequence[Point], others: _Bodies) -> Iterator[tuple[str, str]]:
-    """The bodies of ``others`` that ``world`` overlaps, with the shared area as shown."""
+    """The bodies of ``others`` that ``world`` overlaps, with the shared area as shown (in
+    the scene's unit squared)."""
     for name, other in others:
         area = _shape(world).intersection(_shape(other)).area
         if area > _band(world):
-            yield name, f"{area:.4g}"
+            yield name, area_text(area)
 
 
 def scene_problems(spec: SceneSpec) -> list[str]:
@@ -56,7 +57,8 @@ def scene_problems(spec: SceneSpec) -> list[str]:
     >>> scene_problems(scene_from_data(EXAMPLE_MINIMAL_SCENE))
     []
     """
-    return _fixture_problems(spec) + _storage_problems(spec) + _observation_problems(spec)
+    with scene_units(spec.units[0]):  # lengths and areas in the scene's unit
+        return _fixture_problems(spec) + _storage_problems(spec) + _observation_problems(spec)
 
 
 def _fixture_problems(spec: SceneSpec) -> list[str]:
@@ -76,7 +78,7 @@ def _storage_problems(spec: SceneSpec) -> list[str]:
         for j, g in enumerate(p.grasps):
             if not shape.covers(shapely.Point(float(g.x), float(g.y))):
                 out.append(
-                    f"{src}: parts[{i}].grasps[{j}]: grasp point ({_num(g.x)}, {_num(g.y)}) "
+                    f"{src}: parts[{i}].grasps[{j}]: grasp point {point_text((g.x, g.y))} "
                     "is not on the part"
                 )
         world = _placed(p, p.storage)

@@ -46,6 +46,7 @@ from typing import Any
 from apo_sym.apo.scene_reading import _num, _Reader
 from apo_sym.apo.scene_shapes import EDGE_AXIS_TOLERANCE, edge_of
 from apo_sym.apo.scene_spec import EdgeNames, Number, ObservedPose, Point, _exact_turn
+from apo_sym.apo.units import point_text
 from apo_sym.errors import SceneFileError
 from apo_sym.linalg import cross2, dot
 
@@ -252,7 +253,7 @@ def _offset(
     """``offset``: move by ``[dx, dy]``."""
     dx, dy = reader.point(value["offset"], f"{field}.offset")
     at.x, at.y = at.x + dx, at.y + dy
-    at.rules.append(f"offset ({_num(dx)}, {_num(dy)})")
+    at.rules.append(f"offset ({_num(dx / reader.scale)}, {_num(dy / reader.scale)})")  # as written
 
 
 def _turn(
@@ -333,7 +334,8 @@ def _place(reader: _Reader, value: Mapping[str, Any], field: str, ctx: _Context)
 
 
 def _pt(p: Point) -> str:
-    return f"({_num(p[0])}, {_num(p[1])})"
+    """A point (inch) as a message shows it, in the scene's unit."""
+    return point_text(p, "g")
 
 
 def _lowest_over(world: Sequence[Point], edge: Edge, n: Point, v: Point) -> Number | None:

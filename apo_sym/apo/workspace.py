@@ -16,6 +16,7 @@ from shapely.geometry import LineString, Point, Polygon
 
 from apo_sym.apo.motions import PENETRATION_DEPTH_TOLERANCE
 from apo_sym.apo.scenefile import Grasp, PartSpec, SceneSpec
+from apo_sym.apo.units import length_text, point_text
 from apo_sym.errors import PlanningError
 from apo_sym.geometry.scene import Part
 
@@ -46,7 +47,8 @@ def _choose_grasp(
         if all(_grasp_clear(grasp, p, env, radius) for p, env in placements):
             return grasp
     raise PlanningError(
-        f"part {spec.name!r}: every grasp point's finger footprint (radius {radius} inch) "
+        f"part {spec.name!r}: every grasp point's finger footprint (radius "
+        f"{length_text(radius, '.4g')}) "
         f"touches another object at the parts table or the work table"
     )
 
@@ -94,7 +96,8 @@ def global_path(
     for name, p in (("start", a), ("goal", b)):
         if any(k.contains(Point(p)) for k in keep_out):
             raise PlanningError(
-                f"global path: the {name} {p} is within {grow} inch of a workspace obstacle"
+                f"global path: the {name} {point_text(p)} is within {length_text(grow, '.4g')} "
+                "of a workspace obstacle"
             )
     corners = [tuple(c) for g in nodes_from for c in g.exterior.coords[:-1]]
     nodes = [a, b, *(c for c in corners if not any(k.contains(Point(c)) for k in keep_out))]

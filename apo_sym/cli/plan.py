@@ -299,4 +299,4 @@ def _report(args: argparse.Namespace, done: dict[str, Any], stage: str | None, e
             f"final poses and states match ({finals})"
         )
     if "physics" in done:
-        print("\n".join(done["physics"].lines()))
+        print("\n".join(done["physics"].lines(done["scene"].units[0])))

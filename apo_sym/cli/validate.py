@@ -42,10 +42,11 @@ def _n(v) -> str:
     return f"≈{v:.6g}"
 
 
-def _pose(p) -> str:
+def _pose(p, k=1) -> str:
+    """A pose, its position ``k`` scene units per inch."""
     unit = "°" if p.unit == "deg" else " rad"
     rule = f" [{p.rule}]" if p.rule else ""
-    return f"({_n(p.x)}, {_n(p.y)}, {_n(p.theta)}{unit}){rule}"
+    return f"({_n(p.x * k)}, {_n(p.y * k)}, {_n(p.theta)}{unit}){rule}"
 
 
 def _friction(spec) -> str:
@@ -62,35 +63,40 @@ def _friction(spec) -> str:
 
 
 def summary(spec) -> list[str]:
-    """The lines of the summary of a valid scene (lengths in inches)."""
+    """The lines of the summary of a valid scene (lengths in the file's unit)."""
+    from apo_sym.apo.scene_schema import LENGTH_UNITS
+
     length, angle = spec.units
+    k = 1 / LENGTH_UNITS[length]  # exact: file units per inch
+    robot = spec.robot
     lines = [
-        f"{spec.source}: valid scene; written in {length} and {angle}, shown in inch and "
-        f"{angle} (≈ marks a value computed in floating point, which fine localisation "
-        "makes exact when the scene is planned)",
-        f"robot: arm {spec.robot.arm}, safe height {_n(spec.robot.safe_height)}, grasp "
-        f"height {_n(spec.robot.grasp_height)}, gripper radius {_n(spec.robot.gripper_radius)}",
+        f"{spec.source}: valid scene; written and shown in {length} and {angle} (≈ marks a "
+        "value computed in floating point, which fine localisation makes exact when the "
+        "scene is planned)",
+        f"robot: arm {robot.arm}, safe height {_n(robot.safe_height * k)}, grasp height "
+        f"{_n(robot.grasp_height * k)}, gripper radius {_n(robot.gripper_radius * k)}",
     ]
     for t in (spec.parts_table, spec.work_table):
         fixtures = ", ".join(f.name for f in t.fixtures) or "none"
         frames = "; frames " + ", ".join(n for n, _ in t.frames) if t.frames else ""
         lines.append(
-            f"{t.name}: origin ({_n(t.origin[0])}, {_n(t.origin[1])}), "
+            f"{t.name}: origin ({_n(t.origin[0] * k)}, {_n(t.origin[1] * k)}), "
             f"{len(t.outline)}-gon outline; fixtures {fixtures}{frames}"
         )
     if spec.obstacles:
         lines.append("workspace obstacles: " + ", ".join(o.name for o in spec.obstacles))
     lines.append(_friction(spec))
     for p in spec.parts:
-        grasps = ", ".join(f"({_n(g.x)}, {_n(g.y)})" for g in p.grasps)
+        grasps = ", ".join(f"({_n(g.x * k)}, {_n(g.y * k)})" for g in p.grasps)
         lines.append(
             f"part {p.name}: {len(p.polygon)} vertices, grasps {grasps}; stored at "
-            f"{_pose(p.storage)}"
+            f"{_pose(p.storage, k)}"
         )
     for i, obs in enumerate(spec.observations):
         lines.append(f"observation {i}: {obs.part}, {len(obs.frames)} key frames")
         for j, f in enumerate(obs.frames):
-            lines.append(f"  frame {j}{' (final)' if j == len(obs.frames) - 1 else ''}: {_pose(f)}")
+            final = " (final)" if j == len(obs.frames) - 1 else ""
+            lines.append(f"  frame {j}{final}: {_pose(f, k)}")
     return lines
 
 

@@ -13,7 +13,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from apo_sym.apo.report import PLAN_SCHEMA
+from apo_sym.apo.units import length_text, scene_units
 from apo_sym.physics.world import Trajectory
+
+# Lengths of the text: four decimals of an inch, or as many significant digits in mm.
+_FINE = ".4g"
 
 __all__ = [
     "PHYSICS_SCHEMA",
@@ -110,11 +114,12 @@ class StepVerdict:
         }
 
     def line(self) -> str:
-        """One line of text."""
+        """One line of text, lengths in the current unit
+        (:func:`~apo_sym.apo.units.scene_units`)."""
         what = f"{self.part or '-':<10} {self.controller:<18} {self.stop:<10}"
-        numbers = f"force {self.force:6.2f} N  depth {self.penetration:.4f} in"
+        numbers = f"force {self.force:6.2f} N  depth {length_text(self.penetration, _FINE)}"
         if self.pose_error is not None:
-            numbers += f"  pose {self.pose_error:.4f} in"
+            numbers += f"  pose {length_text(self.pose_error, _FINE)}"
         verdict = "ok" if self.ok else "FAILED: " + "; ".join(self.failures)
         step = f"  [{self.step}]" if self.step else ""
         return f"{self.number:4d} {self.command:<32} {what} {numbers}  {verdict}{step}"
@@ -238,7 +243,8 @@ class PhysicsReport:
         return out
 
     def summary(self) -> str:
-        """One line: the verdict, with the failure or the numbers."""
+        """One line: the verdict, with the failure or the numbers (lengths in the current
+        unit, :func:`~apo_sym.apo.units.scene_units`)."""
         mode = "closed loop" if self.feedback else "open loop"
         if not self.ok:
             return f"Physics (MuJoCo {self.mujoco}, {mode}): FAILED: {self.failure}"
@@ -247,19 +253,22 @@ class PhysicsReport:
         return (
             f"Physics (MuJoCo {self.mujoco}, {mode}): {self.commands} commands, "
             f"{self.simulated_time:.2f} s simulated; every part at its observed pose and "
-            f"contacts (largest force {force:.2f} N, deepest contact {depth:.4f} inch)"
+            f"contacts (largest force {force:.2f} N, deepest contact {length_text(depth, _FINE)})"
         )
 
-    def lines(self) -> list[str]:
-        """The report as text: a line per command, per part, and the summary."""
-        out = [s.line() for s in self.steps]
-        for p in self.parts:
-            verdict = "ok" if p.ok else "FAILED: " + "; ".join(p.failures)
-            out.append(
-                f"     {p.part}: {p.pose_error:.4f} inch from its observed pose (tolerance "
-                f"{p.tolerance:.4f}), touching {', '.join(p.present) or 'nothing'}: {verdict}"
-            )
-        out.append(self.summary())
+    def lines(self, unit: str = "inch") -> list[str]:
+        """The report as text: a line per command, per part, and the summary; lengths in
+        ``unit`` (the scene file's length unit), named."""
+        with scene_units(unit):
+            out = [s.line() for s in self.steps]
+            for p in self.parts:
+                verdict = "ok" if p.ok else "FAILED: " + "; ".join(p.failures)
+                error, tolerance = (length_text(v, _FINE) for v in (p.pose_error, p.tolerance))
+                out.append(
+                    f"     {p.part}: {error} from its observed pose (tolerance {tolerance}), "
+                    f"touching {', '.join(p.present) or 'nothing'}: {verdict}"
+                )
+            out.append(self.summary())
         return out
 
 

@@ -183,7 +183,7 @@ def test_a_grasp_outside_its_part_and_a_fixture_off_its_table_are_caught_on_read
     data["tables"]["work_table"]["fixtures"][1]["polygon"] = [[8, 1], [13, 1], [13, 4], [8, 4]]
     _, problems = check_scene_data(data, source="s.yaml")
     assert any(
-        re.search(r"parts\[1\]\.grasps\[0\]: grasp point \(0\.7, 0\) is not on", p)
+        re.search(r"parts\[1\]\.grasps\[0\]: grasp point \(0\.7, 0\) inch is not on", p)
         for p in problems
     )
     assert any(
@@ -298,7 +298,8 @@ def test_the_snug_peg_needs_a_robot_that_fine_and_the_refusal_says_so():
     with pytest.raises(VerificationError) as caught:
         plan(snug_mm_scene(x=110.0))
     message = str(caught.value)
-    assert "(0.01 inch, robot.resolution" in message and "0.006 inch" in message
+    # a millimetre scene: its numbers in mm (0.01 inch steps, 0.006 inch placement)
+    assert "(0.254 mm, robot.resolution" in message and "0.152 mm" in message
     assert "a smaller robot.resolution" in message and "observe it more precisely" not in message
 
 

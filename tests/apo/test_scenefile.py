@@ -468,7 +468,7 @@ def test_scene_problems_geometry():
     data["observations"].append({"part": "twin", "frames": [{"x": 12, "y": 1, "theta": 0}]})
     _, problems = check_scene_data(data, source="s")
     assert problems == [
-        "s: parts[1].storage: twin overlaps block at the parts table (area 1)",
+        "s: parts[1].storage: twin overlaps block at the parts table (area 1 inch²)",
         "s: observations[1].frames[0]: twin is not on the work table",
     ]
     touching = copy.deepcopy(EXAMPLE_MINIMAL_SCENE)  # resting on the fence is no overlap

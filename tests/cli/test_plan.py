@@ -269,7 +269,7 @@ def test_a_clearance_below_the_robots_step_names_the_robot_as_the_cause(tmp_path
     status, report, _ = run_json(capsys, str(path))
     assert status == 2 and report["error"]["stage"] == "check"
     message = report["error"]["message"]
-    assert "the robot's steps (0.01 inch, robot.resolution; 0.01 deg) place a part" in message
+    assert "the robot's steps (0.254 mm, robot.resolution; 0.01 deg) place a part" in message
     assert "observe it more precisely" not in message and "finer steps" in message
     # the same scene with the robot's resolution declared at 0.01 mm plans and passes
     data["robot"]["resolution"] = 0.01

@@ -20,12 +20,12 @@ def test_every_example_is_valid(path, capsys):
 def test_summary_says_what_was_understood(capsys):
     assert main(["validate", str(ROOT / "examples" / "peg_in_slot_mm.yaml")]) == 0
     out = capsys.readouterr().out
-    assert "written in mm and deg, shown in inch and deg" in out
+    assert "written and shown in mm and deg" in out  # the file's own unit
     assert (
-        "part peg: 4 vertices, grasps (0, 0); stored at (2, 2, 0°) [rest_on shelf side bottom]"
-        in out
+        "part peg: 4 vertices, grasps (0, 0); stored at (50.8, 50.8, 0°) "
+        "[rest_on shelf side bottom]" in out
     )
-    assert "  frame 1 (final): (4, 2, 0°) [rest_on slot_floor side bottom]" in out
+    assert "  frame 1 (final): (101.6, 50.8, 0°) [rest_on slot_floor side bottom]" in out
 
 
 def test_every_problem_is_reported(tmp_path, capsys):
@@ -50,10 +50,10 @@ def test_every_problem_is_reported(tmp_path, capsys):
     assert main(["validate", str(path)]) == 2
     lines = capsys.readouterr().err.strip().split("\n")
     assert lines == [
-        f"apo-sym validate: error: {path}: parts[0].grasps[0]: grasp point (9, 9) is not on "
-        "the part",
+        f"apo-sym validate: error: {path}: parts[0].grasps[0]: grasp point (9, 9) inch is "
+        "not on the part",
         f"apo-sym validate: error: {path}: parts[1].storage: cap overlaps base_block at the "
-        "parts table (area 1)",
+        "parts table (area 1 inch²)",
         f"apo-sym validate: 2 problems in {path}",
     ]
 
