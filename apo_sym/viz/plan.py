@@ -30,6 +30,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -156,11 +157,24 @@ def _nice_step(span: float) -> float:
     return next(m * power for m in (1, 2, 5, 10) if m * power >= span)
 
 
-def _window(ax: Axes, pts: Sequence, pad: float, model: TaskModel) -> None:
+# A square window of a panel: its centre x, y and half its side (inch, the drawing's frame).
+_Window = tuple[float, float, float]
+
+
+def _square(pts: Sequence, pad: float) -> _Window:
+    """The square window around ``pts`` with ``pad`` to spare on every side."""
     xs = [float(p[0]) for p in pts]
     ys = [float(p[1]) for p in pts]
     size = max(max(xs) - min(xs), max(ys) - min(ys)) / 2 + pad
-    cx, cy = (max(xs) + min(xs)) / 2, (max(ys) + min(ys)) / 2
+    return (max(xs) + min(xs)) / 2, (max(ys) + min(ys)) / 2, size
+
+
+def _window(
+    ax: Axes, pts: Sequence, pad: float, model: TaskModel, square: _Window | None = None
+) -> None:
+    """Show the square around ``pts`` (or the given ``square``), equal aspect, ticks in the
+    scene's unit."""
+    cx, cy, size = _square(pts, pad) if square is None else square
     ax.set_xlim(cx - size, cx + size)
     ax.set_ylim(cy - size, cy + size)
     ax.set_aspect("equal")
@@ -192,10 +206,16 @@ def _away(direction: tuple[float, float], points: float) -> tuple[float, float]:
 
 
 def plot_key_frame(
-    model: TaskModel, part: int | str, frame: int | str = -1, ax: Axes | None = None
+    model: TaskModel,
+    part: int | str,
+    frame: int | str = -1,
+    ax: Axes | None = None,
+    *,
+    coordinates: str = "table",
+    window: tuple[float, float, float] | None = None,
 ) -> Axes:
-    """Draw one key frame of a part (table frame): environment, part, contacts, state,
-    and the part's vertex and edge numbers (``v<i>``, ``e<i>``, as in scene files).
+    """Draw one key frame of a part: environment, part, contacts, state, and the part's
+    vertex and edge numbers (``v<i>``, ``e<i>``, as in scene files).
 
     Parameters
     ----------
@@ -207,12 +227,20 @@ def plot_key_frame(
         ``"storage"`` or the index of an observed key frame (default the final one).
     ax
         Axes to draw into (a new figure by default).
+    coordinates
+        ``"table"`` (the key frame's table frame, as the scene file writes it) or
+        ``"robot"`` (the robot frame of :func:`plot_motions`).
+    window
+        The square to show, ``(centre x, centre y, half side)`` in inches in those
+        coordinates (by default around the part).
 
     Raises
     ------
     InvalidInputError
-        No such part or key frame.
+        No such part or key frame, or unknown coordinates.
     """
+    if coordinates not in ("table", "robot"):
+        raise InvalidInputError(f"coordinates must be 'table' or 'robot', not {coordinates!r}")
     index = _task_index(model, part)
     task = model.tasks[index]
     if frame == "storage":
@@ -229,13 +257,19 @@ def plot_key_frame(
         label, at_storage = f"observation {j % len(task.frames)}", False
     ax = ax if ax is not None else Figure(figsize=(4, 4)).subplots()
     table, fixtures, others = _environment(model, index, at_storage)
+    ox, oy = table_origin(table) if coordinates == "robot" else (0.0, 0.0)
+
+    def moved(pts) -> list[tuple[float, float]]:
+        return [(float(x) + ox, float(y) + oy) for x, y in pts]
+
     for poly in fixtures:
-        _poly(ax, poly, face=ENVIRONMENT_COLOUR, alpha=0.7)
+        _poly(ax, moved(poly), face=ENVIRONMENT_COLOUR, alpha=0.7)
     for poly in others:
-        _poly(ax, poly, face=PLACED_COLOUR, alpha=0.8)
+        _poly(ax, moved(poly), face=PLACED_COLOUR, alpha=0.8)
     body = [(float(x), float(y)) for x, y in task.part.polygon]
-    observed = apply_pose(kf.observed, body)
-    _poly(ax, kf.part.world, face=PART_COLOUR, alpha=0.85)
+    observed = moved(apply_pose(kf.observed, body))
+    world = moved(kf.part.world)
+    _poly(ax, world, face=PART_COLOUR, alpha=0.85)
     ax.add_patch(
         PolygonPatch(
             observed,
@@ -246,10 +280,9 @@ def plot_key_frame(
             linewidth=1.0,
         )
     )
-    world = [(float(x), float(y)) for x, y in kf.part.world]
     size = max(np.ptp([p[0] for p in world]), np.ptp([p[1] for p in world]))
     for c in kf.contacts:
-        px, py = (float(v) for v in c.point)
+        px, py = float(c.point[0]) + ox, float(c.point[1]) + oy
         nx, ny = (float(v) for v in c.normal)
         n = math.hypot(nx, ny)
         ax.plot([px], [py], "o", color=CONTACT_COLOUR, markersize=3.5, zorder=5)
@@ -266,8 +299,7 @@ def plot_key_frame(
         )
     _feature_labels(ax, world)
     ax.set_title(f"{task.part.name}: {label} ({kf.state.value})", fontsize=8)
-    near = world + [tuple(p) for p in observed]
-    _window(ax, near, pad=max(size * 0.6, 0.5), model=model)
+    _window(ax, world + observed, pad=_key_frame_pad(task), model=model, square=window)
     count = len(kf.contacts)
     ax.text(
         0.02,
@@ -333,7 +365,7 @@ def plot_correction(
     name = "storage" if frame == "storage" else f"observation {int(frame) % len(task.frames)}"
     unit, k = _per_inch(model)
     if worst <= CORRECTION_FLOOR:
-        title = f"{task.part.name}: {name}\nno correction (below {CORRECTION_FLOOR:g} inch)"
+        title = f"{task.part.name}: {name}\nno correction (below {CORRECTION_FLOOR * k:.2g} {unit})"
     else:
         title = (
             f"{task.part.name}: {name}, correction ×{factor:g}\n"
@@ -385,6 +417,7 @@ def plot_motions(
     ax: Axes | None = None,
     *,
     zoom: str = "workspace",
+    window: tuple[float, float, float] | None = None,
 ) -> Axes:
     """Draw planned motions in the robot frame (all parts, or one).
 
@@ -395,7 +428,8 @@ def plot_motions(
     gripper's global path with its waypoints (squares).
 
     ``zoom`` is ``"workspace"`` (both tables) or ``"assembly"`` (around the part's
-    motions at the work table, the part dotted at the start of each motion).
+    motions at the work table, the part dotted at the start of each motion); with
+    ``"assembly"``, ``window`` is the square to show (see :func:`plot_key_frame`).
 
     Raises
     ------
@@ -473,8 +507,8 @@ def plot_motions(
         )
     name = "" if part is None else f"{model.tasks[indices[0]].part.name}: "
     ax.set_title(name + ("planned motions" if zoom == "workspace" else "assembly"), fontsize=8)
-    if zoom == "assembly" and focus:
-        _window(ax, focus, pad=0.4, model=model)
+    if zoom == "assembly" and (focus or window is not None):
+        _window(ax, focus, pad=0.4, model=model, square=window)
     else:
         _box(ax, everything, pad=0.5, model=model)
     return ax
@@ -490,11 +524,40 @@ def _box(ax: Axes, pts: Sequence, pad: float, model: TaskModel) -> None:
     _scene_units(ax, model)
 
 
+def _key_frame_pad(task: PartTask) -> float:
+    """The margin (inch) around a part in its key-frame panels: room for the contact
+    normals and the vertex and edge labels."""
+    xs, ys = zip(*((float(x), float(y)) for x, y in task.part.polygon), strict=True)
+    return max(max(max(xs) - min(xs), max(ys) - min(ys)) * 0.6, 0.5)
+
+
+def _row_windows(model: TaskModel, index: int) -> tuple[_Window, _Window]:
+    """The squares of a part's storyboard row, in the robot frame: one for every panel at
+    the work table (each observed key frame, observed and localised, and every assembly
+    motion with its rotation centres), and one of the same size about the storage pose."""
+    task, spec = model.tasks[index], model.scene
+    body = [(float(x), float(y)) for x, y in task.part.polygon]
+    pts = [p for f in task.frames for p in _shift(f.part.world, spec.work_table)]
+    pts += [p for f in task.frames for p in _shift(apply_pose(f.observed, body), spec.work_table)]
+    for step in task.steps:
+        if step.stage == "assembly":
+            pts += [tuple(p) for pose in (step.start, step.end) for p in apply_pose(pose, body)]
+            if isinstance(step.motion, Rotation):
+                pts.append(tuple(float(v) for v in step.motion.centre))
+    work = _square(pts, _key_frame_pad(task))
+    stored = _square(_shift(task.storage.part.world, spec.parts_table), 0.0)
+    return work, (stored[0], stored[1], max(work[2], stored[2] + _key_frame_pad(task)))
+
+
 def plot_storyboard(model: TaskModel, fig: Figure | None = None) -> Figure:
     """The whole assembly on one page: a row per part (storage, each key frame, its
     assembly motions at the work table) and a last row with every part's motions
     across the workspace.  Drawn into ``fig`` (resized, constrained layout) when
-    given, e.g. a ``pyplot`` figure, else into a new one."""
+    given, e.g. a ``pyplot`` figure, else into a new one.
+
+    Every panel is in the robot frame at one scale per row: the key frames at the
+    work table and the assembly motions share one window, and the storage panel has
+    a window of the same size about the storage pose, so that they compare."""
     rows = len(model.tasks)
     cols = 1 + max(len(t.frames) for t in model.tasks) + 1
     size = (2.1 * cols, 2.2 * rows + 2.6)
@@ -505,10 +568,12 @@ def plot_storyboard(model: TaskModel, fig: Figure | None = None) -> Figure:
         fig.set_layout_engine("constrained")
     grid = fig.add_gridspec(rows + 1, cols, height_ratios=[1] * rows + [1.1])
     for i, task in enumerate(model.tasks):
-        plot_key_frame(model, i, "storage", fig.add_subplot(grid[i, 0]))
+        work, storage = _row_windows(model, i)
+        draw = functools.partial(plot_key_frame, model, i, coordinates="robot")
+        draw("storage", fig.add_subplot(grid[i, 0]), window=storage)
         for j in range(len(task.frames)):
-            plot_key_frame(model, i, j, fig.add_subplot(grid[i, 1 + j]))
-        plot_motions(model, i, fig.add_subplot(grid[i, cols - 1]), zoom="assembly")
+            draw(j, fig.add_subplot(grid[i, 1 + j]), window=work)
+        plot_motions(model, i, fig.add_subplot(grid[i, cols - 1]), zoom="assembly", window=work)
     plot_motions(model, None, fig.add_subplot(grid[rows, :]))
     fig.suptitle(f"Assembly plan of {Path(model.scene.source).name}", fontsize=9)
     fig.legend(handles=_legend_handles(), loc="outside lower center", ncols=4, fontsize=6)
