@@ -122,12 +122,18 @@ def turn_decision(
     return True, near
 
 
+def _position_threshold(noise: ObservationNoise | None) -> float:
+    """The displacement (inch) two bounded observation errors explain, and never less than
+    what the robot executes."""
+    return max(2 * noise_bounds(noise)[0], _HALF_STEP)
+
+
 def move_decision(
     a: Pose, b: Pose, noise: ObservationNoise | None
 ) -> tuple[bool, NearDecision | None]:
     """Has the part moved from ``a`` to ``b`` by more than the observation noise (and more than
     the robot executes), and is that decision near?"""
-    position = max(2 * noise_bounds(noise)[0], _HALF_STEP)
+    position = _position_threshold(noise)
     angle = max(_angle_threshold(noise), math.radians(10**-_ANGLE_DECIMALS))
     distance = math.dist((float(a.x), float(a.y)), (float(b.x), float(b.y)))
     change = abs(normalise_angle(b.theta - a.theta))

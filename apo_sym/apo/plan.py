@@ -32,7 +32,12 @@ from dataclasses import dataclass
 
 import networkx as nx
 
-from apo_sym.apo.decisions import NearDecision, move_decision, turn_decision
+from apo_sym.apo.decisions import (
+    NearDecision,
+    _position_threshold,
+    move_decision,
+    turn_decision,
+)
 
 # This module once defined the whole planner: the names marked F401 are imported from it
 # still (each is defined, and documented, in its own module).
@@ -271,16 +276,51 @@ def _noted(at: _Assembly, near: NearDecision | None, frames: tuple[int, int]) ->
     return [near]
 
 
+def _extended(at: _Assembly, last: tuple[Step, _Planned], to: Pose, here: str) -> Step | None:
+    """The last step, a free translation, ending where ``to`` is instead (confirmed by the
+    simulator), or None when it cannot be."""
+    step, done = last
+    if step.target is not State.S or not isinstance(step.motion, Translation):
+        return None
+    longer = _reposition(done.start, to)
+    try:
+        _confirm(at.part, longer, at.environment, here, "translation")
+    except PlanningError:
+        return None
+    return at.step(step.source, step.target, step.label, step.macro, longer, step.basis)
+
+
 def _repositioning(
-    at: _Assembly, previous: KeyFrame, state: State, planned: _Planned, here: str
-) -> list[Step]:
-    """A slide to where the next motion starts, when its centre or contacts put it away
-    from where the last one ended."""
-    if math.dist(_xy(planned.start), _xy(previous.localised)) <= _HALF_STEP:
-        return []
+    at: _Assembly,
+    previous: KeyFrame,
+    state: State,
+    planned: _Planned,
+    last: tuple[Step, _Planned],
+    here: str,
+) -> tuple[list[Step], NearDecision | None]:
+    """The steps replacing the ``last`` one (the step and its planned motion) when the next
+    motion starts away from where it ended (its centre or contacts put it there), and
+    the decision when a larger observation error could flip it.
+
+    An offset the declared noise explains is no motion of its own: a last free
+    translation is extended to where the next motion starts.  Otherwise a slide bridges
+    the offset, flagged when the declared noise explains it (or nearly does)."""
+    start = Pose(float(planned.start.x), float(planned.start.y), previous.localised.theta)
+    if math.dist(_xy(start), _xy(previous.localised)) <= _HALF_STEP:
+        return [last[0]], None
+    moved, near = move_decision(previous.localised, start, at.noise)
+    if not moved:
+        longer = _extended(at, last, start, here)
+        if longer is not None:
+            return [longer], None
+        offset = math.dist(_xy(start), _xy(previous.localised))
+        near = NearDecision(
+            "motion", "no motion", "displacement", offset, _position_threshold(at.noise)
+        )
     bridge = _reposition(previous.localised, planned.start)
     _confirm(at.part, bridge, at.environment, here, "repositioning before the motion")
-    return [at.step(state, state, "obs", "reposition for the next motion", bridge, Basis.OBSERVED)]
+    slide = at.step(state, state, "obs", "reposition for the next motion", bridge, Basis.OBSERVED)
+    return [last[0], slide], near
 
 
 def _assembly_steps(
@@ -299,6 +339,7 @@ def _assembly_steps(
     steps: list[Step] = []
     nears: list[NearDecision] = []
     previous: KeyFrame | None = None
+    last: _Planned | None = None
     state, i = State.S, 0
     for j, frame in enumerate(frames):
         here = f"{at.where}.frames[{j}]"
@@ -312,10 +353,15 @@ def _assembly_steps(
         else:
             planned, step, near = _next_motion(at, previous, state, frame, here)
             nears += _noted(at, near, (i, j))
-            if steps:
-                steps += _repositioning(at, previous, state, planned, here)
+            if steps and last is not None:
+                bridged, near = _repositioning(
+                    at, previous, state, planned, (steps[-1], last), here
+                )
+                steps[-1:] = bridged
+                nears += _noted(at, near, (i, j))
         steps.append(step)
         previous, state, i = dataclasses.replace(frame, localised=planned.end), frame.state, j
+        last = planned
     return tuple(steps), tuple(nears)
 
 

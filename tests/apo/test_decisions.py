@@ -10,7 +10,9 @@ import math
 import jsonschema
 import pytest
 
+from apo_sym import State
 from apo_sym.apo.decisions import NearDecision, move_decision, turn_decision
+from apo_sym.apo.execution import check_plan
 from apo_sym.apo.plan import plan_scene
 from apo_sym.apo.recognition import NEAR_STATE_FACTOR
 from apo_sym.apo.report import PLAN_SCHEMA, plan_report
@@ -131,8 +133,10 @@ def test_attack_a_slide_only_a_larger_error_explains_is_flagged_and_refused_stri
     ]
     task = plan_scene(scene(frames)).tasks[0]
     assert ("S", "S", "Translation") in assembly(task)
-    (near,) = task.near_motions
-    assert (near.frames, near.planned, near.quantity) == ((0, 1), "motion", "displacement")
+    # the slide, and the slide back to where the descent starts
+    assert [n.frames for n in task.near_motions] == [(0, 1), (1, 2)]
+    near = task.near_motions[0]
+    assert (near.planned, near.quantity) == ("motion", "displacement")
     with pytest.raises(PlanningError, match=r"frames 0 -> 1 planned as a motion"):
         plan_scene(scene(frames), strict=True)
 
@@ -158,7 +162,7 @@ def test_the_json_lists_near_motions_in_scene_units():
     ]
     data = plan_report(model=plan_scene(scene(frames)), checked=False)
     jsonschema.validate(data, PLAN_SCHEMA)
-    (near,) = data["parts"][0]["near_motions"]
+    near = data["parts"][0]["near_motions"][0]
     assert near == {
         "from_frame": 0,
         "to_frame": 1,
@@ -169,3 +173,27 @@ def test_the_json_lists_near_motions_in_scene_units():
         "threshold": pytest.approx(0.01),
         "limit": pytest.approx(0.03),
     }
+
+
+def test_attack_no_repositioning_slide_is_made_of_noise():
+    # Slid over in free space, then lowered onto the base 0.008 inch further on: the
+    # offset is noise, so the slide is extended to where the descent starts (no third
+    # slide), and the program passes the check.
+    frames = [{"x": 2, "y": 2, "theta": 0}, {"x": 4, "y": 2, "theta": 0}, {**RESTING, "x": 4.008}]
+    model = plan_scene(scene(frames), strict=True)
+    task = model.tasks[0]
+    assert assembly(task) == [("S", "S", "Translation"), ("S", "A1", "Translation")]
+    slide, descent = task.steps[-2:]
+    assert slide.end == descent.start and slide.motion.distance == pytest.approx(2.008)
+    assert check_plan(model).final_states == {"block": State.A1}
+
+
+def test_attack_a_repositioning_only_a_larger_error_explains_is_flagged():
+    frames = [{"x": 2, "y": 2, "theta": 0}, {"x": 4, "y": 2, "theta": 0}, {**RESTING, "x": 4.02}]
+    task = plan_scene(scene(frames)).tasks[0]
+    assert [s.macro for s in task.steps][-2] == "reposition for the next motion"
+    (near,) = task.near_motions
+    assert (near.frames, near.quantity) == ((1, 2), "displacement")
+    assert near.observed == pytest.approx(0.02)
+    with pytest.raises(PlanningError, match=r"block key frames 1 -> 2 planned as a motion"):
+        plan_scene(scene(frames), strict=True)

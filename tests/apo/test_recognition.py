@@ -127,7 +127,15 @@ def test_the_three_part_copy_reading_a_corner_is_flagged_and_strict_refuses_it()
 
 
 def readings(model) -> list:
-    return [(t.storage.state, tuple(f.state for f in t.frames)) for t in model.tasks]
+    """Per part the recognised states and the kind of every planned motion."""
+    return [
+        (
+            t.storage.state,
+            tuple(f.state for f in t.frames),
+            tuple((s.source, s.target, type(s.motion).__name__) for s in t.steps),
+        )
+        for t in model.tasks
+    ]
 
 
 REFERENCE = readings(plan_scene(scene_from_data(RAW)))
@@ -140,8 +148,9 @@ unit = st.floats(min_value=-1, max_value=1, allow_nan=False)
 def test_real_error_up_to_three_times_the_noise_is_right_refused_or_flagged(declared, jitter):
     """Declared (0.005 inch, 0.2 degree) or the default (0.005 inch, 0.1 degree) kept:
     the files' own errors (up to 0.004 inch and 0.1 degree) plus the jitter stay within
-    three times the noise, and every copy reads as the original, is refused, or flags
-    the key frame whose reading real error could have changed."""
+    three times the noise, and every copy reads and moves as the original, is refused,
+    or flags the key frame whose reading, or the motion decision, real error could have
+    changed."""
     data = copy.deepcopy(RAW)
     angle = 0.2 if declared else 0.1
     if declared:
@@ -157,6 +166,7 @@ def test_real_error_up_to_three_times_the_noise_is_right_refused_or_flagged(decl
     except PlanningError:
         return
     flagged = any(f.near for t in model.tasks for f in (t.storage, *t.frames))
+    flagged = flagged or any(t.near_motions for t in model.tasks)
     assert flagged or readings(model) == REFERENCE
 
 
