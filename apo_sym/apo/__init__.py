@@ -5,6 +5,7 @@ plan's self-describing JSON report.
 
 from __future__ import annotations
 
+from .decisions import NearDecision, move_decision, turn_decision
 from .execution import (
     EXECUTION_NOISE,
     EXECUTION_POSE_TOLERANCE,
@@ -89,6 +90,7 @@ from .scene_spec import (
 from .scenefile import EXAMPLE_MINIMAL_SCENE, EXAMPLE_STARTER_SCENE
 from .tables import robot_to_table, table_fixtures, table_origin, table_to_robot
 from .taskmodel import Basis, GlobalMove, PartTask, Stage, Step, TaskModel, transition_options
+from .units import area_text, current_unit, length_text, point_text, scene_units
 from .workspace import GLOBAL_CLEARANCE, global_path, grasp_reach, workspace_obstacles
 
 __all__ = [
@@ -140,6 +142,7 @@ __all__ = [
     "GlobalMove",
     "Grasp",
     "KeyFrame",
+    "NearDecision",
     "NearReading",
     "Observation",
     "ObservationNoise",
@@ -153,6 +156,7 @@ __all__ = [
     "Step",
     "TableSpec",
     "TaskModel",
+    "area_text",
     "build_program",
     "candidate_distance",
     "check_plan",
@@ -160,18 +164,22 @@ __all__ = [
     "contact_candidates",
     "contact_residuals",
     "correction_cost",
+    "current_unit",
     "edge_of",
     "error_object",
     "execution_noise",
     "global_path",
     "grasp_reach",
+    "length_text",
     "load_scene_file",
     "localise",
     "merge_coincident",
+    "move_decision",
     "noise_bounds",
     "parse_scene_text",
     "plan_report",
     "plan_scene",
+    "point_text",
     "rational_pose",
     "read_scene_data",
     "recognise",
@@ -180,9 +188,11 @@ __all__ = [
     "run_program",
     "scene_from_data",
     "scene_problems",
+    "scene_units",
     "table_fixtures",
     "table_origin",
     "table_to_robot",
     "transition_options",
+    "turn_decision",
     "workspace_obstacles",
 ]

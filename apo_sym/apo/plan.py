@@ -32,6 +32,13 @@ from dataclasses import dataclass
 
 import networkx as nx
 
+from apo_sym.apo.decisions import (
+    NearDecision,
+    _position_threshold,
+    move_decision,
+    turn_decision,
+)
+
 # This module once defined the whole planner: the names marked F401 are imported from it
 # still (each is defined, and documented, in its own module).
 from apo_sym.apo.motions import (
@@ -45,12 +52,10 @@ from apo_sym.apo.motions import (
     _detach,
     _detach_direction,
     _detach_or_refuse,
-    _moved,
     _observed_translation,
     _Planned,
     _reposition,
     _rotation,
-    _turns,
     _xy,
 )
 from apo_sym.apo.program import (
@@ -84,6 +89,7 @@ from apo_sym.apo.taskmodel import (
     _reverse_name,
     transition_options,
 )
+from apo_sym.apo.units import length_text, scene_units
 from apo_sym.apo.workspace import (
     GLOBAL_CLEARANCE,  # noqa: F401
     _choose_grasp,
@@ -147,6 +153,8 @@ class _Assembly:
     table: TableSpec
     noise: ObservationNoise | None
     where: str
+    strict: bool = False
+    unit: str = "inch"
 
     @property
     def near(self) -> float:
@@ -160,12 +168,18 @@ class _Assembly:
         return _step(Stage.ASSEMBLY, source, target, label, macro, planned, self.table, basis)
 
 
-def _adds_no_motion(previous: KeyFrame | None, state: State, frame: KeyFrame) -> bool:
+def _adds_no_motion(
+    at: _Assembly, previous: KeyFrame | None, state: State, frame: KeyFrame
+) -> tuple[bool, NearDecision | None]:
     """Is ``frame`` no step: free space before the first contact (where the part is
-    lowered to), or the state kept with the part not moved?"""
+    lowered to), or the state kept with the part not moved by more than the noise?  And
+    the decision, when a larger observation error could flip it."""
     if previous is None:
-        return frame.state is State.S
-    return frame.state is state and not _moved(previous.localised, frame.localised)
+        return frame.state is State.S, None
+    if frame.state is not state:
+        return False, None
+    moved, near = move_decision(previous.localised, frame.localised, at.noise)
+    return not moved, near
 
 
 def _named_step(
@@ -233,33 +247,85 @@ def _lift(at: _Assembly, previous: KeyFrame, frame: KeyFrame) -> tuple[_Planned,
 
 def _next_motion(
     at: _Assembly, previous: KeyFrame, state: State, frame: KeyFrame, here: str
-) -> tuple[_Planned, Step]:
+) -> tuple[_Planned, Step, NearDecision | None]:
     """The motion from the key frame ``previous`` (in ``state``) into ``frame``; between
-    two free key frames a lift over what blocks the straight path."""
-    rotated = _turns(previous.localised, frame.localised, at.noise)
+    two free key frames a lift over what blocks the straight path.  Also the turn
+    decision, when a larger observation error could flip it."""
+    rotated, near = turn_decision(previous.localised, frame.localised, at.noise)
     edge = _graph_edge(at.graph, state, frame.state, rotated)
     planned, observed_only = _observed_motion(at, previous, rotated, frame, here)
     try:
-        return planned, _named_step(at, state, frame, planned, edge, observed_only, here)
+        return planned, _named_step(at, state, frame, planned, edge, observed_only, here), near
     except PlanningError:
         if state is not State.S or frame.state is not State.S:
             raise
-        return _lift(at, previous, frame)
+        return (*_lift(at, previous, frame), near)
+
+
+def _noted(at: _Assembly, near: NearDecision | None, frames: tuple[int, int]) -> list:
+    """A near decision between key frames ``frames``, as a list to collect; refused when
+    ``strict``."""
+    if near is None:
+        return []
+    near = dataclasses.replace(near, frames=frames)
+    if at.strict:
+        raise PlanningError(
+            f"{at.where}.frames[{frames[1]}]: {at.part.name} key frames {frames[0]} -> "
+            f"{frames[1]} {near.describe(at.unit)} (strict)"
+        )
+    return [near]
+
+
+def _extended(at: _Assembly, last: tuple[Step, _Planned], to: Pose, here: str) -> Step | None:
+    """The last step, a free translation, ending where ``to`` is instead (confirmed by the
+    simulator), or None when it cannot be."""
+    step, done = last
+    if step.target is not State.S or not isinstance(step.motion, Translation):
+        return None
+    longer = _reposition(done.start, to)
+    try:
+        _confirm(at.part, longer, at.environment, here, "translation")
+    except PlanningError:
+        return None
+    return at.step(step.source, step.target, step.label, step.macro, longer, step.basis)
 
 
 def _repositioning(
-    at: _Assembly, previous: KeyFrame, state: State, planned: _Planned, here: str
-) -> list[Step]:
-    """A slide to where the next motion starts, when its centre or contacts put it away
-    from where the last one ended."""
-    if math.dist(_xy(planned.start), _xy(previous.localised)) <= _HALF_STEP:
-        return []
+    at: _Assembly,
+    previous: KeyFrame,
+    state: State,
+    planned: _Planned,
+    last: tuple[Step, _Planned],
+    here: str,
+) -> tuple[list[Step], NearDecision | None]:
+    """The steps replacing the ``last`` one (the step and its planned motion) when the next
+    motion starts away from where it ended (its centre or contacts put it there), and
+    the decision when a larger observation error could flip it.
+
+    An offset the declared noise explains is no motion of its own: a last free
+    translation is extended to where the next motion starts.  Otherwise a slide bridges
+    the offset, flagged when the declared noise explains it (or nearly does)."""
+    start = Pose(float(planned.start.x), float(planned.start.y), previous.localised.theta)
+    if math.dist(_xy(start), _xy(previous.localised)) <= _HALF_STEP:
+        return [last[0]], None
+    moved, near = move_decision(previous.localised, start, at.noise)
+    if not moved:
+        longer = _extended(at, last, start, here)
+        if longer is not None:
+            return [longer], None
+        offset = math.dist(_xy(start), _xy(previous.localised))
+        near = NearDecision(
+            "motion", "no motion", "displacement", offset, _position_threshold(at.noise)
+        )
     bridge = _reposition(previous.localised, planned.start)
     _confirm(at.part, bridge, at.environment, here, "repositioning before the motion")
-    return [at.step(state, state, "obs", "reposition for the next motion", bridge, Basis.OBSERVED)]
+    slide = at.step(state, state, "obs", "reposition for the next motion", bridge, Basis.OBSERVED)
+    return [last[0], slide], near
 
 
-def _assembly_steps(at: _Assembly, frames: Sequence[KeyFrame]) -> tuple[Step, ...]:
+def _assembly_steps(
+    at: _Assembly, frames: Sequence[KeyFrame]
+) -> tuple[tuple[Step, ...], tuple[NearDecision, ...]]:
     """The motions through the observed key frames, each confirmed by the simulator.
 
     A transition in the graph gets its macro (label ``T…``/``R…``); one the graph does not
@@ -267,25 +333,36 @@ def _assembly_steps(at: _Assembly, frames: Sequence[KeyFrame]) -> tuple[Step, ..
     from the observed displacement and marked ``basis="observed"``.  Key frames that
     repeat a state with the part moved are real steps too (a slide, a turn).  A first
     key frame in contact with no in-plane approach (a part lowered into a pocket) is
-    reached by lowering along Z.
+    reached by lowering along Z.  Returned with the motion decisions that a larger
+    observation error could flip (:mod:`apo_sym.apo.decisions`).
     """
     steps: list[Step] = []
+    nears: list[NearDecision] = []
     previous: KeyFrame | None = None
-    state = State.S
+    last: _Planned | None = None
+    state, i = State.S, 0
     for j, frame in enumerate(frames):
         here = f"{at.where}.frames[{j}]"
-        if _adds_no_motion(previous, state, frame):
+        still, near = _adds_no_motion(at, previous, state, frame)
+        nears += _noted(at, near, (i, j))
+        if still:
             previous = frame
             continue
         if previous is None:
             planned, step = _first_contact(at, frame, here)
         else:
-            planned, step = _next_motion(at, previous, state, frame, here)
-            if steps:
-                steps += _repositioning(at, previous, state, planned, here)
+            planned, step, near = _next_motion(at, previous, state, frame, here)
+            nears += _noted(at, near, (i, j))
+            if steps and last is not None:
+                bridged, near = _repositioning(
+                    at, previous, state, planned, (steps[-1], last), here
+                )
+                steps[-1:] = bridged
+                nears += _noted(at, near, (i, j))
         steps.append(step)
-        previous, state = dataclasses.replace(frame, localised=planned.end), frame.state
-    return tuple(steps)
+        previous, state, i = dataclasses.replace(frame, localised=planned.end), frame.state, j
+        last = planned
+    return tuple(steps), tuple(nears)
 
 
 # --- disassembly: off the storage --------------------------------------------------------
@@ -383,7 +460,7 @@ def _observed_frames(
     if frames[-1].state is State.S:
         raise PlanningError(
             f"{where}: the final pose of {shape.name} touches nothing (no vertex within "
-            f"{candidate_distance(shape, noise):.3g} inch of an edge); a final key frame "
+            f"{length_text(candidate_distance(shape, noise))} of an edge); a final key frame "
             "must show the part in contact with the assembly"
         )
     return frames
@@ -447,8 +524,10 @@ def _part_task(scene: _Scene, i: int, work_env: list[Part], strict: bool) -> Par
         _refuse_near(storage, storage_where)
         for j, frame in enumerate(frames):
             _refuse_near(frame, f"{where}.frames[{j}]")
-    at = _Assembly(scene.graph, shape, work_env, spec.work_table, scene.noise, where)
-    assembly = _assembly_steps(at, frames)
+    at = _Assembly(
+        scene.graph, shape, work_env, spec.work_table, scene.noise, where, strict, spec.units[0]
+    )
+    assembly, near_motions = _assembly_steps(at, frames)
     disassembly = _disassembly_steps(
         scene.graph, shape, storage, storage_env, spec.parts_table, storage_where
     )
@@ -464,7 +543,7 @@ def _part_task(scene: _Scene, i: int, work_env: list[Part], strict: bool) -> Par
         _as_executed(s, grasp, shape, work_env, spec.work_table, where, spec.robot.step)
         for s in assembly
     )
-    return PartTask(pspec, grasp, storage, frames, (*disassembly, move, *assembly))
+    return PartTask(pspec, grasp, storage, frames, (*disassembly, move, *assembly), near_motions)
 
 
 def plan_scene(
@@ -481,8 +560,10 @@ def plan_scene(
         (:func:`~apo_sym.transition_graph`, computed once per process and cached).
     strict
         Refuse a key frame that another reading nearly fits (its
-        :attr:`~apo_sym.apo.recognition.KeyFrame.near` is not empty) instead of
-        planning it and listing the near readings.
+        :attr:`~apo_sym.apo.recognition.KeyFrame.near` is not empty), and a motion
+        decision that a larger observation error could flip
+        (:class:`~apo_sym.apo.decisions.NearDecision`), instead of planning them and
+        listing them.
 
     Raises
     ------
@@ -490,12 +571,13 @@ def plan_scene(
         An observation is inconsistent (overlaps, contacts that cannot be made
         exact), a final pose touches nothing, or a transition cannot be instantiated
         (:class:`~apo_sym.errors.NoPathError` when the graph has no path at all);
-        with ``strict``, a key frame has a near reading.
+        with ``strict``, a key frame has a near reading or a motion decision is near.
     """
-    scene = _Scene(spec, transition_graph() if graph is None else graph)
-    work_env = scene.work_env
-    tasks = []
-    for i in range(len(spec.observations)):
-        tasks.append(_part_task(scene, i, work_env, strict))
-        work_env = [*work_env, tasks[-1].final.part]
+    with scene_units(spec.units[0]):  # lengths in messages in the scene's unit
+        scene = _Scene(spec, transition_graph() if graph is None else graph)
+        work_env = scene.work_env
+        tasks = []
+        for i in range(len(spec.observations)):
+            tasks.append(_part_task(scene, i, work_env, strict))
+            work_env = [*work_env, tasks[-1].final.part]
     return TaskModel(spec, tuple(tasks))

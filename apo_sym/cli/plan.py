@@ -103,14 +103,18 @@ def _contacts(n: int) -> str:
     return f"{n} contact{'' if n == 1 else 's'}"
 
 
-def _near_lines(task) -> list[str]:
-    """The warnings of a part's key frames that another reading nearly fits."""
+def _near_lines(task, unit: str = "inch") -> list[str]:
+    """The warnings of a part's key frames that another reading nearly fits, and of its
+    motion decisions that a larger observation error could flip."""
     named = [("storage", task.storage)] + [(f"frame {j}", f) for j, f in enumerate(task.frames)]
     return [
         f"  warning: {name} read as {frame.state.value} ({_contacts(len(frame.contacts))}), "
         f"but {near.describe()}"
         for name, frame in named
         for near in frame.near
+    ] + [
+        f"  warning: {task.part.name} frames {n.frames[0]} -> {n.frames[1]} {n.describe(unit)}"
+        for n in task.near_motions
     ]
 
 
@@ -126,7 +130,7 @@ def _print_model(model, file: str) -> None:
             f"{task.part.name}: stored in {task.storage.state.value}, observed {states}; "
             f"grasp ({gx:.6g}, {gy:.6g}) {unit}"
         )
-        for line in _near_lines(task):
+        for line in _near_lines(task, unit):
             print(line)
         for s in task.steps:
             print(
@@ -167,18 +171,19 @@ def run(args: argparse.Namespace) -> int:
 
         sys.stdout.write(EXAMPLE_STARTER_SCENE)
         return 0
-    if args.file is None:
-        raise InvalidInputError("a scene FILE is needed (or --schema, or --example)")
-    if args.dialect not in EMITTERS:
-        raise InvalidInputError(
-            f"unknown robot dialect {args.dialect!r} (known: {', '.join(EMITTERS)})"
-        )
     done: dict[str, Any] = {}
-    stage = "output"
+    stage = "load"
     # The outputs are staged first (an unwritable place fails before the work) and
     # renamed into place together at the end, only when every stage has passed.
     with AtomicOutputs() as outputs:
         try:
+            if args.file is None:
+                raise InvalidInputError("a scene FILE is needed (or --schema, or --example)")
+            if args.dialect not in EMITTERS:
+                raise InvalidInputError(
+                    f"unknown robot dialect {args.dialect!r} (known: {', '.join(EMITTERS)})"
+                )
+            stage = "output"
             program_file = None if args.output is None else outputs.path(args.output)
             plot_dir = None if args.plot is None else outputs.directory(args.plot)
             from apo_sym.apo.execution import check_plan
@@ -200,6 +205,7 @@ def run(args: argparse.Namespace) -> int:
             if not args.no_check:
                 done["execution"] = check_plan(done["model"], done["program"])
             if args.physics:
+                stage = "physics"
                 _physics(done, plot_dir)
             stage = "output"
             if program_file is not None:
@@ -293,4 +299,4 @@ def _report(args: argparse.Namespace, done: dict[str, Any], stage: str | None, e
             f"final poses and states match ({finals})"
         )
     if "physics" in done:
-        print("\n".join(done["physics"].lines()))
+        print("\n".join(done["physics"].lines(done["scene"].units[0])))

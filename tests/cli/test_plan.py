@@ -138,7 +138,7 @@ def test_a_mm_scene_gets_mm_in_its_json(capsys):
 def test_plan_json_is_self_describing(capsys):
     status, data, _ = run_json(capsys, EXAMPLE)
     assert status == 0
-    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 3
+    assert data["format"] == "apo-sym-plan" and data["schema_version"] == 4
     assert data["units"] == {"length": "inch", "angle": "deg", "frame": "robot"}
     assert data["scene"]["tables"]["work_table"]["origin"] == {"x": 24.0, "y": 2.0}
     assert [p["final_state"] for p in data["parts"]] == ["A1", "A1", "E"]
@@ -269,7 +269,7 @@ def test_a_clearance_below_the_robots_step_names_the_robot_as_the_cause(tmp_path
     status, report, _ = run_json(capsys, str(path))
     assert status == 2 and report["error"]["stage"] == "check"
     message = report["error"]["message"]
-    assert "the robot's steps (0.01 inch, robot.resolution; 0.01 deg) place a part" in message
+    assert "the robot's steps (0.254 mm, robot.resolution; 0.01 deg) place a part" in message
     assert "observe it more precisely" not in message and "finer steps" in message
     # the same scene with the robot's resolution declared at 0.01 mm plans and passes
     data["robot"]["resolution"] = 0.01
