@@ -10,6 +10,7 @@ finds each key frame's contacts and its spatial contact state (one of the 95 of
 from __future__ import annotations
 
 from .mesh_contacts import mesh_contacts
+from .mesh_decomposition import MESH_PIECE_LIMIT, convex_decomposition, volume6
 from .meshes import CUBE_OBJ, MESH_FACE_LIMIT, MESH_FILE_LIMIT, mesh_pieces, mesh_text_obj
 from .spatial_building import (
     EXAMPLE_SPATIAL_SCENE,
@@ -56,6 +57,7 @@ __all__ = [
     "MAX_SPATIAL_HYPOTHESES",
     "MESH_FACE_LIMIT",
     "MESH_FILE_LIMIT",
+    "MESH_PIECE_LIMIT",
     "SHAPE_KEYS",
     "SPACE_3D",
     "SPATIAL_CONFIRM_TOLERANCE",
@@ -74,6 +76,7 @@ __all__ = [
     "SpatialSceneSpec",
     "SpatialTableSpec",
     "check_spatial_scene_data",
+    "convex_decomposition",
     "face_plane",
     "is_spatial_scene",
     "load_spatial_scene_file",
@@ -87,4 +90,5 @@ __all__ = [
     "recognise_spatial_frame",
     "spatial_noise_reach",
     "spatial_scene_from_data",
+    "volume6",
 ]

@@ -1,4 +1,4 @@
-"""Mesh files (STL, OBJ) as exact convex solids, read with trimesh.
+"""Mesh files (STL, OBJ) as exact solids: convex pieces whose union is the mesh.
 
 :func:`mesh_pieces` reads a triangle mesh with trimesh
 (an optional dependency: ``pip install apo-sym[mesh]``) and refuses, with one
@@ -6,22 +6,28 @@ clear :class:`~apo_sym.errors.SceneFileError`, anything it cannot take exactly:
 
 * a file trimesh cannot read, one with no triangles, or one too large
   (:data:`MESH_FILE_LIMIT`, :data:`MESH_FACE_LIMIT`);
+* a **degenerate** triangle (a repeated vertex, or zero exact area);
 * a mesh that is **not closed** (some edge is not shared by exactly two triangles) or
   **not consistently oriented** (two neighbouring triangles run their shared edge the
   same way) — trimesh's ``is_watertight`` and ``is_winding_consistent``;
-* a mesh whose triangles face **inwards** (negative exact volume) or enclose nothing;
-* a **non-convex** mesh.  Exact convex decomposition of an arbitrary mesh is not
-  offered: the decompositions of maintained libraries (V-HACD, CoACD) are
-  approximate, so their pieces' union is not the mesh.  Split such a part into
-  convex pieces in a CAD tool (or with one of those libraries, accepting their
-  approximation) and list one mesh file per piece under ``union``.
+* a mesh that **intersects itself**: two triangles meeting anywhere but in the
+  vertices and edge they share (exact separating-axis tests, after an exact sweep of
+  their bounding boxes);
+* a mesh whose triangles face **inwards** (negative exact volume) or enclose nothing.
+
+A convex mesh is one piece, its exact hull.  A non-convex one is split exactly into
+convex pieces by :func:`~apo_sym.apo3d.convex_decomposition` (a binary space
+partition by its face planes, then merging; refused beyond
+:data:`~apo_sym.apo3d.MESH_PIECE_LIMIT` cells), so contact detection on the pieces is
+as exact as on a primitive.
 
 Exactness starts here: each float coordinate becomes the shortest decimal that
 reads back as the stored number (as a float32 for a binary STL, whose coordinates
 are float32), an exact rational, times the scene's length scale.  Convexity is then
 decided exactly: a closed, consistently oriented, outward mesh is convex exactly
 when its exact volume equals the exact volume of the convex hull of its vertices
-(the mesh's region lies in that hull, so equal volumes mean the same solid).
+(the mesh's region lies in that hull, so equal volumes mean the same solid).  The
+pieces' exact volumes are checked to sum to the mesh's (divergence theorem).
 
 Examples
 --------
@@ -40,7 +46,8 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from apo_sym.errors import ApoSymError, SceneFileError
+from apo_sym.apo3d.mesh_decomposition import convex_decomposition, volume6
+from apo_sym.errors import ApoSymError, SceneFileError, VerificationError
 from apo_sym.linalg import cross3, dot
 from apo_sym.solids import ConvexPolyhedron
 
@@ -129,30 +136,116 @@ def _volume6(vertices: list[Vec], triangles: list[tuple[int, ...]]) -> Fraction:
     )
 
 
-def _hull_volume6(hull: ConvexPolyhedron) -> Fraction:
-    total = Fraction(0)
-    for f in hull.faces:
-        ids = f.vertices
-        for k in range(1, len(ids) - 1):
-            a, b, c = (hull.vertices[i] for i in (ids[0], ids[k], ids[k + 1]))
-            total += dot(a, cross3(b, c))
-    return total
+def _cone_has(e1: Vec, e2: Vec, w: Vec) -> bool:
+    """Whether *w* (in the plane of *e1*, *e2*) lies in the closed cone they span."""
+    n = cross3(e1, e2)
+    return dot(cross3(w, e2), n) >= 0 and dot(cross3(e1, w), n) >= 0
+
+
+def _sub(a: Vec, b: Vec) -> Vec:
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def _triangles_meet(p: list[Vec], q: list[Vec]) -> bool:
+    """Whether two closed triangles meet (exact separating-axis test).
+
+    Disjoint convex sets have a separating plane normal to a facet of their Minkowski
+    difference: a triangle's normal, an edge-by-edge cross product, or (coplanar
+    triangles) an edge's normal within the plane."""
+    e = [_sub(p[k - 1], p[k]) for k in range(3)]
+    f = [_sub(q[k - 1], q[k]) for k in range(3)]
+    n, m = cross3(e[0], e[1]), cross3(f[0], f[1])
+    axes = [n, m, *(cross3(a, b) for a in e for b in f)]
+    axes += [cross3(n, a) for a in e] + [cross3(m, b) for b in f]
+    for ax in axes:
+        sp, sq = [dot(ax, v) for v in p], [dot(ax, v) for v in q]
+        if max(sp) < min(sq) or max(sq) < min(sp):
+            return False
+    return True
+
+
+def _improper(verts: list[Vec], t: tuple[int, ...], u: tuple[int, ...]) -> bool:
+    """Whether triangles *t* and *u* meet beyond the vertices and edge they share."""
+    shared = set(t) & set(u)
+    if not shared:
+        return _triangles_meet([verts[i] for i in t], [verts[i] for i in u])
+    if len(shared) == 3:
+        return True
+    if len(shared) == 2:  # meet beyond the edge only if coplanar and folded onto each other
+        a, b = sorted(shared)
+        c, d = (next(i for i in x if i not in shared) for x in (t, u))
+        n = cross3(_sub(verts[b], verts[a]), _sub(verts[c], verts[a]))
+        m = cross3(_sub(verts[b], verts[a]), _sub(verts[d], verts[a]))
+        return cross3(n, m) == (0, 0, 0) and dot(n, m) > 0
+    (v,) = shared
+    e = [_sub(verts[i], verts[v]) for i in t if i != v]
+    f = [_sub(verts[i], verts[v]) for i in u if i != v]
+    line = cross3(cross3(*e), cross3(*f))
+    if line == (0, 0, 0):  # one plane: do the two corners at v overlap?
+        return any(_cone_has(*e, w) for w in f) or any(_cone_has(*f, w) for w in e)
+    # else both meet the planes' common line in segments from v: do they run the same way?
+    back = (-line[0], -line[1], -line[2])
+    return any(_cone_has(*e, w) and _cone_has(*f, w) for w in (line, back))
+
+
+def _self_intersection(verts: list[Vec], tris: list[tuple[int, ...]]) -> tuple[int, int] | None:
+    """Two triangles meeting beyond their shared features (exact; a sweep along x)."""
+    boxes = []
+    for tri in tris:
+        pts = [verts[i] for i in tri]
+        boxes.append(([min(p[k] for p in pts) for k in range(3)],
+                      [max(p[k] for p in pts) for k in range(3)]))  # fmt: skip
+    active: list[int] = []
+    for t in sorted(range(len(tris)), key=lambda i: boxes[i][0][0]):
+        lo, hi = boxes[t]
+        active = [u for u in active if boxes[u][1][0] >= lo[0]]
+        for u in active:
+            ulo, uhi = boxes[u]
+            if all(ulo[k] <= hi[k] and lo[k] <= uhi[k] for k in (1, 2)) and _improper(
+                verts, tris[u], tris[t]
+            ):
+                return min(t, u), max(t, u)
+        active.append(t)
+    return None
+
+
+def _check_surface(verts: list[Vec], tris: list[tuple[int, ...]]) -> str | None:
+    """What is wrong with the exact surface (degenerate or crossing triangles), if anything."""
+    for k, (a, b, c) in enumerate(tris):
+        if cross3(_sub(verts[b], verts[a]), _sub(verts[c], verts[a])) == (0, 0, 0):
+            return f"triangle {k} is degenerate (zero area): remove it"
+    crossing = _self_intersection(verts, tris)
+    if crossing is not None:
+        return "the mesh intersects itself (triangles {} and {} meet): repair it".format(*crossing)
+    return None
 
 
 def mesh_pieces(path: Path, scale: Fraction, field: str) -> tuple[ConvexPolyhedron, ...]:
-    """The convex piece of the mesh file *path*, coordinates times *scale* (exact).
+    """The convex pieces of the mesh file *path*, coordinates times *scale* (exact).
+
+    One piece, the exact hull, for a convex mesh; else the pieces of
+    :func:`~apo_sym.apo3d.convex_decomposition`, whose union is exactly the mesh's
+    solid (their volumes are checked to sum to its exact volume).
 
     Raises
     ------
     SceneFileError
         The file is unreadable, not closed, not consistently oriented, inside out,
-        empty, too large or not convex (module text); the message names *field*.
+        empty, too large, self-intersecting or has a degenerate triangle, or needs
+        more than :data:`~apo_sym.apo3d.MESH_PIECE_LIMIT` cells (module text); the
+        message names *field*.
     """
     mesh = _load(path, field)
     name = path.name
     if len(mesh.faces) > MESH_FACE_LIMIT:
         raise SceneFileError(
             f"{field}: {name}: more than MESH_FACE_LIMIT = {MESH_FACE_LIMIT} triangles"
+        )
+    tris = [tuple(int(i) for i in f) for f in mesh.faces.tolist()]
+    bad = next((k for k, t in enumerate(tris) if len(set(t)) < 3), None)
+    if bad is not None:
+        raise SceneFileError(
+            f"{field}: {name}: triangle {bad} is degenerate (a repeated vertex): remove it"
         )
     if not mesh.is_watertight:
         raise SceneFileError(
@@ -164,15 +257,10 @@ def mesh_pieces(path: Path, scale: Fraction, field: str) -> tuple[ConvexPolyhedr
             f"{field}: {name}: the mesh is not consistently oriented "
             "(neighbouring triangles disagree): fix its normals"
         )
-    with path.open("rb") as fh:  # an ASCII STL starts "solid"; a binary one stores float32
-        single = path.suffix.lower() == ".stl" and fh.read(5).lower() != b"solid"
-    verts: list[Vec] = []
-    for row in mesh.vertices.tolist():
-        if not all(math.isfinite(v) for v in row):
-            raise SceneFileError(f"{field}: {name}: a vertex coordinate is not finite")
-        x, y, z = (_shortest(v, single) * scale for v in row)
-        verts.append((x, y, z))
-    tris = [tuple(int(i) for i in f) for f in mesh.faces.tolist()]
+    verts = _exact_vertices(mesh, path, scale, field)
+    problem = _check_surface(verts, tris)
+    if problem is not None:
+        raise SceneFileError(f"{field}: {name}: {problem}")
     volume = _volume6(verts, tris)
     if volume <= 0:
         raise SceneFileError(
@@ -181,12 +269,22 @@ def mesh_pieces(path: Path, scale: Fraction, field: str) -> tuple[ConvexPolyhedr
         )
     try:
         hull = ConvexPolyhedron(verts)
+        pieces = (hull,) if volume6(hull) == volume else convex_decomposition(verts, tris)
     except ApoSymError as exc:
         raise SceneFileError(f"{field}: {name}: {exc}") from None
-    if _hull_volume6(hull) != volume:
-        raise SceneFileError(
-            f"{field}: {name}: the mesh is not convex; give it as a union of convex pieces "
-            "(one mesh file per piece under `union`, e.g. split in a CAD tool or by V-HACD or "
-            "CoACD)"
-        )
-    return (hull,)
+    if sum((volume6(p) for p in pieces), Fraction(0)) != volume:
+        raise VerificationError(f"{name}: the convex pieces' volumes do not sum to the mesh's")
+    return pieces
+
+
+def _exact_vertices(mesh: Any, path: Path, scale: Fraction, field: str) -> list[Vec]:
+    """The mesh's vertices as exact rationals (module text), times *scale*."""
+    with path.open("rb") as fh:  # an ASCII STL starts "solid"; a binary one stores float32
+        single = path.suffix.lower() == ".stl" and fh.read(5).lower() != b"solid"
+    verts: list[Vec] = []
+    for row in mesh.vertices.tolist():
+        if not all(math.isfinite(v) for v in row):
+            raise SceneFileError(f"{field}: {path.name}: a vertex coordinate is not finite")
+        x, y, z = (_shortest(v, single) * scale for v in row)
+        verts.append((x, y, z))
+    return verts

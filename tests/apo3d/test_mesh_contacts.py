@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import operator
 import random
 from fractions import Fraction
 
 import pytest
 import trimesh
 
-from apo_sym.apo3d import CUBE_OBJ, mesh_contacts
+from apo_sym.apo3d import CUBE_OBJ, mesh_contacts, mesh_text_obj
 from apo_sym.errors import InputFileError, SceneFileError
 from apo_sym.linalg import cross3
 from apo_sym.modes import contact_modes, polyhedron_contacts
@@ -74,7 +75,7 @@ def test_apart_or_overlapping_is_one_error(tmp_path, fixed, message):
         mesh_contacts(cube, write(tmp_path, "fixed.obj", fixed))
 
 
-def test_open_and_non_convex_meshes_are_refused(tmp_path):
+def test_open_meshes_are_refused_and_non_convex_ones_taken(tmp_path):
     slab = write(tmp_path, "slab.obj", box_obj((-2, -2, -1), (3, 3, 0)))
     open_cube = write(tmp_path, "open.obj", CUBE_OBJ.rsplit("f", 1)[0])
     with pytest.raises(SceneFileError, match="not closed"):
@@ -82,8 +83,35 @@ def test_open_and_non_convex_meshes_are_refused(tmp_path):
     # the cube with its top pushed in to a point below: closed, outward, not convex
     top = "f 2 6 9\nf 6 8 9\nf 8 4 9\nf 4 2 9\n"
     dented = CUBE_OBJ.rsplit("f 2 6 8", 1)[0] + "v 0.5 0.5 0.5\n" + top
-    with pytest.raises(SceneFileError, match="not convex"):
-        mesh_contacts(write(tmp_path, "dented.obj", dented), slab)
+    found = mesh_contacts(write(tmp_path, "dented.obj", dented), slab)
+    assert pairs(found) == [((x, y, 0), (0, 0, 1)) for x in (0, 1) for y in (0, 1)]
+
+
+def _l_bracket_obj() -> str:
+    """An L-bracket: its profile in the xz-plane (foot 3 x 1/4, upright 1/4 x 2), 1 deep."""
+    q = 0.25  # written as a decimal
+    profile = [(0, 0), (3, 0), (3, q), (q, q), (q, 2), (0, 2)]
+    verts = [(x, y, z) for x, z in profile for y in (0, 1)]  # vertex 2 i at y = 0
+    faces = [(6, 8, 10), (6, 10, 0), (6, 0, 2), (6, 2, 4)]  # a fan from the inner corner
+    faces += [(b + 1, a + 1, c + 1) for a, b, c in faces]
+    for i in range(6):
+        j = (i + 1) % 6
+        faces += [(2 * i, 2 * i + 1, 2 * j + 1), (2 * i, 2 * j + 1, 2 * j)]
+    exact = [tuple(map(Fraction, v)) for v in verts]
+    six_v = sum(sum(map(operator.mul, exact[a], cross3(exact[b], exact[c]))) for a, b, c in faces)
+    if six_v < 0:
+        faces = [f[::-1] for f in faces]
+    return mesh_text_obj(verts, faces)
+
+
+def test_a_non_convex_l_bracket_on_a_slab_against_a_wall(tmp_path):
+    slab = write(tmp_path, "slab.obj", box_obj((-2, -2, -1), (5, 5, 0)))
+    wall = write(tmp_path, "wall.obj", box_obj((-1, -2, 0), (0, 5, 3)))
+    found = mesh_contacts(write(tmp_path, "bracket.obj", _l_bracket_obj()), [slab, wall])
+    # split at the inner corner's plane z = 1/4: a foot and an upright, each on the wall
+    floor = [((x, y, 0), (0, 0, 1)) for x in (0, 3) for y in (0, 1)]
+    side = [((0, y, z), (1, 0, 0)) for y in (0, 1) for z in (0, Fraction(1, 4), 2)]
+    assert pairs(found) == sorted(floor + side)
 
 
 # --- the two exact detectors, independent implementations, agree ------------------------

@@ -15,6 +15,7 @@ from apo_sym.apo3d import (
     load_spatial_scene_file,
     mesh_text_obj,
     spatial_scene_from_data,
+    volume6,
 )
 from apo_sym.errors import SceneFileError
 from apo_sym.solids import ConvexPolyhedron, detect_contacts
@@ -222,7 +223,7 @@ def test_bad_meshes_refused_with_one_clear_line(tmp_path, text, message):
     assert problems[0].startswith("s: parts[0].mesh: m.obj: ")
 
 
-def test_non_convex_mesh_refused_naming_the_way_out(tmp_path):
+def test_non_convex_mesh_is_split_into_exact_convex_pieces(tmp_path):
     # an L-shaped prism: two boxes' worth of volume, not its hull's
     pts = [(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)]
     verts = [(x, y, z) for z in (0, 1) for x, y in pts]
@@ -232,7 +233,9 @@ def test_non_convex_mesh_refused_naming_the_way_out(tmp_path):
         j = (i + 1) % 6
         faces += [(i, j, 6 + j), (i, 6 + j, 6 + i)]
     spec, problems = _mesh_scene(tmp_path, mesh_text_obj(verts, faces))
-    assert spec is None and "not convex; give it as a union of convex pieces" in problems[0]
+    assert not problems
+    pieces = spec.parts[0].solid.pieces  # scaled by 2: a 4 x 2 x 2 foot, a 2 x 2 x 2 upright
+    assert sorted(volume6(p) for p in pieces) == [6 * 8, 6 * 16]
 
 
 def test_missing_mesh_file(tmp_path):
