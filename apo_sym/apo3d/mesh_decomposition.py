@@ -49,6 +49,7 @@ An L-shaped prism (the L has its inner corner at ``(1, 1)``), two convex pieces:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
@@ -62,7 +63,7 @@ __all__ = ["MESH_PIECE_LIMIT", "convex_decomposition", "volume6"]
 #: Most convex cells the partition of a non-convex mesh may make (inside and outside
 #: ones, before merging): more is refused, as exact contact detection on that many
 #: pieces would be slow (a CAD part needs a handful).
-MESH_PIECE_LIMIT = 256
+MESH_PIECE_LIMIT = 64
 
 Vec = tuple[Any, Any, Any]
 Plane = tuple[tuple[int, ...], Fraction]
@@ -122,34 +123,53 @@ def _clip(poly: list[Vec], n: Sequence[int], d: Fraction) -> list[Vec]:
         if s[k] <= 0:
             out.append(p)
         if s[k] * s[j] < 0:
-            out.append(_lerp(p, poly[j], s[k] / (s[k] - s[j])))
+            out.append(_lerp(p, poly[j], Fraction(s[k]) / (s[k] - s[j])))
     return out
 
 
-def _meets_interior(cell: ConvexPolyhedron, tri: tuple[Vec, Vec, Vec]) -> bool:
-    """Whether a triangle whose plane cuts *cell* meets its interior: clipped to the
-    cell, it keeps a positive area (the plane's trace on the cell's boundary has none)."""
-    poly = list(tri)
-    for f in cell.faces:
-        poly = _clip(poly, f.normal, f.offset)
-        if len(poly) < 3:
-            return False
-    e = _sub(poly[1], poly[0])
-    return any(cross3(e, _sub(p, poly[0])) != (0, 0, 0) for p in poly[2:])
+def _int(x: Fraction) -> Fraction | int:
+    return x.numerator if x.denominator == 1 else x
 
 
-def _cuts(cell: ConvexPolyhedron, plane: Plane) -> bool:
-    """Whether *plane* has vertices of *cell* strictly on both sides."""
-    n, d = plane
-    s = [dot(n, v) - d for v in cell.vertices]
-    return min(s) < 0 < max(s)
+class _Scaled:
+    """A cell on integers: its vertices and facet offsets times their common denominator
+    (signs of ``n · x − d`` unchanged), and its bounding box, for the many plane tests."""
+
+    __slots__ = ("faces", "hi", "lo", "q", "vertices")
+
+    def __init__(self, cell: ConvexPolyhedron) -> None:
+        self.q = math.lcm(*(c.denominator for v in cell.vertices for c in v))
+        self.vertices = [tuple(int(c * self.q) for c in v) for v in cell.vertices]
+        self.faces = [(f.normal, _int(f.offset * self.q)) for f in cell.faces]
+        self.lo = [min(v[k] for v in self.vertices) for k in range(3)]
+        self.hi = [max(v[k] for v in self.vertices) for k in range(3)]
+
+    def cuts(self, plane: Plane) -> bool:
+        """Whether *plane* has vertices of the cell strictly on both sides."""
+        n, d = plane
+        s = [dot(n, v) for v in self.vertices]
+        return min(s) < d * self.q < max(s)
+
+    def meets_interior(self, tri: tuple[Vec, Vec, Vec]) -> bool:
+        """Whether a triangle whose plane cuts the cell meets its interior: clipped to
+        the cell, it keeps a positive area (the plane's trace on the boundary has none)."""
+        poly = [tuple(c * self.q for c in v) for v in tri]
+        for k in range(3):
+            if max(p[k] for p in poly) <= self.lo[k] or min(p[k] for p in poly) >= self.hi[k]:
+                return False
+        for n, d in self.faces:
+            poly = _clip(poly, n, d)
+            if len(poly) < 3:
+                return False
+        e = _sub(poly[1], poly[0])
+        return any(cross3(e, _sub(p, poly[0])) != (0, 0, 0) for p in poly[2:])
 
 
 def _split(cell: ConvexPolyhedron, plane: Plane) -> tuple[ConvexPolyhedron, ConvexPolyhedron]:
     """The two halves of *cell* on either side of a *plane* that cuts it."""
     n, d = plane
     s = [dot(n, v) - d for v in cell.vertices]
-    cut = [_lerp(cell.vertices[i], cell.vertices[j], s[i] / (s[i] - s[j]))
+    cut = [_lerp(cell.vertices[i], cell.vertices[j], Fraction(s[i]) / (s[i] - s[j]))
            for i, j in cell.edges if s[i] * s[j] < 0]  # fmt: skip
     below = [v for v, x in zip(cell.vertices, s, strict=True) if x <= 0]
     above = [v for v, x in zip(cell.vertices, s, strict=True) if x >= 0]
@@ -178,8 +198,12 @@ def _crossings(tris: list[tuple[Vec, Vec, Vec]], p: Vec, r: Vec) -> int | None:
 
 def _winding(tris: list[tuple[Vec, Vec, Vec]], p: Vec) -> int:
     """The exact winding number of the closed oriented mesh about *p* (off the surface)."""
+    # on integers: everything times the common denominator q of p (no sign changes)
+    q = math.lcm(*(Fraction(c).denominator for c in (*p, *(c for t in tris for v in t for c in v))))
+    point = tuple(int(c * q) for c in p)
+    scaled = [tuple(tuple(int(c * q) for c in v) for v in t) for t in tris]
     for k in range(1, 8 * len(tris) + 8):  # an edge, vertex or plane spoils at most two k
-        w = _crossings(tris, p, (1, k, k * k))
+        w = _crossings(scaled, point, (1, k, k * k))
         if w is not None:
             return w
     raise VerificationError("no ray from a cell's centroid misses the mesh's edges")
@@ -196,8 +220,9 @@ def _leaves(tris: list[tuple[Vec, Vec, Vec]], hull: ConvexPolyhedron) -> list[Co
     stack, leaves, cells = [(hull, start)], [], 1
     while stack:
         cell, candidates = stack.pop()
-        live = [pl for pl in candidates if _cuts(cell, pl)
-                and any(_meets_interior(cell, tris[t]) for t in groups[pl])]  # fmt: skip
+        scaled = _Scaled(cell)
+        live = [pl for pl in candidates if scaled.cuts(pl)
+                and any(scaled.meets_interior(tris[t]) for t in groups[pl])]  # fmt: skip
         if not live:
             leaves.append(cell)
             continue
@@ -215,29 +240,49 @@ def _keys(p: ConvexPolyhedron) -> set[Plane]:
     return {(f.normal, f.offset) for f in p.faces}
 
 
+def _union_is_convex(a: ConvexPolyhedron, b: ConvexPolyhedron, shared: Plane) -> bool:
+    """Whether two convex cells on either side of their common facet plane *shared*
+    (a's) have a convex union: exactly when each lies within every other facet
+    half-space of the other (then the union is the intersection of those half-spaces;
+    and a convex union meets each side of the plane in one cell)."""
+    return all(
+        dot(f.normal, v) <= f.offset
+        for p, q in ((a, b), (b, a))
+        for f in p.faces
+        if (f.normal, f.offset) not in (shared, _flip(shared))
+        for v in q.vertices
+    )
+
+
+def _flip(plane: Plane) -> Plane:
+    n, d = plane
+    return tuple(-x for x in n), -d
+
+
 def _merge(cells: list[ConvexPolyhedron]) -> list[ConvexPolyhedron]:
     """Greedily merge cells sharing a facet plane while their union is convex (step 4)."""
-    pieces = [(c, volume6(c), _keys(c)) for c in cells]
+    pieces = [(c, _keys(c)) for c in cells]
     changed = True
     while changed:
         changed = False
         i = 0
         while i < len(pieces):
-            a, va, ka = pieces[i]
-            flipped = {(tuple(-x for x in n), -d) for n, d in ka}
+            a, ka = pieces[i]
+            flipped = {_flip(k) for k in ka}
             for j in range(i + 1, len(pieces)):
-                b, vb, kb = pieces[j]
-                if not flipped & kb:
-                    continue
-                hull = ConvexPolyhedron(a.vertices + b.vertices)
-                if volume6(hull) == va + vb:
-                    pieces[i] = (hull, va + vb, _keys(hull))
+                b, kb = pieces[j]
+                shared = flipped & kb
+                if shared and _union_is_convex(a, b, _flip(next(iter(shared)))):
+                    hull = ConvexPolyhedron(a.vertices + b.vertices)
+                    if volume6(hull) != volume6(a) + volume6(b):  # an exact cross-check
+                        raise VerificationError("a merged cell's hull is larger than the two")
+                    pieces[i] = (hull, _keys(hull))
                     del pieces[j]
                     changed = True
                     break
             else:
                 i += 1
-    return [p for p, _, _ in pieces]
+    return [p for p, _ in pieces]
 
 
 def convex_decomposition(
@@ -267,8 +312,8 @@ def convex_decomposition(
         w = _winding(tris, (centre[0], centre[1], centre[2]))
         if w not in (0, 1):
             raise InvalidGeometryError(
-                f"the mesh winds {w} times about a region near {tuple(map(str, centre))}: "
-                "each shell must face outwards from the solid (an inner void's inwards)"
+                f"the mesh winds {w} times about a region (a cell of the partition): each "
+                "shell must face outwards from the solid (an inner void's shell inwards)"
             )
         if w == 1:
             inside.append(cell)

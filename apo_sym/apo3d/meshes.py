@@ -59,7 +59,7 @@ MESH_FACE_LIMIT = 1_000
 #: Largest mesh file read (bytes); checked before the file is parsed.
 MESH_FILE_LIMIT = 16 * 2**20
 
-Vec = tuple[Fraction, Fraction, Fraction]
+Vec = tuple[Any, Any, Any]  # exact: ints or Fractions
 
 
 def mesh_text_obj(
@@ -258,21 +258,28 @@ def mesh_pieces(path: Path, scale: Fraction, field: str) -> tuple[ConvexPolyhedr
             "(neighbouring triangles disagree): fix its normals"
         )
     verts = _exact_vertices(mesh, path, scale, field)
-    problem = _check_surface(verts, tris)
+    # the work is done on integers over one common denominator (far faster than
+    # Fractions; a uniform scaling changes no sign), the pieces scaled back at the end
+    den = math.lcm(*(c.denominator for v in verts for c in v))
+    ints = [(int(x * den), int(y * den), int(z * den)) for x, y, z in verts]
+    problem = _check_surface(ints, tris)
     if problem is not None:
         raise SceneFileError(f"{field}: {name}: {problem}")
-    volume = _volume6(verts, tris)
+    volume = _volume6(ints, tris)
     if volume <= 0:
         raise SceneFileError(
             f"{field}: {name}: the triangles face inwards or enclose "
             "nothing (exact volume ≤ 0): flip the mesh's normals"
         )
     try:
-        hull = ConvexPolyhedron(verts)
-        pieces = (hull,) if volume6(hull) == volume else convex_decomposition(verts, tris)
+        hull = ConvexPolyhedron(ints)
+        pieces = (hull,) if volume6(hull) == volume else convex_decomposition(ints, tris)
     except ApoSymError as exc:
         raise SceneFileError(f"{field}: {name}: {exc}") from None
-    if sum((volume6(p) for p in pieces), Fraction(0)) != volume:
+    pieces = tuple(
+        ConvexPolyhedron([tuple(Fraction(c) / den for c in v) for v in p.vertices]) for p in pieces
+    )
+    if sum((volume6(p) for p in pieces), Fraction(0)) != _volume6(verts, tris):
         raise VerificationError(f"{name}: the convex pieces' volumes do not sum to the mesh's")
     return pieces
 
