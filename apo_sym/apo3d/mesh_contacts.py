@@ -2,8 +2,9 @@
 
 :func:`mesh_contacts` reads each mesh with :func:`~apo_sym.apo3d.mesh_pieces`, the
 loader of the spatial scene files (so the same meshes are accepted and the same ones
-refused: open, misoriented, inside-out or non-convex meshes get one clear error),
-in the file's own units, and detects the contacts with
+refused: open, misoriented, inside-out, self-intersecting or degenerate meshes get one
+clear error; a non-convex mesh is split exactly into convex pieces,
+:func:`~apo_sym.apo3d.convex_decomposition`), in the file's own units, and detects the contacts with
 :func:`~apo_sym.solids.detect_contacts` (normals from the fixed bodies into the
 moving one, the convention of :func:`~apo_sym.modes.contact_modes`).  That detector,
 not :func:`~apo_sym.modes.polyhedron_contacts`, is used because it takes what the
@@ -36,7 +37,9 @@ def mesh_contacts(moving: Path, fixed: Path | Sequence[Path]) -> tuple[SpatialDe
     Parameters
     ----------
     moving
-        A closed, outward, convex STL or OBJ mesh: the body whose modes are wanted.
+        A closed, outward STL or OBJ mesh (convex or not): the body whose modes are
+        wanted.  Contacts are found piece by piece, so a face split between pieces
+        gives a contact at each piece's corners.
     fixed
         One such mesh, or several (the environment).  Each solid is named by its
         file's name (the contacts' :class:`~apo_sym.solids.Feature` says which).
