@@ -303,6 +303,15 @@ def convex_decomposition(
     InvalidGeometryError
         More than :data:`MESH_PIECE_LIMIT` cells, or a region the mesh winds about
         other than once or not at all (shells nested the same way, or inward).
+
+    Examples
+    --------
+    A convex mesh (a tetrahedron) is one piece, its hull:
+
+    >>> v = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
+    >>> (piece,) = convex_decomposition(v, [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)])
+    >>> volume6(piece)
+    Fraction(1, 1)
     """
     tris = [(vertices[a], vertices[b], vertices[c]) for a, b, c in triangles]
     inside = []

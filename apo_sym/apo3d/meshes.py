@@ -41,6 +41,7 @@ Examples
 
 from __future__ import annotations
 
+import itertools
 import math
 from fractions import Fraction
 from pathlib import Path
@@ -146,6 +147,10 @@ def _sub(a: Vec, b: Vec) -> Vec:
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
+def _dot3(a: Vec, b: Vec) -> Any:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]  # inline: the sweep's inner loop
+
+
 def _triangles_meet(p: list[Vec], q: list[Vec]) -> bool:
     """Whether two closed triangles meet (exact separating-axis test).
 
@@ -155,13 +160,23 @@ def _triangles_meet(p: list[Vec], q: list[Vec]) -> bool:
     e = [_sub(p[k - 1], p[k]) for k in range(3)]
     f = [_sub(q[k - 1], q[k]) for k in range(3)]
     n, m = cross3(e[0], e[1]), cross3(f[0], f[1])
-    axes = [n, m, *(cross3(a, b) for a in e for b in f)]
-    axes += [cross3(n, a) for a in e] + [cross3(m, b) for b in f]
-    for ax in axes:
-        sp, sq = [dot(ax, v) for v in p], [dot(ax, v) for v in q]
+    axes = itertools.chain(
+        (n, m),
+        (cross3(a, b) for a in e for b in f),
+        (cross3(n, a) for a in e),
+        (cross3(m, b) for b in f),
+    )
+    for ax in axes:  # lazily: most pairs are separated by the first axes
+        sp, sq = [_dot3(ax, v) for v in p], [_dot3(ax, v) for v in q]
         if max(sp) < min(sq) or max(sq) < min(sp):
             return False
     return True
+
+
+def _one_side(normal: Vec, vectors: list[Vec]) -> bool:
+    """Whether the *vectors* all point strictly to one side of the plane of *normal*."""
+    sides = [_dot3(normal, w) for w in vectors]
+    return all(x > 0 for x in sides) or all(x < 0 for x in sides)
 
 
 def _improper(verts: list[Vec], t: tuple[int, ...], u: tuple[int, ...]) -> bool:
@@ -180,7 +195,10 @@ def _improper(verts: list[Vec], t: tuple[int, ...], u: tuple[int, ...]) -> bool:
     (v,) = shared
     e = [_sub(verts[i], verts[v]) for i in t if i != v]
     f = [_sub(verts[i], verts[v]) for i in u if i != v]
-    line = cross3(cross3(*e), cross3(*f))
+    n, m = cross3(*e), cross3(*f)
+    if _one_side(n, f) or _one_side(m, e):
+        return False  # one triangle meets the other's plane only at v
+    line = cross3(n, m)
     if line == (0, 0, 0):  # one plane: do the two corners at v overlap?
         return any(_cone_has(*e, w) for w in f) or any(_cone_has(*f, w) for w in e)
     # else both meet the planes' common line in segments from v: do they run the same way?
@@ -271,15 +289,18 @@ def mesh_pieces(path: Path, scale: Fraction, field: str) -> tuple[ConvexPolyhedr
             f"{field}: {name}: the triangles face inwards or enclose "
             "nothing (exact volume ≤ 0): flip the mesh's normals"
         )
+    exact = _volume6(verts, tris)
     try:
-        hull = ConvexPolyhedron(ints)
-        pieces = (hull,) if volume6(hull) == volume else convex_decomposition(ints, tris)
+        hull = ConvexPolyhedron(verts)
+        if volume6(hull) == exact:
+            return (hull,)
+        pieces = convex_decomposition(ints, tris)
     except ApoSymError as exc:
         raise SceneFileError(f"{field}: {name}: {exc}") from None
     pieces = tuple(
         ConvexPolyhedron([tuple(Fraction(c) / den for c in v) for v in p.vertices]) for p in pieces
     )
-    if sum((volume6(p) for p in pieces), Fraction(0)) != _volume6(verts, tris):
+    if sum((volume6(p) for p in pieces), Fraction(0)) != exact:
         raise VerificationError(f"{name}: the convex pieces' volumes do not sum to the mesh's")
     return pieces
 

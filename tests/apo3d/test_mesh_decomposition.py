@@ -213,3 +213,33 @@ def test_the_cell_limit_is_enforced(tmp_path, monkeypatch):
     monkeypatch.setattr(mesh_decomposition, "MESH_PIECE_LIMIT", 3)
     with pytest.raises(SceneFileError, match="more than MESH_PIECE_LIMIT = 3 convex cells"):
         mesh_pieces(_write(tmp_path, voxel_obj(RING)), Fraction(1), "m")
+
+
+_O, _X, _Y, _Z = (0, 0, 0), (2, 0, 0), (0, 2, 0), (0, 0, 2)
+
+
+@pytest.mark.parametrize(
+    ("t", "u", "improper"),
+    [
+        ([_O, _X, _Y], [_O, (1, 1, 0), (-1, 2, 0)], True),  # one plane, corners at O overlap
+        ([_O, _X, (1, 1, 0)], [_O, (1, 1, 0), _Y], False),  # a flat fan (their edge shared)
+        ([_O, _X, (1, 1, 0)], [_O, (0, 1, 0), (-1, 1, 0)], False),  # a fan, only O shared
+        ([_O, _X, _Y], [_O, (1, 1, -1), (1, 1, 1)], True),  # through the other, from O
+        ([_O, _X, _Y], [_O, (1, 1, 1), _Z], False),  # only O in common
+        ([_O, _X, _Y], [_O, _X, (1, 1, 0)], True),  # an edge shared, folded onto each other
+        ([_O, _X, _Y], [_O, _X, (1, -1, 1)], False),  # an edge shared, a dihedral angle
+        ([_O, _X, _Y], [(1, 0, -1), (1, 0, 1), (1, 2, 0)], True),  # crossing, nothing shared
+        ([_O, _X, _Y], [(1, 1, 0), (3, 3, 0), (1, 3, 1)], True),  # touching at a point
+        ([_O, _X, _Y], [(2, 2, -1), (2, 2, 1), (3, 3, 0)], False),  # apart
+    ],
+)
+def test_triangle_pairs_meet_exactly_where_they_should(t, u, improper):
+    from apo_sym.apo3d.meshes import _improper
+
+    verts, index = [], {}
+    for p in t + u:
+        index.setdefault(p, len(verts))
+        if len(verts) < len(index):
+            verts.append(p)
+    assert _improper(verts, tuple(index[p] for p in t), tuple(index[p] for p in u)) is improper
+    assert _improper(verts, tuple(index[p] for p in u), tuple(index[p] for p in t)) is improper
