@@ -243,3 +243,29 @@ def test_triangle_pairs_meet_exactly_where_they_should(t, u, improper):
             verts.append(p)
     assert _improper(verts, tuple(index[p] for p in t), tuple(index[p] for p in u)) is improper
     assert _improper(verts, tuple(index[p] for p in u), tuple(index[p] for p in t)) is improper
+
+
+def _staircase(rng) -> set[tuple[int, int, int]]:
+    """A random 4 x 4 staircase of unit cubes, heights falling along x and y (a plane
+    partition: its surface is always a closed 2-manifold, unlike random cubes)."""
+    h = [[0] * 4 for _ in range(4)]
+    for i, j in itertools.product(range(4), range(4)):
+        up = min([3] + [h[i - 1][j]] * (i > 0) + [h[i][j - 1]] * (j > 0))
+        h[i][j] = int(rng.integers(max(up - 1, 1 if i == j == 0 else 0), up + 1))
+    return {(i, j, k) for i in range(4) for j in range(4) for k in range(h[i][j])}
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_random_staircases_against_their_cubes(tmp_path, seed):
+    """A rational point off the grid planes is inside exactly when its cube is one of
+    the staircase's (an exact oracle, independent of the code under test)."""
+    rng = np.random.default_rng(seed)
+    cells = _staircase(rng)
+    pieces = mesh_pieces(_write(tmp_path, voxel_obj(cells)), Fraction(1), "m")
+    assert sum(volume6(p) for p in pieces) == 6 * len(cells)
+    for p, q in itertools.combinations(pieces, 2):
+        assert not penetrates(Solid("p", p), Solid("q", q))
+    for _ in range(150):
+        pt = [Fraction(7 * int(rng.integers(-1, 5)) + int(rng.integers(1, 7)), 7) for _ in range(3)]
+        cube = tuple(int(c // 1) for c in pt)
+        assert any(p.contains(pt) for p in pieces) == (cube in cells)
