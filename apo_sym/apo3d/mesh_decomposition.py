@@ -114,7 +114,7 @@ def _reflex_planes(tris: list[tuple[Vec, Vec, Vec]], planes: list[Plane]) -> set
     return out
 
 
-def _clip(poly: list[Vec], n: Sequence[int], d: Fraction) -> list[Vec]:
+def _clip(poly: list[Vec], n: Sequence[int], d: Any) -> list[Vec]:
     """The convex polygon *poly* clipped to the half-space ``n · x ≤ d`` (exact)."""
     out = []
     s = [dot(n, p) - d for p in poly]
@@ -176,7 +176,7 @@ def _split(cell: ConvexPolyhedron, plane: Plane) -> tuple[ConvexPolyhedron, Conv
     return ConvexPolyhedron(below + cut), ConvexPolyhedron(above + cut)
 
 
-def _crossings(tris: list[tuple[Vec, Vec, Vec]], p: Vec, r: Vec) -> int | None:
+def _crossings(tris: Sequence[Sequence[Sequence[Any]]], p: Sequence[Any], r: Vec) -> int | None:
     """Signed crossings of the ray ``p + t r`` (t > 0) with the triangles (+1 leaving
     through an outward face), or None where the line meets an edge or a vertex."""
     w = 0
@@ -286,7 +286,7 @@ def _merge(cells: list[ConvexPolyhedron]) -> list[ConvexPolyhedron]:
 
 
 def convex_decomposition(
-    vertices: Sequence[Vec], triangles: Sequence[tuple[int, int, int]]
+    vertices: Sequence[Vec], triangles: Sequence[Sequence[int]]
 ) -> tuple[ConvexPolyhedron, ...]:
     """Convex pieces, with disjoint interiors, whose union is the mesh's solid (exact).
 

@@ -200,10 +200,10 @@ def _improper(verts: list[Vec], t: tuple[int, ...], u: tuple[int, ...]) -> bool:
         return False  # one triangle meets the other's plane only at v
     line = cross3(n, m)
     if line == (0, 0, 0):  # one plane: do the two corners at v overlap?
-        return any(_cone_has(*e, w) for w in f) or any(_cone_has(*f, w) for w in e)
+        return any(_cone_has(e[0], e[1], w) for w in f) or any(_cone_has(f[0], f[1], w) for w in e)
     # else both meet the planes' common line in segments from v: do they run the same way?
     back = (-line[0], -line[1], -line[2])
-    return any(_cone_has(*e, w) and _cone_has(*f, w) for w in (line, back))
+    return any(_cone_has(e[0], e[1], w) and _cone_has(f[0], f[1], w) for w in (line, back))
 
 
 def _self_intersection(verts: list[Vec], tris: list[tuple[int, ...]]) -> tuple[int, int] | None:
