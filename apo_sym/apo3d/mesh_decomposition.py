@@ -66,7 +66,7 @@ __all__ = ["MESH_PIECE_LIMIT", "convex_decomposition", "volume6"]
 MESH_PIECE_LIMIT = 64
 
 Vec = tuple[Any, Any, Any]
-Plane = tuple[tuple[int, ...], Fraction]
+Plane = tuple[tuple[int, ...], Any]  # (n, d): the plane n · x = d, d an int or a Fraction
 
 
 def _sub(a: Sequence[Any], b: Sequence[Any]) -> Vec:
@@ -96,7 +96,7 @@ def volume6(poly: ConvexPolyhedron) -> Fraction:
 def _plane(tri: Sequence[Vec]) -> Plane:
     """The triangle's plane ``n · x = d``, *n* the primitive integer outward normal."""
     n = primitive_int(integer_row(cross3(_sub(tri[1], tri[0]), _sub(tri[2], tri[0]))))
-    return n, Fraction(dot(n, tri[0]))
+    return n, dot(n, tri[0])  # an int for integer vertices: the cells' tests stay on ints
 
 
 def _reflex_planes(tris: list[tuple[Vec, Vec, Vec]], planes: list[Plane]) -> set[Plane]:
@@ -198,7 +198,7 @@ def _crossings(tris: Sequence[Sequence[Sequence[Any]]], p: Sequence[Any], r: Vec
 
 def _winding(tris: list[tuple[Vec, Vec, Vec]], p: Vec) -> int:
     """The exact winding number of the closed oriented mesh about *p* (off the surface)."""
-    # on integers: everything times the common denominator q of p (no sign changes)
+    # on integers: everything times the common denominator q of p and the vertices
     q = math.lcm(*(Fraction(c).denominator for c in (*p, *(c for t in tris for v in t for c in v))))
     point = tuple(int(c * q) for c in p)
     scaled = [tuple(tuple(int(c * q) for c in v) for v in t) for t in tris]
