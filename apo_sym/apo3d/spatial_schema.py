@@ -169,8 +169,8 @@ _SHAPE_DEFS: dict[str, Any] = {
     "mesh": _d(
         "a closed, consistently oriented triangle mesh file (``.stl`` or ``.obj``, read with "
         "trimesh) in the length unit, times ``scale``; the path is relative to the scene "
-        "file; a convex mesh is one piece, a non-convex one is refused (give its convex "
-        "pieces as a ``union``)",
+        "file; a convex mesh is one piece, a non-convex one is split exactly into convex "
+        "pieces by its face planes",
         _object(
             {"file": {"type": "string", "minLength": 1}, "scale": _POSITIVE}, required=["file"]
         ),
