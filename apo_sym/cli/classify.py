@@ -1,6 +1,7 @@
 """``apo-sym classify FILE``: the contact state of every configuration in a file.
 
-File formats (chosen by the extension ``.json`` or ``.csv``, or ``--format``):
+File formats (chosen by the extension ``.json``, ``.csv``, ``.npy`` or ``.parquet``, or
+``--format``):
 
 JSON
     ``{"configurations": [{"label": "L-part", "contacts": [{"point": [0, 0],

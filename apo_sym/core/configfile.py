@@ -225,13 +225,16 @@ def read_configurations(path: str | Path, fmt: str | None = None) -> list[Config
     ------
     InputFileError
         Naming the line (CSV) or entry (JSON) and the field at fault, or the
-        format when it is not one of :data:`CONFIGURATION_READERS`.
+        format when it is not one of :data:`CONFIGURATION_READERS` (naming every
+        format, the streamed ones of :data:`STREAM_READERS` too).
     """
     path = Path(path)
     fmt = file_format(path, fmt)
     reader = CONFIGURATION_READERS.get(fmt)
-    if reader is None:
-        known = " or ".join(f".{name}" for name in CONFIGURATION_READERS)
+    if fmt in STREAM_READERS:
+        raise InputFileError(f"{path}: .{fmt} is a streamed format; use stream_configurations")
+    if reader is None:  # every format a configuration file can have, streamed ones too
+        known = ", ".join(f".{name}" for name in (*CONFIGURATION_READERS, *STREAM_READERS))
         raise InputFileError(f"{path}: cannot tell the format; use {known} or --format")
     return reader(read_text_limited(path, INPUT_SIZE_LIMIT, "configuration file"), path)
 

@@ -90,7 +90,7 @@ def test_example_file_classifies(capsys):
         ("c.csv", "config,px,py,nx,ny\n,0,0,0,1\n", "line 2, field config: the label is empty"),
         ("c.csv", "config,px,py,nx,ny\na,0,0,0,0\n", "line 2: .*normal must be non-zero"),
         ("c.csv", "config,px,py,nx,ny\na,nan,0,0,1\n", "line 2: .*must be finite"),
-        ("c.yaml", "x", "cannot tell the format"),
+        ("c.yaml", "x", r"cannot tell the format; use \.json, \.csv, \.npy, \.parquet or"),
     ],
 )
 def test_malformed_files_give_one_error_line(tmp_path, capsys, name, text, message):

@@ -92,8 +92,12 @@ def test_format_by_extension_or_named(tmp_path):
     assert file_format(tmp_path / "x.JSON") == "json"
     assert file_format(tmp_path / "x.txt", "csv") == "csv"
     assert len(read_configurations(write(tmp_path, "c.txt", CSV_FILE), "csv")) == 3
-    with pytest.raises(InputFileError, match=r"cannot tell the format; use \.json or \.csv"):
+    with pytest.raises(
+        InputFileError, match=r"cannot tell the format; use \.json, \.csv, \.npy, \.parquet or"
+    ):
         read_configurations(write(tmp_path, "c.yaml", "x"))
+    with pytest.raises(InputFileError, match=r"\.npy is a streamed format"):
+        read_configurations(write(tmp_path, "c.npy", "x"))
 
 
 def test_read_spatial_configurations(tmp_path):
@@ -278,5 +282,6 @@ def test_a_new_format_is_one_entry(tmp_path, monkeypatch, capsys):
     with pytest.raises(SystemExit):
         main(["classify", "-h"])
     assert "--format {json,csv,tsv,npy,parquet}" in capsys.readouterr().out
-    with pytest.raises(InputFileError, match=r"use \.json or \.csv or \.tsv or --format"):
+    known = r"use \.json, \.csv, \.tsv, \.npy, \.parquet or --format"
+    with pytest.raises(InputFileError, match=known):
         read_configurations(write(tmp_path, "c.yaml", "x"))
