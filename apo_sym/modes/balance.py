@@ -29,6 +29,7 @@ cone is an approximation anyway), and the decision is exact for that cone.
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
@@ -77,12 +78,12 @@ def balanced_modes(
         Modes of :func:`~apo_sym.modes.contact_modes` (planar or spatial point
         contacts of one body; with friction for sliding modes).
     wrench
-        The external wrench on the body, ``(fx, fy, τ)`` planar or ``(f, τ)`` spatial
-        (``τ`` about the origin), exact numbers.
+        The external wrench on the body, ``(fx, fy, τ)`` planar or ``(fx, fy, fz, τx,
+        τy, τz)`` spatial (``τ`` about the origin), exact numbers.
     mu
         The friction coefficient, an exact number ``≥ 0``.
     limit
-        Stop after this many balanced modes.
+        Stop after this many balanced modes (a positive int; ``None``: all of them).
 
     Returns
     -------
@@ -107,6 +108,10 @@ def balanced_modes(
     [[], ['0000', '00++'], ['0000']]
     """
     w, mu_q = _check(modes, wrench, mu)
+    if limit is not None and (
+        isinstance(limit, bool) or not isinstance(limit, numbers.Integral) or limit < 1
+    ):
+        raise InvalidInputError(f"limit must be a positive int or None, got {limit!r}")
     out: list[Balance] = []
     hopeless: dict[str, bool] = {}  # per kept set: not even all-sticking balances
     for mode in modes:
@@ -132,6 +137,7 @@ def force_balance(modes: ModeSet, mode: Mode, wrench: Sequence[Any], mu: Any) ->
     False
     """
     w, mu_q = _check(modes, wrench, mu)
+    _check_member(modes, mode)
     forces = _forces(modes, mode, w, mu_q)
     return None if forces is None else Balance(mode, forces)
 
@@ -152,6 +158,18 @@ def _check(modes: ModeSet, wrench: Sequence[Any], mu: Any) -> tuple[Vec, Fractio
     if mu_q < 0:
         raise InvalidInputError(f"mu must be >= 0, got {mu}")
     return w, mu_q
+
+
+def _check_member(modes: ModeSet, mode: Any) -> None:
+    """*mode* must be one of *modes* (its forces are indexed by their contacts and rows)."""
+    if not isinstance(mode, Mode):
+        raise InvalidInputError(f"mode must be a Mode of the set, got {type(mode).__name__}")
+    try:
+        member = modes.find(mode.string) == mode
+    except InvalidInputError:
+        member = False
+    if not member:
+        raise InvalidInputError(f"mode {mode.string!r} is not one of this set's modes")
 
 
 def _sticking(mode: Mode, k: int) -> tuple[tuple[int, ...], ...]:

@@ -112,3 +112,23 @@ def test_bad_balance_input():
             balanced_modes(ms, wrench, mu)
     with pytest.raises(InvalidInputError, match="ModeSet"):
         balanced_modes([], (0, 1, 0), 1)
+
+
+@pytest.mark.parametrize("limit", [0, -1, "2", 1.0, True])
+def test_a_limit_is_a_positive_int(limit):
+    with pytest.raises(InvalidInputError, match="limit must be a positive int or None"):
+        balanced_modes(contact_modes(BOX, friction=True), (0, -1, 0), 1, limit=limit)
+
+
+def test_force_balance_takes_a_mode_of_the_set():
+    ms = contact_modes(BOX, friction=True)
+    other = contact_modes(cube_floor(), friction=True)
+    for mode, match in [
+        (None, "mode must be a Mode of the set, got NoneType"),
+        ("00++", "got str"),
+        (other[0], "is not one of this set's modes"),
+        (contact_modes(BOX)[0], "is not one of this set's modes"),
+    ]:
+        with pytest.raises(InvalidInputError, match=match):
+            force_balance(ms, mode, (0, -1, 0), 1)
+    assert force_balance(ms, ms[0], (0, -1, 0), 1) is not None
