@@ -27,7 +27,8 @@ Output: per configuration a header line ``# label: M modes``, then one line per
 mode in the chosen ``--format``: ``apo`` (string, dimension, state, witness),
 ``modus`` (``0``/``-`` then ``+``/``-``/``0``), ``contact_modes`` (``c``/``s`` or
 ±1/0 entries) or ``matlab`` (codes 0 1 2 3, planar friction).  ``--json`` prints
-one JSON object, ``--count`` only the number of modes of each configuration.
+one JSON object, ``--count`` only the number of modes of each configuration (with
+``--json``: ``{"configurations": [{"label": ..., "count": ...}, ...]}``).
 ``--cs MODE`` (a string of ``0`` kept and ``-`` separating, one per contact) gives
 only the sliding modes of that cs mode, computed on demand.  Bad input gives one
 error line and exit status 2.
@@ -98,6 +99,10 @@ def run(args: argparse.Namespace) -> int:
             if item.kind == "planar" and args.planes is not None:
                 raise InputFileError(f"{path}: --planes applies to spatial contacts only")
             results.append(item)
+    if args.count and args.json:
+        counts = [{"label": r.label, "count": len(r.modes)} for r in results]
+        print(json.dumps({"configurations": counts}, indent=1))
+        return 0
     if args.count:
         print("\n".join(f"{printable(r.label)}\t{len(r.modes)}" for r in results))
         return 0

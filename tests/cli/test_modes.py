@@ -85,6 +85,9 @@ def test_cli_cs_and_count(tmp_path, capsys):
     assert capsys.readouterr().out.splitlines()[1:] == ["0000", "00++", "00--"]
     assert main(["modes", str(planar), "--friction", "--count"]) == 0
     assert capsys.readouterr().out == "box\t10\n"
+    assert main(["modes", str(planar), "--friction", "--count", "--json"]) == 0
+    counted = json.loads(capsys.readouterr().out)
+    assert counted == {"configurations": [{"label": "box", "count": 10}]}
     path = ROOT / "tests" / "data" / "anchors" / "ss_modes" / "box-1.npz"
     assert main(["modes", str(path), "--friction", "--count"]) == 0
     assert capsys.readouterr().out == "box-1\t196\n"
