@@ -296,6 +296,22 @@ def _temporary(path: Path) -> Path:
     raise AssertionError("unreachable")  # pragma: no cover
 
 
+def _check_replaceable(final: Path) -> None:
+    """Refuse a *final* path holding a device, pipe or socket (through any symlink).
+
+    A rename would put a regular file in its place (``/dev/full`` or ``/dev/null``
+    replaced, when the directory is writable), which is never what an output means.
+    """
+    try:
+        st = os.stat(final)
+    except OSError:  # nothing there (or a dangling link): a new file
+        return
+    if not (stat.S_ISREG(st.st_mode) or stat.S_ISDIR(st.st_mode)):
+        raise OSError(
+            errno.EINVAL, "not a regular file (a device, pipe or socket is never replaced)"
+        )
+
+
 def _kept_mode(final: Path) -> int | None:
     """The permission bits of the regular file at *final*, which its replacement keeps."""
     try:
@@ -427,7 +443,9 @@ class AtomicOutputs:
     previous output untouched.
 
     A new file gets the permissions of any new file (``0o666`` less the umask); a
-    file that replaces another keeps the permissions of the one it replaces.
+    file that replaces another keeps the permissions of the one it replaces.  A
+    device, pipe or socket is never replaced (``/dev/full`` stays a device): writing
+    to one is an :class:`~apo_sym.errors.OutputError`.
 
     Parameters
     ----------
@@ -481,6 +499,7 @@ class AtomicOutputs:
         if final in self._staged:
             return self._staged[final]
         try:
+            _check_replaceable(final)
             self._make_directory(final.parent)
             tmp = _temporary(final)
         except OSError as exc:
@@ -545,6 +564,7 @@ class AtomicOutputs:
 
     def _check(self, tmp: Path, final: Path) -> None:
         """Check the staged *tmp*, give it its permissions and make its content durable."""
+        _check_replaceable(final)  # a staged directory's files are named only now
         if tmp.stat().st_size == 0:
             raise OutputError("the written file is empty")
         with open(tmp, "rb") as handle:

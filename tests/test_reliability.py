@@ -430,6 +430,28 @@ def test_atomic_outputs_name_the_file_when_the_disk_is_full(tmp_path, monkeypatc
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fig20.png"]
 
 
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs named pipes")
+def test_a_device_or_pipe_is_never_replaced_by_a_file(tmp_path, capsys):
+    """A rename onto a pipe (or, with a writable /dev, onto /dev/full) would replace it."""
+    pipe = tmp_path / "states.npy"
+    os.mkfifo(pipe)
+    link = tmp_path / "link.json"
+    link.symlink_to(pipe)
+    for target in (pipe, link):
+        with pytest.raises(OutputError, match=r"not a regular file \(a device, pipe or socket"):
+            atomic_write(target, '{"a": 1}')
+    with pytest.raises(OutputError, match=r"states.npy: not a regular file"):
+        with staged_directory(tmp_path) as d:  # a staged file named only at the commit
+            (d / "states.npy").write_text("x")
+    source = tmp_path / "c.npy"
+    np.save(source, np.tile([0.0, 0, 0, 0, 0, 1], (2, 1, 1)))
+    assert main(["classify", str(source), "--out", str(pipe)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "not a regular file" in err
+    assert pipe.is_fifo() and link.is_symlink()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.npy", "link.json", "states.npy"]
+
+
 def test_an_empty_or_truncated_png_is_not_renamed(tmp_path):
     target = tmp_path / "fig.png"
     target.write_bytes(b"old")
