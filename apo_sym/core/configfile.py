@@ -198,8 +198,8 @@ def file_dimension(path: str | Path, fmt: str | None = None) -> int:
     if fmt == "json":
         try:
             return 2 if read_spatial_configurations(path) is None else 3
-        except InputFileError:  # mixed 2-D and 3-D: the planar reader names the entry
-            return 2
+        except InputFileError:  # 3-D contacts, one of them bad: the spatial reader names it
+            return 3
     return 2
 
 
@@ -378,7 +378,8 @@ def read_spatial_configurations(
     Raises
     ------
     InputFileError
-        For a contact that is neither 2-D nor 3-D, or a bad coordinate.
+        For a contact that is neither 2-D nor 3-D, a 2-D contact among 3-D ones, or
+        a bad coordinate.
     """
     path = Path(path)
     if file_format(path, fmt) == "csv":
@@ -389,6 +390,7 @@ def read_spatial_configurations(
     if not isinstance(data, list):
         return None
     out = []
+    planar = None  # where the first 2-D contact is
     for k, item in enumerate(data):
         label = str(k)
         if isinstance(item, dict):
@@ -398,12 +400,16 @@ def read_spatial_configurations(
             return None
         contacts = []
         for j, c in enumerate(item):
-            contact = _spatial_contact(c, f"{path}: configurations[{k}].contacts[{j}]")
+            where = f"{path}: configurations[{k}].contacts[{j}]"
+            contact = _spatial_contact(c, where)
             if contact is None:
-                return None
-            contacts.append(contact)
+                planar = planar or where
+            else:
+                contacts.append(contact)
         out.append((label, contacts))
-    return out if out and all(c for _, c in out) else None
+    if planar is not None and any(c for _, c in out):
+        raise InputFileError(f"{planar}: a 2-D contact in a file of 3-D contacts")
+    return out if out and planar is None and all(c for _, c in out) else None
 
 
 def _spatial_data(path: Path) -> Any:
@@ -430,7 +436,10 @@ def _spatial_contact(item: Any, where: str) -> tuple[_Triple, _Triple] | None:
     if len(point) != 3 or len(normal) != 3:
         if len(point) == 2 and len(normal) == 2:
             return None
-        raise InputFileError(f"{where}: expected 3-D point and normal")
+        raise InputFileError(
+            f"{where}: expected 3-D point and normal (or 2-D ones, a planar file), got "
+            f"{len(point)} and {len(normal)} coordinates"
+        )
     return (
         tuple(_json_number(v, f"{where}.point") for v in point),
         tuple(_json_number(v, f"{where}.normal") for v in normal),
@@ -477,11 +486,12 @@ def _read_csv(text: str, path: Path) -> list[Configuration]:
         for n, line in enumerate(text.splitlines(), start=1)
         if line.strip() and not line.lstrip().startswith("#")
     ]
+    headers = f"{','.join(_HEADER)} (or, spatial, {','.join(_SPATIAL_HEADER)})"
     if not lines:
-        raise InputFileError(f"{path}: empty file; expected the header {','.join(_HEADER)}")
+        raise InputFileError(f"{path}: empty file; expected the header {headers}")
     n, header = lines[0]
     if _csv_fields(header, f"{path}: line {n}") != _HEADER:
-        raise InputFileError(f"{path}: line {n}: expected the header {','.join(_HEADER)}")
+        raise InputFileError(f"{path}: line {n}: expected the header {headers}")
     configs: dict[str, Configuration] = {}
     for n, line in lines[1:]:
         _csv_line(line, f"{path}: line {n}", configs)

@@ -74,7 +74,7 @@ def test_example_file_classifies(capsys):
         ("c.json", '[{"contacts": [], "extra": 1}]', r"configurations\[0\]: expected keys"),
         ("c.json", "[[[[0, 0]]]]", r"contacts\[0\]: expected"),
         ("c.json", '[[{"point": [0, 0]}]]', r'expected keys "point" and "normal"'),
-        ("c.json", "[[[[0, 0, 0], [0, 1]]]]", r"contacts\[0\]\.point: expected two coordinates"),
+        ("c.json", "[[[[0, 0, 0], [0, 1]]]]", r"contacts\[0\]: expected 3-D .* 3 and 2 coord"),
         ("c.json", '[[[[0, "1/0"], [0, 1]]]]', r"\.point: coordinate is not an exact rational"),
         ("c.json", "[[[[0, true], [0, 1]]]]", r"\.point: expected a number, got true"),
         ("c.json", "[[[[0, NaN], [0, 1]]]]", "NaN is not a coordinate"),

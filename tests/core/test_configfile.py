@@ -110,6 +110,28 @@ def test_read_spatial_configurations(tmp_path):
     assert read_spatial_configurations(write(tmp_path, "bad.json", "[[")) is None
     with pytest.raises(InputFileError, match=r"contacts\[0\]: expected 3-D point and normal"):
         read_spatial_configurations(write(tmp_path, "w.json", "[[[[0, 0, 0], [0, 1, 0, 1]]]]"))
+    mixed = "[[[[0, 0, 0], [0, 0, 1]]], [[[1, 0], [0, 1]]]]"
+    with pytest.raises(
+        InputFileError, match=r"\[1\]\.contacts\[0\]: a 2-D contact in a file of 3-D"
+    ):
+        read_spatial_configurations(write(tmp_path, "m.json", mixed))
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "message"),
+    [  # 3-D files with a mistake: the error is the spatial reader's, about the mistake
+        ("a.json", '[[[["1/0", 0, 0], [0, 0, 1]]]]', r"\.point: .*not an exact rational .*'1/0'"),
+        ("b.json", "[[[[0, 0, 0], [0, 0, 1]], [[1, 0], [0, 1]]]]", "a 2-D contact in a file of"),
+        ("c.csv", "config,px,py,pz,nz,ny,nx\n", r"header config,px,py,nx,ny \(or, spatial, con"),
+    ],
+)
+def test_spatial_files_with_a_mistake_name_it(tmp_path, name, text, message):
+    path = write(tmp_path, name, text)
+    with pytest.raises(InputFileError, match=message):
+        if file_dimension(path) == 3:
+            read_spatial_configurations(path)
+        else:
+            read_configurations(path)
 
 
 def test_read_spatial_csv(tmp_path):
