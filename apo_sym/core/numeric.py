@@ -94,9 +94,17 @@ from typing import Any
 
 import numpy as np
 
+from apo_sym.core._batchfront import (
+    batch_arrays,
+    check_workers,
+    contact_presence,
+    dask_map,
+    is_dask,
+    use_kernel,
+)
 from apo_sym.core.decision import SIGNATURES, Decision, decide_rows, integer_row_function
 from apo_sym.core.states import State
-from apo_sym.errors import InvalidContactError, InvalidInputError
+from apo_sym.errors import InvalidInputError
 
 __all__ = [
     "BACKENDS",
@@ -262,7 +270,7 @@ def classify_batch(
     >>> classify_batch(points + [[[0, 0], [0, 1e-12]]], normals)   # within tol: still A1
     array(['A1', 'A'], dtype='<U2')
     """
-    if _is_dask(points) or _is_dask(normals):
+    if is_dask(points) or is_dask(normals):
         return _dask_map(points, normals, tol, workers, backend, names=True)
     return _NAMES[classify_batch_codes(points, normals, tol=tol, workers=workers, backend=backend)]
 
@@ -282,7 +290,7 @@ def classify_batch_codes(
     >>> STATE_CODES[codes[0]]
     <State.A: 'A'>
     """
-    if _is_dask(points) or _is_dask(normals):
+    if is_dask(points) or is_dask(normals):
         return _dask_map(points, normals, tol, workers, backend, names=False)
     return decide_batch(
         points, normals, tol=tol, with_maintained=False, workers=workers, backend=backend
@@ -310,7 +318,7 @@ def decide_batch(
     p, n = _arrays(points, normals)
     tol = check_tol(tol)
     count, m = p.shape[:2]
-    workers = _check_workers(workers)
+    workers = check_workers(workers)
     compiled = _use_kernel(backend, m) and m <= QUADRUPLE_LIMIT
     enumerate_up_to = QUADRUPLE_LIMIT if compiled else NUMPY_QUADRUPLE_LIMIT
     exact_mode = tol == 0.0
@@ -376,56 +384,22 @@ def decide_batch(
     return BatchDecision(codes, keep, keep_t, undecided)
 
 
-def _check_workers(workers: Any) -> int:
-    if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
-        raise InvalidInputError(f"workers must be a positive int, got {workers!r}")
-    return int(workers)
-
-
 def _use_kernel(backend: Any, m: int) -> bool:
-    if backend not in BACKENDS:
-        raise InvalidInputError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
-    if backend == "compiled" and _kernel is None:
-        raise InvalidInputError(
-            "backend='compiled' but the compiled kernel is not built (reinstall with a C "
-            "compiler: pip install -e .); use backend='auto' or 'numpy'"
-        )
-    return backend != "numpy" and _kernel is not None and m <= _kernel.MAX_M
-
-
-def _is_dask(values: Any) -> bool:
-    return type(values).__module__.startswith("dask.")
+    kernel = use_kernel(backend, BACKENDS, _kernel, "compiled kernel")
+    return kernel and m <= _kernel.MAX_M
 
 
 def _dask_map(points: Any, normals: Any, tol: Any, workers: int, backend: str, names: bool) -> Any:
     """Map the classifier over the chunks of Dask arrays chunked along configurations."""
-    import dask.array as da
-
-    tol = check_tol(tol)
-    _check_workers(workers)
+    tol = check_tol(tol)  # the arguments are checked now, not when a block is computed
+    check_workers(workers)
     _use_kernel(backend, 0)
-    points, normals = da.asarray(points), da.asarray(normals)
-    if points.ndim != 3 or points.shape[2] != 2 or points.shape != normals.shape:
-        raise InvalidInputError(
-            f"points and normals must have one shape (N, m, 2), got {points.shape} and "
-            f"{normals.shape}"
-        )
-    # one chunk along the contact and coordinate axes; configurations as chunked
-    points = points.rechunk({1: -1, 2: -1})
-    normals = normals.rechunk(points.chunks)
 
     def block(p: np.ndarray, n: np.ndarray) -> np.ndarray:
         codes = classify_batch_codes(p, n, tol=tol, workers=workers, backend=backend)
         return _NAMES[codes] if names else codes
 
-    return da.map_blocks(
-        block,
-        points,
-        normals,
-        drop_axis=[1, 2],
-        dtype=_NAMES.dtype if names else np.int8,
-        meta=np.empty((0,), dtype=_NAMES.dtype if names else np.int8),
-    )
+    return dask_map(points, normals, 2, block, _NAMES.dtype if names else np.dtype(np.int8))
 
 
 def block_size(m: int) -> int:
@@ -495,65 +469,12 @@ def _short(value: Any) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
 
 
-def _as_float_array(values: Any, what: str) -> np.ndarray:
-    if np.ma.isMaskedArray(values):  # a masked entry is absent: NaN padding, never dropped
-        if values.dtype.kind not in "fiu":
-            raise InvalidInputError(f"{what} must be a real array, got dtype {values.dtype}")
-        values = np.ma.filled(values.astype(np.float64), np.nan)
-    try:
-        array = np.asarray(values)
-    except ValueError as exc:  # ragged nested sequences
-        raise InvalidInputError(f"{what} must be an array of shape (N, m, 2): {exc}") from None
-    if array.dtype.kind not in "fiu":
-        raise InvalidInputError(
-            f"{what} must be a real float array of shape (N, m, 2), got dtype {array.dtype}"
-        )
-    if array.ndim != 3 or array.shape[2] != 2:
-        raise InvalidInputError(f"{what} must have shape (N, m, 2), got {array.shape}")
-    return array.astype(np.float64, copy=False)
-
-
-def _validate(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    p, n = _arrays(points, normals)
-    return p, n, _presence(p, n)
-
-
 def _arrays(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray]:
-    p = _as_float_array(points, "points")
-    n = _as_float_array(normals, "normals")
-    if p.shape != n.shape:
-        raise InvalidInputError(
-            f"points and normals must have the same shape, got {p.shape} and {n.shape}"
-        )
-    return p, n
+    return batch_arrays(points, normals, 2)
 
 
-def _presence(p: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """The mask of present contacts; InvalidContactError for a malformed one."""
-    with np.errstate(over="ignore", invalid="ignore"):  # huge values take the slow path
-        total = p[..., 0] + p[..., 1] + n[..., 0] + n[..., 1]
-    zero = (n[..., 0] == 0) & (n[..., 1] == 0)
-    if np.isfinite(total).all():  # fast path: every contact present and finite
-        present = np.ones(total.shape, dtype=bool)
-    else:
-        nan = np.isnan(p).sum(axis=2) + np.isnan(n).sum(axis=2)
-        present = nan == 0
-        partial = (nan > 0) & (nan < 4)
-        if partial.any():
-            k, j = np.argwhere(partial)[0]
-            raise InvalidContactError(
-                f"configuration {k} contact {j}: NaN in only some of its coordinates; an "
-                "absent contact has NaN in all of point and normal"
-            )
-        infinite = np.isinf(p).any(axis=2) | np.isinf(n).any(axis=2)
-        if infinite.any():
-            k, j = np.argwhere(infinite)[0]
-            raise InvalidContactError(f"configuration {k} contact {j}: coordinates must be finite")
-    zero &= present
-    if zero.any():
-        k, j = np.argwhere(zero)[0]
-        raise InvalidContactError(f"configuration {k} contact {j}: normal must be non-zero")
-    return present
+#: The mask of present contacts; InvalidContactError for a malformed one.
+_presence = contact_presence
 
 
 @cache

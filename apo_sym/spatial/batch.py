@@ -16,7 +16,6 @@ uses it for float input, so the two always agree.
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
@@ -24,7 +23,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from apo_sym.errors import InvalidContactError, InvalidInputError
+from apo_sym.core._batchfront import (
+    batch_arrays,
+    check_workers,
+    contact_presence,
+    dask_map,
+    is_dask,
+    use_kernel,
+)
 from apo_sym.spatial.contact import SpatialContact, spatial_row
 from apo_sym.spatial.states import SPATIAL_STATES, SpatialSignature, spatial_state
 from apo_sym.spatial.tolerance import (
@@ -168,7 +174,7 @@ def classify_batch(
     >>> names.tolist() == [classify(box).state.name, classify(box[:1]).state.name]
     True
     """
-    if _is_dask(points) or _is_dask(normals):
+    if is_dask(points) or is_dask(normals):
         return _dask_map(points, normals, tol, workers, backend, names=True)
     return _NAMES[classify_batch_codes(points, normals, tol=tol, workers=workers, backend=backend)]
 
@@ -188,7 +194,7 @@ def classify_batch_codes(
     >>> SPATIAL_STATE_CODES[codes[0]].signature
     SpatialSignature(rank=1, lineality=0, normal_rank=1, normal_lineality=0)
     """
-    if _is_dask(points) or _is_dask(normals):
+    if is_dask(points) or is_dask(normals):
         return _dask_map(points, normals, tol, workers, backend, names=False)
     decision = decide_batch(
         points, normals, tol=tol, workers=workers, backend=backend, with_maintained=False
@@ -218,7 +224,7 @@ def decide_batch(
 
     p, n = _arrays(points, normals)
     tol = check_tol(tol)
-    workers = _check_workers(workers)
+    workers = check_workers(workers)
     compiled = _use_kernel(backend)
     out = None
     if tol > 0 and compiled and p.shape[1] <= _kernel.MAX_M:  # it finds absent and invalid ones
@@ -234,40 +240,20 @@ def decide_batch(
     return SpatialBatchDecision(codes, sigs, closed, closed_t, exactly)
 
 
-def _is_dask(values: Any) -> bool:
-    return type(values).__module__.startswith("dask.")
-
-
 def _dask_map(points: Any, normals: Any, tol: Any, workers: Any, backend: Any, names: bool) -> Any:
     """Map the classifier over the blocks of Dask arrays chunked along configurations."""
-    import dask.array as da
-
     from apo_sym.core import check_tol
 
     tol = check_tol(tol)  # the arguments are checked now, not when a block is computed
-    _check_workers(workers)
+    check_workers(workers)
     _use_kernel(backend)
-    points, normals = da.asarray(points), da.asarray(normals)
-    if points.ndim != 3 or points.shape[2] != 3 or points.shape != normals.shape:
-        raise InvalidInputError(
-            f"points and normals must have one shape (N, m, 3), got {points.shape} and "
-            f"{normals.shape}"
-        )
-    for what, array in (("points", points), ("normals", normals)):
-        if array.dtype.kind not in "fiu":
-            raise InvalidInputError(f"{what} must be a real array, got dtype {array.dtype}")
-    # one block along the contact and coordinate axes; configurations as chunked
-    points = points.rechunk({1: -1, 2: -1})
-    normals = normals.rechunk(points.chunks)
     dtype = _NAMES.dtype if names else np.dtype(np.int8)
 
     def block(p: np.ndarray, n: np.ndarray) -> np.ndarray:
         codes = classify_batch_codes(p, n, tol=tol, workers=workers, backend=backend)
         return _NAMES[codes] if names else codes
 
-    return da.map_blocks(
-        block, points, normals, drop_axis=[1, 2], dtype=dtype, meta=np.empty((0,), dtype=dtype)
-    )
+    return dask_map(points, normals, 3, block, dtype)
 
 
 def _decide_undecided(p: np.ndarray, n: np.ndarray, codes, sigs, closed, closed_t) -> np.ndarray:
@@ -375,70 +361,13 @@ def _classification(
     )
 
 
-def _check_workers(workers: Any) -> int:
-    if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
-        raise InvalidInputError(f"workers must be a positive int, got {workers!r}")
-    return int(workers)
-
-
 def _use_kernel(backend: Any) -> bool:
-    if backend not in SPATIAL_BACKENDS:
-        raise InvalidInputError(
-            f"backend must be one of {', '.join(SPATIAL_BACKENDS)}, got {backend!r}"
-        )
-    if backend == "compiled" and _kernel is None:
-        raise InvalidInputError(
-            "backend='compiled' but the spatial kernel is not built (reinstall with a C "
-            "compiler: pip install -e .); use backend='auto' or 'reference'"
-        )
-    return backend != "reference" and _kernel is not None
-
-
-def _as_float_array(values: Any, what: str) -> np.ndarray:
-    if np.ma.isMaskedArray(values):  # a masked entry is absent: NaN padding, never dropped
-        if values.dtype.kind not in "fiu":
-            raise InvalidInputError(f"{what} must be a real array, got dtype {values.dtype}")
-        values = values.astype(np.float64).filled(np.nan)
-    try:
-        array = np.asarray(values)
-    except ValueError as exc:  # ragged nested sequences
-        raise InvalidInputError(f"{what} must be an array of shape (N, m, 3): {exc}") from None
-    if array.dtype.kind not in "fiu":
-        raise InvalidInputError(
-            f"{what} must be a real float array of shape (N, m, 3), got dtype {array.dtype}"
-        )
-    if array.ndim != 3 or array.shape[2] != 3:
-        raise InvalidInputError(f"{what} must have shape (N, m, 3), got {array.shape}")
-    return array.astype(np.float64, copy=False)
+    return use_kernel(backend, SPATIAL_BACKENDS, _kernel, "spatial kernel")
 
 
 def _arrays(points: Any, normals: Any) -> tuple[np.ndarray, np.ndarray]:
-    p = _as_float_array(points, "points")
-    n = _as_float_array(normals, "normals")
-    if p.shape != n.shape:
-        raise InvalidInputError(
-            f"points and normals must have the same shape, got {p.shape} and {n.shape}"
-        )
-    return p, n
+    return batch_arrays(points, normals, 3)
 
 
-def _presence(p: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """The mask of present contacts; InvalidContactError naming a malformed one."""
-    nan = np.isnan(p).sum(axis=2) + np.isnan(n).sum(axis=2)
-    present = nan == 0
-    partial = (nan > 0) & (nan < 6)
-    if partial.any():
-        k, j = np.argwhere(partial)[0]
-        raise InvalidContactError(
-            f"configuration {k} contact {j}: NaN in only some of its coordinates; an "
-            "absent contact has NaN in all of point and normal"
-        )
-    infinite = np.isinf(p).any(axis=2) | np.isinf(n).any(axis=2)
-    if infinite.any():
-        k, j = np.argwhere(infinite)[0]
-        raise InvalidContactError(f"configuration {k} contact {j}: coordinates must be finite")
-    zero = (n == 0).all(axis=2) & present
-    if zero.any():
-        k, j = np.argwhere(zero)[0]
-        raise InvalidContactError(f"configuration {k} contact {j}: normal must be non-zero")
-    return present
+#: The mask of present contacts; InvalidContactError naming a malformed one.
+_presence = contact_presence
