@@ -45,22 +45,25 @@ def run_spatial(args: argparse.Namespace) -> int:
     from apo_sym.transitions.spatial_certificate import load_spatial_transitions
     from apo_sym.transitions.spatial_formats import spatial_table, spatial_to_dot
 
-    states = load_spatial_states(args.states)
-    scenes = {e["name"]: _scene_from_json(e["scene"]) for e in states["states"]}
-    cert = load_spatial_transitions(args.certificate, scenes)
-    for line in spatial_table(cert):
-        print(line)
+    # As the planar graph's: the output directory is staged before the work (an
+    # unwritable one fails at once), and the table printed only once all is written.
+    with AtomicOutputs() as outputs:
+        stage = None if args.out is None else outputs.directory(args.out)
+        states = load_spatial_states(args.states)
+        scenes = {e["name"]: _scene_from_json(e["scene"]) for e in states["states"]}
+        cert = load_spatial_transitions(args.certificate, scenes)
+        lines = list(spatial_table(cert))
+        if stage is not None:  # both files renamed into place together
+            write_json(stage / "spatial_transitions.json", cert)
+            (stage / "spatial_transitions.dot").write_text(spatial_to_dot(cert), encoding="utf-8")
     edges = cert["transitions"]
     n_t = sum(t["motion"] == "T" for t in edges)
     done = "executed" if cert["executed"] else "derived, not executed"
-    print(
+    lines.append(
         f"{len(edges)} spatial edges ({n_t} T, {len(edges) - n_t} R), {done}; certificate verified"
     )
-    if args.out is not None:  # both files renamed into place together
-        with AtomicOutputs() as outputs:
-            stage = outputs.directory(args.out)
-            write_json(stage / "spatial_transitions.json", cert)
-            (stage / "spatial_transitions.dot").write_text(spatial_to_dot(cert), encoding="utf-8")
+    print("\n".join(lines))
+    if args.out is not None:
         print(f"wrote {args.out / 'spatial_transitions.json'}, spatial_transitions.dot")
     return 0
 

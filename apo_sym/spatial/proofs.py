@@ -70,13 +70,20 @@ def load_spatial_states(path: Path | str) -> Json:
     Raises
     ------
     VerificationError
-        If the file is missing, not JSON, or does not verify.
+        If the file is missing, not JSON, not laid out as a spatial state
+        certificate, or does not verify.
     """
     try:
         data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, RecursionError) as exc:
         raise VerificationError(f"cannot read spatial states {path}: {exc}") from exc
-    verify_states(data)
+    try:
+        verify_states(data)
+    except (KeyError, TypeError, IndexError, ValueError, AttributeError) as exc:
+        # another file's layout (the planar states.json, for one): not these certificates
+        raise VerificationError(
+            f"{path} is not a spatial state certificate ({type(exc).__name__}: {exc})"
+        ) from None
     return data
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 from apo_sym.cli.main import main
 
@@ -50,3 +51,22 @@ def test_spatial_transitions_command_refuses_a_tampered_certificate(capsys, tmp_
     states = str(COMMITTED / "spatial_states.json")
     assert main(["transitions", "--spatial", "--certificate", str(bad), "--states", states]) == 2
     assert "state after" in capsys.readouterr().err
+
+
+def test_spatial_transitions_fail_before_the_work(capsys, tmp_path):
+    """An unwritable --out, or the planar certificates, fail at once: one line, no table."""
+    from ..support.paths import ROOT
+    from ..support.spatial_cases import COMMITTED
+
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    spatial = ["--certificate", str(COMMITTED / "spatial_transitions.json")]
+    planar_states = ["--states", str(ROOT / "proofs" / "states.json")]
+    for extra, message in [
+        ([*spatial, "--out", str(blocker / "out")], "cannot write .*: Not a directory"),
+        ([*spatial, *planar_states], r"states.json is not a spatial state certificate \(TypeErr"),
+    ]:
+        assert main(["transitions", "--spatial", *extra]) == 2
+        captured = capsys.readouterr()
+        assert captured.out == "" and captured.err.count("\n") == 1
+        assert re.search(message, captured.err), captured.err
