@@ -10,7 +10,13 @@ in every position of a contact, for every entry point that takes contacts or
 rows; and the mistakes of a first session at the command line (a JSON file named
 ``.csv``, a semicolon CSV, CRLF line ends, ``.npy`` files of the wrong shape, byte
 order or dtype, Parquet files with extra, missing or null columns, out-of-range
-options, outputs on ``/dev/full`` or below a file).
+options, outputs on ``/dev/full`` or below a file).  The later groups try the
+surfaces added since: :mod:`apo_sym.solids` (poses, polyhedra, contacts, sweeps)
+with floats, NaN, 10\ :sup:`400` and degenerate bodies, and answers known by hand;
+force balance; spatial configuration files (JSON, CSV, ``.npy`` ``(N, m, 6)``,
+Parquet) through the library and ``apo-sym classify``; meshes through ``apo-sym
+modes MESH --on FIXED``; ``transitions --spatial``, ``plan`` of a 3-D scene, and
+outputs on a device or a named pipe, which must still be one afterwards.
 
 Each library call must answer or raise one ApoSymError within ``HANG_SECONDS``
 and leave its input unchanged; each command line must keep the one-line-error
@@ -224,12 +230,284 @@ def cli_cases() -> None:
         fuzzing.check_cli("command line: options", argv, " ".join(template))
 
 
+# --- the surfaces added since: solids, force balance, spatial files, meshes ----------------
+
+CUBE = [(x, y, z) for x in (0, 1) for y in (0, 1) for z in (0, 1)]
+TABLE = [(x, y, z) for x in (-2, 2) for y in (-2, 2) for z in (-1, 0)]
+BIG = 10**400
+
+
+def _moved(points, dx=0, dz=0, scale=1):
+    return [(scale * x + dx, scale * y, scale * z + dz) for x, y, z in points]
+
+
+def _solid_calls() -> dict:
+    """Hand-picked odd calls of :mod:`apo_sym.solids`: name -> (call, argument tuple)."""
+    from apo_sym import solids
+
+    box = solids.ConvexPolyhedron(CUBE)
+    beside = solids.ConvexPolyhedron(_moved(CUBE, dx=1))
+    nan, inf = float("nan"), float("inf")
+    rotation = ((0.6, 0.8, 0), (-0.8, 0.6, 0), (0, 0, 1))
+    return {
+        "polyhedron of floats": (solids.ConvexPolyhedron, ([tuple(map(float, p)) for p in CUBE],)),
+        "polyhedron of 10**400": (solids.ConvexPolyhedron, (_moved(CUBE, scale=BIG),)),
+        "polyhedron of 1/10**400": (
+            solids.ConvexPolyhedron,
+            (_moved(CUBE, scale=Fraction(1, BIG)),),
+        ),
+        "polyhedron flat": (
+            solids.ConvexPolyhedron,
+            ([(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0)],),
+        ),
+        "polyhedron of one point": (solids.ConvexPolyhedron, ([(0, 0, 0)] * 5,)),
+        "polyhedron of 2-D points": (solids.ConvexPolyhedron, ([(0, 0), (1, 0), (0, 1)],)),
+        "polyhedron of strings": (solids.ConvexPolyhedron, ([("1", "0", "0")] * 4,)),
+        "polyhedron of bools": (solids.ConvexPolyhedron, ([(True, False, False), *CUBE[:3]],)),
+        "polyhedron of 120 hull points": (
+            solids.ConvexPolyhedron,
+            ([(i, i * i, i**3) for i in range(120)],),
+        ),
+        "contacts tol nan": (lambda a, b: solids.detect_contacts(a, b, tol=nan), (box, beside)),
+        "contacts tol inf": (lambda a, b: solids.detect_contacts(a, b, tol=inf), (box, beside)),
+        "contacts of lists": (solids.detect_contacts, (CUBE, CUBE)),
+        "contacts of one box": (solids.detect_contacts, (box, box)),
+        "penetration of None": (solids.penetration, (box, None)),
+        "translation by 10**400": (solids.translation_is_free, (box, [beside], (1, 0, 0), BIG)),
+        "translation by nan": (solids.translation_is_free, (box, [beside], (1, 0, 0), nan)),
+        "translation along 0": (solids.translation_is_free, (box, [beside], (0, 0, 0), 1)),
+        "translation along floats": (solids.translation_is_free, (box, [beside], (0.1, 0, 0), 1)),
+        "screw of half-turn 10**400": (
+            lambda m, o: solids.screw_motion_is_free(m, o, solids.Screw((0, 0, 0), (0, 0, 1), BIG)),
+            (box, [beside]),
+        ),
+        "screw about a 10**300 axis": (
+            lambda m, o: solids.screw_motion_is_free(
+                m, o, solids.Screw((0, 0, 0), (0, 0, 10**300), 1)
+            ),
+            (box, [beside]),
+        ),
+        "screw of a tuple": (solids.screw_motion_is_free, (box, [beside], (0, 0, 1))),
+        "pose of a float rotation": (solids.SpatialPose, (rotation,)),
+        "pose with a reflection": (solids.SpatialPose, (((-1, 0, 0), (0, 1, 0), (0, 0, 1)),)),
+        "pose from floats, t = 1e308": (solids.SpatialPose.from_float, (rotation, (1e308, 0, 0))),
+        "pose from floats, nan": (solids.SpatialPose.from_float, (rotation, (nan, 0, 0))),
+        "pose about a 1e-320 axis": (solids.SpatialPose.from_axis_angle_float, ((1e-320, 0, 0), 1)),
+        "pose by 10**400 rad": (solids.SpatialPose.from_axis_angle_float, ((0, 0, 1), BIG)),
+        "pose from the zero quaternion": (solids.SpatialPose.from_quaternion, (0, 0, 0, 0)),
+    }
+
+
+def _wrong_answers() -> dict:
+    """Calls with a known right answer: name -> (call, expected)."""
+    import math
+
+    from apo_sym import solids
+
+    def turned(axis):  # a 1 rad turn about (1, 1, 0) moves (0, 0, 1)
+        pose = solids.SpatialPose.from_axis_angle_float(axis, 1.0)
+        return pose.apply((0, 0, 1)) != (0, 0, 1)
+
+    return {
+        "a turn about (1, 1, 0)": (lambda: turned((1.0, 1.0, 0.0)), True),
+        "a turn about (1e308, 1e308, 0)": (lambda: turned((1e308, 1e308, 0.0)), True),
+        "a turn about (1e-200, 1e-200, 0)": (lambda: turned((1e-200, 1e-200, 0.0)), True),
+        "a quarter-turn screw's angle": (
+            lambda: math.isclose(solids.Screw((0, 0, 0), (0, 0, 1), 1).angle, math.pi / 2),
+            True,
+        ),
+    }
+
+
+def _balance_calls() -> dict:
+    from apo_sym import modes
+
+    box = modes.contact_modes([((0, 0), (0, 1)), ((1, 0), (0, 1))], friction=True)
+    cube = modes.contact_modes([((x, y, 0), (0, 0, 1)) for x in (0, 1) for y in (0, 1)], planes=2)
+    g = (0, -1, Fraction(-1, 2))
+    return {
+        "balance, mu 1e400 int": (modes.balanced_modes, (box, g, BIG)),
+        "balance, mu float": (modes.balanced_modes, (box, g, 0.5)),
+        "balance, mu '1/2'": (modes.balanced_modes, (box, g, "1/2")),
+        "balance, wrench of 6 for planar": (modes.balanced_modes, (box, (0, 0, -1, 0, 0, 0), 1)),
+        "balance, wrench (f, tau) pairs": (
+            modes.balanced_modes,
+            (cube, ((0, 0, -1), (0, 0, 0)), 1),
+        ),
+        "balance, limit '2'": (lambda *a: modes.balanced_modes(*a, limit="2"), (box, g, 1)),
+        "balance, limit 0": (lambda *a: modes.balanced_modes(*a, limit=0), (box, g, 1)),
+        "balance of a list": (modes.balanced_modes, (list(box), g, 1)),
+        "force balance, mode None": (modes.force_balance, (box, None, g, 1)),
+        "force balance, mode string": (modes.force_balance, (box, "00++", g, 1)),
+        "force balance, another set's mode": (modes.force_balance, (box, cube[0], g, 1)),
+        "polyhedron contacts of hulls": (
+            lambda a, b: modes.polyhedron_contacts(a, b),
+            (TABLE, _moved(CUBE, dz=Fraction(-1, 2))),
+        ),
+        "polyhedron contacts, 10**300": (
+            modes.polyhedron_contacts,
+            (_moved(TABLE, scale=10**300), _moved(CUBE, scale=10**300)),
+        ),
+        "polyhedron contacts, edge on edge": (
+            modes.polyhedron_contacts,
+            (CUBE, _moved(CUBE, dx=1, dz=1)),
+        ),
+        "cs of 3 for 2 contacts": (
+            lambda c: modes.contact_modes(c, friction=True, cs="000"),
+            ([((0, 0), (0, 1)), ((1, 0), (0, 1))],),
+        ),
+        "cs '0+'": (
+            lambda c: modes.contact_modes(c, cs="0+"),
+            ([((0, 0), (0, 1)), ((1, 0), (0, 1))],),
+        ),
+    }
+
+
+SPATIAL_FILES = {  # spatial configuration files, for the library and the command line
+    "json 3-D": (".json", b"[[[[0,0,0],[0,0,1]],[[1,0,0],[0,0,1]]]]"),
+    "json 2-D among 3-D": (".json", b"[[[[0,0,0],[0,0,1]],[[1,0],[0,1]]]]"),
+    "json 3-D '1/0'": (".json", b'[[[["1/0",0,0],[0,0,1]]]]'),
+    "json 3-D of 4 coordinates": (".json", b"[[[[0,0,0,0],[0,0,1,0]]]]"),
+    "json 3-D NaN": (".json", b"[[[[0,0,NaN],[0,0,1]]]]"),
+    "json 3-D 5000 digits": (".json", b"[[[[0,0," + b"9" * 5000 + b"],[0,0,1]]]]"),
+    "csv 3-D reordered header": (".csv", b"config,px,py,pz,nz,ny,nx\na,0,0,0,1,0,0\n"),
+    "csv 3-D row of 2-D": (".csv", b"config,px,py,pz,nx,ny,nz\na,0,0,0,0,1\n"),
+    "npy (N, m, 6) partial NaN": (".npy", _npy(np.array([[[0, 0, np.nan, 0, 0, 1]]]))),
+    "npy (N, m, 6) 1e308": (".npy", _npy(np.array([[[0, 0, 0, 0, 0, 1], [1e308] * 6]]))),
+    "npy (N, m, 6) object": (".npy", None),  # written with allow_pickle below
+    "npy (N, 0, 6)": (".npy", _npy(np.zeros((3, 0, 6)))),
+    "npy header of 10**11 rows": (
+        ".npy",
+        _npy(np.zeros((1, 3, 6))).replace(b"(1, 3, 6)", b"(99999999999, 3, 6)"),
+    ),
+    "parquet 3-D null nz": (".parquet", None),
+    "parquet 3-D list column": (".parquet", None),
+}
+
+
+def _spatial_file_bytes(label: str, data: bytes | None) -> bytes:
+    if data is not None:
+        return data
+    if label == "npy (N, m, 6) object":
+        import io
+
+        buffer = io.BytesIO()
+        np.save(buffer, np.zeros((1, 1, 6), dtype=object), allow_pickle=True)
+        return buffer.getvalue()
+    base = {"config": ["a", "a"], "px": [0.0, 1.0], "py": [0.0] * 2, "pz": [0.0] * 2}
+    base |= {"nx": [0.0] * 2, "ny": [0.0] * 2}
+    nz = [1.0, None] if "null" in label else [[1.0], [1.0]]
+    return _parquet(**base, nz=nz)
+
+
+def new_library_cases() -> None:
+    from apo_sym import spatial
+
+    for group, calls in (
+        ("library: solids", _solid_calls()),
+        ("library: balance", _balance_calls()),
+    ):
+        for name, (call, args) in calls.items():
+            unchanged(group, name, call, *args)
+    for name, (call, expected) in _wrong_answers().items():
+        got = fuzzing.guarded("library: solids answers", name, call)
+        if got is not None and got != expected:
+            fuzzing.TALLY.fail("library: solids answers", name, f"{got!r}, expected {expected!r}")
+    work = Path(tempfile.mkdtemp(prefix="apo-sym-campaign-"))
+    for label, (suffix, data) in SPATIAL_FILES.items():
+        path = work / f"s{suffix}"
+        path.write_bytes(_spatial_file_bytes(label, data))
+        for call in (
+            spatial.classify_spatial_file,
+            lambda p: list(spatial.classify_spatial_chunks(p)),
+        ):
+            fuzzing.guarded("library: spatial files", label, lambda c=call, p=path: c(p))
+        path.unlink()
+
+
+def _obj(vertices, text: str = "") -> bytes:
+    faces = [(1, 2, 4), (1, 4, 3), (5, 7, 8), (5, 8, 6), (1, 5, 6), (1, 6, 2)]
+    faces += [(3, 4, 8), (3, 8, 7), (1, 3, 7), (1, 7, 5), (2, 6, 8), (2, 8, 4)]
+    lines = [f"v {x} {y} {z}" for x, y, z in vertices] + [f"f {a} {b} {c}" for a, b, c in faces]
+    return ("\n".join(lines) + "\n" + text).encode()
+
+
+MESHES = {  # the moving mesh of ``apo-sym modes MESH --on table.obj``
+    "cube on the table": _obj(CUBE),
+    "cube above the table": _obj(_moved(CUBE, dz=1)),
+    "cube sunk into the table": _obj(_moved(CUBE, dz=-0.5)),
+    "a NaN vertex": _obj([(float("nan"), 0, 0), *CUBE[1:]]),
+    "a cube of 1e-300": _obj(_moved(CUBE, scale=1e-300)),
+    "a vertex of 5000 digits": _obj([*CUBE[:-1], ("1" * 5000, 1, 1)]),
+    "face index 0": _obj(CUBE).replace(b"f 1 2 4\n", b"f 0 1 2\n"),
+    "face index 99": _obj(CUBE).replace(b"f 1 2 4\n", b"f 1 2 99\n"),
+    "20000 copies of the faces": _obj(CUBE) + b"f 1 2 4\n" * 20000,
+    "a 3 MB line": b"v " + b"1" * 3_000_000 + b" 0 0\n",
+    "binary junk": bytes(range(256)) * 10,
+}
+
+
+def _modes_options(paths: dict) -> list[list[str]]:
+    cube, table = paths["cube"], paths["table"]
+    return [
+        ["modes", cube, "--on", cube],
+        ["modes", cube],
+        ["modes", cube, "--on", paths["json"]],
+        ["modes", cube, "--on", paths["dir"]],
+        ["modes", cube, "--on", "/dev/zero"],
+        ["modes", cube, "--on", table, "--cs", "00"],
+        ["modes", cube, "--on", table, "--count", "--json"],
+        ["modes", cube, "--on", table, "--planes", "33"],
+        ["modes", cube, "--on", table, "--format", "matlab", "--friction"],
+        ["transitions", "--spatial", "--out", paths["below"]],
+        ["transitions", "--spatial", "--states", str(ROOT / "proofs" / "states.json")],
+        ["classify", paths["npy"], "--out", paths["pipe"]],
+        ["plan", str(ROOT / "examples" / "two_parts.yaml"), "--json", "-o", "/dev/full"],
+        ["plan", str(ROOT / "examples" / "spatial" / "peg_in_hole_3d.yaml"), "--physics"],
+    ]
+
+
+def new_cli_cases() -> None:
+    import os
+    import stat
+
+    work = Path(tempfile.mkdtemp(prefix="apo-sym-campaign-"))
+    (work / "table.obj").write_bytes(_obj(TABLE))
+    (work / "cube.obj").write_bytes(_obj(CUBE))
+    (work / "c.json").write_bytes(GOOD_JSON)
+    np.save(work / "c.npy", GOOD)
+    (work / "file").write_text("x")
+    os.mkfifo(work / "pipe")
+    for label, data in MESHES.items():
+        path = work / "moving.obj"
+        path.write_bytes(data)
+        argv = ["modes", str(path), "--on", str(work / "table.obj")]
+        fuzzing.check_cli("command line: meshes", argv, label)
+    for label, (suffix, data) in SPATIAL_FILES.items():
+        path = work / f"s{suffix}"
+        path.write_bytes(_spatial_file_bytes(label, data))
+        fuzzing.check_cli(
+            "command line: spatial files", ["classify", str(path)], label, streamed=True
+        )
+        path.unlink()
+    names = {"cube": "cube.obj", "table": "table.obj", "json": "c.json", "npy": "c.npy"}
+    paths = {key: str(work / name) for key, name in names.items()}
+    paths |= {"dir": str(work), "pipe": str(work / "pipe"), "below": str(work / "file" / "out")}
+    for argv in _modes_options(paths):
+        fuzzing.check_cli("command line: new options", argv, " ".join(argv[:1] + argv[2:]))
+    for device, kind in (("/dev/full", stat.S_ISCHR), (paths["pipe"], stat.S_ISFIFO)):
+        if not kind(os.stat(device).st_mode):  # an output renamed over it
+            fuzzing.TALLY.fail("command line: new options", device, "replaced by a regular file")
+
+
 def main() -> int:
     warnings.simplefilter("ignore")
     fuzzing.TALLY.collect = True
     fuzzing.warm_up()
     library_cases()
     cli_cases()
+    new_library_cases()
+    new_cli_cases()
     tally = fuzzing.TALLY
     failures = [{"target": t, "problem": p, "input": i} for t, p, i in tally.failures]
     report = {
