@@ -35,7 +35,13 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from apo_sym.errors import ApoSymError, InputFileError, OutputError, VerificationError
+from apo_sym.errors import (
+    ApoSymError,
+    InputFileError,
+    InvalidInputError,
+    OutputError,
+    VerificationError,
+)
 
 __all__ = [
     "GENERATED_FILE_LIMIT",
@@ -46,6 +52,7 @@ __all__ = [
     "atomic_write",
     "check_structure",
     "error_reason",
+    "input_file",
     "naming_errors",
     "one_line",
     "read_json_file",
@@ -61,6 +68,31 @@ INPUT_DEPTH_LIMIT = 100
 INPUT_VALUES_LIMIT = 2_000_000
 #: Largest generated JSON file read back (a certificate, ``transitions.json``), in bytes.
 GENERATED_FILE_LIMIT = 64 * 2**20
+
+
+def input_file(path: Any, what: str = "path") -> Path:
+    """*path* (a ``str`` or :class:`os.PathLike`, not empty) as a :class:`~pathlib.Path`.
+
+    The one check of a reader's path argument: anything else is one
+    :class:`~apo_sym.errors.InvalidInputError` (a missing file is the reader's
+    :class:`OSError`).
+
+    >>> input_file("data/c.json").name
+    'c.json'
+    >>> input_file(None)
+    Traceback (most recent call last):
+    ...
+    apo_sym.errors.InvalidInputError: path must be a str or os.PathLike file name, got NoneType
+    """
+    if isinstance(path, bytes):  # a file name as the OS gives it
+        path = os.fsdecode(path)
+    if not isinstance(path, str | os.PathLike):
+        raise InvalidInputError(
+            f"{what} must be a str or os.PathLike file name, got {type(path).__name__}"
+        )
+    if not os.fspath(path):
+        raise InvalidInputError(f"{what} is empty: name the file")
+    return Path(path)
 
 
 def read_text_limited(path: str | Path, limit: int, what: str = "input file") -> str:

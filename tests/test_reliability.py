@@ -748,3 +748,14 @@ def test_errors_name_the_final_path_not_the_staging_directory(tmp_path):
             raise InputFileError(f"{group.directory(out) / 'a.json'}: bad")
     assert str(failed.value) == f"{out / 'a.json'}: bad"
     assert not out.exists()
+
+
+@pytest.mark.parametrize("path", [None, 3, "", ["c.json"]])
+def test_file_readers_refuse_a_path_that_is_not_one(path):
+    from apo_sym.modes import file_modes
+    from apo_sym.spatial import classify_spatial_chunks, classify_spatial_file
+
+    readers = [classify_file, classify_spatial_file, classify_spatial_chunks]
+    for read in [*readers, lambda p: list(file_modes(p))]:
+        with pytest.raises(InvalidInputError, match=r"path (must be a str or os.Path|is empty)"):
+            read(path)

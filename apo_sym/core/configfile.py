@@ -62,7 +62,7 @@ from typing import Any
 
 import numpy as np
 
-from apo_sym._io import check_structure, error_reason, read_text_limited
+from apo_sym._io import check_structure, error_reason, input_file, read_text_limited
 from apo_sym.core.contact import Contact
 from apo_sym.core.npyfile import open_npy
 from apo_sym.errors import ApoSymError, InputFileError, InvalidInputError
@@ -180,7 +180,7 @@ def file_dimension(path: str | Path, fmt: str | None = None) -> int:
     >>> file_dimension(p)
     3
     """
-    path = Path(path)
+    path = input_file(path)
     fmt = file_format(path, fmt)
     try:
         if fmt == "npy":
@@ -228,7 +228,7 @@ def read_configurations(path: str | Path, fmt: str | None = None) -> list[Config
         format when it is not one of :data:`CONFIGURATION_READERS` (naming every
         format, the streamed ones of :data:`STREAM_READERS` too).
     """
-    path = Path(path)
+    path = input_file(path)
     fmt = file_format(path, fmt)
     reader = CONFIGURATION_READERS.get(fmt)
     if fmt in STREAM_READERS:
@@ -254,7 +254,7 @@ def stream_configurations(
     InvalidInputError
         For a *chunk* that is not a positive integer.
     """
-    path = Path(path)
+    path = input_file(path)
     fmt = file_format(path, fmt)
     if fmt not in STREAM_READERS:
         known = ", ".join(f".{name}" for name in STREAM_READERS)
@@ -381,7 +381,7 @@ def read_spatial_configurations(
         For a contact that is neither 2-D nor 3-D, a 2-D contact among 3-D ones, or
         a bad coordinate.
     """
-    path = Path(path)
+    path = input_file(path)
     if file_format(path, fmt) == "csv":
         return _read_spatial_csv(path)
     data = _spatial_data(path)

@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from apo_sym._io import input_file
 from apo_sym.core.classification import classify
 from apo_sym.core.configfile import (
     STREAM_CHUNK,
@@ -185,7 +186,7 @@ def classify_file(
     >>> [(c.label, c.name, c.exact) for c in classify_file(p)]
     [('a', 'A1', True), ('b', 'A', False)]
     """
-    path = Path(path)
+    path = input_file(path)
     tol = check_tol(tol)
     options = {"tol": tol, "workers": workers, "backend": backend}
     if file_format(path, fmt) in STREAM_READERS:
@@ -218,7 +219,7 @@ def classify_chunks(
         For a bad tolerance or chunk size.
     """
     tol = check_tol(tol)
-    stream = _planar(stream_configurations(path, fmt, chunk=chunk), Path(path))
+    stream = _planar(stream_configurations(path, fmt, chunk=chunk), input_file(path))
     chunks = (
         ClassifiedChunk(
             c.labels, classify_batch(c.points, c.normals, tol=tol, workers=workers, backend=backend)

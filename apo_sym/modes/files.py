@@ -20,6 +20,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from apo_sym._io import input_file
 from apo_sym.core.configfile import (
     CONFIGURATION_READERS,
     file_format,
@@ -108,7 +109,7 @@ def file_modes(
     >>> [(f.label, len(f.modes), f.kind) for f in file_modes(p)]
     [('box', 4, 'planar')]
     """
-    path = Path(path)
+    path = input_file(path)
     if is_matrix_file(path):
         yield FileModes(path.stem, modes_from_npz(path, friction=friction, cs=cs), "matrices")
         return
@@ -156,7 +157,7 @@ def load_npz(path: str | Path) -> tuple[Any, Any, Any]:
         For an unreadable, empty, truncated or damaged file, a missing ``A``, an
         array that does not hold real numbers or bad shapes.
     """
-    path = Path(path)
+    path = input_file(path)
     arrays = _read_arrays(path)
     if "A" not in arrays:
         raise InputFileError(f"{path}: expected an array A (n x d, A x <= 0 feasible)")
@@ -262,7 +263,7 @@ def stored_modes(path: str | Path) -> StoredModes | None:
     """
     from apo_sym.modes.formats import from_contact_modes, from_modus
 
-    path = Path(path)
+    path = input_file(path)
     arrays = _read_arrays(path)
     A, _, T = load_npz(path)
     n = A.shape[0]

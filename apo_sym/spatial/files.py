@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from apo_sym._io import input_file
 from apo_sym.core import (
     STREAM_CHUNK,
     STREAM_READERS,
@@ -114,7 +115,7 @@ def classify_spatial_file(
     >>> [(c.label, c.name, c.exact) for c in classify_spatial_file(p)]
     [('box', 'A2', True), ('noisy', 'A2', False)]
     """
-    path = Path(path)
+    path = input_file(path)
     tol = check_tol(tol)
     options = {"tol": tol, "workers": workers, "backend": backend}
     if file_format(path, fmt) in STREAM_READERS:
@@ -160,7 +161,7 @@ def classify_spatial_chunks(
     [['A', 'A'], ['C']]
     """
     tol = check_tol(tol)
-    stream = _spatial_stream(Path(path), fmt, chunk)
+    stream = _spatial_stream(input_file(path), fmt, chunk)
 
     def chunks() -> Iterator[ClassifiedChunk]:
         for c in stream:

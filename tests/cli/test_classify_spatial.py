@@ -151,7 +151,7 @@ def test_parquet_spatial_file_streams_across_batches(tmp_path, capsys):
         ("z.csv", "config,px,py,pz,nx,ny,nz\na,0,0,0,0,0,0\n", r"'a': contact 0: .*normal"),
         ("f.csv", "config,px,py,pz,nx,ny,nz\na,0,0,0,0,1\n", "line 2: expected 7 fields"),
         ("x.csv", "config,px,py,pz,nx,ny,nz\na,0,0,zero,0,0,1\n", "line 2, field pz: not a"),
-        ("m.json", "[[[[0, 0, 0], [0, 0, 1]], [[0, 0], [0, 1]]]]", "expected two coord"),
+        ("m.json", "[[[[0, 0, 0], [0, 0, 1]], [[0, 0], [0, 1]]]]", "a 2-D contact in a"),
         ("i.json", "[[[[0, 0, 0], [0, 0, Infinity]]]]", "Infinity"),
         ("h.json", "[[[[0.5, 0, 0], [0, 0, 1]], [[1e400, 0, 0], [0, 0, 1]]]]", "finite"),
     ],
