@@ -22,6 +22,7 @@ line), each checks what its answer must be:
 
 from __future__ import annotations
 
+import functools
 import json
 import shutil
 import tempfile
@@ -584,6 +585,51 @@ modes_cli_cases = st.tuples(
 )
 
 
+# --- force balance ------------------------------------------------------------------------
+
+
+@functools.cache
+def _box_modes() -> Any:
+    """The ss modes of a box on two table vertices (planar, friction)."""
+    from apo_sym import modes
+
+    return modes.contact_modes([((0, 0), (0, 1)), ((1, 0), (0, 1))], friction=True)
+
+
+def check_force_balance(case: tuple[Any, Any, Any, Any]) -> None:
+    """Force balance with odd wrenches, friction, limits and modes: an answer or one
+    ApoSymError, inputs unchanged; a positive scaling of the wrench balances the
+    same modes (contact forces are homogeneous)."""
+    from apo_sym import modes
+
+    wrench, mu, limit, pick = case
+    ms, target = _box_modes(), "force balance"
+
+    def balanced(w: Any, m: Any, lim: Any = None) -> list[str]:
+        return [b.mode.string for b in modes.balanced_modes(ms, w, m, limit=lim)]
+
+    got = unchanged(target, case, balanced, wrench, mu, limit)
+    if got is not None and limit is None:
+        scaled = guarded(target, case, lambda: balanced([3 * x for x in wrench], mu))
+        if scaled is not None and scaled != got:
+            TALLY.fail(target, case, f"wrench scaled by 3 balances {scaled}, not {got}")
+    mode = ms[pick % len(ms)] if isinstance(pick, int) and not isinstance(pick, bool) else pick
+    unchanged(target, case, lambda w, m: modes.force_balance(ms, mode, w, m), wrench, mu)
+
+
+_wrench_items = st.one_of(small, st.fractions(-2, 2, max_denominator=5), fuzzing.junk)
+force_balance_cases = st.tuples(
+    st.one_of(
+        st.lists(_wrench_items, min_size=3, max_size=3),
+        st.lists(_wrench_items, max_size=7),
+        fuzzing.junk,
+    ),
+    st.one_of(st.integers(0, 3), st.fractions(0, 2, max_denominator=5), fuzzing.junk),
+    st.one_of(st.none(), st.integers(-1, 3), fuzzing.junk),
+    st.one_of(st.integers(0, 30), fuzzing.junk),
+)
+
+
 TARGETS: dict[str, tuple[st.SearchStrategy, Callable[[Any], None]]] = {
     "enumerate_modes": (mode_cases, check_enumerate_modes),
     "contact_modes": (contact_mode_cases, check_contact_modes),
@@ -595,6 +641,7 @@ TARGETS: dict[str, tuple[st.SearchStrategy, Callable[[Any], None]]] = {
     "spatial.classify_batch": (batch_cases(3), check_spatial_batch),
     "apo-sym classify stream": (stream_cases, check_stream_cli),
     "apo-sym modes": (modes_cli_cases, check_modes_cli),
+    "force balance": (force_balance_cases, check_force_balance),
 }
 
 #: Every fuzz target: the first round's (:mod:`tests.support.fuzzing`) and these.
