@@ -25,7 +25,7 @@ ALLOWED = {
     "linalg": {"errors"},  # exact products, ranks, primitive vectors: the bottom layer's
     "_io": {"errors"},  # bounded reading and atomic writing, beside exact at the bottom
     "core": {"errors", "exact", "linalg", "_io"},  # _io: bounded reading of configuration files
-    "modes": {"errors", "exact", "linalg", "core"},
+    "modes": {"errors", "exact", "linalg", "_io", "core"},  # _io: the readers' path check
     "spatial": {"errors", "exact", "linalg", "_io", "core", "modes"},
     "proofs": {"errors", "exact", "linalg", "_io", "core"},
     "geometry": {"errors", "exact", "linalg", "core"},

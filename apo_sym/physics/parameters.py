@@ -35,12 +35,21 @@ __all__ = [
     "CONTACT_PRESENCE_TOLERANCE",
     "INCH",
     "KNOCK_TOLERANCE",
+    "MAX_CONTROL_PERIOD",
+    "MAX_STEPS_PER_SECOND",
     "PENETRATION_TOLERANCE",
     "POSE_TOLERANCE",
     "RESIST_TOLERANCE",
     "REST_HEIGHT_TOLERANCE",
     "PhysicsParameters",
 ]
+
+#: Most solver steps per simulated second (``1 / timestep``): a program of some ten
+#: seconds simulated is then 10\ :sup:`6` steps; more would run for hours.
+MAX_STEPS_PER_SECOND = 100_000
+#: Longest control period, ``timestep * control_steps`` (seconds): the controllers
+#: update at least 20 times a second (500 by default).
+MAX_CONTROL_PERIOD = 0.05
 
 #: One inch in metres: the scene's unit in the model's.
 INCH = float(MM_PER_INCH) / 1000
@@ -212,6 +221,23 @@ class PhysicsParameters:
                     )
         if self.control_steps != int(self.control_steps):
             raise InvalidInputError(f"control_steps must be an integer, got {self.control_steps}")
+        if self.timestep * MAX_STEPS_PER_SECOND < 1:  # a run's steps stay bounded
+            raise InvalidInputError(
+                f"timestep must be at least 1 / MAX_STEPS_PER_SECOND = "
+                f"{1 / MAX_STEPS_PER_SECOND:g} s, got {self.timestep!r}"
+            )
+        stiffest = min(self.contact_timeconst, self.weld_timeconst)
+        if 2 * self.timestep > stiffest:  # MuJoCo would silently raise the time constants (refsafe)
+            raise InvalidInputError(
+                f"timestep {self.timestep:g} s must be at most half of contact_timeconst and "
+                f"weld_timeconst ({stiffest:g} s): MuJoCo raises a time constant below two "
+                "steps (refsafe)"
+            )
+        if self.control_period > MAX_CONTROL_PERIOD:
+            raise InvalidInputError(
+                f"timestep * control_steps (the control period) must be at most "
+                f"MAX_CONTROL_PERIOD = {MAX_CONTROL_PERIOD:g} s, got {self.control_period:g}"
+            )
         low, high = self.force_band
         if not low < self.contact_force < high:
             raise InvalidInputError(

@@ -36,6 +36,7 @@ Examples
 from __future__ import annotations
 
 import math
+import numbers
 
 import mujoco
 import numpy as np
@@ -44,6 +45,7 @@ from apo_sym.apo.motions import _HALF_STEP
 from apo_sym.apo.program import build_program
 from apo_sym.apo.tables import table_to_robot
 from apo_sym.apo.taskmodel import TaskModel
+from apo_sym.errors import InvalidInputError
 from apo_sym.geometry.poses import Pose, pole
 from apo_sym.physics.controllers import (
     ControlOutcome,
@@ -337,6 +339,23 @@ def _others(task) -> set[str]:
     }
 
 
+def _check_arguments(plan, program, seed, perturb, feedback, params) -> None:
+    """One InvalidInputError for an argument of the wrong type (not an AttributeError later)."""
+    checks = [
+        ("plan", plan, TaskModel, "a TaskModel (apo_sym.apo.plan.plan_scene of a scene)"),
+        ("params", params, (PhysicsParameters, type(None)), "a PhysicsParameters or None"),
+        ("program", program, (Program, type(None)), "a robot Program or None"),
+    ]
+    for name, value, kind, wanted in checks:
+        if not isinstance(value, kind):
+            raise InvalidInputError(f"{name} must be {wanted}, got {type(value).__name__}")
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise InvalidInputError(f"seed must be a non-negative int, got {seed!r}")
+    for name, flag in (("perturb", perturb), ("feedback", feedback)):
+        if not isinstance(flag, bool | np.bool_):
+            raise InvalidInputError(f"{name} must be True or False, got {flag!r}")
+
+
 def run_physics(
     plan: TaskModel,
     program: Program | None = None,
@@ -375,6 +394,7 @@ def run_physics(
         The verdicts; ``report.ok`` is the overall one, ``report.failure`` says where
         and why the run failed.  The same inputs give the same report.
     """
+    _check_arguments(plan, program, seed, perturb, feedback, params)
     params = PhysicsParameters() if params is None else params
     program = parse_robotworld(emit_robotworld(build_program(plan) if program is None else program))
     if perturb:

@@ -8,6 +8,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from apo_sym.errors import InvalidInputError
 from apo_sym.geometry.poses import Pose
 from apo_sym.physics import INCH, PhysicsParameters, World, build_model, fixture_names
 from apo_sym.physics.model import initial_data, storage_poses
@@ -73,5 +74,13 @@ def test_parameters_are_checked():
         PhysicsParameters(contact_force=9)
     with pytest.raises(Exception, match="timestep must be a finite number > 0"):
         PhysicsParameters(timestep=math.nan)
+    for kwargs, message in [
+        ({"timestep": 1e-30}, r"timestep must be at least 1 / MAX_STEPS_PER_SECOND = 1e-05 s"),
+        ({"timestep": 10.0}, "at most half of contact_timeconst and weld_timeconst"),
+        ({"contact_timeconst": 0.0005}, r"at most half .* \(0\.0005 s\)"),
+        ({"control_steps": 10**9}, "must be at most MAX_CONTROL_PERIOD = 0.05 s"),
+    ]:
+        with pytest.raises(InvalidInputError, match=message):
+            PhysicsParameters(**kwargs)
     assert PhysicsParameters().as_dict()["force_band"] == [0.1, 8.0]
     assert np.isclose(PhysicsParameters().control_period, 0.002)

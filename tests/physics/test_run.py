@@ -116,3 +116,20 @@ def test_a_slide_without_friction_keeps_its_contact_force_at_the_target():
     (slide,) = (s for s in report.steps if s.controller == "compliant slide")
     target = report.parameters["contact_force"]
     assert target - 0.25 < slide.band[0] <= slide.band[1] < target + 0.25
+
+
+def test_arguments_of_the_wrong_type_are_one_error():
+    from apo_sym.errors import InvalidInputError
+
+    plan = example("two_parts.yaml")
+    for kwargs, message in [
+        ({"plan": None}, "plan must be a TaskModel .*, got NoneType"),
+        ({"plan": "examples/two_parts.yaml"}, "plan must be a TaskModel .*, got str"),
+        ({"params": {"density": 1}}, "params must be a PhysicsParameters or None, got dict"),
+        ({"program": "MOVE"}, "program must be a robot Program or None, got str"),
+        ({"seed": "x"}, "seed must be a non-negative int, got 'x'"),
+        ({"seed": -1}, "seed must be a non-negative int"),
+        ({"perturb": "yes"}, "perturb must be True or False"),
+    ]:
+        with pytest.raises(InvalidInputError, match=message):
+            run_physics(**{"plan": plan, **kwargs})
