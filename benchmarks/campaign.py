@@ -12,8 +12,8 @@ rows; and the mistakes of a first session at the command line (a JSON file named
 order or dtype, Parquet files with extra, missing or null columns, out-of-range
 options, outputs on ``/dev/full`` or below a file).  The later groups try the
 surfaces added since: :mod:`apo_sym.solids` (poses, polyhedra, contacts, sweeps)
-with floats, NaN, 10\ :sup:`400` and degenerate bodies, and answers known by hand;
-force balance; spatial configuration files (JSON, CSV, ``.npy`` ``(N, m, 6)``,
+with floats, NaN, 10\\ :sup:`400` and degenerate bodies, and answers known by hand;
+force balance; MuJoCo parameters; spatial configuration files (JSON, CSV, ``.npy`` ``(N, m, 6)``,
 Parquet) through the library and ``apo-sym classify``; meshes through ``apo-sym
 modes MESH --on FIXED``; ``transitions --spatial``, ``plan`` of a 3-D scene, and
 outputs on a device or a named pipe, which must still be one afterwards.
@@ -400,13 +400,33 @@ def _spatial_file_bytes(label: str, data: bytes | None) -> bytes:
     return _parquet(**base, nz=nz)
 
 
+def _physics_calls() -> dict:
+    """Odd parameters and arguments of the MuJoCo run (refused before any simulation)."""
+    from apo_sym.physics import PhysicsParameters, run_physics
+
+    def params(**kwargs):
+        return lambda: PhysicsParameters(**kwargs)
+
+    return {
+        "timestep 1e-30 s": (params(timestep=1e-30), ()),
+        "timestep 10 s": (params(timestep=10.0), ()),
+        "control_steps 10**9": (params(control_steps=10**9), ()),
+        "density 1e300": (params(density=1e300), ()),
+        "friction nan": (params(friction=float("nan")), ()),
+        "run of None": (run_physics, (None,)),
+        "run of a file name": (run_physics, ("examples/two_parts.yaml",)),
+    }
+
+
 def new_library_cases() -> None:
     from apo_sym import spatial
 
-    for group, calls in (
+    groups = [
         ("library: solids", _solid_calls()),
         ("library: balance", _balance_calls()),
-    ):
+        ("library: physics", _physics_calls()),
+    ]
+    for group, calls in groups:
         for name, (call, args) in calls.items():
             unchanged(group, name, call, *args)
     for name, (call, expected) in _wrong_answers().items():
@@ -423,6 +443,9 @@ def new_library_cases() -> None:
         ):
             fuzzing.guarded("library: spatial files", label, lambda c=call, p=path: c(p))
         path.unlink()
+    for path in (None, 3, ""):  # a path that is not one
+        for call in (spatial.classify_spatial_file, spatial.classify_spatial_chunks):
+            fuzzing.guarded("library: spatial files", repr(path), lambda c=call, p=path: c(p))
 
 
 def _obj(vertices, text: str = "") -> bytes:
