@@ -35,7 +35,13 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from apo_sym.errors import ApoSymError, InputFileError, OutputError, VerificationError
+from apo_sym.errors import (
+    ApoSymError,
+    InputFileError,
+    InvalidInputError,
+    OutputError,
+    VerificationError,
+)
 
 __all__ = [
     "GENERATED_FILE_LIMIT",
@@ -46,6 +52,7 @@ __all__ = [
     "atomic_write",
     "check_structure",
     "error_reason",
+    "input_file",
     "naming_errors",
     "one_line",
     "read_json_file",
@@ -61,6 +68,31 @@ INPUT_DEPTH_LIMIT = 100
 INPUT_VALUES_LIMIT = 2_000_000
 #: Largest generated JSON file read back (a certificate, ``transitions.json``), in bytes.
 GENERATED_FILE_LIMIT = 64 * 2**20
+
+
+def input_file(path: Any, what: str = "path") -> Path:
+    """*path* (a ``str`` or :class:`os.PathLike`, not empty) as a :class:`~pathlib.Path`.
+
+    The one check of a reader's path argument: anything else is one
+    :class:`~apo_sym.errors.InvalidInputError` (a missing file is the reader's
+    :class:`OSError`).
+
+    >>> input_file("data/c.json").name
+    'c.json'
+    >>> input_file(None)
+    Traceback (most recent call last):
+    ...
+    apo_sym.errors.InvalidInputError: path must be a str or os.PathLike file name, got NoneType
+    """
+    if isinstance(path, bytes):  # a file name as the OS gives it
+        path = os.fsdecode(path)
+    if not isinstance(path, str | os.PathLike):
+        raise InvalidInputError(
+            f"{what} must be a str or os.PathLike file name, got {type(path).__name__}"
+        )
+    if not os.fspath(path):
+        raise InvalidInputError(f"{what} is empty: name the file")
+    return Path(path)
 
 
 def read_text_limited(path: str | Path, limit: int, what: str = "input file") -> str:
@@ -296,6 +328,22 @@ def _temporary(path: Path) -> Path:
     raise AssertionError("unreachable")  # pragma: no cover
 
 
+def _check_replaceable(final: Path) -> None:
+    """Refuse a *final* path holding a device, pipe or socket (through any symlink).
+
+    A rename would put a regular file in its place (``/dev/full`` or ``/dev/null``
+    replaced, when the directory is writable), which is never what an output means.
+    """
+    try:
+        st = os.stat(final)
+    except OSError:  # nothing there (or a dangling link): a new file
+        return
+    if not (stat.S_ISREG(st.st_mode) or stat.S_ISDIR(st.st_mode)):
+        raise OSError(
+            errno.EINVAL, "not a regular file (a device, pipe or socket is never replaced)"
+        )
+
+
 def _kept_mode(final: Path) -> int | None:
     """The permission bits of the regular file at *final*, which its replacement keeps."""
     try:
@@ -427,7 +475,9 @@ class AtomicOutputs:
     previous output untouched.
 
     A new file gets the permissions of any new file (``0o666`` less the umask); a
-    file that replaces another keeps the permissions of the one it replaces.
+    file that replaces another keeps the permissions of the one it replaces.  A
+    device, pipe or socket is never replaced (``/dev/full`` stays a device): writing
+    to one is an :class:`~apo_sym.errors.OutputError`.
 
     Parameters
     ----------
@@ -481,6 +531,7 @@ class AtomicOutputs:
         if final in self._staged:
             return self._staged[final]
         try:
+            _check_replaceable(final)
             self._make_directory(final.parent)
             tmp = _temporary(final)
         except OSError as exc:
@@ -545,6 +596,7 @@ class AtomicOutputs:
 
     def _check(self, tmp: Path, final: Path) -> None:
         """Check the staged *tmp*, give it its permissions and make its content durable."""
+        _check_replaceable(final)  # a staged directory's files are named only now
         if tmp.stat().st_size == 0:
             raise OutputError("the written file is empty")
         with open(tmp, "rb") as handle:

@@ -74,7 +74,7 @@ def test_example_file_classifies(capsys):
         ("c.json", '[{"contacts": [], "extra": 1}]', r"configurations\[0\]: expected keys"),
         ("c.json", "[[[[0, 0]]]]", r"contacts\[0\]: expected"),
         ("c.json", '[[{"point": [0, 0]}]]', r'expected keys "point" and "normal"'),
-        ("c.json", "[[[[0, 0, 0], [0, 1]]]]", r"contacts\[0\]\.point: expected two coordinates"),
+        ("c.json", "[[[[0, 0, 0], [0, 1]]]]", r"contacts\[0\]: expected 3-D .* 3 and 2 coord"),
         ("c.json", '[[[[0, "1/0"], [0, 1]]]]', r"\.point: coordinate is not an exact rational"),
         ("c.json", "[[[[0, true], [0, 1]]]]", r"\.point: expected a number, got true"),
         ("c.json", "[[[[0, NaN], [0, 1]]]]", "NaN is not a coordinate"),
@@ -90,7 +90,7 @@ def test_example_file_classifies(capsys):
         ("c.csv", "config,px,py,nx,ny\n,0,0,0,1\n", "line 2, field config: the label is empty"),
         ("c.csv", "config,px,py,nx,ny\na,0,0,0,0\n", "line 2: .*normal must be non-zero"),
         ("c.csv", "config,px,py,nx,ny\na,nan,0,0,1\n", "line 2: .*must be finite"),
-        ("c.yaml", "x", "cannot tell the format"),
+        ("c.yaml", "x", r"cannot tell the format; use \.json, \.csv, \.npy, \.parquet or"),
     ],
 )
 def test_malformed_files_give_one_error_line(tmp_path, capsys, name, text, message):
