@@ -384,8 +384,8 @@ def detect_contacts(a: Any, b: Any, tol: Any = 0) -> tuple[SpatialDetectedContac
         raise InvalidInputError("tol must be a number")
     try:
         t = Fraction(tol)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"tol must be a number, got {tol!r}"[:200]) from None
+    except (TypeError, ValueError, OverflowError):  # OverflowError: an infinite float
+        raise InvalidInputError(f"tol must be a finite number, got {tol!r}"[:200]) from None
     if t < 0:
         raise InvalidInputError(f"tol must be non-negative, got {tol!r}")
     found: list[SpatialDetectedContact] = []

@@ -87,12 +87,28 @@ def _sub(a: Sequence[Fraction], b: Sequence[Fraction]) -> Vector3:
 def _facets(points: Sequence[Vector3]) -> list[tuple[tuple[int, int, int], Fraction]]:
     """Outward primitive normals and offsets of the facets of ``conv(points)``."""
     mat = cdd.gmp.matrix_from_array([[1, *p] for p in points], rep_type=cdd.RepType.GENERATOR)
-    ineq = cdd.gmp.copy_inequalities(cdd.gmp.polyhedron_from_matrix(mat))
+    # cddlib's random row order: its default order is quadratic-slow on points in convex
+    # position (200 points on the moment curve: 4.5 s against 0.3 s); the hull is the same
+    poly = cdd.gmp.polyhedron_from_matrix(mat, row_order=cdd.RowOrderType.RANDOM_ROW)
+    ineq = cdd.gmp.copy_inequalities(poly)
     out = []
     for b, *a in ineq.array:  # b + a·x ≥ 0, i.e. (−a)·x ≤ b
         n = primitive_int(integer_row([-Fraction(x) for x in a]))
         k = next(i for i in range(3) if n[i])
         out.append(((n[0], n[1], n[2]), Fraction(b) * n[k] / -Fraction(a[k])))
+    return out
+
+
+def _incidence(
+    points: Sequence[Vector3], planes: Sequence[tuple[tuple[int, int, int], Fraction]]
+) -> list[list[int]]:
+    """For each plane ``n · x = d``, the indices of the points on it (exact, on integers)."""
+    den = math.lcm(*(Fraction(c).denominator for p in points for c in p))
+    ints = [tuple(int(Fraction(c) * den) for c in p) for p in points]
+    out = []
+    for n, d in planes:
+        dl = d * den  # an integer whenever a point lies on the plane
+        out.append([i for i, p in enumerate(ints) if n[0] * p[0] + n[1] * p[1] + n[2] * p[2] == dl])
     return out
 
 
@@ -166,10 +182,13 @@ class ConvexPolyhedron:
                 "the points lie on one plane: a polyhedron needs 4 points not on a plane"
             )
         planes = _facets(pts)
-        on = [[i for i, p in enumerate(pts) if dot(n, p) == d] for n, d in planes]
+        on = _incidence(pts, planes)
+        at: list[list[int]] = [[] for _ in pts]
+        for f, ids in enumerate(on):
+            for i in ids:
+                at[i].append(f)
         # a vertex is a point on three facets with independent normals
-        verts = [i for i, p in enumerate(pts)
-                 if rank([planes[f][0] for f, ids in enumerate(on) if i in ids]) == 3]  # fmt: skip
+        verts = [i for i in range(len(pts)) if rank([planes[f][0] for f in at[i]]) == 3]
         index = {old: new for new, old in enumerate(verts)}
         vertices = tuple(pts[i] for i in verts)
         faces = []

@@ -84,14 +84,20 @@ def _vector(value: Any, what: str) -> Vector3:
 def _float(value: Any, what: str) -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise InvalidInputError(f"{what} must be a number, got {value!r}"[:200])
-    out = float(value)
+    try:
+        out = float(value)
+    except OverflowError:  # an exact number beyond the float range
+        raise InvalidInputError(f"{what} is too large for a float, got {value!r}"[:200]) from None
     if not math.isfinite(out):
         raise InvalidInputError(f"{what} must be finite, got {value!r}")
     return out
 
 
 def _grid(value: float) -> Fraction:
-    return Fraction(round(value * POSE_DENOMINATOR), POSE_DENOMINATOR)
+    scaled = value * POSE_DENOMINATOR
+    if not math.isfinite(scaled):  # a finite float near the top of the range: exactly
+        return Fraction(round(Fraction(value) * POSE_DENOMINATOR), POSE_DENOMINATOR)
+    return Fraction(round(scaled), POSE_DENOMINATOR)
 
 
 def _edge_vector(value: Any, what: str) -> Vector3:
@@ -225,13 +231,28 @@ class SpatialPose:
         >>> [float(v) for v in p.apply((1, 0, 0))]
         [0.0, 1.0, 0.0]
         """
-        ax = [_float(v, "rotation axis coordinate") for v in axis]
+        try:
+            items = tuple(axis)
+        except TypeError:
+            raise InvalidInputError(
+                f"rotation axis must be three numbers, got {axis!r}"[:200]
+            ) from None
+        exact_axis = len(items) == 3 and all(is_exact_number(v) for v in items)
+        if exact_axis:
+            exact = _vector(items, "rotation axis")
+            big = max(abs(c) for c in exact)
+            if big:  # the direction is all that counts: scaled exactly into [-1, 1]
+                exact = (exact[0] / big, exact[1] / big, exact[2] / big)
+            ax = [float(c) for c in exact]
+        else:
+            ax = [_float(v, "rotation axis coordinate") for v in items]
         if len(ax) != 3 or not any(ax):
             raise InvalidGeometryError(f"rotation axis must be a non-zero 3-vector, got {axis!r}")
+        big_float = max(abs(v) for v in ax)
+        ax = [v / big_float for v in ax]  # no overflow or underflow in the norm
         half = _float(angle, "rotation angle") / 2
         norm = math.sqrt(sum(v * v for v in ax))
-        if all(is_exact_number(v) for v in axis):
-            exact = _vector(axis, "rotation axis")
+        if exact_axis:
             # s on a grid finer by ⌈|axis|⌉, so that s·axis is within the grid's step
             fine = POSE_DENOMINATOR * math.ceil(norm)
             s = Fraction(round(math.sin(half) / norm * fine), fine)
