@@ -445,18 +445,6 @@ class _Builder(_Reader):
         not given."""
         return None if value is None else self.number(value, field)
 
-    def noise(self, value: Mapping[str, Any]) -> ObservationNoise:
-        default = ObservationNoise()
-        position = default.position
-        if "position" in value:
-            position = self.length(value["position"], "observation_noise.position")
-        angle = default.angle
-        if "angle" in value:
-            angle = self.number(value["angle"], "observation_noise.angle")
-            if self.angle_unit == "rad":
-                angle = Fraction(math.degrees(angle))
-        return ObservationNoise(position, angle)
-
 
 # --- the bodies later poses snap to --------------------------------------------------------
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 import json
 import math
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from decimal import Decimal
 from fractions import Fraction
 from pathlib import Path
@@ -28,7 +28,7 @@ from typing import Any
 
 import yaml
 
-from apo_sym.apo.scene_spec import Number, Point
+from apo_sym.apo.scene_spec import Number, ObservationNoise, Point
 from apo_sym.errors import InputFileError, SceneFileError
 
 __all__ = [
@@ -247,6 +247,26 @@ class _Reader:
     def point(self, value: Sequence[Any], field: str) -> Point:
         """An ``[x, y]`` point in inches."""
         return (self.length(value[0], f"{field}[0]"), self.length(value[1], f"{field}[1]"))
+
+    def noise(self, value: Mapping[str, Any]) -> ObservationNoise:
+        """A file's ``observation_noise`` (planar or spatial): ``position`` in inches,
+        ``angle`` in degrees; a bound left out keeps :class:`ObservationNoise`'s default.
+
+        >>> r = _Reader("s")
+        >>> r.scale = Fraction(5, 127)  # millimetres
+        >>> r.noise({"position": Decimal("0.05")})
+        ObservationNoise(position=Fraction(1, 508), angle=Fraction(1, 10))
+        """
+        default = ObservationNoise()
+        position = default.position
+        if "position" in value:
+            position = self.length(value["position"], "observation_noise.position")
+        angle = default.angle
+        if "angle" in value:
+            angle = self.number(value["angle"], "observation_noise.angle")
+            if self.angle_unit == "rad":
+                angle = Fraction(math.degrees(angle))
+        return ObservationNoise(position, angle)
 
 
 def _num(v: Number) -> str:

@@ -23,7 +23,6 @@ from typing import Any
 
 from apo_sym.apo.scene_reading import SCENE_SIZE_LIMIT, _format_of, _Reader, read_scene_data
 from apo_sym.apo.scene_schema import LENGTH_UNITS, SCENE_FORMAT
-from apo_sym.apo.scene_spec import ObservationNoise
 from apo_sym.apo3d.spatial_rules import _Context, place
 from apo_sym.apo3d.spatial_schema import SPACE_3D, _schema_problems
 from apo_sym.apo3d.spatial_shapes import shape_pieces
@@ -296,18 +295,3 @@ class _Builder(_Reader):
             out.append(SpatialObservation(part.name, placed))
             bodies[part.name] = part.placed(placed[-1])
         return out
-
-    def noise(self, value: Mapping[str, Any]) -> ObservationNoise:
-        import math
-        from fractions import Fraction
-
-        default = ObservationNoise()
-        position = default.position
-        if "position" in value:
-            position = self.length(value["position"], "observation_noise.position")
-        angle = default.angle
-        if "angle" in value:
-            angle = self.number(value["angle"], "observation_noise.angle")
-            if self.angle_unit == "rad":
-                angle = Fraction(math.degrees(angle))
-        return ObservationNoise(position, angle)
