@@ -11,7 +11,11 @@ printed, one line each on stderr, and the exit status is 2.
 
 A file that says ``space: 3d`` is a spatial scene (:doc:`/scenefile3d`), checked by
 :func:`apo_sym.apo3d.check_spatial_scene_data` (mesh paths relative to the file) and
-summarised with its solids and exact poses.
+summarised with its solids and exact poses.  ``--plot DIR`` then recognises every key
+frame (:func:`apo_sym.apo3d.recognise_spatial`), prints each frame's state and number
+of contacts, and writes one storyboard per part into DIR
+(:func:`apo_sym.viz.spatial_scene.plot_spatial_storyboard`); a frame that cannot be
+recognised is one error line and exit status 2, and nothing is written.
 """
 
 from __future__ import annotations
@@ -20,7 +24,7 @@ import argparse
 import sys
 from fractions import Fraction
 
-from apo_sym.cli._common import command, input_path
+from apo_sym.cli._common import command, input_path, output_path
 
 HELP = "check a scene file, list every problem or summarise what was understood"
 DESCRIPTION = (
@@ -34,6 +38,12 @@ DESCRIPTION = (
 def register(sub: argparse._SubParsersAction) -> None:
     p = command(sub, "validate", run, HELP, description=DESCRIPTION)
     p.add_argument("file", type=input_path, help="scene file (.yaml/.yml or .json)")
+    p.add_argument(
+        "--plot",
+        type=output_path,
+        metavar="DIR",
+        help="spatial scenes: recognise every key frame and write a storyboard per part",
+    )
 
 
 def _n(v) -> str:
@@ -131,7 +141,7 @@ def _pose3(p) -> str:
     return f"({xyz}), rpy ({rpy})°{rule}"
 
 
-def _run_spatial(data, path) -> int:
+def _run_spatial(data, path, plot) -> int:
     from apo_sym.apo3d import check_spatial_scene_data
 
     spec, problems = check_spatial_scene_data(data, source=str(path), base=path.parent)
@@ -144,7 +154,22 @@ def _run_spatial(data, path) -> int:
         )
         return 2
     print("\n".join(spatial_summary(spec)))
+    if plot is not None:
+        _plot_spatial(spec, plot)
     return 0
+
+
+def _plot_spatial(spec, directory) -> None:
+    """Recognise the scene and write its storyboards (a failure raises, nothing written)."""
+    from apo_sym.apo3d import recognise_spatial
+    from apo_sym.viz.spatial_scene import plot_spatial_storyboard
+
+    frames = recognise_spatial(spec)
+    for f in frames:
+        n = len(f.contacts)
+        print(f"recognised {f.part} {f.label}: {f.state_name}, {n} contact{'s' * (n != 1)}")
+    for written in plot_spatial_storyboard(spec, frames, directory):
+        print(f"wrote {written}")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -165,7 +190,14 @@ def run(args: argparse.Namespace) -> int:
     from apo_sym.apo3d import is_spatial_scene
 
     if is_spatial_scene(data):
-        return _run_spatial(data, path)
+        return _run_spatial(data, path, args.plot)
+    if args.plot is not None:
+        print(
+            "apo-sym validate: error: --plot draws spatial scenes (space: 3d); the pictures of "
+            f"a planar scene come from `apo-sym plan {path} --plot DIR`",
+            file=sys.stderr,
+        )
+        return 2
     spec, problems = check_scene_data(data, source=str(path))
     if problems:
         for line in problems:

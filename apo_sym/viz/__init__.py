@@ -1,7 +1,7 @@
 """Drawing (the only subpackage that imports matplotlib): regions, plots,
-Table 1 and Figures 20–23, pictures of an assembly plan, of its physics run and of
-contact modes, and the one function that writes a figure file
-(:func:`~apo_sym.viz.output.save_figure`).
+Table 1 and Figures 20–23, pictures of an assembly plan, of its physics run, of
+contact modes and of a spatial scene's key frames, and the one function that writes a
+figure file (:func:`~apo_sym.viz.output.save_figure`).
 """
 
 from __future__ import annotations
@@ -88,6 +88,17 @@ from .spatial import (
     spatial_table_tex,
     write_spatial,
 )
+from .spatial_scene import (
+    SPATIAL_CONTACT_COLOUR,
+    SPATIAL_FIXTURE_COLOUR,
+    SPATIAL_PART_COLOUR,
+    SPATIAL_PATH_COLOUR,
+    SPATIAL_PLACED_COLOUR,
+    SPATIAL_TABLE_COLOUR,
+    SPATIAL_VIEW,
+    plot_spatial_storyboard,
+    spatial_storyboard_figure,
+)
 from .spatial_transitions import (
     spatial_transitions_figure,
     write_spatial_transitions_figure,
@@ -116,6 +127,13 @@ __all__ = [
     "PNG_DPI",
     "RC_DETERMINISTIC",
     "R_EDGE_COLOUR",
+    "SPATIAL_CONTACT_COLOUR",
+    "SPATIAL_FIXTURE_COLOUR",
+    "SPATIAL_PART_COLOUR",
+    "SPATIAL_PATH_COLOUR",
+    "SPATIAL_PLACED_COLOUR",
+    "SPATIAL_TABLE_COLOUR",
+    "SPATIAL_VIEW",
     "TRANSLATION_COLOUR",
     "T_EDGE_COLOUR",
     "WINDOW",
@@ -141,6 +159,7 @@ __all__ = [
     "plot_physics_paths",
     "plot_physics_run",
     "plot_polygon",
+    "plot_spatial_storyboard",
     "plot_storyboard",
     "plot_translation_fan",
     "region_geometry",
@@ -148,6 +167,7 @@ __all__ = [
     "save_figure",
     "sense_colour",
     "spatial_figure",
+    "spatial_storyboard_figure",
     "spatial_table_csv",
     "spatial_table_markdown",
     "spatial_table_tex",

@@ -114,3 +114,32 @@ def test_validate_spatial_problems_one_line_each(tmp_path, capsys):
     assert err[1].endswith("observations[0].frames[2].touch: block has no face 'f99' (top, "
                            "bottom, left, right, front, back or f<i>)")  # fmt: skip
     assert err[2] == f"apo-sym validate: 2 problems in {path}"
+
+
+def test_plot_writes_the_storyboards_of_a_spatial_scene(tmp_path, capsys):
+    scene = ROOT / "examples" / "spatial" / "tip_over_edge_3d.yaml"
+    assert main(["validate", str(scene), "--plot", str(tmp_path / "pictures")]) == 0
+    out = capsys.readouterr().out
+    assert "recognised block frames[2]: A1, 2 contacts" in out
+    png = tmp_path / "pictures" / "block-storyboard.png"
+    assert f"wrote {png}" in out
+    assert png.read_bytes().startswith(b"\x89PNG") and png.stat().st_size > 20_000
+
+
+def test_plot_of_a_planar_scene_is_refused(tmp_path, capsys):
+    scene = ROOT / "examples" / "peg_in_slot_mm.yaml"
+    assert main(["validate", str(scene), "--plot", str(tmp_path / "p")]) == 2
+    err = capsys.readouterr().err.strip().split("\n")
+    assert len(err) == 1 and "--plot draws spatial scenes (space: 3d)" in err[0]
+    assert not (tmp_path / "p").exists()
+
+
+def test_plot_of_a_frame_that_cannot_be_recognised_writes_nothing(tmp_path, capsys):
+    data = yaml.safe_load((ROOT / "examples" / "spatial" / "tip_over_edge_3d.yaml").read_text())
+    data["observations"][0]["frames"][1]["offset"] = [0, 0, -1]  # 1 mm into the table
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(yaml.safe_dump(data))
+    assert main(["validate", str(scene), "--plot", str(tmp_path / "p")]) == 2
+    err = capsys.readouterr().err.strip().split("\n")
+    assert len(err) == 1 and "block frames[1]: overlaps table by" in err[0]
+    assert not list((tmp_path / "p").glob("*.png"))
