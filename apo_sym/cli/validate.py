@@ -153,23 +153,25 @@ def _run_spatial(data, path, plot) -> int:
             file=sys.stderr,
         )
         return 2
-    print("\n".join(spatial_summary(spec)))
-    if plot is not None:
-        _plot_spatial(spec, plot)
+    # with --plot, recognition and the files come first: nothing is printed before an error
+    lines = spatial_summary(spec) if plot is None else spatial_summary(spec) + _plot(spec, plot)
+    print("\n".join(lines))
     return 0
 
 
-def _plot_spatial(spec, directory) -> None:
-    """Recognise the scene and write its storyboards (a failure raises, nothing written)."""
+def _plot(spec, directory) -> list[str]:
+    """Recognise the scene and write its storyboards (a failure raises, nothing written);
+    the lines that say what was recognised and written."""
     from apo_sym.apo3d import recognise_spatial
     from apo_sym.viz.spatial_scene import plot_spatial_storyboard
 
     frames = recognise_spatial(spec)
+    written = plot_spatial_storyboard(spec, frames, directory)
+    lines = []
     for f in frames:
         n = len(f.contacts)
-        print(f"recognised {f.part} {f.label}: {f.state_name}, {n} contact{'s' * (n != 1)}")
-    for written in plot_spatial_storyboard(spec, frames, directory):
-        print(f"wrote {written}")
+        lines.append(f"recognised {f.part} {f.label}: {f.state_name}, {n} contact{'s' * (n != 1)}")
+    return lines + [f"wrote {p}" for p in written]
 
 
 def run(args: argparse.Namespace) -> int:

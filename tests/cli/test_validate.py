@@ -140,6 +140,7 @@ def test_plot_of_a_frame_that_cannot_be_recognised_writes_nothing(tmp_path, caps
     scene = tmp_path / "scene.yaml"
     scene.write_text(yaml.safe_dump(data))
     assert main(["validate", str(scene), "--plot", str(tmp_path / "p")]) == 2
-    err = capsys.readouterr().err.strip().split("\n")
-    assert len(err) == 1 and "block frames[1]: overlaps table by" in err[0]
+    out = capsys.readouterr()
+    err = out.err.strip().split("\n")
+    assert out.out == "" and len(err) == 1 and "block frames[1]: overlaps table by" in err[0]
     assert not list((tmp_path / "p").glob("*.png"))
