@@ -89,7 +89,7 @@ from .spatial import (
     write_spatial,
 )
 from .spatial_scene import (
-    SPATIAL_CONTACT_COLOUR,
+    SPATIAL_CONTACT_COLOURS,
     SPATIAL_FIXTURE_COLOUR,
     SPATIAL_PART_COLOUR,
     SPATIAL_PATH_COLOUR,
@@ -127,7 +127,7 @@ __all__ = [
     "PNG_DPI",
     "RC_DETERMINISTIC",
     "R_EDGE_COLOUR",
-    "SPATIAL_CONTACT_COLOUR",
+    "SPATIAL_CONTACT_COLOURS",
     "SPATIAL_FIXTURE_COLOUR",
     "SPATIAL_PART_COLOUR",
     "SPATIAL_PATH_COLOUR",

@@ -3,13 +3,14 @@
 One storyboard per part (:func:`plot_spatial_storyboard`): a panel for its storage pose
 on the parts table, then one per observed key frame at the work table, each drawn in
 that table's own frame.  The part is highlighted at its recognised exact pose, the
-fixtures and the parts placed before it are shaded, the table's top is light; the
-contact points are marked and each group labelled with the body it touches, and the
-panel's title gives the spatial state and the number of contacts.  Every panel of a
-storyboard has the same view and the same axis limits (a cube around the part's poses
-and the bodies it touches, in the scene's length unit), so that a motion reads from
-panel to panel.  Faces are clipped to that cube, so a long table or fence does not
-crowd the picture.
+fixtures and the parts placed before it are shaded, the table's top is light.  The
+contact points are marked, a colour per body touched, and the bodies are listed with
+their numbers of contacts in the panel's corner; the title gives the spatial state and
+the number of contacts.  Every panel of a storyboard has the same view and the same
+axis limits (a box around the part's poses and the bodies it touches, one scale on
+every axis, ticks in the scene's length unit), so that a motion reads from panel to
+panel.  Faces are clipped to that box, so a long table or fence does not crowd the
+picture.
 
 Examples
 --------
@@ -45,7 +46,7 @@ from apo_sym.solids import Solid
 from apo_sym.viz.output import RC_DETERMINISTIC, save_figure
 
 __all__ = [
-    "SPATIAL_CONTACT_COLOUR",
+    "SPATIAL_CONTACT_COLOURS",
     "SPATIAL_FIXTURE_COLOUR",
     "SPATIAL_PART_COLOUR",
     "SPATIAL_PATH_COLOUR",
@@ -64,8 +65,9 @@ SPATIAL_FIXTURE_COLOUR = "#B0B0B0"
 SPATIAL_PLACED_COLOUR = "#F0E442"
 #: Fill of the table's top.
 SPATIAL_TABLE_COLOUR = "#EDEDED"
-#: Contact points and their labels.
-SPATIAL_CONTACT_COLOUR = "#C0392B"
+#: Contact points and their labels: a colour per body touched in a storyboard, the
+#: bodies in name order.
+SPATIAL_CONTACT_COLOURS = ("#C0392B", "#7D3C98", "#D68910", "#117A65", "#1F618D")
 #: A planned motion's polyline.
 SPATIAL_PATH_COLOUR = "#009E73"
 #: The view of every panel: elevation and azimuth (degrees), as mplot3d takes them.
@@ -130,6 +132,9 @@ class _Board:
         self._collect(frames)
         if not self.frames:
             raise InvalidInputError(f"no recognised key frame of a part {part!r} to draw")
+        touched = sorted({n for f, _, _ in self.frames for n, _ in f.contacts})
+        palette = SPATIAL_CONTACT_COLOURS
+        self.colours = {n: palette[i % len(palette)] for i, n in enumerate(touched)}
 
     def _collect(self, frames: Sequence[SpatialKeyFrame]) -> None:
         """Each of the part's frames with the bodies it was recognised among."""
@@ -205,49 +210,32 @@ def _panel(ax: Any, board: _Board, index: int, lo, hi, paths) -> None:
     if paths is not None and f.label != "storage":
         pts = np.array([[float(c) for c in p] for p in paths]) * s
         ax.plot(*pts.T, color=SPATIAL_PATH_COLOUR, linewidth=1.2, linestyle="--", zorder=4)
-    _contacts(ax, f, s, float(min(hi - lo)))
+    _contacts(ax, f, s, board.colours)
     where = "storage, parts table" if f.label == "storage" else f"frame {f.label[7:-1]}, work table"
     n = len(f.contacts)
     ax.set_title(f"{where}\n{f.state_name} · {n} contact{'s' * (n != 1)}", fontsize=7)
     _axes(ax, board, lo, hi)
 
 
-def _contacts(ax: Any, f: SpatialKeyFrame, s: float, span: float) -> None:
-    """The contact points, and one label per touched body at its points' centre."""
-    if not f.contacts:
-        return
+def _contacts(ax: Any, f: SpatialKeyFrame, s: float, colours: Mapping[str, str]) -> None:
+    """The contact points, a colour per touched body, and a list of the bodies (with
+    their numbers of contacts) in the panel's corner, where no label covers a point."""
     groups: dict[str, list] = {}
     for name, d in f.contacts:
         groups.setdefault(name, []).append(d.contact)
-    for name, contacts in sorted(groups.items()):
+    for i, (name, contacts) in enumerate(sorted(groups.items())):
+        colour = colours[name]
         arr = np.array([[float(c) * s for c in k.point] for k in contacts])
-        ax.scatter(*arr.T, color=SPATIAL_CONTACT_COLOUR, s=6, depthshade=False, zorder=5)
-        ax.text(
-            *(arr.mean(axis=0) + _label_offset(contacts[0].normal, span)),
-            f"{name} ({len(contacts)})",
-            color=SPATIAL_CONTACT_COLOUR,
-            fontsize=5.5,
-            ha="center",
-            zorder=6,
-            bbox={
-                "boxstyle": "round,pad=0.1",
-                "facecolor": "white",
-                "edgecolor": "none",
-                "alpha": 0.75,
-            },
+        ax.scatter(*arr.T, color=colour, s=7, depthshade=False, zorder=5)
+        ax.text2D(
+            0.02,
+            0.97 - 0.065 * i,
+            f"● {name} ({len(contacts)})",
+            transform=ax.transAxes,
+            color=colour,
+            fontsize=6,
+            va="top",
         )
-
-
-def _label_offset(normal: Sequence[Any], span: float) -> np.ndarray:
-    """Where a body's label goes from its contacts' centre: into the body (against the
-    normal, which points from the body into the part), or towards the viewer below a
-    support, so that labels of different bodies part."""
-    n = np.array([float(c) for c in normal])
-    n /= np.linalg.norm(n)
-    if n[2] > 0.7:  # a support under the part: its label in front, below the part
-        azim = np.radians(SPATIAL_VIEW[1])
-        n = -np.array([np.cos(azim), np.sin(azim), -0.2])
-    return -0.12 * span * n
 
 
 def _axes(ax: Any, board: _Board, lo, hi) -> None:
@@ -261,10 +249,10 @@ def _axes(ax: Any, board: _Board, lo, hi) -> None:
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         axis.set_major_locator(matplotlib.ticker.MaxNLocator(4))
         axis.label.set_size(6)
-        axis.labelpad = -7 if axis is not ax.zaxis else -9
+        axis.labelpad = -7
     ax.set_xlabel(f"x ({board.unit})")
     ax.set_ylabel(f"y ({board.unit})")
-    ax.set_zlabel(f"z ({board.unit})")
+    # no z label: mplot3d puts it where the next panel covers it; the title says the unit
 
 
 def _legend() -> list:
@@ -277,10 +265,10 @@ def _legend() -> list:
             [],
             [],
             marker="o",
-            color=SPATIAL_CONTACT_COLOUR,
+            color=SPATIAL_CONTACT_COLOURS[0],
             linestyle="none",
             markersize=3,
-            label="contact points (body touched, count)",
+            label="contact points (a colour per body touched)",
         ),
         Line2D([], [], color=SPATIAL_PATH_COLOUR, linestyle="--", label="planned motion"),
     ]
@@ -309,11 +297,12 @@ def spatial_storyboard_figure(
     n = len(board.frames)
     cols = n if n <= 5 else -(-n // 2)
     rows = -(-n // cols)
-    fig = Figure(figsize=(2.3 * cols, 2.5 * rows + 0.7), layout="constrained")
+    fig = Figure(figsize=(2.4 * cols, 2.5 * rows + 0.7), layout="constrained")
     for i in range(n):
         ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
         _panel(ax, board, i, lo, hi, path)
-    fig.suptitle(f"{part}: key frames of {Path(spec.source).name}", fontsize=9)
+    title = f"{part}: key frames of {Path(spec.source).name} (lengths in {board.unit}, z up)"
+    fig.suptitle(title, fontsize=9)
     fig.legend(handles=_legend(), loc="outside lower center", ncols=3, fontsize=6)
     return fig
 

@@ -44,11 +44,12 @@ def test_a_panel_per_key_frame_titled_with_state_and_contacts(tipped):
         (axes[0].get_xlim(), axes[0].get_ylim(), axes[0].get_zlim())
     }
     assert {(ax.elev, ax.azim) for ax in axes} == {(axes[0].elev, axes[0].azim)}
-    assert axes[0].get_xlabel() == "x (mm)" and axes[0].get_zlabel() == "z (mm)"
+    assert axes[0].get_xlabel() == "x (mm)" and axes[0].get_ylabel() == "y (mm)"
+    assert fig.get_suptitle() == "block: key frames of tip_over_edge_3d.yaml (lengths in mm, z up)"
     lo, hi = axes[0].get_zlim()
     assert lo < 0 < 60 < hi  # the table's top and the block standing 60 mm tall
     labels = [t.get_text() for t in axes[3].texts]
-    assert labels == ["table (2)"]
+    assert labels == ["● table (2)"]
     assert [len(c.get_offsets()) for c in axes[3].collections[2:]] == [2]  # two points
     assert fig.legends[0].get_texts()[0].get_text() == "part, recognised pose"
 
@@ -81,7 +82,10 @@ def test_every_part_gets_a_storyboard_and_earlier_parts_are_shaded(tmp_path):
     assert [p.name for p in written] == ["box-storyboard.png", "second_box-storyboard.png"]
     fig = spatial_storyboard_figure(spec, frames, "second_box")
     last = fig.axes[-1]
-    assert sorted(t.get_text() for t in last.texts) == ["back_wall (4)", "box (4)", "table (4)"]
+    assert [t.get_text() for t in last.texts] == ["● back_wall (4)", "● box (4)", "● table (4)"]
+    colour = {t.get_text(): t.get_color() for ax in fig.axes for t in ax.texts}
+    assert len(set(colour.values())) == 3  # one colour per body, the same in every panel
+    assert fig.axes[-2].texts[1].get_color() == colour["● table (4)"]
 
 
 def test_bad_requests_are_refused(tmp_path, tipped):
