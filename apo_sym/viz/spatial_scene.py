@@ -140,7 +140,7 @@ class _Board:
         """Each of the part's frames with the bodies it was recognised among."""
         stored = dict(self.spec.parts_table.bodies())
         placed = dict(self.spec.work_table.bodies())
-        tables = {id(stored): [], id(placed): []}  # names of parts placed on each, in order
+        tables: dict[int, list[str]] = {id(stored): [], id(placed): []}  # parts placed, in order
         for f in frames:
             bodies = stored if f.label == "storage" else placed
             if f.part == self.part:
