@@ -1,4 +1,4 @@
-"""Robot programs: the command model and its dialects (RobotWorld, JSON)."""
+"""Robot programs: the command model and its dialects (RobotWorld, JSON; six-axis ``apo6``)."""
 
 from __future__ import annotations
 
@@ -24,26 +24,56 @@ from .program import (
     program_to_json,
     rotates,
 )
+from .sixaxis import (
+    MODES,
+    QUATERNION_RESOLUTION,
+    SIX_AXIS_DIALECTS,
+    SIX_AXIS_OPS,
+    SixAxisCommand,
+    close6,
+    emit6,
+    emit_apo6,
+    movel,
+    open6,
+    parse_apo6,
+    program6_from_json,
+    program6_to_json,
+    screw,
+)
 
 __all__ = [
     "ANGLE_RESOLUTION",
     "EMITTERS",
+    "MODES",
     "OPS",
+    "QUATERNION_RESOLUTION",
+    "SIX_AXIS_DIALECTS",
+    "SIX_AXIS_OPS",
     "STEPPER_RESOLUTION",
     "STEP_DECIMALS",
     "Command",
     "Program",
     "Section",
+    "SixAxisCommand",
     "approachs",
     "close",
+    "close6",
     "emit",
+    "emit6",
+    "emit_apo6",
     "emit_json",
     "emit_robotworld",
+    "movel",
     "moves",
+    "open6",
     "open_",
+    "parse_apo6",
     "parse_robotworld",
+    "program6_from_json",
+    "program6_to_json",
     "program_from_json",
     "program_step",
     "program_to_json",
     "rotates",
+    "screw",
 ]
