@@ -1,0 +1,394 @@
+"""The 3-D task model of an observed assembly: recognition, transitions, exact motions.
+
+:func:`plan_spatial_scene` follows the planar planner (:func:`apo_sym.apo.plan_scene`)
+in space:
+
+* every key frame is recognised (:func:`~apo_sym.apo3d.recognise_spatial_frame`):
+  storage among the parts table's bodies and the parts still stored, observations
+  among the work table's bodies and the parts placed before; a final key frame must
+  touch something.  A contact candidate within :data:`NEAR_FACTOR` noise reaches that
+  the reading did not take is a **near reading**, listed in the output (``--strict``
+  refuses it);
+* between consecutive key frames the motion is the exact translation or screw that
+  maps one localised pose to the next (:func:`~apo_sym.apo3d.motion_between`) — the
+  observed motion, never another; its macro is the spatial graph's edge of that kind
+  (:mod:`~apo_sym.apo3d.spatial_edges`); an observed transition between two states that
+  is not an edge is planned as observed and flagged (``in_graph`` False; refused
+  under ``strict``); every motion is swept exactly against the tables, fixtures and
+  parts placed before (:func:`~apo_sym.apo3d.motion_is_free`) and refused if blocked;
+* a part is taken off its storage along the sum of its contact normals (every
+  contact strictly opens), lifted to the safe height, turned there to the work
+  orientation, carried across and lowered to its first key frame, or, when that frame
+  is already in contact, to :data:`APPROACH_DISTANCE` above it and then lowered
+  along −z to touch (flagged in the step's ``note``: no observation shows it).
+
+Lengths are inches (robot frame) whatever the scene's units.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Mapping
+from fractions import Fraction
+
+from apo_sym.apo.recognition import NEAR_STATE_FACTOR
+from apo_sym.apo.taskmodel import Basis, Stage
+from apo_sym.apo3d.spatial_edges import SpatialEdge, spatial_edge, spatial_edges
+from apo_sym.apo3d.spatial_motions import SpatialMotion, motion_between, motion_is_free
+from apo_sym.apo3d.spatial_recognition import (
+    SPATIAL_NOISE_GATE,
+    SpatialKeyFrame,
+    _candidates,
+    recognise_spatial_frame,
+    spatial_noise_reach,
+)
+from apo_sym.apo3d.spatial_spec import SpatialSceneSpec, SpatialTableSpec
+from apo_sym.apo3d.spatial_taskmodel import (
+    SpatialGlobalMove,
+    SpatialPartTask,
+    SpatialStep,
+    SpatialTaskModel,
+    table_pose,
+)
+from apo_sym.errors import PlanningError
+from apo_sym.linalg import dot
+from apo_sym.solids import Solid, SpatialPose
+
+__all__ = [
+    "APPROACH_DISTANCE",
+    "DETACH_DISTANCE",
+    "NEAR_FACTOR",
+    "SAFE_CLEARANCE",
+    "plan_spatial_task_model",
+]
+
+#: How far (inch) a part is taken off its storage contacts before it is lifted.
+DETACH_DISTANCE = Fraction(1, 2)
+#: Height (inch) above a first key frame in contact from which the part is lowered to it.
+APPROACH_DISTANCE = Fraction(1, 2)
+#: Clearance (inch) of the safe height above the highest body, beyond the part's reach.
+SAFE_CLEARANCE = Fraction(1)
+#: A candidate contact within this many noise reaches that the reading did not take is
+#: reported as a near reading (unit: noise reaches; the planar NEAR_STATE_FACTOR).
+NEAR_FACTOR = NEAR_STATE_FACTOR
+
+
+def _robot_bodies(table: SpatialTableSpec, bodies: Mapping[str, Solid]) -> dict[str, Solid]:
+    shift = SpatialPose(translation=table.origin)
+    return {f"{table.name}.{n}": b.transformed(shift) for n, b in bodies.items()}
+
+
+def _reach(part: Solid) -> Fraction:
+    """An exact bound on how far a vertex is from the part's frame origin (inch)."""
+    return max(sum(abs(c) for c in v) for p in part.pieces for v in p.vertices)
+
+
+def _top(bodies: Mapping[str, Solid]) -> Fraction:
+    return max(v[2] for b in bodies.values() for p in b.pieces for v in p.vertices)
+
+
+def _key(name: str, d) -> tuple:
+    return (name, d.moving_touching, d.fixed_touching)
+
+
+def _near(frame: SpatialKeyFrame, part: Solid, bodies, noise) -> tuple[str, ...]:
+    """Candidate contacts within NEAR_FACTOR noise reaches that the reading left out."""
+    reach = spatial_noise_reach(part, noise)
+    tol = Fraction(max(NEAR_FACTOR, SPATIAL_NOISE_GATE) * reach).limit_denominator(10**9)
+    taken = {_key(n, d) for n, d in frame.contacts}
+    placed = part.transformed(frame.observed)
+    out = []
+    for (name, _), (_, d) in _candidates(placed, part, bodies, tol).items():
+        if _key(name, d) not in taken:
+            out.append(
+                f"a {d.kind} contact with {name} within {NEAR_FACTOR} times the declared "
+                "observation_noise is not taken"
+            )
+    return tuple(dict.fromkeys(out))
+
+
+class _Planner:
+    """One scene being planned: the graph, the bodies and the safe height."""
+
+    def __init__(self, spec: SpatialSceneSpec, strict: bool) -> None:
+        self.spec, self.strict, self.edges = spec, strict, spatial_edges()
+        self.noise = spec.observation_noise
+        self.parts_bodies = dict(spec.parts_table.bodies())
+        self.work_bodies = dict(spec.work_table.bodies())
+        self.storage: dict[str, SpatialKeyFrame] = {}
+        self.near: dict[str, tuple[str, ...]] = {}
+        for i, p in enumerate(spec.parts):
+            frame = self.recognise(
+                p.solid, p.storage.pose, self.parts_bodies, f"parts[{i}]", "storage"
+            )
+            self.storage[p.name] = frame
+            self.parts_bodies[p.name] = p.solid.transformed(frame.pose)
+        everything = {
+            **_robot_bodies(spec.parts_table, spec.parts_table.bodies()),
+            **_robot_bodies(spec.work_table, spec.work_table.bodies()),
+        }
+        stored = {
+            p.name: p.solid.transformed(table_pose(spec.parts_table, self.storage[p.name].pose))
+            for p in spec.parts
+        }
+        self.safe = _top({**everything, **stored}) + max(_reach(p.solid) for p in spec.parts)
+        self.safe += SAFE_CLEARANCE
+
+    def recognise(self, solid, pose, bodies, where: str, label: str) -> SpatialKeyFrame:
+        try:
+            frame = recognise_spatial_frame(solid, pose, bodies, self.noise, label)
+        except PlanningError as exc:
+            raise PlanningError(f"{where}: {exc}") from None
+        near = _near(frame, solid, bodies, self.noise)
+        if near:
+            self.near[f"{where}.{label}"] = near
+            if self.strict:
+                raise PlanningError(
+                    f"{where}.{label}: {solid.name} read as {frame.state_name}, "
+                    f"but {near[0]} (strict)"
+                )
+        return frame
+
+    def world(self, placed: Mapping[str, Solid], stored: set[str], held: str) -> dict[str, Solid]:
+        """Every body in the robot frame: tables, fixtures, parts placed, parts stored."""
+        spec = self.spec
+        out = {
+            **_robot_bodies(spec.parts_table, spec.parts_table.bodies()),
+            **_robot_bodies(spec.work_table, spec.work_table.bodies()),
+        }
+        for p in spec.parts:
+            if p.name in stored and p.name != held:
+                pose = table_pose(spec.parts_table, self.storage[p.name].pose)
+                out[p.name] = p.solid.transformed(pose)
+        return {**out, **{n: s for n, s in placed.items() if n != held}}
+
+
+def _check(part: Solid, motion: SpatialMotion, bodies, where: str, what: str) -> None:
+    blocked = motion_is_free(part, motion, bodies)
+    if blocked is not None:
+        raise PlanningError(
+            f"{where}: {part.name}: the {what} ({motion.kind}) runs into {blocked} (exact sweep)"
+        )
+
+
+def _detach(pl: _Planner, p, i: int, world) -> tuple[SpatialStep, ...]:
+    frame, where = pl.storage[p.name], f"parts[{i}].storage"
+    if frame.state_name == "S":
+        return ()
+    normals = {d.contact.normal for _, d in frame.contacts}
+    total = tuple(sum(Fraction(n[k]) for n in normals) for k in range(3))
+    if not any(total) or any(dot(n, total) <= 0 for n in normals):
+        raise PlanningError(
+            f"{where}: {p.name} in {frame.state_name}: no translation along its contact "
+            "normals opens every contact; take it out by hand or store it differently"
+        )
+    scale = DETACH_DISTANCE / max(abs(c) for c in total)
+    start = table_pose(pl.spec.parts_table, frame.pose)
+    end = SpatialPose(
+        start.rotation, tuple(a + scale * b for a, b in zip(start.translation, total, strict=True))
+    )
+    motion = motion_between(start, end, where)
+    _check(p.solid, motion, world, where, "detaching translation")
+    edge = spatial_edge(pl.edges, "S", frame.state_name, "T")
+    label, macro, basis = ("obs", "translate to detach along the contact normals", Basis.OBSERVED)
+    if edge is not None:
+        label, macro, basis = edge.macro, "translate to detach", Basis.GRAPH_REVERSED
+    return (
+        SpatialStep(
+            stage=Stage.DISASSEMBLY,
+            source=frame.state_name,
+            target="S",
+            label=label,
+            macro=macro,
+            motion=motion,
+            start=start,
+            end=end,
+            basis=basis,
+            note="along the sum of the contact normals",
+        ),
+    )
+
+
+def _at(
+    pose: SpatialPose, z: Fraction | None = None, shift=(0, 0, 0), rotation=None
+) -> SpatialPose:
+    t = pose.translation
+    t = (t[0] + shift[0], t[1] + shift[1], (t[2] if z is None else z) + shift[2])
+    return SpatialPose(pose.rotation if rotation is None else rotation, t)
+
+
+def _global(pl: _Planner, p, start: SpatialPose, goal: SpatialPose, world, where) -> SpatialStep:
+    """Up to the safe height, turn there, across, down to *goal* (all swept exactly)."""
+    up = _at(start, pl.safe)
+    turned = _at(up, rotation=goal.rotation)
+    over = _at(goal, pl.safe)
+    poses = [start, up, turned, over, goal]
+    motions = []
+    for a, b in itertools.pairwise(poses):
+        if a == b:
+            continue
+        m = motion_between(a, b, where)
+        _check(p.solid, m, world, where, "global move")
+        motions.append(m)
+    return SpatialStep(
+        stage=Stage.GLOBAL,
+        source="S",
+        target="S",
+        label="move",
+        macro="global move",
+        motion=SpatialGlobalMove(tuple(poses), tuple(motions)),
+        start=start,
+        end=goal,
+    )
+
+
+def _names(pl: _Planner, a: SpatialKeyFrame, b: SpatialKeyFrame, m: SpatialMotion):
+    """Label, macro, basis and whether the graph has the transition."""
+    if a.state_name == b.state_name:
+        kept = (
+            "turn about the kept contacts" if m.kind == "screw" else "slide along the kept contacts"
+        )
+        if a.state_name == "S":
+            kept = "move in free space"
+        return "obs", kept, Basis.OBSERVED, True
+    edge = spatial_edge(pl.edges, a.state_name, b.state_name, m.letter)
+    if edge is not None:
+        return edge.macro, _macro_name(edge), Basis.GRAPH, True
+    back = spatial_edge(pl.edges, b.state_name, a.state_name, m.letter)
+    if back is not None:
+        name = _macro_name(back).replace("to touch", "to detach")
+        return back.macro, name, Basis.GRAPH_REVERSED, True
+    what = "screw" if m.kind == "screw" else "translate"
+    return "obs", f"{what} as observed", Basis.OBSERVED, False
+
+
+def _macro_name(edge: SpatialEdge) -> str:
+    if edge.motion == "R":
+        return "screw about the axis to touch"
+    return {"detach": "translate to touch", "run-off": "slide until a contact is made"}.get(
+        edge.kind, "translate to touch"
+    )
+
+
+def _mode(a: SpatialKeyFrame, b: SpatialKeyFrame) -> tuple[str, tuple[str, ...]]:
+    before = {_key(n, d) for n, d in a.contacts}
+    after = {_key(n, d): f"{n}: {d.kind}" for n, d in b.contacts}
+    kept = tuple(dict.fromkeys(t for k, t in after.items() if k in before))
+    made = any(k not in before for k in after)
+    return ("guarded" if made else "compliant" if kept else "free"), kept
+
+
+def _assembly(pl, p, frames, first: SpatialPose, where: str, world) -> tuple[SpatialStep, ...]:
+    table = pl.spec.work_table
+    steps: list[SpatialStep] = []
+    if frames[0].state_name != "S":
+        end = table_pose(table, frames[0].pose)
+        m = motion_between(first, end, f"{where}.frames[0]")
+        _check(p.solid, m, world, f"{where}.frames[0]", "approach from free space")
+        edge = spatial_edge(pl.edges, "S", frames[0].state_name, "T")
+        label, macro = ("obs", "lower along -z to touch")
+        if edge is not None:
+            label, macro = edge.macro, _macro_name(edge)
+        steps.append(
+            SpatialStep(
+                stage=Stage.ASSEMBLY,
+                source="S",
+                target=frames[0].state_name,
+                label=label,
+                macro=macro,
+                motion=m,
+                start=first,
+                end=end,
+                basis=Basis.GRAPH if edge else Basis.OBSERVED,
+                in_graph=edge is not None,
+                mode="guarded",
+                note="lowered along -z from free space: no key frame shows the approach",
+            )
+        )
+    for j in range(1, len(frames)):
+        a, b, here = frames[j - 1], frames[j], f"{where}.frames[{j}]"
+        start, end = table_pose(table, a.pose), table_pose(table, b.pose)
+        m = motion_between(start, end, here)
+        if m.kind == "none":
+            continue
+        _check(p.solid, m, world, here, f"observed motion {a.state_name} -> {b.state_name}")
+        label, macro, basis, known = _names(pl, a, b, m)
+        if not known and pl.strict:
+            raise PlanningError(
+                f"{here}: {p.name}: the observed {m.kind} {a.state_name} -> {b.state_name} is "
+                "not an edge of the derived spatial transition graph (strict)"
+            )
+        mode, kept = _mode(a, b)
+        steps.append(
+            SpatialStep(
+                stage=Stage.ASSEMBLY,
+                source=a.state_name,
+                target=b.state_name,
+                label=label,
+                macro=macro,
+                motion=m,
+                start=start,
+                end=end,
+                basis=basis,
+                in_graph=known,
+                kept=kept,
+                mode=mode,
+            )
+        )
+    return tuple(steps)
+
+
+def _grasp(part: Solid) -> tuple[Fraction, Fraction, Fraction]:
+    """The tool centre in the part frame: the middle of the top of its bounding box."""
+    vs = [v for pc in part.pieces for v in pc.vertices]
+    mid = [(min(v[k] for v in vs) + max(v[k] for v in vs)) / 2 for k in range(2)]
+    return (mid[0], mid[1], max(v[2] for v in vs))
+
+
+def plan_spatial_task_model(spec: SpatialSceneSpec, *, strict: bool = False) -> SpatialTaskModel:
+    """The 3-D task model of *spec* (module text); ``strict`` refuses near readings and
+    observed transitions that are not edges of the spatial graph.
+
+    Raises
+    ------
+    PlanningError
+        A key frame cannot be read, a final pose touches nothing, a motion is blocked
+        or a storage cannot be left by one translation; with ``strict``, a near reading
+        or a transition outside the graph.
+    """
+    pl = _Planner(spec, strict)
+    placed: dict[str, Solid] = {}
+    stored = {p.name for p in spec.parts}
+    work = dict(pl.work_bodies)
+    tasks = []
+    for i, obs in enumerate(spec.observations):
+        where = f"observations[{i}]"
+        p = spec.part(obs.part)
+        frames = tuple(
+            pl.recognise(p.solid, f.pose, work, where, f"frames[{j}]")
+            for j, f in enumerate(obs.frames)
+        )
+        if frames[-1].state_name == "S":
+            raise PlanningError(
+                f"{where}.frames[{len(frames) - 1}]: the final pose of {p.name} touches nothing "
+                "within the declared observation_noise; a final key frame must show the part "
+                "in contact with the assembly"
+            )
+        world = pl.world(placed, stored, p.name)
+        idx = [q.name for q in spec.parts].index(p.name)
+        steps = list(_detach(pl, p, idx, world))
+        start = steps[-1].end if steps else table_pose(spec.parts_table, pl.storage[p.name].pose)
+        first = table_pose(spec.work_table, frames[0].pose)
+        if frames[0].state_name != "S":
+            first = _at(first, shift=(0, 0, APPROACH_DISTANCE))
+        steps.append(_global(pl, p, start, first, world, where))
+        steps += _assembly(pl, p, frames, first, where, world)
+        stored.discard(p.name)
+        final = table_pose(spec.work_table, frames[-1].pose)
+        placed[p.name] = p.solid.transformed(final)
+        work[p.name] = p.solid.transformed(frames[-1].pose)
+        near = {k: v for k, v in pl.near.items() if k.startswith((where, f"parts[{idx}]"))}
+        tasks.append(
+            SpatialPartTask(p, _grasp(p.solid), pl.storage[p.name], frames, tuple(steps), near)
+        )
+    return SpatialTaskModel(spec, tuple(tasks), pl.safe)

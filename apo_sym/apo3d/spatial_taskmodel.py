@@ -1,0 +1,126 @@
+"""The 3-D task model: per part, its key frames and the steps between them.
+
+The spatial sibling of :mod:`apo_sym.apo.taskmodel`, with the same :class:`Stage` and
+:class:`Basis`: disassembly at the parts table (off the storage), the global move
+(up to the safe height, across, down), and assembly through the observed key frames.
+Poses are exact :class:`~apo_sym.solids.SpatialPose` s in the robot frame (the table
+frame moved by the table's origin); motions are exact
+:class:`~apo_sym.apo3d.spatial_motions.SpatialMotion` s in the robot frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+from apo_sym.apo.taskmodel import Basis, Stage
+from apo_sym.apo3d.spatial_motions import SpatialMotion
+from apo_sym.apo3d.spatial_recognition import SpatialKeyFrame
+from apo_sym.apo3d.spatial_spec import SpatialPartSpec, SpatialSceneSpec, SpatialTableSpec
+from apo_sym.solids import SpatialPose
+
+__all__ = [
+    "SpatialGlobalMove",
+    "SpatialPartTask",
+    "SpatialStep",
+    "SpatialTaskModel",
+    "table_pose",
+]
+
+
+def table_pose(table: SpatialTableSpec, pose: SpatialPose) -> SpatialPose:
+    """A pose in *table*'s frame as a pose in the robot frame (exact).
+
+    >>> from apo_sym.apo3d import EXAMPLE_SPATIAL_SCENE, spatial_scene_from_data
+    >>> t = spatial_scene_from_data(EXAMPLE_SPATIAL_SCENE).work_table
+    >>> [float(v) for v in table_pose(t, SpatialPose()).translation]
+    [20.0, 0.0, 0.0]
+    """
+    return SpatialPose(translation=table.origin).compose(pose)
+
+
+@dataclass(frozen=True)
+class SpatialGlobalMove:
+    """Part poses (robot frame) the move passes through: up to the safe height, a turn
+    there when the orientations differ, across, and down."""
+
+    waypoints: tuple[SpatialPose, ...]
+    motions: tuple[SpatialMotion, ...]
+
+
+@dataclass(frozen=True, kw_only=True)
+class SpatialStep:
+    """One transition of a part's 3-D task model (built with keywords only).
+
+    Attributes
+    ----------
+    stage, basis
+        Where it happens and why it is possible (:class:`~apo_sym.apo.taskmodel.Stage`,
+        :class:`~apo_sym.apo.taskmodel.Basis`).
+    source, target
+        The spatial states' names before and after.
+    label, macro
+        The spatial graph's macro label (``T1``, ``R3``; ``obs`` for a motion planned
+        from the observations; ``move`` for the global move) and its name.
+    motion
+        The exact motion (robot frame), or the :class:`SpatialGlobalMove`.
+    start, end
+        The part's poses before and after (robot frame).
+    in_graph
+        False when the observed transition between two states is not an edge of the
+        derived spatial graph (it is planned as observed and flagged).
+    kept
+        The contacts the motion keeps, as ``"body: kind"`` texts.
+    mode
+        The robot's mode for it: ``free``, ``guarded`` (a contact is made) or
+        ``compliant`` (contacts are kept, none made).
+    note
+        Why the motion is not the observed one, when it is not (an approach from free
+        space no observation shows, a detaching move), else None.
+    """
+
+    stage: Stage
+    source: str
+    target: str
+    label: str
+    macro: str
+    motion: SpatialMotion | SpatialGlobalMove
+    start: SpatialPose
+    end: SpatialPose
+    basis: Basis = Basis.GRAPH
+    in_graph: bool = True
+    kept: tuple[str, ...] = ()
+    mode: str = "free"
+    note: str | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "stage", Stage(self.stage))
+        object.__setattr__(self, "basis", Basis(self.basis))
+
+
+@dataclass(frozen=True)
+class SpatialPartTask:
+    """The task model of one part: its key frames (table frames), grasp, steps and the
+    readings near each key frame (``near``: label -> texts)."""
+
+    part: SpatialPartSpec
+    grasp: tuple[Fraction, Fraction, Fraction]
+    storage: SpatialKeyFrame
+    frames: tuple[SpatialKeyFrame, ...]
+    steps: tuple[SpatialStep, ...]
+    near: dict[str, tuple[str, ...]] = field(default_factory=dict)
+
+    @property
+    def final(self) -> SpatialKeyFrame:
+        """The recognised final key frame."""
+        return self.frames[-1]
+
+
+@dataclass(frozen=True)
+class SpatialTaskModel:
+    """The 3-D task model of a scene: one :class:`SpatialPartTask` per observation, in
+    assembly order, and the safe height (inch, robot frame) of the global moves."""
+
+    scene: SpatialSceneSpec
+    tasks: tuple[SpatialPartTask, ...]
+    safe_height: Fraction
