@@ -35,6 +35,7 @@ if TYPE_CHECKING:  # the lazy names of _LAZY, for type checkers and editors (nev
     from .apo import check_plan as check_plan
     from .apo import load_scene_file as load_scene_file
     from .apo import plan_scene as plan_scene
+    from .apo3d import plan_spatial_scene as plan_spatial_scene
     from .core import STATE_TABLE as STATE_TABLE
     from .core import Classification as Classification
     from .core import Cone as Cone
@@ -75,6 +76,7 @@ _LAZY = {
     "check_plan": "apo",
     "load_scene_file": "apo",
     "plan_scene": "apo",
+    "plan_spatial_scene": "apo3d",
 }
 
 __all__ = [

@@ -4,7 +4,9 @@ The spatial sibling of :mod:`apo_sym.apo`: a scene file that says ``space: 3d``
 (:doc:`/scenefile3d`) describes solids on two tables and the observed poses of each
 part; :func:`load_spatial_scene_file` builds it exactly, and :func:`recognise_spatial`
 finds each key frame's contacts and its spatial contact state (one of the 95 of
-:mod:`apo_sym.spatial`).
+:mod:`apo_sym.spatial`); :func:`plan_spatial_scene` plans the assembly — the task
+model over the spatial transition graph, the six-axis program and its exact check
+(:doc:`/planning3d`).
 """
 
 from __future__ import annotations
@@ -18,6 +20,16 @@ from .spatial_building import (
     parse_spatial_scene_text,
     spatial_scene_from_data,
 )
+from .spatial_edges import SPATIAL_GRAPH_FILE, SpatialEdge, spatial_edge, spatial_edges
+from .spatial_execution import (
+    EXECUTION_DEVIATION_FLOOR,
+    GRASP_TOLERANCE,
+    SCREW_SAMPLES,
+    SPATIAL_PENETRATION_ALLOWANCE,
+    SPATIAL_POSE_TOLERANCE,
+    SpatialExecutionReport,
+    check_spatial_plan,
+)
 from .spatial_localisation import (
     SPATIAL_LOCALISATION_FLOOR,
     SPATIAL_LOCALISATION_ITERATIONS,
@@ -27,6 +39,16 @@ from .spatial_localisation import (
     localise_spatial,
     rational_spatial_pose,
 )
+from .spatial_motions import SpatialMotion, motion_between, motion_is_free
+from .spatial_plan import (
+    APPROACH_DISTANCE,
+    DETACH_DISTANCE,
+    NEAR_FACTOR,
+    SAFE_CLEARANCE,
+    plan_spatial_task_model,
+)
+from .spatial_planning import SpatialPlan, plan_spatial_scene
+from .spatial_program import build_spatial_program, quaternion_of, tool_pose
 from .spatial_recognition import (
     MAX_SPATIAL_HYPOTHESES,
     SPATIAL_CONFIRM_TOLERANCE,
@@ -47,32 +69,59 @@ from .spatial_spec import (
     SpatialSceneSpec,
     SpatialTableSpec,
 )
+from .spatial_taskmodel import (
+    SpatialGlobalMove,
+    SpatialPartTask,
+    SpatialStep,
+    SpatialTaskModel,
+    table_pose,
+)
 
 __all__ = [
+    "APPROACH_DISTANCE",
     "CUBE_OBJ",
+    "DETACH_DISTANCE",
     "EXAMPLE_SPATIAL_SCENE",
+    "EXECUTION_DEVIATION_FLOOR",
     "FACE_AXIS_TOLERANCE",
     "FACE_NAMES",
+    "GRASP_TOLERANCE",
     "MAX_SPATIAL_HYPOTHESES",
     "MESH_FACE_LIMIT",
     "MESH_FILE_LIMIT",
+    "NEAR_FACTOR",
+    "SAFE_CLEARANCE",
+    "SCREW_SAMPLES",
     "SHAPE_KEYS",
     "SPACE_3D",
     "SPATIAL_CONFIRM_TOLERANCE",
     "SPATIAL_DEPTH_TOLERANCE",
+    "SPATIAL_GRAPH_FILE",
     "SPATIAL_LOCALISATION_FLOOR",
     "SPATIAL_LOCALISATION_ITERATIONS",
     "SPATIAL_NOISE_GATE",
+    "SPATIAL_PENETRATION_ALLOWANCE",
     "SPATIAL_POSE_DENOMINATOR",
+    "SPATIAL_POSE_TOLERANCE",
     "SPATIAL_SCENE_SCHEMA",
     "ContactEquation",
     "FloatPose",
+    "SpatialEdge",
+    "SpatialExecutionReport",
+    "SpatialGlobalMove",
     "SpatialKeyFrame",
+    "SpatialMotion",
     "SpatialObservation",
     "SpatialObservedPose",
     "SpatialPartSpec",
+    "SpatialPartTask",
+    "SpatialPlan",
     "SpatialSceneSpec",
+    "SpatialStep",
     "SpatialTableSpec",
+    "SpatialTaskModel",
+    "build_spatial_program",
+    "check_spatial_plan",
     "check_spatial_scene_data",
     "face_plane",
     "is_spatial_scene",
@@ -81,10 +130,19 @@ __all__ = [
     "mesh_contacts",
     "mesh_pieces",
     "mesh_text_obj",
+    "motion_between",
+    "motion_is_free",
     "parse_spatial_scene_text",
+    "plan_spatial_scene",
+    "plan_spatial_task_model",
+    "quaternion_of",
     "rational_spatial_pose",
     "recognise_spatial",
     "recognise_spatial_frame",
+    "spatial_edge",
+    "spatial_edges",
     "spatial_noise_reach",
     "spatial_scene_from_data",
+    "table_pose",
+    "tool_pose",
 ]

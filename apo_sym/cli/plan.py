@@ -10,6 +10,9 @@ and exits 2.  ``-o FILE`` writes the program, ``--plot DIR`` the pictures of
 every stage has passed (the check included, unless skipped); a failed run
 leaves the previous files.  ``--physics`` also runs the program in MuJoCo
 (:mod:`apo_sym.physics`) as part of the check.  ``--example`` prints a starter scene.
+A spatial scene file (``space: 3d``) is planned by the 3-D planner
+(:mod:`apo_sym.cli._plan3d`); ``--schema --spatial`` and ``--example --spatial`` print
+its schema and a spatial starter scene.
 """
 
 from __future__ import annotations
@@ -37,12 +40,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("file", nargs="?", type=input_path, help="scene file (.yaml/.yml or .json)")
     flag(p, "--json", "print the plan as self-describing JSON (see --schema)")
     from apo_sym.robot.program import EMITTERS
+    from apo_sym.robot.sixaxis import SIX_AXIS_DIALECTS
 
     p.add_argument(
         "--dialect",
-        default="robotworld",
+        default=None,
         metavar="NAME",
-        help=f"robot dialect of the program: {', '.join(EMITTERS)} (default robotworld)",
+        help=f"robot dialect of the program: {', '.join(EMITTERS)} (default robotworld); "
+        f"for a spatial scene {', '.join(SIX_AXIS_DIALECTS)} (default apo6)",
     )
     p.add_argument(
         "-o",
@@ -67,6 +72,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     flag(p, "--schema", "print the JSON Schema of --json and exit")
     flag(p, "--example", "print a starter scene file and exit")
+    flag(p, "--spatial", "with --schema or --example: the spatial (3-D) one")
 
 
 #: Decimals of a printed length per unit: positions and distances, then penetrations
@@ -155,6 +161,8 @@ def run(args: argparse.Namespace) -> int:
     from apo_sym.errors import ApoSymError, InvalidInputError
     from apo_sym.robot.program import EMITTERS
 
+    if args.spatial and (args.schema or args.example):
+        return _spatial_starter(args)
     if args.schema:
         from apo_sym.apo.report import PLAN_SCHEMA
 
@@ -169,6 +177,11 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.file is None:
         raise InvalidInputError("a scene FILE is needed (or --schema, or --example)")
+    from apo_sym.cli._plan3d import is_spatial_file, run_spatial
+
+    if is_spatial_file(args.file):
+        return run_spatial(args)
+    args.dialect = args.dialect or "robotworld"
     if args.dialect not in EMITTERS:
         raise InvalidInputError(
             f"unknown robot dialect {args.dialect!r} (known: {', '.join(EMITTERS)})"
@@ -213,6 +226,22 @@ def run(args: argparse.Namespace) -> int:
             _report(args, done, stage, exc)
             raise
     _report(args, done, None, None)
+    return 0
+
+
+def _spatial_starter(args: argparse.Namespace) -> int:
+    """``--schema --spatial`` / ``--example --spatial``: the 3-D plan's schema, or the
+    spatial starter scene as YAML."""
+    if args.schema:
+        from apo_sym.apo3d.spatial_report import SPATIAL_PLAN_SCHEMA
+
+        print(json.dumps(SPATIAL_PLAN_SCHEMA, indent=2))
+        return 0
+    import yaml
+
+    from apo_sym.apo3d import EXAMPLE_SPATIAL_SCENE
+
+    sys.stdout.write(yaml.safe_dump(EXAMPLE_SPATIAL_SCENE, sort_keys=False))
     return 0
 
 
