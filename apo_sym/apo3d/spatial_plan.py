@@ -16,6 +16,8 @@ in space:
   is not an edge is planned as observed and flagged (``in_graph`` False; refused
   under ``strict``); every motion is swept exactly against the tables, fixtures and
   parts placed before (:func:`~apo_sym.apo3d.motion_is_free`) and refused if blocked;
+* a final key frame must be supported against gravity (some contact normal points up;
+  otherwise the part would fall along −z when released) and is refused if not;
 * a part is taken off its storage along the sum of its contact normals (every
   contact strictly opens), lifted to the safe height, turned there to the work
   orientation, carried across and lowered to its first key frame, or, when that frame
@@ -137,8 +139,9 @@ class _Planner:
     def recognise(self, solid, pose, bodies, where: str, label: str) -> SpatialKeyFrame:
         try:
             frame = recognise_spatial_frame(solid, pose, bodies, self.noise, label)
-        except PlanningError as exc:
-            raise PlanningError(f"{where}: {exc}") from None
+        except PlanningError as exc:  # the field first, as the planar messages have it
+            text = str(exc).removeprefix(f"{solid.name} {label}: ")
+            raise PlanningError(f"{where}.{label}: {solid.name}: {text}") from None
         near = _near(frame, solid, bodies, self.noise)
         if near:
             self.near[f"{where}.{label}"] = near
@@ -338,6 +341,17 @@ def _assembly(pl, p, frames, first: SpatialPose, where: str, world) -> tuple[Spa
     return tuple(steps)
 
 
+def _supported(frame: SpatialKeyFrame, where: str) -> None:
+    """A released part must not be free to fall: some contact normal (fixed body into
+    the part) must point up, or the translation along gravity (−z) opens every contact."""
+    if not any(d.contact.normal[2] > 0 for _, d in frame.contacts):
+        raise PlanningError(
+            f"{where}: the final pose of {frame.part} ({frame.state_name}, "
+            f"{len(frame.contacts)} contacts) is not supported: nothing under it stops it "
+            "falling along -z once released; observe it resting on its support"
+        )
+
+
 def _grasp(part: Solid) -> tuple[Fraction, Fraction, Fraction]:
     """The tool centre in the part frame: the middle of the top of its bounding box."""
     vs = [v for pc in part.pieces for v in pc.vertices]
@@ -374,6 +388,7 @@ def plan_spatial_task_model(spec: SpatialSceneSpec, *, strict: bool = False) -> 
                 "within the declared observation_noise; a final key frame must show the part "
                 "in contact with the assembly"
             )
+        _supported(frames[-1], f"{where}.frames[{len(frames) - 1}]")
         world = pl.world(placed, stored, p.name)
         idx = [q.name for q in spec.parts].index(p.name)
         steps = list(_detach(pl, p, idx, world))

@@ -1,0 +1,207 @@
+"""The 3-D planner: every spatial example plans and passes the exact check; attack
+variants of peg_in_hole_3d (built here from its YAML) are refused or flagged."""
+
+from __future__ import annotations
+
+import copy
+import functools
+from decimal import Decimal
+
+import jsonschema
+import pytest
+import yaml
+
+from apo_sym.apo3d import (
+    check_spatial_plan,
+    motion_between,
+    plan_spatial_scene,
+    plan_spatial_task_model,
+    spatial_scene_from_data,
+)
+from apo_sym.apo3d.spatial_report import SPATIAL_PLAN_SCHEMA, spatial_plan_report
+from apo_sym.errors import PlanningError, VerificationError
+from apo_sym.robot.program import Program, Section
+from apo_sym.solids import SpatialPose, translation_is_free
+from apo_sym.spatial import classify_by_double_description
+from tests.support.paths import ROOT
+
+EXAMPLES = sorted((ROOT / "examples" / "spatial").glob("*.yaml"))
+EXAMPLE = ROOT / "examples" / "spatial" / "peg_in_hole_3d.yaml"
+
+
+def _data():
+    return yaml.safe_load(EXAMPLE.read_text())
+
+
+def _peg_only():
+    """The example with the peg alone (the attacks are on it: faster, same geometry)."""
+    data = _data()
+    data["parts"] = [p for p in data["parts"] if p["name"] == "peg"]
+    data["observations"] = [o for o in data["observations"] if o["part"] == "peg"]
+    return data
+
+
+def _spec(data):
+    return spatial_scene_from_data(data, "peg_in_hole_3d.yaml", EXAMPLE.parent)
+
+
+@functools.cache
+def _planned(path):
+    from apo_sym.apo3d import load_spatial_scene_file
+
+    return plan_spatial_scene(load_spatial_scene_file(path))
+
+
+# --- the examples ------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+def test_every_spatial_example_plans_and_passes_the_check(path):
+    plan = _planned(path)
+    assert plan.execution is not None
+    assert plan.execution.final_states == {
+        t.part.name: t.final.state_name for t in plan.model.tasks
+    }
+    assert plan.execution.worst_penetration <= plan.execution.allowed_penetration
+    data = spatial_plan_report(plan.model.scene, plan=plan, file=path.name)
+    jsonschema.validate(data, SPATIAL_PLAN_SCHEMA)
+    assert data["space"] == "3d" and data["check"]["verdict"] == "passed"
+
+
+def test_peg_in_hole_plan_is_the_observed_one():
+    plan = _planned(EXAMPLE)
+    peg, lid = plan.model.tasks
+    assert [f.state_name for f in peg.frames] == ["S", "S", "B3"]
+    assert [(s.stage.value, s.source, s.target) for s in peg.steps] == [
+        ("disassembly", "A2", "S"), ("global", "S", "S"),
+        ("assembly", "S", "S"), ("assembly", "S", "B3"),
+    ]  # fmt: skip
+    # each assembly motion maps one localised key frame onto the next, exactly
+    table = plan.model.scene.work_table
+    shift = SpatialPose(translation=table.origin)
+    for step, a, b in zip(peg.steps[2:], peg.frames, peg.frames[1:], strict=False):
+        assert step.start == shift.compose(a.pose) and step.end == shift.compose(b.pose)
+        assert step.motion.end == step.end
+    # S -> B3 in one observed move is not an edge of the derived graph: flagged, guarded
+    last = peg.steps[-1]
+    assert not last.in_graph and last.basis.value == "observed" and last.mode == "guarded"
+    assert lid.steps[-1].target == "B3"
+
+
+def test_recognised_states_match_an_independent_classification():
+    plan = _planned(EXAMPLE)
+    for task in plan.model.tasks:
+        for frame in (task.storage, *task.frames):
+            contacts = [d.contact for _, d in frame.contacts]
+            assert classify_by_double_description(contacts).name == frame.state_name
+
+
+def test_strict_refuses_a_transition_outside_the_graph():
+    with pytest.raises(PlanningError, match=r"frames\[2\].*not an edge.*strict"):
+        plan_spatial_task_model(_spec(_peg_only()), strict=True)
+
+
+# --- motions -------------------------------------------------------------------------------
+
+
+def test_a_screw_is_recovered_exactly_and_swept():
+    a = SpatialPose(translation=(2, 0, 0))
+    b = SpatialPose.from_quaternion(2, 0, 1, 0, translation=(3, 1, 2))
+    m = motion_between(a, b)
+    assert m.kind == "screw" and m.screw.pose().compose(a) == b
+
+
+def test_half_turn_needs_an_intermediate_frame():
+    with pytest.raises(PlanningError, match="180 degrees"):
+        motion_between(SpatialPose(), SpatialPose.from_quaternion(0, 0, 0, 1))
+
+
+# --- attacks ------------------------------------------------------------------------------
+
+
+def _final(data):
+    return data["observations"][0]["frames"][-1]
+
+
+def test_final_pose_lowered_into_its_support_is_refused():
+    data = _peg_only()
+    _final(data)["offset"] = [0, 0, -1]
+    with pytest.raises(PlanningError, match=r"^observations\[0\].frames\[2\]: peg: overlaps table"):
+        plan_spatial_task_model(_spec(data))
+
+
+def test_final_pose_raised_into_the_air_is_refused():
+    data = _peg_only()
+    _final(data)["offset"] = [0, 0, 1]  # still against the wall, 1 mm above the table
+    with pytest.raises(PlanningError, match=r"frames\[2\].*not supported"):
+        plan_spatial_task_model(_spec(data))
+
+
+def test_a_motion_through_a_fixture_is_refused():
+    data = _peg_only()
+    frames = data["observations"][0]["frames"]
+    frames.insert(1, {"x": 60, "y": 140, "z": 26})  # beside the block: the next move cuts it
+    spec = _spec(data)
+    with pytest.raises(PlanningError, match=r"frames\[1\]: peg: .* runs into work_table.block"):
+        plan_spatial_task_model(spec)
+    # independently: that straight translation does penetrate the block
+    frame = spec.observations[0].frames
+    peg = spec.part("peg").solid.transformed(frame[0].pose)
+    delta = [
+        b - a for a, b in zip(frame[0].pose.translation, frame[1].pose.translation, strict=True)
+    ]
+    block = spec.work_table.bodies()["block"]
+    length = sum(x * x for x in delta) ** 0.5
+    assert not translation_is_free(peg, block, delta, length)
+
+
+def test_noise_above_the_declared_bound_is_refused_or_flagged():
+    data = _peg_only()
+    _final(data)["rpy"] = [1, 0, 0]  # a 1 degree error against the declared 0.1 degree
+    try:
+        model = plan_spatial_task_model(_spec(data))
+    except PlanningError:
+        return  # refused
+    near = model.tasks[0].near
+    assert near, "a reading 1 degree off must be flagged"
+    assert any("frames[2]" in k for k in near)
+    with pytest.raises(PlanningError, match="strict"):
+        plan_spatial_task_model(_spec(data), strict=True)
+
+
+def test_position_noise_above_the_bound_into_the_wall_is_refused():
+    data = _peg_only()
+    _final(data)["offset"] = [-0.5, 0, 0]  # 0.5 mm into the wall, the noise is 0.05 mm
+    with pytest.raises(PlanningError, match="overlaps block"):
+        plan_spatial_task_model(_spec(data))
+
+
+# --- the check -------------------------------------------------------------------------------
+
+
+def test_the_check_refuses_a_program_that_stops_short():
+    plan = _planned(EXAMPLE)
+    sections = list(plan.program.sections)
+    last = sections[-1]
+    sections[-1] = Section(last.title, last.part, last.commands[-2:])  # no final motion
+    with pytest.raises(VerificationError, match="does not assemble lid"):
+        check_spatial_plan(plan.model, Program(plan.program.arm, tuple(sections)))
+
+
+def test_the_check_refuses_a_descent_into_the_table():
+    plan = _planned(EXAMPLE)
+    sections = list(plan.program.sections)
+    cmds = list(sections[2].commands)  # the peg's assembly
+    c = cmds[1]  # its guarded move onto the table, against the wall
+    args = list(c.args)
+    args[2] -= Decimal("0.1")  # a tenth of an inch lower
+    cmds[1] = type(c)(c.op, c.arm, tuple(args), c.mode)
+    sections[2] = Section(sections[2].title, sections[2].part, tuple(cmds))
+    with pytest.raises(VerificationError, match=r"program command \d+: peg penetrates .*table"):
+        check_spatial_plan(plan.model, Program(plan.program.arm, tuple(sections)))
+
+
+def test_a_copy_of_the_scene_plans_alike():
+    a = _spec(_data())
+    b = _spec(copy.deepcopy(_data()))
+    assert a == b
