@@ -370,6 +370,13 @@ def plan_spatial_task_model(spec: SpatialSceneSpec, *, strict: bool = False) -> 
         or a storage cannot be left by one translation; with ``strict``, a near reading
         or a transition outside the graph.
     """
+    try:
+        return _plan(spec, strict)
+    except PlanningError as exc:  # the file first, then the field, as planar messages
+        raise type(exc)(f"{spec.source}: {exc}") from None
+
+
+def _plan(spec: SpatialSceneSpec, strict: bool) -> SpatialTaskModel:
     pl = _Planner(spec, strict)
     placed: dict[str, Solid] = {}
     stored = {p.name for p in spec.parts}

@@ -126,7 +126,10 @@ def _final(data):
 def test_final_pose_lowered_into_its_support_is_refused():
     data = _peg_only()
     _final(data)["offset"] = [0, 0, -1]
-    with pytest.raises(PlanningError, match=r"^observations\[0\].frames\[2\]: peg: overlaps table"):
+    with pytest.raises(
+        PlanningError,
+        match=r"^peg_in_hole_3d.yaml: observations\[0\].frames\[2\]: peg: overlaps table",
+    ):
         plan_spatial_task_model(_spec(data))
 
 

@@ -386,10 +386,12 @@ def test_plot_writes_pictures(tmp_path, capsys):
     assert names == sorted(f"{s}.{e}" for s in stems for e in ("png", "svg"))
 
 
-def test_a_spatial_scene_is_refused_by_name(capsys):
-    """The planar planner does not read a ``space: 3d`` file as a broken planar one."""
+def test_the_planar_loader_refuses_a_spatial_scene_by_name():
+    """The planar loader does not read a ``space: 3d`` file as a broken planar one (the
+    command plans it with the 3-D planner: tests/cli/test_plan_spatial.py)."""
+    from apo_sym.apo.scenefile import load_scene_file
+    from apo_sym.errors import SceneFileError
+
     path = ROOT / "examples" / "spatial" / "peg_in_hole_3d.yaml"
-    assert main(["plan", str(path)]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "a spatial scene (space: 3d)" in err
-    assert "apo-sym validate" in err
+    with pytest.raises(SceneFileError, match=r"a spatial scene \(space: 3d\)"):
+        load_scene_file(path)
