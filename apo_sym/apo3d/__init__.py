@@ -59,6 +59,12 @@ from .spatial_recognition import (
     recognise_spatial_frame,
     spatial_noise_reach,
 )
+from .spatial_report import (
+    SPATIAL_PLAN_SCHEMA,
+    SPATIAL_PLAN_SCHEMA_VERSION,
+    spatial_plan_lines,
+    spatial_plan_report,
+)
 from .spatial_rules import FACE_AXIS_TOLERANCE, FACE_NAMES, face_plane
 from .spatial_schema import SPACE_3D, SPATIAL_SCENE_SCHEMA, is_spatial_scene
 from .spatial_shapes import SHAPE_KEYS
@@ -101,6 +107,8 @@ __all__ = [
     "SPATIAL_LOCALISATION_ITERATIONS",
     "SPATIAL_NOISE_GATE",
     "SPATIAL_PENETRATION_ALLOWANCE",
+    "SPATIAL_PLAN_SCHEMA",
+    "SPATIAL_PLAN_SCHEMA_VERSION",
     "SPATIAL_POSE_DENOMINATOR",
     "SPATIAL_POSE_TOLERANCE",
     "SPATIAL_SCENE_SCHEMA",
@@ -142,6 +150,8 @@ __all__ = [
     "spatial_edge",
     "spatial_edges",
     "spatial_noise_reach",
+    "spatial_plan_lines",
+    "spatial_plan_report",
     "spatial_scene_from_data",
     "table_pose",
     "tool_pose",

@@ -75,7 +75,7 @@ __all__ = [
     "screw",
 ]
 
-#: Resolution of a tool quaternion's components (dimensionless): 1e-6 turns a point
+#: Resolution of a tool quaternion's components (unit: dimensionless): 1e-6 turns a point
 #: 10 inches from the tool centre by at most about 4e-5 inch, far inside the 0.01 inch step.
 QUATERNION_RESOLUTION = Decimal("0.000001")
 #: Operation name -> whether it takes a pose.
