@@ -246,8 +246,10 @@ def _global(pl: _Planner, p, start: SpatialPose, goal: SpatialPose, world, where
 
 
 def _names(pl: _Planner, a: SpatialKeyFrame, b: SpatialKeyFrame, m: SpatialMotion):
-    """Label, macro, basis and whether the graph has the transition."""
-    if a.state_name == b.state_name:
+    """Label, macro, basis and whether the graph has the transition (a motion within one
+    state keeps every contact; one that changes them between two frames of the same
+    state name passes through states no key frame shows, and is no edge)."""
+    if a.state_name == b.state_name and _contact_keys(a) == _contact_keys(b):
         kept = (
             "turn about the kept contacts" if m.kind == "screw" else "slide along the kept contacts"
         )
@@ -271,6 +273,10 @@ def _macro_name(edge: SpatialEdge) -> str:
     return {"detach": "translate to touch", "run-off": "slide until a contact is made"}.get(
         edge.kind, "translate to touch"
     )
+
+
+def _contact_keys(frame: SpatialKeyFrame) -> set:
+    return {_key(n, d) for n, d in frame.contacts}
 
 
 def _mode(a: SpatialKeyFrame, b: SpatialKeyFrame) -> tuple[str, tuple[str, ...]]:
@@ -319,7 +325,8 @@ def _assembly(pl, p, frames, first: SpatialPose, where: str, world) -> tuple[Spa
         if not known and pl.strict:
             raise PlanningError(
                 f"{here}: {p.name}: the observed {m.kind} {a.state_name} -> {b.state_name} is "
-                "not an edge of the derived spatial transition graph (strict)"
+                "not an edge of the derived spatial transition graph; observe the key frames "
+                "between (strict)"
             )
         mode, kept = _mode(a, b)
         steps.append(

@@ -6,6 +6,7 @@ from __future__ import annotations
 import copy
 import functools
 from decimal import Decimal
+from fractions import Fraction
 
 import jsonschema
 import pytest
@@ -208,3 +209,27 @@ def test_a_copy_of_the_scene_plans_alike():
     a = _spec(_data())
     b = _spec(copy.deepcopy(_data()))
     assert a == b
+
+
+def test_a_block_tipped_over_its_edge_is_one_exact_screw_and_passes_the_check():
+    from apo_sym.apo3d import EXAMPLE_SPATIAL_SCENE
+
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    data["tables"]["work_table"]["fixtures"] = []
+    data["parts"][0]["box"] = {"size": [1, 1, 2]}
+    data["observations"][0]["frames"] = [
+        {"x": 2, "y": 2, "z": 3},
+        {"x": 2, "y": 2, "rest_on": "table"},
+        {"x": 3.5, "y": 2, "rpy": [0, 90, 0], "rest_on": "table"},  # tipped over x = 2.5
+    ]
+    plan = plan_spatial_scene(spatial_scene_from_data(data))
+    tip = plan.model.tasks[0].steps[-1]
+    screw = tip.motion.screw
+    assert tip.motion.kind == "screw" and round(abs(tip.motion.angle_degrees), 9) == 90
+    # the axis is the bottom edge x = 2.5 (robot frame: + the work table's x = 20), z = 0
+    assert screw.axis_point[0] == Fraction(45, 2) and screw.axis_point[2] == 0
+    assert screw.axis_direction[0] == screw.axis_direction[2] == 0 and screw.advance == 0
+    assert screw.pose().compose(tip.start) == tip.end
+    # A2 -> A2 with other contacts: through states no key frame shows, flagged
+    assert not tip.in_graph and tip.mode == "guarded"
+    assert plan.execution.final_states == {"block": "A2"}
