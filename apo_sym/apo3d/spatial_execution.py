@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 
 from apo_sym.apo.motions import PENETRATION_DEPTH_TOLERANCE
+from apo_sym.apo.scene_schema import LENGTH_UNITS
 from apo_sym.apo.scene_spec import ObservationNoise
 from apo_sym.apo.taskmodel import Stage
 from apo_sym.apo3d.spatial_motions import SpatialMotion, motion_between
@@ -121,6 +122,11 @@ class _Run:
         self.held: tuple[str, SpatialPose] | None = None  # part, grip (part -> tool)
         self.tool: SpatialPose | None = None
 
+    def length(self, inches: float) -> str:
+        """A length (inch) in the scene's unit, named, for a message."""
+        unit = self.model.scene.units[0]
+        return f"{inches / float(LENGTH_UNITS[unit]):.4g} {unit}"
+
     def bodies(self, held: str) -> dict[str, Solid]:
         parts = {
             n: self.solids[n].transformed(p) for n, p in self.report.poses.items() if n != held
@@ -172,8 +178,9 @@ class _Run:
             self.report.worst_penetration = max(self.report.worst_penetration, depth)
             if depth > SPATIAL_PENETRATION_ALLOWANCE:
                 raise VerificationError(
-                    f"program command {n}: {name} penetrates {body} by {depth:.4g} inch during "
-                    f"its {m.kind}, more than the allowed {SPATIAL_PENETRATION_ALLOWANCE} inch"
+                    f"program command {n}: {name} penetrates {body} by {self.length(depth)} "
+                    f"during its {m.kind}, more than the allowed "
+                    f"{self.length(SPATIAL_PENETRATION_ALLOWANCE)}"
                 )
 
 
@@ -210,7 +217,7 @@ def _confirm(run: _Run, n: int, step: SpatialStep, task) -> None:
     if frame.state_name != step.target or not _keys(planned) <= _keys(frame.contacts):
         raise VerificationError(
             f"program command {n}: {name} reaches {frame.state_name} ({len(frame.contacts)} "
-            f"contacts, the program {off:.3g} inch off its plan), not the planned "
+            f"contacts, the program {run.length(off)} off its plan), not the planned "
             f"{step.target} ({len(planned)} contacts)"
         )
     if step is task.steps[-1]:
@@ -218,8 +225,8 @@ def _confirm(run: _Run, n: int, step: SpatialStep, task) -> None:
         far = _far(part, executed, final)
         if far > SPATIAL_POSE_TOLERANCE:
             raise VerificationError(
-                f"program command {n}: {name} ends {far:.4g} inch from its observed final pose "
-                f"(allowed {SPATIAL_POSE_TOLERANCE} inch)"
+                f"program command {n}: {name} ends {run.length(far)} from its observed final "
+                f"pose (allowed {run.length(SPATIAL_POSE_TOLERANCE)})"
             )
         run.report.final_states[name] = frame.state_name
 
