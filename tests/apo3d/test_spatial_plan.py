@@ -201,7 +201,8 @@ def test_the_check_refuses_a_descent_into_the_table():
     args[2] -= Decimal("0.1")  # a tenth of an inch lower
     cmds[1] = type(c)(c.op, c.arm, tuple(args), c.mode)
     sections[2] = Section(sections[2].title, sections[2].part, tuple(cmds))
-    with pytest.raises(VerificationError, match=r"program command \d+: peg penetrates work_table.table by [0-9.]+ mm"):
+    refusal = r"program command \d+: peg penetrates work_table.table by [0-9.]+ mm"
+    with pytest.raises(VerificationError, match=refusal):
         check_spatial_plan(plan.model, Program(plan.program.arm, tuple(sections)))
 
 
