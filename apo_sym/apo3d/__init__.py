@@ -39,7 +39,13 @@ from .spatial_localisation import (
     localise_spatial,
     rational_spatial_pose,
 )
-from .spatial_motions import SpatialMotion, motion_between, motion_is_free
+from .spatial_motions import (
+    SpatialMotion,
+    bodies_within,
+    motion_between,
+    motion_is_free,
+    screw_reach,
+)
 from .spatial_plan import (
     APPROACH_DISTANCE,
     DETACH_DISTANCE,
@@ -128,6 +134,7 @@ __all__ = [
     "SpatialStep",
     "SpatialTableSpec",
     "SpatialTaskModel",
+    "bodies_within",
     "build_spatial_program",
     "check_spatial_plan",
     "check_spatial_scene_data",
@@ -147,6 +154,7 @@ __all__ = [
     "rational_spatial_pose",
     "recognise_spatial",
     "recognise_spatial_frame",
+    "screw_reach",
     "spatial_edge",
     "spatial_edges",
     "spatial_noise_reach",

@@ -39,7 +39,12 @@ from apo_sym.apo.motions import PENETRATION_DEPTH_TOLERANCE
 from apo_sym.apo.scene_schema import LENGTH_UNITS
 from apo_sym.apo.scene_spec import ObservationNoise
 from apo_sym.apo.taskmodel import Stage
-from apo_sym.apo3d.spatial_motions import SpatialMotion, motion_between
+from apo_sym.apo3d.spatial_motions import (
+    SpatialMotion,
+    bodies_within,
+    motion_between,
+    screw_reach,
+)
 from apo_sym.apo3d.spatial_program import build_spatial_program
 from apo_sym.apo3d.spatial_recognition import recognise_spatial_frame
 from apo_sym.apo3d.spatial_taskmodel import SpatialStep, SpatialTaskModel, table_pose
@@ -165,6 +170,7 @@ class _Run:
         placed = part.transformed(m.start)
         if m.kind == "screw":
             assert m.screw is not None
+            bodies = bodies_within(screw_reach(placed, m.screw), bodies)
             if all(screw_motion_is_free(placed, b, m.screw) for b in bodies.values()):
                 return
             self.report.sampled_screws += 1
@@ -204,7 +210,9 @@ def _keys(contacts) -> set:
 def _confirm(run: _Run, n: int, step: SpatialStep, task) -> None:
     """The executed pose after an assembly step reads as the planned contacts and state."""
     name, part = task.part.name, task.part.solid
-    bodies = run.bodies(name)
+    placed = {t.part.name for t in run.model.tasks[: run.model.tasks.index(task)]}
+    work = f"{run.model.scene.work_table.name}."
+    bodies = {n: b for n, b in run.bodies(name).items() if n.startswith(work) or n in placed}
     executed = run.report.poses[name]
     off = _far(part, executed, step.end)
     # the deviation as a per-coordinate noise whose reach (√3 · position) is the deviation

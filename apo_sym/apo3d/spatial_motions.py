@@ -38,7 +38,7 @@ from apo_sym.linalg import cross3, dot
 from apo_sym.solids import Screw, Solid, SpatialPose, penetrates, screw_motion_is_free
 from apo_sym.solids import swept_by_translation as _swept
 
-__all__ = ["SpatialMotion", "motion_between", "motion_is_free"]
+__all__ = ["SpatialMotion", "bodies_within", "motion_between", "motion_is_free", "screw_reach"]
 
 Vec = tuple[Fraction, Fraction, Fraction]
 
@@ -121,10 +121,37 @@ def motion_between(start: SpatialPose, end: SpatialPose, where: str = "motion") 
     return SpatialMotion("screw", start, end, t, s)
 
 
+def _box(solid: Solid) -> tuple[Vec, Vec]:
+    vs = [v for p in solid.pieces for v in p.vertices]
+    return (tuple(min(v[k] for v in vs) for k in range(3)),  # type: ignore[return-value]
+            tuple(max(v[k] for v in vs) for k in range(3)))  # fmt: skip
+
+
+def screw_reach(placed: Solid, screw: Screw) -> tuple[Vec, Vec]:
+    """An exact box that holds *placed* throughout *screw*: every point stays within its
+    distance from the axis point (bounded by the L1 norm) of the axis, plus the advance."""
+    c, d = screw.axis_point, screw.axis_direction
+    r = max(sum(abs(v[k] - c[k]) for k in range(3)) for p in placed.pieces for v in p.vertices)
+    a = abs(screw.advance) * sum(abs(x) for x in d)
+    return (tuple(c[k] - r - a for k in range(3)), tuple(c[k] + r + a for k in range(3)))  # type: ignore[return-value]
+
+
+def bodies_within(box: tuple[Vec, Vec], bodies: Mapping[str, Solid]) -> dict[str, Solid]:
+    """The bodies whose bounding box meets *box* (the others cannot be touched)."""
+    out = {}
+    for name, body in bodies.items():
+        lo, hi = _box(body)
+        if all(lo[k] <= box[1][k] and box[0][k] <= hi[k] for k in range(3)):
+            out[name] = body
+    return out
+
+
 def motion_is_free(part: Solid, motion: SpatialMotion, bodies: Mapping[str, Solid]) -> str | None:
     """None when *part* (body frame) moved by *motion* provably penetrates no body;
     else the name of the first body it runs into (or that the sweep cannot clear)."""
     placed = part.transformed(motion.start)
+    if motion.screw is not None:  # bodies out of the motion's reach cannot block it
+        bodies = bodies_within(screw_reach(placed, motion.screw), bodies)
     for name, body in bodies.items():
         if motion.kind == "screw":
             assert motion.screw is not None
