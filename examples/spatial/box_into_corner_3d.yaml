@@ -43,5 +43,6 @@ observations:
   - part: second_box
     frames:
       - {x: 9, y: 6, z: 4}
-      - {x: 9, y: 8.5, rest_on: table}                           # down against the wall
+      - {x: 9, y: 6, rest_on: table}                             # down, in the open
+      - {x: 9, y: 8.5, rest_on: table}                           # slid back to the wall
       - {x: 7, y: 8.5, rest_on: table}                           # along it, against the box

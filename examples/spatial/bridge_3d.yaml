@@ -1,6 +1,6 @@
-# A bridge: two pillars are set down on the work table against a fence, then a beam
-# is laid across their tops and pushed back against the fence, which stands higher
-# than the pillars.  The beam rests on two bodies at once.
+# A bridge: two pillars are set down on the work table and slid back against a fence,
+# then a beam is laid across their tops and pushed back against the fence, which
+# stands higher than the pillars.  The beam rests on two bodies at once.
 # Check it with `apo-sym validate examples/spatial/bridge_3d.yaml`.
 format: apo-sym-scene
 version: 1
@@ -34,11 +34,13 @@ observations:
   - part: left_pillar
     frames:
       - {x: 120, y: 150, z: 60}                                  # above the table
-      - {x: 120, y: 180, rest_on: table}                         # down against the fence
+      - {x: 120, y: 150, rest_on: table}                         # down, in front of the fence
+      - {x: 120, y: 180, rest_on: table}                         # slid back to the fence
   - part: right_pillar
     frames:
       - {x: 280, y: 150, z: 60}
-      - {x: 280, y: 150, rest_on: table, touch: fence.front}     # down, slid to the fence
+      - {x: 280, y: 150, rest_on: table}
+      - {x: 280, y: 150, rest_on: table, touch: fence.front}     # slid to the fence
   - part: beam
     frames:
       - {x: 200, y: 150, z: 150}                                 # above the pillars

@@ -1,8 +1,9 @@
 # A keyed shaft into a keyed bore: an octagonal shaft with a key on its side and a
 # collar is lowered into a hub whose bore has a keyway.  Set down with the key turned
 # a quarter away from the keyway, the key lands on the hub's top face and the shaft
-# goes no further; turned about its axis until the key is over the keyway, it goes
-# in, the key against one wall of the keyway, until the collar rests on the hub.
+# goes no further; lifted off the face and turned about its axis until the key is
+# over the keyway, it goes in, the key against one wall of the keyway, until the
+# collar rests on the hub.
 # Check it with `apo-sym validate examples/spatial/keyed_shaft_3d.yaml`.
 format: apo-sym-scene
 version: 1
@@ -58,7 +59,9 @@ observations:
       - {x: 150, y: 150, z: 80, rpy: [0, 0, 90]}                 # above the bore, key turned
       # lowered: the shaft's end is in the bore, the key stands on the hub's top face
       - {x: 150, y: 150, z: 20, rpy: [0, 0, 90]}
-      # turned a quarter back and partly in, the key against the keyway's -y wall
+      # lifted 1 mm and turned a quarter back: the key is over the keyway
+      - {x: 150, y: 150, z: 21}
+      # partly in, the key against the keyway's -y wall
       - {x: 150, y: 149.5, z: 12}
       # down: the collar on the hub, the key still against that wall
       - {x: 150, y: 149.5, z: 5}

@@ -50,17 +50,20 @@ EXPECTED = {
         ("box", "frames[2]", "B3", {"table", "back_wall"}, 8),
         ("box", "frames[3]", "G3", {"table", "back_wall", "side_wall"}, 12),
         ("second_box", "frames[0]", "S", set(), 0),
-        ("second_box", "frames[1]", "B3", {"table", "back_wall"}, 8),
-        ("second_box", "frames[2]", "G3", {"table", "back_wall", "box"}, 12),
+        ("second_box", "frames[1]", "A2", {"table"}, 4),
+        ("second_box", "frames[2]", "B3", {"table", "back_wall"}, 8),
+        ("second_box", "frames[3]", "G3", {"table", "back_wall", "box"}, 12),
     ],
     "bridge_3d.yaml": [
         ("left_pillar", "storage", "A2", {"table"}, 4),
         ("right_pillar", "storage", "A2", {"table"}, 4),
         ("beam", "storage", "A2", {"table"}, 4),
         ("left_pillar", "frames[0]", "S", set(), 0),
-        ("left_pillar", "frames[1]", "B3", {"table", "fence"}, 8),
+        ("left_pillar", "frames[1]", "A2", {"table"}, 4),
+        ("left_pillar", "frames[2]", "B3", {"table", "fence"}, 8),
         ("right_pillar", "frames[0]", "S", set(), 0),
-        ("right_pillar", "frames[1]", "B3", {"table", "fence"}, 8),
+        ("right_pillar", "frames[1]", "A2", {"table"}, 4),
+        ("right_pillar", "frames[2]", "B3", {"table", "fence"}, 8),
         ("beam", "frames[0]", "S", set(), 0),
         ("beam", "frames[1]", "A2", {"left_pillar", "right_pillar"}, 8),
         ("beam", "frames[2]", "B3", {"left_pillar", "right_pillar", "fence"}, 12),
@@ -73,14 +76,16 @@ EXPECTED = {
         ("block", "frames[3]", "A2", {"table"}, 4),
     ],
     # the shaft stands on its octagonal end (8 corners); on the hub's top face the key's
-    # end is a face contact, against the keyway's wall its side is one, and at the end
-    # the collar on the hub and the key against the wall make B3
+    # end is a face contact, lifted to turn it is free, against the keyway's wall the
+    # key's side is a face contact, and at the end the collar on the hub and the key
+    # against the wall make B3
     "keyed_shaft_3d.yaml": [
         ("shaft", "storage", "A2", {"table"}, 8),
         ("shaft", "frames[0]", "S", set(), 0),
         ("shaft", "frames[1]", "A2", {"hub"}, 4),
-        ("shaft", "frames[2]", "A2", {"hub"}, 4),
-        ("shaft", "frames[3]", "B3", {"hub"}, None),
+        ("shaft", "frames[2]", "S", set(), 0),
+        ("shaft", "frames[3]", "A2", {"hub"}, 4),
+        ("shaft", "frames[4]", "B3", {"hub"}, None),
     ],
 }
 
@@ -170,6 +175,7 @@ def test_keyed_shaft_presses_its_key_against_the_keyway_wall(recognised):
     normals = {d.contact.normal for _, d in frames[-1].contacts}
     assert normals == {(0, 0, 1), (0, 1, 0)}  # the hub's top, the keyway's -y wall
     assert {d.contact.normal for _, d in frames[-2].contacts} == {(0, 1, 0)}
+    assert {d.contact.normal for _, d in frames[-4].contacts} == {(0, 0, 1)}  # key on top
 
 
 def test_observations_seen_off_are_put_back_exactly(recognised):
