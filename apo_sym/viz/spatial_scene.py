@@ -137,18 +137,20 @@ class _Board:
         self.colours = {n: palette[i % len(palette)] for i, n in enumerate(touched)}
 
     def _collect(self, frames: Sequence[SpatialKeyFrame]) -> None:
-        """Each of the part's frames with the bodies it was recognised among."""
-        stored = dict(self.spec.parts_table.bodies())
-        placed = dict(self.spec.work_table.bodies())
-        tables: dict[int, list[str]] = {id(stored): [], id(placed): []}  # parts placed, in order
+        """Each of the part's frames with the bodies it was recognised among: a table's
+        own bodies and the parts stored (or assembled) there before, in order."""
+        bodies = {
+            "storage": dict(self.spec.parts_table.bodies()),
+            "work": dict(self.spec.work_table.bodies()),
+        }
+        placed: dict[str, list[str]] = {"storage": [], "work": []}
         for f in frames:
-            bodies = stored if f.label == "storage" else placed
+            table = "storage" if f.label == "storage" else "work"
             if f.part == self.part:
-                self.frames.append((f, dict(bodies), list(tables[id(bodies)])))
-            solid = self.spec.part(f.part).solid.transformed(f.pose)
-            if f.label == "storage" or self._is_final(f):
-                bodies[f.part] = solid
-                tables[id(bodies)].append(f.part)
+                self.frames.append((f, dict(bodies[table]), list(placed[table])))
+            if table == "storage" or self._is_final(f):
+                bodies[table][f.part] = self.spec.part(f.part).solid.transformed(f.pose)
+                placed[table].append(f.part)
 
     def _is_final(self, f: SpatialKeyFrame) -> bool:
         obs = next(o for o in self.spec.observations if o.part == f.part)
@@ -158,8 +160,8 @@ class _Board:
         return self.spec.part(self.part).solid.transformed(frame.pose)
 
     def limits(self) -> tuple[np.ndarray, np.ndarray]:
-        """One box for every panel: the part's poses and the bodies it touches, padded
-        (the table's top just inside the bottom)."""
+        """One box for every panel: the part's poses and the bodies it touches (not the
+        table), padded."""
         pts = []
         for f, bodies, _ in self.frames:
             pts += [v for face in _faces(self.placed(f), self.scale) for v in face]
@@ -209,7 +211,8 @@ def _panel(ax: Any, board: _Board, index: int, lo, hi, paths) -> None:
         ax.add_collection3d(collection)
     if paths is not None and f.label != "storage":
         pts = np.array([[float(c) for c in p] for p in paths]) * s
-        ax.plot(*pts.T, color=SPATIAL_PATH_COLOUR, linewidth=1.2, linestyle="--", zorder=4)
+        style = {"color": SPATIAL_PATH_COLOUR, "linewidth": 1.2, "linestyle": "--", "zorder": 4}
+        ax.plot(*pts.T, axlim_clip=True, **style)  # clipped to the panel like the faces
     _contacts(ax, f, s, board.colours)
     where = "storage, parts table" if f.label == "storage" else f"frame {f.label[7:-1]}, work table"
     n = len(f.contacts)
