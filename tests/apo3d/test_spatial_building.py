@@ -302,3 +302,20 @@ def test_meshes_too_large_are_refused_before_the_work(tmp_path, monkeypatch):
     monkeypatch.setattr(meshes, "MESH_FILE_LIMIT", 100)
     _, problems = _mesh_scene(tmp_path, CUBE_OBJ)
     assert problems == ["s: parts[0].mesh: m.obj: larger than MESH_FILE_LIMIT = 100 bytes"]
+
+
+def test_observation_noise_is_read_as_the_planar_scene_reads_it():
+    from decimal import Decimal
+
+    from apo_sym.apo.scene_spec import ObservationNoise
+    from apo_sym.apo.scenefile import EXAMPLE_MINIMAL_SCENE, scene_from_data
+
+    noise = {"position": Decimal("0.01"), "angle": Decimal("0.002")}
+    units = {"length": "inch", "angle": "rad"}
+    planar = {**copy.deepcopy(EXAMPLE_MINIMAL_SCENE), "units": units, "observation_noise": noise}
+    spatial = {**copy.deepcopy(EXAMPLE_SPATIAL_SCENE), "units": units, "observation_noise": noise}
+    want = ObservationNoise(Fraction(1, 100), Fraction(math.degrees(0.002)))
+    assert scene_from_data(planar).observation_noise == want
+    assert spatial_scene_from_data(spatial).observation_noise == want
+    spatial["observation_noise"] = {"angle": 1}  # position left out: the default
+    assert spatial_scene_from_data(spatial).observation_noise.position == Fraction(1, 200)
