@@ -44,7 +44,9 @@ from .spatial_motions import (
     bodies_within,
     motion_between,
     motion_is_free,
+    penetrating_share,
     screw_reach,
+    screw_sample,
 )
 from .spatial_plan import (
     APPROACH_DISTANCE,
@@ -148,6 +150,7 @@ __all__ = [
     "motion_between",
     "motion_is_free",
     "parse_spatial_scene_text",
+    "penetrating_share",
     "plan_spatial_scene",
     "plan_spatial_task_model",
     "quaternion_of",
@@ -155,6 +158,7 @@ __all__ = [
     "recognise_spatial",
     "recognise_spatial_frame",
     "screw_reach",
+    "screw_sample",
     "spatial_edge",
     "spatial_edges",
     "spatial_noise_reach",

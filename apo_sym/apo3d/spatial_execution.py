@@ -44,6 +44,7 @@ from apo_sym.apo3d.spatial_motions import (
     bodies_within,
     motion_between,
     screw_reach,
+    screw_sample,
 )
 from apo_sym.apo3d.spatial_program import build_spatial_program
 from apo_sym.apo3d.spatial_recognition import recognise_spatial_frame
@@ -52,7 +53,6 @@ from apo_sym.errors import PlanningError, VerificationError
 from apo_sym.robot.program import Program
 from apo_sym.robot.sixaxis import SixAxisCommand
 from apo_sym.solids import (
-    Screw,
     Solid,
     SpatialPose,
     detect_contacts,
@@ -174,7 +174,7 @@ class _Run:
             if all(screw_motion_is_free(placed, b, m.screw) for b in bodies.values()):
                 return
             self.report.sampled_screws += 1
-            poses = [_partial(m.screw, k / SCREW_SAMPLES).compose(m.start)
+            poses = [screw_sample(m.screw, k / SCREW_SAMPLES).compose(m.start)
                      for k in range(1, SCREW_SAMPLES + 1)]  # fmt: skip
             shapes = [part.transformed(p) for p in poses]
         else:
@@ -188,14 +188,6 @@ class _Run:
                     f"during its {m.kind}, more than the allowed "
                     f"{self.length(SPATIAL_PENETRATION_ALLOWANCE)}"
                 )
-
-
-def _partial(s: Screw, share: float) -> SpatialPose:
-    """An exact pose near the screw's pose at *share* of its angle (a sample)."""
-    if share >= 1:
-        return s.pose()
-    part = Screw.from_angle(s.axis_point, s.axis_direction, s.pitch, s.angle * share)
-    return part.pose()
 
 
 def _contacts(part: Solid, pose: SpatialPose, bodies, tol: Fraction) -> list:

@@ -38,7 +38,15 @@ from apo_sym.linalg import cross3, dot
 from apo_sym.solids import Screw, Solid, SpatialPose, penetrates, screw_motion_is_free
 from apo_sym.solids import swept_by_translation as _swept
 
-__all__ = ["SpatialMotion", "bodies_within", "motion_between", "motion_is_free", "screw_reach"]
+__all__ = [
+    "SpatialMotion",
+    "bodies_within",
+    "motion_between",
+    "motion_is_free",
+    "penetrating_share",
+    "screw_reach",
+    "screw_sample",
+]
 
 Vec = tuple[Fraction, Fraction, Fraction]
 
@@ -144,6 +152,28 @@ def bodies_within(box: tuple[Vec, Vec], bodies: Mapping[str, Solid]) -> dict[str
         if all(lo[k] <= box[1][k] and box[0][k] <= hi[k] for k in range(3)):
             out[name] = body
     return out
+
+
+def screw_sample(screw: Screw, share: float) -> SpatialPose:
+    """An exact pose close to *screw*'s pose at *share* of its angle (exactly its end pose
+    at 1): for samples, not proofs."""
+    if share >= 1:
+        return screw.pose()
+    return Screw.from_angle(screw.axis_point, screw.axis_direction, screw.pitch,
+                            screw.angle * share).pose()  # fmt: skip
+
+
+def penetrating_share(part: Solid, motion: SpatialMotion, body: Solid, samples: int = 16):
+    """The first of *samples* evenly spaced shares of a screw at which *part* (body frame)
+    penetrates *body* at an exact pose, or None (a translation: its end, 1.0, when its
+    exact sweep is blocked)."""
+    if motion.screw is None:
+        return 1.0 if motion_is_free(part, motion, {"body": body}) else None
+    for k in range(1, samples + 1):
+        pose = screw_sample(motion.screw, k / samples).compose(motion.start)
+        if penetrates(part.transformed(pose), body):
+            return k / samples
+    return None
 
 
 def motion_is_free(part: Solid, motion: SpatialMotion, bodies: Mapping[str, Solid]) -> str | None:

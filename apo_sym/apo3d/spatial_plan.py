@@ -36,7 +36,12 @@ from fractions import Fraction
 from apo_sym.apo.recognition import NEAR_STATE_FACTOR
 from apo_sym.apo.taskmodel import Basis, Stage
 from apo_sym.apo3d.spatial_edges import SpatialEdge, spatial_edge, spatial_edges
-from apo_sym.apo3d.spatial_motions import SpatialMotion, motion_between, motion_is_free
+from apo_sym.apo3d.spatial_motions import (
+    SpatialMotion,
+    motion_between,
+    motion_is_free,
+    penetrating_share,
+)
 from apo_sym.apo3d.spatial_recognition import (
     SPATIAL_NOISE_GATE,
     SpatialKeyFrame,
@@ -168,10 +173,20 @@ class _Planner:
 
 def _check(part: Solid, motion: SpatialMotion, bodies, where: str, what: str) -> None:
     blocked = motion_is_free(part, motion, bodies)
-    if blocked is not None:
+    if blocked is None:
+        return
+    share = penetrating_share(part, motion, bodies[blocked])
+    if share is None:  # certified intervals gave up, and no sample penetrates
         raise PlanningError(
-            f"{where}: {part.name}: the {what} ({motion.kind}) runs into {blocked} (exact sweep)"
+            f"{where}: {part.name}: the {what} ({motion.kind}) cannot be proved free of "
+            f"{blocked} (no sample penetrates, the certified sweep gives up); observe a key "
+            "frame between"
         )
+    at = "" if motion.screw is None else f" {share:.0%} of the way"
+    raise PlanningError(
+        f"{where}: {part.name}: the {what} ({motion.kind}) runs into {blocked}{at} (exact "
+        "sweep); observe the key frames between"
+    )
 
 
 def _detach(pl: _Planner, p, i: int, world) -> tuple[SpatialStep, ...]:

@@ -234,3 +234,20 @@ def test_a_block_tipped_over_its_edge_is_one_exact_screw_and_passes_the_check():
     # A2 -> A2 with other contacts: through states no key frame shows, flagged
     assert not tip.in_graph and tip.mode == "guarded"
     assert plan.execution.final_states == {"block": "A2"}
+
+
+def test_a_turn_in_place_that_cuts_the_table_is_refused_with_where():
+    from apo_sym.apo3d import EXAMPLE_SPATIAL_SCENE
+
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    data["tables"]["work_table"]["fixtures"] = []
+    data["parts"][0]["box"] = {"size": [1, 1, 2]}
+    data["observations"][0]["frames"] = [
+        {"x": 2, "y": 2, "z": 3},
+        {"x": 2, "y": 2, "rest_on": "table"},
+        {"x": 2, "y": 2, "rpy": [0, 90, 0], "rest_on": "table"},  # laid down where it stood
+    ]
+    spec = spatial_scene_from_data(data)
+    with pytest.raises(PlanningError, match=r"frames\[2\]: block: .*screw.* runs into "
+                       r"work_table.table \d+% of the way"):  # fmt: skip
+        plan_spatial_task_model(spec)
