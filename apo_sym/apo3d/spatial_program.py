@@ -1,8 +1,9 @@
 """The 3-D task model as a six-axis robot program (:mod:`apo_sym.robot.sixaxis`).
 
 The tool holds a part at its grasp (:attr:`~apo_sym.apo3d.SpatialPartTask.grasp`, a
-point of the part's frame, the tool's axes along the part's), so a part pose ``P``
-gives the tool pose ``P ∘ G`` with ``G`` the translation to the grasp.  Per part the
+point of the part's frame, the tool's axes along the part's, moved by less than half a
+step so that the pick position is on the robot's grid), so a part pose ``P`` gives the
+tool pose ``P ∘ G`` with ``G`` the translation to the grasp.  Per part the
 program has the planar planner's three sections: pick and disassembly at the parts
 table (open, above the grasp at the safe height, down guarded, close, detach), the
 global move (up, turn, across, down: ``MOVEL`` for a translation, ``SCREW`` for a
@@ -106,6 +107,17 @@ def _part_sections(model: SpatialTaskModel, task: SpatialPartTask, w: _Writer) -
     return sections
 
 
+def _on_the_grid(task: SpatialPartTask, step: Decimal):
+    """The grasp moved (by at most half a step per coordinate) so that the tool's pick
+    position is a multiple of the robot's *step*: the rounding then puts the part off its
+    plan at the work table only, not twice (pick and place)."""
+    start = task.steps[0].start
+    k = Fraction(step)
+    tool = start.apply(task.grasp)
+    grid = tuple(round(c / k) * k for c in tool)
+    return start.inverse().apply(grid)
+
+
 def build_spatial_program(
     model: SpatialTaskModel, step: Decimal = STEPPER_RESOLUTION, arm: int = 1
 ) -> Program:
@@ -124,6 +136,6 @@ def build_spatial_program(
     sections: list[Section] = []
     writer = _Writer(arm, step)
     for task in model.tasks:
-        writer.grasp = task.grasp
+        writer.grasp = _on_the_grid(task, step)
         sections += _part_sections(model, task, writer)
     return Program(arm, tuple(sections))
