@@ -161,7 +161,12 @@ def run(args: argparse.Namespace) -> int:
     from apo_sym.errors import ApoSymError, InvalidInputError
     from apo_sym.robot.program import EMITTERS
 
-    if args.spatial and (args.schema or args.example):
+    if args.spatial:
+        if not (args.schema or args.example):
+            raise InvalidInputError(
+                "--spatial goes with --schema or --example (a spatial FILE is recognised by "
+                "its space: 3d)"
+            )
         return _spatial_starter(args)
     if args.schema:
         from apo_sym.apo.report import PLAN_SCHEMA

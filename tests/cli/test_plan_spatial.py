@@ -81,3 +81,8 @@ def test_spatial_schema_and_starter(capsys):
     assert json.loads(capsys.readouterr().out)["properties"]["space"] == {"const": "3d"}
     assert main(["plan", "--example", "--spatial"]) == 0
     assert yaml.safe_load(capsys.readouterr().out)["space"] == "3d"
+
+
+def test_spatial_flag_alone_is_refused(capsys):
+    assert main(["plan", str(EXAMPLE), "--spatial"]) == 2
+    assert "--spatial goes with --schema or --example" in capsys.readouterr().err
