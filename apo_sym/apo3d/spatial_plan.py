@@ -43,6 +43,7 @@ from apo_sym.apo3d.spatial_motions import (
     penetrating_share,
 )
 from apo_sym.apo3d.spatial_recognition import (
+    SPATIAL_DEPTH_TOLERANCE,
     SPATIAL_NOISE_GATE,
     SpatialKeyFrame,
     _candidates,
@@ -59,7 +60,7 @@ from apo_sym.apo3d.spatial_taskmodel import (
 )
 from apo_sym.errors import PlanningError
 from apo_sym.linalg import dot
-from apo_sym.solids import Solid, SpatialPose
+from apo_sym.solids import Solid, SpatialPose, penetration_depth
 
 __all__ = [
     "APPROACH_DISTANCE",
@@ -175,6 +176,14 @@ def _check(part: Solid, motion: SpatialMotion, bodies, where: str, what: str) ->
     blocked = motion_is_free(part, motion, bodies)
     if blocked is None:
         return
+    for end, pose in (("start", motion.start), ("end", motion.end)):
+        depth = penetration_depth(part.transformed(pose), bodies[blocked])
+        if 0 < depth <= SPATIAL_DEPTH_TOLERANCE:  # a localised pose's rounding, not a collision
+            raise PlanningError(
+                f"{where}: {part.name}: the {what} ({motion.kind}) cannot be swept exactly: its "
+                f"{end} pose, a localised key frame, overlaps {blocked} by {depth:.2g} inch (the "
+                "rounding of an irrational rotation); observe it at a rational orientation"
+            )
     share = penetrating_share(part, motion, bodies[blocked])
     if share is None:  # certified intervals gave up, and no sample penetrates
         raise PlanningError(

@@ -20,7 +20,7 @@ from apo_sym.apo3d import (
     spatial_scene_from_data,
 )
 from apo_sym.apo3d.spatial_report import SPATIAL_PLAN_SCHEMA, spatial_plan_report
-from apo_sym.errors import PlanningError, VerificationError
+from apo_sym.errors import ApoSymError, PlanningError, VerificationError
 from apo_sym.robot.program import Program, Section
 from apo_sym.solids import SpatialPose, translation_is_free
 from apo_sym.spatial import classify_by_double_description
@@ -251,3 +251,25 @@ def test_a_turn_in_place_that_cuts_the_table_is_refused_with_where():
     with pytest.raises(PlanningError, match=r"frames\[2\]: block: .*screw.* runs into "
                        r"work_table.table \d+% of the way"):  # fmt: skip
         plan_spatial_task_model(spec)
+
+
+@pytest.mark.parametrize(
+    "change",
+    [
+        {"offset": [0.12, 0, 0]},  # away from the wall, 2.4 times the 0.05 mm noise
+        {"offset": [0, 0.15, 0.1]},
+        {"rpy": [0.3, 0, 0]},  # three times the 0.1 degree noise
+        {"rpy": [0, 0, 0.3]},
+        {"rpy": [0, -0.25, 0.2]},  # (refused: the snapped pose no longer touches the wall)
+    ],
+    ids=["x", "yz", "roll", "yaw", "pitch-yaw"],
+)
+def test_errors_up_to_three_times_the_noise_never_change_the_reading_silently(change):
+    data = _peg_only()
+    _final(data).update(change)
+    try:
+        model = plan_spatial_task_model(_spec(data))
+    except ApoSymError:
+        return  # refused (the scene's placement rule, or the planner)
+    task = model.tasks[0]
+    assert task.final.state_name == "B3" or any("frames[2]" in k for k in task.near)
