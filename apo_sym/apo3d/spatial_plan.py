@@ -36,8 +36,14 @@ from fractions import Fraction
 from apo_sym.apo.recognition import NEAR_STATE_FACTOR
 from apo_sym.apo.taskmodel import Basis, Stage
 from apo_sym.apo3d.spatial_edges import SpatialEdge, spatial_edge, spatial_edges
-from apo_sym.apo3d.spatial_motions import SpatialMotion, motion_between, motion_is_free
+from apo_sym.apo3d.spatial_motions import (
+    SpatialMotion,
+    motion_between,
+    motion_is_free,
+    penetrating_share,
+)
 from apo_sym.apo3d.spatial_recognition import (
+    SPATIAL_DEPTH_TOLERANCE,
     SPATIAL_NOISE_GATE,
     SpatialKeyFrame,
     _candidates,
@@ -54,7 +60,7 @@ from apo_sym.apo3d.spatial_taskmodel import (
 )
 from apo_sym.errors import PlanningError
 from apo_sym.linalg import dot
-from apo_sym.solids import Solid, SpatialPose
+from apo_sym.solids import Solid, SpatialPose, penetration_depth
 
 __all__ = [
     "APPROACH_DISTANCE",
@@ -168,10 +174,28 @@ class _Planner:
 
 def _check(part: Solid, motion: SpatialMotion, bodies, where: str, what: str) -> None:
     blocked = motion_is_free(part, motion, bodies)
-    if blocked is not None:
+    if blocked is None:
+        return
+    for end, pose in (("start", motion.start), ("end", motion.end)):
+        depth = penetration_depth(part.transformed(pose), bodies[blocked])
+        if 0 < depth <= SPATIAL_DEPTH_TOLERANCE:  # a localised pose's rounding, not a collision
+            raise PlanningError(
+                f"{where}: {part.name}: the {what} ({motion.kind}) cannot be swept exactly: its "
+                f"{end} pose, a localised key frame, overlaps {blocked} by {depth:.2g} inch (the "
+                "rounding of an irrational rotation); observe it at a rational orientation"
+            )
+    share = penetrating_share(part, motion, bodies[blocked])
+    if share is None:  # certified intervals gave up, and no sample penetrates
         raise PlanningError(
-            f"{where}: {part.name}: the {what} ({motion.kind}) runs into {blocked} (exact sweep)"
+            f"{where}: {part.name}: the {what} ({motion.kind}) cannot be proved free of "
+            f"{blocked} (no sample penetrates, the certified sweep gives up); observe a key "
+            "frame between"
         )
+    at = "" if motion.screw is None else f" {share:.0%} of the way"
+    raise PlanningError(
+        f"{where}: {part.name}: the {what} ({motion.kind}) runs into {blocked}{at} (exact "
+        "sweep); observe the key frames between"
+    )
 
 
 def _detach(pl: _Planner, p, i: int, world) -> tuple[SpatialStep, ...]:

@@ -20,7 +20,7 @@ from apo_sym.apo3d import (
     spatial_scene_from_data,
 )
 from apo_sym.apo3d.spatial_report import SPATIAL_PLAN_SCHEMA, spatial_plan_report
-from apo_sym.errors import PlanningError, VerificationError
+from apo_sym.errors import ApoSymError, PlanningError, VerificationError
 from apo_sym.robot.program import Program, Section
 from apo_sym.solids import SpatialPose, translation_is_free
 from apo_sym.spatial import classify_by_double_description
@@ -234,3 +234,42 @@ def test_a_block_tipped_over_its_edge_is_one_exact_screw_and_passes_the_check():
     # A2 -> A2 with other contacts: through states no key frame shows, flagged
     assert not tip.in_graph and tip.mode == "guarded"
     assert plan.execution.final_states == {"block": "A2"}
+
+
+def test_a_turn_in_place_that_cuts_the_table_is_refused_with_where():
+    from apo_sym.apo3d import EXAMPLE_SPATIAL_SCENE
+
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    data["tables"]["work_table"]["fixtures"] = []
+    data["parts"][0]["box"] = {"size": [1, 1, 2]}
+    data["observations"][0]["frames"] = [
+        {"x": 2, "y": 2, "z": 3},
+        {"x": 2, "y": 2, "rest_on": "table"},
+        {"x": 2, "y": 2, "rpy": [0, 90, 0], "rest_on": "table"},  # laid down where it stood
+    ]
+    spec = spatial_scene_from_data(data)
+    with pytest.raises(PlanningError, match=r"frames\[2\]: block: .*screw.* runs into "
+                       r"work_table.table \d+% of the way"):  # fmt: skip
+        plan_spatial_task_model(spec)
+
+
+@pytest.mark.parametrize(
+    "change",
+    [
+        {"offset": [0.12, 0, 0]},  # away from the wall, 2.4 times the 0.05 mm noise
+        {"offset": [0, 0.15, 0.1]},
+        {"rpy": [0.3, 0, 0]},  # three times the 0.1 degree noise
+        {"rpy": [0, 0, 0.3]},
+        {"rpy": [0, -0.25, 0.2]},  # (refused: the snapped pose no longer touches the wall)
+    ],
+    ids=["x", "yz", "roll", "yaw", "pitch-yaw"],
+)
+def test_errors_up_to_three_times_the_noise_never_change_the_reading_silently(change):
+    data = _peg_only()
+    _final(data).update(change)
+    try:
+        model = plan_spatial_task_model(_spec(data))
+    except ApoSymError:
+        return  # refused (the scene's placement rule, or the planner)
+    task = model.tasks[0]
+    assert task.final.state_name == "B3" or any("frames[2]" in k for k in task.near)
