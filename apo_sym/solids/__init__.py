@@ -28,11 +28,13 @@ from .polyhedra import (
     convex_hull,
     prism,
 )
+from .polynomials import count_real_roots, nonnegative_on
 from .poses import POSE_DENOMINATOR, ROTATION_MATRIX_TOLERANCE, Matrix3, SpatialPose, Vector3
 from .sweep import (
     ATAN_ENCLOSURE_TOLERANCE,
     MAX_SWEEP_DEPTH,
     MAX_SWEEP_INTERVALS,
+    SCREW_PATHS,
     SWEEP_RATIO_DENOMINATOR,
     Screw,
     screw_is_free,
@@ -41,6 +43,7 @@ from .sweep import (
     translation_is_free,
     translation_vector,
 )
+from .turning import turning_plane_separates
 
 __all__ = [
     "ATAN_ENCLOSURE_TOLERANCE",
@@ -49,6 +52,7 @@ __all__ = [
     "MAX_SWEEP_INTERVALS",
     "POSE_DENOMINATOR",
     "ROTATION_MATRIX_TOLERANCE",
+    "SCREW_PATHS",
     "SWEEP_RATIO_DENOMINATOR",
     "ConvexPolyhedron",
     "Face",
@@ -65,7 +69,9 @@ __all__ = [
     "candidate_axes",
     "common_integer_vertices",
     "convex_hull",
+    "count_real_roots",
     "detect_contacts",
+    "nonnegative_on",
     "penetrates",
     "penetration",
     "penetration_depth",
@@ -75,4 +81,5 @@ __all__ = [
     "swept_by_translation",
     "translation_is_free",
     "translation_vector",
+    "turning_plane_separates",
 ]

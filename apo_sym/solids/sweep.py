@@ -61,12 +61,15 @@ from apo_sym.exact import as_rational, is_exact_number
 from apo_sym.linalg import cross3, dot, primitive_int
 from apo_sym.solids.penetration import penetrates
 from apo_sym.solids.polyhedra import ConvexPolyhedron, Solid, as_solid, common_integer_vertices
+from apo_sym.solids.polynomials import nonnegative_on
 from apo_sym.solids.poses import POSE_DENOMINATOR, SpatialPose, Vector3
+from apo_sym.solids.turning import turning_plane_separates
 
 __all__ = [
     "ATAN_ENCLOSURE_TOLERANCE",
     "MAX_SWEEP_DEPTH",
     "MAX_SWEEP_INTERVALS",
+    "SCREW_PATHS",
     "SWEEP_RATIO_DENOMINATOR",
     "Screw",
     "screw_is_free",
@@ -88,6 +91,8 @@ _RATIO_ERROR = Fraction(1, 2**39)
 MAX_SWEEP_DEPTH = 10
 #: Most intervals (summed over pairs of pieces) a screw check examines.
 MAX_SWEEP_INTERVALS = 4096
+#: The screw paths: the advance in proportion to the angle or to the Cayley parameter.
+SCREW_PATHS = ("angle", "cayley")
 _START_STEP = math.pi / 8  # initial intervals of at most this angle (radians)
 
 
@@ -204,11 +209,16 @@ def translation_is_free(
 class Screw:
     """A screw motion: turn about the line through ``axis_point`` along ``axis_direction``
     by ``2 atan(half_turn · |axis_direction|)`` (right-handed about the direction), while
-    advancing by ``advance · axis_direction`` in proportion to the angle.
+    advancing by ``advance · axis_direction`` in proportion to the angle (constant
+    pitch; ``path="angle"``) or to the Cayley parameter ``u`` of the rotation by the
+    quaternion ``(1, u · axis_direction)`` (``path="cayley"``: every pose of the motion
+    is rational in ``u``, and its first and second derivatives at the start are the
+    constant-pitch screw's, since ``θ = 2|d|u + O(u³)``).
 
-    ``half_turn`` and ``advance`` are exact; the end pose (:meth:`pose`) is the exact
-    rotation by the quaternion ``(1, half_turn · axis_direction)`` about the line, then
-    the advance.  :meth:`from_angle` converts an angle and a pitch.
+    ``half_turn`` and ``advance`` are exact; the end pose (:meth:`pose`, the same for
+    both paths) is the exact rotation by the quaternion ``(1, half_turn ·
+    axis_direction)`` about the line, then the advance.  :meth:`from_angle` converts an
+    angle and a pitch.
 
     >>> s = Screw((0, 0, 0), (0, 0, 1), 1)          # tan(θ/2) = 1: a quarter turn
     >>> round(math.degrees(s.angle), 9), s.pose().apply((1, 0, 0))
@@ -219,8 +229,11 @@ class Screw:
     axis_direction: Vector3
     half_turn: Fraction
     advance: Fraction = Fraction(0)
+    path: str = "angle"
 
     def __post_init__(self) -> None:
+        if self.path not in SCREW_PATHS:
+            raise InvalidInputError(f"screw path must be one of {SCREW_PATHS}, got {self.path!r}")
         object.__setattr__(self, "axis_point", _vec(self.axis_point, "screw axis point"))
         d = _vec(self.axis_direction, "screw axis direction")
         if not any(d):
@@ -293,7 +306,8 @@ class _Motion:
     def of(cls, screw: Screw) -> _Motion:
         if screw.half_turn < 0:  # a negative turn about d is a positive one about −d
             d = screw.axis_direction
-            screw = Screw(screw.axis_point, (-d[0], -d[1], -d[2]), -screw.half_turn, -screw.advance)
+            screw = Screw(screw.axis_point, (-d[0], -d[1], -d[2]), -screw.half_turn,
+                          -screw.advance, screw.path)  # fmt: skip
         dd = Fraction(dot(screw.axis_direction, screw.axis_direction))
         lo, hi = _sqrt_bounds(dd)
         theta = screw.angle
@@ -302,6 +316,8 @@ class _Motion:
 
     def pose_at(self, u: Fraction) -> SpatialPose:
         s = self.screw
+        if s.path == "cayley":
+            return _screw_pose(s, u, u / s.half_turn)
         if u == s.half_turn:
             ratio = Fraction(1)
         elif u == 0:
@@ -311,6 +327,29 @@ class _Motion:
             r = 2 * math.atan(float(u) * norm) / s.angle
             ratio = Fraction(round(r * SWEEP_RATIO_DENOMINATOR), SWEEP_RATIO_DENOMINATOR)
         return _screw_pose(s, u, ratio)
+
+    def fraction_at(self, u: Fraction) -> tuple[Fraction, Fraction]:
+        """An enclosure of the motion's fraction ``λ(u) = θ(u) / θ_end`` (``atan`` in
+        floats, widened by the relative enclosure; exact at the start and the end)."""
+        if self.screw.path == "cayley":
+            return (u / self.screw.half_turn,) * 2
+        if u == 0 or u == self.screw.half_turn:
+            return (Fraction(0),) * 2 if u == 0 else (Fraction(1),) * 2
+        widen = ATAN_ENCLOSURE_TOLERANCE
+        lo = Fraction(2 * math.atan(float(u * self.d_lo)) * (1 - widen)) / self.theta_hi
+        hi = Fraction(2 * math.atan(float(u * self.d_hi)) * (1 + widen)) / self.theta_lo
+        return max(Fraction(0), lo), min(Fraction(1), hi)
+
+    def fraction_polynomials(self, ua: Fraction, ub: Fraction) -> tuple[tuple, tuple]:
+        """Linear polynomials below and above ``λ(u)`` on ``[ua, ub]``: ``λ`` is concave
+        (``atan`` is, for ``u ≥ 0``), so above the chord of the lower end bounds and below
+        its tangent at ``ua`` (slope ``2|d| / ((1 + ua²|d|²) θ_end)``)."""
+        if self.screw.path == "cayley":
+            return ((Fraction(0), 1 / self.screw.half_turn),) * 2
+        (lo_a, hi_a), (lo_b, _) = self.fraction_at(ua), self.fraction_at(ub)
+        chord = (lo_b - lo_a) / (ub - ua)
+        slope = 2 * self.d_hi / ((1 + ua * ua * self.dd) * self.theta_lo)
+        return (lo_a - chord * ua, chord), (hi_a - slope * ua, slope)
 
     def derivative_bounds(
         self, m: Sequence[Any], x: Sequence[Fraction]
@@ -340,10 +379,13 @@ def _exact_gap_holds(motion: _Motion, m: tuple[int, int, int], c: Fraction, x0: 
     g0 = e + mr
     b = sign * Fraction(dot(m, cross3(d, r)))
     k = dd * e - dd * mr + 2 * dot(d, r) * md
+    a = sign * s.advance * md
+    if s.path == "cayley":  # λ = u / u_end: the gap times (1 + u²|d|²) is a cubic
+        w = a / s.half_turn
+        return nonnegative_on((g0, 2 * b + w, k, w * dd), ua, ub)
     low = min(g0 + 2 * b * u + k * u * u for u in (ua, ub))
     if k > 0 and ua * k < -b < ub * k:
         low = min(low, g0 - b * b / k)
-    a = sign * s.advance * md
     if a > 0:  # λ(ua) ≥ 2(t − t³/3)/θ_end with t = ua |d| (atan t ≥ t − t³/3)
         t = ua * motion.d_lo
         low += a * max(Fraction(0), 2 * (t - t**3 / 3) / motion.theta_hi) * (1 + ua * ua * dd)
@@ -370,6 +412,10 @@ def _stays_on_side(motion: _Motion, m: tuple[int, int, int], c: Fraction, xa: li
     slack_a, slack_b = (slack if r else 0 for r in rounded)
     for a, b, start in zip(xa, xb, x0, strict=True):
         ga, gb = dot(m, a) - c - slack_a, dot(m, b) - c - slack_b
+        if s.path == "cayley":  # exact poses, exact polynomial gap
+            if ga < 0 or gb < 0 or not _exact_gap_holds(motion, m, c, start, sign, *span):
+                return False
+            continue
         if ga < 0 or gb < 0:
             if _exact_gap_holds(motion, m, c, start, sign, *span):
                 continue
@@ -442,7 +488,9 @@ def _certified(motion: _Motion, p0: ConvexPolyhedron, q: ConvexPolyhedron, a: Sp
         ends = (list(qa.vertices), list(qb.vertices))
         if _stays_on_side(motion, m, c, *ends, -1, dtheta, rounded, q.vertices, span):
             return True
-    return False
+    s = motion.screw  # an edge pair's plane turning with the motion (exact polynomials)
+    lam = motion.fraction_polynomials(*span)
+    return turning_plane_separates(s.axis_point, s.axis_direction, s.advance, p0, q, span, lam)
 
 
 def screw_motion_is_free(moving: Any, obstacles: Any, screw: Screw) -> bool:
@@ -485,6 +533,8 @@ def screw_motion_is_free(moving: Any, obstacles: Any, screw: Screw) -> bool:
         if penetrates(p.transformed(b), q):  # cheap (integers): blocked at an exact pose
             return False
         rounded = (ua not in (0, u_end), ub not in (0, u_end))
+        if motion.screw.path == "cayley":
+            rounded = (False, False)
         if _certified(motion, p, q, a, b, dtheta, rounded, (ua, ub)):
             continue
         if depth >= MAX_SWEEP_DEPTH:
