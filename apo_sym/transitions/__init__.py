@@ -60,6 +60,7 @@ from .spatial_derivation import (
     SPATIAL_AMOUNT,
     SPATIAL_MOTION_MODEL,
     SpatialOutcome,
+    screw_verdict,
     spatial_outcomes,
 )
 from .spatial_execution import (
@@ -79,6 +80,10 @@ from .spatial_graph import (
     SpatialTransition,
     spatial_level,
     spatial_transition_graph,
+)
+from .spatial_isolated import (
+    motion_census,
+    states_without_edges,
 )
 from .spatial_macros import (
     SpatialMacro,
@@ -153,6 +158,7 @@ __all__ = [
     "macro_order",
     "macro_table",
     "merged_nodes",
+    "motion_census",
     "motion_json",
     "moved_contact",
     "outcomes",
@@ -162,6 +168,7 @@ __all__ = [
     "procedure_graph",
     "run_spatial_transitions",
     "sampled_witness_scenes",
+    "screw_verdict",
     "second_order",
     "spatial_level",
     "spatial_macro",
@@ -172,6 +179,7 @@ __all__ = [
     "spatial_transition_graph",
     "spatial_transitions_certificate",
     "spatial_transitions_page",
+    "states_without_edges",
     "to_dot",
     "transition_graph",
     "validate_graph",

@@ -81,8 +81,15 @@ def _outcome_json(o: SpatialOutcome) -> Json:
     }
 
 
-def spatial_transitions_certificate(graph: SpatialGraph, planar: Json | None = None) -> Json:
-    """The certificate of a derived graph (and of its relation to the planar graph)."""
+def spatial_transitions_certificate(
+    graph: SpatialGraph,
+    planar: Json | None = None,
+    witnesses: Sequence[tuple[str, SpatialScene]] = (),
+) -> Json:
+    """The certificate of a derived graph (and of its relation to the planar graph, and
+    with the *witnesses*, why the states in no edge are in none)."""
+    from apo_sym.transitions.spatial_isolated import states_without_edges
+
     edges = []
     for e in graph.edges:
         o = e.outcome
@@ -110,10 +117,12 @@ def spatial_transitions_certificate(graph: SpatialGraph, planar: Json | None = N
         "transitions": edges,
         "skipped": [_outcome_json(o) for o in graph.skipped],
         "blocked": [{**_outcome_json(o), "note": r.note} for o, r in graph.blocked],
+        "sweep unproved": [{**_outcome_json(o), "note": r.note} for o, r in graph.unproved],
         "re-detected otherwise": [
             {**_outcome_json(o), "note": r.note} for o, r in graph.mismatched
         ],
         "planar": planar if planar is not None else [],
+        "states without edges": states_without_edges(graph, witnesses) if witnesses else [],
     }
 
 
@@ -225,7 +234,7 @@ def run_spatial_transitions(
     graph = spatial_transition_graph(
         witnesses, planar_labels=planar_labels(planar), execute=executor
     )
-    cert = spatial_transitions_certificate(graph, planar_relation(planar, graph))
+    cert = spatial_transitions_certificate(graph, planar_relation(planar, graph), witnesses)
     write_spatial_transitions(out, cert)
     data = load_spatial_transitions(out / SPATIAL_TRANSITIONS_FILE, dict(witnesses))
     atomic_write(

@@ -31,6 +31,7 @@ __all__ = [
     "SPATIAL_AMOUNT",
     "SPATIAL_MOTION_MODEL",
     "SpatialOutcome",
+    "screw_verdict",
     "spatial_outcomes",
 ]
 
@@ -65,7 +66,9 @@ M4  *Gradual decrease.*  Of the executed outcomes of one state by one kind of mo
     ``skipped``.  States without motion (``A* = {0}``) are left out.
 M5  *Blocking.*  Every outcome is executed on its polyhedral scene before M4: a
     motion whose sweep runs into the environment is no transition (``blocked``),
-    nor one whose contacts, re-detected after it, are not the predicted ones.
+    nor one whose sweep is not proved free (``unproved``: a sampled sweep does not
+    count as executed), nor one whose contacts, re-detected after it, are not the
+    predicted ones.
 """
 
 #: Largest displacement (max-norm) of any object point in one motion, as a fraction of
@@ -209,10 +212,12 @@ def _on_axis(p: Vector, c: Vector, w: Vector) -> bool:
     return not any(cross3(tuple(a - b for a, b in zip(p, c, strict=True)), w))
 
 
-def _screw(
-    geom: SceneGeometry, x: Vector, rows: Sequence[Vector]
-) -> tuple[SpatialMotion, tuple[int, ...]] | None:
-    """The finite screw along twist *x* and the contacts it keeps (None: discarded by M3)."""
+def screw_verdict(
+    geom: SceneGeometry, x: Sequence[Fraction], rows: Sequence[Vector]
+) -> tuple[tuple[int, ...] | None, str]:
+    """Rule M3 on twist *x*: the contacts the finite screw keeps, or ``None`` and why it
+    is discarded (a tight contact penetrating or undecided at second order, or an
+    edge-edge contact off the axis)."""
     v, w = x[:3], x[3:]
     ww = dot(w, w)
     c = tuple(k / ww for k in cross3(w, v))
@@ -226,8 +231,25 @@ def _screw(
             kept.append(i)  # tight: on the axis, v_p = h ω ⊥ n
         elif h == 0 and not any(cross3(sc.normal, w)):
             kept.append(i)
-        elif second_order(sc, probe) <= 0:
-            return None
+        elif sc.kind == "edge-edge":
+            return None, "a tight edge-edge contact off the axis"
+        elif (sign := second_order(sc, probe)) <= 0:
+            return None, "a tight contact penetrating at second order" if sign else (
+                "a tight contact undecided at second order")  # fmt: skip
+    return tuple(kept), ""
+
+
+def _screw(
+    geom: SceneGeometry, x: Vector, rows: Sequence[Vector]
+) -> tuple[SpatialMotion, tuple[int, ...]] | None:
+    """The finite screw along twist *x* and the contacts it keeps (None: discarded by M3)."""
+    kept, _ = screw_verdict(geom, x, rows)
+    if kept is None:
+        return None
+    v, w = x[:3], x[3:]
+    ww = dot(w, w)
+    c = tuple(k / ww for k in cross3(w, v))
+    h = dot(w, v) / ww
     reach = geom.radius + _max_norm(c)
     s = SPATIAL_AMOUNT * geom.scale / (4 * _max_norm(w) * (3 * reach + abs(h) * _max_norm(w) + 1))
     motion = SpatialMotion("screw", tuple(x), _scaled(2 * h * s, w), c, s)
@@ -273,8 +295,8 @@ def spatial_outcomes(name: str, scene: SpatialScene) -> list[SpatialOutcome]:
     geom = SceneGeometry(scene)
     before = tuple((c.point, c.normal) for c in geom.contacts)
     source = classify(before).state
-    if source.signature.rank == 6 and source.signature.lineality == 0:
-        return []  # A* = {0}: no motion at all
+    if source.signature.lineality == 6:
+        return []  # A* = {0} (dim A* = 6 − lineality): no motion at all
     out, seen = [], set()
     for motion, kept in _translation_motions(geom) + _screw_motions(geom):
         key = (motion.motion, kept)

@@ -6,11 +6,13 @@ outcome's exact finite motion and
 
 * checks the sweep: for a translation exactly
   (:func:`apo_sym.solids.swept_by_translation`), for a screw by the certified
-  :func:`apo_sym.solids.screw_motion_is_free`, and where that cannot certify the
-  motion, at the end pose and at :data:`SCREW_SWEEP_SAMPLES` exact intermediate poses
-  (rotation by the Cayley parameter ``j s / K``, advance ``j t / K``): a sampled
-  sweep, weaker than a proof of a free path between the samples (the execution
-  records which);
+  :func:`apo_sym.solids.screw_motion_is_free` along the path rational in the Cayley
+  parameter (rotation by ``(1, u ω)`` and advance ``(u / s) t`` for ``u`` from 0 to
+  ``s``: the screw's own first and second derivatives at the start, so the
+  derivation's second-order decisions hold for it).  A sweep that is not proved is
+  no execution: it is ``blocked`` if one of :data:`SCREW_SWEEP_SAMPLES` exact poses of
+  the path penetrates, and otherwise ``unproved`` (rule M5 refuses what it cannot
+  prove);
 * re-detects the contacts after the motion exactly
   (:func:`apo_sym.solids.detect_contacts`, independent of the derivation's own
   prediction) and classifies them (:func:`apo_sym.spatial.classify`).
@@ -184,17 +186,16 @@ def _sweep_hits(
 ) -> tuple[str, str]:
     """``(what the sweep runs into or "", how it was checked)``.
 
-    A translation's sweep is exact; a screw's is first proved free by
+    A translation's sweep is exact; a screw's is proved free by
     :func:`apo_sym.solids.screw_motion_is_free` (``"certified"``); where that cannot
-    certify it (a contact made at the end of the motion that no fixed plane separates
-    throughout, such as an edge-edge contact), it is checked at exact sampled poses
-    (``"sampled"``).
+    certify it, the exact poses sampled on the path tell a penetration (blocked) from
+    a sweep that is only not proved (``"unproved"``).
     """
     if m.motion == "T":
         swept = swept_by_translation(obj, m.translation)
         hit = [i for i, e in enumerate(env) if penetrates(swept, e)]
         return (f"the translation's sweep enters environment body {hit[0]}" if hit else ""), "exact"
-    screw = Screw(m.axis_point, m.omega, m.cayley, 2 * m.pitch * m.cayley)
+    screw = Screw(m.axis_point, m.omega, m.cayley, 2 * m.pitch * m.cayley, "cayley")
     if screw_motion_is_free(obj, list(env), screw):
         return "", "certified"
     bodies = [_Body.of(e) for e in env]
@@ -205,7 +206,7 @@ def _sweep_hits(
         hit = [i for i, e in enumerate(bodies) if _meet(moved, e)]
         if hit:
             return f"the screw enters environment body {hit[0]} at step {j} of {steps}", "sampled"
-    return "", "sampled"
+    return "", "unproved"
 
 
 def _same(got: Sequence, want: Sequence) -> bool:
@@ -227,6 +228,8 @@ def execute_outcome(o: SpatialOutcome) -> Execution:
     hit, sweep = _sweep_hits(obj, env, o.motion)
     if hit:
         return Execution(True, None, 0, hit, sweep)
+    if sweep == "unproved":
+        return Execution(False, None, 0, "the screw's sweep is not proved free", sweep)
     moved = Solid("object", (obj.transformed(_pose(o.motion)),))
     found = detect_contacts(moved, Solid("environment", env)) if env else ()
     contacts = [(d.contact.point, d.contact.normal) for d in found]

@@ -3,10 +3,10 @@
 :func:`spatial_transition_graph` applies rules M1–M3
 (:func:`~apo_sym.transitions.spatial_derivation.spatial_outcomes`) to every witness
 scene of ``spatial_states.json``; given an executor, M5 (an outcome whose execution
-is blocked, or whose contacts re-detected after it are not the predicted ones, is no
-edge); then M4 among the rest (per state and kind of motion, only the outcomes
-reaching the highest level of the minimum number of contacts are edges).  M5 comes
-first, so a blocked outcome leaves its level to the executed ones.
+is blocked, whose sweep is not proved free, or whose contacts re-detected after it are
+not the predicted ones, is no edge); then M4 among the rest (per state and kind of
+motion, only the outcomes reaching the highest level of the minimum number of contacts
+are edges).  M5 comes first, so a blocked outcome leaves its level to the executed ones.
 Edges run in the assembly direction, as in the plane: the edge ``u → v`` is the
 disassembly outcome ``v → u`` reversed.
 """
@@ -35,8 +35,11 @@ class Execution:
     """The execution of one outcome in a 3-D simulator (rule M5).
 
     ``blocked``: the sweep runs into the environment; ``state_after``: the state of
-    the contacts detected after the motion (``None`` when blocked); ``sweep``: how the
-    sweep was checked (``"exact"``, ``"certified"`` or ``"sampled"``).
+    the contacts detected after the motion (``None`` when blocked or unproved);
+    ``sweep``: how the sweep was checked (``"exact"`` for a translation,
+    ``"certified"`` for a screw proved free, ``"sampled"`` for one found penetrating at
+    a sampled pose, ``"unproved"`` for one neither proved nor found penetrating: no
+    execution).
     """
 
     blocked: bool
@@ -81,22 +84,26 @@ class SpatialGraph:
     outcomes: list[SpatialOutcome] = field(default_factory=list)
     executed: bool = False
     mismatched: list[tuple[SpatialOutcome, Execution]] = field(default_factory=list)
+    unproved: list[tuple[SpatialOutcome, Execution]] = field(default_factory=list)
     runs: list[tuple[SpatialOutcome, Execution]] = field(default_factory=list)
 
     def counts(self) -> dict[str, dict[str, int]]:
-        """Per motion kind: derived, executed, blocked (M5), re-detected otherwise, skipped (M4)."""
+        """Per motion kind: derived, executed (the sweep proved), blocked (M5), sweep not
+        proved (M5), re-detected otherwise, skipped (M4)."""
         kinds = ("detach", "run-off", "screw")
         names = ("derived", "executed", "blocked", "re-detected otherwise", "skipped")
-        names += ("sweep certified", "sweep sampled")
+        names += ("sweep certified", "sweep unproved")
         out = {k: dict.fromkeys(names, 0) for k in kinds}
         for o in self.outcomes:
             out[o.kind]["derived"] += 1
-            out[o.kind]["executed"] += self.executed
         for o, run in self.runs:
+            out[o.kind]["executed"] += run.sweep != "unproved"
+            if run.blocked:
+                continue
             if run.sweep in ("exact", "certified"):
                 out[o.kind]["sweep certified"] += 1
-            elif run.sweep == "sampled":
-                out[o.kind]["sweep sampled"] += 1
+            elif run.sweep == "unproved":
+                out[o.kind]["sweep unproved"] += 1
         for o, _ in self.blocked:
             out[o.kind]["blocked"] += 1
         for o, _ in self.mismatched:
@@ -154,6 +161,8 @@ def spatial_transition_graph(
     for o, run in zip(outcomes, runs, strict=True):
         if run is not None and run.blocked:
             graph.blocked.append((o, run))
+        elif run is not None and run.sweep == "unproved":
+            graph.unproved.append((o, run))
         elif run is not None and run.note:
             graph.mismatched.append((o, run))
         else:

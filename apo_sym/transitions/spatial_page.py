@@ -56,19 +56,26 @@ SPATIAL_CHOICES = """\
   `(1, s ω)` (angle `2 atan(s|ω|)`), with `s` such that no object vertex moves by
   more than about 1/16 of the smallest body; its advance along the axis is `2 h s ω`
   (≈ `h θ ω/|ω|`: an exact rational displacement in place of the transcendental
-  `h θ`). An outcome is kept only if the state of the kept contacts at the start of
+  `h θ`). The path to that pose is rational in the Cayley parameter: the rotation of
+  `(1, u ω)` and the advance `2 h u ω` for `u` from 0 to `s`. Its first and second
+  derivatives at the start are those of the constant-pitch screw (`θ = 2|ω|u +
+  O(u³)`), so the second-order decisions of M3 hold for it; advancing in proportion
+  to the angle instead would turn at the executed pitch `h · s|ω| / atan(s|ω|) ≠ h`,
+  which breaks the first-order tangency of a contact that M3 keeps tight only through
+  the pitch. An outcome is kept only if the state of the kept contacts at the start of
   the motion equals the state of the contacts after the finite motion.
 - **Execution (M5), before M4.** Every derived outcome is executed on its scene made of
   solids (`apo_sym.solids`): a translation's sweep exactly (the convex hull of the
   object at the start and the end is the swept volume of a convex body; its interior
   must not meet an environment body, by the separating-axis theorem in exact
   arithmetic), a screw by `apo_sym.solids.screw_motion_is_free` (a proof that no
-  pose of the motion penetrates; contacts kept closed or opened at second order by an
-  exact gap), and where that cannot certify it (a contact made at the end of the
-  motion that no fixed plane separates throughout, such as an edge-edge contact) at
-  its end pose and 8 exact intermediate poses (a sampled sweep: no proof of a free path
-  between the samples). The counts say how many sweeps are proved and how many
-  only sampled. The contacts are then
+  pose of the path penetrates: planes fixed in the world or to the body, or turning
+  with an edge of the object through an edge of the environment, the turning plane
+  of an edge-edge contact; every gap along the path is a rational polynomial in the
+  Cayley parameter, its sign decided exactly by Sturm sequences). A screw whose sweep
+  is not proved is no execution: blocked if one of 9 exact poses of the path
+  penetrates, otherwise `unproved` (M5 refuses what it cannot prove; the counts
+  give both). The contacts are then
   re-detected exactly (`apo_sym.solids.detect_contacts`, not the derivation's own
   prediction) and must be exactly the predicted after-contacts. M4 then chooses among
   the executed outcomes, so a blocked outcome leaves its level to the others.
@@ -96,7 +103,7 @@ def _model_bullets(model: str) -> list[str]:
 def _counts_table(cert: Json) -> list[str]:
     c = cert["counts"]
     rows = [
-        "| motion kind | derived | executed | sweep proved | sweep sampled | blocked (M5) "
+        "| motion kind | derived | executed | sweep proved | sweep unproved | blocked (M5) "
         "| re-detected otherwise | skipped by M4 | edges |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
@@ -105,7 +112,7 @@ def _counts_table(cert: Json) -> list[str]:
         k = c[kind]
         rows.append(
             f"| {kind} | {k['derived']} | {k['executed']} | {k['sweep certified']} "
-            f"| {k['sweep sampled']} | {k['blocked']} "
+            f"| {k['sweep unproved']} | {k['blocked']} "
             f"| {k['re-detected otherwise']} | {k['skipped']} | {edges[kind]} |"
         )
     return rows
@@ -174,11 +181,12 @@ def spatial_transitions_page(cert: Json, macros: list | None = None) -> str:
         ]
     out += ["", "## Outcomes that are not edges", ""]
     skipped = Counter((s["from"], s["to"], s["motion"]) for s in cert["skipped"])
-    rejected = cert["blocked"] + cert["re-detected otherwise"]
+    rejected = cert["blocked"] + cert["sweep unproved"] + cert["re-detected otherwise"]
     out.append(
         f"{sum(skipped.values())} executed outcomes skipped by M4 (they jump past the highest "
         f"level reached from their state by the same kind of motion), {len(cert['blocked'])} "
-        f"blocked by M5, {len(cert['re-detected otherwise'])} whose re-detected contacts are "
+        f"blocked by M5, {len(cert['sweep unproved'])} whose sweep is not proved free (M5), "
+        f"{len(cert['re-detected otherwise'])} whose re-detected contacts are "
         "not the predicted ones."
     )
     if rejected:
@@ -187,7 +195,25 @@ def spatial_transitions_page(cert: Json, macros: list | None = None) -> str:
             f"| {r['from']} → {r['to']} | {r['motion']} | {r['kind']} | {r['note']} |"
             for r in rejected
         ]
+    out += ["", "## States in no edge", ""]
+    out += _isolated_section(cert.get("states without edges", []))
     return "\n".join(out) + "\n"
+
+
+def _isolated_section(rows: Json) -> list[str]:
+    if not rows:
+        return ["Every state is in an edge."]
+    out = [
+        f"{len(rows)} states are in no edge: their witness shows no outcome and no other "
+        "witness's outcome reaches them. Per state, the candidate motions of its witness "
+        "(M1–M3) and why none is an outcome (more scenes per state, on which the second "
+        "order could decide otherwise, are not derived):",
+        "",
+        "| state | contacts | why |",
+        "|---|---|---|",
+    ]
+    out += [f"| {r['state']} | {r['contacts']} | {r['why']} |" for r in rows]
+    return out
 
 
 def _planar_section(planar: Json) -> list[str]:

@@ -40,10 +40,12 @@ recomputes from the certificate files alone:
   first or second order), the finite motion's parameters are the twist's (axis point,
   pitch, the rational rotation of the quaternion ``(1, s omega)``, the advance
   ``2 h s omega``), and the after-contacts are exactly the kept contacts moved by the
-  motion, still touching both bodies.
+  motion, still touching both bodies; the sweep is recorded as proved (``exact`` for a
+  translation, ``certified`` for a screw: a sampled or unproved sweep is no
+  transition), and the states listed as in no edge are exactly the states in none.
 
 For the transitions it does not re-check which outcomes the model derives (M1-M3's
-enumeration), the choice among them (M4) or the sweep of the motion (M5): it checks
+enumeration), the choice among them (M4) or the proof of the sweep (M5): it checks
 that each listed transition is a true one of the stated model on its witness.
 
 What it trusts: Python, cddlib (through pycddlib), z3, the transcription of each lemma
@@ -668,6 +670,8 @@ def check_transition(t, entry, name_of):
         name_of.get(signature(after_rows)[0]) == t["source"],
         f"{where}: the contacts after the motion are not {t['source']}",
     )
+    proved = "exact" if t["motion"] == "T" else "certified"
+    check(t.get("sweep") == proved, f"{where}: the sweep is {t.get('sweep')!r}, not {proved}")
     m = Motion(where, t)
     x = m.twist
     check(all(dot(r, x) >= 0 for r in rows), f"{where}: the twist is not in A*")
@@ -723,6 +727,11 @@ def check_transitions(data, states):
         check(t["macro"][:1] == t["motion"], f"macro {t['macro']}: letter is not the motion's")
         check(t["witness_scene"] in by_name, f"macro {t['macro']}: unknown witness scene")
         check_transition(t, by_name[t["witness_scene"]], name_of)
+    if "states without edges" in data:
+        used = {t["source"] for t in edges} | {t["target"] for t in edges}
+        alone = [e["name"] for e in states["states"] if e["name"] not in used]
+        listed = [r["state"] for r in data["states without edges"]]
+        check(listed == alone, f"states listed in no edge {listed}, should be {alone}")
     n_t = sum(t["motion"] == "T" for t in edges)
     return len(edges), n_t, len(edges) - n_t
 

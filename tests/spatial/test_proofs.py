@@ -338,6 +338,9 @@ TRANSITION_TAMPERINGS = {
     "an after-contact moved": lambda d: _bump(
         next(t for t in d["transitions"] if t["witness_after"])["witness_after"][0]
     ),
+    "a screw whose sweep is only sampled": lambda d: _first(d, kind="screw").update(
+        sweep="sampled"
+    ),
 }
 
 
@@ -373,6 +376,14 @@ def test_untampered_transitions_pass_entry_by_entry_sample():
     data = _transitions()
     sample = data["transitions"][:: max(1, len(data["transitions"]) // 12)]
     assert checker.check_transitions({"transitions": sample}, STATES_JSON)[0] == len(sample)
+
+
+def test_the_states_in_no_edge_are_checked():
+    data = _transitions()
+    assert checker.check_transitions(data, STATES_JSON)[0] == len(data["transitions"])
+    data["states without edges"] = data["states without edges"][1:]
+    with pytest.raises(checker.CheckError, match="no edge"):
+        checker.check_transitions(data, STATES_JSON)
 
 
 def test_tampered_transition_file_fails_from_the_command_line(certs):

@@ -150,6 +150,27 @@ def test_counts_add_up():
     assert sum(k["derived"] - k["skipped"] - k["blocked"] for k in c.values()) >= edges
 
 
+def test_a_full_dimensional_pointed_cone_has_motion_and_a_zero_cone_none():
+    """dim A* = 6 − lineality: rank 6 with lineality 0 is a pointed A* of full dimension
+    (G3's witness moves), lineality 6 is A* = {0} (K12's does not)."""
+    g3, k12 = spatial_state("G3").signature, spatial_state("K12").signature
+    assert (g3.rank, g3.lineality, k12.lineality) == (6, 0, 6)
+    assert spatial_outcomes("G3", _scene_from_json(SCENES["G3"]))
+    assert spatial_outcomes("K12", _scene_from_json(SCENES["K12"])) == []
+
+
+def test_the_states_in_no_edge_are_listed_with_their_reasons():
+    used = {t["source"] for t in CERT["transitions"]} | {t["target"] for t in CERT["transitions"]}
+    alone = [e["name"] for e in STATES_JSON["states"] if e["name"] not in used]
+    rows = CERT["states without edges"]
+    assert [r["state"] for r in rows] == alone
+    for r in rows:
+        immobile = spatial_state(r["state"]).signature.lineality == 6
+        assert r["why"].startswith("A* = {0}") == immobile
+        assert immobile or "candidate screws" in r["why"]
+        assert r["outcomes from it"] == 0 or not immobile
+
+
 def test_a_spatial_macro_reads_in_the_assembly_direction():
     from apo_sym.transitions.spatial_graph import SpatialTransition
     from apo_sym.transitions.spatial_macros import spatial_macro

@@ -93,14 +93,32 @@ def test_certificate_records_the_execution():
     assert cert["executed"] is True
     assert all(t["executed"] for t in cert["transitions"])
     assert {t["sweep"] for t in cert["transitions"] if t["motion"] == "T"} == {"exact"}
-    assert {t["sweep"] for t in cert["transitions"] if t["motion"] == "R"} <= {
-        "certified",
-        "sampled",
-    }
+    assert {t["sweep"] for t in cert["transitions"] if t["motion"] == "R"} == {"certified"}
     c = cert["counts"]
-    assert all(k["executed"] == k["derived"] for k in c.values())
-    for k in c.values():
-        assert k["sweep certified"] + k["sweep sampled"] == k["executed"]
+    for k in c.values():  # every derived outcome proved free, blocked or left unproved
+        assert k["sweep certified"] + k["sweep unproved"] + k["blocked"] == k["derived"]
+        assert k["executed"] == k["derived"] - k["sweep unproved"]
+    assert sum(k["sweep unproved"] for k in c.values()) == len(cert["sweep unproved"])
+
+
+def test_an_unproved_sweep_is_no_edge():
+    """M5 refuses what it cannot prove: a screw whose sweep is only sampled is no edge,
+    and M4 chooses among the proved outcomes."""
+    from apo_sym.transitions.spatial_graph import Execution, spatial_transition_graph
+
+    scene = _scene_from_json(SCENES["B"])
+
+    def unproved_screws(o):
+        if o.motion.motion == "R":
+            return Execution(False, None, 0, "the screw's sweep is not proved free", "unproved")
+        return execute_outcome(o)
+
+    graph = spatial_transition_graph([("B", scene)], execute=unproved_screws)
+    assert graph.edges and all(e.motion == "T" for e in graph.edges)
+    screws = [o for o in graph.outcomes if o.motion.motion == "R"]
+    assert screws and [o for o, _ in graph.unproved] == screws
+    c = graph.counts()["screw"]
+    assert c["sweep unproved"] == len(screws) and c["executed"] == 0 and c["skipped"] == 0
 
 
 def test_benchmark_quick_mode_agrees_with_the_certificate(capsys):
@@ -118,16 +136,36 @@ def test_benchmark_quick_mode_agrees_with_the_certificate(capsys):
 
 
 def _penetrates_at_dense_poses(obj, env, screw: Screw, count: int = 12) -> bool:
-    """Exact poses at count + 1 rational half-turns of the motion, the advance in proportion
-    to the angle turned: does the object penetrate an environment body at any of them?"""
+    """Exact poses at count + 1 Cayley parameters of the executed path (the advance in
+    proportion to the parameter): does the object penetrate an environment body?"""
     for k in range(1, count + 1):
-        u = screw.half_turn * Fraction(k, count)
-        part = Screw(screw.axis_point, screw.axis_direction, u, Fraction(0))
-        ratio = Fraction(part.angle / screw.angle) if screw.advance else Fraction(0)
-        moved = Screw(screw.axis_point, screw.axis_direction, u, ratio * screw.advance)
+        f = Fraction(k, count)
+        moved = Screw(screw.axis_point, screw.axis_direction, f * screw.half_turn,
+                      f * screw.advance)  # fmt: skip
         if any(interiors_meet(obj.transformed(moved.pose()), e) for e in env):
             return True
     return False
+
+
+def _executed_screw(o) -> Screw:
+    m = o.motion
+    return Screw(m.axis_point, m.omega, m.cayley, 2 * m.pitch * m.cayley, "cayley")
+
+
+def test_an_edge_contact_left_by_turning_is_proved_by_the_turning_plane(monkeypatch):
+    """D's witness screw to B (a B edge in the assembly direction) was only sampled: no
+    plane fixed in the world or to the body separates throughout.  The plane turning
+    with an edge pair proves it, and no dense exact pose of it penetrates."""
+    from apo_sym.solids import sweep
+
+    o = next(o for o in spatial_outcomes("D", _scene_from_json(SCENES["D"]))
+             if o.motion.motion == "R" and o.target.name == "B")  # fmt: skip
+    obj, env = _bodies(o.scene)
+    screw = _executed_screw(o)
+    assert screw_motion_is_free(obj, list(env), screw)
+    assert not _penetrates_at_dense_poses(obj, env, screw)
+    monkeypatch.setattr(sweep, "turning_plane_separates", lambda *args: False)
+    assert not screw_motion_is_free(obj, list(env), screw)
 
 
 @pytest.mark.parametrize("name", ["B", "D7"])
@@ -139,9 +177,8 @@ def test_screws_that_keep_contacts_are_proved_and_free_at_dense_poses(name):
                 if o.motion.motion == "R"]  # fmt: skip
     proved = []
     for o in outcomes:
-        m = o.motion
         obj, env = _bodies(o.scene)
-        screw = Screw(m.axis_point, m.omega, m.cayley, 2 * m.pitch * m.cayley)
+        screw = _executed_screw(o)
         if screw_motion_is_free(obj, list(env), screw):
             assert not _penetrates_at_dense_poses(obj, env, screw)
             proved.append(o)
