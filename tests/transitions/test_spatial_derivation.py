@@ -15,6 +15,7 @@ from apo_sym.spatial.witnesses import build_scene
 from apo_sym.transitions.spatial_cones import cone_faces
 from apo_sym.transitions.spatial_derivation import spatial_outcomes
 from apo_sym.transitions.spatial_graph import spatial_level
+from apo_sym.transitions.spatial_isolated import motion_census
 from apo_sym.transitions.spatial_motion import (
     SceneContact,
     SceneGeometry,
@@ -167,8 +168,11 @@ def test_the_states_in_no_edge_are_listed_with_their_reasons():
     for r in rows:
         immobile = spatial_state(r["state"]).signature.lineality == 6
         assert r["why"].startswith("A* = {0}") == immobile
-        assert immobile or "candidate screws" in r["why"]
-        assert r["outcomes from it"] == 0 or not immobile
+        assert r["outcomes from it"] == 0 and r["outcomes into it"] == 0
+        if not immobile:  # the reason is the witness's census (the motions M1–M3 try)
+            c = motion_census(_scene_from_json(SCENES[r["state"]]))
+            assert c["screws kept"] + c["translations"] == 0 or "keeping the state" in r["why"]
+            assert f"{c['screws']} candidate screw" in r["why"]
 
 
 def test_a_spatial_macro_reads_in_the_assembly_direction():
