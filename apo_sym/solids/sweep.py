@@ -274,7 +274,8 @@ class Screw:
 
     @property
     def pitch(self) -> float:
-        """Advance along the unit axis per radian (scene units); 0.0 for a pure rotation."""
+        """Advance along the unit axis per radian (scene units; on the Cayley path, the
+        average over the motion); 0.0 for a pure rotation."""
         d = math.sqrt(float(dot(self.axis_direction, self.axis_direction)))
         return float(self.advance) * d / self.angle if self.half_turn else 0.0
 
