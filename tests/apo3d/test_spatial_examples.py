@@ -136,7 +136,8 @@ def _standalone_state(contacts) -> str:
 
 
 def test_every_example_has_its_expected_states_written_down():
-    assert set(SCENES) - {"peg_in_hole_3d.yaml"} == set(EXPECTED)  # the peg: its own test
+    # the peg and the bracket have their own tests (test_spatial_plan, test_bracket_example)
+    assert set(SCENES) - {"peg_in_hole_3d.yaml", "bracket_on_block.yaml"} == set(EXPECTED)
 
 
 @pytest.mark.parametrize("name", SCENES)
