@@ -69,6 +69,7 @@ __all__ = [
     "ATAN_ENCLOSURE_TOLERANCE",
     "MAX_SWEEP_DEPTH",
     "MAX_SWEEP_INTERVALS",
+    "SCREW_MAGNITUDE_LIMIT",
     "SCREW_PATHS",
     "SWEEP_RATIO_DENOMINATOR",
     "Screw",
@@ -93,6 +94,9 @@ MAX_SWEEP_DEPTH = 10
 MAX_SWEEP_INTERVALS = 4096
 #: The screw paths: the advance in proportion to the angle or to the Cayley parameter.
 SCREW_PATHS = ("angle", "cayley")
+#: Largest magnitude of a screw's exact data (axis point and direction coordinates,
+#: half-turn, advance; unitless bound): the sweep measures angles in floats.
+SCREW_MAGNITUDE_LIMIT = 10**100
 _START_STEP = math.pi / 8  # initial intervals of at most this angle (radians)
 
 
@@ -112,10 +116,19 @@ def _number(value: Any, what: str) -> float:
         not isinstance(value, (int, float, Fraction)) and not (is_exact_number(value))
     ):
         raise InvalidInputError(f"{what} must be a number, got {value!r}"[:200])
-    out = float(value)
+    try:
+        out = float(value)
+    except OverflowError:  # an exact number beyond the float range
+        raise InvalidInputError(f"{what} is too large for a float, got {value!r}"[:200]) from None
     if not math.isfinite(out):
         raise InvalidInputError(f"{what} must be finite, got {value!r}")
     return out
+
+
+def _bounded(value: Fraction, what: str) -> Fraction:
+    if abs(value) > SCREW_MAGNITUDE_LIMIT:
+        raise InvalidInputError(f"{what} beyond SCREW_MAGNITUDE_LIMIT = 1e100: no motion needs it")
+    return value
 
 
 def _sqrt_bounds(x: Fraction, bits: int = 40) -> tuple[Fraction, Fraction]:
@@ -234,13 +247,18 @@ class Screw:
     def __post_init__(self) -> None:
         if self.path not in SCREW_PATHS:
             raise InvalidInputError(f"screw path must be one of {SCREW_PATHS}, got {self.path!r}")
-        object.__setattr__(self, "axis_point", _vec(self.axis_point, "screw axis point"))
+        point = _vec(self.axis_point, "screw axis point")
         d = _vec(self.axis_direction, "screw axis direction")
         if not any(d):
             raise InvalidGeometryError("screw axis direction must be non-zero")
+        for c in (*point, *d):
+            _bounded(c, "a screw axis coordinate")
+        object.__setattr__(self, "axis_point", point)
         object.__setattr__(self, "axis_direction", d)
-        object.__setattr__(self, "half_turn", as_rational(self.half_turn, "screw half-turn"))
-        object.__setattr__(self, "advance", as_rational(self.advance, "screw advance"))
+        u = _bounded(as_rational(self.half_turn, "screw half-turn"), "the screw half-turn")
+        object.__setattr__(self, "half_turn", u)
+        advance = _bounded(as_rational(self.advance, "screw advance"), "the screw advance")
+        object.__setattr__(self, "advance", advance)
 
     @classmethod
     def from_angle(cls, axis_point: Sequence[Any], axis_direction: Sequence[Any], pitch: Any,

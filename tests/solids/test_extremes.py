@@ -8,7 +8,14 @@ from fractions import Fraction
 import pytest
 
 from apo_sym.errors import ApoSymError, InvalidInputError
-from apo_sym.solids import ConvexPolyhedron, SpatialPose, box, detect_contacts
+from apo_sym.solids import (
+    ConvexPolyhedron,
+    Screw,
+    SpatialPose,
+    box,
+    detect_contacts,
+    translation_is_free,
+)
 
 R = 1 / math.sqrt(2)
 
@@ -47,3 +54,24 @@ def test_hull_of_points_in_convex_position_is_quick_and_complete():
     n = 300
     hull = ConvexPolyhedron([(i, i * i, i**3) for i in range(n)])
     assert len(hull.vertices) == n and len(hull.faces) == 2 * n - 4
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: Screw((0, 0, 0), (0, 0, 1), 10**400),
+        lambda: Screw((0, 0, 0), (0, 0, 10**300), 1),
+        lambda: Screw((10**200, 0, 0), (0, 0, 1), 1),
+        lambda: Screw((0, 0, 0), (0, 0, 1), 1, advance=10**400),
+    ],
+)
+def test_screws_beyond_the_magnitude_limit_are_refused(make):
+    with pytest.raises(InvalidInputError, match="SCREW_MAGNITUDE_LIMIT"):
+        make()
+
+
+def test_a_translation_beyond_floats_is_refused():
+    with pytest.raises(InvalidInputError, match="too large"):
+        translation_is_free(
+            box((0, 0, 0), (1, 1, 1)), [box((5, 5, 5), (6, 6, 6))], (1, 0, 0), 10**400
+        )
