@@ -43,7 +43,13 @@ from typing import Any
 
 from apo_sym.errors import InvalidInputError
 from apo_sym.linalg import cross2, cross3, dot, primitive_int
-from apo_sym.solids.polyhedra import ConvexPolyhedron, Solid, as_solid, common_integer_vertices
+from apo_sym.solids.polyhedra import (
+    ConvexPolyhedron,
+    Face,
+    Solid,
+    as_solid,
+    common_integer_vertices,
+)
 from apo_sym.spatial.contact import SpatialContact
 
 __all__ = ["Feature", "SpatialDetectedContact", "detect_contacts"]
@@ -336,6 +342,43 @@ def _same(c: SpatialContact, d: SpatialContact) -> bool:
     )
 
 
+def _glued(region: Sequence[Vec], face: Face, solid: Solid, piece: int) -> bool:
+    """True when the contact *region* (the hull of its points) on *face* of one piece
+    lies on an opposite face of another piece of the same solid: the face is glued there,
+    inside the union, and is no boundary that could constrain a motion."""
+    opposite = (-face.normal[0], -face.normal[1], -face.normal[2])
+    for k, other in enumerate(solid.pieces):
+        if k != piece and all(other.contains(x) for x in region):
+            if any(g.normal == opposite and dot(g.normal, region[0]) == g.offset
+                   for g in other.faces):  # fmt: skip
+                return True
+    return False
+
+
+def _without_seams(
+    found: list[tuple[int, SpatialDetectedContact]], moving: Solid, fixed: Sequence[Solid]
+) -> list[SpatialDetectedContact]:
+    """The contacts less those made on a face where two pieces of a union are glued.
+
+    A union's pieces share faces inside it (a slab cut in two, a mesh's cells); a body
+    resting across such a seam touches the inner face along a segment, which is no
+    constraint of the union (it is covered by the other piece's opposite face).  Each
+    group of contacts on one pair of touching features is one convex region: dropped
+    when the whole region is covered.  *found* pairs each contact with its fixed solid.
+    """
+    groups: dict[tuple[int, Feature, Feature], list[Vec]] = {}
+    for b, d in found:
+        groups.setdefault((b, d.moving_touching, d.fixed_touching), []).append(d.contact.point)
+    seams = set()
+    for (b, mt, ft), region in groups.items():
+        for feature, solid in ((mt, moving), (ft, fixed[b])):
+            if feature.kind == "face" and len(solid.pieces) > 1:
+                face = solid.pieces[feature.piece].faces[feature.index]
+                if _glued(region, face, solid, feature.piece):
+                    seams.add((b, mt, ft))
+    return [d for b, d in found if (b, d.moving_touching, d.fixed_touching) not in seams]
+
+
 def detect_contacts(a: Any, b: Any, tol: Any = 0) -> tuple[SpatialDetectedContact, ...]:
     """The contacts of the moving solid *a* with the fixed solid *b* (exact).
 
@@ -388,14 +431,16 @@ def detect_contacts(a: Any, b: Any, tol: Any = 0) -> tuple[SpatialDetectedContac
         raise InvalidInputError(f"tol must be a finite number, got {tol!r}"[:200]) from None
     if t < 0:
         raise InvalidInputError(f"tol must be non-negative, got {tol!r}")
-    found: list[SpatialDetectedContact] = []
+    found: list[tuple[int, SpatialDetectedContact]] = []
     for i, p in enumerate(sa.pieces):
-        for sb in fixed:
+        for b, sb in enumerate(fixed):
             for j, q in enumerate(sb.pieces):
                 if _boxes_meet(p, q, t):
-                    found += _pair_contacts(p, q, (sa.name, sb.name), (i, j), t * t)
+                    pair = _pair_contacts(p, q, (sa.name, sb.name), (i, j), t * t)
+                    found += [(b, d) for d in pair]
+    kept = _without_seams(found, sa, fixed)
     unique: list[SpatialDetectedContact] = []
-    for d in found:
+    for d in kept:
         if not any(_same(d.contact, u.contact) for u in unique):
             unique.append(d)
     return tuple(unique)
