@@ -42,7 +42,7 @@ def test_example_states(example_frames):
         ("peg", "frames[1]", "S", 0),
         ("peg", "frames[2]", "B3", 8),
         ("lid", "frames[0]", "S", 0),
-        ("lid", "frames[1]", "B3", 14),
+        ("lid", "frames[1]", "B3", 10),  # no contacts on the block's inner (glued) faces
     ]
     assert not any(f.snapped for f in example_frames)
 
