@@ -245,9 +245,15 @@ def run(args: argparse.Namespace) -> int:
 
         with staged_directory(out_dir) as d:
             if args.quick:  # the certificates the run rewrites, whose witnesses it reuses
-                for name in SPATIAL_CERTIFICATES:
-                    if (out_dir / name).is_file():
-                        shutil.copyfile(out_dir / name, d / name)
+                found = [n for n in SPATIAL_CERTIFICATES if (out_dir / n).is_file()]
+                for name in found:
+                    shutil.copyfile(out_dir / name, d / name)
+                if "spatial_states.json" not in found:
+                    print(
+                        f"note: no spatial_states.json in {out_dir} to reuse: --quick derives "
+                        "the witnesses and transitions in full (several minutes)",
+                        file=sys.stderr,
+                    )
             ctx = ProveContext(d, args.quick, args.workers, smt=smt)
             for line in run_spatial_proofs(d, args.quick, print, ctx.progress("states")):
                 print(line)

@@ -76,3 +76,18 @@ def test_spatial_table_from_a_tampered_certificate_is_refused(tmp_path):
     path.write_text(json.dumps(data))
     with pytest.raises(VerificationError):
         load_spatial_states(path)
+
+
+def test_cli_prove_spatial_quick_says_when_it_has_nothing_to_reuse(tmp_path, monkeypatch, capsys):
+    """--quick on an empty --out derives everything: it says so before the long run."""
+    from apo_sym.cli.main import main
+    from apo_sym.spatial import proofs
+    from apo_sym.transitions import spatial_certificate
+
+    monkeypatch.setattr(proofs, "run_spatial_proofs", lambda *a, **k: iter(["states (stub)"]))
+    monkeypatch.setattr(
+        spatial_certificate, "run_spatial_transitions", lambda *a, **k: iter(["edges (stub)"])
+    )
+    assert main(["prove", "--spatial", "--quick", "--out", str(tmp_path / "empty")]) == 0
+    err = capsys.readouterr().err
+    assert "no spatial_states.json" in err and "in full" in err
