@@ -45,6 +45,7 @@ from apo_sym.apo.motions import _HALF_STEP
 from apo_sym.apo.program import build_program
 from apo_sym.apo.tables import table_to_robot
 from apo_sym.apo.taskmodel import TaskModel
+from apo_sym.apo.units import length_text, scene_units
 from apo_sym.errors import InvalidInputError
 from apo_sym.geometry.poses import Pose, pole
 from apo_sym.physics.controllers import (
@@ -217,17 +218,18 @@ class _Run:
         if watch.penetration > PENETRATION_TOLERANCE:
             a, b = watch.penetrated  # type: ignore[misc]
             out.append(
-                f"{a} and {b} penetrate {watch.penetration:.4f} inch deep "
-                f"(tolerance {PENETRATION_TOLERANCE} inch)"
+                f"{a} and {b} penetrate {length_text(watch.penetration, '.4g')} deep "
+                f"(tolerance {length_text(PENETRATION_TOLERANCE, 'g')})"
             )
         if outcome.stop == "stuck":
             out.append(
                 "the part is stuck: it rests on an edge it could not slide off within "
-                f"the wrist's travel ({p.wrist_travel:g} inch), or it stopped moving"
+                f"the wrist's travel ({length_text(p.wrist_travel, 'g')}), or it stopped moving"
             )
         if outcome.stop == "no contact":
             out.append(
-                f"the guarded move felt no contact up to {p.overshoot:g} inch past its planned end"
+                f"the guarded move felt no contact up to {length_text(p.overshoot, 'g')} past its "
+                "planned end"
             )
         if outcome.band is not None:
             low, high = p.force_band
@@ -243,8 +245,8 @@ class _Run:
             )
         if watch.knocked > KNOCK_TOLERANCE:
             out.append(
-                f"{watch.knocked_part} was knocked {watch.knocked:.4f} inch out of "
-                f"place (tolerance {KNOCK_TOLERANCE} inch)"
+                f"{watch.knocked_part} was knocked {length_text(watch.knocked, '.4g')} out of "
+                f"place (tolerance {length_text(KNOCK_TOLERANCE, 'g')})"
             )
         return out
 
@@ -264,8 +266,8 @@ class _Run:
         tolerance = self.tolerance[planned.part]
         if error > tolerance:
             failures.append(
-                f"ends {error:.4f} inch from the step's planned pose (tolerance "
-                f"{tolerance:.4f} inch)"
+                f"ends {length_text(error, '.4g')} from the step's planned pose (tolerance "
+                f"{length_text(tolerance, '.4g')})"
             )
         expected = tuple(sorted({c.other for c in planned.expected}))
         touching = self._touching(planned.part)
@@ -287,7 +289,7 @@ class _Run:
             out.append(f"{part} was released off both tables (dropped)")
         elif w.height(part) > REST_HEIGHT_TOLERANCE:
             out.append(
-                f"{part} was released {w.height(part):.3f} inch above its table, on "
+                f"{part} was released {length_text(w.height(part), '.3g')} above its table, on "
                 "something (dropped)"
             )
         return out
@@ -306,8 +308,8 @@ class _Run:
             failures = []
             if error > self.tolerance[name]:
                 failures.append(
-                    f"ends {error:.4f} inch from its observed final pose "
-                    f"(tolerance {self.tolerance[name]:.4f} inch)"
+                    f"ends {length_text(error, '.4g')} from its observed final pose "
+                    f"(tolerance {length_text(self.tolerance[name], '.4g')})"
                 )
             missing = [b for b in expected if b not in touching]
             if missing:
@@ -404,6 +406,28 @@ def run_physics(
     built = build_model(plan, starts, params)
     world = World(built, params, float(plan.scene.robot.safe_height))
     run = _Run(plan, world, plan_schedule(plan, program), feedback, perturb)
+    with scene_units(plan.scene.units[0]):  # the failures speak the scene's unit
+        failure, steps, parts = _execute(run, world, program)
+    return PhysicsReport(
+        ok=failure is None,
+        failure=failure,
+        steps=tuple(steps),
+        parts=parts,
+        commands=len(program.commands),
+        feedback=feedback,
+        seed=seed if perturb else None,
+        perturbation=offsets,
+        parameters=params.as_dict()
+        | {"friction": dict(built.friction), "table_friction": dict(built.table_coefficients)},
+        trajectory=world.trajectory,
+        mujoco=mujoco.__version__,
+    )
+
+
+def _execute(
+    run: _Run, world: World, program: Program
+) -> tuple[str | None, list[StepVerdict], tuple[PartVerdict, ...]]:
+    """Run the program's commands until one fails; then the parts' final verdicts."""
     steps: list[StepVerdict] = []
     failure = None
     for n, c in enumerate(program.commands, start=1):
@@ -425,17 +449,4 @@ def run_physics(
             bad = next((p for p in parts if not p.ok), None)
             if bad is not None:
                 failure = f"after the program: {bad.part}: " + "; ".join(bad.failures)
-    return PhysicsReport(
-        ok=failure is None,
-        failure=failure,
-        steps=tuple(steps),
-        parts=parts,
-        commands=len(program.commands),
-        feedback=feedback,
-        seed=seed if perturb else None,
-        perturbation=offsets,
-        parameters=params.as_dict()
-        | {"friction": dict(built.friction), "table_friction": dict(built.table_coefficients)},
-        trajectory=world.trajectory,
-        mujoco=mujoco.__version__,
-    )
+    return failure, steps, parts

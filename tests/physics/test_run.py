@@ -133,3 +133,23 @@ def test_arguments_of_the_wrong_type_are_one_error():
     ]:
         with pytest.raises(InvalidInputError, match=message):
             run_physics(**{"plan": plan, **kwargs})
+
+
+def test_failures_speak_the_scene_unit():
+    """A run that stops short reports its distances in the scene's length unit, named."""
+    plan = post_plan()
+    program = build_program(plan)
+    sections = list(program.sections)
+    last = sections[-1]
+    commands = list(last.commands)
+    release = max(k for k, c in enumerate(commands) if c.op == "OPEN")
+    sections[-1] = dataclasses.replace(
+        last, commands=(*commands[: release - 1], *commands[release:])
+    )
+    short = dataclasses.replace(program, sections=tuple(sections))
+    inch = run_physics(plan, short).failure
+    assert "1.25 inch from its observed final pose (tolerance 0.02 inch)" in inch
+    mm_scene = dataclasses.replace(plan.scene, units=("mm", *plan.scene.units[1:]))
+    mm = run_physics(dataclasses.replace(plan, scene=mm_scene), short).failure
+    assert "31.75 mm from its observed final pose (tolerance 0.508 mm)" in mm
+    assert "inch" not in mm
