@@ -5,8 +5,12 @@ The stages of the planar command (load, recognition, program, check, output) wit
 units, ``--json`` following :data:`apo_sym.apo3d.spatial_report.SPATIAL_PLAN_SCHEMA`
 (``space: 3d``; on a failure the error object and what was done before, exit 2),
 ``--strict``, ``--no-check``, ``-o FILE`` with ``--dialect`` one of the six-axis
-dialects (``apo6``, ``json``).  ``--plot`` and ``--physics`` are not available for
-spatial scenes yet and are refused before any work.
+dialects (``apo6``, ``json``), ``--plot DIR`` each part's storyboard with its planned
+path and a picture of its assembly motions
+(:func:`apo_sym.viz.spatial_plan.write_spatial_plan_figures`), drawn once the check has
+passed.  Every file is staged and renamed into place only when every stage has passed:
+a refused plan writes nothing.  ``--physics`` is not available for spatial scenes yet
+and is refused before any work.
 """
 
 from __future__ import annotations
@@ -54,15 +58,15 @@ def run_spatial(args: argparse.Namespace) -> int:
     """Plan the spatial scene ``args.file`` (module text)."""
     from apo_sym.errors import ApoSymError, InvalidInputError
 
-    for name in ("plot", "physics"):
-        if getattr(args, name):
-            raise InvalidInputError(f"--{name} is not available for spatial scenes yet")
+    if args.physics:
+        raise InvalidInputError("--physics is not available for spatial scenes yet")
     dialect = _dialect(args)
     done: dict[str, Any] = {}
     stage = "output"
     with AtomicOutputs() as outputs:
         try:
             program_file = None if args.output is None else outputs.path(args.output)
+            plot_dir = None if args.plot is None else outputs.directory(args.plot)
             from apo_sym.apo3d import check_spatial_plan, load_spatial_scene_file
             from apo_sym.apo3d.spatial_planning import SpatialPlan, plan_spatial_scene
 
@@ -75,6 +79,11 @@ def run_spatial(args: argparse.Namespace) -> int:
             if not args.no_check:
                 report = check_spatial_plan(plan.model, plan.program)
                 done["plan"] = SpatialPlan(plan.model, plan.program, report)
+            if plot_dir is not None:
+                stage = "plot"
+                from apo_sym.viz.spatial_plan import write_spatial_plan_figures
+
+                write_spatial_plan_figures(plan.model, plot_dir)
             stage = "output"
             if program_file is not None:
                 from apo_sym.robot.sixaxis import emit6

@@ -88,6 +88,13 @@ from .spatial import (
     spatial_table_tex,
     write_spatial,
 )
+from .spatial_plan import (
+    SCREW_AXIS_COLOUR,
+    SCREW_SAMPLES,
+    planned_path,
+    spatial_motions_figure,
+    write_spatial_plan_figures,
+)
 from .spatial_scene import (
     SPATIAL_CONTACT_COLOURS,
     SPATIAL_FIXTURE_COLOUR,
@@ -127,6 +134,8 @@ __all__ = [
     "PNG_DPI",
     "RC_DETERMINISTIC",
     "R_EDGE_COLOUR",
+    "SCREW_AXIS_COLOUR",
+    "SCREW_SAMPLES",
     "SPATIAL_CONTACT_COLOURS",
     "SPATIAL_FIXTURE_COLOUR",
     "SPATIAL_PART_COLOUR",
@@ -147,6 +156,7 @@ __all__ = [
     "merged_graph",
     "mode_figure",
     "node_name",
+    "planned_path",
     "plot_centre_region",
     "plot_contacts",
     "plot_correction",
@@ -167,6 +177,7 @@ __all__ = [
     "save_figure",
     "sense_colour",
     "spatial_figure",
+    "spatial_motions_figure",
     "spatial_storyboard_figure",
     "spatial_table_csv",
     "spatial_table_markdown",
@@ -181,5 +192,6 @@ __all__ = [
     "write_physics_figures",
     "write_plan_figures",
     "write_spatial",
+    "write_spatial_plan_figures",
     "write_spatial_transitions_figure",
 ]

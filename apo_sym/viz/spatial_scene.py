@@ -208,7 +208,7 @@ def _panel(ax: Any, board: _Board, index: int, lo, hi, paths) -> None:
     for z, polys in ((0, table), (1, shapes)):
         collection = _solid_collection(polys, lo, hi, shade=z == 1)  # solids lit, not the top
         collection.set_zorder(z)
-        ax.add_collection3d(collection)
+        ax.add_collection3d(collection, autolim=False)  # the limits are set
     if paths is not None and f.label != "storage":
         pts = np.array([[float(c) for c in p] for p in paths]) * s
         style = {"color": SPATIAL_PATH_COLOUR, "linewidth": 1.2, "linestyle": "--", "zorder": 4}
@@ -316,12 +316,14 @@ def plot_spatial_storyboard(
     out_dir: str | Path,
     *,
     paths: Mapping[str, Sequence[Sequence[Any]]] | None = None,
+    creator: str = _CREATOR,
 ) -> list[Path]:
     """Write one storyboard per part, ``<part>-storyboard.png``, into *out_dir* (created);
     returns the paths.  The files are renamed into place together once all are written.
 
     *paths* maps a part's name to the points of a planned motion (see
-    :func:`spatial_storyboard_figure`).
+    :func:`spatial_storyboard_figure`); *creator* is the program named in the files'
+    metadata.
 
     Raises
     ------
@@ -340,5 +342,5 @@ def plot_spatial_storyboard(
         for name in names:
             fig = spatial_storyboard_figure(spec, frames, name, path=paths.get(name))
             stem = out / f"{name}-storyboard"
-            written += save_figure(fig, stem, ("png",), creator=_CREATOR, outputs=outputs)
+            written += save_figure(fig, stem, ("png",), creator=creator, outputs=outputs)
     return written

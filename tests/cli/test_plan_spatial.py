@@ -68,12 +68,12 @@ def test_a_raised_final_pose_is_refused_in_one_line(capsys, tmp_path):
     assert err.count("\n") == 1 and "not supported" in err
 
 
-@pytest.mark.parametrize("flag", ["--plot", "--dialect"])
+@pytest.mark.parametrize("flag", ["--physics", "--dialect"])
 def test_unavailable_options_are_refused_before_the_work(capsys, tmp_path, flag):
-    value = str(tmp_path / "pictures") if flag == "--plot" else "robotworld"
-    assert main(["plan", str(EXAMPLE), flag, value]) == 2
+    args = [flag] if flag == "--physics" else [flag, "robotworld"]
+    assert main(["plan", str(EXAMPLE), *args]) == 2
     err = capsys.readouterr().err
-    assert ("not available for spatial" in err) if flag == "--plot" else ("apo6" in err)
+    assert ("not available for spatial" in err) if flag == "--physics" else ("apo6" in err)
 
 
 def test_spatial_schema_and_starter(capsys):
