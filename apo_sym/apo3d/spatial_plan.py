@@ -24,7 +24,8 @@ in space:
   is already in contact, to :data:`APPROACH_DISTANCE` above it and then lowered
   along −z to touch (flagged in the step's ``note``: no observation shows it).
 
-Lengths are inches (robot frame) whatever the scene's units.
+Lengths are inches (robot frame) whatever the scene's units; messages give them in
+the scene's unit, named (:func:`~apo_sym.apo.units.length_text`).
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ from fractions import Fraction
 
 from apo_sym.apo.recognition import NEAR_STATE_FACTOR
 from apo_sym.apo.taskmodel import Basis, Stage
+from apo_sym.apo.units import length_text, scene_units
 from apo_sym.apo3d.spatial_edges import SpatialEdge, spatial_edge, spatial_edges
 from apo_sym.apo3d.spatial_motions import (
     SpatialMotion,
@@ -181,8 +183,9 @@ def _check(part: Solid, motion: SpatialMotion, bodies, where: str, what: str) ->
         if 0 < depth <= SPATIAL_DEPTH_TOLERANCE:  # a localised pose's rounding, not a collision
             raise PlanningError(
                 f"{where}: {part.name}: the {what} ({motion.kind}) cannot be swept exactly: its "
-                f"{end} pose, a localised key frame, overlaps {blocked} by {depth:.2g} inch (the "
-                "rounding of an irrational rotation); observe it at a rational orientation"
+                f"{end} pose, a localised key frame, overlaps {blocked} by "
+                f"{length_text(depth, '.2g')} (the rounding of an irrational rotation); "
+                "observe it at a rational orientation"
             )
     share = penetrating_share(part, motion, bodies[blocked])
     if share is None:  # certified intervals gave up, and no sample penetrates
@@ -402,7 +405,8 @@ def plan_spatial_task_model(spec: SpatialSceneSpec, *, strict: bool = False) -> 
         or a transition outside the graph.
     """
     try:
-        return _plan(spec, strict)
+        with scene_units(spec.units[0]):
+            return _plan(spec, strict)
     except PlanningError as exc:  # the file first, then the field, as planar messages
         raise type(exc)(f"{spec.source}: {exc}") from None
 

@@ -29,7 +29,9 @@ the work table — goes through the steps of the planar recognition
    the contact plane as :func:`~apo_sym.solids.detect_contacts` does) and classified
    exactly by :func:`apo_sym.spatial.classify` into one of the 95 spatial states.
 
-Everything happens in the table's own frame; lengths are inches.
+Everything happens in the table's own frame; lengths are inches, and messages give
+them in the scene's unit, named (:func:`~apo_sym.apo.units.length_text`; the unit set
+by :func:`recognise_spatial` and the planner, inch otherwise).
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ from fractions import Fraction
 import numpy as np
 
 from apo_sym.apo.scene_spec import ObservationNoise
+from apo_sym.apo.units import length_text, scene_units
 from apo_sym.apo3d.spatial_localisation import (
     ContactEquation,
     FloatPose,
@@ -274,8 +277,8 @@ def recognise_spatial_frame(
     depth, body = _deepest(placed, bodies)
     if depth > gate:
         raise PlanningError(
-            f"{part.name} {label}: overlaps {body} by {depth:.3g} inch, more "
-            f"than the declared noise explains ({gate:.3g} inch)"
+            f"{part.name} {label}: overlaps {body} by {length_text(depth)}, more "
+            f"than the declared noise explains ({length_text(gate)})"
         )
     tol = Fraction(gate).limit_denominator(10**9)
     groups = sorted(_candidates(placed, part, bodies, tol).items(), key=lambda kv: repr(kv[0]))
@@ -331,6 +334,11 @@ def recognise_spatial(spec: SpatialSceneSpec) -> tuple[SpatialKeyFrame, ...]:
     >>> [(f.label, f.state_name, len(f.contacts)) for f in frames]
     [('storage', 'A2', 4), ('frames[0]', 'S', 0), ('frames[1]', 'A2', 4)]
     """
+    with scene_units(spec.units[0]):  # messages in the scene's length unit
+        return _recognise_all(spec)
+
+
+def _recognise_all(spec: SpatialSceneSpec) -> tuple[SpatialKeyFrame, ...]:
     out: list[SpatialKeyFrame] = []
     bodies = dict(spec.parts_table.bodies())
     for p in spec.parts:

@@ -111,25 +111,28 @@ def summary(spec) -> list[str]:
 
 
 def spatial_summary(spec) -> list[str]:
-    """The lines of the summary of a valid spatial scene (lengths in inches)."""
+    """The lines of the summary of a valid spatial scene (lengths in the file's unit)."""
+    from apo_sym.apo.scene_schema import LENGTH_UNITS
+
     length, angle = spec.units
+    k = 1 / LENGTH_UNITS[length]  # exact: file units per inch
     noise = spec.observation_noise
     lines = [
         f"{spec.source}: valid spatial scene (z up, gravity along -z); written in {length} and "
-        f"{angle}, shown in inch and degrees (≈ marks a rotation rounded to an exact one)",
-        f"observation noise: position {_n(noise.position)} inch, angle {_n(noise.angle)}°",
+        f"{angle}, shown in {length} and degrees (≈ marks a rotation rounded to an exact one)",
+        f"observation noise: position {_n(noise.position * k)} {length}, angle {_n(noise.angle)}°",
     ]
     for t in (spec.parts_table, spec.work_table):
         fixtures = ", ".join(f"{f.name} ({_pieces(f)})" for f in t.fixtures) or "none"
-        origin = ", ".join(_n(v) for v in t.origin)
+        origin = ", ".join(_n(v * k) for v in t.origin)
         lines.append(f"{t.name}: origin ({origin}), table {_pieces(t.solid)}; fixtures {fixtures}")
     for p in spec.parts:
-        lines.append(f"part {p.name}: {_pieces(p.solid)}; stored at {_pose3(p.storage)}")
+        lines.append(f"part {p.name}: {_pieces(p.solid)}; stored at {_pose3(p.storage, k)}")
     for i, obs in enumerate(spec.observations):
         lines.append(f"observation {i}: {obs.part}, {len(obs.frames)} key frames")
         for j, f in enumerate(obs.frames):
             final = " (final)" if j == len(obs.frames) - 1 else ""
-            lines.append(f"  frame {j}{final}: {_pose3(f)}")
+            lines.append(f"  frame {j}{final}: {_pose3(f, k)}")
     return lines
 
 
@@ -139,8 +142,9 @@ def _pieces(solid) -> str:
     return f"{n} convex piece{'s' * (n != 1)}, {faces} faces"
 
 
-def _pose3(p) -> str:
-    xyz = ", ".join(_n(v) for v in p.pose.translation)
+def _pose3(p, k=1) -> str:
+    """A spatial pose, its position ``k`` scene units per inch."""
+    xyz = ", ".join(_n(v * k) for v in p.pose.translation)
     mark = "" if p.exact else "≈"
     rpy = ", ".join(f"{mark}{v:.6g}" for v in p.rpy_degrees())
     rule = f" [{p.rule}]" if p.rule else ""

@@ -103,7 +103,7 @@ def _assembled(spec, count):
 def test_lowered_into_the_table_beyond_the_noise_is_refused():
     data = _data()
     data["observations"][0]["frames"][2]["offset"] = [0, 0, -1]  # 1 mm into the table
-    with pytest.raises(PlanningError, match=r"peg frames\[2\]: overlaps table by 0.0394 inch"):
+    with pytest.raises(PlanningError, match=r"peg frames\[2\]: overlaps table by 1 mm"):
         recognise_spatial(_spec(data))
 
 
