@@ -81,6 +81,7 @@ from .spatial_spec import (
     SpatialObservation,
     SpatialObservedPose,
     SpatialPartSpec,
+    SpatialRobotSpec,
     SpatialSceneSpec,
     SpatialTableSpec,
 )
@@ -134,6 +135,7 @@ __all__ = [
     "SpatialPartSpec",
     "SpatialPartTask",
     "SpatialPlan",
+    "SpatialRobotSpec",
     "SpatialSceneSpec",
     "SpatialStep",
     "SpatialTableSpec",

@@ -18,6 +18,7 @@ Examples
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -29,10 +30,12 @@ from apo_sym.apo3d.spatial_shapes import shape_pieces
 from apo_sym.apo3d.spatial_spec import (
     SpatialObservation,
     SpatialPartSpec,
+    SpatialRobotSpec,
     SpatialSceneSpec,
     SpatialTableSpec,
 )
 from apo_sym.errors import InputFileError, SceneFileError
+from apo_sym.robot.program import STEP_DECIMALS
 from apo_sym.solids import Solid
 
 __all__ = [
@@ -166,13 +169,14 @@ class _Builder(_Reader):
             n: self.attempt(self.table, n, data["tables"][n]) for n in ("parts_table", "work_table")
         }
         noise = self.attempt(self.noise, data.get("observation_noise", {}))
+        robot = self.attempt(self.robot, data.get("robot", {}), length)
         self.names(data, tables.values())
         parts_table, work_table = tables["parts_table"], tables["work_table"]
         if parts_table is None or work_table is None:
             return None
         parts = self.parts(data["parts"], parts_table)
         observations = self.observations(data["observations"], parts, work_table, data["parts"])
-        if self.problems or noise is None:
+        if self.problems or noise is None or robot is None:
             return None
         return SpatialSceneSpec(
             parts_table,
@@ -182,7 +186,21 @@ class _Builder(_Reader):
             self.source,
             (length, angle),
             noise,
+            robot,
         )
+
+    def robot(self, value: Mapping[str, Any], unit: str) -> SpatialRobotSpec:
+        """The ``robot`` section; a field left out keeps the default."""
+        given = {k: self.length(value[k], f"robot.{k}") for k in value}
+        robot = SpatialRobotSpec(**given)
+        if not Fraction(1, 10**STEP_DECIMALS) <= robot.resolution <= Fraction(1, 100):
+            raise self.fail(
+                "robot.resolution",
+                f"{value['resolution']} {unit} is outside 1e-{STEP_DECIMALS} to 0.01 inch (the "
+                "program's places; the check's pose and grasp tolerances are twice 0.01 inch, "
+                "so a coarser robot is not supported)",
+            )
+        return robot
 
     def solid(self, name: str, value: Mapping[str, Any], field: str) -> Solid:
         return Solid(name, shape_pieces(self, value, field, self.base))

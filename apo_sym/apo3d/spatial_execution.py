@@ -13,8 +13,9 @@ as the robot will, with the rounded numbers it holds, in the robot frame:
   exact penetration depth; a screw is first proved free by certified intervals
   (:func:`~apo_sym.solids.screw_motion_is_free`); where rounding leaves it touching
   too closely for that, its penetration depth is taken at the exact end pose and at
-  :data:`SCREW_SAMPLES` poses on the way (the report says so).  A depth above
-  :data:`SPATIAL_PENETRATION_ALLOWANCE` is refused;
+  :data:`SCREW_SAMPLES` poses on the way (the report says so).  A depth above the
+  scene's ``robot.max_penetration`` (default :data:`SPATIAL_PENETRATION_ALLOWANCE`) is
+  refused;
 * after every assembly motion the held part's executed pose is read as an observation
   is (:func:`~apo_sym.apo3d.recognise_spatial_frame`: candidate contacts, fine
   localisation, contacts re-detected exactly at the exact pose and classified
@@ -71,8 +72,9 @@ __all__ = [
     "check_spatial_plan",
 ]
 
-#: Deepest penetration (inch) an executed motion may reach: the planar robot's default
-#: allowance (the program's 0.01 inch steps put a part up to 0.0087 inch off its plan).
+#: Deepest penetration (inch) an executed motion may reach unless the scene's
+#: ``robot.max_penetration`` says otherwise: the planar robot's default allowance (the
+#: program's 0.01 inch steps put a part up to 0.0087 inch off its plan).
 SPATIAL_PENETRATION_ALLOWANCE = PENETRATION_DEPTH_TOLERANCE
 #: Smallest deviation (inch) of an executed pose from its plan taken as the noise of
 #: its reading: exact arithmetic's rounding of the localisation, not an allowance.
@@ -116,7 +118,8 @@ class _Run:
         self.solids = {p.name: p.solid for p in spec.parts}
         self.grasps = {t.part.name: t.grasp for t in model.tasks}
         self.report = SpatialExecutionReport(
-            {t.part.name: table_pose(spec.parts_table, t.storage.pose) for t in model.tasks}
+            {t.part.name: table_pose(spec.parts_table, t.storage.pose) for t in model.tasks},
+            allowed_penetration=float(spec.robot.max_penetration),
         )
         self.fixed: dict[str, Solid] = {}
         for table in (spec.parts_table, spec.work_table):
@@ -182,11 +185,12 @@ class _Run:
         for body, solid in bodies.items():
             depth = max(penetration_depth(s, solid) for s in shapes)
             self.report.worst_penetration = max(self.report.worst_penetration, depth)
-            if depth > SPATIAL_PENETRATION_ALLOWANCE:
+            allowed = self.report.allowed_penetration
+            if depth > allowed:
                 raise VerificationError(
                     f"program command {n}: {name} penetrates {body} by {self.length(depth)} "
-                    f"during its {m.kind}, more than the allowed "
-                    f"{self.length(SPATIAL_PENETRATION_ALLOWANCE)}"
+                    f"during its {m.kind}, more than the allowed {self.length(allowed)} "
+                    "(robot.max_penetration)"
                 )
 
 

@@ -19,7 +19,9 @@ in space:
 * a final key frame must be supported against gravity (some contact normal points up;
   otherwise the part would fall along −z when released) and is refused if not;
 * a part is taken off its storage along the sum of its contact normals (every
-  contact strictly opens), lifted to the safe height, turned there to the work
+  contact strictly opens), lifted to the safe height (the scene's
+  ``robot.safe_height``, or the highest body plus the part's reach plus
+  :data:`SAFE_CLEARANCE`), turned there to the work
   orientation, carried across and lowered to its first key frame, or, when that frame
   is already in contact, to :data:`APPROACH_DISTANCE` above it and then lowered
   along −z to touch (flagged in the step's ``note``: no observation shows it).
@@ -141,8 +143,17 @@ class _Planner:
             p.name: p.solid.transformed(table_pose(spec.parts_table, self.storage[p.name].pose))
             for p in spec.parts
         }
-        self.safe = _top({**everything, **stored}) + max(_reach(p.solid) for p in spec.parts)
-        self.safe += SAFE_CLEARANCE
+        lowest = _top({**everything, **stored}) + max(_reach(p.solid) for p in spec.parts)
+        self.safe = lowest + SAFE_CLEARANCE
+        given = spec.robot.safe_height
+        if given is not None and given < lowest:
+            raise PlanningError(
+                f"robot.safe_height: {length_text(given, '.6g')} is below the highest body "
+                f"plus the reach of the largest part ({length_text(lowest, '.6g')}): a part "
+                "carried there could hit something"
+            )
+        if given is not None:
+            self.safe = given
 
     def recognise(self, solid, pose, bodies, where: str, label: str) -> SpatialKeyFrame:
         try:

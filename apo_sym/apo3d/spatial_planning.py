@@ -17,7 +17,7 @@ from apo_sym.apo3d.spatial_plan import plan_spatial_task_model
 from apo_sym.apo3d.spatial_program import build_spatial_program
 from apo_sym.apo3d.spatial_spec import SpatialSceneSpec
 from apo_sym.apo3d.spatial_taskmodel import SpatialTaskModel
-from apo_sym.robot.program import STEPPER_RESOLUTION, Program
+from apo_sym.robot.program import Program
 
 __all__ = ["SpatialPlan", "plan_spatial_scene"]
 
@@ -37,7 +37,7 @@ def plan_spatial_scene(
     *,
     strict: bool = False,
     check: bool = True,
-    step: Decimal = STEPPER_RESOLUTION,
+    step: Decimal | None = None,
 ) -> SpatialPlan:
     """Plan a spatial scene: recognise, instantiate, write the program and check it.
 
@@ -51,7 +51,8 @@ def plan_spatial_scene(
     check
         Run the program on the exact solids (:func:`~apo_sym.apo3d.check_spatial_plan`).
     step
-        The robot's position resolution (inch).
+        The robot's position resolution (inch); None for the scene's
+        (``robot.resolution``, by default :data:`~apo_sym.robot.program.STEPPER_RESOLUTION`).
 
     Raises
     ------
@@ -69,6 +70,6 @@ def plan_spatial_scene(
     (['T17', 'move', 'T17'], {'block': 'A2'})
     """
     model = plan_spatial_task_model(spec, strict=strict)
-    program = build_spatial_program(model, step)
+    program = build_spatial_program(model, spec.robot.step if step is None else step)
     execution = check_spatial_plan(model, program) if check else None
     return SpatialPlan(model, program, execution)

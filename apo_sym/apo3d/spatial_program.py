@@ -24,7 +24,7 @@ from apo_sym.apo3d.spatial_taskmodel import (
     SpatialPartTask,
     SpatialTaskModel,
 )
-from apo_sym.robot.program import STEPPER_RESOLUTION, Program, Section
+from apo_sym.robot.program import Program, Section
 from apo_sym.robot.sixaxis import SixAxisCommand, close6, movel, open6, screw
 from apo_sym.solids import SpatialPose
 
@@ -119,10 +119,12 @@ def _on_the_grid(task: SpatialPartTask, step: Decimal):
 
 
 def build_spatial_program(
-    model: SpatialTaskModel, step: Decimal = STEPPER_RESOLUTION, arm: int = 1
+    model: SpatialTaskModel, step: Decimal | None = None, arm: int = 1
 ) -> Program:
     """The six-axis program of a 3-D task model: per part, disassembly, global move and
-    assembly (module text); *step* is the robot's position resolution (inch).
+    assembly (module text); *step* is the robot's position resolution (inch), None for
+    the scene's (``robot.resolution``, by default
+    :data:`~apo_sym.robot.program.STEPPER_RESOLUTION`).
 
     Examples
     --------
@@ -133,6 +135,7 @@ def build_spatial_program(
     >>> [(s.title.split()[0], len(s.commands)) for s in program.sections]
     [('Disassembly', 5), ('Global', 3), ('Assembly', 3)]
     """
+    step = model.scene.robot.step if step is None else step
     sections: list[Section] = []
     writer = _Writer(arm, step)
     for task in model.tasks:

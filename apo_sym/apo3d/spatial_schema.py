@@ -241,6 +241,30 @@ _UNITS = _d(
     },
 )
 
+_ROBOT = _d(
+    "the robot; every field optional, the defaults are the planar robot's",
+    _object(
+        {
+            "resolution": _d(
+                "the robot's step: program positions are multiples of it (length unit; "
+                "default and largest 0.01 inch, at least 1e-6 inch)",
+                _POSITIVE,
+            ),
+            "max_penetration": _d(
+                "the deepest penetration the execution check accepts (length unit; "
+                "default 0.01 inch)",
+                {"type": "number", "minimum": 0},
+            ),
+            "safe_height": _d(
+                "the height (robot frame, length unit) the part's frame is carried at in a "
+                "global move; default the highest body plus the part's reach plus 1 inch, "
+                "and never lower than the highest body plus the part's reach",
+                _POSITIVE,
+            ),
+        }
+    ),
+)
+
 #: JSON Schema (2020-12) of a spatial scene file (``space: 3d``).
 SPATIAL_SCENE_SCHEMA: dict[str, Any] = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
@@ -282,6 +306,7 @@ SPATIAL_SCENE_SCHEMA: dict[str, Any] = {
             "assembly order, one entry per manipulated part",
             {"type": "array", "minItems": 1, "items": _OBSERVATION},
         ),
+        "robot": _ROBOT,
     },
     "required": ["format", "version", "space", "tables", "parts", "observations"],
     "additionalProperties": False,

@@ -12,16 +12,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from decimal import Decimal
 from fractions import Fraction
 
 from apo_sym.apo.scene_spec import ObservationNoise
 from apo_sym.errors import SceneFileError
+from apo_sym.robot.program import program_step
 from apo_sym.solids import Solid, SpatialPose
 
 __all__ = [
     "SpatialObservation",
     "SpatialObservedPose",
     "SpatialPartSpec",
+    "SpatialRobotSpec",
     "SpatialSceneSpec",
     "SpatialTableSpec",
 ]
@@ -99,6 +102,30 @@ class SpatialObservation:
 
 
 @dataclass(frozen=True)
+class SpatialRobotSpec:
+    """The robot of a spatial scene (the file's ``robot`` section; inches).
+
+    ``resolution`` is the step program positions are rounded to (default 0.01 inch,
+    the planar robot's); ``max_penetration`` the deepest penetration the execution check
+    accepts (default 0.01 inch); ``safe_height`` the height (robot frame) the part's
+    frame is carried at in a global move, None for the planner's own (the highest body
+    plus the part's reach plus :data:`~apo_sym.apo3d.SAFE_CLEARANCE`).
+
+    >>> SpatialRobotSpec().step
+    Decimal('0.01')
+    """
+
+    resolution: Fraction = Fraction(1, 100)
+    max_penetration: Fraction = Fraction(1, 100)
+    safe_height: Fraction | None = None
+
+    @property
+    def step(self) -> Decimal:
+        """The program's position step (inch): :attr:`resolution` as an exact decimal."""
+        return program_step(self.resolution)
+
+
+@dataclass(frozen=True)
 class SpatialSceneSpec:
     """A validated spatial scene file; lengths in inches whatever the file's ``units``
     (``units`` is ``(length, angle)`` as written)."""
@@ -110,6 +137,7 @@ class SpatialSceneSpec:
     source: str = "<data>"
     units: tuple[str, str] = ("inch", "deg")
     observation_noise: ObservationNoise = field(default_factory=ObservationNoise)
+    robot: SpatialRobotSpec = field(default_factory=SpatialRobotSpec)
 
     def part(self, name: str) -> SpatialPartSpec:
         """The part called *name* (:class:`~apo_sym.errors.SceneFileError` if none)."""

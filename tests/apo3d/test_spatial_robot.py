@@ -1,0 +1,84 @@
+"""The ``robot`` section of a spatial scene: defaults equal to the planner's fixed
+values, a tighter max_penetration refuses what the default accepts, the resolution
+and safe height read and checked."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import pytest
+import yaml
+
+from apo_sym.apo3d import (
+    EXAMPLE_SPATIAL_SCENE,
+    SPATIAL_PENETRATION_ALLOWANCE,
+    check_spatial_scene_data,
+    plan_spatial_scene,
+    spatial_scene_from_data,
+)
+from apo_sym.apo3d.spatial_spec import SpatialRobotSpec
+from apo_sym.errors import PlanningError, SceneFileError, VerificationError
+from apo_sym.robot.program import STEPPER_RESOLUTION
+from apo_sym.robot.sixaxis import emit6
+
+from ..support.paths import ROOT
+
+TIPPED = ROOT / "examples" / "spatial" / "tip_over_edge_3d.yaml"  # units: mm
+
+
+def _scene(data=EXAMPLE_SPATIAL_SCENE, **robot):
+    return spatial_scene_from_data({**data, "robot": robot}, "robot.yaml")
+
+
+def test_the_defaults_are_the_planners_former_fixed_values():
+    robot = SpatialRobotSpec()
+    assert robot.step == STEPPER_RESOLUTION and robot.safe_height is None
+    assert float(robot.max_penetration) == SPATIAL_PENETRATION_ALLOWANCE
+    assert spatial_scene_from_data(EXAMPLE_SPATIAL_SCENE).robot == robot
+    assert _scene().robot == robot  # an empty section keeps every default
+    written = _scene(resolution=0.01, max_penetration=0.01)
+    assert written.robot == robot
+    plain = plan_spatial_scene(spatial_scene_from_data(EXAMPLE_SPATIAL_SCENE))
+    again = plan_spatial_scene(written)
+    assert emit6(again.program, "apo6") == emit6(plain.program, "apo6")
+    assert plain.model.safe_height == again.model.safe_height == Fraction(7, 2)
+
+
+def test_a_tighter_max_penetration_refuses_what_the_default_accepts():
+    data = yaml.safe_load(TIPPED.read_text())
+    accepted = plan_spatial_scene(spatial_scene_from_data(data, "tip.yaml"))
+    assert 0 < accepted.execution.worst_penetration < 0.01
+    tight = _scene(data, max_penetration=0.001)  # mm
+    assert tight.robot.max_penetration == Fraction(1, 1000) / Fraction(254, 10)
+    with pytest.raises(VerificationError, match=r"more than the allowed 0\.001 mm"):
+        plan_spatial_scene(tight)
+
+
+def test_a_finer_resolution_puts_every_position_on_its_grid():
+    plan = plan_spatial_scene(_scene(resolution=0.003))
+    assert plan.execution is not None
+    positions = [v for s in plan.program.sections for c in s.commands if c.position
+                 for v in c.position]  # fmt: skip
+    assert positions and all(Fraction(v) % Fraction(3, 1000) == 0 for v in positions)
+    assert any(Fraction(v) % Fraction(1, 100) != 0 for v in positions)
+
+
+def test_a_coarser_resolution_is_refused_naming_the_field():
+    spec, problems = check_spatial_scene_data(
+        {**EXAMPLE_SPATIAL_SCENE, "robot": {"resolution": 0.02}}
+    )
+    assert spec is None and len(problems) == 1
+    assert "robot.resolution: 0.02 inch is outside 1e-6 to 0.01 inch" in problems[0]
+    with pytest.raises(SceneFileError, match=r"robot: Additional properties"):
+        spatial_scene_from_data({**EXAMPLE_SPATIAL_SCENE, "robot": {"arm": 1}}, "r.yaml")
+
+
+def test_a_given_safe_height_is_used_and_a_low_one_refused():
+    plan = plan_spatial_scene(_scene(safe_height=5))
+    assert plan.model.safe_height == 5
+    glob = plan.model.tasks[0].steps[1].motion
+    assert max(p.translation[2] for p in glob.waypoints) == 5
+    with pytest.raises(
+        PlanningError, match=r"robot\.safe_height: 2 inch is below the highest body"
+    ):
+        plan_spatial_scene(_scene(safe_height=2))
