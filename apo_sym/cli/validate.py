@@ -121,6 +121,7 @@ def spatial_summary(spec) -> list[str]:
         f"{spec.source}: valid spatial scene (z up, gravity along -z); written in {length} and "
         f"{angle}, shown in {length} and degrees (≈ marks a rotation rounded to an exact one)",
         f"observation noise: position {_n(noise.position * k)} {length}, angle {_n(noise.angle)}°",
+        _robot3(spec.robot, k, length),
     ]
     for t in (spec.parts_table, spec.work_table):
         fixtures = ", ".join(f"{f.name} ({_pieces(f)})" for f in t.fixtures) or "none"
@@ -134,6 +135,15 @@ def spatial_summary(spec) -> list[str]:
             final = " (final)" if j == len(obs.frames) - 1 else ""
             lines.append(f"  frame {j}{final}: {_pose3(f, k)}")
     return lines
+
+
+def _robot3(robot, k, length: str) -> str:
+    """The spatial robot line: its step, the check's allowance and the safe height."""
+    safe = "the planner's" if robot.safe_height is None else f"{_n(robot.safe_height * k)}"
+    return (
+        f"robot ({length}): resolution {_n(robot.resolution * k)}, max penetration "
+        f"{_n(robot.max_penetration * k)}, safe height {safe}"
+    )
 
 
 def _pieces(solid) -> str:

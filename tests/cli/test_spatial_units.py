@@ -29,10 +29,23 @@ def test_validate_shows_a_mm_scene_in_mm(capsys):
     out = capsys.readouterr().out.splitlines()
     assert "written in mm and deg, shown in mm and degrees" in out[0]
     assert out[1] == "observation noise: position 0.05 mm, angle 0.1°"
-    assert out[3].startswith("work_table: origin (500, 0, 0)")
-    assert "stored at (100, 100, 0)" in out[4]
-    assert out[6] == "  frame 0: (150, 150, 50), rpy (0, 0, 0)°"
+    assert (
+        out[2] == "robot (mm): resolution 0.254, max penetration 0.254, safe height the planner's"
+    )
+    assert out[4].startswith("work_table: origin (500, 0, 0)")
+    assert "stored at (100, 100, 0)" in out[5]
+    assert out[7] == "  frame 0: (150, 150, 50), rpy (0, 0, 0)°"
     assert not any("inch" in line for line in out)
+
+
+def test_validate_shows_a_robot_section_in_the_files_unit(capsys, tmp_path):
+    data = yaml.safe_load(TIPPED.read_text())
+    data["robot"] = {"resolution": 0.1, "max_penetration": 0.05, "safe_height": 150}
+    path = tmp_path / "robot.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["validate", str(path)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[2] == "robot (mm): resolution 0.1, max penetration 0.05, safe height 150"
 
 
 def test_validate_shows_an_inch_scene_in_inch(capsys, tmp_path):

@@ -97,7 +97,7 @@ def test_validate_spatial_starter(capsys):
     assert main(["validate", str(ROOT / "examples" / "spatial" / "peg_in_hole_3d.yaml")]) == 0
     out = capsys.readouterr().out.splitlines()
     assert "valid spatial scene (z up, gravity along -z)" in out[0]
-    assert "fixtures block (4 convex pieces, 24 faces)" in out[3]
+    assert "fixtures block (4 convex pieces, 24 faces)" in out[4]
     assert out[-1].startswith("  frame 1 (final): (") and "[rest_on block.top]" in out[-1]
 
 
