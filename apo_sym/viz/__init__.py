@@ -103,6 +103,7 @@ from .spatial_scene import (
     SPATIAL_PLACED_COLOUR,
     SPATIAL_TABLE_COLOUR,
     SPATIAL_VIEW,
+    clipped_polyline,
     plot_spatial_storyboard,
     spatial_storyboard_figure,
 )
@@ -148,6 +149,7 @@ __all__ = [
     "WINDOW",
     "ModeScene",
     "StagedOutputs",
+    "clipped_polyline",
     "figure20",
     "figure21",
     "figure22",

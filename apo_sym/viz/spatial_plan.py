@@ -63,6 +63,7 @@ from apo_sym.viz.spatial_scene import (
     _faces,
     _solid_collection,
     _top_faces,
+    clipped_polyline,
     plot_spatial_storyboard,
 )
 
@@ -207,7 +208,7 @@ def _motion_panel(ax: Any, model, task, index: int, step: SpatialStep, box, scal
         ax.add_collection3d(collection, autolim=False)  # the limits are set
     assert isinstance(step.motion, SpatialMotion)
     path = np.array(_motion_path(model, task.grasp, [step.motion])) * scale
-    ax.plot(*path.T, color=SPATIAL_PATH_COLOUR, linewidth=1.4, zorder=4, axlim_clip=True)
+    ax.plot(*clipped_polyline(path, lo, hi).T, color=SPATIAL_PATH_COLOUR, linewidth=1.4, zorder=4)
     ax.scatter(*path[-1], color=SPATIAL_PATH_COLOUR, s=8, depthshade=False, zorder=5)
     if step.motion.screw is not None:
         line = _axis_line(step.motion, back, scale, lo, hi)

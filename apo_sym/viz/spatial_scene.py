@@ -24,6 +24,7 @@ Examples
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -53,6 +54,7 @@ __all__ = [
     "SPATIAL_PLACED_COLOUR",
     "SPATIAL_TABLE_COLOUR",
     "SPATIAL_VIEW",
+    "clipped_polyline",
     "plot_spatial_storyboard",
     "spatial_storyboard_figure",
 ]
@@ -107,6 +109,37 @@ def _clip(poly: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
                     kept.append(b)
             poly = np.array(kept).reshape(-1, 3)
     return poly
+
+
+def _clip_segment(a: np.ndarray, b: np.ndarray, lo, hi) -> np.ndarray | None:
+    """The part of the segment ``a b`` inside the box ``lo ≤ x ≤ hi`` (Liang–Barsky),
+    or None."""
+    d = b - a
+    t0, t1 = 0.0, 1.0
+    for k in range(3):
+        if d[k] == 0:
+            if not lo[k] <= a[k] <= hi[k]:
+                return None
+            continue
+        u, v = sorted(((lo[k] - a[k]) / d[k], (hi[k] - a[k]) / d[k]))
+        t0, t1 = max(t0, u), min(t1, v)
+    return None if t0 > t1 else np.array([a + t0 * d, a + t1 * d])
+
+
+def clipped_polyline(points: np.ndarray, lo, hi) -> np.ndarray:
+    """A polyline clipped to the box, its pieces separated by NaN rows (mplot3d's own
+    clipping hides every segment with an end outside, so a path that leaves the panel
+    would vanish)."""
+    rows: list[np.ndarray] = []
+    for a, b in itertools.pairwise(points):
+        seg = _clip_segment(a, b, lo, hi)
+        if seg is None:
+            continue
+        if rows and np.allclose(rows[-1], seg[0]):
+            rows.append(seg[1])
+        else:
+            rows += [np.full(3, np.nan)] * bool(rows) + [seg[0], seg[1]]
+    return np.array(rows).reshape(-1, 3)
 
 
 def _top_faces(solid: Solid, scale: float) -> list[np.ndarray]:
@@ -212,7 +245,7 @@ def _panel(ax: Any, board: _Board, index: int, lo, hi, paths) -> None:
     if paths is not None and f.label != "storage":
         pts = np.array([[float(c) for c in p] for p in paths]) * s
         style = {"color": SPATIAL_PATH_COLOUR, "linewidth": 1.2, "linestyle": "--", "zorder": 4}
-        ax.plot(*pts.T, axlim_clip=True, **style)  # clipped to the panel like the faces
+        ax.plot(*clipped_polyline(pts, lo, hi).T, **style)  # clipped to the panel like the faces
     _contacts(ax, f, s, board.colours)
     where = "storage, parts table" if f.label == "storage" else f"frame {f.label[7:-1]}, work table"
     n = len(f.contacts)

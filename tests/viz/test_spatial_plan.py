@@ -102,3 +102,20 @@ def test_files_are_written_together_and_show_something(block, tmp_path):
         image = matplotlib.image.imread(p)
         assert image.shape[0] > 300 and image.shape[1] > 300
         assert np.std(image[..., :3]) > 0.05  # not a blank picture
+
+
+def test_a_path_leaving_the_panel_is_cut_at_its_box_not_dropped():
+    from apo_sym.viz.spatial_scene import clipped_polyline
+
+    lo, hi = np.zeros(3), np.ones(3)
+    # from far above down into the box, out through a side, and back in
+    pts = np.array([[0.5, 0.5, 9.0], [0.5, 0.5, 0.5], [3.0, 0.5, 0.5], [3.0, 0.5, 9.0],
+                    [0.25, 0.25, 0.25], [0.75, 0.25, 0.25]])  # fmt: skip
+    out = clipped_polyline(pts, lo, hi)
+    pieces = np.split(out, np.where(np.isnan(out[:, 0]))[0])
+    pieces = [p[~np.isnan(p[:, 0])] for p in pieces]
+    assert len(pieces) == 2
+    assert pieces[0].tolist() == [[0.5, 0.5, 1.0], [0.5, 0.5, 0.5], [1.0, 0.5, 0.5]]
+    assert pieces[1][1:].tolist() == [[0.25, 0.25, 0.25], [0.75, 0.25, 0.25]]
+    assert pieces[1][0][2] == pytest.approx(1.0)  # it comes back in through the top
+    assert clipped_polyline(pts[2:4], lo, hi).shape == (0, 3)
