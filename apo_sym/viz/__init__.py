@@ -90,7 +90,7 @@ from .spatial import (
 )
 from .spatial_plan import (
     SCREW_AXIS_COLOUR,
-    SCREW_SAMPLES,
+    SCREW_PATH_SAMPLES,
     planned_path,
     spatial_motions_figure,
     write_spatial_plan_figures,
@@ -136,7 +136,7 @@ __all__ = [
     "RC_DETERMINISTIC",
     "R_EDGE_COLOUR",
     "SCREW_AXIS_COLOUR",
-    "SCREW_SAMPLES",
+    "SCREW_PATH_SAMPLES",
     "SPATIAL_CONTACT_COLOURS",
     "SPATIAL_FIXTURE_COLOUR",
     "SPATIAL_PART_COLOUR",

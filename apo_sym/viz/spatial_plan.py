@@ -69,7 +69,7 @@ from apo_sym.viz.spatial_scene import (
 
 __all__ = [
     "SCREW_AXIS_COLOUR",
-    "SCREW_SAMPLES",
+    "SCREW_PATH_SAMPLES",
     "planned_path",
     "spatial_motions_figure",
     "write_spatial_plan_figures",
@@ -79,7 +79,7 @@ __all__ = [
 SCREW_AXIS_COLOUR = "#D55E00"
 #: Points along a screw's turn drawn for the tool centre's path (a count; drawing only,
 #: the plan's check sweeps the exact motion).
-SCREW_SAMPLES = 24
+SCREW_PATH_SAMPLES = 24
 #: Margin around the drawn poses, as a share of their largest extent.
 _PAD = 0.25
 _CREATOR = "apo-sym plan"
@@ -106,7 +106,7 @@ def _poses(motion: SpatialMotion) -> list[SpatialPose]:
     """Poses along *motion* (robot frame): its ends, a screw sampled between."""
     if motion.screw is None:
         return [motion.start, motion.end]
-    shares = [k / SCREW_SAMPLES for k in range(1, SCREW_SAMPLES)]
+    shares = [k / SCREW_PATH_SAMPLES for k in range(1, SCREW_PATH_SAMPLES)]
     between = [screw_sample(motion.screw, s).compose(motion.start) for s in shares]
     return [motion.start, *between, motion.end]
 
