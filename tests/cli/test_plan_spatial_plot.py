@@ -12,6 +12,8 @@ from apo_sym.apo3d import EXAMPLE_SPATIAL_SCENE
 from apo_sym.cli.main import main
 from apo_sym.errors import VerificationError
 
+from ..support.paths import ROOT
+
 
 def _scene(tmp_path, **final):
     data = yaml.safe_load(yaml.safe_dump(EXAMPLE_SPATIAL_SCENE))
@@ -49,3 +51,15 @@ def test_a_plan_refused_by_the_check_writes_nothing(capsys, tmp_path, monkeypatc
     assert "refused for the test" in capsys.readouterr().err
     assert not out.exists() or not any(out.iterdir())
     assert not (tmp_path / "p").exists()
+
+
+def test_a_tighter_max_penetration_refused_by_the_check_writes_nothing(capsys, tmp_path):
+    data = yaml.safe_load((ROOT / "examples" / "spatial" / "tip_over_edge_3d.yaml").read_text())
+    data["robot"] = {"max_penetration": 0.001}  # mm; the plan's rounding cuts deeper
+    path = tmp_path / "tight.yaml"
+    path.write_text(yaml.safe_dump(data))
+    out = tmp_path / "pictures"
+    assert main(["plan", str(path), "--plot", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "more than the allowed 0.001 mm (robot.max_penetration)" in err
+    assert not out.exists() or not any(out.iterdir())
