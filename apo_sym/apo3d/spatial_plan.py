@@ -19,12 +19,15 @@ in space:
 * a final key frame must be supported against gravity (some contact normal points up;
   otherwise the part would fall along −z when released) and is refused if not;
 * a part is taken off its storage along the sum of its contact normals (every
-  contact strictly opens), lifted to the safe height, turned there to the work
+  contact strictly opens), lifted to the safe height (the scene's
+  ``robot.safe_height``, or the highest body plus the part's reach plus
+  :data:`SAFE_CLEARANCE`), turned there to the work
   orientation, carried across and lowered to its first key frame, or, when that frame
   is already in contact, to :data:`APPROACH_DISTANCE` above it and then lowered
   along −z to touch (flagged in the step's ``note``: no observation shows it).
 
-Lengths are inches (robot frame) whatever the scene's units.
+Lengths are inches (robot frame) whatever the scene's units; messages give them in
+the scene's unit, named (:func:`~apo_sym.apo.units.length_text`).
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ from fractions import Fraction
 
 from apo_sym.apo.recognition import NEAR_STATE_FACTOR
 from apo_sym.apo.taskmodel import Basis, Stage
+from apo_sym.apo.units import length_text, scene_units
 from apo_sym.apo3d.spatial_edges import SpatialEdge, spatial_edge, spatial_edges
 from apo_sym.apo3d.spatial_motions import (
     SpatialMotion,
@@ -139,8 +143,17 @@ class _Planner:
             p.name: p.solid.transformed(table_pose(spec.parts_table, self.storage[p.name].pose))
             for p in spec.parts
         }
-        self.safe = _top({**everything, **stored}) + max(_reach(p.solid) for p in spec.parts)
-        self.safe += SAFE_CLEARANCE
+        lowest = _top({**everything, **stored}) + max(_reach(p.solid) for p in spec.parts)
+        self.safe = lowest + SAFE_CLEARANCE
+        given = spec.robot.safe_height
+        if given is not None and given < lowest:
+            raise PlanningError(
+                f"robot.safe_height: {length_text(given, '.6g')} is below the highest body "
+                f"plus the reach of the largest part ({length_text(lowest, '.6g')}): a part "
+                "carried there could hit something"
+            )
+        if given is not None:
+            self.safe = given
 
     def recognise(self, solid, pose, bodies, where: str, label: str) -> SpatialKeyFrame:
         try:
@@ -181,8 +194,9 @@ def _check(part: Solid, motion: SpatialMotion, bodies, where: str, what: str) ->
         if 0 < depth <= SPATIAL_DEPTH_TOLERANCE:  # a localised pose's rounding, not a collision
             raise PlanningError(
                 f"{where}: {part.name}: the {what} ({motion.kind}) cannot be swept exactly: its "
-                f"{end} pose, a localised key frame, overlaps {blocked} by {depth:.2g} inch (the "
-                "rounding of an irrational rotation); observe it at a rational orientation"
+                f"{end} pose, a localised key frame, overlaps {blocked} by "
+                f"{length_text(depth, '.2g')} (the rounding of an irrational rotation); "
+                "observe it at a rational orientation"
             )
     share = penetrating_share(part, motion, bodies[blocked])
     if share is None:  # certified intervals gave up, and no sample penetrates
@@ -402,7 +416,8 @@ def plan_spatial_task_model(spec: SpatialSceneSpec, *, strict: bool = False) -> 
         or a transition outside the graph.
     """
     try:
-        return _plan(spec, strict)
+        with scene_units(spec.units[0]):
+            return _plan(spec, strict)
     except PlanningError as exc:  # the file first, then the field, as planar messages
         raise type(exc)(f"{spec.source}: {exc}") from None
 

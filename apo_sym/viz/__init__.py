@@ -88,6 +88,13 @@ from .spatial import (
     spatial_table_tex,
     write_spatial,
 )
+from .spatial_plan import (
+    SCREW_AXIS_COLOUR,
+    SCREW_PATH_SAMPLES,
+    planned_path,
+    spatial_motions_figure,
+    write_spatial_plan_figures,
+)
 from .spatial_scene import (
     SPATIAL_CONTACT_COLOURS,
     SPATIAL_FIXTURE_COLOUR,
@@ -96,6 +103,7 @@ from .spatial_scene import (
     SPATIAL_PLACED_COLOUR,
     SPATIAL_TABLE_COLOUR,
     SPATIAL_VIEW,
+    clipped_polyline,
     plot_spatial_storyboard,
     spatial_storyboard_figure,
 )
@@ -127,6 +135,8 @@ __all__ = [
     "PNG_DPI",
     "RC_DETERMINISTIC",
     "R_EDGE_COLOUR",
+    "SCREW_AXIS_COLOUR",
+    "SCREW_PATH_SAMPLES",
     "SPATIAL_CONTACT_COLOURS",
     "SPATIAL_FIXTURE_COLOUR",
     "SPATIAL_PART_COLOUR",
@@ -139,6 +149,7 @@ __all__ = [
     "WINDOW",
     "ModeScene",
     "StagedOutputs",
+    "clipped_polyline",
     "figure20",
     "figure21",
     "figure22",
@@ -147,6 +158,7 @@ __all__ = [
     "merged_graph",
     "mode_figure",
     "node_name",
+    "planned_path",
     "plot_centre_region",
     "plot_contacts",
     "plot_correction",
@@ -167,6 +179,7 @@ __all__ = [
     "save_figure",
     "sense_colour",
     "spatial_figure",
+    "spatial_motions_figure",
     "spatial_storyboard_figure",
     "spatial_table_csv",
     "spatial_table_markdown",
@@ -181,5 +194,6 @@ __all__ = [
     "write_physics_figures",
     "write_plan_figures",
     "write_spatial",
+    "write_spatial_plan_figures",
     "write_spatial_transitions_figure",
 ]
