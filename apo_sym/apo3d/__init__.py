@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from .mesh_contacts import mesh_contacts
 from .mesh_decomposition import MESH_PIECE_LIMIT, convex_decomposition, volume6
+from .mesh_files import check_obj, check_stl, stl_is_binary
 from .meshes import CUBE_OBJ, MESH_FACE_LIMIT, MESH_FILE_LIMIT, mesh_pieces, mesh_text_obj
 from .spatial_building import (
     EXAMPLE_SPATIAL_SCENE,
@@ -140,8 +141,10 @@ __all__ = [
     "SpatialTaskModel",
     "bodies_within",
     "build_spatial_program",
+    "check_obj",
     "check_spatial_plan",
     "check_spatial_scene_data",
+    "check_stl",
     "convex_decomposition",
     "face_plane",
     "is_spatial_scene",
@@ -168,6 +171,7 @@ __all__ = [
     "spatial_plan_lines",
     "spatial_plan_report",
     "spatial_scene_from_data",
+    "stl_is_binary",
     "table_pose",
     "tool_pose",
     "volume6",

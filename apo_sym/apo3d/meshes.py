@@ -48,6 +48,7 @@ from pathlib import Path
 from typing import Any
 
 from apo_sym.apo3d.mesh_decomposition import convex_decomposition, volume6
+from apo_sym.apo3d.mesh_files import check_obj, check_stl, stl_is_binary
 from apo_sym.errors import ApoSymError, SceneFileError, VerificationError
 from apo_sym.linalg import cross3, dot
 from apo_sym.solids import ConvexPolyhedron
@@ -103,15 +104,18 @@ def _shortest(value: float, single: bool) -> Fraction:
     return Fraction(repr(float(value)))
 
 
-def _load(path: Path, field: str) -> Any:
+def _load(path: Path, field: str) -> tuple[Any, bool]:
+    """The mesh in *path*, its vertices merged exactly, and whether it stores float32."""
     try:
         import trimesh
     except ImportError:
         raise SceneFileError(
             f"{field}: reading mesh files needs trimesh (pip install 'apo-sym[mesh]')"
         ) from None
-    if not path.is_file():
+    if not path.exists():
         raise SceneFileError(f"{field}: no mesh file {str(path)!r}")
+    if not path.is_file():  # a directory, /dev/zero, a pipe: nothing to read a size from
+        raise SceneFileError(f"{field}: {str(path)!r} is not a regular file")
     if path.stat().st_size > MESH_FILE_LIMIT:
         raise SceneFileError(
             f"{field}: {path.name}: larger than MESH_FILE_LIMIT = {MESH_FILE_LIMIT} bytes"
@@ -119,15 +123,35 @@ def _load(path: Path, field: str) -> Any:
     kind = path.suffix.lower().lstrip(".")
     if kind not in ("stl", "obj"):
         raise SceneFileError(f"{field}: {path.name}: a mesh file must be .stl or .obj")
-    try:
-        mesh = trimesh.load(str(path), file_type=kind, force="mesh", process=True)
+    data = path.read_bytes()
+    problem = check_obj(data) if kind == "obj" else check_stl(data)
+    if problem is not None:
+        raise SceneFileError(f"{field}: {path.name}: {problem}")
+    try:  # unprocessed: trimesh's merging within a tolerance would move vertices
+        mesh = trimesh.load(str(path), file_type=kind, force="mesh", process=False)
     except Exception as exc:  # trimesh raises many kinds on a malformed file
         raise SceneFileError(
             f"{field}: {path.name}: not a readable {kind.upper()} mesh ({type(exc).__name__})"
         ) from None
     if not hasattr(mesh, "faces") or len(mesh.faces) == 0:
         raise SceneFileError(f"{field}: {path.name}: the file has no triangles")
-    return mesh
+    return _merged(mesh, f"{field}: {path.name}"), kind == "stl" and stl_is_binary(data)
+
+
+def _merged(mesh: Any, where: str) -> Any:
+    """*mesh* with its exactly equal vertices merged (an STL repeats them per triangle)."""
+    import numpy as np
+    import trimesh
+
+    verts, faces = np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces)
+    finite = np.isfinite(verts).all(axis=1)
+    bad = np.flatnonzero(~finite[faces].all(axis=1))
+    if bad.size:
+        raise SceneFileError(f"{where}: triangle {bad[0]} has a coordinate that is not finite")
+    # + 0.0 makes -0.0 equal to 0.0 (np.unique compares rows bytewise)
+    uniq, inverse = np.unique(verts + 0.0, axis=0, return_inverse=True)
+    faces = inverse.reshape(-1)[faces]
+    return trimesh.Trimesh(vertices=uniq, faces=faces, process=False)
 
 
 def _volume6(vertices: list[Vec], triangles: list[tuple[int, ...]]) -> Fraction:
@@ -253,7 +277,7 @@ def mesh_pieces(path: Path, scale: Fraction, field: str) -> tuple[ConvexPolyhedr
         more than :data:`~apo_sym.apo3d.MESH_PIECE_LIMIT` cells (module text); the
         message names *field*.
     """
-    mesh = _load(path, field)
+    mesh, single = _load(path, field)
     name = path.name
     if len(mesh.faces) > MESH_FACE_LIMIT:
         raise SceneFileError(
@@ -275,7 +299,7 @@ def mesh_pieces(path: Path, scale: Fraction, field: str) -> tuple[ConvexPolyhedr
             f"{field}: {name}: the mesh is not consistently oriented "
             "(neighbouring triangles disagree): fix its normals"
         )
-    verts = _exact_vertices(mesh, path, scale, field)
+    verts = _exact_vertices(mesh, single, scale)
     # the work is done on integers over one common denominator (far faster than
     # Fractions; a uniform scaling changes no sign), the pieces scaled back at the end
     den = math.lcm(*(c.denominator for v in verts for c in v))
@@ -305,14 +329,6 @@ def mesh_pieces(path: Path, scale: Fraction, field: str) -> tuple[ConvexPolyhedr
     return pieces
 
 
-def _exact_vertices(mesh: Any, path: Path, scale: Fraction, field: str) -> list[Vec]:
-    """The mesh's vertices as exact rationals (module text), times *scale*."""
-    with path.open("rb") as fh:  # an ASCII STL starts "solid"; a binary one stores float32
-        single = path.suffix.lower() == ".stl" and fh.read(5).lower() != b"solid"
-    verts: list[Vec] = []
-    for row in mesh.vertices.tolist():
-        if not all(math.isfinite(v) for v in row):
-            raise SceneFileError(f"{field}: {path.name}: a vertex coordinate is not finite")
-        x, y, z = (_shortest(v, single) * scale for v in row)
-        verts.append((x, y, z))
-    return verts
+def _exact_vertices(mesh: Any, single: bool, scale: Fraction) -> list[Vec]:
+    """The mesh's (finite) vertices as exact rationals (module text), times *scale*."""
+    return [tuple(_shortest(v, single) * scale for v in row) for row in mesh.vertices.tolist()]
