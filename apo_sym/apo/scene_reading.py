@@ -4,7 +4,8 @@ Loading is safe (``yaml.safe_load`` with duplicate keys refused; ``json`` with
 NaN refused) and bounded: a text is at most :data:`SCENE_SIZE_LIMIT` characters,
 nested at most 100 levels, with at most :data:`SCENE_VALUES_LIMIT` values (YAML
 aliases counted at every use).  A decimal stays the decimal written
-(``Decimal``), so that it becomes the exact ``Fraction`` it says.
+(``Decimal``), so that it becomes the exact ``Fraction`` it says; ``1e300`` is a
+number as in YAML 1.2 and JSON (YAML 1.1 reads it as a string for want of a dot).
 
 A number must be below ``10**SCENE_NUMBER_DIGITS`` in magnitude with at most
 :data:`SCENE_DECIMALS_LIMIT` decimal places, checked before it is converted (so
@@ -19,6 +20,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import sys
 from collections.abc import Callable, Mapping, Sequence
 from decimal import Decimal
@@ -107,6 +109,13 @@ def _construct_decimal(loader: _StrictSafeLoader, node: yaml.ScalarNode) -> Deci
 
 
 _StrictSafeLoader.add_constructor("tag:yaml.org,2002:float", _construct_decimal)
+# YAML 1.1 wants a dot in a float, so ``1e300`` would be the string '1e300' (and the
+# schema would say it is not a number): read it as YAML 1.2 and JSON do, a number
+_StrictSafeLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?[0-9][0-9_]*[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
 
 
 def _refuse_constant(name: str) -> float:

@@ -291,8 +291,16 @@ _VALIDATOR = jsonschema.Draft202012Validator(SPATIAL_SCENE_SCHEMA)
 
 
 def is_spatial_scene(data: Any) -> bool:
-    """True when parsed scene data declares ``space: 3d`` (whatever else it says)."""
-    return isinstance(data, dict) and data.get("space") == SPACE_3D
+    """True when parsed scene data declares a ``space`` (whatever else it says).
+
+    Only ``space: 3d`` is valid, but a planar scene has no ``space`` at all, so a
+    scene saying ``space: 4d`` is checked as a spatial one and told that space must
+    be 3d (not that a planar scene's ``robot`` is missing).
+
+    >>> is_spatial_scene({"space": "4d"}), is_spatial_scene({"robot": {}})
+    (True, False)
+    """
+    return isinstance(data, dict) and "space" in data
 
 
 def _field(path: Sequence[Any]) -> str:
@@ -304,6 +312,8 @@ def _field(path: Sequence[Any]) -> str:
 
 def _plain(error: jsonschema.exceptions.ValidationError) -> str | None:
     """A plainer message for the spatial schema's own combinations, or None."""
+    if error.validator == "const" and list(error.absolute_path) == ["space"]:
+        return f"space must be {SPACE_3D} (a planar scene leaves space out), not {error.instance!r}"
     if error.validator == "anyOf" and {"z", "rest_on"} <= set(error.schema.get("properties", {})):
         return "give z, or rest_on to snap it onto a face"
     if error.validator == "not" and error.validator_value == {"required": ["rpy", "quaternion"]}:

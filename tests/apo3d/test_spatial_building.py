@@ -4,16 +4,20 @@ from __future__ import annotations
 
 import copy
 import math
+from decimal import Decimal
 from fractions import Fraction
 
 import pytest
+import yaml
 
+from apo_sym.apo.scene_reading import read_scene_data
 from apo_sym.apo3d import (
     CUBE_OBJ,
     EXAMPLE_SPATIAL_SCENE,
     check_spatial_scene_data,
     load_spatial_scene_file,
     mesh_text_obj,
+    parse_spatial_scene_text,
     spatial_scene_from_data,
     volume6,
 )
@@ -322,3 +326,29 @@ def test_observation_noise_is_read_as_the_planar_scene_reads_it():
     assert spatial_scene_from_data(spatial).observation_noise == want
     spatial["observation_noise"] = {"angle": 1}  # position left out: the default
     assert spatial_scene_from_data(spatial).observation_noise.position == Fraction(1, 200)
+
+
+@pytest.mark.parametrize("space", ["4d", "2d", 3])
+def test_a_space_other_than_3d_is_named(space):
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    data["space"] = space
+    _, problems = check_spatial_scene_data(data, "s")
+    assert problems == [
+        f"s: space: space must be 3d (a planar scene leaves space out), not {space!r}"
+    ]
+
+
+def test_exponent_without_a_dot_is_a_number_in_both_readers():
+    # YAML 1.1 reads 1e300 as a string; the shared reader of planar and spatial scene
+    # files reads it as YAML 1.2 and JSON do, a number (then bounded like any other)
+    assert read_scene_data("a: [1e3, -2E-1, 1_0e2, 1e, e5, '1e3']") == {
+        "a": [Decimal(1000), Decimal("-0.2"), Decimal(1000), "1e", "e5", "1e3"]
+    }
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    data["parts"][0]["box"]["size"] = ["1e300", 19, 50]
+    text = yaml.safe_dump(data).replace("'1e300'", "1e300")
+    with pytest.raises(SceneFileError, match=r"box\.size\[0\]: 1\.000000E\+300 is out of range"):
+        parse_spatial_scene_text(text, source="s")
+    data["parts"][0]["box"]["size"] = ["1e0", 1, 1]
+    spec = parse_spatial_scene_text(yaml.safe_dump(data).replace("'1e0'", "2e1"), source="s")
+    assert spec.parts[0].name == data["parts"][0]["name"]
