@@ -43,6 +43,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Iterator
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -62,6 +63,14 @@ MESH_FACE_LIMIT = 1_000
 MESH_FILE_LIMIT = 16 * 2**20
 
 Vec = tuple[Any, Any, Any]  # exact: ints or Fractions
+
+#: Below this lower bound on the ∞-norm of a corner's unit directions (a corner of a
+#: triangle near a half-plane) the self-intersection check's broad phase takes every
+#: direction (unit: none, a ratio of at most 1).
+_CORNER_FLOOR = 1e-3
+#: Margin added to the float boxes of corner directions (unit: none, directions have
+#: ∞-norm 1): float error is below 1e-12 here, so no overlapping pair is missed.
+_CORNER_EPS = 1e-6
 
 
 def mesh_text_obj(
@@ -230,24 +239,72 @@ def _improper(verts: list[Vec], t: tuple[int, ...], u: tuple[int, ...]) -> bool:
     return any(_cone_has(e[0], e[1], w) and _cone_has(f[0], f[1], w) for w in (line, back))
 
 
-def _self_intersection(verts: list[Vec], tris: list[tuple[int, ...]]) -> tuple[int, int] | None:
-    """Two triangles meeting beyond their shared features (exact; a sweep along x)."""
-    boxes = []
-    for tri in tris:
-        pts = [verts[i] for i in tri]
-        boxes.append(([min(p[k] for p in pts) for k in range(3)],
-                      [max(p[k] for p in pts) for k in range(3)]))  # fmt: skip
+def _box(pts: list[Any]) -> tuple[list[Any], list[Any]]:
+    return [min(p[k] for p in pts) for k in range(3)], [max(p[k] for p in pts) for k in range(3)]
+
+
+def _overlapping(boxes: list[tuple[list[Any], list[Any]]]) -> Iterator[tuple[int, int]]:
+    """The pairs of boxes that overlap (closed): a sweep along x."""
     active: list[int] = []
-    for t in sorted(range(len(tris)), key=lambda i: boxes[i][0][0]):
+    for t in sorted(range(len(boxes)), key=lambda i: boxes[i][0][0]):
         lo, hi = boxes[t]
         active = [u for u in active if boxes[u][1][0] >= lo[0]]
         for u in active:
             ulo, uhi = boxes[u]
-            if all(ulo[k] <= hi[k] and lo[k] <= uhi[k] for k in (1, 2)) and _improper(
-                verts, tris[u], tris[t]
-            ):
-                return min(t, u), max(t, u)
+            if ulo[1] <= hi[1] and lo[1] <= uhi[1] and ulo[2] <= hi[2] and lo[2] <= uhi[2]:
+                yield u, t
         active.append(t)
+
+
+def _direction_box(e1: Vec, e2: Vec) -> tuple[list[float], list[float]]:
+    """A box holding ``w / ‖w‖∞`` for every *w* in the corner spanned by *e1*, *e2*.
+
+    A broad phase only, so floats with a wide margin will do: each *w* is a positive
+    multiple of a point *p* of the segment from ``e1 / ‖e1‖∞`` to ``e2 / ‖e2‖∞`` (an
+    int quotient rounds correctly, however large), and ``‖p‖∞ ≥ c · p / ‖c‖₁`` for
+    ``c`` their sum, so dividing the segment's box by that bound covers the corner."""
+    a = [x / max(map(abs, e1)) for x in e1]
+    b = [x / max(map(abs, e2)) for x in e2]
+    c = [x + y for x, y in zip(a, b, strict=True)]
+    low = min(
+        sum(x * y for x, y in zip(c, a, strict=True)), sum(x * y for x, y in zip(c, b, strict=True))
+    )
+    m = low / (sum(map(abs, c)) or 1)
+    if m < _CORNER_FLOOR:  # a corner near a half-plane: any direction
+        return [-2.0] * 3, [2.0] * 3
+    lo = [min(x, y, x / m, y / m) - _CORNER_EPS for x, y in zip(a, b, strict=True)]
+    hi = [max(x, y, x / m, y / m) + _CORNER_EPS for x, y in zip(a, b, strict=True)]
+    return lo, hi
+
+
+def _self_intersection(verts: list[Vec], tris: list[tuple[int, ...]]) -> tuple[int, int] | None:
+    """Two triangles meeting beyond their shared features (exact tests, pairs found by
+    sweeps: of triangles' boxes for pairs sharing no vertex, of the directions of the
+    corners at each vertex for pairs sharing one — a fan's triangles all share its
+    centre, so their boxes all overlap, but their corners' directions do not)."""
+    sets = [frozenset(t) for t in tris]
+    candidates: set[tuple[int, int]] = set()
+    for u, t in _overlapping([_box([verts[i] for i in tri]) for tri in tris]):
+        if not sets[u] & sets[t]:
+            candidates.add((min(u, t), max(u, t)))
+    stars: dict[int, list[int]] = {}
+    edges: dict[frozenset[int], list[int]] = {}
+    for t, tri in enumerate(tris):
+        for k in range(3):
+            stars.setdefault(tri[k], []).append(t)
+            edges.setdefault(frozenset((tri[k], tri[k - 1])), []).append(t)
+    for ts in edges.values():
+        candidates.update((a, b) for a, b in itertools.combinations(sorted(ts), 2))
+    for v, ts in stars.items():
+        corners = [[_sub(verts[i], verts[v]) for i in tris[t] if i != v] for t in ts]
+        boxes = [_direction_box(*c) for c in corners]
+        for a, b in _overlapping(boxes):
+            t, u = sorted((ts[a], ts[b]))
+            if len(sets[t] & sets[u]) != 2:  # pairs on an edge are taken above
+                candidates.add((t, u))
+    for t, u in sorted(candidates):
+        if _improper(verts, tris[t], tris[u]):
+            return t, u
     return None
 
 

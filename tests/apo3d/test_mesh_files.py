@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
+import math
+import random
 import struct
 from fractions import Fraction
 from pathlib import Path
@@ -9,7 +12,9 @@ from pathlib import Path
 import pytest
 
 from apo_sym.apo3d import CUBE_OBJ, check_obj, check_stl, mesh_pieces, stl_is_binary
+from apo_sym.apo3d.meshes import _improper, _self_intersection, _sub
 from apo_sym.errors import SceneFileError
+from apo_sym.linalg import cross3
 from apo_sym.solids import ConvexPolyhedron
 
 trimesh = pytest.importorskip("trimesh")
@@ -117,3 +122,45 @@ def test_not_a_regular_file(tmp_path, where):
         path.mkdir()
     with pytest.raises(SceneFileError, match="is not a regular file"):
         mesh_pieces(path, Fraction(1), "mesh")
+
+
+def _soup(rng, n_vertices, n_triangles):
+    verts = [tuple(rng.randint(-3, 3) for _ in range(3)) for _ in range(n_vertices)]
+    tris = []
+    while len(tris) < n_triangles:
+        t = tuple(rng.sample(range(n_vertices), 3))
+        a, b, c = (verts[i] for i in t)
+        if cross3(_sub(b, a), _sub(c, a)) != (0, 0, 0):
+            tris.append(t)
+    return verts, tris
+
+
+def test_self_intersection_sweeps_miss_no_pair_of_the_all_pairs_check():
+    # random triangle soups on few small-integer vertices: many shared vertices and
+    # edges, coplanar and touching pairs; the sweeps must agree with every pair tried
+    rng = random.Random(23)
+    found = 0
+    for _ in range(400):
+        verts, tris = _soup(rng, rng.randint(4, 8), rng.randint(2, 6))
+        brute = any(_improper(verts, t, u) for t, u in itertools.combinations(tris, 2))
+        fast = _self_intersection(verts, tris)
+        assert (fast is not None) == brute, (verts, tris)
+        found += brute
+        if fast is not None:
+            assert _improper(verts, tris[fast[0]], tris[fast[1]])
+    assert 50 < found < 390  # both answers were exercised
+
+
+def test_a_fan_with_a_triangle_over_it_is_found():
+    # a fan of 40 triangles about the origin in z = 0, then a small triangle inside one
+    # of them that shares only the centre with all of them (the corner sweep's case)
+    def at(radius, k):
+        a = k * math.tau / 40
+        return (round(radius * math.cos(a)), round(radius * math.sin(a)), 0)
+
+    verts = [(0, 0, 0), *(at(1000, k) for k in range(40))]
+    tris = [(0, 1 + k, 1 + (k + 1) % 40) for k in range(40)]
+    assert _self_intersection(verts, tris) is None
+    verts += [at(500, 5.3), at(500, 5.7)]
+    tris.append((0, 41, 42))
+    assert _self_intersection(verts, tris) == (5, 40)
