@@ -68,6 +68,10 @@ Vec = tuple[Any, Any, Any]  # exact: ints or Fractions
 #: triangle near a half-plane) the self-intersection check's broad phase takes every
 #: direction (unit: none, a ratio of at most 1).
 _CORNER_FLOOR = 1e-3
+#: Margin of the self-intersection check's float broad phase for triangles sharing no
+#: vertex, on coordinates scaled into [-1, 1] (unit: none): their float error is below
+#: 1e-13, so no pair that may meet is dropped.
+_APART_EPS = 1e-12
 #: Margin added to the float boxes of corner directions (unit: none, directions have
 #: ∞-norm 1): float error is below 1e-12 here, so no overlapping pair is missed.
 _CORNER_EPS = 1e-6
@@ -239,10 +243,6 @@ def _improper(verts: list[Vec], t: tuple[int, ...], u: tuple[int, ...]) -> bool:
     return any(_cone_has(e[0], e[1], w) and _cone_has(f[0], f[1], w) for w in (line, back))
 
 
-def _box(pts: list[Any]) -> tuple[list[Any], list[Any]]:
-    return [min(p[k] for p in pts) for k in range(3)], [max(p[k] for p in pts) for k in range(3)]
-
-
 def _overlapping(boxes: list[tuple[list[Any], list[Any]]]) -> Iterator[tuple[int, int]]:
     """The pairs of boxes that overlap (closed): a sweep along x."""
     active: list[int] = []
@@ -277,16 +277,41 @@ def _direction_box(e1: Vec, e2: Vec) -> tuple[list[float], list[float]]:
     return lo, hi
 
 
+def _apart_candidates(verts: list[Vec], tris: list[tuple[int, ...]]) -> set[tuple[int, int]]:
+    """The pairs of triangles sharing no vertex that may meet: boxes overlap and neither
+    has the other strictly to one side of its plane.
+
+    A broad phase in floats on all pairs at once (at most :data:`MESH_FACE_LIMIT`
+    squared), sound by a margin: coordinates are divided by the largest magnitude (an
+    exact positive scaling, each quotient correctly rounded, so within 2⁻⁵³ of the
+    true one in [-1, 1]), where the plane values' float error is below 1e-13."""
+    import numpy as np
+
+    top = max(abs(c) for v in verts for c in v) or 1
+    pts = np.array([[float(c / top) for c in v] for v in verts])[np.array(tris)]  # (n, 3, 3)
+    lo, hi = pts.min(axis=1) - _APART_EPS, pts.max(axis=1) + _APART_EPS
+    overlap = (lo[:, None] <= hi[None]).all(-1) & (lo[None] <= hi[:, None]).all(-1)
+    t, u = np.nonzero(np.triu(overlap, 1))
+    faces = np.array(tris)
+    apart = ~(faces[t][:, :, None] == faces[u][:, None, :]).any(axis=(1, 2))
+    t, u = t[apart], u[apart]
+    normal = np.cross(pts[:, 1] - pts[:, 0], pts[:, 2] - pts[:, 0])
+    offset = np.einsum("ij,ij->i", normal, pts[:, 0])
+    for first in (True, False):  # u's vertices against t's plane, then t's against u's
+        a, b = (t, u) if first else (u, t)
+        side = np.einsum("pkj,pj->pk", pts[b], normal[a]) - offset[a][:, None]
+        keep = ~((side > _APART_EPS).all(axis=1) | (side < -_APART_EPS).all(axis=1))
+        t, u = t[keep], u[keep]
+    return {(int(x), int(y)) for x, y in zip(t, u, strict=True)}
+
+
 def _self_intersection(verts: list[Vec], tris: list[tuple[int, ...]]) -> tuple[int, int] | None:
     """Two triangles meeting beyond their shared features (exact tests, pairs found by
     sweeps: of triangles' boxes for pairs sharing no vertex, of the directions of the
     corners at each vertex for pairs sharing one — a fan's triangles all share its
     centre, so their boxes all overlap, but their corners' directions do not)."""
     sets = [frozenset(t) for t in tris]
-    candidates: set[tuple[int, int]] = set()
-    for u, t in _overlapping([_box([verts[i] for i in tri]) for tri in tris]):
-        if not sets[u] & sets[t]:
-            candidates.add((min(u, t), max(u, t)))
+    candidates = _apart_candidates(verts, tris)
     stars: dict[int, list[int]] = {}
     edges: dict[frozenset[int], list[int]] = {}
     for t, tri in enumerate(tris):
