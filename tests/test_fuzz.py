@@ -28,6 +28,8 @@ EXAMPLES = {
     "apo-sym modes": 30,
     "spatial.classify": 40,
     "spatial.classify_batch": 40,
+    "mesh files": 30,
+    "spatial scene data": 30,
 }
 
 
@@ -200,3 +202,14 @@ def test_the_batch_property_fails_on_a_wrong_state(monkeypatch):
     N = np.array([[[0.0, 1.0], [0.0, 1.0]]])
     with pytest.raises(AssertionError, match="exactly"):
         check_planar_batch((P, N, "auto"))
+
+
+@pytest.mark.xfail(strict=True, reason="solids finding: from_float iterates a non-sequence")
+def test_pose_from_float_refuses_a_rotation_that_is_no_matrix():
+    from apo_sym.errors import ApoSymError
+    from apo_sym.solids import SpatialPose
+
+    with pytest.raises(ApoSymError):
+        SpatialPose.from_float(None, (0, 0, 0))
+    with pytest.raises(ApoSymError):
+        SpatialPose.from_float([None, None, None], (0, 0, 0))

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 import re
 import sys
 from collections.abc import Callable, Mapping, Sequence
@@ -226,6 +227,10 @@ class _Reader:
 
     def number(self, value: Any, field: str) -> Fraction:
         """A file number as the exact rational written, bounded before it is converted."""
+        if isinstance(value, numbers.Integral):  # NumPy's integers too, in data from Python
+            value = int(value)
+        elif isinstance(value, numbers.Real) and not isinstance(value, Decimal | Fraction):
+            value = float(value)  # NumPy's floats: repr(np.float64(0.5)) is no decimal
         if isinstance(value, float) and not math.isfinite(value):
             raise self.fail(field, f"{value} is not a finite number")
         if isinstance(value, float):

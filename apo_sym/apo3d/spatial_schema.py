@@ -334,8 +334,12 @@ def _schema_problems(data: Any, source: str) -> list[str]:
     """
     from apo_sym.apo.scene_schema import _message
 
+    try:
+        errors = sorted(_VALIDATOR.iter_errors(data), key=lambda e: list(map(str, e.path)))
+    except ArithmeticError:  # data from Python holding Decimal("sNaN"): no comparison works
+        return [f"{source}: (top level): a number that cannot be compared (a signalling NaN)"]
     out = []
-    for error in sorted(_VALIDATOR.iter_errors(data), key=lambda e: list(map(str, e.path))):
+    for error in errors:
         best = jsonschema.exceptions.best_match([error])
         message = _plain(best) or _plain(error) or _message(best)
         out.append(f"{source}: {_field(best.absolute_path)}: {message}")

@@ -7,6 +7,7 @@ import math
 from decimal import Decimal
 from fractions import Fraction
 
+import numpy as np
 import pytest
 import yaml
 
@@ -352,3 +353,23 @@ def test_exponent_without_a_dot_is_a_number_in_both_readers():
     data["parts"][0]["box"]["size"] = ["1e0", 1, 1]
     spec = parse_spatial_scene_text(yaml.safe_dump(data).replace("'1e0'", "2e1"), source="s")
     assert spec.parts[0].name == data["parts"][0]["name"]
+
+
+@pytest.mark.parametrize("value", [np.int64(2), np.float64(0.5), np.float32(0.5), np.uint8(2)])
+def test_numpy_numbers_in_scene_data_are_read_as_the_numbers_they_hold(value):
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    data["tables"]["parts_table"]["origin"][0] = value
+    data["parts"][0]["box"]["size"][0] = value
+    spec, problems = check_spatial_scene_data(data, "s")
+    assert not problems, problems
+    plain = value.item()  # the same number as a Python int or float
+    data["tables"]["parts_table"]["origin"][0] = plain
+    data["parts"][0]["box"]["size"][0] = plain
+    assert spec == spatial_scene_from_data(data, "s")
+
+
+def test_a_signalling_nan_in_scene_data_is_one_problem():
+    data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
+    data["version"] = Decimal("sNaN")
+    _, problems = check_spatial_scene_data(data, "s")
+    assert problems == ["s: (top level): a number that cannot be compared (a signalling NaN)"]

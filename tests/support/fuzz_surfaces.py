@@ -644,5 +644,14 @@ TARGETS: dict[str, tuple[st.SearchStrategy, Callable[[Any], None]]] = {
     "force balance": (force_balance_cases, check_force_balance),
 }
 
-#: Every fuzz target: the first round's (:mod:`tests.support.fuzzing`) and these.
-ALL_TARGETS = {**fuzzing.TARGETS, **TARGETS}
+
+def __getattr__(name: str) -> Any:
+    """``ALL_TARGETS``: every fuzz target — the first round's
+    (:mod:`tests.support.fuzzing`), these and the 3-D ones
+    (:mod:`tests.support.fuzz_solids`, which use the helpers here, so it is
+    gathered when first asked for, whichever module was imported first)."""
+    if name == "ALL_TARGETS":
+        from .fuzz_solids import TARGETS as SOLIDS_TARGETS
+
+        return {**fuzzing.TARGETS, **TARGETS, **SOLIDS_TARGETS}
+    raise AttributeError(name)
