@@ -467,6 +467,58 @@ MESHES = {  # the moving mesh of ``apo-sym modes MESH --on table.obj``
     "20000 copies of the faces": _obj(CUBE) + b"f 1 2 4\n" * 20000,
     "a 3 MB line": b"v " + b"1" * 3_000_000 + b" 0 0\n",
     "binary junk": bytes(range(256)) * 10,
+    "a negative index before the first vertex": _obj(CUBE).replace(b"f 1 2 4\n", b"f -9 2 4\n"),
+    "a 2-coordinate vertex": _obj(CUBE).replace(b"v 0 0 0\n", b"v 0 0\n"),
+    "a coordinate 1/3": _obj(CUBE).replace(b"v 0 0 0\n", b"v 1/3 0 0\n"),
+}
+
+
+def _stl(vertices, count: int | None = None) -> bytes:
+    import struct
+
+    faces = [(1, 2, 4), (1, 4, 3), (5, 7, 8), (5, 8, 6), (1, 5, 6), (1, 6, 2)]
+    faces += [(3, 4, 8), (3, 8, 7), (1, 3, 7), (1, 7, 5), (2, 6, 8), (2, 8, 4)]
+    body = b"".join(
+        struct.pack("<12fH", 0, 0, 0, *(c for i in f for c in vertices[i - 1]), 0) for f in faces
+    )
+    return b"\0" * 80 + struct.pack("<I", len(faces) if count is None else count) + body
+
+
+STL_MESHES = {  # the same, as binary STL files
+    "STL cube on the table": _stl(CUBE),
+    "STL whose triangle count lies": _stl(CUBE, count=99),
+    "STL truncated": _stl(CUBE)[:300],
+    "STL with a NaN": _stl([(float("nan"), 0, 0), *CUBE[1:]]),
+    "STL header only": _stl(CUBE)[:84],
+}
+
+#: What the one error line must say (the words, not only the form), by mesh; None:
+#: the command answers.
+MESH_MESSAGES = {
+    "cube on the table": None,
+    "a cube of 1e-300": None,
+    "STL cube on the table": None,
+    "a NaN vertex": "line 1: vertex 1: coordinate 'nan' is not finite",
+    "a vertex of 5000 digits": "vertex 8: coordinate '111111111111… (5000 characters)'",
+    "face index 0": "face 1 has vertex index 0",
+    "face index 99": "face 1 refers to vertex 99, but only 8 vertices come before it",
+    "a negative index before the first vertex": "refers to vertex -9 (counted back)",
+    "a 2-coordinate vertex": "vertex 1: 2 coordinates (a vertex needs x y z)",
+    "a coordinate 1/3": "'1/3' is not a decimal number",
+    "STL whose triangle count lies": "announcing 99 triangles needs 5034 bytes",
+    "STL truncated": "the file has 300: truncated or damaged",
+    "STL with a NaN": "has a coordinate that is not finite",
+    "STL header only": "announcing 12 triangles needs 684 bytes, the file has 84",
+}
+#: Spatial scene files a new user writes: a number YAML 1.1 reads as a string, a
+#: space that is not 3d; each with what ``apo-sym validate`` must say.
+SCENE_EDITS = {
+    "size 1e300": (
+        ("size: [19, 19, 50]", "size: [1e300, 19, 50]"),
+        "1.000000E+300 is out of range",
+    ),
+    "size 2e1": (("size: [19, 19, 50]", "size: [19, 19, 5e1]"), None),
+    "space 4d": (("space: 3d", "space: 4d"), "space must be 3d"),
 }
 
 
@@ -501,11 +553,15 @@ def new_cli_cases() -> None:
     np.save(work / "c.npy", GOOD)
     (work / "file").write_text("x")
     os.mkfifo(work / "pipe")
-    for label, data in MESHES.items():
-        path = work / "moving.obj"
+    for label, data in [*MESHES.items(), *STL_MESHES.items()]:
+        path = work / ("moving.stl" if label in STL_MESHES else "moving.obj")
         path.write_bytes(data)
         argv = ["modes", str(path), "--on", str(work / "table.obj")]
-        fuzzing.check_cli("command line: meshes", argv, label)
+        _said(
+            fuzzing.check_cli("command line: meshes", argv, label), MESH_MESSAGES.get(label), label
+        )
+        path.unlink()
+    _scene_cases(work)
     for label, (suffix, data) in SPATIAL_FILES.items():
         path = work / f"s{suffix}"
         path.write_bytes(_spatial_file_bytes(label, data))
@@ -521,6 +577,34 @@ def new_cli_cases() -> None:
     for device, kind in (("/dev/full", stat.S_ISCHR), (paths["pipe"], stat.S_ISFIFO)):
         if not kind(os.stat(device).st_mode):  # an output renamed over it
             fuzzing.TALLY.fail("command line: new options", device, "replaced by a regular file")
+
+
+def _said(result, label: str, expected: dict) -> None:
+    """If *label* is in *expected*: None, the command answered; words, it refused, saying them."""
+    if label not in expected:
+        return
+    status, _, err = result
+    words = expected[label]
+    if words is None and status != 0:
+        fuzzing.TALLY.fail("command line: messages", label, f"refused: {err.strip()}")
+    elif words is not None and words not in err:
+        fuzzing.TALLY.fail("command line: messages", label, f"says {err.strip()!r}, not {words!r}")
+
+
+def _scene_cases(work: Path) -> None:
+    """The spatial starter scene, edited as a new user would, through ``apo-sym validate``."""
+    import shutil
+
+    example = ROOT / "examples" / "spatial" / "peg_in_hole_3d.yaml"
+    shutil.copytree(example.parent / "meshes", work / "meshes", dirs_exist_ok=True)
+    for label, ((old, new), words) in SCENE_EDITS.items():  # words None: valid
+        text = example.read_text(encoding="utf-8")
+        assert old in text, label
+        (work / "s.yaml").write_text(text.replace(old, new, 1), encoding="utf-8")
+        result = fuzzing.check_cli(
+            "command line: scenes", ["validate", str(work / "s.yaml")], label
+        )
+        _said(result, label, {label: words})
 
 
 def main() -> int:
