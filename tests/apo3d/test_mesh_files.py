@@ -164,3 +164,16 @@ def test_a_fan_with_a_triangle_over_it_is_found():
     verts += [at(500, 5.3), at(500, 5.7)]
     tris.append((0, 41, 42))
     assert _self_intersection(verts, tris) == (5, 40)
+
+
+@pytest.mark.parametrize("fixed", ["dir", "/dev/zero"])
+def test_modes_on_a_fixed_mesh_that_is_no_regular_file(tmp_path, capsys, fixed):
+    from apo_sym.cli import main
+
+    (tmp_path / "cube.obj").write_text(CUBE_OBJ)
+    on = tmp_path / "d.obj" if fixed == "dir" else Path(fixed)
+    if fixed == "dir":
+        on.mkdir()
+    assert main(["modes", str(tmp_path / "cube.obj"), "--on", str(on)]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert err == [f"apo-sym modes: error: fixed: {str(on)!r} is not a regular file"]
