@@ -4,15 +4,19 @@
 (an optional dependency: ``pip install apo-sym[mesh]``) and refuses, with one
 clear :class:`~apo_sym.errors.SceneFileError`, anything it cannot take exactly:
 
-* a file trimesh cannot read, one with no triangles, or one too large
-  (:data:`MESH_FILE_LIMIT`, :data:`MESH_FACE_LIMIT`);
+* a damaged file, named by the line, vertex or face at fault
+  (:func:`~apo_sym.apo3d.check_obj`, :func:`~apo_sym.apo3d.check_stl`), a path that is
+  no regular file, a file trimesh cannot read, one with no triangles, or one too
+  large (:data:`MESH_FILE_LIMIT`, :data:`MESH_FACE_LIMIT`);
 * a **degenerate** triangle (a repeated vertex, or zero exact area);
 * a mesh that is **not closed** (some edge is not shared by exactly two triangles) or
   **not consistently oriented** (two neighbouring triangles run their shared edge the
   same way) — trimesh's ``is_watertight`` and ``is_winding_consistent``;
 * a mesh that **intersects itself**: two triangles meeting anywhere but in the
-  vertices and edge they share (exact separating-axis tests, after an exact sweep of
-  their bounding boxes);
+  vertices and edge they share (exact separating-axis tests; the candidate pairs
+  found by a float broad phase with a sound margin — boxes, then planes — for
+  triangles sharing no vertex, and by a sweep of the corners' directions at each
+  vertex for those sharing one, so a fan is not tried pair by pair);
 * a mesh whose triangles face **inwards** (negative exact volume) or enclose nothing.
 
 A convex mesh is one piece, its exact hull.  A non-convex one is split exactly into
@@ -21,13 +25,15 @@ partition by its face planes, then merging; refused beyond
 :data:`~apo_sym.apo3d.MESH_PIECE_LIMIT` cells), so contact detection on the pieces is
 as exact as on a primitive.
 
-Exactness starts here: each float coordinate becomes the shortest decimal that
-reads back as the stored number (as a float32 for a binary STL, whose coordinates
-are float32), an exact rational, times the scene's length scale.  Convexity is then
-decided exactly: a closed, consistently oriented, outward mesh is convex exactly
-when its exact volume equals the exact volume of the convex hull of its vertices
-(the mesh's region lies in that hull, so equal volumes mean the same solid).  The
-pieces' exact volumes are checked to sum to the mesh's (divergence theorem).
+Vertices are merged only when exactly equal (trimesh's merging within a tolerance
+would collapse a small mesh). Exactness starts here: each float coordinate becomes
+the shortest decimal that reads back as the stored number (as a float32 for a binary
+STL, whose coordinates are float32), an exact rational, times the scene's length
+scale. Convexity is then decided exactly: a closed, consistently oriented, outward
+mesh is convex exactly when its exact volume equals the exact volume of the convex
+hull of its vertices (the mesh's region lies in that hull, so equal volumes mean the
+same solid). The pieces' exact volumes are checked to sum to the mesh's (divergence
+theorem).
 
 Examples
 --------
@@ -413,4 +419,13 @@ def mesh_pieces(path: Path, scale: Fraction, field: str) -> tuple[ConvexPolyhedr
 
 def _exact_vertices(mesh: Any, single: bool, scale: Fraction) -> list[Vec]:
     """The mesh's (finite) vertices as exact rationals (module text), times *scale*."""
-    return [tuple(_shortest(v, single) * scale for v in row) for row in mesh.vertices.tolist()]
+    out: list[Vec] = []
+    for x, y, z in mesh.vertices.tolist():
+        out.append(
+            (
+                _shortest(x, single) * scale,
+                _shortest(y, single) * scale,
+                _shortest(z, single) * scale,
+            )
+        )
+    return out
