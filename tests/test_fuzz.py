@@ -204,7 +204,6 @@ def test_the_batch_property_fails_on_a_wrong_state(monkeypatch):
         check_planar_batch((P, N, "auto"))
 
 
-@pytest.mark.xfail(strict=True, reason="solids finding: from_float iterates a non-sequence")
 def test_pose_from_float_refuses_a_rotation_that_is_no_matrix():
     from apo_sym.errors import ApoSymError
     from apo_sym.solids import SpatialPose

@@ -284,7 +284,12 @@ class SpatialPose:
         >>> p.translation[0], abs(float(p.rotation[0][0]) - c) < 1e-6
         (Fraction(1, 2), True)
         """
-        m = [[_float(v, "rotation entry") for v in row] for row in rotation]
+        try:
+            m = [[_float(v, "rotation entry") for v in row] for row in rotation]
+        except TypeError:  # not rows of numbers
+            raise InvalidInputError(
+                f"rotation must be a 3x3 matrix, got {rotation!r}"[:200]
+            ) from None
         if len(m) != 3 or any(len(row) != 3 for row in m):
             raise InvalidInputError("rotation must be a 3x3 matrix")
         for i in range(3):

@@ -175,9 +175,17 @@ solid_junk_cases = st.one_of(
     st.tuples(st.just("SpatialPose"), st.tuples(_matrix, _triple)),
     st.tuples(st.just("from_quaternion"), st.tuples(st.tuples(*[fuzzing.coordinate] * 4), _triple)),
     st.tuples(st.just("from_axis_angle_float"), st.tuples(_triple, fuzzing.coordinate)),
-    # a rotation or a row that is no sequence (None, an int) makes from_float raise a
-    # TypeError: a solids finding, reported (tests/test_fuzz.py holds it as an xfail)
-    st.tuples(st.just("from_float"), st.tuples(st.lists(_row, max_size=4), _triple)),
+    st.tuples(
+        st.just("from_float"),
+        st.tuples(
+            st.one_of(
+                st.lists(st.one_of(_row, st.none(), st.integers()), max_size=4),
+                st.none(),
+                st.integers(),
+            ),
+            _triple,
+        ),
+    ),
     st.tuples(st.sampled_from(["ConvexPolyhedron", "penetration"]), st.tuples(_points, st.none())),
     st.tuples(st.just("detect_contacts"), st.tuples(_points, fuzzing.coordinate)),
     st.tuples(st.just("translation_is_free"), st.tuples(_triple, fuzzing.coordinate)),
