@@ -36,12 +36,15 @@ closest to the normal) onto the plane midway between the two pieces' support pla
 
 from __future__ import annotations
 
+import math
+import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
 from apo_sym.errors import InvalidInputError
+from apo_sym.exact import as_rational
 from apo_sym.linalg import cross2, cross3, dot, primitive_int
 from apo_sym.solids.polyhedra import (
     ConvexPolyhedron,
@@ -425,10 +428,12 @@ def detect_contacts(a: Any, b: Any, tol: Any = 0) -> tuple[SpatialDetectedContac
             ) from None
     if isinstance(tol, bool):
         raise InvalidInputError("tol must be a number")
-    try:
-        t = Fraction(tol)
-    except (TypeError, ValueError, OverflowError):  # OverflowError: an infinite float
-        raise InvalidInputError(f"tol must be a finite number, got {tol!r}"[:200]) from None
+    if isinstance(tol, numbers.Real) and not isinstance(tol, numbers.Rational):
+        if not math.isfinite(tol):  # a float (NumPy's too)
+            raise InvalidInputError(f"tol must be a finite number, got {tol!r}")
+        t = Fraction(float(tol))  # its exact binary value
+    else:  # exact numbers (a Decimal's exponent bounded: 1e-99999998 would never finish)
+        t = as_rational(tol, "tol")
     if t < 0:
         raise InvalidInputError(f"tol must be non-negative, got {tol!r}")
     found: list[tuple[int, SpatialDetectedContact]] = []

@@ -75,3 +75,15 @@ def test_a_translation_beyond_floats_is_refused():
         translation_is_free(
             box((0, 0, 0), (1, 1, 1)), [box((5, 5, 5), (6, 6, 6))], (1, 0, 0), 10**400
         )
+
+
+def test_tolerances_of_every_number_type_and_a_refused_decimal_exponent():
+    from decimal import Decimal
+
+    import numpy as np
+
+    a, b = box((0, 0, 0), (1, 1, 1)), box((0, 0, -1), (1, 1, 0))
+    for tol in (0, Fraction(1, 3), 0.5, np.float32(0.1), np.int64(0), Decimal("0.001")):
+        assert len(detect_contacts(a, b, tol=tol)) == 4
+    with pytest.raises(InvalidInputError, match="exponent"):  # would never finish exactly
+        detect_contacts(a, b, tol=Decimal("9.9E-99999998"))
