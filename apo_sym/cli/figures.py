@@ -54,14 +54,24 @@ def run(args: argparse.Namespace) -> int:
             print(path)
         return 0
     if getattr(args, "spatial", False):
-        from apo_sym._io import read_json_file
-        from apo_sym.viz.spatial import DEFAULT_SPATIAL_STATES, write_spatial
+        return _spatial(args)
+    from apo_sym.viz.figures import write_all  # matplotlib only when drawing
 
-        states = DEFAULT_SPATIAL_STATES if args.states == DEFAULT_STATES else args.states
-        read_json_file(states, "spatial states file")  # bounded: a damaged file is one error
-        for path in write_spatial(args.out, states):
-            print(path)
-        graph = Path(states).parent / "spatial_transitions.json"
+    for path in write_all(args.out, args.states, args.transitions):
+        print(path)
+    return 0
+
+
+def _spatial(args: argparse.Namespace) -> int:
+    """The spatial table and figures, committed together or not at all."""
+    from apo_sym._io import AtomicOutputs, read_json_file
+    from apo_sym.viz.spatial import DEFAULT_SPATIAL_STATES, write_spatial
+
+    states = DEFAULT_SPATIAL_STATES if args.states == DEFAULT_STATES else args.states
+    read_json_file(states, "spatial states file")  # bounded: a damaged file is one error
+    graph = Path(states).parent / "spatial_transitions.json"
+    with AtomicOutputs() as outputs:
+        paths = write_spatial(args.out, states, outputs=outputs)
         if graph.exists():  # the transition graph's figure, from its verified certificate
             from apo_sym.spatial.proofs import _scene_from_json, load_spatial_states
             from apo_sym.transitions.spatial_certificate import load_spatial_transitions
@@ -70,11 +80,8 @@ def run(args: argparse.Namespace) -> int:
             data = load_spatial_states(states)
             scenes = {e["name"]: _scene_from_json(e["scene"]) for e in data["states"]}
             cert = load_spatial_transitions(graph, scenes)
-            for path in write_spatial_transitions_figure(cert, args.out / "spatial_transitions"):
-                print(path)
-        return 0
-    from apo_sym.viz.figures import write_all  # matplotlib only when drawing
-
-    for path in write_all(args.out, args.states, args.transitions):
+            stem = args.out / "spatial_transitions"
+            paths += write_spatial_transitions_figure(cert, stem, outputs=outputs)
+    for path in paths:
         print(path)
     return 0

@@ -261,7 +261,8 @@ def stream_configurations(
         raise InputFileError(f"{path}: {fmt!r} is not a streamed format ({known})")
     if isinstance(chunk, bool) or not isinstance(chunk, int) or chunk < 1:
         raise InvalidInputError(f"chunk must be a positive number of configurations, got {chunk}")
-    return STREAM_READERS[fmt](path, chunk)
+    # a chunk never holds more than STREAM_CHUNK_SLOTS contacts, so never more configurations
+    return STREAM_READERS[fmt](path, min(chunk, STREAM_CHUNK_SLOTS))
 
 
 # --- JSON -------------------------------------------------------------------------------

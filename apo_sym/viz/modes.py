@@ -178,8 +178,7 @@ def write_mode_figures(out: Path | str) -> list[Path]:
 
     Each as PNG and SVG, renamed into place together once all are complete.
     """
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = Path(out)  # made by the group, and removed with it if the group fails
     written: list[Path] = []
     with matplotlib.rc_context(RC_DETERMINISTIC), AtomicOutputs() as outputs:
         for scene in MODE_SCENES:

@@ -7,6 +7,7 @@ the files are renamed into place together once all are written and checked.
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -165,15 +166,21 @@ def spatial_figure(data: dict[str, Any], columns: int = 10) -> Figure:
     return fig
 
 
-def write_spatial(out: Path | str, states: Path | str = DEFAULT_SPATIAL_STATES) -> list[Path]:
+def write_spatial(
+    out: Path | str,
+    states: Path | str = DEFAULT_SPATIAL_STATES,
+    outputs: AtomicOutputs | None = None,
+) -> list[Path]:
     """Write the spatial Table 1 (md, csv, tex) and the scene figure (png) into *out*.
 
     The certificate is read and verified before anything is written; the four files
-    are renamed into *out* only when all are complete.
+    are renamed into *out* only when all are complete (with *outputs*, when that group
+    commits, together with its other files).
     """
     out = Path(out)
     data = load_spatial_states(states)
-    with matplotlib.rc_context(RC_DETERMINISTIC), AtomicOutputs() as outputs:
+    group = contextlib.nullcontext(outputs) if outputs is not None else AtomicOutputs()
+    with matplotlib.rc_context(RC_DETERMINISTIC), group as outputs:
         written = [
             outputs.write(out / name, text)
             for name, text in (

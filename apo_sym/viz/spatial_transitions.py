@@ -21,6 +21,7 @@ import matplotlib.pyplot as plt
 from matplotlib.figure import Figure
 from matplotlib.patches import FancyArrowPatch, Rectangle
 
+from apo_sym._io import AtomicOutputs
 from apo_sym.spatial import spatial_state
 from apo_sym.spatial.witnesses import min_contacts_lower_bound
 from apo_sym.viz.output import RC_DETERMINISTIC, save_figure
@@ -158,10 +159,13 @@ def spatial_transitions_figure(cert: dict[str, Any]) -> Figure:
     return fig
 
 
-def write_spatial_transitions_figure(cert: dict[str, Any], stem: Path | str) -> list[Path]:
-    """Write the figure as ``stem.png`` and ``stem.svg``."""
+def write_spatial_transitions_figure(
+    cert: dict[str, Any], stem: Path | str, outputs: AtomicOutputs | None = None
+) -> list[Path]:
+    """Write the figure as ``stem.png`` and ``stem.svg`` (staged in *outputs*, when given,
+    to be committed with the other files of that group)."""
     with matplotlib.rc_context(RC_DETERMINISTIC):
         fig = spatial_transitions_figure(cert)
-        paths = save_figure(fig, stem)
+        paths = save_figure(fig, stem, outputs=outputs)
         plt.close(fig)
     return paths
