@@ -30,11 +30,10 @@ from apo_sym.apo.scene_reading import (
     _Reader,
     read_scene_data,
 )
-from apo_sym.apo.scene_rules import _Context, _named_frame, _place
+from apo_sym.apo.scene_rules import Body, _Context, _named_frame, _place
 from apo_sym.apo.scene_schema import LENGTH_UNITS, _first_schema_problem, _schema_problems
 from apo_sym.apo.scene_shapes import _centroid, _polygon, _shape_of
 from apo_sym.apo.scene_spec import (
-    EdgeNames,
     Fixture,
     Grasp,
     Number,
@@ -54,7 +53,7 @@ from apo_sym.robot.program import STEP_DECIMALS
 
 __all__ = ["check_scene_data", "load_scene_file", "parse_scene_text", "scene_from_data"]
 
-_Bodies = dict[str, tuple[tuple[Point, ...], EdgeNames]]
+_Bodies = dict[str, Body]
 
 
 # --- the entry points ----------------------------------------------------------------------
@@ -265,13 +264,14 @@ class _Builder(_Reader):
             if built is None:
                 continue
             pts, names = built
+            axes: tuple[Number, Number] = (1, 0)
             if f.get("frame") is not None:
                 placed = self.attempt(self.in_frame, pts, frames or {}, f["frame"], fi)
                 if placed is None:
                     continue
-                pts = placed
+                pts, axes = placed, (frames or {})[f["frame"]].cos_sin()
             friction = self.attempt(self.friction, f.get("friction"), f"{fi}.friction")
-            out.append(Fixture(f["name"], pts, names, friction))
+            out.append(Fixture(f["name"], pts, names, friction, axes))
         self.unique([f["name"] for f in items], field)
         return tuple(out)
 
@@ -310,7 +310,7 @@ class _Builder(_Reader):
     ) -> list[PartSpec]:
         """The parts in order; a storage pose may refer to the parts stored before it
         (each as the planner localises it, beside the fixtures)."""
-        bodies: _Bodies = {f.name: (f.polygon, f.edge_names) for f in table.fixtures}
+        bodies: _Bodies = {f.name: (f.polygon, f.edge_names, f.axes) for f in table.fixtures}
         parts: list[PartSpec] = []
         for i, p in enumerate(raw_parts):
             ctx = _Context(
@@ -326,6 +326,7 @@ class _Builder(_Reader):
                 bodies[spec.name] = (
                     _localised(spec, spec.storage, _fixtures(table), noise),
                     spec.edge_names,
+                    _axes(table, p["storage"]),
                 )
         return parts
 
@@ -370,7 +371,7 @@ class _Builder(_Reader):
         that a snap onto it does not add that part's observation error to its own)."""
         names = [p["name"] for p in data["parts"]]
         by_name = {p.name: p for p in parts}
-        assembled: _Bodies = {f.name: (f.polygon, f.edge_names) for f in table.fixtures}
+        assembled: _Bodies = {f.name: (f.polygon, f.edge_names, f.axes) for f in table.fixtures}
         environment = _fixtures(table)
         observations: list[Observation] = []
         seen: list[str] = []
@@ -403,7 +404,7 @@ class _Builder(_Reader):
                 continue
             observations.append(Observation(obs["part"], tuple(frames)))
             final = _localised(pspec, frames[-1], environment, noise)
-            assembled[pspec.name] = (final, pspec.edge_names)
+            assembled[pspec.name] = (final, pspec.edge_names, _axes(table, obs["frames"][-1]))
             environment = [*environment, _part(pspec.name, final)]
         return observations
 
@@ -452,6 +453,13 @@ class _Builder(_Reader):
 
 
 # --- the bodies later poses snap to --------------------------------------------------------
+
+
+def _axes(table: TableSpec, pose: Mapping[str, Any]) -> tuple[Number, Number]:
+    """The ``(cos, sin)`` of the frame a pose is written in: its named frame's, or the
+    table's; a placed part's ``top`` faces that frame's up."""
+    frame = pose.get("frame")
+    return dict(table.frames)[frame].cos_sin() if frame is not None else (1, 0)
 
 
 def _part(name: str, polygon: Sequence[Point]) -> Any:

@@ -30,7 +30,7 @@ Examples
 ...           (Fraction(1), Fraction(1)), (Fraction(-1), Fraction(1)))
 >>> floor = ((Fraction(0), Fraction(0)), (Fraction(9), Fraction(0)),
 ...          (Fraction(9), Fraction(2)), (Fraction(0), Fraction(2)))
->>> ctx = _Context("work table", {}, {"floor": (floor, ())}, square)
+>>> ctx = _Context("work table", {}, {"floor": (floor, (), (1, 0))}, square)
 >>> _place(_Reader("s"), {"x": 4, "rest_on": "floor", "turn": {"angle": 90}}, "f", ctx)
 ObservedPose(x=Fraction(4, 1), y=Fraction(3, 1), theta=Fraction(90, 1))
 """
@@ -61,6 +61,9 @@ TURN_START_TOLERANCE = 1e-9
 SNAP_SLAB_TOLERANCE = 1e-9
 
 Edge = tuple[Point, Point]
+#: A body a pose may snap to: its polygon (table frame), a primitive's edge names and the
+#: ``(cos, sin)`` of the axes its ``top``/``bottom``/``left``/``right`` are read in.
+Body = tuple[tuple[Point, ...], EdgeNames, tuple[Number, Number]]
 
 
 @dataclass
@@ -69,7 +72,7 @@ class _Context:
 
     where: str  # "parts table" or "work table"
     frames: dict[str, ObservedPose]
-    bodies: dict[str, tuple[tuple[Point, ...], EdgeNames]]
+    bodies: dict[str, Body]
     polygon: tuple[Point, ...] = ()
     edge_names: EdgeNames = ()
     hint: str = ""
@@ -133,7 +136,8 @@ def _named_frame(
 
 
 def _edge(reader: _Reader, ref: str, ctx: _Context, field: str) -> Edge:
-    """The endpoints of a referenced edge ``body`` or ``body.edge`` (table frame)."""
+    """The endpoints of a referenced edge ``body`` or ``body.edge`` (table frame); ``top``
+    and the like are read in the axes of the frame the body is placed in."""
     body, _, name = ref.rpartition(".") if ref not in ctx.bodies else (ref, "", "top")
     if not body:
         body, name = name, "top"
@@ -143,9 +147,9 @@ def _edge(reader: _Reader, ref: str, ctx: _Context, field: str) -> Edge:
         raise reader.fail(
             field, f"unknown body {body!r} at the {ctx.where} (bodies: {known}{hint})"
         )
-    pts, names = ctx.bodies[body]
+    pts, names, axes = ctx.bodies[body]
     try:
-        i = edge_of(pts, name, names)
+        i = edge_of(pts, name, names, axes)
     except SceneFileError as exc:
         raise reader.fail(field, f"{body}: {exc}") from None
     return pts[i], pts[(i + 1) % len(pts)]

@@ -8,7 +8,8 @@ own edge names; to add one, write its builder here and its schema in
 :mod:`apo_sym.apo.scene_schema`.
 
 Edge names (:func:`edge_of`) are ``top``, ``bottom``, ``left``, ``right`` (the
-outermost horizontal or vertical edge facing that way), ``e0``, ``e1``, ...
+edge facing nearest that way in the body's frame, the outermost of parallel ones),
+``e0``, ``e1``, ...
 (edge ``i`` runs from vertex ``i`` to vertex ``i + 1``, counter-clockwise) and
 the extra names of a primitive (``l_shape``: ``foot_top``, ``inner``).
 
@@ -32,10 +33,11 @@ from apo_sym.apo.scene_reading import _Reader
 from apo_sym.apo.scene_spec import EdgeNames, Number, Point
 from apo_sym.errors import InvalidGeometryError, SceneFileError
 from apo_sym.geometry.scene import validated_polygon
-from apo_sym.linalg import cos_sin_from_half_tan
+from apo_sym.linalg import cos_sin_from_half_tan, cross2, dot
 
 __all__ = [
     "EDGE_AXIS_TOLERANCE",
+    "EDGE_NAME_ANGLE_TOLERANCE",
     "REGULAR_POLYGON_DENOMINATOR",
     "edge_of",
     "regular_polygon_points",
@@ -47,10 +49,18 @@ __all__ = [
 #: polygon keeps its mirror symmetry and, for an even number of sides, its
 #: parallel opposite sides exactly (unit: dimensionless, a denominator).
 REGULAR_POLYGON_DENOMINATOR = 10**9
-#: An edge of a body placed at an inexact (float) rotation counts as horizontal or
-#: vertical for the names ``top``, ``bottom``, ``left``, ``right`` when its slope is
-#: below this (unit: dimensionless, a slope); exact bodies are compared exactly.
+#: Float (inexactly placed) edges count as equally near a direction, parallel or
+#: equally outermost for the names ``top``, ``bottom``, ``left``, ``right`` when they
+#: differ by less than this (unit: dimensionless, relative to the larger value or 1);
+#: exact bodies are compared exactly.
 EDGE_AXIS_TOLERANCE = 1e-9
+#: ``top`` (``bottom``, ``left``, ``right``) names the edge whose outward normal is
+#: nearest the frame's up (down, left, right) only when it is within this angle: a
+#: rectangle turned by an observation error keeps its names, a square near 45 degrees
+#: has none rather than an arbitrary one (unit: degrees; 30, so the test is exact,
+#: cos² = 3/4).
+EDGE_NAME_ANGLE_TOLERANCE = 30
+_EDGE_NAME_COS2 = Fraction(3, 4)
 
 Polygon = tuple[Point, ...]
 Shape = tuple[Polygon, EdgeNames]
@@ -193,39 +203,105 @@ def _centroid(points: Sequence[Point]) -> tuple[Fraction, Fraction]:
 
 # --- edge names ------------------------------------------------------------------------------
 
+#: The directions of the names ``top``, ``bottom``, ``left``, ``right`` in axes turned by
+#: ``(cos, sin)``: the frame's up, down, left and right.
+_DIRECTIONS: dict[str, Callable[[Number, Number], Point]] = {
+    "top": lambda c, s: (-s, c),
+    "bottom": lambda c, s: (s, -c),
+    "left": lambda c, s: (-c, -s),
+    "right": lambda c, s: (c, s),
+}
 
-def _level(u: Number, w: Number, exact: bool) -> bool:
-    """Is the component ``u`` zero (exactly, or relative to ``w`` within the tolerance)?"""
-    return u == 0 if exact else abs(u) <= EDGE_AXIS_TOLERANCE * abs(w)
+
+def _exact(v: Number) -> Number:
+    """An int as a Fraction, so that integer vertices are compared exactly."""
+    return Fraction(v) if isinstance(v, int) else v
 
 
-def _axis_edges(points: Sequence[Point]) -> dict[str, list[tuple[Number, int]]]:
-    """Candidate edges for top/bottom/left/right: ``(height along the normal, index)``."""
-    out: dict[str, list[tuple[Number, int]]] = {"top": [], "bottom": [], "left": [], "right": []}
+def _near(a: Number, b: Number, exact: bool, scale: Number = 1) -> bool:
+    """Are ``a`` and ``b`` equal (exactly, or within the tolerance relative to ``scale``)?"""
+    return a == b if exact else abs(a - b) <= EDGE_AXIS_TOLERANCE * max(1.0, abs(scale))
+
+
+def _facing(points: Sequence[Point], d: Point) -> list[tuple[Number, int, Point, bool]]:
+    """Edges whose outward normal is within :data:`EDGE_NAME_ANGLE_TOLERANCE` of ``d``:
+    ``(cos² of the angle, index, normal, exact)``."""
+    out = []
     n = len(points)
+    dd = dot(d, d)
     for i in range(n):
         (ax, ay), (bx, by) = points[i], points[(i + 1) % n]
-        dx, dy = bx - ax, by - ay
-        exact = all(isinstance(v, Fraction) for v in (dx, dy))
-
-        if _level(dy, dx, exact):
-            out["bottom" if dx > 0 else "top"].append((-ay if dx > 0 else ay, i))
-        elif _level(dx, dy, exact):
-            out["right" if dy > 0 else "left"].append((ax if dy > 0 else -ax, i))
+        normal = (_exact(by) - _exact(ay), _exact(ax) - _exact(bx))
+        exact = all(isinstance(v, Fraction) for v in (*normal, *d))
+        nd = dot(normal, d)
+        if nd <= 0:
+            continue
+        cos2 = nd * nd / (dot(normal, normal) * dd)
+        if cos2 >= _EDGE_NAME_COS2:
+            out.append((cos2, i, normal, exact))
     return out
 
 
-def edge_of(points: Sequence[Point], name: str, edge_names: Sequence[tuple[str, int]] = ()) -> int:
+def _parallel(u: Point, v: Point, exact: bool) -> bool:
+    """Are the normals ``u`` and ``v`` parallel (exactly, or within the tolerance)?"""
+    c = cross2(u, v)
+    return c == 0 if exact else abs(c) <= EDGE_AXIS_TOLERANCE * math.sqrt(dot(u, u) * dot(v, v))
+
+
+def _height(points: Sequence[Point], i: int, normal: Point, exact: bool) -> Number:
+    """How far edge ``i`` lies along ``normal`` (scaled by ``|normal|`` when exact)."""
+    h = dot(normal, points[i])
+    return h if exact else float(h) / math.sqrt(float(dot(normal, normal)))
+
+
+def _named_edge(points: Sequence[Point], name: str, axes: tuple[Number, Number]) -> int:
+    """The edge ``top``/``bottom``/``left``/``right`` in axes turned by ``axes``: the one whose
+    outward normal is nearest that direction (within :data:`EDGE_NAME_ANGLE_TOLERANCE`); of
+    parallel nearest edges, the outermost."""
+    n = len(points)
+    facing = _facing(points, _DIRECTIONS[name](*(_exact(v) for v in axes)))
+    if not facing:
+        raise SceneFileError(
+            f"the polygon has no {name} edge (none faces within "
+            f"{EDGE_NAME_ANGLE_TOLERANCE:g} degrees of {name}); name the edge e0..e{n - 1}"
+        )
+    best = max(facing, key=lambda f: f[0])
+    nearest = [f for f in facing if _near(f[0], best[0], f[3] and best[3])]
+    exact = all(f[3] for f in nearest)
+    tilted = [f for f in nearest if not _parallel(f[2], best[2], exact)]
+    if tilted:
+        both = " and ".join(f"e{f[1]}" for f in (best, tilted[0]))
+        raise SceneFileError(
+            f"{name} is ambiguous ({both} face equally near {name}); name the edge by index"
+        )
+    heights = sorted(((_height(points, f[1], best[2], exact), f[1]) for f in nearest), reverse=True)
+    if len(heights) > 1 and _near(heights[0][0], heights[1][0], exact, heights[0][0]):
+        both = " and ".join(f"e{h[1]}" for h in heights[:2])
+        raise SceneFileError(f"{name} is ambiguous ({both} are level); name the edge by index")
+    return heights[0][1]
+
+
+def edge_of(
+    points: Sequence[Point],
+    name: str,
+    edge_names: Sequence[tuple[str, int]] = (),
+    axes: tuple[Number, Number] = (1, 0),
+) -> int:
     """The index of the edge called ``name`` of a counter-clockwise polygon.
 
-    ``e<i>`` is edge ``i`` (vertex ``i`` to ``i + 1``); ``top``/``bottom`` are the
-    highest/lowest horizontal edge facing up/down, ``left``/``right`` the outermost
-    vertical edge facing that way; ``edge_names`` adds a primitive's names.
+    ``e<i>`` is edge ``i`` (vertex ``i`` to ``i + 1``); ``edge_names`` adds a
+    primitive's names.  ``top``/``bottom``/``left``/``right`` are read in the axes
+    turned by ``axes = (cos, sin)`` (the table's, or the named frame the body is
+    placed in): the edge whose outward normal is nearest that frame's up (down,
+    left, right), accepted within :data:`EDGE_NAME_ANGLE_TOLERANCE`; of parallel nearest
+    edges, the outermost.  An unturned body's level edge is therefore named exactly
+    as before, and a small observation error does not lose the name.
 
     Raises
     ------
     SceneFileError
-        No edge has that name, or two edges are equally outermost.
+        No edge has that name, two edges face equally near the direction, or two
+        parallel ones are equally outermost.
 
     Examples
     --------
@@ -233,6 +309,11 @@ def edge_of(points: Sequence[Point], name: str, edge_names: Sequence[tuple[str, 
     >>> [edge_of([(Fraction(x), Fraction(y)) for x, y in square], n)
     ...  for n in ("bottom", "right", "top", "left", "e2")]
     [0, 1, 2, 3, 2]
+    >>> edge_of(square, "top", axes=(0, 1))  # in a frame turned a quarter turn
+    3
+    >>> c, s = math.cos(0.001), math.sin(0.001)  # a small observation error
+    >>> edge_of([(c * x - s * y, s * x + c * y) for x, y in square], "top")
+    2
     """
     named = dict(edge_names)
     if name in named:
@@ -243,13 +324,7 @@ def edge_of(points: Sequence[Point], name: str, edge_names: Sequence[tuple[str, 
         if i < n:
             return i
         raise SceneFileError(f"edge {name!r} does not exist (the polygon has edges e0..e{n - 1})")
-    if name not in ("top", "bottom", "left", "right"):
-        known = ", ".join([*named, "top", "bottom", "left", "right", f"e0..e{n - 1}"])
+    if name not in _DIRECTIONS:
+        known = ", ".join([*named, *_DIRECTIONS, f"e0..e{n - 1}"])
         raise SceneFileError(f"unknown edge {name!r} (edges: {known})")
-    candidates = sorted(_axis_edges(points)[name], key=lambda c: c[0], reverse=True)
-    if not candidates:
-        raise SceneFileError(f"the polygon has no {name} edge; name the edge e0..e{n - 1}")
-    if len(candidates) > 1 and candidates[0][0] == candidates[1][0]:
-        both = " and ".join(f"e{c[1]}" for c in candidates[:2])
-        raise SceneFileError(f"{name} is ambiguous ({both} are level); name the edge by index")
-    return candidates[0][1]
+    return _named_edge(points, name, axes)

@@ -173,13 +173,15 @@ class Fixture:
     """A named fixed polygon (table fixture or workspace obstacle), counter-clockwise.
 
     ``edge_names`` are a primitive's own edge names, ``(name, edge index)``;
-    ``friction`` is its own Coulomb coefficient, None for the scene's.
+    ``friction`` is its own Coulomb coefficient, None for the scene's; ``axes`` is the
+    ``(cos, sin)`` of the frame it is placed in (its ``top`` faces that frame's up).
     """
 
     name: str
     polygon: tuple[Point, ...]
     edge_names: tuple[tuple[str, int], ...] = ()
     friction: Fraction | None = None
+    axes: tuple[Number, Number] = (1, 0)
 
 
 @dataclass(frozen=True)
