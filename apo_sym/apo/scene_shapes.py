@@ -293,9 +293,10 @@ def edge_of(
     primitive's names.  ``top``/``bottom``/``left``/``right`` are read in the axes
     turned by ``axes = (cos, sin)`` (the table's, or the named frame the body is
     placed in): the edge whose outward normal is nearest that frame's up (down,
-    left, right), accepted within :data:`EDGE_NAME_ANGLE_TOLERANCE`; of parallel nearest
-    edges, the outermost.  An unturned body's level edge is therefore named exactly
-    as before, and a small observation error does not lose the name.
+    left, right), accepted within
+    :data:`~apo_sym.apo.scene_shapes.EDGE_NAME_ANGLE_TOLERANCE`; of parallel nearest
+    edges, the outermost.  So an unturned body's outermost level edge facing up is
+    its ``top``, and a small observation error does not lose the name.
 
     Raises
     ------
