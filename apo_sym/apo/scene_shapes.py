@@ -224,7 +224,7 @@ def _near(a: Number, b: Number, exact: bool, scale: Number = 1) -> bool:
 
 
 def _facing(points: Sequence[Point], d: Point) -> list[tuple[Number, int, Point, bool]]:
-    """Edges whose outward normal is within :data:`EDGE_NAME_ANGLE_TOLERANCE` of ``d``:
+    """Edges whose outward normal is within ``EDGE_NAME_ANGLE_TOLERANCE`` of ``d``:
     ``(cos² of the angle, index, normal, exact)``."""
     out = []
     n = len(points)
@@ -256,8 +256,8 @@ def _height(points: Sequence[Point], i: int, normal: Point, exact: bool) -> Numb
 
 def _named_edge(points: Sequence[Point], name: str, axes: tuple[Number, Number]) -> int:
     """The edge ``top``/``bottom``/``left``/``right`` in axes turned by ``axes``: the one whose
-    outward normal is nearest that direction (within :data:`EDGE_NAME_ANGLE_TOLERANCE`); of
-    parallel nearest edges, the outermost."""
+    outward normal is nearest that direction (within the angle tolerance); of parallel
+    nearest edges, the outermost."""
     n = len(points)
     facing = _facing(points, _DIRECTIONS[name](*(_exact(v) for v in axes)))
     if not facing:
@@ -270,14 +270,16 @@ def _named_edge(points: Sequence[Point], name: str, axes: tuple[Number, Number])
     exact = all(f[3] for f in nearest)
     tilted = [f for f in nearest if not _parallel(f[2], best[2], exact)]
     if tilted:
-        both = " and ".join(f"e{f[1]}" for f in (best, tilted[0]))
+        both = " and ".join(f"e{i}" for i in sorted((best[1], tilted[0][1])))
         raise SceneFileError(
             f"{name} is ambiguous ({both} face equally near {name}); name the edge by index"
         )
     heights = sorted(((_height(points, f[1], best[2], exact), f[1]) for f in nearest), reverse=True)
     if len(heights) > 1 and _near(heights[0][0], heights[1][0], exact, heights[0][0]):
-        both = " and ".join(f"e{h[1]}" for h in heights[:2])
-        raise SceneFileError(f"{name} is ambiguous ({both} are level); name the edge by index")
+        both = " and ".join(f"e{i}" for i in sorted(h[1] for h in heights[:2]))
+        raise SceneFileError(
+            f"{name} is ambiguous ({both} are equally outermost); name the edge by index"
+        )
     return heights[0][1]
 
 

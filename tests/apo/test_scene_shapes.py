@@ -136,5 +136,8 @@ def test_a_tie_names_both_candidates():
     ):
         edge_of(turned(roof, 1e-10), "top")  # a tie within float rounding
     notch = [(0, 0), (3, 0), (3, 2), (2, 2), (2, 1), (1, 1), (1, 2), (0, 2)]
-    with pytest.raises(SceneFileError, match=r"top is ambiguous \(e\d and e\d are level\)"):
+    level = r"top is ambiguous \(e2 and e6 are equally outermost\)"
+    with pytest.raises(SceneFileError, match=level):
         edge_of(turned(notch, 0.05), "top")
+    with pytest.raises(SceneFileError, match=level):
+        edge_of([(Fraction(x), Fraction(y)) for x, y in notch], "top")
