@@ -38,6 +38,10 @@ class StagedOutputs(Protocol):
         """A temporary path to write the final *path* to; checked and renamed later."""
         ...
 
+    def write(self, path: str | Path, content: str | bytes) -> Path:
+        """Stage *content* for the final *path*."""
+        ...
+
 
 def figure_metadata(fmt: str, creator: str) -> dict[str, Any]:
     """The fixed metadata of a *fmt* file made by *creator* (no date, so runs agree).

@@ -24,7 +24,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from apo_sym._io import AtomicOutputs
 from apo_sym.spatial.proofs import load_spatial_states
-from apo_sym.viz.output import RC_DETERMINISTIC, save_figure
+from apo_sym.viz.output import RC_DETERMINISTIC, StagedOutputs, save_figure
 
 __all__ = [
     "DEFAULT_SPATIAL_STATES",
@@ -169,7 +169,7 @@ def spatial_figure(data: dict[str, Any], columns: int = 10) -> Figure:
 def write_spatial(
     out: Path | str,
     states: Path | str = DEFAULT_SPATIAL_STATES,
-    outputs: AtomicOutputs | None = None,
+    outputs: StagedOutputs | None = None,
 ) -> list[Path]:
     """Write the spatial Table 1 (md, csv, tex) and the scene figure (png) into *out*.
 
@@ -179,10 +179,12 @@ def write_spatial(
     """
     out = Path(out)
     data = load_spatial_states(states)
-    group = contextlib.nullcontext(outputs) if outputs is not None else AtomicOutputs()
-    with matplotlib.rc_context(RC_DETERMINISTIC), group as outputs:
+    group: contextlib.AbstractContextManager[StagedOutputs] = (
+        contextlib.nullcontext(outputs) if outputs is not None else AtomicOutputs()
+    )
+    with matplotlib.rc_context(RC_DETERMINISTIC), group as staged:
         written = [
-            outputs.write(out / name, text)
+            staged.write(out / name, text)
             for name, text in (
                 ("table1.md", spatial_table_markdown(data)),
                 ("table1.csv", spatial_table_csv(data)),
@@ -190,6 +192,6 @@ def write_spatial(
             )
         ]
         fig = spatial_figure(data)
-        written += save_figure(fig, out / "states", ("png",), dpi=_SCENE_DPI, outputs=outputs)
+        written += save_figure(fig, out / "states", ("png",), dpi=_SCENE_DPI, outputs=staged)
         plt.close(fig)
     return written

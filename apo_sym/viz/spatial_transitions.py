@@ -21,10 +21,9 @@ import matplotlib.pyplot as plt
 from matplotlib.figure import Figure
 from matplotlib.patches import FancyArrowPatch, Rectangle
 
-from apo_sym._io import AtomicOutputs
 from apo_sym.spatial import spatial_state
 from apo_sym.spatial.witnesses import min_contacts_lower_bound
-from apo_sym.viz.output import RC_DETERMINISTIC, save_figure
+from apo_sym.viz.output import RC_DETERMINISTIC, StagedOutputs, save_figure
 
 __all__ = ["spatial_transitions_figure", "write_spatial_transitions_figure"]
 
@@ -160,7 +159,7 @@ def spatial_transitions_figure(cert: dict[str, Any]) -> Figure:
 
 
 def write_spatial_transitions_figure(
-    cert: dict[str, Any], stem: Path | str, outputs: AtomicOutputs | None = None
+    cert: dict[str, Any], stem: Path | str, outputs: StagedOutputs | None = None
 ) -> list[Path]:
     """Write the figure as ``stem.png`` and ``stem.svg`` (staged in *outputs*, when given,
     to be committed with the other files of that group)."""
