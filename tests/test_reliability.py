@@ -705,7 +705,7 @@ def test_staged_directory_removals_are_undone_with_the_group(tmp_path):
 
 
 def test_interrupts_wait_until_a_group_is_committed():
-    from apo_sym._io import _signals_deferred
+    from apo_sym._io.outputs import _signals_deferred
 
     received = []
     previous = signal.signal(signal.SIGHUP, lambda signum, frame: received.append(signum))

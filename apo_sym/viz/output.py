@@ -2,7 +2,7 @@
 
 Every figure file is rendered with fixed settings (:data:`RC_DETERMINISTIC`, a fixed
 SVG hash salt, metadata without dates), so it is byte-identical from run to run, and
-written through the atomic writer of ``apo_sym._io`` (``AtomicOutputs``): to a
+written through the atomic writer of ``apo_sym._io.outputs`` (``AtomicOutputs``): to a
 temporary file in its directory, checked (a PNG has its closing chunk, an SVG parses
 as XML, nothing is empty) and renamed into place only when every file of its group
 is complete, so a failed run leaves the previous files untouched (the guarantee of
@@ -32,7 +32,7 @@ _RASTER = frozenset({"png"})
 
 
 class StagedOutputs(Protocol):
-    """A group of files renamed into place together (``apo_sym._io.AtomicOutputs``)."""
+    """A group of files renamed into place together (``apo_sym._io.outputs.AtomicOutputs``)."""
 
     def path(self, path: str | Path) -> Path:
         """A temporary path to write the final *path* to; checked and renamed later."""

@@ -254,7 +254,7 @@ def test_figures_on_a_full_disk_names_the_file(tmp_path, capsys, monkeypatch):
 def test_a_table_on_a_full_disk_names_the_file(tmp_path, capsys, monkeypatch):
     import builtins
 
-    import apo_sym._io as io_module
+    import apo_sym._io.outputs as io_module
 
     class FullDisk:
         def __init__(self, handle):
