@@ -304,17 +304,30 @@ def program_from_json(data: dict[str, Any], step: Decimal = STEPPER_RESOLUTION) 
         The data does not have the shape :func:`program_to_json` produces.
     """
     try:
-        arm = int(data["arm"])
-        sections = tuple(
-            Section(
-                str(s["title"]),
-                str(s["part"]),
-                tuple(_command(c["op"], arm, *c["args"], step=step) for c in s["commands"]),
-            )
-            for s in data["sections"]
+        return _program_from_sections(
+            data, lambda c, arm: _command(c["op"], arm, *c["args"], step=step)
         )
     except (KeyError, TypeError, ValueError) as exc:
         raise InvalidInputError(f"not a JSON robot program: {exc!r}") from None
+
+
+def _program_from_sections(data: Any, command: Callable[[Any, int], Any]) -> Program:
+    """The program of JSON *data* in the layout both dialects' JSON share (``arm``, and
+    ``sections`` of ``title``, ``part`` and ``commands``), each command entry read by
+    ``command(entry, arm)``.
+
+    The data's shape errors (``KeyError``, ``TypeError``, ``ValueError``) propagate:
+    each reader names its format in the one error it raises.
+
+    >>> data = {"arm": 2, "sections": [{"title": "t", "part": "p", "commands": [{"op": "OPEN"}]}]}
+    >>> _program_from_sections(data, lambda c, arm: open_(arm)).commands
+    (Command(op='OPEN', arm=2, args=()),)
+    """
+    arm = int(data["arm"])
+    sections = tuple(
+        Section(str(s["title"]), str(s["part"]), tuple(command(c, arm) for c in s["commands"]))
+        for s in data["sections"]
+    )
     return Program(arm, sections)
 
 

@@ -56,7 +56,13 @@ from fractions import Fraction
 from typing import Any
 
 from apo_sym.errors import InvalidInputError
-from apo_sym.robot.program import STEPPER_RESOLUTION, Program, Section, _round
+from apo_sym.robot.program import (
+    STEPPER_RESOLUTION,
+    Program,
+    Section,
+    _program_from_sections,
+    _round,
+)
 
 __all__ = [
     "MODES",
@@ -265,29 +271,16 @@ def program6_from_json(data: dict[str, Any]) -> Program:
         The data does not have the shape :func:`program6_to_json` produces.
     """
     try:
-        arm = int(data["arm"])
-        sections = tuple(
-            Section(
-                str(s["title"]),
-                str(s["part"]),
-                tuple(  # type: ignore[arg-type]
-                    SixAxisCommand(
-                        c["op"],
-                        arm,
-                        tuple(
-                            Decimal(str(v))
-                            for v in (*c.get("position", ()), *c.get("quaternion", ()))
-                        ),
-                        c.get("mode", "free"),
-                    )
-                    for c in s["commands"]
-                ),
-            )
-            for s in data["sections"]
-        )
+        return _program_from_sections(data, _command_from_json)
     except (KeyError, TypeError, ValueError, ArithmeticError) as exc:
         raise InvalidInputError(f"not a JSON six-axis program: {exc!r}"[:300]) from None
-    return Program(arm, sections)
+
+
+def _command_from_json(c: dict[str, Any], arm: int) -> SixAxisCommand:
+    """The command of one entry :func:`_command_json` wrote (numbers as decimal strings)."""
+    op = c["op"]  # first: an entry that is no mapping is a TypeError, which the reader names
+    numbers = _decimals((*c.get("position", ()), *c.get("quaternion", ())))
+    return SixAxisCommand(op, arm, numbers, c.get("mode", "free"))
 
 
 def _emit_json(program: Program) -> str:

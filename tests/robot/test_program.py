@@ -116,6 +116,10 @@ def test_another_dialect_is_one_more_emitter(monkeypatch):
     assert emit(sample(), "count") == "6"
 
 
+def _one_section(commands: list) -> dict:
+    return {"arm": 1, "sections": [{"title": "t", "part": "p", "commands": commands}]}
+
+
 @pytest.mark.parametrize(
     ("make", "match"),
     [
@@ -127,6 +131,8 @@ def test_another_dialect_is_one_more_emitter(monkeypatch):
         (lambda: parse_robotworld("-- s: p\nMOVES(1,[1, x, 2])"), "line 2 has a bad number"),
         (lambda: parse_robotworld("-- s: p\nOPEN(1)\nOPEN(2)"), r"several arms \[1, 2\]"),
         (lambda: program_from_json({"arm": 1}), "not a JSON robot program"),
+        (lambda: program_from_json(_one_section([3])), "not a JSON robot program"),
+        (lambda: program_from_json(_one_section([{"op": "OPEN"}])), "not a JSON robot program"),
     ],
 )
 def test_bad_programs_raise(make, match):

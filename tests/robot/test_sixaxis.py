@@ -66,6 +66,21 @@ def test_bad_programs_get_one_clear_error(text):
         parse_apo6(text)
 
 
+@pytest.mark.parametrize(
+    "commands",
+    [
+        [3],  # an entry that is no mapping
+        [{"op": "MOVEL", "position": 5, "quaternion": [1, 0, 0, 0]}],  # no list of numbers
+        [{"op": "MOVEL", "position": ["1", "x", "3"], "quaternion": [1, 0, 0, 0]}],
+        [{"position": ["1", "2", "3"], "quaternion": [1, 0, 0, 0]}],  # no op
+    ],
+)
+def test_bad_json_commands_get_one_clear_error(commands):
+    data = {"arm": 1, "sections": [{"title": "t", "part": "p", "commands": commands}]}
+    with pytest.raises(InvalidInputError, match="not a JSON six-axis program"):
+        program6_from_json(data)
+
+
 def test_bad_json_and_dialect():
     with pytest.raises(InvalidInputError, match="not a JSON six-axis program"):
         program6_from_json({"arm": 1, "sections": [{"title": "t"}]})
