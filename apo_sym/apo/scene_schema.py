@@ -7,7 +7,10 @@ needs an entry in ``$defs`` and in ``_SHAPE_PROPERTIES`` here, and its builder i
 pose here and its function in :mod:`apo_sym.apo.scene_rules`.
 
 A document's violations are reported one line each, naming the field
-(``parts[1].polygon``).
+(``parts[1].polygon``).  What every scene file of the family has -- the header, the
+``units``, the ``observation_noise`` and the two tables -- and the wording of a
+violation are defined here once; the spatial schema
+(:mod:`apo_sym.apo3d.spatial_schema`) takes them from here.
 
 Examples
 --------
@@ -55,6 +58,53 @@ def _object(properties: dict[str, Any], **rules: Any) -> dict[str, Any]:
 
 _NUMBER = {"type": "number"}
 _POSITIVE = {"type": "number", "exclusiveMinimum": 0}
+
+
+# --- the parts every scene file has (the spatial schema takes them from here) ----------
+_HEADER = {
+    "format": _d("the file format, this exact string", {"const": SCENE_FORMAT}),
+    "version": _d("the format version", {"const": 1}),
+}
+_TABLES = _d(
+    "both tables",
+    _object(
+        {"parts_table": {"$ref": "#/$defs/table"}, "work_table": {"$ref": "#/$defs/table"}},
+        required=["parts_table", "work_table"],
+    ),
+)
+
+
+def _units(note: str = "") -> dict[str, Any]:
+    """The ``units`` property: a length unit alone, or a length and an angle unit; *note*
+    ends its description.
+
+    >>> _units()["oneOf"][0]
+    {'enum': ['inch', 'mm']}
+    """
+    return _d(
+        "units of every length and angle in the file (default inch and deg)" + note,
+        {
+            "oneOf": [
+                {"enum": sorted(LENGTH_UNITS)},
+                _object(
+                    {"length": {"enum": sorted(LENGTH_UNITS)}, "angle": {"enum": list(ANGLE_UNITS)}}
+                ),
+            ]
+        },
+    )
+
+
+def _observation_noise(bounds: str) -> dict[str, Any]:
+    """The ``observation_noise`` property: a position and an angle bound, *bounds* saying
+    of what and in which units."""
+    return _d(
+        f"how far observed and stored poses may be off: {bounds}; default 0.005 inch and "
+        "0.1 degree",
+        _object({"position": _POSITIVE, "angle": _POSITIVE}),
+    )
+
+
+# --- the planar scene file -------------------------------------------------------------
 _FRICTION = {"type": "number", "minimum": 0}
 _NAME_PATTERN = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_.-]*$"}
 _NAME = _d("a name: letters, digits, ``_ . -``", _NAME_PATTERN)
@@ -216,18 +266,7 @@ _TABLE = _d(
         required=["origin", "outline"],
     ),
 )
-_UNITS = _d(
-    "units of every length and angle in the file (default inch and deg); ``inch`` or "
-    "``mm`` alone set the length",
-    {
-        "oneOf": [
-            {"enum": sorted(LENGTH_UNITS)},
-            _object(
-                {"length": {"enum": sorted(LENGTH_UNITS)}, "angle": {"enum": list(ANGLE_UNITS)}}
-            ),
-        ]
-    },
-)
+_UNITS = _units("; ``inch`` or ``mm`` alone set the length")
 _ROBOT = _d(
     "the manipulator",
     _object(
@@ -319,8 +358,7 @@ SCENE_SCHEMA: dict[str, Any] = {
         "table": _TABLE,
     },
     "properties": {
-        "format": _d("the file format, this exact string", {"const": SCENE_FORMAT}),
-        "version": _d("the format version", {"const": 1}),
+        **_HEADER,
         "units": _UNITS,
         "robot": _ROBOT,
         "workspace": _d(
@@ -334,22 +372,14 @@ SCENE_SCHEMA: dict[str, Any] = {
                 }
             ),
         ),
-        "tables": _d(
-            "both tables",
-            _object(
-                {"parts_table": {"$ref": "#/$defs/table"}, "work_table": {"$ref": "#/$defs/table"}},
-                required=["parts_table", "work_table"],
-            ),
-        ),
+        "tables": _TABLES,
         "parts": _d(
             "the manipulated parts, at least one",
             {"type": "array", "minItems": 1, "items": _PART},
         ),
-        "observation_noise": _d(
-            "how far observed and stored poses may be off: bounds on each coordinate's "
-            "error (file length unit) and on the angle's (file angle unit); default "
-            "0.005 inch and 0.1 degree",
-            _object({"position": _POSITIVE, "angle": _POSITIVE}),
+        "observation_noise": _observation_noise(
+            "bounds on each coordinate's error (file length unit) and on the angle's "
+            "(file angle unit)"
         ),
         "friction": _d(
             "Coulomb friction coefficient (>= 0) of every body -- parts, fixtures, "

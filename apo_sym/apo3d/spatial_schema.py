@@ -16,13 +16,23 @@ True
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import Any
 
 import jsonschema
 import jsonschema.exceptions
 
-from apo_sym.apo.scene_schema import ANGLE_UNITS, LENGTH_UNITS, SCENE_FORMAT
+from apo_sym.apo.scene_schema import (
+    _HEADER,
+    _NUMBER,
+    _POSITIVE,
+    _TABLES,
+    _d,
+    _field,
+    _message,
+    _object,
+    _observation_noise,
+    _units,
+)
 
 __all__ = ["SPACE_3D", "SPATIAL_SCENE_SCHEMA", "is_spatial_scene"]
 
@@ -30,20 +40,10 @@ __all__ = ["SPACE_3D", "SPATIAL_SCENE_SCHEMA", "is_spatial_scene"]
 SPACE_3D = "3d"
 
 
-def _d(text: str, schema: dict[str, Any]) -> dict[str, Any]:
-    return {"description": text, **schema}
-
-
-def _object(properties: dict[str, Any], **rules: Any) -> dict[str, Any]:
-    return {"type": "object", "properties": properties, **rules, "additionalProperties": False}
-
-
 def _numbers(n: int, what: str) -> dict[str, Any]:
     return _d(what, {"type": "array", "items": {"type": "number"}, "minItems": n, "maxItems": n})
 
 
-_NUMBER = {"type": "number"}
-_POSITIVE = {"type": "number", "exclusiveMinimum": 0}
 _NAME_PATTERN = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_-]*$"}
 _FACE_PATTERN = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_-]*([.][A-Za-z0-9_]+)?$"}
 _POINT3 = _numbers(3, "``[x, y, z]`` (length unit)")
@@ -229,18 +229,6 @@ _OBSERVATION = _object(
     },
     required=["part", "frames"],
 )
-_UNITS = _d(
-    "units of every length and angle in the file (default inch and deg)",
-    {
-        "oneOf": [
-            {"enum": sorted(LENGTH_UNITS)},
-            _object(
-                {"length": {"enum": sorted(LENGTH_UNITS)}, "angle": {"enum": list(ANGLE_UNITS)}}
-            ),
-        ]
-    },
-)
-
 _ROBOT = _d(
     "the robot; every field optional, the defaults are the planar robot's",
     _object(
@@ -282,25 +270,16 @@ SPATIAL_SCENE_SCHEMA: dict[str, Any] = {
         "table": _TABLE,
     },
     "properties": {
-        "format": _d("the file format, this exact string", {"const": SCENE_FORMAT}),
-        "version": _d("the format version", {"const": 1}),
+        **_HEADER,
         "space": _d("``3d``: a spatial scene (z up, gravity along −z)", {"const": SPACE_3D}),
-        "units": _UNITS,
-        "tables": _d(
-            "both tables",
-            _object(
-                {"parts_table": {"$ref": "#/$defs/table"}, "work_table": {"$ref": "#/$defs/table"}},
-                required=["parts_table", "work_table"],
-            ),
-        ),
+        "units": _units(),
+        "tables": _TABLES,
         "parts": _d(
             "the manipulated parts, at least one", {"type": "array", "minItems": 1, "items": _PART}
         ),
-        "observation_noise": _d(
-            "how far observed and stored poses may be off: a bound on each coordinate's error "
-            "(length unit) and on the rotation angle's (angle unit); default 0.005 inch and "
-            "0.1 degree",
-            _object({"position": _POSITIVE, "angle": _POSITIVE}),
+        "observation_noise": _observation_noise(
+            "a bound on each coordinate's error (length unit) and on the rotation angle's "
+            "(angle unit)"
         ),
         "observations": _d(
             "assembly order, one entry per manipulated part",
@@ -328,13 +307,6 @@ def is_spatial_scene(data: Any) -> bool:
     return isinstance(data, dict) and "space" in data
 
 
-def _field(path: Sequence[Any]) -> str:
-    out = ""
-    for part in path:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out or "(top level)"
-
-
 def _plain(error: jsonschema.exceptions.ValidationError) -> str | None:
     """A plainer message for the spatial schema's own combinations, or None."""
     if error.validator == "const" and list(error.absolute_path) == ["space"]:
@@ -357,8 +329,6 @@ def _schema_problems(data: Any, source: str) -> list[str]:
     >>> _schema_problems({"format": "apo-sym-scene", "version": 1, "space": "3d"}, "s")[0]
     "s: (top level): 'tables' is a required property"
     """
-    from apo_sym.apo.scene_schema import _message
-
     try:
         errors = sorted(_VALIDATOR.iter_errors(data), key=lambda e: list(map(str, e.path)))
     except ArithmeticError:  # data from Python holding Decimal("sNaN"): no comparison works
