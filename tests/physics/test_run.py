@@ -14,7 +14,7 @@ from apo_sym.apo.program import build_program
 from apo_sym.physics import PHYSICS_SCHEMA, POSE_TOLERANCE, World, run_physics, success_rate
 from apo_sym.robot.program import Program
 
-from .scenes import EXAMPLES, corner_cut, example, post_plan, slide_plan
+from .scenes import EXAMPLES, POST_SCENE, SLIDE_SCENE, corner_cut, example, scene_plan
 
 VALIDATOR = jsonschema.Draft202012Validator(PHYSICS_SCHEMA)
 
@@ -37,7 +37,7 @@ def test_every_example_succeeds_closed_loop(name):
 
 
 def test_a_program_the_kinematic_check_refuses_fails_in_physics_at_the_same_command():
-    plan = post_plan()
+    plan = scene_plan(POST_SCENE)
     assert run_physics(plan).ok  # the plan itself is sound
     bad, touch = corner_cut(build_program(plan))
     with pytest.raises(VerificationError, match=rf"program command {touch}: .* into post"):
@@ -73,7 +73,7 @@ def test_a_perturbed_start_is_off_the_observed_one_by_at_most_the_noise():
 
 
 def test_the_same_inputs_give_the_same_report():
-    plan = post_plan()
+    plan = scene_plan(POST_SCENE)
     runs = [run_physics(plan, seed=4, perturb=True) for _ in range(2)]
     assert runs[0].as_dict(trajectory=True) == runs[1].as_dict(trajectory=True)
     other = run_physics(plan, seed=5, perturb=True)
@@ -81,7 +81,7 @@ def test_the_same_inputs_give_the_same_report():
 
 
 def test_a_program_ending_with_the_part_held_or_grasping_nothing_fails():
-    plan = post_plan()
+    plan = scene_plan(POST_SCENE)
     program = build_program(plan)
     *_, last = program.sections
     held = Program(
@@ -96,7 +96,7 @@ def test_a_program_ending_with_the_part_held_or_grasping_nothing_fails():
 
 
 def test_a_slide_under_a_high_scene_friction_discounts_it_and_succeeds(monkeypatch):
-    plan = slide_plan("1.0")
+    plan = scene_plan(SLIDE_SCENE, "1.0")
     report = run_physics(plan)
     assert report.ok, report.failure
     (slide,) = (s for s in report.steps if s.controller == "compliant slide")
@@ -110,7 +110,7 @@ def test_a_slide_under_a_high_scene_friction_discounts_it_and_succeeds(monkeypat
 
 
 def test_a_slide_without_friction_keeps_its_contact_force_at_the_target():
-    report = run_physics(slide_plan("0"))
+    report = run_physics(scene_plan(SLIDE_SCENE, "0"))
     assert report.ok, report.failure
     assert report.parameters["table_friction"] == {"block": 0.0}
     (slide,) = (s for s in report.steps if s.controller == "compliant slide")
@@ -137,7 +137,7 @@ def test_arguments_of_the_wrong_type_are_one_error():
 
 def test_failures_speak_the_scene_unit():
     """A run that stops short reports its distances in the scene's length unit, named."""
-    plan = post_plan()
+    plan = scene_plan(POST_SCENE)
     program = build_program(plan)
     sections = list(program.sections)
     last = sections[-1]

@@ -13,7 +13,7 @@ from apo_sym.errors import InvalidInputError
 from apo_sym.geometry.scene import Part
 from apo_sym.physics import noise_allowance, perturbed_starts, storage_poses, success_rate
 
-from .scenes import example, post_plan
+from .scenes import POST_SCENE, example, scene_plan
 
 
 @pytest.mark.parametrize("name", ["three_part_assembly.yaml", "two_parts.yaml"])
@@ -53,9 +53,9 @@ def test_the_allowance_is_what_the_noise_can_move_a_vertex():
 
 
 def test_success_rates_count_the_runs():
-    rate = success_rate(post_plan(), seeds=[0, 1])
+    rate = success_rate(scene_plan(POST_SCENE), seeds=[0, 1])
     assert (rate.runs, rate.passed, rate.rate) == (2, 2, 1.0)
     assert rate.as_dict() == {"feedback": True, "runs": 2, "passed": 2, "rate": 1.0,
                               "failures": {}}  # fmt: skip
     with pytest.raises(InvalidInputError, match="at least one seed"):
-        success_rate(post_plan(), seeds=[])
+        success_rate(scene_plan(POST_SCENE), seeds=[])
