@@ -24,10 +24,10 @@ import shapely
 
 from apo_sym.apo.scene_checks import _shape, scene_problems
 from apo_sym.apo.scene_reading import (
-    SCENE_SIZE_LIMIT,
     _format_of,
     _num,
     _Reader,
+    _scene_file_text,
     read_scene_data,
 )
 from apo_sym.apo.scene_rules import Body, _Context, _named_frame, _place
@@ -48,7 +48,7 @@ from apo_sym.apo.scene_spec import (
     _placed,
 )
 from apo_sym.apo.units import scene_units
-from apo_sym.errors import InputFileError, SceneFileError
+from apo_sym.errors import SceneFileError
 from apo_sym.robot.program import STEP_DECIMALS
 
 __all__ = ["check_scene_data", "load_scene_file", "parse_scene_text", "scene_from_data"]
@@ -69,14 +69,8 @@ def load_scene_file(path: str | Path) -> SceneSpec:
     OSError
         The file cannot be read.
     """
-    from apo_sym._io import read_text_limited
-
     path = Path(path)
-    try:
-        text = read_text_limited(path, SCENE_SIZE_LIMIT, "scene file")
-    except InputFileError as exc:  # a scene file's problem is a SceneFileError
-        raise SceneFileError(str(exc)) from None
-    return parse_scene_text(text, _format_of(path), source=str(path))
+    return parse_scene_text(_scene_file_text(path), _format_of(path), source=str(path))
 
 
 def parse_scene_text(text: str, fmt: str = "yaml", source: str = "<text>") -> SceneSpec:

@@ -192,6 +192,18 @@ def _format_of(path: Path) -> str:
     return "json" if path.suffix.lower() == ".json" else "yaml"
 
 
+def _scene_file_text(path: Path) -> str:
+    """The text of the scene file *path*, read with :data:`SCENE_SIZE_LIMIT`: a file too
+    large or not UTF-8 is a :class:`~apo_sym.errors.SceneFileError` (what a scene
+    file's problem is); an unreadable one an :class:`OSError`."""
+    from apo_sym._io import read_text_limited
+
+    try:
+        return read_text_limited(path, SCENE_SIZE_LIMIT, "scene file")
+    except InputFileError as exc:
+        raise SceneFileError(str(exc)) from None
+
+
 # --- numbers and problems ----------------------------------------------------------------
 
 

@@ -22,7 +22,12 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from apo_sym.apo.scene_reading import SCENE_SIZE_LIMIT, _format_of, _Reader, read_scene_data
+from apo_sym.apo.scene_reading import (
+    _format_of,
+    _Reader,
+    _scene_file_text,
+    read_scene_data,
+)
 from apo_sym.apo.scene_schema import LENGTH_UNITS, SCENE_FORMAT
 from apo_sym.apo3d.spatial_rules import _Context, place
 from apo_sym.apo3d.spatial_schema import SPACE_3D, _schema_problems
@@ -34,7 +39,7 @@ from apo_sym.apo3d.spatial_spec import (
     SpatialSceneSpec,
     SpatialTableSpec,
 )
-from apo_sym.errors import InputFileError, SceneFileError
+from apo_sym.errors import SceneFileError
 from apo_sym.robot.program import STEP_DECIMALS
 from apo_sym.solids import Solid
 
@@ -89,14 +94,10 @@ def load_spatial_scene_file(path: str | Path) -> SpatialSceneSpec:
     OSError
         The file cannot be read.
     """
-    from apo_sym._io import read_text_limited
-
     path = Path(path)
-    try:
-        text = read_text_limited(path, SCENE_SIZE_LIMIT, "scene file")
-    except InputFileError as exc:
-        raise SceneFileError(str(exc)) from None
-    return parse_spatial_scene_text(text, _format_of(path), str(path), path.parent)
+    return parse_spatial_scene_text(
+        _scene_file_text(path), _format_of(path), str(path), path.parent
+    )
 
 
 def parse_spatial_scene_text(

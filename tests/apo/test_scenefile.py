@@ -577,3 +577,16 @@ def test_nan_friction_in_json_is_malformed():
     data = json.dumps(EXAMPLE_MINIMAL_SCENE)[:-1] + ', "friction": NaN}'
     with pytest.raises(SceneFileError, match="malformed JSON: NaN is not a number"):
         parse_scene_text(data, fmt="json")
+
+
+@pytest.mark.parametrize("load", ["planar", "spatial"])
+def test_both_scene_loaders_read_a_file_bounded(tmp_path, load):
+    """The planar and the spatial loader share one bounded reader of the file."""
+    from apo_sym.apo3d import load_spatial_scene_file
+
+    reader = load_scene_file if load == "planar" else load_spatial_scene_file
+    (tmp_path / "bin.yaml").write_bytes(b"\xff\xfe")
+    with pytest.raises(SceneFileError, match=r"bin\.yaml: not UTF-8 text"):
+        reader(tmp_path / "bin.yaml")
+    with pytest.raises(SceneFileError, match="scene file larger than 1048576 bytes"):
+        reader("/dev/zero")
