@@ -22,6 +22,7 @@ from typing import Any
 
 import shapely
 
+from apo_sym._io import input_file
 from apo_sym.apo.scene_checks import _shape, scene_problems
 from apo_sym.apo.scene_reading import (
     _format_of,
@@ -66,10 +67,12 @@ def load_scene_file(path: str | Path) -> SceneSpec:
     ------
     SceneFileError
         The file is not valid (see :func:`parse_scene_text`).
+    InvalidInputError
+        *path* is not a file name (not a ``str`` or :class:`os.PathLike`, or empty).
     OSError
         The file cannot be read.
     """
-    path = Path(path)
+    path = input_file(path, "scene file")
     return parse_scene_text(_scene_file_text(path), _format_of(path), source=str(path))
 
 

@@ -22,6 +22,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
+from apo_sym._io import input_file
 from apo_sym.apo.scene_reading import (
     _format_of,
     _Reader,
@@ -91,10 +92,12 @@ def load_spatial_scene_file(path: str | Path) -> SpatialSceneSpec:
     ------
     SceneFileError
         The file is not a valid spatial scene (the first problem).
+    InvalidInputError
+        *path* is not a file name (not a ``str`` or :class:`os.PathLike`, or empty).
     OSError
         The file cannot be read.
     """
-    path = Path(path)
+    path = input_file(path, "scene file")
     return parse_spatial_scene_text(
         _scene_file_text(path), _format_of(path), str(path), path.parent
     )

@@ -590,3 +590,15 @@ def test_both_scene_loaders_read_a_file_bounded(tmp_path, load):
         reader(tmp_path / "bin.yaml")
     with pytest.raises(SceneFileError, match="scene file larger than 1048576 bytes"):
         reader("/dev/zero")
+
+
+@pytest.mark.parametrize("load", ["planar", "spatial"])
+@pytest.mark.parametrize("path", [None, 3, ""])
+def test_scene_loaders_refuse_a_path_that_is_no_file_name(load, path):
+    """None, a number or an empty name is one InvalidInputError, not a TypeError."""
+    from apo_sym.apo3d import load_spatial_scene_file
+    from apo_sym.errors import InvalidInputError
+
+    reader = load_scene_file if load == "planar" else load_spatial_scene_file
+    with pytest.raises(InvalidInputError, match="scene file"):
+        reader(path)
