@@ -307,8 +307,12 @@ def program_from_json(data: dict[str, Any], step: Decimal = STEPPER_RESOLUTION) 
         return _program_from_sections(
             data, lambda c, arm: _command(c["op"], arm, *c["args"], step=step)
         )
-    except (KeyError, TypeError, ValueError) as exc:
-        raise InvalidInputError(f"not a JSON robot program: {exc!r}") from None
+    except InvalidInputError as exc:
+        raise InvalidInputError(f"not a JSON robot program: {exc}") from None
+    except KeyError as exc:
+        raise InvalidInputError(f"not a JSON robot program: no {exc} entry") from None
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"not a JSON robot program: {exc}") from None
 
 
 def _program_from_sections(data: Any, command: Callable[[Any, int], Any]) -> Program:

@@ -130,9 +130,16 @@ def _one_section(commands: list) -> dict:
         (lambda: parse_robotworld("-- s: p\nMOVE 1"), "line 2 is not a RobotWorld command"),
         (lambda: parse_robotworld("-- s: p\nMOVES(1,[1, x, 2])"), "line 2 has a bad number"),
         (lambda: parse_robotworld("-- s: p\nOPEN(1)\nOPEN(2)"), r"several arms \[1, 2\]"),
-        (lambda: program_from_json({"arm": 1}), "not a JSON robot program"),
+        (lambda: program_from_json({"arm": 1}), "^not a JSON robot program: no 'sections' entry$"),
         (lambda: program_from_json(_one_section([3])), "not a JSON robot program"),
-        (lambda: program_from_json(_one_section([{"op": "OPEN"}])), "not a JSON robot program"),
+        (
+            lambda: program_from_json(_one_section([{"op": "OPEN"}])),
+            "^not a JSON robot program: no 'args' entry$",
+        ),
+        (
+            lambda: program_from_json(_one_section([{"op": "ZAP", "args": [1]}])),
+            r"^not a JSON robot program: unknown robot command 'ZAP' \(known",
+        ),
     ],
 )
 def test_bad_programs_raise(make, match):
