@@ -26,7 +26,6 @@ from .spatial_edges import SPATIAL_GRAPH_FILE, SpatialEdge, spatial_edge, spatia
 from .spatial_execution import (
     EXECUTION_DEVIATION_FLOOR,
     GRASP_TOLERANCE,
-    SCREW_SAMPLES,
     SPATIAL_PENETRATION_ALLOWANCE,
     SPATIAL_POSE_TOLERANCE,
     SpatialExecutionReport,
@@ -109,7 +108,6 @@ __all__ = [
     "MESH_PIECE_LIMIT",
     "NEAR_FACTOR",
     "SAFE_CLEARANCE",
-    "SCREW_SAMPLES",
     "SHAPE_KEYS",
     "SPACE_3D",
     "SPATIAL_CONFIRM_TOLERANCE",

@@ -12,10 +12,11 @@ as the robot will, with the rounded numbers it holds, in the robot frame:
   tables, fixtures, stored and placed parts: a translation's swept hulls get their
   exact penetration depth; a screw is first proved free by certified intervals
   (:func:`~apo_sym.solids.screw_motion_is_free`); where rounding leaves it touching
-  too closely for that, its penetration depth is taken at the exact end pose and at
-  :data:`SCREW_SAMPLES` poses on the way (the report says so).  A depth above the
-  scene's ``robot.max_penetration`` (default :data:`SPATIAL_PENETRATION_ALLOWANCE`) is
-  refused;
+  too closely for that, its depth is proved to stay within the allowance at every
+  pose (:func:`~apo_sym.solids.screw_depth_within`; the report counts such screws).
+  A depth above the scene's ``robot.max_penetration`` (default
+  :data:`SPATIAL_PENETRATION_ALLOWANCE`) is refused, and so is a screw whose depth
+  could not be proved within it (never passed on samples);
 * after every assembly motion the held part's executed pose is read as an observation
   is (:func:`~apo_sym.apo3d.recognise_spatial_frame`: candidate contacts, fine
   localisation, contacts re-detected exactly at the exact pose and classified
@@ -45,7 +46,6 @@ from apo_sym.apo3d.spatial_motions import (
     bodies_within,
     motion_between,
     screw_reach,
-    screw_sample,
 )
 from apo_sym.apo3d.spatial_program import build_spatial_program
 from apo_sym.apo3d.spatial_recognition import recognise_spatial_frame
@@ -58,6 +58,7 @@ from apo_sym.solids import (
     SpatialPose,
     detect_contacts,
     penetration_depth,
+    screw_depth_within,
     screw_motion_is_free,
 )
 from apo_sym.solids import swept_by_translation as _swept
@@ -65,7 +66,6 @@ from apo_sym.solids import swept_by_translation as _swept
 __all__ = [
     "EXECUTION_DEVIATION_FLOOR",
     "GRASP_TOLERANCE",
-    "SCREW_SAMPLES",
     "SPATIAL_PENETRATION_ALLOWANCE",
     "SPATIAL_POSE_TOLERANCE",
     "SpatialExecutionReport",
@@ -84,21 +84,21 @@ EXECUTION_DEVIATION_FLOOR = 1e-6
 SPATIAL_POSE_TOLERANCE = 0.02
 #: How far (inch) the tool centre may be from a part's grasp point for CLOSE to take it.
 GRASP_TOLERANCE = 0.02
-#: Poses at which a screw that certified intervals cannot clear is sampled (count).
-SCREW_SAMPLES = 16
 
 
 @dataclass
 class SpatialExecutionReport:
     """What the check saw: parts' executed poses (robot frame), the worst penetration
-    (inch) against the allowance, the number of held motions checked, how many screws
-    were only sampled, and each part's executed final state."""
+    (inch; for a screw proved within the allowance, the deepest of the exact poses its
+    proof examined) against the allowance, the number of held motions checked, how
+    many screws kept a contact and were proved within the allowance (not free), and
+    each part's executed final state."""
 
     poses: dict[str, SpatialPose]
     worst_penetration: float = 0.0
     allowed_penetration: float = SPATIAL_PENETRATION_ALLOWANCE
     motions: int = 0
-    sampled_screws: int = 0
+    proved_screws: int = 0
     final_states: dict[str, str] = field(default_factory=dict)
 
 
@@ -174,24 +174,39 @@ class _Run:
         if m.kind == "screw":
             assert m.screw is not None
             bodies = bodies_within(screw_reach(placed, m.screw), bodies)
-            if all(screw_motion_is_free(placed, b, m.screw) for b in bodies.values()):
-                return
-            self.report.sampled_screws += 1
-            poses = [screw_sample(m.screw, k / SCREW_SAMPLES).compose(m.start)
-                     for k in range(1, SCREW_SAMPLES + 1)]  # fmt: skip
-            shapes = [part.transformed(p) for p in poses]
-        else:
-            shapes = [_swept(placed, m.vector)]
+            if not all(screw_motion_is_free(placed, b, m.screw) for b in bodies.values()):
+                self.prove_screw(n, name, placed, m, bodies)
+            return
+        swept = _swept(placed, m.vector)
         for body, solid in bodies.items():
-            depth = max(penetration_depth(s, solid) for s in shapes)
-            self.report.worst_penetration = max(self.report.worst_penetration, depth)
-            allowed = self.report.allowed_penetration
-            if depth > allowed:
+            self.within(n, name, body, penetration_depth(swept, solid), "translation")
+
+    def within(self, n: int, name: str, body: str, depth: float, what: str) -> None:
+        self.report.worst_penetration = max(self.report.worst_penetration, depth)
+        allowed = self.report.allowed_penetration
+        if depth > allowed:
+            raise VerificationError(
+                f"program command {n}: {name} penetrates {body} by {self.length(depth)} "
+                f"during its {what}, more than the allowed {self.length(allowed)} "
+                "(robot.max_penetration)"
+            )
+
+    def prove_screw(self, n: int, name: str, placed: Solid, m: SpatialMotion, bodies) -> None:
+        """A screw that keeps a contact: its depth proved within the allowance, or refused."""
+        assert m.screw is not None
+        allowed = self.report.allowed_penetration
+        for body, solid in bodies.items():
+            proof = screw_depth_within(placed, solid, m.screw, Fraction(allowed))
+            where = f"screw, {proof.share:.0%} along it"
+            self.within(n, name, body, proof.deepest, where)
+            if not proof.proved:
                 raise VerificationError(
-                    f"program command {n}: {name} penetrates {body} by {self.length(depth)} "
-                    f"during its {m.kind}, more than the allowed {self.length(allowed)} "
-                    "(robot.max_penetration)"
+                    f"program command {n}: the screw of {name} along {body} could not be "
+                    f"proved to stay within the allowed {self.length(allowed)} of penetration "
+                    f"(robot.max_penetration; deepest at the exact poses examined "
+                    f"{self.length(proof.deepest)}, {proof.intervals} sub-intervals)"
                 )
+        self.report.proved_screws += 1
 
 
 def _contacts(part: Solid, pose: SpatialPose, bodies, tol: Fraction) -> list:

@@ -45,7 +45,7 @@ __all__ = [
 ]
 
 #: Version of :data:`SPATIAL_PLAN_SCHEMA`; raised on any incompatible change of the layout.
-SPATIAL_PLAN_SCHEMA_VERSION = 1
+SPATIAL_PLAN_SCHEMA_VERSION = 2
 
 
 def _r(v: float) -> float:
@@ -166,7 +166,7 @@ def spatial_plan_report(
             "motions_checked": execution.motions,
             "worst_penetration": u.length(Fraction(execution.worst_penetration)),
             "allowed_penetration": u.length(Fraction(execution.allowed_penetration)),
-            "screws_sampled": execution.sampled_screws,
+            "screws_proved_within_allowance": execution.proved_screws,
             "final_states": dict(execution.final_states),
         }
     return {
@@ -235,11 +235,13 @@ def _check_line(plan: SpatialPlan) -> str:
     assert r is not None
     u = _Units(plan.model.scene)
     finals = ", ".join(f"{k} {v}" for k, v in r.final_states.items())
-    sampled = f", {r.sampled_screws} screws sampled" if r.sampled_screws else ""
-    return (f"Execution check: {r.motions} part motions swept exactly{sampled}; worst "
+    n = r.proved_screws
+    proved = (f", {n} screw{'s' if n != 1 else ''} kept in contact proved within the allowance"
+              if n else "")  # fmt: skip
+    return (f"Execution check: {r.motions} part motions swept exactly{proved}; worst "
             f"penetration {u.text(Fraction(r.worst_penetration), 4)} {u.name} (allowed "
-            f"{u.text(Fraction(r.allowed_penetration), 4)}); final poses and states match "
-            f"({finals})")  # fmt: skip
+            f"{u.text(Fraction(r.allowed_penetration), 4)} {u.name}); final poses and states "
+            f"match ({finals})")  # fmt: skip
 
 
 # --- the schema --------------------------------------------------------------------------------
@@ -298,7 +300,13 @@ SPATIAL_PLAN_SCHEMA: dict[str, Any] = {
                            "transitions": {"type": "array", "items": _STEP}}}},
         "program": {"type": ["object", "null"]},
         "check": {"type": "object", "required": ["verdict"], "properties": {
-            "verdict": {"enum": ["passed", "failed", "skipped", "not run"]}}},
+            "verdict": {"enum": ["passed", "failed", "skipped", "not run"]},
+            "worst_penetration": {**_NUM, "description": "deepest penetration (scene unit); "
+                                  "for a screw proved within the allowance, the deepest of "
+                                  "the exact poses its proof examined"},
+            "screws_proved_within_allowance": {"type": "integer", "minimum": 0,
+                "description": "screws kept in contact whose depth was proved to stay "
+                               "within allowed_penetration at every pose (not free)"}}},
         "error": {"type": ["object", "null"]},
     },
     "$defs": {"pose": _POSE},

@@ -30,6 +30,13 @@ from .polyhedra import (
 )
 from .polynomials import count_real_roots, nonnegative_on
 from .poses import POSE_DENOMINATOR, ROTATION_MATRIX_TOLERANCE, Matrix3, SpatialPose, Vector3
+from .screw_depth import (
+    DEPTH_PROOF_AXES,
+    MAX_DEPTH_PROOF_DEPTH,
+    MAX_DEPTH_PROOF_INTERVALS,
+    ScrewDepthProof,
+    screw_depth_within,
+)
 from .sweep import (
     ATAN_ENCLOSURE_TOLERANCE,
     MAX_SWEEP_DEPTH,
@@ -48,6 +55,9 @@ from .turning import turning_plane_separates
 
 __all__ = [
     "ATAN_ENCLOSURE_TOLERANCE",
+    "DEPTH_PROOF_AXES",
+    "MAX_DEPTH_PROOF_DEPTH",
+    "MAX_DEPTH_PROOF_INTERVALS",
     "MAX_HULL_POINTS",
     "MAX_SWEEP_DEPTH",
     "MAX_SWEEP_INTERVALS",
@@ -62,6 +72,7 @@ __all__ = [
     "Matrix3",
     "Penetration",
     "Screw",
+    "ScrewDepthProof",
     "Solid",
     "SpatialDetectedContact",
     "SpatialPose",
@@ -78,6 +89,7 @@ __all__ = [
     "penetration",
     "penetration_depth",
     "prism",
+    "screw_depth_within",
     "screw_is_free",
     "screw_motion_is_free",
     "swept_by_translation",

@@ -1,11 +1,13 @@
 """The ``robot`` section of a spatial scene: defaults equal to the planner's fixed
 values, a tighter max_penetration refuses what the default accepts, the resolution
-and safe height read and checked."""
+and safe height read and checked, screws kept in contact proved within the allowance
+(or refused, never sampled)."""
 
 from __future__ import annotations
 
 from fractions import Fraction
 
+import jsonschema
 import pytest
 import yaml
 
@@ -16,10 +18,12 @@ from apo_sym.apo3d import (
     plan_spatial_scene,
     spatial_scene_from_data,
 )
+from apo_sym.apo3d.spatial_report import SPATIAL_PLAN_SCHEMA, _check_line, spatial_plan_report
 from apo_sym.apo3d.spatial_spec import SpatialRobotSpec
 from apo_sym.errors import PlanningError, SceneFileError, VerificationError
 from apo_sym.robot.program import STEPPER_RESOLUTION
 from apo_sym.robot.sixaxis import emit6
+from apo_sym.solids import screw_depth
 
 from ..support.paths import ROOT
 
@@ -82,3 +86,24 @@ def test_a_given_safe_height_is_used_and_a_low_one_refused():
         PlanningError, match=r"robot\.safe_height: 2 inch is below the highest body"
     ):
         plan_spatial_scene(_scene(safe_height=2))
+
+
+def test_the_tipped_blocks_screws_are_proved_within_the_allowance_not_sampled():
+    plan = plan_spatial_scene(spatial_scene_from_data(yaml.safe_load(TIPPED.read_text())))
+    assert plan.execution.proved_screws == 2  # the two turns keep the edge on the table
+    assert not hasattr(plan.execution, "sampled_screws")
+    line = _check_line(plan)
+    assert "2 screws kept in contact proved within the allowance" in line
+    assert "(allowed 0.2540 mm)" in line and "sampled" not in line
+    data = spatial_plan_report(plan.model.scene, plan=plan)
+    jsonschema.validate(data, SPATIAL_PLAN_SCHEMA)
+    assert data["check"]["screws_proved_within_allowance"] == 2
+    assert "screws_sampled" not in data["check"]
+
+
+def test_a_screw_not_proved_within_the_allowance_is_refused_not_sampled(monkeypatch):
+    monkeypatch.setattr(screw_depth, "DEPTH_PROOF_AXES", 0)  # no axis: nothing is proved
+    monkeypatch.setattr(screw_depth, "MAX_DEPTH_PROOF_DEPTH", 1)
+    with pytest.raises(VerificationError, match=r"the screw of block along .* could not be "
+                       r"proved to stay within the allowed 0\.254 mm"):  # fmt: skip
+        plan_spatial_scene(spatial_scene_from_data(yaml.safe_load(TIPPED.read_text())))
