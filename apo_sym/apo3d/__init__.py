@@ -22,7 +22,15 @@ from .spatial_building import (
     parse_spatial_scene_text,
     spatial_scene_from_data,
 )
-from .spatial_edges import SPATIAL_GRAPH_FILE, SpatialEdge, spatial_edge, spatial_edges
+from .spatial_edges import (
+    SPATIAL_GRAPH_FILE,
+    SpatialEdge,
+    SpatialSkipped,
+    spatial_edge,
+    spatial_edges,
+    spatial_skipped,
+    spatial_skipped_outcome,
+)
 from .spatial_execution import (
     EXECUTION_DEVIATION_FLOOR,
     GRASP_TOLERANCE,
@@ -86,6 +94,7 @@ from .spatial_spec import (
     SpatialTableSpec,
 )
 from .spatial_taskmodel import (
+    SpatialBasis,
     SpatialGlobalMove,
     SpatialPartTask,
     SpatialStep,
@@ -124,6 +133,7 @@ __all__ = [
     "SPATIAL_SCENE_SCHEMA",
     "ContactEquation",
     "FloatPose",
+    "SpatialBasis",
     "SpatialEdge",
     "SpatialExecutionReport",
     "SpatialGlobalMove",
@@ -136,6 +146,7 @@ __all__ = [
     "SpatialPlan",
     "SpatialRobotSpec",
     "SpatialSceneSpec",
+    "SpatialSkipped",
     "SpatialStep",
     "SpatialTableSpec",
     "SpatialTaskModel",
@@ -171,6 +182,8 @@ __all__ = [
     "spatial_plan_lines",
     "spatial_plan_report",
     "spatial_scene_from_data",
+    "spatial_skipped",
+    "spatial_skipped_outcome",
     "stl_is_binary",
     "table_pose",
     "tool_pose",

@@ -8,6 +8,14 @@ edges run in the assembly direction with their macro labels (``T1``: S to A,
 translate to touch; ``R…``: screws).  :func:`spatial_edges` reads it once per
 process; :func:`spatial_edge` finds the edge ``source → target`` of one kind.
 
+The certificate also lists under ``skipped`` the outcomes that were derived and
+executed (M5 runs before M4) but dropped by M4 because they do not decrease the
+contacts gradually — a peg reaching the bottom and a side of its hole at once.  Those
+entries run in the **disassembly** direction (``from`` is the witness scene's state,
+where the motion starts; ``to`` where it ends), so :func:`spatial_skipped` turns them
+round: a :class:`SpatialSkipped` ``source → target`` is the assembly direction, as an
+edge is.  :func:`spatial_skipped_outcome` finds one.
+
 Examples
 --------
 >>> edges = spatial_edges()
@@ -15,6 +23,8 @@ Examples
 'T4'
 >>> spatial_edge(edges, "A2", "S", "T") is None   # detaching is an edge taken backwards
 True
+>>> spatial_skipped_outcome(spatial_skipped(), "S", "B3", "T").kind   # derived, not gradual
+'detach'
 """
 
 from __future__ import annotations
@@ -26,7 +36,15 @@ from pathlib import Path
 
 from apo_sym.errors import InputFileError
 
-__all__ = ["SPATIAL_GRAPH_FILE", "SpatialEdge", "spatial_edge", "spatial_edges"]
+__all__ = [
+    "SPATIAL_GRAPH_FILE",
+    "SpatialEdge",
+    "SpatialSkipped",
+    "spatial_edge",
+    "spatial_edges",
+    "spatial_skipped",
+    "spatial_skipped_outcome",
+]
 
 #: The certificate of the spatial transition graph the planner reads (in the source tree).
 SPATIAL_GRAPH_FILE = (
@@ -48,11 +66,23 @@ class SpatialEdge:
     kept: int
 
 
+@dataclass(frozen=True)
+class SpatialSkipped:
+    """An outcome derived and executed but skipped by M4 (not a gradual decrease), in
+    the assembly direction: ``source → target`` (the certificate's ``to → from``),
+    ``motion`` ``"T"`` or ``"R"`` and the outcome's kind."""
+
+    source: str
+    target: str
+    motion: str
+    kind: str
+
+
 @functools.cache
-def _load(path: str) -> tuple[SpatialEdge, ...]:
+def _load(path: str) -> tuple[tuple[SpatialEdge, ...], tuple[SpatialSkipped, ...]]:
     try:
         data = json.loads(Path(path).read_text(encoding="utf-8"))
-        return tuple(
+        edges = tuple(
             SpatialEdge(
                 str(t["source"]),
                 str(t["target"]),
@@ -63,6 +93,11 @@ def _load(path: str) -> tuple[SpatialEdge, ...]:
             )
             for t in data["transitions"]
         )
+        skipped = tuple(  # the disassembly direction turned round
+            SpatialSkipped(str(o["to"]), str(o["from"]), str(o["motion"]), str(o["kind"]))
+            for o in data["skipped"]
+        )
+        return edges, skipped
     except OSError as exc:
         raise InputFileError(
             f"cannot read the spatial transition graph {path}: {exc.strerror}; "
@@ -81,7 +116,19 @@ def spatial_edges(path: str | Path | None = None) -> tuple[SpatialEdge, ...]:
     InputFileError
         The file is missing or is not a spatial transition certificate.
     """
-    return _load(str(SPATIAL_GRAPH_FILE if path is None else path))
+    return _load(str(SPATIAL_GRAPH_FILE if path is None else path))[0]
+
+
+def spatial_skipped(path: str | Path | None = None) -> tuple[SpatialSkipped, ...]:
+    """The outcomes skipped by M4 in the certificate at *path* (default
+    :data:`SPATIAL_GRAPH_FILE`), in the assembly direction (module text).
+
+    Raises
+    ------
+    InputFileError
+        The file is missing or is not a spatial transition certificate.
+    """
+    return _load(str(SPATIAL_GRAPH_FILE if path is None else path))[1]
 
 
 def spatial_edge(
@@ -91,4 +138,14 @@ def spatial_edge(
     for e in edges:
         if (e.source, e.target, e.motion) == (source, target, motion):
             return e
+    return None
+
+
+def spatial_skipped_outcome(
+    skipped: tuple[SpatialSkipped, ...], source: str, target: str, motion: str
+) -> SpatialSkipped | None:
+    """The skipped outcome ``source → target`` (assembly direction) of kind *motion*."""
+    for o in skipped:
+        if (o.source, o.target, o.motion) == (source, target, motion):
+            return o
     return None

@@ -14,8 +14,10 @@ in space:
   observed motion, never another; its macro is the spatial graph's edge of that kind
   (:mod:`~apo_sym.apo3d.spatial_edges`); an observed transition between two states that
   is not an edge is planned as observed and flagged (``in_graph`` False; refused
-  under ``strict``); every motion is swept exactly against the tables, fixtures and
-  parts placed before (:func:`~apo_sym.apo3d.motion_is_free`) and refused if blocked;
+  under ``strict``), unless the derivation executed it and M4 skipped it (basis
+  ``derived, not gradual``: shown, not refused); every motion is swept exactly
+  against the tables, fixtures and parts placed before
+  (:func:`~apo_sym.apo3d.motion_is_free`) and refused if blocked;
 * a final key frame must be supported against gravity (some contact normal points up;
   otherwise the part would fall along −z when released) and is refused if not;
 * a part is taken off its storage along the sum of its contact normals (every
@@ -35,11 +37,18 @@ from __future__ import annotations
 import itertools
 from collections.abc import Mapping
 from fractions import Fraction
+from pathlib import Path
 
 from apo_sym.apo.recognition import NEAR_STATE_FACTOR
 from apo_sym.apo.taskmodel import Basis, Stage
 from apo_sym.apo.units import length_text, scene_units
-from apo_sym.apo3d.spatial_edges import SpatialEdge, spatial_edge, spatial_edges
+from apo_sym.apo3d.spatial_edges import (
+    SpatialEdge,
+    spatial_edge,
+    spatial_edges,
+    spatial_skipped,
+    spatial_skipped_outcome,
+)
 from apo_sym.apo3d.spatial_motions import (
     SpatialMotion,
     motion_between,
@@ -56,6 +65,7 @@ from apo_sym.apo3d.spatial_recognition import (
 )
 from apo_sym.apo3d.spatial_spec import SpatialSceneSpec, SpatialTableSpec
 from apo_sym.apo3d.spatial_taskmodel import (
+    SpatialBasis,
     SpatialGlobalMove,
     SpatialPartTask,
     SpatialStep,
@@ -122,8 +132,9 @@ def _near(frame: SpatialKeyFrame, part: Solid, bodies, noise) -> tuple[str, ...]
 class _Planner:
     """One scene being planned: the graph, the bodies and the safe height."""
 
-    def __init__(self, spec: SpatialSceneSpec, strict: bool) -> None:
-        self.spec, self.strict, self.edges = spec, strict, spatial_edges()
+    def __init__(self, spec: SpatialSceneSpec, strict: bool, graph: Path | None) -> None:
+        self.spec, self.strict, self.edges = spec, strict, spatial_edges(graph)
+        self.skipped = spatial_skipped(graph)
         self.noise = spec.observation_noise
         self.parts_bodies = dict(spec.parts_table.bodies())
         self.work_bodies = dict(spec.work_table.bodies())
@@ -302,7 +313,16 @@ def _names(pl: _Planner, a: SpatialKeyFrame, b: SpatialKeyFrame, m: SpatialMotio
         name = _macro_name(back).replace("to touch", "to detach")
         return back.macro, name, Basis.GRAPH_REVERSED, True
     what = "screw" if m.kind == "screw" else "translate"
+    if _derived(pl, a.state_name, b.state_name, m.letter):
+        return "drv", f"{what} as derived", SpatialBasis.DERIVED_NOT_GRADUAL, False
     return "obs", f"{what} as observed", Basis.OBSERVED, False
+
+
+def _derived(pl: _Planner, source: str, target: str, motion: str) -> bool:
+    """Is ``source → target`` an outcome the derivation executed but M4 skipped (either
+    way round: the certificate executed it in the disassembly direction)?"""
+    return any(spatial_skipped_outcome(pl.skipped, s, t, motion) is not None
+               for s, t in ((source, target), (target, source)))  # fmt: skip
 
 
 def _macro_name(edge: SpatialEdge) -> str:
@@ -333,9 +353,11 @@ def _assembly(pl, p, frames, first: SpatialPose, where: str, world) -> tuple[Spa
         m = motion_between(first, end, f"{where}.frames[0]")
         _check(p.solid, m, world, f"{where}.frames[0]", "approach from free space")
         edge = spatial_edge(pl.edges, "S", frames[0].state_name, "T")
-        label, macro = ("obs", "lower along -z to touch")
+        label, macro, basis = "obs", "lower along -z to touch", Basis.OBSERVED
         if edge is not None:
-            label, macro = edge.macro, _macro_name(edge)
+            label, macro, basis = edge.macro, _macro_name(edge), Basis.GRAPH
+        elif _derived(pl, "S", frames[0].state_name, "T"):
+            label, basis = "drv", SpatialBasis.DERIVED_NOT_GRADUAL
         steps.append(
             SpatialStep(
                 stage=Stage.ASSEMBLY,
@@ -346,7 +368,7 @@ def _assembly(pl, p, frames, first: SpatialPose, where: str, world) -> tuple[Spa
                 motion=m,
                 start=first,
                 end=end,
-                basis=Basis.GRAPH if edge else Basis.OBSERVED,
+                basis=basis,
                 in_graph=edge is not None,
                 mode="guarded",
                 note="lowered along -z from free space: no key frame shows the approach",
@@ -360,7 +382,7 @@ def _assembly(pl, p, frames, first: SpatialPose, where: str, world) -> tuple[Spa
             continue
         _check(p.solid, m, world, here, f"observed motion {a.state_name} -> {b.state_name}")
         label, macro, basis, known = _names(pl, a, b, m)
-        if not known and pl.strict:
+        if not known and basis is not SpatialBasis.DERIVED_NOT_GRADUAL and pl.strict:
             raise PlanningError(
                 f"{here}: {p.name}: the observed {m.kind} {a.state_name} -> {b.state_name} is "
                 "not an edge of the derived spatial transition graph; observe the key frames "
@@ -404,9 +426,13 @@ def _grasp(part: Solid) -> tuple[Fraction, Fraction, Fraction]:
     return (mid[0], mid[1], max(v[2] for v in vs))
 
 
-def plan_spatial_task_model(spec: SpatialSceneSpec, *, strict: bool = False) -> SpatialTaskModel:
+def plan_spatial_task_model(
+    spec: SpatialSceneSpec, *, strict: bool = False, graph: str | Path | None = None
+) -> SpatialTaskModel:
     """The 3-D task model of *spec* (module text); ``strict`` refuses near readings and
-    observed transitions that are not edges of the spatial graph.
+    observed transitions that are neither edges of the spatial graph nor outcomes it
+    derived and skipped (M4); *graph* is the certificate (default
+    :data:`~apo_sym.apo3d.SPATIAL_GRAPH_FILE`).
 
     Raises
     ------
@@ -417,13 +443,13 @@ def plan_spatial_task_model(spec: SpatialSceneSpec, *, strict: bool = False) -> 
     """
     try:
         with scene_units(spec.units[0]):
-            return _plan(spec, strict)
+            return _plan(spec, strict, None if graph is None else Path(graph))
     except PlanningError as exc:  # the file first, then the field, as planar messages
         raise type(exc)(f"{spec.source}: {exc}") from None
 
 
-def _plan(spec: SpatialSceneSpec, strict: bool) -> SpatialTaskModel:
-    pl = _Planner(spec, strict)
+def _plan(spec: SpatialSceneSpec, strict: bool, graph: Path | None) -> SpatialTaskModel:
+    pl = _Planner(spec, strict, graph)
     placed: dict[str, Solid] = {}
     stored = {p.name for p in spec.parts}
     work = dict(pl.work_bodies)

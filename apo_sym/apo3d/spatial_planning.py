@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from decimal import Decimal
+from pathlib import Path
 
 from apo_sym.apo3d.spatial_execution import SpatialExecutionReport, check_spatial_plan
 from apo_sym.apo3d.spatial_plan import plan_spatial_task_model
@@ -38,6 +39,7 @@ def plan_spatial_scene(
     strict: bool = False,
     check: bool = True,
     step: Decimal | None = None,
+    graph: str | Path | None = None,
 ) -> SpatialPlan:
     """Plan a spatial scene: recognise, instantiate, write the program and check it.
 
@@ -46,13 +48,16 @@ def plan_spatial_scene(
     spec
         The scene (:func:`~apo_sym.apo3d.load_spatial_scene_file`).
     strict
-        Refuse a key frame with a near reading and an observed transition that is not an
-        edge of the spatial graph, instead of planning them with a warning.
+        Refuse a key frame with a near reading and an observed transition that is
+        neither an edge of the spatial graph nor an outcome it derived and skipped (M4),
+        instead of planning them with a warning.
     check
         Run the program on the exact solids (:func:`~apo_sym.apo3d.check_spatial_plan`).
     step
         The robot's position resolution (inch); None for the scene's
         (``robot.resolution``, by default :data:`~apo_sym.robot.program.STEPPER_RESOLUTION`).
+    graph
+        The spatial graph certificate; None for :data:`~apo_sym.apo3d.SPATIAL_GRAPH_FILE`.
 
     Raises
     ------
@@ -69,7 +74,7 @@ def plan_spatial_scene(
     >>> [s.label for s in plan.model.tasks[0].steps], plan.execution.final_states
     (['T17', 'move', 'T17'], {'block': 'A2'})
     """
-    model = plan_spatial_task_model(spec, strict=strict)
+    model = plan_spatial_task_model(spec, strict=strict, graph=graph)
     program = build_spatial_program(model, spec.robot.step if step is None else step)
     execution = check_spatial_plan(model, program) if check else None
     return SpatialPlan(model, program, execution)

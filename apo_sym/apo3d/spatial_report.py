@@ -32,7 +32,12 @@ from apo_sym.apo3d.spatial_program import quaternion_of
 from apo_sym.apo3d.spatial_recognition import SpatialKeyFrame
 from apo_sym.apo3d.spatial_schema import SPACE_3D
 from apo_sym.apo3d.spatial_spec import SpatialSceneSpec, SpatialTableSpec
-from apo_sym.apo3d.spatial_taskmodel import SpatialGlobalMove, SpatialStep, table_pose
+from apo_sym.apo3d.spatial_taskmodel import (
+    SpatialBasis,
+    SpatialGlobalMove,
+    SpatialStep,
+    table_pose,
+)
 from apo_sym.exact import rational_str
 from apo_sym.robot.sixaxis import emit6, program6_to_json
 from apo_sym.solids import SpatialPose
@@ -209,6 +214,12 @@ def _motion_text(u: _Units, s: SpatialStep) -> str:
     return f"translation ({d}), {u.text(Fraction(m.distance))} {u.name}"
 
 
+def _graph_flag(s: SpatialStep) -> list[str]:
+    if s.basis is SpatialBasis.DERIVED_NOT_GRADUAL:
+        return ["derived, not gradual: executed by the derivation, skipped by M4"]
+    return [] if s.in_graph else ["not an edge of the spatial graph"]
+
+
 def spatial_plan_lines(plan: SpatialPlan, file: str, dialect: str = "apo6") -> list[str]:
     """The task model and program as text lines (the check's line is the caller's)."""
     u = _Units(plan.model.scene)
@@ -221,7 +232,7 @@ def spatial_plan_lines(plan: SpatialPlan, file: str, dialect: str = "apo6") -> l
         for key, texts in t.near.items():
             lines += [f"  warning: {key}: {text}" for text in texts]
         for s in t.steps:
-            flags = [s.mode] + (["not an edge of the spatial graph"] if not s.in_graph else [])
+            flags = [s.mode, *_graph_flag(s)]
             flags += [s.note] if s.note else []
             lines.append(f"  {s.stage:<12}{s.source:>3} -> {s.target:<3} {s.label:<5} "
                          f"{s.macro:<30} {_motion_text(u, s)} [{'; '.join(flags)}]")  # fmt: skip
@@ -271,7 +282,9 @@ _STEP = {
                  "kept", "note", "motion", "start", "end"],
     "properties": {
         "stage": {"enum": ["disassembly", "global", "assembly"]},
-        "basis": {"enum": ["graph", "graph (reversed)", "observed"]},
+        "basis": {"enum": ["graph", "graph (reversed)", "observed", "derived, not gradual"],
+                  "description": "derived, not gradual: an outcome the spatial graph's "
+                                 "derivation executed but M4 skipped (accepted by --strict)"},
         "in_graph": {**_BOOL, "description": "false: the observed transition is not an edge"},
         "mode": {"enum": ["free", "guarded", "compliant"]},
         "motion": {"type": "object", "required": ["kind"],

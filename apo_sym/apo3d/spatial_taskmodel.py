@@ -6,11 +6,16 @@ The spatial sibling of :mod:`apo_sym.apo.taskmodel`, with the same :class:`Stage
 Poses are exact :class:`~apo_sym.solids.SpatialPose` s in the robot frame (the table
 frame moved by the table's origin); motions are exact
 :class:`~apo_sym.apo3d.spatial_motions.SpatialMotion` s in the robot frame.
+
+A step's basis is a planar :class:`Basis`, or :class:`SpatialBasis`
+``DERIVED_NOT_GRADUAL``: the spatial graph's derivation found and executed the
+transition, but M4 left it out (it does not decrease the contacts gradually).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 from fractions import Fraction
 
 from apo_sym.apo.taskmodel import Basis, Stage
@@ -20,12 +25,23 @@ from apo_sym.apo3d.spatial_spec import SpatialPartSpec, SpatialSceneSpec, Spatia
 from apo_sym.solids import SpatialPose
 
 __all__ = [
+    "SpatialBasis",
     "SpatialGlobalMove",
     "SpatialPartTask",
     "SpatialStep",
     "SpatialTaskModel",
     "table_pose",
 ]
+
+
+class SpatialBasis(StrEnum):
+    """A basis of a 3-D step beyond the planar :class:`Basis` (its value is the name in
+    the plan's text and JSON)."""
+
+    #: Derived and executed by the spatial graph's derivation (M5) but skipped by M4,
+    #: which keeps only gradual decreases of the contacts: a known, proved motion, not
+    #: an edge (``skipped`` in the certificate).
+    DERIVED_NOT_GRADUAL = "derived, not gradual"
 
 
 def table_pose(table: SpatialTableSpec, pose: SpatialPose) -> SpatialPose:
@@ -56,7 +72,7 @@ class SpatialStep:
     ----------
     stage, basis
         Where it happens and why it is possible (:class:`~apo_sym.apo.taskmodel.Stage`,
-        :class:`~apo_sym.apo.taskmodel.Basis`).
+        :class:`~apo_sym.apo.taskmodel.Basis` or :class:`SpatialBasis`).
     source, target
         The spatial states' names before and after.
     label, macro
@@ -68,7 +84,8 @@ class SpatialStep:
         The part's poses before and after (robot frame).
     in_graph
         False when the observed transition between two states is not an edge of the
-        derived spatial graph (it is planned as observed and flagged).
+        derived spatial graph (it is planned as observed; flagged unless its basis is
+        :attr:`SpatialBasis.DERIVED_NOT_GRADUAL`).
     kept
         The contacts the motion keeps, as ``"body: kind"`` texts.
     mode
@@ -87,7 +104,7 @@ class SpatialStep:
     motion: SpatialMotion | SpatialGlobalMove
     start: SpatialPose
     end: SpatialPose
-    basis: Basis = Basis.GRAPH
+    basis: Basis | SpatialBasis = Basis.GRAPH
     in_graph: bool = True
     kept: tuple[str, ...] = ()
     mode: str = "free"
@@ -95,7 +112,9 @@ class SpatialStep:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "stage", Stage(self.stage))
-        object.__setattr__(self, "basis", Basis(self.basis))
+        basis = self.basis
+        known = basis in {b.value for b in Basis}
+        object.__setattr__(self, "basis", Basis(basis) if known else SpatialBasis(basis))
 
 
 @dataclass(frozen=True)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import copy
 import functools
+import json
 from decimal import Decimal
 from fractions import Fraction
 
@@ -13,13 +14,21 @@ import pytest
 import yaml
 
 from apo_sym.apo3d import (
+    SPATIAL_GRAPH_FILE,
+    SpatialBasis,
     check_spatial_plan,
     motion_between,
     plan_spatial_scene,
     plan_spatial_task_model,
     spatial_scene_from_data,
+    spatial_skipped,
+    spatial_skipped_outcome,
 )
-from apo_sym.apo3d.spatial_report import SPATIAL_PLAN_SCHEMA, spatial_plan_report
+from apo_sym.apo3d.spatial_report import (
+    SPATIAL_PLAN_SCHEMA,
+    spatial_plan_lines,
+    spatial_plan_report,
+)
 from apo_sym.errors import ApoSymError, PlanningError, VerificationError
 from apo_sym.robot.program import Program, Section
 from apo_sym.solids import SpatialPose, translation_is_free
@@ -83,9 +92,12 @@ def test_peg_in_hole_plan_is_the_observed_one():
     for step, a, b in zip(peg.steps[2:], peg.frames, peg.frames[1:], strict=False):
         assert step.start == shift.compose(a.pose) and step.end == shift.compose(b.pose)
         assert step.motion.end == step.end
-    # S -> B3 in one observed move is not an edge of the derived graph: flagged, guarded
+    # S -> B3 in one observed move is not an edge of the derived graph, but the
+    # committed certificate derived and executed it (skipped by M4): shown so, guarded
     last = peg.steps[-1]
-    assert not last.in_graph and last.basis.value == "observed" and last.mode == "guarded"
+    derived = spatial_skipped_outcome(spatial_skipped(), "S", "B3", "T") is not None
+    basis = "derived, not gradual" if derived else "observed"
+    assert not last.in_graph and last.basis.value == basis and last.mode == "guarded"
     assert lid.steps[-1].target == "B3"
 
 
@@ -97,9 +109,53 @@ def test_recognised_states_match_an_independent_classification():
             assert classify_by_double_description(contacts).name == frame.state_name
 
 
-def test_strict_refuses_a_transition_outside_the_graph():
+def _certificate(tmp_path, skipped, name="graph.json"):
+    """The committed certificate without S -> B3 translations, *skipped* its M4 list
+    (a new *name* per content: the planner reads each file once)."""
+    data = json.loads(SPATIAL_GRAPH_FILE.read_text())
+    data["transitions"] = [
+        t
+        for t in data["transitions"]
+        if (t["source"], t["target"], t["motion"]) != ("S", "B3", "T")
+    ]
+    data["skipped"] = skipped
+    path = tmp_path / name
+    path.write_text(json.dumps(data))
+    return path
+
+
+def test_strict_refuses_a_transition_outside_the_graph(tmp_path):
+    graph = _certificate(tmp_path, [])
     with pytest.raises(PlanningError, match=r"frames\[2\].*not an edge.*strict"):
-        plan_spatial_task_model(_spec(_peg_only()), strict=True)
+        plan_spatial_task_model(_spec(_peg_only()), strict=True, graph=graph)
+    last = plan_spatial_task_model(_spec(_peg_only()), graph=graph).tasks[0].steps[-1]
+    assert (last.basis.value, last.label, last.in_graph) == ("observed", "obs", False)
+
+
+def test_a_derived_outcome_skipped_by_m4_is_its_own_basis_and_strict_accepts_it(tmp_path):
+    # the certificate's skipped list runs in the disassembly direction: B3 -> S
+    skipped = [{"from": "B3", "to": "S", "motion": "T", "kind": "detach", "witness_scene": "B3"}]
+    graph = _certificate(tmp_path, skipped)
+    model = plan_spatial_task_model(_spec(_peg_only()), strict=True, graph=graph)
+    last = model.tasks[0].steps[-1]
+    assert (last.source, last.target, last.label) == ("S", "B3", "drv")
+    assert last.basis is SpatialBasis.DERIVED_NOT_GRADUAL and not last.in_graph
+    plan = plan_spatial_scene(_spec(_peg_only()), strict=True, graph=graph, check=False)
+    text = "\n".join(spatial_plan_lines(plan, "peg.yaml"))
+    assert "derived, not gradual" in text and "not an edge" not in text
+    data = spatial_plan_report(plan.model.scene, plan=plan, checked=False)
+    jsonschema.validate(data, SPATIAL_PLAN_SCHEMA)
+    assert data["parts"][0]["transitions"][-1]["basis"] == "derived, not gradual"
+    # a skipped outcome of the other kind, or between other states, is not it
+    for k, other in enumerate(
+        (
+            {"from": "B3", "to": "S", "motion": "R", "kind": "screw"},
+            {"from": "B2", "to": "S", "motion": "T", "kind": "detach"},
+        )
+    ):
+        graph = _certificate(tmp_path, [other], f"other-{k}.json")
+        with pytest.raises(PlanningError, match="not an edge"):
+            plan_spatial_task_model(_spec(_peg_only()), strict=True, graph=graph)
 
 
 # --- motions -------------------------------------------------------------------------------
