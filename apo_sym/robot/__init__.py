@@ -25,6 +25,7 @@ from .program import (
     rotates,
 )
 from .sixaxis import (
+    APO6_HEADER,
     MODES,
     QUATERNION_RESOLUTION,
     SIX_AXIS_DIALECTS,
@@ -43,6 +44,7 @@ from .sixaxis import (
 
 __all__ = [
     "ANGLE_RESOLUTION",
+    "APO6_HEADER",
     "EMITTERS",
     "MODES",
     "OPS",

@@ -22,8 +22,10 @@ Each motion has a **mode** (:data:`MODES`) that the macros give: ``free`` (posit
 control), ``guarded`` (stop on the reaction of a contact being made) or
 ``compliant`` (hold a light force along the contacts being kept).
 
-The ``apo6`` dialect, one command per line, ``--`` section comments as in RobotWorld::
+The ``apo6`` dialect, one command per line, ``--`` section comments as in RobotWorld,
+after a header comment (:data:`APO6_HEADER`) that gives the units::
 
+    -- apo6 program (positions in inch, robot frame; orientations as quaternions w x y z)
     -- Disassembly at the parts table: peg
     OPEN(1)
     MOVEL(1,[2.00, 2.00, 5.00],[1.000000, 0.000000, 0.000000, 0.000000],free)
@@ -38,6 +40,7 @@ Examples
 ((Decimal('1.23'), Decimal('0.00'), Decimal('5.00')), 'guarded')
 >>> p = Program(1, (Section("Assembly at the work table", "peg", (open6(1), c)),))
 >>> print(emit_apo6(p))
+-- apo6 program (positions in inch, robot frame; orientations as quaternions w x y z)
 -- Assembly at the work table: peg
 OPEN(1)
 MOVEL(1,[1.23, 0.00, 5.00],[1.000000, 0.000000, 0.000000, 0.000000],guarded)
@@ -59,6 +62,7 @@ from apo_sym.errors import InvalidInputError
 from apo_sym.robot.program import STEPPER_RESOLUTION, Program, Section, _round
 
 __all__ = [
+    "APO6_HEADER",
     "MODES",
     "QUATERNION_RESOLUTION",
     "SIX_AXIS_DIALECTS",
@@ -167,9 +171,16 @@ def _line(c: SixAxisCommand) -> str:
     return f"{c.op}({c.arm},[{pos}],[{quat}],{c.mode})"
 
 
+#: The first line of an ``apo6`` text: the units of its numbers (a comment, no ``:``, so
+#: it is no section; :func:`parse_apo6` reads it and refuses another header).
+APO6_HEADER = (
+    "-- apo6 program (positions in inch, robot frame; orientations as quaternions w x y z)"
+)
+
+
 def emit_apo6(program: Program) -> str:
     """The program's text in the ``apo6`` dialect (module text)."""
-    lines = []
+    lines = [APO6_HEADER]
     for section in program.sections:
         lines.append(f"-- {section.title}: {section.part}")
         lines += [_line(c) for c in section.commands]
@@ -192,7 +203,8 @@ def parse_apo6(text: str) -> Program:
     Raises
     ------
     InvalidInputError
-        A line is not a command, a section comment or blank; a command comes before
+        A line is not a command, a section comment, the header or blank (the header
+        is optional; one giving other units is refused); a command comes before
         any section; a number or mode is bad; or more than one arm is driven.
     """
     sections: list[Section] = []
@@ -200,8 +212,12 @@ def parse_apo6(text: str) -> Program:
     cmds: list[SixAxisCommand] = []
     for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
-        if not line:
+        if not line or line == APO6_HEADER:
             continue
+        if line.startswith("-- apo6 program"):
+            raise InvalidInputError(
+                f"program line {number}: not the apo6 header {APO6_HEADER!r}: {raw!r}"[:300]
+            )
         if m := _SECTION.match(line):
             if title is not None:
                 sections.append(Section(title, part, tuple(cmds)))  # type: ignore[arg-type]

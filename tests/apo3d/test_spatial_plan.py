@@ -329,3 +329,33 @@ def test_errors_up_to_three_times_the_noise_never_change_the_reading_silently(ch
         return  # refused (the scene's placement rule, or the planner)
     task = model.tasks[0]
     assert task.final.state_name == "B3" or any("frames[2]" in k for k in task.near)
+
+
+def _slide_and_back():
+    """box_into_corner_3d's box alone: down, slid back to the wall, and slid away again."""
+    data = yaml.safe_load((ROOT / "examples" / "spatial" / "box_into_corner_3d.yaml").read_text())
+    data["parts"], data["observations"] = data["parts"][:1], data["observations"][:1]
+    frames = data["observations"][0]["frames"]
+    frames[3] = {"x": 7, "y": 5, "rest_on": "table"}  # away from the wall again
+    return spatial_scene_from_data(data, "slide.yaml")
+
+
+def test_a_slide_and_the_slide_back_are_flagged_once_each(tmp_path):
+    data = json.loads(SPATIAL_GRAPH_FILE.read_text())
+    pairs = {("A2", "B3"), ("B3", "A2")}
+    data["transitions"] = [t for t in data["transitions"]
+                           if (t["source"], t["target"]) not in pairs]  # fmt: skip
+    data["skipped"] = [s for s in data["skipped"] if (s["from"], s["to"]) not in pairs]
+    for name, skipped in (("none", []), ("one", [{"from": "B3", "to": "A2", "motion": "T",
+                                                  "kind": "detach"}])):  # fmt: skip
+        graph = tmp_path / f"{name}.json"
+        graph.write_text(json.dumps({**data, "skipped": data["skipped"] + skipped}))
+        plan = plan_spatial_scene(_slide_and_back(), graph=graph, check=False)
+        steps = plan.model.tasks[0].steps[-2:]
+        assert [(s.source, s.target) for s in steps] == [("A2", "B3"), ("B3", "A2")]
+        lines = spatial_plan_lines(plan, "slide.yaml")
+        flag = "not an edge" if name == "none" else "derived, not gradual"
+        flagged = [line for line in lines if flag in line]
+        # one line, one flag per observed motion: the slide and the slide back
+        assert len(flagged) == 2 and all(line.count(flag) == 1 for line in flagged)
+        assert not any("warning" in line for line in lines)

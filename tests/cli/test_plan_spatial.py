@@ -9,6 +9,7 @@ import jsonschema
 import pytest
 import yaml
 
+from apo_sym.apo3d import spatial_plan, spatial_skipped, spatial_skipped_outcome
 from apo_sym.apo3d.spatial_report import SPATIAL_PLAN_SCHEMA
 from apo_sym.cli.main import main
 from apo_sym.robot.sixaxis import parse_apo6, program6_from_json
@@ -34,7 +35,8 @@ def test_plan_prints_the_model_program_and_check_in_mm(capsys, tmp_path):
     assert main(["plan", str(EXAMPLE), "-o", str(out)]) == 0
     text = capsys.readouterr().out
     assert "(3-D, lengths in mm)" in text and "12.70 mm" in text
-    assert "not an edge of the spatial graph" in text
+    derived = spatial_skipped_outcome(spatial_skipped(), "S", "B3", "T") is not None
+    assert ("derived, not gradual" if derived else "not an edge of the spatial graph") in text
     assert "Execution check:" in text and "final poses and states match (peg B3, lid B3)" in text
     program = parse_apo6(out.read_text())
     assert [s.part for s in program.sections][:3] == ["peg"] * 3
@@ -52,7 +54,8 @@ def test_plan_json_is_self_describing(capsys):
     assert step["stage"] == "disassembly" and step["motion"]["vector"]["z"] == pytest.approx(12.7)
 
 
-def test_strict_refuses_with_a_json_error_object(capsys, tmp_path):
+def test_strict_refuses_with_a_json_error_object(capsys, tmp_path, monkeypatch):
+    monkeypatch.setattr(spatial_plan, "spatial_skipped", lambda graph: ())  # S -> B3: no edge
     path = _peg_only(tmp_path)
     assert main(["plan", str(path), "--strict", "--json"]) == 2
     data = json.loads(capsys.readouterr().out)

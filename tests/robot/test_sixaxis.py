@@ -1,5 +1,5 @@
-"""Six-axis programs: rounding to the robot's resolution, the apo6 dialect and JSON
-round trips, refusals."""
+"""Six-axis programs: rounding to the robot's resolution, the apo6 dialect (its units
+header) and JSON round trips, refusals."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from apo_sym.errors import InvalidInputError
 from apo_sym.robot.program import Program, Section, program_step
 from apo_sym.robot.sixaxis import (
+    APO6_HEADER,
     SixAxisCommand,
     close6,
     emit6,
@@ -73,3 +74,14 @@ def test_bad_json_and_dialect():
         emit6(Program(1, ()), "robotworld")
     with pytest.raises(InvalidInputError):
         SixAxisCommand("MOVEL", 1, (Decimal(1),) * 3)
+
+
+def test_the_apo6_text_says_its_units_and_reads_back_with_or_without_the_header():
+    p = Program(1, (Section("Assembly at the work table", "peg", (open6(1),)),))
+    text = emit6(p, "apo6")
+    assert text.splitlines()[0] == APO6_HEADER and "positions in inch" in APO6_HEADER
+    assert parse_apo6(text) == p
+    assert parse_apo6(text.split("\n", 1)[1]) == p  # a text written before the header
+    other = text.replace("in inch", "in mm")
+    with pytest.raises(InvalidInputError, match="line 1: not the apo6 header"):
+        parse_apo6(other)
