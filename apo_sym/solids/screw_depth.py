@@ -26,15 +26,26 @@ Either is a gap of a point on a helix to a fixed plane, whose exact polynomial t
 through a rational lower bound of ``|m|``, which only makes the test stricter (exact
 rational arithmetic throughout, but for the constant-pitch path's enclosure of its
 advance, :data:`~apo_sym.solids.ATAN_ENCLOSURE_TOLERANCE`, as in the sweep).  Per
-sub-interval the axes are ranked by their slack at the exact midpoint pose and the
-best :data:`DEPTH_PROOF_AXES` are tried; an interval none proves has its exact
-depth at the midpoint measured (beyond ``ε`` refutes the motion) and is halved, at
-most :data:`MAX_DEPTH_PROOF_DEPTH` times and :data:`MAX_DEPTH_PROOF_INTERVALS`
-intervals in all.  The exact depths at the start and the end are measured first.
+sub-interval the face axes are ranked by their slack at the exact midpoint pose and the
+best :data:`DEPTH_PROOF_AXES` are tried, then as many edge-pair axes (below); an
+interval none proves has its exact depth at the midpoint measured (beyond ``ε``
+refutes the motion) and is halved, at most :data:`MAX_DEPTH_PROOF_DEPTH` times and
+:data:`MAX_DEPTH_PROOF_INTERVALS` intervals in all.  The exact depths at the start
+and the end are measured first.
 
-Edge-pair axes (whose length varies with ``u``) are not used: a
-depth that only an edge-pair axis bounds is not proved, and is reported so, never
-passed.
+When no face axis bounds the depth, an **edge pair** may: the axis ``M(u) = f × R̃(u) e`` through
+an edge ``f`` of Q and turning with an edge ``e`` of P (``R̃ = (1 + u²|d|²) R``,
+quadratic in ``u``, :mod:`apo_sym.solids.turning`), whose length varies with ``u``.
+With ``w*`` the support vertex of Q along it at the midpoint, three polynomial
+conditions, each decided exactly on ``[ua, ub]``
+(:func:`~apo_sym.solids.polynomials.nonnegative_on`), bound the depth by ``ε``:
+``M · (w* − w) ≥ 0`` for every vertex ``w`` of Q (``w*`` stays the support);
+``|M|² ≥ L²`` for a rational ``L²`` (a quarter of its midpoint value; so ``M`` never
+vanishes and ``|M| ≥ L``, a rational lower bound of ``√L²``); and
+``D M · (x(u) − w*) + ε L D ≥ 0`` for every moving vertex (``D = 1 + u²|d|²``; the
+turning plane's quartic, affine in the advance fraction, so taken at both of its
+bounding polynomials).  Then ``min_P M·x ≥ max_Q M·q − ε|M|``, no square and no sign
+condition needed.  An interval no axis proves is never passed.
 """
 
 from __future__ import annotations
@@ -49,7 +60,9 @@ from apo_sym.exact import as_rational
 from apo_sym.linalg import dot
 from apo_sym.solids.penetration import penetration
 from apo_sym.solids.polyhedra import ConvexPolyhedron, as_solid
+from apo_sym.solids.polynomials import nonnegative_on
 from apo_sym.solids.sweep import Screw, _exact_gap_holds, _Motion, _sqrt_bounds
+from apo_sym.solids.turning import _add, _cross_const, _dot, _eval, _scale, _Setting
 
 __all__ = [
     "DEPTH_PROOF_AXES",
@@ -138,6 +151,52 @@ class _Pair:
             points, sign = self.q.vertices, -1
         return all(_exact_gap_holds(self.motion, m, c, x, sign, ua, ub) for x in points)
 
+    def edge_axes_hold(self, ua: Fraction, ub: Fraction) -> bool:
+        """Does an axis through a fixed edge and turning with a moving edge bound the
+        depth by the allowance on all of ``[ua, ub]`` (module text)?"""
+        m = self.motion
+        s = m.screw
+        setting = _Setting(s.axis_point, s.axis_direction, s.advance, self.p, (ua, ub),
+                           m.fraction_polynomials(ua, ub))  # fmt: skip
+        mid = (ua + ub) / 2
+        moved = [[float(c) for c in v] for v in self.p.transformed(m.pose_at(mid)).vertices]
+        fixed = [[float(c) for c in w] for w in self.q.vertices]
+        ranked = []
+        fv = self.q.vertices
+        for i, j in self.q.edges:
+            f = tuple(fv[j][k] - fv[i][k] for k in range(3))
+            for e in setting.edges:
+                normal = _cross_const(f, e)
+                at = [float(_eval(c, mid)) for c in normal]
+                size = math.sqrt(sum(c * c for c in at))
+                if size == 0:
+                    continue
+                for sign in (1, -1):
+                    n = [sign * c / size for c in at]
+                    tops = [sum(a * b for a, b in zip(n, w, strict=True)) for w in fixed]
+                    low = min(sum(a * b for a, b in zip(n, x, strict=True)) for x in moved)
+                    slack = low - max(tops) + float(self.eps)
+                    if slack >= 0:
+                        ranked.append((slack, sign, normal, tops.index(max(tops))))
+        ranked.sort(key=lambda t: -t[0])
+        return any(self._edge_axis_holds(setting, sign, normal, fv[k], mid)
+                   for _, sign, normal, k in ranked[:DEPTH_PROOF_AXES])  # fmt: skip
+
+    def _edge_axis_holds(self, setting: _Setting, sign: int, normal, top, mid) -> bool:
+        """The exact test of one turning axis ``M(u)``: the fixed vertex *top* stays the
+        support of Q along it, ``|M|`` stays above a rational ``L``, and every moving
+        vertex has ``D M · (x(u) − top) + ε L D ≥ 0`` (``D = 1 + u²|d|²``)."""
+        big = tuple(_scale(c, Fraction(sign)) for c in normal)
+        span = setting.span
+        if not all(nonnegative_on(g, *span) for g in setting.fixed_gaps(big, top, self.q.vertices)):
+            return False
+        square = _dot(big, big)
+        floor = _eval(square, mid) / 4
+        if floor <= 0 or not nonnegative_on(_add(square, (-floor,)), *span):
+            return False
+        lift = _scale(setting.denominator, self.eps * _sqrt_bounds(floor)[0])
+        return all(nonnegative_on(_add(g, lift), *span) for g in setting.moving_gaps(big, top))
+
     def depth_at(self, u: Fraction) -> float:
         found = penetration(self.p.transformed(self.motion.pose_at(u)), self.q)
         return 0.0 if found is None else found.depth
@@ -192,6 +251,8 @@ def screw_depth_within(moving: Any, obstacle: Any, screw: Screw, allowance: Any)
         mid = (ua + ub) / 2
         ranked = pair.ranked(mid)[:DEPTH_PROOF_AXES]
         if any(pair.holds(side, m, ua, ub) for _, side, m in ranked):
+            continue
+        if pair.edge_axes_hold(ua, ub):
             continue
         d = pair.depth_at(mid)  # not proved here: is it refuted?
         if d > deepest:

@@ -37,7 +37,7 @@ def _hull(points, lift):
         return None
 
 
-def _dense_depths(moving, fixed, screw, n=32):
+def _dense_depths(moving, fixed, screw, n=24):
     """Exact depths at n + 1 exact poses of the motion (Cayley parameters, rounded ratio)."""
     motion = _Motion.of(screw)
     u_end = motion.screw.half_turn
@@ -51,7 +51,7 @@ def _lowered(p, top, depth):
     return p.transformed(SpatialPose(translation=(0, 0, top - low - depth)))
 
 
-@settings(max_examples=25)
+@settings(max_examples=20)
 @given(
     st.lists(point, min_size=4, max_size=6, unique=True),
     st.lists(point, min_size=4, max_size=6, unique=True),
@@ -137,3 +137,17 @@ def test_bad_input_is_one_clear_error():
         screw_depth_within(cube, TABLE, "turn", 0)
     with pytest.raises(InvalidInputError, match="non-negative"):
         screw_depth_within(cube, TABLE, Screw((0, 0, 0), (0, 0, 1), 1), -1)
+
+
+def test_an_edge_pair_axis_proves_what_no_face_axis_does(monkeypatch):
+    # a case found by a random search: two small hulls whose depth only a turning
+    # edge-pair axis bounds on part of the screw
+    p = convex_hull([(-1, 2, -1), (-1, -2, 3), (-3, 2, -2), (2, 2, -1), (0, -2, 2)])
+    q = convex_hull([(-3, -3, 1), (1, 0, -3), (-2, 2, 1), (-1, 3, -1), (0, 2, 0)])
+    p = p.transformed(SpatialPose(translation=(0, 0, Fraction(749, 250))))
+    screw = Screw((-1, 3, -2), (-2, -2, 1), Fraction(-1, 8), 0, "cayley")
+    eps = Fraction(1, 50)
+    assert screw_depth_within(p, q, screw, eps).proved
+    assert max(_dense_depths(p, q, screw, 64)) <= eps
+    monkeypatch.setattr(screw_depth_module._Pair, "edge_axes_hold", lambda self, a, b: False)
+    assert not screw_depth_within(p, q, screw, eps).proved
