@@ -10,10 +10,11 @@ as the robot will, with the rounded numbers it holds, in the robot frame:
 * every motion of a held part is the exact translation or screw between its executed
   poses (a ``MOVEL`` that changes the orientation is refused) and is swept against the
   tables, fixtures, stored and placed parts: a translation's swept hulls get their
-  exact penetration depth; a screw is first proved free by certified intervals
-  (:func:`~apo_sym.solids.screw_motion_is_free`); where rounding leaves it touching
-  too closely for that, its depth is proved to stay within the allowance at every
-  pose (:func:`~apo_sym.solids.screw_depth_within`; the report counts such screws).
+  exact penetration depth; a screw's depth is proved to stay within the allowance
+  at every pose (:func:`~apo_sym.solids.screw_depth_within`, which measures exact
+  poses first, so a deep one is refused at once) or the screw is proved free by
+  certified intervals (:func:`~apo_sym.solids.screw_motion_is_free`); the report
+  counts the screws that keep a contact (not free).
   A depth above the scene's ``robot.max_penetration`` (default
   :data:`SPATIAL_PENETRATION_ALLOWANCE`) is refused, and so is a screw whose depth
   could not be proved within it (never passed on samples);
@@ -173,9 +174,7 @@ class _Run:
         placed = part.transformed(m.start)
         if m.kind == "screw":
             assert m.screw is not None
-            bodies = bodies_within(screw_reach(placed, m.screw), bodies)
-            if not all(screw_motion_is_free(placed, b, m.screw) for b in bodies.values()):
-                self.prove_screw(n, name, placed, m, bodies)
+            self.screw(n, name, placed, m, bodies_within(screw_reach(placed, m.screw), bodies))
             return
         swept = _swept(placed, m.vector)
         for body, solid in bodies.items():
@@ -191,22 +190,25 @@ class _Run:
                 "(robot.max_penetration)"
             )
 
-    def prove_screw(self, n: int, name: str, placed: Solid, m: SpatialMotion, bodies) -> None:
-        """A screw that keeps a contact: its depth proved within the allowance, or refused."""
+    def screw(self, n: int, name: str, placed: Solid, m: SpatialMotion, bodies) -> None:
+        """A screw: its depth proved within the allowance against every body (refused
+        at once where an exact pose is deeper), or proved free; counted when it keeps
+        a contact (not free)."""
         assert m.screw is not None
-        allowed = self.report.allowed_penetration
+        allowed, kept = self.report.allowed_penetration, False
         for body, solid in bodies.items():
             proof = screw_depth_within(placed, solid, m.screw, Fraction(allowed))
-            where = f"screw, {proof.share:.0%} along it"
-            self.within(n, name, body, proof.deepest, where)
-            if not proof.proved:
+            self.within(n, name, body, proof.deepest, f"screw, {proof.share:.0%} along it")
+            free = screw_motion_is_free(placed, solid, m.screw)
+            if not proof.proved and not free:
                 raise VerificationError(
                     f"program command {n}: the screw of {name} along {body} could not be "
                     f"proved to stay within the allowed {self.length(allowed)} of penetration "
                     f"(robot.max_penetration; deepest at the exact poses examined "
                     f"{self.length(proof.deepest)}, {proof.intervals} sub-intervals)"
                 )
-        self.report.proved_screws += 1
+            kept = kept or not free
+        self.report.proved_screws += int(kept)
 
 
 def _contacts(part: Solid, pose: SpatialPose, bodies, tol: Fraction) -> list:

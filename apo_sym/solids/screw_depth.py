@@ -96,7 +96,7 @@ class ScrewDepthProof:
         the end and the midpoints of sub-intervals that had to be halved): a lower
         bound of the motion's worst.
     share
-        Where that was (fraction of the screw's Cayley parameter, 0 to 1).
+        Where that was (share of the screw's turn angle, 0 to 1).
     intervals
         Sub-intervals examined.
     """
@@ -202,6 +202,12 @@ class _Pair:
         return 0.0 if found is None else found.depth
 
 
+def _turned(motion: _Motion, u: Fraction) -> float:
+    """The share of the screw's turn (angle) done at the Cayley parameter *u*."""
+    end = motion.screw.angle
+    return 2 * math.atan(float(u) * math.sqrt(float(motion.dd))) / end if end else 0.0
+
+
 def _allowance(value: Any) -> Fraction:
     eps = as_rational(value, "penetration allowance")
     if eps < 0:
@@ -239,7 +245,7 @@ def screw_depth_within(moving: Any, obstacle: Any, screw: Screw, allowance: Any)
         for u in (Fraction(0), u_end):
             d = pair.depth_at(u)
             if d > deepest:
-                deepest, where = d, float(u / u_end) if u_end else 0.0
+                deepest, where = d, _turned(motion, u)
     if deepest > eps or u_end == 0:
         return ScrewDepthProof(deepest <= eps, deepest, where, 0)
     n = max(1, math.ceil(motion.screw.angle / _START_STEP))
@@ -256,7 +262,7 @@ def screw_depth_within(moving: Any, obstacle: Any, screw: Screw, allowance: Any)
             continue
         d = pair.depth_at(mid)  # not proved here: is it refuted?
         if d > deepest:
-            deepest, where = d, float(mid / u_end)
+            deepest, where = d, _turned(motion, mid)
         if d > eps:
             return ScrewDepthProof(False, deepest, where, count)
         if level >= MAX_DEPTH_PROOF_DEPTH or count >= MAX_DEPTH_PROOF_INTERVALS:

@@ -5,6 +5,7 @@ and safe height read and checked, screws kept in contact proved within the allow
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 
 import jsonschema
@@ -18,12 +19,14 @@ from apo_sym.apo3d import (
     plan_spatial_scene,
     spatial_scene_from_data,
 )
+from apo_sym.apo3d.spatial_execution import _Run
+from apo_sym.apo3d.spatial_motions import motion_between, screw_sample
 from apo_sym.apo3d.spatial_report import SPATIAL_PLAN_SCHEMA, _check_line, spatial_plan_report
 from apo_sym.apo3d.spatial_spec import SpatialRobotSpec
 from apo_sym.errors import PlanningError, SceneFileError, VerificationError
 from apo_sym.robot.program import STEPPER_RESOLUTION
 from apo_sym.robot.sixaxis import emit6
-from apo_sym.solids import screw_depth
+from apo_sym.solids import Screw, SpatialPose, penetration_depth, screw_depth
 
 from ..support.paths import ROOT
 
@@ -107,3 +110,37 @@ def test_a_screw_not_proved_within_the_allowance_is_refused_not_sampled(monkeypa
     with pytest.raises(VerificationError, match=r"the screw of block along .* could not be "
                        r"proved to stay within the allowed 0\.254 mm"):  # fmt: skip
         plan_spatial_scene(spatial_scene_from_data(yaml.safe_load(TIPPED.read_text())))
+
+
+def test_a_screw_dipping_between_the_old_sixteen_samples_is_refused():
+    # a rod 4 inch long swung by 160 degrees about a line 3.985 inch above the work
+    # table, starting 85 degrees off the vertical: its end is 0.015 inch into the table
+    # (the allowance is 0.01) only near 85/160 of the turn, half way between two of
+    # sixteen equal angle samples, where it is 0.004 inch above the table
+    rod = {**EXAMPLE_SPATIAL_SCENE["parts"][0], "box": {"size": [0.1, 0.1, 4]}}
+    seen = {
+        "part": "block",
+        "frames": [{"x": 2, "y": 1, "z": 5}, {"x": 2, "y": 1, "rest_on": "plate.top"}],
+    }
+    data = {**EXAMPLE_SPATIAL_SCENE, "parts": [rod], "observations": [seen]}
+    spec = spatial_scene_from_data(data, "rod.yaml")
+    run = _Run(plan_spatial_scene(spec, check=False).model)
+    h = Fraction(3985, 1000)
+    hang = SpatialPose(translation=(0, 0, -2))  # its top end at the body frame's origin
+    axis = SpatialPose(translation=(24, 8, h))  # over the work table, off the plate
+
+    def at(degrees):
+        turn = Screw.from_angle((0, 0, 0), (1, 0, 0), 0, math.radians(degrees)).pose()
+        return axis.compose(turn).compose(hang)
+
+    motion = motion_between(at(-85), at(75))
+    assert motion.kind == "screw" and round(motion.angle_degrees, 3) == 160
+    bodies = run.bodies("block")
+    olds = [screw_sample(motion.screw, k / 16).compose(motion.start) for k in range(17)]
+    assert all(penetration_depth(run.solids["block"].transformed(p), b) <= 0.01
+               for p in olds for b in bodies.values())  # fmt: skip
+    with pytest.raises(
+        VerificationError,
+        match=r"block penetrates work_table\.table by 0\.01\d+ inch during its screw, 5\d% along",
+    ):
+        run.sweep(7, "block", motion)
