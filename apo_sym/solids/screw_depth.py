@@ -8,12 +8,9 @@ penetration depth stays at most an allowance ``ε`` at *every* pose of the motio
 
 For convex pieces ``P(u)`` (moving) and ``Q`` (fixed) the depth is the distance from
 the origin to the boundary of ``Q − P(u)``, so for *any* axis ``m``
-
-    depth(u) ≤ (max_Q m·q − min_P(u) m·p) / |m|,
-
-and depth ``≤ ε`` follows from one axis with ``m · x(u) ≥ max_Q m·q − ε|m|`` for every
-moving vertex ``x(u)``.  On a sub-interval ``[ua, ub]`` of the Cayley parameter the
-axis is held fixed:
+``depth(u) ≤ (max_Q m·q − min_P(u) m·p) / |m|``, and depth ``≤ ε`` follows from one
+axis with ``m · x(u) ≥ max_Q m·q − ε|m|`` for every moving vertex ``x(u)``.  On a
+sub-interval ``[ua, ub]`` of the Cayley parameter the axis is held fixed:
 
 * a **face of Q** (or a coordinate axis) is fixed in the world: every moving vertex
   must stay beyond the plane ``m · x = max_Q m·q − ε|m|``;
