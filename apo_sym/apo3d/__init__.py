@@ -22,11 +22,18 @@ from .spatial_building import (
     parse_spatial_scene_text,
     spatial_scene_from_data,
 )
-from .spatial_edges import SPATIAL_GRAPH_FILE, SpatialEdge, spatial_edge, spatial_edges
+from .spatial_edges import (
+    SPATIAL_GRAPH_FILE,
+    SpatialEdge,
+    SpatialSkipped,
+    spatial_edge,
+    spatial_edges,
+    spatial_skipped,
+    spatial_skipped_outcome,
+)
 from .spatial_execution import (
     EXECUTION_DEVIATION_FLOOR,
     GRASP_TOLERANCE,
-    SCREW_SAMPLES,
     SPATIAL_PENETRATION_ALLOWANCE,
     SPATIAL_POSE_TOLERANCE,
     SpatialExecutionReport,
@@ -87,6 +94,7 @@ from .spatial_spec import (
     SpatialTableSpec,
 )
 from .spatial_taskmodel import (
+    SpatialBasis,
     SpatialGlobalMove,
     SpatialPartTask,
     SpatialStep,
@@ -109,7 +117,6 @@ __all__ = [
     "MESH_PIECE_LIMIT",
     "NEAR_FACTOR",
     "SAFE_CLEARANCE",
-    "SCREW_SAMPLES",
     "SHAPE_KEYS",
     "SPACE_3D",
     "SPATIAL_CONFIRM_TOLERANCE",
@@ -126,6 +133,7 @@ __all__ = [
     "SPATIAL_SCENE_SCHEMA",
     "ContactEquation",
     "FloatPose",
+    "SpatialBasis",
     "SpatialEdge",
     "SpatialExecutionReport",
     "SpatialGlobalMove",
@@ -138,6 +146,7 @@ __all__ = [
     "SpatialPlan",
     "SpatialRobotSpec",
     "SpatialSceneSpec",
+    "SpatialSkipped",
     "SpatialStep",
     "SpatialTableSpec",
     "SpatialTaskModel",
@@ -173,6 +182,8 @@ __all__ = [
     "spatial_plan_lines",
     "spatial_plan_report",
     "spatial_scene_from_data",
+    "spatial_skipped",
+    "spatial_skipped_outcome",
     "stl_is_binary",
     "table_pose",
     "tool_pose",

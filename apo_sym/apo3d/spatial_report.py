@@ -32,7 +32,12 @@ from apo_sym.apo3d.spatial_program import quaternion_of
 from apo_sym.apo3d.spatial_recognition import SpatialKeyFrame
 from apo_sym.apo3d.spatial_schema import SPACE_3D
 from apo_sym.apo3d.spatial_spec import SpatialSceneSpec, SpatialTableSpec
-from apo_sym.apo3d.spatial_taskmodel import SpatialGlobalMove, SpatialStep, table_pose
+from apo_sym.apo3d.spatial_taskmodel import (
+    SpatialBasis,
+    SpatialGlobalMove,
+    SpatialStep,
+    table_pose,
+)
 from apo_sym.exact import rational_str
 from apo_sym.robot.sixaxis import emit6, program6_to_json
 from apo_sym.solids import SpatialPose
@@ -45,7 +50,7 @@ __all__ = [
 ]
 
 #: Version of :data:`SPATIAL_PLAN_SCHEMA`; raised on any incompatible change of the layout.
-SPATIAL_PLAN_SCHEMA_VERSION = 1
+SPATIAL_PLAN_SCHEMA_VERSION = 2
 
 
 def _r(v: float) -> float:
@@ -166,7 +171,7 @@ def spatial_plan_report(
             "motions_checked": execution.motions,
             "worst_penetration": u.length(Fraction(execution.worst_penetration)),
             "allowed_penetration": u.length(Fraction(execution.allowed_penetration)),
-            "screws_sampled": execution.sampled_screws,
+            "screws_proved_within_allowance": execution.proved_screws,
             "final_states": dict(execution.final_states),
         }
     return {
@@ -209,6 +214,12 @@ def _motion_text(u: _Units, s: SpatialStep) -> str:
     return f"translation ({d}), {u.text(Fraction(m.distance))} {u.name}"
 
 
+def _graph_flag(s: SpatialStep) -> list[str]:
+    if s.basis is SpatialBasis.DERIVED_NOT_GRADUAL:
+        return ["derived, not gradual: executed by the derivation, skipped by M4"]
+    return [] if s.in_graph else ["not an edge of the spatial graph"]
+
+
 def spatial_plan_lines(plan: SpatialPlan, file: str, dialect: str = "apo6") -> list[str]:
     """The task model and program as text lines (the check's line is the caller's)."""
     u = _Units(plan.model.scene)
@@ -221,7 +232,7 @@ def spatial_plan_lines(plan: SpatialPlan, file: str, dialect: str = "apo6") -> l
         for key, texts in t.near.items():
             lines += [f"  warning: {key}: {text}" for text in texts]
         for s in t.steps:
-            flags = [s.mode] + (["not an edge of the spatial graph"] if not s.in_graph else [])
+            flags = [s.mode, *_graph_flag(s)]
             flags += [s.note] if s.note else []
             lines.append(f"  {s.stage:<12}{s.source:>3} -> {s.target:<3} {s.label:<5} "
                          f"{s.macro:<30} {_motion_text(u, s)} [{'; '.join(flags)}]")  # fmt: skip
@@ -235,11 +246,13 @@ def _check_line(plan: SpatialPlan) -> str:
     assert r is not None
     u = _Units(plan.model.scene)
     finals = ", ".join(f"{k} {v}" for k, v in r.final_states.items())
-    sampled = f", {r.sampled_screws} screws sampled" if r.sampled_screws else ""
-    return (f"Execution check: {r.motions} part motions swept exactly{sampled}; worst "
+    n = r.proved_screws
+    proved = (f", {n} screw{'s' if n != 1 else ''} kept in contact proved within the allowance"
+              if n else "")  # fmt: skip
+    return (f"Execution check: {r.motions} part motions swept exactly{proved}; worst "
             f"penetration {u.text(Fraction(r.worst_penetration), 4)} {u.name} (allowed "
-            f"{u.text(Fraction(r.allowed_penetration), 4)}); final poses and states match "
-            f"({finals})")  # fmt: skip
+            f"{u.text(Fraction(r.allowed_penetration), 4)} {u.name}); final poses and states "
+            f"match ({finals})")  # fmt: skip
 
 
 # --- the schema --------------------------------------------------------------------------------
@@ -269,7 +282,9 @@ _STEP = {
                  "kept", "note", "motion", "start", "end"],
     "properties": {
         "stage": {"enum": ["disassembly", "global", "assembly"]},
-        "basis": {"enum": ["graph", "graph (reversed)", "observed"]},
+        "basis": {"enum": ["graph", "graph (reversed)", "observed", "derived, not gradual"],
+                  "description": "derived, not gradual: an outcome the spatial graph's "
+                                 "derivation executed but M4 skipped (accepted by --strict)"},
         "in_graph": {**_BOOL, "description": "false: the observed transition is not an edge"},
         "mode": {"enum": ["free", "guarded", "compliant"]},
         "motion": {"type": "object", "required": ["kind"],
@@ -298,7 +313,13 @@ SPATIAL_PLAN_SCHEMA: dict[str, Any] = {
                            "transitions": {"type": "array", "items": _STEP}}}},
         "program": {"type": ["object", "null"]},
         "check": {"type": "object", "required": ["verdict"], "properties": {
-            "verdict": {"enum": ["passed", "failed", "skipped", "not run"]}}},
+            "verdict": {"enum": ["passed", "failed", "skipped", "not run"]},
+            "worst_penetration": {**_NUM, "description": "deepest penetration (scene unit); "
+                                  "for a screw proved within the allowance, the deepest of "
+                                  "the exact poses its proof examined"},
+            "screws_proved_within_allowance": {"type": "integer", "minimum": 0,
+                "description": "screws kept in contact whose depth was proved to stay "
+                               "within allowed_penetration at every pose (not free)"}}},
         "error": {"type": ["object", "null"]},
     },
     "$defs": {"pose": _POSE},
