@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import functools
 import json
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -78,8 +79,22 @@ class SpatialSkipped:
     kind: str
 
 
-@functools.cache
 def _load(path: str) -> tuple[tuple[SpatialEdge, ...], tuple[SpatialSkipped, ...]]:
+    """The certificate at *path*, read again only when the file changed (its stamp)."""
+    try:
+        st = os.stat(path)
+    except OSError as exc:
+        raise InputFileError(
+            f"cannot read the spatial transition graph {path}: {exc.strerror}; "
+            "run `apo-sym prove --spatial` to derive it"
+        ) from None
+    return _read(path, (st.st_mtime_ns, st.st_size, st.st_ino))
+
+
+@functools.cache
+def _read(
+    path: str, stamp: tuple[int, int, int]
+) -> tuple[tuple[SpatialEdge, ...], tuple[SpatialSkipped, ...]]:
     try:
         data = json.loads(Path(path).read_text(encoding="utf-8"))
         edges = tuple(
@@ -109,7 +124,8 @@ def _load(path: str) -> tuple[tuple[SpatialEdge, ...], tuple[SpatialSkipped, ...
 
 def spatial_edges(path: str | Path | None = None) -> tuple[SpatialEdge, ...]:
     """The edges of the spatial graph certificate at *path* (default
-    :data:`SPATIAL_GRAPH_FILE`), read once per process.
+    :data:`SPATIAL_GRAPH_FILE`), read once per process
+    (again if the file changes).
 
     Raises
     ------

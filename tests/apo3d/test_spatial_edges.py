@@ -52,3 +52,11 @@ def test_a_certificate_without_its_skipped_list_is_refused(tmp_path):
     path = _write(tmp_path, {"transitions": []}, "no-skipped.json")
     with pytest.raises(InputFileError, match="not a spatial transition certificate"):
         spatial_skipped(path)
+
+
+def test_a_rewritten_certificate_is_read_again(tmp_path):
+    edge = {"source": "S", "target": "A", "motion": "T", "macro": "T1", "kind": "detach"}
+    path = _write(tmp_path, {"transitions": [], "skipped": []}, "changing.json")
+    assert spatial_edges(path) == ()
+    path.write_text(json.dumps({"transitions": [{**edge, "kept": [0]}], "skipped": []}))
+    assert [(e.source, e.target, e.macro) for e in spatial_edges(path)] == [("S", "A", "T1")]
