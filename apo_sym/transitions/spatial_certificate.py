@@ -7,9 +7,12 @@ contacts before and after the disassembly motion, six exact rationals each) — 
 on), ``kind``, ``kept`` and the motion's exact parameters: the twist, and for a
 translation its displacement, for a screw the axis point and direction, the pitch,
 the Cayley parameter ``s`` (rotation of the quaternion ``(1, s ω)``), the advance
-along the axis and the rotation matrix.  ``proofs/spatial/check_spatial.py``
-re-checks all of it without importing apo_sym; :func:`verify_spatial_transitions`
-is the library's own check.
+along the axis and the rotation matrix.  ``witness_scene`` names a certified witness
+(a state) or one of the ``extra scenes`` the certificate carries in full
+(:mod:`apo_sym.transitions.spatial_scenes`: the object, the body of every contact, the
+contacts and their kinds).  ``proofs/spatial/check_spatial.py`` re-checks all of it
+without importing apo_sym; :func:`verify_spatial_transitions` is the library's own
+check.
 """
 
 from __future__ import annotations
@@ -24,10 +27,12 @@ from apo_sym._io import write_json
 from apo_sym.errors import VerificationError
 from apo_sym.exact import parse_rational, rational_str
 from apo_sym.linalg import cross3, dot
+from apo_sym.solids import ConvexPolyhedron
 from apo_sym.spatial import classify, spatial_state
 from apo_sym.spatial.witnesses import SpatialScene
 from apo_sym.transitions.spatial_derivation import SPATIAL_MOTION_MODEL, SpatialOutcome
 from apo_sym.transitions.spatial_graph import SpatialGraph
+from apo_sym.transitions.spatial_scenes import ExtraScene, scene_from_bodies
 
 __all__ = [
     "SPATIAL_TRANSITIONS_FILE",
@@ -81,13 +86,29 @@ def _outcome_json(o: SpatialOutcome) -> Json:
     }
 
 
+def _extra_json(e: ExtraScene) -> Json:
+    sc = e.scene
+    return {
+        "name": e.name,
+        "state": e.state.name,
+        "family": e.family,
+        "description": e.description,
+        "object_vertices": [list(v) for v in sc.object_vertices],
+        "contacts": [[list(p), list(n)] for p, n in sc.contacts],
+        "environment": [[list(v) for v in body] for body in sc.environment],
+        "kinds": list(sc.kinds),
+    }
+
+
 def spatial_transitions_certificate(
     graph: SpatialGraph,
     planar: Json | None = None,
     witnesses: Sequence[tuple[str, SpatialScene]] = (),
+    extra: Sequence[ExtraScene] = (),
 ) -> Json:
     """The certificate of a derived graph (and of its relation to the planar graph, and
-    with the *witnesses*, why the states in no edge are in none)."""
+    with the *witnesses*, why the states in no edge are in none; with the *extra*
+    scenes the derivation ran on besides the witnesses)."""
     from apo_sym.transitions.spatial_isolated import states_without_edges
 
     edges = []
@@ -123,6 +144,7 @@ def spatial_transitions_certificate(
         ],
         "planar": planar if planar is not None else [],
         "states without edges": states_without_edges(graph, witnesses) if witnesses else [],
+        "extra scenes": [_extra_json(e) for e in extra],
     }
 
 
@@ -140,19 +162,41 @@ def _check(ok: bool, message: str) -> None:
         raise VerificationError(message)
 
 
+def _verified_extra(e: Json) -> tuple[str, SpatialScene]:
+    """An extra scene of the certificate, its contacts detected again from its bodies."""
+    from apo_sym.spatial.proofs import _scene_from_json
+
+    scene = _scene_from_json(e)
+    bodies = list(dict.fromkeys(scene.environment))
+    again = scene_from_bodies(scene.object_vertices, [ConvexPolyhedron(b) for b in bodies])
+    _check(again == scene, f"extra scene {e['name']}: not the contacts its bodies make")
+    _check(
+        classify(scene.contacts).state is spatial_state(e["state"]),
+        f"extra scene {e['name']}: contacts are not state {e['state']}",
+    )
+    return str(e["name"]), scene
+
+
 def verify_spatial_transitions(cert: Json, scenes: dict[str, SpatialScene]) -> None:
     """Check every transition with the library's classifier.
 
-    The witness must be the named scene's contacts and classify to ``target``, the
-    after-contacts to ``source``; the twist must lie in ``A*`` of the witness with
-    the kept contacts tight (first order) and the others not kept.
+    Every extra scene must be physical, its contacts those its bodies make
+    (:func:`apo_sym.solids.detect_contacts`) and of its claimed state.  The witness
+    must be the named scene's contacts (a witness or an extra scene) and classify to
+    ``target``, the after-contacts to ``source``; the twist must lie in ``A*`` of the
+    witness with the kept contacts tight (first order) and the others not kept.
 
     Raises
     ------
     VerificationError
-        On the first transition that fails.
+        On the first scene or transition that fails.
     """
     try:
+        scenes = dict(scenes)
+        for e in cert.get("extra scenes", []):
+            name, scene = _verified_extra(e)
+            _check(name not in scenes, f"extra scene {name} is listed twice")
+            scenes[name] = scene
         for t in cert["transitions"]:
             where = f"{t['macro']} ({t['source']} -> {t['target']})"
             scene = scenes[t["witness_scene"]]
@@ -215,6 +259,7 @@ def run_spatial_transitions(
     from apo_sym.transitions.spatial_macros import spatial_macro_table
     from apo_sym.transitions.spatial_page import spatial_transitions_page
     from apo_sym.transitions.spatial_relation import planar_labels, planar_relation
+    from apo_sym.transitions.spatial_scenes import extra_scenes
 
     log = say or (lambda _msg: None)
     out = Path(out_dir)
@@ -230,11 +275,19 @@ def run_spatial_transitions(
     log("deriving the planar graph (for the macro names and the relation)")
     planar = transition_graph(samples=1, seed=0)
     executor = _executor()
-    log("deriving the spatial transitions and executing them on the polyhedral scenes")
-    graph = spatial_transition_graph(
-        witnesses, planar_labels=planar_labels(planar), execute=executor
+    log("generating the extra scenes (natural box scenes, embedded planar witnesses)")
+    extra = extra_scenes()
+    log(
+        f"deriving the spatial transitions on {len(witnesses)} witnesses and {len(extra)} "
+        "extra scenes, and executing them on the polyhedral scenes"
     )
-    cert = spatial_transitions_certificate(graph, planar_relation(planar, graph), witnesses)
+    graph = spatial_transition_graph(
+        [*witnesses, *((e.name, e.scene) for e in extra)],
+        planar_labels=planar_labels(planar),
+        execute=executor,
+    )
+    relation = planar_relation(planar, graph)
+    cert = spatial_transitions_certificate(graph, relation, witnesses, extra)
     write_spatial_transitions(out, cert)
     data = load_spatial_transitions(out / SPATIAL_TRANSITIONS_FILE, dict(witnesses))
     atomic_write(

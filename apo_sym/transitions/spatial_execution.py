@@ -169,8 +169,9 @@ def _meet(a: _Body, b: _Body) -> bool:
 
 @lru_cache(maxsize=128)
 def _bodies(scene: SpatialScene) -> tuple[ConvexPolyhedron, tuple[ConvexPolyhedron, ...]]:
+    # Each body once: contacts of one face-face or edge-face contact share their body.
     return ConvexPolyhedron(scene.object_vertices), tuple(
-        ConvexPolyhedron(b) for b in scene.environment
+        ConvexPolyhedron(b) for b in dict.fromkeys(scene.environment)
     )
 
 

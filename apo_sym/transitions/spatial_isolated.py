@@ -69,7 +69,7 @@ def _why(name: str, scene: SpatialScene, outcomes: int) -> str:
         parts.append(
             f"{_n(moves - outcomes, 'motion')} keeping the state or not shown by the finite motion"
         )
-    return "; ".join(parts) + "; no other witness's outcome reaches it"
+    return "; ".join(parts) + "; no other scene's outcome reaches it"
 
 
 def states_without_edges(

@@ -2,10 +2,11 @@
 
 A planar edge ``u → v`` (motion T or R) *appears* in space when the spatial graph has
 the edge ``u' → v'`` between the embedded states by the same kind of motion.  When
-it does not, :func:`planar_relation` says which rule removed it (M4: the spatial
-witness of ``v'`` also reaches a state with more contacts; M5: blocked) or that the
-spatial witness of ``v'`` does not show it (one scene per state, different from the
-planar witness: what it does reach is listed).
+it does not, :func:`planar_relation` says which rule removed it (M4: a scene of
+``v'`` also reaches a state with more contacts; M5: blocked) or that no scene of
+``v'`` shows it (the certified witness and the extra scenes of
+:mod:`apo_sym.transitions.spatial_scenes`, among them the planar witnesses embedded in
+space: what they do reach is listed).
 """
 
 from __future__ import annotations
@@ -40,8 +41,10 @@ def planar_relation(planar: nx.MultiDiGraph, graph: SpatialGraph) -> list[Json]:
     skipped = {(o.target.name, o.source.name, o.motion.motion) for o in graph.skipped}
     blocked = {(o.target.name, o.source.name, o.motion.motion) for o, _ in graph.blocked}
     reached: dict[tuple[str, str], set[str]] = {}
+    scenes: dict[str, set[str]] = {}
     for o in graph.outcomes:
         reached.setdefault((o.source.name, o.motion.motion), set()).add(o.target.name)
+        scenes.setdefault(o.source.name, set()).add(o.witness)
     out = []
     for u, v, k, macro in _planar_edges(planar):
         key = (u, v, k)
@@ -51,17 +54,19 @@ def planar_relation(planar: nx.MultiDiGraph, graph: SpatialGraph) -> list[Json]:
         elif key in skipped:
             entry.update(
                 status="skipped (M4)",
-                why=f"the spatial witness of {v} also reaches, by {k}, a state with more "
-                "contacts than "
+                why=f"a scene of {v} also reaches, by {k}, a state with more contacts than "
                 f"{u}; gradual decrease keeps that one",
             )
         elif key in blocked:
             entry.update(status="blocked (M5)", why="its execution runs into the environment")
         else:
             shown = sorted(reached.get((v, k), ()))
+            seen = sorted(scenes.get(v, ()))
             entry.update(
                 status="not shown",
-                why=f"the spatial witness scene of {v} (not the planar one) reaches by {k} "
+                why=f"no scene of {v} shows it: its scenes with outcomes ("
+                + (", ".join(seen) if seen else "none")
+                + f") reach by {k} "
                 + (", ".join(shown) if shown else "no other state"),
             )
         out.append(entry)

@@ -31,8 +31,17 @@ recomputes from the certificate files alone:
   of space, and the minimum number of contacts equals Theorem M's lower bound and the
   witness size;
 * every state has its own name, whose letter is the type of its cone ``A* ∩ T``;
-* if ``spatial_transitions.json`` is present, every transition: its witness is the
-  target state's scene, both witnesses (before and after the motion) are classified
+* if ``spatial_transitions.json`` is present, every extra scene it carries (scenes
+  of a state besides its witness, some bodies touching the object face to face or
+  edge to face): a solid object, each contact on the object and on its body with the
+  two on opposite sides of the contact plane, the contact a vertex of the object
+  (``vertex-face``), a vertex of the body (``face-vertex``) or on an edge of each and
+  a vertex of neither (``edge-edge``), each body meeting the object in exactly the
+  hull of its contacts (the vertices of the intersection, by cddlib, are the contact
+  points: the interiors do not meet and no contact is missing), no two bodies'
+  interiors meeting, and its rows of the claimed state by the double description;
+* then every transition: its witness is a scene of the target state (its witness
+  or an extra scene), both witnesses (before and after the motion) are classified
   by the double description to their states, the twist lies in ``A*`` of the
   witness, the kept contacts are tight and kept by the motion's rule (a translation
   keeps exactly the tight ones, a run-off loses the ones whose point left its body, a
@@ -651,10 +660,63 @@ def same_contact(got, want):
     return dot(n, k) > 0
 
 
+def meet_vertices(a, b):
+    """The vertices of conv(a) ∩ conv(b) (empty if they do not meet), exact."""
+    rows = [list(f) for f in facets(a)] + [list(f) for f in facets(b)]
+    mat = cdd.gmp.matrix_from_array(rows, rep_type=cdd.RepType.INEQUALITY)
+    gen = cdd.gmp.copy_generators(cdd.gmp.polyhedron_from_matrix(mat)).array
+    return {tuple(Fraction(x) for x in g[1:]) for g in gen if g[0] == 1}
+
+
+def check_extra_kind(name, i, kind, verts, body, p):
+    on_obj = tuple(p) in {tuple(v) for v in verts}
+    on_env = tuple(p) in {tuple(v) for v in body}
+    if kind == "vertex-face":
+        check(on_obj, f"{name}: contact {i} is no vertex of the object")
+    elif kind == "face-vertex":
+        check(on_env, f"{name}: contact {i} is no vertex of its body")
+    else:
+        check(kind == "edge-edge" and not on_obj and not on_env, f"{name}: contact {i} kind")
+        edge_direction(verts, p), edge_direction(body, p)  # on an edge of each
+
+
+def check_extra_scene(e, name_of):
+    """An extra scene: physical, contacts exactly where the bodies meet the object, its state."""
+    name = f"extra scene {e['name']}"
+    verts = [tuple(v) for v in e["object_vertices"]]
+    check(rank(affine_directions(verts)) == 3, f"{name}: flat object")
+    cs, envs, kinds = e["contacts"], e["environment"], e["kinds"]
+    check(len(cs) == len(envs) == len(kinds), f"{name}: lists differ in length")
+    bodies = {}
+    for i, ((p, n), body, kind) in enumerate(zip(cs, envs, kinds, strict=True)):
+        body = tuple(tuple(v) for v in body)
+        check(any(n), f"{name}: contact {i} has a zero normal")
+        check(min(dot(n, [a - b for a, b in zip(v, p, strict=True)]) for v in verts) >= 0,
+              f"{name}: contact {i} plane cuts the object")  # fmt: skip
+        check(max(dot(n, [a - b for a, b in zip(w, p, strict=True)]) for w in body) <= 0,
+              f"{name}: body of contact {i} crosses the contact plane")  # fmt: skip
+        for vs, what in ((verts, "object"), (body, "body")):
+            ok = all(f[0] + dot(f[1:], p) >= 0 for f in facets(vs))
+            check(ok, f"{name}: contact {i} is not on the {what}")
+        check_extra_kind(name, i, kind, verts, body, p)
+        bodies.setdefault(body, set()).add(frac(p))
+    for body, points in bodies.items():
+        got = meet_vertices(verts, body)
+        check(got == points, f"{name}: the object meets a body at {sorted(got)}, not its contacts")
+    listed = list(bodies)
+    for i, a in enumerate(listed):
+        for b in listed[i + 1 :]:
+            got = sorted(meet_vertices(a, b))
+            check(len(got) < 4 or rank(affine_directions(got)) < 3, f"{name}: two bodies overlap")
+    rows = [(*n, *cross(p, n)) for p, n in cs]
+    state = name_of.get(signature(rows)[0])
+    check(state == e["state"], f"{name}: its contacts are {state}, not {e['state']}")
+
+
 def check_transition(t, entry, name_of):
     """One transition: witnesses' states by face enumeration, motion feasible, kept = after."""
     where = f"transition {t['macro']} ({t['source']} -> {t['target']})"
-    check(t["witness_scene"] == t["target"], f"{where}: witness scene is not the target's")
+    check(entry["state"] == t["target"], f"{where}: witness scene is not the target's")
     scene = entry["scene"]
     verts = [tuple(v) for v in scene["object_vertices"]]
     before = [(frac(c[:3]), frac(c[3:])) for c in t["witness"]]
@@ -717,8 +779,12 @@ def check_transition(t, entry, name_of):
 
 def check_transitions(data, states):
     """Every transition of spatial_transitions.json; returns (transitions, T, R)."""
-    by_name = {e["name"]: e for e in states["states"]}
+    by_name = {e["name"]: {"scene": e["scene"], "state": e["name"]} for e in states["states"]}
     name_of = {sig_of(e): e["name"] for e in states["states"]}
+    for e in data.get("extra scenes", []):
+        check(e["name"] not in by_name, f"extra scene {e['name']} is listed twice")
+        check_extra_scene(e, name_of)
+        by_name[e["name"]] = {"scene": e, "state": e["state"]}
     edges = data["transitions"]
     keys = [(t["source"], t["target"], t["motion"]) for t in edges]
     check(len(set(keys)) == len(keys), "a transition is listed twice")
