@@ -106,6 +106,15 @@ from .spatial_relation import (
     planar_labels,
     planar_relation,
 )
+from .spatial_scenes import (
+    EXTRA_SCENES_PER_STATE,
+    NATURAL_BOX,
+    ExtraScene,
+    embedded_planar_scenes,
+    extra_scenes,
+    natural_scenes,
+    scene_from_bodies,
+)
 from .witnesses import (
     WITNESS_SCENES,
     WitnessScene,
@@ -115,8 +124,10 @@ from .witnesses import (
 
 __all__ = [
     "DETACH_STEP",
+    "EXTRA_SCENES_PER_STATE",
     "MAX_SLIDE_EVENTS",
     "MOTION_MODEL",
+    "NATURAL_BOX",
     "PAPER_FIGURE_22",
     "ROTATION_HALF_TAN",
     "RUN_OFF_OVERSHOOT",
@@ -131,6 +142,7 @@ __all__ = [
     "EdgeStep",
     "Execution",
     "Executor",
+    "ExtraScene",
     "Macro",
     "Outcome",
     "SceneContact",
@@ -148,8 +160,10 @@ __all__ = [
     "cone_generators",
     "contract_nodes",
     "disassembly_path",
+    "embedded_planar_scenes",
     "execute_outcome",
     "exit_time",
+    "extra_scenes",
     "interiors_meet",
     "load_spatial_transitions",
     "load_transitions",
@@ -161,6 +175,7 @@ __all__ = [
     "motion_census",
     "motion_json",
     "moved_contact",
+    "natural_scenes",
     "outcomes",
     "place_scene",
     "planar_labels",
@@ -168,6 +183,7 @@ __all__ = [
     "procedure_graph",
     "run_spatial_transitions",
     "sampled_witness_scenes",
+    "scene_from_bodies",
     "screw_verdict",
     "second_order",
     "spatial_level",
