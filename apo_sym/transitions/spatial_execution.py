@@ -242,5 +242,6 @@ def execute_outcome(o: SpatialOutcome) -> Execution:
             len(contacts),
             f"re-detected {len(contacts)} contacts ({state.name}), "
             f"predicted {len(o.after)} ({o.target.name})",
+            sweep,  # the sweep was proved: only the contacts after it differ
         )
     return Execution(False, state, len(contacts), "", sweep)

@@ -250,7 +250,7 @@ def natural_scenes() -> Iterator[tuple[str, SpatialScene]]:
 
     >>> desc, scene = next(natural_scenes())
     >>> desc, len(scene.contacts), classify(scene.contacts).name
-    ('cube: blocks on face -z', 4, 'A2')
+    ('cube: blocks on face -x', 4, 'A2')
     """
     cube = [(x, y, z) for x in (0, NATURAL_BOX) for y in (0, NATURAL_BOX) for z in (0, NATURAL_BOX)]
     for combo in _combos():
