@@ -55,7 +55,7 @@ def quick() -> int:
     edges = {
         (t["source"], t["target"], t["motion"])
         for t in cert["transitions"]
-        if t["target"] in QUICK_STATES
+        if t["witness_scene"] in QUICK_STATES  # shown on the witness (not an extra scene)
     }
     same = edges <= derived
     print(f"{len(outcomes)} outcomes of {', '.join(QUICK_STATES)}: derive {t1 - t0:.2f} s, "

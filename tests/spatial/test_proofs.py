@@ -317,7 +317,12 @@ def _transitions():
 
 
 def _first(d, **match):
-    return next(t for t in d["transitions"] if all(t[k] == v for k, v in match.items()))
+    """The first transition shown on a certified witness (not an extra scene) matching."""
+    return next(
+        t
+        for t in d["transitions"]
+        if "/" not in t["witness_scene"] and all(t[k] == v for k, v in match.items())
+    )
 
 
 def _bump(values, k=0):
@@ -375,7 +380,8 @@ def test_tampered_transition_fails_the_library_check(name):
 def test_untampered_transitions_pass_entry_by_entry_sample():
     data = _transitions()
     sample = data["transitions"][:: max(1, len(data["transitions"]) // 12)]
-    assert checker.check_transitions({"transitions": sample}, STATES_JSON)[0] == len(sample)
+    entries = {"transitions": sample, "extra scenes": data["extra scenes"]}
+    assert checker.check_transitions(entries, STATES_JSON)[0] == len(sample)
 
 
 def test_the_states_in_no_edge_are_checked():

@@ -111,8 +111,11 @@ def test_outcomes_of_a_few_witnesses_are_in_the_certificate(name):
     scene = _scene_from_json(SCENES[name])
     outcomes = spatial_outcomes(name, scene)
     derived = {(o.target.name, o.source.name, o.motion.motion) for o in outcomes}
-    edges = {(t["source"], t["target"], t["motion"]) for t in CERT["transitions"]}
-    mine = {e for e in edges if e[1] == name}
+    mine = {
+        (t["source"], t["target"], t["motion"])
+        for t in CERT["transitions"]
+        if t["witness_scene"] == name  # the edges shown on this witness, not on extra scenes
+    }
     assert mine <= derived
     for o in outcomes:
         assert o.source is spatial_state(name)
