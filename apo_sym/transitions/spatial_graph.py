@@ -1,8 +1,9 @@
-"""The spatial transition graph: the motion model's outcomes on the 95 witness scenes.
+"""The spatial transition graph: the motion model's outcomes on the scenes of every state.
 
 :func:`spatial_transition_graph` applies rules M1–M3
-(:func:`~apo_sym.transitions.spatial_derivation.spatial_outcomes`) to every witness
-scene of ``spatial_states.json``; given an executor, M5 (an outcome whose execution
+(:func:`~apo_sym.transitions.spatial_derivation.spatial_outcomes`) to every scene it
+is given — the witness scenes of ``spatial_states.json`` and the extra scenes of
+:mod:`apo_sym.transitions.spatial_scenes`; given an executor, M5 (an outcome whose execution
 is blocked, whose sweep is not proved free, or whose contacts re-detected after it are
 not the predicted ones, is no edge); then M4 among the rest (per state and kind of
 motion, only the outcomes reaching the highest level of the minimum number of contacts
@@ -147,7 +148,10 @@ def spatial_transition_graph(
     planar_labels: dict[tuple[str, str, str], str] | None = None,
     execute: Executor | None = None,
 ) -> SpatialGraph:
-    """The spatial transition graph derived from witness scenes ``(name, scene)``.
+    """The spatial transition graph derived from scenes ``(name, scene)``.
+
+    Rule M4 compares the outcomes of a state over all its scenes (the witness first:
+    an edge shown on several scenes keeps the first).
 
     *planar_labels* maps embedded planar edges ``(source, target, motion)`` (spatial
     names) to their planar macro labels, which the same spatial edges keep.  Without
