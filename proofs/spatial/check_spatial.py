@@ -778,7 +778,8 @@ def check_transition(t, entry, name_of):
 
 
 def check_transitions(data, states):
-    """Every transition of spatial_transitions.json; returns (transitions, T, R)."""
+    """Every extra scene and transition of spatial_transitions.json; returns
+    (transitions, T, R, extra scenes)."""
     by_name = {e["name"]: {"scene": e["scene"], "state": e["name"]} for e in states["states"]}
     name_of = {sig_of(e): e["name"] for e in states["states"]}
     for e in data.get("extra scenes", []):
@@ -799,7 +800,7 @@ def check_transitions(data, states):
         listed = [r["state"] for r in data["states without edges"]]
         check(listed == alone, f"states listed in no edge {listed}, should be {alone}")
     n_t = sum(t["motion"] == "T" for t in edges)
-    return len(edges), n_t, len(edges) - n_t
+    return len(edges), n_t, len(edges) - n_t, len(data.get("extra scenes", []))
 
 
 def load(directory, name):
@@ -836,6 +837,7 @@ def check_all(directory, run_smt=True):
         + (f", open: {', '.join(open_minima)}" if open_minima else "")
         + (
             f"; {transitions[0]} transitions ({transitions[1]} T, {transitions[2]} R) re-checked"
+            f" on the witnesses and {transitions[3]} extra scenes"
             if transitions
             else "; no spatial_transitions.json"
         )
