@@ -169,8 +169,9 @@ def _meet(a: _Body, b: _Body) -> bool:
 
 @lru_cache(maxsize=128)
 def _bodies(scene: SpatialScene) -> tuple[ConvexPolyhedron, tuple[ConvexPolyhedron, ...]]:
+    # Each body once: contacts of one face-face or edge-face contact share their body.
     return ConvexPolyhedron(scene.object_vertices), tuple(
-        ConvexPolyhedron(b) for b in scene.environment
+        ConvexPolyhedron(b) for b in dict.fromkeys(scene.environment)
     )
 
 
@@ -241,5 +242,6 @@ def execute_outcome(o: SpatialOutcome) -> Execution:
             len(contacts),
             f"re-detected {len(contacts)} contacts ({state.name}), "
             f"predicted {len(o.after)} ({o.target.name})",
+            sweep,  # the sweep was proved: only the contacts after it differ
         )
     return Execution(False, state, len(contacts), "", sweep)
