@@ -42,9 +42,10 @@ def test_the_committed_certificate_skips_outcomes_that_are_not_edges():
     assert len(skipped) == len(data["skipped"])
     for raw, o in zip(data["skipped"], skipped, strict=True):
         assert (o.source, o.target) == (raw["to"], raw["from"])
-        assert raw["witness_scene"] == raw["from"]  # the disassembly motion starts there
-    # an edge witnessed the same way runs from its witness_after state to its witness's
-    assert all(t["witness_scene"] == t["target"] for t in data["transitions"])
+        # the disassembly motion starts on a scene of that state (its witness or "B3/n1")
+        assert raw["witness_scene"].partition("/")[0] == raw["from"]
+    # an edge witnessed the same way runs from its witness_after state to its scene's
+    assert all(t["witness_scene"].partition("/")[0] == t["target"] for t in data["transitions"])
     assert {(e.source, e.target, e.motion) for e in edges}
 
 
