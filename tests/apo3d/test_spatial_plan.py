@@ -78,6 +78,21 @@ def test_every_spatial_example_plans_and_passes_the_check(path):
     assert data["space"] == "3d" and data["check"]["verdict"] == "passed"
 
 
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+def test_every_spatial_example_moves_along_derived_transitions_only(path):
+    """What ``--strict`` asks of a plan: every state change is an edge of the spatial
+    graph (either way) or an outcome the derivation executed and M4 skipped."""
+    from apo_sym.apo3d import SpatialBasis
+
+    flagged = [
+        (t.part.name, s.source, s.target)
+        for t in _planned(path).model.tasks
+        for s in t.steps
+        if not s.in_graph and s.basis is not SpatialBasis.DERIVED_NOT_GRADUAL
+    ]
+    assert flagged == []
+
+
 def test_peg_in_hole_plan_is_the_observed_one():
     plan = _planned(EXAMPLE)
     peg, lid = plan.model.tasks
