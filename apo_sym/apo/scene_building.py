@@ -68,7 +68,7 @@ def load_scene_file(path: str | Path) -> SceneSpec:
     SceneFileError
         The file is not valid (see :func:`parse_scene_text`).
     InvalidInputError
-        *path* is not a file name (not a ``str`` or :class:`os.PathLike`, or empty).
+        *path* is not a file name (not a ``str`` or ``os.PathLike``, or empty).
     OSError
         The file cannot be read.
     """

@@ -93,7 +93,7 @@ def load_spatial_scene_file(path: str | Path) -> SpatialSceneSpec:
     SceneFileError
         The file is not a valid spatial scene (the first problem).
     InvalidInputError
-        *path* is not a file name (not a ``str`` or :class:`os.PathLike`, or empty).
+        *path* is not a file name (not a ``str`` or ``os.PathLike``, or empty).
     OSError
         The file cannot be read.
     """

@@ -132,8 +132,9 @@ def public_aliases(parts) -> dict[str, str]:
                 defined_in = getattr(obj, "__module__", None)
                 if defined_in != module.__name__ and defined_in in sys.modules:
                     home = sys.modules[defined_in]
-                    if attr in getattr(home, "__all__", ()):
-                        continue  # re-exported: documented by its definer
+                    private = any(p.startswith("_") for p in defined_in.split("."))
+                    if attr in getattr(home, "__all__", ()) and not private:
+                        continue  # re-exported: documented by its (public) definer
                 aliases.setdefault(attr, f"{module.__name__}.{attr}")
     return aliases
 
