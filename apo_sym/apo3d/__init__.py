@@ -39,6 +39,7 @@ from .spatial_execution import (
     SpatialExecutionReport,
     check_spatial_plan,
 )
+from .spatial_kept import contact_mode, stays_tight
 from .spatial_localisation import (
     SPATIAL_LOCALISATION_FLOOR,
     SPATIAL_LOCALISATION_ITERATIONS,
@@ -156,6 +157,7 @@ __all__ = [
     "check_spatial_plan",
     "check_spatial_scene_data",
     "check_stl",
+    "contact_mode",
     "convex_decomposition",
     "face_plane",
     "is_spatial_scene",
@@ -184,6 +186,7 @@ __all__ = [
     "spatial_scene_from_data",
     "spatial_skipped",
     "spatial_skipped_outcome",
+    "stays_tight",
     "stl_is_binary",
     "table_pose",
     "tool_pose",

@@ -49,6 +49,7 @@ from apo_sym.apo3d.spatial_edges import (
     spatial_skipped,
     spatial_skipped_outcome,
 )
+from apo_sym.apo3d.spatial_kept import contact_mode
 from apo_sym.apo3d.spatial_motions import (
     SpatialMotion,
     motion_between,
@@ -337,15 +338,9 @@ def _contact_keys(frame: SpatialKeyFrame) -> set:
     return {_key(n, d) for n, d in frame.contacts}
 
 
-def _mode(a: SpatialKeyFrame, b: SpatialKeyFrame) -> tuple[str, tuple[str, ...]]:
-    before = {_key(n, d) for n, d in a.contacts}
-    after = {_key(n, d): f"{n}: {d.kind}" for n, d in b.contacts}
-    kept = tuple(dict.fromkeys(t for k, t in after.items() if k in before))
-    made = any(k not in before for k in after)
-    return ("guarded" if made else "compliant" if kept else "free"), kept
-
-
-def _assembly(pl, p, frames, first: SpatialPose, where: str, world) -> tuple[SpatialStep, ...]:
+def _assembly(
+    pl, p, frames, first: SpatialPose, where: str, world, work
+) -> tuple[SpatialStep, ...]:
     table = pl.spec.work_table
     steps: list[SpatialStep] = []
     if frames[0].state_name != "S":
@@ -388,7 +383,8 @@ def _assembly(pl, p, frames, first: SpatialPose, where: str, world) -> tuple[Spa
                 "not an edge of the derived spatial transition graph; observe the key frames "
                 "between (strict)"
             )
-        mode, kept = _mode(a, b)
+        local = motion_between(a.pose, b.pose, here)  # the key frames' (table) frame
+        mode, kept = contact_mode(p.solid, work, a.contacts, b.contacts, local)
         steps.append(
             SpatialStep(
                 stage=Stage.ASSEMBLY,
@@ -476,7 +472,7 @@ def _plan(spec: SpatialSceneSpec, strict: bool, graph: Path | None) -> SpatialTa
         if frames[0].state_name != "S":
             first = _at(first, shift=(0, 0, APPROACH_DISTANCE))
         steps.append(_global(pl, p, start, first, world, where))
-        steps += _assembly(pl, p, frames, first, where, world)
+        steps += _assembly(pl, p, frames, first, where, world, work)
         stored.discard(p.name)
         final = table_pose(spec.work_table, frames[-1].pose)
         placed[p.name] = p.solid.transformed(final)
