@@ -130,6 +130,19 @@ def _near(frame: SpatialKeyFrame, part: Solid, bodies, noise) -> tuple[str, ...]
     return tuple(dict.fromkeys(out))
 
 
+def _beyond(frame: SpatialKeyFrame, part: Solid, noise) -> tuple[str, ...]:
+    """A correction larger than the declared noise can move a vertex: the reading is
+    accepted up to SPATIAL_NOISE_GATE noise reaches (margin for rounding, as in the
+    plane), but beyond one reach only an error above the declared bound explains it."""
+    reach = spatial_noise_reach(part, noise)
+    if frame.correction <= reach:
+        return ()
+    return (
+        f"localisation moved it by {length_text(frame.correction, '.3g')}, more than the "
+        f"declared observation_noise explains ({length_text(reach, '.3g')})",
+    )
+
+
 class _Planner:
     """One scene being planned: the graph, the bodies and the safe height."""
 
@@ -173,7 +186,7 @@ class _Planner:
         except PlanningError as exc:  # the field first, as the planar messages have it
             text = str(exc).removeprefix(f"{solid.name} {label}: ")
             raise PlanningError(f"{where}.{label}: {solid.name}: {text}") from None
-        near = _near(frame, solid, bodies, self.noise)
+        near = _near(frame, solid, bodies, self.noise) + _beyond(frame, solid, self.noise)
         if near:
             self.near[f"{where}.{label}"] = near
             if self.strict:

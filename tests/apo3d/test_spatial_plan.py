@@ -244,6 +244,23 @@ def test_noise_above_the_declared_bound_is_refused_or_flagged():
         plan_spatial_task_model(_spec(data), strict=True)
 
 
+@pytest.mark.parametrize(("lift", "flagged"), [(0.2, True), (0.04, False)])
+def test_a_correction_beyond_the_declared_noise_is_flagged_and_strict_refuses_it(lift, flagged):
+    data = _peg_only()
+    _final(data)["offset"] = [0, 0, lift]  # above the table, against the declared 0.05 mm
+    model = plan_spatial_task_model(_spec(data))
+    near = model.tasks[0].near.get("observations[0].frames[2]", ())
+    beyond = [t for t in near if "more than the declared observation_noise" in t]
+    assert bool(beyond) is flagged
+    assert model.tasks[0].frames[-1].state_name == "B3"
+    if flagged:
+        assert beyond[0].startswith("localisation moved it by 0.2 mm")
+        with pytest.raises(PlanningError, match=r"frames\[2\]: peg read as B3, but .*\(strict\)"):
+            plan_spatial_task_model(_spec(data), strict=True)
+    else:
+        plan_spatial_task_model(_spec(data), strict=True)
+
+
 def test_position_noise_above_the_bound_into_the_wall_is_refused():
     data = _peg_only()
     _final(data)["offset"] = [-0.5, 0, 0]  # 0.5 mm into the wall, the noise is 0.05 mm
