@@ -94,6 +94,7 @@ from .spatial_spec import (
     SpatialSceneSpec,
     SpatialTableSpec,
 )
+from .spatial_starter import EXAMPLE_SPATIAL_STARTER
 from .spatial_taskmodel import (
     SpatialBasis,
     SpatialGlobalMove,
@@ -108,6 +109,7 @@ __all__ = [
     "CUBE_OBJ",
     "DETACH_DISTANCE",
     "EXAMPLE_SPATIAL_SCENE",
+    "EXAMPLE_SPATIAL_STARTER",
     "EXECUTION_DEVIATION_FLOOR",
     "FACE_AXIS_TOLERANCE",
     "FACE_NAMES",

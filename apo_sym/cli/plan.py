@@ -243,17 +243,15 @@ def run(args: argparse.Namespace) -> int:
 
 def _spatial_starter(args: argparse.Namespace) -> int:
     """``--schema --spatial`` / ``--example --spatial``: the 3-D plan's schema, or the
-    spatial starter scene as YAML."""
+    commented spatial starter scene (in mm)."""
     if args.schema:
         from apo_sym.apo3d.spatial_report import SPATIAL_PLAN_SCHEMA
 
         print(json.dumps(SPATIAL_PLAN_SCHEMA, indent=2))
         return 0
-    import yaml
+    from apo_sym.apo3d import EXAMPLE_SPATIAL_STARTER
 
-    from apo_sym.apo3d import EXAMPLE_SPATIAL_SCENE
-
-    sys.stdout.write(yaml.safe_dump(EXAMPLE_SPATIAL_SCENE, sort_keys=False))
+    sys.stdout.write(EXAMPLE_SPATIAL_STARTER)
     return 0
 
 

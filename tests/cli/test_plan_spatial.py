@@ -86,6 +86,20 @@ def test_spatial_schema_and_starter(capsys):
     assert yaml.safe_load(capsys.readouterr().out)["space"] == "3d"
 
 
+def test_spatial_starter_is_commented_in_mm_validates_and_plans(capsys, tmp_path):
+    assert main(["plan", "--example", "--spatial"]) == 0
+    text = capsys.readouterr().out
+    assert text.startswith("# A starter spatial scene")
+    assert "units: {length: mm, angle: deg}" in text
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(text)
+    assert main(["validate", str(scene)]) == 0
+    assert "valid spatial scene" in capsys.readouterr().out
+    assert main(["plan", str(scene), "--strict"]) == 0
+    out = capsys.readouterr().out
+    assert "(3-D, lengths in mm)" in out and "final poses and states match (block B3)" in out
+
+
 def test_spatial_flag_alone_is_refused(capsys):
     assert main(["plan", str(EXAMPLE), "--spatial"]) == 2
     assert "--spatial goes with --schema or --example" in capsys.readouterr().err
