@@ -17,7 +17,10 @@ in space:
   under ``strict``), unless the derivation executed it and M4 skipped it (basis
   ``derived, not gradual``: shown, not refused); every motion is swept exactly
   against the tables, fixtures and parts placed before
-  (:func:`~apo_sym.apo3d.motion_is_free`) and refused if blocked;
+  (:func:`~apo_sym.apo3d.motion_is_free`) and refused if blocked — unless the body
+  is one a localised key frame overlaps only by rounding (within
+  :data:`~apo_sym.apo3d.SPATIAL_DEPTH_TOLERANCE`) and the motion is proved to stay
+  within ``robot.max_penetration`` of it;
 * a final key frame must be supported against gravity (some contact normal points up;
   otherwise the part would fall along −z when released) and is refused if not;
 * a part is taken off its storage along the sum of its contact normals (every
@@ -75,7 +78,13 @@ from apo_sym.apo3d.spatial_taskmodel import (
 )
 from apo_sym.errors import PlanningError
 from apo_sym.linalg import dot
-from apo_sym.solids import Solid, SpatialPose, penetration_depth
+from apo_sym.solids import (
+    Solid,
+    SpatialPose,
+    penetration_depth,
+    screw_depth_within,
+    swept_by_translation,
+)
 
 __all__ = [
     "APPROACH_DISTANCE",
@@ -150,6 +159,7 @@ class _Planner:
         self.spec, self.strict, self.edges = spec, strict, spatial_edges(graph)
         self.skipped = spatial_skipped(graph)
         self.noise = spec.observation_noise
+        self.allowed = spec.robot.max_penetration  # inch, as the execution check's
         self.parts_bodies = dict(spec.parts_table.bodies())
         self.work_bodies = dict(spec.work_table.bodies())
         self.storage: dict[str, SpatialKeyFrame] = {}
@@ -210,19 +220,23 @@ class _Planner:
         return {**out, **{n: s for n, s in placed.items() if n != held}}
 
 
-def _check(part: Solid, motion: SpatialMotion, bodies, where: str, what: str) -> None:
-    blocked = motion_is_free(part, motion, bodies)
+def _check(part: Solid, motion: SpatialMotion, bodies, where: str, what: str, allowed) -> None:
+    """Refuse a blocked motion, unless the body it meets is one a localised key frame
+    overlaps only by rounding and the sweep is proved within *allowed* (inch)."""
+    left = dict(bodies)
+    while (blocked := motion_is_free(part, motion, left)) is not None:
+        rounded = _rounding(part, motion, left.pop(blocked))
+        if rounded is None:
+            break
+        if not _within(part, motion, bodies[blocked], allowed):
+            raise PlanningError(
+                f"{where}: {part.name}: the {what} ({motion.kind}) overlaps {blocked} by "
+                f"{length_text(rounded, '.2g')} at a localised key frame (the rounding of an "
+                "irrational rotation), and its sweep is not proved within robot.max_penetration "
+                f"({length_text(allowed, '.3g')}); allow more or observe a key frame between"
+            )
     if blocked is None:
         return
-    for end, pose in (("start", motion.start), ("end", motion.end)):
-        depth = penetration_depth(part.transformed(pose), bodies[blocked])
-        if 0 < depth <= SPATIAL_DEPTH_TOLERANCE:  # a localised pose's rounding, not a collision
-            raise PlanningError(
-                f"{where}: {part.name}: the {what} ({motion.kind}) cannot be swept exactly: its "
-                f"{end} pose, a localised key frame, overlaps {blocked} by "
-                f"{length_text(depth, '.2g')} (the rounding of an irrational rotation); "
-                "observe it at a rational orientation"
-            )
     share = penetrating_share(part, motion, bodies[blocked])
     if share is None:  # certified intervals gave up, and no sample penetrates
         raise PlanningError(
@@ -235,6 +249,23 @@ def _check(part: Solid, motion: SpatialMotion, bodies, where: str, what: str) ->
         f"{where}: {part.name}: the {what} ({motion.kind}) runs into {blocked}{at} (exact "
         "sweep); observe the key frames between"
     )
+
+
+def _rounding(part: Solid, motion: SpatialMotion, body: Solid) -> float | None:
+    """The overlap of an end pose with *body* when it is a localised pose's rounding
+    (within SPATIAL_DEPTH_TOLERANCE, not a collision), else None."""
+    ends = (penetration_depth(part.transformed(p), body) for p in (motion.start, motion.end))
+    depth = max(ends)
+    return depth if 0 < depth <= SPATIAL_DEPTH_TOLERANCE else None
+
+
+def _within(part: Solid, motion: SpatialMotion, body: Solid, allowed) -> bool:
+    """Is the motion's penetration of *body* within *allowed* at every pose (a screw's
+    proved, :func:`~apo_sym.solids.screw_depth_within`; a translation's swept hull)?"""
+    placed = part.transformed(motion.start)
+    if motion.screw is not None:
+        return screw_depth_within(placed, body, motion.screw, Fraction(allowed)).proved
+    return penetration_depth(swept_by_translation(placed, motion.vector), body) <= allowed
 
 
 def _detach(pl: _Planner, p, i: int, world) -> tuple[SpatialStep, ...]:
@@ -254,7 +285,7 @@ def _detach(pl: _Planner, p, i: int, world) -> tuple[SpatialStep, ...]:
         start.rotation, tuple(a + scale * b for a, b in zip(start.translation, total, strict=True))
     )
     motion = motion_between(start, end, where)
-    _check(p.solid, motion, world, where, "detaching translation")
+    _check(p.solid, motion, world, where, "detaching translation", pl.allowed)
     edge = spatial_edge(pl.edges, "S", frame.state_name, "T")
     label, macro, basis = ("obs", "translate to detach along the contact normals", Basis.OBSERVED)
     if edge is not None:
@@ -294,7 +325,7 @@ def _global(pl: _Planner, p, start: SpatialPose, goal: SpatialPose, world, where
         if a == b:
             continue
         m = motion_between(a, b, where)
-        _check(p.solid, m, world, where, "global move")
+        _check(p.solid, m, world, where, "global move", pl.allowed)
         motions.append(m)
     return SpatialStep(
         stage=Stage.GLOBAL,
@@ -359,7 +390,7 @@ def _assembly(
     if frames[0].state_name != "S":
         end = table_pose(table, frames[0].pose)
         m = motion_between(first, end, f"{where}.frames[0]")
-        _check(p.solid, m, world, f"{where}.frames[0]", "approach from free space")
+        _check(p.solid, m, world, f"{where}.frames[0]", "approach from free space", pl.allowed)
         edge = spatial_edge(pl.edges, "S", frames[0].state_name, "T")
         label, macro, basis = "obs", "lower along -z to touch", Basis.OBSERVED
         if edge is not None:
@@ -388,7 +419,9 @@ def _assembly(
         m = motion_between(start, end, here)
         if m.kind == "none":
             continue
-        _check(p.solid, m, world, here, f"observed motion {a.state_name} -> {b.state_name}")
+        _check(
+            p.solid, m, world, here, f"observed motion {a.state_name} -> {b.state_name}", pl.allowed
+        )
         label, macro, basis, known = _names(pl, a, b, m)
         if not known and basis is not SpatialBasis.DERIVED_NOT_GRADUAL and pl.strict:
             raise PlanningError(

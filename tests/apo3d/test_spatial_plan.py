@@ -261,6 +261,22 @@ def test_a_correction_beyond_the_declared_noise_is_flagged_and_strict_refuses_it
         plan_spatial_task_model(_spec(data), strict=True)
 
 
+def test_a_tilt_above_the_noise_is_flagged_for_its_cause_not_refused_for_rounding():
+    data = _peg_only()
+    _final(data)["rpy"] = [1, 0, 0]  # 1 degree against 0.1: an irrational rotation, rounded
+    plan = plan_spatial_scene(_spec(data))  # the rounding's overlap is proved within allowance
+    near = plan.model.tasks[0].near["observations[0].frames[2]"]
+    assert any("face-face contact with table" in t for t in near)
+    assert plan.execution.final_states == {"peg": plan.model.tasks[0].frames[-1].state_name}
+    with pytest.raises(PlanningError, match=r"face-face contact with table .*\(strict\)"):
+        plan_spatial_task_model(_spec(data), strict=True)
+    # an allowance below the rounding cannot be proved: refused, saying so
+    data["robot"] = {"max_penetration": 1e-12}
+    with pytest.raises(PlanningError, match=r"at a localised key frame .* not proved within "
+                       r"robot.max_penetration \(1e-12 mm\)"):  # fmt: skip
+        plan_spatial_task_model(_spec(data))
+
+
 def test_position_noise_above_the_bound_into_the_wall_is_refused():
     data = _peg_only()
     _final(data)["offset"] = [-0.5, 0, 0]  # 0.5 mm into the wall, the noise is 0.05 mm
