@@ -7,7 +7,12 @@ import pytest
 import yaml
 
 from apo_sym.apo.units import length_text
-from apo_sym.apo3d import load_spatial_scene_file, plan_spatial_scene, recognise_spatial
+from apo_sym.apo3d import (
+    EXAMPLE_SPATIAL_SCENE,
+    load_spatial_scene_file,
+    plan_spatial_scene,
+    recognise_spatial,
+)
 from apo_sym.cli.main import main
 from apo_sym.errors import PlanningError
 
@@ -49,9 +54,8 @@ def test_validate_shows_a_robot_section_in_the_files_unit(capsys, tmp_path):
 
 
 def test_validate_shows_an_inch_scene_in_inch(capsys, tmp_path):
-    assert main(["plan", "--example", "--spatial"]) == 0
-    path = tmp_path / "starter.yaml"
-    path.write_text(capsys.readouterr().out)
+    path = tmp_path / "scene.yaml"  # the test scene, in inch (the CLI's starter is in mm)
+    path.write_text(yaml.safe_dump(EXAMPLE_SPATIAL_SCENE))
     assert main(["validate", str(path)]) == 0
     out = capsys.readouterr().out.splitlines()
     assert "shown in inch and degrees" in out[0] and out[1].endswith("inch, angle 0.1°")
