@@ -94,7 +94,8 @@ __all__ = [
     "plan_spatial_task_model",
 ]
 
-#: How far (inch) a part is taken off its storage contacts before it is lifted.
+#: How far (inch) a part is taken off its storage contacts before it is lifted, unless
+#: the scene's ``robot.detach_distance`` says otherwise (0.5 inch: 12.70 mm in a mm scene).
 DETACH_DISTANCE = Fraction(1, 2)
 #: Height (inch) above a first key frame in contact from which the part is lowered to it.
 APPROACH_DISTANCE = Fraction(1, 2)
@@ -279,7 +280,8 @@ def _detach(pl: _Planner, p, i: int, world) -> tuple[SpatialStep, ...]:
             f"{where}: {p.name} in {frame.state_name}: no translation along its contact "
             "normals opens every contact; take it out by hand or store it differently"
         )
-    scale = DETACH_DISTANCE / max(abs(c) for c in total)
+    distance = pl.spec.robot.detach_distance or DETACH_DISTANCE
+    scale = distance / max(abs(c) for c in total)
     start = table_pose(pl.spec.parts_table, frame.pose)
     end = SpatialPose(
         start.rotation, tuple(a + scale * b for a, b in zip(start.translation, total, strict=True))

@@ -249,6 +249,11 @@ _ROBOT = _d(
                 "and never lower than the highest body plus the part's reach",
                 _POSITIVE,
             ),
+            "detach_distance": _d(
+                "how far (length unit) a stored part is taken off its storage contacts, "
+                "along the sum of their normals, before it is lifted; default 0.5 inch",
+                _POSITIVE,
+            ),
         }
     ),
 )

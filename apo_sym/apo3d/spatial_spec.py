@@ -109,7 +109,9 @@ class SpatialRobotSpec:
     the planar robot's); ``max_penetration`` the deepest penetration the execution check
     accepts (default 0.01 inch); ``safe_height`` the height (robot frame) the part's
     frame is carried at in a global move, None for the planner's own (the highest body
-    plus the part's reach plus :data:`~apo_sym.apo3d.SAFE_CLEARANCE`).
+    plus the part's reach plus :data:`~apo_sym.apo3d.SAFE_CLEARANCE`);
+    ``detach_distance`` how far a part is taken off its storage contacts before it is
+    lifted, None for :data:`~apo_sym.apo3d.DETACH_DISTANCE`.
 
     >>> SpatialRobotSpec().step
     Decimal('0.01')
@@ -118,6 +120,7 @@ class SpatialRobotSpec:
     resolution: Fraction = Fraction(1, 100)
     max_penetration: Fraction = Fraction(1, 100)
     safe_height: Fraction | None = None
+    detach_distance: Fraction | None = None
 
     @property
     def step(self) -> Decimal:

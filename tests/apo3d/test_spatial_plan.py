@@ -277,6 +277,16 @@ def test_a_tilt_above_the_noise_is_flagged_for_its_cause_not_refused_for_roundin
         plan_spatial_task_model(_spec(data))
 
 
+def test_the_detach_distance_is_the_scenes_or_half_an_inch():
+    data = _peg_only()
+    detach = plan_spatial_task_model(_spec(data)).tasks[0].steps[0]
+    assert detach.motion.vector == (0, 0, Fraction(1, 2))  # DETACH_DISTANCE, 12.70 mm
+    data["robot"] = {"detach_distance": 25}  # mm
+    detach = plan_spatial_task_model(_spec(data)).tasks[0].steps[0]
+    assert detach.stage.name == "DISASSEMBLY"
+    assert detach.motion.vector == (0, 0, Fraction(25) / Fraction("25.4"))
+
+
 def test_position_noise_above_the_bound_into_the_wall_is_refused():
     data = _peg_only()
     _final(data)["offset"] = [-0.5, 0, 0]  # 0.5 mm into the wall, the noise is 0.05 mm
