@@ -17,7 +17,10 @@ in space:
   under ``strict``), unless the derivation executed it and M4 skipped it (basis
   ``derived, not gradual``: shown, not refused); every motion is swept exactly
   against the tables, fixtures and parts placed before
-  (:func:`~apo_sym.apo3d.motion_is_free`) and refused if blocked;
+  (:func:`~apo_sym.apo3d.motion_is_free`) and refused if blocked — unless the body
+  is one a localised key frame overlaps only by rounding (within
+  :data:`~apo_sym.apo3d.SPATIAL_DEPTH_TOLERANCE`) and the motion is proved to stay
+  within ``robot.max_penetration`` of it;
 * a final key frame must be supported against gravity (some contact normal points up;
   otherwise the part would fall along −z when released) and is refused if not;
 * a part is taken off its storage along the sum of its contact normals (every
@@ -49,6 +52,7 @@ from apo_sym.apo3d.spatial_edges import (
     spatial_skipped,
     spatial_skipped_outcome,
 )
+from apo_sym.apo3d.spatial_kept import contact_mode
 from apo_sym.apo3d.spatial_motions import (
     SpatialMotion,
     motion_between,
@@ -74,7 +78,13 @@ from apo_sym.apo3d.spatial_taskmodel import (
 )
 from apo_sym.errors import PlanningError
 from apo_sym.linalg import dot
-from apo_sym.solids import Solid, SpatialPose, penetration_depth
+from apo_sym.solids import (
+    Solid,
+    SpatialPose,
+    penetration_depth,
+    screw_depth_within,
+    swept_by_translation,
+)
 
 __all__ = [
     "APPROACH_DISTANCE",
@@ -84,7 +94,8 @@ __all__ = [
     "plan_spatial_task_model",
 ]
 
-#: How far (inch) a part is taken off its storage contacts before it is lifted.
+#: How far (inch) a part is taken off its storage contacts before it is lifted, unless
+#: the scene's ``robot.detach_distance`` says otherwise (0.5 inch: 12.70 mm in a mm scene).
 DETACH_DISTANCE = Fraction(1, 2)
 #: Height (inch) above a first key frame in contact from which the part is lowered to it.
 APPROACH_DISTANCE = Fraction(1, 2)
@@ -129,6 +140,19 @@ def _near(frame: SpatialKeyFrame, part: Solid, bodies, noise) -> tuple[str, ...]
     return tuple(dict.fromkeys(out))
 
 
+def _beyond(frame: SpatialKeyFrame, part: Solid, noise) -> tuple[str, ...]:
+    """A correction larger than the declared noise can move a vertex: the reading is
+    accepted up to SPATIAL_NOISE_GATE noise reaches (margin for rounding, as in the
+    plane), but beyond one reach only an error above the declared bound explains it."""
+    reach = spatial_noise_reach(part, noise)
+    if frame.correction <= reach:
+        return ()
+    return (
+        f"localisation moved it by {length_text(frame.correction, '.3g')}, more than the "
+        f"declared observation_noise explains ({length_text(reach, '.3g')})",
+    )
+
+
 class _Planner:
     """One scene being planned: the graph, the bodies and the safe height."""
 
@@ -136,6 +160,7 @@ class _Planner:
         self.spec, self.strict, self.edges = spec, strict, spatial_edges(graph)
         self.skipped = spatial_skipped(graph)
         self.noise = spec.observation_noise
+        self.allowed = spec.robot.max_penetration  # inch, as the execution check's
         self.parts_bodies = dict(spec.parts_table.bodies())
         self.work_bodies = dict(spec.work_table.bodies())
         self.storage: dict[str, SpatialKeyFrame] = {}
@@ -172,7 +197,7 @@ class _Planner:
         except PlanningError as exc:  # the field first, as the planar messages have it
             text = str(exc).removeprefix(f"{solid.name} {label}: ")
             raise PlanningError(f"{where}.{label}: {solid.name}: {text}") from None
-        near = _near(frame, solid, bodies, self.noise)
+        near = _near(frame, solid, bodies, self.noise) + _beyond(frame, solid, self.noise)
         if near:
             self.near[f"{where}.{label}"] = near
             if self.strict:
@@ -196,19 +221,23 @@ class _Planner:
         return {**out, **{n: s for n, s in placed.items() if n != held}}
 
 
-def _check(part: Solid, motion: SpatialMotion, bodies, where: str, what: str) -> None:
-    blocked = motion_is_free(part, motion, bodies)
+def _check(part: Solid, motion: SpatialMotion, bodies, where: str, what: str, allowed) -> None:
+    """Refuse a blocked motion, unless the body it meets is one a localised key frame
+    overlaps only by rounding and the sweep is proved within *allowed* (inch)."""
+    left = dict(bodies)
+    while (blocked := motion_is_free(part, motion, left)) is not None:
+        rounded = _rounding(part, motion, left.pop(blocked))
+        if rounded is None:
+            break
+        if not _within(part, motion, bodies[blocked], allowed):
+            raise PlanningError(
+                f"{where}: {part.name}: the {what} ({motion.kind}) overlaps {blocked} by "
+                f"{length_text(rounded, '.2g')} at a localised key frame (the rounding of an "
+                "irrational rotation), and its sweep is not proved within robot.max_penetration "
+                f"({length_text(allowed, '.3g')}); allow more or observe a key frame between"
+            )
     if blocked is None:
         return
-    for end, pose in (("start", motion.start), ("end", motion.end)):
-        depth = penetration_depth(part.transformed(pose), bodies[blocked])
-        if 0 < depth <= SPATIAL_DEPTH_TOLERANCE:  # a localised pose's rounding, not a collision
-            raise PlanningError(
-                f"{where}: {part.name}: the {what} ({motion.kind}) cannot be swept exactly: its "
-                f"{end} pose, a localised key frame, overlaps {blocked} by "
-                f"{length_text(depth, '.2g')} (the rounding of an irrational rotation); "
-                "observe it at a rational orientation"
-            )
     share = penetrating_share(part, motion, bodies[blocked])
     if share is None:  # certified intervals gave up, and no sample penetrates
         raise PlanningError(
@@ -223,6 +252,23 @@ def _check(part: Solid, motion: SpatialMotion, bodies, where: str, what: str) ->
     )
 
 
+def _rounding(part: Solid, motion: SpatialMotion, body: Solid) -> float | None:
+    """The overlap of an end pose with *body* when it is a localised pose's rounding
+    (within SPATIAL_DEPTH_TOLERANCE, not a collision), else None."""
+    ends = (penetration_depth(part.transformed(p), body) for p in (motion.start, motion.end))
+    depth = max(ends)
+    return depth if 0 < depth <= SPATIAL_DEPTH_TOLERANCE else None
+
+
+def _within(part: Solid, motion: SpatialMotion, body: Solid, allowed) -> bool:
+    """Is the motion's penetration of *body* within *allowed* at every pose (a screw's
+    proved, :func:`~apo_sym.solids.screw_depth_within`; a translation's swept hull)?"""
+    placed = part.transformed(motion.start)
+    if motion.screw is not None:
+        return screw_depth_within(placed, body, motion.screw, Fraction(allowed)).proved
+    return penetration_depth(swept_by_translation(placed, motion.vector), body) <= allowed
+
+
 def _detach(pl: _Planner, p, i: int, world) -> tuple[SpatialStep, ...]:
     frame, where = pl.storage[p.name], f"parts[{i}].storage"
     if frame.state_name == "S":
@@ -234,13 +280,14 @@ def _detach(pl: _Planner, p, i: int, world) -> tuple[SpatialStep, ...]:
             f"{where}: {p.name} in {frame.state_name}: no translation along its contact "
             "normals opens every contact; take it out by hand or store it differently"
         )
-    scale = DETACH_DISTANCE / max(abs(c) for c in total)
+    distance = pl.spec.robot.detach_distance or DETACH_DISTANCE
+    scale = distance / max(abs(c) for c in total)
     start = table_pose(pl.spec.parts_table, frame.pose)
     end = SpatialPose(
         start.rotation, tuple(a + scale * b for a, b in zip(start.translation, total, strict=True))
     )
     motion = motion_between(start, end, where)
-    _check(p.solid, motion, world, where, "detaching translation")
+    _check(p.solid, motion, world, where, "detaching translation", pl.allowed)
     edge = spatial_edge(pl.edges, "S", frame.state_name, "T")
     label, macro, basis = ("obs", "translate to detach along the contact normals", Basis.OBSERVED)
     if edge is not None:
@@ -280,7 +327,7 @@ def _global(pl: _Planner, p, start: SpatialPose, goal: SpatialPose, world, where
         if a == b:
             continue
         m = motion_between(a, b, where)
-        _check(p.solid, m, world, where, "global move")
+        _check(p.solid, m, world, where, "global move", pl.allowed)
         motions.append(m)
     return SpatialStep(
         stage=Stage.GLOBAL,
@@ -337,21 +384,15 @@ def _contact_keys(frame: SpatialKeyFrame) -> set:
     return {_key(n, d) for n, d in frame.contacts}
 
 
-def _mode(a: SpatialKeyFrame, b: SpatialKeyFrame) -> tuple[str, tuple[str, ...]]:
-    before = {_key(n, d) for n, d in a.contacts}
-    after = {_key(n, d): f"{n}: {d.kind}" for n, d in b.contacts}
-    kept = tuple(dict.fromkeys(t for k, t in after.items() if k in before))
-    made = any(k not in before for k in after)
-    return ("guarded" if made else "compliant" if kept else "free"), kept
-
-
-def _assembly(pl, p, frames, first: SpatialPose, where: str, world) -> tuple[SpatialStep, ...]:
+def _assembly(
+    pl, p, frames, first: SpatialPose, where: str, world, work
+) -> tuple[SpatialStep, ...]:
     table = pl.spec.work_table
     steps: list[SpatialStep] = []
     if frames[0].state_name != "S":
         end = table_pose(table, frames[0].pose)
         m = motion_between(first, end, f"{where}.frames[0]")
-        _check(p.solid, m, world, f"{where}.frames[0]", "approach from free space")
+        _check(p.solid, m, world, f"{where}.frames[0]", "approach from free space", pl.allowed)
         edge = spatial_edge(pl.edges, "S", frames[0].state_name, "T")
         label, macro, basis = "obs", "lower along -z to touch", Basis.OBSERVED
         if edge is not None:
@@ -380,7 +421,9 @@ def _assembly(pl, p, frames, first: SpatialPose, where: str, world) -> tuple[Spa
         m = motion_between(start, end, here)
         if m.kind == "none":
             continue
-        _check(p.solid, m, world, here, f"observed motion {a.state_name} -> {b.state_name}")
+        _check(
+            p.solid, m, world, here, f"observed motion {a.state_name} -> {b.state_name}", pl.allowed
+        )
         label, macro, basis, known = _names(pl, a, b, m)
         if not known and basis is not SpatialBasis.DERIVED_NOT_GRADUAL and pl.strict:
             raise PlanningError(
@@ -388,7 +431,8 @@ def _assembly(pl, p, frames, first: SpatialPose, where: str, world) -> tuple[Spa
                 "not an edge of the derived spatial transition graph; observe the key frames "
                 "between (strict)"
             )
-        mode, kept = _mode(a, b)
+        local = motion_between(a.pose, b.pose, here)  # the key frames' (table) frame
+        mode, kept = contact_mode(p.solid, work, a.contacts, b.contacts, local)
         steps.append(
             SpatialStep(
                 stage=Stage.ASSEMBLY,
@@ -476,7 +520,7 @@ def _plan(spec: SpatialSceneSpec, strict: bool, graph: Path | None) -> SpatialTa
         if frames[0].state_name != "S":
             first = _at(first, shift=(0, 0, APPROACH_DISTANCE))
         steps.append(_global(pl, p, start, first, world, where))
-        steps += _assembly(pl, p, frames, first, where, world)
+        steps += _assembly(pl, p, frames, first, where, world, work)
         stored.discard(p.name)
         final = table_pose(spec.work_table, frames[-1].pose)
         placed[p.name] = p.solid.transformed(final)
