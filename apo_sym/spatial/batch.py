@@ -18,7 +18,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -31,7 +30,7 @@ from apo_sym.core._batchfront import (
     is_dask,
     use_kernel,
 )
-from apo_sym.spatial.contact import SpatialContact, spatial_row
+from apo_sym.spatial.contact import SpatialContact
 from apo_sym.spatial.states import SPATIAL_STATES, SpatialSignature, spatial_state
 from apo_sym.spatial.tolerance import (
     DEFAULT_SPATIAL_TOLERANCE,
@@ -289,22 +288,25 @@ def _reference(p: np.ndarray, n: np.ndarray, present: np.ndarray, tol: float) ->
 def _exact_decision(
     points: np.ndarray, normals: np.ndarray
 ) -> tuple[SpatialSignature, frozenset[int], frozenset[int]]:
-    """Signature and maintained contacts of one float configuration at its binary values."""
-    from apo_sym.spatial.classification import exact_rank, lineality_support
+    """Signature and maintained contacts of one float configuration at its binary values.
 
-    rows = [
-        spatial_row([Fraction(x) for x in pt], [Fraction(x) for x in nm])
-        for pt, nm in zip(points.tolist(), normals.tolist(), strict=True)
-    ]
-    units = [r[:3] for r in rows]
-    z, zt = lineality_support(rows), lineality_support(units)
-    sig = SpatialSignature(
-        exact_rank(rows),
-        exact_rank([rows[i] for i in sorted(z)]),
-        exact_rank(units),
-        exact_rank([units[i] for i in sorted(zt)]),
-    )
-    return sig, z, zt
+    The points are scaled by one power of two and each normal by its own onto integers
+    (exact; neither changes the state or the supports), so the rows are integer.
+    """
+    from apo_sym.spatial.classification import _normalise, decide_rows
+    from apo_sym.spatial.screw import spatial_row_function
+
+    row = spatial_row_function()
+    ps = _integers(points.tolist())
+    rows = [row(*p, *_integers([nm])[0]) for p, nm in zip(ps, normals.tolist(), strict=True)]
+    return decide_rows(_normalise(rows))
+
+
+def _integers(vectors: list[list[float]]) -> list[tuple[int, ...]]:
+    """*vectors* of finite floats times one power of two that makes them all integers."""
+    ratios = [[x.as_integer_ratio() for x in v] for v in vectors]
+    shift = max((d.bit_length() - 1 for v in ratios for _, d in v), default=0)
+    return [tuple(n << (shift - d.bit_length() + 1) for n, d in v) for v in ratios]
 
 
 def classify_floats(

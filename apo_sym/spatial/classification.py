@@ -3,16 +3,18 @@
 The decision is the signature ``(R, L, P, Λ)`` (see :mod:`apo_sym.spatial.states`),
 computed by exact tests whose cost grows polynomially with the number of contacts:
 
-* ``R`` and ``P`` are ranks, by exact Gaussian elimination over the rationals;
+* ``R`` and ``P`` are ranks, by exact fraction-free elimination of integer rows;
 * the rows inside the lineality space of ``K = cone(rows)`` are the support of a
   maximal non-negative dependence ``Σ λ_i r_i = 0`` (Farkas: ``r_i ∈ lin K`` iff
   ``−r_i ∈ K``), found by exact linear programs in ``7`` variables (cddlib's GMP
   simplex): maximise ``s ≤ 1`` subject to ``r_i · x ≥ s`` for the undecided rows and
   ``r_j · x = 0`` for the rows already proved closed.  If ``s > 0`` no undecided
   row is closed; if ``s = 0`` the dual solution is a non-negative dependence, and
-  the rows it uses are closed.  Each LP decides at least one row, and in practice
-  one or two LPs suffice.  ``L`` is the rank of the closed rows, and the same for
-  the normals (LPs in 4 variables) gives ``Λ``.
+  the rows it uses are closed.  The lineality space is a subspace, so every row in
+  the span of the closed rows is closed too (no LP needed), and each LP but the
+  last raises the rank of that span: at most 7 LPs for any number of rows
+  (positive multiples of one row are given once).  ``L`` is the rank of the closed
+  rows, and the same for the normals (LPs in 4 variables) gives ``Λ``.
 
 What reaches cddlib is normalised first (:func:`normalised_rows`), by changes that
 leave the state unchanged exactly: each row (homogeneous) becomes its primitive
@@ -59,6 +61,7 @@ __all__ = [
     "SpatialClassification",
     "classify",
     "classify_by_double_description",
+    "decide_rows",
     "exact_rank",
     "lineality_support",
     "normalised_rows",
@@ -75,10 +78,14 @@ Vector = tuple[Fraction, ...]
 LP_ENTRY_BITS: int = 4096
 
 
-def _primitive(row: Sequence[Fraction]) -> tuple[int, ...]:
+def _primitive(row: Sequence[Fraction | int]) -> tuple[int, ...]:
     """The primitive integer vector on the ray of *row* (zero stays zero)."""
-    den = math.lcm(*(x.denominator for x in row))
-    ints = [int(x * den) for x in row]
+    if all(type(x) is int for x in row):
+        ints = list(row)
+    else:
+        fractions = [Fraction(x) for x in row]
+        den = math.lcm(*(x.denominator for x in fractions))
+        ints = [int(x * den) for x in fractions]
     g = math.gcd(*ints) or 1
     return tuple(v // g for v in ints)
 
@@ -99,13 +106,7 @@ def normalised_rows(rows: Sequence[Sequence[Fraction]], split: int = 3) -> list[
     InvalidInputError
         If an entry is still longer than :data:`LP_ENTRY_BITS` bits.
     """
-    ints = [_primitive([Fraction(x) for x in r]) for r in rows]
-    common = math.gcd(*(v for r in ints for v in r[split:]))
-    if common > 1:
-        ints = [
-            _primitive([Fraction(v) for v in (*r[:split], *(w // common for w in r[split:]))])
-            for r in ints
-        ]
+    ints = _normalise(rows, split)
     longest = max((abs(v).bit_length() for r in ints for v in r), default=0)
     if longest > LP_ENTRY_BITS:
         raise InvalidInputError(
@@ -115,27 +116,64 @@ def normalised_rows(rows: Sequence[Sequence[Fraction]], split: int = 3) -> list[
     return ints
 
 
+def _normalise(rows: Sequence[Sequence[Fraction | int]], split: int = 3) -> list[tuple[int, ...]]:
+    """:func:`normalised_rows` without the bound (the batch classifier's float rows)."""
+    ints = [_primitive(r) for r in rows]
+    common = math.gcd(*(v for r in ints for v in r[split:]))
+    if common > 1:
+        ints = [_primitive((*r[:split], *(w // common for w in r[split:]))) for r in ints]
+    return ints
+
+
+class _Span:
+    """An integer echelon basis of the span of the vectors added so far (exact, no
+    fractions: each reduction is a cross-multiplication followed by a gcd division)."""
+
+    __slots__ = ("rows",)
+
+    def __init__(self) -> None:
+        self.rows: list[tuple[int, tuple[int, ...]]] = []  # (pivot column, row)
+
+    def reduce(self, v: Sequence[int]) -> tuple[int, ...]:
+        """*v* less its component in the span (zero iff *v* lies in it), up to scale."""
+        w = list(v)
+        for col, b in self.rows:
+            if w[col]:
+                p, q = b[col], w[col]
+                w = [p * x - q * y for x, y in zip(w, b, strict=True)]
+                g = math.gcd(*w)
+                w = [x // g for x in w] if g > 1 else w
+        return tuple(w)
+
+    def add(self, v: Sequence[int]) -> bool:
+        """Add *v*; True if it was independent of the span (the rank grew)."""
+        w = self.reduce(v)
+        col = next((i for i, x in enumerate(w) if x), None)
+        if col is None:
+            return False
+        self.rows.append((col, w))
+        return True
+
+    def __contains__(self, v: Sequence[int]) -> bool:
+        return not any(self.reduce(v))
+
+
+def _integer_rows(vectors: Iterable[Sequence[Fraction | int]]) -> list[tuple[int, ...]]:
+    """Each vector as the primitive integer vector on its ray (its support, span and
+    rank unchanged)."""
+    return [_primitive(v) for v in vectors]
+
+
 def exact_rank(vectors: Sequence[Sequence[Fraction]]) -> int:
-    """Rank of rational vectors by fraction-exact Gaussian elimination.
+    """Rank of rational vectors, exactly (fraction-free elimination on integer rows).
 
     >>> exact_rank([(1, 2, 3), (2, 4, 6), (0, 0, 1)])
     2
+    >>> exact_rank([(Fraction(1, 3), 1), (1, 3)]), exact_rank([])
+    (1, 0)
     """
-    rows = [[Fraction(x) for x in v] for v in vectors]
-    rank = 0
-    width = len(rows[0]) if rows else 0
-    for col in range(width):
-        pivot = next((i for i in range(rank, len(rows)) if rows[i][col] != 0), None)
-        if pivot is None:
-            continue
-        rows[rank], rows[pivot] = rows[pivot], rows[rank]
-        p = rows[rank]
-        for i in range(rank + 1, len(rows)):
-            f = rows[i][col] / p[col]
-            if f:
-                rows[i] = [a - f * b for a, b in zip(rows[i], p, strict=True)]
-        rank += 1
-    return rank
+    span = _Span()
+    return sum(span.add(v) for v in dict.fromkeys(_integer_rows(vectors)))
 
 
 def lineality_support(vectors: Sequence[Sequence[Fraction]]) -> frozenset[int]:
@@ -146,40 +184,65 @@ def lineality_support(vectors: Sequence[Sequence[Fraction]]) -> frozenset[int]:
     a non-negative dependence that proves some undecided rows closed.  Zero vectors
     are always in it.
 
+    The rows are homogeneous: positive multiples of one row are one constraint, given
+    to the LPs once.  The lineality space is a subspace, so every row in the span of
+    the rows proved closed is closed too, without an LP; the closed rows enter the next
+    LP as a basis of their span.  Each LP but the last thus raises that span's rank:
+    at most ``dim + 1`` LPs, however many rows.
+
     >>> sorted(lineality_support([(1, 0), (-1, 0), (0, 1)]))
     [0, 1]
+    >>> sorted(lineality_support([(1, 1), (2, 2), (-1, -1), (0, 0), (1, 0)]))
+    [0, 1, 2, 3]
     """
-    vecs = [tuple(Fraction(x) for x in v) for v in vectors]
-    if not vecs:
+    ints = _integer_rows(vectors)
+    if not ints:
         return frozenset()
-    dim = len(vecs[0])
-    closed = {i for i, v in enumerate(vecs) if not any(v)}
-    undecided = [i for i in range(len(vecs)) if i not in closed]
+    dim = len(ints[0])
+    groups: dict[tuple[int, ...], list[int]] = {}
+    for i, v in enumerate(ints):
+        groups.setdefault(v, []).append(i)
+    closed = {v for v in groups if not any(v)}
+    undecided = [v for v in groups if any(v)]
+    span = _Span()
     while undecided:
-        known = sorted(closed - {i for i, v in enumerate(vecs) if not any(v)})
-        # Variables (x, s): r_i · x − s ≥ 0 (undecided), r_j · x = 0 (closed), 1 − s ≥ 0.
-        array = [[Fraction(0), *vecs[i], Fraction(-1)] for i in undecided]
-        array += [[Fraction(0), *vecs[j], Fraction(0)] for j in known]
-        array.append([Fraction(1)] + [Fraction(0)] * dim + [Fraction(-1)])
-        mat = cdd.gmp.matrix_from_array(
-            array,
-            lin_set=set(range(len(undecided), len(undecided) + len(known))),
-            rep_type=cdd.RepType.INEQUALITY,
-            obj_type=cdd.LPObjType.MAX,
-            obj_func=[Fraction(0)] * (dim + 1) + [Fraction(1)],
-        )
-        lp = cdd.gmp.linprog_from_matrix(mat)
-        cdd.gmp.linprog_solve(lp, cdd.LPSolverType.CRISS_CROSS)  # exact only: module text
-        if lp.status != cdd.LPStatusType.OPTIMAL:  # pragma: no cover - x = s = 0 is feasible
-            raise ApoSymError(f"lineality LP ended with status {lp.status!r}")
-        if lp.obj_value > 0:
+        proved = _lineality_lp(undecided, [b for _, b in span.rows], dim)
+        if not proved:
             break  # every undecided row is positive somewhere on the cone: none is closed
-        proved = {undecided[k] for k, y in lp.dual_solution if k < len(undecided) and y != 0}
-        if not proved:  # pragma: no cover - LP duality guarantees a dependence
-            raise ApoSymError("lineality LP gave no dual certificate")
+        for v in proved:
+            span.add(v)
         closed |= proved
-        undecided = [i for i in undecided if i not in proved]
-    return frozenset(closed)
+        undecided = [v for v in undecided if v not in proved]
+        closed |= {v for v in undecided if v in span}
+        undecided = [v for v in undecided if v not in closed]
+    return frozenset(i for v in closed for i in groups[v])
+
+
+def _lineality_lp(
+    undecided: list[tuple[int, ...]], basis: list[tuple[int, ...]], dim: int
+) -> set[tuple[int, ...]]:
+    """The undecided rows one exact LP proves closed (none: no undecided row is)."""
+    # Variables (x, s): r_i · x − s ≥ 0 (undecided), b · x = 0 (closed span), 1 − s ≥ 0.
+    array = [[0, *v, -1] for v in undecided]
+    array += [[0, *b, 0] for b in basis]
+    array.append([1] + [0] * dim + [-1])
+    mat = cdd.gmp.matrix_from_array(
+        array,
+        lin_set=set(range(len(undecided), len(undecided) + len(basis))),
+        rep_type=cdd.RepType.INEQUALITY,
+        obj_type=cdd.LPObjType.MAX,
+        obj_func=[0] * (dim + 1) + [1],
+    )
+    lp = cdd.gmp.linprog_from_matrix(mat)
+    cdd.gmp.linprog_solve(lp, cdd.LPSolverType.CRISS_CROSS)  # exact only: module text
+    if lp.status != cdd.LPStatusType.OPTIMAL:  # pragma: no cover - x = s = 0 is feasible
+        raise ApoSymError(f"lineality LP ended with status {lp.status!r}")
+    if lp.obj_value > 0:
+        return set()
+    proved = {undecided[k] for k, y in lp.dual_solution if k < len(undecided) and y != 0}
+    if not proved:  # pragma: no cover - LP duality guarantees a dependence
+        raise ApoSymError("lineality LP gave no dual certificate")
+    return proved
 
 
 def signature_of_rows(rows: Sequence[Sequence[Fraction]]) -> SpatialSignature:
@@ -188,16 +251,31 @@ def signature_of_rows(rows: Sequence[Sequence[Fraction]]) -> SpatialSignature:
     >>> signature_of_rows([(0, 0, 1, 0, 0, 0), (0, 0, -1, 0, 0, 0)])
     SpatialSignature(rank=1, lineality=1, normal_rank=1, normal_lineality=1)
     """
-    rows = normalised_rows(rows)
-    normals = [_primitive([Fraction(x) for x in r[:3]]) for r in rows]
+    return decide_rows(normalised_rows(rows))[0]
+
+
+def decide_rows(
+    rows: Sequence[Sequence[int]],
+) -> tuple[SpatialSignature, frozenset[int], frozenset[int]]:
+    """Signature, closed rows and closed normals of integer 6-D rows ``(n, p × n)``.
+
+    The closed rows are the contacts every feasible motion keeps closed; the closed
+    normals (the first three entries) those every feasible translation keeps closed.
+
+    >>> sig, closed, closed_t = decide_rows([(0, 0, 1, 0, 0, 0), (0, 0, -1, 0, 0, 0)])
+    >>> sig.lineality, sorted(closed), sorted(closed_t)
+    (1, [0, 1], [0, 1])
+    """
+    normals = [r[:3] for r in rows]
     closed = lineality_support(rows)
     closed_t = lineality_support(normals)
-    return SpatialSignature(
+    sig = SpatialSignature(
         exact_rank(rows),
         exact_rank([rows[i] for i in sorted(closed)]),
         exact_rank(normals),
         exact_rank([normals[i] for i in sorted(closed_t)]),
     )
+    return sig, closed, closed_t
 
 
 @dataclass(frozen=True)
@@ -342,16 +420,7 @@ def classify(
         from apo_sym.spatial.batch import classify_floats
 
         return classify_floats(cs, tol)
-    rows = normalised_rows([c.row for c in cs])
-    normals = [_primitive([Fraction(x) for x in r[:3]]) for r in rows]
-    closed = lineality_support(rows)
-    closed_t = lineality_support(normals)
-    sig = SpatialSignature(
-        exact_rank(rows),
-        exact_rank([rows[i] for i in sorted(closed)]),
-        exact_rank(normals),
-        exact_rank([normals[i] for i in sorted(closed_t)]),
-    )
+    sig, closed, closed_t = decide_rows(normalised_rows([c.row for c in cs]))
     return _result(sig, closed, closed_t, cs)
 
 

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import importlib.util
 import itertools
+import sys
 from fractions import Fraction
 
+import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -16,11 +19,14 @@ from apo_sym.spatial import (
     classify,
     classify_by_double_description,
     contact_lemmas_violated,
+    exact_rank,
     general_lemmas_violated,
+    lineality_support,
     planar_to_spatial,
     translation_type_to_spatial,
 )
 
+from ..support.paths import ROOT
 from ..support.spatial_cases import WITNESSES
 from ..support.spatial_strategies import (
     TYPES,
@@ -271,3 +277,59 @@ def test_a_huge_exact_coordinate_next_to_a_float_is_one_clear_error():
 def test_endless_input_is_refused_not_read_forever(contacts):
     with pytest.raises(InvalidContactError):
         classify(contacts)
+
+
+# --- the lineality LPs: as few as the rank allows, the same answer as the route before ----
+
+_CLIFFS = ROOT / "benchmarks" / "cliffs.py"
+_spec = importlib.util.spec_from_file_location("cliffs", _CLIFFS)
+cliffs = importlib.util.module_from_spec(_spec)
+sys.modules["cliffs"] = cliffs
+_spec.loader.exec_module(cliffs)
+
+_small_vectors = st.lists(
+    st.tuples(*[st.integers(-2, 2)] * 4).map(lambda v: tuple(Fraction(x) for x in v)), max_size=12
+)
+
+
+@given(_small_vectors, st.lists(st.tuples(st.integers(0, 11), st.integers(1, 3)), max_size=6))
+def test_lineality_support_and_rank_agree_with_the_route_before(vectors, copies):
+    # positive multiples of rows already there: the merged constraints of the new route
+    vectors = vectors + [tuple(k * x for x in vectors[i]) for i, k in copies if i < len(vectors)]
+    assert lineality_support(vectors) == cliffs.old_lineality_support(vectors)
+    assert exact_rank(vectors) == cliffs.old_exact_rank(vectors)
+
+
+@given(
+    st.lists(
+        st.tuples(st.tuples(*[st.integers(-2, 2)] * 3), st.tuples(*[st.integers(-1, 1)] * 3)),
+        min_size=1,
+        max_size=10,
+    ),
+    st.integers(-3, 3),
+)
+def test_exact_batch_decision_agrees_with_the_route_before(raw, shift):
+    raw = [(p, n) for p, n in raw if any(n)] or [((0, 0, 0), (0, 0, 1))]
+    raw = raw + raw[: len(raw) // 2]  # repeated contacts: one constraint each
+    p = np.array([q for q, _ in raw], dtype=float) * 2.0**shift
+    n = np.array([v for _, v in raw], dtype=float) * 2.0 ** (-shift)
+    assert cliffs.new_spatial_decision(p, n) == cliffs.old_spatial_decision(p, n)
+
+
+def test_the_lineality_lps_are_bounded_by_the_rank_not_the_rows(monkeypatch):
+    from apo_sym.spatial import classification
+
+    calls = []
+    lp = classification._lineality_lp
+    monkeypatch.setattr(
+        classification, "_lineality_lp", lambda *a: calls.append(len(a[0])) or lp(*a)
+    )
+    rng = np.random.default_rng(5)
+    rows = [tuple(int(x) for x in r) for r in rng.integers(-9, 10, size=(300, 6))]
+    assert lineality_support(rows) == frozenset(range(300))  # random rows: all closed
+    assert len(calls) <= 7  # the route before: one LP per few rows, about 50 here
+
+
+def test_the_benchmark_of_the_cliffs_runs_quickly():
+    rows = cliffs.spatial_rows((6,), 1)
+    assert rows and all(r["same_answer"] for r in rows)
