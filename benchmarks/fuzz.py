@@ -5,7 +5,11 @@ The same strategies and properties as the suite's ``tests/test_fuzz.py`` (define
 more examples per target and without stopping at the first failure: each target
 answers or raises one ApoSymError; the command line exits 0 with an empty stderr
 or 2 with one error line, leaves its input unchanged and leaves no partial
-output; a case slower than ``SLOW_SECONDS`` counts as a failure too.
+output; a case using more than ``SLOW_SECONDS`` of CPU time (``HEAVY_SECONDS`` for
+the commands doing real work), of its process and the child processes it waited
+for, counts as a failure too, with its CPU and wall-clock times.  Wall-clock time
+is only a hang guard (``HANG_SECONDS``, ``HEAVY_HANG_SECONDS``): a loaded machine
+makes a case late, not slow.
 
 ``--long`` adds the exhaustive corpora of ``tests/support/broken_files.py`` and
 ``tests/support/broken_outputs.py``: every truncation and every replaced byte
@@ -22,11 +26,20 @@ Each target runs in a child process with a time limit; a child that hangs inside
 code (where no alarm can interrupt it) or dies is reported with the case it was
 running, read from a journal file the child rewrites before every case.
 
+``--budget SECONDS`` bounds the run: a target still running after its budget stops
+before its next case and is reported as cut, with the number of inputs it ran (of
+how many examples, or of how many cases in its corpus); a budgeted corpus is run in
+``STRIDE`` evenly spread passes, so a cut one has been sampled over all its files
+and commands.  The whole run then takes about the number of targets times the
+budget (``--long``: 29 targets; the exhaustive damaged-files corpus alone holds
+about 140,000 command lines, hours of work).
+
 Usage: ``python benchmarks/fuzz.py [--examples N] [--seed S] [--target NAME ...]
-[--timeout SECONDS] [--long | --quick] [--corpus DIR ...]``.  Prints one JSON
-object: per target the inputs tried and their outcomes (``ok``, ``error`` = a clean
-ApoSymError, ``FAILED``), then the failures with their inputs.  Exit status 1 if
-anything failed.
+[--budget SECONDS] [--timeout SECONDS] [--long | --quick] [--corpus DIR ...]``.
+Prints one JSON object: per target the inputs tried, the wall-clock and CPU
+seconds, whether it was cut, and the outcomes (``ok``, ``error`` = a clean
+ApoSymError, ``FAILED``), then the failures with their inputs; a line per target on
+stderr as it ends.  Exit status 1 if anything failed.
 """
 
 from __future__ import annotations
@@ -34,11 +47,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
 import time
 import warnings
+from collections.abc import Iterator
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,6 +75,11 @@ CORPORA = {
 }
 
 
+#: Order of a budgeted corpus: every STRIDE-th case first, then the next offset, so a
+#: corpus cut by its budget has been sampled evenly over all its seeds and commands.
+STRIDE = 16
+
+
 def child_target(name: str, examples: int, seed_value: int) -> None:
     """Run one hypothesis target in this process."""
     from hypothesis import HealthCheck, given, seed, settings
@@ -76,33 +96,55 @@ def child_target(name: str, examples: int, seed_value: int) -> None:
     run()
 
 
-def child_corpus(name: str, full: bool) -> None:
-    """Run every case of one corpus in this process (an outside one: ``corpus: DIR``)."""
+def corpus(name: str, full: bool) -> Iterator:
+    """The cases of one corpus, from scratch (an outside one: ``corpus: DIR``)."""
     if name in CORPORA:
-        cases = CORPORA[name](full)
-    else:
-        cases = broken_files.corpus_cases(Path(name.removeprefix("corpus: ")))
+        return iter(CORPORA[name](full))
+    return broken_files.corpus_cases(Path(name.removeprefix("corpus: ")))
+
+
+def strided(name: str, full: bool) -> Iterator:
+    """Every case of a corpus, in :data:`STRIDE` evenly spread passes."""
+    for offset in range(STRIDE):
+        for k, case in enumerate(corpus(name, full)):
+            if k % STRIDE == offset:
+                yield case
+
+
+def child_corpus(name: str, full: bool, budgeted: bool) -> None:
+    """Run every case of one corpus in this process (evenly spread if *budgeted*)."""
     check = {
         "corpus: outputs": fuzzing.check_output_case,
         "corpus: full disks": fuzzing.check_full_disk_case,
     }.get(name, fuzzing.check_file_case)
-    for case in cases:
+    for case in strided(name, full) if budgeted else corpus(name, full):
         check(case)
 
 
 def child(args: argparse.Namespace) -> None:
-    """Run one target; print its tally as JSON."""
-    fuzzing.TALLY.collect = True
-    fuzzing.TALLY.journal = args.journal
+    """Run one target until done or out of budget; print its tally as JSON."""
+    t = fuzzing.TALLY
+    t.collect = True
+    t.journal = args.journal
+    cut = None
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         fuzzing.warm_up()
-        if args.child.startswith("corpus: "):
-            child_corpus(args.child, args.long)
-        else:
-            child_target(args.child, args.examples, args.seed)
-    t = fuzzing.TALLY
-    print(json.dumps({"tried": t.tried, "outcomes": t.outcomes, "failures": t.failures}))
+        if args.budget is not None:
+            t.deadline = time.monotonic() + args.budget
+        try:
+            if args.child.startswith("corpus: "):
+                child_corpus(args.child, args.long, args.budget is not None)
+            else:
+                child_target(args.child, args.examples, args.seed)
+        except fuzzing.BudgetSpent:
+            cut = f"budget of {args.budget:g} s spent after {sum(t.tried.values())} inputs"
+            if args.child.startswith("corpus: "):
+                cut += f" of the corpus's {sum(1 for _ in corpus(args.child, args.long))}"
+            else:
+                cut += f" of {args.examples} examples"
+    tally = {"tried": t.tried, "outcomes": t.outcomes, "failures": t.failures, "cut": cut}
+    print(json.dumps(tally))
 
 
 def run_child(name: str, args: argparse.Namespace) -> tuple[dict, list[dict], int]:
@@ -112,15 +154,19 @@ def run_child(name: str, args: argparse.Namespace) -> tuple[dict, list[dict], in
     cmd = [sys.executable, __file__, "--child", name, "--examples", str(args.examples)]
     cmd += ["--seed", str(args.seed), "--journal", str(journal)]
     cmd += ["--long"] if args.long else []
-    start = time.perf_counter()
+    cmd += ["--budget", str(args.budget)] if args.budget is not None else []
+    start, cpu = time.perf_counter(), _children_cpu()
     try:
         done = subprocess.run(
-            cmd, capture_output=True, text=True, timeout=args.timeout, check=False
+            cmd, capture_output=True, text=True, timeout=_timeout(args), check=False
         )
         output, died = done.stdout, done.returncode != 0
     except subprocess.TimeoutExpired:
         output, died = "", True
-    entry: dict = {"seconds": round(time.perf_counter() - start, 1)}
+    entry: dict = {
+        "seconds": round(time.perf_counter() - start, 1),
+        "cpu_seconds": round(_children_cpu() - cpu, 1),
+    }
     failures: list[dict] = []
     tried = 0
     if died or not output.strip():
@@ -133,6 +179,8 @@ def run_child(name: str, args: argparse.Namespace) -> tuple[dict, list[dict], in
     else:
         tally = json.loads(output.strip().splitlines()[-1])
         tried = entry["tried"] = sum(tally["tried"].values())
+        if tally["cut"]:
+            entry["cut"] = tally["cut"]
         for sub, outcomes in tally["outcomes"].items():
             entry[sub] = outcomes
         failures += [{"target": t, "problem": p, "input": i} for t, p, i in tally["failures"]]
@@ -140,8 +188,29 @@ def run_child(name: str, args: argparse.Namespace) -> tuple[dict, list[dict], in
     return entry, failures, tried
 
 
+def _children_cpu() -> float:
+    """CPU seconds of the child processes waited for so far."""
+    use = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return use.ru_utime + use.ru_stime
+
+
+def _timeout(args: argparse.Namespace) -> float:
+    """The hang guard of one child: ``--timeout``, or its budget plus a margin for the
+    case running when the budget is spent (at most a heavy case's hang guard)."""
+    if args.timeout is not None:
+        return args.timeout
+    if args.budget is not None:
+        return args.budget + fuzzing.HEAVY_HANG_SECONDS + 120
+    return 7200.0
+
+
 def parent(args: argparse.Namespace) -> int:
-    report: dict = {"examples_per_target": args.examples, "seed": args.seed, "targets": {}}
+    report: dict = {
+        "examples_per_target": args.examples,
+        "seed": args.seed,
+        "budget_per_target_s": args.budget,
+        "targets": {},
+    }
     everything = [*sorted(fuzz_surfaces.ALL_TARGETS), *(CORPORA if args.long or args.quick else ())]
     names = args.target or ([] if args.corpus else everything)
     names += [f"corpus: {Path(d).resolve()}" for d in args.corpus or ()]
@@ -152,8 +221,15 @@ def parent(args: argparse.Namespace) -> int:
         report["targets"][name] = entry
         failures += found
         total += tried
-        print(f"{name}: {entry['tried']} inputs, {entry['seconds']} s", file=sys.stderr, flush=True)
+        cut = f", cut: {entry['cut']}" if "cut" in entry else ""
+        print(
+            f"{name}: {entry['tried']} inputs, {entry['seconds']} s "
+            f"({entry['cpu_seconds']} s CPU){cut}",
+            file=sys.stderr,
+            flush=True,
+        )
     report["inputs_tried"] = total
+    report["cut_targets"] = sorted(n for n, e in report["targets"].items() if "cut" in e)
     report["failures"] = len(failures)
     report["failure_list"] = failures[:200]
     print(json.dumps(report, indent=1))
@@ -167,7 +243,19 @@ def main() -> int:
     parser.add_argument(
         "--target", action="append", choices=[*sorted(fuzz_surfaces.ALL_TARGETS), *CORPORA]
     )
-    parser.add_argument("--timeout", type=float, default=7200, help="seconds per target")
+    parser.add_argument(
+        "--budget",
+        type=float,
+        help="seconds per target: a target still running then stops before its next case "
+        "and is reported as cut (how many inputs it ran); a corpus is then run in evenly "
+        "spread passes",
+    )
+    parser.add_argument(
+        "--timeout",
+        type=float,
+        help="hang guard per target, seconds (default: the budget plus a heavy case's hang "
+        "guard, or 7200)",
+    )
     parser.add_argument(
         "--corpus",
         action="append",

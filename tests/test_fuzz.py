@@ -212,3 +212,106 @@ def test_pose_from_float_refuses_a_rotation_that_is_no_matrix():
         SpatialPose.from_float(None, (0, 0, 0))
     with pytest.raises(ApoSymError):
         SpatialPose.from_float([None, None, None], (0, 0, 0))
+
+
+# --- the long run's clock: CPU time against the limits, wall-clock time as a hang guard ----
+
+
+@pytest.fixture
+def collecting(monkeypatch):
+    """The tally of the long run (failures collected, not raised), fresh."""
+    from .support import fuzzing
+
+    tally = fuzzing.Tally(collect=True)
+    monkeypatch.setattr(fuzzing, "TALLY", tally)
+    return tally
+
+
+def _spin(seconds):
+    import time
+
+    end = time.process_time() + seconds
+    while time.process_time() < end:
+        pass
+
+
+def test_a_case_waiting_on_a_loaded_machine_is_not_slow(monkeypatch, collecting):
+    import time
+
+    from .support import fuzzing
+
+    monkeypatch.setattr(fuzzing, "SLOW_SECONDS", 0.05)
+    fuzzing.guarded("waits", "case", lambda: time.sleep(0.2))  # late, using no CPU
+    assert collecting.failures == [] and collecting.tried == {"waits": 1}
+
+
+def test_a_case_using_cpu_time_is_slow_and_both_clocks_are_reported(monkeypatch, collecting):
+    from .support import fuzzing
+
+    monkeypatch.setattr(fuzzing, "check_speed", _limit(fuzzing.check_speed, 0.05))
+    fuzzing.guarded("spins", "case", lambda: _spin(0.2))
+    [(target, problem, _)] = collecting.failures
+    assert target == "spins" and "s CPU" in problem and "s wall-clock" in problem
+
+
+def _limit(check_speed, limit):
+    return lambda target, case, clock, _=None: check_speed(target, case, clock, limit)
+
+
+def test_the_cpu_time_of_child_processes_counts(monkeypatch, collecting):
+    import subprocess
+    import sys
+
+    from .support import fuzzing
+
+    monkeypatch.setattr(fuzzing, "check_speed", _limit(fuzzing.check_speed, 0.05))
+    spin = "import time\nend = time.process_time() + 0.3\nwhile time.process_time() < end: pass"
+    fuzzing.guarded("child", "case", lambda: subprocess.run([sys.executable, "-c", spin]))
+    [(_, problem, _)] = collecting.failures
+    assert "slow" in problem
+
+
+def test_the_hang_guard_reports_the_cpu_time_used(monkeypatch, collecting):
+    import time
+
+    from .support import fuzzing
+
+    monkeypatch.setattr(fuzzing, "HANG_SECONDS", 0.1)
+    fuzzing.guarded("hangs", "case", lambda: time.sleep(5))
+    [(_, problem, _)] = collecting.failures
+    assert "no answer after 0.1 s wall-clock" in problem and "s CPU" in problem
+
+
+def test_a_spent_budget_stops_the_run_before_the_next_case(collecting):
+    import time
+
+    from .support import fuzzing
+
+    fuzzing.guarded("budget", "first", lambda: None)
+    collecting.deadline = time.monotonic() - 1
+    with pytest.raises(fuzzing.BudgetSpent):
+        fuzzing.guarded("budget", "second", lambda: None)
+    assert collecting.tried == {"budget": 1}
+
+
+def test_a_budgeted_corpus_is_cut_and_says_so():
+    import json
+    import subprocess
+    import sys
+
+    from .support.paths import ROOT
+
+    argv = ["--quick", "--target", "corpus: hostile files", "--budget", "0"]
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "fuzz.py"), *argv],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
+        check=False,
+    )
+    report = json.loads(done.stdout)
+    entry = report["targets"]["corpus: hostile files"]
+    assert report["cut_targets"] == ["corpus: hostile files"]
+    assert entry["cut"].startswith("budget of 0 s spent after 0 inputs of the corpus's")
+    assert entry["tried"] == 0 and entry["cpu_seconds"] >= 0 and "cut:" in done.stderr

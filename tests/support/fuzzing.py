@@ -26,6 +26,7 @@ import itertools
 import json
 import os
 import re
+import resource
 import shutil
 import signal
 import stat
@@ -308,28 +309,79 @@ def executions(draw: Callable) -> tuple[list, list[list], tuple]:
 
 # --- the properties ---------------------------------------------------------------------
 
-#: A case slower than this (seconds) is reported by the long run.
+#: A case taking more CPU time than this (seconds: user + system, of this process and
+#: of the child processes it waited for) is reported by the long run.  CPU time, not
+#: wall-clock time: a loaded machine makes a case late, not slow.
 SLOW_SECONDS = 2.0
-#: The long run interrupts a case after this many seconds and reports it as a hang.
-HANG_SECONDS = 20.0
+#: The same limit (CPU seconds) for the commands that do real work in the long run
+#: (figures drawn, proofs run: ``OutputCommand.heavy`` of ``broken_outputs``).
+HEAVY_SECONDS = 300.0
+#: Hang guard (wall-clock seconds): the long run interrupts a case after this long and
+#: reports it as a hang with the CPU time it used.  Generous, as the machine may be loaded.
+HANG_SECONDS = 60.0
+#: Hang guard (wall-clock seconds) of the heavy commands.
+HEAVY_HANG_SECONDS = 900.0
 
 
 class Hang(BaseException):
-    """Raised by the long run's alarm in a case that takes longer than HANG_SECONDS."""
+    """Raised by the long run's alarm in a case that takes longer than its hang guard."""
+
+
+class BudgetSpent(BaseException):
+    """Raised before a case of the long run when its target's time budget is spent."""
+
+
+def cpu_seconds() -> float:
+    """CPU seconds used so far by this process (every thread) and its waited-for children."""
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+@dataclass
+class Clock:
+    """Wall-clock and CPU seconds of a block (:func:`clocked`)."""
+
+    wall: float = 0.0
+    cpu: float = 0.0
+
+    def __str__(self) -> str:
+        return f"{self.cpu:.1f} s CPU, {self.wall:.1f} s wall-clock"
 
 
 @contextlib.contextmanager
-def hang_alarm() -> Any:
-    """In the long run (``TALLY.collect``), interrupt the block after HANG_SECONDS."""
+def clocked() -> Any:
+    """Measure the block: yields a :class:`Clock` filled in when the block ends."""
+    clock = Clock()
+    wall, cpu = time.perf_counter(), cpu_seconds()
+    try:
+        yield clock
+    finally:
+        clock.wall, clock.cpu = time.perf_counter() - wall, cpu_seconds() - cpu
+
+
+def check_speed(target: str, case: Any, clock: Clock, limit: float = SLOW_SECONDS) -> None:
+    """In the long run, a failure if the case used more than *limit* CPU seconds."""
+    if TALLY.collect and clock.cpu > limit:
+        TALLY.fail(target, case, f"slow: {clock} (limit {limit} s CPU)")
+
+
+@contextlib.contextmanager
+def hang_alarm(seconds: float | None = None) -> Any:
+    """In the long run (``TALLY.collect``), interrupt the block after *seconds* of
+    wall-clock time (default ``HANG_SECONDS``)."""
     if not TALLY.collect:
         yield
         return
+    seconds = HANG_SECONDS if seconds is None else seconds
+    cpu = cpu_seconds()
 
     def ring(signum: int, frame: Any) -> None:
-        raise Hang(f"no answer after {HANG_SECONDS} s")
+        used = cpu_seconds() - cpu
+        raise Hang(f"no answer after {seconds:g} s wall-clock ({used:.1f} s CPU)")
 
     previous = signal.signal(signal.SIGALRM, ring)
-    signal.setitimer(signal.ITIMER_REAL, HANG_SECONDS)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
     try:
         yield
     finally:
@@ -346,8 +398,11 @@ class Tally:
     failures: list[tuple[str, str, str]] = field(default_factory=list)
     collect: bool = False  # True: record failures instead of raising
     journal: Path | None = None  # the long run writes each case here before running it
+    deadline: float | None = None  # time.monotonic() when the long run's budget is spent
 
     def start(self, target: str, case: Any) -> None:
+        if self.deadline is not None and time.monotonic() > self.deadline:
+            raise BudgetSpent(target)
         if self.journal is not None:
             self.journal.write_text(f"{target}\n{_short(case)}\n", encoding="utf-8")
 
@@ -377,22 +432,22 @@ def _short(value: Any, limit: int = 400) -> str:
 def guarded(target: str, case: Any, call: Callable[[], Any]) -> Any:
     """Run *call*: a result or an ApoSymError pass; anything else, or slowness, is a failure."""
     TALLY.start(target, case)
-    start = time.perf_counter()
     result = None
-    try:
-        with hang_alarm():
-            result = call()
-        outcome = "ok"
-    except ApoSymError:
-        outcome = "error"
-    except (Exception, Hang) as exc:
+    with clocked() as clock:
+        try:
+            with hang_alarm():
+                result = call()
+            outcome = "ok"
+        except ApoSymError:
+            outcome = "error"
+        except (Exception, Hang) as exc:
+            outcome = f"{type(exc).__name__}: {_short(str(exc), 200)}"
+    if outcome not in ("ok", "error"):
         TALLY.record(target, "FAILED")
-        TALLY.fail(target, case, f"{type(exc).__name__}: {_short(str(exc), 200)}")
+        TALLY.fail(target, case, outcome)
         return None
-    took = time.perf_counter() - start
     TALLY.record(target, outcome)
-    if TALLY.collect and took > SLOW_SECONDS:
-        TALLY.fail(target, case, f"slow: {took:.1f} s")
+    check_speed(target, case, clock)
     return result
 
 
@@ -424,14 +479,14 @@ def check_classify_batch(case: tuple[Any, Any]) -> None:
         TALLY.fail("classify_batch", case, f"unknown states in {out!r}")
 
 
-def run_cli(argv: list[str]) -> tuple[Any, str, str]:
+def run_cli(argv: list[str], hang: float | None = None) -> tuple[Any, str, str]:
     """``main(argv)`` in this process: (status or exception, stdout, stderr)."""
     from apo_sym.cli.main import main
 
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         try:
-            with hang_alarm():
+            with hang_alarm(hang):
                 status: Any = main(argv)
         except SystemExit as exc:
             status = exc.code
@@ -452,19 +507,20 @@ UNPICKLED = "UNPICKLED"
 
 
 def check_cli(
-    target: str, argv: list[str], case: Any, *, streamed: bool = False
+    target: str, argv: list[str], case: Any, *, streamed: bool = False, heavy: bool = False
 ) -> tuple[Any, str, str]:
     """Run ``apo-sym argv`` and check the one-line-error property; returns what it printed.
 
     Exit status 0 with nothing on stderr, or 2 with exactly one line ``apo-sym
     CMD: error: ...`` and (unless the command prints as it goes, or *streamed*
-    output is printed chunk by chunk) nothing on stdout.  Never a traceback.
+    output is printed chunk by chunk) nothing on stdout.  Never a traceback.  A
+    *heavy* command (real work) has the limits ``HEAVY_SECONDS`` and
+    ``HEAVY_HANG_SECONDS``.
     """
     command = argv[0] if argv else ""
     TALLY.start(target, case)
-    start = time.perf_counter()
-    status, out, err = run_cli(argv)
-    took = time.perf_counter() - start
+    with clocked() as clock:
+        status, out, err = run_cli(argv, HEAVY_HANG_SECONDS if heavy else None)
     if isinstance(status, BaseException):
         TALLY.record(target, "FAILED")
         TALLY.fail(target, case, f"{type(status).__name__} escaped: {_short(str(status), 200)}")
@@ -472,8 +528,7 @@ def check_cli(
     TALLY.record(target, {0: "ok", 2: "error"}.get(status, f"status {status}"))
     for problem in _result_problems(command, status, out, err, streamed):
         TALLY.fail(target, case, problem)
-    if TALLY.collect and took > SLOW_SECONDS:
-        TALLY.fail(target, case, f"slow: {took:.1f} s")
+    check_speed(target, case, clock, HEAVY_SECONDS if heavy else SLOW_SECONDS)
     return status, out, err
 
 
@@ -701,7 +756,7 @@ def check_output_case(case: tuple[Any, str]) -> None:
         argv = _argv(command.argv, loc=out, **inputs)
         blank = command.name == "figures --out" and not TALLY.collect
         with blank_figures() if blank else contextlib.nullcontext():
-            status, _, err = check_cli(target, argv, case)
+            status, _, err = check_cli(target, argv, case, heavy=command.heavy)
         after = snapshot(root)
         must_succeed = locations(command)[location]
         if must_succeed and status != 0:
@@ -937,13 +992,21 @@ def check_full_disk_case(case: tuple[Any, str]) -> None:
             f">/dev/null; echo status=$?; cd {disk} && find . -mindepth 1 | sort"
         )
         TALLY.start(target, case)
-        done = subprocess.run(
-            ["unshare", "--user", "--map-root-user", "--mount", "sh", "-c", script],
-            capture_output=True,
-            text=True,
-            env={**os.environ, "PYTHONPATH": str(ROOT)},
-            check=False,
-        )
+        try:
+            with clocked() as clock:  # the children's CPU time once they are waited for
+                done = subprocess.run(
+                    ["unshare", "--user", "--map-root-user", "--mount", "sh", "-c", script],
+                    capture_output=True,
+                    text=True,
+                    env={**os.environ, "PYTHONPATH": str(ROOT)},
+                    timeout=HEAVY_HANG_SECONDS if command.heavy else HANG_SECONDS,
+                    check=False,
+                )
+        except subprocess.TimeoutExpired:
+            TALLY.record(target, "FAILED")
+            TALLY.fail(target, case, f"no answer after {clock} (the hang guard)")
+            return
+        check_speed(target, case, clock, HEAVY_SECONDS if command.heavy else SLOW_SECONDS)
         if done.returncode != 0 or not done.stdout.startswith("status="):
             TALLY.record(target, "skipped (no tmpfs in a user namespace)")
             return
