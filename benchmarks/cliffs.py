@@ -10,6 +10,15 @@
   ``m`` contacts on a grid of its bottom (many rows on one ray, none closed), and
   the box held from above too (every row closed, many duplicates).
 
+* ``modes``: ``contact_modes`` of ``m`` coplanar contacts (a part lying on a plane,
+  points random on a small integer grid, one normal) with ``planes`` sliding planes
+  each.  The face keeping every contact is cut by ``planes · m`` tangent rows into
+  thousands of cells; the route before (``benchmarks/refinement_before.py``, the
+  refinement as it was, swapped in for the timing) visited every cell for every row,
+  the route now finds the few cells each row cuts for all cells at once (NumPy on
+  the signs of the row on the pool's rays) and splits only those.  The answers
+  (every mode, in order, with its witness) are compared.
+
 Each size is timed both ways in this run (CPU seconds, best of a few) and the two
 answers are compared; the ratio ``before / now`` is printed.  The machine is
 shared: compare the ratios of one run.
@@ -134,6 +143,59 @@ def spatial_configuration(kind: str, m: int, rng: np.random.Generator) -> tuple:
     )
 
 
+# --- the ss-mode refinement before and now -------------------------------------------------
+
+
+def coplanar_contacts(m: int, seed: int) -> list:
+    """*m* contacts of a part lying on the plane ``z = 0``, points on a small grid."""
+    rng = np.random.default_rng(seed)
+    return [((int(x), int(y), 0), (0, 0, 1)) for x, y in rng.integers(-9, 10, size=(m, 2))]
+
+
+def modes_answer(contacts: list, planes: int, before: bool) -> list:
+    """Every mode (kept contacts, tangent signs, dimension, witness), by either route."""
+    from unittest import mock
+
+    from apo_sym.modes import _lattice, contact_modes
+
+    if before:
+        old = _load("refinement_before")
+        with mock.patch.object(_lattice, "refine", old.refine):
+            ms = contact_modes(contacts, planes=planes)
+    else:
+        ms = contact_modes(contacts, planes=planes)
+    return [(m.contacts, m.tangents, m.dim, tuple(m.witness)) for m in ms]
+
+
+def _load(name: str) -> Any:
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, Path(__file__).with_name(f"{name}.py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def modes_rows(sizes: Sequence[int], planes: int, repeat: int) -> list[dict]:
+    out = []
+    for m in sizes:
+        contacts = coplanar_contacts(m, m)
+        before, old = cpu(lambda c=contacts: modes_answer(c, planes, True), repeat)
+        now, new = cpu(lambda c=contacts: modes_answer(c, planes, False), repeat)
+        out.append(
+            {
+                "cliff": f"coplanar modes, planes={planes}",
+                "m": m,
+                "modes": len(new),
+                "before_s": round(before, 4),
+                "now_s": round(now, 4),
+                "ratio": round(before / max(now, 1e-9), 1),
+                "same_answer": old == new,
+            }
+        )
+    return out
+
+
 # --- timing --------------------------------------------------------------------------------
 
 
@@ -174,7 +236,8 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="small sizes (the suite's check)")
     args = parser.parse_args()
     sizes = (8, 40) if args.quick else (100, 300, 1000)
-    rows = spatial_rows(sizes, 1 if args.quick else 2)
+    rows = spatial_rows(sizes, 1)
+    rows += modes_rows((4, 8) if args.quick else (10, 20, 40), 4, 1)
     print(json.dumps({"rows": rows}, indent=1))
 
 

@@ -14,11 +14,21 @@ tight) is a property of the ray, its value on a row is computed once for every c
 that holds it, and the ray combining an adjacent pair is made once per row however
 many cells share the pair.  A cell is its sign vector, the pool indices of its rays,
 its lines and its dimension.
+
+A row cuts few of a face's cells (a hyperplane meets few cells of an arrangement:
+``O(n)`` of ``O(n²)`` in a 3-D face), so the cells a row cuts are found for all cells
+at once, from the signs of the row on the pool's rays (NumPy); only those are split
+one by one, and the signs of every cell are kept in one array.  40 coplanar contacts
+with 4 sliding planes (160 rows, 12,000 modes) thus take seconds, not tens of
+seconds (``benchmarks/cliffs.py``).
 """
 
 from __future__ import annotations
 
+import itertools
 from operator import mul
+
+import numpy as np
 
 from apo_sym.linalg import primitive_int
 
@@ -47,13 +57,21 @@ class Pool:
         self.values.append(value)
         return len(self.vectors) - 1
 
-    def evaluate(self, t: IntVec, bit: int) -> None:
-        """Values of row *t* on every ray; rays with value 0 become tight on *bit*."""
+    def evaluate(self, t: IntVec, bit: int) -> np.ndarray:
+        """Values of row *t* on every ray; rays with value 0 become tight on *bit*.
+
+        Returns the values' signs (int8, one per ray).
+        """
         self.values = [_dot(t, g) for g in self.vectors]
         masks = self.masks
         for i, v in enumerate(self.values):
             if not v:
                 masks[i] |= bit
+        return np.fromiter(((v > 0) - (v < 0) for v in self.values), np.int8, len(self.values))
+
+
+#: A cell while the rows are taken: (pool indices of its rays, lines, dim).
+_Open = tuple[list[int], list[IntVec], int]
 
 
 def refine(
@@ -69,36 +87,96 @@ def refine(
     Row ``r`` is bit ``first_bit + r`` of the masks.  Returns the cells, in the
     order of the signs ``+, 0, −`` of each row in turn, and the pool their ray
     indices refer to.
+
+    A row cuts few of the cells (a hyperplane meets few cells of an arrangement), so
+    which cells it cuts is found for all of them at once, from the signs of its values
+    on the pool's rays; only those cells are split one by one, and the signs of all
+    the cells are kept in one array.
     """
     pool = Pool(rays, masks)
-    cells: list[Cell] = [((), list(range(len(rays))), lines, dim)]
+    cells = _Cells([list(range(len(rays)))], [lines], [dim])
     for r, t in enumerate(rows):
-        b = 1 << (first_bit + r)
-        pool.evaluate(t, b)
+        cells.take(t, 1 << (first_bit + r), pool)
+    return cells.result(), pool
+
+
+class _Cells:
+    """The cells of a refinement: rays (pool indices), lines, dims and signs so far."""
+
+    __slots__ = ("dims", "ids", "key", "lines", "signs")
+
+    def __init__(self, ids: list[list[int]], lines: list[list[IntVec]], dims: list[int]) -> None:
+        self.ids = ids
+        self.lines = lines  # the distinct lists of lines; cells share them
+        self.key = np.zeros(len(ids), dtype=np.int64)  # each cell's list of lines
+        self.dims = dims
+        self.signs = np.zeros((len(ids), 0), dtype=np.int8)  # cells × rows taken
+
+    def take(self, t: IntVec, b: int, pool: Pool) -> None:
+        """Cut every cell by row *t* (bit *b*): each cut cell is replaced by its three
+        parts (``+, 0, −``), and every cell gets the row's sign on it."""
+        low, high = self._extremes(pool.evaluate(t, b))
+        cuts = {k: _line_cut(self.lines[k], t, b, pool) for k in set(self.key.tolist())}
+        cuts = {k: c for k, c in cuts.items() if c is not None}
+        split = (low < 0) & (high > 0)
+        if cuts:
+            split |= np.isin(self.key, list(cuts))
+        counts = np.where(split, 3, 1)
+        parent = np.repeat(np.arange(len(self.ids)), counts)
+        column = np.where(high > 0, 1, np.where(low < 0, -1, 0)).astype(np.int8)[parent]
+        at = (np.cumsum(counts) - counts)[split]
+        column[at], column[at + 1], column[at + 2] = 1, 0, -1
+        old = self.ids
+        self.ids = [old[k] for k in parent.tolist()]
+        self.dims = [self.dims[k] for k in parent.tolist()]
+        self.key = self.key[parent]
+        self.signs = np.concatenate([self.signs[parent], column[:, None]], axis=1)
         made: dict[tuple[int, int], int] = {}  # the new ray of an adjacent pair, per row
-        lined: dict[int, _LineCut | None] = {}  # the cut of a list of lines (cells share them)
-        nxt: list[Cell] = []
-        for cell in cells:
-            key = id(cell[2])
-            if key not in lined:
-                lined[key] = _line_cut(cell[2], t, b, pool) if cell[2] else None
-            cut = lined[key]
-            if cut is not None:
-                nxt.extend(cut.split(cell, pool))
-            else:
-                nxt.extend(_split_rays(cell, b, pool, made))
-        cells = nxt
-    return cells, pool
+        for k, a in zip(np.flatnonzero(split).tolist(), at.tolist(), strict=True):
+            cut = cuts.get(int(self.key[a]))
+            cell = (old[k], self.lines[self.key[a]], self.dims[a])
+            parts = cut.split(cell, pool) if cut else _split_rays(cell, b, pool, made)
+            if cut:
+                self.key[a : a + 3] = self._lines_key(cut.lines)
+            self.ids[a : a + 3] = [ids for ids, _, _ in parts]
+            self.dims[a : a + 3] = [d for _, _, d in parts]
+
+    def _lines_key(self, lines: list[IntVec]) -> int:
+        for k, known in enumerate(self.lines):
+            if known is lines:
+                return k
+        self.lines.append(lines)
+        return len(self.lines) - 1
+
+    def _extremes(self, ray_signs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Smallest and largest sign of a row on each cell's rays (0 without rays)."""
+        counts = np.fromiter(map(len, self.ids), np.int64, len(self.ids))
+        low = np.zeros(len(self.ids), dtype=np.int8)
+        high = np.zeros(len(self.ids), dtype=np.int8)
+        full = counts > 0
+        if full.any():
+            flat = np.fromiter(itertools.chain.from_iterable(self.ids), np.int64, int(counts.sum()))
+            values = ray_signs[flat]
+            starts = (np.cumsum(counts) - counts)[full]
+            low[full] = np.minimum.reduceat(values, starts)
+            high[full] = np.maximum.reduceat(values, starts)
+        return low, high
+
+    def result(self) -> list[Cell]:
+        lines = [self.lines[k] for k in self.key.tolist()]
+        return [
+            (tuple(sg), ids, ls, d)
+            for sg, ids, ls, d in zip(self.signs.tolist(), self.ids, lines, self.dims, strict=True)
+        ]
 
 
-def _split_rays(cell: Cell, b: int, pool: Pool, made: dict[tuple[int, int], int]) -> list[Cell]:
-    """A cut by a row zero on the lines: one cell if it has one sign on the rays, else three."""
-    signs, ids, lines, dim = cell
+def _split_rays(cell: _Open, b: int, pool: Pool, made: dict[tuple[int, int], int]) -> list[_Open]:
+    """A cell cut by a row zero on its lines, positive on some ray and negative on
+    another: its three parts."""
+    ids, lines, dim = cell
     values = pool.values
     pos = [i for i in ids if values[i] > 0]
     neg = [i for i in ids if values[i] < 0]
-    if not pos or not neg:
-        return [((*signs, 1 if pos else (-1 if neg else 0)), ids, lines, dim)]
     zero = [i for i in ids if not values[i]]
     masks = pool.masks
     cell_masks = [masks[h] for h in ids]
@@ -116,11 +194,7 @@ def _split_rays(cell: Cell, b: int, pool: Pool, made: dict[tuple[int, int], int]
                 g = primitive_int(tuple(vi * y + vj * x for x, y in zip(gi, gj, strict=True)))
                 h = made[(i, j)] = pool.add(g, common | b, 0)
             zero.append(h)
-    return [
-        ((*signs, 1), pos + zero, lines, dim),
-        ((*signs, 0), zero, lines, dim - 1),
-        ((*signs, -1), neg + zero, lines, dim),
-    ]
+    return [(pos + zero, lines, dim), (zero, lines, dim - 1), (neg + zero, lines, dim)]
 
 
 class _LineCut:
@@ -141,8 +215,8 @@ class _LineCut:
         self.down = pool.add(tuple(-x for x in l0), b - 1, -a0)
         self.projected: dict[int, int] = {}
 
-    def split(self, cell: Cell, pool: Pool) -> list[Cell]:
-        signs, ids, _, dim = cell
+    def split(self, cell: _Open, pool: Pool) -> list[_Open]:
+        ids, _, dim = cell
         proj = []
         for i in ids:
             v = pool.values[i]
@@ -155,9 +229,9 @@ class _LineCut:
                 h = self.projected[i] = pool.add(g, pool.masks[i] | self.b, 0)
             proj.append(h)
         return [
-            ((*signs, 1), [*proj, self.up], self.lines, dim),
-            ((*signs, 0), proj, self.lines, dim - 1),
-            ((*signs, -1), [*proj, self.down], self.lines, dim),
+            ([*proj, self.up], self.lines, dim),
+            (proj, self.lines, dim - 1),
+            ([*proj, self.down], self.lines, dim),
         ]
 
 
