@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import pytest
 from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from .support.broken_files import hostile_cases
 from .support.broken_outputs import COMMANDS, locations
@@ -315,3 +316,28 @@ def test_a_budgeted_corpus_is_cut_and_says_so():
     assert report["cut_targets"] == ["corpus: hostile files"]
     assert entry["cut"].startswith("budget of 0 s spent after 0 inputs of the corpus's")
     assert entry["tried"] == 0 and entry["cpu_seconds"] >= 0 and "cut:" in done.stderr
+
+
+def _scribble(value):
+    """Change every list and mapping inside *value* in place (what a later replacement may do)."""
+    if isinstance(value, list):
+        for item in value:
+            _scribble(item)
+        value.append("changed")
+    elif isinstance(value, dict):
+        for item in list(value.values()):
+            _scribble(item)
+        value["changed"] = True
+
+
+@settings(max_examples=300, deadline=None, database=None)
+@given(st.data())
+def test_the_spatial_scene_strategy_never_changes_its_constants(data):
+    import copy
+
+    from .support import fuzz_solids
+
+    before = copy.deepcopy(fuzz_solids.SCENE_CONSTANTS)
+    scene, _ = data.draw(fuzz_solids.scene_cases())
+    _scribble(scene)
+    assert fuzz_solids.SCENE_CONSTANTS == before

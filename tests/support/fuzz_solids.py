@@ -296,10 +296,13 @@ def _paths(data: Any, prefix: tuple = ()) -> list[tuple]:
     return out
 
 
+#: Replacement values drawn as they are (the lists and mappings among them are copied
+#: before they go into a scene, which a later replacement may change).
+SCENE_CONSTANTS = ("1e300", "4d", "3d", "", "table", "box", [], {}, [1, 2], [1e300, 19, 50])
 _scene_values = st.one_of(
     fuzzing.numbers,
     fuzzing.junk,
-    st.sampled_from(["1e300", "4d", "3d", "", "table", "box", [], {}, [1, 2], [1e300, 19, 50]]),
+    st.sampled_from(SCENE_CONSTANTS),
     st.lists(fuzzing.mostly_small, max_size=5),
 )
 
@@ -315,7 +318,9 @@ def scene_cases(draw: Callable) -> tuple[dict, bool]:
         holder = data
         for key in path[:-1]:
             holder = holder[key]
-        holder[path[-1]] = draw(_scene_values)
+        # a copy: a second replacement inside a drawn [1, 2] would change the constant
+        # itself, and hypothesis then finds the strategy inconsistent (the run stops)
+        holder[path[-1]] = copy.deepcopy(draw(_scene_values))
     return data, draw(st.booleans())
 
 
