@@ -48,6 +48,7 @@ import argparse
 import json
 import os
 import resource
+import signal
 import subprocess
 import sys
 import tempfile
@@ -161,8 +162,10 @@ def run_child(name: str, args: argparse.Namespace) -> tuple[dict, list[dict], in
             cmd, capture_output=True, text=True, timeout=_timeout(args), check=False
         )
         output, died = done.stdout, done.returncode != 0
+        why = death(done.returncode, done.stderr)
     except subprocess.TimeoutExpired:
         output, died = "", True
+        why = f"hang: the process did not finish in {_timeout(args):g} s"
     entry: dict = {
         "seconds": round(time.perf_counter() - start, 1),
         "cpu_seconds": round(_children_cpu() - cpu, 1),
@@ -172,9 +175,7 @@ def run_child(name: str, args: argparse.Namespace) -> tuple[dict, list[dict], in
     if died or not output.strip():
         last = journal.read_text(encoding="utf-8") if journal.exists() else ""
         _, _, case = last.partition("\n")
-        failures.append(
-            {"target": name, "problem": "hang or crash of the process", "input": case.strip()}
-        )
+        failures.append({"target": name, "problem": why, "input": case.strip()})
         entry["tried"] = "unknown (process did not finish)"
     else:
         tally = json.loads(output.strip().splitlines()[-1])
@@ -186,6 +187,16 @@ def run_child(name: str, args: argparse.Namespace) -> tuple[dict, list[dict], in
         failures += [{"target": t, "problem": p, "input": i} for t, p, i in tally["failures"]]
     journal.unlink(missing_ok=True)
     return entry, failures, tried
+
+
+def death(status: int, stderr: str) -> str:
+    """What ended a child that printed no tally: its signal or status, and the last line
+    of its stderr (the exception that escaped, or the C library's message)."""
+    lines = [line for line in stderr.splitlines() if line.strip()]
+    last = lines[-1][:300] if lines else "nothing on stderr"
+    if status < 0:
+        return f"the process was killed by {signal.Signals(-status).name}: {last}"
+    return f"the process ended with status {status}: {last}"
 
 
 def _children_cpu() -> float:

@@ -341,3 +341,19 @@ def test_the_spatial_scene_strategy_never_changes_its_constants(data):
     scene, _ = data.draw(fuzz_solids.scene_cases())
     _scribble(scene)
     assert fuzz_solids.SCENE_CONSTANTS == before
+
+
+def test_a_dead_child_is_reported_by_its_signal_or_exception():
+    import importlib.util
+
+    from .support.paths import ROOT
+
+    spec = importlib.util.spec_from_file_location("fuzz_run", ROOT / "benchmarks" / "fuzz.py")
+    run = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(run)
+    err = "Traceback (most recent call last):\n  ...\nhypothesis.errors.Flaky: Inconsistent\n"
+    assert (
+        run.death(1, err)
+        == "the process ended with status 1: hypothesis.errors.Flaky: Inconsistent"
+    )
+    assert run.death(-11, "") == "the process was killed by SIGSEGV: nothing on stderr"
