@@ -357,3 +357,25 @@ def test_a_dead_child_is_reported_by_its_signal_or_exception():
         == "the process ended with status 1: hypothesis.errors.Flaky: Inconsistent"
     )
     assert run.death(-11, "") == "the process was killed by SIGSEGV: nothing on stderr"
+
+
+def test_figures_modes_reads_no_states_so_a_bad_one_does_not_fail_early():
+    from .support.fuzzing import _fails_early
+
+    assert not _fails_early(["figures", "--modes", "--states", "{directory}"])  # it draws
+    assert _fails_early(["figures", "--modes", "--spatial", "--states", "{directory}"])
+    assert _fails_early(["figures", "--states", "{directory}"])
+
+
+def test_a_full_disk_case_is_allowed_the_cpu_time_of_a_fresh_interpreter(monkeypatch, tmp_path):
+    import sys
+    from types import SimpleNamespace
+
+    from .support import fuzzing
+
+    monkeypatch.setattr(fuzzing, "_FRESH_RUNS", {})
+    spin = "import time\nend = time.process_time() + 0.3\nwhile time.process_time() < end: pass"
+    command = SimpleNamespace(name="spin")
+    argv = [sys.executable, "-c", spin, str(tmp_path / "disk" / "out")]
+    assert fuzzing.fresh_run_cpu(command, argv, tmp_path / "disk" / "out") >= 0.25
+    assert fuzzing.fresh_run_cpu(command, ["false"], tmp_path) == fuzzing._FRESH_RUNS["spin"]

@@ -906,10 +906,9 @@ def _fails_early(argv: list[str]) -> bool:
     pairs = dict(zip(argv, [*argv[1:], None], strict=True))
     command = argv[0]
     if command == "figures":
-        return ("--modes" in argv and "--spatial" in argv) or pairs.get("--states") not in (
-            None,
-            "{json}",
-        )
+        if "--modes" in argv:  # draws the mode figures, reading neither --states nor
+            return "--spatial" in argv  # --transitions: early only if refused with --spatial
+        return pairs.get("--states") not in (None, "{json}")
     if command == "prove":
         return pairs.get("--workers") is not None or pairs.get("--out") == ""
     return (
@@ -949,6 +948,38 @@ def check_options(argv: list[str]) -> None:
             TALLY.fail(target, argv, f"left behind: {leftovers(root)}")
     finally:
         shutil.rmtree(root, ignore_errors=True)
+
+
+_FRESH_RUNS: dict[str, float] = {}
+
+
+def fresh_run_cpu(command: Any, argv: list[str], loc: Path) -> float:
+    """CPU seconds of *argv* (a command line in a new interpreter) run once, unrecorded,
+    with its output *loc* moved to the disk of ``tempfile``: what a full-disk case pays
+    before the disk matters (the interpreter's start and the imports), which the
+    in-process cases paid in :func:`warm_up`.  Measured once per command in the run."""
+    import subprocess
+
+    from .paths import ROOT
+
+    if command.name not in _FRESH_RUNS:
+        roomy = Path(tempfile.mkdtemp(prefix="apo-sym-fuzz-"))
+        line = [a.replace(str(loc), str(roomy / "out")) for a in argv]
+        try:
+            with clocked() as clock:
+                subprocess.run(
+                    line,
+                    capture_output=True,
+                    env={**os.environ, "PYTHONPATH": str(ROOT)},
+                    timeout=HANG_SECONDS,
+                    check=False,
+                )
+        except subprocess.TimeoutExpired:
+            pass
+        finally:
+            shutil.rmtree(roomy, ignore_errors=True)
+        _FRESH_RUNS[command.name] = clock.cpu
+    return _FRESH_RUNS[command.name]
 
 
 #: Sizes of the tmpfs a full-disk case writes to: from nothing fitting to most fitting.
@@ -1006,10 +1037,15 @@ def check_full_disk_case(case: tuple[Any, str]) -> None:
             TALLY.record(target, "FAILED")
             TALLY.fail(target, case, f"no answer after {clock} (the hang guard)")
             return
-        check_speed(target, case, clock, HEAVY_SECONDS if command.heavy else SLOW_SECONDS)
         if done.returncode != 0 or not done.stdout.startswith("status="):
             TALLY.record(target, "skipped (no tmpfs in a user namespace)")
             return
+        limit = (
+            HEAVY_SECONDS
+            if command.heavy
+            else SLOW_SECONDS + fresh_run_cpu(command, argv, disk / "out")
+        )
+        check_speed(target, case, clock, limit)
         status_line, *listing = done.stdout.split("\n")
         status = int(status_line.removeprefix("status="))
         files = {Path(line).name for line in listing if line.strip()}
