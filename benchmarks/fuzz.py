@@ -29,8 +29,9 @@ running, read from a journal file the child rewrites before every case.
 ``--budget SECONDS`` bounds the run: a target still running after its budget stops
 before its next case and is reported as cut, with the number of inputs it ran (of
 how many examples, or of how many cases in its corpus); a budgeted corpus is run in
-``STRIDE`` evenly spread passes, so a cut one has been sampled over all its files
-and commands.  The whole run then takes about the number of targets times the
+``STRIDE`` evenly spread passes, in an order drawn from ``--seed``, so a cut one
+has been sampled over all its files and commands, and runs of other seeds sample
+other cases.  The whole run then takes about the number of targets times the
 budget (``--long``: 29 targets; the exhaustive damaged-files corpus alone holds
 about 140,000 command lines, hours of work).
 
@@ -47,6 +48,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import random
 import resource
 import signal
 import subprocess
@@ -104,21 +106,22 @@ def corpus(name: str, full: bool) -> Iterator:
     return broken_files.corpus_cases(Path(name.removeprefix("corpus: ")))
 
 
-def strided(name: str, full: bool) -> Iterator:
-    """Every case of a corpus, in :data:`STRIDE` evenly spread passes."""
-    for offset in range(STRIDE):
+def strided(name: str, full: bool, seed_value: int) -> Iterator:
+    """Every case of a corpus, in :data:`STRIDE` evenly spread passes (their order
+    drawn from the seed, so runs cut by their budget sample different cases)."""
+    for offset in random.Random(seed_value).sample(range(STRIDE), STRIDE):
         for k, case in enumerate(corpus(name, full)):
             if k % STRIDE == offset:
                 yield case
 
 
-def child_corpus(name: str, full: bool, budgeted: bool) -> None:
+def child_corpus(name: str, full: bool, budgeted: bool, seed_value: int) -> None:
     """Run every case of one corpus in this process (evenly spread if *budgeted*)."""
     check = {
         "corpus: outputs": fuzzing.check_output_case,
         "corpus: full disks": fuzzing.check_full_disk_case,
     }.get(name, fuzzing.check_file_case)
-    for case in strided(name, full) if budgeted else corpus(name, full):
+    for case in strided(name, full, seed_value) if budgeted else corpus(name, full):
         check(case)
 
 
@@ -135,7 +138,7 @@ def child(args: argparse.Namespace) -> None:
             t.deadline = time.monotonic() + args.budget
         try:
             if args.child.startswith("corpus: "):
-                child_corpus(args.child, args.long, args.budget is not None)
+                child_corpus(args.child, args.long, args.budget is not None, args.seed)
             else:
                 child_target(args.child, args.examples, args.seed)
         except fuzzing.BudgetSpent:
