@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import pytest
 from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from .support.broken_files import hostile_cases
 from .support.broken_outputs import COMMANDS, locations
@@ -212,3 +213,169 @@ def test_pose_from_float_refuses_a_rotation_that_is_no_matrix():
         SpatialPose.from_float(None, (0, 0, 0))
     with pytest.raises(ApoSymError):
         SpatialPose.from_float([None, None, None], (0, 0, 0))
+
+
+# --- the long run's clock: CPU time against the limits, wall-clock time as a hang guard ----
+
+
+@pytest.fixture
+def collecting(monkeypatch):
+    """The tally of the long run (failures collected, not raised), fresh."""
+    from .support import fuzzing
+
+    tally = fuzzing.Tally(collect=True)
+    monkeypatch.setattr(fuzzing, "TALLY", tally)
+    return tally
+
+
+def _spin(seconds):
+    import time
+
+    end = time.process_time() + seconds
+    while time.process_time() < end:
+        pass
+
+
+def test_a_case_waiting_on_a_loaded_machine_is_not_slow(monkeypatch, collecting):
+    import time
+
+    from .support import fuzzing
+
+    monkeypatch.setattr(fuzzing, "SLOW_SECONDS", 0.05)
+    fuzzing.guarded("waits", "case", lambda: time.sleep(0.2))  # late, using no CPU
+    assert collecting.failures == [] and collecting.tried == {"waits": 1}
+
+
+def test_a_case_using_cpu_time_is_slow_and_both_clocks_are_reported(monkeypatch, collecting):
+    from .support import fuzzing
+
+    monkeypatch.setattr(fuzzing, "check_speed", _limit(fuzzing.check_speed, 0.05))
+    fuzzing.guarded("spins", "case", lambda: _spin(0.2))
+    [(target, problem, _)] = collecting.failures
+    assert target == "spins" and "s CPU" in problem and "s wall-clock" in problem
+
+
+def _limit(check_speed, limit):
+    return lambda target, case, clock, _=None: check_speed(target, case, clock, limit)
+
+
+def test_the_cpu_time_of_child_processes_counts(monkeypatch, collecting):
+    import subprocess
+    import sys
+
+    from .support import fuzzing
+
+    monkeypatch.setattr(fuzzing, "check_speed", _limit(fuzzing.check_speed, 0.05))
+    spin = "import time\nend = time.process_time() + 0.3\nwhile time.process_time() < end: pass"
+    fuzzing.guarded("child", "case", lambda: subprocess.run([sys.executable, "-c", spin]))
+    [(_, problem, _)] = collecting.failures
+    assert "slow" in problem
+
+
+def test_the_hang_guard_reports_the_cpu_time_used(monkeypatch, collecting):
+    import time
+
+    from .support import fuzzing
+
+    monkeypatch.setattr(fuzzing, "HANG_SECONDS", 0.1)
+    fuzzing.guarded("hangs", "case", lambda: time.sleep(5))
+    [(_, problem, _)] = collecting.failures
+    assert "no answer after 0.1 s wall-clock" in problem and "s CPU" in problem
+
+
+def test_a_spent_budget_stops_the_run_before_the_next_case(collecting):
+    import time
+
+    from .support import fuzzing
+
+    fuzzing.guarded("budget", "first", lambda: None)
+    collecting.deadline = time.monotonic() - 1
+    with pytest.raises(fuzzing.BudgetSpent):
+        fuzzing.guarded("budget", "second", lambda: None)
+    assert collecting.tried == {"budget": 1}
+
+
+def test_a_budgeted_corpus_is_cut_and_says_so():
+    import json
+    import subprocess
+    import sys
+
+    from .support.paths import ROOT
+
+    argv = ["--quick", "--target", "corpus: hostile files", "--budget", "0"]
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "fuzz.py"), *argv],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
+        check=False,
+    )
+    report = json.loads(done.stdout)
+    entry = report["targets"]["corpus: hostile files"]
+    assert report["cut_targets"] == ["corpus: hostile files"]
+    assert entry["cut"].startswith("budget of 0 s spent after 0 inputs of the corpus's")
+    assert entry["tried"] == 0 and entry["cpu_seconds"] >= 0 and "cut:" in done.stderr
+
+
+def _scribble(value):
+    """Change every list and mapping inside *value* in place (what a later replacement may do)."""
+    if isinstance(value, list):
+        for item in value:
+            _scribble(item)
+        value.append("changed")
+    elif isinstance(value, dict):
+        for item in list(value.values()):
+            _scribble(item)
+        value["changed"] = True
+
+
+@settings(max_examples=300, deadline=None, database=None)
+@given(st.data())
+def test_the_spatial_scene_strategy_never_changes_its_constants(data):
+    import copy
+
+    from .support import fuzz_solids
+
+    before = copy.deepcopy(fuzz_solids.SCENE_CONSTANTS)
+    scene, _ = data.draw(fuzz_solids.scene_cases())
+    _scribble(scene)
+    assert fuzz_solids.SCENE_CONSTANTS == before
+
+
+def test_a_dead_child_is_reported_by_its_signal_or_exception():
+    import importlib.util
+
+    from .support.paths import ROOT
+
+    spec = importlib.util.spec_from_file_location("fuzz_run", ROOT / "benchmarks" / "fuzz.py")
+    run = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(run)
+    err = "Traceback (most recent call last):\n  ...\nhypothesis.errors.Flaky: Inconsistent\n"
+    assert (
+        run.death(1, err)
+        == "the process ended with status 1: hypothesis.errors.Flaky: Inconsistent"
+    )
+    assert run.death(-11, "") == "the process was killed by SIGSEGV: nothing on stderr"
+
+
+def test_figures_modes_reads_no_states_so_a_bad_one_does_not_fail_early():
+    from .support.fuzzing import _fails_early
+
+    assert not _fails_early(["figures", "--modes", "--states", "{directory}"])  # it draws
+    assert _fails_early(["figures", "--modes", "--spatial", "--states", "{directory}"])
+    assert _fails_early(["figures", "--states", "{directory}"])
+
+
+def test_a_full_disk_case_is_allowed_the_cpu_time_of_a_fresh_interpreter(monkeypatch, tmp_path):
+    import sys
+    from types import SimpleNamespace
+
+    from .support import fuzzing
+
+    monkeypatch.setattr(fuzzing, "_FRESH_RUNS", {})
+    spin = "import time\nend = time.process_time() + 0.3\nwhile time.process_time() < end: pass"
+    command = SimpleNamespace(name="spin")
+    argv = [sys.executable, "-c", spin, str(tmp_path / "disk" / "out")]
+    assert fuzzing.fresh_run_cpu(command, argv, tmp_path / "disk" / "out") >= 0.25
+    assert fuzzing.fresh_run_cpu(command, ["false"], tmp_path) == fuzzing._FRESH_RUNS["spin"]
