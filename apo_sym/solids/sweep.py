@@ -94,8 +94,9 @@ MAX_SWEEP_DEPTH = 10
 MAX_SWEEP_INTERVALS = 4096
 #: The screw paths: the advance in proportion to the angle or to the Cayley parameter.
 SCREW_PATHS = ("angle", "cayley")
-#: Largest magnitude of a screw's exact data (axis point and direction coordinates,
-#: half-turn, advance; unitless bound): the sweep measures angles in floats.
+#: Largest magnitude of a motion's exact data (a translation direction's coordinates; a
+#: screw's axis point and direction coordinates, half-turn, advance; unitless bound):
+#: the sweep measures angles in floats.
 SCREW_MAGNITUDE_LIMIT = 10**100
 _START_STEP = math.pi / 8  # initial intervals of at most this angle (radians)
 
@@ -166,7 +167,8 @@ def translation_vector(direction: Sequence[Any], distance: Any) -> Vector3:
     >>> [float(x) for x in translation_vector((1, 1, 0), math.sqrt(2))]
     [1.0, 1.0, 0.0]
     """
-    d = _vec(direction, "translation direction")
+    d = tuple(_bounded(x, "a translation direction coordinate")
+              for x in _vec(direction, "translation direction"))  # fmt: skip
     if not any(d):
         raise InvalidGeometryError("translation direction must be non-zero")
     length = _number(distance, "translation distance")
@@ -177,7 +179,7 @@ def translation_vector(direction: Sequence[Any], distance: Any) -> Vector3:
         s = as_rational(distance, "translation distance") / lo
     else:
         fine = POSE_DENOMINATOR * math.ceil(hi)
-        s = Fraction(round(length / float(hi) * fine), fine)
+        s = Fraction(round(Fraction(length) / hi * fine), fine)  # exact: no float overflow
     return (s * d[0], s * d[1], s * d[2])
 
 

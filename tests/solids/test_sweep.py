@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from apo_sym.errors import InvalidGeometryError, InvalidInputError
 from apo_sym.solids.penetration import penetrates
 from apo_sym.solids.polyhedra import ConvexPolyhedron, Solid, box
+from apo_sym.solids.poses import POSE_DENOMINATOR
 from apo_sym.solids.sweep import (
     Screw,
     screw_is_free,
@@ -175,3 +176,12 @@ def test_bad_motions_are_refused_clearly():
         screw_motion_is_free(CUBE, TABLE, "turn")
     with pytest.raises(InvalidInputError, match="obstacles"):
         translation_is_free(CUBE, 3, (1, 0, 0), 1)
+
+
+def test_huge_translation_directions_are_refused_or_exact():
+    """A direction beyond the magnitude limit is one clear error, not an OverflowError;
+    a large one within it is measured exactly (no float of the direction's length)."""
+    with pytest.raises(InvalidInputError, match="SCREW_MAGNITUDE_LIMIT"):
+        translation_is_free(CUBE, TABLE, (4, 10**400, 0), 1)
+    v = translation_vector((0, 10**90, 0), math.sqrt(2))
+    assert v[0] == v[2] == 0 and abs(float(v[1]) - math.sqrt(2)) <= 1 / POSE_DENOMINATOR
