@@ -598,9 +598,9 @@ def _parquet_stream(path: Path, chunk: int) -> ConfigurationStream:
     try:
         reader = pq.ParquetFile(path)
         schema = reader.schema_arrow
-    except (pa.ArrowException, OSError) as exc:
+        names = schema.names
+    except (pa.ArrowException, OSError, UnicodeDecodeError) as exc:  # a name not UTF-8 too
         raise InputFileError(f"{path}: not a readable Parquet file ({error_reason(exc)})") from None
-    names = schema.names
     d = next((d for d, header in _HEADERS.items() if sorted(names) == sorted(header)), None)
     if d is None:
         raise InputFileError(
@@ -624,11 +624,11 @@ def _parquet_rows(
     while True:
         try:
             batch = next(batches, None)
-        except (arrow_error, OSError) as exc:  # a damaged page, found when it is read
+            columns = None if batch is None else batch.to_pydict()
+        except (arrow_error, OSError, UnicodeDecodeError) as exc:  # a damaged page, when read
             raise InputFileError(f"{path}: unreadable Parquet data ({error_reason(exc)})") from None
-        if batch is None:
+        if columns is None:
             return
-        columns = batch.to_pydict()
         yield from zip(*(columns[h] for h in header), strict=True)
 
 

@@ -73,6 +73,8 @@ def read_npy_header(handle: BinaryIO, source: str) -> tuple[tuple[int, ...], boo
     except _HEADER_ERRORS as exc:
         reason = "a damaged header" if isinstance(exc, TokenError) else one_line(str(exc))
         raise InputFileError(f"{source}: not a readable .npy array ({reason})") from None
+    if any(n < 0 for n in shape):
+        raise InputFileError(f"{source}: not a readable .npy array (a negative dimension {shape})")
     if dtype.hasobject:
         raise InputFileError(
             f"{source}: the array holds Python objects (a pickle); refused, never unpickled"

@@ -307,3 +307,24 @@ def test_a_new_format_is_one_entry(tmp_path, monkeypatch, capsys):
     known = r"use \.json, \.csv, \.tsv, \.npy, \.parquet or --format"
     with pytest.raises(InputFileError, match=known):
         read_configurations(write(tmp_path, "c.yaml", "x"))
+
+
+def test_a_parquet_column_name_that_is_not_utf8_is_one_input_error(tmp_path):
+    pa = pytest.importorskip("pyarrow")
+    pq = pytest.importorskip("pyarrow.parquet")
+    table = pa.table({"config": ["a"], "px": [0.0], "py": [0.0], "nx": [0.0], "ny": [1.0]})
+    pq.write_table(table, tmp_path / "ok.parquet")
+    raw = (tmp_path / "ok.parquet").read_bytes()
+    (tmp_path / "bad.parquet").write_bytes(raw.replace(b"px", b"\xffx"))
+    with pytest.raises(InputFileError, match=r"bad\.parquet: not a readable Parquet file"):
+        list(stream_configurations(tmp_path / "bad.parquet"))
+
+
+@pytest.mark.parametrize("shape", ["(3, -2, 4)", "(-1,)"])
+def test_an_npy_header_with_a_negative_dimension_is_one_input_error(tmp_path, shape):
+    np.save(tmp_path / "c.npy", np.zeros((3, 2, 4)))
+    raw = (tmp_path / "c.npy").read_bytes()
+    (tmp_path / "bad.npy").write_bytes(raw.replace(b"(3, 2, 4)", shape.encode().ljust(9)))
+    with pytest.raises(InputFileError, match="a negative dimension"):
+        list(stream_configurations(tmp_path / "bad.npy"))
+    assert main(["classify", str(tmp_path / "bad.npy")]) == 2
