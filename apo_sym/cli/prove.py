@@ -234,12 +234,31 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
 
 
+def _refuse_unwritable(out_dir: Path, names: tuple[str, ...]) -> None:
+    """Refuse before any work when an output's place holds something that is not a
+    file (a directory, say): the run would fail only at its end, minutes later."""
+    from apo_sym.errors import OutputError
+
+    for name in names:
+        path = out_dir / name
+        if path.exists() and not path.is_file():
+            raise OutputError(f"cannot write {path}: it is not a regular file; nothing was run")
+
+
 def run(args: argparse.Namespace) -> int:
     from apo_sym._io import staged_directory
+    from apo_sym.proofs.certificates import CERTIFICATE_FILES
 
     out_dir: Path = args.out
     smt = not (args.quick or args.no_smt)
-    if getattr(args, "spatial", False):
+    spatial = getattr(args, "spatial", False)
+    _refuse_unwritable(
+        out_dir,
+        (*SPATIAL_CERTIFICATES, "REPORT.md")
+        if spatial
+        else (*CERTIFICATE_FILES, "corroboration.json", "REPORT.md"),
+    )
+    if spatial:
         from apo_sym.spatial.proofs import run_spatial_proofs
         from apo_sym.transitions.spatial_certificate import run_spatial_transitions
 

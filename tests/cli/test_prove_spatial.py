@@ -91,3 +91,20 @@ def test_cli_prove_spatial_quick_says_when_it_has_nothing_to_reuse(tmp_path, mon
     assert main(["prove", "--spatial", "--quick", "--out", str(tmp_path / "empty")]) == 0
     err = capsys.readouterr().err
     assert "no spatial_states.json" in err and "in full" in err
+
+
+@pytest.mark.parametrize(
+    ("argv", "name"),
+    [(["--spatial", "--quick"], "spatial_transitions.json"), (["--quick"], "REPORT.md")],
+)
+def test_prove_refuses_an_output_place_that_is_a_directory_before_any_work(
+    tmp_path, capsys, argv, name
+):
+    from apo_sym.cli.main import main
+
+    (tmp_path / name).mkdir()
+    assert main(["prove", *argv, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"apo-sym prove: error: cannot write {tmp_path / name}: it is not a "
+                   "regular file; nothing was run"]  # fmt: skip
+    assert [p.name for p in tmp_path.iterdir()] == [name]
