@@ -359,11 +359,14 @@ def test_a_dead_child_is_reported_by_its_signal_or_exception():
     assert run.death(-11, "") == "the process was killed by SIGSEGV: nothing on stderr"
 
 
-def test_figures_modes_reads_no_states_so_a_bad_one_does_not_fail_early():
+def test_figures_refuses_at_once_an_input_its_figures_do_not_read():
     from .support.fuzzing import _fails_early
 
-    assert not _fails_early(["figures", "--modes", "--states", "{directory}"])  # it draws
+    assert not _fails_early(["figures", "--modes", "--out", "{out}"])  # it draws
+    assert _fails_early(["figures", "--modes", "--states", "{json}"])
+    assert _fails_early(["figures", "--modes", "--transitions", "{json}"])
     assert _fails_early(["figures", "--modes", "--spatial", "--states", "{directory}"])
+    assert _fails_early(["figures", "--spatial", "--transitions", "{json}"])
     assert _fails_early(["figures", "--states", "{directory}"])
 
 

@@ -20,7 +20,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--states",
         type=input_path,
-        default=DEFAULT_STATES,
+        default=None,
         metavar="PATH",
         help=f"state certificate written by 'apo-sym prove' (default {DEFAULT_STATES})",
     )
@@ -42,11 +42,26 @@ def register(sub: argparse._SubParsersAction) -> None:
     flag(p, "--modes", "the contact-mode figures instead (a box on a table and in a corner)")
 
 
-def run(args: argparse.Namespace) -> int:
-    if args.modes and args.spatial:
-        from apo_sym.errors import InvalidInputError
+def _refuse_unread(args: argparse.Namespace) -> None:
+    """An input option the chosen figures do not read is an error, not silently ignored."""
+    from apo_sym.errors import InvalidInputError
 
+    if args.modes and args.spatial:
         raise InvalidInputError("--modes and --spatial draw different figures: give one")
+    if args.modes and (args.states is not None or args.transitions is not None):
+        raise InvalidInputError(
+            "--modes draws the contact-mode figures from no file: --states and --transitions "
+            "are not read"
+        )
+    if args.spatial and args.transitions is not None:
+        raise InvalidInputError(
+            "--spatial reads the spatial_transitions.json beside --states: --transitions is "
+            "not read"
+        )
+
+
+def run(args: argparse.Namespace) -> int:
+    _refuse_unread(args)
     if args.modes:
         from apo_sym.viz.modes import write_mode_figures
 
@@ -57,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
         return _spatial(args)
     from apo_sym.viz.figures import write_all  # matplotlib only when drawing
 
-    for path in write_all(args.out, args.states, args.transitions):
+    for path in write_all(args.out, args.states or DEFAULT_STATES, args.transitions):
         print(path)
     return 0
 
@@ -67,7 +82,7 @@ def _spatial(args: argparse.Namespace) -> int:
     from apo_sym._io import AtomicOutputs, read_json_file
     from apo_sym.viz.spatial import DEFAULT_SPATIAL_STATES, write_spatial
 
-    states = DEFAULT_SPATIAL_STATES if args.states == DEFAULT_STATES else args.states
+    states = DEFAULT_SPATIAL_STATES if args.states is None else args.states
     read_json_file(states, "spatial states file")  # bounded: a damaged file is one error
     graph = Path(states).parent / "spatial_transitions.json"
     with AtomicOutputs() as outputs:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from apo_sym.apo3d import CUBE_OBJ
 from apo_sym.cli.main import main
@@ -171,3 +172,18 @@ def test_cli_meshes_refused_with_one_line(tmp_path, capsys):
         assert main(["modes", *argv]) == 2
         captured = capsys.readouterr()
         assert captured.out == "" and captured.err.count("\n") == 1 and message in captured.err
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["--modes", "--states", "proofs/states.json"],
+        ["--modes", "--transitions", "proofs/transitions.json"],
+        ["--spatial", "--transitions", "proofs/transitions.json"],
+    ],
+)
+def test_figures_refuses_an_input_option_its_figures_do_not_read(tmp_path, capsys, argv):
+    assert main(["figures", *argv, "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].endswith(" not read")
+    assert not (tmp_path / "out").exists()

@@ -906,8 +906,10 @@ def _fails_early(argv: list[str]) -> bool:
     pairs = dict(zip(argv, [*argv[1:], None], strict=True))
     command = argv[0]
     if command == "figures":
-        if "--modes" in argv:  # draws the mode figures, reading neither --states nor
-            return "--spatial" in argv  # --transitions: early only if refused with --spatial
+        if "--modes" in argv:  # reads no file: refused with --spatial, --states, --transitions
+            return any(o in argv for o in ("--spatial", "--states", "--transitions"))
+        if "--spatial" in argv and "--transitions" in argv:  # reads the one beside --states
+            return True
         return pairs.get("--states") not in (None, "{json}")
     if command == "prove":
         return pairs.get("--workers") is not None or pairs.get("--out") == ""

@@ -160,7 +160,7 @@ def test_cli_options(states_file, transitions_file, tmp_path):
         ["figures", "--out", str(tmp_path), "--transitions", str(transitions_file)]
     )
     assert args.out == tmp_path and args.transitions == transitions_file
-    assert str(args.states) == "proofs/states.json"
+    assert args.states is None  # the default, proofs/states.json (spatial: its own), not given
     assert build_parser().parse_args(["figures", "--out", "x"]).transitions is None
 
 
