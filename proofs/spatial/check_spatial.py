@@ -735,6 +735,7 @@ def check_transition(t, entry, name_of):
     proved = "exact" if t["motion"] == "T" else "certified"
     check(t.get("sweep") == proved, f"{where}: the sweep is {t.get('sweep')!r}, not {proved}")
     m = Motion(where, t)
+    check_model_motion(where, t, scene)
     x = m.twist
     check(all(dot(r, x) >= 0 for r in rows), f"{where}: the twist is not in A*")
     kept = t["kept"]
@@ -777,9 +778,241 @@ def check_transition(t, entry, name_of):
     )
 
 
-def check_transitions(data, states):
+# -- the model's motions and the completeness of the graph -------------------------------
+
+
+def generators(rows, n):
+    """Extreme rays and lineality basis of {x in R^n : r . x >= 0}, as cddlib gives them."""
+    if not rows:
+        return [], [tuple(Fraction(int(i == j)) for j in range(n)) for i in range(n)]
+    mat = cdd.gmp.matrix_from_array(
+        [[0, *(Fraction(x) for x in r)] for r in rows], rep_type=cdd.RepType.INEQUALITY
+    )
+    gen = cdd.gmp.copy_generators(cdd.gmp.polyhedron_from_matrix(mat))
+    rays, lines = [], []
+    for i, (t, *v) in enumerate(gen.array):
+        g = tuple(Fraction(x) for x in v)
+        if t == 0 and any(g):
+            (lines if i in gen.lin_set else rays).append(g)
+    return rays, lines
+
+
+def faces(rows, n):
+    """{equality set: sum of its extreme rays} for every face of {x : rows x >= 0}.
+
+    A face's equality set is an intersection of the rays' tight sets (or all rows: the
+    lineality space); the sum of its rays is a point of its relative interior."""
+    rays, _ = generators(rows, n)
+    everything = frozenset(range(len(rows)))
+    tights = [frozenset(i for i, r in enumerate(rows) if dot(r, g) == 0) for g in rays]
+    sets, frontier = {everything, *tights}, {everything, *tights}
+    while frontier:
+        frontier = {a & b for a in frontier for b in sets} - sets
+        sets |= frontier
+    out = {}
+    for eq in sets:
+        members = [g for g, t in zip(rays, tights, strict=True) if eq <= t]
+        if members or eq == everything:
+            out[eq] = tuple(sum((g[k] for g in members), Fraction(0)) for k in range(n))
+    return out
+
+
+def detach_faces(scene):
+    """M1's detach motions of a scene: {kept set: direction} (lineality space excluded)."""
+    normals = [frac(n) for _, n in scene["contacts"]]
+    everything = frozenset(range(len(normals)))
+    return {k: d for k, d in faces(normals, 3).items() if k != everything and any(d)}
+
+
+#: M1's amount: the largest displacement (max-norm) of a detach, as a fraction of the
+#: scene's smallest body extent (max-norm), capped at half the first run-off of a kept
+#: contact; the model's value, re-applied here to find which faces show their outcome.
+DETACH_AMOUNT = Fraction(1, 16)
+
+
+def leave(facet_rows, x, rate):
+    times = [(f[0] + dot(f[1:], x)) / -dot(f[1:], rate) for f in facet_rows if dot(f[1:], rate) < 0]
+    return min(times) if times else None
+
+
+def exit_time(scene, i, d):
+    """How far the object slides along *d* before contact *i* runs off its features."""
+    verts = [frac(v) for v in scene["object_vertices"]]
+    body = [frac(v) for v in scene["environment"][i]]
+    p, kind = frac(scene["contacts"][i][0]), scene["kinds"][i]
+    world = {"face-vertex": (Fraction(0),) * 3, "vertex-face": d}.get(kind)
+    if world is None:  # edge-edge: the meeting point moves along the body's edge
+        a, b = edge_direction(verts, p), edge_direction(body, p)
+        aa, ab, bb, da, db = dot(a, a), dot(a, b), dot(b, b), dot(d, a), dot(d, b)
+        u = (da * ab - db * aa) / (ab * ab - aa * bb)
+        world = tuple(u * x for x in b)
+    times = [leave(facets(verts), p, [w - x for w, x in zip(world, d, strict=True)]),
+             leave(facets(body), p, world)]  # fmt: skip
+    times = [t for t in times if t is not None]
+    return min(times) if times else None
+
+
+def state_changing_detaches(scene):
+    """The detach outcomes M1 derives on a scene: the faces whose kept contacts, moved by
+    the model's finite translation, are the state they are at the start, another than
+    the scene's (the derivation drops a finite motion that does not show its outcome)."""
+    cs = [(frac(p), frac(n)) for p, n in scene["contacts"]]
+    rows = [(*n, *cross(p, n)) for p, n in cs]
+    verts = [frac(v) for v in scene["object_vertices"]]
+    here = signature(rows)[0]
+    bodies = (verts, *([frac(v) for v in b] for b in scene["environment"]))
+    scale = min(max(max(v[k] for v in vs) - min(v[k] for v in vs) for k in range(3))
+                for vs in bodies)  # fmt: skip
+    out = []
+    for kept, d in detach_faces(scene).items():
+        amount = DETACH_AMOUNT * scale / max(abs(x) for x in d)
+        exits = [t for i in kept if (t := exit_time(scene, i, d)) is not None]
+        amount = min([amount, *(t / 2 for t in exits)])
+        m = Motion("M1", {"twist": [*d, 0, 0, 0], "motion": "T", "kind": "detach",
+                          "direction": d, "displacement": [amount * x for x in d]})  # fmt: skip
+        after = []
+        for i in sorted(kept):
+            (p, n), kind = cs[i], scene["kinds"][i]
+            body = [frac(v) for v in scene["environment"][i]]
+            edges = (
+                (edge_direction(verts, p), edge_direction(body, p)) if kind == "edge-edge" else ()
+            )
+            after.append(moved(kind, p, n, edges, m))
+        at_start = signature([rows[i] for i in sorted(kept)])[0]
+        shown = signature([(*n, *cross(p, n)) for p, n in after])[0] == at_start
+        if shown and at_start != here:
+            out.append(kept)
+    return out
+
+
+def slide_directions(lines):
+    out = [tuple(s * x for x in g) for g in lines for s in (1, -1)]
+    if len(lines) == 2:
+        out += [tuple(a * x + b * y for x, y in zip(*lines, strict=True)) for a in (1, -1)
+                for b in (1, -1)]  # fmt: skip
+    return out
+
+
+def ray_key(x):
+    m = max(abs(v) for v in x)
+    return tuple(v / m for v in x)
+
+
+def screw_twists(scene):
+    """M3's candidate twists of a scene (each scaled to max-norm 1), as the model lists them."""
+    cs = [(frac(p), frac(n)) for p, n in scene["contacts"]]
+    rows = [(*n, *cross(p, n)) for p, n in cs]
+    twists = set()
+
+    def add(x):
+        if any(x[3:]) and all(dot(r, x) >= 0 for r in rows):
+            twists.add(ray_key(x))
+
+    _, lines = generators(rows, 6)
+    for point in faces(rows, 6).values():
+        if any(point[3:]):
+            add(point)
+        for g in lines:
+            for s in (1, -1):
+                add(tuple(a + s * b for a, b in zip(point, g, strict=True)))
+    for p, _ in cs:  # rotations about an axis through a contact point
+        moments = [tuple(r[3 + k] + cross(r[:3], p)[k] for k in range(3)) for r in rows]
+        _, axis_lines = generators(moments, 3)
+        for w in faces(moments, 3).values():
+            for u in [w] if any(w) else slide_directions(axis_lines):
+                add((*cross(p, u), *u))
+    for i, (p, _) in enumerate(cs):
+        for q, _ in cs[i + 1 :]:
+            w = tuple(b - a for a, b in zip(p, q, strict=True))
+            for s in (1, -1) if any(w) else ():
+                ws = tuple(s * x for x in w)
+                add((*cross(p, ws), *ws))
+    return twists
+
+
+def check_model_motion(where, t, scene):
+    """The motion is one the model takes on this scene: M1's face point, M2's slide, M3's twist."""
+    x = frac(t["twist"])
+    if t["kind"] == "detach":
+        got = detach_faces(scene).get(frozenset(t["kept"]))
+        check(got is not None, f"{where}: the kept contacts are no face of A* ∩ T (M1)")
+        check(x[:3] == got, f"{where}: the direction is not the sum of its face's rays (M1)")
+    elif t["kind"] == "run-off":
+        rays, lines = generators([frac(n) for _, n in scene["contacts"]], 3)
+        check(not rays and lines, f"{where}: a run-off where A* ∩ T is no subspace (M2)")
+        check(x[:3] in slide_directions(lines), f"{where}: the direction is none of M2's")
+    else:
+        check(x == ray_key(x), f"{where}: the twist is not scaled to max-norm 1 (M3)")
+        check(x in screw_twists(scene), f"{where}: the twist is none of M3's candidates")
+
+
+KINDS = ("detach", "run-off", "screw")
+LISTS = ("skipped", "blocked", "sweep unproved", "re-detected otherwise")
+
+
+def check_counts(data):
+    """The counts per kind are the lists': derived = edges' motions + the listed outcomes."""
+    got = data["counts"]
+    check(sorted(got) == sorted(KINDS), f"counts are given for {sorted(got)}")
+    for kind in KINDS:
+        c, n = got[kind], {k: sum(o["kind"] == kind for o in data[k]) for k in LISTS}
+        motions = [t["motions"] for t in data["transitions"] if t["kind"] == kind]
+        check(all(type(m) is int and m >= 1 for m in motions), f"{kind}: an edge's motions")
+        for k in LISTS:
+            check(c[k] == n[k], f"{kind}: count {k} is {c[k]}, the list has {n[k]}")
+        derived = sum(motions) + sum(n.values())
+        check(c["derived"] == derived, f"{kind}: {c['derived']} derived, the lists give {derived}")
+        check(c["executed"] == derived - n["sweep unproved"], f"{kind}: executed count")
+
+
+def outcomes(data):
+    """Every listed outcome in the disassembly direction: (from, to, letter, kind, scene)."""
+    out = [(t["target"], t["source"], t["motion"], t["kind"], t["witness_scene"], t)
+           for t in data["transitions"]]  # fmt: skip
+    for k in LISTS:
+        out += [(o["from"], o["to"], o["motion"], o["kind"], o["witness_scene"], None)
+                for o in data[k]]  # fmt: skip
+    return out
+
+
+def check_gradual(data, level):
+    """Rule M4: per (state, letter) the edges reach the highest level, the skipped ones less."""
+    best, edges_and_skipped = {}, len(data["transitions"]) + len(data["skipped"])
+    for a, b, letter, *_ in outcomes(data)[:edges_and_skipped]:
+        best[a, letter] = max(best.get((a, letter), -1), level[b])
+    for t in data["transitions"]:
+        where = f"transition {t['macro']} ({t['source']} -> {t['target']})"
+        check(level[t["source"]] == best[t["target"], t["motion"]],
+              f"{where}: another edge from {t['target']} keeps more contacts (M4)")  # fmt: skip
+    for o in data["skipped"]:
+        top = best.get((o["from"], o["motion"]), -1)
+        check(level[o["to"]] < top, f"skipped {o['from']} -> {o['to']} ({o['motion']}, "
+              f"{o['witness_scene']}) is at the highest level: it is an edge (M4)")  # fmt: skip
+
+
+def check_complete(data, scenes):
+    """Every detach M1 derives on every scene is listed: per scene no more listed than its
+    faces, per state exactly its scenes' faces (the edges' motions count those merged)."""
+    derived, listed, on_scene = {}, {}, {}
+    for state, scene in scenes.values():
+        derived[state] = derived.get(state, 0) + len(state_changing_detaches(scene))
+    for a, _b, _l, kind, where, t in outcomes(data):
+        if kind == "detach":
+            listed[a] = listed.get(a, 0) + (t["motions"] if t else 1)
+            on_scene[where] = on_scene.get(where, 0) + 1
+    for where, n in on_scene.items():
+        faces_here = len(state_changing_detaches(scenes[where][1]))
+        check(n <= faces_here, f"scene {where}: {n} detach outcomes listed, M1 gives {faces_here}")
+    for state in sorted(set(derived) | set(listed)):
+        got, want = listed.get(state, 0), derived.get(state, 0)
+        check(got == want, f"state {state}: {got} detach outcomes listed, but M1 derives "
+              f"{want} on its scenes (a dropped or invented transition)")  # fmt: skip
+
+
+def check_transitions(data, states, complete=True):
     """Every extra scene and transition of spatial_transitions.json; returns
-    (transitions, T, R, extra scenes)."""
+    (transitions, T, R, extra scenes).  With *complete* (a whole certificate, not a
+    sample of its edges) also the counts, rule M4 and M1's completeness."""
     by_name = {e["name"]: {"scene": e["scene"], "state": e["name"]} for e in states["states"]}
     name_of = {sig_of(e): e["name"] for e in states["states"]}
     for e in data.get("extra scenes", []):
@@ -794,6 +1027,15 @@ def check_transitions(data, states):
         check(t["macro"][:1] == t["motion"], f"macro {t['macro']}: letter is not the motion's")
         check(t["witness_scene"] in by_name, f"macro {t['macro']}: unknown witness scene")
         check_transition(t, by_name[t["witness_scene"]], name_of)
+    if complete:
+        scenes = {k: (v["state"], v["scene"]) for k, v in by_name.items()}
+        level = {}
+        for e in states["states"]:
+            R, L, P, Lm = sig_of(e)
+            level[e["name"]] = max(R + (L > 0), P + (Lm > 0))  # Theorem M's bound
+        check_counts(data)
+        check_gradual(data, level)
+        check_complete(data, scenes)
     if "states without edges" in data:
         used = {t["source"] for t in edges} | {t["target"] for t in edges}
         alone = [e["name"] for e in states["states"] if e["name"] not in used]
