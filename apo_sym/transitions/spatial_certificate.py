@@ -177,14 +177,41 @@ def _verified_extra(e: Json) -> tuple[str, SpatialScene]:
     return str(e["name"]), scene
 
 
-def verify_spatial_transitions(cert: Json, scenes: dict[str, SpatialScene]) -> None:
-    """Check every transition with the library's classifier.
+def _malformed(exc: Exception) -> str:
+    """One readable line for a certificate whose structure is wrong."""
+    if isinstance(exc, KeyError):
+        return f"missing field {exc.args[0]!r}"
+    if isinstance(exc, IndexError):
+        return "a contact index or list entry is out of range"
+    return f"a field has the wrong type or value ({exc})"
+
+
+def _check_shape(cert: Json, complete: bool) -> None:
+    _check(isinstance(cert, dict), "not a JSON object")
+    lists = ("transitions", *(("skipped", "blocked", "sweep unproved", "re-detected otherwise")
+                              if complete else ()))  # fmt: skip
+    for key in lists:
+        value = cert.get(key)
+        _check(isinstance(value, list) and all(isinstance(t, dict) for t in value),
+               f"{key!r} is not a list of JSON objects")  # fmt: skip
+    if complete:
+        _check(isinstance(cert.get("counts"), dict), "'counts' is not a JSON object")
+
+
+def verify_spatial_transitions(
+    cert: Json, scenes: dict[str, SpatialScene], *, complete: bool = True
+) -> None:
+    """Check every transition with the library's classifier, and (*complete*) that the
+    certificate is the whole derivation
+    (:func:`~apo_sym.transitions.spatial_audit.audit_spatial_transitions`).
 
     Every extra scene must be physical, its contacts those its bodies make
     (:func:`apo_sym.solids.detect_contacts`) and of its claimed state.  The witness
     must be the named scene's contacts (a witness or an extra scene) and classify to
     ``target``, the after-contacts to ``source``; the twist must lie in ``A*`` of the
-    witness with the kept contacts tight (first order) and the others not kept.
+    witness with the kept contacts tight (first order) and the others not kept.  With
+    ``complete=False`` (a sample of the edges) the counts, M4 and M1's completeness are
+    not checked.
 
     Raises
     ------
@@ -192,6 +219,7 @@ def verify_spatial_transitions(cert: Json, scenes: dict[str, SpatialScene]) -> N
         On the first scene or transition that fails.
     """
     try:
+        _check_shape(cert, complete)
         scenes = dict(scenes)
         for e in cert.get("extra scenes", []):
             name, scene = _verified_extra(e)
@@ -199,6 +227,7 @@ def verify_spatial_transitions(cert: Json, scenes: dict[str, SpatialScene]) -> N
             scenes[name] = scene
         for t in cert["transitions"]:
             where = f"{t['macro']} ({t['source']} -> {t['target']})"
+            _check(t["witness_scene"] in scenes, f"{where}: unknown witness scene")
             scene = scenes[t["witness_scene"]]
             before = [(_parse(c[:3]), _parse(c[3:])) for c in t["witness"]]
             after = [(_parse(c[:3]), _parse(c[3:])) for c in t["witness_after"]]
@@ -207,16 +236,28 @@ def verify_spatial_transitions(cert: Json, scenes: dict[str, SpatialScene]) -> N
                 == [(tuple(map(Fraction, p)), tuple(map(Fraction, n))) for p, n in scene.contacts],
                 f"{where}: witness is not the scene's contacts",
             )
-            _check(classify(before).state is spatial_state(t["target"]), f"{where}: witness state")
-            _check(classify(after).state is spatial_state(t["source"]), f"{where}: state after")
+            _check(
+                classify(before).state is spatial_state(t["target"]),
+                f"{where}: the witness contacts are not state {t['target']}",
+            )
+            _check(
+                classify(after).state is spatial_state(t["source"]),
+                f"{where}: the contacts after the motion are not state {t['source']}",
+            )
             x = _parse(t["twist"])
             rows = [(*n, *cross3(p, n)) for p, n in before]
             _check(all(dot(r, x) >= 0 for r in rows), f"{where}: twist not in A*")
             _check(all(dot(rows[i], x) == 0 for i in t["kept"]), f"{where}: kept contact opens")
             _check(t["motion"] == ("R" if any(x[3:]) else "T"), f"{where}: motion letter")
             _check(len(after) == len(t["kept"]), f"{where}: after-contacts are not the kept ones")
-    except (KeyError, TypeError, ValueError, IndexError) as exc:
-        raise VerificationError(f"malformed spatial transition certificate: {exc!r}") from exc
+        if complete:
+            from apo_sym.transitions.spatial_audit import audit_spatial_transitions
+
+            audit_spatial_transitions(cert, scenes)
+    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:
+        raise VerificationError(
+            f"malformed spatial transition certificate: {_malformed(exc)}"
+        ) from exc
 
 
 def load_spatial_transitions(path: Path | str, scenes: dict[str, SpatialScene]) -> Json:

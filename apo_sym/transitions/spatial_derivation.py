@@ -277,8 +277,11 @@ def _touching(geom: SceneGeometry, i: int, m: SpatialMotion, point: Vector) -> b
     )
 
 
-def spatial_outcomes(name: str, scene: SpatialScene) -> list[SpatialOutcome]:
-    """Every outcome of rules M1–M3 on one witness scene (those that change the state).
+def spatial_outcomes(
+    name: str, scene: SpatialScene, *, screws: bool = True
+) -> list[SpatialOutcome]:
+    """Every outcome of rules M1–M3 on one witness scene (those that change the state);
+    only M1–M2's translations with ``screws=False``.
 
     Raises
     ------
@@ -298,7 +301,7 @@ def spatial_outcomes(name: str, scene: SpatialScene) -> list[SpatialOutcome]:
     if source.signature.lineality == 6:
         return []  # A* = {0} (dim A* = 6 − lineality): no motion at all
     out, seen = [], set()
-    for motion, kept in _translation_motions(geom) + _screw_motions(geom):
+    for motion, kept in _translation_motions(geom) + (_screw_motions(geom) if screws else []):
         key = (motion.motion, kept)
         if key in seen:
             continue

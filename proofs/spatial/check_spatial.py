@@ -853,9 +853,10 @@ def exit_time(scene, i, d):
 
 
 def state_changing_detaches(scene):
-    """The detach outcomes M1 derives on a scene: the faces whose kept contacts, moved by
-    the model's finite translation, are the state they are at the start, another than
-    the scene's (the derivation drops a finite motion that does not show its outcome)."""
+    """The detach outcomes M1 derives on a scene, by their targets' signatures: the faces
+    whose kept contacts, moved by the model's finite translation, are the state they are
+    at the start, another than the scene's (the derivation drops a finite motion that
+    does not show its outcome)."""
     cs = [(frac(p), frac(n)) for p, n in scene["contacts"]]
     rows = [(*n, *cross(p, n)) for p, n in cs]
     verts = [frac(v) for v in scene["object_vertices"]]
@@ -881,7 +882,7 @@ def state_changing_detaches(scene):
         at_start = signature([rows[i] for i in sorted(kept)])[0]
         shown = signature([(*n, *cross(p, n)) for p, n in after])[0] == at_start
         if shown and at_start != here:
-            out.append(kept)
+            out.append(at_start)
     return out
 
 
@@ -990,23 +991,21 @@ def check_gradual(data, level):
               f"{o['witness_scene']}) is at the highest level: it is an edge (M4)")  # fmt: skip
 
 
-def check_complete(data, scenes):
-    """Every detach M1 derives on every scene is listed: per scene no more listed than its
-    faces, per state exactly its scenes' faces (the edges' motions count those merged)."""
-    derived, listed, on_scene = {}, {}, {}
-    for state, scene in scenes.values():
-        derived[state] = derived.get(state, 0) + len(state_changing_detaches(scene))
-    for a, _b, _l, kind, where, t in outcomes(data):
+def check_complete(data, scenes, name_of):
+    """Every detach M1 derives on every scene is listed: per (state, target), the listed
+    outcomes (an edge counts the motions merged into it) are the state's scenes' ones."""
+    derived, listed = {}, {}
+    for name, (state, scene) in scenes.items():
+        for sig in state_changing_detaches(scene):
+            derived.setdefault((state, name_of.get(sig, str(sig))), []).append(name)
+    for a, b, _l, kind, _where, t in outcomes(data):
         if kind == "detach":
-            listed[a] = listed.get(a, 0) + (t["motions"] if t else 1)
-            on_scene[where] = on_scene.get(where, 0) + 1
-    for where, n in on_scene.items():
-        faces_here = len(state_changing_detaches(scenes[where][1]))
-        check(n <= faces_here, f"scene {where}: {n} detach outcomes listed, M1 gives {faces_here}")
-    for state in sorted(set(derived) | set(listed)):
-        got, want = listed.get(state, 0), derived.get(state, 0)
-        check(got == want, f"state {state}: {got} detach outcomes listed, but M1 derives "
-              f"{want} on its scenes (a dropped or invented transition)")  # fmt: skip
+            listed[a, b] = listed.get((a, b), 0) + (t["motions"] if t else 1)
+    for a, b in sorted(set(derived) | set(listed)):
+        got, on = listed.get((a, b), 0), derived.get((a, b), [])
+        check(got == len(on), f"the detach {a} -> {b} (assembly edge {b} -> {a}, T): M1 "
+              f"derives {len(on)} on {', '.join(on) or 'no scene'}, the certificate lists "
+              f"{got} (a dropped or invented transition)")  # fmt: skip
 
 
 def check_transitions(data, states, complete=True):
@@ -1033,9 +1032,9 @@ def check_transitions(data, states, complete=True):
         for e in states["states"]:
             R, L, P, Lm = sig_of(e)
             level[e["name"]] = max(R + (L > 0), P + (Lm > 0))  # Theorem M's bound
+        check_complete(data, scenes, name_of)
         check_counts(data)
         check_gradual(data, level)
-        check_complete(data, scenes)
     if "states without edges" in data:
         used = {t["source"] for t in edges} | {t["target"] for t in edges}
         alone = [e["name"] for e in states["states"] if e["name"] not in used]

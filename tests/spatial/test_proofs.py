@@ -362,7 +362,7 @@ def _tampered(name):
 def test_tampered_transition_fails_the_standalone_checker(name):
     _, entry = _tampered(name)
     with pytest.raises(checker.CheckError):
-        checker.check_transitions({"transitions": [entry]}, STATES_JSON)
+        checker.check_transitions({"transitions": [entry]}, STATES_JSON, complete=False)
 
 
 @pytest.mark.parametrize(
@@ -374,14 +374,14 @@ def test_tampered_transition_fails_the_library_check(name):
     _, entry = _tampered(name)
     scenes = {e["name"]: _scene_from_json(e["scene"]) for e in STATES_JSON["states"]}
     with pytest.raises(VerificationError):
-        verify_spatial_transitions({"transitions": [entry]}, scenes)
+        verify_spatial_transitions({"transitions": [entry]}, scenes, complete=False)
 
 
 def test_untampered_transitions_pass_entry_by_entry_sample():
     data = _transitions()
     sample = data["transitions"][:: max(1, len(data["transitions"]) // 12)]
     entries = {"transitions": sample, "extra scenes": data["extra scenes"]}
-    assert checker.check_transitions(entries, STATES_JSON)[0] == len(sample)
+    assert checker.check_transitions(entries, STATES_JSON, complete=False)[0] == len(sample)
 
 
 def test_the_states_in_no_edge_are_checked():

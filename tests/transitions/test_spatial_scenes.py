@@ -163,10 +163,10 @@ EXTRA_TAMPERINGS = {
 @pytest.mark.parametrize("name", EXTRA_TAMPERINGS)
 def test_a_tampered_extra_scene_fails_both_checkers(name):
     data = _extra_transition()
-    assert checker.check_transitions(copy.deepcopy(data), STATES_JSON)[0] == 1
-    verify_spatial_transitions(copy.deepcopy(data), {})
+    assert checker.check_transitions(copy.deepcopy(data), STATES_JSON, complete=False)[0] == 1
+    verify_spatial_transitions(copy.deepcopy(data), {}, complete=False)
     EXTRA_TAMPERINGS[name](data)
     with pytest.raises(checker.CheckError):
-        checker.check_transitions(copy.deepcopy(data), STATES_JSON)
+        checker.check_transitions(copy.deepcopy(data), STATES_JSON, complete=False)
     with pytest.raises(VerificationError):
-        verify_spatial_transitions(data, {})
+        verify_spatial_transitions(data, {}, complete=False)
