@@ -42,6 +42,10 @@ from .page import (
     comparison_page,
     write_comparison_page,
 )
+from .spatial_audit import (
+    audit_spatial_transitions,
+    check_model_motion,
+)
 from .spatial_certificate import (
     SPATIAL_TRANSITIONS_FILE,
     load_spatial_transitions,
@@ -88,6 +92,7 @@ from .spatial_isolated import (
 from .spatial_macros import (
     SpatialMacro,
     spatial_macro,
+    spatial_macro_from_json,
     spatial_macro_table,
 )
 from .spatial_motion import (
@@ -155,6 +160,8 @@ __all__ = [
     "Validation",
     "WitnessScene",
     "assembly_path",
+    "audit_spatial_transitions",
+    "check_model_motion",
     "comparison_page",
     "cone_faces",
     "cone_generators",
@@ -188,6 +195,7 @@ __all__ = [
     "second_order",
     "spatial_level",
     "spatial_macro",
+    "spatial_macro_from_json",
     "spatial_macro_table",
     "spatial_outcomes",
     "spatial_table",

@@ -291,14 +291,12 @@ def run_spatial_transitions(
     derived outcome is executed on its polyhedral scene (rule M5,
     :mod:`apo_sym.transitions.spatial_execution`).  With ``quick=True`` a
     certificate and page already in *out_dir* are kept when the certificate
-    verifies against the witness scenes (nothing is derived or executed again).
+    verifies against the witness scenes (nothing is derived or executed again); the
+    page is then rewritten from that certificate.
     """
-    from apo_sym._io import atomic_write
     from apo_sym.spatial.proofs import load_spatial_states
     from apo_sym.transitions.graph import transition_graph
     from apo_sym.transitions.spatial_graph import spatial_transition_graph
-    from apo_sym.transitions.spatial_macros import spatial_macro_table
-    from apo_sym.transitions.spatial_page import spatial_transitions_page
     from apo_sym.transitions.spatial_relation import planar_labels, planar_relation
     from apo_sym.transitions.spatial_scenes import extra_scenes
 
@@ -310,8 +308,11 @@ def run_spatial_transitions(
             data = load_spatial_transitions(out / SPATIAL_TRANSITIONS_FILE, dict(witnesses))
         except VerificationError:
             data = None
-        if data is not None:
+        if data is None:
+            log("the spatial transitions in the output directory do not verify: deriving them")
+        else:
             log("reusing the verified spatial transitions in the output directory (quick mode)")
+            _write_page(out, data)  # the page is the reused certificate's, never a stale one
             return _summary(data)
     log("deriving the planar graph (for the macro names and the relation)")
     planar = transition_graph(samples=1, seed=0)
@@ -331,10 +332,18 @@ def run_spatial_transitions(
     cert = spatial_transitions_certificate(graph, relation, witnesses, extra)
     write_spatial_transitions(out, cert)
     data = load_spatial_transitions(out / SPATIAL_TRANSITIONS_FILE, dict(witnesses))
-    atomic_write(
-        out / "TRANSITIONS.md", spatial_transitions_page(data, spatial_macro_table(graph.edges))
-    )
+    _write_page(out, data)
     return _summary(data)
+
+
+def _write_page(out: Path, data: Json) -> None:
+    """``TRANSITIONS.md`` from the verified certificate (its macros read from its edges)."""
+    from apo_sym._io import atomic_write
+    from apo_sym.transitions.spatial_macros import spatial_macro_from_json
+    from apo_sym.transitions.spatial_page import spatial_transitions_page
+
+    macros = [spatial_macro_from_json(t) for t in data["transitions"]]
+    atomic_write(out / "TRANSITIONS.md", spatial_transitions_page(data, macros))
 
 
 def _summary(data: Json) -> list[str]:

@@ -19,10 +19,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from apo_sym.exact import rational_str
+from apo_sym.exact import parse_rational, rational_str
 from apo_sym.transitions.spatial_graph import SpatialTransition
 
-__all__ = ["SpatialMacro", "spatial_macro", "spatial_macro_table"]
+__all__ = ["SpatialMacro", "spatial_macro", "spatial_macro_from_json", "spatial_macro_table"]
 
 _WORDS = {"detach": "translate to touch", "run-off": "slide until a contact is made", "screw": ""}
 
@@ -54,30 +54,66 @@ def spatial_macro(edge: SpatialTransition) -> SpatialMacro:
     *established* and the kept ones *maintained*.
     """
     o, m = edge.outcome, edge.outcome.motion
-    kept = set(o.kept)
-    made = [c for i, c in enumerate(o.before) if i not in kept]
-    held = [c for i, c in enumerate(o.before) if i in kept]
-    word = _WORDS[o.kind]
-    if m.motion == "T":
-        d = tuple(-x for x in m.twist[:3])
-        what = f"{edge.source.name}-to-{edge.target.name}, {word}"
-        params = f"direction {_v(d)}, displacement {_v(tuple(-x for x in m.translation))}"
+    screw = None if m.motion == "T" else (m.axis_point, m.omega, m.pitch, m.cayley)
+    ends = (edge.macro, edge.source.name, edge.target.name)
+    return _macro(ends, o.kind, o.before, o.kept, m.twist, m.translation, screw)
+
+
+def spatial_macro_from_json(t: dict) -> SpatialMacro:
+    """The macro of one transition of ``spatial_transitions.json`` (as :func:`spatial_macro`
+    gives it for the edge the certificate was written from).
+
+    Examples
+    --------
+    >>> t = {"macro": "T1", "source": "S", "target": "A", "kind": "detach", "motion": "T",
+    ...      "witness": [["0", "0", "-2", "0", "0", "1"]], "kept": [],
+    ...      "twist": ["0", "0", "1", "0", "0", "0"], "displacement": ["0", "0", "1/8"]}
+    >>> spatial_macro_from_json(t).parameters
+    'direction (0, 0, -1), displacement (0, 0, -1/8)'
+    """
+
+    def q(v):
+        return tuple(parse_rational(x, "certificate number") for x in v)
+
+    before = [(q(c[:3]), q(c[3:])) for c in t["witness"]]
+    if t["motion"] == "T":
+        shift, screw = q(t["displacement"]), None
+    else:
+        shift = q(t["advance"])
+        pitch, cayley = (parse_rational(t[k], k) for k in ("pitch", "cayley"))
+        screw = (q(t["axis_point"]), q(t["axis_direction"]), pitch, cayley)
+    ends = (t["macro"], t["source"], t["target"])
+    return _macro(ends, t["kind"], before, t["kept"], q(t["twist"]), shift, screw)
+
+
+def _macro(ends, kind, before, kept_indices, twist, shift, screw) -> SpatialMacro:
+    """The macro text: *screw* is ``None`` for a translation, else (point, ω, pitch, s)."""
+    label, source, target = ends
+    kept = set(kept_indices)
+    made = [c for i, c in enumerate(before) if i not in kept]
+    held = [c for i, c in enumerate(before) if i in kept]
+    word = _WORDS[kind]
+    if screw is None:
+        d = tuple(-x for x in twist[:3])
+        what = f"{source}-to-{target}, {word}"
+        params = f"direction {_v(d)}, displacement {_v(tuple(-x for x in shift))}"
         force = f"guarded move along {_v(d)}: stop on a reaction force along {_contacts(made)}"
     else:
-        w = tuple(-x for x in m.omega)
-        kind = "rotate" if m.pitch == 0 else "screw"
-        what = f"{edge.source.name}-to-{edge.target.name}, {kind} about the axis to touch"
+        point, omega, pitch, cayley = screw
+        w = tuple(-x for x in omega)
+        turn = "rotate" if pitch == 0 else "screw"
+        what = f"{source}-to-{target}, {turn} about the axis to touch"
         params = (
-            f"axis through {_v(m.axis_point)} along {_v(w)}, pitch {rational_str(m.pitch)}, "
-            f"Cayley parameter {rational_str(m.cayley)} (quaternion (1, s ω))"
+            f"axis through {_v(point)} along {_v(w)}, pitch {rational_str(pitch)}, "
+            f"Cayley parameter {rational_str(cayley)} (quaternion (1, s ω))"
         )
         force = (
-            f"guarded {kind} about the axis: stop on the wrench about the axis from "
+            f"guarded {turn} about the axis: stop on the wrench about the axis from "
             f"{_contacts(made)}"
         )
     if held:
         force += f"; keep a light force along {_contacts(held)} (comply there)"
-    return SpatialMacro(edge.macro, edge.source.name, edge.target.name, what, params, force)
+    return SpatialMacro(label, source, target, what, params, force)
 
 
 def spatial_macro_table(edges: list[SpatialTransition]) -> list[SpatialMacro]:
