@@ -16,7 +16,12 @@ HELP = "derive the transition graph from witness scenes, validate it by executio
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = command(sub, "transitions", run, HELP)
-    p.add_argument("--out", type=output_path, help="write transitions.json, .graphml, .dot here")
+    p.add_argument(
+        "--out",
+        type=output_path,
+        help="write transitions.json, transitions.graphml and transitions.dot here "
+        "(with --spatial: spatial_transitions.json and spatial_transitions.dot)",
+    )
     p.add_argument("--samples", type=int, default=1, help="random placements per witness scene")
     p.add_argument("--seed", type=int, default=0, help="seed of the random placements")
     p.add_argument(
@@ -27,15 +32,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--certificate",
         type=input_path,
-        default=Path("proofs") / "spatial" / "spatial_transitions.json",
-        help="spatial transition certificate (with --spatial)",
+        help="spatial transition certificate (only with --spatial; default "
+        f"{_CERTIFICATE}); the planar graph is derived, not read, so it is refused without",
     )
     p.add_argument(
         "--states",
         type=input_path,
-        default=Path("proofs") / "spatial" / "spatial_states.json",
-        help="spatial state certificate holding the witness scenes (with --spatial)",
+        help="spatial state certificate holding the witness scenes (only with --spatial; "
+        f"default {_STATES})",
     )
+
+
+#: The committed spatial certificates, read by ``--spatial`` when none is given.
+_CERTIFICATE = Path("proofs") / "spatial" / "spatial_transitions.json"
+_STATES = Path("proofs") / "spatial" / "spatial_states.json"
 
 
 def run_spatial(args: argparse.Namespace) -> int:
@@ -49,9 +59,9 @@ def run_spatial(args: argparse.Namespace) -> int:
     # unwritable one fails at once), and the table printed only once all is written.
     with AtomicOutputs() as outputs:
         stage = None if args.out is None else outputs.directory(args.out)
-        states = load_spatial_states(args.states)
+        states = load_spatial_states(args.states or _STATES)
         scenes = {e["name"]: _scene_from_json(e["scene"]) for e in states["states"]}
-        cert = load_spatial_transitions(args.certificate, scenes)
+        cert = load_spatial_transitions(args.certificate or _CERTIFICATE, scenes)
         lines = list(spatial_table(cert))
         if stage is not None:  # both files renamed into place together
             write_json(stage / "spatial_transitions.json", cert)
@@ -71,6 +81,14 @@ def run_spatial(args: argparse.Namespace) -> int:
 def run(args: argparse.Namespace) -> int:
     if args.spatial:
         return run_spatial(args)
+    from apo_sym.errors import InvalidInputError
+
+    for option in ("certificate", "states"):
+        if getattr(args, option) is not None:
+            raise InvalidInputError(
+                f"--{option} is read only with --spatial (the planar graph is derived and "
+                "executed, not read from a certificate)"
+            )
     from apo_sym._io import AtomicOutputs
     from apo_sym.transitions.derivation import validate_graph
     from apo_sym.transitions.formats import to_dot, write_graphml, write_transitions_json

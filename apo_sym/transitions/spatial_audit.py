@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from fractions import Fraction
+from functools import lru_cache
 from typing import Any
 
 from apo_sym.errors import VerificationError
@@ -47,11 +48,8 @@ def _where(t: Json) -> str:
     return f"transition {t['macro']} ({t['source']} -> {t['target']})"
 
 
-def check_model_motion(
-    t: Json, scene: SpatialScene, twists: set[tuple[Fraction, ...]] | None = None
-) -> None:
-    """The edge's motion is one rule M1, M2 or M3 takes on *scene* (*twists*: M3's
-    candidates on it, if already known).
+def check_model_motion(t: Json, scene: SpatialScene) -> None:
+    """The edge's motion is one rule M1, M2 or M3 takes on *scene*.
 
     Raises
     ------
@@ -86,15 +84,9 @@ def check_model_motion(
         _check(not rays and bool(lines), f"{_where(t)}: a run-off where A* ∩ T is no subspace (M2)")
         _check(x[:3] in _slide_directions(lines), f"{_where(t)}: the direction is none of M2's")
     else:
-        rows = [
-            (*n, *cross3(tuple(map(Fraction, p)), n))
-            for (p, _), n in zip(scene.contacts, normals, strict=True)
-        ]
         _check(x == _ray_key(x), f"{_where(t)}: the twist is not scaled to max-norm 1 (M3)")
-        if twists is None:
-            twists = set(_screw_twists(SceneGeometry(scene), rows))
         _check(
-            x in twists,
+            x in _m3_twists(scene),
             f"{_where(t)}: the twist is none of M3's candidates",
         )
 
@@ -140,13 +132,30 @@ def _check_gradual(cert: Json) -> None:
                "the highest level: it is an edge (M4)")  # fmt: skip
 
 
+@lru_cache(maxsize=512)
+def _m3_twists(scene: SpatialScene) -> frozenset[tuple[Fraction, ...]]:
+    """M3's candidate twists on a scene (scenes are immutable)."""
+    normals = [tuple(map(Fraction, n)) for _, n in scene.contacts]
+    rows = [
+        (*n, *cross3(tuple(map(Fraction, p)), n))
+        for (p, _), n in zip(scene.contacts, normals, strict=True)
+    ]
+    return frozenset(_screw_twists(SceneGeometry(scene), rows))
+
+
+@lru_cache(maxsize=512)
+def _detaches(name: str, scene: SpatialScene) -> tuple[tuple[str, str], ...]:
+    """(source, target) of every detach M1 derives on a scene (scenes are immutable)."""
+    outcomes = spatial_outcomes(name, scene, screws=False)
+    return tuple((o.source.name, o.target.name) for o in outcomes if o.kind == "detach")
+
+
 def _check_detaches(cert: Json, scenes: Mapping[str, SpatialScene]) -> None:
     """Per (state, target) the listed detach outcomes are M1's on the state's scenes."""
     derived: dict[tuple[str, str], list[str]] = {}
     for name, scene in scenes.items():
-        for o in spatial_outcomes(name, scene, screws=False):
-            if o.kind == "detach":
-                derived.setdefault((o.source.name, o.target.name), []).append(name)
+        for key in _detaches(name, scene):
+            derived.setdefault(key, []).append(name)
     listed: dict[tuple[str, str], int] = {}
     for a, b, _l, kind, _s, motions in _outcomes(cert):
         if kind == "detach":
@@ -159,22 +168,15 @@ def _check_detaches(cert: Json, scenes: Mapping[str, SpatialScene]) -> None:
 
 
 def audit_spatial_transitions(cert: Json, scenes: Mapping[str, SpatialScene]) -> None:
-    """The certificate's lists are the whole derivation on *scenes* (witnesses and extra).
+    """The certificate's lists are the whole derivation on *scenes* (witnesses and extra);
+    each edge's motion is checked by :func:`check_model_motion`.
 
     Raises
     ------
     VerificationError
-        On a count that is not the lists', a breach of M4, a detach M1 derives but the
-        certificate does not list, or an edge whose motion the model does not take.
+        On a count that is not the lists', a breach of M4, or a detach M1 derives but
+        the certificate does not list.
     """
-    twists: dict[str, set[tuple[Fraction, ...]]] = {}
-    for t in cert["transitions"]:
-        scene = scenes[t["witness_scene"]]
-        if t["kind"] == "screw" and t["witness_scene"] not in twists:
-            rows = [(*map(Fraction, n), *cross3(tuple(map(Fraction, p)), tuple(map(Fraction, n))))
-                    for p, n in scene.contacts]  # fmt: skip
-            twists[t["witness_scene"]] = set(_screw_twists(SceneGeometry(scene), rows))
-        check_model_motion(t, scene, twists.get(t["witness_scene"]))
     _check_detaches(cert, scenes)
     _check_counts(cert)
     _check_gradual(cert)

@@ -30,6 +30,7 @@ from apo_sym.linalg import cross3, dot
 from apo_sym.solids import ConvexPolyhedron
 from apo_sym.spatial import classify, spatial_state
 from apo_sym.spatial.witnesses import SpatialScene
+from apo_sym.transitions.spatial_audit import audit_spatial_transitions, check_model_motion
 from apo_sym.transitions.spatial_derivation import SPATIAL_MOTION_MODEL, SpatialOutcome
 from apo_sym.transitions.spatial_graph import SpatialGraph
 from apo_sym.transitions.spatial_scenes import ExtraScene, scene_from_bodies
@@ -187,15 +188,15 @@ def _malformed(exc: Exception) -> str:
 
 
 def _check_shape(cert: Json, complete: bool) -> None:
-    _check(isinstance(cert, dict), "not a JSON object")
+    _check(isinstance(cert, dict), "malformed: not a JSON object")
     lists = ("transitions", *(("skipped", "blocked", "sweep unproved", "re-detected otherwise")
                               if complete else ()))  # fmt: skip
     for key in lists:
         value = cert.get(key)
         _check(isinstance(value, list) and all(isinstance(t, dict) for t in value),
-               f"{key!r} is not a list of JSON objects")  # fmt: skip
+               f"malformed: {key!r} is not a list of JSON objects")  # fmt: skip
     if complete:
-        _check(isinstance(cert.get("counts"), dict), "'counts' is not a JSON object")
+        _check(isinstance(cert.get("counts"), dict), "malformed: 'counts' is not a JSON object")
 
 
 def verify_spatial_transitions(
@@ -209,7 +210,9 @@ def verify_spatial_transitions(
     (:func:`apo_sym.solids.detect_contacts`) and of its claimed state.  The witness
     must be the named scene's contacts (a witness or an extra scene) and classify to
     ``target``, the after-contacts to ``source``; the twist must lie in ``A*`` of the
-    witness with the kept contacts tight (first order) and the others not kept.  With
+    witness with the kept contacts tight (first order) and the others not kept, and the
+    motion one the model takes on the scene
+    (:func:`~apo_sym.transitions.spatial_audit.check_model_motion`).  With
     ``complete=False`` (a sample of the edges) the counts, M4 and M1's completeness are
     not checked.
 
@@ -226,7 +229,7 @@ def verify_spatial_transitions(
             _check(name not in scenes, f"extra scene {name} is listed twice")
             scenes[name] = scene
         for t in cert["transitions"]:
-            where = f"{t['macro']} ({t['source']} -> {t['target']})"
+            where = f"transition {t['macro']} ({t['source']} -> {t['target']})"
             _check(t["witness_scene"] in scenes, f"{where}: unknown witness scene")
             scene = scenes[t["witness_scene"]]
             before = [(_parse(c[:3]), _parse(c[3:])) for c in t["witness"]]
@@ -250,9 +253,8 @@ def verify_spatial_transitions(
             _check(all(dot(rows[i], x) == 0 for i in t["kept"]), f"{where}: kept contact opens")
             _check(t["motion"] == ("R" if any(x[3:]) else "T"), f"{where}: motion letter")
             _check(len(after) == len(t["kept"]), f"{where}: after-contacts are not the kept ones")
+            check_model_motion(t, scene)
         if complete:
-            from apo_sym.transitions.spatial_audit import audit_spatial_transitions
-
             audit_spatial_transitions(cert, scenes)
     except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:
         raise VerificationError(
@@ -272,7 +274,10 @@ def load_spatial_transitions(path: Path | str, scenes: dict[str, SpatialScene]) 
         data = json.loads(Path(path).read_text(encoding="utf-8"))
     except (OSError, json.JSONDecodeError) as exc:
         raise VerificationError(f"cannot read spatial transitions {path}: {exc}") from exc
-    verify_spatial_transitions(data, scenes)
+    try:
+        verify_spatial_transitions(data, scenes)
+    except VerificationError as exc:
+        raise VerificationError(f"spatial transitions {path}: {exc}") from exc
     return data
 
 

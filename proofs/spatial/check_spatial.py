@@ -1008,6 +1008,20 @@ def check_complete(data, scenes, name_of):
               f"{got} (a dropped or invented transition)")  # fmt: skip
 
 
+def check_completeness(data, states):
+    """The lists are the whole derivation: M1's detaches all listed, counts, rule M4."""
+    name_of = {sig_of(e): e["name"] for e in states["states"]}
+    scenes = {e["name"]: (e["name"], e["scene"]) for e in states["states"]}
+    scenes |= {e["name"]: (e["state"], e) for e in data.get("extra scenes", [])}
+    level = {}
+    for e in states["states"]:
+        R, L, P, Lm = sig_of(e)
+        level[e["name"]] = max(R + (L > 0), P + (Lm > 0))  # Theorem M's bound
+    check_complete(data, scenes, name_of)
+    check_counts(data)
+    check_gradual(data, level)
+
+
 def check_transitions(data, states, complete=True):
     """Every extra scene and transition of spatial_transitions.json; returns
     (transitions, T, R, extra scenes).  With *complete* (a whole certificate, not a
@@ -1027,14 +1041,7 @@ def check_transitions(data, states, complete=True):
         check(t["witness_scene"] in by_name, f"macro {t['macro']}: unknown witness scene")
         check_transition(t, by_name[t["witness_scene"]], name_of)
     if complete:
-        scenes = {k: (v["state"], v["scene"]) for k, v in by_name.items()}
-        level = {}
-        for e in states["states"]:
-            R, L, P, Lm = sig_of(e)
-            level[e["name"]] = max(R + (L > 0), P + (Lm > 0))  # Theorem M's bound
-        check_complete(data, scenes, name_of)
-        check_counts(data)
-        check_gradual(data, level)
+        check_completeness(data, states)
     if "states without edges" in data:
         used = {t["source"] for t in edges} | {t["target"] for t in edges}
         alone = [e["name"] for e in states["states"] if e["name"] not in used]

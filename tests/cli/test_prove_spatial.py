@@ -51,8 +51,45 @@ def test_cli_prove_spatial_quick_rederives_a_tampered_transition_file(tmp_path, 
     monkeypatch.setattr(
         "apo_sym.transitions.spatial_graph.spatial_outcomes", lambda name, scene: []
     )
+    monkeypatch.setattr(  # the audit of the (empty) graph derived again agrees with it
+        "apo_sym.transitions.spatial_audit._detaches", lambda name, scene: ()
+    )
     spatial_certificate.run_spatial_transitions(tmp_path, quick=True)
     assert calls == [1]  # derived again, not reused
+
+
+def test_cli_prove_spatial_quick_does_not_reuse_a_certificate_missing_an_edge(
+    tmp_path, monkeypatch
+):
+    """A dropped edge (its counts edited to match) fails the audit: derived again."""
+    from apo_sym.transitions import spatial_certificate
+
+    for f in _FILES:
+        shutil.copy(COMMITTED / f, tmp_path / f)
+    data = json.loads((tmp_path / "spatial_transitions.json").read_text())
+    gone = next(t for t in data["transitions"] if t["kind"] == "detach" and t["kept"])
+    data["transitions"].remove(gone)
+    for k in ("derived", "executed", "sweep certified"):
+        data["counts"]["detach"][k] -= gone["motions"]
+    (tmp_path / "spatial_transitions.json").write_text(json.dumps(data))
+
+    def derive(*args, **kwargs):
+        raise RuntimeError("derived again")
+
+    monkeypatch.setattr(spatial_certificate, "_executor", derive)
+    with pytest.raises(RuntimeError, match="derived again"):
+        spatial_certificate.run_spatial_transitions(tmp_path, quick=True)
+
+
+def test_cli_prove_spatial_quick_rewrites_a_stale_page(tmp_path):
+    """The page a quick run leaves is the reused certificate's, not the one it found."""
+    from apo_sym.transitions import spatial_certificate
+
+    for f in _FILES:
+        shutil.copy(COMMITTED / f, tmp_path / f)
+    (tmp_path / "TRANSITIONS.md").write_text("| T8 | C → D | an edge the certificate lacks |\n")
+    spatial_certificate.run_spatial_transitions(tmp_path, quick=True)
+    assert (tmp_path / "TRANSITIONS.md").read_text() == (COMMITTED / "TRANSITIONS.md").read_text()
 
 
 @pytest.mark.slow

@@ -50,7 +50,28 @@ def test_spatial_transitions_command_refuses_a_tampered_certificate(capsys, tmp_
     bad.write_text(json.dumps(data))
     states = str(COMMITTED / "spatial_states.json")
     assert main(["transitions", "--spatial", "--certificate", str(bad), "--states", states]) == 2
-    assert "state after" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "the contacts after the motion are not state B" in err and err.count("\n") == 1
+
+
+def test_spatial_transitions_command_reports_a_malformed_certificate_in_one_line(capsys, tmp_path):
+    from ..support.spatial_cases import COMMITTED
+
+    bad = tmp_path / "t.json"
+    bad.write_text('{"transitions": 3}')
+    states = str(COMMITTED / "spatial_states.json")
+    assert main(["transitions", "--spatial", "--certificate", str(bad), "--states", states]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "'transitions' is not a list of JSON objects" in err
+    assert "TypeError" not in err
+
+
+def test_planar_transitions_refuse_a_certificate(capsys):
+    """--certificate and --states are the spatial graph's: without --spatial, one line."""
+    for option in ("--certificate", "--states"):
+        assert main(["transitions", option, "proofs/spatial/spatial_transitions.json"]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and f"{option} is read only with --spatial" in err
 
 
 def test_spatial_transitions_fail_before_the_work(capsys, tmp_path):

@@ -346,7 +346,29 @@ TRANSITION_TAMPERINGS = {
     "a screw whose sweep is only sampled": lambda d: _first(d, kind="screw").update(
         sweep="sampled"
     ),
+    "a feasible but different direction": lambda d: _other_feasible_direction(d),
+    "a rescaled screw twist": lambda d: _other_feasible_screw(d),
 }
+
+
+def _other_feasible_direction(d):
+    """T4 (S -> A1) detaches along (1, 0, 0); (0, 1, 0) also detaches both contacts, but is
+    not M1's direction (the sum of the face's rays)."""
+    t = next(t for t in d["transitions"] if t["macro"] == "T4")
+    assert t["direction"] == ["1", "0", "0"] and t["kept"] == []
+    t.update(
+        direction=["0", "1", "0"], twist=["0", "1", "0", "0", "0", "0"],
+        displacement=["0", t["displacement"][0], "0"],
+    )  # fmt: skip
+
+
+def _other_feasible_screw(d):
+    """R1 (S -> A) turns about the x axis through (0, -1, 0); twice the twist is the same
+    screw, feasible, but not scaled as M3 lists its candidates."""
+    t = next(t for t in d["transitions"] if t["macro"] == "R1")
+    t["twist"] = [str(2 * Fraction(x)) for x in t["twist"]]
+    t["axis_direction"] = [str(2 * Fraction(x)) for x in t["axis_direction"]]
+    t["cayley"] = str(Fraction(t["cayley"]) / 2)
 
 
 def _tampered(name):
@@ -366,7 +388,14 @@ def test_tampered_transition_fails_the_standalone_checker(name):
 
 
 @pytest.mark.parametrize(
-    "name", ["a changed target", "a changed source", "a translation called a rotation"]
+    "name",
+    [
+        "a changed target",
+        "a changed source",
+        "a translation called a rotation",
+        "a feasible but different direction",
+        "a rescaled screw twist",
+    ],
 )
 def test_tampered_transition_fails_the_library_check(name):
     from apo_sym.transitions.spatial_certificate import verify_spatial_transitions
@@ -397,3 +426,61 @@ def test_tampered_transition_file_fails_from_the_command_line(certs):
     (certs / "spatial_transitions.json").write_text(json.dumps(data), encoding="utf-8")
     bad = _run_checker(certs, "--no-smt")
     assert bad.returncode == 1 and "transition" in bad.stderr
+
+
+# -- the certificate is the whole derivation -------------------------------------------
+
+
+def _drop(d, edit_counts):
+    """T8 (C -> D) removed; with *edit_counts*, its motions taken off the counts too."""
+    gone = next(t for t in d["transitions"] if t["macro"] == "T8")
+    assert (gone["source"], gone["target"], gone["kind"]) == ("C", "D", "detach")
+    d["transitions"].remove(gone)
+    if edit_counts:
+        for k in ("derived", "executed", "sweep certified"):
+            d["counts"]["detach"][k] -= gone["motions"]
+
+
+def _skipped_edge(d):
+    """A screw edge also recorded as skipped (counts edited): at the highest level, M4
+    makes it an edge, not a skipped outcome."""
+    t = next(t for t in d["transitions"] if t["kind"] == "screw")
+    d["skipped"].append({"from": t["target"], "to": t["source"], "motion": "R",
+                         "kind": "screw", "witness_scene": t["witness_scene"]})  # fmt: skip
+    for k in ("derived", "executed", "sweep certified", "skipped"):
+        d["counts"]["screw"][k] += 1
+
+
+COMPLETENESS_TAMPERINGS = {
+    "a dropped edge": (lambda d: _drop(d, False), "detach D -> C .assembly edge C -> D"),
+    "a dropped edge, counts edited": (lambda d: _drop(d, True), "detach D -> C .assembly edge"),
+    "a count off the lists": (
+        lambda d: d["counts"]["screw"].update(derived=d["counts"]["screw"]["derived"] + 1),
+        "screw: 513 derived, the lists give 512",
+    ),
+    "a skipped outcome at the highest level": (_skipped_edge, r"is an edge \(M4\)"),
+}
+
+
+@pytest.mark.parametrize("name", COMPLETENESS_TAMPERINGS)
+def test_an_incomplete_certificate_fails_both_checkers(name):
+    from apo_sym.transitions.spatial_audit import audit_spatial_transitions
+
+    data = _transitions()
+    checker.check_completeness(data, STATES_JSON)
+    change, message = COMPLETENESS_TAMPERINGS[name]
+    change(data)
+    with pytest.raises(checker.CheckError, match=message):
+        checker.check_completeness(data, STATES_JSON)
+    scenes = {e["name"]: _scene_from_json(e["scene"]) for e in STATES_JSON["states"]}
+    scenes |= {e["name"]: _scene_from_json(e) for e in data["extra scenes"]}
+    with pytest.raises(VerificationError, match=message):
+        audit_spatial_transitions(data, scenes)
+
+
+def test_a_dropped_edge_fails_the_standalone_checker_from_the_command_line(certs):
+    data = _transitions()
+    _drop(data, True)
+    (certs / "spatial_transitions.json").write_text(json.dumps(data), encoding="utf-8")
+    bad = _run_checker(certs, "--no-smt")
+    assert bad.returncode == 1 and "assembly edge C -> D" in bad.stderr
