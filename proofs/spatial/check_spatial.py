@@ -53,9 +53,17 @@ recomputes from the certificate files alone:
   translation, ``certified`` for a screw: a sampled or unproved sweep is no
   transition), and the states listed as in no edge are exactly the states in none.
 
-For the transitions it does not re-check which outcomes the model derives (M1-M3's
-enumeration), the choice among them (M4) or the proof of the sweep (M5): it checks
-that each listed transition is a true one of the stated model on its witness.
+The motion of each transition must be the model's on its scene: a detach's kept set a
+face of ``A* ∩ T`` and its direction the sum of the face's extreme rays (M1), a
+run-off's direction one of M2's slides, a screw's twist one of M3's candidates (scaled
+to max-norm 1).  And the certificate must be the whole derivation: per motion kind
+the counts are the lists' (derived = the edges' motions + skipped + blocked + sweep
+unproved + re-detected otherwise), rule M4 holds among the edges and the skipped
+outcomes, and every detach M1 derives on every scene (faces of ``A* ∩ T``, the model's
+finite translation applied, the outcomes that change the state) is listed, per state
+and target — a dropped edge fails even with its count edited.  It does not re-derive
+the run-offs and screws that are not listed (M2's exit amounts, M3's second-order
+verdicts) nor the proof of the sweep (M5).
 
 What it trusts: Python, cddlib (through pycddlib), z3, the transcription of each lemma
 into the inequality beside it, and the written proofs of ``REPORT.md`` ("What is
