@@ -4,8 +4,8 @@
 :func:`audit_spatial_transitions` checks that the lists are the whole derivation:
 the counts per motion kind are the lists' (derived = the edges' motions + skipped +
 blocked + sweep unproved + re-detected otherwise), rule M4 holds among the edges and
-the skipped outcomes, every detach M1 derives on every scene is listed (a dropped
-edge fails even with its count edited), and every edge's motion is one the model
+the skipped outcomes, every translation M1 and M2 derive on every scene is listed (a
+dropped edge fails even with its count edited), and every edge's motion is one the model
 takes on its scene (M1's face point, one of M2's slides, one of M3's twists).
 ``proofs/spatial/check_spatial.py`` makes the same checks without apo_sym.
 """
@@ -144,25 +144,26 @@ def _m3_twists(scene: SpatialScene) -> frozenset[tuple[Fraction, ...]]:
 
 
 @lru_cache(maxsize=512)
-def _detaches(name: str, scene: SpatialScene) -> tuple[tuple[str, str], ...]:
-    """(source, target) of every detach M1 derives on a scene (scenes are immutable)."""
+def _translations(name: str, scene: SpatialScene) -> tuple[tuple[str, str, str], ...]:
+    """(kind, source, target) of every translation M1–M2 derive on a scene (immutable)."""
     outcomes = spatial_outcomes(name, scene, screws=False)
-    return tuple((o.source.name, o.target.name) for o in outcomes if o.kind == "detach")
+    return tuple((o.kind, o.source.name, o.target.name) for o in outcomes)
 
 
-def _check_detaches(cert: Json, scenes: Mapping[str, SpatialScene]) -> None:
-    """Per (state, target) the listed detach outcomes are M1's on the state's scenes."""
-    derived: dict[tuple[str, str], list[str]] = {}
+def _check_translations(cert: Json, scenes: Mapping[str, SpatialScene]) -> None:
+    """Per (kind, state, target) the listed translations are M1–M2's on the state's scenes."""
+    derived: dict[tuple[str, str, str], list[str]] = {}
     for name, scene in scenes.items():
-        for key in _detaches(name, scene):
+        for key in _translations(name, scene):
             derived.setdefault(key, []).append(name)
-    listed: dict[tuple[str, str], int] = {}
+    listed: dict[tuple[str, str, str], int] = {}
     for a, b, _l, kind, _s, motions in _outcomes(cert):
-        if kind == "detach":
-            listed[a, b] = listed.get((a, b), 0) + motions
-    for a, b in sorted(set(derived) | set(listed)):
-        got, on = listed.get((a, b), 0), derived.get((a, b), [])
-        _check(got == len(on), f"the detach {a} -> {b} (assembly edge {b} -> {a}, T): M1 "
+        if kind != "screw":
+            listed[kind, a, b] = listed.get((kind, a, b), 0) + motions
+    for kind, a, b in sorted(set(derived) | set(listed)):
+        got, on = listed.get((kind, a, b), 0), derived.get((kind, a, b), [])
+        rule = "M1" if kind == "detach" else "M2"
+        _check(got == len(on), f"the {kind} {a} -> {b} (assembly edge {b} -> {a}, T): {rule} "
                f"derives {len(on)} on {', '.join(on) or 'no scene'}, the certificate lists "
                f"{got} (a dropped or invented transition)")  # fmt: skip
 
@@ -174,9 +175,9 @@ def audit_spatial_transitions(cert: Json, scenes: Mapping[str, SpatialScene]) ->
     Raises
     ------
     VerificationError
-        On a count that is not the lists', a breach of M4, or a detach M1 derives but
-        the certificate does not list.
+        On a count that is not the lists', a breach of M4, or a translation M1 or M2
+        derives but the certificate does not list.
     """
-    _check_detaches(cert, scenes)
+    _check_translations(cert, scenes)
     _check_counts(cert)
     _check_gradual(cert)

@@ -59,11 +59,11 @@ run-off's direction one of M2's slides, a screw's twist one of M3's candidates (
 to max-norm 1).  And the certificate must be the whole derivation: per motion kind
 the counts are the lists' (derived = the edges' motions + skipped + blocked + sweep
 unproved + re-detected otherwise), rule M4 holds among the edges and the skipped
-outcomes, and every detach M1 derives on every scene (faces of ``A* ∩ T``, the model's
-finite translation applied, the outcomes that change the state) is listed, per state
-and target — a dropped edge fails even with its count edited.  It does not re-derive
-the run-offs and screws that are not listed (M2's exit amounts, M3's second-order
-verdicts) nor the proof of the sweep (M5).
+outcomes, and every translation M1 and M2 derive on every scene (faces of ``A* ∩ T``
+and M2's slides, the model's finite translation applied, the outcomes that change the
+state) is listed, per kind, state and target — a dropped edge fails even with its
+count edited.  It does not re-derive the screws that are not listed (M3's
+second-order verdicts) nor the proof of the sweep (M5).
 
 What it trusts: Python, cddlib (through pycddlib), z3, the transcription of each lemma
 into the inequality beside it, and the written proofs of ``REPORT.md`` ("What is
@@ -860,11 +860,23 @@ def exit_time(scene, i, d):
     return min(times) if times else None
 
 
-def state_changing_detaches(scene):
-    """The detach outcomes M1 derives on a scene, by their targets' signatures: the faces
-    whose kept contacts, moved by the model's finite translation, are the state they are
-    at the start, another than the scene's (the derivation drops a finite motion that
-    does not show its outcome)."""
+def run_off(scene, d):
+    """M2's slide along *d*: just past the first run-off, and the contacts still on."""
+    times = {i: exit_time(scene, i, d) for i in range(len(scene["contacts"]))}
+    finite = sorted({t for t in times.values() if t is not None})
+    if not finite:
+        return None
+    first = finite[0]
+    gap = (finite[1] - first) / 2 if len(finite) > 1 else first
+    amount = first + min(first / 8, gap)
+    return amount, frozenset(i for i, t in times.items() if t is None or t > amount)
+
+
+def translation_outcomes(scene):
+    """The translation outcomes M1 and M2 derive on a scene, as (kind, target signature):
+    the motions whose kept contacts, moved by the model's finite translation, are the
+    state they are at the start (the derivation drops a finite motion that does not
+    show its outcome), another than the scene's; one per kept set, detaches first."""
     cs = [(frac(p), frac(n)) for p, n in scene["contacts"]]
     rows = [(*n, *cross(p, n)) for p, n in cs]
     verts = [frac(v) for v in scene["object_vertices"]]
@@ -872,25 +884,36 @@ def state_changing_detaches(scene):
     bodies = (verts, *([frac(v) for v in b] for b in scene["environment"]))
     scale = min(max(max(v[k] for v in vs) - min(v[k] for v in vs) for k in range(3))
                 for vs in bodies)  # fmt: skip
-    out = []
+    motions = []
     for kept, d in detach_faces(scene).items():
         amount = DETACH_AMOUNT * scale / max(abs(x) for x in d)
         exits = [t for i in kept if (t := exit_time(scene, i, d)) is not None]
-        amount = min([amount, *(t / 2 for t in exits)])
-        m = Motion("M1", {"twist": [*d, 0, 0, 0], "motion": "T", "kind": "detach",
+        motions.append(("detach", kept, d, min([amount, *(t / 2 for t in exits)])))
+    rays, lines = generators([n for _, n in cs], 3)
+    if not rays and lines and cs:
+        for d in slide_directions(lines):
+            if (run := run_off(scene, d)) is not None:
+                motions.append(("run-off", run[1], d, run[0]))
+    out, seen = [], set()
+    for kind, kept, d, amount in motions:
+        if kept in seen:
+            continue
+        m = Motion("M1", {"twist": [*d, 0, 0, 0], "motion": "T", "kind": kind,
                           "direction": d, "displacement": [amount * x for x in d]})  # fmt: skip
         after = []
         for i in sorted(kept):
-            (p, n), kind = cs[i], scene["kinds"][i]
+            (p, n), how = cs[i], scene["kinds"][i]
             body = [frac(v) for v in scene["environment"][i]]
             edges = (
-                (edge_direction(verts, p), edge_direction(body, p)) if kind == "edge-edge" else ()
+                (edge_direction(verts, p), edge_direction(body, p)) if how == "edge-edge" else ()
             )
-            after.append(moved(kind, p, n, edges, m))
+            after.append(moved(how, p, n, edges, m))
         at_start = signature([rows[i] for i in sorted(kept)])[0]
-        shown = signature([(*n, *cross(p, n)) for p, n in after])[0] == at_start
-        if shown and at_start != here:
-            out.append(at_start)
+        if signature([(*n, *cross(p, n)) for p, n in after])[0] != at_start:
+            continue
+        seen.add(kept)
+        if at_start != here:
+            out.append((kind, at_start))
     return out
 
 
@@ -1000,24 +1023,25 @@ def check_gradual(data, level):
 
 
 def check_complete(data, scenes, name_of):
-    """Every detach M1 derives on every scene is listed: per (state, target), the listed
-    outcomes (an edge counts the motions merged into it) are the state's scenes' ones."""
+    """Every translation M1–M2 derive on every scene is listed: per (kind, state, target)
+    the listed outcomes (an edge counts the motions merged into it) are the scenes'."""
     derived, listed = {}, {}
     for name, (state, scene) in scenes.items():
-        for sig in state_changing_detaches(scene):
-            derived.setdefault((state, name_of.get(sig, str(sig))), []).append(name)
+        for kind, sig in translation_outcomes(scene):
+            derived.setdefault((kind, state, name_of.get(sig, str(sig))), []).append(name)
     for a, b, _l, kind, _where, t in outcomes(data):
-        if kind == "detach":
-            listed[a, b] = listed.get((a, b), 0) + (t["motions"] if t else 1)
-    for a, b in sorted(set(derived) | set(listed)):
-        got, on = listed.get((a, b), 0), derived.get((a, b), [])
-        check(got == len(on), f"the detach {a} -> {b} (assembly edge {b} -> {a}, T): M1 "
+        if kind != "screw":
+            listed[kind, a, b] = listed.get((kind, a, b), 0) + (t["motions"] if t else 1)
+    for kind, a, b in sorted(set(derived) | set(listed)):
+        got, on = listed.get((kind, a, b), 0), derived.get((kind, a, b), [])
+        rule = "M1" if kind == "detach" else "M2"
+        check(got == len(on), f"the {kind} {a} -> {b} (assembly edge {b} -> {a}, T): {rule} "
               f"derives {len(on)} on {', '.join(on) or 'no scene'}, the certificate lists "
               f"{got} (a dropped or invented transition)")  # fmt: skip
 
 
 def check_completeness(data, states):
-    """The lists are the whole derivation: M1's detaches all listed, counts, rule M4."""
+    """The lists are the whole derivation: M1–M2's translations all listed, counts, M4."""
     name_of = {sig_of(e): e["name"] for e in states["states"]}
     scenes = {e["name"]: (e["name"], e["scene"]) for e in states["states"]}
     scenes |= {e["name"]: (e["state"], e) for e in data.get("extra scenes", [])}

@@ -52,7 +52,7 @@ def test_cli_prove_spatial_quick_rederives_a_tampered_transition_file(tmp_path, 
         "apo_sym.transitions.spatial_graph.spatial_outcomes", lambda name, scene: []
     )
     monkeypatch.setattr(  # the audit of the (empty) graph derived again agrees with it
-        "apo_sym.transitions.spatial_audit._detaches", lambda name, scene: ()
+        "apo_sym.transitions.spatial_audit._translations", lambda name, scene: ()
     )
     spatial_certificate.run_spatial_transitions(tmp_path, quick=True)
     assert calls == [1]  # derived again, not reused

@@ -441,6 +441,14 @@ def _drop(d, edit_counts):
             d["counts"]["detach"][k] -= gone["motions"]
 
 
+def _drop_run_off(d):
+    """The first run-off edge removed, its motions taken off the counts."""
+    gone = next(t for t in d["transitions"] if t["kind"] == "run-off")
+    d["transitions"].remove(gone)
+    for k in ("derived", "executed", "sweep certified"):
+        d["counts"]["run-off"][k] -= gone["motions"]
+
+
 def _skipped_edge(d):
     """A screw edge also recorded as skipped (counts edited): at the highest level, M4
     makes it an edge, not a skipped outcome."""
@@ -454,6 +462,7 @@ def _skipped_edge(d):
 COMPLETENESS_TAMPERINGS = {
     "a dropped edge": (lambda d: _drop(d, False), "detach D -> C .assembly edge C -> D"),
     "a dropped edge, counts edited": (lambda d: _drop(d, True), "detach D -> C .assembly edge"),
+    "a dropped run-off": (lambda d: _drop_run_off(d), r"the run-off .* M2 derives"),
     "a count off the lists": (
         lambda d: d["counts"]["screw"].update(derived=d["counts"]["screw"]["derived"] + 1),
         "screw: 513 derived, the lists give 512",
