@@ -30,6 +30,7 @@ from apo_sym.linalg import cross3, dot
 from apo_sym.solids import ConvexPolyhedron
 from apo_sym.spatial import classify, spatial_state
 from apo_sym.spatial.witnesses import SpatialScene
+from apo_sym.transitions.spatial_audit import audit_spatial_transitions, check_model_motion
 from apo_sym.transitions.spatial_derivation import SPATIAL_MOTION_MODEL, SpatialOutcome
 from apo_sym.transitions.spatial_graph import SpatialGraph
 from apo_sym.transitions.spatial_scenes import ExtraScene, scene_from_bodies
@@ -177,14 +178,43 @@ def _verified_extra(e: Json) -> tuple[str, SpatialScene]:
     return str(e["name"]), scene
 
 
-def verify_spatial_transitions(cert: Json, scenes: dict[str, SpatialScene]) -> None:
-    """Check every transition with the library's classifier.
+def _malformed(exc: Exception) -> str:
+    """One readable line for a certificate whose structure is wrong."""
+    if isinstance(exc, KeyError):
+        return f"missing field {exc.args[0]!r}"
+    if isinstance(exc, IndexError):
+        return "a contact index or list entry is out of range"
+    return f"a field has the wrong type or value ({exc})"
+
+
+def _check_shape(cert: Json, complete: bool) -> None:
+    _check(isinstance(cert, dict), "malformed: not a JSON object")
+    lists = ("transitions", *(("skipped", "blocked", "sweep unproved", "re-detected otherwise")
+                              if complete else ()))  # fmt: skip
+    for key in lists:
+        value = cert.get(key)
+        _check(isinstance(value, list) and all(isinstance(t, dict) for t in value),
+               f"malformed: {key!r} is not a list of JSON objects")  # fmt: skip
+    if complete:
+        _check(isinstance(cert.get("counts"), dict), "malformed: 'counts' is not a JSON object")
+
+
+def verify_spatial_transitions(
+    cert: Json, scenes: dict[str, SpatialScene], *, complete: bool = True
+) -> None:
+    """Check every transition with the library's classifier, and (*complete*) that the
+    certificate is the whole derivation
+    (:func:`~apo_sym.transitions.spatial_audit.audit_spatial_transitions`).
 
     Every extra scene must be physical, its contacts those its bodies make
     (:func:`apo_sym.solids.detect_contacts`) and of its claimed state.  The witness
     must be the named scene's contacts (a witness or an extra scene) and classify to
     ``target``, the after-contacts to ``source``; the twist must lie in ``A*`` of the
-    witness with the kept contacts tight (first order) and the others not kept.
+    witness with the kept contacts tight (first order) and the others not kept, and the
+    motion one the model takes on the scene
+    (:func:`~apo_sym.transitions.spatial_audit.check_model_motion`).  With
+    ``complete=False`` (a sample of the edges) the counts, M4 and M1's completeness are
+    not checked.
 
     Raises
     ------
@@ -192,13 +222,15 @@ def verify_spatial_transitions(cert: Json, scenes: dict[str, SpatialScene]) -> N
         On the first scene or transition that fails.
     """
     try:
+        _check_shape(cert, complete)
         scenes = dict(scenes)
         for e in cert.get("extra scenes", []):
             name, scene = _verified_extra(e)
             _check(name not in scenes, f"extra scene {name} is listed twice")
             scenes[name] = scene
         for t in cert["transitions"]:
-            where = f"{t['macro']} ({t['source']} -> {t['target']})"
+            where = f"transition {t['macro']} ({t['source']} -> {t['target']})"
+            _check(t["witness_scene"] in scenes, f"{where}: unknown witness scene")
             scene = scenes[t["witness_scene"]]
             before = [(_parse(c[:3]), _parse(c[3:])) for c in t["witness"]]
             after = [(_parse(c[:3]), _parse(c[3:])) for c in t["witness_after"]]
@@ -207,16 +239,27 @@ def verify_spatial_transitions(cert: Json, scenes: dict[str, SpatialScene]) -> N
                 == [(tuple(map(Fraction, p)), tuple(map(Fraction, n))) for p, n in scene.contacts],
                 f"{where}: witness is not the scene's contacts",
             )
-            _check(classify(before).state is spatial_state(t["target"]), f"{where}: witness state")
-            _check(classify(after).state is spatial_state(t["source"]), f"{where}: state after")
+            _check(
+                classify(before).state is spatial_state(t["target"]),
+                f"{where}: the witness contacts are not state {t['target']}",
+            )
+            _check(
+                classify(after).state is spatial_state(t["source"]),
+                f"{where}: the contacts after the motion are not state {t['source']}",
+            )
             x = _parse(t["twist"])
             rows = [(*n, *cross3(p, n)) for p, n in before]
             _check(all(dot(r, x) >= 0 for r in rows), f"{where}: twist not in A*")
             _check(all(dot(rows[i], x) == 0 for i in t["kept"]), f"{where}: kept contact opens")
             _check(t["motion"] == ("R" if any(x[3:]) else "T"), f"{where}: motion letter")
             _check(len(after) == len(t["kept"]), f"{where}: after-contacts are not the kept ones")
-    except (KeyError, TypeError, ValueError, IndexError) as exc:
-        raise VerificationError(f"malformed spatial transition certificate: {exc!r}") from exc
+            check_model_motion(t, scene)
+        if complete:
+            audit_spatial_transitions(cert, scenes)
+    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:
+        raise VerificationError(
+            f"malformed spatial transition certificate: {_malformed(exc)}"
+        ) from exc
 
 
 def load_spatial_transitions(path: Path | str, scenes: dict[str, SpatialScene]) -> Json:
@@ -231,7 +274,10 @@ def load_spatial_transitions(path: Path | str, scenes: dict[str, SpatialScene]) 
         data = json.loads(Path(path).read_text(encoding="utf-8"))
     except (OSError, json.JSONDecodeError) as exc:
         raise VerificationError(f"cannot read spatial transitions {path}: {exc}") from exc
-    verify_spatial_transitions(data, scenes)
+    try:
+        verify_spatial_transitions(data, scenes)
+    except VerificationError as exc:
+        raise VerificationError(f"spatial transitions {path}: {exc}") from exc
     return data
 
 
@@ -250,14 +296,12 @@ def run_spatial_transitions(
     derived outcome is executed on its polyhedral scene (rule M5,
     :mod:`apo_sym.transitions.spatial_execution`).  With ``quick=True`` a
     certificate and page already in *out_dir* are kept when the certificate
-    verifies against the witness scenes (nothing is derived or executed again).
+    verifies against the witness scenes (nothing is derived or executed again); the
+    page is then rewritten from that certificate.
     """
-    from apo_sym._io import atomic_write
     from apo_sym.spatial.proofs import load_spatial_states
     from apo_sym.transitions.graph import transition_graph
     from apo_sym.transitions.spatial_graph import spatial_transition_graph
-    from apo_sym.transitions.spatial_macros import spatial_macro_table
-    from apo_sym.transitions.spatial_page import spatial_transitions_page
     from apo_sym.transitions.spatial_relation import planar_labels, planar_relation
     from apo_sym.transitions.spatial_scenes import extra_scenes
 
@@ -269,8 +313,11 @@ def run_spatial_transitions(
             data = load_spatial_transitions(out / SPATIAL_TRANSITIONS_FILE, dict(witnesses))
         except VerificationError:
             data = None
-        if data is not None:
+        if data is None:
+            log("the spatial transitions in the output directory do not verify: deriving them")
+        else:
             log("reusing the verified spatial transitions in the output directory (quick mode)")
+            _write_page(out, data)  # the page is the reused certificate's, never a stale one
             return _summary(data)
     log("deriving the planar graph (for the macro names and the relation)")
     planar = transition_graph(samples=1, seed=0)
@@ -290,10 +337,18 @@ def run_spatial_transitions(
     cert = spatial_transitions_certificate(graph, relation, witnesses, extra)
     write_spatial_transitions(out, cert)
     data = load_spatial_transitions(out / SPATIAL_TRANSITIONS_FILE, dict(witnesses))
-    atomic_write(
-        out / "TRANSITIONS.md", spatial_transitions_page(data, spatial_macro_table(graph.edges))
-    )
+    _write_page(out, data)
     return _summary(data)
+
+
+def _write_page(out: Path, data: Json) -> None:
+    """``TRANSITIONS.md`` from the verified certificate (its macros read from its edges)."""
+    from apo_sym._io import atomic_write
+    from apo_sym.transitions.spatial_macros import spatial_macro_from_json
+    from apo_sym.transitions.spatial_page import spatial_transitions_page
+
+    macros = [spatial_macro_from_json(t) for t in data["transitions"]]
+    atomic_write(out / "TRANSITIONS.md", spatial_transitions_page(data, macros))
 
 
 def _summary(data: Json) -> list[str]:
