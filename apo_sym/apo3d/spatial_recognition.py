@@ -53,7 +53,7 @@ from apo_sym.apo3d.spatial_localisation import (
     rational_spatial_pose,
 )
 from apo_sym.apo3d.spatial_spec import SpatialSceneSpec
-from apo_sym.errors import PlanningError
+from apo_sym.errors import InvalidInputError, PlanningError
 from apo_sym.solids import (
     ConvexPolyhedron,
     Solid,
@@ -281,7 +281,15 @@ def recognise_spatial_frame(
             f"than the declared noise explains ({length_text(gate)})"
         )
     tol = Fraction(gate).limit_denominator(10**9)
-    groups = sorted(_candidates(placed, part, bodies, tol).items(), key=lambda kv: repr(kv[0]))
+    try:
+        candidates = _candidates(placed, part, bodies, tol)
+    except InvalidInputError:  # a noise reach beyond the part's own size
+        raise PlanningError(
+            f"{part.name} {label}: the declared observation_noise reaches "
+            f"{length_text(gate)}, more than the part's own size: no contact can be told "
+            "from another; is the unit right?"
+        ) from None
+    groups = sorted(candidates.items(), key=lambda kv: repr(kv[0]))
     hull = _hull(part)
     tried = 0
     for size in range(len(groups), -1, -1):

@@ -330,6 +330,12 @@ def _pair_contacts(
     return out
 
 
+def _size(s: Solid) -> Fraction:
+    """The largest side of the bounding box of *s* (exact)."""
+    points = [v for p in s.pieces for v in p.vertices]
+    return max(max(v[i] for v in points) - min(v[i] for v in points) for i in range(3))
+
+
 def _boxes_meet(p: ConvexPolyhedron, q: ConvexPolyhedron, tol: Fraction) -> bool:
     for i in range(3):
         if min(v[i] for v in p.vertices) > max(w[i] for w in q.vertices) + tol:
@@ -396,7 +402,9 @@ def detect_contacts(a: Any, b: Any, tol: Any = 0) -> tuple[SpatialDetectedContac
         :class:`Feature` names its solid.
     tol
         An exact non-negative distance (scene units); 0 (the default) decides exactly.
-        A float is taken at its exact binary value.
+        A float is taken at its exact binary value.  A *tol* larger than the moving
+        solid itself (its bounding box's largest side) is refused: every feature
+        would be in contact.
 
     Returns
     -------
@@ -436,6 +444,12 @@ def detect_contacts(a: Any, b: Any, tol: Any = 0) -> tuple[SpatialDetectedContac
         t = as_rational(tol, "tol")
     if t < 0:
         raise InvalidInputError(f"tol must be non-negative, got {tol!r}")
+    size = _size(sa)
+    if t > size:  # every feature pair would touch: no contact information, quadratic work
+        raise InvalidInputError(
+            f"tol {float(t):.6g} is larger than the moving solid itself ({float(size):.6g} "
+            "across): every feature would be in contact; is the unit right?"
+        )
     found: list[tuple[int, SpatialDetectedContact]] = []
     for i, p in enumerate(sa.pieces):
         for b, sb in enumerate(fixed):

@@ -203,3 +203,10 @@ def test_tilted_poses_are_recognised_within_the_confirm_tolerance():
     for frame in (edge, corner):
         contacts = [d.contact for _, d in frame.contacts]
         assert classify_by_double_description(contacts).name == frame.state_name
+
+
+def test_noise_reaching_beyond_the_part_itself_is_refused_with_its_cause():
+    data = _data()
+    data["observation_noise"] = {"position": 1000, "angle": 0.1}  # mm: a unit slip
+    with pytest.raises(PlanningError, match="more than the part's own size"):
+        recognise_spatial(_spec(data))

@@ -240,3 +240,15 @@ def test_tolerance_accepts_a_small_gap():
         detect_contacts(lifted, table, tol=-1)
     with pytest.raises(InvalidInputError, match="Solid"):
         detect_contacts("box", table)
+
+
+def test_a_tolerance_larger_than_the_moving_solid_is_refused():
+    """Beyond the part's own size every feature pair would touch (no information, and
+    quadratic exact work): one clear error, at once."""
+    from apo_sym.errors import InvalidInputError
+    from apo_sym.solids import box, detect_contacts
+
+    cube, table = box((0, 0, 0), (1, 1, 1)), box((-5, -5, -1), (5, 5, 0))
+    assert len(detect_contacts(cube, table, 1)) == 4  # as large as the part: still read
+    with pytest.raises(InvalidInputError, match=r"larger than the moving solid itself \(1 "):
+        detect_contacts(cube, table, Fraction(10**13))
