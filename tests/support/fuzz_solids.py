@@ -285,17 +285,6 @@ def _table_obj() -> str:
 # --- spatial scene data ------------------------------------------------------------------
 
 
-def _paths(data: Any, prefix: tuple = ()) -> list[tuple]:
-    out = [prefix]
-    if isinstance(data, dict):
-        for k, v in data.items():
-            out += _paths(v, (*prefix, k))
-    elif isinstance(data, list):
-        for i, v in enumerate(data):
-            out += _paths(v, (*prefix, i))
-    return out
-
-
 #: Replacement values drawn as they are (the lists and mappings among them are copied
 #: before they go into a scene, which a later replacement may change).
 SCENE_CONSTANTS = ("1e300", "4d", "3d", "", "table", "box", [], {}, [1, 2], [1e300, 19, 50])
@@ -314,7 +303,7 @@ def scene_cases(draw: Callable) -> tuple[dict, bool]:
 
     data = copy.deepcopy(EXAMPLE_SPATIAL_SCENE)
     for _ in range(draw(st.integers(1, 2))):
-        path = draw(st.sampled_from(_paths(data)[1:]))
+        path = draw(st.sampled_from(fuzzing._paths(data)[1:]))
         holder = data
         for key in path[:-1]:
             holder = holder[key]
